@@ -1,0 +1,238 @@
+"""The navbench command line (also reached through ./navbench). Errors are handled once,
+here: one clear line and a non-zero exit."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+import warnings
+from pathlib import Path
+from typing import List, Optional, Sequence
+
+from navbench import bus, paths
+
+
+def _out_dir(args, default_name: str) -> Path:
+    if args.out:
+        return Path(args.out)
+    stamp = time.strftime("%Y%m%d-%H%M%S")
+    return paths.repo_root() / "runs" / f"{default_name}-{stamp}"
+
+
+def _enter_bus(args) -> None:
+    """Moves this process onto a private bus unless --host-bus was asked for."""
+    if getattr(args, "host_bus", False):
+        print("navbench: using the HOST's LCM bus (--host-bus)", file=sys.stderr)
+        return
+    bus.reexec_isolated()
+    bus.configure_loopback()
+
+
+def _scripted(name: str, *extra: str) -> List[str]:
+    return [str(paths.binary("navbench-scripted")), "--name", name, *extra]
+
+
+def cmd_demo(args) -> int:
+    from navbench import logs, session
+
+    _enter_bus(args)
+    out = _out_dir(args, "demo")
+    print(f"navbench demo: lockstep run of {args.duration_s:g} s sim time on an isolated bus",
+          file=sys.stderr)
+    result = session.run_session(
+        out,
+        ["--duration-s", str(args.duration_s), "--realism", args.realism,
+         "--seed", str(args.seed)],
+        [("scripted", _scripted("scripted", "--robots", str(args.robots)))],
+        timeout_s=300,
+    )
+    log = logs.read_log(result.log_path)
+    truth = log.channel("SIM_TRUTH")
+    vision = log.channel("VISION")
+    sim_time_s = truth[-1].utime * 1e-6 if truth else 0.0
+    wall = result.sim_summary.get("wall_time_s", result.wall_time_s)
+    lines = [
+        "navbench demo summary",
+        f"  frames (SIM_TRUTH)   {len(truth)}",
+        f"  vision frames        {len(vision)}",
+        f"  sim time             {sim_time_s:.3f} s",
+        f"  sim wall time        {wall:.3f} s",
+        f"  real-time factor     {sim_time_s / wall:.1f}x" if wall > 0 else "",
+        f"  robots driven        {args.robots} (scripted participant, pattern square)",
+        f"  log events           {log.events} "
+        f"({', '.join(f'{c}: {len(m)}' for c, m in sorted(log.messages.items()))})",
+        f"  rejected inputs      {sum(result.sim_summary.get('rejected', {}).values())}",
+        f"  log                  {result.log_path}",
+        f"  processes left       {len(result.leftovers)}",
+    ]
+    print("\n".join(line for line in lines if line))
+    return 0
+
+
+def _run_json(argv: Sequence[str]) -> dict:
+    done = subprocess.run(list(argv), capture_output=True, text=True, check=False)
+    if done.returncode != 0:
+        raise RuntimeError(f"{argv[0]} failed ({done.returncode}): {done.stderr.strip()[-500:]}")
+    return json.loads(done.stdout)
+
+
+def physics_rtf(repetitions: int) -> dict:
+    """Median real-time factor of physics + sensor model from the Google Benchmark."""
+    report = _run_json([str(paths.binary("navbench_sim_bench")), "--benchmark_format=json",
+                        f"--benchmark_repetitions={repetitions}",
+                        "--benchmark_report_aggregates_only=true"])
+    rtf = {}
+    for entry in report["benchmarks"]:
+        if entry.get("aggregate_name") != "median" or "rtf" not in entry:
+            continue
+        for label in ("1v0", "6v6", "11v11"):
+            if label in entry["name"]:
+                rtf[label] = round(float(entry["rtf"]), 1)
+    return rtf
+
+
+def lockstep_rtf(repetitions: int, sim_seconds: float) -> float:
+    """Median real-time factor of navbench-sim with one echo participant on a real bus."""
+    from navbench import session
+
+    rtfs = []
+    with tempfile.TemporaryDirectory(prefix="navbench-bench-") as tmp:
+        for rep in range(repetitions):
+            result = session.run_session(
+                Path(tmp) / f"rep{rep}",
+                ["--duration-s", str(sim_seconds), "--realism", "realistic"],
+                [("echo", _scripted("echo", "--pattern", "idle", "--robots", "6",
+                                    "--other-team-robots", "6"))],
+            )
+            summary = result.sim_summary
+            rtfs.append(summary["sim_time_s"] / summary["wall_time_s"])
+    return round(statistics.median(rtfs), 1)
+
+
+def cmd_bench(args) -> int:
+    if args.what != "sim":
+        raise ValueError(f"unknown benchmark '{args.what}' (available: sim)")
+    _enter_bus(args)
+    physics = physics_rtf(args.repetitions)
+    lockstep = {"6v6": lockstep_rtf(args.repetitions, args.sim_seconds)}
+    result = {
+        "physics_rtf": {k: physics[k] for k in ("6v6", "11v11") if k in physics},
+        "lockstep_rtf": lockstep,
+        # same-run baselines: one robot alone, and the bus overhead against physics alone
+        "baseline": {
+            "physics_rtf_1v0": physics.get("1v0"),
+            "lockstep_over_physics_6v6": round(lockstep["6v6"] / physics["6v6"], 3)
+            if physics.get("6v6") else None,
+        },
+        "repetitions": args.repetitions,
+        "statistic": "median",
+    }
+    if args.json:
+        print(json.dumps(result))
+    else:
+        print(f"physics + sensor, real-time factor (median of {args.repetitions}):")
+        for k, v in result["physics_rtf"].items():
+            print(f"  {k:6s} {v:8.1f}x")
+        print(f"lockstep node + echo participant on an isolated bus, 6v6: "
+              f"{lockstep['6v6']:.1f}x ({result['baseline']['lockstep_over_physics_6v6']} of "
+              "physics alone)")
+    return 0
+
+
+def cmd_calibrate_delay(args) -> int:
+    from navbench import calibrate, logs, session
+
+    _enter_bus(args)
+    out = _out_dir(args, "calibrate-delay")
+    half = args.half_period_s
+    session_result = session.run_session(
+        out,
+        ["--realism", args.realism, "--seed", str(args.seed),
+         "--actuation-delay-s", str(args.actuation_delay_s)],
+        [("square-wave", _scripted("square-wave", "--pattern", "square-wave", "--speed",
+                                   str(args.speed), "--half-period-s", str(half),
+                                   "--repetitions", str(args.repetitions)))],
+        timeout_s=300,
+    )
+    log = logs.read_log(session_result.log_path, ["VISION", "COMMANDS_BLUE"])
+    cmd = logs.commands(log)
+    vis = logs.vision_robots(log)
+    result = calibrate.square_wave_delays(cmd[cmd["id"] == 0], vis[(vis["team"] == 0) &
+                                                                  (vis["id"] == 0)], half)
+    if len(result.delays_s) != args.repetitions:
+        raise RuntimeError(f"found {len(result.delays_s)} repetitions in the log, expected "
+                           f"{args.repetitions} ({session_result.log_path})")
+    report = {"delay_mean_s": round(result.mean_s, 4), "delay_std_s": round(result.std_s, 4),
+              "repetitions": len(result.delays_s)}
+    if args.json:
+        print(json.dumps(report))
+    else:
+        print(f"loop delay (command -> vision speed peak) over {report['repetitions']} "
+              f"repetitions: {report['delay_mean_s']:.4f} s +- {report['delay_std_s']:.4f} s "
+              f"(thesis: 0.082 s)\nlog: {session_result.log_path}")
+    return 0
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(prog="navbench", description=__doc__)
+    sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
+
+    def add_bus_options(p):
+        p.add_argument("--host-bus", action="store_true",
+                       help="use the host's LCM bus instead of a private namespace")
+
+    demo = sub.add_parser("demo", help="a short lockstep run on an isolated bus, summarised")
+    demo.add_argument("--duration-s", type=float, default=5.0, help="sim time (default 5 s)")
+    demo.add_argument("--robots", type=int, default=6, help="robots driven (default 6)")
+    demo.add_argument("--realism", default="realistic", choices=["none", "realistic"])
+    demo.add_argument("--seed", type=int, default=1)
+    demo.add_argument("--out", help="output directory (default runs/demo-TIMESTAMP)")
+    add_bus_options(demo)
+    demo.set_defaults(func=cmd_demo)
+
+    bench = sub.add_parser("bench", help="benchmarks (sim)")
+    bench.add_argument("what", nargs="?", default="sim", help="what to benchmark: sim")
+    bench.add_argument("--json", action="store_true", help="print one JSON object")
+    bench.add_argument("--repetitions", type=int, default=5, help="repetitions (median)")
+    bench.add_argument("--sim-seconds", type=float, default=20.0,
+                       help="sim time of each lockstep repetition")
+    add_bus_options(bench)
+    bench.set_defaults(func=cmd_bench)
+
+    cal = sub.add_parser("calibrate-delay",
+                         help="measure the command-to-vision loop delay (thesis fig. 18)")
+    cal.add_argument("--json", action="store_true", help="print one JSON object")
+    cal.add_argument("--repetitions", type=int, default=30)
+    cal.add_argument("--half-period-s", type=float, default=0.25)
+    cal.add_argument("--speed", type=float, default=1.5, help="full-speed command, m/s")
+    cal.add_argument("--realism", default="realistic", choices=["none", "realistic"])
+    cal.add_argument("--actuation-delay-s", type=float, default=0.030)
+    cal.add_argument("--seed", type=int, default=1)
+    cal.add_argument("--out", help="output directory")
+    add_bus_options(cal)
+    cal.set_defaults(func=cmd_calibrate_delay)
+    return parser
+
+
+def main(argv: Optional[Sequence[str]] = None) -> int:
+    args = build_parser().parse_args(argv)
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("default")
+            return args.func(args)
+    except KeyboardInterrupt:
+        print("navbench: interrupted; every process was stopped", file=sys.stderr)
+        return 130
+    except (bus.IsolationError, bus.ProcessFailure, FileNotFoundError, ValueError,
+            RuntimeError) as error:
+        print(f"navbench: error: {error}", file=sys.stderr)
+        return 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())

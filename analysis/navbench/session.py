@@ -1,0 +1,79 @@
+"""One lockstep session on the current (isolated) bus: the real lcm-logger, the
+simulator and its participants, supervised together and always stopped together."""
+
+from __future__ import annotations
+
+import json
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Dict, List, Optional, Sequence, Tuple
+
+from navbench import bus, paths
+
+LOG_NAME = "run.lcmlog"
+
+
+@dataclass
+class SessionResult:
+    out_dir: Path
+    log_path: Path
+    sim_summary: Dict
+    exit_codes: Dict[str, Optional[int]]
+    wall_time_s: float
+    leftovers: List[int] = field(default_factory=list)
+
+
+def wait_for_logger(log_path: Path, timeout_s: float = 20.0) -> None:
+    """Publishes probes until the logger has written one: then it is subscribed.
+
+    LCM has no discovery, and the simulator's first frames would otherwise be lost.
+    """
+    import lcm
+
+    lc = lcm.LCM()
+    deadline = time.monotonic() + timeout_s
+    while time.monotonic() < deadline:
+        lc.publish("NAVBENCH_PROBE", b"probe")
+        time.sleep(0.05)
+        if log_path.exists() and log_path.stat().st_size > 0:
+            return
+    raise bus.ProcessFailure(f"lcm-logger wrote nothing to {log_path} within {timeout_s:.0f} s")
+
+
+def run_session(out_dir: Path, sim_args: Sequence[str],
+                participants: Sequence[Tuple[str, Sequence[str]]],
+                timeout_s: float = 600.0) -> SessionResult:
+    """Runs the simulator with `participants` (name, argv) until the simulator ends.
+
+    Must be called inside a private namespace (bus.reexec_isolated). Raises
+    bus.ProcessFailure naming the process when one fails; everything is stopped either way.
+    """
+    out_dir = Path(out_dir)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    log_path = out_dir / LOG_NAME
+    summary_path = out_dir / "sim_summary.json"
+    for stale in (log_path, summary_path):
+        stale.unlink(missing_ok=True)
+    names = [name for name, _ in participants]
+    start = time.monotonic()
+    with bus.ProcessGroup(out_dir) as group:
+        group.start("logger", [str(bus.lcm_bin_dir() / "lcm-logger"), "--quiet", "--force",
+                               "--flush-interval=100", str(log_path)])
+        wait_for_logger(log_path)
+        for name, argv in participants:
+            group.start(name, argv)
+        group.start("sim", [str(paths.binary("navbench-sim")), "--participants", ",".join(names),
+                            "--summary-json", str(summary_path), *sim_args])
+        code = group.wait("sim", timeout_s, watch=names + ["logger"])
+        if code != 0:
+            raise bus.ProcessFailure(group.describe_failure(group.procs["sim"], code))
+        for name in names:
+            group.wait(name, 20.0)
+        codes = group.stop_all()
+        leftovers = group.leftovers()
+    summary = json.loads(summary_path.read_text()) if summary_path.exists() else {}
+    failed = {n: c for n, c in codes.items() if n != "logger" and c not in (0, None)}
+    if failed:
+        raise bus.ProcessFailure(f"processes failed: {failed}")
+    return SessionResult(out_dir, log_path, summary, codes, time.monotonic() - start, leftovers)

@@ -1,0 +1,15 @@
+# Pure value types and field geometry shared by every library (no LCM).
+add_library(navbench_common src/types.cpp src/field.cpp)
+target_include_directories(navbench_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(navbench_common PUBLIC Eigen3::Eigen)
+navbench_target_defaults(navbench_common)
+
+# Helpers for the thin LCM nodes only: lockstep participant, status, bad-input reports.
+add_subdirectory(node)
+
+if(NAVBENCH_BUILD_TESTS)
+  add_executable(navbench_common_tests test/field_test.cpp test/types_test.cpp)
+  target_link_libraries(navbench_common_tests PRIVATE navbench_common GTest::gtest_main)
+  navbench_target_defaults(navbench_common_tests)
+  gtest_discover_tests(navbench_common_tests)
+endif()

@@ -1,0 +1,69 @@
+#pragma once
+// The participant side of the lockstep protocol (docs/lockstep.md):
+//   1. announce READY on PROCESS_STATUS every 100 ms until the first SIM_TRUTH arrives
+//      (LCM has no discovery: a READY sent before the simulator subscribed is lost);
+//   2. per frame: handle the frame's messages, publish outputs, then SYNC(frame);
+//      SIM_TRUTH is the last message the simulator sends for a frame;
+//   3. leave when the simulator announces STOPPING or FAILED.
+
+#include <chrono>
+#include <cstdint>
+#include <functional>
+#include <string>
+
+#include "navbench/node/bus.hpp"
+#include "nbmsg/process_status_t.hpp"
+#include "nbmsg/sim_truth_t.hpp"
+
+namespace navbench::node {
+
+extern const char* const kChannelVision;
+extern const char* const kChannelTruth;
+extern const char* const kChannelSync;
+extern const char* const kChannelStatus;
+extern const char* const kChannelSimControl;
+extern const char* const kChannelCommandsBlue;
+extern const char* const kChannelCommandsYellow;
+extern const char* const kChannelNavTask;
+extern const char* const kChannelNavTelemetry;
+extern const char* const kChannelReferee;
+extern const char* const kChannelRefereeCommand;
+extern const char* const kChannelGameEvent;
+extern const char* const kSimulatorName;
+
+// Installs SIGINT/SIGTERM handlers that set a flag instead of killing the process, so
+// nodes close their logs and say goodbye.
+void installStopSignals();
+bool stopRequested();
+
+class LockstepParticipant {
+ public:
+  // `on_frame_end(truth)` runs when SIM_TRUTH(k) arrives, before SYNC(k) is sent.
+  LockstepParticipant(Bus& bus, std::string name, std::string version, std::string config_hash,
+                      std::function<void(const nbmsg::sim_truth_t&)> on_frame_end);
+
+  // Runs the loop until the simulator stops, a stop signal arrives, or `idle_timeout`
+  // passes without any frame after the start (the simulator died). Returns an exit code:
+  // 0 for a clean stop, 2 when the simulator vanished or failed.
+  int run(std::chrono::milliseconds idle_timeout = std::chrono::milliseconds(10000));
+
+  // Publishes PROCESS_STATUS with this participant's counters.
+  void publishStatus(std::int8_t state, const std::string& detail);
+
+  std::int64_t framesHandled() const { return frames_handled_; }
+  std::int64_t lastUtime() const { return last_utime_; }
+
+ private:
+  Bus& bus_;
+  std::string name_;
+  std::string version_;
+  std::string config_hash_;
+  std::function<void(const nbmsg::sim_truth_t&)> on_frame_end_;
+  bool started_ = false;
+  bool sim_gone_ = false;
+  bool sim_failed_ = false;
+  std::int64_t frames_handled_ = 0;
+  std::int64_t last_utime_ = 0;
+};
+
+}  // namespace navbench::node

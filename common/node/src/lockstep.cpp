@@ -1,0 +1,117 @@
+#include "navbench/node/lockstep.hpp"
+
+#include <unistd.h>
+
+#include <atomic>
+#include <csignal>
+#include <iostream>
+
+#include "nbmsg/sync_t.hpp"
+
+namespace navbench::node {
+
+const char* const kChannelVision = "VISION";
+const char* const kChannelTruth = "SIM_TRUTH";
+const char* const kChannelSync = "SYNC";
+const char* const kChannelStatus = "PROCESS_STATUS";
+const char* const kChannelSimControl = "SIM_CONTROL";
+const char* const kChannelCommandsBlue = "COMMANDS_BLUE";
+const char* const kChannelCommandsYellow = "COMMANDS_YELLOW";
+const char* const kChannelNavTask = "NAV_TASK";
+const char* const kChannelNavTelemetry = "NAV_TELEMETRY";
+const char* const kChannelReferee = "REFEREE";
+const char* const kChannelRefereeCommand = "REFEREE_COMMAND";
+const char* const kChannelGameEvent = "GAME_EVENT";
+const char* const kSimulatorName = "sim";
+
+namespace {
+std::atomic<bool> g_stop{false};
+void onStopSignal(int) { g_stop.store(true); }
+}  // namespace
+
+void installStopSignals() {
+  struct sigaction action {};
+  action.sa_handler = onStopSignal;
+  sigemptyset(&action.sa_mask);
+  sigaction(SIGINT, &action, nullptr);
+  sigaction(SIGTERM, &action, nullptr);
+}
+
+bool stopRequested() { return g_stop.load(); }
+
+LockstepParticipant::LockstepParticipant(
+    Bus& bus, std::string name, std::string version, std::string config_hash,
+    std::function<void(const nbmsg::sim_truth_t&)> on_frame_end)
+    : bus_(bus),
+      name_(std::move(name)),
+      version_(std::move(version)),
+      config_hash_(std::move(config_hash)),
+      on_frame_end_(std::move(on_frame_end)) {
+  bus_.subscribe<nbmsg::sim_truth_t>(
+      kChannelTruth, [this](const nbmsg::sim_truth_t& truth, const std::string&) {
+        started_ = true;
+        last_utime_ = truth.utime;
+        if (on_frame_end_) on_frame_end_(truth);
+        nbmsg::sync_t sync;
+        sync.utime = truth.utime;
+        sync.frame_number = truth.frame_number;
+        sync.participant = name_;
+        bus_.publish(kChannelSync, sync);
+        ++frames_handled_;
+      });
+  bus_.subscribe<nbmsg::process_status_t>(
+      kChannelStatus, [this](const nbmsg::process_status_t& status, const std::string&) {
+        if (status.participant != kSimulatorName) return;
+        if (status.state == nbmsg::process_status_t::STATE_STOPPING) sim_gone_ = true;
+        if (status.state == nbmsg::process_status_t::STATE_FAILED) {
+          sim_gone_ = true;
+          sim_failed_ = true;
+        }
+      });
+}
+
+void LockstepParticipant::publishStatus(std::int8_t state, const std::string& detail) {
+  nbmsg::process_status_t status;
+  status.utime = last_utime_;
+  status.participant = name_;
+  status.state = state;
+  status.version = version_;
+  status.config_hash = config_hash_;
+  status.pid = static_cast<int32_t>(getpid());
+  status.detail = detail;
+  for (const auto& [kind, count] : bus_.report().counts()) {
+    status.counter_names.push_back(kind);
+    status.counter_values.push_back(count);
+  }
+  status.num_counters = static_cast<int16_t>(status.counter_names.size());
+  bus_.publish(kChannelStatus, status);
+}
+
+int LockstepParticipant::run(std::chrono::milliseconds idle_timeout) {
+  using Clock = std::chrono::steady_clock;
+  auto last_ready = Clock::now() - std::chrono::seconds(1);
+  auto last_activity = Clock::now();
+  std::int64_t seen_frames = frames_handled_;
+  while (!stopRequested() && !sim_gone_) {
+    const auto now = Clock::now();
+    if (!started_ && now - last_ready >= std::chrono::milliseconds(100)) {
+      publishStatus(nbmsg::process_status_t::STATE_READY, "waiting for the first frame");
+      last_ready = now;
+    }
+    bus_.handleFor(50);
+    if (frames_handled_ != seen_frames) {
+      seen_frames = frames_handled_;
+      last_activity = Clock::now();
+    } else if (started_ && Clock::now() - last_activity > idle_timeout) {
+      std::cerr << bus_.program() << " (" << name_ << "): no frame from the simulator for "
+                << idle_timeout.count() << " ms; leaving" << std::endl;
+      publishStatus(nbmsg::process_status_t::STATE_STOPPING, "simulator silent");
+      return 2;
+    }
+  }
+  publishStatus(nbmsg::process_status_t::STATE_STOPPING,
+                sim_failed_ ? "simulator failed" : "stopped");
+  return sim_failed_ ? 2 : 0;
+}
+
+}  // namespace navbench::node

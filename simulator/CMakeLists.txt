@@ -1,0 +1,25 @@
+# navbench_sim: the ODE world and the sensor model (no LCM). The node lives in node/.
+add_library(navbench_sim
+  src/config.cpp
+  src/world.cpp
+  src/vision.cpp)
+target_include_directories(navbench_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(navbench_sim PUBLIC navbench_common PRIVATE PkgConfig::ODE)
+navbench_target_defaults(navbench_sim)
+
+add_subdirectory(node)
+
+if(NAVBENCH_BUILD_TESTS)
+  add_executable(navbench_sim_tests
+    test/world_test.cpp
+    test/vision_test.cpp)
+  target_link_libraries(navbench_sim_tests PRIVATE navbench_sim GTest::gtest_main)
+  navbench_target_defaults(navbench_sim_tests)
+  gtest_discover_tests(navbench_sim_tests)
+endif()
+
+if(NAVBENCH_BUILD_BENCHMARKS)
+  add_executable(navbench_sim_bench bench/sim_bench.cpp)
+  target_link_libraries(navbench_sim_bench PRIVATE navbench_sim benchmark::benchmark)
+  navbench_target_defaults(navbench_sim_bench)
+endif()

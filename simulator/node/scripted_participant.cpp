@@ -1,0 +1,207 @@
+// navbench-scripted: a small scripted lockstep participant. It places its team's robots,
+// drives them with a fixed pattern from vision, and syncs every frame. Used by the demo,
+// the lockstep benchmark (pattern idle), the delay calibration (pattern square-wave) and
+// the lockstep tests (--stall-at-frame).
+
+#include <chrono>
+#include <cmath>
+#include <iostream>
+#include <map>
+#include <thread>
+
+#include "navbench/common/types.hpp"
+#include "navbench/node/args.hpp"
+#include "navbench/node/bus.hpp"
+#include "navbench/node/lockstep.hpp"
+#include "nbmsg/sim_control_t.hpp"
+#include "nbmsg/team_commands_t.hpp"
+#include "nbmsg/team_t.hpp"
+#include "nbmsg/vision_frame_t.hpp"
+
+namespace nb = navbench;
+namespace node = navbench::node;
+
+namespace {
+
+constexpr const char* kProgram = "navbench-scripted";
+
+enum class Pattern { kIdle, kSquare, kSquareWave };
+
+Pattern parsePattern(const std::string& name) {
+  if (name == "idle") return Pattern::kIdle;
+  if (name == "square") return Pattern::kSquare;
+  if (name == "square-wave") return Pattern::kSquareWave;
+  throw std::invalid_argument("unknown pattern '" + name +
+                              "' (expected idle, square or square-wave)");
+}
+
+struct Settings {
+  Pattern pattern = Pattern::kSquare;
+  nb::Team team = nb::Team::kBlue;
+  int robots = 1;
+  // extra robots of the other team, placed and left standing (benchmark load)
+  int other_team_robots = 0;
+  double speed_mps = 1.5;
+  // square-wave: seconds at full speed, then the same at zero, per repetition
+  double half_period_s = 0.25;
+  int repetitions = 30;
+  double start_s = 0.5;
+  long long stall_at_frame = -1;
+};
+
+class Scripted {
+ public:
+  Scripted(node::Bus& bus, const Settings& settings) : bus_(bus), s_(settings) {
+    bus_.subscribe<nbmsg::vision_frame_t>(
+        node::kChannelVision,
+        [this](const nbmsg::vision_frame_t& frame, const std::string&) { onVision(frame); });
+  }
+
+  // Runs at the end of every frame, before SYNC.
+  void onFrameEnd(const nbmsg::sim_truth_t& truth) {
+    if (!placed_ && s_.robots + s_.other_team_robots > 0) {
+      place();
+      placed_ = true;
+    }
+    if (s_.stall_at_frame >= 0 && truth.frame_number >= s_.stall_at_frame) {
+      std::cerr << kProgram << ": stalling at frame " << truth.frame_number
+                << " (--stall-at-frame)" << std::endl;
+      while (!node::stopRequested()) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    }
+    if (finished_ && !stop_sent_) {
+      nbmsg::sim_control_t control{};
+      control.utime = truth.utime;
+      control.stop = true;
+      control.num_placements = 0;
+      bus_.publish(node::kChannelSimControl, control);
+      stop_sent_ = true;
+    }
+  }
+
+ private:
+  nb::Vec2 home(int id) const {
+    const double side = s_.team == nb::Team::kBlue ? -1.0 : 1.0;
+    if (s_.pattern == Pattern::kSquareWave) return nb::Vec2(side * 3.0, 0.5 * id);
+    return nb::Vec2(side * (1.0 + 0.5 * (id % 3)), -1.0 + 0.5 * (id / 3));
+  }
+
+  void place() {
+    nbmsg::sim_control_t control{};
+    const int8_t own = s_.team == nb::Team::kBlue ? nbmsg::team_t::BLUE : nbmsg::team_t::YELLOW;
+    for (int id = 0; id < s_.robots + s_.other_team_robots; ++id) {
+      const bool other = id >= s_.robots;
+      const int robot_id = other ? id - s_.robots : id;
+      nbmsg::robot_placement_t placement{};
+      placement.team = other ? static_cast<int8_t>(1 - own) : own;
+      placement.id = static_cast<int16_t>(robot_id);
+      placement.present = true;
+      // the other team stands mirrored on the far half
+      placement.x = other ? -home(robot_id).x() : home(robot_id).x();
+      placement.y = home(robot_id).y();
+      placement.theta = 0.0;
+      control.placements.push_back(placement);
+    }
+    control.num_placements = static_cast<int16_t>(control.placements.size());
+    control.seq = 1;
+    bus_.publish(node::kChannelSimControl, control);
+  }
+
+  void onVision(const nbmsg::vision_frame_t& frame) {
+    if (s_.pattern == Pattern::kIdle) return;
+    const double t = nb::utimeToSeconds(frame.utime);
+    nbmsg::team_commands_t out{};
+    out.utime = frame.utime;
+    out.team = s_.team == nb::Team::kBlue ? nbmsg::team_t::BLUE : nbmsg::team_t::YELLOW;
+    out.vision_frame = frame.frame_number;
+    for (const auto& robot : frame.robots) {
+      if (robot.team != out.team || robot.id >= s_.robots) continue;
+      nbmsg::robot_command_t command{};
+      command.id = robot.id;
+      command.frame = nbmsg::robot_command_t::FRAME_FIELD;
+      const nb::Vec2 v = velocityFor(robot, t);
+      command.vx = v.x();
+      command.vy = v.y();
+      out.commands.push_back(command);
+    }
+    out.num_commands = static_cast<int16_t>(out.commands.size());
+    bus_.publish(s_.team == nb::Team::kBlue ? node::kChannelCommandsBlue
+                                            : node::kChannelCommandsYellow,
+                 out);
+  }
+
+  nb::Vec2 velocityFor(const nbmsg::robot_detection_t& robot, double t) {
+    if (s_.pattern == Pattern::kSquareWave) {
+      // Full speed for half a period, zero for the other half; the half period is short
+      // of the time to reach full speed, so the speed has one clear peak per repetition.
+      if (t < s_.start_s) return nb::Vec2::Zero();
+      const int half = static_cast<int>(std::floor((t - s_.start_s) / s_.half_period_s));
+      if (half >= 2 * s_.repetitions) {
+        finished_ = true;
+        return nb::Vec2::Zero();
+      }
+      return half % 2 == 0 ? nb::Vec2(s_.speed_mps, 0.0) : nb::Vec2::Zero();
+    }
+    // Square: visit the corners of a 1 m square around home, proportional approach.
+    int& corner = corner_[robot.id];
+    const nb::Vec2 corners[4] = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
+    const nb::Vec2 target = home(robot.id) + 0.8 * corners[corner];
+    const nb::Vec2 error = target - nb::Vec2(robot.x, robot.y);
+    if (error.norm() < 0.05) corner = (corner + 1) % 4;
+    nb::Vec2 v = 3.0 * error;
+    if (v.norm() > s_.speed_mps) v *= s_.speed_mps / v.norm();
+    return v;
+  }
+
+  node::Bus& bus_;
+  Settings s_;
+  bool placed_ = false;
+  bool finished_ = false;
+  bool stop_sent_ = false;
+  std::map<int, int> corner_;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  node::Args args(kProgram, "A scripted lockstep participant for demos, benchmarks and tests.");
+  args.option("lcm-url", "", "LCM URL (default: LCM_DEFAULT_URL or LCM's default)");
+  args.option("name", "scripted", "participant name used in READY and SYNC");
+  args.option("team", "blue", "team whose robots it places and commands");
+  args.option("pattern", "square", "idle (sync only), square or square-wave");
+  args.option("robots", "1", "number of robots to place and drive");
+  args.option("other-team-robots", "0", "robots of the other team to place and leave standing");
+  args.option("speed", "1.5", "commanded speed, m/s");
+  args.option("half-period-s", "0.25", "square-wave: time at full speed, s");
+  args.option("repetitions", "30", "square-wave: number of repetitions, then stop the run");
+  args.option("stall-at-frame", "-1", "stop syncing at this frame (tests the deadline)");
+  try {
+    if (!args.parse(argc, argv)) return 0;
+    Settings settings;
+    settings.pattern = parsePattern(args.str("pattern"));
+    settings.team = nb::parseTeam(args.str("team"));
+    settings.robots = static_cast<int>(args.integer("robots"));
+    if (settings.robots < 0 || settings.robots > 11) {
+      throw std::invalid_argument("--robots must be 0..11, got " + args.str("robots"));
+    }
+    settings.other_team_robots = static_cast<int>(args.integer("other-team-robots"));
+    if (settings.other_team_robots < 0 || settings.other_team_robots > 11) {
+      throw std::invalid_argument("--other-team-robots must be 0..11, got " +
+                                  args.str("other-team-robots"));
+    }
+    settings.speed_mps = args.num("speed");
+    settings.half_period_s = args.num("half-period-s");
+    settings.repetitions = static_cast<int>(args.integer("repetitions"));
+    settings.stall_at_frame = args.integer("stall-at-frame");
+    if (settings.half_period_s <= 0.0) throw std::invalid_argument("--half-period-s must be > 0");
+    node::installStopSignals();
+    node::Bus bus(kProgram, args.str("lcm-url"));
+    Scripted scripted(bus, settings);
+    node::LockstepParticipant participant(
+        bus, args.str("name"), "0.1.0", "",
+        [&scripted](const nbmsg::sim_truth_t& truth) { scripted.onFrameEnd(truth); });
+    return participant.run();
+  } catch (const std::exception& error) {
+    std::cerr << kProgram << ": error: " << error.what() << std::endl;
+    return 1;
+  }
+}
