@@ -38,10 +38,31 @@ def vision_speed(vision: pd.DataFrame) -> pd.DataFrame:
     return pd.DataFrame({"t_s": v["t_s"].to_numpy()[1:-1], "speed_mps": speed})
 
 
+def hinge_peak_time(t: np.ndarray, speed: np.ndarray, step_s: float = 0.0005) -> float:
+    """Time of the corner of the best continuous two-line fit (rise, then fall).
+
+    Under constant acceleration and braking the speed is a tent; fitting it uses every
+    frame of the repetition, so the peak time is found to well under a frame even when
+    vision noise makes the single highest sample jump by a frame or two.
+    """
+    best_time, best_residual = float(t[np.argmax(speed)]), np.inf
+    for corner in np.arange(t.min(), t.max() + step_s / 2, step_s):
+        basis = np.column_stack([np.ones_like(t), np.minimum(t - corner, 0.0),
+                                 np.maximum(t - corner, 0.0)])
+        coef, *_ = np.linalg.lstsq(basis, speed, rcond=None)
+        residual = float(np.sum((basis @ coef - speed) ** 2))
+        if residual < best_residual:
+            best_time, best_residual = float(corner), residual
+    return best_time
+
+
 def square_wave_delays(commands: pd.DataFrame, vision: pd.DataFrame,
                        half_period_s: float) -> DelayResult:
-    """Delay of each repetition: sent time of the vision speed peak minus the sim time of
-    the last full-speed command. `commands` and `vision` hold one robot's rows."""
+    """Delay of each repetition: the vision speed peak (sent time) minus the sim time of
+    the last full-speed command. `commands` and `vision` hold one robot's rows.
+
+    The peak is the corner of a tent fitted to the speed from half a half-period before
+    the last full command to a half-period after it (hinge_peak_time)."""
     cmd = commands.sort_values("t_s")
     speed_cmd = np.hypot(cmd["vx"].to_numpy(), cmd["vy"].to_numpy())
     times = cmd["t_s"].to_numpy()
@@ -50,9 +71,10 @@ def square_wave_delays(commands: pd.DataFrame, vision: pd.DataFrame,
     speed = vision_speed(vision)
     delays = []
     for t_c in last_full:
-        window = speed[(speed["t_s"] > t_c) & (speed["t_s"] <= t_c + half_period_s)]
-        if window.empty:
+        window = speed[(speed["t_s"] > t_c - half_period_s / 2) &
+                       (speed["t_s"] <= t_c + half_period_s)]
+        if len(window) < 4:
             continue
-        peak = window.loc[window["speed_mps"].idxmax(), "t_s"]
-        delays.append(float(peak - t_c))
+        peak = hinge_peak_time(window["t_s"].to_numpy(), window["speed_mps"].to_numpy())
+        delays.append(peak - t_c)
     return DelayResult(delays)

@@ -56,6 +56,7 @@ def iter_events(path: Path) -> Iterator[Tuple[str, int, bytes]]:
         raise LogError(f"{path}: not an LCM log ({error})") from error
     size = path.stat().st_size
     count = 0
+    position = 0
     try:
         while True:
             try:
@@ -67,8 +68,9 @@ def iter_events(path: Path) -> Iterator[Tuple[str, int, bytes]]:
             if event is None:
                 break
             count += 1
+            # sync word, event number, timestamp, channel length, data length, then both
+            position += 28 + len(event.channel.encode()) + len(event.data)
             yield event.channel, event.timestamp, event.data
-        position = log.tell()
         if position < size:
             warnings.warn(f"{path}: {size - position} trailing bytes after event {count} "
                           "are not a complete event (truncated log?); using what came before",

@@ -12,6 +12,10 @@ from typing import Dict, List, Optional, Sequence, Tuple
 from navbench import bus, paths
 
 LOG_NAME = "run.lcmlog"
+# The logger is no lockstep participant; the simulator watches its file instead
+# (--log-witness, docs/lockstep.md), which needs the logger to flush every millisecond.
+# A large kernel buffer (capped by net.core.rmem_max) helps it ride out busy moments.
+LOGGER_URL = bus.DEFAULT_LCM_URL + "&recv_buf_size=4194304"
 
 
 @dataclass
@@ -59,12 +63,14 @@ def run_session(out_dir: Path, sim_args: Sequence[str],
     start = time.monotonic()
     with bus.ProcessGroup(out_dir) as group:
         group.start("logger", [str(bus.lcm_bin_dir() / "lcm-logger"), "--quiet", "--force",
-                               "--flush-interval=100", str(log_path)])
+                               "--lcm-url", LOGGER_URL,
+                               "--flush-interval=1", str(log_path)])
         wait_for_logger(log_path)
         for name, argv in participants:
             group.start(name, argv)
         group.start("sim", [str(paths.binary("navbench-sim")), "--participants", ",".join(names),
-                            "--summary-json", str(summary_path), *sim_args])
+                            "--summary-json", str(summary_path), "--log-witness", str(log_path),
+                            *sim_args])
         code = group.wait("sim", timeout_s, watch=names + ["logger"])
         if code != 0:
             raise bus.ProcessFailure(group.describe_failure(group.procs["sim"], code))

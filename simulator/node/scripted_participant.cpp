@@ -8,6 +8,7 @@
 #include <iostream>
 #include <map>
 #include <thread>
+#include <vector>
 
 #include "navbench/common/types.hpp"
 #include "navbench/node/args.hpp"
@@ -47,6 +48,7 @@ struct Settings {
   int repetitions = 30;
   double start_s = 0.5;
   long long stall_at_frame = -1;
+  long long inject_bad_input_at_frame = -1;
 };
 
 class Scripted {
@@ -68,6 +70,7 @@ class Scripted {
                 << " (--stall-at-frame)" << std::endl;
       while (!node::stopRequested()) std::this_thread::sleep_for(std::chrono::milliseconds(50));
     }
+    if (truth.frame_number == s_.inject_bad_input_at_frame) injectBadInput(truth);
     if (finished_ && !stop_sent_) {
       nbmsg::sim_control_t control{};
       control.utime = truth.utime;
@@ -79,6 +82,35 @@ class Scripted {
   }
 
  private:
+  // One of each kind of bad input the simulator must reject and survive (the lockstep
+  // tests check its counters). Sent before SYNC, so it lands in this frame.
+  void injectBadInput(const nbmsg::sim_truth_t& truth) {
+    const std::vector<std::uint8_t> garbage = {0xde, 0xad, 0xbe, 0xef, 0x01, 0x02, 0x03};
+    bus_.lcm().publish(node::kChannelCommandsBlue, garbage.data(),
+                       static_cast<unsigned>(garbage.size()));
+    nbmsg::sim_control_t control{};
+    control.num_placements = 0;
+    std::vector<std::uint8_t> encoded(static_cast<std::size_t>(control.getEncodedSize()));
+    control.encode(encoded.data(), 0, static_cast<int>(encoded.size()));
+    bus_.lcm().publish(node::kChannelSimControl, encoded.data(),
+                       static_cast<unsigned>(encoded.size() / 2));  // truncated
+    auto command_with = [&](int16_t id, double vx) {
+      nbmsg::team_commands_t out{};
+      out.utime = truth.utime;
+      out.team = nbmsg::team_t::BLUE;
+      nbmsg::robot_command_t command{};
+      command.id = id;
+      command.vx = vx;
+      out.commands.push_back(command);
+      out.num_commands = 1;
+      return out;
+    };
+    bus_.publish(node::kChannelCommandsBlue, command_with(0, std::nan("")));  // not finite
+    bus_.publish(node::kChannelCommandsBlue, command_with(42, 1.0));         // unknown id
+    bus_.publish(node::kChannelCommandsBlue, command_with(10, 1.0));         // not on field
+    bus_.publish(node::kChannelCommandsYellow, command_with(0, 1.0));        // wrong team
+  }
+
   nb::Vec2 home(int id) const {
     const double side = s_.team == nb::Team::kBlue ? -1.0 : 1.0;
     if (s_.pattern == Pattern::kSquareWave) return nb::Vec2(side * 3.0, 0.5 * id);
@@ -174,6 +206,8 @@ int main(int argc, char** argv) {
   args.option("half-period-s", "0.25", "square-wave: time at full speed, s");
   args.option("repetitions", "30", "square-wave: number of repetitions, then stop the run");
   args.option("stall-at-frame", "-1", "stop syncing at this frame (tests the deadline)");
+  args.option("inject-bad-input-at-frame", "-1",
+              "publish one of each kind of bad input at this frame (tests rejection)");
   try {
     if (!args.parse(argc, argv)) return 0;
     Settings settings;
@@ -192,6 +226,7 @@ int main(int argc, char** argv) {
     settings.half_period_s = args.num("half-period-s");
     settings.repetitions = static_cast<int>(args.integer("repetitions"));
     settings.stall_at_frame = args.integer("stall-at-frame");
+    settings.inject_bad_input_at_frame = args.integer("inject-bad-input-at-frame");
     if (settings.half_period_s <= 0.0) throw std::invalid_argument("--half-period-s must be > 0");
     node::installStopSignals();
     node::Bus bus(kProgram, args.str("lcm-url"));

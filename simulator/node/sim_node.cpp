@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <iostream>
 #include <map>
@@ -19,6 +20,8 @@
 #include "navbench/node/args.hpp"
 #include "navbench/node/bus.hpp"
 #include "navbench/node/lockstep.hpp"
+#include "navbench/node/log_witness.hpp"
+#include "navbench/node/udp_queues.hpp"
 #include "navbench/sim/vision.hpp"
 #include "navbench/sim/world.hpp"
 #include "nbmsg/process_status_t.hpp"
@@ -107,6 +110,12 @@ nbmsg::vision_frame_t visionMessage(const sim::VisionFrame& frame, std::int64_t 
   return msg;
 }
 
+std::string lcmUrl(const node::Args& args) {
+  if (!args.str("lcm-url").empty()) return args.str("lcm-url");
+  const char* env = std::getenv("LCM_DEFAULT_URL");
+  return env != nullptr ? env : "";
+}
+
 class SimNode {
  public:
   SimNode(const node::Args& args, sim::WorldConfig config, sim::RealismConfig realism)
@@ -119,7 +128,16 @@ class SimNode {
         deadline_(std::chrono::milliseconds(args.integer("deadline-ms"))),
         ready_timeout_(std::chrono::milliseconds(
             static_cast<long long>(args.num("ready-timeout-s") * 1000.0))),
-        summary_path_(args.str("summary-json")) {
+        summary_path_(args.str("summary-json")),
+        drops_(node::lcmPortFromUrl(lcmUrl(args))),
+        witness_(args.str("log-witness"), static_cast<int>(args.integer("log-max-lag"))),
+        witness_on_(!args.str("log-witness").empty()),
+        witness_wait_(std::chrono::milliseconds(args.integer("log-wait-ms"))) {
+    if (witness_on_) {
+      bus_.observeAll([this](const std::string& channel, std::size_t size) {
+        witness_.observed(channel.size(), size);
+      });
+    }
     for (const auto& name : participants_) synced_[name] = -1;
     bus_.subscribe<nbmsg::sync_t>(node::kChannelSync,
                                   [this](const nbmsg::sync_t& msg, const std::string&) {
@@ -142,10 +160,18 @@ class SimNode {
     wall_start_ = Clock::now();
     if (lockstep_ && !waitForReady()) return finish(kNotReady, failure_);
     publishStatus(nbmsg::process_status_t::STATE_HEARTBEAT, "running");
+    while (bus_.handleFor(0) > 0) {
+    }
+    witness_.start();
     auto next_wall_frame = Clock::now();
     while (!node::stopRequested() && !stop_requested_) {
       const sim::WorldState state = world_.state();
       if (duration_s_ > 0.0 && state.time_s >= duration_s_ - 1e-9) break;
+      if (lockstep_ && witness_on_ && !witness_.waitCaughtUp(witness_wait_)) {
+        // No progress: the logger may hold the tail of a burst in its buffer until its
+        // next write. Go on; whether the log is complete is checked on the log itself.
+        ++witness_stalls_;
+      }
       if (auto frame = vision_.observe(state)) {
         bus_.publish(node::kChannelVision, visionMessage(*frame, state.frame));
       }
@@ -347,6 +373,12 @@ class SimNode {
                               : nbmsg::process_status_t::STATE_FAILED,
                   reason);
     if (code != kOk) std::cerr << kProgram << ": run failed: " << reason << std::endl;
+    const std::int64_t drops = drops_.sinceStart();
+    if (drops > 0) {
+      std::cerr << kProgram << ": warning: the kernel dropped " << drops
+                << " datagrams on the bus during the run; the log may be incomplete"
+                << std::endl;
+    }
     std::cerr << kProgram << ": " << frames_published_ << " frames, " << sim_s << " s sim in "
               << wall_s << " s wall (" << (wall_s > 0 ? sim_s / wall_s : 0.0)
               << "x real time), " << bus_.report().total() << " rejected inputs\n"
@@ -354,7 +386,10 @@ class SimNode {
     if (!summary_path_.empty()) {
       nlohmann::json summary = {{"exit_code", code},       {"reason", reason},
                                 {"frames", frames_published_}, {"sim_time_s", sim_s},
-                                {"wall_time_s", wall_s},   {"rejected", bus_.report().counts()}};
+                                {"wall_time_s", wall_s},   {"rejected", bus_.report().counts()},
+                                {"bus_drops", drops},
+                                {"bus_messages_seen", witness_.messagesObserved()},
+                                {"logger_waits_timed_out", witness_stalls_}};
       std::ofstream(summary_path_) << summary.dump(2) << "\n";
     }
     return code;
@@ -369,6 +404,11 @@ class SimNode {
   std::chrono::milliseconds deadline_;
   std::chrono::milliseconds ready_timeout_;
   std::string summary_path_;
+  node::UdpDrops drops_;
+  node::LogWitness witness_;
+  bool witness_on_;
+  std::chrono::milliseconds witness_wait_;
+  std::int64_t witness_stalls_ = 0;
   std::map<std::string, std::int64_t> synced_;
   std::set<std::string> ready_;
   bool stop_requested_ = false;
@@ -398,6 +438,11 @@ int main(int argc, char** argv) {
   args.option("brake", "3.0", "robot braking limit, m/s^2");
   args.option("deadline-ms", "5000", "wall-clock time a participant may take per frame");
   args.option("ready-timeout-s", "30", "wall-clock time to wait for every participant's READY");
+  args.option("log-witness", "",
+              "lockstep: the lcm-logger's output file (run with --flush-interval=1); each frame "
+              "waits until the logger has written all but --log-max-lag messages");
+  args.option("log-max-lag", "8", "messages the logger may be behind (its queue holds 30)");
+  args.option("log-wait-ms", "4", "longest wait for the logger per frame, ms");
   args.option("summary-json", "", "write a JSON run summary to this file");
   try {
     if (!args.parse(argc, argv)) return kOk;

@@ -77,6 +77,9 @@ struct WorldConfig {
   double ball_rolling_decel_mps2 = 0.3;
   // below this slip speed the ball counts as rolling, m/s
   double ball_roll_threshold_mps = 0.05;
+  // a substep is split when some pair not yet in contact could overlap by more than this
+  // within it (fast ball or robots about to hit), m; see docs/simulator.md
+  double max_step_penetration_m = 0.002;
   // delay from a command's arrival to its effect on the motors, s (sim time)
   double actuation_delay_s = 0.030;
   // wall thickness beyond the run-off area, m; thick enough that nothing tunnels

@@ -72,11 +72,16 @@ class World {
   // Time and frame counters keep running.
   void reset();
 
+  // Checks in this order: unknown robot, non-finite input, centre not inside the boundary
+  // walls by at least the body radius. Placing a robot that is present teleports it and
+  // keeps its commands; a newly placed robot brakes until its first command applies.
   PlaceStatus placeRobot(const RobotKey& robot, const Vec2& position_m, double theta_rad,
                          const Vec2& velocity_mps = Vec2::Zero());
   void removeRobot(const RobotKey& robot);
+  // The ball starts without spin, so a moving ball slides first, like a flat kick.
   PlaceStatus placeBall(const Vec2& position_m, const Vec2& velocity_mps = Vec2::Zero());
 
+  // Checks in this order: unknown robot, non-finite field, robot not on the field.
   // Queues a command that takes effect actuation_delay_s of sim time from now, and
   // replaces whatever that robot was last given. Limits are applied by the on-board
   // controller (clamping), not here.

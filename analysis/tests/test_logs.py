@@ -1,0 +1,61 @@
+"""Reading LCM logs: decoding, skipping what is not ours, and truncated tails."""
+
+from __future__ import annotations
+
+import warnings
+
+import lcm
+import pytest
+
+from navbench import logs, msgs
+
+
+def write_log(path, events):
+    log = lcm.EventLog(str(path), "w", overwrite=True)
+    for utime, (channel, data) in enumerate(events):
+        log.write_event(utime, channel, data)
+    log.close()
+
+
+def truth(frame):
+    msg = msgs.nbmsg.sim_truth_t()
+    msg.utime = frame * 16667
+    msg.frame_number = frame
+    robot = msgs.nbmsg.robot_state_t()
+    robot.team, robot.id, robot.x, robot.vx = 0, 3, 0.1 * frame, 1.5
+    msg.robots = [robot]
+    msg.num_robots = 1
+    return msg.encode()
+
+
+def test_decodes_by_fingerprint_and_skips_self_test_and_garbage(tmp_path):
+    path = tmp_path / "a.lcmlog"
+    write_log(path, [("LCM_SELF_TEST", b"lcm self test"), ("SIM_TRUTH", truth(0)),
+                     ("SIM_TRUTH", truth(1)), ("JUNK", b"\x01\x02\x03\x04\x05\x06\x07\x08x")])
+    log = logs.read_log(path)
+    assert [m.frame_number for m in log.channel("SIM_TRUTH")] == [0, 1]
+    assert log.skipped == {"ignored:LCM_SELF_TEST": 1, "undecodable:JUNK": 1}
+    frame = logs.truth_robots(log)
+    assert list(frame["x"]) == pytest.approx([0.0, 0.1])
+    assert list(frame["t_s"]) == pytest.approx([0.0, 0.016667])
+
+
+def test_truncated_log_gives_the_events_before_the_cut_and_a_warning(tmp_path):
+    path = tmp_path / "t.lcmlog"
+    write_log(path, [("SIM_TRUTH", truth(k)) for k in range(10)])
+    data = path.read_bytes()
+    path.write_bytes(data[: len(data) - 40])  # cut inside the last event
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        log = logs.read_log(path)
+    assert [m.frame_number for m in log.channel("SIM_TRUTH")] == list(range(9))
+    assert log.problems and any("truncated" in str(w.message) or "corrupt" in str(w.message)
+                                for w in caught)
+
+
+def test_missing_and_empty_logs_are_clear_errors(tmp_path):
+    with pytest.raises(logs.LogError, match="no such log"):
+        logs.read_log(tmp_path / "missing.lcmlog")
+    (tmp_path / "empty.lcmlog").write_bytes(b"")
+    with pytest.raises(logs.LogError, match="empty"):
+        logs.read_log(tmp_path / "empty.lcmlog")

@@ -1,0 +1,73 @@
+#pragma once
+// Referee: validation + shared facts + the enabled rules + the game-state reducer.
+// Knows nothing of LCM; the node feeds it frames and commands and publishes what it returns.
+
+#include <array>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "navbench/common/field.hpp"
+#include "navbench/referee/frame.hpp"
+#include "navbench/referee/game_event.hpp"
+#include "navbench/referee/game_state.hpp"
+#include "navbench/referee/rule.hpp"
+#include "navbench/referee/rule_registry.hpp"
+
+namespace navbench::referee {
+
+struct RefereeConfig {
+  FieldGeometry field;
+  // centre distance at which two robots touch, m
+  double contact_distance_m = kContactDistance_m;
+  // Phase before the first command. Benchmark runs often have no scripted commands, and
+  // their robots navigate, so the game starts RUNNING.
+  GamePhase initial_phase = GamePhase::kRunning;
+  ReducerConfig reducer;
+  RulesConfig rules;
+};
+
+// Throws std::invalid_argument naming the bad field and value.
+void validate(const RefereeConfig& config);
+
+using RejectionCounts = std::array<long, kRejectReasonCount>;
+
+class Referee {
+ public:
+  // Throws std::invalid_argument for a bad config.
+  explicit Referee(RefereeConfig config = {});
+
+  // Judges one frame and returns its events, in registry order. Observations that cannot
+  // be judged are dropped and reported in lastRejections(); a frame with a NaN time or a
+  // time before the previous frame is dropped whole.
+  std::vector<GameEvent> step(const RefereeFrame& frame);
+
+  // Applies a HALT / STOP / START. Returns false (and counts kNonFiniteTime) if time_s is
+  // not finite.
+  bool command(Command command, double time_s);
+
+  const GameControllerState& state() const { return state_; }
+  // Rejections of the latest step() or command().
+  const std::vector<Rejection>& lastRejections() const { return last_rejections_; }
+  // All rejections since construction or reset(), by reason.
+  const RejectionCounts& rejectionCounts() const { return rejection_counts_; }
+  long rejectionCount(RejectReason reason) const;
+  // Names of the enabled rules, in the order they run.
+  std::vector<std::string> ruleNames() const;
+  const RefereeConfig& config() const { return config_; }
+
+  // Back to the initial state, all rule history forgotten.
+  void reset();
+
+ private:
+  void reject(RejectReason reason, const std::optional<RobotKey>& robot = std::nullopt);
+
+  RefereeConfig config_;
+  std::vector<std::unique_ptr<Rule>> rules_;
+  GameControllerState state_;
+  std::optional<double> last_frame_time_s_;
+  std::vector<Rejection> last_rejections_;
+  RejectionCounts rejection_counts_{};
+};
+
+}  // namespace navbench::referee
