@@ -202,6 +202,15 @@ class ProcessGroup:
             for other in watch:
                 other_code = self.procs[other].popen.poll()
                 if other_code not in (None, 0):
+                    # A watched process may only be reacting to the main one failing
+                    # (participants leave when the simulator announces FAILED): give the
+                    # main one a moment, and name it if it failed too.
+                    try:
+                        code = proc.popen.wait(timeout=2.0)
+                    except subprocess.TimeoutExpired:
+                        code = None
+                    if code not in (None, 0):
+                        raise ProcessFailure(self.describe_failure(proc, code))
                     raise ProcessFailure(self.describe_failure(self.procs[other], other_code))
             if time.monotonic() > deadline:
                 raise ProcessFailure(f"{name} did not finish within {timeout_s:.0f} s")

@@ -68,6 +68,7 @@ def cmd_demo(args) -> int:
         f"({', '.join(f'{c}: {len(m)}' for c, m in sorted(log.messages.items()))})",
         f"  rejected inputs      {sum(result.sim_summary.get('rejected', {}).values())}",
         f"  log                  {result.log_path}",
+        f"  frames missing       {len(result.missing_frames)} (from the log)",
         f"  processes left       {len(result.leftovers)}",
     ]
     print("\n".join(line for line in lines if line))
@@ -90,7 +91,7 @@ def physics_rtf(repetitions: int) -> dict:
     for entry in report["benchmarks"]:
         if entry.get("aggregate_name") != "median" or "rtf" not in entry:
             continue
-        for label in ("1v0", "6v6", "11v11"):
+        for label in ("6v6", "11v11"):
             if label in entry["name"]:
                 rtf[label] = round(float(entry["rtf"]), 1)
     return rtf
@@ -123,9 +124,8 @@ def cmd_bench(args) -> int:
     result = {
         "physics_rtf": {k: physics[k] for k in ("6v6", "11v11") if k in physics},
         "lockstep_rtf": lockstep,
-        # same-run baselines: one robot alone, and the bus overhead against physics alone
+        # same-run baseline: the lockstep run on a real bus against physics alone
         "baseline": {
-            "physics_rtf_1v0": physics.get("1v0"),
             "lockstep_over_physics_6v6": round(lockstep["6v6"] / physics["6v6"], 3)
             if physics.get("6v6") else None,
         },

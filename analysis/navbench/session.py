@@ -4,6 +4,7 @@ simulator and its participants, supervised together and always stopped together.
 from __future__ import annotations
 
 import json
+import warnings
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -26,6 +27,8 @@ class SessionResult:
     exit_codes: Dict[str, Optional[int]]
     wall_time_s: float
     leftovers: List[int] = field(default_factory=list)
+    # SIM_TRUTH frames the simulator published but the log lacks (should be empty)
+    missing_frames: List[int] = field(default_factory=list)
 
 
 def wait_for_logger(log_path: Path, timeout_s: float = 20.0) -> None:
@@ -82,4 +85,17 @@ def run_session(out_dir: Path, sim_args: Sequence[str],
     failed = {n: c for n, c in codes.items() if n != "logger" and c not in (0, None)}
     if failed:
         raise bus.ProcessFailure(f"processes failed: {failed}")
-    return SessionResult(out_dir, log_path, summary, codes, time.monotonic() - start, leftovers)
+    missing = missing_truth_frames(log_path, int(summary.get("frames", 0)))
+    if missing:
+        warnings.warn(f"{log_path}: the logger missed {len(missing)} of {summary['frames']} "
+                      f"SIM_TRUTH frames (first: {missing[:5]})", stacklevel=2)
+    return SessionResult(out_dir, log_path, summary, codes, time.monotonic() - start, leftovers,
+                         missing)
+
+
+def missing_truth_frames(log_path: Path, frames_published: int) -> List[int]:
+    """Frame numbers 0..frames_published-1 that have no SIM_TRUTH event in the log."""
+    from navbench import logs
+
+    seen = {m.frame_number for m in logs.read_log(log_path, ["SIM_TRUTH"]).channel("SIM_TRUTH")}
+    return [k for k in range(frames_published) if k not in seen]

@@ -36,6 +36,7 @@ def test_handshake_and_lockstep_run(private_bus, tmp_path):
     assert result.sim_summary["exit_code"] == 0
     assert result.sim_summary["frames"] == 120
     assert result.leftovers == []
+    assert result.missing_frames == []
     log = logs.read_log(result.log_path)
     truth = log.channel("SIM_TRUTH")
     assert [m.frame_number for m in truth] == list(range(120))
@@ -176,3 +177,12 @@ def test_process_group_leaves_no_orphan_of_the_lcm_logger_wrapper(private_bus, t
 
 def test_we_are_on_a_private_bus(private_bus):
     assert bus.interfaces() == ["lo"]
+
+
+def test_realtime_mode_runs_without_waiting_for_participants(private_bus, tmp_path):
+    result = session.run_session(
+        tmp_path, ["--realtime", "--duration-s", "0.5", "--realism", "none"],
+        [("a", scripted("a", "--robots", "1"))], timeout_s=60)
+    assert result.sim_summary["exit_code"] == 0
+    assert result.sim_summary["frames"] == 30
+    assert result.leftovers == []
