@@ -2,7 +2,6 @@
 // library's types and runs the frame loop, in lockstep (default) or real time.
 // Protocol: docs/lockstep.md. Channels: docs/lcm_channels.md.
 
-#include <unistd.h>
 
 #include <chrono>
 #include <cmath>
@@ -350,20 +349,9 @@ class SimNode {
   }
 
   void publishStatus(std::int8_t state, const std::string& detail) {
-    nbmsg::process_status_t status;
-    status.utime = nb::secondsToUtime(world_.timeSeconds());
-    status.participant = node::kSimulatorName;
-    status.state = state;
-    status.version = kVersion;
-    status.config_hash = "";
-    status.pid = static_cast<int32_t>(getpid());
-    status.detail = detail;
-    for (const auto& [kind, count] : bus_.report().counts()) {
-      status.counter_names.push_back(kind);
-      status.counter_values.push_back(count);
-    }
-    status.num_counters = static_cast<int16_t>(status.counter_names.size());
-    bus_.publish(node::kChannelStatus, status);
+    bus_.publish(node::kChannelStatus,
+                 node::makeStatus(node::kSimulatorName, state, kVersion, "", detail,
+                                  nb::secondsToUtime(world_.timeSeconds()), bus_.report()));
   }
 
   int finish(int code, const std::string& reason) {

@@ -70,21 +70,29 @@ LockstepParticipant::LockstepParticipant(
       });
 }
 
-void LockstepParticipant::publishStatus(std::int8_t state, const std::string& detail) {
+nbmsg::process_status_t makeStatus(const std::string& participant, std::int8_t state,
+                                   const std::string& version, const std::string& config_hash,
+                                   const std::string& detail, std::int64_t utime,
+                                   const BadInputReport& report) {
   nbmsg::process_status_t status;
-  status.utime = last_utime_;
-  status.participant = name_;
+  status.utime = utime;
+  status.participant = participant;
   status.state = state;
-  status.version = version_;
-  status.config_hash = config_hash_;
+  status.version = version;
+  status.config_hash = config_hash;
   status.pid = static_cast<int32_t>(getpid());
   status.detail = detail;
-  for (const auto& [kind, count] : bus_.report().counts()) {
+  for (const auto& [kind, count] : report.counts()) {
     status.counter_names.push_back(kind);
     status.counter_values.push_back(count);
   }
   status.num_counters = static_cast<int16_t>(status.counter_names.size());
-  bus_.publish(kChannelStatus, status);
+  return status;
+}
+
+void LockstepParticipant::publishStatus(std::int8_t state, const std::string& detail) {
+  bus_.publish(kChannelStatus, makeStatus(name_, state, version_, config_hash_, detail,
+                                          last_utime_, bus_.report()));
 }
 
 int LockstepParticipant::run(std::chrono::milliseconds idle_timeout) {

@@ -36,6 +36,12 @@ extern const char* const kSimulatorName;
 void installStopSignals();
 bool stopRequested();
 
+// A PROCESS_STATUS message with this process's pid and rejected-input counters.
+nbmsg::process_status_t makeStatus(const std::string& participant, std::int8_t state,
+                                   const std::string& version, const std::string& config_hash,
+                                   const std::string& detail, std::int64_t utime,
+                                   const BadInputReport& report);
+
 class LockstepParticipant {
  public:
   // `on_frame_end(truth)` runs when SIM_TRUTH(k) arrives, before SYNC(k) is sent.
