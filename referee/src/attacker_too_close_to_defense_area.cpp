@@ -1,6 +1,5 @@
 #include "navbench/referee/attacker_too_close_to_defense_area.hpp"
 
-#include <algorithm>
 
 namespace navbench::referee {
 
@@ -29,16 +28,7 @@ std::vector<GameEvent> AttackerTooCloseToDefenseArea::update(const FrameFacts& f
     const double e_m = robot.opponentAreaE();
     if (!(e_m > -(radius_m + config_.margin_m))) continue;
     if (!reported_.insert(robot.key).second) continue;
-    GameEvent event;
-    event.type = GameEventType::kAttackerTooCloseToDefenseArea;
-    event.time_s = facts.time_s;
-    event.by_team = robot.key.team;
-    event.violator = robot.key;
-    event.location = robot.position_m;
-    event.invasion_depth_m = std::max(0.0, e_m + radius_m);
-    event.fully_inside = e_m >= radius_m;
-    event.speed_mps = robot.speed_mps;
-    events.push_back(event);
+    events.push_back(areaEvent(GameEventType::kAttackerTooCloseToDefenseArea, robot, e_m, facts));
   }
   return events;
 }

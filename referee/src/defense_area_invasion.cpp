@@ -41,16 +41,7 @@ std::vector<GameEvent> DefenseAreaInvasion::update(const FrameFacts& facts) {
       if (!entered && !stayed_too_long) continue;
       track.last_count_s = facts.time_s;
 
-      GameEvent event;
-      event.type = GameEventType::kDefenseAreaInvasion;
-      event.time_s = facts.time_s;
-      event.by_team = robot.key.team;
-      event.violator = robot.key;
-      event.location = robot.position_m;
-      event.invasion_depth_m = std::max(0.0, e_m + radius_m);
-      event.fully_inside = e_m >= radius_m;
-      event.speed_mps = robot.speed_mps;
-      events.push_back(event);
+      events.push_back(areaEvent(GameEventType::kDefenseAreaInvasion, robot, e_m, facts));
     }
   }
   return events;

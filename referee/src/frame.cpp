@@ -92,4 +92,19 @@ FrameFacts computeFacts(const RefereeFrame& frame, const GameControllerState& ga
   return facts;
 }
 
+GameEvent areaEvent(GameEventType type, const RobotFacts& robot, double e_m,
+                    const FrameFacts& facts) {
+  const double radius_m = facts.robot_radius_m;
+  GameEvent event;
+  event.type = type;
+  event.time_s = facts.time_s;
+  event.by_team = robot.key.team;
+  event.violator = robot.key;
+  event.location = robot.position_m;
+  event.invasion_depth_m = std::max(0.0, e_m + radius_m);
+  event.fully_inside = e_m >= radius_m;
+  event.speed_mps = robot.speed_mps;
+  return event;
+}
+
 }  // namespace navbench::referee

@@ -9,6 +9,7 @@
 
 #include "navbench/common/field.hpp"
 #include "navbench/common/types.hpp"
+#include "navbench/referee/game_event.hpp"
 #include "navbench/referee/game_state.hpp"
 #include "navbench/referee/thresholds.hpp"
 
@@ -106,5 +107,10 @@ struct FrameFacts {
 FrameFacts computeFacts(const RefereeFrame& frame, const GameControllerState& game,
                         const FieldGeometry& field,
                         double contact_distance_m = kContactDistance_m);
+
+// The event of a robot against a defense area: the robot is the violator, and the
+// depth and "entirely inside" follow from its e (reference.md "Defense area").
+GameEvent areaEvent(GameEventType type, const RobotFacts& robot, double e_m,
+                    const FrameFacts& facts);
 
 }  // namespace navbench::referee
