@@ -1,33 +1,42 @@
-# navbench_planner: trajectory primitives, obstacles, collision checking and the visibility
-# graph (no LCM; the node lives elsewhere).
-add_library(navbench_planner
-  src/motion_limits.cpp
-  src/bang_bang_1d.cpp
-  src/bang_bang_2d.cpp
-  src/trajectory_path.cpp
-  src/obstacles.cpp
-  src/convex_polygon.cpp
-  src/visibility_graph.cpp)
+# navbench_planner: trajectory primitives, obstacles, collision checking, the world model
+# and the navigation strategies (no LCM). The nodes (navbench-planner, navbench-traj) live in
+# node/, the coach in coach/.
+#
+# Sources are globbed so that adding a strategy is adding its files plus one registry line
+# (docs/adding_a_strategy.md).
+find_package(ompl 1.5 REQUIRED CONFIG)
+
+file(GLOB NAVBENCH_PLANNER_SOURCES CONFIGURE_DEPENDS
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/*/*.cpp)
+add_library(navbench_planner ${NAVBENCH_PLANNER_SOURCES})
 target_include_directories(navbench_planner PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(navbench_planner PUBLIC navbench_common)
+# OMPL stays private: only src/strategies/ompl_*.cpp include it.
+target_include_directories(navbench_planner SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
+target_link_libraries(navbench_planner PUBLIC navbench_common yaml-cpp PRIVATE ${OMPL_LIBRARIES})
 navbench_target_defaults(navbench_planner)
 
 if(NAVBENCH_BUILD_TESTS)
-  add_executable(navbench_planner_tests
-    test/bang_bang_1d_test.cpp
-    test/bang_bang_2d_test.cpp
-    test/trajectory_path_test.cpp
-    test/obstacles_test.cpp
-    test/collision_checker_test.cpp
-    test/convex_polygon_test.cpp
-    test/visibility_graph_test.cpp)
-  target_link_libraries(navbench_planner_tests PRIVATE navbench_planner GTest::gtest_main)
+  file(GLOB NAVBENCH_PLANNER_TEST_SOURCES CONFIGURE_DEPENDS
+    ${CMAKE_CURRENT_SOURCE_DIR}/test/*.cpp)
+  add_executable(navbench_planner_tests ${NAVBENCH_PLANNER_TEST_SOURCES})
+  # The simulator library lets predictor and strategy tests run against real ODE physics.
+  target_link_libraries(navbench_planner_tests PRIVATE navbench_planner navbench_sim
+    GTest::gtest_main)
   navbench_target_defaults(navbench_planner_tests)
-  gtest_discover_tests(navbench_planner_tests)
+  gtest_discover_tests(navbench_planner_tests DISCOVERY_TIMEOUT 60)
 endif()
 
 if(NAVBENCH_BUILD_BENCHMARKS)
-  add_executable(navbench_planner_bench bench/trajectory_bench.cpp)
+  file(GLOB NAVBENCH_PLANNER_BENCH_SOURCES CONFIGURE_DEPENDS
+    ${CMAKE_CURRENT_SOURCE_DIR}/bench/*.cpp)
+  add_executable(navbench_planner_bench ${NAVBENCH_PLANNER_BENCH_SOURCES})
   target_link_libraries(navbench_planner_bench PRIVATE navbench_planner benchmark::benchmark)
   navbench_target_defaults(navbench_planner_bench)
 endif()
+
+foreach(part node coach)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt)
+    add_subdirectory(${part})
+  endif()
+endforeach()

@@ -15,6 +15,7 @@
 #include "nbmsg/sim_control_t.hpp"
 #include "nbmsg/sim_truth_t.hpp"
 #include "nbmsg/sync_t.hpp"
+#include "nbmsg/task_event_t.hpp"
 #include "nbmsg/team_commands_t.hpp"
 #include "nbmsg/team_t.hpp"
 #include "nbmsg/trajectory_sample_t.hpp"
@@ -284,6 +285,25 @@ nbmsg::sync_t syncMessage(Fill& f) {
   return m;
 }
 
+nbmsg::task_event_t taskEvent(Fill& f) {
+  nbmsg::task_event_t m;
+  m.utime = f.i64();
+  m.task_id = f.i64();
+  m.event = f.i8();
+  m.team = f.i8();
+  m.robot_id = f.i16();
+  m.measured = f.b();
+  m.target_index = f.i16();
+  m.robot_x = f.f64();
+  m.robot_y = f.f64();
+  m.target_x = f.f64();
+  m.target_y = f.f64();
+  m.target_theta = f.f64();
+  m.scenario = f.str();
+  m.detail = f.str();
+  return m;
+}
+
 nbmsg::process_status_t processStatus(Fill& f) {
   nbmsg::process_status_t m;
   m.utime = f.i64();
@@ -374,6 +394,10 @@ std::vector<EncodedSample> allSamples() {
   {
     Fill f;
     out.push_back(encode(syncMessage(f)));
+  }
+  {
+    Fill f;
+    out.push_back(encode(taskEvent(f)));
   }
   {
     Fill f;

@@ -22,6 +22,7 @@ const char* const kChannelNavTelemetry = "NAV_TELEMETRY";
 const char* const kChannelReferee = "REFEREE";
 const char* const kChannelRefereeCommand = "REFEREE_COMMAND";
 const char* const kChannelGameEvent = "GAME_EVENT";
+const char* const kChannelTaskEvent = "TASK_EVENT";
 const char* const kSimulatorName = "sim";
 
 namespace {

@@ -29,6 +29,7 @@ extern const char* const kChannelNavTelemetry;
 extern const char* const kChannelReferee;
 extern const char* const kChannelRefereeCommand;
 extern const char* const kChannelGameEvent;
+extern const char* const kChannelTaskEvent;
 extern const char* const kSimulatorName;
 
 // Installs SIGINT/SIGTERM handlers that set a flag instead of killing the process, so
