@@ -1,4 +1,5 @@
-# navbench_referee: the automatic referee as a plain library (no LCM). The node comes later.
+# navbench_referee: the automatic referee as a plain library (no LCM); node/ is the
+# navbench-referee executable (live and --replay).
 add_library(navbench_referee
   src/game_event.cpp
   src/game_state.cpp
@@ -9,9 +10,11 @@ add_library(navbench_referee
   src/bot_too_fast_in_stop.cpp
   src/halt_motion.cpp
   src/rule_registry.cpp
-  src/referee.cpp)
+  src/referee.cpp
+  src/vision_filter.cpp
+  src/config_file.cpp)
 target_include_directories(navbench_referee PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(navbench_referee PUBLIC navbench_common)
+target_link_libraries(navbench_referee PUBLIC navbench_common PRIVATE yaml-cpp)
 navbench_target_defaults(navbench_referee)
 
 if(NAVBENCH_BUILD_TESTS)
@@ -24,8 +27,12 @@ if(NAVBENCH_BUILD_TESTS)
     test/bot_too_fast_in_stop_test.cpp
     test/halt_motion_test.cpp
     test/rule_registry_test.cpp
-    test/referee_test.cpp)
+    test/referee_test.cpp
+    test/vision_filter_test.cpp
+    test/config_file_test.cpp)
   target_link_libraries(navbench_referee_tests PRIVATE navbench_referee GTest::gtest_main)
   navbench_target_defaults(navbench_referee_tests)
   gtest_discover_tests(navbench_referee_tests)
 endif()
+
+add_subdirectory(node)

@@ -11,10 +11,14 @@ struct Candidate {
   const RobotFacts* a;
   const RobotFacts* b;
   double crash_speed_mps;
+  // the velocities the crash is judged with (current or approach, see update())
+  Vec2 velocity_a_mps;
+  Vec2 velocity_b_mps;
 };
 
-double crashSpeed(const RobotFacts& a, const RobotFacts& b) {
-  const Vec2 relative_mps = a.velocity_mps - b.velocity_mps;
+double crashSpeed(const RobotFacts& a, const RobotFacts& b, const Vec2& velocity_a_mps,
+                  const Vec2& velocity_b_mps) {
+  const Vec2 relative_mps = velocity_a_mps - velocity_b_mps;
   const Vec2 between_m = b.position_m - a.position_m;
   const double distance_m = between_m.norm();
   // Centres on top of each other (only with bad tracking): no line between them, so take
@@ -50,8 +54,17 @@ std::vector<GameEvent> BotCrash::update(const FrameFacts& facts) {
     const RobotFacts& a = facts.robots[contact.a];
     const RobotFacts& b = facts.robots[contact.b];
     if (!config_.include_same_team && a.key.team == b.key.team) continue;
-    const double speed_mps = crashSpeed(a, b);
-    if (speed_mps > config_.crash_speed_mps) candidates.push_back(Candidate{&a, &b, speed_mps});
+    // At 4 m/s closing speed robots cross the 18 mm between the contact distance and
+    // touching in a fraction of a 60 Hz frame, so the first frame in contact usually shows
+    // the velocities after the impact. The crash is judged with whichever is harder: the
+    // current velocities or those of the previous frame (the approach).
+    const double now_mps = crashSpeed(a, b, a.velocity_mps, b.velocity_mps);
+    const double approach_mps = crashSpeed(a, b, a.approach_velocity_mps, b.approach_velocity_mps);
+    Candidate candidate{&a, &b, now_mps, a.velocity_mps, b.velocity_mps};
+    if (approach_mps > now_mps) {
+      candidate = Candidate{&a, &b, approach_mps, a.approach_velocity_mps, b.approach_velocity_mps};
+    }
+    if (candidate.crash_speed_mps > config_.crash_speed_mps) candidates.push_back(candidate);
   }
   // A robot touching two others in one frame is charged for the harder crash only; the
   // stable sort keeps RobotKey order among equal speeds.
@@ -66,23 +79,23 @@ std::vector<GameEvent> BotCrash::update(const FrameFacts& facts) {
     GameEvent event;
     event.time_s = facts.time_s;
     event.location = (c.a->position_m + c.b->position_m) / 2.0;
+    const double speed_a_mps = c.velocity_a_mps.norm();
+    const double speed_b_mps = c.velocity_b_mps.norm();
     event.crash_speed_mps = c.crash_speed_mps;
-    event.speed_diff_mps = std::abs(c.a->speed_mps - c.b->speed_mps);
-    event.crash_angle_rad = angleBetween(c.a->velocity_mps, c.b->velocity_mps);
+    event.speed_diff_mps = std::abs(speed_a_mps - speed_b_mps);
+    event.crash_angle_rad = angleBetween(c.velocity_a_mps, c.velocity_b_mps);
     if (event.speed_diff_mps < config_.drawn_speed_diff_mps) {
       event.type = GameEventType::kBotCrashDrawn;
       event.violator = c.a->key;
       event.victim = c.b->key;
-      event.speed_mps = std::max(c.a->speed_mps, c.b->speed_mps);
+      event.speed_mps = std::max(speed_a_mps, speed_b_mps);
     } else {
-      const bool a_faster = c.a->speed_mps > c.b->speed_mps;
-      const RobotFacts& violator = a_faster ? *c.a : *c.b;
-      const RobotFacts& victim = a_faster ? *c.b : *c.a;
+      const bool a_faster = speed_a_mps > speed_b_mps;
       event.type = GameEventType::kBotCrashUnique;
-      event.by_team = violator.key.team;
-      event.violator = violator.key;
-      event.victim = victim.key;
-      event.speed_mps = violator.speed_mps;
+      event.by_team = a_faster ? c.a->key.team : c.b->key.team;
+      event.violator = a_faster ? c.a->key : c.b->key;
+      event.victim = a_faster ? c.b->key : c.a->key;
+      event.speed_mps = a_faster ? speed_a_mps : speed_b_mps;
     }
     skip_until_s_[c.a->key] = facts.time_s + config_.cooldown_s;
     skip_until_s_[c.b->key] = facts.time_s + config_.cooldown_s;

@@ -31,8 +31,10 @@ std::vector<GameEvent> DefenseAreaInvasion::update(const FrameFacts& facts) {
         continue;
       }
       const double e_m = robot.areaE(owner);
-      const bool inside = e_m > -radius_m + config_.tolerance_m;
       Track& track = tracks_[key];
+      const double threshold_m =
+          -radius_m + config_.tolerance_m - (track.inside ? config_.exit_hysteresis_m : 0.0);
+      const bool inside = e_m > threshold_m;
       const bool entered = inside && !track.inside;
       const bool stayed_too_long =
           inside && track.inside &&

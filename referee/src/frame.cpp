@@ -73,6 +73,7 @@ FrameFacts computeFacts(const RefereeFrame& frame, const GameControllerState& ga
     r.position_m = robot.position_m;
     r.velocity_mps = robot.velocity_mps;
     r.speed_mps = robot.velocity_mps.norm();
+    r.approach_velocity_mps = robot.velocity_mps;
     for (Team owner : {Team::kBlue, Team::kYellow}) {
       r.area_e_m[static_cast<std::size_t>(owner)] =
           field.defenseAreaSignedDistance(owner, robot.position_m);

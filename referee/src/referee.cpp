@@ -40,6 +40,7 @@ void Referee::reset() {
   for (auto& rule : rules_) rule->reset();
   state_ = initialState(config_);
   last_frame_time_s_.reset();
+  previous_velocity_mps_.clear();
   last_rejections_.clear();
   rejection_counts_.fill(0);
 }
@@ -86,8 +87,14 @@ std::vector<GameEvent> Referee::step(const RefereeFrame& frame) {
   for (const Rejection& rejection : clean.rejections) reject(rejection.reason, rejection.robot);
 
   state_ = advanceTo(std::move(state_), frame.time_s);
-  const FrameFacts facts =
-      computeFacts(clean.frame, state_, config_.field, config_.contact_distance_m);
+  FrameFacts facts = computeFacts(clean.frame, state_, config_.field, config_.contact_distance_m);
+  std::map<RobotKey, Vec2> velocities_mps;
+  for (RobotFacts& robot : facts.robots) {
+    const auto previous = previous_velocity_mps_.find(robot.key);
+    if (previous != previous_velocity_mps_.end()) robot.approach_velocity_mps = previous->second;
+    velocities_mps.emplace(robot.key, robot.velocity_mps);
+  }
+  previous_velocity_mps_ = std::move(velocities_mps);
   for (auto& rule : rules_) {
     if (!rule->activeIn(facts.phase)) continue;
     std::vector<GameEvent> found = rule->update(facts);

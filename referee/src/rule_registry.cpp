@@ -100,6 +100,8 @@ void validate(const RulesConfig& config) {
         "referee rule config: defense_area_invasion.tolerance_m must be finite, got " +
         std::to_string(config.defense_area_invasion.tolerance_m));
   }
+  requireNonNegative(config.defense_area_invasion.exit_hysteresis_m,
+                     "defense_area_invasion.exit_hysteresis_m");
   requireNonNegative(config.attacker_too_close_to_defense_area.margin_m,
                      "attacker_too_close_to_defense_area.margin_m");
   requireNonNegative(config.attacker_too_close_to_defense_area.grace_s,

@@ -112,6 +112,34 @@ TEST(DefenseAreaInvasion, LeavingAndComingBackIsANewInvasion) {
   EXPECT_EQ(rule.update(facts(2.7, {blue(1, atBlueAreaE(0.0))})).size(), 1u);
 }
 
+// Exit hysteresis 5 mm: a robot that entered must get 5 mm past the entry threshold before
+// it has left; entering still happens at the strict threshold.
+TEST(DefenseAreaInvasion, ExitHysteresisIgnoresFlickerOnTheLine) {
+  DefenseAreaInvasionConfig config;
+  config.exit_hysteresis_m = 0.005;
+  DefenseAreaInvasion rule(config);
+  const double entry_e_m = -kR;
+  EXPECT_TRUE(rule.update(facts(0.0, {blue(1, atBlueAreaE(entry_e_m - 0.001))})).empty());
+  EXPECT_EQ(rule.update(facts(0.1, {blue(1, atBlueAreaE(entry_e_m + 0.001))})).size(), 1u);
+  EXPECT_TRUE(rule.update(facts(0.2, {blue(1, atBlueAreaE(entry_e_m - 0.004))})).empty())
+      << "4 mm out: still inside";
+  EXPECT_TRUE(rule.update(facts(0.3, {blue(1, atBlueAreaE(entry_e_m + 0.001))})).empty())
+      << "no new entry";
+  EXPECT_TRUE(rule.update(facts(0.4, {blue(1, atBlueAreaE(entry_e_m - 0.006))})).empty())
+      << "6 mm out: left";
+  EXPECT_EQ(rule.update(facts(0.5, {blue(1, atBlueAreaE(entry_e_m + 0.001))})).size(), 1u)
+      << "a real re-entry";
+  // without hysteresis the same path counts three entries
+  DefenseAreaInvasion strict;
+  int count = 0;
+  for (const auto& [t, e] : std::vector<std::pair<double, double>>{
+           {0.0, -0.001}, {0.1, 0.001}, {0.2, -0.004}, {0.3, 0.001}, {0.4, -0.006}, {0.5, 0.001}}) {
+    const auto found = strict.update(facts(t, {blue(1, atBlueAreaE(entry_e_m + e))}));
+    count += static_cast<int>(found.size());
+  }
+  EXPECT_EQ(count, 3);
+}
+
 TEST(DefenseAreaInvasion, AMissingFrameIsNotANewEntry) {
   DefenseAreaInvasion rule;
   EXPECT_EQ(rule.update(facts(0.0, {blue(1, atBlueAreaE(0.0))})).size(), 1u);

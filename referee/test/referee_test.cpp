@@ -96,6 +96,39 @@ TEST(Referee, CrashesFeedTheFoulCounterAndCards) {
   EXPECT_EQ(referee.state().team(Team::kYellow).fouls, 0);
 }
 
+// At 4 m/s closing speed the robots cross the 18 mm band between the contact distance
+// (0.198 m) and touching (0.18 m) within one 60 Hz frame, so the first frame in contact
+// already shows the bounce (restitution 0.2: 0.36 m/s each, apart). The crash is judged
+// with the approach velocities of the frame before.
+TEST(Referee, CrashSpeedUsesTheApproachVelocitiesOfThePreviousFrame) {
+  const auto before = frameAt(1.0, {blue(0, Vec2(-0.125, 1.0), Vec2(2.0, 0.0)),
+                                    yellow(0, Vec2(0.125, 1.0), Vec2(-2.0, 0.0))});
+  const auto bounced = frameAt(1.0 + 1.0 / kRate_hz,
+                               {blue(0, Vec2(-0.095, 1.0), Vec2(-0.36, 0.0)),
+                                yellow(0, Vec2(0.095, 1.0), Vec2(0.36, 0.0))});
+  Referee referee;
+  EXPECT_TRUE(referee.step(before).empty());  // 0.25 m apart: no contact yet
+  const auto events = referee.step(bounced);
+  ASSERT_EQ(events.size(), 1u);
+  EXPECT_EQ(events[0].type, GameEventType::kBotCrashDrawn);
+  EXPECT_DOUBLE_EQ(events[0].crash_speed_mps, 4.0);
+  EXPECT_DOUBLE_EQ(events[0].speed_diff_mps, 0.0);
+  EXPECT_DOUBLE_EQ(events[0].speed_mps, 2.0);
+  EXPECT_NEAR(events[0].crash_angle_rad, test::kPi, 1e-12);
+
+  // Without the approach frame only the bounce is seen: 0.72 m/s, no foul.
+  Referee fresh;
+  EXPECT_TRUE(fresh.step(bounced).empty());
+  // A robot absent from the previous frame is judged with its current velocity.
+  Referee partial;
+  partial.step(frameAt(1.0, {blue(0, Vec2(-0.125, 1.0), Vec2(2.0, 0.0))}));
+  const auto one_sided = partial.step(bounced);
+  ASSERT_EQ(one_sided.size(), 1u);
+  EXPECT_NEAR(one_sided[0].crash_speed_mps, 1.64, 1e-12);  // blue's 2.0 against yellow's +0.36
+  EXPECT_EQ(one_sided[0].type, GameEventType::kBotCrashUnique);
+  EXPECT_EQ(one_sided[0].violator->team, Team::kBlue);
+}
+
 TEST(Referee, RulesRunOnlyInTheirPhases) {
   Referee referee;
   const auto fast = [](double t) {

@@ -1,12 +1,16 @@
 // navbench-scripted: a small scripted lockstep participant. It places its team's robots,
 // drives them with a fixed pattern from vision, and syncs every frame. Used by the demo,
-// the lockstep benchmark (pattern idle), the delay calibration (pattern square-wave) and
-// the lockstep tests (--stall-at-frame).
+// the lockstep benchmark (pattern idle), the delay calibration (pattern square-wave), the
+// lockstep tests (--stall-at-frame) and the referee's golden runs (pattern constant:
+// each robot placed at --positions and driven at its own constant --velocities, or
+// parked with velocity 0:0).
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <iostream>
 #include <map>
+#include <string>
 #include <thread>
 #include <vector>
 
@@ -26,14 +30,41 @@ namespace {
 
 constexpr const char* kProgram = "navbench-scripted";
 
-enum class Pattern { kIdle, kSquare, kSquareWave };
+enum class Pattern { kIdle, kSquare, kSquareWave, kConstant };
 
 Pattern parsePattern(const std::string& name) {
   if (name == "idle") return Pattern::kIdle;
   if (name == "square") return Pattern::kSquare;
   if (name == "square-wave") return Pattern::kSquareWave;
+  if (name == "constant") return Pattern::kConstant;
   throw std::invalid_argument("unknown pattern '" + name +
-                              "' (expected idle, square or square-wave)");
+                              "' (expected idle, square, square-wave or constant)");
+}
+
+// "X:Y" -> (X, Y); throws naming the option and the bad item.
+nb::Vec2 parsePair(const std::string& item, const std::string& option) {
+  const auto colon = item.find(':');
+  std::size_t used_x = 0;
+  std::size_t used_y = 0;
+  try {
+    if (colon == std::string::npos) throw std::invalid_argument("no colon");
+    const std::string xs = item.substr(0, colon);
+    const std::string ys = item.substr(colon + 1);
+    const double x = std::stod(xs, &used_x);
+    const double y = std::stod(ys, &used_y);
+    if (used_x != xs.size() || used_y != ys.size() || !std::isfinite(x) || !std::isfinite(y)) {
+      throw std::invalid_argument("trailing text");
+    }
+    return nb::Vec2(x, y);
+  } catch (const std::exception&) {
+    throw std::invalid_argument("--" + option + " needs X:Y items, got '" + item + "'");
+  }
+}
+
+std::vector<nb::Vec2> parsePairs(const std::vector<std::string>& items, const std::string& option) {
+  std::vector<nb::Vec2> out;
+  for (const auto& item : items) out.push_back(parsePair(item, option));
+  return out;
 }
 
 struct Settings {
@@ -47,6 +78,10 @@ struct Settings {
   double half_period_s = 0.25;
   int repetitions = 30;
   double start_s = 0.5;
+  // constant: one placement per robot (empty: the home positions) and one velocity per
+  // robot (a single one applies to all), field frame, m and m/s
+  std::vector<nb::Vec2> positions_m;
+  std::vector<nb::Vec2> velocities_mps;
   long long stall_at_frame = -1;
   long long inject_bad_input_at_frame = -1;
 };
@@ -112,6 +147,9 @@ class Scripted {
   }
 
   nb::Vec2 home(int id) const {
+    if (s_.pattern == Pattern::kConstant && id < static_cast<int>(s_.positions_m.size())) {
+      return s_.positions_m[static_cast<std::size_t>(id)];
+    }
     const double side = s_.team == nb::Team::kBlue ? -1.0 : 1.0;
     if (s_.pattern == Pattern::kSquareWave) return nb::Vec2(side * 3.0, 0.5 * id);
     return nb::Vec2(side * (1.0 + 0.5 * (id % 3)), -1.0 + 0.5 * (id / 3));
@@ -162,6 +200,12 @@ class Scripted {
   }
 
   nb::Vec2 velocityFor(const nbmsg::robot_detection_t& robot, double t) {
+    if (s_.pattern == Pattern::kConstant) {
+      if (t < s_.start_s || s_.velocities_mps.empty()) return nb::Vec2::Zero();
+      const std::size_t i = std::min(static_cast<std::size_t>(robot.id),
+                                     s_.velocities_mps.size() - 1);
+      return s_.velocities_mps[i];
+    }
     if (s_.pattern == Pattern::kSquareWave) {
       // Full speed for half a period, zero for the other half; the half period is short
       // of the time to reach full speed, so the speed has one clear peak per repetition.
@@ -199,12 +243,17 @@ int main(int argc, char** argv) {
   args.option("lcm-url", "", "LCM URL (default: LCM_DEFAULT_URL or LCM's default)");
   args.option("name", "scripted", "participant name used in READY and SYNC");
   args.option("team", "blue", "team whose robots it places and commands");
-  args.option("pattern", "square", "idle (sync only), square or square-wave");
+  args.option("pattern", "square", "idle (sync only), square, square-wave or constant");
   args.option("robots", "1", "number of robots to place and drive");
   args.option("other-team-robots", "0", "robots of the other team to place and leave standing");
   args.option("speed", "1.5", "commanded speed, m/s");
   args.option("half-period-s", "0.25", "square-wave: time at full speed, s");
   args.option("repetitions", "30", "square-wave: number of repetitions, then stop the run");
+  args.option("start-s", "0.5", "square-wave and constant: sim time the driving starts, s");
+  args.option("positions", "",
+              "constant: X:Y per robot, comma-separated, m (default: the home positions)");
+  args.option("velocities", "",
+              "constant: VX:VY per robot (or one for all), comma-separated, m/s; 0:0 parks");
   args.option("stall-at-frame", "-1", "stop syncing at this frame (tests the deadline)");
   args.option("inject-bad-input-at-frame", "-1",
               "publish one of each kind of bad input at this frame (tests rejection)");
@@ -225,6 +274,15 @@ int main(int argc, char** argv) {
     settings.speed_mps = args.num("speed");
     settings.half_period_s = args.num("half-period-s");
     settings.repetitions = static_cast<int>(args.integer("repetitions"));
+    settings.start_s = args.num("start-s");
+    settings.positions_m = parsePairs(args.list("positions"), "positions");
+    settings.velocities_mps = parsePairs(args.list("velocities"), "velocities");
+    if (!settings.positions_m.empty() &&
+        static_cast<int>(settings.positions_m.size()) != settings.robots) {
+      throw std::invalid_argument("--positions lists " +
+                                  std::to_string(settings.positions_m.size()) +
+                                  " robots but --robots is " + std::to_string(settings.robots));
+    }
     settings.stall_at_frame = args.integer("stall-at-frame");
     settings.inject_bad_input_at_frame = args.integer("inject-bad-input-at-frame");
     if (settings.half_period_s <= 0.0) throw std::invalid_argument("--half-period-s must be > 0");

@@ -26,6 +26,10 @@ struct DefenseAreaInvasionConfig {
   double recount_period_s = kInvasionRecount_s;
   // partially inside when e > -R + tolerance (TIGERs uses 0.02), m
   double tolerance_m = kInvasionTolerance_m;
+  // A robot inside counts as having left only once e <= -R + tolerance - exit_hysteresis,
+  // m. 0 (the rule as written) suits exact truth; from noisy vision a robot on the line
+  // flickers in and out and each re-entry is counted (docs/referee.md measures it).
+  double exit_hysteresis_m = 0.0;
   // Each team's keeper is exempt inside its own area (never in the opponent's). None: no
   // keeper, every robot counts.
   std::optional<int> keeper_id_blue;

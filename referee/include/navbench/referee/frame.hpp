@@ -65,6 +65,10 @@ struct RobotFacts {
   Vec2 position_m = Vec2::Zero();
   Vec2 velocity_mps = Vec2::Zero();
   double speed_mps = 0.0;
+  // The robot's velocity in the previous judged frame (its current velocity when it was
+  // not in that frame), field frame, m/s. A contact changes the velocities within the
+  // frame it happens in, so crash rules need the speed the robots approached with.
+  Vec2 approach_velocity_mps = Vec2::Zero();
   // e of the robot centre against each defense area, indexed by the team defending it;
   // positive inside (FieldGeometry::defenseAreaSignedDistance), m
   std::array<double, 2> area_e_m{};
@@ -103,7 +107,8 @@ struct FrameFacts {
 };
 
 // Computes the shared facts once per frame. `frame` must be sanitized (finite values,
-// unique keys); the phase is taken from `game`.
+// unique keys); the phase is taken from `game`. approach_velocity_mps is set to the
+// current velocity; the Referee replaces it with the previous frame's.
 FrameFacts computeFacts(const RefereeFrame& frame, const GameControllerState& game,
                         const FieldGeometry& field,
                         double contact_distance_m = kContactDistance_m);

@@ -3,6 +3,7 @@
 // Knows nothing of LCM; the node feeds it frames and commands and publishes what it returns.
 
 #include <array>
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -66,6 +67,8 @@ class Referee {
   std::vector<std::unique_ptr<Rule>> rules_;
   GameControllerState state_;
   std::optional<double> last_frame_time_s_;
+  // velocities of the previous judged frame, for RobotFacts::approach_velocity_mps
+  std::map<RobotKey, Vec2> previous_velocity_mps_;
   std::vector<Rejection> last_rejections_;
   RejectionCounts rejection_counts_{};
 };

@@ -1,0 +1,83 @@
+#pragma once
+// The referee's own tracker for VISION input: a constant-velocity Kalman filter per robot
+// (x and y independent), as a real autoref estimates velocities from noisy, dropped,
+// delayed detections. See docs/referee.md, "Truth and vision input".
+
+#include <map>
+#include <optional>
+#include <vector>
+
+#include "navbench/common/types.hpp"
+#include "navbench/referee/frame.hpp"
+
+namespace navbench::referee {
+
+struct VisionFilterConfig {
+  // standard deviation of a detected position, m (SSL-Vision-like noise is ~1.3 mm; a
+  // little more keeps the filter honest about quantisation and interpolation)
+  double measurement_sigma_m = 0.002;
+  // white-noise acceleration of the motion model, m/s^2. Robots accelerate at ~3 m/s^2,
+  // but a crash stops them within a frame; 10 lets the estimate follow in ~3 frames.
+  double acceleration_sigma_mps2 = 10.0;
+  // velocity uncertainty of a newly seen robot, m/s (anything up to vmax)
+  double initial_velocity_sigma_mps = 3.0;
+  // a tracked robot missing from frames is predicted this long, then forgotten, s
+  double max_coast_s = 0.1;
+};
+
+// Throws std::invalid_argument naming the bad field and value.
+void validate(const VisionFilterConfig& config);
+
+struct VisionDetection {
+  RobotKey key;
+  // field frame, m
+  Vec2 position_m = Vec2::Zero();
+};
+
+struct FilteredFrame {
+  // false when the whole frame was rejected (non-finite or earlier capture time)
+  bool accepted = false;
+  // the tracked robots at the capture time, with filtered positions and velocities
+  RefereeFrame frame;
+  std::vector<Rejection> rejections;
+};
+
+class VisionFilter {
+ public:
+  // Throws std::invalid_argument for a bad config.
+  explicit VisionFilter(VisionFilterConfig config = {});
+
+  // One vision frame, in capture-time order. Detections with a negative id or a
+  // non-finite position, and repeats of a key within the frame, are rejected; the frame
+  // is rejected whole if its time is not finite or earlier than the previous frame's.
+  FilteredFrame update(double capture_time_s, const std::vector<VisionDetection>& detections,
+                       const std::optional<Vec2>& ball_position_m = std::nullopt);
+
+  void reset();
+  std::size_t trackCount() const { return tracks_.size(); }
+
+ private:
+  // One axis: position p and velocity v with covariance [[pp, pv], [pv, vv]].
+  struct Axis {
+    double p = 0.0;
+    double v = 0.0;
+    double pp = 0.0;
+    double pv = 0.0;
+    double vv = 0.0;
+  };
+  struct Track {
+    Axis x;
+    Axis y;
+    double time_s = 0.0;       // time the axes describe
+    double last_seen_s = 0.0;  // capture time of the latest detection
+  };
+  void predict(Axis& axis, double dt_s) const;
+  void correct(Axis& axis, double measured_m) const;
+  Axis start(double measured_m) const;
+
+  VisionFilterConfig config_;
+  std::map<RobotKey, Track> tracks_;
+  std::optional<double> last_time_s_;
+};
+
+}  // namespace navbench::referee
