@@ -85,6 +85,12 @@ std::vector<ConvexPolygon> obstaclePolygons(const ObstacleSet& obstacles, double
           ConvexPolygon::circumscribing(m.centerAt(t_s), m.radius_m + margin, params.circle_sides));
     }
   }
+  for (const auto& p : obstacles.plannedCircles()) {
+    if (p.radius_m + margin > 0.0) {
+      polygons.push_back(
+          ConvexPolygon::circumscribing(p.centerAt(t_s), p.radius_m + margin, params.circle_sides));
+    }
+  }
   for (const auto& r : obstacles.rectangles()) {
     const Vec2 grow = Vec2::Constant(r.corner_radius_m + margin);
     const Vec2 lo = r.min_m - grow;

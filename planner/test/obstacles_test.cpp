@@ -1,5 +1,7 @@
 #include "navbench/planner/obstacles.hpp"
 
+#include "navbench/planner/visibility_graph.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -61,6 +63,46 @@ TEST(ObstacleSet, EmptyIsInfinitelyFar) {
   const ObstacleSet set(0.09);
   EXPECT_TRUE(std::isinf(set.distance(Vec2::Zero(), 0.0)));
   EXPECT_THROW(ObstacleSet(-0.1), std::invalid_argument);
+}
+
+TEST(PlannedCircle, InterpolatesBetweenSamplesAndHoldsTheEnds) {
+  const PlannedCircle p{
+      {{0.0, Vec2(0, 0)}, {1.0, Vec2(1, 0)}, {1.0, Vec2(1, 1)}, {3.0, Vec2(1, 3)}}, 0.1};
+  EXPECT_TRUE(p.centerAt(-1.0).isApprox(Vec2(0, 0)));
+  EXPECT_TRUE(p.centerAt(0.25).isApprox(Vec2(0.25, 0)));
+  // Two samples at the same instant: from then on the later one holds.
+  EXPECT_TRUE(p.centerAt(1.0).isApprox(Vec2(1, 1)));
+  EXPECT_TRUE(p.centerAt(2.0).isApprox(Vec2(1, 2)));
+  EXPECT_TRUE(p.centerAt(10.0).isApprox(Vec2(1, 3)));
+  EXPECT_NEAR(p.distance(Vec2(0.25, 1.0), 0.25), 0.9, 1e-12);
+  EXPECT_NEAR(p.inflated(0.09).distance(Vec2(1.0, 3.5), 7.0), 0.31, 1e-12);
+}
+
+TEST(ObstacleSet, PlannedCirclesAreInflatedOnceAndValidated) {
+  ObstacleSet set(0.09);
+  set.add(PlannedCircle{{{0.0, Vec2(0, 0)}, {2.0, Vec2(2, 0)}}, 0.09});
+  ASSERT_EQ(set.plannedCircles().size(), 1U);
+  EXPECT_EQ(set.size(), 1U);
+  EXPECT_NEAR(set.plannedCircles()[0].radius_m, 0.18, 1e-15);
+  EXPECT_NEAR(set.distance(Vec2(1.0, 0.5), 1.0), 0.32, 1e-12);  // centre (1, 0) at 1 s
+  EXPECT_NEAR(set.distance(Vec2(1.0, 0.5), 0.0), std::hypot(1.0, 0.5) - 0.18, 1e-12);
+  EXPECT_THROW(set.add(PlannedCircle{{}, 0.09}), std::invalid_argument);
+  EXPECT_THROW(set.add(PlannedCircle{{{1.0, Vec2(0, 0)}, {0.5, Vec2(1, 0)}}, 0.09}),
+               std::invalid_argument);
+  EXPECT_THROW(set.add(PlannedCircle{{{0.0, Vec2(NAN, 0)}}, 0.09}), std::invalid_argument);
+  EXPECT_EQ(set.size(), 1U);
+}
+
+TEST(ObstacleSet, PlannedCirclesBecomePolygonsAtTheQueryTime) {
+  ObstacleSet set(0.09);
+  set.add(PlannedCircle{{{0.0, Vec2(0, 0)}, {1.0, Vec2(2, 0)}}, 0.09});
+  VisibilityGraphParams params;
+  params.vertex_margin_m = 0.0;
+  const auto at_half = obstaclePolygons(set, 0.5, params);
+  ASSERT_EQ(at_half.size(), 1U);
+  EXPECT_TRUE(at_half[0].boundingCenter().isApprox(Vec2(1, 0), 1e-12));
+  EXPECT_TRUE(at_half[0].containsStrictly(Vec2(1.17, 0)));
+  EXPECT_FALSE(at_half[0].containsStrictly(Vec2(0, 0)));
 }
 
 }  // namespace

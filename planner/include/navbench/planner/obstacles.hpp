@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "navbench/common/types.hpp"
+#include "navbench/planner/bang_bang_2d.hpp"
 
 namespace navbench::planner {
 
@@ -53,6 +54,19 @@ struct MovingCircle {
   }
 };
 
+/// A disc following a planned trajectory, e.g. a teammate whose plan of this cycle is known.
+/// Between samples the centre moves linearly; before the first sample it is at the first,
+/// after the last it stays at the last (the teammate has arrived, or its plan ends there).
+/// Sample times are seconds since planning started (t = 0 is now), non-decreasing.
+struct PlannedCircle {
+  std::vector<TrajectoryPoint> samples;
+  double radius_m = 0.0;
+
+  Vec2 centerAt(double t_s) const;
+  double distance(const Vec2& point, double t_s) const;
+  PlannedCircle inflated(double margin_m) const { return {samples, radius_m + margin_m}; }
+};
+
 /// Every obstacle one robot plans against, in configuration space (inflated by its radius).
 class ObstacleSet {
  public:
@@ -63,6 +77,8 @@ class ObstacleSet {
   void add(const StaticCircle& physical);
   void add(const StaticRectangle& physical);
   void add(const MovingCircle& physical);
+  /// Throws std::invalid_argument when the samples are empty, not finite, or go back in time.
+  void add(const PlannedCircle& physical);
 
   /// Smallest signed distance from a point robot at `point` to any inflated obstacle at time
   /// t_s (seconds since planning started); +infinity when the set is empty.
@@ -73,7 +89,10 @@ class ObstacleSet {
   const std::vector<StaticCircle>& circles() const { return circles_; }
   const std::vector<StaticRectangle>& rectangles() const { return rectangles_; }
   const std::vector<MovingCircle>& movingCircles() const { return moving_; }
-  std::size_t size() const { return circles_.size() + rectangles_.size() + moving_.size(); }
+  const std::vector<PlannedCircle>& plannedCircles() const { return planned_; }
+  std::size_t size() const {
+    return circles_.size() + rectangles_.size() + moving_.size() + planned_.size();
+  }
   bool empty() const { return size() == 0; }
 
  private:
@@ -81,6 +100,7 @@ class ObstacleSet {
   std::vector<StaticCircle> circles_;
   std::vector<StaticRectangle> rectangles_;
   std::vector<MovingCircle> moving_;
+  std::vector<PlannedCircle> planned_;
 };
 
 }  // namespace navbench::planner
