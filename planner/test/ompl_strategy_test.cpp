@@ -37,7 +37,10 @@ ObstacleSet robotWall() {
 YAML::Node params(const std::string& text) { return YAML::Load(text); }
 
 // Not load dependent: the wall-clock cap is off, so only the iteration budget ends a call.
-const char* kNoWallClock = "{time_budget_s: 0}";
+const char* kNoWallClock = "{time_budget_s: 0, predict_delay_s: 0}";
+// The kinematic drive() model applies each command at once, so these tests switch the Smith
+// predictor off: predicting a delay that the model does not have would only blur them.
+const char* kNoDelay = "{predict_delay_s: 0}";
 
 // A robot whose velocity loop ramps linearly to each command over one cycle: position moves
 // by the mean of the old and new velocity, which is exactly what a plan of constant
@@ -128,7 +131,7 @@ TEST(OmplStrategy, StraightLineInEmptyFieldNeedsNoOmplAndMatchesBangBang) {
 }
 
 TEST(OmplStrategy, ReachesGoalInEmptyField) {
-  auto strategy = makeOmplStrategy(YAML::Node(), 2);
+  auto strategy = makeOmplStrategy(params(kNoDelay), 2);
   PlanningInput in = makeInput(Vec2(-3, -2), Vec2(3.5, 2.2), ObstacleSet(kRobotRadius_m));
   in.target_heading_rad = 1.0;
   const DriveResult run = drive(*strategy, in, in.target_position_m, 600);
@@ -170,7 +173,7 @@ TEST(OmplStrategy, PlansAroundAWallAndNeverEntersIt) {
 }
 
 TEST(OmplStrategy, RrtStarAlsoFindsAPathAroundTheWall) {
-  auto strategy = makeOmplStrategy(params("{planner: rrtstar, time_budget_s: 0}"), 4);
+  auto strategy = makeOmplStrategy(params("{planner: rrtstar, time_budget_s: 0, predict_delay_s: 0}"), 4);
   const ObstacleSet wall = robotWall();
   const PlanningOutput out = strategy->plan(makeInput(Vec2(-1.5, 0.0), Vec2(1.5, 0.0), wall));
   EXPECT_EQ(omplStrategyStats(*strategy).ompl_calls, 1);
@@ -327,7 +330,7 @@ TEST(OmplStrategy, EnclosedGoalBrakesAndReportsNoPath) {
     const double a = 2.0 * M_PI * k / 24.0;
     set.add(StaticCircle{Vec2(2.0, 0.0) + 0.6 * Vec2(std::cos(a), std::sin(a)), 0.09});
   }
-  auto strategy = makeOmplStrategy(params("{time_budget_s: 0, max_iterations: 300}"), 12);
+  auto strategy = makeOmplStrategy(params("{time_budget_s: 0, max_iterations: 300, predict_delay_s: 0}"), 12);
   PlanningInput in = makeInput(Vec2(-1.0, 0.0), Vec2(2.0, 0.0), set);
   in.filtered.velocity_mps = Vec2(1.0, 0.0);
   const PlanningOutput out = strategy->plan(in);

@@ -46,6 +46,7 @@
 
 #include "navbench/planner/collision_checker.hpp"
 #include "navbench/planner/heading.hpp"
+#include "navbench/planner/state_predictor.hpp"
 #include "navbench/planner/strategy_registry.hpp"
 #include "navbench/planner/trajectory_path.hpp"
 #include "navbench/planner/visibility_graph.hpp"
@@ -750,7 +751,16 @@ std::optional<std::vector<Vec2>> OmplStrategy::reusableWaypoints(const FreeSpace
 PlanningOutput OmplStrategy::plan(const PlanningInput& input) {
   validatePlanningInput(input, "ompl");
   ++stats_.cycles;
-  const RobotState& from = params_.plan_from_vision ? input.vision : input.filtered;
+  // Like TBBES, plan from where the robot will be when this cycle's command acts: the
+  // delayed state with the commands still in flight replayed on it. Without it the
+  // plan's braking starts one loop delay late and the robot overshoots every goal
+  // (measured on navbench-sim: about 1 m at 1 m/s).
+  const RobotState& seen = params_.plan_from_vision ? input.vision : input.filtered;
+  const RobotState from =
+      params_.predict_delay_s > 0.0
+          ? predictState(seen, input.recent_commands, input.now_s, params_.predict_delay_s,
+                         ActuatorModel{input.limits, input.angular})
+          : seen;
   const State2D start{from.position_m, from.velocity_mps};
   // The hard model decides what is inside and what can be reused; new paths are planned
   // with the preferred clearance (see FreeSpace).
@@ -943,6 +953,8 @@ void OmplStrategyParams::validate(const std::string& strategy) const {
           "parameter 'corner_speed_factor' must be in [0, 1]");
   require(sample_dt_s > 0.0, "parameter 'sample_dt_s' must be > 0");
   require(command_lookahead_cycles >= 1, "parameter 'command_lookahead_cycles' must be >= 1");
+  require(predict_delay_s >= 0.0 && predict_delay_s <= 1.0,
+          "parameter 'predict_delay_s' must be in [0, 1] s");
   require(check_dt_s > 0.0, "parameter 'check_dt_s' must be > 0");
   require(sweep_horizon_s >= 0.0, "parameter 'sweep_horizon_s' must be >= 0");
   require(sweep_dt_s > 0.0, "parameter 'sweep_dt_s' must be > 0");

@@ -33,6 +33,8 @@ struct OmplStrategyParams {
   double sweep_horizon_s = 0.8;
   double sweep_dt_s = 0.1;
   bool plan_from_vision = false;
+  /// Smith-predictor window, s; 0 plans from the filtered state as seen.
+  double predict_delay_s = 0.082;
 
   template <class F>
   void forEachParam(F&& f) {
@@ -66,6 +68,9 @@ struct OmplStrategyParams {
     f("sweep_dt_s", sweep_dt_s, "spacing of the swept copies of each moving robot, s");
     f("plan_from_vision", plan_from_vision,
       "plan from the raw vision state instead of the filtered estimate");
+    f("predict_delay_s", predict_delay_s,
+      "replay the commands of this last window on the state (Smith predictor, as TBBES), s; "
+      "0 = plan from the state as seen");
   }
   /// Throws std::invalid_argument naming the first out-of-range parameter.
   void validate(const std::string& strategy) const;
