@@ -115,10 +115,50 @@ def lockstep_rtf(repetitions: int, sim_seconds: float) -> float:
     return round(statistics.median(rtfs), 1)
 
 
+def planner_bench() -> dict:
+    """Per-cycle planning time of every strategy (Google Benchmark, StrategyCycle): one robot
+    among 11 moving robots, and 6 robots planned together (per robot and per team cycle)."""
+    report = _run_json([str(paths.binary("navbench_planner_bench")), "--benchmark_format=json",
+                        "--benchmark_filter=StrategyCycle"])
+    out: dict = {}
+    for entry in report["benchmarks"]:
+        _, strategy, case = entry["name"].split("/")[:3]
+        row = out.setdefault(strategy, {})
+        if case == "1robot":
+            row["median_ms"] = round(entry["median_ms"], 4)
+            row["p99_ms"] = round(entry["p99_ms"], 4)
+        else:
+            row["six_robots"] = {"median_ms_per_robot": round(entry["median_ms"], 4),
+                                 "p99_ms_per_robot": round(entry["p99_ms"], 4),
+                                 "team_cycle_median_ms": round(entry["cycle_median_ms"], 4)}
+    # Same-run baseline: VG, the thesis's reference strategy.
+    base = out.get("vg", {}).get("median_ms")
+    for row in out.values():
+        if base and row.get("median_ms") is not None:
+            row["ratio_to_vg_median"] = round(row["median_ms"] / base, 2)
+    return out
+
+
 def cmd_bench(args) -> int:
+    if args.what == "analysis":
+        return cmd_bench_analysis(args)
+    if args.what == "planner":
+        result = planner_bench()
+        if args.json:
+            print(json.dumps(result))
+        else:
+            print("per-cycle planning time, one robot among 11 moving robots (median / p99), "
+                  "and 6 robots planned together (per robot):")
+            for name, row in result.items():
+                six = row.get("six_robots", {})
+                print(f"  {name:9s} {row['median_ms']:8.3f} / {row['p99_ms']:7.3f} ms   "
+                      f"6 robots: {six.get('median_ms_per_robot', float('nan')):.3f} / "
+                      f"{six.get('p99_ms_per_robot', float('nan')):.3f} ms")
+        return 0
     if args.what != "sim":
-        raise ValueError(f"unknown benchmark '{args.what}' (available: sim)")
+        raise ValueError(f"unknown benchmark '{args.what}' (available: sim, planner, analysis)")
     _enter_bus(args)
+    args.repetitions = args.repetitions or 5
     physics = physics_rtf(args.repetitions)
     lockstep = {"6v6": lockstep_rtf(args.repetitions, args.sim_seconds)}
     result = {
@@ -141,6 +181,60 @@ def cmd_bench(args) -> int:
         print(f"lockstep node + echo participant on an isolated bus, 6v6: "
               f"{lockstep['6v6']:.1f}x ({result['baseline']['lockstep_over_physics_6v6']} of "
               "physics alone)")
+    return 0
+
+
+def cmd_bench_analysis(args) -> int:
+    from navbench import bench
+
+    tasks = args.tasks if args.tasks else 600
+    repetitions = args.repetitions if args.repetitions else 3
+    result = bench.bench_analysis(tasks=tasks, repetitions=repetitions,
+                                  runs=max(1, min(21, tasks // 100)), jobs=args.jobs)
+    if args.json:
+        print(json.dumps(result))
+    else:
+        print(f"analysis pipeline (read, segment, metrics, tables) on {result['tasks']} "
+              f"synthetic tasks, {result['log_mb']} MB, {result['events']} events; median of "
+              f"{result['repetitions']}: {result['wall_s']} s = {result['events_per_s']} "
+              f"events/s, {result['mb_per_s']} MB/s, {result['tasks_per_s']} tasks/s")
+    return 0
+
+
+def _analysis(args):
+    from navbench import paths as paths_mod, runs
+
+    found = runs.discover(args.runs)
+    try:
+        tool = paths_mod.binary("navbench-traj")
+    except FileNotFoundError:
+        tool = None
+    return runs.analyse(found, tool, progress=not args.json, jobs=args.jobs)
+
+
+def cmd_tables(args) -> int:
+    from navbench import report, tables
+
+    out = _out_dir(args, "tables")
+    built = report.build(args.runs, out, baseline=args.baseline, seed=args.seed, jobs=args.jobs,
+                         progress=not args.json, figures=False)
+    if args.json:
+        print(tables.to_json(built.tables, {"accounting": built.accounting}))
+        return 0
+    print(report.markdown(built))
+    print(f"tables written to {out} (CSV, Markdown, LaTeX; tasks.csv)")
+    return 0
+
+
+def cmd_plot(args) -> int:
+    from navbench import plots, runs
+
+    found = runs.discover(args.runs)
+    args.json = False
+    analysis = _analysis(args)
+    out = Path(args.out) if args.out else _out_dir(args, "plots")
+    written = plots.write_all(analysis, found, out, task=args.task)
+    print(f"{len(written)} figure files written to {out}")
     return 0
 
 
@@ -178,6 +272,12 @@ def cmd_calibrate_delay(args) -> int:
     return 0
 
 
+def _default_jobs() -> int:
+    import os
+
+    return max(1, min(4, os.cpu_count() or 1))
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="navbench", description=__doc__)
     sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
@@ -195,14 +295,44 @@ def build_parser() -> argparse.ArgumentParser:
     add_bus_options(demo)
     demo.set_defaults(func=cmd_demo)
 
-    bench = sub.add_parser("bench", help="benchmarks (sim)")
-    bench.add_argument("what", nargs="?", default="sim", help="what to benchmark: sim")
+    bench = sub.add_parser("bench", help="benchmarks (sim, planner, analysis)")
+    bench.add_argument("what", nargs="?", default="sim",
+                       help="what to benchmark: sim (default), planner or analysis")
     bench.add_argument("--json", action="store_true", help="print one JSON object")
-    bench.add_argument("--repetitions", type=int, default=5, help="repetitions (median)")
+    bench.add_argument("--repetitions", type=int, default=None,
+                       help="repetitions (median; default 5 for sim, 3 for analysis)")
+    bench.add_argument("--tasks", type=int, default=None,
+                       help="analysis: synthetic tasks in total (default 600)")
+    bench.add_argument("--jobs", type=int, default=_default_jobs(),
+                       help="analysis: worker processes reading runs (default: the cores, "
+                            "at most 4)")
     bench.add_argument("--sim-seconds", type=float, default=20.0,
                        help="sim time of each lockstep repetition")
     add_bus_options(bench)
     bench.set_defaults(func=cmd_bench)
+
+    def add_runs(p):
+        p.add_argument("runs", nargs="+", metavar="RUNS",
+                       help="run directories (run.lcmlog + manifest.json), .lcmlog files, or "
+                            "directories holding them")
+        p.add_argument("--out", help="output directory (default runs/COMMAND-TIMESTAMP)")
+        p.add_argument("--jobs", type=int, default=_default_jobs(),
+                       help="worker processes reading runs (default: the cores, at most 4)")
+
+    tab = sub.add_parser("tables", help="Tables 1-4 of the thesis from run logs")
+    add_runs(tab)
+    tab.add_argument("--json", action="store_true", help="print one JSON object")
+    tab.add_argument("--baseline", default="vg",
+                     help="strategy every other one is tested against (default vg)")
+    tab.add_argument("--seed", type=int, default=20240601, help="bootstrap seed")
+    tab.set_defaults(func=cmd_tables)
+
+    plot = sub.add_parser("plot", help="the thesis's figures (PNG and SVG) from run logs")
+    add_runs(plot)
+    plot.add_argument("--task", type=int, default=None,
+                      help="task row for the trajectory and heat-map figures (default: the "
+                           "first counted task)")
+    plot.set_defaults(func=cmd_plot)
 
     cal = sub.add_parser("calibrate-delay",
                          help="measure the command-to-vision loop delay (thesis fig. 18)")
@@ -216,7 +346,16 @@ def build_parser() -> argparse.ArgumentParser:
     cal.add_argument("--out", help="output directory")
     add_bus_options(cal)
     cal.set_defaults(func=cmd_calibrate_delay)
+
+    from navbench import cli_runs, scenario_cli
+
+    cli_runs.register(sub)
+    scenario_cli.register(sub)
     return parser
+
+
+def _show_warning(message, category, filename, lineno, file=None, line=None):
+    print(f"navbench: warning: {message}", file=sys.stderr)
 
 
 def main(argv: Optional[Sequence[str]] = None) -> int:
@@ -224,12 +363,20 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     try:
         with warnings.catch_warnings():
             warnings.simplefilter("default")
+            warnings.showwarning = _show_warning
             return args.func(args)
     except KeyboardInterrupt:
         print("navbench: interrupted; every process was stopped", file=sys.stderr)
         return 130
     except (bus.IsolationError, bus.ProcessFailure, FileNotFoundError, ValueError,
-            RuntimeError) as error:
+            RuntimeError, ImportError, OSError) as error:
+        print(f"navbench: error: {error}", file=sys.stderr)
+        return 1
+    except Exception as error:  # noqa: BLE001 - one clear line, never a traceback
+        import yaml
+
+        if not isinstance(error, yaml.YAMLError):
+            raise
         print(f"navbench: error: {error}", file=sys.stderr)
         return 1
 

@@ -176,6 +176,7 @@ std::vector<JudgedEvent> Judge::judge(const ref::RefereeFrame& frame, std::int64
 
 std::vector<JudgedEvent> Judge::onTruth(const nbmsg::sim_truth_t& truth) {
   if (input_ != Input::kTruth) return {};
+  applyCommandsBefore(truth.utime);
   const std::string where = frameWhere("SIM_TRUTH", truth.frame_number, truth.utime);
   ref::RefereeFrame frame;
   frame.time_s = utimeToSeconds(truth.utime);
@@ -192,6 +193,7 @@ std::vector<JudgedEvent> Judge::onTruth(const nbmsg::sim_truth_t& truth) {
 
 std::vector<JudgedEvent> Judge::onVision(const nbmsg::vision_frame_t& vision) {
   if (input_ != Input::kVision) return {};
+  applyCommandsBefore(vision.utime);
   const std::string where = frameWhere("VISION", vision.frame_number, vision.capture_utime);
   std::vector<ref::VisionDetection> detections;
   for (const auto& robot : vision.robots) {
@@ -218,6 +220,22 @@ std::vector<JudgedEvent> Judge::onVision(const nbmsg::vision_frame_t& vision) {
 }
 
 void Judge::onCommand(const nbmsg::referee_command_t& command) {
+  pending_commands_.push_back(command);
+}
+
+void Judge::applyCommandsBefore(std::int64_t frame_utime) {
+  std::vector<nbmsg::referee_command_t> later;
+  for (const auto& command : pending_commands_) {
+    if (command.utime < frame_utime) {
+      applyCommand(command);
+    } else {
+      later.push_back(command);
+    }
+  }
+  pending_commands_ = std::move(later);
+}
+
+void Judge::applyCommand(const nbmsg::referee_command_t& command) {
   const std::string where = "REFEREE_COMMAND at t=" + std::to_string(utimeToSeconds(command.utime));
   ref::Command c;
   switch (command.command) {

@@ -51,7 +51,10 @@ class Judge {
   // VISION: filtered and judged in vision mode, at the frame's capture time; ignored in
   // truth mode.
   std::vector<JudgedEvent> onVision(const nbmsg::vision_frame_t& vision);
-  // REFEREE_COMMAND: HALT / STOP / START at the command's utime.
+  // REFEREE_COMMAND: HALT / STOP / START at the command's utime. It takes effect from the
+  // first frame stamped after it: in lockstep a command sent during frame k may reach the
+  // referee before or after it judges frame k, and deferring it to frame k+1 removes that
+  // race, live and in --replay alike.
   void onCommand(const nbmsg::referee_command_t& command);
 
   // The game state, stamped with `utime` (the frame it follows).
@@ -69,6 +72,11 @@ class Judge {
                 RobotKey& key);
   void reportRejections(const std::vector<referee::Rejection>& rejections,
                         const std::string& where);
+  void applyCommand(const nbmsg::referee_command_t& command);
+  // Applies the queued commands stamped before frame_utime, in arrival order.
+  void applyCommandsBefore(std::int64_t frame_utime);
+
+  std::vector<nbmsg::referee_command_t> pending_commands_;
 
   Input input_;
   int max_robots_per_team_;

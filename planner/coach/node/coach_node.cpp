@@ -6,6 +6,8 @@
 #include <fstream>
 #include <iostream>
 #include <sstream>
+#include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -74,13 +76,14 @@ class CoachNode {
       : bus_(bus), coach_(std::move(scenario), config), stop_sim_(stop_sim), quiet_(quiet) {
     bus_.subscribe<nbmsg::nav_telemetry_t>(
         node::kChannelNavTelemetry,
-        [this](const nbmsg::nav_telemetry_t& msg, const std::string&) { onTelemetry(msg); });
+        [this](const nbmsg::nav_telemetry_t& msg, const std::string&) { onTelemetryMessage(msg); });
     bus_.subscribe<nbmsg::referee_state_t>(
         node::kChannelReferee,
-        [this](const nbmsg::referee_state_t& msg, const std::string&) { onReferee(msg); });
+        [this](const nbmsg::referee_state_t& msg, const std::string&) { onRefereeMessage(msg); });
   }
 
   void onFrameEnd(const nbmsg::sim_truth_t& truth) {
+    applyPending(truth.utime);
     if (failed_ || coach_.done()) return;
     std::vector<coach::RobotObservation> robots;
     for (const auto& robot : truth.robots) {
@@ -128,6 +131,37 @@ class CoachNode {
   }
 
  private:
+  // Telemetry and game states from other participants count from the frame after the one
+  // they were sent in. In lockstep a message sent during frame k can reach this process
+  // before or after it handles frame k; deferring it to frame k+1 removes that race, so the
+  // same scenario and seed give the same run (and the same log).
+  void onTelemetryMessage(const nbmsg::nav_telemetry_t& msg) {
+    pending_.push_back({msg.utime, msg, {}, true});
+  }
+  void onRefereeMessage(const nbmsg::referee_state_t& msg) {
+    pending_.push_back({msg.utime, {}, msg, false});
+  }
+  void applyPending(std::int64_t frame_utime) {
+    std::vector<Pending> keep;
+    for (const Pending& p : pending_) {
+      if (p.utime >= frame_utime) {
+        keep.push_back(p);
+      } else if (p.is_telemetry) {
+        onTelemetry(p.telemetry);
+      } else {
+        onReferee(p.referee);
+      }
+    }
+    pending_ = std::move(keep);
+  }
+  struct Pending {
+    std::int64_t utime;
+    nbmsg::nav_telemetry_t telemetry;
+    nbmsg::referee_state_t referee;
+    bool is_telemetry;
+  };
+  std::vector<Pending> pending_;
+
   void onTelemetry(const nbmsg::nav_telemetry_t& msg) {
     if (msg.team != nbmsg::team_t::BLUE && msg.team != nbmsg::team_t::YELLOW) {
       bus_.report().reject("unknown_team", "NAV_TELEMETRY team " + std::to_string(msg.team));

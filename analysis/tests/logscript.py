@@ -1,0 +1,43 @@
+"""Builders of small hand-made logs, written with lcm.EventLog and the real nbmsg types
+(imported by the tests that use them, so a stale build breaks only those)."""
+
+from __future__ import annotations
+
+from navbench import bench, msgs
+
+nb = msgs.nbmsg
+E = nb.task_event_t
+S = nb.nav_telemetry_t
+G = nb.game_event_t
+
+
+class Script:
+    """Collects (utime, channel, message) and writes them in time order."""
+
+    def __init__(self):
+        self.items = []
+
+    def add(self, utime, channel, msg):
+        self.items.append((utime, len(self.items), channel, msg))
+        return self
+
+    def event(self, utime, task_id, event, robot=(0.0, 0.0), target=(1.0, 0.0), **kw):
+        return self.add(utime, "TASK_EVENT",
+                        bench.task_event_msg(utime, task_id, event, robot, target, **kw))
+
+    def truth(self, utime, robots):
+        return self.add(utime, "SIM_TRUTH", bench.truth_msg(utime, robots))
+
+    def telemetry(self, utime, task_id, state, samples, strategy="tbb", **kw):
+        return self.add(utime, "NAV_TELEMETRY",
+                        bench.telemetry_msg(utime, task_id, state, strategy, samples, **kw))
+
+    def game(self, utime, kind, violator, **kw):
+        return self.add(utime, "GAME_EVENT", bench.game_event_msg(utime, kind, violator, **kw))
+
+    def write(self, path):
+        with bench.LogWriter(path) as log:
+            for utime, _, channel, msg in sorted(self.items, key=lambda i: (i[0], i[1])):
+                log.write(utime, channel, msg)
+        return path
+

@@ -1,0 +1,53 @@
+"""A log replayed by lcm-logplayer and re-recorded by lcm-logger gives the same tables:
+the analysis keys everything by sim time, never by receive time."""
+
+from __future__ import annotations
+
+import json
+import time
+import warnings
+
+import pytest
+
+from navbench import msgs
+
+if not hasattr(msgs.nbmsg, "task_event_t"):
+    pytest.skip("the built nbmsg types predate task_event_t: run ./navbench build",
+                allow_module_level=True)
+
+from navbench import bench, bus, runs, session, tables  # noqa: E402
+
+
+def tables_json(path):
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")  # no navbench-traj needed: both bounds are NaN
+        analysis = runs.analyse(runs.discover([str(path)]), tool=None)
+    built = tables.build_all(analysis.tasks, analysis.planning_us)
+    return json.loads(tables.to_json(built)), analysis
+
+
+def test_replayed_and_rerecorded_log_gives_the_same_tables(private_bus, tmp_path, monkeypatch):
+    monkeypatch.setenv("LCM_DEFAULT_URL", private_bus)
+    original = tmp_path / "original.lcmlog"
+    bench.write_synthetic_run(original, tasks=4, strategy="tbbes", scenario="replay",
+                              obstacles=3, samples_per_plan=20, seed=9)
+    recorded = tmp_path / "recorded.lcmlog"
+    with bus.ProcessGroup(tmp_path / "procs", lcm_url=private_bus) as group:
+        group.start("logger", [str(bus.lcm_bin_dir() / "lcm-logger"), "--quiet", "--force",
+                               "--lcm-url", session.LOGGER_URL, "--flush-interval=1",
+                               str(recorded)])
+        session.wait_for_logger(recorded)
+        group.start("player", [str(bus.lcm_bin_dir() / "lcm-logplayer"), "--speed", "2",
+                               "--lcm-url", private_bus, str(original)])
+        assert group.wait("player", 120.0, watch=["logger"]) == 0
+        # let the logger drain its socket: wait until the file stops growing
+        size = -1
+        while recorded.stat().st_size != size:
+            size = recorded.stat().st_size
+            time.sleep(0.5)
+        group.stop_all()
+    want, first = tables_json(original)
+    got, second = tables_json(recorded)
+    assert second.events > first.events  # plus the logger's probes, ignored
+    assert len(second.tasks) == 4
+    assert got == want
