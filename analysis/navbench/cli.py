@@ -38,41 +38,30 @@ def _scripted(name: str, *extra: str) -> List[str]:
 
 
 def cmd_demo(args) -> int:
-    from navbench import logs, session
+    """The demo matrix: every scenario in its demo version x VG, TBB, TBBES, each run on its
+    own private bus, then the thesis's tables and figures."""
+    from navbench import matrix, report
 
-    _enter_bus(args)
     out = _out_dir(args, "demo")
-    print(f"navbench demo: lockstep run of {args.duration_s:g} s sim time on an isolated bus",
-          file=sys.stderr)
-    result = session.run_session(
-        out,
-        ["--duration-s", str(args.duration_s), "--realism", args.realism,
-         "--seed", str(args.seed)],
-        [("scripted", _scripted("scripted", "--robots", str(args.robots)))],
-        timeout_s=300,
-    )
-    log = logs.read_log(result.log_path)
-    truth = log.channel("SIM_TRUTH")
-    vision = log.channel("VISION")
-    sim_time_s = truth[-1].utime * 1e-6 if truth else 0.0
-    wall = result.sim_summary.get("wall_time_s", result.wall_time_s)
-    lines = [
-        "navbench demo summary",
-        f"  frames (SIM_TRUTH)   {len(truth)}",
-        f"  vision frames        {len(vision)}",
-        f"  sim time             {sim_time_s:.3f} s",
-        f"  sim wall time        {wall:.3f} s",
-        f"  real-time factor     {sim_time_s / wall:.1f}x" if wall > 0 else "",
-        f"  robots driven        {args.robots} (scripted participant, pattern square)",
-        f"  log events           {log.events} "
-        f"({', '.join(f'{c}: {len(m)}' for c, m in sorted(log.messages.items()))})",
-        f"  rejected inputs      {sum(result.sim_summary.get('rejected', {}).values())}",
-        f"  log                  {result.log_path}",
-        f"  frames missing       {len(result.missing_frames)} (from the log)",
-        f"  processes left       {len(result.leftovers)}",
-    ]
-    print("\n".join(line for line in lines if line))
-    return 0
+    strategies = args.strategies.split(",")
+    scenarios = matrix.scenario_paths(matrix.THESIS_SCENARIOS, demo=True)
+    specs = matrix.specs(scenarios, strategies, [args.seed], out)
+    print(f"navbench demo: {len(specs)} lockstep runs ({len(scenarios)} demo scenarios x "
+          f"{', '.join(strategies)}), {args.jobs} at a time, each on its own isolated bus "
+          f"-> {out}", file=sys.stderr)
+    result = matrix.run_matrix(specs, jobs=args.jobs, force=True, quiet=args.quiet)
+    for failed in result.failed:
+        print(f"navbench demo: FAILED {failed.spec.key()}: "
+              f"{failed.reason.splitlines()[0] if failed.reason else '?'} ({failed.spec.out_dir})",
+              file=sys.stderr)
+    ok = [r.spec.out_dir for r in result.results if r.ok]
+    if not ok:
+        raise RuntimeError("every demo run failed; see the stderr logs under " + str(out))
+    sim_s = sum(r.manifest.get("sim_time_s") or 0.0 for r in result.results if r.ok)
+    print(f"navbench demo: {len(ok)} of {len(specs)} runs ok, {sim_s:.0f} s of sim time in "
+          f"{result.wall_time_s:.0f} s wall", file=sys.stderr)
+    report.write_report(ok, out / "tables", jobs=args.jobs)
+    return 0 if not result.failed else 3
 
 
 def _run_json(argv: Sequence[str]) -> dict:
@@ -286,13 +275,13 @@ def build_parser() -> argparse.ArgumentParser:
         p.add_argument("--host-bus", action="store_true",
                        help="use the host's LCM bus instead of a private namespace")
 
-    demo = sub.add_parser("demo", help="a short lockstep run on an isolated bus, summarised")
-    demo.add_argument("--duration-s", type=float, default=5.0, help="sim time (default 5 s)")
-    demo.add_argument("--robots", type=int, default=6, help="robots driven (default 6)")
-    demo.add_argument("--realism", default="realistic", choices=["none", "realistic"])
+    demo = sub.add_parser("demo", help="the demo matrix (7 demo scenarios x VG, TBB, TBBES) "
+                                       "on isolated buses, then the tables and figures")
+    demo.add_argument("--strategies", default="vg,tbb,tbbes", help="comma-separated strategies")
     demo.add_argument("--seed", type=int, default=1)
+    demo.add_argument("--jobs", type=int, default=2, help="runs at a time (default 2)")
     demo.add_argument("--out", help="output directory (default runs/demo-TIMESTAMP)")
-    add_bus_options(demo)
+    demo.add_argument("--quiet", action="store_true", help="no progress bar")
     demo.set_defaults(func=cmd_demo)
 
     bench = sub.add_parser("bench", help="benchmarks (sim, planner, analysis)")

@@ -169,15 +169,23 @@ def write_all(analysis, runs: Sequence, out: Path, task: Optional[int] = None) -
     planning_histogram(ax, analysis.planning_us)
     written += _save(fig, out, "planning_time")
     if task is None:
-        counted = tasks.index[tasks["counted"]]
-        task = int(counted[0]) if len(counted) else int(tasks.index[0])
+        # A redirected task (a few target changes) with the longest span, so the figure
+        # shows a changing plan rather than a short hop or a marking task's per-cycle
+        # retargeting.
+        pool = tasks[tasks["counted"]] if tasks["counted"].any() else tasks
+        redirected = pool[(pool["n_target_changes"] >= 1) & (pool["n_target_changes"] <= 5)]
+        pool = redirected if len(redirected) else pool
+        span = (pool["start_x"] - pool["target_x"]) ** 2 + (pool["start_y"] - pool["target_y"]) ** 2
+        ranked = pool.assign(_span=span).sort_values("_span", ascending=False, kind="stable")
+        task = int(ranked.index[0])
     if task not in tasks.index:
         raise ValueError(f"--task {task}: no such task row (0..{len(tasks) - 1})")
     row = tasks.loc[task]
     run = next(r for r in runs if r.name == row["run"])
     frames = logs.read_frames(run.log_path)
     division = str(run.manifest.get("division", "B"))
-    stem = f"{row['run']}_task{row['task_id']}"
+    stem = "".join(c if c.isalnum() or c in "-_" else "_"
+                   for c in f"{row['run']}_task{row['task_id']}")
     fig, ax = plt.subplots(figsize=(9, 6))
     trajectory(ax, row, frames.truth, frames.telemetry, frames.samples, division=division)
     written += _save(fig, out, f"trajectory_{stem}")

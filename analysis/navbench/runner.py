@@ -14,9 +14,13 @@ import hashlib
 import json
 import os
 import platform
+import re
 import shutil
+import signal
+import struct
 import subprocess
 import sys
+import threading
 import time
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
@@ -47,9 +51,40 @@ class RunSpec:
     realism: Optional[str] = None  # overrides the scenario's preset
     deadline_ms: int = 5000  # lockstep deadline per frame, wall clock
     timeout_s: float = 3600.0  # wall clock for the whole run
+    # Test hook for the failure handling: "kill:PROCESS@FRAME" SIGKILLs PROCESS's process
+    # group, "stop:PROCESS@FRAME" SIGSTOPs it (so it misses its lockstep deadline), once the
+    # runner has seen SIM_TRUTH frame FRAME on the bus. None in every real experiment.
+    fault: Optional[str] = None
 
     def key(self) -> str:
         return f"{Path(self.scenario).stem}/{self.strategy}/seed{self.seed}"
+
+
+# Every process a run starts, by the name used for its stderr log and in the manifest.
+PROCESSES = ("logger", *PARTICIPANTS, "sim")
+_FAULT_SIGNALS = {"kill": signal.SIGKILL, "stop": signal.SIGSTOP}
+
+
+@dataclass(frozen=True)
+class Fault:
+    action: str  # "kill" or "stop"
+    process: str
+    frame: int
+
+
+def parse_fault(text: Optional[str]) -> Optional[Fault]:
+    """RunSpec.fault -> Fault; RunError on anything but ACTION:PROCESS@FRAME."""
+    if text is None:
+        return None
+    match = re.fullmatch(r"(kill|stop):([a-z-]+)@(\d+)", text.strip())
+    if not match:
+        raise RunError(f"fault '{text}' is not ACTION:PROCESS@FRAME with ACTION kill or stop "
+                       f"(e.g. kill:planner-blue@120)")
+    action, process, frame = match.group(1), match.group(2), int(match.group(3))
+    if process not in PROCESSES:
+        raise RunError(f"fault '{text}': unknown process '{process}' "
+                       f"(known: {', '.join(PROCESSES)})")
+    return Fault(action, process, frame)
 
 
 @dataclass
@@ -110,6 +145,10 @@ def preflight(spec: RunSpec, force: bool, strategies: Optional[List[str]] = None
         raise RunError(f"unknown strategy '{spec.strategy}' (known: {', '.join(names)})")
     if spec.params is not None and not Path(spec.params).is_file():
         raise RunError(f"parameter file {spec.params} does not exist")
+    if not spec.deadline_ms > 0 or not spec.timeout_s > 0:
+        raise RunError(f"the lockstep deadline ({spec.deadline_ms} ms) and the run timeout "
+                       f"({spec.timeout_s} s) must be positive")
+    parse_fault(spec.fault)
     coach = subprocess.run([str(paths.binary("navbench-coach")), "--check", str(scenario)],
                            capture_output=True, text=True, check=False)
     if coach.returncode != 0:
@@ -143,15 +182,16 @@ def _git_revision() -> str:
 
 
 def _tool_versions() -> Dict[str, str]:
-    import lcm
+    """Python packages the run and its analysis depend on; the nodes' own versions come
+    from their PROCESS_STATUS messages (see _node_versions)."""
+    from importlib import metadata
 
-    versions = {"python": platform.python_version(), "lcm": getattr(lcm, "__version__", "1.5.3")}
-    try:
-        import pandas
-
-        versions["pandas"] = pandas.__version__
-    except ImportError:
-        pass
+    versions = {"python": platform.python_version()}
+    for package in ("lcm", "numpy", "pandas", "dask", "distributed", "PyYAML"):
+        try:
+            versions[package] = metadata.version(package)
+        except metadata.PackageNotFoundError:
+            pass
     return versions
 
 
@@ -207,113 +247,360 @@ def _sim_args(spec: RunSpec, sim_options: Dict[str, str]) -> List[str]:
     return args + ["--duration-s", "100000", "--deadline-ms", str(spec.deadline_ms)]
 
 
+class _Failure(bus.ProcessFailure):
+    """A run-ending failure, with the process to blame and its stderr tail."""
+
+    def __init__(self, message: str, process: str = "", tail: str = ""):
+        super().__init__(message)
+        self.process = process
+        self.tail = tail
+
+
+class _Interrupted(Exception):
+    """SIGINT (Ctrl-C) or SIGTERM reached the runner."""
+
+
+class _StopRequests:
+    """SIGINT and SIGTERM set a flag instead of raising at a random bytecode: the runner
+    checks it between steps, so it is never interrupted between starting a process and
+    recording it, and always gets to stop everything and write the manifest."""
+
+    def __init__(self):
+        self.signum: Optional[int] = None
+        self._old: Dict[int, object] = {}
+
+    def __enter__(self) -> "_StopRequests":
+        # Signal handlers can only be set from the main thread; elsewhere (a thread of
+        # some caller) KeyboardInterrupt is caught instead.
+        if threading.current_thread() is threading.main_thread():
+            for signum in (signal.SIGINT, signal.SIGTERM):
+                self._old[signum] = signal.signal(signum, self._on_signal)
+        return self
+
+    def _on_signal(self, signum, _frame) -> None:
+        self.signum = signum
+
+    def check(self) -> None:
+        if self.signum is not None:
+            raise _Interrupted(f"interrupted by {signal.Signals(self.signum).name}"
+                               + (" (Ctrl-C)" if self.signum == signal.SIGINT else ""))
+
+    def __exit__(self, *exc) -> None:
+        for signum, old in self._old.items():
+            signal.signal(signum, old)
+
+
+def _describe(proc: bus.Supervised, code: int) -> _Failure:
+    if code < 0:
+        try:
+            how = f"was killed by signal {signal.Signals(-code).name}"
+        except ValueError:
+            how = f"was killed by signal {-code}"
+    else:
+        how = f"exited with status {code}"
+    tail = proc.tail()
+    last = tail.splitlines()[-1].strip() if tail else ""
+    message = f"{proc.name} {how}" + (f": {last}" if last else " (its stderr is empty)")
+    if tail:
+        message += f"\nlast lines of {proc.stderr_path.name}:\n{tail}"
+    return _Failure(message, proc.name, tail)
+
+
+class _FaultTrigger:
+    """Applies a RunSpec.fault once SIM_TRUTH frame `fault.frame` has been seen on the bus.
+    Only the header of SIM_TRUTH is read (fingerprint, utime, frame_number); frames this
+    subscriber misses do not matter, the first one at or after the target fires it."""
+
+    def __init__(self, fault: Fault, group: bus.ProcessGroup):
+        import lcm
+
+        self.fault = fault
+        self.group = group
+        self.applied_at: Optional[int] = None
+        self.lc = lcm.LCM(group.env["LCM_DEFAULT_URL"])
+        self.subscription = self.lc.subscribe("SIM_TRUTH", self._on_truth)
+
+    def _on_truth(self, _channel: str, data: bytes) -> None:
+        if self.applied_at is not None or len(data) < 24:
+            return
+        frame = struct.unpack_from(">q", data, 16)[0]
+        if frame >= self.fault.frame:
+            target = self.group.procs[self.fault.process]
+            try:
+                os.killpg(target.popen.pid, _FAULT_SIGNALS[self.fault.action])
+            except ProcessLookupError:
+                pass
+            self.applied_at = frame
+
+    def wait(self, timeout_s: float) -> None:
+        if self.applied_at is None:
+            self.lc.handle_timeout(max(1, int(timeout_s * 1000)))
+        else:
+            time.sleep(timeout_s)
+
+    def close(self) -> None:
+        self.lc.unsubscribe(self.subscription)
+
+
+def _supervise(group: bus.ProcessGroup, spec: RunSpec, stop: _StopRequests,
+               trigger: Optional[_FaultTrigger]) -> None:
+    """Returns when the simulator has exited 0; raises _Failure naming the process that
+    failed, or _Interrupted."""
+    sim = group.procs["sim"]
+    watched = [p for n, p in group.procs.items() if n != "sim"]
+    deadline = time.monotonic() + spec.timeout_s
+    while True:
+        stop.check()
+        code = sim.popen.poll()
+        if code is not None:
+            if code != 0:
+                raise _describe(sim, code)
+            return
+        for proc in watched:
+            other = proc.popen.poll()
+            if other not in (None, 0):
+                # The others leave when the simulator announces FAILED, so a dead
+                # participant may be a consequence: give the simulator a moment, and blame
+                # it if it failed too. A participant that dies first is blamed itself.
+                try:
+                    code = sim.popen.wait(timeout=2.0)
+                except subprocess.TimeoutExpired:
+                    code = None
+                if code not in (None, 0):
+                    raise _describe(sim, code)
+                raise _describe(proc, other)
+        if time.monotonic() > deadline:
+            raise _Failure(f"the run did not finish within {spec.timeout_s:.0f} s of wall "
+                           f"time (timeout_s); it was stopped at that point")
+        if trigger is not None:
+            trigger.wait(0.02)
+        else:
+            time.sleep(0.02)
+
+
+def _inspect_log(log_path: Path) -> Dict:
+    """One pass over the log: events per channel, SIM_TRUTH frame numbers, and the version
+    and config hash each node announced in PROCESS_STATUS."""
+    import warnings
+
+    from navbench import logs, msgs
+
+    channels: Dict[str, int] = {}
+    frames = set()
+    nodes: Dict[str, Dict] = {}
+    problems: List[str] = []
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        try:
+            for channel, _utime, data in logs.iter_events(log_path):
+                channels[channel] = channels.get(channel, 0) + 1
+                if channel == "SIM_TRUTH" and len(data) >= 24:
+                    frames.add(struct.unpack_from(">q", data, 16)[0])
+                elif channel == "PROCESS_STATUS":
+                    status = msgs.decode(data)
+                    if status is not None:
+                        nodes.setdefault(status.participant, {}).update(
+                            version=status.version, config_hash=status.config_hash,
+                            pid=status.pid)
+        except logs.LogError as error:
+            problems.append(str(error))
+    problems.extend(str(w.message) for w in caught)
+    return {"channels": channels, "frames": frames, "nodes": nodes, "problems": problems}
+
+
+def _strategy_defaults(strategy: str) -> Optional[str]:
+    done = subprocess.run([str(paths.binary("navbench-planner")), "--strategy", strategy,
+                           "--print-defaults"], capture_output=True, text=True, check=False)
+    return done.stdout if done.returncode == 0 else None
+
+
+def _write_manifest(out: Path, manifest: Dict) -> None:
+    tmp = out / (MANIFEST + ".tmp")
+    tmp.write_text(json.dumps(manifest, indent=2, sort_keys=True) + "\n")
+    os.replace(tmp, out / MANIFEST)  # a reader never sees half a manifest
+
+
 def run_one(spec: RunSpec, force: bool = False, quiet: bool = False) -> RunResult:
-    """Runs one experiment on the current (private) bus; never raises for a failed run."""
+    """Runs one experiment on the current (private) bus; never raises for a failed run.
+
+    Bad input raises RunError before any process starts. Once processes run, every way out
+    (success, a process failing or missing its deadline, the wall-clock timeout, SIGINT or
+    SIGTERM) stops them all (SIGINT, grace, SIGKILL), checks none is left and writes the
+    manifest.
+    """
     if not bus.in_private_namespace():
         raise bus.IsolationError("navbench run must run in a private network namespace")
     preflight(spec, force)
+    fault = parse_fault(spec.fault)
     out = Path(spec.out_dir)
     header = load_scenario_header(Path(spec.scenario))
     log_path = out / LOG_NAME
     summary_path = out / "sim_summary.json"
-    for stale in (log_path, summary_path, out / MANIFEST):
+    for stale in (log_path, summary_path, out / MANIFEST,
+                  *(out / f"{name}.stderr" for name in PROCESSES)):
         stale.unlink(missing_ok=True)
     sim_options = scenario_sim_options(Path(spec.scenario))
     argv = _argv(spec, sim_options)
+    sim_argv = [str(paths.binary("navbench-sim")), "--participants", ",".join(PARTICIPANTS),
+                "--summary-json", str(summary_path), "--log-witness", str(log_path),
+                *_sim_args(spec, sim_options)]
+    logger_argv = [str(bus.lcm_bin_dir() / "lcm-logger"), "--quiet", "--force",
+                   "--lcm-url", session.LOGGER_URL, "--flush-interval=1", str(log_path)]
+    argv = {"logger": logger_argv, **argv, "sim": sim_argv}
     manifest: Dict = {
         "status": "running",
+        "reason": "",
         "scenario": str(header.get("name", Path(spec.scenario).stem)),
         "scenario_file": str(spec.scenario),
         "scenario_sha256": _sha256(Path(spec.scenario)),
         "strategy": spec.strategy,
+        "strategy_params_file": str(spec.params) if spec.params else None,
         "strategy_params": Path(spec.params).read_text() if spec.params else None,
+        "strategy_defaults": _strategy_defaults(spec.strategy),
         "seed": spec.seed,
         "scenario_seed": header.get("seed"),
-        "realism": spec.realism or header.get("realism"),
+        "realism": spec.realism or sim_options.get("realism") or header.get("realism"),
+        "division": sim_options.get("division", "B"),
+        # the lower-bound metric's limits (metrics.DEFAULT_LIMITS keys)
+        "limits": {"vmax": float(sim_options.get("vmax", 3.0)),
+                   "amax": float(sim_options.get("accel", 3.0)),
+                   "brake": float(sim_options.get("brake", 3.0))},
+        "deadline_ms": spec.deadline_ms,
+        "timeout_s": spec.timeout_s,
+        "fault": spec.fault,
         "git_revision": _git_revision(),
         "tools": _tool_versions(),
+        "host": platform.node(),
         "started": _now(),
+        "log": LOG_NAME,
         "argv": argv,
     }
-    sim_args = _sim_args(spec, sim_options)
+    # Written before anything starts: a runner that is itself killed leaves "running".
+    _write_manifest(out, manifest)
     started = time.monotonic()
-    reason = ""
-    codes: Dict[str, Optional[int]] = {}
-    leftovers: List[int] = []
+    failure: Optional[_Failure] = None
+    interrupted = ""
+    trigger: Optional[_FaultTrigger] = None
     group = bus.ProcessGroup(out)
-    try:
-        group.start("logger", [str(bus.lcm_bin_dir() / "lcm-logger"), "--quiet", "--force",
-                               "--lcm-url", session.LOGGER_URL, "--flush-interval=1",
-                               str(log_path)])
-        session.wait_for_logger(log_path)
-        for name in PARTICIPANTS:
-            group.start(name, argv[name])
-        group.start("sim", [str(paths.binary("navbench-sim")),
-                            "--participants", ",".join(PARTICIPANTS),
-                            "--summary-json", str(summary_path),
-                            "--log-witness", str(log_path), *sim_args])
-        code = group.wait("sim", spec.timeout_s, watch=list(PARTICIPANTS) + ["logger"])
-        if code != 0:
-            raise bus.ProcessFailure(group.describe_failure(group.procs["sim"], code))
-        for name in PARTICIPANTS:
-            group.wait(name, 20.0)
-        bad = {n: p.popen.returncode for n, p in group.procs.items()
-               if n != "logger" and p.popen.returncode not in (0, None)}
-        if bad:
-            name = sorted(bad)[0]
-            raise bus.ProcessFailure(group.describe_failure(group.procs[name], bad[name]))
-    except bus.ProcessFailure as failure:
-        reason = str(failure)
-    except KeyboardInterrupt:
-        reason = "interrupted (Ctrl-C)"
-    finally:
-        # The logger gets SIGINT with the rest, so it closes the log it has written so far.
-        codes = group.stop_all()
-        leftovers = group.leftovers()
-    summary = json.loads(summary_path.read_text()) if summary_path.exists() else {}
+    with _StopRequests() as stop:
+        try:
+            group.start("logger", logger_argv)
+            session.wait_for_logger(log_path)
+            stop.check()
+            for name in PARTICIPANTS:
+                group.start(name, argv[name])
+            stop.check()
+            if fault is not None:
+                trigger = _FaultTrigger(fault, group)
+            group.start("sim", sim_argv)
+            _supervise(group, spec, stop, trigger)
+            # The simulator has stopped; the participants leave on its STOPPING.
+            for name in PARTICIPANTS:
+                proc = group.procs[name]
+                try:
+                    code = proc.popen.wait(timeout=20.0)
+                except subprocess.TimeoutExpired:
+                    raise _Failure(f"{name} did not exit within 20 s after the simulator "
+                                   f"stopped", name, proc.tail()) from None
+                if code != 0:
+                    raise _describe(proc, code)
+        except _Failure as error:
+            failure = error
+        except bus.ProcessFailure as error:  # wait_for_logger
+            failure = _Failure(str(error), "logger", group.procs["logger"].tail()
+                               if "logger" in group.procs else "")
+        except _Interrupted as error:
+            interrupted = str(error)
+        except KeyboardInterrupt:  # not the main thread: no handler of ours
+            interrupted = "interrupted by SIGINT (Ctrl-C)"
+        finally:
+            if trigger is not None:
+                trigger.close()
+            # The logger gets SIGINT with the rest, so it closes the log it has written
+            # so far; the signal flag above keeps a second Ctrl-C from cutting this short.
+            codes = group.stop_all()
+            leftovers = group.leftovers()
+    reason = interrupted or (str(failure) if failure else "")
+    summary = {}
+    if summary_path.exists():
+        try:
+            summary = json.loads(summary_path.read_text())
+        except (OSError, json.JSONDecodeError):
+            summary = {}
     if leftovers and not reason:
         reason = f"processes left after the run: {leftovers}"
-    missing = []
-    if log_path.exists() and summary.get("frames"):
-        missing = session.missing_truth_frames(log_path, int(summary["frames"]))
+    seen = _inspect_log(log_path) if log_path.exists() else {
+        "channels": {}, "frames": set(), "nodes": {}, "problems": [f"{log_path}: no log"]}
+    published = int(summary.get("frames") or (max(seen["frames"]) + 1 if seen["frames"] else 0))
+    missing = [k for k in range(published) if k not in seen["frames"]]
+    wall = time.monotonic() - started
+    sim_time = summary.get("sim_time_s")
     manifest.update({
         "status": "failed" if reason else "ok",
         "reason": reason,
+        "interrupted": bool(interrupted),
+        "failed_process": failure.process if failure else None,
+        "stderr_tail": failure.tail if failure else None,
         "ended": _now(),
-        "wall_time_s": round(time.monotonic() - started, 3),
-        "sim_time_s": summary.get("sim_time_s"),
+        "wall_time_s": round(wall, 3),
+        "sim_time_s": sim_time,
+        "real_time_factor": round(sim_time / wall, 2) if sim_time and wall > 0 else None,
         "frames": summary.get("frames"),
         "exit_codes": codes,
+        "processes": {name: {"pid": proc.popen.pid, "exit_code": codes.get(name),
+                             "stderr": proc.stderr_path.name}
+                      for name, proc in group.procs.items()},
         "leftover_pids": leftovers,
+        "fault_applied_at_frame": trigger.applied_at if trigger is not None else None,
+        "channels": seen["channels"],
+        "node_versions": seen["nodes"],
+        "log_problems": seen["problems"],
         "missing_truth_frames": len(missing),
         "rejected_inputs": summary.get("rejected", {}),
     })
-    tmp = out / (MANIFEST + ".tmp")
-    tmp.write_text(json.dumps(manifest, indent=2, sort_keys=True) + "\n")
-    os.replace(tmp, out / MANIFEST)  # a reader never sees half a manifest
+    _write_manifest(out, manifest)
     if not quiet:
         status = "ok" if not reason else "FAILED"
         print(f"navbench run {spec.key()}: {status} in {manifest['wall_time_s']:.1f} s wall, "
-              f"{(summary.get('sim_time_s') or 0):.1f} s sim -> {out}", file=sys.stderr)
+              f"{(sim_time or 0):.1f} s sim -> {out}", file=sys.stderr)
     return RunResult(spec, not reason, reason, manifest)
 
 
 def run_isolated(spec: RunSpec, force: bool = False) -> RunResult:
-    """Runs one experiment in a fresh private namespace (a child process)."""
+    """Runs one experiment in a fresh private namespace (a child process).
+
+    A finished run is skipped unless `force`. Never raises for a failed run: bad input
+    found by the child comes back as a failed RunResult with the child's message.
+    """
+    manifest_path = Path(spec.out_dir) / MANIFEST
     if finished(spec.out_dir) and not force:
-        manifest = json.loads((Path(spec.out_dir) / MANIFEST).read_text())
+        manifest = json.loads(manifest_path.read_text())
         return RunResult(spec, True, "", manifest, skipped=True)
+    before = manifest_path.stat().st_mtime_ns if manifest_path.exists() else None
     argv = [sys.executable, "-m", "navbench.runner", json.dumps(_spec_json(spec))]
     if force:
         argv.append("--force")
-    done = subprocess.run(bus.isolated_argv(argv), capture_output=True, text=True, check=False)
-    manifest_path = Path(spec.out_dir) / MANIFEST
-    if manifest_path.exists():
+    child = subprocess.Popen(bus.isolated_argv(argv), stdin=subprocess.DEVNULL,
+                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    try:
+        out, err = child.communicate()
+    except BaseException:
+        # Our own caller is going away (Ctrl-C, a dask worker shutting down): the child
+        # stops its processes and writes its manifest on SIGINT; wait for that.
+        child.send_signal(signal.SIGINT)
+        try:
+            child.communicate(timeout=30)
+        except subprocess.TimeoutExpired:
+            child.kill()
+        raise
+    if manifest_path.exists() and manifest_path.stat().st_mtime_ns != before:
         manifest = json.loads(manifest_path.read_text())
         if manifest.get("status") in ("ok", "failed"):
-            return RunResult(spec, manifest["status"] == "ok", manifest.get("reason", ""), manifest)
-    message = (done.stderr or done.stdout).strip().splitlines()
-    return RunResult(spec, False, message[-1] if message else f"exit status {done.returncode}")
+            return RunResult(spec, manifest["status"] == "ok", manifest.get("reason", ""),
+                             manifest)
+    # No manifest of this attempt: the child failed before the run (bad input).
+    message = (err or out).strip().splitlines()
+    return RunResult(spec, False, message[-1] if message else f"exit status {child.returncode}")
 
 
 def _spec_json(spec: RunSpec) -> Dict:

@@ -31,8 +31,13 @@ class Run:
 
     @property
     def name(self) -> str:
+        """Unique within a matrix: runs live in SCENARIO/STRATEGY/seedN directories, so the
+        last directory alone ("seed1") would name many runs the same."""
         if self.log_path.name == LOG_NAME:
-            return self.log_path.parent.name
+            parts = self.log_path.parent.parts
+            if len(parts) >= 3 and parts[-1].startswith("seed"):
+                return "/".join(parts[-3:])
+            return parts[-1]
         return self.log_path.stem
 
 
