@@ -94,6 +94,16 @@ def configure_loopback() -> None:
             raise IsolationError(f"'{' '.join(step)}' failed: {done.stderr.strip()}")
 
 
+def enter(host_bus: bool = False) -> None:
+    """Moves this process onto a private bus (re-exec into a namespace, loopback set up),
+    unless the user asked for the host's bus with --host-bus."""
+    if host_bus:
+        print("navbench: using the HOST's LCM bus (--host-bus)", file=sys.stderr)
+        return
+    reexec_isolated()
+    configure_loopback()
+
+
 def isolated_argv(argv: Sequence[str]) -> List[str]:
     """argv wrapped so that it runs in a new private namespace with loopback set up."""
     return namespace_prefix() + [sys.executable, "-m", "navbench.bus", "exec", "--", *argv]

@@ -25,12 +25,7 @@ def _out_dir(args, default_name: str) -> Path:
 
 
 def _enter_bus(args) -> None:
-    """Moves this process onto a private bus unless --host-bus was asked for."""
-    if getattr(args, "host_bus", False):
-        print("navbench: using the HOST's LCM bus (--host-bus)", file=sys.stderr)
-        return
-    bus.reexec_isolated()
-    bus.configure_loopback()
+    bus.enter(getattr(args, "host_bus", False))
 
 
 def _scripted(name: str, *extra: str) -> List[str]:

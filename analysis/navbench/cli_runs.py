@@ -15,11 +15,7 @@ from navbench import bus, paths
 
 
 def _enter_bus(args) -> None:
-    if getattr(args, "host_bus", False):
-        print("navbench: using the HOST's LCM bus (--host-bus)", file=sys.stderr)
-        return
-    bus.reexec_isolated()
-    bus.configure_loopback()
+    bus.enter(getattr(args, "host_bus", False))
 
 
 def cmd_run(args) -> int:
@@ -36,7 +32,8 @@ def cmd_run(args) -> int:
     result = runner.run_one(spec, force=args.force)
     if not result.ok:
         print(f"navbench run: FAILED: {result.reason}", file=sys.stderr)
-        return 3
+        print(f"navbench run: manifest, log and stderr logs in {spec.out_dir}", file=sys.stderr)
+        return 130 if result.manifest.get("interrupted") else 3
     print(json.dumps({"out": str(spec.out_dir), "log": str(spec.out_dir / runner.LOG_NAME),
                       "sim_time_s": result.manifest.get("sim_time_s"),
                       "wall_time_s": result.manifest.get("wall_time_s")}))
@@ -92,20 +89,29 @@ def cmd_replay(args) -> int:
     from navbench import replay
 
     _enter_bus(args)
-    record = replay.replay(Path(args.log), speed=args.speed,
+    result = replay.replay(Path(args.log), speed=args.speed,
                            record=Path(args.record) if args.record else None,
                            channels=args.channels)
-    if record:
-        print(f"navbench replay: re-recorded into {record}", file=sys.stderr)
+    if result.record:
+        total = sum(result.played.values())
+        lost = sum(result.missing.values())
+        print(f"navbench replay: re-recorded {total - lost} of {total} events into "
+              f"{result.record}", file=sys.stderr)
+        if lost:
+            print(f"navbench replay: the re-recording lacks {result.missing}; lcm-logger "
+                  f"fell behind, try a lower --speed", file=sys.stderr)
+            return 3
     return 0
 
 
 def cmd_spy(args) -> int:
     from navbench import replay
 
-    if not args.host_bus:
-        _enter_bus(args)
-    return replay.spy()
+    if args.replay is None and not args.host_bus:
+        print("navbench spy: a private bus has nothing on it; pass --replay LOG to play a "
+              "log to the spy, or --host-bus to watch the host's bus", file=sys.stderr)
+    _enter_bus(args)
+    return replay.spy(Path(args.replay) if args.replay else None, speed=args.speed)
 
 
 def register(sub) -> None:
@@ -150,6 +156,8 @@ def register(sub) -> None:
     rp.set_defaults(func=cmd_replay)
 
     spy = sub.add_parser("spy", help="lcm-spy with the project's Java types")
+    spy.add_argument("--replay", metavar="LOG", help="play this log on the spy's bus")
+    spy.add_argument("--speed", type=float, default=1.0, help="playback speed of --replay")
     add_bus_options(spy)
     spy.set_defaults(func=cmd_spy)
 

@@ -20,6 +20,7 @@
 #include "navbench/node/args.hpp"
 #include "navbench/node/bus.hpp"
 #include "navbench/node/lockstep.hpp"
+#include "navbench/node/wire.hpp"
 #include "navbench/planner/strategy_registry.hpp"
 #include "navbench/planner/team_planner.hpp"
 #include "navbench/planner/world_model.hpp"
@@ -39,15 +40,8 @@ namespace {
 constexpr const char* kProgram = "navbench-planner";
 constexpr const char* kVersion = "0.2.0";
 
-std::int8_t wireTeam(nb::Team team) {
-  return team == nb::Team::kBlue ? nbmsg::team_t::BLUE : nbmsg::team_t::YELLOW;
-}
-
-std::optional<nb::Team> teamFromWire(std::int8_t team) {
-  if (team == nbmsg::team_t::BLUE) return nb::Team::kBlue;
-  if (team == nbmsg::team_t::YELLOW) return nb::Team::kYellow;
-  return std::nullopt;
-}
+using node::teamFromWire;
+using node::wireTeam;
 
 class PlannerNode {
  public:

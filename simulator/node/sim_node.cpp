@@ -17,6 +17,7 @@
 #include "navbench/node/args.hpp"
 #include "navbench/node/bus.hpp"
 #include "navbench/node/lockstep.hpp"
+#include "navbench/node/wire.hpp"
 #include "navbench/node/log_witness.hpp"
 #include "navbench/node/udp_queues.hpp"
 #include "navbench/sim/vision.hpp"
@@ -41,23 +42,14 @@ constexpr const char* kVersion = "0.1.0";
 
 enum ExitCode { kOk = 0, kUsage = 1, kDeadlineMissed = 3, kNotReady = 4 };
 
-std::optional<nb::Team> teamFromWire(int8_t team) {
-  if (team == nbmsg::team_t::BLUE) return nb::Team::kBlue;
-  if (team == nbmsg::team_t::YELLOW) return nb::Team::kYellow;
-  return std::nullopt;
-}
-
-int8_t teamToWire(nb::Team team) {
-  return team == nb::Team::kBlue ? nbmsg::team_t::BLUE : nbmsg::team_t::YELLOW;
-}
-
+using node::teamFromWire;
 nbmsg::sim_truth_t truthMessage(const sim::WorldState& state) {
   nbmsg::sim_truth_t msg;
   msg.utime = nb::secondsToUtime(state.time_s);
   msg.frame_number = state.frame;
   for (const auto& robot : state.robots) {
     nbmsg::robot_state_t out;
-    out.team = teamToWire(robot.robot.team);
+    out.team = node::wireTeam(robot.robot.team);
     out.id = static_cast<int16_t>(robot.robot.id);
     out.x = robot.position_m.x();
     out.y = robot.position_m.y();
@@ -86,7 +78,7 @@ nbmsg::vision_frame_t visionMessage(const sim::VisionFrame& frame, std::int64_t 
   msg.sim_frame = sim_frame;
   for (const auto& robot : frame.robots) {
     nbmsg::robot_detection_t out;
-    out.team = teamToWire(robot.robot.team);
+    out.team = node::wireTeam(robot.robot.team);
     out.id = static_cast<int16_t>(robot.robot.id);
     out.x = robot.position_m.x();
     out.y = robot.position_m.y();

@@ -280,19 +280,7 @@ void Coach::stepSwaps(double run_s, double now_s, CoachOutput& out) {
     const Swap& swap = swaps[next_swap_];
     std::swap(homes_[swap.a], homes_[swap.b]);
     for (const RobotKey& robot : {swap.a, swap.b}) {
-      const auto running = obstacle_tasks_.find(robot);
-      if (running != obstacle_tasks_.end()) {
-        endTask(running->second, TaskEventKind::kCancel, now_s, "superseded by a new swap", out);
-        obstacle_tasks_.erase(running);
-      }
-      ActiveTask task;
-      task.id = next_task_id_++;
-      task.robot = robot;
-      task.measured = false;
-      task.target.position_m = homes_[robot];
-      task.timeout_s = kObstacleTimeoutS;
-      issue(task, now_s, out);
-      obstacle_tasks_[robot] = task;
+      reassignObstacle(robot, homes_[robot], now_s, "superseded by a new swap", out);
     }
     ++next_swap_;
     if (next_swap_ == swaps.size() && scenario_.swaps.repeat) next_swap_ = 0;
@@ -300,24 +288,28 @@ void Coach::stepSwaps(double run_s, double now_s, CoachOutput& out) {
   }
 }
 
+void Coach::reassignObstacle(const RobotKey& robot, const Vec2& target_m, double now_s,
+                             const char* reason, CoachOutput& out) {
+  const auto running = obstacle_tasks_.find(robot);
+  if (running != obstacle_tasks_.end()) {
+    endTask(running->second, TaskEventKind::kCancel, now_s, reason, out);
+    obstacle_tasks_.erase(running);
+  }
+  ActiveTask task;
+  task.id = next_task_id_++;
+  task.robot = robot;
+  task.measured = false;
+  task.target.position_m = target_m;
+  task.timeout_s = kObstacleTimeoutS;
+  issue(task, now_s, out);
+  obstacle_tasks_[robot] = task;
+}
+
 void Coach::startWave(double now_s, CoachOutput& out) {
   const MarkingSetup& m = *scenario_.marking;
   const std::vector<Vec2>& points = m.waves[wave_];
   for (std::size_t j = 0; j < m.attackers.size(); ++j) {
-    const RobotKey& robot = m.attackers[j];
-    const auto running = obstacle_tasks_.find(robot);
-    if (running != obstacle_tasks_.end()) {
-      endTask(running->second, TaskEventKind::kCancel, now_s, "superseded by the next wave", out);
-      obstacle_tasks_.erase(running);
-    }
-    ActiveTask task;
-    task.id = next_task_id_++;
-    task.robot = robot;
-    task.measured = false;
-    task.target.position_m = points[j];
-    task.timeout_s = kObstacleTimeoutS;
-    issue(task, now_s, out);
-    obstacle_tasks_[robot] = task;
+    reassignObstacle(m.attackers[j], points[j], now_s, "superseded by the next wave", out);
   }
   attacker_arrived_.assign(m.attackers.size(), false);
   wave_active_ = true;

@@ -151,6 +151,9 @@ class Coach {
   void stepSequences(double now_s, CoachOutput& out);
   void stepSwaps(double run_s, double now_s, CoachOutput& out);
   void stepMarking(double now_s, CoachOutput& out);
+  // Ends an obstacle robot's running task (if any) and sends it to target_m.
+  void reassignObstacle(const RobotKey& robot, const Vec2& target_m, double now_s,
+                        const char* reason, CoachOutput& out);
   void startWave(double now_s, CoachOutput& out);
   void issue(ActiveTask& task, double now_s, CoachOutput& out);
   void changeTarget(ActiveTask& task, const Pose& target, double now_s, CoachOutput& out);
