@@ -103,13 +103,20 @@ def test_plot_writes_png_and_svg_with_predictable_names(run_dir, tmp_path, capsy
     out = tmp_path / "plots"
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
-        assert cli.main(["plot", str(run_dir), "--out", str(out)]) == 0
+        assert cli.main(["plot", str(run_dir), "--out", str(out), "--task", "0"]) == 0
     names = {p.name for p in out.iterdir()}
     for stem in ("distribution_total_time", "distribution_avg_speed",
                  "distribution_dispersion", "planning_time", "trajectory_simple-tbbes_task0",
                  "heatmap_simple-tbbes_task0"):
         assert {f"{stem}.png", f"{stem}.svg"} <= names
     assert (out / "planning_time.png").stat().st_size > 1000
+    # without --task the figure shows one chosen task, named by run and task id
+    default = tmp_path / "default"
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        assert cli.main(["plot", str(run_dir), "--out", str(default)]) == 0
+    chosen = sorted(p.name for p in default.iterdir() if p.name.startswith("trajectory_"))
+    assert len(chosen) == 2 and chosen[0].startswith("trajectory_simple-")
 
 
 def test_bench_analysis_json(capsys):
