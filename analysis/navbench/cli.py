@@ -108,12 +108,17 @@ def planner_bench() -> dict:
     for entry in report["benchmarks"]:
         _, strategy, case = entry["name"].split("/")[:3]
         row = out.setdefault(strategy, {})
+        # Wall-clock figures are what a cycle costs; the CPU-clock ones leave out the time
+        # the process was preempted, which is what a loaded 2-core machine adds to the p99.
         if case == "1robot":
             row["median_ms"] = round(entry["median_ms"], 4)
             row["p99_ms"] = round(entry["p99_ms"], 4)
+            row["cpu_p99_ms"] = round(entry.get("cpu_p99_ms", float("nan")), 4)
         else:
             row["six_robots"] = {"median_ms_per_robot": round(entry["median_ms"], 4),
                                  "p99_ms_per_robot": round(entry["p99_ms"], 4),
+                                 "cpu_p99_ms_per_robot": round(entry.get("cpu_p99_ms",
+                                                                         float("nan")), 4),
                                  "team_cycle_median_ms": round(entry["cycle_median_ms"], 4)}
     # Same-run baseline: VG, the thesis's reference strategy.
     base = out.get("vg", {}).get("median_ms")
