@@ -13,6 +13,9 @@ from pathlib import Path
 
 from navbench import bus, paths
 
+# Default replay speed when re-recording (see cmd_replay).
+RECORD_SPEED = 0.1
+
 
 def _enter_bus(args) -> None:
     bus.enter(getattr(args, "host_bus", False))
@@ -89,7 +92,10 @@ def cmd_replay(args) -> int:
     from navbench import replay
 
     _enter_bus(args)
-    result = replay.replay(Path(args.log), speed=args.speed,
+    # lcm-logger has a fixed 30-message queue and no lockstep flow control during a replay:
+    # at the recording's own pace it drops messages, at a tenth of it it keeps up here.
+    speed = args.speed if args.speed is not None else (RECORD_SPEED if args.record else 1.0)
+    result = replay.replay(Path(args.log), speed=speed,
                            record=Path(args.record) if args.record else None,
                            channels=args.channels)
     if result.record:
@@ -107,7 +113,7 @@ def cmd_replay(args) -> int:
 def cmd_spy(args) -> int:
     from navbench import replay
 
-    if args.replay is None and not args.host_bus:
+    if args.replay is None and not args.host_bus and not bus.in_private_namespace():
         print("navbench spy: a private bus has nothing on it; pass --replay LOG to play a "
               "log to the spy, or --host-bus to watch the host's bus", file=sys.stderr)
     _enter_bus(args)
@@ -149,7 +155,9 @@ def register(sub) -> None:
 
     rp = sub.add_parser("replay", help="replay a log with the real lcm-logplayer")
     rp.add_argument("log")
-    rp.add_argument("--speed", type=float, default=1.0, help="playback speed multiplier")
+    rp.add_argument("--speed", type=float, default=None,
+                    help="playback speed multiplier of the recording's wall-clock pace "
+                         f"(default 1, or {RECORD_SPEED} with --record)")
     rp.add_argument("--record", help="re-record the replay with lcm-logger into this file")
     rp.add_argument("--channels", help="only channels matching this regular expression")
     add_bus_options(rp)

@@ -3,12 +3,16 @@ re-recorded by the real ``lcm-logger``) and ``lcm-spy`` with the project's Java 
 
 from __future__ import annotations
 
+import os
+import re
 import shutil
 import subprocess
 import sys
+import tempfile
 import time
+from dataclasses import dataclass, field
 from pathlib import Path
-from typing import List, Optional
+from typing import Dict, List, Optional
 
 from navbench import bus, paths, session
 
@@ -17,23 +21,63 @@ class ToolMissing(RuntimeError):
     """A tool the command needs is not installed; the message says which and how to get it."""
 
 
+@dataclass
+class ReplayResult:
+    log: Path
+    record: Optional[Path] = None
+    # events per channel in the played log and (with record) in the re-recording; the
+    # logger's own probes and LCM's self test are left out of both
+    played: Dict[str, int] = field(default_factory=dict)
+    recorded: Dict[str, int] = field(default_factory=dict)
+
+    @property
+    def missing(self) -> Dict[str, int]:
+        """Channel -> events the re-recording lacks (empty when it is complete)."""
+        return {c: n - self.recorded.get(c, 0) for c, n in self.played.items()
+                if self.recorded.get(c, 0) < n}
+
+
+def channel_counts(log: Path, channels: Optional[str] = None) -> Dict[str, int]:
+    from navbench import logs
+
+    pattern = re.compile(channels) if channels else None
+    counts: Dict[str, int] = {}
+    for channel, _utime, _data in logs.iter_events(log):
+        if channel in logs.IGNORED_CHANNELS:
+            continue
+        if pattern is not None and not pattern.search(channel):
+            continue
+        counts[channel] = counts.get(channel, 0) + 1
+    return counts
+
+
 def replay(log: Path, speed: float = 1.0, record: Optional[Path] = None,
-           channels: Optional[str] = None, timeout_s: float = 3600.0) -> Optional[Path]:
+           channels: Optional[str] = None, timeout_s: float = 3600.0) -> ReplayResult:
     """Plays `log` on the current bus with lcm-logplayer; with `record`, lcm-logger records
-    the replay into that file, started and probed before the first message is played."""
+    the replay into that file, started and probed before the first message is played, and
+    the re-recording is compared with the log channel by channel.
+
+    lcm-logplayer paces the log by its receive stamps, which are wall-clock times of the
+    recording: speed 1 replays a lockstep run as fast as it was recorded, not in sim time.
+    """
     log = Path(log)
     if not log.is_file():
         raise FileNotFoundError(f"log {log} does not exist")
     if not speed > 0:
         raise ValueError(f"--speed must be > 0, got {speed}")
+    if record is not None and Path(record).resolve() == log.resolve():
+        raise ValueError(f"--record {record} would overwrite the log being replayed")
     player = [str(bus.lcm_bin_dir() / "lcm-logplayer"), f"--speed={speed}"]
     if channels:
         player.append(f"--regexp={channels}")
     player.append(str(log))
-    out_dir = Path(record).parent if record else Path(log).parent
-    with bus.ProcessGroup(out_dir) as group:
+    result = ReplayResult(log, Path(record) if record else None)
+    # The tools' stderr goes to a scratch directory, never into a run directory.
+    with tempfile.TemporaryDirectory(prefix="navbench-replay-") as scratch, \
+            bus.ProcessGroup(Path(scratch)) as group:
         if record:
             record = Path(record)
+            record.parent.mkdir(parents=True, exist_ok=True)
             record.unlink(missing_ok=True)
             group.start("replay-logger", [str(bus.lcm_bin_dir() / "lcm-logger"), "--quiet",
                                           "--force", "--lcm-url", session.LOGGER_URL,
@@ -48,7 +92,10 @@ def replay(log: Path, speed: float = 1.0, record: Optional[Path] = None,
             # a moment to write it before it is stopped.
             _settle(record)
         group.stop_all()
-    return record
+    if record:
+        result.played = channel_counts(log, channels)
+        result.recorded = channel_counts(record, channels)
+    return result
 
 
 def _settle(path: Path, quiet_s: float = 0.5, limit_s: float = 10.0) -> None:
@@ -64,27 +111,37 @@ def _settle(path: Path, quiet_s: float = 0.5, limit_s: float = 10.0) -> None:
 
 
 def java_types_jar() -> Path:
-    """Builds the nbmsg Java types with lcm-gen --java into build/java/nbmsg.jar (cached)."""
+    """Builds the nbmsg Java types with lcm-gen --java into BUILD/java/nbmsg.jar.
+
+    Cached: rebuilt only when a .lcm file is newer than the jar. The jar is written under
+    a temporary name and renamed, so a concurrent caller never sees half of one.
+    """
     for tool in ("javac", "jar", "java"):
         if shutil.which(tool) is None:
             raise ToolMissing(f"lcm-spy needs a JDK ('{tool}' not found): "
                               "apt-get install default-jdk-headless")
     lcm_jar = _lcm_jar()
     sources = sorted((paths.repo_root() / "lcmtypes").glob("*.lcm"))
+    if not sources:
+        raise ToolMissing(f"no .lcm files under {paths.repo_root() / 'lcmtypes'}")
     out = paths.build_dir() / "java"
     jar = out / "nbmsg.jar"
     if jar.exists() and all(jar.stat().st_mtime >= s.stat().st_mtime for s in sources):
         return jar
-    gen = out / "src"
-    classes = out / "classes"
-    for d in (gen, classes):
-        shutil.rmtree(d, ignore_errors=True)
-        d.mkdir(parents=True)
-    _check([str(bus.lcm_bin_dir() / "lcm-gen"), "--java", "--jpath", str(gen),
-            *map(str, sources)], "lcm-gen --java")
-    java_files = [str(p) for p in gen.rglob("*.java")]
-    _check(["javac", "-nowarn", "-cp", str(lcm_jar), "-d", str(classes), *java_files], "javac")
-    _check(["jar", "cf", str(jar), "-C", str(classes), "."], "jar")
+    out.mkdir(parents=True, exist_ok=True)
+    with tempfile.TemporaryDirectory(prefix="java-", dir=out) as work:
+        gen = Path(work) / "src"
+        classes = Path(work) / "classes"
+        gen.mkdir()
+        classes.mkdir()
+        _check([str(bus.lcm_bin_dir() / "lcm-gen"), "--java", "--jpath", str(gen),
+                *map(str, sources)], "lcm-gen --java")
+        java_files = [str(p) for p in gen.rglob("*.java")]
+        _check(["javac", "-nowarn", "-cp", str(lcm_jar), "-d", str(classes), *java_files],
+               "javac")
+        partial = Path(work) / "nbmsg.jar"
+        _check(["jar", "cf", str(partial), "-C", str(classes), "."], "jar")
+        os.replace(partial, jar)
     return jar
 
 
@@ -102,11 +159,26 @@ def _check(argv: List[str], what: str) -> None:
 
 
 def spy_argv() -> List[str]:
+    """lcm-spy (the wheel's real script, which adds lcm.jar itself) with our types on its
+    CLASSPATH, so it decodes every nbmsg message by fingerprint."""
     jar = java_types_jar()
     return ["env", f"CLASSPATH={jar}", str(bus.lcm_bin_dir() / "lcm-spy")]
 
 
-def spy() -> int:
+def spy(replay_log: Optional[Path] = None, speed: float = 1.0) -> int:
+    """Starts lcm-spy on the current bus; with `replay_log`, also plays that log on the same
+    bus (a private namespace has nothing else to watch), then waits for the window to close."""
     argv = spy_argv()
+    if not (os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY")):
+        raise ToolMissing("lcm-spy is a Swing window and there is no display (DISPLAY is "
+                          f"not set); the types are ready in {argv[1].split('=', 1)[1]}")
     print(f"navbench spy: {' '.join(argv)}", file=sys.stderr)
-    return subprocess.call(argv)
+    if replay_log is None:
+        return subprocess.call(argv)
+    with tempfile.TemporaryDirectory(prefix="navbench-spy-") as scratch, \
+            bus.ProcessGroup(Path(scratch)) as group:
+        group.start("lcm-spy", argv)
+        time.sleep(3.0)  # the JVM must be subscribed before the first message is played
+        replay(Path(replay_log), speed=speed)
+        print("navbench spy: replay done; close the lcm-spy window to exit", file=sys.stderr)
+        return group.procs["lcm-spy"].popen.wait()

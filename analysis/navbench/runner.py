@@ -15,6 +15,7 @@ import json
 import os
 import platform
 import re
+import resource
 import shutil
 import signal
 import struct
@@ -24,7 +25,7 @@ import threading
 import time
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
-from typing import Dict, List, Optional
+from typing import Dict, List, Optional, Sequence
 
 from navbench import bus, paths, session
 
@@ -290,6 +291,9 @@ class _StopRequests:
             signal.signal(signum, old)
 
 
+_FAILURE_WORDS = re.compile(r"error|fail|missed|deadline|abort|fatal|cannot|invalid", re.I)
+
+
 def _describe(proc: bus.Supervised, code: int) -> _Failure:
     if code < 0:
         try:
@@ -299,7 +303,11 @@ def _describe(proc: bus.Supervised, code: int) -> _Failure:
     else:
         how = f"exited with status {code}"
     tail = proc.tail()
-    last = tail.splitlines()[-1].strip() if tail else ""
+    # The line that says why: the last one that reports a failure (a node prints its
+    # summary after it), else the last line.
+    lines = [line.strip() for line in tail.splitlines() if line.strip()]
+    telling = [line for line in lines if _FAILURE_WORDS.search(line)]
+    last = (telling or lines or [""])[-1]
     message = f"{proc.name} {how}" + (f": {last}" if last else " (its stderr is empty)")
     if tail:
         message += f"\nlast lines of {proc.stderr_path.name}:\n{tail}"
@@ -378,9 +386,9 @@ def _supervise(group: bus.ProcessGroup, spec: RunSpec, stop: _StopRequests,
             time.sleep(0.02)
 
 
-def _inspect_log(log_path: Path) -> Dict:
+def _inspect_log(log_path: Path, pids: Sequence[int]) -> Dict:
     """One pass over the log: events per channel, SIM_TRUTH frame numbers, and the version
-    and config hash each node announced in PROCESS_STATUS."""
+    and config hash each of our processes (by pid) announced in PROCESS_STATUS."""
     import warnings
 
     from navbench import logs, msgs
@@ -398,7 +406,7 @@ def _inspect_log(log_path: Path) -> Dict:
                     frames.add(struct.unpack_from(">q", data, 16)[0])
                 elif channel == "PROCESS_STATUS":
                     status = msgs.decode(data)
-                    if status is not None:
+                    if status is not None and status.pid in pids:
                         nodes.setdefault(status.participant, {}).update(
                             version=status.version, config_hash=status.config_hash,
                             pid=status.pid)
@@ -478,6 +486,7 @@ def run_one(spec: RunSpec, force: bool = False, quiet: bool = False) -> RunResul
     # Written before anything starts: a runner that is itself killed leaves "running".
     _write_manifest(out, manifest)
     started = time.monotonic()
+    cpu_before = resource.getrusage(resource.RUSAGE_CHILDREN)
     failure: Optional[_Failure] = None
     interrupted = ""
     trigger: Optional[_FaultTrigger] = None
@@ -495,13 +504,16 @@ def run_one(spec: RunSpec, force: bool = False, quiet: bool = False) -> RunResul
             group.start("sim", sim_argv)
             _supervise(group, spec, stop, trigger)
             # The simulator has stopped; the participants leave on its STOPPING.
+            leave_by = time.monotonic() + 20.0
             for name in PARTICIPANTS:
                 proc = group.procs[name]
-                try:
-                    code = proc.popen.wait(timeout=20.0)
-                except subprocess.TimeoutExpired:
+                while proc.popen.poll() is None and time.monotonic() < leave_by:
+                    stop.check()
+                    time.sleep(0.02)
+                code = proc.popen.poll()
+                if code is None:
                     raise _Failure(f"{name} did not exit within 20 s after the simulator "
-                                   f"stopped", name, proc.tail()) from None
+                                   f"stopped", name, proc.tail())
                 if code != 0:
                     raise _describe(proc, code)
         except _Failure as error:
@@ -529,11 +541,16 @@ def run_one(spec: RunSpec, force: bool = False, quiet: bool = False) -> RunResul
             summary = {}
     if leftovers and not reason:
         reason = f"processes left after the run: {leftovers}"
-    seen = _inspect_log(log_path) if log_path.exists() else {
+    pids = [proc.popen.pid for proc in group.procs.values()]
+    seen = _inspect_log(log_path, pids) if log_path.exists() else {
         "channels": {}, "frames": set(), "nodes": {}, "problems": [f"{log_path}: no log"]}
     published = int(summary.get("frames") or (max(seen["frames"]) + 1 if seen["frames"] else 0))
     missing = [k for k in range(published) if k not in seen["frames"]]
     wall = time.monotonic() - started
+    cpu_after = resource.getrusage(resource.RUSAGE_CHILDREN)
+    # CPU of every process of the run (the reaped children of this runner): against the
+    # wall time it says whether the run was CPU-bound.
+    cpu_s = (cpu_after.ru_utime - cpu_before.ru_utime) + (cpu_after.ru_stime - cpu_before.ru_stime)
     sim_time = summary.get("sim_time_s")
     manifest.update({
         "status": "failed" if reason else "ok",
@@ -545,6 +562,8 @@ def run_one(spec: RunSpec, force: bool = False, quiet: bool = False) -> RunResul
         "wall_time_s": round(wall, 3),
         "sim_time_s": sim_time,
         "real_time_factor": round(sim_time / wall, 2) if sim_time and wall > 0 else None,
+        "cpu_s": round(cpu_s, 3),
+        "log_bytes": log_path.stat().st_size if log_path.exists() else 0,
         "frames": summary.get("frames"),
         "exit_codes": codes,
         "processes": {name: {"pid": proc.popen.pid, "exit_code": codes.get(name),
@@ -580,7 +599,10 @@ def run_isolated(spec: RunSpec, force: bool = False) -> RunResult:
     argv = [sys.executable, "-m", "navbench.runner", json.dumps(_spec_json(spec))]
     if force:
         argv.append("--force")
-    child = subprocess.Popen(bus.isolated_argv(argv), stdin=subprocess.DEVNULL,
+    # If our process dies (a dask worker closed by an interrupted matrix), the child gets
+    # SIGINT and still stops its processes and writes its manifest.
+    prefix = ["setpriv", "--pdeathsig", "INT"] if shutil.which("setpriv") else []
+    child = subprocess.Popen(prefix + bus.isolated_argv(argv), stdin=subprocess.DEVNULL,
                              stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     try:
         out, err = child.communicate()
