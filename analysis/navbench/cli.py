@@ -336,9 +336,11 @@ def build_parser() -> argparse.ArgumentParser:
     add_bus_options(cal)
     cal.set_defaults(func=cmd_calibrate_delay)
 
-    from navbench import cli_runs, scenario_cli
+    from navbench import cli_runs, fuzz, scenario_cli, soak
 
     cli_runs.register(sub)
+    fuzz.register(sub)
+    soak.register(sub)
     scenario_cli.register(sub)
     return parser
 

@@ -187,7 +187,11 @@ def _fast_telemetry(data: bytes):
     body = _TELEM_BODY.unpack_from(data, off)
     off += _TELEM_BODY.size
     count = body[-1]
-    return head + (strategy,) + body[:-1], count, data[off:off + 40 * count]
+    raw = data[off:off + 40 * count]
+    # A negative or too large count (a malformed event) must not shift every later row.
+    if count < 0 or len(raw) != 40 * count or length < 1:
+        raise ValueError(f"NAV_TELEMETRY claims {count} samples, carries {len(raw) // 40}")
+    return head + (strategy,) + body[:-1], count, raw
 
 
 def _slow_telemetry(data: bytes):
@@ -202,7 +206,11 @@ def _fast_truth(data: bytes):
     """(utime, frame, count, robots' raw bytes in _ROBOT_DTYPE layout) from SIM_TRUTH."""
     utime, frame, count = _TRUTH_HEAD.unpack_from(data, 8)
     start = 8 + _TRUTH_HEAD.size
-    return utime, frame, count, data[start:start + count * _ROBOT_DTYPE.itemsize]
+    raw = data[start:start + count * _ROBOT_DTYPE.itemsize]
+    if count < 0 or len(raw) != count * _ROBOT_DTYPE.itemsize:
+        raise ValueError(f"SIM_TRUTH claims {count} robots, carries "
+                         f"{len(raw) // _ROBOT_DTYPE.itemsize}")
+    return utime, frame, count, raw
 
 
 def _slow_truth(data: bytes):

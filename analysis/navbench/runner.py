@@ -406,7 +406,10 @@ def _inspect_log(log_path: Path, pids: Sequence[int]) -> Dict:
                     frames.add(struct.unpack_from(">q", data, 16)[0])
                 elif channel == "PROCESS_STATUS":
                     status = msgs.decode(data)
-                    if status is not None and status.pid in pids:
+                    # Anything decodable may arrive on the channel (a fuzzer's wrong type):
+                    # only a process_status_t from one of this run's pids counts.
+                    if (status is not None and type(status).__name__ == "process_status_t"
+                            and status.pid in pids):
                         nodes.setdefault(status.participant, {}).update(
                             version=status.version, config_hash=status.config_hash,
                             pid=status.pid)

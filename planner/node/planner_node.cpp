@@ -20,6 +20,7 @@
 #include "navbench/node/args.hpp"
 #include "navbench/node/bus.hpp"
 #include "navbench/node/lockstep.hpp"
+#include "navbench/node/validate.hpp"
 #include "navbench/node/wire.hpp"
 #include "navbench/planner/strategy_registry.hpp"
 #include "navbench/planner/team_planner.hpp"
@@ -71,6 +72,12 @@ class PlannerNode {
 
  private:
   void onVision(const nbmsg::vision_frame_t& frame) {
+    // A frame with one impossible value is dropped whole (node/validate.hpp): the rest of
+    // it would still move the tracked world and the frame the next cycle plans for.
+    if (auto problem = node::checkVision(frame)) {
+      bus_.report().reject("vision_" + problem->kind, problem->detail);
+      return;
+    }
     std::vector<planner::RobotObservation> robots;
     robots.reserve(frame.robots.size());
     for (const auto& d : frame.robots) {

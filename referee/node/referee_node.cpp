@@ -13,6 +13,7 @@
 #include "navbench/node/args.hpp"
 #include "navbench/node/bus.hpp"
 #include "navbench/node/lockstep.hpp"
+#include "navbench/node/validate.hpp"
 #include "navbench/referee/config_file.hpp"
 #include "replay.hpp"
 
@@ -58,6 +59,10 @@ int runLive(const node::Args& args, rn::Input input, const nb::referee::RefereeS
     bus.subscribe<nbmsg::vision_frame_t>(
         node::kChannelVision,
         [&](const nbmsg::vision_frame_t& vision, const std::string&) {
+          if (auto problem = node::checkVision(vision)) {
+            bus.report().reject("vision_" + problem->kind, problem->detail);
+            return;
+          }
           publish(judge.onVision(vision));
         });
   }

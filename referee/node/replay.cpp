@@ -26,7 +26,10 @@ std::int64_t eventBytes(const lcm::LogEvent& event) {
 template <class Msg>
 bool decode(const lcm::LogEvent& event, Msg& msg, node::BadInputReport& report,
             std::int64_t index) {
-  if (msg.decode(event.data, 0, event.datalen) >= 0) return true;
+  if (event.datalen >= 0 && node::decodeMessage(msg, event.data,
+                                                static_cast<std::size_t>(event.datalen))) {
+    return true;
+  }
   report.reject("undecodable:" + event.channel,
                 "log event " + std::to_string(index) + ": " + std::to_string(event.datalen) +
                     " bytes on " + event.channel + " are not a valid " + Msg::getTypeName() +

@@ -246,7 +246,11 @@ class SimNode {
 
   void onSync(const nbmsg::sync_t& msg) {
     const auto it = synced_.find(msg.participant);
-    if (it == synced_.end()) return;  // not a lockstep participant of this run: ignore
+    if (it == synced_.end()) {  // not a lockstep participant of this run: counted, ignored
+      bus_.report().reject("sync_unknown_participant",
+                           "SYNC from '" + msg.participant + "', which is no participant");
+      return;
+    }
     it->second = std::max(it->second, msg.frame_number);
   }
 

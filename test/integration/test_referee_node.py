@@ -195,23 +195,25 @@ def test_live_bad_input_is_counted_in_process_status_and_never_a_crash(private_b
         lc.publish("REFEREE_COMMAND", b"\x00")
         lc.publish("REFEREE_COMMAND", command(20_000, t.referee_command_t.COMMAND_STOP).encode())
         lc.publish("SIM_TRUTH", truth(2, [(blue, 0, 0.0, 0.0, 0.0, 0.0)]).encode())
-        pump(lambda: len(seen["sync"]) == 3)
+        # Frame 1 carries impossible robots: the lockstep layer drops it whole (no SYNC, no
+        # judgement; node/validate.hpp), so a corrupt frame can never move the lockstep.
+        pump(lambda: len(seen["sync"]) == 2)
         stop = t.process_status_t()
         stop.participant, stop.state, stop.detail = "sim", stop.STATE_STOPPING, "done"
         lc.publish("PROCESS_STATUS", stop.encode())
         assert proc.popen.wait(timeout=20) == 0
         pump(lambda: any(s.participant == "ref" and s.state == s.STATE_STOPPING
                          for s in seen["status"]))
-    assert [s.frame_number for s in seen["sync"]] == [0, 1, 2]
+    assert [s.frame_number for s in seen["sync"]] == [0, 2]
     assert all(s.participant == "ref" for s in seen["sync"])
-    # REFEREE every frame, before its SYNC; the STOP applied before frame 2
-    assert [r.utime for r in seen["referee"]] == [0, 16667, 33333]
-    assert [r.game_state for r in seen["referee"]] == [2, 2, 1]
+    # REFEREE every handled frame, before its SYNC; the STOP applied before frame 2
+    assert [r.utime for r in seen["referee"]] == [0, 33333]
+    assert [r.game_state for r in seen["referee"]] == [2, 1]
     assert seen["referee"][-1].command_counter == 1
     final = [s for s in seen["status"] if s.participant == "ref" and s.state == s.STATE_STOPPING][-1]
     counters = dict(zip(final.counter_names, final.counter_values))
     assert counters == {"undecodable:SIM_TRUTH": 1, "undecodable:REFEREE_COMMAND": 1,
-                        "unknown_robot": 1, "not_finite_position": 1}
+                        "truth_unknown_robot": 1}
     stderr = (tmp_path / "referee.stderr").read_text()
-    assert len(rejected_lines(stderr)) == 4
-    assert "blue robot id 99 is outside 0..10" in stderr
+    assert len(rejected_lines(stderr)) == 3
+    assert "SIM_TRUTH robot id 99 is outside 0..15" in stderr

@@ -6,6 +6,7 @@
 #include <csignal>
 #include <iostream>
 
+#include "navbench/node/validate.hpp"
 #include "nbmsg/sync_t.hpp"
 
 namespace navbench::node {
@@ -50,6 +51,12 @@ LockstepParticipant::LockstepParticipant(
       on_frame_end_(std::move(on_frame_end)) {
   bus_.subscribe<nbmsg::sim_truth_t>(
       kChannelTruth, [this](const nbmsg::sim_truth_t& truth, const std::string&) {
+        // A corrupt frame tick is dropped whole: acting on it would publish a SYNC for a
+        // frame the simulator never sent and break the lockstep.
+        if (auto problem = checkTruth(truth)) {
+          bus_.report().reject("truth_" + problem->kind, problem->detail);
+          return;
+        }
         started_ = true;
         last_utime_ = truth.utime;
         if (on_frame_end_) on_frame_end_(truth);

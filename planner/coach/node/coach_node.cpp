@@ -3,6 +3,7 @@
 // frame, and publishes what it returns: SIM_CONTROL (setup, and stop at the end),
 // NAV_TASK, REFEREE_COMMAND and TASK_EVENT. `--check FILE...` only validates scenarios.
 
+#include <cmath>
 #include <fstream>
 #include <iostream>
 #include <sstream>
@@ -17,6 +18,7 @@
 #include "navbench/node/args.hpp"
 #include "navbench/node/bus.hpp"
 #include "navbench/node/lockstep.hpp"
+#include "navbench/node/validate.hpp"
 #include "nbmsg/nav_task_t.hpp"
 #include "nbmsg/nav_telemetry_t.hpp"
 #include "nbmsg/referee_command_t.hpp"
@@ -165,6 +167,18 @@ class CoachNode {
   void onTelemetry(const nbmsg::nav_telemetry_t& msg) {
     if (msg.team != nbmsg::team_t::BLUE && msg.team != nbmsg::team_t::YELLOW) {
       bus_.report().reject("unknown_team", "NAV_TELEMETRY team " + std::to_string(msg.team));
+      return;
+    }
+    if (msg.robot_id < 0 || msg.robot_id > node::kMaxRobotId) {
+      bus_.report().reject("unknown_robot", "NAV_TELEMETRY robot id " + std::to_string(msg.robot_id));
+      return;
+    }
+    if (!std::isfinite(msg.goal_x) || !std::isfinite(msg.goal_y) ||
+        std::abs(msg.goal_x) > node::kMaxAbsPosition_m ||
+        std::abs(msg.goal_y) > node::kMaxAbsPosition_m) {
+      bus_.report().reject("bad_goal", "NAV_TELEMETRY robot " + std::to_string(msg.robot_id) +
+                                           " goal (" + std::to_string(msg.goal_x) + ", " +
+                                           std::to_string(msg.goal_y) + ") m");
       return;
     }
     coach::PlannerReport report;

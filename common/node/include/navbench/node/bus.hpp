@@ -5,15 +5,39 @@
 
 #include <lcm/lcm-cpp.hpp>
 
+#include <climits>
+#include <exception>
 #include <functional>
 #include <memory>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
+#include <utility>
 #include <vector>
 
 #include "navbench/node/bad_input.hpp"
 
 namespace navbench::node {
+
+// Decodes `size` bytes into `msg`; false for bytes that are not a valid Msg. lcm-gen's C++
+// decoders throw std::length_error for a string whose length field is 0 or negative (they
+// call assign(p, len - 1)), so hostile bytes would otherwise end the process; every decode
+// of bus or log input goes through here (docs/reliability.md).
+template <class Msg>
+bool decodeMessage(Msg& msg, const void* data, std::size_t size) noexcept {
+  if (size > static_cast<std::size_t>(INT_MAX)) return false;
+  try {
+    return msg.decode(data, 0, static_cast<int>(size)) >= 0;
+  } catch (const std::exception&) {
+    return false;
+  }
+}
+
+// Whether a message type has a top-level `utime` (sim time, us; every channel type has).
+template <class Msg, class = void>
+struct HasUtime : std::false_type {};
+template <class Msg>
+struct HasUtime<Msg, std::void_t<decltype(std::declval<const Msg&>().utime)>> : std::true_type {};
 
 class Bus {
  public:
@@ -39,7 +63,8 @@ class Bus {
   void subscribe(const std::string& channel,
                  std::function<void(const Msg&, const std::string&)> handler) {
     auto holder = std::make_unique<Handler<Msg>>(this, std::move(handler));
-    lcm::Subscription* sub = lcm_.subscribe(channel, &Handler<Msg>::onMessage, holder.get());
+    lcm::Subscription* sub =
+        lcm_.subscribeFunction(channel, &Handler<Msg>::dispatch, holder.get());
     if (sub == nullptr) throw std::runtime_error("cannot subscribe to " + channel);
     sub->setQueueCapacity(0);
     handlers_.push_back(std::move(holder));
@@ -48,7 +73,7 @@ class Bus {
   // Calls `handler(channel, payload_size)` for every message on the bus (any channel).
   void observeAll(std::function<void(const std::string&, std::size_t)> handler) {
     auto holder = std::make_unique<RawHandler>(std::move(handler));
-    lcm::Subscription* sub = lcm_.subscribe(".*", &RawHandler::onMessage, holder.get());
+    lcm::Subscription* sub = lcm_.subscribeFunction(".*", &RawHandler::dispatch, holder.get());
     if (sub == nullptr) throw std::runtime_error("cannot subscribe to .*");
     sub->setQueueCapacity(0);
     handlers_.push_back(std::move(holder));
@@ -58,6 +83,12 @@ class Bus {
   int handleFor(int timeout_ms);
 
  private:
+  // LCM's subscribe(channel, &Class::method, object) calls the handler through a pointer
+  // to member function; GCC 12's -fsanitize=vptr miscompiles that call (it reports "member
+  // access within address ... which does not point to an object of type
+  // LCMMHUntypedSubscription" at lcm-cpp-impl.hpp:98, then jumps to a bad address; a plain
+  // -fsanitize=vptr build of a 15-line program does the same). subscribeFunction calls a
+  // plain function pointer, so every handler goes through a static `dispatch` instead.
   struct HandlerBase {
     virtual ~HandlerBase() = default;
   };
@@ -65,14 +96,28 @@ class Bus {
   struct Handler : HandlerBase {
     Handler(Bus* bus_in, std::function<void(const Msg&, const std::string&)> fn_in)
         : bus(bus_in), fn(std::move(fn_in)) {}
+    static void dispatch(const lcm::ReceiveBuffer* rbuf, const std::string& channel,
+                         Handler* self) {
+      self->onMessage(rbuf, channel);
+    }
     void onMessage(const lcm::ReceiveBuffer* rbuf, const std::string& channel) {
       Msg msg;
-      if (msg.decode(rbuf->data, 0, static_cast<int>(rbuf->data_size)) < 0) {
+      if (!decodeMessage(msg, rbuf->data, rbuf->data_size)) {
         bus->report_.reject("undecodable:" + channel,
                             std::to_string(rbuf->data_size) + " bytes on " + channel +
                                 " are not a valid " + Msg::getTypeName() +
                                 " (wrong type, fingerprint or length)");
         return;
+      }
+      if constexpr (HasUtime<Msg>::value) {
+        // Sim time starts at 0: a negative stamp is corrupt, and the nodes that queue
+        // messages by their stamp (coach, planners) would apply it at once.
+        if (msg.utime < 0) {
+          bus->report_.reject("negative_time:" + channel,
+                              Msg::getTypeName() + std::string(" on ") + channel +
+                                  " has negative utime " + std::to_string(msg.utime));
+          return;
+        }
       }
       fn(msg, channel);
     }
@@ -83,6 +128,10 @@ class Bus {
   struct RawHandler : HandlerBase {
     explicit RawHandler(std::function<void(const std::string&, std::size_t)> fn_in)
         : fn(std::move(fn_in)) {}
+    static void dispatch(const lcm::ReceiveBuffer* rbuf, const std::string& channel,
+                         RawHandler* self) {
+      self->onMessage(rbuf, channel);
+    }
     void onMessage(const lcm::ReceiveBuffer* rbuf, const std::string& channel) {
       fn(channel, rbuf->data_size);
     }
