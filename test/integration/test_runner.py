@@ -171,8 +171,12 @@ def test_parallel_isolated_runs_do_not_hear_each_other(private_bus, tmp_path):
         statuses = log.channel("PROCESS_STATUS")
         assert statuses and {m.pid for m in statuses} <= own
         assert {m.participant for m in log.channel("SYNC")} == set(runner.PARTICIPANTS)
+        # One simulator per bus: every frame at most once, in order. (Not necessarily every
+        # frame: lcm-logger can drop a message when it lags, which the manifest counts as
+        # missing_truth_frames; that is not cross-talk.)
         frames = [m.frame_number for m in log.channel("SIM_TRUTH")]
-        assert frames == list(range(len(frames)))  # one simulator: each frame once
+        assert frames == sorted(set(frames))
+        assert len(frames) + result.manifest["missing_truth_frames"] == result.manifest["frames"]
     first, second = (truth_payloads(r.spec.out_dir / runner.LOG_NAME) for r in results)
     assert first != second  # different seeds, different noise and sampling
 
