@@ -190,17 +190,6 @@ def cmd_bench_analysis(args) -> int:
     return 0
 
 
-def _analysis(args):
-    from navbench import paths as paths_mod, runs
-
-    found = runs.discover(args.runs)
-    try:
-        tool = paths_mod.binary("navbench-traj")
-    except FileNotFoundError:
-        tool = None
-    return runs.analyse(found, tool, progress=not args.json, jobs=args.jobs)
-
-
 def cmd_tables(args) -> int:
     from navbench import report, tables
 
@@ -216,11 +205,10 @@ def cmd_tables(args) -> int:
 
 
 def cmd_plot(args) -> int:
-    from navbench import plots, runs
+    from navbench import plots, report
 
-    found = runs.discover(args.runs)
-    args.json = False
-    analysis = _analysis(args)
+    # report.analyse discovers the runs once and finds navbench-traj, as `tables` does.
+    found, analysis = report.analyse(args.runs, jobs=args.jobs, progress=True)
     out = Path(args.out) if args.out else _out_dir(args, "plots")
     written = plots.write_all(analysis, found, out, task=args.task)
     print(f"{len(written)} figure files written to {out}")
