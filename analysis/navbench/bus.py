@@ -25,6 +25,11 @@ from typing import Dict, List, Optional, Sequence
 # LCM's default URL with ttl=0: even if a namespace were missing, packets would not be
 # routed off the host. Isolation still comes from the namespace, not from the ttl.
 DEFAULT_LCM_URL = "udpm://239.255.76.67:7667?ttl=0"
+# The URL a run's processes get: 4 MB kernel receive buffers (capped by net.core.rmem_max,
+# so asking costs nothing where it is lower). The lockstep has no retransmission, and
+# with the default 208 kB 2 of 5 runs under hostile traffic lost a SIM_TRUTH or SYNC
+# datagram and failed at the deadline; with 4 MB 6 of 6 completed (docs/reliability.md).
+RUN_LCM_URL = DEFAULT_LCM_URL + "&recv_buf_size=4194304"
 ENV_ISOLATED = "NAVBENCH_ISOLATED"
 
 
@@ -167,7 +172,7 @@ class ProcessGroup:
     """
 
     def __init__(self, log_dir: Path, env: Optional[Dict[str, str]] = None,
-                 lcm_url: str = DEFAULT_LCM_URL):
+                 lcm_url: str = RUN_LCM_URL):
         self.log_dir = Path(log_dir)
         self.log_dir.mkdir(parents=True, exist_ok=True)
         self.env = dict(os.environ if env is None else env)

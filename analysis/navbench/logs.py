@@ -17,7 +17,7 @@ from typing import Dict, Iterable, Iterator, List, Optional, Tuple
 import numpy as np
 import pandas as pd
 
-from navbench import msgs
+from navbench import msgs, plausible
 
 # Channels written by LCM itself or by our tooling, not part of a run's science.
 IGNORED_CHANNELS = frozenset({"LCM_SELF_TEST", "NAVBENCH_PROBE"})
@@ -173,6 +173,7 @@ _TRUTH_HEAD = struct.Struct(">qqh")
 _ROBOT_DTYPE = np.dtype([("team", "i1"), ("id", ">i2"), ("x", ">f8"), ("y", ">f8"),
                          ("theta", ">f8"), ("vx", ">f8"), ("vy", ">f8"), ("omega", ">f8"),
                          ("tilt", ">f8")])
+_BALL_BYTES = 6 * 8  # ball_state_t: x, y, z, vx, vy, vz
 
 
 def _fast_telemetry(data: bytes):
@@ -188,9 +189,11 @@ def _fast_telemetry(data: bytes):
     off += _TELEM_BODY.size
     count = body[-1]
     raw = data[off:off + 40 * count]
-    # A negative or too large count (a malformed event) must not shift every later row.
-    if count < 0 or len(raw) != 40 * count or length < 1:
-        raise ValueError(f"NAV_TELEMETRY claims {count} samples, carries {len(raw) // 40}")
+    # A negative or too large count (a malformed event) must not shift every later row;
+    # nor may a message cut short or padded: a planner's has exactly its declared length.
+    if count < 0 or len(data) != off + 40 * count or length < 1:
+        raise ValueError(f"NAV_TELEMETRY claims {count} samples in {len(data)} bytes, "
+                         f"which hold {(len(data) - off) / 40:g}")
     return head + (strategy,) + body[:-1], count, raw
 
 
@@ -207,9 +210,11 @@ def _fast_truth(data: bytes):
     utime, frame, count = _TRUTH_HEAD.unpack_from(data, 8)
     start = 8 + _TRUTH_HEAD.size
     raw = data[start:start + count * _ROBOT_DTYPE.itemsize]
-    if count < 0 or len(raw) != count * _ROBOT_DTYPE.itemsize:
-        raise ValueError(f"SIM_TRUTH claims {count} robots, carries "
-                         f"{len(raw) // _ROBOT_DTYPE.itemsize}")
+    # robots, then the ball: a message cut inside the ball is as malformed as one cut
+    # inside the robots
+    if count < 0 or len(data) != start + count * _ROBOT_DTYPE.itemsize + _BALL_BYTES:
+        raise ValueError(f"SIM_TRUTH claims {count} robots in {len(data)} bytes, which "
+                         f"hold {(len(data) - start - _BALL_BYTES) / _ROBOT_DTYPE.itemsize:g}")
     return utime, frame, count, raw
 
 
@@ -330,8 +335,15 @@ def read_frames(path: Path) -> Frames:
                 elif channel == "REFEREE" and fingerprint == prints[channel]:
                     # the state is sent every frame but changes rarely: keep the changes
                     if data[16:] != last_referee:
-                        last_referee = data[16:]
                         msg = generic[channel].decode(data)
+                        if not plausible.referee_ok(
+                                msg.utime, msg.game_state, msg.state_since_utime,
+                                (msg.fouls_blue, msg.fouls_yellow, msg.yellow_cards_blue,
+                                 msg.yellow_cards_yellow, msg.red_cards_blue,
+                                 msg.red_cards_yellow, msg.command_counter)):
+                            skipped["implausible:REFEREE"] += 1
+                            continue
+                        last_referee = data[16:]
                         rows[channel].append(tuple(getattr(msg, f)
                                                    for f in _fields(generic[channel])))
                 elif channel in generic and fingerprint == prints[channel]:
@@ -348,29 +360,63 @@ def read_frames(path: Path) -> Frames:
                 skipped[f"malformed:{channel}"] += 1
                 if skipped[f"malformed:{channel}"] == 1:
                     warnings.warn(f"{path}: malformed {channel} event skipped ({error})")
+        telemetry, samples = _telemetry_table(tel_rows, tel_counts, tel_samples, skipped)
+        truth = _truth_table(truth_head, truth_robots, skipped)
+        for channel in ("NAV_TELEMETRY", "SIM_TRUTH", "REFEREE"):
+            if skipped[f"implausible:{channel}"]:
+                warnings.warn(f"{path}: {skipped[f'implausible:{channel}']} {channel} "
+                              "event(s) no process of the run could have sent (impossible "
+                              "team, id, state, time or position) skipped")
     problems = [str(w.message) for w in caught]
     for problem in problems:
         warnings.warn(problem, stacklevel=2)
-
-    telemetry = pd.DataFrame(tel_rows, columns=TELEMETRY_COLUMNS)
-    counts = np.array(tel_counts, dtype=np.int64)
-    telemetry["num_samples"] = counts
-    telemetry["sample_start"] = np.concatenate([[0], np.cumsum(counts)[:-1]]).astype(np.int64) \
-        if len(counts) else np.zeros(0, dtype=np.int64)
-    samples = np.frombuffer(b"".join(tel_samples), dtype=">f8").astype(np.float64)
-    samples = samples.reshape(-1, 5)
-    if truth_robots:
-        robots = np.frombuffer(b"".join(truth_robots), dtype=_ROBOT_DTYPE)
-        head = np.array(truth_head, dtype=np.int64).reshape(-1, 3)
-        truth = pd.DataFrame({
-            "utime": np.repeat(head[:, 0], head[:, 2]),
-            "frame": np.repeat(head[:, 1], head[:, 2]),
-            "team": robots["team"].astype(np.int8), "id": robots["id"].astype(np.int16),
-            **{name: robots[name].astype(np.float64)
-               for name in ("x", "y", "theta", "vx", "vy")}})
-    else:
-        truth = pd.DataFrame({name: pd.Series(dtype=float) for name in TRUTH_COLUMNS})
     tables = {channel: pd.DataFrame(rows[channel], columns=_fields(cls))
               for channel, cls in generic.items()}
     return Frames(Path(path), telemetry, samples, truth, tables["TASK_EVENT"],
                   tables["GAME_EVENT"], tables["REFEREE"], skipped, problems, events, size)
+
+
+def _with_sample_index(telemetry: pd.DataFrame, counts: np.ndarray) -> pd.DataFrame:
+    telemetry["num_samples"] = counts
+    telemetry["sample_start"] = np.concatenate([[0], np.cumsum(counts)[:-1]]).astype(np.int64) \
+        if len(counts) else np.zeros(0, dtype=np.int64)
+    return telemetry
+
+
+def _telemetry_table(rows: list, counts: list, raw: list,
+                     skipped: Counter) -> Tuple[pd.DataFrame, np.ndarray]:
+    """The telemetry table and its samples, without the rows no planner could have sent."""
+    telemetry = _with_sample_index(pd.DataFrame(rows, columns=TELEMETRY_COLUMNS),
+                                   np.array(counts, dtype=np.int64))
+    samples = np.frombuffer(b"".join(raw), dtype=">f8").astype(np.float64).reshape(-1, 5)
+    keep = plausible.telemetry_mask(telemetry, samples)
+    if keep.all():
+        return telemetry, samples
+    skipped["implausible:NAV_TELEMETRY"] += int((~keep).sum())
+    kept = telemetry[keep]
+    sample_rows = np.concatenate(
+        [np.arange(start, start + count) for start, count in
+         zip(kept["sample_start"].to_numpy(), kept["num_samples"].to_numpy())] or
+        [np.zeros(0, dtype=np.int64)])
+    telemetry = _with_sample_index(kept.reset_index(drop=True),
+                                   kept["num_samples"].to_numpy())
+    return telemetry, samples[sample_rows]
+
+
+def _truth_table(head_rows: list, raw: list, skipped: Counter) -> pd.DataFrame:
+    """One row per robot per SIM_TRUTH frame, without the frames the simulator could not
+    have sent."""
+    if not raw:
+        return pd.DataFrame({name: pd.Series(dtype=float) for name in TRUTH_COLUMNS})
+    robots = np.frombuffer(b"".join(raw), dtype=_ROBOT_DTYPE)
+    head = np.array(head_rows, dtype=np.int64).reshape(-1, 3)
+    truth = pd.DataFrame({
+        "utime": np.repeat(head[:, 0], head[:, 2]),
+        "frame": np.repeat(head[:, 1], head[:, 2]),
+        "team": robots["team"].astype(np.int8), "id": robots["id"].astype(np.int16),
+        **{name: robots[name].astype(np.float64) for name in ("x", "y", "theta", "vx", "vy")}})
+    keep = plausible.truth_frame_mask(head[:, 0], head[:, 1], head[:, 2], truth)
+    if keep.all():
+        return truth
+    skipped["implausible:SIM_TRUTH"] += int((~keep).sum())
+    return truth[np.repeat(keep, head[:, 2])].reset_index(drop=True)

@@ -4,6 +4,7 @@ simulator and its participants, supervised together and always stopped together.
 from __future__ import annotations
 
 import json
+import os
 import warnings
 import time
 from dataclasses import dataclass, field
@@ -16,7 +17,7 @@ LOG_NAME = "run.lcmlog"
 # The logger is no lockstep participant; the simulator watches its file instead
 # (--log-witness, docs/lockstep.md), which needs the logger to flush every millisecond.
 # A large kernel buffer (capped by net.core.rmem_max) helps it ride out busy moments.
-LOGGER_URL = bus.DEFAULT_LCM_URL + "&recv_buf_size=4194304"
+LOGGER_URL = bus.RUN_LCM_URL
 
 
 @dataclass
@@ -46,6 +47,34 @@ def wait_for_logger(log_path: Path, timeout_s: float = 20.0) -> None:
         if log_path.exists() and log_path.stat().st_size > 0:
             return
     raise bus.ProcessFailure(f"lcm-logger wrote nothing to {log_path} within {timeout_s:.0f} s")
+
+
+def drain_logger(log_path: Path, timeout_s: float = 2.0) -> bool:
+    """Waits until the logger has written everything sent on the bus before this call.
+
+    Processes publish their final PROCESS_STATUS just before they exit; a logger stopped
+    right then loses what still waits in its queue. This publishes a probe with a unique
+    token until the token is in the file: on loopback every earlier message was queued at
+    the logger's socket before the probe, and the logger writes in arrival order (a probe
+    more than 1 ms after its last flush also makes it flush). False if `timeout_s` passes.
+    """
+    import lcm
+
+    token = f"drain {os.getpid()} {time.monotonic_ns()}".encode()
+    try:
+        offset = log_path.stat().st_size
+    except OSError:
+        return False
+    lc = lcm.LCM()
+    deadline = time.monotonic() + timeout_s
+    while time.monotonic() < deadline:
+        lc.publish("NAVBENCH_PROBE", token)
+        time.sleep(0.005)
+        with open(log_path, "rb") as log:
+            log.seek(max(0, offset - len(token)))
+            if token in log.read():
+                return True
+    return False
 
 
 def run_session(out_dir: Path, sim_args: Sequence[str],
@@ -79,6 +108,7 @@ def run_session(out_dir: Path, sim_args: Sequence[str],
             raise bus.ProcessFailure(group.describe_failure(group.procs["sim"], code))
         for name in names:
             group.wait(name, 20.0)
+        drain_logger(log_path)  # the participants' final PROCESS_STATUS
         codes = group.stop_all()
         leftovers = group.leftovers()
     summary = json.loads(summary_path.read_text()) if summary_path.exists() else {}

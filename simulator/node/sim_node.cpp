@@ -40,7 +40,7 @@ namespace {
 constexpr const char* kProgram = "navbench-sim";
 constexpr const char* kVersion = "0.1.0";
 
-enum ExitCode { kOk = 0, kUsage = 1, kDeadlineMissed = 3, kNotReady = 4 };
+enum ExitCode { kOk = 0, kUsage = 1, kDeadlineMissed = 3, kNotReady = 4, kLoggerStalled = 5 };
 
 using node::teamFromWire;
 nbmsg::sim_truth_t truthMessage(const sim::WorldState& state) {
@@ -121,7 +121,10 @@ class SimNode {
         drops_(node::lcmPortFromUrl(lcmUrl(args))),
         witness_(args.str("log-witness"), static_cast<int>(args.integer("log-max-lag"))),
         witness_on_(!args.str("log-witness").empty()),
-        witness_wait_(std::chrono::milliseconds(args.integer("log-wait-ms"))) {
+        witness_nudge_after_(std::chrono::microseconds(args.integer("log-nudge-us"))),
+        witness_stall_after_(args.integer("log-stall-ms") > 0
+                                 ? std::chrono::milliseconds(args.integer("log-stall-ms"))
+                                 : deadline_) {
     if (witness_on_) {
       bus_.observeAll([this](const std::string& channel, std::size_t size) {
         witness_.observed(channel.size(), size);
@@ -156,10 +159,8 @@ class SimNode {
     while (!node::stopRequested() && !stop_requested_) {
       const sim::WorldState state = world_.state();
       if (duration_s_ > 0.0 && state.time_s >= duration_s_ - 1e-9) break;
-      if (lockstep_ && witness_on_ && !witness_.waitCaughtUp(witness_wait_)) {
-        // No progress: the logger may hold the tail of a burst in its buffer until its
-        // next write. Go on; whether the log is complete is checked on the log itself.
-        ++witness_stalls_;
+      if (lockstep_ && witness_on_ && !waitForLogger()) {
+        return finish(kLoggerStalled, failure_);
       }
       if (auto frame = vision_.observe(state)) {
         bus_.publish(node::kChannelVision, visionMessage(*frame, state.frame));
@@ -209,6 +210,31 @@ class SimNode {
       bus_.handleFor(20);
     }
     return true;
+  }
+
+  // The nudge is a heartbeat: one message whose write makes the logger flush the tail it
+  // holds (docs/lockstep.md, "The logger").
+  bool waitForLogger() {
+    const auto outcome = witness_.waitCaughtUp(
+        witness_nudge_after_, witness_stall_after_, [this](const std::string& token) {
+          publishStatus(nbmsg::process_status_t::STATE_HEARTBEAT,
+                        "waiting for the logger: " + token);
+        });
+    logger_nudges_ += outcome.nudges;
+    if (outcome.lost_bytes > 0 && !reported_logger_loss_) {
+      // once: the summary has the total, the log itself the missing frames
+      std::cerr << kProgram << ": warning: lcm-logger lost about " << outcome.lost_bytes
+                << " bytes of bus traffic before frame " << world_.state().frame
+                << " (its queue of 30 messages overflowed); the log is incomplete"
+                << std::endl;
+      reported_logger_loss_ = true;
+    }
+    if (outcome.caught_up) return true;
+    failure_ = "lcm-logger stalled: its log did not grow for " +
+               std::to_string(witness_stall_after_.count()) + " ms and is " +
+               std::to_string(witness_.shortfallBytes()) +
+               " bytes short of the bus (the logger is hung or gone)";
+    return false;
   }
 
   bool waitForSyncs(std::int64_t frame) {
@@ -371,7 +397,8 @@ class SimNode {
                                 {"wall_time_s", wall_s},   {"rejected", bus_.report().counts()},
                                 {"bus_drops", drops},
                                 {"bus_messages_seen", witness_.messagesObserved()},
-                                {"logger_waits_timed_out", witness_stalls_}};
+                                {"logger_nudges", logger_nudges_},
+                                {"logger_lost_bytes", witness_.lostBytes()}};
       std::ofstream(summary_path_) << summary.dump(2) << "\n";
     }
     return code;
@@ -389,8 +416,10 @@ class SimNode {
   node::UdpDrops drops_;
   node::LogWitness witness_;
   bool witness_on_;
-  std::chrono::milliseconds witness_wait_;
-  std::int64_t witness_stalls_ = 0;
+  std::chrono::microseconds witness_nudge_after_;
+  std::chrono::milliseconds witness_stall_after_;
+  std::int64_t logger_nudges_ = 0;
+  bool reported_logger_loss_ = false;
   std::map<std::string, std::int64_t> synced_;
   std::set<std::string> ready_;
   bool stop_requested_ = false;
@@ -424,7 +453,12 @@ int main(int argc, char** argv) {
               "lockstep: the lcm-logger's output file (run with --flush-interval=1); each frame "
               "waits until the logger has written all but --log-max-lag messages");
   args.option("log-max-lag", "8", "messages the logger may be behind (its queue holds 30)");
-  args.option("log-wait-ms", "4", "longest wait for the logger per frame, ms");
+  args.option("log-nudge-us", "1500",
+              "publish a heartbeat when the log has not grown for this long, us (the "
+              "logger's flush interval is 1 ms: the heartbeat's write flushes its tail)");
+  args.option("log-stall-ms", "0",
+              "fail the run (exit status 5) when the log has not grown for this long, ms "
+              "(0: the --deadline-ms)");
   args.option("summary-json", "", "write a JSON run summary to this file");
   try {
     if (!args.parse(argc, argv)) return kOk;

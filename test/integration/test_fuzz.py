@@ -7,15 +7,13 @@ channel while the lockstep run goes on. The run must complete, no process may cr
 hang, every process must report what it rejected (PROCESS_STATUS counters at STOPPING),
 and Tables 1-4 must equal those of a clean run of the same seed.
 
-Socket buffers: the run's processes get 4 MB receive buffers here, as the logger already
-has. With the default 208 kB, 2 of 5 fuzzed runs lost one datagram (a SIM_TRUTH or SYNC)
-and failed at the lockstep deadline, cleanly and naming the process; see
-docs/reliability.md.
+Socket buffers: a run's processes get 4 MB receive buffers (bus.RUN_LCM_URL). With the
+default 208 kB, 2 of 5 fuzzed runs lost one datagram (a SIM_TRUTH or SYNC) and failed at
+the lockstep deadline, cleanly and naming the process; see docs/reliability.md.
 """
 
 from __future__ import annotations
 
-import functools
 import json
 import os
 import subprocess
@@ -28,11 +26,13 @@ import pytest
 from navbench import bus, fuzz, logs, report, runner
 
 ROOT = Path(__file__).resolve().parents[2]
-SCENARIO = ROOT / "scenarios" / "demo" / "simple_scene1.yaml"
+# A long demo run (3,297 frames) so that 10,000 messages are 4 per frame: the real
+# lcm-logger keeps at most 30 undispatched messages, and a frame is already about 18 of
+# the run's own; 15 per frame on a 716-frame run overflowed it on a loaded machine.
+SCENARIO = ROOT / "scenarios" / "demo" / "redirected_scene1.yaml"
 SEED = 3
 COUNT = 10_000
-PER_FRAME = 15  # the demo run has 716 frames: 15 per frame makes the 10,000
-BIG_BUFFERS_URL = bus.DEFAULT_LCM_URL + "&recv_buf_size=4194304"
+PER_FRAME = 4
 # Processes -> the channels they subscribe to (docs/lcm_channels.md); each must count
 # undecodable input on them and only on them.
 SUBSCRIBERS = {
@@ -79,14 +79,8 @@ def _fuzzed_run(tmp_path: Path, name: str, channels):
     return result, json.loads(fuzz_json.read_text()), err
 
 
-@pytest.fixture
-def big_buffers(monkeypatch):
-    monkeypatch.setattr(bus, "ProcessGroup",
-                        functools.partial(bus.ProcessGroup, lcm_url=BIG_BUFFERS_URL))
-
-
 def test_fuzzed_run_completes_and_every_process_reports_its_rejections(
-        private_bus, big_buffers, tmp_path):
+        private_bus, tmp_path):
     # Not on PROCESS_STATUS yet: the runner's manifest reader takes any decodable type
     # there for a process_status_t and raises (covered by the test below).
     channels = [c for c in fuzz.CHANNEL_TYPES if c != "PROCESS_STATUS"]
@@ -135,18 +129,19 @@ def test_fuzzed_run_completes_and_every_process_reports_its_rejections(
         assert fuzzed_summary[key] == clean_summary[key], key
 
 
-@pytest.mark.xfail(strict=True, raises=AssertionError,
-                   reason="open (issue 8): the logger records the fuzzer's hostile "
-                          "NAV_TELEMETRY too, and the analysis takes decodable rows with "
-                          "absurd values into the dispersion (4.02 clean vs 5e-8 fuzzed); "
-                          "it must reject telemetry that no planner of the run sent")
-def test_tables_of_a_fuzzed_run_equal_those_of_a_clean_run(private_bus, big_buffers, tmp_path):
+def test_tables_of_a_fuzzed_run_equal_those_of_a_clean_run(private_bus, tmp_path):
     clean = runner.run_one(runner.RunSpec(SCENARIO, "tbbes", SEED, tmp_path / "clean"),
                            quiet=True)
     assert clean.ok, clean.reason
     fuzzed, sent, _err = _fuzzed_run(tmp_path, "fuzzed", list(fuzz.CHANNEL_TYPES))
     assert fuzzed.ok, fuzzed.reason
     assert sent["sent"] >= COUNT
+    # The analysis saw the hostile messages the logger recorded and dropped them itself
+    # (navbench.plausible; decodable ones as implausible, the rest as malformed).
+    skipped = logs.read_frames(tmp_path / "fuzzed" / runner.LOG_NAME).skipped
+    for channel in ("NAV_TELEMETRY", "SIM_TRUTH", "REFEREE"):
+        assert skipped[f"implausible:{channel}"] > 0, skipped
+        assert skipped[f"malformed:{channel}"] > 0, skipped
     clean_tables = report.build([tmp_path / "clean"], tmp_path / "t-clean", jobs=1,
                                 progress=False, figures=False).tables
     fuzzed_tables = report.build([tmp_path / "fuzzed"], tmp_path / "t-fuzzed", jobs=1,

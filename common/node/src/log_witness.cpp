@@ -2,6 +2,9 @@
 
 #include <sys/stat.h>
 
+#include <algorithm>
+#include <fstream>
+#include <iterator>
 #include <thread>
 
 namespace navbench::node {
@@ -42,13 +45,59 @@ std::int64_t LogWitness::shortfallBytes() const {
   return targetBytes() - (fileSize() - base_file_);
 }
 
-bool LogWitness::waitCaughtUp(std::chrono::milliseconds max_wait) {
-  const auto deadline = std::chrono::steady_clock::now() + max_wait;
-  while (shortfallBytes() > slack_bytes_) {
-    if (std::chrono::steady_clock::now() > deadline) return false;
+std::int64_t LogWitness::findInFile(const std::string& token, std::int64_t& from) const {
+  std::ifstream file(path_, std::ios::binary);
+  if (!file) return -1;
+  file.seekg(from);
+  const std::string chunk((std::istreambuf_iterator<char>(file)), std::istreambuf_iterator<char>());
+  const auto at = chunk.find(token);
+  if (at != std::string::npos) return from + static_cast<std::int64_t>(at);
+  const auto keep = static_cast<std::int64_t>(token.size()) - 1;
+  from += std::max<std::int64_t>(0, static_cast<std::int64_t>(chunk.size()) - keep);
+  return -1;
+}
+
+LogWitness::WaitOutcome LogWitness::waitCaughtUp(std::chrono::microseconds nudge_after,
+                                                 std::chrono::milliseconds stall_after,
+                                                 const Nudge& nudge) {
+  using Clock = std::chrono::steady_clock;
+  WaitOutcome outcome;
+  std::int64_t size = fileSize();
+  auto last_growth = Clock::now();
+  auto last_nudge = last_growth;
+  // the nudge is written after every byte the file held when it was sent
+  std::int64_t search_from = -1;
+  const std::string token = "log-witness wait " + std::to_string(++waits_nudged_) + ";";
+  while (targetBytes() - (size - base_file_) > slack_bytes_) {
     std::this_thread::sleep_for(std::chrono::microseconds(100));
+    const auto now = Clock::now();
+    const std::int64_t grown = fileSize();
+    if (grown != size) {
+      size = grown;
+      last_growth = now;
+      const std::int64_t token_at = search_from >= 0 ? findInFile(token, search_from) : -1;
+      if (token_at >= 0) {
+        // Everything seen before the nudge is written or lost: what the file lacks before
+        // the nudge (to within the nudge's own header) is lost; account from the file.
+        outcome.lost_bytes = std::max<std::int64_t>(0, running_total_ - (token_at - base_file_));
+        lost_bytes_ += outcome.lost_bytes;
+        base_file_ -= outcome.lost_bytes;
+        return outcome;
+      }
+      continue;
+    }
+    if (now - last_growth > stall_after) {
+      outcome.caught_up = false;
+      return outcome;
+    }
+    if (now - std::max(last_growth, last_nudge) > nudge_after) {
+      if (search_from < 0) search_from = size;
+      nudge(token);
+      ++outcome.nudges;
+      last_nudge = now;
+    }
   }
-  return true;
+  return outcome;
 }
 
 }  // namespace navbench::node
