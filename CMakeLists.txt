@@ -14,9 +14,22 @@ option(NAVBENCH_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanit
 option(NAVBENCH_BUILD_TESTS "Build the GoogleTest unit tests" ON)
 option(NAVBENCH_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(NAVBENCH_BUILD_PLANNER "Build the planner (needs OMPL)" ON)
+option(NAVBENCH_FUZZ "Build the libFuzzer decoder targets in test/fuzz (needs clang)" OFF)
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(NavbenchWarnings)
+if(NAVBENCH_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "NAVBENCH_FUZZ needs clang (libFuzzer); configure with "
+                        "-DCMAKE_CXX_COMPILER=clang++ -DCMAKE_C_COMPILER=clang, "
+                        "or run ./navbench fuzz-decoders")
+  endif()
+  # The whole tree gets coverage and sanitizer instrumentation, so the node code a fuzz
+  # target calls is traced and checked as well; only the fuzz targets link libFuzzer.
+  add_compile_options(-fsanitize=address,undefined,fuzzer-no-link -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 # LCM comes from the PyPI wheel in .venv (see docs/architecture.md); ./navbench build
 # passes its site-packages as CMAKE_PREFIX_PATH.
@@ -50,3 +63,6 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/referee/CMakeLists.txt)
   add_subdirectory(referee)
 endif()
 add_subdirectory(test)
+if(NAVBENCH_FUZZ)
+  add_subdirectory(test/fuzz)
+endif()

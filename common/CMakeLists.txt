@@ -1,5 +1,5 @@
-# Pure value types and field geometry shared by every library (no LCM).
-add_library(navbench_common src/types.cpp src/field.cpp)
+# Pure value types, field geometry and the Kalman track shared by every library (no LCM).
+add_library(navbench_common src/types.cpp src/field.cpp src/kalman.cpp)
 target_include_directories(navbench_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(navbench_common PUBLIC Eigen3::Eigen)
 navbench_target_defaults(navbench_common)
@@ -8,7 +8,7 @@ navbench_target_defaults(navbench_common)
 add_subdirectory(node)
 
 if(NAVBENCH_BUILD_TESTS)
-  add_executable(navbench_common_tests test/field_test.cpp test/types_test.cpp)
+  add_executable(navbench_common_tests test/field_test.cpp test/types_test.cpp test/kalman_test.cpp)
   target_link_libraries(navbench_common_tests PRIVATE navbench_common GTest::gtest_main)
   navbench_target_defaults(navbench_common_tests)
   gtest_discover_tests(navbench_common_tests)

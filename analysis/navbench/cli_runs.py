@@ -6,6 +6,7 @@ Kept apart from cli.py so that the runner's options live next to each other; cli
 
 from __future__ import annotations
 
+import argparse
 import json
 import sys
 import time
@@ -56,6 +57,7 @@ def cmd_matrix(args) -> int:
     seeds = [int(s) for s in args.seeds.split(",")]
     out_root = Path(args.out) if args.out else paths.repo_root() / "runs" / "matrix"
     specs = matrix.specs(scenarios, strategies, seeds, out_root, deadline_ms=args.deadline_ms)
+    _inject_faults(specs, args.fault)
     print(f"navbench matrix: {len(specs)} runs ({len(scenarios)} scenarios x "
           f"{len(strategies)} strategies x {len(seeds)} seeds), "
           f"{'scheduler ' + args.scheduler if args.scheduler else f'{args.jobs} local workers'}"
@@ -73,6 +75,22 @@ def cmd_matrix(args) -> int:
     if ok_dirs and not args.no_tables:
         _tables(ok_dirs, out_root / "tables")
     return 0 if not result.failed else 3
+
+
+def _inject_faults(specs, faults) -> None:
+    """--fault KEY=FAULT (testing only, hidden from --help): RunSpec.fault for the run
+    whose key (SCENARIO/STRATEGY/seedN) is KEY, so that a test can check that a matrix with
+    one failing run completes the others and reports it (docs/reliability.md)."""
+    from navbench import runner
+
+    by_key = {spec.key(): spec for spec in specs}
+    for item in faults or []:
+        key, sep, fault = item.partition("=")
+        if not sep or key not in by_key:
+            raise runner.RunError(f"--fault '{item}': not KEY=FAULT with KEY one of the "
+                                  f"runs ({', '.join(by_key)})")
+        runner.parse_fault(fault)
+        by_key[key].fault = fault
 
 
 def _tables(run_dirs, out_dir: Path) -> None:
@@ -151,6 +169,7 @@ def register(sub) -> None:
     mx.add_argument("--force", action="store_true", help="rerun finished runs")
     mx.add_argument("--quiet", action="store_true", help="no progress bar")
     mx.add_argument("--no-tables", action="store_true", help="skip the analysis at the end")
+    mx.add_argument("--fault", action="append", metavar="KEY=FAULT", help=argparse.SUPPRESS)
     mx.set_defaults(func=cmd_matrix)
 
     rp = sub.add_parser("replay", help="replay a log with the real lcm-logplayer")

@@ -153,10 +153,18 @@ def run_matrix(run_specs: Sequence[runner.RunSpec], jobs: int = 2,
         # Longest runs first (by scenario file size, a proxy for its task count) so that
         # the last worker is not left alone with the longest scenario.
         order = sorted(todo, key=lambda sp: -Path(sp.scenario).stat().st_size)
-        futures = [client.submit(runner.run_isolated, spec, force, pure=False,
-                                 key=f"run-{spec.key()}") for spec in order]
+        futures = {client.submit(runner.run_isolated, spec, force, pure=False,
+                                 key=f"run-{spec.key()}"): spec for spec in order}
         for future in as_completed(futures):
-            result = future.result()
+            try:
+                result = future.result()
+            except Exception as error:  # noqa: BLE001 - the worker itself failed
+                # run_isolated never raises for a failed run; this is the worker process
+                # dying under it (KilledWorker) or the cluster losing it. One lost run
+                # must not end the matrix: it is reported as failed like any other.
+                result = runner.RunResult(futures[future], False,
+                                          f"the dask worker running it failed: "
+                                          f"{type(error).__name__}: {error}")
             results.append(result)
             bar.update(1)
             failed = len([r for r in results if not r.ok])

@@ -36,6 +36,8 @@ PARTICIPANTS = ("planner-blue", "planner-yellow", "referee", "coach")
 # Free disk below this makes a run fail before it starts: a full disk mid-run would cut
 # the log (about 1 MB per 10 s of sim time with telemetry).
 MIN_FREE_BYTES = 200 * 1024 * 1024
+# Less than this free after a failure: the disk filled up during the run.
+DISK_FULL_BYTES = 64 * 1024
 
 
 class RunError(RuntimeError):
@@ -249,12 +251,17 @@ def _sim_args(spec: RunSpec, sim_options: Dict[str, str]) -> List[str]:
 
 
 class _Failure(bus.ProcessFailure):
-    """A run-ending failure, with the process to blame and its stderr tail."""
+    """A run-ending failure: the process to blame, what happened to it (`cause`), who
+    noticed (`detected_by`: the process itself when it died, "sim" when the simulator's
+    deadlines caught it, "runner" for the runner's own watchdogs) and the stderr tail."""
 
-    def __init__(self, message: str, process: str = "", tail: str = ""):
+    def __init__(self, message: str, process: str = "", tail: str = "", cause: str = "",
+                 detected_by: str = ""):
         super().__init__(message)
         self.process = process
         self.tail = tail
+        self.cause = cause
+        self.detected_by = detected_by
 
 
 class _Interrupted(Exception):
@@ -294,24 +301,114 @@ class _StopRequests:
 _FAILURE_WORDS = re.compile(r"error|fail|missed|deadline|abort|fatal|cannot|invalid", re.I)
 
 
-def _describe(proc: bus.Supervised, code: int) -> _Failure:
+# Exit statuses with a meaning for the blame (simulator/node/sim_node.cpp, common/node
+# lockstep.hpp): the simulator names the process it caught, a participant's 2 says that the
+# simulator failed or went silent, i.e. it is a consequence and not the cause.
+SIM_DEADLINE_MISSED = 3
+SIM_NOT_READY = 4
+SIM_LOGGER_STALLED = 5
+PARTICIPANT_SIM_GONE = 2
+# The runner's own watchdog on the simulator, the one process nobody else watches: the
+# simulator is silent for at most its lockstep deadline (waiting for SYNCs) plus its wait
+# for the logger (--log-stall-ms, by default the deadline again) before it fails by itself.
+# A log that does not grow for that long plus this grace means the simulator is hung.
+HANG_GRACE_S = 5.0
+
+
+def hang_after_s(spec: RunSpec) -> float:
+    return 2 * spec.deadline_ms / 1000.0 + HANG_GRACE_S
+
+
+def _how(code: int) -> str:
     if code < 0:
         try:
-            how = f"was killed by signal {signal.Signals(-code).name}"
+            return f"was killed by signal {signal.Signals(-code).name}"
         except ValueError:
-            how = f"was killed by signal {-code}"
-    else:
-        how = f"exited with status {code}"
-    tail = proc.tail()
-    # The line that says why: the last one that reports a failure (a node prints its
-    # summary after it), else the last line.
+            return f"was killed by signal {-code}"
+    return f"exited with status {code}"
+
+
+def _telling_line(tail: str) -> str:
+    """The line that says why: the last one that reports a failure (a node prints its
+    summary after it), else the last line."""
     lines = [line.strip() for line in tail.splitlines() if line.strip()]
-    telling = [line for line in lines if _FAILURE_WORDS.search(line)]
-    last = (telling or lines or [""])[-1]
-    message = f"{proc.name} {how}" + (f": {last}" if last else " (its stderr is empty)")
-    if tail:
-        message += f"\nlast lines of {proc.stderr_path.name}:\n{tail}"
-    return _Failure(message, proc.name, tail)
+    verdicts = [line for line in lines if "run failed:" in line]  # navbench-sim's own
+    telling = verdicts or [line for line in lines if _FAILURE_WORDS.search(line)]
+    return (telling or lines or [""])[-1]
+
+
+def _tails(*procs: bus.Supervised) -> str:
+    out = ""
+    for proc in procs:
+        tail = proc.tail()
+        if tail:
+            out += f"\nlast lines of {proc.stderr_path.name}:\n{tail}"
+    return out
+
+
+def _describe(proc: bus.Supervised, code: int) -> _Failure:
+    """`proc` ended by itself (or by a signal): it is the one to blame."""
+    tail = proc.tail()
+    last = _telling_line(tail)
+    message = f"{proc.name} {_how(code)}" + (f": {last}" if last else " (its stderr is empty)")
+    return _Failure(message + _tails(proc), proc.name, tail, _how(code).replace("was ", ""),
+                    proc.name)
+
+
+def _proc_state(pid: int) -> str:
+    """ps's state letter of a live process ("" when it is gone)."""
+    try:
+        with open(f"/proc/{pid}/stat", encoding="ascii", errors="replace") as stat:
+            return stat.read().rsplit(")", 1)[1].split()[0]
+    except (OSError, IndexError):
+        return ""
+
+
+def _stopped_note(proc: bus.Supervised) -> str:
+    # A hung process is usually blocked or spinning; one in state T was stopped by a
+    # signal (SIGSTOP, Ctrl-Z): worth saying, it is the first thing to look for.
+    return " (it is stopped: process state T)" if _proc_state(proc.popen.pid) in ("T", "t") else ""
+
+
+def _blame_sim(group: bus.ProcessGroup, code: int) -> _Failure:
+    """The simulator failed. When it failed because it caught another process (a late
+    participant, a logger that stopped writing), that process is to blame; the
+    simulator's own line follows as the evidence."""
+    sim = group.procs["sim"]
+    tail = sim.tail()
+    said = f"sim {_how(code)}: {_telling_line(tail)}"
+    # (culprit, cause: a fixed phrase a script can group by, detail for the message)
+    culprit, cause, detail, alias = "", "", "", ""
+    if code == SIM_DEADLINE_MISSED:
+        found = re.search(r"participant\(s\) (.+?) missed the (\d+) ms deadline for frame (\d+)",
+                          tail)
+        if found:
+            culprit, cause = found.group(1).split(", ")[0], "missed its lockstep deadline"
+            detail = f" ({found.group(2)} ms, frame {found.group(3)}): hung or too slow"
+    elif code == SIM_NOT_READY:
+        found = re.search(r"participants not ready after \d+ ms: (.+)", tail)
+        if found:
+            culprit, cause = found.group(1).split(", ")[0].strip(), "never announced READY"
+    elif code == SIM_LOGGER_STALLED and "lcm-logger" in tail:
+        culprit, cause, alias = "logger", "hung: stopped writing the log", " (lcm-logger)"
+    proc = group.procs.get(culprit)
+    if proc is None:  # the simulator's own failure (or one it did not explain)
+        return _describe(sim, code)
+    own = proc.popen.poll()
+    if own not in (None, 0, PARTICIPANT_SIM_GONE):
+        # It died, which is more precise than the simulator's "late".
+        cause, first = _how(own).replace("was ", ""), f"{proc.name}{alias} {_how(own)}"
+    else:
+        first = f"{proc.name}{alias} {cause}{detail}{_stopped_note(proc)}"
+    tails = _tails(sim, proc)
+    return _Failure(f"{first}; {said}" + tails, proc.name, tails.strip(), cause, "sim")
+
+
+def _sim_hung(group: bus.ProcessGroup, evidence: str) -> _Failure:
+    sim = group.procs["sim"]
+    others = [p for n, p in group.procs.items() if n != "sim"]
+    return _Failure(f"sim hung: no progress{_stopped_note(sim)}: {evidence}"
+                    + _tails(sim, *others), "sim", sim.tail(), "hung: no progress", "runner")
 
 
 class _FaultTrigger:
@@ -342,7 +439,12 @@ class _FaultTrigger:
 
     def wait(self, timeout_s: float) -> None:
         if self.applied_at is None:
-            self.lc.handle_timeout(max(1, int(timeout_s * 1000)))
+            # Drain everything queued: one message per call would fall behind the
+            # simulator, fire the fault late, and overflow this socket (which the
+            # simulator's drop counter, per port, would report as a lossy bus).
+            if self.lc.handle_timeout(max(1, int(timeout_s * 1000))) > 0:
+                while self.lc.handle_timeout(0) > 0:
+                    pass
         else:
             time.sleep(timeout_s)
 
@@ -351,39 +453,84 @@ class _FaultTrigger:
 
 
 def _supervise(group: bus.ProcessGroup, spec: RunSpec, stop: _StopRequests,
-               trigger: Optional[_FaultTrigger]) -> None:
-    """Returns when the simulator has exited 0; raises _Failure naming the process that
-    failed, or _Interrupted."""
+               trigger: Optional[_FaultTrigger], log_path: Path) -> None:
+    """Returns when the simulator has exited 0; raises _Failure naming the process to
+    blame, or _Interrupted.
+
+    The simulator watches every participant (lockstep deadline) and the logger (the log
+    must grow); the runner watches the simulator: it must exit, or keep the log growing.
+    """
     sim = group.procs["sim"]
     watched = [p for n, p in group.procs.items() if n != "sim"]
     deadline = time.monotonic() + spec.timeout_s
+    hang_s = hang_after_s(spec)
+    last_size, last_growth = -1, time.monotonic()
     while True:
         stop.check()
         code = sim.popen.poll()
         if code is not None:
             if code != 0:
-                raise _describe(sim, code)
+                raise _blame_sim(group, code)
             return
         for proc in watched:
             other = proc.popen.poll()
-            if other not in (None, 0):
-                # The others leave when the simulator announces FAILED, so a dead
-                # participant may be a consequence: give the simulator a moment, and blame
-                # it if it failed too. A participant that dies first is blamed itself.
-                try:
-                    code = sim.popen.wait(timeout=2.0)
-                except subprocess.TimeoutExpired:
-                    code = None
-                if code not in (None, 0):
-                    raise _describe(sim, code)
+            # A participant exits 0 only once the simulator says STOPPING; the logger
+            # never leaves by itself.
+            if other is None or (other == 0 and proc.name != "logger"):
+                continue
+            if other < 0:
+                # Killed by a signal (a crash, the OOM killer, an injected fault): no node
+                # reacts to the simulator's failure that way, it exits with a status. The
+                # first to die is blamed, even if the simulator fails right after it.
                 raise _describe(proc, other)
-        if time.monotonic() > deadline:
+            # An exit status may be a reaction to the simulator failing (a participant
+            # leaves on its FAILED, the coach says the scenario is incomplete) or to it
+            # going silent: give the simulator a moment, and blame it if it failed too.
+            try:
+                code = sim.popen.wait(timeout=2.0)
+            except subprocess.TimeoutExpired:
+                code = None
+            if code not in (None, 0):
+                raise _blame_sim(group, code)
+            if code is None and proc.name != "logger" and other == PARTICIPANT_SIM_GONE:
+                waited = re.search(r"no frame from the simulator for (\d+) ms", proc.tail())
+                raise _sim_hung(group, (
+                    f"no SIM_TRUTH frame for {waited.group(1)} ms ({proc.name} stopped "
+                    f"waiting and left with status {other}) and the simulator did not exit"
+                    if waited else f"{proc.name} left with status {other}: "
+                                   f"{_telling_line(proc.tail())}"))
+            raise _describe(proc, other)
+        now = time.monotonic()
+        try:
+            size = log_path.stat().st_size
+        except OSError:
+            size = -1
+        if size != last_size:
+            last_size, last_growth = size, now
+        elif now - last_growth > hang_s:
+            raise _sim_hung(group, f"the log did not grow for {hang_s:.1f} s (twice the "
+                                   f"{spec.deadline_ms} ms lockstep deadline plus "
+                                   f"{HANG_GRACE_S:.0f} s) and the simulator did not exit")
+        if now > deadline:
             raise _Failure(f"the run did not finish within {spec.timeout_s:.0f} s of wall "
-                           f"time (timeout_s); it was stopped at that point")
+                           f"time (timeout_s); it was stopped at that point",
+                           cause="timeout", detected_by="runner")
         if trigger is not None:
             trigger.wait(0.02)
         else:
             time.sleep(0.02)
+
+
+def _continue_stopped(group: bus.ProcessGroup) -> None:
+    """A stopped process (SIGSTOP, Ctrl-Z) would sit on the SIGINT of stop_all until the
+    SIGKILL; continued first, it handles the SIGINT and closes its files (the logger its
+    log)."""
+    for proc in group.procs.values():
+        if proc.popen.poll() is None and _proc_state(proc.popen.pid) in ("T", "t"):
+            try:
+                os.killpg(proc.popen.pid, signal.SIGCONT)
+            except (ProcessLookupError, PermissionError):
+                pass
 
 
 def _inspect_log(log_path: Path, pids: Sequence[int]) -> Dict:
@@ -505,7 +652,7 @@ def run_one(spec: RunSpec, force: bool = False, quiet: bool = False) -> RunResul
             if fault is not None:
                 trigger = _FaultTrigger(fault, group)
             group.start("sim", sim_argv)
-            _supervise(group, spec, stop, trigger)
+            _supervise(group, spec, stop, trigger, log_path)
             # The simulator has stopped; the participants leave on its STOPPING.
             leave_by = time.monotonic() + 20.0
             for name in PARTICIPANTS:
@@ -516,14 +663,14 @@ def run_one(spec: RunSpec, force: bool = False, quiet: bool = False) -> RunResul
                 code = proc.popen.poll()
                 if code is None:
                     raise _Failure(f"{name} did not exit within 20 s after the simulator "
-                                   f"stopped", name, proc.tail())
+                                   f"stopped", name, proc.tail(), "hung", "runner")
                 if code != 0:
                     raise _describe(proc, code)
         except _Failure as error:
             failure = error
         except bus.ProcessFailure as error:  # wait_for_logger
             failure = _Failure(str(error), "logger", group.procs["logger"].tail()
-                               if "logger" in group.procs else "")
+                               if "logger" in group.procs else "", "wrote nothing", "runner")
         except _Interrupted as error:
             interrupted = str(error)
         except KeyboardInterrupt:  # not the main thread: no handler of ours
@@ -533,9 +680,24 @@ def run_one(spec: RunSpec, force: bool = False, quiet: bool = False) -> RunResul
                 trigger.close()
             # The logger gets SIGINT with the rest, so it closes the log it has written
             # so far; the signal flag above keeps a second Ctrl-C from cutting this short.
+            _continue_stopped(group)
+            logger = group.procs.get("logger")
+            if logger is not None and logger.popen.poll() is None and log_path.exists():
+                # the participants' final PROCESS_STATUS, sent just before they exited
+                session.drain_logger(log_path)
             codes = group.stop_all()
             leftovers = group.leftovers()
     reason = interrupted or (str(failure) if failure else "")
+    if failure is not None:
+        try:
+            free = shutil.disk_usage(out).free
+        except OSError:
+            free = None
+        if free is not None and free < DISK_FULL_BYTES:
+            # the failed process's own stderr may be empty: it is on the same full disk
+            first, _, rest = reason.partition("\n")
+            reason = (f"{first}: the disk under {out} is full ({free // 1024} kB free, "
+                      f"No space left on device)" + (f"\n{rest}" if rest else ""))
     summary = {}
     if summary_path.exists():
         try:
@@ -559,7 +721,10 @@ def run_one(spec: RunSpec, force: bool = False, quiet: bool = False) -> RunResul
         "status": "failed" if reason else "ok",
         "reason": reason,
         "interrupted": bool(interrupted),
+        # who is to blame, what happened to it, and who noticed (see _Failure)
         "failed_process": failure.process if failure else None,
+        "failure_cause": failure.cause if failure else None,
+        "detected_by": failure.detected_by if failure else None,
         "stderr_tail": failure.tail if failure else None,
         "ended": _now(),
         "wall_time_s": round(wall, 3),
@@ -580,7 +745,16 @@ def run_one(spec: RunSpec, force: bool = False, quiet: bool = False) -> RunResul
         "missing_truth_frames": len(missing),
         "rejected_inputs": summary.get("rejected", {}),
     })
-    _write_manifest(out, manifest)
+    try:
+        _write_manifest(out, manifest)
+    except OSError as error:
+        # A full disk: the run has failed already (or fails now); keep the reason rather
+        # than lose it to a traceback. The previous manifest says "running", not "done".
+        (out / (MANIFEST + ".tmp")).unlink(missing_ok=True)
+        reason = (reason + "\n" if reason else "") + \
+            f"{out / MANIFEST} could not be written: {error.strerror}"
+        manifest.update({"status": "failed", "reason": reason})
+        print(f"navbench run {spec.key()}: {reason}", file=sys.stderr)
     if not quiet:
         status = "ok" if not reason else "FAILED"
         print(f"navbench run {spec.key()}: {status} in {manifest['wall_time_s']:.1f} s wall, "

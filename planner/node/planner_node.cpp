@@ -12,6 +12,7 @@
 #include <map>
 #include <sstream>
 #include <string>
+#include <variant>
 #include <vector>
 
 #include <yaml-cpp/yaml.h>
@@ -20,6 +21,7 @@
 #include "navbench/node/args.hpp"
 #include "navbench/node/bus.hpp"
 #include "navbench/node/lockstep.hpp"
+#include "navbench/node/next_frame_queue.hpp"
 #include "navbench/node/validate.hpp"
 #include "navbench/node/wire.hpp"
 #include "navbench/planner/strategy_registry.hpp"
@@ -112,25 +114,17 @@ class PlannerNode {
   // sent in is over. In lockstep a message sent during frame k may arrive before or after
   // this process handles frame k; holding it until frame k+1 makes the outcome independent
   // of that race, so the same run gives the same log.
-  void onTask(const nbmsg::nav_task_t& task) { pending_.push_back({task.utime, task, {}, true}); }
-  void onReferee(const nbmsg::referee_state_t& state) {
-    pending_.push_back({state.utime, {}, state, false});
-  }
+  void onTask(const nbmsg::nav_task_t& task) { pending_.push(task.utime, task); }
+  void onReferee(const nbmsg::referee_state_t& state) { pending_.push(state.utime, state); }
 
   void applyPending(std::int64_t frame_utime) {
-    std::vector<Pending> keep;
-    for (const Pending& p : pending_) {
-      if (p.utime >= frame_utime) {
-        keep.push_back(p);
-        continue;
-      }
-      if (p.is_task) {
-        applyTask(p.task);
+    for (const Input& input : pending_.takeDue(frame_utime)) {
+      if (const auto* task = std::get_if<nbmsg::nav_task_t>(&input)) {
+        applyTask(*task);
       } else {
-        applyReferee(p.referee);
+        applyReferee(std::get<nbmsg::referee_state_t>(input));
       }
     }
-    pending_ = std::move(keep);
   }
 
   void applyTask(const nbmsg::nav_task_t& msg) {
@@ -259,12 +253,8 @@ class PlannerNode {
     return s;
   }
 
-  struct Pending {
-    std::int64_t utime;
-    nbmsg::nav_task_t task;
-    nbmsg::referee_state_t referee;
-    bool is_task;
-  };
+  // One queue for both kinds keeps their arrival order.
+  using Input = std::variant<nbmsg::nav_task_t, nbmsg::referee_state_t>;
 
   node::Bus& bus_;
   planner::TeamPlanner& planner_;
@@ -272,7 +262,7 @@ class PlannerNode {
   nbmsg::vision_frame_t last_vision_{};
   bool have_vision_ = false;
   std::int64_t planned_frame_ = -1;
-  std::vector<Pending> pending_;
+  node::NextFrameQueue<Input> pending_;
 };
 
 // The strategy's section of the parameter file: a file may hold sections for several

@@ -13,41 +13,20 @@ namespace {
 
 constexpr double kFrame_s = 1.0 / 60.0;
 
-TEST(ConstantVelocityFilter, OneStepMatchesTheHandComputedKalmanGain) {
-  // q = 0, sigma = 0.1 m (r = 0.01), velocity prior 1 m/s, dt = 0.1 s:
-  // P_pp = r + dt^2 = 0.02, P_pv = dt = 0.1, S = 0.03, K = (2/3, 10/3).
-  ConstantVelocityFilter filter(0.0, 0.1, 1.0);
-  filter.initialise(Vec2(0.0, 0.0));
-  filter.predict(0.1);
-  EXPECT_NEAR(filter.covariance()(0, 0), 0.02, 1e-15);
-  EXPECT_NEAR(filter.covariance()(0, 2), 0.1, 1e-15);
-  filter.correct(Vec2(0.3, -0.3));
-  EXPECT_NEAR(filter.position().x(), 0.2, 1e-12);
-  EXPECT_NEAR(filter.position().y(), -0.2, 1e-12);
-  EXPECT_NEAR(filter.velocity().x(), 1.0, 1e-12);
-  EXPECT_NEAR(filter.velocity().y(), -1.0, 1e-12);
-  // P_pp' = r * P_pp / S = 0.01 * 2/3; the axes stay uncorrelated.
-  EXPECT_NEAR(filter.covariance()(0, 0), 0.01 * 2.0 / 3.0, 1e-15);
-  EXPECT_NEAR(filter.covariance()(0, 1), 0.0, 1e-15);
+// The filter's mechanics (hand-computed gains, wrapping, bad input, lifecycle) are tested in
+// common/test/kalman_test.cpp; these tests pin the planner's configuration of it.
+KalmanTrack robotFilter(const TrackingFilterParams& params = {}) {
+  return KalmanTrack(robotTrackParams(params));
 }
+KalmanTrack ballFilter() { return KalmanTrack(ballTrackParams(BallFilterParams{})); }
 
-TEST(HeadingFilter, InnovationIsWrapped) {
-  HeadingFilter filter(1.0, 0.01, 1.0);
-  filter.initialise(M_PI - 0.05);
-  // Measured just across +pi: the innovation is +0.1, not -2 pi + 0.1.
-  EXPECT_NEAR(filter.innovation(-M_PI + 0.05), 0.1, 1e-12);
-  filter.correct(-M_PI + 0.05);
-  EXPECT_GT(std::abs(filter.heading()), M_PI - 0.06);
-  EXPECT_LE(filter.heading(), M_PI);
-}
-
-TEST(RobotTrackingFilter, FirstUpdateInitialisesAtRest) {
-  RobotTrackingFilter filter;
+TEST(PlannerRobotTrack, FirstUpdateInitialisesAtRest) {
+  KalmanTrack filter = robotFilter();
   EXPECT_FALSE(filter.initialised());
   EXPECT_TRUE(filter.lostAt(0.0));
-  EXPECT_EQ(filter.update(2.0, Vec2(1.0, -1.0), 0.5), FilterUpdate::kInitialised);
+  EXPECT_EQ(filter.update(2.0, Vec2(1.0, -1.0), 0.5), TrackUpdate::kInitialised);
   EXPECT_TRUE(filter.initialised());
-  const RobotState s = filter.stateAt(2.5);
+  const RobotState s = robotStateAt(filter, 2.5);
   EXPECT_TRUE(s.position_m.isApprox(Vec2(1.0, -1.0)));
   EXPECT_EQ(s.velocity_mps, Vec2::Zero());
   EXPECT_DOUBLE_EQ(s.heading_rad, 0.5);
@@ -70,7 +49,7 @@ struct ConvergenceStats {
 ConvergenceStats runConstantVelocity(std::uint64_t seed, const Vec2& velocity_mps,
                                      double yaw_rate_radps) {
   const TrackingFilterParams params;
-  RobotTrackingFilter filter(params);
+  KalmanTrack filter = robotFilter(params);
   std::mt19937_64 rng(seed);
   std::normal_distribution<double> position_noise(0.0, params.position_sigma_m);
   std::normal_distribution<double> heading_noise(0.0, params.heading_sigma_rad);
@@ -89,7 +68,7 @@ ConvergenceStats runConstantVelocity(std::uint64_t seed, const Vec2& velocity_mp
     const double h = wrapAngle(0.3 + yaw_rate_radps * t + heading_noise(rng));
     EXPECT_TRUE(accepted(filter.update(t, z, h)));
     if (have_previous && t >= 1.0) {
-      const RobotState s = filter.stateAt(t);
+      const RobotState s = robotStateAt(filter, t);
       const Vec2 fd = (z - previous_p) / (t - previous_t);
       const double fd_omega = wrapAngle(h - previous_h) / (t - previous_t);
       stats.filter_velocity_rms_mps += (s.velocity_mps - velocity_mps).squaredNorm();
@@ -113,7 +92,7 @@ ConvergenceStats runConstantVelocity(std::uint64_t seed, const Vec2& velocity_mp
   return stats;
 }
 
-TEST(RobotTrackingFilter, ConvergesOnANoisyConstantVelocityTrack) {
+TEST(PlannerRobotTrack, ConvergesOnANoisyConstantVelocityTrack) {
   for (std::uint64_t seed = 1; seed <= 20; ++seed) {
     const ConvergenceStats s = runConstantVelocity(seed, Vec2(1.2, -0.7), 2.0);
     ASSERT_GT(s.samples, 100);
@@ -136,25 +115,26 @@ TEST(RobotTrackingFilter, ConvergesOnANoisyConstantVelocityTrack) {
   }
 }
 
-TEST(RobotTrackingFilter, FollowsAnAccelerationWithBoundedLag) {
+TEST(PlannerRobotTrack, FollowsAnAccelerationWithBoundedLag) {
   // 3 m/s^2 from rest for 1 s (the robots' acceleration limit), seeded noise.
-  RobotTrackingFilter filter;
+  KalmanTrack filter = robotFilter();
   std::mt19937_64 rng(3);
-  std::normal_distribution<double> noise(0.0, filter.params().position_sigma_m);
+  std::normal_distribution<double> noise(0.0, TrackingFilterParams{}.position_sigma_m);
   double worst_error = 0.0;
   for (int frame = 0; frame <= 60; ++frame) {
     const double t = frame * kFrame_s;
     filter.update(t, Vec2(1.5 * t * t + noise(rng), noise(rng)), 0.0);
     if (t >= 0.5) {
-      worst_error = std::max(worst_error, std::abs(filter.stateAt(t).velocity_mps.x() - 3.0 * t));
+      const double vx_mps = robotStateAt(filter, t).velocity_mps.x();
+      worst_error = std::max(worst_error, std::abs(vx_mps - 3.0 * t));
     }
   }
   std::printf("velocity error while accelerating at 3 m/s^2: at most %.3f m/s\n", worst_error);
   EXPECT_LT(worst_error, 0.25);
 }
 
-TEST(RobotTrackingFilter, CoastsThroughDroppedDetections) {
-  RobotTrackingFilter filter;
+TEST(PlannerRobotTrack, CoastsThroughDroppedDetections) {
+  KalmanTrack filter = robotFilter();
   const Vec2 v(2.0, 1.0);
   int frame = 0;
   for (; frame < 60; ++frame) filter.update(frame * kFrame_s, frame * kFrame_s * v, 0.0);
@@ -162,21 +142,21 @@ TEST(RobotTrackingFilter, CoastsThroughDroppedDetections) {
   // 12 frames (0.2 s) missing: the estimate keeps moving at the tracked velocity.
   const double gap_t = last_t + 12 * kFrame_s;
   EXPECT_FALSE(filter.lostAt(gap_t));
-  EXPECT_LT((filter.stateAt(gap_t).position_m - gap_t * v).norm(), 0.005);
-  EXPECT_EQ(filter.update(gap_t, gap_t * v, 0.0), FilterUpdate::kCorrected);
-  EXPECT_LT((filter.stateAt(gap_t).velocity_mps - v).norm(), 0.02);
+  EXPECT_LT((robotStateAt(filter, gap_t).position_m - gap_t * v).norm(), 0.005);
+  EXPECT_EQ(filter.update(gap_t, gap_t * v, 0.0), TrackUpdate::kCorrected);
+  EXPECT_LT((robotStateAt(filter, gap_t).velocity_mps - v).norm(), 0.02);
   // The coast grew the covariance, and the correction shrank it again.
   EXPECT_LT(filter.positionVelocityCovariance()(0, 0), 1e-5);
 }
 
-TEST(RobotTrackingFilter, WrapsHeadingAcrossPi) {
+TEST(PlannerRobotTrack, WrapsHeadingAcrossPi) {
   // Fast (3 rad/s) and slow (0.1 rad/s) turns through +pi at t = 1.5 s with seeded 0.01 rad
   // noise; the slow one has several frames where the prediction and the detection straddle
   // +-pi.
   for (const double omega : {3.0, 0.1}) {
-    RobotTrackingFilter filter;
+    KalmanTrack filter = robotFilter();
     std::mt19937_64 rng(5);
-    std::normal_distribution<double> noise(0.0, filter.params().heading_sigma_rad);
+    std::normal_distribution<double> noise(0.0, TrackingFilterParams{}.heading_sigma_rad);
     const double start = M_PI - 1.5 * omega;
     double worst_error = 0.0;
     double yaw_rate_sq = 0.0;
@@ -186,11 +166,11 @@ TEST(RobotTrackingFilter, WrapsHeadingAcrossPi) {
       const double t = frame * kFrame_s;
       const double truth = wrapAngle(start + omega * t);
       const double measured = wrapAngle(truth + noise(rng));
-      if (frame > 0 && std::abs(filter.stateAt(t).heading_rad - measured) > M_PI) ++straddles;
+      if (frame > 0 && std::abs(filter.headingAt(t) - measured) > M_PI) ++straddles;
       ASSERT_EQ(filter.update(t, Vec2::Zero(), measured),
-                frame == 0 ? FilterUpdate::kInitialised : FilterUpdate::kCorrected)
+                frame == 0 ? TrackUpdate::kInitialised : TrackUpdate::kCorrected)
           << "omega " << omega << " t " << t;
-      const RobotState s = filter.stateAt(t);
+      const RobotState s = robotStateAt(filter, t);
       EXPECT_GT(s.heading_rad, -M_PI);
       EXPECT_LE(s.heading_rad, M_PI);
       if (t > 0.5) {
@@ -206,87 +186,70 @@ TEST(RobotTrackingFilter, WrapsHeadingAcrossPi) {
     EXPECT_LT(std::sqrt(yaw_rate_sq / settled), 0.4) << "omega " << omega;
     // Extrapolation wraps too.
     const double t_end = 179 * kFrame_s + 0.5;
-    EXPECT_NEAR(wrapAngle(filter.stateAt(t_end).heading_rad - (start + omega * t_end)), 0.0, 0.2);
+    EXPECT_NEAR(wrapAngle(filter.headingAt(t_end) - (start + omega * t_end)), 0.0, 0.2);
   }
 }
 
-TEST(RobotTrackingFilter, IgnoresOutOfOrderAndNonFiniteUpdates) {
-  RobotTrackingFilter filter;
-  filter.update(1.0, Vec2(0.0, 0.0), 0.0);
-  filter.update(1.1, Vec2(0.1, 0.0), 0.0);
-  const RobotState before = filter.stateAt(1.1);
-  EXPECT_EQ(filter.update(1.05, Vec2(5.0, 5.0), 1.0), FilterUpdate::kOutOfOrder);
-  EXPECT_EQ(filter.update(1.2, Vec2(NAN, 0.0), 0.0), FilterUpdate::kNonFinite);
-  EXPECT_EQ(filter.update(1.2, Vec2(0.2, 0.0), INFINITY), FilterUpdate::kNonFinite);
-  EXPECT_EQ(filter.update(NAN, Vec2(0.2, 0.0), 0.0), FilterUpdate::kNonFinite);
-  const RobotState after = filter.stateAt(1.1);
-  EXPECT_EQ(before.position_m, after.position_m);
-  EXPECT_EQ(before.velocity_mps, after.velocity_mps);
-  EXPECT_DOUBLE_EQ(filter.lastUpdateTime(), 1.1);
-  // The same instant again is a second measurement of it, fused.
-  EXPECT_EQ(filter.update(1.1, Vec2(0.1, 0.0), 0.0), FilterUpdate::kCorrected);
-}
-
-TEST(RobotTrackingFilter, LosesATrackAfterMaxCoast) {
-  RobotTrackingFilter filter;
+TEST(PlannerRobotTrack, LosesATrackAfterMaxCoast) {
+  KalmanTrack filter = robotFilter();
   for (int frame = 0; frame < 30; ++frame) {
     filter.update(frame * kFrame_s, Vec2(frame * kFrame_s, 0.0), 0.0);
   }
   const double last = 29 * kFrame_s;
   EXPECT_FALSE(filter.lostAt(last + 0.499));
   EXPECT_TRUE(filter.lostAt(last + 0.501));
-  EXPECT_GT(filter.stateAt(last).velocity_mps.x(), 0.9);
+  EXPECT_GT(robotStateAt(filter, last).velocity_mps.x(), 0.9);
   // Seen again after the coast: a new track at rest, nothing kept from the old one.
-  EXPECT_EQ(filter.update(last + 0.6, Vec2(3.0, 3.0), 1.0), FilterUpdate::kReinitialised);
-  EXPECT_EQ(filter.stateAt(last + 0.6).velocity_mps, Vec2::Zero());
-  EXPECT_TRUE(filter.stateAt(last + 0.6).position_m.isApprox(Vec2(3.0, 3.0)));
+  EXPECT_EQ(filter.update(last + 0.6, Vec2(3.0, 3.0), 1.0), TrackUpdate::kReinitialised);
+  EXPECT_EQ(robotStateAt(filter, last + 0.6).velocity_mps, Vec2::Zero());
+  EXPECT_TRUE(robotStateAt(filter, last + 0.6).position_m.isApprox(Vec2(3.0, 3.0)));
 }
 
-TEST(RobotTrackingFilter, RestartsOnATeleport) {
-  RobotTrackingFilter filter;
+TEST(PlannerRobotTrack, RestartsOnATeleport) {
+  KalmanTrack filter = robotFilter();
   for (int frame = 0; frame < 30; ++frame) filter.update(frame * kFrame_s, Vec2::Zero(), 0.0);
-  EXPECT_EQ(filter.update(30 * kFrame_s, Vec2(2.0, 0.0), 0.0), FilterUpdate::kReinitialised);
-  EXPECT_TRUE(filter.stateAt(30 * kFrame_s).position_m.isApprox(Vec2(2.0, 0.0)));
+  EXPECT_EQ(filter.update(30 * kFrame_s, Vec2(2.0, 0.0), 0.0), TrackUpdate::kReinitialised);
+  EXPECT_TRUE(robotStateAt(filter, 30 * kFrame_s).position_m.isApprox(Vec2(2.0, 0.0)));
   // A heading flip alone restarts the heading.
-  EXPECT_EQ(filter.update(31 * kFrame_s, Vec2(2.0, 0.0), 2.0), FilterUpdate::kReinitialised);
-  EXPECT_DOUBLE_EQ(filter.stateAt(31 * kFrame_s).heading_rad, 2.0);
-  EXPECT_EQ(filter.update(32 * kFrame_s, Vec2(2.0, 0.0), 2.0), FilterUpdate::kCorrected);
+  EXPECT_EQ(filter.update(31 * kFrame_s, Vec2(2.0, 0.0), 2.0), TrackUpdate::kReinitialised);
+  EXPECT_DOUBLE_EQ(robotStateAt(filter, 31 * kFrame_s).heading_rad, 2.0);
+  EXPECT_EQ(filter.update(32 * kFrame_s, Vec2(2.0, 0.0), 2.0), TrackUpdate::kCorrected);
 }
 
-TEST(RobotTrackingFilter, RejectsInvalidParameters) {
+TEST(PlannerRobotTrack, RejectsInvalidParameters) {
   TrackingFilterParams bad;
   bad.position_sigma_m = 0.0;
-  EXPECT_THROW(RobotTrackingFilter{bad}, std::invalid_argument);
+  EXPECT_THROW(KalmanTrack{robotTrackParams(bad)}, std::invalid_argument);
   bad = {};
   bad.max_coast_s = NAN;
-  EXPECT_THROW(RobotTrackingFilter{bad}, std::invalid_argument);
+  EXPECT_THROW(KalmanTrack{robotTrackParams(bad)}, std::invalid_argument);
   bad = {};
   bad.accel_density_m2ps3 = -1.0;
-  EXPECT_THROW(RobotTrackingFilter{bad}, std::invalid_argument);
+  EXPECT_THROW(KalmanTrack{robotTrackParams(bad)}, std::invalid_argument);
 }
 
-TEST(BallTrackingFilter, FollowsAKickWithinAFewFrames) {
-  BallTrackingFilter filter;
+TEST(PlannerBallTrack, FollowsAKickWithinAFewFrames) {
+  KalmanTrack filter = ballFilter();
   std::mt19937_64 rng(7);
-  std::normal_distribution<double> noise(0.0, filter.params().position_sigma_m);
+  std::normal_distribution<double> noise(0.0, BallFilterParams{}.position_sigma_m);
   Vec2 truth(0.5, 0.5);
   const Vec2 kick(4.0, -1.0);
-  FilterUpdate at_kick = FilterUpdate::kCorrected;
+  TrackUpdate at_kick = TrackUpdate::kCorrected;
   for (int frame = 0; frame < 90; ++frame) {
     const double t = frame * kFrame_s;
     if (frame > 30) truth += kick * kFrame_s;  // kicked at frame 30
-    const FilterUpdate result = filter.update(t, truth + Vec2(noise(rng), noise(rng)));
+    const TrackUpdate result = filter.update(t, truth + Vec2(noise(rng), noise(rng)));
     if (frame == 31) at_kick = result;
     if (frame == 29) {
       EXPECT_LT(filter.velocity().norm(), 0.08);
     }
   }
   // The 7 cm jump from rest is implausible for a settled filter: restarted.
-  EXPECT_EQ(at_kick, FilterUpdate::kReinitialised);
+  EXPECT_EQ(at_kick, TrackUpdate::kReinitialised);
   EXPECT_LT((filter.velocity() - kick).norm(), 0.1);
   EXPECT_LT((filter.positionAt(filter.lastUpdateTime()) - truth).norm(), 0.005);
   EXPECT_TRUE(filter.lostAt(89 * kFrame_s + 0.51));
-  EXPECT_EQ(filter.update(0.0, Vec2::Zero()), FilterUpdate::kOutOfOrder);
+  EXPECT_EQ(filter.update(0.0, Vec2::Zero()), TrackUpdate::kOutOfOrder);
 }
 
 }  // namespace

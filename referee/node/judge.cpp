@@ -220,19 +220,11 @@ std::vector<JudgedEvent> Judge::onVision(const nbmsg::vision_frame_t& vision) {
 }
 
 void Judge::onCommand(const nbmsg::referee_command_t& command) {
-  pending_commands_.push_back(command);
+  pending_commands_.push(command.utime, command);
 }
 
 void Judge::applyCommandsBefore(std::int64_t frame_utime) {
-  std::vector<nbmsg::referee_command_t> later;
-  for (const auto& command : pending_commands_) {
-    if (command.utime < frame_utime) {
-      applyCommand(command);
-    } else {
-      later.push_back(command);
-    }
-  }
-  pending_commands_ = std::move(later);
+  for (const auto& command : pending_commands_.takeDue(frame_utime)) applyCommand(command);
 }
 
 void Judge::applyCommand(const nbmsg::referee_command_t& command) {

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "navbench/node/bad_input.hpp"
+#include "navbench/node/next_frame_queue.hpp"
 #include "navbench/referee/config_file.hpp"
 #include "navbench/referee/referee.hpp"
 #include "navbench/referee/vision_filter.hpp"
@@ -76,7 +77,7 @@ class Judge {
   // Applies the queued commands stamped before frame_utime, in arrival order.
   void applyCommandsBefore(std::int64_t frame_utime);
 
-  std::vector<nbmsg::referee_command_t> pending_commands_;
+  node::NextFrameQueue<nbmsg::referee_command_t> pending_commands_;
 
   Input input_;
   int max_robots_per_team_;

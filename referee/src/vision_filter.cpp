@@ -25,52 +25,17 @@ void validate(const VisionFilterConfig& config) {
   requirePositive(config.max_coast_s, "max_coast_s");
 }
 
-VisionFilter::VisionFilter(VisionFilterConfig config) : config_(config) { validate(config_); }
+VisionFilter::VisionFilter(VisionFilterConfig config) : config_(config) {
+  validate(config_);
+  track_params_.position =
+      KalmanAxisParams{ProcessNoise::kPiecewiseAccelerationSigma, config_.acceleration_sigma_mps2,
+                       config_.measurement_sigma_m, config_.initial_velocity_sigma_mps, false};
+  track_params_.max_coast_s = config_.max_coast_s;
+}
 
 void VisionFilter::reset() {
   tracks_.clear();
   last_time_s_.reset();
-}
-
-VisionFilter::Axis VisionFilter::start(double measured_m) const {
-  Axis axis;
-  axis.p = measured_m;
-  axis.v = 0.0;
-  axis.pp = config_.measurement_sigma_m * config_.measurement_sigma_m;
-  axis.vv = config_.initial_velocity_sigma_mps * config_.initial_velocity_sigma_mps;
-  return axis;
-}
-
-void VisionFilter::predict(Axis& axis, double dt_s) const {
-  if (dt_s <= 0.0) return;
-  // x' = F x with F = [[1, dt], [0, 1]]; P' = F P F^T + Q, Q the discrete white-noise
-  // acceleration model q * [[dt^4/4, dt^3/2], [dt^3/2, dt^2]].
-  const double q = config_.acceleration_sigma_mps2 * config_.acceleration_sigma_mps2;
-  const double dt2 = dt_s * dt_s;
-  axis.p += dt_s * axis.v;
-  const double pp = axis.pp + 2.0 * dt_s * axis.pv + dt2 * axis.vv + q * dt2 * dt2 / 4.0;
-  const double pv = axis.pv + dt_s * axis.vv + q * dt2 * dt_s / 2.0;
-  const double vv = axis.vv + q * dt2;
-  axis.pp = pp;
-  axis.pv = pv;
-  axis.vv = vv;
-}
-
-void VisionFilter::correct(Axis& axis, double measured_m) const {
-  const double r = config_.measurement_sigma_m * config_.measurement_sigma_m;
-  const double s = axis.pp + r;
-  const double k_p = axis.pp / s;
-  const double k_v = axis.pv / s;
-  const double innovation_m = measured_m - axis.p;
-  axis.p += k_p * innovation_m;
-  axis.v += k_v * innovation_m;
-  // P' = (I - K H) P, written out for the symmetric 2x2 case
-  const double pp = (1.0 - k_p) * axis.pp;
-  const double pv = (1.0 - k_p) * axis.pv;
-  const double vv = axis.vv - k_v * axis.pv;
-  axis.pp = pp;
-  axis.pv = pv;
-  axis.vv = vv;
 }
 
 FilteredFrame VisionFilter::update(double capture_time_s,
@@ -103,45 +68,23 @@ FilteredFrame VisionFilter::update(double capture_time_s,
       out.rejections.push_back(Rejection{*reason, detection.key});
       continue;
     }
-    const auto found = tracks_.find(detection.key);
-    const bool lost = found != tracks_.end() &&
-                      capture_time_s - found->second.last_seen_s > config_.max_coast_s;
-    if (found == tracks_.end() || lost) {
-      Track track;
-      track.x = start(detection.position_m.x());
-      track.y = start(detection.position_m.y());
-      track.time_s = capture_time_s;
-      track.last_seen_s = capture_time_s;
-      tracks_[detection.key] = track;
-      continue;
-    }
-    Track& track = found->second;
-    const double dt_s = capture_time_s - track.time_s;
-    predict(track.x, dt_s);
-    predict(track.y, dt_s);
-    correct(track.x, detection.position_m.x());
-    correct(track.y, detection.position_m.y());
-    track.time_s = capture_time_s;
-    track.last_seen_s = capture_time_s;
+    // A new robot, or one lost for longer than max_coast_s, starts at rest at its detection.
+    tracks_.try_emplace(detection.key, track_params_)
+        .first->second.update(capture_time_s, detection.position_m);
   }
 
   out.frame.time_s = capture_time_s;
   if (ball_position_m && ball_position_m->allFinite()) out.frame.ball_position_m = ball_position_m;
   for (auto it = tracks_.begin(); it != tracks_.end();) {
-    Track& track = it->second;
-    if (capture_time_s - track.last_seen_s > config_.max_coast_s) {
+    if (it->second.lostAt(capture_time_s)) {
       it = tracks_.erase(it);
       continue;
     }
     // a robot missed by this frame is coasted to the frame time (constant velocity)
-    const double dt_s = capture_time_s - track.time_s;
-    predict(track.x, dt_s);
-    predict(track.y, dt_s);
-    track.time_s = capture_time_s;
     RobotObservation robot;
     robot.key = it->first;
-    robot.position_m = Vec2(track.x.p, track.y.p);
-    robot.velocity_mps = Vec2(track.x.v, track.y.v);
+    robot.position_m = it->second.positionAt(capture_time_s);
+    robot.velocity_mps = it->second.velocity();
     out.frame.robots.push_back(robot);
     ++it;
   }

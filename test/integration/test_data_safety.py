@@ -8,6 +8,7 @@ import os
 import signal
 import struct
 import subprocess
+import sys
 import threading
 import time
 import warnings
@@ -122,3 +123,96 @@ def test_sigkill_of_the_logger_leaves_a_log_readable_up_to_the_cut(private_bus, 
         warnings.simplefilter("always")
         cut = _sequence(log_path)
     assert cut == list(range(len(cut))) and len(seen) - 1 <= len(cut) <= len(seen)
+
+
+# -- full and read-only disks ------------------------------------------------------------
+# A run's output directory on a small or read-only tmpfs, mounted in a private mount
+# namespace (root, or a user namespace where that is allowed): the mount and everything on
+# it vanish with the subprocess, which reports what it saw as JSON on a path outside.
+
+RUN_IN_MOUNT = r'''
+import json, sys, warnings
+from pathlib import Path
+from navbench import logs, runner
+out, result_path, min_free = Path(sys.argv[1]), Path(sys.argv[2]), int(sys.argv[3])
+runner.MIN_FREE_BYTES = min_free
+spec = runner.RunSpec(sys.argv[4], "tbbes", 1, out / "run")
+try:
+    result = runner.run_one(spec, quiet=True)
+except runner.RunError as error:
+    report = {"run_error": str(error), "files": sorted(p.name for p in out.rglob("*"))}
+else:
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        log = logs.read_log(out / "run" / runner.LOG_NAME, ["SIM_TRUTH"])
+    report = {"ok": result.ok, "reason": result.reason, "manifest": result.manifest,
+              "frames": [m.frame_number for m in log.channel("SIM_TRUTH")],
+              "manifest_on_disk": (out / "run" / runner.MANIFEST).exists()}
+result_path.write_text(json.dumps(report, default=str))
+'''
+SCENARIO = Path(__file__).resolve().parents[2] / "scenarios" / "demo" / "simple_scene1.yaml"
+
+
+def _mount_prefix(mount_dir: Path, options: str):
+    """argv that runs a command with a tmpfs at `mount_dir`, or None where no mount
+    namespace can be made."""
+    script = f'mount -t tmpfs -o {options} navbench-test "{mount_dir}" && exec "$@"'
+    for unshare in (["unshare", "-m", "--propagation", "private"], ["unshare", "-rm"]):
+        probe = subprocess.run([*unshare, "sh", "-c", script, "sh", "true"],
+                               capture_output=True, check=False)
+        if probe.returncode == 0:
+            return [*unshare, "sh", "-c", script, "sh"]
+    return None
+
+
+def _run_on_tmpfs(tmp_path: Path, options: str, min_free_bytes: int) -> dict:
+    mount_dir = tmp_path / "mnt"
+    mount_dir.mkdir()
+    prefix = _mount_prefix(mount_dir, options)
+    if prefix is None:
+        pytest.skip("no mount namespace here (needs root or user namespaces)")
+    script = tmp_path / "run_in_mount.py"
+    script.write_text(RUN_IN_MOUNT)
+    result_path = tmp_path / "result.json"
+    proc = subprocess.run([*prefix, sys.executable, str(script), str(mount_dir),
+                           str(result_path), str(min_free_bytes), str(SCENARIO)],
+                          capture_output=True, text=True, timeout=300, check=False)
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    import json
+
+    return json.loads(result_path.read_text())
+
+
+def test_a_read_only_output_path_fails_before_any_process(private_bus, tmp_path):
+    report = _run_on_tmpfs(tmp_path, "ro,size=8m", 0)
+    assert "cannot be written" in report["run_error"], report
+    assert "Read-only file system" in report["run_error"], report
+    assert report["files"] == []
+
+
+def test_too_little_free_space_fails_before_any_process(private_bus, tmp_path):
+    report = _run_on_tmpfs(tmp_path, "size=8m", 200 * 1024 * 1024)
+    assert report["run_error"].startswith("only 7 MB free") or \
+        report["run_error"].startswith("only 8 MB free"), report
+    assert "a run needs 200 MB" in report["run_error"]
+    # the write probe was the only thing written, and it is gone again
+    assert report["files"] == ["run"]
+
+
+def test_a_disk_that_fills_during_the_run_fails_it_cleanly(private_bus, tmp_path):
+    """The run's log (1.4 MB for this scenario) outgrows a 512 kB disk: the run fails,
+    naming the full disk, leaves no process, and the log that did fit reads as a prefix of
+    the frames."""
+    report = _run_on_tmpfs(tmp_path, "size=512k", 0)
+    assert report["ok"] is False, report
+    first_line = report["reason"].splitlines()[0]
+    # Who notices first varies: the logger exits 1 when a write fails, or the simulator
+    # sees the log stop growing (exit 5, "lcm-logger stalled"). Their stderr files are on
+    # the full disk too, so the runner's own check of the disk names the cause.
+    assert report["manifest"]["failed_process"] in ("logger", "sim"), report
+    assert "is full" in first_line and "No space left on device" in first_line, report
+    assert report["manifest_on_disk"]  # the "running" manifest of the start, at least
+    assert report["manifest"]["status"] == "failed"
+    assert report["manifest"]["leftover_pids"] == []
+    frames = report["frames"]
+    assert frames and frames == list(range(len(frames)))

@@ -1,7 +1,7 @@
 """The experiment runner end to end (issue 6 §7): a tiny scenario run with every process
-and the real lcm-logger, failures (a killed planner, a stopped one, Ctrl-C), isolation of
-parallel runs, the matrix's skip/force, determinism, replay re-recording and the spy's
-Java types.
+and the real lcm-logger, Ctrl-C, isolation of parallel runs, the matrix's skip/force,
+determinism, replay re-recording and the spy's Java types. Killed and hung processes are
+in test_faults.py.
 
 Runs inside the pytest namespace call runner.run_one directly; runner.run_isolated and
 the matrix make a fresh namespace per run. Nothing here asserts a wall-clock time.
@@ -21,6 +21,7 @@ from pathlib import Path
 import pytest
 
 from navbench import bus, logs, matrix, paths, replay, runner
+from run_checks import assert_nothing_left
 
 ROOT = paths.repo_root()
 TINY = ROOT / "scenarios" / "e2e" / "three_tasks.yaml"  # 3 tasks, about 9 s of sim time
@@ -45,22 +46,6 @@ def spec(tmp_path: Path, name: str, scenario: Path = TINY, strategy: str = "tbbe
 
 def truth_payloads(log_path: Path):
     return [data for channel, _t, data in logs.iter_events(log_path) if channel == "SIM_TRUTH"]
-
-
-def alive(pid: int) -> bool:
-    """True when pid is a live (non-zombie) process."""
-    try:
-        with open(f"/proc/{pid}/stat", encoding="ascii", errors="replace") as stat:
-            return stat.read().rsplit(")", 1)[1].split()[0] != "Z"
-    except OSError:
-        return False
-
-
-def assert_nothing_left(manifest: dict) -> None:
-    assert manifest["leftover_pids"] == []
-    pids = [p["pid"] for p in manifest["processes"].values()]
-    assert len(pids) == len(runner.PROCESSES)
-    assert [pid for pid in pids if alive(pid)] == []
 
 
 @pytest.fixture(scope="module")
@@ -123,41 +108,6 @@ def test_same_scenario_and_seed_give_identical_sim_truth(private_bus, tiny_run, 
     second = truth_payloads(again.spec.out_dir / runner.LOG_NAME)
     assert len(first) == tiny_run.manifest["frames"] > 200
     assert second == first
-
-
-def test_killing_the_planner_fails_the_run_naming_it(private_bus, tmp_path):
-    result = runner.run_one(spec(tmp_path, "kill", fault="kill:planner-blue@90"), quiet=True)
-    assert not result.ok
-    first_line = result.reason.splitlines()[0]
-    assert first_line.startswith("planner-blue was killed by signal SIGKILL"), result.reason
-    manifest = json.loads((tmp_path / "kill" / runner.MANIFEST).read_text())
-    assert manifest["status"] == "failed"
-    assert manifest["reason"] == result.reason
-    assert manifest["failed_process"] == "planner-blue"
-    assert "stderr_tail" in manifest
-    assert manifest["fault_applied_at_frame"] >= 90
-    assert manifest["exit_codes"]["planner-blue"] == -signal.SIGKILL
-    assert_nothing_left(manifest)
-    # the log was closed by a clean logger stop and is readable up to the failure
-    log = logs.read_log(tmp_path / "kill" / runner.LOG_NAME)
-    assert log.problems == []
-    frames = [m.frame_number for m in log.channel("SIM_TRUTH")]
-    assert frames[:91] == list(range(91))
-
-
-def test_a_planner_missing_its_deadline_fails_the_run(private_bus, tmp_path):
-    result = runner.run_one(spec(tmp_path, "stop", fault="stop:planner-blue@30",
-                                 deadline_ms=400), quiet=True)
-    assert not result.ok
-    first_line = result.reason.splitlines()[0]
-    assert first_line.startswith("sim exited with status 3"), result.reason
-    assert "planner-blue" in first_line and "deadline" in first_line
-    manifest = result.manifest
-    assert manifest["failed_process"] == "sim"
-    assert "planner-blue" in manifest["stderr_tail"]
-    # a stopped process still goes: SIGKILL ends it
-    assert_nothing_left(manifest)
-    assert logs.read_log(tmp_path / "stop" / runner.LOG_NAME).problems == []
 
 
 def test_parallel_isolated_runs_do_not_hear_each_other(private_bus, tmp_path):

@@ -8,6 +8,7 @@
 #include <iostream>
 #include <sstream>
 #include <string>
+#include <variant>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -18,6 +19,7 @@
 #include "navbench/node/args.hpp"
 #include "navbench/node/bus.hpp"
 #include "navbench/node/lockstep.hpp"
+#include "navbench/node/next_frame_queue.hpp"
 #include "navbench/node/validate.hpp"
 #include "nbmsg/nav_task_t.hpp"
 #include "nbmsg/nav_telemetry_t.hpp"
@@ -137,48 +139,24 @@ class CoachNode {
   // they were sent in. In lockstep a message sent during frame k can reach this process
   // before or after it handles frame k; deferring it to frame k+1 removes that race, so the
   // same scenario and seed give the same run (and the same log).
-  void onTelemetryMessage(const nbmsg::nav_telemetry_t& msg) {
-    pending_.push_back({msg.utime, msg, {}, true});
-  }
-  void onRefereeMessage(const nbmsg::referee_state_t& msg) {
-    pending_.push_back({msg.utime, {}, msg, false});
-  }
+  void onTelemetryMessage(const nbmsg::nav_telemetry_t& msg) { pending_.push(msg.utime, msg); }
+  void onRefereeMessage(const nbmsg::referee_state_t& msg) { pending_.push(msg.utime, msg); }
   void applyPending(std::int64_t frame_utime) {
-    std::vector<Pending> keep;
-    for (const Pending& p : pending_) {
-      if (p.utime >= frame_utime) {
-        keep.push_back(p);
-      } else if (p.is_telemetry) {
-        onTelemetry(p.telemetry);
+    for (const Input& input : pending_.takeDue(frame_utime)) {
+      if (const auto* telemetry = std::get_if<nbmsg::nav_telemetry_t>(&input)) {
+        onTelemetry(*telemetry);
       } else {
-        onReferee(p.referee);
+        onReferee(std::get<nbmsg::referee_state_t>(input));
       }
     }
-    pending_ = std::move(keep);
   }
-  struct Pending {
-    std::int64_t utime;
-    nbmsg::nav_telemetry_t telemetry;
-    nbmsg::referee_state_t referee;
-    bool is_telemetry;
-  };
-  std::vector<Pending> pending_;
+  // One queue for both kinds keeps their arrival order.
+  using Input = std::variant<nbmsg::nav_telemetry_t, nbmsg::referee_state_t>;
+  node::NextFrameQueue<Input> pending_;
 
   void onTelemetry(const nbmsg::nav_telemetry_t& msg) {
-    if (msg.team != nbmsg::team_t::BLUE && msg.team != nbmsg::team_t::YELLOW) {
-      bus_.report().reject("unknown_team", "NAV_TELEMETRY team " + std::to_string(msg.team));
-      return;
-    }
-    if (msg.robot_id < 0 || msg.robot_id > node::kMaxRobotId) {
-      bus_.report().reject("unknown_robot", "NAV_TELEMETRY robot id " + std::to_string(msg.robot_id));
-      return;
-    }
-    if (!std::isfinite(msg.goal_x) || !std::isfinite(msg.goal_y) ||
-        std::abs(msg.goal_x) > node::kMaxAbsPosition_m ||
-        std::abs(msg.goal_y) > node::kMaxAbsPosition_m) {
-      bus_.report().reject("bad_goal", "NAV_TELEMETRY robot " + std::to_string(msg.robot_id) +
-                                           " goal (" + std::to_string(msg.goal_x) + ", " +
-                                           std::to_string(msg.goal_y) + ") m");
+    if (auto problem = node::checkTelemetry(msg)) {
+      bus_.report().reject(problem->kind, problem->detail);
       return;
     }
     coach::PlannerReport report;

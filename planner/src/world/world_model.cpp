@@ -58,9 +58,9 @@ RobotState TrackedRobot::filteredAt(double t_s) const {
 }
 
 WorldModel::WorldModel(const WorldModelParams& params)
-    : params_(params), ball_filter_(params.ball_filter) {
-  // Constructing one robot filter validates its parameters now rather than at first sight.
-  (void)RobotTrackingFilter(params.filter);
+    : params_(params), ball_filter_(ballTrackParams(params.ball_filter)) {
+  // Validate the robot filter's parameters now rather than at the first robot seen.
+  validate(robotTrackParams(params.filter));
   if (!(std::isfinite(params.min_confidence) && params.min_confidence >= 0.0 &&
         params.min_confidence <= 1.0)) {
     throw std::invalid_argument("WorldModel: min_confidence must be in [0, 1], got " +
@@ -183,11 +183,12 @@ void WorldModel::updateRobot(double t_s, const RobotObservation& o, UpdateReport
     it = tracks_.end();
   }
   if (it == tracks_.end()) {
-    it = tracks_.emplace(o.robot, Track{RobotTrackingFilter(params_.filter), TrackedRobot{}}).first;
+    const KalmanTrack filter(robotTrackParams(params_.filter));
+    it = tracks_.emplace(o.robot, Track{filter, TrackedRobot{}}).first;
   }
   Track& track = it->second;
   const bool had_detection = track.filter.initialised();
-  const FilterUpdate result = track.filter.update(t_s, o.position_m, o.heading_rad);
+  const TrackUpdate result = track.filter.update(t_s, o.position_m, o.heading_rad);
   if (!accepted(result)) return;  // cannot happen after the frame checks; kept defensive
   ++report.robots_used;
 
@@ -197,24 +198,24 @@ void WorldModel::updateRobot(double t_s, const RobotObservation& o, UpdateReport
   tracked.robot = o.robot;
   tracked.vision.position_m = o.position_m;
   tracked.vision.heading_rad = wrapAngle(o.heading_rad);
-  if (result == FilterUpdate::kInitialised) {
+  if (result == TrackUpdate::kInitialised) {
     report.tracks_started.push_back(o.robot);
     tracked.first_seen_s = t_s;
-  } else if (result == FilterUpdate::kReinitialised) {
+  } else if (result == TrackUpdate::kReinitialised) {
     report.tracks_restarted.push_back(o.robot);
     tracked.first_seen_s = t_s;
   }
-  if (had_detection && result == FilterUpdate::kCorrected && t_s > previous_t_s) {
+  if (had_detection && result == TrackUpdate::kCorrected && t_s > previous_t_s) {
     const double dt_s = t_s - previous_t_s;
     tracked.vision.velocity_mps = (o.position_m - previous.position_m) / dt_s;
     tracked.vision.yaw_rate_radps = wrapAngle(o.heading_rad - previous.heading_rad) / dt_s;
-  } else if (result != FilterUpdate::kCorrected) {
+  } else if (result != TrackUpdate::kCorrected) {
     // A (re)started track has one detection: no finite difference yet. A same-instant
     // second detection keeps the last difference.
     tracked.vision.velocity_mps = Vec2::Zero();
     tracked.vision.yaw_rate_radps = 0.0;
   }
-  tracked.filtered = track.filter.stateAt(t_s);
+  tracked.filtered = robotStateAt(track.filter, t_s);
   tracked.covariance = track.filter.positionVelocityCovariance();
   tracked.heading_covariance = track.filter.headingCovariance();
   tracked.last_seen_s = t_s;

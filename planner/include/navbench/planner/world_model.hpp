@@ -121,7 +121,7 @@ class WorldModel {
 
  private:
   struct Track {
-    RobotTrackingFilter filter;
+    KalmanTrack filter;
     TrackedRobot tracked;
   };
   bool live(double last_seen_s, double max_coast_s) const;
@@ -131,7 +131,7 @@ class WorldModel {
 
   WorldModelParams params_;
   std::map<RobotKey, Track> tracks_;
-  BallTrackingFilter ball_filter_;
+  KalmanTrack ball_filter_;
   double latest_capture_s_ = 0.0;
   bool has_frame_ = false;
 };

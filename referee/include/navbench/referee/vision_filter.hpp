@@ -1,12 +1,13 @@
 #pragma once
-// The referee's own tracker for VISION input: a constant-velocity Kalman filter per robot
-// (x and y independent), as a real autoref estimates velocities from noisy, dropped,
-// delayed detections. See docs/referee.md, "Truth and vision input".
+// The referee's own tracker for VISION input: the common constant-velocity Kalman track
+// (navbench/common/kalman.hpp) per robot, as a real autoref estimates velocities from
+// noisy, dropped, delayed detections. See docs/referee.md, "Truth and vision input".
 
 #include <map>
 #include <optional>
 #include <vector>
 
+#include "navbench/common/kalman.hpp"
 #include "navbench/common/types.hpp"
 #include "navbench/referee/frame.hpp"
 
@@ -57,26 +58,11 @@ class VisionFilter {
   std::size_t trackCount() const { return tracks_.size(); }
 
  private:
-  // One axis: position p and velocity v with covariance [[pp, pv], [pv, vv]].
-  struct Axis {
-    double p = 0.0;
-    double v = 0.0;
-    double pp = 0.0;
-    double pv = 0.0;
-    double vv = 0.0;
-  };
-  struct Track {
-    Axis x;
-    Axis y;
-    double time_s = 0.0;       // time the axes describe
-    double last_seen_s = 0.0;  // capture time of the latest detection
-  };
-  void predict(Axis& axis, double dt_s) const;
-  void correct(Axis& axis, double measured_m) const;
-  Axis start(double measured_m) const;
-
   VisionFilterConfig config_;
-  std::map<RobotKey, Track> tracks_;
+  // The common Kalman track, configured from config_: piecewise-constant acceleration, no
+  // heading, no jump gate (a crash is a stop the referee must see, not a restart).
+  KalmanTrackParams track_params_;
+  std::map<RobotKey, KalmanTrack> tracks_;
   std::optional<double> last_time_s_;
 };
 

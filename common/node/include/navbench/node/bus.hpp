@@ -16,16 +16,19 @@
 #include <vector>
 
 #include "navbench/node/bad_input.hpp"
+#include "navbench/node/string_lengths.hpp"
 
 namespace navbench::node {
 
 // Decodes `size` bytes into `msg`; false for bytes that are not a valid Msg. lcm-gen's C++
 // decoders throw std::length_error for a string whose length field is 0 or negative (they
-// call assign(p, len - 1)), so hostile bytes would otherwise end the process; every decode
-// of bus or log input goes through here (docs/reliability.md).
+// call assign(p, len - 1)), and a length of INT32_MIN makes them read 2 GB past the buffer
+// (string_lengths.hpp checks that before decoding), so hostile bytes would otherwise end
+// the process; every decode of bus or log input goes through here (docs/reliability.md).
 template <class Msg>
 bool decodeMessage(Msg& msg, const void* data, std::size_t size) noexcept {
   if (size > static_cast<std::size_t>(INT_MAX)) return false;
+  if (hasBadStringLength<Msg>(data, size)) return false;
   try {
     return msg.decode(data, 0, static_cast<int>(size)) >= 0;
   } catch (const std::exception&) {
@@ -79,7 +82,8 @@ class Bus {
     handlers_.push_back(std::move(holder));
   }
 
-  // Handles messages for up to timeout_ms; returns the number handled (0 on timeout).
+  // Handles messages for up to timeout_ms; returns the number handled (0 on timeout, or
+  // when a signal cut the wait short). Throws std::runtime_error if LCM fails.
   int handleFor(int timeout_ms);
 
  private:

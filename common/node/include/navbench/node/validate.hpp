@@ -8,6 +8,7 @@
 #include <optional>
 #include <string>
 
+#include "nbmsg/nav_telemetry_t.hpp"
 #include "nbmsg/sim_truth_t.hpp"
 #include "nbmsg/team_t.hpp"
 #include "nbmsg/vision_frame_t.hpp"
@@ -101,6 +102,24 @@ inline std::optional<FrameProblem> checkVision(const nbmsg::vision_frame_t& fram
     if (!std::isfinite(b.z) || !std::isfinite(b.confidence)) {
       return FrameProblem{"not_finite", "VISION ball height or confidence is not finite"};
     }
+  }
+  return std::nullopt;
+}
+
+// NAV_TELEMETRY as the coach takes it: a known team and robot id and a finite goal on a
+// field; anything else would reach its task bookkeeping (the coach reports the kind as is).
+inline std::optional<FrameProblem> checkTelemetry(const nbmsg::nav_telemetry_t& msg) {
+  if (msg.team != nbmsg::team_t::BLUE && msg.team != nbmsg::team_t::YELLOW) {
+    return FrameProblem{"unknown_team", "NAV_TELEMETRY team " + std::to_string(msg.team)};
+  }
+  if (msg.robot_id < 0 || msg.robot_id > kMaxRobotId) {
+    return FrameProblem{"unknown_robot", "NAV_TELEMETRY robot id " + std::to_string(msg.robot_id)};
+  }
+  if (!std::isfinite(msg.goal_x) || !std::isfinite(msg.goal_y) ||
+      std::abs(msg.goal_x) > kMaxAbsPosition_m || std::abs(msg.goal_y) > kMaxAbsPosition_m) {
+    return FrameProblem{"bad_goal", "NAV_TELEMETRY robot " + std::to_string(msg.robot_id) +
+                                        " goal (" + std::to_string(msg.goal_x) + ", " +
+                                        std::to_string(msg.goal_y) + ") m"};
   }
   return std::nullopt;
 }

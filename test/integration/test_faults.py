@@ -1,0 +1,188 @@
+"""Fault injection (issue 8 §2): every process of a run (the simulator, both planners, the
+referee, the coach and the lcm-logger) is killed with SIGKILL mid-run, and separately
+stopped with SIGSTOP so that it hangs. Each time the run must end as failed, with a reason
+naming the process and what happened to it; no process may be left; the log must be
+readable up to the fault; the manifest must say who failed, how, and who noticed. Then a
+matrix with one injected failure must complete the other runs and report the failed one.
+
+The faults go through RunSpec.fault ("kill:PROCESS@FRAME", "stop:PROCESS@FRAME"), which
+the runner applies once it sees SIM_TRUTH frame FRAME on the bus. Who detects what:
+
+- a killed process is seen dying by the runner (its own exit status names it);
+- a stopped participant misses its lockstep deadline, which the simulator reports;
+- a stopped logger stops the log from growing, which the simulator reports (exit 5);
+- a stopped simulator is caught by the runner's watchdog (the log stops growing).
+
+"Fails within its deadline" is checked as: the run ended (well before RunSpec.timeout_s)
+with that reason. Nothing here asserts a wall-clock time.
+"""
+
+from __future__ import annotations
+
+import json
+import signal
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from navbench import logs, paths, runner
+from run_checks import assert_nothing_left
+
+ROOT = paths.repo_root()
+TINY = ROOT / "scenarios" / "e2e" / "three_tasks.yaml"  # 3 tasks, a few seconds of sim time
+FAULT_FRAME = 90  # 1.5 s of sim time: every process is busy by then
+STOP_DEADLINE_MS = 400  # short, so that the hung cases end quickly
+KILL_DEADLINE_MS = 1000
+# Far beyond any case here: a fault that is not detected fails on this, not by hanging.
+TIMEOUT_S = 120.0
+
+# (process, action), the logger's SIGSTOP last: it depends on the simulator's logger stall.
+CASES = [(name, action) for action in ("kill", "stop")
+         for name in ("sim", "planner-blue", "planner-yellow", "referee", "coach", "logger")]
+PARTICIPANTS = set(runner.PARTICIPANTS)
+
+
+def expected_failure(process: str, action: str):
+    """(start of the reason's first line, manifest failure_cause, manifest detected_by)."""
+    if action == "kill":
+        return (f"{process} was killed by signal SIGKILL", "killed by signal SIGKILL", process)
+    if process in PARTICIPANTS:
+        return (f"{process} missed its lockstep deadline ({STOP_DEADLINE_MS} ms, frame ",
+                "missed its lockstep deadline", "sim")
+    if process == "logger":
+        return ("logger (lcm-logger) hung: stopped writing the log",
+                "hung: stopped writing the log", "sim")
+    return ("sim hung: no progress", "hung: no progress", "runner")
+
+
+def truth_frames(log_path: Path):
+    log = logs.read_log(log_path, ["SIM_TRUTH"])
+    return log, [m.frame_number for m in log.channel("SIM_TRUTH")]
+
+
+@pytest.mark.parametrize("process,action", CASES, ids=[f"{a}-{p}" for p, a in CASES])
+def test_a_killed_or_hung_process_fails_the_run_naming_it(private_bus, tmp_path, process,
+                                                          action):
+    fault = f"{action}:{process}@{FAULT_FRAME}"
+    out = tmp_path / "run"
+    deadline_ms = STOP_DEADLINE_MS if action == "stop" else KILL_DEADLINE_MS
+    spec = runner.RunSpec(scenario=TINY, strategy="tbbes", seed=1, out_dir=out, fault=fault,
+                          deadline_ms=deadline_ms, timeout_s=TIMEOUT_S)
+    result = runner.run_one(spec, quiet=True)
+
+    # the run failed, and the first line of the reason says who and why
+    assert not result.ok
+    first_line, cause, detected_by = expected_failure(process, action)
+    assert result.reason.splitlines()[0].startswith(first_line), result.reason
+    if action == "stop" and process != "sim":
+        # the simulator caught it: its own verdict follows, naming the process as it knows it
+        status = runner.SIM_LOGGER_STALLED if process == "logger" else runner.SIM_DEADLINE_MISSED
+        known_as = "lcm-logger" if process == "logger" else process
+        said = result.reason.splitlines()[0].split("; ", 1)[1]
+        assert said.startswith(f"sim exited with status {status}: "), result.reason
+        assert known_as in said
+        # the runner says the process was stopped, not merely slow
+        assert "(it is stopped: process state T)" in result.reason.splitlines()[0]
+    if action == "stop" and process == "sim":
+        assert "(it is stopped: process state T)" in result.reason.splitlines()[0]
+        assert "the log did not grow for" in result.reason.splitlines()[0]
+
+    # the manifest on disk says what happened
+    manifest = json.loads((out / runner.MANIFEST).read_text())
+    assert manifest == result.manifest
+    assert manifest["status"] == "failed" and manifest["interrupted"] is False
+    assert manifest["reason"] == result.reason
+    assert (manifest["failed_process"], manifest["failure_cause"], manifest["detected_by"]) == \
+        (process, cause, detected_by)
+    assert manifest["fault"] == fault
+    assert manifest["fault_applied_at_frame"] >= FAULT_FRAME
+    assert isinstance(manifest["stderr_tail"], str)
+    if detected_by == "sim" and process != "sim":  # its verdict, with the victim's stderr
+        assert "navbench-sim: run failed: " in manifest["stderr_tail"]
+    if action == "kill":
+        assert manifest["exit_codes"][process] == -signal.SIGKILL
+    else:
+        # continued before the shutdown's SIGINT, it left by itself instead of being
+        # SIGKILLed at the end of the grace period
+        assert manifest["exit_codes"][process] >= 0, manifest["exit_codes"]
+    assert_nothing_left(manifest)
+
+    # the log is readable up to the fault
+    log, frames = truth_frames(out / runner.LOG_NAME)
+    assert frames == list(range(len(frames)))
+    if process == "logger":
+        # The victim wrote the log. Before each frame the simulator waits until the file
+        # holds all but the last 8 messages (--log-max-lag, about one frame), so the file
+        # has every frame up to about the fault whatever becomes of the logger; what the
+        # logger had not written yet is lost.
+        assert len(frames) >= manifest["fault_applied_at_frame"] - 5
+        if action == "kill":
+            # a SIGKILL may cut its last event: read_log warns and stops there
+            assert all("trailing bytes" in p or "corrupt event" in p for p in log.problems), \
+                log.problems
+        else:
+            # continued before the SIGINT, it closed the log properly
+            assert log.problems == []
+    else:
+        assert log.problems == []
+        assert len(frames) > manifest["fault_applied_at_frame"]
+
+
+def test_a_matrix_with_one_injected_failure_completes_the_others_and_reports_it(
+        private_bus, tmp_path):
+    out = tmp_path / "matrix"
+    victim = "three_tasks/tbb/seed1"
+    fault = f"kill:planner-blue@{FAULT_FRAME}"
+    done = subprocess.run(
+        [sys.executable, "-m", "navbench.cli", "matrix", "--scenarios", str(TINY),
+         "--strategies", "vg,tbb", "--seeds", "1,2", "--jobs", "2", "--out", str(out),
+         "--no-tables", "--quiet", "--fault", f"{victim}={fault}"],
+        capture_output=True, text=True, check=False, timeout=600)
+    # the exit status says that a run failed, the summary says which and why
+    assert done.returncode == 3, done.stderr
+    lines = done.stderr.splitlines()
+    assert any(line.startswith("navbench matrix: 3 ok (0 already finished, skipped), 1 failed")
+               for line in lines), done.stderr
+    failed = [line.strip() for line in lines if line.strip().startswith("FAILED")]
+    assert len(failed) == 1, done.stderr
+    assert failed[0].startswith(f"FAILED {victim}: planner-blue was killed by signal SIGKILL")
+    assert failed[0].endswith(f"({out / 'three_tasks' / 'tbb' / 'seed1'})")
+
+    scenario_done = logs.msgs.nbmsg.task_event_t.EVENT_SCENARIO_DONE
+    for strategy in ("vg", "tbb"):
+        for seed in (1, 2):
+            run_dir = out / "three_tasks" / strategy / f"seed{seed}"
+            manifest = json.loads((run_dir / runner.MANIFEST).read_text())
+            assert_nothing_left(manifest)
+            key = f"three_tasks/{strategy}/seed{seed}"
+            if key == victim:
+                assert manifest["status"] == "failed"
+                assert (manifest["failed_process"], manifest["fault"]) == ("planner-blue", fault)
+                continue
+            # every other run is complete: manifest ok, whole log, the scenario finished
+            assert manifest["status"] == "ok", (key, manifest["reason"])
+            assert manifest["fault"] is None
+            log = logs.read_log(run_dir / runner.LOG_NAME, ["SIM_TRUTH", "TASK_EVENT"])
+            assert log.problems == []
+            frames = [m.frame_number for m in log.channel("SIM_TRUTH")]
+            # Every frame once, in order. Two runs at a time on two cores: lcm-logger can
+            # drop a frame when it lags (seen: 1 of 246), which the manifest counts; the
+            # same tolerance as test_runner's isolation test.
+            assert frames == sorted(set(frames)) and frames[0] == 0, key
+            assert len(frames) + manifest["missing_truth_frames"] == manifest["frames"], key
+            assert [m.event for m in log.channel("TASK_EVENT")][-1] == scenario_done
+
+
+def test_a_matrix_fault_for_an_unknown_run_is_a_clear_error(private_bus, tmp_path):
+    done = subprocess.run(
+        [sys.executable, "-m", "navbench.cli", "matrix", "--scenarios", str(TINY),
+         "--strategies", "vg", "--seeds", "1", "--out", str(tmp_path / "m"), "--no-tables",
+         "--quiet", "--fault", "three_tasks/vg/seed9=kill:sim@3"],
+        capture_output=True, text=True, check=False)
+    assert done.returncode == 1
+    assert done.stderr.strip().splitlines()[-1] == (
+        "navbench: error: --fault 'three_tasks/vg/seed9=kill:sim@3': not KEY=FAULT with KEY "
+        "one of the runs (three_tasks/vg/seed1)")
+    assert not (tmp_path / "m").exists()
