@@ -36,13 +36,15 @@ TEST(NextFrameQueue, TakesOnlyItemsSentBeforeTheFrameInArrivalOrder) {
 TEST(NextFrameQueue, KeepsTheOrderAcrossKindsOfMessage) {
   // Two message kinds in one queue, as the planner holds tasks and referee states: the
   // order between kinds is the arrival order.
-  NextFrameQueue<std::variant<int, std::string>> queue;
-  queue.push(10, std::string("stop"));
+  // (Not variant<int, std::string>: GCC 12 with -fsanitize=address warns on it,
+  // -Wmaybe-uninitialized inside basic_string, a known false positive.)
+  NextFrameQueue<std::variant<int, double>> queue;
+  queue.push(10, 2.5);
   queue.push(10, 7);
-  queue.push(20, std::string("halt"));
+  queue.push(20, 4.5);
   const auto due = queue.takeDue(11);
   ASSERT_EQ(due.size(), 2u);
-  EXPECT_EQ(std::get<std::string>(due[0]), "stop");
+  EXPECT_EQ(std::get<double>(due[0]), 2.5);
   EXPECT_EQ(std::get<int>(due[1]), 7);
   EXPECT_EQ(queue.size(), 1u);
 }
