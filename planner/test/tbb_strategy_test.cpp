@@ -135,6 +135,91 @@ TEST(BangBangSampler, MovesABlockedGoalAndEscapesABlockedStart) {
   EXPECT_GE(obstacles.distance(r.path.position(r.path.duration()), 0.0), 0.0);
 }
 
+TEST(DelayMargin, StoppingExcessIsTheReactionDistancePlusTheBrakingShortfall) {
+  // 2 m/s, 0.082 s late, then 0.4 of 3 m/s^2: 0.164 m + 4 / 2 * (2.5 - 1) / 3 = 1.164 m.
+  EXPECT_NEAR(delayStoppingExcess(2.0, 0.082, 0.4, 3.0), 1.164, 1e-12);
+  // Full braking leaves only the reaction distance; rest or moving away adds nothing.
+  EXPECT_NEAR(delayStoppingExcess(2.0, 0.082, 1.0, 3.0), 0.164, 1e-12);
+  EXPECT_EQ(delayStoppingExcess(0.0, 0.082, 0.4, 3.0), 0.0);
+  EXPECT_EQ(delayStoppingExcess(-1.0, 0.082, 0.4, 3.0), 0.0);
+}
+
+TEST(DelayMargin, GrowsEachStaticRectangleByTheSpeedClosingOnIt) {
+  ObstacleSet obstacles(0.09);
+  obstacles.add(StaticRectangle{Vec2(3.5, -1.0), Vec2(4.5, 1.0)});
+  obstacles.add(StaticCircle{Vec2(0.0, 2.0), 0.2});
+  TbbParams p = paramsFor(TbbVariant::kTbb);  // 0.082 s, 0.4
+  const Vec2 at(2.0, 0.0);
+  const auto distance = [&](const Vec2& v) {
+    return withDelayMargin(obstacles, {at, v}, p, kLimits).rectangles().at(0).distance(at);
+  };
+  // Head-on at 2 m/s: 1.5 m to the box, less the robot radius and the 1.164 m excess.
+  EXPECT_NEAR(distance(Vec2(2.0, 0.0)), 1.5 - 0.09 - 1.164, 1e-12);
+  // Diagonal (1, 1): only the 1 m/s toward the box counts, 0.082 + 1.5 / 6 = 0.332 m.
+  EXPECT_NEAR(distance(Vec2(1.0, 1.0)), 1.5 - 0.09 - 0.332, 1e-12);
+  // Along the box's face or away from it: unchanged.
+  EXPECT_NEAR(distance(Vec2(0.0, 2.0)), 1.5 - 0.09, 1e-12);
+  EXPECT_NEAR(distance(Vec2(-2.0, 0.0)), 1.5 - 0.09, 1e-12);
+  // Circles (robots, the ball) are not static walls: unchanged, whatever the speed.
+  const ObstacleSet grown = withDelayMargin(obstacles, {at, Vec2(0.0, 3.0)}, p, kLimits);
+  ASSERT_EQ(grown.circles().size(), 1u);
+  EXPECT_NEAR(grown.distance(Vec2(0.0, 1.0), 0.0), 1.0 - 0.29, 1e-12);
+}
+
+// A target 0.3 m in front of a defense area (the e2e test's closest), approached head-on.
+struct AreaApproach {
+  ObstacleSet obstacles{0.09};
+  PlanningInput in;
+  AreaApproach(const Vec2& vision_velocity) {
+    obstacles.add(StaticRectangle{Vec2(3.5, -1.0), Vec2(4.5, 1.0)});
+    in.vision.position_m = Vec2(1.7, 0.0);
+    in.vision.velocity_mps = vision_velocity;
+    in.filtered = in.vision;
+    in.target_position_m = Vec2(3.2, 0.0);
+    in.obstacles = obstacles;
+  }
+};
+
+TEST(DelayMargin, AtSpeedTbbBrakesForAPointShortOfTheAreaAtRestItReachesTheTarget) {
+  const auto tbb = makeStrategy("tbb", YAML::Node(), 1);
+  // At 3 m/s toward the area the excess is 0.246 + 4.5 * 1.5 / 3 = 2.496 m, more than the
+  // 1.71 m left to the inflated area: braking this late, the loop would stop inside it. The
+  // start counts as inside the grown area, the goal moves to where the grown area leaves
+  // room (x = 3.5 - 0.09 - 2.496 - 0.02), and the plan brakes, never entering the real area.
+  AreaApproach fast(Vec2(3.0, 0.0));
+  const PlanningOutput a = tbb->plan(fast.in);
+  EXPECT_TRUE(a.start_escaped);
+  EXPECT_TRUE(a.goal_moved);
+  EXPECT_LT(a.samples.back().position_m.x(), 3.5 - 0.09 - 2.496 + 0.03);
+  for (const TrajectoryPoint& s : a.samples) {
+    EXPECT_GE(fast.obstacles.distance(s.position_m, s.t_s), 0.0);
+  }
+  // The same start at rest: nothing closes on the area, the plan ends on the target.
+  tbb->reset();
+  AreaApproach still(Vec2::Zero());
+  const PlanningOutput b = tbb->plan(still.in);
+  EXPECT_FALSE(b.goal_moved);
+  EXPECT_NEAR((b.samples.back().position_m - still.in.target_position_m).norm(), 0.0, 1e-9);
+  // With the margin switched off, the fast start plans straight to the target.
+  YAML::Node off;
+  off["delay_margin"] = false;
+  const auto plain = makeStrategy("tbb", off, 1);
+  const PlanningOutput c = plain->plan(fast.in);
+  EXPECT_FALSE(c.goal_moved);
+  EXPECT_NEAR((c.samples.back().position_m - fast.in.target_position_m).norm(), 0.0, 1e-9);
+}
+
+TEST(DelayMargin, TheEstimatorVariantsHaveNone) {
+  for (const char* name : {"tbbes", "tbbes_fb"}) {
+    YAML::Node p;
+    p["delay_margin"] = true;
+    EXPECT_THROW(makeStrategy(name, p, 1), std::invalid_argument) << name;
+  }
+  AreaApproach fast(Vec2(3.0, 0.0));
+  const auto tbbes = makeStrategy("tbbes", YAML::Node(), 1);
+  EXPECT_FALSE(tbbes->plan(fast.in).goal_moved);
+}
+
 TEST(TbbStrategy, TbbPlansFromVisionAndTbbesFromThePrediction) {
   PlanningInput in;
   in.now_s = 5.0;
@@ -299,6 +384,82 @@ TEST(TbbStrategy, InTheSimulatorTbbesOvershootsLessThanTbb) {
   YAML::Node one_cycle;
   one_cycle["command_lookahead_cycles"] = 1.0;
   EXPECT_GT(driveInSimulator("tbb", one_cycle).overshoot_m, 0.5);
+}
+
+// Closed loop on the simulator with the realistic vision (35 ms latency, 1.3 mm noise, 2 %
+// missing detections) and its 30 ms actuation delay: plain TBB drives 3.9 m head-on at a
+// target 3 cm outside the inflated defense area, the hardest case the delay margin has to
+// keep reachable. Reports whether the robot's body ever touched the area and when it first
+// met the node's Finish condition (0.03 m, 0.2 m/s).
+struct AreaRun {
+  double deepest_m = -1.0;  ///< largest signed distance of the body into the area, m
+  double finished_s = -1.0;  ///< -1: never
+};
+
+AreaRun driveAtTheArea(const YAML::Node& params, std::uint64_t seed) {
+  sim::World world{sim::WorldConfig{}};
+  sim::VisionModel vision(sim::realismPreset("realistic"), seed);
+  const RobotKey robot{Team::kBlue, 0};
+  world.placeRobot(robot, Vec2(-0.5, 0.3), 0.0);
+  const StaticRectangle area{Vec2(3.5, -1.0), Vec2(4.5, 1.0)};
+  const Vec2 goal(3.5 - 0.09 - 0.03, 0.3);
+  auto strategy = makeStrategy("tbb", params, 1);
+  std::optional<sim::RobotDetection> previous;
+  double previous_t = 0.0;
+  AreaRun run;
+  for (int k = 0; k < 720; ++k) {
+    const double t = world.timeSeconds();
+    const sim::RobotState truth = world.state().robots.at(0);
+    run.deepest_m = std::max(run.deepest_m, 0.09 - area.distance(truth.position_m));
+    if (run.finished_s < 0.0 && (truth.position_m - goal).norm() < 0.03 &&
+        truth.velocity_mps.norm() < 0.2) {
+      run.finished_s = t;
+    }
+    const auto frame = vision.observe(world.state());
+    if (frame && !frame->robots.empty()) {
+      const sim::RobotDetection d = frame->robots.front();
+      if (previous) {
+        PlanningInput in;
+        in.now_s = t;
+        in.cycle_dt_s = world.frameDurationSeconds();
+        in.vision.position_m = d.position_m;
+        in.vision.heading_rad = d.theta_rad;
+        in.vision.velocity_mps = (d.position_m - previous->position_m) / (t - previous_t);
+        in.filtered = in.vision;
+        in.target_position_m = goal;
+        in.obstacles = ObstacleSet(0.09);
+        in.obstacles.add(area);
+        const PlanningOutput out = strategy->plan(in);
+        sim::RobotCommand c;
+        c.robot = robot;
+        c.velocity_mps = out.command_velocity_mps;
+        c.omega_radps = out.command_omega_radps;
+        world.submitCommand(c);
+      }
+      previous = d;
+      previous_t = t;
+    }
+    world.stepFrame();
+  }
+  return run;
+}
+
+TEST(DelayMargin, InTheSimulatorTbbReachesATargetNextToTheAreaWithoutTouchingIt) {
+  YAML::Node off;
+  off["delay_margin"] = false;
+  for (const std::uint64_t seed : {1u, 2u, 3u}) {
+    const AreaRun with = driveAtTheArea(YAML::Node(), seed);
+    const AreaRun without = driveAtTheArea(off, seed);
+    std::printf("seed %llu: deepest %.3f m, finished at %.2f s; without the margin %.3f m, %.2f s\n",
+                static_cast<unsigned long long>(seed), with.deepest_m, with.finished_s,
+                without.deepest_m, without.finished_s);
+    // With the margin it brakes early enough, never touches, and finishes in one approach.
+    EXPECT_LT(with.deepest_m, 0.0) << seed;
+    EXPECT_GT(with.finished_s, 0.0) << seed;
+    EXPECT_LT(with.finished_s, 5.0) << seed;
+    // Without it the late, weak braking carries the body well into the area.
+    EXPECT_GT(without.deepest_m, 0.3) << seed;
+  }
 }
 
 }  // namespace

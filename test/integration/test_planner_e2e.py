@@ -12,6 +12,7 @@ import sys
 from pathlib import Path
 
 import pytest
+import yaml
 
 from navbench import logs, paths, session
 
@@ -36,6 +37,20 @@ def defense_area_e(x: float, y: float) -> float:
     if depth_inside >= 0 and width_inside >= 0:
         return min(depth_inside, width_inside)
     return -math.hypot(max(0.0, -depth_inside), max(0.0, -width_inside))
+
+
+def delay_margin_bound(strategy):
+    """How far the strategy's delay margin can move its plan's end from the goal at a given
+    speed, m: TBB's extra stopping distance v*d + v^2/2 (1/(f b) - 1/b) (withDelayMargin, at
+    the full speed, which bounds the closing speed), from its --print-defaults; 0 otherwise."""
+    text = subprocess.run([str(paths.binary("navbench-planner")), "--strategy", strategy,
+                           "--print-defaults"], capture_output=True, text=True, check=True).stdout
+    params = yaml.safe_load(text) or {}
+    if not params.get("delay_margin", False):
+        return lambda speed_mps: 0.0
+    delay_s, fraction = params["margin_delay_s"], params["margin_brake_fraction"]
+    brake_mps2 = 3.0  # navbench-planner's --brake default, which this test keeps
+    return lambda v: v * delay_s + 0.5 * v * v * (1.0 / fraction - 1.0) / brake_mps2
 
 
 def driver(name, out, *extra):
@@ -72,15 +87,10 @@ def test_strategy_drives_twenty_targets_without_touching_an_area(private_bus, tm
                 for m in log.channel("SIM_TRUTH") for r in m.robots]
     entries = sum(1 for before, now in zip([False] + touching, touching) if now and not before)
     worst = max(defense_area_e(r.x, r.y) for m in log.channel("SIM_TRUTH") for r in m.robots)
-    if strategy == "tbb":
-        # Plain TBB takes the delayed vision state as the current one (the thesis's
-        # baseline, on purpose): on a fast approach it brakes late, and a target near an area
-        # can carry it in. The thesis's own Table 4 counts 28 TBB invasions. What must hold
-        # is that such entries stay rare: at most 2 in these 20 tasks.
-        print(f"tbb: {entries} defense-area entries, deepest e = {worst:.3f} m")
-        assert entries <= 2, f"tbb entered a defense area {entries} times"
-    else:
-        assert entries == 0, f"{strategy}: robot entered an area {entries} times, e = {worst:.3f} m"
+    # Every strategy, plain TBB included (its delay margin, docs/strategies.md "TBB's delay
+    # margin"): no entry at all.
+    print(f"{strategy}: {entries} defense-area entries, deepest e = {worst:.3f} m")
+    assert entries == 0, f"{strategy}: robot entered an area {entries} times, e = {worst:.3f} m"
     telemetry = log.channel("NAV_TELEMETRY")
     assert {t.strategy for t in telemetry} == {strategy}
     finished = {t.task_id for t in telemetry if t.state == 4}
@@ -89,8 +99,14 @@ def test_strategy_drives_twenty_targets_without_touching_an_area(private_bus, tm
     # sample once the robot is there and only turns)
     executing = [t for t in telemetry if t.state == 2]
     assert executing and all(t.num_samples >= 1 for t in executing)
-    assert all(math.dist((t.samples[-1].x, t.samples[-1].y), (t.goal_x, t.goal_y)) < 0.05
-               for t in executing)
+    # TBB's delay margin may hold a fast robot's plan back from an area or wall: then the
+    # plan ends short of the goal, by at most the margin at the planning speed (it vanishes
+    # at rest, so the robot still reaches targets next to an area, asserted above).
+    held_back_m = delay_margin_bound(strategy)
+    for t in executing:
+        miss = math.dist((t.samples[-1].x, t.samples[-1].y), (t.goal_x, t.goal_y))
+        assert miss < 0.05 + held_back_m(math.hypot(t.predicted_vx, t.predicted_vy)), (
+            strategy, t.utime, miss)
 
 
 def test_bad_tasks_are_reported_and_the_robot_holds(private_bus, tmp_path):

@@ -40,6 +40,42 @@ double clearancePenalty(double min_clearance_m, const TbbParams& p) {
 
 }  // namespace
 
+double delayStoppingExcess(double closing_mps, double delay_s, double brake_fraction,
+                          double brake_mps2) {
+  if (!(closing_mps > 0.0)) return 0.0;
+  return closing_mps * delay_s +
+         0.5 * closing_mps * closing_mps * (1.0 / brake_fraction - 1.0) / brake_mps2;
+}
+
+ObstacleSet withDelayMargin(const ObstacleSet& obstacles, const State2D& state,
+                            const TbbParams& params, const MotionLimits& limits) {
+  const double radius_m = obstacles.robotRadius();
+  ObstacleSet out(radius_m);
+  // ObstacleSet::add inflates by the robot radius, so each stored (inflated) obstacle is
+  // handed back with that radius taken off again.
+  for (const StaticCircle& c : obstacles.circles()) {
+    out.add(StaticCircle{c.center_m, c.radius_m - radius_m});
+  }
+  for (const StaticRectangle& r : obstacles.rectangles()) {
+    const Vec2 nearest = state.position_m.cwiseMax(r.min_m).cwiseMin(r.max_m);
+    const Vec2 toward = nearest - state.position_m;
+    const double gap_m = toward.norm();
+    // Inside the box (or on it) there is nothing left to close; the start escapes anyway.
+    const double closing_mps =
+        gap_m > 1e-9 ? std::max(0.0, state.velocity_mps.dot(toward) / gap_m) : 0.0;
+    const double margin_m = delayStoppingExcess(closing_mps, params.margin_delay_s,
+                                                params.margin_brake_fraction, limits.brake_mps2);
+    out.add(StaticRectangle{r.min_m, r.max_m, r.corner_radius_m - radius_m + margin_m});
+  }
+  for (const MovingCircle& c : obstacles.movingCircles()) {
+    out.add(MovingCircle{c.center_m, c.velocity_mps, c.radius_m - radius_m, c.horizon_s});
+  }
+  for (const PlannedCircle& c : obstacles.plannedCircles()) {
+    out.add(PlannedCircle{c.samples, c.radius_m - radius_m});
+  }
+  return out;
+}
+
 const char* tbbVariantName(TbbVariant variant) {
   switch (variant) {
     case TbbVariant::kTbb:
@@ -75,6 +111,10 @@ void TbbParams::validate(const std::string& s) const {
   requireParam(sample_dt_s > 0.0, s, "sample_dt_s", "> 0", sample_dt_s);
   requireParam(command_lookahead_cycles >= 0.0, s, "command_lookahead_cycles", ">= 0",
                command_lookahead_cycles);
+  requireParam(margin_delay_s >= 0.0 && margin_delay_s <= 1.0, s, "margin_delay_s", "in [0, 1]",
+               margin_delay_s);
+  requireParam(margin_brake_fraction > 0.0 && margin_brake_fraction <= 1.0, s,
+               "margin_brake_fraction", "in (0, 1]", margin_brake_fraction);
   requireParam(delay_s >= 0.0 && delay_s <= 1.0, s, "delay_s", "in [0, 1]", delay_s);
   requireParam(position_gain_per_s >= 0.0, s, "position_gain_per_s", ">= 0",
                position_gain_per_s);
@@ -395,8 +435,14 @@ PlanningOutput TbbStrategy::plan(const PlanningInput& input) {
     }
   }
 
+  // Plain TBB cannot see where the robot really is, but it knows its loop stops late: the
+  // static obstacles grow by that excess (withDelayMargin), the others plan on them as given.
+  std::optional<ObstacleSet> grown;
+  if (params_.variant == TbbVariant::kTbb && params_.delay_margin) {
+    grown = withDelayMargin(input.obstacles, measured, params_, input.limits);
+  }
   last_ = sampler_.plan(start, {input.target_position_m, input.target_velocity_mps},
-                        input.obstacles, input.limits);
+                        grown ? *grown : input.obstacles, input.limits);
 
   PlanningOutput out;
   // The command is the plan one cycle ahead, not at t = 0: the robot's controller ramps
@@ -437,10 +483,16 @@ namespace {
 // from the present (the Smith prediction), so for them "now" is t = 0 and one cycle ahead is
 // right. With one cycle, TBB on navbench-sim accelerates at about a/6 and does not settle
 // (docs/strategies.md, "TBB and the delay").
+// Even so its loop brakes late and weakly (0.45 of the limit with noisy vision), so
+// near a defense area or wall it overshoots into it; the delay margin keeps that overshoot
+// out of static obstacles (withDelayMargin; docs/strategies.md, "TBB's delay margin").
 TbbParams defaultsFor(TbbVariant variant) {
   TbbParams p;
   p.variant = variant;
-  if (variant == TbbVariant::kTbb) p.command_lookahead_cycles = 4.0;
+  if (variant == TbbVariant::kTbb) {
+    p.command_lookahead_cycles = 4.0;
+    p.delay_margin = true;
+  }
   return p;
 }
 

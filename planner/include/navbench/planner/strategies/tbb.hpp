@@ -8,7 +8,9 @@
 //     over time, scores it (time + clearance penalty) and keeps last cycle's choice unless
 //     a new one is better by the hysteresis.
 //   * the state source: the raw vision state (TBB), or the Smith prediction over the
-//     commands in flight (TBBES, TBBES-FB; state_predictor.hpp).
+//     commands in flight (TBBES, TBBES-FB; state_predictor.hpp). Plain TBB, which cannot see
+//     where its late-braking loop will really stop, plans against static obstacles grown by
+//     that excess (withDelayMargin).
 //   * the navigator: the planned velocity one cycle ahead (TBB, TBBES), plus a feedback
 //     term on the error to the tracked reference (TBBES-FB).
 //
@@ -58,6 +60,12 @@ struct TbbParams {
   // Output.
   double sample_dt_s = 0.05;
   double command_lookahead_cycles = 1.0;
+  // Delay margin (tbb only): static obstacles grow by the extra stopping distance of the
+  // delayed loop at the speed the robot closes on each (see withDelayMargin). Off here, on in
+  // the registered tbb's defaults.
+  bool delay_margin = false;
+  double margin_delay_s = 0.082;
+  double margin_brake_fraction = 0.4;
   // Smith predictor (tbbes, tbbes_fb).
   double delay_s = 0.082;
   // Feedback (tbbes_fb).
@@ -93,7 +101,18 @@ struct TbbParams {
     f("sample_dt_s", sample_dt_s, "spacing of the output samples, s");
     f("command_lookahead_cycles", command_lookahead_cycles,
       "the command is the planned velocity this many cycles ahead");
-    if (variant == TbbVariant::kTbb) return;
+    if (variant == TbbVariant::kTbb) {
+      f("delay_margin", delay_margin,
+        "grow the static obstacles (defense areas, walls) by the extra stopping distance of "
+        "the delayed loop toward each");
+      f("margin_delay_s", margin_delay_s,
+        "delay margin: vision + actuation delay the robot runs on unseen before its braking "
+        "starts, s (thesis: 0.082)");
+      f("margin_brake_fraction", margin_brake_fraction,
+        "delay margin: the fraction of the braking limit the delayed loop achieves (measured "
+        "0.45 with noisy vision, docs/strategies.md)");
+      return;
+    }
     f("delay_s", delay_s, "Smith predictor window: command-to-vision delay, s (thesis: 0.082)");
     if (variant == TbbVariant::kTbbes) return;
     f("position_gain_per_s", position_gain_per_s,
@@ -127,6 +146,18 @@ CandidateScore scoreCandidate(const TrajectoryPath& path, const ObstacleSet& obs
 /// spacing up to max_radius_m; `point` itself when it is free. False when none is found.
 bool nearestFreePosition(const ObstacleSet& obstacles, const Vec2& point, double t_s,
                          double max_radius_m, double margin_m, Vec2& free);
+
+/// How much further than its plan a robot closing on an obstacle at closing_mps stops when
+/// it starts braking delay_s late and then brakes at brake_fraction of brake_mps2:
+/// v * delay + v^2 / 2 * (1 / (fraction * brake) - 1 / brake), m; 0 for v <= 0.
+double delayStoppingExcess(double closing_mps, double delay_s, double brake_fraction,
+                          double brake_mps2);
+
+/// `obstacles` with every static rectangle grown by delayStoppingExcess at the speed at which
+/// `state` closes on it (its velocity toward the rectangle's nearest point; 0 when moving
+/// away, or inside). Circles, moving and planned obstacles are unchanged.
+ObstacleSet withDelayMargin(const ObstacleSet& obstacles, const State2D& state,
+                            const TbbParams& params, const MotionLimits& limits);
 
 struct SamplerResult {
   TrajectoryPath path{State2D{}};
