@@ -10,10 +10,10 @@
 #include <sstream>
 
 #include "judge.hpp"
+#include "live_inputs.hpp"
 #include "navbench/node/args.hpp"
 #include "navbench/node/bus.hpp"
 #include "navbench/node/lockstep.hpp"
-#include "navbench/node/validate.hpp"
 #include "navbench/referee/config_file.hpp"
 #include "replay.hpp"
 
@@ -55,22 +55,7 @@ int runLive(const node::Args& args, rn::Input input, const nb::referee::RefereeS
       ++by_type[nb::referee::gameEventTypeName(judged.event.type)];
     }
   };
-  if (input == rn::Input::kVision) {
-    bus.subscribe<nbmsg::vision_frame_t>(
-        node::kChannelVision,
-        [&](const nbmsg::vision_frame_t& vision, const std::string&) {
-          if (auto problem = node::checkVision(vision)) {
-            bus.report().reject("vision_" + problem->kind, problem->detail);
-            return;
-          }
-          publish(judge.onVision(vision));
-        });
-  }
-  bus.subscribe<nbmsg::referee_command_t>(
-      node::kChannelRefereeCommand,
-      [&](const nbmsg::referee_command_t& command, const std::string&) {
-        judge.onCommand(command);
-      });
+  rn::subscribeLiveInputs(bus, judge, publish);
   const std::string name = args.str("participant-name");
   node::LockstepParticipant* self = nullptr;
   node::LockstepParticipant participant(

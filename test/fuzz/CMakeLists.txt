@@ -19,7 +19,8 @@ navbench_fuzz_target(navbench-fuzz-coach fuzz_coach.cpp)
 if(TARGET navbench_referee)
   navbench_fuzz_target(navbench-fuzz-referee fuzz_referee.cpp)
   # The node's own Judge, compiled in: the target runs the code navbench-referee runs.
-  target_sources(navbench-fuzz-referee PRIVATE ${NAVBENCH_FUZZ_REFEREE_NODE}/judge.cpp)
+  target_sources(navbench-fuzz-referee PRIVATE ${NAVBENCH_FUZZ_REFEREE_NODE}/judge.cpp
+                                              ${NAVBENCH_FUZZ_REFEREE_NODE}/live_inputs.cpp)
   target_include_directories(navbench-fuzz-referee PRIVATE ${NAVBENCH_FUZZ_REFEREE_NODE})
   target_link_libraries(navbench-fuzz-referee PRIVATE navbench_referee nlohmann_json::nlohmann_json)
 endif()

@@ -1,9 +1,9 @@
 // navbench-fuzz-referee: navbench-referee's live input path, wired as referee_node.cpp's
 // runLive wires it: the LockstepParticipant's SIM_TRUTH (checkTruth, then Judge::onTruth
-// and the REFEREE state it publishes), REFEREE_COMMAND into Judge::onCommand, and in
-// vision mode VISION through checkVision into Judge::onVision. Judge (referee/node/
-// judge.cpp) is the node's own code, compiled in. Byte 0: channel = byte % 4, mode =
-// (byte / 4) % 2 (0 truth, 1 vision).
+// and the REFEREE state it publishes), and subscribeLiveInputs (live_inputs.cpp):
+// REFEREE_COMMAND into Judge::onCommand and, in vision mode, VISION through checkVision
+// into Judge::onVision. Judge and the wiring are the node's own code, compiled in.
+// Byte 0: channel = byte % 4, mode = (byte / 4) % 2 (0 truth, 1 vision).
 
 #include <cstddef>
 #include <cstdint>
@@ -12,8 +12,8 @@
 
 #include "fuzz_bus.hpp"
 #include "judge.hpp"
+#include "live_inputs.hpp"
 #include "navbench/node/lockstep.hpp"
-#include "navbench/node/validate.hpp"
 
 namespace node = navbench::node;
 namespace rn = navbench::referee_node;
@@ -23,21 +23,9 @@ namespace {
 struct RefereeInputs {
   explicit RefereeInputs(rn::Input input)
       : judge(input, navbench::referee::RefereeSettings{}, bus.report()) {
-    if (input == rn::Input::kVision) {
-      bus.subscribe<nbmsg::vision_frame_t>(
-          node::kChannelVision, [this](const nbmsg::vision_frame_t& vision, const std::string&) {
-            if (auto problem = node::checkVision(vision)) {
-              bus.report().reject("vision_" + problem->kind, problem->detail);
-              return;
-            }
-            publish(judge.onVision(vision));
-          });
-    }
-    bus.subscribe<nbmsg::referee_command_t>(
-        node::kChannelRefereeCommand,
-        [this](const nbmsg::referee_command_t& command, const std::string&) {
-          judge.onCommand(command);
-        });
+    rn::subscribeLiveInputs(bus, judge, [this](const std::vector<rn::JudgedEvent>& events) {
+      publish(events);
+    });
   }
 
   void publish(const std::vector<rn::JudgedEvent>& events) {
