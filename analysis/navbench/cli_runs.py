@@ -57,6 +57,7 @@ def cmd_matrix(args) -> int:
     seeds = [int(s) for s in args.seeds.split(",")]
     out_root = Path(args.out) if args.out else paths.repo_root() / "runs" / "matrix"
     specs = matrix.specs(scenarios, strategies, seeds, out_root, deadline_ms=args.deadline_ms)
+    _strategy_params(specs, args.params)
     _inject_faults(specs, args.fault)
     print(f"navbench matrix: {len(specs)} runs ({len(scenarios)} scenarios x "
           f"{len(strategies)} strategies x {len(seeds)} seeds), "
@@ -75,6 +76,24 @@ def cmd_matrix(args) -> int:
     if ok_dirs and not args.no_tables:
         _tables(ok_dirs, out_root / "tables")
     return 0 if not result.failed else 3
+
+
+def _strategy_params(specs, items) -> None:
+    """--params STRATEGY=FILE: that strategy's parameter YAML for every run of it (e.g. the
+    thesis's plain TBB: delay_margin: false, docs/strategies.md)."""
+    from navbench import runner
+
+    strategies = {spec.strategy for spec in specs}
+    for item in items or []:
+        strategy, sep, file = item.partition("=")
+        if not sep or strategy not in strategies:
+            raise runner.RunError(f"--params '{item}': not STRATEGY=FILE with STRATEGY one of "
+                                  f"the matrix's ({', '.join(sorted(strategies))})")
+        if not Path(file).is_file():
+            raise runner.RunError(f"--params '{item}': parameter file {file} does not exist")
+        for spec in specs:
+            if spec.strategy == strategy:
+                spec.params = Path(file)
 
 
 def _inject_faults(specs, faults) -> None:
@@ -169,6 +188,9 @@ def register(sub) -> None:
     mx.add_argument("--force", action="store_true", help="rerun finished runs")
     mx.add_argument("--quiet", action="store_true", help="no progress bar")
     mx.add_argument("--no-tables", action="store_true", help="skip the analysis at the end")
+    mx.add_argument("--params", action="append", metavar="STRATEGY=FILE",
+                    help="parameter YAML for every run of STRATEGY (repeatable), e.g. "
+                         "tbb=thesis_tbb.yaml with delay_margin: false")
     mx.add_argument("--fault", action="append", metavar="KEY=FAULT", help=argparse.SUPPRESS)
     mx.set_defaults(func=cmd_matrix)
 

@@ -19,6 +19,11 @@ class MissingTypesError(ImportError):
 
 
 def _import_nbmsg():
+    # An explicit build directory wins over the .venv's path file, which names the one of
+    # the last default build: binaries and types must come from the same build.
+    chosen = os.environ.get("NAVBENCH_BUILD_DIR")
+    if chosen and (Path(chosen) / "python" / "nbmsg").is_dir():
+        sys.path.insert(0, str(Path(chosen) / "python"))
     try:
         return importlib.import_module("nbmsg")
     except ImportError:

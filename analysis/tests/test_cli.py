@@ -148,3 +148,19 @@ def test_discover_accepts_run_dirs_logs_and_folders(run_dir):
     assert found[1].manifest["strategy"] == "VG"
     single = runs.discover([str(run_dir / "simple-vg" / "run.lcmlog")])
     assert single[0].manifest["strategy"] == "VG"
+
+
+def test_matrix_params_go_to_every_run_of_their_strategy_only(tmp_path):
+    from navbench import cli_runs, matrix, paths, runner
+
+    specs = matrix.specs([Path("a.yaml"), Path("b.yaml")], ["vg", "tbb"], [1, 2], tmp_path)
+    thesis = paths.repo_root() / "planner" / "params" / "tbb_thesis.yaml"
+    cli_runs._strategy_params(specs, [f"tbb={thesis}"])
+    assert {(s.strategy, s.params) for s in specs} == {("vg", None), ("tbb", thesis)}
+    assert sum(s.params is not None for s in specs) == 4
+    with pytest.raises(runner.RunError, match="one of the matrix's \\(tbb, vg\\)"):
+        cli_runs._strategy_params(specs, [f"ompl={thesis}"])
+    with pytest.raises(runner.RunError, match="not STRATEGY=FILE"):
+        cli_runs._strategy_params(specs, [str(thesis)])
+    with pytest.raises(runner.RunError, match="does not exist"):
+        cli_runs._strategy_params(specs, ["tbb=/nonexistent.yaml"])
