@@ -165,6 +165,23 @@ class Supervised:
         return "\n".join(text.splitlines()[-lines:])
 
 
+def process_stat(pid: int) -> Optional[List[str]]:
+    """The fields of /proc/PID/stat after the command name (state first, then ppid, pgrp,
+    ...), or None when the process is gone. The name is skipped by its closing parenthesis:
+    it may contain spaces."""
+    try:
+        with open(f"/proc/{pid}/stat", encoding="ascii", errors="replace") as stat:
+            return stat.read().rsplit(")", 1)[1].split()
+    except (OSError, IndexError):
+        return None
+
+
+def process_state(pid: int) -> str:
+    """ps's state letter of a process ("" when it is gone; "Z" for a zombie)."""
+    fields = process_stat(pid)
+    return fields[0] if fields else ""
+
+
 class ProcessGroup:
     """Named processes on one bus, each in its own process group, stopped together.
 
@@ -270,10 +287,8 @@ class ProcessGroup:
         for entry in os.listdir("/proc"):
             if not entry.isdigit():
                 continue
-            try:
-                with open(f"/proc/{entry}/stat", encoding="ascii", errors="replace") as stat:
-                    fields = stat.read().rsplit(")", 1)[1].split()
-            except OSError:
+            fields = process_stat(int(entry))
+            if fields is None:
                 continue
             state, pgid = fields[0], int(fields[2])
             if pgid in pgids and state != "Z":

@@ -36,6 +36,8 @@ from collections import Counter
 from dataclasses import dataclass, field
 from typing import Callable, Dict, List, Optional, Sequence
 
+from navbench import plausible
+
 UNDECODABLE_KINDS = ("random_bytes", "truncated", "wrong_fingerprint", "huge_array")
 INVALID_VALUE_KINDS = ("nan_inf", "unknown_id", "negative_time", "out_of_field")
 KINDS = UNDECODABLE_KINDS + INVALID_VALUE_KINDS
@@ -275,21 +277,6 @@ def _length_offset(gen: Generator, type_name: str) -> Optional[int]:
     return offset
 
 
-def plausible_truth(msg) -> bool:
-    """A SIM_TRUTH the simulator could have sent (the fuzzer's own never are)."""
-    # Python's decoder reads a negative array length as an empty array (C++ rejects it).
-    if msg.utime < 0 or msg.frame_number < 0 or msg.num_robots != len(msg.robots):
-        return False
-    for r in msg.robots:
-        if r.team not in (0, 1) or not 0 <= r.id <= 15:
-            return False
-        if not all(math.isfinite(v) and abs(v) < 100.0 for v in (r.x, r.y)):
-            return False
-        if not all(math.isfinite(v) for v in (r.theta, r.vx, r.vy, r.omega)):
-            return False
-    return True
-
-
 @dataclass
 class FuzzResult:
     sent: int = 0
@@ -343,7 +330,7 @@ def fuzz(url: str = "", count: int = 10_000, rate_hz: float = 5000.0, duration_s
             msg = nbmsg.sim_truth_t.decode(data)
         except Exception:  # noqa: BLE001
             return
-        if plausible_truth(msg) and msg.frame_number > state["last_frame"]:
+        if plausible.truth_message_ok(msg) and msg.frame_number > state["last_frame"]:
             state["last_frame"] = msg.frame_number
             state["frames"] += 1
 

@@ -11,6 +11,8 @@ applies them and counts what they drop as ``implausible:CHANNEL``.
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 import pandas as pd
 
@@ -91,6 +93,22 @@ def truth_frame_mask(frame_utime: np.ndarray, frame_number: np.ndarray,
         bad_frames[frame_of_robot[~good]] = True
         ok &= ~bad_frames
     return ok
+
+
+def truth_message_ok(msg) -> bool:
+    """truth_frame_mask's rules for one decoded sim_truth_t, in plain Python: the fuzzer
+    runs it on every frame it hears and must keep up with the simulator."""
+    # Python's decoder reads a negative array length as an empty array (C++ rejects it).
+    if msg.utime < 0 or msg.frame_number < 0 or msg.num_robots != len(msg.robots):
+        return False
+    for r in msg.robots:
+        if r.team not in TEAMS or not 0 <= r.id <= MAX_ROBOT_ID:
+            return False
+        if not all(math.isfinite(v) for v in (r.x, r.y, r.theta, r.vx, r.vy)):
+            return False
+        if max(abs(r.x), abs(r.y)) > POSITION_LIMIT_M or math.hypot(r.vx, r.vy) > SPEED_LIMIT_MPS:
+            return False
+    return True
 
 
 def referee_ok(utime: int, game_state: int, state_since_utime: int, counters) -> bool:

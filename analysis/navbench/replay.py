@@ -79,9 +79,7 @@ def replay(log: Path, speed: float = 1.0, record: Optional[Path] = None,
             record = Path(record)
             record.parent.mkdir(parents=True, exist_ok=True)
             record.unlink(missing_ok=True)
-            group.start("replay-logger", [str(bus.lcm_bin_dir() / "lcm-logger"), "--quiet",
-                                          "--force", "--lcm-url", session.LOGGER_URL,
-                                          "--flush-interval=1", str(record)])
+            group.start("replay-logger", session.logger_argv(record))
             session.wait_for_logger(record)
         group.start("logplayer", player)
         code = group.wait("logplayer", timeout_s, watch=["replay-logger"] if record else [])

@@ -355,19 +355,10 @@ def _describe(proc: bus.Supervised, code: int) -> _Failure:
                     proc.name)
 
 
-def _proc_state(pid: int) -> str:
-    """ps's state letter of a live process ("" when it is gone)."""
-    try:
-        with open(f"/proc/{pid}/stat", encoding="ascii", errors="replace") as stat:
-            return stat.read().rsplit(")", 1)[1].split()[0]
-    except (OSError, IndexError):
-        return ""
-
-
 def _stopped_note(proc: bus.Supervised) -> str:
     # A hung process is usually blocked or spinning; one in state T was stopped by a
     # signal (SIGSTOP, Ctrl-Z): worth saying, it is the first thing to look for.
-    return " (it is stopped: process state T)" if _proc_state(proc.popen.pid) in ("T", "t") else ""
+    return " (it is stopped: process state T)" if bus.process_state(proc.popen.pid) in ("T", "t") else ""
 
 
 def _blame_sim(group: bus.ProcessGroup, code: int) -> _Failure:
@@ -526,7 +517,7 @@ def _continue_stopped(group: bus.ProcessGroup) -> None:
     SIGKILL; continued first, it handles the SIGINT and closes its files (the logger its
     log)."""
     for proc in group.procs.values():
-        if proc.popen.poll() is None and _proc_state(proc.popen.pid) in ("T", "t"):
+        if proc.popen.poll() is None and bus.process_state(proc.popen.pid) in ("T", "t"):
             try:
                 os.killpg(proc.popen.pid, signal.SIGCONT)
             except (ProcessLookupError, PermissionError):
@@ -602,8 +593,7 @@ def run_one(spec: RunSpec, force: bool = False, quiet: bool = False) -> RunResul
     sim_argv = [str(paths.binary("navbench-sim")), "--participants", ",".join(PARTICIPANTS),
                 "--summary-json", str(summary_path), "--log-witness", str(log_path),
                 *_sim_args(spec, sim_options)]
-    logger_argv = [str(bus.lcm_bin_dir() / "lcm-logger"), "--quiet", "--force",
-                   "--lcm-url", session.LOGGER_URL, "--flush-interval=1", str(log_path)]
+    logger_argv = session.logger_argv(log_path)
     argv = {"logger": logger_argv, **argv, "sim": sim_argv}
     manifest: Dict = {
         "status": "running",

@@ -20,6 +20,13 @@ LOG_NAME = "run.lcmlog"
 LOGGER_URL = bus.RUN_LCM_URL
 
 
+def logger_argv(log_path: Path, *extra: str) -> List[str]:
+    """The real lcm-logger as every navbench recording starts it: flushing every 1 ms (the
+    simulator's log witness watches the file), overwriting `log_path`."""
+    return [str(bus.lcm_bin_dir() / "lcm-logger"), "--quiet", "--force", "--lcm-url",
+            LOGGER_URL, "--flush-interval=1", *extra, str(log_path)]
+
+
 @dataclass
 class SessionResult:
     out_dir: Path
@@ -33,20 +40,13 @@ class SessionResult:
 
 
 def wait_for_logger(log_path: Path, timeout_s: float = 20.0) -> None:
-    """Publishes probes until the logger has written one: then it is subscribed.
+    """Returns once the logger is subscribed and writing (a probe of ours is in the file).
 
     LCM has no discovery, and the simulator's first frames would otherwise be lost.
     """
-    import lcm
-
-    lc = lcm.LCM()
-    deadline = time.monotonic() + timeout_s
-    while time.monotonic() < deadline:
-        lc.publish("NAVBENCH_PROBE", b"probe")
-        time.sleep(0.05)
-        if log_path.exists() and log_path.stat().st_size > 0:
-            return
-    raise bus.ProcessFailure(f"lcm-logger wrote nothing to {log_path} within {timeout_s:.0f} s")
+    if not drain_logger(log_path, timeout_s):
+        raise bus.ProcessFailure(f"lcm-logger wrote nothing to {log_path} within "
+                                 f"{timeout_s:.0f} s")
 
 
 def drain_logger(log_path: Path, timeout_s: float = 2.0) -> bool:
@@ -56,7 +56,8 @@ def drain_logger(log_path: Path, timeout_s: float = 2.0) -> bool:
     right then loses what still waits in its queue. This publishes a probe with a unique
     token until the token is in the file: on loopback every earlier message was queued at
     the logger's socket before the probe, and the logger writes in arrival order (a probe
-    more than 1 ms after its last flush also makes it flush). False if `timeout_s` passes.
+    more than 1 ms after its last flush also makes it flush). The file may not exist yet
+    (a logger just started). False if `timeout_s` passes.
     """
     import lcm
 
@@ -64,16 +65,19 @@ def drain_logger(log_path: Path, timeout_s: float = 2.0) -> bool:
     try:
         offset = log_path.stat().st_size
     except OSError:
-        return False
+        offset = 0
     lc = lcm.LCM()
     deadline = time.monotonic() + timeout_s
     while time.monotonic() < deadline:
         lc.publish("NAVBENCH_PROBE", token)
-        time.sleep(0.005)
-        with open(log_path, "rb") as log:
-            log.seek(max(0, offset - len(token)))
-            if token in log.read():
-                return True
+        time.sleep(0.01)
+        try:
+            with open(log_path, "rb") as log:
+                log.seek(max(0, offset - len(token)))
+                if token in log.read():
+                    return True
+        except OSError:
+            continue
     return False
 
 
@@ -94,9 +98,7 @@ def run_session(out_dir: Path, sim_args: Sequence[str],
     names = [name for name, _ in participants]
     start = time.monotonic()
     with bus.ProcessGroup(out_dir) as group:
-        group.start("logger", [str(bus.lcm_bin_dir() / "lcm-logger"), "--quiet", "--force",
-                               "--lcm-url", LOGGER_URL,
-                               "--flush-interval=1", str(log_path)])
+        group.start("logger", logger_argv(log_path))
         wait_for_logger(log_path)
         for name, argv in participants:
             group.start(name, argv)

@@ -94,6 +94,20 @@ def table3(tasks: pd.DataFrame, baseline: str = "vg", seed: int = stats.SEED) ->
     return _grouped(tasks, TABLE3, baseline, seed)
 
 
+# Table 4's statistics: (column prefix, task column, whether that column holds a list of
+# events per task, pooled over the tasks, rather than one value per task)
+SAFETY_COLUMNS = (("collisions_per_task", "collisions", False),
+                  ("crash_speed_mps", "crash_speeds", True),
+                  ("invasions_per_task", "invasions", False),
+                  ("invasion_depth_m", "invasion_depths", True))
+
+
+def _safety_values(tasks: pd.DataFrame, column: str, per_event: bool) -> np.ndarray:
+    if per_event:
+        return np.array([v for vs in tasks[column] for v in vs], dtype=float)
+    return tasks[column].to_numpy(float)
+
+
 def table4(tasks: pd.DataFrame, baseline: str = "vg", seed: int = stats.SEED) -> pd.DataFrame:
     """Safety per strategy over every scenario: collision and invasion counts, their rates
     per task, mean crash speed and mean invasion depth."""
@@ -104,26 +118,14 @@ def table4(tasks: pd.DataFrame, baseline: str = "vg", seed: int = stats.SEED) ->
     rows = []
     for strategy in names:
         mine = counted[counted["strategy"] == strategy]
-        speeds = np.array([v for vs in mine["crash_speeds"] for v in vs], dtype=float)
-        depths = np.array([v for vs in mine["invasion_depths"] for v in vs], dtype=float)
         compare = base is not None and strategy != base_name
         row = {"strategy": strategy, "counted": len(mine),
                "collisions": int(mine["collisions"].sum()),
                "invasions": int(mine["invasions"].sum())}
-        row.update(_stat_columns("collisions_per_task", mine["collisions"].to_numpy(float),
-                                 base["collisions"].to_numpy(float) if compare else None,
-                                 seed))
-        row.update(_stat_columns(
-            "crash_speed_mps", speeds,
-            np.array([v for vs in base["crash_speeds"] for v in vs]) if compare else None,
-            seed))
-        row.update(_stat_columns("invasions_per_task", mine["invasions"].to_numpy(float),
-                                 base["invasions"].to_numpy(float) if compare else None,
-                                 seed))
-        row.update(_stat_columns(
-            "invasion_depth_m", depths,
-            np.array([v for vs in base["invasion_depths"] for v in vs]) if compare else None,
-            seed))
+        for name, column, per_event in SAFETY_COLUMNS:
+            row.update(_stat_columns(
+                name, _safety_values(mine, column, per_event),
+                _safety_values(base, column, per_event) if compare else None, seed))
         rows.append(row)
     return pd.DataFrame(rows)
 

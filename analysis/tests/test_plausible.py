@@ -132,3 +132,20 @@ def test_limits_are_the_documented_ones():
     assert plausible.POSITION_LIMIT_M == 10.0
     assert plausible.SPEED_LIMIT_MPS == 20.0
     assert list(plausible.TELEMETRY_STATES) == [0, 1, 2, 3, 4, 5]
+
+
+def test_one_truth_message_follows_the_frame_rules():
+    """truth_message_ok (the fuzzer's per-message check) agrees with truth_frame_mask."""
+    from navbench import bench
+
+    good = bench.truth_msg(50_000, [(0, 1, 2.0, 2.0, 0.5, 0.0), (1, 15, -9.9, 0.0, 0.0, 19.0)])
+    assert plausible.truth_message_ok(good)
+    for robots, utime in [([(7, 0, 0.0, 0.0, 0.0, 0.0)], 0), ([(0, 16, 0.0, 0.0, 0.0, 0.0)], 0),
+                          ([(0, 0, math.nan, 0.0, 0.0, 0.0)], 0),
+                          ([(0, 0, 0.0, 10.5, 0.0, 0.0)], 0),
+                          ([(0, 0, 0.0, 0.0, 21.0, 0.0)], 0),
+                          ([(0, 0, 0.0, 0.0, 0.0, 0.0)], -1)]:
+        assert not plausible.truth_message_ok(bench.truth_msg(utime, robots)), (robots, utime)
+    short = bench.truth_msg(0, [(0, 0, 0.0, 0.0, 0.0, 0.0)])
+    short.num_robots = 2  # as Python decodes a negative length: fewer robots than declared
+    assert not plausible.truth_message_ok(short)

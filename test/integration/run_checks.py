@@ -3,16 +3,12 @@ whether a pid still lives, and that a run left no process behind."""
 
 from __future__ import annotations
 
-from navbench import runner
+from navbench import bus, runner
 
 
 def alive(pid: int) -> bool:
     """True when pid is a live (non-zombie) process."""
-    try:
-        with open(f"/proc/{pid}/stat", encoding="ascii", errors="replace") as stat:
-            return stat.read().rsplit(")", 1)[1].split()[0] != "Z"
-    except OSError:
-        return False
+    return bus.process_state(pid) not in ("", "Z")
 
 
 def assert_nothing_left(manifest: dict) -> None:

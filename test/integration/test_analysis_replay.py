@@ -33,9 +33,7 @@ def test_replayed_and_rerecorded_log_gives_the_same_tables(private_bus, tmp_path
                               obstacles=3, samples_per_plan=20, seed=9)
     recorded = tmp_path / "recorded.lcmlog"
     with bus.ProcessGroup(tmp_path / "procs", lcm_url=private_bus) as group:
-        group.start("logger", [str(bus.lcm_bin_dir() / "lcm-logger"), "--quiet", "--force",
-                               "--lcm-url", session.LOGGER_URL, "--flush-interval=1",
-                               str(recorded)])
+        group.start("logger", session.logger_argv(recorded))
         session.wait_for_logger(recorded)
         group.start("player", [str(bus.lcm_bin_dir() / "lcm-logplayer"), "--speed", "2",
                                "--lcm-url", private_bus, str(original)])

@@ -23,9 +23,8 @@ CHANNEL = "DATA_SAFETY_SEQ"
 
 def _start_logger(log_path: Path, out_dir: Path) -> subprocess.Popen:
     err = open(out_dir / "logger.stderr", "w")
-    proc = subprocess.Popen([str(bus.lcm_bin_dir() / "lcm-logger"), "--quiet", "--force",
-                             "--lcm-url", session.LOGGER_URL, "--flush-interval=1",
-                             "--channel", f"({CHANNEL}|NAVBENCH_PROBE)", str(log_path)],
+    proc = subprocess.Popen(session.logger_argv(log_path, "--channel",
+                                                f"({CHANNEL}|NAVBENCH_PROBE)"),
                             stderr=err, stdout=subprocess.DEVNULL, start_new_session=True)
     err.close()
     session.wait_for_logger(log_path)

@@ -67,7 +67,7 @@ LogWitness::WaitOutcome LogWitness::waitCaughtUp(std::chrono::microseconds nudge
   auto last_nudge = last_growth;
   // the nudge is written after every byte the file held when it was sent
   std::int64_t search_from = -1;
-  const std::string token = "log-witness wait " + std::to_string(++waits_nudged_) + ";";
+  const std::string token = "log-witness wait " + std::to_string(++waits_) + ";";
   while (targetBytes() - (size - base_file_) > slack_bytes_) {
     std::this_thread::sleep_for(std::chrono::microseconds(100));
     const auto now = Clock::now();

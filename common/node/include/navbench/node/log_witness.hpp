@@ -72,7 +72,7 @@ class LogWitness {
   std::int64_t base_file_ = 0;
   std::int64_t running_total_ = 0;
   std::int64_t lost_bytes_ = 0;
-  std::int64_t waits_nudged_ = 0;
+  std::int64_t waits_ = 0;  // numbers each wait's token
   // running total after each observed message since start()
   std::vector<std::int64_t> cumulative_;
 };
