@@ -1,7 +1,7 @@
 """Synthetic logs (for tests and the benchmark) and ``navbench bench analysis``.
 
 The synthetic run is written with the real nbmsg types through lcm.EventLog, exactly as
-lcm-logger would store them: SIM_TRUTH and REFEREE every 1/60 s frame, one NAV_TELEMETRY per
+a recorder would store them: SIM_TRUTH and REFEREE every 1/60 s frame, one NAV_TELEMETRY per
 frame while a task runs (with a sampled trajectory), TASK_EVENT from the "coach" and a few
 GAME_EVENT fouls. The robot moves on a straight line with a trapezoidal speed profile; the
 planned path wobbles a little each cycle so the dispersion is realistic (> 1).

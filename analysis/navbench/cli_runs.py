@@ -14,10 +14,6 @@ from pathlib import Path
 
 from navbench import bus, paths
 
-# Default replay speed when re-recording (see cmd_replay).
-RECORD_SPEED = 0.1
-
-
 def _enter_bus(args) -> None:
     bus.enter(getattr(args, "host_bus", False))
 
@@ -129,9 +125,7 @@ def cmd_replay(args) -> int:
     from navbench import replay
 
     _enter_bus(args)
-    # lcm-logger has a fixed 30-message queue and no lockstep flow control during a replay:
-    # at the recording's own pace it drops messages, at a tenth of it it keeps up here.
-    speed = args.speed if args.speed is not None else (RECORD_SPEED if args.record else 1.0)
+    speed = args.speed if args.speed is not None else 1.0
     result = replay.replay(Path(args.log), speed=speed,
                            record=Path(args.record) if args.record else None,
                            channels=args.channels)
@@ -140,9 +134,11 @@ def cmd_replay(args) -> int:
         lost = sum(result.missing.values())
         print(f"navbench replay: re-recorded {total - lost} of {total} events into "
               f"{result.record}", file=sys.stderr)
-        if lost:
-            print(f"navbench replay: the re-recording lacks {result.missing}; lcm-logger "
-                  f"fell behind, try a lower --speed", file=sys.stderr)
+        if lost or result.lost or result.kernel_drops:
+            print(f"navbench replay: the re-recording lacks {result.missing or 'nothing'}; "
+                  f"the recorder counted {result.lost} message(s) of the player missing and "
+                  f"{result.kernel_drops} datagram(s) dropped at its socket: this machine "
+                  f"cannot carry --speed {speed}, try a lower one", file=sys.stderr)
             return 3
     return 0
 
@@ -198,8 +194,8 @@ def register(sub) -> None:
     rp.add_argument("log")
     rp.add_argument("--speed", type=float, default=None,
                     help="playback speed multiplier of the recording's wall-clock pace "
-                         f"(default 1, or {RECORD_SPEED} with --record)")
-    rp.add_argument("--record", help="re-record the replay with lcm-logger into this file")
+                         "(default 1)")
+    rp.add_argument("--record", help="re-record the replay with navbench-record into this file")
     rp.add_argument("--channels", help="only channels matching this regular expression")
     add_bus_options(rp)
     rp.set_defaults(func=cmd_replay)

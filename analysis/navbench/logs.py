@@ -1,6 +1,7 @@
 """Reading LCM logs: events -> decoded messages -> tidy DataFrames keyed by sim time.
 
-Logs come from the real ``lcm-logger`` (live or while ``lcm-logplayer`` replays). Every
+Logs come from ``navbench-record`` or the real ``lcm-logger`` (live, or while
+``lcm-logplayer`` replays): the standard LCM log format. Every
 message carries its own sim time (``utime``), so receive time is never used for science:
 a replayed log has replay-time receive stamps.
 """

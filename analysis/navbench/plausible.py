@@ -1,6 +1,6 @@
 """What a process of a run could have sent: plausibility masks for the analysed channels.
 
-LCM carries no sender, and ``lcm-logger`` records everything on the bus, so a log can hold
+LCM messages carry no sender, and a recorder takes everything on the bus, so a log can hold
 messages no process of the run sent (a fuzzer, a stray tool). The nodes drop such input
 when they receive it (docs/reliability.md); the analysis must drop it too, or hostile
 traffic changes the science. A row is kept only if every value is one a navbench process

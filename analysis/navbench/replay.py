@@ -1,5 +1,5 @@
 """Replaying and watching runs with LCM's own tools: the real ``lcm-logplayer`` (optionally
-re-recorded by the real ``lcm-logger``) and ``lcm-spy`` with the project's Java types."""
+re-recorded by ``navbench-record``) and ``lcm-spy`` with the project's Java types."""
 
 from __future__ import annotations
 
@@ -25,10 +25,14 @@ class ToolMissing(RuntimeError):
 class ReplayResult:
     log: Path
     record: Optional[Path] = None
-    # events per channel in the played log and (with record) in the re-recording; the
-    # logger's own probes and LCM's self test are left out of both
+    # events per channel in the played log and (with record) in the re-recording; LCM's
+    # self test is left out of both
     played: Dict[str, int] = field(default_factory=dict)
     recorded: Dict[str, int] = field(default_factory=dict)
+    # messages the recorder knows it missed (sequence gaps of the player), and datagrams
+    # the kernel dropped at its socket
+    lost: int = 0
+    kernel_drops: int = 0
 
     @property
     def missing(self) -> Dict[str, int]:
@@ -53,9 +57,9 @@ def channel_counts(log: Path, channels: Optional[str] = None) -> Dict[str, int]:
 
 def replay(log: Path, speed: float = 1.0, record: Optional[Path] = None,
            channels: Optional[str] = None, timeout_s: float = 3600.0) -> ReplayResult:
-    """Plays `log` on the current bus with lcm-logplayer; with `record`, lcm-logger records
-    the replay into that file, started and probed before the first message is played, and
-    the re-recording is compared with the log channel by channel.
+    """Plays `log` on the current bus with lcm-logplayer; with `record`, navbench-record
+    records the replay into that file, joined to the bus before the first message is
+    played, and the re-recording is compared with the log channel by channel.
 
     lcm-logplayer paces the log by its receive stamps, which are wall-clock times of the
     recording: speed 1 replays a lockstep run as fast as it was recorded, not in sim time.
@@ -79,33 +83,24 @@ def replay(log: Path, speed: float = 1.0, record: Optional[Path] = None,
             record = Path(record)
             record.parent.mkdir(parents=True, exist_ok=True)
             record.unlink(missing_ok=True)
-            group.start("replay-logger", session.logger_argv(record))
-            session.wait_for_logger(record)
+            summary_path = Path(scratch) / session.RECORDING_NAME
+            session.wait_for_recorder(record, group.start(
+                session.RECORDER, session.recorder_argv(record, summary_path, lockstep=False)))
         group.start("logplayer", player)
-        code = group.wait("logplayer", timeout_s, watch=["replay-logger"] if record else [])
+        code = group.wait("logplayer", timeout_s, watch=[session.RECORDER] if record else [])
         if code != 0:
             raise bus.ProcessFailure(group.describe_failure(group.procs["logplayer"], code))
+        # lcm-logplayer has sent everything when it exits, so it is all in the recorder's
+        # socket: stopped now, the recorder takes it in before it closes the file.
+        session.stop_recorder_last(group)
         if record:
-            # lcm-logplayer exits as soon as it has sent the last message; give the logger
-            # a moment to write it before it is stopped.
-            _settle(record)
-        group.stop_all()
+            summary = session.read_recording(summary_path) or {}
+            result.lost = int(summary.get("lost", 0))
+            result.kernel_drops = int(summary.get("kernel_drops", 0))
     if record:
         result.played = channel_counts(log, channels)
         result.recorded = channel_counts(record, channels)
     return result
-
-
-def _settle(path: Path, quiet_s: float = 0.5, limit_s: float = 10.0) -> None:
-    """Waits until `path` has stopped growing for quiet_s."""
-    end = time.monotonic() + limit_s
-    size = -1
-    while time.monotonic() < end:
-        now = path.stat().st_size if path.exists() else 0
-        if now == size:
-            return
-        size = now
-        time.sleep(quiet_s)
 
 
 def java_types_jar() -> Path:

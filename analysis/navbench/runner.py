@@ -1,6 +1,7 @@
 """Experiments: one run = the simulator, both planners, the referee, the coach and the real
-lcm-logger on one private bus, until the coach ends the scenario. A run leaves
-``run.lcmlog``, ``manifest.json`` and one stderr log per process in its directory.
+navbench-record on one private bus, until the coach ends the scenario. A run leaves
+``run.lcmlog``, ``recording.json`` (what the recorder got, by sender), ``manifest.json`` and
+one stderr log per process in its directory.
 
 ``run_one`` must be called inside a private network namespace (it is what the CLI's
 ``navbench run`` does after re-executing itself into one). ``run_isolated`` starts a fresh
@@ -9,6 +10,7 @@ namespace for the run, which is what parallel runs use so that they never hear e
 
 from __future__ import annotations
 
+import contextlib
 import datetime as _dt
 import hashlib
 import json
@@ -64,8 +66,14 @@ class RunSpec:
 
 
 # Every process a run starts, by the name used for its stderr log and in the manifest.
-PROCESSES = ("logger", *PARTICIPANTS, "sim")
+PROCESSES = (session.RECORDER, *PARTICIPANTS, "sim")
 _FAULT_SIGNALS = {"kill": signal.SIGKILL, "stop": signal.SIGSTOP}
+# A fault may also hit the runner itself (kill:runner@FRAME): the run's processes then get
+# SIGTERM from the kernel (ProcessGroup's parent-death signal), and run_isolated, the
+# runner's own parent, finishes the manifest it left at "running".
+RUNNER = "runner"
+# The fault trigger's lockstep participant name (only in a run with a fault).
+FAULT_PARTICIPANT = "fault-trigger"
 
 
 @dataclass(frozen=True)
@@ -84,9 +92,9 @@ def parse_fault(text: Optional[str]) -> Optional[Fault]:
         raise RunError(f"fault '{text}' is not ACTION:PROCESS@FRAME with ACTION kill or stop "
                        f"(e.g. kill:planner-blue@120)")
     action, process, frame = match.group(1), match.group(2), int(match.group(3))
-    if process not in PROCESSES:
+    if process not in (*PROCESSES, RUNNER):
         raise RunError(f"fault '{text}': unknown process '{process}' "
-                       f"(known: {', '.join(PROCESSES)})")
+                       f"(known: {', '.join((*PROCESSES, RUNNER))})")
     return Fault(action, process, frame)
 
 
@@ -268,6 +276,21 @@ class _Interrupted(Exception):
     """SIGINT (Ctrl-C) or SIGTERM reached the runner."""
 
 
+@contextlib.contextmanager
+def _signals_deferred():
+    """SIGINT and SIGTERM wait (blocked, pending) until the block is done, then act as
+    usual: the manifest is never left half-made by a Ctrl-C."""
+    blocked = {signal.SIGINT, signal.SIGTERM}
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    old = signal.pthread_sigmask(signal.SIG_BLOCK, blocked)
+    try:
+        yield
+    finally:
+        signal.pthread_sigmask(signal.SIG_SETMASK, old)
+
+
 class _StopRequests:
     """SIGINT and SIGTERM set a flag instead of raising at a random bytecode: the runner
     checks it between steps, so it is never interrupted between starting a process and
@@ -306,12 +329,11 @@ _FAILURE_WORDS = re.compile(r"error|fail|missed|deadline|abort|fatal|cannot|inva
 # simulator failed or went silent, i.e. it is a consequence and not the cause.
 SIM_DEADLINE_MISSED = 3
 SIM_NOT_READY = 4
-SIM_LOGGER_STALLED = 5
 PARTICIPANT_SIM_GONE = 2
 # The runner's own watchdog on the simulator, the one process nobody else watches: the
-# simulator is silent for at most its lockstep deadline (waiting for SYNCs) plus its wait
-# for the logger (--log-stall-ms, by default the deadline again) before it fails by itself.
-# A log that does not grow for that long plus this grace means the simulator is hung.
+# simulator is silent for at most its lockstep deadline (waiting for SYNCs, the recorder's
+# among them) before it fails by itself. A log that does not grow for twice that plus this
+# grace means the simulator is hung.
 HANG_GRACE_S = 5.0
 
 
@@ -363,7 +385,7 @@ def _stopped_note(proc: bus.Supervised) -> str:
 
 def _blame_sim(group: bus.ProcessGroup, code: int) -> _Failure:
     """The simulator failed. When it failed because it caught another process (a late
-    participant, a logger that stopped writing), that process is to blame; the
+    participant, the recorder among them), that process is to blame; the
     simulator's own line follows as the evidence."""
     sim = group.procs["sim"]
     tail = sim.tail()
@@ -380,8 +402,6 @@ def _blame_sim(group: bus.ProcessGroup, code: int) -> _Failure:
         found = re.search(r"participants not ready after \d+ ms: (.+)", tail)
         if found:
             culprit, cause = found.group(1).split(", ")[0].strip(), "never announced READY"
-    elif code == SIM_LOGGER_STALLED and "lcm-logger" in tail:
-        culprit, cause, alias = "logger", "hung: stopped writing the log", " (lcm-logger)"
     proc = group.procs.get(culprit)
     if proc is None:  # the simulator's own failure (or one it did not explain)
         return _describe(sim, code)
@@ -403,44 +423,63 @@ def _sim_hung(group: bus.ProcessGroup, evidence: str) -> _Failure:
 
 
 class _FaultTrigger:
-    """Applies a RunSpec.fault once SIM_TRUTH frame `fault.frame` has been seen on the bus.
-    Only the header of SIM_TRUTH is read (fingerprint, utime, frame_number); frames this
-    subscriber misses do not matter, the first one at or after the target fires it."""
+    """Applies a RunSpec.fault at SIM_TRUTH frame `fault.frame`, exactly there: the trigger
+    is a lockstep participant of the faulted run (FAULT_PARTICIPANT), so the simulator
+    cannot run past the frame before the fault is applied, however slow this process is.
+    It keeps syncing after the fault, so the only failure the run sees is the fault's."""
 
     def __init__(self, fault: Fault, group: bus.ProcessGroup):
         import lcm
 
+        from navbench import msgs
+
         self.fault = fault
         self.group = group
         self.applied_at: Optional[int] = None
+        self.started = False
+        self.last_ready = 0.0
+        self.nb = msgs.nbmsg
         self.lc = lcm.LCM(group.env["LCM_DEFAULT_URL"])
         self.subscription = self.lc.subscribe("SIM_TRUTH", self._on_truth)
+        self.subscription.set_queue_capacity(0)
 
     def _on_truth(self, _channel: str, data: bytes) -> None:
-        if self.applied_at is not None or len(data) < 24:
+        if len(data) < 24:
             return
-        frame = struct.unpack_from(">q", data, 16)[0]
-        if frame >= self.fault.frame:
+        utime, frame = struct.unpack_from(">qq", data, 8)
+        self.started = True
+        if self.applied_at is None and frame >= self.fault.frame:
+            self.applied_at = frame
+            if self.fault.process == RUNNER:
+                os.kill(os.getpid(), _FAULT_SIGNALS[self.fault.action])
             target = self.group.procs[self.fault.process]
             try:
                 os.killpg(target.popen.pid, _FAULT_SIGNALS[self.fault.action])
             except ProcessLookupError:
                 pass
-            self.applied_at = frame
+        sync = self.nb.sync_t()
+        sync.utime, sync.frame_number, sync.participant = utime, frame, FAULT_PARTICIPANT
+        self.lc.publish("SYNC", sync.encode())
 
     def wait(self, timeout_s: float) -> None:
-        if self.applied_at is None:
-            # Drain everything queued: one message per call would fall behind the
-            # simulator, fire the fault late, and overflow this socket (which the
-            # simulator's drop counter, per port, would report as a lossy bus).
-            if self.lc.handle_timeout(max(1, int(timeout_s * 1000))) > 0:
-                while self.lc.handle_timeout(0) > 0:
-                    pass
-        else:
-            time.sleep(timeout_s)
+        """Handles every frame queued (announcing READY until the first one)."""
+        if not self.started and time.monotonic() - self.last_ready > 0.1:
+            ready = self.nb.process_status_t()
+            ready.participant, ready.state = FAULT_PARTICIPANT, ready.STATE_READY
+            ready.version, ready.config_hash, ready.detail = "", "", "fault trigger"
+            self.lc.publish("PROCESS_STATUS", ready.encode())
+            self.last_ready = time.monotonic()
+        if self.lc.handle_timeout(max(1, int(timeout_s * 1000))) > 0:
+            while self.lc.handle_timeout(0) > 0:
+                pass
 
     def close(self) -> None:
+        # Drop the LCM instance itself: an open subscriber keeps receiving every datagram
+        # of the bus (its read thread wakes for each), and the subscription's handler (a
+        # bound method) makes a cycle that only the garbage collector would break.
         self.lc.unsubscribe(self.subscription)
+        self.subscription = None
+        self.lc = None
 
 
 def _supervise(group: bus.ProcessGroup, spec: RunSpec, stop: _StopRequests,
@@ -448,8 +487,8 @@ def _supervise(group: bus.ProcessGroup, spec: RunSpec, stop: _StopRequests,
     """Returns when the simulator has exited 0; raises _Failure naming the process to
     blame, or _Interrupted.
 
-    The simulator watches every participant (lockstep deadline) and the logger (the log
-    must grow); the runner watches the simulator: it must exit, or keep the log growing.
+    The simulator watches every participant (lockstep deadline), the recorder among them;
+    the runner watches the simulator: it must exit, or keep the log growing.
     """
     sim = group.procs["sim"]
     watched = [p for n, p in group.procs.items() if n != "sim"]
@@ -465,9 +504,9 @@ def _supervise(group: bus.ProcessGroup, spec: RunSpec, stop: _StopRequests,
             return
         for proc in watched:
             other = proc.popen.poll()
-            # A participant exits 0 only once the simulator says STOPPING; the logger
+            # A participant exits 0 only once the simulator says STOPPING; the recorder
             # never leaves by itself.
-            if other is None or (other == 0 and proc.name != "logger"):
+            if other is None or (other == 0 and proc.name != session.RECORDER):
                 continue
             if other < 0:
                 # Killed by a signal (a crash, the OOM killer, an injected fault): no node
@@ -483,7 +522,7 @@ def _supervise(group: bus.ProcessGroup, spec: RunSpec, stop: _StopRequests,
                 code = None
             if code not in (None, 0):
                 raise _blame_sim(group, code)
-            if code is None and proc.name != "logger" and other == PARTICIPANT_SIM_GONE:
+            if code is None and proc.name != session.RECORDER and other == PARTICIPANT_SIM_GONE:
                 waited = re.search(r"no frame from the simulator for (\d+) ms", proc.tail())
                 raise _sim_hung(group, (
                     f"no SIM_TRUTH frame for {waited.group(1)} ms ({proc.name} stopped "
@@ -514,7 +553,7 @@ def _supervise(group: bus.ProcessGroup, spec: RunSpec, stop: _StopRequests,
 
 def _continue_stopped(group: bus.ProcessGroup) -> None:
     """A stopped process (SIGSTOP, Ctrl-Z) would sit on the SIGINT of stop_all until the
-    SIGKILL; continued first, it handles the SIGINT and closes its files (the logger its
+    SIGKILL; continued first, it handles the SIGINT and closes its files (the recorder its
     log)."""
     for proc in group.procs.values():
         if proc.popen.poll() is None and bus.process_state(proc.popen.pid) in ("T", "t"):
@@ -585,16 +624,19 @@ def run_one(spec: RunSpec, force: bool = False, quiet: bool = False) -> RunResul
     header = load_scenario_header(Path(spec.scenario))
     log_path = out / LOG_NAME
     summary_path = out / "sim_summary.json"
-    for stale in (log_path, summary_path, out / MANIFEST,
+    recording_path = out / session.RECORDING_NAME
+    for stale in (log_path, summary_path, recording_path, out / MANIFEST,
                   *(out / f"{name}.stderr" for name in PROCESSES)):
         stale.unlink(missing_ok=True)
     sim_options = scenario_sim_options(Path(spec.scenario))
     argv = _argv(spec, sim_options)
-    sim_argv = [str(paths.binary("navbench-sim")), "--participants", ",".join(PARTICIPANTS),
-                "--summary-json", str(summary_path), "--log-witness", str(log_path),
+    sim_argv = [str(paths.binary("navbench-sim")), "--participants",
+                ",".join([*PARTICIPANTS, session.RECORDER,
+                          *([FAULT_PARTICIPANT] if fault is not None else [])]),
+                "--summary-json", str(summary_path),
                 *_sim_args(spec, sim_options)]
-    logger_argv = session.logger_argv(log_path)
-    argv = {"logger": logger_argv, **argv, "sim": sim_argv}
+    recorder_argv = session.recorder_argv(log_path, recording_path)
+    argv = {session.RECORDER: recorder_argv, **argv, "sim": sim_argv}
     manifest: Dict = {
         "status": "running",
         "reason": "",
@@ -633,8 +675,7 @@ def run_one(spec: RunSpec, force: bool = False, quiet: bool = False) -> RunResul
     group = bus.ProcessGroup(out)
     with _StopRequests() as stop:
         try:
-            group.start("logger", logger_argv)
-            session.wait_for_logger(log_path)
+            session.wait_for_recorder(log_path, group.start(session.RECORDER, recorder_argv))
             stop.check()
             for name in PARTICIPANTS:
                 group.start(name, argv[name])
@@ -658,9 +699,11 @@ def run_one(spec: RunSpec, force: bool = False, quiet: bool = False) -> RunResul
                     raise _describe(proc, code)
         except _Failure as error:
             failure = error
-        except bus.ProcessFailure as error:  # wait_for_logger
-            failure = _Failure(str(error), "logger", group.procs["logger"].tail()
-                               if "logger" in group.procs else "", "wrote nothing", "runner")
+        except bus.ProcessFailure as error:  # wait_for_recorder
+            recorder = group.procs.get(session.RECORDER)
+            failure = _Failure(str(error), session.RECORDER,
+                               recorder.tail() if recorder else "", "never joined the bus",
+                               "runner")
         except _Interrupted as error:
             interrupted = str(error)
         except KeyboardInterrupt:  # not the main thread: no handler of ours
@@ -668,83 +711,101 @@ def run_one(spec: RunSpec, force: bool = False, quiet: bool = False) -> RunResul
         finally:
             if trigger is not None:
                 trigger.close()
-            # The logger gets SIGINT with the rest, so it closes the log it has written
-            # so far; the signal flag above keeps a second Ctrl-C from cutting this short.
+            # The recorder is stopped last and takes in the others' final PROCESS_STATUS
+            # before it closes the log; the signal flag above keeps a second Ctrl-C from
+            # cutting this short.
             _continue_stopped(group)
-            logger = group.procs.get("logger")
-            if logger is not None and logger.popen.poll() is None and log_path.exists():
-                # the participants' final PROCESS_STATUS, sent just before they exited
-                session.drain_logger(log_path)
-            codes = group.stop_all()
+            codes = session.stop_recorder_last(group)
             leftovers = group.leftovers()
-    reason = interrupted or (str(failure) if failure else "")
-    if failure is not None:
+    # A Ctrl-C from here on waits until the manifest is written (it is the run's record).
+    with _signals_deferred():
         try:
-            free = shutil.disk_usage(out).free
-        except OSError:
-            free = None
-        if free is not None and free < DISK_FULL_BYTES:
-            # the failed process's own stderr may be empty: it is on the same full disk
-            first, _, rest = reason.partition("\n")
-            reason = (f"{first}: the disk under {out} is full ({free // 1024} kB free, "
-                      f"No space left on device)" + (f"\n{rest}" if rest else ""))
-    summary = {}
-    if summary_path.exists():
-        try:
-            summary = json.loads(summary_path.read_text())
-        except (OSError, json.JSONDecodeError):
+            reason = interrupted or (str(failure) if failure else "")
+            if failure is not None:
+                try:
+                    free = shutil.disk_usage(out).free
+                except OSError:
+                    free = None
+                if free is not None and free < DISK_FULL_BYTES:
+                    # the failed process's own stderr may be empty: it is on the same full disk
+                    first, _, rest = reason.partition("\n")
+                    reason = (f"{first}: the disk under {out} is full ({free // 1024} kB free, "
+                              f"No space left on device)" + (f"\n{rest}" if rest else ""))
             summary = {}
-    if leftovers and not reason:
-        reason = f"processes left after the run: {leftovers}"
-    pids = [proc.popen.pid for proc in group.procs.values()]
-    seen = _inspect_log(log_path, pids) if log_path.exists() else {
-        "channels": {}, "frames": set(), "nodes": {}, "problems": [f"{log_path}: no log"]}
-    published = int(summary.get("frames") or (max(seen["frames"]) + 1 if seen["frames"] else 0))
-    missing = [k for k in range(published) if k not in seen["frames"]]
-    wall = time.monotonic() - started
-    cpu_after = resource.getrusage(resource.RUSAGE_CHILDREN)
-    # CPU of every process of the run (the reaped children of this runner): against the
-    # wall time it says whether the run was CPU-bound.
-    cpu_s = (cpu_after.ru_utime - cpu_before.ru_utime) + (cpu_after.ru_stime - cpu_before.ru_stime)
-    sim_time = summary.get("sim_time_s")
-    manifest.update({
-        "status": "failed" if reason else "ok",
-        "reason": reason,
-        "interrupted": bool(interrupted),
-        # who is to blame, what happened to it, and who noticed (see _Failure)
-        "failed_process": failure.process if failure else None,
-        "failure_cause": failure.cause if failure else None,
-        "detected_by": failure.detected_by if failure else None,
-        "stderr_tail": failure.tail if failure else None,
-        "ended": _now(),
-        "wall_time_s": round(wall, 3),
-        "sim_time_s": sim_time,
-        "real_time_factor": round(sim_time / wall, 2) if sim_time and wall > 0 else None,
-        "cpu_s": round(cpu_s, 3),
-        "log_bytes": log_path.stat().st_size if log_path.exists() else 0,
-        "frames": summary.get("frames"),
-        "exit_codes": codes,
-        "processes": {name: {"pid": proc.popen.pid, "exit_code": codes.get(name),
-                             "stderr": proc.stderr_path.name}
-                      for name, proc in group.procs.items()},
-        "leftover_pids": leftovers,
-        "fault_applied_at_frame": trigger.applied_at if trigger is not None else None,
-        "channels": seen["channels"],
-        "node_versions": seen["nodes"],
-        "log_problems": seen["problems"],
-        "missing_truth_frames": len(missing),
-        "rejected_inputs": summary.get("rejected", {}),
-    })
-    try:
-        _write_manifest(out, manifest)
-    except OSError as error:
-        # A full disk: the run has failed already (or fails now); keep the reason rather
-        # than lose it to a traceback. The previous manifest says "running", not "done".
-        (out / (MANIFEST + ".tmp")).unlink(missing_ok=True)
-        reason = (reason + "\n" if reason else "") + \
-            f"{out / MANIFEST} could not be written: {error.strerror}"
-        manifest.update({"status": "failed", "reason": reason})
-        print(f"navbench run {spec.key()}: {reason}", file=sys.stderr)
+            if summary_path.exists():
+                try:
+                    summary = json.loads(summary_path.read_text())
+                except (OSError, json.JSONDecodeError):
+                    summary = {}
+            if leftovers and not reason:
+                reason = f"processes left after the run: {leftovers}"
+            pids = [proc.popen.pid for proc in group.procs.values()]
+            seen = _inspect_log(log_path, pids) if log_path.exists() else {
+                "channels": {}, "frames": set(), "nodes": {}, "problems": [f"{log_path}: no log"]}
+            published = int(summary.get("frames") or (max(seen["frames"]) + 1 if seen["frames"] else 0))
+            missing = [k for k in range(published) if k not in seen["frames"]]
+            recording = session.account(
+                session.read_recording(recording_path) or {},
+                {proc.popen.pid: name for name, proc in group.procs.items()},
+                ended_cleanly=[name for name, code in codes.items() if code == 0])
+            if not reason and (recording.problems or missing):
+                # The record is the run's result: a run whose own messages are not all in it
+                # has no result, however cleanly its processes ended.
+                reason = ("the recording lacks messages of the run's own processes: "
+                          + "; ".join(recording.problems or
+                                      [f"{len(missing)} SIM_TRUTH frame(s), first {missing[:5]}"]))
+            wall = time.monotonic() - started
+            cpu_after = resource.getrusage(resource.RUSAGE_CHILDREN)
+            # CPU of every process of the run (the reaped children of this runner): against the
+            # wall time it says whether the run was CPU-bound.
+            cpu_s = (cpu_after.ru_utime - cpu_before.ru_utime) + (cpu_after.ru_stime - cpu_before.ru_stime)
+            sim_time = summary.get("sim_time_s")
+            manifest.update({
+                "status": "failed" if reason else "ok",
+                "reason": reason,
+                "interrupted": bool(interrupted),
+                # who is to blame, what happened to it, and who noticed (see _Failure)
+                "failed_process": failure.process if failure else None,
+                "failure_cause": failure.cause if failure else None,
+                "detected_by": failure.detected_by if failure else None,
+                "stderr_tail": failure.tail if failure else None,
+                "ended": _now(),
+                "wall_time_s": round(wall, 3),
+                "sim_time_s": sim_time,
+                "real_time_factor": round(sim_time / wall, 2) if sim_time and wall > 0 else None,
+                "cpu_s": round(cpu_s, 3),
+                "log_bytes": log_path.stat().st_size if log_path.exists() else 0,
+                "frames": summary.get("frames"),
+                "exit_codes": codes,
+                "processes": {name: {"pid": proc.popen.pid, "exit_code": codes.get(name),
+                                     "stderr": proc.stderr_path.name}
+                              for name, proc in group.procs.items()},
+                "leftover_pids": leftovers,
+                "fault_applied_at_frame": trigger.applied_at if trigger is not None else None,
+                "channels": seen["channels"],
+                "node_versions": seen["nodes"],
+                "log_problems": seen["problems"],
+                "missing_truth_frames": len(missing),
+                "recording": recording.as_dict(),
+                "rejected_inputs": summary.get("rejected", {}),
+            })
+            try:
+                _write_manifest(out, manifest)
+            except OSError as error:
+                # A full disk: the run has failed already (or fails now); keep the reason rather
+                # than lose it to a traceback. The previous manifest says "running", not "done".
+                (out / (MANIFEST + ".tmp")).unlink(missing_ok=True)
+                reason = (reason + "\n" if reason else "") + \
+                    f"{out / MANIFEST} could not be written: {error.strerror}"
+                manifest.update({"status": "failed", "reason": reason})
+                print(f"navbench run {spec.key()}: {reason}", file=sys.stderr)
+        except Exception as error:
+            # A bug of the runner's own bookkeeping must not leave "running" behind.
+            manifest.update(status="failed", ended=_now(),
+                            reason=f"the runner failed while concluding the run: "
+                                   f"{type(error).__name__}: {error}")
+            _write_manifest(out, manifest)
+            raise
     if not quiet:
         status = "ok" if not reason else "FAILED"
         print(f"navbench run {spec.key()}: {status} in {manifest['wall_time_s']:.1f} s wall, "
@@ -782,14 +843,23 @@ def run_isolated(spec: RunSpec, force: bool = False) -> RunResult:
         except subprocess.TimeoutExpired:
             child.kill()
         raise
+    message = (err or out).strip().splitlines()
+    said = message[-1] if message else f"exit status {child.returncode}"
     if manifest_path.exists() and manifest_path.stat().st_mtime_ns != before:
         manifest = json.loads(manifest_path.read_text())
         if manifest.get("status") in ("ok", "failed"):
             return RunResult(spec, manifest["status"] == "ok", manifest.get("reason", ""),
                              manifest)
+        # The child began the run but never finished its manifest (it died, or raised):
+        # the run has failed, and its manifest says so and why, never "running".
+        (Path(spec.out_dir) / "runner.stderr").write_text(err or "")
+        manifest.update(status="failed", ended=_now(),
+                        reason=f"the runner exited with status {child.returncode} before "
+                               f"it finished the manifest: {said} (runner.stderr)")
+        _write_manifest(Path(spec.out_dir), manifest)
+        return RunResult(spec, False, manifest["reason"], manifest)
     # No manifest of this attempt: the child failed before the run (bad input).
-    message = (err or out).strip().splitlines()
-    return RunResult(spec, False, message[-1] if message else f"exit status {child.returncode}")
+    return RunResult(spec, False, said)
 
 
 def _spec_json(spec: RunSpec) -> Dict:

@@ -30,7 +30,7 @@ SAMPLE_PERIOD_S = 0.05
 # The processes of a run, by the name _proc_name gives them. Short-lived helpers (the
 # runner's `navbench-coach --print-sim-args`, forks of this Python before their exec) are
 # not tracked: a fork briefly shows this process's own memory.
-RUN_PROCESSES = frozenset({"lcm-logger", "navbench-sim", "planner-blue", "planner-yellow",
+RUN_PROCESSES = frozenset({"navbench-record", "navbench-sim", "planner-blue", "planner-yellow",
                            "referee", "navbench-coach"})
 
 

@@ -1,11 +1,11 @@
 # LCM-facing helpers for the thin nodes. Libraries must not link this.
-add_library(navbench_node src/args.cpp src/bad_input.cpp src/bus.cpp src/lockstep.cpp src/log_witness.cpp src/udp_queues.cpp)
+add_library(navbench_node src/args.cpp src/bad_input.cpp src/bus.cpp src/lockstep.cpp src/udp_queues.cpp)
 target_include_directories(navbench_node PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(navbench_node PUBLIC navbench_lcmtypes lcm)
 navbench_target_defaults(navbench_node)
 
 if(NAVBENCH_BUILD_TESTS)
-  add_executable(navbench_node_tests test/udp_queues_test.cpp test/args_test.cpp test/log_witness_test.cpp
+  add_executable(navbench_node_tests test/udp_queues_test.cpp test/args_test.cpp
     test/decode_test.cpp test/next_frame_queue_test.cpp)
   target_link_libraries(navbench_node_tests PRIVATE navbench_node GTest::gtest_main)
   navbench_target_defaults(navbench_node_tests)

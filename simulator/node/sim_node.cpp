@@ -18,7 +18,6 @@
 #include "navbench/node/bus.hpp"
 #include "navbench/node/lockstep.hpp"
 #include "navbench/node/wire.hpp"
-#include "navbench/node/log_witness.hpp"
 #include "navbench/node/udp_queues.hpp"
 #include "navbench/sim/vision.hpp"
 #include "navbench/sim/world.hpp"
@@ -40,7 +39,7 @@ namespace {
 constexpr const char* kProgram = "navbench-sim";
 constexpr const char* kVersion = "0.1.0";
 
-enum ExitCode { kOk = 0, kUsage = 1, kDeadlineMissed = 3, kNotReady = 4, kLoggerStalled = 5 };
+enum ExitCode { kOk = 0, kUsage = 1, kDeadlineMissed = 3, kNotReady = 4 };
 
 using node::teamFromWire;
 nbmsg::sim_truth_t truthMessage(const sim::WorldState& state) {
@@ -118,18 +117,7 @@ class SimNode {
         ready_timeout_(std::chrono::milliseconds(
             static_cast<long long>(args.num("ready-timeout-s") * 1000.0))),
         summary_path_(args.str("summary-json")),
-        drops_(node::lcmPortFromUrl(lcmUrl(args))),
-        witness_(args.str("log-witness"), static_cast<int>(args.integer("log-max-lag"))),
-        witness_on_(!args.str("log-witness").empty()),
-        witness_nudge_after_(std::chrono::microseconds(args.integer("log-nudge-us"))),
-        witness_stall_after_(args.integer("log-stall-ms") > 0
-                                 ? std::chrono::milliseconds(args.integer("log-stall-ms"))
-                                 : deadline_) {
-    if (witness_on_) {
-      bus_.observeAll([this](const std::string& channel, std::size_t size) {
-        witness_.observed(channel.size(), size);
-      });
-    }
+        drops_(node::lcmPortFromUrl(lcmUrl(args))) {
     for (const auto& name : participants_) synced_[name] = -1;
     bus_.subscribe<nbmsg::sync_t>(node::kChannelSync,
                                   [this](const nbmsg::sync_t& msg, const std::string&) {
@@ -154,14 +142,10 @@ class SimNode {
     publishStatus(nbmsg::process_status_t::STATE_HEARTBEAT, "running");
     while (bus_.handleFor(0) > 0) {
     }
-    witness_.start();
     auto next_wall_frame = Clock::now();
     while (!node::stopRequested() && !stop_requested_) {
       const sim::WorldState state = world_.state();
       if (duration_s_ > 0.0 && state.time_s >= duration_s_ - 1e-9) break;
-      if (lockstep_ && witness_on_ && !waitForLogger()) {
-        return finish(kLoggerStalled, failure_);
-      }
       if (auto frame = vision_.observe(state)) {
         bus_.publish(node::kChannelVision, visionMessage(*frame, state.frame));
       }
@@ -210,31 +194,6 @@ class SimNode {
       bus_.handleFor(20);
     }
     return true;
-  }
-
-  // The nudge is a heartbeat: one message whose write makes the logger flush the tail it
-  // holds (docs/lockstep.md, "The logger").
-  bool waitForLogger() {
-    const auto outcome = witness_.waitCaughtUp(
-        witness_nudge_after_, witness_stall_after_, [this](const std::string& token) {
-          publishStatus(nbmsg::process_status_t::STATE_HEARTBEAT,
-                        "waiting for the logger: " + token);
-        });
-    logger_nudges_ += outcome.nudges;
-    if (outcome.lost_bytes > 0 && !reported_logger_loss_) {
-      // once: the summary has the total, the log itself the missing frames
-      std::cerr << kProgram << ": warning: lcm-logger lost about " << outcome.lost_bytes
-                << " bytes of bus traffic before frame " << world_.state().frame
-                << " (its queue of 30 messages overflowed); the log is incomplete"
-                << std::endl;
-      reported_logger_loss_ = true;
-    }
-    if (outcome.caught_up) return true;
-    failure_ = "lcm-logger stalled: its log did not grow for " +
-               std::to_string(witness_stall_after_.count()) + " ms and is " +
-               std::to_string(witness_.shortfallBytes()) +
-               " bytes short of the bus (the logger is hung or gone)";
-    return false;
   }
 
   bool waitForSyncs(std::int64_t frame) {
@@ -395,10 +354,7 @@ class SimNode {
       nlohmann::json summary = {{"exit_code", code},       {"reason", reason},
                                 {"frames", frames_published_}, {"sim_time_s", sim_s},
                                 {"wall_time_s", wall_s},   {"rejected", bus_.report().counts()},
-                                {"bus_drops", drops},
-                                {"bus_messages_seen", witness_.messagesObserved()},
-                                {"logger_nudges", logger_nudges_},
-                                {"logger_lost_bytes", witness_.lostBytes()}};
+                                {"bus_drops", drops}};
       std::ofstream(summary_path_) << summary.dump(2) << "\n";
     }
     return code;
@@ -414,12 +370,6 @@ class SimNode {
   std::chrono::milliseconds ready_timeout_;
   std::string summary_path_;
   node::UdpDrops drops_;
-  node::LogWitness witness_;
-  bool witness_on_;
-  std::chrono::microseconds witness_nudge_after_;
-  std::chrono::milliseconds witness_stall_after_;
-  std::int64_t logger_nudges_ = 0;
-  bool reported_logger_loss_ = false;
   std::map<std::string, std::int64_t> synced_;
   std::set<std::string> ready_;
   bool stop_requested_ = false;
@@ -449,16 +399,6 @@ int main(int argc, char** argv) {
   args.option("brake", "3.0", "robot braking limit, m/s^2");
   args.option("deadline-ms", "5000", "wall-clock time a participant may take per frame");
   args.option("ready-timeout-s", "30", "wall-clock time to wait for every participant's READY");
-  args.option("log-witness", "",
-              "lockstep: the lcm-logger's output file (run with --flush-interval=1); each frame "
-              "waits until the logger has written all but --log-max-lag messages");
-  args.option("log-max-lag", "8", "messages the logger may be behind (its queue holds 30)");
-  args.option("log-nudge-us", "1500",
-              "publish a heartbeat when the log has not grown for this long, us (the "
-              "logger's flush interval is 1 ms: the heartbeat's write flushes its tail)");
-  args.option("log-stall-ms", "0",
-              "fail the run (exit status 5) when the log has not grown for this long, ms "
-              "(0: the --deadline-ms)");
   args.option("summary-json", "", "write a JSON run summary to this file");
   try {
     if (!args.parse(argc, argv)) return kOk;

@@ -1,10 +1,9 @@
-"""A log replayed by lcm-logplayer and re-recorded by lcm-logger gives the same tables:
+"""A log replayed by lcm-logplayer and re-recorded by navbench-record gives the same tables:
 the analysis keys everything by sim time, never by receive time."""
 
 from __future__ import annotations
 
 import json
-import time
 import warnings
 
 import pytest
@@ -33,19 +32,15 @@ def test_replayed_and_rerecorded_log_gives_the_same_tables(private_bus, tmp_path
                               obstacles=3, samples_per_plan=20, seed=9)
     recorded = tmp_path / "recorded.lcmlog"
     with bus.ProcessGroup(tmp_path / "procs", lcm_url=private_bus) as group:
-        group.start("logger", session.logger_argv(recorded))
-        session.wait_for_logger(recorded)
+        session.wait_for_recorder(recorded, group.start(
+            session.RECORDER, session.recorder_argv(recorded, lockstep=False)))
         group.start("player", [str(bus.lcm_bin_dir() / "lcm-logplayer"), "--speed", "2",
                                "--lcm-url", private_bus, str(original)])
-        assert group.wait("player", 120.0, watch=["logger"]) == 0
-        # let the logger drain its socket: wait until the file stops growing
-        size = -1
-        while recorded.stat().st_size != size:
-            size = recorded.stat().st_size
-            time.sleep(0.5)
-        group.stop_all()
+        assert group.wait("player", 120.0, watch=[session.RECORDER]) == 0
+        # everything the player sent is in the recorder's socket: it takes it in on stop
+        session.stop_recorder_last(group)
     want, first = tables_json(original)
     got, second = tables_json(recorded)
-    assert second.events > first.events  # plus the logger's probes, ignored
+    assert second.events == first.events
     assert len(second.tasks) == 4
     assert got == want

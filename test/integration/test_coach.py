@@ -182,6 +182,13 @@ def stand_in_planner(name: str, team: str) -> int:
             lc.publish("PROCESS_STATUS", ready.encode())
             last_ready = time.monotonic()
         lc.handle_timeout(50)
+    # A participant that announced itself announces its end (docs/lockstep.md): that is
+    # how the recorder's account knows it has everything this process sent.
+    bye = nb.process_status_t()
+    bye.participant = name
+    bye.state = nb.process_status_t.STATE_STOPPING
+    bye.pid = os.getpid()
+    lc.publish("PROCESS_STATUS", bye.encode())
     return 0
 
 

@@ -1,6 +1,7 @@
-"""Data safety of the run log (issue 8, section 5): the real lcm-logger, as a run starts it
-(--flush-interval=1 ms), keeps what it was sent on disk within a second, and a logger killed
-with SIGKILL leaves a log that reads up to the cut, with a warning instead of an error."""
+"""Data safety of the run log (issue 8, section 5): navbench-record, as a run starts it,
+keeps what it was sent on disk within a second (it flushes every 50 ms), and a recorder
+killed with SIGKILL leaves a log that reads up to the cut, with a warning instead of an
+error."""
 
 from __future__ import annotations
 
@@ -21,14 +22,10 @@ from navbench import bus, logs, session
 CHANNEL = "DATA_SAFETY_SEQ"
 
 
-def _start_logger(log_path: Path, out_dir: Path) -> subprocess.Popen:
-    err = open(out_dir / "logger.stderr", "w")
-    proc = subprocess.Popen(session.logger_argv(log_path, "--channel",
-                                                f"({CHANNEL}|NAVBENCH_PROBE)"),
-                            stderr=err, stdout=subprocess.DEVNULL, start_new_session=True)
-    err.close()
-    session.wait_for_logger(log_path)
-    return proc
+def _start_recorder(log_path: Path, group: bus.ProcessGroup) -> subprocess.Popen:
+    proc = group.start(session.RECORDER, session.recorder_argv(log_path, lockstep=False))
+    session.wait_for_recorder(log_path, proc)
+    return proc.popen
 
 
 def _sequence(log_path: Path):
@@ -48,14 +45,14 @@ def test_everything_published_is_on_disk_within_one_second(private_bus, tmp_path
     import lcm
 
     log_path = tmp_path / "run.lcmlog"
-    logger = _start_logger(log_path, tmp_path)
-    try:
+    with bus.ProcessGroup(tmp_path) as group:
+        logger = _start_recorder(log_path, group)
         lc = lcm.LCM()
         for i in range(200):
             lc.publish(CHANNEL, struct.pack(">q", i))
             # paced like a run's traffic: this is about flushing, not about UDP bursts
             time.sleep(0.002)
-        # The logger keeps running: only its periodic flush can have put these on disk.
+        # The recorder keeps running: only its periodic flush can have put these on disk.
         deadline = time.monotonic() + 1.0
         seen = []
         while time.monotonic() < deadline:
@@ -65,16 +62,14 @@ def test_everything_published_is_on_disk_within_one_second(private_bus, tmp_path
             time.sleep(0.02)
         assert seen == list(range(200))
         assert logger.poll() is None
-    finally:
-        logger.terminate()
-        logger.wait(timeout=10)
 
 
-def test_sigkill_of_the_logger_leaves_a_log_readable_up_to_the_cut(private_bus, tmp_path):
+def test_sigkill_of_the_recorder_leaves_a_log_readable_up_to_the_cut(private_bus, tmp_path):
     import lcm
 
     log_path = tmp_path / "run.lcmlog"
-    logger = _start_logger(log_path, tmp_path)
+    group = bus.ProcessGroup(tmp_path)
+    logger = _start_recorder(log_path, group)
     published = []  # (monotonic time, sequence number)
     stop = threading.Event()
 
@@ -97,6 +92,7 @@ def test_sigkill_of_the_logger_leaves_a_log_readable_up_to_the_cut(private_bus, 
     finally:
         stop.set()
         thread.join()
+        group.stop_all()
     assert logger.returncode == -signal.SIGKILL
 
     with warnings.catch_warnings(record=True):
@@ -205,10 +201,9 @@ def test_a_disk_that_fills_during_the_run_fails_it_cleanly(private_bus, tmp_path
     report = _run_on_tmpfs(tmp_path, "size=512k", 0)
     assert report["ok"] is False, report
     first_line = report["reason"].splitlines()[0]
-    # Who notices first varies: the logger exits 1 when a write fails, or the simulator
-    # sees the log stop growing (exit 5, "lcm-logger stalled"). Their stderr files are on
-    # the full disk too, so the runner's own check of the disk names the cause.
-    assert report["manifest"]["failed_process"] in ("logger", "sim"), report
+    # The recorder exits 1 when a write fails; its stderr file is on the full disk too, so
+    # the runner's own check of the disk names the cause.
+    assert report["manifest"]["failed_process"] == "recorder", report
     assert "is full" in first_line and "No space left on device" in first_line, report
     assert report["manifest_on_disk"]  # the "running" manifest of the start, at least
     assert report["manifest"]["status"] == "failed"

@@ -1,5 +1,5 @@
 """Fault injection (issue 8 §2): every process of a run (the simulator, both planners, the
-referee, the coach and the lcm-logger) is killed with SIGKILL mid-run, and separately
+referee, the coach and the recorder) is killed with SIGKILL mid-run, and separately
 stopped with SIGSTOP so that it hangs. Each time the run must end as failed, with a reason
 naming the process and what happened to it; no process may be left; the log must be
 readable up to the fault; the manifest must say who failed, how, and who noticed. Then a
@@ -9,8 +9,8 @@ The faults go through RunSpec.fault ("kill:PROCESS@FRAME", "stop:PROCESS@FRAME")
 the runner applies once it sees SIM_TRUTH frame FRAME on the bus. Who detects what:
 
 - a killed process is seen dying by the runner (its own exit status names it);
-- a stopped participant misses its lockstep deadline, which the simulator reports;
-- a stopped logger stops the log from growing, which the simulator reports (exit 5);
+- a stopped participant (the recorder is one) misses its lockstep deadline, which the
+  simulator reports;
 - a stopped simulator is caught by the runner's watchdog (the log stops growing).
 
 "Fails within its deadline" is checked as: the run ended (well before RunSpec.timeout_s)
@@ -23,12 +23,13 @@ import json
 import signal
 import subprocess
 import sys
+import time
 from pathlib import Path
 
 import pytest
 
 from navbench import logs, paths, runner
-from run_checks import assert_nothing_left
+from run_checks import alive, assert_nothing_left
 
 ROOT = paths.repo_root()
 TINY = ROOT / "scenarios" / "e2e" / "three_tasks.yaml"  # 3 tasks, a few seconds of sim time
@@ -38,10 +39,10 @@ KILL_DEADLINE_MS = 1000
 # Far beyond any case here: a fault that is not detected fails on this, not by hanging.
 TIMEOUT_S = 120.0
 
-# (process, action), the logger's SIGSTOP last: it depends on the simulator's logger stall.
 CASES = [(name, action) for action in ("kill", "stop")
-         for name in ("sim", "planner-blue", "planner-yellow", "referee", "coach", "logger")]
-PARTICIPANTS = set(runner.PARTICIPANTS)
+         for name in ("sim", "planner-blue", "planner-yellow", "referee", "coach", "recorder")]
+# every process the simulator waits for each frame
+PARTICIPANTS = {*runner.PARTICIPANTS, "recorder"}
 
 
 def expected_failure(process: str, action: str):
@@ -51,9 +52,6 @@ def expected_failure(process: str, action: str):
     if process in PARTICIPANTS:
         return (f"{process} missed its lockstep deadline ({STOP_DEADLINE_MS} ms, frame ",
                 "missed its lockstep deadline", "sim")
-    if process == "logger":
-        return ("logger (lcm-logger) hung: stopped writing the log",
-                "hung: stopped writing the log", "sim")
     return ("sim hung: no progress", "hung: no progress", "runner")
 
 
@@ -78,11 +76,10 @@ def test_a_killed_or_hung_process_fails_the_run_naming_it(private_bus, tmp_path,
     assert result.reason.splitlines()[0].startswith(first_line), result.reason
     if action == "stop" and process != "sim":
         # the simulator caught it: its own verdict follows, naming the process as it knows it
-        status = runner.SIM_LOGGER_STALLED if process == "logger" else runner.SIM_DEADLINE_MISSED
-        known_as = "lcm-logger" if process == "logger" else process
         said = result.reason.splitlines()[0].split("; ", 1)[1]
-        assert said.startswith(f"sim exited with status {status}: "), result.reason
-        assert known_as in said
+        assert said.startswith(f"sim exited with status {runner.SIM_DEADLINE_MISSED}: "), \
+            result.reason
+        assert process in said
         # the runner says the process was stopped, not merely slow
         assert "(it is stopped: process state T)" in result.reason.splitlines()[0]
     if action == "stop" and process == "sim":
@@ -112,19 +109,17 @@ def test_a_killed_or_hung_process_fails_the_run_naming_it(private_bus, tmp_path,
     # the log is readable up to the fault
     log, frames = truth_frames(out / runner.LOG_NAME)
     assert frames == list(range(len(frames)))
-    if process == "logger":
-        # The victim wrote the log. Before each frame the simulator waits until the file
-        # holds all but the last 8 messages (--log-max-lag, about one frame), so the file
-        # has every frame up to about the fault whatever becomes of the logger; what the
-        # logger had not written yet is lost.
-        assert len(frames) >= manifest["fault_applied_at_frame"] - 5
-        if action == "kill":
-            # a SIGKILL may cut its last event: read_log warns and stops there
-            assert all("trailing bytes" in p or "corrupt event" in p for p in log.problems), \
-                log.problems
-        else:
-            # continued before the SIGINT, it closed the log properly
-            assert log.problems == []
+    if process == "recorder" and action == "kill":
+        # The victim wrote the log: what it had not flushed (at most 50 ms) is lost, and a
+        # SIGKILL may cut its last event: read_log warns and stops there.
+        assert frames
+        assert all("trailing bytes" in p or "corrupt event" in p for p in log.problems), \
+            log.problems
+    elif process == "recorder":
+        # Continued before the SIGINT, it closed the log properly; the simulator waited
+        # for it, so every frame up to the fault is there.
+        assert log.problems == []
+        assert len(frames) >= manifest["fault_applied_at_frame"]
     else:
         assert log.problems == []
         assert len(frames) > manifest["fault_applied_at_frame"]
@@ -167,11 +162,9 @@ def test_a_matrix_with_one_injected_failure_completes_the_others_and_reports_it(
             log = logs.read_log(run_dir / runner.LOG_NAME, ["SIM_TRUTH", "TASK_EVENT"])
             assert log.problems == []
             frames = [m.frame_number for m in log.channel("SIM_TRUTH")]
-            # Every frame once, in order. Two runs at a time on two cores: lcm-logger can
-            # drop a frame when it lags (seen: 1 of 246), which the manifest counts; the
-            # same tolerance as test_runner's isolation test.
-            assert frames == sorted(set(frames)) and frames[0] == 0, key
-            assert len(frames) + manifest["missing_truth_frames"] == manifest["frames"], key
+            # every frame once, in order, and nothing of the run's own processes lost
+            assert frames == list(range(manifest["frames"])), key
+            assert manifest["recording"]["own_lost"] == 0, key
             assert [m.event for m in log.channel("TASK_EVENT")][-1] == scenario_done
 
 
@@ -186,3 +179,40 @@ def test_a_matrix_fault_for_an_unknown_run_is_a_clear_error(private_bus, tmp_pat
         "navbench: error: --fault 'three_tasks/vg/seed9=kill:sim@3': not KEY=FAULT with KEY "
         "one of the runs (three_tasks/vg/seed1)")
     assert not (tmp_path / "m").exists()
+
+
+def test_a_killed_runner_leaves_no_process_and_no_running_manifest(private_bus, tmp_path):
+    """The runner itself is SIGKILLed mid-run (kill:runner@FRAME): its processes get SIGTERM
+    from the kernel and stop, and run_isolated, its parent, turns the manifest it left at
+    "running" into a failed one that says so."""
+    out = tmp_path / "run"
+    spec = runner.RunSpec(scenario=TINY, strategy="tbbes", seed=1, out_dir=out,
+                          fault=f"kill:runner@{FAULT_FRAME}", timeout_s=TIMEOUT_S)
+    result = runner.run_isolated(spec)
+    assert not result.ok
+    assert result.reason.startswith("the runner exited with status -9 before it finished "
+                                    "the manifest"), result.reason
+    manifest = json.loads((out / runner.MANIFEST).read_text())
+    assert manifest["status"] == "failed" and manifest["reason"] == result.reason
+    # Every process of the run named the run's directory on its command line.
+    deadline = time.monotonic() + 15
+    while (left := _processes_naming(out)) and time.monotonic() < deadline:
+        time.sleep(0.1)
+    assert left == [], left
+    # what the recorder had when its SIGTERM came is a readable log
+    _log, frames = truth_frames(out / runner.LOG_NAME)
+    assert frames == list(range(len(frames))) and len(frames) >= FAULT_FRAME
+
+
+def _processes_naming(path: Path):
+    found = []
+    for entry in Path("/proc").iterdir():
+        if not entry.name.isdigit():
+            continue
+        try:
+            argv = (entry / "cmdline").read_bytes()
+        except OSError:
+            continue
+        if str(path).encode() in argv and alive(int(entry.name)):
+            found.append(argv.replace(b"\0", b" ").decode(errors="replace"))
+    return found

@@ -26,9 +26,8 @@ import pytest
 from navbench import bus, fuzz, logs, report, runner
 
 ROOT = Path(__file__).resolve().parents[2]
-# A long demo run (3,297 frames) so that 10,000 messages are 4 per frame: the real
-# lcm-logger keeps at most 30 undispatched messages, and a frame is already about 18 of
-# the run's own; 15 per frame on a 716-frame run overflowed it on a loaded machine.
+# A long demo run (3,297 frames), so that 10,000 hostile messages are 4 per frame on top of
+# the run's own 18 or so.
 SCENARIO = ROOT / "scenarios" / "demo" / "redirected_scene1.yaml"
 SEED = 3
 COUNT = 10_000
@@ -101,9 +100,8 @@ def test_fuzzed_run_completes_and_every_process_reports_its_rejections(
     manifest = fuzzed.manifest
     assert manifest["leftover_pids"] == []
     assert all(code == 0 for code in manifest["exit_codes"].values()), manifest["exit_codes"]
-    # (A frame the logger lost under the flood is counted in missing_truth_frames and
-    # is the logger's limit, not a process's; the tables test below deals with it.)
     assert manifest["frames"] == clean.manifest["frames"]
+    assert manifest["missing_truth_frames"] == 0 and manifest["recording"]["own_lost"] == 0
 
     # Every process reports its rejections by kind in its final PROCESS_STATUS, and only
     # on channels it subscribes to.
@@ -146,57 +144,38 @@ def _science(run_dir: Path) -> set:
 
 
 def test_tables_of_a_fuzzed_run_equal_those_of_a_clean_run(private_bus, tmp_path):
-    """The fuzzed run's science is the clean run's, row for row, and so are the tables.
+    """The fuzzed run's science is the clean run's, row for row, and so are the tables:
+    one clean run, one fuzzed run, no second chances. The recorder takes part in the
+    lockstep and loses nothing of the run's own processes, and says so by sender."""
+    clean = runner.run_one(runner.RunSpec(SCENARIO, "tbbes", SEED, tmp_path / "clean"),
+                           quiet=True)
+    assert clean.ok, clean.reason
+    fuzzed, sent, _err = _fuzzed_run(tmp_path, "fuzzed", list(fuzz.CHANNEL_TYPES))
+    assert fuzzed.ok, fuzzed.reason
+    assert sent["sent"] >= COUNT
+    for result in (clean, fuzzed):
+        recording = result.manifest["recording"]
+        assert recording["own_lost"] == 0 and recording["problems"] == [], recording
+        assert set(recording["own"]) == set(runner.PROCESSES), recording
+    # the fuzzer is a foreign sender, counted apart; the clean run has none
+    assert clean.manifest["recording"]["foreign"]["senders"] == 0
+    assert fuzzed.manifest["recording"]["foreign"]["messages"] >= COUNT
 
-    The real lcm-logger can lose a message when a burst overflows its queue of 30 on a
-    loaded machine (docs/reliability.md, "The logger under a flood"), and a run is only
-    comparable when its log is complete. Lockstep runs of one seed are deterministic, so
-    a run whose rows are the other's minus some is a logger loss and is run again (at
-    most twice); a row that differs is a change of the science and fails at once."""
-    clean_runs, fuzzed_runs = [], []
-    reference: set = set()
+    reference = _science(tmp_path / "clean")
+    science = _science(tmp_path / "fuzzed")
+    extra, lacking = science - reference, reference - science
+    assert not extra, f"{len(extra)} rows of the fuzzed run the clean run lacks: {sorted(extra)[:3]}"
+    assert not lacking, f"the fuzzed run lacks {len(lacking)} rows of the clean run"
 
-    def run_clean():
-        name = f"clean{len(clean_runs)}"
-        result = runner.run_one(runner.RunSpec(SCENARIO, "tbbes", SEED, tmp_path / name),
-                                quiet=True)
-        assert result.ok, result.reason
-        clean_runs.append(tmp_path / name)
-        reference.update(_science(tmp_path / name))
-
-    def run_fuzzed():
-        name = f"fuzzed{len(fuzzed_runs)}"
-        result, sent, _err = _fuzzed_run(tmp_path, name, list(fuzz.CHANNEL_TYPES))
-        assert result.ok, result.reason
-        assert sent["sent"] >= COUNT
-        fuzzed_runs.append(tmp_path / name)
-        return _science(tmp_path / name)
-
-    run_clean()
-    fuzzed = run_fuzzed()
-    for _attempt in range(2):
-        if fuzzed - reference:
-            run_clean()  # the clean run may be the one that lost rows
-        if fuzzed == reference:
-            break
-        if not fuzzed - reference:
-            fuzzed = run_fuzzed()  # the fuzzed run lost rows
-    extra = fuzzed - reference
-    assert not extra, f"{len(extra)} rows of the fuzzed run no clean run has: {sorted(extra)[:3]}"
-    complete_clean = next((run for run in clean_runs if _science(run) == reference), None)
-    assert complete_clean is not None, "the logger lost rows of every clean run"
-    assert fuzzed == reference, (f"the logger lost {len(reference - fuzzed)} rows of the "
-                                 f"fuzzed run in each of {len(fuzzed_runs)} attempts")
-
-    # The analysis saw the hostile messages the logger recorded and dropped them itself
+    # The analysis saw the hostile messages the recorder took in and dropped them itself
     # (navbench.plausible; decodable ones as implausible, the rest as malformed).
-    skipped = logs.read_frames(fuzzed_runs[-1] / runner.LOG_NAME).skipped
+    skipped = logs.read_frames(tmp_path / "fuzzed" / runner.LOG_NAME).skipped
     for channel in ("NAV_TELEMETRY", "SIM_TRUTH", "REFEREE"):
         assert skipped[f"implausible:{channel}"] > 0, skipped
         assert skipped[f"malformed:{channel}"] > 0, skipped
-    clean_tables = report.build([complete_clean], tmp_path / "t-clean", jobs=1,
+    clean_tables = report.build([tmp_path / "clean"], tmp_path / "t-clean", jobs=1,
                                 progress=False, figures=False).tables
-    fuzzed_tables = report.build([fuzzed_runs[-1]], tmp_path / "t-fuzzed", jobs=1,
+    fuzzed_tables = report.build([tmp_path / "fuzzed"], tmp_path / "t-fuzzed", jobs=1,
                                  progress=False, figures=False).tables
     for name in COMPARED:
         pd.testing.assert_frame_equal(clean_tables[name], fuzzed_tables[name],

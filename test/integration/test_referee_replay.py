@@ -50,20 +50,14 @@ def log_gaps(log_path, frames):
 
 
 def run_case(tmp_path, duration_s, participants, realism="realistic", input_mode="truth"):
-    # The real lcm-logger is no lockstep participant: on a loaded machine it can still miss
-    # a message (docs/lockstep.md, "The logger"). The referee judged what it was sent, so a
-    # log with a gap could not match it; such a run is repeated (same seed, same run).
-    gaps = []
-    for attempt in range(3):
-        result = session.run_session(
-            tmp_path / f"attempt{attempt}",
-            ["--duration-s", str(duration_s), "--realism", realism, "--seed", "3"],
-            [*participants, live_referee(input_mode=input_mode)], timeout_s=300)
-        assert result.sim_summary["exit_code"] == 0
-        gaps = log_gaps(result.log_path, result.sim_summary["frames"])
-        if not gaps:
-            return result
-    pytest.fail(f"the logger lost {gaps} messages in 3 runs; cannot compare live and replay")
+    result = session.run_session(
+        tmp_path / "run",
+        ["--duration-s", str(duration_s), "--realism", realism, "--seed", "3"],
+        [*participants, live_referee(input_mode=input_mode)], timeout_s=300)
+    assert result.sim_summary["exit_code"] == 0
+    # The referee judged what it was sent; the replay can match it only on a whole log.
+    assert log_gaps(result.log_path, result.sim_summary["frames"]) == []
+    return result
 
 
 def replay(log_path, *extra, check=True):

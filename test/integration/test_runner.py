@@ -1,5 +1,5 @@
 """The experiment runner end to end (issue 6 §7): a tiny scenario run with every process
-and the real lcm-logger, Ctrl-C, isolation of parallel runs, the matrix's skip/force,
+and navbench-record, Ctrl-C, isolation of parallel runs, the matrix's skip/force,
 determinism, replay re-recording and the spy's Java types. Killed and hung processes are
 in test_faults.py.
 
@@ -79,9 +79,15 @@ def test_tiny_run_leaves_a_complete_log_manifest_and_stderr_logs(private_bus, ti
     assert manifest["sim_time_s"] > 3.0 and manifest["wall_time_s"] > 0
     assert manifest["frames"] == pytest.approx(manifest["sim_time_s"] * 60, abs=2)
     assert manifest["missing_truth_frames"] == 0
-    # the participants and the simulator exit 0; the logger is stopped by the runner
-    assert {n: c for n, c in manifest["exit_codes"].items() if n != "logger"} == \
-        {n: 0 for n in runner.PROCESSES if n != "logger"}
+    # every process exits 0 (the recorder when the runner stops it, the others by themselves)
+    assert manifest["exit_codes"] == {n: 0 for n in runner.PROCESSES}
+    # the recording holds every message of every process of the run, and says so by sender
+    recording = manifest["recording"]
+    assert set(recording["own"]) == set(runner.PROCESSES)
+    assert recording["own_lost"] == 0 and recording["problems"] == []
+    assert recording["foreign"] == {"senders": 0, "messages": 0, "lost": 0}
+    assert recording["messages"] == sum(manifest["channels"].values())
+    assert (out / "recording.json").is_file()
     for name in runner.PROCESSES:
         assert (out / f"{name}.stderr").is_file(), name
         assert manifest["processes"][name]["stderr"] == f"{name}.stderr"
@@ -98,7 +104,9 @@ def test_tiny_run_leaves_a_complete_log_manifest_and_stderr_logs(private_bus, ti
     assert events[-1] == done and events.count(done) == 1
     assert events.count(logs.msgs.nbmsg.task_event_t.EVENT_START) == 3
     syncs = {m.participant for m in log.channel("SYNC")}
-    assert syncs == set(runner.PARTICIPANTS)
+    assert syncs == {*runner.PARTICIPANTS, "recorder"}
+    # every participant's SYNC of every frame: the lockstep, and its record, are whole
+    assert len(log.channel("SYNC")) == len(syncs) * manifest["frames"]
 
 
 def test_same_scenario_and_seed_give_identical_sim_truth(private_bus, tiny_run, tmp_path):
@@ -120,13 +128,13 @@ def test_parallel_isolated_runs_do_not_hear_each_other(private_bus, tmp_path):
         own = {p["pid"] for p in result.manifest["processes"].values()}
         statuses = log.channel("PROCESS_STATUS")
         assert statuses and {m.pid for m in statuses} <= own
-        assert {m.participant for m in log.channel("SYNC")} == set(runner.PARTICIPANTS)
-        # One simulator per bus: every frame at most once, in order. (Not necessarily every
-        # frame: lcm-logger can drop a message when it lags, which the manifest counts as
-        # missing_truth_frames; that is not cross-talk.)
+        assert {m.participant for m in log.channel("SYNC")} == {*runner.PARTICIPANTS,
+                                                                   "recorder"}
+        # One simulator per bus, and a whole record: every frame once, in order, and no
+        # sender the run does not know.
         frames = [m.frame_number for m in log.channel("SIM_TRUTH")]
-        assert frames == sorted(set(frames))
-        assert len(frames) + result.manifest["missing_truth_frames"] == result.manifest["frames"]
+        assert frames == list(range(result.manifest["frames"]))
+        assert result.manifest["recording"]["foreign"]["senders"] == 0
     first, second = (truth_payloads(r.spec.out_dir / runner.LOG_NAME) for r in results)
     assert first != second  # different seeds, different noise and sampling
 
@@ -236,10 +244,11 @@ def test_replay_rerecords_a_real_run_log(private_bus, tiny_run, tmp_path, monkey
     monkeypatch.setenv("LCM_DEFAULT_URL", private_bus)
     original = tiny_run.spec.out_dir / runner.LOG_NAME
     recorded = tmp_path / "replayed.lcmlog"
-    # lcm-logger keeps up at a tenth of the recording's pace (see cli_runs.RECORD_SPEED)
-    result = replay.replay(original, speed=0.1, record=recorded)
+    # at eight times the recording's own pace: the recorder keeps up and says it did
+    result = replay.replay(original, speed=8, record=recorded)
     assert result.record == recorded
     assert result.missing == {}, result.missing
+    assert (result.lost, result.kernel_drops) == (0, 0)
     assert set(result.played) >= CHANNELS
     # what analysis uses is keyed by sim time inside each message: identical payloads
     assert truth_payloads(recorded) == truth_payloads(original)

@@ -6,6 +6,7 @@ from __future__ import annotations
 import json
 import subprocess
 import sys
+import time
 
 import lcm
 import pytest
@@ -170,7 +171,9 @@ def test_process_group_leaves_no_orphan_of_the_lcm_logger_wrapper(private_bus, t
         pytest.skip("no .venv lcm-logger wrapper here")
     with bus.ProcessGroup(tmp_path) as group:
         group.start("wrapped", [str(wrapper), "-q", "-f", str(tmp_path / "x.lcmlog")])
-        session.wait_for_logger(tmp_path / "x.lcmlog")
+        deadline = time.monotonic() + 20
+        while not (tmp_path / "x.lcmlog").exists() and time.monotonic() < deadline:
+            time.sleep(0.02)  # the real lcm-logger, started through the wrapper, is up
         group.stop_all(grace_s=1.0)
         assert group.leftovers() == []
 

@@ -73,15 +73,6 @@ class Bus {
     handlers_.push_back(std::move(holder));
   }
 
-  // Calls `handler(channel, payload_size)` for every message on the bus (any channel).
-  void observeAll(std::function<void(const std::string&, std::size_t)> handler) {
-    auto holder = std::make_unique<RawHandler>(std::move(handler));
-    lcm::Subscription* sub = lcm_.subscribeFunction(".*", &RawHandler::dispatch, holder.get());
-    if (sub == nullptr) throw std::runtime_error("cannot subscribe to .*");
-    sub->setQueueCapacity(0);
-    handlers_.push_back(std::move(holder));
-  }
-
   // Handles messages for up to timeout_ms; returns the number handled (0 on timeout, or
   // when a signal cut the wait short). Throws std::runtime_error if LCM fails.
   int handleFor(int timeout_ms);
@@ -127,19 +118,6 @@ class Bus {
     }
     Bus* bus;
     std::function<void(const Msg&, const std::string&)> fn;
-  };
-
-  struct RawHandler : HandlerBase {
-    explicit RawHandler(std::function<void(const std::string&, std::size_t)> fn_in)
-        : fn(std::move(fn_in)) {}
-    static void dispatch(const lcm::ReceiveBuffer* rbuf, const std::string& channel,
-                         RawHandler* self) {
-      self->onMessage(rbuf, channel);
-    }
-    void onMessage(const lcm::ReceiveBuffer* rbuf, const std::string& channel) {
-      fn(channel, rbuf->data_size);
-    }
-    std::function<void(const std::string&, std::size_t)> fn;
   };
 
   std::string program_;
