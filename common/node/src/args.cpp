@@ -21,6 +21,12 @@ void Args::flag(const std::string& name, const std::string& help) {
   specs_[name] = Spec{"", help, true};
 }
 
+void Args::repeated(const std::string& name, const std::string& help) {
+  order_.push_back(name);
+  specs_[name] = Spec{"", help, false, true};
+  repeated_values_[name];
+}
+
 bool Args::parse(int argc, char** argv) {
   for (int i = 1; i < argc; ++i) {
     std::string arg = argv[i];
@@ -49,7 +55,11 @@ bool Args::parse(int argc, char** argv) {
       if (i + 1 >= argc) throw std::invalid_argument("option '--" + name + "' needs a value");
       value = argv[++i];
     }
-    values_[name] = value;
+    if (it->second.repeated) {
+      repeated_values_[name].push_back(value);
+    } else {
+      values_[name] = value;
+    }
   }
   return true;
 }
@@ -94,6 +104,12 @@ long long Args::integer(const std::string& name) const {
 
 bool Args::on(const std::string& name) const { return values_.count(name) > 0; }
 
+const std::vector<std::string>& Args::values(const std::string& name) const {
+  const auto it = repeated_values_.find(name);
+  if (it == repeated_values_.end()) throw std::logic_error("undeclared repeated option '" + name + "'");
+  return it->second;
+}
+
 std::vector<std::string> Args::list(const std::string& name) const {
   std::vector<std::string> items;
   std::stringstream stream(str(name));
@@ -114,6 +130,7 @@ std::string Args::help() const {
     if (left.size() < 28) out << std::string(28 - left.size(), ' ');
     else out << "\n" << std::string(28, ' ');
     out << spec.help;
+    if (spec.repeated) out << " (repeatable)";
     if (!spec.is_flag && !spec.default_value.empty()) out << " (default: " << spec.default_value << ")";
     out << "\n";
   }

@@ -45,3 +45,18 @@ TEST(Args, BadInputNamesTheArgument) {
 
 }  // namespace
 }  // namespace navbench::node
+
+namespace navbench::node {
+namespace {
+
+TEST(Args, RepeatedOptionsKeepEveryValueInOrder) {
+  Args args("prog", "summary");
+  args.repeated("set", "KEY=VALUE");
+  const char* argv[] = {"prog", "--set", "a=1", "--set=b.c=2"};
+  ASSERT_TRUE(args.parse(4, const_cast<char**>(argv)));
+  EXPECT_EQ(args.values("set"), (std::vector<std::string>{"a=1", "b.c=2"}));
+  EXPECT_NE(args.help().find("(repeatable)"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace navbench::node
