@@ -34,7 +34,7 @@ import sys
 import time
 from collections import Counter
 from dataclasses import dataclass, field
-from typing import Callable, Dict, List, Optional, Sequence
+from typing import Callable, Dict, List, Optional, Sequence, Tuple
 
 from navbench import plausible
 
@@ -300,15 +300,18 @@ def fuzz(url: str = "", count: int = 10_000, rate_hz: float = 5000.0, duration_s
          seed: int = 1, channels: Sequence[str] = tuple(CHANNEL_TYPES),
          kinds: Sequence[str] = KINDS, wait_for_sim_s: float = 0.0, per_frame: int = 0,
          stop: Optional[Callable[[], bool]] = None,
-         on_ready: Optional[Callable[[], None]] = None) -> FuzzResult:
+         on_ready: Optional[Callable[[], None]] = None, lockstep: str = "") -> FuzzResult:
     """Publishes up to `count` hostile messages at most `rate_hz`, for at most `duration_s`.
 
     wait_for_sim_s > 0: first waits (at most that long) for the first PROCESS_STATUS of a
     navbench process (participants announce READY every 100 ms before the first frame), and
     stops early when the simulator announces STOPPING/FAILED, so that the traffic lands
     inside a run: in its READY handshake and its frames. per_frame > 0: at most that many
-    messages per simulator frame seen (and never more than rate_hz). Must run on a private
-    bus (python -m navbench.bus run -- ...).
+    messages per simulator frame seen (and never more than rate_hz). lockstep NAME (with
+    per_frame): take part in the run's lockstep under that name (the simulator must list
+    it): exactly per_frame messages go out during each frame, before this fuzzer's SYNC, so
+    the flood per frame does not depend on how fast the run or this process is. Must run on
+    a private bus (python -m navbench.bus run -- ...).
     """
     import lcm
 
@@ -369,6 +372,10 @@ def fuzz(url: str = "", count: int = 10_000, rate_hz: float = 5000.0, duration_s
         if not state["frame"]:
             return result
         lc.subscribe("PROCESS_STATUS", on_status).set_queue_capacity(0)
+    if per_frame > 0 and lockstep:
+        _paced_by_lockstep(lc, nbmsg, batch, result, per_frame, lockstep, state, duration_s,
+                           stop)
+        return result
     if per_frame > 0:
         # LCM's default queue of 30 per subscription drops frames while we publish.
         lc.subscribe("SIM_TRUTH", on_truth).set_queue_capacity(0)
@@ -407,6 +414,56 @@ def fuzz(url: str = "", count: int = 10_000, rate_hz: float = 5000.0, duration_s
     return result
 
 
+def _paced_by_lockstep(lc, nbmsg, batch, result: FuzzResult, per_frame: int, name: str,
+                       state: dict, duration_s: float, stop) -> None:
+    """The lockstep pacer of fuzz(): per_frame messages during each simulator frame, then
+    SYNC(frame) as participant `name`; READY until the first frame; ends when the simulator
+    stops (or after duration_s)."""
+    frames: List[Tuple[int, int]] = []  # (utime, frame) of the simulator's frames, in order
+
+    def on_truth(_channel, data):
+        try:
+            msg = nbmsg.sim_truth_t.decode(data)
+        except Exception:  # noqa: BLE001 - only the simulator's frames count
+            return
+        if plausible.truth_message_ok(msg) and msg.frame_number > state["last_frame"]:
+            state["last_frame"] = msg.frame_number
+            frames.append((msg.utime, msg.frame_number))
+
+    def send(n: int) -> None:
+        for _ in range(min(n, len(batch) - result.sent)):
+            msg = batch[result.sent]
+            lc.publish(msg.channel, msg.data)
+            result.sent += 1
+            result.by_kind[msg.kind] += 1
+            result.by_channel[msg.channel] += 1
+
+    lc.subscribe("SIM_TRUTH", on_truth).set_queue_capacity(0)
+    start = last_ready = time.monotonic()
+    send(per_frame)  # during the READY handshake
+    while not state["sim_gone"] and time.monotonic() - start < duration_s:
+        if stop and stop():
+            break
+        if not frames and state["frames"] == 0 and time.monotonic() - last_ready > 0.1:
+            ready = nbmsg.process_status_t()
+            ready.participant, ready.state, ready.detail = name, ready.STATE_READY, "fuzzer"
+            lc.publish("PROCESS_STATUS", ready.encode())
+            last_ready = time.monotonic()
+        if lc.handle_timeout(5) > 0:
+            while lc.handle_timeout(0) > 0:
+                pass
+        while frames:
+            utime, frame = frames.pop(0)
+            state["frames"] += 1
+            send(per_frame)
+            sync = nbmsg.sync_t()
+            sync.utime, sync.frame_number, sync.participant = utime, frame, name
+            lc.publish("SYNC", sync.encode())
+    result.sim_stopped_before_done = state["sim_gone"] and result.sent < len(batch)
+    result.frames_seen = state["frames"]
+    result.wall_s = time.monotonic() - start
+
+
 def cmd_fuzz(args) -> int:
     from navbench import bus
 
@@ -417,7 +474,7 @@ def cmd_fuzz(args) -> int:
     result = fuzz(url=args.lcm_url or "", count=args.count, rate_hz=args.rate,
                   duration_s=args.duration_s, seed=args.seed, channels=channels, kinds=kinds,
                   wait_for_sim_s=args.wait_for_sim_s, per_frame=args.per_frame,
-                  on_ready=lambda: print("ready", flush=True))
+                  on_ready=lambda: print("ready", flush=True), lockstep=args.lockstep or "")
     out = json.dumps(result.to_json(), sort_keys=True)
     if args.json:
         with open(args.json, "w") as fh:
@@ -442,6 +499,10 @@ def add_arguments(p) -> None:
                         "stop when the simulator stops")
     p.add_argument("--per-frame", type=int, default=0,
                    help="at most this many messages per simulator frame (0: no such limit)")
+    p.add_argument("--lockstep", metavar="NAME",
+                   help="with --per-frame: take part in the run's lockstep under NAME, so that "
+                        "exactly --per-frame messages go out in every frame (the simulator "
+                        "must list NAME among its participants)")
     p.add_argument("--lcm-url", help="LCM URL (default: LCM_DEFAULT_URL or LCM's default)")
     p.add_argument("--json", help="also write the counts to this file")
     # The fuzzer always runs on a private bus: there is deliberately no --host-bus.

@@ -27,7 +27,7 @@ import threading
 import time
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
-from typing import Dict, List, Optional, Sequence
+from typing import Dict, List, Optional, Sequence, Tuple
 
 from navbench import bus, paths, session
 
@@ -60,6 +60,9 @@ class RunSpec:
     # group, "stop:PROCESS@FRAME" SIGSTOPs it (so it misses its lockstep deadline), once the
     # runner has seen SIM_TRUTH frame FRAME on the bus. None in every real experiment.
     fault: Optional[str] = None
+    # Test hook: more lockstep participants the simulator waits for, started by the caller
+    # (the fuzz test's pacer, navbench fuzz --lockstep NAME). Empty in every real experiment.
+    extra_participants: Tuple[str, ...] = ()
 
     def key(self) -> str:
         return f"{Path(self.scenario).stem}/{self.strategy}/seed{self.seed}"
@@ -631,7 +634,7 @@ def run_one(spec: RunSpec, force: bool = False, quiet: bool = False) -> RunResul
     sim_options = scenario_sim_options(Path(spec.scenario))
     argv = _argv(spec, sim_options)
     sim_argv = [str(paths.binary("navbench-sim")), "--participants",
-                ",".join([*PARTICIPANTS, session.RECORDER,
+                ",".join([*PARTICIPANTS, session.RECORDER, *spec.extra_participants,
                           *([FAULT_PARTICIPANT] if fault is not None else [])]),
                 "--summary-json", str(summary_path),
                 *_sim_args(spec, sim_options)]
@@ -872,6 +875,7 @@ def _spec_from_json(data: Dict) -> RunSpec:
     spec.scenario = Path(spec.scenario)
     spec.out_dir = Path(spec.out_dir)
     spec.params = Path(spec.params) if spec.params else None
+    spec.extra_participants = tuple(spec.extra_participants)
     return spec
 
 

@@ -32,6 +32,9 @@ SCENARIO = ROOT / "scenarios" / "demo" / "redirected_scene1.yaml"
 SEED = 3
 COUNT = 10_000
 PER_FRAME = 4
+# The fuzzer takes part in the lockstep under this name, so that every frame gets exactly
+# PER_FRAME hostile messages however fast the run or the fuzzer is (navbench fuzz --lockstep).
+PACER = "fuzz-pacer"
 # Processes -> the channels they subscribe to (docs/lcm_channels.md); each must count
 # undecodable input on them and only on them.
 SUBSCRIBERS = {
@@ -62,13 +65,13 @@ def _fuzzed_run(tmp_path: Path, name: str, channels):
         [sys.executable, "-m", "navbench.fuzz", "--count", str(COUNT), "--rate", "20000",
          "--per-frame", str(PER_FRAME), "--duration-s", "300", "--seed", "11",
          "--wait-for-sim-s", "120", "--channels", ",".join(channels),
-         "--json", str(fuzz_json)],
+         "--lockstep", PACER, "--json", str(fuzz_json)],
         env=dict(os.environ), stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     try:
         # The fuzzer makes its messages first; the run starts once it says so.
         assert fuzzer.stdout.readline().strip() == "ready"
-        result = runner.run_one(runner.RunSpec(SCENARIO, "tbbes", SEED, tmp_path / name),
-                                quiet=True)
+        result = runner.run_one(runner.RunSpec(SCENARIO, "tbbes", SEED, tmp_path / name,
+                                               extra_participants=(PACER,)), quiet=True)
         _out, err = fuzzer.communicate(timeout=120)
     finally:
         if fuzzer.poll() is None:
