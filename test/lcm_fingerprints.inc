@@ -2,7 +2,7 @@
 {"ball_state_t", 4837283383395718896LL},
 {"game_event_t", -7464982106625402339LL},
 {"nav_task_t", -7902167799257306866LL},
-{"nav_telemetry_t", -317397069333888977LL},
+{"nav_telemetry_t", 3736587591076582773LL},
 {"process_status_t", 2948856244724698888LL},
 {"referee_command_t", 7073908625830060845LL},
 {"referee_state_t", -7934057054236769901LL},

@@ -198,6 +198,7 @@ nbmsg::nav_telemetry_t navTelemetry(Fill& f) {
   m.task_id = f.i64();
   m.state = f.i8();
   m.strategy = f.str();
+  m.plan_status = f.i8();
   m.goal_x = f.f64();
   m.goal_y = f.f64();
   m.distance_to_goal = f.f64();

@@ -163,12 +163,17 @@ TELEMETRY_BODY = [
     "expected_x", "expected_y", "position_error", "accumulated_position_error", "time_error",
     "old_goal_distance", "new_goal_distance", "command_vx", "command_vy", "command_omega",
     "planning_time_us"]
-TELEMETRY_COLUMNS = TELEMETRY_HEAD + ["strategy"] + TELEMETRY_BODY
+TELEMETRY_COLUMNS = TELEMETRY_HEAD + ["strategy", "plan_status"] + TELEMETRY_BODY
+# The nav_telemetry_t before plan_status (logs of 2026-12-17 and earlier): read with the
+# same columns, plan_status -1 ("not recorded").
+LEGACY_TELEMETRY_FINGERPRINT = struct.pack(">q", -317397069333888977)
+PLAN_STATUS_UNRECORDED = -1
 SAMPLE_COLUMNS = ["t", "x", "y", "vx", "vy"]
 TRUTH_COLUMNS = ["utime", "frame", "team", "id", "x", "y", "theta", "vx", "vy"]
 
 _TELEM_HEAD = struct.Struct(">qqbhqb")
 _TELEM_LEN = struct.Struct(">I")
+_TELEM_STATUS = struct.Struct(">b")
 _TELEM_BODY = struct.Struct(">" + "d" * (len(TELEMETRY_BODY) - 1) + "qh")
 _TRUTH_HEAD = struct.Struct(">qqh")
 _ROBOT_DTYPE = np.dtype([("team", "i1"), ("id", ">i2"), ("x", ">f8"), ("y", ">f8"),
@@ -177,8 +182,9 @@ _ROBOT_DTYPE = np.dtype([("team", "i1"), ("id", ">i2"), ("x", ">f8"), ("y", ">f8
 _BALL_BYTES = 6 * 8  # ball_state_t: x, y, z, vx, vy, vz
 
 
-def _fast_telemetry(data: bytes):
-    """(row tuple in TELEMETRY_COLUMNS order, sample count, samples' raw big-endian bytes)."""
+def _fast_telemetry(data: bytes, legacy: bool = False):
+    """(row tuple in TELEMETRY_COLUMNS order, sample count, samples' raw big-endian bytes).
+    `legacy`: the layout before plan_status."""
     off = 8
     head = _TELEM_HEAD.unpack_from(data, off)
     off += _TELEM_HEAD.size
@@ -186,6 +192,10 @@ def _fast_telemetry(data: bytes):
     off += 4
     strategy = data[off:off + length - 1].decode("utf-8", "replace")
     off += length
+    status = PLAN_STATUS_UNRECORDED
+    if not legacy:
+        (status,) = _TELEM_STATUS.unpack_from(data, off)
+        off += 1
     body = _TELEM_BODY.unpack_from(data, off)
     off += _TELEM_BODY.size
     count = body[-1]
@@ -195,7 +205,7 @@ def _fast_telemetry(data: bytes):
     if count < 0 or len(data) != off + 40 * count or length < 1:
         raise ValueError(f"NAV_TELEMETRY claims {count} samples in {len(data)} bytes, "
                          f"which hold {(len(data) - off) / 40:g}")
-    return head + (strategy,) + body[:-1], count, raw
+    return head + (strategy, status) + body[:-1], count, raw
 
 
 def _slow_telemetry(data: bytes):
@@ -231,10 +241,11 @@ def _self_check() -> Tuple[bool, bool]:
     nb = msgs.nbmsg
     tel = nb.nav_telemetry_t()
     for k, name in enumerate(TELEMETRY_COLUMNS):
-        if name != "strategy":
+        if name not in ("strategy", "plan_status"):
             setattr(tel, name, k + 1 if name in TELEMETRY_HEAD or name == "planning_time_us"
                     else 0.5 + k)
     tel.strategy = "check"
+    tel.plan_status = 3
     sample = nb.trajectory_sample_t()
     sample.t, sample.x, sample.y, sample.vx, sample.vy = 0.1, 0.2, 0.3, 0.4, 0.5
     tel.samples = [sample, sample]
@@ -324,8 +335,12 @@ def read_frames(path: Path) -> Frames:
             size += len(data)
             fingerprint = data[:8]
             try:
-                if channel == "NAV_TELEMETRY" and fingerprint == tel_print:
-                    row, count, raw = _decode_telemetry(data)
+                if channel == "NAV_TELEMETRY" and fingerprint in (tel_print,
+                                                                  LEGACY_TELEMETRY_FINGERPRINT):
+                    if fingerprint == tel_print:
+                        row, count, raw = _decode_telemetry(data)
+                    else:
+                        row, count, raw = _fast_telemetry(data, legacy=True)
                     tel_rows.append(row)
                     tel_counts.append(count)
                     tel_samples.append(raw)

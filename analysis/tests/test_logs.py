@@ -59,3 +59,28 @@ def test_missing_and_empty_logs_are_clear_errors(tmp_path):
     (tmp_path / "empty.lcmlog").write_bytes(b"")
     with pytest.raises(logs.LogError, match="empty"):
         logs.read_log(tmp_path / "empty.lcmlog")
+
+
+def telemetry_bytes(plan_status=2, legacy=False):
+    """A NAV_TELEMETRY message; `legacy`: in the layout before plan_status (its old
+    fingerprint, and no plan_status byte after the strategy name)."""
+    msg = msgs.nbmsg.nav_telemetry_t()
+    msg.utime, msg.task_id, msg.state, msg.strategy = 50000, 7, msg.STATE_PATH_EXECUTION, "tbb"
+    msg.plan_status = plan_status
+    msg.goal_x = 1.25
+    data = msg.encode()
+    if not legacy:
+        return data
+    strategy_end = 8 + 8 + 8 + 1 + 2 + 8 + 1 + 4 + len("tbb") + 1
+    return logs.LEGACY_TELEMETRY_FINGERPRINT + data[8:strategy_end] + data[strategy_end + 1:]
+
+
+def test_telemetry_carries_the_plan_status_and_old_logs_still_read(tmp_path):
+    path = tmp_path / "tel.lcmlog"
+    write_log(path, [("NAV_TELEMETRY", telemetry_bytes(plan_status=3)),
+                     ("NAV_TELEMETRY", telemetry_bytes(legacy=True))])
+    frames = logs.read_frames(path)
+    assert list(frames.telemetry["plan_status"]) == [3, logs.PLAN_STATUS_UNRECORDED]
+    assert list(frames.telemetry["goal_x"]) == [1.25, 1.25]
+    assert list(frames.telemetry["task_id"]) == [7, 7]
+    assert not frames.skipped
