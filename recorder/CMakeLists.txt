@@ -1,7 +1,8 @@
-# navbench_recorder: LCM's UDP multicast wire format and per-sender accounting (no sockets,
-# no LCM API); node/: navbench-record, the recorder every run and replay uses.
+# navbench_recorder: LCM's UDP multicast wire format, per-sender accounting and the
+# recorder's settings (no sockets, no LCM API); node/: navbench-record, the recorder every run and replay uses.
 add_library(navbench_recorder src/lcm_wire.cpp)
 target_include_directories(navbench_recorder PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(navbench_recorder PUBLIC navbench_common)
 navbench_target_defaults(navbench_recorder)
 
 add_executable(navbench-record node/record_node.cpp)

@@ -30,6 +30,7 @@
 #include "navbench/node/args.hpp"
 #include "navbench/node/bus.hpp"
 #include "navbench/node/lockstep.hpp"
+#include "navbench/node/param_options.hpp"
 #include "navbench/node/validate.hpp"
 #include "navbench/recorder/lcm_wire.hpp"
 #include "nbmsg/process_status_t.hpp"
@@ -104,7 +105,7 @@ struct Options {
   std::string out;
   std::string lockstep;  // participant name; empty: a plain recorder
   std::string simulator = node::kSimulatorName;
-  std::chrono::milliseconds flush_every{50};
+  rec::RecorderConfig config;
   std::string summary_json;
   bool quiet = false;
 };
@@ -113,7 +114,7 @@ class Recorder {
  public:
   Recorder(const Options& options, const std::string& url)
       : options_(options),
-        socket_(rec::parseUdpmUrl(url), bufferBytes(url)),
+        socket_(rec::parseUdpmUrl(url), bufferBytes(url, options.config)),
         log_(openLog(options.out)),
         bus_(options.lockstep.empty() ? nullptr : std::make_unique<node::Bus>(kProgram, url)),
         buffers_(kBatch * kDatagramBytes),
@@ -130,7 +131,7 @@ class Recorder {
       const int ready = poll(&wait, 1, 20);
       if (ready < 0 && errno != EINTR) return finish(1, std::string("poll: ") + strerror(errno));
       if (ready > 0 && !receiveAll()) return finish(1, write_error_);
-      if (Clock::now() - last_flush_ >= options_.flush_every && !flush()) {
+      if (Clock::now() - last_flush_ >= flush_every_ && !flush()) {
         return finish(1, write_error_);
       }
     }
@@ -151,11 +152,10 @@ class Recorder {
  private:
   static constexpr std::size_t kControlBytes = 128;
 
-  static long long bufferBytes(const std::string& url) {
+  static long long bufferBytes(const std::string& url, const rec::RecorderConfig& config) {
     const long long from_url = rec::parseUdpmUrl(url).recv_buf_bytes;
-    // A lockstep run keeps at most about a frame in flight; a replay at full speed needs
-    // more. 64 MB of kernel buffer costs only what is queued.
-    return std::max<long long>(from_url, 64LL << 20);
+    return std::max<long long>(from_url,
+                               static_cast<long long>(config.socket_buffer_mb * 1048576.0));
   }
 
   static std::unique_ptr<lcm::LogFile> openLog(const std::string& path) {
@@ -331,6 +331,8 @@ class Recorder {
   bool started_ = false;
   bool own_final_seen_ = false;
   std::int64_t last_utime_ = 0;
+  std::chrono::microseconds flush_every_{
+      static_cast<long long>(options_.config.flush_ms * 1000.0)};
   Clock::time_point last_flush_ = Clock::now();
   std::string write_error_;
 };
@@ -348,12 +350,17 @@ int main(int argc, char** argv) {
               "take part in the simulator's lockstep under this participant name: SYNC(k) "
               "once SIM_TRUTH(k) is written");
   args.option("simulator", node::kSimulatorName, "the simulator's participant name");
-  args.option("flush-ms", "50", "write buffered events to the file at least this often, ms");
   args.option("summary-json", "", "write what was recorded and lost, by sender, to this file");
   args.flag("quiet", "print the closing summary only when something was lost");
+  node::declareParamOptions(args, "recorder");
   try {
     if (!args.parse(argc, argv)) return 0;
     Options options;
+    navbench::params::read(options.config, node::paramTree(args));
+    if (node::printDefaultsRequested(args)) {
+      std::cout << navbench::params::defaultsYaml(options.config);
+      return 0;
+    }
     options.out = args.str("out");
     if (options.out.empty()) throw std::invalid_argument("--out LOG is required");
     if (!args.on("force") && std::ifstream(options.out).good()) {
@@ -361,8 +368,6 @@ int main(int argc, char** argv) {
     }
     options.lockstep = args.str("lockstep");
     options.simulator = args.str("simulator");
-    if (args.integer("flush-ms") <= 0) throw std::invalid_argument("--flush-ms must be positive");
-    options.flush_every = std::chrono::milliseconds(args.integer("flush-ms"));
     options.summary_json = args.str("summary-json");
     options.quiet = args.on("quiet");
     std::string url = args.str("lcm-url");

@@ -19,6 +19,8 @@
 #include <tuple>
 #include <vector>
 
+#include "navbench/common/params.hpp"
+
 namespace navbench::recorder {
 
 // Where a datagram came from: IPv4 address and UDP port, both in host byte order.
@@ -39,6 +41,23 @@ struct WireMessage {
   std::uint32_t seqno = 0;
   std::string channel;
   std::vector<std::uint8_t> payload;
+};
+
+// The recorder's tunable settings (navbench-record --print-defaults).
+struct RecorderConfig {
+  // how often buffered events reach the file at the latest: a SIGKILL loses at most this
+  double flush_ms = 50.0;
+  // the kernel receive buffer asked for (root may exceed net.core.rmem_max); only what is
+  // queued costs memory. A lockstep run keeps about a frame in flight, a full-speed replay
+  // much more.
+  double socket_buffer_mb = 64.0;
+  template <class V>
+  void declare(V& v) {
+    v.number("flush_ms", flush_ms, "ms", params::above(0.0),
+             "write buffered events to the file at least this often");
+    v.number("socket_buffer_mb", socket_buffer_mb, "MiB", params::between(0.25, 2047.0),
+             "kernel receive buffer of the recorder's socket (at least the URL's recv_buf_size)");
+  }
 };
 
 // The udpm URL parts the recorder needs ("udpm://239.255.76.67:7667?ttl=0&recv_buf_size=N").
