@@ -3,9 +3,9 @@
 
 from __future__ import annotations
 
-from navbench import bench, msgs
+from navbench.analysis import messages, synthetic
 
-nb = msgs.nbmsg
+nb = messages.nbmsg
 E = nb.task_event_t
 S = nb.nav_telemetry_t
 G = nb.game_event_t
@@ -23,20 +23,20 @@ class Script:
 
     def event(self, utime, task_id, event, robot=(0.0, 0.0), target=(1.0, 0.0), **kw):
         return self.add(utime, "TASK_EVENT",
-                        bench.task_event_msg(utime, task_id, event, robot, target, **kw))
+                        synthetic.task_event_msg(utime, task_id, event, robot, target, **kw))
 
     def truth(self, utime, robots):
-        return self.add(utime, "SIM_TRUTH", bench.truth_msg(utime, robots))
+        return self.add(utime, "SIM_TRUTH", synthetic.truth_msg(utime, robots))
 
     def telemetry(self, utime, task_id, state, samples, strategy="tbb", **kw):
         return self.add(utime, "NAV_TELEMETRY",
-                        bench.telemetry_msg(utime, task_id, state, strategy, samples, **kw))
+                        synthetic.telemetry_msg(utime, task_id, state, strategy, samples, **kw))
 
     def game(self, utime, kind, violator, **kw):
-        return self.add(utime, "GAME_EVENT", bench.game_event_msg(utime, kind, violator, **kw))
+        return self.add(utime, "GAME_EVENT", synthetic.game_event_msg(utime, kind, violator, **kw))
 
     def write(self, path):
-        with bench.LogWriter(path) as log:
+        with synthetic.LogWriter(path) as log:
             for utime, _, channel, msg in sorted(self.items, key=lambda i: (i[0], i[1])):
                 log.write(utime, channel, msg)
         return path

@@ -1,38 +1,31 @@
-"""CLI smoke tests for every analysis subcommand, the lower bound's one-process batching,
-and the clear one-line errors."""
+"""CLI smoke tests for the analysis commands (cli/analysis.py) and `bench analysis`, the
+lower bound's one-process batching, and the clear one-line errors of cli.main."""
 
 from __future__ import annotations
 
 import json
-import os
 import stat
 import sys
 import warnings
-from pathlib import Path
 
 import numpy as np
 import pytest
 
-from navbench import msgs
-
-if not hasattr(msgs.nbmsg, "task_event_t"):
-    pytest.skip("the built nbmsg types predate task_event_t: run ./navbench build",
-                allow_module_level=True)
-
-from navbench import bench, cli, metrics, runs  # noqa: E402
+from navbench.analysis import discover, metrics, synthetic
+from navbench.cli.main import main
 
 
 @pytest.fixture
 def run_dir(tmp_path):
     run = tmp_path / "runs" / "simple-vg"
     run.mkdir(parents=True)
-    bench.write_synthetic_run(run / "run.lcmlog", tasks=6, strategy="vg", scenario="simple",
+    synthetic.write_synthetic_run(run / "run.lcmlog", tasks=6, strategy="vg", scenario="simple",
                               obstacles=2, seed=3)
     (run / "manifest.json").write_text(json.dumps({"scenario": "simple-s1", "strategy": "VG",
                                                    "seed": 3}))
     other = tmp_path / "runs" / "simple-tbbes"
     other.mkdir()
-    bench.write_synthetic_run(other / "run.lcmlog", tasks=6, strategy="tbbes", seed=4,
+    synthetic.write_synthetic_run(other / "run.lcmlog", tasks=6, strategy="tbbes", seed=4,
                               obstacles=2, wobble_m=0.03)
     (other / "manifest.json").write_text(json.dumps({"scenario": "simple-s1",
                                                      "strategy": "TBBES"}))
@@ -61,7 +54,7 @@ for line in sys.stdin:
 
 def test_tables_prints_markdown_and_writes_every_format(run_dir, tmp_path, capsys, fake_traj):
     out = tmp_path / "tables"
-    assert cli.main(["tables", str(run_dir), "--out", str(out)]) == 0
+    assert main(["tables", str(run_dir), "--out", str(out)]) == 0
     text = capsys.readouterr().out
     assert "## Table 2: performance" in text and "| simple-s1 | VG | 6 |" in text
     assert "12 measured tasks in 2 runs: 12 counted" in text
@@ -74,7 +67,7 @@ def test_tables_prints_markdown_and_writes_every_format(run_dir, tmp_path, capsy
 
 
 def test_tables_json_is_one_object(run_dir, tmp_path, capsys, fake_traj):
-    assert cli.main(["tables", str(run_dir / "simple-vg"), str(run_dir / "simple-tbbes"),
+    assert main(["tables", str(run_dir / "simple-vg"), str(run_dir / "simple-tbbes"),
                      "--json", "--out", str(tmp_path / "t")]) == 0
     out = json.loads(capsys.readouterr().out)
     assert set(out) == {"table1", "table2", "table3", "table4", "planning", "accounting"}
@@ -103,7 +96,7 @@ def test_plot_writes_png_and_svg_with_predictable_names(run_dir, tmp_path, capsy
     out = tmp_path / "plots"
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
-        assert cli.main(["plot", str(run_dir), "--out", str(out), "--task", "0"]) == 0
+        assert main(["plot", str(run_dir), "--out", str(out), "--task", "0"]) == 0
     names = {p.name for p in out.iterdir()}
     for stem in ("distribution_total_time", "distribution_avg_speed",
                  "distribution_dispersion", "planning_time", "trajectory_simple-tbbes_task0",
@@ -114,53 +107,37 @@ def test_plot_writes_png_and_svg_with_predictable_names(run_dir, tmp_path, capsy
     default = tmp_path / "default"
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
-        assert cli.main(["plot", str(run_dir), "--out", str(default)]) == 0
+        assert main(["plot", str(run_dir), "--out", str(default)]) == 0
     chosen = sorted(p.name for p in default.iterdir() if p.name.startswith("trajectory_"))
     assert len(chosen) == 2 and chosen[0].startswith("trajectory_simple-")
 
 
 def test_bench_analysis_json(capsys):
-    assert cli.main(["bench", "analysis", "--json", "--tasks", "6", "--repetitions", "1"]) == 0
+    assert main(["bench", "analysis", "--json", "--tasks", "6", "--repetitions", "1"]) == 0
     out = json.loads(capsys.readouterr().out)
     assert out["tasks"] == 6 and out["events_per_s"] > 0 and out["mb_per_s"] > 0
 
 
 def test_errors_are_one_clear_line_and_a_nonzero_exit(tmp_path, capsys):
-    assert cli.main(["tables", str(tmp_path / "nothing"), "--out", str(tmp_path)]) == 1
+    assert main(["tables", str(tmp_path / "nothing"), "--out", str(tmp_path)]) == 1
     err = capsys.readouterr().err.strip()
     assert err == f"navbench: error: {tmp_path / 'nothing'}: no such run directory or log"
     empty = tmp_path / "empty"
     empty.mkdir()
-    assert cli.main(["tables", str(empty), "--out", str(tmp_path)]) == 1
+    assert main(["tables", str(empty), "--out", str(tmp_path)]) == 1
     assert "holds no run directory" in capsys.readouterr().err
-    with bench.LogWriter(tmp_path / "notasks.lcmlog") as log:
-        log.write(0, "SIM_TRUTH", bench.truth_msg(0, [(0, 0, 0.0, 0.0, 0.0, 0.0)]))
-    assert cli.main(["tables", str(tmp_path / "notasks.lcmlog"), "--out", str(tmp_path)]) == 1
+    with synthetic.LogWriter(tmp_path / "notasks.lcmlog") as log:
+        log.write(0, "SIM_TRUTH", synthetic.truth_msg(0, [(0, 0, 0.0, 0.0, 0.0, 0.0)]))
+    assert main(["tables", str(tmp_path / "notasks.lcmlog"), "--out", str(tmp_path)]) == 1
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "no measured navigation task" in err[0]
-    assert cli.main(["bench", "nothing"]) == 1
+    assert main(["bench", "nothing"]) == 1
     assert "unknown benchmark" in capsys.readouterr().err
 
 
 def test_discover_accepts_run_dirs_logs_and_folders(run_dir):
-    found = runs.discover([str(run_dir)])
+    found = discover.discover([str(run_dir)])
     assert [r.name for r in found] == ["simple-tbbes", "simple-vg"]
     assert found[1].manifest["strategy"] == "VG"
-    single = runs.discover([str(run_dir / "simple-vg" / "run.lcmlog")])
+    single = discover.discover([str(run_dir / "simple-vg" / "run.lcmlog")])
     assert single[0].manifest["strategy"] == "VG"
-
-
-def test_matrix_params_go_to_every_run_of_their_strategy_only(tmp_path):
-    from navbench import cli_runs, matrix, paths, runner
-
-    specs = matrix.specs([Path("a.yaml"), Path("b.yaml")], ["vg", "tbb"], [1, 2], tmp_path)
-    thesis = paths.repo_root() / "planner" / "params" / "tbb_thesis.yaml"
-    cli_runs._strategy_params(specs, [f"tbb={thesis}"])
-    assert {(s.strategy, s.params) for s in specs} == {("vg", None), ("tbb", thesis)}
-    assert sum(s.params is not None for s in specs) == 4
-    with pytest.raises(runner.RunError, match="one of the matrix's \\(tbb, vg\\)"):
-        cli_runs._strategy_params(specs, [f"ompl={thesis}"])
-    with pytest.raises(runner.RunError, match="not STRATEGY=FILE"):
-        cli_runs._strategy_params(specs, [str(thesis)])
-    with pytest.raises(runner.RunError, match="does not exist"):
-        cli_runs._strategy_params(specs, ["tbb=/nonexistent.yaml"])

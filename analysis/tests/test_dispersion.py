@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from navbench import dispersion
+from navbench.analysis import dispersion
 
 # One 100 mm path: cells 0..100 get gamma**floor(s / 20 mm), s = 0..100 mm.
 ONE_PATH = 20 * (1 + 0.95 + 0.95 ** 2 + 0.95 ** 3 + 0.95 ** 4) + 0.95 ** 5  # 91.2614059375

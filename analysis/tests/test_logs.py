@@ -7,7 +7,7 @@ import warnings
 import lcm
 import pytest
 
-from navbench import logs, msgs
+from navbench.analysis import logs, messages
 
 
 def write_log(path, events):
@@ -18,10 +18,10 @@ def write_log(path, events):
 
 
 def truth(frame):
-    msg = msgs.nbmsg.sim_truth_t()
+    msg = messages.nbmsg.sim_truth_t()
     msg.utime = frame * 16667
     msg.frame_number = frame
-    robot = msgs.nbmsg.robot_state_t()
+    robot = messages.nbmsg.robot_state_t()
     robot.team, robot.id, robot.x, robot.vx = 0, 3, 0.1 * frame, 1.5
     msg.robots = [robot]
     msg.num_robots = 1
@@ -64,7 +64,7 @@ def test_missing_and_empty_logs_are_clear_errors(tmp_path):
 def telemetry_bytes(plan_status=2, legacy=False):
     """A NAV_TELEMETRY message; `legacy`: in the layout before plan_status (its old
     fingerprint, and no plan_status byte after the strategy name)."""
-    msg = msgs.nbmsg.nav_telemetry_t()
+    msg = messages.nbmsg.nav_telemetry_t()
     msg.utime, msg.task_id, msg.state, msg.strategy = 50000, 7, msg.STATE_PATH_EXECUTION, "tbb"
     msg.plan_status = plan_status
     msg.goal_x = 1.25

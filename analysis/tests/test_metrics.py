@@ -8,20 +8,14 @@ import warnings
 import numpy as np
 import pytest
 
-from navbench import msgs
-
-if not hasattr(msgs.nbmsg, "task_event_t"):
-    pytest.skip("the built nbmsg types predate task_event_t: run ./navbench build",
-                allow_module_level=True)
-
-from logscript import E, G, S  # noqa: E402
-from navbench import logs, metrics, runs, tasks  # noqa: E402
+from logscript import E, G, S
+from navbench.analysis import discover, logs, metrics, pipeline, tasks
 
 
 def analyse(path):
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
-        return runs.analyse(runs.discover([str(path)])).tasks
+        return pipeline.measure(discover.discover([str(path)])).tasks
 
 
 def straight_task(script, task_id=0, t0_us=0, cycles=5, dt_us=100_000, speed=1.0,
@@ -206,7 +200,7 @@ def test_a_truncated_log_gives_the_tasks_before_the_cut_and_a_warning(script, tm
     path.write_bytes(data[:len(data) - 30])  # inside task 1's FINISH event
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
-        result = runs.analyse(runs.discover([str(path)]))
+        result = pipeline.measure(discover.discover([str(path)]))
     table = result.tasks.set_index("task_id")
     assert table.loc[0, "counted"] and table.loc[1, "outcome"] == "open"
     assert not table.loc[1, "counted"]
@@ -243,29 +237,29 @@ def test_a_run_without_tasks_among_others_is_skipped_with_a_warning(script, tmp_
     with bench_writer(tmp_path / "empty.lcmlog") as log:
         log.write(0, "SIM_TRUTH", truth_only())
     with pytest.warns(UserWarning, match="no measured navigation task.*run skipped"):
-        result = runs.analyse(runs.discover([str(good), str(tmp_path / "empty.lcmlog")]))
+        result = pipeline.measure(discover.discover([str(good), str(tmp_path / "empty.lcmlog")]))
     assert len(result.tasks) == 1 and result.runs == 2
 
 
 def bench_writer(path):
-    from navbench import bench
-    return bench.LogWriter(path)
+    from navbench.analysis import synthetic
+    return synthetic.LogWriter(path)
 
 
 def truth_only():
-    from navbench import bench
-    return bench.truth_msg(0, [(0, 0, 0.0, 0.0, 0.0, 0.0)])
+    from navbench.analysis import synthetic
+    return synthetic.truth_msg(0, [(0, 0, 0.0, 0.0, 0.0, 0.0)])
 
 
 def test_read_frames_counts_what_it_skips(script, tmp_path):
-    from navbench import bench
+    from navbench.analysis import synthetic
     straight_task(script, cycles=2)
     script.add(5, "LCM_SELF_TEST", _Raw(b"lcm self test"))
     script.add(6, "VISION", _Raw(b"\x00" * 16))
-    script.add(7, "SIM_TRUTH", bench.referee_msg(7))  # right channel, wrong type
-    script.add(8, "REFEREE", bench.referee_msg(8))
-    script.add(9, "REFEREE", bench.referee_msg(9))  # unchanged state: not a new row
-    script.add(10, "REFEREE", bench.referee_msg(10, game_state=0))
+    script.add(7, "SIM_TRUTH", synthetic.referee_msg(7))  # right channel, wrong type
+    script.add(8, "REFEREE", synthetic.referee_msg(8))
+    script.add(9, "REFEREE", synthetic.referee_msg(9))  # unchanged state: not a new row
+    script.add(10, "REFEREE", synthetic.referee_msg(10, game_state=0))
     frames = logs.read_frames(script.write(tmp_path / "a.lcmlog"))
     assert frames.skipped == {"ignored:LCM_SELF_TEST": 1, "unused:VISION": 1,
                               "wrong type:SIM_TRUTH": 1}

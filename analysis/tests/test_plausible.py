@@ -12,7 +12,7 @@ import warnings
 import numpy as np
 import pytest
 
-from navbench import logs, plausible
+from navbench.analysis import logs, plausible
 
 PATH = [(0.0, 0.0, 0.0, 1.0, 0.0), (0.5, 0.5, 0.0, 1.0, 0.0)]
 
@@ -91,17 +91,17 @@ def test_an_implausible_truth_frame_is_dropped_whole(script, tmp_path, case, rob
 
 
 def test_a_referee_state_no_referee_sends_is_dropped(script, tmp_path):
-    from navbench import bench
+    from navbench.analysis import synthetic
 
-    script.add(0, "REFEREE", bench.referee_msg(0, 2))
-    bad_state = bench.referee_msg(10_000, 99)
-    bad_since = bench.referee_msg(20_000, 0)
+    script.add(0, "REFEREE", synthetic.referee_msg(0, 2))
+    bad_state = synthetic.referee_msg(10_000, 99)
+    bad_since = synthetic.referee_msg(20_000, 0)
     bad_since.state_since_utime = 30_000  # a state that began after the message
-    bad_fouls = bench.referee_msg(25_000, 0)
+    bad_fouls = synthetic.referee_msg(25_000, 0)
     bad_fouls.fouls_blue = -4
     for msg in (bad_state, bad_since, bad_fouls):
         script.add(msg.utime, "REFEREE", msg)
-    halt = bench.referee_msg(40_000, 0)
+    halt = synthetic.referee_msg(40_000, 0)
     halt.state_since_utime = 40_000
     script.add(40_000, "REFEREE", halt)
     frames = _read(script, tmp_path)
@@ -112,11 +112,11 @@ def test_a_referee_state_no_referee_sends_is_dropped(script, tmp_path):
 def test_messages_cut_short_or_padded_are_malformed(tmp_path):
     """The fast decoders accept exactly the declared length: a SIM_TRUTH cut inside its
     ball, or a telemetry with bytes after its samples, is not a message a process sent."""
-    from navbench import bench
+    from navbench.analysis import synthetic
 
-    truth = bench.truth_msg(0, [(0, 0, 1.0, 2.0, 0.0, 0.0)]).encode()
-    telemetry = bench.telemetry_msg(0, 1, 2, "tbb", PATH).encode()
-    with bench.LogWriter(tmp_path / "a.lcmlog") as log:
+    truth = synthetic.truth_msg(0, [(0, 0, 1.0, 2.0, 0.0, 0.0)]).encode()
+    telemetry = synthetic.telemetry_msg(0, 1, 2, "tbb", PATH).encode()
+    with synthetic.LogWriter(tmp_path / "a.lcmlog") as log:
         log._log.write_event(0, "SIM_TRUTH", truth)
         log._log.write_event(1, "SIM_TRUTH", truth[:-8])  # robots whole, ball cut
         log._log.write_event(2, "NAV_TELEMETRY", telemetry)
@@ -136,16 +136,16 @@ def test_limits_are_the_documented_ones():
 
 def test_one_truth_message_follows_the_frame_rules():
     """truth_message_ok (the fuzzer's per-message check) agrees with truth_frame_mask."""
-    from navbench import bench
+    from navbench.analysis import synthetic
 
-    good = bench.truth_msg(50_000, [(0, 1, 2.0, 2.0, 0.5, 0.0), (1, 15, -9.9, 0.0, 0.0, 19.0)])
+    good = synthetic.truth_msg(50_000, [(0, 1, 2.0, 2.0, 0.5, 0.0), (1, 15, -9.9, 0.0, 0.0, 19.0)])
     assert plausible.truth_message_ok(good)
     for robots, utime in [([(7, 0, 0.0, 0.0, 0.0, 0.0)], 0), ([(0, 16, 0.0, 0.0, 0.0, 0.0)], 0),
                           ([(0, 0, math.nan, 0.0, 0.0, 0.0)], 0),
                           ([(0, 0, 0.0, 10.5, 0.0, 0.0)], 0),
                           ([(0, 0, 0.0, 0.0, 21.0, 0.0)], 0),
                           ([(0, 0, 0.0, 0.0, 0.0, 0.0)], -1)]:
-        assert not plausible.truth_message_ok(bench.truth_msg(utime, robots)), (robots, utime)
-    short = bench.truth_msg(0, [(0, 0, 0.0, 0.0, 0.0, 0.0)])
+        assert not plausible.truth_message_ok(synthetic.truth_msg(utime, robots)), (robots, utime)
+    short = synthetic.truth_msg(0, [(0, 0, 0.0, 0.0, 0.0, 0.0)])
     short.num_robots = 2  # as Python decodes a negative length: fewer robots than declared
     assert not plausible.truth_message_ok(short)

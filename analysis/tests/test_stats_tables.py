@@ -8,7 +8,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from navbench import stats, tables
+from navbench.analysis import stats, tables
 
 
 def test_bootstrap_ci_covers_the_true_mean_about_95_percent_of_the_time():

@@ -4,7 +4,7 @@ numbers of docs/referee.md, "Truth and vision input".
 Runs small lockstep sessions (simulator + navbench-scripted, real lcm-logger) and judges
 each log with `navbench-referee --replay` in both modes. Run it on a private bus:
 
-    python -m navbench.bus run -- python referee/tools/truth_vs_vision.py OUT_DIR
+    python -m navbench bus run -- python referee/tools/truth_vs_vision.py OUT_DIR
 """
 
 from __future__ import annotations
@@ -15,7 +15,9 @@ import subprocess
 import sys
 from pathlib import Path
 
-from navbench import logs, paths, session
+from navbench import paths
+from navbench.analysis import logs
+from navbench.experiments import session
 
 
 def scripted(name, team, position, velocity):

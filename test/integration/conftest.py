@@ -1,5 +1,5 @@
 """Shared fixtures for the cross-process tests. Bus tests need a private network
-namespace: ./navbench test runs pytest inside one (python -m navbench.bus run -- ...).
+namespace: ./navbench test runs pytest inside one (python -m navbench bus run -- ...).
 
 Every test here starts and ends on a quiet bus (`quiet_namespace`): no other process in
 the namespace, no UDP socket on the LCM port, and (after the test) no multicast traffic. A
@@ -15,7 +15,8 @@ import time
 
 import pytest
 
-from navbench import bus, paths
+from navbench import paths
+from navbench.experiments import bus, quiet
 
 # How long the after-test check listens for stray multicast.
 LISTEN_S = 0.2
@@ -30,8 +31,8 @@ BENIGN = ("multiprocessing.resource_tracker",)
 
 
 def _noise() -> list:
-    residents = [r for r in bus.residents() if not any(b in r.argv for b in BENIGN)]
-    return [str(r) for r in residents] + bus.lcm_sockets()
+    residents = [r for r in quiet.residents() if not any(b in r.argv for b in BENIGN)]
+    return [str(r) for r in residents] + quiet.lcm_sockets()
 
 
 def _settled_noise() -> list:
@@ -53,11 +54,11 @@ def quiet_namespace(request):
                     + "; ".join(before), pytrace=False)
     yield
     after = _settled_noise()
-    heard = bus.multicast_heard(LISTEN_S)
+    heard = quiet.multicast_heard(LISTEN_S)
     if after or heard:
         left = after + ([f"multicast on {sorted(set(heard))}"] if heard else [])
         # This test fails; the ones after it still start on a quiet bus.
-        for resident in bus.residents():
+        for resident in quiet.residents():
             if not any(b in resident.argv for b in BENIGN):
                 try:
                     os.kill(resident.pid, signal.SIGKILL)
@@ -73,7 +74,7 @@ def private_bus():
     """Asserts that this pytest runs on a private bus; tests never touch the host's."""
     if not bus.in_private_namespace():
         pytest.fail("bus tests must run in a private network namespace: use ./navbench test "
-                    "or python -m navbench.bus run -- python -m pytest ...")
+                    "or python -m navbench bus run -- python -m pytest ...")
     bus.configure_loopback()
     return bus.DEFAULT_LCM_URL
 

@@ -19,7 +19,7 @@ import time
 
 import lcm
 
-from navbench import msgs  # noqa: F401  (puts the generated types on the path)
+from navbench.analysis import messages  # noqa: F401  (puts the generated types on the path)
 from nbmsg import (nav_task_t, nav_telemetry_t, process_status_t, robot_placement_t,
                    sim_control_t, sim_truth_t, sync_t, team_t)
 

@@ -19,7 +19,9 @@ from pathlib import Path
 
 import pytest
 
-from navbench import logs, paths, session
+from navbench import paths
+from navbench.analysis import logs
+from navbench.experiments import session
 
 SCENARIO = paths.repo_root() / "scenarios" / "e2e" / "three_tasks.yaml"
 EVENT_START, EVENT_FINISH, EVENT_DONE = 0, 2, 6
@@ -106,9 +108,9 @@ def stand_in_planner(name: str, team: str) -> int:
 
     import lcm
 
-    from navbench import msgs
+    from navbench.analysis import messages
 
-    nb = msgs.nbmsg
+    nb = messages.nbmsg
     wire_team = nb.team_t.BLUE if team == "blue" else nb.team_t.YELLOW
     lc = lcm.LCM()
     tasks = {}  # robot id -> [task_id, x, y]

@@ -17,12 +17,13 @@ from pathlib import Path
 
 import pytest
 
-from navbench import bus, logs, session
+from navbench.analysis import logs
+from navbench.experiments import processes, session
 
 CHANNEL = "DATA_SAFETY_SEQ"
 
 
-def _start_recorder(log_path: Path, group: bus.ProcessGroup) -> subprocess.Popen:
+def _start_recorder(log_path: Path, group: processes.ProcessGroup) -> subprocess.Popen:
     proc = group.start(session.RECORDER, session.recorder_argv(log_path, lockstep=False))
     session.wait_for_recorder(log_path, proc)
     return proc.popen
@@ -45,7 +46,7 @@ def test_everything_published_is_on_disk_within_one_second(private_bus, tmp_path
     import lcm
 
     log_path = tmp_path / "run.lcmlog"
-    with bus.ProcessGroup(tmp_path) as group:
+    with processes.ProcessGroup(tmp_path) as group:
         logger = _start_recorder(log_path, group)
         lc = lcm.LCM()
         for i in range(200):
@@ -68,7 +69,7 @@ def test_sigkill_of_the_recorder_leaves_a_log_readable_up_to_the_cut(private_bus
     import lcm
 
     log_path = tmp_path / "run.lcmlog"
-    group = bus.ProcessGroup(tmp_path)
+    group = processes.ProcessGroup(tmp_path)
     logger = _start_recorder(log_path, group)
     published = []  # (monotonic time, sequence number)
     stop = threading.Event()
@@ -128,21 +129,24 @@ def test_sigkill_of_the_recorder_leaves_a_log_readable_up_to_the_cut(private_bus
 RUN_IN_MOUNT = r'''
 import json, sys, warnings
 from pathlib import Path
-from navbench import logs, runner
+from navbench.analysis import logs
+from navbench.experiments import prepare, runner, session
+from navbench.experiments.manifest import MANIFEST
+from navbench.experiments.spec import RunSpec, SpecError
 out, result_path, min_free = Path(sys.argv[1]), Path(sys.argv[2]), int(sys.argv[3])
-runner.MIN_FREE_BYTES = min_free
-spec = runner.RunSpec(sys.argv[4], "tbbes", 1, out / "run")
+prepare.MIN_FREE_BYTES = min_free
+spec = RunSpec(sys.argv[4], "tbbes", 1, out / "run")
 try:
     result = runner.run_one(spec, quiet=True)
-except runner.RunError as error:
+except SpecError as error:
     report = {"run_error": str(error), "files": sorted(p.name for p in out.rglob("*"))}
 else:
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
-        log = logs.read_log(out / "run" / runner.LOG_NAME, ["SIM_TRUTH"])
+        log = logs.read_log(out / "run" / session.LOG_NAME, ["SIM_TRUTH"])
     report = {"ok": result.ok, "reason": result.reason, "manifest": result.manifest,
               "frames": [m.frame_number for m in log.channel("SIM_TRUTH")],
-              "manifest_on_disk": (out / "run" / runner.MANIFEST).exists()}
+              "manifest_on_disk": (out / "run" / MANIFEST).exists()}
 result_path.write_text(json.dumps(report, default=str))
 '''
 SCENARIO = Path(__file__).resolve().parents[2] / "scenarios" / "demo" / "simple_scene1.yaml"

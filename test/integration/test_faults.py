@@ -28,7 +28,11 @@ from pathlib import Path
 
 import pytest
 
-from navbench import logs, paths, runner
+from navbench import paths
+from navbench.analysis import logs, messages
+from navbench.experiments import blame, runner, session
+from navbench.experiments.manifest import MANIFEST
+from navbench.experiments.spec import PARTICIPANTS, RunSpec
 from run_checks import alive, assert_nothing_left
 
 ROOT = paths.repo_root()
@@ -42,7 +46,7 @@ TIMEOUT_S = 120.0
 CASES = [(name, action) for action in ("kill", "stop")
          for name in ("sim", "planner-blue", "planner-yellow", "referee", "coach", "recorder")]
 # every process the simulator waits for each frame
-PARTICIPANTS = {*runner.PARTICIPANTS, "recorder"}
+PARTICIPANTS = {*PARTICIPANTS, "recorder"}
 
 
 def expected_failure(process: str, action: str):
@@ -66,7 +70,7 @@ def test_a_killed_or_hung_process_fails_the_run_naming_it(private_bus, tmp_path,
     fault = f"{action}:{process}@{FAULT_FRAME}"
     out = tmp_path / "run"
     deadline_ms = STOP_DEADLINE_MS if action == "stop" else KILL_DEADLINE_MS
-    spec = runner.RunSpec(scenario=TINY, strategy="tbbes", seed=1, out_dir=out, fault=fault,
+    spec = RunSpec(scenario=TINY, strategy="tbbes", seed=1, out_dir=out, fault=fault,
                           deadline_ms=deadline_ms, timeout_s=TIMEOUT_S)
     result = runner.run_one(spec, quiet=True)
 
@@ -77,7 +81,7 @@ def test_a_killed_or_hung_process_fails_the_run_naming_it(private_bus, tmp_path,
     if action == "stop" and process != "sim":
         # the simulator caught it: its own verdict follows, naming the process as it knows it
         said = result.reason.splitlines()[0].split("; ", 1)[1]
-        assert said.startswith(f"sim exited with status {runner.SIM_DEADLINE_MISSED}: "), \
+        assert said.startswith(f"sim exited with status {blame.SIM_DEADLINE_MISSED}: "), \
             result.reason
         assert process in said
         # the runner says the process was stopped, not merely slow
@@ -87,7 +91,7 @@ def test_a_killed_or_hung_process_fails_the_run_naming_it(private_bus, tmp_path,
         assert "the log did not grow for" in result.reason.splitlines()[0]
 
     # the manifest on disk says what happened
-    manifest = json.loads((out / runner.MANIFEST).read_text())
+    manifest = json.loads((out / MANIFEST).read_text())
     assert manifest == result.manifest
     assert manifest["status"] == "failed" and manifest["interrupted"] is False
     assert manifest["reason"] == result.reason
@@ -107,7 +111,7 @@ def test_a_killed_or_hung_process_fails_the_run_naming_it(private_bus, tmp_path,
     assert_nothing_left(manifest)
 
     # the log is readable up to the fault
-    log, frames = truth_frames(out / runner.LOG_NAME)
+    log, frames = truth_frames(out / session.LOG_NAME)
     assert frames == list(range(len(frames)))
     if process == "recorder" and action == "kill":
         # The victim wrote the log: what it had not flushed (at most 50 ms) is lost, and a
@@ -131,7 +135,7 @@ def test_a_matrix_with_one_injected_failure_completes_the_others_and_reports_it(
     victim = "three_tasks/tbb/seed1"
     fault = f"kill:planner-blue@{FAULT_FRAME}"
     done = subprocess.run(
-        [sys.executable, "-m", "navbench.cli", "matrix", "--scenarios", str(TINY),
+        [sys.executable, "-m", "navbench", "matrix", "--scenarios", str(TINY),
          "--strategies", "vg,tbb", "--seeds", "1,2", "--jobs", "2", "--out", str(out),
          "--no-tables", "--quiet", "--fault", f"{victim}={fault}"],
         capture_output=True, text=True, check=False, timeout=600)
@@ -145,11 +149,11 @@ def test_a_matrix_with_one_injected_failure_completes_the_others_and_reports_it(
     assert failed[0].startswith(f"FAILED {victim}: planner-blue was killed by signal SIGKILL")
     assert failed[0].endswith(f"({out / 'three_tasks' / 'tbb' / 'seed1'})")
 
-    scenario_done = logs.msgs.nbmsg.task_event_t.EVENT_SCENARIO_DONE
+    scenario_done = messages.nbmsg.task_event_t.EVENT_SCENARIO_DONE
     for strategy in ("vg", "tbb"):
         for seed in (1, 2):
             run_dir = out / "three_tasks" / strategy / f"seed{seed}"
-            manifest = json.loads((run_dir / runner.MANIFEST).read_text())
+            manifest = json.loads((run_dir / MANIFEST).read_text())
             assert_nothing_left(manifest)
             key = f"three_tasks/{strategy}/seed{seed}"
             if key == victim:
@@ -159,7 +163,7 @@ def test_a_matrix_with_one_injected_failure_completes_the_others_and_reports_it(
             # every other run is complete: manifest ok, whole log, the scenario finished
             assert manifest["status"] == "ok", (key, manifest["reason"])
             assert manifest["fault"] is None
-            log = logs.read_log(run_dir / runner.LOG_NAME, ["SIM_TRUTH", "TASK_EVENT"])
+            log = logs.read_log(run_dir / session.LOG_NAME, ["SIM_TRUTH", "TASK_EVENT"])
             assert log.problems == []
             frames = [m.frame_number for m in log.channel("SIM_TRUTH")]
             # every frame once, in order, and nothing of the run's own processes lost
@@ -170,7 +174,7 @@ def test_a_matrix_with_one_injected_failure_completes_the_others_and_reports_it(
 
 def test_a_matrix_fault_for_an_unknown_run_is_a_clear_error(private_bus, tmp_path):
     done = subprocess.run(
-        [sys.executable, "-m", "navbench.cli", "matrix", "--scenarios", str(TINY),
+        [sys.executable, "-m", "navbench", "matrix", "--scenarios", str(TINY),
          "--strategies", "vg", "--seeds", "1", "--out", str(tmp_path / "m"), "--no-tables",
          "--quiet", "--fault", "three_tasks/vg/seed9=kill:sim@3"],
         capture_output=True, text=True, check=False)
@@ -186,13 +190,13 @@ def test_a_killed_runner_leaves_no_process_and_no_running_manifest(private_bus, 
     from the kernel and stop, and run_isolated, its parent, turns the manifest it left at
     "running" into a failed one that says so."""
     out = tmp_path / "run"
-    spec = runner.RunSpec(scenario=TINY, strategy="tbbes", seed=1, out_dir=out,
+    spec = RunSpec(scenario=TINY, strategy="tbbes", seed=1, out_dir=out,
                           fault=f"kill:runner@{FAULT_FRAME}", timeout_s=TIMEOUT_S)
     result = runner.run_isolated(spec)
     assert not result.ok
     assert result.reason.startswith("the runner exited with status -9 before it finished "
                                     "the manifest"), result.reason
-    manifest = json.loads((out / runner.MANIFEST).read_text())
+    manifest = json.loads((out / MANIFEST).read_text())
     assert manifest["status"] == "failed" and manifest["reason"] == result.reason
     # Every process of the run named the run's directory on its command line.
     deadline = time.monotonic() + 15
@@ -200,7 +204,7 @@ def test_a_killed_runner_leaves_no_process_and_no_running_manifest(private_bus, 
         time.sleep(0.1)
     assert left == [], left
     # what the recorder had when its SIGTERM came is a readable log
-    _log, frames = truth_frames(out / runner.LOG_NAME)
+    _log, frames = truth_frames(out / session.LOG_NAME)
     assert frames == list(range(len(frames))) and len(frames) >= FAULT_FRAME
 
 

@@ -23,7 +23,9 @@ from pathlib import Path
 import pandas as pd
 import pytest
 
-from navbench import bus, fuzz, logs, report, runner
+from navbench.analysis import logs, messages, report
+from navbench.experiments import hostile, runner, session
+from navbench.experiments.spec import PROCESSES, RunSpec
 
 ROOT = Path(__file__).resolve().parents[2]
 # A long demo run (3,297 frames), so that 10,000 hostile messages are 4 per frame on top of
@@ -54,7 +56,7 @@ def _final_statuses(log_path: Path):
     for msg in log.channel("PROCESS_STATUS"):
         if getattr(msg, "participant", None) is None or not hasattr(msg, "counter_names"):
             continue  # another type on PROCESS_STATUS: one of the fuzzer's
-        if msg.state in (2, 3) and msg.participant != fuzz.FUZZ_PARTICIPANT:
+        if msg.state in (2, 3) and msg.participant != hostile.FUZZ_PARTICIPANT:
             final[msg.participant] = msg
     return final
 
@@ -62,7 +64,7 @@ def _final_statuses(log_path: Path):
 def _fuzzed_run(tmp_path: Path, name: str, channels):
     fuzz_json = tmp_path / f"{name}-fuzz.json"
     fuzzer = subprocess.Popen(
-        [sys.executable, "-m", "navbench.fuzz", "--count", str(COUNT), "--rate", "20000",
+        [sys.executable, "-m", "navbench", "fuzz", "--count", str(COUNT), "--rate", "20000",
          "--per-frame", str(PER_FRAME), "--duration-s", "300", "--seed", "11",
          "--wait-for-sim-s", "120", "--channels", ",".join(channels),
          "--lockstep", PACER, "--json", str(fuzz_json)],
@@ -70,7 +72,7 @@ def _fuzzed_run(tmp_path: Path, name: str, channels):
     try:
         # The fuzzer makes its messages first; the run starts once it says so.
         assert fuzzer.stdout.readline().strip() == "ready"
-        result = runner.run_one(runner.RunSpec(SCENARIO, "tbbes", SEED, tmp_path / name,
+        result = runner.run_one(RunSpec(SCENARIO, "tbbes", SEED, tmp_path / name,
                                                extra_participants=(PACER,)), quiet=True)
         _out, err = fuzzer.communicate(timeout=120)
     finally:
@@ -85,8 +87,8 @@ def test_fuzzed_run_completes_and_every_process_reports_its_rejections(
         private_bus, tmp_path):
     # Not on PROCESS_STATUS yet: the runner's manifest reader takes any decodable type
     # there for a process_status_t and raises (covered by the test below).
-    channels = [c for c in fuzz.CHANNEL_TYPES if c != "PROCESS_STATUS"]
-    clean = runner.run_one(runner.RunSpec(SCENARIO, "tbbes", SEED, tmp_path / "clean"),
+    channels = [c for c in hostile.CHANNEL_TYPES if c != "PROCESS_STATUS"]
+    clean = runner.run_one(RunSpec(SCENARIO, "tbbes", SEED, tmp_path / "clean"),
                            quiet=True)
     assert clean.ok, clean.reason
     fuzzed, sent, err = _fuzzed_run(tmp_path, "fuzzed", channels)
@@ -96,7 +98,7 @@ def test_fuzzed_run_completes_and_every_process_reports_its_rejections(
     # and frames) and before the simulator stopped.
     assert sent["started_with_run"], sent
     assert sent["sent"] >= COUNT and not sent["sim_stopped_before_done"], (sent, err[-2000:])
-    assert set(sent["by_kind"]) == set(fuzz.KINDS), sent
+    assert set(sent["by_kind"]) == set(hostile.KINDS), sent
     assert set(sent["by_channel"]) == set(channels), sent
 
     # No process crashed, hung or was left over.
@@ -108,7 +110,7 @@ def test_fuzzed_run_completes_and_every_process_reports_its_rejections(
 
     # Every process reports its rejections by kind in its final PROCESS_STATUS, and only
     # on channels it subscribes to.
-    final = _final_statuses(tmp_path / "fuzzed" / runner.LOG_NAME)
+    final = _final_statuses(tmp_path / "fuzzed" / session.LOG_NAME)
     for name, subscribed in SUBSCRIBERS.items():
         assert name in final, f"{name} sent no STOPPING status; got {sorted(final)}"
         counters = dict(zip(final[name].counter_names, final[name].counter_values))
@@ -134,7 +136,7 @@ def test_fuzzed_run_completes_and_every_process_reports_its_rejections(
 def _science(run_dir: Path) -> set:
     """Every telemetry row (with its planned samples) and every truth row the analysis
     keeps from a run's log, wall-clock planning time aside."""
-    frames = logs.read_frames(run_dir / runner.LOG_NAME)
+    frames = logs.read_frames(run_dir / session.LOG_NAME)
     # sample_start counts the rows before: one lost row would shift every later one
     starts = frames.telemetry["sample_start"].to_numpy()
     tel = frames.telemetry.drop(columns=["planning_time_us", "sample_start"])
@@ -150,16 +152,16 @@ def test_tables_of_a_fuzzed_run_equal_those_of_a_clean_run(private_bus, tmp_path
     """The fuzzed run's science is the clean run's, row for row, and so are the tables:
     one clean run, one fuzzed run, no second chances. The recorder takes part in the
     lockstep and loses nothing of the run's own processes, and says so by sender."""
-    clean = runner.run_one(runner.RunSpec(SCENARIO, "tbbes", SEED, tmp_path / "clean"),
+    clean = runner.run_one(RunSpec(SCENARIO, "tbbes", SEED, tmp_path / "clean"),
                            quiet=True)
     assert clean.ok, clean.reason
-    fuzzed, sent, _err = _fuzzed_run(tmp_path, "fuzzed", list(fuzz.CHANNEL_TYPES))
+    fuzzed, sent, _err = _fuzzed_run(tmp_path, "fuzzed", list(hostile.CHANNEL_TYPES))
     assert fuzzed.ok, fuzzed.reason
     assert sent["sent"] >= COUNT
     for result in (clean, fuzzed):
         recording = result.manifest["recording"]
         assert recording["own_lost"] == 0 and recording["problems"] == [], recording
-        assert set(recording["own"]) == set(runner.PROCESSES), recording
+        assert set(recording["own"]) == set(PROCESSES), recording
     # the fuzzer is a foreign sender, counted apart; the clean run has none
     assert clean.manifest["recording"]["foreign"]["senders"] == 0
     assert fuzzed.manifest["recording"]["foreign"]["messages"] >= COUNT
@@ -172,7 +174,7 @@ def test_tables_of_a_fuzzed_run_equal_those_of_a_clean_run(private_bus, tmp_path
 
     # The analysis saw the hostile messages the recorder took in and dropped them itself
     # (navbench.plausible; decodable ones as implausible, the rest as malformed).
-    skipped = logs.read_frames(tmp_path / "fuzzed" / runner.LOG_NAME).skipped
+    skipped = logs.read_frames(tmp_path / "fuzzed" / session.LOG_NAME).skipped
     for channel in ("NAV_TELEMETRY", "SIM_TRUTH", "REFEREE"):
         assert skipped[f"implausible:{channel}"] > 0, skipped
         assert skipped[f"malformed:{channel}"] > 0, skipped
@@ -186,37 +188,35 @@ def test_tables_of_a_fuzzed_run_equal_those_of_a_clean_run(private_bus, tmp_path
 
 
 def test_generator_is_seeded_and_checks_its_arguments():
-    a = fuzz.Generator(5, list(fuzz.CHANNEL_TYPES), fuzz.KINDS)
-    b = fuzz.Generator(5, list(fuzz.CHANNEL_TYPES), fuzz.KINDS)
+    a = hostile.Generator(5, list(hostile.CHANNEL_TYPES), hostile.KINDS)
+    b = hostile.Generator(5, list(hostile.CHANNEL_TYPES), hostile.KINDS)
     for _ in range(500):
         ma, mb = a.next(), b.next()
         assert (ma.channel, ma.kind, ma.data) == (mb.channel, mb.kind, mb.data)
-    gen = fuzz.Generator(9, ["SIM_TRUTH"], ["truncated"])
+    gen = hostile.Generator(9, ["SIM_TRUTH"], ["truncated"])
     valid_len = len(gen.plausible("sim_truth_t").encode())
     for _ in range(100):
         assert len(gen.next().data) < valid_len
     with pytest.raises(ValueError, match="no type known"):
-        fuzz.Generator(1, ["NOPE"], fuzz.KINDS)
+        hostile.Generator(1, ["NOPE"], hostile.KINDS)
     with pytest.raises(ValueError, match="unknown fuzz kind"):
-        fuzz.Generator(1, ["SYNC"], ["gentle"])
+        hostile.Generator(1, ["SYNC"], ["gentle"])
 
 
 def test_every_value_kind_spoils_the_message():
     """A decodable hostile message is never a valid one: each carries an impossible value
     (otherwise it could legitimately change the run)."""
-    from navbench import msgs
-
-    types = msgs.all_types()
-    gen = fuzz.Generator(3, list(fuzz.CHANNEL_TYPES), fuzz.INVALID_VALUE_KINDS)
+    types = messages.all_types()
+    gen = hostile.Generator(3, list(hostile.CHANNEL_TYPES), hostile.INVALID_VALUE_KINDS)
     for _ in range(400):
         m = gen.next()
-        msg = types[fuzz.CHANNEL_TYPES[m.channel]].decode(m.data)
-        fields = [msg, *fuzz._items(msg)]
+        msg = types[hostile.CHANNEL_TYPES[m.channel]].decode(m.data)
+        fields = [msg, *hostile._items(msg)]
         numbers = [getattr(f, n) for f in fields for n in f.__slots__
                    if isinstance(getattr(f, n), float)]
-        bad_number = any(v != v or abs(v) >= fuzz.FAR_M for v in numbers)
+        bad_number = any(v != v or abs(v) >= hostile.FAR_M for v in numbers)
         bad_time = msg.utime < 0
-        bad_id = any(getattr(f, "team", 0) == fuzz.UNKNOWN_TEAM for f in fields) or \
-            getattr(msg, "participant", "") == fuzz.FUZZ_PARTICIPANT or \
+        bad_id = any(getattr(f, "team", 0) == hostile.UNKNOWN_TEAM for f in fields) or \
+            getattr(msg, "participant", "") == hostile.FUZZ_PARTICIPANT or \
             any(getattr(msg, n, 0) == 99 for n in ("command", "game_state", "action"))
         assert bad_number or bad_time or bad_id, (m.channel, m.kind, msg)

@@ -10,7 +10,8 @@ import subprocess
 import lcm
 import pytest
 
-from navbench import msgs, paths
+from navbench import paths
+from navbench.analysis import messages
 
 ARRAY_LENGTH = 2  # as kArrayLength in lcm_samples.cpp
 
@@ -77,12 +78,12 @@ def samples_log(tmp_path_factory):
 
 
 def test_every_contract_type_was_written_by_cpp(samples_log):
-    assert set(samples_log) == set(msgs.all_types())
+    assert set(samples_log) == set(messages.all_types())
 
 
-@pytest.mark.parametrize("type_name", sorted(msgs.all_types()))
+@pytest.mark.parametrize("type_name", sorted(messages.all_types()))
 def test_python_decodes_every_field_cpp_encoded(samples_log, type_name):
-    cls = msgs.all_types()[type_name]
+    cls = messages.all_types()[type_name]
     msg = cls.decode(samples_log[type_name])
     checked = check_message(msg, Counter(), type_name)
     assert checked >= len(msg.__slots__)
@@ -95,6 +96,6 @@ def test_python_fingerprints_match_the_pinned_ones():
     pinned = {m.group(1): int(m.group(2)) for m in re.finditer(r'"(\w+)", (-?\d+)LL', inc)}
     assert pinned, "no fingerprints parsed"
     actual = {}
-    for name, cls in msgs.all_types().items():
+    for name, cls in messages.all_types().items():
         actual[name] = int.from_bytes(cls._get_packed_fingerprint(), "big", signed=True)
     assert actual == pinned

@@ -14,7 +14,9 @@ from pathlib import Path
 import pytest
 import yaml
 
-from navbench import logs, paths, session
+from navbench import paths
+from navbench.analysis import logs
+from navbench.experiments import session
 
 HERE = Path(__file__).resolve().parent
 ROBOT_RADIUS_M = 0.09
@@ -140,7 +142,7 @@ def test_bad_tasks_are_reported_and_the_robot_holds(private_bus, tmp_path):
 
 BAD_TASK_SENDER = '''
 import math, time, lcm
-from navbench import msgs
+from navbench.analysis import messages  # noqa: F401  (puts the types on the path)
 from nbmsg import nav_task_t, process_status_t, sim_truth_t, sync_t
 lc = lcm.LCM()
 sent = {"done": False, "started": False, "gone": False}

@@ -11,7 +11,8 @@ import time
 import lcm
 import pytest
 
-from navbench import bus, paths
+from navbench import paths
+from navbench.experiments import processes
 
 PROGRAM = "navbench-referee"
 
@@ -182,7 +183,7 @@ def test_live_bad_input_is_counted_in_process_status_and_never_a_crash(private_b
             assert time.monotonic() < deadline, "timed out waiting for the referee"
             lc.handle_timeout(50)
 
-    with bus.ProcessGroup(tmp_path, lcm_url=private_bus) as group:
+    with processes.ProcessGroup(tmp_path, lcm_url=private_bus) as group:
         proc = group.start("referee", [str(paths.binary(PROGRAM)), "--participant-name", "ref"])
         pump(lambda: any(s.participant == "ref" and s.state == s.STATE_READY
                          for s in seen["status"]))

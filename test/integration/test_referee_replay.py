@@ -12,7 +12,9 @@ import subprocess
 
 import pytest
 
-from navbench import logs, paths, session
+from navbench import paths
+from navbench.analysis import logs
+from navbench.experiments import session
 
 # Division B blue defense area: x in [-4.5, -3.5], |y| <= 1 (docs/referee.md).
 BLUE_AREA_FRONT_X_M = -3.5

@@ -11,7 +11,9 @@ import time
 import lcm
 import pytest
 
-from navbench import bus, calibrate, logs, paths, session
+from navbench import paths
+from navbench.analysis import logs, loop_delay
+from navbench.experiments import bus, processes, session
 
 
 def scripted(name, *extra):
@@ -57,7 +59,7 @@ def test_handshake_and_lockstep_run(private_bus, tmp_path):
 
 
 def test_late_participant_fails_the_run_with_its_name(private_bus, tmp_path):
-    with pytest.raises(bus.ProcessFailure) as failure:
+    with pytest.raises(processes.ProcessFailure) as failure:
         session.run_session(
             tmp_path, ["--duration-s", "5", "--deadline-ms", "500"],
             [("prompt", scripted("prompt")),
@@ -74,7 +76,7 @@ def test_late_participant_fails_the_run_with_its_name(private_bus, tmp_path):
 
 
 def test_missing_participant_is_named_at_the_handshake(private_bus, tmp_path):
-    with pytest.raises(bus.ProcessFailure) as failure:
+    with pytest.raises(processes.ProcessFailure) as failure:
         session.run_session(
             tmp_path, ["--duration-s", "1", "--ready-timeout-s", "1",
                        "--participants", "a,ghost"], [("a", scripted("a"))], timeout_s=30)
@@ -121,7 +123,7 @@ def test_same_seed_gives_identical_truth_stream(private_bus, tmp_path):
 
 def test_calibrated_loop_delay_is_the_thesis_value(private_bus, tmp_path):
     done = subprocess.run(
-        [sys.executable, "-m", "navbench.cli", "calibrate-delay", "--json", "--out",
+        [sys.executable, "-m", "navbench", "calibrate-delay", "--json", "--out",
          str(tmp_path)], capture_output=True, text=True, check=True, timeout=300)
     report = json.loads(done.stdout)
     assert report["repetitions"] == 30
@@ -152,13 +154,13 @@ def test_square_wave_delay_hand_case():
     x = [_ramp_position(ti, 1.1, 0.2) + _ramp_position(ti, 2.05, 0.2) for ti in t]
     vision = pd.DataFrame({"frame": range(len(t)), "t_s": t, "capture_t_s": t, "x": x,
                            "y": [0.0] * len(t)})
-    result = calibrate.square_wave_delays(commands, vision, half_period_s=0.25)
+    result = loop_delay.square_wave_delays(commands, vision, half_period_s=0.25)
     assert result.delays_s == pytest.approx([0.1, 0.05], abs=0.002)
     assert result.mean_s == pytest.approx(0.075, abs=0.002)
 
 
 def test_process_group_kills_what_ignores_sigint(tmp_path):
-    with bus.ProcessGroup(tmp_path) as group:
+    with processes.ProcessGroup(tmp_path) as group:
         group.start("stubborn", ["sh", "-c", "trap '' INT; sleep 60 & wait"])
         codes = group.stop_all(grace_s=0.3)
         assert codes["stubborn"] is not None
@@ -169,7 +171,7 @@ def test_process_group_leaves_no_orphan_of_the_lcm_logger_wrapper(private_bus, t
     wrapper = paths.repo_root() / ".venv" / "bin" / "lcm-logger"
     if not wrapper.exists():
         pytest.skip("no .venv lcm-logger wrapper here")
-    with bus.ProcessGroup(tmp_path) as group:
+    with processes.ProcessGroup(tmp_path) as group:
         group.start("wrapped", [str(wrapper), "-q", "-f", str(tmp_path / "x.lcmlog")])
         deadline = time.monotonic() + 20
         while not (tmp_path / "x.lcmlog").exists() and time.monotonic() < deadline:

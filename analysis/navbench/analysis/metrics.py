@@ -1,0 +1,310 @@
+"""Metrics: pure functions over arrays and DataFrames (docs/metrics.md has every formula).
+
+Nothing here reads a file or starts a process except ``lower_bounds``, which asks the
+planner's query tool (navbench-traj) once for a whole batch of tasks.
+"""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import warnings
+from pathlib import Path
+from typing import Dict, List, Optional, Sequence
+
+import numpy as np
+import pandas as pd
+
+from navbench.analysis import dispersion as dispersion_mod
+from navbench.analysis import messages
+
+_G = messages.nbmsg.game_event_t
+_T = messages.nbmsg.nav_telemetry_t
+CRASHES = (_G.BOT_CRASH_UNIQUE, _G.BOT_CRASH_DRAWN)
+DEFAULT_LIMITS = {"vmax": 3.0, "amax": 3.0, "brake": 3.0}
+
+
+# ---- time and speed ------------------------------------------------------------------
+
+def total_time_s(start_utime: int, end_utime: int) -> float:
+    """Task duration from its Start to its end event, s."""
+    return (end_utime - start_utime) * 1e-6
+
+
+def distance_travelled_m(x_m: np.ndarray, y_m: np.ndarray) -> float:
+    """Length of the polyline through the truth positions, m."""
+    if len(x_m) < 2:
+        return 0.0
+    return float(np.hypot(np.diff(x_m), np.diff(y_m)).sum())
+
+
+def average_speed_mps(distance_m: float, time_s: float) -> float:
+    return distance_m / time_s if time_s > 0 else float("nan")
+
+
+# ---- precision -----------------------------------------------------------------------
+
+def rmse(errors: np.ndarray) -> float:
+    errors = np.asarray(errors, dtype=float)
+    errors = errors[np.isfinite(errors)]
+    return float(np.sqrt(np.mean(errors ** 2))) if len(errors) else float("nan")
+
+
+def plan_positions_at(samples: np.ndarray, starts: np.ndarray, counts: np.ndarray,
+                      dt_s: np.ndarray) -> np.ndarray:
+    """Position of trajectory k at time dt_s[k] after its own start (linear between samples,
+    held at the ends), for many trajectories at once. samples columns are t, x, y, vx, vy."""
+    out = np.full((len(starts), 2), np.nan)
+    ok = counts > 0
+    if not ok.any():
+        return out
+    starts, counts, dt_s = starts[ok], counts[ok], dt_s[ok]
+    rows = np.concatenate([np.arange(s, s + c) for s, c in zip(starts, counts)])
+    owner = np.repeat(np.arange(len(starts)), counts)
+    t = samples[rows, 0]
+    # put every trajectory on its own stretch of one global time axis
+    span = float(np.nanmax(t) - np.nanmin(t)) + 1.0 if len(t) else 1.0
+    shift = owner * span * 2.0
+    axis = t + shift
+    first_t = t[np.cumsum(counts) - counts]
+    last_t = t[np.cumsum(counts) - 1]
+    query = np.clip(dt_s, first_t, last_t) + np.arange(len(starts)) * span * 2.0
+    x = np.interp(query, axis, samples[rows, 1])
+    y = np.interp(query, axis, samples[rows, 2])
+    out[np.flatnonzero(ok)] = np.column_stack([x, y])
+    return out
+
+
+def position_errors_m(cycle_utime: np.ndarray, sample_start: np.ndarray,
+                      num_samples: np.ndarray, samples: np.ndarray,
+                      actual_x_m: np.ndarray, actual_y_m: np.ndarray) -> np.ndarray:
+    """|actual position at cycle k - trajectory of cycle k-1 evaluated at cycle k's time|, m,
+    for k = 1..n-1 (cycles in time order)."""
+    if len(cycle_utime) < 2:
+        return np.zeros(0)
+    dt_s = (cycle_utime[1:] - cycle_utime[:-1]) * 1e-6
+    planned = plan_positions_at(samples, sample_start[:-1], num_samples[:-1], dt_s)
+    return np.hypot(actual_x_m[1:] - planned[:, 0], actual_y_m[1:] - planned[:, 1])
+
+
+def time_estimate_errors_s(cycle_utime: np.ndarray, estimate_s: np.ndarray,
+                           arrival_utime: int) -> np.ndarray:
+    """Estimated remaining time - actual remaining time to `arrival_utime`, s, per cycle."""
+    return np.asarray(estimate_s, dtype=float) - (arrival_utime - cycle_utime) * 1e-6
+
+
+# ---- safety --------------------------------------------------------------------------
+
+def attribute_game_events(game_events: pd.DataFrame, tasks: pd.DataFrame) -> pd.DataFrame:
+    """Game events with the task (row label of `tasks`) each belongs to, or -1.
+
+    An event belongs to the task running on its violator robot at its time; a crash whose
+    violator runs no task belongs to the victim's task. Each event counts once."""
+    events = game_events.copy()
+    events["task"] = -1
+    if events.empty or tasks.empty:
+        return events
+    utime = events["utime"].to_numpy()
+    assigned = np.full(len(events), -1)
+    for role in ("violator", "victim"):
+        team = events[f"{role}_team"].to_numpy()
+        rid = events[f"{role}_id"].to_numpy()
+        for label, task in tasks.iterrows():
+            hit = ((assigned == -1) & (team == task["team"]) & (rid == task["robot_id"]) &
+                   (utime >= task["start_utime"]) & (utime <= task["end_utime"]))
+            if role == "victim":
+                hit &= np.isin(events["type"].to_numpy(), CRASHES)
+            assigned[hit] = label
+    events["task"] = assigned
+    return events
+
+
+def safety_summary(events: pd.DataFrame) -> Dict[str, float]:
+    """Collisions (count, mean crash speed m/s) and invasions (count, mean depth m)."""
+    crashes = events[events["type"].isin(CRASHES)]
+    invasions = events[events["type"] == _G.DEFENSE_AREA_INVASION]
+    return {
+        "collisions": int(len(crashes)),
+        "mean_crash_speed_mps": float(crashes["crash_speed"].mean()) if len(crashes)
+        else float("nan"),
+        "invasions": int(len(invasions)),
+        "mean_invasion_depth_m": float(invasions["invasion_depth"].mean()) if len(invasions)
+        else float("nan"),
+    }
+
+
+# ---- Table 1 (navigation state machine) ------------------------------------------------
+
+def table1_quantities(task: pd.Series) -> Dict[str, List[float]]:
+    """The thesis's Table 1 quantities of one task (lists: some occur once per Change
+    Target). Positions are the robot's truth positions the coach stamped on its events."""
+    start_s = task["start_utime"] * 1e-6
+    end_s = task["end_utime"] * 1e-6
+    changes_s = [u * 1e-6 for u in task["change_utimes"]]
+    tx, ty = task["targets_x"], task["targets_y"]
+    rx, ry = task["robots_x"], task["robots_y"]
+    out: Dict[str, List[float]] = {
+        "total_time_s": [end_s - start_s],
+        "change_to_finish_s": [end_s - changes_s[-1]] if changes_s else [],
+        "completion_at_change": [],
+        "distance_at_start_m": [float(np.hypot(tx[0] - rx[0], ty[0] - ry[0]))],
+        "distance_leaving_change_m": [],
+        "time_to_first_change_s": [changes_s[0] - start_s] if changes_s else [],
+        "time_between_changes_s": list(np.diff(changes_s)) if len(changes_s) > 1 else [],
+        "number_of_changes": [float(len(changes_s))],
+    }
+    for k in range(1, len(tx)):
+        # target k-1 was in force from event k-1 (robot at r[k-1]) to event k (robot at r[k])
+        before = np.hypot(tx[k - 1] - rx[k - 1], ty[k - 1] - ry[k - 1])
+        at = np.hypot(tx[k - 1] - rx[k], ty[k - 1] - ry[k])
+        if before > 0:
+            out["completion_at_change"].append(float(1.0 - at / before))
+        out["distance_leaving_change_m"].append(float(np.hypot(tx[k] - rx[k], ty[k] - ry[k])))
+    return out
+
+
+# ---- per-run driver --------------------------------------------------------------------
+
+def _track(truth: pd.DataFrame) -> Dict[tuple, Dict[str, np.ndarray]]:
+    tracks = {}
+    if truth.empty:
+        return tracks
+    ordered = truth.sort_values(["team", "id", "utime"], kind="stable")
+    for key, rows in ordered.groupby(["team", "id"], sort=False).indices.items():
+        part = ordered.iloc[rows]
+        tracks[(int(key[0]), int(key[1]))] = {
+            c: part[c].to_numpy() for c in ("utime", "x", "y", "vx", "vy")}
+    return tracks
+
+
+def task_metrics(tasks: pd.DataFrame, telemetry: pd.DataFrame, samples: np.ndarray,
+                 truth: pd.DataFrame, game_events: pd.DataFrame) -> pd.DataFrame:
+    """Adds the metric columns to `tasks` (one run's tasks); returns a new DataFrame."""
+    out = tasks.copy()
+    tracks = _track(truth)
+    tel_utime = telemetry["utime"].to_numpy() if len(telemetry) else np.zeros(0, np.int64)
+    tel_state = telemetry["state"].to_numpy() if len(telemetry) else np.zeros(0)
+    tel_est = (telemetry["estimated_time_to_goal"].to_numpy() if len(telemetry)
+               else np.zeros(0))
+    tel_start = telemetry["sample_start"].to_numpy() if len(telemetry) else np.zeros(0, int)
+    tel_count = telemetry["num_samples"].to_numpy() if len(telemetry) else np.zeros(0, int)
+    events = attribute_game_events(game_events, tasks)
+    cols: Dict[str, list] = {name: [] for name in (
+        "total_time_s", "distance_m", "avg_speed_mps", "dispersion", "rmse_position_m",
+        "rmse_time_s", "collisions", "mean_crash_speed_mps", "invasions",
+        "mean_invasion_depth_m", "crash_speeds", "invasion_depths", "start_vx", "start_vy",
+        "truth_start_x", "truth_start_y")}
+    for label, task in tasks.iterrows():
+        t0, t1 = task["start_utime"], task["end_utime"]
+        track = tracks.get((task["team"], task["robot_id"]))
+        duration = total_time_s(t0, t1)
+        if track is not None and len(track["utime"]):
+            lo, hi = np.searchsorted(track["utime"], [t0, t1], side="left")
+            hi = min(hi + 1, len(track["utime"]))
+            if hi > lo and track["utime"][hi - 1] > t1:
+                hi -= 1
+            distance = distance_travelled_m(track["x"][lo:hi], track["y"][lo:hi])
+            i0 = min(lo, len(track["utime"]) - 1)
+            start_v = (track["vx"][i0], track["vy"][i0])
+            start_p = (track["x"][i0], track["y"][i0])
+        else:
+            distance, start_v, start_p = float("nan"), (0.0, 0.0), (task["start_x"],
+                                                                     task["start_y"])
+        rows = task["telemetry_rows"]
+        rows = rows[(tel_utime[rows] >= t0) & (tel_utime[rows] <= t1)] if len(rows) else rows
+        path_rows = rows[tel_state[rows] == _T.STATE_PATH_EXECUTION] if len(rows) else rows
+        disp = float("nan")
+        if len(path_rows) and distance == distance:
+            picks = [np.arange(tel_start[r], tel_start[r] + tel_count[r]) for r in path_rows]
+            sizes = np.array([len(p) for p in picks])
+            if sizes.sum():
+                keep = sizes > 0
+                xy = samples[np.concatenate(picks), 1:3]
+                path_starts = (np.cumsum(sizes) - sizes)[keep]
+                disp = dispersion_mod.dispersion(xy, path_starts, distance)
+        traj_rows = rows[tel_count[rows] > 0] if len(rows) else rows
+        pos_rmse = float("nan")
+        if len(traj_rows) >= 2 and track is not None and len(track["utime"]) >= 2:
+            u = tel_utime[traj_rows]
+            ax = np.interp(u, track["utime"], track["x"])
+            ay = np.interp(u, track["utime"], track["y"])
+            pos_rmse = rmse(position_errors_m(u, tel_start[traj_rows], tel_count[traj_rows],
+                                              samples, ax, ay))
+        time_rmse = float("nan")
+        if task["outcome"] == "finish" and len(rows):
+            since = task["change_utimes"][-1] if task["change_utimes"] else t0
+            last = rows[tel_utime[rows] >= since]
+            # the estimate only predicts an arrival that happened: the last target's cycles
+            last = last[np.isin(tel_state[last], (_T.STATE_PATH_EXECUTION, _T.STATE_START,
+                                                  _T.STATE_CHANGE_TARGET))]
+            time_rmse = rmse(time_estimate_errors_s(tel_utime[last], tel_est[last], t1))
+        mine = events[events["task"] == label]
+        safety = safety_summary(mine)
+        safety["crash_speeds"] = mine.loc[mine["type"].isin(CRASHES), "crash_speed"].tolist()
+        safety["invasion_depths"] = mine.loc[mine["type"] == _G.DEFENSE_AREA_INVASION,
+                                             "invasion_depth"].tolist()
+        values = {"total_time_s": duration, "distance_m": distance,
+                  "avg_speed_mps": average_speed_mps(distance, duration),
+                  "dispersion": disp, "rmse_position_m": pos_rmse, "rmse_time_s": time_rmse,
+                  "start_vx": float(start_v[0]), "start_vy": float(start_v[1]),
+                  "truth_start_x": float(start_p[0]), "truth_start_y": float(start_p[1]),
+                  **safety}
+        for name, value in values.items():
+            cols[name].append(value)
+    for name, values in cols.items():
+        out[name] = values
+    return out
+
+
+# ---- physical lower bound --------------------------------------------------------------
+
+def bound_queries(tasks: pd.DataFrame, limits: Optional[Dict] = None) -> List[dict]:
+    """One navbench-traj query per task: truth start state -> last target at rest."""
+    limits = {**DEFAULT_LIMITS, **(limits or {})}
+    return [{"start": {"p": [t.truth_start_x, t.truth_start_y], "v": [t.start_vx, t.start_vy]},
+             "target": {"p": [t.target_x, t.target_y], "v": [0.0, 0.0]},
+             "limits": limits, "obstacles": [], "strategy": "bangbang"}
+            for t in tasks.itertuples()]
+
+
+def lower_bounds(queries: Sequence[dict], tool: Optional[Path]) -> np.ndarray:
+    """Obstacle-free time-optimal durations, s, from ONE navbench-traj process; NaN (with a
+    warning) when the tool is missing or a line fails."""
+    out = np.full(len(queries), np.nan)
+    if not queries:
+        return out
+    if tool is None or not Path(tool).exists():
+        warnings.warn(f"navbench-traj not found ({tool}); the lower bound column is NaN",
+                      stacklevel=2)
+        return out
+    payload = "".join(json.dumps(q) + "\n" for q in queries)
+    done = subprocess.run([str(tool)], input=payload, capture_output=True, text=True,
+                          check=False)
+    lines = done.stdout.splitlines()
+    if len(lines) != len(queries):
+        warnings.warn(f"navbench-traj answered {len(lines)} of {len(queries)} queries "
+                      f"(exit {done.returncode}: {done.stderr.strip()[:200]}); bound is NaN",
+                      stacklevel=2)
+        return out
+    bad = 0
+    for k, line in enumerate(lines):
+        try:
+            answer = json.loads(line)
+            out[k] = float(answer["duration"])
+        except (ValueError, KeyError, TypeError):
+            bad += 1
+    if bad:
+        warnings.warn(f"navbench-traj: {bad} queries failed; their bound is NaN", stacklevel=2)
+    return out
+
+
+def planning_summary(planning_us: np.ndarray) -> Dict[str, float]:
+    """Planning time statistics, ms."""
+    ms = np.asarray(planning_us, dtype=float) * 1e-3
+    if len(ms) == 0:
+        return {"cycles": 0, **{k: float("nan") for k in
+                                ("mean_ms", "std_ms", "median_ms", "p95_ms", "max_ms")}}
+    return {"cycles": int(len(ms)), "mean_ms": float(ms.mean()),
+            "std_ms": float(ms.std(ddof=1)) if len(ms) > 1 else float("nan"),
+            "median_ms": float(np.median(ms)), "p95_ms": float(np.percentile(ms, 95)),
+            "max_ms": float(ms.max())}

@@ -1,0 +1,172 @@
+"""The analysis pipeline, shared by the CLI and notebooks: recorded runs -> one table of
+measured tasks with their metrics, plus every cycle's planning time.
+
+``analyse(arguments)`` is the whole thing from paths (run directories, logs, folders of
+them); ``measure(runs)`` does it for runs already found (``discover.discover``).
+"""
+
+from __future__ import annotations
+
+import contextlib
+import json
+import warnings
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Dict, Iterator, List, Optional, Sequence, Tuple
+
+import numpy as np
+import pandas as pd
+
+from navbench.analysis.discover import Run, discover
+
+
+@dataclass
+class Analysis:
+    """Every measured task of every run, with its metrics, and per-run bookkeeping."""
+
+    tasks: pd.DataFrame
+    # strategy -> planning_time_us of every telemetry cycle
+    planning_us: Dict[str, np.ndarray]
+    problems: List[str] = field(default_factory=list)
+    events: int = 0
+    bytes_read: int = 0
+    runs: int = 0
+
+
+@dataclass
+class RunMeasurement:
+    """What one run contributes; small, so that it can come back from a worker process."""
+
+    tasks: Optional[pd.DataFrame]  # None when the run has no measured task
+    no_tasks: Optional[Exception]  # the NoTasksError then
+    planning_us: Dict[str, np.ndarray]
+    events: int
+    bytes_read: int
+    problems: List[str]
+
+
+def _by_strategy(run: Run, telemetry: pd.DataFrame, column: str) -> Dict[str, np.ndarray]:
+    """`column` of every telemetry cycle, under the manifest's strategy (else the cycle's)."""
+    if not len(telemetry):
+        return {}
+    label = run.manifest.get("strategy")
+    if label:
+        return {label: telemetry[column].to_numpy()}
+    return {str(name): part[column].to_numpy() for name, part in telemetry.groupby("strategy")}
+
+
+def measure_run(run: Run) -> RunMeasurement:
+    """Reads, segments and measures one run (everything but the lower bound)."""
+    from navbench.analysis import logs, metrics, tasks
+
+    table: Optional[pd.DataFrame] = None
+    no_tasks: Optional[Exception] = None
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        frames = logs.read_frames(run.log_path)
+        try:
+            table = tasks.segment(frames.task_events, frames.telemetry, run.manifest, run.name)
+        except tasks.NoTasksError as error:
+            no_tasks = error
+        else:
+            table = metrics.task_metrics(table, frames.telemetry, frames.samples,
+                                         frames.truth, frames.game_events)
+    problems = list(dict.fromkeys(str(w.message) for w in caught))
+    return RunMeasurement(table, no_tasks,
+                          _by_strategy(run, frames.telemetry, "planning_time_us"),
+                          frames.events, frames.bytes_read, problems)
+
+
+@contextlib.contextmanager
+def _measured(runs: Sequence[Run], jobs: int, progress: bool) -> Iterator:
+    """measure_run over `runs` in order, in `jobs` worker processes when that helps."""
+    pool = None
+    if jobs > 1 and len(runs) > 1:
+        from concurrent.futures import ProcessPoolExecutor
+
+        pool = ProcessPoolExecutor(max_workers=min(jobs, len(runs)))
+        results = pool.map(measure_run, runs)
+    else:
+        results = map(measure_run, runs)
+    if progress:
+        from tqdm import tqdm
+
+        results = tqdm(results, total=len(runs), desc="runs", unit="run", disable=None)
+    try:
+        yield results
+    finally:
+        if pool is not None:
+            pool.shutdown(cancel_futures=True)
+
+
+def _with_lower_bounds(tasks: pd.DataFrame, tool: Optional[Path],
+                       problems: List[str]) -> pd.DataFrame:
+    """lower_bound_s and time_over_bound from ONE navbench-traj process for every task
+    (each run's own limits); drops the helper column `limits`."""
+    from navbench.analysis import metrics
+
+    queries: List[Tuple[pd.Index, List[dict]]] = []
+    for limits, part in tasks.groupby(tasks["limits"].map(json.dumps), sort=False):
+        queries.append((part.index, metrics.bound_queries(part, json.loads(limits))))
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        bounds = metrics.lower_bounds([q for _, qs in queries for q in qs], tool)
+    problems.extend(str(w.message) for w in caught)
+    column = np.full(len(tasks), np.nan)
+    offset = 0
+    for index, qs in queries:
+        column[np.asarray(index)] = bounds[offset:offset + len(qs)]
+        offset += len(qs)
+    tasks["lower_bound_s"] = column
+    tasks["time_over_bound"] = tasks["total_time_s"] / tasks["lower_bound_s"]
+    return tasks.drop(columns=["limits"])
+
+
+def measure(runs: Sequence[Run], tool: Optional[Path] = None, progress: bool = False,
+            jobs: int = 1) -> Analysis:
+    """Reads every run (in `jobs` worker processes), segments and measures its tasks, then
+    asks navbench-traj (`tool`) once for every task's lower bound. A run that cannot be
+    read fails the whole call with its name; a run without tasks is skipped with a warning,
+    unless no run has any (NoTasksError)."""
+    tables, problems, empty = [], [], []
+    planning: Dict[str, list] = {}
+    events = size = 0
+    with _measured(runs, jobs, progress) as results:
+        for run, measured in zip(runs, results):
+            problems.extend(p if run.name in p else f"{run.name}: {p}"
+                            for p in measured.problems)
+            events += measured.events
+            size += measured.bytes_read
+            if measured.tasks is None:
+                empty.append(measured.no_tasks)
+                continue
+            measured.tasks["limits"] = [run.manifest.get("limits")] * len(measured.tasks)
+            tables.append(measured.tasks)
+            for name, values in measured.planning_us.items():
+                planning.setdefault(name, []).append(values)
+    if not tables:
+        raise empty[0]
+    problems.extend(f"{error} (run skipped)" for error in empty)
+    tasks = _with_lower_bounds(pd.concat(tables, ignore_index=True), tool, problems)
+    for problem in problems:
+        warnings.warn(problem, stacklevel=2)
+    return Analysis(tasks, {k: np.concatenate(v) for k, v in planning.items()}, problems,
+                    events, size, len(runs))
+
+
+def lower_bound_tool() -> Optional[Path]:
+    """navbench-traj of the build, or None (the lower bound is then NaN, with a warning)."""
+    from navbench import paths
+
+    try:
+        return paths.binary("navbench-traj")
+    except FileNotFoundError:
+        return None
+
+
+def analyse(arguments: Sequence, jobs: int = 2,
+            progress: bool = True) -> Tuple[List[Run], Analysis]:
+    """The runs named by `arguments` (run dirs, .lcmlog files or folders of them), found,
+    read, segmented and measured."""
+    found = discover([str(a) for a in arguments])
+    return found, measure(found, lower_bound_tool(), progress=progress, jobs=jobs)

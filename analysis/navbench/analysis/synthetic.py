@@ -1,0 +1,189 @@
+"""Synthetic logs, for the tests and ``navbench bench analysis``.
+
+The synthetic run is written with the real nbmsg types through lcm.EventLog, exactly as
+a recorder would store them: SIM_TRUTH and REFEREE every 1/60 s frame, one NAV_TELEMETRY per
+frame while a task runs (with a sampled trajectory), TASK_EVENT from the "coach" and a few
+GAME_EVENT fouls. The robot moves on a straight line with a trapezoidal speed profile; the
+planned path wobbles a little each cycle so the dispersion is realistic (> 1).
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Dict, Iterable, Sequence, Tuple
+
+import numpy as np
+
+from navbench.analysis import messages
+
+nb = messages.nbmsg
+FRAME_US = 16667
+
+
+def telemetry_msg(utime: int, task_id: int, state: int, strategy: str,
+                  samples: Iterable[Sequence[float]], team: int = 0, robot_id: int = 0,
+                  estimated_time_s: float = 0.0, goal: Tuple[float, float] = (0.0, 0.0),
+                  planning_time_us: int = 1000, position: Tuple[float, float] = (0.0, 0.0)):
+    m = nb.nav_telemetry_t()
+    m.utime, m.vision_frame, m.team, m.robot_id = utime, utime // FRAME_US, team, robot_id
+    m.task_id, m.state, m.strategy = task_id, state, strategy
+    m.goal_x, m.goal_y = goal
+    m.estimated_time_to_goal = estimated_time_s
+    m.vision_x, m.vision_y = position
+    m.filtered_x, m.filtered_y = position
+    m.planning_time_us = planning_time_us
+    out = []
+    for t, x, y, vx, vy in samples:
+        s = nb.trajectory_sample_t()
+        s.t, s.x, s.y, s.vx, s.vy = t, x, y, vx, vy
+        out.append(s)
+    m.samples, m.num_samples = out, len(out)
+    return m
+
+
+def truth_msg(utime: int, robots: Iterable[Tuple[int, int, float, float, float, float]]):
+    """robots: (team, id, x, y, vx, vy)."""
+    m = nb.sim_truth_t()
+    m.utime, m.frame_number = utime, utime // FRAME_US
+    out = []
+    for team, rid, x, y, vx, vy in robots:
+        r = nb.robot_state_t()
+        r.team, r.id, r.x, r.y, r.vx, r.vy = team, rid, x, y, vx, vy
+        out.append(r)
+    m.robots, m.num_robots = out, len(out)
+    return m
+
+
+def task_event_msg(utime: int, task_id: int, event: int, robot: Tuple[float, float],
+                   target: Tuple[float, float], scenario: str = "synthetic", team: int = 0,
+                   robot_id: int = 0, measured: bool = True, target_index: int = 0,
+                   detail: str = ""):
+    m = nb.task_event_t()
+    m.utime, m.task_id, m.event, m.team, m.robot_id = utime, task_id, event, team, robot_id
+    m.measured, m.target_index = measured, target_index
+    m.robot_x, m.robot_y = robot
+    m.target_x, m.target_y = target
+    m.scenario, m.detail = scenario, detail
+    return m
+
+
+def game_event_msg(utime: int, kind: int, violator: Tuple[int, int],
+                   victim: Tuple[int, int] = (0, -1), crash_speed: float = 0.0,
+                   invasion_depth: float = 0.0):
+    m = nb.game_event_t()
+    m.utime, m.type = utime, kind
+    m.by_team = violator[0]
+    m.violator_team, m.violator_id = violator
+    m.victim_team, m.victim_id = victim
+    m.crash_speed, m.invasion_depth = crash_speed, invasion_depth
+    return m
+
+
+def referee_msg(utime: int, game_state: int = 2):
+    m = nb.referee_state_t()
+    m.utime, m.game_state = utime, game_state
+    return m
+
+
+class LogWriter:
+    """Writes messages in order; receive time = sim time (as a lockstep run records it)."""
+
+    def __init__(self, path: Path):
+        import lcm
+
+        self.path = Path(path)
+        self._log = lcm.EventLog(str(path), "w", overwrite=True)
+
+    def write(self, utime: int, channel: str, msg) -> None:
+        self._log.write_event(utime, channel, msg.encode())
+
+    def close(self) -> None:
+        self._log.close()
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.close()
+
+
+def _profile(distance_m: float, vmax: float = 2.0, acc: float = 3.0):
+    """Trapezoid (or triangle) speed profile: (duration, position-at-time function)."""
+    t_acc = vmax / acc
+    if acc * t_acc ** 2 >= distance_m:
+        t_acc = (distance_m / acc) ** 0.5
+        vmax = acc * t_acc
+    cruise = max(0.0, (distance_m - acc * t_acc ** 2) / vmax)
+    total = 2 * t_acc + cruise
+
+    def s_at(t):
+        t = np.clip(t, 0.0, total)
+        a = np.minimum(t, t_acc)
+        s = 0.5 * acc * a ** 2
+        c = np.clip(t - t_acc, 0.0, cruise)
+        s = s + vmax * c
+        d = np.clip(t - t_acc - cruise, 0.0, t_acc)
+        return s + vmax * d - 0.5 * acc * d ** 2
+
+    return total, s_at
+
+
+def write_synthetic_run(path: Path, tasks: int = 100, strategy: str = "tbbes",
+                        scenario: str = "synthetic", seed: int = 1, obstacles: int = 11,
+                        samples_per_plan: int = 30, wobble_m: float = 0.01) -> Dict:
+    """A run of `tasks` straight-line navigation tasks of robot blue 0; returns a summary."""
+    rng = np.random.default_rng(seed)
+    E, S = nb.task_event_t, nb.nav_telemetry_t
+    others = [(1, k, float(rng.uniform(-4, 4)), float(rng.uniform(-2.5, 2.5)))
+              for k in range(obstacles)]
+    utime = 0
+    position = np.array([0.0, 0.0])
+    events = 0
+    with LogWriter(path) as log:
+        for task in range(tasks):
+            target = np.array([rng.uniform(-4, 4), rng.uniform(-2.5, 2.5)])
+            delta = target - position
+            distance = float(np.hypot(*delta))
+            direction = delta / distance if distance > 0 else np.array([1.0, 0.0])
+            duration, s_at = _profile(distance)
+            start_u = utime
+            log.write(utime, "TASK_EVENT", task_event_msg(utime, task, E.EVENT_START,
+                                                          tuple(position), tuple(target),
+                                                          scenario))
+            events += 1
+            frames = int(np.ceil(duration * 1e6 / FRAME_US)) + 1
+            for k in range(frames):
+                t = k * FRAME_US * 1e-6
+                here = position + direction * s_at(t)
+                speed = (s_at(t + 1e-3) - s_at(t)) / 1e-3
+                log.write(utime, "SIM_TRUTH", truth_msg(
+                    utime, [(0, 0, here[0], here[1], *(direction * speed))] +
+                    [(team, rid, x, y, 0.0, 0.0) for team, rid, x, y in others]))
+                log.write(utime, "REFEREE", referee_msg(utime))
+                ts = np.linspace(0.0, max(duration - t, 0.0), samples_per_plan)
+                along = s_at(t + ts)[:, None] * direction + position
+                side = np.array([-direction[1], direction[0]])
+                bend = np.sin(np.linspace(0, np.pi, samples_per_plan))[:, None] * side
+                along = along + bend * rng.normal(0.0, wobble_m)
+                plan = np.column_stack([ts, along, np.zeros((samples_per_plan, 2))])
+                state = S.STATE_START if k == 0 else (S.STATE_FINISH if k == frames - 1
+                                                      else S.STATE_PATH_EXECUTION)
+                log.write(utime, "NAV_TELEMETRY", telemetry_msg(
+                    utime, task, state, strategy, plan, estimated_time_s=duration - t,
+                    goal=tuple(target), planning_time_us=int(rng.gamma(4.0, 400.0)),
+                    position=tuple(here)))
+                events += 3
+                utime += FRAME_US
+            end_u = start_u + (frames - 1) * FRAME_US
+            if task % 10 == 3:
+                log.write(end_u, "GAME_EVENT", game_event_msg(
+                    end_u, nb.game_event_t.DEFENSE_AREA_INVASION, (0, 0),
+                    invasion_depth=0.01))
+                events += 1
+            log.write(end_u, "TASK_EVENT", task_event_msg(end_u, task, E.EVENT_FINISH,
+                                                          tuple(target), tuple(target),
+                                                          scenario))
+            events += 1
+            position = target
+    return {"path": str(path), "events": events, "bytes": Path(path).stat().st_size,
+            "tasks": tasks}

@@ -1,0 +1,102 @@
+"""`navbench scenarios generate|stats`: write scenario files from Table 1 and show the
+statistics a scenario file realises next to the thesis's.
+
+    navbench scenarios generate --all            # rewrite scenarios/
+    navbench scenarios generate --preset demo/marking --out x.yaml
+    navbench scenarios generate --kind redirected --scene 2 --tasks 50 --seed 7 --out my.yaml
+    navbench scenarios stats scenarios/thesis/redirected_scene1.yaml
+"""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+from navbench.scenarios.presets import PRESETS
+
+
+def cmd_generate(args) -> int:
+    from navbench import paths
+    from navbench.scenarios import files, generate, model
+
+    if args.all:
+        root = Path(args.out) if args.out else paths.repo_root() / "scenarios"
+        for path in files.write_presets(root):
+            print(path)
+        return 0
+    if args.preset:
+        text = files.generate_preset(args.preset)
+    else:
+        if args.seed is None:
+            raise ValueError("--seed is required (or use --preset / --all)")
+        params = model.Params(kind=args.kind, scene=args.scene, tasks=args.tasks,
+                              division=args.division, realism=args.realism)
+        name = args.name or (Path(args.out).stem if args.out else f"{args.kind}_{args.scene}")
+        gen = generate.generate(params, args.seed, name, args.description or "")
+        command = (f"navbench scenarios generate --kind {args.kind} --scene {args.scene} "
+                   f"--tasks {args.tasks} --seed {args.seed}")
+        text = files.to_yaml(gen, command)
+    if args.out:
+        Path(args.out).parent.mkdir(parents=True, exist_ok=True)
+        Path(args.out).write_text(text)
+        print(args.out)
+    else:
+        sys.stdout.write(text)
+    return 0
+
+
+def format_stats(path: str, doc: dict) -> str:
+    from navbench.scenarios import realised
+
+    lines = [f"{path}: {doc.get('name', '?')} (seed {doc.get('seed', '?')})",
+             f"{'parameter':<52} {'n':>5}  {'mean':>7} {'std':>7}   "
+             f"{'thesis':>7} {'std':>7}"]
+    for label, n, mean, std, t_mean, t_std in realised.stats_rows(doc):
+        if mean is None:
+            shown = f"{'-':>5}  {'n/a':>7} {'':>7}"
+        else:
+            shown = f"{n:>5}  {mean:>7.3f} {std:>7.3f}"
+        lines.append(f"{label:<52} {shown}   {t_mean:>7.2f} {t_std:>7.2f}")
+    lines.append("n/a: an outcome of running the scenario (see the analysis), or not drawn by "
+                 "this kind of scenario")
+    return "\n".join(lines)
+
+
+def cmd_stats(args) -> int:
+    import yaml
+
+    for path in args.files:
+        with open(path) as handle:
+            doc = yaml.safe_load(handle)
+        if not isinstance(doc, dict):
+            raise ValueError(f"{path}: not a scenario (expected a YAML map)")
+        print(format_stats(path, doc))
+    return 0
+
+
+def configure_scenarios(parser) -> None:
+    """`scenarios generate|stats`."""
+    sub = parser.add_subparsers(dest="scenarios_command", required=True, metavar="ACTION")
+    gen = sub.add_parser("generate", help="write scenarios drawn from the thesis's Table 1")
+    which = gen.add_mutually_exclusive_group()
+    which.add_argument("--all", action="store_true",
+                       help="rewrite every committed scenario "
+                            "(--out: root dir, default scenarios/)")
+    which.add_argument("--preset", choices=sorted(PRESETS),
+                       help="one committed scenario by name")
+    gen.add_argument("--kind", default="simple", choices=["simple", "redirected", "marking"])
+    gen.add_argument("--scene", type=int, default=1, choices=[1, 2, 3])
+    gen.add_argument("--tasks", type=int, default=100)
+    gen.add_argument("--seed", type=int)
+    gen.add_argument("--division", default="B", choices=["A", "B"])
+    gen.add_argument("--realism", default="realistic", choices=["none", "realistic"])
+    gen.add_argument("--name", help="scenario name (default: the output file's stem)")
+    gen.add_argument("--description")
+    gen.add_argument("--out", help="output file (default: stdout)")
+    gen.set_defaults(func=cmd_generate)
+    stats = sub.add_parser("stats", help="realised mean/std of each Table 1 parameter")
+    stats.add_argument("files", nargs="+")
+    stats.set_defaults(func=cmd_stats)
+
+
+CONFIGURE = {"scenarios": configure_scenarios}

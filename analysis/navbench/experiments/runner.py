@@ -1,0 +1,139 @@
+"""Experiments: one run = the simulator, both planners, the referee, the coach and the real
+navbench-record on one private bus, until the coach ends the scenario. A run leaves
+``run.lcmlog``, ``recording.json`` (what the recorder got, by sender), ``manifest.json`` and
+one stderr log per process in its directory.
+
+``run_one`` must be called inside a private network namespace (it is what ``navbench run``
+does after re-executing itself into one). ``run_isolated`` starts a fresh namespace for the
+run, which is what parallel runs use so that they never hear each other. The steps live
+in their own modules: prepare (checks and command lines), launch (start and stop),
+supervise (the watch and Ctrl-C safety), blame (who failed) and manifest (the record).
+"""
+
+from __future__ import annotations
+
+import json
+import resource
+import shutil
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+from navbench.experiments import blame, bus, launch, manifest, prepare, processes, supervise
+from navbench.experiments.faults import FaultTrigger
+from navbench.experiments.spec import RunResult, RunSpec
+
+# The hidden CLI command run_isolated's child runs (navbench.cli.internal).
+CHILD_COMMAND = "run-child"
+
+
+def _play(prepared: prepare.Prepared) -> manifest.Outcome:
+    """Starts the run's processes, watches them until the end, and stops them all, whatever
+    happened; the outcome says how it ended."""
+    group = processes.ProcessGroup(prepared.out)
+    outcome = manifest.Outcome(group, started=time.monotonic(),
+                               cpu_before=resource.getrusage(resource.RUSAGE_CHILDREN))
+    trigger = None
+    with supervise.StopRequests() as stop:
+        try:
+            launch.start_recorder_and_participants(prepared, group, stop)
+            if prepared.fault is not None:
+                trigger = FaultTrigger(prepared.fault, group)
+            launch.start_sim(prepared, group)
+            supervise.supervise(group, prepared.spec, stop, trigger, prepared.log_path)
+            supervise.wait_participants_left(group, stop)
+        except blame.RunFailure as error:
+            outcome.failure = error
+        except processes.ProcessFailure as error:  # session.wait_for_recorder
+            outcome.failure = blame.recorder_never_joined(group, error)
+        except supervise.Interrupted as error:
+            outcome.interrupted = str(error)
+        except KeyboardInterrupt:  # not the main thread: no handler of ours
+            outcome.interrupted = "interrupted by SIGINT (Ctrl-C)"
+        finally:
+            # The signal flag above keeps a second Ctrl-C from cutting this short.
+            outcome.codes, outcome.leftovers = launch.shutdown(group, trigger)
+            outcome.fault_applied_at = trigger.applied_at if trigger is not None else None
+    return outcome
+
+
+def run_one(spec: RunSpec, force: bool = False, quiet: bool = False) -> RunResult:
+    """Runs one experiment on the current (private) bus; never raises for a failed run.
+
+    Bad input raises SpecError before any process starts. Once processes run, every way out
+    (success, a process failing or missing its deadline, the wall-clock timeout, SIGINT or
+    SIGTERM) stops them all (SIGINT, grace, SIGKILL), checks none is left and writes the
+    manifest.
+    """
+    if not bus.in_private_namespace():
+        raise bus.IsolationError("navbench run must run in a private network namespace")
+    prepared = prepare.prepare(spec, force)
+    record = manifest.initial(prepared)
+    # Written before anything starts: a runner that is itself killed leaves "running".
+    manifest.write(prepared.out, record)
+    outcome = _play(prepared)
+    # A Ctrl-C from here on waits until the manifest is written (it is the run's record).
+    with supervise.signals_deferred():
+        record = manifest.conclude(prepared, record, outcome)
+    reason = record["reason"]
+    if not quiet:
+        status = "ok" if not reason else "FAILED"
+        print(f"navbench run {spec.key()}: {status} in {record['wall_time_s']:.1f} s wall, "
+              f"{(record.get('sim_time_s') or 0):.1f} s sim -> {prepared.out}", file=sys.stderr)
+    return RunResult(spec, not reason, reason, record)
+
+
+def run_isolated(spec: RunSpec, force: bool = False) -> RunResult:
+    """Runs one experiment in a fresh private namespace (a child process).
+
+    A finished run is skipped unless `force`. Never raises for a failed run: bad input
+    found by the child comes back as a failed RunResult with the child's message.
+    """
+    manifest_path = Path(spec.out_dir) / manifest.MANIFEST
+    if manifest.finished(spec.out_dir) and not force:
+        return RunResult(spec, True, "", json.loads(manifest_path.read_text()), skipped=True)
+    before = manifest_path.stat().st_mtime_ns if manifest_path.exists() else None
+    argv = [sys.executable, "-m", "navbench", CHILD_COMMAND, json.dumps(spec.to_json())]
+    if force:
+        argv.append("--force")
+    # If our process dies (a dask worker closed by an interrupted matrix), the child gets
+    # SIGINT and still stops its processes and writes its manifest.
+    prefix = ["setpriv", "--pdeathsig", "INT"] if shutil.which("setpriv") else []
+    child = subprocess.Popen(prefix + bus.isolated_argv(argv), stdin=subprocess.DEVNULL,
+                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    try:
+        out, err = child.communicate()
+    except BaseException:
+        # Our own caller is going away (Ctrl-C, a dask worker shutting down): the child
+        # stops its processes and writes its manifest on SIGINT; wait for that.
+        child.send_signal(signal.SIGINT)
+        try:
+            child.communicate(timeout=30)
+        except subprocess.TimeoutExpired:
+            child.kill()
+        raise
+    message = (err or out).strip().splitlines()
+    said = message[-1] if message else f"exit status {child.returncode}"
+    if manifest_path.exists() and manifest_path.stat().st_mtime_ns != before:
+        record = json.loads(manifest_path.read_text())
+        if record.get("status") in ("ok", "failed"):
+            return RunResult(spec, record["status"] == "ok", record.get("reason", ""), record)
+        # The child began the run but never finished its manifest (it died, or raised):
+        # the run has failed, and its manifest says so and why, never "running".
+        (Path(spec.out_dir) / "runner.stderr").write_text(err or "")
+        record.update(status="failed", ended=manifest.now(),
+                      reason=f"the runner exited with status {child.returncode} before "
+                             f"it finished the manifest: {said} (runner.stderr)")
+        manifest.write(Path(spec.out_dir), record)
+        return RunResult(spec, False, record["reason"], record)
+    # No manifest of this attempt: the child failed before the run (bad input).
+    return RunResult(spec, False, said)
+
+
+def run_child(spec_json: str, force: bool) -> int:
+    """The child of run_isolated (``navbench run-child SPEC_JSON [--force]``, on the private
+    bus the parent made): 0 when the run is ok, 3 when it failed; bad input raises."""
+    result = run_one(RunSpec.from_json(json.loads(spec_json)), force=force, quiet=True)
+    return 0 if result.ok else 3

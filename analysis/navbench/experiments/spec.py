@@ -1,0 +1,68 @@
+"""What a run is (RunSpec), what came of it (RunResult), and the names of its processes.
+
+A run is one scenario played by one strategy with one seed: the simulator, both planners,
+the referee, the coach and navbench-record on one private bus (runner.py).
+"""
+
+from __future__ import annotations
+
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+from typing import Dict, Optional, Tuple
+
+from navbench.experiments import session
+
+# Planner names on the bus; the coach, referee and simulator use their own.
+PARTICIPANTS = ("planner-blue", "planner-yellow", "referee", "coach")
+# Every process a run starts, by the name used for its stderr log and in the manifest.
+PROCESSES = (session.RECORDER, *PARTICIPANTS, "sim")
+
+
+class SpecError(RuntimeError):
+    """A run that cannot start: bad input (a missing scenario, an unknown strategy, an
+    unwritable directory, a malformed fault...); the message says what."""
+
+
+@dataclass
+class RunSpec:
+    scenario: Path
+    strategy: str
+    seed: int
+    out_dir: Path
+    params: Optional[Path] = None  # strategy parameter YAML
+    realism: Optional[str] = None  # overrides the scenario's preset
+    deadline_ms: int = 5000  # lockstep deadline per frame, wall clock
+    timeout_s: float = 3600.0  # wall clock for the whole run
+    # Test hook for the failure handling: "kill:PROCESS@FRAME" SIGKILLs PROCESS's process
+    # group, "stop:PROCESS@FRAME" SIGSTOPs it (so it misses its lockstep deadline), once the
+    # runner has seen SIM_TRUTH frame FRAME on the bus (faults.py). None in every real
+    # experiment.
+    fault: Optional[str] = None
+    # Test hook: more lockstep participants the simulator waits for, started by the caller
+    # (the fuzz test's pacer, navbench fuzz --lockstep NAME). Empty in every real experiment.
+    extra_participants: Tuple[str, ...] = ()
+
+    def key(self) -> str:
+        return f"{Path(self.scenario).stem}/{self.strategy}/seed{self.seed}"
+
+    def to_json(self) -> Dict:
+        """Plain JSON values (how run_isolated hands the spec to its child)."""
+        return {k: (str(v) if isinstance(v, Path) else v) for k, v in asdict(self).items()}
+
+    @staticmethod
+    def from_json(data: Dict) -> "RunSpec":
+        spec = RunSpec(**data)
+        spec.scenario = Path(spec.scenario)
+        spec.out_dir = Path(spec.out_dir)
+        spec.params = Path(spec.params) if spec.params else None
+        spec.extra_participants = tuple(spec.extra_participants)
+        return spec
+
+
+@dataclass
+class RunResult:
+    spec: RunSpec
+    ok: bool
+    reason: str = ""
+    manifest: Dict = field(default_factory=dict)
+    skipped: bool = False

@@ -1,0 +1,110 @@
+"""Moment-matched random draws: distributions with the mean and std of a Table 1 row
+(generate.py's docstring says which distribution serves which row, and why)."""
+
+from __future__ import annotations
+
+import functools
+import math
+from typing import Tuple
+
+import numpy as np
+
+from navbench.scenarios.model import GenerationError
+
+def lognormal_params(mean: float, std: float) -> Tuple[float, float]:
+    """(mu, sigma) of the log-normal with this mean and std."""
+    if mean <= 0 or std <= 0:
+        raise ValueError(f"log-normal needs mean > 0 and std > 0, got {mean}, {std}")
+    sigma2 = math.log1p((std / mean) ** 2)
+    return math.log(mean) - sigma2 / 2, math.sqrt(sigma2)
+
+
+def beta_params(mean: float, std: float) -> Tuple[float, float]:
+    """(a, b) of the beta distribution with this mean and std."""
+    var = std * std
+    if not 0 < mean < 1 or var >= mean * (1 - mean):
+        raise ValueError(f"no beta distribution has mean {mean} and std {std}")
+    k = mean * (1 - mean) / var - 1
+    return mean * k, (1 - mean) * k
+
+
+def _phi(z: np.ndarray) -> np.ndarray:
+    return 0.5 * (1.0 + np.vectorize(math.erf)(z / math.sqrt(2.0)))
+
+
+def truncated_lognormal_moments(mu, sigma, lo: float, hi: float):
+    """Mean and std of log-normal(mu, sigma) restricted to [lo, hi] (arrays allowed)."""
+    a, b = math.log(lo), math.log(hi)
+
+    def partial(k: int):
+        shift = k * sigma * sigma
+        return np.exp(k * mu + k * k * sigma * sigma / 2) * (
+            _phi((b - mu - shift) / sigma) - _phi((a - mu - shift) / sigma))
+
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        mass = partial(0)
+        m1 = partial(1) / mass
+        m2 = partial(2) / mass
+        return m1, np.sqrt(np.maximum(m2 - m1 * m1, 0.0))
+
+
+@functools.lru_cache(maxsize=None)
+def truncated_lognormal_params(mean: float, std: float, lo: float,
+                               hi: float) -> Tuple[float, float]:
+    """(mu, sigma) whose log-normal restricted to [lo, hi] has this mean and std.
+
+    A refined grid search on the closed-form truncated moments; raises GenerationError
+    when no log-normal comes within 1 % (the bounds are too tight for these moments).
+    """
+    mu_c, sigma_c, mu_span, sigma_span = math.log(mean), 2.5, 5.0, 2.45
+    best = (mu_c, sigma_c)
+    for _ in range(7):
+        mus, sigmas = np.meshgrid(np.linspace(mu_c - mu_span, mu_c + mu_span, 81),
+                                  np.linspace(max(0.02, sigma_c - sigma_span),
+                                              sigma_c + sigma_span, 81))
+        m1, sd = truncated_lognormal_moments(mus, sigmas, lo, hi)
+        err = ((m1 - mean) / mean) ** 2 + ((sd - std) / std) ** 2
+        err = np.where(np.isfinite(err), err, np.inf)
+        i = np.unravel_index(int(np.argmin(err)), err.shape)
+        mu_c, sigma_c = float(mus[i]), float(sigmas[i])
+        best = (mu_c, sigma_c)
+        mu_span /= 8
+        sigma_span /= 8
+    m1, sd = truncated_lognormal_moments(best[0], best[1], lo, hi)
+    if abs(m1 - mean) > 0.01 * mean or abs(sd - std) > 0.01 * std:
+        raise GenerationError(f"no log-normal on [{lo}, {hi}] has mean {mean} and std {std} "
+                              f"(closest: {float(m1):.3f}, {float(sd):.3f})")
+    return best
+
+
+def negbin_params(mean: float, std: float) -> Tuple[float, float]:
+    """(n, p) of numpy's negative binomial with this mean and std (needs var > mean)."""
+    var = std * std
+    if mean <= 0 or var <= mean:
+        raise ValueError(f"negative binomial needs var > mean > 0, got mean {mean}, std {std}")
+    n = mean * mean / (var - mean)
+    return n, n / (n + mean)
+
+
+def draw_lognormal(rng: np.random.Generator, mean: float, std: float) -> float:
+    mu, sigma = lognormal_params(mean, std)
+    return float(rng.lognormal(mu, sigma))
+
+
+def draw_bounded(rng: np.random.Generator, mean: float, std: float,
+                 bounds: Tuple[float, float]) -> float:
+    """A draw of the truncated log-normal on `bounds` with this (truncated) mean and std."""
+    mu, sigma = truncated_lognormal_params(mean, std, float(bounds[0]), float(bounds[1]))
+    for _ in range(10000):
+        value = float(rng.lognormal(mu, sigma))
+        if bounds[0] <= value <= bounds[1]:
+            return value
+    raise GenerationError(f"no draw of log-normal({mean}, {std}) within {bounds} in 10000 tries")
+
+
+def draw_change_count(rng: np.random.Generator, mean: float, std: float, cap: int) -> int:
+    n, p = negbin_params(mean - 1.0, std)
+    return min(cap, 1 + int(rng.negative_binomial(n, p)))
+
+
+# ---- geometry -------------------------------------------------------------------------

@@ -1,0 +1,66 @@
+"""The ./navbench script: it hands every command but setup, build, test and fuzz-decoders
+to the Python CLI, never builds for the analysis or for --help, and says nothing about
+setup or the build when there is nothing to do."""
+
+from __future__ import annotations
+
+import json
+import os
+import subprocess
+
+import pytest
+
+from navbench import paths
+from navbench.analysis import synthetic
+
+SCRIPT = paths.repo_root() / "navbench"
+
+
+def _navbench(*args, build_dir=None, timeout=300):
+    env = dict(os.environ)
+    if build_dir is not None:
+        env["NAVBENCH_BUILD_DIR"] = str(build_dir)
+    return subprocess.run([str(SCRIPT), *map(str, args)], capture_output=True, text=True,
+                          env=env, timeout=timeout, check=False)
+
+
+def test_tables_runs_without_a_build_and_builds_nothing(tmp_path):
+    empty = tmp_path / "no-build"
+    empty.mkdir()
+    run = tmp_path / "runs" / "r"
+    run.mkdir(parents=True)
+    synthetic.write_synthetic_run(run / "run.lcmlog", tasks=2, strategy="vg", obstacles=1)
+    done = _navbench("tables", tmp_path / "runs", "--json", "--out", tmp_path / "t",
+                     build_dir=empty)
+    assert done.returncode == 0, done.stderr
+    assert json.loads(done.stdout)["accounting"]["tasks"] == 2
+    assert list(empty.iterdir()) == []  # nothing configured, nothing built
+    assert "[navbench]" not in done.stderr
+
+
+@pytest.mark.parametrize("command", ["run", "demo", "matrix", "tables", "plot", "bench"])
+def test_help_of_a_command_builds_nothing(tmp_path, command):
+    done = _navbench(command, "--help", build_dir=tmp_path, timeout=60)
+    assert done.returncode == 0, done.stderr
+    assert done.stdout.startswith(f"usage: navbench {command}")
+    assert list(tmp_path.iterdir()) == []
+    assert done.stderr == ""
+
+
+def test_a_command_that_needs_the_binaries_says_nothing_when_all_is_up_to_date():
+    build = paths.build_dir()
+    if not (build / "build.ninja").exists():
+        pytest.skip(f"{build} is not configured")
+    _navbench("bench", "nothing", build_dir=build, timeout=3600)  # up to date after this
+    done = _navbench("bench", "nothing", build_dir=build)
+    assert done.returncode == 1
+    # only the command's own error: no word about setup, the .venv or the build
+    assert done.stderr.strip().splitlines() == [
+        "navbench: error: unknown benchmark 'nothing' (available: sim, planner, analysis)"]
+
+
+def test_an_unknown_command_is_refused_with_the_usage(tmp_path):
+    done = _navbench("warp", build_dir=tmp_path, timeout=60)
+    assert done.returncode == 1
+    assert "unknown command 'warp'" in done.stderr and "Commands:" in done.stderr
+    assert list(tmp_path.iterdir()) == []
