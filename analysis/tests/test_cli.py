@@ -59,7 +59,7 @@ def test_tables_prints_markdown_and_writes_every_format(run_dir, tmp_path, capsy
     assert "## Table 2: performance" in text and "| simple-s1 | VG | 6 |" in text
     assert "12 measured tasks in 2 runs: 12 counted" in text
     names = sorted(p.name for p in out.iterdir())
-    for table in ("table1", "table2", "table3", "table4", "planning"):
+    for table in ("table1", "table2", "table3", "table4", "planning", "plan_status"):
         assert {f"{table}.csv", f"{table}.md", f"{table}.tex"} <= set(names)
     assert "tasks.csv" in names
     # one navbench-traj process for all 12 tasks of both runs
@@ -70,7 +70,8 @@ def test_tables_json_is_one_object(run_dir, tmp_path, capsys, fake_traj):
     assert main(["tables", str(run_dir / "simple-vg"), str(run_dir / "simple-tbbes"),
                      "--json", "--out", str(tmp_path / "t")]) == 0
     out = json.loads(capsys.readouterr().out)
-    assert set(out) == {"table1", "table2", "table3", "table4", "planning", "accounting"}
+    assert set(out) == {"table1", "table2", "table3", "table4", "planning", "plan_status",
+                        "accounting"}
     rows = {r["strategy"]: r for r in out["table2"]}
     assert rows["VG"]["time_over_bound_mean"] > 1.0  # the fake bound is a 2 m/s straight line
     assert rows["TBBES"]["dispersion_p"] is not None

@@ -23,11 +23,12 @@ NO_BUILD = textwrap.dedent("""
     run.mkdir()
     synthetic.write_synthetic_run(run / "run.lcmlog", tasks=3, strategy="vg", obstacles=1)
     found, analysis = pipeline.analyse([str(run)], jobs=1, progress=False)
-    built = tables.build_all(analysis.tasks, analysis.planning_us)
+    built = tables.build_all(analysis.tasks, analysis.planning_us,
+                             plan_status=analysis.plan_status)
     print(json.dumps({
         "nbmsg": messages.nbmsg.__file__,
         "counted": int(analysis.tasks["counted"].sum()),
-        "cycles": int(built["planning"]["cycles"].sum()),
+        "ok_cycles": int(built["plan_status"]["ok"].sum()),
         "experiments": sorted(m for m in sys.modules if m.startswith("navbench.experiments")),
     }))
 """)
@@ -46,7 +47,7 @@ def test_the_analysis_reads_a_log_with_no_build_present(tmp_path):
     out = json.loads(done.stdout)
     # the types were generated into the cache, not taken from a build (or the .venv's .pth)
     assert out["nbmsg"].startswith(str(cache)), out["nbmsg"]
-    assert out["counted"] == 3 and out["cycles"] > 0
+    assert out["counted"] == 3 and out["ok_cycles"] > 0
     assert out["experiments"] == []
     assert list(empty_build.iterdir()) == []
     # a second interpreter uses the cached types as they are

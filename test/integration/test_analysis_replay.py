@@ -15,7 +15,8 @@ def tables_json(path):
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")  # no navbench-traj needed: both bounds are NaN
         analysis = pipeline.measure(discover.discover([str(path)]), tool=None)
-    built = tables.build_all(analysis.tasks, analysis.planning_us)
+    built = tables.build_all(analysis.tasks, analysis.planning_us,
+                             plan_status=analysis.plan_status)
     return json.loads(tables.to_json(built)), analysis
 
 

@@ -1,5 +1,5 @@
 """The analysis pipeline, shared by the CLI and notebooks: recorded runs -> one table of
-measured tasks with their metrics, plus every cycle's planning time.
+measured tasks with their metrics, plus every cycle's planning time and plan status.
 
 ``analyse(arguments)`` is the whole thing from paths (run directories, logs, folders of
 them); ``measure(runs)`` does it for runs already found (``discover.discover``).
@@ -31,6 +31,9 @@ class Analysis:
     events: int = 0
     bytes_read: int = 0
     runs: int = 0
+    # strategy -> plan_status of every telemetry cycle (nav_telemetry_t.PLAN_*; -1 in logs
+    # from before the field)
+    plan_status: Dict[str, np.ndarray] = field(default_factory=dict)
 
 
 @dataclass
@@ -40,6 +43,7 @@ class RunMeasurement:
     tasks: Optional[pd.DataFrame]  # None when the run has no measured task
     no_tasks: Optional[Exception]  # the NoTasksError then
     planning_us: Dict[str, np.ndarray]
+    plan_status: Dict[str, np.ndarray]
     events: int
     bytes_read: int
     problems: List[str]
@@ -57,7 +61,7 @@ def _by_strategy(run: Run, telemetry: pd.DataFrame, column: str) -> Dict[str, np
 
 def measure_run(run: Run) -> RunMeasurement:
     """Reads, segments and measures one run (everything but the lower bound)."""
-    from navbench.analysis import logs, metrics, tasks
+    from navbench.analysis import logs, metrics, plan_status, tasks
 
     table: Optional[pd.DataFrame] = None
     no_tasks: Optional[Exception] = None
@@ -71,9 +75,11 @@ def measure_run(run: Run) -> RunMeasurement:
         else:
             table = metrics.task_metrics(table, frames.telemetry, frames.samples,
                                          frames.truth, frames.game_events)
+            table = plan_status.with_task_counts(table, frames.telemetry)
     problems = list(dict.fromkeys(str(w.message) for w in caught))
     return RunMeasurement(table, no_tasks,
                           _by_strategy(run, frames.telemetry, "planning_time_us"),
+                          _by_strategy(run, frames.telemetry, "plan_status"),
                           frames.events, frames.bytes_read, problems)
 
 
@@ -128,8 +134,11 @@ def measure(runs: Sequence[Run], tool: Optional[Path] = None, progress: bool = F
     asks navbench-traj (`tool`) once for every task's lower bound. A run that cannot be
     read fails the whole call with its name; a run without tasks is skipped with a warning,
     unless no run has any (NoTasksError)."""
+    from navbench.analysis import plan_status
+
     tables, problems, empty = [], [], []
     planning: Dict[str, list] = {}
+    statuses: Dict[str, list] = {}
     events = size = 0
     with _measured(runs, jobs, progress) as results:
         for run, measured in zip(runs, results):
@@ -144,14 +153,19 @@ def measure(runs: Sequence[Run], tool: Optional[Path] = None, progress: bool = F
             tables.append(measured.tasks)
             for name, values in measured.planning_us.items():
                 planning.setdefault(name, []).append(values)
+            for name, values in measured.plan_status.items():
+                statuses.setdefault(name, []).append(values)
     if not tables:
         raise empty[0]
     problems.extend(f"{error} (run skipped)" for error in empty)
     tasks = _with_lower_bounds(pd.concat(tables, ignore_index=True), tool, problems)
+    # the plan status counts last, after every column the tables had before them
+    tasks = tasks[[c for c in tasks.columns if c not in plan_status.TASK_COLUMNS]
+                  + list(plan_status.TASK_COLUMNS)]
     for problem in problems:
         warnings.warn(problem, stacklevel=2)
     return Analysis(tasks, {k: np.concatenate(v) for k, v in planning.items()}, problems,
-                    events, size, len(runs))
+                    events, size, len(runs), {k: np.concatenate(v) for k, v in statuses.items()})
 
 
 def lower_bound_tool() -> Optional[Path]:

@@ -4,8 +4,8 @@ LCM messages carry no sender, and a recorder takes everything on the bus, so a l
 messages no process of the run sent (a fuzzer, a stray tool). The nodes drop such input
 when they receive it (docs/reliability.md); the analysis must drop it too, or hostile
 traffic changes the science. A row is kept only if every value is one a navbench process
-writes: a known team and robot id, a state of the enum, non-negative times, finite numbers
-and positions near the field. These are pure functions over the
+writes: a known team and robot id, a state and a plan status of their enums, non-negative
+times, finite numbers and positions near the field. These are pure functions over the
 decoded tables; logs.py applies them and counts what they drop as ``implausible:CHANNEL``.
 """
 
@@ -28,6 +28,9 @@ POSITION_LIMIT_M = 10.0
 SPEED_LIMIT_MPS = 20.0
 # nav_telemetry_t.STATE_IDLE .. STATE_HALT
 TELEMETRY_STATES = range(0, 6)
+# nav_telemetry_t.PLAN_OK .. PLAN_TIMED_OUT, and -1: the reader's value for a log from
+# before the field (logs.PLAN_STATUS_UNRECORDED)
+PLAN_STATUSES = range(-1, 5)
 # referee_state_t.GAME_HALT .. GAME_RUNNING
 GAME_STATES = range(0, 3)
 
@@ -57,6 +60,7 @@ def telemetry_mask(telemetry: pd.DataFrame, samples: np.ndarray) -> np.ndarray:
         return np.zeros(0, dtype=bool)
     ok = _robot_ok(telemetry["team"].to_numpy(), telemetry["robot_id"].to_numpy())
     ok &= np.isin(telemetry["state"].to_numpy(), TELEMETRY_STATES)
+    ok &= np.isin(telemetry["plan_status"].to_numpy(), PLAN_STATUSES)
     ok &= telemetry["utime"].to_numpy() >= 0
     ok &= telemetry["vision_frame"].to_numpy() >= 0
     ok &= telemetry["task_id"].to_numpy() >= -1

@@ -24,7 +24,8 @@ def build(run_args: Sequence, out_dir: Path, baseline: str = "vg", seed: int = 2
     from navbench.analysis import pipeline, plots, tables
 
     found, analysis = pipeline.analyse(run_args, jobs=jobs, progress=progress)
-    built = tables.build_all(analysis.tasks, analysis.planning_us, baseline=baseline, seed=seed)
+    built = tables.build_all(analysis.tasks, analysis.planning_us, baseline=baseline, seed=seed,
+                             plan_status=analysis.plan_status)
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     files = tables.write(built, out_dir)

@@ -23,10 +23,11 @@ FRAME_US = 16667
 def telemetry_msg(utime: int, task_id: int, state: int, strategy: str,
                   samples: Iterable[Sequence[float]], team: int = 0, robot_id: int = 0,
                   estimated_time_s: float = 0.0, goal: Tuple[float, float] = (0.0, 0.0),
-                  planning_time_us: int = 1000, position: Tuple[float, float] = (0.0, 0.0)):
+                  planning_time_us: int = 1000, position: Tuple[float, float] = (0.0, 0.0),
+                  plan_status: int = 0):
     m = nb.nav_telemetry_t()
     m.utime, m.vision_frame, m.team, m.robot_id = utime, utime // FRAME_US, team, robot_id
-    m.task_id, m.state, m.strategy = task_id, state, strategy
+    m.task_id, m.state, m.strategy, m.plan_status = task_id, state, strategy, plan_status
     m.goal_x, m.goal_y = goal
     m.estimated_time_to_goal = estimated_time_s
     m.vision_x, m.vision_y = position

@@ -13,7 +13,7 @@ from typing import Dict, List, Optional, Sequence
 import numpy as np
 import pandas as pd
 
-from navbench.analysis import metrics, stats
+from navbench.analysis import metrics, plan_status as plan_status_mod, stats
 
 # thesis Table 1 (mission.md): parameter -> (label, thesis mean, thesis std)
 TABLE1 = OrderedDict([
@@ -154,13 +154,24 @@ def planning_table(planning_us: Dict[str, np.ndarray]) -> pd.DataFrame:
                                        "p95_ms", "max_ms"])
 
 
+def plan_status_table(plan_status: Dict[str, np.ndarray]) -> pd.DataFrame:
+    """Planning cycles per plan status (ok, no_path, start_blocked, goal_moved, timed_out,
+    and unrecorded for logs from before the field) per strategy."""
+    return plan_status_mod.table(plan_status, strategy_order(plan_status))
+
+
 def build_all(tasks: pd.DataFrame, planning_us: Dict[str, np.ndarray], baseline: str = "vg",
-              seed: int = stats.SEED) -> "OrderedDict[str, pd.DataFrame]":
-    return OrderedDict([("table1", table1(tasks, seed)),
-                        ("table2", table2(tasks, baseline, seed)),
-                        ("table3", table3(tasks, baseline, seed)),
-                        ("table4", table4(tasks, baseline, seed)),
-                        ("planning", planning_table(planning_us))])
+              seed: int = stats.SEED, plan_status: Optional[Dict[str, np.ndarray]] = None
+              ) -> "OrderedDict[str, pd.DataFrame]":
+    """Every table; the plan status table when `plan_status` is given."""
+    built = OrderedDict([("table1", table1(tasks, seed)),
+                         ("table2", table2(tasks, baseline, seed)),
+                         ("table3", table3(tasks, baseline, seed)),
+                         ("table4", table4(tasks, baseline, seed)),
+                         ("planning", planning_table(planning_us))])
+    if plan_status is not None:
+        built["plan_status"] = plan_status_table(plan_status)
+    return built
 
 
 # ---- display ---------------------------------------------------------------------------
@@ -214,6 +225,8 @@ def display(name: str, table: pd.DataFrame) -> pd.DataFrame:
                 for _, r in table.iterrows()],
             "thesis mean ± std": [f"{r['thesis_mean']:g} ± {r['thesis_std']:g}"
                                   for _, r in table.iterrows()]})
+    if name == "plan_status":
+        return table.copy()
     out = table.copy()
     for column in out.columns[2:]:
         out[column] = [_num(v, 3) for v in out[column]]
@@ -224,7 +237,8 @@ TITLES = {"table1": "Table 1: navigation statistics (realised)",
           "table2": "Table 2: performance",
           "table3": "Table 3: precision",
           "table4": "Table 4: safety over all tests",
-          "planning": "Planning time per strategy (ms)"}
+          "planning": "Planning time per strategy (ms)",
+          "plan_status": "Plan status per strategy (planning cycles)"}
 
 
 def to_markdown(table: pd.DataFrame) -> str:

@@ -59,10 +59,10 @@ COMMANDS: List[Command] = [
                    "progress bar; finished runs are skipped unless `--force`; ends with the "
                    "tables; `--params tbb=planner/params/tbb_thesis.yaml` runs the thesis's "
                    "plain TBB (no delay margin)"),
-    Command("tables", "the thesis's Tables 1-4 and planning time from run logs",
+    Command("tables", "the thesis's Tables 1-4, planning time and plan status",
             args="RUNS...", module="analysis",
             readme="Tables 1–4 (mean ± std, 95 % bootstrap CI, Mann-Whitney p against VG), "
-                   "planning time per strategy, as CSV, Markdown, LaTeX "
+                   "planning time and plan status per strategy, as CSV, Markdown, LaTeX "
                    "(`--json`: one JSON object); `tasks.csv` (`docs/metrics.md`); needs no "
                    "build"),
     Command("plot", "the thesis's figures (PNG and SVG) from run logs", args="RUNS...",

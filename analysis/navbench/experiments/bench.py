@@ -151,7 +151,8 @@ def bench_analysis(tasks: int = 300, repetitions: int = 3, runs: int = 3,
         for _ in range(repetitions):
             start, cpu = time.perf_counter(), _cpu_s()
             analysis = pipeline.measure(found, tool, jobs=jobs)
-            tables.build_all(analysis.tasks, analysis.planning_us)
+            tables.build_all(analysis.tasks, analysis.planning_us,
+                             plan_status=analysis.plan_status)
             walls.append(time.perf_counter() - start)
             cpus.append(_cpu_s() - cpu)
     wall = statistics.median(walls)
