@@ -7,7 +7,7 @@ import warnings
 import lcm
 import pytest
 
-from navbench.analysis import logs, messages
+from navbench.analysis import logs, messages, wire
 
 
 def write_log(path, events):
@@ -72,7 +72,7 @@ def telemetry_bytes(plan_status=2, legacy=False):
     if not legacy:
         return data
     strategy_end = 8 + 8 + 8 + 1 + 2 + 8 + 1 + 4 + len("tbb") + 1
-    return logs.LEGACY_TELEMETRY_FINGERPRINT + data[8:strategy_end] + data[strategy_end + 1:]
+    return wire.LEGACY_TELEMETRY_FINGERPRINT + data[8:strategy_end] + data[strategy_end + 1:]
 
 
 def test_telemetry_carries_the_plan_status_and_old_logs_still_read(tmp_path):
@@ -80,7 +80,7 @@ def test_telemetry_carries_the_plan_status_and_old_logs_still_read(tmp_path):
     write_log(path, [("NAV_TELEMETRY", telemetry_bytes(plan_status=3)),
                      ("NAV_TELEMETRY", telemetry_bytes(legacy=True))])
     frames = logs.read_frames(path)
-    assert list(frames.telemetry["plan_status"]) == [3, logs.PLAN_STATUS_UNRECORDED]
+    assert list(frames.telemetry["plan_status"]) == [3, wire.PLAN_STATUS_UNRECORDED]
     assert list(frames.telemetry["goal_x"]) == [1.25, 1.25]
     assert list(frames.telemetry["task_id"]) == [7, 7]
     assert not frames.skipped

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from logscript import E, G, S
-from navbench.analysis import discover, logs, metrics, pipeline, tasks
+from navbench.analysis import discover, logs, metrics, pipeline, tasks, wire
 
 
 def analyse(path):
@@ -218,13 +218,13 @@ def test_planning_time_statistics():
 
 
 def test_fast_decoders_match_lcm_gen(script, tmp_path):
-    assert logs._FAST_TELEMETRY and logs._FAST_TRUTH
+    assert wire.FAST_TELEMETRY and wire.FAST_TRUTH
     straight_task(script, cycles=3, y_offsets=(0.25,))
     frames = logs.read_frames(script.write(tmp_path / "a.lcmlog"))
     slow = logs.read_log(tmp_path / "a.lcmlog")
     for row, msg in zip(frames.telemetry.itertuples(), slow.channel("NAV_TELEMETRY")):
-        assert [getattr(row, c) for c in logs.TELEMETRY_COLUMNS] == \
-            [getattr(msg, c) for c in logs.TELEMETRY_COLUMNS]
+        assert [getattr(row, c) for c in wire.TELEMETRY_COLUMNS] == \
+            [getattr(msg, c) for c in wire.TELEMETRY_COLUMNS]
         got = frames.samples[row.sample_start:row.sample_start + row.num_samples]
         assert got.tolist() == [[s.t, s.x, s.y, s.vx, s.vy] for s in msg.samples]
     assert frames.truth["x"].tolist() == [r.x for m in slow.channel("SIM_TRUTH")

@@ -47,6 +47,27 @@ class Raster:
         return float(self.alpha.sum())
 
 
+def _segments(xy_mm: np.ndarray, starts: np.ndarray):
+    """Per sample: whether it is its path's last, the segment to the next sample (dx, dy,
+    length; zero from a path's last sample), and the arc length, mm, from its own path's
+    first sample."""
+    n = len(xy_mm)
+    x, y = xy_mm[:, 0], xy_mm[:, 1]
+    last = np.zeros(n, dtype=bool)
+    ends = np.append(starts[1:], n) - 1
+    last[ends[ends >= starts]] = True
+    dx = np.zeros(n)
+    dy = np.zeros(n)
+    dx[:-1] = x[1:] - x[:-1]
+    dy[:-1] = y[1:] - y[:-1]
+    dx[last] = 0.0
+    dy[last] = 0.0
+    length = np.hypot(dx, dy)
+    cum = np.cumsum(length) - length
+    cum -= np.repeat(cum[starts], np.diff(np.append(starts, n)))
+    return last, dx, dy, length, cum
+
+
 def _walk(xy_mm: np.ndarray, starts: np.ndarray):
     """The cells every path writes, in write order.
 
@@ -61,19 +82,7 @@ def _walk(xy_mm: np.ndarray, starts: np.ndarray):
     """
     n = len(xy_mm)
     x, y = xy_mm[:, 0], xy_mm[:, 1]
-    last = np.zeros(n, dtype=bool)
-    ends = np.append(starts[1:], n) - 1
-    last[ends[ends >= starts]] = True
-    dx = np.zeros(n)
-    dy = np.zeros(n)
-    dx[:-1] = x[1:] - x[:-1]
-    dy[:-1] = y[1:] - y[:-1]
-    dx[last] = 0.0
-    dy[last] = 0.0
-    length = np.hypot(dx, dy)
-    # arc length at each sample from its own path's first sample
-    cum = np.cumsum(length) - length
-    cum -= np.repeat(cum[starts], np.diff(np.append(starts, n)))
+    last, dx, dy, length, cum = _segments(xy_mm, starts)
     along_x = np.abs(dx) >= np.abs(dy)
     a0 = np.where(along_x, x, y) / CELL_MM
     da = np.where(along_x, dx, dy) / CELL_MM

@@ -9,6 +9,7 @@ from __future__ import annotations
 import json
 import subprocess
 import warnings
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Dict, List, Optional, Sequence
 
@@ -177,80 +178,128 @@ def _track(truth: pd.DataFrame) -> Dict[tuple, Dict[str, np.ndarray]]:
     return tracks
 
 
+@dataclass(frozen=True)
+class _Cycles:
+    """The telemetry columns the per-task metrics use, as arrays (row = telemetry row)."""
+
+    utime: np.ndarray
+    state: np.ndarray
+    estimate_s: np.ndarray
+    sample_start: np.ndarray
+    num_samples: np.ndarray
+
+    @staticmethod
+    def of(telemetry: pd.DataFrame) -> "_Cycles":
+        if not len(telemetry):
+            return _Cycles(np.zeros(0, np.int64), np.zeros(0), np.zeros(0), np.zeros(0, int),
+                           np.zeros(0, int))
+        return _Cycles(telemetry["utime"].to_numpy(), telemetry["state"].to_numpy(),
+                       telemetry["estimated_time_to_goal"].to_numpy(),
+                       telemetry["sample_start"].to_numpy(), telemetry["num_samples"].to_numpy())
+
+
+def _travel(track, task: pd.Series):
+    """(distance travelled m, truth velocity and position at the start) of the task's robot
+    between its start and end; NaN and the coach's start position without a track."""
+    t0, t1 = task["start_utime"], task["end_utime"]
+    if track is None or not len(track["utime"]):
+        return float("nan"), (0.0, 0.0), (task["start_x"], task["start_y"])
+    lo, hi = np.searchsorted(track["utime"], [t0, t1], side="left")
+    hi = min(hi + 1, len(track["utime"]))
+    if hi > lo and track["utime"][hi - 1] > t1:
+        hi -= 1
+    distance = distance_travelled_m(track["x"][lo:hi], track["y"][lo:hi])
+    i0 = min(lo, len(track["utime"]) - 1)
+    return distance, (track["vx"][i0], track["vy"][i0]), (track["x"][i0], track["y"][i0])
+
+
+def _task_dispersion(rows: np.ndarray, cycles: _Cycles, samples: np.ndarray,
+                     distance: float) -> float:
+    """Algorithm 1 over the task's Path Execution cycles (NaN without travel or paths)."""
+    path_rows = rows[cycles.state[rows] == _T.STATE_PATH_EXECUTION] if len(rows) else rows
+    if not len(path_rows) or distance != distance:
+        return float("nan")
+    picks = [np.arange(cycles.sample_start[r], cycles.sample_start[r] + cycles.num_samples[r])
+             for r in path_rows]
+    sizes = np.array([len(p) for p in picks])
+    if not sizes.sum():
+        return float("nan")
+    keep = sizes > 0
+    xy = samples[np.concatenate(picks), 1:3]
+    path_starts = (np.cumsum(sizes) - sizes)[keep]
+    return dispersion_mod.dispersion(xy, path_starts, distance)
+
+
+def _task_position_rmse(rows: np.ndarray, cycles: _Cycles, samples: np.ndarray,
+                        track) -> float:
+    traj_rows = rows[cycles.num_samples[rows] > 0] if len(rows) else rows
+    if len(traj_rows) < 2 or track is None or len(track["utime"]) < 2:
+        return float("nan")
+    u = cycles.utime[traj_rows]
+    ax = np.interp(u, track["utime"], track["x"])
+    ay = np.interp(u, track["utime"], track["y"])
+    return rmse(position_errors_m(u, cycles.sample_start[traj_rows],
+                                  cycles.num_samples[traj_rows], samples, ax, ay))
+
+
+def _task_time_rmse(rows: np.ndarray, cycles: _Cycles, task: pd.Series) -> float:
+    if task["outcome"] != "finish" or not len(rows):
+        return float("nan")
+    since = task["change_utimes"][-1] if task["change_utimes"] else task["start_utime"]
+    last = rows[cycles.utime[rows] >= since]
+    # the estimate only predicts an arrival that happened: the last target's cycles
+    last = last[np.isin(cycles.state[last], (_T.STATE_PATH_EXECUTION, _T.STATE_START,
+                                             _T.STATE_CHANGE_TARGET))]
+    return rmse(time_estimate_errors_s(cycles.utime[last], cycles.estimate_s[last],
+                                       task["end_utime"]))
+
+
+def _task_safety(events: pd.DataFrame) -> Dict:
+    """safety_summary of one task's game events, and the crash speeds and invasion depths."""
+    safety = safety_summary(events)
+    safety["crash_speeds"] = events.loc[events["type"].isin(CRASHES), "crash_speed"].tolist()
+    safety["invasion_depths"] = events.loc[events["type"] == _G.DEFENSE_AREA_INVASION,
+                                           "invasion_depth"].tolist()
+    return safety
+
+
+def _one_task(task: pd.Series, track, cycles: _Cycles, samples: np.ndarray,
+              events: pd.DataFrame) -> Dict:
+    t0, t1 = task["start_utime"], task["end_utime"]
+    duration = total_time_s(t0, t1)
+    distance, start_v, start_p = _travel(track, task)
+    rows = task["telemetry_rows"]
+    rows = rows[(cycles.utime[rows] >= t0) & (cycles.utime[rows] <= t1)] if len(rows) else rows
+    return {"total_time_s": duration, "distance_m": distance,
+            "avg_speed_mps": average_speed_mps(distance, duration),
+            "dispersion": _task_dispersion(rows, cycles, samples, distance),
+            "rmse_position_m": _task_position_rmse(rows, cycles, samples, track),
+            "rmse_time_s": _task_time_rmse(rows, cycles, task),
+            "start_vx": float(start_v[0]), "start_vy": float(start_v[1]),
+            "truth_start_x": float(start_p[0]), "truth_start_y": float(start_p[1]),
+            **_task_safety(events)}
+
+
+METRIC_COLUMNS = ("total_time_s", "distance_m", "avg_speed_mps", "dispersion",
+                  "rmse_position_m", "rmse_time_s", "collisions", "mean_crash_speed_mps",
+                  "invasions", "mean_invasion_depth_m", "crash_speeds", "invasion_depths",
+                  "start_vx", "start_vy", "truth_start_x", "truth_start_y")
+
+
 def task_metrics(tasks: pd.DataFrame, telemetry: pd.DataFrame, samples: np.ndarray,
                  truth: pd.DataFrame, game_events: pd.DataFrame) -> pd.DataFrame:
-    """Adds the metric columns to `tasks` (one run's tasks); returns a new DataFrame."""
+    """Adds the metric columns (METRIC_COLUMNS) to `tasks` (one run's tasks); returns a new
+    DataFrame."""
     out = tasks.copy()
     tracks = _track(truth)
-    tel_utime = telemetry["utime"].to_numpy() if len(telemetry) else np.zeros(0, np.int64)
-    tel_state = telemetry["state"].to_numpy() if len(telemetry) else np.zeros(0)
-    tel_est = (telemetry["estimated_time_to_goal"].to_numpy() if len(telemetry)
-               else np.zeros(0))
-    tel_start = telemetry["sample_start"].to_numpy() if len(telemetry) else np.zeros(0, int)
-    tel_count = telemetry["num_samples"].to_numpy() if len(telemetry) else np.zeros(0, int)
+    cycles = _Cycles.of(telemetry)
     events = attribute_game_events(game_events, tasks)
-    cols: Dict[str, list] = {name: [] for name in (
-        "total_time_s", "distance_m", "avg_speed_mps", "dispersion", "rmse_position_m",
-        "rmse_time_s", "collisions", "mean_crash_speed_mps", "invasions",
-        "mean_invasion_depth_m", "crash_speeds", "invasion_depths", "start_vx", "start_vy",
-        "truth_start_x", "truth_start_y")}
+    cols: Dict[str, list] = {name: [] for name in METRIC_COLUMNS}
     for label, task in tasks.iterrows():
-        t0, t1 = task["start_utime"], task["end_utime"]
-        track = tracks.get((task["team"], task["robot_id"]))
-        duration = total_time_s(t0, t1)
-        if track is not None and len(track["utime"]):
-            lo, hi = np.searchsorted(track["utime"], [t0, t1], side="left")
-            hi = min(hi + 1, len(track["utime"]))
-            if hi > lo and track["utime"][hi - 1] > t1:
-                hi -= 1
-            distance = distance_travelled_m(track["x"][lo:hi], track["y"][lo:hi])
-            i0 = min(lo, len(track["utime"]) - 1)
-            start_v = (track["vx"][i0], track["vy"][i0])
-            start_p = (track["x"][i0], track["y"][i0])
-        else:
-            distance, start_v, start_p = float("nan"), (0.0, 0.0), (task["start_x"],
-                                                                     task["start_y"])
-        rows = task["telemetry_rows"]
-        rows = rows[(tel_utime[rows] >= t0) & (tel_utime[rows] <= t1)] if len(rows) else rows
-        path_rows = rows[tel_state[rows] == _T.STATE_PATH_EXECUTION] if len(rows) else rows
-        disp = float("nan")
-        if len(path_rows) and distance == distance:
-            picks = [np.arange(tel_start[r], tel_start[r] + tel_count[r]) for r in path_rows]
-            sizes = np.array([len(p) for p in picks])
-            if sizes.sum():
-                keep = sizes > 0
-                xy = samples[np.concatenate(picks), 1:3]
-                path_starts = (np.cumsum(sizes) - sizes)[keep]
-                disp = dispersion_mod.dispersion(xy, path_starts, distance)
-        traj_rows = rows[tel_count[rows] > 0] if len(rows) else rows
-        pos_rmse = float("nan")
-        if len(traj_rows) >= 2 and track is not None and len(track["utime"]) >= 2:
-            u = tel_utime[traj_rows]
-            ax = np.interp(u, track["utime"], track["x"])
-            ay = np.interp(u, track["utime"], track["y"])
-            pos_rmse = rmse(position_errors_m(u, tel_start[traj_rows], tel_count[traj_rows],
-                                              samples, ax, ay))
-        time_rmse = float("nan")
-        if task["outcome"] == "finish" and len(rows):
-            since = task["change_utimes"][-1] if task["change_utimes"] else t0
-            last = rows[tel_utime[rows] >= since]
-            # the estimate only predicts an arrival that happened: the last target's cycles
-            last = last[np.isin(tel_state[last], (_T.STATE_PATH_EXECUTION, _T.STATE_START,
-                                                  _T.STATE_CHANGE_TARGET))]
-            time_rmse = rmse(time_estimate_errors_s(tel_utime[last], tel_est[last], t1))
-        mine = events[events["task"] == label]
-        safety = safety_summary(mine)
-        safety["crash_speeds"] = mine.loc[mine["type"].isin(CRASHES), "crash_speed"].tolist()
-        safety["invasion_depths"] = mine.loc[mine["type"] == _G.DEFENSE_AREA_INVASION,
-                                             "invasion_depth"].tolist()
-        values = {"total_time_s": duration, "distance_m": distance,
-                  "avg_speed_mps": average_speed_mps(distance, duration),
-                  "dispersion": disp, "rmse_position_m": pos_rmse, "rmse_time_s": time_rmse,
-                  "start_vx": float(start_v[0]), "start_vy": float(start_v[1]),
-                  "truth_start_x": float(start_p[0]), "truth_start_y": float(start_p[1]),
-                  **safety}
-        for name, value in values.items():
-            cols[name].append(value)
+        values = _one_task(task, tracks.get((task["team"], task["robot_id"])), cycles, samples,
+                           events[events["task"] == label])
+        for name in METRIC_COLUMNS:
+            cols[name].append(values[name])
     for name, values in cols.items():
         out[name] = values
     return out

@@ -2,7 +2,7 @@
 
 Per strategy over every telemetry cycle (the ``plan_status`` table), and per task over the
 task's cycles (columns of tasks.csv). Logs from before the field carry -1 for every cycle
-(logs.PLAN_STATUS_UNRECORDED): they are counted as ``unrecorded``, never as ``ok``.
+(wire.PLAN_STATUS_UNRECORDED): they are counted as ``unrecorded``, never as ``ok``.
 """
 
 from __future__ import annotations

@@ -29,7 +29,7 @@ SPEED_LIMIT_MPS = 20.0
 # nav_telemetry_t.STATE_IDLE .. STATE_HALT
 TELEMETRY_STATES = range(0, 6)
 # nav_telemetry_t.PLAN_OK .. PLAN_TIMED_OUT, and -1: the reader's value for a log from
-# before the field (logs.PLAN_STATUS_UNRECORDED)
+# before the field (wire.PLAN_STATUS_UNRECORDED)
 PLAN_STATUSES = range(-1, 5)
 # referee_state_t.GAME_HALT .. GAME_RUNNING
 GAME_STATES = range(0, 3)
@@ -53,7 +53,7 @@ def _near_field(*coordinates: np.ndarray) -> np.ndarray:
 def telemetry_mask(telemetry: pd.DataFrame, samples: np.ndarray) -> np.ndarray:
     """True for each NAV_TELEMETRY row a planner could have sent.
 
-    `telemetry` has logs.TELEMETRY_COLUMNS plus ``sample_start`` and ``num_samples``
+    `telemetry` has wire.TELEMETRY_COLUMNS plus ``sample_start`` and ``num_samples``
     indexing `samples` ((n, 5): t, x, y, vx, vy)."""
     n = len(telemetry)
     if n == 0:
