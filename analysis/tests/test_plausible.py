@@ -1,4 +1,4 @@
-"""Hostile but decodable messages in a log never reach the tables (navbench.plausible).
+"""Hostile but decodable messages in a log never reach the tables (navbench.analysis.plausible).
 
 Each case is one message a run's processes could not have sent, next to valid ones; the
 valid rows must come through untouched and the bad one be counted once as implausible.

@@ -54,11 +54,13 @@ def test_the_readme_command_table_is_the_registrys():
     assert found, "README.md lacks the <!-- commands: begin/end --> markers"
     assert found.group(1) == registry.readme_table(), (
         "README.md's command table differs from analysis/navbench/cli/registry.py; "
-        "regenerate it with: python3 analysis/navbench/cli/registry.py readme-table")
+        "regenerate it with: ./navbench py commands readme-table")
 
 
 def test_the_scripts_usage_is_the_registrys():
-    done = subprocess.run([str(SCRIPT), "--help"], capture_output=True, text=True, check=True)
+    # the script reads the registry with the system's python3, without the .venv
+    done = subprocess.run([str(SCRIPT), "--help"], capture_output=True, text=True, check=True,
+                          env={"PATH": "/usr/bin:/bin"})
     assert done.stdout == registry.usage()
     for command in registry.visible():
         assert f"  {command.usage_name()}" in done.stdout
@@ -78,6 +80,6 @@ def test_the_script_runs_exactly_the_shell_commands_itself():
                                       ("test", "shell"), ("warp", "unknown")])
 def test_dispatch(name, how):
     assert registry.dispatch(name) == how
-    done = subprocess.run(["python3", str(ROOT / "analysis/navbench/cli/registry.py"),
-                           "dispatch", name], capture_output=True, text=True, check=True)
+    done = subprocess.run([str(SCRIPT), "py", "commands", "dispatch", name],
+                          capture_output=True, text=True, check=True)
     assert done.stdout.strip() == how

@@ -173,7 +173,7 @@ def test_tables_of_a_fuzzed_run_equal_those_of_a_clean_run(private_bus, tmp_path
     assert not lacking, f"the fuzzed run lacks {len(lacking)} rows of the clean run"
 
     # The analysis saw the hostile messages the recorder took in and dropped them itself
-    # (navbench.plausible; decodable ones as implausible, the rest as malformed).
+    # (navbench.analysis.plausible; decodable ones as implausible, the rest as malformed).
     skipped = logs.read_frames(tmp_path / "fuzzed" / session.LOG_NAME).skipped
     for channel in ("NAV_TELEMETRY", "SIM_TRUTH", "REFEREE"):
         assert skipped[f"implausible:{channel}"] > 0, skipped

@@ -1,5 +1,6 @@
 """Commands of the machinery rather than of the science: `bus` (a private LCM bus for a
-command, docs/isolation.md) and the hidden `run-child` (runner.run_isolated's child)."""
+command, docs/isolation.md), and the hidden `commands` (the registry's texts) and
+`run-child` (runner.run_isolated's child)."""
 
 from __future__ import annotations
 
@@ -23,6 +24,12 @@ def cmd_bus(args) -> int:
     return 0  # not reached: both exec
 
 
+def cmd_commands(args) -> int:
+    from navbench.cli import registry
+
+    return registry.main([args.what, *args.name])
+
+
 def cmd_run_child(args) -> int:
     from navbench.experiments import runner
 
@@ -40,10 +47,17 @@ def configure_bus(p) -> None:
     p.set_defaults(func=cmd_bus)
 
 
+def configure_commands(p) -> None:
+    p.add_argument("what", choices=["usage", "readme-table", "dispatch"])
+    p.add_argument("name", nargs="*", help="dispatch: the command")
+    p.set_defaults(func=cmd_commands)
+
+
 def configure_run_child(p) -> None:
     p.add_argument("spec_json", help="the RunSpec as JSON (RunSpec.to_json)")
     p.add_argument("--force", action="store_true", help="rerun a finished run directory")
     p.set_defaults(func=cmd_run_child)
 
 
-CONFIGURE = {"bus": configure_bus, "run-child": configure_run_child}
+CONFIGURE = {"bus": configure_bus, "commands": configure_commands,
+             "run-child": configure_run_child}

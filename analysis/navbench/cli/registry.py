@@ -4,9 +4,10 @@ whether it needs the C++ build.
 The Python CLI builds its argparse parser from this list (cli/main.py); the ./navbench
 script asks it how to dispatch a command and prints its usage text from it; the README's
 command table is generated from it (and a test checks that they agree). It imports only
-the standard library, so the shell can run it with any python3, before setup:
+the standard library (and navbench/__init__.py and cli/__init__.py import nothing), so the
+script runs ``main`` with any python3, before setup too; by hand:
 
-    python3 analysis/navbench/cli/registry.py usage | dispatch COMMAND | readme-table
+    ./navbench py commands usage | readme-table | dispatch COMMAND
 """
 
 from __future__ import annotations
@@ -109,7 +110,10 @@ COMMANDS: List[Command] = [
     Command("py", "python -m navbench ARGS inside .venv (hidden commands too)", args="ARGS...",
             readme="`python -m navbench ARGS` inside `.venv` (also the hidden, internal "
                    "commands)"),
-    # internal: the child of runner.run_isolated, in the namespace its parent made
+    # internal: the registry itself (what ./navbench asks it), and the child of
+    # runner.run_isolated, in the namespace its parent made
+    Command("commands", "print the usage text, the README's command table or a dispatch",
+            module="internal", hidden=True),
     Command("run-child", "run one experiment from its JSON spec (run_isolated's child)",
             module="internal", needs_build=True, hidden=True),
 ]
@@ -177,9 +181,5 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     if len(args) == 2 and args[0] == "dispatch":
         print(dispatch(args[1]))
         return 0
-    print("usage: registry.py usage | readme-table | dispatch COMMAND", file=sys.stderr)
+    print("usage: commands usage | readme-table | dispatch COMMAND", file=sys.stderr)
     return 2
-
-
-if __name__ == "__main__":
-    sys.exit(main())
