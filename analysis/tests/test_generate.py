@@ -51,8 +51,8 @@ def test_every_generated_target_is_feasible_over_many_seeds(scene):
     params = model.Params(kind="redirected", scene=scene, tasks=20)
     total = 0
     for seed in range(5):
-        total += assert_feasible(yaml.safe_load(files.to_yaml(generate.generate(params, seed, "f"))),
-                                  params)
+        doc = yaml.safe_load(files.to_yaml(generate.generate(params, seed, "f")))
+        total += assert_feasible(doc, params)
     assert total > 100
 
 
