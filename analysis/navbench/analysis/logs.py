@@ -1,0 +1,329 @@
+"""Reading LCM logs: events -> decoded messages -> tidy DataFrames keyed by sim time.
+
+Logs come from ``navbench-record`` or the real ``lcm-logger`` (live, or while
+``lcm-logplayer`` replays): the standard LCM log format. Every
+message carries its own sim time (``utime``), so receive time is never used for science:
+a replayed log has replay-time receive stamps.
+"""
+
+from __future__ import annotations
+
+import struct
+import warnings
+from collections import Counter
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Dict, Iterable, Iterator, List, Optional, Tuple
+
+import numpy as np
+import pandas as pd
+
+from navbench.analysis import messages, plausible, wire
+
+# Channels written by LCM itself or by our tooling, not part of a run's science.
+IGNORED_CHANNELS = frozenset({"LCM_SELF_TEST", "NAVBENCH_PROBE"})
+
+
+class LogError(RuntimeError):
+    """A log that cannot be read at all (missing, empty, not an LCM log)."""
+
+
+@dataclass
+class Log:
+    path: Path
+    # channel -> messages in log order
+    messages: Dict[str, List[object]] = field(default_factory=dict)
+    # why events were skipped -> count
+    skipped: Counter = field(default_factory=Counter)
+    # human-readable problems (e.g. a truncated tail)
+    problems: List[str] = field(default_factory=list)
+    events: int = 0
+    bytes_read: int = 0
+
+    def channel(self, name: str) -> List[object]:
+        return self.messages.get(name, [])
+
+
+def iter_events(path: Path) -> Iterator[Tuple[str, int, bytes]]:
+    """Yields (channel, receive utime, payload) for each event; warns on a bad tail."""
+    import lcm
+
+    path = Path(path)
+    if not path.exists():
+        raise LogError(f"{path}: no such log")
+    if path.stat().st_size == 0:
+        raise LogError(f"{path}: the log is empty")
+    try:
+        log = lcm.EventLog(str(path), "r")
+    except (IOError, OSError, ValueError) as error:
+        raise LogError(f"{path}: not an LCM log ({error})") from error
+    size = path.stat().st_size
+    count = 0
+    position = 0
+    try:
+        while True:
+            try:
+                event = log.read_next_event()
+            except (IOError, OSError, ValueError) as error:
+                warnings.warn(f"{path}: stopped at a corrupt event after {count} events "
+                              f"({error}); using what came before", stacklevel=2)
+                return
+            if event is None:
+                break
+            count += 1
+            # sync word, event number, timestamp, channel length, data length, then both
+            position += 28 + len(event.channel.encode()) + len(event.data)
+            yield event.channel, event.timestamp, event.data
+        if position < size:
+            warnings.warn(f"{path}: {size - position} trailing bytes after event {count} "
+                          "are not a complete event (truncated log?); using what came before",
+                          stacklevel=2)
+    finally:
+        log.close()
+
+
+def read_log(path: Path, channels: Optional[Iterable[str]] = None) -> Log:
+    """Decodes every event of `path` (or only `channels`) into a Log."""
+    wanted = set(channels) if channels is not None else None
+    result = Log(Path(path))
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        for channel, _recv_utime, data in iter_events(path):
+            result.events += 1
+            result.bytes_read += len(data)
+            if channel in IGNORED_CHANNELS:
+                result.skipped[f"ignored:{channel}"] += 1
+                continue
+            if wanted is not None and channel not in wanted:
+                continue
+            message = messages.decode(data)
+            if message is None:
+                result.skipped[f"undecodable:{channel}"] += 1
+                continue
+            result.messages.setdefault(channel, []).append(message)
+    result.problems.extend(str(w.message) for w in caught)
+    for problem in result.problems:
+        warnings.warn(problem, stacklevel=2)
+    return result
+
+
+def truth_robots(log: Log) -> pd.DataFrame:
+    """One row per robot per SIM_TRUTH frame: t_s, frame, team, id, x, y, theta, vx, vy..."""
+    rows = []
+    for msg in log.channel("SIM_TRUTH"):
+        for r in msg.robots:
+            rows.append((msg.utime * 1e-6, msg.frame_number, r.team, r.id, r.x, r.y, r.theta,
+                         r.vx, r.vy, r.omega, r.tilt))
+    return pd.DataFrame(rows, columns=["t_s", "frame", "team", "id", "x", "y", "theta",
+                                       "vx", "vy", "omega", "tilt"])
+
+
+def vision_robots(log: Log) -> pd.DataFrame:
+    """One row per robot detection: t_s (sent), capture_t_s (stamped), frame, team, id..."""
+    rows = []
+    for msg in log.channel("VISION"):
+        for r in msg.robots:
+            rows.append((msg.utime * 1e-6, msg.capture_utime * 1e-6, msg.frame_number, r.team,
+                         r.id, r.x, r.y, r.theta, r.confidence))
+    return pd.DataFrame(rows, columns=["t_s", "capture_t_s", "frame", "team", "id", "x", "y",
+                                       "theta", "confidence"])
+
+
+def commands(log: Log) -> pd.DataFrame:
+    """One row per robot command: t_s (of the answered vision frame), team, id, vx, vy..."""
+    rows = []
+    for channel in ("COMMANDS_BLUE", "COMMANDS_YELLOW"):
+        for msg in log.channel(channel):
+            for c in msg.commands:
+                rows.append((msg.utime * 1e-6, msg.vision_frame, msg.team, c.id, c.frame, c.vx,
+                             c.vy, c.omega))
+    frame = pd.DataFrame(rows, columns=["t_s", "vision_frame", "team", "id", "frame", "vx",
+                                        "vy", "omega"])
+    return frame.sort_values("t_s", kind="stable").reset_index(drop=True)
+
+
+def _fields(cls) -> List[str]:
+    """Scalar fields of an lcm-gen type, in declaration order."""
+    return [name for name in cls.__slots__ if not name.startswith("num_")]
+
+
+@dataclass
+class Frames:
+    """A log as tidy tables, one per channel the analysis uses; utime is sim time, us.
+
+    - ``telemetry``: one row per NAV_TELEMETRY message (wire.TELEMETRY_COLUMNS), plus
+      ``sample_start`` and ``num_samples`` indexing ``samples``;
+    - ``samples``: (n, 5) array of every planned trajectory, columns wire.SAMPLE_COLUMNS;
+    - ``truth``: one row per robot per SIM_TRUTH frame (wire.TRUTH_COLUMNS);
+    - ``task_events``, ``game_events``: one row per message, every field;
+    - ``referee``: one row per change of the referee state (it is sent every frame).
+    """
+
+    path: Path
+    telemetry: pd.DataFrame
+    samples: np.ndarray
+    truth: pd.DataFrame
+    task_events: pd.DataFrame
+    game_events: pd.DataFrame
+    referee: pd.DataFrame
+    skipped: Counter = field(default_factory=Counter)
+    problems: List[str] = field(default_factory=list)
+    events: int = 0
+    bytes_read: int = 0
+
+
+ANALYSIS_CHANNELS = ("NAV_TELEMETRY", "SIM_TRUTH", "TASK_EVENT", "GAME_EVENT", "REFEREE")
+
+
+class _FrameBuilder:
+    """The rows of read_frames, collected event by event."""
+
+    def __init__(self):
+        nb = messages.nbmsg
+        self.generic = {"TASK_EVENT": nb.task_event_t, "GAME_EVENT": nb.game_event_t,
+                        "REFEREE": nb.referee_state_t}
+        self.prints = {name: cls._get_packed_fingerprint() for name, cls in self.generic.items()}
+        self.tel_print = nb.nav_telemetry_t._get_packed_fingerprint()
+        self.truth_print = nb.sim_truth_t._get_packed_fingerprint()
+        self.rows: Dict[str, list] = {name: [] for name in self.generic}
+        self.tel_rows: list = []
+        self.tel_counts: list = []
+        self.tel_samples: list = []
+        self.truth_head: list = []
+        self.truth_robots: list = []
+        self.last_referee = None
+        self.skipped: Counter = Counter()
+
+    def add(self, channel: str, data: bytes) -> None:
+        """One event; raises struct.error or ValueError for a malformed one."""
+        fingerprint = data[:8]
+        if channel == "NAV_TELEMETRY" and fingerprint in (self.tel_print,
+                                                          wire.LEGACY_TELEMETRY_FINGERPRINT):
+            decode = wire.decode_telemetry if fingerprint == self.tel_print else \
+                wire.decode_legacy_telemetry
+            row, count, raw = decode(data)
+            self.tel_rows.append(row)
+            self.tel_counts.append(count)
+            self.tel_samples.append(raw)
+        elif channel == "SIM_TRUTH" and fingerprint == self.truth_print:
+            utime, frame, count, raw = wire.decode_truth(data)
+            self.truth_head.append((utime, frame, count))
+            self.truth_robots.append(raw)
+        elif channel == "REFEREE" and fingerprint == self.prints[channel]:
+            self._add_referee(data)
+        elif channel in self.generic and fingerprint == self.prints[channel]:
+            msg = self.generic[channel].decode(data)
+            self.rows[channel].append(tuple(getattr(msg, f)
+                                            for f in _fields(self.generic[channel])))
+        elif channel in IGNORED_CHANNELS:
+            self.skipped[f"ignored:{channel}"] += 1
+        elif channel in ANALYSIS_CHANNELS:
+            self.skipped[f"wrong type:{channel}"] += 1
+        else:
+            self.skipped[f"unused:{channel}"] += 1
+
+    def _add_referee(self, data: bytes) -> None:
+        # the state is sent every frame but changes rarely: keep the changes
+        if data[16:] == self.last_referee:
+            return
+        cls = self.generic["REFEREE"]
+        msg = cls.decode(data)
+        if not plausible.referee_ok(
+                msg.utime, msg.game_state, msg.state_since_utime,
+                (msg.fouls_blue, msg.fouls_yellow, msg.yellow_cards_blue,
+                 msg.yellow_cards_yellow, msg.red_cards_blue, msg.red_cards_yellow,
+                 msg.command_counter)):
+            self.skipped["implausible:REFEREE"] += 1
+            return
+        self.last_referee = data[16:]
+        self.rows["REFEREE"].append(tuple(getattr(msg, f) for f in _fields(cls)))
+
+    def tables(self, path: Path):
+        """(telemetry, samples, truth, {channel: table}); warns about what the plausibility
+        masks dropped."""
+        telemetry, samples = _telemetry_table(self.tel_rows, self.tel_counts, self.tel_samples,
+                                              self.skipped)
+        truth = _truth_table(self.truth_head, self.truth_robots, self.skipped)
+        for channel in ("NAV_TELEMETRY", "SIM_TRUTH", "REFEREE"):
+            if self.skipped[f"implausible:{channel}"]:
+                warnings.warn(f"{path}: {self.skipped[f'implausible:{channel}']} {channel} "
+                              "event(s) no process of the run could have sent (impossible "
+                              "team, id, state, time or position) skipped")
+        generic = {channel: pd.DataFrame(self.rows[channel], columns=_fields(cls))
+                   for channel, cls in self.generic.items()}
+        return telemetry, samples, truth, generic
+
+
+def read_frames(path: Path) -> Frames:
+    """Streams `path` once into Frames. Other channels are counted and not decoded.
+
+    A truncated or corrupt tail gives the tables of the events before it, a warning and an
+    entry in ``problems``; an event whose bytes are not the channel's type is skipped and
+    counted in ``skipped``.
+    """
+    builder = _FrameBuilder()
+    skipped = builder.skipped
+    events = size = 0
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        for channel, _recv_utime, data in iter_events(path):
+            events += 1
+            size += len(data)
+            try:
+                builder.add(channel, data)
+            except (struct.error, ValueError) as error:
+                skipped[f"malformed:{channel}"] += 1
+                if skipped[f"malformed:{channel}"] == 1:
+                    warnings.warn(f"{path}: malformed {channel} event skipped ({error})")
+        telemetry, samples, truth, tables = builder.tables(path)
+    problems = [str(w.message) for w in caught]
+    for problem in problems:
+        warnings.warn(problem, stacklevel=2)
+    return Frames(Path(path), telemetry, samples, truth, tables["TASK_EVENT"],
+                  tables["GAME_EVENT"], tables["REFEREE"], skipped, problems, events, size)
+
+
+def _with_sample_index(telemetry: pd.DataFrame, counts: np.ndarray) -> pd.DataFrame:
+    telemetry["num_samples"] = counts
+    telemetry["sample_start"] = np.concatenate([[0], np.cumsum(counts)[:-1]]).astype(np.int64) \
+        if len(counts) else np.zeros(0, dtype=np.int64)
+    return telemetry
+
+
+def _telemetry_table(rows: list, counts: list, raw: list,
+                     skipped: Counter) -> Tuple[pd.DataFrame, np.ndarray]:
+    """The telemetry table and its samples, without the rows no planner could have sent."""
+    telemetry = _with_sample_index(pd.DataFrame(rows, columns=wire.TELEMETRY_COLUMNS),
+                                   np.array(counts, dtype=np.int64))
+    samples = np.frombuffer(b"".join(raw), dtype=">f8").astype(np.float64).reshape(-1, 5)
+    keep = plausible.telemetry_mask(telemetry, samples)
+    if keep.all():
+        return telemetry, samples
+    skipped["implausible:NAV_TELEMETRY"] += int((~keep).sum())
+    kept = telemetry[keep]
+    sample_rows = np.concatenate(
+        [np.arange(start, start + count) for start, count in
+         zip(kept["sample_start"].to_numpy(), kept["num_samples"].to_numpy())] or
+        [np.zeros(0, dtype=np.int64)])
+    telemetry = _with_sample_index(kept.reset_index(drop=True),
+                                   kept["num_samples"].to_numpy())
+    return telemetry, samples[sample_rows]
+
+
+def _truth_table(head_rows: list, raw: list, skipped: Counter) -> pd.DataFrame:
+    """One row per robot per SIM_TRUTH frame, without the frames the simulator could not
+    have sent."""
+    if not raw:
+        return pd.DataFrame({name: pd.Series(dtype=float) for name in wire.TRUTH_COLUMNS})
+    robots = np.frombuffer(b"".join(raw), dtype=wire.ROBOT_DTYPE)
+    head = np.array(head_rows, dtype=np.int64).reshape(-1, 3)
+    truth = pd.DataFrame({
+        "utime": np.repeat(head[:, 0], head[:, 2]),
+        "frame": np.repeat(head[:, 1], head[:, 2]),
+        "team": robots["team"].astype(np.int8), "id": robots["id"].astype(np.int16),
+        **{name: robots[name].astype(np.float64) for name in ("x", "y", "theta", "vx", "vy")}})
+    keep = plausible.truth_frame_mask(head[:, 0], head[:, 1], head[:, 2], truth)
+    if keep.all():
+        return truth
+    skipped["implausible:SIM_TRUTH"] += int((~keep).sum())
+    return truth[np.repeat(keep, head[:, 2])].reset_index(drop=True)
