@@ -57,6 +57,8 @@ add_subdirectory(lcmtypes)
 add_subdirectory(common)
 add_subdirectory(simulator)
 add_subdirectory(recorder)
+# The coach is a process of its own: it includes nothing from the planner and needs no OMPL.
+add_subdirectory(coach)
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/planner/CMakeLists.txt AND NAVBENCH_BUILD_PLANNER)
   add_subdirectory(planner)
 endif()

@@ -35,7 +35,7 @@ if(NAVBENCH_BUILD_BENCHMARKS)
   navbench_target_defaults(navbench_planner_bench)
 endif()
 
-foreach(part node coach)
+foreach(part node)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt)
     add_subdirectory(${part})
   endif()
