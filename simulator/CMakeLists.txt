@@ -2,6 +2,11 @@
 add_library(navbench_sim
   src/config.cpp
   src/world.cpp
+  src/world_build.cpp
+  src/robot_drive.cpp
+  src/ball_model.cpp
+  src/contacts.cpp
+  src/physics_step.cpp
   src/vision.cpp)
 target_include_directories(navbench_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(navbench_sim PUBLIC navbench_common PRIVATE PkgConfig::ODE)
@@ -11,7 +16,11 @@ add_subdirectory(node)
 
 if(NAVBENCH_BUILD_TESTS)
   add_executable(navbench_sim_tests
+    test/config_test.cpp
     test/world_test.cpp
+    test/robot_drive_test.cpp
+    test/ball_model_test.cpp
+    test/contacts_test.cpp
     test/vision_test.cpp)
   target_link_libraries(navbench_sim_tests PRIVATE navbench_sim GTest::gtest_main)
   navbench_target_defaults(navbench_sim_tests)

@@ -2,9 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
-#include <stdexcept>
-#include <string>
 
 namespace navbench::sim {
 
@@ -13,26 +10,6 @@ namespace {
 // Frame times are computed as frame / rate; a capture time this close to a stored frame
 // is that frame, so a latency of whole frames returns the stored state untouched.
 constexpr double kTimeEpsilonS = 1e-9;
-
-void requireRange(double value, double low, double high, const char* field) {
-  if (!(std::isfinite(value) && value >= low && value <= high)) {
-    throw std::invalid_argument(std::string("RealismConfig.") + field + " must be within [" +
-                                std::to_string(low) + ", " + std::to_string(high) + "], got " +
-                                std::to_string(value));
-  }
-}
-
-void validate(const RealismConfig& r) {
-  const double inf = std::numeric_limits<double>::max();
-  requireRange(r.robot_position_sigma_m, 0.0, inf, "robot_position_sigma_m");
-  requireRange(r.robot_angle_sigma_rad, 0.0, inf, "robot_angle_sigma_rad");
-  requireRange(r.ball_position_sigma_m, 0.0, inf, "ball_position_sigma_m");
-  requireRange(r.robot_missing_probability, 0.0, 1.0, "robot_missing_probability");
-  requireRange(r.ball_missing_probability, 0.0, 1.0, "ball_missing_probability");
-  requireRange(r.latency_s, 0.0, inf, "latency_s");
-  // the stamp may hide latency but never claim a capture after the true one
-  requireRange(r.processing_s, 0.0, r.latency_s, "processing_s");
-}
 
 RobotState interpolate(const RobotState& a, const RobotState& b, double u) {
   RobotState out = a;
@@ -71,7 +48,7 @@ VisionModel::VisionModel(const RealismConfig& realism, std::uint64_t seed) : rng
 }
 
 void VisionModel::setRealism(const RealismConfig& realism) {
-  validate(realism);
+  params::check(realism, "RealismConfig");  // the declared ranges and validate()
   realism_ = realism;
 }
 
