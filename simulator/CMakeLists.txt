@@ -25,6 +25,18 @@ if(NAVBENCH_BUILD_TESTS)
   target_link_libraries(navbench_sim_tests PRIVATE navbench_sim GTest::gtest_main)
   navbench_target_defaults(navbench_sim_tests)
   gtest_discover_tests(navbench_sim_tests)
+
+  # The node's pieces, without a bus.
+  add_executable(navbench_sim_node_tests
+    test/node/lockstep_barrier_test.cpp
+    test/node/lockstep_wait_test.cpp
+    test/node/sim_messages_test.cpp
+    test/node/sim_inputs_test.cpp
+    test/node/sim_options_test.cpp
+    test/node/run_summary_test.cpp)
+  target_link_libraries(navbench_sim_node_tests PRIVATE navbench_sim_node GTest::gtest_main)
+  navbench_target_defaults(navbench_sim_node_tests)
+  gtest_discover_tests(navbench_sim_node_tests)
 endif()
 
 if(NAVBENCH_BUILD_BENCHMARKS)

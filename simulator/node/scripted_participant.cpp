@@ -236,10 +236,7 @@ class Scripted {
   std::map<int, int> corner_;
 };
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  node::Args args(kProgram, "A scripted lockstep participant for demos, benchmarks and tests.");
+void declareOptions(node::Args& args) {
   args.option("lcm-url", "", "LCM URL (default: LCM_DEFAULT_URL or LCM's default)");
   args.option("name", "scripted", "participant name used in READY and SYNC");
   args.option("team", "blue", "team whose robots it places and commands");
@@ -257,35 +254,49 @@ int main(int argc, char** argv) {
   args.option("stall-at-frame", "-1", "stop syncing at this frame (tests the deadline)");
   args.option("inject-bad-input-at-frame", "-1",
               "publish one of each kind of bad input at this frame (tests rejection)");
+}
+
+int robotCount(const node::Args& args, const std::string& option) {
+  const long long count = args.integer(option);
+  if (count < 0 || count > 11) {
+    throw std::invalid_argument("--" + option + " must be 0..11, got " + args.str(option));
+  }
+  return static_cast<int>(count);
+}
+
+// Throws std::invalid_argument naming the bad option.
+Settings settingsFrom(const node::Args& args) {
+  Settings settings;
+  settings.pattern = parsePattern(args.str("pattern"));
+  settings.team = nb::parseTeam(args.str("team"));
+  settings.robots = robotCount(args, "robots");
+  settings.other_team_robots = robotCount(args, "other-team-robots");
+  settings.speed_mps = args.num("speed");
+  settings.half_period_s = args.num("half-period-s");
+  settings.repetitions = static_cast<int>(args.integer("repetitions"));
+  settings.start_s = args.num("start-s");
+  settings.positions_m = parsePairs(args.list("positions"), "positions");
+  settings.velocities_mps = parsePairs(args.list("velocities"), "velocities");
+  if (!settings.positions_m.empty() &&
+      static_cast<int>(settings.positions_m.size()) != settings.robots) {
+    throw std::invalid_argument("--positions lists " +
+                                std::to_string(settings.positions_m.size()) +
+                                " robots but --robots is " + std::to_string(settings.robots));
+  }
+  settings.stall_at_frame = args.integer("stall-at-frame");
+  settings.inject_bad_input_at_frame = args.integer("inject-bad-input-at-frame");
+  if (settings.half_period_s <= 0.0) throw std::invalid_argument("--half-period-s must be > 0");
+  return settings;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  node::Args args(kProgram, "A scripted lockstep participant for demos, benchmarks and tests.");
+  declareOptions(args);
   try {
     if (!args.parse(argc, argv)) return 0;
-    Settings settings;
-    settings.pattern = parsePattern(args.str("pattern"));
-    settings.team = nb::parseTeam(args.str("team"));
-    settings.robots = static_cast<int>(args.integer("robots"));
-    if (settings.robots < 0 || settings.robots > 11) {
-      throw std::invalid_argument("--robots must be 0..11, got " + args.str("robots"));
-    }
-    settings.other_team_robots = static_cast<int>(args.integer("other-team-robots"));
-    if (settings.other_team_robots < 0 || settings.other_team_robots > 11) {
-      throw std::invalid_argument("--other-team-robots must be 0..11, got " +
-                                  args.str("other-team-robots"));
-    }
-    settings.speed_mps = args.num("speed");
-    settings.half_period_s = args.num("half-period-s");
-    settings.repetitions = static_cast<int>(args.integer("repetitions"));
-    settings.start_s = args.num("start-s");
-    settings.positions_m = parsePairs(args.list("positions"), "positions");
-    settings.velocities_mps = parsePairs(args.list("velocities"), "velocities");
-    if (!settings.positions_m.empty() &&
-        static_cast<int>(settings.positions_m.size()) != settings.robots) {
-      throw std::invalid_argument("--positions lists " +
-                                  std::to_string(settings.positions_m.size()) +
-                                  " robots but --robots is " + std::to_string(settings.robots));
-    }
-    settings.stall_at_frame = args.integer("stall-at-frame");
-    settings.inject_bad_input_at_frame = args.integer("inject-bad-input-at-frame");
-    if (settings.half_period_s <= 0.0) throw std::invalid_argument("--half-period-s must be > 0");
+    const Settings settings = settingsFrom(args);
     node::installStopSignals();
     node::Bus bus(kProgram, args.str("lcm-url"));
     Scripted scripted(bus, settings);
