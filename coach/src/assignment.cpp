@@ -7,9 +7,11 @@
 
 namespace navbench::coach {
 
-std::vector<int> minCostAssignment(const std::vector<std::vector<double>>& cost) {
+namespace {
+
+// Throws std::invalid_argument for rows > cols, ragged or non-finite input.
+void checkCostMatrix(const std::vector<std::vector<double>>& cost) {
   const std::size_t rows = cost.size();
-  if (rows == 0) return {};
   const std::size_t cols = cost[0].size();
   if (rows > cols) {
     throw std::invalid_argument("minCostAssignment: " + std::to_string(rows) + " rows but only " +
@@ -21,6 +23,15 @@ std::vector<int> minCostAssignment(const std::vector<std::vector<double>>& cost)
       if (!std::isfinite(c)) throw std::invalid_argument("minCostAssignment: non-finite cost");
     }
   }
+}
+
+}  // namespace
+
+std::vector<int> minCostAssignment(const std::vector<std::vector<double>>& cost) {
+  const std::size_t rows = cost.size();
+  if (rows == 0) return {};
+  checkCostMatrix(cost);
+  const std::size_t cols = cost[0].size();
   // Shortest augmenting paths with row/column potentials (Kuhn-Munkres). Index 0 is a
   // virtual column that holds the row being inserted; rows and columns are 1-based.
   const double inf = std::numeric_limits<double>::infinity();

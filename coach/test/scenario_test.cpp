@@ -3,7 +3,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <string>
 
 #include "navbench/coach/scenario.hpp"
@@ -131,9 +133,26 @@ INSTANTIATE_TEST_SUITE_P(
         ErrorCase{"negative_change_time", replaced("after_s: 0.2", "after_s: -0.2"),
                   "test.yaml:20: measured[0].tasks[1].changes[0].after_s: must be >= 0"},
         ErrorCase{"nan_value", replaced("after_s: 0.2", "after_s: .nan"),
-                  "changes[0].after_s: must be finite"},
+                  "test.yaml:20: measured[0].tasks[1].changes[0].after_s: must be finite"},
+        ErrorCase{"infinite_value", replaced("[1.0, -1.0, 1.57]", "[1.0, -1.0, .inf]"),
+                  "test.yaml:17: measured[0].tasks[1].target: [2]: must be finite"},
+        ErrorCase{"wrong_type_map", replaced("field: {division: B}", "field: B"),
+                  "test.yaml:4: field: expected a map of key: value, got 'B'"},
+        ErrorCase{"wrong_type_flag",
+                  replaced("timeout_s: 4", "timeout_s: 4\n        avoid_defense_areas: maybe"),
+                  "test.yaml:19: measured[0].tasks[1].avoid_defense_areas: expected true or false"},
+        ErrorCase{"not_positive_timeout", replaced("timeout_s: 4", "timeout_s: 0"),
+                  "test.yaml:18: measured[0].tasks[1].timeout_s: must be > 0 s, got 0"},
+        ErrorCase{"completion_out_of_range",
+                  replaced("{after_s: 0.2,", "{after_s: 0.2, completion: 1.5,"),
+                  "test.yaml:20: measured[0].tasks[1].changes[0].completion: must be in [0, 1], "
+                  "got 1.5"},
+        ErrorCase{"unknown_realism", replaced("realism: none", "realism: foggy"),
+                  "test.yaml:5: realism: unknown preset 'foggy' (expected none or realistic)"},
+        ErrorCase{"not_a_map", "- just\n- a list\n",
+                  "test.yaml:1: expected a map of key: value, got a list"},
         ErrorCase{"unknown_behaviour", replaced("others: static", "others: dancing"),
-                  "test.yaml:11: others: unknown behaviour 'dancing'"},
+                  "test.yaml:11: others: expected one of static, swap, marking, got 'dancing'"},
         ErrorCase{"swaps_without_swap",
                   replaced("others: static", "others: static\nswaps: {schedule: []}"),
                   "swaps: only allowed with others: swap"},
@@ -142,13 +161,64 @@ INSTANTIATE_TEST_SUITE_P(
         ErrorCase{"referee_ends_in_halt",
                   replaced("  - {at_s: 2.0, command: START}\n", ""), "the schedule ends in HALT"},
         ErrorCase{"unknown_referee_command", replaced("command: START", "command: GO"),
-                  "referee[1].command: unknown command 'GO'"},
+                  "test.yaml:23: referee[1].command: expected one of HALT, STOP, START, got 'GO'"},
         ErrorCase{"bad_yaml", replaced("seed: 7", "seed: [7"), "test.yaml:"},
         ErrorCase{"bad_division", replaced("{division: B}", "{division: C}"),
                   "test.yaml:4: field.division: unknown field division 'C'"},
         ErrorCase{"format", replaced("navbench-scenario/1", "navbench-scenario/9"),
                   "test.yaml:1: format: unknown format"}),
     [](const ::testing::TestParamInfo<ErrorCase>& info) { return std::string(info.param.name); });
+
+TEST(ScenarioLoad, TaskDefaultsComeFromTheTopLevel) {
+  std::string text =
+      replaced("task_timeout_s: 12", "task_timeout_s: 12\navoid_defense_areas: false");
+  text = replacedIn(text, "target: [0.0, 0.5]}", "target: [-4.0, 0.5]}");
+  text = replacedIn(text, "start: [0.0, 0.5]", "start: [-4.0, 0.5]");
+  const Scenario s = parseScenario(text, "test.yaml");
+  EXPECT_FALSE(s.measured[0].tasks[0].avoid_defense_areas);
+  EXPECT_FALSE(s.measured[0].tasks[1].avoid_defense_areas);
+  EXPECT_DOUBLE_EQ(s.measured[0].tasks[0].timeout_s, 12.0);
+}
+
+TEST(ScenarioLoad, OverridesChangeTheFilesFields) {
+  const std::string path = ::testing::TempDir() + "scenario_test_overrides.yaml";
+  std::ofstream(path) << kValid;
+  params::Node overrides;
+  params::applyOverride(overrides, "task_timeout_s=20");
+  params::applyOverride(overrides, "robot_limits.vmax_mps=2.0");
+  params::applyOverride(overrides, "realism=realistic");
+  const Scenario s = loadScenario(path, overrides);
+  EXPECT_DOUBLE_EQ(s.measured[0].tasks[0].timeout_s, 20.0);
+  EXPECT_DOUBLE_EQ(s.measured[0].tasks[1].timeout_s, 4.0);  // the task's own value stays
+  EXPECT_DOUBLE_EQ(s.limits.vmax_mps, 2.0);
+  EXPECT_DOUBLE_EQ(s.limits.accel_mps2, 3.0);
+  EXPECT_EQ(s.realism, "realistic");
+  EXPECT_NE(s.config_hash, loadScenario(path).config_hash);
+  params::Node bad;
+  params::applyOverride(bad, "robot_limits.vmax_mps=-1");
+  try {
+    loadScenario(path, bad);
+    FAIL() << "no error";
+  } catch (const ScenarioError& error) {
+    EXPECT_STREQ(error.what(),
+                 "--set robot_limits.vmax_mps=-1: robot_limits.vmax_mps: must be > 0 m/s, got -1");
+  }
+  std::remove(path.c_str());
+}
+
+TEST(ScenarioLoad, FieldsYamlDocumentsTheFormatAndReadsBack) {
+  const std::string yaml = scenarioFieldsYaml();
+  for (const char* line :
+       {"format: navbench-scenario/1  # exactly navbench-scenario/1 (required)",
+        "task_timeout_s: null  # default timeout of every task [s]", "others: static  #",
+        "  # robot: blue 0  # the robot, like blue 3 (required)",
+        "    # start: [0.0, 0.0]  # where the robot is before the task",
+        "  mark_distance_m: 0.3  #"}) {
+    EXPECT_NE(yaml.find(line), std::string::npos) << line << "\n" << yaml;
+  }
+  // the printed defaults are valid YAML of the right shape: only the missing values fail
+  EXPECT_NE(errorOf(yaml).find("name: must not be empty"), std::string::npos) << errorOf(yaml);
+}
 
 TEST(ScenarioLoad, DefenseAreaTargetAllowedWhenTheTaskSaysSo) {
   std::string text = replaced("{start: [-1.0, 0.0], target: [0.0, 0.5]}",

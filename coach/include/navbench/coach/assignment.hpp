@@ -14,11 +14,10 @@ namespace navbench::coach {
 // Throws std::invalid_argument for rows > cols, ragged or non-finite input.
 std::vector<int> minCostAssignment(const std::vector<std::vector<double>>& cost);
 
-// The marking point of an attacker: on the segment from the attacker to the centre of the goal of
-// `defending`,
-// `mark_distance_m` from the attacker (the goal itself when closer), then pulled back
-// toward the attacker until a robot there stays `clearance_m` outside the defense area
-// of `defending`.
+// The marking point of an attacker: on the segment from the attacker to the centre of the
+// goal of `defending`, `mark_distance_m` from the attacker (the goal itself when closer),
+// then pulled back toward the attacker until a robot there stays `clearance_m` outside the
+// defense area of `defending`.
 Vec2 markingPoint(const FieldGeometry& field, Team defending, const Vec2& attacker_m,
                   double mark_distance_m, double clearance_m);
 

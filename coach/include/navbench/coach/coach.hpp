@@ -144,13 +144,26 @@ class Coach {
     std::optional<ActiveTask> active;
   };
 
+  // coach.cpp: setup, the cycle, the referee
+  void sendSetup(double now_s, CoachOutput& out);
+  void settle(double now_s, CoachOutput& out);
+  std::string unsettledRobots() const;
   void startRun(double now_s, CoachOutput& out);
   void runCycle(double now_s, CoachOutput& out);
+  void finishScenario(double now_s, CoachOutput& out);
   void applyReferee(double run_s, double now_s, CoachOutput& out);
   void haltCut(double now_s, const std::string& why, CoachOutput& out);
+  // coach_tasks.cpp: the measured sequences and the task lifecycle
   void stepSequences(double now_s, CoachOutput& out);
+  // coach_obstacles.cpp: swaps and marking
   void stepSwaps(double run_s, double now_s, CoachOutput& out);
   void stepMarking(double now_s, CoachOutput& out);
+  // Each attacker's marking point, from where it really is; latches attacker_arrived_.
+  // Returns whether every attacker has arrived.
+  bool updateAttackers(bool new_wave, std::vector<Vec2>& points);
+  // Defender i's task toward `target`; returns whether it is still running.
+  bool stepDefender(std::size_t i, const Pose& target, bool new_wave, bool arrived,
+                    double now_s, CoachOutput& out);
   // Ends an obstacle robot's running task (if any) and sends it to target_m.
   void reassignObstacle(const RobotKey& robot, const Vec2& target_m, double now_s,
                         const char* reason, CoachOutput& out);
