@@ -94,9 +94,9 @@ def test_check_reports_a_broken_file_with_its_line(tmp_path):
     assert result.returncode == 1
     assert f"{SCENARIO}: ok: e2e_three_tasks, 3 tasks" in result.stdout
     line = SCENARIO.read_text().splitlines().index("others: static") + 2
-    assert result.stderr.strip() == f"{broken}:{line}: speed: unknown key (allowed here: " \
-        "avoid_defense_areas, ball, description, field, format, marking, measured, name, " \
-        "others, realism, referee, robot_limits, robots, seed, swaps, task_timeout_s)"
+    assert result.stderr.strip() == f"{broken}:{line}: speed: unknown key (known here: " \
+        "format, name, description, seed, field, realism, robot_limits, task_timeout_s, " \
+        "avoid_defense_areas, ball, robots, others, measured, swaps, marking, referee)"
 
 
 def stand_in_planner(name: str, team: str) -> int:
