@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cstdlib>
 #include <fstream>
+#include <functional>
 #include <iostream>
 #include <optional>
 
@@ -71,7 +72,9 @@ class SimNode {
   int run() {
     wall_start_ = Clock::now();
     if (run_.lockstep) {
-      if (auto failure = simnode::waitForReady(barrier_, clock(), run_.ready_timeout, [this] {
+      // Only a signal ends the handshake; a SIM_CONTROL stop takes effect in the loop.
+      const simnode::WaitClock handshake = clock([] { return node::stopRequested(); });
+      if (auto failure = simnode::waitForReady(barrier_, handshake, run_.ready_timeout, [this] {
             publishStatus(process_status_t::STATE_READY, "waiting for participants");
           })) {
         return finish(kNotReady, *failure);
@@ -115,9 +118,12 @@ class SimNode {
         });
   }
 
-  simnode::WaitClock clock() {
+  simnode::WaitClock clock(std::function<bool()> stopped) {
     return {[] { return Clock::now(); }, [this](int timeout_ms) { bus_.handleFor(timeout_ms); },
-            [this] { return stopped(); }};
+            std::move(stopped)};
+  }
+  simnode::WaitClock clock() {
+    return clock([this] { return stopped(); });
   }
   bool stopped() const { return node::stopRequested() || stop_requested_; }
 
