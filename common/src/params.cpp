@@ -42,10 +42,18 @@ std::string index(const std::string& path, std::size_t i) {
 
 std::string formatNumber(double value) {
   if (!std::isfinite(value)) return value != value ? ".nan" : (value > 0 ? ".inf" : "-.inf");
+  // The shortest of 15 or 17 significant digits that reads back as the same double: a
+  // file written by --print-defaults then gives exactly the defaults.
   std::ostringstream out;
   out.precision(15);
   out << value;
   std::string text = out.str();
+  if (std::stod(text) != value) {
+    std::ostringstream exact;
+    exact.precision(17);
+    exact << value;
+    text = exact.str();
+  }
   // "3.0", not "3": a reader sees which parameters are real numbers
   if (text.find_first_of(".en") == std::string::npos) text += ".0";
   return text;

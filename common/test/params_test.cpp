@@ -245,3 +245,12 @@ TEST(ParamsRange, Text) {
   EXPECT_TRUE(params::between(0, 1).contains(1.0));
   EXPECT_FALSE(params::above(0).contains(0.0));
 }
+
+TEST(ParamsFormat, NumbersReadBackExactly) {
+  for (double v : {0.1, 0.5235987755982988, 1.0 / 3.0, 3.0, 1e-9, 123456.789}) {
+    const std::string text = params::detail::formatNumber(v);
+    EXPECT_EQ(std::stod(text), v) << text;
+  }
+  EXPECT_EQ(params::detail::formatNumber(0.1), "0.1");
+  EXPECT_EQ(params::detail::formatNumber(3.0), "3.0");
+}
