@@ -11,9 +11,9 @@ file(GLOB NAVBENCH_PLANNER_SOURCES CONFIGURE_DEPENDS
   ${CMAKE_CURRENT_SOURCE_DIR}/src/*/*.cpp)
 add_library(navbench_planner ${NAVBENCH_PLANNER_SOURCES})
 target_include_directories(navbench_planner PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-# OMPL stays private: only src/strategies/ompl_*.cpp include it.
+# OMPL stays private: only src/strategies/ompl_adapter.cpp includes it.
 target_include_directories(navbench_planner SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
-target_link_libraries(navbench_planner PUBLIC navbench_common yaml-cpp PRIVATE ${OMPL_LIBRARIES})
+target_link_libraries(navbench_planner PUBLIC navbench_common PRIVATE ${OMPL_LIBRARIES})
 navbench_target_defaults(navbench_planner)
 
 if(NAVBENCH_BUILD_TESTS)
@@ -23,6 +23,9 @@ if(NAVBENCH_BUILD_TESTS)
   # The simulator library lets predictor and strategy tests run against real ODE physics.
   target_link_libraries(navbench_planner_tests PRIVATE navbench_planner navbench_sim
     GTest::gtest_main)
+  # strategy_file_test reads the committed parameter files.
+  target_compile_definitions(navbench_planner_tests PRIVATE
+    NAVBENCH_PLANNER_PARAMS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/params")
   navbench_target_defaults(navbench_planner_tests)
   gtest_discover_tests(navbench_planner_tests DISCOVERY_TIMEOUT 60)
 endif()

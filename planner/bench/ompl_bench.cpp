@@ -7,15 +7,20 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdint>
+#include <memory>
 #include <random>
 #include <vector>
-
-#include <yaml-cpp/yaml.h>
 
 #include "navbench/planner/strategies/ompl_strategy.hpp"
 
 namespace navbench::planner {
 namespace {
+
+// The wall clock the node gives the strategies (OMPL's safety cap), as in a real run.
+double steadySeconds() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch())
+      .count();
+}
 
 // Robots every 0.15 m on x = 0 for |y| <= 1.5, merged into a wall by inflation, plus both
 // defense areas and eleven random robots elsewhere: the line (-2, 0) -> (2, 0) is blocked.
@@ -69,7 +74,7 @@ void BM_OmplBlockedFreshPlan(benchmark::State& state) {
   std::uint64_t seed = 0;
   timed(state, [&] {
     // A new instance has no stored path, so every iteration plans with OMPL.
-    auto strategy = makeOmplStrategy(YAML::Node(), ++seed);
+    auto strategy = std::make_unique<OmplStrategy>(OmplStrategyParams{}, ++seed, steadySeconds);
     benchmark::DoNotOptimize(strategy->plan(inputs[seed & 31]).estimated_time_to_goal_s);
   });
 }
@@ -87,7 +92,7 @@ void BM_OmplFreeFreshPlan(benchmark::State& state) {
   for (int i = 0; i < 32; ++i) inputs.push_back(inputFor(wall, {-2, -1}, {px(rng), py(rng)}));
   std::uint64_t seed = 0;
   timed(state, [&] {
-    auto strategy = makeOmplStrategy(YAML::Node(), ++seed);
+    auto strategy = std::make_unique<OmplStrategy>(OmplStrategyParams{}, ++seed, steadySeconds);
     benchmark::DoNotOptimize(strategy->plan(inputs[seed & 31]).estimated_time_to_goal_s);
   });
 }
@@ -96,7 +101,7 @@ BENCHMARK(BM_OmplFreeFreshPlan);
 void BM_OmplBlockedReusedCycle(benchmark::State& state) {
   std::mt19937 rng(3);
   const PlanningInput in = inputFor(blockedWorld(rng), {-2, 0}, {2, 0});
-  auto strategy = makeOmplStrategy(YAML::Node(), 1);
+  auto strategy = std::make_unique<OmplStrategy>(OmplStrategyParams{}, 1, steadySeconds);
   strategy->plan(in);  // plans once; every timed cycle re-checks and re-times that path
   timed(state, [&] { benchmark::DoNotOptimize(strategy->plan(in).estimated_time_to_goal_s); });
 }

@@ -24,6 +24,12 @@
 namespace navbench::planner {
 namespace {
 
+// The wall clock the node gives the strategies (OMPL's safety cap), as in a real run.
+double steadySeconds() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch())
+      .count();
+}
+
 constexpr double kDt = 1.0 / 60.0;
 constexpr double kRadius = 0.09;
 const MotionLimits kLimits{3.0, 3.0, 3.0};
@@ -135,7 +141,8 @@ void strategyCycle(benchmark::State& state, const std::string& name, int planned
   Scene scene(planned, 2024);
   std::vector<std::unique_ptr<NavigationStrategy>> strategies;
   for (int r = 0; r < planned; ++r) {
-    strategies.push_back(makeStrategy(name, YAML::Node(), 100 + static_cast<std::uint64_t>(r)));
+    strategies.push_back(
+        makeStrategy(name, params::Node{}, 100 + static_cast<std::uint64_t>(r), steadySeconds));
   }
   std::vector<double> per_robot_ms;
   std::vector<double> per_robot_cpu_ms;

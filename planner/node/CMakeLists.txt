@@ -1,5 +1,5 @@
 # The planner's thin nodes: the planner service and the trajectory query tool.
-add_executable(navbench-planner planner_node.cpp)
+add_executable(navbench-planner planner_node.cpp planner_config.cpp)
 target_link_libraries(navbench-planner PRIVATE navbench_planner navbench_node)
 navbench_target_defaults(navbench-planner)
 

@@ -5,23 +5,22 @@
 // file only converts messages and runs the loop.
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
-#include <fstream>
-#include <functional>
 #include <iostream>
 #include <map>
-#include <sstream>
 #include <string>
 #include <variant>
 #include <vector>
 
-#include <yaml-cpp/yaml.h>
-
 #include "navbench/common/field.hpp"
+#include "navbench/common/params.hpp"
 #include "navbench/node/args.hpp"
 #include "navbench/node/bus.hpp"
 #include "navbench/node/lockstep.hpp"
 #include "navbench/node/next_frame_queue.hpp"
+#include "navbench/node/param_options.hpp"
+#include "planner_config.hpp"
 #include "navbench/node/validate.hpp"
 #include "navbench/node/wire.hpp"
 #include "navbench/planner/strategy_registry.hpp"
@@ -45,6 +44,23 @@ constexpr const char* kVersion = "0.2.0";
 
 using node::teamFromWire;
 using node::wireTeam;
+
+int8_t wirePlanStatus(planner::PlanStatus status) {
+  switch (status) {
+    case planner::PlanStatus::kOk: return nbmsg::nav_telemetry_t::PLAN_OK;
+    case planner::PlanStatus::kNoPath: return nbmsg::nav_telemetry_t::PLAN_NO_PATH;
+    case planner::PlanStatus::kStartBlocked: return nbmsg::nav_telemetry_t::PLAN_START_BLOCKED;
+    case planner::PlanStatus::kGoalMoved: return nbmsg::nav_telemetry_t::PLAN_GOAL_MOVED;
+    case planner::PlanStatus::kTimedOut: return nbmsg::nav_telemetry_t::PLAN_TIMED_OUT;
+  }
+  return nbmsg::nav_telemetry_t::PLAN_NO_PATH;
+}
+
+// The node's one wall clock: the planning time in NAV_TELEMETRY and OMPL's safety cap.
+double steadySeconds() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch())
+      .count();
+}
 
 class PlannerNode {
  public:
@@ -201,6 +217,7 @@ class PlannerNode {
     t.task_id = c.task_id;
     t.state = static_cast<int8_t>(c.state);
     t.strategy = planner_.params().strategy;
+    t.plan_status = wirePlanStatus(c.plan_status);
     t.goal_x = c.goal_m.x();
     t.goal_y = c.goal_m.y();
     t.distance_to_goal = c.distance_to_goal_m;
@@ -265,39 +282,32 @@ class PlannerNode {
   node::NextFrameQueue<Input> pending_;
 };
 
-// The strategy's section of the parameter file: a file may hold sections for several
-// strategies (so one file serves a whole comparison) or be the bare section itself.
-YAML::Node strategySection(const std::string& path, const std::string& strategy) {
-  if (path.empty()) return YAML::Node(YAML::NodeType::Map);
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(path);
-  } catch (const YAML::Exception& error) {
-    throw std::invalid_argument("--params " + path + ": " + error.what());
-  }
-  if (root.IsNull()) return YAML::Node(YAML::NodeType::Map);
-  if (!root.IsMap()) throw std::invalid_argument("--params " + path + ": expected a mapping");
-  const auto names = planner::strategyNames();
-  bool sectioned = false;
-  for (const auto& entry : root) {
-    const auto key = entry.first.as<std::string>();
-    if (std::find(names.begin(), names.end(), key) != names.end()) sectioned = true;
-  }
-  if (!sectioned) return root;
-  for (const auto& entry : root) {
-    const auto key = entry.first.as<std::string>();
-    if (std::find(names.begin(), names.end(), key) == names.end()) {
-      throw std::invalid_argument("--params " + path + ": section '" + key +
-                                  "' is not a strategy name");
-    }
-  }
-  return root[strategy] ? root[strategy] : YAML::Node(YAML::NodeType::Map);
-}
-
 std::string joined(const std::vector<std::string>& names) {
   std::string out;
   for (const auto& n : names) out += (out.empty() ? "" : ", ") + n;
   return out;
+}
+
+// Runs the node until the lockstep ends; returns the exit status.
+int serve(const node::Args& args, const navbench::planner_node::PlannerNodeConfig& config,
+          const nb::params::Node& strategy_params) {
+  const nb::Team team = nb::parseTeam(args.str("team"));
+  planner::TeamPlanner team_planner(
+      team, navbench::planner_node::teamParams(config, strategy_params), steadySeconds);
+  node::installStopSignals();
+  node::Bus bus(kProgram, args.str("lcm-url"));
+  PlannerNode planner_node(bus, team_planner, planner::WorldModelParams{});
+  const std::string name =
+      args.str("name").empty() ? std::string("planner-") + nb::teamName(team) : args.str("name");
+  node::LockstepParticipant participant(
+      bus, name, kVersion, navbench::planner_node::configHash(config, strategy_params),
+      [&planner_node](const nbmsg::sim_truth_t& truth) { planner_node.onFrameEnd(truth); });
+  const int code = participant.run();
+  std::cerr << kProgram << " (" << name << ", " << config.strategy << "): "
+            << participant.framesHandled() << " frames, " << bus.report().total()
+            << " rejected inputs\n"
+            << bus.report().summary();
+  return code;
 }
 
 }  // namespace
@@ -305,21 +315,9 @@ std::string joined(const std::vector<std::string>& names) {
 int main(int argc, char** argv) {
   node::Args args(kProgram,
                   "One team's planner: VISION + NAV_TASK + REFEREE in, COMMANDS_<TEAM> + "
-                  "NAV_TELEMETRY out, in lockstep with navbench-sim.");
-  args.option("lcm-url", "", "LCM URL (default: LCM_DEFAULT_URL or LCM's default)");
-  args.option("team", "blue", "blue or yellow");
-  args.option("strategy", "tbbes", "navigation strategy (--list-strategies)");
-  args.option("params", "", "YAML file with strategy parameters (sections per strategy, or one bare section)");
-  args.option("name", "", "participant name in READY and SYNC (default planner-<team>)");
-  args.option("division", "B", "field geometry: A or B");
-  args.option("seed", "1", "seed of the strategies' sampling");
-  args.option("vmax", "3.0", "robot speed limit, m/s");
-  args.option("accel", "3.0", "robot acceleration limit, m/s^2");
-  args.option("brake", "3.0", "robot braking limit, m/s^2");
-  args.option("finish-tolerance-m", "0.03", "Finish: distance to the target below this, m");
-  args.option("finish-speed-mps", "0.2", "Finish: speed below this, m/s");
-  args.flag("list-strategies", "print the registered strategies and exit");
-  args.flag("print-defaults", "print the chosen strategy's default parameters as YAML and exit");
+                  "NAV_TELEMETRY out, in lockstep with navbench-sim. --params takes one section "
+                  "per strategy or one bare section; --set keys are the strategy's own.");
+  navbench::planner_node::declareOptions(args);
   try {
     if (!args.parse(argc, argv)) return 0;
     if (args.on("list-strategies")) {
@@ -329,45 +327,15 @@ int main(int argc, char** argv) {
     const std::string strategy = args.str("strategy");
     const auto names = planner::strategyNames();
     if (std::find(names.begin(), names.end(), strategy) == names.end()) {
-      throw std::invalid_argument("unknown strategy '" + strategy + "' (known: " + joined(names) + ")");
+      throw std::invalid_argument("unknown strategy '" + strategy + "' (known: " + joined(names) +
+                                  ")");
     }
-    if (args.on("print-defaults")) {
+    if (node::printDefaultsRequested(args)) {
       std::cout << planner::strategyDefaultsYaml(strategy) << std::endl;
       return 0;
     }
-    const nb::Team team = nb::parseTeam(args.str("team"));
-    planner::TeamPlannerParams params;
-    params.strategy = strategy;
-    params.strategy_params = strategySection(args.str("params"), strategy);
-    const long long seed = args.integer("seed");
-    if (seed < 0) throw std::invalid_argument("--seed must be >= 0");
-    params.seed = static_cast<std::uint64_t>(seed);
-    params.field = nb::FieldGeometry::byDivision(args.str("division"));
-    params.max_robots = params.field.max_robots_per_team;
-    params.limits = {args.num("vmax"), args.num("accel"), args.num("brake")};
-    params.finish_tolerance_m = args.num("finish-tolerance-m");
-    params.finish_speed_mps = args.num("finish-speed-mps");
-    if (!(params.finish_tolerance_m > 0.0) || !(params.finish_speed_mps > 0.0)) {
-      throw std::invalid_argument("--finish-tolerance-m and --finish-speed-mps must be > 0");
-    }
-    planner::TeamPlanner team_planner(team, params);
-
-    node::installStopSignals();
-    node::Bus bus(kProgram, args.str("lcm-url"));
-    PlannerNode planner_node(bus, team_planner, planner::WorldModelParams{});
-    const std::string name =
-        args.str("name").empty() ? std::string("planner-") + nb::teamName(team) : args.str("name");
-    std::ostringstream config;
-    config << strategy << ' ' << YAML::Dump(params.strategy_params) << ' ' << seed;
-    const std::string config_hash = std::to_string(std::hash<std::string>{}(config.str()));
-    node::LockstepParticipant participant(
-        bus, name, kVersion, config_hash,
-        [&planner_node](const nbmsg::sim_truth_t& truth) { planner_node.onFrameEnd(truth); });
-    const int code = participant.run();
-    std::cerr << kProgram << " (" << name << ", " << strategy << "): " << participant.framesHandled()
-              << " frames, " << bus.report().total() << " rejected inputs\n"
-              << bus.report().summary();
-    return code;
+    const auto config = navbench::planner_node::nodeConfig(args);
+    return serve(args, config, navbench::planner_node::strategyParams(args, strategy));
   } catch (const std::exception& error) {
     std::cerr << kProgram << ": error: " << error.what() << std::endl;
     return 1;

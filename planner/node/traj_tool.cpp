@@ -12,9 +12,9 @@
 #include <string>
 
 #include <nlohmann/json.hpp>
-#include <yaml-cpp/yaml.h>
 
 #include "navbench/common/field.hpp"
+#include "navbench/common/param_tree.hpp"
 #include "navbench/node/args.hpp"
 #include "navbench/planner/bang_bang_2d.hpp"
 #include "navbench/planner/strategy.hpp"
@@ -108,6 +108,29 @@ planner::ObstacleSet obstacles(const json& query, double robot_radius_m) {
   return set;
 }
 
+// A JSON value as a parameter tree: objects are maps, arrays lists, and numbers, strings and
+// booleans scalars in their JSON spelling (which parses back to the same double). Every node
+// is "where" the query's params are; the parameter reader adds the key.
+nb::params::Node paramTree(const json& value, const std::string& where) {
+  if (value.is_object()) {
+    nb::params::Node map = nb::params::Node::makeMap(where);
+    for (const auto& [key, item] : value.items()) {
+      map.fields.emplace_back(key, paramTree(item, where));
+    }
+    return map;
+  }
+  if (value.is_array()) {
+    std::vector<nb::params::Node> items;
+    for (std::size_t i = 0; i < value.size(); ++i) {
+      items.push_back(paramTree(value[i], where));
+    }
+    return nb::params::Node::makeList(std::move(items), where);
+  }
+  if (value.is_null()) return nb::params::Node{};
+  return nb::params::Node::makeScalar(value.is_string() ? value.get<std::string>() : value.dump(),
+                                      where);
+}
+
 json samplesJson(const std::vector<planner::TrajectoryPoint>& points) {
   json out = json::array();
   for (const auto& p : points) {
@@ -134,8 +157,8 @@ json answer(const json& query, double default_dt_s) {
   }
 
   // Any registered strategy, planned once from rest-of-the-world = the given obstacles.
-  YAML::Node params = YAML::Node(YAML::NodeType::Map);
-  if (query.contains("params")) params = YAML::Load(query.at("params").dump());
+  const nb::params::Node params =
+      query.contains("params") ? paramTree(query.at("params"), "\"params\"") : nb::params::Node{};
   const auto seed = static_cast<std::uint64_t>(number(query, "seed", 1.0));
   auto navigation = planner::makeStrategy(strategy, params, seed);
   planner::PlanningInput input;
@@ -155,6 +178,7 @@ json answer(const json& query, double default_dt_s) {
           {"estimated_time_to_goal", plan.estimated_time_to_goal_s},
           {"goal_moved", plan.goal_moved},
           {"start_escaped", plan.start_escaped},
+          {"plan_status", planner::planStatusName(plan.status)},
           {"command", {plan.command_velocity_mps.x(), plan.command_velocity_mps.y()}},
           {"samples", samplesJson(plan.samples)}};
 }

@@ -1,9 +1,11 @@
 // The one registry of navigation strategies. Adding a strategy is one line here
-// (docs/adding_a_strategy.md).
+// (docs/adding_a_strategy.md); the TBB family is composed here from its parts.
 #include "navbench/planner/strategy_registry.hpp"
 
 #include <algorithm>
 #include <functional>
+#include <stdexcept>
+#include <utility>
 
 #include "navbench/planner/strategies/ompl_strategy.hpp"
 #include "navbench/planner/strategies/tbb.hpp"
@@ -12,28 +14,70 @@
 namespace navbench::planner {
 namespace {
 
+using Made = std::unique_ptr<NavigationStrategy>;
+
 struct Entry {
   std::string name;
-  std::function<std::unique_ptr<NavigationStrategy>(const YAML::Node&, std::uint64_t)> make;
+  std::function<Made(const params::Node&, std::uint64_t, const MonotonicClock&)> make;
   std::function<std::string()> defaults_yaml;
+  std::function<std::vector<params::FieldInfo>(const params::Node&)> parameters;
 };
 
-Entry tbbEntry(TbbVariant variant) {
-  return {tbbVariantName(variant),
-          [variant](const YAML::Node& p, std::uint64_t seed) {
-            return makeTbbStrategy(variant, p, seed);
+// One registry line: the name, the parameter struct with the strategy's defaults, and how to
+// build the strategy from its parameters.
+template <class Config, class Build>
+Entry entry(std::string name, Config defaults, Build build) {
+  const auto read = [name, defaults](const params::Node& tree) {
+    Config config = defaults;
+    try {
+      params::read(config, tree);
+    } catch (const params::Error& error) {
+      throw params::Error("strategy '" + name + "': " + error.what());
+    }
+    return config;
+  };
+  return {name,
+          [read, build](const params::Node& tree, std::uint64_t seed, const MonotonicClock& clock) {
+            return build(read(tree), seed, clock);
           },
-          [variant] { return tbbDefaultsYaml(variant); }};
+          [defaults] { return params::defaultsYaml(defaults); },
+          [read](const params::Node& tree) { return params::describe(read(tree)); }};
+}
+
+Made makeVg(const VgParams& p, std::uint64_t /*VG is deterministic*/, const MonotonicClock&) {
+  return std::make_unique<VgStrategy>(p);
+}
+
+Made makeTbb(const TbbVisionConfig& c, std::uint64_t seed, const MonotonicClock&) {
+  return std::make_unique<TbbStrategy>("tbb", c.sampler, c.sample_dt_s,
+                                       std::make_unique<VisionSource>(c.source),
+                                       std::make_unique<FeedForwardNavigator>(c.navigator), seed);
+}
+
+Made makeTbbes(const TbbesConfig& c, std::uint64_t seed, const MonotonicClock&) {
+  return std::make_unique<TbbStrategy>("tbbes", c.sampler, c.sample_dt_s,
+                                       std::make_unique<SmithPredictorSource>(c.source),
+                                       std::make_unique<FeedForwardNavigator>(c.navigator), seed);
+}
+
+Made makeTbbesFeedback(const TbbesFeedbackConfig& c, std::uint64_t seed, const MonotonicClock&) {
+  return std::make_unique<TbbStrategy>("tbbes_fb", c.sampler, c.sample_dt_s,
+                                       std::make_unique<SmithPredictorSource>(c.source),
+                                       std::make_unique<FeedbackNavigator>(c.navigator), seed);
+}
+
+Made makeOmpl(const OmplStrategyParams& p, std::uint64_t seed, const MonotonicClock& clock) {
+  return std::make_unique<OmplStrategy>(p, seed, clock);
 }
 
 const std::vector<Entry>& registry() {
   static const std::vector<Entry> entries = [] {
     std::vector<Entry> e{
-        {"vg", makeVgStrategy, vgDefaultsYaml},
-        tbbEntry(TbbVariant::kTbb),
-        tbbEntry(TbbVariant::kTbbes),
-        tbbEntry(TbbVariant::kTbbesFb),
-        {"ompl", makeOmplStrategy, omplDefaultsYaml},
+        entry("vg", VgParams{}, makeVg),
+        entry("tbb", tbbDefaults(), makeTbb),
+        entry("tbbes", TbbesConfig{}, makeTbbes),
+        entry("tbbes_fb", TbbesFeedbackConfig{}, makeTbbesFeedback),
+        entry("ompl", OmplStrategyParams{}, makeOmpl),
     };
     std::sort(e.begin(), e.end(), [](const Entry& a, const Entry& b) { return a.name < b.name; });
     return e;
@@ -50,19 +94,6 @@ const Entry& find(const std::string& name) {
   throw std::invalid_argument("unknown strategy '" + name + "' (known: " + known + ")");
 }
 
-void requireFinite(bool ok, const std::string& strategy, const char* field) {
-  if (!ok) {
-    throw std::invalid_argument(strategy + ": non-finite or invalid planning input field '" +
-                                field + "'");
-  }
-}
-
-bool finite(const Vec2& v) { return std::isfinite(v.x()) && std::isfinite(v.y()); }
-bool finite(const RobotState& s) {
-  return finite(s.position_m) && finite(s.velocity_mps) && std::isfinite(s.heading_rad) &&
-         std::isfinite(s.yaw_rate_radps);
-}
-
 }  // namespace
 
 std::vector<std::string> strategyNames() {
@@ -72,43 +103,16 @@ std::vector<std::string> strategyNames() {
 }
 
 std::unique_ptr<NavigationStrategy> makeStrategy(const std::string& name,
-                                                 const YAML::Node& params, std::uint64_t seed) {
-  return find(name).make(params, seed);
+                                                 const params::Node& params, std::uint64_t seed,
+                                                 const MonotonicClock& clock) {
+  return find(name).make(params, seed, clock);
 }
 
 std::string strategyDefaultsYaml(const std::string& name) { return find(name).defaults_yaml(); }
 
-void requireParam(bool ok, const std::string& strategy, const char* key, const char* what,
-                  double value) {
-  if (!ok) {
-    throw std::invalid_argument("strategy '" + strategy + "': parameter '" + key + "' must be " +
-                                what + ", got " + detail::formatParam(value));
-  }
-}
-
-void validatePlanningInput(const PlanningInput& input, const std::string& strategy) {
-  requireFinite(std::isfinite(input.now_s), strategy, "now_s");
-  requireFinite(std::isfinite(input.cycle_dt_s) && input.cycle_dt_s > 0.0, strategy,
-                "cycle_dt_s");
-  requireFinite(finite(input.vision), strategy, "vision");
-  requireFinite(finite(input.filtered), strategy, "filtered");
-  for (const SentCommand& c : input.recent_commands) {
-    requireFinite(std::isfinite(c.t_s) && finite(c.velocity_mps) && std::isfinite(c.omega_radps),
-                  strategy, "recent_commands");
-  }
-  requireFinite(finite(input.target_position_m), strategy, "target_position_m");
-  requireFinite(finite(input.target_velocity_mps), strategy, "target_velocity_mps");
-  requireFinite(std::isfinite(input.target_heading_rad), strategy, "target_heading_rad");
-  try {
-    validate(input.limits);
-  } catch (const std::invalid_argument& e) {
-    throw std::invalid_argument(strategy + ": " + e.what());
-  }
-  requireFinite(std::isfinite(input.angular.omega_max_radps) && input.angular.omega_max_radps > 0.0,
-                strategy, "angular.omega_max_radps");
-  requireFinite(
-      std::isfinite(input.angular.alpha_max_radps2) && input.angular.alpha_max_radps2 > 0.0,
-      strategy, "angular.alpha_max_radps2");
+std::vector<params::FieldInfo> strategyParameters(const std::string& name,
+                                                  const params::Node& params) {
+  return find(name).parameters(params);
 }
 
 }  // namespace navbench::planner

@@ -1,7 +1,6 @@
 #include "navbench/planner/team_planner.hpp"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -69,13 +68,13 @@ bool finite(const NavTask& task) {
 
 }  // namespace
 
-TeamPlanner::TeamPlanner(Team team, TeamPlannerParams params)
-    : team_(team), params_(std::move(params)) {
+TeamPlanner::TeamPlanner(Team team, TeamPlannerParams params, MonotonicClock clock)
+    : team_(team), params_(std::move(params)), clock_(std::move(clock)) {
   validate(params_.limits);
   if (params_.max_robots < 1) throw std::invalid_argument("max_robots must be >= 1");
   // Build one instance up front so that an unknown strategy or a bad parameter fails at
   // start-up, not at the first task.
-  (void)makeStrategy(params_.strategy, params_.strategy_params, params_.seed);
+  (void)makeStrategy(params_.strategy, params_.strategy_params, params_.seed, clock_);
 }
 
 TeamPlanner::Robot& TeamPlanner::robot(int id) {
@@ -84,7 +83,7 @@ TeamPlanner::Robot& TeamPlanner::robot(int id) {
     // Seeds differ per robot so that two robots never sample in lockstep with each other,
     // and stay fixed per (seed, id) for determinism.
     r.strategy = makeStrategy(params_.strategy, params_.strategy_params,
-                              params_.seed * 1000003ULL + static_cast<std::uint64_t>(id));
+                              params_.seed * 1000003ULL + static_cast<std::uint64_t>(id), clock_);
   }
   return r;
 }
@@ -196,38 +195,22 @@ std::vector<RobotCycle> TeamPlanner::cycle(double now_s, const WorldModel& world
   return out;
 }
 
-RobotCycle TeamPlanner::planRobot(int id, Robot& r, double now_s, const WorldModel& world,
-                                  const TrackedRobot& tracked,
-                                  const std::map<RobotKey, std::vector<TrajectoryPoint>>& plans) {
+void TeamPlanner::halt(Robot& r, double now_s, const TrackedRobot& tracked, RobotCycle& c) {
+  // HALT: brake to a stop. Zero is the command; the robot's own braking limit does the rest
+  // (the simulator ramps like the real drive).
+  c.state = NavState::kHalt;
+  c.predicted = {tracked.filtered.position_m, tracked.filtered.velocity_mps};
+  c.distance_to_goal_m = (r.task->target_m - tracked.filtered.position_m).norm();
+  remember(r, now_s, Vec2::Zero(), 0.0);
+  r.last_plan.clear();
+}
+
+// The strategy's input for robot `id`; `options` gets the obstacle options of this task and
+// game phase.
+PlanningInput TeamPlanner::planningInput(int id, const Robot& r, double now_s,
+                                         const TrackedRobot& tracked, ObstacleOptions& options,
+                                         const WorldModel& world) const {
   const NavTask& task = *r.task;
-  RobotCycle c;
-  c.robot_id = id;
-  c.task_id = task.task_id;
-  c.has_telemetry = true;
-  c.goal_m = task.target_m;
-  c.vision = tracked.vision;
-  c.filtered = tracked.filtered;
-  if (std::isnan(r.task_start_s)) r.task_start_s = now_s;
-  c.elapsed_time_s = now_s - r.task_start_s;
-
-  if (r.state == NavState::kHalt) {
-    // HALT: brake to a stop. Zero is the command; the robot's own braking limit does the
-    // rest (the simulator ramps like the real drive).
-    c.state = NavState::kHalt;
-    c.predicted = {tracked.filtered.position_m, tracked.filtered.velocity_mps};
-    c.distance_to_goal_m = (task.target_m - tracked.filtered.position_m).norm();
-    remember(r, now_s, Vec2::Zero(), 0.0);
-    r.last_plan.clear();
-    return c;
-  }
-
-  bool change_cycle = false;
-  if (r.target_changed) {
-    r.target_changed = false;
-    change_cycle = r.state != NavState::kStart;
-    if (change_cycle) r.state = NavState::kChangeTarget;
-  }
-
   PlanningInput input;
   input.now_s = now_s;
   input.robot = RobotKey{team_, id};
@@ -238,8 +221,10 @@ RobotCycle TeamPlanner::planRobot(int id, Robot& r, double now_s, const WorldMod
   input.target_velocity_mps = task.target_velocity_mps;
   input.target_heading_rad = task.target_heading_rad;
   input.limits = params_.limits;
-  if (task.max_speed_mps > 0.0) input.limits.vmax_mps = std::min(input.limits.vmax_mps, task.max_speed_mps);
-  ObstacleOptions options = params_.obstacles;
+  if (task.max_speed_mps > 0.0) {
+    input.limits.vmax_mps = std::min(input.limits.vmax_mps, task.max_speed_mps);
+  }
+  options = params_.obstacles;
   options.avoid_defense_areas = task.avoid_defense_areas;
   if (phase_ == GamePhase::kStop) {
     input.limits.vmax_mps = std::min(input.limits.vmax_mps, params_.stop_speed_mps);
@@ -250,16 +235,28 @@ RobotCycle TeamPlanner::planRobot(int id, Robot& r, double now_s, const WorldMod
   }
   input.angular = params_.angular;
   input.field = params_.field;
+  return input;
+}
+
+// Obstacles, then the strategy's plan; the wall-clock time both take is the planning time.
+PlanningOutput TeamPlanner::timedPlan(Robot& r, PlanningInput& input, const WorldModel& world,
+                                      const ObstacleOptions& options,
+                                      const std::map<RobotKey, std::vector<TrajectoryPoint>>& plans,
+                                      RobotCycle& c) const {
   std::map<RobotKey, std::vector<TrajectoryPoint>> others = plans;
   others.erase(input.robot);
+  const double started_s = clock_ ? clock_() : 0.0;
+  input.obstacles = buildObstacles(world, input.robot, params_.field, options, others, input.now_s);
+  PlanningOutput plan = r.strategy->plan(input);
+  if (clock_) c.planning_time_us = static_cast<std::int64_t>((clock_() - started_s) * 1e6);
+  c.plan_status = plan.status;
+  return plan;
+}
 
-  const auto started = std::chrono::steady_clock::now();
-  input.obstacles = buildObstacles(world, input.robot, params_.field, options, others, now_s);
-  const PlanningOutput plan = r.strategy->plan(input);
-  c.planning_time_us = std::chrono::duration_cast<std::chrono::microseconds>(
-                           std::chrono::steady_clock::now() - started)
-                           .count();
-
+// What NAV_TELEMETRY reports about this cycle's plan, and the command within the limit.
+void TeamPlanner::record(Robot& r, const PlanningOutput& plan, double now_s,
+                         const TrackedRobot& tracked, bool change_cycle, RobotCycle& c) {
+  const NavTask& task = *r.task;
   // The reference "now" is what the previous cycle's plan said the robot should be doing
   // at this instant; the plan made this cycle starts at the planning state, so comparing
   // against it would measure nothing.
@@ -282,7 +279,8 @@ RobotCycle TeamPlanner::planRobot(int id, Robot& r, double now_s, const WorldMod
   r.accumulated_error_m += c.position_error_m;
   c.accumulated_position_error_m = r.accumulated_error_m;
   c.estimated_time_to_goal_s = plan.estimated_time_to_goal_s;
-  c.time_error_s = r.segment_estimate_s - ((now_s - r.segment_start_s) + plan.estimated_time_to_goal_s);
+  c.time_error_s =
+      r.segment_estimate_s - ((now_s - r.segment_start_s) + plan.estimated_time_to_goal_s);
   c.predicted = plan.planned_from;
   c.distance_to_goal_m = (task.target_m - plan.planned_from.position_m).norm();
   if (change_cycle) {
@@ -292,17 +290,13 @@ RobotCycle TeamPlanner::planRobot(int id, Robot& r, double now_s, const WorldMod
   c.samples = plan.samples;
   c.command_velocity_mps = plan.command_velocity_mps;
   c.command_omega_radps = plan.command_omega_radps;
-  // The speed limit in force (robot, task cap, STOP) is hard. A strategy may command a
-  // little more: a 2D bang-bang plan from a start just above vmax lets one axis keep its
-  // speed while the other accelerates, and fed back through vision that creeps up every
-  // cycle (measured: +0.2 % per cycle from 0.8 m/s). Clamping here breaks that loop for
-  // every strategy.
-  if (c.command_velocity_mps.norm() > input.limits.vmax_mps) {
-    c.command_velocity_mps *= input.limits.vmax_mps / c.command_velocity_mps.norm();
-  }
+}
 
-  // Finish: at the target (filtered position and speed); judged on the filter, not the
-  // prediction, so that it means "the robot is seen there".
+// Finish: at the target (filtered position and speed); judged on the filter, not the
+// prediction, so that it means "the robot is seen there".
+void TeamPlanner::finishOrGoOn(Robot& r, const PlanningOutput& plan, double now_s,
+                               const TrackedRobot& tracked, RobotCycle& c) {
+  const NavTask& task = *r.task;
   const double distance_m = (task.target_m - tracked.filtered.position_m).norm();
   const bool arrived = distance_m <= params_.finish_tolerance_m &&
                        tracked.filtered.velocity_mps.norm() <= params_.finish_speed_mps &&
@@ -320,6 +314,45 @@ RobotCycle TeamPlanner::planRobot(int id, Robot& r, double now_s, const WorldMod
     r.last_plan = plan.samples;
     r.last_plan_time_s = now_s;
   }
+}
+
+RobotCycle TeamPlanner::planRobot(int id, Robot& r, double now_s, const WorldModel& world,
+                                  const TrackedRobot& tracked,
+                                  const std::map<RobotKey, std::vector<TrajectoryPoint>>& plans) {
+  const NavTask& task = *r.task;
+  RobotCycle c;
+  c.robot_id = id;
+  c.task_id = task.task_id;
+  c.has_telemetry = true;
+  c.goal_m = task.target_m;
+  c.vision = tracked.vision;
+  c.filtered = tracked.filtered;
+  if (std::isnan(r.task_start_s)) r.task_start_s = now_s;
+  c.elapsed_time_s = now_s - r.task_start_s;
+  if (r.state == NavState::kHalt) {
+    halt(r, now_s, tracked, c);
+    return c;
+  }
+
+  bool change_cycle = false;
+  if (r.target_changed) {
+    r.target_changed = false;
+    change_cycle = r.state != NavState::kStart;
+    if (change_cycle) r.state = NavState::kChangeTarget;
+  }
+  ObstacleOptions options;
+  PlanningInput input = planningInput(id, r, now_s, tracked, options, world);
+  const PlanningOutput plan = timedPlan(r, input, world, options, plans, c);
+  record(r, plan, now_s, tracked, change_cycle, c);
+  // The speed limit in force (robot, task cap, STOP) is hard. A strategy may command a
+  // little more: a 2D bang-bang plan from a start just above vmax lets one axis keep its
+  // speed while the other accelerates, and fed back through vision that creeps up every
+  // cycle (measured: +0.2 % per cycle from 0.8 m/s). Clamping here breaks that loop for
+  // every strategy.
+  if (c.command_velocity_mps.norm() > input.limits.vmax_mps) {
+    c.command_velocity_mps *= input.limits.vmax_mps / c.command_velocity_mps.norm();
+  }
+  finishOrGoOn(r, plan, now_s, tracked, c);
   remember(r, now_s, c.command_velocity_mps, c.command_omega_radps);
   return c;
 }

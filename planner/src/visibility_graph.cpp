@@ -7,33 +7,16 @@
 #include <queue>
 #include <utility>
 
+#include "navbench/planner/polygon_union.hpp"
+
 namespace navbench::planner {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 // Side tests treat |cross| below this as collinear, m^2.
 constexpr double kCollinear_m2 = 1e-12;
-// An escape point is nudged off the boundary by this much when that keeps it free, m.
-constexpr double kEscapeNudge_m = 1e-6;
 
 double cross(const Vec2& a, const Vec2& b) { return a.x() * b.y() - a.y() * b.x(); }
-
-double pointSegmentDistance(const Vec2& p, const Vec2& a, const Vec2& b) {
-  const Vec2 d = b - a;
-  const double len_sq = d.squaredNorm();
-  const double u = len_sq > 0.0 ? std::clamp((p - a).dot(d) / len_sq, 0.0, 1.0) : 0.0;
-  return (a + u * d - p).norm();
-}
-
-bool insideAny(const Vec2& p, const std::vector<ConvexPolygon>& polygons) {
-  for (const auto& polygon : polygons) {
-    if ((p - polygon.boundingCenter()).norm() < polygon.boundingRadius() &&
-        polygon.containsStrictly(p)) {
-      return true;
-    }
-  }
-  return false;
-}
 
 bool visible(const Vec2& a, const Vec2& b, const std::vector<ConvexPolygon>& polygons) {
   for (const auto& polygon : polygons) {
@@ -64,6 +47,53 @@ bool supportsAt(const Node& node, const Vec2& other, const std::vector<ConvexPol
   const double c_next = cross(dir, polygon.vertex(node.index + 1) - node.p);
   return !((c_prev > kCollinear_m2 && c_next < -kCollinear_m2) ||
            (c_prev < -kCollinear_m2 && c_next > kCollinear_m2));
+}
+
+// Dijkstra over start, goal and the free polygon corners, with edges generated when a node
+// is settled, so pairs beyond the goal's distance are never tested for visibility. Empty
+// when the goal is enclosed.
+std::vector<Vec2> shortestRoute(const Vec2& start, const Vec2& goal,
+                                const std::vector<ConvexPolygon>& polygons) {
+  std::vector<Node> nodes{{start, -1, 0}, {goal, -1, 0}};
+  for (std::size_t i = 0; i < polygons.size(); ++i) {
+    for (std::size_t k = 0; k < polygons[i].size(); ++k) {
+      const Vec2& v = polygons[i].vertex(k);
+      if (!insideAny(v, polygons)) nodes.push_back({v, static_cast<int>(i), k});
+    }
+  }
+  const std::size_t n = nodes.size();
+  std::vector<double> dist(n, kInf);
+  std::vector<std::size_t> prev(n, n);
+  std::vector<bool> settled(n, false);
+  using Entry = std::pair<double, std::size_t>;
+  std::priority_queue<Entry, std::vector<Entry>, std::greater<>> open;
+  dist[0] = 0.0;
+  open.emplace(0.0, 0);
+  while (!open.empty()) {
+    const auto [d_u, u] = open.top();
+    open.pop();
+    if (settled[u]) continue;
+    settled[u] = true;
+    if (u == 1) break;
+    for (std::size_t w = 1; w < n; ++w) {
+      if (settled[w]) continue;
+      const double candidate = d_u + (nodes[w].p - nodes[u].p).norm();
+      if (candidate >= dist[w]) continue;
+      if (!supportsAt(nodes[u], nodes[w].p, polygons) ||
+          !supportsAt(nodes[w], nodes[u].p, polygons) ||
+          !visible(nodes[u].p, nodes[w].p, polygons)) {
+        continue;
+      }
+      dist[w] = candidate;
+      prev[w] = u;
+      open.emplace(candidate, w);
+    }
+  }
+  std::vector<Vec2> route;
+  if (dist[1] == kInf) return route;
+  for (std::size_t v = 1; v != n; v = prev[v]) route.push_back(nodes[v].p);
+  std::reverse(route.begin(), route.end());
+  return route;
 }
 
 }  // namespace
@@ -100,65 +130,21 @@ std::vector<ConvexPolygon> obstaclePolygons(const ObstacleSet& obstacles, double
   return polygons;
 }
 
-bool nearestFreePoint(const Vec2& point, const std::vector<ConvexPolygon>& polygons, Vec2& free) {
-  if (!insideAny(point, polygons)) {
-    free = point;
-    return true;
-  }
-  // The nearest free point lies on the boundary of the union: on some polygon edge, in a
-  // part of it that no other polygon covers.
-  double best = kInf;
-  Vec2 best_point = point;
-  std::vector<std::pair<double, double>> parts;
-  std::vector<std::pair<double, double>> next_parts;
-  for (std::size_t i = 0; i < polygons.size(); ++i) {
-    const ConvexPolygon& polygon = polygons[i];
-    for (std::size_t k = 0; k < polygon.size(); ++k) {
-      const Vec2 a = polygon.vertex(k);
-      const Vec2 b = polygon.vertex(k + 1);
-      const Vec2 d = b - a;
-      if (pointSegmentDistance(point, a, b) >= best) continue;
-      parts.assign(1, {0.0, 1.0});
-      for (std::size_t j = 0; j < polygons.size() && !parts.empty(); ++j) {
-        double lo = 0.0;
-        double hi = 0.0;
-        // Grown by a hair, so the surviving parts keep off the other polygon's boundary.
-        if (j == i || !polygons[j].interiorInterval(a, b, lo, hi, -kEscapeNudge_m)) continue;
-        next_parts.clear();
-        for (const auto& [u0, u1] : parts) {
-          if (lo > u0) next_parts.emplace_back(u0, std::min(lo, u1));
-          if (hi < u1) next_parts.emplace_back(std::max(hi, u0), u1);
-        }
-        parts.swap(next_parts);
-      }
-      const double u_point = (point - a).dot(d) / d.squaredNorm();
-      for (const auto& [u0, u1] : parts) {
-        const Vec2 q = a + std::clamp(u_point, u0, u1) * d;
-        const double dist = (q - point).norm();
-        if (dist < best) {
-          best = dist;
-          const Vec2 nudged = q + kEscapeNudge_m * Vec2(d.y(), -d.x()).normalized();
-          best_point = insideAny(nudged, polygons) ? q : nudged;
-        }
-      }
-    }
-  }
-  if (best == kInf) return false;
-  free = best_point;
-  return true;
-}
-
 WaypointPath planVisibilityPath(const Vec2& start_m, const Vec2& goal_m,
                                 const std::vector<ConvexPolygon>& polygons) {
   WaypointPath result;
   Vec2 start = start_m;
   Vec2 goal = goal_m;
   if (insideAny(start, polygons)) {
-    if (!nearestFreePoint(start_m, polygons, start)) return result;
+    const auto free = nearestPointOutside(start_m, polygons);
+    if (!free) return result;
+    start = *free;
     result.start_escaped = true;
   }
   if (insideAny(goal, polygons)) {
-    if (!nearestFreePoint(goal_m, polygons, goal)) return result;
+    const auto free = nearestPointOutside(goal_m, polygons);
+    if (!free) return result;
+    goal = *free;
     result.goal_moved = true;
   }
 
@@ -166,46 +152,8 @@ WaypointPath planVisibilityPath(const Vec2& start_m, const Vec2& goal_m,
   if (visible(start, goal, polygons)) {
     route = {start, goal};
   } else {
-    std::vector<Node> nodes{{start, -1, 0}, {goal, -1, 0}};
-    for (std::size_t i = 0; i < polygons.size(); ++i) {
-      for (std::size_t k = 0; k < polygons[i].size(); ++k) {
-        const Vec2& v = polygons[i].vertex(k);
-        if (!insideAny(v, polygons)) nodes.push_back({v, static_cast<int>(i), k});
-      }
-    }
-    // Dijkstra with edges generated when a node is settled, so pairs beyond the goal's
-    // distance are never tested for visibility.
-    const std::size_t n = nodes.size();
-    std::vector<double> dist(n, kInf);
-    std::vector<std::size_t> prev(n, n);
-    std::vector<bool> settled(n, false);
-    using Entry = std::pair<double, std::size_t>;
-    std::priority_queue<Entry, std::vector<Entry>, std::greater<>> open;
-    dist[0] = 0.0;
-    open.emplace(0.0, 0);
-    while (!open.empty()) {
-      const auto [d_u, u] = open.top();
-      open.pop();
-      if (settled[u]) continue;
-      settled[u] = true;
-      if (u == 1) break;
-      for (std::size_t w = 1; w < n; ++w) {
-        if (settled[w]) continue;
-        const double candidate = d_u + (nodes[w].p - nodes[u].p).norm();
-        if (candidate >= dist[w]) continue;
-        if (!supportsAt(nodes[u], nodes[w].p, polygons) ||
-            !supportsAt(nodes[w], nodes[u].p, polygons) ||
-            !visible(nodes[u].p, nodes[w].p, polygons)) {
-          continue;
-        }
-        dist[w] = candidate;
-        prev[w] = u;
-        open.emplace(candidate, w);
-      }
-    }
-    if (dist[1] == kInf) return result;
-    for (std::size_t v = 1; v != n; v = prev[v]) route.push_back(nodes[v].p);
-    std::reverse(route.begin(), route.end());
+    route = shortestRoute(start, goal, polygons);
+    if (route.empty()) return result;
   }
 
   if (result.start_escaped) result.waypoints_m.push_back(start_m);

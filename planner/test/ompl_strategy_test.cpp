@@ -7,109 +7,16 @@
 #include <vector>
 
 #include "navbench/planner/bang_bang_2d.hpp"
+#include "navbench/planner/strategy_registry.hpp"
+#include "ompl_test_support.hpp"
 
 namespace navbench::planner {
 namespace {
 
-constexpr double kDt_s = 1.0 / 60.0;
-constexpr double kRobotRadius_m = 0.09;
-
-PlanningInput makeInput(const Vec2& start_m, const Vec2& target_m, const ObstacleSet& obstacles) {
-  PlanningInput in;
-  in.cycle_dt_s = kDt_s;
-  in.vision.position_m = start_m;
-  in.filtered.position_m = start_m;
-  in.target_position_m = target_m;
-  in.limits = MotionLimits{3.0, 3.0, 3.0};
-  in.obstacles = obstacles;
-  in.field = FieldGeometry::divisionB();
-  return in;
-}
-
-// Robots (r = 0.09) every 0.15 m along x = 0 from y = -1.5 to 1.5: inflated by our radius they
-// overlap into one wall, so the straight line from x < 0 to x > 0 at |y| < 1.68 is blocked.
-ObstacleSet robotWall() {
-  ObstacleSet set(kRobotRadius_m);
-  for (int k = -10; k <= 10; ++k) set.add(StaticCircle{Vec2(0.0, 0.15 * k), 0.09});
-  return set;
-}
-
-YAML::Node params(const std::string& text) { return YAML::Load(text); }
-
-// Not load dependent: the wall-clock cap is off, so only the iteration budget ends a call.
-const char* kNoWallClock = "{time_budget_s: 0, predict_delay_s: 0}";
-// The kinematic drive() model applies each command at once, so these tests switch the Smith
-// predictor off: predicting a delay that the model does not have would only blur them.
-const char* kNoDelay = "{predict_delay_s: 0}";
-
-// A robot whose velocity loop ramps linearly to each command over one cycle: position moves
-// by the mean of the old and new velocity, which is exactly what a plan of constant
-// acceleration over that cycle does.
-struct KinematicRobot {
-  Vec2 position_m;
-  Vec2 velocity_mps = Vec2::Zero();
-  double heading_rad = 0.0;
-  double yaw_rate_radps = 0.0;
-
-  void apply(const PlanningOutput& out) {
-    position_m += 0.5 * (velocity_mps + out.command_velocity_mps) * kDt_s;
-    velocity_mps = out.command_velocity_mps;
-    heading_rad = wrapAngle(heading_rad + 0.5 * (yaw_rate_radps + out.command_omega_radps) * kDt_s);
-    yaw_rate_radps = out.command_omega_radps;
-  }
-  void writeTo(PlanningInput& in, double now_s) const {
-    in.now_s = now_s;
-    for (RobotState* s : {&in.vision, &in.filtered}) {
-      s->position_m = position_m;
-      s->velocity_mps = velocity_mps;
-      s->heading_rad = heading_rad;
-      s->yaw_rate_radps = yaw_rate_radps;
-    }
-  }
-};
-
-struct DriveResult {
-  bool reached = false;
-  int cycles = 0;
-  double min_clearance_m = INFINITY;  // over the robot's positions, after any escape
-  std::vector<PlanningOutput> outputs;
-};
-
-// Plans and drives until within 1 cm of `goal_m` below 2 cm/s, or `max_cycles`.
-DriveResult drive(NavigationStrategy& strategy, PlanningInput in, const Vec2& goal_m,
-                  int max_cycles, bool keep_outputs = false) {
-  DriveResult run;
-  KinematicRobot robot{in.filtered.position_m};
-  bool escaped = in.obstacles.distance(robot.position_m, 0.0) >= 0.0;
-  for (int k = 0; k < max_cycles; ++k) {
-    robot.writeTo(in, k * kDt_s);
-    const PlanningOutput out = strategy.plan(in);
-    if (keep_outputs) run.outputs.push_back(out);
-    robot.apply(out);
-    ++run.cycles;
-    const double d = in.obstacles.distance(robot.position_m, 0.0);
-    if (d >= 0.0) escaped = true;
-    if (escaped) run.min_clearance_m = std::min(run.min_clearance_m, d);
-    if ((robot.position_m - goal_m).norm() < 0.01 && robot.velocity_mps.norm() < 0.02) {
-      run.reached = true;
-      break;
-    }
-  }
-  return run;
-}
-
-void expectSameSamples(const PlanningOutput& a, const PlanningOutput& b) {
-  ASSERT_EQ(a.samples.size(), b.samples.size());
-  for (std::size_t i = 0; i < a.samples.size(); ++i) {
-    EXPECT_EQ(a.samples[i].t_s, b.samples[i].t_s) << i;
-    EXPECT_EQ(a.samples[i].position_m, b.samples[i].position_m) << i;
-    EXPECT_EQ(a.samples[i].velocity_mps, b.samples[i].velocity_mps) << i;
-  }
-  EXPECT_EQ(a.command_velocity_mps, b.command_velocity_mps);
-}
+using namespace ompl_test;
 
 TEST(OmplStrategy, StraightLineInEmptyFieldNeedsNoOmplAndMatchesBangBang) {
-  auto strategy = makeOmplStrategy(YAML::Node(), 1);
+  auto strategy = ompl("{}", 1);
   const PlanningInput in = makeInput(Vec2(0, 0), Vec2(3, 1), ObstacleSet(kRobotRadius_m));
   const PlanningOutput out = strategy->plan(in);
   // reference.md regression: (0,0) -> (3,1) at rest with vmax = amax = 3 takes 2.05409 s.
@@ -125,13 +32,13 @@ TEST(OmplStrategy, StraightLineInEmptyFieldNeedsNoOmplAndMatchesBangBang) {
   ASSERT_EQ(out.samples.size(), 43u);  // 0, 0.05, ..., 2.05, 2.05409
   EXPECT_DOUBLE_EQ(out.samples[1].t_s, 0.05);
   EXPECT_TRUE(out.samples.back().position_m.isApprox(Vec2(3, 1), 1e-9));
-  const OmplStrategyStats stats = omplStrategyStats(*strategy);
+  const OmplStrategyStats stats = strategy->stats();
   EXPECT_EQ(stats.ompl_calls, 0);
   EXPECT_EQ(stats.straight_line_plans, 1);
 }
 
 TEST(OmplStrategy, ReachesGoalInEmptyField) {
-  auto strategy = makeOmplStrategy(params(kNoDelay), 2);
+  auto strategy = ompl(kNoDelay, 2);
   PlanningInput in = makeInput(Vec2(-3, -2), Vec2(3.5, 2.2), ObstacleSet(kRobotRadius_m));
   in.target_heading_rad = 1.0;
   const DriveResult run = drive(*strategy, in, in.target_position_m, 600);
@@ -141,11 +48,11 @@ TEST(OmplStrategy, ReachesGoalInEmptyField) {
       BangBang2D({Vec2(-3, -2), Vec2::Zero()}, {Vec2(3.5, 2.2), Vec2::Zero()}, in.limits)
           .duration();
   EXPECT_LT(run.cycles * kDt_s, optimum_s + 0.1);
-  EXPECT_EQ(omplStrategyStats(*strategy).ompl_calls, 0);
+  EXPECT_EQ(strategy->stats().ompl_calls, 0);
 }
 
 TEST(OmplStrategy, PlansAroundAWallAndNeverEntersIt) {
-  auto strategy = makeOmplStrategy(params(kNoWallClock), 3);
+  auto strategy = ompl(kNoWallClock, 3);
   const ObstacleSet wall = robotWall();
   const PlanningInput in = makeInput(Vec2(-1.5, 0.2), Vec2(1.5, -0.3), wall);
   const DriveResult run = drive(*strategy, in, in.target_position_m, 900, true);
@@ -162,7 +69,7 @@ TEST(OmplStrategy, PlansAroundAWallAndNeverEntersIt) {
   // The executed positions: the plans are checked every 0.025 s, so a curved leg could dip
   // between checks; allow 1 mm, far below anything the referee could see.
   EXPECT_GE(run.min_clearance_m, -1e-3);
-  const OmplStrategyStats stats = omplStrategyStats(*strategy);
+  const OmplStrategyStats stats = strategy->stats();
   EXPECT_GE(stats.ompl_calls, 1);
   EXPECT_EQ(stats.ompl_failures, 0);
   EXPECT_EQ(stats.wall_clock_capped, 0);
@@ -173,11 +80,11 @@ TEST(OmplStrategy, PlansAroundAWallAndNeverEntersIt) {
 }
 
 TEST(OmplStrategy, RrtStarAlsoFindsAPathAroundTheWall) {
-  auto strategy = makeOmplStrategy(params("{planner: rrtstar, time_budget_s: 0, predict_delay_s: 0}"), 4);
+  auto strategy = ompl("{planner: rrtstar, time_budget_s: 0, predict_delay_s: 0}", 4);
   const ObstacleSet wall = robotWall();
   const PlanningOutput out = strategy->plan(makeInput(Vec2(-1.5, 0.0), Vec2(1.5, 0.0), wall));
-  EXPECT_EQ(omplStrategyStats(*strategy).ompl_calls, 1);
-  EXPECT_EQ(omplStrategyStats(*strategy).ompl_failures, 0);
+  EXPECT_EQ(strategy->stats().ompl_calls, 1);
+  EXPECT_EQ(strategy->stats().ompl_failures, 0);
   ASSERT_GE(out.samples.size(), 2u);
   for (const auto& s : out.samples) EXPECT_GE(wall.distance(s.position_m, s.t_s), 0.0);
   EXPECT_TRUE(out.samples.back().position_m.isApprox(Vec2(1.5, 0.0), 1e-9));
@@ -185,19 +92,16 @@ TEST(OmplStrategy, RrtStarAlsoFindsAPathAroundTheWall) {
 
 TEST(OmplStrategy, PlannerNameAndNumericParametersAreBothRead) {
   // One iteration cannot get around the wall: the call fails, so max_iterations was read
-  // next to the planner name, and the caller's YAML still has every key.
-  const YAML::Node yaml = params("{planner: rrtstar, max_iterations: 1, time_budget_s: 0}");
-  auto strategy = makeOmplStrategy(yaml, 4);
+  // next to the planner name.
+  auto strategy = ompl("{planner: rrtstar, max_iterations: 1, time_budget_s: 0}", 4);
   strategy->plan(makeInput(Vec2(-1.5, 0.0), Vec2(1.5, 0.0), robotWall()));
-  EXPECT_EQ(omplStrategyStats(*strategy).ompl_failures, 2);  // with and without clearance
-  EXPECT_EQ(yaml.size(), 3u);
-  EXPECT_EQ(yaml["planner"].as<std::string>(), "rrtstar");
+  EXPECT_EQ(strategy->stats().ompl_failures, 2);  // with and without clearance
 }
 
 TEST(OmplStrategy, StartInsideObstacleEscapesFirst) {
   ObstacleSet set(kRobotRadius_m);
   set.add(StaticCircle{Vec2(0.05, 0.0), 0.2});  // inflated: radius 0.29 around (0.05, 0)
-  auto strategy = makeOmplStrategy(params(kNoWallClock), 5);
+  auto strategy = ompl(kNoWallClock, 5);
   const PlanningInput in = makeInput(Vec2(0.0, 0.0), Vec2(1.0, 1.0), set);
   const PlanningOutput out = strategy->plan(in);
   EXPECT_TRUE(out.start_escaped);
@@ -211,7 +115,7 @@ TEST(OmplStrategy, StartInsideObstacleEscapesFirst) {
 TEST(OmplStrategy, GoalInsideObstacleEndsAtNearestFreePoint) {
   ObstacleSet set(kRobotRadius_m);
   set.add(StaticCircle{Vec2(2.0, 0.0), 0.3});  // inflated: radius 0.39
-  auto strategy = makeOmplStrategy(params(kNoWallClock), 6);
+  auto strategy = ompl(kNoWallClock, 6);
   const PlanningInput in = makeInput(Vec2(-1.0, 0.5), Vec2(2.0, 0.0), set);
   const PlanningOutput out = strategy->plan(in);
   EXPECT_TRUE(out.goal_moved);
@@ -228,66 +132,66 @@ TEST(OmplStrategy, GoalInsideObstacleEndsAtNearestFreePoint) {
 TEST(OmplStrategy, DeterministicForAFixedSeed) {
   const ObstacleSet wall = robotWall();
   const PlanningInput in = makeInput(Vec2(-1.5, 0.0), Vec2(1.5, 0.0), wall);
-  auto a = makeOmplStrategy(params(kNoWallClock), 42);
+  auto a = ompl(kNoWallClock, 42);
   const DriveResult run_a = drive(*a, in, in.target_position_m, 200, true);
   // Another instance, created after OMPL has been used, with other seeds in between.
-  auto other = makeOmplStrategy(params(kNoWallClock), 43);
+  auto other = ompl(kNoWallClock, 43);
   other->plan(in);
-  auto b = makeOmplStrategy(params(kNoWallClock), 42);
+  auto b = ompl(kNoWallClock, 42);
   const DriveResult run_b = drive(*b, in, in.target_position_m, 200, true);
   ASSERT_EQ(run_a.outputs.size(), run_b.outputs.size());
   for (std::size_t k = 0; k < run_a.outputs.size(); ++k) {
     SCOPED_TRACE(k);
     expectSameSamples(run_a.outputs[k], run_b.outputs[k]);
   }
-  EXPECT_GE(omplStrategyStats(*a).ompl_calls, 1);
+  EXPECT_GE(a->stats().ompl_calls, 1);
 }
 
 TEST(OmplStrategy, ResetForgetsThePlanAndTheCounters) {
   const ObstacleSet wall = robotWall();
-  auto strategy = makeOmplStrategy(params(kNoWallClock), 9);
+  auto strategy = ompl(kNoWallClock, 9);
   drive(*strategy, makeInput(Vec2(-1.5, 1.0), Vec2(1.5, -1.0), wall), Vec2(1.5, -1.0), 60);
   strategy->reset();
-  EXPECT_EQ(omplStrategyStats(*strategy).cycles, 0);
-  EXPECT_EQ(omplStrategyStats(*strategy).ompl_calls, 0);
+  EXPECT_EQ(strategy->stats().cycles, 0);
+  EXPECT_EQ(strategy->stats().ompl_calls, 0);
   // After reset it plans like a new instance with the same seed.
   const PlanningInput in = makeInput(Vec2(-1.5, 0.0), Vec2(1.5, 0.0), wall);
-  auto fresh = makeOmplStrategy(params(kNoWallClock), 9);
+  auto fresh = ompl(kNoWallClock, 9);
   expectSameSamples(strategy->plan(in), fresh->plan(in));
-  EXPECT_EQ(omplStrategyStats(*strategy).ompl_calls, 1);
+  EXPECT_EQ(strategy->stats().ompl_calls, 1);
 }
 
 TEST(OmplStrategy, ReusesThePathWhileValidAndReplansWhenNot) {
   const ObstacleSet wall = robotWall();
-  auto strategy = makeOmplStrategy(params(kNoWallClock), 10);
+  auto strategy = ompl(kNoWallClock, 10);
   PlanningInput in = makeInput(Vec2(-1.5, 0.0), Vec2(1.5, 0.0), wall);
   const PlanningOutput first = strategy->plan(in);
-  EXPECT_EQ(omplStrategyStats(*strategy).ompl_calls, 1);
+  EXPECT_EQ(strategy->stats().ompl_calls, 1);
 
   // Same inputs: the stored path is re-checked and re-timed, OMPL is not called.
   const PlanningOutput second = strategy->plan(in);
-  EXPECT_EQ(omplStrategyStats(*strategy).ompl_calls, 1);
-  EXPECT_EQ(omplStrategyStats(*strategy).reused_cycles, 1);
+  EXPECT_EQ(strategy->stats().ompl_calls, 1);
+  EXPECT_EQ(strategy->stats().reused_cycles, 1);
   expectSameSamples(first, second);
 
   // A target drift below the threshold (0.05 m) keeps the path, ending at the new target.
   in.target_position_m = Vec2(1.5, 0.03);
   const PlanningOutput drifted = strategy->plan(in);
-  EXPECT_EQ(omplStrategyStats(*strategy).ompl_calls, 1);
+  EXPECT_EQ(strategy->stats().ompl_calls, 1);
   EXPECT_TRUE(drifted.samples.back().position_m.isApprox(Vec2(1.5, 0.03), 1e-9));
 
   // A target change above it replans.
   in.target_position_m = Vec2(1.5, -0.5);
   strategy->plan(in);
-  EXPECT_EQ(omplStrategyStats(*strategy).ompl_calls, 2);
+  EXPECT_EQ(strategy->stats().ompl_calls, 2);
 
   // A new obstacle on the stored path replans too.
   const PlanningOutput before = strategy->plan(in);
-  EXPECT_EQ(omplStrategyStats(*strategy).ompl_calls, 2);
+  EXPECT_EQ(strategy->stats().ompl_calls, 2);
   const Vec2 on_path = before.samples[before.samples.size() / 2].position_m;
   in.obstacles.add(StaticCircle{on_path, 0.09});
   const PlanningOutput after = strategy->plan(in);
-  EXPECT_EQ(omplStrategyStats(*strategy).ompl_calls, 3);
+  EXPECT_EQ(strategy->stats().ompl_calls, 3);
   for (const auto& s : after.samples) EXPECT_GE(in.obstacles.distance(s.position_m, 0.0), 0.0);
 }
 
@@ -296,9 +200,9 @@ TEST(OmplStrategy, PlansAroundWhereAMovingRobotWillBe) {
   // (end of its prediction horizon), before we get there at about 1.17 s.
   ObstacleSet set(kRobotRadius_m);
   set.add(MovingCircle{Vec2(0.0, -1.2), Vec2(0.0, 1.5), 0.09, 0.8});
-  auto strategy = makeOmplStrategy(params(kNoWallClock), 11);
+  auto strategy = ompl(kNoWallClock, 11);
   const PlanningOutput out = strategy->plan(makeInput(Vec2(-2.0, 0.0), Vec2(2.0, 0.0), set));
-  const OmplStrategyStats stats = omplStrategyStats(*strategy);
+  const OmplStrategyStats stats = strategy->stats();
   EXPECT_EQ(stats.straight_line_plans, 1);
   EXPECT_EQ(stats.swept_replans, 1);
   EXPECT_EQ(stats.unchecked_plans, 0);
@@ -313,12 +217,12 @@ TEST(OmplStrategy, UsesAGapNarrowerThanTheClearanceWhenThereIsNoOtherWay) {
   ObstacleSet set(kRobotRadius_m);
   set.add(StaticRectangle{Vec2(-0.05, 0.029 + kRobotRadius_m), Vec2(0.05, 4.0)});
   set.add(StaticRectangle{Vec2(-0.05, -4.0), Vec2(0.05, -0.029 - kRobotRadius_m)});
-  auto strategy = makeOmplStrategy(params(kNoWallClock), 14);
+  auto strategy = ompl(kNoWallClock, 14);
   const PlanningInput in = makeInput(Vec2(-1.0, 0.3), Vec2(1.0, -0.3), set);
   const DriveResult run = drive(*strategy, in, in.target_position_m, 600);
   EXPECT_TRUE(run.reached);
   EXPECT_GE(run.min_clearance_m, -1e-3);
-  const OmplStrategyStats stats = omplStrategyStats(*strategy);
+  const OmplStrategyStats stats = strategy->stats();
   EXPECT_GE(stats.ompl_failures, 1);  // at least the call with the clearance
   EXPECT_GT(stats.ompl_calls, stats.ompl_failures);
 }
@@ -330,13 +234,14 @@ TEST(OmplStrategy, EnclosedGoalBrakesAndReportsNoPath) {
     const double a = 2.0 * M_PI * k / 24.0;
     set.add(StaticCircle{Vec2(2.0, 0.0) + 0.6 * Vec2(std::cos(a), std::sin(a)), 0.09});
   }
-  auto strategy = makeOmplStrategy(params("{time_budget_s: 0, max_iterations: 300, predict_delay_s: 0}"), 12);
+  auto strategy = ompl("{time_budget_s: 0, max_iterations: 300, predict_delay_s: 0}", 12);
   PlanningInput in = makeInput(Vec2(-1.0, 0.0), Vec2(2.0, 0.0), set);
   in.filtered.velocity_mps = Vec2(1.0, 0.0);
   const PlanningOutput out = strategy->plan(in);
   // Once with the planning clearance, once with the margin alone.
-  EXPECT_EQ(omplStrategyStats(*strategy).ompl_calls, 2);
-  EXPECT_EQ(omplStrategyStats(*strategy).ompl_failures, 2);
+  EXPECT_EQ(strategy->stats().ompl_calls, 2);
+  EXPECT_EQ(strategy->stats().ompl_failures, 2);
+  EXPECT_EQ(out.status, PlanStatus::kNoPath);
   // Braking at 3 m/s^2 for one cycle from 1 m/s.
   EXPECT_NEAR(out.command_velocity_mps.x(), 1.0 - 3.0 * kDt_s, 1e-9);
   EXPECT_NEAR(out.command_velocity_mps.y(), 0.0, 1e-12);
@@ -344,7 +249,7 @@ TEST(OmplStrategy, EnclosedGoalBrakesAndReportsNoPath) {
 }
 
 TEST(OmplStrategy, TurnsToTheTargetHeading) {
-  auto strategy = makeOmplStrategy(YAML::Node(), 13);
+  auto strategy = ompl("{}", 13);
   PlanningInput in = makeInput(Vec2(0, 0), Vec2(0, 0), ObstacleSet(kRobotRadius_m));
   in.target_heading_rad = 1.0;
   const PlanningOutput out = strategy->plan(in);
@@ -355,27 +260,44 @@ TEST(OmplStrategy, TurnsToTheTargetHeading) {
 }
 
 TEST(OmplStrategy, BadParametersAndInputsThrow) {
-  EXPECT_THROW(makeOmplStrategy(params("{planner: prm}"), 1), std::invalid_argument);
-  EXPECT_THROW(makeOmplStrategy(params("{max_iteration: 5}"), 1), std::invalid_argument);
-  EXPECT_THROW(makeOmplStrategy(params("{time_budget_s: fast}"), 1), std::invalid_argument);
-  EXPECT_THROW(makeOmplStrategy(params("{validity_margin_m: 0}"), 1), std::invalid_argument);
-  EXPECT_THROW(makeOmplStrategy(params("[1, 2]"), 1), std::invalid_argument);
-  EXPECT_NO_THROW(makeOmplStrategy(params("{planner: rrtstar, range_m: 0.5}"), 1));
-  EXPECT_NE(omplDefaultsYaml().find("max_iterations: 0"), std::string::npos);
-  EXPECT_NE(omplDefaultsYaml().find("planner: rrtconnect"), std::string::npos);
+  EXPECT_THROW(ompl("{planner: prm}", 1), std::invalid_argument);
+  EXPECT_THROW(ompl("{max_iteration: 5}", 1), std::invalid_argument);
+  EXPECT_THROW(ompl("{time_budget_s: fast}", 1), std::invalid_argument);
+  EXPECT_THROW(ompl("{validity_margin_m: 0}", 1), std::invalid_argument);
+  EXPECT_THROW(ompl("[1, 2]", 1), std::invalid_argument);
+  EXPECT_NO_THROW(ompl("{planner: rrtstar, range_m: 0.5}", 1));
+  EXPECT_NE(strategyDefaultsYaml("ompl").find("max_iterations: 0  #"), std::string::npos);
+  EXPECT_NE(strategyDefaultsYaml("ompl").find("planner: rrtconnect  #"), std::string::npos);
 
-  auto strategy = makeOmplStrategy(YAML::Node(), 1);
+  auto strategy = ompl("{}", 1);
   PlanningInput in = makeInput(Vec2(0, 0), Vec2(1, 0), ObstacleSet(kRobotRadius_m));
   in.target_position_m.x() = NAN;
   EXPECT_THROW(strategy->plan(in), std::invalid_argument);
   EXPECT_EQ(strategy->name(), "ompl");
+  // Across fields: the planning clearance cannot be below the hard margin.
+  EXPECT_THROW(ompl("{validity_margin_m: 0.05, planning_clearance_m: 0.01}", 1), params::Error);
+}
 
-  struct Other : NavigationStrategy {
-    PlanningOutput plan(const PlanningInput&) override { return {}; }
-    void reset() override {}
-    std::string name() const override { return "other"; }
-  } other;
-  EXPECT_THROW(omplStrategyStats(other), std::invalid_argument);
+TEST(OmplStrategy, TheWallClockCapEndsASearchAsTimedOut) {
+  // A fake clock that advances 1 ms per reading: a 5 ms cap ends each call after a handful
+  // of iterations, before the planner gets around the wall.
+  double now_s = 0.0;
+  auto strategy = ompl("{predict_delay_s: 0, time_budget_s: 0.005}", 3, [&now_s] {
+    now_s += 0.001;
+    return now_s;
+  });
+  const PlanningOutput out =
+      strategy->plan(makeInput(Vec2(-1.5, 0.2), Vec2(1.5, -0.3), robotWall()));
+  EXPECT_EQ(out.status, PlanStatus::kTimedOut);
+  EXPECT_EQ(strategy->stats().wall_clock_capped, 2);  // with and without the clearance
+  EXPECT_EQ(strategy->stats().ompl_failures, 2);
+  EXPECT_GT(now_s, 0.01);
+  // The same without the cap (no clock) finds the way.
+  auto uncapped = ompl(kNoWallClock, 3);
+  const PlanningOutput found =
+      uncapped->plan(makeInput(Vec2(-1.5, 0.2), Vec2(1.5, -0.3), robotWall()));
+  EXPECT_EQ(found.status, PlanStatus::kOk);
+  EXPECT_EQ(uncapped->stats().wall_clock_capped, 0);
 }
 
 }  // namespace

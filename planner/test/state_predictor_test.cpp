@@ -96,24 +96,26 @@ TEST(PredictState, ZeroDelayIsTheIdentityAndBadDelayThrows) {
 // predictor inherits the finite difference's half-frame lag, a * dt / 2 = 0.025 m/s, and a
 // frame of error around each switch of the square wave; measured 0.058 vs 0.229 m/s rms
 // (ratio 0.25, deterministic: no noise, fixed seed).
-TEST(PredictState, RecoversTheSimulatedRobotMuchBetterThanDelayedVision) {
+struct Frame {
+  double t_s;
+  sim::RobotState truth;
+  std::optional<RobotState> predicted;
+  std::optional<RobotState> seen;
+};
+
+// 600 frames of square-wave commands on the simulator: per frame the truth, the finite-
+// difference vision state and its Smith prediction.
+std::vector<Frame> driveSquareWaves() {
   sim::WorldConfig config;
   sim::World world(config);
   sim::VisionModel vision(sim::realismPreset("none"), 7);
   const RobotKey robot{Team::kBlue, 0};
-  ASSERT_EQ(world.placeRobot(robot, Vec2(0.0, 0.0), 0.0), sim::PlaceStatus::kPlaced);
+  EXPECT_EQ(world.placeRobot(robot, Vec2(0.0, 0.0), 0.0), sim::PlaceStatus::kPlaced);
   const double dt = world.frameDurationSeconds();
   const double delay_s = vision.realism().latency_s + 2.0 * dt;
   const ActuatorModel model{{config.limits.vmax_mps, config.limits.accel_mps2,
                              config.limits.brake_mps2},
                             {config.limits.omega_max_radps, config.limits.alpha_max_radps2}};
-
-  struct Frame {
-    double t_s;
-    sim::RobotState truth;
-    std::optional<RobotState> predicted;
-    std::optional<RobotState> seen;
-  };
   std::vector<Frame> frames;
   std::deque<SentCommand> commands;
   std::optional<sim::RobotDetection> previous;
@@ -143,13 +145,17 @@ TEST(PredictState, RecoversTheSimulatedRobotMuchBetterThanDelayedVision) {
     command.robot = robot;
     command.velocity_mps = v;
     command.omega_radps = omega;
-    ASSERT_EQ(world.submitCommand(command), sim::CommandStatus::kAccepted);
+    EXPECT_EQ(world.submitCommand(command), sim::CommandStatus::kAccepted);
     commands.push_back({t, v, omega});
     while (commands.front().t_s < t - 0.3) commands.pop_front();
     frames.push_back(f);
     world.stepFrame();
   }
+  return frames;
+}
 
+TEST(PredictState, RecoversTheSimulatedRobotMuchBetterThanDelayedVision) {
+  const std::vector<Frame> frames = driveSquareWaves();
   double pred_pos = 0.0, seen_pos = 0.0, pred_vel = 0.0, seen_vel = 0.0;
   double pred_yaw = 0.0, seen_yaw = 0.0;
   int n = 0;

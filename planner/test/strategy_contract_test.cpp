@@ -123,6 +123,7 @@ void expectSameOutput(const PlanningOutput& a, const PlanningOutput& b) {
   ASSERT_EQ(a.estimated_time_to_goal_s, b.estimated_time_to_goal_s);
   ASSERT_EQ(a.reference_position_m, b.reference_position_m);
   ASSERT_EQ(a.goal_moved, b.goal_moved);
+  ASSERT_EQ(a.status, b.status);
   ASSERT_EQ(a.start_escaped, b.start_escaped);
   ASSERT_EQ(a.samples.size(), b.samples.size());
   for (std::size_t i = 0; i < a.samples.size(); ++i) {
@@ -131,10 +132,12 @@ void expectSameOutput(const PlanningOutput& a, const PlanningOutput& b) {
   }
 }
 
+params::Node yaml(const std::string& text) { return params::parseYaml(text, "test"); }
+
 class StrategyContract : public ::testing::TestWithParam<std::string> {
  protected:
   std::unique_ptr<NavigationStrategy> make(std::uint64_t seed = 1) const {
-    return makeStrategy(GetParam(), YAML::Node(), seed);
+    return makeStrategy(GetParam(), params::Node{}, seed);
   }
 };
 
@@ -143,24 +146,26 @@ TEST_P(StrategyContract, NameMatchesRegistry) { EXPECT_EQ(make()->name(), GetPar
 TEST_P(StrategyContract, DefaultsYamlRoundTrips) {
   const std::string yaml = strategyDefaultsYaml(GetParam());
   EXPECT_FALSE(yaml.empty());
-  EXPECT_NO_THROW(makeStrategy(GetParam(), YAML::Load(yaml), 1));
+  EXPECT_NO_THROW(makeStrategy(GetParam(), params::parseYaml(yaml, "defaults"), 1));
+  // Every declared parameter is in the defaults, and the hash follows the values.
+  EXPECT_EQ(strategyParameters(GetParam(), params::Node{}).size(),
+            strategyParameters(GetParam(), params::parseYaml(yaml, "defaults")).size());
 }
 
 TEST_P(StrategyContract, RejectsUnknownAndIllTypedParameters) {
   try {
-    makeStrategy(GetParam(), YAML::Load("no_such_key: 1"), 1);
+    makeStrategy(GetParam(), yaml("no_such_key: 1"), 1);
     FAIL() << "unknown key accepted";
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("no_such_key"), std::string::npos) << e.what();
+    const std::string what = e.what();
+    EXPECT_NE(what.find("no_such_key"), std::string::npos) << what;
+    EXPECT_NE(what.find("test:1"), std::string::npos) << what;  // where it came from
+    EXPECT_NE(what.find(GetParam()), std::string::npos) << what;
   }
   // The first documented key, given a value of the wrong type.
-  const YAML::Node defaults = YAML::Load(strategyDefaultsYaml(GetParam()));
-  ASSERT_TRUE(defaults.IsMap());
-  const std::string key = defaults.begin()->first.as<std::string>();
-  YAML::Node bad;
-  bad[key] = YAML::Load("[1, 2]");
+  const std::string key = strategyParameters(GetParam(), params::Node{}).front().path;
   try {
-    makeStrategy(GetParam(), bad, 1);
+    makeStrategy(GetParam(), yaml(key + ": [1, 2]"), 1);
     FAIL() << "ill-typed value accepted for " << key;
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find(key), std::string::npos) << e.what();
@@ -200,6 +205,7 @@ TEST_P(StrategyContract, FillsTheOutput) {
   EXPECT_GT(out.command_omega_radps, 0.0);  // turning toward +1 rad
   EXPECT_FALSE(out.goal_moved);
   EXPECT_FALSE(out.start_escaped);
+  EXPECT_EQ(out.status, PlanStatus::kOk) << planStatusName(out.status);
 }
 
 TEST_P(StrategyContract, ReachesTheGoalInAnEmptyField) {
@@ -248,6 +254,7 @@ TEST_P(StrategyContract, EscapesWhenStartIsInsideAnObstacle) {
     Loop loop(*strategy, at(start), task, obstacles);
     const PlanningOutput first = loop.step();
     EXPECT_TRUE(first.start_escaped) << GetParam();
+    EXPECT_EQ(first.status, PlanStatus::kStartBlocked) << planStatusName(first.status);
     EXPECT_GE(planClearance(first, obstacles), -1e-6) << GetParam();
     EXPECT_TRUE(loop.runToGoal(10.0, task.goal))
         << GetParam() << " from " << start.transpose() << " ended at "
@@ -262,6 +269,7 @@ TEST_P(StrategyContract, StopsAtTheNearestFreePointWhenTheGoalIsInsideAnObstacle
   Loop loop(*strategy, at(Vec2(0.0, 0.0)), {Vec2(2.05, 0.0), 0.0}, obstacles);
   const PlanningOutput first = loop.step();
   EXPECT_TRUE(first.goal_moved) << GetParam();
+  EXPECT_EQ(first.status, PlanStatus::kGoalMoved) << planStatusName(first.status);
   const Vec2 end = first.samples.back().position_m;
   EXPECT_GE(obstacles.distance(end, 1e3), -1e-6);
   // The nearest free point to (2.05, 0) is (2.29, 0), on the far side of the circle. Allow
@@ -331,7 +339,7 @@ TEST(StrategyRegistry, NamesAreSortedAndIncludeTheThesisStrategies) {
 
 TEST(StrategyRegistry, UnknownNameListsTheKnownOnes) {
   try {
-    makeStrategy("warp_drive", YAML::Node(), 1);
+    makeStrategy("warp_drive", params::Node{}, 1);
     FAIL();
   } catch (const std::invalid_argument& e) {
     const std::string what = e.what();
@@ -342,16 +350,43 @@ TEST(StrategyRegistry, UnknownNameListsTheKnownOnes) {
 }
 
 TEST(StrategyRegistry, EachVariantAcceptsOnlyItsOwnParameters) {
-  EXPECT_NO_THROW(makeStrategy("tbbes", YAML::Load("delay_s: 0.05"), 1));
-  EXPECT_THROW(makeStrategy("tbb", YAML::Load("delay_s: 0.05"), 1), std::invalid_argument);
-  EXPECT_NO_THROW(makeStrategy("tbbes_fb", YAML::Load("position_gain_per_s: 1.0"), 1));
-  EXPECT_THROW(makeStrategy("tbbes", YAML::Load("position_gain_per_s: 1.0"), 1),
+  EXPECT_NO_THROW(makeStrategy("tbbes", yaml("delay_s: 0.05"), 1));
+  EXPECT_THROW(makeStrategy("tbb", yaml("delay_s: 0.05"), 1), std::invalid_argument);
+  EXPECT_NO_THROW(makeStrategy("tbbes_fb", yaml("position_gain_per_s: 1.0"), 1));
+  EXPECT_THROW(makeStrategy("tbbes", yaml("position_gain_per_s: 1.0"), 1),
                std::invalid_argument);
-  EXPECT_THROW(makeStrategy("vg", YAML::Load("min_speed_mps: fast"), 1), std::invalid_argument);
-  EXPECT_THROW(makeStrategy("vg", YAML::Load("circle_sides: 2.5"), 1), std::invalid_argument);
-  EXPECT_THROW(makeStrategy("vg", YAML::Load("min_speed_mps: -1"), 1), std::invalid_argument);
-  EXPECT_THROW(makeStrategy("tbb", YAML::Load("[1, 2]"), 1), std::invalid_argument);
-  EXPECT_THROW(makeStrategy("tbb", YAML::Load("hold_end_s: .nan"), 1), std::invalid_argument);
+  EXPECT_THROW(makeStrategy("vg", yaml("min_speed_mps: fast"), 1), std::invalid_argument);
+  EXPECT_THROW(makeStrategy("vg", yaml("circle_sides: 2.5"), 1), std::invalid_argument);
+  EXPECT_THROW(makeStrategy("vg", yaml("min_speed_mps: -1"), 1), std::invalid_argument);
+  EXPECT_THROW(makeStrategy("vg", yaml("min_speed_mps: 4"), 1), std::invalid_argument);
+  EXPECT_THROW(makeStrategy("tbb", yaml("[1, 2]"), 1), std::invalid_argument);
+  EXPECT_THROW(makeStrategy("tbb", yaml("hold_end_s: .nan"), 1), std::invalid_argument);
+}
+
+TEST(StrategyRegistry, AnErrorNamesTheStrategyTheFileLineAndTheKey) {
+  try {
+    makeStrategy("tbbes", yaml("delay_s: 0.05\nhold_end_s: -1"), 1);
+    FAIL();
+  } catch (const params::Error& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "strategy 'tbbes': test:2: hold_end_s: must be >= 0 s, got -1");
+  }
+}
+
+TEST(StrategyRegistry, ParametersAndTheirHashFollowTheValues) {
+  const auto defaults = strategyParameters("tbb", params::Node{});
+  const auto off = strategyParameters("tbb", yaml("delay_margin: false"));
+  ASSERT_EQ(defaults.size(), off.size());
+  EXPECT_NE(params::hashFields(defaults), params::hashFields(off));
+  EXPECT_EQ(params::hashFields(defaults), params::hashFields(strategyParameters("tbb", {})));
+  bool found = false;
+  for (const auto& f : off) {
+    if (f.path == "delay_margin") {
+      found = true;
+      EXPECT_EQ(f.default_text, "false");
+    }
+  }
+  EXPECT_TRUE(found);
 }
 
 }  // namespace

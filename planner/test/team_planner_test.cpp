@@ -14,10 +14,10 @@ namespace {
 constexpr double kDt = 1.0 / 60.0;
 
 struct Bench {
-  explicit Bench(std::string strategy = "tbb") {
+  explicit Bench(std::string strategy = "tbb", MonotonicClock clock = {}) {
     TeamPlannerParams params;
     params.strategy = std::move(strategy);
-    planner = std::make_unique<TeamPlanner>(Team::kBlue, params);
+    planner = std::make_unique<TeamPlanner>(Team::kBlue, params, std::move(clock));
   }
 
   // One cycle: vision of every robot at its exact position, then the plan, then the
@@ -183,6 +183,27 @@ TEST(TeamPlanner, InterpolateIsLinearAndClamped) {
   EXPECT_EQ(interpolate(plan, -1.0).position_m, Vec2(0.0, 0.0));
   EXPECT_EQ(interpolate(plan, 3.0).position_m, Vec2(2.0, -4.0));
   EXPECT_EQ(interpolate({}, 1.0).position_m, Vec2::Zero());
+}
+
+TEST(TeamPlanner, PlanningTimeComesFromTheInjectedClock) {
+  // A fake clock that advances 250 us per reading: obstacles + plan take one step of it.
+  double now_s = 0.0;
+  Bench b("tbb", [&now_s] { return now_s += 250e-6; });
+  ASSERT_FALSE(b.planner->submit(b.task(1, 0, Vec2(0.0, 1.0))));
+  EXPECT_EQ(b.of(b.step(), 0).planning_time_us, 250);
+  // Without a clock there is no measurement.
+  Bench none;
+  ASSERT_FALSE(none.planner->submit(none.task(1, 0, Vec2(0.0, 1.0))));
+  EXPECT_EQ(none.of(none.step(), 0).planning_time_us, 0);
+}
+
+TEST(TeamPlanner, TheStrategysPlanStatusReachesTheCycle) {
+  Bench b("vg");
+  ASSERT_FALSE(b.planner->submit(b.task(1, 0, Vec2(0.0, 1.0))));
+  EXPECT_EQ(b.of(b.step(), 0).plan_status, PlanStatus::kOk);
+  // Robot 1 parks on robot 0's target: the goal is inside it (inflated), so it moves.
+  b.positions[1] = Vec2(0.0, 1.05);
+  EXPECT_EQ(b.of(b.step(), 0).plan_status, PlanStatus::kGoalMoved);
 }
 
 }  // namespace

@@ -121,7 +121,19 @@ TEST(VgStrategy, EnclosedRobotStops) {
   VgStrategy vg(kParams);
   const PlanningOutput out = vg.plan(inputAt(Vec2(0, 0), Vec2(2, 0), obstacles));
   EXPECT_EQ(out.command_velocity_mps, Vec2::Zero());
+  EXPECT_EQ(out.status, PlanStatus::kNoPath);
+  // The plan is to stay where it is.
   ASSERT_EQ(out.samples.size(), 1U);
+  EXPECT_EQ(out.samples[0].position_m, Vec2(0, 0));
+}
+
+TEST(VgStrategy, ParametersOutsideTheirRangesThrow) {
+  VgParams p = kParams;
+  p.min_speed_mps = 4.0;  // above max_speed_mps
+  EXPECT_THROW(VgStrategy{p}, params::Error);
+  p = kParams;
+  p.circle_sides = 2;
+  EXPECT_THROW(VgStrategy{p}, params::Error);
 }
 
 TEST(VgStrategy, DefaultsAreDocumented) {

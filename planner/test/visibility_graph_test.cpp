@@ -70,19 +70,6 @@ TEST(VisibilityGraph, StartInsideEscapesToTheNearestFreePoint) {
   EXPECT_NEAR(path.length_m, 1.9, 1e-5);
 }
 
-TEST(VisibilityGraph, EscapeAvoidsTheOverlapOfTwoPolygons) {
-  // Nearest edge of A is at y = 0.2, but a second box covers that edge above the start.
-  const std::vector<ConvexPolygon> map{
-      ConvexPolygon::rectangle(Vec2(-1, -0.5), Vec2(1, 0.2)),
-      ConvexPolygon::rectangle(Vec2(-0.5, 0.0), Vec2(0.5, 1.0))};
-  Vec2 free;
-  ASSERT_TRUE(nearestFreePoint(Vec2(0, 0.1), map, free));
-  // Candidates: x = +-0.5 at y = 0.2 (distance ~0.51) or y = -0.5 (0.6).
-  EXPECT_NEAR(std::abs(free.x()), 0.5, 1e-5);
-  EXPECT_NEAR(free.y(), 0.2, 1e-5) << free.transpose();
-  for (const auto& p : map) EXPECT_FALSE(p.containsStrictly(free));
-}
-
 TEST(VisibilityGraph, GoalInsideIsMovedOut) {
   const std::vector<ConvexPolygon> map{ConvexPolygon::rectangle(Vec2(1, -1), Vec2(2, 1))};
   const auto path = planVisibilityPath(Vec2(-1, 0), Vec2(1.2, 0), map);

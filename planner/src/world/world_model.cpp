@@ -83,34 +83,29 @@ bool WorldModel::live(double last_seen_s, double max_coast_s) const {
   return has_frame_ && latest_capture_s_ - last_seen_s <= max_coast_s;
 }
 
-UpdateReport WorldModel::update(double capture_time_s, const std::vector<RobotObservation>& robots,
-                                const std::vector<BallObservation>& balls) {
-  UpdateReport report;
-  const auto rejectFrame = [&](RejectReason reason, const std::string& why) {
-    report.frame_ignored = true;
-    for (std::size_t i = 0; i < robots.size(); ++i) {
-      report.rejected.push_back({false, i, robots[i].robot, reason,
-                                 "robot " + robotName(robots[i].robot) + ": " + why});
-    }
-    for (std::size_t i = 0; i < balls.size(); ++i) {
-      report.rejected.push_back({true, i, RobotKey{}, reason, "ball " + std::to_string(i) + ": " +
-                                                                  why});
-    }
-    return report;
-  };
-  if (!std::isfinite(capture_time_s)) {
-    return rejectFrame(RejectReason::kNonFiniteTime,
-                       "frame capture time is " + std::to_string(capture_time_s));
-  }
-  if (has_frame_ && capture_time_s < latest_capture_s_) {
-    return rejectFrame(RejectReason::kOutOfOrderFrame,
-                       format("frame captured at %.6f s, older than the latest %.6f s",
-                              capture_time_s, latest_capture_s_));
-  }
-  latest_capture_s_ = capture_time_s;
-  has_frame_ = true;
+namespace {
 
-  // Validate, then keep the most confident detection of each robot.
+// Every observation of a frame rejected for one reason.
+UpdateReport rejectedFrame(const std::vector<RobotObservation>& robots,
+                           const std::vector<BallObservation>& balls, RejectReason reason,
+                           const std::string& why) {
+  UpdateReport report;
+  report.frame_ignored = true;
+  for (std::size_t i = 0; i < robots.size(); ++i) {
+    report.rejected.push_back({false, i, robots[i].robot, reason,
+                               "robot " + robotName(robots[i].robot) + ": " + why});
+  }
+  for (std::size_t i = 0; i < balls.size(); ++i) {
+    report.rejected.push_back(
+        {true, i, RobotKey{}, reason, "ball " + std::to_string(i) + ": " + why});
+  }
+  return report;
+}
+
+}  // namespace
+
+std::map<RobotKey, std::size_t> WorldModel::chooseRobots(
+    const std::vector<RobotObservation>& robots, UpdateReport& report) const {
   std::map<RobotKey, std::size_t> chosen;
   for (std::size_t i = 0; i < robots.size(); ++i) {
     const RobotObservation& o = robots[i];
@@ -142,8 +137,11 @@ UpdateReport WorldModel::update(double capture_time_s, const std::vector<RobotOb
                                  who + "seen twice in one frame; kept the more confident"});
     }
   }
-  for (const auto& [key, index] : chosen) updateRobot(capture_time_s, robots[index], report);
+  return chosen;
+}
 
+std::vector<bool> WorldModel::usableBalls(const std::vector<BallObservation>& balls,
+                                          UpdateReport& report) const {
   std::vector<bool> usable(balls.size(), false);
   for (std::size_t i = 0; i < balls.size(); ++i) {
     const BallObservation& b = balls[i];
@@ -160,8 +158,10 @@ UpdateReport WorldModel::update(double capture_time_s, const std::vector<RobotOb
       usable[i] = true;
     }
   }
-  updateBall(capture_time_s, balls, usable, report);
+  return usable;
+}
 
+void WorldModel::dropLostTracks(UpdateReport& report) {
   for (auto it = tracks_.begin(); it != tracks_.end();) {
     if (!live(it->second.tracked.last_seen_s, params_.filter.max_coast_s)) {
       report.tracks_lost.push_back(it->first);
@@ -170,6 +170,29 @@ UpdateReport WorldModel::update(double capture_time_s, const std::vector<RobotOb
       ++it;
     }
   }
+}
+
+UpdateReport WorldModel::update(double capture_time_s, const std::vector<RobotObservation>& robots,
+                                const std::vector<BallObservation>& balls) {
+  if (!std::isfinite(capture_time_s)) {
+    return rejectedFrame(robots, balls, RejectReason::kNonFiniteTime,
+                         "frame capture time is " + std::to_string(capture_time_s));
+  }
+  if (has_frame_ && capture_time_s < latest_capture_s_) {
+    return rejectedFrame(robots, balls, RejectReason::kOutOfOrderFrame,
+                         format("frame captured at %.6f s, older than the latest %.6f s",
+                                capture_time_s, latest_capture_s_));
+  }
+  latest_capture_s_ = capture_time_s;
+  has_frame_ = true;
+  UpdateReport report;
+  // Validate, then keep the most confident detection of each robot.
+  for (const auto& [key, index] : chooseRobots(robots, report)) {
+    updateRobot(capture_time_s, robots[index], report);
+  }
+  const std::vector<bool> usable = usableBalls(balls, report);
+  updateBall(capture_time_s, balls, usable, report);
+  dropLostTracks(report);
   return report;
 }
 

@@ -13,6 +13,7 @@
 #include "navbench/planner/bang_bang_2d.hpp"
 #include "navbench/planner/motion_limits.hpp"
 #include "navbench/planner/obstacles.hpp"
+#include "navbench/planner/plan_status.hpp"
 
 namespace navbench::planner {
 
@@ -64,6 +65,9 @@ struct PlanningInput {
 
 /// What one planning cycle decided.
 struct PlanningOutput {
+  /// What the planning came to (planStatusOf: a failure, else a blocked start, else a moved
+  /// goal, else ok). With kNoPath or kTimedOut the rest is the strategy's best effort.
+  PlanStatus status = PlanStatus::kOk;
   /// Command to send now, field frame.
   Vec2 command_velocity_mps = Vec2::Zero();
   double command_omega_radps = 0.0;
@@ -96,5 +100,9 @@ class NavigationStrategy {
   /// The registry name, e.g. "tbbes".
   virtual std::string name() const = 0;
 };
+
+/// Throws std::invalid_argument naming the first non-finite field of `input` or invalid limit
+/// (the NavigationStrategy::plan contract); `strategy` prefixes the message.
+void validatePlanningInput(const PlanningInput& input, const std::string& strategy);
 
 }  // namespace navbench::planner

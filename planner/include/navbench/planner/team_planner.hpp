@@ -12,9 +12,9 @@
 #include <string>
 #include <vector>
 
-#include <yaml-cpp/yaml.h>
-
 #include "navbench/common/field.hpp"
+#include "navbench/common/param_tree.hpp"
+#include "navbench/planner/clock.hpp"
 #include "navbench/planner/obstacle_builder.hpp"
 #include "navbench/planner/strategy.hpp"
 #include "navbench/planner/world_model.hpp"
@@ -52,7 +52,7 @@ struct TaskRejection {
 
 struct TeamPlannerParams {
   std::string strategy = "tbbes";
-  YAML::Node strategy_params;  ///< the strategy's own section; null: its defaults
+  params::Node strategy_params;  ///< the strategy's own parameters; null: its defaults
   std::uint64_t seed = 1;
   FieldGeometry field;
   MotionLimits limits;
@@ -94,6 +94,9 @@ struct RobotCycle {
   double new_goal_distance_m = 0.0;
   Vec2 command_velocity_mps = Vec2::Zero();
   double command_omega_radps = 0.0;
+  /// The strategy's outcome of this cycle (kOk for HALT cycles, which do not plan).
+  PlanStatus plan_status = PlanStatus::kOk;
+  /// Wall-clock time of obstacle building + planning, us (0 without a clock).
   std::int64_t planning_time_us = 0;
   std::vector<TrajectoryPoint> samples;
 };
@@ -101,7 +104,9 @@ struct RobotCycle {
 class TeamPlanner {
  public:
   /// Throws std::invalid_argument for an unknown strategy or bad strategy parameters.
-  TeamPlanner(Team team, TeamPlannerParams params);
+  /// `clock` measures the planning time and caps the strategies that need a cap (empty:
+  /// planning_time_us stays 0 and nothing is capped).
+  TeamPlanner(Team team, TeamPlannerParams params, MonotonicClock clock = {});
 
   /// Accepts a GO: a new task, or a Change Target when the task id is the robot's current
   /// one. Returns the reason when the task is rejected (unknown robot id, non-finite field,
@@ -141,10 +146,22 @@ class TeamPlanner {
   RobotCycle planRobot(int id, Robot& r, double now_s, const WorldModel& world,
                        const TrackedRobot& tracked,
                        const std::map<RobotKey, std::vector<TrajectoryPoint>>& plans);
+  void halt(Robot& r, double now_s, const TrackedRobot& tracked, RobotCycle& c);
+  PlanningInput planningInput(int id, const Robot& r, double now_s, const TrackedRobot& tracked,
+                              ObstacleOptions& options, const WorldModel& world) const;
+  PlanningOutput timedPlan(Robot& r, PlanningInput& input, const WorldModel& world,
+                           const ObstacleOptions& options,
+                           const std::map<RobotKey, std::vector<TrajectoryPoint>>& plans,
+                           RobotCycle& c) const;
+  void record(Robot& r, const PlanningOutput& plan, double now_s, const TrackedRobot& tracked,
+              bool change_cycle, RobotCycle& c);
+  void finishOrGoOn(Robot& r, const PlanningOutput& plan, double now_s,
+                    const TrackedRobot& tracked, RobotCycle& c);
   void remember(Robot& r, double now_s, const Vec2& velocity_mps, double omega_radps);
 
   Team team_;
   TeamPlannerParams params_;
+  MonotonicClock clock_;
   GamePhase phase_ = GamePhase::kRunning;
   std::map<int, Robot> robots_;
 };

@@ -40,16 +40,11 @@ struct WaypointPath {
 std::vector<ConvexPolygon> obstaclePolygons(const ObstacleSet& obstacles, double t_s,
                                             const VisibilityGraphParams& params = {});
 
-/// The free point nearest to `point`: `point` itself when it is in no polygon's interior,
-/// otherwise the closest point of the union's boundary. Returns false (and leaves `free`
-/// untouched) only when no boundary point is free, which cannot happen for finitely many
-/// bounded polygons but is reported rather than assumed.
-bool nearestFreePoint(const Vec2& point, const std::vector<ConvexPolygon>& polygons, Vec2& free);
-
 /// Shortest path from start to goal that enters no polygon's interior. Overlapping polygons
 /// need no merging: vertices strictly inside another polygon are dropped, which leaves
 /// exactly the convex corners of the union, the only places a shortest path turns.
-/// A start or goal inside an obstacle is first moved to its nearest free point.
+/// A start or goal inside an obstacle is first moved to its nearest free point
+/// (nearestPointOutside, polygon_union.hpp).
 WaypointPath planVisibilityPath(const Vec2& start_m, const Vec2& goal_m,
                                 const std::vector<ConvexPolygon>& polygons);
 

@@ -125,6 +125,13 @@ class WorldModel {
     TrackedRobot tracked;
   };
   bool live(double last_seen_s, double max_coast_s) const;
+  /// The most confident valid detection of each robot (index into `robots`); reports the rest.
+  std::map<RobotKey, std::size_t> chooseRobots(const std::vector<RobotObservation>& robots,
+                                               UpdateReport& report) const;
+  /// Which balls are valid and confident enough; reports the rest.
+  std::vector<bool> usableBalls(const std::vector<BallObservation>& balls,
+                                UpdateReport& report) const;
+  void dropLostTracks(UpdateReport& report);
   void updateRobot(double t_s, const RobotObservation& observation, UpdateReport& report);
   void updateBall(double t_s, const std::vector<BallObservation>& balls,
                   const std::vector<bool>& usable, UpdateReport& report);

@@ -5,16 +5,16 @@
 // polygons at t = 0 (robots where they are now). The navigator then commands a velocity
 // vector toward the next waypoint whose length is scaled with the distance to that waypoint
 // and clamped to [min_speed, max_speed], so the robot slows down at every waypoint switch;
-// a waypoint counts as reached within switch_radius_m. There is no trajectory: the samples
-// are the waypoint path timed by rolling the same navigator law out on a point robot.
+// a waypoint counts as reached within switch_radius_m (PathFollower). There is no
+// trajectory: the samples are the waypoint path walked at the same navigator law
+// (walkWaypoints).
 
 #include <cstdint>
 #include <memory>
 #include <string>
 #include <vector>
 
-#include <yaml-cpp/yaml.h>
-
+#include "navbench/common/params.hpp"
 #include "navbench/planner/strategy.hpp"
 #include "navbench/planner/visibility_graph.hpp"
 
@@ -32,26 +32,32 @@ struct VgParams {
   double arrival_tolerance_m = 0.01;
   double max_rollout_s = 20.0;
 
-  template <class F>
-  void forEachParam(F&& f) {
-    f("min_speed_mps", min_speed_mps,
-      "speed floor toward an intermediate waypoint (and toward the goal until it is within "
-      "min_speed / gain), m/s");
-    f("max_speed_mps", max_speed_mps, "speed ceiling, m/s; the task's limit caps it further");
-    f("speed_gain_per_s", speed_gain_per_s,
-      "commanded speed per metre to the current waypoint, 1/s");
-    f("approach_decel_mps2", approach_decel_mps2,
-      "the speed also stays below sqrt(2 a d), a braking curve to each waypoint, m/s^2");
-    f("switch_radius_m", switch_radius_m, "an intermediate waypoint is reached within this, m");
-    f("circle_sides", circle_sides, "robots become circumscribing N-gons");
-    f("vertex_margin_m", vertex_margin_m,
-      "polygons grow this much beyond the inflated obstacles, m");
-    f("sample_dt_s", sample_dt_s, "spacing of the timed path samples, s");
-    f("arrival_tolerance_m", arrival_tolerance_m,
-      "the timed rollout ends this close to the goal, m");
-    f("max_rollout_s", max_rollout_s, "the timed rollout stops after this long, s");
+  template <class V>
+  void declare(V& v) {
+    v.number("min_speed_mps", min_speed_mps, "m/s", params::atLeast(0.0),
+             "speed floor toward an intermediate waypoint (and toward the goal until it is "
+             "within min_speed / gain)");
+    v.number("max_speed_mps", max_speed_mps, "m/s", params::above(0.0),
+             "speed ceiling; the task's limit caps it further");
+    v.number("speed_gain_per_s", speed_gain_per_s, "1/s", params::above(0.0),
+             "commanded speed per metre to the current waypoint");
+    v.number("approach_decel_mps2", approach_decel_mps2, "m/s^2", params::above(0.0),
+             "the speed also stays below sqrt(2 a d), a braking curve to each waypoint");
+    v.number("switch_radius_m", switch_radius_m, "m", params::atLeast(0.0),
+             "an intermediate waypoint is reached within this");
+    v.integer("circle_sides", circle_sides, "", params::atLeast(3),
+              "robots become circumscribing N-gons");
+    v.number("vertex_margin_m", vertex_margin_m, "m", params::atLeast(0.0),
+             "polygons grow this much beyond the inflated obstacles");
+    v.number("sample_dt_s", sample_dt_s, "s", params::above(0.0),
+             "spacing of the timed path samples");
+    v.number("arrival_tolerance_m", arrival_tolerance_m, "m", params::above(0.0),
+             "the timed rollout ends this close to the goal");
+    v.number("max_rollout_s", max_rollout_s, "s", params::above(0.0),
+             "the timed rollout stops after this long");
   }
-  void validate(const std::string& strategy) const;
+  /// min_speed_mps <= max_speed_mps.
+  void validate() const;
 };
 
 /// The discrete navigator's law: the velocity command at `position_m` for the waypoint path
@@ -62,6 +68,7 @@ Vec2 discreteNavigatorCommand(const std::vector<Vec2>& waypoints_m, const Vec2& 
 
 class VgStrategy final : public NavigationStrategy {
  public:
+  /// Throws params::Error for parameters outside their declared ranges.
   explicit VgStrategy(const VgParams& params);
   PlanningOutput plan(const PlanningInput& input) override;
   void reset() override {}
@@ -71,9 +78,5 @@ class VgStrategy final : public NavigationStrategy {
  private:
   VgParams params_;
 };
-
-/// Registry hooks (strategy_registry.cpp).
-std::unique_ptr<NavigationStrategy> makeVgStrategy(const YAML::Node& params, std::uint64_t seed);
-std::string vgDefaultsYaml();
 
 }  // namespace navbench::planner
