@@ -133,10 +133,11 @@ struct StringLengths<nbmsg::process_status_t> {
 template <>
 struct StringLengths<nbmsg::nav_telemetry_t> {
   static constexpr bool kHasStrings = true;
-  static constexpr std::int64_t kHash = -317397069333888977LL;
+  static constexpr std::int64_t kHash = 3736587591076582773LL;
   static bool bad(const void* data, std::size_t size) {
     detail::StringLengthWalker w(data, size);
-    // utime, vision_frame, team, robot_id, task_id, state, then strategy
+    // utime, vision_frame, team, robot_id, task_id, state, then strategy (plan_status, added
+    // after it, has no string)
     w.skip(detail::kFingerprintBytes).skip(8 + 8 + 1 + 2 + 8 + 1).string();
     return w.bad();
   }
