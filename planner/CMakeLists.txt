@@ -1,6 +1,6 @@
 # navbench_planner: trajectory primitives, obstacles, collision checking, the world model
 # and the navigation strategies (no LCM). The nodes (navbench-planner, navbench-traj) live in
-# node/, the coach in coach/.
+# node/.
 #
 # Sources are globbed so that adding a strategy is adding its files plus one registry line
 # (docs/adding_a_strategy.md).
