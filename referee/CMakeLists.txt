@@ -14,7 +14,7 @@ add_library(navbench_referee
   src/vision_filter.cpp
   src/config_file.cpp)
 target_include_directories(navbench_referee PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(navbench_referee PUBLIC navbench_common PRIVATE yaml-cpp)
+target_link_libraries(navbench_referee PUBLIC navbench_common)
 navbench_target_defaults(navbench_referee)
 
 if(NAVBENCH_BUILD_TESTS)

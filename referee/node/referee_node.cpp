@@ -3,19 +3,19 @@
 // foul and REFEREE per frame before its SYNC. With --replay it judges a recorded log with
 // the same code. Library: referee/ (docs/referee.md). Channels: docs/lcm_channels.md.
 
-#include <cstdio>
-#include <fstream>
 #include <iostream>
 #include <map>
-#include <sstream>
 
 #include "judge.hpp"
 #include "live_inputs.hpp"
+#include "navbench/common/params.hpp"
 #include "navbench/node/args.hpp"
 #include "navbench/node/bus.hpp"
 #include "navbench/node/lockstep.hpp"
+#include "navbench/node/param_options.hpp"
 #include "navbench/referee/config_file.hpp"
 #include "replay.hpp"
+#include "settings_options.hpp"
 
 namespace nb = navbench;
 namespace node = navbench::node;
@@ -27,22 +27,6 @@ constexpr const char* kProgram = "navbench-referee";
 constexpr const char* kVersion = "0.1.0";
 // every this many frames a HEARTBEAT with the counters, as the simulator does
 constexpr std::int64_t kHeartbeatFrames = 600;
-
-// FNV-1a of the config file's text: the PROCESS_STATUS config hash (empty without one).
-std::string configHash(const std::string& path) {
-  if (path.empty()) return "";
-  std::ifstream file(path, std::ios::binary);
-  std::stringstream text;
-  text << file.rdbuf();
-  std::uint64_t hash = 1469598103934665603ULL;
-  for (const unsigned char c : text.str()) {
-    hash ^= c;
-    hash *= 1099511628211ULL;
-  }
-  char hex[17];
-  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(hash));
-  return hex;
-}
 
 int runLive(const node::Args& args, rn::Input input, const nb::referee::RefereeSettings& settings) {
   node::installStopSignals();
@@ -59,7 +43,7 @@ int runLive(const node::Args& args, rn::Input input, const nb::referee::RefereeS
   const std::string name = args.str("participant-name");
   node::LockstepParticipant* self = nullptr;
   node::LockstepParticipant participant(
-      bus, name, kVersion, configHash(args.str("config")),
+      bus, name, kVersion, nb::params::configHash(settings),
       [&](const nbmsg::sim_truth_t& truth) {
         // SIM_TRUTH closes the frame: judge (truth mode), publish, then the participant
         // sends SYNC.
@@ -79,6 +63,31 @@ int runLive(const node::Args& args, rn::Input input, const nb::referee::RefereeS
   return code;
 }
 
+int replayLog(const node::Args& args, rn::Input input,
+              const nb::referee::RefereeSettings& settings) {
+  if (args.str("out") == args.str("replay")) {
+    throw std::invalid_argument("--out must differ from the --replay log");
+  }
+  node::BadInputReport report(kProgram);
+  rn::Judge judge(input, settings, report);
+  rn::ReplayOptions options;
+  options.log_path = args.str("replay");
+  options.json_lines = args.on("json-lines");
+  options.out_path = args.str("out");
+  return rn::runReplay(options, judge, report, std::cout, std::cerr);
+}
+
+void declareOptions(node::Args& args) {
+  args.option("lcm-url", "", "LCM URL (default: LCM_DEFAULT_URL or LCM's default)");
+  args.option("input", "truth", "judge from truth (SIM_TRUTH, exact) or vision (VISION, filtered)");
+  args.option("division", "B", "field division, A or B");
+  rn::declareSettingsOptions(args);
+  args.option("participant-name", "referee", "lockstep participant name in READY and SYNC");
+  args.option("replay", "", "judge this LCM log offline instead of joining a bus");
+  args.flag("json-lines", "--replay: one JSON object per event on stdout");
+  args.option("out", "", "--replay: write a copy of the log with GAME_EVENT and REFEREE added");
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -87,40 +96,20 @@ int main(int argc, char** argv) {
                   "and HALT rules (docs/referee.md). Live it is a lockstep participant that\n"
                   "publishes GAME_EVENT per foul and REFEREE per frame; with --replay it judges\n"
                   "a recorded LCM log offline with the same code.");
-  args.option("lcm-url", "", "LCM URL (default: LCM_DEFAULT_URL or LCM's default)");
-  args.option("input", "truth", "judge from truth (SIM_TRUTH, exact) or vision (VISION, filtered)");
-  args.option("division", "B", "field division, A or B");
-  args.option("config", "", "YAML file: rules on/off, thresholds, keeper, vision filter");
-  args.option("participant-name", "referee", "lockstep participant name in READY and SYNC");
-  args.option("replay", "", "judge this LCM log offline instead of joining a bus");
-  args.flag("json-lines", "--replay: one JSON object per event on stdout");
-  args.option("out", "", "--replay: write a copy of the log with GAME_EVENT and REFEREE added");
+  declareOptions(args);
   try {
     if (!args.parse(argc, argv)) return 0;
     const rn::Input input = rn::parseInput(args.str("input"));
-    const nb::FieldGeometry field = nb::FieldGeometry::byDivision(args.str("division"));
-    nb::referee::RefereeSettings settings;
-    settings.referee.field = field;
-    if (!args.str("config").empty()) {
-      settings = nb::referee::loadRefereeSettings(args.str("config"), field);
+    const nb::referee::RefereeSettings settings = rn::settingsFromArgs(args);
+    if (node::printDefaultsRequested(args)) {
+      std::cout << nb::params::defaultsYaml(settings);
+      return 0;
     }
-    const std::string replay = args.str("replay");
-    if (replay.empty()) {
-      if (args.on("json-lines") || !args.str("out").empty()) {
-        throw std::invalid_argument("--json-lines and --out need --replay LOG");
-      }
-      return runLive(args, input, settings);
+    if (!args.str("replay").empty()) return replayLog(args, input, settings);
+    if (args.on("json-lines") || !args.str("out").empty()) {
+      throw std::invalid_argument("--json-lines and --out need --replay LOG");
     }
-    if (args.str("out") == replay) {
-      throw std::invalid_argument("--out must differ from the --replay log");
-    }
-    node::BadInputReport report(kProgram);
-    rn::Judge judge(input, settings, report);
-    rn::ReplayOptions options;
-    options.log_path = replay;
-    options.json_lines = args.on("json-lines");
-    options.out_path = args.str("out");
-    return rn::runReplay(options, judge, report, std::cout, std::cerr);
+    return runLive(args, input, settings);
   } catch (const std::exception& error) {
     std::cerr << kProgram << ": error: " << error.what() << std::endl;
     return 1;

@@ -2,8 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <stdexcept>
-#include <string>
 #include <utility>
 
 namespace navbench::referee {
@@ -30,23 +28,6 @@ const char* commandName(Command command) {
       return "START";
   }
   return "UNKNOWN";
-}
-
-void validate(const ReducerConfig& config) {
-  if (config.fouls_per_yellow_card < 1) {
-    throw std::invalid_argument("referee reducer: fouls_per_yellow_card must be >= 1, got " +
-                                std::to_string(config.fouls_per_yellow_card));
-  }
-  if (!(config.yellow_card_duration_s > 0.0) || !std::isfinite(config.yellow_card_duration_s)) {
-    throw std::invalid_argument(
-        "referee reducer: yellow_card_duration_s must be a positive number of seconds, got " +
-        std::to_string(config.yellow_card_duration_s));
-  }
-  if (config.active_yellow_cards_for_red < 1) {
-    throw std::invalid_argument(
-        "referee reducer: active_yellow_cards_for_red must be >= 1, got " +
-        std::to_string(config.active_yellow_cards_for_red));
-  }
 }
 
 bool countsAsFoul(GameEventType type, const ReducerConfig& config) {

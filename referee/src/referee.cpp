@@ -7,20 +7,17 @@
 
 namespace navbench::referee {
 
-void validate(const RefereeConfig& config) {
-  if (!(config.contact_distance_m > 0.0) || !std::isfinite(config.contact_distance_m)) {
-    throw std::invalid_argument("referee config: contact_distance_m must be > 0, got " +
-                                std::to_string(config.contact_distance_m));
-  }
-  if (!(config.field.robot_radius_m > 0.0) || !std::isfinite(config.field.robot_radius_m)) {
-    throw std::invalid_argument("referee config: field.robot_radius_m must be > 0, got " +
-                                std::to_string(config.field.robot_radius_m));
-  }
-  validate(config.reducer);
-  validate(config.rules);
-}
-
 namespace {
+
+void check(const RefereeConfig& config) {
+  params::check(config, "referee config");
+  // The field comes from the division, not from the parameters.
+  const double radius_m = config.field.robot_radius_m;
+  if (!(radius_m > 0.0) || !std::isfinite(radius_m)) {
+    throw std::invalid_argument("referee config: field.robot_radius_m must be > 0, got " +
+                                std::to_string(radius_m));
+  }
+}
 
 GameControllerState initialState(const RefereeConfig& config) {
   GameControllerState state;
@@ -31,7 +28,7 @@ GameControllerState initialState(const RefereeConfig& config) {
 }  // namespace
 
 Referee::Referee(RefereeConfig config) : config_(std::move(config)) {
-  validate(config_);
+  check(config_);
   rules_ = makeEnabledRules(config_.rules);
   state_ = initialState(config_);
 }

@@ -2,31 +2,11 @@
 
 #include <cmath>
 #include <set>
-#include <stdexcept>
-#include <string>
 
 namespace navbench::referee {
 
-namespace {
-
-void requirePositive(double value, const char* field) {
-  if (!(value > 0.0) || !std::isfinite(value)) {
-    throw std::invalid_argument(std::string("vision filter config: ") + field +
-                                " must be a finite number > 0, got " + std::to_string(value));
-  }
-}
-
-}  // namespace
-
-void validate(const VisionFilterConfig& config) {
-  requirePositive(config.measurement_sigma_m, "measurement_sigma_m");
-  requirePositive(config.acceleration_sigma_mps2, "acceleration_sigma_mps2");
-  requirePositive(config.initial_velocity_sigma_mps, "initial_velocity_sigma_mps");
-  requirePositive(config.max_coast_s, "max_coast_s");
-}
-
 VisionFilter::VisionFilter(VisionFilterConfig config) : config_(config) {
-  validate(config_);
+  params::check(config_, "vision filter config");
   track_params_.position =
       KalmanAxisParams{ProcessNoise::kPiecewiseAccelerationSigma, config_.acceleration_sigma_mps2,
                        config_.measurement_sigma_m, config_.initial_velocity_sigma_mps, false};

@@ -26,8 +26,9 @@ struct CrashCase {
 const RobotKey kBlue1{Team::kBlue, 1};
 const RobotKey kYellow2{Team::kYellow, 2};
 
-TEST(BotCrash, BoundaryTable) {
-  const std::vector<CrashCase> cases = {
+// Cases just inside and just outside each threshold.
+std::vector<CrashCase> boundaryCases() {
+  return {
       // Contact distance 0.198 m, head-on at 1 m/s each (crash speed 2, drawn).
       {"just inside contact", blue(1, {0, 0}, {1, 0}), yellow(2, {0.197, 0}, {-1, 0}),
        GameEventType::kBotCrashDrawn, std::nullopt, 2.0, 0.0},
@@ -64,7 +65,10 @@ TEST(BotCrash, BoundaryTable) {
        blue(1, {0, 0}, {-1, 0}), yellow(2, {0.19, 0}, {1, 0}), GameEventType::kBotCrashDrawn,
        std::nullopt, 2.0, 0.0},
   };
-  for (const CrashCase& c : cases) {
+}
+
+TEST(BotCrash, BoundaryTable) {
+  for (const CrashCase& c : boundaryCases()) {
     SCOPED_TRACE(c.name);
     BotCrash rule;
     const auto events = rule.update(facts(1.0, {c.a, c.b}));

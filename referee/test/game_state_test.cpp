@@ -164,14 +164,14 @@ TEST(GameState, ClockNeverRunsBackwards) {
   EXPECT_DOUBLE_EQ(reduce(s, Command::kStop, 40.0).phase_since_s, 50.0);
 }
 
-TEST(GameState, ConfigIsValidated) {
+TEST(GameState, ConfigIsCheckedAgainstItsDeclaration) {
   ReducerConfig bad;
   bad.fouls_per_yellow_card = 0;
-  EXPECT_THROW(validate(bad), std::invalid_argument);
+  EXPECT_THROW(params::check(bad, "reducer"), params::Error);
   bad = ReducerConfig{};
   bad.yellow_card_duration_s = -1.0;
-  EXPECT_THROW(validate(bad), std::invalid_argument);
-  EXPECT_NO_THROW(validate(ReducerConfig{}));
+  EXPECT_THROW(params::check(bad, "reducer"), params::Error);
+  EXPECT_NO_THROW(params::check(ReducerConfig{}, "reducer"));
 }
 
 TEST(GameState, Names) {

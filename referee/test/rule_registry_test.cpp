@@ -94,11 +94,18 @@ INSTANTIATE_TEST_SUITE_P(EveryRule, RuleContract, ::testing::ValuesIn(ruleNames(
                            return info.param;
                          });
 
-TEST(RuleRegistry, ListsTheFiveRules) {
-  const std::vector<std::string> expected = {"bot_crash", "defense_area_invasion",
-                                             "attacker_too_close_to_defense_area",
-                                             "bot_too_fast_in_stop", "halt_motion"};
-  EXPECT_EQ(ruleNames(), expected);
+// A new rule is appended without touching this test: the five of the thesis keep their
+// order, and every name is there once.
+TEST(RuleRegistry, ListsTheRulesOnceInRunOrder) {
+  const std::vector<std::string> thesis = {"bot_crash", "defense_area_invasion",
+                                           "attacker_too_close_to_defense_area",
+                                           "bot_too_fast_in_stop", "halt_motion"};
+  const std::vector<std::string> names = ruleNames();
+  ASSERT_GE(names.size(), thesis.size());
+  EXPECT_TRUE(std::equal(thesis.begin(), thesis.end(), names.begin()));
+  for (const std::string& name : names) {
+    EXPECT_EQ(std::count(names.begin(), names.end(), name), 1) << name;
+  }
 }
 
 TEST(RuleRegistry, UnknownNameThrowsNamingIt) {
@@ -115,13 +122,13 @@ TEST(RuleRegistry, UnknownNameThrowsNamingIt) {
 
 TEST(RuleRegistry, RulesSwitchOnAndOffByName) {
   RulesConfig config;
-  EXPECT_EQ(makeEnabledRules(config).size(), 5u) << "all on by default";
+  EXPECT_EQ(makeEnabledRules(config).size(), ruleNames().size()) << "all on by default";
   setRuleEnabled(config, "defense_area_invasion", false);
   EXPECT_FALSE(config.defense_area_invasion.enabled);
   EXPECT_FALSE(ruleEnabled(config, "defense_area_invasion"));
   EXPECT_TRUE(ruleEnabled(config, "bot_crash"));
   const auto rules = makeEnabledRules(config);
-  ASSERT_EQ(rules.size(), 4u);
+  ASSERT_EQ(rules.size(), ruleNames().size() - 1);
   for (const auto& rule : rules) EXPECT_NE(rule->name(), "defense_area_invasion");
 }
 
@@ -135,8 +142,24 @@ TEST(RuleRegistry, ConfigIsPassedToTheRule) {
 TEST(RuleRegistry, BadNumbersAreRejected) {
   RulesConfig config;
   config.bot_too_fast_in_stop.grace_s = -1.0;
-  EXPECT_THROW(validate(config), std::invalid_argument);
-  EXPECT_NO_THROW(validate(RulesConfig{}));
+  try {
+    params::check(config, "rules");
+    FAIL() << "no throw";
+  } catch (const params::Error& e) {
+    EXPECT_NE(std::string(e.what()).find("bot_too_fast_in_stop.grace_s: must be >= 0 s, got -1"),
+              std::string::npos)
+        << e.what();
+  }
+  EXPECT_NO_THROW(params::check(RulesConfig{}, "rules"));
+}
+
+// Each row of kRules is the section of its rule's name, in registry order.
+TEST(RuleRegistry, EveryRuleIsASectionOfItsName) {
+  std::vector<std::string> sections;
+  for (const params::FieldInfo& field : params::describe(RulesConfig{})) {
+    if (field.kind == "section") sections.push_back(field.path);
+  }
+  EXPECT_EQ(sections, ruleNames());
 }
 
 }  // namespace

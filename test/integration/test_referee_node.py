@@ -80,7 +80,7 @@ def test_bad_config_names_the_key_and_the_file(tmp_path):
     config.write_text("rules:\n  bot_crash:\n    crash_sped_mps: 1.0\n")
     done = referee("--config", str(config), "--replay", str(tmp_path / "none.lcmlog"))
     assert done.returncode == 1
-    assert f"{config}: rules.bot_crash.crash_sped_mps: unknown key" in done.stderr
+    assert f"{config}:3: rules.bot_crash.crash_sped_mps: unknown key" in done.stderr
 
 
 def test_not_a_log_and_empty_log_are_errors(tmp_path):

@@ -5,18 +5,28 @@
 #include <optional>
 #include <set>
 
+#include "navbench/common/params.hpp"
 #include "navbench/referee/rule.hpp"
-#include "navbench/referee/thresholds.hpp"
 
 namespace navbench::referee {
 
+// Each field's unit, range and source are in declare() (docs/parameters.md).
 struct AttackerTooCloseToDefenseAreaConfig {
   bool enabled = true;
-  // required gap between the robot's body and the opponent's area, m. With e the centre's
-  // signed distance, the rule is broken when -e - R < margin, i.e. e > -(R + margin).
-  double margin_m = kOpponentDefenseAreaMargin_m;
-  // time after STOP before the rule applies, s
-  double grace_s = kDefenseAreaMarginGrace_s;
+  double margin_m = 0.2;
+  double grace_s = 2.0;
+
+  template <class V>
+  void declare(V& v) {
+    v.flag("enabled", enabled, "judge this rule");
+    // With e the centre's signed distance, the rule is broken when -e - R < margin.
+    v.number("margin_m", margin_m, "m", params::atLeast(0.0),
+             "SSL rules, Robot Too Close To Opponent Defense Area: during STOP a robot's body "
+             "keeps this distance from the opponent's area (broken when e > -(R + margin))");
+    v.number("grace_s", grace_s, "s", params::atLeast(0.0),
+             "SSL rules / TIGERs: time after STOP to get clear of the area before the rule "
+             "applies");
+  }
 };
 
 class AttackerTooCloseToDefenseArea final : public Rule {

@@ -3,22 +3,37 @@
 
 #include <map>
 
+#include "navbench/common/params.hpp"
 #include "navbench/referee/rule.hpp"
 #include "navbench/referee/thresholds.hpp"
 
 namespace navbench::referee {
 
+// Each field's unit, range and source are in declare() (docs/parameters.md).
 struct BotCrashConfig {
   bool enabled = true;
-  // foul above this crash speed |(v_a - v_b) . u|, m/s
-  double crash_speed_mps = kCrashSpeed_mps;
-  // drawn when ||v_a| - |v_b|| is below this, m/s
-  double drawn_speed_diff_mps = kCrashDrawnSpeedDiff_mps;
-  // robots of a reported crash are skipped this long, s
-  double cooldown_s = kCrashCooldown_s;
-  // The SSL rules judge crashes between opponents only. A navigation benchmark also wants
-  // to know when a team's own robots collide, so we judge those too by default.
+  double crash_speed_mps = 1.5;
+  double drawn_speed_diff_mps = 0.3;
+  double cooldown_s = 2.0;
   bool include_same_team = true;
+
+  template <class V>
+  void declare(V& v) {
+    v.flag("enabled", enabled, "judge this rule");
+    v.number("crash_speed_mps", crash_speed_mps, "m/s", params::atLeast(0.0),
+             "SSL rules, Crashing: a foul when the relative velocity projected onto the line "
+             "between the centres, |(v_a - v_b) . u|, exceeds this");
+    v.number("drawn_speed_diff_mps", drawn_speed_diff_mps, "m/s", params::atLeast(0.0),
+             "SSL rules, Crashing: when the absolute speeds differ by less than this, both "
+             "teams are charged (drawn crash); otherwise the faster robot is the violator");
+    v.number("cooldown_s", cooldown_s, "s", params::atLeast(0.0),
+             "TIGERs bot-crash detector: the robots of a reported crash are not judged again "
+             "for this long, so one collision yields one event");
+    v.flag("include_same_team", include_same_team,
+           "also judge crashes between robots of one team: the SSL rules judge opponents "
+           "only (false), but in a navigation benchmark a team's own collisions are failures "
+           "too");
+  }
 };
 
 class BotCrash final : public Rule {

@@ -6,19 +6,29 @@
 #include <optional>
 #include <set>
 
+#include "navbench/common/params.hpp"
 #include "navbench/referee/rule.hpp"
-#include "navbench/referee/thresholds.hpp"
 
 namespace navbench::referee {
 
+// Each field's unit, range and source are in declare() (docs/parameters.md).
 struct BotTooFastInStopConfig {
   bool enabled = true;
-  // speed limit in STOP, m/s
-  double speed_limit_mps = kStopSpeedLimit_mps;
-  // time after STOP before the limit applies, s
-  double grace_s = kStopGrace_s;
-  // the violation must last longer than this, s
-  double persistence_s = kStopSpeedPersistence_s;
+  double speed_limit_mps = 1.5;
+  double grace_s = 2.0;
+  double persistence_s = 0.3;
+
+  template <class V>
+  void declare(V& v) {
+    v.flag("enabled", enabled, "judge this rule");
+    v.number("speed_limit_mps", speed_limit_mps, "m/s", params::atLeast(0.0),
+             "SSL rules, Stop / Robot Stop Speed: robots move at most this fast during STOP");
+    v.number("grace_s", grace_s, "s", params::atLeast(0.0),
+             "SSL rules, Stop: braking time after STOP before the limit applies");
+    v.number("persistence_s", persistence_s, "s", params::atLeast(0.0),
+             "TIGERs bot-stop-speed detector: the violation must last longer than this; "
+             "counted once per robot per stoppage");
+  }
 };
 
 class BotTooFastInStop final : public Rule {

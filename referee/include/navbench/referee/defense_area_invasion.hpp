@@ -7,6 +7,7 @@
 #include <optional>
 #include <utility>
 
+#include "navbench/common/params.hpp"
 #include "navbench/referee/rule.hpp"
 #include "navbench/referee/thresholds.hpp"
 
@@ -19,24 +20,48 @@ enum class InvasionAreas : std::int8_t {
   kBoth = 2,
 };
 
+inline const params::Choices<InvasionAreas>& invasionAreasChoices() {
+  static const params::Choices<InvasionAreas> kChoices = {
+      {"own", InvasionAreas::kOwn}, {"opponent", InvasionAreas::kOpponent},
+      {"both", InvasionAreas::kBoth}};
+  return kChoices;
+}
+
+// Each field's unit, range and source are in declare() (docs/parameters.md).
 struct DefenseAreaInvasionConfig {
   bool enabled = true;
   InvasionAreas areas = InvasionAreas::kBoth;
-  // a robot still inside is counted again after this long, s
-  double recount_period_s = kInvasionRecount_s;
-  // partially inside when e > -R + tolerance (TIGERs uses 0.02), m
-  double tolerance_m = kInvasionTolerance_m;
-  // A robot inside counts as having left only once e <= -R + tolerance - exit_hysteresis,
-  // m. 0 (the rule as written) suits exact truth; from noisy vision a robot on the line
-  // flickers in and out and each re-entry is counted (docs/referee.md measures it).
+  double recount_period_s = 2.0;
+  double tolerance_m = 0.0;
   double exit_hysteresis_m = 0.0;
-  // Each team's keeper is exempt inside its own area (never in the opponent's). None: no
-  // keeper, every robot counts.
   std::optional<int> keeper_id_blue;
   std::optional<int> keeper_id_yellow;
 
   std::optional<int> keeperId(Team team) const {
     return team == Team::kBlue ? keeper_id_blue : keeper_id_yellow;
+  }
+
+  template <class V>
+  void declare(V& v) {
+    v.flag("enabled", enabled, "judge this rule");
+    v.choice("areas", areas, invasionAreasChoices(),
+             "which areas count, seen from the robot: own (the area its team defends, the "
+             "thesis metric for field players), opponent, or both");
+    v.number("recount_period_s", recount_period_s, "s", params::atLeast(0.0),
+             "thesis invasion metric: a robot still inside is counted again after this long");
+    v.number("tolerance_m", tolerance_m, "m", params::any(),
+             "SSL rules, Defense Area: partially inside when any part of the robot is "
+             "inside, e > -R + tolerance; 0 is the strict rule, TIGERs tolerates 0.02");
+    v.number("exit_hysteresis_m", exit_hysteresis_m, "m", params::atLeast(0.0),
+             "a robot inside has left only once e <= -R + tolerance - hysteresis; 0 (the "
+             "rule as written) suits exact truth, while from noisy vision a robot on the "
+             "line flickers in and out and each re-entry counts (docs/referee.md)");
+    v.optional("keeper_id_blue", keeper_id_blue, "", params::atLeast(0),
+               "blue's keeper, exempt inside its own area (never in the opponent's); null: "
+               "no keeper, every robot counts");
+    v.optional("keeper_id_yellow", keeper_id_yellow, "", params::atLeast(0),
+               "yellow's keeper, exempt inside its own area (never in the opponent's); null: "
+               "no keeper, every robot counts");
   }
 };
 

@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "navbench/common/params.hpp"
 #include "navbench/common/types.hpp"
 #include "navbench/referee/game_event.hpp"
 #include "navbench/referee/thresholds.hpp"
@@ -18,6 +19,12 @@ enum class Command : std::int8_t { kHalt = 0, kStop = 1, kStart = 2 };
 
 const char* gamePhaseName(GamePhase phase);  // "HALT", "STOP", "RUNNING"
 const char* commandName(Command command);    // "HALT", "STOP", "START"
+
+inline const params::Choices<GamePhase>& gamePhaseChoices() {
+  static const params::Choices<GamePhase> kChoices = {
+      {"HALT", GamePhase::kHalt}, {"STOP", GamePhase::kStop}, {"RUNNING", GamePhase::kRunning}};
+  return kChoices;
+}
 
 struct TeamRecord {
   // fouls since the start, count
@@ -47,19 +54,32 @@ struct GameControllerState {
   TeamRecord& team(Team t) { return teams[static_cast<std::size_t>(t)]; }
 };
 
+// Each field's unit, range and source are in declare() (docs/parameters.md).
 struct ReducerConfig {
-  int fouls_per_yellow_card = kFoulsPerYellowCard;
-  double yellow_card_duration_s = kYellowCardDuration_s;
-  int active_yellow_cards_for_red = kActiveYellowCardsForRed;
-  // Being inside a defense area is no foul in the 2024 rules, and HALT motion is our own
-  // metric, so by default neither feeds the foul counter. Crashes, STOP speed and the
-  // opponent-area distance are fouls (SSL rules, "Fouls").
+  int fouls_per_yellow_card = 3;
+  double yellow_card_duration_s = 120.0;
+  int active_yellow_cards_for_red = 3;
   bool invasion_is_foul = false;
   bool halt_motion_is_foul = false;
-};
 
-// Throws std::invalid_argument naming the bad field and value.
-void validate(const ReducerConfig& config);
+  template <class V>
+  void declare(V& v) {
+    v.integer("fouls_per_yellow_card", fouls_per_yellow_card, "fouls", params::atLeast(1),
+              "SSL rules, Yellow Card: every this many fouls of a team earn it a yellow card");
+    v.number("yellow_card_duration_s", yellow_card_duration_s, "s", params::above(0.0),
+             "SSL rules, Yellow Card: a card lasts this long of playing time (the clock "
+             "stands still in HALT and STOP)");
+    v.integer("active_yellow_cards_for_red", active_yellow_cards_for_red, "cards",
+              params::atLeast(1),
+              "SSL rules, Red Card: a yellow card that would make this many active ones "
+              "becomes a red card");
+    v.flag("invasion_is_foul", invasion_is_foul,
+           "count defense-area invasions as fouls; being inside an area is no foul in the "
+           "2024 rules (SSL rules, Fouls), so by default they are a metric only");
+    v.flag("halt_motion_is_foul", halt_motion_is_foul,
+           "count HALT motion as a foul; it is our own metric, so by default it is not");
+  }
+};
 
 bool countsAsFoul(GameEventType type, const ReducerConfig& config);
 

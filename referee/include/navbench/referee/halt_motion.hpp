@@ -5,17 +5,26 @@
 #include <optional>
 #include <set>
 
+#include "navbench/common/params.hpp"
 #include "navbench/referee/rule.hpp"
-#include "navbench/referee/thresholds.hpp"
 
 namespace navbench::referee {
 
+// Each field's unit, range and source are in declare() (docs/parameters.md).
 struct HaltMotionConfig {
   bool enabled = true;
-  // a robot faster than this is moving, m/s
-  double speed_threshold_mps = kHaltMotionSpeed_mps;
-  // braking time after HALT, s
-  double grace_s = kHaltGrace_s;
+  double speed_threshold_mps = 0.1;
+  double grace_s = 2.0;
+
+  template <class V>
+  void declare(V& v) {
+    v.flag("enabled", enabled, "judge this rule");
+    v.number("speed_threshold_mps", speed_threshold_mps, "m/s", params::atLeast(0.0),
+             "our own metric (the rules have no HALT event): a robot faster than this after "
+             "the grace is still moving; 0.1 m/s is well above settled sim-truth jitter");
+    v.number("grace_s", grace_s, "s", params::atLeast(0.0),
+             "SSL rules, Halt: robots must stop; they get this long to brake");
+  }
 };
 
 class HaltMotion final : public Rule {

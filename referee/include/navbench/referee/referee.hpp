@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "navbench/common/field.hpp"
+#include "navbench/common/params.hpp"
 #include "navbench/referee/frame.hpp"
 #include "navbench/referee/game_event.hpp"
 #include "navbench/referee/game_state.hpp"
@@ -17,25 +18,35 @@
 
 namespace navbench::referee {
 
+// Each field's unit, range and source are in declare() (docs/parameters.md).
 struct RefereeConfig {
+  // from the command line (--division), not a parameter
   FieldGeometry field;
-  // centre distance at which two robots touch, m
   double contact_distance_m = kContactDistance_m;
-  // Phase before the first command. Benchmark runs often have no scripted commands, and
-  // their robots navigate, so the game starts RUNNING.
   GamePhase initial_phase = GamePhase::kRunning;
   ReducerConfig reducer;
   RulesConfig rules;
-};
 
-// Throws std::invalid_argument naming the bad field and value.
-void validate(const RefereeConfig& config);
+  template <class V>
+  void declare(V& v) {
+    v.number("contact_distance_m", contact_distance_m, "m", params::above(0.0),
+             "TIGERs bot-crash detector: robots touch when their centres are within 2 R x "
+             "1.1, the hulls with 10 % tolerance (thesis: rounded to 0.2 m)");
+    v.choice("initial_phase", initial_phase, gamePhaseChoices(),
+             "phase before the first command: benchmark runs often have no scripted "
+             "commands, and their robots navigate, so the game starts RUNNING");
+    v.section("reducer", reducer,
+              "the game controller: fouls and cards (SSL rules, Fouls, Yellow Card, Red Card)");
+    v.section("rules", rules, "one section per rule, each with its own enabled flag");
+  }
+};
 
 using RejectionCounts = std::array<long, kRejectReasonCount>;
 
 class Referee {
  public:
-  // Throws std::invalid_argument for a bad config.
+  // Throws params::Error (a std::invalid_argument) naming a field out of its range, or
+  // std::invalid_argument for a field geometry without a positive robot radius.
   explicit Referee(RefereeConfig config = {});
 
   // Judges one frame and returns its events, in registry order. Observations that cannot

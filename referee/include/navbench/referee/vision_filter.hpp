@@ -8,26 +8,34 @@
 #include <vector>
 
 #include "navbench/common/kalman.hpp"
+#include "navbench/common/params.hpp"
 #include "navbench/common/types.hpp"
 #include "navbench/referee/frame.hpp"
 
 namespace navbench::referee {
 
+// Each field's unit, range and reason are in declare() (docs/parameters.md).
 struct VisionFilterConfig {
-  // standard deviation of a detected position, m (SSL-Vision-like noise is ~1.3 mm; a
-  // little more keeps the filter honest about quantisation and interpolation)
   double measurement_sigma_m = 0.002;
-  // white-noise acceleration of the motion model, m/s^2. Robots accelerate at ~3 m/s^2,
-  // but a crash stops them within a frame; 10 lets the estimate follow in ~3 frames.
   double acceleration_sigma_mps2 = 10.0;
-  // velocity uncertainty of a newly seen robot, m/s (anything up to vmax)
   double initial_velocity_sigma_mps = 3.0;
-  // a tracked robot missing from frames is predicted this long, then forgotten, s
   double max_coast_s = 0.1;
-};
 
-// Throws std::invalid_argument naming the bad field and value.
-void validate(const VisionFilterConfig& config);
+  template <class V>
+  void declare(V& v) {
+    v.number("measurement_sigma_m", measurement_sigma_m, "m", params::above(0.0),
+             "standard deviation of a detected position: SSL-Vision-like noise is ~1.3 mm, a "
+             "little more keeps the filter honest about quantisation and interpolation");
+    v.number("acceleration_sigma_mps2", acceleration_sigma_mps2, "m/s^2", params::above(0.0),
+             "white-noise acceleration of the motion model: robots accelerate at ~3 m/s^2, "
+             "but a crash stops them within a frame, and 10 lets the estimate follow in ~3 "
+             "frames");
+    v.number("initial_velocity_sigma_mps", initial_velocity_sigma_mps, "m/s", params::above(0.0),
+             "velocity uncertainty of a newly seen robot (anything up to vmax)");
+    v.number("max_coast_s", max_coast_s, "s", params::above(0.0),
+             "a tracked robot missing from frames is predicted this long, then forgotten");
+  }
+};
 
 struct VisionDetection {
   RobotKey key;
@@ -45,7 +53,7 @@ struct FilteredFrame {
 
 class VisionFilter {
  public:
-  // Throws std::invalid_argument for a bad config.
+  // Throws params::Error (a std::invalid_argument) naming a field out of its range.
   explicit VisionFilter(VisionFilterConfig config = {});
 
   // One vision frame, in capture-time order. Detections with a negative id or a
