@@ -4,6 +4,7 @@
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
+#include "navbench/node/wire.hpp"
 #include "nbmsg/team_t.hpp"
 
 namespace navbench::referee_node {
@@ -23,10 +24,6 @@ const char* inputChannel(Input input) {
 }
 
 namespace {
-
-std::int8_t teamToWire(Team team) {
-  return team == Team::kBlue ? nbmsg::team_t::BLUE : nbmsg::team_t::YELLOW;
-}
 
 // Stable BadInputReport kinds for the library's reasons.
 const char* rejectionKind(ref::RejectReason reason) {
@@ -67,10 +64,10 @@ nbmsg::game_event_t toMessage(const ref::GameEvent& event, std::int64_t utime) {
   nbmsg::game_event_t msg{};
   msg.utime = utime;
   msg.type = static_cast<std::int8_t>(event.type);
-  msg.by_team = event.by_team ? teamToWire(*event.by_team) : nbmsg::team_t::NONE;
-  msg.violator_team = event.violator ? teamToWire(event.violator->team) : nbmsg::team_t::NONE;
+  msg.by_team = event.by_team ? node::wireTeam(*event.by_team) : nbmsg::team_t::NONE;
+  msg.violator_team = event.violator ? node::wireTeam(event.violator->team) : nbmsg::team_t::NONE;
   msg.violator_id = static_cast<std::int16_t>(event.violator ? event.violator->id : -1);
-  msg.victim_team = event.victim ? teamToWire(event.victim->team) : nbmsg::team_t::NONE;
+  msg.victim_team = event.victim ? node::wireTeam(event.victim->team) : nbmsg::team_t::NONE;
   msg.victim_id = static_cast<std::int16_t>(event.victim ? event.victim->id : -1);
   msg.x = event.location.x();
   msg.y = event.location.y();
@@ -133,13 +130,14 @@ Judge::Judge(Input input, const ref::RefereeSettings& settings, node::BadInputRe
 
 bool Judge::robotKey(std::int8_t team, std::int16_t id, const std::string& where,
                      RobotKey& key) {
-  if (team != nbmsg::team_t::BLUE && team != nbmsg::team_t::YELLOW) {
+  const std::optional<Team> known = node::teamFromWire(team);
+  if (!known) {
     report_.reject("unknown_team", where + ": robot " + std::to_string(id) + " has team " +
                                        std::to_string(static_cast<int>(team)) +
                                        " (expected 0 blue or 1 yellow)");
     return false;
   }
-  key.team = team == nbmsg::team_t::BLUE ? Team::kBlue : Team::kYellow;
+  key.team = *known;
   key.id = id;
   if (id < 0 || id >= max_robots_per_team_) {
     report_.reject("unknown_robot", where + ": " + teamName(key.team) + " robot id " +
