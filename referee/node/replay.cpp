@@ -72,109 +72,152 @@ class Writer {
   std::unique_ptr<lcm::LogFile> log_;
 };
 
+// What a replay counted, for its summary.
+struct Tally {
+  std::int64_t events = 0;          // log events read
+  std::int64_t expected_start = 0;  // byte where the next event should start
+  std::int64_t skipped_bytes = 0;   // garbage LCM skipped over
+  std::int64_t replaced = 0;        // GAME_EVENT/REFEREE of the log, left out
+  std::int64_t frames = 0;          // SIM_TRUTH frames decoded
+  std::map<std::string, std::int64_t> by_type;
+};
+
+// Judges a log event by event, in log order, as the live node would have.
+class ReplayLoop {
+ public:
+  ReplayLoop(const ReplayOptions& options, Judge& judge, node::BadInputReport& report,
+             std::ostream& out)
+      : options_(options), judge_(judge), report_(report), out_(out), writer_(options.out_path) {}
+
+  void run(lcm::LogFile& log) {
+    while (const lcm::LogEvent* event = log.readNextEvent()) {
+      // LCM skips to the next sync word over garbage; count what it skipped.
+      const std::int64_t end = std::ftell(log.getFilePtr());
+      const std::int64_t start = end - eventBytes(*event);
+      if (start > tally_.expected_start) tally_.skipped_bytes += start - tally_.expected_start;
+      tally_.expected_start = end;
+      ++tally_.events;
+      handle(*event);
+    }
+    out_.flush();
+  }
+
+  const Tally& tally() const { return tally_; }
+
+ private:
+  void handle(const lcm::LogEvent& event) {
+    const std::string& channel = event.channel;
+    // A log recorded with a live referee already has its events: this run's replace them.
+    if (channel == node::kChannelGameEvent || channel == node::kChannelReferee) {
+      ++tally_.replaced;
+      return;
+    }
+    writer_.copy(event);
+    if (channel == node::kChannelTruth) {
+      nbmsg::sim_truth_t truth;
+      if (!decode(event, truth, report_, tally_.events)) return;
+      ++tally_.frames;
+      emit(judge_.onTruth(truth), event.timestamp);
+      // REFEREE follows every frame, as the live node publishes it before its SYNC
+      writer_.insert(node::kChannelReferee, judge_.state(truth.utime), event.timestamp);
+    } else if (channel == node::kChannelVision && judge_.input() == Input::kVision) {
+      nbmsg::vision_frame_t vision;
+      if (!decode(event, vision, report_, tally_.events)) return;
+      emit(judge_.onVision(vision), event.timestamp);
+    } else if (channel == node::kChannelRefereeCommand) {
+      nbmsg::referee_command_t command;
+      if (!decode(event, command, report_, tally_.events)) return;
+      judge_.onCommand(command);
+    }
+  }
+
+  void emit(const std::vector<JudgedEvent>& events, std::int64_t timestamp) {
+    for (const JudgedEvent& judged : events) {
+      if (options_.json_lines) {
+        out_ << toJson(judged.message) << '\n';
+      } else {
+        out_ << referee::describe(judged.event) << '\n';
+      }
+      ++tally_.by_type[referee::gameEventTypeName(judged.event.type)];
+      writer_.insert(node::kChannelGameEvent, judged.message, timestamp);
+    }
+  }
+
+  const ReplayOptions& options_;
+  Judge& judge_;
+  node::BadInputReport& report_;
+  std::ostream& out_;
+  Writer writer_;
+  Tally tally_;
+};
+
+// The log's size in bytes, or -1 after one error line on `err` (missing or empty).
+std::int64_t logSize(const std::string& path, std::ostream& err) {
+  struct stat info {};
+  if (stat(path.c_str(), &info) != 0) {
+    err << kProgram << ": error: " << path << ": no such log" << std::endl;
+    return -1;
+  }
+  if (info.st_size == 0) {
+    err << kProgram << ": error: " << path << ": the log is empty" << std::endl;
+    return -1;
+  }
+  return info.st_size;
+}
+
+void warnAboutDamage(const std::string& path, std::int64_t size, const Tally& tally,
+                     std::ostream& err) {
+  if (tally.skipped_bytes > 0) {
+    err << kProgram << ": warning: " << path << ": skipped " << tally.skipped_bytes
+        << " bytes that are not LCM events (corrupt log?); judged the events around them"
+        << std::endl;
+  }
+  if (tally.expected_start < size) {
+    err << kProgram << ": warning: " << path << ": the log ends in the middle of an event: "
+        << (size - tally.expected_start) << " trailing bytes after event " << tally.events
+        << " of " << size << " bytes (truncated log?); the events up to the cut were judged"
+        << std::endl;
+  }
+  if (tally.frames == 0) {
+    err << kProgram << ": warning: " << path << ": no SIM_TRUTH frame in the log" << std::endl;
+  }
+}
+
+void summarise(const Tally& tally, const Judge& judge, const node::BadInputReport& report,
+               std::ostream& err) {
+  err << kProgram << ": replayed " << tally.events << " log events, " << tally.frames
+      << " SIM_TRUTH frames, " << judge.framesJudged() << " frames judged from "
+      << inputName(judge.input()) << ", " << judge.eventsFound() << " events";
+  for (const auto& [type, count] : tally.by_type) err << ", " << type << " " << count;
+  if (tally.replaced > 0) {
+    err << "; replaced " << tally.replaced << " GAME_EVENT/REFEREE events of the log";
+  }
+  err << ", " << report.total() << " rejected inputs\n" << report.summary();
+  err.flush();
+}
+
 }  // namespace
 
 int runReplay(const ReplayOptions& options, Judge& judge, node::BadInputReport& report,
               std::ostream& out, std::ostream& err) {
   const std::string& path = options.log_path;
-  struct stat info {};
-  if (stat(path.c_str(), &info) != 0) {
-    err << kProgram << ": error: " << path << ": no such log" << std::endl;
-    return 1;
-  }
-  const std::int64_t size = info.st_size;
-  if (size == 0) {
-    err << kProgram << ": error: " << path << ": the log is empty" << std::endl;
-    return 1;
-  }
+  const std::int64_t size = logSize(path, err);
+  if (size < 0) return 1;
   lcm::LogFile log(path, "r");
   if (!log.good()) {
     err << kProgram << ": error: cannot open the log " << path << std::endl;
     return 1;
   }
-  Writer writer(options.out_path);
-  const std::string truth_channel = node::kChannelTruth;
-  const std::string vision_channel = node::kChannelVision;
-  const std::string command_channel = node::kChannelRefereeCommand;
-  const std::string event_channel = node::kChannelGameEvent;
-  const std::string state_channel = node::kChannelReferee;
-
-  std::int64_t index = 0;
-  std::int64_t expected_start = 0;
-  std::int64_t skipped_bytes = 0;
-  std::int64_t replaced = 0;
-  std::int64_t frames = 0;
-  std::map<std::string, std::int64_t> by_type;
-  auto emit = [&](const std::vector<JudgedEvent>& events, std::int64_t timestamp) {
-    for (const JudgedEvent& judged : events) {
-      if (options.json_lines) {
-        out << toJson(judged.message) << '\n';
-      } else {
-        out << referee::describe(judged.event) << '\n';
-      }
-      ++by_type[referee::gameEventTypeName(judged.event.type)];
-      writer.insert(event_channel, judged.message, timestamp);
-    }
-  };
-
-  while (const lcm::LogEvent* event = log.readNextEvent()) {
-    // LCM skips to the next sync word over garbage; count what it skipped.
-    const std::int64_t end = std::ftell(log.getFilePtr());
-    const std::int64_t start = end - eventBytes(*event);
-    if (start > expected_start) skipped_bytes += start - expected_start;
-    expected_start = end;
-    ++index;
-    const std::string& channel = event->channel;
-    // A log recorded with a live referee already has its events: this run's replace them.
-    if (channel == event_channel || channel == state_channel) {
-      ++replaced;
-      continue;
-    }
-    writer.copy(*event);
-    if (channel == truth_channel) {
-      nbmsg::sim_truth_t truth;
-      if (!decode(*event, truth, report, index)) continue;
-      ++frames;
-      emit(judge.onTruth(truth), event->timestamp);
-      // REFEREE follows every frame, as the live node publishes it before its SYNC
-      writer.insert(state_channel, judge.state(truth.utime), event->timestamp);
-    } else if (channel == vision_channel && judge.input() == Input::kVision) {
-      nbmsg::vision_frame_t vision;
-      if (!decode(*event, vision, report, index)) continue;
-      emit(judge.onVision(vision), event->timestamp);
-    } else if (channel == command_channel) {
-      nbmsg::referee_command_t command;
-      if (!decode(*event, command, report, index)) continue;
-      judge.onCommand(command);
-    }
-  }
-  out.flush();
-
-  if (index == 0) {
+  ReplayLoop loop(options, judge, report, out);
+  loop.run(log);
+  const Tally& tally = loop.tally();
+  if (tally.events == 0) {
     err << kProgram << ": error: " << path << ": no LCM event could be read (not an LCM log?)"
         << std::endl;
     return 1;
   }
-  if (skipped_bytes > 0) {
-    err << kProgram << ": warning: " << path << ": skipped " << skipped_bytes
-        << " bytes that are not LCM events (corrupt log?); judged the events around them"
-        << std::endl;
-  }
-  if (expected_start < size) {
-    err << kProgram << ": warning: " << path << ": the log ends in the middle of an event: "
-        << (size - expected_start) << " trailing bytes after event " << index << " of "
-        << size << " bytes (truncated log?); the events up to the cut were judged" << std::endl;
-  }
-  if (frames == 0) {
-    err << kProgram << ": warning: " << path << ": no SIM_TRUTH frame in the log" << std::endl;
-  }
-  err << kProgram << ": replayed " << index << " log events, " << frames << " SIM_TRUTH frames, "
-      << judge.framesJudged() << " frames judged from " << inputName(judge.input()) << ", "
-      << judge.eventsFound() << " events";
-  for (const auto& [type, count] : by_type) err << ", " << type << " " << count;
-  if (replaced > 0) err << "; replaced " << replaced << " GAME_EVENT/REFEREE events of the log";
-  err << ", " << report.total() << " rejected inputs\n" << report.summary();
-  err.flush();
+  warnAboutDamage(path, size, tally, err);
+  summarise(tally, judge, report, err);
   return 0;
 }
 
