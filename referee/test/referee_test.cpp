@@ -160,7 +160,7 @@ TEST(Referee, DisabledRulesStaySilent) {
   setRuleEnabled(config.rules, "defense_area_invasion", false);
   Referee referee(config);
   const std::vector<std::string> names = referee.ruleNames();
-  EXPECT_EQ(names.size(), navbench::referee::ruleNames().size() - 1);
+  EXPECT_EQ(names.size(), makeEnabledRules(config.rules).size());
   EXPECT_EQ(std::count(names.begin(), names.end(), "defense_area_invasion"), 0);
   EXPECT_TRUE(referee.step(frameAt(0.0, {blue(1, test::atBlueAreaE(0.3))})).empty());
 }

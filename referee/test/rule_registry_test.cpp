@@ -120,16 +120,32 @@ TEST(RuleRegistry, UnknownNameThrowsNamingIt) {
   EXPECT_THROW(setRuleEnabled(config, "nope", false), std::invalid_argument);
 }
 
+std::vector<std::string> namesOf(const std::vector<std::unique_ptr<Rule>>& rules) {
+  std::vector<std::string> names;
+  for (const auto& rule : rules) names.emplace_back(rule->name());
+  return names;
+}
+
+// The five rules of the thesis are on by default; a new rule may start off (so that it
+// changes no study's results until switched on), so the rest is not pinned here.
 TEST(RuleRegistry, RulesSwitchOnAndOffByName) {
   RulesConfig config;
-  EXPECT_EQ(makeEnabledRules(config).size(), ruleNames().size()) << "all on by default";
+  std::vector<std::string> enabled;
+  for (const std::string& name : ruleNames()) {
+    if (ruleEnabled(config, name)) enabled.push_back(name);
+  }
+  EXPECT_EQ(namesOf(makeEnabledRules(config)), enabled) << "the enabled ones, in registry order";
+  for (const char* name : {"bot_crash", "defense_area_invasion",
+                           "attacker_too_close_to_defense_area", "bot_too_fast_in_stop",
+                           "halt_motion"}) {
+    EXPECT_TRUE(ruleEnabled(config, name)) << name;
+  }
   setRuleEnabled(config, "defense_area_invasion", false);
   EXPECT_FALSE(config.defense_area_invasion.enabled);
   EXPECT_FALSE(ruleEnabled(config, "defense_area_invasion"));
   EXPECT_TRUE(ruleEnabled(config, "bot_crash"));
-  const auto rules = makeEnabledRules(config);
-  ASSERT_EQ(rules.size(), ruleNames().size() - 1);
-  for (const auto& rule : rules) EXPECT_NE(rule->name(), "defense_area_invasion");
+  enabled.erase(std::find(enabled.begin(), enabled.end(), "defense_area_invasion"));
+  EXPECT_EQ(namesOf(makeEnabledRules(config)), enabled);
 }
 
 TEST(RuleRegistry, ConfigIsPassedToTheRule) {
