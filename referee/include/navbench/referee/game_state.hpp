@@ -81,6 +81,8 @@ struct ReducerConfig {
   }
 };
 
+// Crashes, STOP speed and the opponent-area distance are fouls (SSL rules, "Fouls");
+// invasions and HALT motion only when the config says so.
 bool countsAsFoul(GameEventType type, const ReducerConfig& config);
 
 // Moves the clock to `time_s`; yellow cards count down only while RUNNING. A time earlier
