@@ -94,11 +94,18 @@ INSTANTIATE_TEST_SUITE_P(EveryRule, RuleContract, ::testing::ValuesIn(ruleNames(
                            return info.param;
                          });
 
-TEST(RuleRegistry, ListsTheFiveRules) {
-  const std::vector<std::string> expected = {"bot_crash", "defense_area_invasion",
-                                             "attacker_too_close_to_defense_area",
-                                             "bot_too_fast_in_stop", "halt_motion"};
-  EXPECT_EQ(ruleNames(), expected);
+// A new rule is appended without touching this test: the five of the thesis keep their
+// order, and every name is there once.
+TEST(RuleRegistry, ListsTheRulesOnceInRunOrder) {
+  const std::vector<std::string> thesis = {"bot_crash", "defense_area_invasion",
+                                           "attacker_too_close_to_defense_area",
+                                           "bot_too_fast_in_stop", "halt_motion"};
+  const std::vector<std::string> names = ruleNames();
+  ASSERT_GE(names.size(), thesis.size());
+  EXPECT_TRUE(std::equal(thesis.begin(), thesis.end(), names.begin()));
+  for (const std::string& name : names) {
+    EXPECT_EQ(std::count(names.begin(), names.end(), name), 1) << name;
+  }
 }
 
 TEST(RuleRegistry, UnknownNameThrowsNamingIt) {
@@ -113,16 +120,32 @@ TEST(RuleRegistry, UnknownNameThrowsNamingIt) {
   EXPECT_THROW(setRuleEnabled(config, "nope", false), std::invalid_argument);
 }
 
+std::vector<std::string> namesOf(const std::vector<std::unique_ptr<Rule>>& rules) {
+  std::vector<std::string> names;
+  for (const auto& rule : rules) names.emplace_back(rule->name());
+  return names;
+}
+
+// The five rules of the thesis are on by default; a new rule may start off (so that it
+// changes no study's results until switched on), so the rest is not pinned here.
 TEST(RuleRegistry, RulesSwitchOnAndOffByName) {
   RulesConfig config;
-  EXPECT_EQ(makeEnabledRules(config).size(), 5u) << "all on by default";
+  std::vector<std::string> enabled;
+  for (const std::string& name : ruleNames()) {
+    if (ruleEnabled(config, name)) enabled.push_back(name);
+  }
+  EXPECT_EQ(namesOf(makeEnabledRules(config)), enabled) << "the enabled ones, in registry order";
+  for (const char* name : {"bot_crash", "defense_area_invasion",
+                           "attacker_too_close_to_defense_area", "bot_too_fast_in_stop",
+                           "halt_motion"}) {
+    EXPECT_TRUE(ruleEnabled(config, name)) << name;
+  }
   setRuleEnabled(config, "defense_area_invasion", false);
   EXPECT_FALSE(config.defense_area_invasion.enabled);
   EXPECT_FALSE(ruleEnabled(config, "defense_area_invasion"));
   EXPECT_TRUE(ruleEnabled(config, "bot_crash"));
-  const auto rules = makeEnabledRules(config);
-  ASSERT_EQ(rules.size(), 4u);
-  for (const auto& rule : rules) EXPECT_NE(rule->name(), "defense_area_invasion");
+  enabled.erase(std::find(enabled.begin(), enabled.end(), "defense_area_invasion"));
+  EXPECT_EQ(namesOf(makeEnabledRules(config)), enabled);
 }
 
 TEST(RuleRegistry, ConfigIsPassedToTheRule) {
@@ -135,8 +158,24 @@ TEST(RuleRegistry, ConfigIsPassedToTheRule) {
 TEST(RuleRegistry, BadNumbersAreRejected) {
   RulesConfig config;
   config.bot_too_fast_in_stop.grace_s = -1.0;
-  EXPECT_THROW(validate(config), std::invalid_argument);
-  EXPECT_NO_THROW(validate(RulesConfig{}));
+  try {
+    params::check(config, "rules");
+    FAIL() << "no throw";
+  } catch (const params::Error& e) {
+    EXPECT_NE(std::string(e.what()).find("bot_too_fast_in_stop.grace_s: must be >= 0 s, got -1"),
+              std::string::npos)
+        << e.what();
+  }
+  EXPECT_NO_THROW(params::check(RulesConfig{}, "rules"));
+}
+
+// Each row of kRules is the section of its rule's name, in registry order.
+TEST(RuleRegistry, EveryRuleIsASectionOfItsName) {
+  std::vector<std::string> sections;
+  for (const params::FieldInfo& field : params::describe(RulesConfig{})) {
+    if (field.kind == "section") sections.push_back(field.path);
+  }
+  EXPECT_EQ(sections, ruleNames());
 }
 
 }  // namespace
