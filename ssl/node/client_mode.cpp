@@ -119,6 +119,12 @@ class ClientMode : public GatewayNode {
         continue;
       }
       count("referee_packets_in");
+      if (referee.blue_team_on_positive_half()) {
+        // navbench's field frame has blue defending negative x; vision is not mirrored.
+        reject({{"referee:blue_on_positive_half",
+                 "the game controller puts blue on the positive half; navbench assumes blue "
+                 "defends negative x (defense areas and tables will be mirrored)"}});
+      }
       if (auto command = follower_.update(referee)) {
         bus().publish(node::kChannelRefereeCommand,
                       lcm_convert::refereeCommandMessage(*command,
