@@ -56,10 +56,12 @@ sslproto::Referee referee(sslproto::Referee::Command command, std::uint32_t coun
   r.set_command_timestamp(1700000000000000ULL);
   for (auto* team : {r.mutable_yellow(), r.mutable_blue()}) {
     team->set_name("t");
-    for (auto set : {&sslproto::Referee::TeamInfo::set_score, &sslproto::Referee::TeamInfo::set_red_cards,
-                     &sslproto::Referee::TeamInfo::set_yellow_cards, &sslproto::Referee::TeamInfo::set_timeouts,
-                     &sslproto::Referee::TeamInfo::set_timeout_time,
-                     &sslproto::Referee::TeamInfo::set_goalkeeper}) {
+    for (auto set :
+         {&sslproto::Referee::TeamInfo::set_score, &sslproto::Referee::TeamInfo::set_red_cards,
+          &sslproto::Referee::TeamInfo::set_yellow_cards,
+          &sslproto::Referee::TeamInfo::set_timeouts,
+          &sslproto::Referee::TeamInfo::set_timeout_time,
+          &sslproto::Referee::TeamInfo::set_goalkeeper}) {
       (team->*set)(0);
     }
   }
@@ -101,9 +103,9 @@ class ClientProbe {
   }
 
   int run() {
-    checks_.expect(loop_.until([this] { return loop_.gatewayPid() != 0; },
-                               std::chrono::seconds(10)),
-                   "the gateway announces itself on PROCESS_STATUS");
+    checks_.expect(
+        loop_.until([this] { return loop_.gatewayPid() != 0; }, std::chrono::seconds(10)),
+        "the gateway announces itself on PROCESS_STATUS");
     if (loop_.gatewayPid() == 0) return 1;
     visionPhase();
     commandPhase();
@@ -113,7 +115,8 @@ class ClientProbe {
   }
 
  private:
-  void lap(const std::string& path, std::int64_t k, std::map<std::int64_t, Clock::time_point>& sent) {
+  void lap(const std::string& path, std::int64_t k,
+           std::map<std::int64_t, Clock::time_point>& sent) {
     const auto it = sent.find(k);
     if (it != sent.end()) report_.latencies[path].add(Clock::now() - it->second);
   }
@@ -175,11 +178,16 @@ class ClientProbe {
       msg.num_commands = 1;
       command_sent_[k] = Clock::now();
       loop_.bus().publish(node::kChannelCommandsBlue, msg);
-      loop_.until([&] {
-        return last_control_ &&
-               std::lround(last_control_->robot_commands(0).move_command().global_velocity().x() * 1000.0) == k + 1;
-      }, kAnswerWait);
-      loop_.until([] { return false; }, std::chrono::milliseconds(static_cast<int>(1000.0 / o_.rate_hz)));
+      loop_.until(
+          [&] {
+            return last_control_ &&
+                   std::lround(
+                       last_control_->robot_commands(0).move_command().global_velocity().x() *
+                       1000.0) == k + 1;
+          },
+          kAnswerWait);
+      loop_.until([] { return false; },
+                  std::chrono::milliseconds(static_cast<int>(1000.0 / o_.rate_hz)));
     }
     checks_.expect(report_.latencies["robot control: COMMANDS in -> UDP out"].count() ==
                        static_cast<std::size_t>(n),
@@ -188,8 +196,9 @@ class ClientProbe {
 
   void checkRest() {
     std::uint32_t counter = 0;
-    for (auto command : {sslproto::Referee::HALT, sslproto::Referee::HALT, sslproto::Referee::STOP,
-                         sslproto::Referee::PREPARE_KICKOFF_BLUE, sslproto::Referee::NORMAL_START}) {
+    for (auto command :
+         {sslproto::Referee::HALT, sslproto::Referee::HALT, sslproto::Referee::STOP,
+          sslproto::Referee::PREPARE_KICKOFF_BLUE, sslproto::Referee::NORMAL_START}) {
       sender_.sendTo(referee_to_, referee(command, ++counter).SerializeAsString());
       loop_.until([] { return false; }, std::chrono::milliseconds(20));
     }

@@ -10,7 +10,6 @@
 #include <cmath>
 #include <fstream>
 #include <iostream>
-
 #include <nlohmann/json.hpp>
 
 #include "navbench/node/args.hpp"
@@ -58,7 +57,8 @@ bool Loop::until(const std::function<bool()>& done, std::chrono::milliseconds ti
     const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(end - Clock::now());
     if (left.count() <= 0) return false;
     for (pollfd& p : polls) p.revents = 0;
-    if (poll(polls.data(), polls.size(), static_cast<int>(left.count()) + 1) < 0 && errno != EINTR) {
+    if (poll(polls.data(), polls.size(), static_cast<int>(left.count()) + 1) < 0 &&
+        errno != EINTR) {
       return false;
     }
     for (std::size_t i = 0; i < polls.size(); ++i) {
@@ -82,8 +82,8 @@ void Report::print(const std::string& json_path) const {
   for (const auto& [path, l] : latencies) {
     std::printf("%-34s n=%5zu  median %8.1f us  p99 %8.1f us\n", path.c_str(), l.count(),
                 l.quantile(0.5), l.quantile(0.99));
-    out["latency_us"][path] = {{"count", l.count()}, {"median", l.quantile(0.5)},
-                               {"p99", l.quantile(0.99)}};
+    out["latency_us"][path] = {
+        {"count", l.count()}, {"median", l.quantile(0.5)}, {"p99", l.quantile(0.99)}};
   }
   if (simulated_s > 0.0) {
     std::printf("gateway CPU %.3f s over %.1f s simulated: %.2f ms per simulated second\n",

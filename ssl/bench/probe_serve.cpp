@@ -99,9 +99,9 @@ class ServeProbe {
   }
 
   int run() {
-    checks_.expect(loop_.until([this] { return loop_.gatewayPid() != 0; },
-                               std::chrono::seconds(10)),
-                   "the gateway announces itself on PROCESS_STATUS");
+    checks_.expect(
+        loop_.until([this] { return loop_.gatewayPid() != 0; }, std::chrono::seconds(10)),
+        "the gateway announces itself on PROCESS_STATUS");
     if (loop_.gatewayPid() == 0) return 1;
     visionPhase();
     controlPhase();
@@ -166,8 +166,11 @@ class ServeProbe {
       const float vx = 0.001F * static_cast<float>(k + 1);
       control_sent_[k] = Clock::now();
       control_.sendTo(blue_to_, globalVelocity(1, vx, 0.0F, 0.0F).SerializeAsString());
-      loop_.until([&] { return last_commands_ && std::lround(last_commands_->commands[0].vx * 1000.0) == k + 1; },
-                  kAnswerWait);
+      loop_.until(
+          [&] {
+            return last_commands_ && std::lround(last_commands_->commands[0].vx * 1000.0) == k + 1;
+          },
+          kAnswerWait);
       loop_.until([] { return false; },
                   std::chrono::duration_cast<std::chrono::milliseconds>(period));
     }
@@ -226,9 +229,11 @@ void ServeProbe::checkAnswers() {
     checks_.expect(d.robots_blue_size() == 6 && d.robots_yellow_size() == 6, "12 robots seen");
     checks_.expect(d.robots_blue_size() > 1 && std::abs(d.robots_blue(1).x() + 1000.0F) < 0.01F,
                    "blue 1 at x = -1000 mm");
-    checks_.expect(std::abs(d.t_sent() - d.t_capture() - 0.035) < 1e-6, "t_sent - t_capture = 35 ms");
+    checks_.expect(std::abs(d.t_sent() - d.t_capture() - 0.035) < 1e-6,
+                   "t_sent - t_capture = 35 ms");
   }
-  ask(control_, blue_to_, globalVelocity(1, 0.5F, 0.0F, 0.0F).SerializeAsString(), last_control_answer_);
+  ask(control_, blue_to_, globalVelocity(1, 0.5F, 0.0F, 0.0F).SerializeAsString(),
+      last_control_answer_);
   checks_.expect(last_control_answer_ && last_control_answer_->feedback_size() == 1 &&
                      last_control_answer_->feedback(0).id() == 1,
                  "RobotControlResponse carries feedback for robot 1");
@@ -244,7 +249,8 @@ void ServeProbe::checkAnswers() {
       {globalVelocity(1, nan, 0.0F, 0.0F).SerializeAsString(), "NOT_FINITE"},
       {globalVelocity(1, 1e9F, 0.0F, 0.0F).SerializeAsString(), "TOO_FAST"}};
   for (const auto& [bytes, code] : hostile) {
-    expectCode(ask(control_, blue_to_, bytes, last_control_answer_), code, "a hostile RobotControl");
+    expectCode(ask(control_, blue_to_, bytes, last_control_answer_), code,
+               "a hostile RobotControl");
   }
   sslproto::SimulatorCommand teleport;
   auto* t = teleport.mutable_control()->add_teleport_robot();
@@ -253,7 +259,8 @@ void ServeProbe::checkAnswers() {
   t->set_x(1.0F);
   t->set_y(1.0F);
   last_sim_control_.reset();
-  const auto codes = ask(simulator_, simulator_to_, teleport.SerializeAsString(), last_simulator_answer_);
+  const auto codes =
+      ask(simulator_, simulator_to_, teleport.SerializeAsString(), last_simulator_answer_);
   checks_.expect(codes.empty(), "a good teleport is answered without errors");
   loop_.until([this] { return last_sim_control_.has_value(); }, kAnswerWait);
   checks_.expect(last_sim_control_ && last_sim_control_->num_placements == 1 &&

@@ -61,7 +61,7 @@ void BM_ServeRobotControl(benchmark::State& state) {
     const ControlResult r = translator.translate(Team::kBlue, bytes.data(), bytes.size(), scene);
     const nbmsg::team_commands_t msg = lcm_convert::commandsMessage(r.commands, 0, 0);
     std::vector<std::uint8_t> out(static_cast<std::size_t>(msg.getEncodedSize()));
-    msg.encode(out.data(), 0, static_cast<int>(out.size()));  // LCM out
+    msg.encode(out.data(), 0, static_cast<int>(out.size()));   // LCM out
     benchmark::DoNotOptimize(r.response.SerializeAsString());  // the answer
   }
 }

@@ -94,8 +94,9 @@ class ClientMode : public GatewayNode {
       if (packet.has_geometry()) count("geometry_packets_in");
       if (!packet.has_detection()) {
         if (!packet.has_geometry()) {
-          reject({{"vision:empty", "an SSL_WrapperPacket with neither detection nor geometry "
-                                   "(another message type?)"}});
+          reject({{"vision:empty",
+                   "an SSL_WrapperPacket with neither detection nor geometry "
+                   "(another message type?)"}});
         }
         continue;
       }
@@ -113,8 +114,8 @@ class ClientMode : public GatewayNode {
     while (auto datagram = referee_.receive()) {
       const auto received = Clock::now();
       sslproto::Referee referee;
-      if (auto bad = decodeInto(referee, datagram->bytes.data(), datagram->bytes.size(),
-                                "referee", Strictness::kLenient)) {
+      if (auto bad = decodeInto(referee, datagram->bytes.data(), datagram->bytes.size(), "referee",
+                                Strictness::kLenient)) {
         reject({*bad});
         continue;
       }
@@ -126,9 +127,9 @@ class ClientMode : public GatewayNode {
                  "defends negative x (defense areas and tables will be mirrored)"}});
       }
       if (auto command = follower_.update(referee)) {
-        bus().publish(node::kChannelRefereeCommand,
-                      lcm_convert::refereeCommandMessage(*command,
-                                                         time_.utimeAt(receiveMicros(received))));
+        bus().publish(
+            node::kChannelRefereeCommand,
+            lcm_convert::refereeCommandMessage(*command, time_.utimeAt(receiveMicros(received))));
         count(std::string("referee_commands_out_") + gameCommandName(*command));
       }
     }
@@ -139,9 +140,10 @@ class ClientMode : public GatewayNode {
     auto commands = lcm_convert::teamCommands(msg, team, problems);
     reject(problems);
     if (!commands) return;
-    const std::string bytes = robotControlFor(*commands, config_.dribbler_speed_rpm).SerializeAsString();
-    const bool sent = team == Team::kBlue ? blue_.sendTo(blue_to_, bytes)
-                                          : yellow_.sendTo(yellow_to_, bytes);
+    const std::string bytes =
+        robotControlFor(*commands, config_.dribbler_speed_rpm).SerializeAsString();
+    const bool sent =
+        team == Team::kBlue ? blue_.sendTo(blue_to_, bytes) : yellow_.sendTo(yellow_to_, bytes);
     if (!sent) reject({{"robot_control:send_failed", "cannot reach the simulator"}});
     count(std::string("robot_controls_out_") + teamName(team));
     timings("robot_control").add(Clock::now() - woke_);
@@ -152,7 +154,8 @@ class ClientMode : public GatewayNode {
     const SimControl control = lcm_convert::simControl(msg, problems);
     reject(problems);
     if (!control.reset && control.robots.empty() && !control.ball) return;
-    if (!simulator_.sendTo(simulator_to_, simulatorCommandFor(control, scene_).SerializeAsString())) {
+    if (!simulator_.sendTo(simulator_to_,
+                           simulatorCommandFor(control, scene_).SerializeAsString())) {
       reject({{"simulator_command:send_failed", "cannot reach " + simulator_to_.str()}});
     }
     count("simulator_commands_out");

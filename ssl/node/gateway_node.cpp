@@ -8,7 +8,6 @@
 #include <cstring>
 #include <fstream>
 #include <iostream>
-
 #include <nlohmann/json.hpp>
 
 #include "navbench/node/lockstep.hpp"
@@ -54,7 +53,8 @@ int GatewayNode::run() {
         now - start >= std::chrono::duration<double>(options_.duration_s)) {
       break;
     }
-    if (now - last_status >= (started_ ? std::chrono::milliseconds(kHeartbeatEvery) : kReadyEvery)) {
+    if (now - last_status >=
+        (started_ ? std::chrono::milliseconds(kHeartbeatEvery) : kReadyEvery)) {
       publishStatus(started_ ? nbmsg::process_status_t::STATE_HEARTBEAT
                              : nbmsg::process_status_t::STATE_READY,
                     mode_);

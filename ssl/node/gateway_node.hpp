@@ -31,7 +31,9 @@ struct Options {
 /// Processing times of one kind of message, ns (wall clock, this process only).
 class Timings {
  public:
-  void add(Clock::duration d) { ns_.push_back(std::chrono::duration_cast<std::chrono::nanoseconds>(d).count()); }
+  void add(Clock::duration d) {
+    ns_.push_back(std::chrono::duration_cast<std::chrono::nanoseconds>(d).count());
+  }
   std::size_t count() const { return ns_.size(); }
   /// q in [0, 1]; 0 for no samples.
   double quantileUs(double q) const;

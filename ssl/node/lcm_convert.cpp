@@ -15,8 +15,8 @@ VisionFrame visionFrame(const nbmsg::vision_frame_t& msg) {
   frame.capture_utime = msg.capture_utime;
   for (const auto& r : msg.robots) {
     // checkVision has vouched for the team.
-    frame.robots.push_back({node::teamFromWire(r.team).value_or(Team::kBlue), r.id,
-                            Vec2(r.x, r.y), r.theta, r.confidence});
+    frame.robots.push_back({node::teamFromWire(r.team).value_or(Team::kBlue), r.id, Vec2(r.x, r.y),
+                            r.theta, r.confidence});
   }
   for (const auto& b : msg.balls) frame.balls.push_back({Vec2(b.x, b.y), b.z, b.confidence});
   return frame;
@@ -77,12 +77,9 @@ std::optional<TeamCommands> teamCommands(const nbmsg::team_commands_t& msg, Team
                                          std::vector<Problem>& problems) {
   const auto team = node::teamFromWire(msg.team);
   if (!team || *team != channel_team) {
-    problems.push_back({"commands:team_mismatch", "COMMANDS_" +
-                                                      std::string(channel_team == Team::kBlue
-                                                                      ? "BLUE"
-                                                                      : "YELLOW") +
-                                                      " carries team " +
-                                                      std::to_string(static_cast<int>(msg.team))});
+    problems.push_back({"commands:team_mismatch",
+                        "COMMANDS_" + std::string(channel_team == Team::kBlue ? "BLUE" : "YELLOW") +
+                            " carries team " + std::to_string(static_cast<int>(msg.team))});
     return std::nullopt;
   }
   TeamCommands out;
@@ -96,8 +93,8 @@ std::optional<TeamCommands> teamCommands(const nbmsg::team_commands_t& msg, Team
     }
     if (!std::isfinite(c.vx) || !std::isfinite(c.vy) || !std::isfinite(c.omega) ||
         !std::isfinite(c.kick_speed) || c.id < 0 || c.id > 15) {
-      problems.push_back({"commands:bad_command", "robot " + std::to_string(c.id) +
-                                                      ": id or a value is impossible"});
+      problems.push_back({"commands:bad_command",
+                          "robot " + std::to_string(c.id) + ": id or a value is impossible"});
       continue;
     }
     const VelocityFrame frame = c.frame == nbmsg::robot_command_t::FRAME_ROBOT
@@ -147,8 +144,8 @@ SimControl simControl(const nbmsg::sim_control_t& msg, std::vector<Problem>& pro
                             "' is navbench-sim's; an external simulator keeps its own"});
   }
   if (msg.stop) {
-    problems.push_back({"sim_control:stop_unsupported",
-                        "stop: an external simulator is not navbench's to stop"});
+    problems.push_back(
+        {"sim_control:stop_unsupported", "stop: an external simulator is not navbench's to stop"});
   }
   for (const auto& p : msg.placements) {
     const auto team = node::teamFromWire(p.team);
@@ -158,8 +155,8 @@ SimControl simControl(const nbmsg::sim_control_t& msg, std::vector<Problem>& pro
                           "placement of robot " + std::to_string(p.id) + " is impossible"});
       continue;
     }
-    control.robots.push_back({RobotKey{*team, p.id}, p.present != 0, Vec2(p.x, p.y), p.theta,
-                              Vec2(p.vx, p.vy)});
+    control.robots.push_back(
+        {RobotKey{*team, p.id}, p.present != 0, Vec2(p.x, p.y), p.theta, Vec2(p.vx, p.vy)});
   }
   if (msg.place_ball) {
     if (std::isfinite(msg.ball_x) && std::isfinite(msg.ball_y) && std::isfinite(msg.ball_vx) &&

@@ -5,11 +5,10 @@
 
 #include <fstream>
 #include <iostream>
+#include <nlohmann/json.hpp>
 #include <set>
 #include <stdexcept>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "log_convert.hpp"
 #include "navbench/node/args.hpp"
@@ -62,8 +61,9 @@ int main(int argc, char** argv) {
     }
     const std::string to = args.str("to");
     if (to != "ssl" && to != "lcm") throw std::invalid_argument("--to must be ssl or lcm");
-    if (files.size() != 2) throw std::invalid_argument("give INPUT and OUTPUT (got " +
-                                                       std::to_string(files.size()) + " files)");
+    if (files.size() != 2)
+      throw std::invalid_argument("give INPUT and OUTPUT (got " + std::to_string(files.size()) +
+                                  " files)");
     if (!args.on("force") && std::ifstream(files[1]).good()) {
       throw std::invalid_argument(files[1] + " exists; pass --force to overwrite it");
     }
@@ -74,9 +74,11 @@ int main(int argc, char** argv) {
     std::cerr << "navbench-ssl-log: " << files[0] << " -> " << files[1] << ":";
     for (const auto& [kind, n] : outcome.written) std::cerr << " " << kind << " " << n;
     std::cerr << std::endl << report.summary();
-    if (!outcome.warning.empty()) std::cerr << "navbench-ssl-log: warning: " << outcome.warning << std::endl;
+    if (!outcome.warning.empty())
+      std::cerr << "navbench-ssl-log: warning: " << outcome.warning << std::endl;
     if (!args.str("summary-json").empty()) {
-      nlohmann::json summary = {{"written", outcome.written}, {"rejected", report.counts()},
+      nlohmann::json summary = {{"written", outcome.written},
+                                {"rejected", report.counts()},
                                 {"warning", outcome.warning}};
       std::ofstream(args.str("summary-json")) << summary.dump(2) << "\n";
     }

@@ -1,5 +1,4 @@
 #include <lcm/lcm-cpp.hpp>
-
 #include <stdexcept>
 #include <vector>
 
@@ -20,7 +19,11 @@ namespace {
 class ToLcm {
  public:
   ToLcm(const std::string& out, const LogConvertConfig& config, node::BadInputReport& report)
-      : config_(config), report_(report), log_(out, "w"), time_(config.time), merger_(config.merge) {
+      : config_(config),
+        report_(report),
+        log_(out, "w"),
+        time_(config.time),
+        merger_(config.merge) {
     if (!log_.good()) throw std::runtime_error("cannot create the LCM log " + out);
   }
 
@@ -95,8 +98,8 @@ class ToLcm {
       return;
     }
     if (auto command = follower_.update(referee)) {
-      put(node::kChannelRefereeCommand, lcm_convert::refereeCommandMessage(*command, utime),
-          utime, "REFEREE_COMMAND");
+      put(node::kChannelRefereeCommand, lcm_convert::refereeCommandMessage(*command, utime), utime,
+          "REFEREE_COMMAND");
     }
   }
 

@@ -1,6 +1,5 @@
-#include <lcm/lcm-cpp.hpp>
-
 #include <deque>
+#include <lcm/lcm-cpp.hpp>
 #include <stdexcept>
 
 #include "lcm_convert.hpp"
@@ -65,8 +64,7 @@ class ToSsl {
   }
 
   void write(std::int64_t utime, std::int32_t type, std::string payload, const char* kind) {
-    SslLogRecord record{(utime + secondsToUtime(config_.epoch_s)) * 1000, type,
-                        std::move(payload)};
+    SslLogRecord record{(utime + secondsToUtime(config_.epoch_s)) * 1000, type, std::move(payload)};
     if (!writer_.write(record)) throw std::runtime_error(writer_.error());
     ++outcome_.written[kind];
   }
@@ -78,7 +76,8 @@ class ToSsl {
       report_.reject("vision:" + problem->kind, problem->detail);
       return;
     }
-    if (!last_geometry_ || msg.utime - *last_geometry_ >= secondsToUtime(config_.geometry_period_s)) {
+    if (!last_geometry_ ||
+        msg.utime - *last_geometry_ >= secondsToUtime(config_.geometry_period_s)) {
       last_geometry_ = msg.utime;
       write(msg.utime, kLogVision2014, geometry_, "geometry");
     }
@@ -94,8 +93,8 @@ class ToSsl {
     if (!decode(e, msg)) return;
     const auto state = lcm_convert::refereeSnapshot(msg);
     if (!state) {
-      report_.reject("referee:unknown_state", "REFEREE game_state " +
-                                                  std::to_string(static_cast<int>(msg.game_state)));
+      report_.reject("referee:unknown_state",
+                     "REFEREE game_state " + std::to_string(static_cast<int>(msg.game_state)));
       return;
     }
     if (state->state == GameCommand::kStart && last_ && last_->state != GameCommand::kStart) {
@@ -115,8 +114,8 @@ class ToSsl {
     if (!decode(e, msg)) return;
     const auto foul = lcm_convert::foul(msg);
     if (!foul) {
-      report_.reject("game_event:unknown_type", "GAME_EVENT type " +
-                                                    std::to_string(static_cast<int>(msg.type)));
+      report_.reject("game_event:unknown_type",
+                     "GAME_EVENT type " + std::to_string(static_cast<int>(msg.type)));
       return;
     }
     if (auto event = gameEventFor(*foul, config_.epoch_s)) {

@@ -5,11 +5,10 @@
 //   SimulatorCommand (10300)  -> SIM_CONTROL (LCM); SimulatorResponse
 // The translation is the ssl library's; this file moves bytes between sockets and the bus.
 
-#include "modes.hpp"
-
 #include <chrono>
 
 #include "lcm_convert.hpp"
+#include "modes.hpp"
 #include "navbench/node/lockstep.hpp"
 #include "navbench/node/validate.hpp"
 #include "navbench/ssl/robot_control.hpp"
@@ -23,8 +22,7 @@ namespace navbench::ssl::gateway {
 namespace {
 
 double unixNowSeconds() {
-  return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch())
-      .count();
+  return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
 }
 
 class ServeMode : public GatewayNode {
@@ -89,14 +87,14 @@ class ServeMode : public GatewayNode {
   void drainControl(Team team, const UdpSocket& socket) {
     while (auto datagram = socket.receive()) {
       const auto received = Clock::now();
-      const ControlResult result = robot_control_.translate(
-          team, datagram->bytes.data(), datagram->bytes.size(), scene_);
+      const ControlResult result =
+          robot_control_.translate(team, datagram->bytes.data(), datagram->bytes.size(), scene_);
       reject(result.problems);
       count(std::string("robot_controls_in_") + teamName(team));
       if (!result.commands.commands.empty()) {
-        bus().publish(team == Team::kBlue ? node::kChannelCommandsBlue
-                                          : node::kChannelCommandsYellow,
-                      lcm_convert::commandsMessage(result.commands, latest_utime_, latest_frame_));
+        bus().publish(
+            team == Team::kBlue ? node::kChannelCommandsBlue : node::kChannelCommandsYellow,
+            lcm_convert::commandsMessage(result.commands, latest_utime_, latest_frame_));
         timings("robot_control").add(Clock::now() - received);
       }
       socket.sendTo(datagram->from, result.response.SerializeAsString());

@@ -192,7 +192,8 @@ bool SslLogWriter::writeIndex() {
   SslLogRecord index;
   index.receive_time_ns = 0;
   index.type = kLogIndex2021;
-  for (std::int64_t offset : offsets_) writeBig(index.payload, static_cast<std::uint64_t>(offset), 8);
+  for (std::int64_t offset : offsets_)
+    writeBig(index.payload, static_cast<std::uint64_t>(offset), 8);
   const std::size_t size = index.payload.size() + 8 + kMarkerBytes;
   writeBig(index.payload, kRecordHeaderBytes + size, 8);
   index.payload += kIndexMarker;

@@ -13,7 +13,9 @@ std::uint64_t micros(std::int64_t utime, double epoch_s) {
   return us < 0 ? 0 : static_cast<std::uint64_t>(us);
 }
 
-sslproto::Team sslTeam(Team team) { return team == Team::kBlue ? sslproto::BLUE : sslproto::YELLOW; }
+sslproto::Team sslTeam(Team team) {
+  return team == Team::kBlue ? sslproto::BLUE : sslproto::YELLOW;
+}
 
 void setLocation(sslproto::Vector2* out, const Vec2& p) {
   out->set_x(static_cast<float>(p.x()));

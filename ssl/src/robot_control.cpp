@@ -33,9 +33,9 @@ std::string errorCodeKey(const std::string& code) {
   // The code becomes a counter name: keep it short and plain, whatever a simulator sends.
   std::string key;
   for (char c : code.substr(0, 40)) {
-    key += std::isalnum(static_cast<unsigned char>(c)) ? static_cast<char>(std::tolower(
-                                                             static_cast<unsigned char>(c)))
-                                                       : '_';
+    key += std::isalnum(static_cast<unsigned char>(c))
+               ? static_cast<char>(std::tolower(static_cast<unsigned char>(c)))
+               : '_';
   }
   return key.empty() ? "error" : key;
 }
@@ -53,7 +53,8 @@ bool dribblerContact(const RobotSighting& robot, const BallSighting& ball,
                      const FieldGeometry& field, const DribblerContactConfig& config) {
   const Vec2 local = rotate(ball.position_m - robot.position_m, -robot.theta_rad);
   const double reach = field.robot_radius_m + field.ball_radius_m + config.reach_margin_m;
-  return local.norm() <= reach && std::abs(std::atan2(local.y(), local.x())) < config.max_bearing_rad;
+  return local.norm() <= reach &&
+         std::abs(std::atan2(local.y(), local.x())) < config.max_bearing_rad;
 }
 
 RobotControlTranslator::RobotControlTranslator(const ServeConfig& config, FieldGeometry field)
@@ -161,8 +162,8 @@ std::optional<Problem> RobotControlTranslator::move(const sslproto::RobotCommand
     }
     for (double rim : {w.front_right(), w.back_right(), w.back_left(), w.front_left()}) {
       if (std::abs(rim) > config_.limits.max_speed_mps) {
-        return Problem{kWhat + ":too_fast", "wheel_velocity asks a rim speed of " +
-                                                std::to_string(rim) + " m/s"};
+        return Problem{kWhat + ":too_fast",
+                       "wheel_velocity asks a rim speed of " + std::to_string(rim) + " m/s"};
       }
     }
     const BodyVelocity body =
@@ -196,9 +197,9 @@ std::optional<Problem> RobotControlTranslator::actuators(const sslproto::RobotCo
   out.kick_speed_mps = in.kick_speed();
   out.dribble = in.dribbler_speed() != 0.0F;
   if (in.kick_angle() != 0.0F && in.kick_speed() > 0.0F) {
-    unsupported.push_back({kWhat + ":chip_kick_unsupported",
-                           "kick_angle " + std::to_string(in.kick_angle()) +
-                               " deg: navbench-sim kicks flat only; kicked flat"});
+    unsupported.push_back(
+        {kWhat + ":chip_kick_unsupported", "kick_angle " + std::to_string(in.kick_angle()) +
+                                               " deg: navbench-sim kicks flat only; kicked flat"});
   }
   return std::nullopt;
 }
@@ -231,9 +232,9 @@ std::vector<Problem> readRobotControlResponse(const void* data, std::size_t size
   }
   std::vector<Problem> problems;
   for (const auto& error : response.errors()) {
-    problems.push_back({"simulator:" + errorCodeKey(error.code()),
-                        "the simulator answered a RobotControl: " + error.code() + ": " +
-                            error.message()});
+    problems.push_back(
+        {"simulator:" + errorCodeKey(error.code()),
+         "the simulator answered a RobotControl: " + error.code() + ": " + error.message()});
   }
   return problems;
 }

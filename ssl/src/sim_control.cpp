@@ -98,11 +98,10 @@ std::optional<Problem> SimulatorCommandTranslator::inside(const Vec2& position_m
   const double max_x = field_.halfLength() + field_.boundary_width_m - radius_m;
   const double max_y = field_.halfWidth() + field_.boundary_width_m - radius_m;
   if (std::abs(position_m.x()) > max_x || std::abs(position_m.y()) > max_y) {
-    return problem("outside_field", what + " at (" + std::to_string(position_m.x()) + ", " +
-                                        std::to_string(position_m.y()) +
-                                        ") m is outside the walls (|x| <= " +
-                                        std::to_string(max_x) + ", |y| <= " +
-                                        std::to_string(max_y) + ")");
+    return problem("outside_field",
+                   what + " at (" + std::to_string(position_m.x()) + ", " +
+                       std::to_string(position_m.y()) + ") m is outside the walls (|x| <= " +
+                       std::to_string(max_x) + ", |y| <= " + std::to_string(max_y) + ")");
   }
   return std::nullopt;
 }
@@ -118,10 +117,10 @@ std::optional<Problem> SimulatorCommandTranslator::robot(const sslproto::Telepor
   const Team team = id.team() == sslproto::BLUE ? Team::kBlue : Team::kYellow;
   const std::string who = std::string(teamName(team)) + " robot " + std::to_string(id.id());
   if (!id.has_id() || id.id() >= static_cast<std::uint32_t>(field_.max_robots_per_team)) {
-    return problem("unknown_robot",
-                   "TeleportRobot of " + (id.has_id() ? who : std::string("a robot without id")) +
-                       ": division " + field_.division + " has robots 0.." +
-                       std::to_string(field_.max_robots_per_team - 1));
+    return problem("unknown_robot", "TeleportRobot of " +
+                                        (id.has_id() ? who : std::string("a robot without id")) +
+                                        ": division " + field_.division + " has robots 0.." +
+                                        std::to_string(field_.max_robots_per_team - 1));
   }
   out.robot = RobotKey{team, static_cast<int>(id.id())};
   if (in.has_present() && !in.present()) {
@@ -132,8 +131,8 @@ std::optional<Problem> SimulatorCommandTranslator::robot(const sslproto::Telepor
   if ((!in.has_x() || !in.has_y()) && seen == nullptr) {
     return problem("no_position", who + ": x and y are needed for a robot not on the field");
   }
-  out.position_m = Vec2(in.has_x() ? in.x() : seen->position_m.x(),
-                        in.has_y() ? in.y() : seen->position_m.y());
+  out.position_m =
+      Vec2(in.has_x() ? in.x() : seen->position_m.x(), in.has_y() ? in.y() : seen->position_m.y());
   out.theta_rad = in.has_orientation() ? in.orientation() : (seen ? seen->theta_rad : 0.0);
   out.velocity_mps = Vec2(in.v_x(), in.v_y());
   if (!finite({out.position_m.x(), out.position_m.y(), out.theta_rad, in.v_x(), in.v_y(),
@@ -142,14 +141,14 @@ std::optional<Problem> SimulatorCommandTranslator::robot(const sslproto::Telepor
   }
   if (auto bad = inside(out.position_m, field_.robot_radius_m, who)) return bad;
   if (out.velocity_mps.norm() > config_.limits.max_speed_mps) {
-    return problem("too_fast", who + ": teleport velocity " +
-                                   std::to_string(out.velocity_mps.norm()) + " m/s");
+    return problem("too_fast",
+                   who + ": teleport velocity " + std::to_string(out.velocity_mps.norm()) + " m/s");
   }
   out.theta_rad = wrapAngle(out.theta_rad);
   if (in.v_angular() != 0.0F) {
-    unsupported.push_back(problem("angular_velocity_unsupported",
-                                  who + ": v_angular " + std::to_string(in.v_angular()) +
-                                      " rad/s; placed without spin"));
+    unsupported.push_back(problem(
+        "angular_velocity_unsupported",
+        who + ": v_angular " + std::to_string(in.v_angular()) + " rad/s; placed without spin"));
   }
   if (in.by_force()) {
     unsupported.push_back(problem("by_force_unsupported", who + ": teleported instead"));
@@ -164,16 +163,16 @@ std::optional<Problem> SimulatorCommandTranslator::ball(const sslproto::Teleport
   if ((!in.has_x() || !in.has_y()) && seen == nullptr) {
     return problem("no_position", "TeleportBall: x and y are needed when no ball is seen");
   }
-  out.position_m = Vec2(in.has_x() ? in.x() : seen->position_m.x(),
-                        in.has_y() ? in.y() : seen->position_m.y());
+  out.position_m =
+      Vec2(in.has_x() ? in.x() : seen->position_m.x(), in.has_y() ? in.y() : seen->position_m.y());
   out.velocity_mps = Vec2(in.vx(), in.vy());
   if (!finite({out.position_m.x(), out.position_m.y(), in.z(), in.vx(), in.vy(), in.vz()})) {
     return problem("not_finite", "TeleportBall: a value is not finite");
   }
   if (auto bad = inside(out.position_m, field_.ball_radius_m, "the ball")) return bad;
   if (out.velocity_mps.norm() > config_.limits.max_ball_speed_mps) {
-    return problem("too_fast", "TeleportBall: velocity " + std::to_string(out.velocity_mps.norm()) +
-                                   " m/s");
+    return problem("too_fast",
+                   "TeleportBall: velocity " + std::to_string(out.velocity_mps.norm()) + " m/s");
   }
   if (in.z() != 0.0F || in.vz() != 0.0F) {
     unsupported.push_back(problem("ball_height_unsupported",
@@ -184,8 +183,8 @@ std::optional<Problem> SimulatorCommandTranslator::ball(const sslproto::Teleport
                                   "TeleportBall: placed exactly there; robots are not moved"));
   }
   if (in.roll() && out.velocity_mps.norm() > 0.0) {
-    unsupported.push_back(problem("roll_unsupported",
-                                  "TeleportBall: a ball placed with a velocity starts sliding"));
+    unsupported.push_back(
+        problem("roll_unsupported", "TeleportBall: a ball placed with a velocity starts sliding"));
   }
   if (in.by_force()) {
     unsupported.push_back(problem("by_force_unsupported", "TeleportBall: teleported instead"));
@@ -242,9 +241,9 @@ std::vector<Problem> readSimulatorResponse(const void* data, std::size_t size) {
   }
   std::vector<Problem> problems;
   for (const auto& error : response.errors()) {
-    problems.push_back({"simulator:" + errorCodeKey(error.code()),
-                        "the simulator answered a SimulatorCommand: " + error.code() + ": " +
-                            error.message()});
+    problems.push_back(
+        {"simulator:" + errorCodeKey(error.code()),
+         "the simulator answered a SimulatorCommand: " + error.code() + ": " + error.message()});
   }
   return problems;
 }

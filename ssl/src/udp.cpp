@@ -140,9 +140,8 @@ std::optional<Datagram> UdpSocket::receive() const {
   Datagram datagram;
   datagram.bytes.resize(kMaxDatagramBytes);
   socklen_t size = sizeof datagram.from.address;
-  const ssize_t got =
-      ::recvfrom(fd_, datagram.bytes.data(), datagram.bytes.size(), MSG_DONTWAIT,
-                 reinterpret_cast<sockaddr*>(&datagram.from.address), &size);
+  const ssize_t got = ::recvfrom(fd_, datagram.bytes.data(), datagram.bytes.size(), MSG_DONTWAIT,
+                                 reinterpret_cast<sockaddr*>(&datagram.from.address), &size);
   if (got < 0) return std::nullopt;
   datagram.bytes.resize(static_cast<std::size_t>(got));
   return datagram;

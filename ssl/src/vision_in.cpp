@@ -19,26 +19,25 @@ bool plausible(double x_mm, double y_mm) {
 // nullopt: the robot is usable or merely dropped (with a problem); a Problem: the whole
 // frame must go.
 std::optional<Problem> readRobot(const sslproto::SSL_DetectionRobot& in, Team team,
-                                 std::vector<RobotSighting>& out,
-                                 std::vector<Problem>& problems) {
+                                 std::vector<RobotSighting>& out, std::vector<Problem>& problems) {
   const std::string who = std::string(teamName(team)) + " robot";
   if (!std::isfinite(in.x()) || !std::isfinite(in.y()) || !std::isfinite(in.confidence()) ||
       !std::isfinite(in.orientation())) {
     return Problem{"vision:not_finite", who + " " + std::to_string(in.robot_id()) +
-                                           " has a non-finite pose or confidence"};
+                                            " has a non-finite pose or confidence"};
   }
   if (!plausible(in.x(), in.y())) {
-    return Problem{"vision:out_of_field", who + " at (" + std::to_string(in.x()) + ", " +
-                                              std::to_string(in.y()) + ") mm"};
+    return Problem{"vision:out_of_field",
+                   who + " at (" + std::to_string(in.x()) + ", " + std::to_string(in.y()) + ") mm"};
   }
   if (in.has_robot_id() && in.robot_id() > static_cast<std::uint32_t>(kMaxRobotId)) {
-    return Problem{"vision:unknown_robot", who + " id " + std::to_string(in.robot_id()) +
-                                               " is no SSL pattern (0..15)"};
+    return Problem{"vision:unknown_robot",
+                   who + " id " + std::to_string(in.robot_id()) + " is no SSL pattern (0..15)"};
   }
   if (!in.has_robot_id() || !in.has_orientation()) {
-    problems.push_back({"vision:robot_unidentified",
-                        who + " without " + (in.has_robot_id() ? "an orientation" : "an id") +
-                            " (dropped)"});
+    problems.push_back(
+        {"vision:robot_unidentified",
+         who + " without " + (in.has_robot_id() ? "an orientation" : "an id") + " (dropped)"});
     return std::nullopt;
   }
   RobotSighting robot;
@@ -65,8 +64,8 @@ std::optional<Problem> readBall(const sslproto::SSL_DetectionBall& in,
     return Problem{"vision:not_finite", "a ball has a non-finite position or confidence"};
   }
   if (!plausible(in.x(), in.y()) || std::abs(in.z()) * kMPerMm > kMaxAbsPosition_m) {
-    return Problem{"vision:out_of_field", "ball at (" + std::to_string(in.x()) + ", " +
-                                              std::to_string(in.y()) + ") mm"};
+    return Problem{"vision:out_of_field",
+                   "ball at (" + std::to_string(in.x()) + ", " + std::to_string(in.y()) + ") mm"};
   }
   BallSighting ball;
   ball.position_m = Vec2(in.x() * kMPerMm, in.y() * kMPerMm);
@@ -89,15 +88,14 @@ std::int64_t TimeBase::utimeAt(std::int64_t receive_us) {
 }
 
 std::optional<CameraPacket> readDetection(const sslproto::SSL_DetectionFrame& frame,
-                                          std::int64_t receive_utime,
-                                          const TimeBaseConfig& time,
+                                          std::int64_t receive_utime, const TimeBaseConfig& time,
                                           std::vector<Problem>& problems) {
   const double latency_s = frame.t_sent() - frame.t_capture();
   if (!std::isfinite(latency_s) || latency_s < 0.0 || latency_s > time.max_latency_s) {
     problems.push_back({"vision:bad_timestamps",
                         "camera " + std::to_string(frame.camera_id()) + " frame " +
-                            std::to_string(frame.frame_number()) + ": t_sent - t_capture = " +
-                            std::to_string(latency_s) + " s"});
+                            std::to_string(frame.frame_number()) +
+                            ": t_sent - t_capture = " + std::to_string(latency_s) + " s"});
     return std::nullopt;
   }
   CameraPacket packet;

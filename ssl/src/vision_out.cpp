@@ -61,7 +61,8 @@ DetectionEncoder::DetectionEncoder(DetectionEncoding settings, FieldGeometry fie
 
 void DetectionEncoder::pixel(const Vec2& position_m, float& pixel_x, float& pixel_y) const {
   const double k = settings_.pixels_per_m;
-  pixel_x = static_cast<float>((position_m.x() + field_.halfLength() + field_.boundary_width_m) * k);
+  pixel_x =
+      static_cast<float>((position_m.x() + field_.halfLength() + field_.boundary_width_m) * k);
   pixel_y = static_cast<float>((field_.halfWidth() + field_.boundary_width_m - position_m.y()) * k);
 }
 

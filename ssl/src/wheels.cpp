@@ -9,8 +9,8 @@ namespace navbench::ssl {
 WheelKinematics::WheelKinematics(const WheelConfig& config) {
   const double deg = std::acos(-1.0) / 180.0;
   const double sign = config.positive_counterclockwise ? 1.0 : -1.0;
-  const double angles_deg[4] = {config.front_right_deg, config.back_right_deg,
-                                config.back_left_deg, config.front_left_deg};
+  const double angles_deg[4] = {config.front_right_deg, config.back_right_deg, config.back_left_deg,
+                                config.front_left_deg};
   for (int i = 0; i < 4; ++i) {
     const double a = angles_deg[i] * deg;
     body_to_wheels_.row(i) << -std::sin(a), std::cos(a), config.distance_m;
@@ -31,8 +31,8 @@ BodyVelocity WheelKinematics::bodyVelocity(const WheelSpeeds& w) const {
 
 WheelSpeeds WheelKinematics::wheelSpeeds(const BodyVelocity& body) const {
   const Eigen::Vector4d s =
-      body_to_wheels_ * Eigen::Vector3d(body.velocity_mps.x(), body.velocity_mps.y(),
-                                        body.omega_radps);
+      body_to_wheels_ *
+      Eigen::Vector3d(body.velocity_mps.x(), body.velocity_mps.y(), body.omega_radps);
   return WheelSpeeds{s[0], s[1], s[2], s[3]};
 }
 

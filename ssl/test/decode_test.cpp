@@ -53,10 +53,11 @@ TEST(Decode, RandomBytesAreRejectedNotCrashed) {
     sp::SimulatorCommand command;
     sp::SSL_WrapperPacket packet;
     sp::Referee referee;
-    for (auto problem : {decodeInto(control, bytes.data(), bytes.size(), "a", Strictness::kStrict),
-                         decodeInto(command, bytes.data(), bytes.size(), "b", Strictness::kStrict),
-                         decodeInto(packet, bytes.data(), bytes.size(), "c", Strictness::kLenient),
-                         decodeInto(referee, bytes.data(), bytes.size(), "d", Strictness::kLenient)}) {
+    for (auto problem :
+         {decodeInto(control, bytes.data(), bytes.size(), "a", Strictness::kStrict),
+          decodeInto(command, bytes.data(), bytes.size(), "b", Strictness::kStrict),
+          decodeInto(packet, bytes.data(), bytes.size(), "c", Strictness::kLenient),
+          decodeInto(referee, bytes.data(), bytes.size(), "d", Strictness::kLenient)}) {
       if (problem) {
         ++rejected;
         EXPECT_TRUE(kinds.count(kindSuffix(*problem))) << problem->kind;
@@ -103,7 +104,8 @@ TEST(Decode, WrongMessageTypesAreCaught) {
   packet.mutable_detection()->set_frame_number(1);
   const std::string partial = packet.SerializePartialAsString();
   sp::SSL_WrapperPacket out;
-  const auto missing = decodeInto(out, partial.data(), partial.size(), "vision", Strictness::kLenient);
+  const auto missing =
+      decodeInto(out, partial.data(), partial.size(), "vision", Strictness::kLenient);
   ASSERT_TRUE(missing);
   EXPECT_EQ(missing->kind, "vision:missing_required");
 }

@@ -5,11 +5,11 @@
 #include "log_convert.hpp"
 
 #include <gtest/gtest.h>
-#include <lcm/lcm-cpp.hpp>
 #include <unistd.h>
 
 #include <cstdio>
 #include <fstream>
+#include <lcm/lcm-cpp.hpp>
 #include <vector>
 
 #include "lcm_convert.hpp"

@@ -100,7 +100,8 @@ TEST_F(LogFileTest, TheIndexTail) {
   EXPECT_EQ(bytes.substr(bytes.size() - 7), "INDEXED");
   // Before the marker: the index record's own length (16 + 4 offsets * 8 + 8 + 7 = 63).
   std::uint64_t own = 0;
-  for (int i = 0; i < 8; ++i) own = (own << 8) | static_cast<unsigned char>(bytes[bytes.size() - 15 + i]);
+  for (int i = 0; i < 8; ++i)
+    own = (own << 8) | static_cast<unsigned char>(bytes[bytes.size() - 15 + i]);
   EXPECT_EQ(own, 63U);
   SslLogReader reader(p);
   expectSame(readAll(reader), records());
@@ -152,7 +153,8 @@ TEST_F(LogFileTest, CorruptHeadersAndTails) {
   auto [n3, w3] = damaged(bytes.size() - 3, "XXX");  // INDEXED -> INDEXXX
   EXPECT_EQ(n3, 4U);
   EXPECT_NE(w3.find("INDEXED"), std::string::npos) << w3;
-  for (const std::string& header : {std::string("NOT_A_LOG..."), std::string("SSL_LOG_FILE\0\0\0\2", 16)}) {
+  for (const std::string& header :
+       {std::string("NOT_A_LOG..."), std::string("SSL_LOG_FILE\0\0\0\2", 16)}) {
     const std::string p = path("header.log");
     spit(p, header + bytes.substr(16));
     SslLogReader reader(p);
@@ -168,7 +170,8 @@ TEST_F(LogFileTest, DamagedGzipGivesThePrefixAndOneWarning) {
   {
     SslLogWriter writer(whole);
     for (int i = 0; i < 2000; ++i) {
-      ASSERT_TRUE(writer.write({i, kLogVision2014, std::string(100, static_cast<char>('a' + i % 26))}));
+      ASSERT_TRUE(
+          writer.write({i, kLogVision2014, std::string(100, static_cast<char>('a' + i % 26))}));
     }
   }
   const std::string bytes = slurp(whole);
@@ -182,7 +185,8 @@ TEST_F(LogFileTest, DamagedGzipGivesThePrefixAndOneWarning) {
     if (n < bytes.size() / 2 + 1) {
       EXPECT_LT(got.size(), 2000U);
     }
-    for (std::size_t i = 0; i < got.size(); ++i) EXPECT_EQ(got[i].receive_time_ns, static_cast<std::int64_t>(i));
+    for (std::size_t i = 0; i < got.size(); ++i)
+      EXPECT_EQ(got[i].receive_time_ns, static_cast<std::int64_t>(i));
     EXPECT_FALSE(reader.warning().empty()) << "cut at " << n;
   }
   std::mt19937 rng(15);

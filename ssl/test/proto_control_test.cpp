@@ -66,8 +66,8 @@ TEST(ProtoWire, RobotControl) {
   sp::RobotControl control;
   *control.add_robot_commands() = command(wheels);
   *control.add_robot_commands() = command(global);
-  pin(control, len(1, commandBytes(len(1, wheel_bytes))) +
-                   len(1, commandBytes(len(3, global_bytes))));
+  pin(control,
+      len(1, commandBytes(len(1, wheel_bytes))) + len(1, commandBytes(len(3, global_bytes))));
 }
 
 TEST(ProtoWire, RobotControlResponse) {
@@ -112,9 +112,8 @@ TEST(ProtoWire, SimulatorCommand) {
   robot.set_v_angular(1.0F);
   robot.set_present(true);
   robot.set_by_force(false);
-  const std::string robot_bytes = len(1, u(1, 3) + u(2, 1)) + f(2, 1.5F) + f(3, 2.5F) +
-                                  f(4, 3.0F) + f(5, 0.5F) + f(6, -0.5F) + f(7, 1.0F) + u(8, 1) +
-                                  u(9, 0);
+  const std::string robot_bytes = len(1, u(1, 3) + u(2, 1)) + f(2, 1.5F) + f(3, 2.5F) + f(4, 3.0F) +
+                                  f(5, 0.5F) + f(6, -0.5F) + f(7, 1.0F) + u(8, 1) + u(9, 0);
   pin(robot, robot_bytes);
   sp::SimulatorControl control;
   *control.mutable_teleport_ball() = ball;
@@ -183,8 +182,8 @@ TEST(ProtoWire, GameEvents) {
   u_event->set_crash_speed(2.0F);
   u_event->set_speed_diff(1.0F);
   u_event->set_crash_angle(0.25F);
-  pin(unique, len(22, u(1, 2) + u(2, 1) + u(3, 2) + len(4, vector2Bytes(0.5F, -0.5F)) +
-                          f(5, 2.0F) + f(6, 1.0F) + f(7, 0.25F)) +
+  pin(unique, len(22, u(1, 2) + u(2, 1) + u(3, 2) + len(4, vector2Bytes(0.5F, -0.5F)) + f(5, 2.0F) +
+                          f(6, 1.0F) + f(7, 0.25F)) +
                   u(40, 22) + len(41, "navbench") + u(49, 1000) + len(50, "e1"));
   sp::GameEvent drawn;
   auto* d_event = drawn.mutable_bot_crash_drawn();

@@ -191,7 +191,9 @@ TEST(ProtoWire, HelpersMatchLiteralBytes) {
   // Vector2f{x = 1.5}: key 0x0d (field 1 fixed32), 1.5f little-endian = 00 00 c0 3f.
   EXPECT_EQ(hex(f(1, 1.5F)), "0d0000c03f");
   EXPECT_EQ(hex(s(3, -2)), "1803");  // zigzag(-2) = 3
-  EXPECT_EQ(hex(u(16, 1)), "8001" "01");
+  EXPECT_EQ(hex(u(16, 1)),
+            "8001"
+            "01");
 }
 
 TEST(ProtoWire, Vision) {

@@ -125,14 +125,14 @@ TEST(RobotControl, KickDribblerAndFeedback) {
 TEST(RobotControl, HostileCommandsAreRejectedAloneAndCounted) {
   const float nan = std::numeric_limits<float>::quiet_NaN();
   sp::RobotControl control;
-  local(add(control, 1), nan, 0.0F, 0.0F);        // not finite
-  local(add(control, 2), 1e9F, 0.0F, 0.0F);       // too fast
-  local(add(control, 7), 1.0F, 0.0F, 0.0F);       // not on the field
-  local(add(control, 99), 1.0F, 0.0F, 0.0F);      // no SSL id
-  add(control, 2)->set_kick_speed(-1.0F);          // duplicate of 2 (checked first)
+  local(add(control, 1), nan, 0.0F, 0.0F);    // not finite
+  local(add(control, 2), 1e9F, 0.0F, 0.0F);   // too fast
+  local(add(control, 7), 1.0F, 0.0F, 0.0F);   // not on the field
+  local(add(control, 99), 1.0F, 0.0F, 0.0F);  // no SSL id
+  add(control, 2)->set_kick_speed(-1.0F);     // duplicate of 2 (checked first)
   sp::RobotControl more;
-  add(more, 2)->set_kick_speed(1e9F);              // bad kick
-  add(more, 1)->set_dribbler_speed(nan);           // not finite
+  add(more, 2)->set_kick_speed(1e9F);     // bad kick
+  add(more, 1)->set_dribbler_speed(nan);  // not finite
   Rejections counts;
   for (const auto& c : {control, more}) {
     const ControlResult r = run(c);
@@ -178,8 +178,8 @@ TEST(RobotControl, BadBytesAreAnsweredAndCounted) {
     counts.add(r.problems);
   }
   EXPECT_EQ(counts.count("robot_control:undecodable"), 2);
-  EXPECT_EQ(counts.count("robot_control:wrong_type") + counts.count("robot_control:missing_required"),
-            1);
+  EXPECT_EQ(
+      counts.count("robot_control:wrong_type") + counts.count("robot_control:missing_required"), 1);
 }
 
 TEST(RobotControl, ClientCommandsBecomeGlobalOrLocalVelocity) {

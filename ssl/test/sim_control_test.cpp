@@ -93,11 +93,11 @@ TEST(SimulatorCommand, UnsupportedPartsAreAnsweredPrecisely) {
   const SimCommandResult r = run(command);
   EXPECT_EQ(r.control.robots.size(), 1U);  // still done, as far as it can be
   EXPECT_TRUE(r.control.ball);
-  EXPECT_EQ(codes(r), (std::vector<std::string>{
-                          "ANGULAR_VELOCITY_UNSUPPORTED", "BY_FORCE_UNSUPPORTED",
-                          "BALL_HEIGHT_UNSUPPORTED", "TELEPORT_SAFELY_UNSUPPORTED",
-                          "ROLL_UNSUPPORTED", "SIMULATION_SPEED_UNSUPPORTED",
-                          "CONFIG_UNSUPPORTED"}));
+  EXPECT_EQ(codes(r),
+            (std::vector<std::string>{"ANGULAR_VELOCITY_UNSUPPORTED", "BY_FORCE_UNSUPPORTED",
+                                      "BALL_HEIGHT_UNSUPPORTED", "TELEPORT_SAFELY_UNSUPPORTED",
+                                      "ROLL_UNSUPPORTED", "SIMULATION_SPEED_UNSUPPORTED",
+                                      "CONFIG_UNSUPPORTED"}));
   sp::SimulatorCommand real_time;
   real_time.mutable_control()->set_simulation_speed(1.0F);
   EXPECT_TRUE(run(real_time).problems.empty());
@@ -106,10 +106,10 @@ TEST(SimulatorCommand, UnsupportedPartsAreAnsweredPrecisely) {
 TEST(SimulatorCommand, HostileTeleportsAreRejectedAndCounted) {
   const float nan = std::numeric_limits<float>::quiet_NaN();
   sp::SimulatorCommand command;
-  teleport(command, sp::UNKNOWN, 1);                              // unknown team
-  teleport(command, sp::BLUE, 11)->set_x(0.0F);                   // division B: 0..10
-  auto* far = teleport(command, sp::BLUE, 1);                     // outside the walls
-  far->set_x(4.75F);                                              // limit 4.5 + 0.3 - 0.09
+  teleport(command, sp::UNKNOWN, 1);             // unknown team
+  teleport(command, sp::BLUE, 11)->set_x(0.0F);  // division B: 0..10
+  auto* far = teleport(command, sp::BLUE, 1);    // outside the walls
+  far->set_x(4.75F);                             // limit 4.5 + 0.3 - 0.09
   far->set_y(0.0F);
   auto* fast = teleport(command, sp::BLUE, 2);
   fast->set_x(0.0F);
@@ -118,7 +118,7 @@ TEST(SimulatorCommand, HostileTeleportsAreRejectedAndCounted) {
   auto* bad = teleport(command, sp::BLUE, 3);
   bad->set_x(nan);
   bad->set_y(0.0F);
-  teleport(command, sp::BLUE, 6)->set_x(1.0F);                    // no y, not seen
+  teleport(command, sp::BLUE, 6)->set_x(1.0F);  // no y, not seen
   auto* ok = teleport(command, sp::BLUE, 7);
   ok->set_x(4.7F);
   ok->set_y(-3.2F);

@@ -93,8 +93,7 @@ struct DetectionEncoding {
     v.integer("camera_id", camera_id, "", params::between(0, 255),
               "camera_id of every detection (one camera sees the whole field)");
     v.choice("clock", clock,
-             params::Choices<VisionClock>{{"sim", VisionClock::kSim},
-                                          {"unix", VisionClock::kUnix}},
+             params::Choices<VisionClock>{{"sim", VisionClock::kSim}, {"unix", VisionClock::kUnix}},
              "clock of t_capture/t_sent: sim seconds, or sim seconds moved to UNIX time");
     v.number("pixels_per_m", pixels_per_m, "px/m", params::above(0.0),
              "scale of the virtual camera that fills pixel_x/pixel_y");
@@ -132,17 +131,16 @@ struct ServeConfig {
     v.text("control_address", control_address, "address the control ports listen on");
     v.integer("blue_port", blue_port, "", params::between(1, 65535), "RobotControl, blue");
     v.integer("yellow_port", yellow_port, "", params::between(1, 65535), "RobotControl, yellow");
-    v.integer("simulator_port", simulator_port, "", params::between(1, 65535),
-              "SimulatorCommand");
+    v.integer("simulator_port", simulator_port, "", params::between(1, 65535), "SimulatorCommand");
     v.number("geometry_period_s", geometry_period_s, "s", params::above(0.0),
              "wall time between geometry packets");
     v.number("roster_memory_s", roster_memory_s, "s", params::above(0.0),
              "a robot seen in vision within this much sim time is on the field");
-    v.choice("local_velocity_frame", local_velocity_frame,
-             params::Choices<LocalFrame>{{"robot", LocalFrame::kRobot},
-                                         {"field", LocalFrame::kField}},
-             "robot: local and wheel velocities go to the simulator in the robot frame, "
-             "turned by its true heading; field: turned here by the last seen heading");
+    v.choice(
+        "local_velocity_frame", local_velocity_frame,
+        params::Choices<LocalFrame>{{"robot", LocalFrame::kRobot}, {"field", LocalFrame::kField}},
+        "robot: local and wheel velocities go to the simulator in the robot frame, "
+        "turned by its true heading; field: turned here by the last seen heading");
     v.section("detection", detection, "how vision frames become SSL detections");
     v.section("limits", limits, "values rejected as corrupt");
     v.section("wheels", wheels, "wheel geometry for MoveWheelVelocity");
@@ -207,8 +205,7 @@ struct ClientConfig {
     v.integer("vision_port", vision_port, "", params::between(1, 65535),
               "vision port: 10020 is grSim's, 10006 ssl-vision's");
     v.text("referee_address", referee_address, "multicast group of the game controller");
-    v.integer("referee_port", referee_port, "", params::between(1, 65535),
-              "game controller port");
+    v.integer("referee_port", referee_port, "", params::between(1, 65535), "game controller port");
     v.text("multicast_interface", multicast_interface,
            "IPv4 address of the interface to join the groups on (empty: any)");
     v.text("simulator_host", simulator_host, "IPv4 address of the external simulator");

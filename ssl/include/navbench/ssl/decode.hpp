@@ -28,8 +28,7 @@ enum class Strictness { kLenient, kStrict };
 /// Parses `size` bytes into `message` (cleared first). nullopt on success; otherwise the
 /// problem, with kind "<what>:undecodable", "<what>:missing_required" or "<what>:wrong_type".
 std::optional<Problem> decodeInto(google::protobuf::Message& message, const void* data,
-                                  std::size_t size, const std::string& what,
-                                  Strictness strictness);
+                                  std::size_t size, const std::string& what, Strictness strictness);
 
 /// The path of the first unknown field in `message` or any message inside it
 /// ("control.teleport_robot[0].#12"), or nullopt when it has none. `skip_field` names a

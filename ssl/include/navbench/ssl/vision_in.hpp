@@ -60,8 +60,7 @@ struct CameraPacket {
 /// rejected as a whole: nullopt, with the reason in `problems`. Robots without an id or an
 /// orientation are dropped with a problem each; the rest of the frame is kept.
 std::optional<CameraPacket> readDetection(const sslproto::SSL_DetectionFrame& frame,
-                                          std::int64_t receive_utime,
-                                          const TimeBaseConfig& time,
+                                          std::int64_t receive_utime, const TimeBaseConfig& time,
                                           std::vector<Problem>& problems);
 
 class CameraMerger {
