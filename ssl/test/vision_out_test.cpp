@@ -116,7 +116,8 @@ TEST(Geometry, DivisionBInMillimetres) {
 }
 
 TEST(Geometry, DivisionA) {
-  const auto& f = geometryData(FieldGeometry::divisionA()).field();
+  const sslproto::SSL_GeometryData data = geometryData(FieldGeometry::divisionA());
+  const auto& f = data.field();
   EXPECT_EQ(f.field_length(), 12000);
   EXPECT_EQ(f.field_width(), 9000);
   EXPECT_EQ(f.goal_width(), 1800);
