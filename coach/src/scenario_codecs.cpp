@@ -181,7 +181,7 @@ const params::Codec<std::optional<bool>>& optionalFlagCodec() {
 const params::Codec<std::string>& realismCodec() {
   static const params::Codec<std::string> codec{
       [](const Node& node) {
-        const std::string name = params::detail::parseText(node);
+        std::string name = params::detail::parseText(node);
         if (name != "none" && name != "realistic") {
           throw std::invalid_argument("unknown preset '" + name + "' (expected none or realistic)");
         }

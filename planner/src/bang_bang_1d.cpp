@@ -107,7 +107,7 @@ double BangBang1D::peakSpeed() const {
   for (int i = 0; i < phase_count_; ++i) {
     const Phase& p = phases_[static_cast<std::size_t>(i)];
     const double t_end =
-        i + 1 < phase_count_ ? phases_[static_cast<std::size_t>(i + 1)].t0_s : duration_s_;
+        i + 1 < phase_count_ ? phases_[static_cast<std::size_t>(i) + 1].t0_s : duration_s_;
     peak = std::max(peak, std::abs(p.v0_mps + p.a_mps2 * (t_end - p.t0_s)));
   }
   return peak;

@@ -9,9 +9,9 @@ namespace {
 // Point i of `points` moved toward the chord of its neighbours as far as both legs stay free.
 Vec2 tightenedCorner(const std::vector<Vec2>& points, std::size_t i, const SegmentCheck& free,
                      int bisections) {
-  const Vec2 a = points[i - 1];
-  const Vec2 b = points[i + 1];
-  const Vec2 v = points[i];
+  const Vec2& a = points[i - 1];
+  const Vec2& b = points[i + 1];
+  const Vec2& v = points[i];
   const Vec2 ab = b - a;
   const double len_sq = ab.squaredNorm();
   const double u = len_sq > 0.0 ? std::clamp((v - a).dot(ab) / len_sq, 0.0, 1.0) : 0.0;
@@ -55,8 +55,8 @@ std::vector<Vec2> pullString(const std::vector<Vec2>& points, const SegmentCheck
 std::vector<Vec2> densify(const std::vector<Vec2>& points, double spacing_m) {
   std::vector<Vec2> out{points.front()};
   for (std::size_t i = 1; i < points.size(); ++i) {
-    const Vec2 a = points[i - 1];
-    const Vec2 b = points[i];
+    const Vec2& a = points[i - 1];
+    const Vec2& b = points[i];
     const auto pieces = std::max(1, static_cast<int>(std::ceil((b - a).norm() / spacing_m)));
     for (int k = 1; k <= pieces; ++k) {
       out.push_back(a + (b - a) * (static_cast<double>(k) / pieces));

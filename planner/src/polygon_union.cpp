@@ -56,8 +56,8 @@ std::optional<Vec2> nearestPointOutside(const Vec2& point,
   for (std::size_t i = 0; i < polygons.size(); ++i) {
     const ConvexPolygon& polygon = polygons[i];
     for (std::size_t k = 0; k < polygon.size(); ++k) {
-      const Vec2 a = polygon.vertex(k);
-      const Vec2 b = polygon.vertex(k + 1);
+      const Vec2& a = polygon.vertex(k);
+      const Vec2& b = polygon.vertex(k + 1);
       const Vec2 d = b - a;
       if (pointSegmentDistance(point, a, b) >= best) continue;
       const double u_point = (point - a).dot(d) / d.squaredNorm();

@@ -29,8 +29,9 @@ params::Node strategySection(const params::Node& file, const std::string& strate
   for (const auto& n : names) known += (known.empty() ? "" : ", ") + n;
   for (const auto& [key, value] : file.fields) {
     if (!isStrategy(key)) {
-      throw params::Error(where(value) + "section '" + key + "' is not a strategy name (known: " +
-                          known + ")");
+      std::string message = where(value);
+      message += "section '" + key + "' is not a strategy name (known: " + known + ")";
+      throw params::Error(message);
     }
   }
   const params::Node* section = file.find(strategy);

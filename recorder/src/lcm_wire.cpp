@@ -121,70 +121,73 @@ std::optional<WireMessage> Reassembler::feedFragment(const SenderAddress& sender
     ++malformed_;
     return std::nullopt;
   }
-  const std::uint32_t seqno = be32(datagram + 4);
-  const std::uint32_t total = be32(datagram + 8);
-  const std::uint32_t offset = be32(datagram + 12);
-  const std::uint16_t number = be16(datagram + 16);
-  const std::uint16_t count = be16(datagram + 18);
-  const std::uint8_t* body = datagram + kLongHeader;
-  std::size_t body_size = size - kLongHeader;
-  if (total > kMaxMessageBytes || count == 0 || number >= count) {
+  Fragment f;
+  f.seqno = be32(datagram + 4);
+  f.total = be32(datagram + 8);
+  f.offset = be32(datagram + 12);
+  f.number = be16(datagram + 16);
+  f.count = be16(datagram + 18);
+  f.body = datagram + kLongHeader;
+  f.body_size = size - kLongHeader;
+  if (f.total > kMaxMessageBytes || f.count == 0 || f.number >= f.count) {
     ++malformed_;
     return std::nullopt;
   }
+  if (f.number == 0) {
+    // the first fragment carries the channel before its part of the payload
+    const auto length = channelLength(f.body, f.body_size);
+    if (!length) {
+      ++malformed_;
+      return std::nullopt;
+    }
+    f.channel.assign(reinterpret_cast<const char*>(f.body), *length);
+    f.body += *length + 1;
+    f.body_size -= *length + 1;
+  }
+  if (std::uint64_t{f.offset} + f.body_size > f.total) {
+    ++malformed_;
+    return std::nullopt;
+  }
+  Partial* part = partialFor(sender, f);
+  if (part == nullptr || part->have[f.number]) return std::nullopt;  // over budget, or a repeat
+  part->have[f.number] = true;
+  --part->remaining;
+  if (f.number == 0) part->channel = std::move(f.channel);
+  std::memcpy(part->data.data() + f.offset, f.body, f.body_size);
+  if (part->remaining > 0) return std::nullopt;
+  WireMessage message;
+  message.sender = sender;
+  message.seqno = f.seqno;
+  message.channel = std::move(part->channel);
+  message.payload = std::move(part->data);
+  partial_bytes_ -= f.total;
+  partial_.erase(sender);
+  return message;
+}
+
+Reassembler::Partial* Reassembler::partialFor(const SenderAddress& sender, const Fragment& f) {
   auto found = partial_.find(sender);
   if (found != partial_.end() &&
-      (found->second.seqno != seqno || found->second.data.size() != total ||
-       found->second.have.size() != count)) {
+      (found->second.seqno != f.seqno || found->second.data.size() != f.total ||
+       found->second.have.size() != f.count)) {
     // A newer message began: the old one lost a fragment (a sequence gap says so).
     ++abandoned_;
     partial_bytes_ -= found->second.data.size();
     partial_.erase(found);
     found = partial_.end();
   }
-  std::string channel;
-  if (number == 0) {
-    const auto length = channelLength(body, body_size);
-    if (!length) {
-      ++malformed_;
-      return std::nullopt;
-    }
-    channel.assign(reinterpret_cast<const char*>(body), *length);
-    body += *length + 1;
-    body_size -= *length + 1;
-  }
-  if (std::uint64_t{offset} + body_size > total) {
+  if (found != partial_.end()) return &found->second;
+  if (partial_bytes_ + f.total > kPartialBudgetBytes) {
     ++malformed_;
-    return std::nullopt;
+    return nullptr;
   }
-  if (found == partial_.end()) {
-    if (partial_bytes_ + total > kPartialBudgetBytes) {
-      ++malformed_;
-      return std::nullopt;
-    }
-    partial_bytes_ += total;
-    Partial fresh;
-    fresh.seqno = seqno;
-    fresh.data.assign(total, 0);
-    fresh.have.assign(count, false);
-    fresh.remaining = count;
-    found = partial_.emplace(sender, std::move(fresh)).first;
-  }
-  Partial& part = found->second;
-  if (part.have[number]) return std::nullopt;  // a duplicate fragment
-  part.have[number] = true;
-  --part.remaining;
-  if (number == 0) part.channel = std::move(channel);
-  std::memcpy(part.data.data() + offset, body, body_size);
-  if (part.remaining > 0) return std::nullopt;
-  WireMessage message;
-  message.sender = sender;
-  message.seqno = seqno;
-  message.channel = std::move(part.channel);
-  message.payload = std::move(part.data);
-  partial_bytes_ -= total;
-  partial_.erase(found);
-  return message;
+  partial_bytes_ += f.total;
+  Partial fresh;
+  fresh.seqno = f.seqno;
+  fresh.data.assign(f.total, 0);
+  fresh.have.assign(f.count, false);
+  fresh.remaining = f.count;
+  return &partial_.emplace(sender, std::move(fresh)).first->second;
 }
 
 SenderRecord& SenderLedger::delivered(const WireMessage& message) {

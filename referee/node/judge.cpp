@@ -163,8 +163,9 @@ void Judge::reportRejections(const std::vector<ref::Rejection>& rejections,
 
 std::vector<JudgedEvent> Judge::judge(const ref::RefereeFrame& frame, std::int64_t utime,
                                       const std::string& where) {
-  std::vector<JudgedEvent> out;
   const std::vector<ref::GameEvent> events = referee_.step(frame);
+  std::vector<JudgedEvent> out;
+  out.reserve(events.size());
   reportRejections(referee_.lastRejections(), where);
   ++frames_judged_;
   for (const ref::GameEvent& event : events) out.push_back({event, toMessage(event, utime)});

@@ -63,6 +63,7 @@ nb::Vec2 parsePair(const std::string& item, const std::string& option) {
 
 std::vector<nb::Vec2> parsePairs(const std::vector<std::string>& items, const std::string& option) {
   std::vector<nb::Vec2> out;
+  out.reserve(items.size());
   for (const auto& item : items) out.push_back(parsePair(item, option));
   return out;
 }
@@ -152,7 +153,8 @@ class Scripted {
     }
     const double side = s_.team == nb::Team::kBlue ? -1.0 : 1.0;
     if (s_.pattern == Pattern::kSquareWave) return nb::Vec2(side * 3.0, 0.5 * id);
-    return nb::Vec2(side * (1.0 + 0.5 * (id % 3)), -1.0 + 0.5 * (id / 3));
+    // three robots per row: integer division on purpose
+    return nb::Vec2(side * (1.0 + 0.5 * (id % 3)), -1.0 + 0.5 * (id / 3));  // NOLINT(bugprone-integer-division)
   }
 
   void place() {

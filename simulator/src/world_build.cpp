@@ -95,7 +95,7 @@ void World::Impl::buildWalls() {
 void World::Impl::buildRobots() {
   const FieldGeometry& f = config.field;
   const int per_team = f.max_robots_per_team;
-  robots.resize(static_cast<std::size_t>(2 * per_team));
+  robots.resize(2 * static_cast<std::size_t>(per_team));
   dMass mass;
   // Inertia of the real shape (a solid cylinder) even though the collision proxy is a
   // sphere: only the yaw inertia matters in the plane.
@@ -156,7 +156,8 @@ World::Impl::Robot* World::Impl::find(const RobotKey& key) {
   const int per_team = config.field.max_robots_per_team;
   if (key.team != Team::kBlue && key.team != Team::kYellow) return nullptr;
   if (key.id < 0 || key.id >= per_team) return nullptr;
-  return &robots[static_cast<std::size_t>(static_cast<int>(key.team) * per_team + key.id)];
+  return &robots[static_cast<std::size_t>(static_cast<int>(key.team)) * static_cast<std::size_t>(per_team) +
+                 static_cast<std::size_t>(key.id)];
 }
 
 void World::Impl::removeRobot(Robot& r) {

@@ -27,7 +27,7 @@ std::vector<std::string> takePositionals(int argc, char** argv, std::vector<char
   rest.push_back(argv[0]);
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
-    if (arg.rfind("-", 0) != 0) {
+    if (arg.rfind('-', 0) != 0) {
       files.push_back(arg);
       continue;
     }

@@ -26,7 +26,7 @@ std::optional<std::string> unknownIn(const pb::Message& message, const std::stri
     const std::string name = path + (path.empty() ? "" : ".") + field->name();
     if (field->is_repeated()) {
       for (int i = 0; i < reflection->FieldSize(message, field); ++i) {
-        const auto found = unknownIn(reflection->GetRepeatedMessage(message, field, i),
+        auto found = unknownIn(reflection->GetRepeatedMessage(message, field, i),
                                      name + "[" + std::to_string(i) + "]", "");
         if (found) return found;
       }

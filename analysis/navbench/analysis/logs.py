@@ -248,7 +248,7 @@ class _FrameBuilder:
             if self.skipped[f"implausible:{channel}"]:
                 warnings.warn(f"{path}: {self.skipped[f'implausible:{channel}']} {channel} "
                               "event(s) no process of the run could have sent (impossible "
-                              "team, id, state, time or position) skipped")
+                              "team, id, state, time or position) skipped", stacklevel=2)
         generic = {channel: pd.DataFrame(self.rows[channel], columns=_fields(cls))
                    for channel, cls in self.generic.items()}
         return telemetry, samples, truth, generic
@@ -274,7 +274,8 @@ def read_frames(path: Path) -> Frames:
             except (struct.error, ValueError) as error:
                 skipped[f"malformed:{channel}"] += 1
                 if skipped[f"malformed:{channel}"] == 1:
-                    warnings.warn(f"{path}: malformed {channel} event skipped ({error})")
+                    warnings.warn(f"{path}: malformed {channel} event skipped ({error})",
+                                  stacklevel=2)
         telemetry, samples, truth, tables = builder.tables(path)
     problems = [str(w.message) for w in caught]
     for problem in problems:

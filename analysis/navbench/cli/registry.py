@@ -102,6 +102,11 @@ COMMANDS: List[Command] = [
             readme="libFuzzer (clang, ASan+UBSan, separate `build-fuzz/`) on each node's "
                    "decode-and-validate path, N s per target (default 60); non-zero exit and "
                    "the reproducer on a crash"),
+    Command("lint", "formatting, lint and size checks of the code (--fix formats)",
+            args="[--fix] [--only STEPS]", module="devtools", needs_build=True,
+            readme="clang-format, clang-tidy, ruff and the size limits on navbench's own "
+                   "code (`docs/conventions.md`); `--fix` lets the formatters rewrite the "
+                   "files; `./navbench test` runs it first"),
     Command("bus", "run a command on a private LCM bus; check that one can be made",
             args="run -- CMD... | check", module="internal",
             readme="`bus run -- CMD...` runs a command in a private network namespace (the "

@@ -130,7 +130,7 @@ def growth(records: Sequence[RunRecord]) -> Dict[str, Dict[str, float]]:
     names = sorted({n for r in records for n in r.peaks_kb} | {"soak (this process)"})
     out = {}
     for name in names:
-        def peak(r: RunRecord) -> Optional[int]:
+        def peak(r: RunRecord, name: str = name) -> Optional[int]:
             return r.soak_rss_kb if name == "soak (this process)" else r.peaks_kb.get(name)
         first = [p for p in (peak(r) for r in records[:third]) if p is not None]
         last = [p for p in (peak(r) for r in records[-third:]) if p is not None]

@@ -131,7 +131,7 @@ def _marking(rng, params: Params, name: str, description: str, seed: int) -> Gen
         wave: List[Vec] = []
         for _ in attackers:
             wave.append(feas.random_point(
-                rng, lambda q: (in_risk_zone(q) and feas.in_field(q) and
+                rng, lambda q, wave=wave: (in_risk_zone(q) and feas.in_field(q) and
                                 all(math.dist(q, w) >= params.attacker_spacing_m for w in wave))))
         gen.waves.append(wave)
     return gen

@@ -83,7 +83,8 @@ std::vector<Pivots> evasionPivots(const Vec2& hit_m, const CandidateFrame& frame
   std::vector<Pivots> out;
   for (int k = 0; k < count; ++k) {
     const double side = (k % 2 == 0) ? 1.0 : -1.0;
-    const double offset_m = 0.25 * static_cast<double>(k / 2 + 1);
+    // the k-th pair of pivots (one each side) shares an offset: integer division on purpose
+    const double offset_m = 0.25 * static_cast<double>(k / 2 + 1);  // NOLINT(bugprone-integer-division)
     const double speed = (0.3 + 0.7 * unit01(rng)) * frame.vmax_mps;
     out.push_back({{hit_m + side * offset_m * frame.normal, frame.dir * speed}});
   }

@@ -5,6 +5,7 @@
 // union, whose exact nearest point (nearestPointOutside) is also nearestFree's first stage.
 
 #include <optional>
+#include <utility>
 
 #include "navbench/common/field.hpp"
 #include "navbench/common/types.hpp"
@@ -35,7 +36,7 @@ class FreeSpace {
  public:
   FreeSpace(const ObstacleSet& obstacles, double t_s, double margin_m,
             std::optional<Box> bounds = std::nullopt)
-      : obstacles_(&obstacles), t_s_(t_s), margin_m_(margin_m), bounds_(bounds) {}
+      : obstacles_(&obstacles), t_s_(t_s), margin_m_(margin_m), bounds_(std::move(bounds)) {}
 
   /// Distance to the nearest obstacle or side of the bounds, m; negative inside one.
   double clearance(const Vec2& p) const;

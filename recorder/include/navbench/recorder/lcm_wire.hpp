@@ -97,6 +97,20 @@ class Reassembler {
     std::vector<bool> have;  // by fragment number
     std::size_t remaining = 0;
   };
+  // One LC03 datagram, its header read.
+  struct Fragment {
+    std::uint32_t seqno = 0;
+    std::uint32_t total = 0;  // the whole message's payload size
+    std::uint32_t offset = 0;
+    std::uint16_t number = 0;
+    std::uint16_t count = 0;
+    std::string channel;  // fragment 0 only
+    const std::uint8_t* body = nullptr;
+    std::size_t body_size = 0;
+  };
+  // The sender's partial message for `f` (a new one when `f` begins another message), or
+  // nullptr when a new one would exceed the budget.
+  Partial* partialFor(const SenderAddress& sender, const Fragment& f);
   std::optional<WireMessage> feedShort(const SenderAddress& sender, const std::uint8_t* datagram,
                                        std::size_t size);
   std::optional<WireMessage> feedFragment(const SenderAddress& sender,
