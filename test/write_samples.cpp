@@ -1,9 +1,8 @@
 // Writes one sample of every bus type to an LCM log, channel = type name, for the
 // cross-language round-trip test (test/integration/test_lcmtypes_roundtrip.py).
 
-#include <lcm/lcm-cpp.hpp>
-
 #include <iostream>
+#include <lcm/lcm-cpp.hpp>
 #include <string>
 
 #include "lcm_samples.hpp"

@@ -45,8 +45,10 @@ def cache_dir() -> Path:
 def lcm_sources() -> List[Path]:
     """The .lcm files of the bus contract: the package's own (navbench/analysis/lcmtypes,
     the repository's lcmtypes/ in a checkout), else those under NAVBENCH_ROOT; [] if none."""
-    for folder in (Path(__file__).resolve().parent / "analysis" / "lcmtypes",
-                   repo_root() / "lcmtypes"):
+    for folder in (
+        Path(__file__).resolve().parent / "analysis" / "lcmtypes",
+        repo_root() / "lcmtypes",
+    ):
         found = sorted(folder.glob("*.lcm"))
         if found:
             return found

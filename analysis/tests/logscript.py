@@ -22,15 +22,21 @@ class Script:
         return self
 
     def event(self, utime, task_id, event, robot=(0.0, 0.0), target=(1.0, 0.0), **kw):
-        return self.add(utime, "TASK_EVENT",
-                        synthetic.task_event_msg(utime, task_id, event, robot, target, **kw))
+        return self.add(
+            utime,
+            "TASK_EVENT",
+            synthetic.task_event_msg(utime, task_id, event, robot, target, **kw),
+        )
 
     def truth(self, utime, robots):
         return self.add(utime, "SIM_TRUTH", synthetic.truth_msg(utime, robots))
 
     def telemetry(self, utime, task_id, state, samples, strategy="tbb", **kw):
-        return self.add(utime, "NAV_TELEMETRY",
-                        synthetic.telemetry_msg(utime, task_id, state, strategy, samples, **kw))
+        return self.add(
+            utime,
+            "NAV_TELEMETRY",
+            synthetic.telemetry_msg(utime, task_id, state, strategy, samples, **kw),
+        )
 
     def game(self, utime, kind, violator, **kw):
         return self.add(utime, "GAME_EVENT", synthetic.game_event_msg(utime, kind, violator, **kw))
@@ -40,4 +46,3 @@ class Script:
             for utime, _, channel, msg in sorted(self.items, key=lambda i: (i[0], i[1])):
                 log.write(utime, channel, msg)
         return path
-

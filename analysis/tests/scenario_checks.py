@@ -6,6 +6,7 @@ import math
 
 from navbench.scenarios import space
 
+
 def targets(doc):
     for task in doc["measured"][0]["tasks"]:
         yield task["start"], task["target"]

@@ -10,7 +10,6 @@ import warnings
 
 import numpy as np
 import pytest
-
 from navbench.analysis import discover, metrics, synthetic
 from navbench.cli.main import main
 
@@ -19,16 +18,18 @@ from navbench.cli.main import main
 def run_dir(tmp_path):
     run = tmp_path / "runs" / "simple-vg"
     run.mkdir(parents=True)
-    synthetic.write_synthetic_run(run / "run.lcmlog", tasks=6, strategy="vg", scenario="simple",
-                              obstacles=2, seed=3)
-    (run / "manifest.json").write_text(json.dumps({"scenario": "simple-s1", "strategy": "VG",
-                                                   "seed": 3}))
+    synthetic.write_synthetic_run(
+        run / "run.lcmlog", tasks=6, strategy="vg", scenario="simple", obstacles=2, seed=3
+    )
+    (run / "manifest.json").write_text(
+        json.dumps({"scenario": "simple-s1", "strategy": "VG", "seed": 3})
+    )
     other = tmp_path / "runs" / "simple-tbbes"
     other.mkdir()
-    synthetic.write_synthetic_run(other / "run.lcmlog", tasks=6, strategy="tbbes", seed=4,
-                              obstacles=2, wobble_m=0.03)
-    (other / "manifest.json").write_text(json.dumps({"scenario": "simple-s1",
-                                                     "strategy": "TBBES"}))
+    synthetic.write_synthetic_run(
+        other / "run.lcmlog", tasks=6, strategy="tbbes", seed=4, obstacles=2, wobble_m=0.03
+    )
+    (other / "manifest.json").write_text(json.dumps({"scenario": "simple-s1", "strategy": "TBBES"}))
     return tmp_path / "runs"
 
 
@@ -67,11 +68,29 @@ def test_tables_prints_markdown_and_writes_every_format(run_dir, tmp_path, capsy
 
 
 def test_tables_json_is_one_object(run_dir, tmp_path, capsys, fake_traj):
-    assert main(["tables", str(run_dir / "simple-vg"), str(run_dir / "simple-tbbes"),
-                     "--json", "--out", str(tmp_path / "t")]) == 0
+    assert (
+        main(
+            [
+                "tables",
+                str(run_dir / "simple-vg"),
+                str(run_dir / "simple-tbbes"),
+                "--json",
+                "--out",
+                str(tmp_path / "t"),
+            ]
+        )
+        == 0
+    )
     out = json.loads(capsys.readouterr().out)
-    assert set(out) == {"table1", "table2", "table3", "table4", "planning", "plan_status",
-                        "accounting"}
+    assert set(out) == {
+        "table1",
+        "table2",
+        "table3",
+        "table4",
+        "planning",
+        "plan_status",
+        "accounting",
+    }
     rows = {r["strategy"]: r for r in out["table2"]}
     assert rows["VG"]["time_over_bound_mean"] > 1.0  # the fake bound is a 2 m/s straight line
     assert rows["TBBES"]["dispersion_p"] is not None
@@ -87,8 +106,10 @@ def test_lower_bound_is_nan_with_a_warning_without_the_tool(tmp_path):
 
 def test_lower_bounds_come_from_one_process_in_order(fake_traj):
     tool, calls = fake_traj
-    queries = [{"start": {"p": [0, 0], "v": [0, 0]}, "target": {"p": [d, 0], "v": [0, 0]}}
-               for d in (1.0, 4.0, 2.0)]
+    queries = [
+        {"start": {"p": [0, 0], "v": [0, 0]}, "target": {"p": [d, 0], "v": [0, 0]}}
+        for d in (1.0, 4.0, 2.0)
+    ]
     assert metrics.lower_bounds(queries, tool).tolist() == [0.5, 2.0, 1.0]
     assert calls.read_text() == "call\n"
 
@@ -99,9 +120,14 @@ def test_plot_writes_png_and_svg_with_predictable_names(run_dir, tmp_path, capsy
         warnings.simplefilter("ignore")
         assert main(["plot", str(run_dir), "--out", str(out), "--task", "0"]) == 0
     names = {p.name for p in out.iterdir()}
-    for stem in ("distribution_total_time", "distribution_avg_speed",
-                 "distribution_dispersion", "planning_time", "trajectory_simple-tbbes_task0",
-                 "heatmap_simple-tbbes_task0"):
+    for stem in (
+        "distribution_total_time",
+        "distribution_avg_speed",
+        "distribution_dispersion",
+        "planning_time",
+        "trajectory_simple-tbbes_task0",
+        "heatmap_simple-tbbes_task0",
+    ):
         assert {f"{stem}.png", f"{stem}.svg"} <= names
     assert (out / "planning_time.png").stat().st_size > 1000
     # without --task the figure shows one chosen task, named by run and task id

@@ -3,11 +3,11 @@
 from __future__ import annotations
 
 import yaml
-
 from navbench import paths
 from navbench.cli.main import main
 
 SCENARIOS = paths.repo_root() / "scenarios"
+
 
 def test_stats_cli_prints_realised_next_to_thesis(capsys):
     path = SCENARIOS / "thesis" / "redirected_scene1.yaml"
@@ -20,8 +20,25 @@ def test_stats_cli_prints_realised_next_to_thesis(capsys):
 
 def test_generate_cli_writes_a_file(tmp_path):
     out = tmp_path / "mine.yaml"
-    assert main(["scenarios", "generate", "--kind", "simple", "--scene", "2", "--tasks", "4",
-                              "--seed", "5", "--out", str(out)]) == 0
+    assert (
+        main(
+            [
+                "scenarios",
+                "generate",
+                "--kind",
+                "simple",
+                "--scene",
+                "2",
+                "--tasks",
+                "4",
+                "--seed",
+                "5",
+                "--out",
+                str(out),
+            ]
+        )
+        == 0
+    )
     doc = yaml.safe_load(out.read_text())
     assert doc["name"] == "mine" and doc["seed"] == 5 and len(doc["robots"]) == 12
     assert main(["scenarios", "generate", "--kind", "simple"]) == 1  # no seed: clear error

@@ -4,11 +4,10 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-
 from navbench.analysis import dispersion
 
 # One 100 mm path: cells 0..100 get gamma**floor(s / 20 mm), s = 0..100 mm.
-ONE_PATH = 20 * (1 + 0.95 + 0.95 ** 2 + 0.95 ** 3 + 0.95 ** 4) + 0.95 ** 5  # 91.2614059375
+ONE_PATH = 20 * (1 + 0.95 + 0.95**2 + 0.95**3 + 0.95**4) + 0.95**5  # 91.2614059375
 
 
 def paths(*polylines):
@@ -40,26 +39,25 @@ def test_a_path_that_never_changes_scores_about_one():
 
 
 def test_two_disjoint_paths_add_up():
-    xy, starts = paths([[0.0005, 0.0005], [0.1005, 0.0005]],
-                       [[0.0005, 0.0105], [0.1005, 0.0105]])
-    assert dispersion.dispersion(xy, starts, 0.1) == pytest.approx(2 * ONE_PATH / 100,
-                                                                   abs=1e-12)
+    xy, starts = paths([[0.0005, 0.0005], [0.1005, 0.0005]], [[0.0005, 0.0105], [0.1005, 0.0105]])
+    assert dispersion.dispersion(xy, starts, 0.1) == pytest.approx(2 * ONE_PATH / 100, abs=1e-12)
 
 
 def test_a_later_cycle_overwrites_the_cells_it_shares():
     # cycle 2 replans from x = 50 mm: cells 50..100 now hold its alphas (s from 0 to 50 mm)
-    xy, starts = paths([[0.0005, 0.0005], [0.1005, 0.0005]],
-                       [[0.0505, 0.0005], [0.1005, 0.0005]])
-    kept = 20 * 1 + 20 * 0.95 + 10 * 0.95 ** 2        # cells 0..49 from cycle 1
-    rewritten = 20 * 1 + 20 * 0.95 + 11 * 0.95 ** 2   # cells 50..100 from cycle 2
+    xy, starts = paths([[0.0005, 0.0005], [0.1005, 0.0005]], [[0.0505, 0.0005], [0.1005, 0.0005]])
+    kept = 20 * 1 + 20 * 0.95 + 10 * 0.95**2  # cells 0..49 from cycle 1
+    rewritten = 20 * 1 + 20 * 0.95 + 11 * 0.95**2  # cells 50..100 from cycle 2
     assert dispersion.dispersion(xy, starts, 0.1) == pytest.approx(
-        (kept + rewritten) / 100, abs=1e-12)  # 0.969525
+        (kept + rewritten) / 100, abs=1e-12
+    )  # 0.969525
 
 
 def test_sparse_and_dense_grids_agree(monkeypatch):
     rng = np.random.default_rng(7)
-    polylines = [np.column_stack([np.linspace(0, 2, 20), rng.normal(0, 0.02, 20)])
-                 for _ in range(40)]
+    polylines = [
+        np.column_stack([np.linspace(0, 2, 20), rng.normal(0, 0.02, 20)]) for _ in range(40)
+    ]
     xy, starts = paths(*polylines)
     dense = dispersion.raster(xy, starts)
     monkeypatch.setattr(dispersion, "_DENSE_LIMIT_CELLS", 0)
@@ -101,9 +99,14 @@ def test_a_single_sample_path_writes_one_cell():
 
 
 def test_non_finite_samples_are_dropped_not_rasterised():
-    clean_xy, clean_starts = paths([[0.0005, 0.0005], [0.1005, 0.0005]],
-                                   [[0.0505, 0.0005], [0.1005, 0.0005]])
-    dirty_xy, dirty_starts = paths([[0.0005, 0.0005], [np.nan, 1.0], [0.1005, 0.0005]],
-                                   [[np.inf, 0.0]], [[0.0505, 0.0005], [0.1005, 0.0005]])
+    clean_xy, clean_starts = paths(
+        [[0.0005, 0.0005], [0.1005, 0.0005]], [[0.0505, 0.0005], [0.1005, 0.0005]]
+    )
+    dirty_xy, dirty_starts = paths(
+        [[0.0005, 0.0005], [np.nan, 1.0], [0.1005, 0.0005]],
+        [[np.inf, 0.0]],
+        [[0.0505, 0.0005], [0.1005, 0.0005]],
+    )
     assert dispersion.raster(dirty_xy, dirty_starts).total == pytest.approx(
-        dispersion.raster(clean_xy, clean_starts).total, abs=1e-12)
+        dispersion.raster(clean_xy, clean_starts).total, abs=1e-12
+    )

@@ -5,8 +5,8 @@ from __future__ import annotations
 import math
 
 import pytest
-
 from navbench.scenarios import draws, model
+
 
 def test_matched_moment_parameters_are_exact():
     mu, sigma = draws.lognormal_params(0.06, 0.12)

@@ -6,25 +6,27 @@ import subprocess
 
 import pytest
 import yaml
-
 from navbench import paths
 from navbench.scenarios import files, presets
 from scenario_checks import assert_feasible
 
 SCENARIOS = paths.repo_root() / "scenarios"
 
+
 @pytest.mark.parametrize("preset", sorted(presets.PRESETS))
 def test_committed_scenario_is_what_its_preset_generates(preset):
     committed = (SCENARIOS / f"{preset}.yaml").read_text()
     assert committed == files.generate_preset(preset), (
         f"scenarios/{preset}.yaml differs from its generator; regenerate it with "
-        "./navbench scenarios generate --all")
+        "./navbench scenarios generate --all"
+    )
 
 
 def test_seven_thesis_scenarios_with_100_tasks_each():
     files = sorted((SCENARIOS / "thesis").glob("*.yaml"))
     assert [f.stem for f in files] == sorted(
-        ["marking"] + [f"{k}_scene{s}" for k in ("simple", "redirected") for s in (1, 2, 3)])
+        ["marking"] + [f"{k}_scene{s}" for k in ("simple", "redirected") for s in (1, 2, 3)]
+    )
     for path in files:
         doc = yaml.safe_load(path.read_text())
         if doc["others"] == "marking":
@@ -33,8 +35,9 @@ def test_seven_thesis_scenarios_with_100_tasks_each():
         else:
             assert len(doc["measured"][0]["tasks"]) == 100
             kind_redirected = path.stem.startswith("redirected")
-            assert all(bool(t.get("changes")) == kind_redirected
-                       for t in doc["measured"][0]["tasks"])
+            assert all(
+                bool(t.get("changes")) == kind_redirected for t in doc["measured"][0]["tasks"]
+            )
 
 
 @pytest.mark.parametrize("preset", sorted(presets.PRESETS))

@@ -4,9 +4,9 @@ from __future__ import annotations
 
 import pytest
 import yaml
-
 from navbench.scenarios import files, generate, model, realised
 from scenario_checks import assert_feasible
+
 
 def test_same_seed_gives_identical_bytes_and_another_seed_differs():
     params = model.Params(kind="redirected", scene=3, tasks=5)
@@ -26,15 +26,17 @@ STD_TOL = 0.20
 
 def _realised(kind, tasks, seed):
     gen = generate.generate(model.Params(kind=kind, scene=1, tasks=tasks), seed, "moments")
-    return {label: (n, mean, std, t_mean, t_std)
-            for label, n, mean, std, t_mean, t_std in
-            realised.stats_rows(yaml.safe_load(files.to_yaml(gen)))}
+    return {
+        label: (n, mean, std, t_mean, t_std)
+        for label, n, mean, std, t_mean, t_std in realised.stats_rows(
+            yaml.safe_load(files.to_yaml(gen))
+        )
+    }
 
 
 def test_realised_moments_are_within_the_stated_tolerance_of_table1():
     rows = _realised("simple", 2000, 11)
-    rows.update({k: v for k, v in _realised("redirected", 400, 12).items()
-                 if "at Start" not in k})
+    rows.update({k: v for k, v in _realised("redirected", 400, 12).items() if "at Start" not in k})
     checked = 0
     for label, (n, mean, std, t_mean, t_std) in rows.items():
         if mean is None:

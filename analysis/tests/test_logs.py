@@ -6,7 +6,6 @@ import warnings
 
 import lcm
 import pytest
-
 from navbench.analysis import logs, messages, wire
 
 
@@ -30,8 +29,15 @@ def truth(frame):
 
 def test_decodes_by_fingerprint_and_skips_self_test_and_garbage(tmp_path):
     path = tmp_path / "a.lcmlog"
-    write_log(path, [("LCM_SELF_TEST", b"lcm self test"), ("SIM_TRUTH", truth(0)),
-                     ("SIM_TRUTH", truth(1)), ("JUNK", b"\x01\x02\x03\x04\x05\x06\x07\x08x")])
+    write_log(
+        path,
+        [
+            ("LCM_SELF_TEST", b"lcm self test"),
+            ("SIM_TRUTH", truth(0)),
+            ("SIM_TRUTH", truth(1)),
+            ("JUNK", b"\x01\x02\x03\x04\x05\x06\x07\x08x"),
+        ],
+    )
     log = logs.read_log(path)
     assert [m.frame_number for m in log.channel("SIM_TRUTH")] == [0, 1]
     assert log.skipped == {"ignored:LCM_SELF_TEST": 1, "undecodable:JUNK": 1}
@@ -49,8 +55,9 @@ def test_truncated_log_gives_the_events_before_the_cut_and_a_warning(tmp_path):
         warnings.simplefilter("always")
         log = logs.read_log(path)
     assert [m.frame_number for m in log.channel("SIM_TRUTH")] == list(range(9))
-    assert log.problems and any("truncated" in str(w.message) or "corrupt" in str(w.message)
-                                for w in caught)
+    assert log.problems and any(
+        "truncated" in str(w.message) or "corrupt" in str(w.message) for w in caught
+    )
 
 
 def test_missing_and_empty_logs_are_clear_errors(tmp_path):
@@ -72,13 +79,18 @@ def telemetry_bytes(plan_status=2, legacy=False):
     if not legacy:
         return data
     strategy_end = 8 + 8 + 8 + 1 + 2 + 8 + 1 + 4 + len("tbb") + 1
-    return wire.LEGACY_TELEMETRY_FINGERPRINT + data[8:strategy_end] + data[strategy_end + 1:]
+    return wire.LEGACY_TELEMETRY_FINGERPRINT + data[8:strategy_end] + data[strategy_end + 1 :]
 
 
 def test_telemetry_carries_the_plan_status_and_old_logs_still_read(tmp_path):
     path = tmp_path / "tel.lcmlog"
-    write_log(path, [("NAV_TELEMETRY", telemetry_bytes(plan_status=3)),
-                     ("NAV_TELEMETRY", telemetry_bytes(legacy=True))])
+    write_log(
+        path,
+        [
+            ("NAV_TELEMETRY", telemetry_bytes(plan_status=3)),
+            ("NAV_TELEMETRY", telemetry_bytes(legacy=True)),
+        ],
+    )
     frames = logs.read_frames(path)
     assert list(frames.telemetry["plan_status"]) == [3, wire.PLAN_STATUS_UNRECORDED]
     assert list(frames.telemetry["goal_x"]) == [1.25, 1.25]

@@ -5,7 +5,6 @@ from __future__ import annotations
 from pathlib import Path
 
 import pytest
-
 from navbench import paths
 from navbench.experiments import matrix
 from navbench.experiments.spec import SpecError
@@ -28,8 +27,10 @@ def test_matrix_params_go_to_every_run_of_their_strategy_only(tmp_path):
 def test_a_fault_goes_to_the_run_of_its_key_and_a_bad_one_is_refused(tmp_path):
     specs = matrix.specs([Path("a.yaml")], ["vg", "tbb"], [1], tmp_path)
     matrix.inject_faults(specs, ["a/tbb/seed1=kill:referee@30"])
-    assert [(s.key(), s.fault) for s in specs] == [("a/vg/seed1", None),
-                                                   ("a/tbb/seed1", "kill:referee@30")]
+    assert [(s.key(), s.fault) for s in specs] == [
+        ("a/vg/seed1", None),
+        ("a/tbb/seed1", "kill:referee@30"),
+    ]
     with pytest.raises(SpecError, match="not KEY=FAULT with KEY one of the runs"):
         matrix.inject_faults(specs, ["a/ompl/seed1=kill:referee@30"])
     with pytest.raises(SpecError, match="unknown process 'judge'"):
@@ -38,7 +39,10 @@ def test_a_fault_goes_to_the_run_of_its_key_and_a_bad_one_is_refused(tmp_path):
 
 def test_runs_go_to_scenario_strategy_seed_directories(tmp_path):
     specs = matrix.specs([Path("x/simple.yaml")], ["vg"], [1, 7], tmp_path)
-    assert [s.out_dir for s in specs] == [tmp_path / "simple" / "vg" / "seed1",
-                                          tmp_path / "simple" / "vg" / "seed7"]
+    assert [s.out_dir for s in specs] == [
+        tmp_path / "simple" / "vg" / "seed1",
+        tmp_path / "simple" / "vg" / "seed7",
+    ]
     assert matrix.scenario_paths(["marking"], demo=True) == [
-        paths.repo_root() / "scenarios" / "demo" / "marking.yaml"]
+        paths.repo_root() / "scenarios" / "demo" / "marking.yaml"
+    ]

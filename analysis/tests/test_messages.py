@@ -38,11 +38,14 @@ def test_the_analysis_reads_a_log_with_no_build_present(tmp_path):
     empty_build = tmp_path / "no-build"
     empty_build.mkdir()
     cache = tmp_path / "cache"
-    env = {**os.environ, "NAVBENCH_BUILD_DIR": str(empty_build),
-           "NAVBENCH_CACHE_DIR": str(cache)}
-    done = subprocess.run([sys.executable, "-W", "ignore", "-c", NO_BUILD,
-                           str(tmp_path / "run")], capture_output=True, text=True, env=env,
-                          check=False)
+    env = {**os.environ, "NAVBENCH_BUILD_DIR": str(empty_build), "NAVBENCH_CACHE_DIR": str(cache)}
+    done = subprocess.run(
+        [sys.executable, "-W", "ignore", "-c", NO_BUILD, str(tmp_path / "run")],
+        capture_output=True,
+        text=True,
+        env=env,
+        check=False,
+    )
     assert done.returncode == 0, done.stderr
     out = json.loads(done.stdout)
     # the types were generated into the cache, not taken from a build (or the .venv's .pth)
@@ -54,9 +57,13 @@ def test_the_analysis_reads_a_log_with_no_build_present(tmp_path):
     generated = sorted(cache.iterdir())
     assert len(generated) == 1 and generated[0].name.startswith("lcmtypes-")
     stamp = (generated[0] / "nbmsg" / "__init__.py").stat().st_mtime_ns
-    again = subprocess.run([sys.executable, "-W", "ignore", "-c", NO_BUILD,
-                            str(tmp_path / "run2")], capture_output=True, text=True, env=env,
-                           check=False)
+    again = subprocess.run(
+        [sys.executable, "-W", "ignore", "-c", NO_BUILD, str(tmp_path / "run2")],
+        capture_output=True,
+        text=True,
+        env=env,
+        check=False,
+    )
     assert again.returncode == 0, again.stderr
     assert (generated[0] / "nbmsg" / "__init__.py").stat().st_mtime_ns == stamp
 
@@ -67,14 +74,19 @@ def test_generated_types_are_those_of_the_lcm_files(tmp_path, monkeypatch):
     names = sorted(p.stem for p in (folder / "nbmsg").glob("*_t.py"))
     assert names == sorted(p.stem for p in paths.lcm_sources())
     # the same contract as the types in use (the build's here): every fingerprint is equal
-    code = ("import json, sys; sys.path.insert(0, sys.argv[1]); import nbmsg; "
-            "print(json.dumps({n: getattr(nbmsg, n)._get_packed_fingerprint().hex() "
-            "for n in sys.argv[2:]}))")
-    done = subprocess.run([sys.executable, "-c", code, str(folder), *names],
-                          capture_output=True, text=True, check=True)
+    code = (
+        "import json, sys; sys.path.insert(0, sys.argv[1]); import nbmsg; "
+        "print(json.dumps({n: getattr(nbmsg, n)._get_packed_fingerprint().hex() "
+        "for n in sys.argv[2:]}))"
+    )
+    done = subprocess.run(
+        [sys.executable, "-c", code, str(folder), *names],
+        capture_output=True,
+        text=True,
+        check=True,
+    )
     theirs = json.loads(done.stdout)
-    ours = {name: cls._get_packed_fingerprint().hex()
-            for name, cls in messages.all_types().items()}
+    ours = {name: cls._get_packed_fingerprint().hex() for name, cls in messages.all_types().items()}
     assert theirs == {name: ours[name] for name in names}
 
 

@@ -7,7 +7,6 @@ import warnings
 
 import numpy as np
 import pytest
-
 from logscript import E, G, S
 from navbench.analysis import discover, logs, metrics, pipeline, tasks, wire
 
@@ -18,15 +17,30 @@ def analyse(path):
         return pipeline.measure(discover.discover([str(path)])).tasks
 
 
-def straight_task(script, task_id=0, t0_us=0, cycles=5, dt_us=100_000, speed=1.0,
-                  y_offsets=(0.0,), estimate_errors=(0.0,), finish=True):
+def straight_task(
+    script,
+    task_id=0,
+    t0_us=0,
+    cycles=5,
+    dt_us=100_000,
+    speed=1.0,
+    y_offsets=(0.0,),
+    estimate_errors=(0.0,),
+    finish=True,
+):
     """Robot blue 0 moves along x at `speed` from x = 0; one cycle every dt_us.
 
     Cycle k plans a straight trajectory from its position, shifted in y by
     y_offsets[k % len]; its time estimate is off by estimate_errors[k % len]."""
     end_us = t0_us + (cycles - 1) * dt_us
-    script.event(t0_us, task_id, E.EVENT_START, (0.0, 0.0), (speed * (end_us - t0_us) * 1e-6,
-                                                             0.0), scenario="hand")
+    script.event(
+        t0_us,
+        task_id,
+        E.EVENT_START,
+        (0.0, 0.0),
+        (speed * (end_us - t0_us) * 1e-6, 0.0),
+        scenario="hand",
+    )
     for k in range(cycles):
         u = t0_us + k * dt_us
         x = speed * (u - t0_us) * 1e-6
@@ -35,12 +49,18 @@ def straight_task(script, task_id=0, t0_us=0, cycles=5, dt_us=100_000, speed=1.0
         plan = [(0.0, x, dy, speed, 0.0), (1.0, x + speed, dy, speed, 0.0)]
         remaining = (end_us - u) * 1e-6
         state = S.STATE_START if k == 0 else S.STATE_PATH_EXECUTION
-        script.telemetry(u, task_id, state, plan,
-                         estimated_time_s=remaining + estimate_errors[k % len(estimate_errors)],
-                         planning_time_us=1000 * (k + 1))
+        script.telemetry(
+            u,
+            task_id,
+            state,
+            plan,
+            estimated_time_s=remaining + estimate_errors[k % len(estimate_errors)],
+            planning_time_us=1000 * (k + 1),
+        )
     if finish:
-        script.event(end_us, task_id, E.EVENT_FINISH, (speed * (end_us - t0_us) * 1e-6, 0.0),
-                     scenario="hand")
+        script.event(
+            end_us, task_id, E.EVENT_FINISH, (speed * (end_us - t0_us) * 1e-6, 0.0), scenario="hand"
+        )
     return end_us
 
 
@@ -59,22 +79,22 @@ def test_rmse_of_position_against_the_previous_cycles_trajectory(script, tmp_pat
     # plans 0..3: errors 0.03, 0.04, 0.03, 0.04
     straight_task(script, cycles=5, y_offsets=(0.03, 0.04))
     row = analyse(script.write(tmp_path / "a.lcmlog")).iloc[0]
-    assert row["rmse_position_m"] == pytest.approx(math.sqrt((0.03 ** 2 + 0.04 ** 2) / 2),
-                                                   abs=1e-12)
+    assert row["rmse_position_m"] == pytest.approx(math.sqrt((0.03**2 + 0.04**2) / 2), abs=1e-12)
 
 
 def test_rmse_of_the_time_estimate(script, tmp_path):
     straight_task(script, cycles=4, estimate_errors=(0.1, -0.2, 0.3, 0.0))
     row = analyse(script.write(tmp_path / "a.lcmlog")).iloc[0]
-    assert row["rmse_time_s"] == pytest.approx(math.sqrt((0.01 + 0.04 + 0.09 + 0.0) / 4),
-                                               abs=1e-12)
+    assert row["rmse_time_s"] == pytest.approx(math.sqrt((0.01 + 0.04 + 0.09 + 0.0) / 4), abs=1e-12)
 
 
 def test_the_trajectory_is_held_at_its_end_and_interpolated_inside():
-    samples = np.array([[0.0, 0.0, 0.0, 0, 0], [1.0, 1.0, 2.0, 0, 0],
-                        [0.0, 5.0, 5.0, 0, 0], [0.5, 6.0, 5.0, 0, 0]])
-    out = metrics.plan_positions_at(samples, np.array([0, 2]), np.array([2, 2]),
-                                    np.array([0.25, 3.0]))
+    samples = np.array(
+        [[0.0, 0.0, 0.0, 0, 0], [1.0, 1.0, 2.0, 0, 0], [0.0, 5.0, 5.0, 0, 0], [0.5, 6.0, 5.0, 0, 0]]
+    )
+    out = metrics.plan_positions_at(
+        samples, np.array([0, 2]), np.array([2, 2]), np.array([0.25, 3.0])
+    )
     assert out.ravel().tolist() == pytest.approx([0.25, 0.5, 6.0, 5.0])
 
 
@@ -84,8 +104,12 @@ def test_a_never_changing_plan_gives_dispersion_about_one(script, tmp_path):
     for k in range(101):
         x = 0.0005 + 0.01 * k
         script.truth(k * 10_000, [(0, 0, x, 0.0005, 1.0, 0.0)])
-        script.telemetry(k * 10_000, 0, S.STATE_PATH_EXECUTION,
-                         [(0.0, x, 0.0005, 1, 0), (1.0005 - x, 1.0005, 0.0005, 0, 0)])
+        script.telemetry(
+            k * 10_000,
+            0,
+            S.STATE_PATH_EXECUTION,
+            [(0.0, x, 0.0005, 1, 0), (1.0005 - x, 1.0005, 0.0005, 0, 0)],
+        )
     script.event(1_000_000, 0, E.EVENT_FINISH, (1.0005, 0.0005), (1.0005, 0.0005))
     row = analyse(script.write(tmp_path / "a.lcmlog")).iloc[0]
     assert row["distance_m"] == pytest.approx(1.0)
@@ -96,11 +120,13 @@ def test_changing_paths_give_the_hand_worked_dispersion(script, tmp_path):
     # two Path Execution cycles: the second replans from x = 50 mm; travel 100 mm
     script.event(0, 0, E.EVENT_START, (0.0005, 0.0005), (0.1005, 0.0005), scenario="hand")
     script.truth(0, [(0, 0, 0.0005, 0.0005, 0, 0)])
-    script.telemetry(0, 0, S.STATE_PATH_EXECUTION, [(0, 0.0005, 0.0005, 0, 0),
-                                                    (1, 0.1005, 0.0005, 0, 0)])
+    script.telemetry(
+        0, 0, S.STATE_PATH_EXECUTION, [(0, 0.0005, 0.0005, 0, 0), (1, 0.1005, 0.0005, 0, 0)]
+    )
     script.truth(50_000, [(0, 0, 0.0505, 0.0005, 0, 0)])
-    script.telemetry(50_000, 0, S.STATE_PATH_EXECUTION, [(0, 0.0505, 0.0005, 0, 0),
-                                                         (1, 0.1005, 0.0005, 0, 0)])
+    script.telemetry(
+        50_000, 0, S.STATE_PATH_EXECUTION, [(0, 0.0505, 0.0005, 0, 0), (1, 0.1005, 0.0005, 0, 0)]
+    )
     script.truth(100_000, [(0, 0, 0.1005, 0.0005, 0, 0)])
     script.event(100_000, 0, E.EVENT_FINISH, (0.1005, 0.0005), (0.1005, 0.0005))
     row = analyse(script.write(tmp_path / "a.lcmlog")).iloc[0]
@@ -109,7 +135,7 @@ def test_changing_paths_give_the_hand_worked_dispersion(script, tmp_path):
 
 
 def test_collisions_and_invasions_are_counted_and_averaged_per_task(script, tmp_path):
-    straight_task(script, task_id=0, t0_us=0, cycles=11)        # task 0: 0 .. 1 s
+    straight_task(script, task_id=0, t0_us=0, cycles=11)  # task 0: 0 .. 1 s
     straight_task(script, task_id=1, t0_us=2_000_000, cycles=11)  # task 1: 2 .. 3 s
     script.game(100_000, G.BOT_CRASH_UNIQUE, (0, 0), victim=(1, 4), crash_speed=1.5)
     script.game(200_000, G.BOT_CRASH_DRAWN, (0, 0), victim=(1, 4), crash_speed=2.0)
@@ -182,8 +208,11 @@ def test_strategy_and_scenario_come_from_the_manifest_or_the_log(script, tmp_pat
     run.mkdir()
     log.rename(run / "run.lcmlog")
     (run / "manifest.json").write_text('{"strategy": "VG", "scenario": "simple-s1"}')
-    assert analyse(run).iloc[0][["strategy", "scenario", "run"]].tolist() == \
-        ["VG", "simple-s1", "r1"]
+    assert analyse(run).iloc[0][["strategy", "scenario", "run"]].tolist() == [
+        "VG",
+        "simple-s1",
+        "r1",
+    ]
 
 
 def test_a_log_without_tasks_is_a_clear_error(script, tmp_path):
@@ -197,7 +226,7 @@ def test_a_truncated_log_gives_the_tasks_before_the_cut_and_a_warning(script, tm
     straight_task(script, task_id=1, t0_us=1_000_000, cycles=5)
     path = script.write(tmp_path / "a.lcmlog")
     data = path.read_bytes()
-    path.write_bytes(data[:len(data) - 30])  # inside task 1's FINISH event
+    path.write_bytes(data[: len(data) - 30])  # inside task 1's FINISH event
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
         result = pipeline.measure(discover.discover([str(path)]))
@@ -223,12 +252,12 @@ def test_fast_decoders_match_lcm_gen(script, tmp_path):
     frames = logs.read_frames(script.write(tmp_path / "a.lcmlog"))
     slow = logs.read_log(tmp_path / "a.lcmlog")
     for row, msg in zip(frames.telemetry.itertuples(), slow.channel("NAV_TELEMETRY")):
-        assert [getattr(row, c) for c in wire.TELEMETRY_COLUMNS] == \
-            [getattr(msg, c) for c in wire.TELEMETRY_COLUMNS]
-        got = frames.samples[row.sample_start:row.sample_start + row.num_samples]
+        assert [getattr(row, c) for c in wire.TELEMETRY_COLUMNS] == [
+            getattr(msg, c) for c in wire.TELEMETRY_COLUMNS
+        ]
+        got = frames.samples[row.sample_start : row.sample_start + row.num_samples]
         assert got.tolist() == [[s.t, s.x, s.y, s.vx, s.vy] for s in msg.samples]
-    assert frames.truth["x"].tolist() == [r.x for m in slow.channel("SIM_TRUTH")
-                                          for r in m.robots]
+    assert frames.truth["x"].tolist() == [r.x for m in slow.channel("SIM_TRUTH") for r in m.robots]
 
 
 def test_a_run_without_tasks_among_others_is_skipped_with_a_warning(script, tmp_path):
@@ -243,16 +272,19 @@ def test_a_run_without_tasks_among_others_is_skipped_with_a_warning(script, tmp_
 
 def bench_writer(path):
     from navbench.analysis import synthetic
+
     return synthetic.LogWriter(path)
 
 
 def truth_only():
     from navbench.analysis import synthetic
+
     return synthetic.truth_msg(0, [(0, 0, 0.0, 0.0, 0.0, 0.0)])
 
 
 def test_read_frames_counts_what_it_skips(script, tmp_path):
     from navbench.analysis import synthetic
+
     straight_task(script, cycles=2)
     script.add(5, "LCM_SELF_TEST", _Raw(b"lcm self test"))
     script.add(6, "VISION", _Raw(b"\x00" * 16))
@@ -261,8 +293,11 @@ def test_read_frames_counts_what_it_skips(script, tmp_path):
     script.add(9, "REFEREE", synthetic.referee_msg(9))  # unchanged state: not a new row
     script.add(10, "REFEREE", synthetic.referee_msg(10, game_state=0))
     frames = logs.read_frames(script.write(tmp_path / "a.lcmlog"))
-    assert frames.skipped == {"ignored:LCM_SELF_TEST": 1, "unused:VISION": 1,
-                              "wrong type:SIM_TRUTH": 1}
+    assert frames.skipped == {
+        "ignored:LCM_SELF_TEST": 1,
+        "unused:VISION": 1,
+        "wrong type:SIM_TRUTH": 1,
+    }
     assert frames.referee["utime"].tolist() == [8, 10]
     assert frames.referee["game_state"].tolist() == [2, 0]
     assert len(frames.truth) == 2 * 2 and len(frames.telemetry) == 2

@@ -9,7 +9,6 @@ import os
 import subprocess
 
 import pytest
-
 from navbench import paths
 from navbench.analysis import synthetic
 
@@ -20,8 +19,14 @@ def _navbench(*args, build_dir=None, timeout=300):
     env = dict(os.environ)
     if build_dir is not None:
         env["NAVBENCH_BUILD_DIR"] = str(build_dir)
-    return subprocess.run([str(SCRIPT), *map(str, args)], capture_output=True, text=True,
-                          env=env, timeout=timeout, check=False)
+    return subprocess.run(
+        [str(SCRIPT), *map(str, args)],
+        capture_output=True,
+        text=True,
+        env=env,
+        timeout=timeout,
+        check=False,
+    )
 
 
 def test_tables_runs_without_a_build_and_builds_nothing(tmp_path):
@@ -30,8 +35,9 @@ def test_tables_runs_without_a_build_and_builds_nothing(tmp_path):
     run = tmp_path / "runs" / "r"
     run.mkdir(parents=True)
     synthetic.write_synthetic_run(run / "run.lcmlog", tasks=2, strategy="vg", obstacles=1)
-    done = _navbench("tables", tmp_path / "runs", "--json", "--out", tmp_path / "t",
-                     build_dir=empty)
+    done = _navbench(
+        "tables", tmp_path / "runs", "--json", "--out", tmp_path / "t", build_dir=empty
+    )
     assert done.returncode == 0, done.stderr
     assert json.loads(done.stdout)["accounting"]["tasks"] == 2
     assert list(empty.iterdir()) == []  # nothing configured, nothing built
@@ -56,7 +62,8 @@ def test_a_command_that_needs_the_binaries_says_nothing_when_all_is_up_to_date()
     assert done.returncode == 1
     # only the command's own error: no word about setup, the .venv or the build
     assert done.stderr.strip().splitlines() == [
-        "navbench: error: unknown benchmark 'nothing' (available: sim, planner, analysis)"]
+        "navbench: error: unknown benchmark 'nothing' (available: sim, planner, analysis)"
+    ]
 
 
 def test_an_unknown_command_is_refused_with_the_usage(tmp_path):

@@ -11,7 +11,6 @@ import warnings
 
 import numpy as np
 import pytest
-
 from navbench.analysis import logs, plausible
 
 PATH = [(0.0, 0.0, 0.0, 1.0, 0.0), (0.5, 0.5, 0.0, 1.0, 0.0)]
@@ -29,27 +28,37 @@ def _valid_telemetry(script):
     return script
 
 
-@pytest.mark.parametrize("case, spoil", [
-    ("unknown team", dict(team=7)),
-    ("robot id above 15", dict(robot_id=999)),
-    ("negative time", dict(utime=-1_000_000)),
-    ("state outside the enum", dict(state=99)),
-    ("NaN goal", dict(goal=(math.nan, 0.0))),
-    ("infinite vision position", dict(position=(math.inf, 0.0))),
-    ("goal a million metres away", dict(goal=(1.0e6, 0.0))),
-    ("NaN in a planned sample", dict(samples=[(0.0, 0.0, 0.0, 0.0, 0.0),
-                                              (0.1, math.nan, 0.0, 0.0, 0.0)])),
-    ("planned sample 11 m from the centre", dict(samples=[(0.0, 11.0, 0.0, 0.0, 0.0)])),
-    ("planned sample at 25 m/s", dict(samples=[(0.0, 0.0, 0.0, 25.0, 0.0)])),
-    ("planned sample at negative time", dict(samples=[(-0.1, 0.0, 0.0, 0.0, 0.0)])),
-])
+@pytest.mark.parametrize(
+    "case, spoil",
+    [
+        ("unknown team", dict(team=7)),
+        ("robot id above 15", dict(robot_id=999)),
+        ("negative time", dict(utime=-1_000_000)),
+        ("state outside the enum", dict(state=99)),
+        ("NaN goal", dict(goal=(math.nan, 0.0))),
+        ("infinite vision position", dict(position=(math.inf, 0.0))),
+        ("goal a million metres away", dict(goal=(1.0e6, 0.0))),
+        (
+            "NaN in a planned sample",
+            dict(samples=[(0.0, 0.0, 0.0, 0.0, 0.0), (0.1, math.nan, 0.0, 0.0, 0.0)]),
+        ),
+        ("planned sample 11 m from the centre", dict(samples=[(0.0, 11.0, 0.0, 0.0, 0.0)])),
+        ("planned sample at 25 m/s", dict(samples=[(0.0, 0.0, 0.0, 25.0, 0.0)])),
+        ("planned sample at negative time", dict(samples=[(-0.1, 0.0, 0.0, 0.0, 0.0)])),
+    ],
+)
 def test_implausible_telemetry_is_dropped_with_its_samples(script, tmp_path, case, spoil):
     _valid_telemetry(script)
-    kw = dict(utime=108_000, task_id=1, state=2, samples=[(0.0, 3.0, 3.0, 0.0, 0.0)] * 3,
-              goal=(1.0, 0.0), position=(0.0, 0.0))
+    kw = dict(
+        utime=108_000,
+        task_id=1,
+        state=2,
+        samples=[(0.0, 3.0, 3.0, 0.0, 0.0)] * 3,
+        goal=(1.0, 0.0),
+        position=(0.0, 0.0),
+    )
     kw.update(spoil)
-    script.telemetry(kw.pop("utime"), kw.pop("task_id"), kw.pop("state"), kw.pop("samples"),
-                     **kw)
+    script.telemetry(kw.pop("utime"), kw.pop("task_id"), kw.pop("state"), kw.pop("samples"), **kw)
     frames = _read(script, tmp_path)
     assert frames.skipped["implausible:NAV_TELEMETRY"] == 1, case
     assert frames.telemetry["utime"].tolist() == [100_000, 116_667], case
@@ -72,14 +81,17 @@ def test_valid_telemetry_is_kept_whole(script, tmp_path):
     assert len(frames.samples) == 5
 
 
-@pytest.mark.parametrize("case, robots, utime", [
-    ("unknown team", [(7, 0, 0.0, 0.0, 0.0, 0.0)], 50_000),
-    ("id above 15", [(0, 16, 0.0, 0.0, 0.0, 0.0)], 50_000),
-    ("NaN position", [(0, 0, math.nan, 0.0, 0.0, 0.0)], 50_000),
-    ("10.5 m from the centre", [(0, 0, 0.0, 10.5, 0.0, 0.0)], 50_000),
-    ("infinite speed", [(0, 0, 0.0, 0.0, -math.inf, 0.0)], 50_000),
-    ("negative time", [(0, 0, 0.0, 0.0, 0.0, 0.0)], -1_000_000),
-])
+@pytest.mark.parametrize(
+    "case, robots, utime",
+    [
+        ("unknown team", [(7, 0, 0.0, 0.0, 0.0, 0.0)], 50_000),
+        ("id above 15", [(0, 16, 0.0, 0.0, 0.0, 0.0)], 50_000),
+        ("NaN position", [(0, 0, math.nan, 0.0, 0.0, 0.0)], 50_000),
+        ("10.5 m from the centre", [(0, 0, 0.0, 10.5, 0.0, 0.0)], 50_000),
+        ("infinite speed", [(0, 0, 0.0, 0.0, -math.inf, 0.0)], 50_000),
+        ("negative time", [(0, 0, 0.0, 0.0, 0.0, 0.0)], -1_000_000),
+    ],
+)
 def test_an_implausible_truth_frame_is_dropped_whole(script, tmp_path, case, robots, utime):
     script.truth(0, [(0, 0, 0.0, 0.0, 0.0, 0.0), (1, 3, 1.0, 1.0, 0.0, 0.0)])
     # the bad robot rides with a good one: the whole frame goes
@@ -141,11 +153,14 @@ def test_one_truth_message_follows_the_frame_rules():
 
     good = synthetic.truth_msg(50_000, [(0, 1, 2.0, 2.0, 0.5, 0.0), (1, 15, -9.9, 0.0, 0.0, 19.0)])
     assert plausible.truth_message_ok(good)
-    for robots, utime in [([(7, 0, 0.0, 0.0, 0.0, 0.0)], 0), ([(0, 16, 0.0, 0.0, 0.0, 0.0)], 0),
-                          ([(0, 0, math.nan, 0.0, 0.0, 0.0)], 0),
-                          ([(0, 0, 0.0, 10.5, 0.0, 0.0)], 0),
-                          ([(0, 0, 0.0, 0.0, 21.0, 0.0)], 0),
-                          ([(0, 0, 0.0, 0.0, 0.0, 0.0)], -1)]:
+    for robots, utime in [
+        ([(7, 0, 0.0, 0.0, 0.0, 0.0)], 0),
+        ([(0, 16, 0.0, 0.0, 0.0, 0.0)], 0),
+        ([(0, 0, math.nan, 0.0, 0.0, 0.0)], 0),
+        ([(0, 0, 0.0, 10.5, 0.0, 0.0)], 0),
+        ([(0, 0, 0.0, 0.0, 21.0, 0.0)], 0),
+        ([(0, 0, 0.0, 0.0, 0.0, 0.0)], -1),
+    ]:
         assert not plausible.truth_message_ok(synthetic.truth_msg(utime, robots)), (robots, utime)
     short = synthetic.truth_msg(0, [(0, 0, 0.0, 0.0, 0.0, 0.0)])
     short.num_robots = 2  # as Python decodes a negative length: fewer robots than declared

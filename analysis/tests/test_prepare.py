@@ -6,7 +6,6 @@ from __future__ import annotations
 from pathlib import Path
 
 import pytest
-
 from navbench import paths
 from navbench.experiments import prepare
 from navbench.experiments.spec import RunSpec, SpecError
@@ -22,19 +21,17 @@ def scenario(tmp_path):
 def test_bad_input_fails_before_anything_starts(tmp_path, scenario):
     known = ["vg", "tbb"]
     with pytest.raises(SpecError, match="scenario file .*missing.yaml does not exist"):
-        prepare.preflight(RunSpec(tmp_path / "missing.yaml", "vg", 1, tmp_path / "o"), False,
-                          known)
+        prepare.preflight(RunSpec(tmp_path / "missing.yaml", "vg", 1, tmp_path / "o"), False, known)
     with pytest.raises(SpecError, match=r"unknown strategy 'warp' \(known: vg, tbb\)"):
         prepare.preflight(RunSpec(scenario, "warp", 1, tmp_path / "o"), False, known)
     with pytest.raises(SpecError, match="parameter file nope.yaml does not exist"):
-        prepare.preflight(RunSpec(scenario, "vg", 1, tmp_path / "o", params=Path("nope.yaml")),
-                          False, known)
+        prepare.preflight(
+            RunSpec(scenario, "vg", 1, tmp_path / "o", params=Path("nope.yaml")), False, known
+        )
     with pytest.raises(SpecError, match="must be positive"):
-        prepare.preflight(RunSpec(scenario, "vg", 1, tmp_path / "o", deadline_ms=0), False,
-                          known)
+        prepare.preflight(RunSpec(scenario, "vg", 1, tmp_path / "o", deadline_ms=0), False, known)
     with pytest.raises(SpecError, match="not ACTION:PROCESS@FRAME"):
-        prepare.preflight(RunSpec(scenario, "vg", 1, tmp_path / "o", fault="boom"), False,
-                          known)
+        prepare.preflight(RunSpec(scenario, "vg", 1, tmp_path / "o", fault="boom"), False, known)
     assert not (tmp_path / "o").exists()
 
 
@@ -48,20 +45,51 @@ def test_the_scenario_header_must_be_a_mapping(tmp_path, scenario):
         prepare.load_scenario_header(tmp_path / "bad.yaml")
 
 
-def test_command_lines_carry_the_scenarios_options_and_the_runs_seed(tmp_path, monkeypatch,
-                                                                     scenario):
+def test_command_lines_carry_the_scenarios_options_and_the_runs_seed(
+    tmp_path, monkeypatch, scenario
+):
     monkeypatch.setattr(paths, "binary", lambda name: Path("/bin") / name)
-    spec = RunSpec(scenario, "tbb", 7, tmp_path / "o", params=Path("p.yaml"),
-                   realism="none")
+    spec = RunSpec(scenario, "tbb", 7, tmp_path / "o", params=Path("p.yaml"), realism="none")
     options = {"division": "A", "vmax": "2.5", "seed": "3", "realism": "realistic"}
     argv = prepare.participant_argv(spec, options)
     assert argv["planner-blue"] == [
-        "/bin/navbench-planner", "--team", "blue", "--name", "planner-blue", "--strategy",
-        "tbb", "--seed", "7", "--division", "A", "--vmax", "2.5", "--params", "p.yaml"]
-    assert argv["referee"] == ["/bin/navbench-referee", "--participant-name", "referee",
-                               "--division", "A"]
+        "/bin/navbench-planner",
+        "--team",
+        "blue",
+        "--name",
+        "planner-blue",
+        "--strategy",
+        "tbb",
+        "--seed",
+        "7",
+        "--division",
+        "A",
+        "--vmax",
+        "2.5",
+        "--params",
+        "p.yaml",
+    ]
+    assert argv["referee"] == [
+        "/bin/navbench-referee",
+        "--participant-name",
+        "referee",
+        "--division",
+        "A",
+    ]
     assert argv["coach"][-2:] == ["--realism", "none"]
     sim = prepare.sim_args(spec, options)
     # the run's seed drives the vision noise, the spec's realism wins, the coach ends the run
-    assert sim == ["--division", "A", "--vmax", "2.5", "--seed", "7", "--realism", "none",
-                   "--duration-s", "100000", "--deadline-ms", "5000"]
+    assert sim == [
+        "--division",
+        "A",
+        "--vmax",
+        "2.5",
+        "--seed",
+        "7",
+        "--realism",
+        "none",
+        "--duration-s",
+        "100000",
+        "--deadline-ms",
+        "5000",
+    ]

@@ -8,7 +8,6 @@ import re
 import subprocess
 
 import pytest
-
 from navbench import paths
 from navbench.cli import main as cli_main
 from navbench.cli import registry
@@ -54,13 +53,19 @@ def test_the_readme_command_table_is_the_registrys():
     assert found, "README.md lacks the <!-- commands: begin/end --> markers"
     assert found.group(1) == registry.readme_table(), (
         "README.md's command table differs from analysis/navbench/cli/registry.py; "
-        "regenerate it with: ./navbench py commands readme-table")
+        "regenerate it with: ./navbench py commands readme-table"
+    )
 
 
 def test_the_scripts_usage_is_the_registrys():
     # the script reads the registry with the system's python3, without the .venv
-    done = subprocess.run([str(SCRIPT), "--help"], capture_output=True, text=True, check=True,
-                          env={"PATH": "/usr/bin:/bin"})
+    done = subprocess.run(
+        [str(SCRIPT), "--help"],
+        capture_output=True,
+        text=True,
+        check=True,
+        env={"PATH": "/usr/bin:/bin"},
+    )
     assert done.stdout == registry.usage()
     for command in registry.visible():
         assert f"  {command.usage_name()}" in done.stdout
@@ -68,18 +73,32 @@ def test_the_scripts_usage_is_the_registrys():
 
 def test_the_script_runs_exactly_the_shell_commands_itself():
     text = SCRIPT.read_text()
-    body = text[text.index("main() {"):]
+    body = text[text.index("main() {") :]
     arms = set(re.findall(r"^    ([a-z][a-z-]*)\)", body, re.M))
     assert arms == {c.name for c in registry.COMMANDS if c.shell}
 
 
-@pytest.mark.parametrize("name,how", [("tables", "python"), ("plot", "python"),
-                                      ("scenarios", "python"), ("demo", "build"),
-                                      ("run", "build"), ("matrix", "build"),
-                                      ("calibrate-delay", "build"), ("replay", "build"),
-                                      ("test", "shell"), ("warp", "unknown")])
+@pytest.mark.parametrize(
+    "name,how",
+    [
+        ("tables", "python"),
+        ("plot", "python"),
+        ("scenarios", "python"),
+        ("demo", "build"),
+        ("run", "build"),
+        ("matrix", "build"),
+        ("calibrate-delay", "build"),
+        ("replay", "build"),
+        ("test", "shell"),
+        ("warp", "unknown"),
+    ],
+)
 def test_dispatch(name, how):
     assert registry.dispatch(name) == how
-    done = subprocess.run([str(SCRIPT), "py", "commands", "dispatch", name],
-                          capture_output=True, text=True, check=True)
+    done = subprocess.run(
+        [str(SCRIPT), "py", "commands", "dispatch", name],
+        capture_output=True,
+        text=True,
+        check=True,
+    )
     assert done.stdout.strip() == how

@@ -7,7 +7,6 @@ import json
 import numpy as np
 import pandas as pd
 import pytest
-
 from navbench.analysis import stats, tables
 
 
@@ -37,8 +36,10 @@ def test_mann_whitney_exact_small_case_and_a_known_shift():
     rng = np.random.default_rng(5)
     base = rng.normal(0.0, 1.0, 100)
     assert stats.mann_whitney_p(rng.normal(1.0, 1.0, 100), base) < 1e-6
-    same = [stats.mann_whitney_p(rng.normal(0.0, 1.0, 100), rng.normal(0.0, 1.0, 100))
-            for _ in range(200)]
+    same = [
+        stats.mann_whitney_p(rng.normal(0.0, 1.0, 100), rng.normal(0.0, 1.0, 100))
+        for _ in range(200)
+    ]
     # under no shift, p is uniform: about 5 % below 0.05
     assert 0.01 <= np.mean(np.array(same) < 0.05) <= 0.10
     assert stats.mann_whitney_p([1.0], base) is None
@@ -51,27 +52,47 @@ def fake_tasks():
     for scenario in ("simple-s1", "redirected-s1"):
         for strategy, shift in (("TBB", 0.2), ("VG", 0.0), ("TBBES", -0.3)):
             for k in range(30):
-                rows.append({
-                    "run": f"{scenario}-{strategy}", "scenario": scenario,
-                    "strategy": strategy, "task_id": k, "counted": k < 28,
-                    "halt_cut": k == 28, "outcome": "finish" if k != 29 else "timeout",
-                    "dispersion": 5 + shift + rng.normal(0, 0.5),
-                    "avg_speed_mps": 1 - shift, "total_time_s": 1.5 + shift + 0.1 * k % 3,
-                    "time_over_bound": 2.0 + shift, "rmse_position_m": 0.05,
-                    "rmse_time_s": 0.01, "collisions": int(k == 3),
-                    "crash_speeds": [1.6] if k == 3 else [], "invasions": int(k % 10 == 0),
-                    "invasion_depths": [0.01] if k % 10 == 0 else [],
-                    "start_utime": 0, "end_utime": 1_500_000, "change_utimes": [],
-                    "targets_x": [1.0], "targets_y": [0.0], "robots_x": [0.0],
-                    "robots_y": [0.0]})
+                rows.append(
+                    {
+                        "run": f"{scenario}-{strategy}",
+                        "scenario": scenario,
+                        "strategy": strategy,
+                        "task_id": k,
+                        "counted": k < 28,
+                        "halt_cut": k == 28,
+                        "outcome": "finish" if k != 29 else "timeout",
+                        "dispersion": 5 + shift + rng.normal(0, 0.5),
+                        "avg_speed_mps": 1 - shift,
+                        "total_time_s": 1.5 + shift + 0.1 * k % 3,
+                        "time_over_bound": 2.0 + shift,
+                        "rmse_position_m": 0.05,
+                        "rmse_time_s": 0.01,
+                        "collisions": int(k == 3),
+                        "crash_speeds": [1.6] if k == 3 else [],
+                        "invasions": int(k % 10 == 0),
+                        "invasion_depths": [0.01] if k % 10 == 0 else [],
+                        "start_utime": 0,
+                        "end_utime": 1_500_000,
+                        "change_utimes": [],
+                        "targets_x": [1.0],
+                        "targets_y": [0.0],
+                        "robots_x": [0.0],
+                        "robots_y": [0.0],
+                    }
+                )
     return pd.DataFrame(rows)
 
 
 def test_table2_has_the_thesis_shape_and_tests_against_vg():
     t2 = tables.table2(fake_tasks())
     assert t2[["scenario", "strategy"]].values.tolist() == [
-        ["redirected-s1", "VG"], ["redirected-s1", "TBB"], ["redirected-s1", "TBBES"],
-        ["simple-s1", "VG"], ["simple-s1", "TBB"], ["simple-s1", "TBBES"]]
+        ["redirected-s1", "VG"],
+        ["redirected-s1", "TBB"],
+        ["redirected-s1", "TBBES"],
+        ["simple-s1", "VG"],
+        ["simple-s1", "TBB"],
+        ["simple-s1", "TBBES"],
+    ]
     assert t2["counted"].tolist() == [28] * 6
     assert t2["halt_cut"].tolist() == [1] * 6 and t2["not_finished"].tolist() == [1] * 6
     vg = t2[t2["strategy"] == "VG"]
@@ -81,22 +102,30 @@ def test_table2_has_the_thesis_shape_and_tests_against_vg():
     assert tbbes["time_over_bound_std"] == pytest.approx(0.0, abs=1e-12)
     assert tbbes["dispersion_p"] < 0.05
     shown = tables.display("table2", t2)
-    assert list(shown.columns) == ["test case", "strategy", "n", "dispersion",
-                                   "avg speed (m/s)", "total time (s)", "time / lower bound"]
+    assert list(shown.columns) == [
+        "test case",
+        "strategy",
+        "n",
+        "dispersion",
+        "avg speed (m/s)",
+        "total time (s)",
+        "time / lower bound",
+    ]
     assert shown.iloc[2]["time / lower bound"].startswith("1.70 ± 0.00 [1.70, 1.70] p=")
 
 
 def test_table4_sums_counts_and_averages_events():
     t4 = tables.table4(fake_tasks()).set_index("strategy")
     assert t4.loc["VG", "collisions"] == 2  # one per scenario among counted tasks
-    assert t4.loc["VG", "invasions"] == 6    # k = 0, 10, 20 in each scenario
+    assert t4.loc["VG", "invasions"] == 6  # k = 0, 10, 20 in each scenario
     assert t4.loc["TBB", "crash_speed_mps_mean"] == pytest.approx(1.6)
     assert t4.loc["TBB", "invasion_depth_m_mean"] == pytest.approx(0.01)
 
 
 def test_cell_format_and_missing_values():
-    row = pd.Series({"m_mean": 8.634, "m_std": 2.3, "m_ci_low": 8.1, "m_ci_high": 9.2,
-                     "m_n": 10, "m_p": 0.0123})
+    row = pd.Series(
+        {"m_mean": 8.634, "m_std": 2.3, "m_ci_low": 8.1, "m_ci_high": 9.2, "m_n": 10, "m_p": 0.0123}
+    )
     assert tables.cell(row, "m", 2) == "8.63 ± 2.30 [8.10, 9.20] p=0.012"
     row["m_n"] = 0
     assert tables.cell(row, "m", 2) == "n/a"

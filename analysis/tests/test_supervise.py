@@ -7,7 +7,6 @@ import os
 import signal
 
 import pytest
-
 from navbench.experiments import supervise
 from navbench.experiments.spec import RunSpec
 

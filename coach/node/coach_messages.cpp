@@ -21,8 +21,8 @@ std::vector<coach::RobotObservation> observationsFrom(const nbmsg::sim_truth_t& 
 
 coach::PlannerReport reportFrom(const nbmsg::nav_telemetry_t& msg) {
   coach::PlannerReport report;
-  report.robot = RobotKey{msg.team == nbmsg::team_t::BLUE ? Team::kBlue : Team::kYellow,
-                          msg.robot_id};
+  report.robot =
+      RobotKey{msg.team == nbmsg::team_t::BLUE ? Team::kBlue : Team::kYellow, msg.robot_id};
   report.task_id = msg.task_id;
   report.finished = msg.state == nbmsg::nav_telemetry_t::STATE_FINISH;
   report.goal_m = Vec2(msg.goal_x, msg.goal_y);
@@ -31,10 +31,14 @@ coach::PlannerReport reportFrom(const nbmsg::nav_telemetry_t& msg) {
 
 std::optional<coach::GameState> gameStateFrom(std::int8_t game_state) {
   switch (game_state) {
-    case nbmsg::referee_state_t::GAME_HALT: return coach::GameState::kHalt;
-    case nbmsg::referee_state_t::GAME_STOP: return coach::GameState::kStop;
-    case nbmsg::referee_state_t::GAME_RUNNING: return coach::GameState::kRunning;
-    default: return std::nullopt;
+    case nbmsg::referee_state_t::GAME_HALT:
+      return coach::GameState::kHalt;
+    case nbmsg::referee_state_t::GAME_STOP:
+      return coach::GameState::kStop;
+    case nbmsg::referee_state_t::GAME_RUNNING:
+      return coach::GameState::kRunning;
+    default:
+      return std::nullopt;
   }
 }
 
@@ -75,8 +79,12 @@ nbmsg::referee_command_t refereeMessage(coach::RefereeCommand command, std::int6
   nbmsg::referee_command_t msg{};
   msg.utime = utime;
   switch (command) {
-    case coach::RefereeCommand::kHalt: msg.command = nbmsg::referee_command_t::COMMAND_HALT; break;
-    case coach::RefereeCommand::kStop: msg.command = nbmsg::referee_command_t::COMMAND_STOP; break;
+    case coach::RefereeCommand::kHalt:
+      msg.command = nbmsg::referee_command_t::COMMAND_HALT;
+      break;
+    case coach::RefereeCommand::kStop:
+      msg.command = nbmsg::referee_command_t::COMMAND_STOP;
+      break;
     case coach::RefereeCommand::kStart:
       msg.command = nbmsg::referee_command_t::COMMAND_START;
       break;

@@ -6,11 +6,10 @@
 
 #include <fstream>
 #include <iostream>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <variant>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "coach_cli.hpp"
 #include "coach_messages.hpp"
@@ -43,13 +42,11 @@ class CoachNode {
             bool stop_sim, bool quiet)
       : bus_(bus), coach_(std::move(scenario), config), stop_sim_(stop_sim), quiet_(quiet) {
     bus_.subscribe<nbmsg::nav_telemetry_t>(
-        node::kChannelNavTelemetry,
-        [this](const nbmsg::nav_telemetry_t& msg, const std::string&) {
+        node::kChannelNavTelemetry, [this](const nbmsg::nav_telemetry_t& msg, const std::string&) {
           pending_.push(msg.utime, msg);
         });
     bus_.subscribe<nbmsg::referee_state_t>(
-        node::kChannelReferee,
-        [this](const nbmsg::referee_state_t& msg, const std::string&) {
+        node::kChannelReferee, [this](const nbmsg::referee_state_t& msg, const std::string&) {
           pending_.push(msg.utime, msg);
         });
   }
@@ -82,9 +79,12 @@ class CoachNode {
   void writeSummary(const std::string& path, const std::string& seed) const {
     if (path.empty()) return;
     const coach::CoachSummary& s = coach_.summary();
-    nlohmann::json json = {{"scenario", coach_.scenario().name}, {"done", coach_.done()},
-                           {"total", s.total},       {"finished", s.finished},
-                           {"timed_out", s.timed_out}, {"halt_cut", s.halt_cut},
+    nlohmann::json json = {{"scenario", coach_.scenario().name},
+                           {"done", coach_.done()},
+                           {"total", s.total},
+                           {"finished", s.finished},
+                           {"timed_out", s.timed_out},
+                           {"halt_cut", s.halt_cut},
                            {"cancelled", s.cancelled}};
     if (!seed.empty()) json["run_seed"] = seed;
     std::ofstream(path) << json.dump(2) << "\n";
@@ -135,8 +135,8 @@ class CoachNode {
       report(event);
     }
     if (out.done) {
-      std::cout << kProgram << ": scenario " << coach_.scenario().name << " done: "
-                << coach_.summary().text() << std::endl;
+      std::cout << kProgram << ": scenario " << coach_.scenario().name
+                << " done: " << coach_.summary().text() << std::endl;
       if (stop_sim_) {
         bus_.publish(node::kChannelSimControl, coachnode::stopMessage(utime, ++control_seq_));
       }

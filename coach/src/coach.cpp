@@ -10,21 +10,28 @@ namespace navbench::coach {
 
 const char* taskEventName(TaskEventKind kind) {
   switch (kind) {
-    case TaskEventKind::kStart: return "START";
-    case TaskEventKind::kTargetChange: return "TARGET_CHANGE";
-    case TaskEventKind::kFinish: return "FINISH";
-    case TaskEventKind::kTimeout: return "TIMEOUT";
-    case TaskEventKind::kHaltCut: return "HALT_CUT";
-    case TaskEventKind::kCancel: return "CANCEL";
-    case TaskEventKind::kDone: return "SCENARIO_DONE";
+    case TaskEventKind::kStart:
+      return "START";
+    case TaskEventKind::kTargetChange:
+      return "TARGET_CHANGE";
+    case TaskEventKind::kFinish:
+      return "FINISH";
+    case TaskEventKind::kTimeout:
+      return "TIMEOUT";
+    case TaskEventKind::kHaltCut:
+      return "HALT_CUT";
+    case TaskEventKind::kCancel:
+      return "CANCEL";
+    case TaskEventKind::kDone:
+      return "SCENARIO_DONE";
   }
   return "?";
 }
 
 std::string CoachSummary::text() const {
   std::ostringstream out;
-  out << total << " tasks: " << finished << " finished, " << timed_out << " timed out, "
-      << halt_cut << " cut by HALT";
+  out << total << " tasks: " << finished << " finished, " << timed_out << " timed out, " << halt_cut
+      << " cut by HALT";
   if (cancelled > 0) out << ", " << cancelled << " cancelled";
   return out.str();
 }
@@ -125,10 +132,10 @@ std::string Coach::unsettledRobots() const {
   std::string unsettled;
   for (const auto& placement : scenario_.robots) {
     const RobotObservation* seen = observed(placement.robot);
-    const bool ok = seen != nullptr &&
-                    (seen->position_m - placement.pose.position_m).norm() <=
-                        config_.settle_distance_m &&
-                    seen->velocity_mps.norm() <= config_.settle_speed_mps;
+    const bool ok =
+        seen != nullptr &&
+        (seen->position_m - placement.pose.position_m).norm() <= config_.settle_distance_m &&
+        seen->velocity_mps.norm() <= config_.settle_speed_mps;
     if (ok) continue;
     std::ostringstream why;
     why << robotRefName(placement.robot);

@@ -106,8 +106,8 @@ bool Coach::updateAttackers(bool new_wave, std::vector<Vec2>& points) {
   bool arrived = true;
   for (std::size_t j = 0; j < m.attackers.size(); ++j) {
     const Vec2 attacker = positionOf(m.attackers[j]);
-    points.push_back(markingPoint(field, Team::kBlue, attacker, m.mark_distance_m,
-                                  field.robot_radius_m + 0.02));
+    points.push_back(
+        markingPoint(field, Team::kBlue, attacker, m.mark_distance_m, field.robot_radius_m + 0.02));
     // An attacker has arrived when it stands at its point, or when its task has ended
     // (its planner reported Finish, or it timed out); once arrived, a nudge by a defender
     // does not hold the wave up.

@@ -89,11 +89,20 @@ void Coach::endTask(ActiveTask& task, TaskEventKind kind, double now_s, const st
   emit(task, kind, now_s, detail, out);
   if (task.measured) {
     switch (kind) {
-      case TaskEventKind::kFinish: ++summary_.finished; break;
-      case TaskEventKind::kTimeout: ++summary_.timed_out; break;
-      case TaskEventKind::kHaltCut: ++summary_.halt_cut; break;
-      case TaskEventKind::kCancel: ++summary_.cancelled; break;
-      default: break;
+      case TaskEventKind::kFinish:
+        ++summary_.finished;
+        break;
+      case TaskEventKind::kTimeout:
+        ++summary_.timed_out;
+        break;
+      case TaskEventKind::kHaltCut:
+        ++summary_.halt_cut;
+        break;
+      case TaskEventKind::kCancel:
+        ++summary_.cancelled;
+        break;
+      default:
+        break;
     }
   }
   task.id = -1;

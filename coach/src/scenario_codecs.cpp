@@ -81,8 +81,8 @@ const params::Codec<Pose>& poseCodec() {
         return pose;
       },
       [](const Pose& pose) {
-        return "[" + formatNumber(pose.position_m.x()) + ", " +
-               formatNumber(pose.position_m.y()) + ", " + formatNumber(pose.theta_rad) + "]";
+        return "[" + formatNumber(pose.position_m.x()) + ", " + formatNumber(pose.position_m.y()) +
+               ", " + formatNumber(pose.theta_rad) + "]";
       }};
   return codec;
 }

@@ -144,8 +144,8 @@ struct ScenarioFile {
     v.flag("avoid_defense_areas", avoid_defense_areas, "default for every task");
     v.value("ball", ball_m, positionCodec(), "where the ball is placed [x, y]");
     v.list("robots", robots, "every robot on the field, both teams", params::kRequired);
-    v.choice("others", others, othersBehaviourNames(),
-             "what the robots that are not measured do", params::kRequired);
+    v.choice("others", others, othersBehaviourNames(), "what the robots that are not measured do",
+             params::kRequired);
     v.list("measured", measured, "the measured robots and their tasks (not with marking)");
     v.section("swaps", swaps, "only with others: swap");
     v.section("marking", marking, "only with others: marking");

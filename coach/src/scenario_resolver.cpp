@@ -79,8 +79,8 @@ Scenario ScenarioResolver::resolve() {
 
 void ScenarioResolver::resolveHeader() {
   if (file_.format != kScenarioFormat) {
-    fail("format", "unknown format '" + file_.format + "' (this coach reads " + kScenarioFormat +
-                       ")");
+    fail("format",
+         "unknown format '" + file_.format + "' (this coach reads " + kScenarioFormat + ")");
   }
   if (file_.name.empty()) fail("name", "must not be empty");
   s_.source = source_;
@@ -100,8 +100,7 @@ void ScenarioResolver::resolveHeader() {
   s_.others = file_.others;
 }
 
-void ScenarioResolver::resolvePlacement(const RobotPlacement& placement,
-                                        const std::string& path) {
+void ScenarioResolver::resolvePlacement(const RobotPlacement& placement, const std::string& path) {
   const FieldGeometry& f = s_.field;
   if (placement.robot.id >= f.max_robots_per_team) {
     fail(path + ".robot", "id " + std::to_string(placement.robot.id) + " is out of range 0.." +
@@ -130,13 +129,14 @@ void ScenarioResolver::checkOthers() const {
   const bool swap = file_.others == OthersBehaviour::kSwap;
   const bool marking = file_.others == OthersBehaviour::kMarking;
   if (swap != present("swaps")) {
-    fail("swaps", swap ? "missing: others: swap needs a swaps section"
-                       : "only allowed with others: swap",
+    fail("swaps",
+         swap ? "missing: others: swap needs a swaps section" : "only allowed with others: swap",
          swap ? "others" : "swaps");
   }
   if (marking != present("marking")) {
-    fail("marking", marking ? "missing: others: marking needs a marking section"
-                            : "only allowed with others: marking",
+    fail("marking",
+         marking ? "missing: others: marking needs a marking section"
+                 : "only allowed with others: marking",
          marking ? "others" : "marking");
   }
   if (marking && present("measured")) {
@@ -213,8 +213,8 @@ void ScenarioResolver::resolveReferee() {
 void ScenarioResolver::inField(const std::string& path, const Vec2& p) const {
   const FieldGeometry& f = s_.field;
   if (!f.insideField(p)) {
-    fail(path, fmt(p) + " is outside the field (division " + f.division + ": |x| <= " +
-                   fmt(f.halfLength()) + ", |y| <= " + fmt(f.halfWidth()) + ")");
+    fail(path, fmt(p) + " is outside the field (division " + f.division +
+                   ": |x| <= " + fmt(f.halfLength()) + ", |y| <= " + fmt(f.halfWidth()) + ")");
   }
 }
 

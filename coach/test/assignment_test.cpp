@@ -1,10 +1,10 @@
+#include "navbench/coach/assignment.hpp"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <numeric>
 #include <random>
-
-#include "navbench/coach/assignment.hpp"
 
 namespace navbench::coach {
 namespace {

@@ -111,8 +111,9 @@ TEST(Coach, TimeoutCancelsTheTaskAndTheScenarioEnds) {
 }
 
 TEST(Coach, ScheduledHaltCutsTheRunningTaskAndStartResumes) {
-  std::string text = kTwoTasks + "referee:\n  - {at_s: 0.25, command: HALT}\n"
-                                 "  - {at_s: 1.0, command: START}\n";
+  std::string text = kTwoTasks +
+                     "referee:\n  - {at_s: 0.25, command: HALT}\n"
+                     "  - {at_s: 1.0, command: START}\n";
   Harness h(text);
   h.startRun();
   std::vector<CoachOutput> outs = h.runUntil(0.99);

@@ -38,8 +38,7 @@ TEST(ScenarioCodecsTest, PoseWithAndWithoutTheta) {
   const Pose turned = poseCodec().parse(yaml("[1, 2, 1.57]"));
   EXPECT_EQ(turned.theta_rad, 1.57);
   EXPECT_EQ(poseCodec().format(turned), "[1.0, 2.0, 1.57]");
-  EXPECT_EQ(errorOf(poseCodec(), "[1]"),
-            "expected a position [x, y] or [x, y, theta], got a list");
+  EXPECT_EQ(errorOf(poseCodec(), "[1]"), "expected a position [x, y] or [x, y, theta], got a list");
   EXPECT_EQ(errorOf(poseCodec(), "{x: 1}"),
             "expected a position [x, y] or [x, y, theta], got a map");
 }

@@ -98,26 +98,23 @@ INSTANTIATE_TEST_SUITE_P(
         ErrorCase{"id_out_of_range",
                   replacedIn(kSwap, "robot: yellow 0, at", "robot: yellow 11, at"),
                   "test.yaml:9: robots[2].robot: id 11 is out of range 0..10"},
-        ErrorCase{"swap_without_swaps",
-                  kSwap.substr(0, kSwap.find("swaps:")),
+        ErrorCase{"swap_without_swaps", kSwap.substr(0, kSwap.find("swaps:")),
                   "test.yaml:10: swaps: missing: others: swap needs a swaps section"},
-        ErrorCase{"marking_without_marking",
-                  replacedIn(kSwap.substr(0, kSwap.find("swaps:")), "others: swap",
-                             "others: marking"),
-                  "test.yaml:10: marking: missing: others: marking needs a marking section"},
-        ErrorCase{"measured_with_marking",
-                  kMarking + "measured:\n  - {robot: blue 0, tasks: []}\n",
+        ErrorCase{
+            "marking_without_marking",
+            replacedIn(kSwap.substr(0, kSwap.find("swaps:")), "others: swap", "others: marking"),
+            "test.yaml:10: marking: missing: others: marking needs a marking section"},
+        ErrorCase{"measured_with_marking", kMarking + "measured:\n  - {robot: blue 0, tasks: []}\n",
                   "test.yaml:17: measured: not allowed with others: marking (the defenders are "
                   "the measured robots)"},
-        ErrorCase{"measured_missing",
-                  replacedIn(kSwap.substr(0, kSwap.find("measured:")), "others: swap",
-                             "others: static"),
-                  "test.yaml:1: measured: missing (required unless others: marking)"},
+        ErrorCase{
+            "measured_missing",
+            replacedIn(kSwap.substr(0, kSwap.find("measured:")), "others: swap", "others: static"),
+            "test.yaml:1: measured: missing (required unless others: marking)"},
         ErrorCase{"measured_twice",
                   replacedIn(kSwap, "swaps:", "  - robot: blue 0\n    tasks: []\nswaps:"),
                   "test.yaml:15: measured[1].robot: blue 0 is measured twice"},
-        ErrorCase{"no_timeout",
-                  replacedIn(kSwap, "task_timeout_s: 5\n", ""),
+        ErrorCase{"no_timeout", replacedIn(kSwap, "task_timeout_s: 5\n", ""),
                   "test.yaml:13: measured[0].tasks[0].timeout_s: missing (no task_timeout_s "
                   "default at the top level)"},
         ErrorCase{"no_task",
@@ -129,14 +126,12 @@ INSTANTIATE_TEST_SUITE_P(
                              "target: [1.0, 0.0], changes: [{after_s: 0.1, target: [4.2, 0]}]}"),
                   "test.yaml:14: measured[0].tasks[0].changes[0].target: (4.2, 0) is inside the "
                   "yellow defense area..."},
-        ErrorCase{"swap_with_itself",
-                  replacedIn(kSwap, "[blue 1, yellow 0]", "[blue 1, blue 1]"),
+        ErrorCase{"swap_with_itself", replacedIn(kSwap, "[blue 1, yellow 0]", "[blue 1, blue 1]"),
                   "test.yaml:18: swaps.schedule[0].swap: a robot cannot swap with itself"},
         ErrorCase{"swap_measured", replacedIn(kSwap, "[blue 1, yellow 0]", "[blue 1, blue 0]"),
                   "test.yaml:18: swaps.schedule[0].swap[1]: blue 0 is a measured robot, not an "
                   "obstacle"},
-        ErrorCase{"swap_not_placed",
-                  replacedIn(kSwap, "[blue 1, yellow 0]", "[blue 3, yellow 0]"),
+        ErrorCase{"swap_not_placed", replacedIn(kSwap, "[blue 1, yellow 0]", "[blue 3, yellow 0]"),
                   "test.yaml:18: swaps.schedule[0].swap[0]: blue 3 is not placed in robots"},
         ErrorCase{"swaps_empty",
                   replacedIn(kSwap, "  schedule:\n    - {after_s: 0.5, swap: [blue 1, yellow 0]}\n",
@@ -158,26 +153,23 @@ INSTANTIATE_TEST_SUITE_P(
                   "test.yaml:13: marking.attackers[1]: yellow 5 is not placed in robots"},
         ErrorCase{"no_defenders", replacedIn(kMarking, "[blue 0, blue 1]", "[]"),
                   "test.yaml:12: marking.defenders: must not be empty"},
-        ErrorCase{"too_few_attackers",
-                  replacedIn(kMarking, "[yellow 0, yellow 1]", "[yellow 0]"),
+        ErrorCase{"too_few_attackers", replacedIn(kMarking, "[yellow 0, yellow 1]", "[yellow 0]"),
                   "test.yaml:13: marking.attackers: needs at least as many attackers as "
                   "defenders (2)"},
-        ErrorCase{"risk_zone_inverted",
-                  replacedIn(kMarking, "  waves:",
-                             "  risk_inner_m: 1.0\n  risk_outer_m: 0.5\n  waves:"),
-                  "test.yaml:12: marking.risk_outer_m: must be greater than risk_inner_m"},
+        ErrorCase{
+            "risk_zone_inverted",
+            replacedIn(kMarking, "  waves:", "  risk_inner_m: 1.0\n  risk_outer_m: 0.5\n  waves:"),
+            "test.yaml:12: marking.risk_outer_m: must be greater than risk_inner_m"},
         ErrorCase{"no_waves",
                   replacedIn(kMarking, "    - [[-2.8, 0.5], [-2.5, -1.0]]\n", "    []\n"),
                   "test.yaml:15: marking.waves: must list at least one wave"},
         ErrorCase{"wave_short",
                   replacedIn(kMarking, "[[-2.8, 0.5], [-2.5, -1.0]]", "[[-2.8, 0.5]]"),
                   "test.yaml:15: marking.waves[0]: expected one point per attacker (2), got 1"},
-        ErrorCase{"wave_points_overlap",
-                  replacedIn(kMarking, "[-2.5, -1.0]]", "[-2.7, 0.5]]"),
+        ErrorCase{"wave_points_overlap", replacedIn(kMarking, "[-2.5, -1.0]]", "[-2.7, 0.5]]"),
                   "test.yaml:15: marking.waves[0][1]: (-2.7, 0.5) overlaps the point of attacker "
                   "0 (-2.8, 0.5)"},
-        ErrorCase{"wave_point_outside",
-                  replacedIn(kMarking, "[-2.5, -1.0]]", "[-2.5, -3.5]]"),
+        ErrorCase{"wave_point_outside", replacedIn(kMarking, "[-2.5, -1.0]]", "[-2.5, -3.5]]"),
                   "test.yaml:15: marking.waves[0][1]: (-2.5, -3.5) is outside the field..."}),
     [](const ::testing::TestParamInfo<ErrorCase>& info) { return std::string(info.param.name); });
 
@@ -199,8 +191,8 @@ TEST(ScenarioResolverTest, SwapsBecomePairsInOrder) {
 }
 
 TEST(NodeAtTest, FindsKeysAndItemsOrTheNearestEnclosingOne) {
-  const params::Node tree = params::parseYaml(
-      "a:\n  b: [1, [2, 3]]\n  c:\n    - {d: 4}\n", "f.yaml");
+  const params::Node tree =
+      params::parseYaml("a:\n  b: [1, [2, 3]]\n  c:\n    - {d: 4}\n", "f.yaml");
   EXPECT_EQ(nodeAt(tree, "a.b").where, "f.yaml:2");
   EXPECT_EQ(nodeAt(tree, "a.b[1][0]").scalar, "2");
   EXPECT_EQ(nodeAt(tree, "a.c[0].d").scalar, "4");

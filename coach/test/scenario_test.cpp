@@ -1,14 +1,14 @@
 // The loader is the schema authority: each error case names the line, the key and what is
 // wrong, and nothing is half-loaded (a failed load throws; there is no partial Scenario).
 
+#include "navbench/coach/scenario.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <string>
-
-#include "navbench/coach/scenario.hpp"
 
 namespace navbench::coach {
 namespace {
@@ -158,8 +158,8 @@ INSTANTIATE_TEST_SUITE_P(
                   "swaps: only allowed with others: swap"},
         ErrorCase{"referee_out_of_order", replaced("at_s: 2.0", "at_s: 0.5"),
                   "test.yaml:23: referee[1].at_s: the schedule must be in time order"},
-        ErrorCase{"referee_ends_in_halt",
-                  replaced("  - {at_s: 2.0, command: START}\n", ""), "the schedule ends in HALT"},
+        ErrorCase{"referee_ends_in_halt", replaced("  - {at_s: 2.0, command: START}\n", ""),
+                  "the schedule ends in HALT"},
         ErrorCase{"unknown_referee_command", replaced("command: START", "command: GO"),
                   "test.yaml:23: referee[1].command: expected one of HALT, STOP, START, got 'GO'"},
         ErrorCase{"bad_yaml", replaced("seed: 7", "seed: [7"), "test.yaml:"},
@@ -232,8 +232,7 @@ TEST(ScenarioLoad, DefenseAreaTargetAllowedWhenTheTaskSaysSo) {
 
 TEST(ScenarioLoad, EveryCommittedScenarioLoads) {
   int files = 0;
-  for (const auto& entry :
-       std::filesystem::recursive_directory_iterator(NAVBENCH_SCENARIO_DIR)) {
+  for (const auto& entry : std::filesystem::recursive_directory_iterator(NAVBENCH_SCENARIO_DIR)) {
     if (entry.path().extension() != ".yaml") continue;
     ++files;
     Scenario s;

@@ -18,8 +18,8 @@ void validateAxis(const KalmanAxisParams& axis, const char* process_noise,
                   const char* measurement_sigma, const char* initial_rate_sigma) {
   require(std::isfinite(axis.process_noise) && axis.process_noise >= 0.0, process_noise,
           "finite and >= 0", axis.process_noise);
-  require(std::isfinite(axis.measurement_sigma) && axis.measurement_sigma > 0.0,
-          measurement_sigma, "finite and > 0", axis.measurement_sigma);
+  require(std::isfinite(axis.measurement_sigma) && axis.measurement_sigma > 0.0, measurement_sigma,
+          "finite and > 0", axis.measurement_sigma);
   require(std::isfinite(axis.initial_rate_sigma) && axis.initial_rate_sigma > 0.0,
           initial_rate_sigma, "finite and > 0", axis.initial_rate_sigma);
 }
@@ -92,8 +92,7 @@ void validate(const KalmanTrackParams& params) {
   require(std::isfinite(params.max_coast_s) && params.max_coast_s > 0.0, "max_coast_s",
           "finite and > 0", params.max_coast_s);
   // Infinity is allowed: it turns the gate off.
-  require(params.reinit_distance_m >= 0.0, "reinit_distance_m", ">= 0",
-          params.reinit_distance_m);
+  require(params.reinit_distance_m >= 0.0, "reinit_distance_m", ">= 0", params.reinit_distance_m);
   require(params.reinit_heading_rad >= 0.0, "reinit_heading_rad", ">= 0",
           params.reinit_heading_rad);
   require(std::isfinite(params.gate_sigmas) && params.gate_sigmas > 0.0, "gate_sigmas",
@@ -115,8 +114,7 @@ void KalmanTrack::restart(double capture_time_s, const Vec2& position_m, double 
   initialised_ = true;
 }
 
-TrackUpdate KalmanTrack::update(double capture_time_s, const Vec2& position_m,
-                                double heading_rad) {
+TrackUpdate KalmanTrack::update(double capture_time_s, const Vec2& position_m, double heading_rad) {
   const bool heading_finite = !params_.heading || std::isfinite(heading_rad);
   if (!std::isfinite(capture_time_s) || !position_m.allFinite() || !heading_finite) {
     return TrackUpdate::kNonFinite;

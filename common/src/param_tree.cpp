@@ -82,10 +82,14 @@ Node* Node::find(const std::string& key) {
 
 std::string Node::describe() const {
   switch (kind) {
-    case Kind::kMap: return "a map";
-    case Kind::kList: return "a list";
-    case Kind::kScalar: return "'" + scalar + "'";
-    default: return "nothing";
+    case Kind::kMap:
+      return "a map";
+    case Kind::kList:
+      return "a list";
+    case Kind::kScalar:
+      return "'" + scalar + "'";
+    default:
+      return "nothing";
   }
 }
 

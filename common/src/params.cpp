@@ -60,8 +60,8 @@ std::string formatNumber(double value) {
 }
 
 std::string formatText(const std::string& text) {
-  const bool plain = !text.empty() && text.find_first_of(":#{}[],&*!|>'\"%@`\n") ==
-                                          std::string::npos &&
+  const bool plain = !text.empty() &&
+                     text.find_first_of(":#{}[],&*!|>'\"%@`\n") == std::string::npos &&
                      text.front() != ' ' && text.back() != ' ' && text != "null" &&
                      text != "true" && text != "false" && text != "~";
   if (plain) return text;
@@ -75,8 +75,8 @@ std::string formatText(const std::string& text) {
 
 double parseNumber(const Node& node) {
   if (!node.isScalar()) throw std::invalid_argument("expected a number, got " + node.describe());
-  static const char* const kNotFinite[] = {".nan", ".NaN", ".NAN", ".inf", ".Inf", ".INF",
-                                           "-.inf", "-.Inf", "-.INF", "+.inf", "nan", "inf"};
+  static const char* const kNotFinite[] = {".nan",  ".NaN",  ".NAN",  ".inf",  ".Inf", ".INF",
+                                           "-.inf", "-.Inf", "-.INF", "+.inf", "nan",  "inf"};
   for (const char* spelling : kNotFinite) {
     if (node.scalar == spelling) throw std::invalid_argument("must be finite, got " + node.scalar);
   }
@@ -211,7 +211,8 @@ std::string comment(const FieldInfo& f) {
 }
 
 bool endsWith(const std::string& text, const std::string& tail) {
-  return text.size() >= tail.size() && text.compare(text.size() - tail.size(), tail.size(), tail) == 0;
+  return text.size() >= tail.size() &&
+         text.compare(text.size() - tail.size(), tail.size(), tail) == 0;
 }
 
 }  // namespace
@@ -258,7 +259,8 @@ std::string toYaml(const std::vector<FieldInfo>& fields) {
 
 std::string hashFields(const std::vector<FieldInfo>& fields) {
   std::uint64_t hash = detail::fnv1a("navbench-params-1\n");
-  for (const FieldInfo& f : fields) hash = detail::fnv1a(f.path + "=" + f.default_text + "\n", hash);
+  for (const FieldInfo& f : fields)
+    hash = detail::fnv1a(f.path + "=" + f.default_text + "\n", hash);
   char text[17];
   std::snprintf(text, sizeof text, "%016llx", static_cast<unsigned long long>(hash));
   return text;

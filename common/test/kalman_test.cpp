@@ -65,8 +65,7 @@ TEST(KalmanAxis, WhiteAccelerationDensityGivesTheContinuousModel) {
   EXPECT_NEAR(once.covariance()(1, 0), 0.75, 1e-15);
   EXPECT_NEAR(once.covariance()(1, 1), 2.0, 1e-15);
   // The continuous model does not care how a gap is split.
-  const KalmanAxis twice =
-      predicted(ProcessNoise::kWhiteAccelerationDensity, 2.0, {0.25, 0.25});
+  const KalmanAxis twice = predicted(ProcessNoise::kWhiteAccelerationDensity, 2.0, {0.25, 0.25});
   EXPECT_TRUE(twice.covariance().isApprox(once.covariance(), 1e-14));
 }
 
@@ -79,8 +78,7 @@ TEST(KalmanAxis, PiecewiseAccelerationSigmaGivesTheDiscreteModel) {
   EXPECT_NEAR(once.covariance()(1, 1), 2.0, 1e-15);
   EXPECT_DOUBLE_EQ(once.value(), 1.0);  // at rest
   // Two 0.25 s steps each hold their own acceleration: P_vv = 1 + 2 * 4 * 0.0625 = 1.5.
-  const KalmanAxis twice =
-      predicted(ProcessNoise::kPiecewiseAccelerationSigma, 2.0, {0.25, 0.25});
+  const KalmanAxis twice = predicted(ProcessNoise::kPiecewiseAccelerationSigma, 2.0, {0.25, 0.25});
   EXPECT_NEAR(twice.covariance()(1, 1), 1.5, 1e-15);
   EXPECT_NEAR(twice.covariance()(0, 1), 0.625, 1e-15);
 }

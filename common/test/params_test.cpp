@@ -39,8 +39,8 @@ struct Rule {
     v.flag("enabled", enabled, "judge this rule");
     v.number("speed_mps", speed_mps, "m/s", params::atLeast(0.0), "foul above this speed");
     v.choice("areas", areas,
-             params::Choices<Areas>{{"own", Areas::kOwn}, {"opponent", Areas::kOpponent},
-                                    {"both", Areas::kBoth}},
+             params::Choices<Areas>{
+                 {"own", Areas::kOwn}, {"opponent", Areas::kOpponent}, {"both", Areas::kBoth}},
              "which areas");
     v.optional("keeper", keeper, "", params::between(0, 15), "keeper id, or null");
   }
@@ -208,8 +208,7 @@ TEST(Params, OverridesSetNestedKeysAndSayWhereTheyCameFrom) {
     params::read(c, tree);
     FAIL();
   } catch (const params::Error& error) {
-    EXPECT_STREQ(error.what(),
-                 "--set rule.speed_mps=-3: rule.speed_mps: must be >= 0 m/s, got -3");
+    EXPECT_STREQ(error.what(), "--set rule.speed_mps=-3: rule.speed_mps: must be >= 0 m/s, got -3");
   }
   EXPECT_THROW(params::applyOverride(tree, "no-equals"), params::Error);
   // speed_mps holds a number, not a section

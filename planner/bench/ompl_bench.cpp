@@ -18,8 +18,7 @@ namespace {
 
 // The wall clock the node gives the strategies (OMPL's safety cap), as in a real run.
 double steadySeconds() {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch())
-      .count();
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
 // Robots every 0.15 m on x = 0 for |y| <= 1.5, merged into a wall by inflation, plus both
@@ -61,8 +60,8 @@ void timed(benchmark::State& state, F&& cycle) {
   for (auto _ : state) {
     const auto t0 = std::chrono::steady_clock::now();
     cycle();
-    us.push_back(std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0)
-                     .count());
+    us.push_back(
+        std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count());
   }
   reportQuantiles(state, us);
 }

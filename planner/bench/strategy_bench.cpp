@@ -26,8 +26,7 @@ namespace {
 
 // The wall clock the node gives the strategies (OMPL's safety cap), as in a real run.
 double steadySeconds() {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch())
-      .count();
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
 constexpr double kDt = 1.0 / 60.0;

@@ -47,9 +47,8 @@ PlannerNodeConfig nodeConfig(const node::Args& args) {
 // bare section), then every --set, whose keys are the strategy's own.
 params::Node strategyParams(const node::Args& args, const std::string& strategy) {
   const std::string& file = args.str("params");
-  params::Node section =
-      planner::strategySection(file.empty() ? params::Node{} : params::loadYamlFile(file),
-                               strategy);
+  params::Node section = planner::strategySection(
+      file.empty() ? params::Node{} : params::loadYamlFile(file), strategy);
   for (const auto& assignment : args.values("set")) params::applyOverride(section, assignment);
   return section;
 }

@@ -32,8 +32,7 @@ struct PlannerNodeConfig {
     v.number("brake_mps2", brake_mps2, "m/s^2", params::any(), "--brake");
     v.number("finish_tolerance_m", finish_tolerance_m, "m", params::above(0.0),
              "--finish-tolerance-m");
-    v.number("finish_speed_mps", finish_speed_mps, "m/s", params::above(0.0),
-             "--finish-speed-mps");
+    v.number("finish_speed_mps", finish_speed_mps, "m/s", params::above(0.0), "--finish-speed-mps");
   }
 };
 

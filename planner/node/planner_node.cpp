@@ -20,7 +20,6 @@
 #include "navbench/node/lockstep.hpp"
 #include "navbench/node/next_frame_queue.hpp"
 #include "navbench/node/param_options.hpp"
-#include "planner_config.hpp"
 #include "navbench/node/validate.hpp"
 #include "navbench/node/wire.hpp"
 #include "navbench/planner/strategy_registry.hpp"
@@ -32,6 +31,7 @@
 #include "nbmsg/team_commands_t.hpp"
 #include "nbmsg/team_t.hpp"
 #include "nbmsg/vision_frame_t.hpp"
+#include "planner_config.hpp"
 
 namespace nb = navbench;
 namespace node = navbench::node;
@@ -47,19 +47,23 @@ using node::wireTeam;
 
 int8_t wirePlanStatus(planner::PlanStatus status) {
   switch (status) {
-    case planner::PlanStatus::kOk: return nbmsg::nav_telemetry_t::PLAN_OK;
-    case planner::PlanStatus::kNoPath: return nbmsg::nav_telemetry_t::PLAN_NO_PATH;
-    case planner::PlanStatus::kStartBlocked: return nbmsg::nav_telemetry_t::PLAN_START_BLOCKED;
-    case planner::PlanStatus::kGoalMoved: return nbmsg::nav_telemetry_t::PLAN_GOAL_MOVED;
-    case planner::PlanStatus::kTimedOut: return nbmsg::nav_telemetry_t::PLAN_TIMED_OUT;
+    case planner::PlanStatus::kOk:
+      return nbmsg::nav_telemetry_t::PLAN_OK;
+    case planner::PlanStatus::kNoPath:
+      return nbmsg::nav_telemetry_t::PLAN_NO_PATH;
+    case planner::PlanStatus::kStartBlocked:
+      return nbmsg::nav_telemetry_t::PLAN_START_BLOCKED;
+    case planner::PlanStatus::kGoalMoved:
+      return nbmsg::nav_telemetry_t::PLAN_GOAL_MOVED;
+    case planner::PlanStatus::kTimedOut:
+      return nbmsg::nav_telemetry_t::PLAN_TIMED_OUT;
   }
   return nbmsg::nav_telemetry_t::PLAN_NO_PATH;
 }
 
 // The node's one wall clock: the planning time in NAV_TELEMETRY and OMPL's safety cap.
 double steadySeconds() {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch())
-      .count();
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
 class PlannerNode {
@@ -101,9 +105,10 @@ class PlannerNode {
     for (const auto& d : frame.robots) {
       const auto team = teamFromWire(d.team);
       if (!team) {
-        bus_.report().reject("vision_unknown_team", "VISION frame " + std::to_string(frame.frame_number) +
-                                                        ": robot " + std::to_string(d.id) + " has team " +
-                                                        std::to_string(static_cast<int>(d.team)));
+        bus_.report().reject("vision_unknown_team",
+                             "VISION frame " + std::to_string(frame.frame_number) + ": robot " +
+                                 std::to_string(d.id) + " has team " +
+                                 std::to_string(static_cast<int>(d.team)));
         continue;
       }
       robots.push_back({nb::RobotKey{*team, d.id}, nb::Vec2(d.x, d.y), d.theta, d.confidence});
@@ -118,9 +123,9 @@ class PlannerNode {
           rejected.reason == planner::RejectReason::kDuplicate) {
         continue;
       }
-      bus_.report().reject(std::string("vision_") + planner::rejectReasonName(rejected.reason),
-                           "VISION frame " + std::to_string(frame.frame_number) + ": " +
-                               rejected.message);
+      bus_.report().reject(
+          std::string("vision_") + planner::rejectReasonName(rejected.reason),
+          "VISION frame " + std::to_string(frame.frame_number) + ": " + rejected.message);
     }
     last_vision_ = frame;
     have_vision_ = true;
@@ -167,21 +172,27 @@ class PlannerNode {
       rejected = planner_.submit(task);
     } else {
       rejected = planner::TaskRejection{
-          "unknown_action", where + ": unknown action " + std::to_string(static_cast<int>(msg.action))};
+          "unknown_action",
+          where + ": unknown action " + std::to_string(static_cast<int>(msg.action))};
     }
     if (rejected) bus_.report().reject("task_" + rejected->kind, rejected->message);
   }
 
   void applyReferee(const nbmsg::referee_state_t& msg) {
     switch (msg.game_state) {
-      case nbmsg::referee_state_t::GAME_HALT: planner_.setGamePhase(planner::GamePhase::kHalt); break;
-      case nbmsg::referee_state_t::GAME_STOP: planner_.setGamePhase(planner::GamePhase::kStop); break;
+      case nbmsg::referee_state_t::GAME_HALT:
+        planner_.setGamePhase(planner::GamePhase::kHalt);
+        break;
+      case nbmsg::referee_state_t::GAME_STOP:
+        planner_.setGamePhase(planner::GamePhase::kStop);
+        break;
       case nbmsg::referee_state_t::GAME_RUNNING:
         planner_.setGamePhase(planner::GamePhase::kRunning);
         break;
       default:
-        bus_.report().reject("referee_unknown_state",
-                             "REFEREE: game_state " + std::to_string(static_cast<int>(msg.game_state)));
+        bus_.report().reject(
+            "referee_unknown_state",
+            "REFEREE: game_state " + std::to_string(static_cast<int>(msg.game_state)));
     }
   }
 
@@ -303,8 +314,8 @@ int serve(const node::Args& args, const navbench::planner_node::PlannerNodeConfi
       bus, name, kVersion, navbench::planner_node::configHash(config, strategy_params),
       [&planner_node](const nbmsg::sim_truth_t& truth) { planner_node.onFrameEnd(truth); });
   const int code = participant.run();
-  std::cerr << kProgram << " (" << name << ", " << config.strategy << "): "
-            << participant.framesHandled() << " frames, " << bus.report().total()
+  std::cerr << kProgram << " (" << name << ", " << config.strategy
+            << "): " << participant.framesHandled() << " frames, " << bus.report().total()
             << " rejected inputs\n"
             << bus.report().summary();
   return code;

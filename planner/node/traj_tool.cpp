@@ -8,10 +8,9 @@
 
 #include <cmath>
 #include <iostream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
-
-#include <nlohmann/json.hpp>
 
 #include "navbench/common/field.hpp"
 #include "navbench/common/param_tree.hpp"
@@ -32,7 +31,8 @@ constexpr const char* kProgram = "navbench-traj";
 double number(const json& object, const char* key, double fallback) {
   if (!object.contains(key)) return fallback;
   const json& value = object.at(key);
-  if (!value.is_number()) throw std::invalid_argument(std::string("\"") + key + "\" must be a number");
+  if (!value.is_number())
+    throw std::invalid_argument(std::string("\"") + key + "\" must be a number");
   const double x = value.get<double>();
   if (!std::isfinite(x)) throw std::invalid_argument(std::string("\"") + key + "\" is not finite");
   return x;
@@ -54,7 +54,8 @@ nb::Vec2 vec2(const json& object, const char* key, bool required) {
 
 planner::State2D state(const json& query, const char* key) {
   if (!query.contains(key) || !query.at(key).is_object()) {
-    throw std::invalid_argument(std::string("missing object \"") + key + "\" {\"p\":[x,y],\"v\":[vx,vy]}");
+    throw std::invalid_argument(std::string("missing object \"") + key +
+                                "\" {\"p\":[x,y],\"v\":[vx,vy]}");
   }
   const json& object = query.at(key);
   return {vec2(object, "p", true), vec2(object, "v", false)};
@@ -88,7 +89,8 @@ planner::ObstacleSet obstacles(const json& query, double robot_radius_m) {
     const std::string type = o.at("type").get<std::string>();
     try {
       if (type == "circle") {
-        set.add(planner::StaticCircle{vec2(o, "center", true), number(o, "radius", nb::FieldGeometry{}.robot_radius_m)});
+        set.add(planner::StaticCircle{vec2(o, "center", true),
+                                      number(o, "radius", nb::FieldGeometry{}.robot_radius_m)});
       } else if (type == "rectangle") {
         set.add(planner::StaticRectangle{vec2(o, "min", true), vec2(o, "max", true), 0.0});
       } else if (type == "moving_circle") {
@@ -99,7 +101,8 @@ planner::ObstacleSet obstacles(const json& query, double robot_radius_m) {
         moving.horizon_s = number(o, "horizon", moving.horizon_s);
         set.add(moving);
       } else {
-        throw std::invalid_argument("unknown type \"" + type + "\" (circle, rectangle, moving_circle)");
+        throw std::invalid_argument("unknown type \"" + type +
+                                    "\" (circle, rectangle, moving_circle)");
       }
     } catch (const std::invalid_argument& error) {
       throw std::invalid_argument(where + error.what());
@@ -134,15 +137,17 @@ nb::params::Node paramTree(const json& value, const std::string& where) {
 json samplesJson(const std::vector<planner::TrajectoryPoint>& points) {
   json out = json::array();
   for (const auto& p : points) {
-    out.push_back({p.t_s, p.position_m.x(), p.position_m.y(), p.velocity_mps.x(), p.velocity_mps.y()});
+    out.push_back(
+        {p.t_s, p.position_m.x(), p.position_m.y(), p.velocity_mps.x(), p.velocity_mps.y()});
   }
   return out;
 }
 
 json answer(const json& query, double default_dt_s) {
   if (!query.is_object()) throw std::invalid_argument("a query must be a JSON object");
-  const std::string strategy =
-      query.contains("strategy") && query.at("strategy").is_string() ? query.at("strategy").get<std::string>() : "bangbang";
+  const std::string strategy = query.contains("strategy") && query.at("strategy").is_string()
+                                   ? query.at("strategy").get<std::string>()
+                                   : "bangbang";
   const planner::State2D start = state(query, "start");
   const planner::State2D target = state(query, "target");
   const planner::MotionLimits motion = limits(query);
@@ -162,8 +167,10 @@ json answer(const json& query, double default_dt_s) {
   const auto seed = static_cast<std::uint64_t>(number(query, "seed", 1.0));
   auto navigation = planner::makeStrategy(strategy, params, seed);
   planner::PlanningInput input;
-  input.field = nb::FieldGeometry::byDivision(
-      query.contains("division") && query.at("division").is_string() ? query.at("division").get<std::string>() : "B");
+  input.field =
+      nb::FieldGeometry::byDivision(query.contains("division") && query.at("division").is_string()
+                                        ? query.at("division").get<std::string>()
+                                        : "B");
   const double robot_radius_m = number(query, "robot_radius", input.field.robot_radius_m);
   input.vision.position_m = input.filtered.position_m = start.position_m;
   input.vision.velocity_mps = input.filtered.velocity_mps = start.velocity_mps;
@@ -186,16 +193,18 @@ json answer(const json& query, double default_dt_s) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  nb::node::Args args(kProgram,
-                      "Reads one JSON query per line on stdin and writes one JSON plan per line:\n"
-                      "  in:  {\"start\":{\"p\":[x,y],\"v\":[vx,vy]}, \"target\":{\"p\":[x,y],\"v\":[vx,vy]},\n"
-                      "        \"limits\":{\"vmax\":3,\"amax\":3,\"brake\":3}, \"strategy\":\"bangbang\",\n"
-                      "        \"obstacles\":[{\"type\":\"circle\",\"center\":[x,y],\"radius\":r},\n"
-                      "                      {\"type\":\"rectangle\",\"min\":[x,y],\"max\":[x,y]},\n"
-                      "                      {\"type\":\"moving_circle\",\"center\":[x,y],\"velocity\":[vx,vy],\"radius\":r}],\n"
-                      "        optional \"dt\", \"params\" (strategy parameters), \"seed\", \"robot_radius\"}\n"
-                      "  out: {\"duration\": s, \"samples\": [[t,x,y,vx,vy], ...], ...}\n"
-                      "A bad line gives {\"error\": \"...\"} on its output line; the exit status is then 2.");
+  nb::node::Args args(
+      kProgram,
+      "Reads one JSON query per line on stdin and writes one JSON plan per line:\n"
+      "  in:  {\"start\":{\"p\":[x,y],\"v\":[vx,vy]}, \"target\":{\"p\":[x,y],\"v\":[vx,vy]},\n"
+      "        \"limits\":{\"vmax\":3,\"amax\":3,\"brake\":3}, \"strategy\":\"bangbang\",\n"
+      "        \"obstacles\":[{\"type\":\"circle\",\"center\":[x,y],\"radius\":r},\n"
+      "                      {\"type\":\"rectangle\",\"min\":[x,y],\"max\":[x,y]},\n"
+      "                      "
+      "{\"type\":\"moving_circle\",\"center\":[x,y],\"velocity\":[vx,vy],\"radius\":r}],\n"
+      "        optional \"dt\", \"params\" (strategy parameters), \"seed\", \"robot_radius\"}\n"
+      "  out: {\"duration\": s, \"samples\": [[t,x,y,vx,vy], ...], ...}\n"
+      "A bad line gives {\"error\": \"...\"} on its output line; the exit status is then 2.");
   args.option("dt", "0.02", "default sample spacing of the output, s");
   args.flag("list", "print the strategy names and exit (bangbang plus every registered strategy)");
   try {
@@ -228,7 +237,8 @@ int main(int argc, char** argv) {
     }
     std::cout.flush();
     if (bad_lines > 0) {
-      std::cerr << kProgram << ": " << bad_lines << " of " << line_number << " lines were bad" << std::endl;
+      std::cerr << kProgram << ": " << bad_lines << " of " << line_number << " lines were bad"
+                << std::endl;
       return 2;
     }
     return 0;

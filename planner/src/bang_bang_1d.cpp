@@ -66,8 +66,7 @@ BangBang1D::BangBang1D(double s0_m, double v0_mps, double s1_m, double v1_mps,
 
 void BangBang1D::push(double duration_s, double a_mps2) {
   if (!(duration_s > 0.0)) return;
-  phases_[static_cast<std::size_t>(phase_count_++)] = {duration_s_, s_end_m_, v_end_mps_,
-                                                       a_mps2};
+  phases_[static_cast<std::size_t>(phase_count_++)] = {duration_s_, s_end_m_, v_end_mps_, a_mps2};
   s_end_m_ += v_end_mps_ * duration_s + 0.5 * a_mps2 * duration_s * duration_s;
   v_end_mps_ += a_mps2 * duration_s;
   duration_s_ += duration_s;
@@ -80,8 +79,7 @@ void BangBang1D::rampTo(double v_mps, const MotionLimits& limits) {
     rampTo(v_mps, limits);
     return;
   }
-  const double limit =
-      std::abs(v_mps) > std::abs(from) ? limits.accel_mps2 : limits.brake_mps2;
+  const double limit = std::abs(v_mps) > std::abs(from) ? limits.accel_mps2 : limits.brake_mps2;
   const double dv = v_mps - from;
   push(std::abs(dv) / limit, dv >= 0.0 ? limit : -limit);
   v_end_mps_ = v_mps;  // exact, so the next phase starts from the intended velocity

@@ -96,8 +96,7 @@ void closeIn(SplitSearch& search, Bracket b) {
   while (b.bracketed && search.searching() && std::abs(b.a1 - b.a0) > 1e-12) {
     const double ratio = std::abs(b.g0) / std::abs(b.g1);
     const bool secant = ratio < 50.0 && ratio > 1.0 / 50.0;
-    const double a_new =
-        secant ? (b.a0 * b.g1 - b.a1 * b.g0) / (b.g1 - b.g0) : 0.5 * (b.a0 + b.a1);
+    const double a_new = secant ? (b.a0 * b.g1 - b.a1 * b.g0) / (b.g1 - b.g0) : 0.5 * (b.a0 + b.a1);
     const double g_new = search.gapAt(a_new);
     if (signOf(g_new) == signOf(b.g1)) {
       b.a1 = a_new;
@@ -121,8 +120,7 @@ BangBang2D::BangBang2D(const State2D& start, const State2D& target, const Motion
   // exact for a start at rest, then bracket the root and close in with regula falsi.
   SplitSearch search(start, target, limits);
   const Vec2 delta = (target.position_m - start.position_m).cwiseAbs();
-  const double a0 =
-      clampAlpha(delta.isZero() ? kHalfPi / 2.0 : std::atan2(delta.y(), delta.x()));
+  const double a0 = clampAlpha(delta.isZero() ? kHalfPi / 2.0 : std::atan2(delta.y(), delta.x()));
   const double g0 = search.gapAt(a0);
   closeIn(search, bracketRoot(search, a0, g0));
   x_ = search.x;

@@ -49,8 +49,7 @@ ConvexPolygon ConvexPolygon::circumscribing(const Vec2& center_m, double radius_
 }
 
 ConvexPolygon ConvexPolygon::rectangle(const Vec2& min_m, const Vec2& max_m) {
-  return fromVertices(
-      {min_m, Vec2(max_m.x(), min_m.y()), max_m, Vec2(min_m.x(), max_m.y())});
+  return fromVertices({min_m, Vec2(max_m.x(), min_m.y()), max_m, Vec2(min_m.x(), max_m.y())});
 }
 
 ConvexPolygon ConvexPolygon::fromVertices(std::vector<Vec2> vertices_m) {
@@ -63,9 +62,10 @@ ConvexPolygon ConvexPolygon::fromVertices(std::vector<Vec2> vertices_m) {
     const Vec2& b = vertices_m[(i + 1) % n];
     const Vec2& c = vertices_m[(i + 2) % n];
     if (!(cross(b - a, c - b) > 0.0)) {
-      throw std::invalid_argument("ConvexPolygon: vertices must be strictly convex and "
-                                  "counter-clockwise; the turn at vertex " +
-                                  std::to_string((i + 1) % n) + " is not");
+      throw std::invalid_argument(
+          "ConvexPolygon: vertices must be strictly convex and "
+          "counter-clockwise; the turn at vertex " +
+          std::to_string((i + 1) % n) + " is not");
     }
   }
   return ConvexPolygon(std::move(vertices_m));

@@ -26,8 +26,8 @@ std::optional<Vec2> nearestOnRings(const FreeSpace& space, const Vec2& center,
   const double two_pi = 2.0 * M_PI;
   double r = 0.0;
   while (r < rings.max_radius_m) {
-    r = std::min(rings.max_radius_m, r + (r < rings.far_from_m ? rings.ring_step_m
-                                                               : rings.far_ring_step_m));
+    r = std::min(rings.max_radius_m,
+                 r + (r < rings.far_from_m ? rings.ring_step_m : rings.far_ring_step_m));
     const int n = std::clamp(static_cast<int>(std::ceil(two_pi * r / rings.point_spacing_m)),
                              rings.min_points, rings.max_points);
     double best_d = -std::numeric_limits<double>::infinity();

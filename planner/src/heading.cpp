@@ -22,8 +22,8 @@ MotionLimits angularAsMotion(const AngularLimits& limits) {
 
 }  // namespace
 
-HeadingProfile::HeadingProfile(double heading_rad, double yaw_rate_radps,
-                               double target_heading_rad, const AngularLimits& limits)
+HeadingProfile::HeadingProfile(double heading_rad, double yaw_rate_radps, double target_heading_rad,
+                               const AngularLimits& limits)
     : start_rad_(heading_rad) {
   if (!std::isfinite(heading_rad) || !std::isfinite(yaw_rate_radps) ||
       !std::isfinite(target_heading_rad)) {

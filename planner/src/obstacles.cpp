@@ -35,9 +35,9 @@ Vec2 PlannedCircle::centerAt(double t_s) const {
   if (!(t_s > samples.front().t_s)) return samples.front().position_m;
   if (t_s >= samples.back().t_s) return samples.back().position_m;
   // First sample strictly after t_s; it has a predecessor because t_s > front's time.
-  const auto next = std::upper_bound(
-      samples.begin(), samples.end(), t_s,
-      [](double t, const TrajectoryPoint& sample) { return t < sample.t_s; });
+  const auto next =
+      std::upper_bound(samples.begin(), samples.end(), t_s,
+                       [](double t, const TrajectoryPoint& sample) { return t < sample.t_s; });
   const auto prev = std::prev(next);
   const double span_s = next->t_s - prev->t_s;
   const double u = span_s > 0.0 ? (t_s - prev->t_s) / span_s : 1.0;
@@ -72,8 +72,7 @@ void ObstacleSet::add(const PlannedCircle& physical) {
   double previous_t_s = -std::numeric_limits<double>::infinity();
   for (std::size_t i = 0; i < physical.samples.size(); ++i) {
     const TrajectoryPoint& sample = physical.samples[i];
-    if (!std::isfinite(sample.t_s) || !sample.position_m.allFinite() ||
-        sample.t_s < previous_t_s) {
+    if (!std::isfinite(sample.t_s) || !sample.position_m.allFinite() || sample.t_s < previous_t_s) {
       throw std::invalid_argument(
           "ObstacleSet::add(PlannedCircle): sample " + std::to_string(i) +
           " is not finite or goes back in time (t=" + std::to_string(sample.t_s) + " s)");

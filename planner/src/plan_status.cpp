@@ -4,11 +4,16 @@ namespace navbench::planner {
 
 const char* planStatusName(PlanStatus status) {
   switch (status) {
-    case PlanStatus::kOk: return "ok";
-    case PlanStatus::kNoPath: return "no_path";
-    case PlanStatus::kStartBlocked: return "start_blocked";
-    case PlanStatus::kGoalMoved: return "goal_moved";
-    case PlanStatus::kTimedOut: return "timed_out";
+    case PlanStatus::kOk:
+      return "ok";
+    case PlanStatus::kNoPath:
+      return "no_path";
+    case PlanStatus::kStartBlocked:
+      return "start_blocked";
+    case PlanStatus::kGoalMoved:
+      return "goal_moved";
+    case PlanStatus::kTimedOut:
+      return "timed_out";
   }
   return "unknown";
 }

@@ -34,8 +34,7 @@ void rampLinear(Vec2& position, Vec2& velocity, const Vec2& command, double dura
   position += velocity * left_s;
 }
 
-void rampAngular(double& heading, double& rate, double command, double duration_s,
-                 double alpha) {
+void rampAngular(double& heading, double& rate, double command, double duration_s, double alpha) {
   const double change = command - rate;
   const double ramp_s = std::min(duration_s, std::abs(change) / alpha);
   const double a = change >= 0.0 ? alpha : -alpha;
@@ -47,8 +46,7 @@ void rampAngular(double& heading, double& rate, double command, double duration_
 }  // namespace
 
 RobotState applyCommand(const RobotState& state, const Vec2& command_velocity_mps,
-                        double command_omega_radps, double duration_s,
-                        const ActuatorModel& model) {
+                        double command_omega_radps, double duration_s, const ActuatorModel& model) {
   RobotState next = state;
   if (!(duration_s > 0.0)) return next;
   // The on-board controller clamps before it ramps (docs/simulator.md).

@@ -1,8 +1,8 @@
 // The input check of the NavigationStrategy::plan contract (strategy.hpp).
+#include "navbench/planner/strategy.hpp"
+
 #include <cmath>
 #include <stdexcept>
-
-#include "navbench/planner/strategy.hpp"
 
 namespace navbench::planner {
 namespace {
@@ -24,8 +24,7 @@ bool finite(const RobotState& s) {
 
 void validatePlanningInput(const PlanningInput& input, const std::string& strategy) {
   requireFinite(std::isfinite(input.now_s), strategy, "now_s");
-  requireFinite(std::isfinite(input.cycle_dt_s) && input.cycle_dt_s > 0.0, strategy,
-                "cycle_dt_s");
+  requireFinite(std::isfinite(input.cycle_dt_s) && input.cycle_dt_s > 0.0, strategy, "cycle_dt_s");
   requireFinite(finite(input.vision), strategy, "vision");
   requireFinite(finite(input.filtered), strategy, "filtered");
   for (const SentCommand& c : input.recent_commands) {

@@ -11,12 +11,18 @@ namespace navbench::planner {
 
 const char* navStateName(NavState state) {
   switch (state) {
-    case NavState::kIdle: return "idle";
-    case NavState::kStart: return "start";
-    case NavState::kPathExecution: return "path_execution";
-    case NavState::kChangeTarget: return "change_target";
-    case NavState::kFinish: return "finish";
-    case NavState::kHalt: return "halt";
+    case NavState::kIdle:
+      return "idle";
+    case NavState::kStart:
+      return "start";
+    case NavState::kPathExecution:
+      return "path_execution";
+    case NavState::kChangeTarget:
+      return "change_target";
+    case NavState::kFinish:
+      return "finish";
+    case NavState::kHalt:
+      return "halt";
   }
   return "unknown";
 }
@@ -104,9 +110,10 @@ std::optional<TaskRejection> TeamPlanner::submit(const NavTask& task) {
     return TaskRejection{std::move(kind), std::move(reason)};
   };
   if (!finite(task)) return hold("not_finite", who + ": a target field is NaN or infinite");
-  if (!params_.field.insideField(task.target_m, params_.field.boundary_width_m - params_.field.robot_radius_m)) {
+  if (!params_.field.insideField(task.target_m,
+                                 params_.field.boundary_width_m - params_.field.robot_radius_m)) {
     return hold("outside_field", who + ": target (" + std::to_string(task.target_m.x()) + ", " +
-                std::to_string(task.target_m.y()) + ") is outside the field");
+                                     std::to_string(task.target_m.y()) + ") is outside the field");
   }
   const bool same_task = r.task && r.task->task_id == task.task_id;
   if (same_task) {
@@ -140,7 +147,7 @@ std::optional<TaskRejection> TeamPlanner::cancel(std::int64_t task_id) {
     }
   }
   return TaskRejection{"no_such_task", "cancel for task " + std::to_string(task_id) + ": no " +
-                                          teamName(team_) + " robot runs it"};
+                                           teamName(team_) + " robot runs it"};
 }
 
 void TeamPlanner::setGamePhase(GamePhase phase) {

@@ -40,8 +40,8 @@ bool collidesInTime(const TrajectoryPath& path, bool escaping, const ObstacleSet
                     const CollisionCheckParams& check) {
   if (!escaping) return checkTrajectory(path, obstacles, check).collides;
   const double escape_end_s = path.segments().front().length_s;
-  return checkTrajectory(TrajectoryTail{&path, escape_end_s},
-                         advancedBy(obstacles, escape_end_s), check)
+  return checkTrajectory(TrajectoryTail{&path, escape_end_s}, advancedBy(obstacles, escape_end_s),
+                         check)
       .collides;
 }
 

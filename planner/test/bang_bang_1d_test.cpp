@@ -176,8 +176,8 @@ TEST(BangBang1D, PropertiesHoldOnRandomCases) {
     const double v0 = (i % 4 == 0 ? 2.0 : 1.0) * lim.vmax_mps * unit(rng);
     const double v1 = lim.vmax_mps * unit(rng);
     const BangBang1D p(s0, v0, s1, v1, lim);
-    SCOPED_TRACE(::testing::Message() << "case " << i << ": s0=" << s0 << " v0=" << v0
-                                      << " s1=" << s1 << " v1=" << v1);
+    SCOPED_TRACE(::testing::Message()
+                 << "case " << i << ": s0=" << s0 << " v0=" << v0 << " s1=" << s1 << " v1=" << v1);
     const double T = p.duration();
     ASSERT_TRUE(std::isfinite(T));
     ASSERT_GE(T, 0.0);

@@ -17,9 +17,9 @@ TEST(ClearanceSpace, RequiredClearanceShrinksNearTheEndpoints) {
   const ClearanceSpace space(obstacles, kBox, 0.001, 0.03, {Vec2(0.51, 0.0)});
   EXPECT_DOUBLE_EQ(space.required(Vec2(2, 2)), 0.03);
   EXPECT_NEAR(space.required(Vec2(0.52, 0.0)), 0.01, 1e-12);  // 1 cm from the endpoint
-  EXPECT_DOUBLE_EQ(space.required(Vec2(0.51, 0.0)), 0.001);  // never below the margin
-  EXPECT_TRUE(space.valid(Vec2(0.51, 0.0)));   // 1 cm clear: enough at the endpoint
-  EXPECT_FALSE(space.valid(Vec2(0.0, 0.52)));  // 2 cm clear, 3 cm required away from it
+  EXPECT_DOUBLE_EQ(space.required(Vec2(0.51, 0.0)), 0.001);   // never below the margin
+  EXPECT_TRUE(space.valid(Vec2(0.51, 0.0)));                  // 1 cm clear: enough at the endpoint
+  EXPECT_FALSE(space.valid(Vec2(0.0, 0.52)));   // 2 cm clear, 3 cm required away from it
   EXPECT_FALSE(space.valid(Vec2(3.999, 0.0)));  // the box counts as an obstacle
 }
 

@@ -23,9 +23,9 @@ struct Line {
 
 struct RawWorld {
   double robot_radius;
-  std::vector<std::pair<Vec2, double>> circles;            // physical centre, radius
-  std::vector<std::pair<Vec2, Vec2>> boxes;                // min, max
-  std::vector<std::tuple<Vec2, Vec2, double>> movers;      // centre, velocity, radius
+  std::vector<std::pair<Vec2, double>> circles;        // physical centre, radius
+  std::vector<std::pair<Vec2, Vec2>> boxes;            // min, max
+  std::vector<std::tuple<Vec2, Vec2, double>> movers;  // centre, velocity, radius
   double horizon;
 };
 
@@ -97,8 +97,7 @@ TEST(CollisionChecker, ClosedFormClosestApproach) {
     set.add(MovingCircle{c, v, 0.0, 10.0});
     const Vec2 rel_p = line.p0 - c;
     const Vec2 rel_v = line.v - v;
-    const double t_free =
-        rel_v.squaredNorm() > 0 ? -rel_p.dot(rel_v) / rel_v.squaredNorm() : 0.0;
+    const double t_free = rel_v.squaredNorm() > 0 ? -rel_p.dot(rel_v) / rel_v.squaredNorm() : 0.0;
     const double t_star = std::clamp(t_free, 0.0, 1.5);
     const double exact = (rel_p + rel_v * t_star).norm();
     const double dt = 0.001;

@@ -36,11 +36,11 @@ TEST(ConvexPolygon, SegmentInteriorTests) {
   ASSERT_TRUE(box.interiorInterval(Vec2(-1, 0.5), Vec2(2, 0.5), lo, hi));
   EXPECT_NEAR(lo, 1.0 / 3.0, 1e-6);
   EXPECT_NEAR(hi, 2.0 / 3.0, 1e-6);
-  EXPECT_FALSE(box.segmentCrossesInterior(Vec2(-1, 1), Vec2(2, 1)));    // along an edge
-  EXPECT_FALSE(box.segmentCrossesInterior(Vec2(0, 0), Vec2(1, 0)));     // an edge itself
-  EXPECT_FALSE(box.segmentCrossesInterior(Vec2(-1, 1), Vec2(1, -1)));   // touches a corner
-  EXPECT_TRUE(box.segmentCrossesInterior(Vec2(0, 0), Vec2(1, 1)));      // the diagonal
-  EXPECT_FALSE(box.segmentCrossesInterior(Vec2(-1, 2), Vec2(-0.5, 3))); // far away
+  EXPECT_FALSE(box.segmentCrossesInterior(Vec2(-1, 1), Vec2(2, 1)));        // along an edge
+  EXPECT_FALSE(box.segmentCrossesInterior(Vec2(0, 0), Vec2(1, 0)));         // an edge itself
+  EXPECT_FALSE(box.segmentCrossesInterior(Vec2(-1, 1), Vec2(1, -1)));       // touches a corner
+  EXPECT_TRUE(box.segmentCrossesInterior(Vec2(0, 0), Vec2(1, 1)));          // the diagonal
+  EXPECT_FALSE(box.segmentCrossesInterior(Vec2(-1, 2), Vec2(-0.5, 3)));     // far away
   EXPECT_TRUE(box.segmentCrossesInterior(Vec2(0.5, 0.5), Vec2(0.6, 0.5)));  // fully inside
 }
 

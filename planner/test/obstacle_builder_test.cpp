@@ -81,13 +81,15 @@ TEST(BuildObstacles, AMovingRobotMovesAtItsFilteredVelocityFromNow) {
 TEST(BuildObstacles, TeammatesWithAPlanFollowIt) {
   WorldModel world;
   world.update(0.0,
-               {{kSelf, Vec2(-1.0, 0.0)}, {kMate, Vec2(1.0, 0.0)}, {kOpponent, Vec2(0.0, 2.0)},
+               {{kSelf, Vec2(-1.0, 0.0)},
+                {kMate, Vec2(1.0, 0.0)},
+                {kOpponent, Vec2(0.0, 2.0)},
                 {{Team::kBlue, 4}, Vec2(0.0, -2.0)}},
                {});
   std::map<RobotKey, std::vector<TrajectoryPoint>> plans;
   plans[kMate] = {{0.0, Vec2(1.0, 0.0)}, {1.0, Vec2(2.0, 0.0)}, {2.0, Vec2(2.0, 1.0)}};
-  plans[kOpponent] = {{0.0, Vec2(5.0, 5.0)}};        // not a teammate: ignored
-  plans[kSelf] = {{0.0, Vec2(-1.0, 0.0)}};           // self: ignored
+  plans[kOpponent] = {{0.0, Vec2(5.0, 5.0)}};         // not a teammate: ignored
+  plans[kSelf] = {{0.0, Vec2(-1.0, 0.0)}};            // self: ignored
   plans[{Team::kBlue, 7}] = {{0.0, Vec2(0.0, 0.0)}};  // not tracked: ignored
   plans[{Team::kBlue, 4}] = {{0.0, Vec2(NAN, 0.0)}};  // unusable: a moving circle instead
   const ObstacleSet set = buildObstacles(world, kSelf, FieldGeometry{}, robotsOnly(), plans, 0.0);
@@ -105,27 +107,26 @@ TEST(BuildObstacles, StaticObstacleCounts) {
   const WorldModel world;  // empty
   const FieldGeometry field;
   EXPECT_EQ(buildObstacles(world, kSelf, field, {}, kNoPlans, 0.0).size(), 12U);
-  EXPECT_EQ(buildObstacles(world, kSelf, field, staticOnly(false, true, true), kNoPlans, 0.0)
-                .size(),
-            10U);
-  EXPECT_EQ(buildObstacles(world, kSelf, field, staticOnly(true, false, false), kNoPlans, 0.0)
-                .size(),
-            2U);
-  EXPECT_EQ(buildObstacles(world, kSelf, field, staticOnly(false, false, true), kNoPlans, 0.0)
-                .size(),
-            6U);
-  EXPECT_TRUE(
-      buildObstacles(world, kSelf, field, robotsOnly(), kNoPlans, 0.0).empty());
+  EXPECT_EQ(
+      buildObstacles(world, kSelf, field, staticOnly(false, true, true), kNoPlans, 0.0).size(),
+      10U);
+  EXPECT_EQ(
+      buildObstacles(world, kSelf, field, staticOnly(true, false, false), kNoPlans, 0.0).size(),
+      2U);
+  EXPECT_EQ(
+      buildObstacles(world, kSelf, field, staticOnly(false, false, true), kNoPlans, 0.0).size(),
+      6U);
+  EXPECT_TRUE(buildObstacles(world, kSelf, field, robotsOnly(), kNoPlans, 0.0).empty());
 }
 
 TEST(BuildObstacles, DefenseAreasOnlyWhenAsked) {
   const WorldModel world;
   const FieldGeometry field;  // division B: areas 2 m wide, 1 m deep, goal line at |x| = 4.5
-  const ObstacleSet with = buildObstacles(world, kSelf, field, staticOnly(true, false, false),
-                                          kNoPlans, 0.0);
+  const ObstacleSet with =
+      buildObstacles(world, kSelf, field, staticOnly(true, false, false), kNoPlans, 0.0);
   // 0.3 m in front of the blue area: 0.3 - 0.09.
   EXPECT_NEAR(with.distance(Vec2(-3.2, 0.0), 0.0), 0.21, 1e-12);
-  EXPECT_NEAR(with.distance(Vec2(3.2, 0.5), 0.0), 0.21, 1e-12);  // yellow's
+  EXPECT_NEAR(with.distance(Vec2(3.2, 0.5), 0.0), 0.21, 1e-12);   // yellow's
   EXPECT_NEAR(with.distance(Vec2(-4.0, 1.3), 0.0), 0.21, 1e-12);  // beside it
   EXPECT_TRUE(with.collides(Vec2(-4.0, 0.0), 0.0));
   // Behind the goal line it continues, as the referee counts it.
@@ -142,15 +143,15 @@ TEST(BuildObstacles, DefenseAreasOnlyWhenAsked) {
 TEST(BuildObstacles, FieldBoundaryAndGoalWalls) {
   const WorldModel world;
   const FieldGeometry field;  // run-off 0.3 m: walls at |x| = 4.8, |y| = 3.3
-  const ObstacleSet walls = buildObstacles(world, kSelf, field, staticOnly(false, true, false),
-                                           kNoPlans, 0.0);
+  const ObstacleSet walls =
+      buildObstacles(world, kSelf, field, staticOnly(false, true, false), kNoPlans, 0.0);
   EXPECT_NEAR(walls.distance(Vec2(0.0, 3.0), 0.0), 0.3 - 0.09, 1e-12);
   EXPECT_NEAR(walls.distance(Vec2(-4.6, 0.0), 0.0), 0.2 - 0.09, 1e-12);
   EXPECT_TRUE(walls.collides(Vec2(0.0, -3.25), 0.0));
   EXPECT_TRUE(walls.collides(Vec2(4.9, 0.0), 0.0));  // in the wall itself
 
-  const ObstacleSet goals = buildObstacles(world, kSelf, field, staticOnly(false, false, true),
-                                           kNoPlans, 0.0);
+  const ObstacleSet goals =
+      buildObstacles(world, kSelf, field, staticOnly(false, false, true), kNoPlans, 0.0);
   // In the yellow goal mouth: back wall at x = 4.68, side walls at |y| = 0.5.
   EXPECT_NEAR(goals.distance(Vec2(4.55, 0.0), 0.0), 0.13 - 0.09, 1e-12);
   EXPECT_NEAR(goals.distance(Vec2(-4.55, 0.3), 0.0), 0.13 - 0.09, 1e-12);
@@ -189,8 +190,8 @@ TEST(BuildObstacles, AgreesWithBruteForceOnRandomWorlds) {
     }
     world.update(0.0, first, {});
     world.update(0.1, second, {});
-    const ObstacleSet set = buildObstacles(world, kSelf, FieldGeometry{}, robotsOnly(), kNoPlans,
-                                           0.12);
+    const ObstacleSet set =
+        buildObstacles(world, kSelf, FieldGeometry{}, robotsOnly(), kNoPlans, 0.12);
     ASSERT_EQ(set.size(), 11U);
     for (int query = 0; query < 20; ++query) {
       const Vec2 p(x(rng), y(rng));

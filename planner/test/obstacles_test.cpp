@@ -1,11 +1,11 @@
 #include "navbench/planner/obstacles.hpp"
 
-#include "navbench/planner/visibility_graph.hpp"
-
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <stdexcept>
+
+#include "navbench/planner/visibility_graph.hpp"
 
 namespace navbench::planner {
 namespace {
@@ -19,10 +19,10 @@ TEST(StaticCircle, SignedDistance) {
 
 TEST(StaticRectangle, SignedDistanceOutsideInsideAndCorner) {
   const StaticRectangle r{Vec2(-1, -0.5), Vec2(1, 0.5)};
-  EXPECT_DOUBLE_EQ(r.distance(Vec2(2, 0)), 1.0);       // beside an edge
-  EXPECT_DOUBLE_EQ(r.distance(Vec2(0, 0.2)), -0.3);    // inside, nearest edge on top
-  EXPECT_DOUBLE_EQ(r.distance(Vec2(4, 4.5)), 5.0);     // off a corner: 3-4-5
-  EXPECT_DOUBLE_EQ(r.distance(Vec2(1, 0.5)), 0.0);     // on the corner
+  EXPECT_DOUBLE_EQ(r.distance(Vec2(2, 0)), 1.0);     // beside an edge
+  EXPECT_DOUBLE_EQ(r.distance(Vec2(0, 0.2)), -0.3);  // inside, nearest edge on top
+  EXPECT_DOUBLE_EQ(r.distance(Vec2(4, 4.5)), 5.0);   // off a corner: 3-4-5
+  EXPECT_DOUBLE_EQ(r.distance(Vec2(1, 0.5)), 0.0);   // on the corner
 }
 
 TEST(StaticRectangle, InflationRoundsTheCorners) {
@@ -51,8 +51,8 @@ TEST(ObstacleSet, InflatesByTheRobotRadiusOnce) {
   EXPECT_NEAR(set.circles()[0].radius_m, 0.18, 1e-15);
   EXPECT_NEAR(set.rectangles()[0].corner_radius_m, 0.09, 1e-15);
   EXPECT_NEAR(set.movingCircles()[0].radius_m, 0.18, 1e-15);
-  EXPECT_NEAR(set.distance(Vec2(1, 0), 0.0), 0.82, 1e-12);   // circle: 1 - 0.18
-  EXPECT_NEAR(set.distance(Vec2(1.5, 0), 0.0), 0.41, 1e-12); // rectangle: 0.5 - 0.09
+  EXPECT_NEAR(set.distance(Vec2(1, 0), 0.0), 0.82, 1e-12);    // circle: 1 - 0.18
+  EXPECT_NEAR(set.distance(Vec2(1.5, 0), 0.0), 0.41, 1e-12);  // rectangle: 0.5 - 0.09
   // The moving robot is at (-2, 1) after 1 s.
   EXPECT_NEAR(set.distance(Vec2(-2, 1.5), 1.0), 0.32, 1e-12);
   EXPECT_TRUE(set.collides(Vec2(0.1, 0), 0.0));

@@ -33,8 +33,7 @@ TEST(OmplAdapter, TheSameSeedAndCallGiveTheSamePathAnotherCallAnother) {
   const ObstacleSet wall = robotWall();
   const ClearanceSpace space(wall, kBox, 0.001);
   const auto solve = [&](std::uint64_t seed, std::uint64_t call) {
-    return solveWithOmpl(space, Vec2(-1.5, 0.3), Vec2(1.5, -0.2), OmplSolveParams{}, seed, call,
-                         {})
+    return solveWithOmpl(space, Vec2(-1.5, 0.3), Vec2(1.5, -0.2), OmplSolveParams{}, seed, call, {})
         .waypoints_m;
   };
   EXPECT_EQ(solve(3, 1), solve(3, 1));

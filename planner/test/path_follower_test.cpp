@@ -10,11 +10,11 @@ const std::vector<Vec2> kPath{Vec2(0, 0), Vec2(1, 0), Vec2(1, 1), Vec2(2, 1)};
 TEST(PathFollower, PassesReachedWaypointsButNeverTheGoal) {
   const PathFollower follower{0.1};
   EXPECT_EQ(follower.aim(kPath, 1, Vec2(0.5, 0)), 1u);
-  EXPECT_EQ(follower.aim(kPath, 1, Vec2(0.9, 0)), 2u);   // within 0.1 m of (1, 0), inclusive
-  EXPECT_EQ(follower.aim(kPath, 1, Vec2(0.89, 0)), 1u);  // just outside
-  EXPECT_EQ(follower.aim(kPath, 1, Vec2(2, 1)), 1u);     // (1, 0) is not reached from there
+  EXPECT_EQ(follower.aim(kPath, 1, Vec2(0.9, 0)), 2u);     // within 0.1 m of (1, 0), inclusive
+  EXPECT_EQ(follower.aim(kPath, 1, Vec2(0.89, 0)), 1u);    // just outside
+  EXPECT_EQ(follower.aim(kPath, 1, Vec2(2, 1)), 1u);       // (1, 0) is not reached from there
   EXPECT_EQ(follower.aim(kPath, 2, Vec2(1.0, 0.95)), 3u);  // the last corner passed: the goal
-  EXPECT_EQ(follower.aim(kPath, 0, Vec2(0, 0)), 1u);     // the start itself is reached
+  EXPECT_EQ(follower.aim(kPath, 0, Vec2(0, 0)), 1u);       // the start itself is reached
   EXPECT_EQ(follower.aim({Vec2(0, 0), Vec2(0.05, 0)}, 0, Vec2(0.05, 0)), 1u);
 }
 

@@ -36,9 +36,8 @@ TEST(PolygonUnion, NearestPointOutsideOneBoxIsOnItsNearestEdge) {
 
 TEST(PolygonUnion, NearestPointOutsideAvoidsTheOverlapOfTwoPolygons) {
   // Nearest edge of A is at y = 0.2, but a second box covers that edge above the start.
-  const std::vector<ConvexPolygon> map{
-      ConvexPolygon::rectangle(Vec2(-1, -0.5), Vec2(1, 0.2)),
-      ConvexPolygon::rectangle(Vec2(-0.5, 0.0), Vec2(0.5, 1.0))};
+  const std::vector<ConvexPolygon> map{ConvexPolygon::rectangle(Vec2(-1, -0.5), Vec2(1, 0.2)),
+                                       ConvexPolygon::rectangle(Vec2(-0.5, 0.0), Vec2(0.5, 1.0))};
   const auto free = nearestPointOutside(Vec2(0, 0.1), map);
   ASSERT_TRUE(free);
   // Candidates: x = +-0.5 at y = 0.2 (distance ~0.51) or y = -0.5 (0.6).

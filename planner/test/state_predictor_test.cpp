@@ -113,9 +113,9 @@ std::vector<Frame> driveSquareWaves() {
   EXPECT_EQ(world.placeRobot(robot, Vec2(0.0, 0.0), 0.0), sim::PlaceStatus::kPlaced);
   const double dt = world.frameDurationSeconds();
   const double delay_s = vision.realism().latency_s + 2.0 * dt;
-  const ActuatorModel model{{config.limits.vmax_mps, config.limits.accel_mps2,
-                             config.limits.brake_mps2},
-                            {config.limits.omega_max_radps, config.limits.alpha_max_radps2}};
+  const ActuatorModel model{
+      {config.limits.vmax_mps, config.limits.accel_mps2, config.limits.brake_mps2},
+      {config.limits.omega_max_radps, config.limits.alpha_max_radps2}};
   std::vector<Frame> frames;
   std::deque<SentCommand> commands;
   std::optional<sim::RobotDetection> previous;
@@ -176,10 +176,10 @@ TEST(PredictState, RecoversTheSimulatedRobotMuchBetterThanDelayedVision) {
   const auto rms = [n](double sum) { return std::sqrt(sum / n); };
   RecordProperty("rms_position_predicted_m", std::to_string(rms(pred_pos)));
   RecordProperty("rms_position_vision_m", std::to_string(rms(seen_pos)));
-  std::printf("position rms: predicted %.4f m, vision %.4f m; velocity rms: %.4f vs %.4f m/s; "
-              "heading rms: %.4f vs %.4f rad\n",
-              rms(pred_pos), rms(seen_pos), rms(pred_vel), rms(seen_vel), rms(pred_yaw),
-              rms(seen_yaw));
+  std::printf(
+      "position rms: predicted %.4f m, vision %.4f m; velocity rms: %.4f vs %.4f m/s; "
+      "heading rms: %.4f vs %.4f rad\n",
+      rms(pred_pos), rms(seen_pos), rms(pred_vel), rms(seen_vel), rms(pred_yaw), rms(seen_yaw));
   EXPECT_GT(rms(seen_pos), 0.05);  // the test is only meaningful if vision is really stale
   EXPECT_LT(rms(pred_pos), 0.3 * rms(seen_pos));
   EXPECT_LT(rms(pred_vel), 0.3 * rms(seen_vel));

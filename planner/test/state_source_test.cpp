@@ -29,8 +29,8 @@ TEST(VisionSource, IsTheVisionStateAndGrowsTheWallsByItsDelayMargin) {
   const auto grown = source.obstacles(in, seen);
   ASSERT_TRUE(grown);
   // 0.5 m/s head-on: 0.041 + 0.25 / 2 * 1.5 / 3 = 0.1035 m more.
-  EXPECT_NEAR(in.obstacles.distance(Vec2::Zero(), 0.0) - grown->distance(Vec2::Zero(), 0.0),
-              0.1035, 1e-12);
+  EXPECT_NEAR(in.obstacles.distance(Vec2::Zero(), 0.0) - grown->distance(Vec2::Zero(), 0.0), 0.1035,
+              1e-12);
   DelayMarginParams off;
   off.delay_margin = false;
   EXPECT_FALSE(VisionSource(off).obstacles(in, seen));

@@ -247,7 +247,7 @@ TEST_P(StrategyContract, NeverPlansThroughAStaticObstacle) {
 
 TEST_P(StrategyContract, EscapesWhenStartIsInsideAnObstacle) {
   ObstacleSet obstacles = withDefenseAreas();
-  obstacles.add(StaticCircle{Vec2(0.0, 0.0), 0.2});  // inflated radius 0.29
+  obstacles.add(StaticCircle{Vec2(0.0, 0.0), 0.2});                // inflated radius 0.29
   for (const Vec2& start : {Vec2(0.05, 0.02), Vec2(-3.8, 0.3)}) {  // in the circle; in the area
     auto strategy = make();
     const Task task{Vec2(1.5, 1.0), 0.0};
@@ -323,8 +323,7 @@ TEST_P(StrategyContract, ResetPlansLikeAFreshInstance) {
   EXPECT_TRUE(lu.runToGoal(10.0, next.goal)) << GetParam();
 }
 
-INSTANTIATE_TEST_SUITE_P(AllRegistered, StrategyContract,
-                         ::testing::ValuesIn(strategyNames()),
+INSTANTIATE_TEST_SUITE_P(AllRegistered, StrategyContract, ::testing::ValuesIn(strategyNames()),
                          [](const ::testing::TestParamInfo<std::string>& info) {
                            return info.param;
                          });
@@ -353,8 +352,7 @@ TEST(StrategyRegistry, EachVariantAcceptsOnlyItsOwnParameters) {
   EXPECT_NO_THROW(makeStrategy("tbbes", yaml("delay_s: 0.05"), 1));
   EXPECT_THROW(makeStrategy("tbb", yaml("delay_s: 0.05"), 1), std::invalid_argument);
   EXPECT_NO_THROW(makeStrategy("tbbes_fb", yaml("position_gain_per_s: 1.0"), 1));
-  EXPECT_THROW(makeStrategy("tbbes", yaml("position_gain_per_s: 1.0"), 1),
-               std::invalid_argument);
+  EXPECT_THROW(makeStrategy("tbbes", yaml("position_gain_per_s: 1.0"), 1), std::invalid_argument);
   EXPECT_THROW(makeStrategy("vg", yaml("min_speed_mps: fast"), 1), std::invalid_argument);
   EXPECT_THROW(makeStrategy("vg", yaml("circle_sides: 2.5"), 1), std::invalid_argument);
   EXPECT_THROW(makeStrategy("vg", yaml("min_speed_mps: -1"), 1), std::invalid_argument);

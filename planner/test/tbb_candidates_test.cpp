@@ -23,9 +23,9 @@ TEST(CandidateFrame, IsTheStartGoalLine) {
 }
 
 TEST(RemainingPivots, DropsReachedAndPassedOnesFromTheFront) {
-  const Pivots via{{Vec2(0.03, 0.0), Vec2::Zero()},   // within 5 cm: reached
-                   {Vec2(-1.0, 0.0), Vec2(1.0, 0)},   // behind, moving away from us: passed
-                   {Vec2(1.0, 0.0), Vec2(1.0, 0)},    // ahead: kept, and all after it
+  const Pivots via{{Vec2(0.03, 0.0), Vec2::Zero()},  // within 5 cm: reached
+                   {Vec2(-1.0, 0.0), Vec2(1.0, 0)},  // behind, moving away from us: passed
+                   {Vec2(1.0, 0.0), Vec2(1.0, 0)},   // ahead: kept, and all after it
                    {Vec2(0.0, 0.01), Vec2::Zero()}};
   const Pivots left = remainingPivots(via, Vec2::Zero());
   ASSERT_EQ(left.size(), 2u);

@@ -26,9 +26,9 @@ TEST(ScoreCandidate, AgreesWithCheckTrajectory) {
     obstacles.add(StaticRectangle{Vec2(pos(rng), pos(rng)), Vec2(2.5, 2.5)});
     const State2D start{Vec2(pos(rng), pos(rng)), Vec2(vel(rng), vel(rng))};
     if (obstacles.distance(start.position_m, 0.0) < 0.0) continue;
-    const auto path = TrajectoryPath::through(
-        start, {{Vec2(pos(rng), pos(rng)), Vec2(vel(rng), vel(rng))}},
-        {Vec2(pos(rng), pos(rng)), Vec2::Zero()}, kLimits);
+    const auto path =
+        TrajectoryPath::through(start, {{Vec2(pos(rng), pos(rng)), Vec2(vel(rng), vel(rng))}},
+                                {Vec2(pos(rng), pos(rng)), Vec2::Zero()}, kLimits);
     const CandidateScore s = scoreCandidate(path, obstacles, params, false);
     const CollisionReport r = checkTrajectory(path, obstacles, check);
     ASSERT_EQ(s.collides, r.collides);
@@ -37,8 +37,7 @@ TEST(ScoreCandidate, AgreesWithCheckTrajectory) {
       ++collisions;
       ASSERT_DOUBLE_EQ(s.first_collision_s, r.first_collision_s);
     } else {
-      const double penalty =
-          r.min_clearance_m < 0.1 ? 0.3 * (0.1 - r.min_clearance_m) / 0.1 : 0.0;
+      const double penalty = r.min_clearance_m < 0.1 ? 0.3 * (0.1 - r.min_clearance_m) / 0.1 : 0.0;
       ASSERT_NEAR(s.score_s, path.duration() + penalty, 1e-12);
     }
   }
@@ -52,8 +51,8 @@ TEST(ScoreCandidate, EscapeTimeIsPenalisedNotACollision) {
   // t = sqrt(2 * 0.5 / 3) = 0.577 s (accelerating at 3 m/s^2); checked every 25 ms, the
   // last inside sample is 0.575 s. The first free one, t = 0.6 s, is at x = 1.5 * 0.36 =
   // 0.54: clearance 0.04 m, penalty 0.3 * (0.1 - 0.04) / 0.1 = 0.18 s.
-  const auto path = TrajectoryPath::through({Vec2(0, 0), Vec2::Zero()}, {},
-                                            {Vec2(2, 0), Vec2::Zero()}, kLimits);
+  const auto path =
+      TrajectoryPath::through({Vec2(0, 0), Vec2::Zero()}, {}, {Vec2(2, 0), Vec2::Zero()}, kLimits);
   TbbSamplerParams params;
   const CandidateScore s = scoreCandidate(path, obstacles, params, true);
   EXPECT_FALSE(s.collides);
@@ -121,8 +120,8 @@ TEST(BangBangSampler, NothingFreeTakesTheLatestCollisionAndIsNotValid) {
   obstacles.add(StaticRectangle{Vec2(2.0, -1.0), Vec2(2.2, 1.0)});
   obstacles.add(StaticRectangle{Vec2(3.8, -1.0), Vec2(4.0, 1.0)});
   BangBangSampler sampler(TbbSamplerParams{}, 5);
-  const SamplerResult r = sampler.plan({Vec2(0, 0), Vec2::Zero()}, {Vec2(3, 0), Vec2::Zero()},
-                                       obstacles, kLimits);
+  const SamplerResult r =
+      sampler.plan({Vec2(0, 0), Vec2::Zero()}, {Vec2(3, 0), Vec2::Zero()}, obstacles, kLimits);
   EXPECT_FALSE(r.valid);
   EXPECT_FALSE(r.goal_moved);
   EXPECT_TRUE(r.check.collides);

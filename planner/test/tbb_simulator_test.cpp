@@ -104,10 +104,11 @@ TEST(TbbStrategy, InTheSimulatorTbbesOvershootsLessThanTbb) {
   std::printf("default delay: tbbes overshoot %.4f m error %.4f m, tbbes_fb %.4f m / %.4f m\n",
               tbbes_default.overshoot_m, tbbes_default.final_error_m, fb_default.overshoot_m,
               fb_default.final_error_m);
-  std::printf("overshoot: tbb %.4f m, tbbes %.4f m, tbbes_fb %.4f m; final error %.4f / %.4f / "
-              "%.4f m\n",
-              tbb.overshoot_m, tbbes.overshoot_m, fb.overshoot_m, tbb.final_error_m,
-              tbbes.final_error_m, fb.final_error_m);
+  std::printf(
+      "overshoot: tbb %.4f m, tbbes %.4f m, tbbes_fb %.4f m; final error %.4f / %.4f / "
+      "%.4f m\n",
+      tbb.overshoot_m, tbbes.overshoot_m, fb.overshoot_m, tbb.final_error_m, tbbes.final_error_m,
+      fb.final_error_m);
   for (const SimRun& r : {tbbes, fb, tbbes_default, fb_default}) {
     EXPECT_LT(r.final_error_m, 0.03);
     EXPECT_LT(r.final_speed_mps, 0.1);
@@ -129,7 +130,7 @@ TEST(TbbStrategy, InTheSimulatorTbbesOvershootsLessThanTbb) {
 // keep reachable. Reports whether the robot's body ever touched the area and when it first
 // met the node's Finish condition (0.03 m, 0.2 m/s).
 struct AreaRun {
-  double deepest_m = -1.0;  ///< largest signed distance of the body into the area, m
+  double deepest_m = -1.0;   ///< largest signed distance of the body into the area, m
   double finished_s = -1.0;  ///< -1: never
 };
 

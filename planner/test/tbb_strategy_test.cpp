@@ -1,11 +1,10 @@
 // The composed TBB strategies (tbb.hpp): each part's effect on the strategy's output. The
 // parts have their own tests (tbb_sampler_test, state_source_test, navigator_test,
 // delay_margin_test); the closed loops on the simulator are in tbb_simulator_test.
-#include "navbench/planner/strategies/tbb.hpp"
-
 #include <gtest/gtest.h>
 
 #include "navbench/planner/state_predictor.hpp"
+#include "navbench/planner/strategies/tbb.hpp"
 #include "navbench/planner/strategy_registry.hpp"
 
 namespace navbench::planner {

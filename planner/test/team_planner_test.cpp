@@ -115,7 +115,8 @@ TEST(TeamPlanner, StopCapsTheCommandAt1p5) {
   b.planner->setGamePhase(GamePhase::kStop);
   ASSERT_FALSE(b.planner->submit(b.task(7, 0, Vec2(3.0, -2.0))));
   double fastest = 0.0;
-  for (int i = 0; i < 200; ++i) fastest = std::max(fastest, b.of(b.step(), 0).command_velocity_mps.norm());
+  for (int i = 0; i < 200; ++i)
+    fastest = std::max(fastest, b.of(b.step(), 0).command_velocity_mps.norm());
   EXPECT_GT(fastest, 1.0);
   EXPECT_LE(fastest, 1.5 + 1e-9);
 }
@@ -126,7 +127,8 @@ TEST(TeamPlanner, TaskMaxSpeedCapsTheLimits) {
   task.max_speed_mps = 0.8;
   ASSERT_FALSE(b.planner->submit(task));
   double fastest = 0.0;
-  for (int i = 0; i < 200; ++i) fastest = std::max(fastest, b.of(b.step(), 0).command_velocity_mps.norm());
+  for (int i = 0; i < 200; ++i)
+    fastest = std::max(fastest, b.of(b.step(), 0).command_velocity_mps.norm());
   EXPECT_GT(fastest, 0.5);
   EXPECT_LE(fastest, 0.8 + 0.02);
 }
@@ -169,8 +171,8 @@ TEST(TeamPlanner, TelemetryReferenceIsLastCyclesPlanAtThisInstant) {
   EXPECT_NEAR((second.reference_position_m - expected.position_m).norm(), 0.0, 1e-12);
   EXPECT_NEAR(second.position_error_m,
               (second.filtered.position_m - second.reference_position_m).norm(), 1e-12);
-  EXPECT_NEAR(second.accumulated_position_error_m,
-              first.position_error_m + second.position_error_m, 1e-12);
+  EXPECT_NEAR(second.accumulated_position_error_m, first.position_error_m + second.position_error_m,
+              1e-12);
 }
 
 TEST(TeamPlanner, InterpolateIsLinearAndClamped) {

@@ -106,11 +106,11 @@ TEST(PlannerRobotTrack, ConvergesOnANoisyConstantVelocityTrack) {
     // Raw detections are off by 1.3 mm * sqrt(2) = 1.84 mm (RMS, two axes).
     EXPECT_LT(s.filter_position_rms_m, 0.0013 * std::sqrt(2.0)) << "seed " << seed;
     if (seed == 1) {
-      std::printf("velocity RMS: filter %.4f vs finite difference %.4f m/s; yaw rate: filter "
-                  "%.4f vs %.4f rad/s; position: filter %.5f m\n",
-                  s.filter_velocity_rms_mps, s.difference_velocity_rms_mps,
-                  s.filter_yaw_rate_rms_radps, s.difference_yaw_rate_rms_radps,
-                  s.filter_position_rms_m);
+      std::printf(
+          "velocity RMS: filter %.4f vs finite difference %.4f m/s; yaw rate: filter "
+          "%.4f vs %.4f rad/s; position: filter %.5f m\n",
+          s.filter_velocity_rms_mps, s.difference_velocity_rms_mps, s.filter_yaw_rate_rms_radps,
+          s.difference_yaw_rate_rms_radps, s.filter_position_rms_m);
     }
   }
 }

@@ -1,9 +1,8 @@
-#include "navbench/planner/strategies/vg.hpp"
-
 #include <gtest/gtest.h>
 
 #include <cmath>
 
+#include "navbench/planner/strategies/vg.hpp"
 #include "navbench/planner/strategy_registry.hpp"
 
 namespace navbench::planner {
@@ -52,8 +51,7 @@ TEST(DiscreteNavigator, SwitchesWithinTheRadiusAndKeepsTheFloorOnlyBeforeTheGoal
               1e-12);
   // Final approach: no floor, 3 * 0.05 = 0.15
   next = 2;
-  EXPECT_NEAR(discreteNavigatorCommand(w2, Vec2(1.95, 0), kParams, 3.0, next).norm(), 0.15,
-              1e-12);
+  EXPECT_NEAR(discreteNavigatorCommand(w2, Vec2(1.95, 0), kParams, 3.0, next).norm(), 0.15, 1e-12);
   // The task's speed cap wins over everything
   next = 1;
   EXPECT_NEAR(discreteNavigatorCommand(w2, Vec2(0, 0), kParams, 0.5, next).norm(), 0.5, 1e-12);

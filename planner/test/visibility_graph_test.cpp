@@ -34,9 +34,8 @@ TEST(VisibilityGraph, AroundOneSquare) {
 
 TEST(VisibilityGraph, OverlappingRectanglesActAsTheirUnion) {
   // A tall wall from two overlapping boxes; B's lower corners lie inside A and are dropped.
-  const std::vector<ConvexPolygon> map{
-      ConvexPolygon::rectangle(Vec2(-0.5, -1.0), Vec2(0.5, 1.0)),
-      ConvexPolygon::rectangle(Vec2(-0.3, 0.5), Vec2(0.7, 2.5))};
+  const std::vector<ConvexPolygon> map{ConvexPolygon::rectangle(Vec2(-0.5, -1.0), Vec2(0.5, 1.0)),
+                                       ConvexPolygon::rectangle(Vec2(-0.3, 0.5), Vec2(0.7, 2.5))};
   const auto path = planVisibilityPath(Vec2(-2, 0), Vec2(2, 0), map);
   ASSERT_EQ(path.status, PathStatus::kFound);
   // Below the wall: 2 sqrt(1.5^2 + 1^2) + 1.
@@ -47,9 +46,8 @@ TEST(VisibilityGraph, OverlappingRectanglesActAsTheirUnion) {
 TEST(VisibilityGraph, ThroughAGapBetweenTwoBoxes) {
   // A wall at x in [-0.2, 0.2] with a gap at y in [-0.1, 0.3]. Start and goal lie above
   // the gap, so the optimum dips to the gap's top edge and follows it.
-  const std::vector<ConvexPolygon> map{
-      ConvexPolygon::rectangle(Vec2(-0.2, -3.0), Vec2(0.2, -0.1)),
-      ConvexPolygon::rectangle(Vec2(-0.2, 0.3), Vec2(0.2, 3.0))};
+  const std::vector<ConvexPolygon> map{ConvexPolygon::rectangle(Vec2(-0.2, -3.0), Vec2(0.2, -0.1)),
+                                       ConvexPolygon::rectangle(Vec2(-0.2, 0.3), Vec2(0.2, 3.0))};
   const Vec2 start(-2, 1);
   const Vec2 goal(2, 1);
   const auto path = planVisibilityPath(start, goal, map);
@@ -80,11 +78,10 @@ TEST(VisibilityGraph, GoalInsideIsMovedOut) {
 }
 
 TEST(VisibilityGraph, EnclosedGoalHasNoPath) {
-  const std::vector<ConvexPolygon> frame{
-      ConvexPolygon::rectangle(Vec2(-1, 0.8), Vec2(1, 1)),
-      ConvexPolygon::rectangle(Vec2(-1, -1), Vec2(1, -0.8)),
-      ConvexPolygon::rectangle(Vec2(-1, -1), Vec2(-0.8, 1)),
-      ConvexPolygon::rectangle(Vec2(0.8, -1), Vec2(1, 1))};
+  const std::vector<ConvexPolygon> frame{ConvexPolygon::rectangle(Vec2(-1, 0.8), Vec2(1, 1)),
+                                         ConvexPolygon::rectangle(Vec2(-1, -1), Vec2(1, -0.8)),
+                                         ConvexPolygon::rectangle(Vec2(-1, -1), Vec2(-0.8, 1)),
+                                         ConvexPolygon::rectangle(Vec2(0.8, -1), Vec2(1, 1))};
   const auto path = planVisibilityPath(Vec2(3, 0), Vec2(0, 0), frame);
   EXPECT_EQ(path.status, PathStatus::kNoPath);
   EXPECT_TRUE(path.waypoints_m.empty());

@@ -14,8 +14,8 @@ const MotionLimits kLimits{3.0, 3.0, 3.0};
 TEST(WalkWaypoints, WalksAtTheSpeedLawAndPassesCornersWithinAStep) {
   // 1 m/s everywhere, 0.1 s steps: 0.1 m per step along an L of 0.25 + 0.25 m.
   const std::vector<Vec2> w{Vec2(0, 0), Vec2(0.25, 0), Vec2(0.25, 0.25)};
-  const auto samples = walkWaypoints(w, [](const Vec2&, std::size_t) { return 1.0; },
-                                     {0.1, 0.001, 10.0});
+  const auto samples =
+      walkWaypoints(w, [](const Vec2&, std::size_t) { return 1.0; }, {0.1, 0.001, 10.0});
   ASSERT_EQ(samples.size(), 6u);  // t = 0, 0.1, ..., 0.5: the goal is reached in step 5
   EXPECT_EQ(samples[0].velocity_mps, Vec2(1, 0));
   // 0.3 m along: round the corner.
@@ -29,10 +29,9 @@ TEST(WalkWaypoints, WalksAtTheSpeedLawAndPassesCornersWithinAStep) {
 TEST(WalkWaypoints, StopsAtTheToleranceOrTheTimeLimit) {
   const std::vector<Vec2> w{Vec2(0, 0), Vec2(1, 0)};
   // Arrival within 0.15 m: after 9 steps of 0.1 m the rest is 0.1 m.
-  EXPECT_NEAR(walkWaypoints(w, [](const Vec2&, std::size_t) { return 1.0; }, {0.1, 0.15, 10.0})
-                  .back()
-                  .t_s,
-              0.9, 1e-9);
+  EXPECT_NEAR(
+      walkWaypoints(w, [](const Vec2&, std::size_t) { return 1.0; }, {0.1, 0.15, 10.0}).back().t_s,
+      0.9, 1e-9);
   // Standing still: the walk ends at max_s, 0.5 s = 5 steps.
   const auto still =
       walkWaypoints(w, [](const Vec2&, std::size_t) { return 0.0; }, {0.1, 0.01, 0.5});
@@ -57,9 +56,9 @@ TEST(ViaStates, CornerSpeedsFollowTheTurnTheCurvatureAndReachability) {
   EXPECT_NEAR(tight[0].velocity_mps.norm(), std::sqrt(0.6 / (M_PI / 2.0)), 1e-12);
   // Scale 0 and reversals stop at the corner; a straight corner goes full speed if reachable.
   EXPECT_EQ(viaStates(Vec2(0, 0), 0.0, w, 0.0, kLimits, 1.0, 0.0)[0].velocity_mps, Vec2::Zero());
-  EXPECT_EQ(viaStates(Vec2(0, 0), 0.0, {Vec2(1, 0), Vec2(0, 0)}, 0.0, kLimits, 1.0, 1.0)[0]
-                .velocity_mps,
-            Vec2::Zero());
+  EXPECT_EQ(
+      viaStates(Vec2(0, 0), 0.0, {Vec2(1, 0), Vec2(0, 0)}, 0.0, kLimits, 1.0, 1.0)[0].velocity_mps,
+      Vec2::Zero());
   const auto straight =
       viaStates(Vec2(0, 0), 3.0, {Vec2(1, 0), Vec2(5, 0)}, 3.0, kLimits, 1.0, 1.0);
   EXPECT_NEAR(straight[0].velocity_mps.x(), 3.0, 1e-12);
@@ -69,16 +68,16 @@ TEST(ViaStates, CornerSpeedsFollowTheTurnTheCurvatureAndReachability) {
 TEST(TimeThroughCorners, TheQuickestFreeRungAndEveryRungCollidingIsReported) {
   const std::vector<Vec2> w{Vec2(1, 0), Vec2(1, 1)};
   const State2D start{Vec2::Zero(), Vec2::Zero()};
-  const TimedWaypoints free = timeThroughCorners(start, w, Vec2::Zero(), false, kLimits,
-                                                 ObstacleSet(0.0), CornerTiming{});
+  const TimedWaypoints free =
+      timeThroughCorners(start, w, Vec2::Zero(), false, kLimits, ObstacleSet(0.0), CornerTiming{});
   EXPECT_FALSE(free.collides);
   // In free space every rung is free: the quickest of the five corner speeds wins (not
   // necessarily the fastest corner: a bulge can cost more than it saves).
   double quickest_s = 1e9;
   for (const double scale : {1.0, 0.75, 0.5, 0.25, 0.0}) {
-    const auto rung = TrajectoryPath::through(
-        start, viaStates(Vec2::Zero(), 0.0, w, 0.0, kLimits, 1.0, scale),
-        {w.back(), Vec2::Zero()}, kLimits);
+    const auto rung =
+        TrajectoryPath::through(start, viaStates(Vec2::Zero(), 0.0, w, 0.0, kLimits, 1.0, scale),
+                                {w.back(), Vec2::Zero()}, kLimits);
     quickest_s = std::min(quickest_s, rung.duration());
   }
   EXPECT_EQ(free.path.duration(), quickest_s);

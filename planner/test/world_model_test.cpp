@@ -83,8 +83,8 @@ TEST(WorldModel, RejectsNanObservationsWithAReasonAndKeepsWorking) {
   EXPECT_NE(world.robot(kBlue5), nullptr);
 
   // The next good frame is used as if nothing happened.
-  const UpdateReport next = world.update(kFrame_s, {at(kBlue3, 0.0, 0.0), at(kBlue5, 1.0, 1.0)},
-                                         {{Vec2(0.2, 0.0), 1.0}});
+  const UpdateReport next =
+      world.update(kFrame_s, {at(kBlue3, 0.0, 0.0), at(kBlue5, 1.0, 1.0)}, {{Vec2(0.2, 0.0), 1.0}});
   EXPECT_TRUE(next.rejected.empty());
   EXPECT_EQ(next.robots_used, 2U);
   EXPECT_TRUE(next.ball_used);
@@ -110,12 +110,12 @@ TEST(WorldModel, IgnoresFramesWithABadOrOlderCaptureTime) {
 
 TEST(WorldModel, LowConfidenceBadIdsAndDuplicates) {
   WorldModel world;
-  const UpdateReport report = world.update(
-      0.0,
-      {at(kBlue3, 0.0, 0.0, 0.0, 0.05), at({Team::kBlue, 16}, 0.0, 0.0),
-       at({Team::kBlue, -1}, 0.0, 0.0), at(kBlue5, 1.0, 0.0, 0.0, 0.5),
-       at(kBlue5, 2.0, 0.0, 0.0, 0.9)},
-      {});
+  const UpdateReport report =
+      world.update(0.0,
+                   {at(kBlue3, 0.0, 0.0, 0.0, 0.05), at({Team::kBlue, 16}, 0.0, 0.0),
+                    at({Team::kBlue, -1}, 0.0, 0.0), at(kBlue5, 1.0, 0.0, 0.0, 0.5),
+                    at(kBlue5, 2.0, 0.0, 0.0, 0.9)},
+                   {});
   ASSERT_EQ(report.rejected.size(), 4U);
   EXPECT_EQ(report.rejected[0].reason, RejectReason::kLowConfidence);
   EXPECT_EQ(report.rejected[1].reason, RejectReason::kBadRobotId);

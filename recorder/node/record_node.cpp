@@ -19,13 +19,12 @@
 #include <cstring>
 #include <fstream>
 #include <iostream>
+#include <lcm/lcm-cpp.hpp>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <lcm/lcm-cpp.hpp>
-#include <nlohmann/json.hpp>
 
 #include "navbench/node/args.hpp"
 #include "navbench/node/bus.hpp"
@@ -186,9 +185,9 @@ class Recorder {
       for (int i = 0; i < count; ++i) {
         const rec::SenderAddress sender{ntohl(from[i].sin_addr.s_addr), ntohs(from[i].sin_port)};
         const std::int64_t utime = readControl(headers[i].msg_hdr);
-        auto message = assembler_.feed(
-            sender, buffers_.data() + static_cast<std::size_t>(i) * kDatagramBytes,
-            headers[i].msg_len);
+        auto message =
+            assembler_.feed(sender, buffers_.data() + static_cast<std::size_t>(i) * kDatagramBytes,
+                            headers[i].msg_len);
         if (message && !record(*message, utime)) return false;
       }
       if (count < static_cast<int>(kBatch)) return true;
@@ -287,11 +286,16 @@ class Recorder {
   nlohmann::json summary() const {
     nlohmann::json senders = nlohmann::json::array();
     for (const auto& [address, s] : ledger_.senders()) {
-      senders.push_back({{"address", address.str()},  {"participant", s.participant},
-                         {"pid", s.pid},               {"first_seqno", s.first_seqno},
-                         {"last_seqno", s.last_seqno}, {"messages", s.messages},
-                         {"bytes", s.bytes},           {"lost", s.lost},
-                         {"out_of_order", s.out_of_order}, {"final_status", s.final_status},
+      senders.push_back({{"address", address.str()},
+                         {"participant", s.participant},
+                         {"pid", s.pid},
+                         {"first_seqno", s.first_seqno},
+                         {"last_seqno", s.last_seqno},
+                         {"messages", s.messages},
+                         {"bytes", s.bytes},
+                         {"lost", s.lost},
+                         {"out_of_order", s.out_of_order},
+                         {"final_status", s.final_status},
                          {"channels", s.channels}});
     }
     return {{"log", options_.out},
@@ -313,8 +317,8 @@ class Recorder {
     if (!options_.quiet || ledger_.lost() > 0 || kernel_drops_ > 0) {
       std::cerr << kProgram << ": " << ledger_.messages() << " messages from "
                 << ledger_.senders().size() << " senders into " << options_.out << "; lost "
-                << ledger_.lost() << ", kernel drops " << kernel_drops_
-                << ", malformed datagrams " << assembler_.malformed() << std::endl;
+                << ledger_.lost() << ", kernel drops " << kernel_drops_ << ", malformed datagrams "
+                << assembler_.malformed() << std::endl;
     }
     return code;
   }
@@ -331,8 +335,7 @@ class Recorder {
   bool started_ = false;
   bool own_final_seen_ = false;
   std::int64_t last_utime_ = 0;
-  std::chrono::microseconds flush_every_{
-      static_cast<long long>(options_.config.flush_ms * 1000.0)};
+  std::chrono::microseconds flush_every_{static_cast<long long>(options_.config.flush_ms * 1000.0)};
   Clock::time_point last_flush_ = Clock::now();
   std::string write_error_;
 };

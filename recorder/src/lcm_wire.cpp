@@ -17,9 +17,7 @@ std::uint32_t be32(const std::uint8_t* p) {
   return (std::uint32_t{p[0]} << 24) | (std::uint32_t{p[1]} << 16) | (std::uint32_t{p[2]} << 8) |
          std::uint32_t{p[3]};
 }
-std::uint16_t be16(const std::uint8_t* p) {
-  return static_cast<std::uint16_t>((p[0] << 8) | p[1]);
-}
+std::uint16_t be16(const std::uint8_t* p) { return static_cast<std::uint16_t>((p[0] << 8) | p[1]); }
 
 // Length of the NUL-terminated channel name at `p` within `size` bytes, or nothing when
 // there is no NUL within the limit.
@@ -98,8 +96,7 @@ std::optional<WireMessage> Reassembler::feed(const SenderAddress& sender,
 }
 
 std::optional<WireMessage> Reassembler::feedShort(const SenderAddress& sender,
-                                                  const std::uint8_t* datagram,
-                                                  std::size_t size) {
+                                                  const std::uint8_t* datagram, std::size_t size) {
   const std::uint8_t* body = datagram + kShortHeader;
   const auto length = channelLength(body, size - kShortHeader);
   if (!length) {

@@ -22,8 +22,8 @@ void put16(Bytes& out, std::uint16_t v) {
 // What an LCM publisher sends for one message: one LC02 datagram when channel, NUL and
 // payload fit in `fragment_bytes`, else LC03 fragments of at most `fragment_bytes` each,
 // the channel in the first.
-std::vector<Bytes> datagrams(std::uint32_t seqno, const std::string& channel,
-                             const Bytes& payload, std::size_t fragment_bytes = 1400) {
+std::vector<Bytes> datagrams(std::uint32_t seqno, const std::string& channel, const Bytes& payload,
+                             std::size_t fragment_bytes = 1400) {
   std::vector<Bytes> out;
   if (channel.size() + 1 + payload.size() <= fragment_bytes) {
     Bytes d;

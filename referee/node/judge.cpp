@@ -19,9 +19,7 @@ Input parseInput(const std::string& name) {
 
 const char* inputName(Input input) { return input == Input::kTruth ? "truth" : "vision"; }
 
-const char* inputChannel(Input input) {
-  return input == Input::kTruth ? "SIM_TRUTH" : "VISION";
-}
+const char* inputChannel(Input input) { return input == Input::kTruth ? "SIM_TRUTH" : "VISION"; }
 
 namespace {
 
@@ -128,8 +126,7 @@ Judge::Judge(Input input, const ref::RefereeSettings& settings, node::BadInputRe
       filter_(settings.vision_filter),
       report_(report) {}
 
-bool Judge::robotKey(std::int8_t team, std::int16_t id, const std::string& where,
-                     RobotKey& key) {
+bool Judge::robotKey(std::int8_t team, std::int16_t id, const std::string& where, RobotKey& key) {
   const std::optional<Team> known = node::teamFromWire(team);
   if (!known) {
     report_.reject("unknown_team", where + ": robot " + std::to_string(id) + " has team " +

@@ -35,8 +35,7 @@ struct JudgedEvent {
 };
 
 nbmsg::game_event_t toMessage(const referee::GameEvent& event, std::int64_t utime);
-nbmsg::referee_state_t toMessage(const referee::GameControllerState& state,
-                                 std::int64_t utime);
+nbmsg::referee_state_t toMessage(const referee::GameControllerState& state, std::int64_t utime);
 
 // One JSON object (no newline) with every field of the event, in SI units.
 std::string toJson(const nbmsg::game_event_t& event);
@@ -69,8 +68,7 @@ class Judge {
                                  const std::string& where);
   // False (and a report) for a team other than BLUE/YELLOW or an id outside
   // 0..max_robots_per_team-1.
-  bool robotKey(std::int8_t team, std::int16_t id, const std::string& where,
-                RobotKey& key);
+  bool robotKey(std::int8_t team, std::int16_t id, const std::string& where, RobotKey& key);
   void reportRejections(const std::vector<referee::Rejection>& rejections,
                         const std::string& where);
   void applyCommand(const nbmsg::referee_command_t& command);

@@ -20,10 +20,8 @@ void subscribeLiveInputs(node::Bus& bus, Judge& judge, const PublishEvents& publ
         });
   }
   bus.subscribe<nbmsg::referee_command_t>(
-      node::kChannelRefereeCommand,
-      [&judge](const nbmsg::referee_command_t& command, const std::string&) {
-        judge.onCommand(command);
-      });
+      node::kChannelRefereeCommand, [&judge](const nbmsg::referee_command_t& command,
+                                             const std::string&) { judge.onCommand(command); });
 }
 
 }  // namespace navbench::referee_node

@@ -43,8 +43,7 @@ int runLive(const node::Args& args, rn::Input input, const nb::referee::RefereeS
   const std::string name = args.str("participant-name");
   node::LockstepParticipant* self = nullptr;
   node::LockstepParticipant participant(
-      bus, name, kVersion, nb::params::configHash(settings),
-      [&](const nbmsg::sim_truth_t& truth) {
+      bus, name, kVersion, nb::params::configHash(settings), [&](const nbmsg::sim_truth_t& truth) {
         // SIM_TRUTH closes the frame: judge (truth mode), publish, then the participant
         // sends SYNC.
         publish(judge.onTruth(truth));

@@ -1,12 +1,12 @@
 #include "replay.hpp"
 
-#include <lcm/lcm-cpp.hpp>
+#include <sys/stat.h>
 
 #include <cstdio>
+#include <lcm/lcm-cpp.hpp>
 #include <map>
 #include <memory>
 #include <ostream>
-#include <sys/stat.h>
 #include <vector>
 
 #include "navbench/node/lockstep.hpp"
@@ -26,8 +26,8 @@ std::int64_t eventBytes(const lcm::LogEvent& event) {
 template <class Msg>
 bool decode(const lcm::LogEvent& event, Msg& msg, node::BadInputReport& report,
             std::int64_t index) {
-  if (event.datalen >= 0 && node::decodeMessage(msg, event.data,
-                                                static_cast<std::size_t>(event.datalen))) {
+  if (event.datalen >= 0 &&
+      node::decodeMessage(msg, event.data, static_cast<std::size_t>(event.datalen))) {
     return true;
   }
   report.reject("undecodable:" + event.channel,
@@ -173,10 +173,10 @@ void warnAboutDamage(const std::string& path, std::int64_t size, const Tally& ta
         << std::endl;
   }
   if (tally.expected_start < size) {
-    err << kProgram << ": warning: " << path << ": the log ends in the middle of an event: "
-        << (size - tally.expected_start) << " trailing bytes after event " << tally.events
-        << " of " << size << " bytes (truncated log?); the events up to the cut were judged"
-        << std::endl;
+    err << kProgram << ": warning: " << path
+        << ": the log ends in the middle of an event: " << (size - tally.expected_start)
+        << " trailing bytes after event " << tally.events << " of " << size
+        << " bytes (truncated log?); the events up to the cut were judged" << std::endl;
   }
   if (tally.frames == 0) {
     err << kProgram << ": warning: " << path << ": no SIM_TRUTH frame in the log" << std::endl;

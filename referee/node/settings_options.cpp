@@ -7,8 +7,9 @@
 namespace navbench::referee_node {
 
 void declareSettingsOptions(node::Args& args) {
-  args.option("config", "", "YAML file: rules on/off, thresholds, keeper, vision filter "
-                            "(the same as --params)");
+  args.option("config", "",
+              "YAML file: rules on/off, thresholds, keeper, vision filter "
+              "(the same as --params)");
   node::declareParamOptions(args, "referee");
 }
 

@@ -1,6 +1,5 @@
 #include "navbench/referee/attacker_too_close_to_defense_area.hpp"
 
-
 namespace navbench::referee {
 
 AttackerTooCloseToDefenseArea::AttackerTooCloseToDefenseArea(

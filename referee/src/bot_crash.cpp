@@ -68,10 +68,9 @@ std::vector<GameEvent> BotCrash::update(const FrameFacts& facts) {
   }
   // A robot touching two others in one frame is charged for the harder crash only; the
   // stable sort keeps RobotKey order among equal speeds.
-  std::stable_sort(candidates.begin(), candidates.end(),
-                   [](const Candidate& x, const Candidate& y) {
-                     return x.crash_speed_mps > y.crash_speed_mps;
-                   });
+  std::stable_sort(
+      candidates.begin(), candidates.end(),
+      [](const Candidate& x, const Candidate& y) { return x.crash_speed_mps > y.crash_speed_mps; });
 
   std::vector<GameEvent> events;
   for (const Candidate& c : candidates) {

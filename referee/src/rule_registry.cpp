@@ -28,8 +28,8 @@ Entry entryOf(const RuleRow<RuleT, ConfigT>& row) {
 }
 
 const std::vector<Entry>& entries() {
-  static const std::vector<Entry> kEntries = std::apply(
-      [](const auto&... row) { return std::vector<Entry>{entryOf(row)...}; }, kRules);
+  static const std::vector<Entry> kEntries =
+      std::apply([](const auto&... row) { return std::vector<Entry>{entryOf(row)...}; }, kRules);
   return kEntries;
 }
 
@@ -42,8 +42,8 @@ const Entry& find(std::string_view name) {
     if (!known.empty()) known += ", ";
     known += entry.name;
   }
-  throw std::invalid_argument("unknown referee rule '" + std::string(name) +
-                              "' (known: " + known + ")");
+  throw std::invalid_argument("unknown referee rule '" + std::string(name) + "' (known: " + known +
+                              ")");
 }
 
 }  // namespace

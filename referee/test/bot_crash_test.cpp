@@ -55,8 +55,7 @@ std::vector<CrashCase> boundaryCases() {
        blue(1, {0, 0}, {3 * 0.4999, 3 * std::sqrt(3.0) / 2}), yellow(2, {0.19, 0}), std::nullopt,
        std::nullopt, 0.0, 0.0},
       {"oblique: 3 m/s at 59 deg gives 1.545 -> foul",
-       blue(1, {0, 0},
-            {3 * std::cos(59 * test::kPi / 180), 3 * std::sin(59 * test::kPi / 180)}),
+       blue(1, {0, 0}, {3 * std::cos(59 * test::kPi / 180), 3 * std::sin(59 * test::kPi / 180)}),
        yellow(2, {0.19, 0}), GameEventType::kBotCrashUnique, kBlue1,
        3 * std::cos(59 * test::kPi / 180), 3.0},
       {"same direction, rear-end at 1.6 m/s closing", blue(1, {0, 0}, {2.0, 0}),
@@ -132,7 +131,7 @@ TEST(BotCrash, InvolvedRobotsAreSkippedForTwoSeconds) {
   EXPECT_TRUE(rule.update(facts(11.9, crash)).empty()) << "just inside the cooldown";
   // Another robot hitting a cooling one is skipped too; two fresh robots are judged.
   const std::vector<RobotObservation> others = {
-      blue(1, {0, 0}), blue(3, {0, 0.19}, {0, -2}),          // 3 hits the cooling blue 1
+      blue(1, {0, 0}), blue(3, {0, 0.19}, {0, -2}),             // 3 hits the cooling blue 1
       blue(4, {2, 2}, {2, 0}), yellow(5, {2.19, 2}, {-2, 0})};  // fresh pair
   const auto events = rule.update(facts(11.0, others));
   ASSERT_EQ(events.size(), 1u);
@@ -142,9 +141,8 @@ TEST(BotCrash, InvolvedRobotsAreSkippedForTwoSeconds) {
 
 TEST(BotCrash, ARobotInTwoContactsIsChargedForTheHarderCrash) {
   BotCrash rule;
-  const auto events = rule.update(facts(0.0, {blue(1, {0, 0}),
-                                              yellow(2, {0.19, 0}, {-1.6, 0}),
-                                              yellow(3, {-0.19, 0}, {3.0, 0})}));
+  const auto events = rule.update(facts(
+      0.0, {blue(1, {0, 0}), yellow(2, {0.19, 0}, {-1.6, 0}), yellow(3, {-0.19, 0}, {3.0, 0})}));
   ASSERT_EQ(events.size(), 1u);
   EXPECT_EQ(*events[0].violator, (RobotKey{Team::kYellow, 3}));
 }

@@ -44,8 +44,7 @@ TEST(BotTooFastInStop, BoundaryTable) {
     SCOPED_TRACE(c.name);
     BotTooFastInStop rule;
     const auto events = test::run(rule, 0.0, 6.0, kRate_hz,
-                                  fastBetween(c.speed_mps, c.fast_from_s, c.fast_to_s), kStop,
-                                  0.0);
+                                  fastBetween(c.speed_mps, c.fast_from_s, c.fast_to_s), kStop, 0.0);
     ASSERT_EQ(events.size(), c.expected ? 1u : 0u);
     if (!c.expected) continue;
     EXPECT_EQ(events[0].type, GameEventType::kBotTooFastInStop);
@@ -76,8 +75,8 @@ TEST(BotTooFastInStop, OncePerRobotPerStoppage) {
   EXPECT_EQ(events[0].violator->team, Team::kBlue);
   EXPECT_EQ(events[1].violator->team, Team::kYellow);
   // The next stoppage starts at 20 s (times shifted by 20).
-  events = test::run(rule, 20.0, 27.0, kRate_hz,
-                     [&](double t) { return twice(t - 20.0); }, kStop, 20.0);
+  events = test::run(
+      rule, 20.0, 27.0, kRate_hz, [&](double t) { return twice(t - 20.0); }, kStop, 20.0);
   EXPECT_EQ(events.size(), 2u);
 }
 

@@ -154,8 +154,7 @@ TEST(DefenseAreaInvasion, KeeperIsExemptInItsOwnAreaOnly) {
   DefenseAreaInvasion rule(config);
   EXPECT_TRUE(rule.update(facts(0.0, {blue(0, atBlueAreaE(0.3))})).empty());
   EXPECT_TRUE(rule.update(facts(0.1, {yellow(5, atYellowAreaE(0.3))})).empty());
-  EXPECT_EQ(rule.update(facts(0.2, {blue(1, atBlueAreaE(0.3))})).size(), 1u)
-      << "a field player";
+  EXPECT_EQ(rule.update(facts(0.2, {blue(1, atBlueAreaE(0.3))})).size(), 1u) << "a field player";
   EXPECT_EQ(rule.update(facts(0.3, {yellow(0, atYellowAreaE(0.3))})).size(), 1u)
       << "blue's keeper id is not yellow's";
   EXPECT_EQ(rule.update(facts(0.4, {blue(0, atYellowAreaE(0.3))})).size(), 1u)

@@ -19,11 +19,8 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 TEST(Frame, SanitizeDropsWhatCannotBeJudged) {
   RefereeFrame frame;
   frame.time_s = 1.0;
-  frame.robots = {blue(1, {0, 0}),
-                  blue(2, {kNaN, 0}),
-                  yellow(3, {0, 0}, {0, kInf}),
-                  blue(-1, {1, 1}),
-                  blue(1, {2, 2}),  // duplicate of the first
+  frame.robots = {blue(1, {0, 0}),  blue(2, {kNaN, 0}), yellow(3, {0, 0}, {0, kInf}),
+                  blue(-1, {1, 1}), blue(1, {2, 2}),  // duplicate of the first
                   yellow(4, {1, 0})};
   frame.ball_position_m = Vec2(kInf, 0);
   const SanitizedFrame clean = sanitize(frame);
@@ -46,8 +43,8 @@ TEST(Frame, FactsHoldSpeedsAreaDistancesAndContacts) {
   RefereeFrame frame;
   frame.time_s = 5.0;
   // Given out of order: facts are sorted by key.
-  frame.robots = {yellow(0, {0.198, 0}, {0, -1}), blue(2, {-3.5, 0.5}, {3, 4}),
-                  blue(1, {0, 0}), yellow(1, {0.3, 0})};
+  frame.robots = {yellow(0, {0.198, 0}, {0, -1}), blue(2, {-3.5, 0.5}, {3, 4}), blue(1, {0, 0}),
+                  yellow(1, {0.3, 0})};
   GameControllerState game;
   game.phase = GamePhase::kStop;
   game.phase_since_s = 4.0;

@@ -103,9 +103,9 @@ TEST(Referee, CrashesFeedTheFoulCounterAndCards) {
 TEST(Referee, CrashSpeedUsesTheApproachVelocitiesOfThePreviousFrame) {
   const auto before = frameAt(1.0, {blue(0, Vec2(-0.125, 1.0), Vec2(2.0, 0.0)),
                                     yellow(0, Vec2(0.125, 1.0), Vec2(-2.0, 0.0))});
-  const auto bounced = frameAt(1.0 + 1.0 / kRate_hz,
-                               {blue(0, Vec2(-0.095, 1.0), Vec2(-0.36, 0.0)),
-                                yellow(0, Vec2(0.095, 1.0), Vec2(0.36, 0.0))});
+  const auto bounced = frameAt(
+      1.0 + 1.0 / kRate_hz,
+      {blue(0, Vec2(-0.095, 1.0), Vec2(-0.36, 0.0)), yellow(0, Vec2(0.095, 1.0), Vec2(0.36, 0.0))});
   Referee referee;
   EXPECT_TRUE(referee.step(before).empty());  // 0.25 m apart: no contact yet
   const auto events = referee.step(bounced);
@@ -131,9 +131,7 @@ TEST(Referee, CrashSpeedUsesTheApproachVelocitiesOfThePreviousFrame) {
 
 TEST(Referee, RulesRunOnlyInTheirPhases) {
   Referee referee;
-  const auto fast = [](double t) {
-    return frameAt(t, {blue(1, {0, 0}, {2.0, 0})});
-  };
+  const auto fast = [](double t) { return frameAt(t, {blue(1, {0, 0}, {2.0, 0})}); };
   EXPECT_TRUE(referee.step(fast(0.0)).empty()) << "2 m/s is fine while running";
   referee.command(Command::kStop, 1.0);
   std::vector<GameEvent> events;
@@ -169,9 +167,8 @@ TEST(Referee, BadObservationsAreRejectedAndCounted) {
   constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
   Referee referee;
   // The NaN robot sits between two that are crashing; the crash is still judged.
-  auto events = referee.step(frameAt(
-      1.0, {blue(1, {0, 0}, {2, 0}), yellow(1, {0.19, 0}, {-2, 0}), blue(2, {kNaN, 0}),
-            yellow(2, {1, 1}, {kNaN, 0})}));
+  auto events = referee.step(frameAt(1.0, {blue(1, {0, 0}, {2, 0}), yellow(1, {0.19, 0}, {-2, 0}),
+                                           blue(2, {kNaN, 0}), yellow(2, {1, 1}, {kNaN, 0})}));
   EXPECT_EQ(events.size(), 1u);
   ASSERT_EQ(referee.lastRejections().size(), 2u);
   EXPECT_EQ(referee.lastRejections()[0].robot->id, 2);

@@ -21,8 +21,7 @@ constexpr GamePhase kPhases[] = {GamePhase::kHalt, GamePhase::kStop, GamePhase::
 // Everything wrong at once: a hard crash, a robot in its own area, one hugging the
 // opponent's area, all fast.
 std::vector<RobotObservation> provocative() {
-  return {blue(1, test::atBlueAreaE(0.0), {0, 2}),
-          blue(2, test::atYellowAreaE(-0.25), {2, 0}),
+  return {blue(1, test::atBlueAreaE(0.0), {0, 2}), blue(2, test::atYellowAreaE(-0.25), {2, 0}),
           yellow(3, test::atYellowAreaE(-0.25) + Vec2(0.15, 0), {-2, 0})};
 }
 
@@ -33,7 +32,8 @@ std::vector<RobotObservation> quiet() {
 
 std::vector<GameEvent> runPhase(Rule& rule, GamePhase phase,
                                 const std::vector<RobotObservation>& robots) {
-  return test::run(rule, 0.0, 6.0, 30.0, [&](double) { return robots; }, phase, 0.0);
+  return test::run(
+      rule, 0.0, 6.0, 30.0, [&](double) { return robots; }, phase, 0.0);
 }
 
 class RuleContract : public ::testing::TestWithParam<std::string> {};
@@ -135,9 +135,9 @@ TEST(RuleRegistry, RulesSwitchOnAndOffByName) {
     if (ruleEnabled(config, name)) enabled.push_back(name);
   }
   EXPECT_EQ(namesOf(makeEnabledRules(config)), enabled) << "the enabled ones, in registry order";
-  for (const char* name : {"bot_crash", "defense_area_invasion",
-                           "attacker_too_close_to_defense_area", "bot_too_fast_in_stop",
-                           "halt_motion"}) {
+  for (const char* name :
+       {"bot_crash", "defense_area_invasion", "attacker_too_close_to_defense_area",
+        "bot_too_fast_in_stop", "halt_motion"}) {
     EXPECT_TRUE(ruleEnabled(config, name)) << name;
   }
   setRuleEnabled(config, "defense_area_invasion", false);

@@ -18,8 +18,7 @@ inline constexpr double kYellowAreaFrontX_m = 3.5;
 inline constexpr double kR = kRobotRadius_m;
 inline constexpr double kPi = 3.14159265358979323846;
 
-inline RobotObservation bot(Team team, int id, Vec2 position_m,
-                            Vec2 velocity_mps = Vec2::Zero()) {
+inline RobotObservation bot(Team team, int id, Vec2 position_m, Vec2 velocity_mps = Vec2::Zero()) {
   RobotObservation robot;
   robot.key = RobotKey{team, id};
   robot.position_m = position_m;
@@ -52,11 +51,10 @@ inline FrameFacts facts(double time_s, const std::vector<RobotObservation>& robo
 
 // Feeds `rule` frames at `rate_hz` for t = from_s + k / rate_hz <= to_s, with the robots
 // returned by `robots_at(t)`, and collects every event.
-inline std::vector<GameEvent> run(Rule& rule, double from_s, double to_s, double rate_hz,
-                                  const std::function<std::vector<RobotObservation>(double)>&
-                                      robots_at,
-                                  GamePhase phase = GamePhase::kRunning,
-                                  double phase_since_s = 0.0) {
+inline std::vector<GameEvent> run(
+    Rule& rule, double from_s, double to_s, double rate_hz,
+    const std::function<std::vector<RobotObservation>(double)>& robots_at,
+    GamePhase phase = GamePhase::kRunning, double phase_since_s = 0.0) {
   std::vector<GameEvent> events;
   for (int k = 0;; ++k) {
     const double t = from_s + k / rate_hz;

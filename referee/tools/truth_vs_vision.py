@@ -21,15 +21,37 @@ from navbench.experiments import session
 
 
 def scripted(name, team, position, velocity):
-    return (name, [str(paths.binary("navbench-scripted")), "--name", name, "--team", team,
-                   "--pattern", "constant", f"--positions={position}",
-                   f"--velocities={velocity}"])
+    return (
+        name,
+        [
+            str(paths.binary("navbench-scripted")),
+            "--name",
+            name,
+            "--team",
+            team,
+            "--pattern",
+            "constant",
+            f"--positions={position}",
+            f"--velocities={velocity}",
+        ],
+    )
 
 
 def replay(log_path, input_mode, *extra):
-    done = subprocess.run([str(paths.binary("navbench-referee")), "--replay", str(log_path),
-                           "--json-lines", "--input", input_mode, *extra],
-                          capture_output=True, text=True, check=True)
+    done = subprocess.run(
+        [
+            str(paths.binary("navbench-referee")),
+            "--replay",
+            str(log_path),
+            "--json-lines",
+            "--input",
+            input_mode,
+            *extra,
+        ],
+        capture_output=True,
+        text=True,
+        check=True,
+    )
     return [json.loads(line) for line in done.stdout.splitlines()]
 
 
@@ -50,21 +72,28 @@ def main(out_dir: Path) -> None:
     print("head-on at 2 m/s each (start offset, current-frame speed, truth, vision):")
     for i, x0 in enumerate([1.50, 1.51, 1.52, 1.53, 1.54, 1.55, 1.56, 1.57]):
         run = session.run_session(
-            out_dir / f"head_on_{i}", ["--duration-s", "4", "--realism", "realistic",
-                                       "--seed", str(10 + i)],
-            [scripted("b", "blue", f"-{x0}:1", "2:0"), scripted("y", "yellow", f"{x0}:1", "-2:0")])
-        truth = [(e["type"], round(e["crash_speed_mps"], 3), e["t_s"])
-                 for e in replay(run.log_path, "truth")]
-        vision = [(e["type"], round(e["crash_speed_mps"], 3), e["t_s"])
-                  for e in replay(run.log_path, "vision")]
+            out_dir / f"head_on_{i}",
+            ["--duration-s", "4", "--realism", "realistic", "--seed", str(10 + i)],
+            [scripted("b", "blue", f"-{x0}:1", "2:0"), scripted("y", "yellow", f"{x0}:1", "-2:0")],
+        )
+        truth = [
+            (e["type"], round(e["crash_speed_mps"], 3), e["t_s"])
+            for e in replay(run.log_path, "truth")
+        ]
+        vision = [
+            (e["type"], round(e["crash_speed_mps"], 3), e["t_s"])
+            for e in replay(run.log_path, "vision")
+        ]
         print(f"  {x0:.2f} m  {current_frame_crash_speed(run.log_path):.3f}  {truth}  {vision}")
     hysteresis = out_dir / "hysteresis.yaml"
     hysteresis.write_text("rules:\n  defense_area_invasion:\n    exit_hysteresis_m: 0.005\n")
     print("parked near the blue area line for 5 s (centre x, mode: invasions, depths mm):")
     for x in ("-3.500", "-3.411", "-3.408", "-3.405"):
-        run = session.run_session(out_dir / f"parked_{x}",
-                                  ["--duration-s", "5", "--realism", "realistic"],
-                                  [scripted("b", "blue", f"{x}:0", "0:0")])
+        run = session.run_session(
+            out_dir / f"parked_{x}",
+            ["--duration-s", "5", "--realism", "realistic"],
+            [scripted("b", "blue", f"{x}:0", "0:0")],
+        )
         for mode in ("truth", "vision"):
             for label, extra in (("", ()), (" +5 mm hysteresis", ("--config", str(hysteresis)))):
                 events = replay(run.log_path, mode, *extra)

@@ -44,8 +44,7 @@ std::optional<std::string> waitForSyncs(const LockstepBarrier& barrier, std::int
     const auto waited = clock.now() - start;
     if (waited > deadline) {
       return "participant(s) " + joinNames(barrier.lateFor(frame)) + " missed the " +
-             std::to_string(deadline.count()) + " ms deadline for frame " +
-             std::to_string(frame);
+             std::to_string(deadline.count()) + " ms deadline for frame " + std::to_string(frame);
     }
     const long long left_ms = duration_cast<milliseconds>(deadline - waited).count();
     clock.pump(static_cast<int>(std::max<long long>(1, std::min(left_ms, kSyncPumpMaxMs))));

@@ -35,8 +35,7 @@ std::optional<std::string> waitForReady(const LockstepBarrier& barrier, const Wa
 /// passes first, naming the late ones; nullopt when all synced or a stop was asked for
 /// (the run then ends normally).
 std::optional<std::string> waitForSyncs(const LockstepBarrier& barrier, std::int64_t frame,
-                                        const WaitClock& clock,
-                                        std::chrono::milliseconds deadline);
+                                        const WaitClock& clock, std::chrono::milliseconds deadline);
 
 /// Handles bus messages until `until` (real-time mode's frame pacing).
 void pumpUntil(const WaitClock& clock, WaitClock::TimePoint until);

@@ -102,8 +102,8 @@ class Scripted {
       placed_ = true;
     }
     if (s_.stall_at_frame >= 0 && truth.frame_number >= s_.stall_at_frame) {
-      std::cerr << kProgram << ": stalling at frame " << truth.frame_number
-                << " (--stall-at-frame)" << std::endl;
+      std::cerr << kProgram << ": stalling at frame " << truth.frame_number << " (--stall-at-frame)"
+                << std::endl;
       while (!node::stopRequested()) std::this_thread::sleep_for(std::chrono::milliseconds(50));
     }
     if (truth.frame_number == s_.inject_bad_input_at_frame) injectBadInput(truth);
@@ -142,9 +142,9 @@ class Scripted {
       return out;
     };
     bus_.publish(node::kChannelCommandsBlue, command_with(0, std::nan("")));  // not finite
-    bus_.publish(node::kChannelCommandsBlue, command_with(42, 1.0));         // unknown id
-    bus_.publish(node::kChannelCommandsBlue, command_with(10, 1.0));         // not on field
-    bus_.publish(node::kChannelCommandsYellow, command_with(0, 1.0));        // wrong team
+    bus_.publish(node::kChannelCommandsBlue, command_with(42, 1.0));          // unknown id
+    bus_.publish(node::kChannelCommandsBlue, command_with(10, 1.0));          // not on field
+    bus_.publish(node::kChannelCommandsYellow, command_with(0, 1.0));         // wrong team
   }
 
   nb::Vec2 home(int id) const {
@@ -154,7 +154,8 @@ class Scripted {
     const double side = s_.team == nb::Team::kBlue ? -1.0 : 1.0;
     if (s_.pattern == Pattern::kSquareWave) return nb::Vec2(side * 3.0, 0.5 * id);
     // three robots per row: integer division on purpose
-    return nb::Vec2(side * (1.0 + 0.5 * (id % 3)), -1.0 + 0.5 * (id / 3));  // NOLINT(bugprone-integer-division)
+    return nb::Vec2(side * (1.0 + 0.5 * (id % 3)),
+                    -1.0 + 0.5 * (id / 3));  // NOLINT(bugprone-integer-division)
   }
 
   void place() {
@@ -196,16 +197,16 @@ class Scripted {
       out.commands.push_back(command);
     }
     out.num_commands = static_cast<int16_t>(out.commands.size());
-    bus_.publish(s_.team == nb::Team::kBlue ? node::kChannelCommandsBlue
-                                            : node::kChannelCommandsYellow,
-                 out);
+    bus_.publish(
+        s_.team == nb::Team::kBlue ? node::kChannelCommandsBlue : node::kChannelCommandsYellow,
+        out);
   }
 
   nb::Vec2 velocityFor(const nbmsg::robot_detection_t& robot, double t) {
     if (s_.pattern == Pattern::kConstant) {
       if (t < s_.start_s || s_.velocities_mps.empty()) return nb::Vec2::Zero();
-      const std::size_t i = std::min(static_cast<std::size_t>(robot.id),
-                                     s_.velocities_mps.size() - 1);
+      const std::size_t i =
+          std::min(static_cast<std::size_t>(robot.id), s_.velocities_mps.size() - 1);
       return s_.velocities_mps[i];
     }
     if (s_.pattern == Pattern::kSquareWave) {
@@ -281,8 +282,7 @@ Settings settingsFrom(const node::Args& args) {
   settings.velocities_mps = parsePairs(args.list("velocities"), "velocities");
   if (!settings.positions_m.empty() &&
       static_cast<int>(settings.positions_m.size()) != settings.robots) {
-    throw std::invalid_argument("--positions lists " +
-                                std::to_string(settings.positions_m.size()) +
+    throw std::invalid_argument("--positions lists " + std::to_string(settings.positions_m.size()) +
                                 " robots but --robots is " + std::to_string(settings.robots));
   }
   settings.stall_at_frame = args.integer("stall-at-frame");

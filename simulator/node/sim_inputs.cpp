@@ -42,8 +42,8 @@ void applyPlacement(sim::World& world, const nbmsg::robot_placement_t& placement
   if (status != sim::PlaceStatus::kPlaced) {
     report.reject(std::string("place:") + sim::placeStatusName(status),
                   where + ": " + teamName(*team) + " robot " + std::to_string(placement.id) +
-                      " at (" + std::to_string(placement.x) + ", " +
-                      std::to_string(placement.y) + ")");
+                      " at (" + std::to_string(placement.x) + ", " + std::to_string(placement.y) +
+                      ")");
   }
 }
 

@@ -88,19 +88,19 @@ class SimNode {
 
  private:
   void subscribe() {
-    bus_.subscribe<nbmsg::sync_t>(node::kChannelSync,
-                                  [this](const nbmsg::sync_t& msg, const std::string&) {
-                                    if (!barrier_.onSync(msg.participant, msg.frame_number)) {
-                                      // not a lockstep participant of this run: counted
-                                      bus_.report().reject("sync_unknown_participant",
-                                                           "SYNC from '" + msg.participant +
-                                                               "', which is no participant");
-                                    }
-                                  });
-    bus_.subscribe<process_status_t>(
-        node::kChannelStatus, [this](const process_status_t& msg, const std::string&) {
-          if (msg.state == process_status_t::STATE_READY) barrier_.onReady(msg.participant);
+    bus_.subscribe<nbmsg::sync_t>(
+        node::kChannelSync, [this](const nbmsg::sync_t& msg, const std::string&) {
+          if (!barrier_.onSync(msg.participant, msg.frame_number)) {
+            // not a lockstep participant of this run: counted
+            bus_.report().reject("sync_unknown_participant",
+                                 "SYNC from '" + msg.participant + "', which is no participant");
+          }
         });
+    bus_.subscribe<process_status_t>(node::kChannelStatus,
+                                     [this](const process_status_t& msg, const std::string&) {
+                                       if (msg.state == process_status_t::STATE_READY)
+                                         barrier_.onReady(msg.participant);
+                                     });
     bus_.subscribe<nbmsg::team_commands_t>(
         "COMMANDS_(BLUE|YELLOW)",
         [this](const nbmsg::team_commands_t& msg, const std::string& channel) {
@@ -138,8 +138,8 @@ class SimNode {
           return finish(kDeadlineMissed, *failure);
         }
       } else {
-        next_wall_frame += std::chrono::microseconds(
-            static_cast<long long>(world_.frameDurationSeconds() * 1e6));
+        next_wall_frame +=
+            std::chrono::microseconds(static_cast<long long>(world_.frameDurationSeconds() * 1e6));
         simnode::pumpUntil(clock(), next_wall_frame);
       }
       if (frames_published_ % kHeartbeatFrames == 0) {
@@ -180,8 +180,7 @@ class SimNode {
     if (code != kOk) std::cerr << kProgram << ": run failed: " << reason << std::endl;
     if (summary.bus_drops > 0) {
       std::cerr << kProgram << ": warning: the kernel dropped " << summary.bus_drops
-                << " datagrams on the bus during the run; the log may be incomplete"
-                << std::endl;
+                << " datagrams on the bus during the run; the log may be incomplete" << std::endl;
     }
     std::cerr << kProgram << ": " << simnode::summaryLine(summary) << "\n"
               << bus_.report().summary();

@@ -80,8 +80,8 @@ RunSettings runSettings(const node::Args& args) {
     throw std::invalid_argument("--deadline-ms must be positive");
   }
   run.deadline = std::chrono::milliseconds(args.integer("deadline-ms"));
-  run.ready_timeout = std::chrono::milliseconds(
-      static_cast<long long>(args.num("ready-timeout-s") * 1000.0));
+  run.ready_timeout =
+      std::chrono::milliseconds(static_cast<long long>(args.num("ready-timeout-s") * 1000.0));
   run.summary_path = args.str("summary-json");
   run.lcm_url = args.str("lcm-url");
   run.realism_preset = args.str("realism");

@@ -54,8 +54,8 @@ void World::Impl::ballFriction(double dt) {
   if (slip_speed > config.ball_roll_threshold_mps) {
     const Vec2 dir = slip / slip_speed;
     // finish the slip exactly within this substep rather than overshooting it
-    const double decel = std::min(config.ball_sliding_decel_mps2,
-                                  slip_speed / (kSolidSphereSlipGain * dt));
+    const double decel =
+        std::min(config.ball_sliding_decel_mps2, slip_speed / (kSolidSphereSlipGain * dt));
     accel = -decel * dir;
     ball_rim_velocity_mps += kSolidSphereRimGain * decel * dt * dir;
   } else {

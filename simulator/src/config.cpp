@@ -22,8 +22,7 @@ const params::Codec<std::array<double, 4>>& fourAnglesCodec() {
   static const params::Codec<std::array<double, 4>> codec{
       [](const params::Node& node) {
         if (!node.isList() || node.items.size() != 4) {
-          throw std::invalid_argument("expected four angles [a, b, c, d], got " +
-                                      node.describe());
+          throw std::invalid_argument("expected four angles [a, b, c, d], got " + node.describe());
         }
         std::array<double, 4> out{};
         for (std::size_t i = 0; i < 4; ++i) out[i] = params::detail::parseNumber(node.items[i]);
@@ -87,8 +86,8 @@ void WorldConfig::validate() const {
   }
   if (!(wall_height_m > field.ball_radius_m)) {
     throw std::invalid_argument("wall_height_m must exceed the ball radius (" +
-                                params::detail::formatNumber(field.ball_radius_m) +
-                                " m), got " + params::detail::formatNumber(wall_height_m));
+                                params::detail::formatNumber(field.ball_radius_m) + " m), got " +
+                                params::detail::formatNumber(wall_height_m));
   }
 }
 
@@ -106,8 +105,7 @@ RealismConfig realismPreset(const std::string& name) {
     realism.processing_s = 0.010;
     return realism;
   }
-  throw std::invalid_argument("unknown realism preset '" + name +
-                              "' (expected none or realistic)");
+  throw std::invalid_argument("unknown realism preset '" + name + "' (expected none or realistic)");
 }
 
 SimConfig configureSim(const std::string& realism_preset, const params::Node& overrides) {

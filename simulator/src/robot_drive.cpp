@@ -20,8 +20,8 @@ constexpr double kTimeEpsilonS = 1e-9;
 
 // One controller tick toward `target`: the velocity change is capped at brake*dt when it
 // opposes the current motion (the speed falls) and at accel*dt otherwise.
-Vec2 rampVelocity(const Vec2& velocity, const Vec2& target, double accel_mps2,
-                  double brake_mps2, double dt_s) {
+Vec2 rampVelocity(const Vec2& velocity, const Vec2& target, double accel_mps2, double brake_mps2,
+                  double dt_s) {
   const Vec2 change = target - velocity;
   const double change_norm = change.norm();
   const double limit_mps2 = change.dot(velocity) < 0.0 ? brake_mps2 : accel_mps2;
@@ -76,7 +76,7 @@ void World::Impl::drive(Robot& r, double dt) {
 // Replaces the wanted body wrench by what four torque- and traction-limited wheels can
 // deliver: split by least squares, clip each wheel, sum back.
 void World::Impl::wheelLimitedWrench(double theta, const Vec2& velocity, double omega, Vec2& force,
-                        double& torque) const {
+                                     double& torque) const {
   const OmniWheelConfig& w = config.omni;
   const Vec2 force_robot = rotate(force, -theta);
   const Vec2 velocity_robot = rotate(velocity, -theta);

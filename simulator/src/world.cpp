@@ -11,20 +11,28 @@ using namespace internal;  // the world's private parts (world_impl.hpp)
 
 const char* commandStatusName(CommandStatus status) {
   switch (status) {
-    case CommandStatus::kAccepted: return "accepted";
-    case CommandStatus::kNotFinite: return "not_finite";
-    case CommandStatus::kUnknownRobot: return "unknown_robot";
-    case CommandStatus::kRobotNotOnField: return "robot_not_on_field";
+    case CommandStatus::kAccepted:
+      return "accepted";
+    case CommandStatus::kNotFinite:
+      return "not_finite";
+    case CommandStatus::kUnknownRobot:
+      return "unknown_robot";
+    case CommandStatus::kRobotNotOnField:
+      return "robot_not_on_field";
   }
   return "invalid";
 }
 
 const char* placeStatusName(PlaceStatus status) {
   switch (status) {
-    case PlaceStatus::kPlaced: return "placed";
-    case PlaceStatus::kUnknownRobot: return "unknown_robot";
-    case PlaceStatus::kNotFinite: return "not_finite";
-    case PlaceStatus::kOutsideBoundary: return "outside_boundary";
+    case PlaceStatus::kPlaced:
+      return "placed";
+    case PlaceStatus::kUnknownRobot:
+      return "unknown_robot";
+    case PlaceStatus::kNotFinite:
+      return "not_finite";
+    case PlaceStatus::kOutsideBoundary:
+      return "outside_boundary";
   }
   return "invalid";
 }

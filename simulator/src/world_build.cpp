@@ -156,7 +156,8 @@ World::Impl::Robot* World::Impl::find(const RobotKey& key) {
   const int per_team = config.field.max_robots_per_team;
   if (key.team != Team::kBlue && key.team != Team::kYellow) return nullptr;
   if (key.id < 0 || key.id >= per_team) return nullptr;
-  return &robots[static_cast<std::size_t>(static_cast<int>(key.team)) * static_cast<std::size_t>(per_team) +
+  return &robots[static_cast<std::size_t>(static_cast<int>(key.team)) *
+                     static_cast<std::size_t>(per_team) +
                  static_cast<std::size_t>(key.id)];
 }
 

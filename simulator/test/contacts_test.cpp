@@ -153,8 +153,8 @@ TEST(CollisionTest, RobotsStayUprightAndApartInACrowd) {
 
 TEST(CollisionTest, RobotDrivingIntoTheWallStaysInside) {
   WorldConfig config = noDelayConfig();
-  const double limit = config.field.halfWidth() + config.field.boundary_width_m -
-                       config.field.robot_radius_m;
+  const double limit =
+      config.field.halfWidth() + config.field.boundary_width_m - config.field.robot_radius_m;
   World world(config);
   world.placeRobot(kBlue0, Vec2(1.0, 2.5), 0.0);
   world.submitCommand(velocityCommand(kBlue0, Vec2(0.5, 3.0)));

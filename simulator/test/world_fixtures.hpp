@@ -19,8 +19,8 @@ inline WorldConfig noDelayConfig() {
 }
 
 inline RobotCommand velocityCommand(const RobotKey& robot, const Vec2& velocity_mps,
-                             double omega_radps = 0.0,
-                             CommandFrame frame = CommandFrame::kField) {
+                                    double omega_radps = 0.0,
+                                    CommandFrame frame = CommandFrame::kField) {
   RobotCommand c;
   c.robot = robot;
   c.frame = frame;

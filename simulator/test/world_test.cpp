@@ -51,10 +51,8 @@ TEST(WorldTest, PlaceStatusesForBadInput) {
             PlaceStatus::kUnknownRobot);
   EXPECT_EQ(world.placeRobot(kBlue0, Vec2(std::nan(""), 0.0), 0.0), PlaceStatus::kNotFinite);
   EXPECT_EQ(world.placeRobot(kBlue0, Vec2::Zero(), INFINITY), PlaceStatus::kNotFinite);
-  EXPECT_EQ(world.placeRobot(kBlue0, Vec2::Zero(), 0.0, Vec2(0.0, NAN)),
-            PlaceStatus::kNotFinite);
-  EXPECT_EQ(world.placeRobot(kBlue0, Vec2(wall_x + 0.01, 0.0), 0.0),
-            PlaceStatus::kOutsideBoundary);
+  EXPECT_EQ(world.placeRobot(kBlue0, Vec2::Zero(), 0.0, Vec2(0.0, NAN)), PlaceStatus::kNotFinite);
+  EXPECT_EQ(world.placeRobot(kBlue0, Vec2(wall_x + 0.01, 0.0), 0.0), PlaceStatus::kOutsideBoundary);
   // the run-off area is inside the walls
   EXPECT_EQ(world.placeRobot(kBlue0, Vec2(0.0, f.halfWidth() + 0.1), 0.0), PlaceStatus::kPlaced);
   EXPECT_EQ(world.placeBall(Vec2(0.0, -wall_x)), PlaceStatus::kOutsideBoundary);

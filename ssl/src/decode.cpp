@@ -27,7 +27,7 @@ std::optional<std::string> unknownIn(const pb::Message& message, const std::stri
     if (field->is_repeated()) {
       for (int i = 0; i < reflection->FieldSize(message, field); ++i) {
         auto found = unknownIn(reflection->GetRepeatedMessage(message, field, i),
-                                     name + "[" + std::to_string(i) + "]", "");
+                               name + "[" + std::to_string(i) + "]", "");
         if (found) return found;
       }
     } else if (auto found = unknownIn(reflection->GetMessage(message, field), name, "")) {

@@ -57,8 +57,8 @@ inline const std::vector<FuzzChannel>& coachChannels() {
 
 // Publishes the payload on the picked channel and handles everything that is queued
 // (the handlers may publish in turn, e.g. a participant's SYNC).
-inline void feed(node::Bus& bus, const std::vector<FuzzChannel>& channels,
-                 const std::uint8_t* data, std::size_t size) {
+inline void feed(node::Bus& bus, const std::vector<FuzzChannel>& channels, const std::uint8_t* data,
+                 std::size_t size) {
   if (size == 0) return;
   const FuzzChannel& pick = channels[data[0] % channels.size()];
   bus.lcm().publish(pick.channel, data + 1, static_cast<unsigned int>(size - 1));

@@ -19,8 +19,7 @@ namespace {
 
 struct CoachInputs {
   node::Bus bus{"navbench-fuzz-coach", "memq://"};
-  node::LockstepParticipant participant{bus, "coach", "fuzz", "",
-                                        [](const nbmsg::sim_truth_t&) {}};
+  node::LockstepParticipant participant{bus, "coach", "fuzz", "", [](const nbmsg::sim_truth_t&) {}};
   std::size_t touched = 0;
 
   CoachInputs() {

@@ -35,10 +35,10 @@ struct PlannerInputs {
           for (const auto& d : frame.robots) touched += node::teamFromWire(d.team) ? 1 : 0;
         });
     // The planner queues these until the frame ends (TeamPlanner is not built here).
-    bus.subscribe<nbmsg::nav_task_t>(
-        node::kChannelNavTask, [this](const nbmsg::nav_task_t& task, const std::string&) {
-          touched += node::teamFromWire(task.team) ? 1 : 0;
-        });
+    bus.subscribe<nbmsg::nav_task_t>(node::kChannelNavTask,
+                                     [this](const nbmsg::nav_task_t& task, const std::string&) {
+                                       touched += node::teamFromWire(task.team) ? 1 : 0;
+                                     });
     bus.subscribe<nbmsg::referee_state_t>(
         node::kChannelReferee, [this](const nbmsg::referee_state_t& state, const std::string&) {
           touched += static_cast<std::size_t>(state.game_state & 3);

@@ -23,23 +23,22 @@ namespace {
 struct RefereeInputs {
   explicit RefereeInputs(rn::Input input)
       : judge(input, navbench::referee::RefereeSettings{}, bus.report()) {
-    rn::subscribeLiveInputs(bus, judge, [this](const std::vector<rn::JudgedEvent>& events) {
-      publish(events);
-    });
+    rn::subscribeLiveInputs(
+        bus, judge, [this](const std::vector<rn::JudgedEvent>& events) { publish(events); });
   }
 
   void publish(const std::vector<rn::JudgedEvent>& events) {
-    for (const rn::JudgedEvent& judged : events) bus.publish(node::kChannelGameEvent, judged.message);
+    for (const rn::JudgedEvent& judged : events)
+      bus.publish(node::kChannelGameEvent, judged.message);
   }
 
   node::Bus bus{"navbench-fuzz-referee", "memq://"};
   rn::Judge judge;
-  node::LockstepParticipant participant{bus, "referee", "fuzz", "",
-                                        [this](const nbmsg::sim_truth_t& truth) {
-                                          publish(judge.onTruth(truth));
-                                          bus.publish(node::kChannelReferee,
-                                                      judge.state(truth.utime));
-                                        }};
+  node::LockstepParticipant participant{
+      bus, "referee", "fuzz", "", [this](const nbmsg::sim_truth_t& truth) {
+        publish(judge.onTruth(truth));
+        bus.publish(node::kChannelReferee, judge.state(truth.utime));
+      }};
 };
 
 }  // namespace

@@ -34,7 +34,8 @@ struct SimInputs {
     bus.subscribe<nbmsg::team_commands_t>(
         "COMMANDS_(BLUE|YELLOW)", [this](const nbmsg::team_commands_t& msg, const std::string&) {
           if (!node::teamFromWire(msg.team)) return;
-          for (const auto& command : msg.commands) touched += static_cast<std::size_t>(command.frame);
+          for (const auto& command : msg.commands)
+            touched += static_cast<std::size_t>(command.frame);
         });
     bus.subscribe<nbmsg::sim_control_t>(
         node::kChannelSimControl, [this](const nbmsg::sim_control_t& msg, const std::string&) {

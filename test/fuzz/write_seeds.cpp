@@ -100,7 +100,8 @@ void writeSeed(const fs::path& dir, const std::string& name, unsigned char first
                const std::vector<std::uint8_t>& bytes) {
   std::ofstream out(dir / name, std::ios::binary);
   out.put(static_cast<char>(first));
-  out.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+  out.write(reinterpret_cast<const char*>(bytes.data()),
+            static_cast<std::streamsize>(bytes.size()));
 }
 
 int writeTarget(const fs::path& root, const std::string& target,
@@ -117,7 +118,8 @@ int writeTarget(const fs::path& root, const std::string& target,
         std::cerr << "navbench-fuzz-seeds: no sample of " << channels[i].type_name << "\n";
         return -1;
       }
-      const auto first = static_cast<unsigned char>(static_cast<std::size_t>(mode) * channels.size() + i);
+      const auto first =
+          static_cast<unsigned char>(static_cast<std::size_t>(mode) * channels.size() + i);
       const std::string name = std::to_string(first) + "-" + channels[i].channel;
       writeSeed(dir, name, first, it->second);
       ++written;

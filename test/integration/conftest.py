@@ -14,7 +14,6 @@ import signal
 import time
 
 import pytest
-
 from navbench import paths
 from navbench.experiments import bus, quiet
 
@@ -50,8 +49,10 @@ def quiet_namespace(request):
     bus.configure_loopback()
     before = _settled_noise()
     if before:
-        pytest.fail(f"the namespace is not quiet before {request.node.nodeid}: "
-                    + "; ".join(before), pytrace=False)
+        pytest.fail(
+            f"the namespace is not quiet before {request.node.nodeid}: " + "; ".join(before),
+            pytrace=False,
+        )
     yield
     after = _settled_noise()
     heard = quiet.multicast_heard(LISTEN_S)
@@ -65,16 +66,19 @@ def quiet_namespace(request):
                 except OSError:
                     pass
         gc.collect()  # an LCM instance of the test's that only a reference cycle kept
-        pytest.fail(f"{request.node.nodeid} left the namespace noisy: " + "; ".join(left),
-                    pytrace=False)
+        pytest.fail(
+            f"{request.node.nodeid} left the namespace noisy: " + "; ".join(left), pytrace=False
+        )
 
 
 @pytest.fixture
 def private_bus():
     """Asserts that this pytest runs on a private bus; tests never touch the host's."""
     if not bus.in_private_namespace():
-        pytest.fail("bus tests must run in a private network namespace: use ./navbench test "
-                    "or python -m navbench bus run -- python -m pytest ...")
+        pytest.fail(
+            "bus tests must run in a private network namespace: use ./navbench test "
+            "or python -m navbench bus run -- python -m pytest ..."
+        )
     bus.configure_loopback()
     return bus.DEFAULT_LCM_URL
 

@@ -18,10 +18,17 @@ import sys
 import time
 
 import lcm
-
 from navbench.analysis import messages  # noqa: F401  (puts the generated types on the path)
-from nbmsg import (nav_task_t, nav_telemetry_t, process_status_t, robot_placement_t,
-                   sim_control_t, sim_truth_t, sync_t, team_t)
+from nbmsg import (
+    nav_task_t,
+    nav_telemetry_t,
+    process_status_t,
+    robot_placement_t,
+    sim_control_t,
+    sim_truth_t,
+    sync_t,
+    team_t,
+)
 
 FIELD_HALF_LENGTH_M = 4.5
 FIELD_HALF_WIDTH_M = 3.0
@@ -42,7 +49,9 @@ def random_targets(count: int, seed: int):
     rng = random.Random(seed)
     out = []
     while len(out) < count:
-        x = rng.uniform(-FIELD_HALF_LENGTH_M + TARGET_MARGIN_M, FIELD_HALF_LENGTH_M - TARGET_MARGIN_M)
+        x = rng.uniform(
+            -FIELD_HALF_LENGTH_M + TARGET_MARGIN_M, FIELD_HALF_LENGTH_M - TARGET_MARGIN_M
+        )
         y = rng.uniform(-FIELD_HALF_WIDTH_M + TARGET_MARGIN_M, FIELD_HALF_WIDTH_M - TARGET_MARGIN_M)
         if not outside_defense_areas(x, y, TARGET_MARGIN_M):
             continue
@@ -67,8 +76,16 @@ def main(argv=None) -> int:
     team = team_t.BLUE if args.team == "blue" else team_t.YELLOW
     targets = random_targets(args.targets, args.seed)
     lc = lcm.LCM()
-    state = {"started": False, "gone": False, "finished": set(), "task": -1, "issued_at": 0,
-             "outcomes": [], "stop_sent": False, "frame": 0}
+    state = {
+        "started": False,
+        "gone": False,
+        "finished": set(),
+        "task": -1,
+        "issued_at": 0,
+        "outcomes": [],
+        "stop_sent": False,
+        "frame": 0,
+    }
 
     def on_telemetry(_channel, data):
         t = nav_telemetry_t.decode(data)
@@ -77,8 +94,10 @@ def main(argv=None) -> int:
 
     def on_status(_channel, data):
         s = process_status_t.decode(data)
-        if s.participant == "sim" and s.state in (process_status_t.STATE_STOPPING,
-                                                 process_status_t.STATE_FAILED):
+        if s.participant == "sim" and s.state in (
+            process_status_t.STATE_STOPPING,
+            process_status_t.STATE_FAILED,
+        ):
             state["gone"] = True
 
     def publish_task(utime: int, index: int):
@@ -116,11 +135,17 @@ def main(argv=None) -> int:
             done = index in state["finished"]
             timed_out = truth.utime - state["issued_at"] > args.timeout_s * 1e6
             if done or timed_out:
-                robot = next((r for r in truth.robots if r.team == team and r.id == args.robot), None)
-                state["outcomes"].append({
-                    "task": index, "finished": done,
-                    "time_s": (truth.utime - state["issued_at"]) / 1e6,
-                    "final": [robot.x, robot.y] if robot else None})
+                robot = next(
+                    (r for r in truth.robots if r.team == team and r.id == args.robot), None
+                )
+                state["outcomes"].append(
+                    {
+                        "task": index,
+                        "finished": done,
+                        "time_s": (truth.utime - state["issued_at"]) / 1e6,
+                        "final": [robot.x, robot.y] if robot else None,
+                    }
+                )
                 if index + 1 < len(targets):
                     publish_task(truth.utime, index + 1)
                 else:
@@ -136,8 +161,11 @@ def main(argv=None) -> int:
         sync.participant = args.name
         lc.publish("SYNC", sync.encode())
 
-    for channel, handler in (("NAV_TELEMETRY", on_telemetry), ("PROCESS_STATUS", on_status),
-                             ("SIM_TRUTH", on_truth)):
+    for channel, handler in (
+        ("NAV_TELEMETRY", on_telemetry),
+        ("PROCESS_STATUS", on_status),
+        ("SIM_TRUTH", on_truth),
+    ):
         lc.subscribe(channel, handler).set_queue_capacity(0)
 
     last_ready = 0.0

@@ -18,7 +18,6 @@ import sys
 from pathlib import Path
 
 import pytest
-
 from navbench import paths
 from navbench.analysis import logs
 from navbench.experiments import session
@@ -30,13 +29,24 @@ GUARD_DURATION_S = "90"
 
 
 def coach_argv(out_dir: Path, name: str = "coach"):
-    return [str(paths.binary("navbench-coach")), "--scenario", str(SCENARIO), "--name", name,
-            "--summary-json", str(out_dir / "coach_summary.json")]
+    return [
+        str(paths.binary("navbench-coach")),
+        "--scenario",
+        str(SCENARIO),
+        "--name",
+        name,
+        "--summary-json",
+        str(out_dir / "coach_summary.json"),
+    ]
 
 
 def sim_args():
-    printed = subprocess.run([str(paths.binary("navbench-coach")), "--scenario", str(SCENARIO),
-                              "--print-sim-args"], capture_output=True, text=True, check=True)
+    printed = subprocess.run(
+        [str(paths.binary("navbench-coach")), "--scenario", str(SCENARIO), "--print-sim-args"],
+        capture_output=True,
+        text=True,
+        check=True,
+    )
     return printed.stdout.split() + ["--duration-s", GUARD_DURATION_S]
 
 
@@ -62,8 +72,15 @@ def check_every_task_finished(result, out_dir: Path):
     # the run ended at the coach's request, well before the guard
     assert result.sim_summary["sim_time_s"] < float(GUARD_DURATION_S) - 1
     summary = json.loads((out_dir / "coach_summary.json").read_text())
-    assert summary == {"scenario": "e2e_three_tasks", "done": True, "total": 3, "finished": 3,
-                       "timed_out": 0, "halt_cut": 0, "cancelled": 0}
+    assert summary == {
+        "scenario": "e2e_three_tasks",
+        "done": True,
+        "total": 3,
+        "finished": 3,
+        "timed_out": 0,
+        "halt_cut": 0,
+        "cancelled": 0,
+    }
 
 
 def test_three_task_demo_with_the_real_planner(private_bus, tmp_path):
@@ -71,34 +88,55 @@ def test_three_task_demo_with_the_real_planner(private_bus, tmp_path):
     if not planner.exists():
         pytest.skip(f"{planner} is not built yet (the planner node is a separate issue)")
     result = session.run_session(
-        tmp_path, sim_args(),
-        [("coach", coach_argv(tmp_path)),
-         ("planner-blue", [str(planner), "--team", "blue", "--strategy",
-                           os.environ.get("NAVBENCH_E2E_STRATEGY", "tbbes")])],
-        timeout_s=300)
+        tmp_path,
+        sim_args(),
+        [
+            ("coach", coach_argv(tmp_path)),
+            (
+                "planner-blue",
+                [
+                    str(planner),
+                    "--team",
+                    "blue",
+                    "--strategy",
+                    os.environ.get("NAVBENCH_E2E_STRATEGY", "tbbes"),
+                ],
+            ),
+        ],
+        timeout_s=300,
+    )
     check_every_task_finished(result, tmp_path)
 
 
 def test_three_task_demo_with_a_stand_in_planner(private_bus, tmp_path):
     result = session.run_session(
-        tmp_path, sim_args(),
-        [("coach", coach_argv(tmp_path)),
-         ("stand-in", [sys.executable, __file__, "stand-in-planner", "stand-in", "blue"])],
-        timeout_s=300)
+        tmp_path,
+        sim_args(),
+        [
+            ("coach", coach_argv(tmp_path)),
+            ("stand-in", [sys.executable, __file__, "stand-in-planner", "stand-in", "blue"]),
+        ],
+        timeout_s=300,
+    )
     check_every_task_finished(result, tmp_path)
 
 
 def test_check_reports_a_broken_file_with_its_line(tmp_path):
     broken = tmp_path / "broken.yaml"
     broken.write_text(SCENARIO.read_text().replace("others: static", "others: static\nspeed: 2"))
-    result = subprocess.run([str(paths.binary("navbench-coach")), "--check", str(SCENARIO),
-                             str(broken)], capture_output=True, text=True)
+    result = subprocess.run(
+        [str(paths.binary("navbench-coach")), "--check", str(SCENARIO), str(broken)],
+        capture_output=True,
+        text=True,
+    )
     assert result.returncode == 1
     assert f"{SCENARIO}: ok: e2e_three_tasks, 3 tasks" in result.stdout
     line = SCENARIO.read_text().splitlines().index("others: static") + 2
-    assert result.stderr.strip() == f"{broken}:{line}: speed: unknown key (known here: " \
-        "format, name, description, seed, field, realism, robot_limits, task_timeout_s, " \
+    assert (
+        result.stderr.strip() == f"{broken}:{line}: speed: unknown key (known here: "
+        "format, name, description, seed, field, realism, robot_limits, task_timeout_s, "
         "avoid_defense_areas, ball, robots, others, measured, swaps, marking, referee)"
+    )
 
 
 def stand_in_planner(name: str, team: str) -> int:
@@ -107,7 +145,6 @@ def stand_in_planner(name: str, team: str) -> int:
     import time
 
     import lcm
-
     from navbench.analysis import messages
 
     nb = messages.nbmsg
@@ -127,8 +164,10 @@ def stand_in_planner(name: str, team: str) -> int:
 
     def on_status(_channel, data):
         msg = nb.process_status_t.decode(data)
-        if msg.participant == "sim" and msg.state in (nb.process_status_t.STATE_STOPPING,
-                                                      nb.process_status_t.STATE_FAILED):
+        if msg.participant == "sim" and msg.state in (
+            nb.process_status_t.STATE_STOPPING,
+            nb.process_status_t.STATE_FAILED,
+        ):
             state["stop"] = True
 
     def on_truth(_channel, data):
@@ -159,8 +198,11 @@ def stand_in_planner(name: str, team: str) -> int:
             telemetry.goal_x, telemetry.goal_y = tx, ty
             telemetry.distance_to_goal = dist
             slow = math.hypot(robot.vx, robot.vy) < 0.1
-            telemetry.state = (nb.nav_telemetry_t.STATE_FINISH if dist < 0.03 and slow
-                               else nb.nav_telemetry_t.STATE_PATH_EXECUTION)
+            telemetry.state = (
+                nb.nav_telemetry_t.STATE_FINISH
+                if dist < 0.03 and slow
+                else nb.nav_telemetry_t.STATE_PATH_EXECUTION
+            )
             lc.publish("NAV_TELEMETRY", telemetry.encode())
         out.num_commands = len(out.commands)
         lc.publish(f"COMMANDS_{team.upper()}", out.encode())
@@ -170,8 +212,11 @@ def stand_in_planner(name: str, team: str) -> int:
         sync.participant = name
         lc.publish("SYNC", sync.encode())
 
-    for channel, handler in (("NAV_TASK", on_task), ("PROCESS_STATUS", on_status),
-                             ("SIM_TRUTH", on_truth)):
+    for channel, handler in (
+        ("NAV_TASK", on_task),
+        ("PROCESS_STATUS", on_status),
+        ("SIM_TRUTH", on_truth),
+    ):
         lc.subscribe(channel, handler).set_queue_capacity(0)
     last_ready = 0.0
     deadline = time.monotonic() + 120

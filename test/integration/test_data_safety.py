@@ -16,7 +16,6 @@ import warnings
 from pathlib import Path
 
 import pytest
-
 from navbench.analysis import logs
 from navbench.experiments import processes, session
 
@@ -126,7 +125,7 @@ def test_sigkill_of_the_recorder_leaves_a_log_readable_up_to_the_cut(private_bus
 # namespace (root, or a user namespace where that is allowed): the mount and everything on
 # it vanish with the subprocess, which reports what it saw as JSON on a path outside.
 
-RUN_IN_MOUNT = r'''
+RUN_IN_MOUNT = r"""
 import json, sys, warnings
 from pathlib import Path
 from navbench.analysis import logs
@@ -148,7 +147,7 @@ else:
               "frames": [m.frame_number for m in log.channel("SIM_TRUTH")],
               "manifest_on_disk": (out / "run" / MANIFEST).exists()}
 result_path.write_text(json.dumps(report, default=str))
-'''
+"""
 SCENARIO = Path(__file__).resolve().parents[2] / "scenarios" / "demo" / "simple_scene1.yaml"
 
 
@@ -157,8 +156,9 @@ def _mount_prefix(mount_dir: Path, options: str):
     namespace can be made."""
     script = f'mount -t tmpfs -o {options} navbench-test "{mount_dir}" && exec "$@"'
     for unshare in (["unshare", "-m", "--propagation", "private"], ["unshare", "-rm"]):
-        probe = subprocess.run([*unshare, "sh", "-c", script, "sh", "true"],
-                               capture_output=True, check=False)
+        probe = subprocess.run(
+            [*unshare, "sh", "-c", script, "sh", "true"], capture_output=True, check=False
+        )
         if probe.returncode == 0:
             return [*unshare, "sh", "-c", script, "sh"]
     return None
@@ -173,9 +173,21 @@ def _run_on_tmpfs(tmp_path: Path, options: str, min_free_bytes: int) -> dict:
     script = tmp_path / "run_in_mount.py"
     script.write_text(RUN_IN_MOUNT)
     result_path = tmp_path / "result.json"
-    proc = subprocess.run([*prefix, sys.executable, str(script), str(mount_dir),
-                           str(result_path), str(min_free_bytes), str(SCENARIO)],
-                          capture_output=True, text=True, timeout=300, check=False)
+    proc = subprocess.run(
+        [
+            *prefix,
+            sys.executable,
+            str(script),
+            str(mount_dir),
+            str(result_path),
+            str(min_free_bytes),
+            str(SCENARIO),
+        ],
+        capture_output=True,
+        text=True,
+        timeout=300,
+        check=False,
+    )
     assert proc.returncode == 0, proc.stderr[-3000:]
     import json
 
@@ -191,8 +203,9 @@ def test_a_read_only_output_path_fails_before_any_process(private_bus, tmp_path)
 
 def test_too_little_free_space_fails_before_any_process(private_bus, tmp_path):
     report = _run_on_tmpfs(tmp_path, "size=8m", 200 * 1024 * 1024)
-    assert report["run_error"].startswith("only 7 MB free") or \
-        report["run_error"].startswith("only 8 MB free"), report
+    assert report["run_error"].startswith("only 7 MB free") or report["run_error"].startswith(
+        "only 8 MB free"
+    ), report
     assert "a run needs 200 MB" in report["run_error"]
     # the write probe was the only thing written, and it is gone again
     assert report["files"] == ["run"]

@@ -27,7 +27,6 @@ import time
 from pathlib import Path
 
 import pytest
-
 from navbench import paths
 from navbench.analysis import logs, messages
 from navbench.experiments import blame, runner, session
@@ -43,8 +42,11 @@ KILL_DEADLINE_MS = 1000
 # Far beyond any case here: a fault that is not detected fails on this, not by hanging.
 TIMEOUT_S = 120.0
 
-CASES = [(name, action) for action in ("kill", "stop")
-         for name in ("sim", "planner-blue", "planner-yellow", "referee", "coach", "recorder")]
+CASES = [
+    (name, action)
+    for action in ("kill", "stop")
+    for name in ("sim", "planner-blue", "planner-yellow", "referee", "coach", "recorder")
+]
 # every process the simulator waits for each frame
 PARTICIPANTS = {*PARTICIPANTS, "recorder"}
 
@@ -54,8 +56,11 @@ def expected_failure(process: str, action: str):
     if action == "kill":
         return (f"{process} was killed by signal SIGKILL", "killed by signal SIGKILL", process)
     if process in PARTICIPANTS:
-        return (f"{process} missed its lockstep deadline ({STOP_DEADLINE_MS} ms, frame ",
-                "missed its lockstep deadline", "sim")
+        return (
+            f"{process} missed its lockstep deadline ({STOP_DEADLINE_MS} ms, frame ",
+            "missed its lockstep deadline",
+            "sim",
+        )
     return ("sim hung: no progress", "hung: no progress", "runner")
 
 
@@ -65,13 +70,19 @@ def truth_frames(log_path: Path):
 
 
 @pytest.mark.parametrize("process,action", CASES, ids=[f"{a}-{p}" for p, a in CASES])
-def test_a_killed_or_hung_process_fails_the_run_naming_it(private_bus, tmp_path, process,
-                                                          action):
+def test_a_killed_or_hung_process_fails_the_run_naming_it(private_bus, tmp_path, process, action):
     fault = f"{action}:{process}@{FAULT_FRAME}"
     out = tmp_path / "run"
     deadline_ms = STOP_DEADLINE_MS if action == "stop" else KILL_DEADLINE_MS
-    spec = RunSpec(scenario=TINY, strategy="tbbes", seed=1, out_dir=out, fault=fault,
-                          deadline_ms=deadline_ms, timeout_s=TIMEOUT_S)
+    spec = RunSpec(
+        scenario=TINY,
+        strategy="tbbes",
+        seed=1,
+        out_dir=out,
+        fault=fault,
+        deadline_ms=deadline_ms,
+        timeout_s=TIMEOUT_S,
+    )
     result = runner.run_one(spec, quiet=True)
 
     # the run failed, and the first line of the reason says who and why
@@ -81,8 +92,9 @@ def test_a_killed_or_hung_process_fails_the_run_naming_it(private_bus, tmp_path,
     if action == "stop" and process != "sim":
         # the simulator caught it: its own verdict follows, naming the process as it knows it
         said = result.reason.splitlines()[0].split("; ", 1)[1]
-        assert said.startswith(f"sim exited with status {blame.SIM_DEADLINE_MISSED}: "), \
-            result.reason
+        assert said.startswith(
+            f"sim exited with status {blame.SIM_DEADLINE_MISSED}: "
+        ), result.reason
         assert process in said
         # the runner says the process was stopped, not merely slow
         assert "(it is stopped: process state T)" in result.reason.splitlines()[0]
@@ -95,8 +107,11 @@ def test_a_killed_or_hung_process_fails_the_run_naming_it(private_bus, tmp_path,
     assert manifest == result.manifest
     assert manifest["status"] == "failed" and manifest["interrupted"] is False
     assert manifest["reason"] == result.reason
-    assert (manifest["failed_process"], manifest["failure_cause"], manifest["detected_by"]) == \
-        (process, cause, detected_by)
+    assert (manifest["failed_process"], manifest["failure_cause"], manifest["detected_by"]) == (
+        process,
+        cause,
+        detected_by,
+    )
     assert manifest["fault"] == fault
     assert manifest["fault_applied_at_frame"] >= FAULT_FRAME
     assert isinstance(manifest["stderr_tail"], str)
@@ -117,8 +132,9 @@ def test_a_killed_or_hung_process_fails_the_run_naming_it(private_bus, tmp_path,
         # The victim wrote the log: what it had not flushed (at most 50 ms) is lost, and a
         # SIGKILL may cut its last event: read_log warns and stops there.
         assert frames
-        assert all("trailing bytes" in p or "corrupt event" in p for p in log.problems), \
-            log.problems
+        assert all(
+            "trailing bytes" in p or "corrupt event" in p for p in log.problems
+        ), log.problems
     elif process == "recorder":
         # Continued before the SIGINT, it closed the log properly; the simulator waited
         # for it, so every frame up to the fault is there.
@@ -130,20 +146,44 @@ def test_a_killed_or_hung_process_fails_the_run_naming_it(private_bus, tmp_path,
 
 
 def test_a_matrix_with_one_injected_failure_completes_the_others_and_reports_it(
-        private_bus, tmp_path):
+    private_bus, tmp_path
+):
     out = tmp_path / "matrix"
     victim = "three_tasks/tbb/seed1"
     fault = f"kill:planner-blue@{FAULT_FRAME}"
     done = subprocess.run(
-        [sys.executable, "-m", "navbench", "matrix", "--scenarios", str(TINY),
-         "--strategies", "vg,tbb", "--seeds", "1,2", "--jobs", "2", "--out", str(out),
-         "--no-tables", "--quiet", "--fault", f"{victim}={fault}"],
-        capture_output=True, text=True, check=False, timeout=600)
+        [
+            sys.executable,
+            "-m",
+            "navbench",
+            "matrix",
+            "--scenarios",
+            str(TINY),
+            "--strategies",
+            "vg,tbb",
+            "--seeds",
+            "1,2",
+            "--jobs",
+            "2",
+            "--out",
+            str(out),
+            "--no-tables",
+            "--quiet",
+            "--fault",
+            f"{victim}={fault}",
+        ],
+        capture_output=True,
+        text=True,
+        check=False,
+        timeout=600,
+    )
     # the exit status says that a run failed, the summary says which and why
     assert done.returncode == 3, done.stderr
     lines = done.stderr.splitlines()
-    assert any(line.startswith("navbench matrix: 3 ok (0 already finished, skipped), 1 failed")
-               for line in lines), done.stderr
+    assert any(
+        line.startswith("navbench matrix: 3 ok (0 already finished, skipped), 1 failed")
+        for line in lines
+    ), done.stderr
     failed = [line.strip() for line in lines if line.strip().startswith("FAILED")]
     assert len(failed) == 1, done.stderr
     assert failed[0].startswith(f"FAILED {victim}: planner-blue was killed by signal SIGKILL")
@@ -174,14 +214,33 @@ def test_a_matrix_with_one_injected_failure_completes_the_others_and_reports_it(
 
 def test_a_matrix_fault_for_an_unknown_run_is_a_clear_error(private_bus, tmp_path):
     done = subprocess.run(
-        [sys.executable, "-m", "navbench", "matrix", "--scenarios", str(TINY),
-         "--strategies", "vg", "--seeds", "1", "--out", str(tmp_path / "m"), "--no-tables",
-         "--quiet", "--fault", "three_tasks/vg/seed9=kill:sim@3"],
-        capture_output=True, text=True, check=False)
+        [
+            sys.executable,
+            "-m",
+            "navbench",
+            "matrix",
+            "--scenarios",
+            str(TINY),
+            "--strategies",
+            "vg",
+            "--seeds",
+            "1",
+            "--out",
+            str(tmp_path / "m"),
+            "--no-tables",
+            "--quiet",
+            "--fault",
+            "three_tasks/vg/seed9=kill:sim@3",
+        ],
+        capture_output=True,
+        text=True,
+        check=False,
+    )
     assert done.returncode == 1
     assert done.stderr.strip().splitlines()[-1] == (
         "navbench: error: --fault 'three_tasks/vg/seed9=kill:sim@3': not KEY=FAULT with KEY "
-        "one of the runs (three_tasks/vg/seed1)")
+        "one of the runs (three_tasks/vg/seed1)"
+    )
     assert not (tmp_path / "m").exists()
 
 
@@ -190,12 +249,19 @@ def test_a_killed_runner_leaves_no_process_and_no_running_manifest(private_bus, 
     from the kernel and stop, and run_isolated, its parent, turns the manifest it left at
     "running" into a failed one that says so."""
     out = tmp_path / "run"
-    spec = RunSpec(scenario=TINY, strategy="tbbes", seed=1, out_dir=out,
-                          fault=f"kill:runner@{FAULT_FRAME}", timeout_s=TIMEOUT_S)
+    spec = RunSpec(
+        scenario=TINY,
+        strategy="tbbes",
+        seed=1,
+        out_dir=out,
+        fault=f"kill:runner@{FAULT_FRAME}",
+        timeout_s=TIMEOUT_S,
+    )
     result = runner.run_isolated(spec)
     assert not result.ok
-    assert result.reason.startswith("the runner exited with status -9 before it finished "
-                                    "the manifest"), result.reason
+    assert result.reason.startswith(
+        "the runner exited with status -9 before it finished " "the manifest"
+    ), result.reason
     manifest = json.loads((out / MANIFEST).read_text())
     assert manifest["status"] == "failed" and manifest["reason"] == result.reason
     # Every process of the run named the run's directory on its command line.

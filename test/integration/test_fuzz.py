@@ -22,7 +22,6 @@ from pathlib import Path
 
 import pandas as pd
 import pytest
-
 from navbench.analysis import logs, messages, report
 from navbench.experiments import hostile, runner, session
 from navbench.experiments.spec import PROCESSES, RunSpec
@@ -64,16 +63,42 @@ def _final_statuses(log_path: Path):
 def _fuzzed_run(tmp_path: Path, name: str, channels):
     fuzz_json = tmp_path / f"{name}-fuzz.json"
     fuzzer = subprocess.Popen(
-        [sys.executable, "-m", "navbench", "fuzz", "--count", str(COUNT), "--rate", "20000",
-         "--per-frame", str(PER_FRAME), "--duration-s", "300", "--seed", "11",
-         "--wait-for-sim-s", "120", "--channels", ",".join(channels),
-         "--lockstep", PACER, "--json", str(fuzz_json)],
-        env=dict(os.environ), stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+        [
+            sys.executable,
+            "-m",
+            "navbench",
+            "fuzz",
+            "--count",
+            str(COUNT),
+            "--rate",
+            "20000",
+            "--per-frame",
+            str(PER_FRAME),
+            "--duration-s",
+            "300",
+            "--seed",
+            "11",
+            "--wait-for-sim-s",
+            "120",
+            "--channels",
+            ",".join(channels),
+            "--lockstep",
+            PACER,
+            "--json",
+            str(fuzz_json),
+        ],
+        env=dict(os.environ),
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
     try:
         # The fuzzer makes its messages first; the run starts once it says so.
         assert fuzzer.stdout.readline().strip() == "ready"
-        result = runner.run_one(RunSpec(SCENARIO, "tbbes", SEED, tmp_path / name,
-                                               extra_participants=(PACER,)), quiet=True)
+        result = runner.run_one(
+            RunSpec(SCENARIO, "tbbes", SEED, tmp_path / name, extra_participants=(PACER,)),
+            quiet=True,
+        )
         _out, err = fuzzer.communicate(timeout=120)
     finally:
         if fuzzer.poll() is None:
@@ -83,13 +108,11 @@ def _fuzzed_run(tmp_path: Path, name: str, channels):
     return result, json.loads(fuzz_json.read_text()), err
 
 
-def test_fuzzed_run_completes_and_every_process_reports_its_rejections(
-        private_bus, tmp_path):
+def test_fuzzed_run_completes_and_every_process_reports_its_rejections(private_bus, tmp_path):
     # Not on PROCESS_STATUS yet: the runner's manifest reader takes any decodable type
     # there for a process_status_t and raises (covered by the test below).
     channels = [c for c in hostile.CHANNEL_TYPES if c != "PROCESS_STATUS"]
-    clean = runner.run_one(RunSpec(SCENARIO, "tbbes", SEED, tmp_path / "clean"),
-                           quiet=True)
+    clean = runner.run_one(RunSpec(SCENARIO, "tbbes", SEED, tmp_path / "clean"), quiet=True)
     assert clean.ok, clean.reason
     fuzzed, sent, err = _fuzzed_run(tmp_path, "fuzzed", channels)
     assert fuzzed.ok, fuzzed.reason
@@ -142,7 +165,7 @@ def _science(run_dir: Path) -> set:
     tel = frames.telemetry.drop(columns=["planning_time_us", "sample_start"])
     rows = set()
     for start, row in zip(starts, tel.itertuples(index=False)):
-        samples = frames.samples[start:start + row.num_samples]
+        samples = frames.samples[start : start + row.num_samples]
         rows.add(("telemetry", *row, samples.tobytes()))
     rows.update(("truth", *row) for row in frames.truth.itertuples(index=False))
     return rows
@@ -152,8 +175,7 @@ def test_tables_of_a_fuzzed_run_equal_those_of_a_clean_run(private_bus, tmp_path
     """The fuzzed run's science is the clean run's, row for row, and so are the tables:
     one clean run, one fuzzed run, no second chances. The recorder takes part in the
     lockstep and loses nothing of the run's own processes, and says so by sender."""
-    clean = runner.run_one(RunSpec(SCENARIO, "tbbes", SEED, tmp_path / "clean"),
-                           quiet=True)
+    clean = runner.run_one(RunSpec(SCENARIO, "tbbes", SEED, tmp_path / "clean"), quiet=True)
     assert clean.ok, clean.reason
     fuzzed, sent, _err = _fuzzed_run(tmp_path, "fuzzed", list(hostile.CHANNEL_TYPES))
     assert fuzzed.ok, fuzzed.reason
@@ -169,7 +191,9 @@ def test_tables_of_a_fuzzed_run_equal_those_of_a_clean_run(private_bus, tmp_path
     reference = _science(tmp_path / "clean")
     science = _science(tmp_path / "fuzzed")
     extra, lacking = science - reference, reference - science
-    assert not extra, f"{len(extra)} rows of the fuzzed run the clean run lacks: {sorted(extra)[:3]}"
+    assert (
+        not extra
+    ), f"{len(extra)} rows of the fuzzed run the clean run lacks: {sorted(extra)[:3]}"
     assert not lacking, f"the fuzzed run lacks {len(lacking)} rows of the clean run"
 
     # The analysis saw the hostile messages the recorder took in and dropped them itself
@@ -178,13 +202,16 @@ def test_tables_of_a_fuzzed_run_equal_those_of_a_clean_run(private_bus, tmp_path
     for channel in ("NAV_TELEMETRY", "SIM_TRUTH", "REFEREE"):
         assert skipped[f"implausible:{channel}"] > 0, skipped
         assert skipped[f"malformed:{channel}"] > 0, skipped
-    clean_tables = report.build([tmp_path / "clean"], tmp_path / "t-clean", jobs=1,
-                                progress=False, figures=False).tables
-    fuzzed_tables = report.build([tmp_path / "fuzzed"], tmp_path / "t-fuzzed", jobs=1,
-                                 progress=False, figures=False).tables
+    clean_tables = report.build(
+        [tmp_path / "clean"], tmp_path / "t-clean", jobs=1, progress=False, figures=False
+    ).tables
+    fuzzed_tables = report.build(
+        [tmp_path / "fuzzed"], tmp_path / "t-fuzzed", jobs=1, progress=False, figures=False
+    ).tables
     for name in COMPARED:
-        pd.testing.assert_frame_equal(clean_tables[name], fuzzed_tables[name],
-                                      check_exact=True, obj=name)
+        pd.testing.assert_frame_equal(
+            clean_tables[name], fuzzed_tables[name], check_exact=True, obj=name
+        )
 
 
 def test_generator_is_seeded_and_checks_its_arguments():
@@ -212,11 +239,14 @@ def test_every_value_kind_spoils_the_message():
         m = gen.next()
         msg = types[hostile.CHANNEL_TYPES[m.channel]].decode(m.data)
         fields = [msg, *hostile._items(msg)]
-        numbers = [getattr(f, n) for f in fields for n in f.__slots__
-                   if isinstance(getattr(f, n), float)]
+        numbers = [
+            getattr(f, n) for f in fields for n in f.__slots__ if isinstance(getattr(f, n), float)
+        ]
         bad_number = any(v != v or abs(v) >= hostile.FAR_M for v in numbers)
         bad_time = msg.utime < 0
-        bad_id = any(getattr(f, "team", 0) == hostile.UNKNOWN_TEAM for f in fields) or \
-            getattr(msg, "participant", "") == hostile.FUZZ_PARTICIPANT or \
-            any(getattr(msg, n, 0) == 99 for n in ("command", "game_state", "action"))
+        bad_id = (
+            any(getattr(f, "team", 0) == hostile.UNKNOWN_TEAM for f in fields)
+            or getattr(msg, "participant", "") == hostile.FUZZ_PARTICIPANT
+            or any(getattr(msg, n, 0) == 99 for n in ("command", "game_state", "action"))
+        )
         assert bad_number or bad_time or bad_id, (m.channel, m.kind, msg)

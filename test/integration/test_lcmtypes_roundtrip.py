@@ -9,7 +9,6 @@ import subprocess
 
 import lcm
 import pytest
-
 from navbench import paths
 from navbench.analysis import messages
 

@@ -13,7 +13,6 @@ from pathlib import Path
 
 import pytest
 import yaml
-
 from navbench import paths
 from navbench.analysis import logs
 from navbench.experiments import session
@@ -26,8 +25,12 @@ DEFENSE_HALF_WIDTH_M = 1.0
 
 
 def strategies():
-    out = subprocess.run([str(paths.binary("navbench-planner")), "--list-strategies"],
-                         capture_output=True, text=True, check=True).stdout.split()
+    out = subprocess.run(
+        [str(paths.binary("navbench-planner")), "--list-strategies"],
+        capture_output=True,
+        text=True,
+        check=True,
+    ).stdout.split()
     assert {"vg", "tbb", "tbbes", "tbbes_fb", "ompl"} <= set(out)
     return out
 
@@ -45,8 +48,12 @@ def delay_margin_bound(strategy):
     """How far the strategy's delay margin can move its plan's end from the goal at a given
     speed, m: TBB's extra stopping distance v*d + v^2/2 (1/(f b) - 1/b) (withDelayMargin, at
     the full speed, which bounds the closing speed), from its --print-defaults; 0 otherwise."""
-    text = subprocess.run([str(paths.binary("navbench-planner")), "--strategy", strategy,
-                           "--print-defaults"], capture_output=True, text=True, check=True).stdout
+    text = subprocess.run(
+        [str(paths.binary("navbench-planner")), "--strategy", strategy, "--print-defaults"],
+        capture_output=True,
+        text=True,
+        check=True,
+    ).stdout
     params = yaml.safe_load(text) or {}
     if not params.get("delay_margin", False):
         return lambda speed_mps: 0.0
@@ -60,8 +67,16 @@ def driver(name, out, *extra):
 
 
 def planner(strategy, *extra):
-    return [str(paths.binary("navbench-planner")), "--team", "blue", "--strategy", strategy,
-            "--seed", "7", *extra]
+    return [
+        str(paths.binary("navbench-planner")),
+        "--team",
+        "blue",
+        "--strategy",
+        strategy,
+        "--seed",
+        "7",
+        *extra,
+    ]
 
 
 @pytest.mark.parametrize("strategy", ["vg", "tbb", "tbbes", "tbbes_fb", "ompl"])
@@ -69,9 +84,14 @@ def test_strategy_drives_twenty_targets_without_touching_an_area(private_bus, tm
     assert strategy in strategies()
     outcome = tmp_path / "outcome.json"
     result = session.run_session(
-        tmp_path, ["--duration-s", "400", "--realism", "realistic", "--seed", "3"],
-        [("driver", driver("driver", outcome, "--targets", "20", "--seed", "11")),
-         ("planner-blue", planner(strategy))], timeout_s=900)
+        tmp_path,
+        ["--duration-s", "400", "--realism", "realistic", "--seed", "3"],
+        [
+            ("driver", driver("driver", outcome, "--targets", "20", "--seed", "11")),
+            ("planner-blue", planner(strategy)),
+        ],
+        timeout_s=900,
+    )
     assert result.leftovers == []
     report = json.loads(outcome.read_text())
     outcomes = report["outcomes"]
@@ -85,8 +105,11 @@ def test_strategy_drives_twenty_targets_without_touching_an_area(private_bus, tm
     log = logs.read_log(result.log_path, ["SIM_TRUTH", "NAV_TELEMETRY"])
     # The robot, as the exact simulator state shows it, never touched a defense area:
     # partially inside means e > -R (reference.md "Defense area").
-    touching = [defense_area_e(r.x, r.y) > -ROBOT_RADIUS_M
-                for m in log.channel("SIM_TRUTH") for r in m.robots]
+    touching = [
+        defense_area_e(r.x, r.y) > -ROBOT_RADIUS_M
+        for m in log.channel("SIM_TRUTH")
+        for r in m.robots
+    ]
     entries = sum(1 for before, now in zip([False] + touching, touching) if now and not before)
     worst = max(defense_area_e(r.x, r.y) for m in log.channel("SIM_TRUTH") for r in m.robots)
     # Every strategy, plain TBB included (its delay margin, docs/strategies.md "TBB's delay
@@ -108,7 +131,10 @@ def test_strategy_drives_twenty_targets_without_touching_an_area(private_bus, tm
     for t in executing:
         miss = math.dist((t.samples[-1].x, t.samples[-1].y), (t.goal_x, t.goal_y))
         assert miss < 0.05 + held_back_m(math.hypot(t.predicted_vx, t.predicted_vy)), (
-            strategy, t.utime, miss)
+            strategy,
+            t.utime,
+            miss,
+        )
 
 
 def test_bad_tasks_are_reported_and_the_robot_holds(private_bus, tmp_path):
@@ -118,21 +144,32 @@ def test_bad_tasks_are_reported_and_the_robot_holds(private_bus, tmp_path):
     sender.write_text(BAD_TASK_SENDER)
     outcome = tmp_path / "outcome.json"
     result = session.run_session(
-        tmp_path, ["--duration-s", "3"],
-        [("driver", driver("driver", outcome, "--targets", "1", "--seed", "2")),
-         ("bad", [sys.executable, str(sender)]),
-         ("planner-blue", planner("tbbes"))], timeout_s=120)
+        tmp_path,
+        ["--duration-s", "3"],
+        [
+            ("driver", driver("driver", outcome, "--targets", "1", "--seed", "2")),
+            ("bad", [sys.executable, str(sender)]),
+            ("planner-blue", planner("tbbes")),
+        ],
+        timeout_s=120,
+    )
     stderr = (tmp_path / "planner-blue.stderr").read_text()
     assert "unknown robot id" in stderr
     assert "outside the field" in stderr
     assert "NaN or infinite" in stderr
     assert result.exit_codes["planner-blue"] == 0
     # the planner's final status carries the counts
-    status = [s for s in logs.read_log(result.log_path, ["PROCESS_STATUS"]).channel("PROCESS_STATUS")
-              if s.participant == "planner-blue"]
+    status = [
+        s
+        for s in logs.read_log(result.log_path, ["PROCESS_STATUS"]).channel("PROCESS_STATUS")
+        if s.participant == "planner-blue"
+    ]
     counters = dict(zip(status[-1].counter_names, status[-1].counter_values))
-    assert (counters.get("task_outside_field"), counters.get("task_unknown_robot"),
-            counters.get("task_not_finite")) == (1, 1, 1)
+    assert (
+        counters.get("task_outside_field"),
+        counters.get("task_unknown_robot"),
+        counters.get("task_not_finite"),
+    ) == (1, 1, 1)
     # the NaN task for robot 0 replaced its real one: the robot holds still instead of
     # driving on toward the old target
     last = logs.read_log(result.log_path, ["SIM_TRUTH"]).channel("SIM_TRUTH")[-1]
@@ -140,7 +177,7 @@ def test_bad_tasks_are_reported_and_the_robot_holds(private_bus, tmp_path):
     assert math.hypot(robot.vx, robot.vy) < 0.05
 
 
-BAD_TASK_SENDER = '''
+BAD_TASK_SENDER = """
 import math, time, lcm
 from navbench.analysis import messages  # noqa: F401  (puts the types on the path)
 from nbmsg import nav_task_t, process_status_t, sim_truth_t, sync_t
@@ -169,18 +206,27 @@ while not sent["gone"]:
         s.config_hash = ""; s.detail = ""; s.num_counters = 0
         lc.publish("PROCESS_STATUS", s.encode()); last = time.monotonic()
     lc.handle_timeout(50)
-'''
+"""
 
 
 def run_traj(lines, *args):
-    return subprocess.run([str(paths.binary("navbench-traj")), *args], input="\n".join(lines) + "\n",
-                          capture_output=True, text=True)
+    return subprocess.run(
+        [str(paths.binary("navbench-traj")), *args],
+        input="\n".join(lines) + "\n",
+        capture_output=True,
+        text=True,
+    )
 
 
 def test_traj_bangbang_regression_value():
     """(0,0) -> (3,1) at rest with vmax = amax = 3 takes 2.05409 s (reference.md)."""
-    query = {"start": {"p": [0, 0], "v": [0, 0]}, "target": {"p": [3, 1], "v": [0, 0]},
-             "limits": {"vmax": 3, "amax": 3, "brake": 3}, "obstacles": [], "strategy": "bangbang"}
+    query = {
+        "start": {"p": [0, 0], "v": [0, 0]},
+        "target": {"p": [3, 1], "v": [0, 0]},
+        "limits": {"vmax": 3, "amax": 3, "brake": 3},
+        "obstacles": [],
+        "strategy": "bangbang",
+    }
     done = run_traj([json.dumps(query)])
     assert done.returncode == 0, done.stderr
     answer = json.loads(done.stdout)
@@ -202,7 +248,7 @@ def test_traj_bad_lines_keep_the_stream_aligned():
     assert len(out) == 4
     assert "duration" in out[0] and "duration" in out[3]
     assert out[1]["error"].startswith("line 2:")
-    assert "missing object \"target\"" in out[2]["error"]
+    assert 'missing object "target"' in out[2]["error"]
     assert done.stderr.count("line 2:") == 1
 
 
@@ -210,9 +256,16 @@ def test_traj_bad_lines_keep_the_stream_aligned():
 def test_traj_strategy_goes_around_a_wall(strategy):
     """A wall of robots across the straight line: every strategy's plan ends at the goal and
     never comes within one robot radius of an obstacle's centre plus its radius."""
-    wall = [{"type": "circle", "center": [0.0, y], "radius": 0.09} for y in (-0.4, -0.2, 0.0, 0.2, 0.4)]
-    query = {"start": {"p": [-1.5, 0.0]}, "target": {"p": [1.5, 0.0]}, "obstacles": wall,
-             "strategy": strategy, "seed": 3}
+    wall = [
+        {"type": "circle", "center": [0.0, y], "radius": 0.09} for y in (-0.4, -0.2, 0.0, 0.2, 0.4)
+    ]
+    query = {
+        "start": {"p": [-1.5, 0.0]},
+        "target": {"p": [1.5, 0.0]},
+        "obstacles": wall,
+        "strategy": strategy,
+        "seed": 3,
+    }
     done = run_traj([json.dumps(query)])
     assert done.returncode == 0, done.stderr
     answer = json.loads(done.stdout)

@@ -10,7 +10,6 @@ import time
 
 import lcm
 import pytest
-
 from navbench import paths
 from navbench.experiments import processes
 
@@ -18,12 +17,14 @@ PROGRAM = "navbench-referee"
 
 
 def referee(*args, timeout=60):
-    return subprocess.run([str(paths.binary(PROGRAM)), *args], capture_output=True, text=True,
-                          timeout=timeout)
+    return subprocess.run(
+        [str(paths.binary(PROGRAM)), *args], capture_output=True, text=True, timeout=timeout
+    )
 
 
 def nbmsg():
     import nbmsg as types  # generated LCM Python types (build/python)
+
     return types
 
 
@@ -54,21 +55,32 @@ def rejected_lines(stderr):
 
 # ---------------------------------------------------------------------------- usage
 
+
 def test_help_lists_every_option():
     done = referee("--help")
     assert done.returncode == 0
-    for option in ("--input", "--division", "--config", "--participant-name", "--replay",
-                   "--json-lines", "--out"):
+    for option in (
+        "--input",
+        "--division",
+        "--config",
+        "--participant-name",
+        "--replay",
+        "--json-lines",
+        "--out",
+    ):
         assert option in done.stdout
 
 
-@pytest.mark.parametrize("args, message", [
-    (["--input", "radar"], "--input must be truth or vision, got 'radar'"),
-    (["--division", "C"], "C"),
-    (["--json-lines"], "--json-lines and --out need --replay LOG"),
-    (["--replay", "/nonexistent.lcmlog"], "/nonexistent.lcmlog: no such log"),
-    (["--bogus"], "unknown option '--bogus'"),
-])
+@pytest.mark.parametrize(
+    "args, message",
+    [
+        (["--input", "radar"], "--input must be truth or vision, got 'radar'"),
+        (["--division", "C"], "C"),
+        (["--json-lines"], "--json-lines and --out need --replay LOG"),
+        (["--replay", "/nonexistent.lcmlog"], "/nonexistent.lcmlog: no such log"),
+        (["--bogus"], "unknown option '--bogus'"),
+    ],
+)
 def test_misuse_is_one_clear_line_and_exit_1(args, message):
     done = referee(*args)
     assert done.returncode == 1
@@ -97,6 +109,7 @@ def test_not_a_log_and_empty_log_are_errors(tmp_path):
 
 # ---------------------------------------------------------------------------- replay
 
+
 def write_log(path, events):
     """events: (channel, message or raw bytes), written in order with made-up receive times."""
     log = lcm.EventLog(str(path), "w", overwrite=True)
@@ -115,30 +128,41 @@ def test_replay_reports_each_kind_of_bad_input_once_and_keeps_judging(tmp_path):
     for k in range(240):
         robots = [(blue, 0, 0.0, 0.0, 2.0, 0.0), (yellow, 1, 2.0, 2.0, 0.0, 0.0)]
         if k == 10:
-            robots.append((blue, 42, 0.0, 0.0, 0.0, 0.0))          # unknown robot id
-            robots.append((7, 1, 0.0, 0.0, 0.0, 0.0))              # unknown team
+            robots.append((blue, 42, 0.0, 0.0, 0.0, 0.0))  # unknown robot id
+            robots.append((7, 1, 0.0, 0.0, 0.0, 0.0))  # unknown team
         if k == 11:
-            robots[1] = (yellow, 1, math.nan, 2.0, 0.0, 0.0)       # NaN state
+            robots[1] = (yellow, 1, math.nan, 2.0, 0.0, 0.0)  # NaN state
         if k == 12:
-            robots[1] = (yellow, 1, 2.0, 2.0, math.inf, 0.0)       # infinite velocity
+            robots[1] = (yellow, 1, 2.0, 2.0, math.inf, 0.0)  # infinite velocity
         events.append(("SIM_TRUTH", truth(k, robots)))
         if k == 20:
             events.append(("SIM_TRUTH", b"\x01\x02\x03 not a sim_truth_t"))  # malformed
-            events.append(("REFEREE_COMMAND", command(400_000, 9)))         # unknown command
-            events.append(("SIM_TRUTH", truth(5, robots)))                  # time went back
+            events.append(("REFEREE_COMMAND", command(400_000, 9)))  # unknown command
+            events.append(("SIM_TRUTH", truth(5, robots)))  # time went back
     log = tmp_path / "bad.lcmlog"
     write_log(log, events)
     done = referee("--replay", str(log), "--json-lines")
     assert done.returncode == 0, done.stderr
-    kinds = {"unknown_robot", "unknown_team", "not_finite_position", "not_finite_velocity",
-             "undecodable:SIM_TRUTH", "unknown_command", "time_went_backwards"}
+    kinds = {
+        "unknown_robot",
+        "unknown_team",
+        "not_finite_position",
+        "not_finite_velocity",
+        "undecodable:SIM_TRUTH",
+        "unknown_command",
+        "time_went_backwards",
+    }
     lines = rejected_lines(done.stderr)
     assert sorted(line.split("[")[1].split("]")[0] for line in lines) == sorted(kinds)
     # each line says what and where
-    assert any("SIM_TRUTH frame 10" in line and "blue robot id 42 is outside 0..10" in line
-               for line in lines)
-    assert any("SIM_TRUTH frame 11" in line and "yellow robot 1 non-finite position" in line
-               for line in lines)
+    assert any(
+        "SIM_TRUTH frame 10" in line and "blue robot id 42 is outside 0..10" in line
+        for line in lines
+    )
+    assert any(
+        "SIM_TRUTH frame 11" in line and "yellow robot 1 non-finite position" in line
+        for line in lines
+    )
     for kind in kinds:
         assert f"rejected {kind}: 1" in done.stderr
     events_out = [json.loads(line) for line in done.stdout.splitlines()]
@@ -156,8 +180,9 @@ def test_halt_motion_through_a_logged_command(tmp_path):
     t = nbmsg()
     events = [("REFEREE_COMMAND", command(0, t.referee_command_t.COMMAND_HALT))]
     for k in range(200):
-        events.append(("SIM_TRUTH", truth(k, [(t.team_t.YELLOW, 2, 1.0 + 0.5 * k / 60, 0.0,
-                                               0.5, 0.0)])))
+        events.append(
+            ("SIM_TRUTH", truth(k, [(t.team_t.YELLOW, 2, 1.0 + 0.5 * k / 60, 0.0, 0.5, 0.0)]))
+        )
     log = tmp_path / "halt.lcmlog"
     write_log(log, events)
     done = referee("--replay", str(log))
@@ -168,6 +193,7 @@ def test_halt_motion_through_a_logged_command(tmp_path):
 
 
 # ---------------------------------------------------------------------------- live
+
 
 def test_live_bad_input_is_counted_in_process_status_and_never_a_crash(private_bus, tmp_path):
     t = nbmsg()
@@ -185,14 +211,23 @@ def test_live_bad_input_is_counted_in_process_status_and_never_a_crash(private_b
 
     with processes.ProcessGroup(tmp_path, lcm_url=private_bus) as group:
         proc = group.start("referee", [str(paths.binary(PROGRAM)), "--participant-name", "ref"])
-        pump(lambda: any(s.participant == "ref" and s.state == s.STATE_READY
-                         for s in seen["status"]))
+        pump(
+            lambda: any(s.participant == "ref" and s.state == s.STATE_READY for s in seen["status"])
+        )
         blue = t.team_t.BLUE
         lc.publish("SIM_TRUTH", truth(0, [(blue, 0, 0.0, 0.0, 0.0, 0.0)]).encode())
         lc.publish("SIM_TRUTH", b"garbage")
-        lc.publish("SIM_TRUTH", truth(1, [(blue, 0, 0.0, 0.0, 0.0, 0.0),
-                                          (blue, 99, 1.0, 1.0, 0.0, 0.0),
-                                          (t.team_t.YELLOW, 3, math.nan, 0.0, 0.0, 0.0)]).encode())
+        lc.publish(
+            "SIM_TRUTH",
+            truth(
+                1,
+                [
+                    (blue, 0, 0.0, 0.0, 0.0, 0.0),
+                    (blue, 99, 1.0, 1.0, 0.0, 0.0),
+                    (t.team_t.YELLOW, 3, math.nan, 0.0, 0.0, 0.0),
+                ],
+            ).encode(),
+        )
         lc.publish("REFEREE_COMMAND", b"\x00")
         lc.publish("REFEREE_COMMAND", command(20_000, t.referee_command_t.COMMAND_STOP).encode())
         lc.publish("SIM_TRUTH", truth(2, [(blue, 0, 0.0, 0.0, 0.0, 0.0)]).encode())
@@ -203,18 +238,26 @@ def test_live_bad_input_is_counted_in_process_status_and_never_a_crash(private_b
         stop.participant, stop.state, stop.detail = "sim", stop.STATE_STOPPING, "done"
         lc.publish("PROCESS_STATUS", stop.encode())
         assert proc.popen.wait(timeout=20) == 0
-        pump(lambda: any(s.participant == "ref" and s.state == s.STATE_STOPPING
-                         for s in seen["status"]))
+        pump(
+            lambda: any(
+                s.participant == "ref" and s.state == s.STATE_STOPPING for s in seen["status"]
+            )
+        )
     assert [s.frame_number for s in seen["sync"]] == [0, 2]
     assert all(s.participant == "ref" for s in seen["sync"])
     # REFEREE every handled frame, before its SYNC; the STOP applied before frame 2
     assert [r.utime for r in seen["referee"]] == [0, 33333]
     assert [r.game_state for r in seen["referee"]] == [2, 1]
     assert seen["referee"][-1].command_counter == 1
-    final = [s for s in seen["status"] if s.participant == "ref" and s.state == s.STATE_STOPPING][-1]
+    final = [s for s in seen["status"] if s.participant == "ref" and s.state == s.STATE_STOPPING][
+        -1
+    ]
     counters = dict(zip(final.counter_names, final.counter_values))
-    assert counters == {"undecodable:SIM_TRUTH": 1, "undecodable:REFEREE_COMMAND": 1,
-                        "truth_unknown_robot": 1}
+    assert counters == {
+        "undecodable:SIM_TRUTH": 1,
+        "undecodable:REFEREE_COMMAND": 1,
+        "truth_unknown_robot": 1,
+    }
     stderr = (tmp_path / "referee.stderr").read_text()
     assert len(rejected_lines(stderr)) == 3
     assert "SIM_TRUTH robot id 99 is outside 0..15" in stderr

@@ -11,7 +11,6 @@ import math
 import subprocess
 
 import pytest
-
 from navbench import paths
 from navbench.analysis import logs
 from navbench.experiments import session
@@ -28,13 +27,25 @@ def scripted(name, *extra):
 
 def constant(name, team, position, velocity):
     """One robot placed at `position` "X:Y" and driven at `velocity` "VX:VY" from 0.5 s."""
-    return (name, scripted(name, "--team", team, "--pattern", "constant",
-                           f"--positions={position}", f"--velocities={velocity}"))
+    return (
+        name,
+        scripted(
+            name,
+            "--team",
+            team,
+            "--pattern",
+            "constant",
+            f"--positions={position}",
+            f"--velocities={velocity}",
+        ),
+    )
 
 
 def live_referee(name="referee", input_mode="truth"):
-    return (name, [str(paths.binary("navbench-referee")), "--participant-name", name,
-                   "--input", input_mode])
+    return (
+        name,
+        [str(paths.binary("navbench-referee")), "--participant-name", name, "--input", input_mode],
+    )
 
 
 def log_gaps(log_path, frames):
@@ -55,7 +66,9 @@ def run_case(tmp_path, duration_s, participants, realism="realistic", input_mode
     result = session.run_session(
         tmp_path / "run",
         ["--duration-s", str(duration_s), "--realism", realism, "--seed", "3"],
-        [*participants, live_referee(input_mode=input_mode)], timeout_s=300)
+        [*participants, live_referee(input_mode=input_mode)],
+        timeout_s=300,
+    )
     assert result.sim_summary["exit_code"] == 0
     # The referee judged what it was sent; the replay can match it only on a whole log.
     assert log_gaps(result.log_path, result.sim_summary["frames"]) == []
@@ -63,8 +76,12 @@ def run_case(tmp_path, duration_s, participants, realism="realistic", input_mode
 
 
 def replay(log_path, *extra, check=True):
-    done = subprocess.run([str(paths.binary("navbench-referee")), "--replay", str(log_path),
-                           "--json-lines", *extra], capture_output=True, text=True, timeout=120)
+    done = subprocess.run(
+        [str(paths.binary("navbench-referee")), "--replay", str(log_path), "--json-lines", *extra],
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
     if check:
         assert done.returncode == 0, done.stderr
     return [json.loads(line) for line in done.stdout.splitlines()], done
@@ -76,23 +93,38 @@ def _robot(team, robot_id):
     return {"team": "blue" if team == 0 else "yellow", "id": robot_id}
 
 
-EVENT_TYPES = ["BOT_CRASH_UNIQUE", "BOT_CRASH_DRAWN", "DEFENSE_AREA_INVASION",
-               "ATTACKER_TOO_CLOSE_TO_DEFENSE_AREA", "BOT_TOO_FAST_IN_STOP", "HALT_MOTION"]
+EVENT_TYPES = [
+    "BOT_CRASH_UNIQUE",
+    "BOT_CRASH_DRAWN",
+    "DEFENSE_AREA_INVASION",
+    "ATTACKER_TOO_CLOSE_TO_DEFENSE_AREA",
+    "BOT_TOO_FAST_IN_STOP",
+    "HALT_MOTION",
+]
 
 
 def logged_events(log_path):
     """The logged game_event_t messages in the schema of --json-lines (judge.cpp toJson)."""
     out = []
     for m in logs.read_log(log_path, ["GAME_EVENT"]).channel("GAME_EVENT"):
-        out.append({
-            "utime": m.utime, "t_s": m.utime * 1e-6, "type": EVENT_TYPES[m.type],
-            "by_team": {0: "blue", 1: "yellow"}.get(m.by_team),
-            "violator": _robot(m.violator_team, m.violator_id),
-            "victim": _robot(m.victim_team, m.victim_id),
-            "x_m": m.x, "y_m": m.y, "crash_speed_mps": m.crash_speed,
-            "speed_diff_mps": m.speed_diff, "crash_angle_rad": m.crash_angle,
-            "invasion_depth_m": m.invasion_depth, "fully_inside": bool(m.fully_inside),
-            "speed_mps": m.speed})
+        out.append(
+            {
+                "utime": m.utime,
+                "t_s": m.utime * 1e-6,
+                "type": EVENT_TYPES[m.type],
+                "by_team": {0: "blue", 1: "yellow"}.get(m.by_team),
+                "violator": _robot(m.violator_team, m.violator_id),
+                "victim": _robot(m.victim_team, m.victim_id),
+                "x_m": m.x,
+                "y_m": m.y,
+                "crash_speed_mps": m.crash_speed,
+                "speed_diff_mps": m.speed_diff,
+                "crash_angle_rad": m.crash_angle,
+                "invasion_depth_m": m.invasion_depth,
+                "fully_inside": bool(m.fully_inside),
+                "speed_mps": m.speed,
+            }
+        )
     return out
 
 
@@ -111,13 +143,17 @@ def truth_by_utime(log_path):
 
 # ---------------------------------------------------------------------------- head-on
 
+
 def head_on(tmp_path, input_mode="truth"):
     # y = 1 m keeps the ball (at the centre spot) out of the way. Starting 1.52 m from the
     # middle puts the impact inside a frame: the first frame in contact already shows the
     # bounce (0.78 m/s), so only the approach velocities give the crash its 4 m/s.
-    return run_case(tmp_path, 4.0, [constant("b", "blue", "-1.52:1", "2:0"),
-                                    constant("y", "yellow", "1.52:1", "-2:0")],
-                    input_mode=input_mode)
+    return run_case(
+        tmp_path,
+        4.0,
+        [constant("b", "blue", "-1.52:1", "2:0"), constant("y", "yellow", "1.52:1", "-2:0")],
+        input_mode=input_mode,
+    )
 
 
 def test_head_on_at_2_mps_each_gives_one_crash_near_4_mps(private_bus, tmp_path):
@@ -168,15 +204,22 @@ def test_head_on_judged_from_vision(private_bus, tmp_path):
 
 # ---------------------------------------------------------------------------- graze
 
+
 def test_graze_at_1_mps_gives_no_event(private_bus, tmp_path):
     # Both robots drive at 1 m/s on lanes 0.19 m apart: the centres come within the
     # contact distance (0.198 m) without the bodies touching (0.18 m), and the speed along
     # the line between the centres stays far below 1.5 m/s although the relative speed
     # is 2 m/s.
-    result = run_case(tmp_path, 4.0, [constant("b", "blue", "-1.5:1", "1:0"),
-                                      constant("y", "yellow", "1.5:1.19", "-1:0")])
-    closest_m = min(math.hypot(m.robots[0].x - m.robots[1].x, m.robots[0].y - m.robots[1].y)
-                    for m in truth_by_utime(result.log_path).values() if len(m.robots) == 2)
+    result = run_case(
+        tmp_path,
+        4.0,
+        [constant("b", "blue", "-1.5:1", "1:0"), constant("y", "yellow", "1.5:1.19", "-1:0")],
+    )
+    closest_m = min(
+        math.hypot(m.robots[0].x - m.robots[1].x, m.robots[0].y - m.robots[1].y)
+        for m in truth_by_utime(result.log_path).values()
+        if len(m.robots) == 2
+    )
     assert 0.18 < closest_m <= 0.198, "the graze must enter the referee's contact band"
     for input_mode in ("truth", "vision"):
         events, _ = replay(result.log_path, "--input", input_mode)
@@ -186,6 +229,7 @@ def test_graze_at_1_mps_gives_no_event(private_bus, tmp_path):
 
 # ---------------------------------------------------------------------------- invasion
 
+
 def blue_area_depth_m(x_m, y_m):
     """max(0, e + R) against the blue area, for a robot near its front edge (|y| < 1 - R)."""
     e_m = BLUE_AREA_FRONT_X_M - x_m
@@ -194,11 +238,13 @@ def blue_area_depth_m(x_m, y_m):
 
 
 @pytest.mark.parametrize("input_mode", ["truth", "vision"])
-def test_robot_parked_half_inside_for_5_s_is_counted_at_0_2_and_4_s(private_bus, tmp_path,
-                                                                     input_mode):
+def test_robot_parked_half_inside_for_5_s_is_counted_at_0_2_and_4_s(
+    private_bus, tmp_path, input_mode
+):
     # centre on the area's front edge: half the robot inside, depth R = 0.09 m
-    result = run_case(tmp_path, 5.0 + FRAME_S, [constant("b", "blue", "-3.5:0", "0:0")],
-                      input_mode=input_mode)
+    result = run_case(
+        tmp_path, 5.0 + FRAME_S, [constant("b", "blue", "-3.5:0", "0:0")], input_mode=input_mode
+    )
     truth = truth_by_utime(result.log_path)
     arrival_utime = min(u for u, m in truth.items() if m.robots)
     events, _ = replay(result.log_path, "--input", input_mode)
@@ -215,8 +261,9 @@ def test_robot_parked_half_inside_for_5_s_is_counted_at_0_2_and_4_s(private_bus,
         assert [s - first_s for s in since_s] == pytest.approx([0.0, 2.0, 4.0], abs=1e-3)
     for event in events:
         robot = truth[max(u for u in truth if u <= event["utime"])].robots[0]
-        assert event["invasion_depth_m"] == pytest.approx(blue_area_depth_m(robot.x, robot.y),
-                                                          abs=0.005)
+        assert event["invasion_depth_m"] == pytest.approx(
+            blue_area_depth_m(robot.x, robot.y), abs=0.005
+        )
         assert event["invasion_depth_m"] == pytest.approx(0.09, abs=0.005)
         assert event["fully_inside"] is False
     assert_live_equals_replay(result, events)
@@ -224,9 +271,16 @@ def test_robot_parked_half_inside_for_5_s_is_counted_at_0_2_and_4_s(private_bus,
 
 # ---------------------------------------------------------------------------- clean
 
+
 def test_clean_run_gives_no_events(private_bus, tmp_path):
-    result = run_case(tmp_path, 3.0, [("b", scripted("b", "--robots", "1")),
-                                      ("y", scripted("y", "--team", "yellow", "--robots", "1"))])
+    result = run_case(
+        tmp_path,
+        3.0,
+        [
+            ("b", scripted("b", "--robots", "1")),
+            ("y", scripted("y", "--team", "yellow", "--robots", "1")),
+        ],
+    )
     truth = list(truth_by_utime(result.log_path).values())
     assert any(abs(r.vx) + abs(r.vy) > 0.5 for m in truth for r in m.robots), "nobody moved"
     for input_mode in ("truth", "vision"):
@@ -238,6 +292,7 @@ def test_clean_run_gives_no_events(private_bus, tmp_path):
 
 # ---------------------------------------------------------------------------- --out
 
+
 def test_out_log_carries_the_same_events_and_states_as_the_live_run(private_bus, tmp_path):
     result = head_on(tmp_path)
     out_path = tmp_path / "judged.lcmlog"
@@ -245,14 +300,17 @@ def test_out_log_carries_the_same_events_and_states_as_the_live_run(private_bus,
     assert "replaced" in done.stderr  # the live referee's own events were dropped first
     live = logs.read_log(result.log_path)
     judged = logs.read_log(out_path)
-    assert [m.encode() for m in judged.channel("GAME_EVENT")] == \
-        [m.encode() for m in live.channel("GAME_EVENT")]
-    assert [m.encode() for m in judged.channel("REFEREE")] == \
-        [m.encode() for m in live.channel("REFEREE")]
+    assert [m.encode() for m in judged.channel("GAME_EVENT")] == [
+        m.encode() for m in live.channel("GAME_EVENT")
+    ]
+    assert [m.encode() for m in judged.channel("REFEREE")] == [
+        m.encode() for m in live.channel("REFEREE")
+    ]
     assert len(judged.channel("REFEREE")) == len(judged.channel("SIM_TRUTH"))
     # each GAME_EVENT sits right after the SIM_TRUTH frame it judges
     order = []
     import lcm
+
     reader = lcm.EventLog(str(out_path), "r")
     while (event := reader.read_next_event()) is not None:
         order.append(event.channel)
@@ -266,9 +324,11 @@ def test_out_log_carries_the_same_events_and_states_as_the_live_run(private_bus,
 
 # ---------------------------------------------------------------------------- truncated
 
+
 def event_boundaries(log_path):
     """Byte offsets at which the log's events start, and its end."""
     import lcm
+
     offsets = [0]
     reader = lcm.EventLog(str(log_path), "r")
     while (event := reader.read_next_event()) is not None:
@@ -297,8 +357,9 @@ def test_truncated_log_gives_the_events_up_to_the_cut_and_a_warning(private_bus,
         warnings_printed = [line for line in done.stderr.splitlines() if "warning" in line]
         assert len(warnings_printed) == 1, done.stderr
         with pytest.warns(UserWarning):
-            last_utime = max(m.utime for m in logs.read_log(cut, ["SIM_TRUTH"])
-                             .channel("SIM_TRUTH"))
+            last_utime = max(
+                m.utime for m in logs.read_log(cut, ["SIM_TRUTH"]).channel("SIM_TRUTH")
+            )
         assert events == [e for e in full if e["utime"] <= last_utime]
     # the crash (at ~1.6 s of 4 s) is before the middle and after the first quarter
     assert len(replay(tmp_path / "cut_0.5.lcmlog")[0]) == 1

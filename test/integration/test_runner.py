@@ -19,7 +19,6 @@ from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
 import pytest
-
 from navbench import paths
 from navbench.analysis import logs, messages
 from navbench.experiments import bus, matrix, replay, runner, session
@@ -32,20 +31,55 @@ TINY = ROOT / "scenarios" / "e2e" / "three_tasks.yaml"  # 3 tasks, about 9 s of 
 LONG = ROOT / "scenarios" / "thesis" / "simple_scene2.yaml"  # 100 tasks
 
 # Every channel a run of TINY must leave in its log. GAME_EVENT is only sent on a foul.
-CHANNELS = {"VISION", "SIM_TRUTH", "COMMANDS_BLUE", "COMMANDS_YELLOW", "SIM_CONTROL",
-            "NAV_TASK", "NAV_TELEMETRY", "REFEREE", "REFEREE_COMMAND", "TASK_EVENT", "SYNC",
-            "PROCESS_STATUS"}
+CHANNELS = {
+    "VISION",
+    "SIM_TRUTH",
+    "COMMANDS_BLUE",
+    "COMMANDS_YELLOW",
+    "SIM_CONTROL",
+    "NAV_TASK",
+    "NAV_TELEMETRY",
+    "REFEREE",
+    "REFEREE_COMMAND",
+    "TASK_EVENT",
+    "SYNC",
+    "PROCESS_STATUS",
+}
 # Every key the issue lists for manifest.json, under the names the runner uses.
-MANIFEST_KEYS = {"scenario_file", "scenario_sha256", "strategy", "strategy_params",
-                 "strategy_defaults", "seed", "scenario_seed", "realism", "git_revision",
-                 "tools", "node_versions", "started", "ended", "sim_time_s", "wall_time_s",
-                 "exit_codes", "processes", "status", "reason"}
+MANIFEST_KEYS = {
+    "scenario_file",
+    "scenario_sha256",
+    "strategy",
+    "strategy_params",
+    "strategy_defaults",
+    "seed",
+    "scenario_seed",
+    "realism",
+    "git_revision",
+    "tools",
+    "node_versions",
+    "started",
+    "ended",
+    "sim_time_s",
+    "wall_time_s",
+    "exit_codes",
+    "processes",
+    "status",
+    "reason",
+}
 
 
-def spec(tmp_path: Path, name: str, scenario: Path = TINY, strategy: str = "tbbes",
-         seed: int = 1, **kwargs) -> RunSpec:
-    return RunSpec(scenario=scenario, strategy=strategy, seed=seed,
-                          out_dir=tmp_path / name, **kwargs)
+def spec(
+    tmp_path: Path,
+    name: str,
+    scenario: Path = TINY,
+    strategy: str = "tbbes",
+    seed: int = 1,
+    **kwargs,
+) -> RunSpec:
+    return RunSpec(
+        scenario=scenario, strategy=strategy, seed=seed, out_dir=tmp_path / name, **kwargs
+    )
 
 
 def truth_payloads(log_path: Path):
@@ -72,8 +106,7 @@ def test_tiny_run_leaves_a_complete_log_manifest_and_stderr_logs(private_bus, ti
     assert manifest["status"] == "ok" and manifest["reason"] == ""
     assert manifest["scenario_file"] == str(TINY)
     assert manifest["scenario_sha256"] == sha256(TINY)
-    assert (manifest["strategy"], manifest["seed"], manifest["scenario_seed"]) == \
-        ("tbbes", 1, 3001)
+    assert (manifest["strategy"], manifest["seed"], manifest["scenario_seed"]) == ("tbbes", 1, 3001)
     assert manifest["realism"] == "realistic"
     assert manifest["limits"] == {"vmax": 3.0, "amax": 3.0, "brake": 3.0}
     assert "random_samples:" in manifest["strategy_defaults"]
@@ -132,8 +165,7 @@ def test_parallel_isolated_runs_do_not_hear_each_other(private_bus, tmp_path):
         own = {p["pid"] for p in result.manifest["processes"].values()}
         statuses = log.channel("PROCESS_STATUS")
         assert statuses and {m.pid for m in statuses} <= own
-        assert {m.participant for m in log.channel("SYNC")} == {*PARTICIPANTS,
-                                                                   "recorder"}
+        assert {m.participant for m in log.channel("SYNC")} == {*PARTICIPANTS, "recorder"}
         # One simulator per bus, and a whole record: every frame once, in order, and no
         # sender the run does not know.
         frames = [m.frame_number for m in log.channel("SIM_TRUTH")]
@@ -146,8 +178,9 @@ def test_parallel_isolated_runs_do_not_hear_each_other(private_bus, tmp_path):
 def test_matrix_skips_finished_runs_and_reruns_them_with_force(private_bus, tmp_path):
     specs = matrix.specs([TINY], ["vg", "tbb"], [1], tmp_path / "m")
     first = matrix.run_matrix(specs, jobs=2, quiet=True)
-    assert [(r.ok, r.skipped) for r in first.results] == [(True, False)] * 2, \
-        [r.reason for r in first.results]
+    assert [(r.ok, r.skipped) for r in first.results] == [(True, False)] * 2, [
+        r.reason for r in first.results
+    ]
     stamps = [(s.out_dir / MANIFEST).stat().st_mtime_ns for s in specs]
     again = matrix.run_matrix(specs, jobs=2, quiet=True)
     assert [(r.ok, r.skipped) for r in again.results] == [(True, True)] * 2
@@ -165,20 +198,29 @@ def test_matrix_rejects_bad_input_before_any_run(private_bus, tmp_path):
     assert not (tmp_path / "m").exists()
 
 
-@pytest.mark.parametrize("case", ["missing scenario", "unknown strategy", "unwritable",
-                                  "bad fault"])
+@pytest.mark.parametrize(
+    "case", ["missing scenario", "unknown strategy", "unwritable", "bad fault"]
+)
 def test_bad_input_is_a_clear_error_before_any_process(private_bus, tmp_path, case):
     blocker = tmp_path / "a-file"
     blocker.write_text("not a directory")
     specs = {
-        "missing scenario": (spec(tmp_path, "out", scenario=tmp_path / "missing.yaml"),
-                             r"scenario file .*missing\.yaml does not exist"),
-        "unknown strategy": (spec(tmp_path, "out", strategy="warp-drive"),
-                             r"unknown strategy 'warp-drive' \(known: .*tbbes"),
-        "unwritable": (RunSpec(TINY, "vg", 1, blocker / "out"),
-                       r"output directory .*a-file/out cannot be written: Not a directory"),
-        "bad fault": (spec(tmp_path, "out", fault="explode:sim@3"),
-                      r"fault 'explode:sim@3' is not ACTION:PROCESS@FRAME"),
+        "missing scenario": (
+            spec(tmp_path, "out", scenario=tmp_path / "missing.yaml"),
+            r"scenario file .*missing\.yaml does not exist",
+        ),
+        "unknown strategy": (
+            spec(tmp_path, "out", strategy="warp-drive"),
+            r"unknown strategy 'warp-drive' \(known: .*tbbes",
+        ),
+        "unwritable": (
+            RunSpec(TINY, "vg", 1, blocker / "out"),
+            r"output directory .*a-file/out cannot be written: Not a directory",
+        ),
+        "bad fault": (
+            spec(tmp_path, "out", fault="explode:sim@3"),
+            r"fault 'explode:sim@3' is not ACTION:PROCESS@FRAME",
+        ),
     }
     run_spec, message = specs[case]
     with pytest.raises(SpecError, match=message):
@@ -197,12 +239,27 @@ def test_a_finished_run_is_not_rerun_without_force(private_bus, tiny_run, tmp_pa
 
 
 def test_cli_bad_input_is_one_line_without_a_traceback(private_bus, tmp_path):
-    done = subprocess.run([sys.executable, "-m", "navbench", "run", "--scenario",
-                           str(tmp_path / "missing.yaml"), "--strategy", "tbbes", "--out",
-                           str(tmp_path / "x")], capture_output=True, text=True, check=False)
+    done = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "navbench",
+            "run",
+            "--scenario",
+            str(tmp_path / "missing.yaml"),
+            "--strategy",
+            "tbbes",
+            "--out",
+            str(tmp_path / "x"),
+        ],
+        capture_output=True,
+        text=True,
+        check=False,
+    )
     assert done.returncode == 1
     assert done.stderr.strip().splitlines() == [
-        f"navbench: error: scenario file {tmp_path / 'missing.yaml'} does not exist"]
+        f"navbench: error: scenario file {tmp_path / 'missing.yaml'} does not exist"
+    ]
 
 
 CHILD = """
@@ -218,13 +275,19 @@ sys.exit(0 if result.ok else 3)
 
 def test_ctrl_c_stops_every_process_and_writes_the_manifest(private_bus, tmp_path):
     out = tmp_path / "interrupted"
-    child = subprocess.Popen([sys.executable, "-c", CHILD, str(LONG), str(out)],
-                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    child = subprocess.Popen(
+        [sys.executable, "-c", CHILD, str(LONG), str(out)],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
     try:
         # the 100-task scenario runs for minutes: wait until the simulator is stepping
         limit = time.monotonic() + 60
-        while not (out / session.LOG_NAME).exists() or \
-                (out / session.LOG_NAME).stat().st_size < 200_000:
+        while (
+            not (out / session.LOG_NAME).exists()
+            or (out / session.LOG_NAME).stat().st_size < 200_000
+        ):
             assert child.poll() is None, child.communicate()
             assert time.monotonic() < limit, "the run did not start"
             time.sleep(0.1)
@@ -272,8 +335,12 @@ def test_spy_types_jar_holds_every_nbmsg_type(tmp_path, monkeypatch):
     types = sorted(p.stem for p in (ROOT / "lcmtypes").glob("*.lcm"))
     assert types and {f"nbmsg/{t}.class" for t in types} <= names
     # the classes load against lcm.jar: javap resolves one through the class path
-    done = subprocess.run(["javap", "-cp", f"{jar}:{replay._lcm_jar()}", "nbmsg.sim_truth_t"],
-                          capture_output=True, text=True, check=False)
+    done = subprocess.run(
+        ["javap", "-cp", f"{jar}:{replay._lcm_jar()}", "nbmsg.sim_truth_t"],
+        capture_output=True,
+        text=True,
+        check=False,
+    )
     assert done.returncode == 0, done.stderr
     assert "implements lcm.lcm.LCMEncodable" in done.stdout
     stamp = jar.stat().st_mtime_ns

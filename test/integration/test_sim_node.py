@@ -10,7 +10,6 @@ import time
 
 import lcm
 import pytest
-
 from navbench import paths
 from navbench.analysis import logs, loop_delay
 from navbench.experiments import bus, processes, session
@@ -33,9 +32,13 @@ def channel_payloads(log_path, channel):
 
 def test_handshake_and_lockstep_run(private_bus, tmp_path):
     result = session.run_session(
-        tmp_path, ["--duration-s", "2", "--realism", "realistic"],
-        [("a", scripted("a", "--robots", "3")),
-         ("b", scripted("b", "--team", "yellow", "--robots", "2"))])
+        tmp_path,
+        ["--duration-s", "2", "--realism", "realistic"],
+        [
+            ("a", scripted("a", "--robots", "3")),
+            ("b", scripted("b", "--team", "yellow", "--robots", "2")),
+        ],
+    )
     assert result.sim_summary["exit_code"] == 0
     assert result.sim_summary["frames"] == 120
     assert result.leftovers == []
@@ -61,10 +64,14 @@ def test_handshake_and_lockstep_run(private_bus, tmp_path):
 def test_late_participant_fails_the_run_with_its_name(private_bus, tmp_path):
     with pytest.raises(processes.ProcessFailure) as failure:
         session.run_session(
-            tmp_path, ["--duration-s", "5", "--deadline-ms", "500"],
-            [("prompt", scripted("prompt")),
-             ("slowpoke", scripted("slowpoke", "--pattern", "idle", "--stall-at-frame", "30"))],
-            timeout_s=60)
+            tmp_path,
+            ["--duration-s", "5", "--deadline-ms", "500"],
+            [
+                ("prompt", scripted("prompt")),
+                ("slowpoke", scripted("slowpoke", "--pattern", "idle", "--stall-at-frame", "30")),
+            ],
+            timeout_s=60,
+        )
     message = str(failure.value)
     assert "slowpoke missed the 500 ms deadline for frame 30" in message
     assert "prompt" not in message.split("missed")[0]
@@ -78,15 +85,20 @@ def test_late_participant_fails_the_run_with_its_name(private_bus, tmp_path):
 def test_missing_participant_is_named_at_the_handshake(private_bus, tmp_path):
     with pytest.raises(processes.ProcessFailure) as failure:
         session.run_session(
-            tmp_path, ["--duration-s", "1", "--ready-timeout-s", "1",
-                       "--participants", "a,ghost"], [("a", scripted("a"))], timeout_s=30)
+            tmp_path,
+            ["--duration-s", "1", "--ready-timeout-s", "1", "--participants", "a,ghost"],
+            [("a", scripted("a"))],
+            timeout_s=30,
+        )
     assert "ghost" in str(failure.value)
 
 
 def test_bad_input_is_rejected_counted_and_survived(private_bus, tmp_path):
     result = session.run_session(
-        tmp_path, ["--duration-s", "1", "--realism", "none"],
-        [("a", scripted("a", "--robots", "2", "--inject-bad-input-at-frame", "10"))])
+        tmp_path,
+        ["--duration-s", "1", "--realism", "none"],
+        [("a", scripted("a", "--robots", "2", "--inject-bad-input-at-frame", "10"))],
+    )
     rejected = result.sim_summary["rejected"]
     assert rejected == {
         "undecodable:COMMANDS_BLUE": 1,
@@ -106,11 +118,17 @@ def test_bad_input_is_rejected_counted_and_survived(private_bus, tmp_path):
 def test_same_seed_gives_identical_truth_stream(private_bus, tmp_path):
     def run(name, seed):
         result = session.run_session(
-            tmp_path / name, ["--duration-s", "3", "--realism", "realistic", "--seed", str(seed)],
-            [("a", scripted("a", "--robots", "6")),
-             ("b", scripted("b", "--team", "yellow", "--robots", "6"))])
-        return (channel_payloads(result.log_path, "SIM_TRUTH"),
-                channel_payloads(result.log_path, "VISION"))
+            tmp_path / name,
+            ["--duration-s", "3", "--realism", "realistic", "--seed", str(seed)],
+            [
+                ("a", scripted("a", "--robots", "6")),
+                ("b", scripted("b", "--team", "yellow", "--robots", "6")),
+            ],
+        )
+        return (
+            channel_payloads(result.log_path, "SIM_TRUTH"),
+            channel_payloads(result.log_path, "VISION"),
+        )
 
     truth1, vision1 = run("one", 7)
     truth2, vision2 = run("two", 7)
@@ -123,8 +141,12 @@ def test_same_seed_gives_identical_truth_stream(private_bus, tmp_path):
 
 def test_calibrated_loop_delay_is_the_thesis_value(private_bus, tmp_path):
     done = subprocess.run(
-        [sys.executable, "-m", "navbench", "calibrate-delay", "--json", "--out",
-         str(tmp_path)], capture_output=True, text=True, check=True, timeout=300)
+        [sys.executable, "-m", "navbench", "calibrate-delay", "--json", "--out", str(tmp_path)],
+        capture_output=True,
+        text=True,
+        check=True,
+        timeout=300,
+    )
     report = json.loads(done.stdout)
     assert report["repetitions"] == 30
     assert abs(report["delay_mean_s"] - 0.082) <= 0.01
@@ -148,12 +170,20 @@ def test_square_wave_delay_hand_case():
     the speed pulses peak at 1.1 s and 2.05 s, so the delays are 0.1 s and 0.05 s."""
     import pandas as pd
 
-    commands = pd.DataFrame({"t_s": [0.9, 1.0, 1.1, 1.9, 2.0, 2.1],
-                             "vx": [1.0, 1.0, 0.0, 1.0, 1.0, 0.0], "vy": [0.0] * 6})
-    t = [0.8 + 0.005 * i for i in range(360)]  # dense frames: the hinge fit is exact but for rounding within a frame of the corner
+    commands = pd.DataFrame(
+        {
+            "t_s": [0.9, 1.0, 1.1, 1.9, 2.0, 2.1],
+            "vx": [1.0, 1.0, 0.0, 1.0, 1.0, 0.0],
+            "vy": [0.0] * 6,
+        }
+    )
+    t = [
+        0.8 + 0.005 * i for i in range(360)
+    ]  # dense frames: the hinge fit is exact but for rounding within a frame of the corner
     x = [_ramp_position(ti, 1.1, 0.2) + _ramp_position(ti, 2.05, 0.2) for ti in t]
-    vision = pd.DataFrame({"frame": range(len(t)), "t_s": t, "capture_t_s": t, "x": x,
-                           "y": [0.0] * len(t)})
+    vision = pd.DataFrame(
+        {"frame": range(len(t)), "t_s": t, "capture_t_s": t, "x": x, "y": [0.0] * len(t)}
+    )
     result = loop_delay.square_wave_delays(commands, vision, half_period_s=0.25)
     assert result.delays_s == pytest.approx([0.1, 0.05], abs=0.002)
     assert result.mean_s == pytest.approx(0.075, abs=0.002)
@@ -186,8 +216,11 @@ def test_we_are_on_a_private_bus(private_bus):
 
 def test_realtime_mode_runs_without_waiting_for_participants(private_bus, tmp_path):
     result = session.run_session(
-        tmp_path, ["--realtime", "--duration-s", "0.5", "--realism", "none"],
-        [("a", scripted("a", "--robots", "1"))], timeout_s=60)
+        tmp_path,
+        ["--realtime", "--duration-s", "0.5", "--realism", "none"],
+        [("a", scripted("a", "--robots", "1"))],
+        timeout_s=60,
+    )
     assert result.sim_summary["exit_code"] == 0
     assert result.sim_summary["frames"] == 30
     assert result.leftovers == []

@@ -32,10 +32,17 @@ def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--times", type=int, default=5, help="repetitions (default 5)")
     parser.add_argument("--hog", action="store_true", help="one busy loop per core meanwhile")
-    parser.add_argument("--hog-limit-s", type=float, default=4 * 3600,
-                        help="the hog ends by itself after this long (default 4 h)")
-    parser.add_argument("--log-dir", default="runs/reliability",
-                        help="where each repetition's output goes (default runs/reliability)")
+    parser.add_argument(
+        "--hog-limit-s",
+        type=float,
+        default=4 * 3600,
+        help="the hog ends by itself after this long (default 4 h)",
+    )
+    parser.add_argument(
+        "--log-dir",
+        default="runs/reliability",
+        help="where each repetition's output goes (default runs/reliability)",
+    )
     parser.add_argument("command", nargs=argparse.REMAINDER, help="-- COMMAND ...")
     args = parser.parse_args(argv)
     command = args.command[1:] if args.command[:1] == ["--"] else args.command
@@ -59,8 +66,11 @@ def main(argv=None) -> int:
             wall = time.monotonic() - started
             results.append((code, wall))
             load = os.getloadavg()[0]
-            print(f"run {index + 1}/{args.times}: exit {code} in {wall:.0f} s "
-                  f"(load {load:.1f}) -> {log}", flush=True)
+            print(
+                f"run {index + 1}/{args.times}: exit {code} in {wall:.0f} s "
+                f"(load {load:.1f}) -> {log}",
+                flush=True,
+            )
     finally:
         for hog in hogs:
             if hog.is_alive():
@@ -68,9 +78,11 @@ def main(argv=None) -> int:
             hog.join()
     passed = sum(1 for code, _ in results if code == 0)
     walls = sorted(wall for _, wall in results)
-    print(f"PASSED {passed} of {len(results)} ({'with' if args.hog else 'without'} a hog of "
-          f"{len(hogs)} busy loops); median wall {walls[len(walls) // 2]:.0f} s: "
-          f"{' '.join(map(str, [c for c, _ in results]))}")
+    print(
+        f"PASSED {passed} of {len(results)} ({'with' if args.hog else 'without'} a hog of "
+        f"{len(hogs)} busy loops); median wall {walls[len(walls) // 2]:.0f} s: "
+        f"{' '.join(map(str, [c for c, _ in results]))}"
+    )
     return 0 if passed == len(results) else 1
 
 

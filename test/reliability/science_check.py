@@ -42,8 +42,10 @@ def fingerprint(root: Path) -> dict:
             if channel == "SIM_TRUTH":
                 digest.update(data)
                 frames += 1
-        runs[str(log.parent.relative_to(root))] = {"sim_truth_sha256": digest.hexdigest(),
-                                                   "frames": frames}
+        runs[str(log.parent.relative_to(root))] = {
+            "sim_truth_sha256": digest.hexdigest(),
+            "frames": frames,
+        }
     tasks_csv = root / "tables" / "tasks.csv"
     with open(tasks_csv, newline="") as f:
         rows = list(csv.DictReader(f))
@@ -57,8 +59,10 @@ def compare(before: dict, after: dict) -> list:
     for run, old in before["runs"].items():
         new = after["runs"].get(run)
         if new is not None and new != old:
-            problems.append(f"{run}: SIM_TRUTH differs ({old['frames']} frames before, "
-                            f"{new['frames']} after)")
+            problems.append(
+                f"{run}: SIM_TRUTH differs ({old['frames']} frames before, "
+                f"{new['frames']} after)"
+            )
     old_rows, new_rows = before["tasks"], after["tasks"]
     old_cols = list(old_rows[0]) if old_rows else []
     new_cols = list(new_rows[0]) if new_rows else []
@@ -70,8 +74,10 @@ def compare(before: dict, after: dict) -> list:
     for i, (old, new) in enumerate(zip(old_rows, new_rows)):
         changed = [c for c in old_cols if c in new and old[c] != new[c]]
         if changed:
-            problems.append(f"tasks.csv row {i + 1} ({old.get('run')} task {old.get('task_id')}): "
-                            + ", ".join(f"{c} {old[c]!r} -> {new[c]!r}" for c in changed[:5]))
+            problems.append(
+                f"tasks.csv row {i + 1} ({old.get('run')} task {old.get('task_id')}): "
+                + ", ".join(f"{c} {old[c]!r} -> {new[c]!r}" for c in changed[:5])
+            )
     added = [c for c in new_cols if c not in old_cols]
     if added:
         print(f"new tasks.csv columns (not compared): {', '.join(added)}")
@@ -90,8 +96,10 @@ def main(argv=None) -> int:
         problems = compare(before, after)
         for line in problems:
             print(line)
-        print(f"{len(after['runs'])} runs, {len(after['tasks'])} tasks: "
-              + ("identical science" if not problems else f"{len(problems)} difference(s)"))
+        print(
+            f"{len(after['runs'])} runs, {len(after['tasks'])} tasks: "
+            + ("identical science" if not problems else f"{len(problems)} difference(s)")
+        )
         return 1 if problems else 0
     print(__doc__, file=sys.stderr)
     return 2

@@ -122,8 +122,9 @@ def _walk(xy_mm: np.ndarray, starts: np.ndarray):
     return ix, iy, arc
 
 
-def raster(xy_m: np.ndarray, starts: np.ndarray, gamma: float = GAMMA,
-           decay_step_mm: float = DECAY_STEP_MM) -> Raster:
+def raster(
+    xy_m: np.ndarray, starts: np.ndarray, gamma: float = GAMMA, decay_step_mm: float = DECAY_STEP_MM
+) -> Raster:
     """The final grid after every path has been written, in order (last write wins)."""
     xy_m = np.asarray(xy_m, dtype=np.float64).reshape(-1, 2)
     starts = np.asarray(starts, dtype=np.int64)
@@ -158,8 +159,13 @@ def raster(xy_m: np.ndarray, starts: np.ndarray, gamma: float = GAMMA,
     return Raster(ix[last].astype(np.int64), iy[last].astype(np.int64), alpha)
 
 
-def dispersion(xy_m: np.ndarray, starts: np.ndarray, distance_travelled_m: float,
-               gamma: float = GAMMA, decay_step_mm: float = DECAY_STEP_MM) -> float:
+def dispersion(
+    xy_m: np.ndarray,
+    starts: np.ndarray,
+    distance_travelled_m: float,
+    gamma: float = GAMMA,
+    decay_step_mm: float = DECAY_STEP_MM,
+) -> float:
     """Sum of the final grid / distance travelled in mm (dimensionless). NaN without travel
     or without any path."""
     if not distance_travelled_m > 0.0 or len(starts) == 0:
@@ -175,6 +181,10 @@ def heatmap(r: Raster, pad_cells: int = 50) -> Optional[tuple]:
     w, h = r.ix.max() - x0 + 1 + pad_cells, r.iy.max() - y0 + 1 + pad_cells
     image = np.zeros((h, w))
     image[r.iy - y0, r.ix - x0] = r.alpha
-    extent = (x0 * CELL_MM / 1000, (x0 + w) * CELL_MM / 1000, y0 * CELL_MM / 1000,
-              (y0 + h) * CELL_MM / 1000)
+    extent = (
+        x0 * CELL_MM / 1000,
+        (x0 + w) * CELL_MM / 1000,
+        y0 * CELL_MM / 1000,
+        (y0 + h) * CELL_MM / 1000,
+    )
     return image, extent

@@ -65,8 +65,11 @@ def iter_events(path: Path) -> Iterator[Tuple[str, int, bytes]]:
             try:
                 event = log.read_next_event()
             except (IOError, OSError, ValueError) as error:
-                warnings.warn(f"{path}: stopped at a corrupt event after {count} events "
-                              f"({error}); using what came before", stacklevel=2)
+                warnings.warn(
+                    f"{path}: stopped at a corrupt event after {count} events "
+                    f"({error}); using what came before",
+                    stacklevel=2,
+                )
                 return
             if event is None:
                 break
@@ -75,9 +78,11 @@ def iter_events(path: Path) -> Iterator[Tuple[str, int, bytes]]:
             position += 28 + len(event.channel.encode()) + len(event.data)
             yield event.channel, event.timestamp, event.data
         if position < size:
-            warnings.warn(f"{path}: {size - position} trailing bytes after event {count} "
-                          "are not a complete event (truncated log?); using what came before",
-                          stacklevel=2)
+            warnings.warn(
+                f"{path}: {size - position} trailing bytes after event {count} "
+                "are not a complete event (truncated log?); using what came before",
+                stacklevel=2,
+            )
     finally:
         log.close()
 
@@ -112,10 +117,24 @@ def truth_robots(log: Log) -> pd.DataFrame:
     rows = []
     for msg in log.channel("SIM_TRUTH"):
         for r in msg.robots:
-            rows.append((msg.utime * 1e-6, msg.frame_number, r.team, r.id, r.x, r.y, r.theta,
-                         r.vx, r.vy, r.omega, r.tilt))
-    return pd.DataFrame(rows, columns=["t_s", "frame", "team", "id", "x", "y", "theta",
-                                       "vx", "vy", "omega", "tilt"])
+            rows.append(
+                (
+                    msg.utime * 1e-6,
+                    msg.frame_number,
+                    r.team,
+                    r.id,
+                    r.x,
+                    r.y,
+                    r.theta,
+                    r.vx,
+                    r.vy,
+                    r.omega,
+                    r.tilt,
+                )
+            )
+    return pd.DataFrame(
+        rows, columns=["t_s", "frame", "team", "id", "x", "y", "theta", "vx", "vy", "omega", "tilt"]
+    )
 
 
 def vision_robots(log: Log) -> pd.DataFrame:
@@ -123,10 +142,22 @@ def vision_robots(log: Log) -> pd.DataFrame:
     rows = []
     for msg in log.channel("VISION"):
         for r in msg.robots:
-            rows.append((msg.utime * 1e-6, msg.capture_utime * 1e-6, msg.frame_number, r.team,
-                         r.id, r.x, r.y, r.theta, r.confidence))
-    return pd.DataFrame(rows, columns=["t_s", "capture_t_s", "frame", "team", "id", "x", "y",
-                                       "theta", "confidence"])
+            rows.append(
+                (
+                    msg.utime * 1e-6,
+                    msg.capture_utime * 1e-6,
+                    msg.frame_number,
+                    r.team,
+                    r.id,
+                    r.x,
+                    r.y,
+                    r.theta,
+                    r.confidence,
+                )
+            )
+    return pd.DataFrame(
+        rows, columns=["t_s", "capture_t_s", "frame", "team", "id", "x", "y", "theta", "confidence"]
+    )
 
 
 def commands(log: Log) -> pd.DataFrame:
@@ -135,10 +166,21 @@ def commands(log: Log) -> pd.DataFrame:
     for channel in ("COMMANDS_BLUE", "COMMANDS_YELLOW"):
         for msg in log.channel(channel):
             for c in msg.commands:
-                rows.append((msg.utime * 1e-6, msg.vision_frame, msg.team, c.id, c.frame, c.vx,
-                             c.vy, c.omega))
-    frame = pd.DataFrame(rows, columns=["t_s", "vision_frame", "team", "id", "frame", "vx",
-                                        "vy", "omega"])
+                rows.append(
+                    (
+                        msg.utime * 1e-6,
+                        msg.vision_frame,
+                        msg.team,
+                        c.id,
+                        c.frame,
+                        c.vx,
+                        c.vy,
+                        c.omega,
+                    )
+                )
+    frame = pd.DataFrame(
+        rows, columns=["t_s", "vision_frame", "team", "id", "frame", "vx", "vy", "omega"]
+    )
     return frame.sort_values("t_s", kind="stable").reset_index(drop=True)
 
 
@@ -180,8 +222,11 @@ class _FrameBuilder:
 
     def __init__(self):
         nb = messages.nbmsg
-        self.generic = {"TASK_EVENT": nb.task_event_t, "GAME_EVENT": nb.game_event_t,
-                        "REFEREE": nb.referee_state_t}
+        self.generic = {
+            "TASK_EVENT": nb.task_event_t,
+            "GAME_EVENT": nb.game_event_t,
+            "REFEREE": nb.referee_state_t,
+        }
         self.prints = {name: cls._get_packed_fingerprint() for name, cls in self.generic.items()}
         self.tel_print = nb.nav_telemetry_t._get_packed_fingerprint()
         self.truth_print = nb.sim_truth_t._get_packed_fingerprint()
@@ -197,10 +242,15 @@ class _FrameBuilder:
     def add(self, channel: str, data: bytes) -> None:
         """One event; raises struct.error or ValueError for a malformed one."""
         fingerprint = data[:8]
-        if channel == "NAV_TELEMETRY" and fingerprint in (self.tel_print,
-                                                          wire.LEGACY_TELEMETRY_FINGERPRINT):
-            decode = wire.decode_telemetry if fingerprint == self.tel_print else \
-                wire.decode_legacy_telemetry
+        if channel == "NAV_TELEMETRY" and fingerprint in (
+            self.tel_print,
+            wire.LEGACY_TELEMETRY_FINGERPRINT,
+        ):
+            decode = (
+                wire.decode_telemetry
+                if fingerprint == self.tel_print
+                else wire.decode_legacy_telemetry
+            )
             row, count, raw = decode(data)
             self.tel_rows.append(row)
             self.tel_counts.append(count)
@@ -213,8 +263,9 @@ class _FrameBuilder:
             self._add_referee(data)
         elif channel in self.generic and fingerprint == self.prints[channel]:
             msg = self.generic[channel].decode(data)
-            self.rows[channel].append(tuple(getattr(msg, f)
-                                            for f in _fields(self.generic[channel])))
+            self.rows[channel].append(
+                tuple(getattr(msg, f) for f in _fields(self.generic[channel]))
+            )
         elif channel in IGNORED_CHANNELS:
             self.skipped[f"ignored:{channel}"] += 1
         elif channel in ANALYSIS_CHANNELS:
@@ -229,10 +280,19 @@ class _FrameBuilder:
         cls = self.generic["REFEREE"]
         msg = cls.decode(data)
         if not plausible.referee_ok(
-                msg.utime, msg.game_state, msg.state_since_utime,
-                (msg.fouls_blue, msg.fouls_yellow, msg.yellow_cards_blue,
-                 msg.yellow_cards_yellow, msg.red_cards_blue, msg.red_cards_yellow,
-                 msg.command_counter)):
+            msg.utime,
+            msg.game_state,
+            msg.state_since_utime,
+            (
+                msg.fouls_blue,
+                msg.fouls_yellow,
+                msg.yellow_cards_blue,
+                msg.yellow_cards_yellow,
+                msg.red_cards_blue,
+                msg.red_cards_yellow,
+                msg.command_counter,
+            ),
+        ):
             self.skipped["implausible:REFEREE"] += 1
             return
         self.last_referee = data[16:]
@@ -241,16 +301,22 @@ class _FrameBuilder:
     def tables(self, path: Path):
         """(telemetry, samples, truth, {channel: table}); warns about what the plausibility
         masks dropped."""
-        telemetry, samples = _telemetry_table(self.tel_rows, self.tel_counts, self.tel_samples,
-                                              self.skipped)
+        telemetry, samples = _telemetry_table(
+            self.tel_rows, self.tel_counts, self.tel_samples, self.skipped
+        )
         truth = _truth_table(self.truth_head, self.truth_robots, self.skipped)
         for channel in ("NAV_TELEMETRY", "SIM_TRUTH", "REFEREE"):
             if self.skipped[f"implausible:{channel}"]:
-                warnings.warn(f"{path}: {self.skipped[f'implausible:{channel}']} {channel} "
-                              "event(s) no process of the run could have sent (impossible "
-                              "team, id, state, time or position) skipped", stacklevel=2)
-        generic = {channel: pd.DataFrame(self.rows[channel], columns=_fields(cls))
-                   for channel, cls in self.generic.items()}
+                warnings.warn(
+                    f"{path}: {self.skipped[f'implausible:{channel}']} {channel} "
+                    "event(s) no process of the run could have sent (impossible "
+                    "team, id, state, time or position) skipped",
+                    stacklevel=2,
+                )
+        generic = {
+            channel: pd.DataFrame(self.rows[channel], columns=_fields(cls))
+            for channel, cls in self.generic.items()
+        }
         return telemetry, samples, truth, generic
 
 
@@ -274,28 +340,45 @@ def read_frames(path: Path) -> Frames:
             except (struct.error, ValueError) as error:
                 skipped[f"malformed:{channel}"] += 1
                 if skipped[f"malformed:{channel}"] == 1:
-                    warnings.warn(f"{path}: malformed {channel} event skipped ({error})",
-                                  stacklevel=2)
+                    warnings.warn(
+                        f"{path}: malformed {channel} event skipped ({error})", stacklevel=2
+                    )
         telemetry, samples, truth, tables = builder.tables(path)
     problems = [str(w.message) for w in caught]
     for problem in problems:
         warnings.warn(problem, stacklevel=2)
-    return Frames(Path(path), telemetry, samples, truth, tables["TASK_EVENT"],
-                  tables["GAME_EVENT"], tables["REFEREE"], skipped, problems, events, size)
+    return Frames(
+        Path(path),
+        telemetry,
+        samples,
+        truth,
+        tables["TASK_EVENT"],
+        tables["GAME_EVENT"],
+        tables["REFEREE"],
+        skipped,
+        problems,
+        events,
+        size,
+    )
 
 
 def _with_sample_index(telemetry: pd.DataFrame, counts: np.ndarray) -> pd.DataFrame:
     telemetry["num_samples"] = counts
-    telemetry["sample_start"] = np.concatenate([[0], np.cumsum(counts)[:-1]]).astype(np.int64) \
-        if len(counts) else np.zeros(0, dtype=np.int64)
+    telemetry["sample_start"] = (
+        np.concatenate([[0], np.cumsum(counts)[:-1]]).astype(np.int64)
+        if len(counts)
+        else np.zeros(0, dtype=np.int64)
+    )
     return telemetry
 
 
-def _telemetry_table(rows: list, counts: list, raw: list,
-                     skipped: Counter) -> Tuple[pd.DataFrame, np.ndarray]:
+def _telemetry_table(
+    rows: list, counts: list, raw: list, skipped: Counter
+) -> Tuple[pd.DataFrame, np.ndarray]:
     """The telemetry table and its samples, without the rows no planner could have sent."""
-    telemetry = _with_sample_index(pd.DataFrame(rows, columns=wire.TELEMETRY_COLUMNS),
-                                   np.array(counts, dtype=np.int64))
+    telemetry = _with_sample_index(
+        pd.DataFrame(rows, columns=wire.TELEMETRY_COLUMNS), np.array(counts, dtype=np.int64)
+    )
     samples = np.frombuffer(b"".join(raw), dtype=">f8").astype(np.float64).reshape(-1, 5)
     keep = plausible.telemetry_mask(telemetry, samples)
     if keep.all():
@@ -303,11 +386,13 @@ def _telemetry_table(rows: list, counts: list, raw: list,
     skipped["implausible:NAV_TELEMETRY"] += int((~keep).sum())
     kept = telemetry[keep]
     sample_rows = np.concatenate(
-        [np.arange(start, start + count) for start, count in
-         zip(kept["sample_start"].to_numpy(), kept["num_samples"].to_numpy())] or
-        [np.zeros(0, dtype=np.int64)])
-    telemetry = _with_sample_index(kept.reset_index(drop=True),
-                                   kept["num_samples"].to_numpy())
+        [
+            np.arange(start, start + count)
+            for start, count in zip(kept["sample_start"].to_numpy(), kept["num_samples"].to_numpy())
+        ]
+        or [np.zeros(0, dtype=np.int64)]
+    )
+    telemetry = _with_sample_index(kept.reset_index(drop=True), kept["num_samples"].to_numpy())
     return telemetry, samples[sample_rows]
 
 
@@ -318,11 +403,15 @@ def _truth_table(head_rows: list, raw: list, skipped: Counter) -> pd.DataFrame:
         return pd.DataFrame({name: pd.Series(dtype=float) for name in wire.TRUTH_COLUMNS})
     robots = np.frombuffer(b"".join(raw), dtype=wire.ROBOT_DTYPE)
     head = np.array(head_rows, dtype=np.int64).reshape(-1, 3)
-    truth = pd.DataFrame({
-        "utime": np.repeat(head[:, 0], head[:, 2]),
-        "frame": np.repeat(head[:, 1], head[:, 2]),
-        "team": robots["team"].astype(np.int8), "id": robots["id"].astype(np.int16),
-        **{name: robots[name].astype(np.float64) for name in ("x", "y", "theta", "vx", "vy")}})
+    truth = pd.DataFrame(
+        {
+            "utime": np.repeat(head[:, 0], head[:, 2]),
+            "frame": np.repeat(head[:, 1], head[:, 2]),
+            "team": robots["team"].astype(np.int8),
+            "id": robots["id"].astype(np.int16),
+            **{name: robots[name].astype(np.float64) for name in ("x", "y", "theta", "vx", "vy")},
+        }
+    )
     keep = plausible.truth_frame_mask(head[:, 0], head[:, 1], head[:, 2], truth)
     if keep.all():
         return truth

@@ -47,8 +47,9 @@ def hinge_peak_time(t: np.ndarray, speed: np.ndarray, step_s: float = 0.0005) ->
     """
     best_time, best_residual = float(t[np.argmax(speed)]), np.inf
     for corner in np.arange(t.min(), t.max() + step_s / 2, step_s):
-        basis = np.column_stack([np.ones_like(t), np.minimum(t - corner, 0.0),
-                                 np.maximum(t - corner, 0.0)])
+        basis = np.column_stack(
+            [np.ones_like(t), np.minimum(t - corner, 0.0), np.maximum(t - corner, 0.0)]
+        )
         coef, *_ = np.linalg.lstsq(basis, speed, rcond=None)
         residual = float(np.sum((basis @ coef - speed) ** 2))
         if residual < best_residual:
@@ -56,8 +57,9 @@ def hinge_peak_time(t: np.ndarray, speed: np.ndarray, step_s: float = 0.0005) ->
     return best_time
 
 
-def square_wave_delays(commands: pd.DataFrame, vision: pd.DataFrame,
-                       half_period_s: float) -> DelayResult:
+def square_wave_delays(
+    commands: pd.DataFrame, vision: pd.DataFrame, half_period_s: float
+) -> DelayResult:
     """Delay of each repetition: the vision speed peak (sent time) minus the sim time of
     the last full-speed command. `commands` and `vision` hold one robot's rows.
 
@@ -66,13 +68,15 @@ def square_wave_delays(commands: pd.DataFrame, vision: pd.DataFrame,
     cmd = commands.sort_values("t_s")
     speed_cmd = np.hypot(cmd["vx"].to_numpy(), cmd["vy"].to_numpy())
     times = cmd["t_s"].to_numpy()
-    last_full = [times[i] for i in range(len(times) - 1)
-                 if speed_cmd[i] > 0.0 and speed_cmd[i + 1] == 0.0]
+    last_full = [
+        times[i] for i in range(len(times) - 1) if speed_cmd[i] > 0.0 and speed_cmd[i + 1] == 0.0
+    ]
     speed = vision_speed(vision)
     delays = []
     for t_c in last_full:
-        window = speed[(speed["t_s"] > t_c - half_period_s / 2) &
-                       (speed["t_s"] <= t_c + half_period_s)]
+        window = speed[
+            (speed["t_s"] > t_c - half_period_s / 2) & (speed["t_s"] <= t_c + half_period_s)
+        ]
         if len(window) < 4:
             continue
         peak = hinge_peak_time(window["t_s"].to_numpy(), window["speed_mps"].to_numpy())

@@ -56,8 +56,10 @@ def generated_types_dir() -> Path:
     (parallel analysis workers) never sees half a package."""
     sources = paths.lcm_sources()
     if not sources:
-        raise MissingTypesError("no .lcm files in the package (navbench/analysis/lcmtypes) "
-                                f"or under {paths.repo_root() / 'lcmtypes'}")
+        raise MissingTypesError(
+            "no .lcm files in the package (navbench/analysis/lcmtypes) "
+            f"or under {paths.repo_root() / 'lcmtypes'}"
+        )
     cache = paths.cache_dir()
     target = cache / f"lcmtypes-{_sources_key(sources)}"
     if (target / "nbmsg" / "__init__.py").is_file():
@@ -66,15 +68,27 @@ def generated_types_dir() -> Path:
         cache.mkdir(parents=True, exist_ok=True)
         work = Path(tempfile.mkdtemp(prefix=".lcmtypes-", dir=cache))
     except OSError as error:
-        raise MissingTypesError(f"cannot write the generated message types under {cache} "
-                                f"({error.strerror}); set NAVBENCH_CACHE_DIR") from None
+        raise MissingTypesError(
+            f"cannot write the generated message types under {cache} "
+            f"({error.strerror}); set NAVBENCH_CACHE_DIR"
+        ) from None
     try:
-        done = subprocess.run([str(paths.lcm_bin_dir() / "lcm-gen"), "--python", "--ppath",
-                               str(work), *map(str, sources)],
-                              capture_output=True, text=True, check=False)
+        done = subprocess.run(
+            [
+                str(paths.lcm_bin_dir() / "lcm-gen"),
+                "--python",
+                "--ppath",
+                str(work),
+                *map(str, sources),
+            ],
+            capture_output=True,
+            text=True,
+            check=False,
+        )
         if done.returncode != 0:
-            raise MissingTypesError("lcm-gen --python failed on "
-                                    f"{sources[0].parent}: {done.stderr.strip()[-500:]}")
+            raise MissingTypesError(
+                "lcm-gen --python failed on " f"{sources[0].parent}: {done.stderr.strip()[-500:]}"
+            )
         try:
             os.rename(work, target)
         except OSError:

@@ -27,6 +27,7 @@ DEFAULT_LIMITS = {"vmax": 3.0, "amax": 3.0, "brake": 3.0}
 
 # ---- time and speed ------------------------------------------------------------------
 
+
 def total_time_s(start_utime: int, end_utime: int) -> float:
     """Task duration from its Start to its end event, s."""
     return (end_utime - start_utime) * 1e-6
@@ -45,14 +46,16 @@ def average_speed_mps(distance_m: float, time_s: float) -> float:
 
 # ---- precision -----------------------------------------------------------------------
 
+
 def rmse(errors: np.ndarray) -> float:
     errors = np.asarray(errors, dtype=float)
     errors = errors[np.isfinite(errors)]
-    return float(np.sqrt(np.mean(errors ** 2))) if len(errors) else float("nan")
+    return float(np.sqrt(np.mean(errors**2))) if len(errors) else float("nan")
 
 
-def plan_positions_at(samples: np.ndarray, starts: np.ndarray, counts: np.ndarray,
-                      dt_s: np.ndarray) -> np.ndarray:
+def plan_positions_at(
+    samples: np.ndarray, starts: np.ndarray, counts: np.ndarray, dt_s: np.ndarray
+) -> np.ndarray:
     """Position of trajectory k at time dt_s[k] after its own start (linear between samples,
     held at the ends), for many trajectories at once. samples columns are t, x, y, vx, vy."""
     out = np.full((len(starts), 2), np.nan)
@@ -76,9 +79,14 @@ def plan_positions_at(samples: np.ndarray, starts: np.ndarray, counts: np.ndarra
     return out
 
 
-def position_errors_m(cycle_utime: np.ndarray, sample_start: np.ndarray,
-                      num_samples: np.ndarray, samples: np.ndarray,
-                      actual_x_m: np.ndarray, actual_y_m: np.ndarray) -> np.ndarray:
+def position_errors_m(
+    cycle_utime: np.ndarray,
+    sample_start: np.ndarray,
+    num_samples: np.ndarray,
+    samples: np.ndarray,
+    actual_x_m: np.ndarray,
+    actual_y_m: np.ndarray,
+) -> np.ndarray:
     """|actual position at cycle k - trajectory of cycle k-1 evaluated at cycle k's time|, m,
     for k = 1..n-1 (cycles in time order)."""
     if len(cycle_utime) < 2:
@@ -88,13 +96,15 @@ def position_errors_m(cycle_utime: np.ndarray, sample_start: np.ndarray,
     return np.hypot(actual_x_m[1:] - planned[:, 0], actual_y_m[1:] - planned[:, 1])
 
 
-def time_estimate_errors_s(cycle_utime: np.ndarray, estimate_s: np.ndarray,
-                           arrival_utime: int) -> np.ndarray:
+def time_estimate_errors_s(
+    cycle_utime: np.ndarray, estimate_s: np.ndarray, arrival_utime: int
+) -> np.ndarray:
     """Estimated remaining time - actual remaining time to `arrival_utime`, s, per cycle."""
     return np.asarray(estimate_s, dtype=float) - (arrival_utime - cycle_utime) * 1e-6
 
 
 # ---- safety --------------------------------------------------------------------------
+
 
 def attribute_game_events(game_events: pd.DataFrame, tasks: pd.DataFrame) -> pd.DataFrame:
     """Game events with the task (row label of `tasks`) each belongs to, or -1.
@@ -111,8 +121,13 @@ def attribute_game_events(game_events: pd.DataFrame, tasks: pd.DataFrame) -> pd.
         team = events[f"{role}_team"].to_numpy()
         rid = events[f"{role}_id"].to_numpy()
         for label, task in tasks.iterrows():
-            hit = ((assigned == -1) & (team == task["team"]) & (rid == task["robot_id"]) &
-                   (utime >= task["start_utime"]) & (utime <= task["end_utime"]))
+            hit = (
+                (assigned == -1)
+                & (team == task["team"])
+                & (rid == task["robot_id"])
+                & (utime >= task["start_utime"])
+                & (utime <= task["end_utime"])
+            )
             if role == "victim":
                 hit &= np.isin(events["type"].to_numpy(), CRASHES)
             assigned[hit] = label
@@ -126,15 +141,18 @@ def safety_summary(events: pd.DataFrame) -> Dict[str, float]:
     invasions = events[events["type"] == _G.DEFENSE_AREA_INVASION]
     return {
         "collisions": int(len(crashes)),
-        "mean_crash_speed_mps": float(crashes["crash_speed"].mean()) if len(crashes)
+        "mean_crash_speed_mps": float(crashes["crash_speed"].mean())
+        if len(crashes)
         else float("nan"),
         "invasions": int(len(invasions)),
-        "mean_invasion_depth_m": float(invasions["invasion_depth"].mean()) if len(invasions)
+        "mean_invasion_depth_m": float(invasions["invasion_depth"].mean())
+        if len(invasions)
         else float("nan"),
     }
 
 
 # ---- Table 1 (navigation state machine) ------------------------------------------------
+
 
 def table1_quantities(task: pd.Series) -> Dict[str, List[float]]:
     """The thesis's Table 1 quantities of one task (lists: some occur once per Change
@@ -166,6 +184,7 @@ def table1_quantities(task: pd.Series) -> Dict[str, List[float]]:
 
 # ---- per-run driver --------------------------------------------------------------------
 
+
 def _track(truth: pd.DataFrame) -> Dict[tuple, Dict[str, np.ndarray]]:
     tracks = {}
     if truth.empty:
@@ -174,7 +193,8 @@ def _track(truth: pd.DataFrame) -> Dict[tuple, Dict[str, np.ndarray]]:
     for key, rows in ordered.groupby(["team", "id"], sort=False).indices.items():
         part = ordered.iloc[rows]
         tracks[(int(key[0]), int(key[1]))] = {
-            c: part[c].to_numpy() for c in ("utime", "x", "y", "vx", "vy")}
+            c: part[c].to_numpy() for c in ("utime", "x", "y", "vx", "vy")
+        }
     return tracks
 
 
@@ -191,11 +211,16 @@ class _Cycles:
     @staticmethod
     def of(telemetry: pd.DataFrame) -> "_Cycles":
         if not len(telemetry):
-            return _Cycles(np.zeros(0, np.int64), np.zeros(0), np.zeros(0), np.zeros(0, int),
-                           np.zeros(0, int))
-        return _Cycles(telemetry["utime"].to_numpy(), telemetry["state"].to_numpy(),
-                       telemetry["estimated_time_to_goal"].to_numpy(),
-                       telemetry["sample_start"].to_numpy(), telemetry["num_samples"].to_numpy())
+            return _Cycles(
+                np.zeros(0, np.int64), np.zeros(0), np.zeros(0), np.zeros(0, int), np.zeros(0, int)
+            )
+        return _Cycles(
+            telemetry["utime"].to_numpy(),
+            telemetry["state"].to_numpy(),
+            telemetry["estimated_time_to_goal"].to_numpy(),
+            telemetry["sample_start"].to_numpy(),
+            telemetry["num_samples"].to_numpy(),
+        )
 
 
 def _travel(track, task: pd.Series):
@@ -213,14 +238,17 @@ def _travel(track, task: pd.Series):
     return distance, (track["vx"][i0], track["vy"][i0]), (track["x"][i0], track["y"][i0])
 
 
-def _task_dispersion(rows: np.ndarray, cycles: _Cycles, samples: np.ndarray,
-                     distance: float) -> float:
+def _task_dispersion(
+    rows: np.ndarray, cycles: _Cycles, samples: np.ndarray, distance: float
+) -> float:
     """Algorithm 1 over the task's Path Execution cycles (NaN without travel or paths)."""
     path_rows = rows[cycles.state[rows] == _T.STATE_PATH_EXECUTION] if len(rows) else rows
     if not len(path_rows) or distance != distance:
         return float("nan")
-    picks = [np.arange(cycles.sample_start[r], cycles.sample_start[r] + cycles.num_samples[r])
-             for r in path_rows]
+    picks = [
+        np.arange(cycles.sample_start[r], cycles.sample_start[r] + cycles.num_samples[r])
+        for r in path_rows
+    ]
     sizes = np.array([len(p) for p in picks])
     if not sizes.sum():
         return float("nan")
@@ -230,16 +258,18 @@ def _task_dispersion(rows: np.ndarray, cycles: _Cycles, samples: np.ndarray,
     return dispersion_mod.dispersion(xy, path_starts, distance)
 
 
-def _task_position_rmse(rows: np.ndarray, cycles: _Cycles, samples: np.ndarray,
-                        track) -> float:
+def _task_position_rmse(rows: np.ndarray, cycles: _Cycles, samples: np.ndarray, track) -> float:
     traj_rows = rows[cycles.num_samples[rows] > 0] if len(rows) else rows
     if len(traj_rows) < 2 or track is None or len(track["utime"]) < 2:
         return float("nan")
     u = cycles.utime[traj_rows]
     ax = np.interp(u, track["utime"], track["x"])
     ay = np.interp(u, track["utime"], track["y"])
-    return rmse(position_errors_m(u, cycles.sample_start[traj_rows],
-                                  cycles.num_samples[traj_rows], samples, ax, ay))
+    return rmse(
+        position_errors_m(
+            u, cycles.sample_start[traj_rows], cycles.num_samples[traj_rows], samples, ax, ay
+        )
+    )
 
 
 def _task_time_rmse(rows: np.ndarray, cycles: _Cycles, task: pd.Series) -> float:
@@ -248,46 +278,76 @@ def _task_time_rmse(rows: np.ndarray, cycles: _Cycles, task: pd.Series) -> float
     since = task["change_utimes"][-1] if task["change_utimes"] else task["start_utime"]
     last = rows[cycles.utime[rows] >= since]
     # the estimate only predicts an arrival that happened: the last target's cycles
-    last = last[np.isin(cycles.state[last], (_T.STATE_PATH_EXECUTION, _T.STATE_START,
-                                             _T.STATE_CHANGE_TARGET))]
-    return rmse(time_estimate_errors_s(cycles.utime[last], cycles.estimate_s[last],
-                                       task["end_utime"]))
+    last = last[
+        np.isin(
+            cycles.state[last], (_T.STATE_PATH_EXECUTION, _T.STATE_START, _T.STATE_CHANGE_TARGET)
+        )
+    ]
+    return rmse(
+        time_estimate_errors_s(cycles.utime[last], cycles.estimate_s[last], task["end_utime"])
+    )
 
 
 def _task_safety(events: pd.DataFrame) -> Dict:
     """safety_summary of one task's game events, and the crash speeds and invasion depths."""
     safety = safety_summary(events)
     safety["crash_speeds"] = events.loc[events["type"].isin(CRASHES), "crash_speed"].tolist()
-    safety["invasion_depths"] = events.loc[events["type"] == _G.DEFENSE_AREA_INVASION,
-                                           "invasion_depth"].tolist()
+    safety["invasion_depths"] = events.loc[
+        events["type"] == _G.DEFENSE_AREA_INVASION, "invasion_depth"
+    ].tolist()
     return safety
 
 
-def _one_task(task: pd.Series, track, cycles: _Cycles, samples: np.ndarray,
-              events: pd.DataFrame) -> Dict:
+def _one_task(
+    task: pd.Series, track, cycles: _Cycles, samples: np.ndarray, events: pd.DataFrame
+) -> Dict:
     t0, t1 = task["start_utime"], task["end_utime"]
     duration = total_time_s(t0, t1)
     distance, start_v, start_p = _travel(track, task)
     rows = task["telemetry_rows"]
     rows = rows[(cycles.utime[rows] >= t0) & (cycles.utime[rows] <= t1)] if len(rows) else rows
-    return {"total_time_s": duration, "distance_m": distance,
-            "avg_speed_mps": average_speed_mps(distance, duration),
-            "dispersion": _task_dispersion(rows, cycles, samples, distance),
-            "rmse_position_m": _task_position_rmse(rows, cycles, samples, track),
-            "rmse_time_s": _task_time_rmse(rows, cycles, task),
-            "start_vx": float(start_v[0]), "start_vy": float(start_v[1]),
-            "truth_start_x": float(start_p[0]), "truth_start_y": float(start_p[1]),
-            **_task_safety(events)}
+    return {
+        "total_time_s": duration,
+        "distance_m": distance,
+        "avg_speed_mps": average_speed_mps(distance, duration),
+        "dispersion": _task_dispersion(rows, cycles, samples, distance),
+        "rmse_position_m": _task_position_rmse(rows, cycles, samples, track),
+        "rmse_time_s": _task_time_rmse(rows, cycles, task),
+        "start_vx": float(start_v[0]),
+        "start_vy": float(start_v[1]),
+        "truth_start_x": float(start_p[0]),
+        "truth_start_y": float(start_p[1]),
+        **_task_safety(events),
+    }
 
 
-METRIC_COLUMNS = ("total_time_s", "distance_m", "avg_speed_mps", "dispersion",
-                  "rmse_position_m", "rmse_time_s", "collisions", "mean_crash_speed_mps",
-                  "invasions", "mean_invasion_depth_m", "crash_speeds", "invasion_depths",
-                  "start_vx", "start_vy", "truth_start_x", "truth_start_y")
+METRIC_COLUMNS = (
+    "total_time_s",
+    "distance_m",
+    "avg_speed_mps",
+    "dispersion",
+    "rmse_position_m",
+    "rmse_time_s",
+    "collisions",
+    "mean_crash_speed_mps",
+    "invasions",
+    "mean_invasion_depth_m",
+    "crash_speeds",
+    "invasion_depths",
+    "start_vx",
+    "start_vy",
+    "truth_start_x",
+    "truth_start_y",
+)
 
 
-def task_metrics(tasks: pd.DataFrame, telemetry: pd.DataFrame, samples: np.ndarray,
-                 truth: pd.DataFrame, game_events: pd.DataFrame) -> pd.DataFrame:
+def task_metrics(
+    tasks: pd.DataFrame,
+    telemetry: pd.DataFrame,
+    samples: np.ndarray,
+    truth: pd.DataFrame,
+    game_events: pd.DataFrame,
+) -> pd.DataFrame:
     """Adds the metric columns (METRIC_COLUMNS) to `tasks` (one run's tasks); returns a new
     DataFrame."""
     out = tasks.copy()
@@ -296,8 +356,13 @@ def task_metrics(tasks: pd.DataFrame, telemetry: pd.DataFrame, samples: np.ndarr
     events = attribute_game_events(game_events, tasks)
     cols: Dict[str, list] = {name: [] for name in METRIC_COLUMNS}
     for label, task in tasks.iterrows():
-        values = _one_task(task, tracks.get((task["team"], task["robot_id"])), cycles, samples,
-                           events[events["task"] == label])
+        values = _one_task(
+            task,
+            tracks.get((task["team"], task["robot_id"])),
+            cycles,
+            samples,
+            events[events["task"] == label],
+        )
         for name in METRIC_COLUMNS:
             cols[name].append(values[name])
     for name, values in cols.items():
@@ -307,13 +372,20 @@ def task_metrics(tasks: pd.DataFrame, telemetry: pd.DataFrame, samples: np.ndarr
 
 # ---- physical lower bound --------------------------------------------------------------
 
+
 def bound_queries(tasks: pd.DataFrame, limits: Optional[Dict] = None) -> List[dict]:
     """One navbench-traj query per task: truth start state -> last target at rest."""
     limits = {**DEFAULT_LIMITS, **(limits or {})}
-    return [{"start": {"p": [t.truth_start_x, t.truth_start_y], "v": [t.start_vx, t.start_vy]},
-             "target": {"p": [t.target_x, t.target_y], "v": [0.0, 0.0]},
-             "limits": limits, "obstacles": [], "strategy": "bangbang"}
-            for t in tasks.itertuples()]
+    return [
+        {
+            "start": {"p": [t.truth_start_x, t.truth_start_y], "v": [t.start_vx, t.start_vy]},
+            "target": {"p": [t.target_x, t.target_y], "v": [0.0, 0.0]},
+            "limits": limits,
+            "obstacles": [],
+            "strategy": "bangbang",
+        }
+        for t in tasks.itertuples()
+    ]
 
 
 def lower_bounds(queries: Sequence[dict], tool: Optional[Path]) -> np.ndarray:
@@ -323,17 +395,19 @@ def lower_bounds(queries: Sequence[dict], tool: Optional[Path]) -> np.ndarray:
     if not queries:
         return out
     if tool is None or not Path(tool).exists():
-        warnings.warn(f"navbench-traj not found ({tool}); the lower bound column is NaN",
-                      stacklevel=2)
+        warnings.warn(
+            f"navbench-traj not found ({tool}); the lower bound column is NaN", stacklevel=2
+        )
         return out
     payload = "".join(json.dumps(q) + "\n" for q in queries)
-    done = subprocess.run([str(tool)], input=payload, capture_output=True, text=True,
-                          check=False)
+    done = subprocess.run([str(tool)], input=payload, capture_output=True, text=True, check=False)
     lines = done.stdout.splitlines()
     if len(lines) != len(queries):
-        warnings.warn(f"navbench-traj answered {len(lines)} of {len(queries)} queries "
-                      f"(exit {done.returncode}: {done.stderr.strip()[:200]}); bound is NaN",
-                      stacklevel=2)
+        warnings.warn(
+            f"navbench-traj answered {len(lines)} of {len(queries)} queries "
+            f"(exit {done.returncode}: {done.stderr.strip()[:200]}); bound is NaN",
+            stacklevel=2,
+        )
         return out
     bad = 0
     for k, line in enumerate(lines):
@@ -351,9 +425,15 @@ def planning_summary(planning_us: np.ndarray) -> Dict[str, float]:
     """Planning time statistics, ms."""
     ms = np.asarray(planning_us, dtype=float) * 1e-3
     if len(ms) == 0:
-        return {"cycles": 0, **{k: float("nan") for k in
-                                ("mean_ms", "std_ms", "median_ms", "p95_ms", "max_ms")}}
-    return {"cycles": int(len(ms)), "mean_ms": float(ms.mean()),
-            "std_ms": float(ms.std(ddof=1)) if len(ms) > 1 else float("nan"),
-            "median_ms": float(np.median(ms)), "p95_ms": float(np.percentile(ms, 95)),
-            "max_ms": float(ms.max())}
+        return {
+            "cycles": 0,
+            **{k: float("nan") for k in ("mean_ms", "std_ms", "median_ms", "p95_ms", "max_ms")},
+        }
+    return {
+        "cycles": int(len(ms)),
+        "mean_ms": float(ms.mean()),
+        "std_ms": float(ms.std(ddof=1)) if len(ms) > 1 else float("nan"),
+        "median_ms": float(np.median(ms)),
+        "p95_ms": float(np.percentile(ms, 95)),
+        "max_ms": float(ms.max()),
+    }

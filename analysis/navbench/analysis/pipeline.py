@@ -73,14 +73,20 @@ def measure_run(run: Run) -> RunMeasurement:
         except tasks.NoTasksError as error:
             no_tasks = error
         else:
-            table = metrics.task_metrics(table, frames.telemetry, frames.samples,
-                                         frames.truth, frames.game_events)
+            table = metrics.task_metrics(
+                table, frames.telemetry, frames.samples, frames.truth, frames.game_events
+            )
             table = plan_status.with_task_counts(table, frames.telemetry)
     problems = list(dict.fromkeys(str(w.message) for w in caught))
-    return RunMeasurement(table, no_tasks,
-                          _by_strategy(run, frames.telemetry, "planning_time_us"),
-                          _by_strategy(run, frames.telemetry, "plan_status"),
-                          frames.events, frames.bytes_read, problems)
+    return RunMeasurement(
+        table,
+        no_tasks,
+        _by_strategy(run, frames.telemetry, "planning_time_us"),
+        _by_strategy(run, frames.telemetry, "plan_status"),
+        frames.events,
+        frames.bytes_read,
+        problems,
+    )
 
 
 @contextlib.contextmanager
@@ -105,8 +111,9 @@ def _measured(runs: Sequence[Run], jobs: int, progress: bool) -> Iterator:
             pool.shutdown(cancel_futures=True)
 
 
-def _with_lower_bounds(tasks: pd.DataFrame, tool: Optional[Path],
-                       problems: List[str]) -> pd.DataFrame:
+def _with_lower_bounds(
+    tasks: pd.DataFrame, tool: Optional[Path], problems: List[str]
+) -> pd.DataFrame:
     """lower_bound_s and time_over_bound from ONE navbench-traj process for every task
     (each run's own limits); drops the helper column `limits`."""
     from navbench.analysis import metrics
@@ -121,15 +128,16 @@ def _with_lower_bounds(tasks: pd.DataFrame, tool: Optional[Path],
     column = np.full(len(tasks), np.nan)
     offset = 0
     for index, qs in queries:
-        column[np.asarray(index)] = bounds[offset:offset + len(qs)]
+        column[np.asarray(index)] = bounds[offset : offset + len(qs)]
         offset += len(qs)
     tasks["lower_bound_s"] = column
     tasks["time_over_bound"] = tasks["total_time_s"] / tasks["lower_bound_s"]
     return tasks.drop(columns=["limits"])
 
 
-def measure(runs: Sequence[Run], tool: Optional[Path] = None, progress: bool = False,
-            jobs: int = 1) -> Analysis:
+def measure(
+    runs: Sequence[Run], tool: Optional[Path] = None, progress: bool = False, jobs: int = 1
+) -> Analysis:
     """Reads every run (in `jobs` worker processes), segments and measures its tasks, then
     asks navbench-traj (`tool`) once for every task's lower bound. A run that cannot be
     read fails the whole call with its name; a run without tasks is skipped with a warning,
@@ -142,8 +150,7 @@ def measure(runs: Sequence[Run], tool: Optional[Path] = None, progress: bool = F
     events = size = 0
     with _measured(runs, jobs, progress) as results:
         for run, measured in zip(runs, results):
-            problems.extend(p if run.name in p else f"{run.name}: {p}"
-                            for p in measured.problems)
+            problems.extend(p if run.name in p else f"{run.name}: {p}" for p in measured.problems)
             events += measured.events
             size += measured.bytes_read
             if measured.tasks is None:
@@ -160,12 +167,21 @@ def measure(runs: Sequence[Run], tool: Optional[Path] = None, progress: bool = F
     problems.extend(f"{error} (run skipped)" for error in empty)
     tasks = _with_lower_bounds(pd.concat(tables, ignore_index=True), tool, problems)
     # the plan status counts last, after every column the tables had before them
-    tasks = tasks[[c for c in tasks.columns if c not in plan_status.TASK_COLUMNS]
-                  + list(plan_status.TASK_COLUMNS)]
+    tasks = tasks[
+        [c for c in tasks.columns if c not in plan_status.TASK_COLUMNS]
+        + list(plan_status.TASK_COLUMNS)
+    ]
     for problem in problems:
         warnings.warn(problem, stacklevel=2)
-    return Analysis(tasks, {k: np.concatenate(v) for k, v in planning.items()}, problems,
-                    events, size, len(runs), {k: np.concatenate(v) for k, v in statuses.items()})
+    return Analysis(
+        tasks,
+        {k: np.concatenate(v) for k, v in planning.items()},
+        problems,
+        events,
+        size,
+        len(runs),
+        {k: np.concatenate(v) for k, v in statuses.items()},
+    )
 
 
 def lower_bound_tool() -> Optional[Path]:
@@ -178,8 +194,9 @@ def lower_bound_tool() -> Optional[Path]:
         return None
 
 
-def analyse(arguments: Sequence, jobs: int = 2,
-            progress: bool = True) -> Tuple[List[Run], Analysis]:
+def analyse(
+    arguments: Sequence, jobs: int = 2, progress: bool = True
+) -> Tuple[List[Run], Analysis]:
     """The runs named by `arguments` (run dirs, .lcmlog files or folders of them), found,
     read, segmented and measured."""
     found = discover([str(a) for a in arguments])

@@ -34,9 +34,20 @@ PLAN_STATUSES = range(-1, 5)
 # referee_state_t.GAME_HALT .. GAME_RUNNING
 GAME_STATES = range(0, 3)
 
-TELEMETRY_POSITIONS = ("goal_x", "goal_y", "vision_x", "vision_y", "filtered_x", "filtered_y",
-                       "predicted_x", "predicted_y", "reference_x", "reference_y",
-                       "expected_x", "expected_y")
+TELEMETRY_POSITIONS = (
+    "goal_x",
+    "goal_y",
+    "vision_x",
+    "vision_y",
+    "filtered_x",
+    "filtered_y",
+    "predicted_x",
+    "predicted_y",
+    "reference_x",
+    "reference_y",
+    "expected_x",
+    "expected_y",
+)
 
 
 def _robot_ok(team: np.ndarray, robot_id: np.ndarray) -> np.ndarray:
@@ -70,19 +81,27 @@ def telemetry_mask(telemetry: pd.DataFrame, samples: np.ndarray) -> np.ndarray:
     ok &= (telemetry["strategy"].str.len() > 0).to_numpy()
     counts = telemetry["num_samples"].to_numpy()
     if len(samples):
-        good = (np.isfinite(samples).all(axis=1) & (samples[:, 0] >= 0.0)
-                & _near_field(samples[:, 1], samples[:, 2])
-                & (np.hypot(samples[:, 3], samples[:, 4]) <= SPEED_LIMIT_MPS))
-        bad_per_row = np.add.reduceat((~good).astype(np.int64),
-                                      telemetry["sample_start"].to_numpy()[counts > 0])
+        good = (
+            np.isfinite(samples).all(axis=1)
+            & (samples[:, 0] >= 0.0)
+            & _near_field(samples[:, 1], samples[:, 2])
+            & (np.hypot(samples[:, 3], samples[:, 4]) <= SPEED_LIMIT_MPS)
+        )
+        bad_per_row = np.add.reduceat(
+            (~good).astype(np.int64), telemetry["sample_start"].to_numpy()[counts > 0]
+        )
         has_bad = np.zeros(n, dtype=bool)
         has_bad[counts > 0] = bad_per_row > 0
         ok &= ~has_bad
     return ok
 
 
-def truth_frame_mask(frame_utime: np.ndarray, frame_number: np.ndarray,
-                     robot_counts: np.ndarray, robots: pd.DataFrame) -> np.ndarray:
+def truth_frame_mask(
+    frame_utime: np.ndarray,
+    frame_number: np.ndarray,
+    robot_counts: np.ndarray,
+    robots: pd.DataFrame,
+) -> np.ndarray:
     """True for each SIM_TRUTH frame the simulator could have sent: non-negative time and
     frame number, and every robot (rows of `robots`, frame after frame, `robot_counts` per
     frame) a known team and id with finite state near the field."""
@@ -117,5 +136,9 @@ def truth_message_ok(msg) -> bool:
 
 def referee_ok(utime: int, game_state: int, state_since_utime: int, counters) -> bool:
     """True for a REFEREE state the referee could have sent."""
-    return (utime >= 0 and game_state in GAME_STATES and 0 <= state_since_utime <= utime
-            and all(value >= 0 for value in counters))
+    return (
+        utime >= 0
+        and game_state in GAME_STATES
+        and 0 <= state_since_utime <= utime
+        and all(value >= 0 for value in counters)
+    )

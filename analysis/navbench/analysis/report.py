@@ -18,25 +18,39 @@ class Report:
     figure_files: List[Path] = field(default_factory=list)
 
 
-def build(run_args: Sequence, out_dir: Path, baseline: str = "vg", seed: int = 20240601,
-          jobs: int = 2, progress: bool = True, figures: bool = True) -> Report:
+def build(
+    run_args: Sequence,
+    out_dir: Path,
+    baseline: str = "vg",
+    seed: int = 20240601,
+    jobs: int = 2,
+    progress: bool = True,
+    figures: bool = True,
+) -> Report:
     """The tables (and, with `figures`, the figures) of the runs, written under `out_dir`."""
     from navbench.analysis import pipeline, plots, tables
 
     found, analysis = pipeline.analyse(run_args, jobs=jobs, progress=progress)
-    built = tables.build_all(analysis.tasks, analysis.planning_us, baseline=baseline, seed=seed,
-                             plan_status=analysis.plan_status)
+    built = tables.build_all(
+        analysis.tasks,
+        analysis.planning_us,
+        baseline=baseline,
+        seed=seed,
+        plan_status=analysis.plan_status,
+    )
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     files = tables.write(built, out_dir)
     (out_dir / "tasks.csv").write_text(tables.task_csv(analysis.tasks))
     files.append(out_dir / "tasks.csv")
-    accounting = {"runs": analysis.runs, "tasks": int(len(analysis.tasks)),
-                  "counted": int(analysis.tasks["counted"].sum()),
-                  "halt_cut": int(analysis.tasks["halt_cut"].sum()),
-                  "outcomes": {k: int(v) for k, v in
-                               analysis.tasks["outcome"].value_counts().items()},
-                  "problems": analysis.problems}
+    accounting = {
+        "runs": analysis.runs,
+        "tasks": int(len(analysis.tasks)),
+        "counted": int(analysis.tasks["counted"].sum()),
+        "halt_cut": int(analysis.tasks["halt_cut"].sum()),
+        "outcomes": {k: int(v) for k, v in analysis.tasks["outcome"].value_counts().items()},
+        "problems": analysis.problems,
+    }
     figure_files = plots.write_all(analysis, found, out_dir / "figures") if figures else []
     return Report(built, accounting, files, figure_files)
 
@@ -49,8 +63,10 @@ def markdown(report: Report) -> str:
         shown = tables.to_markdown(tables.display(name, table))
         parts.append(f"## {tables.TITLES[name]}\n\n{shown}")
     a = report.accounting
-    parts.append(f"{a['tasks']} measured tasks in {a['runs']} runs: {a['counted']} counted, "
-                 f"{a['halt_cut']} cut by HALT (excluded), outcomes {a['outcomes']}")
+    parts.append(
+        f"{a['tasks']} measured tasks in {a['runs']} runs: {a['counted']} counted, "
+        f"{a['halt_cut']} cut by HALT (excluded), outcomes {a['outcomes']}"
+    )
     return "\n\n".join(parts)
 
 

@@ -23,8 +23,12 @@ class Summary:
     ci_high: float
 
 
-def bootstrap_ci(values: np.ndarray, confidence: float = CONFIDENCE,
-                 resamples: int = BOOTSTRAP_RESAMPLES, seed: int = SEED) -> tuple:
+def bootstrap_ci(
+    values: np.ndarray,
+    confidence: float = CONFIDENCE,
+    resamples: int = BOOTSTRAP_RESAMPLES,
+    seed: int = SEED,
+) -> tuple:
     """Percentile bootstrap CI of the mean; (nan, nan) for fewer than 2 values."""
     values = np.asarray(values, dtype=float)
     values = values[np.isfinite(values)]

@@ -20,11 +20,20 @@ nb = messages.nbmsg
 FRAME_US = 16667
 
 
-def telemetry_msg(utime: int, task_id: int, state: int, strategy: str,
-                  samples: Iterable[Sequence[float]], team: int = 0, robot_id: int = 0,
-                  estimated_time_s: float = 0.0, goal: Tuple[float, float] = (0.0, 0.0),
-                  planning_time_us: int = 1000, position: Tuple[float, float] = (0.0, 0.0),
-                  plan_status: int = 0):
+def telemetry_msg(
+    utime: int,
+    task_id: int,
+    state: int,
+    strategy: str,
+    samples: Iterable[Sequence[float]],
+    team: int = 0,
+    robot_id: int = 0,
+    estimated_time_s: float = 0.0,
+    goal: Tuple[float, float] = (0.0, 0.0),
+    planning_time_us: int = 1000,
+    position: Tuple[float, float] = (0.0, 0.0),
+    plan_status: int = 0,
+):
     m = nb.nav_telemetry_t()
     m.utime, m.vision_frame, m.team, m.robot_id = utime, utime // FRAME_US, team, robot_id
     m.task_id, m.state, m.strategy, m.plan_status = task_id, state, strategy, plan_status
@@ -55,10 +64,19 @@ def truth_msg(utime: int, robots: Iterable[Tuple[int, int, float, float, float, 
     return m
 
 
-def task_event_msg(utime: int, task_id: int, event: int, robot: Tuple[float, float],
-                   target: Tuple[float, float], scenario: str = "synthetic", team: int = 0,
-                   robot_id: int = 0, measured: bool = True, target_index: int = 0,
-                   detail: str = ""):
+def task_event_msg(
+    utime: int,
+    task_id: int,
+    event: int,
+    robot: Tuple[float, float],
+    target: Tuple[float, float],
+    scenario: str = "synthetic",
+    team: int = 0,
+    robot_id: int = 0,
+    measured: bool = True,
+    target_index: int = 0,
+    detail: str = "",
+):
     m = nb.task_event_t()
     m.utime, m.task_id, m.event, m.team, m.robot_id = utime, task_id, event, team, robot_id
     m.measured, m.target_index = measured, target_index
@@ -68,9 +86,14 @@ def task_event_msg(utime: int, task_id: int, event: int, robot: Tuple[float, flo
     return m
 
 
-def game_event_msg(utime: int, kind: int, violator: Tuple[int, int],
-                   victim: Tuple[int, int] = (0, -1), crash_speed: float = 0.0,
-                   invasion_depth: float = 0.0):
+def game_event_msg(
+    utime: int,
+    kind: int,
+    violator: Tuple[int, int],
+    victim: Tuple[int, int] = (0, -1),
+    crash_speed: float = 0.0,
+    invasion_depth: float = 0.0,
+):
     m = nb.game_event_t()
     m.utime, m.type = utime, kind
     m.by_team = violator[0]
@@ -111,32 +134,40 @@ class LogWriter:
 def _profile(distance_m: float, vmax: float = 2.0, acc: float = 3.0):
     """Trapezoid (or triangle) speed profile: (duration, position-at-time function)."""
     t_acc = vmax / acc
-    if acc * t_acc ** 2 >= distance_m:
+    if acc * t_acc**2 >= distance_m:
         t_acc = (distance_m / acc) ** 0.5
         vmax = acc * t_acc
-    cruise = max(0.0, (distance_m - acc * t_acc ** 2) / vmax)
+    cruise = max(0.0, (distance_m - acc * t_acc**2) / vmax)
     total = 2 * t_acc + cruise
 
     def s_at(t):
         t = np.clip(t, 0.0, total)
         a = np.minimum(t, t_acc)
-        s = 0.5 * acc * a ** 2
+        s = 0.5 * acc * a**2
         c = np.clip(t - t_acc, 0.0, cruise)
         s = s + vmax * c
         d = np.clip(t - t_acc - cruise, 0.0, t_acc)
-        return s + vmax * d - 0.5 * acc * d ** 2
+        return s + vmax * d - 0.5 * acc * d**2
 
     return total, s_at
 
 
-def write_synthetic_run(path: Path, tasks: int = 100, strategy: str = "tbbes",
-                        scenario: str = "synthetic", seed: int = 1, obstacles: int = 11,
-                        samples_per_plan: int = 30, wobble_m: float = 0.01) -> Dict:
+def write_synthetic_run(
+    path: Path,
+    tasks: int = 100,
+    strategy: str = "tbbes",
+    scenario: str = "synthetic",
+    seed: int = 1,
+    obstacles: int = 11,
+    samples_per_plan: int = 30,
+    wobble_m: float = 0.01,
+) -> Dict:
     """A run of `tasks` straight-line navigation tasks of robot blue 0; returns a summary."""
     rng = np.random.default_rng(seed)
     E, S = nb.task_event_t, nb.nav_telemetry_t
-    others = [(1, k, float(rng.uniform(-4, 4)), float(rng.uniform(-2.5, 2.5)))
-              for k in range(obstacles)]
+    others = [
+        (1, k, float(rng.uniform(-4, 4)), float(rng.uniform(-2.5, 2.5))) for k in range(obstacles)
+    ]
     utime = 0
     position = np.array([0.0, 0.0])
     events = 0
@@ -148,18 +179,28 @@ def write_synthetic_run(path: Path, tasks: int = 100, strategy: str = "tbbes",
             direction = delta / distance if distance > 0 else np.array([1.0, 0.0])
             duration, s_at = _profile(distance)
             start_u = utime
-            log.write(utime, "TASK_EVENT", task_event_msg(utime, task, E.EVENT_START,
-                                                          tuple(position), tuple(target),
-                                                          scenario))
+            log.write(
+                utime,
+                "TASK_EVENT",
+                task_event_msg(
+                    utime, task, E.EVENT_START, tuple(position), tuple(target), scenario
+                ),
+            )
             events += 1
             frames = int(np.ceil(duration * 1e6 / FRAME_US)) + 1
             for k in range(frames):
                 t = k * FRAME_US * 1e-6
                 here = position + direction * s_at(t)
                 speed = (s_at(t + 1e-3) - s_at(t)) / 1e-3
-                log.write(utime, "SIM_TRUTH", truth_msg(
-                    utime, [(0, 0, here[0], here[1], *(direction * speed))] +
-                    [(team, rid, x, y, 0.0, 0.0) for team, rid, x, y in others]))
+                log.write(
+                    utime,
+                    "SIM_TRUTH",
+                    truth_msg(
+                        utime,
+                        [(0, 0, here[0], here[1], *(direction * speed))]
+                        + [(team, rid, x, y, 0.0, 0.0) for team, rid, x, y in others],
+                    ),
+                )
                 log.write(utime, "REFEREE", referee_msg(utime))
                 ts = np.linspace(0.0, max(duration - t, 0.0), samples_per_plan)
                 along = s_at(t + ts)[:, None] * direction + position
@@ -167,24 +208,43 @@ def write_synthetic_run(path: Path, tasks: int = 100, strategy: str = "tbbes",
                 bend = np.sin(np.linspace(0, np.pi, samples_per_plan))[:, None] * side
                 along = along + bend * rng.normal(0.0, wobble_m)
                 plan = np.column_stack([ts, along, np.zeros((samples_per_plan, 2))])
-                state = S.STATE_START if k == 0 else (S.STATE_FINISH if k == frames - 1
-                                                      else S.STATE_PATH_EXECUTION)
-                log.write(utime, "NAV_TELEMETRY", telemetry_msg(
-                    utime, task, state, strategy, plan, estimated_time_s=duration - t,
-                    goal=tuple(target), planning_time_us=int(rng.gamma(4.0, 400.0)),
-                    position=tuple(here)))
+                state = (
+                    S.STATE_START
+                    if k == 0
+                    else (S.STATE_FINISH if k == frames - 1 else S.STATE_PATH_EXECUTION)
+                )
+                log.write(
+                    utime,
+                    "NAV_TELEMETRY",
+                    telemetry_msg(
+                        utime,
+                        task,
+                        state,
+                        strategy,
+                        plan,
+                        estimated_time_s=duration - t,
+                        goal=tuple(target),
+                        planning_time_us=int(rng.gamma(4.0, 400.0)),
+                        position=tuple(here),
+                    ),
+                )
                 events += 3
                 utime += FRAME_US
             end_u = start_u + (frames - 1) * FRAME_US
             if task % 10 == 3:
-                log.write(end_u, "GAME_EVENT", game_event_msg(
-                    end_u, nb.game_event_t.DEFENSE_AREA_INVASION, (0, 0),
-                    invasion_depth=0.01))
+                log.write(
+                    end_u,
+                    "GAME_EVENT",
+                    game_event_msg(
+                        end_u, nb.game_event_t.DEFENSE_AREA_INVASION, (0, 0), invasion_depth=0.01
+                    ),
+                )
                 events += 1
-            log.write(end_u, "TASK_EVENT", task_event_msg(end_u, task, E.EVENT_FINISH,
-                                                          tuple(target), tuple(target),
-                                                          scenario))
+            log.write(
+                end_u,
+                "TASK_EVENT",
+                task_event_msg(end_u, task, E.EVENT_FINISH, tuple(target), tuple(target), scenario),
+            )
             events += 1
             position = target
-    return {"path": str(path), "events": events, "bytes": Path(path).stat().st_size,
-            "tasks": tasks}
+    return {"path": str(path), "events": events, "bytes": Path(path).stat().st_size, "tasks": tasks}

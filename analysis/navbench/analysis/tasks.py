@@ -25,19 +25,51 @@ class NoTasksError(ValueError):
 if not hasattr(messages.nbmsg, "task_event_t"):
     raise messages.MissingTypesError(
         "the built message types lack task_event_t (an older build); rebuild with "
-        f"./navbench build (types from {list(messages.nbmsg.__path__)})")
+        f"./navbench build (types from {list(messages.nbmsg.__path__)})"
+    )
 _E = messages.nbmsg.task_event_t
 _T = messages.nbmsg.nav_telemetry_t
-ENDINGS = {_E.EVENT_FINISH: "finish", _E.EVENT_TIMEOUT: "timeout",
-           _E.EVENT_HALT_CUT: "halt_cut", _E.EVENT_CANCEL: "cancel"}
-STATE_LETTERS = {_T.STATE_IDLE: "I", _T.STATE_START: "S", _T.STATE_PATH_EXECUTION: "P",
-                 _T.STATE_CHANGE_TARGET: "C", _T.STATE_FINISH: "F", _T.STATE_HALT: "H"}
+ENDINGS = {
+    _E.EVENT_FINISH: "finish",
+    _E.EVENT_TIMEOUT: "timeout",
+    _E.EVENT_HALT_CUT: "halt_cut",
+    _E.EVENT_CANCEL: "cancel",
+}
+STATE_LETTERS = {
+    _T.STATE_IDLE: "I",
+    _T.STATE_START: "S",
+    _T.STATE_PATH_EXECUTION: "P",
+    _T.STATE_CHANGE_TARGET: "C",
+    _T.STATE_FINISH: "F",
+    _T.STATE_HALT: "H",
+}
 
 TASK_COLUMNS = [
-    "run", "scenario", "strategy", "task_id", "team", "robot_id", "start_utime", "end_utime",
-    "outcome", "halt_cut", "counted", "n_target_changes", "change_utimes", "targets_x",
-    "targets_y", "robots_x", "robots_y", "start_x", "start_y", "target_x", "target_y",
-    "states", "n_cycles", "telemetry_rows"]
+    "run",
+    "scenario",
+    "strategy",
+    "task_id",
+    "team",
+    "robot_id",
+    "start_utime",
+    "end_utime",
+    "outcome",
+    "halt_cut",
+    "counted",
+    "n_target_changes",
+    "change_utimes",
+    "targets_x",
+    "targets_y",
+    "robots_x",
+    "robots_y",
+    "start_x",
+    "start_y",
+    "target_x",
+    "target_y",
+    "states",
+    "n_cycles",
+    "telemetry_rows",
+]
 
 
 def collapse_states(states: np.ndarray) -> str:
@@ -64,9 +96,15 @@ def _telemetry_by_robot_task(telemetry: pd.DataFrame) -> Dict[tuple, np.ndarray]
     return groups
 
 
-def _task_row(task_id: int, events: pd.DataFrame, tel_groups: Dict[tuple, np.ndarray],
-              states_all: np.ndarray, strategy_all: np.ndarray, manifest: Dict,
-              run: str) -> Optional[Dict]:
+def _task_row(
+    task_id: int,
+    events: pd.DataFrame,
+    tel_groups: Dict[tuple, np.ndarray],
+    states_all: np.ndarray,
+    strategy_all: np.ndarray,
+    manifest: Dict,
+    run: str,
+) -> Optional[Dict]:
     """The TASK_COLUMNS row of one task from its events (None without a Start)."""
     events = events.sort_values("utime", kind="stable")
     starts = events[events["event"] == _E.EVENT_START]
@@ -93,33 +131,50 @@ def _task_row(task_id: int, events: pd.DataFrame, tel_groups: Dict[tuple, np.nda
         "run": run,
         "scenario": manifest.get("scenario") or str(start["scenario"]) or "unknown",
         "strategy": strategy,
-        "task_id": int(task_id), "team": team, "robot_id": robot,
-        "start_utime": int(start["utime"]), "end_utime": end_utime,
-        "outcome": outcome, "halt_cut": halt,
+        "task_id": int(task_id),
+        "team": team,
+        "robot_id": robot,
+        "start_utime": int(start["utime"]),
+        "end_utime": end_utime,
+        "outcome": outcome,
+        "halt_cut": halt,
         "counted": outcome == "finish" and not halt,
         "n_target_changes": len(changes),
         "change_utimes": changes["utime"].astype(np.int64).tolist(),
-        "targets_x": targets_x, "targets_y": targets_y,
+        "targets_x": targets_x,
+        "targets_y": targets_y,
         # robot position (truth) at the start and at each target change
         "robots_x": [float(start["robot_x"])] + changes["robot_x"].astype(float).tolist(),
         "robots_y": [float(start["robot_y"])] + changes["robot_y"].astype(float).tolist(),
-        "start_x": float(start["robot_x"]), "start_y": float(start["robot_y"]),
-        "target_x": targets_x[-1], "target_y": targets_y[-1],
-        "states": collapse_states(states), "n_cycles": len(tel_rows),
+        "start_x": float(start["robot_x"]),
+        "start_y": float(start["robot_y"]),
+        "target_x": targets_x[-1],
+        "target_y": targets_y[-1],
+        "states": collapse_states(states),
+        "n_cycles": len(tel_rows),
         "telemetry_rows": tel_rows,
     }
 
 
-def segment(task_events: pd.DataFrame, telemetry: pd.DataFrame, manifest: Optional[Dict] = None,
-            run: str = "") -> pd.DataFrame:
+def segment(
+    task_events: pd.DataFrame,
+    telemetry: pd.DataFrame,
+    manifest: Optional[Dict] = None,
+    run: str = "",
+) -> pd.DataFrame:
     """One row per measured task (TASK_COLUMNS). `telemetry_rows` holds the task's telemetry
     row positions in time order. Raises NoTasksError when there is none."""
     manifest = manifest or {}
-    measured = task_events[(task_events["measured"].astype(bool)) &
-                           (task_events["task_id"] >= 0)] if len(task_events) else task_events
+    measured = (
+        task_events[(task_events["measured"].astype(bool)) & (task_events["task_id"] >= 0)]
+        if len(task_events)
+        else task_events
+    )
     if len(measured) == 0 or not (measured["event"] == _E.EVENT_START).any():
-        raise NoTasksError(f"{run or 'log'}: no measured navigation task (no TASK_EVENT "
-                           "EVENT_START with measured=true)")
+        raise NoTasksError(
+            f"{run or 'log'}: no measured navigation task (no TASK_EVENT "
+            "EVENT_START with measured=true)"
+        )
     tel_groups = _telemetry_by_robot_task(telemetry)
     states_all = telemetry["state"].to_numpy() if len(telemetry) else np.zeros(0)
     strategy_all = telemetry["strategy"].to_numpy() if len(telemetry) else np.zeros(0)

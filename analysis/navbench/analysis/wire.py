@@ -20,14 +20,39 @@ from navbench.analysis import messages
 # nav_telemetry_t fields in wire order (lcmtypes/nav_telemetry_t.lcm), samples excluded.
 TELEMETRY_HEAD = ["utime", "vision_frame", "team", "robot_id", "task_id", "state"]
 TELEMETRY_BODY = [
-    "goal_x", "goal_y", "distance_to_goal", "estimated_time_to_goal", "elapsed_time",
-    "vision_x", "vision_y", "vision_vx", "vision_vy",
-    "filtered_x", "filtered_y", "filtered_vx", "filtered_vy",
-    "predicted_x", "predicted_y", "predicted_vx", "predicted_vy",
-    "reference_x", "reference_y", "reference_vx", "reference_vy",
-    "expected_x", "expected_y", "position_error", "accumulated_position_error", "time_error",
-    "old_goal_distance", "new_goal_distance", "command_vx", "command_vy", "command_omega",
-    "planning_time_us"]
+    "goal_x",
+    "goal_y",
+    "distance_to_goal",
+    "estimated_time_to_goal",
+    "elapsed_time",
+    "vision_x",
+    "vision_y",
+    "vision_vx",
+    "vision_vy",
+    "filtered_x",
+    "filtered_y",
+    "filtered_vx",
+    "filtered_vy",
+    "predicted_x",
+    "predicted_y",
+    "predicted_vx",
+    "predicted_vy",
+    "reference_x",
+    "reference_y",
+    "reference_vx",
+    "reference_vy",
+    "expected_x",
+    "expected_y",
+    "position_error",
+    "accumulated_position_error",
+    "time_error",
+    "old_goal_distance",
+    "new_goal_distance",
+    "command_vx",
+    "command_vy",
+    "command_omega",
+    "planning_time_us",
+]
 TELEMETRY_COLUMNS = TELEMETRY_HEAD + ["strategy", "plan_status"] + TELEMETRY_BODY
 # The nav_telemetry_t before plan_status (logs of 2026-12-17 and earlier): read with the
 # same columns, plan_status -1 ("not recorded").
@@ -41,9 +66,19 @@ _TELEM_LEN = struct.Struct(">I")
 _TELEM_STATUS = struct.Struct(">b")
 _TELEM_BODY = struct.Struct(">" + "d" * (len(TELEMETRY_BODY) - 1) + "qh")
 _TRUTH_HEAD = struct.Struct(">qqh")
-ROBOT_DTYPE = np.dtype([("team", "i1"), ("id", ">i2"), ("x", ">f8"), ("y", ">f8"),
-                         ("theta", ">f8"), ("vx", ">f8"), ("vy", ">f8"), ("omega", ">f8"),
-                         ("tilt", ">f8")])
+ROBOT_DTYPE = np.dtype(
+    [
+        ("team", "i1"),
+        ("id", ">i2"),
+        ("x", ">f8"),
+        ("y", ">f8"),
+        ("theta", ">f8"),
+        ("vx", ">f8"),
+        ("vy", ">f8"),
+        ("omega", ">f8"),
+        ("tilt", ">f8"),
+    ]
+)
 _BALL_BYTES = 6 * 8  # ball_state_t: x, y, z, vx, vy, vz
 
 
@@ -55,7 +90,7 @@ def _fast_telemetry(data: bytes, legacy: bool = False):
     off += _TELEM_HEAD.size
     (length,) = _TELEM_LEN.unpack_from(data, off)
     off += 4
-    strategy = data[off:off + length - 1].decode("utf-8", "replace")
+    strategy = data[off : off + length - 1].decode("utf-8", "replace")
     off += length
     status = PLAN_STATUS_UNRECORDED
     if not legacy:
@@ -64,20 +99,23 @@ def _fast_telemetry(data: bytes, legacy: bool = False):
     body = _TELEM_BODY.unpack_from(data, off)
     off += _TELEM_BODY.size
     count = body[-1]
-    raw = data[off:off + 40 * count]
+    raw = data[off : off + 40 * count]
     # A negative or too large count (a malformed event) must not shift every later row;
     # nor may a message cut short or padded: a planner's has exactly its declared length.
     if count < 0 or len(data) != off + 40 * count or length < 1:
-        raise ValueError(f"NAV_TELEMETRY claims {count} samples in {len(data)} bytes, "
-                         f"which hold {(len(data) - off) / 40:g}")
+        raise ValueError(
+            f"NAV_TELEMETRY claims {count} samples in {len(data)} bytes, "
+            f"which hold {(len(data) - off) / 40:g}"
+        )
     return head + (strategy, status) + body[:-1], count, raw
 
 
 def _slow_telemetry(data: bytes):
     msg = messages.nbmsg.nav_telemetry_t.decode(data)
     row = tuple(getattr(msg, name) for name in TELEMETRY_COLUMNS)
-    samples = np.array([[s.t, s.x, s.y, s.vx, s.vy] for s in msg.samples],
-                       dtype=">f8").reshape(-1, 5)
+    samples = np.array([[s.t, s.x, s.y, s.vx, s.vy] for s in msg.samples], dtype=">f8").reshape(
+        -1, 5
+    )
     return row, len(samples), samples.tobytes()
 
 
@@ -85,19 +123,23 @@ def _fast_truth(data: bytes):
     """(utime, frame, count, robots' raw bytes in ROBOT_DTYPE layout) from SIM_TRUTH."""
     utime, frame, count = _TRUTH_HEAD.unpack_from(data, 8)
     start = 8 + _TRUTH_HEAD.size
-    raw = data[start:start + count * ROBOT_DTYPE.itemsize]
+    raw = data[start : start + count * ROBOT_DTYPE.itemsize]
     # robots, then the ball: a message cut inside the ball is as malformed as one cut
     # inside the robots
     if count < 0 or len(data) != start + count * ROBOT_DTYPE.itemsize + _BALL_BYTES:
-        raise ValueError(f"SIM_TRUTH claims {count} robots in {len(data)} bytes, which "
-                         f"hold {(len(data) - start - _BALL_BYTES) / ROBOT_DTYPE.itemsize:g}")
+        raise ValueError(
+            f"SIM_TRUTH claims {count} robots in {len(data)} bytes, which "
+            f"hold {(len(data) - start - _BALL_BYTES) / ROBOT_DTYPE.itemsize:g}"
+        )
     return utime, frame, count, raw
 
 
 def _slow_truth(data: bytes):
     msg = messages.nbmsg.sim_truth_t.decode(data)
-    robots = np.array([(r.team, r.id, r.x, r.y, r.theta, r.vx, r.vy, r.omega, r.tilt)
-                       for r in msg.robots], dtype=ROBOT_DTYPE)
+    robots = np.array(
+        [(r.team, r.id, r.x, r.y, r.theta, r.vx, r.vy, r.omega, r.tilt) for r in msg.robots],
+        dtype=ROBOT_DTYPE,
+    )
     return msg.utime, msg.frame_number, len(robots), robots.tobytes()
 
 
@@ -107,8 +149,11 @@ def _self_check() -> Tuple[bool, bool]:
     tel = nb.nav_telemetry_t()
     for k, name in enumerate(TELEMETRY_COLUMNS):
         if name not in ("strategy", "plan_status"):
-            setattr(tel, name, k + 1 if name in TELEMETRY_HEAD or name == "planning_time_us"
-                    else 0.5 + k)
+            setattr(
+                tel,
+                name,
+                k + 1 if name in TELEMETRY_HEAD or name == "planning_time_us" else 0.5 + k,
+            )
     tel.strategy = "check"
     tel.plan_status = 3
     sample = nb.trajectory_sample_t()

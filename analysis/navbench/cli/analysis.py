@@ -10,8 +10,15 @@ def cmd_tables(args) -> int:
     from navbench.analysis import report, tables
 
     out = out_dir(args, "tables")
-    built = report.build(args.runs, out, baseline=args.baseline, seed=args.seed, jobs=args.jobs,
-                         progress=not args.json, figures=False)
+    built = report.build(
+        args.runs,
+        out,
+        baseline=args.baseline,
+        seed=args.seed,
+        jobs=args.jobs,
+        progress=not args.json,
+        figures=False,
+    )
     if args.json:
         print(tables.to_json(built.tables, {"accounting": built.accounting}))
         return 0
@@ -32,28 +39,41 @@ def cmd_plot(args) -> int:
 
 
 def _add_runs(parser) -> None:
-    parser.add_argument("runs", nargs="+", metavar="RUNS",
-                        help="run directories (run.lcmlog + manifest.json), .lcmlog files, or "
-                             "directories holding them")
+    parser.add_argument(
+        "runs",
+        nargs="+",
+        metavar="RUNS",
+        help="run directories (run.lcmlog + manifest.json), .lcmlog files, or "
+        "directories holding them",
+    )
     parser.add_argument("--out", help="output directory (default runs/COMMAND-TIMESTAMP)")
-    parser.add_argument("--jobs", type=int, default=default_jobs(),
-                        help="worker processes reading runs (default: the cores, at most 4)")
+    parser.add_argument(
+        "--jobs",
+        type=int,
+        default=default_jobs(),
+        help="worker processes reading runs (default: the cores, at most 4)",
+    )
 
 
 def configure_tables(parser) -> None:
     _add_runs(parser)
     parser.add_argument("--json", action="store_true", help="print one JSON object")
-    parser.add_argument("--baseline", default="vg",
-                        help="strategy every other one is tested against (default vg)")
+    parser.add_argument(
+        "--baseline", default="vg", help="strategy every other one is tested against (default vg)"
+    )
     parser.add_argument("--seed", type=int, default=20240601, help="bootstrap seed")
     parser.set_defaults(func=cmd_tables)
 
 
 def configure_plot(parser) -> None:
     _add_runs(parser)
-    parser.add_argument("--task", type=int, default=None,
-                        help="task row for the trajectory and heat-map figures (default: a "
-                             "redirected task with the longest span)")
+    parser.add_argument(
+        "--task",
+        type=int,
+        default=None,
+        help="task row for the trajectory and heat-map figures (default: a "
+        "redirected task with the longest span)",
+    )
     parser.set_defaults(func=cmd_plot)
 
 

@@ -8,8 +8,11 @@ from pathlib import Path
 
 
 def add_bus_options(parser) -> None:
-    parser.add_argument("--host-bus", action="store_true",
-                        help="use the host's LCM bus instead of a private namespace")
+    parser.add_argument(
+        "--host-bus",
+        action="store_true",
+        help="use the host's LCM bus instead of a private namespace",
+    )
 
 
 def enter_bus(args) -> None:

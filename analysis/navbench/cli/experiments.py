@@ -27,19 +27,28 @@ def cmd_demo(args) -> int:
     strategies = args.strategies.split(",")
     scenarios = matrix.scenario_paths(matrix.THESIS_SCENARIOS, demo=True)
     specs = matrix.specs(scenarios, strategies, [args.seed], out)
-    print(f"navbench demo: {len(specs)} lockstep runs ({len(scenarios)} demo scenarios x "
-          f"{', '.join(strategies)}), {args.jobs} at a time, each on its own isolated bus "
-          f"-> {out}", file=sys.stderr)
+    print(
+        f"navbench demo: {len(specs)} lockstep runs ({len(scenarios)} demo scenarios x "
+        f"{', '.join(strategies)}), {args.jobs} at a time, each on its own isolated bus "
+        f"-> {out}",
+        file=sys.stderr,
+    )
     result = matrix.run_matrix(specs, jobs=args.jobs, force=True, quiet=args.quiet)
     for failed in result.failed:
-        print(f"navbench demo: FAILED {failed.spec.key()}: {_first_line(failed.reason)} "
-              f"({failed.spec.out_dir})", file=sys.stderr)
+        print(
+            f"navbench demo: FAILED {failed.spec.key()}: {_first_line(failed.reason)} "
+            f"({failed.spec.out_dir})",
+            file=sys.stderr,
+        )
     ok = [r.spec.out_dir for r in result.results if r.ok]
     if not ok:
         raise RuntimeError("every demo run failed; see the stderr logs under " + str(out))
     sim_s = sum(r.manifest.get("sim_time_s") or 0.0 for r in result.results if r.ok)
-    print(f"navbench demo: {len(ok)} of {len(specs)} runs ok, {sim_s:.0f} s of sim time in "
-          f"{result.wall_time_s:.0f} s wall", file=sys.stderr)
+    print(
+        f"navbench demo: {len(ok)} of {len(specs)} runs ok, {sim_s:.0f} s of sim time in "
+        f"{result.wall_time_s:.0f} s wall",
+        file=sys.stderr,
+    )
     report.write_report(ok, out / "tables", jobs=args.jobs)
     return 0 if not result.failed else 3
 
@@ -48,10 +57,16 @@ def cmd_run(args) -> int:
     from navbench.experiments import prepare, runner, session
     from navbench.experiments.spec import RunSpec
 
-    spec = RunSpec(scenario=Path(args.scenario), strategy=args.strategy, seed=args.seed,
-                   out_dir=Path(args.out) if args.out else _default_run_dir(args),
-                   params=Path(args.params) if args.params else None,
-                   realism=args.realism, deadline_ms=args.deadline_ms, timeout_s=args.timeout_s)
+    spec = RunSpec(
+        scenario=Path(args.scenario),
+        strategy=args.strategy,
+        seed=args.seed,
+        out_dir=Path(args.out) if args.out else _default_run_dir(args),
+        params=Path(args.params) if args.params else None,
+        realism=args.realism,
+        deadline_ms=args.deadline_ms,
+        timeout_s=args.timeout_s,
+    )
     # Checked on the host side too, so that bad input fails before the re-exec.
     prepare.preflight(spec, args.force)
     enter_bus(args)
@@ -60,9 +75,16 @@ def cmd_run(args) -> int:
         print(f"navbench run: FAILED: {result.reason}", file=sys.stderr)
         print(f"navbench run: manifest, log and stderr logs in {spec.out_dir}", file=sys.stderr)
         return 130 if result.manifest.get("interrupted") else 3
-    print(json.dumps({"out": str(spec.out_dir), "log": str(spec.out_dir / session.LOG_NAME),
-                      "sim_time_s": result.manifest.get("sim_time_s"),
-                      "wall_time_s": result.manifest.get("wall_time_s")}))
+    print(
+        json.dumps(
+            {
+                "out": str(spec.out_dir),
+                "log": str(spec.out_dir / session.LOG_NAME),
+                "sim_time_s": result.manifest.get("sim_time_s"),
+                "wall_time_s": result.manifest.get("wall_time_s"),
+            }
+        )
+    )
     return 0
 
 
@@ -87,18 +109,27 @@ def cmd_matrix(args) -> int:
     matrix.strategy_params(specs, args.params)
     matrix.inject_faults(specs, args.fault)
     where = f"scheduler {args.scheduler}" if args.scheduler else f"{args.jobs} local workers"
-    print(f"navbench matrix: {len(specs)} runs ({len(scenarios)} scenarios x "
-          f"{len(strategies)} strategies x {len(seeds)} seeds), {where} -> {out_root}",
-          file=sys.stderr)
-    result = matrix.run_matrix(specs, jobs=args.jobs, scheduler=args.scheduler,
-                               force=args.force, quiet=args.quiet)
+    print(
+        f"navbench matrix: {len(specs)} runs ({len(scenarios)} scenarios x "
+        f"{len(strategies)} strategies x {len(seeds)} seeds), {where} -> {out_root}",
+        file=sys.stderr,
+    )
+    result = matrix.run_matrix(
+        specs, jobs=args.jobs, scheduler=args.scheduler, force=args.force, quiet=args.quiet
+    )
     skipped = [r for r in result.results if r.skipped]
-    print(f"navbench matrix: {len(result.results) - len(result.failed)} ok "
-          f"({len(skipped)} already finished, skipped), {len(result.failed)} failed, "
-          f"in {result.wall_time_s:.0f} s", file=sys.stderr)
+    print(
+        f"navbench matrix: {len(result.results) - len(result.failed)} ok "
+        f"({len(skipped)} already finished, skipped), {len(result.failed)} failed, "
+        f"in {result.wall_time_s:.0f} s",
+        file=sys.stderr,
+    )
     for failed in result.failed:
-        print(f"  FAILED {failed.spec.key()}: {_first_line(failed.reason)}"
-              f"  ({failed.spec.out_dir})", file=sys.stderr)
+        print(
+            f"  FAILED {failed.spec.key()}: {_first_line(failed.reason)}"
+            f"  ({failed.spec.out_dir})",
+            file=sys.stderr,
+        )
     ok_dirs = [r.spec.out_dir for r in result.results if r.ok]
     if ok_dirs and not args.no_tables:
         report.write_report(ok_dirs, out_root / "tables")
@@ -110,20 +141,28 @@ def cmd_replay(args) -> int:
 
     enter_bus(args)
     speed = args.speed if args.speed is not None else 1.0
-    result = replay.replay(Path(args.log), speed=speed,
-                           record=Path(args.record) if args.record else None,
-                           channels=args.channels)
+    result = replay.replay(
+        Path(args.log),
+        speed=speed,
+        record=Path(args.record) if args.record else None,
+        channels=args.channels,
+    )
     if not result.record:
         return 0
     total = sum(result.played.values())
     lost = sum(result.missing.values())
-    print(f"navbench replay: re-recorded {total - lost} of {total} events into "
-          f"{result.record}", file=sys.stderr)
+    print(
+        f"navbench replay: re-recorded {total - lost} of {total} events into " f"{result.record}",
+        file=sys.stderr,
+    )
     if lost or result.lost or result.kernel_drops:
-        print(f"navbench replay: the re-recording lacks {result.missing or 'nothing'}; "
-              f"the recorder counted {result.lost} message(s) of the player missing and "
-              f"{result.kernel_drops} datagram(s) dropped at its socket: this machine "
-              f"cannot carry --speed {speed}, try a lower one", file=sys.stderr)
+        print(
+            f"navbench replay: the re-recording lacks {result.missing or 'nothing'}; "
+            f"the recorder counted {result.lost} message(s) of the player missing and "
+            f"{result.kernel_drops} datagram(s) dropped at its socket: this machine "
+            f"cannot carry --speed {speed}, try a lower one",
+            file=sys.stderr,
+        )
         return 3
     return 0
 
@@ -132,8 +171,11 @@ def cmd_spy(args) -> int:
     from navbench.experiments import bus, replay
 
     if args.replay is None and not args.host_bus and not bus.in_private_namespace():
-        print("navbench spy: a private bus has nothing on it; pass --replay LOG to play a "
-              "log to the spy, or --host-bus to watch the host's bus", file=sys.stderr)
+        print(
+            "navbench spy: a private bus has nothing on it; pass --replay LOG to play a "
+            "log to the spy, or --host-bus to watch the host's bus",
+            file=sys.stderr,
+        )
     enter_bus(args)
     return replay.spy(Path(args.replay) if args.replay else None, speed=args.speed)
 
@@ -162,8 +204,11 @@ def configure_run(p) -> None:
 
 
 def configure_matrix(p) -> None:
-    p.add_argument("--scenarios", default=",".join(THESIS_SCENARIOS),
-                   help="comma-separated names (scenarios/thesis/NAME.yaml) or paths")
+    p.add_argument(
+        "--scenarios",
+        default=",".join(THESIS_SCENARIOS),
+        help="comma-separated names (scenarios/thesis/NAME.yaml) or paths",
+    )
     p.add_argument("--demo", action="store_true", help="use each scenario's demo version")
     p.add_argument("--strategies", default="", help="comma-separated (default: all)")
     p.add_argument("--seeds", default="1", help="comma-separated seeds")
@@ -174,9 +219,13 @@ def configure_matrix(p) -> None:
     p.add_argument("--force", action="store_true", help="rerun finished runs")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.add_argument("--no-tables", action="store_true", help="skip the analysis at the end")
-    p.add_argument("--params", action="append", metavar="STRATEGY=FILE",
-                   help="parameter YAML for every run of STRATEGY (repeatable), e.g. "
-                        "tbb=thesis_tbb.yaml with delay_margin: false")
+    p.add_argument(
+        "--params",
+        action="append",
+        metavar="STRATEGY=FILE",
+        help="parameter YAML for every run of STRATEGY (repeatable), e.g. "
+        "tbb=thesis_tbb.yaml with delay_margin: false",
+    )
     # testing only (matrix.inject_faults)
     p.add_argument("--fault", action="append", metavar="KEY=FAULT", help=argparse.SUPPRESS)
     p.set_defaults(func=cmd_matrix)
@@ -184,9 +233,12 @@ def configure_matrix(p) -> None:
 
 def configure_replay(p) -> None:
     p.add_argument("log")
-    p.add_argument("--speed", type=float, default=None,
-                   help="playback speed multiplier of the recording's wall-clock pace "
-                        "(default 1)")
+    p.add_argument(
+        "--speed",
+        type=float,
+        default=None,
+        help="playback speed multiplier of the recording's wall-clock pace " "(default 1)",
+    )
     p.add_argument("--record", help="re-record the replay with navbench-record into this file")
     p.add_argument("--channels", help="only channels matching this regular expression")
     add_bus_options(p)
@@ -200,5 +252,10 @@ def configure_spy(p) -> None:
     p.set_defaults(func=cmd_spy)
 
 
-CONFIGURE = {"demo": configure_demo, "run": configure_run, "matrix": configure_matrix,
-             "replay": configure_replay, "spy": configure_spy}
+CONFIGURE = {
+    "demo": configure_demo,
+    "run": configure_run,
+    "matrix": configure_matrix,
+    "replay": configure_replay,
+    "spy": configure_spy,
+}

@@ -59,5 +59,4 @@ def configure_run_child(p) -> None:
     p.set_defaults(func=cmd_run_child)
 
 
-CONFIGURE = {"bus": configure_bus, "commands": configure_commands,
-             "run-child": configure_run_child}
+CONFIGURE = {"bus": configure_bus, "commands": configure_commands, "run-child": configure_run_child}

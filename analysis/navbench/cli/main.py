@@ -21,8 +21,9 @@ _EXPECTED = (FileNotFoundError, ValueError, RuntimeError, ImportError, OSError)
 
 
 def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(prog="navbench", description=__doc__,
-                                     formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser = argparse.ArgumentParser(
+        prog="navbench", description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
+    )
     sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
     for command in registry.COMMANDS:
         if command.shell:
@@ -53,8 +54,11 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     args_list = list(sys.argv[1:] if argv is None else argv)
     shell = registry.BY_NAME.get(args_list[0]) if args_list else None
     if shell is not None and shell.shell:
-        print(f"navbench: error: '{shell.name}' is a command of the ./navbench script "
-              f"(./navbench {shell.name})", file=sys.stderr)
+        print(
+            f"navbench: error: '{shell.name}' is a command of the ./navbench script "
+            f"(./navbench {shell.name})",
+            file=sys.stderr,
+        )
         return 2
     args = build_parser().parse_args(args_list)
     try:

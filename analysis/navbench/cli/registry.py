@@ -37,90 +37,172 @@ class Command:
 
 
 COMMANDS: List[Command] = [
-    Command("setup", "install missing Debian packages and create .venv (idempotent)",
-            readme="installs missing Debian packages (with `sudo` when not root) and creates "
-                   "`.venv`; idempotent"),
-    Command("build", "configure and build the C++ tree into build/ (runs setup first)",
-            readme="configures and builds into `build/` (Ninja, 2 jobs); `CI=true` makes "
-                   "warnings errors"),
-    Command("test", "setup, build, then run every test: ctest, then pytest",
-            readme="setup, build, ctest, then pytest inside a private network namespace"),
-    Command("demo", "the demo matrix (7 scenarios x VG, TBB, TBBES), tables, figures",
-            module="experiments", needs_build=True,
-            readme="the demo matrix (Quick start); `--strategies`, `--seed`, `--jobs`, `--out`"),
-    Command("run", "one experiment on an isolated bus: log + manifest in --out",
-            args="--scenario F --strategy S [--seed N] [--out DIR]", module="experiments",
-            needs_build=True,
-            readme="one experiment: `DIR/run.lcmlog`, `manifest.json`, one stderr log per "
-                   "process (`docs/experiments.md`)"),
-    Command("matrix", "scenarios x strategies x seeds on dask, then the tables",
-            args="[--scenarios ...] [--strategies ...] [--seeds ...] [--jobs N]",
-            module="experiments", needs_build=True,
-            readme="the thesis matrix on dask (`--scheduler ADDR` for a cluster), with a "
-                   "progress bar; finished runs are skipped unless `--force`; ends with the "
-                   "tables; `--params tbb=planner/params/tbb_thesis.yaml` runs the thesis's "
-                   "plain TBB (no delay margin)"),
-    Command("tables", "the thesis's Tables 1-4, planning time and plan status",
-            args="RUNS...", module="analysis",
-            readme="Tables 1–4 (mean ± std, 95 % bootstrap CI, Mann-Whitney p against VG), "
-                   "planning time and plan status per strategy, as CSV, Markdown, LaTeX "
-                   "(`--json`: one JSON object); `tasks.csv` (`docs/metrics.md`); needs no "
-                   "build"),
-    Command("plot", "the thesis's figures (PNG and SVG) from run logs", args="RUNS...",
-            module="analysis",
-            readme="the thesis's figures: distributions, trajectories on the field, the "
-                   "dispersion heat-map, planning-time histograms; needs no build"),
-    Command("replay", "replay a log with the real lcm-logplayer", args="LOG",
-            module="experiments", needs_build=True,
-            readme="replays a log with the real `lcm-logplayer` (`--speed S`; `--record OUT`: "
-                   "re-recorded by `navbench-record`; `--host-bus`)"),
-    Command("spy", "lcm-spy with the project's Java types (needs a JDK)", module="experiments",
-            readme="`lcm-spy` with the project's types (built with `lcm-gen --java`; needs a "
-                   "JDK); `--replay LOG` plays a log to it on a private bus"),
-    Command("scenarios", "generate scenario files from Table 1; show their statistics",
-            args="generate|stats", module="scenarios",
-            readme="scenarios drawn from the thesis's Table 1, and the statistics a file "
-                   "realises (`scenarios/README.md`)"),
-    Command("bench", "benchmarks (sim, planner, analysis)", args="[WHAT]", module="bench",
-            needs_build=True,
-            readme="benchmarks with medians and same-run baselines (`sim`, `planner`, "
-                   "`analysis`; `--json`; `docs/performance.md`)"),
-    Command("calibrate-delay", "the command-to-vision loop delay (thesis fig. 18)",
-            module="bench", needs_build=True,
-            readme="the thesis's square-wave loop-delay measurement (`--json`)"),
-    Command("fuzz", "publish hostile messages on every channel of a private bus",
-            module="reliability",
-            readme="publishes hostile messages on every subscribed channel of a bus, bounded "
-                   "in count, rate and time (`docs/reliability.md`)"),
-    Command("soak", "repeat demo runs with new seeds: failures, memory, open files",
-            args="--minutes N", module="reliability",
-            needs_build=True,
-            readme="repeats demo runs with new seeds: failures, peak memory per process, open "
-                   "files, leftover processes"),
-    Command("fuzz-decoders", "libFuzzer on every node's decode path (clang build)",
-            args="[--seconds N]",
-            readme="libFuzzer (clang, ASan+UBSan, separate `build-fuzz/`) on each node's "
-                   "decode-and-validate path, N s per target (default 60); non-zero exit and "
-                   "the reproducer on a crash"),
-    Command("lint", "formatting, lint and size checks of the code (--fix formats)",
-            args="[--fix] [--only STEPS]", module="devtools", needs_build=True,
-            readme="clang-format, clang-tidy, ruff and the size limits on navbench's own "
-                   "code (`docs/conventions.md`); `--fix` lets the formatters rewrite the "
-                   "files; `./navbench test` runs it first"),
-    Command("bus", "run a command on a private LCM bus; check that one can be made",
-            args="run -- CMD... | check", module="internal",
-            readme="`bus run -- CMD...` runs a command in a private network namespace (the "
-                   "tests run that way); `bus check` says whether one can be made "
-                   "(`docs/isolation.md`)"),
-    Command("py", "python -m navbench ARGS inside .venv (hidden commands too)", args="ARGS...",
-            readme="`python -m navbench ARGS` inside `.venv` (also the hidden, internal "
-                   "commands)"),
+    Command(
+        "setup",
+        "install missing Debian packages and create .venv (idempotent)",
+        readme="installs missing Debian packages (with `sudo` when not root) and creates "
+        "`.venv`; idempotent",
+    ),
+    Command(
+        "build",
+        "configure and build the C++ tree into build/ (runs setup first)",
+        readme="configures and builds into `build/` (Ninja, 2 jobs); `CI=true` makes "
+        "warnings errors",
+    ),
+    Command(
+        "test",
+        "setup, build, then run every test: ctest, then pytest",
+        readme="setup, build, ctest, then pytest inside a private network namespace",
+    ),
+    Command(
+        "demo",
+        "the demo matrix (7 scenarios x VG, TBB, TBBES), tables, figures",
+        module="experiments",
+        needs_build=True,
+        readme="the demo matrix (Quick start); `--strategies`, `--seed`, `--jobs`, `--out`",
+    ),
+    Command(
+        "run",
+        "one experiment on an isolated bus: log + manifest in --out",
+        args="--scenario F --strategy S [--seed N] [--out DIR]",
+        module="experiments",
+        needs_build=True,
+        readme="one experiment: `DIR/run.lcmlog`, `manifest.json`, one stderr log per "
+        "process (`docs/experiments.md`)",
+    ),
+    Command(
+        "matrix",
+        "scenarios x strategies x seeds on dask, then the tables",
+        args="[--scenarios ...] [--strategies ...] [--seeds ...] [--jobs N]",
+        module="experiments",
+        needs_build=True,
+        readme="the thesis matrix on dask (`--scheduler ADDR` for a cluster), with a "
+        "progress bar; finished runs are skipped unless `--force`; ends with the "
+        "tables; `--params tbb=planner/params/tbb_thesis.yaml` runs the thesis's "
+        "plain TBB (no delay margin)",
+    ),
+    Command(
+        "tables",
+        "the thesis's Tables 1-4, planning time and plan status",
+        args="RUNS...",
+        module="analysis",
+        readme="Tables 1–4 (mean ± std, 95 % bootstrap CI, Mann-Whitney p against VG), "
+        "planning time and plan status per strategy, as CSV, Markdown, LaTeX "
+        "(`--json`: one JSON object); `tasks.csv` (`docs/metrics.md`); needs no "
+        "build",
+    ),
+    Command(
+        "plot",
+        "the thesis's figures (PNG and SVG) from run logs",
+        args="RUNS...",
+        module="analysis",
+        readme="the thesis's figures: distributions, trajectories on the field, the "
+        "dispersion heat-map, planning-time histograms; needs no build",
+    ),
+    Command(
+        "replay",
+        "replay a log with the real lcm-logplayer",
+        args="LOG",
+        module="experiments",
+        needs_build=True,
+        readme="replays a log with the real `lcm-logplayer` (`--speed S`; `--record OUT`: "
+        "re-recorded by `navbench-record`; `--host-bus`)",
+    ),
+    Command(
+        "spy",
+        "lcm-spy with the project's Java types (needs a JDK)",
+        module="experiments",
+        readme="`lcm-spy` with the project's types (built with `lcm-gen --java`; needs a "
+        "JDK); `--replay LOG` plays a log to it on a private bus",
+    ),
+    Command(
+        "scenarios",
+        "generate scenario files from Table 1; show their statistics",
+        args="generate|stats",
+        module="scenarios",
+        readme="scenarios drawn from the thesis's Table 1, and the statistics a file "
+        "realises (`scenarios/README.md`)",
+    ),
+    Command(
+        "bench",
+        "benchmarks (sim, planner, analysis)",
+        args="[WHAT]",
+        module="bench",
+        needs_build=True,
+        readme="benchmarks with medians and same-run baselines (`sim`, `planner`, "
+        "`analysis`; `--json`; `docs/performance.md`)",
+    ),
+    Command(
+        "calibrate-delay",
+        "the command-to-vision loop delay (thesis fig. 18)",
+        module="bench",
+        needs_build=True,
+        readme="the thesis's square-wave loop-delay measurement (`--json`)",
+    ),
+    Command(
+        "fuzz",
+        "publish hostile messages on every channel of a private bus",
+        module="reliability",
+        readme="publishes hostile messages on every subscribed channel of a bus, bounded "
+        "in count, rate and time (`docs/reliability.md`)",
+    ),
+    Command(
+        "soak",
+        "repeat demo runs with new seeds: failures, memory, open files",
+        args="--minutes N",
+        module="reliability",
+        needs_build=True,
+        readme="repeats demo runs with new seeds: failures, peak memory per process, open "
+        "files, leftover processes",
+    ),
+    Command(
+        "fuzz-decoders",
+        "libFuzzer on every node's decode path (clang build)",
+        args="[--seconds N]",
+        readme="libFuzzer (clang, ASan+UBSan, separate `build-fuzz/`) on each node's "
+        "decode-and-validate path, N s per target (default 60); non-zero exit and "
+        "the reproducer on a crash",
+    ),
+    Command(
+        "lint",
+        "formatting, lint and size checks of the code (--fix formats)",
+        args="[--fix] [--only STEPS]",
+        module="devtools",
+        needs_build=True,
+        readme="clang-format, clang-tidy, ruff and the size limits on navbench's own "
+        "code (`docs/conventions.md`); `--fix` lets the formatters rewrite the "
+        "files; `./navbench test` runs it first",
+    ),
+    Command(
+        "bus",
+        "run a command on a private LCM bus; check that one can be made",
+        args="run -- CMD... | check",
+        module="internal",
+        readme="`bus run -- CMD...` runs a command in a private network namespace (the "
+        "tests run that way); `bus check` says whether one can be made "
+        "(`docs/isolation.md`)",
+    ),
+    Command(
+        "py",
+        "python -m navbench ARGS inside .venv (hidden commands too)",
+        args="ARGS...",
+        readme="`python -m navbench ARGS` inside `.venv` (also the hidden, internal " "commands)",
+    ),
     # internal: the registry itself (what ./navbench asks it), and the child of
     # runner.run_isolated, in the namespace its parent made
-    Command("commands", "print the usage text, the README's command table or a dispatch",
-            module="internal", hidden=True),
-    Command("run-child", "run one experiment from its JSON spec (run_isolated's child)",
-            module="internal", needs_build=True, hidden=True),
+    Command(
+        "commands",
+        "print the usage text, the README's command table or a dispatch",
+        module="internal",
+        hidden=True,
+    ),
+    Command(
+        "run-child",
+        "run one experiment from its JSON spec (run_isolated's child)",
+        module="internal",
+        needs_build=True,
+        hidden=True,
+    ),
 ]
 
 BY_NAME: Dict[str, Command] = {command.name: command for command in COMMANDS}
@@ -142,8 +224,11 @@ def visible() -> List[Command]:
 
 def usage() -> str:
     """The ./navbench --help text."""
-    lines = ["usage: ./navbench <command> [options]   (<command> --help for its options)",
-             "", "Commands:"]
+    lines = [
+        "usage: ./navbench <command> [options]   (<command> --help for its options)",
+        "",
+        "Commands:",
+    ]
     for command in visible():
         name = command.usage_name()
         if len(name) >= 16:

@@ -17,19 +17,26 @@ def cmd_fuzz(args) -> int:
         bus.reexec_isolated()
     channels = args.channels.split(",") if args.channels else list(CHANNEL_TYPES)
     kinds = args.kinds.split(",") if args.kinds else list(KINDS)
-    result = fuzz.fuzz(url=args.lcm_url or "", count=args.count, rate_hz=args.rate,
-                       duration_s=args.duration_s, seed=args.seed, channels=channels,
-                       kinds=kinds, wait_for_sim_s=args.wait_for_sim_s,
-                       per_frame=args.per_frame, on_ready=lambda: print("ready", flush=True),
-                       lockstep=args.lockstep or "")
+    result = fuzz.fuzz(
+        url=args.lcm_url or "",
+        count=args.count,
+        rate_hz=args.rate,
+        duration_s=args.duration_s,
+        seed=args.seed,
+        channels=channels,
+        kinds=kinds,
+        wait_for_sim_s=args.wait_for_sim_s,
+        per_frame=args.per_frame,
+        on_ready=lambda: print("ready", flush=True),
+        lockstep=args.lockstep or "",
+    )
     out = json.dumps(result.to_json(), sort_keys=True)
     if args.json:
         with open(args.json, "w") as fh:
             fh.write(out + "\n")
     print(out)
     if args.wait_for_sim_s > 0 and not result.started_with_run:
-        print("navbench fuzz: no navbench process seen on the bus; nothing sent",
-              file=sys.stderr)
+        print("navbench fuzz: no navbench process seen on the bus; nothing sent", file=sys.stderr)
         return 1
     return 0
 
@@ -39,16 +46,24 @@ def cmd_soak(args) -> int:
     from navbench.experiments import bus, soak
 
     bus.reexec_isolated()  # every run of the soak is on one private bus
-    scenario = Path(args.scenario) if args.scenario else \
-        paths.repo_root() / "scenarios" / "demo" / "simple_scene1.yaml"
+    scenario = (
+        Path(args.scenario)
+        if args.scenario
+        else paths.repo_root() / "scenarios" / "demo" / "simple_scene1.yaml"
+    )
     out = Path(args.out) if args.out else paths.repo_root() / "runs" / "soak"
-    summary = soak.soak(args.minutes, out, scenario, args.strategy, args.first_seed,
-                        max_runs=args.max_runs)
-    print(f"navbench soak: {summary['runs']} runs in {args.minutes:g} min, "
-          f"{summary['failures']} failed -> {out / 'soak.json'}")
+    summary = soak.soak(
+        args.minutes, out, scenario, args.strategy, args.first_seed, max_runs=args.max_runs
+    )
+    print(
+        f"navbench soak: {summary['runs']} runs in {args.minutes:g} min, "
+        f"{summary['failures']} failed -> {out / 'soak.json'}"
+    )
     for name, g in summary["growth"].items():
-        print(f"  {name:24s} peak RSS first third {g['first_kb'] / 1024:7.1f} MB, "
-              f"last third {g['last_kb'] / 1024:7.1f} MB")
+        print(
+            f"  {name:24s} peak RSS first third {g['first_kb'] / 1024:7.1f} MB, "
+            f"last third {g['last_kb'] / 1024:7.1f} MB"
+        )
     for problem in summary["problems"]:
         print(f"  FAIL: {problem}")
     return 1 if summary["problems"] or summary["runs"] == 0 else 0
@@ -61,15 +76,26 @@ def configure_fuzz(p) -> None:
     p.add_argument("--seed", type=int, default=1)
     p.add_argument("--channels", help=f"comma-separated (default: {','.join(CHANNEL_TYPES)})")
     p.add_argument("--kinds", help=f"comma-separated (default: {','.join(KINDS)})")
-    p.add_argument("--wait-for-sim-s", type=float, default=0.0,
-                   help="wait this long for a navbench process to announce itself; "
-                        "stop when the simulator stops")
-    p.add_argument("--per-frame", type=int, default=0,
-                   help="at most this many messages per simulator frame (0: no such limit)")
-    p.add_argument("--lockstep", metavar="NAME",
-                   help="with --per-frame: take part in the run's lockstep under NAME, so that "
-                        "exactly --per-frame messages go out in every frame (the simulator "
-                        "must list NAME among its participants)")
+    p.add_argument(
+        "--wait-for-sim-s",
+        type=float,
+        default=0.0,
+        help="wait this long for a navbench process to announce itself; "
+        "stop when the simulator stops",
+    )
+    p.add_argument(
+        "--per-frame",
+        type=int,
+        default=0,
+        help="at most this many messages per simulator frame (0: no such limit)",
+    )
+    p.add_argument(
+        "--lockstep",
+        metavar="NAME",
+        help="with --per-frame: take part in the run's lockstep under NAME, so that "
+        "exactly --per-frame messages go out in every frame (the simulator "
+        "must list NAME among its participants)",
+    )
     p.add_argument("--lcm-url", help="LCM URL (default: LCM_DEFAULT_URL or LCM's default)")
     p.add_argument("--json", help="also write the counts to this file")
     # The fuzzer always runs on a private bus: there is deliberately no --host-bus.

@@ -29,12 +29,19 @@ def cmd_generate(args) -> int:
     else:
         if args.seed is None:
             raise ValueError("--seed is required (or use --preset / --all)")
-        params = model.Params(kind=args.kind, scene=args.scene, tasks=args.tasks,
-                              division=args.division, realism=args.realism)
+        params = model.Params(
+            kind=args.kind,
+            scene=args.scene,
+            tasks=args.tasks,
+            division=args.division,
+            realism=args.realism,
+        )
         name = args.name or (Path(args.out).stem if args.out else f"{args.kind}_{args.scene}")
         gen = generate.generate(params, args.seed, name, args.description or "")
-        command = (f"navbench scenarios generate --kind {args.kind} --scene {args.scene} "
-                   f"--tasks {args.tasks} --seed {args.seed}")
+        command = (
+            f"navbench scenarios generate --kind {args.kind} --scene {args.scene} "
+            f"--tasks {args.tasks} --seed {args.seed}"
+        )
         text = files.to_yaml(gen, command)
     if args.out:
         Path(args.out).parent.mkdir(parents=True, exist_ok=True)
@@ -48,17 +55,20 @@ def cmd_generate(args) -> int:
 def format_stats(path: str, doc: dict) -> str:
     from navbench.scenarios import realised
 
-    lines = [f"{path}: {doc.get('name', '?')} (seed {doc.get('seed', '?')})",
-             f"{'parameter':<52} {'n':>5}  {'mean':>7} {'std':>7}   "
-             f"{'thesis':>7} {'std':>7}"]
+    lines = [
+        f"{path}: {doc.get('name', '?')} (seed {doc.get('seed', '?')})",
+        f"{'parameter':<52} {'n':>5}  {'mean':>7} {'std':>7}   " f"{'thesis':>7} {'std':>7}",
+    ]
     for label, n, mean, std, t_mean, t_std in realised.stats_rows(doc):
         if mean is None:
             shown = f"{'-':>5}  {'n/a':>7} {'':>7}"
         else:
             shown = f"{n:>5}  {mean:>7.3f} {std:>7.3f}"
         lines.append(f"{label:<52} {shown}   {t_mean:>7.2f} {t_std:>7.2f}")
-    lines.append("n/a: an outcome of running the scenario (see the analysis), or not drawn by "
-                 "this kind of scenario")
+    lines.append(
+        "n/a: an outcome of running the scenario (see the analysis), or not drawn by "
+        "this kind of scenario"
+    )
     return "\n".join(lines)
 
 
@@ -79,11 +89,12 @@ def configure_scenarios(parser) -> None:
     sub = parser.add_subparsers(dest="scenarios_command", required=True, metavar="ACTION")
     gen = sub.add_parser("generate", help="write scenarios drawn from the thesis's Table 1")
     which = gen.add_mutually_exclusive_group()
-    which.add_argument("--all", action="store_true",
-                       help="rewrite every committed scenario "
-                            "(--out: root dir, default scenarios/)")
-    which.add_argument("--preset", choices=sorted(PRESETS),
-                       help="one committed scenario by name")
+    which.add_argument(
+        "--all",
+        action="store_true",
+        help="rewrite every committed scenario " "(--out: root dir, default scenarios/)",
+    )
+    which.add_argument("--preset", choices=sorted(PRESETS), help="one committed scenario by name")
     gen.add_argument("--kind", default="simple", choices=["simple", "redirected", "marking"])
     gen.add_argument("--scene", type=int, default=1, choices=[1, 2, 3])
     gen.add_argument("--tasks", type=int, default=100)

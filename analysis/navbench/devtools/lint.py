@@ -49,8 +49,12 @@ class StepResult:
 
 def tracked_files(root: Path) -> List[str]:
     """Every file git tracks (and every new file not ignored), relative to `root`."""
-    done = subprocess.run(["git", "-C", str(root), "ls-files", "--cached", "--others",
-                           "--exclude-standard"], capture_output=True, text=True, check=True)
+    done = subprocess.run(
+        ["git", "-C", str(root), "ls-files", "--cached", "--others", "--exclude-standard"],
+        capture_output=True,
+        text=True,
+        check=True,
+    )
     return [line for line in done.stdout.splitlines() if (root / line).is_file()]
 
 
@@ -63,7 +67,7 @@ def _tool(name: str) -> str:
 
 def _chunks(items: Sequence[str], size: int = 50):
     for start in range(0, len(items), size):
-        yield list(items[start:start + size])
+        yield list(items[start : start + size])
 
 
 def cpp_format(root: Path, files: List[str], fix: bool) -> StepResult:
@@ -75,10 +79,12 @@ def cpp_format(root: Path, files: List[str], fix: bool) -> StepResult:
         done = subprocess.run(argv + chunk, cwd=root, capture_output=True, text=True)
         if done.returncode != 0:
             # one line per file: clang-format names each one it would change
-            names = sorted({line.split(":", 1)[0] for line in done.stderr.splitlines()
-                            if ": error:" in line})
-            result.problems += [f"{n}: not formatted (./navbench lint --fix)" for n in names] \
-                or [done.stderr.strip()[-500:]]
+            names = sorted(
+                {line.split(":", 1)[0] for line in done.stderr.splitlines() if ": error:" in line}
+            )
+            result.problems += [f"{n}: not formatted (./navbench lint --fix)" for n in names] or [
+                done.stderr.strip()[-500:]
+            ]
     return result
 
 
@@ -91,15 +97,25 @@ def python(root: Path, fix: bool, ruff: Optional[str] = None) -> StepResult:
     if fix:
         subprocess.run([ruff, "check", "--fix", "--quiet", *roots], cwd=root, check=False)
         subprocess.run([ruff, "format", "--quiet", *roots], cwd=root, check=False)
-    lint = subprocess.run([ruff, "check", "--output-format", "concise", *roots], cwd=root,
-                          capture_output=True, text=True)
-    result.problems += [line for line in lint.stdout.splitlines()
-                        if line and not line.startswith(("Found", "[*]", "All checks"))]
-    fmt = subprocess.run([ruff, "format", "--check", *roots], cwd=root, capture_output=True,
-                         text=True)
-    result.problems += [f"{line.removeprefix('Would reformat: ')}: not formatted "
-                        f"(./navbench lint --fix)"
-                        for line in fmt.stdout.splitlines() if line.startswith("Would reformat")]
+    lint = subprocess.run(
+        [ruff, "check", "--output-format", "concise", *roots],
+        cwd=root,
+        capture_output=True,
+        text=True,
+    )
+    result.problems += [
+        line
+        for line in lint.stdout.splitlines()
+        if line and not line.startswith(("Found", "[*]", "All checks"))
+    ]
+    fmt = subprocess.run(
+        [ruff, "format", "--check", *roots], cwd=root, capture_output=True, text=True
+    )
+    result.problems += [
+        f"{line.removeprefix('Would reformat: ')}: not formatted " f"(./navbench lint --fix)"
+        for line in fmt.stdout.splitlines()
+        if line.startswith("Would reformat")
+    ]
     result.checked = sum(1 for f in tracked_files(root) if f.endswith(".py"))
     return result
 
@@ -110,17 +126,25 @@ def _tidy_units(root: Path, build: Path, files: List[str]) -> List[dict]:
     database = build / "compile_commands.json"
     if not database.exists():
         raise LintSetupError(f"{database} is missing: ./navbench build writes it")
-    wanted = {str((root / f).resolve()) for f in files if f.endswith(".cpp")
-              and not sizes.is_exempt(f) and "/bench/" not in f and not f.startswith("test/")}
-    return [entry for entry in json.loads(database.read_text())
-            if str(Path(entry["file"]).resolve()) in wanted]
+    wanted = {
+        str((root / f).resolve())
+        for f in files
+        if f.endswith(".cpp")
+        and not sizes.is_exempt(f)
+        and "/bench/" not in f
+        and not f.startswith("test/")
+    }
+    return [
+        entry
+        for entry in json.loads(database.read_text())
+        if str(Path(entry["file"]).resolve()) in wanted
+    ]
 
 
 def _tidy_key(root: Path, unit: dict, headers_digest: str) -> str:
     digest = hashlib.sha256()
     digest.update((root / ".clang-tidy").read_bytes())
-    digest.update(json.dumps(unit.get("command") or unit.get("arguments"), sort_keys=True)
-                  .encode())
+    digest.update(json.dumps(unit.get("command") or unit.get("arguments"), sort_keys=True).encode())
     digest.update(Path(unit["file"]).read_bytes())
     digest.update(headers_digest.encode())
     return digest.hexdigest()
@@ -144,10 +168,12 @@ def cpp_tidy(root: Path, build: Path, files: List[str], jobs: int) -> StepResult
         key = _tidy_key(root, unit, headers.hexdigest())
         if (cache / key).exists():
             return [], True
-        done = subprocess.run([tool, "-p", str(build), "--quiet", unit["file"]],
-                              capture_output=True, text=True)
-        found = [line for line in done.stdout.splitlines() if ": error:" in line
-                 or ": warning:" in line]
+        done = subprocess.run(
+            [tool, "-p", str(build), "--quiet", unit["file"]], capture_output=True, text=True
+        )
+        found = [
+            line for line in done.stdout.splitlines() if ": error:" in line or ": warning:" in line
+        ]
         if done.returncode == 0 and not found:
             (cache / key).touch()
             return [], False
@@ -165,12 +191,16 @@ def cpp_tidy(root: Path, build: Path, files: List[str], jobs: int) -> StepResult
 
 def size_limits(root: Path, files: List[str]) -> StepResult:
     found = sizes.check(root, files)
-    return StepResult("sizes", [str(o) for o in found],
-                      checked=sum(1 for f in files if f.endswith(sizes.SOURCE_SUFFIXES)))
+    return StepResult(
+        "sizes",
+        [str(o) for o in found],
+        checked=sum(1 for f in files if f.endswith(sizes.SOURCE_SUFFIXES)),
+    )
 
 
-def lint(root: Path, build: Path, fix: bool = False, only: Sequence[str] = STEPS,
-         jobs: int = 2) -> List[StepResult]:
+def lint(
+    root: Path, build: Path, fix: bool = False, only: Sequence[str] = STEPS, jobs: int = 2
+) -> List[StepResult]:
     files = tracked_files(root)
     results = []
     for step in only:

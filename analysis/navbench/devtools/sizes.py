@@ -33,8 +33,13 @@ def is_exempt(path: str) -> bool:
     generated message types and protobuf code never are in the tree."""
     parts = Path(path).parts
     name = Path(path).name
-    return ("test" in parts or "tests" in parts or name.startswith("test_")
-            or name.endswith("_test.cpp") or name == "conftest.py")
+    return (
+        "test" in parts
+        or "tests" in parts
+        or name.startswith("test_")
+        or name.endswith("_test.cpp")
+        or name == "conftest.py"
+    )
 
 
 def file_oversize(path: str, text: str) -> List[Oversize]:
@@ -50,8 +55,9 @@ def python_function_oversize(path: str, text: str) -> List[Oversize]:
             start = min([node.lineno] + [d.lineno for d in node.decorator_list])
             length = node.end_lineno - start + 1
             if length > MAX_FUNCTION_LINES:
-                out.append(Oversize(path, start, f"function {node.name}", length,
-                                    MAX_FUNCTION_LINES))
+                out.append(
+                    Oversize(path, start, f"function {node.name}", length, MAX_FUNCTION_LINES)
+                )
     return out
 
 

@@ -28,9 +28,14 @@ def _scripted(name: str, *extra: str) -> List[str]:
 
 def physics_rtf(repetitions: int) -> dict:
     """Median real-time factor of physics + sensor model from the Google Benchmark."""
-    report = _run_json([str(paths.binary("navbench_sim_bench")), "--benchmark_format=json",
-                        f"--benchmark_repetitions={repetitions}",
-                        "--benchmark_report_aggregates_only=true"])
+    report = _run_json(
+        [
+            str(paths.binary("navbench_sim_bench")),
+            "--benchmark_format=json",
+            f"--benchmark_repetitions={repetitions}",
+            "--benchmark_report_aggregates_only=true",
+        ]
+    )
     rtf = {}
     for entry in report["benchmarks"]:
         if entry.get("aggregate_name") != "median" or "rtf" not in entry:
@@ -52,8 +57,14 @@ def lockstep_rtf(repetitions: int, sim_seconds: float) -> float:
             result = session.run_session(
                 Path(tmp) / f"rep{rep}",
                 ["--duration-s", str(sim_seconds), "--realism", "realistic"],
-                [("echo", _scripted("echo", "--pattern", "idle", "--robots", "6",
-                                    "--other-team-robots", "6"))],
+                [
+                    (
+                        "echo",
+                        _scripted(
+                            "echo", "--pattern", "idle", "--robots", "6", "--other-team-robots", "6"
+                        ),
+                    )
+                ],
             )
             summary = result.sim_summary
             rtfs.append(summary["sim_time_s"] / summary["wall_time_s"])
@@ -70,7 +81,8 @@ def bench_sim(repetitions: int, sim_seconds: float) -> dict:
         "lockstep_rtf": lockstep,
         "baseline": {
             "lockstep_over_physics_6v6": round(lockstep["6v6"] / physics["6v6"], 3)
-            if physics.get("6v6") else None,
+            if physics.get("6v6")
+            else None,
         },
         "repetitions": repetitions,
         "statistic": "median",
@@ -86,18 +98,24 @@ def _planner_row(entry: dict, row: dict) -> None:
         row["p99_ms"] = round(entry["p99_ms"], 4)
         row["cpu_p99_ms"] = round(entry.get("cpu_p99_ms", float("nan")), 4)
     else:
-        row["six_robots"] = {"median_ms_per_robot": round(entry["median_ms"], 4),
-                             "p99_ms_per_robot": round(entry["p99_ms"], 4),
-                             "cpu_p99_ms_per_robot": round(entry.get("cpu_p99_ms",
-                                                                     float("nan")), 4),
-                             "team_cycle_median_ms": round(entry["cycle_median_ms"], 4)}
+        row["six_robots"] = {
+            "median_ms_per_robot": round(entry["median_ms"], 4),
+            "p99_ms_per_robot": round(entry["p99_ms"], 4),
+            "cpu_p99_ms_per_robot": round(entry.get("cpu_p99_ms", float("nan")), 4),
+            "team_cycle_median_ms": round(entry["cycle_median_ms"], 4),
+        }
 
 
 def bench_planner() -> dict:
     """Per-cycle planning time of every strategy (Google Benchmark, StrategyCycle): one robot
     among 11 moving robots, and 6 robots planned together (per robot and per team cycle)."""
-    report = _run_json([str(paths.binary("navbench_planner_bench")), "--benchmark_format=json",
-                        "--benchmark_filter=StrategyCycle"])
+    report = _run_json(
+        [
+            str(paths.binary("navbench_planner_bench")),
+            "--benchmark_format=json",
+            "--benchmark_filter=StrategyCycle",
+        ]
+    )
     out: dict = {}
     for entry in report["benchmarks"]:
         _planner_row(entry, out.setdefault(entry["name"].split("/")[1], {}))
@@ -129,21 +147,29 @@ def _synthetic_runs(root: Path, tasks: int, runs: int) -> List[Dict]:
         run_dir.mkdir()
         strategy = strategies[k % len(strategies)]
         scenario = f"synthetic-{k // len(strategies)}"
-        written.append(synthetic.write_synthetic_run(run_dir / "run.lcmlog", per_run, strategy,
-                                                     scenario, seed=k))
-        (run_dir / "manifest.json").write_text(json.dumps(
-            {"scenario": scenario, "strategy": strategy, "seed": k}))
+        written.append(
+            synthetic.write_synthetic_run(
+                run_dir / "run.lcmlog", per_run, strategy, scenario, seed=k
+            )
+        )
+        (run_dir / "manifest.json").write_text(
+            json.dumps({"scenario": scenario, "strategy": strategy, "seed": k})
+        )
     return written
 
 
-def bench_analysis(tasks: int = 300, repetitions: int = 3, runs: int = 3,
-                   workdir: Optional[Path] = None, jobs: int = 1) -> Dict:
+def bench_analysis(
+    tasks: int = 300,
+    repetitions: int = 3,
+    runs: int = 3,
+    workdir: Optional[Path] = None,
+    jobs: int = 1,
+) -> Dict:
     """Median throughput of the full pipeline (read, segment, metrics, tables) over
     `repetitions`, on `runs` synthetic runs of `tasks` tasks in total."""
     from navbench.analysis import discover, pipeline, tables
 
-    with tempfile.TemporaryDirectory(prefix="navbench-bench-analysis-",
-                                     dir=workdir) as tmp:
+    with tempfile.TemporaryDirectory(prefix="navbench-bench-analysis-", dir=workdir) as tmp:
         written = _synthetic_runs(Path(tmp), tasks, runs)
         found = discover.discover([tmp])
         tool = pipeline.lower_bound_tool()
@@ -151,18 +177,26 @@ def bench_analysis(tasks: int = 300, repetitions: int = 3, runs: int = 3,
         for _ in range(repetitions):
             start, cpu = time.perf_counter(), _cpu_s()
             analysis = pipeline.measure(found, tool, jobs=jobs)
-            tables.build_all(analysis.tasks, analysis.planning_us,
-                             plan_status=analysis.plan_status)
+            tables.build_all(analysis.tasks, analysis.planning_us, plan_status=analysis.plan_status)
             walls.append(time.perf_counter() - start)
             cpus.append(_cpu_s() - cpu)
     wall = statistics.median(walls)
     events = sum(w["events"] for w in written)
     size = sum(w["bytes"] for w in written)
-    return {"events_per_s": round(events / wall), "mb_per_s": round(size / 1e6 / wall, 2),
-            "tasks_per_s": round(len(analysis.tasks) / wall, 1), "wall_s": round(wall, 3),
-            # CPU time of this process and its finished workers: on a shared, busy machine
-            # this is the steadier figure
-            "cpu_s": round(statistics.median(cpus), 3),
-            "tasks": int(len(analysis.tasks)), "events": events,
-            "log_mb": round(size / 1e6, 1), "runs": runs, "repetitions": repetitions,
-            "statistic": "median", "jobs": jobs, "lower_bound_tool": tool is not None}
+    return {
+        "events_per_s": round(events / wall),
+        "mb_per_s": round(size / 1e6 / wall, 2),
+        "tasks_per_s": round(len(analysis.tasks) / wall, 1),
+        "wall_s": round(wall, 3),
+        # CPU time of this process and its finished workers: on a shared, busy machine
+        # this is the steadier figure
+        "cpu_s": round(statistics.median(cpus), 3),
+        "tasks": int(len(analysis.tasks)),
+        "events": events,
+        "log_mb": round(size / 1e6, 1),
+        "runs": runs,
+        "repetitions": repetitions,
+        "statistic": "median",
+        "jobs": jobs,
+        "lower_bound_tool": tool is not None,
+    }

@@ -15,8 +15,14 @@ class RunFailure(processes.ProcessFailure):
     noticed (`detected_by`: the process itself when it died, "sim" when the simulator's
     deadlines caught it, "runner" for the runner's own watchdogs) and the stderr tail."""
 
-    def __init__(self, message: str, process: str = "", tail: str = "", cause: str = "",
-                 detected_by: str = ""):
+    def __init__(
+        self,
+        message: str,
+        process: str = "",
+        tail: str = "",
+        cause: str = "",
+        detected_by: str = "",
+    ):
         super().__init__(message)
         self.process = process
         self.tail = tail
@@ -67,8 +73,9 @@ def describe(proc: processes.Supervised, code: int) -> RunFailure:
     tail = proc.tail()
     last = telling_line(tail)
     message = f"{proc.name} {how(code)}" + (f": {last}" if last else " (its stderr is empty)")
-    return RunFailure(message + tails(proc), proc.name, tail, how(code).replace("was ", ""),
-                      proc.name)
+    return RunFailure(
+        message + tails(proc), proc.name, tail, how(code).replace("was ", ""), proc.name
+    )
 
 
 def stopped_note(proc: processes.Supervised) -> str:
@@ -88,8 +95,9 @@ def blame_sim(group: processes.ProcessGroup, code: int) -> RunFailure:
     # (culprit, cause: a fixed phrase a script can group by, detail for the message)
     culprit, cause, detail, alias = "", "", "", ""
     if code == SIM_DEADLINE_MISSED:
-        found = re.search(r"participant\(s\) (.+?) missed the (\d+) ms deadline for frame (\d+)",
-                          tail)
+        found = re.search(
+            r"participant\(s\) (.+?) missed the (\d+) ms deadline for frame (\d+)", tail
+        )
         if found:
             culprit, cause = found.group(1).split(", ")[0], "missed its lockstep deadline"
             detail = f" ({found.group(2)} ms, frame {found.group(3)}): hung or too slow"
@@ -113,13 +121,24 @@ def blame_sim(group: processes.ProcessGroup, code: int) -> RunFailure:
 def sim_hung(group: processes.ProcessGroup, evidence: str) -> RunFailure:
     sim = group.procs["sim"]
     others = [p for n, p in group.procs.items() if n != "sim"]
-    return RunFailure(f"sim hung: no progress{stopped_note(sim)}: {evidence}"
-                      + tails(sim, *others), "sim", sim.tail(), "hung: no progress", "runner")
+    return RunFailure(
+        f"sim hung: no progress{stopped_note(sim)}: {evidence}" + tails(sim, *others),
+        "sim",
+        sim.tail(),
+        "hung: no progress",
+        "runner",
+    )
 
 
-def recorder_never_joined(group: processes.ProcessGroup,
-                          error: processes.ProcessFailure) -> RunFailure:
+def recorder_never_joined(
+    group: processes.ProcessGroup, error: processes.ProcessFailure
+) -> RunFailure:
     """session.wait_for_recorder gave up: the recorder is to blame."""
     recorder = group.procs.get(session.RECORDER)
-    return RunFailure(str(error), session.RECORDER, recorder.tail() if recorder else "",
-                      "never joined the bus", "runner")
+    return RunFailure(
+        str(error),
+        session.RECORDER,
+        recorder.tail() if recorder else "",
+        "never joined the bus",
+        "runner",
+    )

@@ -19,28 +19,49 @@ class DelayCalibration:
     log_path: Path
 
 
-def calibrate_delay(out: Path, realism: str, seed: int, actuation_delay_s: float,
-                    speed_mps: float, half_period_s: float,
-                    repetitions: int) -> DelayCalibration:
+def calibrate_delay(
+    out: Path,
+    realism: str,
+    seed: int,
+    actuation_delay_s: float,
+    speed_mps: float,
+    half_period_s: float,
+    repetitions: int,
+) -> DelayCalibration:
     """Runs the square-wave session on the current (private) bus and measures its log."""
     from navbench.analysis import logs, loop_delay
     from navbench.experiments import session
 
-    scripted = [str(paths.binary("navbench-scripted")), "--name", "square-wave",
-                "--pattern", "square-wave", "--speed", str(speed_mps),
-                "--half-period-s", str(half_period_s), "--repetitions", str(repetitions)]
+    scripted = [
+        str(paths.binary("navbench-scripted")),
+        "--name",
+        "square-wave",
+        "--pattern",
+        "square-wave",
+        "--speed",
+        str(speed_mps),
+        "--half-period-s",
+        str(half_period_s),
+        "--repetitions",
+        str(repetitions),
+    ]
     result = session.run_session(
-        out, ["--realism", realism, "--seed", str(seed),
-              "--actuation-delay-s", str(actuation_delay_s)],
-        [("square-wave", scripted)], timeout_s=300)
+        out,
+        ["--realism", realism, "--seed", str(seed), "--actuation-delay-s", str(actuation_delay_s)],
+        [("square-wave", scripted)],
+        timeout_s=300,
+    )
     log = logs.read_log(result.log_path, ["VISION", "COMMANDS_BLUE"])
     cmd = logs.commands(log)
     vis = logs.vision_robots(log)
-    delays = loop_delay.square_wave_delays(cmd[cmd["id"] == 0],
-                                           vis[(vis["team"] == 0) & (vis["id"] == 0)],
-                                           half_period_s)
+    delays = loop_delay.square_wave_delays(
+        cmd[cmd["id"] == 0], vis[(vis["team"] == 0) & (vis["id"] == 0)], half_period_s
+    )
     if len(delays.delays_s) != repetitions:
-        raise RuntimeError(f"found {len(delays.delays_s)} repetitions in the log, expected "
-                           f"{repetitions} ({result.log_path})")
-    return DelayCalibration(round(delays.mean_s, 4), round(delays.std_s, 4),
-                            len(delays.delays_s), result.log_path)
+        raise RuntimeError(
+            f"found {len(delays.delays_s)} repetitions in the log, expected "
+            f"{repetitions} ({result.log_path})"
+        )
+    return DelayCalibration(
+        round(delays.mean_s, 4), round(delays.std_s, 4), len(delays.delays_s), result.log_path
+    )

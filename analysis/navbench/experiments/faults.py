@@ -38,12 +38,16 @@ def parse_fault(text: Optional[str]) -> Optional[Fault]:
         return None
     match = re.fullmatch(r"(kill|stop):([a-z-]+)@(\d+)", text.strip())
     if not match:
-        raise SpecError(f"fault '{text}' is not ACTION:PROCESS@FRAME with ACTION kill or "
-                        f"stop (e.g. kill:planner-blue@120)")
+        raise SpecError(
+            f"fault '{text}' is not ACTION:PROCESS@FRAME with ACTION kill or "
+            f"stop (e.g. kill:planner-blue@120)"
+        )
     action, process, frame = match.group(1), match.group(2), int(match.group(3))
     if process not in (*PROCESSES, RUNNER):
-        raise SpecError(f"fault '{text}': unknown process '{process}' "
-                        f"(known: {', '.join((*PROCESSES, RUNNER))})")
+        raise SpecError(
+            f"fault '{text}': unknown process '{process}' "
+            f"(known: {', '.join((*PROCESSES, RUNNER))})"
+        )
     return Fault(action, process, frame)
 
 

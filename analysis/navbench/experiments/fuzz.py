@@ -23,12 +23,15 @@ class FuzzResult:
     wall_s: float = 0.0
 
     def to_json(self) -> Dict:
-        return {"sent": self.sent, "by_kind": dict(self.by_kind),
-                "by_channel": dict(self.by_channel),
-                "started_with_run": self.started_with_run,
-                "sim_stopped_before_done": self.sim_stopped_before_done,
-                "frames_seen": self.frames_seen,
-                "wall_s": round(self.wall_s, 3)}
+        return {
+            "sent": self.sent,
+            "by_kind": dict(self.by_kind),
+            "by_channel": dict(self.by_channel),
+            "started_with_run": self.started_with_run,
+            "sim_stopped_before_done": self.sim_stopped_before_done,
+            "frames_seen": self.frames_seen,
+            "wall_s": round(self.wall_s, 3),
+        }
 
 
 class _Listener:
@@ -93,8 +96,9 @@ def _publish(lc, msg: Message, result: FuzzResult) -> None:
     result.by_channel[msg.channel] += 1
 
 
-def _wait_for_run(listener: _Listener, wait_s: float,
-                  stop: Optional[Callable[[], bool]]) -> Optional[bool]:
+def _wait_for_run(
+    listener: _Listener, wait_s: float, stop: Optional[Callable[[], bool]]
+) -> Optional[bool]:
     """Waits for a navbench process's PROCESS_STATUS: True when one came, False when none
     did in `wait_s`, None when `stop` asked to end first."""
     sub = listener.lc.subscribe("PROCESS_STATUS", listener.on_first_status)
@@ -107,11 +111,20 @@ def _wait_for_run(listener: _Listener, wait_s: float,
     return listener.announced
 
 
-def fuzz(url: str = "", count: int = 10_000, rate_hz: float = 5000.0, duration_s: float = 60.0,
-         seed: int = 1, channels: Sequence[str] = tuple(CHANNEL_TYPES),
-         kinds: Sequence[str] = KINDS, wait_for_sim_s: float = 0.0, per_frame: int = 0,
-         stop: Optional[Callable[[], bool]] = None,
-         on_ready: Optional[Callable[[], None]] = None, lockstep: str = "") -> FuzzResult:
+def fuzz(
+    url: str = "",
+    count: int = 10_000,
+    rate_hz: float = 5000.0,
+    duration_s: float = 60.0,
+    seed: int = 1,
+    channels: Sequence[str] = tuple(CHANNEL_TYPES),
+    kinds: Sequence[str] = KINDS,
+    wait_for_sim_s: float = 0.0,
+    per_frame: int = 0,
+    stop: Optional[Callable[[], bool]] = None,
+    on_ready: Optional[Callable[[], None]] = None,
+    lockstep: str = "",
+) -> FuzzResult:
     """Publishes up to `count` hostile messages at most `rate_hz`, for at most `duration_s`.
 
     wait_for_sim_s > 0: first waits (at most that long) for the first PROCESS_STATUS of a
@@ -148,14 +161,22 @@ def fuzz(url: str = "", count: int = 10_000, rate_hz: float = 5000.0, duration_s
     if per_frame > 0 and lockstep:
         _paced_by_lockstep(listener, batch, result, per_frame, lockstep, duration_s, stop)
     else:
-        _paced_by_rate(listener, batch, result, rate_hz, duration_s, per_frame,
-                       wait_for_sim_s > 0, stop)
+        _paced_by_rate(
+            listener, batch, result, rate_hz, duration_s, per_frame, wait_for_sim_s > 0, stop
+        )
     return result
 
 
-def _paced_by_rate(listener: _Listener, batch: List[Message], result: FuzzResult,
-                   rate_hz: float, duration_s: float, per_frame: int, watch_sim: bool,
-                   stop: Optional[Callable[[], bool]]) -> None:
+def _paced_by_rate(
+    listener: _Listener,
+    batch: List[Message],
+    result: FuzzResult,
+    rate_hz: float,
+    duration_s: float,
+    per_frame: int,
+    watch_sim: bool,
+    stop: Optional[Callable[[], bool]],
+) -> None:
     """fuzz() without the lockstep: at most rate_hz, and (per_frame > 0) at most per_frame
     messages per simulator frame seen; ends when the simulator stops (watch_sim)."""
     lc = listener.lc
@@ -192,9 +213,15 @@ def _paced_by_rate(listener: _Listener, batch: List[Message], result: FuzzResult
     result.wall_s = time.monotonic() - start
 
 
-def _paced_by_lockstep(listener: _Listener, batch: List[Message], result: FuzzResult,
-                       per_frame: int, name: str, duration_s: float,
-                       stop: Optional[Callable[[], bool]]) -> None:
+def _paced_by_lockstep(
+    listener: _Listener,
+    batch: List[Message],
+    result: FuzzResult,
+    per_frame: int,
+    name: str,
+    duration_s: float,
+    stop: Optional[Callable[[], bool]],
+) -> None:
     """The lockstep pacer of fuzz(): per_frame messages during each simulator frame, then
     SYNC(frame) as participant `name`; READY until the first frame; ends when the simulator
     stops (or after duration_s)."""
@@ -210,8 +237,7 @@ def _paced_by_lockstep(listener: _Listener, batch: List[Message], result: FuzzRe
     while not listener.sim_gone and time.monotonic() - start < duration_s:
         if stop and stop():
             break
-        if not listener.queued and listener.frames == 0 and \
-                time.monotonic() - last_ready > 0.1:
+        if not listener.queued and listener.frames == 0 and time.monotonic() - last_ready > 0.1:
             ready = nb.process_status_t()
             ready.participant, ready.state, ready.detail = name, ready.STATE_READY, "fuzzer"
             lc.publish("PROCESS_STATUS", ready.encode())

@@ -81,8 +81,9 @@ class Generator:
         self.types = messages.all_types()
         unknown = [c for c in channels if c not in CHANNEL_TYPES]
         if unknown:
-            raise ValueError(f"no type known for channel(s) {unknown}; "
-                             f"known: {sorted(CHANNEL_TYPES)}")
+            raise ValueError(
+                f"no type known for channel(s) {unknown}; " f"known: {sorted(CHANNEL_TYPES)}"
+            )
         bad = [k for k in kinds if k not in KINDS]
         if bad:
             raise ValueError(f"unknown fuzz kind(s) {bad}; known: {list(KINDS)}")
@@ -180,8 +181,11 @@ class Generator:
         if kind == "negative_time":
             for name in ("utime", "frame_number", "state_since_utime", "vision_frame"):
                 if hasattr(msg, name):
-                    setattr(msg, name, NEGATIVE_UTIME if name.endswith("utime")
-                            else -rng.randrange(1, 100))
+                    setattr(
+                        msg,
+                        name,
+                        NEGATIVE_UTIME if name.endswith("utime") else -rng.randrange(1, 100),
+                    )
             return msg
         if kind == "unknown_id":
             for item in _items(msg):
@@ -189,20 +193,53 @@ class Generator:
                     item.team = UNKNOWN_TEAM
                 if hasattr(item, "id"):
                     item.id = UNKNOWN_ID
-            for name, value in (("team", UNKNOWN_TEAM), ("robot_id", UNKNOWN_ID),
-                                ("command", 99), ("game_state", 99), ("state", 99),
-                                ("action", 99)):
+            for name, value in (
+                ("team", UNKNOWN_TEAM),
+                ("robot_id", UNKNOWN_ID),
+                ("command", 99),
+                ("game_state", 99),
+                ("state", 99),
+                ("action", 99),
+            ):
                 if hasattr(msg, name):
                     setattr(msg, name, value)
             return msg
         # nan_inf / out_of_field: every float position (and velocity) of the message
-        value = (lambda: _bad_float(rng)) if kind == "nan_inf" else \
-            (lambda: rng.choice([FAR_M, -FAR_M]))
-        names = ("x", "y", "theta", "vx", "vy", "omega", "target_x", "target_y", "ball_x",
-                 "ball_y", "max_speed", "vision_x", "vision_y", "goal_x", "goal_y")
+        value = (
+            (lambda: _bad_float(rng))
+            if kind == "nan_inf"
+            else (lambda: rng.choice([FAR_M, -FAR_M]))
+        )
+        names = (
+            "x",
+            "y",
+            "theta",
+            "vx",
+            "vy",
+            "omega",
+            "target_x",
+            "target_y",
+            "ball_x",
+            "ball_y",
+            "max_speed",
+            "vision_x",
+            "vision_y",
+            "goal_x",
+            "goal_y",
+        )
         if kind == "out_of_field":
-            names = ("x", "y", "target_x", "target_y", "ball_x", "ball_y", "vision_x",
-                     "vision_y", "goal_x", "goal_y")
+            names = (
+                "x",
+                "y",
+                "target_x",
+                "target_y",
+                "ball_x",
+                "ball_y",
+                "vision_x",
+                "vision_y",
+                "goal_x",
+                "goal_y",
+            )
         spoiled = 0
         for item in [msg, *_items(msg)]:
             for name in names:
@@ -221,7 +258,7 @@ class Generator:
             return bytes(rng.getrandbits(8) for _ in range(rng.randrange(0, 300)))
         valid = self.plausible(type_name).encode()
         if kind == "truncated":
-            return valid[:rng.randrange(0, len(valid))]
+            return valid[: rng.randrange(0, len(valid))]
         if kind == "wrong_fingerprint":
             if rng.random() < 0.5:
                 other = rng.choice([n for n in CHANNEL_TYPES.values() if n != type_name])
@@ -237,10 +274,13 @@ class Generator:
                 return valid[:-1]
             base = self.plausible(type_name, count=0).encode()
             width = 2 if type_name != "sync_t" else 4
-            huge = rng.choice([32767, -1, -32768]) if width == 2 else \
-                rng.choice([2**31 - 1, -1, 2**20])
+            huge = (
+                rng.choice([32767, -1, -32768])
+                if width == 2
+                else rng.choice([2**31 - 1, -1, 2**20])
+            )
             packed = struct.pack(">h" if width == 2 else ">i", huge)
-            return base[:offset] + packed + base[offset + width:]
+            return base[:offset] + packed + base[offset + width :]
         raise ValueError(kind)
 
     def next(self) -> Message:

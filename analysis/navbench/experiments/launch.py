@@ -17,8 +17,9 @@ from navbench.experiments.spec import PARTICIPANTS
 from navbench.experiments.supervise import StopRequests, continue_stopped
 
 
-def start_recorder_and_participants(prepared: Prepared, group: processes.ProcessGroup,
-                                    stop: StopRequests) -> None:
+def start_recorder_and_participants(
+    prepared: Prepared, group: processes.ProcessGroup, stop: StopRequests
+) -> None:
     """The recorder (returns once it is on the bus), then every participant; raises
     processes.ProcessFailure when the recorder never joins, Interrupted on a signal."""
     recorder = group.start(session.RECORDER, prepared.argv[session.RECORDER])
@@ -33,8 +34,9 @@ def start_sim(prepared: Prepared, group: processes.ProcessGroup) -> None:
     group.start("sim", prepared.argv["sim"])
 
 
-def shutdown(group: processes.ProcessGroup,
-             trigger: Optional[FaultTrigger]) -> Tuple[Dict[str, Optional[int]], List[int]]:
+def shutdown(
+    group: processes.ProcessGroup, trigger: Optional[FaultTrigger]
+) -> Tuple[Dict[str, Optional[int]], List[int]]:
     """Stops everything (SIGINT, grace, SIGKILL to every group), the recorder last so that
     it takes in the others' final PROCESS_STATUS before it closes the log; a stopped
     process is continued first. Returns the exit codes and the pids left alive."""

@@ -68,11 +68,18 @@ def sha256(path: Path) -> str:
 
 def git_revision() -> str:
     try:
-        rev = subprocess.run(["git", "-C", str(paths.repo_root()), "rev-parse", "HEAD"],
-                             capture_output=True, text=True, check=True).stdout.strip()
-        dirty = subprocess.run(["git", "-C", str(paths.repo_root()), "status", "--porcelain",
-                                "--untracked-files=no"], capture_output=True, text=True,
-                               check=True).stdout.strip()
+        rev = subprocess.run(
+            ["git", "-C", str(paths.repo_root()), "rev-parse", "HEAD"],
+            capture_output=True,
+            text=True,
+            check=True,
+        ).stdout.strip()
+        dirty = subprocess.run(
+            ["git", "-C", str(paths.repo_root()), "status", "--porcelain", "--untracked-files=no"],
+            capture_output=True,
+            text=True,
+            check=True,
+        ).stdout.strip()
         return rev + ("-dirty" if dirty else "")
     except (OSError, subprocess.CalledProcessError):
         return "unknown"
@@ -93,8 +100,12 @@ def tool_versions() -> Dict[str, str]:
 
 
 def strategy_defaults(strategy: str) -> Optional[str]:
-    done = subprocess.run([str(paths.binary("navbench-planner")), "--strategy", strategy,
-                           "--print-defaults"], capture_output=True, text=True, check=False)
+    done = subprocess.run(
+        [str(paths.binary("navbench-planner")), "--strategy", strategy, "--print-defaults"],
+        capture_output=True,
+        text=True,
+        check=False,
+    )
     return done.stdout if done.returncode == 0 else None
 
 
@@ -116,9 +127,11 @@ def initial(prepared: "Prepared") -> Dict:
         "realism": spec.realism or options.get("realism") or header.get("realism"),
         "division": options.get("division", "B"),
         # the lower-bound metric's limits (metrics.DEFAULT_LIMITS keys)
-        "limits": {"vmax": float(options.get("vmax", 3.0)),
-                   "amax": float(options.get("accel", 3.0)),
-                   "brake": float(options.get("brake", 3.0))},
+        "limits": {
+            "vmax": float(options.get("vmax", 3.0)),
+            "amax": float(options.get("accel", 3.0)),
+            "brake": float(options.get("brake", 3.0)),
+        },
         "deadline_ms": spec.deadline_ms,
         "timeout_s": spec.timeout_s,
         "fault": spec.fault,
@@ -151,11 +164,14 @@ def inspect_log(log_path: Path, pids: Sequence[int]) -> Dict:
                     status = messages.decode(data)
                     # Anything decodable may arrive on the channel (a fuzzer's wrong type):
                     # only a process_status_t from one of this run's pids counts.
-                    if (status is not None and type(status).__name__ == "process_status_t"
-                            and status.pid in pids):
+                    if (
+                        status is not None
+                        and type(status).__name__ == "process_status_t"
+                        and status.pid in pids
+                    ):
                         nodes.setdefault(status.participant, {}).update(
-                            version=status.version, config_hash=status.config_hash,
-                            pid=status.pid)
+                            version=status.version, config_hash=status.config_hash, pid=status.pid
+                        )
         except logs.LogError as error:
             problems.append(str(error))
     problems.extend(str(w.message) for w in caught)
@@ -194,8 +210,10 @@ def _disk_full_reason(reason: str, out: Path) -> str:
         return reason
     # the failed process's own stderr may be empty: it is on the same full disk
     first, _, rest = reason.partition("\n")
-    return (f"{first}: the disk under {out} is full ({free // 1024} kB free, No space left "
-            f"on device)" + (f"\n{rest}" if rest else ""))
+    return (
+        f"{first}: the disk under {out} is full ({free // 1024} kB free, No space left "
+        f"on device)" + (f"\n{rest}" if rest else "")
+    )
 
 
 def _read_json(path: Path) -> Dict:
@@ -212,14 +230,18 @@ def _recorded(prepared: "Prepared", outcome: Outcome, summary: Dict):
     procs = outcome.group.procs
     log_path = prepared.log_path
     pids = [proc.popen.pid for proc in procs.values()]
-    seen = inspect_log(log_path, pids) if log_path.exists() else {
-        "channels": {}, "frames": set(), "nodes": {}, "problems": [f"{log_path}: no log"]}
+    seen = (
+        inspect_log(log_path, pids)
+        if log_path.exists()
+        else {"channels": {}, "frames": set(), "nodes": {}, "problems": [f"{log_path}: no log"]}
+    )
     published = int(summary.get("frames") or (max(seen["frames"]) + 1 if seen["frames"] else 0))
     missing = [k for k in range(published) if k not in seen["frames"]]
     recording = session.account(
         session.read_recording(prepared.recording_path) or {},
         {proc.popen.pid: name for name, proc in procs.items()},
-        ended_cleanly=[name for name, code in outcome.codes.items() if code == 0])
+        ended_cleanly=[name for name, code in outcome.codes.items() if code == 0],
+    )
     return seen, missing, recording
 
 
@@ -234,9 +256,9 @@ def _reason(prepared: "Prepared", outcome: Outcome, missing: List[int], recordin
     if not reason and (recording.problems or missing):
         # The record is the run's result: a run whose own messages are not all in it
         # has no result, however cleanly its processes ended.
-        reason = ("the recording lacks messages of the run's own processes: "
-                  + "; ".join(recording.problems or
-                              [f"{len(missing)} SIM_TRUTH frame(s), first {missing[:5]}"]))
+        reason = "the recording lacks messages of the run's own processes: " + "; ".join(
+            recording.problems or [f"{len(missing)} SIM_TRUTH frame(s), first {missing[:5]}"]
+        )
     return reason
 
 
@@ -265,9 +287,14 @@ def how_it_went(prepared: "Prepared", outcome: Outcome) -> Dict:
         "log_bytes": log_path.stat().st_size if log_path.exists() else 0,
         "frames": summary.get("frames"),
         "exit_codes": outcome.codes,
-        "processes": {name: {"pid": proc.popen.pid, "exit_code": outcome.codes.get(name),
-                             "stderr": proc.stderr_path.name}
-                      for name, proc in outcome.group.procs.items()},
+        "processes": {
+            name: {
+                "pid": proc.popen.pid,
+                "exit_code": outcome.codes.get(name),
+                "stderr": proc.stderr_path.name,
+            }
+            for name, proc in outcome.group.procs.items()
+        },
         "leftover_pids": outcome.leftovers,
         "fault_applied_at_frame": outcome.fault_applied_at,
         "channels": seen["channels"],
@@ -291,15 +318,19 @@ def conclude(prepared: "Prepared", manifest: Dict, outcome: Outcome) -> Dict:
             # than lose it to a traceback. The previous manifest says "running", not "done".
             (out / (MANIFEST + ".tmp")).unlink(missing_ok=True)
             reason = manifest["reason"]
-            reason = (reason + "\n" if reason else "") + \
-                f"{out / MANIFEST} could not be written: {error.strerror}"
+            reason = (
+                reason + "\n" if reason else ""
+            ) + f"{out / MANIFEST} could not be written: {error.strerror}"
             manifest.update({"status": "failed", "reason": reason})
             print(f"navbench run {prepared.spec.key()}: {reason}", file=sys.stderr)
     except Exception as error:
         # A bug of the runner's own bookkeeping must not leave "running" behind.
-        manifest.update(status="failed", ended=now(),
-                        reason=f"the runner failed while concluding the run: "
-                               f"{type(error).__name__}: {error}")
+        manifest.update(
+            status="failed",
+            ended=now(),
+            reason=f"the runner failed while concluding the run: "
+            f"{type(error).__name__}: {error}",
+        )
         write(out, manifest)
         raise
     return manifest

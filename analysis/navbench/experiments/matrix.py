@@ -23,8 +23,12 @@ from navbench.experiments.faults import parse_fault
 from navbench.experiments.spec import RunResult, RunSpec, SpecError
 
 THESIS_SCENARIOS = (
-    "simple_scene1", "simple_scene2", "simple_scene3",
-    "redirected_scene1", "redirected_scene2", "redirected_scene3",
+    "simple_scene1",
+    "simple_scene2",
+    "simple_scene3",
+    "redirected_scene1",
+    "redirected_scene2",
+    "redirected_scene3",
     "marking",
 )
 DEMO_STRATEGIES = ("vg", "tbb", "tbbes")
@@ -54,11 +58,23 @@ def scenario_paths(names: Sequence[str], demo: bool = False) -> List[Path]:
     return out
 
 
-def specs(scenarios: Sequence[Path], strategies: Sequence[str], seeds: Sequence[int],
-          out_root: Path, **kwargs) -> List[RunSpec]:
-    return [RunSpec(scenario=Path(sc), strategy=st, seed=seed,
-                           out_dir=Path(out_root) / Path(sc).stem / st / f"seed{seed}", **kwargs)
-            for sc, st, seed in itertools.product(scenarios, strategies, seeds)]
+def specs(
+    scenarios: Sequence[Path],
+    strategies: Sequence[str],
+    seeds: Sequence[int],
+    out_root: Path,
+    **kwargs,
+) -> List[RunSpec]:
+    return [
+        RunSpec(
+            scenario=Path(sc),
+            strategy=st,
+            seed=seed,
+            out_dir=Path(out_root) / Path(sc).stem / st / f"seed{seed}",
+            **kwargs,
+        )
+        for sc, st, seed in itertools.product(scenarios, strategies, seeds)
+    ]
 
 
 def strategy_params(run_specs: Sequence[RunSpec], items: Optional[Sequence[str]]) -> None:
@@ -68,8 +84,10 @@ def strategy_params(run_specs: Sequence[RunSpec], items: Optional[Sequence[str]]
     for item in items or []:
         strategy, sep, file = item.partition("=")
         if not sep or strategy not in strategies:
-            raise SpecError(f"--params '{item}': not STRATEGY=FILE with STRATEGY one of "
-                            f"the matrix's ({', '.join(sorted(strategies))})")
+            raise SpecError(
+                f"--params '{item}': not STRATEGY=FILE with STRATEGY one of "
+                f"the matrix's ({', '.join(sorted(strategies))})"
+            )
         if not Path(file).is_file():
             raise SpecError(f"--params '{item}': parameter file {file} does not exist")
         for spec in run_specs:
@@ -85,8 +103,10 @@ def inject_faults(run_specs: Sequence[RunSpec], items: Optional[Sequence[str]]) 
     for item in items or []:
         key, sep, fault = item.partition("=")
         if not sep or key not in by_key:
-            raise SpecError(f"--fault '{item}': not KEY=FAULT with KEY one of the "
-                            f"runs ({', '.join(by_key)})")
+            raise SpecError(
+                f"--fault '{item}': not KEY=FAULT with KEY one of the "
+                f"runs ({', '.join(by_key)})"
+            )
         parse_fault(fault)
         by_key[key].fault = fault
 
@@ -95,9 +115,15 @@ def _progress(total: int, disable: bool):
     try:
         from tqdm import tqdm
 
-        return tqdm(total=total, unit="run", disable=disable, file=sys.stderr,
-                    bar_format="{l_bar}{bar}| {n_fmt}/{total_fmt} runs [{elapsed}<{remaining}]")
+        return tqdm(
+            total=total,
+            unit="run",
+            disable=disable,
+            file=sys.stderr,
+            bar_format="{l_bar}{bar}| {n_fmt}/{total_fmt} runs [{elapsed}<{remaining}]",
+        )
     except ImportError:  # the bar is a convenience, never a reason to fail
+
         class _Plain:
             def __init__(self):
                 self.n = 0
@@ -126,26 +152,32 @@ def check_specs(run_specs: Sequence[RunSpec]) -> None:
         if not Path(spec.scenario).is_file():
             raise SpecError(f"scenario file {spec.scenario} does not exist")
         if spec.strategy not in strategies:
-            raise SpecError(f"unknown strategy '{spec.strategy}' "
-                                  f"(known: {', '.join(strategies)})")
+            raise SpecError(
+                f"unknown strategy '{spec.strategy}' " f"(known: {', '.join(strategies)})"
+            )
         if str(spec.out_dir) in keys:
             raise SpecError(f"two runs would share {spec.out_dir}")
         keys.add(str(spec.out_dir))
         parse_fault(spec.fault)
     files = sorted({str(spec.scenario) for spec in run_specs})
     if files:
-        coach = subprocess.run([str(paths.binary("navbench-coach")), "--check", *files],
-                               capture_output=True, text=True, check=False)
+        coach = subprocess.run(
+            [str(paths.binary("navbench-coach")), "--check", *files],
+            capture_output=True,
+            text=True,
+            check=False,
+        )
         if coach.returncode != 0:
-            raise SpecError((coach.stderr or coach.stdout).strip()
-                                  or "invalid scenario")
+            raise SpecError((coach.stderr or coach.stdout).strip() or "invalid scenario")
     for spec in run_specs:
         root = Path(spec.out_dir)
         while not root.exists():
             root = root.parent
         if not root.is_dir() or not os.access(root, os.W_OK):
-            raise SpecError(f"output directory {spec.out_dir} cannot be written "
-                                  f"({root} is not a writable directory)")
+            raise SpecError(
+                f"output directory {spec.out_dir} cannot be written "
+                f"({root} is not a writable directory)"
+            )
 
 
 @contextlib.contextmanager
@@ -159,8 +191,14 @@ def _client(scheduler: Optional[str], workers: int):
     else:
         # One process per worker: each run is a subprocess tree anyway, and a thread per
         # worker keeps a worker from starting two runs at once. Loopback only.
-        cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
-                               host="127.0.0.1", dashboard_address=None, silence_logs=40)
+        cluster = LocalCluster(
+            n_workers=workers,
+            threads_per_worker=1,
+            processes=True,
+            host="127.0.0.1",
+            dashboard_address=None,
+            silence_logs=40,
+        )
         client = Client(cluster)
     try:
         yield client
@@ -170,8 +208,14 @@ def _client(scheduler: Optional[str], workers: int):
             cluster.close()
 
 
-def _run_on(client, todo: Sequence[RunSpec], force: bool, bar, results: List[RunResult],
-            on_result: Optional[Callable[[RunResult], None]]) -> None:
+def _run_on(
+    client,
+    todo: Sequence[RunSpec],
+    force: bool,
+    bar,
+    results: List[RunResult],
+    on_result: Optional[Callable[[RunResult], None]],
+) -> None:
     """Every spec of `todo` as runner.run_isolated on the cluster; results as they come."""
     from dask.distributed import as_completed
 
@@ -179,8 +223,12 @@ def _run_on(client, todo: Sequence[RunSpec], force: bool, bar, results: List[Run
         # Longest runs first (by scenario file size, a proxy for its task count) so that
         # the last worker is not left alone with the longest scenario.
         order = sorted(todo, key=lambda sp: -Path(sp.scenario).stat().st_size)
-        futures = {client.submit(runner.run_isolated, spec, force, pure=False,
-                                 key=f"run-{spec.key()}"): spec for spec in order}
+        futures = {
+            client.submit(
+                runner.run_isolated, spec, force, pure=False, key=f"run-{spec.key()}"
+            ): spec
+            for spec in order
+        }
         for future in as_completed(futures):
             try:
                 result = future.result()
@@ -188,9 +236,11 @@ def _run_on(client, todo: Sequence[RunSpec], force: bool, bar, results: List[Run
                 # run_isolated never raises for a failed run; this is the worker process
                 # dying under it (KilledWorker) or the cluster losing it. One lost run
                 # must not end the matrix: it is reported as failed like any other.
-                result = RunResult(futures[future], False,
-                                   f"the dask worker running it failed: "
-                                   f"{type(error).__name__}: {error}")
+                result = RunResult(
+                    futures[future],
+                    False,
+                    f"the dask worker running it failed: " f"{type(error).__name__}: {error}",
+                )
             results.append(result)
             bar.update(1)
             failed = len([r for r in results if not r.ok])
@@ -202,9 +252,14 @@ def _run_on(client, todo: Sequence[RunSpec], force: bool, bar, results: List[Run
         bar.close()
 
 
-def run_matrix(run_specs: Sequence[RunSpec], jobs: int = 2,
-               scheduler: Optional[str] = None, force: bool = False, quiet: bool = False,
-               on_result: Optional[Callable[[RunResult], None]] = None) -> MatrixResult:
+def run_matrix(
+    run_specs: Sequence[RunSpec],
+    jobs: int = 2,
+    scheduler: Optional[str] = None,
+    force: bool = False,
+    quiet: bool = False,
+    on_result: Optional[Callable[[RunResult], None]] = None,
+) -> MatrixResult:
     """Runs every spec, `jobs` at a time on a local cluster or on `scheduler`.
 
     Finished runs (manifest status ok) are skipped unless `force`; they are not sent to
@@ -231,7 +286,6 @@ def run_matrix(run_specs: Sequence[RunSpec], jobs: int = 2,
     return MatrixResult(_in_order(results, run_specs), time.monotonic() - started)
 
 
-def _in_order(results: List[RunResult],
-              run_specs: Sequence[RunSpec]) -> List[RunResult]:
+def _in_order(results: List[RunResult], run_specs: Sequence[RunSpec]) -> List[RunResult]:
     order = {spec.key(): i for i, spec in enumerate(run_specs)}
     return sorted(results, key=lambda r: order[r.spec.key()])

@@ -22,8 +22,12 @@ SIM_SUMMARY_NAME = "sim_summary.json"
 
 
 def known_strategies() -> List[str]:
-    done = subprocess.run([str(paths.binary("navbench-planner")), "--list-strategies"],
-                          capture_output=True, text=True, check=False)
+    done = subprocess.run(
+        [str(paths.binary("navbench-planner")), "--list-strategies"],
+        capture_output=True,
+        text=True,
+        check=False,
+    )
     if done.returncode != 0:
         raise SpecError(f"navbench-planner --list-strategies failed: {done.stderr.strip()}")
     return done.stdout.split()
@@ -53,11 +57,17 @@ def preflight(spec: RunSpec, force: bool, strategies: Optional[List[str]] = None
     if spec.params is not None and not Path(spec.params).is_file():
         raise SpecError(f"parameter file {spec.params} does not exist")
     if not spec.deadline_ms > 0 or not spec.timeout_s > 0:
-        raise SpecError(f"the lockstep deadline ({spec.deadline_ms} ms) and the run timeout "
-                        f"({spec.timeout_s} s) must be positive")
+        raise SpecError(
+            f"the lockstep deadline ({spec.deadline_ms} ms) and the run timeout "
+            f"({spec.timeout_s} s) must be positive"
+        )
     parse_fault(spec.fault)
-    coach = subprocess.run([str(paths.binary("navbench-coach")), "--check", str(scenario)],
-                           capture_output=True, text=True, check=False)
+    coach = subprocess.run(
+        [str(paths.binary("navbench-coach")), "--check", str(scenario)],
+        capture_output=True,
+        text=True,
+        check=False,
+    )
     if coach.returncode != 0:
         raise SpecError((coach.stderr or coach.stdout).strip() or f"{scenario}: invalid scenario")
     out = Path(spec.out_dir)
@@ -72,14 +82,20 @@ def preflight(spec: RunSpec, force: bool, strategies: Optional[List[str]] = None
         raise SpecError(f"output directory {out} cannot be written: {error.strerror}") from None
     free = shutil.disk_usage(out).free
     if free < MIN_FREE_BYTES:
-        raise SpecError(f"only {free // (1024 * 1024)} MB free under {out}; a run needs "
-                        f"{MIN_FREE_BYTES // (1024 * 1024)} MB")
+        raise SpecError(
+            f"only {free // (1024 * 1024)} MB free under {out}; a run needs "
+            f"{MIN_FREE_BYTES // (1024 * 1024)} MB"
+        )
 
 
 def scenario_sim_options(scenario: Path) -> Dict[str, str]:
     """The simulator options matching the scenario (navbench-coach --print-sim-args)."""
-    done = subprocess.run([str(paths.binary("navbench-coach")), "--scenario", str(scenario),
-                           "--print-sim-args"], capture_output=True, text=True, check=False)
+    done = subprocess.run(
+        [str(paths.binary("navbench-coach")), "--scenario", str(scenario), "--print-sim-args"],
+        capture_output=True,
+        text=True,
+        check=False,
+    )
     if done.returncode != 0:
         raise SpecError((done.stderr or done.stdout).strip() or f"{scenario}: invalid scenario")
     words = done.stdout.split()
@@ -92,21 +108,42 @@ def participant_argv(spec: RunSpec, sim_options: Dict[str, str]) -> Dict[str, Li
     for key in ("vmax", "accel", "brake"):
         if key in sim_options:
             limit_args += [f"--{key}", sim_options[key]]
-    planner_extra = ["--strategy", spec.strategy, "--seed", str(spec.seed), *division,
-                     *limit_args]
+    planner_extra = ["--strategy", spec.strategy, "--seed", str(spec.seed), *division, *limit_args]
     if spec.params is not None:
         planner_extra += ["--params", str(spec.params)]
-    coach = [str(paths.binary("navbench-coach")), "--scenario", str(spec.scenario),
-             "--seed", str(spec.seed), "--quiet"]
+    coach = [
+        str(paths.binary("navbench-coach")),
+        "--scenario",
+        str(spec.scenario),
+        "--seed",
+        str(spec.seed),
+        "--quiet",
+    ]
     if spec.realism:
         coach += ["--realism", spec.realism]
     return {
-        "planner-blue": [str(paths.binary("navbench-planner")), "--team", "blue",
-                         "--name", "planner-blue", *planner_extra],
-        "planner-yellow": [str(paths.binary("navbench-planner")), "--team", "yellow",
-                           "--name", "planner-yellow", *planner_extra],
-        "referee": [str(paths.binary("navbench-referee")), "--participant-name", "referee",
-                    *division],
+        "planner-blue": [
+            str(paths.binary("navbench-planner")),
+            "--team",
+            "blue",
+            "--name",
+            "planner-blue",
+            *planner_extra,
+        ],
+        "planner-yellow": [
+            str(paths.binary("navbench-planner")),
+            "--team",
+            "yellow",
+            "--name",
+            "planner-yellow",
+            *planner_extra,
+        ],
+        "referee": [
+            str(paths.binary("navbench-referee")),
+            "--participant-name",
+            "referee",
+            *division,
+        ],
         "coach": coach,
     }
 
@@ -156,15 +193,35 @@ def prepare(spec: RunSpec, force: bool) -> Prepared:
     fault = parse_fault(spec.fault)
     out = Path(spec.out_dir)
     header = load_scenario_header(Path(spec.scenario))
-    for stale in (out / session.LOG_NAME, out / SIM_SUMMARY_NAME, out / session.RECORDING_NAME,
-                  out / MANIFEST, *(out / f"{name}.stderr" for name in PROCESSES)):
+    for stale in (
+        out / session.LOG_NAME,
+        out / SIM_SUMMARY_NAME,
+        out / session.RECORDING_NAME,
+        out / MANIFEST,
+        *(out / f"{name}.stderr" for name in PROCESSES),
+    ):
         stale.unlink(missing_ok=True)
     sim_options = scenario_sim_options(Path(spec.scenario))
-    sim_argv = [str(paths.binary("navbench-sim")), "--participants",
-                ",".join([*PARTICIPANTS, session.RECORDER, *spec.extra_participants,
-                          *([FAULT_PARTICIPANT] if fault is not None else [])]),
-                "--summary-json", str(out / SIM_SUMMARY_NAME), *sim_args(spec, sim_options)]
-    argv = {session.RECORDER: session.recorder_argv(out / session.LOG_NAME,
-                                                    out / session.RECORDING_NAME),
-            **participant_argv(spec, sim_options), "sim": sim_argv}
+    sim_argv = [
+        str(paths.binary("navbench-sim")),
+        "--participants",
+        ",".join(
+            [
+                *PARTICIPANTS,
+                session.RECORDER,
+                *spec.extra_participants,
+                *([FAULT_PARTICIPANT] if fault is not None else []),
+            ]
+        ),
+        "--summary-json",
+        str(out / SIM_SUMMARY_NAME),
+        *sim_args(spec, sim_options),
+    ]
+    argv = {
+        session.RECORDER: session.recorder_argv(
+            out / session.LOG_NAME, out / session.RECORDING_NAME
+        ),
+        **participant_argv(spec, sim_options),
+        "sim": sim_argv,
+    }
     return Prepared(spec, fault, out, header, sim_options, argv)

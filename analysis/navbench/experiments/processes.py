@@ -66,8 +66,9 @@ class ProcessGroup:
     Use as a context manager: leaving the block stops whatever still runs.
     """
 
-    def __init__(self, log_dir: Path, env: Optional[Dict[str, str]] = None,
-                 lcm_url: str = RUN_LCM_URL):
+    def __init__(
+        self, log_dir: Path, env: Optional[Dict[str, str]] = None, lcm_url: str = RUN_LCM_URL
+    ):
         self.log_dir = Path(log_dir)
         self.log_dir.mkdir(parents=True, exist_ok=True)
         self.env = dict(os.environ if env is None else env)
@@ -179,5 +180,3 @@ def _signal_group(pgid: int, sig: int) -> None:
         os.killpg(pgid, sig)
     except (ProcessLookupError, PermissionError):
         pass
-
-

@@ -42,11 +42,18 @@ def residents() -> List[Resident]:
         if not entry.isdigit() or int(entry) in skip:
             continue
         try:
-            if (os.readlink(f"/proc/{entry}/ns/net") != mine
-                    or process_state(int(entry)) in ("", "Z")):
+            if os.readlink(f"/proc/{entry}/ns/net") != mine or process_state(int(entry)) in (
+                "",
+                "Z",
+            ):
                 continue
-            argv = Path(f"/proc/{entry}/cmdline").read_bytes().replace(b"\0", b" ").decode(
-                errors="replace").strip()
+            argv = (
+                Path(f"/proc/{entry}/cmdline")
+                .read_bytes()
+                .replace(b"\0", b" ")
+                .decode(errors="replace")
+                .strip()
+            )
         except OSError:
             continue  # gone meanwhile, or not ours to look at
         found.append(Resident(int(entry), argv))
@@ -77,8 +84,11 @@ def lcm_sockets(port: int = 7667) -> List[str]:
             continue
     out = []
     for inode, pid in sorted(inodes.items()):
-        owner = "no process" if pid is None else (
-            "this process" if pid == os.getpid() else f"pid {pid}")
+        owner = (
+            "no process"
+            if pid is None
+            else ("this process" if pid == os.getpid() else f"pid {pid}")
+        )
         out.append(f"UDP socket {inode} on port {port}, held by {owner}")
     return out
 
@@ -93,8 +103,11 @@ def multicast_heard(seconds: float, group: str = "239.255.76.67", port: int = 76
     try:
         sock.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
         sock.bind((group, port))
-        sock.setsockopt(socket.IPPROTO_IP, socket.IP_ADD_MEMBERSHIP,
-                        struct.pack("4s4s", socket.inet_aton(group), socket.inet_aton("0.0.0.0")))
+        sock.setsockopt(
+            socket.IPPROTO_IP,
+            socket.IP_ADD_MEMBERSHIP,
+            struct.pack("4s4s", socket.inet_aton(group), socket.inet_aton("0.0.0.0")),
+        )
         heard = []
         deadline = time.monotonic() + seconds
         while (left := deadline - time.monotonic()) > 0:

@@ -38,8 +38,11 @@ class ReplayResult:
     @property
     def missing(self) -> Dict[str, int]:
         """Channel -> events the re-recording lacks (empty when it is complete)."""
-        return {c: n - self.recorded.get(c, 0) for c, n in self.played.items()
-                if self.recorded.get(c, 0) < n}
+        return {
+            c: n - self.recorded.get(c, 0)
+            for c, n in self.played.items()
+            if self.recorded.get(c, 0) < n
+        }
 
 
 def channel_counts(log: Path, channels: Optional[str] = None) -> Dict[str, int]:
@@ -56,8 +59,13 @@ def channel_counts(log: Path, channels: Optional[str] = None) -> Dict[str, int]:
     return counts
 
 
-def replay(log: Path, speed: float = 1.0, record: Optional[Path] = None,
-           channels: Optional[str] = None, timeout_s: float = 3600.0) -> ReplayResult:
+def replay(
+    log: Path,
+    speed: float = 1.0,
+    record: Optional[Path] = None,
+    channels: Optional[str] = None,
+    timeout_s: float = 3600.0,
+) -> ReplayResult:
     """Plays `log` on the current bus with lcm-logplayer; with `record`, navbench-record
     records the replay into that file, joined to the bus before the first message is
     played, and the re-recording is compared with the log channel by channel.
@@ -78,15 +86,21 @@ def replay(log: Path, speed: float = 1.0, record: Optional[Path] = None,
     player.append(str(log))
     result = ReplayResult(log, Path(record) if record else None)
     # The tools' stderr goes to a scratch directory, never into a run directory.
-    with tempfile.TemporaryDirectory(prefix="navbench-replay-") as scratch, \
-            processes.ProcessGroup(Path(scratch)) as group:
+    with (
+        tempfile.TemporaryDirectory(prefix="navbench-replay-") as scratch,
+        processes.ProcessGroup(Path(scratch)) as group,
+    ):
         if record:
             record = Path(record)
             record.parent.mkdir(parents=True, exist_ok=True)
             record.unlink(missing_ok=True)
             summary_path = Path(scratch) / session.RECORDING_NAME
-            session.wait_for_recorder(record, group.start(
-                session.RECORDER, session.recorder_argv(record, summary_path, lockstep=False)))
+            session.wait_for_recorder(
+                record,
+                group.start(
+                    session.RECORDER, session.recorder_argv(record, summary_path, lockstep=False)
+                ),
+            )
         group.start("logplayer", player)
         code = group.wait("logplayer", timeout_s, watch=[session.RECORDER] if record else [])
         if code != 0:
@@ -112,8 +126,9 @@ def java_types_jar() -> Path:
     """
     for tool in ("javac", "jar", "java"):
         if shutil.which(tool) is None:
-            raise ToolMissing(f"lcm-spy needs a JDK ('{tool}' not found): "
-                              "apt-get install default-jdk-headless")
+            raise ToolMissing(
+                f"lcm-spy needs a JDK ('{tool}' not found): " "apt-get install default-jdk-headless"
+            )
     lcm_jar = _lcm_jar()
     sources = paths.lcm_sources()
     if not sources:
@@ -128,11 +143,18 @@ def java_types_jar() -> Path:
         classes = Path(work) / "classes"
         gen.mkdir()
         classes.mkdir()
-        _check([str(paths.lcm_bin_dir() / "lcm-gen"), "--java", "--jpath", str(gen),
-                *map(str, sources)], "lcm-gen --java")
+        _check(
+            [
+                str(paths.lcm_bin_dir() / "lcm-gen"),
+                "--java",
+                "--jpath",
+                str(gen),
+                *map(str, sources),
+            ],
+            "lcm-gen --java",
+        )
         java_files = [str(p) for p in gen.rglob("*.java")]
-        _check(["javac", "-nowarn", "-cp", str(lcm_jar), "-d", str(classes), *java_files],
-               "javac")
+        _check(["javac", "-nowarn", "-cp", str(lcm_jar), "-d", str(classes), *java_files], "javac")
         partial = Path(work) / "nbmsg.jar"
         _check(["jar", "cf", str(partial), "-C", str(classes), "."], "jar")
         os.replace(partial, jar)
@@ -164,13 +186,17 @@ def spy(replay_log: Optional[Path] = None, speed: float = 1.0) -> int:
     bus (a private namespace has nothing else to watch), then waits for the window to close."""
     argv = spy_argv()
     if not (os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY")):
-        raise ToolMissing("lcm-spy is a Swing window and there is no display (DISPLAY is "
-                          f"not set); the types are ready in {argv[1].split('=', 1)[1]}")
+        raise ToolMissing(
+            "lcm-spy is a Swing window and there is no display (DISPLAY is "
+            f"not set); the types are ready in {argv[1].split('=', 1)[1]}"
+        )
     print(f"navbench spy: {' '.join(argv)}", file=sys.stderr)
     if replay_log is None:
         return subprocess.call(argv)
-    with tempfile.TemporaryDirectory(prefix="navbench-spy-") as scratch, \
-            processes.ProcessGroup(Path(scratch)) as group:
+    with (
+        tempfile.TemporaryDirectory(prefix="navbench-spy-") as scratch,
+        processes.ProcessGroup(Path(scratch)) as group,
+    ):
         group.start("lcm-spy", argv)
         time.sleep(3.0)  # the JVM must be subscribed before the first message is played
         replay(Path(replay_log), speed=speed)

@@ -33,8 +33,9 @@ def _play(prepared: prepare.Prepared) -> manifest.Outcome:
     """Starts the run's processes, watches them until the end, and stops them all, whatever
     happened; the outcome says how it ended."""
     group = processes.ProcessGroup(prepared.out)
-    outcome = manifest.Outcome(group, started=time.monotonic(),
-                               cpu_before=resource.getrusage(resource.RUSAGE_CHILDREN))
+    outcome = manifest.Outcome(
+        group, started=time.monotonic(), cpu_before=resource.getrusage(resource.RUSAGE_CHILDREN)
+    )
     trigger = None
     with supervise.StopRequests() as stop:
         try:
@@ -80,8 +81,11 @@ def run_one(spec: RunSpec, force: bool = False, quiet: bool = False) -> RunResul
     reason = record["reason"]
     if not quiet:
         status = "ok" if not reason else "FAILED"
-        print(f"navbench run {spec.key()}: {status} in {record['wall_time_s']:.1f} s wall, "
-              f"{(record.get('sim_time_s') or 0):.1f} s sim -> {prepared.out}", file=sys.stderr)
+        print(
+            f"navbench run {spec.key()}: {status} in {record['wall_time_s']:.1f} s wall, "
+            f"{(record.get('sim_time_s') or 0):.1f} s sim -> {prepared.out}",
+            file=sys.stderr,
+        )
     return RunResult(spec, not reason, reason, record)
 
 
@@ -101,8 +105,13 @@ def run_isolated(spec: RunSpec, force: bool = False) -> RunResult:
     # If our process dies (a dask worker closed by an interrupted matrix), the child gets
     # SIGINT and still stops its processes and writes its manifest.
     prefix = ["setpriv", "--pdeathsig", "INT"] if shutil.which("setpriv") else []
-    child = subprocess.Popen(prefix + bus.isolated_argv(argv), stdin=subprocess.DEVNULL,
-                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    child = subprocess.Popen(
+        prefix + bus.isolated_argv(argv),
+        stdin=subprocess.DEVNULL,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
     try:
         out, err = child.communicate()
     except BaseException:
@@ -123,9 +132,12 @@ def run_isolated(spec: RunSpec, force: bool = False) -> RunResult:
         # The child began the run but never finished its manifest (it died, or raised):
         # the run has failed, and its manifest says so and why, never "running".
         (Path(spec.out_dir) / "runner.stderr").write_text(err or "")
-        record.update(status="failed", ended=manifest.now(),
-                      reason=f"the runner exited with status {child.returncode} before "
-                             f"it finished the manifest: {said} (runner.stderr)")
+        record.update(
+            status="failed",
+            ended=manifest.now(),
+            reason=f"the runner exited with status {child.returncode} before "
+            f"it finished the manifest: {said} (runner.stderr)",
+        )
         manifest.write(Path(spec.out_dir), record)
         return RunResult(spec, False, record["reason"], record)
     # No manifest of this attempt: the child failed before the run (bad input).

@@ -25,8 +25,9 @@ RECORDING_NAME = "recording.json"
 RECORDER = "recorder"
 
 
-def recorder_argv(log_path: Path, summary_path: Optional[Path] = None,
-                  lockstep: bool = True) -> List[str]:
+def recorder_argv(
+    log_path: Path, summary_path: Optional[Path] = None, lockstep: bool = True
+) -> List[str]:
     """navbench-record as every navbench recording starts it, overwriting `log_path`; a
     lockstep participant named RECORDER unless `lockstep` is False (a replay)."""
     argv = [str(paths.binary("navbench-record")), "--out", str(log_path), "--force", "--quiet"]
@@ -46,8 +47,9 @@ def wait_for_recorder(log_path: Path, proc: processes.Supervised, timeout_s: flo
         if code is not None:
             raise processes.ProcessFailure(processes.ProcessGroup.describe_failure(proc, code))
         if time.monotonic() > deadline:
-            raise processes.ProcessFailure(f"navbench-record did not create {log_path} within "
-                                     f"{timeout_s:.0f} s")
+            raise processes.ProcessFailure(
+                f"navbench-record did not create {log_path} within " f"{timeout_s:.0f} s"
+            )
         time.sleep(0.005)
 
 
@@ -70,8 +72,9 @@ class RecordingAccount:
     kernel_drops: int = 0
     malformed_datagrams: int = 0
     own: Dict[str, Dict] = field(default_factory=dict)  # participant -> counts
-    foreign: Dict[str, int] = field(default_factory=lambda: {"senders": 0, "messages": 0,
-                                                             "lost": 0})
+    foreign: Dict[str, int] = field(
+        default_factory=lambda: {"senders": 0, "messages": 0, "lost": 0}
+    )
     problems: List[str] = field(default_factory=list)  # own losses, in words
 
     @property
@@ -79,14 +82,20 @@ class RecordingAccount:
         return sum(entry["lost"] for entry in self.own.values())
 
     def as_dict(self) -> Dict:
-        return {"messages": self.messages, "kernel_drops": self.kernel_drops,
-                "malformed_datagrams": self.malformed_datagrams, "own": self.own,
-                "own_lost": self.own_lost, "foreign": self.foreign,
-                "problems": self.problems}
+        return {
+            "messages": self.messages,
+            "kernel_drops": self.kernel_drops,
+            "malformed_datagrams": self.malformed_datagrams,
+            "own": self.own,
+            "own_lost": self.own_lost,
+            "foreign": self.foreign,
+            "problems": self.problems,
+        }
 
 
-def account(summary: Dict, own: Dict[int, str],
-            ended_cleanly: Iterable[str] = ()) -> RecordingAccount:
+def account(
+    summary: Dict, own: Dict[int, str], ended_cleanly: Iterable[str] = ()
+) -> RecordingAccount:
     """Splits a recorder summary (its --summary-json) by sender.
 
     `own` maps the pids of the run's processes to their names; a sender is theirs when it
@@ -97,9 +106,11 @@ def account(summary: Dict, own: Dict[int, str],
     recording with its final PROCESS_STATUS: that is the one loss no later sequence number
     would reveal.
     """
-    result = RecordingAccount(messages=int(summary.get("messages", 0)),
-                              kernel_drops=int(summary.get("kernel_drops", 0)),
-                              malformed_datagrams=int(summary.get("malformed_datagrams", 0)))
+    result = RecordingAccount(
+        messages=int(summary.get("messages", 0)),
+        kernel_drops=int(summary.get("kernel_drops", 0)),
+        malformed_datagrams=int(summary.get("malformed_datagrams", 0)),
+    )
     finals = set()
     for sender in summary.get("senders", []):
         name = own.get(int(sender.get("pid") or 0))
@@ -113,8 +124,9 @@ def account(summary: Dict, own: Dict[int, str],
         entry["messages"] += int(sender["messages"])
         entry["lost"] += lost
         if lost:
-            result.problems.append(f"{name}: {lost} message(s) lost (sender "
-                                   f"{sender['address']})")
+            result.problems.append(
+                f"{name}: {lost} message(s) lost (sender " f"{sender['address']})"
+            )
         if sender.get("final_status"):
             finals.add(name)
     for name in ended_cleanly:
@@ -146,9 +158,12 @@ class SessionResult:
     recording: Optional[RecordingAccount] = None
 
 
-def run_session(out_dir: Path, sim_args: Sequence[str],
-                participants: Sequence[Tuple[str, Sequence[str]]],
-                timeout_s: float = 600.0) -> SessionResult:
+def run_session(
+    out_dir: Path,
+    sim_args: Sequence[str],
+    participants: Sequence[Tuple[str, Sequence[str]]],
+    timeout_s: float = 600.0,
+) -> SessionResult:
     """Runs the simulator with `participants` (name, argv) until the simulator ends.
 
     Must be called inside a private namespace (bus.reexec_isolated). Raises
@@ -165,13 +180,20 @@ def run_session(out_dir: Path, sim_args: Sequence[str],
     names = [name for name, _ in participants]
     start = time.monotonic()
     with processes.ProcessGroup(out_dir) as group:
-        wait_for_recorder(log_path, group.start(RECORDER, recorder_argv(log_path,
-                                                                        recording_path)))
+        wait_for_recorder(log_path, group.start(RECORDER, recorder_argv(log_path, recording_path)))
         for name, argv in participants:
             group.start(name, argv)
-        group.start("sim", [str(paths.binary("navbench-sim")), "--participants",
-                            ",".join([*names, RECORDER]), "--summary-json", str(summary_path),
-                            *sim_args])
+        group.start(
+            "sim",
+            [
+                str(paths.binary("navbench-sim")),
+                "--participants",
+                ",".join([*names, RECORDER]),
+                "--summary-json",
+                str(summary_path),
+                *sim_args,
+            ],
+        )
         code = group.wait("sim", timeout_s, watch=[*names, RECORDER])
         if code != 0:
             raise processes.ProcessFailure(group.describe_failure(group.procs["sim"], code))
@@ -186,17 +208,22 @@ def run_session(out_dir: Path, sim_args: Sequence[str],
         raise processes.ProcessFailure(f"processes failed: {failed}")
     # The session's participants may be test scripts that never say who they are; the
     # simulator and the recorder always do.
-    recording = account(read_recording(recording_path) or {}, pids,
-                        ended_cleanly=["sim", RECORDER])
+    recording = account(read_recording(recording_path) or {}, pids, ended_cleanly=["sim", RECORDER])
     if recording.problems:
-        raise processes.ProcessFailure("the recording lacks messages of the session's own "
-                                 "processes: " + "; ".join(recording.problems))
+        raise processes.ProcessFailure(
+            "the recording lacks messages of the session's own "
+            "processes: " + "; ".join(recording.problems)
+        )
     missing = missing_truth_frames(log_path, int(summary.get("frames", 0)))
     if missing:
-        warnings.warn(f"{log_path}: {len(missing)} of {summary['frames']} SIM_TRUTH frames "
-                      f"are missing (first: {missing[:5]})", stacklevel=2)
-    return SessionResult(out_dir, log_path, summary, codes, time.monotonic() - start, leftovers,
-                         missing, recording)
+        warnings.warn(
+            f"{log_path}: {len(missing)} of {summary['frames']} SIM_TRUTH frames "
+            f"are missing (first: {missing[:5]})",
+            stacklevel=2,
+        )
+    return SessionResult(
+        out_dir, log_path, summary, codes, time.monotonic() - start, leftovers, missing, recording
+    )
 
 
 def missing_truth_frames(log_path: Path, frames_published: int) -> List[int]:

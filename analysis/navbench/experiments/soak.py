@@ -30,8 +30,16 @@ SAMPLE_PERIOD_S = 0.05
 # The processes of a run, by the name _proc_name gives them. Short-lived helpers (the
 # runner's `navbench-coach --print-sim-args`, forks of this Python before their exec) are
 # not tracked: a fork briefly shows this process's own memory.
-RUN_PROCESSES = frozenset({"navbench-record", "navbench-sim", "planner-blue", "planner-yellow",
-                           "referee", "navbench-coach"})
+RUN_PROCESSES = frozenset(
+    {
+        "navbench-record",
+        "navbench-sim",
+        "planner-blue",
+        "planner-yellow",
+        "referee",
+        "navbench-coach",
+    }
+)
 
 
 def _proc_name(pid: int) -> Optional[str]:
@@ -130,36 +138,52 @@ def growth(records: Sequence[RunRecord]) -> Dict[str, Dict[str, float]]:
     names = sorted({n for r in records for n in r.peaks_kb} | {"soak (this process)"})
     out = {}
     for name in names:
+
         def peak(r: RunRecord, name: str = name) -> Optional[int]:
             return r.soak_rss_kb if name == "soak (this process)" else r.peaks_kb.get(name)
+
         first = [p for p in (peak(r) for r in records[:third]) if p is not None]
         last = [p for p in (peak(r) for r in records[-third:]) if p is not None]
         if first and last:
-            out[name] = {"first_kb": _median(first), "last_kb": _median(last),
-                         "max_kb": float(max(first + last))}
+            out[name] = {
+                "first_kb": _median(first),
+                "last_kb": _median(last),
+                "max_kb": float(max(first + last)),
+            }
     return out
 
 
 def judge(records: Sequence[RunRecord]) -> List[str]:
     """The soak's failures, one line each (empty: the soak passed)."""
-    problems = [f"run seed {r.seed}: {r.reason.splitlines()[0] if r.reason else 'failed'}"
-                for r in records if not r.ok]
-    problems += [f"run seed {r.seed}: processes left {r.leftovers}"
-                 for r in records if r.leftovers]
+    problems = [
+        f"run seed {r.seed}: {r.reason.splitlines()[0] if r.reason else 'failed'}"
+        for r in records
+        if not r.ok
+    ]
+    problems += [f"run seed {r.seed}: processes left {r.leftovers}" for r in records if r.leftovers]
     if len(records) >= 3:
         for name, g in growth(records).items():
             grew = g["last_kb"] - g["first_kb"]
             if grew > GROWTH_MIN_KB and grew > GROWTH_FRACTION * g["first_kb"]:
-                problems.append(f"{name}: peak memory grew from {g['first_kb']:.0f} kB to "
-                                f"{g['last_kb']:.0f} kB over the soak")
+                problems.append(
+                    f"{name}: peak memory grew from {g['first_kb']:.0f} kB to "
+                    f"{g['last_kb']:.0f} kB over the soak"
+                )
         fds = [r.open_fds for r in records]
         if fds[-1] > fds[0] + 2:
             problems.append(f"open files of the soak process grew from {fds[0]} to {fds[-1]}")
     return problems
 
 
-def soak(minutes: float, out_root: Path, scenario: Path, strategy: str, first_seed: int,
-         max_runs: Optional[int] = None, progress: bool = True) -> Dict:
+def soak(
+    minutes: float,
+    out_root: Path,
+    scenario: Path,
+    strategy: str,
+    first_seed: int,
+    max_runs: Optional[int] = None,
+    progress: bool = True,
+) -> Dict:
     from navbench.experiments import runner
     from navbench.experiments.spec import RunSpec
 
@@ -174,24 +198,36 @@ def soak(minutes: float, out_root: Path, scenario: Path, strategy: str, first_se
         with PeakSampler(me) as sampler:
             spec = RunSpec(Path(scenario), strategy, seed, out_root / f"seed{seed}")
             result = runner.run_one(spec, force=True, quiet=True)
-        leftovers = sorted(set(result.manifest.get("leftover_pids", [])) |
-                           set(_descendants(me)))
-        record = RunRecord(seed=seed, ok=result.ok, reason=result.reason,
-                           wall_s=round(time.monotonic() - started, 3),
-                           peaks_kb=dict(sorted(sampler.peaks_kb.items())),
-                           open_fds=len(os.listdir("/proc/self/fd")),
-                           soak_rss_kb=_status_kb(me, "VmRSS") or 0, leftovers=leftovers)
+        leftovers = sorted(set(result.manifest.get("leftover_pids", [])) | set(_descendants(me)))
+        record = RunRecord(
+            seed=seed,
+            ok=result.ok,
+            reason=result.reason,
+            wall_s=round(time.monotonic() - started, 3),
+            peaks_kb=dict(sorted(sampler.peaks_kb.items())),
+            open_fds=len(os.listdir("/proc/self/fd")),
+            soak_rss_kb=_status_kb(me, "VmRSS") or 0,
+            leftovers=leftovers,
+        )
         records.append(record)
         if progress:
-            print(f"soak run {len(records)} seed {seed}: {'ok' if record.ok else 'FAILED'} "
-                  f"{record.wall_s:.1f} s, fds {record.open_fds}, peaks "
-                  + ", ".join(f"{k} {v // 1024} MB" for k, v in record.peaks_kb.items()),
-                  file=sys.stderr)
+            print(
+                f"soak run {len(records)} seed {seed}: {'ok' if record.ok else 'FAILED'} "
+                f"{record.wall_s:.1f} s, fds {record.open_fds}, peaks "
+                + ", ".join(f"{k} {v // 1024} MB" for k, v in record.peaks_kb.items()),
+                file=sys.stderr,
+            )
         seed += 1
     problems = judge(records)
-    summary = {"minutes": minutes, "scenario": str(scenario), "strategy": strategy,
-               "runs": len(records), "failures": sum(not r.ok for r in records),
-               "problems": problems, "growth": growth(records),
-               "runs_detail": [asdict(r) for r in records]}
+    summary = {
+        "minutes": minutes,
+        "scenario": str(scenario),
+        "strategy": strategy,
+        "runs": len(records),
+        "failures": sum(not r.ok for r in records),
+        "problems": problems,
+        "growth": growth(records),
+        "runs_detail": [asdict(r) for r in records],
+    }
     (out_root / "soak.json").write_text(json.dumps(summary, indent=2, sort_keys=True) + "\n")
     return summary

@@ -65,8 +65,10 @@ class StopRequests:
 
     def check(self) -> None:
         if self.signum is not None:
-            raise Interrupted(f"interrupted by {signal.Signals(self.signum).name}"
-                              + (" (Ctrl-C)" if self.signum == signal.SIGINT else ""))
+            raise Interrupted(
+                f"interrupted by {signal.Signals(self.signum).name}"
+                + (" (Ctrl-C)" if self.signum == signal.SIGINT else "")
+            )
 
     def __exit__(self, *exc) -> None:
         for signum, old in self._old.items():
@@ -84,8 +86,9 @@ def hang_after_s(spec: RunSpec) -> float:
     return 2 * spec.deadline_ms / 1000.0 + HANG_GRACE_S
 
 
-def _participant_failure(group: processes.ProcessGroup, proc: processes.Supervised,
-                         code: int) -> RunFailure:
+def _participant_failure(
+    group: processes.ProcessGroup, proc: processes.Supervised, code: int
+) -> RunFailure:
     """`proc` (not the simulator) ended while the simulator still ran: who is to blame."""
     sim = group.procs["sim"]
     if code < 0:
@@ -102,19 +105,27 @@ def _participant_failure(group: processes.ProcessGroup, proc: processes.Supervis
         sim_code = None
     if sim_code not in (None, 0):
         return blame.blame_sim(group, sim_code)
-    if (sim_code is None and proc.name != session.RECORDER
-            and code == blame.PARTICIPANT_SIM_GONE):
+    if sim_code is None and proc.name != session.RECORDER and code == blame.PARTICIPANT_SIM_GONE:
         waited = re.search(r"no frame from the simulator for (\d+) ms", proc.tail())
-        return blame.sim_hung(group, (
-            f"no SIM_TRUTH frame for {waited.group(1)} ms ({proc.name} stopped "
-            f"waiting and left with status {code}) and the simulator did not exit"
-            if waited else f"{proc.name} left with status {code}: "
-                           f"{blame.telling_line(proc.tail())}"))
+        return blame.sim_hung(
+            group,
+            (
+                f"no SIM_TRUTH frame for {waited.group(1)} ms ({proc.name} stopped "
+                f"waiting and left with status {code}) and the simulator did not exit"
+                if waited
+                else f"{proc.name} left with status {code}: " f"{blame.telling_line(proc.tail())}"
+            ),
+        )
     return blame.describe(proc, code)
 
 
-def supervise(group: processes.ProcessGroup, spec: RunSpec, stop: StopRequests,
-              trigger: Optional[FaultTrigger], log_path: Path) -> None:
+def supervise(
+    group: processes.ProcessGroup,
+    spec: RunSpec,
+    stop: StopRequests,
+    trigger: Optional[FaultTrigger],
+    log_path: Path,
+) -> None:
     """Returns when the simulator has exited 0; raises RunFailure naming the process to
     blame, or Interrupted.
 
@@ -147,21 +158,28 @@ def supervise(group: processes.ProcessGroup, spec: RunSpec, stop: StopRequests,
         if size != last_size:
             last_size, last_growth = size, now
         elif now - last_growth > hang_s:
-            raise blame.sim_hung(group, f"the log did not grow for {hang_s:.1f} s (twice the "
-                                        f"{spec.deadline_ms} ms lockstep deadline plus "
-                                        f"{HANG_GRACE_S:.0f} s) and the simulator did not exit")
+            raise blame.sim_hung(
+                group,
+                f"the log did not grow for {hang_s:.1f} s (twice the "
+                f"{spec.deadline_ms} ms lockstep deadline plus "
+                f"{HANG_GRACE_S:.0f} s) and the simulator did not exit",
+            )
         if now > deadline:
-            raise RunFailure(f"the run did not finish within {spec.timeout_s:.0f} s of wall "
-                             f"time (timeout_s); it was stopped at that point",
-                             cause="timeout", detected_by="runner")
+            raise RunFailure(
+                f"the run did not finish within {spec.timeout_s:.0f} s of wall "
+                f"time (timeout_s); it was stopped at that point",
+                cause="timeout",
+                detected_by="runner",
+            )
         if trigger is not None:
             trigger.wait(0.02)
         else:
             time.sleep(0.02)
 
 
-def wait_participants_left(group: processes.ProcessGroup, stop: StopRequests,
-                           timeout_s: float = 20.0) -> None:
+def wait_participants_left(
+    group: processes.ProcessGroup, stop: StopRequests, timeout_s: float = 20.0
+) -> None:
     """The simulator has stopped; the participants leave on its STOPPING. Raises
     RunFailure for one that does not leave, or leaves with a non-zero status."""
     leave_by = time.monotonic() + timeout_s
@@ -172,8 +190,13 @@ def wait_participants_left(group: processes.ProcessGroup, stop: StopRequests,
             time.sleep(0.02)
         code = proc.popen.poll()
         if code is None:
-            raise RunFailure(f"{name} did not exit within {timeout_s:.0f} s after the "
-                             f"simulator stopped", name, proc.tail(), "hung", "runner")
+            raise RunFailure(
+                f"{name} did not exit within {timeout_s:.0f} s after the " f"simulator stopped",
+                name,
+                proc.tail(),
+                "hung",
+                "runner",
+            )
         if code != 0:
             raise blame.describe(proc, code)
 
@@ -188,5 +211,3 @@ def continue_stopped(group: processes.ProcessGroup) -> None:
                 os.killpg(proc.popen.pid, signal.SIGCONT)
             except (ProcessLookupError, PermissionError):
                 pass
-
-

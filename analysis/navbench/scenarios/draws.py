@@ -11,6 +11,7 @@ import numpy as np
 
 from navbench.scenarios.model import GenerationError
 
+
 def lognormal_params(mean: float, std: float) -> Tuple[float, float]:
     """(mu, sigma) of the log-normal with this mean and std."""
     if mean <= 0 or std <= 0:
@@ -39,7 +40,8 @@ def truncated_lognormal_moments(mu, sigma, lo: float, hi: float):
     def partial(k: int):
         shift = k * sigma * sigma
         return np.exp(k * mu + k * k * sigma * sigma / 2) * (
-            _phi((b - mu - shift) / sigma) - _phi((a - mu - shift) / sigma))
+            _phi((b - mu - shift) / sigma) - _phi((a - mu - shift) / sigma)
+        )
 
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         mass = partial(0)
@@ -49,8 +51,9 @@ def truncated_lognormal_moments(mu, sigma, lo: float, hi: float):
 
 
 @functools.lru_cache(maxsize=None)
-def truncated_lognormal_params(mean: float, std: float, lo: float,
-                               hi: float) -> Tuple[float, float]:
+def truncated_lognormal_params(
+    mean: float, std: float, lo: float, hi: float
+) -> Tuple[float, float]:
     """(mu, sigma) whose log-normal restricted to [lo, hi] has this mean and std.
 
     A refined grid search on the closed-form truncated moments; raises GenerationError
@@ -59,9 +62,10 @@ def truncated_lognormal_params(mean: float, std: float, lo: float,
     mu_c, sigma_c, mu_span, sigma_span = math.log(mean), 2.5, 5.0, 2.45
     best = (mu_c, sigma_c)
     for _ in range(7):
-        mus, sigmas = np.meshgrid(np.linspace(mu_c - mu_span, mu_c + mu_span, 81),
-                                  np.linspace(max(0.02, sigma_c - sigma_span),
-                                              sigma_c + sigma_span, 81))
+        mus, sigmas = np.meshgrid(
+            np.linspace(mu_c - mu_span, mu_c + mu_span, 81),
+            np.linspace(max(0.02, sigma_c - sigma_span), sigma_c + sigma_span, 81),
+        )
         m1, sd = truncated_lognormal_moments(mus, sigmas, lo, hi)
         err = ((m1 - mean) / mean) ** 2 + ((sd - std) / std) ** 2
         err = np.where(np.isfinite(err), err, np.inf)
@@ -72,8 +76,10 @@ def truncated_lognormal_params(mean: float, std: float, lo: float,
         sigma_span /= 8
     m1, sd = truncated_lognormal_moments(best[0], best[1], lo, hi)
     if abs(m1 - mean) > 0.01 * mean or abs(sd - std) > 0.01 * std:
-        raise GenerationError(f"no log-normal on [{lo}, {hi}] has mean {mean} and std {std} "
-                              f"(closest: {float(m1):.3f}, {float(sd):.3f})")
+        raise GenerationError(
+            f"no log-normal on [{lo}, {hi}] has mean {mean} and std {std} "
+            f"(closest: {float(m1):.3f}, {float(sd):.3f})"
+        )
     return best
 
 
@@ -91,8 +97,9 @@ def draw_lognormal(rng: np.random.Generator, mean: float, std: float) -> float:
     return float(rng.lognormal(mu, sigma))
 
 
-def draw_bounded(rng: np.random.Generator, mean: float, std: float,
-                 bounds: Tuple[float, float]) -> float:
+def draw_bounded(
+    rng: np.random.Generator, mean: float, std: float, bounds: Tuple[float, float]
+) -> float:
     """A draw of the truncated log-normal on `bounds` with this (truncated) mean and std."""
     mu, sigma = truncated_lognormal_params(mean, std, float(bounds[0]), float(bounds[1]))
     for _ in range(10000):

@@ -39,18 +39,23 @@ from navbench.scenarios.draws import beta_params, draw_change_count, draw_lognor
 from navbench.scenarios.model import Change, Generated, Params, TaskSpec, Vec
 from navbench.scenarios.space import Feasibility
 
-
 OBSTACLES = [f"blue {i}" for i in range(1, 6)] + [f"yellow {i}" for i in range(6)]
 
 
-def _place_robots(rng, feas: Feasibility, names: Sequence[str], taken: List[Vec],
-                  spacing: float, ok=None) -> List[Tuple[str, Vec]]:
+def _place_robots(
+    rng, feas: Feasibility, names: Sequence[str], taken: List[Vec], spacing: float, ok=None
+) -> List[Tuple[str, Vec]]:
     placed = []
     for name in names:
+
         def free(q, extra=ok):
-            return (feas.in_field(q) and feas.clear_of_defense(q) and
-                    all(math.dist(q, t) >= spacing for t in taken) and
-                    (extra is None or extra(q)))
+            return (
+                feas.in_field(q)
+                and feas.clear_of_defense(q)
+                and all(math.dist(q, t) >= spacing for t in taken)
+                and (extra is None or extra(q))
+            )
+
         q = feas.random_point(rng, free)
         taken.append(q)
         placed.append((name, q))
@@ -70,8 +75,7 @@ def _navigation(rng, params: Params, name: str, description: str, seed: int) -> 
     here = start
     for _ in range(params.tasks):
         mean, std = params.stat("start_distance_m")
-        target, _ = feas.point_at(rng, here, mean, std, params.start_distance_bounds_m,
-                                         obstacles)
+        target, _ = feas.point_at(rng, here, mean, std, params.start_distance_bounds_m, obstacles)
         task = TaskSpec(here, target, 0.0)
         if params.kind == "redirected":
             count_mean, count_std = params.stat("num_changes")
@@ -82,27 +86,33 @@ def _navigation(rng, params: Params, name: str, description: str, seed: int) -> 
                 after_s = round(draw_lognormal(rng, t_mean, t_std), 3)
                 c_mean, c_std = params.stat("completion_at_change")
                 completion = round(float(rng.beta(*beta_params(c_mean, c_std))), 3)
-                robot_at = (previous[0] + completion * (current[0] - previous[0]),
-                            previous[1] + completion * (current[1] - previous[1]))
+                robot_at = (
+                    previous[0] + completion * (current[0] - previous[0]),
+                    previous[1] + completion * (current[1] - previous[1]),
+                )
                 d_mean, d_std = params.stat("change_distance_m")
-                new, _ = feas.point_at(rng, robot_at, d_mean, d_std,
-                                       params.change_distance_bounds_m, obstacles)
+                new, _ = feas.point_at(
+                    rng, robot_at, d_mean, d_std, params.change_distance_bounds_m, obstacles
+                )
                 task.changes.append(Change(after_s, completion, new))
                 previous, current = robot_at, new
         # Enough for the change schedule, then for the longest way to the final target
         # from anywhere the task led the robot.
         final = task.changes[-1].target if task.changes else task.target
-        farthest_m = max(math.dist(q, final)
-                         for q in [here, task.target, *(c.target for c in task.changes)])
+        farthest_m = max(
+            math.dist(q, final) for q in [here, task.target, *(c.target for c in task.changes)]
+        )
         changes_s = sum(c.after_s for c in task.changes)
-        task.timeout_s = round(params.timeout_base_s + params.timeout_per_m_s * farthest_m +
-                               changes_s, 1)
+        task.timeout_s = round(
+            params.timeout_base_s + params.timeout_per_m_s * farthest_m + changes_s, 1
+        )
         gen.tasks.append(task)
         here = task.changes[-1].target if task.changes else task.target
     if params.scene == 3:
         for _ in range(params.swaps):
-            after_s = round(draw_lognormal(rng, params.swap_interval_mean_s,
-                                           params.swap_interval_std_s), 3)
+            after_s = round(
+                draw_lognormal(rng, params.swap_interval_mean_s, params.swap_interval_std_s), 3
+            )
             a, b = rng.choice(len(OBSTACLES), size=2, replace=False)
             gen.swaps.append((after_s, OBSTACLES[int(a)], OBSTACLES[int(b)]))
     return gen
@@ -112,8 +122,10 @@ def _marking(rng, params: Params, name: str, description: str, seed: int) -> Gen
     feas = Feasibility(params)
     fld = feas.field
     if params.tasks % params.defenders != 0:
-        raise ValueError(f"marking: tasks ({params.tasks}) must be a multiple of defenders "
-                         f"({params.defenders})")
+        raise ValueError(
+            f"marking: tasks ({params.tasks}) must be a multiple of defenders "
+            f"({params.defenders})"
+        )
 
     def in_risk_zone(q: Vec) -> bool:
         d = -fld.defense_signed_distance("blue", q)  # outside distance to the blue area
@@ -123,16 +135,33 @@ def _marking(rng, params: Params, name: str, description: str, seed: int) -> Gen
     attackers = [f"yellow {i}" for i in range(params.defenders)]
     taken: List[Vec] = []
     robots = _place_robots(rng, feas, attackers, taken, params.attacker_spacing_m, in_risk_zone)
-    robots = _place_robots(rng, feas, defenders, taken, params.attacker_spacing_m,
-                           lambda q: -fld.defense_signed_distance("blue", q) <= 1.0) + robots
-    gen = Generated(name, description, seed, params, robots, defenders=defenders,
-                    attackers=attackers)
+    robots = (
+        _place_robots(
+            rng,
+            feas,
+            defenders,
+            taken,
+            params.attacker_spacing_m,
+            lambda q: -fld.defense_signed_distance("blue", q) <= 1.0,
+        )
+        + robots
+    )
+    gen = Generated(
+        name, description, seed, params, robots, defenders=defenders, attackers=attackers
+    )
     for _ in range(params.tasks // params.defenders):
         wave: List[Vec] = []
         for _ in attackers:
-            wave.append(feas.random_point(
-                rng, lambda q, wave=wave: (in_risk_zone(q) and feas.in_field(q) and
-                                all(math.dist(q, w) >= params.attacker_spacing_m for w in wave))))
+            wave.append(
+                feas.random_point(
+                    rng,
+                    lambda q, wave=wave: (
+                        in_risk_zone(q)
+                        and feas.in_field(q)
+                        and all(math.dist(q, w) >= params.attacker_spacing_m for w in wave)
+                    ),
+                )
+            )
         gen.waves.append(wave)
     return gen
 

@@ -17,12 +17,17 @@ SCENE_TEXT = {
 def _preset(kind: str, scene: int, tasks: int, seed: int, **extra) -> Tuple[Params, int, str]:
     params = Params(kind=kind, scene=scene, tasks=tasks, **extra)
     if kind == "marking":
-        text = (f"marking around the goal area: {params.defenders} yellow attackers move to "
-                f"random points near the blue defense area, {params.defenders} blue defenders "
-                "mark them")
+        text = (
+            f"marking around the goal area: {params.defenders} yellow attackers move to "
+            f"random points near the blue defense area, {params.defenders} blue defenders "
+            "mark them"
+        )
     else:
-        movement = ("simple movement (Start, Path Execution, Finish)" if kind == "simple"
-                    else "redirected movement (target changes mid-way)")
+        movement = (
+            "simple movement (Start, Path Execution, Finish)"
+            if kind == "simple"
+            else "redirected movement (target changes mid-way)"
+        )
         text = f"{movement}; {SCENE_TEXT[scene]}"
     return params, seed, text
 
@@ -39,11 +44,18 @@ PRESETS["demo/marking"] = _preset("marking", 0, 12, 2301)
 # One HALT in a demo, so the cut path is exercised (the thesis scenarios have none: the
 # thesis ran 100 complete tasks per scenario).
 PRESETS["demo/redirected_scene1_halt"] = _preset(
-    "redirected", 1, 10, 2211, referee=((6.0, "HALT"), (7.0, "START")))
+    "redirected", 1, 10, 2211, referee=((6.0, "HALT"), (7.0, "START"))
+)
 # The end-to-end test: three short, simple tasks with exact vision.
 PRESETS["e2e/three_tasks"] = _preset(
-    "simple", 1, 3, 3001, realism="none", start_distance_bounds_m=(0.4, 2.0),
-    table1={**TABLE1, "start_distance_m": (1.0, 0.3, TABLE1["start_distance_m"][2])})
+    "simple",
+    1,
+    3,
+    3001,
+    realism="none",
+    start_distance_bounds_m=(0.4, 2.0),
+    table1={**TABLE1, "start_distance_m": (1.0, 0.3, TABLE1["start_distance_m"][2])},
+)
 
 
 def preset_name_to_scenario_name(preset: str) -> str:

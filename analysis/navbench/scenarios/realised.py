@@ -10,11 +10,20 @@ import numpy as np
 
 from navbench.scenarios.model import TABLE1
 
+
 def scenario_samples(doc: dict) -> Dict[str, List[float]]:
     """The Table 1 parameters a scenario file fixes, one sample per task or change."""
-    samples: Dict[str, List[float]] = {k: [] for k in (
-        "start_distance_m", "change_distance_m", "first_change_s", "between_changes_s",
-        "num_changes", "completion_at_change")}
+    samples: Dict[str, List[float]] = {
+        k: []
+        for k in (
+            "start_distance_m",
+            "change_distance_m",
+            "first_change_s",
+            "between_changes_s",
+            "num_changes",
+            "completion_at_change",
+        )
+    }
     for measured in doc.get("measured") or []:
         for task in measured["tasks"]:
             start = task["start"][:2]
@@ -26,14 +35,16 @@ def scenario_samples(doc: dict) -> Dict[str, List[float]]:
             previous, current = start, target
             for k, change in enumerate(changes):
                 samples["first_change_s" if k == 0 else "between_changes_s"].append(
-                    float(change["after_s"]))
+                    float(change["after_s"])
+                )
                 completion = change.get("completion")
                 if completion is None:
                     robot_at = current  # unknown: the change distance from the old target
                 else:
                     samples["completion_at_change"].append(float(completion))
-                    robot_at = [previous[i] + completion * (current[i] - previous[i])
-                                for i in range(2)]
+                    robot_at = [
+                        previous[i] + completion * (current[i] - previous[i]) for i in range(2)
+                    ]
                 new = change["target"][:2]
                 samples["change_distance_m"].append(math.dist(robot_at, new))
                 previous, current = robot_at, new
@@ -48,8 +59,16 @@ def stats_rows(doc: dict) -> List[Tuple[str, int, Optional[float], Optional[floa
         values = samples.get(key)
         if values:
             arr = np.asarray(values, dtype=float)
-            rows.append((label, len(arr), float(arr.mean()),
-                         float(arr.std(ddof=1)) if len(arr) > 1 else 0.0, mean, std))
+            rows.append(
+                (
+                    label,
+                    len(arr),
+                    float(arr.mean()),
+                    float(arr.std(ddof=1)) if len(arr) > 1 else 0.0,
+                    mean,
+                    std,
+                )
+            )
         else:
             rows.append((label, 0, None, None, mean, std))
     return rows

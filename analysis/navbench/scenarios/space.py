@@ -61,18 +61,21 @@ class Feasibility:
 
     def in_field(self, q: Vec, margin: Optional[float] = None) -> bool:
         m = self.p.field_margin_m if margin is None else margin
-        return (abs(q[0]) <= self.field.length_m / 2 - m and
-                abs(q[1]) <= self.field.width_m / 2 - m)
+        return abs(q[0]) <= self.field.length_m / 2 - m and abs(q[1]) <= self.field.width_m / 2 - m
 
     def clear_of_defense(self, q: Vec, clearance: Optional[float] = None) -> bool:
         c = self.p.defense_clearance_m if clearance is None else clearance
         limit = -(self.field.robot_radius_m + c)
-        return all(self.field.defense_signed_distance(team, q) <= limit
-                   for team in ("blue", "yellow"))
+        return all(
+            self.field.defense_signed_distance(team, q) <= limit for team in ("blue", "yellow")
+        )
 
     def target_ok(self, q: Vec, obstacles: Sequence[Vec]) -> bool:
-        return (self.in_field(q) and self.clear_of_defense(q) and
-                all(math.dist(q, o) >= self.p.robot_clearance_m for o in obstacles))
+        return (
+            self.in_field(q)
+            and self.clear_of_defense(q)
+            and all(math.dist(q, o) >= self.p.robot_clearance_m for o in obstacles)
+        )
 
     def random_point(self, rng: np.random.Generator, ok) -> Vec:
         hl, hw = self.field.length_m / 2, self.field.width_m / 2
@@ -82,15 +85,23 @@ class Feasibility:
                 return q
         raise GenerationError("no feasible random point in 100000 tries")
 
-    def point_at(self, rng: np.random.Generator, origin: Vec, mean: float, std: float,
-                 bounds: Tuple[float, float], obstacles: Sequence[Vec]) -> Tuple[Vec, float]:
+    def point_at(
+        self,
+        rng: np.random.Generator,
+        origin: Vec,
+        mean: float,
+        std: float,
+        bounds: Tuple[float, float],
+        obstacles: Sequence[Vec],
+    ) -> Tuple[Vec, float]:
         """A feasible point a log-normal distance from `origin`, in a random direction."""
         for _ in range(2000):
             distance = draw_bounded(rng, mean, std, bounds)
             for _ in range(32):
                 angle = rng.uniform(-math.pi, math.pi)
-                q = mm_point((origin[0] + distance * math.cos(angle),
-                              origin[1] + distance * math.sin(angle)))
+                q = mm_point(
+                    (origin[0] + distance * math.cos(angle), origin[1] + distance * math.sin(angle))
+                )
                 if self.target_ok(q, obstacles):
                     return q, math.dist(origin, q)
         raise GenerationError(f"no feasible target around {origin} in 2000 distance draws")

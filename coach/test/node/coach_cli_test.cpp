@@ -35,8 +35,9 @@ TEST(CoachCliTest, RealismParamsAndSetOverrideTheScenario) {
       scenarioFrom(Parsed({"--scenario", kE2e, "--realism", "realistic", "--set",
                            "robot_limits.vmax_mps=2.5", "--set", "task_timeout_s=30"})
                        .args);
-  EXPECT_EQ(simArgs(s), "--division B --realism realistic --seed 3001 --vmax 2.5 --accel 3 "
-                        "--brake 3");
+  EXPECT_EQ(simArgs(s),
+            "--division B --realism realistic --seed 3001 --vmax 2.5 --accel 3 "
+            "--brake 3");
   // --set comes after --realism
   const coach::Scenario later = scenarioFrom(
       Parsed({"--scenario", kE2e, "--realism", "realistic", "--set", "realism=none"}).args);

@@ -106,7 +106,8 @@ bool Args::on(const std::string& name) const { return values_.count(name) > 0; }
 
 const std::vector<std::string>& Args::values(const std::string& name) const {
   const auto it = repeated_values_.find(name);
-  if (it == repeated_values_.end()) throw std::logic_error("undeclared repeated option '" + name + "'");
+  if (it == repeated_values_.end())
+    throw std::logic_error("undeclared repeated option '" + name + "'");
   return it->second;
 }
 
@@ -127,11 +128,14 @@ std::string Args::help() const {
     const Spec& spec = specs_.at(name);
     std::string left = "  --" + name + (spec.is_flag ? "" : " VALUE");
     out << left;
-    if (left.size() < 28) out << std::string(28 - left.size(), ' ');
-    else out << "\n" << std::string(28, ' ');
+    if (left.size() < 28)
+      out << std::string(28 - left.size(), ' ');
+    else
+      out << "\n" << std::string(28, ' ');
     out << spec.help;
     if (spec.repeated) out << " (repeatable)";
-    if (!spec.is_flag && !spec.default_value.empty()) out << " (default: " << spec.default_value << ")";
+    if (!spec.is_flag && !spec.default_value.empty())
+      out << " (default: " << spec.default_value << ")";
     out << "\n";
   }
   out << "  --help                    show this help\n";

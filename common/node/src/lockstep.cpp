@@ -99,8 +99,8 @@ nbmsg::process_status_t makeStatus(const std::string& participant, std::int8_t s
 }
 
 void LockstepParticipant::publishStatus(std::int8_t state, const std::string& detail) {
-  bus_.publish(kChannelStatus, makeStatus(name_, state, version_, config_hash_, detail,
-                                          last_utime_, bus_.report()));
+  bus_.publish(kChannelStatus, makeStatus(name_, state, version_, config_hash_, detail, last_utime_,
+                                          bus_.report()));
 }
 
 int LockstepParticipant::run(std::chrono::milliseconds idle_timeout) {

@@ -14,10 +14,10 @@ std::vector<UdpSocketQueue> parseProcNetUdp(const std::string& text) {
   std::getline(lines, line);  // header
   while (std::getline(lines, line)) {
     std::istringstream fields(line);
-    std::string sl, local, remote, state, queues, tr, retrnsmt, uid, timeout, inode, ref,
-        pointer, drops;
-    if (!(fields >> sl >> local >> remote >> state >> queues >> tr >> retrnsmt >> uid >>
-          timeout >> inode >> ref >> pointer >> drops)) {
+    std::string sl, local, remote, state, queues, tr, retrnsmt, uid, timeout, inode, ref, pointer,
+        drops;
+    if (!(fields >> sl >> local >> remote >> state >> queues >> tr >> retrnsmt >> uid >> timeout >>
+          inode >> ref >> pointer >> drops)) {
       continue;
     }
     const auto colon = local.find(':');

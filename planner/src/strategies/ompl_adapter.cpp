@@ -53,9 +53,7 @@ class ModelValidityChecker : public ob::StateValidityChecker {
   ModelValidityChecker(const ob::SpaceInformationPtr& si, const ClearanceSpace& space)
       : ob::StateValidityChecker(si), space_(space) {}
   bool isValid(const ob::State* state) const override { return space_.valid(toVec(state)); }
-  double clearance(const ob::State* state) const override {
-    return space_.distance(toVec(state));
-  }
+  double clearance(const ob::State* state) const override { return space_.distance(toVec(state)); }
 
  private:
   const ClearanceSpace& space_;

@@ -76,8 +76,7 @@ struct OmplStrategy::Search {
   TimedWaypoints timed(std::vector<Vec2> w) const {
     if (ends.escaping) w.insert(w.begin(), *ends.anchor);
     return timeThroughCorners(start, w, ends.goal_velocity_mps, ends.escaping, input.limits,
-                              input.obstacles,
-                              {params.corner_speed_factor, params.check_dt_s});
+                              input.obstacles, {params.corner_speed_factor, params.check_dt_s});
   }
   // Takes `w` when its timing is free; otherwise keeps it as the best effort if asked.
   bool take(const std::vector<Vec2>& w, bool keep_best_effort) {
@@ -183,8 +182,7 @@ OmplStrategy::Ends OmplStrategy::endsOf(const State2D& start, const PlanningInpu
 }
 
 // A fresh path: the straight line if free now, otherwise OMPL.
-void OmplStrategy::tryFresh(const ClearanceSpace& free, const ClearanceSpace& planning,
-                            Search& s) {
+void OmplStrategy::tryFresh(const ClearanceSpace& free, const ClearanceSpace& planning, Search& s) {
   const Vec2& anchor = *s.ends.anchor;
   const Vec2& goal = *s.ends.goal;
   std::vector<Vec2> waypoints;

@@ -52,17 +52,17 @@ Pivots remainingPivots(Pivots via, const Vec2& start_m) {
   while (!via.empty()) {
     const State2D& pivot = via.front();
     const Vec2 ahead = pivot.position_m - start_m;
-    const bool passed = ahead.norm() < kPivotReached_m ||
-                        (pivot.velocity_mps.norm() > kPivotMoving_mps &&
-                         ahead.dot(pivot.velocity_mps) < 0.0);
+    const bool passed =
+        ahead.norm() < kPivotReached_m ||
+        (pivot.velocity_mps.norm() > kPivotMoving_mps && ahead.dot(pivot.velocity_mps) < 0.0);
     if (!passed) break;
     via.erase(via.begin());
   }
   return via;
 }
 
-std::vector<Pivots> previousVariants(const Pivots& via, const TbbSamplerParams& p,
-                                     double vmax_mps, std::mt19937_64& rng) {
+std::vector<Pivots> previousVariants(const Pivots& via, const TbbSamplerParams& p, double vmax_mps,
+                                     std::mt19937_64& rng) {
   std::vector<Pivots> out{via};
   if (via.size() > 1) out.emplace_back(via.begin() + 1, via.end());
   std::normal_distribution<double> gauss(0.0, 1.0);
@@ -84,7 +84,8 @@ std::vector<Pivots> evasionPivots(const Vec2& hit_m, const CandidateFrame& frame
   for (int k = 0; k < count; ++k) {
     const double side = (k % 2 == 0) ? 1.0 : -1.0;
     // the k-th pair of pivots (one each side) shares an offset: integer division on purpose
-    const double offset_m = 0.25 * static_cast<double>(k / 2 + 1);  // NOLINT(bugprone-integer-division)
+    const double offset_m =
+        0.25 * static_cast<double>(k / 2 + 1);  // NOLINT(bugprone-integer-division)
     const double speed = (0.3 + 0.7 * unit01(rng)) * frame.vmax_mps;
     out.push_back({{hit_m + side * offset_m * frame.normal, frame.dir * speed}});
   }

@@ -178,8 +178,7 @@ SamplerResult BangBangSampler::plan(const State2D& start, const State2D& goal_in
   const CandidateFrame frame(start, result.goal, limits.vmax_mps);
 
   // The direct trajectory first: whether it collides decides which candidates follow.
-  pool.pivots.reserve(16 + static_cast<std::size_t>(params_.perturbations +
-                                                    params_.evade_samples +
+  pool.pivots.reserve(16 + static_cast<std::size_t>(params_.perturbations + params_.evade_samples +
                                                     params_.random_samples));
   pool.pivots.emplace_back();
   pool.paths.push_back(TrajectoryPath::through(start, {}, result.goal, limits));

@@ -21,8 +21,7 @@ Vec2 discreteNavigatorCommand(const std::vector<Vec2>& waypoints_m, const Vec2& 
   const std::size_t last = waypoints_m.size() - 1;
   // Switch only forward, and never past the goal: the goal is approached, not skipped.
   next_index = PathFollower{params.switch_radius_m}.aim(
-      waypoints_m, std::max<std::size_t>(next_index, std::min<std::size_t>(1, last)),
-      position_m);
+      waypoints_m, std::max<std::size_t>(next_index, std::min<std::size_t>(1, last)), position_m);
   const Vec2 to_target = waypoints_m[next_index] - position_m;
   const double distance_m = to_target.norm();
   if (distance_m < 1e-9) return Vec2::Zero();
@@ -48,8 +47,8 @@ PlanningOutput VgStrategy::plan(const PlanningInput& input) {
                      input.target_heading_rad, input.angular, input.cycle_dt_s);
 
   const VisibilityGraphParams graph{params_.circle_sides, params_.vertex_margin_m};
-  const WaypointPath path = planVisibilityPath(
-      position, input.target_position_m, obstaclePolygons(input.obstacles, 0.0, graph));
+  const WaypointPath path = planVisibilityPath(position, input.target_position_m,
+                                               obstaclePolygons(input.obstacles, 0.0, graph));
   if (path.status != PathStatus::kFound || path.waypoints_m.size() < 2) {
     // Enclosed: stopping is the only safe command; the plan is to stay.
     out.status = PlanStatus::kNoPath;

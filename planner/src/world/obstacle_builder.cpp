@@ -12,8 +12,7 @@ bool usablePlan(const std::vector<TrajectoryPoint>& plan) {
   if (plan.empty()) return false;
   double previous_t_s = -std::numeric_limits<double>::infinity();
   for (const auto& sample : plan) {
-    if (!std::isfinite(sample.t_s) || !sample.position_m.allFinite() ||
-        sample.t_s < previous_t_s) {
+    if (!std::isfinite(sample.t_s) || !sample.position_m.allFinite() || sample.t_s < previous_t_s) {
       return false;
     }
     previous_t_s = sample.t_s;
@@ -37,10 +36,10 @@ std::vector<StaticRectangle> staticRectangles(const FieldGeometry& field,
     const double front_x = half_l - field.defense_depth_m;
     // Blue defends negative x. Behind the goal line the area continues to the wall, as
     // FieldGeometry::defenseAreaSignedDistance counts it.
-    rectangles.push_back({Vec2(-wall_x, -half_dw), Vec2(-front_x, half_dw),
-                          options.defense_area_margin_m});
-    rectangles.push_back({Vec2(front_x, -half_dw), Vec2(wall_x, half_dw),
-                          options.defense_area_margin_m});
+    rectangles.push_back(
+        {Vec2(-wall_x, -half_dw), Vec2(-front_x, half_dw), options.defense_area_margin_m});
+    rectangles.push_back(
+        {Vec2(front_x, -half_dw), Vec2(wall_x, half_dw), options.defense_area_margin_m});
   }
   if (options.avoid_field_boundary) {
     const double t = options.boundary_wall_thickness_m;

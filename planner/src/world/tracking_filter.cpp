@@ -8,9 +8,9 @@ namespace {
 template <typename Params>
 KalmanTrackParams positionTrackParams(const Params& params) {
   KalmanTrackParams track;
-  track.position = KalmanAxisParams{ProcessNoise::kWhiteAccelerationDensity,
-                                    params.accel_density_m2ps3, params.position_sigma_m,
-                                    params.initial_velocity_sigma_mps, false};
+  track.position =
+      KalmanAxisParams{ProcessNoise::kWhiteAccelerationDensity, params.accel_density_m2ps3,
+                       params.position_sigma_m, params.initial_velocity_sigma_mps, false};
   track.max_coast_s = params.max_coast_s;
   track.reinit_distance_m = params.reinit_distance_m;
   track.gate_sigmas = params.gate_sigmas;
@@ -21,9 +21,9 @@ KalmanTrackParams positionTrackParams(const Params& params) {
 
 KalmanTrackParams robotTrackParams(const TrackingFilterParams& params) {
   KalmanTrackParams track = positionTrackParams(params);
-  track.heading = KalmanAxisParams{ProcessNoise::kWhiteAccelerationDensity,
-                                   params.yaw_accel_density_rad2ps3, params.heading_sigma_rad,
-                                   params.initial_yaw_rate_sigma_radps, true};
+  track.heading =
+      KalmanAxisParams{ProcessNoise::kWhiteAccelerationDensity, params.yaw_accel_density_rad2ps3,
+                       params.heading_sigma_rad, params.initial_yaw_rate_sigma_radps, true};
   track.reinit_heading_rad = params.reinit_heading_rad;
   return track;
 }

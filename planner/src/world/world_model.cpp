@@ -92,8 +92,8 @@ UpdateReport rejectedFrame(const std::vector<RobotObservation>& robots,
   UpdateReport report;
   report.frame_ignored = true;
   for (std::size_t i = 0; i < robots.size(); ++i) {
-    report.rejected.push_back({false, i, robots[i].robot, reason,
-                               "robot " + robotName(robots[i].robot) + ": " + why});
+    report.rejected.push_back(
+        {false, i, robots[i].robot, reason, "robot " + robotName(robots[i].robot) + ": " + why});
   }
   for (std::size_t i = 0; i < balls.size(); ++i) {
     report.rejected.push_back(
@@ -117,16 +117,16 @@ std::map<RobotKey, std::size_t> WorldModel::chooseRobots(
     }
     if (!o.position_m.allFinite() || !std::isfinite(o.heading_rad) ||
         !std::isfinite(o.confidence)) {
-      report.rejected.push_back(
-          {false, i, o.robot, RejectReason::kNonFinite,
-           who + "non-finite position " + pointText(o.position_m) + " heading " +
-               std::to_string(o.heading_rad) + " or confidence " + std::to_string(o.confidence)});
+      report.rejected.push_back({false, i, o.robot, RejectReason::kNonFinite,
+                                 who + "non-finite position " + pointText(o.position_m) +
+                                     " heading " + std::to_string(o.heading_rad) +
+                                     " or confidence " + std::to_string(o.confidence)});
       continue;
     }
     if (o.confidence < params_.min_confidence) {
-      report.rejected.push_back({false, i, o.robot, RejectReason::kLowConfidence,
-                                 who + format("confidence %g below %g", o.confidence,
-                                              params_.min_confidence)});
+      report.rejected.push_back(
+          {false, i, o.robot, RejectReason::kLowConfidence,
+           who + format("confidence %g below %g", o.confidence, params_.min_confidence)});
       continue;
     }
     const auto [it, inserted] = chosen.emplace(o.robot, i);
@@ -151,9 +151,9 @@ std::vector<bool> WorldModel::usableBalls(const std::vector<BallObservation>& ba
                                  who + "non-finite position " + pointText(b.position_m) +
                                      " or confidence " + std::to_string(b.confidence)});
     } else if (b.confidence < params_.min_confidence) {
-      report.rejected.push_back({true, i, RobotKey{}, RejectReason::kLowConfidence,
-                                 who + format("confidence %g below %g", b.confidence,
-                                              params_.min_confidence)});
+      report.rejected.push_back(
+          {true, i, RobotKey{}, RejectReason::kLowConfidence,
+           who + format("confidence %g below %g", b.confidence, params_.min_confidence)});
     } else {
       usable[i] = true;
     }
@@ -254,8 +254,7 @@ void WorldModel::updateBall(double t_s, const std::vector<BallObservation>& ball
   double best_score = std::numeric_limits<double>::infinity();
   for (std::size_t i = 0; i < balls.size(); ++i) {
     if (!usable[i]) continue;
-    const double score =
-        tracking ? (balls[i].position_m - predicted).norm() : -balls[i].confidence;
+    const double score = tracking ? (balls[i].position_m - predicted).norm() : -balls[i].confidence;
     if (score < best_score) {
       best_score = score;
       best = i;

@@ -40,9 +40,9 @@ TEST(SettingsOptions, ConfigIsParamsUnderItsOldNameAndSetComesAfterEither) {
   const std::string file = writeFile("ref.yaml", "rules:\n  bot_crash:\n    cooldown_s: 1\n");
   for (const char* option : {"--config", "--params"}) {
     SCOPED_TRACE(option);
-    const referee::RefereeSettings s = settingsFromArgs(
-        parsed({option, file, "--set", "rules.halt_motion.enabled=false", "--set",
-                "rules.bot_crash.cooldown_s=0.5"}));
+    const referee::RefereeSettings s =
+        settingsFromArgs(parsed({option, file, "--set", "rules.halt_motion.enabled=false", "--set",
+                                 "rules.bot_crash.cooldown_s=0.5"}));
     EXPECT_DOUBLE_EQ(s.referee.rules.bot_crash.cooldown_s, 0.5);
     EXPECT_FALSE(s.referee.rules.halt_motion.enabled);
   }

@@ -43,8 +43,7 @@ std::string errorOf(const std::vector<std::string>& words) {
 TEST(SimOptionsTest, WithoutOptionsTheRealisticPresetAndTheDefaults) {
   const sim::SimConfig config = Parsed({}).config();
   EXPECT_EQ(params::configHash(config.world), params::configHash(sim::WorldConfig{}));
-  EXPECT_EQ(params::configHash(config.vision),
-            params::configHash(sim::realismPreset("realistic")));
+  EXPECT_EQ(params::configHash(config.vision), params::configHash(sim::realismPreset("realistic")));
 }
 
 TEST(SimOptionsTest, EachShorthandSetsItsDeclaredField) {
@@ -82,18 +81,16 @@ TEST(SimOptionsTest, PresetThenFileThenShorthandsThenSet) {
   EXPECT_EQ(file_only.world.limits.vmax_mps, 2.0);
   EXPECT_EQ(file_only.vision.latency_s, 0.04);                 // the file beats the preset
   EXPECT_EQ(file_only.vision.robot_position_sigma_m, 0.0013);  // the rest is the preset's
-  const sim::SimConfig all =
-      Parsed({"--set", "world.limits.accel_mps2=1.5", "--accel", "2.5", "--params", path, "--vmax",
-              "2.5"})
-          .config();
+  const sim::SimConfig all = Parsed({"--set", "world.limits.accel_mps2=1.5", "--accel", "2.5",
+                                     "--params", path, "--vmax", "2.5"})
+                                 .config();
   EXPECT_EQ(all.world.limits.vmax_mps, 2.5);    // the shorthand beats the file
   EXPECT_EQ(all.world.limits.accel_mps2, 1.5);  // --set beats the shorthand
   std::remove(path.c_str());
 }
 
 TEST(SimOptionsTest, ABadValueNamesTheOptionAndTheKey) {
-  EXPECT_EQ(errorOf({"--vmax", "-1"}),
-            "--vmax -1: world.limits.vmax_mps: must be > 0 m/s, got -1");
+  EXPECT_EQ(errorOf({"--vmax", "-1"}), "--vmax -1: world.limits.vmax_mps: must be > 0 m/s, got -1");
   EXPECT_EQ(errorOf({"--set", "vision.latency_s=fast"}),
             "--set vision.latency_s=fast: vision.latency_s: expected a number, got 'fast'");
   EXPECT_EQ(errorOf({"--drive", "tank"}),

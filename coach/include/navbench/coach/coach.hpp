@@ -135,7 +135,7 @@ class Coach {
     double timeout_s = 0.0;
     bool avoid_defense_areas = true;
     bool finish_reported = false;  // planner reported Finish for the current target
-    const Task* task = nullptr;     // measured scripted task (changes), else null
+    const Task* task = nullptr;    // measured scripted task (changes), else null
   };
 
   struct Sequence {  // one measured robot's tasks, played in order
@@ -162,8 +162,8 @@ class Coach {
   // Returns whether every attacker has arrived.
   bool updateAttackers(bool new_wave, std::vector<Vec2>& points);
   // Defender i's task toward `target`; returns whether it is still running.
-  bool stepDefender(std::size_t i, const Pose& target, bool new_wave, bool arrived,
-                    double now_s, CoachOutput& out);
+  bool stepDefender(std::size_t i, const Pose& target, bool new_wave, bool arrived, double now_s,
+                    CoachOutput& out);
   // Ends an obstacle robot's running task (if any) and sends it to target_m.
   void reassignObstacle(const RobotKey& robot, const Vec2& target_m, double now_s,
                         const char* reason, CoachOutput& out);

@@ -117,8 +117,7 @@ struct RefereeEntry {
   void declare(V& v) {
     v.number("at_s", at_s, "s", params::atLeast(0.0),
              "after the start of the run (the end of setup); in time order", params::kRequired);
-    v.choice("command", command, refereeCommandNames(), "the command to send",
-             params::kRequired);
+    v.choice("command", command, refereeCommandNames(), "the command to send", params::kRequired);
   }
 };
 
@@ -140,7 +139,7 @@ struct RobotLimits {
 };
 
 struct Scenario {
-  std::string source;  // file it came from
+  std::string source;       // file it came from
   std::string config_hash;  // params::configHash of the file's declared fields
   std::string name;
   std::string description;

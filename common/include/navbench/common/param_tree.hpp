@@ -20,10 +20,10 @@ class Error : public std::invalid_argument {
 struct Node {
   enum class Kind { kNull, kScalar, kList, kMap };
   Kind kind = Kind::kNull;
-  std::string scalar;                               ///< kScalar: the text as written
-  std::vector<Node> items;                          ///< kList
+  std::string scalar;                                ///< kScalar: the text as written
+  std::vector<Node> items;                           ///< kList
   std::vector<std::pair<std::string, Node>> fields;  ///< kMap, in file order
-  std::string where;                                ///< "file:line", "--set", or ""
+  std::string where;                                 ///< "file:line", "--set", or ""
 
   static Node makeScalar(std::string text, std::string where = "");
   static Node makeMap(std::string where = "");

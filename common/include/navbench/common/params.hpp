@@ -95,8 +95,8 @@ std::uint64_t fnv1a(const std::string& text, std::uint64_t hash = 14695981039346
 template <class S, class = void>
 struct HasValidate : std::false_type {};
 template <class S>
-struct HasValidate<S, std::void_t<decltype(std::declval<const S&>().validate())>>
-    : std::true_type {};
+struct HasValidate<S, std::void_t<decltype(std::declval<const S&>().validate())>> : std::true_type {
+};
 
 template <class S>
 void validateStruct(const S& value, const Node& node, const std::string& path) {
@@ -234,7 +234,8 @@ class Reader {
 /// defaultsYaml() and configHash().
 class Lister {
  public:
-  explicit Lister(std::string path, std::vector<FieldInfo>& out) : path_(std::move(path)), out_(out) {}
+  explicit Lister(std::string path, std::vector<FieldInfo>& out)
+      : path_(std::move(path)), out_(out) {}
 
   template <class T>
   void number(const char* key, T& field, const char* unit, Range range, const char* doc,

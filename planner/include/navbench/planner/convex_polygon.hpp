@@ -43,8 +43,8 @@ class ConvexPolygon {
   explicit ConvexPolygon(std::vector<Vec2> vertices_m);
 
   std::vector<Vec2> vertices_;
-  std::vector<Vec2> normals_;     // outward unit normal of edge i -> i+1
-  std::vector<double> offsets_;   // normals_[i].dot(x) <= offsets_[i] inside
+  std::vector<Vec2> normals_;    // outward unit normal of edge i -> i+1
+  std::vector<double> offsets_;  // normals_[i].dot(x) <= offsets_[i] inside
   Vec2 bound_center_ = Vec2::Zero();
   double bound_radius_ = 0.0;
 };

@@ -59,13 +59,13 @@ class FreeSpace {
 
 /// Rings around the blocked point, nearest first; the first ring with a free point answers.
 struct RingSearch {
-  double max_radius_m = 3.0;       ///< the last ring, m
-  double ring_step_m = 0.01;       ///< spacing of the rings near the point, m
-  double far_ring_step_m = 0.05;   ///< spacing of the rings from far_from_m on, m
-  double far_from_m = 0.5;         ///< where the far spacing starts, m
-  double point_spacing_m = 0.02;   ///< about this far apart along a ring, m
-  int min_points = 8;              ///< points per ring, at least...
-  int max_points = 128;            ///< ...and at most
+  double max_radius_m = 3.0;      ///< the last ring, m
+  double ring_step_m = 0.01;      ///< spacing of the rings near the point, m
+  double far_ring_step_m = 0.05;  ///< spacing of the rings from far_from_m on, m
+  double far_from_m = 0.5;        ///< where the far spacing starts, m
+  double point_spacing_m = 0.02;  ///< about this far apart along a ring, m
+  int min_points = 8;             ///< points per ring, at least...
+  int max_points = 128;           ///< ...and at most
   /// Which free point of the first ring with one: the clearest, or the first counted
   /// counter-clockwise from +x.
   enum class Pick { kClearest, kFirst };

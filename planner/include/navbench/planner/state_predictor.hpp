@@ -29,8 +29,7 @@ struct ActuatorModel {
 /// The state after applying one constant command for duration_s seconds, integrated exactly
 /// (piecewise constant acceleration). Pure. Negative durations are treated as 0.
 RobotState applyCommand(const RobotState& state, const Vec2& command_velocity_mps,
-                        double command_omega_radps, double duration_s,
-                        const ActuatorModel& model);
+                        double command_omega_radps, double duration_s, const ActuatorModel& model);
 
 /// The Smith prediction: `observed` (the filtered state at now_s) advanced over delay_s
 /// seconds, during which the commands of `commands` (oldest first) are replayed at their

@@ -40,7 +40,7 @@ struct SentCommand {
 
 /// Everything one planning cycle of one robot needs.
 struct PlanningInput {
-  double now_s = 0.0;        ///< sim time of the vision frame being answered, s
+  double now_s = 0.0;              ///< sim time of the vision frame being answered, s
   double cycle_dt_s = 1.0 / 60.0;  ///< planner period, s
   RobotKey robot;
   /// Latest vision detection as received: position and heading are raw, velocity is a

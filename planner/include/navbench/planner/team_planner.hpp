@@ -155,8 +155,8 @@ class TeamPlanner {
                            RobotCycle& c) const;
   void record(Robot& r, const PlanningOutput& plan, double now_s, const TrackedRobot& tracked,
               bool change_cycle, RobotCycle& c);
-  void finishOrGoOn(Robot& r, const PlanningOutput& plan, double now_s,
-                    const TrackedRobot& tracked, RobotCycle& c);
+  void finishOrGoOn(Robot& r, const PlanningOutput& plan, double now_s, const TrackedRobot& tracked,
+                    RobotCycle& c);
   void remember(Robot& r, double now_s, const Vec2& velocity_mps, double omega_radps);
 
   Team team_;

@@ -67,12 +67,12 @@ struct WorldModelParams {
 };
 
 enum class RejectReason {
-  kNonFiniteTime,   ///< the frame's capture time is NaN or infinite
-  kOutOfOrderFrame, ///< the frame is older than the latest one
-  kNonFinite,       ///< a NaN or infinite position, heading or confidence
-  kLowConfidence,   ///< confidence < min_confidence
-  kBadRobotId,      ///< id outside 0..max_robot_id
-  kDuplicate,       ///< the same robot twice in one frame; the more confident one is kept
+  kNonFiniteTime,    ///< the frame's capture time is NaN or infinite
+  kOutOfOrderFrame,  ///< the frame is older than the latest one
+  kNonFinite,        ///< a NaN or infinite position, heading or confidence
+  kLowConfidence,    ///< confidence < min_confidence
+  kBadRobotId,       ///< id outside 0..max_robot_id
+  kDuplicate,        ///< the same robot twice in one frame; the more confident one is kept
 };
 const char* rejectReasonName(RejectReason reason);
 
@@ -81,7 +81,7 @@ struct RejectedObservation {
   std::size_t index = 0;  ///< position in the robots (or balls) vector given to update
   RobotKey robot;         ///< meaningful when !is_ball
   RejectReason reason = RejectReason::kNonFinite;
-  std::string message;    ///< one line, e.g. "robot blue 3: non-finite position (nan, 0.2)"
+  std::string message;  ///< one line, e.g. "robot blue 3: non-finite position (nan, 0.2)"
 };
 
 struct UpdateReport {

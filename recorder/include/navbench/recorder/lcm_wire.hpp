@@ -30,9 +30,7 @@ struct SenderAddress {
   bool operator<(const SenderAddress& other) const {
     return std::tie(ip, port) < std::tie(other.ip, other.port);
   }
-  bool operator==(const SenderAddress& other) const {
-    return ip == other.ip && port == other.port;
-  }
+  bool operator==(const SenderAddress& other) const { return ip == other.ip && port == other.port; }
   std::string str() const;  // "127.0.0.1:40123"
 };
 
@@ -113,8 +111,8 @@ class Reassembler {
   Partial* partialFor(const SenderAddress& sender, const Fragment& f);
   std::optional<WireMessage> feedShort(const SenderAddress& sender, const std::uint8_t* datagram,
                                        std::size_t size);
-  std::optional<WireMessage> feedFragment(const SenderAddress& sender,
-                                          const std::uint8_t* datagram, std::size_t size);
+  std::optional<WireMessage> feedFragment(const SenderAddress& sender, const std::uint8_t* datagram,
+                                          std::size_t size);
 
   std::map<SenderAddress, Partial> partial_;
   std::size_t partial_bytes_ = 0;
@@ -127,9 +125,9 @@ struct SenderRecord {
   SenderAddress address;
   std::uint32_t first_seqno = 0;
   std::uint32_t last_seqno = 0;
-  std::int64_t messages = 0;  // recorded
-  std::int64_t bytes = 0;     // payload bytes recorded
-  std::int64_t lost = 0;      // sequence numbers skipped after the first one seen
+  std::int64_t messages = 0;      // recorded
+  std::int64_t bytes = 0;         // payload bytes recorded
+  std::int64_t lost = 0;          // sequence numbers skipped after the first one seen
   std::int64_t out_of_order = 0;  // a number at or below the last one (none on loopback)
   std::map<std::string, std::int64_t> channels;  // recorded messages per channel
   // Who it said it was (its PROCESS_STATUS), if it said so.

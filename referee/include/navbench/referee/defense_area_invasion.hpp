@@ -21,9 +21,9 @@ enum class InvasionAreas : std::int8_t {
 };
 
 inline const params::Choices<InvasionAreas>& invasionAreasChoices() {
-  static const params::Choices<InvasionAreas> kChoices = {
-      {"own", InvasionAreas::kOwn}, {"opponent", InvasionAreas::kOpponent},
-      {"both", InvasionAreas::kBoth}};
+  static const params::Choices<InvasionAreas> kChoices = {{"own", InvasionAreas::kOwn},
+                                                          {"opponent", InvasionAreas::kOpponent},
+                                                          {"both", InvasionAreas::kBoth}};
   return kChoices;
 }
 

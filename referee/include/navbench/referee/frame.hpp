@@ -110,8 +110,7 @@ struct FrameFacts {
 // unique keys); the phase is taken from `game`. approach_velocity_mps is set to the
 // current velocity; the Referee replaces it with the previous frame's.
 FrameFacts computeFacts(const RefereeFrame& frame, const GameControllerState& game,
-                        const FieldGeometry& field,
-                        double contact_distance_m = kContactDistance_m);
+                        const FieldGeometry& field, double contact_distance_m = kContactDistance_m);
 
 // The event of a robot against a defense area: the robot is the violator, and the
 // depth and "entirely inside" follow from its e (reference.md "Defense area").

@@ -29,8 +29,7 @@ struct RobotLimits {
              "acceleration limit (the speed rises)");
     v.number("brake_mps2", brake_mps2, "m/s^2", params::above(0.0),
              "braking limit (the velocity change opposes the motion)");
-    v.number("omega_max_radps", omega_max_radps, "rad/s", params::above(0.0),
-             "turn rate limit");
+    v.number("omega_max_radps", omega_max_radps, "rad/s", params::above(0.0), "turn rate limit");
     v.number("alpha_max_radps2", alpha_max_radps2, "rad/s^2", params::above(0.0),
              "angular acceleration limit");
   }
@@ -75,8 +74,7 @@ struct OmniWheelConfig {
              "body centre to wheel contact point");
     v.number("motor_stall_torque_nm", motor_stall_torque_nm, "N m", params::above(0.0),
              "motor torque at standstill");
-    v.number("motor_no_load_speed_radps", motor_no_load_speed_radps, "rad/s",
-             params::above(0.0),
+    v.number("motor_no_load_speed_radps", motor_no_load_speed_radps, "rad/s", params::above(0.0),
              "wheel speed at which the driving torque has fallen to zero (linear DC motor)");
     v.number("wheel_traction_coefficient", wheel_traction_coefficient, "", params::above(0.0),
              "carpet friction of one wheel: caps its force at mu m g / 4");
@@ -105,10 +103,10 @@ struct RealismConfig {
              "Gaussian noise on a robot's heading");
     v.number("ball_position_sigma_m", ball_position_sigma_m, "m", params::atLeast(0.0),
              "Gaussian noise on the ball's x and y");
-    v.number("robot_missing_probability", robot_missing_probability, "",
-             params::between(0.0, 1.0), "chance that a robot is missing from a frame");
-    v.number("ball_missing_probability", ball_missing_probability, "",
-             params::between(0.0, 1.0), "chance that the ball is missing from a frame");
+    v.number("robot_missing_probability", robot_missing_probability, "", params::between(0.0, 1.0),
+             "chance that a robot is missing from a frame");
+    v.number("ball_missing_probability", ball_missing_probability, "", params::between(0.0, 1.0),
+             "chance that the ball is missing from a frame");
     v.number("latency_s", latency_s, "s", params::atLeast(0.0),
              "the true capture happens this long before the frame is sent (sim time)");
     v.number("processing_s", processing_s, "s", params::atLeast(0.0),
@@ -223,8 +221,7 @@ struct SimConfig {
   template <class V>
   void declare(V& v) {
     v.section("world", world, "the physics: field, robots, ball, contacts, actuation delay");
-    v.section("vision", vision,
-              "the SSL-Vision-like sensor, on top of the --realism preset");
+    v.section("vision", vision, "the SSL-Vision-like sensor, on top of the --realism preset");
   }
 };
 

@@ -49,8 +49,8 @@ struct WorldState {
 // Why a command was refused. Values, not exceptions: bad input is expected on a bus.
 enum class CommandStatus {
   kAccepted,
-  kNotFinite,      // NaN or inf in a field
-  kUnknownRobot,   // id outside 0..max_robots_per_team-1
+  kNotFinite,     // NaN or inf in a field
+  kUnknownRobot,  // id outside 0..max_robots_per_team-1
   kRobotNotOnField,
 };
 const char* commandStatusName(CommandStatus status);

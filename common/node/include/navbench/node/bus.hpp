@@ -3,11 +3,10 @@
 // (an undecodable message is reported, never a crash) with unlimited queues, because
 // LCM's default of 30 silently drops the newest messages in lockstep bursts.
 
-#include <lcm/lcm-cpp.hpp>
-
 #include <climits>
 #include <exception>
 #include <functional>
+#include <lcm/lcm-cpp.hpp>
 #include <memory>
 #include <stdexcept>
 #include <string>
@@ -66,8 +65,7 @@ class Bus {
   void subscribe(const std::string& channel,
                  std::function<void(const Msg&, const std::string&)> handler) {
     auto holder = std::make_unique<Handler<Msg>>(this, std::move(handler));
-    lcm::Subscription* sub =
-        lcm_.subscribeFunction(channel, &Handler<Msg>::dispatch, holder.get());
+    lcm::Subscription* sub = lcm_.subscribeFunction(channel, &Handler<Msg>::dispatch, holder.get());
     if (sub == nullptr) throw std::runtime_error("cannot subscribe to " + channel);
     sub->setQueueCapacity(0);
     handlers_.push_back(std::move(holder));
@@ -98,19 +96,19 @@ class Bus {
     void onMessage(const lcm::ReceiveBuffer* rbuf, const std::string& channel) {
       Msg msg;
       if (!decodeMessage(msg, rbuf->data, rbuf->data_size)) {
-        bus->report_.reject("undecodable:" + channel,
-                            std::to_string(rbuf->data_size) + " bytes on " + channel +
-                                " are not a valid " + Msg::getTypeName() +
-                                " (wrong type, fingerprint or length)");
+        bus->report_.reject("undecodable:" + channel, std::to_string(rbuf->data_size) +
+                                                          " bytes on " + channel +
+                                                          " are not a valid " + Msg::getTypeName() +
+                                                          " (wrong type, fingerprint or length)");
         return;
       }
       if constexpr (HasUtime<Msg>::value) {
         // Sim time starts at 0: a negative stamp is corrupt, and the nodes that queue
         // messages by their stamp (coach, planners) would apply it at once.
         if (msg.utime < 0) {
-          bus->report_.reject("negative_time:" + channel,
-                              Msg::getTypeName() + std::string(" on ") + channel +
-                                  " has negative utime " + std::to_string(msg.utime));
+          bus->report_.reject("negative_time:" + channel, Msg::getTypeName() + std::string(" on ") +
+                                                              channel + " has negative utime " +
+                                                              std::to_string(msg.utime));
           return;
         }
       }

@@ -77,10 +77,9 @@ class StringLengthWalker {
       done_ = true;
       return false;
     }
-    const std::uint32_t value = (std::uint32_t{bytes_[pos_]} << 24) |
-                                (std::uint32_t{bytes_[pos_ + 1]} << 16) |
-                                (std::uint32_t{bytes_[pos_ + 2]} << 8) |
-                                std::uint32_t{bytes_[pos_ + 3]};
+    const std::uint32_t value =
+        (std::uint32_t{bytes_[pos_]} << 24) | (std::uint32_t{bytes_[pos_ + 1]} << 16) |
+        (std::uint32_t{bytes_[pos_ + 2]} << 8) | std::uint32_t{bytes_[pos_ + 3]};
     pos_ += 4;
     out = static_cast<std::int32_t>(value);
     return true;
@@ -122,8 +121,8 @@ struct StringLengths<nbmsg::process_status_t> {
   static bool bad(const void* data, std::size_t size) {
     detail::StringLengthWalker w(data, size);
     w.skip(detail::kFingerprintBytes).skip(8).string();  // utime, participant
-    w.skip(1).string().string();                        // state, version, config_hash
-    w.skip(4).string();                                 // pid, detail
+    w.skip(1).string().string();                         // state, version, config_hash
+    w.skip(4).string();                                  // pid, detail
     const std::int16_t num_counters = w.count16();
     for (int i = 0; i < num_counters && !w.bad(); ++i) w.string();  // counter_names
     return w.bad();

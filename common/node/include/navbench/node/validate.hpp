@@ -44,8 +44,8 @@ inline std::optional<FrameProblem> checkRobot(int team, int id, const char* what
   }
   if (std::abs(x) > kMaxAbsPosition_m || std::abs(y) > kMaxAbsPosition_m) {
     return FrameProblem{"out_of_field", std::string(what) + " robot " + std::to_string(id) +
-                                            " at (" + std::to_string(x) + ", " +
-                                            std::to_string(y) + ") m"};
+                                            " at (" + std::to_string(x) + ", " + std::to_string(y) +
+                                            ") m"};
   }
   return std::nullopt;
 }
@@ -55,8 +55,8 @@ inline std::optional<FrameProblem> checkPoint(const char* what, double x, double
     return FrameProblem{"not_finite", std::string(what) + " is not finite"};
   }
   if (std::abs(x) > kMaxAbsPosition_m || std::abs(y) > kMaxAbsPosition_m) {
-    return FrameProblem{"out_of_field", std::string(what) + " at (" + std::to_string(x) +
-                                            ", " + std::to_string(y) + ") m"};
+    return FrameProblem{"out_of_field", std::string(what) + " at (" + std::to_string(x) + ", " +
+                                            std::to_string(y) + ") m"};
   }
   return std::nullopt;
 }
@@ -87,14 +87,14 @@ inline std::optional<FrameProblem> checkTruth(const nbmsg::sim_truth_t& truth) {
 inline std::optional<FrameProblem> checkVision(const nbmsg::vision_frame_t& frame) {
   if (frame.frame_number < 0 || frame.capture_utime < 0) {
     return FrameProblem{"negative_time", "VISION frame " + std::to_string(frame.frame_number) +
-                                             " captured at " +
-                                             std::to_string(frame.capture_utime) + " us"};
+                                             " captured at " + std::to_string(frame.capture_utime) +
+                                             " us"};
   }
   for (const auto& d : frame.robots) {
     if (auto p = detail::checkRobot(d.team, d.id, "VISION", d.x, d.y, d.theta)) return p;
     if (!std::isfinite(d.confidence)) {
-      return FrameProblem{"not_finite", "VISION robot " + std::to_string(d.id) +
-                                            " has a non-finite confidence"};
+      return FrameProblem{"not_finite",
+                          "VISION robot " + std::to_string(d.id) + " has a non-finite confidence"};
     }
   }
   for (const auto& b : frame.balls) {

@@ -11,8 +11,7 @@ namespace navbench::planner {
 template <class Trajectory>
 std::vector<TrajectoryPoint> sampleTrajectory(const Trajectory& trajectory, double dt_s) {
   if (!(dt_s > 0.0)) {
-    throw std::invalid_argument("sampleTrajectory: dt_s must be > 0, got " +
-                                std::to_string(dt_s));
+    throw std::invalid_argument("sampleTrajectory: dt_s must be > 0, got " + std::to_string(dt_s));
   }
   const double duration_s = trajectory.duration();
   // Integer steps so that rounding never drops or duplicates a sample.

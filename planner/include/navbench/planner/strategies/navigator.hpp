@@ -36,8 +36,8 @@ struct FeedForwardParams {
 
   template <class V>
   void declare(V& v) {
-    v.number("command_lookahead_cycles", command_lookahead_cycles, "cycles",
-             params::atLeast(0.0), "the command is the planned velocity this many cycles ahead");
+    v.number("command_lookahead_cycles", command_lookahead_cycles, "cycles", params::atLeast(0.0),
+             "the command is the planned velocity this many cycles ahead");
   }
 };
 

@@ -33,13 +33,12 @@ struct TbbConfig {
   template <class V>
   void declare(V& v) {
     sampler.declare(v);
-    v.number("sample_dt_s", sample_dt_s, "s", params::above(0.0),
-             "spacing of the output samples");
+    v.number("sample_dt_s", sample_dt_s, "s", params::above(0.0), "spacing of the output samples");
     navigator.declare(v);
     source.declare(v);
   }
 };
-using TbbVisionConfig = TbbConfig<DelayMarginParams, FeedForwardParams>;       ///< "tbb"
+using TbbVisionConfig = TbbConfig<DelayMarginParams, FeedForwardParams>;      ///< "tbb"
 using TbbesConfig = TbbConfig<SmithPredictorParams, FeedForwardParams>;       ///< "tbbes"
 using TbbesFeedbackConfig = TbbConfig<SmithPredictorParams, FeedbackParams>;  ///< "tbbes_fb"
 

@@ -52,8 +52,7 @@ struct TbbSamplerParams {
              "perturbation of a pivot velocity");
     v.number("random_lateral_fraction", random_lateral_fraction, "", atLeast(0.0),
              "fresh pivots lie up to this fraction of the start-goal distance beside the line");
-    v.number("collision_dt_s", collision_dt_s, "s", above(0.0),
-             "spacing of the collision samples");
+    v.number("collision_dt_s", collision_dt_s, "s", above(0.0), "spacing of the collision samples");
     v.number("hold_end_s", hold_end_s, "s", atLeast(0.0),
              "the end state is also checked this long after arrival");
     v.number("clearance_threshold_m", clearance_threshold_m, "m", above(0.0),
