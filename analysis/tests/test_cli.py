@@ -10,7 +10,7 @@ import warnings
 
 import numpy as np
 import pytest
-from navbench.analysis import discover, metrics, synthetic
+from navbench.analysis import discover, lower_bound, synthetic
 from navbench.cli.main import main
 
 
@@ -100,7 +100,7 @@ def test_tables_json_is_one_object(run_dir, tmp_path, capsys, fake_traj):
 def test_lower_bound_is_nan_with_a_warning_without_the_tool(tmp_path):
     queries = [{"start": {"p": [0, 0], "v": [0, 0]}, "target": {"p": [1, 0], "v": [0, 0]}}]
     with pytest.warns(UserWarning, match="navbench-traj not found"):
-        out = metrics.lower_bounds(queries, tmp_path / "missing")
+        out = lower_bound.lower_bounds(queries, tmp_path / "missing")
     assert np.isnan(out).all()
 
 
@@ -110,7 +110,7 @@ def test_lower_bounds_come_from_one_process_in_order(fake_traj):
         {"start": {"p": [0, 0], "v": [0, 0]}, "target": {"p": [d, 0], "v": [0, 0]}}
         for d in (1.0, 4.0, 2.0)
     ]
-    assert metrics.lower_bounds(queries, tool).tolist() == [0.5, 2.0, 1.0]
+    assert lower_bound.lower_bounds(queries, tool).tolist() == [0.5, 2.0, 1.0]
     assert calls.read_text() == "call\n"
 
 

@@ -11,7 +11,7 @@ import warnings
 import numpy as np
 import pandas as pd
 from logscript import E, S
-from navbench.analysis import discover, pipeline, plan_status, tables
+from navbench.analysis import discover, pipeline, plan_status, table_formats, tables
 
 OK, NO_PATH, START_BLOCKED, GOAL_MOVED, TIMED_OUT = (
     S.PLAN_OK,
@@ -108,7 +108,7 @@ def test_a_run_counts_every_cycle_per_strategy_and_each_tasks_in_tasks_csv(scrip
             "unrecorded": 0,
         }
     ]
-    rows = list(csv.DictReader(io.StringIO(tables.task_csv(analysis.tasks))))
+    rows = list(csv.DictReader(io.StringIO(table_formats.task_csv(analysis.tasks))))
     # the counts are the last columns, after every column tasks.csv had before them
     assert list(rows[0])[-6:] == list(plan_status.TASK_COLUMNS)
     assert [
@@ -139,4 +139,4 @@ def test_the_plan_status_table_is_written_with_the_others(script, tmp_path):
     for suffix in ("csv", "md", "tex"):
         assert (tmp_path / "out" / f"plan_status.{suffix}").is_file()
     assert "| vg | 2 | 1 | 1 | 0 | 0 | 0 | 0 |" in (tmp_path / "out" / "plan_status.md").read_text()
-    assert json.loads(tables.to_json(built.tables))["plan_status"][0]["no_path"] == 1
+    assert json.loads(table_formats.to_json(built.tables))["plan_status"][0]["no_path"] == 1

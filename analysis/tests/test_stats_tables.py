@@ -7,7 +7,7 @@ import json
 import numpy as np
 import pandas as pd
 import pytest
-from navbench.analysis import stats, tables
+from navbench.analysis import stats, table_formats, tables
 
 
 def test_bootstrap_ci_covers_the_true_mean_about_95_percent_of_the_time():
@@ -101,7 +101,7 @@ def test_table2_has_the_thesis_shape_and_tests_against_vg():
     assert tbbes["time_over_bound_mean"] == pytest.approx(1.7)
     assert tbbes["time_over_bound_std"] == pytest.approx(0.0, abs=1e-12)
     assert tbbes["dispersion_p"] < 0.05
-    shown = tables.display("table2", t2)
+    shown = table_formats.display("table2", t2)
     assert list(shown.columns) == [
         "test case",
         "strategy",
@@ -126,24 +126,26 @@ def test_cell_format_and_missing_values():
     row = pd.Series(
         {"m_mean": 8.634, "m_std": 2.3, "m_ci_low": 8.1, "m_ci_high": 9.2, "m_n": 10, "m_p": 0.0123}
     )
-    assert tables.cell(row, "m", 2) == "8.63 ± 2.30 [8.10, 9.20] p=0.012"
+    assert table_formats.cell(row, "m", 2) == "8.63 ± 2.30 [8.10, 9.20] p=0.012"
     row["m_n"] = 0
-    assert tables.cell(row, "m", 2) == "n/a"
+    assert table_formats.cell(row, "m", 2) == "n/a"
 
 
 def test_markdown_latex_csv_and_json_outputs(tmp_path):
     built = {"table2": tables.table2(fake_tasks())}
-    md = tables.to_markdown(tables.display("table2", built["table2"]))
+    md = table_formats.to_markdown(table_formats.display("table2", built["table2"]))
     assert md.splitlines()[0].startswith("| test case | strategy | n | dispersion")
     assert md.splitlines()[1].startswith("|---|")
-    tex = tables.to_latex(tables.display("table2", built["table2"]), "Table 2: performance")
+    tex = table_formats.to_latex(
+        table_formats.display("table2", built["table2"]), "Table 2: performance"
+    )
     assert r"\begin{tabular}{lllllll}" in tex and r"$\pm$" in tex and "±" not in tex
     assert r"redirected-s1" in tex
-    assert tables._tex("a_b & 5%") == r"a\_b \& 5\%"
-    out = json.loads(tables.to_json(built, {"accounting": {"tasks": 1}}))
+    assert table_formats._tex("a_b & 5%") == r"a\_b \& 5\%"
+    out = json.loads(table_formats.to_json(built, {"accounting": {"tasks": 1}}))
     assert out["table2"][0]["dispersion_p"] is None  # NaN becomes null
     assert out["accounting"] == {"tasks": 1}
-    written = tables.write(built, tmp_path)
+    written = table_formats.write(built, tmp_path)
     assert sorted(p.name for p in written) == ["table2.csv", "table2.md", "table2.tex"]
     assert pd.read_csv(tmp_path / "table2.csv").shape == (6, 30)
 

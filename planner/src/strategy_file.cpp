@@ -30,7 +30,8 @@ params::Node strategySection(const params::Node& file, const std::string& strate
   for (const auto& [key, value] : file.fields) {
     if (!isStrategy(key)) {
       std::string message = where(value);
-      message += "section '" + key + "' is not a strategy name (known: " + known + ")";
+      message.append("section '").append(key).append("' is not a strategy name (known: ");
+      message.append(known).append(")");
       throw params::Error(message);
     }
   }

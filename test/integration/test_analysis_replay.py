@@ -7,7 +7,7 @@ import json
 import warnings
 
 from navbench import paths
-from navbench.analysis import discover, pipeline, synthetic, tables
+from navbench.analysis import discover, pipeline, synthetic, table_formats, tables
 from navbench.experiments import processes, session
 
 
@@ -16,7 +16,7 @@ def tables_json(path):
         warnings.simplefilter("ignore")  # no navbench-traj needed: both bounds are NaN
         analysis = pipeline.measure(discover.discover([str(path)]), tool=None)
     built = tables.build_all(analysis.tasks, analysis.planning_us, plan_status=analysis.plan_status)
-    return json.loads(tables.to_json(built)), analysis
+    return json.loads(table_formats.to_json(built)), analysis
 
 
 def test_replayed_and_rerecorded_log_gives_the_same_tables(private_bus, tmp_path, monkeypatch):

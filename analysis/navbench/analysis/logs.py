@@ -301,10 +301,10 @@ class _FrameBuilder:
     def tables(self, path: Path):
         """(telemetry, samples, truth, {channel: table}); warns about what the plausibility
         masks dropped."""
-        telemetry, samples = _telemetry_table(
+        telemetry, samples = wire.telemetry_table(
             self.tel_rows, self.tel_counts, self.tel_samples, self.skipped
         )
-        truth = _truth_table(self.truth_head, self.truth_robots, self.skipped)
+        truth = wire.truth_table(self.truth_head, self.truth_robots, self.skipped)
         for channel in ("NAV_TELEMETRY", "SIM_TRUTH", "REFEREE"):
             if self.skipped[f"implausible:{channel}"]:
                 warnings.warn(
@@ -360,60 +360,3 @@ def read_frames(path: Path) -> Frames:
         events,
         size,
     )
-
-
-def _with_sample_index(telemetry: pd.DataFrame, counts: np.ndarray) -> pd.DataFrame:
-    telemetry["num_samples"] = counts
-    telemetry["sample_start"] = (
-        np.concatenate([[0], np.cumsum(counts)[:-1]]).astype(np.int64)
-        if len(counts)
-        else np.zeros(0, dtype=np.int64)
-    )
-    return telemetry
-
-
-def _telemetry_table(
-    rows: list, counts: list, raw: list, skipped: Counter
-) -> Tuple[pd.DataFrame, np.ndarray]:
-    """The telemetry table and its samples, without the rows no planner could have sent."""
-    telemetry = _with_sample_index(
-        pd.DataFrame(rows, columns=wire.TELEMETRY_COLUMNS), np.array(counts, dtype=np.int64)
-    )
-    samples = np.frombuffer(b"".join(raw), dtype=">f8").astype(np.float64).reshape(-1, 5)
-    keep = plausible.telemetry_mask(telemetry, samples)
-    if keep.all():
-        return telemetry, samples
-    skipped["implausible:NAV_TELEMETRY"] += int((~keep).sum())
-    kept = telemetry[keep]
-    sample_rows = np.concatenate(
-        [
-            np.arange(start, start + count)
-            for start, count in zip(kept["sample_start"].to_numpy(), kept["num_samples"].to_numpy())
-        ]
-        or [np.zeros(0, dtype=np.int64)]
-    )
-    telemetry = _with_sample_index(kept.reset_index(drop=True), kept["num_samples"].to_numpy())
-    return telemetry, samples[sample_rows]
-
-
-def _truth_table(head_rows: list, raw: list, skipped: Counter) -> pd.DataFrame:
-    """One row per robot per SIM_TRUTH frame, without the frames the simulator could not
-    have sent."""
-    if not raw:
-        return pd.DataFrame({name: pd.Series(dtype=float) for name in wire.TRUTH_COLUMNS})
-    robots = np.frombuffer(b"".join(raw), dtype=wire.ROBOT_DTYPE)
-    head = np.array(head_rows, dtype=np.int64).reshape(-1, 3)
-    truth = pd.DataFrame(
-        {
-            "utime": np.repeat(head[:, 0], head[:, 2]),
-            "frame": np.repeat(head[:, 1], head[:, 2]),
-            "team": robots["team"].astype(np.int8),
-            "id": robots["id"].astype(np.int16),
-            **{name: robots[name].astype(np.float64) for name in ("x", "y", "theta", "vx", "vy")},
-        }
-    )
-    keep = plausible.truth_frame_mask(head[:, 0], head[:, 1], head[:, 2], truth)
-    if keep.all():
-        return truth
-    skipped["implausible:SIM_TRUTH"] += int((~keep).sum())
-    return truth[np.repeat(keep, head[:, 2])].reset_index(drop=True)

@@ -1,17 +1,13 @@
 """Metrics: pure functions over arrays and DataFrames (docs/metrics.md has every formula).
 
-Nothing here reads a file or starts a process except ``lower_bounds``, which asks the
-planner's query tool (navbench-traj) once for a whole batch of tasks.
+Nothing here reads a file or starts a process (the physical lower bound, which asks
+navbench-traj, is lower_bound.py).
 """
 
 from __future__ import annotations
 
-import json
-import subprocess
-import warnings
 from dataclasses import dataclass
-from pathlib import Path
-from typing import Dict, List, Optional, Sequence
+from typing import Dict, List
 
 import numpy as np
 import pandas as pd
@@ -22,7 +18,6 @@ from navbench.analysis import messages
 _G = messages.nbmsg.game_event_t
 _T = messages.nbmsg.nav_telemetry_t
 CRASHES = (_G.BOT_CRASH_UNIQUE, _G.BOT_CRASH_DRAWN)
-DEFAULT_LIMITS = {"vmax": 3.0, "amax": 3.0, "brake": 3.0}
 
 
 # ---- time and speed ------------------------------------------------------------------
@@ -367,57 +362,6 @@ def task_metrics(
             cols[name].append(values[name])
     for name, values in cols.items():
         out[name] = values
-    return out
-
-
-# ---- physical lower bound --------------------------------------------------------------
-
-
-def bound_queries(tasks: pd.DataFrame, limits: Optional[Dict] = None) -> List[dict]:
-    """One navbench-traj query per task: truth start state -> last target at rest."""
-    limits = {**DEFAULT_LIMITS, **(limits or {})}
-    return [
-        {
-            "start": {"p": [t.truth_start_x, t.truth_start_y], "v": [t.start_vx, t.start_vy]},
-            "target": {"p": [t.target_x, t.target_y], "v": [0.0, 0.0]},
-            "limits": limits,
-            "obstacles": [],
-            "strategy": "bangbang",
-        }
-        for t in tasks.itertuples()
-    ]
-
-
-def lower_bounds(queries: Sequence[dict], tool: Optional[Path]) -> np.ndarray:
-    """Obstacle-free time-optimal durations, s, from ONE navbench-traj process; NaN (with a
-    warning) when the tool is missing or a line fails."""
-    out = np.full(len(queries), np.nan)
-    if not queries:
-        return out
-    if tool is None or not Path(tool).exists():
-        warnings.warn(
-            f"navbench-traj not found ({tool}); the lower bound column is NaN", stacklevel=2
-        )
-        return out
-    payload = "".join(json.dumps(q) + "\n" for q in queries)
-    done = subprocess.run([str(tool)], input=payload, capture_output=True, text=True, check=False)
-    lines = done.stdout.splitlines()
-    if len(lines) != len(queries):
-        warnings.warn(
-            f"navbench-traj answered {len(lines)} of {len(queries)} queries "
-            f"(exit {done.returncode}: {done.stderr.strip()[:200]}); bound is NaN",
-            stacklevel=2,
-        )
-        return out
-    bad = 0
-    for k, line in enumerate(lines):
-        try:
-            answer = json.loads(line)
-            out[k] = float(answer["duration"])
-        except (ValueError, KeyError, TypeError):
-            bad += 1
-    if bad:
-        warnings.warn(f"navbench-traj: {bad} queries failed; their bound is NaN", stacklevel=2)
     return out
 
 

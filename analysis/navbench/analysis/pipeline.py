@@ -116,14 +116,14 @@ def _with_lower_bounds(
 ) -> pd.DataFrame:
     """lower_bound_s and time_over_bound from ONE navbench-traj process for every task
     (each run's own limits); drops the helper column `limits`."""
-    from navbench.analysis import metrics
+    from navbench.analysis import lower_bound
 
     queries: List[Tuple[pd.Index, List[dict]]] = []
     for limits, part in tasks.groupby(tasks["limits"].map(json.dumps), sort=False):
-        queries.append((part.index, metrics.bound_queries(part, json.loads(limits))))
+        queries.append((part.index, lower_bound.bound_queries(part, json.loads(limits))))
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
-        bounds = metrics.lower_bounds([q for _, qs in queries for q in qs], tool)
+        bounds = lower_bound.lower_bounds([q for _, qs in queries for q in qs], tool)
     problems.extend(str(w.message) for w in caught)
     column = np.full(len(tasks), np.nan)
     offset = 0

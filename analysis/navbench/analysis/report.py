@@ -28,7 +28,7 @@ def build(
     figures: bool = True,
 ) -> Report:
     """The tables (and, with `figures`, the figures) of the runs, written under `out_dir`."""
-    from navbench.analysis import pipeline, plots, tables
+    from navbench.analysis import pipeline, plots, table_formats, tables
 
     found, analysis = pipeline.analyse(run_args, jobs=jobs, progress=progress)
     built = tables.build_all(
@@ -40,8 +40,8 @@ def build(
     )
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
-    files = tables.write(built, out_dir)
-    (out_dir / "tasks.csv").write_text(tables.task_csv(analysis.tasks))
+    files = table_formats.write(built, out_dir)
+    (out_dir / "tasks.csv").write_text(table_formats.task_csv(analysis.tasks))
     files.append(out_dir / "tasks.csv")
     accounting = {
         "runs": analysis.runs,
@@ -56,12 +56,12 @@ def build(
 
 
 def markdown(report: Report) -> str:
-    from navbench.analysis import tables
+    from navbench.analysis import table_formats
 
     parts = []
     for name, table in report.tables.items():
-        shown = tables.to_markdown(tables.display(name, table))
-        parts.append(f"## {tables.TITLES[name]}\n\n{shown}")
+        shown = table_formats.to_markdown(table_formats.display(name, table))
+        parts.append(f"## {table_formats.TITLES[name]}\n\n{shown}")
     a = report.accounting
     parts.append(
         f"{a['tasks']} measured tasks in {a['runs']} runs: {a['counted']} counted, "

@@ -9,6 +9,7 @@ planned path wobbles a little each cycle so the dispersion is realistic (> 1).
 
 from __future__ import annotations
 
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Dict, Iterable, Sequence, Tuple
 
@@ -152,6 +153,117 @@ def _profile(distance_m: float, vmax: float = 2.0, acc: float = 3.0):
     return total, s_at
 
 
+@dataclass
+class _Plan:
+    """One synthetic task's straight line and its trapezoidal speed profile."""
+
+    position: np.ndarray
+    target: np.ndarray
+    direction: np.ndarray
+    duration: float
+    s_at: object  # distance along the line at time t, m
+
+
+def _write_frame(
+    log,
+    utime: int,
+    k: int,
+    frames: int,
+    task: int,
+    plan: _Plan,
+    others,
+    rng,
+    strategy: str,
+    samples_per_plan: int,
+    wobble_m: float,
+) -> None:
+    """SIM_TRUTH, REFEREE and NAV_TELEMETRY of frame k of a task."""
+    S = nb.nav_telemetry_t
+    t = k * FRAME_US * 1e-6
+    here = plan.position + plan.direction * plan.s_at(t)
+    speed = (plan.s_at(t + 1e-3) - plan.s_at(t)) / 1e-3
+    robots = [(0, 0, here[0], here[1], *(plan.direction * speed))]
+    robots += [(team, rid, x, y, 0.0, 0.0) for team, rid, x, y in others]
+    log.write(utime, "SIM_TRUTH", truth_msg(utime, robots))
+    log.write(utime, "REFEREE", referee_msg(utime))
+    ts = np.linspace(0.0, max(plan.duration - t, 0.0), samples_per_plan)
+    along = plan.s_at(t + ts)[:, None] * plan.direction + plan.position
+    side = np.array([-plan.direction[1], plan.direction[0]])
+    bend = np.sin(np.linspace(0, np.pi, samples_per_plan))[:, None] * side
+    along = along + bend * rng.normal(0.0, wobble_m)
+    samples = np.column_stack([ts, along, np.zeros((samples_per_plan, 2))])
+    state = (
+        S.STATE_START if k == 0 else (S.STATE_FINISH if k == frames - 1 else S.STATE_PATH_EXECUTION)
+    )
+    log.write(
+        utime,
+        "NAV_TELEMETRY",
+        telemetry_msg(
+            utime,
+            task,
+            state,
+            strategy,
+            samples,
+            estimated_time_s=plan.duration - t,
+            goal=tuple(plan.target),
+            planning_time_us=int(rng.gamma(4.0, 400.0)),
+            position=tuple(here),
+        ),
+    )
+
+
+@dataclass
+class _Run:
+    """What every task of a synthetic run shares."""
+
+    log: object
+    rng: object
+    others: list
+    strategy: str
+    scenario: str
+    samples_per_plan: int
+    wobble_m: float
+
+
+def _write_task(run: _Run, task: int, utime: int, plan: _Plan) -> Tuple[int, int]:
+    """Start, frames, maybe an invasion, Finish; (the next utime, the events written)."""
+    E = nb.task_event_t
+    start, target = tuple(plan.position), tuple(plan.target)
+    run.log.write(
+        utime, "TASK_EVENT", task_event_msg(utime, task, E.EVENT_START, start, target, run.scenario)
+    )
+    frames = int(np.ceil(plan.duration * 1e6 / FRAME_US)) + 1
+    end_u = utime + (frames - 1) * FRAME_US
+    for k in range(frames):
+        _write_frame(
+            run.log,
+            utime,
+            k,
+            frames,
+            task,
+            plan,
+            run.others,
+            run.rng,
+            run.strategy,
+            run.samples_per_plan,
+            run.wobble_m,
+        )
+        utime += FRAME_US
+    events = 2 + 3 * frames
+    if task % 10 == 3:
+        invasion = nb.game_event_t.DEFENSE_AREA_INVASION
+        run.log.write(
+            end_u, "GAME_EVENT", game_event_msg(end_u, invasion, (0, 0), invasion_depth=0.01)
+        )
+        events += 1
+    run.log.write(
+        end_u,
+        "TASK_EVENT",
+        task_event_msg(end_u, task, E.EVENT_FINISH, target, target, run.scenario),
+    )
+    return utime, events
+
+
 def write_synthetic_run(
     path: Path,
     tasks: int = 100,
@@ -164,7 +276,6 @@ def write_synthetic_run(
 ) -> Dict:
     """A run of `tasks` straight-line navigation tasks of robot blue 0; returns a summary."""
     rng = np.random.default_rng(seed)
-    E, S = nb.task_event_t, nb.nav_telemetry_t
     others = [
         (1, k, float(rng.uniform(-4, 4)), float(rng.uniform(-2.5, 2.5))) for k in range(obstacles)
     ]
@@ -172,79 +283,15 @@ def write_synthetic_run(
     position = np.array([0.0, 0.0])
     events = 0
     with LogWriter(path) as log:
+        run = _Run(log, rng, others, strategy, scenario, samples_per_plan, wobble_m)
         for task in range(tasks):
             target = np.array([rng.uniform(-4, 4), rng.uniform(-2.5, 2.5)])
             delta = target - position
             distance = float(np.hypot(*delta))
             direction = delta / distance if distance > 0 else np.array([1.0, 0.0])
-            duration, s_at = _profile(distance)
-            start_u = utime
-            log.write(
-                utime,
-                "TASK_EVENT",
-                task_event_msg(
-                    utime, task, E.EVENT_START, tuple(position), tuple(target), scenario
-                ),
+            utime, written = _write_task(
+                run, task, utime, _Plan(position, target, direction, *_profile(distance))
             )
-            events += 1
-            frames = int(np.ceil(duration * 1e6 / FRAME_US)) + 1
-            for k in range(frames):
-                t = k * FRAME_US * 1e-6
-                here = position + direction * s_at(t)
-                speed = (s_at(t + 1e-3) - s_at(t)) / 1e-3
-                log.write(
-                    utime,
-                    "SIM_TRUTH",
-                    truth_msg(
-                        utime,
-                        [(0, 0, here[0], here[1], *(direction * speed))]
-                        + [(team, rid, x, y, 0.0, 0.0) for team, rid, x, y in others],
-                    ),
-                )
-                log.write(utime, "REFEREE", referee_msg(utime))
-                ts = np.linspace(0.0, max(duration - t, 0.0), samples_per_plan)
-                along = s_at(t + ts)[:, None] * direction + position
-                side = np.array([-direction[1], direction[0]])
-                bend = np.sin(np.linspace(0, np.pi, samples_per_plan))[:, None] * side
-                along = along + bend * rng.normal(0.0, wobble_m)
-                plan = np.column_stack([ts, along, np.zeros((samples_per_plan, 2))])
-                state = (
-                    S.STATE_START
-                    if k == 0
-                    else (S.STATE_FINISH if k == frames - 1 else S.STATE_PATH_EXECUTION)
-                )
-                log.write(
-                    utime,
-                    "NAV_TELEMETRY",
-                    telemetry_msg(
-                        utime,
-                        task,
-                        state,
-                        strategy,
-                        plan,
-                        estimated_time_s=duration - t,
-                        goal=tuple(target),
-                        planning_time_us=int(rng.gamma(4.0, 400.0)),
-                        position=tuple(here),
-                    ),
-                )
-                events += 3
-                utime += FRAME_US
-            end_u = start_u + (frames - 1) * FRAME_US
-            if task % 10 == 3:
-                log.write(
-                    end_u,
-                    "GAME_EVENT",
-                    game_event_msg(
-                        end_u, nb.game_event_t.DEFENSE_AREA_INVASION, (0, 0), invasion_depth=0.01
-                    ),
-                )
-                events += 1
-            log.write(
-                end_u,
-                "TASK_EVENT",
-                task_event_msg(end_u, task, E.EVENT_FINISH, tuple(target), tuple(target), scenario),
-            )
-            events += 1
+            events += written
             position = target
     return {"path": str(path), "events": events, "bytes": Path(path).stat().st_size, "tasks": tasks}

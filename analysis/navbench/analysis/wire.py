@@ -11,11 +11,13 @@ switched off (the lcm-gen one is used instead) if the layout ever differs.
 from __future__ import annotations
 
 import struct
+from collections import Counter
 from typing import Tuple
 
 import numpy as np
+import pandas as pd
 
-from navbench.analysis import messages
+from navbench.analysis import messages, plausible
 
 # nav_telemetry_t fields in wire order (lcmtypes/nav_telemetry_t.lcm), samples excluded.
 TELEMETRY_HEAD = ["utime", "vision_frame", "team", "robot_id", "task_id", "state"]
@@ -186,3 +188,63 @@ def decode_legacy_telemetry(data: bytes):
     """decode_telemetry for a NAV_TELEMETRY of the layout before plan_status (always the
     fast decoder: lcm-gen has no type for the old layout)."""
     return _fast_telemetry(data, legacy=True)
+
+
+# ---- the decoded rows as tables (logs.read_frames) ----------------------------------
+
+
+def with_sample_index(telemetry: pd.DataFrame, counts: np.ndarray) -> pd.DataFrame:
+    telemetry["num_samples"] = counts
+    telemetry["sample_start"] = (
+        np.concatenate([[0], np.cumsum(counts)[:-1]]).astype(np.int64)
+        if len(counts)
+        else np.zeros(0, dtype=np.int64)
+    )
+    return telemetry
+
+
+def telemetry_table(
+    rows: list, counts: list, raw: list, skipped: Counter
+) -> Tuple[pd.DataFrame, np.ndarray]:
+    """The telemetry table and its samples, without the rows no planner could have sent."""
+    telemetry = with_sample_index(
+        pd.DataFrame(rows, columns=TELEMETRY_COLUMNS), np.array(counts, dtype=np.int64)
+    )
+    samples = np.frombuffer(b"".join(raw), dtype=">f8").astype(np.float64).reshape(-1, 5)
+    keep = plausible.telemetry_mask(telemetry, samples)
+    if keep.all():
+        return telemetry, samples
+    skipped["implausible:NAV_TELEMETRY"] += int((~keep).sum())
+    kept = telemetry[keep]
+    sample_rows = np.concatenate(
+        [
+            np.arange(start, start + count)
+            for start, count in zip(kept["sample_start"].to_numpy(), kept["num_samples"].to_numpy())
+        ]
+        or [np.zeros(0, dtype=np.int64)]
+    )
+    telemetry = with_sample_index(kept.reset_index(drop=True), kept["num_samples"].to_numpy())
+    return telemetry, samples[sample_rows]
+
+
+def truth_table(head_rows: list, raw: list, skipped: Counter) -> pd.DataFrame:
+    """One row per robot per SIM_TRUTH frame, without the frames the simulator could not
+    have sent."""
+    if not raw:
+        return pd.DataFrame({name: pd.Series(dtype=float) for name in TRUTH_COLUMNS})
+    robots = np.frombuffer(b"".join(raw), dtype=ROBOT_DTYPE)
+    head = np.array(head_rows, dtype=np.int64).reshape(-1, 3)
+    truth = pd.DataFrame(
+        {
+            "utime": np.repeat(head[:, 0], head[:, 2]),
+            "frame": np.repeat(head[:, 1], head[:, 2]),
+            "team": robots["team"].astype(np.int8),
+            "id": robots["id"].astype(np.int16),
+            **{name: robots[name].astype(np.float64) for name in ("x", "y", "theta", "vx", "vy")},
+        }
+    )
+    keep = plausible.truth_frame_mask(head[:, 0], head[:, 1], head[:, 2], truth)
+    if keep.all():
+        return truth
+    skipped["implausible:SIM_TRUTH"] += int((~keep).sum())
+    return truth[np.repeat(keep, head[:, 2])].reset_index(drop=True)

@@ -7,7 +7,7 @@ from navbench.cli.common import default_jobs, out_dir
 
 
 def cmd_tables(args) -> int:
-    from navbench.analysis import report, tables
+    from navbench.analysis import report, table_formats
 
     out = out_dir(args, "tables")
     built = report.build(
@@ -20,7 +20,7 @@ def cmd_tables(args) -> int:
         figures=False,
     )
     if args.json:
-        print(tables.to_json(built.tables, {"accounting": built.accounting}))
+        print(table_formats.to_json(built.tables, {"accounting": built.accounting}))
         return 0
     print(report.markdown(built))
     print(f"tables written to {out} (CSV, Markdown, LaTeX; tasks.csv)")

@@ -70,6 +70,58 @@ class Message:
     data: bytes
 
 
+# The float fields that nan_inf spoils, and the position fields that out_of_field moves.
+NOT_FINITE_NAMES = (
+    "x",
+    "y",
+    "theta",
+    "vx",
+    "vy",
+    "omega",
+    "target_x",
+    "target_y",
+    "ball_x",
+    "ball_y",
+    "max_speed",
+    "vision_x",
+    "vision_y",
+    "goal_x",
+    "goal_y",
+)
+OUT_OF_FIELD_NAMES = (
+    "x",
+    "y",
+    "target_x",
+    "target_y",
+    "ball_x",
+    "ball_y",
+    "vision_x",
+    "vision_y",
+    "goal_x",
+    "goal_y",
+)
+
+
+def _unknown_ids(msg):
+    """Every team and robot id of the message unknown, every enum out of range."""
+    for item in _items(msg):
+        if hasattr(item, "team"):
+            item.team = UNKNOWN_TEAM
+        if hasattr(item, "id"):
+            item.id = UNKNOWN_ID
+    for name, value in (
+        ("team", UNKNOWN_TEAM),
+        ("robot_id", UNKNOWN_ID),
+        ("command", 99),
+        ("game_state", 99),
+        ("state", 99),
+        ("action", 99),
+    ):
+        if hasattr(msg, name):
+            setattr(msg, name, value)
+    return msg
+
+
 class Generator:
     """Hostile payloads for each channel and kind, from one seeded generator."""
 
@@ -176,81 +228,40 @@ class Generator:
     # -- hostile variants -----------------------------------------------------------------
     def invalid(self, type_name: str, kind: str):
         """A decodable message of `type_name` whose values are invalid in the way `kind` says."""
-        rng = self.rng
         msg = self.plausible(type_name)
         if kind == "negative_time":
-            for name in ("utime", "frame_number", "state_since_utime", "vision_frame"):
-                if hasattr(msg, name):
-                    setattr(
-                        msg,
-                        name,
-                        NEGATIVE_UTIME if name.endswith("utime") else -rng.randrange(1, 100),
-                    )
-            return msg
+            return self._negative_time(msg)
         if kind == "unknown_id":
-            for item in _items(msg):
-                if hasattr(item, "team"):
-                    item.team = UNKNOWN_TEAM
-                if hasattr(item, "id"):
-                    item.id = UNKNOWN_ID
-            for name, value in (
-                ("team", UNKNOWN_TEAM),
-                ("robot_id", UNKNOWN_ID),
-                ("command", 99),
-                ("game_state", 99),
-                ("state", 99),
-                ("action", 99),
-            ):
-                if hasattr(msg, name):
-                    setattr(msg, name, value)
-            return msg
+            return _unknown_ids(msg)
         # nan_inf / out_of_field: every float position (and velocity) of the message
-        value = (
-            (lambda: _bad_float(rng))
-            if kind == "nan_inf"
-            else (lambda: rng.choice([FAR_M, -FAR_M]))
-        )
-        names = (
-            "x",
-            "y",
-            "theta",
-            "vx",
-            "vy",
-            "omega",
-            "target_x",
-            "target_y",
-            "ball_x",
-            "ball_y",
-            "max_speed",
-            "vision_x",
-            "vision_y",
-            "goal_x",
-            "goal_y",
-        )
-        if kind == "out_of_field":
-            names = (
-                "x",
-                "y",
-                "target_x",
-                "target_y",
-                "ball_x",
-                "ball_y",
-                "vision_x",
-                "vision_y",
-                "goal_x",
-                "goal_y",
-            )
-        spoiled = 0
-        for item in [msg, *_items(msg)]:
-            for name in names:
-                if hasattr(item, name) and isinstance(getattr(item, name), float):
-                    setattr(item, name, value())
-                    spoiled += 1
-        if spoiled == 0:
+        if self._spoil_floats(msg, kind) == 0:
             # no float (or no position) to spoil, e.g. SYNC or COMMANDS for out_of_field:
             # the message would be a valid one, so it gets an impossible time instead
             return self.invalid(type_name, "negative_time")
         return msg
+
+    def _negative_time(self, msg):
+        for name in ("utime", "frame_number", "state_since_utime", "vision_frame"):
+            if hasattr(msg, name):
+                bad = NEGATIVE_UTIME if name.endswith("utime") else -self.rng.randrange(1, 100)
+                setattr(msg, name, bad)
+        return msg
+
+    def _spoil_floats(self, msg, kind: str) -> int:
+        """Sets the message's float fields named for `kind` to NaN/inf or far away; how many."""
+        rng = self.rng
+        names = OUT_OF_FIELD_NAMES if kind == "out_of_field" else NOT_FINITE_NAMES
+        spoiled = 0
+        for item in [msg, *_items(msg)]:
+            for name in names:
+                if hasattr(item, name) and isinstance(getattr(item, name), float):
+                    setattr(
+                        item,
+                        name,
+                        _bad_float(rng) if kind == "nan_inf" else rng.choice([FAR_M, -FAR_M]),
+                    )
+                    spoiled += 1
+        return spoiled
 
     def undecodable(self, type_name: str, kind: str) -> bytes:
         rng = self.rng

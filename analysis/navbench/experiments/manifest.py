@@ -126,7 +126,7 @@ def initial(prepared: "Prepared") -> Dict:
         "scenario_seed": header.get("seed"),
         "realism": spec.realism or options.get("realism") or header.get("realism"),
         "division": options.get("division", "B"),
-        # the lower-bound metric's limits (metrics.DEFAULT_LIMITS keys)
+        # the lower-bound metric's limits (lower_bound.DEFAULT_LIMITS keys)
         "limits": {
             "vmax": float(options.get("vmax", 3.0)),
             "amax": float(options.get("accel", 3.0)),

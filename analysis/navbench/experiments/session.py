@@ -203,6 +203,15 @@ def run_session(
         leftovers = group.leftovers()
         pids = {proc.popen.pid: name for name, proc in group.procs.items()}
     summary = json.loads(summary_path.read_text()) if summary_path.exists() else {}
+    recording, missing = _check_session(codes, pids, recording_path, log_path, summary)
+    return SessionResult(
+        out_dir, log_path, summary, codes, time.monotonic() - start, leftovers, missing, recording
+    )
+
+
+def _check_session(codes, pids, recording_path: Path, log_path: Path, summary: Dict):
+    """(the recording's account, the SIM_TRUTH frames missing); raises ProcessFailure when
+    a process failed or the recording lacks messages of the session's own processes."""
     failed = {n: c for n, c in codes.items() if c not in (0, None)}
     if failed:
         raise processes.ProcessFailure(f"processes failed: {failed}")
@@ -219,11 +228,9 @@ def run_session(
         warnings.warn(
             f"{log_path}: {len(missing)} of {summary['frames']} SIM_TRUTH frames "
             f"are missing (first: {missing[:5]})",
-            stacklevel=2,
+            stacklevel=3,
         )
-    return SessionResult(
-        out_dir, log_path, summary, codes, time.monotonic() - start, leftovers, missing, recording
-    )
+    return recording, missing
 
 
 def missing_truth_frames(log_path: Path, frames_published: int) -> List[int]:

@@ -30,17 +30,27 @@ class Interrupted(Exception):
 
 @contextlib.contextmanager
 def signals_deferred():
-    """SIGINT and SIGTERM wait (blocked, pending) until the block is done, then act as
-    usual: the manifest is never left half-made by a Ctrl-C."""
-    blocked = {signal.SIGINT, signal.SIGTERM}
+    """SIGINT and SIGTERM wait until the block is done, then act as usual (the handlers in
+    force before the block get them): the manifest is never left half-made by a Ctrl-C.
+
+    Python handlers that only take note, not a blocked signal mask: another thread of the
+    process (dask's, LCM's) could take a process-directed signal that this thread blocks,
+    and Python would still run the handler here, inside the block."""
     if threading.current_thread() is not threading.main_thread():
         yield
         return
-    old = signal.pthread_sigmask(signal.SIG_BLOCK, blocked)
+    noted = []
+    old = {
+        sig: signal.signal(sig, lambda signum, _frame: noted.append(signum))
+        for sig in (signal.SIGINT, signal.SIGTERM)
+    }
     try:
         yield
     finally:
-        signal.pthread_sigmask(signal.SIG_SETMASK, old)
+        for sig, handler in old.items():
+            signal.signal(sig, handler)
+        for signum in noted:
+            signal.raise_signal(signum)
 
 
 class StopRequests:
