@@ -26,26 +26,15 @@ from typing import TYPE_CHECKING, Dict, List, Optional, Sequence
 
 from navbench import paths
 from navbench.experiments import session
+from navbench.experiments.spec import MANIFEST, finished  # noqa: F401 (the run's record)
 
 if TYPE_CHECKING:  # the runner's own types, for the signatures only
     from navbench.experiments.blame import RunFailure
     from navbench.experiments.prepare import Prepared
     from navbench.experiments.processes import ProcessGroup
 
-MANIFEST = "manifest.json"
 # Less than this free after a failure: the disk filled up during the run.
 DISK_FULL_BYTES = 64 * 1024
-
-
-def finished(out_dir: Path) -> bool:
-    """True when `out_dir` holds a finished run (its manifest says ok)."""
-    manifest = Path(out_dir) / MANIFEST
-    if not manifest.exists():
-        return False
-    try:
-        return json.loads(manifest.read_text()).get("status") == "ok"
-    except (OSError, json.JSONDecodeError):
-        return False
 
 
 def write(out: Path, manifest: Dict) -> None:

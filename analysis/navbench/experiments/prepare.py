@@ -12,8 +12,14 @@ from typing import Dict, List, Optional
 from navbench import paths
 from navbench.experiments import session
 from navbench.experiments.faults import FAULT_PARTICIPANT, Fault, parse_fault
-from navbench.experiments.manifest import MANIFEST, finished
-from navbench.experiments.spec import PARTICIPANTS, PROCESSES, RunSpec, SpecError
+from navbench.experiments.spec import (
+    MANIFEST,
+    PARTICIPANTS,
+    PROCESSES,
+    RunSpec,
+    SpecError,
+    finished,
+)
 
 # Free disk below this makes a run fail before it starts: a full disk mid-run would cut
 # the log (about 1 MB per 10 s of sim time with telemetry).

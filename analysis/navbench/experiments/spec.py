@@ -6,16 +6,32 @@ the referee, the coach and navbench-record on one private bus (runner.py).
 
 from __future__ import annotations
 
+import json
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
 from typing import Dict, Optional, Tuple
 
 from navbench.experiments import session
 
+# The run's record in its directory: written "running" before any process starts and
+# "ok" or "failed" at the end (manifest.py).
+MANIFEST = "manifest.json"
+
 # Planner names on the bus; the coach, referee and simulator use their own.
 PARTICIPANTS = ("planner-blue", "planner-yellow", "referee", "coach")
 # Every process a run starts, by the name used for its stderr log and in the manifest.
 PROCESSES = (session.RECORDER, *PARTICIPANTS, "sim")
+
+
+def finished(out_dir: Path) -> bool:
+    """True when `out_dir` holds a finished run (its manifest says ok)."""
+    manifest = Path(out_dir) / MANIFEST
+    if not manifest.exists():
+        return False
+    try:
+        return json.loads(manifest.read_text()).get("status") == "ok"
+    except (OSError, json.JSONDecodeError):
+        return False
 
 
 class SpecError(RuntimeError):
