@@ -207,8 +207,14 @@ int main(int argc, char** argv) {
       "A bad line gives {\"error\": \"...\"} on its output line; the exit status is then 2.");
   args.option("dt", "0.02", "default sample spacing of the output, s");
   args.flag("list", "print the strategy names and exit (bangbang plus every registered strategy)");
+  args.option("print-defaults", "",
+              "STRATEGY: print its parameters (what a query's \"params\" may set) and exit");
   try {
     if (!args.parse(argc, argv)) return 0;
+    if (!args.str("print-defaults").empty()) {
+      std::cout << planner::strategyDefaultsYaml(args.str("print-defaults"));
+      return 0;
+    }
     if (args.on("list")) {
       std::cout << "bangbang\n";
       for (const auto& name : planner::strategyNames()) std::cout << name << "\n";
