@@ -1,10 +1,13 @@
 // The contract every registered strategy must meet (docs/adding_a_strategy.md). Runs for each
 // name strategyNames() returns, so a new strategy is tested by registering it.
 //
-// The closed loop here is a simple kinematic robot: each cycle the command is applied by
-// applyCommand (the accel-limited ramp of navbench-sim's controller) with no delay, and the
-// strategy sees the exact state as vision and filter. Timing realism is tested elsewhere
-// (state_predictor_test, tbb_strategy_test); this is about correctness.
+// The closed loop here is a simple kinematic robot with the delays of navbench-sim's loop:
+// vision shows the state of kVisionDelayCycles ago (and the filter the same), and a command
+// takes effect kActuationDelayCycles after it was sent, through applyCommand (the
+// accel-limited ramp of navbench-sim's controller). Together they are the thesis's 0.082 s
+// command-to-vision delay that the strategies' defaults are set for (TBBES's delay_s,
+// TBB's command look-ahead). Finer timing is tested elsewhere (state_predictor_test,
+// tbb_simulator_test); this is about correctness in the loop the strategies are made for.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -19,6 +22,10 @@ namespace navbench::planner {
 namespace {
 
 constexpr double kDt = 1.0 / 60.0;
+// 35 ms of vision latency, and 30 ms of actuation plus the one frame a command waits in
+// lockstep: 5 cycles, 0.083 s.
+constexpr std::size_t kVisionDelayCycles = 2;
+constexpr std::size_t kActuationDelayCycles = 3;
 constexpr double kRobotRadius = 0.09;
 const MotionLimits kLimits{3.0, 3.0, 3.0};
 const AngularLimits kAngular{10.0, 20.0};
@@ -41,14 +48,19 @@ class Loop {
  public:
   Loop(NavigationStrategy& strategy, const RobotState& start, const Task& task,
        const ObstacleSet& obstacles)
-      : strategy_(strategy), state_(start), task_(task), obstacles_(obstacles) {}
+      : strategy_(strategy),
+        state_(start),
+        task_(task),
+        obstacles_(obstacles),
+        seen_(kVisionDelayCycles + 1, start),
+        pending_(kActuationDelayCycles, SentCommand{}) {}
 
   PlanningInput input() const {
     PlanningInput in;
     in.now_s = now_s_;
     in.cycle_dt_s = kDt;
-    in.vision = state_;
-    in.filtered = state_;
+    in.vision = seen_.front();
+    in.filtered = seen_.front();
     in.recent_commands = commands_;
     in.target_position_m = task_.goal;
     in.target_heading_rad = task_.heading_rad;
@@ -60,10 +72,16 @@ class Loop {
 
   PlanningOutput step() {
     const PlanningOutput out = strategy_.plan(input());
-    commands_.push_back({now_s_, out.command_velocity_mps, out.command_omega_radps});
+    const SentCommand sent{now_s_, out.command_velocity_mps, out.command_omega_radps};
+    commands_.push_back(sent);
     while (!commands_.empty() && commands_.front().t_s < now_s_ - 0.3) commands_.pop_front();
-    state_ = applyCommand(state_, out.command_velocity_mps, out.command_omega_radps, kDt,
+    pending_.push_back(sent);
+    const SentCommand acting = pending_.front();
+    pending_.pop_front();
+    state_ = applyCommand(state_, acting.velocity_mps, acting.omega_radps, kDt,
                           {kLimits, kAngular});
+    seen_.push_back(state_);
+    seen_.pop_front();
     now_s_ += kDt;
     return out;
   }
@@ -91,6 +109,8 @@ class Loop {
   Task task_;
   ObstacleSet obstacles_;
   std::deque<SentCommand> commands_;
+  std::deque<RobotState> seen_;       // the last true states, oldest (what vision shows) first
+  std::deque<SentCommand> pending_;   // sent, not yet acting, oldest first
   double now_s_ = 0.0;
 };
 

@@ -90,7 +90,7 @@ SimRun driveInSimulator(const std::string& strategy_name, const params::Node& pa
   return run;
 }
 
-TEST(TbbStrategy, InTheSimulatorTbbesOvershootsLessThanTbb) {
+TEST(TbbStrategy, InTheSimulatorTheLookAheadMustCoverTheLoopDelay) {
   // The simulator's delay, 0.035 + 2 / 60 s, to full precision.
   char delay[64];
   std::snprintf(delay, sizeof delay, "delay_s: %.17g", 0.035 + 2.0 / 60.0);
@@ -114,13 +114,17 @@ TEST(TbbStrategy, InTheSimulatorTbbesOvershootsLessThanTbb) {
     EXPECT_LT(r.final_speed_mps, 0.1);
     EXPECT_LT(r.overshoot_m, 0.1);
   }
-  // Plain TBB (the vision state as the current one) settles with its default look-ahead but
-  // overshoots clearly more than the estimator variants at the thesis's delay...
+  // Plain TBB (the vision state as the current one) with its command read one loop delay
+  // plus a cycle ahead (6 cycles) settles without overshoot on this noise-free run...
   EXPECT_LT(tbb.final_error_m, 0.03);
-  EXPECT_GT(tbb.overshoot_m, 0.05);
-  EXPECT_GT(tbb.overshoot_m, 5.0 * (tbbes_default.overshoot_m + 0.001));
-  // ...and commanding only one cycle ahead of the stale state does not settle at all
-  // (docs/strategies.md, "TBB and the delay").
+  EXPECT_LT(tbb.overshoot_m, 0.02);
+  // ...read only the vision latency ahead (4 cycles, its old default) it overshoots, and one
+  // cycle ahead of the stale state it does not settle at all (docs/strategies.md, "TBB's
+  // command time base").
+  const SimRun four = driveInSimulator("tbb", yaml("command_lookahead_cycles: 4.0"));
+  std::printf("tbb with 4 cycles: overshoot %.4f m, final error %.4f m\n", four.overshoot_m,
+              four.final_error_m);
+  EXPECT_GT(four.overshoot_m, 0.1);
   EXPECT_GT(driveInSimulator("tbb", yaml("command_lookahead_cycles: 1.0")).overshoot_m, 0.5);
 }
 

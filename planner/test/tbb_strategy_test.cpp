@@ -92,8 +92,8 @@ TEST(TbbStrategy, TbbPlansFromVisionAndTbbesFromThePrediction) {
   EXPECT_EQ(a.planned_from.position_m, in.vision.position_m);
   EXPECT_EQ(a.planned_from.velocity_mps, in.vision.velocity_mps);
   EXPECT_EQ(a.reference_position_m, in.vision.position_m);
-  // The command is the plan four cycles ahead (tbb's look-ahead).
-  EXPECT_EQ(a.command_velocity_mps, tbb.lastResult().path.velocity(4.0 * in.cycle_dt_s));
+  // The command is the plan six cycles ahead (tbb's look-ahead: the loop delay plus a cycle).
+  EXPECT_EQ(a.command_velocity_mps, tbb.lastResult().path.velocity(6.0 * in.cycle_dt_s));
   EXPECT_DOUBLE_EQ(a.estimated_time_to_goal_s, tbb.lastResult().path.duration());
   EXPECT_EQ(a.status, PlanStatus::kOk);
 

@@ -7,7 +7,12 @@ namespace navbench::planner {
 
 TbbVisionConfig tbbDefaults() {
   TbbVisionConfig config;
-  config.navigator.command_lookahead_cycles = 4.0;
+  // TBB's plan starts at the vision state, which is one loop delay old by the time its
+  // command acts: "now" on the plan is the command-to-vision delay plus the one cycle the
+  // command holds. Measured on navbench-sim (./navbench calibrate-delay: 0.0794 s, the
+  // thesis's 0.082 s): (0.0794 + 1/60) * 60 = 5.8, so 6 cycles (docs/strategies.md,
+  // "TBB's command time base"). It was 4, from the vision latency alone.
+  config.navigator.command_lookahead_cycles = 6.0;
   config.source.delay_margin = true;
   return config;
 }
