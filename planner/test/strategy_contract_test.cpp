@@ -78,8 +78,8 @@ class Loop {
     pending_.push_back(sent);
     const SentCommand acting = pending_.front();
     pending_.pop_front();
-    state_ = applyCommand(state_, acting.velocity_mps, acting.omega_radps, kDt,
-                          {kLimits, kAngular});
+    state_ =
+        applyCommand(state_, acting.velocity_mps, acting.omega_radps, kDt, {kLimits, kAngular});
     seen_.push_back(state_);
     seen_.pop_front();
     now_s_ += kDt;
@@ -109,8 +109,8 @@ class Loop {
   Task task_;
   ObstacleSet obstacles_;
   std::deque<SentCommand> commands_;
-  std::deque<RobotState> seen_;       // the last true states, oldest (what vision shows) first
-  std::deque<SentCommand> pending_;   // sent, not yet acting, oldest first
+  std::deque<RobotState> seen_;      // the last true states, oldest (what vision shows) first
+  std::deque<SentCommand> pending_;  // sent, not yet acting, oldest first
   double now_s_ = 0.0;
 };
 
