@@ -26,10 +26,32 @@ double clearancePenalty(double min_clearance_m, const TbbSamplerParams& p) {
   return p.clearance_penalty_s * shortfall / p.clearance_threshold_m;
 }
 
+bool inside(const DrivableBox& box, const Vec2& p) {
+  return p.x() >= box.min_m.x() && p.x() <= box.max_m.x() && p.y() >= box.min_m.y() &&
+         p.y() <= box.max_m.y();
+}
+
+// `pivot` moved into `box`; a pivot moved onto a face keeps no speed out through it.
+State2D keepInside(State2D pivot, const DrivableBox& box) {
+  for (int axis = 0; axis < 2; ++axis) {
+    double& p = pivot.position_m[axis];
+    double& v = pivot.velocity_mps[axis];
+    if (p <= box.min_m[axis]) {
+      p = box.min_m[axis];
+      v = std::max(v, 0.0);
+    } else if (p >= box.max_m[axis]) {
+      p = box.max_m[axis];
+      v = std::min(v, 0.0);
+    }
+  }
+  return pivot;
+}
+
 }  // namespace
 
 CandidateScore scoreCandidate(const TrajectoryPath& path, const ObstacleSet& obstacles,
-                              const TbbSamplerParams& params, bool start_inside) {
+                              const TbbSamplerParams& params, bool start_inside,
+                              const DrivableBox* drivable) {
   CandidateScore score;
   score.min_clearance_m = kInf;
   const double t_end_s = path.duration() + params.hold_end_s;
@@ -37,7 +59,13 @@ CandidateScore scoreCandidate(const TrajectoryPath& path, const ObstacleSet& obs
   bool escaping = start_inside;
   for (long i = 0; i <= steps; ++i) {
     const double t_s = std::min(static_cast<double>(i) * params.collision_dt_s, t_end_s);
-    const double d = obstacles.distance(path.position(t_s), t_s);
+    const Vec2 p = path.position(t_s);
+    if (drivable && !inside(*drivable, p)) {
+      score.collides = true;
+      score.first_collision_s = t_s;
+      return score;
+    }
+    const double d = obstacles.distance(p, t_s);
     if (escaping) {
       if (d < 0.0) {
         score.time_inside_s = t_s;
@@ -71,17 +99,21 @@ struct BangBangSampler::Pool {
   const ObstacleSet& obstacles;
   const TbbSamplerParams& params;
   bool start_inside = false;
+  // Where samples may go: the drivable box, grown to hold the start and the goal (a robot
+  // that vision shows a little outside it is not stuck; nor is a goal given there).
+  std::optional<DrivableBox> bounds;
   std::vector<Pivots> pivots;
   std::vector<TrajectoryPath> paths;
   std::vector<std::optional<CandidateScore>> scores;
   int checked = 0;
 
+  const DrivableBox* boundsOrNull() const { return bounds ? &*bounds : nullptr; }
   void add(std::vector<Pivots> more) {
     for (Pivots& p : more) pivots.push_back(std::move(p));
   }
   const CandidateScore& check(std::size_t i) {
     if (!scores[i]) {
-      scores[i] = scoreCandidate(paths[i], obstacles, params, start_inside);
+      scores[i] = scoreCandidate(paths[i], obstacles, params, start_inside, boundsOrNull());
       ++checked;
     }
     return *scores[i];
@@ -169,7 +201,8 @@ std::size_t BangBangSampler::choose(Pool& pool, const std::optional<std::size_t>
 }
 
 SamplerResult BangBangSampler::plan(const State2D& start, const State2D& goal_in,
-                                    const ObstacleSet& obstacles, const MotionLimits& limits) {
+                                    const ObstacleSet& obstacles, const MotionLimits& limits,
+                                    const std::optional<DrivableBox>& drivable) {
   validate(limits);
   SamplerResult result;
   Pool pool(obstacles, params_, obstacles.distance(start.position_m, 0.0) < 0.0);
@@ -182,7 +215,16 @@ SamplerResult BangBangSampler::plan(const State2D& start, const State2D& goal_in
                                                     params_.random_samples));
   pool.pivots.emplace_back();
   pool.paths.push_back(TrajectoryPath::through(start, {}, result.goal, limits));
-  pool.scores.push_back(scoreCandidate(pool.paths[0], obstacles, params_, pool.start_inside));
+  if (drivable) {
+    DrivableBox bounds = *drivable;
+    for (const Vec2& p : {start.position_m, result.goal.position_m}) {
+      bounds.min_m = bounds.min_m.cwiseMin(p);
+      bounds.max_m = bounds.max_m.cwiseMax(p);
+    }
+    pool.bounds = bounds;
+  }
+  pool.scores.push_back(
+      scoreCandidate(pool.paths[0], obstacles, params_, pool.start_inside, pool.boundsOrNull()));
   pool.checked = 1;
   if (pool.start_inside) {
     pool.add(escapePivots(frame, obstacles, params_.goal_search_radius_m));
@@ -195,6 +237,11 @@ SamplerResult BangBangSampler::plan(const State2D& start, const State2D& goal_in
   }
   pool.add(randomPivots(frame, params_, rng_));
 
+  if (drivable) {
+    for (Pivots& via : pool.pivots) {
+      for (State2D& pivot : via) pivot = keepInside(pivot, *drivable);
+    }
+  }
   // Time-optimal durations, then collision checks in order of duration.
   for (std::size_t i = 1; i < pool.pivots.size(); ++i) {
     pool.paths.push_back(TrajectoryPath::through(start, pool.pivots[i], result.goal, limits));

@@ -1,9 +1,31 @@
+#include <algorithm>
 #include <utility>
+#include <vector>
 
 #include "navbench/planner/heading.hpp"
 #include "navbench/planner/strategies/tbb.hpp"
 
 namespace navbench::planner {
+
+namespace {
+
+DrivableBox drivableBox(const FieldGeometry& field) {
+  const Vec2 half(field.halfLength() + field.boundary_width_m - field.robot_radius_m,
+                  field.halfWidth() + field.boundary_width_m - field.robot_radius_m);
+  return {-half, half};
+}
+
+// With nothing free the sampler drives the candidate that collides latest, for the next
+// cycles to find a way; past its first collision that candidate runs on through the
+// obstacle, which is no plan at all. The published plan ends there.
+void endAtFirstCollision(std::vector<TrajectoryPoint>& samples, const CandidateScore& check) {
+  if (!check.collides) return;
+  std::size_t keep = 1;
+  while (keep < samples.size() && samples[keep].t_s < check.first_collision_s) ++keep;
+  samples.resize(std::max<std::size_t>(keep, std::min<std::size_t>(2, samples.size())));
+}
+
+}  // namespace
 
 TbbVisionConfig tbbDefaults() {
   TbbVisionConfig config;
@@ -44,7 +66,7 @@ PlanningOutput TbbStrategy::plan(const PlanningInput& input) {
   // source grows the static obstacles by that excess; the others plan on them as given.
   const std::optional<ObstacleSet> grown = source_->obstacles(input, measured);
   last_ = sampler_.plan(start, {input.target_position_m, input.target_velocity_mps},
-                        grown ? *grown : input.obstacles, input.limits);
+                        grown ? *grown : input.obstacles, input.limits, drivableBox(input.field));
 
   PlanningOutput out;
   const double lookahead_s = navigator_->lookahead(input);
@@ -53,6 +75,7 @@ PlanningOutput TbbStrategy::plan(const PlanningInput& input) {
                                            input.target_heading_rad, input.angular, lookahead_s);
   out.planned_from = start;
   out.samples = sampleTrajectory(last_.path, sample_dt_s_);
+  if (!last_.valid) endAtFirstCollision(out.samples, last_.check);
   out.reference_position_m = start.position_m;
   out.reference_velocity_mps = start.velocity_mps;
   out.estimated_time_to_goal_s = last_.path.duration();

@@ -77,11 +77,23 @@ struct CandidateScore {
   double score_s = 0.0;            ///< duration + penalties (meaningful when !collides)
 };
 
+/// Where the robot's centre can be: inside the field's boundary walls by its radius, m.
+/// Pivots are kept in it, so no candidate is drawn through a wall toward a point off the
+/// field, and a remembered pivot cannot drift out of the field cycle after cycle.
+struct DrivableBox {
+  Vec2 min_m = Vec2::Zero();
+  Vec2 max_m = Vec2::Zero();
+};
+
 /// Checks `path` at t = 0, dt, ... and duration() + hold_end_s against `obstacles` at the
 /// same times (checkTrajectory's sampling). With `start_inside`, samples before the path
 /// first reaches free space are not collisions; they count as time_inside_s.
+/// A sample outside `drivable` (when given) is a collision, escaping or not: an escape
+/// from an obstacle at the field's edge (a defense area reaches the boundary wall behind
+/// the goal line) must not count the wall as the same obstacle and come out beyond it.
 CandidateScore scoreCandidate(const TrajectoryPath& path, const ObstacleSet& obstacles,
-                              const TbbSamplerParams& params, bool start_inside);
+                              const TbbSamplerParams& params, bool start_inside,
+                              const DrivableBox* drivable = nullptr);
 
 struct SamplerResult {
   TrajectoryPath path{State2D{}};
@@ -102,7 +114,8 @@ class BangBangSampler {
  public:
   BangBangSampler(const TbbSamplerParams& params, std::uint64_t seed);
   SamplerResult plan(const State2D& start, const State2D& goal, const ObstacleSet& obstacles,
-                     const MotionLimits& limits);
+                     const MotionLimits& limits,
+                     const std::optional<DrivableBox>& drivable = std::nullopt);
   /// Forgets the last choice and re-seeds, so the next plan equals a fresh sampler's.
   void reset();
   const TbbSamplerParams& params() const { return params_; }
