@@ -8,6 +8,6 @@ if(NAVBENCH_BUILD_TESTS)
 
   # Writes one sample of every type to an LCM log for the Python round-trip test.
   add_executable(navbench-write-samples write_samples.cpp lcm_samples.cpp)
-  target_link_libraries(navbench-write-samples PRIVATE navbench_lcmtypes lcm)
+  target_link_libraries(navbench-write-samples PRIVATE navbench_node navbench_lcmtypes lcm)
   navbench_target_defaults(navbench-write-samples)
 endif()

@@ -162,6 +162,16 @@ def test_errors_are_one_clear_line_and_a_nonzero_exit(tmp_path, capsys):
     assert "unknown benchmark" in capsys.readouterr().err
 
 
+def test_random_bytes_are_not_an_lcm_log_named_by_the_file(tmp_path, capsys):
+    run = tmp_path / "r"
+    run.mkdir()
+    log = run / "run.lcmlog"
+    log.write_bytes(np.random.default_rng(17).bytes(4096))
+    assert main(["tables", str(run), "--out", str(tmp_path / "t")]) == 1
+    err = capsys.readouterr().err.strip().splitlines()
+    assert err == [f"navbench: error: not an LCM log: {log}"]
+
+
 def test_discover_accepts_run_dirs_logs_and_folders(run_dir):
     found = discover.discover([str(run_dir)])
     assert [r.name for r in found] == ["simple-tbbes", "simple-vg"]

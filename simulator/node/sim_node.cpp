@@ -88,14 +88,18 @@ class SimNode {
 
  private:
   void subscribe() {
-    bus_.subscribe<nbmsg::sync_t>(
-        node::kChannelSync, [this](const nbmsg::sync_t& msg, const std::string&) {
-          if (!barrier_.onSync(msg.participant, msg.frame_number)) {
-            // not a lockstep participant of this run: counted
-            bus_.report().reject("sync_unknown_participant",
-                                 "SYNC from '" + msg.participant + "', which is no participant");
-          }
-        });
+    // On the wall clock nothing waits for a SYNC: the participants' SYNCs are not bad
+    // input there, and counting them (about 240 a second) hid the real rejections.
+    if (run_.lockstep) {
+      bus_.subscribe<nbmsg::sync_t>(
+          node::kChannelSync, [this](const nbmsg::sync_t& msg, const std::string&) {
+            if (!barrier_.onSync(msg.participant, msg.frame_number)) {
+              // not a lockstep participant of this run: counted
+              bus_.report().reject("sync_unknown_participant",
+                                   "SYNC from '" + msg.participant + "', which is no participant");
+            }
+          });
+    }
     bus_.subscribe<process_status_t>(node::kChannelStatus,
                                      [this](const process_status_t& msg, const std::string&) {
                                        if (msg.state == process_status_t::STATE_READY)

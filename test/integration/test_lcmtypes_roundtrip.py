@@ -67,7 +67,7 @@ def check_message(msg, counter: Counter, where: str) -> int:
 @pytest.fixture(scope="module")
 def samples_log(tmp_path_factory):
     path = tmp_path_factory.mktemp("samples") / "samples.lcmlog"
-    subprocess.run([str(paths.binary("navbench-write-samples")), str(path)], check=True)
+    subprocess.run([str(paths.binary("navbench-write-samples")), "--out", str(path)], check=True)
     log = lcm.EventLog(str(path), "r")
     events = {}
     while (event := log.read_next_event()) is not None:
@@ -98,3 +98,25 @@ def test_python_fingerprints_match_the_pinned_ones():
     for name, cls in messages.all_types().items():
         actual[name] = int.from_bytes(cls._get_packed_fingerprint(), "big", signed=True)
     assert actual == pinned
+
+
+@pytest.mark.parametrize(
+    "argv, code, said",
+    [
+        (["--help"], 0, "usage"),
+        (["samples.lcmlog"], 2, "unexpected argument 'samples.lcmlog'"),
+        ([], 2, "give exactly one of --out FILE and --fingerprints"),
+        (["--out", "x.lcmlog", "--fingerprints"], 2, "give exactly one of"),
+    ],
+)
+def test_write_samples_has_help_and_writes_nothing_it_was_not_asked_to(tmp_path, argv, code, said):
+    done = subprocess.run(
+        [str(paths.binary("navbench-write-samples")), *argv],
+        cwd=tmp_path,
+        capture_output=True,
+        text=True,
+        check=False,
+    )
+    assert done.returncode == code, done.stderr
+    assert said in done.stdout + done.stderr
+    assert list(tmp_path.iterdir()) == []  # no log named --help, or any other

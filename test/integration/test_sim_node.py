@@ -224,3 +224,18 @@ def test_realtime_mode_runs_without_waiting_for_participants(private_bus, tmp_pa
     assert result.sim_summary["exit_code"] == 0
     assert result.sim_summary["frames"] == 30
     assert result.leftovers == []
+
+
+def test_realtime_mode_ignores_syncs_and_still_counts_bad_input(private_bus, tmp_path):
+    # The participant syncs under a name the simulator does not know, as every hand-started
+    # process does on a real-time bus: no rejection for that, but the bad input counts.
+    result = session.run_session(
+        tmp_path,
+        ["--realtime", "--duration-s", "1", "--realism", "none"],
+        [("a", scripted("stranger", "--robots", "2", "--inject-bad-input-at-frame", "10"))],
+        timeout_s=60,
+    )
+    assert result.sim_summary["exit_code"] == 0
+    rejected = result.sim_summary["rejected"]
+    assert "sync_unknown_participant" not in rejected
+    assert rejected["not_finite"] == 1 and rejected["team_mismatch"] == 1

@@ -24,6 +24,10 @@ from navbench.analysis import messages, plausible, wire
 IGNORED_CHANNELS = frozenset({"LCM_SELF_TEST", "NAVBENCH_PROBE"})
 
 
+# the first four bytes of every LCM log event (big-endian 0xEDA1DA01)
+LCM_SYNC_WORD = bytes.fromhex("eda1da01")
+
+
 class LogError(RuntimeError):
     """A log that cannot be read at all (missing, empty, not an LCM log)."""
 
@@ -53,6 +57,10 @@ def iter_events(path: Path) -> Iterator[Tuple[str, int, bytes]]:
         raise LogError(f"{path}: no such log")
     if path.stat().st_size == 0:
         raise LogError(f"{path}: the log is empty")
+    with open(path, "rb") as head:
+        if head.read(4) != LCM_SYNC_WORD:
+            # lcm's reader would skip garbage looking for an event, which hides the cause
+            raise LogError(f"not an LCM log: {path}")
     try:
         log = lcm.EventLog(str(path), "r")
     except (IOError, OSError, ValueError) as error:

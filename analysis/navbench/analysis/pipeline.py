@@ -18,6 +18,8 @@ import numpy as np
 import pandas as pd
 
 from navbench.analysis.discover import Run, discover
+from navbench.analysis.progress import Progress
+from navbench.analysis.progress import of as progress_of
 
 
 @dataclass
@@ -90,7 +92,7 @@ def measure_run(run: Run) -> RunMeasurement:
 
 
 @contextlib.contextmanager
-def _measured(runs: Sequence[Run], jobs: int, progress: bool) -> Iterator:
+def _measured(runs: Sequence[Run], jobs: int, progress: Progress) -> Iterator:
     """measure_run over `runs` in order, in `jobs` worker processes when that helps."""
     pool = None
     if jobs > 1 and len(runs) > 1:
@@ -100,10 +102,7 @@ def _measured(runs: Sequence[Run], jobs: int, progress: bool) -> Iterator:
         results = pool.map(measure_run, runs)
     else:
         results = map(measure_run, runs)
-    if progress:
-        from tqdm import tqdm
-
-        results = tqdm(results, total=len(runs), desc="runs", unit="run", disable=None)
+    results = progress.bar(results, total=len(runs), unit="run")
     try:
         yield results
     finally:
@@ -136,18 +135,21 @@ def _with_lower_bounds(
 
 
 def measure(
-    runs: Sequence[Run], tool: Optional[Path] = None, progress: bool = False, jobs: int = 1
+    runs: Sequence[Run], tool: Optional[Path] = None, progress=False, jobs: int = 1
 ) -> Analysis:
     """Reads every run (in `jobs` worker processes), segments and measures its tasks, then
     asks navbench-traj (`tool`) once for every task's lower bound. A run that cannot be
     read fails the whole call with its name; a run without tasks is skipped with a warning,
-    unless no run has any (NoTasksError)."""
+    unless no run has any (NoTasksError). `progress`: a Progress, or True / False (shown
+    on a terminal / never)."""
     from navbench.analysis import plan_status
 
     tables, problems, empty = [], [], []
     planning: Dict[str, list] = {}
     statuses: Dict[str, list] = {}
     events = size = 0
+    progress = progress_of(progress)
+    progress.stage(f"reading {len(runs)} run(s), {jobs} at a time")
     with _measured(runs, jobs, progress) as results:
         for run, measured in zip(runs, results):
             problems.extend(p if run.name in p else f"{run.name}: {p}" for p in measured.problems)
@@ -165,6 +167,7 @@ def measure(
     if not tables:
         raise empty[0]
     problems.extend(f"{error} (run skipped)" for error in empty)
+    progress.stage(f"lower bounds of {sum(len(t) for t in tables)} tasks (navbench-traj)")
     tasks = _with_lower_bounds(pd.concat(tables, ignore_index=True), tool, problems)
     # the plan status counts last, after every column the tables had before them
     tasks = tasks[
@@ -195,7 +198,7 @@ def lower_bound_tool() -> Optional[Path]:
 
 
 def analyse(
-    arguments: Sequence, jobs: int = 2, progress: bool = True
+    arguments: Sequence, jobs: int = 2, progress=True
 ) -> Tuple[List[Run], Analysis]:
     """The runs named by `arguments` (run dirs, .lcmlog files or folders of them), found,
     read, segmented and measured."""

@@ -209,9 +209,23 @@ def _save(fig, out: Path, stem: str) -> List[Path]:
     return paths
 
 
+def default_task(tasks: pd.DataFrame) -> int:
+    """The row of the task the trajectory and heat-map figures show without --task: among
+    the counted tasks (all, if none is), a redirected one (1 to 5 target changes, if any
+    is) with the longest start-to-target distance; the first such row on a tie. So the
+    figure shows a changing plan rather than a short hop or a marking task's per-cycle
+    retargeting (cli/analysis.py's --task help says the same)."""
+    pool = tasks[tasks["counted"]] if tasks["counted"].any() else tasks
+    redirected = pool[(pool["n_target_changes"] >= 1) & (pool["n_target_changes"] <= 5)]
+    pool = redirected if len(redirected) else pool
+    span = (pool["start_x"] - pool["target_x"]) ** 2 + (pool["start_y"] - pool["target_y"]) ** 2
+    ranked = pool.assign(_span=span).sort_values("_span", ascending=False, kind="stable")
+    return int(ranked.index[0])
+
+
 def write_all(analysis, runs: Sequence, out: Path, task: Optional[int] = None) -> List[Path]:
     """Every figure for `analysis`: distributions, planning time, and the trajectory and
-    dispersion heat-map of one task (row `task` of the task table, or the first counted)."""
+    dispersion heat-map of one task (row `task` of the task table, else default_task)."""
     from navbench.analysis import logs
 
     out = Path(out)
@@ -231,15 +245,7 @@ def write_all(analysis, runs: Sequence, out: Path, task: Optional[int] = None) -
     planning_histogram(ax, analysis.planning_us)
     written += _save(fig, out, "planning_time")
     if task is None:
-        # A redirected task (a few target changes) with the longest span, so the figure
-        # shows a changing plan rather than a short hop or a marking task's per-cycle
-        # retargeting.
-        pool = tasks[tasks["counted"]] if tasks["counted"].any() else tasks
-        redirected = pool[(pool["n_target_changes"] >= 1) & (pool["n_target_changes"] <= 5)]
-        pool = redirected if len(redirected) else pool
-        span = (pool["start_x"] - pool["target_x"]) ** 2 + (pool["start_y"] - pool["target_y"]) ** 2
-        ranked = pool.assign(_span=span).sort_values("_span", ascending=False, kind="stable")
-        task = int(ranked.index[0])
+        task = default_task(tasks)
     if task not in tasks.index:
         raise ValueError(f"--task {task}: no such task row (0..{len(tasks) - 1})")
     row = tasks.loc[task]

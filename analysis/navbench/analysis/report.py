@@ -24,13 +24,17 @@ def build(
     baseline: str = "vg",
     seed: int = 20240601,
     jobs: int = 2,
-    progress: bool = True,
+    progress=True,
     figures: bool = True,
 ) -> Report:
-    """The tables (and, with `figures`, the figures) of the runs, written under `out_dir`."""
+    """The tables (and, with `figures`, the figures) of the runs, written under `out_dir`.
+    `progress`: a Progress, or True / False (shown on a terminal / never)."""
     from navbench.analysis import pipeline, plots, table_formats, tables
+    from navbench.analysis.progress import of as progress_of
 
+    progress = progress_of(progress, "navbench tables")
     found, analysis = pipeline.analyse(run_args, jobs=jobs, progress=progress)
+    progress.stage(f"tables of {len(analysis.tasks)} tasks (bootstrap CIs, tests)")
     built = tables.build_all(
         analysis.tasks,
         analysis.planning_us,
@@ -51,7 +55,10 @@ def build(
         "outcomes": {k: int(v) for k, v in analysis.tasks["outcome"].value_counts().items()},
         "problems": analysis.problems,
     }
-    figure_files = plots.write_all(analysis, found, out_dir / "figures") if figures else []
+    figure_files = []
+    if figures:
+        progress.stage("figures")
+        figure_files = plots.write_all(analysis, found, out_dir / "figures")
     return Report(built, accounting, files, figure_files)
 
 
@@ -70,9 +77,9 @@ def markdown(report: Report) -> str:
     return "\n\n".join(parts)
 
 
-def write_report(run_dirs: Sequence, out_dir: Path, jobs: int = 2) -> Report:
+def write_report(run_dirs: Sequence, out_dir: Path, jobs: int = 2, progress=True) -> Report:
     """Builds everything, prints the tables and the paths of every file written."""
-    report = build(run_dirs, out_dir, jobs=jobs)
+    report = build(run_dirs, out_dir, jobs=jobs, progress=progress)
     print(markdown(report))
     print(f"\ntables: {Path(out_dir)} (CSV, Markdown, LaTeX; tasks.csv)")
     for path in report.figure_files:

@@ -3,20 +3,25 @@ build (the lower bound is NaN, with a warning, without navbench-traj)."""
 
 from __future__ import annotations
 
+from navbench.cli import values
 from navbench.cli.common import default_jobs, out_dir
+
+# command -> the folder under runs/ it writes into without --out (runs/NAME-TIMESTAMP)
+OUT_NAMES = {"tables": "tables", "plot": "plots"}
 
 
 def cmd_tables(args) -> int:
     from navbench.analysis import report, table_formats
+    from navbench.analysis.progress import Progress
 
-    out = out_dir(args, "tables")
+    out = out_dir(args, OUT_NAMES["tables"])
     built = report.build(
         args.runs,
         out,
         baseline=args.baseline,
         seed=args.seed,
         jobs=args.jobs,
-        progress=not args.json,
+        progress=Progress.for_terminal("navbench tables", args.quiet),
         figures=False,
     )
     if args.json:
@@ -29,16 +34,19 @@ def cmd_tables(args) -> int:
 
 def cmd_plot(args) -> int:
     from navbench.analysis import pipeline, plots
+    from navbench.analysis.progress import Progress
 
+    progress = Progress.for_terminal("navbench plot", args.quiet)
     # pipeline.analyse discovers the runs once and finds navbench-traj, as `tables` does.
-    found, analysis = pipeline.analyse(args.runs, jobs=args.jobs, progress=True)
-    out = out_dir(args, "plots")
+    found, analysis = pipeline.analyse(args.runs, jobs=args.jobs, progress=progress)
+    out = out_dir(args, OUT_NAMES["plot"])
+    progress.stage(f"figures into {out}")
     written = plots.write_all(analysis, found, out, task=args.task)
     print(f"{len(written)} figure files written to {out}")
     return 0
 
 
-def _add_runs(parser) -> None:
+def _add_runs(parser, out_name: str) -> None:
     parser.add_argument(
         "runs",
         nargs="+",
@@ -46,33 +54,43 @@ def _add_runs(parser) -> None:
         help="run directories (run.lcmlog + manifest.json), .lcmlog files, or "
         "directories holding them",
     )
-    parser.add_argument("--out", help="output directory (default runs/COMMAND-TIMESTAMP)")
+    parser.add_argument(
+        "--out",
+        help=f"output directory (default: runs/{out_name}-TIMESTAMP inside "
+        "the repository)",
+    )
+    parser.add_argument(
+        "--quiet",
+        action="store_true",
+        help="no progress on stderr (shown only when stderr is a terminal)",
+    )
     parser.add_argument(
         "--jobs",
-        type=int,
+        type=values.count,
         default=default_jobs(),
         help="worker processes reading runs (default: the cores, at most 4)",
     )
 
 
 def configure_tables(parser) -> None:
-    _add_runs(parser)
+    _add_runs(parser, OUT_NAMES["tables"])
     parser.add_argument("--json", action="store_true", help="print one JSON object")
     parser.add_argument(
         "--baseline", default="vg", help="strategy every other one is tested against (default vg)"
     )
-    parser.add_argument("--seed", type=int, default=20240601, help="bootstrap seed")
+    parser.add_argument("--seed", type=values.seed, default=20240601, help="bootstrap seed")
     parser.set_defaults(func=cmd_tables)
 
 
 def configure_plot(parser) -> None:
-    _add_runs(parser)
+    _add_runs(parser, OUT_NAMES["plot"])
     parser.add_argument(
         "--task",
         type=int,
         default=None,
-        help="task row for the trajectory and heat-map figures (default: a "
-        "redirected task with the longest span)",
+        help="task row (0-based, in tasks.csv order) for the trajectory and heat-map figures (default: "
+        "of the counted tasks, a redirected one, 1 to 5 target changes, with the longest "
+        "start-to-target distance)",
     )
     parser.set_defaults(func=cmd_plot)
 

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import json
 
+from navbench.cli import values
 from navbench.cli.common import add_bus_options, default_jobs, enter_bus, out_dir
 
 
@@ -110,21 +111,21 @@ def configure_bench(p) -> None:
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.add_argument(
         "--repetitions",
-        type=int,
+        type=values.count,
         default=None,
         help="repetitions (median; default 5 for sim, 3 for analysis)",
     )
     p.add_argument(
-        "--tasks", type=int, default=None, help="analysis: synthetic tasks in total (default 600)"
+        "--tasks", type=values.count, default=None, help="analysis: synthetic tasks in total (default 600)"
     )
     p.add_argument(
         "--jobs",
-        type=int,
+        type=values.count,
         default=default_jobs(),
         help="analysis: worker processes reading runs (default: the cores, at " "most 4)",
     )
     p.add_argument(
-        "--sim-seconds", type=float, default=20.0, help="sim time of each lockstep repetition"
+        "--sim-seconds", type=values.positive, default=20.0, help="sim time of each lockstep repetition"
     )
     add_bus_options(p)
     p.set_defaults(func=cmd_bench)
@@ -132,12 +133,12 @@ def configure_bench(p) -> None:
 
 def configure_calibrate_delay(p) -> None:
     p.add_argument("--json", action="store_true", help="print one JSON object")
-    p.add_argument("--repetitions", type=int, default=30)
-    p.add_argument("--half-period-s", type=float, default=0.25)
-    p.add_argument("--speed", type=float, default=1.5, help="full-speed command, m/s")
+    p.add_argument("--repetitions", type=values.count, default=30)
+    p.add_argument("--half-period-s", type=values.positive, default=0.25)
+    p.add_argument("--speed", type=values.positive, default=1.5, help="full-speed command, m/s")
     p.add_argument("--realism", default="realistic", choices=["none", "realistic"])
-    p.add_argument("--actuation-delay-s", type=float, default=0.030)
-    p.add_argument("--seed", type=int, default=1)
+    p.add_argument("--actuation-delay-s", type=values.non_negative, default=0.030)
+    p.add_argument("--seed", type=values.seed, default=1)
     p.add_argument("--out", help="output directory")
     add_bus_options(p)
     p.set_defaults(func=cmd_calibrate_delay)

@@ -9,6 +9,7 @@ import sys
 import time
 from pathlib import Path
 
+from navbench.cli import values
 from navbench.cli.common import add_bus_options, enter_bus, out_dir
 from navbench.experiments.matrix import THESIS_SCENARIOS
 
@@ -49,7 +50,7 @@ def cmd_demo(args) -> int:
         f"{result.wall_time_s:.0f} s wall",
         file=sys.stderr,
     )
-    report.write_report(ok, out / "tables", jobs=args.jobs)
+    report.write_report(ok, out / "tables", jobs=args.jobs, progress=not args.quiet)
     return 0 if not result.failed else 3
 
 
@@ -103,7 +104,7 @@ def cmd_matrix(args) -> int:
 
     scenarios = matrix.scenario_paths(args.scenarios.split(","), demo=args.demo)
     strategies = args.strategies.split(",") if args.strategies else prepare.known_strategies()
-    seeds = [int(s) for s in args.seeds.split(",")]
+    seeds = args.seeds
     out_root = Path(args.out) if args.out else paths.repo_root() / "runs" / "matrix"
     specs = matrix.specs(scenarios, strategies, seeds, out_root, deadline_ms=args.deadline_ms)
     matrix.strategy_params(specs, args.params)
@@ -132,17 +133,25 @@ def cmd_matrix(args) -> int:
         )
     ok_dirs = [r.spec.out_dir for r in result.results if r.ok]
     if ok_dirs and not args.no_tables:
-        report.write_report(ok_dirs, out_root / "tables")
+        report.write_report(ok_dirs, out_root / "tables", progress=not args.quiet)
     return 0 if not result.failed else 3
 
 
 def cmd_replay(args) -> int:
-    from navbench.experiments import replay
+    from navbench.experiments import bus, replay
 
+    log = replay.log_of(Path(args.log))
+    if args.record is None and not args.host_bus and not bus.in_private_namespace():
+        print(
+            f"navbench replay: playing {log} into a private bus where nothing listens; to "
+            "see it, add --record OUT (re-record it), --host-bus (play it to the host's "
+            "bus), or use ./navbench spy --replay LOG (watch it in lcm-spy)",
+            file=sys.stderr,
+        )
     enter_bus(args)
     speed = args.speed if args.speed is not None else 1.0
     result = replay.replay(
-        Path(args.log),
+        log,
         speed=speed,
         record=Path(args.record) if args.record else None,
         channels=args.channels,
@@ -182,8 +191,8 @@ def cmd_spy(args) -> int:
 
 def configure_demo(p) -> None:
     p.add_argument("--strategies", default="vg,tbb,tbbes", help="comma-separated strategies")
-    p.add_argument("--seed", type=int, default=1)
-    p.add_argument("--jobs", type=int, default=2, help="runs at a time (default 2)")
+    p.add_argument("--seed", type=values.seed, default=1)
+    p.add_argument("--jobs", type=values.count, default=2, help="runs at a time (default 2)")
     p.add_argument("--out", help="output directory (default runs/demo-TIMESTAMP)")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.set_defaults(func=cmd_demo)
@@ -192,12 +201,14 @@ def configure_demo(p) -> None:
 def configure_run(p) -> None:
     p.add_argument("--scenario", required=True, help="scenario YAML file")
     p.add_argument("--strategy", required=True, help="navigation strategy (vg, tbb, tbbes, ...)")
-    p.add_argument("--seed", type=int, default=1)
+    p.add_argument("--seed", type=values.seed, default=1)
     p.add_argument("--out", help="run directory (default runs/SCENARIO-STRATEGY-sSEED-TIME)")
     p.add_argument("--params", help="strategy parameter YAML")
     p.add_argument("--realism", choices=["none", "realistic"], help="override the scenario's")
-    p.add_argument("--deadline-ms", type=int, default=5000, help="lockstep deadline per frame")
-    p.add_argument("--timeout-s", type=float, default=3600.0, help="wall-clock limit")
+    p.add_argument(
+        "--deadline-ms", type=values.count, default=5000, help="lockstep deadline per frame"
+    )
+    p.add_argument("--timeout-s", type=values.positive, default=3600.0, help="wall-clock limit")
     p.add_argument("--force", action="store_true", help="rerun a finished run directory")
     add_bus_options(p)
     p.set_defaults(func=cmd_run)
@@ -211,11 +222,11 @@ def configure_matrix(p) -> None:
     )
     p.add_argument("--demo", action="store_true", help="use each scenario's demo version")
     p.add_argument("--strategies", default="", help="comma-separated (default: all)")
-    p.add_argument("--seeds", default="1", help="comma-separated seeds")
-    p.add_argument("--jobs", type=int, default=2, help="local workers (default 2)")
+    p.add_argument("--seeds", type=values.seeds, default=[1], help="comma-separated seeds")
+    p.add_argument("--jobs", type=values.count, default=2, help="local workers (default 2)")
     p.add_argument("--scheduler", help="address of an existing dask scheduler")
     p.add_argument("--out", help="root directory (default runs/matrix)")
-    p.add_argument("--deadline-ms", type=int, default=5000)
+    p.add_argument("--deadline-ms", type=values.count, default=5000)
     p.add_argument("--force", action="store_true", help="rerun finished runs")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.add_argument("--no-tables", action="store_true", help="skip the analysis at the end")
@@ -224,7 +235,7 @@ def configure_matrix(p) -> None:
         action="append",
         metavar="STRATEGY=FILE",
         help="parameter YAML for every run of STRATEGY (repeatable), e.g. "
-        "tbb=thesis_tbb.yaml with delay_margin: false",
+        "tbb=planner/params/tbb_thesis.yaml: the thesis's plain TBB (no delay margin)",
     )
     # testing only (matrix.inject_faults)
     p.add_argument("--fault", action="append", metavar="KEY=FAULT", help=argparse.SUPPRESS)
@@ -232,10 +243,10 @@ def configure_matrix(p) -> None:
 
 
 def configure_replay(p) -> None:
-    p.add_argument("log")
+    p.add_argument("log", metavar="LOG", help="an LCM log, or a run directory (its run.lcmlog)")
     p.add_argument(
         "--speed",
-        type=float,
+        type=values.positive,
         default=None,
         help="playback speed multiplier of the recording's wall-clock pace " "(default 1)",
     )
@@ -247,7 +258,7 @@ def configure_replay(p) -> None:
 
 def configure_spy(p) -> None:
     p.add_argument("--replay", metavar="LOG", help="play this log on the spy's bus")
-    p.add_argument("--speed", type=float, default=1.0, help="playback speed of --replay")
+    p.add_argument("--speed", type=values.positive, default=1.0, help="playback speed of --replay")
     add_bus_options(p)
     p.set_defaults(func=cmd_spy)
 

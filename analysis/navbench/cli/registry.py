@@ -88,8 +88,9 @@ COMMANDS: List[Command] = [
         module="analysis",
         readme="Tables 1–4 (mean ± std, 95 % bootstrap CI, Mann-Whitney p against VG), "
         "planning time and plan status per strategy, as CSV, Markdown, LaTeX "
-        "(`--json`: one JSON object); `tasks.csv` (`docs/metrics.md`); needs no "
-        "build",
+        "(`--json`: one JSON object); `tasks.csv` (`docs/metrics.md`); into "
+        "`runs/tables-TIMESTAMP/` inside the repository unless `--out DIR`; progress on "
+        "stderr at a terminal (`--quiet`: none); needs no build",
     ),
     Command(
         "plot",
@@ -97,16 +98,20 @@ COMMANDS: List[Command] = [
         args="RUNS...",
         module="analysis",
         readme="the thesis's figures: distributions, trajectories on the field, the "
-        "dispersion heat-map, planning-time histograms; needs no build",
+        "dispersion heat-map, planning-time histograms; into `runs/plots-TIMESTAMP/` "
+        "inside the repository unless `--out DIR`; progress on stderr at a terminal "
+        "(`--quiet`: none); needs no build",
     ),
     Command(
         "replay",
-        "replay a log with the real lcm-logplayer",
-        args="LOG",
+        "replay a log or a run directory with the real lcm-logplayer",
+        args="LOG|RUN_DIR",
         module="experiments",
         needs_build=True,
-        readme="replays a log with the real `lcm-logplayer` (`--speed S`; `--record OUT`: "
-        "re-recorded by `navbench-record`; `--host-bus`)",
+        readme="replays a log (or a run directory's `run.lcmlog`) with the real "
+        "`lcm-logplayer` on a private bus, where nothing listens unless you add "
+        "`--record OUT` (re-recorded by `navbench-record`) or `--host-bus`; to watch it, "
+        "`spy --replay LOG`; `--speed S`",
     ),
     Command(
         "spy",

@@ -7,6 +7,7 @@ import json
 import sys
 from pathlib import Path
 
+from navbench.cli import values
 from navbench.experiments.hostile import CHANNEL_TYPES, KINDS
 
 
@@ -70,22 +71,22 @@ def cmd_soak(args) -> int:
 
 
 def configure_fuzz(p) -> None:
-    p.add_argument("--count", type=int, default=10_000, help="messages to send (default 10000)")
-    p.add_argument("--rate", type=float, default=5000.0, help="at most this many per second")
-    p.add_argument("--duration-s", type=float, default=60.0, help="wall-clock limit")
-    p.add_argument("--seed", type=int, default=1)
+    p.add_argument("--count", type=values.count, default=10_000, help="messages to send (default 10000)")
+    p.add_argument("--rate", type=values.positive, default=5000.0, help="at most this many per second")
+    p.add_argument("--duration-s", type=values.positive, default=60.0, help="wall-clock limit")
+    p.add_argument("--seed", type=values.seed, default=1)
     p.add_argument("--channels", help=f"comma-separated (default: {','.join(CHANNEL_TYPES)})")
     p.add_argument("--kinds", help=f"comma-separated (default: {','.join(KINDS)})")
     p.add_argument(
         "--wait-for-sim-s",
-        type=float,
+        type=values.non_negative,
         default=0.0,
         help="wait this long for a navbench process to announce itself; "
         "stop when the simulator stops",
     )
     p.add_argument(
         "--per-frame",
-        type=int,
+        type=values.non_negative_int,
         default=0,
         help="at most this many messages per simulator frame (0: no such limit)",
     )
@@ -103,11 +104,11 @@ def configure_fuzz(p) -> None:
 
 
 def configure_soak(p) -> None:
-    p.add_argument("--minutes", type=float, required=True, help="wall-clock length of the soak")
+    p.add_argument("--minutes", type=values.positive, required=True, help="wall-clock length of the soak")
     p.add_argument("--scenario", help="scenario file (default scenarios/demo/simple_scene1.yaml)")
     p.add_argument("--strategy", default="tbbes")
-    p.add_argument("--first-seed", type=int, default=1000)
-    p.add_argument("--max-runs", type=int, help="stop after this many runs")
+    p.add_argument("--first-seed", type=values.seed, default=1000)
+    p.add_argument("--max-runs", type=values.count, help="stop after this many runs")
     p.add_argument("--out", help="root of the run directories (default runs/soak)")
     p.set_defaults(func=cmd_soak)
 

@@ -12,6 +12,7 @@ from __future__ import annotations
 import sys
 from pathlib import Path
 
+from navbench.cli import values
 from navbench.scenarios.presets import PRESETS
 
 
@@ -97,8 +98,8 @@ def configure_scenarios(parser) -> None:
     which.add_argument("--preset", choices=sorted(PRESETS), help="one committed scenario by name")
     gen.add_argument("--kind", default="simple", choices=["simple", "redirected", "marking"])
     gen.add_argument("--scene", type=int, default=1, choices=[1, 2, 3])
-    gen.add_argument("--tasks", type=int, default=100)
-    gen.add_argument("--seed", type=int)
+    gen.add_argument("--tasks", type=values.count, default=100)
+    gen.add_argument("--seed", type=values.seed)
     gen.add_argument("--division", default="B", choices=["A", "B"])
     gen.add_argument("--realism", default="realistic", choices=["none", "realistic"])
     gen.add_argument("--name", help="scenario name (default: the output file's stem)")

@@ -59,6 +59,19 @@ def channel_counts(log: Path, channels: Optional[str] = None) -> Dict[str, int]:
     return counts
 
 
+def log_of(path: Path) -> Path:
+    """The log a replay plays: `path` itself, or the run.lcmlog of a run directory (as
+    `tables` takes them)."""
+    path = Path(path)
+    if path.is_dir():
+        if not (path / session.LOG_NAME).is_file():
+            raise FileNotFoundError(f"{path}: a directory without {session.LOG_NAME}")
+        return path / session.LOG_NAME
+    if not path.is_file():
+        raise FileNotFoundError(f"{path}: no such log or run directory")
+    return path
+
+
 def replay(
     log: Path,
     speed: float = 1.0,

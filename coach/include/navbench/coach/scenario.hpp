@@ -17,6 +17,7 @@
 #include "navbench/common/field.hpp"
 #include "navbench/common/param_tree.hpp"
 #include "navbench/common/params.hpp"
+#include "navbench/common/physical_limits.hpp"
 #include "navbench/common/types.hpp"
 
 namespace navbench::coach {
@@ -129,11 +130,12 @@ struct RobotLimits {
 
   template <class V>
   void declare(V& v) {
-    v.number("vmax_mps", vmax_mps, "m/s", params::above(0.0),
+    // a robot's physical ceiling (common/physical_limits.hpp): beyond it, refused
+    v.number("vmax_mps", vmax_mps, "m/s", robotSpeedRange(),
              "speed limit (NAV_TASK max_speed, navbench-sim --vmax)");
-    v.number("accel_mps2", accel_mps2, "m/s^2", params::above(0.0),
+    v.number("accel_mps2", accel_mps2, "m/s^2", robotAccelRange(),
              "acceleration limit (navbench-sim --accel)");
-    v.number("brake_mps2", brake_mps2, "m/s^2", params::above(0.0),
+    v.number("brake_mps2", brake_mps2, "m/s^2", robotAccelRange(),
              "braking limit (navbench-sim --brake)");
   }
 };

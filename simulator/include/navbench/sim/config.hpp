@@ -11,6 +11,7 @@
 
 #include "navbench/common/field.hpp"
 #include "navbench/common/params.hpp"
+#include "navbench/common/physical_limits.hpp"
 
 namespace navbench::sim {
 
@@ -24,10 +25,11 @@ struct RobotLimits {
 
   template <class V>
   void declare(V& v) {
-    v.number("vmax_mps", vmax_mps, "m/s", params::above(0.0), "speed limit");
-    v.number("accel_mps2", accel_mps2, "m/s^2", params::above(0.0),
+    // a robot's physical ceiling (common/physical_limits.hpp): beyond it, refused
+    v.number("vmax_mps", vmax_mps, "m/s", robotSpeedRange(), "speed limit");
+    v.number("accel_mps2", accel_mps2, "m/s^2", robotAccelRange(),
              "acceleration limit (the speed rises)");
-    v.number("brake_mps2", brake_mps2, "m/s^2", params::above(0.0),
+    v.number("brake_mps2", brake_mps2, "m/s^2", robotAccelRange(),
              "braking limit (the velocity change opposes the motion)");
     v.number("omega_max_radps", omega_max_radps, "rad/s", params::above(0.0), "turn rate limit");
     v.number("alpha_max_radps2", alpha_max_radps2, "rad/s^2", params::above(0.0),
