@@ -26,12 +26,16 @@ def run_dir(tmp_path):
 def played(monkeypatch):
     """replay.replay and the move onto a private bus, recorded instead of done."""
     calls = []
-    monkeypatch.setattr(replay, "replay", lambda log, **kw: calls.append(log) or replay.ReplayResult(log))
+    monkeypatch.setattr(
+        replay, "replay", lambda log, **kw: calls.append(log) or replay.ReplayResult(log)
+    )
     monkeypatch.setattr("navbench.cli.experiments.enter_bus", lambda args: None)
     return calls
 
 
-def test_replay_into_an_empty_private_bus_says_what_to_do_next(run_dir, played, capsys, monkeypatch):
+def test_replay_into_an_empty_private_bus_says_what_to_do_next(
+    run_dir, played, capsys, monkeypatch
+):
     monkeypatch.setattr(bus, "in_private_namespace", lambda: False)
     assert main(["replay", str(run_dir)]) == 0
     assert played == [run_dir / "run.lcmlog"]  # the run directory's log

@@ -43,7 +43,7 @@ def _named_files(text: str):
 def _exists(name: str) -> bool:
     if "/" in name:
         return (ROOT / name).exists()
-    for folder, dirs, files in os.walk(ROOT):
+    for _folder, dirs, files in os.walk(ROOT):
         # not the build trees, the .venv, the run outputs
         dirs[:] = [d for d in dirs if not d.startswith((".", "build", "runs"))]
         if name in files:
@@ -139,7 +139,10 @@ def test_the_default_plot_task_is_the_one_the_help_describes():
         (["run", "--scenario", "s.yaml", "--strategy", "vg", "--seed", "-1"], "--seed"),
         (["run", "--scenario", "s.yaml", "--strategy", "vg", "--seed", "x"], "--seed"),
         (["run", "--scenario", "s.yaml", "--strategy", "vg", "--timeout-s", "nan"], "--timeout-s"),
-        (["run", "--scenario", "s.yaml", "--strategy", "vg", "--deadline-ms", "0"], "--deadline-ms"),
+        (
+            ["run", "--scenario", "s.yaml", "--strategy", "vg", "--deadline-ms", "0"],
+            "--deadline-ms",
+        ),
         (["demo", "--seed", "-1"], "--seed"),
         (["demo", "--jobs", "0"], "--jobs"),
         (["matrix", "--seeds", "1,-2"], "--seeds"),

@@ -44,7 +44,9 @@ def test_tables_runs_without_a_build_and_builds_nothing(tmp_path):
     assert "[navbench]" not in done.stderr
 
 
-@pytest.mark.parametrize("command", ["run", "demo", "matrix", "tables", "plot", "bench"])
+@pytest.mark.parametrize(
+    "command", ["run", "demo", "matrix", "tables", "plot", "bench", "replay", "soak", "lint"]
+)
 def test_help_of_a_command_builds_nothing(tmp_path, command):
     done = _navbench(command, "--help", build_dir=tmp_path, timeout=60)
     assert done.returncode == 0, done.stderr

@@ -197,9 +197,7 @@ def lower_bound_tool() -> Optional[Path]:
         return None
 
 
-def analyse(
-    arguments: Sequence, jobs: int = 2, progress=True
-) -> Tuple[List[Run], Analysis]:
+def analyse(arguments: Sequence, jobs: int = 2, progress=True) -> Tuple[List[Run], Analysis]:
     """The runs named by `arguments` (run dirs, .lcmlog files or folders of them), found,
     read, segmented and measured."""
     found = discover([str(a) for a in arguments])

@@ -56,8 +56,7 @@ def _add_runs(parser, out_name: str) -> None:
     )
     parser.add_argument(
         "--out",
-        help=f"output directory (default: runs/{out_name}-TIMESTAMP inside "
-        "the repository)",
+        help=f"output directory (default: runs/{out_name}-TIMESTAMP inside " "the repository)",
     )
     parser.add_argument(
         "--quiet",
@@ -88,9 +87,9 @@ def configure_plot(parser) -> None:
         "--task",
         type=int,
         default=None,
-        help="task row (0-based, in tasks.csv order) for the trajectory and heat-map figures (default: "
-        "of the counted tasks, a redirected one, 1 to 5 target changes, with the longest "
-        "start-to-target distance)",
+        help="task row (0-based, in tasks.csv order) for the trajectory and heat-map "
+        "figures (default: of the counted tasks, a redirected one, 1 to 5 target changes, "
+        "with the longest start-to-target distance)",
     )
     parser.set_defaults(func=cmd_plot)
 

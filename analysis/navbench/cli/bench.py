@@ -116,7 +116,10 @@ def configure_bench(p) -> None:
         help="repetitions (median; default 5 for sim, 3 for analysis)",
     )
     p.add_argument(
-        "--tasks", type=values.count, default=None, help="analysis: synthetic tasks in total (default 600)"
+        "--tasks",
+        type=values.count,
+        default=None,
+        help="analysis: synthetic tasks in total (default 600)",
     )
     p.add_argument(
         "--jobs",
@@ -125,7 +128,10 @@ def configure_bench(p) -> None:
         help="analysis: worker processes reading runs (default: the cores, at " "most 4)",
     )
     p.add_argument(
-        "--sim-seconds", type=values.positive, default=20.0, help="sim time of each lockstep repetition"
+        "--sim-seconds",
+        type=values.positive,
+        default=20.0,
+        help="sim time of each lockstep repetition",
     )
     add_bus_options(p)
     p.set_defaults(func=cmd_bench)

@@ -11,7 +11,6 @@ from pathlib import Path
 
 from navbench.cli import values
 from navbench.cli.common import add_bus_options, enter_bus, out_dir
-from navbench.experiments.matrix import THESIS_SCENARIOS
 
 
 def _first_line(reason: str) -> str:
@@ -102,7 +101,8 @@ def cmd_matrix(args) -> int:
     from navbench.analysis import report
     from navbench.experiments import matrix, prepare
 
-    scenarios = matrix.scenario_paths(args.scenarios.split(","), demo=args.demo)
+    names = args.scenarios.split(",") if args.scenarios else matrix.THESIS_SCENARIOS
+    scenarios = matrix.scenario_paths(names, demo=args.demo)
     strategies = args.strategies.split(",") if args.strategies else prepare.known_strategies()
     seeds = args.seeds
     out_root = Path(args.out) if args.out else paths.repo_root() / "runs" / "matrix"
@@ -217,8 +217,9 @@ def configure_run(p) -> None:
 def configure_matrix(p) -> None:
     p.add_argument(
         "--scenarios",
-        default=",".join(THESIS_SCENARIOS),
-        help="comma-separated names (scenarios/thesis/NAME.yaml) or paths",
+        default="",
+        help="comma-separated names (scenarios/thesis/NAME.yaml) or paths (default: the "
+        "seven thesis scenarios)",
     )
     p.add_argument("--demo", action="store_true", help="use each scenario's demo version")
     p.add_argument("--strategies", default="", help="comma-separated (default: all)")

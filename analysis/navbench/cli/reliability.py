@@ -71,8 +71,12 @@ def cmd_soak(args) -> int:
 
 
 def configure_fuzz(p) -> None:
-    p.add_argument("--count", type=values.count, default=10_000, help="messages to send (default 10000)")
-    p.add_argument("--rate", type=values.positive, default=5000.0, help="at most this many per second")
+    p.add_argument(
+        "--count", type=values.count, default=10_000, help="messages to send (default 10000)"
+    )
+    p.add_argument(
+        "--rate", type=values.positive, default=5000.0, help="at most this many per second"
+    )
     p.add_argument("--duration-s", type=values.positive, default=60.0, help="wall-clock limit")
     p.add_argument("--seed", type=values.seed, default=1)
     p.add_argument("--channels", help=f"comma-separated (default: {','.join(CHANNEL_TYPES)})")
@@ -104,7 +108,9 @@ def configure_fuzz(p) -> None:
 
 
 def configure_soak(p) -> None:
-    p.add_argument("--minutes", type=values.positive, required=True, help="wall-clock length of the soak")
+    p.add_argument(
+        "--minutes", type=values.positive, required=True, help="wall-clock length of the soak"
+    )
     p.add_argument("--scenario", help="scenario file (default scenarios/demo/simple_scene1.yaml)")
     p.add_argument("--strategy", default="tbbes")
     p.add_argument("--first-seed", type=values.seed, default=1000)

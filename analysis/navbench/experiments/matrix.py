@@ -236,11 +236,9 @@ def _run_on(
                 # run_isolated never raises for a failed run; this is the worker process
                 # dying under it (KilledWorker) or the cluster losing it. One lost run
                 # must not end the matrix: it is reported as failed like any other.
-                result = RunResult(
-                    futures[future],
-                    False,
-                    f"the dask worker running it failed: " f"{type(error).__name__}: {error}",
-                )
+                reason = f"the dask worker running it failed: {type(error).__name__}: {error}"
+                result = RunResult(futures[future], False, reason)
+                runner.mark_abandoned(futures[future], reason)
             results.append(result)
             bar.update(1)
             failed = len([r for r in results if not r.ok])

@@ -12,6 +12,8 @@ supervise (the watch and Ctrl-C safety), blame (who failed) and manifest (the re
 
 from __future__ import annotations
 
+import contextlib
+import fcntl
 import json
 import resource
 import shutil
@@ -23,10 +25,44 @@ from pathlib import Path
 
 from navbench.experiments import blame, bus, launch, manifest, prepare, processes, supervise
 from navbench.experiments.faults import FaultTrigger
-from navbench.experiments.spec import RunResult, RunSpec
+from navbench.experiments.spec import RunResult, RunSpec, SpecError
 
 # The hidden CLI command run_isolated's child runs (navbench.cli.internal).
 CHILD_COMMAND = "run-child"
+
+# A run directory is run by one process at a time. A dask worker lost mid-run has its run
+# re-run on another worker while the first attempt may still be stopping its processes
+# (SIGINT from setpriv --pdeathsig); the two must not write the same files. The kernel
+# releases an flock when its holder dies, and NFSv4 carries it between machines.
+LOCK_NAME = ".navbench.lock"
+LOCK_WAIT_S = 120.0
+
+
+@contextlib.contextmanager
+def exclusive(out: Path, wait_s: float = LOCK_WAIT_S):
+    """Holds the run directory's lock, waiting up to `wait_s` for an earlier attempt to
+    end; raises SpecError after that. A directory that cannot be made is left to the
+    preflight, which says why."""
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+        handle = open(out / LOCK_NAME, "a")  # noqa: SIM115 - held for the whole run
+    except OSError:
+        yield
+        return
+    with handle:
+        deadline = time.monotonic() + wait_s
+        while True:
+            try:
+                fcntl.flock(handle, fcntl.LOCK_EX | fcntl.LOCK_NB)
+                break
+            except BlockingIOError:
+                if time.monotonic() > deadline:
+                    raise SpecError(
+                        f"{out} is being run by another process (it holds {LOCK_NAME}); "
+                        f"waited {wait_s:.0f} s"
+                    ) from None
+                time.sleep(0.2)
+        yield
 
 
 def _play(prepared: prepare.Prepared) -> manifest.Outcome:
@@ -70,14 +106,15 @@ def run_one(spec: RunSpec, force: bool = False, quiet: bool = False) -> RunResul
     """
     if not bus.in_private_namespace():
         raise bus.IsolationError("navbench run must run in a private network namespace")
-    prepared = prepare.prepare(spec, force)
-    record = manifest.initial(prepared)
-    # Written before anything starts: a runner that is itself killed leaves "running".
-    manifest.write(prepared.out, record)
-    outcome = _play(prepared)
-    # A Ctrl-C from here on waits until the manifest is written (it is the run's record).
-    with supervise.signals_deferred():
-        record = manifest.conclude(prepared, record, outcome)
+    with exclusive(Path(spec.out_dir)):
+        prepared = prepare.prepare(spec, force)
+        record = manifest.initial(prepared)
+        # Written before anything starts: a runner that is itself killed leaves "running".
+        manifest.write(prepared.out, record)
+        outcome = _play(prepared)
+        # A Ctrl-C from here on waits until the manifest is written (the run's record).
+        with supervise.signals_deferred():
+            record = manifest.conclude(prepared, record, outcome)
     reason = record["reason"]
     if not quiet:
         status = "ok" if not reason else "FAILED"
@@ -142,6 +179,25 @@ def run_isolated(spec: RunSpec, force: bool = False) -> RunResult:
         return RunResult(spec, False, record["reason"], record)
     # No manifest of this attempt: the child failed before the run (bad input).
     return RunResult(spec, False, said)
+
+
+def mark_abandoned(spec: RunSpec, reason: str) -> None:
+    """A run whose runner died with its dask worker: a manifest it left at "running" becomes
+    a failed one that says why, once no process holds the run directory (an attempt that
+    is still stopping, or the re-run dask started elsewhere, owns it until then)."""
+    out = Path(spec.out_dir)
+    path = out / manifest.MANIFEST
+    if not path.exists():
+        return
+    try:
+        with exclusive(out):
+            record = json.loads(path.read_text())
+            if record.get("status") != "running":
+                return
+            record.update(status="failed", ended=manifest.now(), reason=reason)
+            manifest.write(out, record)
+    except (SpecError, OSError, ValueError):
+        pass  # the directory is busy or unreadable: the next matrix call redoes the run
 
 
 def run_child(spec_json: str, force: bool) -> int:
