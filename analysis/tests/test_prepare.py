@@ -32,6 +32,9 @@ def test_bad_input_fails_before_anything_starts(tmp_path, scenario):
         prepare.preflight(RunSpec(scenario, "vg", 1, tmp_path / "o", deadline_ms=0), False, known)
     with pytest.raises(SpecError, match="not ACTION:PROCESS@FRAME"):
         prepare.preflight(RunSpec(scenario, "vg", 1, tmp_path / "o", fault="boom"), False, known)
+    for seed in (-1, 2**63, 1.5, True):
+        with pytest.raises(SpecError, match=rf"seed {seed!r}: must be a whole number in \[0, "):
+            prepare.preflight(RunSpec(scenario, "vg", seed, tmp_path / "o"), False, known)
     assert not (tmp_path / "o").exists()
 
 

@@ -141,12 +141,14 @@ INSTANTIATE_TEST_SUITE_P(
         ErrorCase{"wrong_type_flag",
                   replaced("timeout_s: 4", "timeout_s: 4\n        avoid_defense_areas: maybe"),
                   "test.yaml:19: measured[0].tasks[1].avoid_defense_areas: expected true or false"},
-        ErrorCase{"speed_no_robot_has",
-                  replaced("task_timeout_s: 12", "task_timeout_s: 12\nrobot_limits: {vmax_mps: 1e9}"),
-                  "test.yaml:7: robot_limits.vmax_mps: must be in (0, 10] m/s, got 1e9"},
-        ErrorCase{"braking_no_robot_has",
-                  replaced("task_timeout_s: 12", "task_timeout_s: 12\nrobot_limits: {brake_mps2: 300}"),
-                  "test.yaml:7: robot_limits.brake_mps2: must be in (0, 20] m/s^2, got 300"},
+        ErrorCase{
+            "speed_no_robot_has",
+            replaced("task_timeout_s: 12", "task_timeout_s: 12\nrobot_limits: {vmax_mps: 1e9}"),
+            "test.yaml:7: robot_limits.vmax_mps: must be in (0, 10] m/s, got 1e9"},
+        ErrorCase{
+            "braking_no_robot_has",
+            replaced("task_timeout_s: 12", "task_timeout_s: 12\nrobot_limits: {brake_mps2: 300}"),
+            "test.yaml:7: robot_limits.brake_mps2: must be in (0, 20] m/s^2, got 300"},
         ErrorCase{"not_positive_timeout", replaced("timeout_s: 4", "timeout_s: 0"),
                   "test.yaml:18: measured[0].tasks[1].timeout_s: must be > 0 s, got 0"},
         ErrorCase{"completion_out_of_range",
@@ -206,8 +208,10 @@ TEST(ScenarioLoad, OverridesChangeTheFilesFields) {
     loadScenario(path, bad);
     FAIL() << "no error";
   } catch (const ScenarioError& error) {
-    EXPECT_STREQ(error.what(),
-                 "--set robot_limits.vmax_mps=-1: robot_limits.vmax_mps: must be > 0 m/s, got -1");
+    EXPECT_STREQ(
+        error.what(),
+        "--set robot_limits.vmax_mps=-1: robot_limits.vmax_mps: must be in (0, 10] m/s, got "
+        "-1");
   }
   std::remove(path.c_str());
 }

@@ -8,7 +8,8 @@ import argparse
 import math
 from typing import List
 
-# The planner and the simulator take a seed as a signed 64-bit integer >= 0.
+# The planner and the simulator take a seed as a signed 64-bit integer >= 0
+# (experiments/prepare.py checks it again for callers of the Python API).
 MAX_SEED = 2**63 - 1
 
 

@@ -155,6 +155,7 @@ def check_specs(run_specs: Sequence[RunSpec]) -> None:
             raise SpecError(
                 f"unknown strategy '{spec.strategy}' " f"(known: {', '.join(strategies)})"
             )
+        prepare.check_seed(spec.seed)
         if str(spec.out_dir) in keys:
             raise SpecError(f"two runs would share {spec.out_dir}")
         keys.add(str(spec.out_dir))

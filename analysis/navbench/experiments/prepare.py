@@ -52,6 +52,16 @@ def load_scenario_header(path: Path) -> Dict:
     return data
 
 
+# the planner and the simulator read a seed as a signed 64-bit integer >= 0
+MAX_SEED = 2**63 - 1
+
+
+def check_seed(seed) -> None:
+    """Raises SpecError unless `seed` is a whole number in [0, 2^63 - 1]."""
+    if isinstance(seed, bool) or not isinstance(seed, int) or not 0 <= seed <= MAX_SEED:
+        raise SpecError(f"seed {seed!r}: must be a whole number in [0, {MAX_SEED}]")
+
+
 def preflight(spec: RunSpec, force: bool, strategies: Optional[List[str]] = None) -> None:
     """Every check that can fail before a process starts; raises SpecError."""
     scenario = Path(spec.scenario)
@@ -60,6 +70,7 @@ def preflight(spec: RunSpec, force: bool, strategies: Optional[List[str]] = None
     names = strategies if strategies is not None else known_strategies()
     if spec.strategy not in names:
         raise SpecError(f"unknown strategy '{spec.strategy}' (known: {', '.join(names)})")
+    check_seed(spec.seed)
     if spec.params is not None and not Path(spec.params).is_file():
         raise SpecError(f"parameter file {spec.params} does not exist")
     if not spec.deadline_ms > 0 or not spec.timeout_s > 0:

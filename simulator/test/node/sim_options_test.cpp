@@ -90,7 +90,14 @@ TEST(SimOptionsTest, PresetThenFileThenShorthandsThenSet) {
 }
 
 TEST(SimOptionsTest, ABadValueNamesTheOptionAndTheKey) {
-  EXPECT_EQ(errorOf({"--vmax", "-1"}), "--vmax -1: world.limits.vmax_mps: must be > 0 m/s, got -1");
+  EXPECT_EQ(errorOf({"--vmax", "-1"}),
+            "--vmax -1: world.limits.vmax_mps: must be in (0, 10] m/s, got -1");
+  // beyond what a robot can do (common/physical_limits.hpp): refused, not clamped
+  EXPECT_EQ(errorOf({"--vmax", "1e9"}),
+            "--vmax 1e9: world.limits.vmax_mps: must be in (0, 10] m/s, got 1e9");
+  EXPECT_EQ(errorOf({"--set", "world.limits.brake_mps2=300"}),
+            "--set world.limits.brake_mps2=300: world.limits.brake_mps2: must be in (0, 20] "
+            "m/s^2, got 300");
   EXPECT_EQ(errorOf({"--set", "vision.latency_s=fast"}),
             "--set vision.latency_s=fast: vision.latency_s: expected a number, got 'fast'");
   EXPECT_EQ(errorOf({"--drive", "tank"}),
