@@ -73,3 +73,24 @@ def test_an_unknown_command_is_refused_with_the_usage(tmp_path):
     assert done.returncode == 1
     assert "unknown command 'warp'" in done.stderr and "Commands:" in done.stderr
     assert list(tmp_path.iterdir()) == []
+
+
+def test_the_script_caches_the_registry_and_remakes_a_stale_cache():
+    """./navbench keeps the usage text and the dispatch table in .venv (one Python per
+    command instead of two); a cache older than registry.py is made again."""
+    from navbench.cli import registry
+
+    venv = paths.repo_root() / ".venv"
+    if not venv.is_dir():
+        pytest.skip("no .venv")
+    registry_py = paths.repo_root() / "analysis" / "navbench" / "cli" / "registry.py"
+    table = venv / ".navbench-dispatch-table"
+    table.write_text("tables shell\n")  # wrong, and older than registry.py
+    old = registry_py.stat().st_mtime - 60
+    os.utime(table, (old, old))
+    done = _navbench("tables", "--help", timeout=60)
+    assert done.returncode == 0 and done.stdout.startswith("usage: navbench tables")
+    want = "".join(f"{c.name} {registry.dispatch(c.name)}\n" for c in registry.COMMANDS)
+    assert table.read_text() == want
+    assert _navbench("--help", timeout=60).stdout == registry.usage()
+    assert (venv / ".navbench-usage").read_text() == registry.usage()

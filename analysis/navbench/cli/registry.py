@@ -7,7 +7,7 @@ command table is generated from it (and a test checks that they agree). It impor
 the standard library (and navbench/__init__.py and cli/__init__.py import nothing), so the
 script runs ``main`` with any python3, before setup too; by hand:
 
-    ./navbench py commands usage | readme-table | dispatch COMMAND
+    ./navbench py commands usage | readme-table | dispatch COMMAND | dispatch-table
 """
 
 from __future__ import annotations
@@ -276,5 +276,13 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     if len(args) == 2 and args[0] == "dispatch":
         print(dispatch(args[1]))
         return 0
-    print("usage: commands usage | readme-table | dispatch COMMAND", file=sys.stderr)
+    if args == ["dispatch-table"]:
+        # every command's dispatch, one "NAME HOW" a line: ./navbench caches it
+        for command in COMMANDS:
+            print(command.name, dispatch(command.name))
+        return 0
+    print(
+        "usage: commands usage | readme-table | dispatch COMMAND | dispatch-table",
+        file=sys.stderr,
+    )
     return 2

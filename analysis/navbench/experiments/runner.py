@@ -106,6 +106,9 @@ def run_one(spec: RunSpec, force: bool = False, quiet: bool = False) -> RunResul
     """
     if not bus.in_private_namespace():
         raise bus.IsolationError("navbench run must run in a private network namespace")
+    # checked first, so that bad input leaves no directory behind; again under the lock,
+    # where an attempt that finished meanwhile is seen
+    prepare.preflight(spec, force)
     with exclusive(Path(spec.out_dir)):
         prepared = prepare.prepare(spec, force)
         record = manifest.initial(prepared)
