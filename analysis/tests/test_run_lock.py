@@ -4,6 +4,7 @@ soon as the first attempt's process dies, however it dies."""
 
 from __future__ import annotations
 
+import json
 import subprocess
 import sys
 
@@ -47,3 +48,22 @@ def test_an_unmakeable_directory_is_left_to_the_preflight(tmp_path):
     blocker.write_text("x")
     with runner.exclusive(blocker / "run", wait_s=0.1):
         pass  # no lock, no error: prepare.preflight names the cause
+
+
+def test_a_run_abandoned_by_its_worker_gets_a_failed_manifest(tmp_path):
+    from navbench.experiments import manifest
+    from navbench.experiments.spec import RunSpec
+
+    out = tmp_path / "run"
+    out.mkdir()
+    spec = RunSpec(tmp_path / "s.yaml", "vg", 1, out)
+    (out / manifest.MANIFEST).write_text(json.dumps({"status": "running", "reason": ""}))
+    runner.mark_abandoned(spec, "the dask worker running it failed: KilledWorker: ...")
+    record = json.loads((out / manifest.MANIFEST).read_text())
+    assert record["status"] == "failed"
+    assert record["reason"].startswith("the dask worker running it failed")
+    assert record["ended"]
+    # a finished run is never touched
+    (out / manifest.MANIFEST).write_text(json.dumps({"status": "ok", "reason": ""}))
+    runner.mark_abandoned(spec, "lost")
+    assert json.loads((out / manifest.MANIFEST).read_text())["status"] == "ok"

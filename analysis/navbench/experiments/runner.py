@@ -193,7 +193,9 @@ def mark_abandoned(spec: RunSpec, reason: str) -> None:
     if not path.exists():
         return
     try:
-        with exclusive(out):
+        # an attempt still stopping frees it within its shutdown grace; the matrix's
+        # client does not wait longer than that
+        with exclusive(out, wait_s=30.0):
             record = json.loads(path.read_text())
             if record.get("status") != "running":
                 return
