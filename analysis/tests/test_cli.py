@@ -170,6 +170,11 @@ def test_random_bytes_are_not_an_lcm_log_named_by_the_file(tmp_path, capsys):
     assert main(["tables", str(run), "--out", str(tmp_path / "t")]) == 1
     err = capsys.readouterr().err.strip().splitlines()
     assert err == [f"navbench: error: not an LCM log: {log}"]
+    # the first event's sync word, then garbage
+    log.write_bytes(bytes.fromhex("eda1da01") + np.random.default_rng(18).bytes(4096))
+    assert main(["tables", str(run), "--out", str(tmp_path / "t")]) == 1
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and err[0].startswith(f"navbench: error: not an LCM log: {log} (")
 
 
 def test_discover_accepts_run_dirs_logs_and_folders(run_dir):

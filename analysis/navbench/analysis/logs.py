@@ -73,6 +73,8 @@ def iter_events(path: Path) -> Iterator[Tuple[str, int, bytes]]:
             try:
                 event = log.read_next_event()
             except (IOError, OSError, ValueError) as error:
+                if count == 0:  # the sync word, then garbage: no event at all
+                    raise LogError(f"not an LCM log: {path} ({error})") from error
                 warnings.warn(
                     f"{path}: stopped at a corrupt event after {count} events "
                     f"({error}); using what came before",
@@ -85,6 +87,8 @@ def iter_events(path: Path) -> Iterator[Tuple[str, int, bytes]]:
             # sync word, event number, timestamp, channel length, data length, then both
             position += 28 + len(event.channel.encode()) + len(event.data)
             yield event.channel, event.timestamp, event.data
+        if count == 0:  # the sync word, then garbage: lcm's reader finds no event
+            raise LogError(f"not an LCM log: {path} (no complete event in its {size} bytes)")
         if position < size:
             warnings.warn(
                 f"{path}: {size - position} trailing bytes after event {count} "
