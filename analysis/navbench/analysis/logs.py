@@ -24,6 +24,10 @@ from navbench.analysis import messages, plausible, wire
 IGNORED_CHANNELS = frozenset({"LCM_SELF_TEST", "NAVBENCH_PROBE"})
 
 
+# the first four bytes of every LCM log event (big-endian 0xEDA1DA01)
+LCM_SYNC_WORD = bytes.fromhex("eda1da01")
+
+
 class LogError(RuntimeError):
     """A log that cannot be read at all (missing, empty, not an LCM log)."""
 
@@ -53,6 +57,10 @@ def iter_events(path: Path) -> Iterator[Tuple[str, int, bytes]]:
         raise LogError(f"{path}: no such log")
     if path.stat().st_size == 0:
         raise LogError(f"{path}: the log is empty")
+    with open(path, "rb") as head:
+        if head.read(4) != LCM_SYNC_WORD:
+            # lcm's reader would skip garbage looking for an event, which hides the cause
+            raise LogError(f"not an LCM log: {path}")
     try:
         log = lcm.EventLog(str(path), "r")
     except (IOError, OSError, ValueError) as error:
@@ -65,6 +73,8 @@ def iter_events(path: Path) -> Iterator[Tuple[str, int, bytes]]:
             try:
                 event = log.read_next_event()
             except (IOError, OSError, ValueError) as error:
+                if count == 0:  # the sync word, then garbage: no event at all
+                    raise LogError(f"not an LCM log: {path} ({error})") from error
                 warnings.warn(
                     f"{path}: stopped at a corrupt event after {count} events "
                     f"({error}); using what came before",
@@ -77,6 +87,8 @@ def iter_events(path: Path) -> Iterator[Tuple[str, int, bytes]]:
             # sync word, event number, timestamp, channel length, data length, then both
             position += 28 + len(event.channel.encode()) + len(event.data)
             yield event.channel, event.timestamp, event.data
+        if count == 0:  # the sync word, then garbage: lcm's reader finds no event
+            raise LogError(f"not an LCM log: {path} (no complete event in its {size} bytes)")
         if position < size:
             warnings.warn(
                 f"{path}: {size - position} trailing bytes after event {count} "

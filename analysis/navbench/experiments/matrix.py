@@ -155,6 +155,7 @@ def check_specs(run_specs: Sequence[RunSpec]) -> None:
             raise SpecError(
                 f"unknown strategy '{spec.strategy}' " f"(known: {', '.join(strategies)})"
             )
+        prepare.check_seed(spec.seed)
         if str(spec.out_dir) in keys:
             raise SpecError(f"two runs would share {spec.out_dir}")
         keys.add(str(spec.out_dir))
@@ -236,11 +237,9 @@ def _run_on(
                 # run_isolated never raises for a failed run; this is the worker process
                 # dying under it (KilledWorker) or the cluster losing it. One lost run
                 # must not end the matrix: it is reported as failed like any other.
-                result = RunResult(
-                    futures[future],
-                    False,
-                    f"the dask worker running it failed: " f"{type(error).__name__}: {error}",
-                )
+                reason = f"the dask worker running it failed: {type(error).__name__}: {error}"
+                result = RunResult(futures[future], False, reason)
+                runner.mark_abandoned(futures[future], reason)
             results.append(result)
             bar.update(1)
             failed = len([r for r in results if not r.ok])
