@@ -61,7 +61,7 @@ def _by_strategy(run: Run, telemetry: pd.DataFrame, column: str) -> Dict[str, np
 
 def measure_run(run: Run) -> RunMeasurement:
     """Reads, segments and measures one run (everything but the lower bound)."""
-    from navbench.analysis import logs, metrics, plan_status, tasks
+    from navbench.analysis import logs, metrics, plan_status, settle, tasks
 
     table: Optional[pd.DataFrame] = None
     no_tasks: Optional[Exception] = None
@@ -76,6 +76,7 @@ def measure_run(run: Run) -> RunMeasurement:
             table = metrics.task_metrics(
                 table, frames.telemetry, frames.samples, frames.truth, frames.game_events
             )
+            table = settle.with_columns(table, frames.truth, frames.telemetry)
             table = plan_status.with_task_counts(table, frames.telemetry)
     problems = list(dict.fromkeys(str(w.message) for w in caught))
     return RunMeasurement(
