@@ -5,7 +5,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Dict, List, Sequence
+from typing import Dict, List, Optional, Sequence
 
 import pandas as pd
 
@@ -16,6 +16,8 @@ class Report:
     accounting: Dict
     table_files: List[Path] = field(default_factory=list)
     figure_files: List[Path] = field(default_factory=list)
+    # every measured task (pipeline.Analysis.tasks): compare-thesis reads it
+    tasks: Optional[pd.DataFrame] = None
 
 
 def build(
@@ -52,7 +54,7 @@ def build(
         "problems": analysis.problems,
     }
     figure_files = plots.write_all(analysis, found, out_dir / "figures") if figures else []
-    return Report(built, accounting, files, figure_files)
+    return Report(built, accounting, files, figure_files, analysis.tasks)
 
 
 def markdown(report: Report) -> str:

@@ -9,27 +9,28 @@ from typing import Dict, List, Optional, Sequence
 import numpy as np
 import pandas as pd
 
-from navbench.analysis import metrics, stats
+from navbench.analysis import metrics, stats, thesis
 from navbench.analysis import plan_status as plan_status_mod
 
-# thesis Table 1 (mission.md): parameter -> (label, thesis mean, thesis std)
-TABLE1 = OrderedDict(
+_THESIS_TABLE1 = thesis.data()["table1"]
+
+# thesis Table 1: parameter -> (label, thesis mean, thesis std); the numbers come from the
+# thesis's data file (thesis.py), the labels are navbench's
+_TABLE1_LABELS = OrderedDict(
     [
-        ("total_time_s", ("total execution time until Finish (s)", 3.95, 4.05)),
-        ("change_to_finish_s", ("time from Change Target to Finish (s)", 0.35, 0.43)),
-        (
-            "completion_at_change",
-            ("completion rate toward the goal when entering Change Target", 0.89, 0.13),
-        ),
-        ("distance_at_start_m", ("distance to goal at Start (m)", 0.75, 1.25)),
-        (
-            "distance_leaving_change_m",
-            ("distance to goal on leaving Change Target (m)", 1.47, 1.43),
-        ),
-        ("time_to_first_change_s", ("time to first Change Target (s)", 0.06, 0.12)),
-        ("time_between_changes_s", ("time between Change Targets (s)", 0.10, 0.17)),
-        ("number_of_changes", ("number of Change Targets", 24, 28)),
+        ("total_time_s", "total execution time until Finish (s)"),
+        ("change_to_finish_s", "time from Change Target to Finish (s)"),
+        ("completion_at_change", "completion rate toward the goal when entering Change Target"),
+        ("distance_at_start_m", "distance to goal at Start (m)"),
+        ("distance_leaving_change_m", "distance to goal on leaving Change Target (m)"),
+        ("time_to_first_change_s", "time to first Change Target (s)"),
+        ("time_between_changes_s", "time between Change Targets (s)"),
+        ("number_of_changes", "number of Change Targets"),
     ]
+)
+TABLE1 = OrderedDict(
+    (key, (label, _THESIS_TABLE1[key]["mean"], _THESIS_TABLE1[key]["std"]))
+    for key, label in _TABLE1_LABELS.items()
 )
 TABLE2 = [
     ("dispersion", "dispersion"),

@@ -38,6 +38,20 @@ def cmd_plot(args) -> int:
     return 0
 
 
+def cmd_compare_thesis(args) -> int:
+    import sys
+
+    from navbench.analysis import pipeline, thesis_report
+
+    _found, analysis = pipeline.analyse(args.runs, jobs=args.jobs, progress=not args.json)
+    comparison = thesis_report.compare(analysis.tasks, args.time_reading, args.seed)
+    out = out_dir(args, "compare-thesis")
+    written = thesis_report.write(comparison, analysis.tasks, out, args.seed)
+    print(thesis_report.to_json(comparison) if args.json else thesis_report.markdown(comparison))
+    print(f"compare-thesis: {len(written)} files written to {out}", file=sys.stderr)
+    return 0
+
+
 def _add_runs(parser) -> None:
     parser.add_argument(
         "runs",
@@ -77,4 +91,27 @@ def configure_plot(parser) -> None:
     parser.set_defaults(func=cmd_plot)
 
 
-CONFIGURE = {"tables": configure_tables, "plot": configure_plot}
+def configure_compare_thesis(parser) -> None:
+    from navbench.analysis import thesis
+
+    _add_runs(parser)
+    parser.add_argument(
+        "--json", action="store_true", help="print one JSON object per claim, one a line"
+    )
+    parser.add_argument(
+        "--time-reading",
+        choices=sorted(thesis.TIME_READINGS),
+        default=thesis.DEFAULT_TIME_READING,
+        help="Table 3's time column: drift = RMSE of the per-cycle drift of the time "
+        "estimate (rmse_time_drift_s, default), remaining = RMSE against the real "
+        "remaining time (rmse_time_s); docs/metrics.md",
+    )
+    parser.add_argument("--seed", type=int, default=20240601, help="bootstrap seed")
+    parser.set_defaults(func=cmd_compare_thesis)
+
+
+CONFIGURE = {
+    "tables": configure_tables,
+    "plot": configure_plot,
+    "compare-thesis": configure_compare_thesis,
+}

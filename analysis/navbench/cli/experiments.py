@@ -49,8 +49,19 @@ def cmd_demo(args) -> int:
         f"{result.wall_time_s:.0f} s wall",
         file=sys.stderr,
     )
-    report.write_report(ok, out / "tables", jobs=args.jobs)
+    built = report.write_report(ok, out / "tables", jobs=args.jobs)
+    _verdicts(built.tasks, out / "thesis")
     return 0 if not result.failed else 3
+
+
+def _verdicts(tasks, out: Path) -> None:
+    """The demo ends with compare-thesis's verdict list (its files in `out`)."""
+    from navbench.analysis import stats, thesis_report
+
+    comparison = thesis_report.compare(tasks)
+    thesis_report.write(comparison, tasks, out, stats.SEED)
+    print("\n" + thesis_report.verdict_markdown(comparison))
+    print(f"\nthesis comparison: {out} (comparison.md, verdicts.jsonl, forest plot)")
 
 
 def cmd_run(args) -> int:

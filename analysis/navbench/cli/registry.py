@@ -100,6 +100,16 @@ COMMANDS: List[Command] = [
         "dispersion heat-map, planning-time histograms; needs no build",
     ),
     Command(
+        "compare-thesis",
+        "Tables 2-4 beside the thesis's, a verdict on each of its claims",
+        args="RUNS... [--json] [--out DIR]",
+        module="analysis",
+        readme="every cell of Tables 2–4 for navbench and the thesis with the ratio, and "
+        "a verdict (reproduced / not reproduced / reversed) on each thesis claim from "
+        "navbench's CIs and tests; Markdown (`--json`: one object per claim), CSVs and a "
+        "forest plot in `--out` (`docs/metrics.md`); needs no build",
+    ),
+    Command(
         "replay",
         "replay a log with the real lcm-logplayer",
         args="LOG",
