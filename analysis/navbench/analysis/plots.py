@@ -210,8 +210,9 @@ def _save(fig, out: Path, stem: str) -> List[Path]:
 
 
 def write_all(analysis, runs: Sequence, out: Path, task: Optional[int] = None) -> List[Path]:
-    """Every figure for `analysis`: distributions, planning time, and the trajectory and
-    dispersion heat-map of one task (row `task` of the task table, or the first counted)."""
+    """Every figure for `analysis`: distributions, planning time, approach and settle per
+    strategy, and the trajectory and dispersion heat-map of one task (row `task` of the
+    task table, or the first counted)."""
     from navbench.analysis import logs
 
     out = Path(out)
@@ -230,6 +231,10 @@ def write_all(analysis, runs: Sequence, out: Path, task: Optional[int] = None) -
     fig, ax = plt.subplots(figsize=(6, 4))
     planning_histogram(ax, analysis.planning_us)
     written += _save(fig, out, "planning_time")
+    from navbench.analysis import thesis_plot
+
+    # where each strategy's time goes: approach and settle (settle.py)
+    written += thesis_plot.write_settle(tasks, out)
     if task is None:
         # A redirected task (a few target changes) with the longest span, so the figure
         # shows a changing plan rather than a short hop or a marking task's per-cycle
