@@ -89,12 +89,39 @@ def test_tables_json_is_one_object(run_dir, tmp_path, capsys, fake_traj):
         "table4",
         "planning",
         "plan_status",
+        "planner_faults",
         "accounting",
     }
     rows = {r["strategy"]: r for r in out["table2"]}
     assert rows["VG"]["time_over_bound_mean"] > 1.0  # the fake bound is a 2 m/s straight line
     assert rows["TBBES"]["dispersion_p"] is not None
     assert out["accounting"]["tasks"] == 12
+
+
+def test_compare_thesis_prints_one_json_object_per_claim(tmp_path, capsys, fake_traj):
+    runs = tmp_path / "thesis-runs"
+    for strategy, seed in (("vg", 3), ("tbbes", 4)):
+        run = runs / strategy
+        run.mkdir(parents=True)
+        synthetic.write_synthetic_run(
+            run / "run.lcmlog", tasks=6, strategy=strategy, seed=seed, obstacles=2
+        )
+        manifest = {"scenario": "demo_simple_scene1", "strategy": strategy}
+        (run / "manifest.json").write_text(json.dumps(manifest))
+    out = tmp_path / "compared"
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        assert main(["compare-thesis", str(runs), "--json", "--out", str(out)]) == 0
+    rows = [json.loads(line) for line in capsys.readouterr().out.splitlines()]
+    by_id = {r["claim"]: r for r in rows}
+    measured = by_id["time.tbbes<vg[simple_scene1]"]
+    assert measured["verdict"] in ("reproduced", "not reproduced", "reversed")
+    assert measured["thesis"] == pytest.approx(1.09 / 1.49) and measured["n"] == [6, 6]
+    # TBB ran nowhere, and the mean over scenarios needs them all
+    assert by_id["time.tbb~vg[simple_scene1]"]["verdict"] == "no data"
+    assert by_id["time.tbbes<vg[mean]"]["verdict"] == "no data"
+    for name in ("verdicts.jsonl", "comparison.md", "thesis_table2.csv", "forest.png"):
+        assert (out / name).stat().st_size > 0, name
 
 
 def test_lower_bound_is_nan_with_a_warning_without_the_tool(tmp_path):
@@ -127,6 +154,8 @@ def test_plot_writes_png_and_svg_with_predictable_names(run_dir, tmp_path, capsy
         "planning_time",
         "trajectory_simple-tbbes_task0",
         "heatmap_simple-tbbes_task0",
+        "settle_split",
+        "settle_vg",
     ):
         assert {f"{stem}.png", f"{stem}.svg"} <= names
     assert (out / "planning_time.png").stat().st_size > 1000

@@ -298,12 +298,21 @@ class _FrameBuilder:
         self.last_referee = data[16:]
         self.rows["REFEREE"].append(tuple(getattr(msg, f) for f in _fields(cls)))
 
-    def tables(self, path: Path):
+    def tables(self, path: Path, own_planners=None):
         """(telemetry, samples, truth, {channel: table}); warns about what the plausibility
-        masks dropped."""
+        masks dropped, and about the planner faults they kept."""
+        from navbench.analysis import faults
+
         telemetry, samples = wire.telemetry_table(
-            self.tel_rows, self.tel_counts, self.tel_samples, self.skipped
+            self.tel_rows, self.tel_counts, self.tel_samples, self.skipped, own_planners
         )
+        if self.skipped["planner_fault:NAV_TELEMETRY"]:
+            warnings.warn(
+                f"{path}: {self.skipped['planner_fault:NAV_TELEMETRY']} NAV_TELEMETRY "
+                "cycle(s) of the run's own planners break a physical bound (planner "
+                f"fault, kept and counted): {faults.describe_first(telemetry, samples)}",
+                stacklevel=2,
+            )
         truth = wire.truth_table(self.truth_head, self.truth_robots, self.skipped)
         for channel in ("NAV_TELEMETRY", "SIM_TRUTH", "REFEREE"):
             if self.skipped[f"implausible:{channel}"]:
@@ -320,8 +329,10 @@ class _FrameBuilder:
         return telemetry, samples, truth, generic
 
 
-def read_frames(path: Path) -> Frames:
+def read_frames(path: Path, own_planners=None) -> Frames:
     """Streams `path` once into Frames. Other channels are counted and not decoded.
+    `own_planners`: the run's (team, strategy) pairs (faults.own_planners), whose
+    out-of-bounds cycles are planner faults rather than hostile input (plausible.py).
 
     A truncated or corrupt tail gives the tables of the events before it, a warning and an
     entry in ``problems``; an event whose bytes are not the channel's type is skipped and
@@ -343,7 +354,7 @@ def read_frames(path: Path) -> Frames:
                     warnings.warn(
                         f"{path}: malformed {channel} event skipped ({error})", stacklevel=2
                     )
-        telemetry, samples, truth, tables = builder.tables(path)
+        telemetry, samples, truth, tables = builder.tables(path, own_planners)
     problems = [str(w.message) for w in caught]
     for problem in problems:
         warnings.warn(problem, stacklevel=2)

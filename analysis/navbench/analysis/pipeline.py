@@ -34,6 +34,10 @@ class Analysis:
     # strategy -> plan_status of every telemetry cycle (nav_telemetry_t.PLAN_*; -1 in logs
     # from before the field)
     plan_status: Dict[str, np.ndarray] = field(default_factory=dict)
+    # strategy -> planner_fault of every telemetry cycle (faults.py)
+    planner_fault: Dict[str, np.ndarray] = field(default_factory=dict)
+    # "implausible:CHANNEL" -> messages the plausibility masks dropped (hostile input)
+    hostile_dropped: Dict[str, int] = field(default_factory=dict)
 
 
 @dataclass
@@ -47,6 +51,8 @@ class RunMeasurement:
     events: int
     bytes_read: int
     problems: List[str]
+    planner_fault: Dict[str, np.ndarray] = field(default_factory=dict)
+    hostile_dropped: Dict[str, int] = field(default_factory=dict)
 
 
 def _by_strategy(run: Run, telemetry: pd.DataFrame, column: str) -> Dict[str, np.ndarray]:
@@ -61,13 +67,13 @@ def _by_strategy(run: Run, telemetry: pd.DataFrame, column: str) -> Dict[str, np
 
 def measure_run(run: Run) -> RunMeasurement:
     """Reads, segments and measures one run (everything but the lower bound)."""
-    from navbench.analysis import logs, metrics, plan_status, settle, tasks
+    from navbench.analysis import faults, logs, metrics, plan_status, settle, tasks
 
     table: Optional[pd.DataFrame] = None
     no_tasks: Optional[Exception] = None
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
-        frames = logs.read_frames(run.log_path)
+        frames = logs.read_frames(run.log_path, faults.own_planners(run.manifest))
         try:
             table = tasks.segment(frames.task_events, frames.telemetry, run.manifest, run.name)
         except tasks.NoTasksError as error:
@@ -77,6 +83,7 @@ def measure_run(run: Run) -> RunMeasurement:
                 table, frames.telemetry, frames.samples, frames.truth, frames.game_events
             )
             table = settle.with_columns(table, frames.truth, frames.telemetry)
+            table["planner_faults"] = faults.task_counts(table, frames.telemetry)
             table = plan_status.with_task_counts(table, frames.telemetry)
     problems = list(dict.fromkeys(str(w.message) for w in caught))
     return RunMeasurement(
@@ -87,6 +94,8 @@ def measure_run(run: Run) -> RunMeasurement:
         frames.events,
         frames.bytes_read,
         problems,
+        _by_strategy(run, frames.telemetry, "planner_fault"),
+        {k: v for k, v in frames.skipped.items() if k.startswith("implausible:")},
     )
 
 
@@ -148,12 +157,18 @@ def measure(
     tables, problems, empty = [], [], []
     planning: Dict[str, list] = {}
     statuses: Dict[str, list] = {}
+    fault_flags: Dict[str, list] = {}
+    hostile: Dict[str, int] = {}
     events = size = 0
     with _measured(runs, jobs, progress) as results:
         for run, measured in zip(runs, results):
             problems.extend(p if run.name in p else f"{run.name}: {p}" for p in measured.problems)
             events += measured.events
             size += measured.bytes_read
+            for name, n in measured.hostile_dropped.items():
+                hostile[name] = hostile.get(name, 0) + n
+            for name, values in measured.planner_fault.items():
+                fault_flags.setdefault(name, []).append(values)
             if measured.tasks is None:
                 empty.append(measured.no_tasks)
                 continue
@@ -182,6 +197,8 @@ def measure(
         size,
         len(runs),
         {k: np.concatenate(v) for k, v in statuses.items()},
+        {k: np.concatenate(v) for k, v in fault_flags.items()},
+        hostile,
     )
 
 

@@ -7,6 +7,14 @@ traffic changes the science. A row is kept only if every value is one a navbench
 writes: a known team and robot id, a state and a plan status of their enums, non-negative
 times, finite numbers and positions near the field. These are pure functions over the
 decoded tables; logs.py applies them and counts what they drop as ``implausible:CHANNEL``.
+
+One exception: a well-formed NAV_TELEMETRY row whose team and strategy are those of one of
+the run's own planners (the manifest says which) and that only breaks a physical bound (a
+plan sample off the field, a planned speed no robot has) is that planner's fault. It is
+kept, flagged ``planner_fault`` and counted as ``planner_fault:NAV_TELEMETRY``, and the
+tables count it per strategy (faults.py). Messages carry no sender, so a foreign sender
+that forges a run planner's team and strategy name would be counted there too: counted and
+shown, never silently.
 """
 
 from __future__ import annotations
@@ -61,13 +69,26 @@ def _near_field(*coordinates: np.ndarray) -> np.ndarray:
     return ok
 
 
-def telemetry_mask(telemetry: pd.DataFrame, samples: np.ndarray) -> np.ndarray:
-    """True for each NAV_TELEMETRY row a planner could have sent.
+def _rows_with(bad_sample: np.ndarray, telemetry: pd.DataFrame) -> np.ndarray:
+    """Per telemetry row: whether any of its samples is flagged in `bad_sample`."""
+    counts = telemetry["num_samples"].to_numpy()
+    has_bad = np.zeros(len(telemetry), dtype=bool)
+    if len(bad_sample) and (counts > 0).any():
+        per_row = np.add.reduceat(
+            bad_sample.astype(np.int64), telemetry["sample_start"].to_numpy()[counts > 0]
+        )
+        has_bad[counts > 0] = per_row > 0
+    return has_bad
+
+
+def telemetry_form_mask(telemetry: pd.DataFrame, samples: np.ndarray) -> np.ndarray:
+    """True for each NAV_TELEMETRY row that is well-formed: a known team and robot, a state
+    and plan status of their enums, non-negative times, a strategy name, finite numbers
+    (samples too). A row that fails this no planner sent.
 
     `telemetry` has wire.TELEMETRY_COLUMNS plus ``sample_start`` and ``num_samples``
     indexing `samples` ((n, 5): t, x, y, vx, vy)."""
-    n = len(telemetry)
-    if n == 0:
+    if len(telemetry) == 0:
         return np.zeros(0, dtype=bool)
     ok = _robot_ok(telemetry["team"].to_numpy(), telemetry["robot_id"].to_numpy())
     ok &= np.isin(telemetry["state"].to_numpy(), TELEMETRY_STATES)
@@ -77,23 +98,31 @@ def telemetry_mask(telemetry: pd.DataFrame, samples: np.ndarray) -> np.ndarray:
     ok &= telemetry["task_id"].to_numpy() >= -1
     numbers = telemetry.select_dtypes(include="floating").to_numpy()
     ok &= np.isfinite(numbers).all(axis=1)
-    ok &= _near_field(*(telemetry[name].to_numpy() for name in TELEMETRY_POSITIONS))
     ok &= (telemetry["strategy"].str.len() > 0).to_numpy()
-    counts = telemetry["num_samples"].to_numpy()
     if len(samples):
-        good = (
-            np.isfinite(samples).all(axis=1)
-            & (samples[:, 0] >= 0.0)
-            & _near_field(samples[:, 1], samples[:, 2])
-            & (np.hypot(samples[:, 3], samples[:, 4]) <= SPEED_LIMIT_MPS)
-        )
-        bad_per_row = np.add.reduceat(
-            (~good).astype(np.int64), telemetry["sample_start"].to_numpy()[counts > 0]
-        )
-        has_bad = np.zeros(n, dtype=bool)
-        has_bad[counts > 0] = bad_per_row > 0
-        ok &= ~has_bad
+        bad = ~np.isfinite(samples).all(axis=1) | ~(samples[:, 0] >= 0.0)
+        ok &= ~_rows_with(bad, telemetry)
     return ok
+
+
+def telemetry_bounds_mask(telemetry: pd.DataFrame, samples: np.ndarray) -> np.ndarray:
+    """True for each NAV_TELEMETRY row within the physical bounds: every position (and
+    planned sample) within POSITION_LIMIT_M of the centre, every planned speed at most
+    SPEED_LIMIT_MPS. A well-formed row of the run's own planner that breaks them is a
+    planner fault (wire.telemetry_table), not hostile input."""
+    if len(telemetry) == 0:
+        return np.zeros(0, dtype=bool)
+    ok = _near_field(*(telemetry[name].to_numpy() for name in TELEMETRY_POSITIONS))
+    if len(samples):
+        bad = ~_near_field(samples[:, 1], samples[:, 2])
+        bad |= ~(np.hypot(samples[:, 3], samples[:, 4]) <= SPEED_LIMIT_MPS)
+        ok &= ~_rows_with(bad, telemetry)
+    return ok
+
+
+def telemetry_mask(telemetry: pd.DataFrame, samples: np.ndarray) -> np.ndarray:
+    """True for each NAV_TELEMETRY row a planner could have sent within the bounds."""
+    return telemetry_form_mask(telemetry, samples) & telemetry_bounds_mask(telemetry, samples)
 
 
 def truth_frame_mask(

@@ -39,6 +39,7 @@ def build(
         baseline=baseline,
         seed=seed,
         plan_status=analysis.plan_status,
+        planner_fault=analysis.planner_fault,
     )
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
@@ -52,6 +53,8 @@ def build(
         "halt_cut": int(analysis.tasks["halt_cut"].sum()),
         "outcomes": {k: int(v) for k, v in analysis.tasks["outcome"].value_counts().items()},
         "problems": analysis.problems,
+        # hostile input the plausibility masks dropped, apart from the planner faults
+        "hostile_dropped": dict(analysis.hostile_dropped),
     }
     figure_files = plots.write_all(analysis, found, out_dir / "figures") if figures else []
     return Report(built, accounting, files, figure_files, analysis.tasks)
@@ -67,7 +70,8 @@ def markdown(report: Report) -> str:
     a = report.accounting
     parts.append(
         f"{a['tasks']} measured tasks in {a['runs']} runs: {a['counted']} counted, "
-        f"{a['halt_cut']} cut by HALT (excluded), outcomes {a['outcomes']}"
+        f"{a['halt_cut']} cut by HALT (excluded), outcomes {a['outcomes']}; hostile "
+        f"input dropped: {a.get('hostile_dropped') or 'none'}"
     )
     return "\n\n".join(parts)
 

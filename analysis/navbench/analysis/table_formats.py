@@ -84,6 +84,10 @@ def display(name: str, table: pd.DataFrame) -> pd.DataFrame:
         )
     if name == "plan_status":
         return table.copy()
+    if name == "planner_faults":
+        out = table.copy()
+        out["per_1000_cycles"] = [_num(v, 2) for v in out["per_1000_cycles"]]
+        return out
     out = table.copy()
     for column in out.columns[2:]:
         out[column] = [_num(v, 3) for v in out[column]]
@@ -97,6 +101,8 @@ TITLES = {
     "table4": "Table 4: safety over all tests",
     "planning": "Planning time per strategy (ms)",
     "plan_status": "Plan status per strategy (planning cycles)",
+    "planner_faults": "Planner faults per strategy (cycles breaking a physical bound; "
+    "hostile input is counted apart)",
 }
 
 

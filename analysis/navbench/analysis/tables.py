@@ -220,8 +220,10 @@ def build_all(
     baseline: str = "vg",
     seed: int = stats.SEED,
     plan_status: Optional[Dict[str, np.ndarray]] = None,
+    planner_fault: Optional[Dict[str, np.ndarray]] = None,
 ) -> "OrderedDict[str, pd.DataFrame]":
-    """Every table; the plan status table when `plan_status` is given."""
+    """Every table; the plan status table when `plan_status` is given, the planner faults
+    per strategy when `planner_fault` is (faults.py)."""
     built = OrderedDict(
         [
             ("table1", table1(tasks, seed)),
@@ -233,4 +235,8 @@ def build_all(
     )
     if plan_status is not None:
         built["plan_status"] = plan_status_table(plan_status)
+    if planner_fault is not None:
+        from navbench.analysis import faults
+
+        built["planner_faults"] = faults.table(planner_fault, strategy_order(planner_fault))
     return built

@@ -76,14 +76,21 @@ def _directional(d, cid, text, source, kind, metric, a, b, keys, stated=None, ta
     return out
 
 
-def _table2_claims(d: Dict) -> List[Claim]:
+def _band(d: Dict, cid: str, text: str, source: str, metric: str, keys) -> Claim:
+    """TBB against VG within the range of the thesis's own per-scenario ratios."""
+    band = _ratio_range(d, "table2", metric, "vg", "tbb")
+    thesis_value = table_ratio(d, "table2", metric, "vg", "tbb", keys)
+    return Claim(cid, text, source, "band", metric, "vg", "tbb", tuple(keys), thesis_value, band)
+
+
+def _time_speed_claims(d: Dict) -> List[Claim]:
     every = scenarios(d)
     stated = d["stated"]
     t2 = "Table 2"
     out = _directional(
         d,
         "time.tbbes<vg",
-        "TBBES takes less time than VG (15 % less on average, " "redirected scene 3 excepted)",
+        "TBBES takes less time than VG (15 % less on average, redirected scene 3 excepted)",
         f"{t2}, total time; sec. 5.1",
         "less",
         "total_time_s",
@@ -95,7 +102,7 @@ def _table2_claims(d: Dict) -> List[Claim]:
     out += _directional(
         d,
         "speed.tbbes>vg",
-        "TBBES has a higher average speed than VG (25 % on average, " "marking excepted)",
+        "TBBES has a higher average speed than VG (25 % on average, marking excepted)",
         f"{t2}, avg speed; sec. 5.1",
         "greater",
         "avg_speed_mps",
@@ -106,37 +113,21 @@ def _table2_claims(d: Dict) -> List[Claim]:
     )
     band = _ratio_range(d, "table2", "total_time_s", "vg", "tbb")
     text = f"TBB takes about VG's time ({band[0]}-{band[1]} of it over the thesis's scenarios)"
-    out += [
-        Claim(
-            f"time.tbb~vg[{k}]",
-            text,
-            f"{t2}, total time",
-            "band",
-            "total_time_s",
-            "vg",
-            "tbb",
-            (k,),
-            table_ratio(d, "table2", "total_time_s", "vg", "tbb", [k]),
-            band,
-        )
-        for k in every
-    ]
+    for k in every:
+        out.append(_band(d, f"time.tbb~vg[{k}]", text, f"{t2}, total time", "total_time_s", [k]))
     speed = _ratio_range(d, "table2", "avg_speed_mps", "vg", "tbb")
+    text = f"TBB's average speed is similar to VG's ({speed[0]}-{speed[1]} of it)"
     out.append(
-        Claim(
-            "speed.tbb~vg[mean]",
-            f"TBB's average speed is similar to VG's ({speed[0]}-" f"{speed[1]} of it)",
-            f"{t2}, avg speed; sec. 5.1",
-            "band",
-            "avg_speed_mps",
-            "vg",
-            "tbb",
-            tuple(every),
-            table_ratio(d, "table2", "avg_speed_mps", "vg", "tbb", every),
-            speed,
-        )
+        _band(d, "speed.tbb~vg[mean]", text, f"{t2}, avg speed; sec. 5.1", "avg_speed_mps", every)
     )
-    out += _directional(
+    return out
+
+
+def _dispersion_claims(d: Dict) -> List[Claim]:
+    every = scenarios(d)
+    stated = d["stated"]
+    t2 = "Table 2"
+    out = _directional(
         d,
         "dispersion.tbb>tbbes",
         "TBB's dispersion is above TBBES's (61 % on average)",
@@ -153,7 +144,7 @@ def _table2_claims(d: Dict) -> List[Claim]:
         out += _directional(
             d,
             f"dispersion.vg<{rival}",
-            "VG has the lowest dispersion except in simple " "scene 1",
+            "VG has the lowest dispersion except in simple scene 1",
             f"{t2}, dispersion; sec. 5.1",
             "less",
             "dispersion",
@@ -164,7 +155,7 @@ def _table2_claims(d: Dict) -> List[Claim]:
     out.append(
         Claim(
             "dispersion.tbbes<vg[simple_scene1]",
-            "In simple scene 1 TBBES's dispersion " "is 33 % below VG's",
+            "In simple scene 1 TBBES's dispersion is 33 % below VG's",
             f"{t2}, dispersion; sec. 5.1",
             "less",
             "dispersion",
@@ -237,9 +228,7 @@ def _table4_claims(d: Dict) -> List[Claim]:
     return [
         rate("collisions", "vg", "tbbes", "TBBES collides less than VG (0 against 3)"),
         rate("collisions", "tbb", "tbbes", "TBBES collides less than TBB (0 against 3)"),
-        rate(
-            "invasions", "vg", "tbb", "TBB invades the defense area less than VG (28 " "against 67)"
-        ),
+        rate("invasions", "vg", "tbb", "TBB invades the defense area less than VG (28 against 67)"),
         rate("invasions", "tbbes", "tbb", "TBB invades less than TBBES (28 against 70)"),
         depth("vg", "tbbes", "TBBES's invasions are about half as deep as VG's"),
         depth("vg", "tbb", "TBB's invasions are shallower than VG's"),
@@ -273,5 +262,9 @@ def _finish_claims(d: Dict) -> List[Claim]:
 def claims_from(d: Dict, time_column: str = TIME_READINGS[DEFAULT_TIME_READING]) -> List[Claim]:
     """Every claim compare-thesis checks, Table 3's time column read from `time_column`."""
     return (
-        _table2_claims(d) + _table3_claims(d, time_column) + _table4_claims(d) + _finish_claims(d)
+        _time_speed_claims(d)
+        + _dispersion_claims(d)
+        + _table3_claims(d, time_column)
+        + _table4_claims(d)
+        + _finish_claims(d)
     )

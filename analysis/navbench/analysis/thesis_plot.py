@@ -103,7 +103,7 @@ def write_settle(tasks: pd.DataFrame, out: Path) -> List[Path]:
     for strategy in tables.strategy_order(tasks["strategy"].unique()):
         fig, ax = plt.subplots(figsize=(5, 4))
         settle_scatter(ax, tasks, strategy)
-        written += _save(fig, Path(out) / f"settle_{strategy}")
+        written += _save(fig, Path(out) / f"settle_{strategy.lower()}")
     return written
 
 

@@ -204,14 +204,30 @@ def with_sample_index(telemetry: pd.DataFrame, counts: np.ndarray) -> pd.DataFra
 
 
 def telemetry_table(
-    rows: list, counts: list, raw: list, skipped: Counter
+    rows: list, counts: list, raw: list, skipped: Counter, own_planners=None
 ) -> Tuple[pd.DataFrame, np.ndarray]:
-    """The telemetry table and its samples, without the rows no planner could have sent."""
+    """The telemetry table and its samples, without the rows no planner could have sent.
+
+    `own_planners`: the run's planners as (team, strategy) pairs (faults.own_planners), or
+    None. A well-formed row of one of them that breaks a physical bound is kept with
+    ``planner_fault`` True and counted as ``planner_fault:NAV_TELEMETRY``; without
+    `own_planners` it is dropped as implausible, like every other such row."""
     telemetry = with_sample_index(
         pd.DataFrame(rows, columns=TELEMETRY_COLUMNS), np.array(counts, dtype=np.int64)
     )
     samples = np.frombuffer(b"".join(raw), dtype=">f8").astype(np.float64).reshape(-1, 5)
-    keep = plausible.telemetry_mask(telemetry, samples)
+    form = plausible.telemetry_form_mask(telemetry, samples)
+    bounded = plausible.telemetry_bounds_mask(telemetry, samples)
+    fault = form & ~bounded
+    if own_planners and fault.any():
+        pairs = zip(telemetry["team"].to_numpy(), telemetry["strategy"].to_numpy())
+        fault &= np.array([(int(t), str(s)) in own_planners for t, s in pairs])
+    else:
+        fault[:] = False
+    telemetry["planner_fault"] = fault
+    keep = (form & bounded) | fault
+    if fault.any():
+        skipped["planner_fault:NAV_TELEMETRY"] += int(fault.sum())
     if keep.all():
         return telemetry, samples
     skipped["implausible:NAV_TELEMETRY"] += int((~keep).sum())
