@@ -67,6 +67,7 @@ def fake_tasks():
                         "time_over_bound": 2.0 + shift,
                         "rmse_position_m": 0.05,
                         "rmse_time_s": 0.01,
+                        "rmse_time_drift_s": 0.005,
                         "collisions": int(k == 3),
                         "crash_speeds": [1.6] if k == 3 else [],
                         "invasions": int(k % 10 == 0),

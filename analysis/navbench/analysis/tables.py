@@ -41,6 +41,8 @@ TABLE2 = [
 TABLE3 = [
     ("rmse_position_m", "RMSE position in time (m)"),
     ("rmse_time_s", "RMSE time estimate (s)"),
+    # the per-cycle drift of the estimate: the reading on the thesis's scale (docs/metrics.md)
+    ("rmse_time_drift_s", "RMSE time-estimate drift per cycle (s)"),
 ]
 PRECISION = {
     "dispersion": 2,
@@ -49,6 +51,7 @@ PRECISION = {
     "time_over_bound": 2,
     "rmse_position_m": 3,
     "rmse_time_s": 3,
+    "rmse_time_drift_s": 3,
     "collisions_per_task": 3,
     "crash_speed_mps": 3,
     "invasions_per_task": 3,
@@ -120,8 +123,8 @@ def table2(tasks: pd.DataFrame, baseline: str = "vg", seed: int = stats.SEED) ->
 
 
 def table3(tasks: pd.DataFrame, baseline: str = "vg", seed: int = stats.SEED) -> pd.DataFrame:
-    """Precision per scenario × strategy: per-task RMSE of position in time and of the time
-    estimate."""
+    """Precision per scenario × strategy: per-task RMSE of position in time, of the time
+    estimate, and of its per-cycle drift."""
     return _grouped(tasks, TABLE3, baseline, seed)
 
 
