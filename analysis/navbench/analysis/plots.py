@@ -224,8 +224,9 @@ def default_task(tasks: pd.DataFrame) -> int:
 
 
 def write_all(analysis, runs: Sequence, out: Path, task: Optional[int] = None) -> List[Path]:
-    """Every figure for `analysis`: distributions, planning time, and the trajectory and
-    dispersion heat-map of one task (row `task` of the task table, else default_task)."""
+    """Every figure for `analysis`: distributions, planning time, approach and settle per
+    strategy, and the trajectory and dispersion heat-map of one task (row `task` of the
+    task table, else default_task)."""
     from navbench.analysis import logs
 
     out = Path(out)
@@ -244,6 +245,10 @@ def write_all(analysis, runs: Sequence, out: Path, task: Optional[int] = None) -
     fig, ax = plt.subplots(figsize=(6, 4))
     planning_histogram(ax, analysis.planning_us)
     written += _save(fig, out, "planning_time")
+    from navbench.analysis import thesis_plot
+
+    # where each strategy's time goes: approach and settle (settle.py)
+    written += thesis_plot.write_settle(tasks, out)
     if task is None:
         task = default_task(tasks)
     if task not in tasks.index:

@@ -5,7 +5,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Dict, List, Sequence
+from typing import Dict, List, Optional, Sequence
 
 import pandas as pd
 
@@ -16,6 +16,8 @@ class Report:
     accounting: Dict
     table_files: List[Path] = field(default_factory=list)
     figure_files: List[Path] = field(default_factory=list)
+    # every measured task (pipeline.Analysis.tasks): compare-thesis reads it
+    tasks: Optional[pd.DataFrame] = None
 
 
 def build(
@@ -41,6 +43,7 @@ def build(
         baseline=baseline,
         seed=seed,
         plan_status=analysis.plan_status,
+        planner_fault=analysis.planner_fault,
     )
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
@@ -54,12 +57,14 @@ def build(
         "halt_cut": int(analysis.tasks["halt_cut"].sum()),
         "outcomes": {k: int(v) for k, v in analysis.tasks["outcome"].value_counts().items()},
         "problems": analysis.problems,
+        # hostile input the plausibility masks dropped, apart from the planner faults
+        "hostile_dropped": dict(analysis.hostile_dropped),
     }
     figure_files = []
     if figures:
         progress.stage("figures")
         figure_files = plots.write_all(analysis, found, out_dir / "figures")
-    return Report(built, accounting, files, figure_files)
+    return Report(built, accounting, files, figure_files, analysis.tasks)
 
 
 def markdown(report: Report) -> str:
@@ -72,7 +77,8 @@ def markdown(report: Report) -> str:
     a = report.accounting
     parts.append(
         f"{a['tasks']} measured tasks in {a['runs']} runs: {a['counted']} counted, "
-        f"{a['halt_cut']} cut by HALT (excluded), outcomes {a['outcomes']}"
+        f"{a['halt_cut']} cut by HALT (excluded), outcomes {a['outcomes']}; hostile "
+        f"input dropped: {a.get('hostile_dropped') or 'none'}"
     )
     return "\n\n".join(parts)
 
