@@ -82,6 +82,18 @@ COMMANDS: List[Command] = [
         "plain TBB (no delay margin)",
     ),
     Command(
+        "sweep",
+        "one or two parameters swept over the matrix; CSV and figures",
+        args="--set KEY=V1,V2,... [--set ...] [--tasks N]",
+        module="sweep",
+        needs_build=True,
+        readme="sweeps a simulator parameter (`sim.actuation_delay_s`) or a strategy's "
+        "(`tbbes.delay_s`) over the demo scenarios on the matrix engine (dask, progress "
+        "bar, skip-finished); `sweep.csv` (a row per task with the swept values), "
+        "`sweep_summary.csv` and figures of each strategy's time and its ratio to VG with "
+        "95 % CIs (`docs/experiments.md`, Sweeps)",
+    ),
+    Command(
         "tables",
         "the thesis's Tables 1-4, planning time and plan status",
         args="RUNS...",

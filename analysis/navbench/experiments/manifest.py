@@ -124,6 +124,8 @@ def initial(prepared: "Prepared") -> Dict:
         "deadline_ms": spec.deadline_ms,
         "timeout_s": spec.timeout_s,
         "fault": spec.fault,
+        "sim_set": list(spec.sim_set),
+        "planner_set": list(spec.planner_set),
         "git_revision": git_revision(),
         "tools": tool_versions(),
         "host": platform.node(),

@@ -117,6 +117,8 @@ def participant_argv(spec: RunSpec, sim_options: Dict[str, str]) -> Dict[str, Li
     planner_extra = ["--strategy", spec.strategy, "--seed", str(spec.seed), *division, *limit_args]
     if spec.params is not None:
         planner_extra += ["--params", str(spec.params)]
+    for item in spec.planner_set:
+        planner_extra += ["--set", item]
     coach = [
         str(paths.binary("navbench-coach")),
         "--scenario",
@@ -163,6 +165,8 @@ def sim_args(spec: RunSpec, sim_options: Dict[str, str]) -> List[str]:
     args: List[str] = []
     for key, value in options.items():
         args += [f"--{key}", value]
+    for item in spec.sim_set:  # after the shorthands, so that they win
+        args += ["--set", item]
     # The coach stops the simulator when the scenario is done; this is only a guard.
     return args + ["--duration-s", "100000", "--deadline-ms", str(spec.deadline_ms)]
 

@@ -57,9 +57,16 @@ class RunSpec:
     # Test hook: more lockstep participants the simulator waits for, started by the caller
     # (the fuzz test's pacer, navbench fuzz --lockstep NAME). Empty in every real experiment.
     extra_participants: Tuple[str, ...] = ()
+    # Parameter overrides (navbench sweep): KEY=VALUE items passed as --set to the simulator
+    # and to both planners, and the name of that setting ("" for the defaults), which joins
+    # the strategy in the run's key and directory so that each setting is its own run.
+    sim_set: Tuple[str, ...] = ()
+    planner_set: Tuple[str, ...] = ()
+    variant: str = ""
 
     def key(self) -> str:
-        return f"{Path(self.scenario).stem}/{self.strategy}/seed{self.seed}"
+        strategy = f"{self.strategy}@{self.variant}" if self.variant else self.strategy
+        return f"{Path(self.scenario).stem}/{strategy}/seed{self.seed}"
 
     def to_json(self) -> Dict:
         """Plain JSON values (how run_isolated hands the spec to its child)."""
@@ -72,6 +79,8 @@ class RunSpec:
         spec.out_dir = Path(spec.out_dir)
         spec.params = Path(spec.params) if spec.params else None
         spec.extra_participants = tuple(spec.extra_participants)
+        spec.sim_set = tuple(spec.sim_set)
+        spec.planner_set = tuple(spec.planner_set)
         return spec
 
 
