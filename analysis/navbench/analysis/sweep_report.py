@@ -77,6 +77,7 @@ def summary(rows: pd.DataFrame, keys: Sequence[str]) -> pd.DataFrame:
         row = dict(zip(group, name))
         row.update(n=s.n, time_mean_s=s.mean, time_ci_low_s=s.ci_low, time_ci_high_s=s.ci_high)
         paired = part.merge(base, on=[*PAIR_KEYS, *keys], suffixes=("", "_vg"))
+        paired = paired[np.isfinite(paired[TIME]) & np.isfinite(paired[f"{TIME}_vg"])]
         if len(paired) and row["strategy"] != BASELINE:
             values, vg = paired[TIME].to_numpy(), paired[f"{TIME}_vg"].to_numpy()
             low, high = _ratio_ci(values, vg)
