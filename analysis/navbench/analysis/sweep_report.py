@@ -32,7 +32,7 @@ def tidy(planned, tasks: pd.DataFrame) -> pd.DataFrame:
     sweep = planned.sweep
     by_run = {name: part for name, part in tasks.groupby("run", sort=False)}
     rows = []
-    for (index, strategy, _stem, seed), key in planned.runs.items():
+    for (index, _strategy, _stem, seed), key in planned.runs.items():
         part = by_run.get(key)
         if part is None:
             continue  # the run failed; the sweep reported it

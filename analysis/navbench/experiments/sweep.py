@@ -250,9 +250,7 @@ def plan(
                 out_dir=Path(runs_root) / Path(scenario).stem / folder / f"seed{seed}",
                 deadline_ms=deadline_ms,
                 sim_set=tuple(f"{a.node_key}={point[a.key]}" for a in reach if a.target == SIM),
-                planner_set=tuple(
-                    f"{a.node_key}={point[a.key]}" for a in reach if a.target != SIM
-                ),
+                planner_set=tuple(f"{a.node_key}={point[a.key]}" for a in reach if a.target != SIM),
                 variant=name,
             )
             by_key.setdefault(spec.key(), spec)
