@@ -114,12 +114,13 @@ def _tasks(times: dict) -> pd.DataFrame:
     """Analysis rows: times[run key] = the total times of its tasks 0, 1, ..."""
     rows = []
     for run, values in times.items():
+        scenario = run.split("/")[0]
         strategy = run.split("/")[1].partition("@")[0]
         for task, time in enumerate(values):
             rows.append(
                 dict(
                     run=run,
-                    scenario="a",
+                    scenario=scenario,
                     strategy=strategy,
                     task_id=task,
                     team=0,
@@ -173,3 +174,22 @@ def test_the_figures_are_written(tmp_path):
     for what in ("time", "ratio"):
         path = sweep_report.figure(table, ["sim.actuation_delay_s"], what, tmp_path / f"{what}.png")
         assert path.stat().st_size > 0 and path.with_suffix(".svg").stat().st_size > 0
+
+
+def test_the_pooled_ratio_pairs_each_task_with_vg_in_its_own_scenario(tmp_path):
+    planned = sweep.plan(
+        sweep.Sweep([LOOKAHEAD]), [Path("a.yaml"), Path("b.yaml")], ["vg", "tbb"], [1], tmp_path
+    )
+    tasks = _tasks(
+        {
+            "a/vg/seed1": [1.0],
+            "b/vg/seed1": [3.0],
+            "a/tbb@tbb.command_lookahead_cycles=1/seed1": [2.0],
+            "b/tbb@tbb.command_lookahead_cycles=1/seed1": [9.0],
+        }
+    )
+    table = sweep_report.summary(sweep_report.tidy(planned, tasks), [LOOKAHEAD.key])
+    tbb = table[table["strategy"] == "tbb"].set_index("scenario")
+    # task 0 of a with task 0 of a, of b with b: (2 + 9) / (1 + 3), two pairs, not four
+    assert tbb.loc["all", "n_paired"] == 2 and tbb.loc["all", "ratio_to_vg"] == 11 / 4
+    assert tbb.loc["a", "ratio_to_vg"] == 2.0 and tbb.loc["b", "ratio_to_vg"] == 3.0

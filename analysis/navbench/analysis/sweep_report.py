@@ -21,7 +21,8 @@ from navbench.analysis import stats
 
 BASELINE = "vg"
 ALL = "all"
-PAIR_KEYS = ["scenario", "seed", "team", "robot_id", "task_id"]
+# a task's identity: its own scenario (not "all"), seed, robot and task id
+PAIR_KEYS = ["task_scenario", "seed", "team", "robot_id", "task_id"]
 TIME = "total_time_s"
 
 
@@ -67,16 +68,16 @@ def _ratio_ci(values: np.ndarray, base: np.ndarray) -> tuple:
 def summary(rows: pd.DataFrame, keys: Sequence[str]) -> pd.DataFrame:
     """Per (scenario or "all", strategy, setting): counted tasks, mean time and its CI,
     and the paired ratio to VG with its CI."""
-    counted = rows[rows["counted"].astype(bool)]
+    counted = rows[rows["counted"].astype(bool)].assign(task_scenario=lambda t: t["scenario"])
     pooled = pd.concat([counted, counted.assign(scenario=ALL)], ignore_index=True)
     group = ["scenario", "strategy", *keys]
-    base = pooled[pooled["strategy"] == BASELINE][[*PAIR_KEYS, *keys, TIME]]
+    base = pooled[pooled["strategy"] == BASELINE][["scenario", *PAIR_KEYS, *keys, TIME]]
     out = []
     for name, part in pooled.groupby(group, sort=False):
         s = stats.summarise(part[TIME].to_numpy())
         row = dict(zip(group, name))
         row.update(n=s.n, time_mean_s=s.mean, time_ci_low_s=s.ci_low, time_ci_high_s=s.ci_high)
-        paired = part.merge(base, on=[*PAIR_KEYS, *keys], suffixes=("", "_vg"))
+        paired = part.merge(base, on=["scenario", *PAIR_KEYS, *keys], suffixes=("", "_vg"))
         paired = paired[np.isfinite(paired[TIME]) & np.isfinite(paired[f"{TIME}_vg"])]
         if len(paired) and row["strategy"] != BASELINE:
             values, vg = paired[TIME].to_numpy(), paired[f"{TIME}_vg"].to_numpy()
