@@ -193,3 +193,7 @@ def test_the_pooled_ratio_pairs_each_task_with_vg_in_its_own_scenario(tmp_path):
     # task 0 of a with task 0 of a, of b with b: (2 + 9) / (1 + 3), two pairs, not four
     assert tbb.loc["all", "n_paired"] == 2 and tbb.loc["all", "ratio_to_vg"] == 11 / 4
     assert tbb.loc["a", "ratio_to_vg"] == 2.0 and tbb.loc["b", "ratio_to_vg"] == 3.0
+    # any strategy may be the baseline: VG over TBB, the same pairs
+    other = sweep_report.summary(sweep_report.tidy(planned, tasks), [LOOKAHEAD.key], "tbb")
+    vg = other[(other["strategy"] == "vg") & (other["scenario"] == "all")]
+    assert vg["ratio_to_tbb"].tolist() == [4 / 11]

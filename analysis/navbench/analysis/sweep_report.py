@@ -65,26 +65,26 @@ def _ratio_ci(values: np.ndarray, base: np.ndarray) -> tuple:
     return float(low), float(high)
 
 
-def summary(rows: pd.DataFrame, keys: Sequence[str]) -> pd.DataFrame:
+def summary(rows: pd.DataFrame, keys: Sequence[str], baseline: str = BASELINE) -> pd.DataFrame:
     """Per (scenario or "all", strategy, setting): counted tasks, mean time and its CI,
-    and the paired ratio to VG with its CI."""
+    and the paired ratio to `baseline` (ratio_to_vg for VG) with its CI."""
     counted = rows[rows["counted"].astype(bool)].assign(task_scenario=lambda t: t["scenario"])
     pooled = pd.concat([counted, counted.assign(scenario=ALL)], ignore_index=True)
     group = ["scenario", "strategy", *keys]
-    base = pooled[pooled["strategy"] == BASELINE][["scenario", *PAIR_KEYS, *keys, TIME]]
+    base = pooled[pooled["strategy"] == baseline][["scenario", *PAIR_KEYS, *keys, TIME]]
     out = []
     for name, part in pooled.groupby(group, sort=False):
         s = stats.summarise(part[TIME].to_numpy())
         row = dict(zip(group, name))
         row.update(n=s.n, time_mean_s=s.mean, time_ci_low_s=s.ci_low, time_ci_high_s=s.ci_high)
-        paired = part.merge(base, on=["scenario", *PAIR_KEYS, *keys], suffixes=("", "_vg"))
-        paired = paired[np.isfinite(paired[TIME]) & np.isfinite(paired[f"{TIME}_vg"])]
-        if len(paired) and row["strategy"] != BASELINE:
-            values, vg = paired[TIME].to_numpy(), paired[f"{TIME}_vg"].to_numpy()
-            low, high = _ratio_ci(values, vg)
+        paired = part.merge(base, on=["scenario", *PAIR_KEYS, *keys], suffixes=("", "_b"))
+        paired = paired[np.isfinite(paired[TIME]) & np.isfinite(paired[f"{TIME}_b"])]
+        if len(paired) and row["strategy"] != baseline:
+            values, other = paired[TIME].to_numpy(), paired[f"{TIME}_b"].to_numpy()
+            low, high = _ratio_ci(values, other)
             row.update(
                 n_paired=len(paired),
-                ratio_to_vg=float(values.mean() / vg.mean()),
+                **{f"ratio_to_{baseline}": float(values.mean() / other.mean())},
                 ratio_ci_low=low,
                 ratio_ci_high=high,
             )
