@@ -170,9 +170,11 @@ def write(planned, ok: Dict[str, object], out: Path, jobs: int = 2) -> List[Path
     csv.to_csv(out / "sweep.csv", index=False)
     table = summary(rows, keys)
     table.to_csv(out / "sweep_summary.csv", index=False)
-    stem = keys[0].replace(".", "_")
+    # a line per value of the second grid axis; a tied key follows the first axis
+    grid = [axis.key for axis in planned.sweep.axes]
+    stem = grid[0].replace(".", "_")
     written = [out / "sweep.csv", out / "sweep_summary.csv"]
-    written.append(figure(table, keys, "time", out / "figures" / f"time_vs_{stem}.png"))
+    written.append(figure(table, grid, "time", out / "figures" / f"time_vs_{stem}.png"))
     if "ratio_to_vg" in table:
-        written.append(figure(table, keys, "ratio", out / "figures" / f"ratio_vs_{stem}.png"))
+        written.append(figure(table, grid, "ratio", out / "figures" / f"ratio_vs_{stem}.png"))
     return written
