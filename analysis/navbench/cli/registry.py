@@ -91,7 +91,7 @@ COMMANDS: List[Command] = [
         "(`tbbes.delay_s`) over the demo scenarios on the matrix engine (dask, progress "
         "bar, skip-finished); `sweep.csv` (a row per task with the swept values), "
         "`sweep_summary.csv` and figures of each strategy's time and its ratio to VG with "
-        "95 % CIs (`docs/experiments.md`, Sweeps)",
+        "95 % CIs (`docs/experiments.md`)",
     ),
     Command(
         "tables",

@@ -1,5 +1,5 @@
 """`navbench sweep`: one or two parameters swept over the matrix engine, then a tidy CSV
-and the time and ratio-to-VG figures (docs/experiments.md, Sweeps). Errors raise;
+and the time and ratio-to-VG figures (docs/experiments.md, `navbench sweep`). Errors raise;
 cli.main prints them once."""
 
 from __future__ import annotations
