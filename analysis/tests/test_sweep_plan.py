@@ -1,6 +1,6 @@
 """The sweep's grid, run plan and outputs (experiments/sweep.py, analysis/sweep_report.py),
-on hand-made values; the end-to-end sweep on a real bus is test/integration/test_sweep.py (this file has
-another name: pytest collects both folders in one session)."""
+on hand-made values. The end-to-end sweep on a real bus is test/integration/test_sweep.py
+(this file has another name: pytest collects both folders in one session)."""
 
 from __future__ import annotations
 
