@@ -159,6 +159,11 @@ def test_tidy_rows_and_the_paired_ratio_to_vg_by_hand(tmp_path):
     assert set(table["scenario"]) == {"a", "all"}
     vg = table[table["strategy"] == "vg"]
     assert vg["ratio_to_vg"].isna().all() and vg["n"].tolist() == [2, 2, 2, 2]
+    # a task that is not counted (a timeout) is among the tasks but not in the means
+    rows.loc[(rows["strategy"] == "tbbes") & (rows["task_id"] == 1), "counted"] = False
+    cell = sweep_report.summary(rows, ["tbbes.delay_s"]).query("strategy == 'tbbes'")
+    assert cell["n_tasks"].tolist() == [2, 2, 2, 2] and cell["n"].tolist() == [1, 1, 1, 1]
+    assert cell["time_mean_s"].tolist()[:2] == [2.0, 1.0]
 
 
 def test_the_figures_are_written(tmp_path):

@@ -66,17 +66,21 @@ def _ratio_ci(values: np.ndarray, base: np.ndarray) -> tuple:
 
 
 def summary(rows: pd.DataFrame, keys: Sequence[str], baseline: str = BASELINE) -> pd.DataFrame:
-    """Per (scenario or "all", strategy, setting): counted tasks, mean time and its CI,
-    and the paired ratio to `baseline` (ratio_to_vg for VG) with its CI."""
+    """Per (scenario or "all", strategy, setting): its tasks, the counted ones, the mean
+    time and its CI, and the paired ratio to `baseline` (ratio_to_vg for VG) with its CI."""
     counted = rows[rows["counted"].astype(bool)].assign(task_scenario=lambda t: t["scenario"])
     pooled = pd.concat([counted, counted.assign(scenario=ALL)], ignore_index=True)
     group = ["scenario", "strategy", *keys]
     base = pooled[pooled["strategy"] == baseline][["scenario", *PAIR_KEYS, *keys, TIME]]
     out = []
+    # every task of the group, counted or not (a timed-out task is not counted)
+    everything = pd.concat([rows, rows.assign(scenario=ALL)], ignore_index=True)
+    n_tasks = everything.groupby(group, sort=False).size()
     for name, part in pooled.groupby(group, sort=False):
         s = stats.summarise(part[TIME].to_numpy())
         row = dict(zip(group, name))
-        row.update(n=s.n, time_mean_s=s.mean, time_ci_low_s=s.ci_low, time_ci_high_s=s.ci_high)
+        row.update(n_tasks=int(n_tasks[name]), n=s.n, time_mean_s=s.mean)
+        row.update(time_ci_low_s=s.ci_low, time_ci_high_s=s.ci_high)
         paired = part.merge(base, on=["scenario", *PAIR_KEYS, *keys], suffixes=("", "_b"))
         paired = paired[np.isfinite(paired[TIME]) & np.isfinite(paired[f"{TIME}_b"])]
         if len(paired) and row["strategy"] != baseline:
