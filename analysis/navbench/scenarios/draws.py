@@ -109,9 +109,56 @@ def draw_bounded(
     raise GenerationError(f"no draw of log-normal({mean}, {std}) within {bounds} in 10000 tries")
 
 
+def _frame_survival(mu, sigma, frame_s: float, max_s: float) -> np.ndarray:
+    """P(X > k * frame) for k = 1 .. max_s / frame, X log-normal(mu, sigma)."""
+    from scipy.special import ndtr
+
+    k = np.arange(1, int(max_s / frame_s) + 1, dtype=float)
+    return ndtr(-(np.log(k * frame_s) - mu) / sigma)
+
+
+def frame_lognormal_moments(mu: float, sigma: float, frame_s: float, max_s: float = 120.0):
+    """Mean and std of K * frame, K = max(1, ceil(X / frame)) frames: a log-normal time
+    as the coach plays it (on the first frame at or after it, one frame at least)."""
+    surv = _frame_survival(mu, sigma, frame_s, max_s)
+    k = np.arange(1, len(surv) + 1, dtype=float)
+    mean_k = 1.0 + surv.sum()
+    square_k = 1.0 + ((2.0 * k + 1.0) * surv).sum()
+    return mean_k * frame_s, math.sqrt(max(square_k - mean_k * mean_k, 0.0)) * frame_s
+
+
+@functools.lru_cache(maxsize=None)
+def frame_lognormal_params(mean: float, std: float, frame_s: float) -> Tuple[float, float]:
+    """(mu, sigma) of the log-normal whose whole-frame version (frame_lognormal_moments)
+    has this mean and std; raises GenerationError when none comes within 0.5 %."""
+    from scipy.optimize import least_squares
+
+    if mean <= frame_s:
+        raise GenerationError(f"a mean of {mean} s is not above one frame ({frame_s:.4f} s)")
+
+    def error(x):
+        m1, sd = frame_lognormal_moments(x[0], math.exp(x[1]), frame_s)
+        return [(m1 - mean) / mean, (sd - std) / std]
+
+    mu0, sigma0 = lognormal_params(max(mean - frame_s / 2, frame_s / 2), std)
+    fit = least_squares(error, [mu0, math.log(sigma0)], xtol=1e-12, ftol=1e-12)
+    mu, sigma = float(fit.x[0]), math.exp(float(fit.x[1]))
+    m1, sd = frame_lognormal_moments(mu, sigma, frame_s)
+    if abs(m1 - mean) > 0.005 * mean or abs(sd - std) > 0.005 * std:
+        raise GenerationError(
+            f"no log-normal in whole frames of {frame_s:.4f} s has mean {mean} and std {std} "
+            f"(closest: {m1:.4f}, {sd:.4f})"
+        )
+    return mu, sigma
+
+
+def draw_frames(rng: np.random.Generator, mean: float, std: float, frame_s: float) -> int:
+    """Whole frames (>= 1) of a time whose frame version has this mean and std."""
+    mu, sigma = frame_lognormal_params(mean, std, frame_s)
+    return max(1, int(math.ceil(float(rng.lognormal(mu, sigma)) / frame_s - 1e-9)))
+
+
 def draw_change_count(rng: np.random.Generator, mean: float, std: float, cap: int) -> int:
     n, p = negbin_params(mean - 1.0, std)
     return min(cap, 1 + int(rng.negative_binomial(n, p)))
 
-
-# ---- geometry -------------------------------------------------------------------------

@@ -6,6 +6,8 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Dict, List, Optional, Tuple
 
+from navbench.scenarios.robot import RobotModel
+
 FORMAT = "navbench-scenario/1"
 
 # Table 1 of the thesis: parameter -> (mean, std, label).
@@ -43,6 +45,19 @@ class Params:
     start_distance_bounds_m: Tuple[float, float] = (0.02, 8.0)
     change_distance_bounds_m: Tuple[float, float] = (0.02, 8.0)
     max_changes: int = 200
+    # robot_limits of the file, and the generator's robot (robot.py) that uses them
+    vmax_mps: float = 3.0
+    accel_mps2: float = 3.0
+    brake_mps2: float = 3.0
+    frame_s: float = 1.0 / 60.0  # the coach plays changes on the simulator's frames
+    # the loop's latency: actuation 0.030 + vision 0.035 + one planning frame, s
+    response_s: float = 0.08
+    # Finish is seen on vision (0.035 s old) and heard by the coach a frame later, s
+    finish_latency_s: float = 0.05
+    # the factor on the four timing rows of Table 1 (first change, gap, count, last change
+    # to Finish); None: the balanced factor of conflicts.py, which leaves them and the
+    # total time equally far from the table (scenarios/README.md); 1.0: the table's means
+    timing_scale: Optional[float] = None
     # scene 3: log-normal time between swaps, s
     swap_interval_mean_s: float = 1.5
     swap_interval_std_s: float = 1.0
@@ -65,6 +80,16 @@ class Params:
         table = self.table1 or TABLE1
         mean, std, _ = table[name]
         return mean, std
+
+    def robot_model(self) -> RobotModel:
+        return RobotModel(
+            self.vmax_mps,
+            self.accel_mps2,
+            self.brake_mps2,
+            self.frame_s,
+            self.response_s,
+            finish_latency_s=self.finish_latency_s,
+        )
 
 
 class GenerationError(RuntimeError):
