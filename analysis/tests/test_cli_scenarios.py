@@ -14,7 +14,11 @@ def test_stats_cli_prints_realised_next_to_thesis(capsys):
     assert main(["scenarios", "stats", str(path)]) == 0
     out = capsys.readouterr().out
     line = next(x for x in out.splitlines() if x.startswith("time between Change Targets"))
-    assert line.split()[-2:] == ["0.10", "0.17"]
+    thesis_mean, thesis_std, ratio = line.split()[-3:]
+    assert (thesis_mean, thesis_std) == ("0.10", "0.17")
+    mean = float(line.split()[-5])
+    assert ratio == f"{mean / 0.10:.2f}"
+    assert "file" in line.split()
     assert "redirected_scene1 (seed 1201)" in out
 
 

@@ -17,357 +17,303 @@ measured:
   - robot: blue 0
     tasks:
       - start: [2.107, -2.148]
-        target: [-3.383, 2.021]
-        timeout_s: 28.9
+        target: [2.229, -0.723]
+        timeout_s: 13.8
         changes:
-          - {after_s: 0.017, completion: 0.946, target: [-2.894, 0.931]}
-          - {after_s: 0.013, completion: 0.890, target: [-2.601, -0.068]}
-          - {after_s: 0.071, completion: 0.767, target: [-3.005, -1.202]}
-      - start: [-3.005, -1.202]
-        target: [-2.927, -1.302]
-        timeout_s: 21.6
+          - {after_s: 0.083, completion: 0.000, target: [2.084, -2.152]}
+      - start: [2.084, -2.152]
+        target: [2.122, -2.278]
+        timeout_s: 24.7
         changes:
-          - {after_s: 0.495, completion: 0.999, target: [-3.728, -2.304]}
-          - {after_s: 0.397, completion: 0.696, target: [-3.571, -2.005]}
-          - {after_s: 0.221, completion: 0.949, target: [-0.952, -1.153]}
-          - {after_s: 0.019, completion: 0.912, target: [-0.759, -1.595]}
-          - {after_s: 0.015, completion: 0.990, target: [-1.243, -1.201]}
-          - {after_s: 0.272, completion: 0.733, target: [-1.139, -0.718]}
-      - start: [-1.139, -0.718]
-        target: [-1.083, -0.589]
-        timeout_s: 36.1
+          - {after_s: 0.200, completion: 0.177, target: [2.050, -1.792]}
+          - {after_s: 0.033, completion: 0.000, target: [1.813, -1.911]}
+          - {after_s: 0.050, completion: 0.000, target: [1.507, -0.899]}
+          - {after_s: 0.066, completion: 0.000, target: [1.856, -2.651]}
+          - {after_s: 0.016, completion: 0.009, target: [-0.129, 1.181]}
+          - {after_s: 0.150, completion: 0.000, target: [1.853, -2.603]}
+          - {after_s: 0.050, completion: 0.009, target: [2.020, -1.820]}
+          - {after_s: 0.033, completion: 0.014, target: [-1.287, -0.369]}
+          - {after_s: 0.066, completion: 0.005, target: [1.990, -2.226]}
+      - start: [1.990, -2.226]
+        target: [2.659, -1.821]
+        timeout_s: 16.0
         changes:
-          - {after_s: 0.053, completion: 0.880, target: [-1.149, -0.694]}
-          - {after_s: 0.086, completion: 0.923, target: [-1.025, -0.557]}
-          - {after_s: 0.038, completion: 0.954, target: [1.975, 2.210]}
-          - {after_s: 0.034, completion: 0.637, target: [-4.027, 1.738]}
-          - {after_s: 0.051, completion: 0.876, target: [2.472, 2.046]}
-          - {after_s: 0.054, completion: 0.935, target: [0.906, 2.380]}
-          - {after_s: 0.024, completion: 0.988, target: [0.973, 2.207]}
-          - {after_s: 0.030, completion: 0.939, target: [0.553, 2.028]}
-          - {after_s: 0.072, completion: 0.994, target: [2.662, 2.082]}
-          - {after_s: 0.023, completion: 0.976, target: [1.245, -0.600]}
-          - {after_s: 0.011, completion: 0.981, target: [1.766, -0.098]}
-          - {after_s: 0.076, completion: 0.911, target: [1.327, -0.120]}
-          - {after_s: 0.198, completion: 0.989, target: [1.708, -1.342]}
-          - {after_s: 0.051, completion: 0.972, target: [1.594, -1.737]}
-          - {after_s: 0.022, completion: 0.732, target: [1.332, -2.189]}
-          - {after_s: 0.077, completion: 0.949, target: [1.994, -1.493]}
-          - {after_s: 0.014, completion: 1.000, target: [2.046, -2.574]}
-          - {after_s: 0.188, completion: 0.567, target: [1.771, -0.998]}
-          - {after_s: 0.041, completion: 0.835, target: [2.342, -1.828]}
-          - {after_s: 0.020, completion: 0.937, target: [1.909, -1.452]}
-      - start: [1.909, -1.452]
-        target: [1.844, -1.251]
-        timeout_s: 32.5
+          - {after_s: 0.033, completion: 0.000, target: [0.008, -2.357]}
+          - {after_s: 0.133, completion: 0.000, target: [1.888, -1.250]}
+          - {after_s: 0.066, completion: 0.003, target: [1.948, -2.181]}
+      - start: [1.948, -2.181]
+        target: [1.983, -2.258]
+        timeout_s: 40.3
         changes:
-          - {after_s: 0.034, completion: 0.790, target: [2.008, -1.855]}
-          - {after_s: 0.051, completion: 0.984, target: [-3.859, -2.357]}
-          - {after_s: 0.007, completion: 0.922, target: [-4.133, 1.775]}
-          - {after_s: 0.132, completion: 0.964, target: [-3.633, 1.646]}
-          - {after_s: 0.034, completion: 0.983, target: [-3.710, 1.872]}
-          - {after_s: 0.056, completion: 1.000, target: [-3.031, 0.472]}
-          - {after_s: 0.084, completion: 0.999, target: [-3.198, 0.114]}
-          - {after_s: 0.020, completion: 0.999, target: [-2.996, 0.007]}
-          - {after_s: 0.133, completion: 0.994, target: [-1.956, 0.285]}
-          - {after_s: 0.189, completion: 1.000, target: [-2.878, 1.502]}
-      - start: [-2.878, 1.502]
-        target: [-2.603, 2.557]
-        timeout_s: 32.7
+          - {after_s: 0.016, completion: 0.000, target: [0.572, -2.275]}
+          - {after_s: 0.166, completion: 0.008, target: [2.461, -1.570]}
+          - {after_s: 0.200, completion: 0.000, target: [0.955, -2.031]}
+          - {after_s: 0.300, completion: 0.106, target: [1.700, -1.887]}
+          - {after_s: 0.033, completion: 0.076, target: [2.691, -0.871]}
+          - {after_s: 0.016, completion: 0.000, target: [1.489, -0.974]}
+          - {after_s: 0.033, completion: 0.013, target: [0.947, -1.734]}
+          - {after_s: 0.266, completion: 0.353, target: [0.990, -1.027]}
+          - {after_s: 0.033, completion: 0.038, target: [1.931, -2.566]}
+          - {after_s: 0.133, completion: 0.000, target: [1.626, -1.969]}
+          - {after_s: 0.016, completion: 0.000, target: [1.560, -1.983]}
+          - {after_s: 0.050, completion: 0.000, target: [1.107, -2.389]}
+          - {after_s: 0.316, completion: 0.000, target: [-0.121, -0.905]}
+          - {after_s: 0.083, completion: 0.010, target: [1.116, -2.279]}
+          - {after_s: 0.066, completion: 0.000, target: [1.411, -1.852]}
+          - {after_s: 0.133, completion: 0.000, target: [0.929, -2.555]}
+          - {after_s: 0.033, completion: 0.010, target: [1.436, -1.393]}
+          - {after_s: 0.016, completion: 0.000, target: [1.472, -2.668]}
+          - {after_s: 0.016, completion: 0.002, target: [-4.099, 2.489]}
+          - {after_s: 0.066, completion: 0.000, target: [0.666, -2.214]}
+          - {after_s: 0.150, completion: 0.139, target: [0.120, -1.900]}
+          - {after_s: 0.133, completion: 0.018, target: [-4.103, 1.402]}
+          - {after_s: 0.050, completion: 0.000, target: [0.888, -2.251]}
+          - {after_s: 0.083, completion: 0.000, target: [0.525, -2.091]}
+          - {after_s: 0.100, completion: 0.361, target: [1.948, -2.380]}
+          - {after_s: 0.133, completion: 0.000, target: [-0.344, -1.836]}
+          - {after_s: 0.650, completion: 0.515, target: [-0.108, -1.587]}
+          - {after_s: 0.016, completion: 0.042, target: [-0.743, -1.472]}
+          - {after_s: 0.100, completion: 0.155, target: [-0.063, -2.564]}
+          - {after_s: 0.033, completion: 0.000, target: [3.343, 2.543]}
+          - {after_s: 0.016, completion: 0.000, target: [0.010, -1.816]}
+          - {after_s: 0.733, completion: 0.000, target: [-0.351, -1.658]}
+          - {after_s: 0.050, completion: 0.100, target: [1.454, -0.240]}
+          - {after_s: 0.116, completion: 0.022, target: [1.182, -1.652]}
+          - {after_s: 1.666, completion: 1.000, target: [2.223, -1.374]}
+          - {after_s: 0.100, completion: 0.001, target: [2.178, 1.449]}
+          - {after_s: 0.100, completion: 0.004, target: [3.131, 0.535]}
+          - {after_s: 0.050, completion: 0.007, target: [-3.564, 2.472]}
+          - {after_s: 0.033, completion: 0.000, target: [1.766, -1.722]}
+          - {after_s: 0.033, completion: 0.020, target: [0.085, 0.504]}
+          - {after_s: 0.016, completion: 0.001, target: [1.794, -1.537]}
+          - {after_s: 0.066, completion: 0.057, target: [0.318, -0.388]}
+          - {after_s: 0.050, completion: 0.002, target: [1.253, -1.674]}
+          - {after_s: 0.016, completion: 0.000, target: [2.012, -0.856]}
+          - {after_s: 0.033, completion: 0.025, target: [1.865, -1.995]}
+          - {after_s: 0.016, completion: 0.001, target: [-0.313, -1.780]}
+          - {after_s: 0.150, completion: 0.000, target: [2.457, -0.986]}
+          - {after_s: 0.033, completion: 0.013, target: [1.552, -1.023]}
+          - {after_s: 0.200, completion: 0.262, target: [0.994, -1.588]}
+          - {after_s: 0.050, completion: 0.000, target: [1.702, -1.306]}
+          - {after_s: 0.033, completion: 0.015, target: [-1.754, 1.884]}
+          - {after_s: 0.033, completion: 0.003, target: [0.971, -0.409]}
+          - {after_s: 0.133, completion: 0.083, target: [1.632, -1.821]}
+          - {after_s: 0.016, completion: 0.000, target: [1.567, 0.968]}
+          - {after_s: 0.016, completion: 0.008, target: [1.454, -0.814]}
+          - {after_s: 0.283, completion: 0.929, target: [1.315, -0.874]}
+          - {after_s: 0.016, completion: 0.003, target: [0.352, 0.700]}
+          - {after_s: 0.083, completion: 0.015, target: [1.612, -0.795]}
+          - {after_s: 0.066, completion: 0.000, target: [2.102, 0.461]}
+          - {after_s: 0.366, completion: 0.154, target: [1.391, -1.008]}
+          - {after_s: 0.033, completion: 0.000, target: [1.406, -0.070]}
+          - {after_s: 0.016, completion: 0.039, target: [0.306, -2.251]}
+          - {after_s: 0.083, completion: 0.000, target: [3.988, 1.520]}
+          - {after_s: 0.500, completion: 0.221, target: [2.826, -0.310]}
+          - {after_s: 0.033, completion: 0.022, target: [1.221, 1.210]}
+          - {after_s: 0.333, completion: 0.000, target: [2.935, 0.177]}
+          - {after_s: 0.033, completion: 0.000, target: [2.966, 0.369]}
+          - {after_s: 0.016, completion: 0.000, target: [3.163, 1.121]}
+          - {after_s: 0.066, completion: 0.125, target: [3.750, 2.748]}
+          - {after_s: 0.050, completion: 0.032, target: [2.165, 0.171]}
+          - {after_s: 0.050, completion: 0.000, target: [2.958, 1.942]}
+          - {after_s: 0.016, completion: 0.023, target: [2.947, 0.620]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.009, -0.926]}
+          - {after_s: 0.100, completion: 0.000, target: [2.604, 0.757]}
+          - {after_s: 0.016, completion: 0.000, target: [2.978, 0.227]}
+          - {after_s: 0.133, completion: 0.000, target: [2.684, 1.154]}
+          - {after_s: 0.083, completion: 0.000, target: [1.827, 1.793]}
+          - {after_s: 0.166, completion: 0.000, target: [2.183, 0.826]}
+          - {after_s: 0.033, completion: 0.000, target: [3.202, -2.397]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.246, 1.720]}
+          - {after_s: 0.250, completion: 0.029, target: [1.611, 1.964]}
+          - {after_s: 0.016, completion: 0.009, target: [1.506, 1.097]}
+          - {after_s: 0.183, completion: 0.111, target: [1.268, 2.551]}
+          - {after_s: 0.233, completion: 0.164, target: [2.066, 1.222]}
+          - {after_s: 0.016, completion: 0.028, target: [2.691, 1.914]}
+          - {after_s: 0.066, completion: 0.000, target: [2.477, 1.631]}
+          - {after_s: 0.083, completion: 0.000, target: [2.973, 0.659]}
+          - {after_s: 0.033, completion: 0.000, target: [1.852, 1.585]}
+          - {after_s: 0.033, completion: 0.122, target: [-0.149, 1.187]}
+          - {after_s: 0.083, completion: 0.038, target: [-0.645, -1.354]}
+          - {after_s: 0.283, completion: 0.056, target: [1.166, 1.867]}
+      - start: [1.166, 1.867]
+        target: [1.146, 1.915]
+        timeout_s: 30.7
         changes:
-          - {after_s: 0.021, completion: 0.999, target: [-2.601, 2.433]}
-          - {after_s: 0.017, completion: 0.916, target: [-2.143, 0.000]}
-          - {after_s: 0.175, completion: 0.704, target: [3.554, -1.679]}
-          - {after_s: 0.005, completion: 0.999, target: [2.580, -0.497]}
-          - {after_s: 0.006, completion: 0.865, target: [3.075, -1.522]}
-          - {after_s: 0.064, completion: 0.609, target: [2.454, -1.450]}
-          - {after_s: 0.009, completion: 0.869, target: [2.483, -1.723]}
-          - {after_s: 0.064, completion: 0.998, target: [2.079, -1.334]}
-          - {after_s: 0.048, completion: 0.970, target: [2.098, -1.009]}
-          - {after_s: 0.011, completion: 0.999, target: [2.263, -1.007]}
-          - {after_s: 0.074, completion: 0.979, target: [2.190, -0.574]}
-          - {after_s: 0.117, completion: 0.927, target: [3.430, -1.496]}
-          - {after_s: 0.114, completion: 0.610, target: [2.383, -1.580]}
-          - {after_s: 0.218, completion: 0.996, target: [2.764, -0.123]}
-          - {after_s: 0.019, completion: 0.994, target: [2.899, -1.027]}
-          - {after_s: 0.011, completion: 0.997, target: [0.185, -0.149]}
-          - {after_s: 0.038, completion: 0.947, target: [1.096, 0.820]}
-          - {after_s: 0.055, completion: 0.498, target: [-0.722, -0.065]}
-          - {after_s: 0.097, completion: 0.996, target: [-0.474, 0.840]}
-          - {after_s: 0.038, completion: 0.928, target: [1.620, -0.012]}
-          - {after_s: 0.140, completion: 0.997, target: [-2.383, 1.761]}
-          - {after_s: 0.043, completion: 0.977, target: [-2.551, 2.170]}
-          - {after_s: 0.059, completion: 0.999, target: [-2.834, 2.022]}
-          - {after_s: 0.453, completion: 0.902, target: [-2.462, 1.168]}
-          - {after_s: 0.070, completion: 0.593, target: [-1.770, 1.187]}
-          - {after_s: 0.016, completion: 0.974, target: [-1.102, 0.562]}
-          - {after_s: 0.088, completion: 0.346, target: [-1.724, 0.905]}
-          - {after_s: 0.241, completion: 0.998, target: [-3.235, 1.550]}
-          - {after_s: 0.027, completion: 0.999, target: [-1.191, -0.210]}
-          - {after_s: 0.060, completion: 0.998, target: [-1.547, 0.084]}
-          - {after_s: 0.081, completion: 1.000, target: [2.217, 2.269]}
-          - {after_s: 0.245, completion: 0.919, target: [3.404, -2.044]}
-          - {after_s: 0.016, completion: 0.853, target: [3.012, -0.105]}
-          - {after_s: 0.017, completion: 0.945, target: [2.543, -0.086]}
-          - {after_s: 0.013, completion: 0.813, target: [2.010, -0.411]}
-          - {after_s: 0.005, completion: 0.881, target: [2.227, -1.293]}
-          - {after_s: 0.147, completion: 0.999, target: [2.103, -1.143]}
-          - {after_s: 0.011, completion: 0.126, target: [2.236, -1.469]}
-          - {after_s: 0.039, completion: 0.986, target: [1.076, -0.641]}
-          - {after_s: 0.015, completion: 0.909, target: [0.168, -0.308]}
-          - {after_s: 0.032, completion: 0.956, target: [0.792, 2.610]}
-          - {after_s: 0.113, completion: 0.954, target: [0.241, 2.150]}
-          - {after_s: 0.036, completion: 0.772, target: [-0.146, 2.561]}
-          - {after_s: 0.080, completion: 0.926, target: [-0.485, 2.743]}
-          - {after_s: 0.051, completion: 0.972, target: [-0.709, 2.436]}
-          - {after_s: 0.026, completion: 0.903, target: [-0.514, 2.026]}
-          - {after_s: 0.059, completion: 0.897, target: [2.803, -1.757]}
-          - {after_s: 0.018, completion: 0.972, target: [3.046, -1.146]}
-          - {after_s: 0.050, completion: 0.912, target: [2.793, -2.225]}
-          - {after_s: 0.130, completion: 0.946, target: [2.250, -2.181]}
-          - {after_s: 0.031, completion: 0.999, target: [1.558, 0.414]}
-          - {after_s: 0.399, completion: 0.908, target: [2.969, -0.251]}
-          - {after_s: 0.128, completion: 0.507, target: [-2.445, -1.053]}
-          - {after_s: 0.194, completion: 0.690, target: [-1.508, -1.026]}
-          - {after_s: 0.040, completion: 0.996, target: [-1.597, -0.908]}
-          - {after_s: 0.014, completion: 0.997, target: [-2.754, -2.191]}
-          - {after_s: 0.074, completion: 0.997, target: [-0.291, -0.386]}
-          - {after_s: 0.061, completion: 0.998, target: [-0.486, -0.073]}
-          - {after_s: 0.018, completion: 0.979, target: [0.165, -0.008]}
-          - {after_s: 0.163, completion: 0.994, target: [-0.884, 1.682]}
-          - {after_s: 0.015, completion: 0.984, target: [-1.087, 1.671]}
-          - {after_s: 0.225, completion: 0.989, target: [-1.949, 1.726]}
-          - {after_s: 0.060, completion: 0.825, target: [-0.985, 2.341]}
-          - {after_s: 0.094, completion: 0.956, target: [0.403, -1.283]}
-          - {after_s: 0.075, completion: 0.943, target: [0.182, -2.001]}
-          - {after_s: 0.009, completion: 0.999, target: [-0.484, -0.709]}
-          - {after_s: 0.140, completion: 0.986, target: [-0.917, 0.532]}
-          - {after_s: 0.036, completion: 0.854, target: [-0.850, 0.245]}
-      - start: [-0.850, 0.245]
-        target: [-0.910, 0.234]
-        timeout_s: 20.2
+          - {after_s: 0.050, completion: 0.000, target: [-1.096, 1.755]}
+          - {after_s: 0.016, completion: 0.000, target: [0.936, 1.444]}
+          - {after_s: 0.183, completion: 0.013, target: [0.939, 1.520]}
+          - {after_s: 0.066, completion: 0.059, target: [2.730, -2.344]}
+          - {after_s: 0.050, completion: 0.003, target: [-1.997, 0.027]}
+          - {after_s: 0.016, completion: 0.003, target: [-0.690, 0.891]}
+          - {after_s: 0.016, completion: 0.005, target: [-0.413, 2.459]}
+          - {after_s: 0.216, completion: 0.022, target: [0.441, 1.524]}
+          - {after_s: 0.050, completion: 0.073, target: [0.034, 1.474]}
+          - {after_s: 0.100, completion: 0.105, target: [0.024, 2.569]}
+          - {after_s: 0.033, completion: 0.014, target: [2.865, -0.135]}
+          - {after_s: 0.033, completion: 0.000, target: [0.056, 2.544]}
+          - {after_s: 0.033, completion: 0.015, target: [-0.519, 0.595]}
+          - {after_s: 0.016, completion: 0.012, target: [0.529, 1.813]}
+          - {after_s: 0.083, completion: 0.131, target: [1.381, 1.839]}
+          - {after_s: 0.083, completion: 0.000, target: [-0.048, 1.442]}
+          - {after_s: 0.116, completion: 0.188, target: [-0.763, 1.232]}
+          - {after_s: 0.050, completion: 0.042, target: [3.560, -1.368]}
+          - {after_s: 0.033, completion: 0.000, target: [3.680, -2.380]}
+          - {after_s: 0.066, completion: 0.000, target: [0.957, -0.470]}
+          - {after_s: 0.233, completion: 0.008, target: [0.111, 1.089]}
+          - {after_s: 0.100, completion: 0.145, target: [-0.025, 1.825]}
+          - {after_s: 0.166, completion: 0.000, target: [-0.490, 1.488]}
+          - {after_s: 0.083, completion: 0.000, target: [-1.422, 0.248]}
+          - {after_s: 0.083, completion: 0.020, target: [1.134, 1.295]}
+          - {after_s: 0.416, completion: 0.000, target: [-0.256, 0.959]}
+          - {after_s: 0.250, completion: 0.000, target: [-0.040, 0.995]}
+      - start: [-0.040, 0.995]
+        target: [-0.221, 0.909]
+        timeout_s: 31.7
         changes:
-          - {after_s: 0.005, completion: 0.897, target: [-1.718, 0.435]}
-          - {after_s: 0.010, completion: 0.989, target: [-2.316, 0.416]}
-          - {after_s: 0.062, completion: 0.969, target: [-2.746, -0.005]}
-          - {after_s: 0.025, completion: 0.965, target: [-2.801, -0.699]}
-          - {after_s: 0.035, completion: 1.000, target: [-2.721, -2.077]}
-          - {after_s: 0.022, completion: 0.985, target: [-2.349, -2.368]}
-      - start: [-2.349, -2.368]
-        target: [-2.430, -2.288]
-        timeout_s: 45.8
+          - {after_s: 0.016, completion: 0.000, target: [0.571, 1.188]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.386, 1.365]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.213, -2.126]}
+          - {after_s: 0.466, completion: 0.063, target: [-0.295, 1.760]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.751, 0.453]}
+          - {after_s: 0.316, completion: 0.424, target: [-0.401, 0.549]}
+          - {after_s: 0.400, completion: 0.000, target: [-0.592, 0.379]}
+          - {after_s: 1.083, completion: 0.997, target: [-0.854, 0.619]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.849, 1.167]}
+          - {after_s: 0.116, completion: 0.018, target: [-0.826, 0.091]}
+          - {after_s: 0.050, completion: 0.000, target: [0.934, 0.455]}
+          - {after_s: 0.166, completion: 0.000, target: [-0.763, 0.617]}
+          - {after_s: 0.050, completion: 0.042, target: [-0.894, 0.518]}
+          - {after_s: 0.266, completion: 0.081, target: [0.146, 0.220]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.231, 0.588]}
+          - {after_s: 0.150, completion: 0.165, target: [-0.973, 0.988]}
+          - {after_s: 0.100, completion: 0.072, target: [-0.561, 1.614]}
+          - {after_s: 0.083, completion: 0.000, target: [-4.225, 1.374]}
+          - {after_s: 0.116, completion: 0.029, target: [-0.883, 1.201]}
+          - {after_s: 0.066, completion: 0.027, target: [-2.240, 1.499]}
+          - {after_s: 0.050, completion: 0.040, target: [-1.150, 1.045]}
+          - {after_s: 0.033, completion: 0.061, target: [0.080, 1.740]}
+          - {after_s: 0.183, completion: 0.000, target: [2.397, 1.050]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.585, -0.300]}
+          - {after_s: 0.083, completion: 0.000, target: [-1.007, -0.840]}
+          - {after_s: 0.216, completion: 0.000, target: [-3.104, -2.187]}
+          - {after_s: 0.033, completion: 0.000, target: [1.194, 2.578]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.137, 0.680]}
+          - {after_s: 0.116, completion: 0.009, target: [-1.231, 0.645]}
+          - {after_s: 0.450, completion: 0.723, target: [-1.532, 0.612]}
+          - {after_s: 0.016, completion: 0.008, target: [-1.760, 1.312]}
+          - {after_s: 0.866, completion: 0.497, target: [-3.744, 2.051]}
+          - {after_s: 0.033, completion: 0.017, target: [-1.358, 1.215]}
+          - {after_s: 0.116, completion: 0.000, target: [-1.452, 1.733]}
+          - {after_s: 0.016, completion: 0.020, target: [-1.449, 2.427]}
+          - {after_s: 0.233, completion: 0.185, target: [-0.220, -0.709]}
+          - {after_s: 0.066, completion: 0.000, target: [-1.740, 1.964]}
+      - start: [-1.740, 1.964]
+        target: [-1.726, 1.989]
+        timeout_s: 35.4
         changes:
-          - {after_s: 0.118, completion: 0.818, target: [-2.163, -2.437]}
-          - {after_s: 0.073, completion: 0.896, target: [-3.289, -1.182]}
-          - {after_s: 0.040, completion: 0.895, target: [-3.262, -2.208]}
-          - {after_s: 0.072, completion: 0.542, target: [-2.401, -0.289]}
-          - {after_s: 0.021, completion: 0.999, target: [-2.037, 0.069]}
-          - {after_s: 0.014, completion: 0.996, target: [-2.014, 0.073]}
-          - {after_s: 0.049, completion: 0.968, target: [-1.377, -0.376]}
-          - {after_s: 0.081, completion: 0.983, target: [-1.253, -0.735]}
-          - {after_s: 0.089, completion: 0.925, target: [0.040, -0.750]}
-          - {after_s: 0.096, completion: 0.998, target: [0.150, -1.060]}
-          - {after_s: 0.028, completion: 0.879, target: [-0.058, -0.421]}
-          - {after_s: 0.068, completion: 0.997, target: [-1.702, 0.655]}
-          - {after_s: 0.067, completion: 0.998, target: [-1.967, 0.114]}
-          - {after_s: 0.029, completion: 0.658, target: [-1.934, 0.394]}
-          - {after_s: 0.027, completion: 0.986, target: [-2.608, 0.205]}
-          - {after_s: 0.121, completion: 0.972, target: [-4.040, 1.506]}
-          - {after_s: 0.087, completion: 0.841, target: [-0.004, -1.068]}
-          - {after_s: 0.011, completion: 0.982, target: [-0.875, -0.393]}
-          - {after_s: 0.026, completion: 0.969, target: [-0.994, 2.750]}
-          - {after_s: 0.064, completion: 0.851, target: [-0.879, 1.649]}
-          - {after_s: 0.063, completion: 0.979, target: [1.097, 2.083]}
-          - {after_s: 0.307, completion: 0.965, target: [-3.018, -2.357]}
-          - {after_s: 0.170, completion: 0.932, target: [-0.757, -2.202]}
-          - {after_s: 0.060, completion: 0.978, target: [-0.665, -2.182]}
-          - {after_s: 0.003, completion: 0.998, target: [-0.746, -1.716]}
-          - {after_s: 0.116, completion: 0.989, target: [-0.773, -1.350]}
-          - {after_s: 0.048, completion: 0.994, target: [0.816, -2.519]}
-          - {after_s: 0.002, completion: 0.946, target: [0.719, -2.084]}
-          - {after_s: 0.043, completion: 0.855, target: [0.683, -2.460]}
-          - {after_s: 0.149, completion: 0.905, target: [0.281, -0.572]}
-          - {after_s: 0.091, completion: 0.867, target: [0.250, -1.507]}
-          - {after_s: 0.008, completion: 0.883, target: [-3.047, -1.753]}
-          - {after_s: 0.062, completion: 0.750, target: [-1.023, 0.545]}
-          - {after_s: 0.001, completion: 0.928, target: [-2.363, 0.873]}
-          - {after_s: 0.203, completion: 0.953, target: [-2.428, -0.545]}
-          - {after_s: 0.049, completion: 0.955, target: [-2.294, -0.855]}
-          - {after_s: 0.012, completion: 0.999, target: [0.487, -0.823]}
-          - {after_s: 0.016, completion: 0.974, target: [-2.257, 1.358]}
-          - {after_s: 0.149, completion: 1.000, target: [-2.300, 0.750]}
-          - {after_s: 0.064, completion: 0.981, target: [-2.297, 0.333]}
-          - {after_s: 0.160, completion: 0.974, target: [-2.177, 0.244]}
-          - {after_s: 0.336, completion: 0.999, target: [-2.657, -1.675]}
-          - {after_s: 0.131, completion: 0.968, target: [2.643, 1.509]}
-          - {after_s: 0.103, completion: 0.578, target: [-3.340, 1.189]}
-          - {after_s: 0.016, completion: 0.892, target: [-2.046, 2.670]}
-          - {after_s: 0.014, completion: 0.983, target: [-0.748, 2.474]}
-          - {after_s: 0.160, completion: 0.989, target: [-0.134, 1.261]}
-          - {after_s: 0.169, completion: 0.940, target: [-1.595, 0.205]}
-          - {after_s: 0.070, completion: 0.899, target: [-2.393, 0.546]}
-          - {after_s: 0.010, completion: 0.844, target: [-2.778, 1.322]}
-          - {after_s: 0.176, completion: 0.938, target: [-2.765, 0.397]}
-          - {after_s: 0.022, completion: 0.962, target: [-1.132, 2.001]}
-          - {after_s: 0.010, completion: 0.769, target: [-0.921, 2.186]}
-          - {after_s: 0.074, completion: 0.811, target: [-1.002, 0.585]}
-          - {after_s: 0.035, completion: 0.584, target: [-1.133, 1.555]}
-          - {after_s: 0.040, completion: 0.844, target: [-2.646, 2.370]}
-          - {after_s: 0.063, completion: 0.726, target: [-1.719, 1.878]}
-          - {after_s: 0.032, completion: 0.993, target: [-1.690, 2.001]}
-          - {after_s: 0.155, completion: 0.950, target: [-1.072, -1.112]}
-          - {after_s: 0.334, completion: 0.928, target: [-1.072, 0.716]}
-          - {after_s: 0.354, completion: 0.985, target: [-2.037, 0.221]}
-          - {after_s: 0.009, completion: 0.992, target: [-2.025, 1.209]}
-          - {after_s: 0.162, completion: 0.997, target: [1.404, -2.241]}
-          - {after_s: 0.042, completion: 0.878, target: [2.431, -2.568]}
-          - {after_s: 0.034, completion: 0.994, target: [3.221, -2.583]}
-          - {after_s: 0.081, completion: 1.000, target: [2.734, 1.204]}
-          - {after_s: 0.028, completion: 0.890, target: [2.470, 1.107]}
-          - {after_s: 0.162, completion: 0.853, target: [1.761, -1.655]}
-          - {after_s: 0.099, completion: 0.995, target: [1.800, -1.031]}
-          - {after_s: 0.037, completion: 0.988, target: [0.758, -0.780]}
-          - {after_s: 0.023, completion: 0.832, target: [-1.427, -0.553]}
-          - {after_s: 0.009, completion: 0.835, target: [-0.439, -1.596]}
-          - {after_s: 0.014, completion: 0.937, target: [-0.408, -1.212]}
-          - {after_s: 0.068, completion: 0.908, target: [0.496, -0.609]}
-          - {after_s: 0.184, completion: 0.548, target: [0.805, 1.376]}
-          - {after_s: 0.011, completion: 0.909, target: [2.371, 0.618]}
-          - {after_s: 0.047, completion: 0.994, target: [2.664, 0.601]}
-          - {after_s: 0.094, completion: 0.920, target: [1.788, 0.830]}
-          - {after_s: 0.155, completion: 0.993, target: [1.707, 1.289]}
-          - {after_s: 0.070, completion: 0.976, target: [2.020, 1.630]}
-          - {after_s: 0.077, completion: 0.802, target: [2.486, -0.152]}
-          - {after_s: 0.004, completion: 0.894, target: [2.470, 0.277]}
-          - {after_s: 0.082, completion: 0.970, target: [2.913, 0.082]}
-          - {after_s: 0.189, completion: 0.998, target: [2.099, -0.315]}
-          - {after_s: 0.053, completion: 0.905, target: [1.240, -1.326]}
-          - {after_s: 0.087, completion: 0.984, target: [0.969, 0.525]}
-          - {after_s: 0.059, completion: 0.978, target: [0.878, 0.833]}
-          - {after_s: 0.063, completion: 0.999, target: [0.528, 1.193]}
-          - {after_s: 0.232, completion: 0.956, target: [2.961, 1.404]}
-          - {after_s: 0.162, completion: 0.850, target: [0.998, 1.798]}
-          - {after_s: 0.012, completion: 0.926, target: [1.279, 2.433]}
-          - {after_s: 0.045, completion: 0.957, target: [1.087, 2.682]}
-          - {after_s: 0.044, completion: 0.995, target: [0.783, 2.323]}
-          - {after_s: 0.004, completion: 0.787, target: [1.752, 0.960]}
-          - {after_s: 0.076, completion: 0.986, target: [1.768, 0.617]}
-          - {after_s: 0.301, completion: 0.834, target: [0.982, 2.735]}
-          - {after_s: 0.031, completion: 0.831, target: [2.017, -0.761]}
-          - {after_s: 0.040, completion: 0.795, target: [0.976, 0.473]}
-          - {after_s: 0.078, completion: 0.986, target: [0.788, 0.611]}
-          - {after_s: 0.005, completion: 0.983, target: [0.336, 0.476]}
-          - {after_s: 0.017, completion: 0.851, target: [0.183, 1.150]}
-          - {after_s: 0.020, completion: 0.999, target: [-0.271, -0.613]}
-          - {after_s: 0.010, completion: 1.000, target: [-0.441, 0.581]}
-          - {after_s: 0.044, completion: 0.958, target: [3.366, -2.216]}
-          - {after_s: 0.115, completion: 1.000, target: [3.375, -2.325]}
-          - {after_s: 0.022, completion: 0.954, target: [3.533, -1.852]}
-          - {after_s: 0.018, completion: 0.982, target: [-0.171, -0.005]}
-          - {after_s: 0.129, completion: 0.716, target: [1.412, -1.162]}
-          - {after_s: 0.086, completion: 0.992, target: [2.364, -1.118]}
-          - {after_s: 0.005, completion: 0.368, target: [2.610, 0.372]}
-          - {after_s: 0.120, completion: 0.866, target: [-0.346, 0.762]}
-          - {after_s: 0.011, completion: 0.939, target: [-0.068, 0.327]}
-          - {after_s: 0.016, completion: 0.998, target: [0.309, 0.222]}
-          - {after_s: 0.200, completion: 0.999, target: [-0.188, 0.351]}
-          - {after_s: 0.058, completion: 0.928, target: [2.422, 0.184]}
-          - {after_s: 0.028, completion: 0.454, target: [1.132, 0.014]}
-          - {after_s: 0.028, completion: 0.998, target: [-3.569, 1.264]}
-          - {after_s: 0.047, completion: 0.954, target: [-2.279, 1.523]}
-          - {after_s: 0.107, completion: 0.616, target: [-3.396, 1.663]}
-          - {after_s: 0.201, completion: 1.000, target: [-3.132, 2.373]}
-          - {after_s: 0.017, completion: 0.859, target: [-2.896, 2.718]}
-          - {after_s: 0.033, completion: 0.847, target: [2.065, -2.110]}
-          - {after_s: 0.008, completion: 0.985, target: [1.133, -1.139]}
-          - {after_s: 0.200, completion: 0.729, target: [0.820, -0.895]}
-          - {after_s: 0.058, completion: 0.996, target: [0.810, -1.263]}
-          - {after_s: 0.459, completion: 0.999, target: [0.661, -1.120]}
-          - {after_s: 0.120, completion: 0.984, target: [0.292, -0.240]}
-          - {after_s: 0.010, completion: 0.990, target: [-1.140, 0.491]}
-          - {after_s: 0.057, completion: 0.905, target: [-0.568, 0.609]}
-          - {after_s: 0.115, completion: 0.684, target: [-1.220, 0.769]}
-          - {after_s: 0.352, completion: 0.921, target: [-0.531, 2.294]}
-          - {after_s: 0.108, completion: 0.949, target: [-3.686, 2.256]}
-          - {after_s: 0.010, completion: 0.930, target: [-1.206, -1.941]}
-          - {after_s: 0.055, completion: 0.997, target: [-1.659, -1.985]}
-          - {after_s: 0.007, completion: 1.000, target: [1.662, -1.812]}
-          - {after_s: 0.169, completion: 0.998, target: [3.194, -1.344]}
-          - {after_s: 0.020, completion: 0.874, target: [2.786, -1.485]}
-          - {after_s: 0.009, completion: 0.743, target: [2.748, -1.325]}
-          - {after_s: 0.086, completion: 0.999, target: [2.506, -1.829]}
-          - {after_s: 0.023, completion: 0.918, target: [1.284, -1.352]}
-          - {after_s: 0.074, completion: 0.968, target: [1.681, -1.236]}
-          - {after_s: 0.022, completion: 0.910, target: [1.799, -1.286]}
-          - {after_s: 0.055, completion: 0.766, target: [2.397, 0.110]}
-          - {after_s: 0.313, completion: 0.881, target: [0.584, 1.643]}
-          - {after_s: 0.066, completion: 0.810, target: [-1.858, 2.337]}
-          - {after_s: 0.016, completion: 0.980, target: [-1.553, 2.686]}
-          - {after_s: 0.107, completion: 0.848, target: [0.126, 2.102]}
-          - {after_s: 0.127, completion: 0.982, target: [0.092, 0.235]}
-          - {after_s: 0.038, completion: 0.957, target: [-0.999, 1.202]}
-          - {after_s: 0.061, completion: 0.988, target: [-1.463, 0.900]}
-          - {after_s: 0.048, completion: 0.920, target: [-2.784, 0.794]}
-          - {after_s: 0.060, completion: 0.930, target: [-3.234, -0.337]}
-          - {after_s: 0.014, completion: 0.739, target: [-3.042, -1.937]}
-          - {after_s: 0.054, completion: 0.971, target: [-3.188, -0.991]}
-          - {after_s: 0.104, completion: 0.913, target: [-3.237, -1.174]}
-          - {after_s: 0.003, completion: 0.999, target: [-1.123, -1.359]}
-          - {after_s: 0.118, completion: 0.838, target: [-0.769, -1.485]}
-          - {after_s: 0.159, completion: 0.907, target: [1.990, -1.025]}
-          - {after_s: 0.104, completion: 0.750, target: [1.401, -0.836]}
-          - {after_s: 0.198, completion: 0.928, target: [0.820, -0.712]}
-          - {after_s: 0.031, completion: 0.903, target: [0.595, -1.092]}
-          - {after_s: 0.007, completion: 0.715, target: [0.960, -1.469]}
-          - {after_s: 0.045, completion: 0.723, target: [-0.930, -1.708]}
-          - {after_s: 0.070, completion: 0.871, target: [2.847, 1.881]}
-          - {after_s: 0.162, completion: 0.784, target: [1.450, 1.895]}
-          - {after_s: 0.133, completion: 0.991, target: [-0.742, 1.437]}
-          - {after_s: 0.081, completion: 0.955, target: [-0.424, 1.566]}
-          - {after_s: 0.001, completion: 0.950, target: [-0.467, 2.185]}
-      - start: [-0.467, 2.185]
-        target: [-0.105, 2.122]
-        timeout_s: 25.1
+          - {after_s: 0.016, completion: 0.000, target: [-2.019, 2.239]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.616, 2.402]}
+          - {after_s: 0.350, completion: 0.081, target: [-1.760, 1.374]}
+          - {after_s: 0.083, completion: 0.000, target: [-1.836, 1.785]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.050, 2.216]}
+          - {after_s: 0.050, completion: 0.079, target: [-2.651, -1.066]}
+          - {after_s: 0.066, completion: 0.000, target: [-1.398, 0.292]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.874, 2.531]}
+          - {after_s: 0.183, completion: 0.000, target: [1.980, -1.691]}
+          - {after_s: 0.033, completion: 0.001, target: [-1.676, 1.913]}
+          - {after_s: 0.050, completion: 0.000, target: [1.460, 0.810]}
+          - {after_s: 0.116, completion: 0.008, target: [-2.284, 1.961]}
+          - {after_s: 0.100, completion: 0.000, target: [-1.039, 2.513]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.539, 0.775]}
+          - {after_s: 0.016, completion: 0.002, target: [-3.522, 1.583]}
+          - {after_s: 0.083, completion: 0.000, target: [-0.900, 1.901]}
+          - {after_s: 0.116, completion: 0.034, target: [-0.020, 2.366]}
+          - {after_s: 0.033, completion: 0.001, target: [-2.155, 2.661]}
+          - {after_s: 0.150, completion: 0.000, target: [-1.269, 1.932]}
+          - {after_s: 0.066, completion: 0.001, target: [-1.124, 1.410]}
+          - {after_s: 0.033, completion: 0.002, target: [-1.898, -0.553]}
+          - {after_s: 0.100, completion: 0.008, target: [-0.797, 2.076]}
+          - {after_s: 0.183, completion: 0.000, target: [-1.888, -0.709]}
+          - {after_s: 0.066, completion: 0.007, target: [0.383, -0.359]}
+          - {after_s: 0.100, completion: 0.016, target: [0.172, 1.444]}
+          - {after_s: 0.033, completion: 0.010, target: [-2.494, -0.030]}
+          - {after_s: 0.050, completion: 0.007, target: [-1.357, 1.889]}
+          - {after_s: 0.050, completion: 0.000, target: [-3.523, -2.439]}
+          - {after_s: 0.383, completion: 0.065, target: [-1.978, 1.104]}
+          - {after_s: 0.033, completion: 0.031, target: [-1.030, 1.640]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.657, 1.517]}
+          - {after_s: 0.100, completion: 0.000, target: [-1.742, 0.917]}
+          - {after_s: 0.050, completion: 0.095, target: [-1.540, 0.376]}
+          - {after_s: 0.050, completion: 0.080, target: [-1.573, 0.717]}
+          - {after_s: 0.200, completion: 0.572, target: [3.117, 0.326]}
+          - {after_s: 0.066, completion: 0.000, target: [-1.802, 0.630]}
+          - {after_s: 0.116, completion: 0.245, target: [-1.077, -0.428]}
+          - {after_s: 0.050, completion: 0.014, target: [-2.253, 1.543]}
+          - {after_s: 0.083, completion: 0.000, target: [-2.737, 0.148]}
+          - {after_s: 0.050, completion: 0.035, target: [-1.491, 0.635]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.345, 1.904]}
+          - {after_s: 0.033, completion: 0.000, target: [0.042, 2.372]}
+          - {after_s: 0.583, completion: 0.000, target: [-2.002, -0.051]}
+          - {after_s: 0.100, completion: 0.000, target: [-1.945, -0.645]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.164, 1.904]}
+          - {after_s: 0.016, completion: 0.006, target: [-0.992, -1.048]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.390, 0.585]}
+          - {after_s: 0.050, completion: 0.031, target: [-1.869, 0.657]}
+          - {after_s: 0.116, completion: 0.000, target: [-1.617, 0.999]}
+          - {after_s: 0.166, completion: 0.190, target: [-3.252, 2.042]}
+          - {after_s: 0.050, completion: 0.001, target: [-1.977, 0.334]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.476, 0.563]}
+          - {after_s: 0.033, completion: 0.001, target: [3.964, 2.535]}
+          - {after_s: 0.150, completion: 0.009, target: [-1.483, 1.075]}
+      - start: [-1.483, 1.075]
+        target: [-1.760, 1.462]
+        timeout_s: 32.4
         changes:
-          - {after_s: 0.026, completion: 0.991, target: [0.011, 1.883]}
-          - {after_s: 0.152, completion: 0.854, target: [-0.219, 2.676]}
-          - {after_s: 0.070, completion: 0.921, target: [-0.296, 2.679]}
-          - {after_s: 0.006, completion: 0.798, target: [0.646, -2.738]}
-          - {after_s: 1.051, completion: 0.997, target: [1.227, -2.527]}
-          - {after_s: 0.072, completion: 0.901, target: [1.706, -2.106]}
-          - {after_s: 0.133, completion: 0.903, target: [1.590, -2.056]}
-          - {after_s: 0.045, completion: 0.868, target: [1.563, -0.728]}
-      - start: [1.563, -0.728]
-        target: [1.674, -0.912]
-        timeout_s: 17.9
+          - {after_s: 0.016, completion: 0.000, target: [-1.336, -0.311]}
+          - {after_s: 0.083, completion: 0.000, target: [-1.910, 0.968]}
+          - {after_s: 0.116, completion: 0.016, target: [-1.791, 0.790]}
+          - {after_s: 0.016, completion: 0.011, target: [4.120, 2.654]}
+          - {after_s: 0.266, completion: 0.000, target: [-1.230, 0.247]}
+          - {after_s: 0.066, completion: 0.012, target: [-1.765, 0.953]}
+          - {after_s: 0.066, completion: 0.000, target: [1.933, 1.561]}
+          - {after_s: 0.016, completion: 0.002, target: [-2.564, 1.661]}
+          - {after_s: 0.033, completion: 0.000, target: [0.174, 1.725]}
+          - {after_s: 0.016, completion: 0.001, target: [1.013, 2.383]}
+          - {after_s: 0.066, completion: 0.002, target: [-2.267, 1.170]}
+          - {after_s: 0.083, completion: 0.000, target: [-1.446, 0.733]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.906, 0.315]}
+          - {after_s: 0.200, completion: 0.003, target: [-1.448, 0.879]}
+      - start: [-1.448, 0.879]
+        target: [1.977, 1.547]
+        timeout_s: 30.2
         changes:
-          - {after_s: 0.011, completion: 0.845, target: [1.922, -0.620]}
-          - {after_s: 0.076, completion: 1.000, target: [0.212, 0.771]}
-          - {after_s: 0.036, completion: 1.000, target: [-0.581, 1.498]}
-          - {after_s: 0.032, completion: 0.892, target: [1.791, 0.192]}
-          - {after_s: 0.471, completion: 0.964, target: [1.353, 1.276]}
-          - {after_s: 0.459, completion: 0.901, target: [1.188, -0.242]}
-          - {after_s: 0.047, completion: 0.995, target: [0.932, -0.235]}
-          - {after_s: 0.029, completion: 0.964, target: [1.088, -0.079]}
-          - {after_s: 0.051, completion: 0.909, target: [1.570, 0.851]}
-          - {after_s: 0.026, completion: 0.921, target: [1.808, 1.051]}
-          - {after_s: 0.021, completion: 0.776, target: [0.330, -0.361]}
-          - {after_s: 0.004, completion: 0.999, target: [0.194, -0.370]}
-      - start: [0.194, -0.370]
-        target: [0.193, -0.397]
-        timeout_s: 24.0
+          - {after_s: 0.066, completion: 0.000, target: [-1.526, 1.614]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.256, 0.945]}
+          - {after_s: 0.066, completion: 0.063, target: [-1.882, 0.462]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.891, 0.856]}
+          - {after_s: 0.050, completion: 0.028, target: [3.500, -1.539]}
+          - {after_s: 0.033, completion: 0.001, target: [-2.054, 0.908]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.468, 1.068]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.203, -1.380]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.286, -0.463]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.380, 0.435]}
+          - {after_s: 0.133, completion: 0.030, target: [-0.827, -2.612]}
+          - {after_s: 0.016, completion: 0.002, target: [-1.745, 0.769]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.989, 1.401]}
+          - {after_s: 0.150, completion: 0.000, target: [-2.281, 0.883]}
+          - {after_s: 0.016, completion: 0.001, target: [-0.750, 0.992]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.319, 1.244]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.493, 1.695]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.655, 2.672]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.308, 0.758]}
+      - start: [-1.308, 0.758]
+        target: [-1.006, 0.715]
+        timeout_s: 22.4
         changes:
-          - {after_s: 0.037, completion: 0.930, target: [0.946, -0.551]}
-          - {after_s: 0.082, completion: 0.982, target: [1.510, -0.718]}
-          - {after_s: 0.082, completion: 0.984, target: [1.567, -1.414]}
-          - {after_s: 0.028, completion: 0.998, target: [0.270, 0.461]}
-          - {after_s: 0.107, completion: 0.966, target: [0.983, 1.527]}
-          - {after_s: 0.026, completion: 0.872, target: [-2.613, -2.214]}
-          - {after_s: 0.026, completion: 0.774, target: [-1.842, -1.731]}
-          - {after_s: 0.267, completion: 0.575, target: [-2.005, -1.424]}
-          - {after_s: 0.009, completion: 0.962, target: [-1.977, -0.393]}
-          - {after_s: 0.327, completion: 0.921, target: [-1.369, 0.285]}
-          - {after_s: 0.095, completion: 0.921, target: [-3.734, -2.135]}
-          - {after_s: 0.040, completion: 1.000, target: [-2.241, -1.630]}
-          - {after_s: 0.003, completion: 0.999, target: [-1.885, -1.235]}
-          - {after_s: 0.072, completion: 0.958, target: [-1.697, -1.011]}
+          - {after_s: 0.033, completion: 0.000, target: [0.390, -0.289]}
+          - {after_s: 0.033, completion: 0.000, target: [-3.700, 2.252]}
+          - {after_s: 0.033, completion: 0.000, target: [-3.618, 2.698]}
+          - {after_s: 0.216, completion: 0.003, target: [-2.605, 1.217]}
+          - {after_s: 0.550, completion: 0.440, target: [-1.520, 0.819]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.638, 1.221]}

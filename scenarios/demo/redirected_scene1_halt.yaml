@@ -17,231 +17,306 @@ measured:
   - robot: blue 0
     tasks:
       - start: [2.488, -2.630]
-        target: [2.587, -2.582]
-        timeout_s: 39.5
+        target: [2.326, -2.372]
+        timeout_s: 23.9
         changes:
-          - {after_s: 0.013, completion: 0.874, target: [3.460, -2.622]}
-          - {after_s: 0.008, completion: 0.988, target: [1.964, -1.002]}
-          - {after_s: 0.074, completion: 0.997, target: [1.171, -1.371]}
-          - {after_s: 0.144, completion: 0.973, target: [3.925, -1.691]}
-          - {after_s: 0.004, completion: 0.806, target: [3.072, -1.562]}
-          - {after_s: 0.514, completion: 0.996, target: [1.646, -0.475]}
-          - {after_s: 0.047, completion: 0.863, target: [1.719, -0.411]}
-          - {after_s: 0.042, completion: 0.980, target: [2.286, -1.304]}
-          - {after_s: 0.010, completion: 0.991, target: [2.390, -1.498]}
-          - {after_s: 0.064, completion: 0.872, target: [2.646, -2.145]}
-          - {after_s: 0.142, completion: 0.993, target: [1.446, -2.140]}
-          - {after_s: 0.036, completion: 0.996, target: [2.202, -1.935]}
-          - {after_s: 0.074, completion: 0.868, target: [2.550, -1.863]}
-          - {after_s: 0.054, completion: 0.994, target: [2.719, -2.401]}
-          - {after_s: 0.046, completion: 0.793, target: [2.251, -1.925]}
-          - {after_s: 0.006, completion: 0.594, target: [1.627, -0.830]}
-          - {after_s: 0.019, completion: 0.993, target: [-1.637, -2.280]}
-          - {after_s: 0.022, completion: 0.749, target: [-0.481, -1.866]}
-          - {after_s: 0.006, completion: 0.994, target: [1.092, 1.259]}
-          - {after_s: 0.012, completion: 0.938, target: [3.248, 0.901]}
-          - {after_s: 0.326, completion: 0.916, target: [1.610, 0.905]}
-          - {after_s: 0.025, completion: 0.900, target: [0.941, 1.709]}
-          - {after_s: 0.158, completion: 0.876, target: [3.835, 2.033]}
-          - {after_s: 0.022, completion: 0.957, target: [3.611, 1.970]}
-          - {after_s: 0.112, completion: 1.000, target: [1.629, -0.105]}
-          - {after_s: 0.031, completion: 1.000, target: [0.970, -0.918]}
-          - {after_s: 0.086, completion: 0.888, target: [-0.567, 1.500]}
-          - {after_s: 0.004, completion: 0.876, target: [-0.579, 1.229]}
-          - {after_s: 0.075, completion: 0.939, target: [-0.298, 0.167]}
-          - {after_s: 0.158, completion: 0.955, target: [-0.856, 0.686]}
-          - {after_s: 0.133, completion: 0.847, target: [-0.880, 0.887]}
-          - {after_s: 0.018, completion: 0.991, target: [-1.040, 0.758]}
-          - {after_s: 0.017, completion: 0.987, target: [-0.757, 0.636]}
-          - {after_s: 0.013, completion: 0.970, target: [-1.826, 1.589]}
-          - {after_s: 0.034, completion: 0.969, target: [-1.897, 2.634]}
-          - {after_s: 0.080, completion: 0.946, target: [-1.725, 1.943]}
-          - {after_s: 0.007, completion: 0.998, target: [-2.636, 2.341]}
-          - {after_s: 0.051, completion: 0.999, target: [-2.458, 2.682]}
-          - {after_s: 0.026, completion: 0.429, target: [-0.226, 1.303]}
-          - {after_s: 0.228, completion: 0.957, target: [0.199, 1.924]}
-          - {after_s: 0.023, completion: 0.900, target: [-0.455, 1.904]}
-          - {after_s: 0.147, completion: 0.509, target: [-0.877, 2.278]}
-          - {after_s: 0.008, completion: 0.969, target: [-0.949, 1.926]}
-          - {after_s: 0.038, completion: 0.987, target: [-0.934, 2.301]}
-          - {after_s: 0.028, completion: 0.918, target: [-0.914, 2.390]}
-          - {after_s: 0.012, completion: 0.800, target: [-1.007, 2.244]}
-          - {after_s: 0.054, completion: 0.925, target: [-1.868, 2.721]}
-          - {after_s: 0.106, completion: 0.589, target: [-2.206, 2.622]}
-          - {after_s: 0.114, completion: 0.783, target: [-1.793, 1.980]}
-          - {after_s: 0.225, completion: 0.953, target: [-2.891, -1.533]}
-          - {after_s: 0.149, completion: 0.663, target: [0.090, -0.143]}
-          - {after_s: 0.023, completion: 0.997, target: [-0.850, 0.256]}
-          - {after_s: 0.152, completion: 0.731, target: [-1.256, -1.560]}
-          - {after_s: 0.042, completion: 1.000, target: [-1.399, -1.384]}
-          - {after_s: 0.016, completion: 0.815, target: [-1.489, -1.889]}
-          - {after_s: 0.338, completion: 0.661, target: [-2.215, -1.025]}
-      - start: [-2.215, -1.025]
-        target: [-2.260, -1.039]
-        timeout_s: 27.6
+          - {after_s: 0.050, completion: 0.000, target: [1.698, -2.198]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.002, 0.657]}
+          - {after_s: 0.066, completion: 0.001, target: [1.461, -2.656]}
+          - {after_s: 0.050, completion: 0.007, target: [2.859, -1.970]}
+          - {after_s: 0.150, completion: 0.022, target: [3.085, -2.609]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.507, -1.813]}
+          - {after_s: 0.166, completion: 0.007, target: [0.802, -0.135]}
+          - {after_s: 0.050, completion: 0.011, target: [2.418, -2.323]}
+          - {after_s: 0.066, completion: 0.203, target: [2.288, -2.273]}
+      - start: [2.288, -2.273]
+        target: [2.998, -2.600]
+        timeout_s: 39.3
         changes:
-          - {after_s: 0.021, completion: 0.986, target: [-2.547, -1.129]}
-          - {after_s: 2.000, completion: 0.996, target: [-1.436, 2.412]}
-          - {after_s: 0.066, completion: 0.691, target: [3.205, -1.643]}
-          - {after_s: 0.006, completion: 0.912, target: [2.704, -2.213]}
-          - {after_s: 0.105, completion: 0.907, target: [2.709, -1.957]}
-          - {after_s: 0.069, completion: 0.671, target: [1.432, 0.604]}
-      - start: [1.432, 0.604]
-        target: [1.427, 0.581]
-        timeout_s: 39.9
+          - {after_s: 0.016, completion: 0.000, target: [2.359, -1.163]}
+          - {after_s: 0.016, completion: 0.000, target: [1.940, -2.331]}
+          - {after_s: 0.033, completion: 0.000, target: [1.985, -2.651]}
+          - {after_s: 0.016, completion: 0.000, target: [1.549, -2.643]}
+          - {after_s: 0.050, completion: 0.000, target: [1.907, -0.982]}
+          - {after_s: 0.116, completion: 0.000, target: [1.799, -1.289]}
+          - {after_s: 0.016, completion: 0.002, target: [3.652, -2.154]}
+          - {after_s: 0.100, completion: 0.000, target: [2.396, -2.475]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.037, -0.656]}
+          - {after_s: 0.066, completion: 0.005, target: [2.679, -1.282]}
+          - {after_s: 0.116, completion: 0.029, target: [2.382, -1.573]}
+          - {after_s: 0.016, completion: 0.011, target: [-1.755, 1.914]}
+          - {after_s: 0.083, completion: 0.006, target: [2.116, -1.863]}
+          - {after_s: 0.033, completion: 0.075, target: [2.539, -2.347]}
+          - {after_s: 0.116, completion: 0.000, target: [1.130, -0.060]}
+          - {after_s: 0.583, completion: 0.310, target: [1.792, -1.490]}
+          - {after_s: 0.016, completion: 0.000, target: [2.185, -1.052]}
+          - {after_s: 0.016, completion: 0.028, target: [3.327, 2.044]}
+          - {after_s: 0.066, completion: 0.024, target: [1.655, -0.903]}
+          - {after_s: 0.133, completion: 0.782, target: [0.265, 1.214]}
+          - {after_s: 0.100, completion: 0.070, target: [1.818, -1.384]}
+          - {after_s: 0.033, completion: 0.000, target: [0.552, 0.245]}
+          - {after_s: 0.050, completion: 0.066, target: [1.020, -0.155]}
+          - {after_s: 0.083, completion: 0.216, target: [1.751, -1.010]}
+          - {after_s: 0.050, completion: 0.000, target: [1.639, -0.382]}
+          - {after_s: 0.200, completion: 0.000, target: [0.864, 0.580]}
+          - {after_s: 0.033, completion: 0.054, target: [0.296, -0.245]}
+          - {after_s: 0.050, completion: 0.028, target: [1.377, 0.196]}
+          - {after_s: 0.216, completion: 0.000, target: [-3.207, -0.387]}
+          - {after_s: 0.016, completion: 0.001, target: [1.452, 1.708]}
+          - {after_s: 0.016, completion: 0.007, target: [-2.065, -0.547]}
+          - {after_s: 0.016, completion: 0.000, target: [-3.686, 2.227]}
+          - {after_s: 0.033, completion: 0.003, target: [0.472, 1.075]}
+          - {after_s: 0.050, completion: 0.038, target: [1.807, -0.097]}
+          - {after_s: 0.016, completion: 0.000, target: [0.105, -0.160]}
+          - {after_s: 0.033, completion: 0.000, target: [0.495, -1.677]}
+          - {after_s: 0.033, completion: 0.000, target: [0.613, -0.332]}
+          - {after_s: 0.033, completion: 0.000, target: [0.668, 0.309]}
+          - {after_s: 0.200, completion: 0.188, target: [0.826, 0.149]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.527, -0.708]}
+          - {after_s: 0.016, completion: 0.003, target: [-1.563, 2.131]}
+          - {after_s: 0.050, completion: 0.009, target: [2.662, -0.496]}
+          - {after_s: 0.033, completion: 0.000, target: [-3.078, -0.001]}
+          - {after_s: 0.066, completion: 0.012, target: [-0.281, 0.843]}
+          - {after_s: 0.050, completion: 0.030, target: [1.196, 1.028]}
+          - {after_s: 0.116, completion: 0.000, target: [0.071, 0.495]}
+          - {after_s: 0.016, completion: 0.028, target: [0.818, 0.214]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.812, -1.871]}
+          - {after_s: 0.016, completion: 0.001, target: [0.359, 0.521]}
+          - {after_s: 0.050, completion: 0.203, target: [0.589, 0.457]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.067, 0.050]}
+          - {after_s: 0.066, completion: 0.030, target: [-0.313, 0.896]}
+          - {after_s: 0.033, completion: 0.022, target: [0.473, 0.685]}
+          - {after_s: 0.500, completion: 0.108, target: [0.356, 0.012]}
+          - {after_s: 0.050, completion: 0.000, target: [4.080, -2.637]}
+          - {after_s: 0.066, completion: 0.005, target: [0.247, -0.571]}
+          - {after_s: 0.033, completion: 0.000, target: [0.428, 0.796]}
+          - {after_s: 0.050, completion: 0.005, target: [0.230, 0.511]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.951, -2.263]}
+          - {after_s: 0.033, completion: 0.000, target: [1.676, -0.225]}
+          - {after_s: 0.033, completion: 0.012, target: [-0.169, 0.334]}
+          - {after_s: 0.050, completion: 0.000, target: [0.399, 0.840]}
+          - {after_s: 0.016, completion: 0.000, target: [0.234, 0.828]}
+          - {after_s: 0.250, completion: 0.000, target: [-1.206, 1.020]}
+          - {after_s: 0.266, completion: 0.070, target: [0.341, 0.913]}
+          - {after_s: 0.016, completion: 0.039, target: [-2.660, 2.042]}
+          - {after_s: 0.033, completion: 0.010, target: [-2.040, -2.111]}
+          - {after_s: 0.100, completion: 0.013, target: [0.203, 0.720]}
+          - {after_s: 0.016, completion: 0.151, target: [-0.460, 0.406]}
+          - {after_s: 0.133, completion: 0.169, target: [-0.652, 0.163]}
+          - {after_s: 0.050, completion: 0.058, target: [-0.679, 1.430]}
+          - {after_s: 0.016, completion: 0.013, target: [-0.395, 0.585]}
+          - {after_s: 0.033, completion: 0.098, target: [0.981, 0.065]}
+          - {after_s: 0.033, completion: 0.000, target: [0.144, 2.167]}
+          - {after_s: 0.416, completion: 0.000, target: [-0.878, 1.195]}
+          - {after_s: 0.050, completion: 0.057, target: [-0.642, 0.364]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.990, 0.046]}
+          - {after_s: 0.100, completion: 0.000, target: [-0.801, 0.150]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.647, 0.187]}
+          - {after_s: 0.116, completion: 0.000, target: [1.518, -1.591]}
+          - {after_s: 0.116, completion: 0.000, target: [-1.052, 0.397]}
+          - {after_s: 0.066, completion: 0.068, target: [-1.002, 0.800]}
+          - {after_s: 0.150, completion: 0.091, target: [-2.619, -1.758]}
+          - {after_s: 0.450, completion: 0.140, target: [3.363, -2.287]}
+          - {after_s: 0.100, completion: 0.000, target: [-1.402, 0.358]}
+          - {after_s: 0.133, completion: 0.000, target: [-0.209, 0.097]}
+          - {after_s: 0.350, completion: 0.000, target: [-0.809, -0.117]}
+          - {after_s: 0.016, completion: 0.000, target: [1.667, -2.382]}
+          - {after_s: 0.083, completion: 0.011, target: [-0.654, 2.173]}
+          - {after_s: 0.083, completion: 0.000, target: [-1.877, -0.328]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.393, -0.411]}
+      - start: [-1.393, -0.411]
+        target: [-3.491, 2.378]
+        timeout_s: 23.8
         changes:
-          - {after_s: 0.077, completion: 0.999, target: [2.652, 2.438]}
-          - {after_s: 0.032, completion: 0.982, target: [2.070, 2.417]}
-          - {after_s: 0.115, completion: 0.942, target: [2.756, 2.195]}
-          - {after_s: 0.308, completion: 0.973, target: [2.601, 2.210]}
-          - {after_s: 0.110, completion: 0.992, target: [-1.882, -0.469]}
-          - {after_s: 0.091, completion: 0.888, target: [-0.971, -0.064]}
-          - {after_s: 0.061, completion: 0.999, target: [-1.760, 1.157]}
-          - {after_s: 0.015, completion: 0.791, target: [0.861, -0.355]}
-          - {after_s: 0.039, completion: 0.977, target: [1.219, -1.209]}
-          - {after_s: 0.030, completion: 0.930, target: [0.543, -0.093]}
-          - {after_s: 0.046, completion: 0.998, target: [-0.077, -0.463]}
-          - {after_s: 0.030, completion: 0.780, target: [-0.318, -0.157]}
-          - {after_s: 0.045, completion: 0.891, target: [-3.773, -1.896]}
-          - {after_s: 0.008, completion: 0.963, target: [-2.816, -2.555]}
-          - {after_s: 0.085, completion: 0.976, target: [-3.057, -1.066]}
-          - {after_s: 0.476, completion: 0.941, target: [-2.151, -0.151]}
-          - {after_s: 0.110, completion: 1.000, target: [-0.969, -0.642]}
-          - {after_s: 0.072, completion: 0.925, target: [-2.100, -0.606]}
-          - {after_s: 0.017, completion: 0.929, target: [-1.389, -1.024]}
-          - {after_s: 0.022, completion: 0.729, target: [-1.304, -1.504]}
-          - {after_s: 0.160, completion: 0.790, target: [-0.047, 0.158]}
-          - {after_s: 0.082, completion: 0.953, target: [3.675, -1.236]}
-      - start: [3.675, -1.236]
-        target: [2.931, -2.462]
-        timeout_s: 36.2
+          - {after_s: 0.200, completion: 0.007, target: [-1.245, -0.003]}
+          - {after_s: 0.066, completion: 0.036, target: [-0.360, -0.827]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.167, -0.731]}
+      - start: [-1.167, -0.731]
+        target: [-1.235, -0.781]
+        timeout_s: 8.3
         changes:
-          - {after_s: 0.010, completion: 0.988, target: [2.349, -1.893]}
-          - {after_s: 0.084, completion: 0.779, target: [1.335, 1.030]}
-          - {after_s: 0.138, completion: 0.998, target: [3.087, 0.430]}
-          - {after_s: 0.126, completion: 0.733, target: [2.767, 0.662]}
-          - {after_s: 0.141, completion: 0.655, target: [1.243, -2.224]}
-          - {after_s: 0.008, completion: 0.984, target: [3.795, -1.811]}
-          - {after_s: 0.013, completion: 0.843, target: [2.421, -0.162]}
-          - {after_s: 0.456, completion: 0.957, target: [-2.651, -1.421]}
-          - {after_s: 0.063, completion: 0.999, target: [-2.012, -2.037]}
-          - {after_s: 0.061, completion: 0.885, target: [-2.607, -1.218]}
-          - {after_s: 0.339, completion: 0.944, target: [-2.573, -1.958]}
-          - {after_s: 0.638, completion: 0.985, target: [-2.914, -2.185]}
-          - {after_s: 0.133, completion: 0.916, target: [-3.616, -2.692]}
-          - {after_s: 0.116, completion: 0.721, target: [-3.023, -2.633]}
-          - {after_s: 0.023, completion: 0.728, target: [3.155, -2.472]}
-          - {after_s: 0.139, completion: 0.856, target: [2.434, -1.646]}
-          - {after_s: 0.035, completion: 0.893, target: [2.687, -1.525]}
-      - start: [2.687, -1.525]
-        target: [2.844, -1.369]
-        timeout_s: 39.1
+          - {after_s: 0.016, completion: 0.000, target: [-1.168, -0.732]}
+      - start: [-1.168, -0.732]
+        target: [-1.010, -0.855]
+        timeout_s: 30.0
         changes:
-          - {after_s: 0.060, completion: 0.979, target: [1.882, -2.623]}
-          - {after_s: 0.069, completion: 0.943, target: [0.677, -1.913]}
-          - {after_s: 0.065, completion: 0.997, target: [0.118, -2.061]}
-          - {after_s: 1.270, completion: 0.759, target: [0.278, 2.534]}
-          - {after_s: 0.019, completion: 0.958, target: [-0.858, 1.819]}
-          - {after_s: 0.030, completion: 0.899, target: [-1.351, 1.745]}
-          - {after_s: 0.243, completion: 0.868, target: [-1.590, 1.007]}
-          - {after_s: 0.020, completion: 0.984, target: [-1.919, 1.044]}
-          - {after_s: 0.010, completion: 0.757, target: [-2.703, 0.713]}
-          - {after_s: 0.053, completion: 0.922, target: [-0.833, 1.429]}
-          - {after_s: 0.075, completion: 0.966, target: [-0.651, 1.407]}
-          - {after_s: 0.049, completion: 0.909, target: [-3.791, 1.967]}
-          - {after_s: 0.058, completion: 0.992, target: [-2.814, 0.547]}
-          - {after_s: 0.189, completion: 0.999, target: [-2.462, 1.301]}
-          - {after_s: 0.190, completion: 0.994, target: [-3.533, 1.903]}
-      - start: [-3.533, 1.903]
-        target: [-3.340, 2.553]
-        timeout_s: 26.8
+          - {after_s: 0.033, completion: 0.000, target: [0.241, 1.994]}
+          - {after_s: 0.150, completion: 0.002, target: [-2.104, 1.212]}
+          - {after_s: 0.050, completion: 0.002, target: [-1.224, -1.047]}
+          - {after_s: 0.083, completion: 0.000, target: [-0.029, -0.392]}
+          - {after_s: 0.033, completion: 0.008, target: [-1.600, -0.562]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.498, -1.032]}
+          - {after_s: 0.033, completion: 0.000, target: [-3.291, -1.659]}
+          - {after_s: 0.016, completion: 0.000, target: [4.097, 1.809]}
+          - {after_s: 0.016, completion: 0.001, target: [-0.706, -1.524]}
+          - {after_s: 0.116, completion: 0.000, target: [-0.579, -1.002]}
+          - {after_s: 0.233, completion: 0.146, target: [-1.363, -0.808]}
+          - {after_s: 0.050, completion: 0.000, target: [-2.048, -2.077]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.183, 1.309]}
+          - {after_s: 0.100, completion: 0.000, target: [-0.253, -0.994]}
+          - {after_s: 0.050, completion: 0.052, target: [3.561, 1.606]}
+          - {after_s: 0.033, completion: 0.003, target: [-1.101, -0.681]}
+          - {after_s: 0.050, completion: 0.000, target: [3.546, 2.048]}
+          - {after_s: 0.100, completion: 0.010, target: [-1.805, 1.569]}
+          - {after_s: 0.016, completion: 0.000, target: [2.054, -1.540]}
+          - {after_s: 0.083, completion: 0.024, target: [2.700, -0.419]}
+          - {after_s: 0.016, completion: 0.005, target: [-1.102, 0.076]}
+          - {after_s: 0.150, completion: 0.000, target: [0.522, -1.741]}
+          - {after_s: 0.066, completion: 0.026, target: [-1.211, 0.395]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.083, -0.926]}
+          - {after_s: 0.033, completion: 0.071, target: [-0.832, 0.697]}
+          - {after_s: 0.316, completion: 0.000, target: [3.348, -2.517]}
+          - {after_s: 0.066, completion: 0.001, target: [0.199, -1.419]}
+          - {after_s: 0.166, completion: 0.000, target: [0.108, -0.776]}
+          - {after_s: 0.033, completion: 0.005, target: [-0.106, 0.432]}
+          - {after_s: 0.016, completion: 0.003, target: [0.613, 0.981]}
+          - {after_s: 0.033, completion: 0.007, target: [-0.539, -0.157]}
+          - {after_s: 0.083, completion: 0.000, target: [-0.160, -0.223]}
+          - {after_s: 0.066, completion: 0.000, target: [3.766, -2.409]}
+          - {after_s: 0.650, completion: 0.106, target: [-0.102, 0.487]}
+          - {after_s: 0.066, completion: 0.000, target: [0.405, 0.270]}
+          - {after_s: 0.216, completion: 0.000, target: [-0.359, -1.415]}
+          - {after_s: 0.183, completion: 0.000, target: [1.269, -0.823]}
+      - start: [1.269, -0.823]
+        target: [1.240, -0.819]
+        timeout_s: 25.0
         changes:
-          - {after_s: 0.125, completion: 0.983, target: [-2.816, 2.614]}
-          - {after_s: 0.059, completion: 0.755, target: [-3.666, 2.489]}
-          - {after_s: 1.254, completion: 0.951, target: [-1.975, 2.026]}
-          - {after_s: 0.008, completion: 1.000, target: [-2.817, 1.885]}
-          - {after_s: 0.446, completion: 0.971, target: [-3.158, 1.722]}
-          - {after_s: 0.262, completion: 0.983, target: [-2.236, 0.852]}
-          - {after_s: 0.016, completion: 0.850, target: [-2.490, 0.326]}
-          - {after_s: 0.015, completion: 0.999, target: [-2.295, -1.118]}
-          - {after_s: 0.105, completion: 0.975, target: [-2.444, -0.914]}
-          - {after_s: 0.026, completion: 1.000, target: [-2.354, -1.065]}
-          - {after_s: 0.010, completion: 0.996, target: [-0.635, -0.299]}
-      - start: [-0.635, -0.299]
-        target: [1.860, -0.972]
-        timeout_s: 22.6
+          - {after_s: 0.016, completion: 0.000, target: [0.648, -1.191]}
+          - {after_s: 0.083, completion: 0.001, target: [1.854, -1.068]}
+          - {after_s: 0.033, completion: 0.000, target: [0.177, 0.461]}
+          - {after_s: 0.083, completion: 0.002, target: [-2.831, -1.925]}
+          - {after_s: 0.016, completion: 0.001, target: [2.959, 1.184]}
+          - {after_s: 0.066, completion: 0.000, target: [1.192, -0.819]}
+      - start: [1.192, -0.819]
+        target: [1.190, -0.871]
+        timeout_s: 35.2
         changes:
-          - {after_s: 0.012, completion: 0.985, target: [0.167, -0.041]}
-          - {after_s: 0.014, completion: 0.808, target: [-0.750, -0.335]}
-          - {after_s: 1.338, completion: 0.973, target: [-0.783, 1.034]}
-      - start: [-0.783, 1.034]
-        target: [0.266, -1.631]
-        timeout_s: 38.4
+          - {after_s: 0.083, completion: 0.000, target: [2.864, -1.360]}
+          - {after_s: 0.016, completion: 0.000, target: [2.934, 2.663]}
+          - {after_s: 0.050, completion: 0.000, target: [0.869, -0.457]}
+          - {after_s: 0.083, completion: 0.000, target: [-4.104, 2.725]}
+          - {after_s: 0.016, completion: 0.000, target: [2.671, -0.690]}
+          - {after_s: 0.333, completion: 0.050, target: [1.102, -0.680]}
+          - {after_s: 0.133, completion: 0.000, target: [1.846, 0.135]}
+          - {after_s: 0.050, completion: 0.022, target: [-0.976, -0.593]}
+          - {after_s: 0.083, completion: 0.000, target: [-1.254, -1.553]}
+          - {after_s: 0.016, completion: 0.000, target: [1.959, -0.134]}
+          - {after_s: 0.183, completion: 0.124, target: [-3.301, 1.500]}
+          - {after_s: 0.033, completion: 0.000, target: [1.596, -0.420]}
+          - {after_s: 0.233, completion: 0.757, target: [0.929, -0.994]}
+          - {after_s: 0.050, completion: 0.000, target: [1.573, -0.336]}
+      - start: [1.573, -0.336]
+        target: [0.225, -0.815]
+        timeout_s: 33.1
         changes:
-          - {after_s: 0.019, completion: 0.960, target: [0.780, -0.998]}
-          - {after_s: 0.108, completion: 1.000, target: [-3.785, -2.532]}
-          - {after_s: 0.088, completion: 1.000, target: [3.127, 1.007]}
-          - {after_s: 0.359, completion: 0.964, target: [0.989, -0.100]}
-          - {after_s: 0.746, completion: 0.912, target: [1.168, 0.274]}
-          - {after_s: 0.003, completion: 0.998, target: [1.683, 0.536]}
-          - {after_s: 0.015, completion: 0.634, target: [0.222, -1.575]}
-          - {after_s: 0.105, completion: 1.000, target: [0.562, -1.789]}
-          - {after_s: 0.036, completion: 0.882, target: [0.711, -2.441]}
-          - {after_s: 0.084, completion: 0.934, target: [-2.250, 0.234]}
-          - {after_s: 0.125, completion: 0.919, target: [-1.316, -0.964]}
-          - {after_s: 0.041, completion: 0.630, target: [3.298, -0.711]}
-          - {after_s: 0.028, completion: 0.977, target: [2.836, -0.599]}
-          - {after_s: 0.173, completion: 0.965, target: [2.297, 0.015]}
-          - {after_s: 0.067, completion: 0.917, target: [0.448, 1.683]}
-          - {after_s: 0.060, completion: 0.980, target: [-1.321, 1.325]}
-          - {after_s: 0.013, completion: 0.780, target: [0.511, 1.948]}
-          - {after_s: 0.136, completion: 0.976, target: [0.204, 1.790]}
-          - {after_s: 0.003, completion: 0.837, target: [1.430, 0.169]}
-          - {after_s: 0.021, completion: 0.943, target: [1.454, 0.655]}
-          - {after_s: 0.012, completion: 0.976, target: [1.774, -0.285]}
-          - {after_s: 0.067, completion: 0.911, target: [2.690, -1.527]}
-          - {after_s: 0.054, completion: 1.000, target: [2.588, -1.674]}
-          - {after_s: 0.006, completion: 0.984, target: [1.758, -0.337]}
-          - {after_s: 0.006, completion: 0.759, target: [1.841, -0.029]}
-          - {after_s: 0.024, completion: 0.984, target: [2.612, -0.335]}
-          - {after_s: 0.121, completion: 0.992, target: [2.927, -0.583]}
-          - {after_s: 0.017, completion: 0.941, target: [2.399, -0.377]}
-          - {after_s: 0.051, completion: 0.525, target: [0.685, 2.156]}
-          - {after_s: 0.024, completion: 0.990, target: [3.789, -2.582]}
-          - {after_s: 0.063, completion: 0.984, target: [3.132, -0.582]}
-          - {after_s: 0.145, completion: 0.939, target: [2.902, -0.436]}
-          - {after_s: 0.049, completion: 0.998, target: [2.474, -0.933]}
-          - {after_s: 0.048, completion: 0.581, target: [1.967, -1.649]}
-          - {after_s: 0.044, completion: 0.998, target: [1.908, -1.641]}
-          - {after_s: 0.058, completion: 0.994, target: [-1.046, -2.046]}
-          - {after_s: 0.126, completion: 0.747, target: [-0.230, -2.350]}
-          - {after_s: 0.167, completion: 0.927, target: [-0.793, -1.794]}
-          - {after_s: 0.175, completion: 0.999, target: [-2.138, -1.550]}
-          - {after_s: 0.290, completion: 0.994, target: [-1.269, -2.235]}
-          - {after_s: 0.066, completion: 0.947, target: [-0.957, -0.960]}
-          - {after_s: 0.017, completion: 0.426, target: [-0.553, -0.958]}
-          - {after_s: 0.015, completion: 0.953, target: [-0.620, -0.493]}
-          - {after_s: 0.050, completion: 0.939, target: [-0.312, -0.417]}
-          - {after_s: 0.038, completion: 0.983, target: [-0.035, -0.752]}
-          - {after_s: 0.276, completion: 0.871, target: [0.323, -0.969]}
-          - {after_s: 0.148, completion: 0.735, target: [0.550, -1.524]}
-          - {after_s: 0.100, completion: 0.925, target: [-1.927, -1.627]}
-          - {after_s: 0.114, completion: 0.961, target: [-2.644, -0.024]}
-          - {after_s: 0.048, completion: 0.957, target: [-1.510, 0.943]}
-          - {after_s: 0.138, completion: 0.728, target: [-1.800, 0.560]}
-      - start: [-1.800, 0.560]
-        target: [-1.988, 0.765]
-        timeout_s: 15.9
+          - {after_s: 0.066, completion: 0.000, target: [1.370, -0.325]}
+          - {after_s: 0.083, completion: 0.038, target: [-1.407, 2.136]}
+          - {after_s: 0.250, completion: 0.030, target: [1.390, -0.275]}
+          - {after_s: 0.100, completion: 0.202, target: [2.037, -0.213]}
+          - {after_s: 0.083, completion: 0.000, target: [1.044, -0.264]}
+          - {after_s: 0.150, completion: 0.245, target: [-2.720, 0.636]}
+          - {after_s: 0.066, completion: 0.010, target: [-2.333, 1.030]}
+          - {after_s: 0.066, completion: 0.012, target: [1.089, -0.023]}
+          - {after_s: 0.300, completion: 0.000, target: [1.905, 0.126]}
+          - {after_s: 1.083, completion: 0.942, target: [2.339, 0.661]}
+          - {after_s: 0.033, completion: 0.020, target: [0.377, 0.310]}
+          - {after_s: 0.033, completion: 0.000, target: [4.137, -2.221]}
+          - {after_s: 0.266, completion: 0.034, target: [2.436, -1.391]}
+          - {after_s: 0.050, completion: 0.020, target: [2.363, 0.030]}
+          - {after_s: 0.116, completion: 0.343, target: [2.779, 0.044]}
+          - {after_s: 0.016, completion: 0.023, target: [2.643, -0.490]}
+          - {after_s: 0.050, completion: 0.070, target: [1.938, -1.173]}
+          - {after_s: 0.033, completion: 0.003, target: [2.335, -0.126]}
+          - {after_s: 0.083, completion: 0.540, target: [1.912, 1.060]}
+          - {after_s: 0.100, completion: 0.000, target: [3.954, -2.050]}
+          - {after_s: 0.050, completion: 0.014, target: [1.537, -1.120]}
+          - {after_s: 0.083, completion: 0.000, target: [-0.724, -1.717]}
+          - {after_s: 0.016, completion: 0.000, target: [0.085, 0.905]}
+          - {after_s: 0.133, completion: 0.000, target: [2.380, 2.019]}
+          - {after_s: 0.183, completion: 0.000, target: [2.716, 0.103]}
+          - {after_s: 0.033, completion: 0.002, target: [2.697, -0.213]}
+          - {after_s: 0.100, completion: 0.049, target: [2.588, -0.218]}
+      - start: [2.588, -0.218]
+        target: [2.713, -0.256]
+        timeout_s: 33.5
         changes:
-          - {after_s: 0.541, completion: 0.980, target: [-2.207, 1.567]}
-          - {after_s: 0.130, completion: 0.997, target: [-3.039, -0.034]}
-      - start: [-3.039, -0.034]
-        target: [-3.192, 0.281]
-        timeout_s: 17.4
+          - {after_s: 0.033, completion: 0.000, target: [2.443, -0.421]}
+          - {after_s: 0.366, completion: 0.464, target: [3.336, -2.060]}
+          - {after_s: 0.133, completion: 0.023, target: [1.024, 2.476]}
+          - {after_s: 0.016, completion: 0.000, target: [1.820, -1.324]}
+          - {after_s: 0.050, completion: 0.034, target: [1.548, -1.736]}
+          - {after_s: 0.016, completion: 0.008, target: [3.461, 1.882]}
+          - {after_s: 0.033, completion: 0.000, target: [0.723, 2.148]}
+          - {after_s: 0.033, completion: 0.000, target: [2.884, -1.124]}
+          - {after_s: 0.033, completion: 0.022, target: [1.021, 1.892]}
+          - {after_s: 0.183, completion: 0.000, target: [1.371, -0.643]}
+          - {after_s: 0.150, completion: 0.069, target: [1.533, -1.076]}
+          - {after_s: 0.316, completion: 0.411, target: [1.731, -0.118]}
+          - {after_s: 0.050, completion: 0.000, target: [1.546, -1.098]}
+          - {after_s: 0.066, completion: 0.242, target: [-0.234, -2.157]}
+          - {after_s: 0.866, completion: 0.757, target: [-2.758, -0.198]}
+          - {after_s: 0.050, completion: 0.013, target: [0.786, -1.809]}
+          - {after_s: 0.233, completion: 0.000, target: [-0.471, -2.116]}
+          - {after_s: 0.116, completion: 0.318, target: [0.412, -0.127]}
+          - {after_s: 0.166, completion: 0.000, target: [-0.537, -2.116]}
+      - start: [-0.537, -2.116]
+        target: [-0.104, -2.314]
+        timeout_s: 47.8
         changes:
-          - {after_s: 0.023, completion: 0.863, target: [-2.575, 0.651]}
-          - {after_s: 0.142, completion: 0.991, target: [-1.171, -0.018]}
-          - {after_s: 0.017, completion: 0.922, target: [-0.895, 0.217]}
+          - {after_s: 0.016, completion: 0.000, target: [0.424, -2.333]}
+          - {after_s: 0.166, completion: 0.018, target: [-0.334, -2.582]}
+          - {after_s: 0.116, completion: 0.066, target: [-0.809, -1.515]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.896, -1.452]}
+          - {after_s: 0.466, completion: 0.000, target: [-1.113, -1.396]}
+          - {after_s: 0.550, completion: 0.713, target: [-0.185, -2.394]}
+          - {after_s: 0.016, completion: 0.000, target: [0.202, -1.551]}
+          - {after_s: 0.050, completion: 0.000, target: [1.134, -0.205]}
+          - {after_s: 0.033, completion: 0.000, target: [3.209, -1.228]}
+          - {after_s: 0.133, completion: 0.000, target: [-0.976, -1.024]}
+          - {after_s: 0.033, completion: 0.046, target: [-1.082, -0.681]}
+          - {after_s: 0.033, completion: 0.030, target: [-0.932, -1.198]}
+          - {after_s: 0.733, completion: 0.898, target: [-0.767, -0.066]}
+          - {after_s: 0.283, completion: 0.032, target: [-0.593, -1.138]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.161, -1.153]}
+          - {after_s: 0.016, completion: 0.000, target: [4.134, -2.588]}
+          - {after_s: 0.283, completion: 0.005, target: [-0.701, -1.201]}
+          - {after_s: 0.033, completion: 0.009, target: [3.961, -2.716]}
+          - {after_s: 0.033, completion: 0.004, target: [-1.394, -1.075]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.533, 0.715]}
+          - {after_s: 0.033, completion: 0.004, target: [0.074, -1.314]}
+          - {after_s: 0.016, completion: 0.012, target: [3.795, -1.435]}
+          - {after_s: 0.033, completion: 0.005, target: [-0.084, -0.483]}
+          - {after_s: 0.016, completion: 0.014, target: [-0.701, -0.959]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.546, 0.634]}
+          - {after_s: 0.100, completion: 0.000, target: [-1.221, 1.399]}
+          - {after_s: 0.183, completion: 0.012, target: [-0.978, -0.203]}
+          - {after_s: 0.066, completion: 0.027, target: [-0.922, -0.994]}
+          - {after_s: 0.200, completion: 0.000, target: [-1.101, -0.474]}
+          - {after_s: 0.033, completion: 0.018, target: [-0.482, -0.353]}
+          - {after_s: 0.166, completion: 0.211, target: [-0.077, 0.273]}
+          - {after_s: 0.083, completion: 0.041, target: [-0.941, -0.082]}
+          - {after_s: 0.100, completion: 0.094, target: [-0.015, -0.550]}
+          - {after_s: 0.016, completion: 0.000, target: [1.650, 2.257]}
+          - {after_s: 0.033, completion: 0.006, target: [-1.474, 0.930]}
+          - {after_s: 0.050, completion: 0.025, target: [-0.284, -0.493]}
+          - {after_s: 0.400, completion: 0.000, target: [-0.887, 0.432]}
+          - {after_s: 0.116, completion: 0.000, target: [-0.843, -0.040]}
+          - {after_s: 0.100, completion: 0.000, target: [-0.586, 0.160]}
+          - {after_s: 0.383, completion: 0.839, target: [-2.859, 2.364]}
+          - {after_s: 1.666, completion: 0.935, target: [0.842, 1.987]}
+          - {after_s: 0.216, completion: 0.000, target: [-2.303, -0.302]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.360, 0.091]}
+          - {after_s: 0.083, completion: 0.000, target: [-2.608, 2.421]}
+          - {after_s: 0.066, completion: 0.000, target: [-2.168, 1.746]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.882, 1.223]}
+          - {after_s: 0.266, completion: 0.026, target: [-1.514, -0.487]}
+          - {after_s: 0.050, completion: 0.009, target: [-2.030, 1.232]}
+          - {after_s: 0.200, completion: 0.128, target: [0.489, 2.510]}
+          - {after_s: 0.016, completion: 0.002, target: [-3.301, 2.036]}
+          - {after_s: 0.133, completion: 0.000, target: [-2.554, 1.888]}
+          - {after_s: 0.016, completion: 0.118, target: [-2.506, 2.236]}
+          - {after_s: 0.150, completion: 0.000, target: [-0.672, 2.398]}
+          - {after_s: 0.083, completion: 0.006, target: [-2.468, 1.702]}
 referee:
   - {at_s: 6.0, command: HALT}
   - {at_s: 7.0, command: START}

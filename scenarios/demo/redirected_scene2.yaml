@@ -28,346 +28,303 @@ measured:
   - robot: blue 0
     tasks:
       - start: [1.868, 1.453]
-        target: [2.026, 1.515]
-        timeout_s: 24.4
+        target: [1.427, 1.631]
+        timeout_s: 27.0
         changes:
-          - {after_s: 0.161, completion: 0.997, target: [1.516, 1.364]}
-          - {after_s: 0.038, completion: 0.709, target: [1.508, 1.588]}
-          - {after_s: 0.053, completion: 0.929, target: [-0.823, 1.559]}
-          - {after_s: 0.046, completion: 0.996, target: [-0.098, 1.788]}
-          - {after_s: 0.011, completion: 0.590, target: [2.001, -1.314]}
-      - start: [2.001, -1.314]
-        target: [1.949, -0.902]
+          - {after_s: 0.050, completion: 0.000, target: [2.631, -1.928]}
+          - {after_s: 0.033, completion: 0.000, target: [2.021, 0.396]}
+          - {after_s: 0.083, completion: 0.000, target: [-2.582, -1.118]}
+          - {after_s: 0.050, completion: 0.001, target: [-1.669, -1.096]}
+          - {after_s: 0.033, completion: 0.002, target: [3.955, -1.524]}
+          - {after_s: 0.066, completion: 0.003, target: [1.409, 1.603]}
+          - {after_s: 0.050, completion: 0.004, target: [-2.009, 1.429]}
+          - {after_s: 0.033, completion: 0.001, target: [1.699, 1.639]}
+          - {after_s: 0.033, completion: 0.000, target: [1.621, 1.481]}
+          - {after_s: 0.250, completion: 0.176, target: [2.102, 1.421]}
+          - {after_s: 0.050, completion: 0.000, target: [0.377, 1.004]}
+          - {after_s: 0.033, completion: 0.009, target: [1.248, 1.080]}
+          - {after_s: 0.050, completion: 0.010, target: [1.469, 0.969]}
+          - {after_s: 0.266, completion: 0.058, target: [1.363, 1.838]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.551, 1.868]}
+          - {after_s: 0.183, completion: 0.032, target: [-2.570, -0.153]}
+          - {after_s: 0.016, completion: 0.003, target: [1.357, 1.296]}
+          - {after_s: 0.166, completion: 0.000, target: [0.811, 1.026]}
+          - {after_s: 0.066, completion: 0.074, target: [1.117, 1.215]}
+      - start: [1.117, 1.215]
+        target: [-0.205, -2.014]
+        timeout_s: 20.6
+        changes:
+          - {after_s: 0.200, completion: 0.007, target: [1.454, 2.155]}
+          - {after_s: 0.166, completion: 0.000, target: [1.998, 2.578]}
+          - {after_s: 0.066, completion: 0.000, target: [1.050, 1.412]}
+          - {after_s: 0.033, completion: 0.000, target: [1.269, 1.060]}
+          - {after_s: 0.016, completion: 0.000, target: [1.243, 1.227]}
+          - {after_s: 0.033, completion: 0.011, target: [0.710, 1.156]}
+          - {after_s: 0.033, completion: 0.000, target: [1.181, 0.524]}
+          - {after_s: 0.866, completion: 0.930, target: [2.787, -0.824]}
+          - {after_s: 0.166, completion: 0.028, target: [0.384, -0.310]}
+          - {after_s: 0.033, completion: 0.004, target: [1.250, 0.391]}
+          - {after_s: 0.083, completion: 0.622, target: [-0.723, 2.074]}
+          - {after_s: 0.016, completion: 0.000, target: [0.186, 0.409]}
+          - {after_s: 0.250, completion: 0.000, target: [0.997, 0.533]}
+          - {after_s: 0.066, completion: 0.021, target: [1.107, 0.273]}
+      - start: [1.107, 0.273]
+        target: [1.576, -0.352]
         timeout_s: 27.5
         changes:
-          - {after_s: 0.016, completion: 0.851, target: [-0.174, 1.656]}
-          - {after_s: 0.070, completion: 0.997, target: [-1.773, 1.478]}
-          - {after_s: 0.033, completion: 0.721, target: [-1.318, 1.666]}
-          - {after_s: 0.140, completion: 0.704, target: [-1.515, 1.324]}
-          - {after_s: 0.009, completion: 0.863, target: [-3.035, -0.045]}
-          - {after_s: 0.182, completion: 0.902, target: [1.396, -2.318]}
-          - {after_s: 0.401, completion: 0.710, target: [2.875, 1.145]}
-          - {after_s: 0.420, completion: 0.873, target: [2.719, 1.431]}
-          - {after_s: 0.098, completion: 0.991, target: [2.728, -0.431]}
-          - {after_s: 0.214, completion: 0.584, target: [3.187, 2.111]}
-          - {after_s: 0.157, completion: 0.950, target: [2.169, 2.411]}
-          - {after_s: 0.013, completion: 0.972, target: [1.752, 0.150]}
-          - {after_s: 0.335, completion: 0.998, target: [1.539, -0.243]}
-          - {after_s: 0.160, completion: 0.711, target: [2.459, 0.101]}
-          - {after_s: 0.071, completion: 0.997, target: [0.156, -0.916]}
-      - start: [0.156, -0.916]
-        target: [0.218, -0.903]
-        timeout_s: 45.3
+          - {after_s: 0.016, completion: 0.000, target: [1.335, 0.084]}
+          - {after_s: 0.583, completion: 0.962, target: [0.460, -1.442]}
+          - {after_s: 0.033, completion: 0.001, target: [0.521, 1.891]}
+          - {after_s: 0.016, completion: 0.000, target: [0.037, 0.183]}
+          - {after_s: 0.016, completion: 0.000, target: [2.593, -2.261]}
+          - {after_s: 0.233, completion: 0.022, target: [1.850, 0.319]}
+          - {after_s: 0.116, completion: 0.000, target: [0.380, 1.542]}
+          - {after_s: 0.050, completion: 0.000, target: [1.802, -0.094]}
+          - {after_s: 0.033, completion: 0.042, target: [1.735, -2.445]}
+          - {after_s: 0.066, completion: 0.010, target: [1.874, -1.564]}
+          - {after_s: 0.050, completion: 0.014, target: [2.405, -1.133]}
+          - {after_s: 0.050, completion: 0.024, target: [1.664, 2.191]}
+          - {after_s: 0.100, completion: 0.000, target: [2.909, -0.707]}
+          - {after_s: 0.083, completion: 0.042, target: [0.142, -2.303]}
+          - {after_s: 0.100, completion: 0.000, target: [2.663, -0.247]}
+          - {after_s: 0.033, completion: 0.023, target: [0.032, 0.732]}
+          - {after_s: 0.016, completion: 0.000, target: [1.639, -0.332]}
+          - {after_s: 0.033, completion: 0.000, target: [2.477, -0.903]}
+          - {after_s: 0.066, completion: 0.060, target: [1.211, -0.744]}
+          - {after_s: 0.050, completion: 0.000, target: [1.517, -0.530]}
+          - {after_s: 0.016, completion: 0.000, target: [2.512, -2.537]}
+          - {after_s: 0.150, completion: 0.056, target: [2.370, 1.761]}
+          - {after_s: 0.200, completion: 0.000, target: [2.314, -0.887]}
+          - {after_s: 0.016, completion: 0.039, target: [2.170, -0.724]}
+          - {after_s: 0.016, completion: 0.060, target: [3.992, 1.204]}
+          - {after_s: 0.066, completion: 0.001, target: [3.290, 0.164]}
+          - {after_s: 0.033, completion: 0.005, target: [1.799, -0.779]}
+          - {after_s: 0.316, completion: 0.000, target: [1.232, -0.998]}
+          - {after_s: 0.650, completion: 0.581, target: [1.680, -1.610]}
+          - {after_s: 0.050, completion: 0.007, target: [2.095, -0.740]}
+          - {after_s: 0.050, completion: 0.000, target: [1.098, -1.468]}
+          - {after_s: 0.100, completion: 0.143, target: [1.099, -1.723]}
+          - {after_s: 0.083, completion: 0.084, target: [3.023, -1.101]}
+          - {after_s: 0.083, completion: 0.000, target: [2.886, -2.100]}
+          - {after_s: 0.016, completion: 0.000, target: [2.661, -2.388]}
+          - {after_s: 0.066, completion: 0.000, target: [0.998, -0.871]}
+          - {after_s: 0.033, completion: 0.000, target: [0.989, -1.359]}
+      - start: [0.989, -1.359]
+        target: [2.345, -0.902]
+        timeout_s: 16.9
         changes:
-          - {after_s: 0.006, completion: 0.581, target: [0.472, -0.733]}
-          - {after_s: 0.048, completion: 0.998, target: [-0.629, -2.531]}
-          - {after_s: 0.011, completion: 0.650, target: [0.676, -0.444]}
-          - {after_s: 0.013, completion: 0.940, target: [0.462, -0.456]}
-          - {after_s: 0.008, completion: 0.997, target: [1.009, -1.457]}
-          - {after_s: 0.144, completion: 0.580, target: [0.039, -0.373]}
-          - {after_s: 0.039, completion: 0.708, target: [-0.024, -0.728]}
-          - {after_s: 0.025, completion: 0.978, target: [0.626, -0.668]}
-          - {after_s: 0.004, completion: 0.965, target: [0.733, -0.494]}
-          - {after_s: 0.448, completion: 0.924, target: [1.076, 0.262]}
-          - {after_s: 0.162, completion: 0.921, target: [1.226, 0.669]}
-          - {after_s: 0.031, completion: 0.929, target: [1.709, 0.931]}
-          - {after_s: 0.102, completion: 0.973, target: [2.304, 1.891]}
-          - {after_s: 0.030, completion: 0.933, target: [3.613, 1.332]}
-          - {after_s: 0.141, completion: 0.983, target: [1.919, 2.393]}
-          - {after_s: 0.003, completion: 0.957, target: [1.680, 2.117]}
-          - {after_s: 0.016, completion: 0.897, target: [2.015, 1.966]}
-          - {after_s: 0.006, completion: 0.899, target: [-0.804, 2.476]}
-          - {after_s: 0.541, completion: 0.947, target: [-0.141, 2.653]}
-          - {after_s: 0.031, completion: 0.986, target: [-0.055, 2.621]}
-          - {after_s: 0.024, completion: 0.970, target: [-0.361, 2.351]}
-          - {after_s: 0.024, completion: 0.982, target: [0.148, 2.303]}
-          - {after_s: 0.076, completion: 0.999, target: [-0.023, 2.353]}
-          - {after_s: 0.026, completion: 0.842, target: [0.770, 2.523]}
-          - {after_s: 0.102, completion: 0.825, target: [-0.619, 0.855]}
-          - {after_s: 0.082, completion: 0.842, target: [0.705, 0.933]}
-          - {after_s: 0.013, completion: 0.893, target: [-1.191, 1.386]}
-          - {after_s: 0.092, completion: 0.992, target: [0.400, 0.752]}
-          - {after_s: 0.216, completion: 0.976, target: [0.674, 1.136]}
-          - {after_s: 0.046, completion: 0.990, target: [0.860, 1.093]}
-          - {after_s: 0.024, completion: 0.982, target: [0.697, 1.159]}
-          - {after_s: 0.144, completion: 0.929, target: [0.099, 0.956]}
-          - {after_s: 0.092, completion: 0.696, target: [0.273, 1.140]}
-          - {after_s: 0.012, completion: 0.928, target: [0.993, -1.289]}
-          - {after_s: 0.067, completion: 0.976, target: [2.786, -1.986]}
-          - {after_s: 0.408, completion: 0.981, target: [2.985, -2.237]}
-          - {after_s: 0.396, completion: 0.761, target: [2.247, -2.498]}
-          - {after_s: 0.048, completion: 0.877, target: [2.627, -2.305]}
-          - {after_s: 0.040, completion: 0.800, target: [0.620, -0.174]}
-          - {after_s: 0.208, completion: 0.677, target: [0.162, -2.543]}
-          - {after_s: 0.013, completion: 0.937, target: [-1.172, -1.336]}
-          - {after_s: 0.010, completion: 0.640, target: [-2.341, -0.382]}
-          - {after_s: 0.190, completion: 0.974, target: [-2.123, -0.292]}
-          - {after_s: 0.218, completion: 0.882, target: [0.557, -0.135]}
-          - {after_s: 0.709, completion: 0.819, target: [0.081, 0.612]}
-          - {after_s: 0.098, completion: 0.993, target: [0.091, 0.211]}
-          - {after_s: 0.057, completion: 0.892, target: [0.671, -0.078]}
-          - {after_s: 0.059, completion: 0.944, target: [1.324, -0.579]}
-          - {after_s: 0.187, completion: 0.865, target: [1.281, 0.198]}
-          - {after_s: 0.151, completion: 0.957, target: [2.487, -0.860]}
-          - {after_s: 0.193, completion: 0.898, target: [1.938, -0.913]}
-          - {after_s: 0.034, completion: 0.595, target: [1.519, -0.640]}
-          - {after_s: 0.138, completion: 0.628, target: [1.937, -0.452]}
-          - {after_s: 0.022, completion: 0.960, target: [1.197, 1.491]}
-          - {after_s: 0.006, completion: 1.000, target: [1.007, 1.481]}
-          - {after_s: 0.224, completion: 0.989, target: [-0.049, 0.861]}
-          - {after_s: 0.243, completion: 0.986, target: [0.147, -0.070]}
-          - {after_s: 0.052, completion: 0.765, target: [0.244, 0.326]}
-          - {after_s: 0.032, completion: 0.746, target: [0.304, 0.968]}
-          - {after_s: 0.039, completion: 0.722, target: [0.695, -0.271]}
-          - {after_s: 0.055, completion: 1.000, target: [0.841, -0.162]}
-          - {after_s: 0.173, completion: 0.966, target: [3.622, -1.372]}
-          - {after_s: 0.611, completion: 0.991, target: [3.197, -1.682]}
-          - {after_s: 0.037, completion: 0.984, target: [3.246, -1.916]}
-          - {after_s: 0.015, completion: 0.963, target: [0.877, -0.694]}
-          - {after_s: 0.095, completion: 0.996, target: [0.187, -0.716]}
-          - {after_s: 0.008, completion: 0.913, target: [1.806, 2.504]}
-          - {after_s: 0.057, completion: 0.950, target: [1.155, 2.162]}
-          - {after_s: 0.084, completion: 0.631, target: [2.558, 1.672]}
-          - {after_s: 0.111, completion: 0.997, target: [1.906, 1.133]}
-          - {after_s: 0.024, completion: 0.989, target: [2.242, 0.461]}
-          - {after_s: 0.140, completion: 0.999, target: [1.749, 2.514]}
-          - {after_s: 0.009, completion: 0.878, target: [2.365, 1.335]}
-          - {after_s: 0.027, completion: 0.995, target: [0.586, 1.749]}
-          - {after_s: 0.195, completion: 0.999, target: [1.264, -0.385]}
-          - {after_s: 0.055, completion: 0.799, target: [1.101, 0.185]}
-          - {after_s: 0.021, completion: 0.939, target: [1.354, 0.091]}
-          - {after_s: 0.061, completion: 0.679, target: [-3.880, 2.577]}
-          - {after_s: 0.087, completion: 0.924, target: [-2.884, 2.543]}
-          - {after_s: 0.036, completion: 0.938, target: [-3.419, 2.397]}
-          - {after_s: 0.081, completion: 0.982, target: [-3.499, 2.104]}
-          - {after_s: 0.012, completion: 0.933, target: [-2.737, -0.416]}
-          - {after_s: 0.173, completion: 0.985, target: [2.301, 1.558]}
-          - {after_s: 0.357, completion: 0.917, target: [1.501, 2.260]}
-          - {after_s: 0.296, completion: 0.992, target: [1.540, 1.920]}
-          - {after_s: 0.012, completion: 0.979, target: [0.979, -0.471]}
-          - {after_s: 0.541, completion: 0.974, target: [2.519, -1.031]}
-          - {after_s: 0.226, completion: 0.637, target: [2.156, -1.135]}
-          - {after_s: 0.058, completion: 0.997, target: [2.136, -0.849]}
-          - {after_s: 0.045, completion: 0.928, target: [1.798, -0.946]}
-          - {after_s: 0.004, completion: 0.995, target: [1.431, -0.816]}
-          - {after_s: 0.022, completion: 0.932, target: [2.557, -0.473]}
-          - {after_s: 0.252, completion: 0.815, target: [2.149, 2.458]}
-          - {after_s: 0.027, completion: 0.932, target: [0.883, 2.372]}
-          - {after_s: 0.061, completion: 1.000, target: [1.804, 2.025]}
-          - {after_s: 0.105, completion: 0.831, target: [1.132, 1.609]}
-          - {after_s: 0.061, completion: 0.943, target: [1.506, 1.707]}
-          - {after_s: 0.039, completion: 0.790, target: [1.325, 2.110]}
-          - {after_s: 0.045, completion: 1.000, target: [2.576, 0.647]}
-          - {after_s: 0.011, completion: 0.997, target: [3.937, -1.256]}
-          - {after_s: 0.062, completion: 0.991, target: [0.033, 2.607]}
-          - {after_s: 0.026, completion: 0.782, target: [1.387, -0.013]}
-          - {after_s: 0.103, completion: 0.868, target: [0.934, -0.669]}
-          - {after_s: 0.105, completion: 0.994, target: [1.592, -0.311]}
-          - {after_s: 0.065, completion: 0.976, target: [-2.553, -2.511]}
-          - {after_s: 0.001, completion: 0.714, target: [-1.030, -2.097]}
-          - {after_s: 0.107, completion: 0.981, target: [-2.165, -2.569]}
-          - {after_s: 0.206, completion: 0.880, target: [-2.002, -2.531]}
-          - {after_s: 0.016, completion: 0.982, target: [-1.536, -2.512]}
-      - start: [-1.536, -2.512]
-        target: [-1.791, -2.750]
-        timeout_s: 10.5
+          - {after_s: 0.016, completion: 0.000, target: [-0.843, -2.618]}
+          - {after_s: 0.016, completion: 0.000, target: [1.260, -0.867]}
+          - {after_s: 0.050, completion: 0.000, target: [0.960, -1.343]}
+      - start: [0.960, -1.343]
+        target: [1.159, -1.364]
+        timeout_s: 23.6
         changes:
-          - {after_s: 0.037, completion: 0.936, target: [-1.541, -1.792]}
-          - {after_s: 0.163, completion: 0.978, target: [-1.539, -2.268]}
-          - {after_s: 0.011, completion: 0.930, target: [-1.674, -2.190]}
-      - start: [-1.674, -2.190]
-        target: [-1.407, -2.433]
-        timeout_s: 31.6
+          - {after_s: 0.033, completion: 0.000, target: [0.992, 0.101]}
+          - {after_s: 0.016, completion: 0.000, target: [1.049, -1.800]}
+          - {after_s: 0.050, completion: 0.001, target: [1.125, -1.275]}
+          - {after_s: 0.066, completion: 0.034, target: [-2.331, 0.279]}
+          - {after_s: 0.050, completion: 0.000, target: [1.609, -1.717]}
+          - {after_s: 0.016, completion: 0.005, target: [2.972, 1.986]}
+          - {after_s: 0.133, completion: 0.006, target: [0.526, -1.341]}
+          - {after_s: 0.200, completion: 0.000, target: [1.108, -1.528]}
+          - {after_s: 0.050, completion: 0.000, target: [1.018, -1.200]}
+      - start: [1.018, -1.200]
+        target: [0.967, -1.267]
+        timeout_s: 35.6
         changes:
-          - {after_s: 0.008, completion: 0.998, target: [-1.410, -2.546]}
-          - {after_s: 0.294, completion: 0.983, target: [-1.686, -2.372]}
-          - {after_s: 0.096, completion: 0.897, target: [-1.509, -2.454]}
-          - {after_s: 0.004, completion: 0.770, target: [-1.340, -1.743]}
-          - {after_s: 0.018, completion: 0.767, target: [-1.336, -1.384]}
-          - {after_s: 0.012, completion: 0.975, target: [0.523, -1.547]}
-          - {after_s: 0.089, completion: 0.999, target: [-0.318, -1.885]}
-          - {after_s: 0.056, completion: 0.776, target: [-0.483, -1.811]}
-          - {after_s: 0.016, completion: 0.998, target: [-1.372, -2.087]}
-          - {after_s: 0.027, completion: 0.932, target: [-3.044, 0.250]}
-          - {after_s: 0.034, completion: 0.993, target: [1.889, 2.721]}
-          - {after_s: 0.274, completion: 0.966, target: [3.231, 1.344]}
-          - {after_s: 0.101, completion: 0.947, target: [2.709, 0.477]}
-          - {after_s: 0.029, completion: 0.793, target: [-0.475, -0.303]}
-          - {after_s: 0.068, completion: 0.952, target: [0.455, -0.016]}
-          - {after_s: 0.010, completion: 0.847, target: [0.903, 0.271]}
-          - {after_s: 0.083, completion: 0.979, target: [3.144, 1.592]}
-          - {after_s: 0.310, completion: 0.947, target: [3.702, 2.430]}
-          - {after_s: 0.045, completion: 0.925, target: [4.193, 2.593]}
-          - {after_s: 0.084, completion: 0.931, target: [3.916, 2.355]}
-          - {after_s: 0.014, completion: 0.676, target: [3.232, 0.141]}
-          - {after_s: 0.008, completion: 0.967, target: [3.015, -0.536]}
-          - {after_s: 0.015, completion: 0.989, target: [3.024, -0.077]}
-          - {after_s: 0.009, completion: 0.972, target: [2.778, -1.401]}
-          - {after_s: 0.019, completion: 0.525, target: [1.222, 0.379]}
-          - {after_s: 0.136, completion: 0.604, target: [1.891, -0.242]}
-          - {after_s: 0.011, completion: 0.856, target: [2.347, -0.315]}
-      - start: [2.347, -0.315]
-        target: [2.322, -0.368]
-        timeout_s: 45.8
+          - {after_s: 0.016, completion: 0.000, target: [0.759, 0.321]}
+          - {after_s: 0.066, completion: 0.000, target: [0.862, 0.037]}
+          - {after_s: 0.033, completion: 0.000, target: [2.110, -1.111]}
+          - {after_s: 0.066, completion: 0.000, target: [0.780, -1.089]}
+          - {after_s: 0.033, completion: 0.019, target: [2.196, -0.680]}
+          - {after_s: 0.233, completion: 0.054, target: [-0.081, 0.544]}
+          - {after_s: 0.033, completion: 0.001, target: [-0.700, -0.665]}
+          - {after_s: 0.100, completion: 0.000, target: [-0.318, -1.943]}
+          - {after_s: 0.066, completion: 0.000, target: [1.013, -1.695]}
+          - {after_s: 0.083, completion: 0.000, target: [1.068, -1.333]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.104, -2.238]}
+          - {after_s: 0.733, completion: 0.334, target: [0.518, -1.463]}
+          - {after_s: 0.550, completion: 0.000, target: [-0.606, -0.686]}
+          - {after_s: 0.183, completion: 0.013, target: [0.488, -1.893]}
+          - {after_s: 0.216, completion: 0.000, target: [-0.501, -2.610]}
+          - {after_s: 0.033, completion: 0.000, target: [3.505, 2.632]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.699, -1.996]}
+          - {after_s: 0.100, completion: 0.000, target: [-0.686, 0.041]}
+          - {after_s: 0.050, completion: 0.005, target: [-0.210, -1.414]}
+          - {after_s: 0.033, completion: 0.011, target: [-0.110, -2.728]}
+          - {after_s: 0.316, completion: 0.000, target: [-0.663, -2.658]}
+          - {after_s: 0.033, completion: 0.016, target: [-0.225, -1.748]}
+          - {after_s: 0.133, completion: 0.000, target: [0.043, -1.909]}
+          - {after_s: 0.083, completion: 0.000, target: [1.977, -0.724]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.551, 1.705]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.928, -2.310]}
+          - {after_s: 0.116, completion: 0.000, target: [-0.284, -1.488]}
+          - {after_s: 0.466, completion: 0.382, target: [1.511, -2.561]}
+          - {after_s: 0.100, completion: 0.000, target: [-1.964, 0.162]}
+          - {after_s: 0.066, completion: 0.018, target: [2.995, -0.253]}
+          - {after_s: 0.033, completion: 0.006, target: [-1.362, -0.195]}
+          - {after_s: 0.183, completion: 0.081, target: [-0.152, -1.770]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.493, -0.989]}
+          - {after_s: 0.150, completion: 0.065, target: [1.654, -0.834]}
+          - {after_s: 0.016, completion: 0.000, target: [0.620, -0.671]}
+          - {after_s: 0.116, completion: 0.000, target: [0.833, -0.050]}
+          - {after_s: 0.400, completion: 0.165, target: [-0.712, -0.752]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.144, -0.501]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.094, 0.118]}
+          - {after_s: 0.266, completion: 0.543, target: [-0.590, -1.198]}
+          - {after_s: 0.083, completion: 0.000, target: [-1.783, 1.277]}
+          - {after_s: 0.033, completion: 0.009, target: [-2.348, 2.344]}
+          - {after_s: 0.033, completion: 0.007, target: [-0.185, 0.952]}
+          - {after_s: 0.100, completion: 0.111, target: [0.077, 0.234]}
+          - {after_s: 1.083, completion: 0.867, target: [3.188, -1.735]}
+          - {after_s: 0.083, completion: 0.004, target: [-0.618, 0.996]}
+          - {after_s: 0.116, completion: 0.000, target: [2.793, 0.363]}
+          - {after_s: 0.266, completion: 0.020, target: [-0.527, -0.253]}
+          - {after_s: 0.050, completion: 0.000, target: [0.916, 0.909]}
+          - {after_s: 0.050, completion: 0.023, target: [0.232, 0.933]}
+          - {after_s: 0.183, completion: 0.015, target: [1.402, 1.644]}
+          - {after_s: 0.050, completion: 0.018, target: [0.238, -0.043]}
+          - {after_s: 0.016, completion: 0.000, target: [0.121, 0.114]}
+          - {after_s: 0.016, completion: 0.000, target: [0.623, -0.739]}
+          - {after_s: 0.016, completion: 0.000, target: [0.307, -0.059]}
+          - {after_s: 0.033, completion: 0.000, target: [3.818, 2.631]}
+          - {after_s: 0.100, completion: 0.017, target: [1.039, -0.034]}
+          - {after_s: 0.033, completion: 0.010, target: [-0.589, -0.106]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.012, 1.272]}
+          - {after_s: 0.016, completion: 0.000, target: [1.182, -0.184]}
+          - {after_s: 0.016, completion: 0.003, target: [-2.456, -0.935]}
+          - {after_s: 0.050, completion: 0.000, target: [0.851, 1.008]}
+          - {after_s: 0.050, completion: 0.050, target: [0.626, 1.103]}
+          - {after_s: 0.216, completion: 0.196, target: [-1.717, -0.640]}
+          - {after_s: 0.016, completion: 0.000, target: [0.992, 0.496]}
+          - {after_s: 0.333, completion: 0.000, target: [0.900, 0.756]}
+          - {after_s: 0.066, completion: 0.100, target: [1.590, 0.196]}
+          - {after_s: 0.200, completion: 0.095, target: [-0.909, -1.949]}
+          - {after_s: 0.050, completion: 0.000, target: [1.344, 1.575]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.343, -0.140]}
+          - {after_s: 0.033, completion: 0.000, target: [1.847, 2.209]}
+          - {after_s: 0.016, completion: 0.000, target: [0.891, 0.199]}
+          - {after_s: 0.016, completion: 0.012, target: [-0.059, 1.257]}
+          - {after_s: 0.150, completion: 0.000, target: [1.916, -1.305]}
+          - {after_s: 0.066, completion: 0.015, target: [0.098, 0.040]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.963, 1.766]}
+          - {after_s: 0.016, completion: 0.000, target: [1.355, 0.897]}
+          - {after_s: 0.216, completion: 0.000, target: [1.656, 0.743]}
+          - {after_s: 0.366, completion: 0.508, target: [2.875, 0.395]}
+          - {after_s: 0.100, completion: 0.061, target: [0.691, 1.164]}
+          - {after_s: 0.066, completion: 0.000, target: [1.810, 0.680]}
+          - {after_s: 0.116, completion: 0.499, target: [0.245, -0.271]}
+          - {after_s: 0.116, completion: 0.000, target: [1.532, 1.098]}
+          - {after_s: 0.016, completion: 0.000, target: [0.859, 0.912]}
+          - {after_s: 0.100, completion: 0.000, target: [1.698, 0.727]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.284, -1.331]}
+          - {after_s: 0.016, completion: 0.000, target: [1.625, 0.450]}
+          - {after_s: 0.133, completion: 0.011, target: [1.860, 1.452]}
+          - {after_s: 0.150, completion: 0.000, target: [3.292, 1.429]}
+          - {after_s: 0.033, completion: 0.000, target: [0.087, 0.445]}
+          - {after_s: 0.050, completion: 0.007, target: [1.076, -0.196]}
+      - start: [1.076, -0.196]
+        target: [1.052, -0.150]
+        timeout_s: 27.5
         changes:
-          - {after_s: 0.023, completion: 1.000, target: [2.049, -0.442]}
-          - {after_s: 0.079, completion: 0.642, target: [2.351, -0.342]}
-          - {after_s: 0.016, completion: 0.860, target: [2.476, -0.895]}
-          - {after_s: 0.100, completion: 0.845, target: [3.080, 1.058]}
-          - {after_s: 0.037, completion: 0.998, target: [3.223, 1.658]}
-          - {after_s: 0.115, completion: 0.987, target: [2.320, 0.573]}
-          - {after_s: 0.285, completion: 0.910, target: [4.162, 2.447]}
-          - {after_s: 0.015, completion: 0.962, target: [-1.349, 1.251]}
-          - {after_s: 0.030, completion: 0.868, target: [1.019, -2.371]}
-          - {after_s: 0.040, completion: 0.876, target: [-0.838, -0.647]}
-          - {after_s: 0.042, completion: 0.854, target: [0.661, -0.205]}
-          - {after_s: 0.028, completion: 0.979, target: [-3.647, 1.819]}
-          - {after_s: 0.125, completion: 0.868, target: [-2.559, -0.655]}
-          - {after_s: 0.135, completion: 0.983, target: [-2.335, -0.834]}
-          - {after_s: 0.066, completion: 0.727, target: [-0.944, -1.182]}
-          - {after_s: 0.031, completion: 0.847, target: [-1.258, -1.430]}
-          - {after_s: 0.059, completion: 0.937, target: [0.638, 0.115]}
-          - {after_s: 0.102, completion: 0.972, target: [0.026, 0.263]}
-          - {after_s: 0.014, completion: 0.985, target: [-0.405, 0.373]}
-          - {after_s: 0.012, completion: 0.997, target: [-0.423, -0.384]}
-          - {after_s: 0.349, completion: 0.936, target: [-0.594, -1.116]}
-          - {after_s: 0.408, completion: 0.817, target: [-0.782, -0.062]}
-          - {after_s: 0.206, completion: 0.939, target: [0.410, -0.183]}
-          - {after_s: 0.058, completion: 0.893, target: [1.514, 1.577]}
-          - {after_s: 0.025, completion: 0.972, target: [2.964, 2.267]}
-          - {after_s: 0.023, completion: 0.985, target: [2.852, 2.389]}
-          - {after_s: 0.029, completion: 0.997, target: [3.111, 2.470]}
-          - {after_s: 0.061, completion: 0.578, target: [2.268, 0.117]}
-          - {after_s: 0.221, completion: 0.883, target: [2.228, 2.032]}
-          - {after_s: 0.023, completion: 0.562, target: [0.232, 0.367]}
-          - {after_s: 0.098, completion: 0.781, target: [-0.008, -1.873]}
-          - {after_s: 0.018, completion: 0.830, target: [0.102, -1.340]}
-          - {after_s: 0.012, completion: 0.673, target: [1.526, -2.033]}
-          - {after_s: 0.038, completion: 0.479, target: [0.986, -1.639]}
-          - {after_s: 0.055, completion: 0.925, target: [-0.939, 0.642]}
-          - {after_s: 0.025, completion: 0.972, target: [-1.052, 1.285]}
-          - {after_s: 0.034, completion: 0.897, target: [-1.000, 1.528]}
-          - {after_s: 0.012, completion: 0.715, target: [-0.790, 1.508]}
-          - {after_s: 0.044, completion: 0.953, target: [0.513, 1.127]}
-          - {after_s: 0.080, completion: 0.994, target: [-0.712, 2.050]}
-          - {after_s: 0.026, completion: 0.921, target: [-2.100, 1.393]}
-          - {after_s: 0.028, completion: 0.758, target: [1.164, 0.863]}
-          - {after_s: 0.010, completion: 0.924, target: [-0.921, 1.096]}
-          - {after_s: 0.007, completion: 0.557, target: [-0.433, 1.554]}
-          - {after_s: 0.028, completion: 0.983, target: [-0.053, 0.294]}
-          - {after_s: 0.018, completion: 0.802, target: [0.819, 0.767]}
-          - {after_s: 0.051, completion: 0.785, target: [1.022, 0.136]}
-          - {after_s: 0.075, completion: 0.995, target: [0.852, 0.308]}
-          - {after_s: 0.039, completion: 0.944, target: [0.898, -0.361]}
-          - {after_s: 0.018, completion: 0.967, target: [0.779, -0.422]}
-          - {after_s: 0.038, completion: 0.873, target: [0.368, -1.104]}
-          - {after_s: 0.056, completion: 1.000, target: [3.118, -2.605]}
-          - {after_s: 0.144, completion: 0.882, target: [2.908, -1.574]}
-          - {after_s: 0.106, completion: 0.767, target: [2.128, 0.070]}
-          - {after_s: 1.258, completion: 0.965, target: [1.586, -1.811]}
-          - {after_s: 0.466, completion: 0.939, target: [2.191, 2.656]}
-          - {after_s: 0.191, completion: 0.970, target: [1.713, 2.562]}
-          - {after_s: 0.088, completion: 0.824, target: [1.839, 1.133]}
-          - {after_s: 0.071, completion: 0.765, target: [1.645, 1.954]}
-          - {after_s: 0.101, completion: 0.672, target: [-0.544, 2.637]}
-          - {after_s: 0.009, completion: 0.935, target: [-0.955, 1.614]}
-          - {after_s: 0.400, completion: 0.824, target: [-0.752, 1.677]}
-          - {after_s: 0.010, completion: 1.000, target: [-2.590, -0.322]}
-          - {after_s: 0.117, completion: 0.969, target: [-1.784, -0.374]}
-          - {after_s: 0.130, completion: 0.485, target: [-0.936, -0.884]}
-          - {after_s: 0.186, completion: 0.986, target: [-1.000, -0.585]}
-          - {after_s: 0.068, completion: 0.995, target: [-0.484, -1.230]}
-          - {after_s: 0.024, completion: 0.960, target: [1.407, -0.586]}
-          - {after_s: 0.081, completion: 0.899, target: [-0.998, 2.649]}
-          - {after_s: 0.489, completion: 0.982, target: [0.231, 1.707]}
-          - {after_s: 0.045, completion: 0.948, target: [-1.795, -2.532]}
-          - {after_s: 0.041, completion: 0.928, target: [-0.785, -2.455]}
-          - {after_s: 0.282, completion: 0.561, target: [-2.631, -2.685]}
-          - {after_s: 0.045, completion: 0.974, target: [-2.968, -2.395]}
-          - {after_s: 0.036, completion: 0.998, target: [-3.215, -2.229]}
-          - {after_s: 0.003, completion: 0.877, target: [-0.487, -2.675]}
-          - {after_s: 0.181, completion: 0.933, target: [-0.736, -2.313]}
-          - {after_s: 0.126, completion: 0.486, target: [1.966, -1.522]}
-          - {after_s: 0.091, completion: 0.993, target: [2.019, -1.204]}
-          - {after_s: 0.246, completion: 0.950, target: [-2.258, -0.901]}
-          - {after_s: 0.025, completion: 0.999, target: [1.114, -0.603]}
-          - {after_s: 0.013, completion: 0.995, target: [1.657, -0.082]}
-          - {after_s: 0.033, completion: 0.714, target: [1.507, -0.178]}
-          - {after_s: 0.093, completion: 0.814, target: [1.759, -0.493]}
-          - {after_s: 0.018, completion: 0.616, target: [1.480, -0.680]}
-          - {after_s: 0.072, completion: 0.992, target: [1.205, -1.620]}
-          - {after_s: 0.038, completion: 0.987, target: [1.216, -1.927]}
-          - {after_s: 0.072, completion: 0.999, target: [1.187, -1.485]}
-          - {after_s: 0.032, completion: 0.917, target: [-0.878, 0.152]}
-          - {after_s: 0.044, completion: 0.839, target: [-1.114, -0.644]}
-          - {after_s: 0.088, completion: 0.887, target: [3.914, -1.979]}
-          - {after_s: 0.172, completion: 0.597, target: [2.034, -2.489]}
-      - start: [2.034, -2.489]
-        target: [1.955, -2.407]
-        timeout_s: 20.9
+          - {after_s: 0.083, completion: 0.000, target: [1.257, -1.135]}
+          - {after_s: 0.033, completion: 0.000, target: [2.098, -0.169]}
+          - {after_s: 0.016, completion: 0.000, target: [0.961, -0.020]}
+          - {after_s: 0.083, completion: 0.076, target: [0.684, -0.101]}
+          - {after_s: 0.016, completion: 0.004, target: [1.163, -0.870]}
+          - {after_s: 0.083, completion: 0.000, target: [1.117, -0.166]}
+          - {after_s: 0.050, completion: 0.000, target: [1.076, -0.246]}
+          - {after_s: 0.083, completion: 0.000, target: [1.125, 0.551]}
+          - {after_s: 0.116, completion: 0.000, target: [0.632, -0.829]}
+          - {after_s: 0.133, completion: 0.000, target: [0.079, 1.568]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.081, -0.278]}
+          - {after_s: 0.083, completion: 0.012, target: [1.366, -0.142]}
+          - {after_s: 0.066, completion: 0.000, target: [1.538, -0.746]}
+          - {after_s: 0.133, completion: 0.000, target: [0.806, 0.743]}
+          - {after_s: 0.500, completion: 0.140, target: [1.090, 0.070]}
+          - {after_s: 0.033, completion: 0.070, target: [-1.274, -2.059]}
+          - {after_s: 0.200, completion: 0.000, target: [1.623, 0.274]}
+          - {after_s: 0.033, completion: 0.000, target: [1.113, -0.232]}
+          - {after_s: 0.033, completion: 0.000, target: [3.682, 1.323]}
+          - {after_s: 0.083, completion: 0.000, target: [1.363, 0.067]}
+          - {after_s: 0.050, completion: 0.000, target: [2.031, -1.123]}
+          - {after_s: 0.083, completion: 0.000, target: [1.893, 2.202]}
+          - {after_s: 0.116, completion: 0.019, target: [0.450, 0.075]}
+          - {after_s: 0.050, completion: 0.000, target: [0.587, -0.299]}
+          - {after_s: 0.066, completion: 0.000, target: [-3.059, 2.472]}
+          - {after_s: 0.283, completion: 0.011, target: [2.626, 0.235]}
+          - {after_s: 0.066, completion: 0.000, target: [0.760, 0.679]}
+      - start: [0.760, 0.679]
+        target: [0.646, 0.614]
+        timeout_s: 23.0
         changes:
-          - {after_s: 0.018, completion: 0.815, target: [2.926, -2.298]}
-          - {after_s: 0.073, completion: 0.994, target: [2.929, -2.252]}
-          - {after_s: 0.144, completion: 0.837, target: [0.662, -0.085]}
-      - start: [0.662, -0.085]
-        target: [2.021, 1.469]
-        timeout_s: 22.2
+          - {after_s: 0.016, completion: 0.000, target: [-0.771, 0.196]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.748, 0.617]}
+          - {after_s: 0.050, completion: 0.000, target: [0.921, 0.774]}
+          - {after_s: 0.033, completion: 0.000, target: [0.887, 1.401]}
+          - {after_s: 0.350, completion: 0.123, target: [-2.836, 0.394]}
+          - {after_s: 0.016, completion: 0.000, target: [0.747, 1.021]}
+      - start: [0.747, 1.021]
+        target: [0.743, 1.050]
+        timeout_s: 38.9
         changes:
-          - {after_s: 0.022, completion: 0.996, target: [1.399, 0.408]}
-          - {after_s: 0.040, completion: 0.796, target: [1.806, 0.605]}
-          - {after_s: 0.046, completion: 0.920, target: [2.593, 2.195]}
-          - {after_s: 0.291, completion: 0.996, target: [-0.392, 2.647]}
-          - {after_s: 0.040, completion: 0.888, target: [-1.176, 2.470]}
-          - {after_s: 0.036, completion: 0.985, target: [-1.655, 1.886]}
-          - {after_s: 0.019, completion: 0.987, target: [-1.655, 2.273]}
-          - {after_s: 0.040, completion: 0.872, target: [-2.070, 1.525]}
-          - {after_s: 0.023, completion: 0.856, target: [-2.698, 2.742]}
-          - {after_s: 0.103, completion: 0.930, target: [-3.836, 2.480]}
-          - {after_s: 0.015, completion: 0.959, target: [-3.461, 2.732]}
-          - {after_s: 0.018, completion: 0.621, target: [-2.972, 1.288]}
-          - {after_s: 0.096, completion: 0.996, target: [-3.430, 1.491]}
-          - {after_s: 0.010, completion: 0.992, target: [-2.336, 0.969]}
-          - {after_s: 0.127, completion: 0.998, target: [-0.721, 1.950]}
-      - start: [-0.721, 1.950]
-        target: [-0.845, 1.969]
-        timeout_s: 23.7
+          - {after_s: 0.033, completion: 0.000, target: [1.031, 0.992]}
+          - {after_s: 1.666, completion: 0.999, target: [1.998, 0.250]}
+          - {after_s: 0.383, completion: 0.111, target: [1.800, 2.171]}
+          - {after_s: 0.033, completion: 0.000, target: [0.186, 0.580]}
+          - {after_s: 0.016, completion: 0.000, target: [0.958, 2.439]}
+          - {after_s: 0.116, completion: 0.000, target: [1.204, 0.859]}
+          - {after_s: 0.100, completion: 0.000, target: [3.418, 1.593]}
+          - {after_s: 0.016, completion: 0.004, target: [1.214, 1.779]}
+          - {after_s: 0.066, completion: 0.000, target: [0.996, 1.029]}
+          - {after_s: 0.066, completion: 0.000, target: [1.610, 0.711]}
+          - {after_s: 0.150, completion: 0.224, target: [-0.068, 0.235]}
+          - {after_s: 0.133, completion: 0.000, target: [1.018, 1.267]}
+          - {after_s: 0.016, completion: 0.000, target: [0.474, 1.169]}
+          - {after_s: 0.150, completion: 0.000, target: [-0.733, -0.247]}
+          - {after_s: 0.016, completion: 0.001, target: [1.516, 0.737]}
+          - {after_s: 0.016, completion: 0.035, target: [-2.207, 0.445]}
+          - {after_s: 0.300, completion: 0.045, target: [1.921, 1.454]}
+          - {after_s: 0.033, completion: 0.000, target: [1.702, 0.141]}
+          - {after_s: 0.033, completion: 0.000, target: [1.614, 0.208]}
+          - {after_s: 0.450, completion: 0.000, target: [0.863, -0.026]}
+          - {after_s: 0.133, completion: 0.121, target: [2.340, -0.097]}
+          - {after_s: 0.166, completion: 0.045, target: [1.278, -0.120]}
+          - {after_s: 0.083, completion: 0.157, target: [-1.100, -0.620]}
+          - {after_s: 0.016, completion: 0.000, target: [1.367, -0.255]}
+          - {after_s: 0.166, completion: 0.372, target: [1.079, 0.516]}
+          - {after_s: 0.050, completion: 0.000, target: [1.761, 0.037]}
+          - {after_s: 0.233, completion: 0.178, target: [-1.670, -2.041]}
+          - {after_s: 0.016, completion: 0.000, target: [0.835, 0.421]}
+          - {after_s: 0.033, completion: 0.000, target: [1.396, -0.084]}
+          - {after_s: 0.283, completion: 0.000, target: [1.906, -0.616]}
+          - {after_s: 0.050, completion: 0.006, target: [2.823, 0.599]}
+          - {after_s: 0.066, completion: 0.009, target: [0.968, 0.405]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.956, -0.568]}
+          - {after_s: 0.050, completion: 0.000, target: [1.054, 0.193]}
+          - {after_s: 0.116, completion: 0.000, target: [-1.086, 0.012]}
+          - {after_s: 0.150, completion: 0.011, target: [1.544, -0.467]}
+          - {after_s: 0.016, completion: 0.000, target: [1.854, -0.326]}
+          - {after_s: 0.116, completion: 0.000, target: [-2.507, -1.829]}
+          - {after_s: 0.016, completion: 0.001, target: [-0.139, 0.302]}
+          - {after_s: 0.050, completion: 0.012, target: [2.552, -0.705]}
+          - {after_s: 0.033, completion: 0.000, target: [1.851, 0.092]}
+          - {after_s: 0.050, completion: 0.000, target: [-3.400, -2.395]}
+          - {after_s: 0.016, completion: 0.001, target: [1.418, -0.157]}
+          - {after_s: 0.033, completion: 0.096, target: [0.450, -0.447]}
+          - {after_s: 0.016, completion: 0.004, target: [0.371, 0.201]}
+          - {after_s: 0.083, completion: 0.023, target: [2.193, 1.804]}
+          - {after_s: 0.083, completion: 0.000, target: [1.779, 0.046]}
+          - {after_s: 0.100, completion: 0.000, target: [-3.729, -2.747]}
+          - {after_s: 0.133, completion: 0.002, target: [3.832, 1.673]}
+          - {after_s: 0.416, completion: 0.008, target: [0.624, 1.129]}
+          - {after_s: 0.100, completion: 0.017, target: [1.210, 0.278]}
+          - {after_s: 0.183, completion: 0.048, target: [1.378, 0.758]}
+          - {after_s: 0.033, completion: 0.045, target: [0.828, -2.104]}
+          - {after_s: 0.050, completion: 0.000, target: [1.364, 0.416]}
+      - start: [1.364, 0.416]
+        target: [1.669, 0.403]
+        timeout_s: 9.2
         changes:
-          - {after_s: 0.008, completion: 0.896, target: [-0.619, 1.528]}
-          - {after_s: 0.075, completion: 0.593, target: [3.142, -2.483]}
-          - {after_s: 0.033, completion: 0.834, target: [2.624, 2.750]}
-          - {after_s: 0.033, completion: 0.874, target: [2.260, 1.673]}
-          - {after_s: 0.022, completion: 0.985, target: [1.948, 2.354]}
-          - {after_s: 0.082, completion: 1.000, target: [2.473, 1.241]}
-          - {after_s: 0.044, completion: 1.000, target: [3.109, 0.617]}
-          - {after_s: 0.083, completion: 0.999, target: [-1.181, 1.859]}
-          - {after_s: 0.035, completion: 0.953, target: [0.020, 1.442]}
-          - {after_s: 0.037, completion: 0.992, target: [2.568, 0.236]}
-          - {after_s: 0.064, completion: 0.526, target: [1.426, 0.891]}
-      - start: [1.426, 0.891]
-        target: [0.745, 0.652]
-        timeout_s: 30.7
-        changes:
-          - {after_s: 0.059, completion: 0.939, target: [2.417, -1.051]}
-          - {after_s: 0.033, completion: 0.990, target: [2.145, -1.037]}
-          - {after_s: 0.039, completion: 0.995, target: [2.147, -1.205]}
-          - {after_s: 0.018, completion: 0.966, target: [1.932, -0.892]}
-          - {after_s: 0.231, completion: 0.997, target: [-3.634, -2.059]}
-          - {after_s: 0.008, completion: 0.998, target: [-2.645, -0.763]}
-          - {after_s: 0.202, completion: 0.989, target: [-4.238, -1.310]}
-          - {after_s: 0.189, completion: 0.945, target: [-3.498, -1.782]}
-          - {after_s: 0.051, completion: 0.857, target: [-2.245, -0.593]}
-          - {after_s: 0.021, completion: 0.911, target: [-0.959, 0.298]}
-          - {after_s: 0.067, completion: 0.999, target: [-1.809, 0.431]}
-          - {after_s: 0.051, completion: 0.996, target: [-2.208, -0.278]}
-          - {after_s: 0.087, completion: 0.996, target: [-2.893, 0.418]}
-          - {after_s: 0.145, completion: 0.773, target: [-2.218, 0.788]}
-          - {after_s: 0.006, completion: 0.899, target: [0.703, 1.889]}
-          - {after_s: 0.209, completion: 0.829, target: [0.467, 1.102]}
-          - {after_s: 0.077, completion: 0.864, target: [1.149, 1.697]}
-          - {after_s: 0.408, completion: 0.979, target: [0.723, 1.820]}
-          - {after_s: 0.080, completion: 0.976, target: [0.219, 1.878]}
-          - {after_s: 0.105, completion: 0.982, target: [0.853, 2.364]}
-          - {after_s: 0.057, completion: 0.951, target: [2.052, 2.603]}
-          - {after_s: 0.087, completion: 0.991, target: [2.433, 2.540]}
-          - {after_s: 0.051, completion: 0.903, target: [-0.100, 0.315]}
-          - {after_s: 0.023, completion: 0.999, target: [0.733, -0.126]}
+          - {after_s: 0.066, completion: 0.000, target: [1.379, 0.415]}

@@ -28,2496 +28,3118 @@ measured:
   - robot: blue 0
     tasks:
       - start: [-3.945, -1.726]
-        target: [-3.750, -1.659]
-        timeout_s: 39.7
-        changes:
-          - {after_s: 0.153, completion: 0.938, target: [-1.404, 2.503]}
-          - {after_s: 0.008, completion: 0.691, target: [-3.211, 2.353]}
-          - {after_s: 0.027, completion: 0.994, target: [-3.850, 1.961]}
-          - {after_s: 0.012, completion: 0.786, target: [-3.533, 1.925]}
-          - {after_s: 0.045, completion: 0.953, target: [-1.458, 2.060]}
-          - {after_s: 0.049, completion: 0.996, target: [-1.990, 2.276]}
-          - {after_s: 0.102, completion: 0.962, target: [0.965, -0.117]}
-          - {after_s: 0.040, completion: 0.583, target: [3.727, -2.297]}
-          - {after_s: 0.012, completion: 0.957, target: [2.784, -2.148]}
-      - start: [2.784, -2.148]
-        target: [2.677, -2.219]
-        timeout_s: 25.6
-        changes:
-          - {after_s: 0.077, completion: 0.931, target: [1.439, 0.328]}
-          - {after_s: 0.026, completion: 0.792, target: [2.477, -0.049]}
-          - {after_s: 0.027, completion: 0.944, target: [2.086, -0.186]}
-          - {after_s: 0.023, completion: 0.705, target: [2.724, -1.086]}
-          - {after_s: 0.084, completion: 0.992, target: [1.769, 0.184]}
-          - {after_s: 0.191, completion: 0.877, target: [2.296, 2.202]}
-          - {after_s: 0.051, completion: 0.842, target: [-0.221, 1.521]}
-          - {after_s: 0.087, completion: 0.825, target: [0.993, 0.145]}
-          - {after_s: 0.010, completion: 0.999, target: [-0.763, -1.885]}
-          - {after_s: 0.022, completion: 0.866, target: [-1.437, -1.041]}
-          - {after_s: 0.046, completion: 0.962, target: [-0.537, -0.950]}
-          - {after_s: 0.009, completion: 0.941, target: [-2.263, -1.011]}
-          - {after_s: 0.098, completion: 0.989, target: [-1.901, -1.090]}
-          - {after_s: 0.171, completion: 0.999, target: [-2.043, -1.756]}
-          - {after_s: 0.020, completion: 1.000, target: [-1.976, -1.865]}
-          - {after_s: 0.012, completion: 0.802, target: [-0.756, -1.158]}
-          - {after_s: 0.105, completion: 0.920, target: [0.302, -1.192]}
-          - {after_s: 0.074, completion: 0.869, target: [0.316, -2.315]}
-          - {after_s: 0.049, completion: 0.952, target: [1.486, -1.698]}
-          - {after_s: 0.029, completion: 0.982, target: [2.509, 0.151]}
-          - {after_s: 0.057, completion: 0.955, target: [2.216, 0.173]}
-          - {after_s: 0.019, completion: 0.894, target: [1.475, -0.181]}
-          - {after_s: 0.076, completion: 0.949, target: [2.645, -0.814]}
-          - {after_s: 0.022, completion: 0.859, target: [3.087, -1.866]}
-          - {after_s: 0.042, completion: 0.884, target: [2.794, -1.921]}
-          - {after_s: 0.021, completion: 0.969, target: [2.689, -1.924]}
-          - {after_s: 0.253, completion: 0.739, target: [1.059, -1.726]}
-          - {after_s: 0.075, completion: 0.901, target: [-0.048, -0.993]}
-      - start: [-0.048, -0.993]
-        target: [-0.666, -0.106]
-        timeout_s: 30.3
-        changes:
-          - {after_s: 0.078, completion: 0.822, target: [-1.390, 0.752]}
-          - {after_s: 0.568, completion: 0.849, target: [0.091, 0.813]}
-          - {after_s: 0.019, completion: 0.862, target: [0.603, 1.111]}
-          - {after_s: 0.119, completion: 0.521, target: [-2.454, 0.685]}
-          - {after_s: 0.020, completion: 0.973, target: [-2.955, 0.270]}
-          - {after_s: 0.005, completion: 0.831, target: [-1.216, 0.090]}
-          - {after_s: 0.074, completion: 0.994, target: [1.376, -0.653]}
-          - {after_s: 0.057, completion: 0.817, target: [0.983, -0.352]}
-          - {after_s: 0.019, completion: 0.983, target: [0.910, -0.970]}
-          - {after_s: 0.087, completion: 0.924, target: [1.346, -1.166]}
-          - {after_s: 0.150, completion: 0.906, target: [-1.705, -2.492]}
-          - {after_s: 0.130, completion: 0.980, target: [1.505, -0.090]}
-          - {after_s: 0.168, completion: 0.965, target: [1.804, 2.003]}
-          - {after_s: 0.480, completion: 0.983, target: [1.690, 2.302]}
-          - {after_s: 0.010, completion: 0.985, target: [-1.490, 1.197]}
-          - {after_s: 0.080, completion: 0.998, target: [-1.602, 0.668]}
-          - {after_s: 0.006, completion: 0.994, target: [3.478, -2.702]}
-          - {after_s: 0.021, completion: 0.983, target: [2.342, -0.314]}
-          - {after_s: 0.005, completion: 0.996, target: [-1.773, 0.393]}
-          - {after_s: 0.199, completion: 0.985, target: [-1.433, 0.836]}
-          - {after_s: 0.047, completion: 0.796, target: [4.150, -1.647]}
-          - {after_s: 0.131, completion: 0.898, target: [3.315, 1.634]}
-          - {after_s: 0.033, completion: 0.936, target: [1.622, 2.583]}
-          - {after_s: 0.135, completion: 0.997, target: [2.205, 2.669]}
-          - {after_s: 0.058, completion: 0.837, target: [2.342, -1.815]}
-          - {after_s: 0.059, completion: 0.734, target: [1.534, -0.226]}
-          - {after_s: 0.173, completion: 0.711, target: [2.539, -0.935]}
-          - {after_s: 0.028, completion: 0.999, target: [2.522, -0.716]}
-          - {after_s: 0.037, completion: 0.642, target: [3.003, -0.857]}
-          - {after_s: 0.115, completion: 0.994, target: [1.541, -0.686]}
-          - {after_s: 0.323, completion: 0.886, target: [2.095, -1.314]}
-          - {after_s: 0.053, completion: 0.997, target: [1.950, -1.268]}
-          - {after_s: 0.070, completion: 0.801, target: [0.605, -1.748]}
-      - start: [0.605, -1.748]
-        target: [0.540, -2.042]
-        timeout_s: 24.2
-        changes:
-          - {after_s: 0.087, completion: 0.972, target: [-1.171, -2.176]}
-          - {after_s: 0.076, completion: 0.947, target: [-2.329, -1.952]}
-          - {after_s: 0.511, completion: 0.794, target: [-1.313, 0.591]}
-          - {after_s: 0.009, completion: 0.992, target: [-3.956, -2.354]}
-          - {after_s: 0.053, completion: 0.640, target: [-2.774, -0.471]}
-          - {after_s: 0.042, completion: 0.833, target: [-3.085, -0.760]}
-      - start: [-3.085, -0.760]
-        target: [-3.001, -0.791]
-        timeout_s: 29.1
-        changes:
-          - {after_s: 0.004, completion: 0.979, target: [-3.026, 0.553]}
-          - {after_s: 0.024, completion: 0.999, target: [-1.966, -0.874]}
-          - {after_s: 0.067, completion: 0.968, target: [-2.214, -0.848]}
-          - {after_s: 0.090, completion: 0.989, target: [-2.395, -1.164]}
-          - {after_s: 0.051, completion: 0.914, target: [-2.459, -1.498]}
-          - {after_s: 0.017, completion: 0.992, target: [-0.162, 2.548]}
-          - {after_s: 0.094, completion: 0.854, target: [0.952, 1.001]}
-          - {after_s: 0.520, completion: 1.000, target: [1.737, 0.346]}
-          - {after_s: 0.179, completion: 0.989, target: [2.190, -0.237]}
-          - {after_s: 0.174, completion: 0.875, target: [2.604, -0.463]}
-          - {after_s: 0.138, completion: 0.973, target: [2.850, -0.731]}
-          - {after_s: 0.031, completion: 0.871, target: [1.955, 0.000]}
-          - {after_s: 0.030, completion: 0.866, target: [1.980, 0.282]}
-          - {after_s: 0.246, completion: 0.992, target: [1.182, -1.763]}
-          - {after_s: 0.009, completion: 0.996, target: [-0.268, -2.361]}
-          - {after_s: 0.013, completion: 0.915, target: [-0.213, -2.285]}
-          - {after_s: 0.037, completion: 0.922, target: [-0.730, -2.292]}
-          - {after_s: 0.102, completion: 0.966, target: [-0.959, -1.750]}
-          - {after_s: 0.013, completion: 0.993, target: [-0.321, -0.800]}
-          - {after_s: 0.079, completion: 0.996, target: [-2.078, -2.196]}
-          - {after_s: 0.020, completion: 0.997, target: [-1.427, -1.878]}
-          - {after_s: 0.013, completion: 0.992, target: [-1.651, -1.902]}
-          - {after_s: 0.055, completion: 0.824, target: [-1.853, -1.096]}
-          - {after_s: 0.021, completion: 0.940, target: [-1.921, -1.079]}
-          - {after_s: 0.050, completion: 0.775, target: [-2.520, -1.481]}
-          - {after_s: 0.114, completion: 0.692, target: [-2.264, -2.691]}
-          - {after_s: 0.050, completion: 0.781, target: [-1.719, -2.089]}
-          - {after_s: 0.021, completion: 0.986, target: [-1.966, -0.782]}
-          - {after_s: 0.016, completion: 0.998, target: [-1.760, 0.332]}
-          - {after_s: 0.078, completion: 0.912, target: [-1.931, -0.406]}
-          - {after_s: 0.016, completion: 0.900, target: [-0.847, 0.445]}
-          - {after_s: 0.075, completion: 0.956, target: [-0.580, -0.193]}
-          - {after_s: 0.062, completion: 0.791, target: [-0.958, -0.112]}
-          - {after_s: 0.028, completion: 1.000, target: [1.598, 1.736]}
-          - {after_s: 0.040, completion: 0.993, target: [1.568, 1.880]}
-          - {after_s: 0.019, completion: 0.995, target: [-3.176, -1.221]}
-          - {after_s: 0.032, completion: 0.973, target: [1.640, 0.610]}
-          - {after_s: 0.082, completion: 0.887, target: [-0.330, -0.097]}
-          - {after_s: 0.245, completion: 0.950, target: [0.301, -1.201]}
-          - {after_s: 0.022, completion: 0.684, target: [-0.717, -1.416]}
-          - {after_s: 0.020, completion: 0.866, target: [-0.748, -0.435]}
-          - {after_s: 0.431, completion: 0.907, target: [-0.087, -1.004]}
-          - {after_s: 0.072, completion: 0.999, target: [-0.187, -1.770]}
-          - {after_s: 0.043, completion: 0.853, target: [-0.291, -1.064]}
-          - {after_s: 0.097, completion: 0.990, target: [0.309, -1.290]}
-          - {after_s: 0.050, completion: 0.967, target: [-0.569, -1.790]}
-      - start: [-0.569, -1.790]
-        target: [-0.937, -1.664]
-        timeout_s: 49.1
-        changes:
-          - {after_s: 0.005, completion: 0.932, target: [0.218, 0.929]}
-          - {after_s: 0.340, completion: 0.801, target: [-1.692, 0.179]}
-          - {after_s: 0.008, completion: 0.995, target: [-1.777, 0.779]}
-          - {after_s: 0.023, completion: 0.351, target: [-1.242, 0.231]}
-          - {after_s: 0.056, completion: 0.997, target: [-1.217, 1.147]}
-          - {after_s: 0.027, completion: 0.978, target: [1.857, -1.007]}
-          - {after_s: 0.266, completion: 0.993, target: [1.004, -1.108]}
-          - {after_s: 0.943, completion: 0.872, target: [0.967, -0.809]}
-          - {after_s: 0.041, completion: 0.952, target: [0.404, 0.467]}
-          - {after_s: 0.151, completion: 0.999, target: [1.139, -0.580]}
-          - {after_s: 0.098, completion: 0.939, target: [3.907, -2.583]}
-          - {after_s: 0.049, completion: 0.701, target: [3.000, -0.545]}
-          - {after_s: 0.148, completion: 0.975, target: [2.668, -0.553]}
-          - {after_s: 0.092, completion: 0.939, target: [3.242, 0.348]}
-          - {after_s: 0.025, completion: 0.908, target: [2.229, 0.695]}
-          - {after_s: 0.014, completion: 0.948, target: [2.446, 0.869]}
-          - {after_s: 0.281, completion: 0.929, target: [4.102, 2.641]}
-          - {after_s: 0.014, completion: 0.897, target: [3.895, 1.371]}
-          - {after_s: 0.090, completion: 0.953, target: [2.622, 1.177]}
-          - {after_s: 0.043, completion: 0.667, target: [1.935, 1.675]}
-          - {after_s: 0.209, completion: 0.985, target: [3.090, 2.091]}
-          - {after_s: 0.183, completion: 0.966, target: [2.212, 2.420]}
-          - {after_s: 0.052, completion: 0.986, target: [2.731, 1.961]}
-          - {after_s: 0.077, completion: 0.732, target: [2.005, 2.660]}
-          - {after_s: 0.007, completion: 0.435, target: [3.345, 2.559]}
-          - {after_s: 0.025, completion: 0.709, target: [3.122, 2.509]}
-          - {after_s: 0.182, completion: 0.967, target: [3.233, 2.408]}
-          - {after_s: 0.064, completion: 0.999, target: [1.865, 2.084]}
-          - {after_s: 0.028, completion: 0.535, target: [0.208, -0.676]}
-          - {after_s: 0.087, completion: 0.751, target: [0.475, -0.148]}
-          - {after_s: 0.410, completion: 0.997, target: [0.368, 0.225]}
-          - {after_s: 0.022, completion: 0.608, target: [-2.731, -1.484]}
-          - {after_s: 0.138, completion: 0.844, target: [-2.677, -1.506]}
-          - {after_s: 0.007, completion: 0.927, target: [-1.197, -0.898]}
-          - {after_s: 0.061, completion: 0.763, target: [0.438, 0.835]}
-          - {after_s: 0.167, completion: 0.933, target: [-1.968, 2.544]}
-          - {after_s: 0.069, completion: 0.947, target: [-1.648, 1.671]}
-          - {after_s: 0.102, completion: 0.975, target: [-3.653, 1.740]}
-          - {after_s: 0.180, completion: 0.892, target: [-3.128, 2.008]}
-          - {after_s: 0.082, completion: 0.974, target: [-3.946, 2.480]}
-          - {after_s: 0.081, completion: 0.778, target: [-3.814, 1.206]}
-          - {after_s: 0.184, completion: 0.993, target: [-3.859, 1.878]}
-          - {after_s: 0.247, completion: 0.972, target: [-3.272, 2.728]}
-      - start: [-3.272, 2.728]
-        target: [-1.614, 1.610]
-        timeout_s: 37.4
-        changes:
-          - {after_s: 0.060, completion: 0.905, target: [-1.805, 1.829]}
-          - {after_s: 0.033, completion: 0.960, target: [-2.851, 2.392]}
-          - {after_s: 0.127, completion: 0.928, target: [-1.154, 1.688]}
-          - {after_s: 0.025, completion: 0.659, target: [-0.138, 1.255]}
-          - {after_s: 0.194, completion: 1.000, target: [-1.509, -0.097]}
-          - {after_s: 0.020, completion: 0.998, target: [3.102, 0.177]}
-          - {after_s: 0.026, completion: 0.657, target: [1.685, 1.649]}
-          - {after_s: 0.155, completion: 0.818, target: [1.621, 0.795]}
-          - {after_s: 0.089, completion: 0.986, target: [1.626, 0.588]}
-          - {after_s: 0.106, completion: 0.836, target: [1.782, 1.300]}
-          - {after_s: 0.022, completion: 0.796, target: [-3.613, 2.408]}
-          - {after_s: 0.066, completion: 0.870, target: [-1.991, -1.818]}
-          - {after_s: 0.163, completion: 0.948, target: [-2.950, -0.880]}
-          - {after_s: 0.030, completion: 0.975, target: [1.487, -0.571]}
-          - {after_s: 0.049, completion: 0.953, target: [0.925, -0.571]}
-          - {after_s: 0.020, completion: 0.989, target: [0.091, -1.666]}
-          - {after_s: 0.007, completion: 0.911, target: [-0.036, -1.475]}
-          - {after_s: 0.065, completion: 0.991, target: [0.824, -0.587]}
-          - {after_s: 0.020, completion: 0.745, target: [0.202, -0.583]}
-          - {after_s: 0.586, completion: 0.780, target: [-0.003, -0.334]}
-          - {after_s: 0.228, completion: 0.534, target: [0.132, -0.848]}
-          - {after_s: 0.117, completion: 0.976, target: [1.075, -0.691]}
-          - {after_s: 0.004, completion: 0.994, target: [-3.814, -2.149]}
-          - {after_s: 0.119, completion: 0.958, target: [-3.071, -2.350]}
-          - {after_s: 0.033, completion: 0.964, target: [-3.031, -1.143]}
-          - {after_s: 0.077, completion: 0.998, target: [-2.245, -1.201]}
-          - {after_s: 0.036, completion: 0.952, target: [1.809, 1.356]}
-          - {after_s: 0.627, completion: 0.732, target: [0.478, 0.911]}
-          - {after_s: 0.021, completion: 0.922, target: [-1.811, 2.693]}
-          - {after_s: 0.140, completion: 0.516, target: [-0.982, 1.924]}
-          - {after_s: 0.498, completion: 0.905, target: [-0.081, 1.014]}
-          - {after_s: 0.175, completion: 0.950, target: [3.690, -2.434]}
-          - {after_s: 0.121, completion: 0.867, target: [2.629, -0.679]}
-          - {after_s: 0.030, completion: 0.944, target: [-1.450, -0.169]}
-          - {after_s: 0.076, completion: 0.796, target: [-0.658, -0.648]}
-          - {after_s: 0.033, completion: 0.790, target: [-0.998, -2.128]}
-          - {after_s: 0.041, completion: 0.601, target: [-2.510, 0.247]}
-          - {after_s: 0.198, completion: 0.981, target: [-1.918, 0.920]}
-          - {after_s: 0.072, completion: 0.970, target: [-2.991, 1.340]}
-          - {after_s: 0.096, completion: 0.729, target: [-3.010, 1.078]}
-          - {after_s: 0.227, completion: 1.000, target: [-2.176, 1.121]}
-          - {after_s: 0.110, completion: 0.992, target: [-1.729, 0.395]}
-      - start: [-1.729, 0.395]
-        target: [-1.740, 0.369]
-        timeout_s: 31.3
-        changes:
-          - {after_s: 0.089, completion: 0.985, target: [-1.397, -0.166]}
-          - {after_s: 0.150, completion: 0.998, target: [-2.884, -0.504]}
-          - {after_s: 0.167, completion: 0.993, target: [-3.203, -1.495]}
-          - {after_s: 0.093, completion: 0.909, target: [-3.029, -1.205]}
-          - {after_s: 0.028, completion: 0.948, target: [-2.642, -1.568]}
-          - {after_s: 0.013, completion: 0.956, target: [-1.958, 1.159]}
-          - {after_s: 0.115, completion: 0.856, target: [-2.612, -0.235]}
-          - {after_s: 0.039, completion: 0.978, target: [-2.619, 0.187]}
-          - {after_s: 0.011, completion: 0.999, target: [-2.769, 0.512]}
-          - {after_s: 0.067, completion: 0.993, target: [-3.070, 0.533]}
-          - {after_s: 0.071, completion: 0.940, target: [-2.798, 0.654]}
-          - {after_s: 0.002, completion: 0.999, target: [-2.707, 0.224]}
-          - {after_s: 0.054, completion: 0.625, target: [-2.772, 1.149]}
-          - {after_s: 0.022, completion: 0.864, target: [-2.800, 0.570]}
-          - {after_s: 0.071, completion: 0.657, target: [0.194, 2.086]}
-          - {after_s: 0.130, completion: 0.879, target: [3.033, 2.383]}
-          - {after_s: 0.102, completion: 0.762, target: [2.666, 2.294]}
-          - {after_s: 0.198, completion: 0.967, target: [2.558, 2.535]}
-          - {after_s: 0.034, completion: 0.909, target: [3.278, 2.264]}
-          - {after_s: 0.134, completion: 0.964, target: [3.651, 2.647]}
-          - {after_s: 0.051, completion: 0.848, target: [2.483, 1.751]}
-          - {after_s: 0.040, completion: 0.964, target: [1.349, 1.711]}
-          - {after_s: 0.026, completion: 0.878, target: [2.726, 1.788]}
-          - {after_s: 0.220, completion: 0.711, target: [2.057, 1.667]}
-          - {after_s: 0.152, completion: 0.914, target: [1.957, 1.883]}
-          - {after_s: 0.017, completion: 0.770, target: [1.915, 2.548]}
-          - {after_s: 0.189, completion: 0.988, target: [-2.086, -1.122]}
-          - {after_s: 0.014, completion: 0.833, target: [0.052, -0.661]}
-          - {after_s: 0.025, completion: 0.978, target: [0.240, -0.092]}
-          - {after_s: 0.006, completion: 0.750, target: [0.170, 0.695]}
-          - {after_s: 0.073, completion: 0.997, target: [0.575, 0.666]}
-          - {after_s: 0.060, completion: 0.968, target: [0.912, 0.970]}
-          - {after_s: 0.028, completion: 0.996, target: [1.105, 1.395]}
-          - {after_s: 0.044, completion: 0.906, target: [0.461, 1.049]}
-          - {after_s: 0.004, completion: 0.837, target: [0.640, 1.063]}
-          - {after_s: 0.011, completion: 0.826, target: [0.291, 0.936]}
-          - {after_s: 0.100, completion: 0.921, target: [0.759, 2.247]}
-          - {after_s: 0.095, completion: 0.991, target: [0.877, 1.127]}
-          - {after_s: 0.173, completion: 0.846, target: [0.700, -0.431]}
-          - {after_s: 0.060, completion: 0.845, target: [1.967, 0.026]}
-          - {after_s: 0.224, completion: 0.985, target: [1.742, 0.179]}
-          - {after_s: 0.045, completion: 0.995, target: [-0.910, -1.125]}
-          - {after_s: 0.045, completion: 0.967, target: [-0.522, -0.960]}
-          - {after_s: 0.164, completion: 0.742, target: [-1.123, 1.743]}
-          - {after_s: 0.035, completion: 0.953, target: [-1.107, 1.198]}
-          - {after_s: 0.094, completion: 0.812, target: [-1.844, 1.158]}
-          - {after_s: 0.039, completion: 0.965, target: [-0.837, 1.896]}
-          - {after_s: 0.044, completion: 0.799, target: [1.654, -2.207]}
-          - {after_s: 0.005, completion: 0.990, target: [-0.217, -1.872]}
-          - {after_s: 0.259, completion: 0.706, target: [1.538, -0.792]}
-          - {after_s: 0.013, completion: 0.974, target: [1.953, -1.278]}
-          - {after_s: 0.083, completion: 1.000, target: [1.346, -1.769]}
-          - {after_s: 0.029, completion: 0.776, target: [1.326, -2.049]}
-          - {after_s: 0.026, completion: 0.956, target: [1.235, -2.111]}
-          - {after_s: 0.034, completion: 0.732, target: [-0.256, -1.648]}
-          - {after_s: 0.117, completion: 0.901, target: [-1.384, -2.063]}
-          - {after_s: 0.056, completion: 0.623, target: [-0.533, -0.517]}
-          - {after_s: 0.157, completion: 0.871, target: [-0.852, -1.493]}
-          - {after_s: 0.014, completion: 0.684, target: [0.367, -2.599]}
-          - {after_s: 0.039, completion: 0.701, target: [-0.314, -2.386]}
-          - {after_s: 0.107, completion: 0.786, target: [-0.237, -2.115]}
-          - {after_s: 0.018, completion: 0.906, target: [-0.206, -2.223]}
-          - {after_s: 0.105, completion: 0.843, target: [-0.080, -1.737]}
-          - {after_s: 0.072, completion: 0.791, target: [-0.643, -2.709]}
-          - {after_s: 0.149, completion: 0.967, target: [2.660, -0.280]}
-          - {after_s: 0.053, completion: 0.986, target: [2.591, -0.366]}
-          - {after_s: 0.106, completion: 0.649, target: [-0.354, 2.355]}
-          - {after_s: 0.022, completion: 0.913, target: [-1.653, 0.365]}
-          - {after_s: 0.010, completion: 0.940, target: [0.430, -0.115]}
-          - {after_s: 0.017, completion: 0.594, target: [0.417, 1.992]}
-          - {after_s: 0.012, completion: 0.961, target: [0.261, 1.927]}
-          - {after_s: 0.042, completion: 0.966, target: [0.282, 1.405]}
-      - start: [0.282, 1.405]
-        target: [-0.298, 0.604]
-        timeout_s: 41.1
-        changes:
-          - {after_s: 0.048, completion: 0.809, target: [-3.411, -1.565]}
-          - {after_s: 0.297, completion: 0.717, target: [-3.997, -1.633]}
-          - {after_s: 0.027, completion: 0.957, target: [-3.203, -2.268]}
-          - {after_s: 0.122, completion: 0.712, target: [-3.285, -1.926]}
-          - {after_s: 0.160, completion: 0.997, target: [-3.999, -2.230]}
-          - {after_s: 0.202, completion: 0.876, target: [-3.245, -1.255]}
-          - {after_s: 0.538, completion: 0.630, target: [1.100, -0.179]}
-          - {after_s: 0.032, completion: 0.985, target: [0.182, 0.233]}
-          - {after_s: 0.005, completion: 0.951, target: [-0.195, -0.130]}
-          - {after_s: 0.020, completion: 0.941, target: [0.403, 0.462]}
-          - {after_s: 0.074, completion: 0.662, target: [-0.563, 0.031]}
-          - {after_s: 0.005, completion: 0.704, target: [-0.018, -1.159]}
-          - {after_s: 0.117, completion: 0.993, target: [1.958, -0.374]}
-          - {after_s: 0.093, completion: 0.913, target: [0.500, -0.217]}
-          - {after_s: 0.025, completion: 0.908, target: [-1.838, 1.780]}
-          - {after_s: 0.080, completion: 0.993, target: [-1.966, 1.910]}
-          - {after_s: 0.047, completion: 0.902, target: [3.693, -1.999]}
-          - {after_s: 0.053, completion: 0.967, target: [0.229, 0.385]}
-          - {after_s: 0.024, completion: 0.947, target: [0.352, 0.405]}
-          - {after_s: 0.061, completion: 0.755, target: [0.498, 0.090]}
-          - {after_s: 0.142, completion: 0.823, target: [1.152, 1.307]}
-          - {after_s: 0.034, completion: 0.872, target: [1.892, 1.551]}
-          - {after_s: 0.057, completion: 0.651, target: [1.377, -0.629]}
-          - {after_s: 0.036, completion: 0.744, target: [-0.730, -0.434]}
-          - {after_s: 0.042, completion: 0.995, target: [-1.892, -0.660]}
-          - {after_s: 0.220, completion: 0.839, target: [-1.946, -0.401]}
-          - {after_s: 0.056, completion: 0.664, target: [-0.748, -1.075]}
-          - {after_s: 0.183, completion: 0.974, target: [-1.714, 0.564]}
-          - {after_s: 0.031, completion: 0.912, target: [-1.025, -0.089]}
-          - {after_s: 0.016, completion: 0.995, target: [-1.791, -2.301]}
-          - {after_s: 0.015, completion: 0.851, target: [-2.525, -2.356]}
-          - {after_s: 0.031, completion: 0.999, target: [0.459, -2.543]}
-          - {after_s: 0.041, completion: 0.978, target: [0.936, -2.463]}
-          - {after_s: 0.103, completion: 1.000, target: [1.417, -2.063]}
-          - {after_s: 0.196, completion: 0.991, target: [0.505, -1.701]}
-          - {after_s: 0.030, completion: 0.979, target: [0.066, -1.680]}
-          - {after_s: 0.148, completion: 0.999, target: [-0.033, -1.411]}
-          - {after_s: 0.017, completion: 0.808, target: [-0.177, -2.449]}
-          - {after_s: 0.040, completion: 0.918, target: [0.311, -1.869]}
-          - {after_s: 0.059, completion: 0.888, target: [-0.045, -1.612]}
-          - {after_s: 0.073, completion: 0.982, target: [-0.247, -1.350]}
-          - {after_s: 0.037, completion: 0.731, target: [-1.244, -1.898]}
-          - {after_s: 0.043, completion: 0.886, target: [-0.605, 1.328]}
-          - {after_s: 0.139, completion: 0.565, target: [-0.434, -0.538]}
-          - {after_s: 0.080, completion: 0.865, target: [4.167, 1.736]}
-          - {after_s: 0.068, completion: 0.996, target: [4.108, 1.549]}
-          - {after_s: 0.822, completion: 0.716, target: [4.118, 1.219]}
-          - {after_s: 0.279, completion: 0.991, target: [2.930, 2.745]}
-          - {after_s: 0.022, completion: 0.993, target: [2.916, 2.142]}
-          - {after_s: 0.532, completion: 0.960, target: [2.862, 2.536]}
-          - {after_s: 0.061, completion: 0.840, target: [3.495, 2.488]}
-          - {after_s: 0.002, completion: 0.959, target: [4.028, 2.346]}
-          - {after_s: 0.138, completion: 0.983, target: [4.169, 1.621]}
-          - {after_s: 0.012, completion: 0.925, target: [2.729, 1.390]}
-          - {after_s: 0.099, completion: 0.986, target: [-0.474, -0.707]}
-          - {after_s: 0.169, completion: 0.953, target: [-1.793, 2.248]}
-          - {after_s: 0.011, completion: 0.905, target: [-2.895, 2.649]}
-          - {after_s: 0.009, completion: 0.886, target: [-2.411, 1.413]}
-          - {after_s: 0.061, completion: 0.993, target: [-0.444, 2.385]}
-          - {after_s: 0.068, completion: 0.930, target: [1.803, 1.380]}
-          - {after_s: 0.389, completion: 0.980, target: [0.189, 0.792]}
-          - {after_s: 0.204, completion: 0.988, target: [-0.016, 0.542]}
-          - {after_s: 0.156, completion: 0.984, target: [2.505, -2.092]}
-          - {after_s: 0.041, completion: 0.828, target: [1.548, -1.268]}
-          - {after_s: 0.093, completion: 0.899, target: [1.409, -1.765]}
-          - {after_s: 0.030, completion: 0.923, target: [1.413, -1.487]}
-          - {after_s: 0.185, completion: 1.000, target: [1.002, -1.343]}
-          - {after_s: 0.036, completion: 0.850, target: [1.886, -0.126]}
-          - {after_s: 0.079, completion: 0.793, target: [3.277, -0.259]}
-          - {after_s: 0.057, completion: 0.887, target: [3.682, -1.465]}
-          - {after_s: 0.098, completion: 0.974, target: [3.954, -1.490]}
-          - {after_s: 0.018, completion: 0.920, target: [3.998, -1.293]}
-          - {after_s: 0.056, completion: 0.782, target: [2.302, -0.204]}
-          - {after_s: 0.045, completion: 0.998, target: [1.223, -0.299]}
-          - {after_s: 0.017, completion: 0.982, target: [1.364, -0.081]}
-          - {after_s: 0.075, completion: 0.693, target: [0.838, -1.128]}
-          - {after_s: 0.043, completion: 0.724, target: [-0.511, -1.075]}
-          - {after_s: 0.010, completion: 0.973, target: [2.625, 2.726]}
-          - {after_s: 0.114, completion: 0.984, target: [2.348, 1.768]}
-          - {after_s: 0.078, completion: 0.632, target: [1.707, -0.751]}
-          - {after_s: 0.064, completion: 0.954, target: [1.676, -0.884]}
-          - {after_s: 0.025, completion: 0.955, target: [-0.647, 1.054]}
-          - {after_s: 0.036, completion: 0.993, target: [-1.321, 0.586]}
-          - {after_s: 0.145, completion: 0.996, target: [-1.399, 0.319]}
-          - {after_s: 0.008, completion: 0.990, target: [-1.766, 0.997]}
-          - {after_s: 0.008, completion: 0.519, target: [-1.506, 0.953]}
-          - {after_s: 0.212, completion: 0.549, target: [-1.770, 0.624]}
-          - {after_s: 0.056, completion: 0.985, target: [-1.405, 0.651]}
-          - {after_s: 0.030, completion: 0.991, target: [-1.088, -1.130]}
-          - {after_s: 0.427, completion: 0.988, target: [-1.169, -0.974]}
-          - {after_s: 0.100, completion: 0.992, target: [-0.987, -0.496]}
-          - {after_s: 0.060, completion: 0.754, target: [0.763, 0.011]}
-          - {after_s: 0.022, completion: 0.977, target: [1.022, 0.996]}
-      - start: [1.022, 0.996]
-        target: [1.147, 1.396]
-        timeout_s: 13.9
-        changes:
-          - {after_s: 0.193, completion: 0.964, target: [0.329, 1.390]}
-          - {after_s: 0.281, completion: 0.979, target: [0.915, 0.170]}
-      - start: [0.915, 0.170]
-        target: [1.823, 0.055]
-        timeout_s: 41.1
-        changes:
-          - {after_s: 0.010, completion: 0.749, target: [1.300, 0.257]}
-          - {after_s: 0.070, completion: 0.939, target: [3.198, -0.209]}
-          - {after_s: 0.024, completion: 0.993, target: [2.251, -2.122]}
-          - {after_s: 0.045, completion: 0.984, target: [2.147, -1.943]}
-          - {after_s: 0.096, completion: 0.477, target: [2.091, -1.717]}
-          - {after_s: 0.021, completion: 0.921, target: [2.160, -1.815]}
-          - {after_s: 0.008, completion: 0.914, target: [2.137, -2.242]}
-          - {after_s: 0.318, completion: 0.796, target: [1.609, -2.283]}
-          - {after_s: 0.008, completion: 0.539, target: [1.662, -2.462]}
-          - {after_s: 0.152, completion: 0.862, target: [1.385, -0.922]}
-          - {after_s: 0.029, completion: 0.971, target: [-0.310, -0.706]}
-          - {after_s: 0.058, completion: 0.787, target: [0.982, -1.344]}
-          - {after_s: 0.068, completion: 0.747, target: [1.245, -1.223]}
-          - {after_s: 0.012, completion: 0.792, target: [-1.241, -1.979]}
-          - {after_s: 0.098, completion: 0.997, target: [1.772, -1.491]}
-          - {after_s: 0.012, completion: 0.986, target: [2.361, -0.681]}
-          - {after_s: 0.026, completion: 0.999, target: [2.036, -0.614]}
-          - {after_s: 0.074, completion: 0.998, target: [2.043, -0.881]}
-          - {after_s: 0.225, completion: 0.607, target: [1.356, 0.113]}
-          - {after_s: 0.038, completion: 0.652, target: [1.864, 0.057]}
-          - {after_s: 0.150, completion: 0.944, target: [1.789, -0.264]}
-          - {after_s: 0.021, completion: 1.000, target: [0.268, 2.158]}
-          - {after_s: 0.024, completion: 0.979, target: [-0.145, 1.472]}
-          - {after_s: 0.031, completion: 0.966, target: [-2.172, 1.544]}
-          - {after_s: 0.046, completion: 0.913, target: [-0.072, 2.349]}
-          - {after_s: 0.106, completion: 0.830, target: [-0.175, 1.609]}
-          - {after_s: 0.062, completion: 0.960, target: [0.688, 1.324]}
-          - {after_s: 0.081, completion: 0.948, target: [2.265, 0.337]}
-          - {after_s: 0.536, completion: 0.862, target: [-4.125, -2.501]}
-      - start: [-4.125, -2.501]
-        target: [-3.572, -1.714]
-        timeout_s: 27.5
-        changes:
-          - {after_s: 0.011, completion: 0.987, target: [-3.356, -2.571]}
-          - {after_s: 0.157, completion: 0.997, target: [-3.424, -1.905]}
-          - {after_s: 0.020, completion: 0.995, target: [-3.124, 0.040]}
-          - {after_s: 0.028, completion: 0.982, target: [-2.955, -2.253]}
-          - {after_s: 0.043, completion: 0.962, target: [-2.365, -0.653]}
-          - {after_s: 0.210, completion: 0.758, target: [-0.089, -0.200]}
-          - {after_s: 0.113, completion: 0.955, target: [-0.348, -0.060]}
-          - {after_s: 0.051, completion: 0.769, target: [0.113, -0.597]}
-          - {after_s: 0.048, completion: 0.998, target: [0.152, -0.517]}
-      - start: [0.152, -0.517]
-        target: [-3.135, -2.538]
-        timeout_s: 26.5
-        changes:
-          - {after_s: 0.019, completion: 0.629, target: [-1.291, -0.265]}
-          - {after_s: 0.014, completion: 0.960, target: [-0.274, 1.096]}
-      - start: [-0.274, 1.096]
-        target: [0.671, 0.117]
-        timeout_s: 16.2
-        changes:
-          - {after_s: 0.012, completion: 0.950, target: [1.046, -1.453]}
-          - {after_s: 0.137, completion: 0.998, target: [0.206, -0.335]}
-          - {after_s: 0.020, completion: 0.999, target: [-0.639, -0.232]}
-          - {after_s: 0.027, completion: 0.691, target: [1.056, -0.411]}
-      - start: [1.056, -0.411]
-        target: [0.977, 0.263]
-        timeout_s: 42.4
-        changes:
-          - {after_s: 0.021, completion: 0.945, target: [-4.005, -1.236]}
-          - {after_s: 0.034, completion: 0.918, target: [-3.315, -1.119]}
-          - {after_s: 0.039, completion: 0.853, target: [-1.681, 0.680]}
-          - {after_s: 0.110, completion: 0.637, target: [-2.412, -0.397]}
-          - {after_s: 0.408, completion: 0.939, target: [-1.489, 1.412]}
-          - {after_s: 0.007, completion: 0.912, target: [-2.766, 0.552]}
-          - {after_s: 0.042, completion: 0.999, target: [-2.745, 0.352]}
-          - {after_s: 0.124, completion: 0.868, target: [-2.934, 2.438]}
-          - {after_s: 0.190, completion: 0.998, target: [-3.056, 2.507]}
-          - {after_s: 0.018, completion: 0.991, target: [-3.054, -0.108]}
-          - {after_s: 0.010, completion: 0.661, target: [-1.595, 1.325]}
-          - {after_s: 0.069, completion: 0.836, target: [-1.847, 0.801]}
-          - {after_s: 0.034, completion: 0.992, target: [-1.811, 0.931]}
-          - {after_s: 0.245, completion: 0.927, target: [-2.090, 1.601]}
-          - {after_s: 0.053, completion: 0.974, target: [-0.865, 2.549]}
-          - {after_s: 0.038, completion: 0.899, target: [-1.420, 2.236]}
-          - {after_s: 0.125, completion: 0.891, target: [-2.437, 0.574]}
-          - {after_s: 0.030, completion: 0.963, target: [-3.669, 1.440]}
-          - {after_s: 0.056, completion: 0.742, target: [0.723, 2.538]}
-          - {after_s: 0.063, completion: 0.915, target: [-0.863, 0.584]}
-          - {after_s: 0.123, completion: 0.988, target: [1.118, -0.074]}
-          - {after_s: 0.061, completion: 0.819, target: [1.808, 0.925]}
-          - {after_s: 0.065, completion: 0.532, target: [-2.932, 0.997]}
-          - {after_s: 0.141, completion: 0.637, target: [-0.942, 0.262]}
-          - {after_s: 0.013, completion: 0.973, target: [-2.069, -0.164]}
-          - {after_s: 0.004, completion: 0.988, target: [-1.134, -0.162]}
-          - {after_s: 0.133, completion: 0.949, target: [1.671, 2.470]}
-          - {after_s: 0.054, completion: 0.891, target: [1.789, 2.082]}
-          - {after_s: 0.040, completion: 0.940, target: [0.422, -0.945]}
-          - {after_s: 0.008, completion: 0.925, target: [-0.839, -1.257]}
-          - {after_s: 0.149, completion: 0.583, target: [-3.683, 2.459]}
-          - {after_s: 0.203, completion: 0.966, target: [-3.710, 1.866]}
-          - {after_s: 0.019, completion: 0.924, target: [-3.559, 2.422]}
-          - {after_s: 0.135, completion: 0.549, target: [-2.932, 2.238]}
-          - {after_s: 0.047, completion: 0.932, target: [-2.068, 1.901]}
-          - {after_s: 0.015, completion: 0.916, target: [-0.799, 2.724]}
-          - {after_s: 0.050, completion: 0.923, target: [0.087, 2.537]}
-          - {after_s: 0.033, completion: 0.800, target: [0.021, 1.991]}
-          - {after_s: 0.026, completion: 1.000, target: [-2.775, 1.358]}
-          - {after_s: 0.257, completion: 0.967, target: [-3.199, 0.930]}
-          - {after_s: 0.108, completion: 0.972, target: [-3.267, 1.677]}
-          - {after_s: 0.014, completion: 0.999, target: [-3.356, 1.627]}
-          - {after_s: 0.014, completion: 0.972, target: [-2.439, 1.858]}
-          - {after_s: 0.017, completion: 0.978, target: [2.272, -1.678]}
-          - {after_s: 0.033, completion: 0.666, target: [4.234, 1.787]}
-          - {after_s: 0.008, completion: 0.986, target: [2.019, 1.394]}
-          - {after_s: 0.064, completion: 0.971, target: [2.572, 1.702]}
-          - {after_s: 0.419, completion: 0.643, target: [2.602, 2.104]}
-          - {after_s: 0.022, completion: 0.997, target: [2.444, 2.154]}
-          - {after_s: 0.142, completion: 0.967, target: [4.176, 2.329]}
-          - {after_s: 0.148, completion: 0.793, target: [3.782, 1.423]}
-          - {after_s: 0.029, completion: 0.941, target: [3.987, 1.619]}
-          - {after_s: 0.029, completion: 0.973, target: [2.810, -0.679]}
-          - {after_s: 0.090, completion: 0.988, target: [0.592, 1.848]}
-          - {after_s: 0.080, completion: 1.000, target: [-2.629, 1.777]}
-          - {after_s: 0.079, completion: 0.886, target: [-2.602, 1.620]}
-          - {after_s: 0.046, completion: 1.000, target: [-4.175, 2.300]}
-          - {after_s: 0.217, completion: 0.971, target: [-4.115, 2.529]}
-          - {after_s: 0.046, completion: 0.986, target: [-2.360, 2.364]}
-          - {after_s: 0.096, completion: 0.895, target: [-2.632, 1.975]}
-          - {after_s: 0.019, completion: 0.806, target: [-2.845, 0.199]}
-      - start: [-2.845, 0.199]
-        target: [-1.932, 0.814]
-        timeout_s: 29.7
-        changes:
-          - {after_s: 0.003, completion: 0.955, target: [-1.379, 1.002]}
-          - {after_s: 0.023, completion: 0.940, target: [-2.471, 2.733]}
-          - {after_s: 0.062, completion: 0.985, target: [-2.530, 2.670]}
-          - {after_s: 0.011, completion: 0.784, target: [3.483, -1.696]}
-          - {after_s: 0.011, completion: 0.473, target: [0.204, 2.284]}
-          - {after_s: 0.261, completion: 0.762, target: [0.804, 1.710]}
-          - {after_s: 0.216, completion: 0.991, target: [0.414, 2.079]}
-          - {after_s: 0.005, completion: 0.998, target: [-0.466, 2.238]}
-          - {after_s: 0.012, completion: 0.845, target: [2.256, -1.938]}
-          - {after_s: 0.085, completion: 0.708, target: [1.003, -0.097]}
-          - {after_s: 0.014, completion: 0.999, target: [-3.243, 1.339]}
-          - {after_s: 0.012, completion: 0.466, target: [-0.990, 0.201]}
-          - {after_s: 0.163, completion: 0.939, target: [-1.599, -0.533]}
-      - start: [-1.599, -0.533]
-        target: [-1.782, -0.576]
-        timeout_s: 42.1
-        changes:
-          - {after_s: 0.007, completion: 0.487, target: [-1.687, 0.051]}
-          - {after_s: 0.110, completion: 0.933, target: [-2.428, -0.909]}
-          - {after_s: 0.110, completion: 0.940, target: [-2.283, -0.473]}
-          - {after_s: 0.013, completion: 0.727, target: [-2.110, -1.069]}
-          - {after_s: 0.028, completion: 0.796, target: [-1.510, -0.555]}
-          - {after_s: 0.076, completion: 0.692, target: [-1.462, 1.279]}
-          - {after_s: 0.027, completion: 0.913, target: [0.140, 1.202]}
-          - {after_s: 0.042, completion: 0.976, target: [-0.401, 1.118]}
-          - {after_s: 0.110, completion: 0.835, target: [0.015, 0.482]}
-          - {after_s: 0.005, completion: 0.997, target: [0.446, 0.679]}
-          - {after_s: 0.121, completion: 0.940, target: [2.296, -0.031]}
-          - {after_s: 0.042, completion: 0.989, target: [2.848, -0.523]}
-          - {after_s: 0.387, completion: 0.541, target: [1.780, 0.819]}
-          - {after_s: 0.021, completion: 0.839, target: [2.240, 0.982]}
-          - {after_s: 0.056, completion: 0.984, target: [1.866, 1.402]}
-          - {after_s: 0.039, completion: 0.942, target: [1.644, 1.512]}
-          - {after_s: 0.085, completion: 0.973, target: [1.883, 2.429]}
-          - {after_s: 0.028, completion: 0.871, target: [3.849, 1.555]}
-          - {after_s: 0.100, completion: 0.975, target: [4.144, 1.930]}
-          - {after_s: 0.051, completion: 0.983, target: [3.386, 2.511]}
-          - {after_s: 0.111, completion: 0.867, target: [2.515, 2.407]}
-          - {after_s: 0.022, completion: 0.992, target: [2.501, 2.455]}
-          - {after_s: 0.011, completion: 0.986, target: [1.577, 1.705]}
-          - {after_s: 0.106, completion: 0.883, target: [-3.748, 2.397]}
-          - {after_s: 0.029, completion: 0.920, target: [-1.124, 0.282]}
-          - {after_s: 0.065, completion: 0.855, target: [-0.096, -2.613]}
-          - {after_s: 0.036, completion: 0.783, target: [0.968, -0.223]}
-          - {after_s: 0.037, completion: 0.969, target: [1.484, -1.263]}
-          - {after_s: 0.071, completion: 0.856, target: [0.805, -0.342]}
-          - {after_s: 0.025, completion: 0.891, target: [0.169, -1.668]}
-          - {after_s: 0.008, completion: 0.941, target: [-1.196, -1.274]}
-          - {after_s: 0.133, completion: 0.891, target: [-1.264, -1.695]}
-          - {after_s: 0.055, completion: 0.949, target: [-1.991, -2.218]}
-          - {after_s: 0.033, completion: 0.994, target: [-0.967, -1.718]}
-          - {after_s: 0.330, completion: 0.599, target: [-0.844, -1.319]}
-          - {after_s: 0.113, completion: 0.716, target: [-1.964, -2.155]}
-          - {after_s: 0.041, completion: 0.984, target: [-1.677, -2.540]}
-          - {after_s: 0.007, completion: 0.997, target: [0.343, 0.483]}
-          - {after_s: 0.070, completion: 0.976, target: [0.562, 0.524]}
-          - {after_s: 0.081, completion: 0.999, target: [-2.255, 1.493]}
-          - {after_s: 0.011, completion: 0.964, target: [0.953, 0.582]}
-          - {after_s: 0.039, completion: 0.901, target: [2.733, 0.214]}
-          - {after_s: 0.138, completion: 0.998, target: [2.425, 0.890]}
-          - {after_s: 0.281, completion: 0.544, target: [2.294, 0.654]}
-          - {after_s: 0.153, completion: 0.922, target: [-1.108, 0.092]}
-          - {after_s: 0.028, completion: 0.648, target: [-0.420, 0.691]}
-          - {after_s: 0.054, completion: 0.924, target: [0.520, 0.346]}
-          - {after_s: 0.379, completion: 0.993, target: [1.824, 1.532]}
-          - {after_s: 0.099, completion: 0.999, target: [1.594, 1.033]}
-          - {after_s: 0.021, completion: 0.844, target: [1.646, 1.297]}
-          - {after_s: 0.025, completion: 0.999, target: [1.599, -0.151]}
-          - {after_s: 0.073, completion: 0.956, target: [3.016, -0.019]}
-          - {after_s: 0.009, completion: 0.994, target: [3.283, 0.843]}
-          - {after_s: 0.041, completion: 0.930, target: [1.032, 2.491]}
-          - {after_s: 0.019, completion: 0.981, target: [0.951, 2.269]}
-          - {after_s: 0.021, completion: 0.830, target: [0.487, 1.379]}
-          - {after_s: 0.064, completion: 0.991, target: [0.620, 1.338]}
-          - {after_s: 0.042, completion: 0.990, target: [0.088, 2.346]}
-          - {after_s: 0.094, completion: 0.499, target: [4.136, 2.741]}
-          - {after_s: 0.132, completion: 0.979, target: [1.705, 2.219]}
-          - {after_s: 0.022, completion: 1.000, target: [1.731, 1.217]}
-          - {after_s: 0.185, completion: 0.913, target: [2.473, 1.294]}
-          - {after_s: 0.732, completion: 0.984, target: [2.369, 1.430]}
-          - {after_s: 0.154, completion: 0.953, target: [3.102, 0.209]}
-          - {after_s: 0.127, completion: 0.974, target: [3.111, -1.141]}
-          - {after_s: 0.032, completion: 0.672, target: [2.432, -0.450]}
-          - {after_s: 0.062, completion: 0.996, target: [2.370, -0.092]}
-          - {after_s: 0.027, completion: 0.396, target: [1.143, -1.084]}
-          - {after_s: 0.009, completion: 0.893, target: [0.716, 1.722]}
-          - {after_s: 0.018, completion: 0.983, target: [3.299, -2.476]}
-          - {after_s: 0.069, completion: 0.741, target: [2.514, 0.157]}
-          - {after_s: 0.006, completion: 0.915, target: [1.349, 0.012]}
-          - {after_s: 0.403, completion: 0.931, target: [3.468, -2.375]}
-          - {after_s: 0.328, completion: 0.989, target: [3.096, -0.272]}
-          - {after_s: 0.026, completion: 0.666, target: [1.977, -1.045]}
-          - {after_s: 0.019, completion: 0.958, target: [2.383, -0.879]}
-          - {after_s: 0.034, completion: 0.998, target: [1.916, -2.627]}
-          - {after_s: 0.067, completion: 0.676, target: [2.193, -1.840]}
-          - {after_s: 0.156, completion: 0.974, target: [2.423, -1.096]}
-          - {after_s: 0.406, completion: 0.429, target: [2.165, -1.557]}
-          - {after_s: 0.024, completion: 0.873, target: [2.072, -1.711]}
-          - {after_s: 0.035, completion: 0.699, target: [1.923, -1.595]}
-          - {after_s: 0.017, completion: 0.985, target: [3.092, -1.148]}
-          - {after_s: 0.268, completion: 0.876, target: [2.480, -2.454]}
-          - {after_s: 0.015, completion: 0.912, target: [0.710, -1.621]}
-          - {after_s: 0.015, completion: 0.913, target: [-2.433, 2.602]}
-          - {after_s: 0.066, completion: 0.931, target: [-4.008, 1.582]}
-          - {after_s: 0.013, completion: 0.599, target: [-3.302, 2.156]}
-          - {after_s: 0.212, completion: 0.995, target: [-2.764, 0.810]}
-          - {after_s: 0.006, completion: 0.821, target: [-2.935, 0.943]}
-          - {after_s: 0.068, completion: 0.998, target: [-2.746, 1.212]}
-          - {after_s: 0.135, completion: 0.917, target: [-3.171, 1.221]}
-          - {after_s: 0.101, completion: 0.995, target: [-1.919, 1.098]}
-      - start: [-1.919, 1.098]
-        target: [-1.982, 1.642]
-        timeout_s: 28.9
-        changes:
-          - {after_s: 0.067, completion: 0.862, target: [-3.095, 1.370]}
-          - {after_s: 0.204, completion: 0.557, target: [-2.539, 1.504]}
-          - {after_s: 0.084, completion: 0.824, target: [-2.867, 2.352]}
-          - {after_s: 0.011, completion: 1.000, target: [-2.006, 1.131]}
-          - {after_s: 0.084, completion: 0.762, target: [-2.406, 1.553]}
-          - {after_s: 0.144, completion: 0.773, target: [-2.577, 1.447]}
-          - {after_s: 0.046, completion: 0.670, target: [-2.673, 1.499]}
-          - {after_s: 0.061, completion: 0.999, target: [-1.694, -2.326]}
-          - {after_s: 0.017, completion: 0.852, target: [-1.327, -1.770]}
-          - {after_s: 0.364, completion: 0.829, target: [-1.427, -2.190]}
-          - {after_s: 0.048, completion: 0.557, target: [2.215, -2.506]}
-          - {after_s: 0.033, completion: 0.983, target: [-0.541, 0.244]}
-          - {after_s: 0.035, completion: 0.724, target: [1.827, 1.735]}
-          - {after_s: 0.003, completion: 0.993, target: [2.620, -0.395]}
-          - {after_s: 0.042, completion: 0.998, target: [2.288, -0.766]}
-          - {after_s: 0.123, completion: 0.998, target: [2.391, -0.342]}
-          - {after_s: 0.215, completion: 0.932, target: [-0.776, 0.892]}
-          - {after_s: 0.106, completion: 0.860, target: [-0.722, 1.395]}
-          - {after_s: 0.032, completion: 0.977, target: [-0.886, 0.473]}
-          - {after_s: 0.300, completion: 0.892, target: [-1.102, 0.860]}
-      - start: [-1.102, 0.860]
-        target: [-0.646, 1.738]
-        timeout_s: 37.2
-        changes:
-          - {after_s: 0.010, completion: 0.933, target: [-0.361, 2.558]}
-          - {after_s: 0.011, completion: 0.986, target: [-0.622, 2.319]}
-          - {after_s: 0.021, completion: 0.963, target: [1.054, 1.348]}
-          - {after_s: 0.098, completion: 0.924, target: [1.425, 1.895]}
-          - {after_s: 0.854, completion: 0.973, target: [0.969, 0.783]}
-          - {after_s: 0.013, completion: 0.890, target: [0.979, 1.139]}
-          - {after_s: 0.025, completion: 0.999, target: [1.154, 2.146]}
-          - {after_s: 0.022, completion: 0.724, target: [1.543, 1.862]}
-          - {after_s: 0.078, completion: 0.815, target: [1.029, 2.237]}
-          - {after_s: 0.037, completion: 0.855, target: [0.465, 2.108]}
-          - {after_s: 0.002, completion: 0.765, target: [0.585, 1.274]}
-          - {after_s: 0.059, completion: 0.991, target: [-0.861, 2.637]}
-          - {after_s: 0.006, completion: 0.942, target: [-0.272, 0.594]}
-          - {after_s: 0.040, completion: 0.997, target: [1.041, -0.165]}
-          - {after_s: 0.082, completion: 0.869, target: [-0.017, 0.204]}
-          - {after_s: 0.007, completion: 0.688, target: [-0.079, 1.366]}
-          - {after_s: 0.023, completion: 0.988, target: [-0.219, 1.130]}
-          - {after_s: 0.167, completion: 0.987, target: [0.641, 1.059]}
-          - {after_s: 0.047, completion: 0.598, target: [0.549, 2.207]}
-          - {after_s: 0.064, completion: 0.814, target: [0.861, 1.862]}
-          - {after_s: 0.023, completion: 0.844, target: [-0.119, 2.508]}
-          - {after_s: 0.037, completion: 0.949, target: [-0.183, 1.940]}
-          - {after_s: 0.341, completion: 0.904, target: [0.020, 0.010]}
-          - {after_s: 0.056, completion: 0.997, target: [-0.366, 0.093]}
-          - {after_s: 0.096, completion: 0.993, target: [-0.597, -0.761]}
-          - {after_s: 0.110, completion: 0.962, target: [-1.314, -1.386]}
-          - {after_s: 0.066, completion: 0.702, target: [-1.002, 1.262]}
-          - {after_s: 0.106, completion: 0.799, target: [-0.687, 0.415]}
-          - {after_s: 0.073, completion: 0.975, target: [-1.171, 0.694]}
-          - {after_s: 0.248, completion: 0.920, target: [-0.001, 0.182]}
-          - {after_s: 0.086, completion: 0.808, target: [-0.627, -0.096]}
-          - {after_s: 0.146, completion: 1.000, target: [-1.268, 0.040]}
-          - {after_s: 0.105, completion: 0.877, target: [-0.626, -0.507]}
-          - {after_s: 0.040, completion: 0.999, target: [-0.753, -0.355]}
-          - {after_s: 0.011, completion: 0.973, target: [-0.724, -0.649]}
-          - {after_s: 0.439, completion: 0.909, target: [-0.671, -0.924]}
-          - {after_s: 0.055, completion: 0.880, target: [3.836, 2.631]}
-          - {after_s: 0.173, completion: 0.974, target: [3.025, 1.557]}
-          - {after_s: 0.054, completion: 0.746, target: [3.335, 2.074]}
-          - {after_s: 0.054, completion: 0.866, target: [3.058, 1.988]}
-          - {after_s: 0.209, completion: 0.728, target: [1.953, 0.005]}
-          - {after_s: 0.032, completion: 0.964, target: [-2.575, -1.633]}
-          - {after_s: 0.031, completion: 0.846, target: [-0.745, -1.130]}
-          - {after_s: 0.027, completion: 0.926, target: [-0.427, -1.250]}
-          - {after_s: 0.124, completion: 0.749, target: [-0.391, -1.726]}
-          - {after_s: 0.058, completion: 0.893, target: [0.465, 1.043]}
-          - {after_s: 0.146, completion: 0.919, target: [0.722, 0.646]}
-          - {after_s: 0.128, completion: 0.864, target: [0.598, 0.406]}
-          - {after_s: 0.114, completion: 0.785, target: [0.394, 0.908]}
-          - {after_s: 0.090, completion: 0.778, target: [-1.075, 0.494]}
-          - {after_s: 0.141, completion: 0.975, target: [-1.596, 0.549]}
-          - {after_s: 0.122, completion: 0.681, target: [-0.419, -0.216]}
-          - {after_s: 0.018, completion: 0.880, target: [1.063, -0.559]}
-          - {after_s: 0.055, completion: 0.939, target: [1.038, -1.026]}
-          - {after_s: 0.051, completion: 1.000, target: [1.967, -0.941]}
-          - {after_s: 0.017, completion: 0.981, target: [3.192, -1.145]}
-          - {after_s: 0.161, completion: 0.994, target: [1.440, -1.068]}
-          - {after_s: 0.118, completion: 0.984, target: [1.589, -0.976]}
-          - {after_s: 0.144, completion: 0.841, target: [1.532, -0.915]}
-          - {after_s: 0.079, completion: 0.995, target: [1.374, -0.472]}
-          - {after_s: 0.009, completion: 0.999, target: [1.441, -0.418]}
-          - {after_s: 0.031, completion: 0.972, target: [0.228, 0.279]}
-          - {after_s: 0.102, completion: 0.781, target: [-0.186, 0.442]}
-          - {after_s: 0.060, completion: 0.994, target: [-1.584, 0.694]}
-          - {after_s: 0.018, completion: 0.846, target: [1.782, 0.321]}
-          - {after_s: 0.017, completion: 0.974, target: [1.674, 0.228]}
-          - {after_s: 0.066, completion: 0.662, target: [1.831, -0.674]}
-          - {after_s: 0.026, completion: 0.999, target: [0.722, -0.186]}
-          - {after_s: 0.120, completion: 0.981, target: [-0.011, -0.370]}
-          - {after_s: 0.026, completion: 0.925, target: [1.380, -0.540]}
-          - {after_s: 0.206, completion: 0.901, target: [1.828, 0.002]}
-          - {after_s: 0.042, completion: 0.842, target: [3.379, -1.199]}
-          - {after_s: 0.025, completion: 0.938, target: [3.730, -2.163]}
-          - {after_s: 0.019, completion: 0.538, target: [2.061, -0.408]}
-          - {after_s: 0.029, completion: 0.723, target: [1.650, 0.075]}
-          - {after_s: 0.073, completion: 0.942, target: [3.185, 0.151]}
-          - {after_s: 0.126, completion: 0.682, target: [2.736, 0.096]}
-      - start: [2.736, 0.096]
-        target: [2.716, 0.017]
-        timeout_s: 37.9
-        changes:
-          - {after_s: 0.013, completion: 0.717, target: [3.131, 0.039]}
-          - {after_s: 0.047, completion: 0.980, target: [3.151, -0.385]}
-          - {after_s: 0.020, completion: 0.569, target: [3.058, -0.471]}
-          - {after_s: 0.042, completion: 0.989, target: [3.451, 1.378]}
-          - {after_s: 0.035, completion: 0.937, target: [3.050, 1.676]}
-          - {after_s: 0.022, completion: 0.968, target: [2.472, 2.731]}
-          - {after_s: 0.390, completion: 0.997, target: [0.750, 1.390]}
-          - {after_s: 0.037, completion: 0.886, target: [1.218, 1.519]}
-          - {after_s: 0.031, completion: 0.953, target: [1.022, 1.639]}
-          - {after_s: 0.031, completion: 0.918, target: [0.746, 1.545]}
-          - {after_s: 0.078, completion: 1.000, target: [-3.986, -2.572]}
-          - {after_s: 0.054, completion: 0.686, target: [-2.691, -0.673]}
-          - {after_s: 0.082, completion: 0.986, target: [-2.674, -0.959]}
-          - {after_s: 0.088, completion: 0.990, target: [-1.838, -1.577]}
-          - {after_s: 0.031, completion: 0.630, target: [-2.498, -2.261]}
-          - {after_s: 0.140, completion: 0.960, target: [-2.568, -1.257]}
-          - {after_s: 0.118, completion: 0.964, target: [-0.450, -0.725]}
-          - {after_s: 0.056, completion: 0.999, target: [-0.512, -0.320]}
-          - {after_s: 0.100, completion: 0.996, target: [-1.280, -2.643]}
-          - {after_s: 0.013, completion: 0.999, target: [-0.308, -1.835]}
-          - {after_s: 0.038, completion: 0.694, target: [-2.218, -2.161]}
-          - {after_s: 0.197, completion: 0.979, target: [-2.018, -1.323]}
-          - {after_s: 0.056, completion: 0.998, target: [-2.029, -0.500]}
-          - {after_s: 0.100, completion: 1.000, target: [-2.159, 0.048]}
-          - {after_s: 0.306, completion: 1.000, target: [-1.500, -0.110]}
-          - {after_s: 0.046, completion: 0.970, target: [-2.043, -1.022]}
-          - {after_s: 0.053, completion: 0.966, target: [-1.842, -0.572]}
-          - {after_s: 0.218, completion: 0.993, target: [2.658, -1.230]}
-          - {after_s: 0.031, completion: 0.946, target: [-0.711, 0.067]}
-          - {after_s: 0.025, completion: 0.912, target: [-1.281, -1.540]}
-          - {after_s: 0.045, completion: 0.957, target: [0.468, -2.561]}
-          - {after_s: 0.276, completion: 0.973, target: [3.173, -1.572]}
-          - {after_s: 0.014, completion: 0.715, target: [0.536, 0.345]}
-          - {after_s: 0.052, completion: 0.673, target: [-0.662, 1.630]}
-          - {after_s: 0.041, completion: 0.948, target: [0.175, 1.264]}
-          - {after_s: 0.026, completion: 0.971, target: [0.060, 0.619]}
-          - {after_s: 0.055, completion: 0.953, target: [-0.708, 0.946]}
-          - {after_s: 0.049, completion: 0.733, target: [1.121, 1.586]}
-          - {after_s: 0.090, completion: 0.748, target: [0.702, 1.505]}
-          - {after_s: 0.008, completion: 0.902, target: [2.364, 2.693]}
-          - {after_s: 0.003, completion: 0.136, target: [1.244, 2.388]}
-          - {after_s: 0.060, completion: 0.974, target: [-0.532, 2.370]}
-          - {after_s: 0.066, completion: 1.000, target: [4.063, 1.626]}
-          - {after_s: 0.039, completion: 0.999, target: [3.473, 2.253]}
-          - {after_s: 0.044, completion: 0.951, target: [2.249, 2.593]}
-          - {after_s: 0.167, completion: 1.000, target: [2.449, 2.513]}
-          - {after_s: 0.023, completion: 0.960, target: [1.459, 1.515]}
-          - {after_s: 0.105, completion: 0.953, target: [1.538, 1.881]}
-          - {after_s: 0.032, completion: 0.981, target: [1.796, 0.465]}
-          - {after_s: 0.060, completion: 0.692, target: [-1.783, -0.480]}
-          - {after_s: 0.026, completion: 0.940, target: [-0.776, 0.890]}
-          - {after_s: 0.429, completion: 0.979, target: [0.621, 0.498]}
-          - {after_s: 0.047, completion: 0.589, target: [-0.013, 0.433]}
-          - {after_s: 0.016, completion: 0.931, target: [0.154, 1.013]}
-          - {after_s: 0.012, completion: 0.964, target: [0.670, 0.761]}
-          - {after_s: 0.056, completion: 0.991, target: [0.317, 0.800]}
-          - {after_s: 0.231, completion: 0.984, target: [0.181, 0.758]}
-          - {after_s: 0.001, completion: 0.326, target: [-0.588, 1.023]}
-          - {after_s: 0.038, completion: 0.665, target: [-1.428, -0.388]}
-          - {after_s: 0.011, completion: 0.608, target: [-0.638, -1.379]}
-          - {after_s: 0.034, completion: 0.910, target: [2.750, 1.861]}
-          - {after_s: 0.027, completion: 0.859, target: [2.154, 1.253]}
-          - {after_s: 0.045, completion: 0.863, target: [-0.348, 0.475]}
-          - {after_s: 0.152, completion: 0.804, target: [0.493, 1.091]}
-          - {after_s: 0.058, completion: 0.661, target: [0.906, 0.035]}
-          - {after_s: 0.234, completion: 0.555, target: [0.644, 0.351]}
-          - {after_s: 0.094, completion: 0.954, target: [2.280, -1.833]}
-          - {after_s: 0.054, completion: 0.915, target: [0.783, -1.744]}
-          - {after_s: 0.027, completion: 0.970, target: [2.499, -2.548]}
-          - {after_s: 0.026, completion: 0.986, target: [2.388, 1.781]}
-          - {after_s: 0.043, completion: 0.901, target: [2.706, 2.433]}
-          - {after_s: 0.025, completion: 0.948, target: [2.417, 1.916]}
-          - {after_s: 0.052, completion: 0.575, target: [0.598, 1.446]}
-      - start: [0.598, 1.446]
-        target: [1.178, 1.242]
-        timeout_s: 32.4
-        changes:
-          - {after_s: 0.295, completion: 0.975, target: [0.016, 1.949]}
-          - {after_s: 0.096, completion: 0.712, target: [-0.746, 1.056]}
-          - {after_s: 0.038, completion: 0.937, target: [-3.160, 0.127]}
-          - {after_s: 0.059, completion: 0.764, target: [-2.144, -0.042]}
-          - {after_s: 0.069, completion: 0.983, target: [1.966, 1.885]}
-          - {after_s: 0.007, completion: 1.000, target: [0.805, -0.403]}
-          - {after_s: 0.090, completion: 0.877, target: [1.392, -1.185]}
-          - {after_s: 1.302, completion: 0.999, target: [2.262, -1.988]}
-          - {after_s: 0.030, completion: 0.966, target: [1.809, -0.787]}
-          - {after_s: 0.013, completion: 0.959, target: [2.282, 0.378]}
-          - {after_s: 0.072, completion: 0.909, target: [2.422, 1.665]}
-          - {after_s: 0.291, completion: 1.000, target: [2.324, 1.806]}
-          - {after_s: 0.008, completion: 0.859, target: [3.762, 1.647]}
-          - {after_s: 0.661, completion: 0.998, target: [3.981, 1.541]}
-          - {after_s: 0.134, completion: 0.951, target: [-0.892, -1.158]}
-          - {after_s: 0.139, completion: 0.777, target: [-0.006, -0.529]}
-          - {after_s: 0.025, completion: 0.839, target: [0.259, -1.135]}
-          - {after_s: 0.026, completion: 0.942, target: [1.656, -2.304]}
-          - {after_s: 0.123, completion: 0.746, target: [2.159, -1.401]}
-          - {after_s: 0.032, completion: 0.813, target: [1.910, -0.633]}
-          - {after_s: 0.014, completion: 0.943, target: [3.005, -1.539]}
-          - {after_s: 0.010, completion: 0.496, target: [-0.874, 1.722]}
-          - {after_s: 0.110, completion: 0.918, target: [-2.357, -0.624]}
-          - {after_s: 0.006, completion: 0.814, target: [0.537, 2.152]}
-          - {after_s: 0.103, completion: 0.870, target: [0.698, 0.703]}
-          - {after_s: 0.041, completion: 0.840, target: [0.326, 0.970]}
-          - {after_s: 0.072, completion: 0.971, target: [-0.326, 1.045]}
-          - {after_s: 0.007, completion: 0.985, target: [-1.050, 1.190]}
-          - {after_s: 0.027, completion: 0.869, target: [-1.127, 1.044]}
-      - start: [-1.127, 1.044]
-        target: [-1.122, 0.987]
-        timeout_s: 21.4
-        changes:
-          - {after_s: 0.144, completion: 1.000, target: [-1.421, -2.248]}
-      - start: [-1.421, -2.248]
-        target: [-1.439, -2.375]
-        timeout_s: 26.1
-        changes:
-          - {after_s: 0.045, completion: 0.849, target: [-1.358, -2.055]}
-          - {after_s: 0.015, completion: 0.958, target: [3.851, 2.304]}
-          - {after_s: 0.052, completion: 0.906, target: [0.073, 1.325]}
-          - {after_s: 0.022, completion: 0.938, target: [-0.547, 2.022]}
-      - start: [-0.547, 2.022]
-        target: [-0.613, 1.915]
-        timeout_s: 13.8
-        changes:
-          - {after_s: 0.182, completion: 0.742, target: [-1.894, 2.393]}
-      - start: [-1.894, 2.393]
-        target: [0.032, 1.835]
-        timeout_s: 22.1
-        changes:
-          - {after_s: 0.065, completion: 1.000, target: [0.096, 2.232]}
-          - {after_s: 0.010, completion: 0.942, target: [-0.482, -1.325]}
-          - {after_s: 0.098, completion: 0.904, target: [-0.651, -0.712]}
-          - {after_s: 0.018, completion: 0.860, target: [-0.259, -0.829]}
-          - {after_s: 0.041, completion: 1.000, target: [-0.266, -1.303]}
-          - {after_s: 0.160, completion: 0.999, target: [-0.458, -0.715]}
-      - start: [-0.458, -0.715]
-        target: [-0.712, -0.869]
-        timeout_s: 30.2
-        changes:
-          - {after_s: 0.014, completion: 0.934, target: [-0.340, 1.986]}
-          - {after_s: 0.030, completion: 0.936, target: [-1.044, 0.965]}
-          - {after_s: 0.036, completion: 0.999, target: [-1.534, 0.582]}
-          - {after_s: 0.154, completion: 0.849, target: [3.226, -1.319]}
-          - {after_s: 0.044, completion: 0.805, target: [-0.176, -2.403]}
-          - {after_s: 0.123, completion: 0.923, target: [1.268, -1.916]}
-          - {after_s: 0.272, completion: 0.976, target: [2.157, -1.225]}
-          - {after_s: 0.030, completion: 0.872, target: [2.339, -1.422]}
-          - {after_s: 0.050, completion: 0.628, target: [1.235, -0.966]}
-          - {after_s: 0.026, completion: 0.988, target: [0.903, -0.920]}
-          - {after_s: 0.065, completion: 1.000, target: [2.694, -1.098]}
-          - {after_s: 0.022, completion: 0.689, target: [2.917, -0.500]}
-          - {after_s: 0.084, completion: 0.906, target: [2.934, -0.577]}
-          - {after_s: 0.026, completion: 0.979, target: [2.763, -0.618]}
-          - {after_s: 0.026, completion: 0.863, target: [3.289, 1.919]}
-          - {after_s: 0.041, completion: 0.774, target: [3.401, 1.682]}
-          - {after_s: 0.023, completion: 0.796, target: [2.559, 2.124]}
-      - start: [2.559, 2.124]
-        target: [2.538, 2.178]
-        timeout_s: 40.1
-        changes:
-          - {after_s: 0.026, completion: 0.986, target: [2.325, 1.496]}
-          - {after_s: 0.014, completion: 0.990, target: [2.111, 1.591]}
-          - {after_s: 0.320, completion: 0.876, target: [3.029, 2.362]}
-          - {after_s: 0.035, completion: 0.994, target: [2.973, 2.272]}
-          - {after_s: 0.012, completion: 0.730, target: [2.309, 2.111]}
-          - {after_s: 0.004, completion: 0.991, target: [3.474, 2.365]}
-          - {after_s: 0.005, completion: 0.598, target: [3.715, 2.529]}
-          - {after_s: 0.013, completion: 0.891, target: [2.315, 1.931]}
-          - {after_s: 0.067, completion: 0.992, target: [-4.150, 2.483]}
-          - {after_s: 0.019, completion: 0.977, target: [-4.042, 1.806]}
-          - {after_s: 0.187, completion: 0.671, target: [-3.804, 2.041]}
-          - {after_s: 0.101, completion: 0.955, target: [-4.028, 1.292]}
-          - {after_s: 0.048, completion: 1.000, target: [-3.323, 1.098]}
-          - {after_s: 0.055, completion: 0.821, target: [-3.766, 2.291]}
-          - {after_s: 0.036, completion: 0.985, target: [-0.938, 2.600]}
-          - {after_s: 0.100, completion: 0.990, target: [-1.698, 0.444]}
-          - {after_s: 0.018, completion: 0.847, target: [-2.414, -0.463]}
-          - {after_s: 0.211, completion: 0.900, target: [-2.251, -0.856]}
-          - {after_s: 0.039, completion: 0.994, target: [-1.830, -1.690]}
-          - {after_s: 0.044, completion: 0.865, target: [-3.602, -1.761]}
-          - {after_s: 0.059, completion: 0.923, target: [-3.075, 0.729]}
-          - {after_s: 0.004, completion: 0.909, target: [-2.717, 0.717]}
-          - {after_s: 0.145, completion: 0.898, target: [-3.099, 0.737]}
-          - {after_s: 0.023, completion: 0.656, target: [0.232, -2.292]}
-          - {after_s: 0.385, completion: 0.958, target: [-0.349, -0.602]}
-          - {after_s: 0.012, completion: 0.907, target: [2.544, -2.056]}
-          - {after_s: 0.005, completion: 1.000, target: [2.963, -1.523]}
-          - {after_s: 0.008, completion: 0.970, target: [2.202, -2.187]}
-          - {after_s: 0.072, completion: 0.996, target: [1.700, -2.223]}
-      - start: [1.700, -2.223]
-        target: [2.527, -1.032]
-        timeout_s: 26.5
-        changes:
-          - {after_s: 0.100, completion: 0.996, target: [0.995, -1.787]}
-          - {after_s: 0.083, completion: 0.983, target: [2.242, 1.805]}
-          - {after_s: 0.075, completion: 0.935, target: [2.242, 1.820]}
-          - {after_s: 0.210, completion: 0.974, target: [2.783, 1.301]}
-          - {after_s: 0.026, completion: 0.856, target: [0.109, 0.380]}
-          - {after_s: 0.031, completion: 0.996, target: [-0.825, -0.359]}
-          - {after_s: 0.151, completion: 0.626, target: [0.066, -0.220]}
-          - {after_s: 0.076, completion: 0.877, target: [0.274, -0.497]}
-          - {after_s: 0.082, completion: 0.955, target: [0.310, 0.197]}
-          - {after_s: 0.013, completion: 0.960, target: [0.125, 0.008]}
-          - {after_s: 0.034, completion: 0.999, target: [-0.364, -1.222]}
-          - {after_s: 0.011, completion: 0.888, target: [-0.496, -1.629]}
-      - start: [-0.496, -1.629]
-        target: [-0.560, -1.617]
-        timeout_s: 28.6
-        changes:
-          - {after_s: 0.024, completion: 0.759, target: [2.020, -1.130]}
-          - {after_s: 0.084, completion: 0.804, target: [-1.109, 2.076]}
-          - {after_s: 0.029, completion: 0.994, target: [-1.384, 1.552]}
-          - {after_s: 0.020, completion: 0.955, target: [3.561, -1.841]}
-          - {after_s: 0.219, completion: 0.898, target: [1.349, -1.358]}
-          - {after_s: 0.036, completion: 0.527, target: [0.056, 0.562]}
-          - {after_s: 0.146, completion: 0.885, target: [2.354, 1.854]}
-          - {after_s: 0.088, completion: 0.988, target: [2.217, 1.532]}
-          - {after_s: 0.012, completion: 0.935, target: [1.385, 1.290]}
-          - {after_s: 0.038, completion: 1.000, target: [1.269, 1.190]}
-          - {after_s: 0.007, completion: 0.963, target: [1.156, 1.222]}
-          - {after_s: 0.037, completion: 0.949, target: [1.312, 1.733]}
-          - {after_s: 0.019, completion: 0.670, target: [2.226, 0.695]}
-          - {after_s: 0.016, completion: 0.288, target: [-1.502, 0.167]}
-          - {after_s: 0.010, completion: 0.951, target: [-2.032, 0.007]}
-          - {after_s: 0.200, completion: 0.986, target: [-1.358, 0.964]}
-          - {after_s: 0.055, completion: 0.950, target: [-2.643, -0.304]}
-          - {after_s: 0.072, completion: 0.888, target: [-2.721, -0.247]}
-          - {after_s: 0.142, completion: 0.983, target: [-1.031, 2.031]}
-          - {after_s: 0.111, completion: 0.872, target: [-1.052, 1.711]}
-          - {after_s: 0.002, completion: 0.952, target: [-0.900, 0.767]}
-          - {after_s: 0.063, completion: 0.986, target: [3.104, -0.791]}
-          - {after_s: 0.051, completion: 0.976, target: [0.174, 0.038]}
-          - {after_s: 0.157, completion: 0.488, target: [1.961, -0.977]}
-      - start: [1.961, -0.977]
-        target: [1.863, -0.887]
-        timeout_s: 33.2
-        changes:
-          - {after_s: 0.071, completion: 0.952, target: [2.691, -1.039]}
-          - {after_s: 0.012, completion: 0.903, target: [2.902, -0.763]}
-          - {after_s: 0.018, completion: 0.812, target: [2.751, -0.730]}
-          - {after_s: 0.048, completion: 0.866, target: [-1.791, 2.323]}
-          - {after_s: 0.023, completion: 0.803, target: [-0.371, -0.205]}
-          - {after_s: 0.183, completion: 0.906, target: [-0.577, 1.541]}
-          - {after_s: 0.018, completion: 1.000, target: [0.372, 1.770]}
-          - {after_s: 0.041, completion: 0.304, target: [-0.894, -0.483]}
-          - {after_s: 0.033, completion: 0.843, target: [2.884, -0.402]}
-          - {after_s: 0.013, completion: 0.981, target: [2.887, -1.177]}
-          - {after_s: 0.103, completion: 0.544, target: [3.236, -2.164]}
-          - {after_s: 0.053, completion: 0.991, target: [1.914, -2.570]}
-      - start: [1.914, -2.570]
-        target: [1.869, -2.580]
-        timeout_s: 19.2
-        changes:
-          - {after_s: 0.018, completion: 0.948, target: [2.327, -2.215]}
-          - {after_s: 0.287, completion: 0.999, target: [2.203, -2.100]}
-          - {after_s: 0.062, completion: 1.000, target: [2.893, -1.882]}
-          - {after_s: 0.015, completion: 0.655, target: [2.201, -2.132]}
-          - {after_s: 0.011, completion: 0.623, target: [2.156, -1.210]}
-          - {after_s: 0.103, completion: 0.956, target: [2.191, -0.612]}
-          - {after_s: 0.047, completion: 0.764, target: [0.505, 0.896]}
-          - {after_s: 0.113, completion: 0.907, target: [0.347, 1.378]}
-          - {after_s: 0.092, completion: 0.923, target: [1.805, -1.063]}
-          - {after_s: 0.035, completion: 0.914, target: [1.719, -0.832]}
-      - start: [1.719, -0.832]
-        target: [1.254, -0.101]
-        timeout_s: 33.5
-        changes:
-          - {after_s: 0.024, completion: 0.989, target: [0.131, 0.081]}
-          - {after_s: 0.045, completion: 1.000, target: [0.639, -0.223]}
-          - {after_s: 0.042, completion: 0.880, target: [0.876, 0.172]}
-          - {after_s: 0.009, completion: 0.997, target: [2.648, 0.248]}
-          - {after_s: 0.045, completion: 0.998, target: [2.550, -1.775]}
-          - {after_s: 0.007, completion: 0.992, target: [-0.377, -1.789]}
-          - {after_s: 0.004, completion: 0.995, target: [-1.848, -2.071]}
-          - {after_s: 0.034, completion: 0.948, target: [-0.415, -1.733]}
-          - {after_s: 0.105, completion: 0.981, target: [1.570, 0.289]}
-          - {after_s: 0.043, completion: 0.590, target: [0.704, -0.363]}
-          - {after_s: 0.010, completion: 0.869, target: [-2.812, -2.388]}
-          - {after_s: 0.020, completion: 0.959, target: [-3.902, -2.007]}
-          - {after_s: 0.063, completion: 0.756, target: [-3.255, -2.724]}
-          - {after_s: 0.098, completion: 0.783, target: [-1.160, -0.578]}
-          - {after_s: 0.227, completion: 0.821, target: [0.380, -1.475]}
-          - {after_s: 0.019, completion: 0.984, target: [-0.035, -0.767]}
-          - {after_s: 0.078, completion: 0.927, target: [-0.063, -1.867]}
-          - {after_s: 0.178, completion: 0.927, target: [0.510, -1.736]}
-          - {after_s: 0.313, completion: 0.994, target: [-0.282, -1.145]}
-          - {after_s: 0.014, completion: 0.997, target: [-0.285, -0.633]}
-          - {after_s: 0.027, completion: 0.948, target: [-1.202, 0.015]}
-          - {after_s: 0.043, completion: 0.843, target: [3.463, 1.539]}
-          - {after_s: 0.028, completion: 0.932, target: [2.780, 2.154]}
-          - {after_s: 0.184, completion: 1.000, target: [2.669, 2.131]}
-          - {after_s: 0.078, completion: 0.998, target: [3.226, 1.421]}
-          - {after_s: 0.017, completion: 0.988, target: [1.753, -0.189]}
-      - start: [1.753, -0.189]
-        target: [0.926, -0.712]
-        timeout_s: 33.4
-        changes:
-          - {after_s: 0.006, completion: 0.994, target: [1.038, -0.935]}
-          - {after_s: 0.019, completion: 0.599, target: [1.352, -1.005]}
-          - {after_s: 0.703, completion: 0.916, target: [0.500, -0.820]}
-          - {after_s: 0.132, completion: 0.999, target: [0.863, -0.727]}
-          - {after_s: 0.079, completion: 1.000, target: [-0.138, 0.364]}
-          - {after_s: 0.053, completion: 0.846, target: [-1.640, 0.497]}
-          - {after_s: 0.338, completion: 0.997, target: [-1.412, 1.005]}
-          - {after_s: 0.023, completion: 0.935, target: [-2.541, 0.656]}
-          - {after_s: 0.091, completion: 0.893, target: [-3.441, 2.209]}
-          - {after_s: 0.067, completion: 0.999, target: [-0.362, -2.328]}
-          - {after_s: 0.022, completion: 0.997, target: [0.398, -2.663]}
-          - {after_s: 0.206, completion: 0.858, target: [0.285, -1.986]}
-          - {after_s: 0.078, completion: 0.819, target: [0.287, -1.943]}
-          - {after_s: 0.056, completion: 0.998, target: [0.829, -0.770]}
-          - {after_s: 0.091, completion: 0.759, target: [1.742, -0.544]}
-      - start: [1.742, -0.544]
-        target: [1.573, -0.667]
-        timeout_s: 21.7
-        changes:
-          - {after_s: 0.006, completion: 0.697, target: [-2.469, 2.477]}
-          - {after_s: 0.006, completion: 0.997, target: [-0.960, 2.211]}
-          - {after_s: 0.031, completion: 1.000, target: [-1.633, 2.275]}
-          - {after_s: 0.015, completion: 0.763, target: [-0.581, -0.511]}
-          - {after_s: 0.028, completion: 0.635, target: [-0.704, 1.028]}
-          - {after_s: 0.009, completion: 0.924, target: [-0.065, 0.546]}
-          - {after_s: 0.075, completion: 0.994, target: [-0.039, -0.004]}
-          - {after_s: 0.007, completion: 0.759, target: [0.674, 1.253]}
-      - start: [0.674, 1.253]
-        target: [0.597, 1.107]
-        timeout_s: 25.8
-        changes:
-          - {after_s: 0.013, completion: 0.881, target: [2.420, 1.983]}
-          - {after_s: 0.369, completion: 0.602, target: [1.354, 1.799]}
-          - {after_s: 0.103, completion: 0.970, target: [1.802, 0.346]}
-          - {after_s: 0.004, completion: 0.978, target: [1.603, 0.207]}
-          - {after_s: 0.093, completion: 0.999, target: [2.318, -0.455]}
-          - {after_s: 0.004, completion: 0.897, target: [1.363, -0.038]}
-          - {after_s: 0.048, completion: 0.815, target: [-0.160, 0.890]}
-          - {after_s: 0.142, completion: 0.947, target: [2.013, -1.271]}
-          - {after_s: 0.060, completion: 0.882, target: [-0.016, -1.120]}
-          - {after_s: 0.008, completion: 0.808, target: [0.397, 0.119]}
-          - {after_s: 0.007, completion: 0.936, target: [0.347, -0.386]}
-          - {after_s: 0.018, completion: 0.510, target: [0.259, 0.340]}
-          - {after_s: 0.177, completion: 0.746, target: [-1.112, -0.254]}
-      - start: [-1.112, -0.254]
-        target: [3.158, 1.687]
-        timeout_s: 24.9
-        changes:
-          - {after_s: 0.077, completion: 0.530, target: [0.250, 1.471]}
-          - {after_s: 0.076, completion: 0.998, target: [0.642, 1.424]}
-          - {after_s: 0.013, completion: 0.920, target: [2.661, -1.608]}
-          - {after_s: 0.022, completion: 0.919, target: [2.711, -0.232]}
-          - {after_s: 0.057, completion: 0.987, target: [2.758, -0.200]}
-          - {after_s: 0.235, completion: 0.857, target: [2.984, -0.160]}
-      - start: [2.984, -0.160]
-        target: [2.818, -0.771]
-        timeout_s: 41.3
-        changes:
-          - {after_s: 0.012, completion: 0.983, target: [3.883, 2.519]}
-          - {after_s: 0.030, completion: 0.933, target: [3.625, 2.438]}
-          - {after_s: 0.058, completion: 0.962, target: [3.175, 2.352]}
-          - {after_s: 0.012, completion: 0.965, target: [3.152, 2.068]}
-          - {after_s: 0.019, completion: 0.903, target: [1.730, 2.632]}
-          - {after_s: 0.070, completion: 0.997, target: [1.496, 1.370]}
-          - {after_s: 0.017, completion: 0.607, target: [-2.132, 0.885]}
-          - {after_s: 0.054, completion: 0.611, target: [2.191, -0.160]}
-          - {after_s: 0.171, completion: 0.937, target: [1.517, -1.021]}
-          - {after_s: 0.322, completion: 0.858, target: [1.116, -0.482]}
-          - {after_s: 0.081, completion: 0.983, target: [1.209, -0.764]}
-          - {after_s: 0.006, completion: 0.967, target: [1.156, -1.218]}
-          - {after_s: 0.021, completion: 0.838, target: [0.492, -0.694]}
-          - {after_s: 0.110, completion: 0.824, target: [1.047, -0.120]}
-          - {after_s: 0.004, completion: 0.824, target: [-2.771, 2.521]}
-          - {after_s: 0.007, completion: 0.860, target: [-1.257, 1.870]}
-          - {after_s: 0.020, completion: 1.000, target: [-2.449, 0.875]}
-          - {after_s: 0.090, completion: 0.937, target: [-3.036, -0.817]}
-          - {after_s: 0.016, completion: 0.902, target: [-3.378, -1.701]}
-          - {after_s: 0.029, completion: 0.904, target: [-3.240, -1.231]}
-      - start: [-3.240, -1.231]
-        target: [-3.212, -1.231]
-        timeout_s: 30.6
-        changes:
-          - {after_s: 0.054, completion: 0.726, target: [-2.896, -1.005]}
-          - {after_s: 0.376, completion: 0.951, target: [-1.265, -2.329]}
-          - {after_s: 0.521, completion: 0.955, target: [-1.929, -1.873]}
-          - {after_s: 0.028, completion: 0.831, target: [-0.618, -1.326]}
-          - {after_s: 0.105, completion: 1.000, target: [-0.227, -1.259]}
-          - {after_s: 0.056, completion: 0.818, target: [-0.099, -0.790]}
-          - {after_s: 0.088, completion: 0.996, target: [-0.139, -0.818]}
-          - {after_s: 0.015, completion: 0.775, target: [-0.103, -1.012]}
-          - {after_s: 0.014, completion: 0.992, target: [0.218, -0.858]}
-          - {after_s: 0.076, completion: 0.967, target: [0.976, -1.840]}
-          - {after_s: 0.013, completion: 0.959, target: [0.334, -1.776]}
-          - {after_s: 0.096, completion: 0.463, target: [0.623, -0.835]}
-          - {after_s: 0.020, completion: 0.708, target: [0.512, -0.591]}
-          - {after_s: 0.011, completion: 0.756, target: [0.742, -0.677]}
-          - {after_s: 0.101, completion: 0.840, target: [0.928, 0.056]}
-          - {after_s: 0.259, completion: 0.928, target: [-1.709, 1.002]}
-          - {after_s: 0.010, completion: 0.833, target: [-1.635, -1.611]}
-          - {after_s: 0.477, completion: 0.989, target: [-2.250, -1.597]}
-          - {after_s: 0.233, completion: 0.623, target: [-2.298, -1.814]}
-          - {after_s: 0.054, completion: 0.647, target: [-2.162, -1.611]}
-          - {after_s: 0.065, completion: 0.887, target: [-3.109, -0.248]}
-          - {after_s: 0.043, completion: 0.981, target: [0.016, -0.332]}
-          - {after_s: 0.120, completion: 0.777, target: [0.836, 0.257]}
-          - {after_s: 0.199, completion: 0.858, target: [1.073, 1.087]}
-      - start: [1.073, 1.087]
-        target: [0.977, 1.051]
-        timeout_s: 23.7
-        changes:
-          - {after_s: 0.009, completion: 0.959, target: [1.329, 1.401]}
-          - {after_s: 0.018, completion: 0.754, target: [0.537, 2.353]}
-          - {after_s: 0.013, completion: 0.797, target: [2.484, 1.937]}
-          - {after_s: 0.558, completion: 0.993, target: [2.286, 2.176]}
-          - {after_s: 0.161, completion: 0.859, target: [2.199, 2.547]}
-          - {after_s: 0.087, completion: 1.000, target: [1.805, 2.552]}
-          - {after_s: 0.099, completion: 0.573, target: [2.833, -0.161]}
-          - {after_s: 0.011, completion: 0.981, target: [2.478, -2.631]}
-          - {after_s: 0.049, completion: 0.997, target: [2.342, -2.442]}
-          - {after_s: 0.311, completion: 0.917, target: [1.573, -0.836]}
-          - {after_s: 0.034, completion: 0.492, target: [2.146, -1.528]}
-          - {after_s: 0.431, completion: 0.896, target: [-2.039, -0.622]}
-          - {after_s: 0.043, completion: 1.000, target: [-2.885, -0.214]}
-          - {after_s: 0.016, completion: 0.921, target: [-0.944, -2.195]}
-          - {after_s: 0.061, completion: 0.937, target: [0.725, -0.328]}
-          - {after_s: 0.133, completion: 0.619, target: [0.282, 0.250]}
-          - {after_s: 0.045, completion: 0.981, target: [0.501, 0.071]}
-      - start: [0.501, 0.071]
-        target: [0.465, 0.041]
-        timeout_s: 42.3
-        changes:
-          - {after_s: 0.014, completion: 1.000, target: [1.669, 0.601]}
-          - {after_s: 0.042, completion: 0.936, target: [1.641, 0.895]}
-          - {after_s: 0.018, completion: 0.397, target: [1.817, -1.125]}
-          - {after_s: 0.098, completion: 0.936, target: [2.666, -2.025]}
-          - {after_s: 0.200, completion: 0.985, target: [0.575, -2.189]}
-          - {after_s: 0.056, completion: 0.989, target: [1.133, -1.253]}
-          - {after_s: 0.021, completion: 0.547, target: [0.638, -0.549]}
-          - {after_s: 0.017, completion: 0.849, target: [0.246, -1.332]}
-          - {after_s: 0.490, completion: 1.000, target: [-3.333, 1.793]}
-          - {after_s: 0.392, completion: 0.899, target: [-2.952, 1.996]}
-          - {after_s: 0.053, completion: 0.980, target: [-4.058, 1.555]}
-          - {after_s: 0.150, completion: 0.783, target: [-3.804, 2.421]}
-          - {after_s: 0.281, completion: 0.935, target: [-4.132, 1.944]}
-          - {after_s: 0.148, completion: 0.994, target: [-2.962, 2.002]}
-          - {after_s: 0.263, completion: 0.974, target: [-3.709, 2.039]}
-          - {after_s: 0.122, completion: 0.996, target: [-2.797, 2.458]}
-          - {after_s: 0.115, completion: 0.938, target: [-1.058, 1.434]}
-          - {after_s: 0.007, completion: 0.851, target: [-0.608, 1.216]}
-          - {after_s: 0.020, completion: 0.902, target: [3.111, -1.389]}
-          - {after_s: 0.010, completion: 0.796, target: [3.804, 1.486]}
-      - start: [3.804, 1.486]
-        target: [3.675, 2.486]
-        timeout_s: 12.1
-        changes:
-          - {after_s: 0.018, completion: 0.830, target: [3.627, 2.675]}
-          - {after_s: 0.099, completion: 0.986, target: [3.750, 2.299]}
-          - {after_s: 0.019, completion: 0.999, target: [4.214, 1.868]}
-      - start: [4.214, 1.868]
-        target: [3.285, 2.447]
-        timeout_s: 41.6
-        changes:
-          - {after_s: 0.636, completion: 0.998, target: [0.852, 2.276]}
-          - {after_s: 0.025, completion: 0.650, target: [3.347, 2.736]}
-          - {after_s: 0.048, completion: 0.946, target: [2.678, 2.656]}
-          - {after_s: 0.231, completion: 0.993, target: [1.980, 0.635]}
-          - {after_s: 0.030, completion: 0.896, target: [1.940, 1.012]}
-          - {after_s: 0.172, completion: 0.999, target: [1.802, 1.361]}
-          - {after_s: 0.259, completion: 0.964, target: [2.429, 0.777]}
-          - {after_s: 0.098, completion: 0.964, target: [-0.012, 0.213]}
-          - {after_s: 0.031, completion: 0.999, target: [2.507, -0.922]}
-          - {after_s: 0.034, completion: 0.865, target: [2.580, -1.380]}
-          - {after_s: 0.068, completion: 0.887, target: [1.847, 1.384]}
-          - {after_s: 0.015, completion: 0.684, target: [-2.592, -1.311]}
-          - {after_s: 0.261, completion: 0.831, target: [-0.291, 2.699]}
-          - {after_s: 0.077, completion: 0.961, target: [-0.329, 2.141]}
-          - {after_s: 0.184, completion: 0.898, target: [-0.901, 1.203]}
-          - {after_s: 0.064, completion: 0.901, target: [-1.161, 0.286]}
-          - {after_s: 0.114, completion: 0.775, target: [-1.099, 1.197]}
-          - {after_s: 0.343, completion: 0.995, target: [-4.106, 1.340]}
-          - {after_s: 0.067, completion: 0.963, target: [-3.990, 1.201]}
-          - {after_s: 0.083, completion: 0.467, target: [-1.341, -2.206]}
-          - {after_s: 0.072, completion: 0.995, target: [-0.740, -2.467]}
-          - {after_s: 0.058, completion: 1.000, target: [-0.831, 1.607]}
-          - {after_s: 0.048, completion: 0.603, target: [0.675, -0.518]}
-          - {after_s: 0.029, completion: 0.705, target: [0.446, -0.165]}
-          - {after_s: 0.010, completion: 0.945, target: [0.852, 1.101]}
-          - {after_s: 0.035, completion: 0.784, target: [4.016, 1.925]}
-          - {after_s: 0.094, completion: 0.730, target: [1.990, 2.542]}
-          - {after_s: 0.240, completion: 0.808, target: [0.754, 2.344]}
-          - {after_s: 0.021, completion: 0.746, target: [2.949, -1.699]}
-          - {after_s: 0.008, completion: 0.997, target: [3.101, -1.852]}
-          - {after_s: 0.181, completion: 0.989, target: [3.240, -2.012]}
-          - {after_s: 0.010, completion: 0.972, target: [2.193, -1.486]}
-          - {after_s: 0.261, completion: 0.882, target: [3.008, -0.444]}
-          - {after_s: 0.035, completion: 0.980, target: [1.767, 2.498]}
-          - {after_s: 0.002, completion: 0.914, target: [3.374, 1.740]}
-          - {after_s: 0.057, completion: 0.989, target: [3.018, 1.883]}
-          - {after_s: 0.085, completion: 0.789, target: [2.995, 1.841]}
-          - {after_s: 0.080, completion: 0.946, target: [2.156, 2.201]}
-          - {after_s: 0.005, completion: 0.951, target: [2.343, 2.181]}
-          - {after_s: 0.036, completion: 0.904, target: [0.789, -0.601]}
-          - {after_s: 0.013, completion: 0.465, target: [1.418, -0.416]}
-          - {after_s: 0.058, completion: 0.998, target: [1.999, 1.596]}
-          - {after_s: 0.017, completion: 0.979, target: [2.409, 1.822]}
-          - {after_s: 0.033, completion: 0.624, target: [3.614, 1.281]}
-          - {after_s: 0.019, completion: 0.956, target: [3.217, 1.646]}
-          - {after_s: 0.097, completion: 0.999, target: [1.689, 0.924]}
-          - {after_s: 0.033, completion: 1.000, target: [1.200, 1.216]}
-          - {after_s: 0.008, completion: 0.980, target: [0.459, 0.656]}
-          - {after_s: 0.051, completion: 0.856, target: [1.652, 2.153]}
-          - {after_s: 0.270, completion: 1.000, target: [2.029, 2.108]}
-          - {after_s: 0.105, completion: 0.471, target: [1.316, -1.480]}
-          - {after_s: 0.020, completion: 0.988, target: [2.822, 0.073]}
-          - {after_s: 0.008, completion: 0.877, target: [0.756, -1.010]}
-          - {after_s: 0.032, completion: 0.836, target: [-2.911, 0.280]}
-          - {after_s: 0.027, completion: 0.999, target: [-2.553, 0.846]}
-          - {after_s: 0.067, completion: 0.742, target: [-1.468, 1.397]}
-          - {after_s: 0.088, completion: 0.924, target: [-1.256, 1.348]}
-          - {after_s: 0.004, completion: 0.973, target: [-0.377, 1.047]}
-          - {after_s: 0.056, completion: 0.669, target: [-0.414, 1.464]}
-          - {after_s: 0.007, completion: 0.947, target: [-0.093, 2.319]}
-          - {after_s: 0.058, completion: 0.952, target: [0.049, 2.250]}
-          - {after_s: 0.112, completion: 0.557, target: [-0.816, 2.137]}
-          - {after_s: 0.023, completion: 0.991, target: [-0.819, 2.570]}
-          - {after_s: 0.012, completion: 0.567, target: [-1.791, 2.191]}
-          - {after_s: 0.249, completion: 0.887, target: [-1.914, 2.317]}
-          - {after_s: 0.018, completion: 0.560, target: [-1.567, 2.206]}
-          - {after_s: 0.025, completion: 0.719, target: [-1.418, 2.444]}
-          - {after_s: 0.095, completion: 0.999, target: [-1.031, -1.366]}
-          - {after_s: 0.022, completion: 0.899, target: [-1.684, -0.737]}
-          - {after_s: 0.008, completion: 0.930, target: [-0.350, -1.944]}
-          - {after_s: 0.283, completion: 0.615, target: [-2.616, 1.057]}
-      - start: [-2.616, 1.057]
-        target: [-4.105, 2.422]
-        timeout_s: 41.8
-        changes:
-          - {after_s: 0.075, completion: 0.986, target: [2.093, -0.732]}
-          - {after_s: 0.016, completion: 0.983, target: [3.488, -1.250]}
-      - start: [3.488, -1.250]
-        target: [3.463, -1.955]
-        timeout_s: 24.4
-        changes:
-          - {after_s: 0.073, completion: 0.968, target: [-1.389, -2.463]}
-          - {after_s: 0.007, completion: 0.971, target: [-0.112, -2.742]}
-          - {after_s: 0.125, completion: 0.998, target: [0.404, -0.383]}
-          - {after_s: 0.058, completion: 0.957, target: [1.580, 0.357]}
-          - {after_s: 0.012, completion: 0.876, target: [1.654, 0.179]}
-      - start: [1.654, 0.179]
-        target: [-2.337, 2.499]
-        timeout_s: 29.2
-        changes:
-          - {after_s: 0.053, completion: 0.881, target: [-2.496, 1.372]}
-          - {after_s: 0.144, completion: 0.520, target: [-0.955, 0.674]}
-          - {after_s: 0.116, completion: 1.000, target: [-1.635, -1.680]}
-          - {after_s: 0.355, completion: 0.925, target: [-1.752, -1.657]}
-          - {after_s: 0.093, completion: 0.941, target: [0.201, -1.934]}
-      - start: [0.201, -1.934]
-        target: [0.086, -1.769]
-        timeout_s: 35.7
-        changes:
-          - {after_s: 0.142, completion: 0.978, target: [-0.057, -1.362]}
-          - {after_s: 0.024, completion: 0.908, target: [0.977, -1.148]}
-          - {after_s: 0.057, completion: 0.965, target: [2.434, -2.385]}
-          - {after_s: 0.009, completion: 0.998, target: [3.365, -2.716]}
-          - {after_s: 0.151, completion: 0.997, target: [4.058, -2.093]}
-          - {after_s: 0.033, completion: 0.815, target: [1.430, 1.368]}
-          - {after_s: 0.010, completion: 0.749, target: [2.508, 2.344]}
-          - {after_s: 0.079, completion: 0.721, target: [2.434, 2.085]}
-          - {after_s: 0.298, completion: 0.731, target: [2.674, 1.217]}
-          - {after_s: 0.037, completion: 0.939, target: [2.112, 2.251]}
-          - {after_s: 0.138, completion: 0.990, target: [2.690, 1.633]}
-          - {after_s: 0.010, completion: 0.918, target: [2.754, 1.450]}
-          - {after_s: 0.073, completion: 0.828, target: [2.669, 1.315]}
-          - {after_s: 0.002, completion: 0.845, target: [2.264, 1.399]}
-          - {after_s: 0.075, completion: 0.764, target: [2.437, 1.428]}
-          - {after_s: 0.246, completion: 0.487, target: [-2.651, 1.153]}
-          - {after_s: 0.311, completion: 0.927, target: [-0.763, 0.082]}
-          - {after_s: 0.390, completion: 0.996, target: [-0.896, -0.140]}
-          - {after_s: 0.007, completion: 0.888, target: [-0.592, -0.045]}
-          - {after_s: 0.165, completion: 0.998, target: [-0.822, 0.202]}
-          - {after_s: 0.017, completion: 0.992, target: [0.264, 0.117]}
-          - {after_s: 0.031, completion: 0.995, target: [0.328, -0.599]}
-          - {after_s: 0.030, completion: 0.893, target: [0.634, -0.103]}
-          - {after_s: 0.022, completion: 0.994, target: [0.006, -2.378]}
-          - {after_s: 0.012, completion: 0.754, target: [0.551, -1.665]}
-          - {after_s: 0.064, completion: 0.866, target: [-0.427, 1.439]}
-          - {after_s: 0.032, completion: 0.940, target: [0.328, -0.005]}
-          - {after_s: 0.235, completion: 0.926, target: [1.579, -0.116]}
-          - {after_s: 0.097, completion: 0.678, target: [1.113, 0.283]}
-          - {after_s: 0.196, completion: 0.890, target: [1.601, 0.251]}
-          - {after_s: 1.343, completion: 0.998, target: [0.266, 0.424]}
-          - {after_s: 0.028, completion: 0.964, target: [-0.918, 0.200]}
-          - {after_s: 0.077, completion: 0.896, target: [-2.421, -2.468]}
-          - {after_s: 0.020, completion: 0.994, target: [-0.578, -1.722]}
-          - {after_s: 0.074, completion: 0.890, target: [-1.152, -2.271]}
-          - {after_s: 0.046, completion: 0.971, target: [-2.235, -1.479]}
-          - {after_s: 0.012, completion: 0.982, target: [-1.746, -1.852]}
-          - {after_s: 0.051, completion: 0.907, target: [-1.648, -2.247]}
-          - {after_s: 0.154, completion: 0.933, target: [-1.879, -0.899]}
-          - {after_s: 0.182, completion: 0.925, target: [-0.547, -1.853]}
-          - {after_s: 0.012, completion: 0.748, target: [2.428, -1.635]}
-          - {after_s: 0.054, completion: 0.969, target: [1.847, 0.072]}
-          - {after_s: 0.089, completion: 0.962, target: [0.922, -2.351]}
-          - {after_s: 0.012, completion: 0.844, target: [0.703, -2.270]}
-          - {after_s: 0.010, completion: 0.913, target: [3.668, -1.496]}
-          - {after_s: 0.028, completion: 0.999, target: [2.172, -1.762]}
-      - start: [2.172, -1.762]
-        target: [2.249, -1.739]
-        timeout_s: 45.1
-        changes:
-          - {after_s: 0.060, completion: 0.973, target: [2.294, -0.500]}
-          - {after_s: 0.040, completion: 0.848, target: [2.898, 1.833]}
-          - {after_s: 0.025, completion: 0.812, target: [3.309, 2.456]}
-          - {after_s: 0.122, completion: 0.980, target: [3.269, 2.544]}
-          - {after_s: 0.003, completion: 0.923, target: [2.851, 2.213]}
-          - {after_s: 0.024, completion: 0.966, target: [2.750, 2.690]}
-          - {after_s: 0.017, completion: 0.995, target: [2.256, 1.638]}
-          - {after_s: 0.079, completion: 0.959, target: [1.573, 0.983]}
-          - {after_s: 0.056, completion: 0.994, target: [1.931, 0.560]}
-          - {after_s: 0.033, completion: 0.874, target: [1.827, 0.485]}
-          - {after_s: 0.005, completion: 0.922, target: [0.392, 0.071]}
-          - {after_s: 0.272, completion: 0.939, target: [0.201, -0.153]}
-          - {after_s: 0.044, completion: 0.820, target: [0.882, -2.340]}
-          - {after_s: 0.122, completion: 0.750, target: [3.997, 1.265]}
-          - {after_s: 0.076, completion: 0.961, target: [3.047, 2.709]}
-          - {after_s: 0.070, completion: 0.852, target: [1.893, 1.914]}
-          - {after_s: 0.083, completion: 0.940, target: [-4.033, 2.170]}
-          - {after_s: 0.020, completion: 0.984, target: [-3.534, 2.334]}
-          - {after_s: 0.082, completion: 0.964, target: [-3.389, 2.090]}
-          - {after_s: 0.008, completion: 1.000, target: [-3.537, 2.093]}
-          - {after_s: 0.024, completion: 0.624, target: [-2.045, 2.410]}
-          - {after_s: 0.030, completion: 0.886, target: [-2.572, 2.336]}
-          - {after_s: 0.008, completion: 0.574, target: [-3.794, 1.805]}
-          - {after_s: 0.019, completion: 0.975, target: [-4.177, 2.339]}
-          - {after_s: 0.012, completion: 0.958, target: [-3.849, 1.276]}
-          - {after_s: 0.236, completion: 0.959, target: [-3.160, 1.352]}
-          - {after_s: 0.331, completion: 0.992, target: [-0.952, 2.188]}
-          - {after_s: 0.023, completion: 0.962, target: [0.090, -0.982]}
-          - {after_s: 0.081, completion: 0.718, target: [3.936, -1.290]}
-          - {after_s: 0.050, completion: 0.994, target: [3.291, -0.783]}
-          - {after_s: 0.011, completion: 0.788, target: [2.271, 2.087]}
-          - {after_s: 0.032, completion: 0.966, target: [0.512, 1.776]}
-          - {after_s: 0.087, completion: 0.991, target: [0.799, 1.820]}
-          - {after_s: 0.315, completion: 0.953, target: [1.071, 1.815]}
-          - {after_s: 0.063, completion: 0.920, target: [1.855, 0.574]}
-          - {after_s: 0.008, completion: 0.999, target: [2.504, 0.078]}
-          - {after_s: 0.005, completion: 0.921, target: [2.340, -0.047]}
-          - {after_s: 0.044, completion: 1.000, target: [1.838, -1.397]}
-          - {after_s: 0.105, completion: 0.993, target: [2.448, -1.868]}
-          - {after_s: 0.056, completion: 0.999, target: [2.274, -1.246]}
-          - {after_s: 0.118, completion: 0.981, target: [1.674, -0.546]}
-          - {after_s: 0.011, completion: 1.000, target: [2.726, 0.007]}
-          - {after_s: 0.038, completion: 0.985, target: [2.513, 1.236]}
-          - {after_s: 0.046, completion: 0.991, target: [4.131, 1.235]}
-          - {after_s: 0.071, completion: 0.925, target: [2.204, 2.180]}
-          - {after_s: 0.013, completion: 0.994, target: [2.200, 1.923]}
-          - {after_s: 0.023, completion: 0.675, target: [2.099, 1.773]}
-          - {after_s: 0.242, completion: 0.912, target: [0.223, 1.462]}
-          - {after_s: 0.133, completion: 0.787, target: [-1.929, 1.367]}
-          - {after_s: 0.017, completion: 0.605, target: [-0.972, 1.735]}
-          - {after_s: 0.036, completion: 0.788, target: [-2.499, -0.354]}
-          - {after_s: 0.003, completion: 0.955, target: [0.004, -1.480]}
-          - {after_s: 0.028, completion: 0.856, target: [0.470, -1.601]}
-          - {after_s: 0.008, completion: 0.878, target: [2.347, 2.523]}
-          - {after_s: 0.039, completion: 0.987, target: [2.744, 1.976]}
-          - {after_s: 0.160, completion: 0.834, target: [2.908, 2.054]}
-          - {after_s: 0.043, completion: 0.980, target: [2.948, 1.921]}
-          - {after_s: 0.039, completion: 0.775, target: [1.273, 2.318]}
-          - {after_s: 0.007, completion: 0.950, target: [-0.837, -0.742]}
-          - {after_s: 0.406, completion: 0.918, target: [-1.116, 0.095]}
-          - {after_s: 0.031, completion: 0.984, target: [-4.106, -2.061]}
-          - {after_s: 0.050, completion: 0.959, target: [-3.199, -2.404]}
-      - start: [-3.199, -2.404]
-        target: [-3.125, -2.495]
-        timeout_s: 9.1
-        changes:
-          - {after_s: 0.033, completion: 0.998, target: [-3.238, -2.669]}
-      - start: [-3.238, -2.669]
-        target: [-3.256, -2.634]
-        timeout_s: 15.3
-        changes:
-          - {after_s: 0.058, completion: 0.964, target: [-4.175, -2.730]}
-          - {after_s: 0.053, completion: 0.878, target: [-1.989, -0.945]}
-          - {after_s: 0.057, completion: 0.709, target: [-2.624, -2.614]}
-      - start: [-2.624, -2.614]
-        target: [-2.880, -2.648]
-        timeout_s: 12.6
-        changes:
-          - {after_s: 0.005, completion: 0.847, target: [-2.477, -2.523]}
-          - {after_s: 0.250, completion: 0.819, target: [-3.295, -2.610]}
-          - {after_s: 0.069, completion: 0.976, target: [-3.491, -1.697]}
-          - {after_s: 0.218, completion: 0.988, target: [-2.664, -2.265]}
-      - start: [-2.664, -2.265]
-        target: [-2.124, -1.816]
-        timeout_s: 39.6
-        changes:
-          - {after_s: 0.017, completion: 0.705, target: [1.263, -0.933]}
-          - {after_s: 0.069, completion: 0.893, target: [1.417, -1.646]}
-          - {after_s: 0.084, completion: 0.965, target: [1.936, -1.265]}
-          - {after_s: 0.150, completion: 0.973, target: [2.846, -1.377]}
-          - {after_s: 0.041, completion: 0.999, target: [2.511, -2.571]}
-          - {after_s: 0.134, completion: 0.802, target: [2.778, -2.366]}
-          - {after_s: 0.084, completion: 1.000, target: [3.022, -1.946]}
-          - {after_s: 0.064, completion: 0.710, target: [2.762, -2.345]}
-          - {after_s: 0.021, completion: 0.953, target: [1.967, -1.625]}
-          - {after_s: 0.044, completion: 0.934, target: [2.290, -1.881]}
-          - {after_s: 0.014, completion: 0.576, target: [-0.026, 0.467]}
-          - {after_s: 0.039, completion: 0.926, target: [-0.051, 0.154]}
-          - {after_s: 0.051, completion: 0.762, target: [0.021, -0.036]}
-          - {after_s: 0.084, completion: 0.924, target: [-0.320, 0.017]}
-          - {after_s: 0.035, completion: 0.753, target: [-0.776, -0.517]}
-          - {after_s: 0.424, completion: 0.992, target: [-0.117, -0.779]}
-          - {after_s: 0.460, completion: 0.965, target: [2.195, -1.704]}
-          - {after_s: 0.024, completion: 0.960, target: [2.915, -1.396]}
-          - {after_s: 0.075, completion: 0.995, target: [3.072, -1.424]}
-          - {after_s: 0.200, completion: 0.845, target: [3.298, 0.850]}
-          - {after_s: 0.161, completion: 0.850, target: [3.194, 0.854]}
-          - {after_s: 0.159, completion: 0.969, target: [3.508, 2.363]}
-          - {after_s: 0.963, completion: 0.582, target: [2.458, 0.302]}
-          - {after_s: 0.335, completion: 0.991, target: [1.945, 0.754]}
-          - {after_s: 0.117, completion: 0.998, target: [0.765, 2.392]}
-          - {after_s: 0.141, completion: 0.998, target: [2.058, 2.625]}
-          - {after_s: 0.046, completion: 0.911, target: [2.563, 2.335]}
-          - {after_s: 0.024, completion: 0.956, target: [3.439, 1.569]}
-          - {after_s: 0.067, completion: 0.999, target: [1.541, 0.123]}
-          - {after_s: 0.057, completion: 0.983, target: [1.818, 0.370]}
-          - {after_s: 0.043, completion: 0.990, target: [0.134, 1.939]}
-          - {after_s: 0.041, completion: 0.985, target: [-0.131, 2.579]}
-          - {after_s: 0.065, completion: 0.973, target: [-2.511, 1.937]}
-      - start: [-2.511, 1.937]
-        target: [-1.033, 1.457]
-        timeout_s: 22.3
-        changes:
-          - {after_s: 0.019, completion: 0.975, target: [1.886, 2.628]}
-          - {after_s: 0.475, completion: 0.771, target: [0.680, 0.593]}
-      - start: [0.680, 0.593]
-        target: [1.014, 0.301]
-        timeout_s: 21.8
-        changes:
-          - {after_s: 0.062, completion: 0.927, target: [1.304, 1.240]}
-          - {after_s: 0.053, completion: 0.981, target: [1.013, 1.526]}
-          - {after_s: 0.156, completion: 0.977, target: [1.682, 0.606]}
-          - {after_s: 0.025, completion: 0.993, target: [2.019, 0.633]}
-          - {after_s: 0.042, completion: 0.710, target: [-3.263, -1.439]}
-          - {after_s: 0.051, completion: 0.716, target: [-1.501, -0.678]}
-          - {after_s: 0.024, completion: 0.957, target: [-0.183, -2.061]}
-          - {after_s: 0.036, completion: 0.949, target: [-0.756, 0.517]}
-          - {after_s: 0.055, completion: 0.983, target: [-1.117, 0.319]}
-          - {after_s: 0.004, completion: 1.000, target: [-3.048, -0.008]}
-          - {after_s: 0.036, completion: 0.995, target: [-2.194, -0.511]}
-          - {after_s: 0.011, completion: 0.998, target: [-1.111, -0.438]}
-      - start: [-1.111, -0.438]
-        target: [-1.198, -0.417]
-        timeout_s: 30.1
-        changes:
-          - {after_s: 0.048, completion: 0.995, target: [-2.330, -1.486]}
-          - {after_s: 0.006, completion: 0.708, target: [-2.157, -0.803]}
-          - {after_s: 0.049, completion: 0.998, target: [-0.444, -1.973]}
-          - {after_s: 0.084, completion: 0.985, target: [0.435, -2.444]}
-          - {after_s: 0.018, completion: 0.426, target: [-0.214, -1.999]}
-          - {after_s: 0.092, completion: 0.868, target: [0.480, -2.587]}
-          - {after_s: 0.024, completion: 0.998, target: [0.195, -2.408]}
-          - {after_s: 0.054, completion: 0.934, target: [1.244, -0.012]}
-          - {after_s: 0.052, completion: 0.995, target: [2.847, -0.435]}
-          - {after_s: 0.442, completion: 0.936, target: [1.365, -0.855]}
-          - {after_s: 0.028, completion: 0.902, target: [1.623, -0.921]}
-          - {after_s: 0.002, completion: 0.933, target: [3.038, -1.812]}
-          - {after_s: 0.025, completion: 0.954, target: [2.124, -1.729]}
-          - {after_s: 0.035, completion: 0.841, target: [2.510, -1.915]}
-          - {after_s: 0.053, completion: 0.834, target: [1.379, -1.250]}
-          - {after_s: 0.024, completion: 1.000, target: [2.001, -1.006]}
-          - {after_s: 0.124, completion: 0.685, target: [2.299, 0.837]}
-          - {after_s: 0.076, completion: 0.768, target: [2.282, 0.597]}
-          - {after_s: 0.013, completion: 0.945, target: [2.237, 0.858]}
-          - {after_s: 0.181, completion: 0.994, target: [1.914, 1.477]}
-      - start: [1.914, 1.477]
-        target: [1.938, 1.471]
-        timeout_s: 22.2
-        changes:
-          - {after_s: 0.019, completion: 0.997, target: [2.404, 1.894]}
-          - {after_s: 0.086, completion: 0.997, target: [-2.263, -1.952]}
-          - {after_s: 0.004, completion: 0.903, target: [-1.784, -1.724]}
-          - {after_s: 0.051, completion: 0.558, target: [-0.617, 0.843]}
-          - {after_s: 0.125, completion: 0.973, target: [-0.665, 0.818]}
-          - {after_s: 0.157, completion: 0.859, target: [-1.802, 1.882]}
-          - {after_s: 0.014, completion: 0.913, target: [-1.619, 2.011]}
-          - {after_s: 0.177, completion: 0.674, target: [-0.791, 0.745]}
-      - start: [-0.791, 0.745]
-        target: [-2.857, 0.140]
-        timeout_s: 33.5
-        changes:
-          - {after_s: 0.034, completion: 0.763, target: [-1.550, -1.734]}
-          - {after_s: 0.019, completion: 0.732, target: [-0.509, -0.169]}
-          - {after_s: 0.162, completion: 0.927, target: [-0.696, -0.433]}
-          - {after_s: 0.112, completion: 0.989, target: [-0.826, 0.275]}
-          - {after_s: 0.050, completion: 0.940, target: [-1.513, 0.664]}
-          - {after_s: 0.084, completion: 0.996, target: [0.835, 0.161]}
-          - {after_s: 0.060, completion: 0.990, target: [2.966, -0.006]}
-          - {after_s: 0.298, completion: 0.974, target: [2.610, -0.969]}
-          - {after_s: 0.026, completion: 0.880, target: [2.787, -1.083]}
-          - {after_s: 0.109, completion: 0.765, target: [2.722, -0.294]}
-          - {after_s: 0.027, completion: 0.778, target: [-0.260, -2.517]}
-          - {after_s: 0.005, completion: 0.976, target: [-0.190, -1.091]}
-          - {after_s: 0.343, completion: 0.914, target: [2.758, -2.147]}
-          - {after_s: 0.079, completion: 0.827, target: [2.116, -0.880]}
-          - {after_s: 0.019, completion: 0.936, target: [0.972, -2.124]}
-          - {after_s: 0.044, completion: 0.984, target: [3.057, -0.620]}
-          - {after_s: 0.017, completion: 0.747, target: [2.362, -1.128]}
-          - {after_s: 0.021, completion: 0.868, target: [0.659, -1.043]}
-          - {after_s: 0.043, completion: 0.872, target: [3.490, -2.357]}
-          - {after_s: 0.008, completion: 0.860, target: [3.114, 1.455]}
-          - {after_s: 0.006, completion: 0.888, target: [2.938, 2.667]}
-          - {after_s: 0.020, completion: 0.977, target: [2.969, 2.017]}
-          - {after_s: 0.008, completion: 0.832, target: [2.091, 1.942]}
-          - {after_s: 0.012, completion: 0.909, target: [0.728, 2.442]}
-          - {after_s: 0.037, completion: 0.996, target: [0.853, 2.440]}
-          - {after_s: 0.012, completion: 0.811, target: [1.026, 1.949]}
-          - {after_s: 0.004, completion: 0.993, target: [-0.207, 1.808]}
-          - {after_s: 0.031, completion: 0.939, target: [0.043, 1.443]}
-          - {after_s: 0.031, completion: 0.999, target: [-1.526, 1.214]}
-          - {after_s: 0.098, completion: 0.997, target: [-0.250, 2.661]}
-          - {after_s: 0.056, completion: 0.988, target: [0.118, 2.488]}
-      - start: [0.118, 2.488]
-        target: [0.567, 1.899]
-        timeout_s: 16.2
-        changes:
-          - {after_s: 0.082, completion: 0.807, target: [1.108, 2.177]}
-          - {after_s: 0.035, completion: 0.962, target: [1.041, -0.039]}
-          - {after_s: 0.039, completion: 0.956, target: [0.957, 0.665]}
-      - start: [0.957, 0.665]
-        target: [0.989, 0.444]
-        timeout_s: 43.0
-        changes:
-          - {after_s: 0.028, completion: 0.903, target: [-0.107, 0.970]}
-          - {after_s: 0.065, completion: 0.718, target: [0.114, 1.379]}
-          - {after_s: 0.034, completion: 0.914, target: [0.244, 0.829]}
-          - {after_s: 0.018, completion: 1.000, target: [-0.538, 0.501]}
-          - {after_s: 0.045, completion: 0.999, target: [1.225, 0.038]}
-          - {after_s: 0.108, completion: 0.994, target: [0.753, -0.081]}
-          - {after_s: 0.020, completion: 0.996, target: [0.930, -0.030]}
-          - {after_s: 0.051, completion: 0.483, target: [1.518, -1.136]}
-          - {after_s: 0.472, completion: 0.888, target: [-1.379, -0.230]}
-          - {after_s: 0.047, completion: 0.808, target: [-0.841, -0.441]}
-          - {after_s: 0.002, completion: 0.966, target: [0.431, -0.588]}
-          - {after_s: 0.026, completion: 0.969, target: [0.459, -0.264]}
-          - {after_s: 0.170, completion: 0.873, target: [-0.437, -0.136]}
-          - {after_s: 0.038, completion: 0.955, target: [-2.048, -0.598]}
-          - {after_s: 0.015, completion: 0.966, target: [-3.475, 1.341]}
-          - {after_s: 0.323, completion: 0.979, target: [-0.526, -0.800]}
-          - {after_s: 0.094, completion: 0.987, target: [-0.571, -1.012]}
-          - {after_s: 0.242, completion: 0.877, target: [-0.078, -1.231]}
-          - {after_s: 0.044, completion: 0.946, target: [1.566, -0.830]}
-          - {after_s: 0.148, completion: 0.816, target: [1.393, -1.071]}
-          - {after_s: 0.329, completion: 0.661, target: [0.866, -0.933]}
-          - {after_s: 0.033, completion: 0.714, target: [2.199, -1.856]}
-          - {after_s: 0.035, completion: 0.968, target: [-0.153, -2.449]}
-          - {after_s: 0.371, completion: 0.621, target: [0.683, -2.149]}
-          - {after_s: 0.079, completion: 0.978, target: [2.439, 1.370]}
-          - {after_s: 0.017, completion: 0.990, target: [2.879, -0.179]}
-          - {after_s: 0.135, completion: 0.738, target: [2.563, 0.253]}
-          - {after_s: 0.024, completion: 0.961, target: [2.376, -2.545]}
-          - {after_s: 0.198, completion: 0.897, target: [1.145, -0.184]}
-          - {after_s: 0.036, completion: 0.969, target: [-0.328, -0.800]}
-          - {after_s: 0.068, completion: 0.807, target: [2.521, -2.631]}
-          - {after_s: 0.212, completion: 0.517, target: [0.457, -2.635]}
-          - {after_s: 0.084, completion: 0.891, target: [0.134, -2.048]}
-          - {after_s: 0.051, completion: 0.981, target: [0.351, -1.535]}
-          - {after_s: 0.134, completion: 0.975, target: [-1.948, -0.311]}
-          - {after_s: 0.016, completion: 0.797, target: [-3.213, -1.533]}
-          - {after_s: 0.075, completion: 0.988, target: [-2.645, 0.493]}
-          - {after_s: 0.020, completion: 0.985, target: [-2.928, 0.672]}
-          - {after_s: 0.026, completion: 0.842, target: [-2.922, -0.299]}
-          - {after_s: 0.091, completion: 0.837, target: [-2.210, 0.083]}
-          - {after_s: 0.015, completion: 0.944, target: [1.939, -0.207]}
-          - {after_s: 0.139, completion: 0.998, target: [2.112, -0.612]}
-          - {after_s: 0.291, completion: 0.959, target: [3.309, -0.896]}
-          - {after_s: 0.066, completion: 0.862, target: [3.526, -1.650]}
-      - start: [3.526, -1.650]
-        target: [4.056, -1.734]
-        timeout_s: 28.7
-        changes:
-          - {after_s: 0.026, completion: 0.986, target: [3.048, -0.623]}
-          - {after_s: 0.161, completion: 0.894, target: [-0.773, 2.119]}
-          - {after_s: 0.046, completion: 0.733, target: [-0.581, 2.575]}
-          - {after_s: 0.018, completion: 0.847, target: [-0.638, 1.247]}
-          - {after_s: 0.037, completion: 0.794, target: [-0.375, 0.922]}
-          - {after_s: 0.289, completion: 0.605, target: [-0.592, 1.110]}
-          - {after_s: 0.030, completion: 0.951, target: [-0.715, 0.907]}
-          - {after_s: 0.004, completion: 0.963, target: [-0.140, 0.458]}
-          - {after_s: 0.099, completion: 0.902, target: [-0.499, 0.792]}
-          - {after_s: 0.032, completion: 1.000, target: [-0.432, 0.865]}
-          - {after_s: 0.022, completion: 0.956, target: [-0.347, 2.509]}
-          - {after_s: 0.394, completion: 0.959, target: [-1.129, 2.592]}
-          - {after_s: 0.079, completion: 0.972, target: [-1.296, 0.625]}
-          - {after_s: 0.041, completion: 0.999, target: [-0.795, -1.337]}
-      - start: [-0.795, -1.337]
-        target: [-2.338, -0.298]
-        timeout_s: 14.2
-        changes:
-          - {after_s: 0.148, completion: 0.998, target: [-2.651, -0.690]}
-          - {after_s: 0.118, completion: 0.699, target: [-2.820, -0.874]}
-          - {after_s: 0.087, completion: 0.999, target: [-2.069, -1.561]}
-          - {after_s: 0.008, completion: 0.922, target: [-2.155, -0.791]}
-      - start: [-2.155, -0.791]
-        target: [-1.261, -0.089]
-        timeout_s: 18.5
-        changes:
-          - {after_s: 0.015, completion: 0.889, target: [-1.417, -0.055]}
-          - {after_s: 0.152, completion: 0.921, target: [-0.706, 2.285]}
-          - {after_s: 0.073, completion: 0.907, target: [-1.979, 2.120]}
-          - {after_s: 0.012, completion: 0.986, target: [-1.561, 0.829]}
-          - {after_s: 0.082, completion: 0.920, target: [-1.572, 0.977]}
-          - {after_s: 0.027, completion: 0.822, target: [-2.040, 0.140]}
-      - start: [-2.040, 0.140]
-        target: [1.683, 0.920]
-        timeout_s: 26.1
-        changes:
-          - {after_s: 0.017, completion: 0.732, target: [1.692, 0.700]}
-          - {after_s: 0.003, completion: 1.000, target: [3.479, -2.707]}
-          - {after_s: 0.024, completion: 0.818, target: [3.680, -1.905]}
-          - {after_s: 0.039, completion: 0.981, target: [3.543, -2.017]}
-          - {after_s: 0.124, completion: 0.898, target: [3.264, -1.070]}
-          - {after_s: 0.069, completion: 0.954, target: [3.519, -2.412]}
-          - {after_s: 0.059, completion: 0.890, target: [1.299, -0.721]}
-          - {after_s: 0.159, completion: 0.803, target: [2.289, -1.279]}
-          - {after_s: 0.071, completion: 0.945, target: [2.230, -0.865]}
-      - start: [2.230, -0.865]
-        target: [2.785, -0.782]
-        timeout_s: 18.2
-        changes:
-          - {after_s: 0.246, completion: 0.978, target: [1.046, -1.243]}
-          - {after_s: 0.003, completion: 0.999, target: [1.164, -1.397]}
-          - {after_s: 0.093, completion: 0.980, target: [1.173, -1.442]}
-          - {after_s: 0.031, completion: 0.942, target: [1.131, -2.187]}
-          - {after_s: 0.106, completion: 0.962, target: [3.401, -1.875]}
-      - start: [3.401, -1.875]
-        target: [1.807, -2.437]
-        timeout_s: 28.7
-        changes:
-          - {after_s: 0.076, completion: 0.999, target: [2.213, -1.978]}
-          - {after_s: 0.010, completion: 0.927, target: [2.546, -2.487]}
-          - {after_s: 0.041, completion: 0.988, target: [2.318, -1.627]}
-          - {after_s: 0.143, completion: 0.731, target: [1.955, -1.566]}
-          - {after_s: 0.056, completion: 0.891, target: [-1.276, -0.886]}
-          - {after_s: 0.062, completion: 0.734, target: [-0.985, -1.152]}
-          - {after_s: 0.004, completion: 0.840, target: [-0.869, -1.383]}
-          - {after_s: 0.063, completion: 0.999, target: [1.586, 1.817]}
-          - {after_s: 0.028, completion: 0.972, target: [2.507, 1.491]}
-          - {after_s: 0.044, completion: 0.715, target: [1.889, 1.661]}
-          - {after_s: 0.020, completion: 0.799, target: [1.531, 2.348]}
-          - {after_s: 0.657, completion: 0.982, target: [1.387, 2.347]}
-          - {after_s: 0.260, completion: 0.815, target: [2.148, 1.543]}
-          - {after_s: 0.122, completion: 0.781, target: [2.158, 1.083]}
-          - {after_s: 0.167, completion: 0.960, target: [2.493, -1.262]}
-          - {after_s: 0.179, completion: 0.728, target: [2.206, -0.890]}
-          - {after_s: 0.453, completion: 0.777, target: [3.079, 1.891]}
-          - {after_s: 0.029, completion: 0.836, target: [3.083, 1.488]}
-          - {after_s: 0.023, completion: 0.678, target: [2.637, 1.486]}
-      - start: [2.637, 1.486]
-        target: [2.844, 1.694]
-        timeout_s: 29.4
-        changes:
-          - {after_s: 0.031, completion: 0.867, target: [2.003, 2.339]}
-          - {after_s: 0.470, completion: 0.954, target: [1.175, 2.674]}
-          - {after_s: 0.042, completion: 0.931, target: [1.119, 2.192]}
-          - {after_s: 0.096, completion: 0.860, target: [0.076, 2.481]}
-          - {after_s: 0.025, completion: 0.914, target: [0.142, 2.557]}
-          - {after_s: 0.042, completion: 0.990, target: [0.366, 2.080]}
-          - {after_s: 0.022, completion: 0.992, target: [1.684, 0.967]}
-          - {after_s: 0.041, completion: 0.972, target: [1.871, 0.324]}
-          - {after_s: 0.081, completion: 0.999, target: [2.183, 0.708]}
-          - {after_s: 0.094, completion: 0.909, target: [2.020, 0.643]}
-          - {after_s: 0.031, completion: 0.931, target: [-0.367, -2.156]}
-          - {after_s: 0.024, completion: 0.541, target: [1.439, 1.849]}
-          - {after_s: 0.019, completion: 0.996, target: [1.716, 2.168]}
-          - {after_s: 0.080, completion: 0.689, target: [-2.507, -2.645]}
-          - {after_s: 0.028, completion: 1.000, target: [-1.502, -1.649]}
-          - {after_s: 0.012, completion: 0.840, target: [-0.421, -2.103]}
-      - start: [-0.421, -2.103]
-        target: [1.046, -0.465]
-        timeout_s: 34.0
-        changes:
-          - {after_s: 0.065, completion: 0.981, target: [1.214, 0.329]}
-          - {after_s: 0.040, completion: 0.861, target: [-4.205, 2.194]}
-          - {after_s: 0.071, completion: 0.967, target: [-3.833, 1.820]}
-          - {after_s: 0.142, completion: 0.924, target: [-3.582, 1.449]}
-          - {after_s: 0.153, completion: 0.943, target: [-1.507, 2.374]}
-          - {after_s: 0.030, completion: 0.684, target: [-1.244, 1.807]}
-          - {after_s: 0.043, completion: 0.972, target: [-0.985, 1.747]}
-          - {after_s: 0.018, completion: 0.891, target: [3.526, -2.391]}
-          - {after_s: 0.088, completion: 1.000, target: [2.981, -1.173]}
-          - {after_s: 0.051, completion: 0.728, target: [2.907, -1.508]}
-          - {after_s: 0.160, completion: 0.334, target: [3.345, -1.503]}
-          - {after_s: 0.052, completion: 0.978, target: [2.195, -0.158]}
-          - {after_s: 0.103, completion: 0.854, target: [2.664, -2.147]}
-          - {after_s: 0.191, completion: 0.850, target: [2.294, -1.659]}
-          - {after_s: 0.048, completion: 0.762, target: [2.414, -1.811]}
-          - {after_s: 0.289, completion: 0.943, target: [2.531, -1.865]}
-          - {after_s: 0.145, completion: 0.964, target: [1.170, -0.643]}
-      - start: [1.170, -0.643]
-        target: [0.984, -0.921]
-        timeout_s: 36.1
-        changes:
-          - {after_s: 0.041, completion: 0.971, target: [1.244, 1.668]}
-          - {after_s: 0.040, completion: 1.000, target: [2.423, -2.221]}
-          - {after_s: 0.073, completion: 0.839, target: [1.922, -1.297]}
-          - {after_s: 0.055, completion: 0.988, target: [2.178, -1.480]}
-          - {after_s: 0.008, completion: 0.991, target: [-1.858, 1.311]}
-          - {after_s: 0.037, completion: 0.987, target: [-0.967, 1.434]}
-          - {after_s: 0.047, completion: 0.997, target: [-0.369, 2.372]}
-          - {after_s: 0.057, completion: 1.000, target: [-1.037, 1.368]}
-          - {after_s: 0.056, completion: 0.992, target: [-1.374, -1.561]}
-          - {after_s: 0.019, completion: 0.940, target: [-1.399, 1.691]}
-          - {after_s: 0.028, completion: 0.907, target: [-1.309, 1.426]}
-          - {after_s: 0.037, completion: 0.816, target: [-2.723, 2.160]}
-          - {after_s: 0.278, completion: 0.992, target: [-2.324, 0.754]}
-          - {after_s: 0.126, completion: 0.661, target: [-2.292, 1.273]}
-          - {after_s: 0.008, completion: 0.799, target: [1.712, -0.123]}
-          - {after_s: 0.028, completion: 0.776, target: [-0.625, 0.309]}
-          - {after_s: 0.032, completion: 0.957, target: [0.576, -1.171]}
-          - {after_s: 0.015, completion: 0.889, target: [2.361, -2.019]}
-          - {after_s: 0.054, completion: 0.855, target: [2.578, -2.420]}
-          - {after_s: 0.011, completion: 0.927, target: [2.143, -2.608]}
-          - {after_s: 0.020, completion: 0.940, target: [-2.881, 1.289]}
-          - {after_s: 0.059, completion: 0.999, target: [-1.507, 2.289]}
-          - {after_s: 0.017, completion: 0.999, target: [-3.316, 2.282]}
-          - {after_s: 0.125, completion: 0.181, target: [-2.497, 0.867]}
-          - {after_s: 0.005, completion: 0.988, target: [-1.810, 1.034]}
-          - {after_s: 0.029, completion: 0.983, target: [-2.146, 1.210]}
-          - {after_s: 0.057, completion: 0.938, target: [-2.067, 1.452]}
-          - {after_s: 0.078, completion: 0.993, target: [-1.880, 2.057]}
-          - {after_s: 0.181, completion: 0.979, target: [-1.936, -1.324]}
-          - {after_s: 0.007, completion: 0.960, target: [-2.073, -1.051]}
-          - {after_s: 0.020, completion: 0.963, target: [-2.589, -1.143]}
-          - {after_s: 0.004, completion: 0.959, target: [-1.626, -0.924]}
-          - {after_s: 0.060, completion: 0.978, target: [-1.373, -0.990]}
-          - {after_s: 0.071, completion: 0.942, target: [-1.040, -0.484]}
-          - {after_s: 0.032, completion: 0.991, target: [-2.233, -0.469]}
-          - {after_s: 0.507, completion: 0.986, target: [-2.039, -0.806]}
-          - {after_s: 0.065, completion: 0.730, target: [-2.239, 2.708]}
-          - {after_s: 0.020, completion: 0.996, target: [-1.894, 2.699]}
-          - {after_s: 0.135, completion: 0.966, target: [-2.174, 2.735]}
-          - {after_s: 0.468, completion: 0.994, target: [-0.425, 1.382]}
-          - {after_s: 0.068, completion: 0.840, target: [-0.858, 2.250]}
-          - {after_s: 0.046, completion: 1.000, target: [-2.360, 1.294]}
-          - {after_s: 0.011, completion: 0.982, target: [0.001, -2.055]}
-          - {after_s: 0.129, completion: 0.998, target: [0.572, -2.258]}
-          - {after_s: 0.048, completion: 0.998, target: [-0.091, -2.490]}
-          - {after_s: 0.002, completion: 0.561, target: [0.549, -1.945]}
-          - {after_s: 0.115, completion: 0.992, target: [0.649, -1.783]}
-          - {after_s: 0.062, completion: 0.979, target: [0.553, -2.161]}
-          - {after_s: 0.116, completion: 0.984, target: [0.896, -2.591]}
-          - {after_s: 0.020, completion: 0.976, target: [0.603, -2.747]}
-          - {after_s: 0.173, completion: 0.947, target: [-0.532, -1.548]}
-          - {after_s: 0.035, completion: 0.955, target: [0.247, -1.195]}
-          - {after_s: 0.084, completion: 0.913, target: [-1.059, 1.343]}
-          - {after_s: 0.249, completion: 1.000, target: [-3.431, -1.317]}
-          - {after_s: 0.022, completion: 0.923, target: [0.879, -2.626]}
-          - {after_s: 0.009, completion: 0.792, target: [0.289, -0.924]}
-          - {after_s: 0.076, completion: 0.862, target: [0.039, -1.219]}
-          - {after_s: 0.007, completion: 0.996, target: [1.868, -1.544]}
-          - {after_s: 0.022, completion: 0.965, target: [3.604, -1.692]}
-          - {after_s: 0.043, completion: 0.996, target: [2.647, -0.693]}
-          - {after_s: 0.007, completion: 0.937, target: [-2.939, 0.468]}
-          - {after_s: 0.166, completion: 0.751, target: [-2.382, 0.012]}
-          - {after_s: 0.066, completion: 0.962, target: [-2.610, -0.141]}
-          - {after_s: 0.127, completion: 0.473, target: [-1.042, -1.500]}
-          - {after_s: 0.028, completion: 0.998, target: [1.793, -0.609]}
-          - {after_s: 0.383, completion: 0.943, target: [0.993, -1.238]}
-          - {after_s: 0.183, completion: 0.979, target: [3.268, 0.646]}
-          - {after_s: 0.159, completion: 0.999, target: [1.892, -0.415]}
-          - {after_s: 0.004, completion: 0.994, target: [2.503, -0.773]}
-          - {after_s: 0.036, completion: 0.994, target: [0.898, -0.487]}
-          - {after_s: 0.071, completion: 0.641, target: [1.336, -0.515]}
-          - {after_s: 0.008, completion: 0.607, target: [1.069, -1.165]}
-          - {after_s: 0.055, completion: 0.892, target: [-1.251, 0.706]}
-          - {after_s: 0.040, completion: 0.900, target: [-0.477, 0.943]}
-          - {after_s: 0.130, completion: 0.954, target: [-0.279, 0.768]}
-          - {after_s: 0.117, completion: 0.706, target: [-1.644, 1.341]}
-          - {after_s: 0.030, completion: 0.704, target: [-1.208, 1.041]}
-          - {after_s: 0.069, completion: 0.775, target: [-0.719, 0.780]}
-          - {after_s: 0.118, completion: 0.998, target: [-1.352, 0.999]}
-          - {after_s: 0.168, completion: 0.939, target: [-0.996, 0.764]}
-          - {after_s: 0.040, completion: 0.952, target: [-1.695, 1.014]}
-          - {after_s: 0.027, completion: 0.944, target: [-0.711, -2.686]}
-          - {after_s: 0.020, completion: 0.996, target: [-1.520, 0.057]}
-      - start: [-1.520, 0.057]
-        target: [-1.516, 0.134]
-        timeout_s: 31.7
-        changes:
-          - {after_s: 0.003, completion: 0.875, target: [-1.589, 0.535]}
-          - {after_s: 0.009, completion: 0.992, target: [-1.185, 0.509]}
-          - {after_s: 0.024, completion: 0.943, target: [0.676, -1.254]}
-          - {after_s: 0.014, completion: 0.913, target: [-1.245, -0.783]}
-          - {after_s: 0.137, completion: 0.732, target: [-0.347, -0.720]}
-          - {after_s: 0.030, completion: 0.925, target: [-0.055, -0.263]}
-          - {after_s: 0.016, completion: 0.916, target: [1.660, -1.528]}
-          - {after_s: 0.138, completion: 0.892, target: [-0.034, -1.173]}
-          - {after_s: 0.033, completion: 0.817, target: [0.353, -1.505]}
-          - {after_s: 0.032, completion: 1.000, target: [-3.413, 2.310]}
-          - {after_s: 0.291, completion: 0.982, target: [-2.819, 2.493]}
-          - {after_s: 0.031, completion: 0.999, target: [-2.982, 2.156]}
-          - {after_s: 0.104, completion: 0.763, target: [-2.911, 1.913]}
-      - start: [-2.911, 1.913]
-        target: [-2.931, 1.870]
-        timeout_s: 27.7
-        changes:
-          - {after_s: 0.034, completion: 0.960, target: [-1.473, -2.500]}
-          - {after_s: 0.002, completion: 0.702, target: [-1.985, -1.354]}
-          - {after_s: 0.087, completion: 0.958, target: [-2.399, -0.474]}
-          - {after_s: 0.114, completion: 0.868, target: [3.893, 2.257]}
-          - {after_s: 0.106, completion: 0.821, target: [3.267, 2.692]}
-          - {after_s: 0.010, completion: 0.906, target: [-1.885, 1.451]}
-          - {after_s: 0.017, completion: 0.984, target: [-3.079, -1.116]}
-          - {after_s: 0.056, completion: 0.671, target: [-1.566, -0.271]}
-          - {after_s: 0.179, completion: 0.978, target: [-1.762, -0.305]}
-          - {after_s: 0.063, completion: 0.865, target: [-2.191, -0.299]}
-          - {after_s: 0.038, completion: 0.997, target: [-0.875, -0.861]}
-          - {after_s: 0.461, completion: 0.879, target: [-3.572, 1.768]}
-          - {after_s: 0.045, completion: 0.992, target: [-2.462, 1.165]}
-          - {after_s: 0.062, completion: 0.994, target: [0.741, -0.465]}
-          - {after_s: 0.007, completion: 0.696, target: [0.266, -0.097]}
-          - {after_s: 0.043, completion: 0.689, target: [0.351, -0.654]}
-          - {after_s: 0.034, completion: 0.976, target: [-0.087, -0.027]}
-      - start: [-0.087, -0.027]
-        target: [0.117, -0.471]
-        timeout_s: 37.5
-        changes:
-          - {after_s: 0.049, completion: 0.938, target: [-0.299, -0.361]}
-          - {after_s: 0.018, completion: 0.986, target: [-0.199, 0.032]}
-          - {after_s: 0.054, completion: 0.859, target: [0.026, 0.210]}
-          - {after_s: 0.111, completion: 0.975, target: [1.330, -0.504]}
-          - {after_s: 0.089, completion: 0.979, target: [2.173, -0.398]}
-          - {after_s: 0.010, completion: 0.971, target: [0.760, -0.957]}
-          - {after_s: 0.318, completion: 0.360, target: [2.177, 2.282]}
-          - {after_s: 0.057, completion: 0.878, target: [2.044, 2.301]}
-          - {after_s: 0.059, completion: 0.892, target: [-1.129, -1.840]}
-          - {after_s: 0.075, completion: 0.998, target: [-2.430, -1.678]}
-          - {after_s: 0.005, completion: 0.993, target: [-3.585, -1.737]}
-          - {after_s: 0.472, completion: 0.975, target: [-3.715, -2.624]}
-          - {after_s: 0.125, completion: 0.973, target: [-2.010, -2.316]}
-          - {after_s: 0.125, completion: 0.990, target: [-2.302, -2.488]}
-          - {after_s: 0.008, completion: 0.819, target: [-3.619, -1.591]}
-      - start: [-3.619, -1.591]
-        target: [-3.138, -1.505]
-        timeout_s: 25.4
-        changes:
-          - {after_s: 0.059, completion: 0.934, target: [-3.465, -1.259]}
-          - {after_s: 0.011, completion: 0.925, target: [-3.109, -1.219]}
-          - {after_s: 0.107, completion: 0.999, target: [-3.279, 0.333]}
-          - {after_s: 0.107, completion: 0.929, target: [-3.001, -0.315]}
-          - {after_s: 0.028, completion: 0.715, target: [-3.271, -0.562]}
-          - {after_s: 0.190, completion: 0.963, target: [-2.661, -1.640]}
-          - {after_s: 0.223, completion: 0.979, target: [-1.999, -0.896]}
-          - {after_s: 0.037, completion: 0.999, target: [-1.538, -0.549]}
-          - {after_s: 0.025, completion: 0.849, target: [-2.146, -1.133]}
-          - {after_s: 0.008, completion: 0.932, target: [-2.070, -0.762]}
-          - {after_s: 0.091, completion: 0.996, target: [-2.636, -0.774]}
-          - {after_s: 0.244, completion: 0.648, target: [-2.663, -0.711]}
-          - {after_s: 0.056, completion: 0.998, target: [-2.352, -0.879]}
-          - {after_s: 0.422, completion: 0.832, target: [-2.871, -1.085]}
-          - {after_s: 0.128, completion: 0.187, target: [-2.072, -1.560]}
-          - {after_s: 0.071, completion: 0.606, target: [-2.466, -1.395]}
-          - {after_s: 0.023, completion: 0.999, target: [-0.118, -1.935]}
-      - start: [-0.118, -1.935]
-        target: [-0.145, -2.329]
-        timeout_s: 24.1
-        changes:
-          - {after_s: 0.074, completion: 0.963, target: [-0.660, -2.567]}
-          - {after_s: 0.030, completion: 0.907, target: [-1.360, -2.532]}
-          - {after_s: 0.040, completion: 0.766, target: [0.115, -2.538]}
-          - {after_s: 0.032, completion: 0.592, target: [-0.796, -2.681]}
-          - {after_s: 0.020, completion: 0.994, target: [-0.121, -1.977]}
-          - {after_s: 0.030, completion: 0.591, target: [-0.202, -2.394]}
-          - {after_s: 0.216, completion: 0.937, target: [-0.294, 2.570]}
-          - {after_s: 0.019, completion: 0.413, target: [0.609, 0.602]}
-          - {after_s: 0.047, completion: 0.916, target: [-0.358, -0.429]}
-          - {after_s: 0.005, completion: 0.865, target: [-0.800, 1.009]}
-          - {after_s: 0.033, completion: 0.984, target: [-2.102, 2.093]}
-          - {after_s: 0.073, completion: 0.993, target: [-1.028, 1.156]}
-      - start: [-1.028, 1.156]
-        target: [-0.990, 1.149]
-        timeout_s: 22.7
-        changes:
-          - {after_s: 0.002, completion: 0.995, target: [-0.849, 0.867]}
-          - {after_s: 0.037, completion: 0.349, target: [-1.654, 2.053]}
-          - {after_s: 0.509, completion: 0.386, target: [-0.914, 0.653]}
-          - {after_s: 0.137, completion: 0.991, target: [-0.350, 0.782]}
-          - {after_s: 0.037, completion: 0.850, target: [-0.877, 0.601]}
-          - {after_s: 0.146, completion: 0.844, target: [-0.847, 0.998]}
-          - {after_s: 0.052, completion: 0.999, target: [-0.955, 1.681]}
-          - {after_s: 0.018, completion: 0.986, target: [-2.502, 1.631]}
-          - {after_s: 0.034, completion: 0.988, target: [-3.053, 2.667]}
-          - {after_s: 0.096, completion: 0.944, target: [-3.435, 1.535]}
-          - {after_s: 0.066, completion: 0.900, target: [-3.869, 2.175]}
-          - {after_s: 0.019, completion: 0.958, target: [-3.687, 2.463]}
-          - {after_s: 0.116, completion: 0.998, target: [-3.643, 2.320]}
-          - {after_s: 0.018, completion: 0.998, target: [-4.166, 1.328]}
-          - {after_s: 0.173, completion: 0.998, target: [-2.666, 0.822]}
-          - {after_s: 0.111, completion: 0.997, target: [-1.730, -0.402]}
-          - {after_s: 0.058, completion: 0.827, target: [-2.311, -0.038]}
-          - {after_s: 0.074, completion: 0.961, target: [-1.526, -0.247]}
-          - {after_s: 0.202, completion: 0.989, target: [-1.715, 0.477]}
-          - {after_s: 0.009, completion: 0.999, target: [-1.037, 0.735]}
-      - start: [-1.037, 0.735]
-        target: [-0.982, 0.500]
-        timeout_s: 19.1
-        changes:
-          - {after_s: 0.034, completion: 0.974, target: [-2.427, -0.607]}
-          - {after_s: 0.039, completion: 0.925, target: [-0.949, -0.514]}
-          - {after_s: 0.073, completion: 0.889, target: [-1.722, 0.054]}
-          - {after_s: 0.045, completion: 0.993, target: [0.676, -1.454]}
-          - {after_s: 0.353, completion: 0.997, target: [0.772, -1.693]}
-          - {after_s: 0.073, completion: 0.831, target: [-0.203, -1.687]}
-          - {after_s: 0.077, completion: 0.557, target: [-0.275, -2.732]}
-          - {after_s: 0.160, completion: 0.959, target: [-0.371, -2.156]}
-          - {after_s: 0.049, completion: 0.701, target: [-1.608, -2.117]}
-          - {after_s: 0.017, completion: 0.888, target: [-1.493, -1.921]}
-          - {after_s: 0.026, completion: 0.974, target: [-1.383, -1.585]}
-          - {after_s: 0.117, completion: 0.981, target: [-1.052, -1.772]}
-      - start: [-1.052, -1.772]
-        target: [-1.582, -1.730]
-        timeout_s: 17.5
-        changes:
-          - {after_s: 0.020, completion: 1.000, target: [-1.628, -1.786]}
-          - {after_s: 0.249, completion: 0.870, target: [-2.865, 1.827]}
-          - {after_s: 0.063, completion: 1.000, target: [-2.226, -0.375]}
-      - start: [-2.226, -0.375]
-        target: [-2.194, -0.361]
-        timeout_s: 32.5
-        changes:
-          - {after_s: 0.010, completion: 0.745, target: [-1.210, -0.741]}
-          - {after_s: 0.112, completion: 0.911, target: [4.024, -2.480]}
-          - {after_s: 0.016, completion: 0.938, target: [-0.910, 1.365]}
-          - {after_s: 0.173, completion: 0.976, target: [-1.035, 1.919]}
-          - {after_s: 0.162, completion: 0.963, target: [-2.092, 2.593]}
-          - {after_s: 0.016, completion: 0.985, target: [-1.604, 2.428]}
-          - {after_s: 0.077, completion: 0.891, target: [-4.141, 1.369]}
-          - {after_s: 0.018, completion: 0.778, target: [-3.807, 2.272]}
-          - {after_s: 0.158, completion: 0.987, target: [-2.703, 2.689]}
-          - {after_s: 0.028, completion: 0.927, target: [-1.252, 0.241]}
-      - start: [-1.252, 0.241]
-        target: [-1.424, 0.260]
-        timeout_s: 35.8
-        changes:
-          - {after_s: 0.037, completion: 0.979, target: [-0.982, 1.293]}
-          - {after_s: 0.057, completion: 0.994, target: [-0.138, 0.926]}
-          - {after_s: 0.038, completion: 0.989, target: [-0.196, 0.842]}
-          - {after_s: 0.005, completion: 0.974, target: [-1.060, 1.775]}
-          - {after_s: 0.018, completion: 0.779, target: [-1.936, 1.843]}
-          - {after_s: 0.396, completion: 0.892, target: [-2.708, -0.597]}
-          - {after_s: 0.013, completion: 0.953, target: [-1.748, -0.117]}
-          - {after_s: 0.025, completion: 0.967, target: [-0.004, -0.114]}
-          - {after_s: 0.047, completion: 0.960, target: [-0.354, 0.852]}
-          - {after_s: 0.139, completion: 0.979, target: [-1.224, 0.358]}
-          - {after_s: 0.072, completion: 0.940, target: [2.407, 2.186]}
-          - {after_s: 0.036, completion: 0.988, target: [0.378, 2.151]}
-          - {after_s: 0.364, completion: 0.995, target: [0.536, 1.978]}
-          - {after_s: 0.019, completion: 0.998, target: [2.588, 2.497]}
-          - {after_s: 0.030, completion: 0.953, target: [3.353, 2.225]}
-          - {after_s: 0.020, completion: 0.968, target: [2.985, 2.268]}
-          - {after_s: 0.074, completion: 0.867, target: [4.203, 1.551]}
-          - {after_s: 0.051, completion: 0.732, target: [3.439, 2.445]}
-          - {after_s: 0.105, completion: 0.994, target: [0.728, 0.461]}
-          - {after_s: 0.038, completion: 0.828, target: [-3.265, 2.248]}
-          - {after_s: 0.178, completion: 0.996, target: [-2.623, 2.709]}
-          - {after_s: 0.137, completion: 0.984, target: [0.816, 0.486]}
-          - {after_s: 0.275, completion: 0.889, target: [0.374, 0.633]}
-          - {after_s: 0.035, completion: 0.906, target: [0.291, 0.769]}
-          - {after_s: 0.151, completion: 0.979, target: [2.104, -2.029]}
-          - {after_s: 0.099, completion: 0.942, target: [3.240, 0.565]}
-          - {after_s: 0.025, completion: 0.999, target: [-0.876, -2.469]}
-          - {after_s: 0.029, completion: 0.906, target: [0.967, 0.335]}
-          - {after_s: 0.482, completion: 0.985, target: [1.998, -1.039]}
-      - start: [1.998, -1.039]
-        target: [2.063, -1.146]
-        timeout_s: 12.7
-        changes:
-          - {after_s: 0.081, completion: 0.739, target: [3.217, -2.411]}
-          - {after_s: 0.026, completion: 0.964, target: [3.558, -2.542]}
-          - {after_s: 0.022, completion: 0.994, target: [2.315, -2.118]}
-          - {after_s: 0.146, completion: 0.945, target: [2.851, -1.749]}
-      - start: [2.851, -1.749]
-        target: [2.695, -1.302]
-        timeout_s: 25.0
-        changes:
-          - {after_s: 0.065, completion: 0.989, target: [1.476, 0.211]}
-          - {after_s: 0.049, completion: 0.878, target: [1.442, 0.185]}
-          - {after_s: 0.478, completion: 0.703, target: [1.101, 0.236]}
-          - {after_s: 0.071, completion: 0.970, target: [0.375, -0.353]}
-          - {after_s: 0.138, completion: 0.973, target: [-0.488, 0.812]}
-          - {after_s: 0.104, completion: 0.963, target: [-0.443, 0.879]}
-          - {after_s: 0.037, completion: 0.975, target: [0.371, 1.123]}
-          - {after_s: 0.004, completion: 0.875, target: [0.375, 1.323]}
-          - {after_s: 0.033, completion: 0.796, target: [0.983, 0.287]}
-          - {after_s: 0.107, completion: 0.992, target: [2.018, -1.644]}
-          - {after_s: 0.171, completion: 1.000, target: [2.518, -0.511]}
-          - {after_s: 0.006, completion: 0.900, target: [2.394, -1.223]}
-          - {after_s: 0.013, completion: 0.879, target: [1.866, -1.271]}
-          - {after_s: 0.089, completion: 0.996, target: [2.007, -1.631]}
-          - {after_s: 0.101, completion: 0.996, target: [2.486, -1.798]}
-          - {after_s: 0.010, completion: 0.985, target: [1.656, -2.358]}
-          - {after_s: 0.105, completion: 0.999, target: [1.195, -2.271]}
-          - {after_s: 0.129, completion: 0.440, target: [-2.813, 1.361]}
-          - {after_s: 0.085, completion: 0.615, target: [2.637, 0.882]}
-          - {after_s: 0.008, completion: 0.888, target: [2.353, 0.790]}
-          - {after_s: 0.328, completion: 0.831, target: [0.936, 1.615]}
-          - {after_s: 0.121, completion: 0.962, target: [1.537, 1.394]}
-          - {after_s: 0.089, completion: 0.943, target: [1.741, 1.919]}
-          - {after_s: 0.019, completion: 0.947, target: [2.105, 2.059]}
-          - {after_s: 0.049, completion: 0.998, target: [1.271, -0.965]}
-          - {after_s: 0.010, completion: 0.999, target: [2.770, -0.195]}
-          - {after_s: 0.095, completion: 0.927, target: [2.661, -0.324]}
-          - {after_s: 0.124, completion: 0.999, target: [2.221, 0.087]}
-          - {after_s: 0.020, completion: 0.718, target: [2.380, 0.425]}
-          - {after_s: 0.003, completion: 0.853, target: [1.938, 0.652]}
-          - {after_s: 0.402, completion: 0.870, target: [-2.158, -1.313]}
-          - {after_s: 0.478, completion: 0.655, target: [-0.005, -2.411]}
-          - {after_s: 0.031, completion: 0.909, target: [0.799, -2.506]}
-          - {after_s: 0.090, completion: 0.791, target: [0.656, -0.294]}
-          - {after_s: 0.027, completion: 0.961, target: [0.951, -0.614]}
-          - {after_s: 0.049, completion: 0.991, target: [-0.774, 1.274]}
-          - {after_s: 0.013, completion: 0.950, target: [-1.699, 1.402]}
-          - {after_s: 0.013, completion: 0.828, target: [-0.130, -0.309]}
-      - start: [-0.130, -0.309]
-        target: [-0.199, -0.325]
-        timeout_s: 29.1
-        changes:
-          - {after_s: 0.092, completion: 0.912, target: [-2.253, -0.371]}
-          - {after_s: 0.193, completion: 0.909, target: [-2.572, -0.792]}
-          - {after_s: 0.023, completion: 0.997, target: [-2.271, -1.183]}
-          - {after_s: 0.088, completion: 0.936, target: [-1.715, -0.122]}
-          - {after_s: 0.074, completion: 0.985, target: [-1.403, 1.691]}
-          - {after_s: 0.060, completion: 0.851, target: [-2.349, 1.692]}
-          - {after_s: 0.065, completion: 0.866, target: [-2.351, 1.922]}
-          - {after_s: 0.045, completion: 0.896, target: [0.742, 0.426]}
-          - {after_s: 0.018, completion: 0.995, target: [0.875, 1.267]}
-          - {after_s: 0.039, completion: 0.862, target: [1.921, 1.775]}
-          - {after_s: 0.446, completion: 0.996, target: [2.123, 1.651]}
-          - {after_s: 0.073, completion: 0.980, target: [2.264, 1.682]}
-          - {after_s: 0.147, completion: 0.957, target: [2.731, 1.198]}
-          - {after_s: 0.040, completion: 0.938, target: [2.646, 1.054]}
-          - {after_s: 0.037, completion: 0.941, target: [2.993, 1.470]}
-          - {after_s: 0.026, completion: 0.998, target: [2.905, 1.650]}
-          - {after_s: 0.050, completion: 0.994, target: [2.422, -2.666]}
-          - {after_s: 0.026, completion: 0.493, target: [2.826, -0.016]}
-          - {after_s: 0.220, completion: 0.951, target: [2.898, -0.769]}
-          - {after_s: 0.015, completion: 0.976, target: [1.100, -0.071]}
-          - {after_s: 0.153, completion: 0.739, target: [1.785, 1.134]}
-          - {after_s: 0.116, completion: 0.658, target: [0.658, -1.019]}
-          - {after_s: 0.024, completion: 0.975, target: [1.461, -0.910]}
-      - start: [1.461, -0.910]
-        target: [1.468, -0.676]
-        timeout_s: 19.7
-        changes:
-          - {after_s: 0.018, completion: 0.879, target: [1.342, -0.198]}
-          - {after_s: 0.318, completion: 0.935, target: [-0.313, -1.530]}
-          - {after_s: 0.079, completion: 0.995, target: [-0.802, -1.334]}
-          - {after_s: 0.059, completion: 0.704, target: [-0.894, -1.881]}
-      - start: [-0.894, -1.881]
-        target: [-0.777, -1.641]
-        timeout_s: 34.9
-        changes:
-          - {after_s: 0.105, completion: 0.987, target: [-0.976, -1.987]}
-          - {after_s: 0.066, completion: 0.888, target: [-2.170, -1.569]}
-          - {after_s: 0.054, completion: 0.996, target: [-2.370, -2.386]}
-          - {after_s: 0.092, completion: 0.994, target: [0.565, -1.046]}
-          - {after_s: 0.091, completion: 0.999, target: [-0.244, 2.338]}
-          - {after_s: 0.199, completion: 0.797, target: [0.565, -0.645]}
-          - {after_s: 0.033, completion: 0.922, target: [-0.133, -0.443]}
-          - {after_s: 0.046, completion: 0.899, target: [0.440, -0.292]}
-          - {after_s: 0.003, completion: 0.996, target: [0.916, -2.569]}
-          - {after_s: 0.814, completion: 0.925, target: [0.320, -2.658]}
-          - {after_s: 0.030, completion: 0.925, target: [0.487, -2.496]}
-          - {after_s: 0.014, completion: 0.978, target: [-3.197, -1.279]}
-          - {after_s: 0.027, completion: 1.000, target: [-4.169, -1.403]}
-          - {after_s: 0.105, completion: 0.990, target: [-2.603, -1.719]}
-          - {after_s: 0.077, completion: 0.995, target: [-3.189, -1.154]}
-          - {after_s: 0.049, completion: 0.896, target: [-3.223, -1.318]}
-          - {after_s: 0.165, completion: 0.836, target: [-1.363, -1.586]}
-          - {after_s: 0.047, completion: 0.864, target: [-0.443, 1.760]}
-          - {after_s: 0.036, completion: 0.991, target: [-1.107, 2.538]}
-          - {after_s: 0.103, completion: 0.910, target: [-0.397, 2.278]}
-          - {after_s: 0.257, completion: 0.913, target: [-0.371, 2.350]}
-          - {after_s: 0.301, completion: 0.986, target: [-1.572, 2.525]}
-          - {after_s: 0.006, completion: 0.958, target: [-0.359, 0.072]}
-          - {after_s: 0.042, completion: 0.808, target: [-1.295, 0.684]}
-          - {after_s: 0.012, completion: 0.978, target: [1.774, 2.461]}
-          - {after_s: 0.084, completion: 0.750, target: [1.512, 1.649]}
-          - {after_s: 0.029, completion: 0.885, target: [1.193, 1.483]}
-          - {after_s: 0.153, completion: 0.774, target: [0.034, 1.713]}
-          - {after_s: 0.609, completion: 0.996, target: [0.377, 2.314]}
-          - {after_s: 0.035, completion: 0.891, target: [0.148, 2.289]}
-          - {after_s: 0.046, completion: 0.912, target: [0.103, 1.839]}
-          - {after_s: 0.024, completion: 0.818, target: [-2.284, 1.583]}
-          - {after_s: 0.046, completion: 0.963, target: [-2.278, -1.772]}
-          - {after_s: 0.104, completion: 0.735, target: [-2.220, -0.781]}
-          - {after_s: 1.181, completion: 0.936, target: [-2.136, -0.652]}
-          - {after_s: 0.035, completion: 0.995, target: [-1.742, -0.065]}
-          - {after_s: 0.431, completion: 1.000, target: [-1.653, 0.019]}
-          - {after_s: 0.247, completion: 0.995, target: [-1.200, 1.273]}
-          - {after_s: 0.035, completion: 0.994, target: [0.010, 2.395]}
-          - {after_s: 0.253, completion: 0.999, target: [2.973, 1.780]}
-          - {after_s: 0.082, completion: 0.991, target: [3.196, 2.244]}
-          - {after_s: 0.062, completion: 0.878, target: [-0.587, 1.493]}
-          - {after_s: 0.138, completion: 0.916, target: [-0.019, 1.371]}
-          - {after_s: 0.064, completion: 0.912, target: [-1.664, 0.641]}
-      - start: [-1.664, 0.641]
-        target: [-1.564, 0.479]
-        timeout_s: 31.6
-        changes:
-          - {after_s: 0.003, completion: 0.839, target: [-1.494, 1.639]}
-          - {after_s: 0.025, completion: 0.782, target: [2.421, -0.003]}
-          - {after_s: 0.227, completion: 1.000, target: [2.586, 0.359]}
-          - {after_s: 0.209, completion: 0.883, target: [2.400, 0.218]}
-          - {after_s: 0.009, completion: 0.964, target: [2.493, 0.204]}
-          - {after_s: 0.011, completion: 0.974, target: [2.047, 0.355]}
-          - {after_s: 0.290, completion: 0.829, target: [0.559, -0.228]}
-          - {after_s: 0.018, completion: 0.962, target: [0.607, -0.665]}
-          - {after_s: 0.077, completion: 0.937, target: [2.113, -2.174]}
-          - {after_s: 0.012, completion: 0.625, target: [1.550, -1.332]}
-          - {after_s: 0.063, completion: 0.987, target: [-0.682, -2.544]}
-          - {after_s: 0.099, completion: 0.999, target: [-0.390, -2.183]}
-          - {after_s: 0.010, completion: 0.629, target: [-0.465, -2.233]}
-          - {after_s: 0.030, completion: 0.934, target: [-1.949, -2.682]}
-          - {after_s: 0.212, completion: 0.890, target: [1.364, -2.354]}
-          - {after_s: 0.061, completion: 0.908, target: [1.933, -2.525]}
-          - {after_s: 0.022, completion: 0.869, target: [2.794, -1.903]}
-      - start: [2.794, -1.903]
-        target: [2.694, -2.442]
-        timeout_s: 18.7
-        changes:
-          - {after_s: 0.068, completion: 0.986, target: [2.287, -1.303]}
-          - {after_s: 0.140, completion: 0.964, target: [1.359, -1.226]}
-          - {after_s: 0.051, completion: 0.996, target: [0.864, -0.577]}
-      - start: [0.864, -0.577]
-        target: [1.031, -0.429]
-        timeout_s: 29.3
-        changes:
-          - {after_s: 0.258, completion: 0.960, target: [-2.941, -0.319]}
-          - {after_s: 0.033, completion: 0.980, target: [-4.083, -1.622]}
-      - start: [-4.083, -1.622]
-        target: [-4.015, -1.525]
-        timeout_s: 40.9
-        changes:
-          - {after_s: 0.078, completion: 0.764, target: [-4.223, -2.063]}
-          - {after_s: 0.034, completion: 0.974, target: [-2.855, -2.298]}
-          - {after_s: 0.063, completion: 0.999, target: [-1.654, -0.406]}
-          - {after_s: 0.009, completion: 0.751, target: [-3.327, 1.178]}
-          - {after_s: 0.037, completion: 0.985, target: [-3.631, 2.687]}
-          - {after_s: 0.034, completion: 0.979, target: [-0.539, -2.501]}
-          - {after_s: 0.022, completion: 0.836, target: [-2.468, -0.852]}
-          - {after_s: 0.147, completion: 0.973, target: [-2.251, -1.088]}
-          - {after_s: 0.023, completion: 0.999, target: [-2.437, -1.086]}
-          - {after_s: 0.057, completion: 0.931, target: [-2.738, -1.281]}
-          - {after_s: 0.073, completion: 0.958, target: [-3.636, -1.904]}
-          - {after_s: 0.007, completion: 0.981, target: [-3.306, -1.451]}
-          - {after_s: 0.069, completion: 0.903, target: [-2.608, -1.148]}
-          - {after_s: 0.006, completion: 0.971, target: [-2.136, -0.805]}
-          - {after_s: 0.020, completion: 0.991, target: [3.912, 2.715]}
-          - {after_s: 0.190, completion: 0.981, target: [3.935, 2.481]}
-          - {after_s: 1.026, completion: 0.984, target: [3.964, 2.331]}
-          - {after_s: 0.159, completion: 0.960, target: [3.196, -1.351]}
-          - {after_s: 0.058, completion: 0.998, target: [3.436, -1.405]}
-          - {after_s: 0.115, completion: 0.789, target: [3.065, -1.679]}
-          - {after_s: 0.138, completion: 0.993, target: [2.085, -0.402]}
-          - {after_s: 0.003, completion: 0.572, target: [2.668, -0.770]}
-          - {after_s: 0.012, completion: 0.737, target: [1.997, -1.640]}
-          - {after_s: 0.016, completion: 0.799, target: [-1.403, -1.703]}
-          - {after_s: 0.013, completion: 0.904, target: [-0.145, -0.655]}
-          - {after_s: 0.013, completion: 1.000, target: [-1.690, -0.607]}
-          - {after_s: 0.007, completion: 1.000, target: [-0.628, -1.464]}
-          - {after_s: 0.046, completion: 0.519, target: [-1.219, -1.258]}
-          - {after_s: 0.063, completion: 0.969, target: [-1.263, -1.516]}
-          - {after_s: 0.440, completion: 0.710, target: [-1.784, -0.182]}
-          - {after_s: 0.074, completion: 1.000, target: [-2.978, -0.704]}
-          - {after_s: 0.245, completion: 0.581, target: [-1.654, -0.544]}
-          - {after_s: 0.030, completion: 0.948, target: [-3.179, 0.090]}
-          - {after_s: 0.071, completion: 1.000, target: [-3.198, 0.722]}
-      - start: [-3.198, 0.722]
-        target: [-1.058, -1.112]
-        timeout_s: 27.8
-        changes:
-          - {after_s: 0.212, completion: 0.990, target: [-2.876, -1.004]}
-          - {after_s: 0.009, completion: 0.977, target: [-0.665, -1.873]}
-          - {after_s: 0.145, completion: 0.999, target: [1.100, -2.106]}
-          - {after_s: 0.128, completion: 0.845, target: [1.648, -1.281]}
-          - {after_s: 0.011, completion: 0.931, target: [1.395, -1.656]}
-          - {after_s: 0.042, completion: 0.955, target: [0.873, -0.739]}
-          - {after_s: 0.018, completion: 0.905, target: [0.491, -2.106]}
-          - {after_s: 0.062, completion: 0.975, target: [0.774, -1.971]}
-      - start: [0.774, -1.971]
-        target: [0.942, -1.635]
-        timeout_s: 26.2
-        changes:
-          - {after_s: 0.018, completion: 0.875, target: [1.897, -0.759]}
-          - {after_s: 0.045, completion: 0.938, target: [2.175, 0.445]}
-          - {after_s: 0.296, completion: 0.796, target: [3.996, 1.403]}
-          - {after_s: 0.012, completion: 0.970, target: [2.186, 2.249]}
-      - start: [2.186, 2.249]
-        target: [2.346, 2.647]
-        timeout_s: 11.4
-        changes:
-          - {after_s: 0.014, completion: 0.958, target: [2.795, 2.256]}
-          - {after_s: 0.071, completion: 0.940, target: [2.985, 2.506]}
-      - start: [2.985, 2.506]
-        target: [2.747, 2.552]
-        timeout_s: 13.9
-        changes:
-          - {after_s: 0.001, completion: 0.950, target: [2.300, 2.676]}
-          - {after_s: 0.004, completion: 0.999, target: [3.707, 1.346]}
-          - {after_s: 0.051, completion: 0.957, target: [3.350, 1.346]}
-          - {after_s: 0.045, completion: 0.657, target: [3.393, 1.554]}
-          - {after_s: 0.077, completion: 0.928, target: [2.277, 1.509]}
-          - {after_s: 0.027, completion: 0.914, target: [2.284, 1.496]}
-      - start: [2.284, 1.496]
-        target: [2.019, 1.312]
-        timeout_s: 35.9
-        changes:
-          - {after_s: 0.085, completion: 0.996, target: [1.805, 2.378]}
-          - {after_s: 0.033, completion: 1.000, target: [0.472, 1.195]}
-          - {after_s: 0.652, completion: 0.747, target: [1.293, 1.402]}
-          - {after_s: 0.186, completion: 0.605, target: [-0.142, 0.449]}
-          - {after_s: 0.032, completion: 0.992, target: [0.459, 0.943]}
-          - {after_s: 0.030, completion: 1.000, target: [-0.272, -0.085]}
-          - {after_s: 0.060, completion: 0.970, target: [-2.809, -1.529]}
-          - {after_s: 0.128, completion: 0.999, target: [-2.838, 1.191]}
-          - {after_s: 0.159, completion: 0.998, target: [-2.781, 1.196]}
-          - {after_s: 0.180, completion: 0.986, target: [-2.875, 1.773]}
-          - {after_s: 0.072, completion: 0.858, target: [-1.485, 2.571]}
-          - {after_s: 0.022, completion: 0.855, target: [-1.502, 2.359]}
-          - {after_s: 0.143, completion: 0.800, target: [-1.182, 1.431]}
-          - {after_s: 0.084, completion: 0.974, target: [3.984, 2.319]}
-          - {after_s: 0.070, completion: 0.841, target: [2.505, 1.150]}
-          - {after_s: 0.034, completion: 0.965, target: [2.860, 0.873]}
-          - {after_s: 0.005, completion: 0.737, target: [3.084, -1.049]}
-          - {after_s: 0.069, completion: 0.701, target: [2.295, 0.555]}
-          - {after_s: 0.057, completion: 0.559, target: [0.915, -1.309]}
-          - {after_s: 0.298, completion: 0.814, target: [1.648, -2.580]}
-          - {after_s: 0.042, completion: 0.730, target: [0.587, -1.721]}
-          - {after_s: 0.086, completion: 0.639, target: [0.880, -2.155]}
-          - {after_s: 0.047, completion: 0.985, target: [-1.534, 0.499]}
-          - {after_s: 0.048, completion: 0.999, target: [-1.679, 0.831]}
-          - {after_s: 0.118, completion: 0.960, target: [-3.060, 1.430]}
-          - {after_s: 0.046, completion: 0.990, target: [-0.641, -2.082]}
-          - {after_s: 0.061, completion: 0.938, target: [-0.397, -1.660]}
-          - {after_s: 0.040, completion: 0.976, target: [-0.461, -1.710]}
-          - {after_s: 0.150, completion: 0.999, target: [-1.354, -0.873]}
-      - start: [-1.354, -0.873]
-        target: [-1.680, 1.478]
-        timeout_s: 48.5
-        changes:
-          - {after_s: 0.003, completion: 0.942, target: [-2.180, 2.018]}
-          - {after_s: 0.008, completion: 0.917, target: [-2.380, 0.891]}
-          - {after_s: 0.003, completion: 0.814, target: [0.275, -0.944]}
-          - {after_s: 0.056, completion: 0.938, target: [-1.373, -1.522]}
-          - {after_s: 0.017, completion: 0.737, target: [-2.279, -0.745]}
-          - {after_s: 0.185, completion: 0.899, target: [-2.461, 0.594]}
-          - {after_s: 0.027, completion: 0.834, target: [-2.402, 0.918]}
-          - {after_s: 0.031, completion: 0.966, target: [-3.437, -1.799]}
-          - {after_s: 0.101, completion: 0.925, target: [-2.307, -0.645]}
-          - {after_s: 0.018, completion: 0.986, target: [-2.324, -0.284]}
-          - {after_s: 0.039, completion: 0.905, target: [1.364, -2.266]}
-          - {after_s: 0.061, completion: 0.974, target: [-1.480, 2.268]}
-          - {after_s: 0.040, completion: 0.971, target: [-1.797, 1.777]}
-          - {after_s: 0.044, completion: 0.906, target: [-2.821, 2.657]}
-          - {after_s: 0.030, completion: 0.992, target: [-2.772, 2.323]}
-          - {after_s: 0.251, completion: 0.967, target: [-2.433, -0.085]}
-          - {after_s: 0.004, completion: 0.971, target: [-2.108, -0.286]}
-          - {after_s: 0.012, completion: 1.000, target: [-0.860, 0.341]}
-          - {after_s: 0.253, completion: 0.674, target: [-1.292, 0.794]}
-          - {after_s: 0.195, completion: 0.861, target: [-1.432, 0.411]}
-          - {after_s: 0.018, completion: 0.972, target: [0.580, 1.592]}
-          - {after_s: 0.022, completion: 0.947, target: [3.195, 1.995]}
-          - {after_s: 0.023, completion: 0.882, target: [3.171, 2.304]}
-          - {after_s: 0.026, completion: 0.572, target: [0.114, 0.063]}
-          - {after_s: 0.208, completion: 0.879, target: [0.195, 0.928]}
-          - {after_s: 0.015, completion: 0.599, target: [-0.672, 0.310]}
-          - {after_s: 0.045, completion: 0.939, target: [-0.665, 0.341]}
-          - {after_s: 0.032, completion: 0.658, target: [0.274, 2.010]}
-          - {after_s: 0.162, completion: 0.980, target: [0.552, 2.379]}
-          - {after_s: 0.043, completion: 0.986, target: [-0.723, 2.562]}
-          - {after_s: 0.603, completion: 0.992, target: [-0.891, 2.478]}
-          - {after_s: 0.170, completion: 1.000, target: [-2.868, 2.414]}
-          - {after_s: 0.270, completion: 0.913, target: [-2.899, 2.454]}
-          - {after_s: 0.072, completion: 0.959, target: [-3.231, -0.528]}
-          - {after_s: 0.072, completion: 0.911, target: [-4.099, -1.652]}
-          - {after_s: 0.028, completion: 0.826, target: [-3.468, -1.602]}
-          - {after_s: 0.100, completion: 0.999, target: [-3.405, -1.916]}
-          - {after_s: 0.257, completion: 0.877, target: [0.215, -1.649]}
-          - {after_s: 0.022, completion: 0.885, target: [0.608, -1.684]}
-          - {after_s: 0.027, completion: 0.996, target: [-0.286, -1.571]}
-          - {after_s: 0.055, completion: 0.711, target: [-2.445, 2.055]}
-          - {after_s: 0.297, completion: 0.948, target: [-2.801, -1.453]}
-          - {after_s: 0.019, completion: 0.997, target: [0.023, -0.635]}
-          - {after_s: 0.334, completion: 0.530, target: [-2.363, -0.304]}
-          - {after_s: 0.013, completion: 0.710, target: [-2.286, -1.042]}
-          - {after_s: 0.380, completion: 0.900, target: [-2.457, -0.898]}
-          - {after_s: 0.122, completion: 0.779, target: [-2.564, -1.587]}
-          - {after_s: 0.009, completion: 0.915, target: [-0.902, -0.475]}
-          - {after_s: 0.028, completion: 0.986, target: [-0.370, 0.544]}
-          - {after_s: 0.063, completion: 0.928, target: [-0.401, 0.808]}
-          - {after_s: 0.026, completion: 0.901, target: [-0.202, 1.152]}
-          - {after_s: 0.391, completion: 0.772, target: [1.745, 1.398]}
-          - {after_s: 0.033, completion: 1.000, target: [-0.931, 1.103]}
-          - {after_s: 0.290, completion: 0.716, target: [-1.112, 2.067]}
-          - {after_s: 0.050, completion: 0.883, target: [-1.661, 1.820]}
-          - {after_s: 0.090, completion: 0.787, target: [-1.927, 1.016]}
-          - {after_s: 0.140, completion: 0.814, target: [-0.807, -0.591]}
-          - {after_s: 0.258, completion: 0.904, target: [-1.193, 1.441]}
-          - {after_s: 0.403, completion: 0.768, target: [-1.636, 2.099]}
-          - {after_s: 0.072, completion: 0.973, target: [0.240, 1.915]}
-          - {after_s: 0.050, completion: 0.848, target: [3.626, 1.366]}
-          - {after_s: 0.013, completion: 0.944, target: [3.383, 1.254]}
-          - {after_s: 0.073, completion: 0.999, target: [3.207, 1.554]}
-          - {after_s: 0.058, completion: 0.544, target: [3.049, 1.671]}
-          - {after_s: 0.010, completion: 0.999, target: [2.697, 1.523]}
-          - {after_s: 0.007, completion: 0.972, target: [1.377, 1.902]}
-          - {after_s: 0.016, completion: 0.812, target: [3.740, 1.404]}
-      - start: [3.740, 1.404]
-        target: [3.076, 0.845]
-        timeout_s: 23.4
-        changes:
-          - {after_s: 0.006, completion: 0.999, target: [-0.069, -0.366]}
-          - {after_s: 0.006, completion: 0.993, target: [1.609, -0.176]}
-          - {after_s: 0.040, completion: 0.900, target: [1.343, 1.264]}
-          - {after_s: 0.148, completion: 0.779, target: [2.025, 1.237]}
-          - {after_s: 0.009, completion: 0.886, target: [1.534, -1.741]}
-          - {after_s: 0.641, completion: 0.971, target: [1.846, -1.481]}
-          - {after_s: 0.056, completion: 0.976, target: [2.192, -1.865]}
-      - start: [2.192, -1.865]
-        target: [2.335, -1.993]
-        timeout_s: 14.1
-        changes:
-          - {after_s: 0.051, completion: 0.799, target: [0.694, -0.586]}
-          - {after_s: 0.113, completion: 0.553, target: [0.683, -2.725]}
-          - {after_s: 0.128, completion: 0.435, target: [1.272, -2.201]}
-          - {after_s: 0.474, completion: 0.934, target: [0.172, -1.771]}
-          - {after_s: 0.148, completion: 0.990, target: [1.038, -1.842]}
-      - start: [1.038, -1.842]
-        target: [0.867, -1.603]
-        timeout_s: 28.6
-        changes:
-          - {after_s: 0.031, completion: 0.997, target: [-0.399, -0.493]}
-          - {after_s: 0.308, completion: 0.987, target: [0.373, -0.560]}
-          - {after_s: 0.068, completion: 0.989, target: [0.526, 0.349]}
-          - {after_s: 0.210, completion: 0.944, target: [3.054, -0.072]}
-          - {after_s: 0.337, completion: 1.000, target: [-3.930, 1.278]}
-          - {after_s: 0.007, completion: 0.912, target: [-2.640, 1.947]}
-          - {after_s: 0.018, completion: 0.663, target: [-2.466, 1.365]}
-          - {after_s: 0.229, completion: 0.975, target: [-1.730, 0.765]}
-      - start: [-1.730, 0.765]
-        target: [-2.095, 0.812]
-        timeout_s: 33.3
-        changes:
-          - {after_s: 0.033, completion: 0.849, target: [-1.753, 0.367]}
-          - {after_s: 0.012, completion: 0.932, target: [-1.265, 1.184]}
-          - {after_s: 0.141, completion: 0.880, target: [-0.829, 1.516]}
-          - {after_s: 0.218, completion: 0.995, target: [0.597, 0.045]}
-          - {after_s: 0.030, completion: 0.834, target: [0.145, -2.106]}
-          - {after_s: 0.047, completion: 0.920, target: [1.371, 2.626]}
-          - {after_s: 0.161, completion: 0.999, target: [0.748, -0.193]}
-          - {after_s: 0.006, completion: 0.744, target: [0.371, 2.088]}
-          - {after_s: 0.033, completion: 0.940, target: [1.244, 1.536]}
-          - {after_s: 0.011, completion: 0.637, target: [0.645, 1.409]}
-          - {after_s: 0.106, completion: 0.987, target: [0.751, 1.283]}
-          - {after_s: 0.051, completion: 0.987, target: [0.775, 2.428]}
-          - {after_s: 0.037, completion: 0.861, target: [1.150, 2.254]}
-          - {after_s: 0.062, completion: 0.972, target: [3.386, 2.172]}
-          - {after_s: 0.008, completion: 0.833, target: [-1.374, -1.620]}
-      - start: [-1.374, -1.620]
-        target: [1.740, 2.576]
-        timeout_s: 24.0
-        changes:
-          - {after_s: 0.026, completion: 0.964, target: [1.763, 2.311]}
-          - {after_s: 0.032, completion: 0.459, target: [1.712, 1.579]}
-          - {after_s: 0.011, completion: 0.984, target: [1.744, 1.514]}
-          - {after_s: 0.056, completion: 0.566, target: [1.150, 0.099]}
-          - {after_s: 0.075, completion: 0.447, target: [1.069, 0.967]}
-          - {after_s: 0.058, completion: 0.845, target: [2.225, -0.885]}
-          - {after_s: 0.129, completion: 0.719, target: [3.106, 0.072]}
-          - {after_s: 0.083, completion: 0.852, target: [1.428, -0.277]}
-          - {after_s: 0.030, completion: 0.773, target: [2.540, 1.539]}
-          - {after_s: 0.024, completion: 1.000, target: [0.865, 0.177]}
-          - {after_s: 0.015, completion: 0.920, target: [-0.367, 1.568]}
-          - {after_s: 0.071, completion: 0.923, target: [0.387, 1.791]}
-      - start: [0.387, 1.791]
-        target: [0.313, 1.856]
-        timeout_s: 9.4
-        changes:
-          - {after_s: 0.016, completion: 0.773, target: [0.345, 1.565]}
-          - {after_s: 0.130, completion: 0.818, target: [0.569, 1.685]}
-      - start: [0.569, 1.685]
-        target: [-2.932, 1.435]
+        target: [-3.952, -1.787]
+        timeout_s: 44.3
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [-3.844, -2.370]}
+          - {after_s: 0.116, completion: 0.008, target: [-2.897, -1.441]}
+          - {after_s: 0.066, completion: 0.000, target: [-3.989, -2.393]}
+          - {after_s: 0.033, completion: 0.020, target: [-3.788, -2.516]}
+          - {after_s: 0.100, completion: 0.052, target: [-3.475, -1.216]}
+          - {after_s: 1.000, completion: 0.819, target: [-4.024, -1.831]}
+          - {after_s: 0.066, completion: 0.000, target: [-3.288, -1.577]}
+          - {after_s: 0.050, completion: 0.000, target: [-3.479, -1.370]}
+          - {after_s: 0.083, completion: 0.000, target: [-2.077, -2.151]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.873, 0.455]}
+          - {after_s: 0.200, completion: 0.033, target: [-0.597, -2.190]}
+          - {after_s: 0.050, completion: 0.001, target: [-3.183, -1.362]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.345, -1.874]}
+          - {after_s: 0.066, completion: 0.004, target: [-2.989, -0.917]}
+          - {after_s: 0.250, completion: 0.499, target: [0.388, 1.126]}
+          - {after_s: 0.050, completion: 0.013, target: [2.353, 0.411]}
+          - {after_s: 0.066, completion: 0.012, target: [2.305, 1.242]}
+          - {after_s: 0.066, completion: 0.013, target: [-2.722, 1.948]}
+          - {after_s: 0.016, completion: 0.003, target: [-2.223, -1.968]}
+          - {after_s: 0.500, completion: 0.213, target: [-2.851, 1.789]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.661, -0.605]}
+          - {after_s: 0.116, completion: 0.049, target: [-2.073, -1.458]}
+          - {after_s: 0.016, completion: 0.039, target: [-2.208, -0.926]}
+          - {after_s: 0.083, completion: 0.000, target: [-2.056, -0.865]}
+          - {after_s: 0.083, completion: 0.000, target: [-1.957, -1.014]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.807, -2.438]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.301, -2.154]}
+          - {after_s: 0.133, completion: 0.042, target: [-2.485, -2.200]}
+          - {after_s: 0.066, completion: 0.000, target: [-2.245, -1.091]}
+          - {after_s: 0.083, completion: 0.000, target: [-2.586, -0.744]}
+          - {after_s: 0.083, completion: 0.000, target: [-1.868, -0.406]}
+          - {after_s: 0.016, completion: 0.000, target: [0.211, 1.586]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.248, -0.366]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.843, -1.639]}
+          - {after_s: 0.016, completion: 0.007, target: [1.341, 0.254]}
+          - {after_s: 0.083, completion: 0.002, target: [-1.208, -1.833]}
+          - {after_s: 0.016, completion: 0.007, target: [-0.146, -0.947]}
+          - {after_s: 0.016, completion: 0.002, target: [-1.961, -1.411]}
+          - {after_s: 0.050, completion: 0.000, target: [-2.433, -2.390]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.001, -1.448]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.545, -0.794]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.038, -1.468]}
+          - {after_s: 0.266, completion: 0.073, target: [-1.638, -1.785]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.113, -1.823]}
+          - {after_s: 0.083, completion: 0.087, target: [-1.423, -2.178]}
+          - {after_s: 0.066, completion: 0.008, target: [-2.377, -1.406]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.176, 2.422]}
+          - {after_s: 0.250, completion: 0.000, target: [-0.577, -1.003]}
+          - {after_s: 0.050, completion: 0.038, target: [1.266, 0.364]}
+          - {after_s: 0.016, completion: 0.003, target: [-2.307, -1.420]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.927, 0.415]}
+          - {after_s: 0.033, completion: 0.008, target: [0.001, -2.268]}
+          - {after_s: 0.083, completion: 0.009, target: [-0.433, -1.907]}
+          - {after_s: 0.016, completion: 0.002, target: [-0.179, -1.014]}
+          - {after_s: 0.083, completion: 0.070, target: [0.638, -1.183]}
+          - {after_s: 0.033, completion: 0.017, target: [-0.512, 0.048]}
+          - {after_s: 0.300, completion: 0.159, target: [-1.089, 1.553]}
+          - {after_s: 0.050, completion: 0.017, target: [-0.835, -1.911]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.530, -1.392]}
+          - {after_s: 0.100, completion: 0.000, target: [-0.918, -1.090]}
+          - {after_s: 0.133, completion: 0.000, target: [-1.281, -0.219]}
+          - {after_s: 0.150, completion: 0.029, target: [0.072, -2.326]}
+          - {after_s: 0.116, completion: 0.000, target: [1.305, -1.973]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.967, -0.003]}
+          - {after_s: 0.016, completion: 0.011, target: [-1.142, -1.234]}
+          - {after_s: 0.350, completion: 0.032, target: [-0.847, -0.713]}
+          - {after_s: 0.066, completion: 0.123, target: [-1.776, -2.075]}
+          - {after_s: 0.050, completion: 0.021, target: [-1.386, 2.329]}
+          - {after_s: 0.100, completion: 0.000, target: [-0.361, -0.694]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.824, 2.682]}
+          - {after_s: 0.033, completion: 0.001, target: [-0.146, 2.247]}
+          - {after_s: 0.283, completion: 0.000, target: [4.228, -1.811]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.022, -1.673]}
+          - {after_s: 0.033, completion: 0.000, target: [-3.858, -1.743]}
+          - {after_s: 0.100, completion: 0.006, target: [-0.345, -0.431]}
+          - {after_s: 0.016, completion: 0.000, target: [2.241, 1.815]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.096, -0.151]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.948, 0.330]}
+          - {after_s: 0.016, completion: 0.002, target: [-1.101, -0.622]}
+          - {after_s: 0.083, completion: 0.000, target: [-1.546, 1.353]}
+          - {after_s: 0.033, completion: 0.005, target: [-1.035, -0.662]}
+          - {after_s: 0.083, completion: 0.000, target: [-2.118, -0.144]}
+          - {after_s: 0.016, completion: 0.004, target: [-1.279, -1.721]}
+          - {after_s: 0.116, completion: 0.000, target: [0.496, 2.339]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.174, -0.440]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.242, -0.641]}
+          - {after_s: 0.033, completion: 0.000, target: [2.806, -0.261]}
+          - {after_s: 0.083, completion: 0.000, target: [0.304, -0.497]}
+          - {after_s: 0.050, completion: 0.004, target: [-0.812, -1.235]}
+          - {after_s: 0.100, completion: 0.038, target: [-0.480, -0.010]}
+          - {after_s: 0.250, completion: 0.067, target: [-0.494, -0.908]}
+          - {after_s: 0.033, completion: 0.036, target: [-1.310, -0.263]}
+          - {after_s: 0.083, completion: 0.000, target: [-2.237, -2.221]}
+          - {after_s: 0.066, completion: 0.000, target: [1.552, -1.049]}
+          - {after_s: 0.150, completion: 0.033, target: [1.501, -1.307]}
+          - {after_s: 0.016, completion: 0.005, target: [-0.744, -1.106]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.134, -2.499]}
+          - {after_s: 0.066, completion: 0.000, target: [-2.788, 1.933]}
+          - {after_s: 0.050, completion: 0.000, target: [-3.011, 0.763]}
+          - {after_s: 0.066, completion: 0.000, target: [-1.039, -0.515]}
+          - {after_s: 0.050, completion: 0.000, target: [4.024, 1.586]}
+          - {after_s: 0.116, completion: 0.009, target: [-2.145, -2.153]}
+          - {after_s: 0.033, completion: 0.000, target: [0.413, -1.720]}
+          - {after_s: 0.150, completion: 0.031, target: [-1.253, -0.149]}
+          - {after_s: 0.083, completion: 0.000, target: [-0.455, -0.683]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.003, -0.145]}
+          - {after_s: 0.016, completion: 0.005, target: [0.005, -0.974]}
+          - {after_s: 0.016, completion: 0.020, target: [-4.095, 2.369]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.028, -0.543]}
+          - {after_s: 0.033, completion: 0.051, target: [-4.188, 1.382]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.477, -0.129]}
+          - {after_s: 0.150, completion: 0.000, target: [0.048, -0.682]}
+          - {after_s: 0.066, completion: 0.051, target: [-0.907, -0.491]}
+          - {after_s: 0.133, completion: 0.000, target: [0.378, -0.490]}
+          - {after_s: 0.033, completion: 0.009, target: [0.592, 0.379]}
+          - {after_s: 0.066, completion: 0.008, target: [0.685, 0.185]}
+          - {after_s: 0.033, completion: 0.005, target: [-0.447, -0.316]}
+          - {after_s: 0.400, completion: 0.374, target: [0.495, -1.720]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.399, -0.952]}
+          - {after_s: 0.150, completion: 0.000, target: [-1.130, -0.239]}
+          - {after_s: 0.283, completion: 0.341, target: [-1.645, -0.360]}
+          - {after_s: 0.050, completion: 0.067, target: [-0.093, 0.945]}
+          - {after_s: 0.033, completion: 0.000, target: [0.163, 0.619]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.014, 1.966]}
+          - {after_s: 0.200, completion: 0.035, target: [-1.004, -0.403]}
+          - {after_s: 0.166, completion: 0.000, target: [-1.493, 0.366]}
+          - {after_s: 0.066, completion: 0.103, target: [-0.492, 0.295]}
+          - {after_s: 0.116, completion: 0.000, target: [-1.263, -1.133]}
+          - {after_s: 0.100, completion: 0.000, target: [-1.571, 0.089]}
+          - {after_s: 0.050, completion: 0.220, target: [-2.531, -0.225]}
+          - {after_s: 0.033, completion: 0.007, target: [-1.555, -0.508]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.154, -0.582]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.513, 1.076]}
+          - {after_s: 0.133, completion: 0.028, target: [-1.646, 0.206]}
+      - start: [-1.646, 0.206]
+        target: [-0.872, -0.141]
+        timeout_s: 34.7
+        changes:
+          - {after_s: 0.033, completion: 0.000, target: [-3.473, 1.413]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.032, -0.783]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.985, -0.768]}
+          - {after_s: 0.250, completion: 0.049, target: [-1.130, -0.759]}
+          - {after_s: 0.083, completion: 0.038, target: [-2.833, -0.131]}
+          - {after_s: 0.033, completion: 0.008, target: [1.428, 2.163]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.271, 0.271]}
+          - {after_s: 0.533, completion: 0.000, target: [-1.351, -0.711]}
+          - {after_s: 0.883, completion: 0.630, target: [-0.405, -1.236]}
+          - {after_s: 0.133, completion: 0.037, target: [-0.762, 0.466]}
+          - {after_s: 0.283, completion: 0.000, target: [-0.988, -0.707]}
+          - {after_s: 0.083, completion: 0.016, target: [-0.163, -1.483]}
+          - {after_s: 0.033, completion: 0.009, target: [-0.194, 2.086]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.574, -1.562]}
+          - {after_s: 0.033, completion: 0.011, target: [-1.925, -2.441]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.345, -1.076]}
+          - {after_s: 0.050, completion: 0.000, target: [0.242, 0.463]}
+          - {after_s: 0.050, completion: 0.005, target: [-0.997, -0.556]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.954, -0.858]}
+          - {after_s: 0.100, completion: 0.000, target: [-1.492, -1.683]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.619, -1.670]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.520, -0.454]}
+          - {after_s: 0.300, completion: 0.057, target: [-2.894, 1.869]}
+          - {after_s: 0.583, completion: 0.106, target: [-0.970, -1.568]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.703, -1.770]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.851, -0.227]}
+          - {after_s: 0.216, completion: 0.000, target: [-1.643, -2.542]}
+          - {after_s: 0.066, completion: 0.000, target: [-1.184, -0.144]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.644, 0.805]}
+          - {after_s: 0.016, completion: 0.014, target: [1.967, -1.604]}
+          - {after_s: 0.116, completion: 0.000, target: [-1.577, -0.128]}
+          - {after_s: 0.066, completion: 0.000, target: [2.242, -2.006]}
+          - {after_s: 0.033, completion: 0.000, target: [3.584, 1.521]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.665, -0.505]}
+          - {after_s: 0.166, completion: 0.000, target: [-3.943, -2.019]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.411, 0.325]}
+          - {after_s: 0.416, completion: 0.113, target: [-2.641, -1.402]}
+          - {after_s: 0.066, completion: 0.003, target: [-0.983, 0.700]}
+          - {after_s: 0.083, completion: 0.000, target: [-2.385, -0.214]}
+          - {after_s: 0.166, completion: 0.066, target: [-0.713, 0.781]}
+          - {after_s: 0.100, completion: 0.000, target: [-1.635, 0.360]}
+      - start: [-1.635, 0.360]
+        target: [-1.635, 0.330]
+        timeout_s: 28.8
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [2.167, -2.258]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.025, -1.198]}
+          - {after_s: 0.116, completion: 0.005, target: [-1.528, 0.957]}
+          - {after_s: 0.266, completion: 0.000, target: [-1.872, -0.350]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.929, -0.885]}
+          - {after_s: 0.100, completion: 0.000, target: [-1.248, 1.134]}
+          - {after_s: 0.316, completion: 0.194, target: [-2.207, 0.991]}
+          - {after_s: 0.283, completion: 0.067, target: [-1.274, 2.236]}
+          - {after_s: 0.016, completion: 0.011, target: [-1.456, 1.053]}
+      - start: [-1.456, 1.053]
+        target: [-1.892, 0.966]
         timeout_s: 34.5
         changes:
-          - {after_s: 0.086, completion: 0.850, target: [-2.432, 1.262]}
-          - {after_s: 0.025, completion: 0.947, target: [-2.455, -0.655]}
-          - {after_s: 0.054, completion: 0.819, target: [-1.819, 0.620]}
-          - {after_s: 0.305, completion: 0.643, target: [-3.030, 0.435]}
-          - {after_s: 0.045, completion: 0.924, target: [-2.403, 0.880]}
-          - {after_s: 0.090, completion: 0.984, target: [-1.250, 0.963]}
-          - {after_s: 0.031, completion: 0.997, target: [-1.775, 0.723]}
-          - {after_s: 0.186, completion: 0.989, target: [-1.968, -1.762]}
-          - {after_s: 0.334, completion: 0.911, target: [-0.396, -0.287]}
-          - {after_s: 0.111, completion: 0.955, target: [2.760, 2.139]}
-          - {after_s: 0.020, completion: 0.693, target: [2.516, 1.304]}
-          - {after_s: 0.017, completion: 0.980, target: [3.272, 0.769]}
-      - start: [3.272, 0.769]
-        target: [2.898, 0.174]
+          - {after_s: 0.033, completion: 0.000, target: [0.369, 1.208]}
+          - {after_s: 0.100, completion: 0.000, target: [-1.505, 0.826]}
+          - {after_s: 0.100, completion: 0.000, target: [-4.071, 1.496]}
+          - {after_s: 0.100, completion: 0.000, target: [-0.907, 0.183]}
+          - {after_s: 0.166, completion: 0.026, target: [-0.892, 0.191]}
+          - {after_s: 0.033, completion: 0.012, target: [0.487, 2.518]}
+          - {after_s: 0.050, completion: 0.000, target: [-2.822, 1.152]}
+          - {after_s: 0.016, completion: 0.000, target: [1.754, 1.173]}
+          - {after_s: 0.066, completion: 0.004, target: [-0.725, 1.438]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.521, 1.321]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.000, 1.181]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.404, 0.645]}
+          - {after_s: 0.083, completion: 0.091, target: [-2.128, 2.361]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.519, 0.873]}
+          - {after_s: 0.233, completion: 0.102, target: [-1.276, 1.170]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.867, -0.416]}
+          - {after_s: 0.366, completion: 0.136, target: [-0.176, -0.288]}
+          - {after_s: 0.050, completion: 0.045, target: [-0.969, 0.283]}
+          - {after_s: 0.050, completion: 0.137, target: [-1.025, 0.217]}
+          - {after_s: 0.150, completion: 0.223, target: [1.836, 1.653]}
+          - {after_s: 0.250, completion: 0.000, target: [-1.601, 1.124]}
+          - {after_s: 0.100, completion: 0.000, target: [-0.531, 0.657]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.395, 0.532]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.255, 0.180]}
+          - {after_s: 0.116, completion: 0.111, target: [-0.248, -0.080]}
+          - {after_s: 0.166, completion: 0.282, target: [-3.296, 1.541]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.635, -0.402]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.069, 0.581]}
+          - {after_s: 0.050, completion: 0.016, target: [1.532, -0.015]}
+          - {after_s: 0.583, completion: 0.436, target: [1.572, -0.014]}
+      - start: [1.572, -0.014]
+        target: [-3.250, -1.016]
+        timeout_s: 34.6
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [1.811, 1.402]}
+          - {after_s: 0.050, completion: 0.000, target: [1.703, 0.148]}
+          - {after_s: 0.083, completion: 0.008, target: [1.759, -0.061]}
+          - {after_s: 0.050, completion: 0.000, target: [0.675, -0.183]}
+          - {after_s: 0.100, completion: 0.000, target: [0.701, -1.279]}
+          - {after_s: 0.133, completion: 0.000, target: [0.364, 1.485]}
+          - {after_s: 0.050, completion: 0.001, target: [2.110, -0.250]}
+          - {after_s: 0.016, completion: 0.000, target: [0.325, -0.073]}
+          - {after_s: 0.033, completion: 0.007, target: [1.943, -0.201]}
+          - {after_s: 0.050, completion: 0.000, target: [1.212, -0.318]}
+          - {after_s: 0.066, completion: 0.043, target: [2.714, -0.606]}
+          - {after_s: 0.016, completion: 0.000, target: [1.668, -0.003]}
+          - {after_s: 0.083, completion: 0.000, target: [2.610, -2.263]}
+          - {after_s: 0.050, completion: 0.003, target: [2.664, -1.424]}
+          - {after_s: 0.050, completion: 0.004, target: [1.611, -0.241]}
+          - {after_s: 0.233, completion: 0.570, target: [1.398, 0.086]}
+          - {after_s: 0.200, completion: 0.000, target: [2.863, -0.484]}
+          - {after_s: 0.016, completion: 0.002, target: [1.937, -0.494]}
+          - {after_s: 0.050, completion: 0.011, target: [0.719, 0.931]}
+          - {after_s: 0.016, completion: 0.000, target: [1.108, -0.288]}
+          - {after_s: 0.016, completion: 0.000, target: [1.754, -0.017]}
+          - {after_s: 0.066, completion: 0.013, target: [1.790, 0.502]}
+          - {after_s: 0.250, completion: 0.112, target: [1.272, 1.819]}
+          - {after_s: 0.033, completion: 0.011, target: [2.444, 0.835]}
+          - {after_s: 0.500, completion: 0.552, target: [1.703, 0.687]}
+          - {after_s: 0.166, completion: 0.000, target: [1.809, -0.144]}
+          - {after_s: 0.033, completion: 0.000, target: [2.462, 0.931]}
+      - start: [2.462, 0.931]
+        target: [2.413, 0.705]
+        timeout_s: 21.7
+        changes:
+          - {after_s: 0.083, completion: 0.000, target: [0.261, -1.724]}
+          - {after_s: 0.066, completion: 0.002, target: [2.437, 0.868]}
+      - start: [2.437, 0.868]
+        target: [2.388, 0.842]
+        timeout_s: 34.4
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [4.182, 2.747]}
+          - {after_s: 0.016, completion: 0.000, target: [0.391, 0.693]}
+          - {after_s: 0.050, completion: 0.000, target: [2.813, 0.852]}
+          - {after_s: 0.066, completion: 0.000, target: [3.174, 0.307]}
+          - {after_s: 0.050, completion: 0.000, target: [1.043, 1.247]}
+          - {after_s: 0.100, completion: 0.000, target: [2.496, -0.883]}
+          - {after_s: 0.083, completion: 0.002, target: [2.000, 1.212]}
+          - {after_s: 0.083, completion: 0.000, target: [0.921, 2.251]}
+          - {after_s: 0.083, completion: 0.002, target: [2.498, -1.609]}
+          - {after_s: 0.083, completion: 0.000, target: [2.092, 1.350]}
+          - {after_s: 0.216, completion: 0.080, target: [2.196, 1.155]}
+          - {after_s: 0.066, completion: 0.101, target: [3.084, -0.591]}
+          - {after_s: 0.033, completion: 0.000, target: [2.280, 0.308]}
+          - {after_s: 0.050, completion: 0.000, target: [1.852, 2.298]}
+          - {after_s: 0.100, completion: 0.043, target: [-2.713, 0.808]}
+          - {after_s: 0.016, completion: 0.001, target: [1.671, 1.353]}
+          - {after_s: 0.016, completion: 0.017, target: [-0.313, 1.524]}
+          - {after_s: 0.100, completion: 0.022, target: [3.201, -0.858]}
+          - {after_s: 0.266, completion: 0.000, target: [2.708, 2.194]}
+          - {after_s: 0.033, completion: 0.000, target: [1.746, 1.733]}
+          - {after_s: 0.033, completion: 0.015, target: [1.773, 0.579]}
+          - {after_s: 0.033, completion: 0.000, target: [2.316, 2.406]}
+          - {after_s: 0.016, completion: 0.001, target: [2.483, 1.105]}
+          - {after_s: 0.100, completion: 0.000, target: [0.778, 0.774]}
+          - {after_s: 0.133, completion: 0.001, target: [1.679, 0.577]}
+          - {after_s: 0.050, completion: 0.005, target: [1.820, 1.001]}
+          - {after_s: 0.050, completion: 0.028, target: [1.387, 1.481]}
+          - {after_s: 0.066, completion: 0.024, target: [2.157, 0.212]}
+          - {after_s: 0.083, completion: 0.013, target: [0.461, 2.340]}
+          - {after_s: 0.216, completion: 0.015, target: [2.421, 1.385]}
+          - {after_s: 0.150, completion: 0.000, target: [0.453, 2.334]}
+          - {after_s: 0.050, completion: 0.012, target: [0.917, 0.710]}
+          - {after_s: 0.116, completion: 0.024, target: [0.501, -1.152]}
+          - {after_s: 0.050, completion: 0.002, target: [-0.239, 0.067]}
+          - {after_s: 0.033, completion: 0.008, target: [1.381, 1.818]}
+          - {after_s: 0.100, completion: 0.000, target: [0.983, 0.224]}
+          - {after_s: 0.300, completion: 0.120, target: [0.545, 1.442]}
+          - {after_s: 0.200, completion: 0.073, target: [1.716, 0.298]}
+          - {after_s: 0.083, completion: 0.000, target: [-2.500, 1.667]}
+          - {after_s: 0.400, completion: 0.113, target: [1.141, 1.318]}
+          - {after_s: 0.033, completion: 0.000, target: [1.084, -2.220]}
+          - {after_s: 0.383, completion: 0.000, target: [-1.531, 1.248]}
+          - {after_s: 0.166, completion: 0.084, target: [-0.514, 0.333]}
+          - {after_s: 0.300, completion: 0.548, target: [-0.700, 0.342]}
+      - start: [-0.700, 0.342]
+        target: [-0.562, 0.705]
+        timeout_s: 23.2
+        changes:
+          - {after_s: 0.116, completion: 0.006, target: [-1.251, 1.370]}
+          - {after_s: 0.050, completion: 0.006, target: [-3.458, 1.995]}
+          - {after_s: 0.083, completion: 0.003, target: [-1.150, 1.911]}
+          - {after_s: 0.016, completion: 0.005, target: [-0.206, 2.281]}
+          - {after_s: 0.216, completion: 0.071, target: [0.094, 0.216]}
+          - {after_s: 0.033, completion: 0.000, target: [2.302, 1.024]}
+          - {after_s: 0.033, completion: 0.002, target: [-0.529, 0.184]}
+          - {after_s: 0.383, completion: 0.000, target: [-2.404, -0.103]}
+          - {after_s: 0.150, completion: 0.000, target: [-1.353, 1.986]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.491, 1.077]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.043, 1.869]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.793, 0.543]}
+          - {after_s: 0.016, completion: 0.003, target: [-1.544, -0.039]}
+          - {after_s: 0.066, completion: 0.007, target: [-1.393, -0.378]}
+          - {after_s: 0.050, completion: 0.005, target: [-0.318, 0.712]}
+          - {after_s: 0.100, completion: 0.000, target: [-0.596, 0.294]}
+          - {after_s: 0.116, completion: 0.076, target: [-0.998, 0.980]}
+          - {after_s: 0.116, completion: 0.000, target: [0.442, 1.980]}
+          - {after_s: 0.283, completion: 0.000, target: [-0.776, 0.790]}
+          - {after_s: 0.150, completion: 0.000, target: [-2.003, 1.795]}
+          - {after_s: 0.033, completion: 0.003, target: [-1.844, 0.916]}
+          - {after_s: 0.083, completion: 0.011, target: [-1.109, 0.509]}
+          - {after_s: 0.083, completion: 0.016, target: [0.917, -1.938]}
+          - {after_s: 0.133, completion: 0.000, target: [-0.731, 0.330]}
+          - {after_s: 0.100, completion: 0.002, target: [-0.804, 0.743]}
+      - start: [-0.804, 0.743]
+        target: [1.743, 0.002]
+        timeout_s: 28.5
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [-0.512, 0.419]}
+          - {after_s: 0.116, completion: 0.011, target: [-0.604, 0.438]}
+          - {after_s: 0.033, completion: 0.020, target: [-1.124, 0.704]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.406, -0.791]}
+          - {after_s: 0.033, completion: 0.008, target: [-1.059, 0.183]}
+          - {after_s: 0.016, completion: 0.005, target: [-0.790, 0.278]}
+          - {after_s: 0.033, completion: 0.026, target: [3.663, -2.012]}
+          - {after_s: 0.050, completion: 0.004, target: [0.528, -0.804]}
+          - {after_s: 0.050, completion: 0.014, target: [-1.275, 0.520]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.552, 0.680]}
+          - {after_s: 0.016, completion: 0.012, target: [3.329, 2.633]}
+          - {after_s: 0.050, completion: 0.000, target: [-2.102, 1.113]}
+          - {after_s: 0.016, completion: 0.000, target: [-3.085, -0.191]}
+          - {after_s: 0.116, completion: 0.000, target: [-0.961, -1.291]}
+          - {after_s: 0.050, completion: 0.014, target: [-1.796, 1.982]}
+          - {after_s: 0.166, completion: 0.000, target: [-0.674, 0.323]}
+      - start: [-0.674, 0.323]
+        target: [2.572, 0.848]
+        timeout_s: 25.8
+        changes:
+          - {after_s: 0.066, completion: 0.000, target: [-0.397, 0.330]}
+          - {after_s: 0.216, completion: 0.233, target: [-0.355, 0.135]}
+          - {after_s: 0.083, completion: 0.143, target: [-1.047, -1.916]}
+          - {after_s: 0.466, completion: 0.089, target: [-1.815, 0.017]}
+          - {after_s: 0.083, completion: 0.000, target: [-0.529, 0.708]}
+          - {after_s: 0.033, completion: 0.000, target: [0.344, -0.228]}
+          - {after_s: 0.033, completion: 0.003, target: [-1.569, 0.618]}
+          - {after_s: 0.150, completion: 0.000, target: [-0.633, -0.258]}
+          - {after_s: 0.016, completion: 0.003, target: [0.464, -1.520]}
+          - {after_s: 0.016, completion: 0.007, target: [-2.719, -1.532]}
+          - {after_s: 0.016, completion: 0.004, target: [-2.132, 1.636]}
+          - {after_s: 0.583, completion: 0.067, target: [-0.726, -0.726]}
+          - {after_s: 0.150, completion: 0.000, target: [-4.069, 1.739]}
+          - {after_s: 0.016, completion: 0.005, target: [-1.514, 0.058]}
+          - {after_s: 0.066, completion: 0.095, target: [-1.252, -0.119]}
+      - start: [-1.252, -0.119]
+        target: [-1.428, -0.204]
         timeout_s: 40.9
         changes:
-          - {after_s: 0.020, completion: 0.937, target: [-0.090, 0.192]}
-          - {after_s: 0.002, completion: 0.804, target: [0.264, -0.043]}
-          - {after_s: 0.045, completion: 0.995, target: [1.520, -0.558]}
-          - {after_s: 0.052, completion: 0.911, target: [0.771, -1.724]}
-          - {after_s: 0.036, completion: 0.948, target: [-0.751, 1.927]}
-          - {after_s: 0.018, completion: 0.992, target: [-0.937, 0.672]}
-          - {after_s: 0.373, completion: 0.943, target: [-1.015, 0.889]}
-          - {after_s: 0.052, completion: 0.984, target: [-0.982, 0.615]}
-          - {after_s: 0.231, completion: 0.799, target: [-0.906, -0.650]}
-          - {after_s: 0.028, completion: 0.996, target: [-1.042, 0.277]}
-          - {after_s: 0.082, completion: 0.782, target: [-1.671, -0.180]}
-          - {after_s: 0.023, completion: 0.795, target: [-0.827, -0.466]}
-          - {after_s: 0.010, completion: 0.704, target: [-1.178, -1.497]}
-          - {after_s: 0.069, completion: 0.996, target: [-1.841, -1.733]}
-          - {after_s: 0.014, completion: 0.955, target: [2.064, 1.703]}
-          - {after_s: 0.220, completion: 0.944, target: [0.248, -0.793]}
-          - {after_s: 0.062, completion: 0.994, target: [-0.208, -0.350]}
-          - {after_s: 0.097, completion: 0.936, target: [-2.488, 2.374]}
-          - {after_s: 0.060, completion: 0.718, target: [-2.206, 1.545]}
-          - {after_s: 0.039, completion: 0.999, target: [-2.190, 0.877]}
-          - {after_s: 0.059, completion: 0.999, target: [-3.439, 1.223]}
-          - {after_s: 0.099, completion: 0.987, target: [-3.269, 1.492]}
-          - {after_s: 0.038, completion: 0.535, target: [3.276, -2.709]}
+          - {after_s: 0.066, completion: 0.000, target: [-1.937, 0.770]}
+          - {after_s: 0.100, completion: 0.003, target: [-2.031, -0.278]}
+          - {after_s: 0.016, completion: 0.005, target: [-1.456, -0.054]}
+          - {after_s: 0.083, completion: 0.140, target: [-1.015, -0.498]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.208, 0.145]}
+          - {after_s: 0.216, completion: 0.000, target: [1.571, 2.628]}
+          - {after_s: 0.033, completion: 0.001, target: [-0.008, 0.856]}
+          - {after_s: 0.033, completion: 0.004, target: [-1.881, 0.128]}
+          - {after_s: 0.100, completion: 0.000, target: [-0.691, -0.936]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.463, -0.439]}
+          - {after_s: 0.333, completion: 0.039, target: [-2.833, 2.541]}
+          - {after_s: 0.100, completion: 0.000, target: [-1.602, -0.259]}
+          - {after_s: 0.100, completion: 0.000, target: [-1.080, 0.001]}
+          - {after_s: 0.050, completion: 0.173, target: [-2.338, -1.511]}
+          - {after_s: 0.083, completion: 0.000, target: [-0.396, 0.227]}
+          - {after_s: 0.083, completion: 0.016, target: [-1.617, 0.579]}
+          - {after_s: 0.083, completion: 0.000, target: [-1.424, 0.196]}
+          - {after_s: 0.033, completion: 0.000, target: [-3.101, 0.023]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.086, -0.962]}
+          - {after_s: 0.116, completion: 0.020, target: [-0.730, 0.301]}
+          - {after_s: 0.183, completion: 0.000, target: [-1.086, 0.136]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.148, 0.256]}
+          - {after_s: 0.100, completion: 0.000, target: [-1.261, -0.032]}
+          - {after_s: 0.150, completion: 0.015, target: [-1.184, 0.155]}
+          - {after_s: 0.200, completion: 0.361, target: [-0.856, -0.609]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.303, 0.915]}
+          - {after_s: 0.016, completion: 0.003, target: [-0.744, -0.313]}
+          - {after_s: 0.050, completion: 0.000, target: [3.285, 1.944]}
+          - {after_s: 0.083, completion: 0.000, target: [-0.997, -0.690]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.719, -2.391]}
+          - {after_s: 1.316, completion: 0.548, target: [-1.009, -0.890]}
+          - {after_s: 0.116, completion: 0.000, target: [-0.419, 1.432]}
+          - {after_s: 0.050, completion: 0.000, target: [-2.404, -1.480]}
+          - {after_s: 0.100, completion: 0.000, target: [-1.215, -2.431]}
+          - {after_s: 0.216, completion: 0.000, target: [-3.324, -1.159]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.902, -2.617]}
+          - {after_s: 0.033, completion: 0.026, target: [-2.974, 1.142]}
+          - {after_s: 0.050, completion: 0.000, target: [-2.114, -1.498]}
+          - {after_s: 0.850, completion: 0.000, target: [-2.481, -1.859]}
+          - {after_s: 0.016, completion: 0.022, target: [-1.331, -2.034]}
+          - {after_s: 0.050, completion: 0.038, target: [-1.955, -2.551]}
+          - {after_s: 0.750, completion: 0.235, target: [-3.194, -2.371]}
+          - {after_s: 0.183, completion: 0.000, target: [-0.751, -1.619]}
+          - {after_s: 0.083, completion: 0.000, target: [-0.663, 0.683]}
+          - {after_s: 0.050, completion: 0.000, target: [1.489, -1.326]}
+          - {after_s: 0.350, completion: 0.006, target: [-2.665, -0.687]}
+          - {after_s: 0.416, completion: 0.019, target: [-0.949, -1.451]}
+          - {after_s: 0.016, completion: 0.011, target: [-1.781, -2.226]}
+          - {after_s: 0.016, completion: 0.043, target: [-0.653, -2.649]}
+          - {after_s: 0.083, completion: 0.000, target: [-1.971, -2.022]}
+          - {after_s: 0.033, completion: 0.041, target: [-1.529, -2.672]}
+          - {after_s: 0.183, completion: 0.000, target: [-1.511, -2.223]}
+          - {after_s: 0.066, completion: 0.000, target: [-1.578, -2.088]}
+      - start: [-1.578, -2.088]
+        target: [-1.741, -2.012]
+        timeout_s: 20.5
+        changes:
+          - {after_s: 0.050, completion: 0.000, target: [-1.540, -0.786]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.638, -2.366]}
+          - {after_s: 0.033, completion: 0.000, target: [1.105, -0.649]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.589, -1.494]}
+          - {after_s: 0.066, completion: 0.008, target: [-1.612, -2.066]}
+      - start: [-1.612, -2.066]
+        target: [-1.738, -2.127]
+        timeout_s: 35.2
+        changes:
+          - {after_s: 0.100, completion: 0.006, target: [-1.232, -2.526]}
+          - {after_s: 0.183, completion: 0.008, target: [-1.017, -0.575]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.635, -2.444]}
+          - {after_s: 0.016, completion: 0.023, target: [-1.423, -2.308]}
+          - {after_s: 0.083, completion: 0.116, target: [-1.954, -0.965]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.178, -2.687]}
+          - {after_s: 0.100, completion: 0.002, target: [0.330, -0.166]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.515, -1.988]}
+          - {after_s: 0.466, completion: 0.077, target: [2.587, 1.682]}
+          - {after_s: 0.150, completion: 0.017, target: [-2.340, -1.973]}
+          - {after_s: 0.300, completion: 0.000, target: [-1.489, -2.360]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.411, 0.630]}
+          - {after_s: 0.066, completion: 0.013, target: [0.971, -1.970]}
+          - {after_s: 0.100, completion: 0.000, target: [-1.745, 0.281]}
+          - {after_s: 0.116, completion: 0.044, target: [0.971, 0.133]}
+          - {after_s: 0.016, completion: 0.002, target: [-2.363, -1.577]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.017, -2.053]}
+          - {after_s: 0.133, completion: 0.000, target: [-1.536, -1.623]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.158, -2.706]}
+          - {after_s: 0.200, completion: 0.000, target: [-1.369, -1.761]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.373, -1.813]}
+          - {after_s: 0.016, completion: 0.003, target: [-1.415, -0.968]}
+          - {after_s: 0.050, completion: 0.019, target: [-1.470, -1.652]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.027, -1.833]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.943, -0.507]}
+          - {after_s: 0.116, completion: 0.000, target: [-2.491, -1.563]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.792, -0.852]}
+          - {after_s: 0.050, completion: 0.007, target: [-1.354, -0.377]}
+          - {after_s: 0.066, completion: 0.015, target: [-1.505, -1.880]}
+          - {after_s: 0.800, completion: 0.630, target: [-0.978, -1.521]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.236, 1.093]}
+          - {after_s: 0.116, completion: 0.000, target: [-2.618, -1.487]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.738, -1.956]}
+          - {after_s: 0.066, completion: 0.083, target: [-1.835, -2.662]}
+          - {after_s: 0.066, completion: 0.046, target: [-1.665, -1.878]}
+          - {after_s: 0.016, completion: 0.021, target: [-2.660, -1.506]}
+          - {after_s: 0.166, completion: 0.013, target: [-1.685, -2.424]}
+          - {after_s: 0.066, completion: 0.095, target: [-2.580, -1.450]}
+          - {after_s: 0.083, completion: 0.022, target: [-1.258, -2.055]}
+          - {after_s: 0.133, completion: 0.000, target: [-2.688, 1.176]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.915, -2.737]}
+          - {after_s: 0.116, completion: 0.065, target: [-1.103, -2.065]}
+          - {after_s: 0.050, completion: 0.000, target: [-2.459, -2.117]}
+          - {after_s: 0.050, completion: 0.022, target: [-0.395, -1.672]}
+          - {after_s: 0.150, completion: 0.000, target: [-2.571, -1.143]}
+          - {after_s: 0.133, completion: 0.000, target: [0.488, 1.915]}
+          - {after_s: 0.316, completion: 0.020, target: [-0.743, 1.825]}
+          - {after_s: 0.016, completion: 0.003, target: [1.470, 0.179]}
+          - {after_s: 0.016, completion: 0.003, target: [-2.404, -2.436]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.158, -1.478]}
+          - {after_s: 0.066, completion: 0.064, target: [-0.898, -2.517]}
+          - {after_s: 0.033, completion: 0.000, target: [0.246, -2.199]}
+          - {after_s: 0.033, completion: 0.003, target: [-0.615, -1.062]}
+          - {after_s: 0.300, completion: 0.210, target: [-2.427, -1.702]}
+          - {after_s: 0.033, completion: 0.000, target: [-3.076, -0.100]}
+          - {after_s: 0.033, completion: 0.001, target: [-1.271, -1.266]}
+          - {after_s: 1.533, completion: 0.999, target: [-3.241, 0.300]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.101, -0.941]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.157, -1.313]}
+          - {after_s: 0.133, completion: 0.010, target: [-3.145, -0.596]}
+          - {after_s: 0.316, completion: 0.000, target: [0.238, 0.705]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.740, -2.227]}
+          - {after_s: 0.066, completion: 0.000, target: [-1.354, -1.196]}
+      - start: [-1.354, -1.196]
+        target: [-1.360, -1.171]
+        timeout_s: 13.5
+        changes:
+          - {after_s: 0.033, completion: 0.000, target: [-2.368, -0.023]}
+          - {after_s: 0.250, completion: 0.041, target: [-1.501, -1.003]}
+      - start: [-1.501, -1.003]
+        target: [-1.687, -0.701]
+        timeout_s: 26.1
+        changes:
+          - {after_s: 0.033, completion: 0.000, target: [0.000, 1.819]}
+          - {after_s: 0.350, completion: 0.040, target: [-1.731, -0.612]}
+          - {after_s: 0.050, completion: 0.036, target: [-2.133, -0.481]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.393, 0.245]}
+          - {after_s: 0.033, completion: 0.022, target: [-0.978, -1.246]}
+          - {after_s: 0.100, completion: 0.000, target: [-0.818, -1.026]}
+          - {after_s: 0.050, completion: 0.000, target: [-2.606, 1.654]}
+          - {after_s: 0.100, completion: 0.014, target: [-1.243, -0.728]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.914, -0.294]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.762, -0.511]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.851, -2.230]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.158, -0.137]}
+          - {after_s: 0.050, completion: 0.015, target: [-1.373, 0.343]}
+          - {after_s: 0.083, completion: 0.068, target: [0.479, -1.587]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.281, -0.159]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.375, -0.325]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.302, 0.765]}
+          - {after_s: 0.050, completion: 0.023, target: [-1.518, -0.232]}
+          - {after_s: 0.066, completion: 0.000, target: [0.790, 1.251]}
+          - {after_s: 0.016, completion: 0.004, target: [-2.023, 2.092]}
+          - {after_s: 0.050, completion: 0.013, target: [-0.662, 1.512]}
+          - {after_s: 0.033, completion: 0.011, target: [-1.113, -0.368]}
+          - {after_s: 0.216, completion: 0.000, target: [-1.173, 0.244]}
+          - {after_s: 0.066, completion: 0.103, target: [-1.274, -0.346]}
+          - {after_s: 0.050, completion: 0.000, target: [-2.337, -0.397]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.317, 0.075]}
+          - {after_s: 0.050, completion: 0.000, target: [3.012, 0.062]}
+          - {after_s: 0.150, completion: 0.000, target: [-1.379, 2.479]}
+          - {after_s: 0.033, completion: 0.002, target: [-0.802, -0.306]}
+          - {after_s: 0.050, completion: 0.008, target: [0.802, -0.458]}
+          - {after_s: 0.200, completion: 0.043, target: [-3.940, -1.937]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.684, 0.488]}
+          - {after_s: 0.016, completion: 0.019, target: [-2.112, 0.059]}
+          - {after_s: 0.116, completion: 0.000, target: [-0.220, 1.147]}
+          - {after_s: 0.116, completion: 0.025, target: [-0.444, 0.017]}
+          - {after_s: 0.016, completion: 0.021, target: [-1.671, 0.255]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.707, -0.709]}
+          - {after_s: 0.133, completion: 0.000, target: [1.367, 1.253]}
+          - {after_s: 0.016, completion: 0.003, target: [-0.654, 0.115]}
+      - start: [-0.654, 0.115]
+        target: [-0.918, -0.481]
+        timeout_s: 44.5
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [-0.502, 0.244]}
+          - {after_s: 0.133, completion: 0.010, target: [-0.234, 0.462]}
+          - {after_s: 0.233, completion: 0.206, target: [-0.696, 0.655]}
+          - {after_s: 0.116, completion: 0.075, target: [-1.255, 2.368]}
+          - {after_s: 0.033, completion: 0.007, target: [-1.101, 0.206]}
+          - {after_s: 0.166, completion: 0.000, target: [-0.080, 2.410]}
+          - {after_s: 0.033, completion: 0.012, target: [3.916, -1.862]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.371, 0.268]}
+          - {after_s: 0.066, completion: 0.000, target: [0.087, 0.389]}
+          - {after_s: 0.350, completion: 0.144, target: [0.011, -0.493]}
+          - {after_s: 0.266, completion: 0.131, target: [-0.184, 0.774]}
+          - {after_s: 0.250, completion: 0.000, target: [0.504, 1.787]}
+          - {after_s: 0.150, completion: 0.000, target: [0.229, 0.124]}
+          - {after_s: 0.016, completion: 0.034, target: [0.253, 0.493]}
+          - {after_s: 0.033, completion: 0.007, target: [-1.009, 0.833]}
+          - {after_s: 0.066, completion: 0.000, target: [1.150, 0.099]}
+          - {after_s: 0.116, completion: 0.025, target: [-0.377, 0.618]}
+          - {after_s: 0.133, completion: 0.000, target: [-0.110, 0.707]}
+          - {after_s: 0.033, completion: 0.000, target: [0.008, 0.590]}
+          - {after_s: 0.050, completion: 0.010, target: [0.025, 1.540]}
+          - {after_s: 0.033, completion: 0.007, target: [1.132, 1.266]}
+          - {after_s: 0.016, completion: 0.003, target: [0.477, 0.575]}
+          - {after_s: 0.050, completion: 0.041, target: [0.349, -0.072]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.275, 0.154]}
+          - {after_s: 0.083, completion: 0.000, target: [-0.146, 0.300]}
+          - {after_s: 0.016, completion: 0.000, target: [0.746, 1.190]}
+          - {after_s: 0.016, completion: 0.008, target: [1.526, 1.174]}
+          - {after_s: 0.033, completion: 0.004, target: [1.943, 0.227]}
+          - {after_s: 0.033, completion: 0.000, target: [1.249, 1.211]}
+          - {after_s: 0.266, completion: 0.104, target: [-0.202, 0.111]}
+          - {after_s: 0.116, completion: 0.000, target: [-0.642, -1.041]}
+          - {after_s: 0.066, completion: 0.000, target: [0.514, 0.480]}
+          - {after_s: 0.100, completion: 0.000, target: [0.421, 1.014]}
+          - {after_s: 0.033, completion: 0.020, target: [0.416, 0.003]}
+          - {after_s: 0.016, completion: 0.000, target: [0.238, 1.132]}
+          - {after_s: 0.716, completion: 0.896, target: [0.565, 1.749]}
+          - {after_s: 0.050, completion: 0.009, target: [0.166, 1.068]}
+          - {after_s: 0.100, completion: 0.008, target: [0.252, 1.461]}
+          - {after_s: 0.283, completion: 0.237, target: [0.069, 0.972]}
+          - {after_s: 0.033, completion: 0.000, target: [-3.261, 1.124]}
+          - {after_s: 0.066, completion: 0.000, target: [-1.060, 1.350]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.181, 1.837]}
+          - {after_s: 0.050, completion: 0.045, target: [-1.534, 1.960]}
+          - {after_s: 0.016, completion: 0.003, target: [-0.996, 0.279]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.712, 1.922]}
+          - {after_s: 0.650, completion: 0.436, target: [-1.217, 0.559]}
+          - {after_s: 0.033, completion: 0.012, target: [-0.858, 1.764]}
+          - {after_s: 0.033, completion: 0.388, target: [-0.906, 1.456]}
+          - {after_s: 0.083, completion: 0.001, target: [-0.608, 2.461]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.135, 1.989]}
+          - {after_s: 0.116, completion: 0.000, target: [-0.228, 1.071]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.008, 2.052]}
+          - {after_s: 0.116, completion: 0.251, target: [-1.675, 1.940]}
+          - {after_s: 0.083, completion: 0.777, target: [-2.237, -0.530]}
+          - {after_s: 0.066, completion: 0.000, target: [-3.469, 2.052]}
+          - {after_s: 0.033, completion: 0.025, target: [-1.614, 0.618]}
+          - {after_s: 0.050, completion: 0.000, target: [-2.064, 2.112]}
+          - {after_s: 0.050, completion: 0.227, target: [-1.536, 1.304]}
+          - {after_s: 0.100, completion: 0.000, target: [-1.509, 1.056]}
+          - {after_s: 0.066, completion: 0.000, target: [-2.129, 1.137]}
+          - {after_s: 0.033, completion: 0.001, target: [-2.449, 2.521]}
+          - {after_s: 0.033, completion: 0.019, target: [-1.859, 2.109]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.950, 1.570]}
+          - {after_s: 0.083, completion: 0.000, target: [-2.457, 1.899]}
+          - {after_s: 0.016, completion: 0.042, target: [-0.937, 0.525]}
+          - {after_s: 0.116, completion: 0.000, target: [-2.773, -0.384]}
+          - {after_s: 0.050, completion: 0.009, target: [-1.723, 1.980]}
+          - {after_s: 0.433, completion: 0.052, target: [-1.947, -0.362]}
+          - {after_s: 1.183, completion: 0.730, target: [-2.644, -0.412]}
+          - {after_s: 0.066, completion: 0.088, target: [-1.609, 2.665]}
+          - {after_s: 0.050, completion: 0.000, target: [0.822, 1.526]}
+          - {after_s: 0.016, completion: 0.000, target: [0.983, 1.438]}
+          - {after_s: 0.016, completion: 0.000, target: [3.324, 2.096]}
+          - {after_s: 0.250, completion: 0.000, target: [-0.506, -0.968]}
+          - {after_s: 0.033, completion: 0.008, target: [-2.456, -1.142]}
+          - {after_s: 0.366, completion: 0.355, target: [0.628, 0.975]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.367, -1.011]}
+          - {after_s: 0.100, completion: 0.285, target: [-1.484, -0.273]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.637, -1.061]}
+          - {after_s: 0.183, completion: 0.322, target: [-3.260, -1.528]}
+          - {after_s: 0.050, completion: 0.053, target: [-2.369, -1.535]}
+          - {after_s: 0.033, completion: 0.024, target: [-2.348, -1.404]}
+          - {after_s: 0.083, completion: 0.000, target: [-0.915, -1.961]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.724, -1.068]}
+          - {after_s: 0.033, completion: 0.093, target: [-2.479, -1.181]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.750, -0.498]}
+          - {after_s: 0.050, completion: 0.000, target: [-2.101, -2.145]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.912, -1.415]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.199, -0.267]}
+          - {after_s: 0.033, completion: 0.000, target: [2.536, 2.255]}
+          - {after_s: 0.100, completion: 0.000, target: [-2.156, -1.244]}
+          - {after_s: 0.650, completion: 0.697, target: [-1.669, -2.215]}
+          - {after_s: 0.016, completion: 0.005, target: [-2.357, -1.138]}
+          - {after_s: 0.050, completion: 0.000, target: [-2.052, -1.537]}
+          - {after_s: 0.366, completion: 0.365, target: [-1.982, -1.475]}
+      - start: [-1.982, -1.475]
+        target: [-1.957, -1.678]
+        timeout_s: 9.2
+        changes:
+          - {after_s: 0.050, completion: 0.000, target: [-2.024, -1.405]}
+      - start: [-2.024, -1.405]
+        target: [-2.041, -1.436]
+        timeout_s: 26.2
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [-2.163, -1.025]}
+          - {after_s: 0.016, completion: 0.000, target: [1.642, -2.647]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.383, -0.338]}
+          - {after_s: 0.033, completion: 0.000, target: [-3.080, 0.339]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.997, -2.609]}
+          - {after_s: 0.100, completion: 0.000, target: [-2.162, -1.474]}
+          - {after_s: 0.083, completion: 0.040, target: [-2.184, -2.614]}
+          - {after_s: 0.033, completion: 0.005, target: [-2.185, -1.543]}
+          - {after_s: 0.266, completion: 0.747, target: [-2.126, -1.316]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.175, -1.347]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.093, -1.801]}
+          - {after_s: 0.016, completion: 0.011, target: [-2.349, 0.993]}
+          - {after_s: 0.033, completion: 0.000, target: [2.170, -1.701]}
+          - {after_s: 0.050, completion: 0.000, target: [-2.203, -1.549]}
+      - start: [-2.203, -1.549]
+        target: [-2.138, -1.666]
+        timeout_s: 8.6
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [-2.177, -1.523]}
+      - start: [-2.177, -1.523]
+        target: [-2.216, -1.556]
+        timeout_s: 36.1
+        changes:
+          - {after_s: 0.116, completion: 0.049, target: [-1.088, -1.018]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.444, -2.301]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.896, -2.348]}
+          - {after_s: 0.133, completion: 0.001, target: [0.069, -0.068]}
+          - {after_s: 0.100, completion: 0.000, target: [-3.067, -1.436]}
+          - {after_s: 0.133, completion: 0.000, target: [-2.246, -1.376]}
+          - {after_s: 0.083, completion: 0.000, target: [-2.231, -0.137]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.514, -1.644]}
+          - {after_s: 0.016, completion: 0.000, target: [3.851, -1.606]}
+          - {after_s: 0.166, completion: 0.002, target: [-2.263, -1.461]}
+          - {after_s: 0.116, completion: 0.000, target: [-1.194, 0.573]}
+          - {after_s: 0.283, completion: 0.067, target: [-2.516, -2.408]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.051, -1.899]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.086, 2.683]}
+          - {after_s: 0.400, completion: 0.127, target: [-1.305, -1.851]}
+          - {after_s: 0.050, completion: 0.000, target: [-3.364, 1.896]}
+          - {after_s: 0.050, completion: 0.018, target: [0.071, 2.684]}
+          - {after_s: 0.383, completion: 0.244, target: [-0.321, -0.520]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.449, 0.218]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.215, 1.852]}
+          - {after_s: 0.450, completion: 0.199, target: [-0.814, 0.342]}
+          - {after_s: 0.100, completion: 0.000, target: [-3.489, 2.288]}
+          - {after_s: 0.100, completion: 0.013, target: [-1.456, 0.586]}
+          - {after_s: 0.133, completion: 0.000, target: [0.252, 0.105]}
+          - {after_s: 0.116, completion: 0.000, target: [-0.882, 2.482]}
+      - start: [-0.882, 2.482]
+        target: [-0.946, 2.495]
+        timeout_s: 39.5
+        changes:
+          - {after_s: 0.033, completion: 0.000, target: [-0.895, 1.877]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.897, 2.111]}
+          - {after_s: 1.216, completion: 0.999, target: [-3.682, 2.731]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.579, 2.534]}
+          - {after_s: 0.183, completion: 0.015, target: [-0.827, 0.283]}
+          - {after_s: 0.016, completion: 0.000, target: [0.056, 2.661]}
+          - {after_s: 0.016, completion: 0.004, target: [-1.874, 1.919]}
+          - {after_s: 0.100, completion: 0.000, target: [-0.531, 2.038]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.775, 2.057]}
+          - {after_s: 1.016, completion: 0.999, target: [-0.526, 2.275]}
+          - {after_s: 0.516, completion: 0.790, target: [-0.982, 2.462]}
+          - {after_s: 0.016, completion: 0.000, target: [0.300, 1.256]}
+          - {after_s: 0.133, completion: 0.002, target: [-0.245, 1.570]}
+          - {after_s: 0.083, completion: 0.012, target: [-0.879, 2.618]}
+          - {after_s: 0.100, completion: 0.000, target: [0.234, 1.221]}
+          - {after_s: 0.033, completion: 0.011, target: [3.248, -0.894]}
+          - {after_s: 0.166, completion: 0.015, target: [-0.576, 2.075]}
+          - {after_s: 0.100, completion: 0.000, target: [-2.725, 0.788]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.021, 0.901]}
+          - {after_s: 0.033, completion: 0.016, target: [0.831, 2.347]}
+          - {after_s: 0.016, completion: 0.005, target: [-0.059, 1.640]}
+          - {after_s: 3.766, completion: 0.999, target: [-0.645, 1.728]}
+          - {after_s: 0.100, completion: 0.001, target: [-0.584, 2.152]}
+          - {after_s: 0.116, completion: 0.029, target: [1.698, 0.692]}
+          - {after_s: 0.150, completion: 0.000, target: [0.315, -0.553]}
+          - {after_s: 0.066, completion: 0.000, target: [-1.027, 2.190]}
+          - {after_s: 0.416, completion: 0.178, target: [0.477, 1.994]}
+          - {after_s: 0.083, completion: 0.000, target: [-1.301, 2.272]}
+          - {after_s: 0.116, completion: 0.128, target: [-1.312, 2.585]}
+          - {after_s: 0.033, completion: 0.037, target: [1.171, -1.074]}
+          - {after_s: 0.150, completion: 0.000, target: [-0.579, 1.735]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.170, 1.460]}
+          - {after_s: 0.450, completion: 0.232, target: [-1.242, 2.475]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.030, 1.262]}
+          - {after_s: 0.066, completion: 0.057, target: [-0.702, 1.600]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.058, 1.562]}
+          - {after_s: 0.016, completion: 0.023, target: [-1.508, 2.136]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.215, 2.715]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.509, 2.090]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.482, 2.152]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.907, 1.411]}
+          - {after_s: 0.016, completion: 0.003, target: [-1.685, 2.710]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.149, 2.277]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.372, 2.665]}
+          - {after_s: 0.066, completion: 0.000, target: [-2.172, 2.284]}
+          - {after_s: 0.016, completion: 0.000, target: [0.638, 2.073]}
+          - {after_s: 0.600, completion: 0.092, target: [-1.294, 1.780]}
+          - {after_s: 0.083, completion: 0.000, target: [-1.776, 2.000]}
+          - {after_s: 0.016, completion: 0.000, target: [0.137, 2.390]}
+          - {after_s: 0.033, completion: 0.030, target: [-0.530, 1.608]}
+          - {after_s: 0.333, completion: 0.753, target: [-0.311, 1.544]}
+          - {after_s: 0.100, completion: 0.288, target: [2.383, -0.093]}
+          - {after_s: 0.016, completion: 0.005, target: [-0.228, 2.737]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.273, 2.187]}
+          - {after_s: 0.266, completion: 0.000, target: [-0.346, 1.983]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.646, 0.440]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.638, 0.922]}
+          - {after_s: 0.100, completion: 0.000, target: [0.315, 2.427]}
+          - {after_s: 0.066, completion: 0.024, target: [-0.334, 2.054]}
+          - {after_s: 0.150, completion: 0.047, target: [0.141, 1.241]}
+          - {after_s: 0.050, completion: 0.000, target: [0.612, 1.021]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.724, 2.120]}
+          - {after_s: 0.216, completion: 0.085, target: [-0.372, 2.065]}
+          - {after_s: 0.033, completion: 0.059, target: [0.244, 2.733]}
+          - {after_s: 0.083, completion: 0.025, target: [0.849, -0.177]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.248, -0.261]}
+          - {after_s: 0.083, completion: 0.000, target: [1.048, 1.503]}
+          - {after_s: 0.066, completion: 0.000, target: [1.461, 0.448]}
+          - {after_s: 0.083, completion: 0.000, target: [1.169, 0.112]}
+          - {after_s: 0.016, completion: 0.000, target: [1.819, -0.746]}
+          - {after_s: 0.016, completion: 0.000, target: [1.283, 1.703]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.090, 2.332]}
+          - {after_s: 0.033, completion: 0.012, target: [-1.692, 2.027]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.752, 1.980]}
+          - {after_s: 0.083, completion: 0.000, target: [-0.417, 1.803]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.092, 2.157]}
+          - {after_s: 0.033, completion: 0.006, target: [-0.715, -0.799]}
+          - {after_s: 0.033, completion: 0.000, target: [0.212, 0.555]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.240, 2.188]}
+          - {after_s: 0.066, completion: 0.000, target: [-1.230, 1.328]}
+          - {after_s: 0.050, completion: 0.013, target: [1.601, 1.735]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.307, 2.101]}
+      - start: [-0.307, 2.101]
+        target: [-0.136, 2.227]
+        timeout_s: 22.2
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [0.591, 2.099]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.457, 2.382]}
+          - {after_s: 0.050, completion: 0.000, target: [1.826, -0.673]}
+          - {after_s: 0.100, completion: 0.000, target: [-0.318, 2.099]}
+      - start: [-0.318, 2.099]
+        target: [-0.166, 2.286]
+        timeout_s: 24.0
+        changes:
+          - {after_s: 0.066, completion: 0.000, target: [-0.298, -0.308]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.971, 2.285]}
+          - {after_s: 0.033, completion: 0.000, target: [0.024, 1.599]}
+          - {after_s: 0.133, completion: 0.011, target: [-1.321, 1.712]}
+          - {after_s: 0.066, completion: 0.000, target: [0.770, 2.470]}
+          - {after_s: 0.183, completion: 0.007, target: [2.630, -0.693]}
+          - {after_s: 0.033, completion: 0.003, target: [-0.148, 2.001]}
+      - start: [-0.148, 2.001]
+        target: [-0.078, 1.859]
+        timeout_s: 35.4
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [-0.369, -1.909]}
+          - {after_s: 0.066, completion: 0.000, target: [0.419, 2.080]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.296, 2.578]}
+          - {after_s: 0.033, completion: 0.000, target: [0.946, 2.684]}
+          - {after_s: 0.066, completion: 0.000, target: [-1.523, 0.303]}
+          - {after_s: 0.016, completion: 0.001, target: [2.544, 0.389]}
+          - {after_s: 0.716, completion: 0.235, target: [0.513, 1.448]}
+          - {after_s: 0.266, completion: 0.000, target: [1.526, 0.337]}
+          - {after_s: 0.233, completion: 0.305, target: [1.497, 2.417]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.912, 1.376]}
+          - {after_s: 0.033, completion: 0.000, target: [0.714, 1.787]}
+          - {after_s: 0.066, completion: 0.000, target: [1.820, 0.610]}
+          - {after_s: 0.133, completion: 0.336, target: [-0.918, -2.504]}
+          - {after_s: 0.116, completion: 0.006, target: [2.672, -1.719]}
+          - {after_s: 0.200, completion: 0.108, target: [2.124, -0.115]}
+          - {after_s: 0.316, completion: 0.825, target: [1.830, 0.999]}
+          - {after_s: 0.083, completion: 0.000, target: [-0.885, 1.435]}
+          - {after_s: 0.033, completion: 0.000, target: [2.032, 0.929]}
+          - {after_s: 0.033, completion: 0.000, target: [2.820, -1.365]}
+          - {after_s: 0.066, completion: 0.035, target: [1.969, -0.583]}
+          - {after_s: 0.150, completion: 0.034, target: [1.412, -0.942]}
+          - {after_s: 0.083, completion: 0.013, target: [2.839, -0.538]}
+          - {after_s: 0.066, completion: 0.034, target: [2.228, -0.589]}
+          - {after_s: 0.083, completion: 0.261, target: [2.382, -0.442]}
+          - {after_s: 0.183, completion: 0.000, target: [-2.277, 1.799]}
+          - {after_s: 0.033, completion: 0.000, target: [2.686, -1.649]}
+          - {after_s: 0.100, completion: 0.022, target: [2.640, -0.594]}
+          - {after_s: 0.116, completion: 0.028, target: [2.363, -0.871]}
+          - {after_s: 0.050, completion: 0.090, target: [2.870, -0.071]}
+          - {after_s: 0.066, completion: 0.001, target: [1.739, 1.270]}
+          - {after_s: 0.283, completion: 0.000, target: [3.597, -2.171]}
+          - {after_s: 0.133, completion: 0.000, target: [1.506, -1.310]}
+          - {after_s: 0.033, completion: 0.000, target: [2.591, -0.677]}
+      - start: [2.591, -0.677]
+        target: [0.298, -1.410]
+        timeout_s: 25.3
+        changes:
+          - {after_s: 0.033, completion: 0.000, target: [1.587, -1.289]}
+          - {after_s: 0.116, completion: 0.007, target: [2.112, -0.281]}
+          - {after_s: 0.033, completion: 0.006, target: [2.846, -1.079]}
+          - {after_s: 0.116, completion: 0.000, target: [2.367, -0.779]}
+          - {after_s: 0.066, completion: 0.130, target: [1.424, -1.702]}
+          - {after_s: 0.016, completion: 0.004, target: [2.775, -0.630]}
+          - {after_s: 0.233, completion: 0.000, target: [4.074, 1.629]}
+          - {after_s: 0.016, completion: 0.000, target: [1.153, -1.104]}
+          - {after_s: 0.133, completion: 0.000, target: [2.702, -1.195]}
+          - {after_s: 0.033, completion: 0.001, target: [1.734, -0.594]}
+          - {after_s: 0.050, completion: 0.006, target: [1.281, -1.127]}
+          - {after_s: 0.016, completion: 0.002, target: [-1.467, 0.557]}
+          - {after_s: 0.050, completion: 0.001, target: [2.410, -1.059]}
+          - {after_s: 0.033, completion: 0.017, target: [-1.352, 1.417]}
+          - {after_s: 0.100, completion: 0.007, target: [-0.813, -0.930]}
+          - {after_s: 0.366, completion: 0.110, target: [1.208, -1.012]}
+          - {after_s: 0.150, completion: 0.286, target: [1.872, -0.616]}
+          - {after_s: 0.050, completion: 0.000, target: [2.523, 1.429]}
+          - {after_s: 0.616, completion: 0.000, target: [3.947, -1.395]}
+          - {after_s: 0.183, completion: 0.000, target: [2.984, 0.820]}
+          - {after_s: 0.033, completion: 0.006, target: [0.876, -0.655]}
+          - {after_s: 0.150, completion: 0.000, target: [3.434, -1.472]}
+          - {after_s: 0.050, completion: 0.000, target: [1.703, -0.176]}
+          - {after_s: 0.016, completion: 0.005, target: [-1.588, 0.718]}
+          - {after_s: 0.016, completion: 0.000, target: [0.950, -0.437]}
+          - {after_s: 0.166, completion: 0.000, target: [1.050, -0.367]}
+      - start: [1.050, -0.367]
+        target: [0.964, -0.361]
+        timeout_s: 18.2
+        changes:
+          - {after_s: 0.033, completion: 0.000, target: [2.635, 0.732]}
+          - {after_s: 0.033, completion: 0.000, target: [0.017, -0.092]}
+          - {after_s: 0.050, completion: 0.002, target: [3.208, -1.984]}
+          - {after_s: 0.366, completion: 0.024, target: [0.442, 1.613]}
+          - {after_s: 0.033, completion: 0.000, target: [1.019, -0.216]}
+          - {after_s: 0.016, completion: 0.000, target: [1.268, -0.529]}
+      - start: [1.268, -0.529]
+        target: [1.388, -0.080]
+        timeout_s: 40.7
+        changes:
+          - {after_s: 0.033, completion: 0.000, target: [-1.286, 0.336]}
+          - {after_s: 0.183, completion: 0.007, target: [-0.012, -0.229]}
+          - {after_s: 0.016, completion: 0.004, target: [1.085, -0.420]}
+          - {after_s: 0.233, completion: 0.783, target: [0.867, -0.358]}
+          - {after_s: 0.066, completion: 0.106, target: [0.549, -0.995]}
+          - {after_s: 0.066, completion: 0.009, target: [1.069, -1.764]}
+          - {after_s: 0.066, completion: 0.000, target: [1.060, -0.701]}
+          - {after_s: 0.033, completion: 0.000, target: [0.651, -0.348]}
+          - {after_s: 0.166, completion: 0.214, target: [-0.234, -0.471]}
+          - {after_s: 0.150, completion: 0.109, target: [0.762, -0.820]}
+          - {after_s: 0.300, completion: 0.000, target: [0.496, -0.819]}
+          - {after_s: 0.116, completion: 0.128, target: [0.339, -0.514]}
+          - {after_s: 0.083, completion: 0.000, target: [1.703, 0.600]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.996, 0.601]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.935, -1.349]}
+          - {after_s: 0.033, completion: 0.005, target: [0.717, 0.058]}
+          - {after_s: 0.050, completion: 0.000, target: [0.233, -0.981]}
+          - {after_s: 0.200, completion: 0.243, target: [0.965, -0.238]}
+          - {after_s: 0.116, completion: 0.000, target: [-2.291, 2.436]}
+          - {after_s: 0.950, completion: 0.183, target: [-0.034, 2.124]}
+          - {after_s: 0.233, completion: 0.157, target: [-0.716, -1.307]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.660, -0.805]}
+          - {after_s: 0.100, completion: 0.000, target: [3.472, -2.483]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.449, -0.785]}
+          - {after_s: 0.150, completion: 0.000, target: [-0.300, -1.122]}
+          - {after_s: 0.483, completion: 0.000, target: [-1.062, 1.333]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.962, 1.248]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.270, 1.369]}
+          - {after_s: 0.016, completion: 0.001, target: [-1.615, 0.054]}
+          - {after_s: 0.033, completion: 0.001, target: [2.552, 2.065]}
+          - {after_s: 0.066, completion: 0.000, target: [0.929, 2.118]}
+          - {after_s: 0.016, completion: 0.000, target: [1.421, 1.655]}
+          - {after_s: 0.050, completion: 0.001, target: [-0.903, 0.367]}
+          - {after_s: 0.500, completion: 0.296, target: [-0.387, -0.994]}
+          - {after_s: 0.333, completion: 0.276, target: [0.469, 0.350]}
+          - {after_s: 0.033, completion: 0.019, target: [-0.179, 0.034]}
+          - {after_s: 0.050, completion: 0.106, target: [-0.570, 0.701]}
+          - {after_s: 0.316, completion: 0.000, target: [-0.054, -1.144]}
+          - {after_s: 0.016, completion: 0.028, target: [-0.493, -1.370]}
+          - {after_s: 0.016, completion: 0.022, target: [2.554, 0.511]}
+          - {after_s: 0.033, completion: 0.004, target: [0.521, -0.240]}
+          - {after_s: 0.300, completion: 0.144, target: [-1.612, 0.274]}
+          - {after_s: 0.066, completion: 0.000, target: [-3.026, 0.782]}
+          - {after_s: 0.050, completion: 0.000, target: [3.601, -1.716]}
+          - {after_s: 0.133, completion: 0.036, target: [0.253, -1.160]}
+          - {after_s: 0.183, completion: 0.298, target: [1.458, -0.129]}
+          - {after_s: 0.033, completion: 0.013, target: [0.509, -0.958]}
+          - {after_s: 0.050, completion: 0.243, target: [1.082, -2.146]}
+          - {after_s: 0.166, completion: 0.106, target: [2.196, -2.563]}
+          - {after_s: 0.083, completion: 0.045, target: [2.684, -0.045]}
+          - {after_s: 0.033, completion: 0.007, target: [0.179, 1.195]}
+          - {after_s: 0.183, completion: 0.000, target: [2.911, -1.204]}
+          - {after_s: 0.033, completion: 0.016, target: [-1.502, -1.771]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.383, -0.030]}
+          - {after_s: 0.033, completion: 0.000, target: [1.050, -1.887]}
+          - {after_s: 0.050, completion: 0.057, target: [1.017, -1.782]}
+          - {after_s: 0.016, completion: 0.020, target: [-0.308, -0.469]}
+          - {after_s: 0.533, completion: 0.000, target: [0.952, -1.676]}
+          - {after_s: 0.016, completion: 0.006, target: [1.076, -1.124]}
+          - {after_s: 0.050, completion: 0.050, target: [1.284, -0.921]}
+          - {after_s: 0.316, completion: 0.234, target: [-3.675, 2.616]}
+          - {after_s: 0.033, completion: 0.003, target: [1.220, -0.974]}
+          - {after_s: 0.083, completion: 0.229, target: [1.317, -1.173]}
+          - {after_s: 0.016, completion: 0.011, target: [1.439, -0.940]}
+          - {after_s: 0.066, completion: 0.113, target: [0.985, -0.747]}
+          - {after_s: 0.033, completion: 0.065, target: [-1.225, -1.622]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.338, -1.690]}
+          - {after_s: 0.050, completion: 0.000, target: [1.629, -2.211]}
+          - {after_s: 0.250, completion: 0.000, target: [1.324, -0.804]}
+      - start: [1.324, -0.804]
+        target: [1.327, -0.761]
+        timeout_s: 9.8
+        changes:
+          - {after_s: 0.050, completion: 0.000, target: [1.681, -0.534]}
+      - start: [1.681, -0.534]
+        target: [1.097, -1.594]
+        timeout_s: 35.9
+        changes:
+          - {after_s: 0.250, completion: 0.038, target: [3.984, -2.492]}
+          - {after_s: 0.083, completion: 0.003, target: [2.193, -1.800]}
+          - {after_s: 0.083, completion: 0.035, target: [2.927, -0.940]}
+          - {after_s: 0.166, completion: 0.024, target: [1.330, -0.551]}
+          - {after_s: 0.450, completion: 0.000, target: [2.764, -1.603]}
+          - {after_s: 0.033, completion: 0.000, target: [2.566, -1.297]}
+          - {after_s: 0.183, completion: 0.000, target: [1.724, -1.097]}
+          - {after_s: 0.083, completion: 0.016, target: [2.130, -1.894]}
+          - {after_s: 0.050, completion: 0.010, target: [0.953, -2.407]}
+          - {after_s: 0.066, completion: 0.004, target: [1.506, -0.303]}
+          - {after_s: 0.050, completion: 0.000, target: [1.888, -0.833]}
+          - {after_s: 0.250, completion: 0.000, target: [0.109, 0.443]}
+          - {after_s: 0.033, completion: 0.000, target: [2.490, -0.580]}
+          - {after_s: 0.066, completion: 0.031, target: [2.139, -0.974]}
+          - {after_s: 0.100, completion: 0.119, target: [0.289, 0.616]}
+          - {after_s: 0.066, completion: 0.000, target: [1.901, -0.479]}
+          - {after_s: 0.033, completion: 0.027, target: [3.940, 1.963]}
+          - {after_s: 0.016, completion: 0.003, target: [1.770, 0.900]}
+          - {after_s: 0.050, completion: 0.012, target: [2.074, -0.889]}
+          - {after_s: 0.066, completion: 0.277, target: [2.058, -0.956]}
+          - {after_s: 0.050, completion: 0.000, target: [1.324, -0.896]}
+          - {after_s: 0.083, completion: 0.000, target: [1.678, -0.831]}
+          - {after_s: 0.433, completion: 0.162, target: [-4.088, 1.374]}
+          - {after_s: 0.166, completion: 0.022, target: [1.777, -0.927]}
+          - {after_s: 0.133, completion: 0.000, target: [1.326, -0.609]}
+          - {after_s: 0.216, completion: 0.508, target: [3.183, 0.399]}
+          - {after_s: 0.116, completion: 0.000, target: [1.512, -0.783]}
+          - {after_s: 0.016, completion: 0.000, target: [1.610, -1.239]}
+          - {after_s: 0.066, completion: 0.000, target: [2.409, -1.290]}
+          - {after_s: 0.033, completion: 0.000, target: [1.702, -0.676]}
+          - {after_s: 0.016, completion: 0.000, target: [0.938, -0.627]}
+          - {after_s: 0.016, completion: 0.014, target: [1.464, -1.037]}
+          - {after_s: 0.016, completion: 0.000, target: [1.470, -0.434]}
+          - {after_s: 0.033, completion: 0.007, target: [2.395, -0.122]}
+          - {after_s: 0.133, completion: 0.005, target: [2.071, 0.182]}
+          - {after_s: 0.083, completion: 0.031, target: [1.003, -0.573]}
+          - {after_s: 0.050, completion: 0.000, target: [1.801, -0.254]}
+          - {after_s: 0.050, completion: 0.058, target: [1.667, -0.330]}
+          - {after_s: 0.016, completion: 0.026, target: [1.910, -0.090]}
+          - {after_s: 0.116, completion: 0.119, target: [0.170, -1.441]}
+          - {after_s: 0.066, completion: 0.000, target: [1.860, -1.020]}
+          - {after_s: 0.033, completion: 0.000, target: [1.636, -0.256]}
+      - start: [1.636, -0.256]
+        target: [1.531, -0.648]
+        timeout_s: 24.1
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [1.671, 1.036]}
+          - {after_s: 0.116, completion: 0.000, target: [-0.633, 2.606]}
+          - {after_s: 0.033, completion: 0.001, target: [1.869, 0.498]}
+          - {after_s: 0.100, completion: 0.037, target: [1.323, -0.469]}
+          - {after_s: 0.033, completion: 0.000, target: [1.322, -1.005]}
+          - {after_s: 0.366, completion: 0.000, target: [1.132, -1.367]}
+          - {after_s: 0.233, completion: 0.120, target: [1.460, -0.590]}
+          - {after_s: 0.016, completion: 0.052, target: [1.389, -0.614]}
+      - start: [1.389, -0.614]
+        target: [1.993, 0.119]
+        timeout_s: 28.8
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [1.133, -0.161]}
+          - {after_s: 0.050, completion: 0.000, target: [2.074, -2.440]}
+          - {after_s: 0.083, completion: 0.000, target: [1.497, -0.793]}
+          - {after_s: 0.083, completion: 0.000, target: [1.644, -0.823]}
+          - {after_s: 0.066, completion: 0.038, target: [1.614, -0.433]}
+          - {after_s: 0.033, completion: 0.000, target: [0.442, 0.008]}
+          - {after_s: 0.033, completion: 0.000, target: [0.548, -2.310]}
+          - {after_s: 0.066, completion: 0.005, target: [-3.585, -2.677]}
+          - {after_s: 0.066, completion: 0.000, target: [1.333, -0.959]}
+          - {after_s: 0.016, completion: 0.017, target: [1.219, -0.476]}
+          - {after_s: 0.016, completion: 0.000, target: [1.241, -0.601]}
+          - {after_s: 0.066, completion: 0.000, target: [1.685, 0.051]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.410, -0.777]}
+          - {after_s: 0.100, completion: 0.010, target: [0.995, -1.214]}
+          - {after_s: 0.033, completion: 0.018, target: [0.947, 0.702]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.131, 2.735]}
+          - {after_s: 0.016, completion: 0.000, target: [2.157, -0.410]}
+          - {after_s: 0.033, completion: 0.000, target: [1.830, -0.506]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.486, 0.263]}
+          - {after_s: 0.366, completion: 0.105, target: [1.454, -0.364]}
+          - {after_s: 0.183, completion: 0.000, target: [-2.452, -1.234]}
+          - {after_s: 0.700, completion: 0.266, target: [-2.928, -2.452]}
+          - {after_s: 0.066, completion: 0.041, target: [-0.645, -0.245]}
+          - {after_s: 0.216, completion: 0.247, target: [-0.635, -0.592]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.293, -0.882]}
+          - {after_s: 0.016, completion: 0.022, target: [-1.499, 2.345]}
+          - {after_s: 0.066, completion: 0.003, target: [-0.655, -0.893]}
+          - {after_s: 0.083, completion: 0.000, target: [1.177, -2.182]}
+          - {after_s: 0.050, completion: 0.000, target: [-2.089, -0.332]}
+          - {after_s: 0.100, completion: 0.136, target: [-1.528, -0.735]}
+          - {after_s: 0.033, completion: 0.218, target: [-1.280, -0.932]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.510, -0.732]}
+          - {after_s: 0.083, completion: 0.786, target: [-1.451, -1.734]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.577, -0.830]}
+          - {after_s: 0.166, completion: 0.000, target: [-1.912, -0.583]}
+          - {after_s: 0.050, completion: 0.120, target: [-3.220, 1.376]}
+          - {after_s: 0.050, completion: 0.005, target: [-1.645, -0.354]}
+          - {after_s: 0.066, completion: 0.000, target: [-1.963, -0.701]}
+      - start: [-1.963, -0.701]
+        target: [-2.031, -0.668]
+        timeout_s: 40.0
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [-2.178, -0.777]}
+          - {after_s: 0.100, completion: 0.009, target: [-1.047, -0.854]}
+          - {after_s: 0.100, completion: 0.000, target: [-0.678, 0.999]}
+          - {after_s: 0.066, completion: 0.000, target: [-2.166, -0.687]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.898, -0.249]}
+          - {after_s: 0.050, completion: 0.001, target: [-2.338, -0.833]}
+          - {after_s: 0.050, completion: 0.000, target: [-3.144, -1.480]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.319, 2.398]}
+          - {after_s: 0.066, completion: 0.001, target: [-1.681, -0.790]}
+          - {after_s: 0.033, completion: 0.000, target: [2.146, -1.640]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.362, 1.544]}
+          - {after_s: 0.050, completion: 0.003, target: [-2.055, -0.688]}
+          - {after_s: 0.033, completion: 0.000, target: [-3.863, -2.262]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.009, -0.924]}
+          - {after_s: 0.016, completion: 0.003, target: [-1.455, -0.110]}
+          - {after_s: 0.016, completion: 0.008, target: [-2.283, -0.532]}
+          - {after_s: 0.033, completion: 0.000, target: [-3.300, 1.500]}
+          - {after_s: 0.166, completion: 0.011, target: [-2.271, -1.003]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.648, -2.716]}
+          - {after_s: 0.033, completion: 0.000, target: [-3.691, -1.872]}
+          - {after_s: 0.183, completion: 0.000, target: [-1.899, -0.095]}
+          - {after_s: 0.133, completion: 0.000, target: [0.377, 2.202]}
+          - {after_s: 0.166, completion: 0.001, target: [-1.637, -0.492]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.504, 0.144]}
+          - {after_s: 0.250, completion: 0.061, target: [-1.804, -0.495]}
+          - {after_s: 0.066, completion: 0.010, target: [-1.427, -1.784]}
+          - {after_s: 0.066, completion: 0.000, target: [-1.650, -0.917]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.741, -0.970]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.830, -1.024]}
+          - {after_s: 0.033, completion: 0.011, target: [-2.432, -0.024]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.490, 1.967]}
+          - {after_s: 0.133, completion: 0.013, target: [-0.811, -2.232]}
+          - {after_s: 0.066, completion: 0.000, target: [-1.830, 0.118]}
+          - {after_s: 0.033, completion: 0.003, target: [-1.459, 0.315]}
+          - {after_s: 0.633, completion: 0.977, target: [-1.965, 1.311]}
+          - {after_s: 0.033, completion: 0.009, target: [-1.969, 0.133]}
+          - {after_s: 0.066, completion: 0.000, target: [-1.363, 0.797]}
+          - {after_s: 0.050, completion: 0.023, target: [-0.936, -0.030]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.310, -0.238]}
+          - {after_s: 0.100, completion: 0.000, target: [0.078, 0.520]}
+          - {after_s: 0.016, completion: 0.000, target: [-3.140, 1.259]}
+          - {after_s: 0.050, completion: 0.001, target: [-1.125, 0.175]}
+          - {after_s: 0.116, completion: 0.006, target: [-0.855, 0.804]}
+          - {after_s: 0.083, completion: 0.022, target: [0.114, -2.005]}
+          - {after_s: 0.100, completion: 0.007, target: [-1.975, 0.213]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.194, -0.040]}
+          - {after_s: 0.033, completion: 0.018, target: [0.288, -0.562]}
+          - {after_s: 0.050, completion: 0.015, target: [-3.145, 0.621]}
+          - {after_s: 1.116, completion: 0.445, target: [-2.791, 0.269]}
+          - {after_s: 0.033, completion: 0.113, target: [1.191, 1.239]}
+          - {after_s: 0.100, completion: 0.000, target: [-2.577, 0.639]}
+          - {after_s: 0.183, completion: 0.000, target: [-1.705, 1.603]}
+          - {after_s: 0.050, completion: 0.000, target: [-3.309, -0.533]}
+          - {after_s: 0.166, completion: 0.000, target: [-3.035, 0.943]}
+          - {after_s: 0.516, completion: 0.000, target: [-3.218, 1.536]}
+          - {after_s: 0.016, completion: 0.012, target: [-2.851, 1.276]}
+          - {after_s: 0.266, completion: 0.321, target: [-2.667, 0.251]}
+          - {after_s: 0.250, completion: 0.000, target: [-1.828, 1.818]}
+          - {after_s: 0.083, completion: 0.066, target: [-2.864, 1.205]}
+          - {after_s: 0.066, completion: 0.000, target: [-2.043, 0.775]}
+          - {after_s: 0.033, completion: 0.032, target: [-2.424, 0.645]}
+          - {after_s: 0.033, completion: 0.011, target: [-2.544, 2.234]}
+          - {after_s: 0.050, completion: 0.021, target: [-2.779, 0.784]}
+          - {after_s: 0.050, completion: 0.000, target: [-3.173, 1.388]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.796, 1.877]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.310, 2.395]}
+          - {after_s: 0.233, completion: 0.089, target: [-2.391, 1.353]}
+          - {after_s: 0.116, completion: 0.000, target: [-2.046, 1.756]}
+          - {after_s: 0.033, completion: 0.079, target: [-2.374, 1.152]}
+          - {after_s: 0.433, completion: 0.000, target: [-2.326, 1.905]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.642, 1.664]}
+          - {after_s: 0.300, completion: 0.138, target: [-2.197, 2.203]}
+          - {after_s: 0.033, completion: 0.013, target: [-1.929, 1.693]}
+          - {after_s: 0.033, completion: 0.000, target: [-3.161, 2.229]}
+          - {after_s: 0.133, completion: 0.095, target: [-2.612, 1.889]}
+          - {after_s: 0.116, completion: 0.254, target: [-2.550, 1.738]}
+          - {after_s: 0.066, completion: 0.346, target: [-2.678, 1.865]}
+      - start: [-2.678, 1.865]
+        target: [-2.710, 0.859]
+        timeout_s: 16.5
+        changes:
+          - {after_s: 0.033, completion: 0.000, target: [-1.896, 2.715]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.905, 1.253]}
+          - {after_s: 0.283, completion: 0.119, target: [-0.726, 1.572]}
+          - {after_s: 0.033, completion: 0.000, target: [-3.035, 1.596]}
+          - {after_s: 0.016, completion: 0.025, target: [-2.764, 1.570]}
+      - start: [-2.764, 1.570]
+        target: [-2.699, 1.316]
+        timeout_s: 11.4
+        changes:
+          - {after_s: 0.033, completion: 0.000, target: [-3.574, 1.643]}
+          - {after_s: 0.016, completion: 0.000, target: [-3.234, 1.155]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.290, 1.744]}
+          - {after_s: 0.050, completion: 0.000, target: [-2.762, 1.559]}
+      - start: [-2.762, 1.559]
+        target: [-2.651, 1.495]
+        timeout_s: 14.0
+        changes:
+          - {after_s: 0.166, completion: 0.098, target: [-1.657, 0.455]}
+          - {after_s: 0.033, completion: 0.007, target: [-3.627, 1.816]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.848, 1.419]}
+          - {after_s: 0.150, completion: 0.000, target: [-2.668, 1.450]}
+      - start: [-2.668, 1.450]
+        target: [-1.947, 1.802]
+        timeout_s: 34.7
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [-1.520, 2.185]}
+          - {after_s: 0.116, completion: 0.004, target: [-3.003, 2.698]}
+          - {after_s: 0.033, completion: 0.002, target: [-2.663, 1.951]}
+          - {after_s: 0.100, completion: 0.047, target: [-3.158, -0.340]}
+          - {after_s: 0.050, completion: 0.000, target: [-2.948, 0.429]}
+          - {after_s: 0.066, completion: 0.000, target: [-1.732, 2.569]}
+          - {after_s: 0.016, completion: 0.005, target: [-2.857, 2.321]}
+          - {after_s: 0.033, completion: 0.013, target: [-1.736, 1.485]}
+          - {after_s: 0.166, completion: 0.025, target: [-1.904, 2.270]}
+          - {after_s: 0.016, completion: 0.008, target: [-2.458, 2.308]}
+          - {after_s: 0.116, completion: 0.054, target: [0.753, 0.446]}
+          - {after_s: 0.033, completion: 0.003, target: [0.583, 0.495]}
+          - {after_s: 0.050, completion: 0.004, target: [-2.648, 2.152]}
+          - {after_s: 0.033, completion: 0.018, target: [-0.675, 0.048]}
+          - {after_s: 0.050, completion: 0.003, target: [-1.063, 0.871]}
+          - {after_s: 0.033, completion: 0.005, target: [-1.988, 1.560]}
+          - {after_s: 0.100, completion: 0.098, target: [-1.219, -1.169]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.546, 0.985]}
+          - {after_s: 0.050, completion: 0.018, target: [-1.892, 1.853]}
+          - {after_s: 0.016, completion: 0.038, target: [3.178, 2.196]}
+          - {after_s: 0.050, completion: 0.008, target: [4.228, -1.428]}
+          - {after_s: 0.083, completion: 0.011, target: [-1.556, 1.242]}
+      - start: [-1.556, 1.242]
+        target: [-0.813, 1.409]
+        timeout_s: 34.4
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [-1.557, 1.025]}
+          - {after_s: 0.100, completion: 0.002, target: [-2.030, 1.512]}
+          - {after_s: 0.133, completion: 0.000, target: [2.260, -0.438]}
+          - {after_s: 0.033, completion: 0.000, target: [-3.087, 0.684]}
+          - {after_s: 0.066, completion: 0.010, target: [-0.715, 2.748]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.986, 0.831]}
+          - {after_s: 0.033, completion: 0.015, target: [-4.051, 1.970]}
+          - {after_s: 0.666, completion: 0.287, target: [-1.918, 1.685]}
+          - {after_s: 0.100, completion: 0.000, target: [-3.026, 2.421]}
+          - {after_s: 0.200, completion: 0.232, target: [-3.508, 2.002]}
+      - start: [-3.508, 2.002]
+        target: [-3.543, 1.970]
+        timeout_s: 12.0
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [-2.775, 1.312]}
+          - {after_s: 0.083, completion: 0.000, target: [-3.496, 1.982]}
+      - start: [-3.496, 1.982]
+        target: [-3.548, 2.198]
+        timeout_s: 35.2
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [-3.607, 2.741]}
+          - {after_s: 0.100, completion: 0.003, target: [-2.563, 0.680]}
+          - {after_s: 0.083, completion: 0.000, target: [-2.970, 2.146]}
+          - {after_s: 0.016, completion: 0.002, target: [-3.298, 0.775]}
+          - {after_s: 0.100, completion: 0.000, target: [-3.467, 1.738]}
+          - {after_s: 0.066, completion: 0.010, target: [3.431, 2.207]}
+          - {after_s: 0.016, completion: 0.000, target: [-3.627, 2.530]}
+          - {after_s: 0.016, completion: 0.000, target: [-3.210, 1.996]}
+          - {after_s: 0.066, completion: 0.042, target: [0.398, -2.222]}
+          - {after_s: 0.016, completion: 0.001, target: [-1.138, 1.002]}
+          - {after_s: 0.083, completion: 0.013, target: [-3.212, 1.921]}
+          - {after_s: 0.166, completion: 0.482, target: [-3.859, 2.409]}
+          - {after_s: 0.050, completion: 0.000, target: [-3.012, 1.641]}
+          - {after_s: 0.050, completion: 0.061, target: [-2.773, 0.561]}
+          - {after_s: 0.100, completion: 0.014, target: [-3.062, 2.184]}
+          - {after_s: 0.033, completion: 0.010, target: [-2.397, 1.168]}
+          - {after_s: 0.016, completion: 0.010, target: [-2.482, -1.010]}
+          - {after_s: 0.083, completion: 0.012, target: [-3.371, 1.830]}
+          - {after_s: 0.233, completion: 0.000, target: [-2.619, -1.777]}
+          - {after_s: 0.216, completion: 0.029, target: [-0.856, 0.759]}
+          - {after_s: 0.050, completion: 0.008, target: [-1.451, 1.325]}
+          - {after_s: 0.033, completion: 0.005, target: [-2.912, 1.353]}
+      - start: [-2.912, 1.353]
+        target: [-2.394, 1.012]
+        timeout_s: 26.4
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [-2.565, 1.847]}
+          - {after_s: 0.066, completion: 0.000, target: [-1.392, 0.445]}
+          - {after_s: 0.133, completion: 0.007, target: [-1.766, 1.601]}
+          - {after_s: 0.033, completion: 0.010, target: [-2.315, 1.262]}
+          - {after_s: 0.033, completion: 0.024, target: [-2.725, 1.590]}
+          - {after_s: 0.016, completion: 0.010, target: [-2.787, 1.700]}
+          - {after_s: 0.033, completion: 0.003, target: [0.831, -1.186]}
+          - {after_s: 0.033, completion: 0.004, target: [-3.460, 2.679]}
+          - {after_s: 0.200, completion: 0.000, target: [-2.925, 1.566]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.550, 1.468]}
+          - {after_s: 0.033, completion: 0.108, target: [-2.421, 0.097]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.841, -0.787]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.316, 2.490]}
+          - {after_s: 0.150, completion: 0.069, target: [-2.625, -1.114]}
+          - {after_s: 0.300, completion: 0.000, target: [-2.460, 1.626]}
+      - start: [-2.460, 1.626]
+        target: [-2.415, 1.633]
+        timeout_s: 18.0
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [-1.546, 1.132]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.213, 1.122]}
+          - {after_s: 0.250, completion: 0.028, target: [-0.760, -0.711]}
+          - {after_s: 0.216, completion: 0.055, target: [-2.543, 2.062]}
+          - {after_s: 0.150, completion: 0.000, target: [-1.897, 1.329]}
+      - start: [-1.897, 1.329]
+        target: [-1.991, 1.299]
+        timeout_s: 20.6
+        changes:
+          - {after_s: 0.033, completion: 0.000, target: [0.659, -2.151]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.403, -2.117]}
+          - {after_s: 0.616, completion: 0.123, target: [-1.595, -0.079]}
+          - {after_s: 0.066, completion: 0.116, target: [-2.262, 1.355]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.253, 1.360]}
+          - {after_s: 0.066, completion: 0.000, target: [-1.737, -0.199]}
+          - {after_s: 0.166, completion: 0.311, target: [-1.527, -0.255]}
+      - start: [-1.527, -0.255]
+        target: [-2.363, 0.071]
+        timeout_s: 24.9
+        changes:
+          - {after_s: 0.066, completion: 0.000, target: [-1.072, -1.128]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.738, 1.409]}
+          - {after_s: 0.083, completion: 0.000, target: [2.563, 1.425]}
+          - {after_s: 0.033, completion: 0.000, target: [1.940, -0.817]}
+          - {after_s: 0.033, completion: 0.000, target: [0.482, 1.729]}
+          - {after_s: 0.050, completion: 0.003, target: [-0.254, -0.659]}
+          - {after_s: 0.016, completion: 0.001, target: [0.155, 0.185]}
+          - {after_s: 0.166, completion: 0.040, target: [-0.078, 1.153]}
+          - {after_s: 0.033, completion: 0.012, target: [-1.286, -0.480]}
+          - {after_s: 0.033, completion: 0.002, target: [-1.539, -0.085]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.283, -0.861]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.217, -0.075]}
+      - start: [-1.217, -0.075]
+        target: [-0.919, -0.088]
+        timeout_s: 20.3
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [-1.093, -0.143]}
+          - {after_s: 0.116, completion: 0.033, target: [-1.248, -0.043]}
+          - {after_s: 0.050, completion: 0.000, target: [-3.866, -1.475]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.102, -0.812]}
+          - {after_s: 0.083, completion: 0.017, target: [-2.500, -0.117]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.335, -1.082]}
+          - {after_s: 0.050, completion: 0.017, target: [-1.163, -0.209]}
+      - start: [-1.163, -0.209]
+        target: [-1.177, -0.152]
+        timeout_s: 8.4
+        changes:
+          - {after_s: 0.183, completion: 0.298, target: [-1.178, -0.146]}
+      - start: [-1.178, -0.146]
+        target: [0.140, -0.562]
+        timeout_s: 13.7
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [-1.576, -0.318]}
+          - {after_s: 0.083, completion: 0.000, target: [-1.191, -0.156]}
+      - start: [-1.191, -0.156]
+        target: [-1.237, -0.206]
+        timeout_s: 28.2
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [-0.416, 1.353]}
+          - {after_s: 0.083, completion: 0.000, target: [-2.207, -0.951]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.740, 0.055]}
+          - {after_s: 0.083, completion: 0.000, target: [-1.214, -0.248]}
+          - {after_s: 0.150, completion: 0.000, target: [-0.512, 0.944]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.546, 0.094]}
+          - {after_s: 0.100, completion: 0.000, target: [-0.872, 0.173]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.872, -0.544]}
+          - {after_s: 1.266, completion: 0.953, target: [-2.966, 0.091]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.938, 1.555]}
+          - {after_s: 0.416, completion: 0.069, target: [-3.026, -0.012]}
+          - {after_s: 0.050, completion: 0.138, target: [-2.017, 0.174]}
+          - {after_s: 0.066, completion: 0.015, target: [-2.576, -1.788]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.288, 0.616]}
+          - {after_s: 0.066, completion: 0.017, target: [1.293, -0.844]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.963, 0.113]}
+          - {after_s: 0.200, completion: 0.854, target: [-2.546, 0.149]}
+          - {after_s: 0.016, completion: 0.014, target: [-2.903, 0.182]}
+          - {after_s: 0.233, completion: 0.983, target: [-2.897, 0.187]}
+      - start: [-2.897, 0.187]
+        target: [-2.387, 0.208]
+        timeout_s: 26.4
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [-2.664, 0.174]}
+          - {after_s: 0.116, completion: 0.021, target: [-0.239, 0.408]}
+          - {after_s: 0.233, completion: 0.046, target: [-1.851, 2.259]}
+          - {after_s: 0.050, completion: 0.009, target: [-2.521, 1.113]}
+          - {after_s: 0.033, completion: 0.009, target: [-2.662, 0.175]}
+          - {after_s: 0.033, completion: 0.213, target: [-2.805, -0.424]}
+          - {after_s: 0.066, completion: 0.000, target: [-2.985, -0.306]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.182, -1.098]}
+          - {after_s: 0.066, completion: 0.003, target: [-2.634, -0.322]}
+          - {after_s: 0.116, completion: 0.000, target: [-0.900, -1.546]}
+          - {after_s: 0.016, completion: 0.004, target: [-1.695, -0.545]}
+          - {after_s: 0.300, completion: 0.268, target: [-2.736, 0.586]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.124, -0.421]}
+          - {after_s: 0.133, completion: 0.306, target: [-1.662, 0.125]}
+          - {after_s: 0.200, completion: 0.000, target: [2.090, -0.001]}
+          - {after_s: 0.116, completion: 0.018, target: [-2.887, -0.035]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.863, -0.698]}
+          - {after_s: 0.116, completion: 0.000, target: [-1.876, 0.346]}
+          - {after_s: 0.033, completion: 0.000, target: [0.213, 1.782]}
+          - {after_s: 0.150, completion: 0.003, target: [-1.459, -0.597]}
+          - {after_s: 0.050, completion: 0.261, target: [2.465, -1.729]}
+          - {after_s: 0.016, completion: 0.003, target: [-1.402, -1.098]}
+          - {after_s: 0.016, completion: 0.004, target: [-2.879, 0.953]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.913, -0.293]}
+          - {after_s: 0.083, completion: 0.000, target: [-1.034, -0.898]}
+          - {after_s: 0.083, completion: 0.065, target: [3.039, -0.065]}
+          - {after_s: 0.216, completion: 0.031, target: [-2.798, 0.947]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.623, -0.458]}
+          - {after_s: 0.066, completion: 0.118, target: [0.994, -1.871]}
+          - {after_s: 0.033, completion: 0.012, target: [-1.029, -0.888]}
+          - {after_s: 0.083, completion: 0.000, target: [-0.989, -0.493]}
+          - {after_s: 0.016, completion: 0.006, target: [-0.708, -0.628]}
+          - {after_s: 0.366, completion: 0.996, target: [-0.879, 0.007]}
+          - {after_s: 0.033, completion: 0.000, target: [1.602, -0.511]}
+          - {after_s: 0.133, completion: 0.002, target: [-2.622, -0.689]}
+          - {after_s: 0.300, completion: 0.000, target: [-0.377, -0.564]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.488, -0.072]}
+          - {after_s: 0.100, completion: 0.000, target: [0.689, 1.265]}
+          - {after_s: 0.066, completion: 0.000, target: [1.790, -0.754]}
+          - {after_s: 0.116, completion: 0.000, target: [-0.565, -1.042]}
+          - {after_s: 0.083, completion: 0.000, target: [0.470, 2.074]}
+          - {after_s: 0.083, completion: 0.010, target: [-1.204, -0.909]}
+          - {after_s: 0.250, completion: 0.000, target: [0.096, -1.196]}
+          - {after_s: 0.066, completion: 0.001, target: [0.489, 0.225]}
+          - {after_s: 0.333, completion: 0.039, target: [-0.394, -0.395]}
+      - start: [-0.394, -0.395]
+        target: [-0.742, 0.081]
+        timeout_s: 15.6
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [-0.585, 0.211]}
+          - {after_s: 0.250, completion: 0.086, target: [0.845, -1.236]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.633, -1.134]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.532, -1.093]}
+          - {after_s: 0.016, completion: 0.000, target: [0.437, -0.015]}
+          - {after_s: 0.466, completion: 0.194, target: [1.095, 1.211]}
+          - {after_s: 0.016, completion: 0.009, target: [-0.156, 0.139]}
+          - {after_s: 0.050, completion: 0.216, target: [0.609, -0.629]}
+          - {after_s: 0.016, completion: 0.011, target: [0.450, -0.014]}
+          - {after_s: 0.266, completion: 0.473, target: [0.514, 0.008]}
+      - start: [0.514, 0.008]
+        target: [1.441, -1.148]
+        timeout_s: 13.9
+        changes:
+          - {after_s: 0.033, completion: 0.000, target: [0.517, 0.005]}
+      - start: [0.517, 0.005]
+        target: [0.490, 0.114]
+        timeout_s: 32.0
+        changes:
+          - {after_s: 0.033, completion: 0.000, target: [0.528, -1.091]}
+          - {after_s: 0.133, completion: 0.000, target: [1.951, 0.753]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.411, -0.507]}
+          - {after_s: 0.016, completion: 0.002, target: [2.430, -1.463]}
+          - {after_s: 0.016, completion: 0.001, target: [1.069, -0.709]}
+          - {after_s: 0.016, completion: 0.004, target: [0.431, 0.953]}
+          - {after_s: 0.150, completion: 0.000, target: [-0.424, -1.972]}
+          - {after_s: 0.016, completion: 0.000, target: [0.733, -0.995]}
+          - {after_s: 0.133, completion: 0.000, target: [0.637, -0.250]}
+          - {after_s: 0.100, completion: 0.110, target: [2.326, -1.632]}
+          - {after_s: 0.016, completion: 0.003, target: [2.135, 0.077]}
+          - {after_s: 0.033, completion: 0.003, target: [0.729, 0.749]}
+          - {after_s: 0.316, completion: 0.000, target: [1.316, -1.064]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.614, -1.033]}
+          - {after_s: 0.066, completion: 0.000, target: [1.017, 0.470]}
+          - {after_s: 0.266, completion: 0.173, target: [-0.137, 0.350]}
+          - {after_s: 0.183, completion: 0.000, target: [-1.205, -0.172]}
+          - {after_s: 0.033, completion: 0.000, target: [0.928, -0.497]}
+          - {after_s: 0.016, completion: 0.000, target: [0.737, 0.694]}
+          - {after_s: 0.050, completion: 0.074, target: [-3.904, 1.754]}
+          - {after_s: 0.050, completion: 0.004, target: [0.212, -0.324]}
+          - {after_s: 0.083, completion: 0.000, target: [1.015, 0.720]}
+          - {after_s: 0.066, completion: 0.075, target: [-1.409, -2.609]}
+          - {after_s: 0.016, completion: 0.000, target: [1.321, -0.654]}
+          - {after_s: 0.150, completion: 0.000, target: [0.157, 0.209]}
+          - {after_s: 0.016, completion: 0.000, target: [1.103, 0.421]}
+          - {after_s: 0.383, completion: 0.166, target: [1.113, -0.063]}
+          - {after_s: 0.016, completion: 0.011, target: [2.358, 1.277]}
+          - {after_s: 0.033, completion: 0.012, target: [0.886, 0.671]}
+          - {after_s: 0.083, completion: 0.000, target: [0.891, 0.054]}
+          - {after_s: 0.150, completion: 0.000, target: [-0.892, -0.970]}
+          - {after_s: 0.033, completion: 0.000, target: [0.667, 0.474]}
+          - {after_s: 0.016, completion: 0.000, target: [0.322, 2.061]}
+          - {after_s: 0.183, completion: 0.000, target: [1.629, 0.961]}
+          - {after_s: 0.033, completion: 0.001, target: [1.470, 1.732]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.511, -0.827]}
+          - {after_s: 0.033, completion: 0.000, target: [1.150, 0.412]}
+      - start: [1.150, 0.412]
+        target: [0.464, 2.138]
+        timeout_s: 33.2
+        changes:
+          - {after_s: 0.216, completion: 0.016, target: [1.118, 0.116]}
+          - {after_s: 0.133, completion: 0.000, target: [3.214, 0.704]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.581, -0.761]}
+          - {after_s: 0.016, completion: 0.000, target: [1.319, 0.408]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.622, -1.506]}
+          - {after_s: 0.050, completion: 0.000, target: [0.770, -0.577]}
+          - {after_s: 0.033, completion: 0.000, target: [0.849, 0.357]}
+          - {after_s: 0.083, completion: 0.017, target: [-0.903, -0.751]}
+          - {after_s: 0.050, completion: 0.005, target: [0.783, 0.660]}
+          - {after_s: 0.033, completion: 0.019, target: [1.557, 0.319]}
+          - {after_s: 0.016, completion: 0.000, target: [1.921, 0.661]}
+          - {after_s: 0.150, completion: 0.000, target: [-0.493, -2.146]}
+          - {after_s: 0.316, completion: 0.045, target: [1.142, -0.516]}
+          - {after_s: 0.033, completion: 0.026, target: [1.670, -0.049]}
+          - {after_s: 0.116, completion: 0.000, target: [-0.265, 0.832]}
+          - {after_s: 0.033, completion: 0.000, target: [2.392, 2.491]}
+          - {after_s: 1.450, completion: 0.559, target: [0.550, 1.760]}
+          - {after_s: 0.033, completion: 0.000, target: [2.486, 0.585]}
+          - {after_s: 0.016, completion: 0.000, target: [2.887, 1.879]}
+          - {after_s: 0.033, completion: 0.057, target: [2.459, 2.578]}
+      - start: [2.459, 2.578]
+        target: [1.198, 1.005]
+        timeout_s: 31.9
+        changes:
+          - {after_s: 0.033, completion: 0.000, target: [-0.010, 1.117]}
+          - {after_s: 0.033, completion: 0.000, target: [-3.682, 2.428]}
+          - {after_s: 0.016, completion: 0.000, target: [0.296, 2.577]}
+          - {after_s: 0.216, completion: 0.030, target: [1.732, -0.764]}
+          - {after_s: 0.033, completion: 0.002, target: [2.202, -0.197]}
+          - {after_s: 0.066, completion: 0.004, target: [2.223, 1.891]}
+          - {after_s: 0.016, completion: 0.008, target: [2.930, 1.647]}
+          - {after_s: 0.116, completion: 0.000, target: [-0.153, 2.605]}
+          - {after_s: 0.750, completion: 0.405, target: [3.412, 2.714]}
+          - {after_s: 0.200, completion: 0.000, target: [-0.351, 0.006]}
+          - {after_s: 0.016, completion: 0.003, target: [3.073, 2.671]}
+          - {after_s: 0.083, completion: 0.000, target: [-0.214, 2.625]}
+          - {after_s: 0.166, completion: 0.359, target: [-0.156, 2.416]}
+          - {after_s: 0.016, completion: 0.060, target: [2.608, -1.534]}
+          - {after_s: 0.116, completion: 0.000, target: [-0.493, 2.000]}
+          - {after_s: 0.066, completion: 0.063, target: [-0.522, 1.092]}
+          - {after_s: 0.016, completion: 0.003, target: [0.586, 1.957]}
+          - {after_s: 0.116, completion: 0.000, target: [0.538, 0.023]}
+          - {after_s: 0.016, completion: 0.000, target: [0.788, 2.486]}
+          - {after_s: 0.033, completion: 0.000, target: [2.356, 1.933]}
+          - {after_s: 0.183, completion: 0.000, target: [-3.278, 1.809]}
+          - {after_s: 0.150, completion: 0.020, target: [-2.775, 1.412]}
+          - {after_s: 0.100, completion: 0.027, target: [1.810, 2.641]}
+          - {after_s: 0.033, completion: 0.000, target: [0.357, 1.760]}
+          - {after_s: 0.050, completion: 0.000, target: [-2.700, 1.861]}
+          - {after_s: 0.066, completion: 0.028, target: [-1.627, 2.364]}
+          - {after_s: 0.066, completion: 0.050, target: [0.400, 1.058]}
+          - {after_s: 0.033, completion: 0.000, target: [1.598, 2.029]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.706, 2.180]}
+          - {after_s: 0.100, completion: 0.000, target: [-0.685, 1.613]}
+          - {after_s: 0.116, completion: 0.047, target: [-2.371, 2.020]}
+          - {after_s: 0.116, completion: 0.035, target: [-0.757, 0.542]}
+          - {after_s: 0.050, completion: 0.018, target: [0.839, 0.941]}
+          - {after_s: 0.133, completion: 0.000, target: [1.105, -1.111]}
+          - {after_s: 0.316, completion: 0.066, target: [0.199, 2.040]}
+          - {after_s: 0.166, completion: 0.002, target: [0.271, 2.090]}
+          - {after_s: 0.083, completion: 0.008, target: [-0.072, -0.323]}
+          - {after_s: 0.050, completion: 0.033, target: [-1.059, 0.702]}
+          - {after_s: 0.116, completion: 0.068, target: [1.392, 2.101]}
+          - {after_s: 0.050, completion: 0.007, target: [-0.689, 1.064]}
+          - {after_s: 0.083, completion: 0.417, target: [-0.812, 1.147]}
+          - {after_s: 0.300, completion: 0.000, target: [-0.285, 0.538]}
+          - {after_s: 0.033, completion: 0.018, target: [-0.571, 0.665]}
+          - {after_s: 0.033, completion: 0.027, target: [-0.213, 0.686]}
+          - {after_s: 0.100, completion: 0.023, target: [-1.387, 1.088]}
+          - {after_s: 0.350, completion: 0.000, target: [-0.681, -0.001]}
+          - {after_s: 0.183, completion: 0.023, target: [-0.776, 0.679]}
+      - start: [-0.776, 0.679]
+        target: [-0.735, 0.599]
+        timeout_s: 29.6
+        changes:
+          - {after_s: 0.033, completion: 0.000, target: [-1.422, 1.782]}
+          - {after_s: 0.033, completion: 0.000, target: [0.256, 1.380]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.309, 0.836]}
+          - {after_s: 0.133, completion: 0.024, target: [-0.371, 0.130]}
+          - {after_s: 0.083, completion: 0.010, target: [-0.387, -0.819]}
+          - {after_s: 0.083, completion: 0.004, target: [-0.483, 1.367]}
+          - {after_s: 0.033, completion: 0.001, target: [-0.501, 1.002]}
+          - {after_s: 0.383, completion: 0.281, target: [0.000, 0.741]}
+          - {after_s: 0.183, completion: 0.056, target: [-0.981, 0.059]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.999, 0.936]}
+          - {after_s: 0.300, completion: 0.000, target: [0.814, 0.964]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.684, 1.459]}
+          - {after_s: 0.916, completion: 0.998, target: [0.024, 1.545]}
+          - {after_s: 0.050, completion: 0.001, target: [2.574, -0.580]}
+          - {after_s: 0.033, completion: 0.000, target: [1.238, -0.353]}
+          - {after_s: 0.483, completion: 0.121, target: [1.357, 1.993]}
+          - {after_s: 0.050, completion: 0.017, target: [-2.157, 2.507]}
+          - {after_s: 0.033, completion: 0.000, target: [1.635, -0.915]}
+          - {after_s: 0.033, completion: 0.018, target: [0.065, 1.618]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.641, 2.174]}
+          - {after_s: 0.050, completion: 0.000, target: [-2.635, -1.477]}
+          - {after_s: 0.033, completion: 0.000, target: [-3.764, 2.284]}
+          - {after_s: 0.150, completion: 0.000, target: [-0.412, 0.918]}
+          - {after_s: 0.033, completion: 0.000, target: [0.343, 0.706]}
+          - {after_s: 0.133, completion: 0.322, target: [0.121, 0.750]}
+          - {after_s: 0.066, completion: 0.000, target: [-1.071, -0.408]}
+          - {after_s: 0.050, completion: 0.000, target: [0.320, -0.059]}
+          - {after_s: 0.016, completion: 0.011, target: [0.536, 2.416]}
+          - {after_s: 0.133, completion: 0.000, target: [0.410, 0.646]}
+      - start: [0.410, 0.646]
+        target: [0.059, 2.200]
+        timeout_s: 18.1
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [2.987, 1.549]}
+          - {after_s: 0.066, completion: 0.000, target: [0.499, 0.743]}
+          - {after_s: 0.116, completion: 0.143, target: [2.294, 1.427]}
+          - {after_s: 0.016, completion: 0.003, target: [-0.202, 0.271]}
+          - {after_s: 0.116, completion: 0.000, target: [1.452, 1.555]}
+          - {after_s: 0.033, completion: 0.011, target: [0.950, 1.280]}
+          - {after_s: 0.016, completion: 0.008, target: [0.169, 0.239]}
+          - {after_s: 0.016, completion: 0.000, target: [2.162, -0.084]}
+          - {after_s: 0.183, completion: 0.016, target: [0.913, 0.350]}
+          - {after_s: 0.133, completion: 0.102, target: [0.241, 0.436]}
+          - {after_s: 0.016, completion: 0.000, target: [1.126, -0.028]}
+          - {after_s: 0.050, completion: 0.036, target: [0.852, 0.605]}
+      - start: [0.852, 0.605]
+        target: [0.495, 0.504]
+        timeout_s: 28.9
+        changes:
+          - {after_s: 0.050, completion: 0.000, target: [0.719, 0.406]}
+          - {after_s: 0.150, completion: 0.082, target: [1.599, -0.043]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.377, -1.933]}
+          - {after_s: 0.066, completion: 0.010, target: [-3.773, -2.638]}
+          - {after_s: 0.150, completion: 0.019, target: [0.758, -0.254]}
+          - {after_s: 0.066, completion: 0.066, target: [0.998, 0.734]}
+          - {after_s: 0.133, completion: 0.000, target: [0.995, 1.648]}
+          - {after_s: 0.083, completion: 0.000, target: [-1.375, -0.424]}
+          - {after_s: 0.066, completion: 0.018, target: [0.434, 0.114]}
+      - start: [0.434, 0.114]
+        target: [-1.044, 0.988]
+        timeout_s: 31.6
+        changes:
+          - {after_s: 0.050, completion: 0.000, target: [0.311, -0.435]}
+          - {after_s: 0.083, completion: 0.000, target: [-3.093, 1.472]}
+          - {after_s: 0.100, completion: 0.003, target: [-0.582, -0.030]}
+          - {after_s: 0.333, completion: 0.236, target: [-0.256, 0.112]}
+          - {after_s: 0.100, completion: 0.300, target: [2.701, 2.502]}
+          - {after_s: 0.033, completion: 0.000, target: [4.115, 1.977]}
+          - {after_s: 0.033, completion: 0.000, target: [0.018, -0.091]}
+          - {after_s: 0.133, completion: 0.000, target: [-1.191, 0.156]}
+          - {after_s: 0.200, completion: 0.181, target: [-2.650, -0.205]}
+          - {after_s: 0.016, completion: 0.008, target: [-0.650, -0.735]}
+          - {after_s: 0.150, completion: 0.039, target: [-0.717, -0.159]}
+          - {after_s: 0.266, completion: 0.258, target: [-2.180, 1.034]}
+          - {after_s: 0.033, completion: 0.002, target: [-0.978, -0.140]}
+      - start: [-0.978, -0.140]
+        target: [-1.292, -0.270]
+        timeout_s: 9.4
+        changes:
+          - {after_s: 0.083, completion: 0.000, target: [-0.999, -0.149]}
+      - start: [-0.999, -0.149]
+        target: [-0.984, -0.114]
+        timeout_s: 35.5
+        changes:
+          - {after_s: 0.033, completion: 0.000, target: [-0.917, -1.393]}
+          - {after_s: 0.200, completion: 0.009, target: [1.231, -0.580]}
+          - {after_s: 0.016, completion: 0.001, target: [-0.188, -0.102]}
+          - {after_s: 0.033, completion: 0.001, target: [-3.181, -0.620]}
+          - {after_s: 1.150, completion: 0.661, target: [-1.082, -2.065]}
+          - {after_s: 0.083, completion: 0.000, target: [-1.465, -0.968]}
+          - {after_s: 0.150, completion: 0.000, target: [-2.474, -0.804]}
+          - {after_s: 0.133, completion: 0.000, target: [-2.856, -0.617]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.764, 0.481]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.468, 0.510]}
+          - {after_s: 0.016, completion: 0.000, target: [-3.247, -0.079]}
+          - {after_s: 0.100, completion: 0.000, target: [-2.074, -2.415]}
+          - {after_s: 0.116, completion: 0.000, target: [-2.397, -1.064]}
+          - {after_s: 2.616, completion: 1.000, target: [-3.145, -0.082]}
+          - {after_s: 0.216, completion: 0.027, target: [-1.318, -0.159]}
+          - {after_s: 0.316, completion: 0.052, target: [-2.524, -0.841]}
+          - {after_s: 0.050, completion: 0.000, target: [-2.494, -1.053]}
+          - {after_s: 0.650, completion: 0.000, target: [-2.312, -1.857]}
+          - {after_s: 0.016, completion: 0.013, target: [-2.483, -0.657]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.574, -0.895]}
+          - {after_s: 0.016, completion: 0.061, target: [-2.605, -0.041]}
+          - {after_s: 0.150, completion: 0.000, target: [3.887, -1.606]}
+          - {after_s: 0.066, completion: 0.000, target: [-2.867, 0.111]}
+          - {after_s: 0.250, completion: 0.000, target: [-2.397, -1.318]}
+          - {after_s: 0.133, completion: 0.000, target: [-2.500, -0.851]}
+          - {after_s: 0.016, completion: 0.002, target: [2.307, 1.449]}
+          - {after_s: 0.033, completion: 0.000, target: [0.942, -1.049]}
+          - {after_s: 0.133, completion: 0.002, target: [-0.283, -0.378]}
+          - {after_s: 0.133, completion: 0.024, target: [-2.748, -1.029]}
+          - {after_s: 0.116, completion: 0.000, target: [-2.220, -0.559]}
+          - {after_s: 0.066, completion: 0.052, target: [-2.804, 0.115]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.101, -1.692]}
+          - {after_s: 0.383, completion: 0.106, target: [-1.052, 0.151]}
+          - {after_s: 0.133, completion: 0.075, target: [-1.998, -1.063]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.240, -1.889]}
+          - {after_s: 0.016, completion: 0.011, target: [1.826, 1.626]}
+          - {after_s: 0.116, completion: 0.034, target: [-1.079, -1.154]}
+          - {after_s: 0.100, completion: 0.189, target: [-2.085, 0.150]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.470, -0.055]}
+          - {after_s: 0.066, completion: 0.000, target: [-1.604, -1.726]}
+          - {after_s: 0.066, completion: 0.000, target: [-1.244, -1.287]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.408, -1.826]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.712, 0.086]}
+          - {after_s: 0.100, completion: 0.052, target: [-0.004, -1.669]}
+          - {after_s: 0.250, completion: 0.131, target: [-1.045, -0.885]}
+          - {after_s: 0.066, completion: 0.000, target: [-3.085, -2.472]}
+          - {after_s: 0.016, completion: 0.000, target: [-4.047, 2.020]}
+          - {after_s: 0.250, completion: 0.000, target: [1.148, -2.064]}
+          - {after_s: 0.033, completion: 0.008, target: [-0.391, -0.887]}
+      - start: [-0.391, -0.887]
+        target: [-1.074, -1.120]
+        timeout_s: 28.0
+        changes:
+          - {after_s: 0.683, completion: 0.715, target: [-0.484, 0.654]}
+          - {after_s: 0.050, completion: 0.000, target: [-2.604, 1.109]}
+          - {after_s: 0.133, completion: 0.017, target: [-0.739, -1.368]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.362, 1.754]}
+          - {after_s: 0.050, completion: 0.000, target: [-3.742, 1.700]}
+          - {after_s: 0.266, completion: 0.065, target: [-2.295, -2.623]}
+          - {after_s: 0.316, completion: 0.000, target: [-2.325, -0.336]}
+          - {after_s: 0.083, completion: 0.114, target: [-2.051, -0.551]}
+          - {after_s: 0.033, completion: 0.103, target: [-3.716, 1.887]}
+          - {after_s: 0.016, completion: 0.004, target: [-1.648, 1.256]}
+          - {after_s: 0.050, completion: 0.002, target: [-1.759, -0.400]}
+          - {after_s: 0.150, completion: 0.000, target: [0.898, -2.076]}
+          - {after_s: 0.183, completion: 0.000, target: [-2.412, -0.959]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.875, -0.470]}
+          - {after_s: 1.050, completion: 0.998, target: [-2.965, -0.630]}
+          - {after_s: 0.066, completion: 0.000, target: [-3.017, -1.000]}
+          - {after_s: 0.050, completion: 0.006, target: [-2.724, -0.582]}
+          - {after_s: 0.100, completion: 0.001, target: [-2.786, -0.311]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.174, 2.240]}
+          - {after_s: 0.100, completion: 0.000, target: [-2.969, -0.273]}
+          - {after_s: 0.133, completion: 0.000, target: [-3.024, -0.675]}
+          - {after_s: 0.116, completion: 0.000, target: [-2.712, -0.424]}
+          - {after_s: 0.016, completion: 0.010, target: [-2.138, -0.071]}
+          - {after_s: 0.116, completion: 0.000, target: [-2.827, -0.491]}
+      - start: [-2.827, -0.491]
+        target: [-2.896, -0.509]
+        timeout_s: 30.1
+        changes:
+          - {after_s: 0.033, completion: 0.000, target: [0.343, 1.950]}
+          - {after_s: 0.100, completion: 0.000, target: [3.822, -1.249]}
+          - {after_s: 0.066, completion: 0.000, target: [3.669, -2.505]}
+          - {after_s: 0.033, completion: 0.001, target: [-2.213, -0.606]}
+          - {after_s: 0.083, completion: 0.041, target: [-3.286, 0.206]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.507, -2.732]}
+          - {after_s: 0.733, completion: 0.305, target: [0.956, 1.573]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.167, -1.512]}
+          - {after_s: 0.233, completion: 0.321, target: [-1.892, -0.711]}
+          - {after_s: 0.233, completion: 0.000, target: [-1.234, -2.087]}
+      - start: [-1.234, -2.087]
+        target: [-1.107, -2.015]
+        timeout_s: 38.6
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [0.495, 0.767]}
+          - {after_s: 0.016, completion: 0.000, target: [0.985, -1.808]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.876, 1.032]}
+          - {after_s: 0.116, completion: 0.003, target: [-2.050, -1.418]}
+          - {after_s: 0.016, completion: 0.001, target: [-1.941, -2.435]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.323, -2.651]}
+          - {after_s: 0.033, completion: 0.000, target: [-3.838, 2.033]}
+          - {after_s: 0.016, completion: 0.001, target: [-3.079, -1.514]}
+          - {after_s: 0.050, completion: 0.003, target: [-1.130, -2.237]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.877, 1.436]}
+          - {after_s: 0.066, completion: 0.005, target: [-0.973, -2.173]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.057, -2.612]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.861, -2.033]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.283, -0.999]}
+          - {after_s: 0.116, completion: 0.031, target: [-0.373, -2.358]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.034, -2.500]}
+          - {after_s: 0.200, completion: 0.000, target: [-0.121, -1.968]}
+          - {after_s: 0.150, completion: 0.038, target: [-1.117, -1.466]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.943, -1.773]}
+          - {after_s: 0.016, completion: 0.035, target: [-0.585, -1.783]}
+          - {after_s: 0.016, completion: 0.019, target: [-2.828, -1.271]}
+          - {after_s: 0.066, completion: 0.000, target: [-4.201, -1.863]}
+          - {after_s: 0.083, completion: 0.000, target: [0.600, -1.111]}
+          - {after_s: 0.033, completion: 0.008, target: [-0.830, -1.975]}
+          - {after_s: 0.116, completion: 0.121, target: [-0.746, -2.005]}
+          - {after_s: 0.150, completion: 0.284, target: [-1.473, -2.152]}
+          - {after_s: 0.066, completion: 0.000, target: [2.340, 0.464]}
+          - {after_s: 0.033, completion: 0.002, target: [0.800, -0.849]}
+          - {after_s: 0.033, completion: 0.003, target: [-1.006, -1.789]}
+          - {after_s: 0.166, completion: 0.000, target: [-1.741, -2.064]}
+          - {after_s: 0.116, completion: 0.000, target: [-0.800, -2.583]}
+          - {after_s: 0.166, completion: 0.053, target: [-3.496, -1.863]}
+          - {after_s: 0.166, completion: 0.011, target: [-0.196, -2.143]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.951, -1.585]}
+          - {after_s: 0.133, completion: 0.000, target: [0.425, -2.290]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.005, -1.718]}
+          - {after_s: 0.550, completion: 0.639, target: [-0.959, -2.087]}
+          - {after_s: 0.050, completion: 0.000, target: [-2.300, -1.927]}
+          - {after_s: 0.200, completion: 0.002, target: [-1.109, -2.384]}
+          - {after_s: 0.266, completion: 0.000, target: [-0.795, 1.216]}
+          - {after_s: 0.066, completion: 0.000, target: [-1.475, -2.187]}
+          - {after_s: 0.316, completion: 0.257, target: [-0.541, -2.251]}
+          - {after_s: 0.350, completion: 0.069, target: [-3.790, 2.382]}
+          - {after_s: 0.200, completion: 0.000, target: [-0.643, -2.506]}
+          - {after_s: 0.050, completion: 0.032, target: [-1.683, -1.889]}
+          - {after_s: 0.083, completion: 0.000, target: [-1.741, -2.682]}
+          - {after_s: 0.050, completion: 0.000, target: [1.479, -2.364]}
+          - {after_s: 0.033, completion: 0.003, target: [-2.461, 0.839]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.018, 1.290]}
+          - {after_s: 0.433, completion: 0.025, target: [-2.347, -1.869]}
+          - {after_s: 0.300, completion: 0.152, target: [-0.601, -2.075]}
+          - {after_s: 0.183, completion: 0.000, target: [-2.520, -0.024]}
+          - {after_s: 0.033, completion: 0.014, target: [-0.631, -2.212]}
+          - {after_s: 0.783, completion: 0.114, target: [-1.870, -0.904]}
+          - {after_s: 0.100, completion: 0.000, target: [-1.396, -1.872]}
+          - {after_s: 0.033, completion: 0.000, target: [0.336, -0.199]}
+          - {after_s: 0.033, completion: 0.005, target: [-0.500, -1.666]}
+          - {after_s: 0.083, completion: 0.104, target: [2.278, -2.000]}
+          - {after_s: 0.033, completion: 0.011, target: [-1.094, -1.175]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.431, -1.719]}
+          - {after_s: 0.016, completion: 0.029, target: [-3.295, 1.980]}
+          - {after_s: 0.016, completion: 0.000, target: [1.485, -0.032]}
+          - {after_s: 0.066, completion: 0.019, target: [-0.848, -1.271]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.291, -2.109]}
+          - {after_s: 0.050, completion: 0.099, target: [0.577, -2.392]}
+          - {after_s: 0.033, completion: 0.026, target: [0.249, -1.758]}
+          - {after_s: 0.116, completion: 0.153, target: [1.396, -1.165]}
+          - {after_s: 0.116, completion: 0.085, target: [-0.025, -0.875]}
+          - {after_s: 0.033, completion: 0.025, target: [4.115, 1.663]}
+          - {after_s: 0.033, completion: 0.010, target: [-0.233, -1.565]}
+          - {after_s: 0.050, completion: 0.059, target: [-2.004, -1.915]}
+          - {after_s: 0.100, completion: 0.000, target: [0.094, -1.564]}
+          - {after_s: 0.033, completion: 0.135, target: [0.912, -0.852]}
+          - {after_s: 0.100, completion: 0.108, target: [-1.650, 0.179]}
+          - {after_s: 0.483, completion: 0.000, target: [2.984, -0.680]}
+          - {after_s: 0.166, completion: 0.023, target: [0.325, -1.567]}
+          - {after_s: 0.416, completion: 0.000, target: [0.622, -0.757]}
+          - {after_s: 0.033, completion: 0.007, target: [0.591, -0.805]}
+          - {after_s: 0.050, completion: 0.022, target: [1.195, -0.416]}
+          - {after_s: 0.050, completion: 0.000, target: [0.023, 0.780]}
+          - {after_s: 0.016, completion: 0.001, target: [-1.093, -2.529]}
+          - {after_s: 0.016, completion: 0.002, target: [0.702, -0.413]}
+          - {after_s: 0.016, completion: 0.000, target: [0.860, -0.084]}
+          - {after_s: 0.016, completion: 0.000, target: [0.687, -0.175]}
+          - {after_s: 0.050, completion: 0.003, target: [0.940, -0.433]}
+          - {after_s: 0.050, completion: 0.000, target: [0.992, -0.347]}
+          - {after_s: 0.100, completion: 0.029, target: [0.479, 1.446]}
+          - {after_s: 0.083, completion: 0.018, target: [0.707, -0.529]}
+      - start: [0.707, -0.529]
+        target: [0.215, -0.740]
+        timeout_s: 34.0
+        changes:
+          - {after_s: 0.033, completion: 0.000, target: [1.652, -0.572]}
+          - {after_s: 0.050, completion: 0.000, target: [0.593, -0.456]}
+          - {after_s: 0.066, completion: 0.008, target: [0.515, -0.033]}
+          - {after_s: 0.033, completion: 0.000, target: [0.623, -1.954]}
+          - {after_s: 0.033, completion: 0.000, target: [1.624, -0.173]}
+          - {after_s: 0.166, completion: 0.000, target: [0.505, 0.450]}
+          - {after_s: 0.016, completion: 0.002, target: [-0.129, -2.170]}
+          - {after_s: 0.050, completion: 0.000, target: [1.713, 1.671]}
+          - {after_s: 0.116, completion: 0.015, target: [0.921, -0.026]}
+          - {after_s: 0.016, completion: 0.012, target: [0.619, -0.891]}
+          - {after_s: 0.050, completion: 0.000, target: [1.072, 0.119]}
+          - {after_s: 0.616, completion: 0.888, target: [0.825, 0.140]}
+          - {after_s: 0.833, completion: 0.956, target: [-3.844, 2.488]}
+          - {after_s: 0.050, completion: 0.000, target: [1.639, -0.721]}
+          - {after_s: 0.016, completion: 0.000, target: [3.582, -2.201]}
+          - {after_s: 0.300, completion: 0.015, target: [1.763, 2.535]}
+          - {after_s: 0.433, completion: 0.020, target: [1.096, -0.011]}
+          - {after_s: 0.050, completion: 0.000, target: [1.159, 0.387]}
+          - {after_s: 0.133, completion: 0.242, target: [0.341, 0.974]}
+          - {after_s: 0.166, completion: 0.043, target: [0.823, 0.199]}
+          - {after_s: 0.066, completion: 0.000, target: [1.371, 0.420]}
+          - {after_s: 0.050, completion: 0.000, target: [1.096, 0.259]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.144, -1.757]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.376, 0.646]}
+          - {after_s: 0.066, completion: 0.015, target: [-0.584, 0.934]}
+          - {after_s: 0.033, completion: 0.008, target: [-1.644, 1.354]}
+          - {after_s: 0.016, completion: 0.003, target: [1.906, 0.807]}
+          - {after_s: 0.166, completion: 0.000, target: [0.810, 0.560]}
+          - {after_s: 0.066, completion: 0.052, target: [1.617, 0.421]}
+          - {after_s: 0.033, completion: 0.000, target: [1.775, 1.909]}
+          - {after_s: 0.033, completion: 0.004, target: [1.788, 0.293]}
+          - {after_s: 0.083, completion: 0.000, target: [0.311, -2.558]}
+          - {after_s: 0.016, completion: 0.000, target: [0.155, 0.314]}
+          - {after_s: 0.083, completion: 0.000, target: [1.953, 1.606]}
+          - {after_s: 0.466, completion: 0.132, target: [1.359, 1.132]}
+      - start: [1.359, 1.132]
+        target: [1.788, 2.351]
+        timeout_s: 33.5
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [0.233, -1.513]}
+          - {after_s: 0.033, completion: 0.000, target: [1.346, 1.740]}
+          - {after_s: 0.066, completion: 0.001, target: [0.452, 1.711]}
+          - {after_s: 0.100, completion: 0.006, target: [1.485, 1.388]}
+          - {after_s: 0.016, completion: 0.008, target: [0.592, 1.096]}
+          - {after_s: 0.016, completion: 0.003, target: [0.697, 0.660]}
+          - {after_s: 0.183, completion: 0.025, target: [0.949, 2.437]}
+          - {after_s: 0.066, completion: 0.006, target: [0.935, 0.510]}
+          - {after_s: 0.050, completion: 0.021, target: [1.379, -1.124]}
+          - {after_s: 0.100, completion: 0.000, target: [-1.813, 1.542]}
+          - {after_s: 0.016, completion: 0.003, target: [0.365, 0.583]}
+          - {after_s: 0.083, completion: 0.053, target: [1.786, 1.237]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.096, 2.584]}
+          - {after_s: 0.066, completion: 0.002, target: [0.976, 0.743]}
+          - {after_s: 0.066, completion: 0.075, target: [3.883, 1.760]}
+          - {after_s: 0.083, completion: 0.000, target: [0.458, 1.218]}
+          - {after_s: 0.050, completion: 0.027, target: [0.953, 1.444]}
+          - {after_s: 0.016, completion: 0.000, target: [0.053, 1.503]}
+          - {after_s: 0.033, completion: 0.004, target: [0.051, -0.229]}
+          - {after_s: 0.166, completion: 0.051, target: [-2.744, 0.380]}
+          - {after_s: 0.016, completion: 0.003, target: [0.333, 0.230]}
+          - {after_s: 0.100, completion: 0.095, target: [0.802, 0.389]}
+          - {after_s: 0.033, completion: 0.035, target: [1.397, 1.263]}
+          - {after_s: 0.500, completion: 0.000, target: [-2.771, 0.723]}
+          - {after_s: 0.033, completion: 0.000, target: [0.318, 1.982]}
+          - {after_s: 0.033, completion: 0.000, target: [0.556, 0.802]}
+          - {after_s: 0.183, completion: 0.142, target: [0.301, -0.356]}
+          - {after_s: 0.033, completion: 0.000, target: [1.257, 0.352]}
+          - {after_s: 0.033, completion: 0.000, target: [3.875, -2.065]}
+          - {after_s: 0.383, completion: 0.007, target: [0.487, 0.934]}
+          - {after_s: 0.150, completion: 0.000, target: [0.077, 0.985]}
+          - {after_s: 0.133, completion: 0.000, target: [1.517, 0.466]}
+          - {after_s: 0.016, completion: 0.006, target: [0.581, 0.326]}
+          - {after_s: 0.066, completion: 0.000, target: [1.053, 1.230]}
+          - {after_s: 0.050, completion: 0.000, target: [0.838, 1.258]}
+          - {after_s: 0.050, completion: 0.000, target: [1.432, 0.426]}
+          - {after_s: 0.033, completion: 0.000, target: [0.909, 0.138]}
+          - {after_s: 0.100, completion: 0.000, target: [-0.076, 1.154]}
+          - {after_s: 0.033, completion: 0.000, target: [1.458, 0.384]}
+          - {after_s: 0.050, completion: 0.010, target: [1.964, 1.479]}
+          - {after_s: 0.150, completion: 0.000, target: [0.689, -0.287]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.238, -2.192]}
+          - {after_s: 0.033, completion: 0.000, target: [0.342, 1.720]}
+          - {after_s: 0.050, completion: 0.000, target: [0.518, 2.185]}
+          - {after_s: 0.016, completion: 0.000, target: [0.828, 0.381]}
+          - {after_s: 0.016, completion: 0.000, target: [1.511, 1.370]}
+          - {after_s: 0.183, completion: 0.044, target: [0.156, -2.634]}
+          - {after_s: 0.050, completion: 0.000, target: [1.156, 1.083]}
+          - {after_s: 0.033, completion: 0.042, target: [2.024, 0.798]}
+          - {after_s: 0.133, completion: 0.068, target: [0.157, 1.226]}
+          - {after_s: 0.200, completion: 0.000, target: [1.667, 1.340]}
+          - {after_s: 0.016, completion: 0.015, target: [3.971, -1.817]}
+          - {after_s: 0.016, completion: 0.000, target: [1.340, 1.070]}
+          - {after_s: 0.083, completion: 0.177, target: [-2.161, -0.147]}
+          - {after_s: 0.050, completion: 0.000, target: [1.438, 0.160]}
+          - {after_s: 0.200, completion: 0.000, target: [1.658, 0.699]}
+          - {after_s: 0.100, completion: 0.003, target: [1.623, 0.542]}
+          - {after_s: 0.033, completion: 0.008, target: [-3.204, -0.726]}
+          - {after_s: 0.050, completion: 0.000, target: [1.827, 1.468]}
+          - {after_s: 0.016, completion: 0.003, target: [0.970, 1.641]}
+          - {after_s: 0.016, completion: 0.000, target: [1.446, 2.334]}
+          - {after_s: 0.216, completion: 0.000, target: [0.491, 0.244]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.027, 1.994]}
+          - {after_s: 0.200, completion: 0.008, target: [1.788, 0.986]}
+          - {after_s: 0.066, completion: 0.000, target: [2.551, 0.190]}
+          - {after_s: 0.233, completion: 0.000, target: [1.413, 1.186]}
+      - start: [1.413, 1.186]
+        target: [1.459, 1.331]
+        timeout_s: 20.7
+        changes:
+          - {after_s: 0.050, completion: 0.000, target: [-1.673, 0.556]}
+          - {after_s: 0.050, completion: 0.000, target: [1.409, 1.199]}
+      - start: [1.409, 1.199]
+        target: [1.429, 1.177]
+        timeout_s: 28.7
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [1.515, 2.746]}
+          - {after_s: 0.066, completion: 0.000, target: [0.962, 1.086]}
+          - {after_s: 0.066, completion: 0.000, target: [1.633, 1.217]}
+          - {after_s: 0.050, completion: 0.001, target: [1.460, 1.890]}
+          - {after_s: 0.066, completion: 0.009, target: [1.481, 1.511]}
+          - {after_s: 0.016, completion: 0.005, target: [2.337, -0.954]}
+          - {after_s: 0.033, completion: 0.000, target: [1.223, 1.060]}
+          - {after_s: 0.050, completion: 0.000, target: [0.874, 1.693]}
+          - {after_s: 0.016, completion: 0.003, target: [0.815, 0.280]}
+          - {after_s: 0.033, completion: 0.000, target: [1.741, 1.524]}
+          - {after_s: 0.016, completion: 0.004, target: [2.635, 0.874]}
+          - {after_s: 0.166, completion: 0.000, target: [1.237, 1.643]}
+          - {after_s: 0.100, completion: 0.000, target: [1.958, 1.004]}
+          - {after_s: 0.033, completion: 0.016, target: [1.750, 1.582]}
+          - {after_s: 0.033, completion: 0.020, target: [1.300, 1.494]}
+          - {after_s: 0.033, completion: 0.000, target: [2.434, 1.846]}
+          - {after_s: 0.200, completion: 0.084, target: [2.284, 0.647]}
+          - {after_s: 0.050, completion: 0.008, target: [2.651, 0.951]}
+          - {after_s: 0.016, completion: 0.008, target: [-0.686, 0.671]}
+          - {after_s: 0.066, completion: 0.000, target: [1.560, 1.925]}
+          - {after_s: 0.050, completion: 0.015, target: [3.864, 2.299]}
+          - {after_s: 0.016, completion: 0.006, target: [2.374, 1.238]}
+          - {after_s: 0.066, completion: 0.051, target: [-1.031, 1.277]}
+          - {after_s: 0.266, completion: 0.000, target: [1.508, 1.080]}
+          - {after_s: 0.100, completion: 0.000, target: [2.043, 1.321]}
+          - {after_s: 0.083, completion: 0.000, target: [2.589, 1.705]}
+          - {after_s: 0.033, completion: 0.000, target: [2.342, 2.608]}
+          - {after_s: 0.083, completion: 0.000, target: [-2.343, -2.748]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.782, 0.628]}
+          - {after_s: 0.366, completion: 0.044, target: [-0.280, -0.875]}
+          - {after_s: 0.583, completion: 0.300, target: [0.154, -0.188]}
+      - start: [0.154, -0.188]
+        target: [3.489, -1.820]
+        timeout_s: 22.8
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [0.329, -1.884]}
+          - {after_s: 0.133, completion: 0.004, target: [0.943, -1.356]}
+          - {after_s: 0.066, completion: 0.013, target: [-0.773, -0.651]}
+          - {after_s: 0.116, completion: 0.009, target: [0.159, -0.392]}
+      - start: [0.159, -0.392]
+        target: [0.175, -0.376]
+        timeout_s: 34.9
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [1.804, 0.115]}
+          - {after_s: 0.083, completion: 0.000, target: [-0.531, -1.251]}
+          - {after_s: 0.200, completion: 0.000, target: [-0.702, -0.319]}
+          - {after_s: 0.066, completion: 0.002, target: [-0.483, -0.095]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.890, -0.096]}
+          - {after_s: 0.033, completion: 0.005, target: [0.078, -0.177]}
+          - {after_s: 0.566, completion: 0.791, target: [0.803, 0.507]}
+          - {after_s: 0.016, completion: 0.010, target: [-0.145, 1.231]}
+          - {after_s: 0.133, completion: 0.041, target: [-0.108, -0.506]}
+          - {after_s: 0.116, completion: 0.000, target: [-0.270, 2.464]}
+          - {after_s: 0.016, completion: 0.004, target: [0.067, 0.161]}
+          - {after_s: 0.050, completion: 0.129, target: [-0.436, 0.207]}
+          - {after_s: 0.150, completion: 0.074, target: [-0.071, -1.939]}
+          - {after_s: 0.266, completion: 0.000, target: [-0.141, -0.127]}
+          - {after_s: 0.066, completion: 0.040, target: [0.185, 0.031]}
+          - {after_s: 0.016, completion: 0.000, target: [0.795, 0.704]}
+          - {after_s: 0.200, completion: 0.000, target: [-0.214, 0.103]}
+          - {after_s: 0.033, completion: 0.004, target: [-0.190, 0.906]}
+          - {after_s: 0.050, completion: 0.000, target: [3.705, -2.085]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.184, 0.284]}
+          - {after_s: 0.033, completion: 0.000, target: [0.137, -0.141]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.296, 0.698]}
+          - {after_s: 0.050, completion: 0.007, target: [-0.047, -0.028]}
+          - {after_s: 0.033, completion: 0.003, target: [-0.507, 0.331]}
+          - {after_s: 0.183, completion: 0.033, target: [-0.475, 0.564]}
+          - {after_s: 0.050, completion: 0.032, target: [-0.352, 0.059]}
+          - {after_s: 0.016, completion: 0.020, target: [-1.718, 2.108]}
+          - {after_s: 0.283, completion: 0.094, target: [-0.465, -0.011]}
+          - {after_s: 0.050, completion: 0.000, target: [-3.931, -1.632]}
+          - {after_s: 0.450, completion: 0.080, target: [-0.751, -0.355]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.505, -0.558]}
+          - {after_s: 1.933, completion: 0.908, target: [-0.664, -1.495]}
+          - {after_s: 0.450, completion: 0.230, target: [-1.489, -0.725]}
+          - {after_s: 0.033, completion: 0.011, target: [0.077, -0.907]}
+          - {after_s: 0.116, completion: 0.000, target: [-0.353, -1.036]}
+          - {after_s: 0.033, completion: 0.008, target: [0.267, -1.515]}
+          - {after_s: 0.033, completion: 0.013, target: [-0.519, -1.972]}
+          - {after_s: 0.200, completion: 0.237, target: [2.156, -2.290]}
+          - {after_s: 0.250, completion: 0.064, target: [-0.795, -1.739]}
+          - {after_s: 0.150, completion: 0.000, target: [-0.102, -1.893]}
+          - {after_s: 0.050, completion: 0.116, target: [-0.598, -1.640]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.004, -2.580]}
+          - {after_s: 0.083, completion: 0.124, target: [-0.305, -2.166]}
+          - {after_s: 0.050, completion: 0.320, target: [-0.882, -1.533]}
+          - {after_s: 0.066, completion: 0.000, target: [2.257, -2.200]}
+          - {after_s: 0.016, completion: 0.003, target: [1.607, -1.555]}
+          - {after_s: 0.116, completion: 0.005, target: [-2.532, -1.723]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.446, -1.993]}
+          - {after_s: 0.183, completion: 0.000, target: [0.354, -1.219]}
+          - {after_s: 0.133, completion: 0.000, target: [0.081, 0.073]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.050, -2.415]}
+      - start: [-0.050, -2.415]
+        target: [0.626, -2.301]
+        timeout_s: 37.6
+        changes:
+          - {after_s: 0.100, completion: 0.001, target: [0.763, -2.347]}
+          - {after_s: 0.066, completion: 0.014, target: [-0.109, -2.313]}
+          - {after_s: 0.050, completion: 0.000, target: [0.638, -2.093]}
+          - {after_s: 0.066, completion: 0.040, target: [0.457, -2.002]}
+          - {after_s: 0.066, completion: 0.047, target: [0.028, -1.997]}
+          - {after_s: 0.050, completion: 0.028, target: [-0.396, -0.667]}
+          - {after_s: 0.016, completion: 0.002, target: [-0.746, -1.674]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.601, -1.701]}
+          - {after_s: 0.033, completion: 0.000, target: [0.889, 0.920]}
+          - {after_s: 0.016, completion: 0.003, target: [1.807, -2.547]}
+          - {after_s: 0.016, completion: 0.004, target: [3.823, -2.566]}
+          - {after_s: 0.016, completion: 0.002, target: [0.205, -2.610]}
+          - {after_s: 0.033, completion: 0.000, target: [2.311, -0.704]}
+          - {after_s: 0.033, completion: 0.008, target: [0.816, -1.825]}
+          - {after_s: 0.083, completion: 0.071, target: [-0.085, -1.522]}
+          - {after_s: 0.033, completion: 0.016, target: [0.152, -2.402]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.096, -2.293]}
+          - {after_s: 0.116, completion: 0.000, target: [-0.674, -1.107]}
+          - {after_s: 0.100, completion: 0.006, target: [-0.336, -1.222]}
+          - {after_s: 0.533, completion: 0.482, target: [1.464, -1.718]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.297, -2.080]}
+          - {after_s: 0.083, completion: 0.034, target: [-0.796, -1.505]}
+          - {after_s: 0.050, completion: 0.079, target: [0.053, -1.776]}
+          - {after_s: 0.350, completion: 0.000, target: [-0.469, -2.059]}
+          - {after_s: 0.233, completion: 0.000, target: [-0.716, -0.962]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.017, -1.633]}
+          - {after_s: 0.150, completion: 0.000, target: [-0.178, -1.204]}
+          - {after_s: 0.516, completion: 0.418, target: [0.272, -0.176]}
+          - {after_s: 0.066, completion: 0.047, target: [-2.571, -1.287]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.395, -1.582]}
+          - {after_s: 0.100, completion: 0.000, target: [-1.031, 0.576]}
+          - {after_s: 0.533, completion: 0.199, target: [-0.653, -0.711]}
+          - {after_s: 0.033, completion: 0.016, target: [0.273, -0.377]}
+          - {after_s: 0.083, completion: 0.066, target: [-3.579, 2.697]}
+          - {after_s: 0.250, completion: 0.073, target: [0.777, 0.468]}
+          - {after_s: 0.016, completion: 0.001, target: [0.308, -0.934]}
+          - {after_s: 0.033, completion: 0.000, target: [0.388, 0.138]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.596, 0.139]}
+          - {after_s: 0.150, completion: 0.589, target: [-1.529, 0.798]}
+          - {after_s: 0.200, completion: 0.228, target: [-2.281, -0.229]}
+          - {after_s: 0.066, completion: 0.033, target: [-0.630, 0.684]}
+          - {after_s: 0.050, completion: 0.000, target: [-3.354, 2.099]}
+          - {after_s: 0.050, completion: 0.030, target: [-0.461, 0.226]}
+          - {after_s: 0.266, completion: 0.000, target: [-1.342, 1.059]}
+          - {after_s: 0.066, completion: 0.156, target: [0.379, 1.630]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.591, 0.832]}
+          - {after_s: 0.033, completion: 0.113, target: [-1.139, 0.574]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.432, 1.029]}
+          - {after_s: 0.066, completion: 0.232, target: [-3.131, 1.988]}
+          - {after_s: 0.016, completion: 0.006, target: [-1.943, 1.791]}
+          - {after_s: 0.233, completion: 0.204, target: [-1.461, 0.943]}
+          - {after_s: 0.933, completion: 0.000, target: [-0.795, 0.813]}
+          - {after_s: 0.183, completion: 0.216, target: [-1.737, 0.634]}
+          - {after_s: 0.016, completion: 0.017, target: [-1.077, 0.252]}
+          - {after_s: 0.133, completion: 0.211, target: [-1.665, 1.553]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.726, 2.468]}
+          - {after_s: 0.083, completion: 0.000, target: [-0.493, 0.212]}
+          - {after_s: 0.050, completion: 0.078, target: [-1.063, 0.533]}
+          - {after_s: 0.033, completion: 0.236, target: [0.715, -2.441]}
+          - {after_s: 0.050, completion: 0.019, target: [-0.606, 0.071]}
+          - {after_s: 0.016, completion: 0.033, target: [-0.510, 1.901]}
+          - {after_s: 0.050, completion: 0.000, target: [-2.141, 2.021]}
+          - {after_s: 0.033, completion: 0.000, target: [3.735, -2.333]}
+          - {after_s: 0.033, completion: 0.009, target: [-0.159, 0.747]}
+          - {after_s: 2.200, completion: 1.000, target: [1.382, 2.601]}
+          - {after_s: 0.083, completion: 0.000, target: [0.029, 0.872]}
+          - {after_s: 0.066, completion: 0.039, target: [-0.316, 0.612]}
+          - {after_s: 0.133, completion: 0.000, target: [0.917, 1.104]}
+          - {after_s: 0.033, completion: 0.007, target: [0.832, 0.870]}
+          - {after_s: 0.083, completion: 0.009, target: [1.806, 1.281]}
+          - {after_s: 0.016, completion: 0.002, target: [0.043, 0.563]}
+          - {after_s: 0.116, completion: 0.055, target: [1.241, -0.444]}
+          - {after_s: 0.083, completion: 0.020, target: [0.106, 0.694]}
+      - start: [0.106, 0.694]
+        target: [0.057, 0.775]
+        timeout_s: 18.4
+        changes:
+          - {after_s: 0.050, completion: 0.000, target: [-1.140, 1.332]}
+          - {after_s: 0.050, completion: 0.001, target: [0.016, 0.354]}
+          - {after_s: 0.116, completion: 0.000, target: [-2.005, -0.299]}
+          - {after_s: 0.083, completion: 0.008, target: [0.567, -1.695]}
+          - {after_s: 0.016, completion: 0.001, target: [1.858, 2.271]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.188, 0.584]}
+          - {after_s: 0.016, completion: 0.030, target: [0.238, 1.326]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.028, 0.655]}
+      - start: [-0.028, 0.655]
+        target: [0.094, 0.638]
+        timeout_s: 28.9
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [-0.162, 0.017]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.634, 0.649]}
+          - {after_s: 0.033, completion: 0.000, target: [0.085, 0.660]}
+          - {after_s: 0.100, completion: 0.000, target: [-2.027, -1.365]}
+          - {after_s: 0.033, completion: 0.001, target: [-1.043, 1.320]}
+          - {after_s: 0.083, completion: 0.000, target: [-0.108, 0.614]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.690, 0.464]}
+          - {after_s: 0.033, completion: 0.000, target: [0.163, 0.493]}
+          - {after_s: 0.050, completion: 0.000, target: [1.282, 2.184]}
+          - {after_s: 0.050, completion: 0.000, target: [0.647, 1.924]}
+          - {after_s: 0.016, completion: 0.000, target: [0.327, 0.494]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.187, 1.070]}
+          - {after_s: 0.066, completion: 0.004, target: [-0.008, 0.426]}
+          - {after_s: 0.250, completion: 0.005, target: [2.569, -1.492]}
+          - {after_s: 0.083, completion: 0.008, target: [0.491, 0.734]}
+          - {after_s: 0.066, completion: 0.000, target: [1.820, 1.986]}
+          - {after_s: 0.250, completion: 0.013, target: [0.774, 0.427]}
+          - {after_s: 0.033, completion: 0.038, target: [1.023, -0.203]}
+          - {after_s: 0.050, completion: 0.029, target: [-3.775, -1.799]}
+          - {after_s: 0.083, completion: 0.000, target: [0.149, 0.874]}
+          - {after_s: 0.050, completion: 0.000, target: [3.405, -1.993]}
+          - {after_s: 0.066, completion: 0.012, target: [-1.301, -1.910]}
+          - {after_s: 0.033, completion: 0.000, target: [0.550, 0.390]}
+      - start: [0.550, 0.390]
+        target: [0.326, 0.232]
+        timeout_s: 28.1
+        changes:
+          - {after_s: 0.150, completion: 0.030, target: [-1.535, -0.940]}
+          - {after_s: 0.116, completion: 0.019, target: [0.851, -0.286]}
+          - {after_s: 0.166, completion: 0.019, target: [2.129, 0.849]}
+          - {after_s: 0.033, completion: 0.000, target: [0.460, 0.818]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.021, 2.185]}
+          - {after_s: 0.066, completion: 0.000, target: [-4.089, -1.850]}
+          - {after_s: 0.050, completion: 0.004, target: [1.805, 1.692]}
+          - {after_s: 0.100, completion: 0.000, target: [1.866, 2.450]}
+          - {after_s: 0.116, completion: 0.000, target: [0.253, 0.477]}
+          - {after_s: 0.016, completion: 0.000, target: [1.627, -0.272]}
+          - {after_s: 0.033, completion: 0.000, target: [0.317, 0.097]}
+      - start: [0.317, 0.097]
+        target: [0.353, -0.005]
+        timeout_s: 10.7
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [0.906, -0.230]}
+          - {after_s: 0.016, completion: 0.000, target: [0.379, 0.081]}
+          - {after_s: 0.033, completion: 0.000, target: [0.328, 0.090]}
+      - start: [0.328, 0.090]
+        target: [-1.050, -1.622]
+        timeout_s: 19.6
+        changes:
+          - {after_s: 0.133, completion: 0.002, target: [0.161, 0.193]}
+          - {after_s: 0.016, completion: 0.002, target: [-0.048, -0.050]}
+          - {after_s: 0.233, completion: 0.284, target: [0.654, 0.258]}
+          - {after_s: 0.050, completion: 0.000, target: [0.129, -1.048]}
+          - {after_s: 0.016, completion: 0.005, target: [-2.905, 0.328]}
+          - {after_s: 0.066, completion: 0.019, target: [0.224, 0.626]}
+          - {after_s: 0.033, completion: 0.000, target: [0.009, 0.426]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.171, -0.049]}
+      - start: [-0.171, -0.049]
+        target: [0.314, -0.002]
+        timeout_s: 33.0
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [4.137, 2.712]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.176, 0.465]}
+          - {after_s: 0.033, completion: 0.000, target: [0.303, -0.376]}
+          - {after_s: 0.233, completion: 0.066, target: [0.384, 0.011]}
+          - {after_s: 0.100, completion: 0.098, target: [0.037, -0.165]}
+          - {after_s: 0.116, completion: 0.535, target: [-0.386, -0.578]}
+          - {after_s: 0.100, completion: 0.000, target: [-0.381, -0.358]}
+          - {after_s: 0.100, completion: 0.000, target: [0.517, 0.481]}
+          - {after_s: 0.150, completion: 0.000, target: [4.234, -2.728]}
+          - {after_s: 0.200, completion: 0.012, target: [0.598, -0.552]}
+          - {after_s: 0.016, completion: 0.018, target: [-0.067, -0.041]}
+          - {after_s: 0.133, completion: 0.000, target: [-0.545, -2.494]}
+          - {after_s: 0.066, completion: 0.002, target: [0.023, 0.469]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.072, 0.388]}
+          - {after_s: 0.033, completion: 0.000, target: [2.658, -2.509]}
+          - {after_s: 0.066, completion: 0.008, target: [-0.591, -0.435]}
+          - {after_s: 0.050, completion: 0.000, target: [0.284, -0.896]}
+          - {after_s: 0.066, completion: 0.036, target: [0.493, 0.164]}
+          - {after_s: 0.083, completion: 0.000, target: [0.143, -0.403]}
+          - {after_s: 0.033, completion: 0.000, target: [2.093, -0.145]}
+          - {after_s: 0.050, completion: 0.003, target: [0.952, -1.176]}
+          - {after_s: 0.083, completion: 0.023, target: [0.099, -0.701]}
+          - {after_s: 0.183, completion: 0.000, target: [0.347, -1.703]}
+          - {after_s: 0.150, completion: 0.067, target: [0.552, -1.013]}
+          - {after_s: 0.016, completion: 0.025, target: [-0.073, -0.016]}
+          - {after_s: 0.050, completion: 0.000, target: [1.237, -1.153]}
+          - {after_s: 0.050, completion: 0.015, target: [0.842, -0.778]}
+          - {after_s: 0.033, completion: 0.000, target: [1.142, 0.420]}
+          - {after_s: 0.033, completion: 0.000, target: [0.599, -0.801]}
+          - {after_s: 0.183, completion: 0.000, target: [0.588, -0.557]}
+          - {after_s: 0.783, completion: 0.987, target: [0.431, -0.573]}
+          - {after_s: 0.016, completion: 0.000, target: [0.694, -0.773]}
+          - {after_s: 0.166, completion: 0.000, target: [0.938, -0.325]}
+          - {after_s: 0.050, completion: 0.000, target: [0.139, 0.231]}
+          - {after_s: 0.066, completion: 0.000, target: [0.785, -0.774]}
+          - {after_s: 0.016, completion: 0.024, target: [0.180, -0.091]}
+          - {after_s: 0.183, completion: 0.000, target: [1.146, -1.016]}
+          - {after_s: 0.100, completion: 0.000, target: [-0.171, 0.238]}
+          - {after_s: 0.083, completion: 0.009, target: [-0.207, -0.396]}
+          - {after_s: 0.100, completion: 0.015, target: [2.573, 0.755]}
+          - {after_s: 0.233, completion: 0.000, target: [-0.005, -0.613]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.051, 1.071]}
+          - {after_s: 0.083, completion: 0.021, target: [1.174, -0.300]}
+          - {after_s: 0.100, completion: 0.020, target: [-0.965, 0.657]}
+          - {after_s: 0.016, completion: 0.003, target: [1.138, 0.450]}
+          - {after_s: 0.066, completion: 0.044, target: [-0.422, 0.793]}
+          - {after_s: 0.200, completion: 0.053, target: [1.597, -0.547]}
+          - {after_s: 0.083, completion: 0.000, target: [0.812, 0.460]}
+          - {after_s: 0.033, completion: 0.053, target: [-1.223, 2.136]}
+          - {after_s: 0.083, completion: 0.020, target: [-0.839, 0.930]}
+          - {after_s: 0.033, completion: 0.009, target: [-0.016, 1.228]}
+          - {after_s: 0.016, completion: 0.012, target: [0.561, -0.892]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.884, -0.656]}
+          - {after_s: 0.100, completion: 0.000, target: [-0.822, -1.430]}
+          - {after_s: 0.050, completion: 0.000, target: [0.445, 0.452]}
+      - start: [0.445, 0.452]
+        target: [-3.693, 1.389]
+        timeout_s: 23.2
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [-0.009, 0.667]}
+          - {after_s: 0.016, completion: 0.000, target: [0.570, 0.491]}
+          - {after_s: 0.033, completion: 0.000, target: [0.329, -0.384]}
+          - {after_s: 0.200, completion: 0.018, target: [1.002, 0.183]}
+          - {after_s: 0.016, completion: 0.003, target: [-2.336, -1.744]}
+          - {after_s: 0.416, completion: 0.090, target: [2.228, 1.386]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.035, -0.332]}
+          - {after_s: 0.016, completion: 0.048, target: [-0.120, 1.006]}
+          - {after_s: 0.683, completion: 0.000, target: [-1.026, 0.278]}
+          - {after_s: 0.133, completion: 0.130, target: [0.578, -0.308]}
+          - {after_s: 0.333, completion: 0.000, target: [-0.567, 0.267]}
+      - start: [-0.567, 0.267]
+        target: [-0.175, -2.648]
+        timeout_s: 41.2
+        changes:
+          - {after_s: 0.066, completion: 0.000, target: [-0.803, -1.126]}
+          - {after_s: 0.033, completion: 0.001, target: [-0.128, 0.615]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.024, 1.428]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.562, -1.449]}
+          - {after_s: 0.066, completion: 0.007, target: [-0.959, 0.819]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.189, 0.246]}
+          - {after_s: 0.050, completion: 0.022, target: [-0.614, -0.261]}
+          - {after_s: 0.200, completion: 0.090, target: [-1.353, -0.445]}
+          - {after_s: 0.066, completion: 0.017, target: [-1.009, -0.241]}
+          - {after_s: 0.016, completion: 0.010, target: [-0.725, 0.013]}
+          - {after_s: 0.050, completion: 0.070, target: [-0.307, 0.029]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.386, -0.301]}
+          - {after_s: 0.050, completion: 0.067, target: [3.835, -2.693]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.471, 1.469]}
+          - {after_s: 0.150, completion: 0.000, target: [-0.415, -0.112]}
+          - {after_s: 0.083, completion: 0.000, target: [-1.074, -0.908]}
+          - {after_s: 0.766, completion: 0.849, target: [-1.342, -0.547]}
+          - {after_s: 0.216, completion: 0.000, target: [2.129, -0.004]}
+          - {after_s: 0.083, completion: 0.000, target: [1.833, 0.046]}
+          - {after_s: 0.050, completion: 0.000, target: [1.660, -0.053]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.357, -0.634]}
+          - {after_s: 0.083, completion: 0.053, target: [-0.411, -1.110]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.517, -0.738]}
+          - {after_s: 0.050, completion: 0.051, target: [1.568, -1.714]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.485, -1.027]}
+          - {after_s: 0.100, completion: 0.002, target: [0.349, 1.980]}
+          - {after_s: 0.233, completion: 0.003, target: [-1.104, -0.262]}
+          - {after_s: 0.100, completion: 0.089, target: [-1.408, -0.539]}
+          - {after_s: 0.216, completion: 0.487, target: [-1.042, -0.321]}
+          - {after_s: 0.033, completion: 0.026, target: [-0.651, -0.983]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.479, -1.366]}
+          - {after_s: 0.283, completion: 0.014, target: [-2.258, -0.374]}
+          - {after_s: 0.016, completion: 0.012, target: [-2.756, -1.578]}
+          - {after_s: 0.050, completion: 0.016, target: [-2.800, 0.697]}
+      - start: [-2.800, 0.697]
+        target: [-2.748, 0.710]
+        timeout_s: 21.1
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [-3.405, 1.360]}
+          - {after_s: 0.200, completion: 0.022, target: [-2.384, 0.743]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.551, 0.979]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.556, 0.040]}
+          - {after_s: 0.016, completion: 0.000, target: [0.277, 1.450]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.859, 0.818]}
+      - start: [-2.859, 0.818]
+        target: [-2.878, 0.934]
+        timeout_s: 31.0
+        changes:
+          - {after_s: 0.083, completion: 0.000, target: [-3.294, 0.133]}
+          - {after_s: 0.133, completion: 0.000, target: [-2.215, 0.825]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.657, 2.218]}
+          - {after_s: 0.200, completion: 0.000, target: [-2.364, -0.046]}
+          - {after_s: 0.016, completion: 0.000, target: [2.847, 2.153]}
+          - {after_s: 0.033, completion: 0.001, target: [-1.061, 1.709]}
+          - {after_s: 0.016, completion: 0.003, target: [3.055, 0.795]}
+          - {after_s: 0.050, completion: 0.003, target: [2.522, 1.571]}
+          - {after_s: 0.033, completion: 0.003, target: [-2.472, 0.356]}
+          - {after_s: 0.100, completion: 0.011, target: [-3.117, 0.489]}
+          - {after_s: 0.316, completion: 0.000, target: [-2.704, 0.304]}
+          - {after_s: 0.016, completion: 0.011, target: [-1.945, -0.281]}
+          - {after_s: 0.333, completion: 0.165, target: [-1.883, 1.054]}
+          - {after_s: 0.050, completion: 0.000, target: [-2.757, 0.401]}
+          - {after_s: 0.083, completion: 0.017, target: [-1.040, 1.363]}
+          - {after_s: 0.366, completion: 0.018, target: [-2.316, -0.299]}
+          - {after_s: 0.183, completion: 0.000, target: [-1.793, -0.202]}
+          - {after_s: 0.050, completion: 0.073, target: [-1.924, 0.039]}
+      - start: [-1.924, 0.039]
+        target: [-2.097, -0.144]
+        timeout_s: 30.8
+        changes:
+          - {after_s: 0.033, completion: 0.000, target: [-1.908, 1.071]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.249, -0.065]}
+          - {after_s: 0.066, completion: 0.006, target: [0.381, 1.042]}
+          - {after_s: 0.183, completion: 0.000, target: [-2.830, 0.381]}
+          - {after_s: 0.100, completion: 0.000, target: [-0.985, 0.147]}
+          - {after_s: 0.316, completion: 0.092, target: [-1.552, -0.297]}
+          - {after_s: 0.016, completion: 0.009, target: [-2.395, 1.985]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.953, 0.232]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.187, 1.277]}
+          - {after_s: 0.350, completion: 0.227, target: [-1.669, -0.380]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.336, 0.343]}
+          - {after_s: 0.033, completion: 0.023, target: [-1.771, 0.141]}
+          - {after_s: 0.116, completion: 0.000, target: [-2.746, 0.075]}
+          - {after_s: 0.033, completion: 0.000, target: [3.473, -1.813]}
+          - {after_s: 0.016, completion: 0.001, target: [-2.191, -0.364]}
+          - {after_s: 0.083, completion: 0.000, target: [0.960, -1.668]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.981, -1.573]}
+          - {after_s: 0.100, completion: 0.000, target: [-1.141, 0.789]}
+      - start: [-1.141, 0.789]
+        target: [-1.068, 1.066]
+        timeout_s: 26.2
+        changes:
+          - {after_s: 0.050, completion: 0.000, target: [-0.680, 0.197]}
+          - {after_s: 0.350, completion: 0.114, target: [-1.967, 1.434]}
+          - {after_s: 0.050, completion: 0.000, target: [-2.122, -0.250]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.820, 0.170]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.201, 0.087]}
+          - {after_s: 0.216, completion: 0.214, target: [-0.613, 0.343]}
+          - {after_s: 0.100, completion: 0.036, target: [-0.615, -0.308]}
+          - {after_s: 0.083, completion: 0.086, target: [0.179, -0.880]}
+          - {after_s: 0.066, completion: 0.031, target: [-3.689, 2.696]}
+          - {after_s: 0.066, completion: 0.000, target: [-3.283, 1.787]}
+          - {after_s: 0.083, completion: 0.000, target: [-1.117, -0.160]}
+          - {after_s: 0.016, completion: 0.030, target: [-0.870, 0.298]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.990, -0.810]}
+          - {after_s: 0.050, completion: 0.048, target: [-0.852, 0.046]}
+          - {after_s: 0.016, completion: 0.000, target: [2.018, -2.685]}
+          - {after_s: 0.050, completion: 0.007, target: [-2.401, 2.095]}
+          - {after_s: 0.100, completion: 0.000, target: [-0.657, -0.090]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.377, -1.970]}
+          - {after_s: 0.050, completion: 0.017, target: [-0.641, 0.113]}
+          - {after_s: 0.166, completion: 0.000, target: [-0.848, -0.330]}
+      - start: [-0.848, -0.330]
+        target: [-1.166, -0.402]
+        timeout_s: 23.7
+        changes:
+          - {after_s: 0.100, completion: 0.003, target: [-0.742, -0.247]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.483, 0.324]}
+          - {after_s: 0.166, completion: 0.037, target: [2.440, 0.477]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.925, -0.733]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.900, 1.399]}
+          - {after_s: 0.066, completion: 0.017, target: [-0.052, 0.985]}
+          - {after_s: 0.033, completion: 0.001, target: [-1.846, 1.724]}
+          - {after_s: 0.016, completion: 0.004, target: [-2.932, 0.964]}
+          - {after_s: 0.216, completion: 0.068, target: [-0.850, -0.145]}
+          - {after_s: 0.100, completion: 0.000, target: [-1.367, 0.090]}
+          - {after_s: 0.016, completion: 0.083, target: [-0.109, -0.380]}
+          - {after_s: 1.766, completion: 0.987, target: [-0.196, -0.878]}
+          - {after_s: 0.283, completion: 0.101, target: [-0.595, -0.512]}
+          - {after_s: 0.233, completion: 0.154, target: [-0.032, -0.792]}
+          - {after_s: 0.100, completion: 0.000, target: [-1.329, -0.500]}
+          - {after_s: 0.066, completion: 0.031, target: [-0.428, -0.727]}
+      - start: [-0.428, -0.727]
+        target: [-0.270, -0.625]
+        timeout_s: 58.8
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [-0.060, -0.480]}
+          - {after_s: 0.016, completion: 0.000, target: [2.447, -2.154]}
+          - {after_s: 0.133, completion: 0.003, target: [1.927, 1.118]}
+          - {after_s: 0.033, completion: 0.002, target: [0.590, -1.313]}
+          - {after_s: 0.150, completion: 0.064, target: [0.016, 0.354]}
+          - {after_s: 0.150, completion: 0.000, target: [0.217, -0.770]}
+          - {after_s: 0.366, completion: 0.816, target: [0.602, -0.412]}
+          - {after_s: 0.350, completion: 0.416, target: [-3.221, 1.290]}
+          - {after_s: 0.050, completion: 0.000, target: [0.916, 0.191]}
+          - {after_s: 0.516, completion: 0.781, target: [-2.545, -2.405]}
+          - {after_s: 0.050, completion: 0.000, target: [0.978, -0.074]}
+          - {after_s: 0.633, completion: 0.264, target: [0.737, 2.689]}
+          - {after_s: 0.016, completion: 0.000, target: [1.094, -0.229]}
+          - {after_s: 0.083, completion: 0.184, target: [1.143, 0.005]}
+          - {after_s: 0.083, completion: 0.000, target: [1.281, -0.699]}
+          - {after_s: 0.066, completion: 0.061, target: [1.164, -0.133]}
+          - {after_s: 0.016, completion: 0.020, target: [4.234, -2.726]}
+          - {after_s: 0.066, completion: 0.009, target: [-0.721, -0.596]}
+          - {after_s: 0.083, completion: 0.000, target: [-1.795, 2.470]}
+          - {after_s: 0.266, completion: 0.000, target: [0.649, -0.822]}
+          - {after_s: 0.033, completion: 0.017, target: [0.985, -0.707]}
+          - {after_s: 0.033, completion: 0.027, target: [1.814, -0.444]}
+          - {after_s: 0.016, completion: 0.000, target: [0.893, -0.151]}
+          - {after_s: 0.050, completion: 0.000, target: [1.960, 0.001]}
+          - {after_s: 0.083, completion: 0.000, target: [-2.723, 2.313]}
+          - {after_s: 0.150, completion: 0.004, target: [1.115, -0.563]}
+          - {after_s: 0.133, completion: 0.000, target: [1.277, 1.726]}
+          - {after_s: 0.033, completion: 0.001, target: [0.887, 0.353]}
+          - {after_s: 0.016, completion: 0.001, target: [1.459, -0.565]}
+          - {after_s: 0.100, completion: 0.000, target: [1.167, -0.771]}
+          - {after_s: 0.083, completion: 0.000, target: [0.253, -0.463]}
+          - {after_s: 0.333, completion: 0.011, target: [-2.849, 2.082]}
+          - {after_s: 0.066, completion: 0.006, target: [-4.171, -1.774]}
+          - {after_s: 0.100, completion: 0.015, target: [2.019, -0.564]}
+          - {after_s: 0.166, completion: 0.000, target: [0.959, -0.254]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.682, 1.619]}
+          - {after_s: 0.233, completion: 0.038, target: [0.667, 0.017]}
+          - {after_s: 0.050, completion: 0.008, target: [-0.212, 1.073]}
+          - {after_s: 0.150, completion: 0.082, target: [-0.448, -0.836]}
+          - {after_s: 0.233, completion: 0.000, target: [0.942, -0.168]}
+          - {after_s: 0.016, completion: 0.000, target: [0.200, -0.313]}
+          - {after_s: 0.033, completion: 0.000, target: [-3.300, 1.784]}
+          - {after_s: 0.183, completion: 0.048, target: [-0.020, 1.208]}
+          - {after_s: 0.133, completion: 0.053, target: [-0.006, 0.866]}
+          - {after_s: 0.016, completion: 0.008, target: [2.131, -0.378]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.436, -0.191]}
+          - {after_s: 0.066, completion: 0.000, target: [2.788, 1.834]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.791, 1.922]}
+          - {after_s: 0.200, completion: 0.113, target: [-1.019, 0.378]}
+          - {after_s: 0.116, completion: 0.076, target: [-0.231, 1.101]}
+          - {after_s: 0.100, completion: 0.060, target: [0.081, -0.317]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.907, 0.947]}
+          - {after_s: 0.083, completion: 0.280, target: [1.121, 0.151]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.938, 1.153]}
+          - {after_s: 0.216, completion: 0.600, target: [-0.852, 0.932]}
+          - {after_s: 0.450, completion: 0.000, target: [-1.475, 0.948]}
+          - {after_s: 0.333, completion: 0.096, target: [4.109, -2.010]}
+          - {after_s: 0.066, completion: 0.000, target: [-1.185, 0.728]}
+          - {after_s: 0.033, completion: 0.091, target: [-1.739, 0.369]}
+          - {after_s: 0.283, completion: 0.311, target: [-1.366, 1.263]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.016, 0.730]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.262, 1.846]}
+          - {after_s: 0.233, completion: 0.007, target: [0.070, 1.229]}
+          - {after_s: 0.116, completion: 0.000, target: [-2.329, 0.144]}
+          - {after_s: 0.283, completion: 0.402, target: [-2.600, -0.799]}
+          - {after_s: 0.016, completion: 0.013, target: [-2.918, -0.569]}
+          - {after_s: 0.033, completion: 0.032, target: [-1.862, 1.122]}
+          - {after_s: 0.333, completion: 0.000, target: [1.881, -0.459]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.818, -0.178]}
+          - {after_s: 0.133, completion: 0.000, target: [-2.270, 1.102]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.708, 1.508]}
+          - {after_s: 0.066, completion: 0.000, target: [-3.847, 2.253]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.691, -0.631]}
+          - {after_s: 0.033, completion: 0.005, target: [1.837, 1.818]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.845, -0.903]}
+          - {after_s: 0.100, completion: 0.004, target: [-2.568, 0.005]}
+          - {after_s: 0.016, completion: 0.016, target: [-3.110, 0.067]}
+          - {after_s: 0.016, completion: 0.000, target: [0.651, -2.286]}
+          - {after_s: 0.133, completion: 0.005, target: [-2.538, 0.696]}
+          - {after_s: 0.116, completion: 0.000, target: [-2.240, -1.579]}
+          - {after_s: 0.016, completion: 0.004, target: [-1.843, -1.577]}
+          - {after_s: 0.016, completion: 0.004, target: [-3.824, -1.664]}
+          - {after_s: 0.016, completion: 0.001, target: [-1.547, 1.029]}
+          - {after_s: 0.216, completion: 0.000, target: [-2.674, -0.694]}
+          - {after_s: 0.266, completion: 0.000, target: [0.775, -0.140]}
+          - {after_s: 0.550, completion: 0.113, target: [-1.641, -2.403]}
+          - {after_s: 0.433, completion: 0.111, target: [-1.643, 0.139]}
+          - {after_s: 0.066, completion: 0.000, target: [0.212, 0.007]}
+          - {after_s: 0.016, completion: 0.004, target: [-3.309, 2.161]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.803, 0.283]}
+          - {after_s: 0.116, completion: 0.000, target: [-1.830, -0.995]}
+          - {after_s: 0.216, completion: 0.000, target: [0.003, -0.468]}
+          - {after_s: 0.233, completion: 0.021, target: [-1.393, -1.500]}
+          - {after_s: 0.150, completion: 0.000, target: [-0.433, -0.908]}
+          - {after_s: 0.066, completion: 0.053, target: [0.352, -2.419]}
+          - {after_s: 0.183, completion: 0.055, target: [-0.384, -2.115]}
+          - {after_s: 0.033, completion: 0.021, target: [-0.838, -1.063]}
+          - {after_s: 0.600, completion: 0.000, target: [-0.727, -0.897]}
+          - {after_s: 0.683, completion: 0.912, target: [-1.430, 0.177]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.987, -0.736]}
+          - {after_s: 0.083, completion: 0.000, target: [-0.714, -0.359]}
+          - {after_s: 0.033, completion: 0.001, target: [-0.404, 1.704]}
+          - {after_s: 0.400, completion: 0.082, target: [-0.408, -1.470]}
+          - {after_s: 0.066, completion: 0.000, target: [-1.028, -0.323]}
+          - {after_s: 0.033, completion: 0.090, target: [-0.483, -0.909]}
+          - {after_s: 0.150, completion: 0.000, target: [-0.980, -0.111]}
+          - {after_s: 0.033, completion: 0.067, target: [2.031, -0.229]}
+          - {after_s: 0.033, completion: 0.002, target: [-0.733, -0.026]}
+          - {after_s: 0.100, completion: 0.258, target: [0.371, 0.216]}
+          - {after_s: 0.050, completion: 0.018, target: [1.020, -1.174]}
+          - {after_s: 0.033, completion: 0.000, target: [2.402, 0.540]}
+          - {after_s: 0.216, completion: 0.046, target: [-1.073, -0.649]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.011, 0.059]}
+          - {after_s: 0.083, completion: 0.000, target: [-2.012, -0.961]}
+          - {after_s: 0.100, completion: 0.000, target: [-0.638, 0.369]}
+          - {after_s: 0.133, completion: 0.000, target: [0.176, 1.631]}
+          - {after_s: 0.033, completion: 0.012, target: [-0.265, 0.250]}
+          - {after_s: 0.016, completion: 0.033, target: [-1.326, 2.117]}
+          - {after_s: 0.050, completion: 0.008, target: [0.869, -0.019]}
+          - {after_s: 0.016, completion: 0.000, target: [1.072, -1.385]}
+          - {after_s: 0.083, completion: 0.000, target: [1.676, -0.778]}
+          - {after_s: 0.033, completion: 0.000, target: [1.093, 1.596]}
+          - {after_s: 0.033, completion: 0.008, target: [-0.665, -2.150]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.204, 0.795]}
+          - {after_s: 0.416, completion: 0.065, target: [-0.989, -0.014]}
+          - {after_s: 0.416, completion: 0.228, target: [-0.529, 0.442]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.824, 0.728]}
+          - {after_s: 0.100, completion: 0.000, target: [3.828, 2.585]}
+          - {after_s: 0.016, completion: 0.000, target: [0.432, 0.106]}
+          - {after_s: 0.066, completion: 0.000, target: [0.546, -0.627]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.819, 0.583]}
+          - {after_s: 0.116, completion: 0.000, target: [-0.788, 0.027]}
+          - {after_s: 0.050, completion: 0.020, target: [-0.735, -0.113]}
+          - {after_s: 0.216, completion: 0.132, target: [-0.979, -0.071]}
+          - {after_s: 0.183, completion: 0.412, target: [-0.766, 0.277]}
+          - {after_s: 0.066, completion: 0.000, target: [-1.741, -0.673]}
+          - {after_s: 0.516, completion: 0.502, target: [-0.907, -0.477]}
+          - {after_s: 0.266, completion: 0.000, target: [-1.346, 0.610]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.729, -0.419]}
+          - {after_s: 0.100, completion: 0.000, target: [2.399, 1.194]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.973, 0.095]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.340, -0.577]}
+          - {after_s: 0.183, completion: 0.000, target: [-2.201, -0.982]}
+          - {after_s: 0.283, completion: 0.016, target: [-2.697, 2.284]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.582, -0.997]}
+          - {after_s: 0.066, completion: 0.000, target: [-2.159, -0.925]}
+          - {after_s: 0.016, completion: 0.026, target: [-1.492, 1.315]}
+          - {after_s: 0.900, completion: 0.314, target: [-1.662, -1.931]}
+          - {after_s: 0.083, completion: 0.000, target: [-1.410, -1.699]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.273, 0.014]}
+          - {after_s: 0.216, completion: 0.000, target: [-1.829, 1.061]}
+          - {after_s: 0.050, completion: 0.111, target: [-1.451, 0.754]}
+          - {after_s: 0.033, completion: 0.149, target: [-1.822, 0.639]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.070, -1.919]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.382, 2.135]}
+          - {after_s: 0.066, completion: 0.058, target: [0.252, -0.192]}
+          - {after_s: 0.033, completion: 0.000, target: [-3.717, -2.626]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.283, 0.042]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.780, 2.246]}
+          - {after_s: 0.383, completion: 0.352, target: [-0.882, 1.214]}
+          - {after_s: 0.083, completion: 0.000, target: [-3.594, 2.499]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.096, -0.174]}
+          - {after_s: 0.083, completion: 0.000, target: [-0.608, -1.469]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.560, 1.877]}
+          - {after_s: 0.066, completion: 0.000, target: [-2.859, 1.643]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.161, 2.081]}
+          - {after_s: 0.150, completion: 0.000, target: [-0.920, 2.592]}
+          - {after_s: 0.016, completion: 0.031, target: [-0.642, 2.713]}
+          - {after_s: 0.483, completion: 0.851, target: [-0.762, 2.486]}
+          - {after_s: 0.083, completion: 0.000, target: [-0.153, 2.326]}
+          - {after_s: 0.166, completion: 0.000, target: [-0.325, 2.496]}
+          - {after_s: 0.016, completion: 0.007, target: [-1.902, 0.719]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.553, 2.719]}
+      - start: [-0.553, 2.719]
+        target: [-0.081, 2.414]
+        timeout_s: 30.0
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [-1.224, 2.073]}
+          - {after_s: 0.016, completion: 0.000, target: [0.107, 2.114]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.879, 2.595]}
+          - {after_s: 0.083, completion: 0.000, target: [-0.723, 0.172]}
+          - {after_s: 0.066, completion: 0.005, target: [-1.517, 2.322]}
+          - {after_s: 0.016, completion: 0.003, target: [0.349, 0.194]}
+          - {after_s: 0.083, completion: 0.009, target: [-0.473, 2.552]}
+          - {after_s: 0.200, completion: 0.413, target: [-0.219, 1.982]}
+          - {after_s: 0.083, completion: 0.061, target: [-0.631, 2.568]}
+          - {after_s: 1.083, completion: 0.996, target: [-0.959, 2.142]}
+          - {after_s: 0.100, completion: 0.002, target: [1.847, 1.709]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.245, 1.571]}
+          - {after_s: 0.050, completion: 0.011, target: [-0.811, 2.356]}
+          - {after_s: 0.083, completion: 0.101, target: [0.430, 0.017]}
+          - {after_s: 0.050, completion: 0.006, target: [0.104, 2.164]}
+          - {after_s: 0.150, completion: 0.000, target: [-1.696, 2.468]}
+          - {after_s: 0.166, completion: 0.000, target: [-2.876, 1.999]}
+          - {after_s: 0.133, completion: 0.021, target: [-1.582, 1.504]}
+          - {after_s: 0.033, completion: 0.021, target: [-1.212, 1.011]}
+          - {after_s: 0.066, completion: 0.034, target: [1.272, -0.359]}
+          - {after_s: 0.083, completion: 0.000, target: [-1.282, 2.462]}
+          - {after_s: 0.133, completion: 0.000, target: [-1.015, 1.629]}
+          - {after_s: 0.016, completion: 0.029, target: [-1.644, 0.098]}
+          - {after_s: 0.033, completion: 0.012, target: [-0.961, 2.498]}
+          - {after_s: 0.016, completion: 0.000, target: [0.730, 1.133]}
+          - {after_s: 0.216, completion: 0.000, target: [-2.840, 2.660]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.381, 1.483]}
+          - {after_s: 0.200, completion: 0.068, target: [-0.747, 1.987]}
+          - {after_s: 0.400, completion: 0.135, target: [-1.566, 0.586]}
+          - {after_s: 0.016, completion: 0.000, target: [0.920, -2.622]}
+          - {after_s: 0.100, completion: 0.000, target: [1.045, 2.327]}
+          - {after_s: 0.083, completion: 0.028, target: [0.757, 1.423]}
+          - {after_s: 0.016, completion: 0.006, target: [-1.309, 0.350]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.167, 1.374]}
+          - {after_s: 0.033, completion: 0.029, target: [-0.832, 1.902]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.921, 2.408]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.660, 1.714]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.943, 1.335]}
+          - {after_s: 0.083, completion: 0.000, target: [-0.745, 2.423]}
+          - {after_s: 0.033, completion: 0.000, target: [1.752, 0.838]}
+          - {after_s: 0.500, completion: 0.151, target: [3.277, 2.626]}
+          - {after_s: 0.016, completion: 0.006, target: [-0.085, 0.937]}
+          - {after_s: 0.016, completion: 0.014, target: [-0.196, 2.307]}
+          - {after_s: 0.033, completion: 0.000, target: [3.338, 1.457]}
+          - {after_s: 0.016, completion: 0.008, target: [-0.365, 1.129]}
+          - {after_s: 0.100, completion: 0.000, target: [2.811, -1.958]}
+          - {after_s: 0.033, completion: 0.010, target: [-1.067, 2.477]}
+          - {after_s: 0.033, completion: 0.000, target: [0.414, 1.867]}
+          - {after_s: 0.100, completion: 0.000, target: [0.968, -0.438]}
+          - {after_s: 0.016, completion: 0.007, target: [0.273, 1.043]}
+          - {after_s: 0.033, completion: 0.013, target: [3.061, 0.845]}
+          - {after_s: 0.066, completion: 0.027, target: [1.066, 1.633]}
+          - {after_s: 0.150, completion: 0.195, target: [0.905, 1.105]}
+          - {after_s: 0.033, completion: 0.095, target: [-0.114, -1.021]}
+          - {after_s: 0.016, completion: 0.000, target: [0.082, 1.728]}
+          - {after_s: 0.033, completion: 0.000, target: [2.146, 2.174]}
+          - {after_s: 0.016, completion: 0.010, target: [1.067, 1.310]}
+      - start: [1.067, 1.310]
+        target: [-4.031, -1.536]
+        timeout_s: 33.5
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [1.249, 1.721]}
+          - {after_s: 0.050, completion: 0.000, target: [1.422, 2.128]}
+          - {after_s: 0.383, completion: 0.199, target: [1.275, 1.808]}
+      - start: [1.275, 1.808]
+        target: [1.229, 1.900]
+        timeout_s: 31.8
+        changes:
+          - {after_s: 0.050, completion: 0.000, target: [-4.011, 1.278]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.568, -0.860]}
+          - {after_s: 0.350, completion: 0.031, target: [1.846, 1.046]}
+          - {after_s: 0.050, completion: 0.000, target: [0.995, 1.782]}
+          - {after_s: 0.066, completion: 0.131, target: [0.771, 2.014]}
+          - {after_s: 0.183, completion: 0.000, target: [4.210, -2.262]}
+          - {after_s: 0.016, completion: 0.000, target: [1.307, 1.750]}
+          - {after_s: 0.033, completion: 0.000, target: [0.680, 1.781]}
+          - {after_s: 0.083, completion: 0.132, target: [1.089, 1.638]}
+          - {after_s: 0.066, completion: 0.000, target: [0.694, 1.779]}
+          - {after_s: 0.166, completion: 0.403, target: [3.287, 0.083]}
+          - {after_s: 0.250, completion: 0.000, target: [-0.273, 1.509]}
+          - {after_s: 0.100, completion: 0.000, target: [0.788, 1.951]}
+          - {after_s: 0.116, completion: 0.127, target: [0.713, 0.980]}
+          - {after_s: 0.050, completion: 0.000, target: [0.459, 1.630]}
+          - {after_s: 0.016, completion: 0.000, target: [3.895, -2.212]}
+          - {after_s: 0.016, completion: 0.000, target: [0.416, 1.774]}
+          - {after_s: 0.116, completion: 0.000, target: [1.351, 2.193]}
+          - {after_s: 0.016, completion: 0.001, target: [-1.789, 1.281]}
+          - {after_s: 0.116, completion: 0.006, target: [2.298, 1.201]}
+          - {after_s: 0.116, completion: 0.000, target: [0.679, 1.882]}
+      - start: [0.679, 1.882]
+        target: [0.757, 1.892]
+        timeout_s: 44.7
+        changes:
+          - {after_s: 0.050, completion: 0.000, target: [0.086, 2.033]}
+          - {after_s: 0.066, completion: 0.000, target: [0.828, 2.063]}
+          - {after_s: 0.066, completion: 0.021, target: [2.197, -0.353]}
+          - {after_s: 0.066, completion: 0.000, target: [1.783, 1.175]}
+          - {after_s: 0.083, completion: 0.003, target: [-0.452, -0.629]}
+          - {after_s: 0.033, completion: 0.000, target: [1.760, 2.356]}
+          - {after_s: 0.016, completion: 0.004, target: [0.699, 0.083]}
+          - {after_s: 0.466, completion: 0.163, target: [0.970, 1.691]}
+          - {after_s: 0.183, completion: 0.000, target: [1.081, 1.107]}
+          - {after_s: 0.033, completion: 0.097, target: [0.424, 2.400]}
+          - {after_s: 0.033, completion: 0.000, target: [0.586, -0.398]}
+          - {after_s: 0.016, completion: 0.009, target: [0.999, 1.547]}
+          - {after_s: 0.216, completion: 0.000, target: [2.244, 1.704]}
+          - {after_s: 0.050, completion: 0.001, target: [2.143, 1.721]}
+          - {after_s: 0.050, completion: 0.003, target: [1.956, 0.790]}
+          - {after_s: 0.183, completion: 0.095, target: [0.505, 1.832]}
+          - {after_s: 0.050, completion: 0.000, target: [-3.643, -2.684]}
+          - {after_s: 0.016, completion: 0.000, target: [1.096, 1.320]}
+          - {after_s: 0.050, completion: 0.000, target: [0.857, 0.782]}
+          - {after_s: 0.133, completion: 0.000, target: [1.478, -0.299]}
+          - {after_s: 0.016, completion: 0.003, target: [1.781, 0.698]}
+          - {after_s: 0.033, completion: 0.027, target: [1.309, 1.274]}
+          - {after_s: 0.083, completion: 0.000, target: [2.168, 0.563]}
+          - {after_s: 0.100, completion: 0.044, target: [1.286, 1.568]}
+          - {after_s: 0.216, completion: 0.000, target: [1.576, 1.058]}
+          - {after_s: 0.166, completion: 0.602, target: [4.185, -2.465]}
+          - {after_s: 0.333, completion: 0.017, target: [0.972, -0.158]}
+          - {after_s: 0.183, completion: 0.016, target: [1.012, -0.148]}
+          - {after_s: 0.166, completion: 0.065, target: [1.825, 0.825]}
+          - {after_s: 0.100, completion: 0.000, target: [2.262, 1.941]}
+          - {after_s: 0.050, completion: 0.000, target: [2.568, 0.615]}
+          - {after_s: 0.066, completion: 0.000, target: [0.863, 2.572]}
+          - {after_s: 0.033, completion: 0.000, target: [0.840, 0.084]}
+          - {after_s: 0.083, completion: 0.014, target: [2.012, 0.640]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.790, -1.144]}
+          - {after_s: 0.066, completion: 0.004, target: [3.168, -0.492]}
+          - {after_s: 0.033, completion: 0.003, target: [3.215, 0.573]}
+          - {after_s: 0.133, completion: 0.000, target: [1.093, 0.097]}
+          - {after_s: 0.016, completion: 0.005, target: [1.011, 1.022]}
+          - {after_s: 0.066, completion: 0.000, target: [1.608, 0.553]}
+          - {after_s: 0.083, completion: 0.000, target: [1.637, 0.810]}
+          - {after_s: 0.050, completion: 0.000, target: [2.092, 0.501]}
+          - {after_s: 0.050, completion: 0.000, target: [1.861, 0.762]}
+          - {after_s: 0.083, completion: 0.015, target: [2.840, 1.769]}
+          - {after_s: 0.200, completion: 0.045, target: [1.271, 0.152]}
+          - {after_s: 0.183, completion: 0.000, target: [-2.357, 1.521]}
+          - {after_s: 0.233, completion: 0.013, target: [-0.324, -0.369]}
+          - {after_s: 0.100, completion: 0.014, target: [1.862, -0.185]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.774, 0.066]}
+          - {after_s: 0.050, completion: 0.015, target: [1.346, -0.139]}
+          - {after_s: 0.033, completion: 0.003, target: [1.672, 0.739]}
+          - {after_s: 0.066, completion: 0.000, target: [1.967, 2.153]}
+          - {after_s: 0.083, completion: 0.000, target: [1.039, 0.287]}
+          - {after_s: 0.016, completion: 0.012, target: [1.657, 1.488]}
+          - {after_s: 0.383, completion: 0.159, target: [1.971, 0.364]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.121, 0.958]}
+          - {after_s: 0.083, completion: 0.000, target: [1.314, 1.528]}
+          - {after_s: 0.100, completion: 0.179, target: [0.883, 1.765]}
+          - {after_s: 0.016, completion: 0.016, target: [2.533, 2.467]}
+          - {after_s: 0.100, completion: 0.041, target: [1.494, 1.718]}
+          - {after_s: 0.066, completion: 0.158, target: [1.647, 0.979]}
+          - {after_s: 0.250, completion: 0.000, target: [0.500, -0.190]}
+          - {after_s: 0.116, completion: 0.000, target: [1.720, 1.511]}
+          - {after_s: 0.033, completion: 0.005, target: [1.647, 1.532]}
+          - {after_s: 0.066, completion: 0.000, target: [2.936, -1.080]}
+          - {after_s: 0.050, completion: 0.001, target: [1.223, -1.829]}
+          - {after_s: 0.016, completion: 0.000, target: [1.615, 1.711]}
+          - {after_s: 0.083, completion: 0.387, target: [1.638, 1.994]}
+          - {after_s: 0.016, completion: 0.000, target: [2.718, 1.192]}
+          - {after_s: 0.166, completion: 0.061, target: [0.544, 0.562]}
+          - {after_s: 0.050, completion: 0.000, target: [0.644, 2.209]}
+          - {after_s: 0.050, completion: 0.000, target: [-2.616, 1.850]}
+          - {after_s: 0.050, completion: 0.000, target: [1.091, -0.081]}
+          - {after_s: 0.016, completion: 0.000, target: [1.531, 1.887]}
+          - {after_s: 0.050, completion: 0.000, target: [1.932, 2.270]}
+          - {after_s: 0.016, completion: 0.000, target: [0.341, 1.410]}
+          - {after_s: 0.033, completion: 0.000, target: [1.527, 1.184]}
+          - {after_s: 0.033, completion: 0.000, target: [1.762, 1.785]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.370, 1.481]}
+          - {after_s: 0.100, completion: 0.000, target: [1.811, 1.968]}
+          - {after_s: 0.016, completion: 0.000, target: [2.040, 0.956]}
+          - {after_s: 0.283, completion: 0.112, target: [1.484, 1.661]}
+          - {after_s: 0.200, completion: 0.000, target: [2.846, 0.144]}
+          - {after_s: 0.100, completion: 0.016, target: [2.225, 1.596]}
+          - {after_s: 0.116, completion: 0.000, target: [-2.584, -2.209]}
+          - {after_s: 0.100, completion: 0.001, target: [1.686, 0.908]}
+          - {after_s: 0.033, completion: 0.025, target: [1.005, 1.580]}
+          - {after_s: 0.116, completion: 0.000, target: [1.929, 1.247]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.023, -1.071]}
+          - {after_s: 0.016, completion: 0.002, target: [-0.877, 2.428]}
+          - {after_s: 0.666, completion: 0.209, target: [-0.352, -1.517]}
+          - {after_s: 0.033, completion: 0.002, target: [1.017, 1.561]}
+          - {after_s: 0.033, completion: 0.158, target: [-0.545, 1.615]}
+          - {after_s: 0.133, completion: 0.163, target: [0.832, 1.243]}
+          - {after_s: 0.166, completion: 0.000, target: [-2.758, -0.187]}
+          - {after_s: 0.050, completion: 0.019, target: [-0.461, 1.983]}
+          - {after_s: 0.316, completion: 0.597, target: [-0.488, 1.651]}
+          - {after_s: 0.033, completion: 0.104, target: [-0.563, 0.337]}
+          - {after_s: 0.116, completion: 0.000, target: [-0.906, 0.699]}
+          - {after_s: 0.016, completion: 0.000, target: [1.179, 2.473]}
+          - {after_s: 0.166, completion: 0.000, target: [3.190, -1.957]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.153, 2.182]}
+          - {after_s: 0.016, completion: 0.024, target: [0.145, 1.565]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.736, 2.059]}
+      - start: [-0.736, 2.059]
+        target: [-0.696, 2.052]
+        timeout_s: 38.6
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [-1.207, 1.952]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.332, 0.765]}
+          - {after_s: 0.550, completion: 0.255, target: [0.076, 0.044]}
+          - {after_s: 0.033, completion: 0.027, target: [-2.384, 0.800]}
+          - {after_s: 0.050, completion: 0.006, target: [-0.944, 1.442]}
+          - {after_s: 0.033, completion: 0.008, target: [-2.340, -0.880]}
+          - {after_s: 0.050, completion: 0.018, target: [0.193, 1.821]}
+          - {after_s: 0.066, completion: 0.000, target: [0.867, 1.210]}
+          - {after_s: 0.233, completion: 0.063, target: [-0.015, 1.110]}
+          - {after_s: 0.050, completion: 0.047, target: [-1.155, 1.409]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.282, 0.765]}
+          - {after_s: 0.183, completion: 0.844, target: [-0.133, 0.349]}
+          - {after_s: 0.016, completion: 0.031, target: [-0.105, 0.933]}
+          - {after_s: 0.483, completion: 0.000, target: [0.097, 0.519]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.931, 1.849]}
+          - {after_s: 0.050, completion: 0.018, target: [-3.984, -1.455]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.475, 1.161]}
+          - {after_s: 0.116, completion: 0.096, target: [-0.029, 1.300]}
+          - {after_s: 0.466, completion: 0.886, target: [-0.137, 0.654]}
+          - {after_s: 0.133, completion: 0.000, target: [0.755, 1.726]}
+          - {after_s: 0.066, completion: 0.028, target: [-0.332, 1.590]}
+          - {after_s: 0.166, completion: 0.000, target: [-0.107, -0.755]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.118, 1.198]}
+          - {after_s: 0.083, completion: 0.000, target: [-0.387, 1.470]}
+          - {after_s: 0.166, completion: 0.110, target: [-0.377, 1.122]}
+          - {after_s: 0.033, completion: 0.022, target: [0.033, 1.145]}
+          - {after_s: 0.033, completion: 0.000, target: [0.284, 1.445]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.130, 1.416]}
+          - {after_s: 0.016, completion: 0.111, target: [1.388, -0.662]}
+          - {after_s: 0.083, completion: 0.000, target: [-0.058, 0.612]}
+          - {after_s: 0.050, completion: 0.004, target: [2.604, -2.357]}
+          - {after_s: 0.483, completion: 0.054, target: [-0.500, 1.910]}
+          - {after_s: 0.050, completion: 0.000, target: [-2.487, -0.356]}
+          - {after_s: 0.033, completion: 0.001, target: [-2.443, -2.008]}
+          - {after_s: 0.066, completion: 0.010, target: [0.188, 1.198]}
+          - {after_s: 0.050, completion: 0.000, target: [0.738, -1.070]}
+          - {after_s: 0.166, completion: 0.103, target: [-0.709, 1.444]}
+          - {after_s: 0.066, completion: 0.000, target: [0.273, 0.207]}
+          - {after_s: 0.216, completion: 0.714, target: [0.089, 0.263]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.941, 0.106]}
+          - {after_s: 0.116, completion: 0.000, target: [-0.544, 1.627]}
+          - {after_s: 0.283, completion: 0.000, target: [0.165, -0.595]}
+          - {after_s: 0.033, completion: 0.001, target: [0.285, -0.820]}
+          - {after_s: 0.033, completion: 0.000, target: [0.272, 0.452]}
+          - {after_s: 0.733, completion: 0.967, target: [0.345, 0.179]}
+          - {after_s: 0.566, completion: 0.839, target: [-1.588, 1.206]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.320, 0.844]}
+          - {after_s: 0.050, completion: 0.000, target: [0.404, 0.262]}
+          - {after_s: 0.066, completion: 0.000, target: [0.642, -0.444]}
+          - {after_s: 1.383, completion: 1.000, target: [1.082, 1.512]}
+          - {after_s: 0.033, completion: 0.000, target: [0.697, -0.036]}
+          - {after_s: 0.050, completion: 0.000, target: [0.409, -0.340]}
+          - {after_s: 0.333, completion: 0.408, target: [0.490, -0.752]}
+          - {after_s: 0.283, completion: 0.020, target: [-0.052, -0.337]}
+          - {after_s: 0.166, completion: 0.095, target: [1.765, -2.635]}
+          - {after_s: 0.016, completion: 0.000, target: [2.587, 0.042]}
+          - {after_s: 0.216, completion: 0.000, target: [0.455, -0.636]}
+          - {after_s: 0.016, completion: 0.000, target: [0.174, -0.477]}
+          - {after_s: 0.433, completion: 0.939, target: [0.391, -0.254]}
+          - {after_s: 0.150, completion: 0.022, target: [-1.581, -0.468]}
+          - {after_s: 0.033, completion: 0.000, target: [0.620, 0.995]}
+          - {after_s: 0.016, completion: 0.003, target: [-0.690, -0.024]}
+          - {after_s: 0.116, completion: 0.000, target: [-0.075, -0.496]}
+          - {after_s: 0.033, completion: 0.000, target: [0.275, -0.082]}
+          - {after_s: 0.600, completion: 0.970, target: [-0.894, 0.372]}
+          - {after_s: 0.016, completion: 0.000, target: [1.016, 1.204]}
+          - {after_s: 0.100, completion: 0.000, target: [-0.212, 1.566]}
+          - {after_s: 0.083, completion: 0.005, target: [0.611, 0.228]}
+          - {after_s: 0.216, completion: 0.179, target: [0.275, 0.098]}
+          - {after_s: 0.066, completion: 0.086, target: [-1.320, 0.023]}
+          - {after_s: 0.033, completion: 0.000, target: [0.191, 0.185]}
+          - {after_s: 0.033, completion: 0.000, target: [1.664, -1.082]}
+          - {after_s: 0.016, completion: 0.000, target: [-3.625, 2.535]}
+          - {after_s: 0.133, completion: 0.001, target: [0.215, 0.426]}
+          - {after_s: 0.133, completion: 0.211, target: [0.507, 0.158]}
+          - {after_s: 0.033, completion: 0.000, target: [0.127, -0.360]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.866, 0.070]}
+          - {after_s: 0.150, completion: 0.030, target: [1.575, 2.272]}
+          - {after_s: 0.100, completion: 0.000, target: [0.286, -0.227]}
+          - {after_s: 0.033, completion: 0.000, target: [0.677, -0.450]}
+          - {after_s: 0.266, completion: 0.000, target: [-0.004, 0.466]}
+          - {after_s: 0.133, completion: 0.435, target: [-0.260, 0.457]}
+          - {after_s: 0.033, completion: 0.040, target: [-0.016, 0.639]}
+          - {after_s: 0.050, completion: 0.000, target: [0.371, -0.618]}
+          - {after_s: 0.033, completion: 0.001, target: [-0.215, 2.367]}
+          - {after_s: 0.216, completion: 0.010, target: [0.038, 0.423]}
+          - {after_s: 0.083, completion: 0.000, target: [-2.579, -2.263]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.023, 0.515]}
+          - {after_s: 0.233, completion: 0.000, target: [-0.137, 0.381]}
+          - {after_s: 0.133, completion: 0.071, target: [0.059, -2.214]}
+          - {after_s: 0.083, completion: 0.013, target: [-0.330, 0.806]}
+          - {after_s: 0.066, completion: 0.000, target: [-3.883, -1.837]}
+          - {after_s: 0.066, completion: 0.005, target: [1.142, 1.281]}
+          - {after_s: 0.166, completion: 0.000, target: [-0.345, 0.358]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.189, 0.993]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.072, 0.178]}
+          - {after_s: 0.016, completion: 0.032, target: [0.109, 0.254]}
+          - {after_s: 0.033, completion: 0.021, target: [-0.743, -2.050]}
+          - {after_s: 0.150, completion: 0.016, target: [-0.665, -0.642]}
+          - {after_s: 0.033, completion: 0.013, target: [0.140, 1.093]}
+          - {after_s: 0.016, completion: 0.000, target: [0.564, 0.605]}
+          - {after_s: 0.083, completion: 0.000, target: [0.095, 0.442]}
+          - {after_s: 0.100, completion: 0.000, target: [-0.518, 0.066]}
+          - {after_s: 0.166, completion: 0.000, target: [0.652, 0.568]}
+          - {after_s: 0.016, completion: 0.000, target: [1.873, -0.204]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.664, 0.918]}
+          - {after_s: 0.050, completion: 0.002, target: [-0.641, 0.497]}
+          - {after_s: 0.066, completion: 0.012, target: [-1.943, 0.090]}
+          - {after_s: 0.016, completion: 0.003, target: [2.055, 2.616]}
+          - {after_s: 0.050, completion: 0.000, target: [0.123, -0.949]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.989, 1.261]}
+          - {after_s: 0.066, completion: 0.017, target: [-1.794, -0.534]}
+          - {after_s: 0.066, completion: 0.010, target: [-0.458, -0.073]}
+          - {after_s: 0.083, completion: 0.067, target: [0.124, 0.479]}
+          - {after_s: 0.066, completion: 0.000, target: [0.739, 0.377]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.374, 0.139]}
+      - start: [-0.374, 0.139]
+        target: [-0.375, 0.160]
+        timeout_s: 34.3
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [-0.262, -0.077]}
+          - {after_s: 0.083, completion: 0.000, target: [-0.427, -0.424]}
+          - {after_s: 0.050, completion: 0.003, target: [-0.473, -0.117]}
+          - {after_s: 0.150, completion: 0.143, target: [1.129, -1.137]}
+          - {after_s: 0.033, completion: 0.005, target: [-0.162, 0.000]}
+          - {after_s: 0.016, completion: 0.004, target: [-0.346, -1.289]}
+          - {after_s: 0.033, completion: 0.016, target: [-0.872, -0.239]}
+          - {after_s: 0.133, completion: 0.102, target: [-0.387, -1.359]}
+          - {after_s: 0.400, completion: 0.331, target: [0.381, 2.422]}
+          - {after_s: 0.316, completion: 0.000, target: [-0.651, -1.842]}
+          - {after_s: 0.016, completion: 0.019, target: [-0.446, -0.854]}
+          - {after_s: 0.116, completion: 0.000, target: [0.038, -1.875]}
+          - {after_s: 0.033, completion: 0.025, target: [-0.715, -1.169]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.529, 1.019]}
+          - {after_s: 0.133, completion: 0.000, target: [-0.929, -1.165]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.884, -1.768]}
+          - {after_s: 0.033, completion: 0.014, target: [1.846, -1.112]}
+          - {after_s: 0.016, completion: 0.000, target: [0.405, -0.626]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.161, -2.004]}
+          - {after_s: 0.033, completion: 0.004, target: [-0.770, -0.827]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.386, -1.499]}
+          - {after_s: 0.200, completion: 0.173, target: [-0.238, -0.521]}
+          - {after_s: 0.033, completion: 0.000, target: [0.509, 0.347]}
+          - {after_s: 0.150, completion: 0.000, target: [-0.708, -1.277]}
+          - {after_s: 0.066, completion: 0.000, target: [-3.287, 0.553]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.016, -1.433]}
+          - {after_s: 0.133, completion: 0.000, target: [4.216, 1.644]}
+          - {after_s: 0.166, completion: 0.000, target: [0.127, -0.139]}
+          - {after_s: 0.033, completion: 0.005, target: [0.215, 1.569]}
+          - {after_s: 0.050, completion: 0.005, target: [-0.330, -1.257]}
+          - {after_s: 0.116, completion: 0.388, target: [1.213, -0.319]}
+          - {after_s: 0.033, completion: 0.012, target: [-2.744, -0.989]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.319, -2.375]}
+          - {after_s: 0.033, completion: 0.000, target: [0.040, -0.584]}
+          - {after_s: 0.016, completion: 0.013, target: [-1.033, -0.001]}
+          - {after_s: 0.400, completion: 0.159, target: [2.940, 2.089]}
+          - {after_s: 0.066, completion: 0.008, target: [-0.264, -0.863]}
+          - {after_s: 0.116, completion: 0.000, target: [-3.153, 2.307]}
+          - {after_s: 0.133, completion: 0.031, target: [1.827, 1.686]}
+          - {after_s: 0.050, completion: 0.009, target: [-0.556, -0.778]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.584, -0.409]}
+          - {after_s: 0.116, completion: 0.410, target: [-0.108, 0.721]}
+          - {after_s: 0.033, completion: 0.023, target: [0.218, 1.966]}
+          - {after_s: 0.566, completion: 0.311, target: [0.930, 0.971]}
+          - {after_s: 0.016, completion: 0.014, target: [0.470, 1.315]}
+          - {after_s: 0.150, completion: 0.227, target: [-0.423, 0.842]}
+          - {after_s: 0.150, completion: 0.000, target: [-0.026, 1.590]}
+          - {after_s: 0.066, completion: 0.236, target: [-1.938, 1.414]}
+          - {after_s: 0.083, completion: 0.000, target: [-0.298, 1.579]}
+          - {after_s: 0.833, completion: 0.156, target: [-0.432, 1.556]}
+          - {after_s: 0.133, completion: 0.315, target: [-0.798, 0.811]}
+          - {after_s: 0.016, completion: 0.016, target: [-0.824, 1.145]}
+          - {after_s: 0.066, completion: 0.091, target: [-0.263, 1.677]}
+          - {after_s: 0.266, completion: 0.000, target: [-0.470, 2.117]}
+          - {after_s: 0.983, completion: 0.886, target: [-0.821, 0.743]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.411, 1.335]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.357, 1.462]}
+          - {after_s: 0.033, completion: 0.000, target: [0.667, -0.197]}
+          - {after_s: 0.100, completion: 0.000, target: [-0.151, 2.546]}
+          - {after_s: 0.200, completion: 0.072, target: [-0.326, 2.217]}
+      - start: [-0.326, 2.217]
+        target: [-0.328, 2.185]
+        timeout_s: 24.0
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [-0.578, 0.730]}
+          - {after_s: 0.150, completion: 0.008, target: [-0.016, 0.777]}
+          - {after_s: 0.066, completion: 0.016, target: [-0.958, -0.092]}
+          - {after_s: 0.133, completion: 0.037, target: [-0.606, 2.030]}
+          - {after_s: 0.016, completion: 0.016, target: [-0.416, 2.609]}
+          - {after_s: 0.050, completion: 0.000, target: [2.647, 1.717]}
+          - {after_s: 0.100, completion: 0.000, target: [2.017, -0.007]}
+          - {after_s: 0.066, completion: 0.011, target: [-0.385, 1.919]}
+          - {after_s: 0.300, completion: 0.000, target: [-0.451, 1.406]}
+          - {after_s: 0.016, completion: 0.009, target: [-0.150, 1.982]}
+          - {after_s: 0.050, completion: 0.000, target: [1.331, -1.142]}
+          - {after_s: 0.033, completion: 0.001, target: [-1.438, 2.394]}
+          - {after_s: 0.050, completion: 0.000, target: [1.231, 1.990]}
+          - {after_s: 0.233, completion: 0.025, target: [-0.143, 2.021]}
+          - {after_s: 0.166, completion: 0.171, target: [0.302, 1.685]}
+          - {after_s: 0.016, completion: 0.018, target: [-0.721, 2.429]}
+          - {after_s: 0.016, completion: 0.001, target: [0.539, 0.479]}
+          - {after_s: 0.016, completion: 0.000, target: [1.158, 1.549]}
+          - {after_s: 0.083, completion: 0.022, target: [1.621, 1.305]}
+          - {after_s: 0.033, completion: 0.007, target: [-1.195, 1.108]}
+          - {after_s: 0.083, completion: 0.000, target: [1.058, 1.867]}
+          - {after_s: 0.050, completion: 0.031, target: [-0.371, 1.406]}
+          - {after_s: 0.083, completion: 0.000, target: [0.087, 0.979]}
+          - {after_s: 0.033, completion: 0.000, target: [0.139, 1.759]}
+          - {after_s: 0.016, completion: 0.010, target: [3.000, -1.998]}
+          - {after_s: 0.016, completion: 0.001, target: [0.600, 0.316]}
+          - {after_s: 0.283, completion: 0.074, target: [-0.068, 1.801]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.229, 2.355]}
+          - {after_s: 0.033, completion: 0.000, target: [0.746, 1.405]}
+          - {after_s: 0.066, completion: 0.106, target: [1.060, 1.026]}
+          - {after_s: 0.283, completion: 0.341, target: [1.121, 0.327]}
+          - {after_s: 0.150, completion: 0.195, target: [1.240, 0.439]}
+      - start: [1.240, 0.439]
+        target: [1.246, 0.415]
+        timeout_s: 30.6
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [-0.008, 1.402]}
+          - {after_s: 0.083, completion: 0.000, target: [1.277, 0.272]}
+          - {after_s: 0.350, completion: 0.374, target: [1.297, 0.184]}
+          - {after_s: 0.016, completion: 0.057, target: [1.095, 0.488]}
+          - {after_s: 0.033, completion: 0.000, target: [0.978, 0.396]}
+          - {after_s: 0.033, completion: 0.000, target: [1.302, 1.557]}
+          - {after_s: 0.200, completion: 0.000, target: [2.070, 0.438]}
+          - {after_s: 0.016, completion: 0.002, target: [-1.630, 1.288]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.755, -1.592]}
+          - {after_s: 0.016, completion: 0.000, target: [0.468, 0.672]}
+          - {after_s: 0.016, completion: 0.000, target: [1.590, -0.353]}
+          - {after_s: 0.033, completion: 0.000, target: [1.826, 1.349]}
+          - {after_s: 0.016, completion: 0.003, target: [0.551, 2.331]}
+          - {after_s: 0.250, completion: 0.033, target: [1.798, -0.801]}
+          - {after_s: 0.116, completion: 0.000, target: [1.232, -1.476]}
+          - {after_s: 0.066, completion: 0.000, target: [2.154, -0.919]}
+          - {after_s: 0.700, completion: 0.223, target: [1.165, -0.584]}
+          - {after_s: 0.183, completion: 0.172, target: [0.336, -0.015]}
+          - {after_s: 0.550, completion: 0.000, target: [1.347, -0.271]}
+          - {after_s: 0.033, completion: 0.000, target: [0.454, -1.621]}
+          - {after_s: 0.016, completion: 0.011, target: [1.276, -0.328]}
+          - {after_s: 0.050, completion: 0.006, target: [1.948, -0.140]}
+          - {after_s: 0.083, completion: 0.000, target: [2.255, -1.147]}
+          - {after_s: 0.866, completion: 0.461, target: [1.361, -1.146]}
+          - {after_s: 0.183, completion: 0.000, target: [1.251, -1.438]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.213, 0.345]}
+          - {after_s: 0.050, completion: 0.000, target: [2.074, -0.611]}
+          - {after_s: 0.050, completion: 0.000, target: [2.288, -1.168]}
+      - start: [2.288, -1.168]
+        target: [2.492, -0.932]
+        timeout_s: 14.7
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [2.134, -1.120]}
+          - {after_s: 0.033, completion: 0.000, target: [1.860, -0.544]}
+          - {after_s: 0.183, completion: 0.038, target: [1.774, 0.682]}
+          - {after_s: 0.083, completion: 0.022, target: [2.812, -1.709]}
+          - {after_s: 0.016, completion: 0.000, target: [2.746, -0.578]}
+          - {after_s: 0.116, completion: 0.033, target: [2.178, -0.839]}
+      - start: [2.178, -0.839]
+        target: [1.877, -1.138]
+        timeout_s: 9.7
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [2.177, -0.840]}
+      - start: [2.177, -0.840]
+        target: [2.176, -0.812]
+        timeout_s: 34.0
+        changes:
+          - {after_s: 0.133, completion: 0.178, target: [1.096, -1.718]}
+          - {after_s: 0.150, completion: 0.000, target: [2.572, -2.122]}
+          - {after_s: 0.016, completion: 0.000, target: [2.520, -1.234]}
+          - {after_s: 0.033, completion: 0.000, target: [1.492, -1.006]}
+          - {after_s: 0.050, completion: 0.024, target: [2.180, -0.610]}
+          - {after_s: 0.016, completion: 0.000, target: [2.074, -1.079]}
+          - {after_s: 0.050, completion: 0.052, target: [2.198, -0.059]}
+          - {after_s: 0.050, completion: 0.000, target: [1.841, -1.584]}
+          - {after_s: 0.050, completion: 0.026, target: [2.621, -1.497]}
+          - {after_s: 0.133, completion: 0.008, target: [0.612, -1.321]}
+          - {after_s: 0.400, completion: 0.138, target: [-2.597, -1.658]}
+          - {after_s: 0.016, completion: 0.004, target: [-3.852, 2.395]}
+          - {after_s: 0.016, completion: 0.001, target: [2.351, -1.975]}
+          - {after_s: 0.116, completion: 0.000, target: [1.967, -0.839]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.324, 1.286]}
+          - {after_s: 0.333, completion: 0.034, target: [2.414, -1.333]}
+          - {after_s: 0.050, completion: 0.000, target: [1.037, -1.225]}
+      - start: [1.037, -1.225]
+        target: [1.070, -1.231]
+        timeout_s: 19.9
+        changes:
+          - {after_s: 0.083, completion: 0.000, target: [0.215, 0.338]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.059, -0.440]}
+          - {after_s: 0.816, completion: 0.501, target: [-0.032, -0.889]}
+          - {after_s: 0.116, completion: 0.252, target: [0.024, -0.935]}
+          - {after_s: 0.033, completion: 0.047, target: [2.011, 0.696]}
+          - {after_s: 0.050, completion: 0.000, target: [0.132, -0.350]}
+          - {after_s: 0.016, completion: 0.050, target: [1.495, -0.166]}
+          - {after_s: 0.066, completion: 0.000, target: [-2.454, -1.417]}
+          - {after_s: 0.016, completion: 0.006, target: [1.250, -0.486]}
+          - {after_s: 0.066, completion: 0.000, target: [0.671, -1.278]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.196, -0.508]}
+          - {after_s: 0.050, completion: 0.298, target: [-0.397, -0.068]}
+          - {after_s: 0.166, completion: 0.259, target: [-0.417, -0.200]}
+      - start: [-0.417, -0.200]
+        target: [-0.416, -0.373]
+        timeout_s: 8.7
+        changes:
+          - {after_s: 0.066, completion: 0.000, target: [-0.417, -0.215]}
+      - start: [-0.417, -0.215]
+        target: [-1.195, 0.518]
+        timeout_s: 12.4
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [0.255, 0.088]}
+          - {after_s: 0.033, completion: 0.000, target: [0.125, -0.723]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.410, -0.212]}
+      - start: [-0.410, -0.212]
+        target: [-0.308, -0.082]
+        timeout_s: 34.6
+        changes:
+          - {after_s: 0.033, completion: 0.000, target: [2.558, 1.987]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.177, -0.024]}
+          - {after_s: 0.050, completion: 0.016, target: [-2.072, -0.618]}
+          - {after_s: 0.033, completion: 0.000, target: [0.300, -0.170]}
+          - {after_s: 0.100, completion: 0.037, target: [3.788, -1.373]}
+          - {after_s: 0.400, completion: 0.074, target: [0.566, 0.623]}
+          - {after_s: 0.083, completion: 0.052, target: [-1.660, -2.121]}
+          - {after_s: 1.633, completion: 0.592, target: [-0.366, -1.085]}
+          - {after_s: 0.116, completion: 0.000, target: [-0.908, -1.033]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.151, -1.875]}
+          - {after_s: 0.133, completion: 0.261, target: [-1.635, 0.704]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.437, 1.067]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.733, -1.822]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.788, -2.091]}
+      - start: [-1.788, -2.091]
+        target: [-0.850, -2.733]
+        timeout_s: 19.2
+        changes:
+          - {after_s: 0.400, completion: 0.139, target: [-3.811, -1.345]}
+          - {after_s: 0.066, completion: 0.000, target: [1.147, -1.791]}
+          - {after_s: 0.033, completion: 0.010, target: [-1.337, -2.388]}
+      - start: [-1.337, -2.388]
+        target: [-1.272, -2.338]
+        timeout_s: 15.6
+        changes:
+          - {after_s: 0.300, completion: 0.812, target: [0.047, -2.717]}
+          - {after_s: 0.100, completion: 0.009, target: [-0.491, -2.345]}
+          - {after_s: 0.216, completion: 0.134, target: [0.056, -2.237]}
+          - {after_s: 0.016, completion: 0.011, target: [-1.283, -0.619]}
+          - {after_s: 0.133, completion: 0.000, target: [-0.797, -2.261]}

@@ -28,3359 +28,3241 @@ measured:
   - robot: blue 0
     tasks:
       - start: [0.318, -1.029]
-        target: [-0.302, -1.267]
-        timeout_s: 24.2
+        target: [0.689, 0.209]
+        timeout_s: 29.6
         changes:
-          - {after_s: 0.157, completion: 0.788, target: [-0.879, -1.344]}
-          - {after_s: 0.034, completion: 0.917, target: [-1.432, -1.679]}
-          - {after_s: 0.101, completion: 0.949, target: [-0.465, -1.302]}
-          - {after_s: 0.092, completion: 0.785, target: [-0.256, -2.079]}
-          - {after_s: 0.008, completion: 0.992, target: [-0.121, -2.109]}
-          - {after_s: 0.102, completion: 0.959, target: [0.970, -1.554]}
-          - {after_s: 0.260, completion: 0.995, target: [1.208, -1.601]}
-          - {after_s: 0.017, completion: 0.909, target: [0.485, 1.030]}
-          - {after_s: 0.038, completion: 0.792, target: [1.582, 0.000]}
-          - {after_s: 0.006, completion: 0.831, target: [2.082, 0.808]}
-          - {after_s: 0.221, completion: 0.996, target: [3.124, 0.950]}
-          - {after_s: 0.059, completion: 0.919, target: [2.932, 1.184]}
-          - {after_s: 0.085, completion: 0.896, target: [2.536, 1.750]}
-          - {after_s: 0.005, completion: 0.991, target: [3.130, 1.591]}
-          - {after_s: 0.102, completion: 0.905, target: [3.361, 1.621]}
-          - {after_s: 0.014, completion: 0.950, target: [0.707, 0.339]}
-          - {after_s: 0.227, completion: 0.993, target: [0.269, 0.884]}
-          - {after_s: 0.067, completion: 0.989, target: [0.327, 0.076]}
-          - {after_s: 0.051, completion: 0.983, target: [0.000, 0.836]}
-          - {after_s: 0.199, completion: 0.471, target: [0.585, 0.002]}
-          - {after_s: 0.166, completion: 0.683, target: [0.813, -0.337]}
-          - {after_s: 0.155, completion: 0.974, target: [1.802, -0.320]}
-      - start: [1.802, -0.320]
-        target: [1.290, -0.568]
-        timeout_s: 26.5
+          - {after_s: 0.066, completion: 0.000, target: [-0.680, -2.367]}
+          - {after_s: 0.150, completion: 0.000, target: [0.925, -1.152]}
+          - {after_s: 0.083, completion: 0.000, target: [3.947, 2.667]}
+          - {after_s: 0.066, completion: 0.000, target: [0.486, -1.193]}
+          - {after_s: 0.033, completion: 0.023, target: [-0.267, -1.462]}
+          - {after_s: 0.083, completion: 0.000, target: [-1.298, -0.793]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.208, -0.927]}
+          - {after_s: 0.016, completion: 0.000, target: [0.890, -1.410]}
+          - {after_s: 0.066, completion: 0.012, target: [0.726, -0.927]}
+          - {after_s: 0.066, completion: 0.000, target: [0.758, -0.540]}
+          - {after_s: 0.016, completion: 0.000, target: [1.254, -1.688]}
+          - {after_s: 0.050, completion: 0.011, target: [0.387, -1.132]}
+      - start: [0.387, -1.132]
+        target: [0.253, -1.128]
+        timeout_s: 8.5
         changes:
-          - {after_s: 0.088, completion: 0.880, target: [1.134, -0.113]}
-          - {after_s: 0.260, completion: 0.974, target: [-0.090, 1.831]}
-          - {after_s: 0.028, completion: 0.966, target: [-0.585, 2.506]}
-          - {after_s: 0.078, completion: 0.977, target: [0.172, 1.091]}
-          - {after_s: 0.004, completion: 0.699, target: [0.155, 1.179]}
-          - {after_s: 0.048, completion: 0.429, target: [-0.993, -0.226]}
-          - {after_s: 0.313, completion: 0.650, target: [0.608, 1.305]}
-          - {after_s: 0.005, completion: 0.956, target: [-0.663, 2.618]}
-          - {after_s: 0.087, completion: 0.859, target: [-0.332, 2.038]}
-          - {after_s: 0.246, completion: 0.949, target: [-0.897, 1.759]}
-          - {after_s: 0.026, completion: 0.981, target: [-0.974, 1.766]}
-          - {after_s: 0.197, completion: 0.995, target: [-1.698, -1.191]}
-          - {after_s: 0.043, completion: 0.921, target: [-0.408, -1.825]}
-          - {after_s: 0.010, completion: 0.712, target: [-1.732, -2.039]}
-          - {after_s: 0.032, completion: 0.600, target: [-1.206, -1.605]}
-      - start: [-1.206, -1.605]
-        target: [3.836, 1.929]
-        timeout_s: 46.5
+          - {after_s: 0.016, completion: 0.000, target: [0.363, -1.104]}
+      - start: [0.363, -1.104]
+        target: [0.347, -1.077]
+        timeout_s: 18.1
         changes:
-          - {after_s: 0.059, completion: 0.761, target: [2.814, 1.112]}
-          - {after_s: 0.023, completion: 0.967, target: [2.806, 0.997]}
-          - {after_s: 0.036, completion: 0.931, target: [2.366, 0.604]}
-          - {after_s: 0.027, completion: 0.843, target: [2.011, 0.815]}
-          - {after_s: 0.036, completion: 0.862, target: [4.042, -2.519]}
-          - {after_s: 0.027, completion: 0.999, target: [-2.087, 1.542]}
-          - {after_s: 0.034, completion: 0.779, target: [-1.436, 0.861]}
-          - {after_s: 0.068, completion: 1.000, target: [-2.299, 1.368]}
-          - {after_s: 0.167, completion: 0.905, target: [-2.177, 0.868]}
-          - {after_s: 0.026, completion: 0.878, target: [-0.884, 2.499]}
-          - {after_s: 0.021, completion: 0.982, target: [-1.100, 2.079]}
-          - {after_s: 0.007, completion: 0.995, target: [-0.367, -0.110]}
-          - {after_s: 0.113, completion: 0.978, target: [-0.178, -0.418]}
-          - {after_s: 0.055, completion: 0.831, target: [0.739, -1.462]}
-          - {after_s: 0.048, completion: 0.883, target: [-0.321, -1.554]}
-          - {after_s: 0.045, completion: 0.983, target: [0.275, -1.089]}
-          - {after_s: 0.029, completion: 0.940, target: [0.437, -0.817]}
-          - {after_s: 0.398, completion: 0.965, target: [1.068, -0.363]}
-          - {after_s: 0.081, completion: 0.798, target: [1.074, -0.663]}
-          - {after_s: 0.290, completion: 0.993, target: [1.270, -0.454]}
-          - {after_s: 0.028, completion: 0.982, target: [0.028, 0.154]}
-          - {after_s: 0.029, completion: 0.977, target: [-0.350, -0.265]}
-          - {after_s: 0.110, completion: 0.911, target: [-1.726, -0.836]}
-          - {after_s: 0.176, completion: 0.922, target: [-1.190, -1.137]}
-          - {after_s: 0.037, completion: 0.951, target: [-4.159, -1.712]}
-          - {after_s: 0.036, completion: 0.872, target: [-1.785, -1.228]}
-          - {after_s: 0.030, completion: 0.922, target: [-1.138, -0.840]}
-          - {after_s: 0.082, completion: 0.813, target: [-3.697, -2.041]}
-          - {after_s: 0.068, completion: 0.988, target: [-3.588, -2.041]}
-          - {after_s: 0.386, completion: 0.943, target: [-3.437, -2.140]}
-          - {after_s: 0.057, completion: 0.934, target: [-3.527, -2.049]}
-          - {after_s: 0.159, completion: 0.779, target: [-2.612, -2.310]}
-          - {after_s: 0.015, completion: 0.936, target: [-1.766, -2.639]}
-          - {after_s: 0.055, completion: 1.000, target: [0.964, -2.388]}
-          - {after_s: 0.074, completion: 1.000, target: [0.401, -1.899]}
-          - {after_s: 0.236, completion: 0.546, target: [-0.894, -2.705]}
-          - {after_s: 0.022, completion: 0.908, target: [0.420, -1.857]}
-          - {after_s: 0.028, completion: 0.972, target: [0.481, -0.966]}
-          - {after_s: 0.027, completion: 0.971, target: [-0.861, -2.309]}
-          - {after_s: 0.124, completion: 0.980, target: [-0.947, -2.195]}
-          - {after_s: 0.006, completion: 0.819, target: [-1.371, -2.676]}
-          - {after_s: 0.028, completion: 0.999, target: [-0.409, -2.524]}
-          - {after_s: 0.118, completion: 0.777, target: [-1.177, -2.368]}
-          - {after_s: 0.025, completion: 0.995, target: [-1.634, -1.319]}
-          - {after_s: 0.002, completion: 1.000, target: [0.817, 0.376]}
-          - {after_s: 0.263, completion: 0.790, target: [-0.025, -0.616]}
-          - {after_s: 0.018, completion: 0.727, target: [-1.468, -0.959]}
-          - {after_s: 0.061, completion: 0.885, target: [-1.560, 0.379]}
-          - {after_s: 0.087, completion: 1.000, target: [-1.713, 0.945]}
-          - {after_s: 0.377, completion: 0.773, target: [-2.604, 1.280]}
-          - {after_s: 0.033, completion: 0.994, target: [-1.903, 0.501]}
-          - {after_s: 0.084, completion: 0.966, target: [-1.997, 0.825]}
-          - {after_s: 0.106, completion: 0.969, target: [-1.721, -0.050]}
-          - {after_s: 0.048, completion: 0.704, target: [-2.004, 0.199]}
-          - {after_s: 0.051, completion: 0.846, target: [-1.056, -2.398]}
-          - {after_s: 0.127, completion: 0.850, target: [-1.456, -2.113]}
-          - {after_s: 0.006, completion: 0.889, target: [-1.873, -2.520]}
-          - {after_s: 0.050, completion: 0.990, target: [-2.095, -1.979]}
-          - {after_s: 0.041, completion: 0.936, target: [-1.471, -1.719]}
-          - {after_s: 0.079, completion: 0.976, target: [-1.142, 0.575]}
-          - {after_s: 0.015, completion: 0.254, target: [-0.434, -2.290]}
-          - {after_s: 0.013, completion: 0.586, target: [0.254, -0.049]}
-          - {after_s: 0.053, completion: 0.990, target: [0.504, 0.216]}
-          - {after_s: 0.095, completion: 0.734, target: [-2.644, 2.359]}
-          - {after_s: 0.020, completion: 0.975, target: [-2.075, 0.259]}
-          - {after_s: 0.034, completion: 0.884, target: [-1.078, 0.524]}
-          - {after_s: 0.019, completion: 0.989, target: [-1.738, 0.077]}
-          - {after_s: 0.119, completion: 0.971, target: [0.347, -1.967]}
-          - {after_s: 0.112, completion: 0.972, target: [0.302, -2.157]}
-          - {after_s: 0.498, completion: 0.997, target: [2.239, -1.959]}
-          - {after_s: 0.128, completion: 0.985, target: [3.072, -2.211]}
-          - {after_s: 0.016, completion: 0.869, target: [2.897, -2.412]}
-          - {after_s: 0.044, completion: 0.213, target: [2.497, -1.834]}
-          - {after_s: 0.028, completion: 0.963, target: [-2.188, 2.505]}
-          - {after_s: 0.033, completion: 0.998, target: [-2.324, 2.379]}
-          - {after_s: 0.070, completion: 0.623, target: [-1.394, 2.253]}
-          - {after_s: 0.052, completion: 0.892, target: [-1.194, 1.436]}
-          - {after_s: 0.008, completion: 0.996, target: [-1.919, 0.914]}
-          - {after_s: 0.068, completion: 0.997, target: [-1.598, 2.165]}
-          - {after_s: 0.116, completion: 0.998, target: [-1.483, 2.595]}
-          - {after_s: 0.048, completion: 0.981, target: [-2.784, 2.537]}
-          - {after_s: 0.098, completion: 0.985, target: [-2.975, 2.696]}
-          - {after_s: 0.028, completion: 0.996, target: [-3.488, 2.230]}
-          - {after_s: 0.018, completion: 0.975, target: [-2.940, 0.741]}
-          - {after_s: 0.578, completion: 0.592, target: [-2.718, 1.393]}
-      - start: [-2.718, 1.393]
-        target: [-2.074, 1.893]
-        timeout_s: 29.3
+          - {after_s: 0.016, completion: 0.000, target: [0.679, -0.768]}
+          - {after_s: 0.083, completion: 0.000, target: [-0.612, -2.151]}
+          - {after_s: 0.050, completion: 0.000, target: [1.527, -2.171]}
+          - {after_s: 0.133, completion: 0.000, target: [-1.563, -2.267]}
+          - {after_s: 0.066, completion: 0.000, target: [1.023, -0.412]}
+          - {after_s: 0.050, completion: 0.002, target: [1.003, -1.661]}
+          - {after_s: 0.016, completion: 0.006, target: [0.523, -1.047]}
+      - start: [0.523, -1.047]
+        target: [0.552, -1.068]
+        timeout_s: 18.1
         changes:
-          - {after_s: 0.069, completion: 0.586, target: [-2.374, 1.085]}
-          - {after_s: 0.040, completion: 0.893, target: [-3.065, 2.746]}
-          - {after_s: 0.046, completion: 0.997, target: [0.107, -1.490]}
-      - start: [0.107, -1.490]
-        target: [-1.346, -1.593]
-        timeout_s: 31.0
+          - {after_s: 0.066, completion: 0.000, target: [-0.300, -2.720]}
+          - {after_s: 0.033, completion: 0.000, target: [1.410, -1.622]}
+          - {after_s: 0.050, completion: 0.007, target: [0.902, -0.985]}
+          - {after_s: 0.233, completion: 0.182, target: [-1.564, -0.797]}
+          - {after_s: 0.183, completion: 0.000, target: [0.797, -1.050]}
+      - start: [0.797, -1.050]
+        target: [0.593, -0.832]
+        timeout_s: 14.4
         changes:
-          - {after_s: 0.011, completion: 0.638, target: [-0.468, -2.311]}
-          - {after_s: 0.004, completion: 0.983, target: [-4.233, -1.795]}
-          - {after_s: 0.008, completion: 0.980, target: [-2.337, -2.130]}
-          - {after_s: 0.020, completion: 0.867, target: [-2.656, -1.675]}
-          - {after_s: 0.053, completion: 0.993, target: [-1.367, -1.688]}
-          - {after_s: 0.027, completion: 0.923, target: [-1.433, -1.809]}
-          - {after_s: 0.074, completion: 0.873, target: [-1.368, -1.096]}
-          - {after_s: 0.013, completion: 0.945, target: [-1.061, -1.394]}
-          - {after_s: 0.265, completion: 0.958, target: [0.254, 0.872]}
-          - {after_s: 0.103, completion: 0.992, target: [0.703, -0.418]}
-          - {after_s: 0.411, completion: 0.539, target: [2.505, 0.699]}
-          - {after_s: 0.723, completion: 0.840, target: [2.361, -0.356]}
-          - {after_s: 0.087, completion: 0.783, target: [2.270, -0.286]}
-          - {after_s: 0.144, completion: 0.960, target: [1.758, 0.364]}
-          - {after_s: 0.351, completion: 0.801, target: [1.999, -1.018]}
-          - {after_s: 0.080, completion: 0.447, target: [2.324, -0.555]}
-          - {after_s: 0.017, completion: 1.000, target: [1.772, 0.013]}
-          - {after_s: 0.061, completion: 0.877, target: [1.877, -0.236]}
-          - {after_s: 0.087, completion: 0.801, target: [1.720, -0.084]}
-          - {after_s: 0.464, completion: 0.822, target: [0.814, 0.413]}
-          - {after_s: 0.048, completion: 0.962, target: [-1.742, 1.408]}
-          - {after_s: 0.037, completion: 0.792, target: [-0.366, 0.777]}
-          - {after_s: 0.117, completion: 0.977, target: [-0.948, 1.521]}
-          - {after_s: 0.058, completion: 0.999, target: [-0.730, 1.919]}
-          - {after_s: 0.008, completion: 0.955, target: [-0.840, 1.840]}
-          - {after_s: 0.054, completion: 0.998, target: [-0.791, 2.089]}
-          - {after_s: 0.043, completion: 0.730, target: [-0.457, 2.433]}
-          - {after_s: 0.007, completion: 0.851, target: [-0.397, 2.464]}
-          - {after_s: 0.044, completion: 0.556, target: [-0.472, 1.068]}
-          - {after_s: 0.024, completion: 0.979, target: [-0.226, 1.119]}
-          - {after_s: 0.041, completion: 0.999, target: [-1.080, -0.253]}
-          - {after_s: 0.063, completion: 0.946, target: [-1.117, 1.032]}
-          - {after_s: 0.032, completion: 0.958, target: [-2.107, -1.692]}
-          - {after_s: 0.027, completion: 0.857, target: [-1.687, -2.176]}
-          - {after_s: 0.007, completion: 0.927, target: [-1.966, -2.648]}
-          - {after_s: 0.079, completion: 0.997, target: [-2.092, -2.636]}
-          - {after_s: 0.110, completion: 0.999, target: [-1.423, -1.930]}
-          - {after_s: 0.510, completion: 0.827, target: [0.754, -1.428]}
-          - {after_s: 0.174, completion: 0.978, target: [1.789, -1.107]}
-          - {after_s: 0.204, completion: 0.956, target: [1.812, -1.257]}
-          - {after_s: 0.050, completion: 0.983, target: [1.424, -2.113]}
-          - {after_s: 0.268, completion: 0.974, target: [1.943, -2.646]}
-          - {after_s: 0.327, completion: 0.795, target: [-2.269, 1.159]}
-          - {after_s: 0.112, completion: 0.658, target: [-1.341, -0.090]}
-          - {after_s: 0.024, completion: 0.864, target: [-1.217, 0.145]}
-          - {after_s: 0.478, completion: 0.981, target: [-0.766, 0.741]}
-          - {after_s: 0.126, completion: 0.908, target: [-0.550, 0.541]}
-          - {after_s: 0.046, completion: 0.865, target: [-3.266, 0.695]}
-          - {after_s: 0.115, completion: 0.996, target: [-2.294, 0.216]}
-          - {after_s: 0.068, completion: 0.872, target: [-2.587, -0.451]}
-          - {after_s: 0.102, completion: 0.959, target: [-0.270, -0.553]}
-      - start: [-0.270, -0.553]
-        target: [-4.244, -2.347]
-        timeout_s: 38.3
+          - {after_s: 0.016, completion: 0.000, target: [0.268, 0.606]}
+          - {after_s: 0.050, completion: 0.000, target: [0.654, -0.956]}
+          - {after_s: 0.233, completion: 0.396, target: [0.500, -0.902]}
+      - start: [0.500, -0.902]
+        target: [0.503, -0.881]
+        timeout_s: 41.9
         changes:
-          - {after_s: 0.058, completion: 0.990, target: [-2.686, -2.408]}
-          - {after_s: 0.241, completion: 0.998, target: [-1.127, 0.419]}
-          - {after_s: 0.069, completion: 0.851, target: [-1.172, 1.265]}
-          - {after_s: 0.370, completion: 0.989, target: [-1.072, 0.722]}
-          - {after_s: 0.138, completion: 0.992, target: [1.598, 2.111]}
-      - start: [1.598, 2.111]
-        target: [1.850, 2.318]
-        timeout_s: 11.4
+          - {after_s: 0.100, completion: 0.039, target: [-0.196, -0.629]}
+          - {after_s: 0.033, completion: 0.001, target: [2.218, 2.689]}
+          - {after_s: 0.416, completion: 0.065, target: [0.592, -0.829]}
+          - {after_s: 0.050, completion: 0.000, target: [1.831, 1.410]}
+          - {after_s: 0.033, completion: 0.020, target: [0.583, -0.981]}
+          - {after_s: 0.283, completion: 0.000, target: [-0.580, 0.008]}
+          - {after_s: 0.033, completion: 0.000, target: [0.652, -0.671]}
+          - {after_s: 0.133, completion: 0.000, target: [1.539, 0.177]}
+          - {after_s: 0.050, completion: 0.014, target: [0.045, -0.076]}
+          - {after_s: 0.016, completion: 0.000, target: [1.927, 0.865]}
+          - {after_s: 0.016, completion: 0.001, target: [-1.740, 1.856]}
+          - {after_s: 0.050, completion: 0.000, target: [0.534, 0.312]}
+          - {after_s: 0.050, completion: 0.003, target: [1.093, -0.480]}
+          - {after_s: 0.116, completion: 0.000, target: [0.937, -0.182]}
+          - {after_s: 0.050, completion: 0.000, target: [0.912, 1.570]}
+          - {after_s: 0.100, completion: 0.001, target: [2.873, 0.996]}
+          - {after_s: 0.433, completion: 0.140, target: [0.975, -0.356]}
+          - {after_s: 0.083, completion: 0.000, target: [1.412, 0.547]}
+          - {after_s: 0.016, completion: 0.046, target: [0.640, -0.113]}
+          - {after_s: 0.100, completion: 0.000, target: [1.472, 0.298]}
+          - {after_s: 0.100, completion: 0.767, target: [1.574, -0.091]}
+          - {after_s: 0.083, completion: 0.000, target: [1.522, 0.012]}
+          - {after_s: 0.183, completion: 0.000, target: [1.021, -1.571]}
+          - {after_s: 0.116, completion: 0.007, target: [1.287, 1.382]}
+          - {after_s: 1.083, completion: 0.718, target: [-1.057, -1.921]}
+          - {after_s: 0.400, completion: 0.000, target: [0.855, 1.709]}
+          - {after_s: 0.133, completion: 0.175, target: [1.010, 2.145]}
+          - {after_s: 0.166, completion: 0.098, target: [-1.641, 2.502]}
+          - {after_s: 0.083, completion: 0.025, target: [1.601, 0.776]}
+          - {after_s: 0.200, completion: 0.000, target: [-1.885, 0.487]}
+          - {after_s: 0.016, completion: 0.001, target: [0.974, 1.913]}
+          - {after_s: 0.066, completion: 0.000, target: [0.939, 2.067]}
+          - {after_s: 0.016, completion: 0.004, target: [0.232, 2.528]}
+          - {after_s: 0.033, completion: 0.019, target: [0.968, 1.548]}
+          - {after_s: 0.266, completion: 0.000, target: [1.301, 2.621]}
+          - {after_s: 0.016, completion: 0.002, target: [1.558, 2.566]}
+          - {after_s: 0.033, completion: 0.004, target: [0.740, 2.207]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.098, -0.422]}
+          - {after_s: 0.100, completion: 0.000, target: [-0.572, -0.112]}
+          - {after_s: 0.200, completion: 0.006, target: [0.943, 1.597]}
+          - {after_s: 0.333, completion: 0.387, target: [-0.691, 1.962]}
+          - {after_s: 0.066, completion: 0.000, target: [0.807, 1.882]}
+          - {after_s: 0.016, completion: 0.000, target: [0.744, 1.212]}
+          - {after_s: 0.066, completion: 0.038, target: [-0.075, 1.719]}
+          - {after_s: 0.016, completion: 0.000, target: [-3.379, -2.748]}
+          - {after_s: 0.016, completion: 0.000, target: [2.050, -1.754]}
+          - {after_s: 0.083, completion: 0.012, target: [2.045, 2.713]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.577, 2.542]}
+          - {after_s: 0.433, completion: 0.000, target: [1.369, 1.601]}
+          - {after_s: 1.316, completion: 0.998, target: [1.703, 1.201]}
+          - {after_s: 0.266, completion: 0.109, target: [1.515, 1.430]}
+      - start: [1.515, 1.430]
+        target: [1.559, 1.365]
+        timeout_s: 47.0
         changes:
-          - {after_s: 0.006, completion: 0.959, target: [1.388, 2.454]}
-          - {after_s: 0.323, completion: 0.927, target: [1.910, 1.884]}
-      - start: [1.910, 1.884]
-        target: [1.832, 1.971]
-        timeout_s: 31.7
-        changes:
-          - {after_s: 0.024, completion: 0.956, target: [2.364, -0.759]}
-          - {after_s: 0.066, completion: 0.777, target: [-2.627, 1.093]}
-          - {after_s: 0.037, completion: 0.959, target: [-2.552, 1.036]}
-          - {after_s: 0.115, completion: 0.974, target: [-2.649, 0.695]}
-          - {after_s: 0.068, completion: 0.767, target: [-3.275, 0.628]}
-          - {after_s: 0.219, completion: 0.930, target: [-2.859, 0.062]}
-          - {after_s: 0.017, completion: 0.995, target: [-2.070, 0.706]}
-          - {after_s: 0.030, completion: 0.999, target: [-2.612, -2.432]}
-          - {after_s: 0.061, completion: 0.998, target: [-1.461, -1.216]}
-          - {after_s: 0.216, completion: 0.998, target: [-0.949, 1.431]}
-          - {after_s: 0.097, completion: 0.986, target: [-2.104, 1.684]}
-          - {after_s: 0.084, completion: 0.912, target: [-1.186, 1.078]}
-          - {after_s: 0.086, completion: 0.981, target: [-0.708, 1.289]}
-          - {after_s: 0.017, completion: 0.883, target: [2.384, 1.366]}
-          - {after_s: 0.138, completion: 1.000, target: [2.313, 1.315]}
-          - {after_s: 0.027, completion: 0.643, target: [0.203, 0.829]}
-          - {after_s: 0.105, completion: 0.945, target: [-0.410, 2.442]}
-          - {after_s: 0.035, completion: 0.549, target: [-3.919, -2.586]}
-          - {after_s: 0.840, completion: 0.935, target: [-3.748, -2.209]}
-          - {after_s: 0.067, completion: 0.857, target: [-3.404, -2.094]}
-          - {after_s: 0.006, completion: 0.998, target: [-3.657, -2.069]}
-          - {after_s: 0.068, completion: 0.697, target: [-3.513, -1.379]}
-          - {after_s: 0.053, completion: 0.932, target: [-3.790, -2.288]}
-          - {after_s: 0.021, completion: 0.848, target: [-0.535, -2.442]}
-          - {after_s: 0.144, completion: 0.797, target: [-1.576, -1.169]}
-          - {after_s: 0.015, completion: 0.930, target: [-2.082, -0.780]}
-          - {after_s: 0.031, completion: 0.892, target: [-0.567, 1.099]}
-          - {after_s: 0.013, completion: 0.903, target: [-2.020, 0.941]}
-          - {after_s: 0.046, completion: 0.726, target: [-1.622, 1.321]}
-          - {after_s: 0.015, completion: 1.000, target: [-2.568, 0.524]}
-          - {after_s: 0.037, completion: 0.524, target: [-3.252, 2.109]}
-          - {after_s: 0.042, completion: 0.900, target: [-3.119, 1.818]}
-          - {after_s: 0.069, completion: 0.917, target: [-1.763, 1.412]}
-          - {after_s: 0.023, completion: 0.551, target: [-2.960, 2.357]}
-          - {after_s: 0.028, completion: 0.998, target: [-2.550, 2.096]}
-          - {after_s: 0.101, completion: 0.983, target: [-2.227, 1.874]}
-          - {after_s: 0.041, completion: 0.720, target: [-3.055, 0.054]}
-          - {after_s: 0.023, completion: 0.613, target: [-1.082, -2.714]}
-          - {after_s: 0.022, completion: 0.909, target: [-1.707, -2.473]}
-          - {after_s: 0.037, completion: 0.865, target: [-1.920, -2.343]}
-          - {after_s: 0.249, completion: 0.953, target: [-0.479, -2.025]}
-          - {after_s: 0.015, completion: 0.976, target: [1.985, -1.437]}
-          - {after_s: 0.145, completion: 0.995, target: [1.476, -2.641]}
-          - {after_s: 0.072, completion: 1.000, target: [1.475, -2.698]}
-          - {after_s: 0.083, completion: 1.000, target: [1.503, -1.187]}
-          - {after_s: 0.034, completion: 0.982, target: [-0.127, -0.774]}
-          - {after_s: 0.132, completion: 0.976, target: [0.623, -1.050]}
-          - {after_s: 0.115, completion: 1.000, target: [-0.988, 1.234]}
-          - {after_s: 0.207, completion: 0.579, target: [-2.436, 1.157]}
-          - {after_s: 0.134, completion: 0.977, target: [-2.694, -0.348]}
-          - {after_s: 0.010, completion: 0.989, target: [-2.797, -0.522]}
-          - {after_s: 0.118, completion: 0.933, target: [-3.759, -1.312]}
-          - {after_s: 0.032, completion: 0.968, target: [-0.409, 0.722]}
-          - {after_s: 0.023, completion: 0.905, target: [-0.588, 0.704]}
-          - {after_s: 0.200, completion: 1.000, target: [-1.850, 0.645]}
-          - {after_s: 0.051, completion: 0.704, target: [-1.373, 0.370]}
-          - {after_s: 0.062, completion: 0.863, target: [-0.857, -0.113]}
-          - {after_s: 0.010, completion: 0.898, target: [-0.759, 0.033]}
-          - {after_s: 0.027, completion: 0.962, target: [-1.884, 2.335]}
-          - {after_s: 0.018, completion: 0.980, target: [-1.115, 0.946]}
-          - {after_s: 0.106, completion: 0.991, target: [-1.875, 1.296]}
-          - {after_s: 0.031, completion: 0.980, target: [-3.157, 2.410]}
-          - {after_s: 0.055, completion: 0.910, target: [-2.987, 2.315]}
-          - {after_s: 0.041, completion: 0.987, target: [-2.346, 1.218]}
-          - {after_s: 0.529, completion: 0.935, target: [-3.307, 2.095]}
-          - {after_s: 0.011, completion: 0.840, target: [-3.550, 1.979]}
-          - {after_s: 0.014, completion: 0.920, target: [-1.544, 2.362]}
-          - {after_s: 0.011, completion: 0.827, target: [-2.018, 1.972]}
-          - {after_s: 0.005, completion: 0.919, target: [-2.485, 0.633]}
-          - {after_s: 0.021, completion: 0.842, target: [-2.651, 0.996]}
-          - {after_s: 0.033, completion: 0.901, target: [-2.718, 1.367]}
-          - {after_s: 0.020, completion: 0.612, target: [-2.382, 0.674]}
-          - {after_s: 0.017, completion: 0.994, target: [-2.234, -0.076]}
-          - {after_s: 0.056, completion: 0.852, target: [-2.790, 0.163]}
-          - {after_s: 0.032, completion: 0.903, target: [-1.846, 1.118]}
-          - {after_s: 0.030, completion: 0.842, target: [-2.155, 0.559]}
-          - {after_s: 0.012, completion: 0.995, target: [-2.046, 0.461]}
-          - {after_s: 0.126, completion: 0.927, target: [-1.383, 1.153]}
-          - {after_s: 0.064, completion: 0.866, target: [-1.101, 1.128]}
-          - {after_s: 0.121, completion: 0.495, target: [-0.994, 0.637]}
-      - start: [-0.994, 0.637]
-        target: [-1.065, 0.661]
-        timeout_s: 38.1
-        changes:
-          - {after_s: 0.135, completion: 0.848, target: [-1.776, 1.280]}
-          - {after_s: 0.058, completion: 0.967, target: [0.715, 0.089]}
-          - {after_s: 0.027, completion: 0.975, target: [1.018, 0.237]}
-          - {after_s: 0.075, completion: 0.793, target: [1.131, 0.959]}
-          - {after_s: 0.031, completion: 0.840, target: [1.129, 0.213]}
-          - {after_s: 0.337, completion: 0.890, target: [1.152, 0.095]}
-          - {after_s: 0.131, completion: 0.980, target: [-1.237, 2.576]}
-          - {after_s: 0.021, completion: 0.647, target: [-0.561, 1.765]}
-          - {after_s: 0.172, completion: 0.991, target: [-1.085, 1.646]}
-          - {after_s: 0.436, completion: 0.761, target: [-1.395, 2.599]}
-          - {after_s: 0.045, completion: 0.939, target: [3.849, -2.335]}
-          - {after_s: 0.045, completion: 0.975, target: [2.422, -2.058]}
-          - {after_s: 0.136, completion: 0.859, target: [1.979, -2.349]}
-          - {after_s: 0.004, completion: 0.986, target: [2.154, -2.309]}
-          - {after_s: 0.221, completion: 0.801, target: [1.797, -2.001]}
-          - {after_s: 0.036, completion: 0.640, target: [2.098, -1.996]}
-          - {after_s: 0.306, completion: 0.728, target: [2.258, -1.702]}
-          - {after_s: 0.046, completion: 0.745, target: [2.586, -2.100]}
-          - {after_s: 0.049, completion: 0.893, target: [2.595, -1.716]}
-          - {after_s: 0.212, completion: 0.997, target: [2.228, -1.638]}
-          - {after_s: 0.011, completion: 0.939, target: [-2.734, 1.797]}
-          - {after_s: 0.023, completion: 0.978, target: [-2.815, 1.739]}
-          - {after_s: 0.017, completion: 0.990, target: [-2.862, 2.306]}
-          - {after_s: 0.009, completion: 0.927, target: [-3.889, 1.703]}
-          - {after_s: 0.024, completion: 0.889, target: [-2.029, -0.480]}
-          - {after_s: 0.011, completion: 0.962, target: [-3.548, -1.324]}
-          - {after_s: 0.075, completion: 0.801, target: [-1.221, -1.278]}
-          - {after_s: 0.013, completion: 0.938, target: [-1.191, -0.192]}
-          - {after_s: 0.016, completion: 0.990, target: [1.515, 0.082]}
-          - {after_s: 0.169, completion: 0.968, target: [0.467, 0.312]}
-          - {after_s: 0.208, completion: 0.948, target: [0.406, 0.124]}
-          - {after_s: 0.064, completion: 0.913, target: [1.574, 0.229]}
-          - {after_s: 0.297, completion: 0.748, target: [1.527, 0.546]}
-          - {after_s: 0.015, completion: 0.972, target: [1.330, 0.344]}
-          - {after_s: 0.147, completion: 0.993, target: [1.366, 0.481]}
-          - {after_s: 0.119, completion: 0.923, target: [2.361, -0.384]}
-      - start: [2.361, -0.384]
-        target: [-1.084, -1.587]
-        timeout_s: 25.5
-        changes:
-          - {after_s: 0.087, completion: 0.948, target: [-1.887, -1.301]}
-      - start: [-1.887, -1.301]
-        target: [-2.094, -2.012]
-        timeout_s: 27.9
-        changes:
-          - {after_s: 0.008, completion: 0.893, target: [-0.841, -1.458]}
-          - {after_s: 0.108, completion: 0.920, target: [-1.658, -2.227]}
-          - {after_s: 0.006, completion: 0.927, target: [-2.121, -1.850]}
-          - {after_s: 0.027, completion: 0.896, target: [-2.577, -2.306]}
-          - {after_s: 0.008, completion: 1.000, target: [-2.576, -1.206]}
-          - {after_s: 0.030, completion: 0.941, target: [-2.499, 2.008]}
-          - {after_s: 0.022, completion: 0.979, target: [-0.346, 1.154]}
-          - {after_s: 1.105, completion: 0.972, target: [-2.231, -2.657]}
-          - {after_s: 0.019, completion: 0.848, target: [-2.210, -2.058]}
-          - {after_s: 0.055, completion: 0.810, target: [-0.491, -2.624]}
-          - {after_s: 0.024, completion: 0.961, target: [-0.341, -2.089]}
-      - start: [-0.341, -2.089]
-        target: [-0.683, -0.037]
-        timeout_s: 20.0
-        changes:
-          - {after_s: 0.011, completion: 1.000, target: [-0.413, -0.108]}
-          - {after_s: 0.174, completion: 0.793, target: [-0.628, -0.463]}
-          - {after_s: 0.241, completion: 0.890, target: [-0.354, -1.851]}
-          - {after_s: 0.029, completion: 0.990, target: [-0.091, -1.452]}
-          - {after_s: 0.129, completion: 0.733, target: [0.489, -2.161]}
-          - {after_s: 0.008, completion: 0.970, target: [0.466, -2.486]}
-          - {after_s: 1.492, completion: 0.998, target: [-0.160, -2.452]}
-      - start: [-0.160, -2.452]
-        target: [0.842, -2.302]
-        timeout_s: 14.5
-        changes:
-          - {after_s: 0.371, completion: 0.989, target: [-0.673, -2.512]}
-      - start: [-0.673, -2.512]
-        target: [-0.534, -2.307]
-        timeout_s: 23.5
-        changes:
-          - {after_s: 0.014, completion: 0.830, target: [-0.051, -1.949]}
-          - {after_s: 0.060, completion: 0.478, target: [-0.561, -2.663]}
-          - {after_s: 0.011, completion: 0.886, target: [-0.190, -2.483]}
-          - {after_s: 0.011, completion: 0.886, target: [-0.239, -1.370]}
-          - {after_s: 0.034, completion: 0.946, target: [1.080, -1.202]}
-          - {after_s: 0.021, completion: 0.976, target: [0.799, -0.500]}
-          - {after_s: 0.050, completion: 0.508, target: [-1.271, 1.093]}
-      - start: [-1.271, 1.093]
-        target: [-0.983, 1.051]
-        timeout_s: 32.7
-        changes:
-          - {after_s: 0.228, completion: 0.990, target: [-1.181, 0.786]}
-          - {after_s: 0.095, completion: 0.758, target: [1.309, 0.057]}
-          - {after_s: 0.183, completion: 0.718, target: [-0.343, 0.321]}
-          - {after_s: 0.020, completion: 0.979, target: [0.062, 0.519]}
-          - {after_s: 0.021, completion: 0.995, target: [-0.231, 0.669]}
-          - {after_s: 0.024, completion: 0.933, target: [3.614, 1.215]}
-          - {after_s: 0.068, completion: 0.971, target: [-0.568, 0.018]}
-          - {after_s: 0.312, completion: 0.996, target: [-1.042, 1.499]}
-          - {after_s: 0.115, completion: 0.713, target: [0.011, 0.738]}
-          - {after_s: 0.019, completion: 0.835, target: [0.299, 0.188]}
-          - {after_s: 0.020, completion: 0.819, target: [1.044, -0.071]}
-          - {after_s: 0.386, completion: 1.000, target: [3.329, -1.326]}
-          - {after_s: 0.014, completion: 0.973, target: [0.546, -2.311]}
-          - {after_s: 0.047, completion: 0.835, target: [-0.069, -1.949]}
-          - {after_s: 0.718, completion: 0.992, target: [2.406, -0.297]}
-          - {after_s: 0.064, completion: 0.750, target: [1.568, -0.265]}
-          - {after_s: 0.053, completion: 0.380, target: [0.718, -0.699]}
-          - {after_s: 0.085, completion: 0.826, target: [2.783, -0.917]}
-          - {after_s: 0.025, completion: 0.927, target: [-1.409, 2.426]}
-          - {after_s: 0.215, completion: 0.926, target: [-1.587, 1.125]}
-      - start: [-1.587, 1.125]
-        target: [-2.355, 1.280]
-        timeout_s: 24.2
-        changes:
-          - {after_s: 0.033, completion: 0.681, target: [-2.796, 1.364]}
-          - {after_s: 0.063, completion: 0.942, target: [-2.934, 1.052]}
-          - {after_s: 0.432, completion: 0.991, target: [-2.703, 1.919]}
-          - {after_s: 0.327, completion: 1.000, target: [1.867, -0.280]}
-          - {after_s: 0.232, completion: 0.881, target: [-3.096, 2.269]}
-          - {after_s: 0.061, completion: 0.952, target: [-1.058, 2.344]}
-          - {after_s: 0.604, completion: 0.718, target: [-0.443, 0.996]}
-          - {after_s: 0.208, completion: 0.845, target: [-1.149, 2.309]}
-          - {after_s: 0.115, completion: 0.981, target: [-1.198, 2.007]}
-          - {after_s: 0.020, completion: 0.928, target: [-1.155, 2.194]}
-          - {after_s: 0.105, completion: 0.893, target: [-0.020, 2.659]}
-          - {after_s: 0.056, completion: 0.923, target: [0.156, 2.212]}
-          - {after_s: 0.003, completion: 0.838, target: [-0.321, 1.471]}
-          - {after_s: 0.012, completion: 0.968, target: [-0.936, 1.799]}
-      - start: [-0.936, 1.799]
-        target: [-0.660, 1.807]
-        timeout_s: 40.3
-        changes:
-          - {after_s: 0.015, completion: 0.388, target: [0.185, 2.019]}
-          - {after_s: 0.065, completion: 0.834, target: [0.830, 1.987]}
-          - {after_s: 0.048, completion: 0.669, target: [1.994, 0.356]}
-          - {after_s: 0.272, completion: 0.392, target: [1.242, 1.356]}
-          - {after_s: 0.072, completion: 0.934, target: [0.362, 1.486]}
-          - {after_s: 0.154, completion: 0.978, target: [-0.255, 0.971]}
-          - {after_s: 0.260, completion: 0.682, target: [0.607, 1.322]}
-          - {after_s: 0.155, completion: 0.965, target: [-0.399, -1.190]}
-          - {after_s: 0.030, completion: 0.847, target: [-0.640, -0.831]}
-          - {after_s: 0.114, completion: 0.901, target: [-2.864, -0.355]}
-          - {after_s: 0.019, completion: 0.451, target: [-1.764, -0.809]}
-          - {after_s: 0.191, completion: 1.000, target: [-0.897, -1.982]}
-          - {after_s: 0.064, completion: 0.987, target: [-2.262, -1.785]}
-          - {after_s: 0.016, completion: 0.999, target: [-2.201, 0.011]}
-          - {after_s: 0.016, completion: 0.830, target: [-1.365, -1.408]}
-          - {after_s: 0.017, completion: 0.817, target: [-1.165, -1.282]}
-          - {after_s: 0.004, completion: 0.946, target: [-1.731, -1.614]}
-          - {after_s: 0.094, completion: 0.995, target: [-1.869, -1.629]}
-          - {after_s: 0.040, completion: 0.750, target: [-0.291, -0.844]}
-          - {after_s: 0.040, completion: 0.997, target: [-0.418, -1.312]}
-          - {after_s: 0.032, completion: 0.981, target: [-2.559, -2.292]}
-          - {after_s: 0.205, completion: 1.000, target: [-2.676, -1.594]}
-          - {after_s: 0.044, completion: 0.982, target: [-2.099, -0.742]}
-          - {after_s: 0.027, completion: 0.836, target: [3.786, -1.692]}
-          - {after_s: 0.012, completion: 0.979, target: [3.730, -1.445]}
-          - {after_s: 0.042, completion: 0.871, target: [3.128, -1.840]}
-          - {after_s: 0.097, completion: 0.997, target: [1.866, -2.375]}
-          - {after_s: 0.045, completion: 0.959, target: [3.282, -2.041]}
-          - {after_s: 0.036, completion: 0.665, target: [4.142, -1.441]}
-          - {after_s: 0.056, completion: 0.999, target: [4.124, -2.015]}
-          - {after_s: 0.033, completion: 0.911, target: [-1.902, -2.174]}
-          - {after_s: 0.037, completion: 0.973, target: [-1.984, -1.891]}
-          - {after_s: 0.135, completion: 0.913, target: [-1.649, -1.680]}
-          - {after_s: 0.035, completion: 0.882, target: [-1.560, -0.735]}
-          - {after_s: 0.035, completion: 0.999, target: [-0.933, -1.380]}
-          - {after_s: 0.025, completion: 0.999, target: [-0.900, -1.286]}
-          - {after_s: 0.006, completion: 0.986, target: [-1.263, -1.587]}
-          - {after_s: 0.002, completion: 0.955, target: [-0.816, -1.395]}
-          - {after_s: 0.149, completion: 0.926, target: [-1.399, -1.327]}
-          - {after_s: 0.224, completion: 0.968, target: [-1.525, -0.957]}
-          - {after_s: 0.023, completion: 0.980, target: [-2.750, -1.383]}
-          - {after_s: 0.106, completion: 0.982, target: [-1.570, -1.548]}
-          - {after_s: 0.062, completion: 0.930, target: [-1.991, -0.377]}
-          - {after_s: 0.009, completion: 0.997, target: [-1.042, -0.813]}
-          - {after_s: 0.455, completion: 0.928, target: [-0.703, 2.133]}
-          - {after_s: 0.068, completion: 0.757, target: [-1.634, 0.464]}
-          - {after_s: 0.047, completion: 0.901, target: [-0.576, -2.623]}
-          - {after_s: 0.744, completion: 0.829, target: [-0.196, -1.094]}
-          - {after_s: 0.278, completion: 0.998, target: [-2.040, -0.988]}
-          - {after_s: 0.064, completion: 0.912, target: [-1.133, -1.192]}
-          - {after_s: 0.229, completion: 0.890, target: [2.995, -1.368]}
-          - {after_s: 0.189, completion: 0.766, target: [1.988, -0.566]}
-          - {after_s: 0.279, completion: 0.941, target: [2.870, 1.409]}
-          - {after_s: 0.014, completion: 0.773, target: [0.065, 0.554]}
-          - {after_s: 0.033, completion: 0.846, target: [0.132, 0.657]}
-          - {after_s: 0.036, completion: 0.998, target: [0.101, 0.350]}
-          - {after_s: 0.026, completion: 0.850, target: [0.517, 0.533]}
-          - {after_s: 0.046, completion: 0.746, target: [-3.653, 1.665]}
-          - {after_s: 0.062, completion: 0.776, target: [-2.773, 2.749]}
-          - {after_s: 0.237, completion: 0.891, target: [-3.117, 1.344]}
-          - {after_s: 0.157, completion: 0.962, target: [-2.046, 2.101]}
-          - {after_s: 0.139, completion: 0.797, target: [-2.619, 0.063]}
-          - {after_s: 0.055, completion: 1.000, target: [-3.838, 1.948]}
-          - {after_s: 0.036, completion: 0.976, target: [-3.481, 1.896]}
-          - {after_s: 0.276, completion: 0.996, target: [-3.144, 1.226]}
-          - {after_s: 0.034, completion: 0.786, target: [-3.162, 1.093]}
-          - {after_s: 0.034, completion: 0.967, target: [-3.399, 1.493]}
-          - {after_s: 0.038, completion: 0.849, target: [-0.292, -2.691]}
-          - {after_s: 0.043, completion: 0.991, target: [-0.668, -2.145]}
-          - {after_s: 0.006, completion: 0.990, target: [-0.240, -1.927]}
-          - {after_s: 0.013, completion: 0.956, target: [-3.202, -1.178]}
-          - {after_s: 0.013, completion: 0.415, target: [-0.745, -2.014]}
-          - {after_s: 0.014, completion: 0.999, target: [-1.041, -1.782]}
-          - {after_s: 0.075, completion: 0.996, target: [-1.022, -2.174]}
-          - {after_s: 0.011, completion: 0.944, target: [-0.603, -2.037]}
-          - {after_s: 0.096, completion: 0.973, target: [-0.709, -2.180]}
-          - {after_s: 0.241, completion: 0.760, target: [-3.746, 1.941]}
-          - {after_s: 0.141, completion: 0.459, target: [-1.849, -0.044]}
-          - {after_s: 0.390, completion: 0.982, target: [-1.280, -0.087]}
-          - {after_s: 0.051, completion: 0.784, target: [-1.966, -1.342]}
-      - start: [-1.966, -1.342]
-        target: [-2.250, -0.889]
-        timeout_s: 39.2
-        changes:
-          - {after_s: 0.001, completion: 0.765, target: [-0.295, -2.018]}
-          - {after_s: 0.054, completion: 0.997, target: [-2.436, -2.432]}
-          - {after_s: 0.019, completion: 0.959, target: [-2.695, -2.742]}
-          - {after_s: 0.135, completion: 1.000, target: [-2.627, -2.428]}
-          - {after_s: 0.045, completion: 0.938, target: [-3.053, -2.464]}
-          - {after_s: 0.005, completion: 0.726, target: [-2.791, -2.604]}
-          - {after_s: 0.064, completion: 0.951, target: [-2.849, -1.475]}
-          - {after_s: 0.010, completion: 0.952, target: [-0.871, -1.682]}
-          - {after_s: 0.466, completion: 0.624, target: [-1.811, -1.985]}
-          - {after_s: 0.041, completion: 0.995, target: [-2.827, -0.928]}
-          - {after_s: 0.118, completion: 0.904, target: [-0.930, -1.661]}
-          - {after_s: 0.183, completion: 0.980, target: [-0.665, -1.865]}
-          - {after_s: 0.342, completion: 0.961, target: [-0.724, -2.499]}
-          - {after_s: 0.210, completion: 0.988, target: [-0.994, -2.343]}
-          - {after_s: 0.035, completion: 0.866, target: [-1.499, -2.065]}
-          - {after_s: 0.098, completion: 0.885, target: [-2.348, -0.975]}
-          - {after_s: 0.020, completion: 0.990, target: [-2.553, 0.286]}
-          - {after_s: 0.005, completion: 0.967, target: [-3.132, -0.083]}
-          - {after_s: 0.030, completion: 0.616, target: [-2.338, 0.450]}
-          - {after_s: 0.072, completion: 0.997, target: [-2.633, 0.437]}
-          - {after_s: 0.020, completion: 0.576, target: [-1.707, 0.910]}
-          - {after_s: 0.021, completion: 0.858, target: [-0.702, 1.637]}
-          - {after_s: 0.240, completion: 0.950, target: [-1.105, 2.106]}
-          - {after_s: 0.126, completion: 0.982, target: [-3.009, 0.685]}
-          - {after_s: 0.012, completion: 0.866, target: [-2.864, 0.908]}
-          - {after_s: 0.041, completion: 0.965, target: [-2.648, 1.626]}
-          - {after_s: 0.239, completion: 0.997, target: [-2.493, 2.252]}
-          - {after_s: 0.061, completion: 0.989, target: [-2.461, 1.742]}
-          - {after_s: 0.015, completion: 0.825, target: [-1.942, 2.531]}
-          - {after_s: 0.017, completion: 1.000, target: [1.447, 2.387]}
-          - {after_s: 0.266, completion: 0.961, target: [0.476, 2.240]}
-          - {after_s: 0.044, completion: 0.927, target: [-1.322, -0.344]}
-          - {after_s: 0.476, completion: 0.996, target: [1.384, 1.526]}
-          - {after_s: 0.021, completion: 0.990, target: [1.242, 2.240]}
-          - {after_s: 0.027, completion: 0.469, target: [2.362, 1.400]}
-          - {after_s: 0.208, completion: 0.999, target: [0.657, -0.738]}
-          - {after_s: 0.081, completion: 0.999, target: [0.404, 0.461]}
-          - {after_s: 0.391, completion: 0.999, target: [0.211, 0.529]}
-          - {after_s: 0.096, completion: 0.957, target: [0.199, 1.034]}
-          - {after_s: 0.345, completion: 0.928, target: [0.649, 1.120]}
-          - {after_s: 1.019, completion: 0.997, target: [0.950, 2.511]}
-          - {after_s: 0.047, completion: 0.974, target: [-2.177, -0.763]}
-          - {after_s: 0.081, completion: 0.959, target: [-2.473, -0.668]}
-          - {after_s: 0.038, completion: 0.999, target: [-1.249, -1.355]}
-          - {after_s: 0.046, completion: 0.959, target: [1.531, -2.606]}
-      - start: [1.531, -2.606]
-        target: [1.446, -2.213]
-        timeout_s: 31.4
-        changes:
-          - {after_s: 0.006, completion: 0.988, target: [0.827, -2.531]}
-          - {after_s: 0.038, completion: 0.551, target: [0.945, -1.817]}
-          - {after_s: 0.075, completion: 0.891, target: [1.707, 1.467]}
-          - {after_s: 0.054, completion: 0.973, target: [1.693, 1.757]}
-          - {after_s: 0.011, completion: 0.633, target: [1.603, 1.538]}
-          - {after_s: 0.108, completion: 0.954, target: [0.019, 2.084]}
-          - {after_s: 0.041, completion: 0.989, target: [-1.362, 2.127]}
-          - {after_s: 0.007, completion: 0.910, target: [-1.211, 1.925]}
-          - {after_s: 0.044, completion: 0.910, target: [1.513, 1.763]}
-          - {after_s: 0.004, completion: 0.943, target: [1.725, 1.637]}
-          - {after_s: 0.059, completion: 0.903, target: [0.293, 1.425]}
-          - {after_s: 0.072, completion: 0.846, target: [0.267, 1.561]}
-          - {after_s: 0.029, completion: 0.986, target: [0.206, 1.576]}
-          - {after_s: 0.077, completion: 0.998, target: [-0.010, 1.690]}
-          - {after_s: 0.029, completion: 0.937, target: [-1.185, 2.164]}
-          - {after_s: 0.022, completion: 0.921, target: [2.013, -0.298]}
-          - {after_s: 0.084, completion: 0.949, target: [2.260, 0.738]}
-          - {after_s: 0.020, completion: 0.825, target: [3.287, 1.906]}
-          - {after_s: 0.079, completion: 0.670, target: [-1.465, 0.820]}
-          - {after_s: 0.043, completion: 0.922, target: [-1.460, -0.045]}
-          - {after_s: 0.011, completion: 0.983, target: [-1.386, -0.497]}
-          - {after_s: 0.056, completion: 0.944, target: [-1.414, -0.565]}
-          - {after_s: 0.037, completion: 0.853, target: [-2.393, -1.345]}
-          - {after_s: 0.054, completion: 0.978, target: [-2.452, -2.168]}
-          - {after_s: 0.463, completion: 0.974, target: [-2.832, -2.657]}
-          - {after_s: 0.009, completion: 0.979, target: [-2.423, -1.412]}
-          - {after_s: 0.484, completion: 0.936, target: [-2.648, -1.536]}
-          - {after_s: 0.014, completion: 0.986, target: [-2.583, -1.243]}
-          - {after_s: 0.185, completion: 0.910, target: [-2.391, -0.924]}
-          - {after_s: 0.027, completion: 0.997, target: [-2.027, -0.719]}
-          - {after_s: 0.033, completion: 0.989, target: [-1.814, 0.568]}
-      - start: [-1.814, 0.568]
-        target: [-1.959, 0.083]
-        timeout_s: 33.7
-        changes:
-          - {after_s: 0.002, completion: 0.745, target: [-1.211, -0.956]}
-          - {after_s: 0.080, completion: 0.905, target: [-0.184, -1.757]}
-          - {after_s: 0.033, completion: 0.872, target: [-0.764, -1.409]}
-          - {after_s: 0.016, completion: 0.985, target: [0.024, -1.055]}
-          - {after_s: 0.286, completion: 0.878, target: [-0.020, -1.135]}
-          - {after_s: 0.089, completion: 0.968, target: [-2.428, -0.782]}
-          - {after_s: 0.041, completion: 0.690, target: [-0.382, 0.178]}
-          - {after_s: 0.022, completion: 0.806, target: [0.835, -0.102]}
-          - {after_s: 0.158, completion: 0.969, target: [-0.898, -0.114]}
-          - {after_s: 0.376, completion: 0.982, target: [3.254, 1.403]}
-          - {after_s: 0.168, completion: 0.907, target: [2.363, 0.608]}
-          - {after_s: 0.025, completion: 0.951, target: [-0.689, -2.571]}
-          - {after_s: 0.065, completion: 0.353, target: [2.082, -1.007]}
-          - {after_s: 0.014, completion: 0.793, target: [2.361, -0.165]}
-          - {after_s: 0.776, completion: 0.993, target: [2.957, -1.195]}
-          - {after_s: 0.008, completion: 0.914, target: [2.078, -2.154]}
-          - {after_s: 0.035, completion: 0.852, target: [2.326, 2.369]}
-          - {after_s: 0.426, completion: 0.923, target: [0.027, -0.014]}
-          - {after_s: 0.234, completion: 0.793, target: [-1.563, 0.014]}
-          - {after_s: 0.026, completion: 1.000, target: [-2.052, -0.699]}
-      - start: [-2.052, -0.699]
-        target: [-1.935, -1.218]
-        timeout_s: 16.2
-        changes:
-          - {after_s: 0.049, completion: 0.990, target: [-3.578, -2.037]}
-      - start: [-3.578, -2.037]
-        target: [-2.324, -1.875]
-        timeout_s: 26.2
-        changes:
-          - {after_s: 0.010, completion: 0.898, target: [-2.071, -1.778]}
-          - {after_s: 0.072, completion: 0.808, target: [0.187, 0.477]}
-      - start: [0.187, 0.477]
-        target: [-0.314, 0.934]
-        timeout_s: 38.3
-        changes:
-          - {after_s: 0.086, completion: 0.792, target: [1.791, 0.767]}
-          - {after_s: 0.046, completion: 0.835, target: [1.430, 0.865]}
-          - {after_s: 0.015, completion: 0.983, target: [1.873, 0.320]}
-          - {after_s: 0.048, completion: 0.998, target: [0.995, -2.345]}
-          - {after_s: 0.046, completion: 0.704, target: [0.908, -1.942]}
-          - {after_s: 0.051, completion: 0.959, target: [1.421, -1.598]}
-          - {after_s: 0.052, completion: 0.936, target: [1.696, -2.164]}
-          - {after_s: 0.015, completion: 0.996, target: [0.305, -2.029]}
-          - {after_s: 0.019, completion: 0.956, target: [-0.707, -2.680]}
-          - {after_s: 0.060, completion: 0.975, target: [1.160, -1.304]}
-          - {after_s: 0.894, completion: 0.879, target: [1.298, -1.644]}
-          - {after_s: 0.005, completion: 0.816, target: [1.916, -0.282]}
-          - {after_s: 0.029, completion: 0.763, target: [0.863, -2.070]}
-          - {after_s: 0.078, completion: 0.924, target: [-2.266, 2.165]}
-          - {after_s: 0.054, completion: 0.963, target: [0.921, 1.947]}
-          - {after_s: 0.100, completion: 1.000, target: [-0.271, 1.427]}
-          - {after_s: 0.007, completion: 0.951, target: [-0.316, 1.383]}
-          - {after_s: 0.026, completion: 0.808, target: [-0.564, 1.651]}
-          - {after_s: 0.015, completion: 0.987, target: [-1.484, 2.347]}
-          - {after_s: 0.041, completion: 0.943, target: [-0.897, 1.468]}
-          - {after_s: 0.044, completion: 0.964, target: [-0.840, 2.098]}
-          - {after_s: 0.046, completion: 0.766, target: [-2.669, 2.350]}
-          - {after_s: 0.285, completion: 0.842, target: [-2.419, 2.704]}
-          - {after_s: 0.086, completion: 0.921, target: [-2.499, 2.382]}
-          - {after_s: 0.024, completion: 0.777, target: [-2.463, 2.232]}
-          - {after_s: 0.021, completion: 0.934, target: [-1.572, 1.951]}
-          - {after_s: 0.026, completion: 0.980, target: [-2.213, 2.574]}
-          - {after_s: 0.076, completion: 0.999, target: [-3.448, 2.432]}
-          - {after_s: 0.025, completion: 0.988, target: [-3.467, 2.443]}
-          - {after_s: 0.044, completion: 0.711, target: [-2.853, 2.164]}
-          - {after_s: 0.014, completion: 0.982, target: [-3.601, 1.844]}
-          - {after_s: 0.045, completion: 0.516, target: [-1.800, 0.824]}
-          - {after_s: 0.368, completion: 0.998, target: [3.593, 2.427]}
-          - {after_s: 0.041, completion: 1.000, target: [-1.896, 0.110]}
-          - {after_s: 0.052, completion: 0.994, target: [-1.312, -0.274]}
-          - {after_s: 0.025, completion: 0.974, target: [-1.447, -0.861]}
-          - {after_s: 0.140, completion: 0.666, target: [-0.745, -0.788]}
-          - {after_s: 0.041, completion: 0.958, target: [-0.390, -1.769]}
-          - {after_s: 0.027, completion: 0.994, target: [0.179, -2.030]}
-          - {after_s: 0.075, completion: 0.891, target: [-0.504, -1.116]}
-          - {after_s: 0.079, completion: 0.816, target: [-2.702, 1.042]}
-          - {after_s: 0.075, completion: 0.788, target: [0.038, -0.702]}
-          - {after_s: 0.017, completion: 0.996, target: [-1.433, 0.977]}
-          - {after_s: 0.189, completion: 0.985, target: [-0.916, -0.393]}
-          - {after_s: 0.155, completion: 0.455, target: [-1.376, -0.412]}
-          - {after_s: 0.059, completion: 0.652, target: [-1.270, 0.010]}
-          - {after_s: 0.101, completion: 0.707, target: [-0.667, -0.836]}
-          - {after_s: 0.009, completion: 0.990, target: [4.239, -1.330]}
-          - {after_s: 0.019, completion: 0.987, target: [1.865, 0.531]}
-          - {after_s: 0.175, completion: 0.927, target: [1.643, 1.394]}
-          - {after_s: 0.122, completion: 0.930, target: [1.913, -1.847]}
-          - {after_s: 0.113, completion: 0.630, target: [1.289, -2.610]}
-          - {after_s: 0.063, completion: 0.889, target: [1.056, -2.255]}
-          - {after_s: 0.009, completion: 0.984, target: [0.494, -2.092]}
-          - {after_s: 0.050, completion: 0.620, target: [1.317, -1.772]}
-          - {after_s: 0.045, completion: 0.957, target: [0.757, -2.677]}
-          - {after_s: 0.064, completion: 0.877, target: [1.202, -1.713]}
-          - {after_s: 0.256, completion: 0.953, target: [2.026, -1.372]}
-          - {after_s: 0.075, completion: 0.941, target: [1.691, -0.307]}
-          - {after_s: 0.039, completion: 0.996, target: [2.283, 0.546]}
-          - {after_s: 0.066, completion: 0.888, target: [1.760, -0.346]}
-          - {after_s: 0.050, completion: 0.972, target: [-3.978, 2.215]}
-          - {after_s: 0.002, completion: 0.908, target: [-3.089, 0.817]}
-          - {after_s: 0.185, completion: 0.993, target: [-2.654, 1.173]}
-          - {after_s: 0.046, completion: 1.000, target: [-3.443, 1.643]}
-          - {after_s: 0.017, completion: 0.817, target: [-2.134, -0.637]}
-          - {after_s: 0.038, completion: 0.921, target: [-2.787, -1.658]}
-          - {after_s: 0.009, completion: 0.964, target: [-2.835, -1.457]}
-          - {after_s: 0.049, completion: 0.950, target: [-2.757, -1.794]}
-          - {after_s: 0.036, completion: 0.787, target: [-2.607, -1.611]}
-          - {after_s: 0.053, completion: 0.991, target: [-2.674, -1.182]}
-          - {after_s: 0.126, completion: 0.873, target: [-2.172, -1.065]}
-          - {after_s: 0.008, completion: 0.739, target: [2.016, -0.116]}
-          - {after_s: 0.033, completion: 0.946, target: [1.673, 0.320]}
-          - {after_s: 0.130, completion: 0.933, target: [1.275, 0.623]}
-          - {after_s: 0.055, completion: 0.759, target: [0.700, -0.970]}
-          - {after_s: 0.014, completion: 0.965, target: [-0.288, -1.970]}
-          - {after_s: 0.028, completion: 0.996, target: [-0.707, -1.674]}
-          - {after_s: 0.023, completion: 0.998, target: [2.923, 2.500]}
-          - {after_s: 0.298, completion: 0.988, target: [3.022, 2.037]}
-          - {after_s: 0.007, completion: 0.700, target: [0.230, 2.476]}
-          - {after_s: 0.089, completion: 0.985, target: [0.265, 2.629]}
-          - {after_s: 0.214, completion: 0.954, target: [-1.349, 2.705]}
-          - {after_s: 0.034, completion: 0.944, target: [-0.459, 1.174]}
-          - {after_s: 0.135, completion: 0.960, target: [-0.920, 2.334]}
-          - {after_s: 0.035, completion: 0.997, target: [-1.602, 0.026]}
-          - {after_s: 0.061, completion: 0.989, target: [-1.801, 1.923]}
-          - {after_s: 0.005, completion: 0.756, target: [-2.128, 1.971]}
-          - {after_s: 0.053, completion: 0.997, target: [-0.534, 0.395]}
-          - {after_s: 0.068, completion: 0.737, target: [-0.402, 1.292]}
-          - {after_s: 0.030, completion: 0.812, target: [0.704, 1.660]}
-          - {after_s: 0.121, completion: 0.999, target: [0.710, 1.393]}
-          - {after_s: 0.002, completion: 0.954, target: [-0.402, -1.375]}
-          - {after_s: 0.080, completion: 0.994, target: [-0.671, -0.707]}
-          - {after_s: 0.038, completion: 0.518, target: [-0.187, -1.865]}
-          - {after_s: 0.067, completion: 0.960, target: [-0.004, -0.123]}
-          - {after_s: 0.054, completion: 0.990, target: [0.706, -1.122]}
-      - start: [0.706, -1.122]
-        target: [0.670, -1.136]
-        timeout_s: 41.5
-        changes:
-          - {after_s: 0.095, completion: 0.998, target: [-1.140, -2.221]}
-          - {after_s: 0.108, completion: 0.864, target: [-0.201, -1.410]}
-          - {after_s: 0.044, completion: 0.989, target: [-0.132, -1.889]}
-          - {after_s: 0.021, completion: 0.998, target: [-0.303, -1.587]}
-          - {after_s: 0.009, completion: 1.000, target: [0.822, -1.246]}
-          - {after_s: 0.043, completion: 0.453, target: [2.165, -1.423]}
-          - {after_s: 0.004, completion: 0.973, target: [1.712, -1.797]}
-          - {after_s: 0.014, completion: 0.994, target: [2.806, 0.913]}
-          - {after_s: 0.023, completion: 0.818, target: [2.601, 0.608]}
-          - {after_s: 0.067, completion: 0.841, target: [1.784, -0.512]}
-          - {after_s: 0.046, completion: 0.641, target: [3.119, -0.337]}
-          - {after_s: 0.016, completion: 0.973, target: [1.823, -2.577]}
-          - {after_s: 0.033, completion: 0.926, target: [-3.798, -2.162]}
-          - {after_s: 0.389, completion: 0.901, target: [-3.508, -1.846]}
-          - {after_s: 0.014, completion: 0.438, target: [-3.168, -2.614]}
-          - {after_s: 0.169, completion: 0.923, target: [-3.203, -2.094]}
-          - {after_s: 0.017, completion: 0.994, target: [-3.501, -1.989]}
-          - {after_s: 0.028, completion: 0.972, target: [-1.878, -2.572]}
-          - {after_s: 0.103, completion: 0.805, target: [-0.972, -1.553]}
-          - {after_s: 0.033, completion: 0.995, target: [0.124, -0.081]}
-          - {after_s: 0.013, completion: 0.935, target: [1.025, 0.348]}
-          - {after_s: 0.014, completion: 0.802, target: [-0.160, -0.245]}
-          - {after_s: 0.041, completion: 0.803, target: [-0.103, 0.302]}
-          - {after_s: 0.047, completion: 0.770, target: [0.840, -1.441]}
-          - {after_s: 0.119, completion: 0.955, target: [0.645, -1.179]}
-          - {after_s: 0.034, completion: 0.907, target: [-0.956, 0.929]}
-          - {after_s: 0.014, completion: 0.992, target: [-0.106, 0.633]}
-          - {after_s: 0.104, completion: 0.810, target: [-1.203, 1.316]}
-          - {after_s: 0.011, completion: 0.995, target: [-1.654, 2.028]}
-          - {after_s: 0.178, completion: 0.855, target: [-2.306, 2.241]}
-          - {after_s: 0.089, completion: 0.998, target: [-3.292, 0.063]}
-          - {after_s: 0.105, completion: 0.793, target: [-4.149, -1.553]}
-          - {after_s: 0.080, completion: 0.995, target: [-2.410, 2.405]}
-          - {after_s: 0.020, completion: 0.960, target: [-2.480, 2.009]}
-          - {after_s: 0.034, completion: 0.944, target: [-2.288, 0.705]}
-          - {after_s: 0.014, completion: 0.945, target: [-1.692, 1.904]}
-          - {after_s: 0.015, completion: 0.935, target: [-2.943, 0.925]}
-          - {after_s: 0.028, completion: 0.920, target: [-1.116, 1.855]}
-          - {after_s: 0.201, completion: 0.889, target: [0.040, 2.250]}
-          - {after_s: 0.013, completion: 0.901, target: [-0.325, 2.187]}
-          - {after_s: 0.125, completion: 0.951, target: [-0.285, 2.000]}
-          - {after_s: 0.205, completion: 0.989, target: [-0.620, 1.954]}
-          - {after_s: 0.094, completion: 0.957, target: [-0.844, 1.585]}
-          - {after_s: 0.065, completion: 0.997, target: [-0.872, 1.003]}
-          - {after_s: 0.012, completion: 0.935, target: [-1.120, 1.099]}
-          - {after_s: 0.006, completion: 0.979, target: [-1.141, 0.548]}
-          - {after_s: 0.200, completion: 0.992, target: [-1.305, 0.352]}
-          - {after_s: 0.348, completion: 0.913, target: [-1.154, 0.472]}
-          - {after_s: 0.367, completion: 0.955, target: [-1.345, 0.194]}
-          - {after_s: 0.028, completion: 0.850, target: [-1.570, 2.510]}
-          - {after_s: 0.009, completion: 0.997, target: [-2.359, 2.593]}
-          - {after_s: 0.571, completion: 0.989, target: [-3.519, 2.463]}
-          - {after_s: 0.044, completion: 0.998, target: [-1.469, 1.002]}
-          - {after_s: 0.039, completion: 0.999, target: [-1.981, 1.428]}
-          - {after_s: 0.233, completion: 0.829, target: [-1.627, 2.147]}
-          - {after_s: 0.014, completion: 0.922, target: [-0.018, 1.919]}
-          - {after_s: 0.390, completion: 0.981, target: [0.531, 2.612]}
-          - {after_s: 0.019, completion: 0.986, target: [0.651, 2.577]}
-          - {after_s: 0.056, completion: 0.762, target: [2.422, 2.614]}
-          - {after_s: 0.015, completion: 0.815, target: [2.461, 1.469]}
-          - {after_s: 0.305, completion: 0.653, target: [2.138, 0.441]}
-          - {after_s: 0.022, completion: 0.995, target: [-4.047, -2.204]}
-          - {after_s: 0.017, completion: 0.966, target: [-0.281, 1.282]}
-          - {after_s: 0.004, completion: 0.997, target: [-1.684, 1.243]}
-          - {after_s: 0.084, completion: 0.901, target: [-0.692, 0.167]}
-          - {after_s: 0.262, completion: 0.965, target: [-1.502, -2.398]}
-          - {after_s: 0.059, completion: 0.895, target: [-1.263, -2.485]}
-          - {after_s: 0.051, completion: 0.964, target: [-1.518, -1.519]}
-          - {after_s: 0.018, completion: 0.969, target: [-0.854, -1.856]}
-          - {after_s: 0.116, completion: 0.816, target: [-0.485, -1.754]}
-          - {after_s: 0.137, completion: 0.942, target: [-1.141, -0.452]}
-          - {after_s: 0.034, completion: 0.574, target: [0.182, 0.116]}
-          - {after_s: 0.050, completion: 0.972, target: [0.889, 0.063]}
-          - {after_s: 0.055, completion: 0.885, target: [0.579, 0.059]}
-          - {after_s: 0.043, completion: 0.617, target: [0.735, 0.329]}
-          - {after_s: 0.086, completion: 0.996, target: [1.093, 1.064]}
-          - {after_s: 0.010, completion: 0.885, target: [-1.232, 0.332]}
-          - {after_s: 0.055, completion: 0.909, target: [-0.997, -0.317]}
-          - {after_s: 0.011, completion: 0.998, target: [-1.034, -0.182]}
-          - {after_s: 0.160, completion: 0.980, target: [1.108, 0.523]}
-          - {after_s: 0.464, completion: 1.000, target: [1.372, 0.593]}
-          - {after_s: 0.041, completion: 0.992, target: [1.173, 0.224]}
-          - {after_s: 0.029, completion: 0.867, target: [-1.333, -0.567]}
-          - {after_s: 0.184, completion: 0.979, target: [-0.982, 0.706]}
-          - {after_s: 0.073, completion: 0.972, target: [-0.483, 0.822]}
-          - {after_s: 0.143, completion: 0.938, target: [-0.622, 0.827]}
-          - {after_s: 0.172, completion: 0.994, target: [-0.118, 0.201]}
-          - {after_s: 0.080, completion: 0.994, target: [-0.738, 0.017]}
-          - {after_s: 0.010, completion: 0.823, target: [-0.182, -2.593]}
-          - {after_s: 0.099, completion: 0.996, target: [-0.443, -2.534]}
-          - {after_s: 0.023, completion: 0.956, target: [-1.383, -2.067]}
-          - {after_s: 0.083, completion: 0.928, target: [-0.899, -1.084]}
-          - {after_s: 0.018, completion: 0.845, target: [0.292, 0.222]}
-          - {after_s: 0.010, completion: 0.993, target: [-0.878, 0.536]}
-          - {after_s: 0.138, completion: 0.998, target: [-0.528, 0.724]}
-          - {after_s: 0.082, completion: 0.926, target: [-0.465, 0.532]}
-          - {after_s: 0.013, completion: 0.999, target: [-0.668, 0.626]}
-          - {after_s: 0.112, completion: 0.877, target: [1.267, 0.503]}
-          - {after_s: 0.070, completion: 0.999, target: [1.634, 0.699]}
-          - {after_s: 0.048, completion: 1.000, target: [1.552, 0.588]}
-          - {after_s: 0.005, completion: 0.885, target: [2.085, -0.328]}
-          - {after_s: 0.119, completion: 0.981, target: [1.434, -0.116]}
-          - {after_s: 0.106, completion: 0.941, target: [2.340, 0.802]}
-          - {after_s: 0.023, completion: 0.874, target: [1.914, 0.571]}
-          - {after_s: 0.109, completion: 0.906, target: [2.239, 1.373]}
-          - {after_s: 0.290, completion: 0.999, target: [2.240, 1.529]}
-          - {after_s: 0.008, completion: 0.996, target: [3.821, 2.173]}
-          - {after_s: 0.029, completion: 0.823, target: [3.580, 2.065]}
-          - {after_s: 0.131, completion: 0.977, target: [-0.972, 0.331]}
-          - {after_s: 0.049, completion: 0.985, target: [0.184, 1.986]}
-          - {after_s: 0.375, completion: 0.991, target: [0.114, 1.946]}
-      - start: [0.114, 1.946]
-        target: [-1.294, -0.068]
-        timeout_s: 17.8
-        changes:
-          - {after_s: 0.016, completion: 0.971, target: [1.531, 0.654]}
-          - {after_s: 0.083, completion: 0.759, target: [0.693, 1.310]}
-          - {after_s: 0.033, completion: 1.000, target: [0.727, 1.091]}
-          - {after_s: 0.011, completion: 0.899, target: [0.695, 1.608]}
-          - {after_s: 0.026, completion: 0.869, target: [1.273, 1.599]}
-          - {after_s: 0.026, completion: 0.967, target: [1.949, 0.030]}
-          - {after_s: 0.053, completion: 0.753, target: [2.793, 0.087]}
-          - {after_s: 0.123, completion: 0.950, target: [1.636, 1.348]}
-          - {after_s: 0.023, completion: 0.990, target: [0.674, 1.101]}
-      - start: [0.674, 1.101]
-        target: [0.476, 1.173]
-        timeout_s: 9.3
-        changes:
-          - {after_s: 0.011, completion: 0.978, target: [0.700, 1.420]}
-      - start: [0.700, 1.420]
-        target: [0.379, 0.995]
-        timeout_s: 17.8
-        changes:
-          - {after_s: 0.058, completion: 0.968, target: [1.446, 1.015]}
-          - {after_s: 0.252, completion: 0.970, target: [-0.803, 1.750]}
-      - start: [-0.803, 1.750]
-        target: [-0.839, 1.712]
-        timeout_s: 37.3
-        changes:
-          - {after_s: 0.028, completion: 0.997, target: [-2.146, 2.009]}
-          - {after_s: 0.024, completion: 0.834, target: [-1.511, 0.770]}
-          - {after_s: 0.008, completion: 0.721, target: [-1.886, -1.820]}
-          - {after_s: 0.027, completion: 0.626, target: [-1.647, -0.887]}
-          - {after_s: 0.106, completion: 0.854, target: [-2.645, -0.342]}
-          - {after_s: 0.042, completion: 0.852, target: [-2.005, -0.383]}
-          - {after_s: 0.474, completion: 0.968, target: [-1.959, -0.620]}
-          - {after_s: 0.299, completion: 0.869, target: [-2.916, -0.610]}
-          - {after_s: 0.025, completion: 0.981, target: [-2.495, -0.518]}
-          - {after_s: 0.138, completion: 1.000, target: [-2.465, -0.998]}
-          - {after_s: 0.110, completion: 0.994, target: [-3.252, -0.381]}
-          - {after_s: 0.044, completion: 0.408, target: [-2.915, 2.670]}
-          - {after_s: 0.029, completion: 0.966, target: [-2.051, 1.966]}
-          - {after_s: 0.016, completion: 1.000, target: [-2.790, 0.501]}
-          - {after_s: 0.102, completion: 0.955, target: [-3.039, 0.712]}
-          - {after_s: 0.059, completion: 0.953, target: [-2.834, 0.896]}
-          - {after_s: 0.006, completion: 0.994, target: [-2.536, -1.392]}
-          - {after_s: 0.035, completion: 0.934, target: [-0.463, -2.625]}
-          - {after_s: 0.106, completion: 0.980, target: [-0.300, -2.497]}
-          - {after_s: 0.051, completion: 0.998, target: [2.680, -1.234]}
-          - {after_s: 0.028, completion: 0.969, target: [-0.552, 0.226]}
-          - {after_s: 0.017, completion: 0.998, target: [-0.580, 0.560]}
-          - {after_s: 0.022, completion: 0.440, target: [-0.228, 0.179]}
-          - {after_s: 0.082, completion: 0.975, target: [0.476, 0.849]}
-          - {after_s: 0.030, completion: 0.961, target: [-0.972, 1.126]}
-          - {after_s: 0.105, completion: 0.988, target: [1.387, -0.156]}
-          - {after_s: 0.292, completion: 1.000, target: [1.450, -0.689]}
-          - {after_s: 0.141, completion: 0.972, target: [0.938, 1.654]}
-          - {after_s: 0.006, completion: 0.913, target: [0.938, 1.214]}
-          - {after_s: 0.013, completion: 0.986, target: [1.858, 1.984]}
-          - {after_s: 0.182, completion: 0.789, target: [1.521, 2.023]}
-          - {after_s: 0.030, completion: 0.701, target: [1.177, -0.473]}
-          - {after_s: 0.012, completion: 0.928, target: [1.316, 0.310]}
-          - {after_s: 0.210, completion: 0.928, target: [1.783, 0.280]}
-          - {after_s: 0.033, completion: 0.864, target: [1.887, 0.760]}
-          - {after_s: 0.009, completion: 0.998, target: [1.840, 1.229]}
-          - {after_s: 0.037, completion: 0.833, target: [1.862, 0.882]}
-          - {after_s: 0.029, completion: 0.983, target: [-1.532, 2.013]}
-          - {after_s: 0.126, completion: 0.915, target: [-2.346, 0.186]}
-          - {after_s: 0.025, completion: 0.863, target: [3.592, 1.452]}
-          - {after_s: 0.024, completion: 0.992, target: [2.265, 2.479]}
-          - {after_s: 0.042, completion: 0.854, target: [2.482, 2.487]}
-          - {after_s: 0.086, completion: 0.995, target: [3.058, 2.387]}
-          - {after_s: 0.012, completion: 0.981, target: [3.913, -1.542]}
-          - {after_s: 0.039, completion: 0.998, target: [3.238, -1.612]}
-          - {after_s: 0.046, completion: 0.899, target: [2.216, -0.249]}
-          - {after_s: 0.066, completion: 0.963, target: [3.121, -1.579]}
-          - {after_s: 0.332, completion: 0.548, target: [3.106, -1.580]}
-          - {after_s: 0.026, completion: 0.989, target: [1.409, 0.046]}
-          - {after_s: 0.185, completion: 0.807, target: [1.984, 2.184]}
-          - {after_s: 0.178, completion: 0.472, target: [2.088, 0.706]}
-          - {after_s: 1.019, completion: 0.609, target: [-3.810, 1.629]}
-          - {after_s: 0.134, completion: 0.993, target: [-3.306, 1.871]}
-          - {after_s: 0.038, completion: 0.578, target: [-3.573, 1.443]}
-          - {after_s: 0.035, completion: 0.895, target: [-1.757, 1.085]}
-          - {after_s: 0.084, completion: 0.738, target: [-3.578, 2.080]}
-          - {after_s: 0.057, completion: 0.826, target: [-3.838, 1.730]}
-          - {after_s: 0.043, completion: 0.998, target: [-0.674, 1.811]}
-          - {after_s: 0.596, completion: 1.000, target: [-0.654, -1.714]}
-          - {after_s: 0.116, completion: 0.987, target: [-0.924, -1.486]}
-          - {after_s: 0.106, completion: 0.805, target: [-2.620, -0.513]}
-          - {after_s: 0.008, completion: 0.981, target: [-2.533, -1.175]}
-          - {after_s: 0.062, completion: 0.932, target: [1.197, 1.444]}
-          - {after_s: 0.302, completion: 0.959, target: [-3.300, -1.369]}
-          - {after_s: 0.371, completion: 0.881, target: [-2.571, 0.148]}
-          - {after_s: 0.063, completion: 0.949, target: [-2.698, -0.280]}
-          - {after_s: 0.283, completion: 1.000, target: [-1.622, 1.131]}
-          - {after_s: 0.034, completion: 0.938, target: [-1.801, 1.666]}
-          - {after_s: 0.031, completion: 1.000, target: [-1.769, 1.260]}
-          - {after_s: 0.454, completion: 0.822, target: [-2.762, -1.532]}
-          - {after_s: 0.050, completion: 0.921, target: [-2.311, -1.442]}
-          - {after_s: 0.181, completion: 0.860, target: [-2.687, -1.342]}
-          - {after_s: 0.023, completion: 0.989, target: [-3.416, -1.989]}
-          - {after_s: 0.008, completion: 0.991, target: [-1.161, -0.774]}
-          - {after_s: 0.059, completion: 0.829, target: [-0.927, -1.939]}
-          - {after_s: 0.025, completion: 0.991, target: [-0.054, -1.391]}
-          - {after_s: 0.032, completion: 0.658, target: [-0.430, -0.733]}
-          - {after_s: 0.023, completion: 0.972, target: [0.616, -0.484]}
-          - {after_s: 0.009, completion: 1.000, target: [3.074, 1.083]}
-          - {after_s: 0.033, completion: 0.781, target: [1.509, -1.367]}
-          - {after_s: 0.037, completion: 0.969, target: [1.402, -1.104]}
-          - {after_s: 0.032, completion: 0.987, target: [1.138, -0.646]}
-          - {after_s: 0.040, completion: 0.996, target: [2.430, 2.601]}
-          - {after_s: 0.011, completion: 0.997, target: [1.716, 2.209]}
-          - {after_s: 0.060, completion: 0.710, target: [-0.011, 1.809]}
-      - start: [-0.011, 1.809]
-        target: [0.018, 1.854]
-        timeout_s: 20.0
-        changes:
-          - {after_s: 0.005, completion: 0.967, target: [-1.148, 1.311]}
-          - {after_s: 0.193, completion: 0.955, target: [-1.143, 0.946]}
-          - {after_s: 0.025, completion: 0.997, target: [-0.757, 0.177]}
-          - {after_s: 0.092, completion: 0.999, target: [-0.418, -0.117]}
-          - {after_s: 0.054, completion: 0.781, target: [-0.731, -0.170]}
-          - {after_s: 0.077, completion: 0.852, target: [-0.575, -1.980]}
-          - {after_s: 0.089, completion: 0.967, target: [-0.499, -2.009]}
-          - {after_s: 0.002, completion: 0.949, target: [0.014, -0.929]}
-          - {after_s: 0.181, completion: 0.899, target: [0.014, -1.517]}
-          - {after_s: 0.011, completion: 0.978, target: [1.772, -0.503]}
-          - {after_s: 0.137, completion: 0.713, target: [-1.169, -0.044]}
-          - {after_s: 0.012, completion: 0.867, target: [-0.922, -0.666]}
-          - {after_s: 0.049, completion: 0.966, target: [-1.087, -1.062]}
-          - {after_s: 0.170, completion: 0.875, target: [-1.830, -1.497]}
-          - {after_s: 0.040, completion: 0.397, target: [-0.575, -0.575]}
-          - {after_s: 0.003, completion: 0.990, target: [0.764, 1.958]}
-          - {after_s: 0.053, completion: 0.999, target: [-0.270, 0.694]}
-      - start: [-0.270, 0.694]
-        target: [-0.948, 0.576]
-        timeout_s: 18.4
-        changes:
-          - {after_s: 0.007, completion: 1.000, target: [-0.636, 0.771]}
-          - {after_s: 0.060, completion: 0.897, target: [-0.768, 0.941]}
-          - {after_s: 0.040, completion: 0.967, target: [-0.857, -1.758]}
-          - {after_s: 0.077, completion: 0.997, target: [-0.791, -1.609]}
-      - start: [-0.791, -1.609]
-        target: [-0.329, -1.112]
-        timeout_s: 29.5
-        changes:
-          - {after_s: 0.017, completion: 0.997, target: [-1.119, -0.981]}
-          - {after_s: 0.063, completion: 0.949, target: [-0.893, -1.031]}
-          - {after_s: 0.118, completion: 0.974, target: [-1.151, -1.055]}
-          - {after_s: 0.072, completion: 0.996, target: [-1.140, -0.474]}
-          - {after_s: 0.005, completion: 0.971, target: [-1.092, -0.101]}
-          - {after_s: 0.079, completion: 0.923, target: [-1.146, -0.695]}
-          - {after_s: 0.015, completion: 0.798, target: [0.467, 0.638]}
-          - {after_s: 0.432, completion: 0.931, target: [2.101, 1.936]}
-          - {after_s: 0.007, completion: 0.951, target: [0.574, 2.523]}
-          - {after_s: 0.023, completion: 0.784, target: [0.341, 2.282]}
-          - {after_s: 0.146, completion: 0.982, target: [-0.941, 2.460]}
-          - {after_s: 0.023, completion: 0.960, target: [2.108, -2.197]}
-          - {after_s: 0.281, completion: 0.987, target: [2.461, -2.252]}
-          - {after_s: 0.063, completion: 0.993, target: [2.367, -0.949]}
-          - {after_s: 0.004, completion: 0.756, target: [2.803, -1.162]}
-          - {after_s: 0.340, completion: 0.851, target: [2.606, -2.100]}
-          - {after_s: 0.026, completion: 0.999, target: [1.557, -1.502]}
-          - {after_s: 0.024, completion: 0.848, target: [1.611, 1.287]}
-          - {after_s: 0.007, completion: 0.999, target: [2.623, -1.203]}
-          - {after_s: 0.167, completion: 0.933, target: [-0.104, 0.360]}
-          - {after_s: 0.108, completion: 0.981, target: [-2.104, -0.754]}
-          - {after_s: 0.045, completion: 0.394, target: [-0.142, -1.017]}
-          - {after_s: 0.030, completion: 0.803, target: [-0.593, 0.069]}
-          - {after_s: 0.019, completion: 0.973, target: [0.468, -0.729]}
-          - {after_s: 0.025, completion: 1.000, target: [1.016, -0.807]}
-          - {after_s: 0.090, completion: 0.987, target: [1.116, -1.717]}
-          - {after_s: 0.103, completion: 0.981, target: [2.546, -0.837]}
-      - start: [2.546, -0.837]
-        target: [2.522, -0.826]
-        timeout_s: 38.8
-        changes:
-          - {after_s: 0.008, completion: 0.785, target: [1.936, -0.831]}
-          - {after_s: 0.086, completion: 0.983, target: [1.380, 0.193]}
-          - {after_s: 0.116, completion: 0.695, target: [1.172, -0.058]}
-          - {after_s: 0.010, completion: 1.000, target: [0.226, -0.131]}
-          - {after_s: 0.145, completion: 0.998, target: [0.141, 0.056]}
-          - {after_s: 0.032, completion: 0.878, target: [1.850, 0.057]}
-          - {after_s: 0.089, completion: 0.904, target: [0.899, -0.990]}
-          - {after_s: 0.007, completion: 0.987, target: [1.464, -1.712]}
-          - {after_s: 0.061, completion: 0.736, target: [1.340, -2.209]}
-          - {after_s: 0.013, completion: 1.000, target: [0.972, -2.047]}
-          - {after_s: 0.095, completion: 0.976, target: [1.787, -2.037]}
-          - {after_s: 0.035, completion: 0.557, target: [1.588, -0.957]}
-          - {after_s: 0.024, completion: 1.000, target: [2.786, -1.677]}
-          - {after_s: 0.012, completion: 0.970, target: [-2.235, -2.270]}
-          - {after_s: 0.188, completion: 1.000, target: [-2.360, -1.486]}
-          - {after_s: 0.073, completion: 0.945, target: [-3.944, -1.510]}
-          - {after_s: 0.215, completion: 0.987, target: [-3.602, -1.258]}
-          - {after_s: 0.105, completion: 0.987, target: [-3.764, -1.707]}
-          - {after_s: 0.156, completion: 0.547, target: [-3.192, -2.086]}
-          - {after_s: 0.008, completion: 0.935, target: [-1.831, -2.573]}
-          - {after_s: 0.037, completion: 0.993, target: [-0.846, -2.538]}
-          - {after_s: 0.175, completion: 0.913, target: [-0.619, -0.919]}
-          - {after_s: 0.054, completion: 0.908, target: [0.663, -2.377]}
-          - {after_s: 0.026, completion: 0.996, target: [0.219, -2.068]}
-          - {after_s: 0.001, completion: 0.923, target: [2.774, -1.062]}
-          - {after_s: 0.049, completion: 0.847, target: [3.081, -1.204]}
-          - {after_s: 0.080, completion: 0.893, target: [-2.020, 1.998]}
-          - {after_s: 0.233, completion: 0.857, target: [-1.833, 0.714]}
-          - {after_s: 0.029, completion: 0.987, target: [-2.746, 0.546]}
-          - {after_s: 0.195, completion: 0.311, target: [-3.247, 2.025]}
-      - start: [-3.247, 2.025]
-        target: [-3.272, 2.089]
-        timeout_s: 10.7
-        changes:
-          - {after_s: 0.033, completion: 0.983, target: [-3.485, 2.639]}
-      - start: [-3.485, 2.639]
-        target: [-3.643, 2.530]
-        timeout_s: 29.8
-        changes:
-          - {after_s: 0.051, completion: 0.999, target: [-3.893, 2.614]}
-          - {after_s: 0.037, completion: 0.860, target: [-0.843, 2.113]}
-          - {after_s: 0.043, completion: 0.878, target: [2.984, 1.619]}
-          - {after_s: 0.016, completion: 0.927, target: [2.952, 1.560]}
-          - {after_s: 0.056, completion: 0.996, target: [3.065, 2.727]}
-          - {after_s: 0.028, completion: 0.984, target: [0.250, 1.340]}
-          - {after_s: 0.026, completion: 0.999, target: [-0.202, 1.159]}
-          - {after_s: 0.043, completion: 0.967, target: [1.572, 0.337]}
-          - {after_s: 0.045, completion: 0.840, target: [3.183, 0.584]}
-          - {after_s: 0.055, completion: 0.687, target: [3.057, 1.410]}
-          - {after_s: 0.004, completion: 0.756, target: [1.966, 2.089]}
-          - {after_s: 0.058, completion: 0.934, target: [-3.220, 1.491]}
-          - {after_s: 0.013, completion: 0.797, target: [-2.396, 1.085]}
-          - {after_s: 0.018, completion: 0.982, target: [-3.023, 1.094]}
-          - {after_s: 0.145, completion: 0.844, target: [-2.488, 1.299]}
-          - {after_s: 0.020, completion: 0.705, target: [-0.049, 1.837]}
-          - {after_s: 0.114, completion: 0.834, target: [-0.523, 2.644]}
-          - {after_s: 0.046, completion: 0.910, target: [-1.818, 2.206]}
-      - start: [-1.818, 2.206]
-        target: [-1.810, 2.294]
-        timeout_s: 15.3
-        changes:
-          - {after_s: 0.076, completion: 0.978, target: [-2.411, 2.063]}
-          - {after_s: 0.075, completion: 0.278, target: [-2.791, 1.995]}
-          - {after_s: 0.323, completion: 0.998, target: [-2.644, 0.800]}
-      - start: [-2.644, 0.800]
-        target: [-2.625, 0.823]
-        timeout_s: 41.6
-        changes:
-          - {after_s: 0.016, completion: 0.998, target: [-2.795, 0.738]}
-          - {after_s: 0.221, completion: 0.666, target: [1.181, -0.580]}
-          - {after_s: 0.013, completion: 0.919, target: [0.869, 0.044]}
-          - {after_s: 0.115, completion: 0.998, target: [0.539, 0.097]}
-          - {after_s: 0.611, completion: 0.996, target: [-0.660, -0.771]}
-          - {after_s: 0.507, completion: 0.747, target: [-1.007, -0.874]}
-          - {after_s: 0.006, completion: 0.987, target: [1.721, -1.692]}
-          - {after_s: 0.020, completion: 0.875, target: [0.523, -1.255]}
-          - {after_s: 0.750, completion: 0.940, target: [0.489, -1.185]}
-          - {after_s: 0.024, completion: 0.957, target: [-0.446, -1.520]}
-          - {after_s: 0.033, completion: 0.712, target: [-0.343, -1.292]}
-          - {after_s: 0.060, completion: 0.974, target: [-0.753, -0.997]}
-          - {after_s: 0.719, completion: 0.990, target: [-0.313, -0.171]}
-          - {after_s: 0.246, completion: 0.989, target: [2.957, -1.575]}
-          - {after_s: 0.090, completion: 0.969, target: [2.965, -2.199]}
-          - {after_s: 0.019, completion: 0.999, target: [-0.949, -0.777]}
-          - {after_s: 0.100, completion: 0.974, target: [-1.975, -0.902]}
-          - {after_s: 0.020, completion: 0.977, target: [-0.762, -0.238]}
-          - {after_s: 0.134, completion: 0.838, target: [2.371, -1.518]}
-          - {after_s: 0.052, completion: 0.657, target: [1.505, -1.153]}
-          - {after_s: 0.103, completion: 0.832, target: [0.952, -0.313]}
-          - {after_s: 0.024, completion: 0.788, target: [1.836, 1.257]}
-          - {after_s: 0.426, completion: 0.937, target: [2.173, 1.161]}
-          - {after_s: 0.043, completion: 0.998, target: [1.813, 1.682]}
-          - {after_s: 0.070, completion: 0.986, target: [3.178, 1.213]}
-          - {after_s: 0.083, completion: 0.562, target: [2.202, 1.737]}
-          - {after_s: 0.007, completion: 0.936, target: [1.172, -1.794]}
-          - {after_s: 0.097, completion: 0.966, target: [0.786, -0.618]}
-          - {after_s: 0.102, completion: 1.000, target: [2.345, -1.883]}
-          - {after_s: 0.005, completion: 0.999, target: [3.351, -2.441]}
-          - {after_s: 0.143, completion: 0.987, target: [3.210, -2.148]}
-          - {after_s: 0.087, completion: 0.919, target: [2.675, -2.702]}
-          - {after_s: 0.029, completion: 0.626, target: [-0.937, -2.000]}
-          - {after_s: 0.011, completion: 0.800, target: [0.489, -2.084]}
-          - {after_s: 0.022, completion: 0.986, target: [1.029, -1.506]}
-          - {after_s: 0.003, completion: 0.947, target: [1.322, -1.440]}
-          - {after_s: 0.031, completion: 0.905, target: [1.924, -1.770]}
-          - {after_s: 0.078, completion: 0.995, target: [-0.208, -2.146]}
-          - {after_s: 0.009, completion: 0.909, target: [-1.256, -1.377]}
-          - {after_s: 0.033, completion: 0.899, target: [-1.587, -1.189]}
-          - {after_s: 0.018, completion: 0.956, target: [-1.303, -1.177]}
-          - {after_s: 0.013, completion: 0.785, target: [-0.374, -2.522]}
-          - {after_s: 0.105, completion: 0.627, target: [-2.429, -1.002]}
-          - {after_s: 0.012, completion: 0.856, target: [-1.720, -2.045]}
-          - {after_s: 0.057, completion: 0.905, target: [-2.120, -1.845]}
-          - {after_s: 0.212, completion: 0.996, target: [-2.227, 0.316]}
-          - {after_s: 0.020, completion: 0.878, target: [-1.628, -1.093]}
-          - {after_s: 0.034, completion: 0.949, target: [-1.499, -1.116]}
-          - {after_s: 0.016, completion: 0.874, target: [-2.043, 0.236]}
-          - {after_s: 0.048, completion: 0.936, target: [2.222, -0.613]}
-          - {after_s: 0.040, completion: 0.976, target: [0.640, -0.964]}
-          - {after_s: 0.040, completion: 0.997, target: [-0.242, -0.866]}
-          - {after_s: 0.010, completion: 0.897, target: [-0.323, -1.667]}
-          - {after_s: 0.027, completion: 0.987, target: [0.768, -2.187]}
-          - {after_s: 0.042, completion: 0.996, target: [0.843, -1.732]}
-          - {after_s: 0.040, completion: 0.771, target: [1.541, -1.227]}
-          - {after_s: 0.016, completion: 0.568, target: [1.343, -1.592]}
-          - {after_s: 0.006, completion: 0.600, target: [1.310, -1.330]}
-          - {after_s: 0.016, completion: 0.924, target: [-4.217, -2.403]}
-          - {after_s: 0.102, completion: 0.897, target: [-3.490, -1.385]}
-          - {after_s: 0.026, completion: 0.857, target: [-1.677, -2.256]}
-          - {after_s: 0.081, completion: 0.965, target: [-2.003, -2.287]}
-          - {after_s: 0.032, completion: 0.871, target: [-0.616, -0.205]}
-          - {after_s: 0.064, completion: 0.829, target: [-0.780, -0.734]}
-          - {after_s: 0.262, completion: 0.966, target: [-0.819, -0.596]}
-          - {after_s: 0.129, completion: 0.968, target: [-2.179, -0.692]}
-          - {after_s: 0.018, completion: 0.904, target: [-0.906, -0.279]}
-          - {after_s: 0.059, completion: 0.983, target: [0.121, 0.326]}
-          - {after_s: 0.036, completion: 0.881, target: [0.175, 0.543]}
-          - {after_s: 0.161, completion: 0.974, target: [-1.015, 0.696]}
-          - {after_s: 0.019, completion: 0.999, target: [-0.912, 1.138]}
-          - {after_s: 0.029, completion: 0.973, target: [4.240, 1.213]}
-          - {after_s: 0.062, completion: 0.865, target: [3.070, 0.730]}
-          - {after_s: 0.093, completion: 0.792, target: [1.299, -0.220]}
-          - {after_s: 0.016, completion: 0.970, target: [1.743, -0.099]}
-          - {after_s: 0.073, completion: 0.837, target: [-2.534, 0.651]}
-          - {after_s: 0.052, completion: 0.705, target: [-2.104, 2.450]}
-          - {after_s: 0.140, completion: 0.590, target: [-0.221, 0.327]}
-          - {after_s: 0.022, completion: 0.972, target: [0.074, 0.146]}
-          - {after_s: 0.028, completion: 0.743, target: [0.014, 1.484]}
-          - {after_s: 0.008, completion: 0.986, target: [0.140, 1.944]}
-          - {after_s: 0.143, completion: 0.800, target: [-1.909, 0.582]}
-          - {after_s: 0.038, completion: 0.992, target: [-2.200, 0.586]}
-          - {after_s: 0.012, completion: 0.977, target: [-0.894, -0.981]}
-          - {after_s: 0.417, completion: 0.681, target: [-2.084, 0.919]}
-      - start: [-2.084, 0.919]
-        target: [-2.208, 0.844]
-        timeout_s: 20.0
-        changes:
-          - {after_s: 0.019, completion: 0.927, target: [-4.184, 1.511]}
-          - {after_s: 0.192, completion: 0.914, target: [-3.183, -0.342]}
-          - {after_s: 0.018, completion: 0.874, target: [-2.594, -0.974]}
-      - start: [-2.594, -0.974]
-        target: [-1.547, -0.851]
-        timeout_s: 40.1
-        changes:
-          - {after_s: 0.009, completion: 0.925, target: [-1.234, -0.766]}
-          - {after_s: 0.012, completion: 0.939, target: [-1.559, -1.401]}
-          - {after_s: 0.024, completion: 0.999, target: [-1.654, -2.044]}
-          - {after_s: 0.017, completion: 0.960, target: [-1.013, -1.964]}
-          - {after_s: 0.563, completion: 0.947, target: [-0.827, -1.934]}
-          - {after_s: 0.030, completion: 1.000, target: [-1.317, -1.409]}
-          - {after_s: 0.012, completion: 0.404, target: [-1.183, -1.442]}
-          - {after_s: 0.043, completion: 0.562, target: [3.643, 2.340]}
-          - {after_s: 0.029, completion: 0.921, target: [1.487, 1.582]}
-          - {after_s: 0.008, completion: 0.965, target: [1.519, 1.719]}
-          - {after_s: 0.016, completion: 0.890, target: [0.196, 0.470]}
-          - {after_s: 0.301, completion: 0.998, target: [0.455, 0.617]}
-          - {after_s: 0.029, completion: 0.993, target: [1.680, 2.203]}
-          - {after_s: 0.132, completion: 0.987, target: [2.475, 1.909]}
-          - {after_s: 0.053, completion: 0.957, target: [3.931, 2.005]}
-          - {after_s: 0.042, completion: 0.976, target: [3.273, 0.567]}
-          - {after_s: 0.090, completion: 0.993, target: [3.253, 0.687]}
-          - {after_s: 0.005, completion: 0.835, target: [4.109, 1.371]}
-          - {after_s: 0.043, completion: 0.999, target: [4.115, 2.327]}
-          - {after_s: 0.037, completion: 0.974, target: [0.551, 1.150]}
-          - {after_s: 0.077, completion: 0.735, target: [2.460, 0.236]}
-          - {after_s: 0.004, completion: 0.429, target: [1.827, 1.277]}
-          - {after_s: 0.212, completion: 0.983, target: [1.938, 0.459]}
-          - {after_s: 0.202, completion: 0.925, target: [1.880, 0.705]}
-          - {after_s: 0.033, completion: 0.988, target: [-2.678, -0.779]}
-          - {after_s: 0.736, completion: 0.950, target: [-0.263, -1.498]}
-          - {after_s: 0.014, completion: 0.995, target: [-0.622, -1.705]}
-          - {after_s: 0.130, completion: 0.935, target: [0.792, -2.556]}
-          - {after_s: 0.004, completion: 0.970, target: [0.689, -2.203]}
-          - {after_s: 0.038, completion: 0.997, target: [0.820, -0.805]}
-          - {after_s: 0.079, completion: 0.922, target: [1.039, -0.764]}
-          - {after_s: 0.027, completion: 0.994, target: [0.982, 0.233]}
-          - {after_s: 0.077, completion: 0.920, target: [0.974, -0.726]}
-          - {after_s: 0.038, completion: 0.903, target: [0.912, -1.297]}
-          - {after_s: 0.091, completion: 0.980, target: [0.799, -1.379]}
-          - {after_s: 0.472, completion: 1.000, target: [0.021, -0.743]}
-          - {after_s: 0.048, completion: 0.922, target: [-0.299, 0.212]}
-          - {after_s: 0.020, completion: 0.996, target: [-0.143, 0.071]}
-          - {after_s: 0.042, completion: 0.953, target: [0.992, -0.486]}
-          - {after_s: 0.054, completion: 0.598, target: [2.134, 0.690]}
-          - {after_s: 0.063, completion: 0.717, target: [-2.538, -2.554]}
-          - {after_s: 0.210, completion: 0.941, target: [-0.637, -2.686]}
-          - {after_s: 0.007, completion: 0.891, target: [-0.650, -2.191]}
-          - {after_s: 0.697, completion: 0.933, target: [-0.830, -2.344]}
-          - {after_s: 0.269, completion: 0.648, target: [-0.515, -2.567]}
-          - {after_s: 0.308, completion: 0.530, target: [-2.010, -0.276]}
-      - start: [-2.010, -0.276]
-        target: [-0.359, 2.384]
-        timeout_s: 24.0
-        changes:
-          - {after_s: 0.007, completion: 0.963, target: [-0.214, 1.677]}
-          - {after_s: 0.071, completion: 0.995, target: [-0.110, 1.991]}
-          - {after_s: 0.105, completion: 0.993, target: [0.016, 2.414]}
-          - {after_s: 0.164, completion: 0.921, target: [-0.686, -2.604]}
-          - {after_s: 0.002, completion: 0.762, target: [-0.387, -0.234]}
-          - {after_s: 0.053, completion: 0.997, target: [-0.109, -1.085]}
-          - {after_s: 0.007, completion: 0.933, target: [-1.981, 1.057]}
-          - {after_s: 0.155, completion: 0.996, target: [-0.790, 0.379]}
-          - {after_s: 0.023, completion: 0.699, target: [-2.020, 0.641]}
-          - {after_s: 0.062, completion: 0.881, target: [-2.083, 0.766]}
-          - {after_s: 0.128, completion: 0.990, target: [-2.869, 1.453]}
-          - {after_s: 0.048, completion: 0.968, target: [-2.405, 0.705]}
-          - {after_s: 0.131, completion: 0.904, target: [-2.397, 0.892]}
-          - {after_s: 0.008, completion: 0.998, target: [-2.389, 1.105]}
-          - {after_s: 0.015, completion: 0.984, target: [-2.669, 0.584]}
-          - {after_s: 0.177, completion: 0.962, target: [-2.585, 0.572]}
-      - start: [-2.585, 0.572]
-        target: [-2.745, 0.584]
-        timeout_s: 28.6
-        changes:
-          - {after_s: 0.000, completion: 0.774, target: [-2.066, -1.898]}
-          - {after_s: 0.075, completion: 0.975, target: [-1.964, -1.775]}
-          - {after_s: 0.118, completion: 0.945, target: [-2.144, -1.855]}
-          - {after_s: 0.386, completion: 0.999, target: [-2.308, -0.359]}
-          - {after_s: 0.035, completion: 0.935, target: [1.381, 0.366]}
-          - {after_s: 0.185, completion: 0.762, target: [-2.067, 0.690]}
-          - {after_s: 0.028, completion: 0.963, target: [-2.999, 2.633]}
-      - start: [-2.999, 2.633]
-        target: [-2.999, 2.571]
-        timeout_s: 31.2
-        changes:
-          - {after_s: 0.039, completion: 0.984, target: [-2.756, 2.209]}
-          - {after_s: 0.022, completion: 0.927, target: [-2.579, 0.739]}
-          - {after_s: 0.119, completion: 0.797, target: [-3.047, 1.431]}
-          - {after_s: 0.202, completion: 0.880, target: [-1.996, 1.373]}
-          - {after_s: 0.011, completion: 0.854, target: [-2.529, 2.290]}
-          - {after_s: 0.032, completion: 0.956, target: [-1.627, 0.378]}
-          - {after_s: 0.021, completion: 0.998, target: [-1.450, 0.409]}
-          - {after_s: 0.191, completion: 0.954, target: [1.287, 1.655]}
-          - {after_s: 0.022, completion: 0.998, target: [1.897, 1.623]}
-          - {after_s: 0.059, completion: 0.989, target: [0.801, 1.761]}
-          - {after_s: 0.330, completion: 0.996, target: [-0.207, -0.124]}
-          - {after_s: 0.119, completion: 0.922, target: [-0.525, -0.290]}
-          - {after_s: 0.049, completion: 0.954, target: [-2.846, -0.504]}
-          - {after_s: 0.024, completion: 0.932, target: [-2.240, -1.058]}
-          - {after_s: 0.062, completion: 0.596, target: [-2.111, -0.408]}
-          - {after_s: 0.016, completion: 0.974, target: [-2.140, -0.968]}
-          - {after_s: 0.189, completion: 0.797, target: [-2.319, 0.334]}
-          - {after_s: 0.026, completion: 0.995, target: [-2.543, 1.429]}
-          - {after_s: 0.005, completion: 0.990, target: [-2.149, 2.422]}
-          - {after_s: 0.049, completion: 0.809, target: [-2.278, 2.351]}
-          - {after_s: 0.047, completion: 0.844, target: [-1.993, 2.555]}
-          - {after_s: 0.018, completion: 0.836, target: [0.086, 0.946]}
-          - {after_s: 0.101, completion: 0.833, target: [-0.003, 1.737]}
-          - {after_s: 0.046, completion: 0.940, target: [1.197, 2.427]}
-          - {after_s: 0.004, completion: 0.995, target: [2.301, 2.282]}
-          - {after_s: 0.057, completion: 0.737, target: [1.578, 2.046]}
-          - {after_s: 0.017, completion: 0.835, target: [1.840, 1.943]}
-          - {after_s: 0.105, completion: 0.927, target: [-2.044, -2.478]}
-          - {after_s: 0.016, completion: 0.857, target: [-1.567, -1.620]}
-          - {after_s: 0.221, completion: 0.948, target: [-1.505, -2.616]}
-          - {after_s: 0.228, completion: 0.860, target: [-2.517, -2.593]}
-          - {after_s: 0.067, completion: 0.988, target: [-4.038, -2.208]}
-          - {after_s: 0.022, completion: 0.399, target: [-3.140, -2.411]}
-          - {after_s: 0.390, completion: 0.992, target: [-1.674, -2.014]}
-          - {after_s: 0.007, completion: 0.964, target: [-1.234, -2.727]}
-          - {after_s: 0.249, completion: 0.995, target: [-0.595, -1.483]}
-          - {after_s: 0.056, completion: 1.000, target: [-0.738, -1.623]}
-          - {after_s: 0.079, completion: 0.883, target: [-0.455, -1.911]}
-          - {after_s: 0.017, completion: 1.000, target: [-2.101, -1.400]}
-          - {after_s: 0.101, completion: 0.960, target: [-2.472, -1.275]}
-          - {after_s: 0.120, completion: 0.927, target: [-2.963, -1.013]}
-          - {after_s: 0.164, completion: 0.981, target: [-2.749, -1.142]}
-          - {after_s: 0.055, completion: 0.983, target: [-3.176, -1.187]}
-          - {after_s: 0.096, completion: 0.871, target: [-2.782, -0.915]}
-          - {after_s: 0.023, completion: 1.000, target: [-1.787, -1.319]}
-          - {after_s: 0.107, completion: 0.906, target: [-1.717, -1.670]}
-          - {after_s: 0.044, completion: 1.000, target: [-1.428, -2.420]}
-          - {after_s: 0.018, completion: 0.975, target: [-0.507, -1.660]}
-          - {after_s: 0.041, completion: 0.965, target: [-1.276, 0.193]}
-          - {after_s: 0.018, completion: 0.852, target: [-1.064, 0.203]}
-          - {after_s: 0.147, completion: 0.965, target: [-3.520, -2.132]}
-          - {after_s: 0.022, completion: 0.848, target: [-3.220, 0.193]}
-          - {after_s: 0.110, completion: 0.930, target: [-2.593, 0.244]}
-          - {after_s: 0.090, completion: 0.993, target: [-2.579, 0.922]}
-          - {after_s: 0.010, completion: 0.993, target: [-1.803, 0.045]}
-      - start: [-1.803, 0.045]
-        target: [-1.903, -0.766]
-        timeout_s: 31.1
-        changes:
-          - {after_s: 0.009, completion: 0.833, target: [-3.277, 0.900]}
-          - {after_s: 0.201, completion: 0.752, target: [-1.171, -1.407]}
-          - {after_s: 0.053, completion: 0.998, target: [2.375, 0.108]}
-      - start: [2.375, 0.108]
-        target: [2.181, -1.935]
-        timeout_s: 15.4
-        changes:
-          - {after_s: 0.075, completion: 0.950, target: [2.309, -1.734]}
-      - start: [2.309, -1.734]
-        target: [2.000, 0.113]
-        timeout_s: 21.3
-        changes:
-          - {after_s: 0.070, completion: 0.974, target: [2.520, 2.078]}
-          - {after_s: 0.029, completion: 0.604, target: [2.334, 1.484]}
-          - {after_s: 0.126, completion: 0.976, target: [3.139, 1.202]}
-          - {after_s: 0.387, completion: 0.991, target: [3.250, 0.714]}
-          - {after_s: 0.007, completion: 0.798, target: [2.650, 1.514]}
-          - {after_s: 0.013, completion: 0.859, target: [2.954, 1.364]}
-      - start: [2.954, 1.364]
-        target: [2.931, 1.303]
-        timeout_s: 39.0
-        changes:
-          - {after_s: 0.002, completion: 0.955, target: [1.089, -0.099]}
-          - {after_s: 0.008, completion: 0.960, target: [-3.294, 0.761]}
-          - {after_s: 0.008, completion: 0.962, target: [-4.024, 1.760]}
-          - {after_s: 0.038, completion: 0.938, target: [-3.456, 1.493]}
-          - {after_s: 0.618, completion: 0.985, target: [-3.104, 0.672]}
-          - {after_s: 0.051, completion: 0.944, target: [-4.212, 1.357]}
-          - {after_s: 0.024, completion: 0.997, target: [-2.880, 0.539]}
-          - {after_s: 0.149, completion: 0.940, target: [-2.605, 0.806]}
-          - {after_s: 0.040, completion: 0.974, target: [-3.513, 1.345]}
-          - {after_s: 0.082, completion: 0.995, target: [-2.848, 1.721]}
-          - {after_s: 0.069, completion: 0.928, target: [-1.903, 2.530]}
-          - {after_s: 0.007, completion: 0.988, target: [-2.243, 0.881]}
-          - {after_s: 0.009, completion: 0.665, target: [0.765, -0.582]}
-          - {after_s: 0.154, completion: 0.894, target: [1.458, 0.149]}
-          - {after_s: 0.069, completion: 0.989, target: [1.398, 0.154]}
-          - {after_s: 0.024, completion: 0.824, target: [-3.217, -2.306]}
-          - {after_s: 0.019, completion: 0.972, target: [-3.151, -2.499]}
-          - {after_s: 0.743, completion: 0.980, target: [-3.763, -1.760]}
-          - {after_s: 0.028, completion: 0.952, target: [-3.678, -1.459]}
-      - start: [-3.678, -1.459]
-        target: [-3.713, -1.411]
+          - {after_s: 0.183, completion: 0.223, target: [1.580, 1.529]}
+          - {after_s: 0.066, completion: 0.000, target: [1.350, 1.410]}
+          - {after_s: 0.066, completion: 0.000, target: [1.251, 1.600]}
+          - {after_s: 0.033, completion: 0.000, target: [1.467, 1.075]}
+          - {after_s: 0.050, completion: 0.015, target: [2.322, -0.204]}
+          - {after_s: 0.033, completion: 0.001, target: [0.713, 1.471]}
+          - {after_s: 0.066, completion: 0.003, target: [0.888, 1.246]}
+          - {after_s: 0.750, completion: 0.921, target: [1.120, 1.092]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.116, 0.685]}
+          - {after_s: 0.066, completion: 0.020, target: [0.439, 1.506]}
+          - {after_s: 0.250, completion: 0.204, target: [3.010, -1.658]}
+          - {after_s: 0.033, completion: 0.000, target: [0.467, 1.258]}
+          - {after_s: 0.083, completion: 0.254, target: [0.369, 0.611]}
+          - {after_s: 0.116, completion: 0.018, target: [3.248, -2.287]}
+          - {after_s: 0.016, completion: 0.000, target: [0.362, 1.084]}
+          - {after_s: 0.033, completion: 0.067, target: [-3.746, 1.194]}
+          - {after_s: 0.016, completion: 0.003, target: [2.586, 0.390]}
+          - {after_s: 0.150, completion: 0.000, target: [-0.291, 1.840]}
+          - {after_s: 0.050, completion: 0.006, target: [0.159, 1.043]}
+          - {after_s: 0.083, completion: 0.158, target: [3.049, 1.485]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.436, -1.163]}
+          - {after_s: 0.166, completion: 0.044, target: [0.605, 0.327]}
+          - {after_s: 0.016, completion: 0.007, target: [0.361, 1.240]}
+          - {after_s: 0.033, completion: 0.000, target: [0.238, 1.288]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.183, 2.649]}
+          - {after_s: 0.150, completion: 0.000, target: [-0.461, 1.749]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.095, 0.719]}
+          - {after_s: 0.050, completion: 0.118, target: [-0.761, 1.884]}
+          - {after_s: 0.016, completion: 0.004, target: [0.869, 1.773]}
+          - {after_s: 0.083, completion: 0.000, target: [-0.317, -0.267]}
+          - {after_s: 0.133, completion: 0.019, target: [-2.335, 2.132]}
+          - {after_s: 0.016, completion: 0.002, target: [0.143, 1.378]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.232, 0.274]}
+          - {after_s: 0.033, completion: 0.025, target: [-2.115, -2.666]}
+          - {after_s: 0.583, completion: 0.172, target: [3.037, -2.497]}
+          - {after_s: 0.016, completion: 0.001, target: [-0.790, 0.285]}
+          - {after_s: 0.350, completion: 0.000, target: [-0.885, -0.211]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.127, -2.183]}
+          - {after_s: 0.083, completion: 0.047, target: [-0.743, -0.184]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.561, -0.747]}
+          - {after_s: 0.083, completion: 0.000, target: [-1.770, -1.020]}
+          - {after_s: 0.033, completion: 0.047, target: [-1.761, -0.790]}
+          - {after_s: 0.016, completion: 0.022, target: [-1.035, -1.057]}
+          - {after_s: 0.333, completion: 0.483, target: [0.762, -2.684]}
+          - {after_s: 0.016, completion: 0.004, target: [-2.224, -0.755]}
+          - {after_s: 0.200, completion: 0.000, target: [0.705, -1.825]}
+          - {after_s: 0.016, completion: 0.002, target: [1.613, 1.253]}
+          - {after_s: 0.300, completion: 0.000, target: [-0.106, -2.058]}
+          - {after_s: 0.033, completion: 0.007, target: [3.064, -2.255]}
+          - {after_s: 0.050, completion: 0.005, target: [-0.614, 0.344]}
+          - {after_s: 0.033, completion: 0.004, target: [-0.917, -0.972]}
+          - {after_s: 0.083, completion: 0.093, target: [-0.685, -1.085]}
+          - {after_s: 0.050, completion: 0.080, target: [-1.288, -0.832]}
+          - {after_s: 1.933, completion: 0.999, target: [-1.060, -0.557]}
+          - {after_s: 0.516, completion: 0.732, target: [-1.841, -1.360]}
+          - {after_s: 0.066, completion: 0.000, target: [-1.057, -0.454]}
+          - {after_s: 0.016, completion: 0.058, target: [-1.118, 1.855]}
+          - {after_s: 0.016, completion: 0.003, target: [-0.936, -1.172]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.786, 0.361]}
+          - {after_s: 0.033, completion: 0.012, target: [-1.157, 0.409]}
+          - {after_s: 0.216, completion: 0.105, target: [-1.531, -0.873]}
+          - {after_s: 0.083, completion: 0.000, target: [-0.832, -0.423]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.316, -0.369]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.869, -1.339]}
+          - {after_s: 0.100, completion: 0.000, target: [-2.660, -1.111]}
+          - {after_s: 0.250, completion: 0.007, target: [-0.138, -2.208]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.045, 1.492]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.659, 0.007]}
+          - {after_s: 0.083, completion: 0.000, target: [-3.238, 1.999]}
+          - {after_s: 0.033, completion: 0.003, target: [-2.476, -0.011]}
+          - {after_s: 0.083, completion: 0.023, target: [-3.954, -1.876]}
+          - {after_s: 0.050, completion: 0.006, target: [-1.224, 0.303]}
+          - {after_s: 0.016, completion: 0.001, target: [1.991, 2.566]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.724, 0.012]}
+          - {after_s: 0.016, completion: 0.008, target: [-1.520, 1.334]}
+          - {after_s: 0.133, completion: 0.014, target: [-1.490, 0.021]}
+          - {after_s: 0.116, completion: 0.303, target: [-1.689, 0.089]}
+          - {after_s: 0.033, completion: 0.079, target: [-1.944, 0.267]}
+          - {after_s: 0.866, completion: 0.992, target: [1.441, -0.873]}
+          - {after_s: 0.083, completion: 0.002, target: [-2.298, -0.117]}
+          - {after_s: 0.083, completion: 0.000, target: [-0.861, -0.664]}
+          - {after_s: 0.050, completion: 0.007, target: [-1.089, 1.912]}
+          - {after_s: 0.050, completion: 0.000, target: [-3.205, -0.374]}
+          - {after_s: 0.033, completion: 0.000, target: [2.787, 0.875]}
+          - {after_s: 0.633, completion: 0.109, target: [-1.366, -0.343]}
+          - {after_s: 0.116, completion: 0.000, target: [-1.954, -1.186]}
+          - {after_s: 0.433, completion: 0.000, target: [1.381, -1.036]}
+          - {after_s: 0.016, completion: 0.007, target: [-0.495, -0.394]}
+          - {after_s: 0.016, completion: 0.023, target: [-2.027, 0.012]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.236, 0.507]}
+          - {after_s: 0.300, completion: 0.000, target: [-0.878, -0.183]}
+          - {after_s: 0.033, completion: 0.009, target: [-0.075, 0.215]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.743, -0.105]}
+          - {after_s: 0.316, completion: 0.575, target: [-0.583, 0.092]}
+          - {after_s: 0.016, completion: 0.000, target: [4.195, -1.884]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.855, 0.467]}
+          - {after_s: 0.100, completion: 0.029, target: [-0.860, 0.610]}
+          - {after_s: 0.050, completion: 0.016, target: [-0.912, -0.171]}
+          - {after_s: 0.033, completion: 0.050, target: [-0.811, 0.168]}
+          - {after_s: 0.383, completion: 0.835, target: [-1.106, 0.492]}
+          - {after_s: 0.416, completion: 0.426, target: [-0.378, 0.760]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.665, 1.533]}
+          - {after_s: 0.033, completion: 0.012, target: [-1.336, 0.598]}
+          - {after_s: 0.050, completion: 0.112, target: [2.967, 1.911]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.960, 0.553]}
+          - {after_s: 0.066, completion: 0.053, target: [-1.836, -0.077]}
+          - {after_s: 0.100, completion: 0.018, target: [-1.096, 0.812]}
+          - {after_s: 0.133, completion: 0.100, target: [-2.964, 0.458]}
+          - {after_s: 0.066, completion: 0.018, target: [-1.395, 0.894]}
+          - {after_s: 0.016, completion: 0.035, target: [-0.182, 0.278]}
+          - {after_s: 0.150, completion: 0.000, target: [-0.176, 0.985]}
+          - {after_s: 0.216, completion: 0.000, target: [-0.023, 1.012]}
+          - {after_s: 0.133, completion: 0.049, target: [-1.066, 1.240]}
+          - {after_s: 0.183, completion: 0.272, target: [-0.624, 0.036]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.477, 0.813]}
+          - {after_s: 0.266, completion: 0.000, target: [-1.003, 1.106]}
+      - start: [-1.003, 1.106]
+        target: [-1.090, 1.354]
         timeout_s: 38.2
         changes:
-          - {after_s: 0.014, completion: 0.989, target: [-3.644, -1.639]}
-          - {after_s: 0.030, completion: 0.638, target: [-3.296, -2.124]}
-          - {after_s: 0.009, completion: 0.739, target: [-2.322, -2.627]}
-          - {after_s: 0.034, completion: 0.942, target: [-3.194, -2.721]}
-          - {after_s: 0.028, completion: 0.996, target: [-3.128, -2.476]}
-          - {after_s: 0.032, completion: 0.954, target: [-1.790, -2.091]}
-          - {after_s: 0.152, completion: 0.985, target: [-1.575, -1.894]}
-          - {after_s: 0.013, completion: 0.748, target: [-2.491, -0.325]}
-          - {after_s: 0.057, completion: 0.379, target: [-1.574, -1.207]}
-          - {after_s: 0.026, completion: 0.961, target: [1.801, 0.485]}
-          - {after_s: 0.006, completion: 1.000, target: [3.213, 0.427]}
-          - {after_s: 0.014, completion: 0.946, target: [1.637, 1.614]}
-          - {after_s: 0.176, completion: 0.904, target: [-2.315, 1.486]}
-          - {after_s: 0.079, completion: 0.794, target: [-1.487, 1.329]}
-          - {after_s: 0.042, completion: 0.927, target: [-2.388, 1.121]}
-          - {after_s: 0.081, completion: 0.989, target: [-2.156, 0.578]}
-          - {after_s: 0.059, completion: 0.739, target: [-0.681, 0.502]}
-          - {after_s: 0.012, completion: 0.796, target: [-2.244, 0.517]}
-          - {after_s: 1.193, completion: 0.993, target: [-2.676, -0.026]}
-          - {after_s: 0.035, completion: 0.998, target: [-1.016, -0.021]}
-          - {after_s: 0.034, completion: 0.952, target: [-2.560, -0.897]}
-          - {after_s: 0.087, completion: 0.991, target: [-2.127, -0.536]}
-          - {after_s: 0.040, completion: 1.000, target: [-2.303, -0.426]}
-          - {after_s: 0.114, completion: 0.862, target: [-2.416, 1.429]}
-          - {after_s: 0.032, completion: 0.993, target: [1.195, 0.816]}
-          - {after_s: 0.176, completion: 0.757, target: [-0.090, 0.318]}
-          - {after_s: 0.089, completion: 0.978, target: [0.303, 0.332]}
-          - {after_s: 0.274, completion: 0.877, target: [2.404, -2.589]}
-          - {after_s: 0.058, completion: 0.936, target: [3.202, -1.468]}
-          - {after_s: 0.041, completion: 1.000, target: [1.956, -0.849]}
-          - {after_s: 0.021, completion: 0.921, target: [1.707, -0.992]}
-          - {after_s: 0.018, completion: 0.914, target: [2.003, -2.479]}
-          - {after_s: 0.014, completion: 0.923, target: [1.849, -2.495]}
-          - {after_s: 0.013, completion: 0.976, target: [3.153, -1.622]}
-          - {after_s: 0.010, completion: 0.963, target: [2.279, -1.302]}
-          - {after_s: 0.170, completion: 0.975, target: [2.536, -1.931]}
-          - {after_s: 0.188, completion: 0.965, target: [2.866, -2.190]}
-          - {after_s: 0.159, completion: 0.907, target: [2.868, -0.558]}
-          - {after_s: 0.024, completion: 0.853, target: [2.831, -1.487]}
-          - {after_s: 0.014, completion: 0.966, target: [-2.974, -0.430]}
-          - {after_s: 0.302, completion: 0.741, target: [-1.911, 0.075]}
-          - {after_s: 0.038, completion: 0.956, target: [4.079, 1.492]}
-          - {after_s: 0.015, completion: 0.976, target: [0.741, -2.182]}
-          - {after_s: 0.067, completion: 0.828, target: [1.046, -2.134]}
-          - {after_s: 0.132, completion: 0.878, target: [0.966, -1.200]}
-          - {after_s: 0.024, completion: 0.996, target: [-0.435, -2.019]}
-          - {after_s: 0.004, completion: 0.861, target: [-1.593, 2.409]}
-          - {after_s: 0.030, completion: 0.848, target: [-1.847, -1.620]}
-          - {after_s: 0.146, completion: 0.932, target: [-0.816, -0.965]}
-          - {after_s: 0.027, completion: 0.951, target: [-1.598, -2.066]}
-          - {after_s: 0.101, completion: 0.952, target: [-1.221, -2.051]}
-          - {after_s: 0.020, completion: 0.782, target: [-2.976, 1.793]}
-          - {after_s: 0.087, completion: 0.810, target: [-2.766, 1.294]}
-          - {after_s: 0.037, completion: 0.602, target: [-2.917, 1.102]}
-          - {after_s: 0.019, completion: 1.000, target: [-0.589, 2.702]}
-          - {after_s: 0.171, completion: 0.977, target: [-0.130, 1.989]}
-          - {after_s: 0.027, completion: 0.816, target: [-0.275, 2.556]}
-          - {after_s: 0.098, completion: 0.839, target: [-1.168, 2.294]}
-          - {after_s: 0.103, completion: 0.973, target: [-2.700, 0.418]}
-          - {after_s: 0.061, completion: 0.993, target: [-2.561, 0.322]}
-          - {after_s: 0.038, completion: 0.932, target: [-2.593, 0.186]}
-          - {after_s: 0.081, completion: 0.971, target: [-0.443, 1.756]}
-          - {after_s: 0.043, completion: 0.901, target: [-0.531, 1.667]}
-          - {after_s: 0.175, completion: 0.908, target: [-0.169, 1.038]}
-          - {after_s: 0.020, completion: 0.923, target: [-2.690, 1.932]}
-          - {after_s: 0.038, completion: 0.993, target: [-2.931, 1.858]}
-          - {after_s: 0.038, completion: 0.999, target: [-0.201, 2.340]}
-          - {after_s: 0.087, completion: 0.992, target: [0.191, 2.290]}
-          - {after_s: 0.179, completion: 1.000, target: [-0.088, 1.628]}
-          - {after_s: 0.027, completion: 0.949, target: [0.112, 1.225]}
-          - {after_s: 0.019, completion: 0.848, target: [-0.162, 1.032]}
-          - {after_s: 0.015, completion: 0.856, target: [-0.127, 1.250]}
-          - {after_s: 0.044, completion: 0.962, target: [0.003, 1.264]}
-          - {after_s: 0.042, completion: 0.932, target: [3.188, 1.405]}
-          - {after_s: 0.017, completion: 0.727, target: [2.927, 0.904]}
-          - {after_s: 0.346, completion: 0.828, target: [2.028, -1.256]}
-          - {after_s: 0.006, completion: 0.970, target: [2.091, -0.002]}
-          - {after_s: 0.014, completion: 0.942, target: [1.894, 0.351]}
-      - start: [1.894, 0.351]
-        target: [1.925, 0.276]
-        timeout_s: 23.5
+          - {after_s: 0.016, completion: 0.000, target: [-1.995, 1.177]}
+          - {after_s: 0.033, completion: 0.000, target: [-4.194, -1.502]}
+          - {after_s: 0.150, completion: 0.003, target: [-1.411, 0.889]}
+          - {after_s: 0.016, completion: 0.012, target: [-0.892, 0.777]}
+          - {after_s: 0.100, completion: 0.005, target: [-1.619, 0.888]}
+          - {after_s: 0.016, completion: 0.014, target: [-2.624, 1.913]}
+          - {after_s: 0.083, completion: 0.003, target: [3.824, 1.757]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.987, 2.013]}
+          - {after_s: 0.033, completion: 0.001, target: [-1.258, -0.200]}
+          - {after_s: 0.016, completion: 0.005, target: [-1.706, 1.106]}
+          - {after_s: 0.083, completion: 0.055, target: [-1.381, 0.344]}
+          - {after_s: 0.066, completion: 0.032, target: [-1.667, 1.083]}
+          - {after_s: 0.050, completion: 0.064, target: [-0.754, -0.901]}
+          - {after_s: 0.283, completion: 0.033, target: [-1.904, 2.326]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.885, 2.326]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.836, 1.439]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.809, 0.443]}
+          - {after_s: 0.600, completion: 0.988, target: [-0.902, 0.103]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.997, 0.044]}
+          - {after_s: 0.100, completion: 0.025, target: [-1.661, 0.533]}
+          - {after_s: 0.083, completion: 0.000, target: [-3.963, 1.686]}
+          - {after_s: 0.183, completion: 0.000, target: [-2.740, 2.666]}
+          - {after_s: 0.050, completion: 0.003, target: [-2.640, 2.058]}
+          - {after_s: 0.033, completion: 0.005, target: [-2.395, 0.366]}
+          - {after_s: 0.050, completion: 0.041, target: [-1.837, 0.739]}
+          - {after_s: 0.066, completion: 0.042, target: [-1.632, 0.676]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.485, -0.279]}
+          - {after_s: 0.100, completion: 0.000, target: [0.293, -0.791]}
+          - {after_s: 0.066, completion: 0.000, target: [-2.331, 0.391]}
+          - {after_s: 0.033, completion: 0.043, target: [-0.667, -0.635]}
+          - {after_s: 0.100, completion: 0.000, target: [0.818, -0.666]}
+          - {after_s: 0.116, completion: 0.000, target: [-2.881, 0.191]}
+          - {after_s: 0.066, completion: 0.003, target: [-2.656, -0.290]}
+          - {after_s: 0.016, completion: 0.002, target: [-1.194, 0.482]}
+          - {after_s: 0.083, completion: 0.001, target: [-1.867, -0.616]}
+          - {after_s: 0.016, completion: 0.005, target: [-1.859, 0.188]}
+          - {after_s: 0.033, completion: 0.025, target: [-2.490, 0.475]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.257, 1.014]}
+          - {after_s: 0.166, completion: 0.005, target: [-1.022, 1.057]}
+          - {after_s: 0.016, completion: 0.004, target: [-3.229, 0.027]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.446, -2.541]}
+          - {after_s: 0.016, completion: 0.001, target: [-3.836, 2.114]}
+          - {after_s: 0.066, completion: 0.000, target: [-1.912, 0.429]}
+          - {after_s: 0.033, completion: 0.122, target: [-2.295, 1.223]}
+          - {after_s: 0.050, completion: 0.000, target: [-2.937, 0.209]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.498, -0.330]}
+          - {after_s: 0.116, completion: 0.005, target: [3.689, 2.158]}
+          - {after_s: 0.033, completion: 0.002, target: [-1.921, 0.217]}
+          - {after_s: 0.650, completion: 0.912, target: [-1.233, 0.169]}
+          - {after_s: 0.033, completion: 0.000, target: [4.249, 1.900]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.610, 0.349]}
+          - {after_s: 0.066, completion: 0.006, target: [-0.836, -0.334]}
+          - {after_s: 0.133, completion: 0.000, target: [-0.153, 0.633]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.335, 0.332]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.216, -0.531]}
+          - {after_s: 0.050, completion: 0.006, target: [0.331, -1.106]}
+          - {after_s: 0.066, completion: 0.006, target: [-3.291, 0.670]}
+          - {after_s: 0.083, completion: 0.000, target: [-0.072, 0.327]}
+          - {after_s: 0.050, completion: 0.004, target: [-2.128, 0.595]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.533, -1.017]}
+          - {after_s: 0.016, completion: 0.002, target: [-0.267, -1.742]}
+          - {after_s: 0.016, completion: 0.002, target: [0.796, 2.436]}
+          - {after_s: 0.033, completion: 0.000, target: [0.346, 0.508]}
+          - {after_s: 0.016, completion: 0.001, target: [-1.509, 0.141]}
+          - {after_s: 0.133, completion: 0.084, target: [-1.349, -1.329]}
+          - {after_s: 0.016, completion: 0.002, target: [-2.459, -0.709]}
+          - {after_s: 0.133, completion: 0.000, target: [-1.803, 1.080]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.078, -0.009]}
+          - {after_s: 0.083, completion: 0.000, target: [-1.717, 0.068]}
+      - start: [-1.717, 0.068]
+        target: [-2.459, 1.234]
+        timeout_s: 20.7
         changes:
-          - {after_s: 0.028, completion: 0.966, target: [2.085, 0.443]}
-          - {after_s: 0.117, completion: 0.942, target: [2.413, 1.985]}
-          - {after_s: 0.025, completion: 0.781, target: [2.663, 1.596]}
-          - {after_s: 0.027, completion: 0.589, target: [1.281, 1.035]}
-          - {after_s: 0.043, completion: 0.641, target: [-1.515, 1.355]}
-          - {after_s: 0.044, completion: 0.953, target: [-1.501, 0.658]}
-          - {after_s: 0.024, completion: 0.797, target: [-0.815, -0.144]}
-          - {after_s: 0.085, completion: 0.940, target: [-0.431, -0.072]}
-          - {after_s: 0.069, completion: 0.998, target: [-3.215, 0.001]}
-          - {after_s: 0.106, completion: 0.885, target: [-2.772, -1.176]}
-          - {after_s: 0.055, completion: 0.983, target: [-1.994, -0.921]}
-          - {after_s: 0.034, completion: 0.952, target: [-0.525, 0.569]}
-          - {after_s: 0.043, completion: 0.820, target: [0.210, -2.299]}
-          - {after_s: 0.042, completion: 0.992, target: [2.641, 0.145]}
-          - {after_s: 0.076, completion: 0.986, target: [0.937, -0.057]}
-          - {after_s: 0.393, completion: 0.989, target: [0.365, 0.098]}
-          - {after_s: 0.033, completion: 0.984, target: [0.294, 0.578]}
-      - start: [0.294, 0.578]
-        target: [0.483, 0.670]
-        timeout_s: 38.4
+          - {after_s: 0.033, completion: 0.000, target: [-0.283, -1.562]}
+          - {after_s: 0.100, completion: 0.000, target: [2.118, 2.433]}
+          - {after_s: 0.700, completion: 0.137, target: [-0.350, 0.804]}
+      - start: [-0.350, 0.804]
+        target: [-0.361, 0.757]
+        timeout_s: 35.6
         changes:
-          - {after_s: 0.304, completion: 0.896, target: [2.177, -0.397]}
-          - {after_s: 0.300, completion: 0.910, target: [2.880, -0.715]}
-          - {after_s: 0.074, completion: 0.986, target: [2.302, -0.625]}
-          - {after_s: 0.047, completion: 0.771, target: [1.019, -0.513]}
-          - {after_s: 0.570, completion: 0.976, target: [0.653, -0.557]}
-          - {after_s: 0.007, completion: 0.974, target: [0.809, -0.846]}
-          - {after_s: 0.023, completion: 0.833, target: [1.220, -1.721]}
-          - {after_s: 0.218, completion: 0.991, target: [0.860, -2.132]}
-          - {after_s: 0.013, completion: 0.961, target: [1.699, -2.372]}
-          - {after_s: 0.005, completion: 0.918, target: [3.483, -2.329]}
-          - {after_s: 0.011, completion: 0.750, target: [1.781, -1.991]}
-          - {after_s: 0.028, completion: 0.876, target: [1.599, -2.670]}
-          - {after_s: 0.041, completion: 0.856, target: [1.015, -2.659]}
-          - {after_s: 0.047, completion: 0.693, target: [3.484, -1.328]}
-          - {after_s: 0.007, completion: 0.979, target: [2.909, -0.605]}
-          - {after_s: 0.056, completion: 0.999, target: [2.535, -0.448]}
-          - {after_s: 0.096, completion: 0.956, target: [2.779, -0.853]}
-          - {after_s: 0.083, completion: 0.980, target: [0.697, -1.792]}
-          - {after_s: 0.052, completion: 0.999, target: [0.863, -1.958]}
-          - {after_s: 0.011, completion: 0.879, target: [0.785, -1.248]}
-          - {after_s: 0.049, completion: 0.909, target: [0.855, -2.340]}
-          - {after_s: 0.469, completion: 0.936, target: [1.495, -2.197]}
-          - {after_s: 0.179, completion: 0.931, target: [2.009, -1.117]}
-          - {after_s: 0.266, completion: 0.486, target: [0.596, -1.189]}
-          - {after_s: 0.177, completion: 0.964, target: [0.304, -0.153]}
-          - {after_s: 0.233, completion: 0.834, target: [-2.752, 0.036]}
-          - {after_s: 0.023, completion: 0.852, target: [-1.879, -2.585]}
-          - {after_s: 0.133, completion: 0.824, target: [-0.681, -1.697]}
-          - {after_s: 0.054, completion: 0.992, target: [-2.107, -0.671]}
-          - {after_s: 0.149, completion: 0.891, target: [-1.843, -1.709]}
-          - {after_s: 0.049, completion: 0.766, target: [-1.980, -1.811]}
-          - {after_s: 1.101, completion: 0.899, target: [-1.973, -1.682]}
-          - {after_s: 0.030, completion: 0.969, target: [-2.078, -1.539]}
-          - {after_s: 0.032, completion: 0.963, target: [1.603, -2.397]}
-          - {after_s: 0.073, completion: 0.744, target: [-1.346, -1.919]}
-          - {after_s: 0.065, completion: 0.989, target: [-1.258, -0.484]}
-          - {after_s: 0.054, completion: 0.995, target: [-1.945, 0.394]}
-          - {after_s: 0.226, completion: 0.975, target: [-0.838, -0.778]}
-          - {after_s: 0.331, completion: 0.894, target: [-0.110, -0.879]}
-          - {after_s: 0.101, completion: 0.956, target: [-0.644, -2.220]}
-          - {after_s: 0.076, completion: 0.934, target: [-0.836, -2.317]}
-          - {after_s: 0.048, completion: 0.995, target: [-1.671, -2.232]}
-          - {after_s: 0.013, completion: 0.915, target: [-1.928, -2.109]}
-          - {after_s: 0.046, completion: 0.992, target: [-3.228, -1.017]}
-          - {after_s: 0.905, completion: 0.989, target: [-3.309, -1.038]}
-          - {after_s: 0.057, completion: 0.979, target: [-1.213, 0.414]}
-          - {after_s: 0.034, completion: 0.990, target: [-0.974, 0.154]}
-          - {after_s: 0.011, completion: 0.890, target: [0.368, 0.662]}
-          - {after_s: 0.121, completion: 0.734, target: [1.039, 1.244]}
-          - {after_s: 0.025, completion: 0.927, target: [1.230, 1.429]}
-          - {after_s: 0.106, completion: 0.899, target: [-2.990, 1.459]}
-          - {after_s: 0.012, completion: 0.989, target: [-2.687, 1.451]}
-          - {after_s: 0.084, completion: 0.855, target: [-1.792, 1.102]}
-          - {after_s: 0.019, completion: 0.874, target: [-1.727, 0.705]}
-          - {after_s: 0.069, completion: 0.846, target: [-1.642, 1.093]}
-          - {after_s: 0.136, completion: 0.998, target: [-2.129, 0.082]}
-          - {after_s: 0.023, completion: 0.913, target: [-1.151, -1.094]}
-          - {after_s: 0.317, completion: 0.942, target: [-0.095, -1.427]}
-          - {after_s: 0.018, completion: 0.722, target: [-0.261, -1.187]}
-          - {after_s: 0.419, completion: 0.991, target: [-2.038, 0.578]}
-          - {after_s: 0.015, completion: 0.598, target: [-1.257, -0.061]}
-          - {after_s: 0.011, completion: 0.989, target: [-2.038, -1.086]}
-          - {after_s: 0.027, completion: 0.887, target: [-0.799, 1.812]}
-          - {after_s: 0.032, completion: 0.838, target: [-1.050, 1.723]}
-          - {after_s: 0.058, completion: 0.990, target: [-1.053, 2.077]}
-          - {after_s: 0.033, completion: 0.999, target: [-1.839, 1.075]}
-          - {after_s: 0.014, completion: 0.960, target: [-1.313, 1.376]}
-          - {after_s: 0.016, completion: 0.895, target: [-1.378, 1.248]}
-          - {after_s: 0.054, completion: 0.942, target: [-1.111, 1.322]}
-          - {after_s: 0.015, completion: 0.879, target: [-0.508, 1.690]}
-          - {after_s: 0.033, completion: 0.887, target: [-0.366, 1.307]}
-          - {after_s: 0.225, completion: 0.893, target: [-0.471, 2.722]}
-          - {after_s: 0.051, completion: 0.995, target: [-0.408, 2.560]}
-          - {after_s: 0.041, completion: 0.993, target: [-0.226, 2.177]}
-          - {after_s: 0.086, completion: 0.902, target: [-0.706, 1.979]}
-          - {after_s: 0.031, completion: 0.890, target: [-0.058, 2.154]}
-          - {after_s: 0.205, completion: 0.895, target: [-0.080, 0.984]}
-          - {after_s: 0.034, completion: 0.988, target: [-0.048, 0.824]}
-          - {after_s: 0.070, completion: 0.916, target: [2.280, -1.996]}
-          - {after_s: 0.150, completion: 0.989, target: [1.856, -1.350]}
-          - {after_s: 0.057, completion: 0.875, target: [2.039, -1.567]}
-          - {after_s: 0.028, completion: 0.969, target: [1.149, -2.467]}
-          - {after_s: 0.069, completion: 0.661, target: [2.364, -2.140]}
-          - {after_s: 0.106, completion: 0.998, target: [3.204, -1.228]}
-          - {after_s: 0.015, completion: 0.995, target: [3.230, -1.426]}
-          - {after_s: 0.162, completion: 0.926, target: [0.584, -1.200]}
-          - {after_s: 0.046, completion: 0.843, target: [1.836, -1.671]}
-          - {after_s: 0.004, completion: 0.828, target: [2.481, -0.713]}
-          - {after_s: 0.025, completion: 0.828, target: [-1.804, -1.074]}
-          - {after_s: 0.066, completion: 0.983, target: [-1.781, -1.604]}
-          - {after_s: 0.131, completion: 0.992, target: [-1.784, -2.740]}
-          - {after_s: 0.199, completion: 0.431, target: [-1.026, -2.143]}
-          - {after_s: 0.011, completion: 0.868, target: [-0.457, -1.667]}
-          - {after_s: 0.124, completion: 0.741, target: [-0.707, -2.556]}
-          - {after_s: 0.024, completion: 1.000, target: [-1.483, -1.717]}
-          - {after_s: 0.013, completion: 0.977, target: [-1.051, -1.337]}
-          - {after_s: 0.060, completion: 1.000, target: [-0.584, -2.591]}
-          - {after_s: 0.127, completion: 0.988, target: [-0.449, -2.631]}
-          - {after_s: 0.047, completion: 0.963, target: [-1.377, -1.887]}
-      - start: [-1.377, -1.887]
-        target: [-1.369, -1.996]
-        timeout_s: 21.6
+          - {after_s: 0.016, completion: 0.000, target: [-0.168, 0.413]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.231, 0.813]}
+          - {after_s: 0.083, completion: 0.005, target: [-1.032, -0.396]}
+          - {after_s: 0.033, completion: 0.002, target: [-0.786, 1.148]}
+          - {after_s: 0.150, completion: 0.000, target: [3.208, 1.965]}
+          - {after_s: 0.100, completion: 0.000, target: [0.410, 0.315]}
+          - {after_s: 0.133, completion: 0.003, target: [0.018, 1.526]}
+          - {after_s: 0.083, completion: 0.016, target: [-0.909, 0.291]}
+          - {after_s: 0.033, completion: 0.000, target: [3.944, 1.842]}
+          - {after_s: 0.016, completion: 0.002, target: [0.411, 0.993]}
+          - {after_s: 0.100, completion: 0.072, target: [-0.269, -1.915]}
+          - {after_s: 0.016, completion: 0.000, target: [1.964, 1.329]}
+          - {after_s: 0.250, completion: 0.105, target: [-0.951, -1.627]}
+          - {after_s: 0.033, completion: 0.000, target: [0.394, 1.441]}
+          - {after_s: 0.033, completion: 0.049, target: [-0.469, 1.167]}
+          - {after_s: 0.133, completion: 0.000, target: [0.143, 0.933]}
+          - {after_s: 0.083, completion: 0.000, target: [1.529, 2.703]}
+          - {after_s: 0.166, completion: 0.061, target: [2.418, 1.971]}
+          - {after_s: 0.133, completion: 0.072, target: [0.320, 1.522]}
+          - {after_s: 0.050, completion: 0.000, target: [-2.024, -2.527]}
+          - {after_s: 0.066, completion: 0.000, target: [4.000, 1.935]}
+          - {after_s: 0.066, completion: 0.025, target: [-0.616, 1.199]}
+          - {after_s: 0.133, completion: 0.000, target: [-4.238, 1.813]}
+          - {after_s: 0.033, completion: 0.000, target: [1.023, 0.356]}
+          - {after_s: 0.083, completion: 0.000, target: [1.511, 2.090]}
+          - {after_s: 0.183, completion: 0.192, target: [0.471, 0.930]}
+          - {after_s: 0.116, completion: 0.000, target: [-1.111, 1.980]}
+          - {after_s: 0.066, completion: 0.000, target: [1.266, 2.053]}
+          - {after_s: 0.033, completion: 0.049, target: [0.839, 1.555]}
+          - {after_s: 0.033, completion: 0.000, target: [1.354, 1.600]}
+          - {after_s: 0.533, completion: 0.000, target: [1.421, 2.659]}
+          - {after_s: 0.083, completion: 0.000, target: [1.700, 1.864]}
+          - {after_s: 0.116, completion: 0.000, target: [2.241, -1.112]}
+          - {after_s: 0.033, completion: 0.006, target: [2.206, 0.508]}
+          - {after_s: 0.033, completion: 0.009, target: [1.236, 1.255]}
+          - {after_s: 0.133, completion: 0.159, target: [0.611, 2.074]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.091, -0.574]}
+          - {after_s: 1.266, completion: 0.778, target: [-1.124, -0.598]}
+      - start: [-1.124, -0.598]
+        target: [2.953, -1.772]
+        timeout_s: 36.6
         changes:
-          - {after_s: 0.022, completion: 0.703, target: [-0.419, 1.572]}
-          - {after_s: 0.144, completion: 0.806, target: [-1.116, -2.639]}
-          - {after_s: 0.002, completion: 0.996, target: [-0.677, -2.468]}
-          - {after_s: 0.026, completion: 0.930, target: [-1.613, -2.265]}
-          - {after_s: 0.044, completion: 0.872, target: [-1.306, -2.158]}
-          - {after_s: 0.018, completion: 0.842, target: [-0.320, -2.213]}
-          - {after_s: 0.319, completion: 0.962, target: [-0.401, -1.681]}
-      - start: [-0.401, -1.681]
-        target: [-0.179, -0.879]
-        timeout_s: 26.7
+          - {after_s: 0.083, completion: 0.000, target: [-0.117, -1.110]}
+          - {after_s: 0.100, completion: 0.015, target: [-0.788, -0.678]}
+          - {after_s: 0.383, completion: 0.845, target: [-1.664, 2.558]}
+          - {after_s: 0.100, completion: 0.000, target: [4.229, 1.866]}
+          - {after_s: 0.033, completion: 0.002, target: [-1.407, -1.199]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.474, -1.221]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.887, -1.127]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.106, -0.768]}
+          - {after_s: 0.050, completion: 0.019, target: [-0.370, -1.025]}
+          - {after_s: 0.066, completion: 0.022, target: [-1.461, -0.988]}
+          - {after_s: 0.133, completion: 0.000, target: [-0.113, 1.713]}
+          - {after_s: 0.100, completion: 0.000, target: [-1.254, -0.444]}
+          - {after_s: 0.216, completion: 0.000, target: [-0.182, 0.765]}
+          - {after_s: 0.016, completion: 0.001, target: [-1.220, -0.270]}
+          - {after_s: 0.016, completion: 0.008, target: [-0.243, -0.035]}
+          - {after_s: 0.233, completion: 0.038, target: [-0.758, -1.043]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.693, -1.405]}
+          - {after_s: 0.016, completion: 0.000, target: [0.778, 1.710]}
+          - {after_s: 0.016, completion: 0.004, target: [-0.809, -1.086]}
+          - {after_s: 0.100, completion: 0.000, target: [-0.896, -0.238]}
+          - {after_s: 0.083, completion: 0.056, target: [0.965, -1.972]}
+          - {after_s: 0.100, completion: 0.000, target: [3.107, -2.637]}
+          - {after_s: 0.150, completion: 0.000, target: [-0.503, -0.836]}
+          - {after_s: 0.233, completion: 0.157, target: [-1.668, -0.690]}
+          - {after_s: 0.016, completion: 0.000, target: [0.729, 0.269]}
+          - {after_s: 0.066, completion: 0.001, target: [0.310, 0.206]}
+          - {after_s: 0.100, completion: 0.000, target: [-1.648, -0.879]}
+          - {after_s: 0.016, completion: 0.000, target: [0.164, -2.182]}
+          - {after_s: 0.033, completion: 0.013, target: [-0.473, -1.088]}
+          - {after_s: 0.083, completion: 0.064, target: [-0.956, -1.429]}
+          - {after_s: 0.016, completion: 0.002, target: [-0.847, -0.968]}
+          - {after_s: 0.033, completion: 0.000, target: [-3.195, -2.281]}
+          - {after_s: 0.516, completion: 0.091, target: [0.344, 1.287]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.449, -1.208]}
+          - {after_s: 0.133, completion: 0.000, target: [-0.471, -2.065]}
+          - {after_s: 0.016, completion: 0.011, target: [-3.423, 1.336]}
+          - {after_s: 0.050, completion: 0.001, target: [-0.635, 0.501]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.354, -1.130]}
+          - {after_s: 0.200, completion: 0.000, target: [-2.614, 0.596]}
+          - {after_s: 0.033, completion: 0.000, target: [0.727, -0.649]}
+          - {after_s: 0.133, completion: 0.000, target: [-1.518, -1.376]}
+          - {after_s: 0.016, completion: 0.003, target: [-0.970, -1.462]}
+      - start: [-0.970, -1.462]
+        target: [-0.896, -1.618]
+        timeout_s: 25.6
         changes:
-          - {after_s: 0.059, completion: 0.429, target: [-1.425, 0.502]}
-          - {after_s: 0.146, completion: 0.820, target: [1.267, -0.852]}
-          - {after_s: 0.042, completion: 0.977, target: [0.041, -1.664]}
-          - {after_s: 0.178, completion: 0.981, target: [0.241, -1.974]}
-          - {after_s: 0.116, completion: 0.927, target: [0.523, -2.473]}
-          - {after_s: 0.007, completion: 0.999, target: [-0.325, -2.194]}
-          - {after_s: 0.102, completion: 0.654, target: [1.883, -2.654]}
-          - {after_s: 0.102, completion: 0.497, target: [2.871, -1.725]}
-          - {after_s: 0.038, completion: 0.764, target: [2.371, -2.095]}
-          - {after_s: 0.004, completion: 0.978, target: [2.191, -2.137]}
-      - start: [2.191, -2.137]
-        target: [3.215, -2.725]
-        timeout_s: 29.7
+          - {after_s: 0.016, completion: 0.000, target: [-2.919, -1.050]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.565, 0.077]}
+          - {after_s: 0.216, completion: 0.018, target: [-0.845, -0.962]}
+          - {after_s: 0.050, completion: 0.035, target: [-0.713, -2.231]}
+          - {after_s: 0.300, completion: 0.000, target: [0.456, -2.456]}
+          - {after_s: 0.050, completion: 0.001, target: [-2.585, -2.554]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.910, -1.524]}
+          - {after_s: 0.133, completion: 0.161, target: [-4.155, -1.485]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.024, -0.693]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.508, -0.959]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.838, -1.474]}
+          - {after_s: 0.066, completion: 0.000, target: [-1.413, -1.307]}
+          - {after_s: 1.000, completion: 0.966, target: [-1.871, -1.347]}
+          - {after_s: 0.066, completion: 0.000, target: [-1.336, -1.552]}
+          - {after_s: 0.016, completion: 0.008, target: [-0.466, -1.739]}
+          - {after_s: 0.016, completion: 0.002, target: [-1.424, -0.544]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.450, -1.579]}
+          - {after_s: 0.083, completion: 0.039, target: [-3.585, 1.710]}
+          - {after_s: 0.066, completion: 0.000, target: [-1.372, -1.110]}
+          - {after_s: 0.133, completion: 0.000, target: [-0.239, -1.675]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.972, 2.484]}
+          - {after_s: 0.083, completion: 0.003, target: [-1.379, -0.026]}
+          - {after_s: 0.050, completion: 0.010, target: [-2.603, -2.272]}
+          - {after_s: 0.183, completion: 0.000, target: [-1.701, -0.925]}
+          - {after_s: 0.050, completion: 0.038, target: [-2.095, -2.171]}
+          - {after_s: 0.016, completion: 0.000, target: [1.438, 0.241]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.120, -0.553]}
+          - {after_s: 0.033, completion: 0.003, target: [-1.504, -1.176]}
+      - start: [-1.504, -1.176]
+        target: [-1.053, -0.660]
+        timeout_s: 17.7
         changes:
-          - {after_s: 0.003, completion: 0.994, target: [3.660, -2.369]}
-          - {after_s: 0.032, completion: 0.852, target: [-0.484, 2.065]}
-          - {after_s: 0.047, completion: 1.000, target: [-1.303, 1.050]}
-          - {after_s: 0.056, completion: 0.927, target: [-0.655, 2.672]}
-          - {after_s: 0.036, completion: 0.953, target: [3.788, 2.184]}
-          - {after_s: 0.618, completion: 0.978, target: [3.903, 2.526]}
-          - {after_s: 0.062, completion: 0.920, target: [3.667, 1.594]}
-          - {after_s: 0.026, completion: 0.679, target: [1.447, -0.237]}
-          - {after_s: 0.091, completion: 0.861, target: [0.457, -2.611]}
-          - {after_s: 0.021, completion: 0.908, target: [2.759, -1.031]}
-          - {after_s: 0.352, completion: 0.895, target: [2.457, -1.036]}
-          - {after_s: 0.102, completion: 0.997, target: [2.505, -1.296]}
-      - start: [2.505, -1.296]
-        target: [3.037, -1.940]
-        timeout_s: 13.1
+          - {after_s: 0.016, completion: 0.000, target: [-1.978, -2.022]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.157, -1.240]}
+          - {after_s: 0.066, completion: 0.000, target: [-1.556, -1.736]}
+          - {after_s: 0.033, completion: 0.006, target: [0.043, 0.524]}
+          - {after_s: 0.150, completion: 0.002, target: [-2.412, -1.266]}
+          - {after_s: 0.033, completion: 0.000, target: [0.878, 0.003]}
+          - {after_s: 0.016, completion: 0.002, target: [0.978, -1.122]}
+          - {after_s: 0.133, completion: 0.022, target: [-0.741, -1.033]}
+          - {after_s: 0.083, completion: 0.082, target: [-1.110, -1.108]}
+      - start: [-1.110, -1.108]
+        target: [-1.174, -1.118]
+        timeout_s: 8.3
         changes:
-          - {after_s: 0.001, completion: 0.997, target: [3.171, -2.310]}
-          - {after_s: 0.912, completion: 0.931, target: [3.211, -2.084]}
-      - start: [3.211, -2.084]
-        target: [2.746, -0.531]
-        timeout_s: 26.2
+          - {after_s: 0.016, completion: 0.000, target: [-1.111, -1.108]}
+      - start: [-1.111, -1.108]
+        target: [-0.950, -0.715]
+        timeout_s: 28.2
         changes:
-          - {after_s: 0.002, completion: 0.665, target: [3.301, -1.246]}
-          - {after_s: 0.096, completion: 0.995, target: [3.107, -1.490]}
-          - {after_s: 0.025, completion: 0.197, target: [-0.563, 0.167]}
-          - {after_s: 0.017, completion: 0.995, target: [-0.084, -0.561]}
-          - {after_s: 0.031, completion: 0.666, target: [-0.343, -0.241]}
-          - {after_s: 0.012, completion: 0.991, target: [-0.689, 0.157]}
-      - start: [-0.689, 0.157]
-        target: [-2.125, 1.208]
-        timeout_s: 25.1
+          - {after_s: 0.100, completion: 0.002, target: [-1.054, -1.876]}
+          - {after_s: 0.233, completion: 0.000, target: [-1.166, -1.359]}
+          - {after_s: 0.083, completion: 0.080, target: [-1.412, -1.073]}
+          - {after_s: 0.250, completion: 0.009, target: [-1.855, -1.360]}
+          - {after_s: 0.050, completion: 0.034, target: [-1.328, -1.345]}
+          - {after_s: 0.016, completion: 0.042, target: [-2.948, -0.793]}
+          - {after_s: 0.750, completion: 0.610, target: [0.721, -1.717]}
+          - {after_s: 0.516, completion: 0.000, target: [-3.159, -0.875]}
+          - {after_s: 0.066, completion: 0.067, target: [-2.527, -0.629]}
+          - {after_s: 0.333, completion: 0.000, target: [-2.940, 0.197]}
+          - {after_s: 0.050, completion: 0.011, target: [-3.717, -1.845]}
+          - {after_s: 0.100, completion: 0.000, target: [-2.201, 0.148]}
+          - {after_s: 0.183, completion: 0.076, target: [2.250, 1.564]}
+          - {after_s: 0.100, completion: 0.014, target: [-2.549, -0.544]}
+          - {after_s: 0.133, completion: 0.525, target: [-3.139, 0.532]}
+          - {after_s: 0.083, completion: 0.000, target: [-2.033, 1.969]}
+          - {after_s: 0.033, completion: 0.007, target: [-2.765, -0.417]}
+          - {after_s: 0.116, completion: 0.000, target: [1.503, 2.256]}
+          - {after_s: 0.083, completion: 0.010, target: [-3.468, 1.896]}
+          - {after_s: 0.100, completion: 0.012, target: [-2.696, -0.591]}
+          - {after_s: 0.083, completion: 0.000, target: [-1.005, 1.355]}
+      - start: [-1.005, 1.355]
+        target: [-1.045, 1.146]
+        timeout_s: 17.1
         changes:
-          - {after_s: 0.009, completion: 0.988, target: [-2.136, 0.589]}
-          - {after_s: 0.048, completion: 0.998, target: [-0.662, 2.663]}
-          - {after_s: 0.209, completion: 0.819, target: [-0.981, 0.771]}
-          - {after_s: 0.175, completion: 0.695, target: [-1.133, 1.891]}
-          - {after_s: 0.044, completion: 0.971, target: [-2.443, 1.735]}
-          - {after_s: 0.040, completion: 0.999, target: [-2.833, 2.611]}
-          - {after_s: 0.016, completion: 0.861, target: [-4.071, 2.698]}
-          - {after_s: 0.053, completion: 0.679, target: [-3.409, 2.443]}
-          - {after_s: 0.021, completion: 0.864, target: [-2.863, 2.372]}
-          - {after_s: 0.045, completion: 0.954, target: [-3.358, 1.263]}
-          - {after_s: 0.062, completion: 0.977, target: [-3.035, 0.863]}
-          - {after_s: 0.048, completion: 0.954, target: [-3.218, 0.865]}
-          - {after_s: 0.037, completion: 0.998, target: [-2.293, -1.582]}
-          - {after_s: 0.052, completion: 0.994, target: [-2.167, -1.721]}
-          - {after_s: 0.016, completion: 0.964, target: [-2.469, -0.099]}
-          - {after_s: 0.010, completion: 0.872, target: [-3.075, 0.180]}
-          - {after_s: 0.030, completion: 0.985, target: [-2.671, 0.750]}
-          - {after_s: 0.166, completion: 0.824, target: [-3.881, -1.409]}
-          - {after_s: 0.088, completion: 0.882, target: [-3.822, -1.282]}
-          - {after_s: 0.022, completion: 0.903, target: [-2.312, -2.017]}
-          - {after_s: 0.021, completion: 0.958, target: [-2.252, -2.499]}
-          - {after_s: 0.560, completion: 0.933, target: [-2.246, -2.642]}
-          - {after_s: 0.041, completion: 0.913, target: [-2.109, -0.821]}
-          - {after_s: 0.010, completion: 0.993, target: [-2.603, -1.407]}
-          - {after_s: 0.104, completion: 0.999, target: [-2.547, -1.240]}
-          - {after_s: 0.044, completion: 0.986, target: [-3.206, -0.918]}
-          - {after_s: 0.046, completion: 0.653, target: [-2.494, -1.347]}
-          - {after_s: 0.065, completion: 0.750, target: [-2.593, 1.159]}
-          - {after_s: 0.844, completion: 0.863, target: [-1.164, 0.231]}
-          - {after_s: 0.068, completion: 0.716, target: [-2.226, 0.090]}
-          - {after_s: 0.031, completion: 0.940, target: [-2.627, 0.854]}
-      - start: [-2.627, 0.854]
-        target: [-2.723, 1.022]
-        timeout_s: 38.0
+          - {after_s: 0.016, completion: 0.000, target: [-1.008, 0.279]}
+          - {after_s: 0.033, completion: 0.000, target: [0.353, 1.085]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.066, -0.889]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.636, 1.574]}
+          - {after_s: 0.083, completion: 0.000, target: [-0.982, 1.333]}
+      - start: [-0.982, 1.333]
+        target: [0.718, -0.059]
+        timeout_s: 21.2
         changes:
-          - {after_s: 0.030, completion: 0.981, target: [0.736, 1.903]}
-          - {after_s: 0.052, completion: 0.935, target: [-2.051, 0.234]}
-          - {after_s: 0.030, completion: 0.607, target: [-0.843, 1.236]}
-          - {after_s: 0.151, completion: 0.993, target: [-0.359, 1.527]}
-          - {after_s: 0.045, completion: 0.996, target: [-0.452, 1.519]}
-          - {after_s: 0.064, completion: 0.568, target: [0.050, 1.324]}
-          - {after_s: 0.061, completion: 0.952, target: [0.513, 0.768]}
-          - {after_s: 0.017, completion: 0.856, target: [3.729, -2.551]}
-      - start: [3.729, -2.551]
-        target: [3.651, -2.513]
-        timeout_s: 13.1
+          - {after_s: 0.116, completion: 0.001, target: [-2.623, 1.821]}
+          - {after_s: 0.683, completion: 0.198, target: [-1.925, 1.557]}
+      - start: [-1.925, 1.557]
+        target: [-1.866, 1.556]
+        timeout_s: 26.0
         changes:
-          - {after_s: 0.049, completion: 0.632, target: [2.599, -1.989]}
-      - start: [2.599, -1.989]
-        target: [2.674, -1.837]
-        timeout_s: 15.5
+          - {after_s: 0.016, completion: 0.000, target: [2.622, 2.073]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.125, 1.197]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.731, 1.715]}
+          - {after_s: 0.050, completion: 0.003, target: [-1.815, 2.725]}
+          - {after_s: 0.066, completion: 0.000, target: [-1.863, 1.280]}
+          - {after_s: 0.083, completion: 0.000, target: [-1.515, 2.158]}
+          - {after_s: 0.033, completion: 0.012, target: [-1.729, 0.740]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.820, 1.847]}
+          - {after_s: 0.183, completion: 0.053, target: [-0.268, 1.831]}
+          - {after_s: 0.033, completion: 0.013, target: [-2.380, 2.527]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.708, 1.635]}
+      - start: [-1.708, 1.635]
+        target: [-1.723, 1.528]
+        timeout_s: 13.5
         changes:
-          - {after_s: 0.189, completion: 0.993, target: [2.853, -1.933]}
-          - {after_s: 0.119, completion: 0.998, target: [4.204, -1.691]}
-          - {after_s: 0.043, completion: 0.907, target: [4.087, -1.603]}
-          - {after_s: 0.064, completion: 0.737, target: [1.257, -2.303]}
-          - {after_s: 0.067, completion: 0.790, target: [2.118, -2.298]}
-          - {after_s: 0.135, completion: 1.000, target: [1.537, -1.350]}
-          - {after_s: 0.049, completion: 0.930, target: [1.376, -1.440]}
-          - {after_s: 0.173, completion: 0.893, target: [2.544, -1.655]}
-      - start: [2.544, -1.655]
-        target: [2.509, -1.699]
-        timeout_s: 20.2
+          - {after_s: 0.133, completion: 0.046, target: [-3.121, 1.701]}
+          - {after_s: 0.166, completion: 0.012, target: [-1.822, 1.520]}
+      - start: [-1.822, 1.520]
+        target: [-3.741, 2.138]
+        timeout_s: 32.8
         changes:
-          - {after_s: 0.032, completion: 0.895, target: [2.621, -2.276]}
-          - {after_s: 0.100, completion: 0.808, target: [2.395, -2.206]}
-          - {after_s: 0.139, completion: 0.977, target: [1.551, -1.968]}
-          - {after_s: 0.116, completion: 0.823, target: [0.674, -0.040]}
-      - start: [0.674, -0.040]
-        target: [0.503, 0.250]
-        timeout_s: 30.8
+          - {after_s: 0.016, completion: 0.000, target: [-1.848, 1.266]}
+          - {after_s: 0.083, completion: 0.000, target: [1.013, 0.377]}
+          - {after_s: 0.166, completion: 0.005, target: [-2.351, 2.194]}
+          - {after_s: 0.300, completion: 0.000, target: [0.743, 1.761]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.060, 1.671]}
+          - {after_s: 0.100, completion: 0.068, target: [-1.706, 1.795]}
+          - {after_s: 0.033, completion: 0.033, target: [-0.966, 1.383]}
+          - {after_s: 0.183, completion: 0.000, target: [-1.834, 1.301]}
+          - {after_s: 0.150, completion: 0.000, target: [-1.775, 1.029]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.031, 0.763]}
+          - {after_s: 0.066, completion: 0.004, target: [3.537, -1.318]}
+          - {after_s: 0.100, completion: 0.004, target: [-2.749, -1.894]}
+          - {after_s: 0.083, completion: 0.009, target: [-1.796, 1.332]}
+          - {after_s: 0.016, completion: 0.038, target: [2.329, -1.006]}
+          - {after_s: 0.016, completion: 0.002, target: [-1.689, 1.345]}
+      - start: [-1.689, 1.345]
+        target: [-1.855, 1.048]
+        timeout_s: 16.3
         changes:
-          - {after_s: 0.008, completion: 0.562, target: [0.875, 0.227]}
-          - {after_s: 0.045, completion: 0.887, target: [0.565, 0.125]}
-          - {after_s: 0.547, completion: 0.997, target: [-4.227, -1.487]}
-          - {after_s: 0.030, completion: 0.929, target: [-2.938, -1.130]}
-          - {after_s: 0.189, completion: 1.000, target: [-3.004, 1.394]}
-          - {after_s: 0.044, completion: 0.939, target: [-3.305, 0.039]}
-          - {after_s: 0.304, completion: 0.996, target: [-0.621, 2.444]}
-          - {after_s: 0.049, completion: 0.817, target: [-0.225, 1.609]}
-          - {after_s: 0.096, completion: 0.861, target: [-0.212, 1.848]}
-          - {after_s: 0.061, completion: 0.883, target: [0.456, 0.132]}
-          - {after_s: 0.082, completion: 0.857, target: [-4.171, -1.511]}
-      - start: [-4.171, -1.511]
-        target: [-4.140, -2.222]
-        timeout_s: 27.7
+          - {after_s: 0.033, completion: 0.000, target: [-2.315, 1.066]}
+          - {after_s: 0.033, completion: 0.000, target: [0.181, 0.968]}
+          - {after_s: 0.216, completion: 0.006, target: [-1.795, 1.310]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.319, 0.284]}
+          - {after_s: 0.116, completion: 0.032, target: [-3.331, 1.352]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.509, 2.726]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.749, 1.067]}
+          - {after_s: 0.033, completion: 0.000, target: [0.191, 0.433]}
+          - {after_s: 0.033, completion: 0.011, target: [-1.769, 1.560]}
+          - {after_s: 0.100, completion: 0.000, target: [-1.617, 1.125]}
+          - {after_s: 0.083, completion: 0.000, target: [-1.462, 1.163]}
+      - start: [-1.462, 1.163]
+        target: [-0.603, 1.688]
+        timeout_s: 19.3
         changes:
-          - {after_s: 0.059, completion: 0.990, target: [-4.038, -2.702]}
-          - {after_s: 0.026, completion: 0.832, target: [-3.422, -1.477]}
-          - {after_s: 0.157, completion: 0.921, target: [-2.747, -0.670]}
-          - {after_s: 0.410, completion: 1.000, target: [-2.596, -0.267]}
-          - {after_s: 0.077, completion: 0.808, target: [-0.851, -2.493]}
-          - {after_s: 0.007, completion: 0.970, target: [-2.263, 1.190]}
-          - {after_s: 0.103, completion: 0.996, target: [-3.395, 1.473]}
-      - start: [-3.395, 1.473]
-        target: [-1.735, 1.044]
-        timeout_s: 35.5
+          - {after_s: 0.016, completion: 0.000, target: [-1.625, 0.796]}
+          - {after_s: 0.333, completion: 0.222, target: [-1.377, -0.227]}
+          - {after_s: 0.116, completion: 0.070, target: [-1.966, 0.837]}
+          - {after_s: 0.200, completion: 0.197, target: [-1.826, 0.801]}
+          - {after_s: 0.083, completion: 0.104, target: [-2.733, -1.193]}
+          - {after_s: 0.050, completion: 0.020, target: [-1.131, 1.022]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.372, 2.588]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.156, 0.366]}
+          - {after_s: 0.100, completion: 0.000, target: [-1.857, 0.478]}
+      - start: [-1.857, 0.478]
+        target: [-1.908, 0.093]
+        timeout_s: 30.6
         changes:
-          - {after_s: 0.076, completion: 0.988, target: [0.383, -1.860]}
-          - {after_s: 0.022, completion: 0.850, target: [-0.805, -2.144]}
-          - {after_s: 0.153, completion: 0.984, target: [-1.018, -1.713]}
-          - {after_s: 0.013, completion: 0.826, target: [1.249, 1.625]}
-          - {after_s: 0.239, completion: 0.995, target: [2.162, 1.715]}
-          - {after_s: 0.061, completion: 0.843, target: [3.545, 2.054]}
-          - {after_s: 0.123, completion: 0.959, target: [2.838, -0.150]}
-          - {after_s: 0.084, completion: 0.939, target: [2.369, 0.767]}
-          - {after_s: 0.035, completion: 0.998, target: [2.942, -0.783]}
-          - {after_s: 0.045, completion: 0.988, target: [2.316, -0.592]}
-          - {after_s: 0.236, completion: 0.926, target: [2.420, -0.808]}
-          - {after_s: 0.013, completion: 0.529, target: [2.156, -0.572]}
-          - {after_s: 0.136, completion: 0.976, target: [1.602, -0.761]}
-          - {after_s: 0.086, completion: 0.932, target: [2.525, -1.331]}
-      - start: [2.525, -1.331]
-        target: [2.501, -1.333]
-        timeout_s: 18.5
-        changes:
-          - {after_s: 0.160, completion: 0.975, target: [0.802, 0.116]}
-          - {after_s: 0.076, completion: 0.940, target: [1.898, -0.458]}
-          - {after_s: 0.241, completion: 0.883, target: [3.199, -1.179]}
-          - {after_s: 0.054, completion: 0.977, target: [3.335, -2.749]}
-          - {after_s: 0.071, completion: 0.976, target: [2.669, -2.477]}
-          - {after_s: 0.050, completion: 0.934, target: [-0.339, -1.422]}
-          - {after_s: 0.007, completion: 0.977, target: [1.320, -1.319]}
-      - start: [1.320, -1.319]
-        target: [1.349, -1.321]
-        timeout_s: 33.9
-        changes:
-          - {after_s: 0.026, completion: 0.869, target: [2.582, -1.668]}
-          - {after_s: 0.170, completion: 0.892, target: [2.046, -1.623]}
-          - {after_s: 0.029, completion: 0.931, target: [2.886, -2.183]}
-          - {after_s: 0.041, completion: 0.747, target: [0.597, -2.641]}
-          - {after_s: 0.002, completion: 0.917, target: [2.796, 2.252]}
-          - {after_s: 0.004, completion: 0.867, target: [2.127, 1.157]}
-          - {after_s: 0.011, completion: 0.969, target: [2.203, 1.466]}
-          - {after_s: 0.047, completion: 0.925, target: [2.622, 1.650]}
-          - {after_s: 0.052, completion: 0.983, target: [2.929, 1.337]}
-          - {after_s: 0.297, completion: 0.721, target: [0.349, -2.089]}
-          - {after_s: 0.022, completion: 0.892, target: [1.595, -0.531]}
-          - {after_s: 0.039, completion: 0.970, target: [1.425, -1.084]}
-          - {after_s: 0.590, completion: 0.341, target: [1.436, 0.002]}
-          - {after_s: 0.146, completion: 0.884, target: [0.939, -1.486]}
-          - {after_s: 0.045, completion: 0.948, target: [2.183, 0.017]}
-          - {after_s: 0.051, completion: 0.970, target: [0.754, -1.950]}
-          - {after_s: 0.037, completion: 0.922, target: [1.431, -2.264]}
-          - {after_s: 0.099, completion: 0.896, target: [2.999, -2.380]}
-          - {after_s: 0.026, completion: 0.932, target: [1.405, -1.690]}
-          - {after_s: 0.327, completion: 0.695, target: [0.871, -1.808]}
-          - {after_s: 0.172, completion: 0.525, target: [0.910, -1.305]}
-          - {after_s: 0.016, completion: 0.893, target: [-0.950, -0.621]}
-          - {after_s: 0.043, completion: 0.977, target: [-2.216, -0.608]}
-          - {after_s: 0.009, completion: 0.998, target: [-1.966, -1.011]}
-          - {after_s: 0.015, completion: 0.819, target: [-1.416, -1.465]}
-          - {after_s: 0.038, completion: 0.940, target: [0.451, -2.281]}
-          - {after_s: 0.010, completion: 0.989, target: [1.046, -2.698]}
-          - {after_s: 0.045, completion: 0.821, target: [1.791, -2.230]}
-          - {after_s: 0.026, completion: 1.000, target: [1.634, -1.039]}
-          - {after_s: 0.024, completion: 0.861, target: [0.544, -0.286]}
-          - {after_s: 0.007, completion: 0.951, target: [-0.066, 0.157]}
-          - {after_s: 0.358, completion: 0.761, target: [0.028, 0.233]}
-          - {after_s: 0.202, completion: 0.911, target: [-0.694, 0.771]}
-          - {after_s: 0.008, completion: 1.000, target: [-0.044, 0.583]}
-          - {after_s: 0.162, completion: 0.742, target: [-0.400, 0.660]}
-          - {after_s: 0.024, completion: 0.967, target: [-0.213, 0.875]}
-          - {after_s: 0.089, completion: 1.000, target: [-0.873, -1.021]}
-          - {after_s: 0.371, completion: 0.849, target: [0.425, -0.114]}
-          - {after_s: 0.013, completion: 0.800, target: [-0.219, 0.393]}
-          - {after_s: 0.011, completion: 0.881, target: [-1.024, 0.087]}
-          - {after_s: 0.061, completion: 0.984, target: [-1.315, 0.548]}
-          - {after_s: 0.060, completion: 0.976, target: [-0.578, -2.116]}
-          - {after_s: 0.145, completion: 0.984, target: [-1.262, -1.819]}
-          - {after_s: 0.037, completion: 0.907, target: [-0.712, -1.340]}
-          - {after_s: 0.017, completion: 0.383, target: [-0.117, 0.283]}
-          - {after_s: 0.010, completion: 0.998, target: [-0.263, 0.725]}
-          - {after_s: 0.115, completion: 0.980, target: [1.636, -0.494]}
-          - {after_s: 0.183, completion: 0.615, target: [-0.235, 0.060]}
-          - {after_s: 0.058, completion: 0.772, target: [0.734, -1.712]}
-          - {after_s: 0.222, completion: 0.428, target: [1.515, 2.477]}
-          - {after_s: 0.126, completion: 0.989, target: [2.119, 1.883]}
-          - {after_s: 0.022, completion: 0.999, target: [0.238, -1.228]}
-          - {after_s: 0.018, completion: 1.000, target: [0.698, -0.522]}
-          - {after_s: 0.238, completion: 0.969, target: [0.230, -0.969]}
-          - {after_s: 0.026, completion: 0.945, target: [-0.405, -0.734]}
-          - {after_s: 0.030, completion: 0.989, target: [-0.106, -0.149]}
-          - {after_s: 0.097, completion: 0.991, target: [-0.344, 0.197]}
-          - {after_s: 0.053, completion: 0.999, target: [1.297, 1.710]}
-          - {after_s: 0.022, completion: 0.659, target: [0.634, 1.387]}
-          - {after_s: 0.135, completion: 0.904, target: [1.898, 0.261]}
-          - {after_s: 0.020, completion: 1.000, target: [3.456, 1.547]}
-          - {after_s: 0.180, completion: 0.794, target: [4.084, -1.218]}
-          - {after_s: 0.007, completion: 0.924, target: [3.222, -0.593]}
-          - {after_s: 0.068, completion: 0.513, target: [3.217, -0.574]}
-          - {after_s: 0.100, completion: 0.988, target: [2.841, -1.497]}
-          - {after_s: 0.047, completion: 0.968, target: [1.407, -0.850]}
-          - {after_s: 0.015, completion: 0.829, target: [2.455, 0.545]}
-          - {after_s: 0.033, completion: 0.963, target: [2.720, 0.703]}
-          - {after_s: 0.030, completion: 0.960, target: [3.210, -1.550]}
-          - {after_s: 0.092, completion: 0.997, target: [2.818, -0.817]}
-          - {after_s: 0.233, completion: 0.936, target: [2.779, -0.740]}
-          - {after_s: 0.023, completion: 0.730, target: [2.693, -0.465]}
-      - start: [2.693, -0.465]
-        target: [1.133, 0.222]
-        timeout_s: 43.0
-        changes:
-          - {after_s: 0.285, completion: 0.841, target: [2.213, -1.938]}
-          - {after_s: 0.025, completion: 0.877, target: [2.533, -0.841]}
-          - {after_s: 0.009, completion: 0.992, target: [1.182, 1.365]}
-          - {after_s: 0.058, completion: 0.976, target: [1.708, 2.008]}
-          - {after_s: 0.019, completion: 1.000, target: [2.429, 2.086]}
-          - {after_s: 0.076, completion: 0.896, target: [2.917, 1.264]}
-          - {after_s: 0.075, completion: 0.998, target: [1.332, 2.468]}
-          - {after_s: 0.078, completion: 0.982, target: [1.547, 2.604]}
-          - {after_s: 0.012, completion: 0.905, target: [0.573, 2.329]}
-          - {after_s: 0.018, completion: 0.999, target: [-1.290, 2.693]}
-          - {after_s: 0.143, completion: 0.940, target: [-0.940, 2.079]}
-          - {after_s: 0.010, completion: 0.696, target: [-0.066, -0.897]}
-          - {after_s: 0.005, completion: 0.813, target: [-0.465, -1.535]}
-          - {after_s: 0.214, completion: 0.939, target: [-0.312, -2.053]}
-          - {after_s: 0.503, completion: 0.990, target: [1.834, -2.320]}
-          - {after_s: 0.161, completion: 0.800, target: [1.490, -2.408]}
-          - {after_s: 0.005, completion: 0.607, target: [-0.323, -2.171]}
-          - {after_s: 0.047, completion: 0.815, target: [0.159, -1.257]}
-          - {after_s: 0.029, completion: 0.917, target: [2.819, 2.352]}
-          - {after_s: 0.077, completion: 1.000, target: [0.011, 1.387]}
-          - {after_s: 0.070, completion: 0.996, target: [-1.997, 1.974]}
-          - {after_s: 0.038, completion: 0.899, target: [-2.011, 0.018]}
-          - {after_s: 0.009, completion: 0.917, target: [-1.988, -0.186]}
-          - {after_s: 0.009, completion: 0.996, target: [-1.576, 0.502]}
-          - {after_s: 0.005, completion: 0.940, target: [3.278, 2.165]}
-          - {after_s: 0.029, completion: 0.883, target: [2.477, 1.503]}
-          - {after_s: 0.020, completion: 0.911, target: [3.155, 1.632]}
-          - {after_s: 0.022, completion: 0.770, target: [2.505, -2.345]}
-          - {after_s: 0.273, completion: 0.999, target: [0.927, -2.059]}
-          - {after_s: 0.037, completion: 0.902, target: [-0.287, -1.142]}
-          - {after_s: 0.006, completion: 0.985, target: [-1.965, -0.687]}
-          - {after_s: 0.079, completion: 0.775, target: [2.166, -0.082]}
-          - {after_s: 0.082, completion: 1.000, target: [2.433, 0.608]}
-          - {after_s: 0.007, completion: 0.915, target: [-0.179, -2.516]}
-          - {after_s: 0.068, completion: 0.956, target: [-1.202, -2.444]}
-          - {after_s: 0.020, completion: 0.984, target: [0.202, -0.980]}
-          - {after_s: 0.057, completion: 0.873, target: [-2.990, -0.453]}
-          - {after_s: 0.008, completion: 0.926, target: [-2.845, -0.935]}
-          - {after_s: 0.223, completion: 0.391, target: [-2.963, 2.595]}
-          - {after_s: 0.077, completion: 0.987, target: [-3.554, 1.877]}
-          - {after_s: 0.528, completion: 0.676, target: [-3.142, 0.954]}
-          - {after_s: 0.012, completion: 0.995, target: [-3.138, 1.053]}
-          - {after_s: 0.010, completion: 0.985, target: [-3.098, 0.892]}
-          - {after_s: 0.020, completion: 1.000, target: [-3.707, 1.549]}
-          - {after_s: 0.013, completion: 0.997, target: [-3.117, 2.045]}
-          - {after_s: 0.062, completion: 0.905, target: [-2.894, 2.308]}
-          - {after_s: 0.018, completion: 0.853, target: [-2.644, 1.665]}
-          - {after_s: 0.040, completion: 0.908, target: [-3.522, 2.441]}
-          - {after_s: 0.043, completion: 0.965, target: [-3.246, 1.868]}
-          - {after_s: 0.328, completion: 0.976, target: [-3.264, -0.529]}
-          - {after_s: 0.013, completion: 0.972, target: [-2.403, -1.743]}
-          - {after_s: 0.050, completion: 0.999, target: [-2.124, -1.078]}
-          - {after_s: 0.028, completion: 0.985, target: [-1.206, -1.400]}
-          - {after_s: 0.014, completion: 0.936, target: [-1.531, -1.190]}
-          - {after_s: 0.102, completion: 0.879, target: [-2.604, -0.978]}
-          - {after_s: 0.188, completion: 0.833, target: [0.193, 0.073]}
-          - {after_s: 0.032, completion: 0.793, target: [-0.175, -0.333]}
-          - {after_s: 0.229, completion: 0.861, target: [-1.713, 1.151]}
-          - {after_s: 0.030, completion: 0.899, target: [-2.360, 0.693]}
-          - {after_s: 0.210, completion: 0.977, target: [-1.551, 0.555]}
-          - {after_s: 0.035, completion: 0.979, target: [0.220, -2.234]}
-          - {after_s: 0.109, completion: 0.960, target: [2.460, -0.732]}
-          - {after_s: 0.020, completion: 0.930, target: [-0.197, -0.520]}
-          - {after_s: 0.090, completion: 0.413, target: [0.615, -0.645]}
-          - {after_s: 0.085, completion: 0.987, target: [0.011, -0.926]}
-          - {after_s: 0.111, completion: 0.984, target: [-0.159, -1.257]}
-          - {after_s: 0.050, completion: 0.856, target: [-0.720, -2.576]}
-          - {after_s: 0.088, completion: 0.952, target: [4.033, 1.771]}
-          - {after_s: 1.361, completion: 0.950, target: [2.700, 0.247]}
-          - {after_s: 0.041, completion: 0.998, target: [0.023, -0.829]}
-          - {after_s: 0.043, completion: 0.958, target: [0.747, -0.341]}
-          - {after_s: 0.016, completion: 0.502, target: [1.029, -0.817]}
-          - {after_s: 0.012, completion: 0.798, target: [-0.341, 2.613]}
-          - {after_s: 0.021, completion: 0.998, target: [-0.334, 0.697]}
-          - {after_s: 0.023, completion: 0.525, target: [-0.638, 1.635]}
-          - {after_s: 0.024, completion: 0.941, target: [-0.399, 2.335]}
-          - {after_s: 0.274, completion: 0.930, target: [-0.716, 2.552]}
-          - {after_s: 0.552, completion: 0.934, target: [3.285, 1.490]}
-          - {after_s: 0.057, completion: 0.819, target: [3.209, 0.793]}
-          - {after_s: 0.063, completion: 0.887, target: [3.110, 0.822]}
-          - {after_s: 0.006, completion: 1.000, target: [2.704, 0.638]}
-          - {after_s: 0.361, completion: 1.000, target: [1.746, 2.558]}
-          - {after_s: 0.105, completion: 0.966, target: [2.353, 1.971]}
-          - {after_s: 0.021, completion: 0.929, target: [2.051, 2.106]}
-          - {after_s: 0.045, completion: 0.908, target: [1.987, 2.590]}
-          - {after_s: 0.012, completion: 0.953, target: [2.904, 1.623]}
-      - start: [2.904, 1.623]
-        target: [-3.832, -1.606]
-        timeout_s: 50.5
-        changes:
-          - {after_s: 0.021, completion: 0.993, target: [-3.325, -1.107]}
-          - {after_s: 0.154, completion: 0.940, target: [0.533, 0.161]}
-          - {after_s: 0.099, completion: 0.847, target: [-2.265, -0.930]}
-          - {after_s: 0.228, completion: 0.888, target: [-1.280, -0.794]}
-          - {after_s: 0.042, completion: 0.928, target: [3.559, -2.288]}
-          - {after_s: 0.027, completion: 0.897, target: [1.620, -0.550]}
-          - {after_s: 0.058, completion: 0.844, target: [3.061, -0.972]}
-          - {after_s: 0.048, completion: 0.641, target: [2.265, -1.298]}
-          - {after_s: 0.057, completion: 0.685, target: [3.903, -2.704]}
-          - {after_s: 0.012, completion: 1.000, target: [-0.578, -1.840]}
-          - {after_s: 0.022, completion: 0.969, target: [-0.674, -0.943]}
-          - {after_s: 0.452, completion: 1.000, target: [-0.496, -1.385]}
-          - {after_s: 0.005, completion: 0.995, target: [-0.602, -1.369]}
-          - {after_s: 0.031, completion: 0.913, target: [-0.915, -1.583]}
-          - {after_s: 0.023, completion: 0.897, target: [-1.622, -0.771]}
-          - {after_s: 0.018, completion: 0.982, target: [3.048, -2.685]}
-          - {after_s: 0.036, completion: 0.992, target: [2.768, -2.373]}
-          - {after_s: 0.124, completion: 0.896, target: [3.219, -2.646]}
-          - {after_s: 0.037, completion: 0.978, target: [0.817, -2.425]}
-          - {after_s: 0.022, completion: 0.995, target: [1.354, -2.051]}
-          - {after_s: 0.203, completion: 0.971, target: [1.776, -0.783]}
-          - {after_s: 0.033, completion: 0.919, target: [3.122, -1.737]}
-          - {after_s: 0.048, completion: 0.964, target: [3.981, -1.448]}
-          - {after_s: 0.010, completion: 0.992, target: [-1.263, -0.339]}
-          - {after_s: 0.040, completion: 0.895, target: [-0.673, -0.974]}
-          - {after_s: 0.117, completion: 0.989, target: [-2.127, -1.928]}
-          - {after_s: 0.166, completion: 0.964, target: [-2.970, -0.883]}
-          - {after_s: 0.043, completion: 0.999, target: [-2.641, 0.092]}
-          - {after_s: 0.059, completion: 0.997, target: [-2.463, 1.203]}
-          - {after_s: 0.136, completion: 0.655, target: [2.283, -0.275]}
-          - {after_s: 0.054, completion: 0.987, target: [1.503, 1.340]}
-          - {after_s: 0.135, completion: 0.667, target: [0.254, 1.421]}
-          - {after_s: 0.013, completion: 0.993, target: [0.309, 1.067]}
-          - {after_s: 0.065, completion: 0.989, target: [-0.258, 0.847]}
-          - {after_s: 0.017, completion: 0.962, target: [-2.157, 0.228]}
-          - {after_s: 0.117, completion: 0.630, target: [0.155, 1.512]}
-          - {after_s: 0.028, completion: 0.784, target: [-1.042, 0.872]}
-          - {after_s: 0.090, completion: 0.852, target: [-1.120, 0.283]}
-          - {after_s: 0.054, completion: 0.991, target: [-0.910, 0.207]}
-          - {after_s: 0.027, completion: 0.347, target: [-1.416, 0.262]}
-          - {after_s: 0.067, completion: 0.886, target: [0.592, -1.002]}
-          - {after_s: 0.210, completion: 0.997, target: [0.965, -0.879]}
-          - {after_s: 0.016, completion: 0.949, target: [1.042, -1.079]}
-          - {after_s: 0.007, completion: 0.999, target: [0.965, -0.980]}
-          - {after_s: 0.042, completion: 0.935, target: [0.781, -1.820]}
-          - {after_s: 0.110, completion: 0.788, target: [1.066, -2.203]}
-          - {after_s: 0.129, completion: 0.735, target: [1.209, -2.119]}
-          - {after_s: 0.026, completion: 0.952, target: [2.006, 1.164]}
-          - {after_s: 0.006, completion: 0.735, target: [1.584, -1.178]}
-          - {after_s: 0.416, completion: 0.975, target: [3.320, 1.763]}
-          - {after_s: 0.070, completion: 0.973, target: [3.046, 2.562]}
-          - {after_s: 0.022, completion: 0.967, target: [1.948, 1.826]}
-          - {after_s: 0.028, completion: 0.890, target: [1.958, 0.794]}
-          - {after_s: 0.334, completion: 0.989, target: [1.620, 0.035]}
-          - {after_s: 0.099, completion: 1.000, target: [-3.709, 2.514]}
-          - {after_s: 0.017, completion: 0.936, target: [-3.215, 0.160]}
-          - {after_s: 0.048, completion: 0.631, target: [-2.654, 0.098]}
-          - {after_s: 0.226, completion: 0.932, target: [-2.511, 0.564]}
-          - {after_s: 0.123, completion: 0.943, target: [-2.750, 0.888]}
-          - {after_s: 0.129, completion: 0.992, target: [-2.409, 0.093]}
-          - {after_s: 0.043, completion: 0.999, target: [-3.125, 0.015]}
-          - {after_s: 0.052, completion: 1.000, target: [-2.861, 0.686]}
-          - {after_s: 0.192, completion: 0.984, target: [-2.449, 0.238]}
-          - {after_s: 0.017, completion: 0.871, target: [-2.632, 0.575]}
-          - {after_s: 0.059, completion: 0.710, target: [-2.972, 1.622]}
-          - {after_s: 0.057, completion: 0.878, target: [-3.304, 1.501]}
-          - {after_s: 0.024, completion: 0.507, target: [-1.473, 0.561]}
-          - {after_s: 0.186, completion: 0.841, target: [-0.610, 1.001]}
-          - {after_s: 0.055, completion: 0.962, target: [-0.558, 0.605]}
-          - {after_s: 0.128, completion: 0.961, target: [3.996, 1.666]}
-          - {after_s: 0.006, completion: 0.896, target: [2.128, 0.294]}
-          - {after_s: 0.048, completion: 0.419, target: [2.994, 2.060]}
-          - {after_s: 0.167, completion: 0.695, target: [3.931, 1.903]}
-          - {after_s: 0.018, completion: 0.771, target: [1.977, 1.927]}
-          - {after_s: 0.063, completion: 0.938, target: [0.792, 1.659]}
-          - {after_s: 0.079, completion: 0.643, target: [1.119, 1.147]}
-          - {after_s: 0.442, completion: 0.843, target: [-0.209, 0.762]}
-          - {after_s: 0.022, completion: 0.933, target: [-0.533, 0.376]}
-          - {after_s: 0.015, completion: 0.996, target: [-0.183, 0.477]}
-          - {after_s: 0.018, completion: 0.929, target: [-0.358, 0.141]}
-          - {after_s: 0.172, completion: 0.774, target: [-2.144, 0.503]}
-          - {after_s: 0.038, completion: 0.900, target: [-1.922, -0.086]}
-          - {after_s: 0.050, completion: 0.641, target: [-2.257, -0.663]}
-          - {after_s: 0.087, completion: 0.953, target: [-2.078, -1.236]}
-          - {after_s: 0.015, completion: 0.672, target: [-2.262, -1.304]}
-          - {after_s: 0.030, completion: 0.725, target: [-1.876, -1.556]}
-          - {after_s: 0.104, completion: 0.847, target: [-2.595, -1.945]}
-          - {after_s: 0.233, completion: 0.963, target: [-3.153, -1.143]}
-          - {after_s: 0.610, completion: 0.972, target: [-2.505, -0.945]}
-          - {after_s: 0.106, completion: 0.986, target: [-2.473, -1.178]}
-          - {after_s: 0.274, completion: 0.597, target: [-3.089, -1.043]}
-          - {after_s: 0.031, completion: 0.987, target: [-2.942, -1.232]}
-          - {after_s: 0.031, completion: 0.739, target: [-2.457, 2.403]}
-          - {after_s: 0.177, completion: 0.992, target: [-2.976, 2.696]}
-          - {after_s: 0.104, completion: 0.803, target: [-1.972, 1.919]}
-          - {after_s: 0.074, completion: 0.964, target: [-2.626, 2.140]}
-          - {after_s: 0.019, completion: 0.932, target: [-3.204, 1.880]}
-          - {after_s: 0.006, completion: 0.994, target: [-3.071, 2.136]}
-          - {after_s: 0.024, completion: 0.890, target: [-3.410, 1.556]}
-          - {after_s: 0.025, completion: 0.839, target: [-2.329, 0.198]}
-          - {after_s: 0.047, completion: 0.995, target: [-2.310, 0.396]}
-          - {after_s: 0.127, completion: 0.937, target: [-2.707, 0.728]}
-          - {after_s: 0.013, completion: 0.837, target: [-0.254, -1.529]}
-          - {after_s: 0.055, completion: 0.999, target: [-0.728, -1.840]}
-          - {after_s: 0.085, completion: 0.995, target: [-1.179, -0.819]}
-          - {after_s: 0.012, completion: 0.774, target: [-1.358, -1.224]}
-          - {after_s: 0.008, completion: 0.888, target: [-1.238, -0.384]}
-          - {after_s: 0.036, completion: 0.956, target: [0.568, -1.125]}
-          - {after_s: 0.024, completion: 0.898, target: [-1.115, 0.318]}
-          - {after_s: 0.164, completion: 0.960, target: [-0.976, 0.623]}
-          - {after_s: 0.021, completion: 0.958, target: [1.584, 1.701]}
-          - {after_s: 0.257, completion: 0.949, target: [2.179, 0.390]}
-          - {after_s: 0.087, completion: 0.899, target: [2.493, 0.613]}
-          - {after_s: 0.027, completion: 0.817, target: [2.071, 0.386]}
-          - {after_s: 0.108, completion: 0.918, target: [1.769, -0.018]}
-          - {after_s: 0.099, completion: 0.900, target: [2.050, -0.312]}
-          - {after_s: 0.206, completion: 0.970, target: [3.942, 1.995]}
-          - {after_s: 0.093, completion: 0.990, target: [3.773, 2.236]}
-          - {after_s: 0.071, completion: 0.995, target: [3.109, 2.583]}
-          - {after_s: 0.173, completion: 0.886, target: [2.763, 1.226]}
-          - {after_s: 0.094, completion: 0.884, target: [3.026, 1.178]}
-          - {after_s: 0.037, completion: 0.997, target: [2.505, 1.602]}
-          - {after_s: 0.023, completion: 0.878, target: [2.116, 1.262]}
-          - {after_s: 0.029, completion: 0.964, target: [0.111, -1.222]}
-          - {after_s: 0.049, completion: 0.996, target: [0.302, -1.915]}
-          - {after_s: 0.055, completion: 0.998, target: [-0.088, -2.189]}
-          - {after_s: 0.113, completion: 0.967, target: [-0.690, -2.584]}
-          - {after_s: 0.821, completion: 0.995, target: [-0.138, -1.911]}
-          - {after_s: 0.028, completion: 0.793, target: [1.911, 0.266]}
-          - {after_s: 0.035, completion: 0.976, target: [2.276, 0.472]}
-          - {after_s: 0.415, completion: 0.847, target: [1.636, 0.692]}
-          - {after_s: 0.055, completion: 0.957, target: [-0.144, 2.216]}
-          - {after_s: 0.082, completion: 0.994, target: [-0.196, 1.615]}
-          - {after_s: 0.030, completion: 0.901, target: [-0.653, 0.839]}
-          - {after_s: 0.064, completion: 0.995, target: [-1.348, -0.300]}
-          - {after_s: 0.025, completion: 0.998, target: [-1.025, -0.362]}
-          - {after_s: 0.166, completion: 0.978, target: [-1.814, -0.735]}
-          - {after_s: 0.011, completion: 0.951, target: [-2.188, 1.814]}
-          - {after_s: 0.016, completion: 0.735, target: [-3.072, 0.074]}
-          - {after_s: 0.101, completion: 0.994, target: [-2.915, 0.357]}
-          - {after_s: 0.010, completion: 0.893, target: [-2.259, -0.285]}
-          - {after_s: 0.014, completion: 0.912, target: [-1.705, 0.047]}
-          - {after_s: 0.051, completion: 0.694, target: [-1.766, 0.206]}
-          - {after_s: 0.205, completion: 0.875, target: [-2.290, -0.757]}
-          - {after_s: 0.058, completion: 1.000, target: [-3.174, -0.582]}
-          - {after_s: 0.008, completion: 0.998, target: [-3.217, 0.000]}
-          - {after_s: 1.297, completion: 0.798, target: [-3.296, 0.213]}
-          - {after_s: 0.426, completion: 0.937, target: [-2.725, -0.258]}
-          - {after_s: 0.020, completion: 0.984, target: [-2.826, -0.144]}
-          - {after_s: 0.062, completion: 0.919, target: [-2.739, 0.264]}
-          - {after_s: 0.259, completion: 0.911, target: [-2.332, 0.025]}
-          - {after_s: 0.274, completion: 0.858, target: [-1.947, -0.130]}
-          - {after_s: 0.035, completion: 0.993, target: [-1.358, -0.114]}
-          - {after_s: 0.134, completion: 0.936, target: [-2.516, -0.038]}
-          - {after_s: 0.033, completion: 0.997, target: [-2.328, -0.294]}
-          - {after_s: 0.058, completion: 0.901, target: [-1.896, 0.012]}
-          - {after_s: 0.061, completion: 0.988, target: [-1.817, 0.676]}
-          - {after_s: 0.081, completion: 0.988, target: [1.695, 1.397]}
-          - {after_s: 0.080, completion: 0.993, target: [1.783, 0.540]}
-          - {after_s: 0.056, completion: 0.919, target: [1.807, -0.705]}
-          - {after_s: 0.176, completion: 0.959, target: [-3.301, 0.725]}
-          - {after_s: 0.027, completion: 0.861, target: [-3.218, 0.055]}
-          - {after_s: 0.193, completion: 0.897, target: [-2.768, 0.738]}
-          - {after_s: 0.025, completion: 0.911, target: [-3.299, 1.224]}
-          - {after_s: 0.235, completion: 0.992, target: [-2.142, 0.223]}
-          - {after_s: 0.026, completion: 0.567, target: [-2.041, 0.139]}
-          - {after_s: 0.030, completion: 0.924, target: [-1.955, 0.143]}
-          - {after_s: 0.009, completion: 0.993, target: [1.031, -0.432]}
-          - {after_s: 0.235, completion: 0.978, target: [1.260, -0.654]}
-          - {after_s: 0.076, completion: 0.993, target: [0.772, -1.501]}
-          - {after_s: 0.019, completion: 0.948, target: [-0.533, -1.860]}
-          - {after_s: 0.031, completion: 0.940, target: [-1.788, 0.505]}
-          - {after_s: 0.003, completion: 0.996, target: [-1.979, 0.599]}
-          - {after_s: 0.112, completion: 0.909, target: [-1.959, 1.036]}
-          - {after_s: 0.018, completion: 0.804, target: [-1.190, 0.977]}
-      - start: [-1.190, 0.977]
-        target: [-1.227, 0.932]
-        timeout_s: 33.0
-        changes:
-          - {after_s: 0.026, completion: 1.000, target: [-2.092, 0.919]}
-          - {after_s: 0.004, completion: 0.988, target: [-0.145, -2.473]}
-          - {after_s: 0.037, completion: 1.000, target: [0.016, -2.321]}
-          - {after_s: 0.068, completion: 0.869, target: [-0.711, -1.896]}
-          - {after_s: 0.111, completion: 0.997, target: [0.340, -2.489]}
-          - {after_s: 0.016, completion: 0.980, target: [-1.558, 0.136]}
-          - {after_s: 0.006, completion: 0.969, target: [-1.552, 0.455]}
-          - {after_s: 0.195, completion: 0.960, target: [-2.830, 0.805]}
-          - {after_s: 0.067, completion: 0.985, target: [-3.327, 1.129]}
-          - {after_s: 0.107, completion: 0.880, target: [-2.682, 0.718]}
-          - {after_s: 0.018, completion: 0.709, target: [-3.222, 0.528]}
-          - {after_s: 0.083, completion: 0.986, target: [-2.936, 0.198]}
-          - {after_s: 0.046, completion: 0.945, target: [-2.070, 0.896]}
-          - {after_s: 0.009, completion: 0.885, target: [-2.130, 0.476]}
-          - {after_s: 0.060, completion: 0.995, target: [-2.663, 2.246]}
-          - {after_s: 0.070, completion: 1.000, target: [-2.472, 2.044]}
-          - {after_s: 0.040, completion: 0.987, target: [-3.159, 0.813]}
-          - {after_s: 0.094, completion: 0.864, target: [-1.632, -0.703]}
-          - {after_s: 0.020, completion: 1.000, target: [-2.103, -1.019]}
-          - {after_s: 0.009, completion: 0.575, target: [-1.238, 0.733]}
-          - {after_s: 0.114, completion: 0.873, target: [-1.938, 0.925]}
-          - {after_s: 0.054, completion: 0.993, target: [1.563, 2.464]}
-          - {after_s: 0.009, completion: 0.705, target: [-0.395, 1.627]}
-          - {after_s: 0.011, completion: 0.663, target: [-0.282, 1.505]}
-          - {after_s: 0.005, completion: 0.734, target: [-0.609, -1.268]}
-          - {after_s: 0.005, completion: 0.985, target: [-0.282, 0.332]}
-          - {after_s: 0.035, completion: 0.941, target: [-0.444, 0.089]}
-          - {after_s: 0.038, completion: 0.986, target: [-0.131, 0.457]}
-          - {after_s: 0.004, completion: 0.967, target: [-1.143, -0.441]}
-          - {after_s: 0.110, completion: 0.749, target: [-1.008, -0.116]}
-          - {after_s: 0.066, completion: 0.983, target: [-0.793, 0.290]}
-          - {after_s: 0.241, completion: 0.885, target: [3.761, 1.488]}
-          - {after_s: 0.397, completion: 0.968, target: [3.854, 1.260]}
-          - {after_s: 0.035, completion: 0.945, target: [3.949, 1.236]}
-          - {after_s: 0.197, completion: 0.934, target: [4.086, 1.458]}
-          - {after_s: 0.035, completion: 0.811, target: [3.799, 2.524]}
-          - {after_s: 0.086, completion: 0.753, target: [3.248, 2.000]}
-          - {after_s: 0.229, completion: 0.862, target: [3.493, 1.687]}
-          - {after_s: 0.132, completion: 0.753, target: [2.610, 2.037]}
-          - {after_s: 0.185, completion: 0.989, target: [3.047, 2.720]}
-          - {after_s: 0.052, completion: 0.940, target: [2.965, 0.540]}
-          - {after_s: 0.117, completion: 0.993, target: [3.261, 0.363]}
-          - {after_s: 0.003, completion: 0.621, target: [1.386, 0.968]}
-          - {after_s: 0.014, completion: 0.956, target: [0.267, -1.029]}
-          - {after_s: 0.180, completion: 0.929, target: [1.655, -1.105]}
-          - {after_s: 0.053, completion: 0.989, target: [1.804, -0.503]}
-      - start: [1.804, -0.503]
-        target: [1.766, -0.212]
-        timeout_s: 35.5
-        changes:
-          - {after_s: 0.178, completion: 0.870, target: [2.023, -0.182]}
-          - {after_s: 0.008, completion: 0.985, target: [2.218, 0.023]}
-          - {after_s: 0.004, completion: 0.989, target: [0.321, 2.363]}
-          - {after_s: 0.078, completion: 0.228, target: [0.935, 0.460]}
-          - {after_s: 0.027, completion: 0.765, target: [-2.669, -1.087]}
-          - {after_s: 0.093, completion: 0.987, target: [-2.966, -1.135]}
-          - {after_s: 0.089, completion: 0.995, target: [-2.043, -1.181]}
-          - {after_s: 0.075, completion: 0.924, target: [-2.071, -1.400]}
-          - {after_s: 0.048, completion: 0.960, target: [-3.173, -0.691]}
-          - {after_s: 0.040, completion: 0.995, target: [-3.033, -0.804]}
-          - {after_s: 0.106, completion: 1.000, target: [-2.233, 0.085]}
-          - {after_s: 0.078, completion: 0.808, target: [-3.092, -0.369]}
-          - {after_s: 0.021, completion: 0.609, target: [1.528, -0.828]}
-          - {after_s: 0.032, completion: 0.954, target: [1.665, -1.068]}
-          - {after_s: 0.072, completion: 0.987, target: [1.104, -1.654]}
-          - {after_s: 0.015, completion: 0.979, target: [1.065, -2.406]}
-          - {after_s: 0.201, completion: 0.732, target: [1.718, -1.631]}
-          - {after_s: 0.005, completion: 0.507, target: [1.222, -1.920]}
-          - {after_s: 0.016, completion: 0.828, target: [2.641, 0.452]}
-          - {after_s: 0.037, completion: 0.861, target: [2.461, 1.431]}
-          - {after_s: 0.031, completion: 0.984, target: [1.375, 1.087]}
-          - {after_s: 0.031, completion: 0.824, target: [1.384, -0.941]}
-          - {after_s: 0.080, completion: 0.998, target: [-1.709, 2.239]}
-          - {after_s: 0.020, completion: 0.959, target: [-1.559, 2.495]}
-          - {after_s: 0.251, completion: 0.999, target: [1.341, 0.750]}
-          - {after_s: 0.017, completion: 0.902, target: [1.572, -0.282]}
-          - {after_s: 0.042, completion: 0.919, target: [0.723, -1.196]}
-          - {after_s: 0.182, completion: 0.958, target: [-0.752, 0.072]}
-          - {after_s: 0.016, completion: 0.969, target: [-0.589, 0.213]}
-          - {after_s: 0.046, completion: 0.852, target: [-2.715, -0.219]}
-          - {after_s: 0.768, completion: 0.957, target: [-3.072, -0.125]}
-          - {after_s: 0.035, completion: 0.920, target: [-2.222, 0.086]}
-          - {after_s: 0.148, completion: 0.750, target: [-2.810, 0.246]}
-          - {after_s: 0.055, completion: 0.991, target: [-2.725, 1.246]}
-          - {after_s: 0.009, completion: 0.958, target: [-2.394, 1.150]}
-          - {after_s: 0.017, completion: 0.930, target: [-0.189, 2.062]}
-          - {after_s: 0.051, completion: 0.988, target: [-0.209, 2.124]}
-          - {after_s: 0.034, completion: 0.880, target: [0.686, 2.104]}
-          - {after_s: 0.012, completion: 0.668, target: [-3.138, 2.232]}
-          - {after_s: 0.046, completion: 1.000, target: [-2.431, 2.154]}
-          - {after_s: 0.025, completion: 0.806, target: [-2.345, 2.202]}
-          - {after_s: 0.239, completion: 0.992, target: [-2.198, 1.958]}
-          - {after_s: 0.030, completion: 0.959, target: [-3.351, 1.570]}
-          - {after_s: 0.041, completion: 0.781, target: [-3.264, 1.153]}
-          - {after_s: 0.066, completion: 0.998, target: [-0.001, 2.614]}
-          - {after_s: 0.027, completion: 0.950, target: [0.081, 2.404]}
-          - {after_s: 0.023, completion: 0.797, target: [-1.281, 1.963]}
-          - {after_s: 0.025, completion: 0.927, target: [-1.784, 2.526]}
-          - {after_s: 0.011, completion: 0.997, target: [-2.602, 2.209]}
-          - {after_s: 0.149, completion: 0.894, target: [-2.731, 2.377]}
-          - {after_s: 0.018, completion: 0.926, target: [-4.248, 1.533]}
-          - {after_s: 0.065, completion: 0.881, target: [-2.880, 1.346]}
-          - {after_s: 0.171, completion: 0.835, target: [-3.205, 1.023]}
-      - start: [-3.205, 1.023]
-        target: [-3.183, 2.547]
-        timeout_s: 28.9
-        changes:
-          - {after_s: 0.034, completion: 0.958, target: [-2.595, 2.232]}
-          - {after_s: 0.034, completion: 0.952, target: [-2.058, 2.533]}
-          - {after_s: 0.028, completion: 0.767, target: [-0.825, -0.263]}
-          - {after_s: 0.005, completion: 0.977, target: [-1.000, -0.217]}
-          - {after_s: 0.251, completion: 0.889, target: [0.288, 0.103]}
-          - {after_s: 0.037, completion: 0.964, target: [0.638, -0.315]}
-          - {after_s: 0.151, completion: 0.762, target: [-0.265, 1.015]}
-          - {after_s: 0.038, completion: 0.691, target: [0.494, 0.826]}
-          - {after_s: 0.016, completion: 0.728, target: [0.749, 0.228]}
-          - {after_s: 0.096, completion: 0.642, target: [2.546, 2.562]}
-          - {after_s: 0.036, completion: 0.761, target: [1.898, 0.701]}
-          - {after_s: 0.134, completion: 0.998, target: [2.699, 2.059]}
-          - {after_s: 0.063, completion: 0.990, target: [2.847, 2.181]}
-          - {after_s: 0.018, completion: 0.527, target: [1.343, 2.534]}
-          - {after_s: 0.007, completion: 0.908, target: [2.289, 2.044]}
-          - {after_s: 0.060, completion: 0.727, target: [2.547, 1.467]}
-          - {after_s: 0.304, completion: 0.896, target: [2.100, 1.630]}
-          - {after_s: 0.055, completion: 0.979, target: [0.234, 2.714]}
-          - {after_s: 0.011, completion: 0.788, target: [1.754, 2.144]}
-          - {after_s: 0.149, completion: 0.998, target: [1.695, 2.602]}
-          - {after_s: 0.008, completion: 0.965, target: [-2.792, -1.800]}
-          - {after_s: 0.004, completion: 0.927, target: [-3.313, -2.135]}
-          - {after_s: 0.014, completion: 0.994, target: [-1.815, -0.807]}
-          - {after_s: 0.017, completion: 0.779, target: [-2.098, -0.878]}
-          - {after_s: 0.008, completion: 0.983, target: [0.504, 0.574]}
-          - {after_s: 0.020, completion: 0.317, target: [-1.349, -0.323]}
-          - {after_s: 0.006, completion: 0.994, target: [-2.250, -0.527]}
-          - {after_s: 0.007, completion: 0.877, target: [-1.763, -1.946]}
-          - {after_s: 0.052, completion: 1.000, target: [-1.709, -1.336]}
-          - {after_s: 0.054, completion: 0.951, target: [-1.888, -2.245]}
-          - {after_s: 0.028, completion: 0.895, target: [-1.612, -2.134]}
-          - {after_s: 0.068, completion: 0.972, target: [-2.102, -2.173]}
-          - {after_s: 0.016, completion: 0.894, target: [-2.328, -2.387]}
-          - {after_s: 0.066, completion: 0.862, target: [-2.261, 0.431]}
-          - {after_s: 0.417, completion: 0.567, target: [-2.025, -1.929]}
-          - {after_s: 0.016, completion: 0.810, target: [-2.999, -1.404]}
-          - {after_s: 0.079, completion: 0.969, target: [-1.762, -1.050]}
-          - {after_s: 0.100, completion: 0.643, target: [-0.065, -0.319]}
-          - {after_s: 0.128, completion: 0.999, target: [0.185, 0.027]}
-          - {after_s: 0.026, completion: 0.980, target: [1.677, 0.021]}
-          - {after_s: 0.073, completion: 0.938, target: [1.720, 0.635]}
-          - {after_s: 0.034, completion: 0.772, target: [1.181, 0.471]}
-          - {after_s: 0.020, completion: 0.991, target: [-1.062, 2.690]}
-          - {after_s: 0.012, completion: 0.806, target: [-1.321, 2.303]}
-          - {after_s: 0.107, completion: 0.945, target: [-1.631, 1.893]}
-          - {after_s: 0.004, completion: 0.994, target: [-1.314, 2.538]}
-          - {after_s: 0.009, completion: 0.727, target: [-1.090, 2.549]}
-          - {after_s: 0.008, completion: 0.916, target: [-0.098, 1.983]}
-          - {after_s: 0.012, completion: 0.650, target: [0.258, 2.258]}
-          - {after_s: 0.108, completion: 0.935, target: [0.152, 2.416]}
-          - {after_s: 0.297, completion: 0.943, target: [-0.415, 2.515]}
-          - {after_s: 0.064, completion: 0.817, target: [-0.310, 2.378]}
-          - {after_s: 0.106, completion: 0.950, target: [-1.018, 2.620]}
-          - {after_s: 0.043, completion: 0.998, target: [0.137, 0.485]}
-      - start: [0.137, 0.485]
-        target: [0.035, 0.517]
-        timeout_s: 13.9
-        changes:
-          - {after_s: 0.004, completion: 0.999, target: [-0.157, 1.126]}
-          - {after_s: 0.068, completion: 0.957, target: [0.895, 0.117]}
-      - start: [0.895, 0.117]
-        target: [0.904, 0.149]
-        timeout_s: 31.8
-        changes:
-          - {after_s: 0.005, completion: 0.968, target: [2.434, -0.034]}
-          - {after_s: 0.089, completion: 0.998, target: [2.577, 0.110]}
-          - {after_s: 0.214, completion: 0.946, target: [3.250, -0.214]}
-          - {after_s: 0.043, completion: 0.974, target: [-2.851, -0.786]}
-          - {after_s: 0.159, completion: 0.901, target: [-1.860, -0.679]}
-          - {after_s: 0.130, completion: 0.912, target: [-2.008, -0.677]}
-          - {after_s: 0.229, completion: 0.927, target: [-2.599, -0.960]}
-          - {after_s: 0.010, completion: 0.917, target: [-3.306, 0.409]}
-          - {after_s: 0.038, completion: 1.000, target: [-2.151, -0.367]}
-          - {after_s: 0.035, completion: 0.923, target: [-2.432, 0.442]}
-      - start: [-2.432, 0.442]
-        target: [-2.457, 0.483]
-        timeout_s: 10.8
-        changes:
-          - {after_s: 0.008, completion: 0.810, target: [-2.045, -0.089]}
-      - start: [-2.045, -0.089]
-        target: [-1.980, -0.103]
-        timeout_s: 37.9
-        changes:
-          - {after_s: 0.040, completion: 0.944, target: [1.723, 2.628]}
-          - {after_s: 0.077, completion: 0.988, target: [2.155, 2.282]}
-          - {after_s: 0.096, completion: 0.980, target: [2.325, 2.462]}
-          - {after_s: 0.026, completion: 0.961, target: [2.980, 1.760]}
-          - {after_s: 0.014, completion: 0.827, target: [2.678, 1.810]}
-          - {after_s: 0.124, completion: 0.960, target: [0.708, 1.582]}
-          - {after_s: 0.027, completion: 0.885, target: [0.508, 1.234]}
-          - {after_s: 0.016, completion: 0.987, target: [0.147, 1.119]}
-          - {after_s: 0.196, completion: 0.984, target: [-0.679, 1.230]}
-          - {after_s: 0.079, completion: 0.858, target: [-0.952, 1.326]}
-          - {after_s: 0.008, completion: 0.971, target: [-0.969, 0.659]}
-          - {after_s: 0.126, completion: 0.994, target: [-0.082, 0.776]}
-          - {after_s: 0.193, completion: 0.981, target: [-0.233, -0.390]}
-          - {after_s: 0.019, completion: 1.000, target: [-0.141, 0.071]}
-          - {after_s: 0.040, completion: 0.996, target: [0.102, -0.080]}
-          - {after_s: 0.122, completion: 0.867, target: [-1.590, -0.645]}
-          - {after_s: 0.139, completion: 0.750, target: [-1.210, -0.308]}
-          - {after_s: 0.095, completion: 0.933, target: [-1.338, 0.016]}
-          - {after_s: 0.398, completion: 0.985, target: [-2.012, 0.097]}
-          - {after_s: 0.097, completion: 0.901, target: [-4.174, 1.958]}
-          - {after_s: 0.012, completion: 0.990, target: [-3.210, 0.354]}
-          - {after_s: 0.030, completion: 0.990, target: [-3.095, 0.759]}
-          - {after_s: 0.003, completion: 0.996, target: [-3.039, 1.400]}
-          - {after_s: 0.005, completion: 0.987, target: [-2.214, -0.410]}
-          - {after_s: 0.113, completion: 0.849, target: [0.803, -1.636]}
-          - {after_s: 0.040, completion: 0.917, target: [1.539, -1.336]}
-          - {after_s: 0.009, completion: 0.926, target: [1.003, -1.595]}
-          - {after_s: 0.028, completion: 0.953, target: [1.447, -0.035]}
-          - {after_s: 0.498, completion: 0.884, target: [1.511, -1.139]}
-          - {after_s: 0.014, completion: 0.691, target: [1.494, -1.128]}
-          - {after_s: 0.424, completion: 0.973, target: [-1.583, -1.398]}
-          - {after_s: 0.017, completion: 0.953, target: [-0.029, -0.507]}
-          - {after_s: 0.013, completion: 0.987, target: [0.287, -0.813]}
-          - {after_s: 0.051, completion: 0.653, target: [2.141, -0.225]}
-      - start: [2.141, -0.225]
-        target: [2.016, 0.005]
-        timeout_s: 21.9
-        changes:
-          - {after_s: 0.022, completion: 0.935, target: [2.023, -0.270]}
-          - {after_s: 0.160, completion: 0.974, target: [1.982, -0.054]}
-          - {after_s: 0.011, completion: 0.983, target: [1.984, -0.212]}
-          - {after_s: 0.022, completion: 0.924, target: [0.246, 0.357]}
-          - {after_s: 0.008, completion: 0.981, target: [-0.133, -0.345]}
-          - {after_s: 0.074, completion: 0.862, target: [0.792, -0.462]}
-          - {after_s: 0.029, completion: 0.950, target: [1.731, -0.994]}
-          - {after_s: 0.050, completion: 0.965, target: [1.003, -1.023]}
-          - {after_s: 0.002, completion: 0.640, target: [1.924, 0.255]}
-          - {after_s: 0.005, completion: 0.772, target: [0.433, -2.342]}
-          - {after_s: 0.078, completion: 0.855, target: [1.654, -2.018]}
-          - {after_s: 0.217, completion: 0.999, target: [2.135, -2.355]}
-      - start: [2.135, -2.355]
-        target: [1.662, -2.582]
-        timeout_s: 22.6
-        changes:
-          - {after_s: 0.086, completion: 0.898, target: [1.228, -1.222]}
-          - {after_s: 1.422, completion: 0.713, target: [0.666, -0.528]}
-          - {after_s: 0.004, completion: 0.723, target: [2.854, -2.748]}
-          - {after_s: 0.016, completion: 0.869, target: [2.780, -2.296]}
-          - {after_s: 0.265, completion: 0.928, target: [2.975, -2.392]}
-          - {after_s: 0.020, completion: 0.824, target: [3.334, -1.394]}
-          - {after_s: 0.024, completion: 0.913, target: [4.082, -2.223]}
-          - {after_s: 0.174, completion: 0.980, target: [3.382, -1.687]}
-          - {after_s: 0.027, completion: 0.909, target: [3.307, -0.884]}
-          - {after_s: 0.270, completion: 0.995, target: [1.848, -2.011]}
-          - {after_s: 0.012, completion: 0.926, target: [3.012, -1.060]}
-          - {after_s: 0.123, completion: 0.621, target: [0.175, -1.770]}
-          - {after_s: 0.073, completion: 0.782, target: [1.106, -1.766]}
-      - start: [1.106, -1.766]
-        target: [1.134, -1.773]
-        timeout_s: 45.4
-        changes:
-          - {after_s: 0.052, completion: 0.960, target: [1.854, -1.644]}
-          - {after_s: 0.157, completion: 0.769, target: [1.204, -2.080]}
-          - {after_s: 0.036, completion: 0.337, target: [1.533, -1.694]}
-          - {after_s: 0.893, completion: 0.944, target: [0.981, -0.305]}
-          - {after_s: 0.055, completion: 0.998, target: [-0.876, 1.620]}
-          - {after_s: 0.094, completion: 0.700, target: [-0.539, 0.772]}
-          - {after_s: 0.052, completion: 0.580, target: [-0.724, 1.926]}
-          - {after_s: 0.016, completion: 0.948, target: [-0.895, 1.896]}
-          - {after_s: 0.037, completion: 0.965, target: [-1.173, 2.478]}
-          - {after_s: 0.106, completion: 0.468, target: [-0.562, 1.167]}
-          - {after_s: 0.080, completion: 0.951, target: [0.369, 1.032]}
-          - {after_s: 0.250, completion: 0.761, target: [0.951, -0.436]}
-          - {after_s: 0.098, completion: 0.984, target: [0.957, 0.250]}
-          - {after_s: 0.960, completion: 0.674, target: [-2.398, -2.514]}
-          - {after_s: 0.063, completion: 0.962, target: [0.655, -1.018]}
-          - {after_s: 0.090, completion: 0.975, target: [3.040, 2.184]}
-          - {after_s: 0.551, completion: 0.878, target: [3.078, 1.264]}
-          - {after_s: 0.043, completion: 0.900, target: [-1.937, -0.998]}
-          - {after_s: 0.056, completion: 0.800, target: [-0.300, -0.802]}
-          - {after_s: 0.160, completion: 0.976, target: [-0.355, -1.000]}
-          - {after_s: 0.218, completion: 0.997, target: [-0.546, -1.328]}
-          - {after_s: 0.001, completion: 0.993, target: [-0.619, -1.122]}
-          - {after_s: 0.075, completion: 0.905, target: [-0.649, -0.864]}
-          - {after_s: 0.018, completion: 0.985, target: [-1.317, -1.952]}
-          - {after_s: 0.125, completion: 0.999, target: [-1.760, -2.237]}
-          - {after_s: 0.038, completion: 0.990, target: [-1.396, -2.162]}
-          - {after_s: 0.091, completion: 1.000, target: [-3.301, -1.221]}
-          - {after_s: 0.246, completion: 0.998, target: [-2.368, -0.615]}
-          - {after_s: 0.006, completion: 0.995, target: [-2.640, 1.325]}
-          - {after_s: 0.003, completion: 0.745, target: [-2.531, 0.551]}
-          - {after_s: 0.031, completion: 0.977, target: [-2.802, 0.286]}
-          - {after_s: 0.605, completion: 0.734, target: [-2.662, 2.379]}
-          - {after_s: 0.196, completion: 0.899, target: [-3.094, 0.372]}
-          - {after_s: 0.060, completion: 0.895, target: [-2.604, 1.481]}
-          - {after_s: 0.030, completion: 1.000, target: [-3.064, 1.460]}
-          - {after_s: 0.109, completion: 0.938, target: [-1.218, 2.424]}
-          - {after_s: 0.052, completion: 0.506, target: [0.739, -1.249]}
-          - {after_s: 0.005, completion: 0.782, target: [-2.404, 2.030]}
-          - {after_s: 0.016, completion: 0.685, target: [-1.094, 2.135]}
-          - {after_s: 0.083, completion: 0.789, target: [-1.426, 0.550]}
-          - {after_s: 0.015, completion: 0.999, target: [-2.759, -0.108]}
-          - {after_s: 0.039, completion: 0.940, target: [-1.717, -0.974]}
-          - {after_s: 0.004, completion: 0.968, target: [1.062, -1.402]}
-          - {after_s: 0.234, completion: 0.942, target: [0.735, -1.338]}
-          - {after_s: 0.054, completion: 0.999, target: [1.181, -1.988]}
-          - {after_s: 0.286, completion: 0.989, target: [1.929, -2.205]}
-          - {after_s: 0.069, completion: 0.446, target: [1.800, -0.827]}
-          - {after_s: 0.082, completion: 0.951, target: [1.639, -1.358]}
-          - {after_s: 0.036, completion: 0.990, target: [1.341, -1.607]}
-          - {after_s: 0.067, completion: 0.943, target: [1.537, -1.819]}
-          - {after_s: 0.012, completion: 0.863, target: [1.388, -1.882]}
-          - {after_s: 0.106, completion: 0.990, target: [1.319, -0.766]}
-          - {after_s: 0.070, completion: 0.544, target: [1.757, -1.961]}
-          - {after_s: 0.025, completion: 0.963, target: [2.124, -1.665]}
-          - {after_s: 0.044, completion: 0.885, target: [0.445, -0.727]}
-          - {after_s: 0.015, completion: 0.911, target: [2.714, -0.227]}
-          - {after_s: 0.012, completion: 0.992, target: [3.342, -1.108]}
-          - {after_s: 0.065, completion: 0.569, target: [2.815, -0.863]}
-          - {after_s: 0.028, completion: 0.435, target: [3.617, -2.625]}
-          - {after_s: 0.115, completion: 0.927, target: [4.171, -2.244]}
-          - {after_s: 0.029, completion: 0.778, target: [3.300, -2.237]}
-          - {after_s: 0.087, completion: 0.997, target: [2.343, -2.498]}
-          - {after_s: 0.038, completion: 0.954, target: [2.295, -2.281]}
-          - {after_s: 0.086, completion: 0.991, target: [1.531, -1.246]}
-          - {after_s: 0.134, completion: 0.878, target: [1.508, -0.625]}
-          - {after_s: 0.111, completion: 0.974, target: [0.365, 0.416]}
-          - {after_s: 0.188, completion: 0.933, target: [1.213, 0.215]}
-          - {after_s: 0.264, completion: 0.943, target: [1.414, 0.370]}
-          - {after_s: 0.036, completion: 0.615, target: [-0.186, -0.078]}
-          - {after_s: 0.041, completion: 0.993, target: [-0.750, -1.691]}
-          - {after_s: 0.037, completion: 0.570, target: [-0.785, -0.579]}
-          - {after_s: 0.076, completion: 0.962, target: [-1.722, -2.601]}
-          - {after_s: 0.199, completion: 0.864, target: [-1.746, -1.743]}
-          - {after_s: 0.023, completion: 0.989, target: [-2.578, -1.185]}
-          - {after_s: 0.075, completion: 0.772, target: [-2.405, -0.858]}
-          - {after_s: 0.059, completion: 0.949, target: [-3.031, -1.020]}
-          - {after_s: 1.100, completion: 0.994, target: [-2.643, -0.679]}
-          - {after_s: 0.009, completion: 0.998, target: [-2.528, -0.899]}
-          - {after_s: 0.311, completion: 0.919, target: [-2.060, -1.207]}
-          - {after_s: 0.012, completion: 0.860, target: [-2.179, 0.320]}
-          - {after_s: 0.022, completion: 0.976, target: [-1.012, 0.272]}
-          - {after_s: 0.054, completion: 0.953, target: [0.817, 2.013]}
-          - {after_s: 0.040, completion: 0.659, target: [-2.339, -1.263]}
-          - {after_s: 0.018, completion: 0.995, target: [-2.395, -2.407]}
-          - {after_s: 0.013, completion: 1.000, target: [-0.297, -2.013]}
-          - {after_s: 0.017, completion: 1.000, target: [-0.268, -2.393]}
-          - {after_s: 0.273, completion: 0.993, target: [2.788, 2.282]}
-          - {after_s: 0.018, completion: 0.765, target: [3.230, 0.227]}
-      - start: [3.230, 0.227]
-        target: [3.240, 0.256]
-        timeout_s: 56.4
-        changes:
-          - {after_s: 0.035, completion: 0.994, target: [2.854, -0.698]}
-          - {after_s: 0.024, completion: 1.000, target: [0.000, -1.719]}
-          - {after_s: 0.294, completion: 0.956, target: [-0.673, -2.254]}
-          - {after_s: 0.255, completion: 0.370, target: [0.505, -1.872]}
-          - {after_s: 0.009, completion: 0.935, target: [0.439, -2.700]}
-          - {after_s: 0.040, completion: 0.993, target: [1.840, -1.602]}
-          - {after_s: 0.013, completion: 0.998, target: [2.926, 0.145]}
-          - {after_s: 0.145, completion: 0.825, target: [3.280, 0.904]}
-          - {after_s: 0.068, completion: 0.943, target: [3.109, 0.414]}
-          - {after_s: 0.183, completion: 0.372, target: [3.385, 2.095]}
-          - {after_s: 0.023, completion: 0.962, target: [0.317, 1.118]}
-          - {after_s: 0.106, completion: 0.990, target: [-0.495, 0.204]}
-          - {after_s: 0.019, completion: 0.927, target: [-0.625, 0.480]}
-          - {after_s: 0.054, completion: 0.989, target: [-0.245, 0.275]}
-          - {after_s: 0.026, completion: 0.838, target: [-3.952, 1.199]}
-          - {after_s: 0.142, completion: 0.952, target: [-3.601, 1.394]}
-          - {after_s: 0.063, completion: 0.723, target: [-3.531, 1.191]}
-          - {after_s: 0.332, completion: 0.934, target: [-3.512, 1.480]}
-          - {after_s: 0.014, completion: 0.892, target: [3.102, -0.803]}
-          - {after_s: 0.014, completion: 0.727, target: [2.416, -1.449]}
-          - {after_s: 0.009, completion: 0.997, target: [2.493, -1.702]}
-          - {after_s: 0.009, completion: 0.946, target: [-1.873, 2.257]}
-          - {after_s: 0.095, completion: 0.989, target: [-3.417, 2.569]}
-          - {after_s: 0.020, completion: 0.994, target: [-2.675, 2.057]}
-          - {after_s: 0.006, completion: 0.953, target: [-2.584, 2.596]}
-          - {after_s: 0.004, completion: 0.955, target: [-3.954, 1.629]}
-          - {after_s: 0.049, completion: 0.881, target: [-2.069, -0.080]}
-          - {after_s: 0.126, completion: 0.833, target: [-2.401, 0.922]}
-          - {after_s: 0.112, completion: 0.937, target: [-1.097, -0.149]}
-          - {after_s: 0.124, completion: 0.687, target: [-3.243, 1.501]}
-          - {after_s: 0.098, completion: 0.933, target: [-2.563, 1.633]}
-          - {after_s: 0.105, completion: 0.958, target: [-3.031, 1.608]}
-          - {after_s: 0.003, completion: 0.818, target: [-3.268, 0.996]}
-          - {after_s: 0.063, completion: 0.969, target: [-3.464, -1.320]}
-          - {after_s: 0.140, completion: 0.996, target: [-1.944, -2.093]}
-          - {after_s: 0.053, completion: 0.955, target: [-2.399, -1.439]}
-          - {after_s: 0.013, completion: 0.515, target: [-0.782, -2.312]}
-          - {after_s: 0.015, completion: 0.612, target: [-1.601, -1.945]}
-          - {after_s: 0.114, completion: 0.962, target: [-2.404, -2.087]}
-          - {after_s: 0.022, completion: 0.857, target: [-1.339, -1.733]}
-          - {after_s: 0.055, completion: 0.530, target: [-1.475, 0.180]}
-          - {after_s: 0.125, completion: 0.726, target: [1.182, 1.489]}
-          - {after_s: 0.015, completion: 0.577, target: [0.156, 0.437]}
-          - {after_s: 0.114, completion: 0.873, target: [3.644, -2.324]}
-          - {after_s: 0.030, completion: 0.936, target: [2.007, 0.857]}
-          - {after_s: 0.131, completion: 0.965, target: [1.566, 0.527]}
-          - {after_s: 0.028, completion: 0.736, target: [1.740, 0.933]}
-          - {after_s: 0.016, completion: 0.909, target: [0.185, -0.817]}
-          - {after_s: 0.191, completion: 0.879, target: [0.862, -1.766]}
-          - {after_s: 0.103, completion: 0.922, target: [1.061, -2.452]}
-          - {after_s: 0.041, completion: 0.910, target: [0.137, -1.125]}
-          - {after_s: 0.004, completion: 0.895, target: [1.160, 1.809]}
-          - {after_s: 0.004, completion: 0.888, target: [0.954, 2.347]}
-          - {after_s: 0.090, completion: 0.985, target: [0.886, 2.156]}
-          - {after_s: 0.005, completion: 0.956, target: [-0.200, 1.937]}
-          - {after_s: 0.085, completion: 1.000, target: [-0.310, 0.761]}
-          - {after_s: 0.009, completion: 0.604, target: [0.363, 0.864]}
-          - {after_s: 0.115, completion: 0.897, target: [-0.214, 0.488]}
-          - {after_s: 0.076, completion: 0.955, target: [2.640, -0.117]}
-          - {after_s: 0.035, completion: 0.670, target: [0.741, -0.158]}
-          - {after_s: 0.013, completion: 0.996, target: [-1.622, -1.774]}
-          - {after_s: 0.007, completion: 0.991, target: [-1.754, 0.687]}
-          - {after_s: 0.039, completion: 0.881, target: [-1.877, 0.630]}
-          - {after_s: 0.019, completion: 0.672, target: [-3.222, 0.013]}
-          - {after_s: 0.018, completion: 0.893, target: [-1.996, -2.659]}
-          - {after_s: 0.266, completion: 0.938, target: [-3.269, -0.258]}
-          - {after_s: 0.096, completion: 0.818, target: [-0.734, -1.930]}
-          - {after_s: 0.015, completion: 0.786, target: [-0.164, -1.363]}
-          - {after_s: 0.020, completion: 0.921, target: [0.359, -1.116]}
-          - {after_s: 0.982, completion: 0.903, target: [-2.317, 0.643]}
-          - {after_s: 0.045, completion: 0.993, target: [-2.353, 0.865]}
-          - {after_s: 0.135, completion: 0.911, target: [-1.109, 2.085]}
-          - {after_s: 0.270, completion: 1.000, target: [-0.925, 0.753]}
-          - {after_s: 0.631, completion: 0.961, target: [-1.618, 0.761]}
-          - {after_s: 0.079, completion: 0.962, target: [0.091, 2.302]}
-          - {after_s: 0.014, completion: 0.750, target: [-0.931, 0.715]}
-          - {after_s: 0.083, completion: 1.000, target: [-0.694, 2.031]}
-          - {after_s: 0.025, completion: 0.843, target: [-2.056, 0.380]}
-          - {after_s: 0.051, completion: 0.888, target: [-3.885, 2.390]}
-          - {after_s: 0.119, completion: 0.979, target: [-3.022, 1.964]}
-          - {after_s: 0.010, completion: 0.999, target: [-0.229, 2.409]}
-          - {after_s: 0.018, completion: 0.856, target: [0.920, 2.735]}
-          - {after_s: 0.010, completion: 0.999, target: [1.719, 2.530]}
-          - {after_s: 0.029, completion: 0.928, target: [2.234, 0.807]}
-          - {after_s: 0.108, completion: 0.918, target: [1.038, -0.383]}
-          - {after_s: 0.014, completion: 0.999, target: [0.234, 0.180]}
-          - {after_s: 0.072, completion: 0.951, target: [0.205, 0.168]}
-          - {after_s: 0.017, completion: 0.998, target: [0.138, 0.040]}
-          - {after_s: 0.027, completion: 0.999, target: [0.992, -0.774]}
-          - {after_s: 0.410, completion: 0.766, target: [2.568, -2.623]}
-          - {after_s: 0.017, completion: 0.825, target: [3.821, -1.844]}
-          - {after_s: 0.090, completion: 0.998, target: [3.844, -1.291]}
-          - {after_s: 0.039, completion: 0.904, target: [1.590, -0.516]}
-          - {after_s: 0.107, completion: 0.923, target: [1.955, 0.066]}
-          - {after_s: 0.023, completion: 0.982, target: [2.876, -1.579]}
-          - {after_s: 0.418, completion: 0.724, target: [2.031, 0.075]}
-          - {after_s: 0.108, completion: 0.927, target: [2.341, -0.895]}
-          - {after_s: 0.063, completion: 0.857, target: [-0.820, -1.018]}
-          - {after_s: 0.210, completion: 0.693, target: [-1.071, 1.105]}
-          - {after_s: 0.119, completion: 0.848, target: [-1.779, 0.600]}
-          - {after_s: 0.168, completion: 0.998, target: [-2.185, 0.530]}
-          - {after_s: 0.066, completion: 0.998, target: [-2.340, 0.147]}
-          - {after_s: 0.049, completion: 0.861, target: [-2.795, -0.037]}
-          - {after_s: 0.010, completion: 0.998, target: [-0.644, 1.650]}
-          - {after_s: 0.100, completion: 0.890, target: [3.664, -1.434]}
-          - {after_s: 0.285, completion: 0.995, target: [2.798, -1.342]}
-          - {after_s: 0.048, completion: 0.927, target: [2.601, -1.269]}
-          - {after_s: 0.098, completion: 0.988, target: [3.018, -1.370]}
-          - {after_s: 0.484, completion: 0.993, target: [2.152, 0.749]}
-          - {after_s: 0.191, completion: 0.755, target: [3.912, 1.368]}
-          - {after_s: 0.699, completion: 0.851, target: [3.562, 1.246]}
-          - {after_s: 0.263, completion: 0.668, target: [2.642, 1.468]}
-          - {after_s: 0.197, completion: 0.867, target: [2.097, 1.305]}
-          - {after_s: 0.035, completion: 0.744, target: [3.983, -2.515]}
-          - {after_s: 0.030, completion: 0.997, target: [3.502, -2.521]}
-          - {after_s: 0.069, completion: 0.986, target: [3.765, -2.145]}
-          - {after_s: 0.030, completion: 0.943, target: [3.290, -2.194]}
-          - {after_s: 0.049, completion: 0.979, target: [-3.177, 0.735]}
-          - {after_s: 0.238, completion: 0.967, target: [0.730, 2.083]}
-          - {after_s: 0.014, completion: 0.793, target: [-0.224, 1.650]}
-          - {after_s: 0.007, completion: 0.698, target: [-0.764, 0.625]}
-          - {after_s: 0.454, completion: 0.991, target: [-0.820, 0.496]}
-          - {after_s: 0.186, completion: 0.955, target: [-0.572, 0.976]}
-          - {after_s: 0.024, completion: 0.692, target: [1.455, 1.316]}
-          - {after_s: 0.037, completion: 0.937, target: [1.482, 0.815]}
-          - {after_s: 0.012, completion: 0.868, target: [-0.932, -2.344]}
-          - {after_s: 0.010, completion: 0.949, target: [-1.311, -0.579]}
-          - {after_s: 0.008, completion: 0.836, target: [-0.853, -1.155]}
-          - {after_s: 0.007, completion: 0.713, target: [-0.175, 0.817]}
-          - {after_s: 0.012, completion: 0.969, target: [-0.266, 0.887]}
-          - {after_s: 0.436, completion: 0.987, target: [-0.288, 0.594]}
-          - {after_s: 0.045, completion: 0.908, target: [0.047, 2.502]}
-          - {after_s: 0.130, completion: 0.994, target: [-0.366, 2.744]}
-          - {after_s: 0.291, completion: 0.957, target: [-3.263, 2.006]}
-          - {after_s: 0.009, completion: 0.720, target: [-3.028, 2.672]}
-          - {after_s: 0.141, completion: 0.975, target: [-2.705, 2.626]}
-          - {after_s: 0.104, completion: 0.801, target: [-2.717, 2.539]}
-          - {after_s: 0.086, completion: 0.844, target: [-2.743, 2.355]}
-          - {after_s: 0.128, completion: 0.861, target: [-2.528, 1.945]}
-          - {after_s: 0.247, completion: 0.971, target: [-1.409, 2.143]}
-          - {after_s: 0.299, completion: 0.998, target: [-0.401, 1.809]}
-          - {after_s: 0.019, completion: 0.983, target: [-2.618, 2.369]}
-          - {after_s: 0.064, completion: 0.878, target: [2.124, 1.973]}
-          - {after_s: 0.020, completion: 0.984, target: [0.761, 1.668]}
-          - {after_s: 0.080, completion: 0.998, target: [0.000, 1.597]}
-          - {after_s: 0.227, completion: 0.768, target: [-1.134, 1.950]}
-          - {after_s: 0.136, completion: 0.769, target: [-0.456, 0.964]}
-          - {after_s: 0.142, completion: 0.974, target: [-0.029, 1.456]}
-          - {after_s: 0.030, completion: 0.921, target: [-0.993, 1.493]}
-          - {after_s: 0.226, completion: 0.847, target: [-1.011, 1.825]}
-          - {after_s: 0.025, completion: 0.700, target: [-0.885, 2.704]}
-          - {after_s: 0.003, completion: 0.861, target: [0.064, -1.224]}
-          - {after_s: 0.026, completion: 0.954, target: [1.413, -0.607]}
-          - {after_s: 0.154, completion: 0.966, target: [1.346, -0.343]}
-          - {after_s: 0.213, completion: 0.996, target: [1.413, -1.069]}
-          - {after_s: 0.589, completion: 0.776, target: [1.089, -0.917]}
-          - {after_s: 0.071, completion: 0.690, target: [1.007, 0.109]}
-          - {after_s: 0.035, completion: 0.985, target: [-3.402, 1.950]}
-          - {after_s: 0.064, completion: 0.984, target: [-2.714, 2.681]}
-          - {after_s: 0.166, completion: 0.969, target: [-3.021, 2.590]}
-          - {after_s: 0.069, completion: 0.709, target: [-3.937, 2.020]}
-          - {after_s: 0.024, completion: 0.930, target: [-4.071, 2.492]}
-          - {after_s: 0.034, completion: 1.000, target: [-2.741, 2.456]}
-          - {after_s: 0.068, completion: 0.877, target: [-3.953, 2.744]}
-          - {after_s: 0.016, completion: 0.994, target: [-3.727, 1.944]}
-          - {after_s: 0.126, completion: 0.869, target: [-3.039, 2.570]}
-          - {after_s: 0.006, completion: 0.979, target: [-2.869, 0.332]}
-          - {after_s: 0.173, completion: 0.954, target: [-2.728, 0.919]}
-          - {after_s: 0.042, completion: 0.976, target: [-3.239, 0.833]}
-          - {after_s: 0.077, completion: 0.967, target: [-0.304, 1.284]}
-          - {after_s: 0.060, completion: 0.839, target: [-2.688, 0.869]}
-          - {after_s: 0.017, completion: 0.965, target: [-2.994, 0.782]}
-          - {after_s: 0.124, completion: 0.985, target: [-2.521, 1.157]}
-          - {after_s: 0.018, completion: 0.865, target: [2.210, 2.402]}
-          - {after_s: 0.010, completion: 0.963, target: [2.034, 1.965]}
-          - {after_s: 0.228, completion: 0.841, target: [1.811, 0.953]}
-          - {after_s: 0.041, completion: 0.996, target: [1.499, 1.584]}
-          - {after_s: 0.021, completion: 0.953, target: [3.089, 1.528]}
-          - {after_s: 0.025, completion: 0.906, target: [3.012, 0.853]}
-          - {after_s: 0.097, completion: 0.848, target: [1.877, 0.650]}
-          - {after_s: 0.015, completion: 0.978, target: [-3.307, 0.502]}
-          - {after_s: 0.009, completion: 0.976, target: [-2.954, 1.075]}
-          - {after_s: 0.009, completion: 0.995, target: [-3.583, 1.528]}
-          - {after_s: 0.158, completion: 0.862, target: [-2.524, -0.247]}
-          - {after_s: 0.120, completion: 0.810, target: [-2.773, 0.422]}
-          - {after_s: 0.009, completion: 0.848, target: [-2.139, -0.237]}
-          - {after_s: 0.005, completion: 0.879, target: [-2.226, -0.704]}
-          - {after_s: 2.024, completion: 0.977, target: [1.308, -1.631]}
-          - {after_s: 0.142, completion: 0.997, target: [2.700, -0.875]}
-          - {after_s: 1.132, completion: 0.925, target: [2.693, 0.186]}
-          - {after_s: 0.009, completion: 1.000, target: [0.738, 2.064]}
-          - {after_s: 0.015, completion: 0.464, target: [1.281, 1.091]}
-          - {after_s: 0.056, completion: 0.954, target: [-0.577, -1.430]}
-          - {after_s: 0.097, completion: 0.888, target: [-0.390, -1.453]}
-          - {after_s: 0.078, completion: 0.978, target: [-0.669, -1.440]}
-          - {after_s: 0.038, completion: 0.948, target: [1.699, 2.196]}
-          - {after_s: 0.020, completion: 0.927, target: [2.385, 1.586]}
-          - {after_s: 0.066, completion: 0.859, target: [2.273, 2.040]}
-          - {after_s: 0.028, completion: 0.762, target: [2.290, -0.265]}
-          - {after_s: 0.045, completion: 1.000, target: [1.458, -0.795]}
-      - start: [1.458, -0.795]
-        target: [2.681, -1.463]
-        timeout_s: 39.1
-        changes:
-          - {after_s: 0.007, completion: 0.971, target: [1.891, -2.186]}
-          - {after_s: 0.235, completion: 0.990, target: [1.607, -2.337]}
-          - {after_s: 0.183, completion: 0.549, target: [0.973, -1.873]}
-          - {after_s: 0.028, completion: 0.957, target: [1.497, -0.372]}
-          - {after_s: 0.136, completion: 0.818, target: [2.215, -0.402]}
-          - {after_s: 0.014, completion: 0.738, target: [1.657, -0.116]}
-          - {after_s: 0.005, completion: 0.857, target: [-0.077, -0.439]}
-          - {after_s: 0.046, completion: 0.999, target: [1.420, -1.304]}
-          - {after_s: 0.145, completion: 0.988, target: [-2.868, 0.499]}
-          - {after_s: 0.030, completion: 0.580, target: [4.125, 2.052]}
-          - {after_s: 0.193, completion: 0.998, target: [2.295, 2.338]}
-          - {after_s: 0.031, completion: 0.995, target: [0.965, -0.207]}
-          - {after_s: 0.042, completion: 0.943, target: [0.793, 2.290]}
-          - {after_s: 0.033, completion: 0.853, target: [0.987, 2.041]}
-          - {after_s: 0.071, completion: 0.999, target: [0.517, 2.125]}
-          - {after_s: 0.028, completion: 0.957, target: [2.754, 0.218]}
-          - {after_s: 0.036, completion: 0.788, target: [2.466, 0.434]}
-          - {after_s: 0.121, completion: 0.970, target: [3.366, 1.229]}
-          - {after_s: 0.151, completion: 0.565, target: [4.159, -1.508]}
-          - {after_s: 0.068, completion: 0.640, target: [3.778, -1.556]}
-          - {after_s: 0.192, completion: 0.926, target: [3.125, 1.550]}
-          - {after_s: 0.020, completion: 0.895, target: [3.104, 0.591]}
-          - {after_s: 0.132, completion: 0.885, target: [3.019, 0.754]}
-          - {after_s: 0.039, completion: 0.976, target: [0.193, -2.283]}
-          - {after_s: 0.067, completion: 0.948, target: [-0.173, 1.478]}
-          - {after_s: 0.028, completion: 0.999, target: [-3.682, 2.227]}
-          - {after_s: 0.025, completion: 0.994, target: [-2.558, 0.992]}
-          - {after_s: 0.032, completion: 0.995, target: [-0.569, 1.190]}
-          - {after_s: 0.012, completion: 0.716, target: [4.091, 2.407]}
-          - {after_s: 0.041, completion: 0.554, target: [2.067, -0.320]}
-          - {after_s: 0.023, completion: 0.989, target: [1.655, 2.463]}
-          - {after_s: 0.023, completion: 0.978, target: [0.933, 2.184]}
-          - {after_s: 0.081, completion: 0.995, target: [1.225, 1.943]}
-          - {after_s: 0.027, completion: 0.972, target: [1.833, 0.535]}
-          - {after_s: 0.140, completion: 0.925, target: [1.138, 1.581]}
-          - {after_s: 0.027, completion: 0.933, target: [1.567, 0.853]}
-          - {after_s: 0.327, completion: 0.991, target: [0.821, 2.363]}
-          - {after_s: 0.115, completion: 0.980, target: [0.482, 2.679]}
-          - {after_s: 0.030, completion: 0.908, target: [0.781, 2.744]}
-          - {after_s: 0.044, completion: 0.942, target: [3.978, 2.012]}
-          - {after_s: 0.030, completion: 0.985, target: [2.327, 2.533]}
-          - {after_s: 0.019, completion: 0.926, target: [3.342, 1.763]}
-          - {after_s: 0.157, completion: 0.983, target: [-0.084, -2.360]}
-          - {after_s: 0.020, completion: 0.956, target: [0.499, -2.362]}
-          - {after_s: 0.041, completion: 0.999, target: [-0.772, -1.401]}
-          - {after_s: 0.076, completion: 0.996, target: [-0.114, -1.294]}
-          - {after_s: 0.169, completion: 0.949, target: [-1.701, -1.368]}
-          - {after_s: 0.014, completion: 0.979, target: [-1.758, -2.088]}
-          - {after_s: 0.055, completion: 0.852, target: [-1.739, -2.281]}
-          - {after_s: 0.025, completion: 0.936, target: [-1.610, -2.196]}
-          - {after_s: 0.065, completion: 0.998, target: [-1.173, -2.188]}
-          - {after_s: 0.016, completion: 0.903, target: [-1.190, -1.839]}
-          - {after_s: 0.351, completion: 0.263, target: [0.445, 2.575]}
-          - {after_s: 0.091, completion: 0.976, target: [-0.190, 2.062]}
-          - {after_s: 0.059, completion: 0.998, target: [-0.069, 1.344]}
-          - {after_s: 0.005, completion: 1.000, target: [0.257, 0.731]}
-          - {after_s: 0.153, completion: 0.998, target: [0.107, 1.290]}
-          - {after_s: 0.015, completion: 0.976, target: [3.428, -1.287]}
-          - {after_s: 0.975, completion: 0.819, target: [3.001, -0.338]}
-          - {after_s: 0.152, completion: 0.973, target: [3.496, 2.622]}
-          - {after_s: 0.046, completion: 0.795, target: [1.518, 1.948]}
-          - {after_s: 0.067, completion: 0.976, target: [0.710, 2.027]}
-          - {after_s: 0.065, completion: 0.998, target: [3.627, 1.911]}
-          - {after_s: 0.053, completion: 0.469, target: [-0.385, -0.243]}
-          - {after_s: 0.009, completion: 0.870, target: [0.146, 0.336]}
-          - {after_s: 0.065, completion: 0.993, target: [-0.361, -0.526]}
-          - {after_s: 0.080, completion: 0.911, target: [-0.507, -0.488]}
-          - {after_s: 0.012, completion: 1.000, target: [0.697, -0.777]}
-          - {after_s: 0.020, completion: 1.000, target: [1.916, -0.621]}
-          - {after_s: 0.006, completion: 0.948, target: [2.468, -0.989]}
-          - {after_s: 0.091, completion: 0.844, target: [0.427, -0.083]}
-          - {after_s: 0.035, completion: 0.977, target: [0.242, 0.129]}
-          - {after_s: 0.058, completion: 0.564, target: [0.717, 0.150]}
-          - {after_s: 0.015, completion: 0.939, target: [0.602, 0.239]}
-          - {after_s: 0.005, completion: 0.779, target: [0.674, -1.039]}
-          - {after_s: 0.020, completion: 0.975, target: [-2.491, -1.813]}
-          - {after_s: 0.023, completion: 0.991, target: [0.635, -2.275]}
-          - {after_s: 0.056, completion: 0.915, target: [0.535, -2.424]}
-          - {after_s: 0.019, completion: 1.000, target: [1.593, -2.093]}
-          - {after_s: 0.063, completion: 1.000, target: [0.614, -2.432]}
-          - {after_s: 0.183, completion: 0.991, target: [0.848, -1.971]}
-          - {after_s: 0.036, completion: 0.958, target: [1.292, -1.363]}
-      - start: [1.292, -1.363]
-        target: [1.194, -1.602]
-        timeout_s: 30.4
-        changes:
-          - {after_s: 0.003, completion: 0.921, target: [0.721, -1.356]}
-          - {after_s: 0.192, completion: 0.871, target: [3.107, -1.171]}
-          - {after_s: 0.051, completion: 0.935, target: [3.129, -1.010]}
-          - {after_s: 0.007, completion: 0.998, target: [2.967, 1.259]}
-          - {after_s: 0.244, completion: 0.997, target: [2.392, 2.411]}
-          - {after_s: 0.007, completion: 0.952, target: [2.851, 2.724]}
-          - {after_s: 0.126, completion: 0.883, target: [2.623, 2.164]}
-          - {after_s: 0.009, completion: 0.984, target: [2.395, 2.623]}
-          - {after_s: 0.069, completion: 0.925, target: [1.130, 2.645]}
-          - {after_s: 0.105, completion: 0.881, target: [0.321, -0.940]}
-          - {after_s: 0.025, completion: 0.879, target: [0.923, 0.287]}
-          - {after_s: 0.378, completion: 0.999, target: [0.766, 1.488]}
-          - {after_s: 0.024, completion: 0.952, target: [3.411, -2.124]}
-      - start: [3.411, -2.124]
-        target: [2.119, -2.149]
-        timeout_s: 36.5
-        changes:
-          - {after_s: 0.171, completion: 0.853, target: [1.875, -1.292]}
-          - {after_s: 0.043, completion: 0.857, target: [1.161, -1.504]}
-          - {after_s: 0.010, completion: 0.999, target: [1.573, -0.827]}
-          - {after_s: 0.015, completion: 0.979, target: [2.399, -0.680]}
-          - {after_s: 0.015, completion: 0.953, target: [-4.065, 2.310]}
-          - {after_s: 0.036, completion: 0.998, target: [-3.660, 1.776]}
-          - {after_s: 0.014, completion: 0.984, target: [-3.259, 1.920]}
-          - {after_s: 0.239, completion: 0.982, target: [-3.121, 0.197]}
-          - {after_s: 0.051, completion: 0.816, target: [-3.298, 0.519]}
-          - {after_s: 0.158, completion: 0.997, target: [-3.185, 0.541]}
-          - {after_s: 0.075, completion: 0.977, target: [-3.018, 0.440]}
-      - start: [-3.018, 0.440]
-        target: [-2.948, 0.751]
-        timeout_s: 35.7
-        changes:
-          - {after_s: 0.011, completion: 0.847, target: [-2.861, 0.074]}
-          - {after_s: 0.031, completion: 0.801, target: [-2.516, 0.268]}
-          - {after_s: 0.202, completion: 0.954, target: [-0.019, 1.302]}
-          - {after_s: 0.038, completion: 0.867, target: [-0.308, -2.199]}
-          - {after_s: 0.041, completion: 1.000, target: [-0.476, -1.934]}
-          - {after_s: 0.069, completion: 0.999, target: [-0.222, -0.631]}
-          - {after_s: 0.013, completion: 0.837, target: [-0.484, -0.064]}
-          - {after_s: 0.346, completion: 0.825, target: [1.546, -1.447]}
-          - {after_s: 0.179, completion: 0.910, target: [-0.789, -1.563]}
-          - {after_s: 0.008, completion: 0.972, target: [-0.461, -1.312]}
-          - {after_s: 0.010, completion: 0.987, target: [1.307, 0.994]}
-          - {after_s: 0.117, completion: 0.995, target: [2.948, -1.469]}
-          - {after_s: 1.014, completion: 0.882, target: [1.981, 0.424]}
-          - {after_s: 0.014, completion: 0.786, target: [2.128, 0.190]}
-          - {after_s: 0.065, completion: 0.491, target: [2.105, 0.791]}
-          - {after_s: 0.007, completion: 0.778, target: [1.720, 1.010]}
-          - {after_s: 0.220, completion: 0.765, target: [1.601, 0.899]}
-          - {after_s: 0.304, completion: 1.000, target: [1.297, 1.053]}
-          - {after_s: 0.069, completion: 0.917, target: [2.515, -0.635]}
-          - {after_s: 0.012, completion: 0.920, target: [2.609, -0.310]}
-          - {after_s: 0.033, completion: 0.997, target: [0.437, -1.046]}
-          - {after_s: 0.090, completion: 0.999, target: [1.534, -1.784]}
-          - {after_s: 0.055, completion: 0.997, target: [1.529, -2.288]}
-          - {after_s: 0.314, completion: 0.977, target: [-3.155, 1.166]}
-          - {after_s: 0.020, completion: 0.866, target: [-3.383, -1.446]}
-          - {after_s: 0.105, completion: 0.484, target: [-1.480, -1.106]}
-          - {after_s: 0.005, completion: 0.997, target: [-1.336, 0.779]}
-          - {after_s: 0.033, completion: 0.881, target: [-0.682, 0.241]}
-          - {after_s: 0.077, completion: 0.907, target: [1.583, 2.002]}
-      - start: [1.583, 2.002]
-        target: [1.609, 2.067]
-        timeout_s: 16.4
-        changes:
-          - {after_s: 0.001, completion: 0.959, target: [1.642, 1.944]}
-          - {after_s: 0.017, completion: 0.958, target: [1.951, -0.219]}
-          - {after_s: 0.022, completion: 0.955, target: [1.568, -0.242]}
-          - {after_s: 0.067, completion: 0.989, target: [2.086, -0.545]}
-          - {after_s: 0.069, completion: 0.879, target: [1.289, 0.030]}
-      - start: [1.289, 0.030]
-        target: [1.252, 0.009]
-        timeout_s: 29.2
-        changes:
-          - {after_s: 0.116, completion: 0.782, target: [-0.684, -2.356]}
-          - {after_s: 0.066, completion: 0.987, target: [-1.901, -1.521]}
-          - {after_s: 0.030, completion: 0.969, target: [2.066, 2.479]}
-          - {after_s: 0.175, completion: 0.920, target: [2.011, 1.724]}
-          - {after_s: 0.201, completion: 0.982, target: [1.048, 2.007]}
-          - {after_s: 0.004, completion: 0.808, target: [1.562, 1.525]}
-          - {after_s: 0.026, completion: 0.963, target: [-3.976, 2.163]}
-          - {after_s: 0.300, completion: 0.824, target: [-1.795, 1.127]}
-          - {after_s: 0.142, completion: 0.884, target: [-2.163, 1.618]}
-          - {after_s: 0.043, completion: 0.982, target: [1.596, -2.029]}
-          - {after_s: 0.047, completion: 0.996, target: [1.272, -1.791]}
-          - {after_s: 0.037, completion: 0.912, target: [-0.217, 2.625]}
-      - start: [-0.217, 2.625]
-        target: [-0.212, 2.652]
-        timeout_s: 22.2
-        changes:
-          - {after_s: 0.534, completion: 0.964, target: [-3.569, 2.050]}
-      - start: [-3.569, 2.050]
-        target: [-3.712, 2.207]
-        timeout_s: 25.2
-        changes:
-          - {after_s: 0.004, completion: 0.965, target: [-4.075, 2.641]}
-          - {after_s: 0.291, completion: 0.929, target: [-3.972, 1.714]}
-          - {after_s: 0.084, completion: 1.000, target: [-3.251, 1.944]}
-          - {after_s: 0.085, completion: 0.601, target: [-1.230, 2.490]}
-          - {after_s: 0.313, completion: 0.998, target: [-2.170, 0.570]}
-          - {after_s: 0.069, completion: 0.990, target: [-2.235, 0.816]}
-          - {after_s: 0.083, completion: 0.909, target: [-1.275, 2.154]}
-          - {after_s: 0.032, completion: 0.887, target: [-0.086, -0.440]}
-          - {after_s: 0.226, completion: 0.853, target: [-0.876, -0.795]}
-          - {after_s: 0.010, completion: 0.992, target: [-1.073, -1.338]}
-          - {after_s: 0.007, completion: 0.994, target: [0.059, -1.224]}
-          - {after_s: 0.040, completion: 0.685, target: [-0.734, -1.730]}
-          - {after_s: 1.339, completion: 0.913, target: [-2.569, 2.571]}
-          - {after_s: 0.049, completion: 0.760, target: [-1.435, 0.872]}
-          - {after_s: 0.022, completion: 0.658, target: [-1.918, 0.858]}
-          - {after_s: 0.027, completion: 1.000, target: [-0.881, 0.627]}
-          - {after_s: 0.116, completion: 0.868, target: [-0.107, 0.232]}
-          - {after_s: 0.034, completion: 0.888, target: [-1.030, 0.736]}
-      - start: [-1.030, 0.736]
-        target: [-1.098, 0.834]
-        timeout_s: 24.4
-        changes:
-          - {after_s: 0.015, completion: 0.737, target: [3.439, 2.187]}
-          - {after_s: 0.076, completion: 0.922, target: [-0.833, 1.529]}
-          - {after_s: 0.307, completion: 0.877, target: [-1.038, 0.845]}
-          - {after_s: 0.011, completion: 1.000, target: [-1.172, 0.367]}
-          - {after_s: 0.053, completion: 0.946, target: [-0.844, 0.320]}
-          - {after_s: 0.291, completion: 0.952, target: [-0.677, -0.024]}
-          - {after_s: 0.027, completion: 0.997, target: [-0.251, -1.395]}
-          - {after_s: 0.291, completion: 0.822, target: [-1.032, -1.528]}
-          - {after_s: 0.123, completion: 0.970, target: [-0.233, -2.207]}
-          - {after_s: 0.033, completion: 0.979, target: [-0.760, 2.512]}
-          - {after_s: 0.081, completion: 0.826, target: [-0.265, 1.454]}
-      - start: [-0.265, 1.454]
-        target: [-0.325, 2.565]
-        timeout_s: 36.8
-        changes:
-          - {after_s: 0.009, completion: 0.971, target: [1.546, 2.723]}
-          - {after_s: 0.027, completion: 0.531, target: [0.775, 2.236]}
-          - {after_s: 0.043, completion: 0.660, target: [-0.249, 2.548]}
-          - {after_s: 0.346, completion: 0.975, target: [-0.260, 1.832]}
-          - {after_s: 0.053, completion: 0.981, target: [-0.487, 2.182]}
-          - {after_s: 0.243, completion: 0.855, target: [-2.760, -1.843]}
-          - {after_s: 0.079, completion: 0.927, target: [-2.198, -2.464]}
-          - {after_s: 0.017, completion: 0.999, target: [-2.182, -2.554]}
-          - {after_s: 0.280, completion: 0.780, target: [-2.772, -2.696]}
-      - start: [-2.772, -2.696]
-        target: [-3.373, -2.113]
-        timeout_s: 33.4
-        changes:
-          - {after_s: 0.101, completion: 0.998, target: [-0.952, -2.707]}
-          - {after_s: 0.031, completion: 0.969, target: [0.773, -1.942]}
-          - {after_s: 0.007, completion: 0.936, target: [0.843, -1.892]}
-          - {after_s: 0.021, completion: 0.768, target: [-0.169, -1.683]}
-          - {after_s: 0.015, completion: 0.961, target: [-0.341, -1.461]}
-          - {after_s: 0.010, completion: 0.981, target: [-1.235, -2.051]}
-          - {after_s: 0.030, completion: 0.982, target: [0.725, -1.236]}
-          - {after_s: 0.077, completion: 0.999, target: [1.114, -1.201]}
-          - {after_s: 0.190, completion: 0.996, target: [1.072, -1.352]}
-          - {after_s: 0.138, completion: 0.993, target: [2.009, -0.646]}
-          - {after_s: 0.030, completion: 0.999, target: [1.641, -1.482]}
-          - {after_s: 0.028, completion: 0.901, target: [2.761, -1.450]}
-      - start: [2.761, -1.450]
-        target: [2.755, -1.370]
-        timeout_s: 15.6
-        changes:
-          - {after_s: 0.028, completion: 0.956, target: [1.806, 0.192]}
-      - start: [1.806, 0.192]
-        target: [1.938, 0.218]
-        timeout_s: 28.3
-        changes:
-          - {after_s: 0.014, completion: 0.997, target: [2.247, 0.308]}
-          - {after_s: 0.005, completion: 0.971, target: [2.785, -1.754]}
-          - {after_s: 0.223, completion: 0.852, target: [0.865, 0.403]}
-          - {after_s: 0.006, completion: 0.878, target: [1.761, -0.667]}
-          - {after_s: 0.038, completion: 0.999, target: [0.850, -0.412]}
-          - {after_s: 0.025, completion: 0.999, target: [-1.971, 2.666]}
-          - {after_s: 0.240, completion: 1.000, target: [-2.749, 0.585]}
-          - {after_s: 0.157, completion: 0.978, target: [-2.612, -0.231]}
-          - {after_s: 0.002, completion: 0.971, target: [-1.387, -0.520]}
-          - {after_s: 0.079, completion: 0.954, target: [-1.654, 0.015]}
-          - {after_s: 0.113, completion: 0.903, target: [-2.710, 0.615]}
-          - {after_s: 0.065, completion: 1.000, target: [-1.886, -1.509]}
-          - {after_s: 0.007, completion: 0.590, target: [-2.208, 2.199]}
-          - {after_s: 0.044, completion: 0.790, target: [-0.352, 0.317]}
-          - {after_s: 0.011, completion: 0.828, target: [-3.245, 0.550]}
-          - {after_s: 0.012, completion: 0.999, target: [-2.923, 0.314]}
-          - {after_s: 0.053, completion: 0.719, target: [-1.641, 1.281]}
-          - {after_s: 0.066, completion: 0.967, target: [0.107, 1.874]}
-          - {after_s: 0.157, completion: 0.943, target: [-0.930, 1.273]}
-          - {after_s: 0.066, completion: 0.728, target: [-1.413, 1.205]}
-          - {after_s: 0.106, completion: 0.968, target: [-1.676, 1.186]}
-          - {after_s: 0.034, completion: 0.310, target: [-0.998, 2.415]}
-          - {after_s: 0.019, completion: 0.976, target: [-1.320, 2.253]}
-          - {after_s: 0.056, completion: 0.998, target: [-1.974, -2.070]}
-          - {after_s: 0.045, completion: 0.946, target: [-1.331, -2.466]}
-          - {after_s: 0.044, completion: 0.999, target: [0.341, -1.183]}
-          - {after_s: 0.060, completion: 0.881, target: [-0.458, 1.152]}
-          - {after_s: 0.024, completion: 0.998, target: [-0.875, 1.103]}
-      - start: [-0.875, 1.103]
-        target: [-0.520, 0.791]
-        timeout_s: 26.5
-        changes:
-          - {after_s: 0.031, completion: 0.913, target: [-1.379, 1.225]}
-          - {after_s: 0.054, completion: 0.749, target: [-1.858, -1.941]}
-          - {after_s: 0.032, completion: 0.999, target: [0.817, 2.251]}
-          - {after_s: 0.010, completion: 0.960, target: [1.127, 1.478]}
-          - {after_s: 0.168, completion: 0.994, target: [1.702, -1.187]}
-          - {after_s: 0.022, completion: 0.910, target: [1.987, 0.374]}
-          - {after_s: 0.566, completion: 0.999, target: [0.954, 1.278]}
-          - {after_s: 0.017, completion: 0.940, target: [1.008, 1.396]}
-      - start: [1.008, 1.396]
-        target: [0.500, 1.510]
-        timeout_s: 9.5
-        changes:
-          - {after_s: 0.008, completion: 0.992, target: [0.838, 1.677]}
-      - start: [0.838, 1.677]
-        target: [0.818, 1.538]
+          - {after_s: 0.016, completion: 0.000, target: [-1.717, 0.302]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.149, -0.171]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.022, 0.470]}
+          - {after_s: 0.366, completion: 0.527, target: [-3.919, -1.824]}
+          - {after_s: 0.033, completion: 0.004, target: [0.257, 2.172]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.033, 0.222]}
+          - {after_s: 0.033, completion: 0.004, target: [-1.983, 0.290]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.825, 1.362]}
+          - {after_s: 0.033, completion: 0.000, target: [2.232, 0.873]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.797, 2.127]}
+          - {after_s: 0.016, completion: 0.001, target: [-2.823, 1.091]}
+          - {after_s: 0.083, completion: 0.021, target: [-2.440, 0.819]}
+          - {after_s: 0.016, completion: 0.009, target: [-2.003, 0.383]}
+          - {after_s: 0.083, completion: 0.000, target: [-2.163, 1.597]}
+          - {after_s: 0.200, completion: 0.044, target: [-1.941, 0.577]}
+          - {after_s: 0.200, completion: 0.000, target: [-1.889, 0.324]}
+          - {after_s: 0.716, completion: 0.860, target: [3.578, -1.373]}
+          - {after_s: 0.066, completion: 0.004, target: [-2.103, 0.284]}
+          - {after_s: 0.050, completion: 0.000, target: [-2.037, -0.062]}
+          - {after_s: 0.266, completion: 0.312, target: [0.862, -0.045]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.609, 0.486]}
+          - {after_s: 0.116, completion: 0.000, target: [-2.554, -1.178]}
+          - {after_s: 0.083, completion: 0.043, target: [-1.982, -0.660]}
+          - {after_s: 0.083, completion: 0.103, target: [1.225, -1.730]}
+          - {after_s: 0.333, completion: 0.053, target: [-1.848, -0.859]}
+          - {after_s: 0.050, completion: 0.147, target: [-0.814, -2.365]}
+          - {after_s: 0.066, completion: 0.043, target: [1.230, -1.620]}
+          - {after_s: 0.150, completion: 0.053, target: [-0.731, -1.012]}
+          - {after_s: 0.033, completion: 0.043, target: [-2.531, 1.530]}
+          - {after_s: 0.666, completion: 0.000, target: [-1.644, -0.867]}
+          - {after_s: 0.033, completion: 0.000, target: [0.693, -0.795]}
+          - {after_s: 0.016, completion: 0.003, target: [-1.068, -1.061]}
+      - start: [-1.068, -1.061]
+        target: [-0.912, -1.286]
         timeout_s: 34.7
         changes:
-          - {after_s: 0.063, completion: 0.995, target: [1.031, 1.455]}
-          - {after_s: 0.033, completion: 0.975, target: [3.602, 2.005]}
-          - {after_s: 0.068, completion: 0.827, target: [-2.852, 2.731]}
-          - {after_s: 0.069, completion: 0.991, target: [-0.370, 1.145]}
-          - {after_s: 0.038, completion: 0.847, target: [-0.600, 0.862]}
-          - {after_s: 0.538, completion: 0.717, target: [-2.800, -0.119]}
-          - {after_s: 0.112, completion: 0.676, target: [-1.954, 0.651]}
-          - {after_s: 0.049, completion: 0.984, target: [-2.743, 1.401]}
-          - {after_s: 0.087, completion: 0.637, target: [0.556, -0.583]}
-          - {after_s: 0.045, completion: 0.988, target: [1.400, 0.135]}
-          - {after_s: 0.030, completion: 0.846, target: [3.164, -0.028]}
-          - {after_s: 0.174, completion: 0.671, target: [1.747, 0.225]}
-          - {after_s: 0.005, completion: 0.748, target: [2.880, 0.714]}
-          - {after_s: 0.053, completion: 0.920, target: [-3.105, -0.610]}
-          - {after_s: 0.010, completion: 0.835, target: [-2.628, 1.873]}
-          - {after_s: 0.048, completion: 0.927, target: [-1.982, 0.001]}
-          - {after_s: 0.012, completion: 0.924, target: [-2.527, 1.236]}
-          - {after_s: 0.205, completion: 0.865, target: [2.300, 0.491]}
-          - {after_s: 0.126, completion: 0.998, target: [2.791, -0.165]}
-          - {after_s: 0.023, completion: 0.738, target: [3.271, -1.258]}
-          - {after_s: 0.342, completion: 0.931, target: [1.404, 1.076]}
-          - {after_s: 0.049, completion: 0.954, target: [1.480, 1.099]}
-          - {after_s: 0.115, completion: 0.605, target: [-3.578, 1.801]}
-          - {after_s: 0.010, completion: 0.984, target: [-2.318, 1.181]}
-          - {after_s: 0.052, completion: 0.889, target: [-2.025, -1.159]}
-          - {after_s: 0.028, completion: 0.998, target: [-1.943, -1.431]}
-          - {after_s: 0.082, completion: 0.982, target: [-0.337, -0.123]}
-          - {after_s: 0.005, completion: 0.918, target: [1.333, 0.818]}
-          - {after_s: 0.053, completion: 0.978, target: [1.707, 0.896]}
-          - {after_s: 0.123, completion: 0.942, target: [-2.976, 1.213]}
-          - {after_s: 0.047, completion: 0.938, target: [-3.205, 1.614]}
-          - {after_s: 0.180, completion: 0.881, target: [-3.979, 2.707]}
-          - {after_s: 0.019, completion: 0.798, target: [0.277, -2.337]}
-          - {after_s: 0.030, completion: 0.935, target: [-0.939, -1.836]}
-      - start: [-0.939, -1.836]
-        target: [-0.800, -1.823]
-        timeout_s: 11.1
+          - {after_s: 0.016, completion: 0.000, target: [-0.539, -0.649]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.476, -1.394]}
+          - {after_s: 0.333, completion: 0.048, target: [2.884, 2.304]}
+          - {after_s: 0.083, completion: 0.000, target: [-0.785, -1.140]}
+          - {after_s: 0.133, completion: 0.000, target: [-0.494, -2.485]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.883, -1.436]}
+          - {after_s: 0.083, completion: 0.039, target: [-1.956, -1.123]}
+          - {after_s: 0.333, completion: 0.373, target: [-1.147, 0.739]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.013, -0.760]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.179, 0.094]}
+          - {after_s: 0.050, completion: 0.023, target: [-3.458, -2.093]}
+          - {after_s: 0.016, completion: 0.009, target: [-1.929, -1.357]}
+          - {after_s: 0.100, completion: 0.160, target: [-2.126, -1.140]}
+          - {after_s: 0.016, completion: 0.066, target: [-1.741, -1.560]}
+          - {after_s: 0.616, completion: 0.000, target: [-2.244, -1.292]}
+          - {after_s: 0.066, completion: 0.000, target: [-2.014, -1.499]}
+      - start: [-2.014, -1.499]
+        target: [-2.046, -2.150]
+        timeout_s: 11.7
         changes:
-          - {after_s: 0.011, completion: 0.981, target: [-1.303, -1.553]}
-          - {after_s: 0.102, completion: 0.913, target: [-1.301, -2.077]}
-          - {after_s: 0.156, completion: 1.000, target: [-1.197, -2.348]}
-          - {after_s: 0.045, completion: 0.996, target: [-1.770, -2.392]}
-          - {after_s: 0.010, completion: 0.538, target: [-1.417, -2.139]}
-      - start: [-1.417, -2.139]
-        target: [-1.872, -1.270]
+          - {after_s: 0.016, completion: 0.000, target: [-1.213, -1.031]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.551, -1.549]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.298, -1.301]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.986, -1.497]}
+      - start: [-1.986, -1.497]
+        target: [-1.952, -1.514]
+        timeout_s: 8.2
+        changes:
+          - {after_s: 0.050, completion: 0.000, target: [-1.978, -1.501]}
+      - start: [-1.978, -1.501]
+        target: [2.875, -0.664]
+        timeout_s: 25.2
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [-1.215, -0.960]}
+          - {after_s: 0.200, completion: 0.031, target: [-0.322, 2.208]}
+          - {after_s: 0.016, completion: 0.002, target: [-0.282, -1.635]}
+          - {after_s: 0.316, completion: 0.142, target: [-1.237, -1.357]}
+      - start: [-1.237, -1.357]
+        target: [-1.253, -1.306]
+        timeout_s: 40.2
+        changes:
+          - {after_s: 0.033, completion: 0.000, target: [-1.584, -0.848]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.841, 0.839]}
+          - {after_s: 0.066, completion: 0.004, target: [-2.393, -2.686]}
+          - {after_s: 0.116, completion: 0.000, target: [-1.118, -1.298]}
+          - {after_s: 0.116, completion: 0.000, target: [-3.204, -2.703]}
+          - {after_s: 0.183, completion: 0.007, target: [-1.069, -1.152]}
+          - {after_s: 0.683, completion: 0.672, target: [3.636, 2.731]}
+          - {after_s: 0.116, completion: 0.012, target: [-0.899, -1.315]}
+          - {after_s: 0.050, completion: 0.034, target: [1.339, -2.356]}
+          - {after_s: 0.183, completion: 0.037, target: [-0.205, 1.303]}
+          - {after_s: 0.033, completion: 0.005, target: [3.055, -0.251]}
+          - {after_s: 0.016, completion: 0.004, target: [-0.700, -0.447]}
+          - {after_s: 0.050, completion: 0.017, target: [-1.149, -2.204]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.261, -0.981]}
+          - {after_s: 0.500, completion: 0.966, target: [-1.032, -1.808]}
+          - {after_s: 0.150, completion: 0.000, target: [0.191, -2.046]}
+          - {after_s: 0.266, completion: 0.091, target: [-1.255, -0.693]}
+          - {after_s: 0.116, completion: 0.000, target: [-0.248, -0.906]}
+          - {after_s: 0.083, completion: 0.000, target: [0.181, -1.135]}
+          - {after_s: 0.100, completion: 0.000, target: [0.474, -0.794]}
+          - {after_s: 0.116, completion: 0.000, target: [-0.604, -2.031]}
+          - {after_s: 0.183, completion: 0.000, target: [0.816, -2.669]}
+          - {after_s: 0.050, completion: 0.011, target: [-3.289, -0.176]}
+          - {after_s: 0.300, completion: 0.000, target: [0.147, -0.130]}
+          - {after_s: 0.016, completion: 0.000, target: [1.274, -1.588]}
+          - {after_s: 0.050, completion: 0.000, target: [4.201, -2.069]}
+          - {after_s: 0.016, completion: 0.000, target: [0.419, -0.754]}
+          - {after_s: 0.066, completion: 0.000, target: [0.107, -1.717]}
+          - {after_s: 0.050, completion: 0.000, target: [2.449, 0.321]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.424, -1.098]}
+          - {after_s: 0.033, completion: 0.009, target: [-0.298, -1.726]}
+          - {after_s: 0.083, completion: 0.000, target: [-0.466, -1.456]}
+          - {after_s: 0.050, completion: 0.024, target: [1.502, -1.700]}
+          - {after_s: 0.116, completion: 0.000, target: [-0.121, -1.460]}
+          - {after_s: 0.183, completion: 0.162, target: [-0.050, -1.465]}
+          - {after_s: 0.033, completion: 0.073, target: [-0.130, -0.373]}
+          - {after_s: 0.016, completion: 0.003, target: [-4.068, 2.637]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.040, -1.050]}
+          - {after_s: 0.016, completion: 0.000, target: [0.852, -0.778]}
+          - {after_s: 0.016, completion: 0.009, target: [-0.740, -2.065]}
+          - {after_s: 0.050, completion: 0.000, target: [0.912, -0.398]}
+          - {after_s: 0.183, completion: 0.081, target: [2.042, -0.697]}
+          - {after_s: 0.050, completion: 0.020, target: [-0.072, -1.008]}
+          - {after_s: 0.016, completion: 0.023, target: [-0.430, -1.411]}
+          - {after_s: 0.050, completion: 0.000, target: [0.795, -1.552]}
+          - {after_s: 0.100, completion: 0.077, target: [-0.212, -1.408]}
+          - {after_s: 0.066, completion: 0.000, target: [0.049, -1.253]}
+          - {after_s: 0.083, completion: 0.000, target: [-0.762, 0.688]}
+          - {after_s: 0.300, completion: 0.027, target: [0.758, -1.002]}
+          - {after_s: 0.050, completion: 0.016, target: [-1.999, 1.818]}
+          - {after_s: 0.333, completion: 0.081, target: [3.147, -1.957]}
+          - {after_s: 0.150, completion: 0.000, target: [1.374, -1.391]}
+          - {after_s: 0.100, completion: 0.000, target: [-0.018, 0.992]}
+          - {after_s: 0.350, completion: 0.320, target: [-0.377, -0.951]}
+          - {after_s: 0.133, completion: 0.000, target: [0.189, 1.098]}
+          - {after_s: 0.133, completion: 0.252, target: [-0.346, 1.391]}
+          - {after_s: 0.050, completion: 0.081, target: [-0.027, 0.906]}
+          - {after_s: 0.216, completion: 0.869, target: [-0.625, 0.625]}
+          - {after_s: 0.033, completion: 0.000, target: [0.512, 0.405]}
+          - {after_s: 0.183, completion: 0.000, target: [0.145, 1.394]}
+          - {after_s: 0.033, completion: 0.053, target: [-0.236, 1.885]}
+          - {after_s: 0.050, completion: 0.032, target: [-1.393, 0.739]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.057, -0.782]}
+          - {after_s: 0.083, completion: 0.000, target: [-3.237, 0.078]}
+          - {after_s: 0.516, completion: 0.072, target: [-0.232, 1.630]}
+          - {after_s: 0.133, completion: 0.000, target: [-0.377, 0.196]}
+          - {after_s: 0.050, completion: 0.005, target: [-0.363, 0.640]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.034, 1.396]}
+          - {after_s: 0.033, completion: 0.063, target: [3.257, -1.775]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.169, 1.262]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.781, 1.449]}
+          - {after_s: 0.033, completion: 0.000, target: [1.305, 1.587]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.866, 1.141]}
+      - start: [-0.866, 1.141]
+        target: [-0.935, 1.419]
+        timeout_s: 22.0
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [-1.088, 1.070]}
+          - {after_s: 0.016, completion: 0.000, target: [2.356, 2.433]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.800, 1.336]}
+          - {after_s: 0.016, completion: 0.000, target: [2.051, -0.590]}
+          - {after_s: 0.083, completion: 0.000, target: [-0.971, 2.161]}
+          - {after_s: 0.016, completion: 0.001, target: [-1.896, 1.543]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.837, 1.151]}
+      - start: [-0.837, 1.151]
+        target: [-0.984, 1.022]
+        timeout_s: 28.8
+        changes:
+          - {after_s: 0.033, completion: 0.000, target: [-0.576, 1.266]}
+          - {after_s: 0.533, completion: 0.813, target: [-0.618, 1.623]}
+          - {after_s: 0.033, completion: 0.021, target: [-0.371, 1.362]}
+          - {after_s: 0.133, completion: 0.225, target: [-2.816, 0.082]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.637, 1.208]}
+          - {after_s: 0.216, completion: 0.000, target: [1.531, 1.104]}
+          - {after_s: 0.033, completion: 0.004, target: [1.486, 0.149]}
+          - {after_s: 0.016, completion: 0.001, target: [0.266, 2.187]}
+          - {after_s: 0.050, completion: 0.003, target: [1.254, 2.154]}
+          - {after_s: 0.016, completion: 0.001, target: [-0.937, 0.706]}
+          - {after_s: 0.033, completion: 0.000, target: [0.556, 0.224]}
+          - {after_s: 0.016, completion: 0.002, target: [-1.799, 1.392]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.249, 1.249]}
+          - {after_s: 0.016, completion: 0.022, target: [-0.092, 1.604]}
+          - {after_s: 0.016, completion: 0.010, target: [-0.743, 1.462]}
+          - {after_s: 0.550, completion: 0.543, target: [-1.766, 0.721]}
+          - {after_s: 0.050, completion: 0.025, target: [-1.755, 1.813]}
+          - {after_s: 0.133, completion: 0.101, target: [1.986, 1.271]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.808, 1.577]}
+          - {after_s: 0.250, completion: 0.000, target: [-0.432, 2.467]}
+          - {after_s: 0.033, completion: 0.000, target: [1.231, 0.695]}
+          - {after_s: 0.450, completion: 0.019, target: [-2.120, 1.382]}
+          - {after_s: 0.066, completion: 0.000, target: [-1.985, 0.101]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.897, 0.590]}
+          - {after_s: 0.116, completion: 0.000, target: [-1.789, 1.383]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.876, 2.348]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.567, 2.506]}
+          - {after_s: 0.116, completion: 0.000, target: [3.561, 2.726]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.762, 1.008]}
+          - {after_s: 0.083, completion: 0.025, target: [-0.515, 1.756]}
+          - {after_s: 0.150, completion: 0.000, target: [-0.705, 1.468]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.736, -2.345]}
+          - {after_s: 0.216, completion: 0.000, target: [-1.100, 1.113]}
+          - {after_s: 0.016, completion: 0.003, target: [-0.458, 1.841]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.085, 1.627]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.212, 1.120]}
+          - {after_s: 0.066, completion: 0.022, target: [-0.268, 2.583]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.486, 1.134]}
+          - {after_s: 0.083, completion: 0.000, target: [0.012, 0.993]}
+          - {after_s: 0.100, completion: 0.003, target: [3.071, 1.803]}
+          - {after_s: 0.083, completion: 0.003, target: [-0.705, 1.665]}
+          - {after_s: 0.066, completion: 0.000, target: [2.445, -1.171]}
+          - {after_s: 0.316, completion: 0.056, target: [-1.359, -0.142]}
+          - {after_s: 0.066, completion: 0.000, target: [0.213, 1.140]}
+          - {after_s: 0.100, completion: 0.156, target: [0.115, 1.039]}
+          - {after_s: 0.300, completion: 0.676, target: [0.549, 0.649]}
+          - {after_s: 0.283, completion: 0.361, target: [0.377, 0.461]}
+          - {after_s: 0.016, completion: 0.018, target: [0.101, -0.149]}
+          - {after_s: 0.016, completion: 0.003, target: [0.952, 1.479]}
+          - {after_s: 0.066, completion: 0.021, target: [1.287, 0.727]}
+          - {after_s: 0.066, completion: 0.073, target: [-0.254, -2.025]}
+          - {after_s: 0.166, completion: 0.012, target: [-0.120, 0.870]}
+          - {after_s: 0.083, completion: 0.000, target: [0.848, 0.418]}
+      - start: [0.848, 0.418]
+        target: [4.191, -1.197]
+        timeout_s: 36.8
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [1.437, 1.009]}
+          - {after_s: 0.100, completion: 0.002, target: [1.014, 0.163]}
+          - {after_s: 0.133, completion: 0.004, target: [3.634, 2.466]}
+          - {after_s: 0.066, completion: 0.004, target: [0.718, 0.486]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.162, -2.328]}
+          - {after_s: 0.066, completion: 0.000, target: [0.637, 0.335]}
+          - {after_s: 0.016, completion: 0.000, target: [0.157, 0.480]}
+          - {after_s: 0.066, completion: 0.000, target: [1.189, 0.826]}
+          - {after_s: 0.100, completion: 0.000, target: [0.878, 0.213]}
+          - {after_s: 0.050, completion: 0.000, target: [2.087, -0.525]}
+          - {after_s: 0.233, completion: 0.040, target: [1.282, -0.288]}
+          - {after_s: 1.050, completion: 0.994, target: [1.692, -0.087]}
+          - {after_s: 0.033, completion: 0.005, target: [-3.635, 2.299]}
+          - {after_s: 0.150, completion: 0.001, target: [1.150, 0.065]}
+          - {after_s: 0.016, completion: 0.008, target: [1.016, -0.912]}
+          - {after_s: 0.216, completion: 0.000, target: [0.552, 0.305]}
+          - {after_s: 0.166, completion: 0.029, target: [-1.692, 0.040]}
+          - {after_s: 0.366, completion: 0.128, target: [-0.035, -0.768]}
+          - {after_s: 0.050, completion: 0.064, target: [0.880, 0.452]}
+          - {after_s: 0.283, completion: 0.000, target: [0.256, -0.132]}
+          - {after_s: 0.083, completion: 0.000, target: [3.350, -2.067]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.853, -0.006]}
+          - {after_s: 0.033, completion: 0.030, target: [0.013, 0.682]}
+          - {after_s: 0.050, completion: 0.029, target: [-2.178, 1.788]}
+          - {after_s: 0.016, completion: 0.005, target: [0.834, -0.413]}
+          - {after_s: 0.050, completion: 0.000, target: [0.198, 0.451]}
+          - {after_s: 0.083, completion: 0.033, target: [-0.084, -0.673]}
+          - {after_s: 0.100, completion: 0.000, target: [2.709, 1.403]}
+          - {after_s: 0.150, completion: 0.000, target: [0.200, -0.092]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.550, 2.297]}
+          - {after_s: 0.116, completion: 0.016, target: [-0.447, -0.181]}
+          - {after_s: 0.250, completion: 0.000, target: [-1.868, 0.241]}
+          - {after_s: 0.316, completion: 0.124, target: [0.142, 0.006]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.086, 0.586]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.504, 0.332]}
+          - {after_s: 0.083, completion: 0.188, target: [-0.767, 0.284]}
+          - {after_s: 0.166, completion: 0.716, target: [0.363, -2.077]}
+          - {after_s: 0.183, completion: 0.000, target: [-0.542, 0.309]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.133, 0.598]}
+          - {after_s: 0.016, completion: 0.002, target: [-1.328, -0.382]}
+          - {after_s: 1.183, completion: 0.998, target: [-1.634, 0.060]}
+          - {after_s: 0.016, completion: 0.000, target: [0.001, -0.215]}
+          - {after_s: 0.150, completion: 0.005, target: [1.061, 1.921]}
+          - {after_s: 0.066, completion: 0.005, target: [-2.440, 0.331]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.207, -0.331]}
+      - start: [-1.207, -0.331]
+        target: [3.923, 2.457]
+        timeout_s: 29.6
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [-0.312, 0.857]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.767, 0.405]}
+          - {after_s: 0.883, completion: 0.953, target: [-1.070, 1.466]}
+          - {after_s: 0.066, completion: 0.020, target: [-2.496, 0.344]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.504, -0.400]}
+          - {after_s: 0.300, completion: 0.000, target: [-0.165, -0.542]}
+          - {after_s: 0.016, completion: 0.003, target: [-0.564, 0.501]}
+          - {after_s: 0.216, completion: 0.140, target: [-0.618, 0.410]}
+      - start: [-0.618, 0.410]
+        target: [-0.614, 0.270]
+        timeout_s: 8.6
+        changes:
+          - {after_s: 0.033, completion: 0.000, target: [-0.618, 0.406]}
+      - start: [-0.618, 0.406]
+        target: [-0.418, 0.365]
+        timeout_s: 26.4
+        changes:
+          - {after_s: 0.116, completion: 0.012, target: [1.314, 1.861]}
+          - {after_s: 0.066, completion: 0.004, target: [-0.529, -0.165]}
+          - {after_s: 0.100, completion: 0.006, target: [-0.623, 1.109]}
+          - {after_s: 0.050, completion: 0.000, target: [-2.249, 0.304]}
+          - {after_s: 0.983, completion: 0.505, target: [-2.320, -2.322]}
+          - {after_s: 0.200, completion: 0.047, target: [-2.524, 0.074]}
+      - start: [-2.524, 0.074]
+        target: [-2.733, -0.066]
+        timeout_s: 9.0
+        changes:
+          - {after_s: 0.050, completion: 0.000, target: [-2.531, 0.069]}
+      - start: [-2.531, 0.069]
+        target: [-2.683, -0.532]
+        timeout_s: 28.1
+        changes:
+          - {after_s: 0.033, completion: 0.000, target: [-1.268, -0.270]}
+          - {after_s: 0.150, completion: 0.006, target: [-1.099, 1.215]}
+          - {after_s: 0.016, completion: 0.001, target: [-2.368, -0.610]}
+          - {after_s: 0.316, completion: 0.227, target: [-2.043, -0.037]}
+          - {after_s: 0.016, completion: 0.009, target: [-1.281, 0.203]}
+          - {after_s: 0.050, completion: 0.001, target: [-0.854, 1.431]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.154, 0.197]}
+          - {after_s: 0.083, completion: 0.000, target: [-2.613, -0.738]}
+          - {after_s: 0.016, completion: 0.014, target: [-3.162, 0.125]}
+          - {after_s: 0.183, completion: 0.000, target: [-1.947, 0.071]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.425, -1.916]}
+          - {after_s: 0.033, completion: 0.005, target: [-2.636, 2.685]}
+          - {after_s: 0.050, completion: 0.000, target: [-2.414, -0.274]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.682, -2.524]}
+          - {after_s: 0.216, completion: 0.021, target: [-2.798, 0.168]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.724, 1.708]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.263, -0.596]}
+          - {after_s: 0.066, completion: 0.005, target: [-1.552, -1.716]}
+          - {after_s: 0.050, completion: 0.018, target: [-2.042, -0.805]}
+          - {after_s: 0.083, completion: 0.144, target: [-2.562, 0.137]}
+          - {after_s: 0.100, completion: 0.000, target: [-2.144, -0.584]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.260, -0.996]}
+          - {after_s: 0.050, completion: 0.051, target: [-1.586, -1.936]}
+          - {after_s: 0.183, completion: 0.077, target: [-2.379, -0.911]}
+          - {after_s: 0.033, completion: 0.001, target: [-2.396, -1.289]}
+          - {after_s: 0.050, completion: 0.050, target: [-2.286, -2.197]}
+          - {after_s: 0.016, completion: 0.011, target: [-0.014, 0.746]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.211, 1.213]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.172, -0.269]}
+          - {after_s: 0.083, completion: 0.000, target: [-1.936, -1.661]}
+          - {after_s: 0.066, completion: 0.081, target: [-2.065, -1.216]}
+          - {after_s: 0.083, completion: 0.266, target: [-2.644, -0.988]}
+          - {after_s: 0.216, completion: 0.000, target: [-2.339, -1.677]}
+          - {after_s: 0.066, completion: 0.068, target: [-1.040, -1.053]}
+          - {after_s: 0.100, completion: 0.000, target: [1.493, -2.437]}
+          - {after_s: 0.133, completion: 0.000, target: [-2.006, -1.808]}
+          - {after_s: 0.066, completion: 0.063, target: [1.949, -0.751]}
+          - {after_s: 0.050, completion: 0.001, target: [-1.751, -1.106]}
+          - {after_s: 0.383, completion: 0.045, target: [-1.640, -2.084]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.052, -1.842]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.808, -1.430]}
+      - start: [-1.808, -1.430]
+        target: [-1.834, -1.363]
+        timeout_s: 13.6
+        changes:
+          - {after_s: 0.050, completion: 0.000, target: [-1.532, -1.915]}
+          - {after_s: 0.050, completion: 0.000, target: [-3.198, -1.296]}
+          - {after_s: 0.033, completion: 0.001, target: [-1.424, -1.256]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.493, -1.494]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.009, -1.450]}
+          - {after_s: 0.150, completion: 0.025, target: [-2.134, -1.440]}
+          - {after_s: 0.083, completion: 0.075, target: [-1.834, -1.771]}
+          - {after_s: 0.250, completion: 0.071, target: [-1.993, -1.584]}
+      - start: [-1.993, -1.584]
+        target: [-1.999, -1.617]
+        timeout_s: 21.7
+        changes:
+          - {after_s: 0.216, completion: 0.805, target: [-1.704, -0.839]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.155, -0.993]}
+          - {after_s: 0.116, completion: 0.004, target: [-2.407, 1.117]}
+          - {after_s: 0.133, completion: 0.012, target: [0.859, -2.483]}
+          - {after_s: 0.016, completion: 0.001, target: [-1.782, -1.804]}
+          - {after_s: 0.100, completion: 0.000, target: [-1.983, -1.336]}
+          - {after_s: 0.166, completion: 0.259, target: [-3.569, -1.267]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.297, -1.226]}
+          - {after_s: 0.166, completion: 0.009, target: [-2.896, -2.702]}
+          - {after_s: 0.116, completion: 0.000, target: [-0.716, 0.983]}
+          - {after_s: 0.033, completion: 0.005, target: [-1.902, -0.668]}
+          - {after_s: 0.033, completion: 0.013, target: [-2.124, -0.929]}
+          - {after_s: 0.150, completion: 0.081, target: [-2.248, -1.851]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.915, -1.104]}
+      - start: [-1.915, -1.104]
+        target: [-2.264, -1.167]
+        timeout_s: 38.1
+        changes:
+          - {after_s: 0.150, completion: 0.023, target: [-2.954, -0.828]}
+          - {after_s: 0.016, completion: 0.004, target: [-2.210, -1.677]}
+          - {after_s: 0.100, completion: 0.037, target: [2.344, 1.823]}
+          - {after_s: 0.050, completion: 0.000, target: [-2.523, -1.369]}
+          - {after_s: 0.066, completion: 0.067, target: [-0.953, -0.815]}
+          - {after_s: 0.100, completion: 0.000, target: [-1.953, -1.479]}
+          - {after_s: 0.066, completion: 0.014, target: [-1.955, -1.037]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.119, -0.376]}
+          - {after_s: 0.083, completion: 0.000, target: [-0.127, -1.269]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.158, 0.617]}
+          - {after_s: 0.066, completion: 0.000, target: [-2.348, 0.033]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.693, -0.077]}
+          - {after_s: 0.183, completion: 0.014, target: [-4.237, 2.022]}
+          - {after_s: 0.016, completion: 0.002, target: [-1.656, -1.346]}
+          - {after_s: 0.116, completion: 0.000, target: [-2.246, -1.225]}
+          - {after_s: 0.100, completion: 0.000, target: [-2.695, -1.097]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.585, -2.648]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.410, -0.841]}
+          - {after_s: 0.183, completion: 0.142, target: [-2.443, -1.288]}
+          - {after_s: 0.016, completion: 0.004, target: [-1.814, -2.108]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.052, -1.157]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.345, -1.733]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.342, -1.017]}
+          - {after_s: 0.050, completion: 0.219, target: [-1.257, -0.537]}
+          - {after_s: 0.116, completion: 0.000, target: [1.067, -1.388]}
+          - {after_s: 3.766, completion: 1.000, target: [1.060, -0.370]}
+          - {after_s: 0.383, completion: 0.139, target: [1.072, -0.941]}
+      - start: [1.072, -0.941]
+        target: [0.741, -0.584]
+        timeout_s: 12.1
+        changes:
+          - {after_s: 0.250, completion: 0.094, target: [1.293, -1.303]}
+          - {after_s: 0.216, completion: 0.000, target: [1.291, -1.640]}
+          - {after_s: 0.016, completion: 0.000, target: [0.936, -0.810]}
+      - start: [0.936, -0.810]
+        target: [1.047, -0.831]
+        timeout_s: 31.3
+        changes:
+          - {after_s: 0.300, completion: 0.654, target: [-4.188, -1.649]}
+          - {after_s: 0.033, completion: 0.000, target: [1.247, -0.805]}
+          - {after_s: 0.050, completion: 0.072, target: [-0.211, 0.477]}
+          - {after_s: 0.066, completion: 0.000, target: [1.170, -0.501]}
+          - {after_s: 0.066, completion: 0.019, target: [1.179, -0.952]}
+          - {after_s: 0.233, completion: 0.037, target: [1.133, -0.502]}
+          - {after_s: 0.266, completion: 0.000, target: [1.209, -1.064]}
+          - {after_s: 0.066, completion: 0.000, target: [1.542, -1.138]}
+          - {after_s: 0.033, completion: 0.000, target: [4.007, 1.737]}
+          - {after_s: 0.116, completion: 0.006, target: [1.104, -1.172]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.377, -0.872]}
+          - {after_s: 0.033, completion: 0.000, target: [1.196, -0.046]}
+          - {after_s: 0.016, completion: 0.007, target: [0.617, -0.159]}
+          - {after_s: 0.150, completion: 0.008, target: [1.074, -2.163]}
+          - {after_s: 0.050, completion: 0.000, target: [0.496, -0.971]}
+          - {after_s: 0.183, completion: 0.020, target: [1.297, -1.463]}
+          - {after_s: 0.100, completion: 0.000, target: [1.113, -0.638]}
+          - {after_s: 0.016, completion: 0.157, target: [1.082, -0.659]}
+      - start: [1.082, -0.659]
+        target: [1.053, -0.604]
+        timeout_s: 33.1
+        changes:
+          - {after_s: 0.033, completion: 0.000, target: [-3.728, -1.768]}
+          - {after_s: 0.016, completion: 0.000, target: [0.726, -0.816]}
+          - {after_s: 0.066, completion: 0.000, target: [0.803, -1.527]}
+          - {after_s: 0.033, completion: 0.000, target: [1.277, -0.824]}
+          - {after_s: 0.183, completion: 0.000, target: [-0.711, -1.304]}
+          - {after_s: 0.083, completion: 0.000, target: [1.226, 0.028]}
+          - {after_s: 0.066, completion: 0.000, target: [3.033, -0.670]}
+          - {after_s: 0.416, completion: 0.088, target: [1.775, -0.536]}
+          - {after_s: 0.083, completion: 0.140, target: [-4.120, -2.180]}
+          - {after_s: 0.016, completion: 0.000, target: [1.724, -0.739]}
+      - start: [1.724, -0.739]
+        target: [1.777, -0.656]
+        timeout_s: 8.4
+        changes:
+          - {after_s: 0.033, completion: 0.000, target: [1.726, -0.735]}
+      - start: [1.726, -0.735]
+        target: [1.484, -1.132]
+        timeout_s: 21.8
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [1.483, -0.943]}
+          - {after_s: 0.033, completion: 0.000, target: [0.663, 2.658]}
+          - {after_s: 0.066, completion: 0.000, target: [2.447, -1.259]}
+          - {after_s: 0.033, completion: 0.000, target: [1.465, -0.265]}
+          - {after_s: 0.150, completion: 0.037, target: [1.465, -0.626]}
+      - start: [1.465, -0.626]
+        target: [1.243, -0.617]
+        timeout_s: 35.0
+        changes:
+          - {after_s: 0.050, completion: 0.000, target: [-1.858, 2.050]}
+          - {after_s: 0.066, completion: 0.000, target: [2.034, -0.893]}
+          - {after_s: 0.216, completion: 0.000, target: [2.546, -1.505]}
+          - {after_s: 0.066, completion: 0.009, target: [2.719, 0.431]}
+          - {after_s: 0.066, completion: 0.006, target: [1.561, -0.531]}
+          - {after_s: 0.033, completion: 0.025, target: [1.724, -0.481]}
+          - {after_s: 0.050, completion: 0.060, target: [1.542, 0.095]}
+          - {after_s: 0.033, completion: 0.000, target: [2.470, -1.036]}
+          - {after_s: 0.316, completion: 0.218, target: [-1.146, 0.839]}
+          - {after_s: 0.050, completion: 0.000, target: [1.329, -1.407]}
+          - {after_s: 0.083, completion: 0.000, target: [1.825, -0.389]}
+          - {after_s: 0.033, completion: 0.000, target: [0.816, 1.597]}
+          - {after_s: 0.033, completion: 0.000, target: [1.781, -0.654]}
+          - {after_s: 0.033, completion: 0.000, target: [2.326, -1.235]}
+          - {after_s: 0.033, completion: 0.043, target: [2.962, -2.208]}
+          - {after_s: 0.016, completion: 0.007, target: [2.689, -1.552]}
+          - {after_s: 0.033, completion: 0.022, target: [1.969, -0.586]}
+          - {after_s: 0.033, completion: 0.000, target: [2.679, -2.688]}
+          - {after_s: 0.050, completion: 0.017, target: [2.843, 2.266]}
+          - {after_s: 0.466, completion: 0.002, target: [1.801, -1.604]}
+          - {after_s: 0.083, completion: 0.000, target: [2.380, -1.254]}
+          - {after_s: 0.033, completion: 0.000, target: [3.108, -0.944]}
+          - {after_s: 0.100, completion: 0.033, target: [1.732, -0.558]}
+          - {after_s: 0.016, completion: 0.000, target: [4.222, 2.615]}
+          - {after_s: 0.016, completion: 0.003, target: [2.305, 0.040]}
+          - {after_s: 0.016, completion: 0.003, target: [3.360, -2.750]}
+          - {after_s: 0.116, completion: 0.000, target: [2.674, -0.776]}
+          - {after_s: 0.183, completion: 0.000, target: [3.128, 1.372]}
+          - {after_s: 0.066, completion: 0.000, target: [2.672, -0.247]}
+          - {after_s: 0.066, completion: 0.000, target: [2.331, -0.804]}
+          - {after_s: 0.400, completion: 0.240, target: [1.496, -2.225]}
+          - {after_s: 0.050, completion: 0.019, target: [1.045, -0.808]}
+          - {after_s: 0.016, completion: 0.011, target: [3.222, -2.571]}
+          - {after_s: 0.100, completion: 0.000, target: [2.209, -0.619]}
+          - {after_s: 0.066, completion: 0.119, target: [2.547, -0.973]}
+          - {after_s: 0.050, completion: 0.000, target: [2.764, -2.658]}
+          - {after_s: 0.116, completion: 0.017, target: [1.828, -1.481]}
+          - {after_s: 0.016, completion: 0.019, target: [2.368, -0.889]}
+          - {after_s: 0.183, completion: 0.000, target: [1.736, -2.554]}
+          - {after_s: 0.050, completion: 0.019, target: [3.940, 2.120]}
+          - {after_s: 0.200, completion: 0.000, target: [2.133, -1.247]}
+          - {after_s: 0.016, completion: 0.030, target: [1.366, -0.868]}
+          - {after_s: 0.350, completion: 0.112, target: [-0.437, -2.621]}
+          - {after_s: 0.133, completion: 0.029, target: [1.902, 0.825]}
+          - {after_s: 0.083, completion: 0.003, target: [1.091, -2.311]}
+          - {after_s: 0.033, completion: 0.012, target: [3.583, -1.210]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.086, 2.640]}
+          - {after_s: 0.016, completion: 0.003, target: [1.254, -1.865]}
+          - {after_s: 0.050, completion: 0.021, target: [0.958, -0.363]}
+          - {after_s: 0.100, completion: 0.072, target: [1.147, -0.950]}
+          - {after_s: 0.016, completion: 0.038, target: [0.104, 0.738]}
+          - {after_s: 0.016, completion: 0.005, target: [-4.219, 1.490]}
+          - {after_s: 0.116, completion: 0.021, target: [1.467, -1.035]}
+          - {after_s: 0.083, completion: 0.000, target: [2.215, -1.046]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.777, -1.905]}
+          - {after_s: 0.016, completion: 0.007, target: [2.013, 1.042]}
+          - {after_s: 0.166, completion: 0.000, target: [0.852, -0.694]}
+      - start: [0.852, -0.694]
+        target: [0.920, -0.915]
+        timeout_s: 20.8
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [-2.017, 0.710]}
+          - {after_s: 0.066, completion: 0.000, target: [0.841, -0.693]}
+      - start: [0.841, -0.693]
+        target: [0.905, -0.926]
+        timeout_s: 21.5
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [0.836, -0.539]}
+          - {after_s: 0.066, completion: 0.000, target: [1.411, -0.994]}
+          - {after_s: 0.150, completion: 0.004, target: [0.235, -0.781]}
+          - {after_s: 0.033, completion: 0.000, target: [0.068, -0.213]}
+          - {after_s: 0.016, completion: 0.000, target: [0.771, -1.048]}
+          - {after_s: 0.050, completion: 0.000, target: [1.471, 0.768]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.502, 0.002]}
+          - {after_s: 0.100, completion: 0.000, target: [1.603, -0.069]}
+          - {after_s: 0.066, completion: 0.000, target: [0.639, -1.149]}
+          - {after_s: 0.016, completion: 0.004, target: [0.963, -0.826]}
+          - {after_s: 0.016, completion: 0.000, target: [1.672, -0.629]}
+          - {after_s: 0.016, completion: 0.000, target: [1.621, -0.727]}
+          - {after_s: 0.083, completion: 0.005, target: [1.818, -0.836]}
+          - {after_s: 0.050, completion: 0.010, target: [1.832, -0.714]}
+          - {after_s: 0.100, completion: 0.045, target: [1.370, -2.686]}
+          - {after_s: 0.033, completion: 0.003, target: [0.792, -0.932]}
+          - {after_s: 0.050, completion: 0.000, target: [0.927, -0.661]}
+          - {after_s: 0.116, completion: 0.000, target: [2.127, -0.405]}
+          - {after_s: 0.083, completion: 0.027, target: [0.941, -0.131]}
+          - {after_s: 0.100, completion: 0.000, target: [2.583, -1.112]}
+          - {after_s: 0.150, completion: 0.039, target: [0.798, -1.076]}
+          - {after_s: 0.033, completion: 0.000, target: [1.095, -0.908]}
+          - {after_s: 0.050, completion: 0.000, target: [1.065, -0.830]}
+          - {after_s: 0.033, completion: 0.000, target: [1.842, 0.434]}
+          - {after_s: 0.033, completion: 0.007, target: [1.424, -0.696]}
+      - start: [1.424, -0.696]
+        target: [1.407, -0.672]
+        timeout_s: 34.8
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [0.748, -0.053]}
+          - {after_s: 0.066, completion: 0.000, target: [1.633, -0.773]}
+          - {after_s: 0.066, completion: 0.000, target: [-3.680, -2.004]}
+          - {after_s: 0.066, completion: 0.001, target: [1.516, -0.799]}
+          - {after_s: 0.066, completion: 0.000, target: [3.837, -1.431]}
+          - {after_s: 0.233, completion: 0.011, target: [1.675, -1.798]}
+          - {after_s: 0.150, completion: 0.056, target: [0.807, -0.530]}
+          - {after_s: 0.083, completion: 0.000, target: [2.026, 2.166]}
+          - {after_s: 0.833, completion: 0.129, target: [0.950, -0.381]}
+          - {after_s: 0.050, completion: 0.000, target: [0.246, -2.047]}
+          - {after_s: 0.066, completion: 0.000, target: [2.037, 1.126]}
+          - {after_s: 0.016, completion: 0.022, target: [1.581, -2.241]}
+          - {after_s: 0.066, completion: 0.000, target: [1.841, 0.339]}
+          - {after_s: 0.050, completion: 0.182, target: [2.617, -2.176]}
+          - {after_s: 0.133, completion: 0.000, target: [1.736, -0.344]}
+          - {after_s: 0.033, completion: 0.000, target: [2.400, 0.387]}
+          - {after_s: 0.066, completion: 0.035, target: [1.883, 0.471]}
+          - {after_s: 0.116, completion: 0.508, target: [1.055, 1.606]}
+          - {after_s: 0.150, completion: 0.068, target: [1.788, 0.756]}
+      - start: [1.788, 0.756]
+        target: [2.278, 0.482]
+        timeout_s: 36.4
+        changes:
+          - {after_s: 0.050, completion: 0.000, target: [-2.567, 1.567]}
+          - {after_s: 0.016, completion: 0.000, target: [1.393, 1.100]}
+          - {after_s: 0.033, completion: 0.000, target: [1.679, 1.246]}
+          - {after_s: 0.033, completion: 0.000, target: [3.376, 2.464]}
+          - {after_s: 0.033, completion: 0.000, target: [1.390, 1.088]}
+          - {after_s: 0.283, completion: 0.154, target: [0.849, 1.419]}
+          - {after_s: 0.050, completion: 0.035, target: [1.358, 1.799]}
+          - {after_s: 0.133, completion: 0.117, target: [1.717, 1.180]}
+          - {after_s: 0.233, completion: 0.051, target: [1.765, -1.169]}
+          - {after_s: 0.066, completion: 0.000, target: [1.718, 1.252]}
+          - {after_s: 0.033, completion: 0.000, target: [2.913, -0.066]}
+          - {after_s: 0.350, completion: 0.000, target: [1.349, 1.113]}
+          - {after_s: 0.016, completion: 0.000, target: [0.991, 0.437]}
+          - {after_s: 0.116, completion: 0.000, target: [0.021, -0.702]}
+          - {after_s: 0.083, completion: 0.004, target: [1.245, 0.248]}
+          - {after_s: 0.100, completion: 0.048, target: [1.519, 0.511]}
+          - {after_s: 0.066, completion: 0.075, target: [-2.549, 0.187]}
+          - {after_s: 0.050, completion: 0.003, target: [-0.211, -2.363]}
+          - {after_s: 0.050, completion: 0.013, target: [2.096, 0.884]}
+          - {after_s: 0.583, completion: 0.074, target: [1.291, 1.479]}
+          - {after_s: 0.066, completion: 0.000, target: [0.345, 0.010]}
+          - {after_s: 0.050, completion: 0.000, target: [1.881, 1.506]}
+          - {after_s: 0.100, completion: 0.019, target: [2.073, -0.339]}
+          - {after_s: 0.033, completion: 0.000, target: [1.171, 0.416]}
+          - {after_s: 0.233, completion: 0.000, target: [2.105, 1.096]}
+          - {after_s: 0.416, completion: 0.391, target: [3.269, -0.612]}
+          - {after_s: 0.050, completion: 0.000, target: [2.748, 0.774]}
+          - {after_s: 0.150, completion: 0.069, target: [1.609, -0.232]}
+          - {after_s: 0.133, completion: 0.000, target: [2.042, 0.889]}
+          - {after_s: 0.116, completion: 0.000, target: [-0.452, 0.661]}
+          - {after_s: 0.083, completion: 0.000, target: [2.233, 1.504]}
+          - {after_s: 0.183, completion: 0.000, target: [1.755, 1.259]}
+          - {after_s: 0.016, completion: 0.002, target: [1.687, -2.402]}
+          - {after_s: 0.083, completion: 0.000, target: [2.286, 0.807]}
+          - {after_s: 0.050, completion: 0.000, target: [0.020, 1.848]}
+          - {after_s: 0.033, completion: 0.003, target: [2.236, 0.890]}
+          - {after_s: 0.100, completion: 0.000, target: [1.989, 2.339]}
+          - {after_s: 0.700, completion: 0.385, target: [1.171, 0.336]}
+          - {after_s: 0.050, completion: 0.000, target: [2.665, 2.716]}
+          - {after_s: 0.016, completion: 0.020, target: [1.541, 2.356]}
+          - {after_s: 0.016, completion: 0.032, target: [2.979, 1.843]}
+          - {after_s: 0.150, completion: 0.000, target: [2.955, -1.285]}
+          - {after_s: 0.150, completion: 0.000, target: [0.007, -2.334]}
+          - {after_s: 0.050, completion: 0.000, target: [1.064, 1.493]}
+          - {after_s: 0.283, completion: 0.000, target: [2.063, 2.689]}
+          - {after_s: 0.116, completion: 0.041, target: [2.349, 2.112]}
+          - {after_s: 0.183, completion: 0.000, target: [2.685, 1.462]}
+          - {after_s: 0.033, completion: 0.000, target: [2.257, 2.734]}
+          - {after_s: 0.050, completion: 0.018, target: [1.975, 2.339]}
+          - {after_s: 0.166, completion: 0.098, target: [2.595, 2.102]}
+          - {after_s: 0.016, completion: 0.008, target: [2.349, 2.347]}
+          - {after_s: 0.166, completion: 0.176, target: [2.209, 2.560]}
+          - {after_s: 0.016, completion: 0.008, target: [0.871, 2.132]}
+          - {after_s: 0.016, completion: 0.000, target: [0.889, 1.878]}
+          - {after_s: 0.033, completion: 0.000, target: [3.624, 1.922]}
+          - {after_s: 0.116, completion: 0.051, target: [2.191, 1.013]}
+          - {after_s: 0.250, completion: 0.114, target: [2.404, 2.205]}
+          - {after_s: 0.083, completion: 0.000, target: [3.155, 1.554]}
+          - {after_s: 0.033, completion: 0.037, target: [2.132, -1.873]}
+          - {after_s: 0.083, completion: 0.019, target: [1.338, -0.784]}
+          - {after_s: 0.116, completion: 0.033, target: [4.010, 1.658]}
+          - {after_s: 0.033, completion: 0.011, target: [2.926, 0.402]}
+          - {after_s: 0.016, completion: 0.015, target: [2.620, 1.347]}
+      - start: [2.620, 1.347]
+        target: [0.813, 1.774]
+        timeout_s: 20.5
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [3.112, 0.903]}
+          - {after_s: 0.066, completion: 0.000, target: [2.782, 1.876]}
+          - {after_s: 0.033, completion: 0.000, target: [2.601, 0.551]}
+          - {after_s: 0.066, completion: 0.007, target: [-0.045, -0.517]}
+          - {after_s: 0.050, completion: 0.000, target: [2.349, 1.677]}
+          - {after_s: 0.066, completion: 0.000, target: [1.504, 1.762]}
+          - {after_s: 0.066, completion: 0.000, target: [2.301, 1.376]}
+          - {after_s: 0.083, completion: 0.049, target: [2.610, 0.726]}
+          - {after_s: 0.033, completion: 0.001, target: [2.309, 1.342]}
+          - {after_s: 0.150, completion: 0.283, target: [2.874, 2.042]}
+          - {after_s: 0.050, completion: 0.000, target: [2.325, 1.465]}
+          - {after_s: 0.033, completion: 0.104, target: [2.834, -0.765]}
+          - {after_s: 0.066, completion: 0.000, target: [2.514, 1.622]}
+          - {after_s: 0.300, completion: 0.000, target: [2.550, 1.515]}
+          - {after_s: 0.033, completion: 0.013, target: [1.670, 2.005]}
+          - {after_s: 0.050, completion: 0.017, target: [2.211, 1.496]}
+          - {after_s: 0.050, completion: 0.000, target: [1.497, 1.194]}
+          - {after_s: 0.083, completion: 0.000, target: [-0.691, -0.118]}
+          - {after_s: 0.266, completion: 0.014, target: [0.951, 1.117]}
+          - {after_s: 0.200, completion: 0.137, target: [2.593, 1.472]}
+          - {after_s: 0.100, completion: 0.000, target: [1.910, 1.884]}
+          - {after_s: 0.016, completion: 0.000, target: [1.692, 1.807]}
+          - {after_s: 0.016, completion: 0.009, target: [1.623, 1.477]}
+          - {after_s: 0.016, completion: 0.090, target: [0.844, 1.386]}
+          - {after_s: 0.083, completion: 0.091, target: [1.999, -0.652]}
+          - {after_s: 0.016, completion: 0.001, target: [1.819, 0.034]}
+          - {after_s: 0.250, completion: 0.043, target: [0.648, 2.277]}
+          - {after_s: 0.100, completion: 0.000, target: [3.320, 1.275]}
+          - {after_s: 0.016, completion: 0.000, target: [1.332, 1.146]}
+          - {after_s: 0.250, completion: 0.000, target: [1.174, 1.064]}
+      - start: [1.174, 1.064]
+        target: [1.241, 0.986]
+        timeout_s: 30.3
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [1.438, 0.801]}
+          - {after_s: 0.016, completion: 0.000, target: [1.186, 1.612]}
+          - {after_s: 0.250, completion: 0.058, target: [1.204, 0.884]}
+          - {after_s: 0.233, completion: 0.000, target: [1.022, -0.253]}
+          - {after_s: 0.066, completion: 0.000, target: [1.073, 1.435]}
+          - {after_s: 0.066, completion: 0.000, target: [1.887, 0.993]}
+          - {after_s: 0.033, completion: 0.003, target: [2.273, 0.283]}
+          - {after_s: 0.100, completion: 0.003, target: [1.577, 1.061]}
+          - {after_s: 0.083, completion: 0.049, target: [1.179, 1.043]}
+          - {after_s: 0.100, completion: 0.057, target: [1.723, -0.029]}
+          - {after_s: 0.066, completion: 0.024, target: [-0.369, 2.238]}
+          - {after_s: 0.133, completion: 0.000, target: [1.661, 1.365]}
+          - {after_s: 0.016, completion: 0.000, target: [1.699, 0.804]}
+          - {after_s: 0.033, completion: 0.020, target: [0.807, 0.474]}
+          - {after_s: 0.050, completion: 0.015, target: [0.228, 2.208]}
+          - {after_s: 0.133, completion: 0.000, target: [1.974, 2.207]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.146, -1.036]}
+          - {after_s: 0.050, completion: 0.003, target: [2.029, 1.509]}
+          - {after_s: 0.783, completion: 0.558, target: [2.497, -0.656]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.115, -0.909]}
+          - {after_s: 0.016, completion: 0.000, target: [1.963, 1.820]}
+          - {after_s: 0.066, completion: 0.128, target: [2.183, 1.771]}
+          - {after_s: 0.033, completion: 0.074, target: [3.073, 2.116]}
+          - {after_s: 0.050, completion: 0.043, target: [3.223, -0.290]}
+          - {after_s: 0.116, completion: 0.000, target: [2.816, 2.663]}
+          - {after_s: 0.083, completion: 0.069, target: [2.219, 1.815]}
+          - {after_s: 0.416, completion: 0.000, target: [0.515, 2.257]}
+          - {after_s: 0.016, completion: 0.000, target: [1.798, 2.589]}
+          - {after_s: 0.116, completion: 0.037, target: [-3.634, -1.192]}
+          - {after_s: 0.016, completion: 0.000, target: [2.026, 2.044]}
+          - {after_s: 0.033, completion: 0.023, target: [1.127, -0.124]}
+          - {after_s: 0.066, completion: 0.000, target: [1.739, 2.302]}
+          - {after_s: 0.066, completion: 0.054, target: [4.028, 1.454]}
+          - {after_s: 0.200, completion: 0.000, target: [0.481, 1.001]}
+      - start: [0.481, 1.001]
+        target: [0.485, 1.025]
+        timeout_s: 23.7
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [-1.377, -1.715]}
+          - {after_s: 0.083, completion: 0.000, target: [1.256, 1.577]}
+          - {after_s: 0.183, completion: 0.000, target: [-0.192, 0.865]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.302, 1.536]}
+          - {after_s: 0.383, completion: 0.134, target: [1.170, 0.872]}
+          - {after_s: 0.016, completion: 0.000, target: [0.870, 1.190]}
+          - {after_s: 0.016, completion: 0.000, target: [1.344, 2.636]}
+          - {after_s: 0.050, completion: 0.001, target: [1.317, 1.692]}
+          - {after_s: 0.050, completion: 0.000, target: [0.316, 1.527]}
+          - {after_s: 0.050, completion: 0.095, target: [-0.060, 1.666]}
+          - {after_s: 0.033, completion: 0.057, target: [-0.057, 1.205]}
+          - {after_s: 0.216, completion: 0.098, target: [-1.498, -0.702]}
+          - {after_s: 0.016, completion: 0.000, target: [1.453, 1.552]}
+          - {after_s: 0.083, completion: 0.000, target: [0.133, 1.056]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.268, 1.646]}
+          - {after_s: 0.033, completion: 0.049, target: [2.035, 1.481]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.374, 1.263]}
+          - {after_s: 0.016, completion: 0.012, target: [-1.051, -0.604]}
+          - {after_s: 0.033, completion: 0.000, target: [0.816, 2.739]}
+          - {after_s: 0.183, completion: 0.000, target: [-0.074, 1.574]}
+      - start: [-0.074, 1.574]
+        target: [-0.356, 1.917]
+        timeout_s: 23.1
+        changes:
+          - {after_s: 0.050, completion: 0.000, target: [-1.218, 1.003]}
+          - {after_s: 0.366, completion: 0.107, target: [2.217, -2.015]}
+          - {after_s: 0.083, completion: 0.000, target: [-1.428, 0.724]}
+          - {after_s: 0.166, completion: 0.135, target: [0.007, 0.947]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.487, 1.146]}
+          - {after_s: 0.083, completion: 0.191, target: [-0.413, 0.624]}
+          - {after_s: 0.366, completion: 0.288, target: [-0.764, 0.689]}
+          - {after_s: 0.266, completion: 0.932, target: [-0.576, -0.612]}
+          - {after_s: 0.566, completion: 0.413, target: [-1.001, 0.160]}
+          - {after_s: 0.183, completion: 0.000, target: [-1.939, -1.433]}
+          - {after_s: 0.083, completion: 0.047, target: [0.149, 0.375]}
+          - {after_s: 0.250, completion: 0.000, target: [-1.469, 0.002]}
+          - {after_s: 0.083, completion: 0.000, target: [-0.990, -1.827]}
+          - {after_s: 0.050, completion: 0.032, target: [-0.757, -0.503]}
+          - {after_s: 0.050, completion: 0.000, target: [0.529, -0.625]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.333, -0.427]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.672, -0.951]}
+      - start: [-0.672, -0.951]
+        target: [-0.617, -1.100]
+        timeout_s: 38.2
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [-2.133, -0.824]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.479, -1.006]}
+          - {after_s: 0.033, completion: 0.000, target: [0.023, 0.991]}
+          - {after_s: 0.066, completion: 0.000, target: [0.249, -1.932]}
+          - {after_s: 0.183, completion: 0.000, target: [-0.327, -0.042]}
+          - {after_s: 0.033, completion: 0.000, target: [3.974, 1.198]}
+          - {after_s: 0.050, completion: 0.001, target: [-2.411, -2.395]}
+          - {after_s: 0.116, completion: 0.000, target: [-0.861, -0.994]}
+          - {after_s: 0.116, completion: 0.000, target: [-0.489, 1.242]}
+          - {after_s: 0.016, completion: 0.000, target: [2.336, -0.675]}
+          - {after_s: 0.483, completion: 0.050, target: [-0.586, -0.828]}
+          - {after_s: 0.166, completion: 0.000, target: [-0.433, -1.836]}
+          - {after_s: 0.033, completion: 0.000, target: [0.469, -0.883]}
+          - {after_s: 0.016, completion: 0.020, target: [-0.248, -2.074]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.229, -1.554]}
+          - {after_s: 0.083, completion: 0.000, target: [-1.545, 2.127]}
+          - {after_s: 0.016, completion: 0.000, target: [2.546, -1.936]}
+          - {after_s: 0.166, completion: 0.039, target: [-1.106, -1.689]}
+          - {after_s: 0.083, completion: 0.000, target: [-4.057, 2.381]}
+          - {after_s: 0.100, completion: 0.000, target: [-3.644, -2.122]}
+          - {after_s: 0.233, completion: 0.000, target: [0.436, 0.152]}
+          - {after_s: 0.216, completion: 0.000, target: [-2.365, -0.186]}
+          - {after_s: 0.083, completion: 0.004, target: [1.789, 0.237]}
+          - {after_s: 0.133, completion: 0.008, target: [1.992, -2.677]}
+          - {after_s: 0.100, completion: 0.000, target: [1.409, -0.546]}
+          - {after_s: 0.050, completion: 0.013, target: [1.835, -1.178]}
+          - {after_s: 0.016, completion: 0.002, target: [-3.026, -0.127]}
+          - {after_s: 0.050, completion: 0.000, target: [0.093, -0.921]}
+          - {after_s: 0.116, completion: 0.000, target: [0.543, 2.695]}
+          - {after_s: 0.116, completion: 0.012, target: [-3.870, 1.858]}
+          - {after_s: 0.316, completion: 0.039, target: [-0.545, -0.727]}
+          - {after_s: 0.116, completion: 0.104, target: [-0.121, -0.038]}
+          - {after_s: 0.316, completion: 0.575, target: [0.044, 0.307]}
+          - {after_s: 0.033, completion: 0.045, target: [-0.031, -0.698]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.184, -0.246]}
+          - {after_s: 0.216, completion: 0.034, target: [-0.310, -0.330]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.254, -1.717]}
+          - {after_s: 0.100, completion: 0.000, target: [-0.854, -0.219]}
+          - {after_s: 0.033, completion: 0.016, target: [-2.193, -0.889]}
+          - {after_s: 0.016, completion: 0.003, target: [-0.971, 1.372]}
+          - {after_s: 0.016, completion: 0.006, target: [-0.350, 0.149]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.058, -0.103]}
+          - {after_s: 0.033, completion: 0.000, target: [1.354, 0.815]}
+          - {after_s: 0.083, completion: 0.000, target: [0.408, 1.159]}
+          - {after_s: 0.016, completion: 0.000, target: [0.177, 0.912]}
+          - {after_s: 0.016, completion: 0.000, target: [4.026, 2.085]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.280, -2.451]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.695, 1.305]}
+          - {after_s: 0.016, completion: 0.004, target: [-0.388, 0.422]}
+          - {after_s: 0.066, completion: 0.020, target: [-0.318, 2.045]}
+          - {after_s: 0.016, completion: 0.001, target: [-0.201, -0.150]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.132, 1.527]}
+          - {after_s: 0.066, completion: 0.014, target: [0.520, 0.679]}
+          - {after_s: 0.016, completion: 0.002, target: [-1.177, -0.538]}
+          - {after_s: 0.033, completion: 0.000, target: [0.162, -1.876]}
+          - {after_s: 0.650, completion: 0.116, target: [0.259, 0.232]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.536, 0.322]}
+          - {after_s: 0.133, completion: 0.000, target: [0.196, -0.760]}
+          - {after_s: 0.016, completion: 0.028, target: [-2.793, 1.369]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.742, -0.117]}
+          - {after_s: 0.050, completion: 0.000, target: [2.584, 2.300]}
+          - {after_s: 0.150, completion: 0.000, target: [-0.299, -0.661]}
+          - {after_s: 0.066, completion: 0.082, target: [-0.361, -0.083]}
+          - {after_s: 0.283, completion: 0.000, target: [-0.753, -0.346]}
+          - {after_s: 0.066, completion: 0.003, target: [-1.198, 0.088]}
+          - {after_s: 0.050, completion: 0.008, target: [0.013, -1.362]}
+          - {after_s: 0.300, completion: 0.000, target: [0.941, -0.564]}
+          - {after_s: 0.083, completion: 0.000, target: [-0.726, -0.644]}
+          - {after_s: 0.016, completion: 0.002, target: [-0.915, -1.560]}
+          - {after_s: 0.216, completion: 0.081, target: [0.541, -0.757]}
+          - {after_s: 0.050, completion: 0.000, target: [0.017, -1.833]}
+          - {after_s: 0.200, completion: 0.157, target: [0.843, -0.969]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.480, -1.009]}
+          - {after_s: 0.083, completion: 0.000, target: [-0.250, -0.241]}
+          - {after_s: 0.166, completion: 0.000, target: [-0.467, -0.628]}
+          - {after_s: 0.050, completion: 0.000, target: [2.103, 0.809]}
+          - {after_s: 0.016, completion: 0.000, target: [0.540, -0.673]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.045, -2.622]}
+          - {after_s: 0.083, completion: 0.014, target: [-0.916, -1.835]}
+          - {after_s: 0.033, completion: 0.005, target: [-0.618, -0.383]}
+          - {after_s: 0.133, completion: 0.000, target: [-2.528, -2.097]}
+          - {after_s: 0.033, completion: 0.004, target: [0.830, -1.534]}
+          - {after_s: 0.033, completion: 0.000, target: [0.424, 0.879]}
+          - {after_s: 0.100, completion: 0.000, target: [-0.377, -0.947]}
+          - {after_s: 0.166, completion: 0.061, target: [-0.852, -0.653]}
+          - {after_s: 0.133, completion: 0.084, target: [-0.179, -1.410]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.061, -1.618]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.428, -1.130]}
+      - start: [-0.428, -1.130]
+        target: [-1.002, -1.568]
+        timeout_s: 35.4
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [0.260, -0.903]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.377, -1.640]}
+          - {after_s: 0.033, completion: 0.000, target: [0.143, -1.203]}
+          - {after_s: 0.016, completion: 0.000, target: [1.713, -0.423]}
+          - {after_s: 0.050, completion: 0.001, target: [-0.738, -0.754]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.856, -1.973]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.438, -0.459]}
+          - {after_s: 0.083, completion: 0.000, target: [-0.330, -2.058]}
+          - {after_s: 0.033, completion: 0.003, target: [0.313, -1.952]}
+          - {after_s: 0.133, completion: 0.010, target: [3.704, -2.123]}
+          - {after_s: 0.116, completion: 0.011, target: [0.272, -0.809]}
+          - {after_s: 0.166, completion: 0.094, target: [3.202, 0.786]}
+          - {after_s: 0.033, completion: 0.006, target: [-0.001, 1.437]}
+          - {after_s: 0.100, completion: 0.006, target: [-0.035, -0.779]}
+          - {after_s: 0.050, completion: 0.045, target: [3.739, 2.523]}
+          - {after_s: 0.033, completion: 0.006, target: [-0.085, -1.063]}
+          - {after_s: 0.033, completion: 0.000, target: [0.365, -1.096]}
+          - {after_s: 0.083, completion: 0.204, target: [0.062, -1.592]}
+          - {after_s: 0.066, completion: 0.000, target: [0.835, -1.468]}
+          - {after_s: 0.016, completion: 0.012, target: [-0.503, -0.944]}
+          - {after_s: 0.016, completion: 0.000, target: [0.993, -1.601]}
+          - {after_s: 0.100, completion: 0.056, target: [-0.372, -1.232]}
+          - {after_s: 0.033, completion: 0.000, target: [0.168, -0.829]}
+          - {after_s: 0.033, completion: 0.000, target: [1.144, 0.538]}
+          - {after_s: 0.016, completion: 0.004, target: [1.451, 0.383]}
+          - {after_s: 0.066, completion: 0.018, target: [1.633, 0.420]}
+          - {after_s: 0.300, completion: 0.145, target: [0.671, -1.151]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.254, -2.192]}
+          - {after_s: 0.233, completion: 0.000, target: [-2.486, 2.501]}
+          - {after_s: 0.100, completion: 0.000, target: [1.315, -0.246]}
+          - {after_s: 0.033, completion: 0.052, target: [-0.184, 0.347]}
+          - {after_s: 0.100, completion: 0.000, target: [1.075, -0.243]}
+          - {after_s: 0.400, completion: 0.980, target: [-3.060, 1.777]}
+          - {after_s: 0.033, completion: 0.002, target: [1.437, 0.019]}
+          - {after_s: 0.033, completion: 0.004, target: [1.137, -0.320]}
+          - {after_s: 0.016, completion: 0.000, target: [-3.132, 0.189]}
+          - {after_s: 0.016, completion: 0.001, target: [1.063, -0.344]}
+          - {after_s: 0.066, completion: 0.000, target: [1.282, 0.425]}
+          - {after_s: 0.033, completion: 0.008, target: [1.348, 0.596]}
+          - {after_s: 0.100, completion: 0.010, target: [-3.458, -1.774]}
+          - {after_s: 0.150, completion: 0.000, target: [1.061, 2.582]}
+          - {after_s: 0.083, completion: 0.008, target: [0.844, -0.057]}
+          - {after_s: 0.083, completion: 0.168, target: [0.644, -0.066]}
+          - {after_s: 0.050, completion: 0.055, target: [0.854, -0.198]}
+          - {after_s: 0.116, completion: 0.043, target: [0.535, -0.174]}
+          - {after_s: 0.016, completion: 0.022, target: [1.146, 0.456]}
+          - {after_s: 0.016, completion: 0.000, target: [0.840, -0.953]}
+          - {after_s: 0.233, completion: 0.053, target: [1.008, -0.754]}
+          - {after_s: 0.050, completion: 0.029, target: [0.793, -0.102]}
+          - {after_s: 0.050, completion: 0.000, target: [1.321, 2.139]}
+          - {after_s: 0.050, completion: 0.000, target: [1.288, 0.435]}
+          - {after_s: 0.033, completion: 0.000, target: [-3.895, 1.350]}
+          - {after_s: 0.066, completion: 0.000, target: [0.703, 0.259]}
+          - {after_s: 0.233, completion: 0.000, target: [-1.945, -1.166]}
+          - {after_s: 0.033, completion: 0.001, target: [1.746, 1.329]}
+          - {after_s: 0.016, completion: 0.001, target: [-0.053, 1.633]}
+          - {after_s: 0.133, completion: 0.024, target: [0.243, -0.074]}
+          - {after_s: 0.116, completion: 0.142, target: [0.056, 0.559]}
+          - {after_s: 0.200, completion: 0.211, target: [-0.457, -0.384]}
+          - {after_s: 0.083, completion: 0.031, target: [0.421, -0.171]}
+          - {after_s: 0.033, completion: 0.000, target: [0.520, -0.117]}
+          - {after_s: 0.050, completion: 0.000, target: [0.167, 1.474]}
+          - {after_s: 0.050, completion: 0.034, target: [0.156, 0.306]}
+          - {after_s: 0.050, completion: 0.329, target: [-0.296, 0.239]}
+          - {after_s: 0.016, completion: 0.028, target: [0.505, 0.683]}
+          - {after_s: 0.033, completion: 0.015, target: [1.072, -2.290]}
+          - {after_s: 0.066, completion: 0.000, target: [0.178, 0.143]}
+          - {after_s: 0.316, completion: 0.000, target: [1.321, 0.850]}
+          - {after_s: 0.050, completion: 0.000, target: [1.563, 0.859]}
+          - {after_s: 0.016, completion: 0.000, target: [0.507, -0.078]}
+          - {after_s: 0.033, completion: 0.007, target: [2.053, -2.086]}
+          - {after_s: 0.133, completion: 0.012, target: [1.811, 0.969]}
+          - {after_s: 0.033, completion: 0.005, target: [0.184, 0.430]}
+          - {after_s: 0.100, completion: 0.117, target: [0.267, -0.840]}
+          - {after_s: 0.133, completion: 0.035, target: [-0.648, 0.736]}
+          - {after_s: 0.016, completion: 0.000, target: [0.274, 0.819]}
+          - {after_s: 0.050, completion: 0.000, target: [4.113, -2.340]}
+          - {after_s: 0.316, completion: 0.058, target: [-1.928, 1.863]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.464, -0.896]}
+          - {after_s: 0.050, completion: 0.000, target: [2.806, -2.258]}
+          - {after_s: 0.050, completion: 0.022, target: [1.471, 0.332]}
+          - {after_s: 0.016, completion: 0.012, target: [-0.925, 1.685]}
+          - {after_s: 0.016, completion: 0.000, target: [0.971, 0.291]}
+          - {after_s: 0.100, completion: 0.000, target: [0.082, 0.146]}
+          - {after_s: 0.483, completion: 0.000, target: [0.322, -1.041]}
+          - {after_s: 0.050, completion: 0.004, target: [1.487, -0.565]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.121, -0.474]}
+          - {after_s: 0.100, completion: 0.025, target: [0.974, -0.200]}
+          - {after_s: 0.050, completion: 0.000, target: [1.010, 0.165]}
+          - {after_s: 0.033, completion: 0.000, target: [2.948, -1.197]}
+          - {after_s: 0.083, completion: 0.000, target: [-0.063, -0.788]}
+          - {after_s: 0.033, completion: 0.008, target: [0.315, 1.087]}
+          - {after_s: 0.116, completion: 0.006, target: [0.713, -0.497]}
+          - {after_s: 0.066, completion: 0.021, target: [4.115, 1.325]}
+          - {after_s: 0.033, completion: 0.000, target: [0.787, -0.293]}
+      - start: [0.787, -0.293]
+        target: [0.988, -0.763]
+        timeout_s: 18.1
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [-0.696, -0.631]}
+          - {after_s: 0.116, completion: 0.001, target: [0.913, -0.760]}
+          - {after_s: 0.033, completion: 0.003, target: [0.724, 1.372]}
+          - {after_s: 0.166, completion: 0.000, target: [-0.375, -0.340]}
+          - {after_s: 0.016, completion: 0.004, target: [0.648, -0.669]}
+          - {after_s: 0.016, completion: 0.000, target: [0.106, -1.603]}
+          - {after_s: 0.083, completion: 0.000, target: [0.468, -0.841]}
+          - {after_s: 0.050, completion: 0.000, target: [0.910, -0.140]}
+          - {after_s: 0.133, completion: 0.000, target: [-0.165, -1.444]}
+          - {after_s: 0.016, completion: 0.002, target: [-0.034, -0.582]}
+          - {after_s: 0.816, completion: 0.904, target: [-1.342, 0.723]}
+          - {after_s: 0.016, completion: 0.002, target: [0.069, -0.136]}
+          - {after_s: 0.150, completion: 0.000, target: [1.640, 0.665]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.027, -1.593]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.093, -0.546]}
+      - start: [-0.093, -0.546]
+        target: [-0.017, -0.602]
+        timeout_s: 30.3
+        changes:
+          - {after_s: 0.033, completion: 0.000, target: [-0.130, 0.899]}
+          - {after_s: 0.050, completion: 0.000, target: [-2.539, -2.383]}
+          - {after_s: 0.066, completion: 0.000, target: [-1.772, 2.133]}
+          - {after_s: 0.066, completion: 0.001, target: [-0.836, 1.779]}
+          - {after_s: 0.066, completion: 0.002, target: [-0.040, -0.181]}
+          - {after_s: 0.100, completion: 0.059, target: [-0.329, -1.151]}
+          - {after_s: 0.316, completion: 0.000, target: [-4.211, 1.599]}
+          - {after_s: 0.033, completion: 0.001, target: [0.190, -0.057]}
+          - {after_s: 0.066, completion: 0.000, target: [-1.662, -1.955]}
+          - {after_s: 0.033, completion: 0.006, target: [-1.074, -1.394]}
+          - {after_s: 0.116, completion: 0.029, target: [-2.525, 0.394]}
+          - {after_s: 0.666, completion: 0.271, target: [-2.261, -0.174]}
+          - {after_s: 0.033, completion: 0.049, target: [-0.611, -0.759]}
+          - {after_s: 0.200, completion: 0.000, target: [-1.340, 0.099]}
+          - {after_s: 0.233, completion: 0.000, target: [-0.107, -1.553]}
+          - {after_s: 0.200, completion: 0.000, target: [1.655, -1.651]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.922, 0.239]}
+          - {after_s: 0.083, completion: 0.000, target: [0.694, -1.301]}
+          - {after_s: 0.083, completion: 0.000, target: [-1.747, 0.488]}
+          - {after_s: 0.066, completion: 0.025, target: [-2.959, -0.802]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.160, 0.093]}
+          - {after_s: 0.166, completion: 0.008, target: [-0.314, -1.768]}
+          - {after_s: 0.283, completion: 0.000, target: [-1.345, 0.155]}
+          - {after_s: 0.050, completion: 0.006, target: [-2.976, 0.589]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.182, -0.213]}
+          - {after_s: 0.066, completion: 0.030, target: [-1.511, -0.878]}
+          - {after_s: 0.033, completion: 0.014, target: [-1.539, -1.423]}
+          - {after_s: 0.083, completion: 0.027, target: [-0.409, -1.673]}
+          - {after_s: 0.016, completion: 0.005, target: [-1.870, 1.187]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.361, 0.112]}
+          - {after_s: 0.083, completion: 0.049, target: [-1.727, -0.050]}
+          - {after_s: 0.033, completion: 0.084, target: [-1.412, -0.175]}
+          - {after_s: 0.033, completion: 0.059, target: [-0.716, -0.314]}
+          - {after_s: 0.366, completion: 0.384, target: [0.723, -0.736]}
+          - {after_s: 0.050, completion: 0.040, target: [-2.250, -0.264]}
+          - {after_s: 0.083, completion: 0.000, target: [-0.955, -0.775]}
+          - {after_s: 0.150, completion: 0.137, target: [-0.772, -0.928]}
+          - {after_s: 0.133, completion: 0.120, target: [-0.111, -1.961]}
+          - {after_s: 0.050, completion: 0.031, target: [-0.329, -0.692]}
+      - start: [-0.329, -0.692]
+        target: [-0.864, -0.444]
         timeout_s: 34.4
         changes:
-          - {after_s: 0.107, completion: 0.947, target: [-3.845, -2.269]}
-          - {after_s: 0.092, completion: 0.771, target: [-4.195, -1.639]}
-          - {after_s: 0.057, completion: 0.999, target: [-4.005, -2.721]}
-          - {after_s: 0.059, completion: 0.874, target: [-3.641, -1.854]}
-          - {after_s: 0.191, completion: 0.721, target: [-3.537, -1.229]}
-          - {after_s: 0.028, completion: 0.984, target: [-2.980, -0.440]}
-          - {after_s: 0.041, completion: 0.936, target: [-1.620, -0.692]}
-          - {after_s: 0.079, completion: 0.914, target: [1.487, -0.982]}
-          - {after_s: 0.084, completion: 0.989, target: [2.819, -1.818]}
-          - {after_s: 0.084, completion: 0.998, target: [2.566, 0.564]}
-          - {after_s: 0.037, completion: 0.828, target: [1.775, -1.791]}
-          - {after_s: 0.023, completion: 0.967, target: [-0.349, -0.859]}
-          - {after_s: 0.011, completion: 0.956, target: [-0.487, -1.419]}
-          - {after_s: 0.116, completion: 0.962, target: [2.264, 0.248]}
-          - {after_s: 0.024, completion: 0.999, target: [1.786, 0.783]}
-          - {after_s: 0.137, completion: 0.989, target: [3.008, -0.358]}
-          - {after_s: 0.069, completion: 0.913, target: [2.637, -0.026]}
-          - {after_s: 0.178, completion: 0.818, target: [2.773, -0.884]}
-          - {after_s: 0.016, completion: 0.848, target: [3.234, 1.407]}
-          - {after_s: 0.014, completion: 0.579, target: [2.834, 0.765]}
-          - {after_s: 0.013, completion: 0.850, target: [2.104, -0.755]}
-          - {after_s: 0.043, completion: 0.746, target: [-3.352, -1.246]}
-          - {after_s: 0.009, completion: 0.975, target: [-2.155, 0.085]}
-          - {after_s: 0.176, completion: 0.862, target: [-1.170, -1.950]}
-          - {after_s: 0.013, completion: 0.773, target: [1.351, 0.570]}
-          - {after_s: 0.074, completion: 0.941, target: [-0.857, 2.726]}
-          - {after_s: 0.010, completion: 0.934, target: [0.120, 2.691]}
-          - {after_s: 0.021, completion: 0.732, target: [-0.260, 2.286]}
-          - {after_s: 0.023, completion: 0.978, target: [-0.543, 2.532]}
-          - {after_s: 0.273, completion: 0.906, target: [-1.062, 2.220]}
-          - {after_s: 0.068, completion: 0.749, target: [-4.233, 1.388]}
-          - {after_s: 0.067, completion: 1.000, target: [3.180, 1.251]}
-          - {after_s: 0.023, completion: 0.865, target: [2.733, 0.533]}
-          - {after_s: 0.029, completion: 0.961, target: [1.395, -0.031]}
-      - start: [1.395, -0.031]
-        target: [0.990, 0.133]
-        timeout_s: 31.1
+          - {after_s: 0.100, completion: 0.001, target: [-0.070, -1.869]}
+          - {after_s: 0.166, completion: 0.000, target: [-1.110, -0.258]}
+          - {after_s: 0.016, completion: 0.001, target: [-0.337, -1.169]}
+          - {after_s: 0.550, completion: 0.850, target: [-1.993, 0.077]}
+          - {after_s: 0.016, completion: 0.000, target: [0.877, -1.578]}
+          - {after_s: 0.016, completion: 0.004, target: [-0.695, -1.745]}
+          - {after_s: 0.066, completion: 0.036, target: [-1.435, -2.447]}
+          - {after_s: 0.033, completion: 0.006, target: [-0.971, -1.981]}
+          - {after_s: 0.033, completion: 0.013, target: [0.028, -0.709]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.148, -1.015]}
+          - {after_s: 0.316, completion: 0.000, target: [-0.489, -1.316]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.370, -1.421]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.617, -1.199]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.049, -0.798]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.370, -0.875]}
+          - {after_s: 0.016, completion: 0.002, target: [0.267, -1.006]}
+          - {after_s: 0.116, completion: 0.000, target: [-0.568, -0.614]}
+          - {after_s: 0.150, completion: 0.063, target: [-0.314, -1.999]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.105, -0.399]}
+          - {after_s: 0.016, completion: 0.013, target: [-0.021, -1.041]}
+          - {after_s: 0.116, completion: 0.053, target: [0.678, -1.305]}
+          - {after_s: 0.150, completion: 0.025, target: [-0.912, -0.863]}
+          - {after_s: 0.033, completion: 0.000, target: [2.722, 0.228]}
+          - {after_s: 0.150, completion: 0.033, target: [-0.672, -1.288]}
+          - {after_s: 0.016, completion: 0.000, target: [0.275, -1.150]}
+          - {after_s: 0.200, completion: 0.288, target: [0.174, -0.857]}
+          - {after_s: 0.100, completion: 0.451, target: [-0.839, -0.460]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.139, -0.703]}
+          - {after_s: 0.283, completion: 0.000, target: [-2.675, 0.453]}
+          - {after_s: 0.216, completion: 0.021, target: [-0.755, -1.297]}
+          - {after_s: 0.100, completion: 0.033, target: [2.015, -1.722]}
+          - {after_s: 0.033, completion: 0.000, target: [0.694, -0.055]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.367, -0.640]}
+          - {after_s: 0.016, completion: 0.010, target: [-0.104, -0.723]}
+          - {after_s: 0.016, completion: 0.064, target: [-0.185, -1.188]}
+          - {after_s: 0.066, completion: 0.014, target: [-0.405, -0.822]}
+          - {after_s: 0.116, completion: 0.182, target: [-0.173, -0.656]}
+          - {after_s: 0.150, completion: 0.544, target: [0.529, -0.055]}
+          - {after_s: 0.083, completion: 0.000, target: [0.064, -0.162]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.169, -0.655]}
+          - {after_s: 0.166, completion: 0.000, target: [-0.349, -1.889]}
+          - {after_s: 0.116, completion: 0.000, target: [1.002, -0.047]}
+          - {after_s: 0.066, completion: 0.003, target: [-1.221, -0.783]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.713, -0.860]}
+          - {after_s: 0.166, completion: 0.000, target: [-0.682, 1.967]}
+          - {after_s: 0.716, completion: 0.180, target: [0.593, -0.805]}
+          - {after_s: 0.050, completion: 0.000, target: [3.954, 1.660]}
+          - {after_s: 0.016, completion: 0.001, target: [-0.883, 1.196]}
+          - {after_s: 0.033, completion: 0.047, target: [-0.098, -1.672]}
+          - {after_s: 0.050, completion: 0.000, target: [0.226, -0.827]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.766, -0.701]}
+          - {after_s: 0.100, completion: 0.000, target: [-0.207, -0.071]}
+          - {after_s: 0.166, completion: 0.000, target: [0.910, 1.557]}
+          - {after_s: 0.016, completion: 0.005, target: [-0.736, 1.243]}
+          - {after_s: 0.283, completion: 0.416, target: [-0.644, 0.603]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.616, 1.186]}
+          - {after_s: 0.483, completion: 0.497, target: [-0.795, 0.675]}
+          - {after_s: 0.083, completion: 0.000, target: [-2.022, 2.494]}
+          - {after_s: 0.083, completion: 0.000, target: [-1.017, -1.057]}
+          - {after_s: 0.166, completion: 0.009, target: [-0.766, 1.152]}
+          - {after_s: 0.116, completion: 0.251, target: [1.035, 2.527]}
+          - {after_s: 0.066, completion: 0.000, target: [-1.575, -1.380]}
+          - {after_s: 0.116, completion: 0.026, target: [-2.916, 2.463]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.343, 1.419]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.127, 0.741]}
+          - {after_s: 0.066, completion: 0.000, target: [-1.032, 1.088]}
+          - {after_s: 0.016, completion: 0.019, target: [-0.375, 0.927]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.233, -1.230]}
+          - {after_s: 0.033, completion: 0.008, target: [-0.786, 0.760]}
+          - {after_s: 0.016, completion: 0.041, target: [-0.609, 1.596]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.204, -0.707]}
+          - {after_s: 0.016, completion: 0.006, target: [-0.112, 0.128]}
+          - {after_s: 0.050, completion: 0.020, target: [-0.367, -0.967]}
+          - {after_s: 0.016, completion: 0.005, target: [-2.015, 0.998]}
+          - {after_s: 0.033, completion: 0.002, target: [-0.410, 1.032]}
+          - {after_s: 0.033, completion: 0.000, target: [0.129, 1.282]}
+          - {after_s: 0.116, completion: 0.000, target: [-0.366, 0.537]}
+          - {after_s: 0.033, completion: 0.025, target: [1.217, -2.342]}
+          - {after_s: 0.033, completion: 0.005, target: [-1.108, 1.851]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.668, 0.765]}
+          - {after_s: 0.016, completion: 0.031, target: [-0.682, 0.223]}
+          - {after_s: 0.033, completion: 0.041, target: [-1.141, 0.287]}
+          - {after_s: 0.050, completion: 0.009, target: [0.384, -0.984]}
+          - {after_s: 0.050, completion: 0.015, target: [0.165, 1.350]}
+          - {after_s: 0.033, completion: 0.000, target: [2.630, 1.459]}
+          - {after_s: 0.033, completion: 0.001, target: [-0.850, 1.496]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.359, 0.563]}
+          - {after_s: 0.316, completion: 0.544, target: [-0.482, 0.663]}
+          - {after_s: 0.033, completion: 0.039, target: [-2.079, 0.747]}
+          - {after_s: 0.083, completion: 0.000, target: [-1.435, 2.273]}
+          - {after_s: 0.033, completion: 0.000, target: [0.185, 0.438]}
+          - {after_s: 0.933, completion: 0.950, target: [0.290, 0.685]}
+          - {after_s: 0.350, completion: 0.445, target: [0.285, 0.151]}
+          - {after_s: 0.333, completion: 0.000, target: [-0.061, 0.440]}
+          - {after_s: 0.033, completion: 0.000, target: [2.151, -2.665]}
+          - {after_s: 0.050, completion: 0.005, target: [0.484, 0.956]}
+          - {after_s: 0.266, completion: 0.000, target: [0.526, 0.370]}
+          - {after_s: 0.066, completion: 0.000, target: [0.145, 0.151]}
+          - {after_s: 0.033, completion: 0.000, target: [1.253, 1.071]}
+          - {after_s: 0.116, completion: 0.033, target: [-0.197, 0.635]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.084, 0.433]}
+          - {after_s: 0.016, completion: 0.000, target: [0.700, 0.011]}
+          - {after_s: 0.033, completion: 0.000, target: [0.439, 1.146]}
+          - {after_s: 0.066, completion: 0.015, target: [0.579, 0.668]}
+      - start: [0.579, 0.668]
+        target: [0.547, 0.748]
+        timeout_s: 33.0
         changes:
-          - {after_s: 0.025, completion: 0.975, target: [1.037, -0.089]}
-          - {after_s: 0.100, completion: 0.999, target: [1.109, -0.413]}
-          - {after_s: 0.016, completion: 0.749, target: [-3.960, -2.112]}
-      - start: [-3.960, -2.112]
-        target: [-3.935, -1.773]
+          - {after_s: 0.016, completion: 0.000, target: [2.530, 0.060]}
+          - {after_s: 0.033, completion: 0.000, target: [0.537, 0.651]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.116, 0.637]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.172, 0.331]}
+          - {after_s: 0.083, completion: 0.000, target: [0.260, 0.251]}
+          - {after_s: 0.016, completion: 0.003, target: [0.540, 0.755]}
+          - {after_s: 0.033, completion: 0.000, target: [0.515, 0.751]}
+          - {after_s: 0.250, completion: 0.381, target: [0.436, 0.364]}
+          - {after_s: 0.200, completion: 0.000, target: [0.014, 1.282]}
+          - {after_s: 0.016, completion: 0.001, target: [1.572, 0.690]}
+          - {after_s: 0.100, completion: 0.000, target: [-0.038, -1.017]}
+          - {after_s: 0.133, completion: 0.006, target: [-3.582, -1.633]}
+          - {after_s: 0.216, completion: 0.012, target: [0.338, 1.351]}
+          - {after_s: 0.050, completion: 0.000, target: [0.073, 0.857]}
+          - {after_s: 0.050, completion: 0.006, target: [0.758, 0.354]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.197, 1.248]}
+          - {after_s: 0.050, completion: 0.003, target: [0.397, 0.055]}
+          - {after_s: 0.050, completion: 0.045, target: [0.257, 0.068]}
+          - {after_s: 0.133, completion: 0.154, target: [0.499, 0.427]}
+          - {after_s: 0.166, completion: 0.000, target: [0.133, 0.223]}
+          - {after_s: 0.100, completion: 0.171, target: [0.030, 0.936]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.143, -0.794]}
+          - {after_s: 0.066, completion: 0.024, target: [-0.141, 0.263]}
+          - {after_s: 0.066, completion: 0.051, target: [-1.531, 1.207]}
+          - {after_s: 0.433, completion: 0.155, target: [0.046, 0.147]}
+          - {after_s: 0.033, completion: 0.000, target: [0.058, -1.158]}
+          - {after_s: 0.150, completion: 0.000, target: [-0.796, 1.458]}
+          - {after_s: 0.016, completion: 0.011, target: [-0.320, -0.510]}
+          - {after_s: 0.083, completion: 0.000, target: [-0.414, 0.199]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.217, 0.984]}
+          - {after_s: 0.016, completion: 0.000, target: [3.828, 1.559]}
+          - {after_s: 0.050, completion: 0.000, target: [2.175, -1.422]}
+          - {after_s: 0.616, completion: 0.003, target: [-1.870, 0.646]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.626, 0.048]}
+          - {after_s: 0.083, completion: 0.246, target: [-1.968, 1.257]}
+          - {after_s: 0.066, completion: 0.000, target: [-1.219, -0.331]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.388, 0.134]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.429, -0.365]}
+          - {after_s: 0.016, completion: 0.023, target: [-1.031, -0.969]}
+          - {after_s: 2.616, completion: 1.000, target: [3.149, 1.278]}
+          - {after_s: 0.183, completion: 0.004, target: [-0.324, -0.034]}
+          - {after_s: 0.100, completion: 0.039, target: [-1.202, -0.335]}
+          - {after_s: 0.050, completion: 0.012, target: [-0.050, -2.075]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.856, -0.645]}
+          - {after_s: 0.033, completion: 0.097, target: [-0.028, -1.231]}
+          - {after_s: 0.283, completion: 0.131, target: [-3.342, -2.162]}
+          - {after_s: 0.050, completion: 0.000, target: [1.511, -1.182]}
+          - {after_s: 0.033, completion: 0.016, target: [-1.060, -0.540]}
+          - {after_s: 0.050, completion: 0.000, target: [2.162, 2.294]}
+          - {after_s: 0.033, completion: 0.004, target: [-0.102, -0.212]}
+          - {after_s: 0.066, completion: 0.034, target: [1.992, 0.310]}
+          - {after_s: 0.100, completion: 0.031, target: [0.833, -2.032]}
+          - {after_s: 0.133, completion: 0.045, target: [-1.110, 0.545]}
+          - {after_s: 0.050, completion: 0.000, target: [1.606, -1.257]}
+          - {after_s: 0.050, completion: 0.033, target: [-0.304, -0.700]}
+          - {after_s: 0.083, completion: 0.000, target: [-1.044, -0.298]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.717, -0.885]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.028, -1.026]}
+          - {after_s: 0.200, completion: 0.000, target: [0.611, 0.485]}
+          - {after_s: 0.083, completion: 0.000, target: [0.313, -0.820]}
+      - start: [0.313, -0.820]
+        target: [-0.448, -0.843]
+        timeout_s: 20.1
+        changes:
+          - {after_s: 0.083, completion: 0.000, target: [0.751, -1.049]}
+          - {after_s: 0.083, completion: 0.000, target: [-0.167, -1.635]}
+          - {after_s: 0.066, completion: 0.008, target: [0.981, -0.847]}
+          - {after_s: 0.150, completion: 0.000, target: [0.210, -0.015]}
+          - {after_s: 0.133, completion: 0.000, target: [0.164, -1.364]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.408, -2.065]}
+          - {after_s: 0.200, completion: 0.000, target: [1.400, -0.614]}
+          - {after_s: 0.183, completion: 0.000, target: [0.395, -1.168]}
+          - {after_s: 0.033, completion: 0.050, target: [0.116, -0.976]}
+          - {after_s: 0.166, completion: 0.000, target: [2.504, 0.339]}
+          - {after_s: 0.016, completion: 0.000, target: [1.065, -0.870]}
+          - {after_s: 0.116, completion: 0.000, target: [0.684, -0.519]}
+          - {after_s: 0.300, completion: 0.144, target: [2.790, -0.781]}
+          - {after_s: 0.016, completion: 0.004, target: [1.024, -0.927]}
+          - {after_s: 0.033, completion: 0.031, target: [0.407, -0.825]}
+          - {after_s: 0.850, completion: 0.968, target: [1.800, -1.833]}
+          - {after_s: 0.050, completion: 0.000, target: [0.642, -0.798]}
+          - {after_s: 0.100, completion: 0.002, target: [0.449, -0.850]}
+      - start: [0.449, -0.850]
+        target: [0.711, -1.043]
+        timeout_s: 29.4
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [0.269, -2.408]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.640, -2.633]}
+          - {after_s: 0.266, completion: 0.036, target: [1.010, -0.879]}
+          - {after_s: 0.116, completion: 0.000, target: [-1.026, -2.427]}
+          - {after_s: 0.016, completion: 0.006, target: [0.386, -0.042]}
+          - {after_s: 0.116, completion: 0.000, target: [-3.834, 1.204]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.177, -1.943]}
+          - {after_s: 0.066, completion: 0.011, target: [-0.641, -1.770]}
+          - {after_s: 0.033, completion: 0.010, target: [-0.061, -0.889]}
+          - {after_s: 0.083, completion: 0.028, target: [0.940, -1.004]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.983, -1.519]}
+          - {after_s: 0.016, completion: 0.008, target: [0.531, -0.763]}
+          - {after_s: 0.050, completion: 0.000, target: [2.659, -1.182]}
+          - {after_s: 0.083, completion: 0.000, target: [-0.751, 0.667]}
+          - {after_s: 0.166, completion: 0.012, target: [-0.238, -1.909]}
+          - {after_s: 0.033, completion: 0.000, target: [0.238, -0.957]}
+          - {after_s: 0.033, completion: 0.033, target: [1.560, -1.747]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.719, 0.042]}
+          - {after_s: 0.133, completion: 0.041, target: [-0.692, 0.862]}
+          - {after_s: 0.050, completion: 0.015, target: [-0.865, 1.510]}
+          - {after_s: 0.016, completion: 0.004, target: [1.414, 2.312]}
+          - {after_s: 0.016, completion: 0.002, target: [0.244, -0.928]}
+          - {after_s: 0.066, completion: 0.000, target: [-1.183, -2.393]}
+          - {after_s: 0.016, completion: 0.000, target: [4.211, -2.493]}
+          - {after_s: 0.233, completion: 0.000, target: [-0.194, -0.584]}
+          - {after_s: 0.050, completion: 0.033, target: [-0.065, -1.315]}
+          - {after_s: 0.083, completion: 0.000, target: [0.128, 0.212]}
+          - {after_s: 0.033, completion: 0.013, target: [0.993, -0.225]}
+          - {after_s: 0.083, completion: 0.020, target: [-0.113, -1.136]}
+          - {after_s: 0.050, completion: 0.000, target: [0.603, 2.218]}
+          - {after_s: 0.066, completion: 0.009, target: [-1.995, 0.748]}
+          - {after_s: 0.116, completion: 0.000, target: [2.576, -0.015]}
+          - {after_s: 0.066, completion: 0.006, target: [-0.356, -2.125]}
+          - {after_s: 0.783, completion: 0.162, target: [0.162, -0.954]}
+          - {after_s: 0.033, completion: 0.101, target: [-0.128, -1.447]}
+      - start: [-0.128, -1.447]
+        target: [1.034, -0.527]
+        timeout_s: 33.6
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [-0.082, -1.526]}
+          - {after_s: 0.166, completion: 0.127, target: [-0.146, -1.811]}
+          - {after_s: 0.033, completion: 0.023, target: [-0.202, -1.356]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.087, -2.030]}
+          - {after_s: 0.200, completion: 0.210, target: [0.090, -1.272]}
+          - {after_s: 0.583, completion: 0.000, target: [-0.786, -2.499]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.387, -1.855]}
+          - {after_s: 0.083, completion: 0.000, target: [3.870, -1.726]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.328, -2.047]}
+          - {after_s: 0.116, completion: 0.000, target: [1.303, -2.092]}
+          - {after_s: 0.033, completion: 0.000, target: [0.525, -2.040]}
+          - {after_s: 0.566, completion: 0.418, target: [-0.396, -2.126]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.047, -1.676]}
+          - {after_s: 0.066, completion: 0.000, target: [-2.012, 2.599]}
+          - {after_s: 0.216, completion: 0.000, target: [0.956, -2.709]}
+          - {after_s: 0.050, completion: 0.027, target: [1.869, -1.921]}
+          - {after_s: 0.066, completion: 0.020, target: [-2.930, -1.298]}
+          - {after_s: 0.016, completion: 0.000, target: [0.590, -2.315]}
+          - {after_s: 0.033, completion: 0.033, target: [0.951, -2.006]}
+          - {after_s: 0.033, completion: 0.052, target: [0.932, -1.950]}
+          - {after_s: 0.016, completion: 0.024, target: [0.671, -1.924]}
+          - {after_s: 0.016, completion: 0.003, target: [0.905, -1.995]}
+          - {after_s: 0.066, completion: 0.115, target: [0.646, -1.119]}
+          - {after_s: 0.033, completion: 0.000, target: [0.430, -2.354]}
+          - {after_s: 0.216, completion: 0.000, target: [-2.721, -1.371]}
+          - {after_s: 0.150, completion: 0.000, target: [0.043, -1.971]}
+          - {after_s: 0.116, completion: 0.031, target: [0.026, -1.158]}
+          - {after_s: 0.033, completion: 0.007, target: [0.868, -2.435]}
+          - {after_s: 0.333, completion: 0.000, target: [-0.098, -1.998]}
+          - {after_s: 0.083, completion: 0.000, target: [0.358, -2.031]}
+          - {after_s: 0.050, completion: 0.000, target: [0.615, -2.273]}
+      - start: [0.615, -2.273]
+        target: [1.339, -2.715]
+        timeout_s: 19.6
+        changes:
+          - {after_s: 0.083, completion: 0.000, target: [-0.110, 0.546]}
+          - {after_s: 0.116, completion: 0.000, target: [0.379, -2.306]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.216, -1.200]}
+          - {after_s: 0.133, completion: 0.010, target: [0.613, -2.179]}
+      - start: [0.613, -2.179]
+        target: [0.632, -2.191]
+        timeout_s: 13.7
+        changes:
+          - {after_s: 0.066, completion: 0.000, target: [2.079, -2.372]}
+          - {after_s: 0.116, completion: 0.011, target: [0.709, -2.211]}
+      - start: [0.709, -2.211]
+        target: [-1.526, 0.201]
+        timeout_s: 21.2
+        changes:
+          - {after_s: 0.066, completion: 0.000, target: [0.699, -2.200]}
+      - start: [0.699, -2.200]
+        target: [-0.975, -1.820]
+        timeout_s: 14.9
+        changes:
+          - {after_s: 0.033, completion: 0.000, target: [1.540, -1.000]}
+          - {after_s: 0.016, completion: 0.000, target: [1.185, -1.876]}
+          - {after_s: 0.016, completion: 0.000, target: [0.604, -0.976]}
+          - {after_s: 0.100, completion: 0.005, target: [0.689, -2.146]}
+      - start: [0.689, -2.146]
+        target: [1.642, -1.527]
+        timeout_s: 52.2
+        changes:
+          - {after_s: 0.050, completion: 0.000, target: [0.658, -1.794]}
+          - {after_s: 0.116, completion: 0.020, target: [2.089, -1.005]}
+          - {after_s: 0.133, completion: 0.023, target: [0.776, -2.171]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.220, 2.444]}
+          - {after_s: 0.033, completion: 0.004, target: [0.026, -2.094]}
+          - {after_s: 0.066, completion: 0.000, target: [-3.484, 2.655]}
+          - {after_s: 0.050, completion: 0.002, target: [-3.474, 1.439]}
+          - {after_s: 0.033, completion: 0.001, target: [0.794, -2.305]}
+          - {after_s: 0.016, completion: 0.000, target: [1.072, -1.558]}
+          - {after_s: 0.033, completion: 0.038, target: [0.723, -2.496]}
+          - {after_s: 0.050, completion: 0.000, target: [0.458, -2.013]}
+          - {after_s: 0.050, completion: 0.000, target: [0.409, 0.438]}
+          - {after_s: 0.150, completion: 0.036, target: [1.948, -1.400]}
+          - {after_s: 0.033, completion: 0.003, target: [0.568, -1.905]}
+          - {after_s: 0.016, completion: 0.000, target: [-3.221, 2.618]}
+          - {after_s: 0.050, completion: 0.006, target: [1.735, -1.187]}
+          - {after_s: 0.066, completion: 0.018, target: [0.603, -2.041]}
+          - {after_s: 0.100, completion: 0.000, target: [-0.380, -2.129]}
+          - {after_s: 0.016, completion: 0.000, target: [0.981, -1.374]}
+          - {after_s: 0.016, completion: 0.023, target: [0.949, -1.748]}
+          - {after_s: 0.050, completion: 0.000, target: [3.083, -2.353]}
+          - {after_s: 0.166, completion: 0.000, target: [-0.029, -1.343]}
+          - {after_s: 0.066, completion: 0.000, target: [1.166, -1.494]}
+          - {after_s: 0.033, completion: 0.029, target: [0.601, -0.154]}
+          - {after_s: 0.066, completion: 0.008, target: [0.553, -1.920]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.072, -2.285]}
+          - {after_s: 0.033, completion: 0.000, target: [1.912, -1.476]}
+          - {after_s: 0.050, completion: 0.009, target: [0.724, -2.227]}
+          - {after_s: 0.033, completion: 0.000, target: [1.029, -1.622]}
+          - {after_s: 0.066, completion: 0.010, target: [1.286, -1.208]}
+          - {after_s: 0.016, completion: 0.009, target: [-3.908, 1.407]}
+          - {after_s: 0.733, completion: 0.066, target: [0.759, -0.651]}
+          - {after_s: 0.066, completion: 0.003, target: [1.408, 0.071]}
+          - {after_s: 0.066, completion: 0.000, target: [0.067, -0.887]}
+          - {after_s: 0.050, completion: 0.245, target: [-0.048, -1.200]}
+          - {after_s: 0.016, completion: 0.018, target: [-0.793, -0.693]}
+          - {after_s: 0.266, completion: 0.351, target: [-1.914, -2.081]}
+          - {after_s: 0.066, completion: 0.032, target: [0.305, -0.879]}
+          - {after_s: 0.100, completion: 0.000, target: [0.135, 1.937]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.219, -0.584]}
+          - {after_s: 0.033, completion: 0.000, target: [3.861, 2.214]}
+          - {after_s: 0.116, completion: 0.000, target: [0.528, -0.969]}
+          - {after_s: 0.166, completion: 0.000, target: [-2.422, -0.095]}
+          - {after_s: 0.016, completion: 0.008, target: [-2.156, -0.590]}
+          - {after_s: 0.416, completion: 0.316, target: [-0.804, -1.503]}
+          - {after_s: 0.066, completion: 0.000, target: [2.810, -1.125]}
+          - {after_s: 0.083, completion: 0.000, target: [-2.233, 0.987]}
+          - {after_s: 0.466, completion: 0.187, target: [-3.296, -2.735]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.897, -2.746]}
+          - {after_s: 0.116, completion: 0.000, target: [-0.698, -1.224]}
+          - {after_s: 0.066, completion: 0.000, target: [-2.540, -1.674]}
+          - {after_s: 0.066, completion: 0.000, target: [-4.005, 2.135]}
+          - {after_s: 0.016, completion: 0.005, target: [-1.660, 1.197]}
+          - {after_s: 0.033, completion: 0.002, target: [2.636, -1.161]}
+          - {after_s: 0.100, completion: 0.000, target: [-2.433, 0.338]}
+          - {after_s: 0.033, completion: 0.030, target: [-1.930, 1.900]}
+          - {after_s: 0.200, completion: 0.047, target: [-2.522, -0.080]}
+          - {after_s: 0.066, completion: 0.000, target: [-2.717, 1.166]}
+          - {after_s: 0.050, completion: 0.047, target: [-2.793, -1.870]}
+          - {after_s: 0.133, completion: 0.000, target: [-2.639, 0.834]}
+          - {after_s: 0.200, completion: 0.285, target: [3.717, 1.460]}
+          - {after_s: 0.216, completion: 0.005, target: [-2.952, 0.680]}
+          - {after_s: 0.016, completion: 0.000, target: [-3.099, 1.060]}
+          - {after_s: 0.016, completion: 0.007, target: [-2.979, 1.452]}
+          - {after_s: 0.350, completion: 0.328, target: [-1.982, 2.116]}
+          - {after_s: 0.016, completion: 0.011, target: [-2.905, 0.921]}
+          - {after_s: 0.250, completion: 0.000, target: [-2.598, 1.202]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.338, 1.431]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.286, 0.643]}
+          - {after_s: 0.216, completion: 0.000, target: [2.431, 2.028]}
+          - {after_s: 0.150, completion: 0.004, target: [-3.681, 2.104]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.556, 1.219]}
+          - {after_s: 0.016, completion: 0.007, target: [-2.593, 1.042]}
+          - {after_s: 0.050, completion: 0.015, target: [-3.419, 1.551]}
+          - {after_s: 0.050, completion: 0.000, target: [-2.170, 0.751]}
+          - {after_s: 0.050, completion: 0.017, target: [-1.660, 0.898]}
+          - {after_s: 0.116, completion: 0.042, target: [-3.405, 2.667]}
+          - {after_s: 0.116, completion: 0.000, target: [-2.534, 0.087]}
+          - {after_s: 0.050, completion: 0.008, target: [-2.497, 1.721]}
+          - {after_s: 0.200, completion: 0.000, target: [-2.772, 1.353]}
+          - {after_s: 0.050, completion: 0.000, target: [-3.234, 1.763]}
+          - {after_s: 0.600, completion: 0.451, target: [-2.102, 0.024]}
+          - {after_s: 0.416, completion: 0.000, target: [-0.540, 1.936]}
+          - {after_s: 0.066, completion: 0.000, target: [-4.067, 2.309]}
+          - {after_s: 0.016, completion: 0.001, target: [-4.189, 2.405]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.667, 0.742]}
+          - {after_s: 0.050, completion: 0.007, target: [0.804, -0.692]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.810, 0.672]}
+          - {after_s: 0.033, completion: 0.000, target: [-3.154, 1.381]}
+          - {after_s: 0.050, completion: 0.018, target: [-2.295, -0.557]}
+          - {after_s: 0.033, completion: 0.005, target: [-1.783, -1.214]}
+          - {after_s: 0.033, completion: 0.005, target: [-3.230, -0.525]}
+          - {after_s: 0.016, completion: 0.004, target: [-3.400, 1.620]}
+          - {after_s: 0.016, completion: 0.000, target: [-3.900, 2.591]}
+          - {after_s: 0.150, completion: 0.000, target: [-2.677, 1.935]}
+          - {after_s: 0.166, completion: 0.000, target: [-3.677, 1.343]}
+          - {after_s: 0.183, completion: 0.000, target: [-3.111, 0.259]}
+          - {after_s: 0.766, completion: 0.579, target: [-3.382, 1.492]}
+          - {after_s: 0.066, completion: 0.000, target: [-3.034, -0.779]}
+          - {after_s: 0.033, completion: 0.034, target: [0.752, -0.500]}
+          - {after_s: 0.016, completion: 0.003, target: [-2.270, 1.828]}
+          - {after_s: 0.016, completion: 0.000, target: [-3.767, -1.506]}
+          - {after_s: 0.033, completion: 0.017, target: [-2.937, 0.927]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.852, 0.705]}
+          - {after_s: 0.066, completion: 0.000, target: [-2.280, 2.088]}
+          - {after_s: 1.216, completion: 0.417, target: [1.335, 1.246]}
+          - {after_s: 1.766, completion: 0.739, target: [-0.682, 1.141]}
+          - {after_s: 0.116, completion: 0.000, target: [0.908, 2.391]}
+          - {after_s: 0.050, completion: 0.000, target: [-3.913, 2.140]}
+          - {after_s: 0.033, completion: 0.000, target: [1.219, 1.144]}
+          - {after_s: 0.150, completion: 0.491, target: [1.078, 1.570]}
+          - {after_s: 0.050, completion: 0.000, target: [2.102, 1.325]}
+          - {after_s: 0.200, completion: 0.178, target: [3.129, -1.179]}
+          - {after_s: 0.083, completion: 0.034, target: [1.738, -0.528]}
+          - {after_s: 0.016, completion: 0.008, target: [-0.304, 0.256]}
+          - {after_s: 0.033, completion: 0.000, target: [1.618, 0.829]}
+          - {after_s: 0.033, completion: 0.151, target: [1.854, 1.982]}
+          - {after_s: 0.050, completion: 0.000, target: [1.755, 0.647]}
+          - {after_s: 0.033, completion: 0.101, target: [-3.461, 1.432]}
+          - {after_s: 0.033, completion: 0.000, target: [0.842, 1.517]}
+          - {after_s: 0.016, completion: 0.000, target: [1.398, 0.959]}
+          - {after_s: 0.066, completion: 0.000, target: [1.371, 2.269]}
+          - {after_s: 0.233, completion: 0.000, target: [1.239, -0.555]}
+          - {after_s: 0.116, completion: 0.000, target: [2.796, 2.406]}
+          - {after_s: 0.066, completion: 0.000, target: [1.859, 0.952]}
+          - {after_s: 0.033, completion: 0.000, target: [2.007, 0.106]}
+          - {after_s: 0.016, completion: 0.004, target: [1.963, 1.230]}
+          - {after_s: 0.050, completion: 0.000, target: [0.932, 0.319]}
+          - {after_s: 0.066, completion: 0.000, target: [2.696, 0.773]}
+          - {after_s: 0.183, completion: 0.028, target: [1.497, 2.195]}
+          - {after_s: 0.250, completion: 0.004, target: [2.207, 1.380]}
+          - {after_s: 0.133, completion: 0.154, target: [0.179, 0.258]}
+          - {after_s: 0.016, completion: 0.000, target: [2.036, 1.801]}
+          - {after_s: 0.033, completion: 0.034, target: [1.223, 0.872]}
+          - {after_s: 0.016, completion: 0.000, target: [2.140, 1.188]}
+          - {after_s: 0.083, completion: 0.393, target: [1.955, 1.029]}
+          - {after_s: 0.100, completion: 0.000, target: [1.855, 0.761]}
+          - {after_s: 0.483, completion: 0.037, target: [1.543, 0.980]}
+          - {after_s: 0.250, completion: 0.415, target: [0.209, -1.953]}
+          - {after_s: 0.033, completion: 0.009, target: [2.096, 0.800]}
+          - {after_s: 0.183, completion: 0.000, target: [1.093, 0.098]}
+          - {after_s: 0.133, completion: 0.105, target: [1.064, 1.228]}
+          - {after_s: 0.016, completion: 0.001, target: [1.372, 0.903]}
+          - {after_s: 0.050, completion: 0.051, target: [-1.224, 0.270]}
+          - {after_s: 0.033, completion: 0.010, target: [-1.646, 1.972]}
+          - {after_s: 0.116, completion: 0.015, target: [1.857, 0.797]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.235, -2.079]}
+          - {after_s: 0.016, completion: 0.004, target: [1.171, 0.532]}
+          - {after_s: 0.116, completion: 0.520, target: [0.187, 1.193]}
+          - {after_s: 0.050, completion: 0.018, target: [2.927, -0.372]}
+          - {after_s: 0.033, completion: 0.000, target: [1.477, 0.575]}
+          - {after_s: 0.066, completion: 0.000, target: [0.493, 0.106]}
+          - {after_s: 0.033, completion: 0.032, target: [-1.592, -1.759]}
+          - {after_s: 0.016, completion: 0.003, target: [0.554, 0.613]}
+          - {after_s: 0.116, completion: 0.091, target: [1.313, 0.903]}
+          - {after_s: 0.183, completion: 0.000, target: [1.505, 2.040]}
+          - {after_s: 0.066, completion: 0.000, target: [0.441, 0.691]}
+          - {after_s: 0.050, completion: 0.040, target: [-0.668, -0.372]}
+          - {after_s: 0.900, completion: 0.642, target: [0.579, -0.146]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.752, -0.101]}
+          - {after_s: 0.033, completion: 0.100, target: [-0.065, -0.995]}
+          - {after_s: 0.016, completion: 0.013, target: [-1.371, -0.959]}
+          - {after_s: 0.166, completion: 0.204, target: [2.436, 0.402]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.744, -0.575]}
+          - {after_s: 0.033, completion: 0.201, target: [-0.263, 2.719]}
+          - {after_s: 0.266, completion: 0.000, target: [-0.861, -1.472]}
+          - {after_s: 0.050, completion: 0.026, target: [3.146, -1.230]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.880, -0.995]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.216, -0.676]}
+          - {after_s: 0.033, completion: 0.184, target: [-0.647, 1.140]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.339, -0.922]}
+          - {after_s: 0.066, completion: 0.255, target: [-0.764, -0.958]}
+          - {after_s: 0.066, completion: 0.000, target: [-1.355, -0.942]}
+      - start: [-1.355, -0.942]
+        target: [-1.369, -0.814]
         timeout_s: 41.5
         changes:
-          - {after_s: 0.010, completion: 0.751, target: [-3.097, -1.309]}
-          - {after_s: 0.032, completion: 0.972, target: [-2.905, -1.448]}
-          - {after_s: 0.218, completion: 0.532, target: [-3.417, -1.227]}
-          - {after_s: 0.014, completion: 0.877, target: [-2.474, -1.968]}
-          - {after_s: 0.036, completion: 0.986, target: [-2.464, -2.147]}
-          - {after_s: 0.070, completion: 0.992, target: [-1.892, -1.755]}
-          - {after_s: 0.025, completion: 0.990, target: [3.717, 1.408]}
-          - {after_s: 0.144, completion: 0.990, target: [3.281, 2.349]}
-          - {after_s: 0.016, completion: 0.855, target: [3.119, 2.069]}
-      - start: [3.119, 2.069]
-        target: [3.297, 2.170]
-        timeout_s: 22.1
+          - {after_s: 0.133, completion: 0.039, target: [-1.751, -1.054]}
+          - {after_s: 0.166, completion: 0.000, target: [1.981, -0.380]}
+          - {after_s: 0.183, completion: 0.000, target: [-1.315, 0.306]}
+          - {after_s: 0.016, completion: 0.002, target: [-1.787, -1.342]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.410, -1.292]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.041, -0.593]}
+          - {after_s: 0.033, completion: 0.010, target: [-1.418, -0.953]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.330, -1.282]}
+          - {after_s: 0.066, completion: 0.000, target: [-1.892, -1.114]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.439, -0.286]}
+          - {after_s: 0.033, completion: 0.001, target: [-1.722, -0.942]}
+          - {after_s: 0.283, completion: 0.241, target: [-1.084, -0.706]}
+          - {after_s: 0.166, completion: 0.000, target: [-1.108, -1.138]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.036, -1.596]}
+          - {after_s: 0.300, completion: 0.049, target: [0.493, 0.454]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.240, -0.422]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.906, -1.650]}
+          - {after_s: 0.033, completion: 0.026, target: [-1.043, -0.443]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.093, -2.219]}
+          - {after_s: 0.033, completion: 0.009, target: [-1.126, -0.232]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.679, -1.088]}
+          - {after_s: 0.200, completion: 0.000, target: [-1.397, -0.038]}
+          - {after_s: 0.083, completion: 0.000, target: [-0.672, -1.854]}
+          - {after_s: 0.033, completion: 0.005, target: [-0.325, -1.037]}
+          - {after_s: 0.233, completion: 0.060, target: [-0.852, -1.963]}
+          - {after_s: 0.016, completion: 0.006, target: [-1.293, -1.275]}
+          - {after_s: 0.133, completion: 0.451, target: [3.002, 1.864]}
+          - {after_s: 0.150, completion: 0.013, target: [-1.544, -0.906]}
+          - {after_s: 0.100, completion: 0.000, target: [-1.145, -1.418]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.320, -1.720]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.996, -1.594]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.002, -2.215]}
+          - {after_s: 0.183, completion: 0.005, target: [-1.696, -1.452]}
+          - {after_s: 0.266, completion: 0.008, target: [2.861, 2.314]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.560, -1.571]}
+          - {after_s: 0.050, completion: 0.046, target: [-2.386, -1.611]}
+          - {after_s: 0.433, completion: 0.317, target: [-1.508, -1.225]}
+          - {after_s: 0.066, completion: 0.000, target: [1.616, -1.146]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.013, -0.925]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.425, -0.315]}
+          - {after_s: 0.033, completion: 0.017, target: [0.364, -0.940]}
+          - {after_s: 0.083, completion: 0.000, target: [-1.478, -1.631]}
+          - {after_s: 0.383, completion: 0.000, target: [-2.951, -0.673]}
+          - {after_s: 0.050, completion: 0.008, target: [-3.299, -1.134]}
+          - {after_s: 0.066, completion: 0.012, target: [-1.342, -0.210]}
+          - {after_s: 0.050, completion: 0.000, target: [-2.207, -2.262]}
+          - {after_s: 0.033, completion: 0.000, target: [-3.003, -0.858]}
+          - {after_s: 0.266, completion: 0.152, target: [-1.821, -2.116]}
+          - {after_s: 0.150, completion: 0.000, target: [-2.660, -1.469]}
+          - {after_s: 0.100, completion: 0.090, target: [1.035, -2.394]}
+          - {after_s: 0.100, completion: 0.000, target: [-2.230, 2.680]}
+          - {after_s: 0.383, completion: 0.040, target: [-2.589, -0.041]}
+          - {after_s: 0.050, completion: 0.047, target: [-0.816, -1.734]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.855, -1.315]}
+          - {after_s: 0.283, completion: 0.000, target: [0.482, 0.069]}
+          - {after_s: 0.033, completion: 0.001, target: [-2.565, -0.464]}
+          - {after_s: 0.100, completion: 0.130, target: [-3.478, 2.093]}
+          - {after_s: 0.250, completion: 0.064, target: [-2.280, 0.767]}
+          - {after_s: 0.050, completion: 0.043, target: [-2.359, -0.333]}
+          - {after_s: 0.016, completion: 0.012, target: [-3.018, -0.355]}
+          - {after_s: 0.033, completion: 0.022, target: [-2.079, -0.938]}
+          - {after_s: 0.033, completion: 0.000, target: [-3.123, -0.739]}
+          - {after_s: 0.333, completion: 0.000, target: [-2.771, -1.468]}
+          - {after_s: 0.150, completion: 0.000, target: [-1.824, 0.548]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.910, -0.005]}
+          - {after_s: 0.350, completion: 0.982, target: [-2.621, -0.343]}
+          - {after_s: 0.033, completion: 0.000, target: [1.128, -2.447]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.205, -2.277]}
+          - {after_s: 0.016, completion: 0.000, target: [0.249, -0.964]}
+          - {after_s: 0.066, completion: 0.003, target: [-2.464, -0.007]}
+          - {after_s: 0.066, completion: 0.045, target: [-2.579, 0.572]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.191, -0.670]}
+          - {after_s: 0.100, completion: 0.058, target: [-2.150, -0.321]}
+          - {after_s: 0.283, completion: 0.421, target: [-2.570, -0.281]}
+          - {after_s: 0.100, completion: 0.000, target: [1.570, 1.789]}
+          - {after_s: 0.050, completion: 0.009, target: [-2.289, -0.358]}
+          - {after_s: 0.016, completion: 0.112, target: [-2.252, 0.055]}
+          - {after_s: 0.016, completion: 0.000, target: [-3.248, -0.592]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.327, -0.950]}
+          - {after_s: 0.050, completion: 0.022, target: [4.248, -1.210]}
+          - {after_s: 0.033, completion: 0.005, target: [-1.932, -1.119]}
+          - {after_s: 0.016, completion: 0.013, target: [-2.042, -0.399]}
+      - start: [-2.042, -0.399]
+        target: [-1.957, -0.557]
+        timeout_s: 42.5
         changes:
-          - {after_s: 0.017, completion: 0.799, target: [3.911, 2.452]}
-          - {after_s: 0.039, completion: 0.834, target: [2.745, 2.549]}
-          - {after_s: 0.049, completion: 0.853, target: [3.385, 2.732]}
-          - {after_s: 0.020, completion: 0.995, target: [2.456, 2.308]}
-          - {after_s: 0.029, completion: 0.999, target: [3.568, 2.257]}
-          - {after_s: 0.292, completion: 0.963, target: [1.738, 0.025]}
-          - {after_s: 0.014, completion: 0.958, target: [1.307, -0.796]}
-          - {after_s: 0.308, completion: 0.981, target: [1.496, -1.524]}
-          - {after_s: 0.011, completion: 0.792, target: [3.176, 0.876]}
-          - {after_s: 0.006, completion: 0.934, target: [3.515, 1.548]}
-          - {after_s: 0.018, completion: 0.771, target: [3.051, 1.072]}
-          - {after_s: 0.074, completion: 0.803, target: [2.091, 1.565]}
-          - {after_s: 0.094, completion: 0.970, target: [2.497, 1.938]}
-          - {after_s: 0.013, completion: 0.853, target: [2.083, 0.980]}
-          - {after_s: 0.180, completion: 0.989, target: [1.621, -0.062]}
-          - {after_s: 0.052, completion: 0.809, target: [1.379, 0.477]}
-      - start: [1.379, 0.477]
-        target: [1.521, 0.404]
-        timeout_s: 50.4
+          - {after_s: 0.016, completion: 0.000, target: [-2.092, -0.126]}
+          - {after_s: 0.150, completion: 0.016, target: [-2.923, -0.707]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.442, 0.416]}
+          - {after_s: 0.050, completion: 0.012, target: [-2.552, 0.465]}
+          - {after_s: 0.083, completion: 0.033, target: [-1.956, -0.836]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.303, 0.117]}
+          - {after_s: 0.016, completion: 0.017, target: [-2.021, 0.195]}
+          - {after_s: 0.083, completion: 0.096, target: [-3.525, -1.479]}
+          - {after_s: 0.383, completion: 0.000, target: [0.077, 1.943]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.826, -0.047]}
+          - {after_s: 0.116, completion: 0.000, target: [-3.045, -0.491]}
+          - {after_s: 0.033, completion: 0.019, target: [-1.766, 0.938]}
+          - {after_s: 0.066, completion: 0.000, target: [-3.021, -0.574]}
+          - {after_s: 0.033, completion: 0.015, target: [-2.184, -0.309]}
+          - {after_s: 0.483, completion: 0.391, target: [-2.688, 2.034]}
+          - {after_s: 0.100, completion: 0.000, target: [-2.905, 0.794]}
+          - {after_s: 0.283, completion: 0.000, target: [-1.989, -0.092]}
+          - {after_s: 0.166, completion: 0.315, target: [-1.716, 1.953]}
+          - {after_s: 0.033, completion: 0.009, target: [-1.033, 1.475]}
+          - {after_s: 0.083, completion: 0.031, target: [3.499, -2.091]}
+          - {after_s: 0.066, completion: 0.003, target: [2.142, 1.463]}
+          - {after_s: 0.083, completion: 0.018, target: [-2.939, -0.091]}
+          - {after_s: 0.083, completion: 0.000, target: [1.575, -2.406]}
+          - {after_s: 1.150, completion: 0.428, target: [-0.565, 0.363]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.826, -1.447]}
+          - {after_s: 0.350, completion: 0.000, target: [0.522, -1.143]}
+          - {after_s: 0.033, completion: 0.000, target: [1.022, -2.092]}
+          - {after_s: 0.016, completion: 0.048, target: [1.480, 0.272]}
+          - {after_s: 0.066, completion: 0.000, target: [1.768, -2.251]}
+          - {after_s: 0.366, completion: 0.514, target: [-1.262, -1.394]}
+          - {after_s: 0.116, completion: 0.000, target: [-0.213, -1.511]}
+          - {after_s: 0.166, completion: 0.000, target: [2.759, -1.395]}
+          - {after_s: 0.066, completion: 0.026, target: [1.292, -1.188]}
+          - {after_s: 0.050, completion: 0.000, target: [1.578, -2.284]}
+          - {after_s: 0.033, completion: 0.000, target: [2.609, -2.370]}
+          - {after_s: 0.016, completion: 0.020, target: [1.304, -2.726]}
+          - {after_s: 0.033, completion: 0.000, target: [2.100, -2.439]}
+          - {after_s: 0.116, completion: 0.310, target: [1.080, -2.228]}
+          - {after_s: 0.033, completion: 0.000, target: [2.173, -2.469]}
+          - {after_s: 0.050, completion: 0.182, target: [-1.022, -0.139]}
+          - {after_s: 0.066, completion: 0.000, target: [2.375, -2.332]}
+          - {after_s: 0.050, completion: 0.098, target: [4.213, -2.363]}
+          - {after_s: 0.066, completion: 0.022, target: [2.552, -2.220]}
+          - {after_s: 0.166, completion: 0.239, target: [2.442, -2.237]}
+          - {after_s: 0.016, completion: 0.039, target: [2.846, -1.881]}
+          - {after_s: 0.016, completion: 0.017, target: [2.236, -2.445]}
+          - {after_s: 0.083, completion: 0.000, target: [3.142, -2.164]}
+          - {after_s: 0.050, completion: 0.060, target: [1.507, -2.123]}
+          - {after_s: 0.266, completion: 0.000, target: [-4.177, -1.754]}
+          - {after_s: 0.050, completion: 0.000, target: [3.261, -2.619]}
+          - {after_s: 0.133, completion: 0.000, target: [1.206, -2.620]}
+          - {after_s: 0.016, completion: 0.000, target: [0.783, -2.574]}
+          - {after_s: 0.033, completion: 0.000, target: [2.653, -2.027]}
+          - {after_s: 0.033, completion: 0.026, target: [2.560, -1.824]}
+          - {after_s: 1.383, completion: 1.000, target: [2.560, -1.824]}
+      - start: [2.560, -1.824]
+        target: [2.572, -1.801]
+        timeout_s: 53.1
         changes:
-          - {after_s: 0.009, completion: 0.737, target: [0.004, 0.714]}
-          - {after_s: 0.028, completion: 0.724, target: [-1.187, -0.870]}
-          - {after_s: 0.180, completion: 0.885, target: [-0.327, -2.163]}
-          - {after_s: 0.069, completion: 0.983, target: [-0.936, -1.536]}
-          - {after_s: 0.255, completion: 0.992, target: [-1.241, -1.602]}
-          - {after_s: 0.143, completion: 0.835, target: [-1.513, -1.372]}
-          - {after_s: 0.059, completion: 0.971, target: [0.881, -0.698]}
-          - {after_s: 0.006, completion: 0.761, target: [1.045, -0.249]}
-          - {after_s: 0.215, completion: 0.598, target: [1.404, -0.234]}
-          - {after_s: 0.019, completion: 0.989, target: [1.478, -0.363]}
-          - {after_s: 0.109, completion: 0.631, target: [-1.596, 2.108]}
-          - {after_s: 0.024, completion: 0.989, target: [0.408, 1.110]}
-          - {after_s: 0.037, completion: 0.918, target: [-1.132, -1.672]}
-          - {after_s: 0.123, completion: 0.960, target: [-2.372, 0.749]}
-          - {after_s: 0.097, completion: 0.995, target: [-3.623, 1.840]}
-          - {after_s: 0.017, completion: 0.946, target: [-3.695, 1.242]}
-          - {after_s: 0.010, completion: 0.906, target: [-4.017, -2.489]}
-          - {after_s: 0.112, completion: 0.874, target: [-3.011, -0.748]}
-          - {after_s: 0.015, completion: 0.956, target: [-3.279, 0.627]}
-          - {after_s: 0.569, completion: 0.722, target: [4.111, 1.780]}
-          - {after_s: 0.027, completion: 0.978, target: [3.273, 1.363]}
-          - {after_s: 0.262, completion: 0.936, target: [1.885, 1.765]}
-          - {after_s: 0.010, completion: 0.996, target: [1.492, 2.710]}
-          - {after_s: 0.013, completion: 0.824, target: [2.036, 1.792]}
-          - {after_s: 0.040, completion: 0.770, target: [1.428, 0.802]}
-          - {after_s: 0.047, completion: 0.995, target: [1.936, 0.809]}
-          - {after_s: 0.416, completion: 0.782, target: [2.296, 0.127]}
-          - {after_s: 0.069, completion: 0.511, target: [2.012, 0.880]}
-          - {after_s: 0.019, completion: 0.935, target: [1.627, 0.978]}
-          - {after_s: 0.043, completion: 0.486, target: [2.707, 1.589]}
-          - {after_s: 0.012, completion: 0.913, target: [2.578, 2.547]}
-          - {after_s: 0.290, completion: 0.773, target: [-0.299, -1.166]}
-          - {after_s: 0.031, completion: 0.994, target: [1.232, -2.106]}
-          - {after_s: 0.041, completion: 0.974, target: [0.877, 2.095]}
-          - {after_s: 0.041, completion: 0.989, target: [1.006, 1.721]}
-          - {after_s: 0.050, completion: 0.778, target: [0.330, 2.212]}
-          - {after_s: 0.053, completion: 0.990, target: [-1.539, -2.712]}
-          - {after_s: 0.067, completion: 0.982, target: [-1.033, -1.106]}
-          - {after_s: 0.356, completion: 0.966, target: [-1.843, -1.502]}
-          - {after_s: 0.034, completion: 0.946, target: [-1.701, -1.313]}
-          - {after_s: 0.177, completion: 0.915, target: [-1.314, -0.795]}
-          - {after_s: 0.078, completion: 0.980, target: [-0.507, -0.140]}
-          - {after_s: 0.008, completion: 0.951, target: [2.111, -2.470]}
-          - {after_s: 0.137, completion: 0.812, target: [1.905, -2.142]}
-          - {after_s: 1.915, completion: 0.837, target: [1.898, -2.138]}
-          - {after_s: 0.010, completion: 0.914, target: [1.602, -0.215]}
-          - {after_s: 0.025, completion: 0.958, target: [1.698, -0.406]}
-          - {after_s: 0.075, completion: 0.849, target: [3.258, -0.079]}
-          - {after_s: 0.017, completion: 0.896, target: [1.524, -0.071]}
-          - {after_s: 0.027, completion: 0.833, target: [0.944, -0.526]}
-          - {after_s: 0.062, completion: 0.982, target: [-1.385, 0.346]}
-          - {after_s: 0.045, completion: 0.731, target: [-2.101, -0.415]}
-          - {after_s: 0.045, completion: 0.980, target: [1.174, 1.737]}
-          - {after_s: 0.138, completion: 0.983, target: [1.204, 1.632]}
-          - {after_s: 0.005, completion: 0.984, target: [-2.013, 1.723]}
-          - {after_s: 0.105, completion: 0.499, target: [-0.878, 2.699]}
-          - {after_s: 0.010, completion: 0.992, target: [-0.490, 1.173]}
-          - {after_s: 0.055, completion: 0.667, target: [-2.349, 1.885]}
-          - {after_s: 0.013, completion: 0.957, target: [-2.086, 2.133]}
-          - {after_s: 0.237, completion: 0.964, target: [-2.498, 2.175]}
-          - {after_s: 0.037, completion: 0.815, target: [-0.411, -0.404]}
-          - {after_s: 0.027, completion: 0.741, target: [-0.519, 0.523]}
-          - {after_s: 0.035, completion: 0.933, target: [-0.017, 0.273]}
-          - {after_s: 0.246, completion: 0.672, target: [-0.169, 0.459]}
-          - {after_s: 0.059, completion: 1.000, target: [0.321, 1.140]}
-          - {after_s: 0.070, completion: 0.993, target: [-1.570, 0.791]}
-          - {after_s: 0.231, completion: 1.000, target: [-3.025, 2.401]}
-          - {after_s: 0.008, completion: 0.969, target: [-2.590, 0.197]}
-          - {after_s: 0.230, completion: 0.728, target: [3.018, -0.207]}
-          - {after_s: 0.109, completion: 0.910, target: [1.373, 0.571]}
-          - {after_s: 0.050, completion: 0.908, target: [0.984, 0.525]}
-          - {after_s: 0.678, completion: 0.963, target: [0.664, -0.035]}
-          - {after_s: 0.202, completion: 0.957, target: [-0.452, -0.760]}
-          - {after_s: 0.024, completion: 0.918, target: [0.514, 0.240]}
-          - {after_s: 0.023, completion: 0.909, target: [-3.696, -1.888]}
-          - {after_s: 0.062, completion: 0.938, target: [-3.666, -1.861]}
-          - {after_s: 0.012, completion: 0.730, target: [-2.449, -2.163]}
-          - {after_s: 0.183, completion: 0.841, target: [-1.321, -0.576]}
-          - {after_s: 0.016, completion: 1.000, target: [-0.824, -1.073]}
-          - {after_s: 0.126, completion: 0.934, target: [-1.303, -1.752]}
-          - {after_s: 0.021, completion: 0.999, target: [4.064, -1.756]}
-          - {after_s: 0.181, completion: 0.999, target: [1.326, -2.016]}
-          - {after_s: 0.078, completion: 0.897, target: [3.583, -1.426]}
-          - {after_s: 0.141, completion: 1.000, target: [3.169, -2.221]}
-          - {after_s: 0.016, completion: 0.994, target: [2.918, -2.530]}
-          - {after_s: 0.127, completion: 0.965, target: [2.747, -2.634]}
-          - {after_s: 0.013, completion: 0.956, target: [3.332, -2.517]}
-          - {after_s: 0.052, completion: 0.694, target: [3.675, -2.553]}
-          - {after_s: 0.034, completion: 0.983, target: [3.230, -2.279]}
-          - {after_s: 0.076, completion: 0.833, target: [3.094, -1.685]}
-          - {after_s: 0.027, completion: 0.802, target: [4.047, -2.705]}
-          - {after_s: 0.025, completion: 0.796, target: [3.817, -1.803]}
-          - {after_s: 0.025, completion: 0.432, target: [2.357, 0.012]}
-          - {after_s: 0.006, completion: 1.000, target: [2.171, 0.052]}
-          - {after_s: 0.017, completion: 0.994, target: [1.647, -0.302]}
-          - {after_s: 0.064, completion: 0.996, target: [1.101, -0.495]}
-          - {after_s: 0.055, completion: 0.743, target: [1.790, 0.147]}
-          - {after_s: 0.042, completion: 0.825, target: [1.483, -0.042]}
-          - {after_s: 0.018, completion: 0.960, target: [2.476, -0.338]}
-          - {after_s: 0.158, completion: 0.347, target: [3.259, -1.806]}
-          - {after_s: 0.050, completion: 0.989, target: [2.597, -1.504]}
-          - {after_s: 0.012, completion: 0.954, target: [2.639, -0.842]}
-          - {after_s: 0.023, completion: 0.996, target: [1.184, 1.648]}
-          - {after_s: 0.109, completion: 0.964, target: [1.343, 0.899]}
-          - {after_s: 0.116, completion: 0.695, target: [0.836, 1.759]}
-          - {after_s: 0.007, completion: 0.893, target: [-2.434, -0.048]}
-          - {after_s: 0.019, completion: 0.951, target: [-2.979, -0.275]}
-          - {after_s: 0.078, completion: 0.977, target: [-3.093, 0.649]}
-          - {after_s: 0.034, completion: 0.962, target: [-2.809, 1.000]}
-      - start: [-2.809, 1.000]
-        target: [-1.438, 1.222]
-        timeout_s: 41.3
+          - {after_s: 0.033, completion: 0.000, target: [2.759, -0.395]}
+          - {after_s: 0.100, completion: 0.003, target: [-4.194, 2.178]}
+          - {after_s: 0.016, completion: 0.000, target: [1.969, -2.168]}
+          - {after_s: 0.100, completion: 0.000, target: [3.946, -1.671]}
+          - {after_s: 0.133, completion: 0.000, target: [2.618, -1.106]}
+          - {after_s: 0.283, completion: 0.194, target: [2.096, -1.575]}
+          - {after_s: 0.033, completion: 0.000, target: [2.701, -1.144]}
+          - {after_s: 0.050, completion: 0.109, target: [0.713, -0.457]}
+          - {after_s: 0.050, completion: 0.010, target: [2.928, 2.039]}
+          - {after_s: 0.166, completion: 0.056, target: [3.026, -0.916]}
+          - {after_s: 0.033, completion: 0.060, target: [2.216, -2.115]}
+          - {after_s: 0.100, completion: 0.000, target: [3.621, -2.431]}
+          - {after_s: 0.033, completion: 0.000, target: [0.780, -1.545]}
+          - {after_s: 0.050, completion: 0.000, target: [3.734, -2.034]}
+          - {after_s: 0.033, completion: 0.000, target: [1.470, 0.648]}
+          - {after_s: 0.016, completion: 0.008, target: [1.574, -2.253]}
+          - {after_s: 0.133, completion: 0.000, target: [2.986, -1.278]}
+          - {after_s: 0.050, completion: 0.000, target: [2.355, -1.439]}
+          - {after_s: 0.183, completion: 0.000, target: [-2.837, -0.854]}
+          - {after_s: 0.066, completion: 0.002, target: [3.159, 0.689]}
+          - {after_s: 0.083, completion: 0.000, target: [3.173, -1.138]}
+          - {after_s: 0.033, completion: 0.000, target: [2.201, -0.514]}
+          - {after_s: 0.050, completion: 0.049, target: [-0.528, 1.298]}
+          - {after_s: 0.066, completion: 0.006, target: [2.601, -0.710]}
+          - {after_s: 0.133, completion: 0.000, target: [1.713, -2.605]}
+          - {after_s: 0.050, completion: 0.000, target: [-3.087, 0.197]}
+          - {after_s: 0.050, completion: 0.002, target: [1.147, -0.549]}
+          - {after_s: 0.050, completion: 0.011, target: [1.483, 1.264]}
+          - {after_s: 1.116, completion: 0.769, target: [1.778, -0.252]}
+          - {after_s: 0.116, completion: 0.000, target: [1.280, 0.318]}
+          - {after_s: 0.466, completion: 0.000, target: [-1.425, 0.326]}
+          - {after_s: 0.016, completion: 0.002, target: [-1.241, 1.291]}
+          - {after_s: 0.016, completion: 0.002, target: [1.259, 2.565]}
+          - {after_s: 0.100, completion: 0.000, target: [3.513, 1.505]}
+          - {after_s: 0.083, completion: 0.000, target: [0.923, 1.238]}
+          - {after_s: 0.100, completion: 0.075, target: [3.205, 2.528]}
+          - {after_s: 0.066, completion: 0.000, target: [1.396, 1.023]}
+          - {after_s: 0.133, completion: 0.000, target: [1.482, 0.548]}
+          - {after_s: 0.133, completion: 0.022, target: [1.153, 1.069]}
+          - {after_s: 0.050, completion: 0.106, target: [1.392, 1.178]}
+          - {after_s: 0.083, completion: 0.055, target: [0.423, 0.927]}
+          - {after_s: 0.166, completion: 0.003, target: [1.112, -0.236]}
+          - {after_s: 0.133, completion: 0.050, target: [-0.553, -1.493]}
+          - {after_s: 0.150, completion: 0.042, target: [1.736, 0.981]}
+          - {after_s: 0.016, completion: 0.000, target: [1.309, -0.231]}
+          - {after_s: 0.116, completion: 0.108, target: [1.094, 0.472]}
+          - {after_s: 0.050, completion: 0.229, target: [0.176, 0.778]}
+          - {after_s: 0.066, completion: 0.003, target: [0.918, 0.378]}
+          - {after_s: 0.033, completion: 0.160, target: [1.579, -2.062]}
+          - {after_s: 0.216, completion: 0.093, target: [0.805, -0.513]}
+          - {after_s: 0.050, completion: 0.093, target: [0.637, -0.260]}
+          - {after_s: 0.033, completion: 0.077, target: [0.833, -1.843]}
+          - {after_s: 0.033, completion: 0.028, target: [0.317, 0.033]}
+          - {after_s: 0.200, completion: 0.008, target: [1.855, 1.022]}
+          - {after_s: 0.200, completion: 0.000, target: [1.106, -0.287]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.427, -0.553]}
+          - {after_s: 0.016, completion: 0.005, target: [0.682, -0.789]}
+          - {after_s: 0.050, completion: 0.138, target: [0.861, -0.094]}
+          - {after_s: 0.050, completion: 0.000, target: [0.510, 0.188]}
+          - {after_s: 0.033, completion: 0.000, target: [0.732, -0.353]}
+          - {after_s: 0.133, completion: 0.000, target: [1.434, -0.084]}
+          - {after_s: 0.083, completion: 0.000, target: [0.899, -1.020]}
+          - {after_s: 0.016, completion: 0.001, target: [0.764, -0.029]}
+          - {after_s: 0.083, completion: 0.000, target: [0.952, -0.962]}
+          - {after_s: 0.016, completion: 0.000, target: [0.798, -0.829]}
+          - {after_s: 0.100, completion: 0.000, target: [0.821, -0.632]}
+          - {after_s: 0.633, completion: 0.997, target: [1.394, -0.629]}
+          - {after_s: 0.033, completion: 0.001, target: [0.832, -0.410]}
+          - {after_s: 0.050, completion: 0.000, target: [0.584, -0.910]}
+          - {after_s: 0.083, completion: 0.000, target: [1.206, -0.554]}
+          - {after_s: 0.083, completion: 0.007, target: [1.233, -0.188]}
+          - {after_s: 0.016, completion: 0.000, target: [0.349, 0.698]}
+          - {after_s: 0.083, completion: 0.000, target: [-1.312, 2.597]}
+          - {after_s: 0.050, completion: 0.000, target: [0.716, -1.584]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.468, -0.322]}
+          - {after_s: 0.033, completion: 0.000, target: [0.598, -0.650]}
+          - {after_s: 0.216, completion: 0.040, target: [1.421, -0.213]}
+          - {after_s: 0.016, completion: 0.000, target: [0.255, 0.478]}
+          - {after_s: 0.333, completion: 0.139, target: [0.204, 0.853]}
+          - {after_s: 0.100, completion: 0.075, target: [0.570, -0.585]}
+          - {after_s: 0.083, completion: 0.000, target: [-0.016, 0.145]}
+          - {after_s: 0.050, completion: 0.094, target: [0.669, 0.247]}
+          - {after_s: 0.066, completion: 0.077, target: [0.782, 0.248]}
+          - {after_s: 0.300, completion: 0.105, target: [0.380, 0.315]}
+          - {after_s: 0.033, completion: 0.172, target: [3.209, -1.949]}
+          - {after_s: 0.366, completion: 0.013, target: [-0.908, -0.497]}
+          - {after_s: 0.216, completion: 0.000, target: [0.943, -0.148]}
+          - {after_s: 0.583, completion: 0.923, target: [0.950, 0.454]}
+          - {after_s: 0.233, completion: 0.000, target: [1.026, -0.143]}
+          - {after_s: 0.016, completion: 0.025, target: [1.155, -1.824]}
+          - {after_s: 0.283, completion: 0.000, target: [1.249, 0.304]}
+          - {after_s: 0.166, completion: 0.000, target: [3.097, 2.018]}
+          - {after_s: 0.016, completion: 0.000, target: [1.597, -0.760]}
+          - {after_s: 0.066, completion: 0.021, target: [0.837, -0.706]}
+          - {after_s: 0.083, completion: 0.000, target: [1.729, -0.994]}
+          - {after_s: 0.166, completion: 0.081, target: [1.407, -0.200]}
+          - {after_s: 0.033, completion: 0.041, target: [0.749, 0.218]}
+          - {after_s: 0.033, completion: 0.000, target: [4.188, 1.452]}
+          - {after_s: 0.050, completion: 0.003, target: [1.666, -0.091]}
+          - {after_s: 0.050, completion: 0.023, target: [-0.998, 0.875]}
+          - {after_s: 0.200, completion: 0.000, target: [0.907, -0.744]}
+          - {after_s: 0.050, completion: 0.000, target: [3.094, -1.674]}
+          - {after_s: 0.100, completion: 0.008, target: [1.347, -0.296]}
+          - {after_s: 0.266, completion: 0.000, target: [2.279, 1.712]}
+          - {after_s: 0.033, completion: 0.003, target: [0.993, 0.009]}
+          - {after_s: 0.233, completion: 0.193, target: [2.483, 0.483]}
+          - {after_s: 0.033, completion: 0.000, target: [3.103, 2.315]}
+          - {after_s: 0.266, completion: 0.042, target: [-2.388, 2.086]}
+          - {after_s: 0.016, completion: 0.003, target: [3.300, -0.518]}
+          - {after_s: 0.150, completion: 0.000, target: [0.773, 1.980]}
+          - {after_s: 0.083, completion: 0.041, target: [1.517, 0.316]}
+          - {after_s: 0.066, completion: 0.130, target: [-4.247, -1.474]}
+          - {after_s: 0.033, completion: 0.000, target: [1.905, 0.289]}
+          - {after_s: 0.033, completion: 0.009, target: [2.177, 0.681]}
+          - {after_s: 0.916, completion: 0.968, target: [2.338, -0.502]}
+          - {after_s: 0.100, completion: 0.024, target: [1.852, 2.418]}
+          - {after_s: 0.050, completion: 0.000, target: [1.996, -1.276]}
+          - {after_s: 0.166, completion: 0.037, target: [2.761, 0.719]}
+          - {after_s: 0.016, completion: 0.000, target: [2.602, 0.680]}
+          - {after_s: 0.050, completion: 0.000, target: [3.209, 0.766]}
+          - {after_s: 0.016, completion: 0.000, target: [2.943, 1.554]}
+          - {after_s: 0.216, completion: 0.000, target: [2.085, 0.027]}
+          - {after_s: 0.016, completion: 0.000, target: [3.349, 2.506]}
+          - {after_s: 0.033, completion: 0.001, target: [2.014, 0.002]}
+          - {after_s: 0.150, completion: 0.000, target: [2.998, 0.228]}
+          - {after_s: 0.050, completion: 0.021, target: [2.872, 0.102]}
+          - {after_s: 0.016, completion: 0.007, target: [2.517, -0.695]}
+          - {after_s: 0.800, completion: 0.791, target: [3.706, 1.831]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.608, -0.766]}
+          - {after_s: 0.016, completion: 0.001, target: [2.290, -0.018]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.300, -0.069]}
+          - {after_s: 0.133, completion: 0.002, target: [2.847, -0.637]}
+          - {after_s: 0.200, completion: 0.000, target: [2.739, 0.654]}
+          - {after_s: 0.100, completion: 0.000, target: [2.426, -0.818]}
+      - start: [2.426, -0.818]
+        target: [2.329, -0.701]
+        timeout_s: 15.7
         changes:
-          - {after_s: 0.009, completion: 0.910, target: [-1.883, 0.537]}
-          - {after_s: 0.744, completion: 0.980, target: [-1.907, 0.155]}
-          - {after_s: 0.055, completion: 0.958, target: [-1.169, -0.519]}
-          - {after_s: 0.094, completion: 0.975, target: [-2.264, 0.305]}
-          - {after_s: 0.031, completion: 0.929, target: [-2.204, 0.106]}
-          - {after_s: 0.012, completion: 0.977, target: [-2.498, 0.763]}
-          - {after_s: 0.062, completion: 0.994, target: [-2.666, 1.214]}
-          - {after_s: 0.241, completion: 0.926, target: [0.967, -1.765]}
-          - {after_s: 0.045, completion: 0.971, target: [1.965, -0.614]}
-          - {after_s: 0.152, completion: 0.989, target: [1.728, -0.321]}
-          - {after_s: 0.014, completion: 0.913, target: [1.796, -0.778]}
-          - {after_s: 0.041, completion: 1.000, target: [1.380, 2.543]}
-          - {after_s: 0.005, completion: 0.623, target: [0.984, 2.359]}
-          - {after_s: 0.464, completion: 0.877, target: [1.174, 1.949]}
-          - {after_s: 0.568, completion: 0.869, target: [1.209, 0.514]}
-          - {after_s: 0.099, completion: 1.000, target: [3.724, 1.514]}
-          - {after_s: 0.334, completion: 0.973, target: [2.904, 2.002]}
-          - {after_s: 0.038, completion: 0.991, target: [-2.853, 0.057]}
-          - {after_s: 0.194, completion: 0.973, target: [-2.049, -0.466]}
-          - {after_s: 0.253, completion: 0.944, target: [2.896, 2.381]}
-          - {after_s: 0.066, completion: 0.994, target: [-1.287, -2.347]}
-          - {after_s: 0.026, completion: 0.999, target: [-1.506, -2.120]}
-          - {after_s: 0.196, completion: 0.995, target: [-2.928, -1.137]}
-          - {after_s: 0.047, completion: 0.961, target: [-3.273, -0.859]}
-      - start: [-3.273, -0.859]
-        target: [-3.307, -0.595]
-        timeout_s: 23.0
+          - {after_s: 0.016, completion: 0.000, target: [1.952, -1.289]}
+          - {after_s: 0.600, completion: 0.604, target: [2.649, -2.750]}
+          - {after_s: 0.016, completion: 0.006, target: [1.699, -1.443]}
+          - {after_s: 0.083, completion: 0.173, target: [0.186, -2.229]}
+          - {after_s: 0.016, completion: 0.008, target: [1.752, -1.452]}
+      - start: [1.752, -1.452]
+        target: [1.732, -1.414]
+        timeout_s: 27.3
         changes:
-          - {after_s: 0.001, completion: 0.980, target: [-2.572, 0.337]}
-          - {after_s: 0.006, completion: 0.986, target: [2.661, 0.666]}
-          - {after_s: 0.128, completion: 0.945, target: [1.359, -0.168]}
-          - {after_s: 0.027, completion: 0.795, target: [1.649, 0.106]}
-          - {after_s: 0.018, completion: 0.786, target: [1.731, 0.030]}
-          - {after_s: 0.029, completion: 0.944, target: [-0.016, -1.895]}
+          - {after_s: 0.066, completion: 0.000, target: [2.081, -1.382]}
+          - {after_s: 0.083, completion: 0.000, target: [2.158, -1.239]}
+          - {after_s: 0.066, completion: 0.016, target: [2.138, -1.343]}
+          - {after_s: 0.150, completion: 0.146, target: [3.182, -1.181]}
+          - {after_s: 0.150, completion: 0.088, target: [2.429, -1.218]}
+          - {after_s: 0.050, completion: 0.106, target: [2.518, 0.195]}
+          - {after_s: 0.033, completion: 0.013, target: [1.030, 0.281]}
+          - {after_s: 0.033, completion: 0.000, target: [2.995, -1.326]}
+          - {after_s: 0.533, completion: 0.832, target: [-1.613, -1.420]}
+          - {after_s: 0.066, completion: 0.000, target: [2.683, -1.593]}
+          - {after_s: 0.133, completion: 0.000, target: [2.614, -1.028]}
+          - {after_s: 0.533, completion: 0.066, target: [2.165, 0.692]}
+          - {after_s: 0.050, completion: 0.018, target: [2.700, -1.081]}
+      - start: [2.700, -1.081]
+        target: [2.635, -0.929]
+        timeout_s: 19.3
+        changes:
+          - {after_s: 0.033, completion: 0.000, target: [2.670, -0.923]}
+          - {after_s: 0.200, completion: 0.231, target: [3.072, 1.312]}
+          - {after_s: 0.250, completion: 0.085, target: [2.854, -1.688]}
+          - {after_s: 0.050, completion: 0.000, target: [2.840, -0.539]}
+          - {after_s: 0.016, completion: 0.067, target: [1.803, 1.767]}
+          - {after_s: 0.016, completion: 0.008, target: [2.337, 0.361]}
+          - {after_s: 0.100, completion: 0.104, target: [2.032, -0.582]}
+          - {after_s: 0.016, completion: 0.000, target: [2.533, -0.847]}
+          - {after_s: 0.050, completion: 0.000, target: [2.717, 0.776]}
+          - {after_s: 0.050, completion: 0.056, target: [2.826, -0.305]}
+          - {after_s: 0.183, completion: 0.000, target: [2.817, -0.799]}
+          - {after_s: 0.100, completion: 0.000, target: [3.891, 2.334]}
+          - {after_s: 0.016, completion: 0.005, target: [3.056, -0.197]}
+          - {after_s: 0.033, completion: 0.000, target: [2.729, 0.080]}
+      - start: [2.729, 0.080]
+        target: [2.736, 0.203]
+        timeout_s: 29.3
+        changes:
+          - {after_s: 0.050, completion: 0.000, target: [1.309, 2.126]}
+          - {after_s: 0.133, completion: 0.006, target: [3.039, -0.118]}
+          - {after_s: 0.066, completion: 0.000, target: [-2.711, 0.017]}
+          - {after_s: 0.216, completion: 0.010, target: [2.935, 0.175]}
+          - {after_s: 0.050, completion: 0.000, target: [2.342, -0.357]}
+          - {after_s: 0.100, completion: 0.011, target: [2.459, 0.220]}
+      - start: [2.459, 0.220]
+        target: [2.399, 0.252]
+        timeout_s: 22.3
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [1.229, -1.402]}
+          - {after_s: 0.016, completion: 0.000, target: [3.036, 2.700]}
+          - {after_s: 0.100, completion: 0.000, target: [2.248, 0.028]}
+          - {after_s: 0.100, completion: 0.000, target: [3.480, 1.584]}
+          - {after_s: 0.366, completion: 0.062, target: [1.702, 1.753]}
+          - {after_s: 0.050, completion: 0.013, target: [1.763, -0.054]}
+          - {after_s: 0.100, completion: 0.000, target: [-0.061, -0.424]}
+          - {after_s: 0.100, completion: 0.000, target: [1.822, 0.681]}
+          - {after_s: 0.016, completion: 0.000, target: [3.078, 1.305]}
+          - {after_s: 0.316, completion: 0.247, target: [2.831, 1.138]}
+      - start: [2.831, 1.138]
+        target: [2.963, 1.199]
+        timeout_s: 13.2
+        changes:
+          - {after_s: 0.400, completion: 0.880, target: [4.176, 1.387]}
+          - {after_s: 0.066, completion: 0.014, target: [3.002, 1.211]}
+      - start: [3.002, 1.211]
+        target: [3.050, 0.409]
+        timeout_s: 25.1
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [3.394, 1.305]}
+          - {after_s: 0.166, completion: 0.029, target: [3.269, 1.299]}
+          - {after_s: 0.016, completion: 0.018, target: [-1.280, 0.171]}
+          - {after_s: 0.033, completion: 0.000, target: [2.897, 0.306]}
+          - {after_s: 0.066, completion: 0.000, target: [2.706, 1.319]}
+          - {after_s: 0.083, completion: 0.000, target: [1.405, -1.406]}
+          - {after_s: 0.233, completion: 0.009, target: [3.747, 1.230]}
+          - {after_s: 0.083, completion: 0.000, target: [3.308, 0.164]}
+          - {after_s: 0.133, completion: 0.071, target: [3.297, 1.090]}
+          - {after_s: 0.016, completion: 0.000, target: [3.309, 1.630]}
+          - {after_s: 0.016, completion: 0.000, target: [2.724, -1.437]}
+          - {after_s: 0.033, completion: 0.011, target: [2.590, 1.531]}
+          - {after_s: 0.033, completion: 0.000, target: [3.156, 1.245]}
+          - {after_s: 0.050, completion: 0.000, target: [2.029, 1.860]}
+          - {after_s: 0.066, completion: 0.000, target: [2.950, 0.759]}
+          - {after_s: 0.216, completion: 0.446, target: [-1.406, -2.578]}
+          - {after_s: 0.400, completion: 0.070, target: [1.545, -0.482]}
+          - {after_s: 0.300, completion: 0.373, target: [-1.974, -0.047]}
+          - {after_s: 0.066, completion: 0.028, target: [2.241, 0.432]}
+          - {after_s: 0.350, completion: 0.000, target: [2.039, -0.917]}
+          - {after_s: 0.066, completion: 0.000, target: [1.163, -0.791]}
+          - {after_s: 0.100, completion: 0.201, target: [2.129, -1.294]}
+          - {after_s: 0.433, completion: 0.119, target: [1.347, -1.229]}
+      - start: [1.347, -1.229]
+        target: [2.871, -0.765]
+        timeout_s: 29.5
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [1.498, -1.940]}
+          - {after_s: 0.050, completion: 0.000, target: [2.715, 2.330]}
+          - {after_s: 0.150, completion: 0.000, target: [1.321, -1.096]}
+          - {after_s: 0.250, completion: 0.504, target: [0.847, -2.088]}
+          - {after_s: 0.050, completion: 0.000, target: [1.821, -1.303]}
+          - {after_s: 0.033, completion: 0.000, target: [1.305, 1.480]}
+          - {after_s: 0.050, completion: 0.005, target: [1.939, -1.109]}
+          - {after_s: 0.033, completion: 0.000, target: [2.213, -2.194]}
+          - {after_s: 0.050, completion: 0.000, target: [1.725, -0.974]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.314, -1.474]}
+          - {after_s: 0.833, completion: 0.509, target: [0.371, -1.031]}
+          - {after_s: 0.100, completion: 0.000, target: [0.228, -1.160]}
+          - {after_s: 0.033, completion: 0.000, target: [0.398, -1.009]}
+          - {after_s: 0.133, completion: 0.000, target: [0.566, 0.267]}
+          - {after_s: 0.050, completion: 0.000, target: [-2.797, -0.840]}
+          - {after_s: 0.033, completion: 0.014, target: [-0.468, -1.406]}
+      - start: [-0.468, -1.406]
+        target: [-1.163, -2.053]
+        timeout_s: 27.7
+        changes:
+          - {after_s: 0.033, completion: 0.000, target: [2.555, 2.506]}
+          - {after_s: 0.016, completion: 0.000, target: [1.880, -1.673]}
+          - {after_s: 0.266, completion: 0.019, target: [-0.696, -1.689]}
+          - {after_s: 0.116, completion: 0.000, target: [-0.170, -1.223]}
+          - {after_s: 0.116, completion: 0.050, target: [0.852, -1.602]}
+          - {after_s: 0.066, completion: 0.026, target: [-1.230, -1.824]}
+          - {after_s: 0.083, completion: 0.000, target: [0.143, -0.976]}
+          - {after_s: 0.116, completion: 0.060, target: [-1.231, -1.681]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.040, -1.575]}
+          - {after_s: 0.016, completion: 0.009, target: [-0.827, -2.591]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.041, -1.484]}
+          - {after_s: 0.083, completion: 0.062, target: [-0.258, -1.816]}
+          - {after_s: 0.033, completion: 0.000, target: [1.594, -1.093]}
+          - {after_s: 0.050, completion: 0.010, target: [-0.074, -1.293]}
+          - {after_s: 0.100, completion: 0.000, target: [-0.018, -1.294]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.028, -1.156]}
+          - {after_s: 0.100, completion: 0.024, target: [0.552, -2.369]}
+          - {after_s: 0.033, completion: 0.000, target: [0.006, -1.310]}
+          - {after_s: 0.016, completion: 0.059, target: [0.528, 0.286]}
+          - {after_s: 0.016, completion: 0.004, target: [-0.575, -1.718]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.113, -2.186]}
+          - {after_s: 0.033, completion: 0.000, target: [1.067, -1.485]}
+          - {after_s: 0.100, completion: 0.000, target: [0.138, -2.144]}
+          - {after_s: 0.033, completion: 0.000, target: [-3.230, -0.153]}
+          - {after_s: 0.066, completion: 0.000, target: [0.063, -1.287]}
+      - start: [0.063, -1.287]
+        target: [1.315, 0.769]
+        timeout_s: 29.7
+        changes:
+          - {after_s: 0.033, completion: 0.000, target: [-0.060, -1.063]}
+          - {after_s: 0.016, completion: 0.000, target: [1.184, -0.943]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.800, -0.080]}
+          - {after_s: 0.450, completion: 0.091, target: [3.781, 1.729]}
+          - {after_s: 0.350, completion: 0.000, target: [-0.469, -0.654]}
+          - {after_s: 0.033, completion: 0.135, target: [-0.386, -0.914]}
+          - {after_s: 0.150, completion: 0.000, target: [-0.431, -1.030]}
+          - {after_s: 0.050, completion: 0.000, target: [3.294, -1.844]}
+          - {after_s: 0.100, completion: 0.000, target: [0.697, -2.638]}
+          - {after_s: 0.133, completion: 0.000, target: [3.791, -2.050]}
+          - {after_s: 0.033, completion: 0.001, target: [-0.244, -0.832]}
+          - {after_s: 0.033, completion: 0.015, target: [-2.240, -2.708]}
+          - {after_s: 0.150, completion: 0.000, target: [0.117, 0.544]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.160, -1.726]}
+          - {after_s: 0.100, completion: 0.009, target: [-1.588, -2.584]}
+          - {after_s: 0.033, completion: 0.006, target: [-0.680, -1.242]}
+          - {after_s: 0.033, completion: 0.025, target: [1.096, -1.544]}
+          - {after_s: 0.083, completion: 0.004, target: [-0.349, -0.832]}
+          - {after_s: 0.166, completion: 0.862, target: [0.682, -1.387]}
+          - {after_s: 0.050, completion: 0.004, target: [-0.353, -0.911]}
+      - start: [-0.353, -0.911]
+        target: [-0.285, -0.852]
+        timeout_s: 30.9
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [-0.414, -0.584]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.535, -0.145]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.605, -1.111]}
+          - {after_s: 0.050, completion: 0.000, target: [1.874, 2.598]}
+          - {after_s: 0.016, completion: 0.001, target: [-0.466, -0.995]}
+          - {after_s: 0.383, completion: 0.639, target: [-0.614, -0.823]}
+          - {after_s: 0.333, completion: 0.222, target: [-1.025, 0.938]}
+          - {after_s: 0.016, completion: 0.004, target: [-0.632, -0.646]}
+          - {after_s: 0.016, completion: 0.029, target: [-1.502, -1.141]}
+          - {after_s: 0.033, completion: 0.010, target: [-0.538, -1.188]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.167, -0.174]}
+          - {after_s: 0.133, completion: 0.113, target: [-0.530, -0.526]}
+          - {after_s: 0.166, completion: 0.205, target: [-2.664, -0.542]}
+          - {after_s: 0.033, completion: 0.008, target: [-0.705, -2.510]}
+          - {after_s: 0.066, completion: 0.000, target: [-1.631, -1.190]}
+          - {after_s: 0.150, completion: 0.000, target: [-2.283, -1.889]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.801, -1.011]}
+          - {after_s: 0.150, completion: 0.000, target: [-0.438, -0.522]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.342, -1.562]}
+          - {after_s: 0.016, completion: 0.004, target: [-1.360, -0.138]}
+          - {after_s: 0.050, completion: 0.016, target: [1.218, -2.228]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.005, -2.391]}
+          - {after_s: 0.483, completion: 0.117, target: [-1.416, 1.055]}
+          - {after_s: 0.016, completion: 0.000, target: [-4.027, 2.322]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.135, -0.708]}
+          - {after_s: 0.450, completion: 0.000, target: [-0.034, -0.386]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.953, -1.431]}
+          - {after_s: 0.033, completion: 0.134, target: [-0.082, 0.160]}
+          - {after_s: 0.033, completion: 0.000, target: [-3.591, -1.205]}
+          - {after_s: 0.016, completion: 0.003, target: [-1.747, -1.121]}
+          - {after_s: 0.033, completion: 0.011, target: [-1.188, -0.118]}
+          - {after_s: 0.100, completion: 0.000, target: [-1.421, -1.541]}
+          - {after_s: 0.016, completion: 0.018, target: [-1.095, -1.376]}
+      - start: [-1.095, -1.376]
+        target: [-0.379, -0.582]
+        timeout_s: 18.5
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [-1.151, -0.164]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.919, -1.344]}
+          - {after_s: 0.033, completion: 0.004, target: [-1.864, 1.219]}
+          - {after_s: 0.033, completion: 0.001, target: [-0.655, -2.098]}
+          - {after_s: 0.016, completion: 0.000, target: [1.260, -1.434]}
+          - {after_s: 0.033, completion: 0.001, target: [-1.012, -1.547]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.038, -1.241]}
+          - {after_s: 0.083, completion: 0.173, target: [-1.266, -1.318]}
+          - {after_s: 0.133, completion: 0.000, target: [-0.609, 1.079]}
+          - {after_s: 0.033, completion: 0.005, target: [-1.041, -1.070]}
+          - {after_s: 0.066, completion: 0.089, target: [-0.771, -1.069]}
+          - {after_s: 0.150, completion: 0.096, target: [-0.992, -1.085]}
+      - start: [-0.992, -1.085]
+        target: [-1.282, -1.317]
+        timeout_s: 10.5
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [-1.478, -0.838]}
+          - {after_s: 0.150, completion: 0.018, target: [-1.282, -1.601]}
+          - {after_s: 0.033, completion: 0.002, target: [-1.081, -1.062]}
+      - start: [-1.081, -1.062]
+        target: [-1.040, -1.032]
+        timeout_s: 27.0
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [-0.631, -1.141]}
+          - {after_s: 0.016, completion: 0.000, target: [0.055, -1.665]}
+          - {after_s: 0.400, completion: 0.141, target: [-0.839, -1.165]}
+          - {after_s: 0.066, completion: 0.922, target: [-0.850, -1.070]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.591, -1.375]}
+          - {after_s: 0.066, completion: 0.247, target: [-0.497, -0.344]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.639, -1.318]}
+          - {after_s: 0.466, completion: 0.000, target: [0.664, -1.059]}
+          - {after_s: 0.033, completion: 0.000, target: [1.943, 0.905]}
+          - {after_s: 0.016, completion: 0.000, target: [-3.023, 2.053]}
+          - {after_s: 0.083, completion: 0.004, target: [-2.102, -0.788]}
+          - {after_s: 0.083, completion: 0.027, target: [1.687, -2.358]}
+          - {after_s: 0.216, completion: 0.000, target: [1.319, 0.460]}
+          - {after_s: 0.066, completion: 0.000, target: [-1.896, -1.023]}
+          - {after_s: 0.033, completion: 0.006, target: [-0.763, -1.350]}
+          - {after_s: 0.266, completion: 0.232, target: [-0.444, 0.741]}
+          - {after_s: 0.033, completion: 0.004, target: [1.847, 1.638]}
+          - {after_s: 0.250, completion: 0.044, target: [-2.379, 0.680]}
+          - {after_s: 0.033, completion: 0.000, target: [2.281, 0.766]}
+          - {after_s: 0.216, completion: 0.085, target: [-0.425, -0.806]}
+          - {after_s: 0.233, completion: 0.000, target: [-0.966, -1.762]}
+          - {after_s: 0.033, completion: 0.000, target: [0.009, -0.666]}
+      - start: [0.009, -0.666]
+        target: [-0.105, 0.539]
+        timeout_s: 16.3
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [-0.341, -0.668]}
+          - {after_s: 0.200, completion: 0.068, target: [-0.265, 1.337]}
+          - {after_s: 0.050, completion: 0.002, target: [1.377, 0.076]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.464, 0.260]}
+          - {after_s: 0.366, completion: 0.257, target: [-0.695, 0.045]}
+          - {after_s: 0.050, completion: 0.093, target: [-0.502, 0.038]}
+      - start: [-0.502, 0.038]
+        target: [-0.893, -0.069]
+        timeout_s: 34.8
+        changes:
+          - {after_s: 0.033, completion: 0.000, target: [-0.626, 0.011]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.148, 0.074]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.570, -0.071]}
+          - {after_s: 0.050, completion: 0.001, target: [3.617, 1.910]}
+          - {after_s: 1.633, completion: 0.620, target: [2.163, 1.678]}
+          - {after_s: 0.116, completion: 0.213, target: [0.007, 0.619]}
+          - {after_s: 0.183, completion: 0.000, target: [-0.200, -1.753]}
+          - {after_s: 0.250, completion: 0.000, target: [3.466, 2.301]}
+          - {after_s: 0.016, completion: 0.035, target: [2.171, 1.945]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.469, -1.924]}
+          - {after_s: 0.050, completion: 0.000, target: [3.297, -2.502]}
+          - {after_s: 0.033, completion: 0.000, target: [2.930, 0.924]}
+          - {after_s: 0.050, completion: 0.000, target: [1.804, 0.578]}
+          - {after_s: 0.100, completion: 0.000, target: [2.914, 1.246]}
+          - {after_s: 1.450, completion: 0.985, target: [3.196, 0.781]}
+          - {after_s: 0.066, completion: 0.000, target: [3.954, 2.041]}
+          - {after_s: 0.033, completion: 0.004, target: [0.576, 1.017]}
+          - {after_s: 0.100, completion: 0.000, target: [2.677, 1.679]}
+          - {after_s: 0.033, completion: 0.000, target: [4.099, 1.563]}
+          - {after_s: 0.050, completion: 0.002, target: [2.315, 0.741]}
+          - {after_s: 0.183, completion: 0.002, target: [1.339, -1.549]}
+          - {after_s: 0.116, completion: 0.013, target: [3.220, 1.633]}
+          - {after_s: 0.050, completion: 0.000, target: [3.245, 1.212]}
+          - {after_s: 0.033, completion: 0.000, target: [2.815, 1.096]}
+      - start: [2.815, 1.096]
+        target: [4.025, -1.585]
+        timeout_s: 33.4
+        changes:
+          - {after_s: 0.683, completion: 0.189, target: [2.840, -0.464]}
+          - {after_s: 0.050, completion: 0.071, target: [0.613, 2.643]}
+          - {after_s: 0.116, completion: 0.000, target: [3.346, -2.375]}
+          - {after_s: 0.050, completion: 0.033, target: [2.474, 1.643]}
+          - {after_s: 0.066, completion: 0.000, target: [-4.177, 1.442]}
+          - {after_s: 0.033, completion: 0.000, target: [1.574, 1.951]}
+          - {after_s: 0.016, completion: 0.000, target: [3.006, 0.536]}
+          - {after_s: 0.616, completion: 0.000, target: [3.253, -0.099]}
+          - {after_s: 0.066, completion: 0.034, target: [0.626, 2.164]}
+          - {after_s: 0.016, completion: 0.002, target: [1.756, 0.016]}
+          - {after_s: 0.033, completion: 0.006, target: [2.268, 0.558]}
+          - {after_s: 0.016, completion: 0.005, target: [2.748, -0.016]}
+          - {after_s: 0.016, completion: 0.011, target: [2.833, -0.057]}
+          - {after_s: 0.050, completion: 0.048, target: [2.344, -1.868]}
+          - {after_s: 0.083, completion: 0.000, target: [-0.470, 0.174]}
+          - {after_s: 0.166, completion: 0.033, target: [3.055, 0.829]}
+          - {after_s: 0.216, completion: 0.095, target: [2.592, -0.401]}
+          - {after_s: 0.016, completion: 0.008, target: [2.753, -0.422]}
+          - {after_s: 0.016, completion: 0.000, target: [2.463, -1.106]}
+          - {after_s: 0.033, completion: 0.000, target: [2.112, 2.003]}
+          - {after_s: 0.016, completion: 0.008, target: [-1.577, 2.055]}
+          - {after_s: 0.100, completion: 0.021, target: [0.775, 2.177]}
+          - {after_s: 0.100, completion: 0.043, target: [1.823, -0.887]}
+          - {after_s: 0.050, completion: 0.000, target: [2.587, 0.479]}
+          - {after_s: 0.033, completion: 0.101, target: [3.122, -0.619]}
+          - {after_s: 0.033, completion: 0.000, target: [2.660, 0.085]}
+          - {after_s: 0.083, completion: 0.000, target: [1.139, 0.390]}
+          - {after_s: 0.200, completion: 0.159, target: [2.816, 0.084]}
+          - {after_s: 0.150, completion: 0.000, target: [2.091, -0.490]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.707, -2.225]}
+          - {after_s: 0.016, completion: 0.002, target: [1.328, 0.995]}
+          - {after_s: 0.183, completion: 0.228, target: [1.147, -0.325]}
+          - {after_s: 0.050, completion: 0.008, target: [2.550, -1.697]}
+          - {after_s: 0.016, completion: 0.000, target: [0.191, 0.992]}
+          - {after_s: 0.016, completion: 0.014, target: [1.708, 1.096]}
+          - {after_s: 0.033, completion: 0.041, target: [1.294, 0.790]}
+          - {after_s: 0.083, completion: 0.274, target: [1.262, 0.803]}
+      - start: [1.262, 0.803]
+        target: [0.662, 1.331]
+        timeout_s: 11.2
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [1.261, 0.804]}
+      - start: [1.261, 0.804]
+        target: [1.215, 0.695]
+        timeout_s: 30.1
+        changes:
+          - {after_s: 0.166, completion: 0.106, target: [1.164, 1.033]}
+          - {after_s: 0.016, completion: 0.000, target: [1.111, 0.648]}
+          - {after_s: 0.050, completion: 0.091, target: [1.361, 2.254]}
+          - {after_s: 0.033, completion: 0.000, target: [0.136, 0.859]}
+          - {after_s: 0.033, completion: 0.007, target: [1.497, 0.436]}
+          - {after_s: 0.050, completion: 0.009, target: [1.462, 0.421]}
+          - {after_s: 0.016, completion: 0.001, target: [-1.145, 0.662]}
+          - {after_s: 0.016, completion: 0.003, target: [1.022, 1.349]}
+          - {after_s: 0.116, completion: 0.000, target: [0.742, 0.494]}
+          - {after_s: 0.016, completion: 0.013, target: [-0.600, 2.298]}
+          - {after_s: 0.016, completion: 0.001, target: [1.599, 0.529]}
+          - {after_s: 0.033, completion: 0.000, target: [1.793, -0.453]}
+          - {after_s: 0.100, completion: 0.000, target: [1.032, 0.125]}
+          - {after_s: 0.033, completion: 0.012, target: [0.815, 0.129]}
+          - {after_s: 0.083, completion: 0.046, target: [1.050, 0.490]}
+          - {after_s: 0.116, completion: 0.514, target: [1.362, 0.376]}
+          - {after_s: 0.083, completion: 0.016, target: [1.708, -0.368]}
+          - {after_s: 0.033, completion: 0.009, target: [0.708, -0.496]}
+          - {after_s: 0.066, completion: 0.024, target: [-0.025, -2.040]}
+          - {after_s: 0.016, completion: 0.002, target: [1.148, 1.314]}
+          - {after_s: 0.133, completion: 0.000, target: [1.146, 1.246]}
+          - {after_s: 0.233, completion: 0.000, target: [0.729, 0.300]}
+          - {after_s: 0.050, completion: 0.000, target: [1.491, -2.217]}
+          - {after_s: 0.050, completion: 0.000, target: [1.435, 0.630]}
+          - {after_s: 0.100, completion: 0.031, target: [1.221, -0.093]}
+          - {after_s: 0.650, completion: 0.595, target: [-1.904, -0.682]}
+          - {after_s: 0.033, completion: 0.003, target: [0.908, 0.065]}
+          - {after_s: 0.100, completion: 0.000, target: [0.997, 0.296]}
+          - {after_s: 0.116, completion: 0.000, target: [-1.125, 0.415]}
+          - {after_s: 0.016, completion: 0.001, target: [0.629, -0.150]}
+          - {after_s: 0.016, completion: 0.011, target: [0.981, -0.251]}
+          - {after_s: 0.066, completion: 0.142, target: [1.315, -0.531]}
+          - {after_s: 0.100, completion: 0.018, target: [1.401, -1.015]}
+          - {after_s: 0.016, completion: 0.005, target: [-0.412, -0.316]}
+          - {after_s: 0.083, completion: 0.025, target: [1.227, 0.187]}
+          - {after_s: 0.033, completion: 0.000, target: [1.384, -0.446]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.670, 0.333]}
+          - {after_s: 0.100, completion: 0.018, target: [1.159, 0.142]}
+          - {after_s: 0.016, completion: 0.000, target: [0.955, -1.505]}
+          - {after_s: 0.316, completion: 0.131, target: [0.937, -0.608]}
+          - {after_s: 0.033, completion: 0.036, target: [1.146, -1.031]}
+          - {after_s: 0.116, completion: 0.120, target: [-0.531, 2.603]}
+          - {after_s: 0.033, completion: 0.000, target: [0.400, -0.873]}
+          - {after_s: 0.066, completion: 0.062, target: [0.056, 0.333]}
+          - {after_s: 0.083, completion: 0.000, target: [4.222, 1.833]}
+          - {after_s: 0.033, completion: 0.000, target: [1.085, -1.795]}
+          - {after_s: 0.116, completion: 0.070, target: [0.747, -1.148]}
+      - start: [0.747, -1.148]
+        target: [0.768, -1.114]
+        timeout_s: 18.6
+        changes:
+          - {after_s: 0.050, completion: 0.000, target: [3.294, 0.010]}
+          - {after_s: 0.116, completion: 0.004, target: [1.013, -0.858]}
+          - {after_s: 0.033, completion: 0.027, target: [-0.180, -0.708]}
+          - {after_s: 0.016, completion: 0.000, target: [1.194, -0.938]}
+          - {after_s: 0.033, completion: 0.032, target: [2.396, -2.689]}
+          - {after_s: 0.016, completion: 0.001, target: [1.084, -1.216]}
+          - {after_s: 0.100, completion: 0.098, target: [0.966, -1.058]}
+      - start: [0.966, -1.058]
+        target: [0.963, -0.870]
+        timeout_s: 32.7
+        changes:
+          - {after_s: 0.033, completion: 0.000, target: [-2.473, 1.978]}
+          - {after_s: 0.066, completion: 0.000, target: [0.974, -0.522]}
+          - {after_s: 0.733, completion: 0.979, target: [-2.403, -0.690]}
+          - {after_s: 0.083, completion: 0.000, target: [1.502, -2.399]}
+          - {after_s: 0.050, completion: 0.000, target: [1.766, 0.528]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.041, 0.048]}
+          - {after_s: 0.016, completion: 0.003, target: [-0.962, -0.045]}
+          - {after_s: 0.066, completion: 0.005, target: [1.875, -2.421]}
+          - {after_s: 0.066, completion: 0.000, target: [0.846, 1.908]}
+          - {after_s: 0.033, completion: 0.002, target: [-0.828, -1.462]}
+          - {after_s: 0.500, completion: 0.174, target: [0.792, -0.484]}
+          - {after_s: 0.350, completion: 0.000, target: [-0.305, 0.766]}
+          - {after_s: 0.050, completion: 0.000, target: [1.793, 0.244]}
+          - {after_s: 0.083, completion: 0.000, target: [-0.806, -1.913]}
+          - {after_s: 0.100, completion: 0.021, target: [-1.485, -1.273]}
+          - {after_s: 0.050, completion: 0.013, target: [1.772, 1.736]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.272, -0.838]}
+          - {after_s: 0.016, completion: 0.025, target: [-0.808, -0.526]}
+          - {after_s: 0.050, completion: 0.024, target: [0.710, -1.289]}
+          - {after_s: 0.050, completion: 0.000, target: [0.743, -1.764]}
+          - {after_s: 0.250, completion: 0.000, target: [-1.832, -2.289]}
+          - {after_s: 0.016, completion: 0.003, target: [0.111, -1.374]}
+          - {after_s: 0.233, completion: 0.273, target: [-0.220, -1.505]}
+          - {after_s: 0.033, completion: 0.060, target: [-0.349, -1.066]}
+          - {after_s: 0.150, completion: 0.000, target: [-1.441, 0.258]}
+          - {after_s: 0.050, completion: 0.000, target: [-3.091, 0.289]}
+          - {after_s: 0.266, completion: 0.000, target: [-0.464, -0.598]}
+          - {after_s: 0.200, completion: 0.066, target: [0.158, -1.735]}
+          - {after_s: 0.200, completion: 0.000, target: [-1.142, -1.870]}
+          - {after_s: 0.016, completion: 0.002, target: [-1.189, -1.877]}
+          - {after_s: 0.033, completion: 0.003, target: [-2.920, -0.233]}
+          - {after_s: 0.033, completion: 0.003, target: [-0.262, -0.621]}
+          - {after_s: 0.016, completion: 0.003, target: [-3.740, -1.696]}
+          - {after_s: 0.033, completion: 0.003, target: [0.251, -0.023]}
+          - {after_s: 0.066, completion: 0.000, target: [3.512, 1.811]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.180, -0.222]}
+          - {after_s: 0.033, completion: 0.005, target: [-0.627, -1.748]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.149, -2.027]}
+          - {after_s: 0.166, completion: 0.000, target: [-0.160, -0.872]}
+          - {after_s: 0.150, completion: 0.000, target: [0.074, 0.159]}
+          - {after_s: 0.116, completion: 0.022, target: [0.005, -1.524]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.235, -0.634]}
+          - {after_s: 0.050, completion: 0.056, target: [-1.398, -1.637]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.958, -1.049]}
+          - {after_s: 0.033, completion: 0.000, target: [0.163, 0.949]}
+          - {after_s: 0.066, completion: 0.019, target: [-0.792, -1.425]}
+          - {after_s: 0.550, completion: 0.000, target: [1.609, -0.078]}
+          - {after_s: 0.516, completion: 0.000, target: [0.667, 0.410]}
+          - {after_s: 0.166, completion: 0.041, target: [-0.218, -0.993]}
+      - start: [-0.218, -0.993]
+        target: [-0.167, -0.970]
+        timeout_s: 32.8
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [-0.202, -0.789]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.227, 1.043]}
+          - {after_s: 0.300, completion: 0.038, target: [-0.518, -1.621]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.567, -1.243]}
+          - {after_s: 0.166, completion: 0.000, target: [-3.148, 2.575]}
+          - {after_s: 0.016, completion: 0.002, target: [0.379, 0.014]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.435, -0.797]}
+          - {after_s: 0.033, completion: 0.066, target: [-0.823, 0.452]}
+          - {after_s: 0.016, completion: 0.006, target: [3.543, -1.630]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.599, -1.232]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.494, -0.799]}
+          - {after_s: 0.066, completion: 0.000, target: [-2.650, -0.558]}
+          - {after_s: 0.016, completion: 0.002, target: [-1.273, -1.592]}
+          - {after_s: 0.150, completion: 0.022, target: [0.026, -0.272]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.590, -0.637]}
+          - {after_s: 0.016, completion: 0.053, target: [0.500, -0.986]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.993, -1.579]}
+          - {after_s: 0.033, completion: 0.013, target: [-4.157, 1.320]}
+          - {after_s: 0.083, completion: 0.004, target: [-0.496, -0.855]}
+          - {after_s: 0.016, completion: 0.002, target: [-1.302, 0.735]}
+          - {after_s: 0.066, completion: 0.002, target: [-3.588, 2.674]}
+          - {after_s: 0.200, completion: 0.021, target: [-0.240, -1.317]}
+          - {after_s: 0.016, completion: 0.000, target: [-3.083, 0.365]}
+          - {after_s: 0.033, completion: 0.012, target: [0.115, -2.162]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.294, -0.869]}
+          - {after_s: 0.166, completion: 0.000, target: [3.219, 0.395]}
+          - {after_s: 0.066, completion: 0.000, target: [1.664, -2.087]}
+          - {after_s: 0.133, completion: 0.000, target: [-0.633, -1.365]}
+          - {after_s: 0.083, completion: 0.000, target: [-0.140, 0.039]}
+          - {after_s: 0.066, completion: 0.009, target: [-0.838, -0.659]}
+          - {after_s: 0.083, completion: 0.148, target: [-0.167, -1.153]}
+          - {after_s: 0.200, completion: 0.129, target: [-0.174, -0.236]}
+          - {after_s: 0.033, completion: 0.017, target: [0.132, 0.298]}
+          - {after_s: 0.150, completion: 0.023, target: [0.413, 2.470]}
+          - {after_s: 0.050, completion: 0.000, target: [0.502, 0.695]}
+          - {after_s: 0.450, completion: 0.243, target: [-1.826, 0.212]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.173, -0.234]}
+          - {after_s: 0.016, completion: 0.030, target: [-0.551, 0.555]}
+          - {after_s: 0.016, completion: 0.008, target: [-0.071, -0.021]}
+          - {after_s: 0.083, completion: 0.177, target: [-3.101, -1.069]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.193, 2.424]}
+          - {after_s: 0.100, completion: 0.013, target: [0.682, 2.361]}
+          - {after_s: 0.033, completion: 0.018, target: [-0.106, 0.297]}
+          - {after_s: 0.116, completion: 0.151, target: [0.640, 0.250]}
+          - {after_s: 0.316, completion: 0.286, target: [-2.570, -1.455]}
+          - {after_s: 0.016, completion: 0.000, target: [0.585, -0.149]}
+          - {after_s: 0.183, completion: 0.000, target: [-0.600, 2.586]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.123, 0.375]}
+          - {after_s: 0.033, completion: 0.000, target: [1.214, 0.684]}
+          - {after_s: 0.150, completion: 0.105, target: [0.650, 1.197]}
+          - {after_s: 0.150, completion: 0.048, target: [0.317, 1.111]}
+          - {after_s: 0.266, completion: 0.060, target: [1.102, 0.050]}
+          - {after_s: 0.066, completion: 0.000, target: [0.266, 1.222]}
+          - {after_s: 0.466, completion: 0.561, target: [0.793, 1.313]}
+          - {after_s: 0.100, completion: 0.000, target: [0.734, 1.090]}
+          - {after_s: 0.033, completion: 0.000, target: [0.762, 1.611]}
+          - {after_s: 0.100, completion: 0.000, target: [0.758, 0.244]}
+          - {after_s: 0.083, completion: 0.000, target: [-0.057, 1.542]}
+          - {after_s: 0.950, completion: 1.000, target: [-0.018, 1.588]}
+          - {after_s: 0.150, completion: 0.137, target: [0.115, 1.106]}
+          - {after_s: 0.033, completion: 0.000, target: [1.969, 2.566]}
+          - {after_s: 0.033, completion: 0.005, target: [0.046, 1.071]}
+          - {after_s: 0.450, completion: 0.192, target: [3.148, -0.775]}
+          - {after_s: 0.033, completion: 0.005, target: [1.511, 1.387]}
+          - {after_s: 0.116, completion: 0.009, target: [0.065, 1.650]}
+          - {after_s: 0.033, completion: 0.000, target: [0.218, 1.091]}
+      - start: [0.218, 1.091]
+        target: [0.137, 1.074]
+        timeout_s: 27.0
+        changes:
+          - {after_s: 0.033, completion: 0.000, target: [-0.709, 0.233]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.281, 2.275]}
+          - {after_s: 0.050, completion: 0.000, target: [1.456, -1.712]}
+          - {after_s: 0.500, completion: 0.067, target: [0.780, 1.726]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.052, -0.178]}
+          - {after_s: 0.016, completion: 0.004, target: [-0.204, 0.811]}
+          - {after_s: 0.066, completion: 0.000, target: [-1.206, 0.914]}
+          - {after_s: 0.016, completion: 0.000, target: [0.193, 0.796]}
+          - {after_s: 0.100, completion: 0.000, target: [0.121, 0.648]}
+          - {after_s: 0.066, completion: 0.000, target: [2.745, 0.209]}
+          - {after_s: 0.416, completion: 0.082, target: [1.811, -0.117]}
+          - {after_s: 2.200, completion: 1.000, target: [-0.777, -0.746]}
+          - {after_s: 0.216, completion: 0.010, target: [1.679, -0.153]}
+      - start: [1.679, -0.153]
+        target: [3.891, -1.616]
+        timeout_s: 29.5
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [2.437, -0.718]}
+          - {after_s: 0.150, completion: 0.013, target: [1.399, 1.084]}
+          - {after_s: 0.016, completion: 0.000, target: [1.916, -0.709]}
+          - {after_s: 0.050, completion: 0.029, target: [2.020, 0.941]}
+          - {after_s: 0.033, completion: 0.000, target: [2.144, 2.048]}
+          - {after_s: 0.400, completion: 0.027, target: [3.997, 1.621]}
+          - {after_s: 0.066, completion: 0.020, target: [2.544, 0.385]}
+          - {after_s: 0.016, completion: 0.018, target: [2.180, 0.481]}
+          - {after_s: 0.166, completion: 0.325, target: [0.772, 0.065]}
+          - {after_s: 0.050, completion: 0.000, target: [1.931, -1.058]}
+          - {after_s: 0.016, completion: 0.000, target: [0.558, -0.142]}
+          - {after_s: 0.033, completion: 0.000, target: [1.429, -0.867]}
+          - {after_s: 0.116, completion: 0.000, target: [3.014, 0.469]}
+          - {after_s: 0.183, completion: 0.056, target: [2.103, 0.794]}
+          - {after_s: 0.283, completion: 0.322, target: [3.061, 2.158]}
+          - {after_s: 0.200, completion: 0.072, target: [2.567, 1.735]}
+          - {after_s: 0.183, completion: 0.221, target: [2.075, 1.008]}
+          - {after_s: 0.016, completion: 0.000, target: [3.842, 1.397]}
+          - {after_s: 0.033, completion: 0.015, target: [2.901, 0.619]}
+          - {after_s: 0.050, completion: 0.000, target: [2.577, 1.387]}
+          - {after_s: 0.016, completion: 0.075, target: [2.310, 0.400]}
+          - {after_s: 0.266, completion: 0.000, target: [0.404, 1.115]}
+          - {after_s: 0.033, completion: 0.000, target: [2.293, 2.044]}
+          - {after_s: 0.100, completion: 0.051, target: [2.806, 1.969]}
+          - {after_s: 0.366, completion: 0.692, target: [2.982, 1.663]}
+          - {after_s: 0.033, completion: 0.007, target: [3.061, 2.194]}
+          - {after_s: 0.016, completion: 0.032, target: [1.027, 2.666]}
+          - {after_s: 0.083, completion: 0.000, target: [1.197, 0.229]}
+          - {after_s: 0.033, completion: 0.000, target: [3.947, 2.733]}
+          - {after_s: 0.016, completion: 0.008, target: [1.337, 1.715]}
+          - {after_s: 0.033, completion: 0.000, target: [2.352, 1.690]}
+          - {after_s: 0.016, completion: 0.000, target: [2.847, 0.454]}
+          - {after_s: 0.016, completion: 0.000, target: [2.870, 0.890]}
+          - {after_s: 0.100, completion: 0.000, target: [2.447, 1.397]}
+          - {after_s: 0.050, completion: 0.000, target: [1.242, 1.686]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.072, -0.350]}
+          - {after_s: 0.250, completion: 0.021, target: [3.071, 1.026]}
+          - {after_s: 0.066, completion: 0.021, target: [2.649, 2.472]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.483, 0.265]}
+          - {after_s: 0.066, completion: 0.010, target: [1.611, 2.517]}
+          - {after_s: 0.433, completion: 0.199, target: [0.971, 0.368]}
+          - {after_s: 0.116, completion: 0.034, target: [0.403, 0.923]}
+          - {after_s: 0.150, completion: 0.087, target: [1.656, 1.812]}
+          - {after_s: 0.183, completion: 0.959, target: [1.372, 1.772]}
+      - start: [1.372, 1.772]
+        target: [1.379, 1.745]
+        timeout_s: 24.8
+        changes:
+          - {after_s: 0.033, completion: 0.000, target: [1.786, 0.732]}
+          - {after_s: 0.400, completion: 0.172, target: [1.683, 0.658]}
+          - {after_s: 0.100, completion: 0.126, target: [1.281, 0.625]}
+          - {after_s: 0.050, completion: 0.068, target: [1.950, 1.070]}
+          - {after_s: 0.550, completion: 0.547, target: [1.945, 1.095]}
+          - {after_s: 0.116, completion: 0.000, target: [-0.653, -2.068]}
+          - {after_s: 0.400, completion: 0.000, target: [2.390, 0.054]}
+          - {after_s: 0.016, completion: 0.007, target: [2.855, 2.177]}
+          - {after_s: 0.050, completion: 0.000, target: [1.934, -1.419]}
+          - {after_s: 0.016, completion: 0.005, target: [1.986, 0.629]}
+      - start: [1.986, 0.629]
+        target: [2.296, 0.597]
+        timeout_s: 31.9
+        changes:
+          - {after_s: 0.083, completion: 0.000, target: [2.081, 0.506]}
+          - {after_s: 0.133, completion: 0.135, target: [2.136, 0.061]}
+          - {after_s: 0.066, completion: 0.040, target: [2.086, 0.141]}
+          - {after_s: 0.016, completion: 0.016, target: [1.214, 0.948]}
+          - {after_s: 0.033, completion: 0.000, target: [0.105, -1.668]}
+          - {after_s: 0.066, completion: 0.006, target: [2.908, -1.626]}
+          - {after_s: 0.100, completion: 0.030, target: [1.604, 2.461]}
+          - {after_s: 0.033, completion: 0.000, target: [1.431, 0.262]}
+          - {after_s: 0.016, completion: 0.002, target: [2.404, -0.812]}
+          - {after_s: 0.033, completion: 0.026, target: [-1.478, 1.032]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.589, 1.915]}
+          - {after_s: 0.050, completion: 0.000, target: [2.894, 1.044]}
+          - {after_s: 0.033, completion: 0.000, target: [2.056, 0.586]}
+          - {after_s: 0.033, completion: 0.000, target: [2.886, 2.668]}
+          - {after_s: 0.083, completion: 0.000, target: [2.231, 1.288]}
+          - {after_s: 0.116, completion: 0.000, target: [-0.921, -2.086]}
+          - {after_s: 0.033, completion: 0.001, target: [2.679, 0.433]}
+          - {after_s: 0.016, completion: 0.000, target: [0.224, 1.475]}
+          - {after_s: 0.050, completion: 0.000, target: [1.569, 0.827]}
+          - {after_s: 0.050, completion: 0.000, target: [1.751, -0.775]}
+          - {after_s: 0.033, completion: 0.002, target: [3.420, 2.105]}
+          - {after_s: 0.016, completion: 0.000, target: [2.114, -0.070]}
+          - {after_s: 0.050, completion: 0.000, target: [2.504, -0.068]}
+          - {after_s: 0.116, completion: 0.000, target: [1.990, 0.978]}
+          - {after_s: 0.100, completion: 0.000, target: [2.466, 0.483]}
+          - {after_s: 0.283, completion: 0.194, target: [2.026, 0.018]}
+          - {after_s: 0.133, completion: 0.000, target: [2.579, -0.619]}
+          - {after_s: 0.400, completion: 0.013, target: [1.086, -0.506]}
+          - {after_s: 0.016, completion: 0.000, target: [2.531, 0.111]}
+      - start: [2.531, 0.111]
+        target: [2.534, 0.156]
+        timeout_s: 30.8
+        changes:
+          - {after_s: 0.066, completion: 0.000, target: [2.439, 0.360]}
+          - {after_s: 0.016, completion: 0.000, target: [3.199, -1.184]}
+          - {after_s: 0.033, completion: 0.000, target: [1.851, 2.269]}
+          - {after_s: 0.050, completion: 0.004, target: [2.487, -0.159]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.228, 1.823]}
+          - {after_s: 0.166, completion: 0.009, target: [0.047, -2.177]}
+          - {after_s: 0.250, completion: 0.019, target: [-2.101, 1.611]}
+          - {after_s: 0.100, completion: 0.016, target: [1.211, -1.363]}
+          - {after_s: 0.016, completion: 0.007, target: [2.599, 0.262]}
+          - {after_s: 0.050, completion: 0.000, target: [2.684, 0.281]}
+          - {after_s: 0.500, completion: 0.000, target: [3.250, 0.476]}
+          - {after_s: 0.066, completion: 0.019, target: [1.777, -0.181]}
+          - {after_s: 0.016, completion: 0.000, target: [1.933, -1.705]}
+          - {after_s: 0.033, completion: 0.000, target: [0.331, 1.479]}
+          - {after_s: 1.016, completion: 0.387, target: [1.814, 0.783]}
+          - {after_s: 0.016, completion: 0.000, target: [1.339, 0.411]}
+          - {after_s: 0.150, completion: 0.000, target: [0.402, 1.438]}
+          - {after_s: 0.216, completion: 0.508, target: [3.317, -2.083]}
+          - {after_s: 0.016, completion: 0.000, target: [0.273, 1.154]}
+          - {after_s: 0.016, completion: 0.041, target: [0.603, 1.489]}
+          - {after_s: 0.116, completion: 0.398, target: [0.068, 0.757]}
+          - {after_s: 0.200, completion: 0.006, target: [-0.657, 1.905]}
+          - {after_s: 0.066, completion: 0.052, target: [0.300, 0.919]}
+          - {after_s: 0.033, completion: 0.000, target: [0.036, -1.311]}
+          - {after_s: 0.100, completion: 0.000, target: [3.047, -2.323]}
+          - {after_s: 0.083, completion: 0.000, target: [-0.041, 1.409]}
+      - start: [-0.041, 1.409]
+        target: [-0.058, 1.482]
+        timeout_s: 26.5
+        changes:
+          - {after_s: 0.033, completion: 0.000, target: [0.008, 1.506]}
+          - {after_s: 0.050, completion: 0.000, target: [1.598, 2.472]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.127, 2.607]}
+          - {after_s: 0.033, completion: 0.001, target: [0.471, 0.738]}
+          - {after_s: 0.016, completion: 0.000, target: [0.487, 1.210]}
+          - {after_s: 0.016, completion: 0.000, target: [-3.696, 2.717]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.358, 0.562]}
+          - {after_s: 0.050, completion: 0.000, target: [0.069, 1.349]}
+          - {after_s: 0.083, completion: 0.000, target: [-1.339, 2.194]}
+          - {after_s: 0.033, completion: 0.001, target: [-0.081, 1.086]}
+          - {after_s: 0.116, completion: 0.017, target: [-0.242, 1.324]}
+          - {after_s: 0.066, completion: 0.037, target: [0.132, 1.125]}
+          - {after_s: 0.250, completion: 0.271, target: [-2.276, 2.299]}
+          - {after_s: 0.116, completion: 0.000, target: [-0.703, 0.247]}
+          - {after_s: 0.016, completion: 0.005, target: [1.278, 1.047]}
+          - {after_s: 0.100, completion: 0.019, target: [1.006, 1.747]}
+          - {after_s: 0.083, completion: 0.000, target: [0.174, 1.009]}
+          - {after_s: 0.133, completion: 0.531, target: [-0.249, 0.364]}
+          - {after_s: 0.016, completion: 0.004, target: [0.171, 0.685]}
+          - {after_s: 0.016, completion: 0.022, target: [0.109, 0.905]}
+          - {after_s: 0.033, completion: 0.066, target: [-0.117, -0.467]}
+          - {after_s: 0.033, completion: 0.006, target: [0.197, 0.929]}
+      - start: [0.197, 0.929]
+        target: [-0.224, 1.261]
+        timeout_s: 28.7
+        changes:
+          - {after_s: 0.033, completion: 0.000, target: [-0.259, 1.923]}
+          - {after_s: 0.366, completion: 0.142, target: [-3.210, -2.557]}
+          - {after_s: 0.166, completion: 0.000, target: [-0.292, 1.536]}
+          - {after_s: 0.016, completion: 0.037, target: [-0.751, 1.728]}
+          - {after_s: 0.066, completion: 0.068, target: [0.105, 1.350]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.629, -1.686]}
+          - {after_s: 0.116, completion: 0.000, target: [-0.153, 1.612]}
+          - {after_s: 0.033, completion: 0.073, target: [-0.333, 1.489]}
+      - start: [-0.333, 1.489]
+        target: [-0.334, 0.592]
+        timeout_s: 42.7
+        changes:
+          - {after_s: 0.050, completion: 0.000, target: [0.040, 0.866]}
+          - {after_s: 0.050, completion: 0.001, target: [-0.702, 1.246]}
+          - {after_s: 1.533, completion: 1.000, target: [-0.319, 2.079]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.547, 1.168]}
+          - {after_s: 0.016, completion: 0.000, target: [1.281, 1.471]}
+          - {after_s: 0.050, completion: 0.001, target: [-1.029, 0.830]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.321, 1.467]}
+          - {after_s: 0.233, completion: 0.187, target: [-0.109, 1.353]}
+          - {after_s: 0.133, completion: 0.198, target: [-0.225, 1.526]}
+          - {after_s: 0.116, completion: 0.335, target: [-1.544, 0.759]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.507, -1.128]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.470, 2.107]}
+          - {after_s: 0.083, completion: 0.000, target: [-1.657, 1.469]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.362, 1.670]}
+          - {after_s: 0.016, completion: 0.005, target: [-1.480, 0.405]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.302, 1.887]}
+          - {after_s: 0.233, completion: 0.252, target: [-0.414, 0.188]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.577, 1.681]}
+          - {after_s: 0.116, completion: 0.086, target: [-2.231, -0.672]}
+          - {after_s: 0.050, completion: 0.000, target: [1.670, 2.029]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.215, -1.871]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.097, 1.464]}
+          - {after_s: 0.133, completion: 0.000, target: [0.353, 0.840]}
+          - {after_s: 0.300, completion: 0.000, target: [-1.367, 1.092]}
+          - {after_s: 0.016, completion: 0.002, target: [-1.526, 1.038]}
+          - {after_s: 0.033, completion: 0.003, target: [-1.079, 1.950]}
+          - {after_s: 0.133, completion: 0.000, target: [-1.152, -0.542]}
+          - {after_s: 0.016, completion: 0.004, target: [-0.342, 1.544]}
+          - {after_s: 0.233, completion: 0.719, target: [-0.173, 1.058]}
+          - {after_s: 0.050, completion: 0.044, target: [-0.299, 0.590]}
+          - {after_s: 0.466, completion: 0.439, target: [4.057, -2.143]}
+          - {after_s: 0.166, completion: 0.029, target: [-0.102, 1.022]}
+          - {after_s: 0.183, completion: 0.000, target: [1.478, -0.718]}
+          - {after_s: 0.033, completion: 0.017, target: [0.593, 0.601]}
+          - {after_s: 0.083, completion: 0.025, target: [-0.417, 0.298]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.778, -0.402]}
+          - {after_s: 0.233, completion: 0.090, target: [0.987, -1.037]}
+          - {after_s: 0.350, completion: 0.206, target: [-0.928, -0.284]}
+          - {after_s: 0.083, completion: 0.000, target: [-0.129, -0.494]}
+          - {after_s: 0.033, completion: 0.000, target: [0.304, -0.934]}
+          - {after_s: 0.133, completion: 0.332, target: [-0.048, -0.289]}
+          - {after_s: 0.450, completion: 0.000, target: [0.106, -1.220]}
+          - {after_s: 0.066, completion: 0.027, target: [0.884, -1.175]}
+          - {after_s: 0.066, completion: 0.000, target: [-3.261, 1.814]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.033, -0.652]}
+          - {after_s: 0.033, completion: 0.000, target: [0.203, -0.836]}
+          - {after_s: 0.283, completion: 0.436, target: [-0.217, -0.910]}
+          - {after_s: 0.033, completion: 0.009, target: [-0.153, -1.722]}
+          - {after_s: 0.200, completion: 0.000, target: [0.701, -0.675]}
+          - {after_s: 0.500, completion: 0.252, target: [3.978, -2.551]}
+          - {after_s: 0.033, completion: 0.006, target: [0.445, -2.190]}
+          - {after_s: 0.133, completion: 0.000, target: [-1.001, 2.715]}
+          - {after_s: 0.100, completion: 0.000, target: [0.565, 1.027]}
+          - {after_s: 0.200, completion: 0.013, target: [1.214, -0.691]}
+          - {after_s: 0.050, completion: 0.085, target: [1.408, -1.882]}
+          - {after_s: 0.166, completion: 0.000, target: [-2.257, 1.457]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.607, -1.955]}
+          - {after_s: 0.050, completion: 0.000, target: [1.298, -0.976]}
+          - {after_s: 0.566, completion: 0.831, target: [1.041, -0.832]}
+          - {after_s: 0.066, completion: 0.000, target: [0.631, -2.316]}
+          - {after_s: 0.250, completion: 0.108, target: [1.479, -1.060]}
+          - {after_s: 0.133, completion: 0.000, target: [1.321, -2.414]}
+          - {after_s: 0.233, completion: 0.191, target: [0.670, -0.506]}
+          - {after_s: 0.016, completion: 0.000, target: [3.262, -0.863]}
+          - {after_s: 0.116, completion: 0.000, target: [1.853, -1.520]}
+          - {after_s: 0.033, completion: 0.000, target: [2.299, 1.415]}
+          - {after_s: 0.133, completion: 0.000, target: [2.711, -0.353]}
+          - {after_s: 0.133, completion: 0.000, target: [1.889, -2.550]}
+          - {after_s: 0.066, completion: 0.055, target: [1.164, -1.098]}
+          - {after_s: 0.050, completion: 0.000, target: [0.300, -2.078]}
+          - {after_s: 0.116, completion: 0.000, target: [0.945, -2.516]}
+          - {after_s: 0.033, completion: 0.000, target: [0.633, 1.229]}
+          - {after_s: 0.033, completion: 0.000, target: [0.385, -0.807]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.757, 2.671]}
+          - {after_s: 0.383, completion: 0.006, target: [-0.090, -1.615]}
+          - {after_s: 0.050, completion: 0.020, target: [0.989, -2.084]}
+          - {after_s: 0.033, completion: 0.042, target: [1.173, -1.872]}
 swaps:
   repeat: true
   schedule:
-    - {after_s: 2.711, swap: [yellow 5, blue 5]}
-    - {after_s: 0.757, swap: [yellow 0, blue 1]}
-    - {after_s: 2.015, swap: [yellow 2, blue 1]}
-    - {after_s: 2.857, swap: [yellow 3, blue 5]}
-    - {after_s: 2.863, swap: [yellow 1, yellow 2]}
-    - {after_s: 0.902, swap: [yellow 2, blue 1]}
-    - {after_s: 1.866, swap: [yellow 0, yellow 3]}
-    - {after_s: 0.487, swap: [blue 2, yellow 2]}
-    - {after_s: 1.677, swap: [yellow 1, yellow 4]}
-    - {after_s: 2.628, swap: [blue 1, blue 3]}
-    - {after_s: 3.238, swap: [yellow 4, blue 4]}
-    - {after_s: 1.060, swap: [yellow 2, blue 1]}
-    - {after_s: 1.170, swap: [blue 1, yellow 5]}
-    - {after_s: 0.976, swap: [yellow 5, yellow 1]}
-    - {after_s: 2.431, swap: [yellow 3, yellow 1]}
-    - {after_s: 0.806, swap: [blue 4, yellow 0]}
-    - {after_s: 1.761, swap: [blue 5, blue 2]}
-    - {after_s: 1.315, swap: [yellow 0, blue 1]}
-    - {after_s: 0.437, swap: [blue 1, yellow 4]}
-    - {after_s: 1.348, swap: [blue 1, yellow 3]}
-    - {after_s: 2.225, swap: [yellow 5, blue 5]}
-    - {after_s: 0.743, swap: [yellow 2, blue 1]}
-    - {after_s: 0.837, swap: [yellow 1, yellow 4]}
-    - {after_s: 0.900, swap: [blue 4, blue 1]}
-    - {after_s: 1.806, swap: [yellow 4, yellow 1]}
-    - {after_s: 1.754, swap: [blue 2, yellow 1]}
-    - {after_s: 3.563, swap: [blue 5, blue 2]}
-    - {after_s: 1.535, swap: [blue 4, blue 1]}
-    - {after_s: 1.940, swap: [blue 3, blue 4]}
-    - {after_s: 2.109, swap: [yellow 2, yellow 1]}
-    - {after_s: 1.203, swap: [blue 2, blue 4]}
-    - {after_s: 0.211, swap: [blue 1, yellow 3]}
-    - {after_s: 1.113, swap: [yellow 4, blue 4]}
-    - {after_s: 3.545, swap: [blue 4, yellow 1]}
-    - {after_s: 0.764, swap: [yellow 1, yellow 2]}
-    - {after_s: 0.989, swap: [yellow 3, yellow 5]}
-    - {after_s: 1.157, swap: [yellow 3, blue 4]}
-    - {after_s: 2.227, swap: [blue 1, blue 5]}
-    - {after_s: 1.345, swap: [blue 5, yellow 2]}
-    - {after_s: 3.857, swap: [yellow 4, yellow 5]}
-    - {after_s: 2.085, swap: [blue 4, blue 3]}
-    - {after_s: 1.024, swap: [blue 4, yellow 2]}
-    - {after_s: 3.349, swap: [yellow 3, yellow 5]}
-    - {after_s: 1.501, swap: [yellow 5, blue 5]}
-    - {after_s: 0.856, swap: [yellow 3, yellow 4]}
-    - {after_s: 0.831, swap: [blue 3, yellow 4]}
-    - {after_s: 1.278, swap: [yellow 1, yellow 0]}
-    - {after_s: 1.115, swap: [blue 1, yellow 2]}
-    - {after_s: 1.131, swap: [blue 3, blue 5]}
-    - {after_s: 5.102, swap: [blue 3, blue 4]}
-    - {after_s: 3.219, swap: [blue 4, blue 2]}
-    - {after_s: 0.426, swap: [blue 3, blue 2]}
-    - {after_s: 0.744, swap: [yellow 0, blue 4]}
-    - {after_s: 0.613, swap: [yellow 4, yellow 3]}
-    - {after_s: 1.046, swap: [blue 2, blue 1]}
-    - {after_s: 1.676, swap: [blue 3, blue 4]}
-    - {after_s: 1.566, swap: [blue 4, yellow 0]}
-    - {after_s: 0.771, swap: [blue 1, yellow 2]}
-    - {after_s: 1.352, swap: [blue 2, blue 5]}
-    - {after_s: 1.321, swap: [yellow 4, yellow 5]}
-    - {after_s: 1.668, swap: [yellow 1, yellow 5]}
-    - {after_s: 1.013, swap: [blue 4, yellow 5]}
-    - {after_s: 1.249, swap: [blue 4, blue 1]}
-    - {after_s: 3.792, swap: [yellow 3, yellow 4]}
-    - {after_s: 3.609, swap: [blue 5, blue 4]}
-    - {after_s: 2.214, swap: [yellow 2, yellow 3]}
-    - {after_s: 2.544, swap: [yellow 1, blue 4]}
-    - {after_s: 2.071, swap: [blue 3, blue 5]}
-    - {after_s: 0.898, swap: [yellow 1, blue 1]}
-    - {after_s: 1.084, swap: [yellow 1, blue 3]}
-    - {after_s: 0.863, swap: [yellow 0, blue 1]}
-    - {after_s: 1.015, swap: [yellow 2, blue 5]}
-    - {after_s: 0.636, swap: [yellow 4, yellow 3]}
-    - {after_s: 0.752, swap: [blue 1, yellow 5]}
-    - {after_s: 0.985, swap: [yellow 2, blue 4]}
-    - {after_s: 1.581, swap: [blue 3, blue 4]}
-    - {after_s: 1.263, swap: [yellow 0, yellow 2]}
-    - {after_s: 0.485, swap: [blue 1, blue 2]}
-    - {after_s: 2.193, swap: [blue 2, yellow 4]}
-    - {after_s: 1.008, swap: [yellow 2, yellow 4]}
-    - {after_s: 1.183, swap: [blue 2, blue 3]}
-    - {after_s: 1.853, swap: [yellow 0, blue 2]}
-    - {after_s: 2.003, swap: [yellow 1, yellow 4]}
-    - {after_s: 1.485, swap: [yellow 1, yellow 4]}
-    - {after_s: 1.242, swap: [yellow 5, yellow 1]}
-    - {after_s: 0.743, swap: [yellow 0, yellow 2]}
-    - {after_s: 0.652, swap: [blue 3, blue 1]}
-    - {after_s: 0.492, swap: [blue 2, yellow 5]}
-    - {after_s: 0.633, swap: [yellow 3, yellow 1]}
-    - {after_s: 1.633, swap: [blue 2, blue 1]}
-    - {after_s: 1.555, swap: [yellow 2, yellow 1]}
-    - {after_s: 2.859, swap: [blue 1, blue 3]}
-    - {after_s: 1.054, swap: [yellow 0, yellow 3]}
-    - {after_s: 1.889, swap: [yellow 5, blue 4]}
-    - {after_s: 1.040, swap: [yellow 1, blue 2]}
-    - {after_s: 0.319, swap: [yellow 1, blue 2]}
-    - {after_s: 2.154, swap: [yellow 4, yellow 0]}
-    - {after_s: 2.724, swap: [yellow 5, yellow 3]}
-    - {after_s: 0.910, swap: [yellow 2, yellow 4]}
-    - {after_s: 1.022, swap: [blue 1, yellow 5]}
-    - {after_s: 0.486, swap: [yellow 1, yellow 2]}
-    - {after_s: 1.438, swap: [yellow 3, blue 3]}
-    - {after_s: 2.621, swap: [yellow 2, blue 2]}
-    - {after_s: 1.051, swap: [blue 3, blue 2]}
-    - {after_s: 2.338, swap: [blue 4, blue 1]}
-    - {after_s: 0.858, swap: [blue 1, blue 2]}
-    - {after_s: 1.886, swap: [yellow 3, blue 4]}
-    - {after_s: 0.751, swap: [blue 3, yellow 5]}
-    - {after_s: 1.619, swap: [blue 5, yellow 1]}
-    - {after_s: 5.761, swap: [yellow 5, blue 3]}
-    - {after_s: 6.088, swap: [yellow 0, blue 2]}
-    - {after_s: 0.462, swap: [blue 2, yellow 1]}
-    - {after_s: 0.931, swap: [blue 2, yellow 3]}
-    - {after_s: 4.324, swap: [blue 2, yellow 2]}
-    - {after_s: 0.599, swap: [yellow 1, blue 3]}
-    - {after_s: 1.129, swap: [yellow 2, yellow 3]}
-    - {after_s: 0.459, swap: [blue 2, blue 5]}
-    - {after_s: 1.658, swap: [blue 4, blue 1]}
-    - {after_s: 1.218, swap: [yellow 3, blue 3]}
-    - {after_s: 2.917, swap: [yellow 2, yellow 3]}
+    - {after_s: 0.459, swap: [yellow 3, blue 2]}
+    - {after_s: 0.716, swap: [yellow 2, yellow 4]}
+    - {after_s: 0.645, swap: [blue 4, blue 5]}
+    - {after_s: 1.535, swap: [yellow 0, yellow 5]}
+    - {after_s: 0.841, swap: [blue 1, yellow 0]}
+    - {after_s: 0.721, swap: [blue 5, yellow 2]}
+    - {after_s: 3.038, swap: [yellow 2, yellow 5]}
+    - {after_s: 0.712, swap: [blue 3, blue 4]}
+    - {after_s: 0.794, swap: [blue 4, yellow 2]}
+    - {after_s: 0.610, swap: [blue 2, yellow 1]}
+    - {after_s: 0.841, swap: [yellow 5, blue 1]}
+    - {after_s: 0.545, swap: [yellow 0, blue 3]}
+    - {after_s: 1.141, swap: [blue 5, yellow 3]}
+    - {after_s: 2.272, swap: [yellow 2, yellow 5]}
+    - {after_s: 1.789, swap: [yellow 0, blue 5]}
+    - {after_s: 1.203, swap: [blue 1, blue 5]}
+    - {after_s: 1.498, swap: [blue 2, yellow 2]}
+    - {after_s: 0.412, swap: [yellow 3, yellow 0]}
+    - {after_s: 0.658, swap: [yellow 4, yellow 5]}
+    - {after_s: 0.320, swap: [blue 5, yellow 3]}
+    - {after_s: 0.299, swap: [blue 2, yellow 3]}
+    - {after_s: 0.703, swap: [blue 4, blue 1]}
+    - {after_s: 0.527, swap: [blue 1, yellow 1]}
+    - {after_s: 0.762, swap: [yellow 0, blue 2]}
+    - {after_s: 1.025, swap: [blue 3, yellow 2]}
+    - {after_s: 1.566, swap: [blue 5, yellow 4]}
+    - {after_s: 1.722, swap: [yellow 2, yellow 3]}
+    - {after_s: 0.429, swap: [yellow 0, yellow 3]}
+    - {after_s: 1.381, swap: [blue 2, blue 3]}
+    - {after_s: 1.181, swap: [blue 2, yellow 5]}
+    - {after_s: 1.317, swap: [yellow 3, yellow 2]}
+    - {after_s: 0.860, swap: [blue 2, blue 3]}
+    - {after_s: 0.735, swap: [yellow 5, yellow 1]}
+    - {after_s: 0.841, swap: [yellow 4, yellow 3]}
+    - {after_s: 2.603, swap: [yellow 1, blue 5]}
+    - {after_s: 2.417, swap: [blue 1, yellow 0]}
+    - {after_s: 1.257, swap: [yellow 3, yellow 0]}
+    - {after_s: 2.212, swap: [blue 2, blue 3]}
+    - {after_s: 1.828, swap: [yellow 1, blue 1]}
+    - {after_s: 1.418, swap: [blue 5, yellow 0]}
+    - {after_s: 1.269, swap: [blue 2, yellow 4]}
+    - {after_s: 1.124, swap: [blue 5, yellow 4]}
+    - {after_s: 0.533, swap: [blue 5, yellow 2]}
+    - {after_s: 0.605, swap: [yellow 2, yellow 0]}
+    - {after_s: 1.298, swap: [blue 2, yellow 0]}
+    - {after_s: 1.349, swap: [yellow 2, blue 1]}
+    - {after_s: 2.495, swap: [blue 1, yellow 0]}
+    - {after_s: 0.473, swap: [yellow 3, yellow 2]}
+    - {after_s: 1.491, swap: [blue 5, blue 3]}
+    - {after_s: 1.359, swap: [blue 3, yellow 5]}
+    - {after_s: 0.865, swap: [yellow 0, yellow 3]}
+    - {after_s: 0.965, swap: [blue 3, yellow 5]}
+    - {after_s: 2.403, swap: [blue 2, blue 5]}
+    - {after_s: 0.712, swap: [yellow 5, yellow 4]}
+    - {after_s: 1.525, swap: [blue 1, yellow 1]}
+    - {after_s: 1.623, swap: [yellow 2, yellow 3]}
+    - {after_s: 0.500, swap: [blue 2, yellow 3]}
+    - {after_s: 2.809, swap: [yellow 3, yellow 0]}
+    - {after_s: 1.399, swap: [yellow 5, yellow 4]}
+    - {after_s: 0.696, swap: [blue 5, yellow 1]}
+    - {after_s: 1.413, swap: [yellow 5, yellow 1]}
+    - {after_s: 0.947, swap: [yellow 3, yellow 5]}
+    - {after_s: 0.748, swap: [blue 3, blue 2]}
+    - {after_s: 0.859, swap: [blue 2, yellow 1]}
+    - {after_s: 3.100, swap: [blue 1, yellow 5]}
+    - {after_s: 1.161, swap: [yellow 1, blue 3]}
+    - {after_s: 1.847, swap: [blue 4, blue 1]}
+    - {after_s: 2.060, swap: [blue 2, blue 3]}
+    - {after_s: 0.708, swap: [blue 1, yellow 3]}
+    - {after_s: 1.476, swap: [blue 2, yellow 2]}
+    - {after_s: 1.643, swap: [blue 2, yellow 1]}
+    - {after_s: 2.231, swap: [yellow 2, blue 3]}
+    - {after_s: 0.386, swap: [blue 1, yellow 0]}
+    - {after_s: 1.035, swap: [yellow 1, blue 4]}
+    - {after_s: 0.639, swap: [yellow 4, blue 5]}
+    - {after_s: 1.064, swap: [yellow 0, blue 4]}
+    - {after_s: 0.517, swap: [yellow 1, yellow 0]}
+    - {after_s: 0.364, swap: [blue 5, blue 3]}
+    - {after_s: 1.062, swap: [yellow 1, blue 5]}
+    - {after_s: 0.591, swap: [blue 4, blue 5]}
+    - {after_s: 1.113, swap: [blue 1, yellow 2]}
+    - {after_s: 6.190, swap: [blue 2, yellow 5]}
+    - {after_s: 1.231, swap: [yellow 0, blue 3]}
+    - {after_s: 0.318, swap: [blue 3, yellow 3]}
+    - {after_s: 0.952, swap: [blue 1, blue 2]}
+    - {after_s: 2.186, swap: [yellow 1, yellow 4]}
+    - {after_s: 0.771, swap: [yellow 0, yellow 4]}
+    - {after_s: 1.542, swap: [yellow 2, yellow 3]}
+    - {after_s: 0.612, swap: [blue 1, yellow 0]}
+    - {after_s: 0.407, swap: [blue 5, yellow 3]}
+    - {after_s: 0.657, swap: [yellow 5, yellow 2]}
+    - {after_s: 0.581, swap: [yellow 4, yellow 3]}
+    - {after_s: 0.681, swap: [yellow 1, yellow 4]}
+    - {after_s: 2.360, swap: [blue 4, yellow 4]}
+    - {after_s: 0.671, swap: [yellow 0, blue 5]}
+    - {after_s: 1.419, swap: [yellow 4, yellow 1]}
+    - {after_s: 0.649, swap: [yellow 3, blue 3]}
+    - {after_s: 1.536, swap: [blue 2, yellow 2]}
+    - {after_s: 1.292, swap: [blue 5, blue 3]}
+    - {after_s: 1.496, swap: [blue 4, yellow 2]}
+    - {after_s: 1.327, swap: [yellow 4, blue 3]}
+    - {after_s: 2.167, swap: [yellow 4, yellow 2]}
+    - {after_s: 0.299, swap: [blue 4, blue 5]}
+    - {after_s: 1.895, swap: [blue 4, yellow 4]}
+    - {after_s: 1.662, swap: [blue 5, yellow 2]}
+    - {after_s: 3.312, swap: [yellow 5, blue 4]}
+    - {after_s: 1.661, swap: [blue 5, yellow 1]}
+    - {after_s: 1.148, swap: [yellow 2, blue 1]}
+    - {after_s: 0.517, swap: [blue 5, blue 2]}
+    - {after_s: 4.239, swap: [blue 5, blue 2]}
+    - {after_s: 0.652, swap: [yellow 0, blue 5]}
+    - {after_s: 1.545, swap: [yellow 5, blue 2]}
+    - {after_s: 0.835, swap: [yellow 2, yellow 0]}
+    - {after_s: 1.664, swap: [blue 3, yellow 1]}
+    - {after_s: 0.606, swap: [blue 2, yellow 2]}
+    - {after_s: 1.808, swap: [blue 3, blue 1]}
+    - {after_s: 1.718, swap: [yellow 5, blue 5]}
+    - {after_s: 2.465, swap: [yellow 2, yellow 1]}
+    - {after_s: 0.626, swap: [yellow 2, yellow 4]}
+    - {after_s: 1.500, swap: [yellow 2, blue 3]}

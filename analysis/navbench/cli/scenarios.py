@@ -35,6 +35,8 @@ def cmd_generate(args) -> int:
             tasks=args.tasks,
             division=args.division,
             realism=args.realism,
+            timing_scale=args.timing_scale,
+            heading_spread_rad=args.heading_spread_rad,
         )
         name = args.name or (Path(args.out).stem if args.out else f"{args.kind}_{args.scene}")
         gen = generate.generate(params, args.seed, name, args.description or "")
@@ -42,6 +44,11 @@ def cmd_generate(args) -> int:
             f"navbench scenarios generate --kind {args.kind} --scene {args.scene} "
             f"--tasks {args.tasks} --seed {args.seed}"
         )
+        for flag, value in (
+            ("--timing-scale", args.timing_scale),
+            ("--heading-spread-rad", args.heading_spread_rad),
+        ):
+            command += "" if value is None else f" {flag} {value}"
         text = files.to_yaml(gen, command)
     if args.out:
         Path(args.out).parent.mkdir(parents=True, exist_ok=True)
@@ -57,17 +64,23 @@ def format_stats(path: str, doc: dict) -> str:
 
     lines = [
         f"{path}: {doc.get('name', '?')} (seed {doc.get('seed', '?')})",
-        f"{'parameter':<52} {'n':>5}  {'mean':>7} {'std':>7}   " f"{'thesis':>7} {'std':>7}",
+        f"{'parameter':<52} {'from':>5} {'n':>5}  {'mean':>7} {'std':>7}   "
+        f"{'thesis':>7} {'std':>7}  {'ratio':>5}",
     ]
-    for label, n, mean, std, t_mean, t_std in realised.stats_rows(doc):
-        if mean is None:
+    for row in realised.stats_rows(doc):
+        if row.mean is None:
             shown = f"{'-':>5}  {'n/a':>7} {'':>7}"
         else:
-            shown = f"{n:>5}  {mean:>7.3f} {std:>7.3f}"
-        lines.append(f"{label:<52} {shown}   {t_mean:>7.2f} {t_std:>7.2f}")
+            shown = f"{row.n:>5}  {row.mean:>7.3f} {row.std:>7.3f}"
+        ratio = "n/a" if row.ratio is None else f"{row.ratio:.2f}"
+        lines.append(
+            f"{row.label:<52} {row.source:>5} {shown}   {row.thesis_mean:>7.2f} "
+            f"{row.thesis_std:>7.2f}  {ratio:>5}"
+        )
     lines.append(
-        "n/a: an outcome of running the scenario (see the analysis), or not drawn by "
-        "this kind of scenario"
+        "from: file = read from the file; model = what the generator's robot does with the "
+        "file's targets (scenarios/README.md); a run's own values: navbench tables. "
+        "ratio = mean / thesis mean; n/a: not in this kind of scenario"
     )
     return "\n".join(lines)
 
@@ -101,6 +114,18 @@ def configure_scenarios(parser) -> None:
     gen.add_argument("--seed", type=int)
     gen.add_argument("--division", default="B", choices=["A", "B"])
     gen.add_argument("--realism", default="realistic", choices=["none", "realistic"])
+    gen.add_argument(
+        "--timing-scale",
+        type=float,
+        help="factor on Table 1's four timing rows of redirected tasks (default: the balanced "
+        "factor, scenarios/README.md; 1: the table's means)",
+    )
+    gen.add_argument(
+        "--heading-spread-rad",
+        type=float,
+        help="draw each new target around the robot's direction of motion with this spread "
+        "(default: uniform directions)",
+    )
     gen.add_argument("--name", help="scenario name (default: the output file's stem)")
     gen.add_argument("--description")
     gen.add_argument("--out", help="output file (default: stdout)")

@@ -32,20 +32,22 @@ def _mean(table, key: str) -> float:
 
 
 def timing_identity_s(table=TABLE1, scale: float = 1.0) -> float:
-    """Mean total time the timing rows imply, each of them scaled by `scale`."""
+    """Mean total time the timing rows imply, the count and the gap scaled by `scale`."""
     first, gap = _mean(table, "first_change_s"), _mean(table, "between_changes_s")
     count, last = _mean(table, "num_changes"), _mean(table, "change_to_finish_s")
-    return scale * first + (scale * count - 1.0) * scale * gap + scale * last
+    return first + (scale * count - 1.0) * scale * gap + last
 
 
 def balanced_timing_scale(table=TABLE1) -> float:
-    """The factor f on the four timing inputs (first change, gap, count, last change to
-    Finish) that leaves them f - 1 above the table and the implied total time as far
-    below it: the positive root of count*gap f^2 + (first + last - gap + T) f - 2T = 0."""
+    """The factor g on the count of changes and the gap between them (the two rows that
+    make up 85 % of the implied total) that leaves both g - 1 above the table and the
+    implied total time as far below it, the first change and the last change to Finish
+    kept on the table (they are too short to help): the positive root of
+    count*gap g^2 + (T - gap) g + first + last - 2T = 0."""
     first, gap = _mean(table, "first_change_s"), _mean(table, "between_changes_s")
     count, last = _mean(table, "num_changes"), _mean(table, "change_to_finish_s")
     total = _mean(table, "total_time_s")
-    a, b, c = count * gap, first + last - gap + total, -2.0 * total
+    a, b, c = count * gap, total - gap, first + last - 2.0 * total
     return (-b + math.sqrt(b * b - 4.0 * a * c)) / (2.0 * a)
 
 

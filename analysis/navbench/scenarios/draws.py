@@ -109,6 +109,17 @@ def draw_bounded(
     raise GenerationError(f"no draw of log-normal({mean}, {std}) within {bounds} in 10000 tries")
 
 
+def bounded_at(quantile: float, mean: float, std: float, bounds: Tuple[float, float]) -> float:
+    """draw_bounded's value at this quantile of its truncated log-normal."""
+    from scipy.special import ndtr, ndtri
+
+    lo, hi = float(bounds[0]), float(bounds[1])
+    mu, sigma = truncated_lognormal_params(mean, std, lo, hi)
+    low, high = ndtr((math.log(lo) - mu) / sigma), ndtr((math.log(hi) - mu) / sigma)
+    z = float(ndtri(low + quantile * (high - low)))
+    return min(hi, max(lo, math.exp(mu + sigma * z)))
+
+
 def _frame_survival(mu, sigma, frame_s: float, max_s: float) -> np.ndarray:
     """P(X > k * frame) for k = 1 .. max_s / frame, X log-normal(mu, sigma)."""
     from scipy.special import ndtr
@@ -152,13 +163,26 @@ def frame_lognormal_params(mean: float, std: float, frame_s: float) -> Tuple[flo
     return mu, sigma
 
 
-def draw_frames(rng: np.random.Generator, mean: float, std: float, frame_s: float) -> int:
-    """Whole frames (>= 1) of a time whose frame version has this mean and std."""
+def frames_at(quantile: float, mean: float, std: float, frame_s: float) -> int:
+    """draw_frames' value at this quantile of its log-normal (for stratified draws)."""
+    from scipy.special import ndtri
+
     mu, sigma = frame_lognormal_params(mean, std, frame_s)
-    return max(1, int(math.ceil(float(rng.lognormal(mu, sigma)) / frame_s - 1e-9)))
+    seconds = math.exp(mu + sigma * float(ndtri(quantile)))
+    return max(1, int(math.ceil(seconds / frame_s - 1e-9)))
 
 
-def draw_change_count(rng: np.random.Generator, mean: float, std: float, cap: int) -> int:
+def change_count_at(quantile: float, mean: float, std: float, cap: int) -> int:
+    """draw_change_count's value at this quantile of its negative binomial."""
+    from scipy.stats import nbinom
+
     n, p = negbin_params(mean - 1.0, std)
-    return min(cap, 1 + int(rng.negative_binomial(n, p)))
+    return min(cap, 1 + int(nbinom.ppf(quantile, n, p)))
 
+
+def stratified_quantiles(rng: np.random.Generator, count: int) -> np.ndarray:
+    """The middle of each of `count` equal strata of (0, 1), in random order: a file's
+    draws then follow their distribution closely even over 10 or 100 tasks (a plain
+    sample of a row whose std is twice its mean misses by 20 % at 100; a random point
+    in each stratum still leaves the top one's long tail to chance)."""
+    return (rng.permutation(count) + 0.5) / count

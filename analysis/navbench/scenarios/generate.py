@@ -35,8 +35,9 @@ from typing import List, Sequence, Tuple
 
 import numpy as np
 
-from navbench.scenarios.draws import beta_params, draw_change_count, draw_lognormal
-from navbench.scenarios.model import Change, Generated, Params, TaskSpec, Vec
+from navbench.scenarios.draws import draw_lognormal
+from navbench.scenarios.model import Generated, Params, TaskSpec, Vec
+from navbench.scenarios.redirect import FinishBalance, file_quantiles, redirected_task
 from navbench.scenarios.space import Feasibility
 
 OBSTACLES = [f"blue {i}" for i in range(1, 6)] + [f"yellow {i}" for i in range(6)]
@@ -73,29 +74,18 @@ def _navigation(rng, params: Params, name: str, description: str, seed: int) -> 
         obstacles = [q for _, q in placed]
     gen = Generated(name, description, seed, params, robots, measured="blue 0")
     here = start
-    for _ in range(params.tasks):
+    balance = FinishBalance()
+    quantiles = file_quantiles(rng, params) if params.kind == "redirected" else []
+    for i in range(params.tasks):
         mean, std = params.stat("start_distance_m")
-        target, _ = feas.point_at(rng, here, mean, std, params.start_distance_bounds_m, obstacles)
+        bounds = params.start_distance_bounds_m
+        quantile = quantiles[i].start_distance_m if quantiles else None
+        target, _ = feas.point_at(rng, here, mean, std, bounds, obstacles, quantile=quantile)
         task = TaskSpec(here, target, 0.0)
         if params.kind == "redirected":
-            count_mean, count_std = params.stat("num_changes")
-            count = draw_change_count(rng, count_mean, count_std, params.max_changes)
-            previous, current = here, target
-            for k in range(count):
-                t_mean, t_std = params.stat("first_change_s" if k == 0 else "between_changes_s")
-                after_s = round(draw_lognormal(rng, t_mean, t_std), 3)
-                c_mean, c_std = params.stat("completion_at_change")
-                completion = round(float(rng.beta(*beta_params(c_mean, c_std))), 3)
-                robot_at = (
-                    previous[0] + completion * (current[0] - previous[0]),
-                    previous[1] + completion * (current[1] - previous[1]),
-                )
-                d_mean, d_std = params.stat("change_distance_m")
-                new, _ = feas.point_at(
-                    rng, robot_at, d_mean, d_std, params.change_distance_bounds_m, obstacles
-                )
-                task.changes.append(Change(after_s, completion, new))
-                previous, current = robot_at, new
+            task = redirected_task(
+                rng, params, feas, here, target, obstacles, balance, quantiles[i]
+            )
         # Enough for the change schedule, then for the longest way to the final target
         # from anywhere the task led the robot.
         final = task.changes[-1].target if task.changes else task.target

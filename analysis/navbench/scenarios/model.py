@@ -54,10 +54,13 @@ class Params:
     response_s: float = 0.08
     # Finish is seen on vision (0.035 s old) and heard by the coach a frame later, s
     finish_latency_s: float = 0.05
-    # the factor on the four timing rows of Table 1 (first change, gap, count, last change
-    # to Finish); None: the balanced factor of conflicts.py, which leaves them and the
-    # total time equally far from the table (scenarios/README.md); 1.0: the table's means
+    # the factor on two timing rows of Table 1 (the count of changes and the gap between
+    # them); None: the balanced factor of conflicts.py, which leaves them and the total
+    # time equally far from the table (scenarios/README.md); 1.0: the table's means
     timing_scale: Optional[float] = None
+    # a new target's direction from the robot: normal with this spread (rad) around the
+    # robot's direction of motion; None: uniform (scenarios/README.md, "Completion")
+    heading_spread_rad: Optional[float] = None
     # scene 3: log-normal time between swaps, s
     swap_interval_mean_s: float = 1.5
     swap_interval_std_s: float = 1.0
@@ -80,6 +83,14 @@ class Params:
         table = self.table1 or TABLE1
         mean, std, _ = table[name]
         return mean, std
+
+    def resolved_timing_scale(self) -> float:
+        """timing_scale, or the balanced factor of conflicts.py when it is None."""
+        if self.timing_scale is not None:
+            return float(self.timing_scale)
+        from navbench.scenarios.conflicts import balanced_timing_scale
+
+        return balanced_timing_scale(self.table1 or TABLE1)
 
     def robot_model(self) -> RobotModel:
         return RobotModel(

@@ -13,9 +13,9 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import List, Optional, Sequence
+from typing import List, Optional, Sequence, Tuple
 
-from navbench.scenarios.draws import draw_change_count, draw_frames
+from navbench.scenarios.draws import change_count_at, frames_at, stratified_quantiles
 from navbench.scenarios.model import Change, Params, TaskSpec, Vec
 from navbench.scenarios.robot import ModelRun, RobotModel, stopping_point
 from navbench.scenarios.space import Feasibility, mm_point
@@ -67,13 +67,115 @@ def _last_target(
         q = mm_point((rest[0] + lo * ux, rest[1] + lo * uy))
         if feas.target_ok(q, obstacles):
             return q
+    return _soonest_near(run, rest, feas, obstacles)
+
+
+def _soonest_near(run: ModelRun, rest: Vec, feas: Feasibility, obstacles) -> Optional[Vec]:
+    """The feasible point near the rest point the robot Finishes at soonest (the rest
+    point itself is off the field or next to an obstacle)."""
+    best, best_frames = None, None
+    for radius in (0.1, 0.2, 0.4, 0.8, 1.6):
+        for i in range(16):
+            angle = 2.0 * math.pi * i / 16
+            q = mm_point((rest[0] + radius * math.cos(angle), rest[1] + radius * math.sin(angle)))
+            if not feas.target_ok(q, obstacles):
+                continue
+            took = run.frames_to_finish(q)
+            if took is not None and (best_frames is None or took < best_frames):
+                best, best_frames = q, took
+        if best is not None:
+            return best
     return None
 
 
+def _heading(run: ModelRun, params: Params):
+    """(angle, spread) around which the next target is drawn: the robot's direction of
+    motion (toward its target when nearly still); None for uniform directions."""
+    if params.heading_spread_rad is None:
+        return None
+    vx, vy = run.velocity
+    if math.hypot(vx, vy) < 0.1 and run.last_issued is not None:
+        vx, vy = run.last_issued[0] - run.position[0], run.last_issued[1] - run.position[1]
+    if math.hypot(vx, vy) < 1e-9:
+        return None
+    return math.atan2(vy, vx), params.heading_spread_rad
+
+
+@dataclass
+class FinishBalance:
+    """Frames the last changes so far Finished later than the row's mean, over a file.
+
+    The robot cannot Finish sooner than its response, the rule and the coach allow (8
+    frames from rest) nor than it can brake, so short draws come out longer; asking the
+    next tasks for that much less keeps the file's mean time from the last change to
+    Finish on the row's mean (long draws are met exactly)."""
+
+    owed_frames: float = 0.0
+
+    def ask(self, drawn: int) -> int:
+        return max(1, int(round(drawn - self.owed_frames)))
+
+    def settle(self, mean_frames: float, took: Optional[int]) -> None:
+        if took is not None:
+            self.owed_frames += took - mean_frames
+
+
+@dataclass(frozen=True)
+class TaskQuantiles:
+    """Where in their distributions a task's draws fall: its count, first change and
+    last change to Finish, and one quantile per gap (file_quantiles stratifies them)."""
+
+    start_distance_m: float
+    num_changes: float
+    first_change_s: float
+    change_to_finish_s: float
+    gaps: Tuple[float, ...]
+
+
+def file_quantiles(rng, params: Params) -> List[TaskQuantiles]:
+    """Stratified quantiles (draws.stratified_quantiles) for a file's redirected tasks:
+    each once-per-task row over the tasks, the gaps over all the file's gaps."""
+    scale = params.resolved_timing_scale()
+    mean, std = params.stat("num_changes")
+    start_u, count_u, first_u, last_u = (stratified_quantiles(rng, params.tasks) for _ in range(4))
+    counts = [
+        change_count_at(float(u), scale * mean, scale * std, params.max_changes) for u in count_u
+    ]
+    gap_u = iter(stratified_quantiles(rng, sum(counts) - len(counts)))
+    return [
+        TaskQuantiles(
+            float(start_u[i]),
+            float(count_u[i]),
+            float(first_u[i]),
+            float(last_u[i]),
+            tuple(float(next(gap_u)) for _ in range(counts[i] - 1)),
+        )
+        for i in range(params.tasks)
+    ]
+
+
+def _last_change(rng, run: ModelRun, params: Params, quantile: float, balance, feas, obstacles):
+    """The last target of a task (None: no target finishes in time; draw as any other)."""
+    mean, std = params.stat("change_to_finish_s")
+    drawn = frames_at(quantile, mean, std, params.frame_s)
+    new = _last_target(rng, run, balance.ask(drawn), feas, obstacles)
+    if new is not None:
+        balance.settle(mean / params.frame_s, run.frames_to_finish(new))
+    return new
+
+
 def redirected_task(
-    rng, params: Params, feas: Feasibility, here: Vec, target: Vec, obstacles: Sequence[Vec]
+    rng,
+    params: Params,
+    feas: Feasibility,
+    here: Vec,
+    target: Vec,
+    obstacles: Sequence[Vec],
+    balance: FinishBalance,
+    quantiles: TaskQuantiles,
 ) -> TaskSpec:
-    """The changes of one task from `here` (the robot at rest) to its first `target`."""
+    """The changes of one task from `here` (the robot at rest) to its first `target`;
+    `balance` carries the last change's timing from task to task (FinishBalance)."""
     scale = params.resolved_timing_scale()
     frame_s = params.frame_s
 
@@ -83,19 +185,25 @@ def redirected_task(
 
     run = ModelRun(params.robot_model(), here)
     run.issue(target)
-    count = draw_change_count(rng, *scaled("num_changes"), params.max_changes)
+    count = change_count_at(quantiles.num_changes, *scaled("num_changes"), params.max_changes)
     task = TaskSpec(here, target, 0.0)
     set_at, current = here, target
     for k in range(count):
-        frames = draw_frames(rng, *scaled("first_change_s" if k == 0 else "between_changes_s"), frame_s)
+        if k == 0:
+            frames = frames_at(quantiles.first_change_s, *params.stat("first_change_s"), frame_s)
+        else:
+            frames = frames_at(quantiles.gaps[k - 1], *scaled("between_changes_s"), frame_s)
         run.advance_to(run.frame + frames)
         at = run.position
         new = None
         if k == count - 1:
-            new = _last_target(rng, run, draw_frames(rng, *scaled("change_to_finish_s"), frame_s), feas, obstacles)
+            u = quantiles.change_to_finish_s
+            new = _last_change(rng, run, params, u, balance, feas, obstacles)
         if new is None:
             d_mean, d_std = params.stat("change_distance_m")
-            new, _ = feas.point_at(rng, at, d_mean, d_std, params.change_distance_bounds_m, obstacles)
+            heading = _heading(run, params)
+            bounds = params.change_distance_bounds_m
+            new, _ = feas.point_at(rng, at, d_mean, d_std, bounds, obstacles, heading)
         done = completion(set_at, current, at)
         shown = round(min(1.0, max(0.0, done if done is not None else 0.0)), 3)
         task.changes.append(Change(after_s_of(frames, frame_s), shown, new))

@@ -10,7 +10,7 @@ from typing import Optional, Sequence, Tuple
 
 import numpy as np
 
-from navbench.scenarios.draws import draw_bounded
+from navbench.scenarios.draws import bounded_at, draw_bounded
 from navbench.scenarios.model import GenerationError, Params, Vec
 
 
@@ -93,12 +93,23 @@ class Feasibility:
         std: float,
         bounds: Tuple[float, float],
         obstacles: Sequence[Vec],
+        heading: Optional[Tuple[float, float]] = None,
+        quantile: Optional[float] = None,
     ) -> Tuple[Vec, float]:
-        """A feasible point a log-normal distance from `origin`, in a random direction."""
-        for _ in range(2000):
-            distance = draw_bounded(rng, mean, std, bounds)
-            for _ in range(32):
-                angle = rng.uniform(-math.pi, math.pi)
+        """A feasible point a log-normal distance from `origin`, in a random direction:
+        uniform, or with `heading` = (angle, spread) normal around that angle (rad) for
+        the first half of the directions tried at each distance, uniform after; the first
+        distance tried at `quantile` of its distribution when given (stratified draws)."""
+        for tries in range(2000):
+            if tries == 0 and quantile is not None:
+                distance = bounded_at(quantile, mean, std, bounds)
+            else:
+                distance = draw_bounded(rng, mean, std, bounds)
+            for attempt in range(32):
+                if heading is not None and attempt < 16:
+                    angle = heading[0] + heading[1] * rng.standard_normal()
+                else:
+                    angle = rng.uniform(-math.pi, math.pi)
                 q = mm_point(
                     (origin[0] + distance * math.cos(angle), origin[1] + distance * math.sin(angle))
                 )
