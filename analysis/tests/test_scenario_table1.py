@@ -138,3 +138,10 @@ def test_time_to_cover_a_triangle_move():
     robot = Params().robot_model()
     assert conflicts.time_to_cover_s(robot, 0.75, 0.5) == pytest.approx(0.08 + 0.5)
     assert conflicts.time_to_cover_s(robot, 0.75, 1.0) == pytest.approx(0.08 + 1.0)
+
+
+def test_the_readme_shows_what_scenarios_conflicts_prints():
+    from navbench import paths
+
+    readme = (paths.repo_root() / "scenarios" / "README.md").read_text()
+    assert "```\n" + conflicts.report(Params(kind="redirected")) + "\n```" in readme

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import math
 
 import numpy as np
 import pandas as pd
@@ -157,3 +158,9 @@ def test_table1_pools_counted_tasks_next_to_the_thesis():
     assert t1.loc["number_of_changes", "mean"] == 0
     assert t1.loc["change_to_finish_s", "n"] == 0
     assert t1.loc["total_time_s", "thesis_mean"] == 3.95
+    assert t1.loc["total_time_s", "ratio"] == pytest.approx(1.5 / 3.95)
+    assert t1.loc["number_of_changes", "ratio"] == 0.0
+    assert math.isnan(t1.loc["change_to_finish_s", "ratio"])  # no sample
+    shown = table_formats.display("table1", t1.reset_index())
+    ratio = dict(zip(t1.index, shown["ratio"]))
+    assert ratio["total_time_s"] == "0.38" and ratio["change_to_finish_s"] == "n/a"

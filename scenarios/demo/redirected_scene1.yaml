@@ -17,303 +17,303 @@ measured:
   - robot: blue 0
     tasks:
       - start: [2.107, -2.148]
-        target: [2.229, -0.723]
-        timeout_s: 13.8
+        target: [3.263, -1.304]
+        timeout_s: 13.7
         changes:
-          - {after_s: 0.083, completion: 0.000, target: [2.084, -2.152]}
-      - start: [2.084, -2.152]
-        target: [2.122, -2.278]
-        timeout_s: 24.7
+          - {after_s: 0.083, completion: 0.000, target: [2.110, -2.119]}
+      - start: [2.110, -2.119]
+        target: [1.979, -2.112]
+        timeout_s: 15.2
         changes:
-          - {after_s: 0.200, completion: 0.177, target: [2.050, -1.792]}
-          - {after_s: 0.033, completion: 0.000, target: [1.813, -1.911]}
-          - {after_s: 0.050, completion: 0.000, target: [1.507, -0.899]}
-          - {after_s: 0.066, completion: 0.000, target: [1.856, -2.651]}
-          - {after_s: 0.016, completion: 0.009, target: [-0.129, 1.181]}
-          - {after_s: 0.150, completion: 0.000, target: [1.853, -2.603]}
-          - {after_s: 0.050, completion: 0.009, target: [2.020, -1.820]}
-          - {after_s: 0.033, completion: 0.014, target: [-1.287, -0.369]}
-          - {after_s: 0.066, completion: 0.005, target: [1.990, -2.226]}
-      - start: [1.990, -2.226]
-        target: [2.659, -1.821]
-        timeout_s: 16.0
+          - {after_s: 0.200, completion: 0.178, target: [2.275, -1.066]}
+          - {after_s: 0.033, completion: 0.000, target: [1.421, -2.007]}
+          - {after_s: 0.050, completion: 0.041, target: [1.488, -0.437]}
+          - {after_s: 0.066, completion: 0.011, target: [1.851, -2.106]}
+          - {after_s: 0.016, completion: 0.076, target: [0.641, -0.550]}
+          - {after_s: 0.150, completion: 0.053, target: [2.953, -0.842]}
+          - {after_s: 0.050, completion: 0.000, target: [1.928, -1.948]}
+          - {after_s: 0.033, completion: 0.000, target: [2.496, -1.982]}
+          - {after_s: 0.066, completion: 0.000, target: [1.627, -1.809]}
+      - start: [1.627, -1.809]
+        target: [1.662, -1.028]
+        timeout_s: 19.8
         changes:
-          - {after_s: 0.033, completion: 0.000, target: [0.008, -2.357]}
-          - {after_s: 0.133, completion: 0.000, target: [1.888, -1.250]}
-          - {after_s: 0.066, completion: 0.003, target: [1.948, -2.181]}
-      - start: [1.948, -2.181]
-        target: [1.983, -2.258]
-        timeout_s: 40.3
+          - {after_s: 0.033, completion: 0.000, target: [0.952, -2.544]}
+          - {after_s: 0.133, completion: 0.000, target: [-0.601, 0.103]}
+          - {after_s: 0.066, completion: 0.001, target: [1.559, -1.827]}
+      - start: [1.559, -1.827]
+        target: [1.637, -1.859]
+        timeout_s: 46.6
         changes:
-          - {after_s: 0.016, completion: 0.000, target: [0.572, -2.275]}
-          - {after_s: 0.166, completion: 0.008, target: [2.461, -1.570]}
-          - {after_s: 0.200, completion: 0.000, target: [0.955, -2.031]}
-          - {after_s: 0.300, completion: 0.106, target: [1.700, -1.887]}
-          - {after_s: 0.033, completion: 0.076, target: [2.691, -0.871]}
-          - {after_s: 0.016, completion: 0.000, target: [1.489, -0.974]}
-          - {after_s: 0.033, completion: 0.013, target: [0.947, -1.734]}
-          - {after_s: 0.266, completion: 0.353, target: [0.990, -1.027]}
-          - {after_s: 0.033, completion: 0.038, target: [1.931, -2.566]}
-          - {after_s: 0.133, completion: 0.000, target: [1.626, -1.969]}
-          - {after_s: 0.016, completion: 0.000, target: [1.560, -1.983]}
-          - {after_s: 0.050, completion: 0.000, target: [1.107, -2.389]}
-          - {after_s: 0.316, completion: 0.000, target: [-0.121, -0.905]}
-          - {after_s: 0.083, completion: 0.010, target: [1.116, -2.279]}
-          - {after_s: 0.066, completion: 0.000, target: [1.411, -1.852]}
-          - {after_s: 0.133, completion: 0.000, target: [0.929, -2.555]}
-          - {after_s: 0.033, completion: 0.010, target: [1.436, -1.393]}
-          - {after_s: 0.016, completion: 0.000, target: [1.472, -2.668]}
-          - {after_s: 0.016, completion: 0.002, target: [-4.099, 2.489]}
-          - {after_s: 0.066, completion: 0.000, target: [0.666, -2.214]}
-          - {after_s: 0.150, completion: 0.139, target: [0.120, -1.900]}
-          - {after_s: 0.133, completion: 0.018, target: [-4.103, 1.402]}
-          - {after_s: 0.050, completion: 0.000, target: [0.888, -2.251]}
-          - {after_s: 0.083, completion: 0.000, target: [0.525, -2.091]}
-          - {after_s: 0.100, completion: 0.361, target: [1.948, -2.380]}
-          - {after_s: 0.133, completion: 0.000, target: [-0.344, -1.836]}
-          - {after_s: 0.650, completion: 0.515, target: [-0.108, -1.587]}
-          - {after_s: 0.016, completion: 0.042, target: [-0.743, -1.472]}
-          - {after_s: 0.100, completion: 0.155, target: [-0.063, -2.564]}
-          - {after_s: 0.033, completion: 0.000, target: [3.343, 2.543]}
-          - {after_s: 0.016, completion: 0.000, target: [0.010, -1.816]}
-          - {after_s: 0.733, completion: 0.000, target: [-0.351, -1.658]}
-          - {after_s: 0.050, completion: 0.100, target: [1.454, -0.240]}
-          - {after_s: 0.116, completion: 0.022, target: [1.182, -1.652]}
-          - {after_s: 1.666, completion: 1.000, target: [2.223, -1.374]}
-          - {after_s: 0.100, completion: 0.001, target: [2.178, 1.449]}
-          - {after_s: 0.100, completion: 0.004, target: [3.131, 0.535]}
-          - {after_s: 0.050, completion: 0.007, target: [-3.564, 2.472]}
-          - {after_s: 0.033, completion: 0.000, target: [1.766, -1.722]}
-          - {after_s: 0.033, completion: 0.020, target: [0.085, 0.504]}
-          - {after_s: 0.016, completion: 0.001, target: [1.794, -1.537]}
-          - {after_s: 0.066, completion: 0.057, target: [0.318, -0.388]}
-          - {after_s: 0.050, completion: 0.002, target: [1.253, -1.674]}
-          - {after_s: 0.016, completion: 0.000, target: [2.012, -0.856]}
-          - {after_s: 0.033, completion: 0.025, target: [1.865, -1.995]}
-          - {after_s: 0.016, completion: 0.001, target: [-0.313, -1.780]}
-          - {after_s: 0.150, completion: 0.000, target: [2.457, -0.986]}
-          - {after_s: 0.033, completion: 0.013, target: [1.552, -1.023]}
-          - {after_s: 0.200, completion: 0.262, target: [0.994, -1.588]}
-          - {after_s: 0.050, completion: 0.000, target: [1.702, -1.306]}
-          - {after_s: 0.033, completion: 0.015, target: [-1.754, 1.884]}
-          - {after_s: 0.033, completion: 0.003, target: [0.971, -0.409]}
-          - {after_s: 0.133, completion: 0.083, target: [1.632, -1.821]}
-          - {after_s: 0.016, completion: 0.000, target: [1.567, 0.968]}
-          - {after_s: 0.016, completion: 0.008, target: [1.454, -0.814]}
-          - {after_s: 0.283, completion: 0.929, target: [1.315, -0.874]}
-          - {after_s: 0.016, completion: 0.003, target: [0.352, 0.700]}
-          - {after_s: 0.083, completion: 0.015, target: [1.612, -0.795]}
-          - {after_s: 0.066, completion: 0.000, target: [2.102, 0.461]}
-          - {after_s: 0.366, completion: 0.154, target: [1.391, -1.008]}
-          - {after_s: 0.033, completion: 0.000, target: [1.406, -0.070]}
-          - {after_s: 0.016, completion: 0.039, target: [0.306, -2.251]}
-          - {after_s: 0.083, completion: 0.000, target: [3.988, 1.520]}
-          - {after_s: 0.500, completion: 0.221, target: [2.826, -0.310]}
-          - {after_s: 0.033, completion: 0.022, target: [1.221, 1.210]}
-          - {after_s: 0.333, completion: 0.000, target: [2.935, 0.177]}
-          - {after_s: 0.033, completion: 0.000, target: [2.966, 0.369]}
-          - {after_s: 0.016, completion: 0.000, target: [3.163, 1.121]}
-          - {after_s: 0.066, completion: 0.125, target: [3.750, 2.748]}
-          - {after_s: 0.050, completion: 0.032, target: [2.165, 0.171]}
-          - {after_s: 0.050, completion: 0.000, target: [2.958, 1.942]}
-          - {after_s: 0.016, completion: 0.023, target: [2.947, 0.620]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.009, -0.926]}
-          - {after_s: 0.100, completion: 0.000, target: [2.604, 0.757]}
-          - {after_s: 0.016, completion: 0.000, target: [2.978, 0.227]}
-          - {after_s: 0.133, completion: 0.000, target: [2.684, 1.154]}
-          - {after_s: 0.083, completion: 0.000, target: [1.827, 1.793]}
-          - {after_s: 0.166, completion: 0.000, target: [2.183, 0.826]}
-          - {after_s: 0.033, completion: 0.000, target: [3.202, -2.397]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.246, 1.720]}
-          - {after_s: 0.250, completion: 0.029, target: [1.611, 1.964]}
-          - {after_s: 0.016, completion: 0.009, target: [1.506, 1.097]}
-          - {after_s: 0.183, completion: 0.111, target: [1.268, 2.551]}
-          - {after_s: 0.233, completion: 0.164, target: [2.066, 1.222]}
-          - {after_s: 0.016, completion: 0.028, target: [2.691, 1.914]}
-          - {after_s: 0.066, completion: 0.000, target: [2.477, 1.631]}
-          - {after_s: 0.083, completion: 0.000, target: [2.973, 0.659]}
-          - {after_s: 0.033, completion: 0.000, target: [1.852, 1.585]}
-          - {after_s: 0.033, completion: 0.122, target: [-0.149, 1.187]}
-          - {after_s: 0.083, completion: 0.038, target: [-0.645, -1.354]}
-          - {after_s: 0.283, completion: 0.056, target: [1.166, 1.867]}
-      - start: [1.166, 1.867]
-        target: [1.146, 1.915]
-        timeout_s: 30.7
+          - {after_s: 0.016, completion: 0.000, target: [2.431, -1.990]}
+          - {after_s: 0.166, completion: 0.020, target: [-0.561, 2.043]}
+          - {after_s: 0.200, completion: 0.000, target: [0.901, -2.092]}
+          - {after_s: 0.300, completion: 0.000, target: [2.483, -1.665]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.029, 0.269]}
+          - {after_s: 0.016, completion: 0.002, target: [0.991, -1.045]}
+          - {after_s: 0.033, completion: 0.012, target: [1.242, -2.620]}
+          - {after_s: 0.266, completion: 0.095, target: [1.208, -1.569]}
+          - {after_s: 0.033, completion: 0.003, target: [2.725, -0.556]}
+          - {after_s: 0.133, completion: 0.000, target: [-0.728, -2.242]}
+          - {after_s: 0.016, completion: 0.004, target: [-0.067, -0.587]}
+          - {after_s: 0.050, completion: 0.000, target: [2.038, -1.624]}
+          - {after_s: 0.316, completion: 0.000, target: [0.570, -1.727]}
+          - {after_s: 0.083, completion: 0.000, target: [1.593, -0.997]}
+          - {after_s: 0.066, completion: 0.018, target: [0.956, -2.052]}
+          - {after_s: 0.133, completion: 0.000, target: [0.086, -0.479]}
+          - {after_s: 0.033, completion: 0.004, target: [2.367, -2.017]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.220, -0.175]}
+          - {after_s: 0.016, completion: 0.002, target: [1.327, -1.360]}
+          - {after_s: 0.066, completion: 0.032, target: [1.489, -2.429]}
+          - {after_s: 0.150, completion: 0.000, target: [1.373, -1.521]}
+          - {after_s: 0.133, completion: 0.070, target: [0.805, 0.719]}
+          - {after_s: 0.050, completion: 0.006, target: [0.159, 0.432]}
+          - {after_s: 0.083, completion: 0.014, target: [1.222, -1.451]}
+          - {after_s: 0.100, completion: 0.247, target: [0.867, -1.841]}
+          - {after_s: 0.133, completion: 0.000, target: [1.140, -1.739]}
+          - {after_s: 0.650, completion: 0.487, target: [-1.303, 0.668]}
+          - {after_s: 0.016, completion: 0.000, target: [0.627, -2.127]}
+          - {after_s: 0.100, completion: 0.031, target: [0.867, -1.324]}
+          - {after_s: 0.033, completion: 0.000, target: [1.061, -1.303]}
+          - {after_s: 0.016, completion: 0.000, target: [2.493, 0.800]}
+          - {after_s: 0.733, completion: 0.100, target: [1.717, -2.363]}
+          - {after_s: 0.050, completion: 0.000, target: [0.260, 2.683]}
+          - {after_s: 0.116, completion: 0.031, target: [0.772, -1.295]}
+          - {after_s: 1.666, completion: 0.970, target: [1.448, -2.012]}
+          - {after_s: 0.100, completion: 0.010, target: [-3.859, 1.670]}
+          - {after_s: 0.100, completion: 0.000, target: [1.525, -2.282]}
+          - {after_s: 0.050, completion: 0.010, target: [-2.805, 0.637]}
+          - {after_s: 0.033, completion: 0.000, target: [0.813, -1.439]}
+          - {after_s: 0.033, completion: 0.053, target: [1.033, -1.587]}
+          - {after_s: 0.016, completion: 0.009, target: [1.632, -0.867]}
+          - {after_s: 0.066, completion: 0.000, target: [0.393, -1.697]}
+          - {after_s: 0.050, completion: 0.004, target: [1.561, -2.345]}
+          - {after_s: 0.016, completion: 0.003, target: [0.812, -1.418]}
+          - {after_s: 0.033, completion: 0.093, target: [0.955, -1.132]}
+          - {after_s: 0.016, completion: 0.000, target: [1.625, 1.828]}
+          - {after_s: 0.150, completion: 0.000, target: [0.968, -1.049]}
+          - {after_s: 0.033, completion: 0.019, target: [1.424, -2.386]}
+          - {after_s: 0.200, completion: 0.000, target: [1.086, -0.157]}
+          - {after_s: 0.050, completion: 0.004, target: [2.106, -0.943]}
+          - {after_s: 0.033, completion: 0.011, target: [-0.293, -2.233]}
+          - {after_s: 0.033, completion: 0.000, target: [0.875, -1.545]}
+          - {after_s: 0.133, completion: 0.000, target: [0.823, -1.657]}
+          - {after_s: 0.016, completion: 0.000, target: [1.935, -1.292]}
+          - {after_s: 0.016, completion: 0.005, target: [1.062, -1.770]}
+          - {after_s: 0.283, completion: 0.350, target: [1.817, 0.799]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.542, -2.091]}
+          - {after_s: 0.083, completion: 0.012, target: [0.878, -1.893]}
+          - {after_s: 0.066, completion: 0.171, target: [0.564, -1.472]}
+          - {after_s: 0.366, completion: 0.006, target: [0.640, -2.134]}
+          - {after_s: 0.033, completion: 0.059, target: [-0.544, 1.394]}
+          - {after_s: 0.016, completion: 0.001, target: [1.084, -1.578]}
+          - {after_s: 0.083, completion: 0.000, target: [-1.631, -1.140]}
+          - {after_s: 0.500, completion: 0.221, target: [0.219, -1.656]}
+          - {after_s: 0.033, completion: 0.062, target: [0.369, -1.299]}
+          - {after_s: 0.333, completion: 0.000, target: [4.184, 2.394]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.476, -1.271]}
+          - {after_s: 0.016, completion: 0.072, target: [2.389, -1.535]}
+          - {after_s: 0.066, completion: 0.000, target: [0.601, -0.670]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.881, -0.857]}
+          - {after_s: 0.050, completion: 0.025, target: [-1.405, -0.542]}
+          - {after_s: 0.016, completion: 0.011, target: [-0.422, -2.017]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.721, -0.754]}
+          - {after_s: 0.100, completion: 0.141, target: [-0.122, -1.075]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.704, -2.725]}
+          - {after_s: 0.133, completion: 0.000, target: [-1.154, -1.280]}
+          - {after_s: 0.083, completion: 0.040, target: [0.078, -1.036]}
+          - {after_s: 0.166, completion: 0.000, target: [-0.007, -0.540]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.980, -0.791]}
+          - {after_s: 0.016, completion: 0.032, target: [-3.295, 0.796]}
+          - {after_s: 0.250, completion: 0.045, target: [-0.428, -1.059]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.146, -0.959]}
+          - {after_s: 0.183, completion: 0.014, target: [-2.852, -0.638]}
+          - {after_s: 0.233, completion: 0.112, target: [0.043, -1.415]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.474, -0.272]}
+          - {after_s: 0.066, completion: 0.090, target: [-0.478, 2.466]}
+          - {after_s: 0.083, completion: 0.000, target: [-1.353, -0.057]}
+          - {after_s: 0.033, completion: 0.004, target: [1.999, 2.251]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.102, 0.359]}
+          - {after_s: 0.083, completion: 0.000, target: [4.222, 2.298]}
+          - {after_s: 0.283, completion: 0.000, target: [-2.157, -0.290]}
+      - start: [-2.157, -0.290]
+        target: [-2.115, -0.260]
+        timeout_s: 34.3
         changes:
-          - {after_s: 0.050, completion: 0.000, target: [-1.096, 1.755]}
-          - {after_s: 0.016, completion: 0.000, target: [0.936, 1.444]}
-          - {after_s: 0.183, completion: 0.013, target: [0.939, 1.520]}
-          - {after_s: 0.066, completion: 0.059, target: [2.730, -2.344]}
-          - {after_s: 0.050, completion: 0.003, target: [-1.997, 0.027]}
-          - {after_s: 0.016, completion: 0.003, target: [-0.690, 0.891]}
-          - {after_s: 0.016, completion: 0.005, target: [-0.413, 2.459]}
-          - {after_s: 0.216, completion: 0.022, target: [0.441, 1.524]}
-          - {after_s: 0.050, completion: 0.073, target: [0.034, 1.474]}
-          - {after_s: 0.100, completion: 0.105, target: [0.024, 2.569]}
-          - {after_s: 0.033, completion: 0.014, target: [2.865, -0.135]}
-          - {after_s: 0.033, completion: 0.000, target: [0.056, 2.544]}
-          - {after_s: 0.033, completion: 0.015, target: [-0.519, 0.595]}
-          - {after_s: 0.016, completion: 0.012, target: [0.529, 1.813]}
-          - {after_s: 0.083, completion: 0.131, target: [1.381, 1.839]}
-          - {after_s: 0.083, completion: 0.000, target: [-0.048, 1.442]}
-          - {after_s: 0.116, completion: 0.188, target: [-0.763, 1.232]}
-          - {after_s: 0.050, completion: 0.042, target: [3.560, -1.368]}
-          - {after_s: 0.033, completion: 0.000, target: [3.680, -2.380]}
-          - {after_s: 0.066, completion: 0.000, target: [0.957, -0.470]}
-          - {after_s: 0.233, completion: 0.008, target: [0.111, 1.089]}
-          - {after_s: 0.100, completion: 0.145, target: [-0.025, 1.825]}
-          - {after_s: 0.166, completion: 0.000, target: [-0.490, 1.488]}
-          - {after_s: 0.083, completion: 0.000, target: [-1.422, 0.248]}
-          - {after_s: 0.083, completion: 0.020, target: [1.134, 1.295]}
-          - {after_s: 0.416, completion: 0.000, target: [-0.256, 0.959]}
-          - {after_s: 0.250, completion: 0.000, target: [-0.040, 0.995]}
-      - start: [-0.040, 0.995]
-        target: [-0.221, 0.909]
-        timeout_s: 31.7
+          - {after_s: 0.050, completion: 0.000, target: [-2.068, -0.138]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.944, -0.880]}
+          - {after_s: 0.183, completion: 0.011, target: [-3.274, 0.784]}
+          - {after_s: 0.066, completion: 0.000, target: [1.468, -2.498]}
+          - {after_s: 0.050, completion: 0.005, target: [-2.574, -0.031]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.910, -0.286]}
+          - {after_s: 0.016, completion: 0.005, target: [-0.811, 0.586]}
+          - {after_s: 0.216, completion: 0.022, target: [-2.334, -0.759]}
+          - {after_s: 0.050, completion: 0.000, target: [-2.603, -0.496]}
+          - {after_s: 0.100, completion: 0.000, target: [-1.814, -1.793]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.019, 0.041]}
+          - {after_s: 0.033, completion: 0.000, target: [1.812, -0.784]}
+          - {after_s: 0.033, completion: 0.003, target: [2.729, 0.362]}
+          - {after_s: 0.016, completion: 0.001, target: [1.328, 0.881]}
+          - {after_s: 0.083, completion: 0.007, target: [-1.965, 0.032]}
+          - {after_s: 0.083, completion: 0.000, target: [-2.457, -0.871]}
+          - {after_s: 0.116, completion: 0.000, target: [-1.914, -0.910]}
+          - {after_s: 0.050, completion: 0.000, target: [-3.962, 1.996]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.851, 0.048]}
+          - {after_s: 0.066, completion: 0.000, target: [-1.612, -0.476]}
+          - {after_s: 0.233, completion: 0.011, target: [-1.088, 0.504]}
+          - {after_s: 0.100, completion: 0.000, target: [-0.242, -0.788]}
+          - {after_s: 0.166, completion: 0.056, target: [-2.491, -0.156]}
+          - {after_s: 0.083, completion: 0.000, target: [3.599, 2.617]}
+          - {after_s: 0.083, completion: 0.007, target: [-1.265, -0.735]}
+          - {after_s: 0.416, completion: 0.607, target: [-1.474, -0.258]}
+          - {after_s: 0.250, completion: 0.000, target: [-1.246, -0.768]}
+      - start: [-1.246, -0.768]
+        target: [-1.218, -0.570]
+        timeout_s: 36.8
         changes:
-          - {after_s: 0.016, completion: 0.000, target: [0.571, 1.188]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.386, 1.365]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.213, -2.126]}
-          - {after_s: 0.466, completion: 0.063, target: [-0.295, 1.760]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.751, 0.453]}
-          - {after_s: 0.316, completion: 0.424, target: [-0.401, 0.549]}
-          - {after_s: 0.400, completion: 0.000, target: [-0.592, 0.379]}
-          - {after_s: 1.083, completion: 0.997, target: [-0.854, 0.619]}
-          - {after_s: 0.066, completion: 0.000, target: [-0.849, 1.167]}
-          - {after_s: 0.116, completion: 0.018, target: [-0.826, 0.091]}
-          - {after_s: 0.050, completion: 0.000, target: [0.934, 0.455]}
-          - {after_s: 0.166, completion: 0.000, target: [-0.763, 0.617]}
-          - {after_s: 0.050, completion: 0.042, target: [-0.894, 0.518]}
-          - {after_s: 0.266, completion: 0.081, target: [0.146, 0.220]}
-          - {after_s: 0.050, completion: 0.000, target: [-1.231, 0.588]}
-          - {after_s: 0.150, completion: 0.165, target: [-0.973, 0.988]}
-          - {after_s: 0.100, completion: 0.072, target: [-0.561, 1.614]}
-          - {after_s: 0.083, completion: 0.000, target: [-4.225, 1.374]}
-          - {after_s: 0.116, completion: 0.029, target: [-0.883, 1.201]}
-          - {after_s: 0.066, completion: 0.027, target: [-2.240, 1.499]}
-          - {after_s: 0.050, completion: 0.040, target: [-1.150, 1.045]}
-          - {after_s: 0.033, completion: 0.061, target: [0.080, 1.740]}
-          - {after_s: 0.183, completion: 0.000, target: [2.397, 1.050]}
-          - {after_s: 0.050, completion: 0.000, target: [-1.585, -0.300]}
-          - {after_s: 0.083, completion: 0.000, target: [-1.007, -0.840]}
-          - {after_s: 0.216, completion: 0.000, target: [-3.104, -2.187]}
-          - {after_s: 0.033, completion: 0.000, target: [1.194, 2.578]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.137, 0.680]}
-          - {after_s: 0.116, completion: 0.009, target: [-1.231, 0.645]}
-          - {after_s: 0.450, completion: 0.723, target: [-1.532, 0.612]}
-          - {after_s: 0.016, completion: 0.008, target: [-1.760, 1.312]}
-          - {after_s: 0.866, completion: 0.497, target: [-3.744, 2.051]}
-          - {after_s: 0.033, completion: 0.017, target: [-1.358, 1.215]}
-          - {after_s: 0.116, completion: 0.000, target: [-1.452, 1.733]}
-          - {after_s: 0.016, completion: 0.020, target: [-1.449, 2.427]}
-          - {after_s: 0.233, completion: 0.185, target: [-0.220, -0.709]}
-          - {after_s: 0.066, completion: 0.000, target: [-1.740, 1.964]}
-      - start: [-1.740, 1.964]
-        target: [-1.726, 1.989]
-        timeout_s: 35.4
+          - {after_s: 0.016, completion: 0.000, target: [-0.399, -0.869]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.974, 0.000]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.341, -0.825]}
+          - {after_s: 0.466, completion: 0.982, target: [-0.667, -0.654]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.165, -1.272]}
+          - {after_s: 0.316, completion: 0.173, target: [-2.166, -1.877]}
+          - {after_s: 0.400, completion: 0.201, target: [3.733, 2.392]}
+          - {after_s: 1.083, completion: 0.008, target: [-1.201, -0.769]}
+          - {after_s: 0.066, completion: 0.049, target: [-0.787, -1.404]}
+          - {after_s: 0.116, completion: 0.518, target: [-0.601, -1.361]}
+          - {after_s: 0.050, completion: 0.197, target: [-2.717, -2.572]}
+          - {after_s: 0.166, completion: 0.000, target: [-0.461, 1.129]}
+          - {after_s: 0.050, completion: 0.012, target: [-2.325, 1.888]}
+          - {after_s: 0.266, completion: 0.026, target: [0.261, -1.236]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.467, -0.545]}
+          - {after_s: 0.150, completion: 0.422, target: [0.324, 0.763]}
+          - {after_s: 0.100, completion: 0.047, target: [0.178, -1.899]}
+          - {after_s: 0.083, completion: 0.000, target: [0.751, -0.154]}
+          - {after_s: 0.116, completion: 0.023, target: [-0.954, -0.219]}
+          - {after_s: 0.066, completion: 0.011, target: [0.033, -0.321]}
+          - {after_s: 0.050, completion: 0.037, target: [-0.163, -0.836]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.910, 0.532]}
+          - {after_s: 0.183, completion: 0.018, target: [-2.467, -2.285]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.842, -0.570]}
+          - {after_s: 0.083, completion: 0.000, target: [-0.395, -1.178]}
+          - {after_s: 0.216, completion: 0.000, target: [3.897, 2.661]}
+          - {after_s: 0.033, completion: 0.000, target: [0.014, 0.022]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.070, -0.515]}
+          - {after_s: 0.116, completion: 0.047, target: [2.904, -2.100]}
+          - {after_s: 0.450, completion: 0.035, target: [0.304, -0.284]}
+          - {after_s: 0.016, completion: 0.014, target: [-0.335, -0.179]}
+          - {after_s: 0.866, completion: 0.380, target: [0.597, -2.115]}
+          - {after_s: 0.033, completion: 0.000, target: [0.372, -2.566]}
+          - {after_s: 0.116, completion: 0.000, target: [1.204, 1.424]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.456, -0.088]}
+          - {after_s: 0.233, completion: 0.104, target: [4.248, 2.567]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.700, -0.127]}
+      - start: [-0.700, -0.127]
+        target: [-0.699, -0.156]
+        timeout_s: 33.2
         changes:
-          - {after_s: 0.016, completion: 0.000, target: [-2.019, 2.239]}
-          - {after_s: 0.066, completion: 0.000, target: [-0.616, 2.402]}
-          - {after_s: 0.350, completion: 0.081, target: [-1.760, 1.374]}
-          - {after_s: 0.083, completion: 0.000, target: [-1.836, 1.785]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.050, 2.216]}
-          - {after_s: 0.050, completion: 0.079, target: [-2.651, -1.066]}
-          - {after_s: 0.066, completion: 0.000, target: [-1.398, 0.292]}
-          - {after_s: 0.016, completion: 0.000, target: [-2.874, 2.531]}
-          - {after_s: 0.183, completion: 0.000, target: [1.980, -1.691]}
-          - {after_s: 0.033, completion: 0.001, target: [-1.676, 1.913]}
-          - {after_s: 0.050, completion: 0.000, target: [1.460, 0.810]}
-          - {after_s: 0.116, completion: 0.008, target: [-2.284, 1.961]}
-          - {after_s: 0.100, completion: 0.000, target: [-1.039, 2.513]}
-          - {after_s: 0.050, completion: 0.000, target: [-1.539, 0.775]}
-          - {after_s: 0.016, completion: 0.002, target: [-3.522, 1.583]}
-          - {after_s: 0.083, completion: 0.000, target: [-0.900, 1.901]}
-          - {after_s: 0.116, completion: 0.034, target: [-0.020, 2.366]}
-          - {after_s: 0.033, completion: 0.001, target: [-2.155, 2.661]}
-          - {after_s: 0.150, completion: 0.000, target: [-1.269, 1.932]}
-          - {after_s: 0.066, completion: 0.001, target: [-1.124, 1.410]}
-          - {after_s: 0.033, completion: 0.002, target: [-1.898, -0.553]}
-          - {after_s: 0.100, completion: 0.008, target: [-0.797, 2.076]}
-          - {after_s: 0.183, completion: 0.000, target: [-1.888, -0.709]}
-          - {after_s: 0.066, completion: 0.007, target: [0.383, -0.359]}
-          - {after_s: 0.100, completion: 0.016, target: [0.172, 1.444]}
-          - {after_s: 0.033, completion: 0.010, target: [-2.494, -0.030]}
-          - {after_s: 0.050, completion: 0.007, target: [-1.357, 1.889]}
-          - {after_s: 0.050, completion: 0.000, target: [-3.523, -2.439]}
-          - {after_s: 0.383, completion: 0.065, target: [-1.978, 1.104]}
-          - {after_s: 0.033, completion: 0.031, target: [-1.030, 1.640]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.657, 1.517]}
-          - {after_s: 0.100, completion: 0.000, target: [-1.742, 0.917]}
-          - {after_s: 0.050, completion: 0.095, target: [-1.540, 0.376]}
-          - {after_s: 0.050, completion: 0.080, target: [-1.573, 0.717]}
-          - {after_s: 0.200, completion: 0.572, target: [3.117, 0.326]}
-          - {after_s: 0.066, completion: 0.000, target: [-1.802, 0.630]}
-          - {after_s: 0.116, completion: 0.245, target: [-1.077, -0.428]}
-          - {after_s: 0.050, completion: 0.014, target: [-2.253, 1.543]}
-          - {after_s: 0.083, completion: 0.000, target: [-2.737, 0.148]}
-          - {after_s: 0.050, completion: 0.035, target: [-1.491, 0.635]}
-          - {after_s: 0.016, completion: 0.000, target: [-2.345, 1.904]}
-          - {after_s: 0.033, completion: 0.000, target: [0.042, 2.372]}
-          - {after_s: 0.583, completion: 0.000, target: [-2.002, -0.051]}
-          - {after_s: 0.100, completion: 0.000, target: [-1.945, -0.645]}
-          - {after_s: 0.016, completion: 0.000, target: [-2.164, 1.904]}
-          - {after_s: 0.016, completion: 0.006, target: [-0.992, -1.048]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.390, 0.585]}
-          - {after_s: 0.050, completion: 0.031, target: [-1.869, 0.657]}
-          - {after_s: 0.116, completion: 0.000, target: [-1.617, 0.999]}
-          - {after_s: 0.166, completion: 0.190, target: [-3.252, 2.042]}
-          - {after_s: 0.050, completion: 0.001, target: [-1.977, 0.334]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.476, 0.563]}
-          - {after_s: 0.033, completion: 0.001, target: [3.964, 2.535]}
-          - {after_s: 0.150, completion: 0.009, target: [-1.483, 1.075]}
-      - start: [-1.483, 1.075]
-        target: [-1.760, 1.462]
-        timeout_s: 32.4
+          - {after_s: 0.016, completion: 0.000, target: [0.590, 0.241]}
+          - {after_s: 0.066, completion: 0.000, target: [-2.103, -0.382]}
+          - {after_s: 0.350, completion: 0.038, target: [0.023, -2.082]}
+          - {after_s: 0.083, completion: 0.000, target: [0.296, -0.174]}
+          - {after_s: 0.016, completion: 0.000, target: [-3.040, -0.584]}
+          - {after_s: 0.050, completion: 0.018, target: [-0.729, -0.416]}
+          - {after_s: 0.066, completion: 0.000, target: [0.386, 0.015]}
+          - {after_s: 0.016, completion: 0.000, target: [0.150, -0.105]}
+          - {after_s: 0.183, completion: 0.000, target: [-1.358, -0.064]}
+          - {after_s: 0.033, completion: 0.000, target: [0.035, -0.980]}
+          - {after_s: 0.050, completion: 0.004, target: [-0.524, -0.077]}
+          - {after_s: 0.116, completion: 0.000, target: [-1.253, -0.449]}
+          - {after_s: 0.100, completion: 0.000, target: [-1.355, -0.698]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.922, 0.563]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.422, -0.033]}
+          - {after_s: 0.083, completion: 0.000, target: [-1.002, -0.230]}
+          - {after_s: 0.116, completion: 0.000, target: [2.888, -0.951]}
+          - {after_s: 0.033, completion: 0.001, target: [-0.993, -0.594]}
+          - {after_s: 0.150, completion: 0.000, target: [-0.727, -0.188]}
+          - {after_s: 0.066, completion: 0.006, target: [-1.120, -0.564]}
+          - {after_s: 0.033, completion: 0.011, target: [3.596, 1.226]}
+          - {after_s: 0.100, completion: 0.002, target: [-1.086, -0.382]}
+          - {after_s: 0.183, completion: 0.000, target: [-2.138, -1.537]}
+          - {after_s: 0.066, completion: 0.002, target: [-0.622, -0.231]}
+          - {after_s: 0.100, completion: 0.000, target: [0.680, -0.481]}
+          - {after_s: 0.033, completion: 0.000, target: [0.596, -0.596]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.804, -1.837]}
+          - {after_s: 0.050, completion: 0.002, target: [-0.264, 0.099]}
+          - {after_s: 0.383, completion: 0.194, target: [-3.703, -1.226]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.786, -1.046]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.507, -0.424]}
+          - {after_s: 0.100, completion: 0.118, target: [0.137, -0.164]}
+          - {after_s: 0.050, completion: 0.057, target: [-1.277, -0.241]}
+          - {after_s: 0.050, completion: 0.000, target: [-2.698, -0.317]}
+          - {after_s: 0.200, completion: 0.000, target: [-1.168, -0.059]}
+          - {after_s: 0.066, completion: 0.000, target: [-1.755, 2.171]}
+          - {after_s: 0.116, completion: 0.008, target: [-0.417, -0.256]}
+          - {after_s: 0.050, completion: 0.000, target: [0.535, -0.704]}
+          - {after_s: 0.083, completion: 0.000, target: [-0.284, -2.038]}
+          - {after_s: 0.050, completion: 0.000, target: [2.082, -0.783]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.462, -1.009]}
+          - {after_s: 0.033, completion: 0.000, target: [0.136, -0.243]}
+          - {after_s: 0.583, completion: 0.687, target: [0.021, -0.600]}
+          - {after_s: 0.100, completion: 0.075, target: [-3.474, -1.201]}
+          - {after_s: 0.016, completion: 0.000, target: [0.268, -0.393]}
+          - {after_s: 0.016, completion: 0.050, target: [-0.213, -0.011]}
+          - {after_s: 0.016, completion: 0.000, target: [-4.065, 2.630]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.185, -0.368]}
+          - {after_s: 0.116, completion: 0.000, target: [-0.698, -0.215]}
+          - {after_s: 0.166, completion: 0.000, target: [1.238, 0.159]}
+          - {after_s: 0.050, completion: 0.000, target: [1.699, 1.116]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.492, -0.723]}
+          - {after_s: 0.033, completion: 0.017, target: [-0.310, 0.906]}
+          - {after_s: 0.150, completion: 0.003, target: [0.056, -0.363]}
+      - start: [0.056, -0.363]
+        target: [0.142, 0.105]
+        timeout_s: 29.4
         changes:
-          - {after_s: 0.016, completion: 0.000, target: [-1.336, -0.311]}
-          - {after_s: 0.083, completion: 0.000, target: [-1.910, 0.968]}
-          - {after_s: 0.116, completion: 0.016, target: [-1.791, 0.790]}
-          - {after_s: 0.016, completion: 0.011, target: [4.120, 2.654]}
-          - {after_s: 0.266, completion: 0.000, target: [-1.230, 0.247]}
-          - {after_s: 0.066, completion: 0.012, target: [-1.765, 0.953]}
-          - {after_s: 0.066, completion: 0.000, target: [1.933, 1.561]}
-          - {after_s: 0.016, completion: 0.002, target: [-2.564, 1.661]}
-          - {after_s: 0.033, completion: 0.000, target: [0.174, 1.725]}
-          - {after_s: 0.016, completion: 0.001, target: [1.013, 2.383]}
-          - {after_s: 0.066, completion: 0.002, target: [-2.267, 1.170]}
-          - {after_s: 0.083, completion: 0.000, target: [-1.446, 0.733]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.906, 0.315]}
-          - {after_s: 0.200, completion: 0.003, target: [-1.448, 0.879]}
-      - start: [-1.448, 0.879]
-        target: [1.977, 1.547]
-        timeout_s: 30.2
+          - {after_s: 0.016, completion: 0.000, target: [4.158, 2.617]}
+          - {after_s: 0.083, completion: 0.000, target: [0.090, -0.268]}
+          - {after_s: 0.116, completion: 0.245, target: [1.612, -0.142]}
+          - {after_s: 0.016, completion: 0.003, target: [-0.574, -0.401]}
+          - {after_s: 0.266, completion: 0.000, target: [1.458, -1.085]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.362, 0.070]}
+          - {after_s: 0.066, completion: 0.067, target: [-1.671, -0.288]}
+          - {after_s: 0.016, completion: 0.004, target: [-0.248, 0.383]}
+          - {after_s: 0.033, completion: 0.015, target: [-0.154, -0.469]}
+          - {after_s: 0.016, completion: 0.003, target: [1.294, -0.475]}
+          - {after_s: 0.066, completion: 0.000, target: [4.218, -2.692]}
+          - {after_s: 0.083, completion: 0.000, target: [-4.238, 2.742]}
+          - {after_s: 0.016, completion: 0.001, target: [0.761, 0.768]}
+          - {after_s: 0.200, completion: 0.006, target: [-0.107, -0.039]}
+      - start: [-0.107, -0.039]
+        target: [2.009, 2.736]
+        timeout_s: 21.8
         changes:
-          - {after_s: 0.066, completion: 0.000, target: [-1.526, 1.614]}
-          - {after_s: 0.050, completion: 0.000, target: [-1.256, 0.945]}
-          - {after_s: 0.066, completion: 0.063, target: [-1.882, 0.462]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.891, 0.856]}
-          - {after_s: 0.050, completion: 0.028, target: [3.500, -1.539]}
-          - {after_s: 0.033, completion: 0.001, target: [-2.054, 0.908]}
-          - {after_s: 0.016, completion: 0.000, target: [-2.468, 1.068]}
-          - {after_s: 0.016, completion: 0.000, target: [-2.203, -1.380]}
-          - {after_s: 0.050, completion: 0.000, target: [-1.286, -0.463]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.380, 0.435]}
-          - {after_s: 0.133, completion: 0.030, target: [-0.827, -2.612]}
-          - {after_s: 0.016, completion: 0.002, target: [-1.745, 0.769]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.989, 1.401]}
-          - {after_s: 0.150, completion: 0.000, target: [-2.281, 0.883]}
-          - {after_s: 0.016, completion: 0.001, target: [-0.750, 0.992]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.319, 1.244]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.493, 1.695]}
-          - {after_s: 0.050, completion: 0.000, target: [-0.655, 2.672]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.308, 0.758]}
-      - start: [-1.308, 0.758]
-        target: [-1.006, 0.715]
-        timeout_s: 22.4
+          - {after_s: 0.066, completion: 0.000, target: [0.366, 0.807]}
+          - {after_s: 0.050, completion: 0.003, target: [-0.753, 0.505]}
+          - {after_s: 0.066, completion: 0.001, target: [-0.116, -0.894]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.013, -0.352]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.100, -1.044]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.688, -0.770]}
+          - {after_s: 0.016, completion: 0.000, target: [0.423, 0.294]}
+          - {after_s: 0.016, completion: 0.003, target: [0.236, 0.614]}
+          - {after_s: 0.050, completion: 0.007, target: [-2.276, -0.809]}
+          - {after_s: 0.033, completion: 0.000, target: [1.297, 1.355]}
+          - {after_s: 0.133, completion: 0.011, target: [-1.148, 1.525]}
+          - {after_s: 0.016, completion: 0.001, target: [-0.089, 0.435]}
+          - {after_s: 0.033, completion: 0.025, target: [-1.869, -0.432]}
+          - {after_s: 0.150, completion: 0.000, target: [-1.248, 2.591]}
+          - {after_s: 0.016, completion: 0.002, target: [-0.794, 1.320]}
+          - {after_s: 0.033, completion: 0.008, target: [1.064, 0.547]}
+          - {after_s: 0.016, completion: 0.000, target: [1.918, 1.969]}
+          - {after_s: 0.050, completion: 0.002, target: [-0.883, -0.019]}
+          - {after_s: 0.033, completion: 0.004, target: [-0.074, 0.271]}
+      - start: [-0.074, 0.271]
+        target: [-0.310, 0.465]
+        timeout_s: 15.6
         changes:
-          - {after_s: 0.033, completion: 0.000, target: [0.390, -0.289]}
-          - {after_s: 0.033, completion: 0.000, target: [-3.700, 2.252]}
-          - {after_s: 0.033, completion: 0.000, target: [-3.618, 2.698]}
-          - {after_s: 0.216, completion: 0.003, target: [-2.605, 1.217]}
-          - {after_s: 0.550, completion: 0.440, target: [-1.520, 0.819]}
-          - {after_s: 0.033, completion: 0.000, target: [-2.638, 1.221]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.727, 1.474]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.099, 0.523]}
+          - {after_s: 0.033, completion: 0.002, target: [0.412, 0.509]}
+          - {after_s: 0.216, completion: 0.046, target: [-1.043, -1.434]}
+          - {after_s: 0.550, completion: 0.007, target: [0.036, -0.884]}
+          - {after_s: 0.033, completion: 0.024, target: [-0.106, -0.046]}

@@ -17,306 +17,306 @@ measured:
   - robot: blue 0
     tasks:
       - start: [2.488, -2.630]
-        target: [2.326, -2.372]
-        timeout_s: 23.9
+        target: [2.484, -2.325]
+        timeout_s: 18.7
         changes:
-          - {after_s: 0.050, completion: 0.000, target: [1.698, -2.198]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.002, 0.657]}
-          - {after_s: 0.066, completion: 0.001, target: [1.461, -2.656]}
-          - {after_s: 0.050, completion: 0.007, target: [2.859, -1.970]}
-          - {after_s: 0.150, completion: 0.022, target: [3.085, -2.609]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.507, -1.813]}
-          - {after_s: 0.166, completion: 0.007, target: [0.802, -0.135]}
-          - {after_s: 0.050, completion: 0.011, target: [2.418, -2.323]}
-          - {after_s: 0.066, completion: 0.203, target: [2.288, -2.273]}
-      - start: [2.288, -2.273]
-        target: [2.998, -2.600]
-        timeout_s: 39.3
+          - {after_s: 0.050, completion: 0.000, target: [2.360, -2.683]}
+          - {after_s: 0.016, completion: 0.000, target: [1.951, 0.203]}
+          - {after_s: 0.066, completion: 0.002, target: [2.857, -1.656]}
+          - {after_s: 0.050, completion: 0.007, target: [1.428, -0.254]}
+          - {after_s: 0.150, completion: 0.025, target: [0.402, -2.324]}
+          - {after_s: 0.033, completion: 0.003, target: [2.022, -2.544]}
+          - {after_s: 0.166, completion: 0.067, target: [2.139, -2.707]}
+          - {after_s: 0.050, completion: 0.000, target: [3.035, -2.132]}
+          - {after_s: 0.066, completion: 0.000, target: [2.255, -2.285]}
+      - start: [2.255, -2.285]
+        target: [2.637, -1.603]
+        timeout_s: 38.3
         changes:
-          - {after_s: 0.016, completion: 0.000, target: [2.359, -1.163]}
-          - {after_s: 0.016, completion: 0.000, target: [1.940, -2.331]}
-          - {after_s: 0.033, completion: 0.000, target: [1.985, -2.651]}
-          - {after_s: 0.016, completion: 0.000, target: [1.549, -2.643]}
-          - {after_s: 0.050, completion: 0.000, target: [1.907, -0.982]}
-          - {after_s: 0.116, completion: 0.000, target: [1.799, -1.289]}
-          - {after_s: 0.016, completion: 0.002, target: [3.652, -2.154]}
-          - {after_s: 0.100, completion: 0.000, target: [2.396, -2.475]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.037, -0.656]}
-          - {after_s: 0.066, completion: 0.005, target: [2.679, -1.282]}
-          - {after_s: 0.116, completion: 0.029, target: [2.382, -1.573]}
-          - {after_s: 0.016, completion: 0.011, target: [-1.755, 1.914]}
-          - {after_s: 0.083, completion: 0.006, target: [2.116, -1.863]}
-          - {after_s: 0.033, completion: 0.075, target: [2.539, -2.347]}
-          - {after_s: 0.116, completion: 0.000, target: [1.130, -0.060]}
-          - {after_s: 0.583, completion: 0.310, target: [1.792, -1.490]}
-          - {after_s: 0.016, completion: 0.000, target: [2.185, -1.052]}
-          - {after_s: 0.016, completion: 0.028, target: [3.327, 2.044]}
-          - {after_s: 0.066, completion: 0.024, target: [1.655, -0.903]}
-          - {after_s: 0.133, completion: 0.782, target: [0.265, 1.214]}
-          - {after_s: 0.100, completion: 0.070, target: [1.818, -1.384]}
-          - {after_s: 0.033, completion: 0.000, target: [0.552, 0.245]}
-          - {after_s: 0.050, completion: 0.066, target: [1.020, -0.155]}
-          - {after_s: 0.083, completion: 0.216, target: [1.751, -1.010]}
-          - {after_s: 0.050, completion: 0.000, target: [1.639, -0.382]}
-          - {after_s: 0.200, completion: 0.000, target: [0.864, 0.580]}
-          - {after_s: 0.033, completion: 0.054, target: [0.296, -0.245]}
-          - {after_s: 0.050, completion: 0.028, target: [1.377, 0.196]}
-          - {after_s: 0.216, completion: 0.000, target: [-3.207, -0.387]}
-          - {after_s: 0.016, completion: 0.001, target: [1.452, 1.708]}
-          - {after_s: 0.016, completion: 0.007, target: [-2.065, -0.547]}
-          - {after_s: 0.016, completion: 0.000, target: [-3.686, 2.227]}
-          - {after_s: 0.033, completion: 0.003, target: [0.472, 1.075]}
-          - {after_s: 0.050, completion: 0.038, target: [1.807, -0.097]}
-          - {after_s: 0.016, completion: 0.000, target: [0.105, -0.160]}
-          - {after_s: 0.033, completion: 0.000, target: [0.495, -1.677]}
-          - {after_s: 0.033, completion: 0.000, target: [0.613, -0.332]}
-          - {after_s: 0.033, completion: 0.000, target: [0.668, 0.309]}
-          - {after_s: 0.200, completion: 0.188, target: [0.826, 0.149]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.527, -0.708]}
-          - {after_s: 0.016, completion: 0.003, target: [-1.563, 2.131]}
-          - {after_s: 0.050, completion: 0.009, target: [2.662, -0.496]}
-          - {after_s: 0.033, completion: 0.000, target: [-3.078, -0.001]}
-          - {after_s: 0.066, completion: 0.012, target: [-0.281, 0.843]}
-          - {after_s: 0.050, completion: 0.030, target: [1.196, 1.028]}
-          - {after_s: 0.116, completion: 0.000, target: [0.071, 0.495]}
-          - {after_s: 0.016, completion: 0.028, target: [0.818, 0.214]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.812, -1.871]}
-          - {after_s: 0.016, completion: 0.001, target: [0.359, 0.521]}
-          - {after_s: 0.050, completion: 0.203, target: [0.589, 0.457]}
-          - {after_s: 0.066, completion: 0.000, target: [-0.067, 0.050]}
-          - {after_s: 0.066, completion: 0.030, target: [-0.313, 0.896]}
-          - {after_s: 0.033, completion: 0.022, target: [0.473, 0.685]}
-          - {after_s: 0.500, completion: 0.108, target: [0.356, 0.012]}
-          - {after_s: 0.050, completion: 0.000, target: [4.080, -2.637]}
-          - {after_s: 0.066, completion: 0.005, target: [0.247, -0.571]}
-          - {after_s: 0.033, completion: 0.000, target: [0.428, 0.796]}
-          - {after_s: 0.050, completion: 0.005, target: [0.230, 0.511]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.951, -2.263]}
-          - {after_s: 0.033, completion: 0.000, target: [1.676, -0.225]}
-          - {after_s: 0.033, completion: 0.012, target: [-0.169, 0.334]}
-          - {after_s: 0.050, completion: 0.000, target: [0.399, 0.840]}
-          - {after_s: 0.016, completion: 0.000, target: [0.234, 0.828]}
-          - {after_s: 0.250, completion: 0.000, target: [-1.206, 1.020]}
-          - {after_s: 0.266, completion: 0.070, target: [0.341, 0.913]}
-          - {after_s: 0.016, completion: 0.039, target: [-2.660, 2.042]}
-          - {after_s: 0.033, completion: 0.010, target: [-2.040, -2.111]}
-          - {after_s: 0.100, completion: 0.013, target: [0.203, 0.720]}
-          - {after_s: 0.016, completion: 0.151, target: [-0.460, 0.406]}
-          - {after_s: 0.133, completion: 0.169, target: [-0.652, 0.163]}
-          - {after_s: 0.050, completion: 0.058, target: [-0.679, 1.430]}
-          - {after_s: 0.016, completion: 0.013, target: [-0.395, 0.585]}
-          - {after_s: 0.033, completion: 0.098, target: [0.981, 0.065]}
-          - {after_s: 0.033, completion: 0.000, target: [0.144, 2.167]}
-          - {after_s: 0.416, completion: 0.000, target: [-0.878, 1.195]}
-          - {after_s: 0.050, completion: 0.057, target: [-0.642, 0.364]}
-          - {after_s: 0.066, completion: 0.000, target: [-0.990, 0.046]}
-          - {after_s: 0.100, completion: 0.000, target: [-0.801, 0.150]}
-          - {after_s: 0.050, completion: 0.000, target: [-0.647, 0.187]}
-          - {after_s: 0.116, completion: 0.000, target: [1.518, -1.591]}
-          - {after_s: 0.116, completion: 0.000, target: [-1.052, 0.397]}
-          - {after_s: 0.066, completion: 0.068, target: [-1.002, 0.800]}
-          - {after_s: 0.150, completion: 0.091, target: [-2.619, -1.758]}
-          - {after_s: 0.450, completion: 0.140, target: [3.363, -2.287]}
-          - {after_s: 0.100, completion: 0.000, target: [-1.402, 0.358]}
-          - {after_s: 0.133, completion: 0.000, target: [-0.209, 0.097]}
-          - {after_s: 0.350, completion: 0.000, target: [-0.809, -0.117]}
-          - {after_s: 0.016, completion: 0.000, target: [1.667, -2.382]}
-          - {after_s: 0.083, completion: 0.011, target: [-0.654, 2.173]}
-          - {after_s: 0.083, completion: 0.000, target: [-1.877, -0.328]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.393, -0.411]}
-      - start: [-1.393, -0.411]
-        target: [-3.491, 2.378]
-        timeout_s: 23.8
+          - {after_s: 0.016, completion: 0.000, target: [-1.705, -0.587]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.221, -1.402]}
+          - {after_s: 0.033, completion: 0.000, target: [0.645, -1.203]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.412, -2.290]}
+          - {after_s: 0.050, completion: 0.000, target: [0.069, -1.347]}
+          - {after_s: 0.116, completion: 0.014, target: [2.309, -2.290]}
+          - {after_s: 0.016, completion: 0.000, target: [1.884, -2.120]}
+          - {after_s: 0.100, completion: 0.171, target: [1.977, -1.636]}
+          - {after_s: 0.016, completion: 0.012, target: [1.980, -1.802]}
+          - {after_s: 0.066, completion: 0.080, target: [1.979, -1.985]}
+          - {after_s: 0.116, completion: 0.344, target: [3.350, -2.750]}
+          - {after_s: 0.016, completion: 0.000, target: [1.857, -2.502]}
+          - {after_s: 0.083, completion: 0.000, target: [1.157, -1.581]}
+          - {after_s: 0.033, completion: 0.024, target: [1.641, -1.485]}
+          - {after_s: 0.116, completion: 0.123, target: [2.434, 0.101]}
+          - {after_s: 0.583, completion: 0.330, target: [-0.971, -1.542]}
+          - {after_s: 0.016, completion: 0.000, target: [-3.102, 0.322]}
+          - {after_s: 0.016, completion: 0.000, target: [1.036, -0.179]}
+          - {after_s: 0.066, completion: 0.062, target: [2.828, -2.500]}
+          - {after_s: 0.133, completion: 0.000, target: [-0.247, 0.414]}
+          - {after_s: 0.100, completion: 0.016, target: [1.440, -0.717]}
+          - {after_s: 0.033, completion: 0.000, target: [0.131, -0.111]}
+          - {after_s: 0.050, completion: 0.003, target: [1.793, -1.498]}
+          - {after_s: 0.083, completion: 0.000, target: [1.383, 0.669]}
+          - {after_s: 0.050, completion: 0.053, target: [1.720, 0.131]}
+          - {after_s: 0.200, completion: 0.491, target: [1.057, 0.388]}
+          - {after_s: 0.033, completion: 0.033, target: [1.866, -0.056]}
+          - {after_s: 0.050, completion: 0.000, target: [1.452, 1.031]}
+          - {after_s: 0.216, completion: 0.242, target: [2.217, 0.219]}
+          - {after_s: 0.016, completion: 0.000, target: [0.850, -0.631]}
+          - {after_s: 0.016, completion: 0.000, target: [1.839, 0.185]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.641, 0.371]}
+          - {after_s: 0.033, completion: 0.010, target: [0.084, 1.321]}
+          - {after_s: 0.050, completion: 0.034, target: [1.433, 0.405]}
+          - {after_s: 0.016, completion: 0.006, target: [1.572, 1.715]}
+          - {after_s: 0.033, completion: 0.034, target: [-0.332, -0.816]}
+          - {after_s: 0.033, completion: 0.000, target: [1.448, 0.480]}
+          - {after_s: 0.033, completion: 0.000, target: [0.680, 1.400]}
+          - {after_s: 0.200, completion: 0.260, target: [0.888, 1.025]}
+          - {after_s: 0.033, completion: 0.110, target: [0.553, 0.683]}
+          - {after_s: 0.016, completion: 0.018, target: [1.288, 0.656]}
+          - {after_s: 0.050, completion: 0.000, target: [1.787, 0.598]}
+          - {after_s: 0.033, completion: 0.000, target: [0.815, 0.462]}
+          - {after_s: 0.066, completion: 0.000, target: [1.089, 1.287]}
+          - {after_s: 0.050, completion: 0.129, target: [2.826, -2.218]}
+          - {after_s: 0.116, completion: 0.000, target: [0.230, -0.271]}
+          - {after_s: 0.016, completion: 0.000, target: [0.528, 0.656]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.643, -1.008]}
+          - {after_s: 0.016, completion: 0.000, target: [-4.012, -2.648]}
+          - {after_s: 0.050, completion: 0.003, target: [0.726, 0.766]}
+          - {after_s: 0.066, completion: 0.000, target: [0.094, 1.348]}
+          - {after_s: 0.066, completion: 0.094, target: [0.712, 1.981]}
+          - {after_s: 0.033, completion: 0.000, target: [0.794, 1.035]}
+          - {after_s: 0.500, completion: 0.000, target: [0.946, 1.544]}
+          - {after_s: 0.050, completion: 0.001, target: [0.305, 0.858]}
+          - {after_s: 0.066, completion: 0.049, target: [-0.423, 1.626]}
+          - {after_s: 0.033, completion: 0.000, target: [2.503, 1.683]}
+          - {after_s: 0.050, completion: 0.006, target: [-0.132, 1.282]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.031, 0.842]}
+          - {after_s: 0.033, completion: 0.000, target: [0.316, 0.090]}
+          - {after_s: 0.033, completion: 0.009, target: [-4.213, -2.117]}
+          - {after_s: 0.050, completion: 0.000, target: [0.678, 1.022]}
+          - {after_s: 0.016, completion: 0.031, target: [-0.718, 0.909]}
+          - {after_s: 0.250, completion: 0.029, target: [-0.380, 2.404]}
+          - {after_s: 0.266, completion: 0.020, target: [1.610, 1.023]}
+          - {after_s: 0.016, completion: 0.000, target: [0.164, 1.409]}
+          - {after_s: 0.033, completion: 0.029, target: [-3.879, 1.570]}
+          - {after_s: 0.100, completion: 0.020, target: [-3.830, -1.416]}
+          - {after_s: 0.016, completion: 0.002, target: [-0.105, 1.072]}
+          - {after_s: 0.133, completion: 0.480, target: [0.375, 0.893]}
+          - {after_s: 0.050, completion: 0.000, target: [0.644, 1.346]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.332, 1.423]}
+          - {after_s: 0.033, completion: 0.043, target: [-0.565, 1.265]}
+          - {after_s: 0.033, completion: 0.039, target: [-0.799, 0.862]}
+          - {after_s: 0.416, completion: 0.499, target: [-2.099, 2.027]}
+          - {after_s: 0.050, completion: 0.021, target: [1.713, 1.424]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.147, 1.542]}
+          - {after_s: 0.100, completion: 0.000, target: [-0.851, -1.809]}
+          - {after_s: 0.050, completion: 0.008, target: [-0.650, 1.115]}
+          - {after_s: 0.116, completion: 0.000, target: [3.670, 2.482]}
+          - {after_s: 0.116, completion: 0.000, target: [-0.907, 0.910]}
+          - {after_s: 0.066, completion: 0.000, target: [-1.061, 2.580]}
+          - {after_s: 0.150, completion: 0.006, target: [-1.376, 0.480]}
+          - {after_s: 0.450, completion: 0.123, target: [-0.178, -2.745]}
+          - {after_s: 0.100, completion: 0.012, target: [-0.064, -1.324]}
+          - {after_s: 0.133, completion: 0.032, target: [-1.881, 1.809]}
+          - {after_s: 0.350, completion: 0.000, target: [-0.293, -0.538]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.455, -0.017]}
+          - {after_s: 0.083, completion: 0.000, target: [-2.812, -0.256]}
+          - {after_s: 0.083, completion: 0.017, target: [-1.280, 2.179]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.438, 0.248]}
+      - start: [-1.438, 0.248]
+        target: [0.833, -2.401]
+        timeout_s: 23.1
         changes:
-          - {after_s: 0.200, completion: 0.007, target: [-1.245, -0.003]}
-          - {after_s: 0.066, completion: 0.036, target: [-0.360, -0.827]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.167, -0.731]}
-      - start: [-1.167, -0.731]
-        target: [-1.235, -0.781]
+          - {after_s: 0.200, completion: 0.007, target: [-1.532, -0.074]}
+          - {after_s: 0.066, completion: 0.045, target: [-1.348, -0.164]}
+          - {after_s: 0.033, completion: 0.046, target: [-1.416, 0.537]}
+      - start: [-1.416, 0.537]
+        target: [-1.360, 0.474]
         timeout_s: 8.3
         changes:
-          - {after_s: 0.016, completion: 0.000, target: [-1.168, -0.732]}
-      - start: [-1.168, -0.732]
-        target: [-1.010, -0.855]
-        timeout_s: 30.0
+          - {after_s: 0.016, completion: 0.000, target: [-1.415, 0.536]}
+      - start: [-1.415, 0.536]
+        target: [-1.581, 0.648]
+        timeout_s: 38.2
         changes:
-          - {after_s: 0.033, completion: 0.000, target: [0.241, 1.994]}
-          - {after_s: 0.150, completion: 0.002, target: [-2.104, 1.212]}
-          - {after_s: 0.050, completion: 0.002, target: [-1.224, -1.047]}
-          - {after_s: 0.083, completion: 0.000, target: [-0.029, -0.392]}
-          - {after_s: 0.033, completion: 0.008, target: [-1.600, -0.562]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.498, -1.032]}
-          - {after_s: 0.033, completion: 0.000, target: [-3.291, -1.659]}
-          - {after_s: 0.016, completion: 0.000, target: [4.097, 1.809]}
-          - {after_s: 0.016, completion: 0.001, target: [-0.706, -1.524]}
-          - {after_s: 0.116, completion: 0.000, target: [-0.579, -1.002]}
-          - {after_s: 0.233, completion: 0.146, target: [-1.363, -0.808]}
-          - {after_s: 0.050, completion: 0.000, target: [-2.048, -2.077]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.183, 1.309]}
-          - {after_s: 0.100, completion: 0.000, target: [-0.253, -0.994]}
-          - {after_s: 0.050, completion: 0.052, target: [3.561, 1.606]}
-          - {after_s: 0.033, completion: 0.003, target: [-1.101, -0.681]}
-          - {after_s: 0.050, completion: 0.000, target: [3.546, 2.048]}
-          - {after_s: 0.100, completion: 0.010, target: [-1.805, 1.569]}
-          - {after_s: 0.016, completion: 0.000, target: [2.054, -1.540]}
-          - {after_s: 0.083, completion: 0.024, target: [2.700, -0.419]}
-          - {after_s: 0.016, completion: 0.005, target: [-1.102, 0.076]}
-          - {after_s: 0.150, completion: 0.000, target: [0.522, -1.741]}
-          - {after_s: 0.066, completion: 0.026, target: [-1.211, 0.395]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.083, -0.926]}
-          - {after_s: 0.033, completion: 0.071, target: [-0.832, 0.697]}
-          - {after_s: 0.316, completion: 0.000, target: [3.348, -2.517]}
-          - {after_s: 0.066, completion: 0.001, target: [0.199, -1.419]}
-          - {after_s: 0.166, completion: 0.000, target: [0.108, -0.776]}
-          - {after_s: 0.033, completion: 0.005, target: [-0.106, 0.432]}
-          - {after_s: 0.016, completion: 0.003, target: [0.613, 0.981]}
-          - {after_s: 0.033, completion: 0.007, target: [-0.539, -0.157]}
-          - {after_s: 0.083, completion: 0.000, target: [-0.160, -0.223]}
-          - {after_s: 0.066, completion: 0.000, target: [3.766, -2.409]}
-          - {after_s: 0.650, completion: 0.106, target: [-0.102, 0.487]}
-          - {after_s: 0.066, completion: 0.000, target: [0.405, 0.270]}
-          - {after_s: 0.216, completion: 0.000, target: [-0.359, -1.415]}
-          - {after_s: 0.183, completion: 0.000, target: [1.269, -0.823]}
-      - start: [1.269, -0.823]
-        target: [1.240, -0.819]
-        timeout_s: 25.0
+          - {after_s: 0.033, completion: 0.000, target: [-3.170, 1.468]}
+          - {after_s: 0.150, completion: 0.009, target: [-0.573, 0.636]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.093, -0.509]}
+          - {after_s: 0.083, completion: 0.000, target: [-1.770, 0.807]}
+          - {after_s: 0.033, completion: 0.032, target: [3.098, -1.322]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.421, 0.651]}
+          - {after_s: 0.033, completion: 0.000, target: [4.239, -2.720]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.203, 0.603]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.172, -0.843]}
+          - {after_s: 0.116, completion: 0.000, target: [-0.384, 1.895]}
+          - {after_s: 0.233, completion: 0.021, target: [4.197, -1.237]}
+          - {after_s: 0.050, completion: 0.003, target: [0.125, -1.352]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.603, 1.223]}
+          - {after_s: 0.100, completion: 0.000, target: [-1.868, 0.112]}
+          - {after_s: 0.050, completion: 0.000, target: [3.206, 0.618]}
+          - {after_s: 0.033, completion: 0.003, target: [-2.918, -0.089]}
+          - {after_s: 0.050, completion: 0.000, target: [1.516, -0.266]}
+          - {after_s: 0.100, completion: 0.009, target: [-0.254, -0.414]}
+          - {after_s: 0.016, completion: 0.002, target: [-4.128, 2.000]}
+          - {after_s: 0.083, completion: 0.000, target: [0.383, 1.602]}
+          - {after_s: 0.016, completion: 0.004, target: [-0.911, 0.905]}
+          - {after_s: 0.150, completion: 0.193, target: [-1.179, 1.238]}
+          - {after_s: 0.066, completion: 0.035, target: [-1.138, 0.888]}
+          - {after_s: 0.016, completion: 0.021, target: [-0.345, 2.538]}
+          - {after_s: 0.033, completion: 0.012, target: [2.206, 2.432]}
+          - {after_s: 0.316, completion: 0.092, target: [0.141, 0.732]}
+          - {after_s: 0.066, completion: 0.066, target: [-0.281, 0.460]}
+          - {after_s: 0.166, completion: 0.000, target: [-0.804, 0.722]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.520, 1.544]}
+          - {after_s: 0.016, completion: 0.000, target: [0.138, 0.075]}
+          - {after_s: 0.033, completion: 0.007, target: [-0.310, 1.444]}
+          - {after_s: 0.083, completion: 0.041, target: [-0.392, 0.956]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.814, 2.549]}
+          - {after_s: 0.650, completion: 0.167, target: [0.787, 2.540]}
+          - {after_s: 0.066, completion: 0.028, target: [-0.382, 1.258]}
+          - {after_s: 0.216, completion: 0.000, target: [-0.172, 1.592]}
+          - {after_s: 0.183, completion: 0.000, target: [-0.302, 2.173]}
+      - start: [-0.302, 2.173]
+        target: [-0.319, 2.149]
+        timeout_s: 30.5
         changes:
-          - {after_s: 0.016, completion: 0.000, target: [0.648, -1.191]}
-          - {after_s: 0.083, completion: 0.001, target: [1.854, -1.068]}
-          - {after_s: 0.033, completion: 0.000, target: [0.177, 0.461]}
-          - {after_s: 0.083, completion: 0.002, target: [-2.831, -1.925]}
-          - {after_s: 0.016, completion: 0.001, target: [2.959, 1.184]}
-          - {after_s: 0.066, completion: 0.000, target: [1.192, -0.819]}
-      - start: [1.192, -0.819]
-        target: [1.190, -0.871]
-        timeout_s: 35.2
+          - {after_s: 0.016, completion: 0.000, target: [-1.453, 2.424]}
+          - {after_s: 0.083, completion: 0.000, target: [0.431, 2.279]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.634, 2.503]}
+          - {after_s: 0.083, completion: 0.013, target: [-0.667, 1.355]}
+          - {after_s: 0.016, completion: 0.001, target: [2.982, -2.227]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.395, 2.170]}
+      - start: [-0.395, 2.170]
+        target: [-0.364, 2.128]
+        timeout_s: 21.3
         changes:
-          - {after_s: 0.083, completion: 0.000, target: [2.864, -1.360]}
-          - {after_s: 0.016, completion: 0.000, target: [2.934, 2.663]}
-          - {after_s: 0.050, completion: 0.000, target: [0.869, -0.457]}
-          - {after_s: 0.083, completion: 0.000, target: [-4.104, 2.725]}
-          - {after_s: 0.016, completion: 0.000, target: [2.671, -0.690]}
-          - {after_s: 0.333, completion: 0.050, target: [1.102, -0.680]}
-          - {after_s: 0.133, completion: 0.000, target: [1.846, 0.135]}
-          - {after_s: 0.050, completion: 0.022, target: [-0.976, -0.593]}
-          - {after_s: 0.083, completion: 0.000, target: [-1.254, -1.553]}
-          - {after_s: 0.016, completion: 0.000, target: [1.959, -0.134]}
-          - {after_s: 0.183, completion: 0.124, target: [-3.301, 1.500]}
-          - {after_s: 0.033, completion: 0.000, target: [1.596, -0.420]}
-          - {after_s: 0.233, completion: 0.757, target: [0.929, -0.994]}
-          - {after_s: 0.050, completion: 0.000, target: [1.573, -0.336]}
-      - start: [1.573, -0.336]
-        target: [0.225, -0.815]
-        timeout_s: 33.1
+          - {after_s: 0.083, completion: 0.000, target: [-0.263, 1.746]}
+          - {after_s: 0.016, completion: 0.002, target: [-0.561, 2.459]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.195, 1.574]}
+          - {after_s: 0.083, completion: 0.001, target: [-0.331, 2.160]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.352, 1.906]}
+          - {after_s: 0.333, completion: 0.665, target: [-0.830, 2.664]}
+          - {after_s: 0.133, completion: 0.000, target: [-0.735, -0.896]}
+          - {after_s: 0.050, completion: 0.005, target: [-2.405, -0.703]}
+          - {after_s: 0.083, completion: 0.005, target: [-2.921, 1.293]}
+          - {after_s: 0.016, completion: 0.001, target: [0.035, 1.533]}
+          - {after_s: 0.183, completion: 0.050, target: [-3.423, 1.200]}
+          - {after_s: 0.033, completion: 0.001, target: [-0.949, 1.690]}
+          - {after_s: 0.233, completion: 0.010, target: [0.327, 1.158]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.462, 1.527]}
+      - start: [-0.462, 1.527]
+        target: [-1.883, 1.362]
+        timeout_s: 27.4
         changes:
-          - {after_s: 0.066, completion: 0.000, target: [1.370, -0.325]}
-          - {after_s: 0.083, completion: 0.038, target: [-1.407, 2.136]}
-          - {after_s: 0.250, completion: 0.030, target: [1.390, -0.275]}
-          - {after_s: 0.100, completion: 0.202, target: [2.037, -0.213]}
-          - {after_s: 0.083, completion: 0.000, target: [1.044, -0.264]}
-          - {after_s: 0.150, completion: 0.245, target: [-2.720, 0.636]}
-          - {after_s: 0.066, completion: 0.010, target: [-2.333, 1.030]}
-          - {after_s: 0.066, completion: 0.012, target: [1.089, -0.023]}
-          - {after_s: 0.300, completion: 0.000, target: [1.905, 0.126]}
-          - {after_s: 1.083, completion: 0.942, target: [2.339, 0.661]}
-          - {after_s: 0.033, completion: 0.020, target: [0.377, 0.310]}
-          - {after_s: 0.033, completion: 0.000, target: [4.137, -2.221]}
-          - {after_s: 0.266, completion: 0.034, target: [2.436, -1.391]}
-          - {after_s: 0.050, completion: 0.020, target: [2.363, 0.030]}
-          - {after_s: 0.116, completion: 0.343, target: [2.779, 0.044]}
-          - {after_s: 0.016, completion: 0.023, target: [2.643, -0.490]}
-          - {after_s: 0.050, completion: 0.070, target: [1.938, -1.173]}
-          - {after_s: 0.033, completion: 0.003, target: [2.335, -0.126]}
-          - {after_s: 0.083, completion: 0.540, target: [1.912, 1.060]}
-          - {after_s: 0.100, completion: 0.000, target: [3.954, -2.050]}
-          - {after_s: 0.050, completion: 0.014, target: [1.537, -1.120]}
-          - {after_s: 0.083, completion: 0.000, target: [-0.724, -1.717]}
-          - {after_s: 0.016, completion: 0.000, target: [0.085, 0.905]}
-          - {after_s: 0.133, completion: 0.000, target: [2.380, 2.019]}
-          - {after_s: 0.183, completion: 0.000, target: [2.716, 0.103]}
-          - {after_s: 0.033, completion: 0.002, target: [2.697, -0.213]}
-          - {after_s: 0.100, completion: 0.049, target: [2.588, -0.218]}
-      - start: [2.588, -0.218]
-        target: [2.713, -0.256]
-        timeout_s: 33.5
+          - {after_s: 0.066, completion: 0.000, target: [3.193, -0.966]}
+          - {after_s: 0.083, completion: 0.000, target: [-0.304, 0.849]}
+          - {after_s: 0.250, completion: 0.112, target: [-0.094, 2.198]}
+          - {after_s: 0.100, completion: 0.000, target: [-0.251, 1.212]}
+          - {after_s: 0.083, completion: 0.203, target: [1.822, -0.728]}
+          - {after_s: 0.150, completion: 0.038, target: [1.968, 2.301]}
+          - {after_s: 0.066, completion: 0.010, target: [-0.164, 1.017]}
+          - {after_s: 0.066, completion: 0.380, target: [2.417, -1.753]}
+          - {after_s: 0.300, completion: 0.099, target: [-0.442, 2.383]}
+          - {after_s: 1.083, completion: 0.000, target: [0.782, 1.190]}
+          - {after_s: 0.033, completion: 0.060, target: [0.322, 1.999]}
+          - {after_s: 0.033, completion: 0.032, target: [0.511, -0.093]}
+          - {after_s: 0.266, completion: 0.000, target: [0.289, 2.088]}
+          - {after_s: 0.050, completion: 0.037, target: [0.500, 0.388]}
+          - {after_s: 0.116, completion: 0.000, target: [-1.584, 1.210]}
+          - {after_s: 0.016, completion: 0.003, target: [1.048, 1.221]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.096, 0.933]}
+          - {after_s: 0.033, completion: 0.008, target: [0.359, 0.937]}
+          - {after_s: 0.083, completion: 0.000, target: [0.028, 2.370]}
+          - {after_s: 0.100, completion: 0.018, target: [0.032, -0.132]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.121, 0.922]}
+          - {after_s: 0.083, completion: 0.014, target: [0.478, 1.227]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.605, 0.099]}
+          - {after_s: 0.133, completion: 0.024, target: [-0.030, 0.746]}
+          - {after_s: 0.183, completion: 0.176, target: [-1.224, 1.956]}
+          - {after_s: 0.033, completion: 0.007, target: [-1.114, 1.008]}
+          - {after_s: 0.100, completion: 0.065, target: [-0.257, 0.940]}
+      - start: [-0.257, 0.940]
+        target: [-0.128, 0.961]
+        timeout_s: 30.2
         changes:
-          - {after_s: 0.033, completion: 0.000, target: [2.443, -0.421]}
-          - {after_s: 0.366, completion: 0.464, target: [3.336, -2.060]}
-          - {after_s: 0.133, completion: 0.023, target: [1.024, 2.476]}
-          - {after_s: 0.016, completion: 0.000, target: [1.820, -1.324]}
-          - {after_s: 0.050, completion: 0.034, target: [1.548, -1.736]}
-          - {after_s: 0.016, completion: 0.008, target: [3.461, 1.882]}
-          - {after_s: 0.033, completion: 0.000, target: [0.723, 2.148]}
-          - {after_s: 0.033, completion: 0.000, target: [2.884, -1.124]}
-          - {after_s: 0.033, completion: 0.022, target: [1.021, 1.892]}
-          - {after_s: 0.183, completion: 0.000, target: [1.371, -0.643]}
-          - {after_s: 0.150, completion: 0.069, target: [1.533, -1.076]}
-          - {after_s: 0.316, completion: 0.411, target: [1.731, -0.118]}
-          - {after_s: 0.050, completion: 0.000, target: [1.546, -1.098]}
-          - {after_s: 0.066, completion: 0.242, target: [-0.234, -2.157]}
-          - {after_s: 0.866, completion: 0.757, target: [-2.758, -0.198]}
-          - {after_s: 0.050, completion: 0.013, target: [0.786, -1.809]}
-          - {after_s: 0.233, completion: 0.000, target: [-0.471, -2.116]}
-          - {after_s: 0.116, completion: 0.318, target: [0.412, -0.127]}
-          - {after_s: 0.166, completion: 0.000, target: [-0.537, -2.116]}
-      - start: [-0.537, -2.116]
-        target: [-0.104, -2.314]
-        timeout_s: 47.8
+          - {after_s: 0.033, completion: 0.000, target: [0.123, 0.176]}
+          - {after_s: 0.366, completion: 0.159, target: [-3.423, -1.513]}
+          - {after_s: 0.133, completion: 0.006, target: [-1.466, 1.528]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.021, 0.958]}
+          - {after_s: 0.050, completion: 0.000, target: [0.092, 0.543]}
+          - {after_s: 0.016, completion: 0.042, target: [4.062, -2.692]}
+          - {after_s: 0.033, completion: 0.004, target: [0.964, 2.288]}
+          - {after_s: 0.033, completion: 0.000, target: [1.245, -0.142]}
+          - {after_s: 0.033, completion: 0.012, target: [-0.447, 1.244]}
+          - {after_s: 0.183, completion: 0.000, target: [1.245, 0.745]}
+          - {after_s: 0.150, completion: 0.010, target: [-2.733, -1.773]}
+          - {after_s: 0.316, completion: 0.000, target: [0.074, 0.061]}
+          - {after_s: 0.050, completion: 0.150, target: [-1.562, 0.627]}
+          - {after_s: 0.066, completion: 0.004, target: [1.804, -2.724]}
+          - {after_s: 0.866, completion: 0.345, target: [0.602, -0.135]}
+          - {after_s: 0.050, completion: 0.000, target: [0.659, -1.990]}
+          - {after_s: 0.233, completion: 0.492, target: [0.752, -1.184]}
+          - {after_s: 0.116, completion: 0.000, target: [0.523, -0.153]}
+          - {after_s: 0.166, completion: 0.000, target: [1.293, -2.432]}
+      - start: [1.293, -2.432]
+        target: [1.306, -1.956]
+        timeout_s: 47.3
         changes:
-          - {after_s: 0.016, completion: 0.000, target: [0.424, -2.333]}
-          - {after_s: 0.166, completion: 0.018, target: [-0.334, -2.582]}
-          - {after_s: 0.116, completion: 0.066, target: [-0.809, -1.515]}
-          - {after_s: 0.066, completion: 0.000, target: [-0.896, -1.452]}
-          - {after_s: 0.466, completion: 0.000, target: [-1.113, -1.396]}
-          - {after_s: 0.550, completion: 0.713, target: [-0.185, -2.394]}
-          - {after_s: 0.016, completion: 0.000, target: [0.202, -1.551]}
-          - {after_s: 0.050, completion: 0.000, target: [1.134, -0.205]}
-          - {after_s: 0.033, completion: 0.000, target: [3.209, -1.228]}
-          - {after_s: 0.133, completion: 0.000, target: [-0.976, -1.024]}
-          - {after_s: 0.033, completion: 0.046, target: [-1.082, -0.681]}
-          - {after_s: 0.033, completion: 0.030, target: [-0.932, -1.198]}
-          - {after_s: 0.733, completion: 0.898, target: [-0.767, -0.066]}
-          - {after_s: 0.283, completion: 0.032, target: [-0.593, -1.138]}
-          - {after_s: 0.050, completion: 0.000, target: [-1.161, -1.153]}
-          - {after_s: 0.016, completion: 0.000, target: [4.134, -2.588]}
-          - {after_s: 0.283, completion: 0.005, target: [-0.701, -1.201]}
-          - {after_s: 0.033, completion: 0.009, target: [3.961, -2.716]}
-          - {after_s: 0.033, completion: 0.004, target: [-1.394, -1.075]}
-          - {after_s: 0.066, completion: 0.000, target: [-0.533, 0.715]}
-          - {after_s: 0.033, completion: 0.004, target: [0.074, -1.314]}
-          - {after_s: 0.016, completion: 0.012, target: [3.795, -1.435]}
-          - {after_s: 0.033, completion: 0.005, target: [-0.084, -0.483]}
-          - {after_s: 0.016, completion: 0.014, target: [-0.701, -0.959]}
-          - {after_s: 0.033, completion: 0.000, target: [-2.546, 0.634]}
-          - {after_s: 0.100, completion: 0.000, target: [-1.221, 1.399]}
-          - {after_s: 0.183, completion: 0.012, target: [-0.978, -0.203]}
-          - {after_s: 0.066, completion: 0.027, target: [-0.922, -0.994]}
-          - {after_s: 0.200, completion: 0.000, target: [-1.101, -0.474]}
-          - {after_s: 0.033, completion: 0.018, target: [-0.482, -0.353]}
-          - {after_s: 0.166, completion: 0.211, target: [-0.077, 0.273]}
-          - {after_s: 0.083, completion: 0.041, target: [-0.941, -0.082]}
-          - {after_s: 0.100, completion: 0.094, target: [-0.015, -0.550]}
-          - {after_s: 0.016, completion: 0.000, target: [1.650, 2.257]}
-          - {after_s: 0.033, completion: 0.006, target: [-1.474, 0.930]}
-          - {after_s: 0.050, completion: 0.025, target: [-0.284, -0.493]}
-          - {after_s: 0.400, completion: 0.000, target: [-0.887, 0.432]}
-          - {after_s: 0.116, completion: 0.000, target: [-0.843, -0.040]}
-          - {after_s: 0.100, completion: 0.000, target: [-0.586, 0.160]}
-          - {after_s: 0.383, completion: 0.839, target: [-2.859, 2.364]}
-          - {after_s: 1.666, completion: 0.935, target: [0.842, 1.987]}
-          - {after_s: 0.216, completion: 0.000, target: [-2.303, -0.302]}
-          - {after_s: 0.033, completion: 0.000, target: [-2.360, 0.091]}
-          - {after_s: 0.083, completion: 0.000, target: [-2.608, 2.421]}
-          - {after_s: 0.066, completion: 0.000, target: [-2.168, 1.746]}
-          - {after_s: 0.016, completion: 0.000, target: [-2.882, 1.223]}
-          - {after_s: 0.266, completion: 0.026, target: [-1.514, -0.487]}
-          - {after_s: 0.050, completion: 0.009, target: [-2.030, 1.232]}
-          - {after_s: 0.200, completion: 0.128, target: [0.489, 2.510]}
-          - {after_s: 0.016, completion: 0.002, target: [-3.301, 2.036]}
-          - {after_s: 0.133, completion: 0.000, target: [-2.554, 1.888]}
-          - {after_s: 0.016, completion: 0.118, target: [-2.506, 2.236]}
-          - {after_s: 0.150, completion: 0.000, target: [-0.672, 2.398]}
-          - {after_s: 0.083, completion: 0.006, target: [-2.468, 1.702]}
+          - {after_s: 0.016, completion: 0.000, target: [1.710, -2.375]}
+          - {after_s: 0.166, completion: 0.032, target: [0.424, -2.666]}
+          - {after_s: 0.116, completion: 0.000, target: [1.538, -0.200]}
+          - {after_s: 0.066, completion: 0.002, target: [1.160, -1.663]}
+          - {after_s: 0.466, completion: 0.370, target: [-0.026, -1.733]}
+          - {after_s: 0.550, completion: 0.428, target: [0.651, -1.058]}
+          - {after_s: 0.016, completion: 0.029, target: [-0.042, -1.638]}
+          - {after_s: 0.050, completion: 0.101, target: [-0.457, -1.459]}
+          - {after_s: 0.033, completion: 0.051, target: [0.428, -1.502]}
+          - {after_s: 0.133, completion: 0.582, target: [-0.423, 2.556]}
+          - {after_s: 0.033, completion: 0.003, target: [1.154, -1.127]}
+          - {after_s: 0.033, completion: 0.000, target: [0.647, -1.567]}
+          - {after_s: 0.733, completion: 0.000, target: [0.659, -2.239]}
+          - {after_s: 0.283, completion: 0.234, target: [-0.548, -1.115]}
+          - {after_s: 0.050, completion: 0.000, target: [-2.594, -0.171]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.753, -1.246]}
+          - {after_s: 0.283, completion: 0.000, target: [1.049, -0.574]}
+          - {after_s: 0.033, completion: 0.000, target: [0.161, -1.860]}
+          - {after_s: 0.033, completion: 0.000, target: [0.399, -1.765]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.244, 1.262]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.367, -2.397]}
+          - {after_s: 0.016, completion: 0.000, target: [1.468, -1.191]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.952, -0.486]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.389, -2.247]}
+          - {after_s: 0.033, completion: 0.003, target: [0.747, -2.386]}
+          - {after_s: 0.100, completion: 0.000, target: [0.438, -1.665]}
+          - {after_s: 0.183, completion: 0.000, target: [-0.351, -2.352]}
+          - {after_s: 0.066, completion: 0.000, target: [-3.006, -1.893]}
+          - {after_s: 0.200, completion: 0.020, target: [0.036, -2.128]}
+          - {after_s: 0.033, completion: 0.039, target: [0.622, -2.282]}
+          - {after_s: 0.166, completion: 0.000, target: [-3.849, 2.713]}
+          - {after_s: 0.083, completion: 0.003, target: [-0.583, -1.264]}
+          - {after_s: 0.100, completion: 0.036, target: [-0.629, -1.085]}
+          - {after_s: 0.016, completion: 0.007, target: [-0.545, -1.381]}
+          - {after_s: 0.033, completion: 0.024, target: [-1.976, -1.341]}
+          - {after_s: 0.050, completion: 0.019, target: [0.362, -1.780]}
+          - {after_s: 0.400, completion: 0.000, target: [0.445, -1.308]}
+          - {after_s: 0.116, completion: 0.041, target: [0.133, -1.913]}
+          - {after_s: 0.100, completion: 0.021, target: [0.701, -1.548]}
+          - {after_s: 0.383, completion: 0.450, target: [4.017, 2.143]}
+          - {after_s: 1.666, completion: 0.787, target: [1.329, 2.146]}
+          - {after_s: 0.216, completion: 0.000, target: [2.143, 1.973]}
+          - {after_s: 0.033, completion: 0.000, target: [3.778, 1.371]}
+          - {after_s: 0.083, completion: 0.000, target: [2.583, 1.154]}
+          - {after_s: 0.066, completion: 0.000, target: [3.508, 2.460]}
+          - {after_s: 0.016, completion: 0.025, target: [3.230, 1.648]}
+          - {after_s: 0.266, completion: 0.000, target: [3.515, 1.349]}
+          - {after_s: 0.050, completion: 0.000, target: [3.827, 2.571]}
+          - {after_s: 0.200, completion: 0.440, target: [3.757, 2.000]}
+          - {after_s: 0.016, completion: 0.000, target: [3.127, 1.236]}
+          - {after_s: 0.133, completion: 0.000, target: [4.064, 2.137]}
+          - {after_s: 0.016, completion: 0.000, target: [2.243, 2.104]}
+          - {after_s: 0.150, completion: 0.047, target: [2.776, 2.308]}
+          - {after_s: 0.083, completion: 0.068, target: [3.354, 2.534]}
 referee:
   - {at_s: 6.0, command: HALT}
   - {at_s: 7.0, command: START}

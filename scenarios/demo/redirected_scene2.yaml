@@ -28,303 +28,303 @@ measured:
   - robot: blue 0
     tasks:
       - start: [1.868, 1.453]
-        target: [1.427, 1.631]
-        timeout_s: 27.0
+        target: [1.570, 1.082]
+        timeout_s: 34.8
         changes:
-          - {after_s: 0.050, completion: 0.000, target: [2.631, -1.928]}
-          - {after_s: 0.033, completion: 0.000, target: [2.021, 0.396]}
-          - {after_s: 0.083, completion: 0.000, target: [-2.582, -1.118]}
-          - {after_s: 0.050, completion: 0.001, target: [-1.669, -1.096]}
-          - {after_s: 0.033, completion: 0.002, target: [3.955, -1.524]}
-          - {after_s: 0.066, completion: 0.003, target: [1.409, 1.603]}
-          - {after_s: 0.050, completion: 0.004, target: [-2.009, 1.429]}
-          - {after_s: 0.033, completion: 0.001, target: [1.699, 1.639]}
-          - {after_s: 0.033, completion: 0.000, target: [1.621, 1.481]}
-          - {after_s: 0.250, completion: 0.176, target: [2.102, 1.421]}
-          - {after_s: 0.050, completion: 0.000, target: [0.377, 1.004]}
-          - {after_s: 0.033, completion: 0.009, target: [1.248, 1.080]}
-          - {after_s: 0.050, completion: 0.010, target: [1.469, 0.969]}
-          - {after_s: 0.266, completion: 0.058, target: [1.363, 1.838]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.551, 1.868]}
-          - {after_s: 0.183, completion: 0.032, target: [-2.570, -0.153]}
-          - {after_s: 0.016, completion: 0.003, target: [1.357, 1.296]}
-          - {after_s: 0.166, completion: 0.000, target: [0.811, 1.026]}
-          - {after_s: 0.066, completion: 0.074, target: [1.117, 1.215]}
-      - start: [1.117, 1.215]
-        target: [-0.205, -2.014]
-        timeout_s: 20.6
+          - {after_s: 0.050, completion: 0.000, target: [1.766, 2.445]}
+          - {after_s: 0.033, completion: 0.000, target: [1.474, 0.449]}
+          - {after_s: 0.083, completion: 0.007, target: [-0.009, 2.371]}
+          - {after_s: 0.050, completion: 0.002, target: [2.212, 1.426]}
+          - {after_s: 0.033, completion: 0.000, target: [2.585, 1.201]}
+          - {after_s: 0.066, completion: 0.000, target: [2.709, -1.013]}
+          - {after_s: 0.050, completion: 0.002, target: [1.576, 1.838]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.819, -2.736]}
+          - {after_s: 0.033, completion: 0.001, target: [2.172, 1.515]}
+          - {after_s: 0.250, completion: 0.008, target: [1.571, 1.501]}
+          - {after_s: 0.050, completion: 0.000, target: [0.491, 0.400]}
+          - {after_s: 0.033, completion: 0.000, target: [2.493, -0.288]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.031, 1.888]}
+          - {after_s: 0.266, completion: 0.000, target: [3.083, 1.249]}
+          - {after_s: 0.033, completion: 0.000, target: [2.210, 1.159]}
+          - {after_s: 0.183, completion: 0.000, target: [1.896, 1.808]}
+          - {after_s: 0.016, completion: 0.000, target: [2.218, 1.715]}
+          - {after_s: 0.166, completion: 0.022, target: [1.501, 1.125]}
+          - {after_s: 0.066, completion: 0.000, target: [1.980, 1.386]}
+      - start: [1.980, 1.386]
+        target: [1.784, -2.098]
+        timeout_s: 22.9
         changes:
-          - {after_s: 0.200, completion: 0.007, target: [1.454, 2.155]}
-          - {after_s: 0.166, completion: 0.000, target: [1.998, 2.578]}
-          - {after_s: 0.066, completion: 0.000, target: [1.050, 1.412]}
-          - {after_s: 0.033, completion: 0.000, target: [1.269, 1.060]}
-          - {after_s: 0.016, completion: 0.000, target: [1.243, 1.227]}
-          - {after_s: 0.033, completion: 0.011, target: [0.710, 1.156]}
-          - {after_s: 0.033, completion: 0.000, target: [1.181, 0.524]}
-          - {after_s: 0.866, completion: 0.930, target: [2.787, -0.824]}
-          - {after_s: 0.166, completion: 0.028, target: [0.384, -0.310]}
-          - {after_s: 0.033, completion: 0.004, target: [1.250, 0.391]}
-          - {after_s: 0.083, completion: 0.622, target: [-0.723, 2.074]}
-          - {after_s: 0.016, completion: 0.000, target: [0.186, 0.409]}
-          - {after_s: 0.250, completion: 0.000, target: [0.997, 0.533]}
-          - {after_s: 0.066, completion: 0.021, target: [1.107, 0.273]}
-      - start: [1.107, 0.273]
-        target: [1.576, -0.352]
-        timeout_s: 27.5
+          - {after_s: 0.200, completion: 0.007, target: [3.856, 2.148]}
+          - {after_s: 0.166, completion: 0.000, target: [1.045, 1.553]}
+          - {after_s: 0.066, completion: 0.000, target: [1.703, 1.400]}
+          - {after_s: 0.033, completion: 0.000, target: [2.283, 1.632]}
+          - {after_s: 0.016, completion: 0.000, target: [2.998, 0.667]}
+          - {after_s: 0.033, completion: 0.009, target: [2.180, 1.781]}
+          - {after_s: 0.033, completion: 0.000, target: [1.613, 0.700]}
+          - {after_s: 0.866, completion: 0.932, target: [2.750, -2.534]}
+          - {after_s: 0.166, completion: 0.011, target: [1.734, 0.896]}
+          - {after_s: 0.033, completion: 0.000, target: [1.681, 1.557]}
+          - {after_s: 0.083, completion: 0.000, target: [-0.958, 0.594]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.545, -2.194]}
+          - {after_s: 0.250, completion: 0.035, target: [1.364, -0.230]}
+          - {after_s: 0.066, completion: 0.082, target: [1.374, 0.114]}
+      - start: [1.374, 0.114]
+        target: [1.243, 0.885]
+        timeout_s: 30.0
         changes:
-          - {after_s: 0.016, completion: 0.000, target: [1.335, 0.084]}
-          - {after_s: 0.583, completion: 0.962, target: [0.460, -1.442]}
-          - {after_s: 0.033, completion: 0.001, target: [0.521, 1.891]}
-          - {after_s: 0.016, completion: 0.000, target: [0.037, 0.183]}
-          - {after_s: 0.016, completion: 0.000, target: [2.593, -2.261]}
-          - {after_s: 0.233, completion: 0.022, target: [1.850, 0.319]}
-          - {after_s: 0.116, completion: 0.000, target: [0.380, 1.542]}
-          - {after_s: 0.050, completion: 0.000, target: [1.802, -0.094]}
-          - {after_s: 0.033, completion: 0.042, target: [1.735, -2.445]}
-          - {after_s: 0.066, completion: 0.010, target: [1.874, -1.564]}
-          - {after_s: 0.050, completion: 0.014, target: [2.405, -1.133]}
-          - {after_s: 0.050, completion: 0.024, target: [1.664, 2.191]}
-          - {after_s: 0.100, completion: 0.000, target: [2.909, -0.707]}
-          - {after_s: 0.083, completion: 0.042, target: [0.142, -2.303]}
-          - {after_s: 0.100, completion: 0.000, target: [2.663, -0.247]}
-          - {after_s: 0.033, completion: 0.023, target: [0.032, 0.732]}
-          - {after_s: 0.016, completion: 0.000, target: [1.639, -0.332]}
-          - {after_s: 0.033, completion: 0.000, target: [2.477, -0.903]}
-          - {after_s: 0.066, completion: 0.060, target: [1.211, -0.744]}
-          - {after_s: 0.050, completion: 0.000, target: [1.517, -0.530]}
-          - {after_s: 0.016, completion: 0.000, target: [2.512, -2.537]}
-          - {after_s: 0.150, completion: 0.056, target: [2.370, 1.761]}
-          - {after_s: 0.200, completion: 0.000, target: [2.314, -0.887]}
-          - {after_s: 0.016, completion: 0.039, target: [2.170, -0.724]}
-          - {after_s: 0.016, completion: 0.060, target: [3.992, 1.204]}
-          - {after_s: 0.066, completion: 0.001, target: [3.290, 0.164]}
-          - {after_s: 0.033, completion: 0.005, target: [1.799, -0.779]}
-          - {after_s: 0.316, completion: 0.000, target: [1.232, -0.998]}
-          - {after_s: 0.650, completion: 0.581, target: [1.680, -1.610]}
-          - {after_s: 0.050, completion: 0.007, target: [2.095, -0.740]}
-          - {after_s: 0.050, completion: 0.000, target: [1.098, -1.468]}
-          - {after_s: 0.100, completion: 0.143, target: [1.099, -1.723]}
-          - {after_s: 0.083, completion: 0.084, target: [3.023, -1.101]}
-          - {after_s: 0.083, completion: 0.000, target: [2.886, -2.100]}
-          - {after_s: 0.016, completion: 0.000, target: [2.661, -2.388]}
-          - {after_s: 0.066, completion: 0.000, target: [0.998, -0.871]}
-          - {after_s: 0.033, completion: 0.000, target: [0.989, -1.359]}
-      - start: [0.989, -1.359]
-        target: [2.345, -0.902]
-        timeout_s: 16.9
+          - {after_s: 0.016, completion: 0.000, target: [-2.070, -0.886]}
+          - {after_s: 0.583, completion: 0.107, target: [0.685, 2.519]}
+          - {after_s: 0.033, completion: 0.000, target: [2.400, 0.129]}
+          - {after_s: 0.016, completion: 0.000, target: [2.234, -0.207]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.086, 0.872]}
+          - {after_s: 0.233, completion: 0.147, target: [0.184, 0.194]}
+          - {after_s: 0.116, completion: 0.371, target: [0.950, 0.236]}
+          - {after_s: 0.050, completion: 0.000, target: [0.856, 1.119]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.073, 0.321]}
+          - {after_s: 0.066, completion: 0.179, target: [0.503, -0.042]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.372, 0.131]}
+          - {after_s: 0.050, completion: 0.173, target: [4.128, -2.730]}
+          - {after_s: 0.100, completion: 0.000, target: [0.725, -0.328]}
+          - {after_s: 0.083, completion: 0.000, target: [1.113, 0.729]}
+          - {after_s: 0.100, completion: 0.000, target: [-0.650, 0.361]}
+          - {after_s: 0.033, completion: 0.046, target: [2.502, -0.317]}
+          - {after_s: 0.016, completion: 0.000, target: [0.129, 0.674]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.815, 0.440]}
+          - {after_s: 0.066, completion: 0.059, target: [-1.011, -0.220]}
+          - {after_s: 0.050, completion: 0.005, target: [0.200, 0.132]}
+          - {after_s: 0.016, completion: 0.000, target: [-3.566, -1.929]}
+          - {after_s: 0.150, completion: 0.012, target: [-1.658, -0.678]}
+          - {after_s: 0.200, completion: 0.097, target: [-2.212, 2.086]}
+          - {after_s: 0.016, completion: 0.003, target: [4.234, -2.489]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.182, -0.009]}
+          - {after_s: 0.066, completion: 0.000, target: [-2.536, 0.600]}
+          - {after_s: 0.033, completion: 0.017, target: [0.624, 0.507]}
+          - {after_s: 0.316, completion: 0.000, target: [1.018, 0.068]}
+          - {after_s: 0.650, completion: 0.203, target: [-1.534, -0.397]}
+          - {after_s: 0.050, completion: 0.000, target: [-2.334, 1.089]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.007, -0.801]}
+          - {after_s: 0.100, completion: 0.075, target: [-0.380, 0.036]}
+          - {after_s: 0.083, completion: 0.000, target: [-0.226, 0.273]}
+          - {after_s: 0.083, completion: 0.000, target: [0.192, -0.822]}
+          - {after_s: 0.016, completion: 0.010, target: [0.924, 0.012]}
+          - {after_s: 0.066, completion: 0.072, target: [0.386, -0.412]}
+          - {after_s: 0.033, completion: 0.050, target: [0.387, -0.094]}
+      - start: [0.387, -0.094]
+        target: [-0.838, -0.833]
+        timeout_s: 13.8
         changes:
-          - {after_s: 0.016, completion: 0.000, target: [-0.843, -2.618]}
-          - {after_s: 0.016, completion: 0.000, target: [1.260, -0.867]}
-          - {after_s: 0.050, completion: 0.000, target: [0.960, -1.343]}
-      - start: [0.960, -1.343]
-        target: [1.159, -1.364]
-        timeout_s: 23.6
+          - {after_s: 0.016, completion: 0.000, target: [-0.273, 0.406]}
+          - {after_s: 0.016, completion: 0.000, target: [0.208, 0.109]}
+          - {after_s: 0.050, completion: 0.000, target: [0.372, -0.086]}
+      - start: [0.372, -0.086]
+        target: [0.528, 0.038]
+        timeout_s: 12.6
         changes:
-          - {after_s: 0.033, completion: 0.000, target: [0.992, 0.101]}
-          - {after_s: 0.016, completion: 0.000, target: [1.049, -1.800]}
-          - {after_s: 0.050, completion: 0.001, target: [1.125, -1.275]}
-          - {after_s: 0.066, completion: 0.034, target: [-2.331, 0.279]}
-          - {after_s: 0.050, completion: 0.000, target: [1.609, -1.717]}
-          - {after_s: 0.016, completion: 0.005, target: [2.972, 1.986]}
-          - {after_s: 0.133, completion: 0.006, target: [0.526, -1.341]}
-          - {after_s: 0.200, completion: 0.000, target: [1.108, -1.528]}
-          - {after_s: 0.050, completion: 0.000, target: [1.018, -1.200]}
-      - start: [1.018, -1.200]
-        target: [0.967, -1.267]
-        timeout_s: 35.6
+          - {after_s: 0.033, completion: 0.000, target: [0.282, 0.392]}
+          - {after_s: 0.016, completion: 0.000, target: [0.144, -0.063]}
+          - {after_s: 0.050, completion: 0.000, target: [1.005, -0.794]}
+          - {after_s: 0.066, completion: 0.000, target: [0.546, -0.696]}
+          - {after_s: 0.050, completion: 0.000, target: [1.208, 0.521]}
+          - {after_s: 0.016, completion: 0.000, target: [0.613, 0.181]}
+          - {after_s: 0.133, completion: 0.000, target: [0.202, 0.099]}
+          - {after_s: 0.200, completion: 0.000, target: [0.861, -0.196]}
+          - {after_s: 0.050, completion: 0.000, target: [0.406, 0.016]}
+      - start: [0.406, 0.016]
+        target: [0.490, 0.027]
+        timeout_s: 44.2
         changes:
-          - {after_s: 0.016, completion: 0.000, target: [0.759, 0.321]}
-          - {after_s: 0.066, completion: 0.000, target: [0.862, 0.037]}
-          - {after_s: 0.033, completion: 0.000, target: [2.110, -1.111]}
-          - {after_s: 0.066, completion: 0.000, target: [0.780, -1.089]}
-          - {after_s: 0.033, completion: 0.019, target: [2.196, -0.680]}
-          - {after_s: 0.233, completion: 0.054, target: [-0.081, 0.544]}
-          - {after_s: 0.033, completion: 0.001, target: [-0.700, -0.665]}
-          - {after_s: 0.100, completion: 0.000, target: [-0.318, -1.943]}
-          - {after_s: 0.066, completion: 0.000, target: [1.013, -1.695]}
-          - {after_s: 0.083, completion: 0.000, target: [1.068, -1.333]}
-          - {after_s: 0.050, completion: 0.000, target: [-0.104, -2.238]}
-          - {after_s: 0.733, completion: 0.334, target: [0.518, -1.463]}
-          - {after_s: 0.550, completion: 0.000, target: [-0.606, -0.686]}
-          - {after_s: 0.183, completion: 0.013, target: [0.488, -1.893]}
-          - {after_s: 0.216, completion: 0.000, target: [-0.501, -2.610]}
-          - {after_s: 0.033, completion: 0.000, target: [3.505, 2.632]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.699, -1.996]}
-          - {after_s: 0.100, completion: 0.000, target: [-0.686, 0.041]}
-          - {after_s: 0.050, completion: 0.005, target: [-0.210, -1.414]}
-          - {after_s: 0.033, completion: 0.011, target: [-0.110, -2.728]}
-          - {after_s: 0.316, completion: 0.000, target: [-0.663, -2.658]}
-          - {after_s: 0.033, completion: 0.016, target: [-0.225, -1.748]}
-          - {after_s: 0.133, completion: 0.000, target: [0.043, -1.909]}
-          - {after_s: 0.083, completion: 0.000, target: [1.977, -0.724]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.551, 1.705]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.928, -2.310]}
-          - {after_s: 0.116, completion: 0.000, target: [-0.284, -1.488]}
-          - {after_s: 0.466, completion: 0.382, target: [1.511, -2.561]}
-          - {after_s: 0.100, completion: 0.000, target: [-1.964, 0.162]}
-          - {after_s: 0.066, completion: 0.018, target: [2.995, -0.253]}
-          - {after_s: 0.033, completion: 0.006, target: [-1.362, -0.195]}
-          - {after_s: 0.183, completion: 0.081, target: [-0.152, -1.770]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.493, -0.989]}
-          - {after_s: 0.150, completion: 0.065, target: [1.654, -0.834]}
-          - {after_s: 0.016, completion: 0.000, target: [0.620, -0.671]}
-          - {after_s: 0.116, completion: 0.000, target: [0.833, -0.050]}
-          - {after_s: 0.400, completion: 0.165, target: [-0.712, -0.752]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.144, -0.501]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.094, 0.118]}
-          - {after_s: 0.266, completion: 0.543, target: [-0.590, -1.198]}
-          - {after_s: 0.083, completion: 0.000, target: [-1.783, 1.277]}
-          - {after_s: 0.033, completion: 0.009, target: [-2.348, 2.344]}
-          - {after_s: 0.033, completion: 0.007, target: [-0.185, 0.952]}
-          - {after_s: 0.100, completion: 0.111, target: [0.077, 0.234]}
-          - {after_s: 1.083, completion: 0.867, target: [3.188, -1.735]}
-          - {after_s: 0.083, completion: 0.004, target: [-0.618, 0.996]}
-          - {after_s: 0.116, completion: 0.000, target: [2.793, 0.363]}
-          - {after_s: 0.266, completion: 0.020, target: [-0.527, -0.253]}
-          - {after_s: 0.050, completion: 0.000, target: [0.916, 0.909]}
-          - {after_s: 0.050, completion: 0.023, target: [0.232, 0.933]}
-          - {after_s: 0.183, completion: 0.015, target: [1.402, 1.644]}
-          - {after_s: 0.050, completion: 0.018, target: [0.238, -0.043]}
-          - {after_s: 0.016, completion: 0.000, target: [0.121, 0.114]}
-          - {after_s: 0.016, completion: 0.000, target: [0.623, -0.739]}
-          - {after_s: 0.016, completion: 0.000, target: [0.307, -0.059]}
-          - {after_s: 0.033, completion: 0.000, target: [3.818, 2.631]}
-          - {after_s: 0.100, completion: 0.017, target: [1.039, -0.034]}
-          - {after_s: 0.033, completion: 0.010, target: [-0.589, -0.106]}
-          - {after_s: 0.016, completion: 0.000, target: [-2.012, 1.272]}
-          - {after_s: 0.016, completion: 0.000, target: [1.182, -0.184]}
-          - {after_s: 0.016, completion: 0.003, target: [-2.456, -0.935]}
-          - {after_s: 0.050, completion: 0.000, target: [0.851, 1.008]}
-          - {after_s: 0.050, completion: 0.050, target: [0.626, 1.103]}
-          - {after_s: 0.216, completion: 0.196, target: [-1.717, -0.640]}
-          - {after_s: 0.016, completion: 0.000, target: [0.992, 0.496]}
-          - {after_s: 0.333, completion: 0.000, target: [0.900, 0.756]}
-          - {after_s: 0.066, completion: 0.100, target: [1.590, 0.196]}
-          - {after_s: 0.200, completion: 0.095, target: [-0.909, -1.949]}
-          - {after_s: 0.050, completion: 0.000, target: [1.344, 1.575]}
-          - {after_s: 0.016, completion: 0.000, target: [-2.343, -0.140]}
-          - {after_s: 0.033, completion: 0.000, target: [1.847, 2.209]}
-          - {after_s: 0.016, completion: 0.000, target: [0.891, 0.199]}
-          - {after_s: 0.016, completion: 0.012, target: [-0.059, 1.257]}
-          - {after_s: 0.150, completion: 0.000, target: [1.916, -1.305]}
-          - {after_s: 0.066, completion: 0.015, target: [0.098, 0.040]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.963, 1.766]}
-          - {after_s: 0.016, completion: 0.000, target: [1.355, 0.897]}
-          - {after_s: 0.216, completion: 0.000, target: [1.656, 0.743]}
-          - {after_s: 0.366, completion: 0.508, target: [2.875, 0.395]}
-          - {after_s: 0.100, completion: 0.061, target: [0.691, 1.164]}
-          - {after_s: 0.066, completion: 0.000, target: [1.810, 0.680]}
-          - {after_s: 0.116, completion: 0.499, target: [0.245, -0.271]}
-          - {after_s: 0.116, completion: 0.000, target: [1.532, 1.098]}
-          - {after_s: 0.016, completion: 0.000, target: [0.859, 0.912]}
-          - {after_s: 0.100, completion: 0.000, target: [1.698, 0.727]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.284, -1.331]}
-          - {after_s: 0.016, completion: 0.000, target: [1.625, 0.450]}
-          - {after_s: 0.133, completion: 0.011, target: [1.860, 1.452]}
-          - {after_s: 0.150, completion: 0.000, target: [3.292, 1.429]}
-          - {after_s: 0.033, completion: 0.000, target: [0.087, 0.445]}
-          - {after_s: 0.050, completion: 0.007, target: [1.076, -0.196]}
-      - start: [1.076, -0.196]
-        target: [1.052, -0.150]
-        timeout_s: 27.5
+          - {after_s: 0.016, completion: 0.000, target: [-0.768, -0.087]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.027, -0.050]}
+          - {after_s: 0.033, completion: 0.000, target: [0.000, 0.325]}
+          - {after_s: 0.066, completion: 0.012, target: [-0.533, -0.686]}
+          - {after_s: 0.033, completion: 0.006, target: [-0.477, 0.089]}
+          - {after_s: 0.233, completion: 0.160, target: [-1.004, 0.166]}
+          - {after_s: 0.033, completion: 0.026, target: [-2.397, -2.641]}
+          - {after_s: 0.100, completion: 0.020, target: [1.024, -0.474]}
+          - {after_s: 0.066, completion: 0.000, target: [3.010, 0.499]}
+          - {after_s: 0.083, completion: 0.000, target: [-0.859, 0.840]}
+          - {after_s: 0.050, completion: 0.025, target: [-2.782, -0.378]}
+          - {after_s: 0.733, completion: 0.504, target: [-1.547, -0.316]}
+          - {after_s: 0.550, completion: 0.000, target: [-1.683, 2.571]}
+          - {after_s: 0.183, completion: 0.000, target: [-2.214, 0.066]}
+          - {after_s: 0.216, completion: 0.000, target: [-3.275, -0.181]}
+          - {after_s: 0.033, completion: 0.026, target: [-1.708, 0.036]}
+          - {after_s: 0.016, completion: 0.000, target: [1.678, 1.647]}
+          - {after_s: 0.100, completion: 0.002, target: [-2.440, -0.242]}
+          - {after_s: 0.050, completion: 0.012, target: [-1.365, 0.125]}
+          - {after_s: 0.033, completion: 0.006, target: [0.442, -0.416]}
+          - {after_s: 0.316, completion: 0.061, target: [-2.865, -0.225]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.848, -2.725]}
+          - {after_s: 0.133, completion: 0.007, target: [-0.921, 1.671]}
+          - {after_s: 0.083, completion: 0.025, target: [-1.805, -0.429]}
+          - {after_s: 0.033, completion: 0.057, target: [-2.384, -0.908]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.712, 0.876]}
+          - {after_s: 0.116, completion: 0.063, target: [-3.591, -1.396]}
+          - {after_s: 0.466, completion: 0.000, target: [0.225, 2.476]}
+          - {after_s: 0.100, completion: 0.000, target: [-1.722, -0.192]}
+          - {after_s: 0.066, completion: 0.000, target: [-2.590, -1.029]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.735, -0.762]}
+          - {after_s: 0.183, completion: 0.077, target: [-1.680, -0.327]}
+          - {after_s: 0.033, completion: 0.215, target: [-3.320, -1.349]}
+          - {after_s: 0.150, completion: 0.037, target: [-2.235, 0.115]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.083, -0.524]}
+          - {after_s: 0.116, completion: 0.194, target: [-2.271, -1.058]}
+          - {after_s: 0.400, completion: 0.640, target: [-1.680, -2.054]}
+          - {after_s: 0.033, completion: 0.019, target: [-1.821, -0.059]}
+          - {after_s: 0.016, completion: 0.000, target: [-3.017, -1.568]}
+          - {after_s: 0.266, completion: 0.292, target: [0.563, 2.688]}
+          - {after_s: 0.083, completion: 0.000, target: [-3.063, -2.466]}
+          - {after_s: 0.033, completion: 0.036, target: [-1.698, -0.777]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.969, -0.990]}
+          - {after_s: 0.100, completion: 0.029, target: [-2.862, -1.438]}
+          - {after_s: 1.083, completion: 0.995, target: [0.444, 0.819]}
+          - {after_s: 0.083, completion: 0.000, target: [-3.127, -1.009]}
+          - {after_s: 0.116, completion: 0.003, target: [-4.232, -2.386]}
+          - {after_s: 0.266, completion: 0.000, target: [-2.961, -1.258]}
+          - {after_s: 0.050, completion: 0.096, target: [-3.282, -1.988]}
+          - {after_s: 0.050, completion: 0.026, target: [-2.953, -0.266]}
+          - {after_s: 0.183, completion: 0.000, target: [-0.239, -1.486]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.348, -1.474]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.650, -1.397]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.809, -1.152]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.919, -1.328]}
+          - {after_s: 0.033, completion: 0.000, target: [-3.021, -1.265]}
+          - {after_s: 0.100, completion: 0.108, target: [-4.122, -1.435]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.815, -1.447]}
+          - {after_s: 0.016, completion: 0.001, target: [-2.664, -1.569]}
+          - {after_s: 0.016, completion: 0.000, target: [-3.578, -1.613]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.951, -1.350]}
+          - {after_s: 0.050, completion: 0.006, target: [-2.857, -1.589]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.578, -1.852]}
+          - {after_s: 0.216, completion: 0.062, target: [-0.967, 0.191]}
+          - {after_s: 0.016, completion: 0.003, target: [-3.383, -1.609]}
+          - {after_s: 0.333, completion: 0.000, target: [-3.272, 0.782]}
+          - {after_s: 0.066, completion: 0.000, target: [-2.761, -1.098]}
+          - {after_s: 0.200, completion: 0.000, target: [4.214, 1.881]}
+          - {after_s: 0.050, completion: 0.000, target: [-3.128, -2.594]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.811, 2.514]}
+          - {after_s: 0.033, completion: 0.002, target: [-2.793, -0.896]}
+          - {after_s: 0.016, completion: 0.011, target: [-2.958, -1.495]}
+          - {after_s: 0.016, completion: 0.000, target: [2.962, -1.220]}
+          - {after_s: 0.150, completion: 0.004, target: [-0.570, -2.189]}
+          - {after_s: 0.066, completion: 0.006, target: [-2.255, 0.426]}
+          - {after_s: 0.016, completion: 0.005, target: [-2.470, -1.167]}
+          - {after_s: 0.016, completion: 0.038, target: [-2.975, -0.502]}
+          - {after_s: 0.216, completion: 0.044, target: [-1.147, -1.373]}
+          - {after_s: 0.366, completion: 0.106, target: [-2.448, -0.944]}
+          - {after_s: 0.100, completion: 0.000, target: [-2.832, -1.500]}
+          - {after_s: 0.066, completion: 0.000, target: [-1.807, -0.937]}
+          - {after_s: 0.116, completion: 0.234, target: [-3.042, -2.437]}
+          - {after_s: 0.116, completion: 0.000, target: [-3.912, -1.340]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.124, -0.931]}
+          - {after_s: 0.100, completion: 0.000, target: [-1.583, -0.718]}
+          - {after_s: 0.033, completion: 0.031, target: [0.299, -0.509]}
+          - {after_s: 0.016, completion: 0.004, target: [-2.229, -1.431]}
+          - {after_s: 0.133, completion: 0.000, target: [-1.515, -1.119]}
+          - {after_s: 0.150, completion: 0.176, target: [0.999, -0.365]}
+          - {after_s: 0.033, completion: 0.004, target: [2.221, -2.399]}
+          - {after_s: 0.050, completion: 0.008, target: [-1.006, -1.843]}
+      - start: [-1.006, -1.843]
+        target: [-0.969, -1.880]
+        timeout_s: 33.5
         changes:
-          - {after_s: 0.083, completion: 0.000, target: [1.257, -1.135]}
-          - {after_s: 0.033, completion: 0.000, target: [2.098, -0.169]}
-          - {after_s: 0.016, completion: 0.000, target: [0.961, -0.020]}
-          - {after_s: 0.083, completion: 0.076, target: [0.684, -0.101]}
-          - {after_s: 0.016, completion: 0.004, target: [1.163, -0.870]}
-          - {after_s: 0.083, completion: 0.000, target: [1.117, -0.166]}
-          - {after_s: 0.050, completion: 0.000, target: [1.076, -0.246]}
-          - {after_s: 0.083, completion: 0.000, target: [1.125, 0.551]}
-          - {after_s: 0.116, completion: 0.000, target: [0.632, -0.829]}
-          - {after_s: 0.133, completion: 0.000, target: [0.079, 1.568]}
-          - {after_s: 0.066, completion: 0.000, target: [-0.081, -0.278]}
-          - {after_s: 0.083, completion: 0.012, target: [1.366, -0.142]}
-          - {after_s: 0.066, completion: 0.000, target: [1.538, -0.746]}
-          - {after_s: 0.133, completion: 0.000, target: [0.806, 0.743]}
-          - {after_s: 0.500, completion: 0.140, target: [1.090, 0.070]}
-          - {after_s: 0.033, completion: 0.070, target: [-1.274, -2.059]}
-          - {after_s: 0.200, completion: 0.000, target: [1.623, 0.274]}
-          - {after_s: 0.033, completion: 0.000, target: [1.113, -0.232]}
-          - {after_s: 0.033, completion: 0.000, target: [3.682, 1.323]}
-          - {after_s: 0.083, completion: 0.000, target: [1.363, 0.067]}
-          - {after_s: 0.050, completion: 0.000, target: [2.031, -1.123]}
-          - {after_s: 0.083, completion: 0.000, target: [1.893, 2.202]}
-          - {after_s: 0.116, completion: 0.019, target: [0.450, 0.075]}
-          - {after_s: 0.050, completion: 0.000, target: [0.587, -0.299]}
-          - {after_s: 0.066, completion: 0.000, target: [-3.059, 2.472]}
-          - {after_s: 0.283, completion: 0.011, target: [2.626, 0.235]}
-          - {after_s: 0.066, completion: 0.000, target: [0.760, 0.679]}
-      - start: [0.760, 0.679]
-        target: [0.646, 0.614]
-        timeout_s: 23.0
+          - {after_s: 0.083, completion: 0.000, target: [-1.250, -2.496]}
+          - {after_s: 0.033, completion: 0.001, target: [2.177, -1.540]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.012, -1.568]}
+          - {after_s: 0.083, completion: 0.000, target: [-0.745, -1.164]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.165, -2.021]}
+          - {after_s: 0.083, completion: 0.039, target: [4.146, -1.867]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.192, -2.713]}
+          - {after_s: 0.083, completion: 0.028, target: [-0.743, -1.396]}
+          - {after_s: 0.116, completion: 0.000, target: [-1.155, -2.209]}
+          - {after_s: 0.133, completion: 0.118, target: [4.186, 2.467]}
+          - {after_s: 0.066, completion: 0.000, target: [-2.776, -0.048]}
+          - {after_s: 0.083, completion: 0.000, target: [-0.996, -1.816]}
+          - {after_s: 0.066, completion: 0.000, target: [-1.772, -0.917]}
+          - {after_s: 0.133, completion: 0.010, target: [3.239, -0.687]}
+          - {after_s: 0.500, completion: 0.035, target: [-2.206, 2.065]}
+          - {after_s: 0.033, completion: 0.002, target: [-2.655, -0.938]}
+          - {after_s: 0.200, completion: 0.000, target: [-1.768, -2.123]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.144, -2.329]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.688, 0.592]}
+          - {after_s: 0.083, completion: 0.006, target: [-2.079, -0.909]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.601, -0.713]}
+          - {after_s: 0.083, completion: 0.072, target: [0.034, -1.974]}
+          - {after_s: 0.116, completion: 0.000, target: [-2.967, 1.750]}
+          - {after_s: 0.050, completion: 0.007, target: [-0.448, -0.728]}
+          - {after_s: 0.066, completion: 0.079, target: [-0.006, -2.499]}
+          - {after_s: 0.283, completion: 0.000, target: [0.124, -0.936]}
+          - {after_s: 0.066, completion: 0.045, target: [-0.477, -0.858]}
+      - start: [-0.477, -0.858]
+        target: [-0.589, -0.926]
+        timeout_s: 17.4
         changes:
-          - {after_s: 0.016, completion: 0.000, target: [-0.771, 0.196]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.748, 0.617]}
-          - {after_s: 0.050, completion: 0.000, target: [0.921, 0.774]}
-          - {after_s: 0.033, completion: 0.000, target: [0.887, 1.401]}
-          - {after_s: 0.350, completion: 0.123, target: [-2.836, 0.394]}
-          - {after_s: 0.016, completion: 0.000, target: [0.747, 1.021]}
-      - start: [0.747, 1.021]
-        target: [0.743, 1.050]
-        timeout_s: 38.9
+          - {after_s: 0.016, completion: 0.000, target: [-0.657, 1.006]}
+          - {after_s: 0.033, completion: 0.000, target: [0.517, 0.755]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.058, -1.056]}
+          - {after_s: 0.033, completion: 0.002, target: [-1.650, 1.631]}
+          - {after_s: 0.350, completion: 0.062, target: [-0.490, -0.510]}
+          - {after_s: 0.016, completion: 0.063, target: [-0.684, -0.383]}
+      - start: [-0.684, -0.383]
+        target: [-0.694, -0.356]
+        timeout_s: 39.6
         changes:
-          - {after_s: 0.033, completion: 0.000, target: [1.031, 0.992]}
-          - {after_s: 1.666, completion: 0.999, target: [1.998, 0.250]}
-          - {after_s: 0.383, completion: 0.111, target: [1.800, 2.171]}
-          - {after_s: 0.033, completion: 0.000, target: [0.186, 0.580]}
-          - {after_s: 0.016, completion: 0.000, target: [0.958, 2.439]}
-          - {after_s: 0.116, completion: 0.000, target: [1.204, 0.859]}
-          - {after_s: 0.100, completion: 0.000, target: [3.418, 1.593]}
-          - {after_s: 0.016, completion: 0.004, target: [1.214, 1.779]}
-          - {after_s: 0.066, completion: 0.000, target: [0.996, 1.029]}
-          - {after_s: 0.066, completion: 0.000, target: [1.610, 0.711]}
-          - {after_s: 0.150, completion: 0.224, target: [-0.068, 0.235]}
-          - {after_s: 0.133, completion: 0.000, target: [1.018, 1.267]}
-          - {after_s: 0.016, completion: 0.000, target: [0.474, 1.169]}
-          - {after_s: 0.150, completion: 0.000, target: [-0.733, -0.247]}
-          - {after_s: 0.016, completion: 0.001, target: [1.516, 0.737]}
-          - {after_s: 0.016, completion: 0.035, target: [-2.207, 0.445]}
-          - {after_s: 0.300, completion: 0.045, target: [1.921, 1.454]}
-          - {after_s: 0.033, completion: 0.000, target: [1.702, 0.141]}
-          - {after_s: 0.033, completion: 0.000, target: [1.614, 0.208]}
-          - {after_s: 0.450, completion: 0.000, target: [0.863, -0.026]}
-          - {after_s: 0.133, completion: 0.121, target: [2.340, -0.097]}
-          - {after_s: 0.166, completion: 0.045, target: [1.278, -0.120]}
-          - {after_s: 0.083, completion: 0.157, target: [-1.100, -0.620]}
-          - {after_s: 0.016, completion: 0.000, target: [1.367, -0.255]}
-          - {after_s: 0.166, completion: 0.372, target: [1.079, 0.516]}
-          - {after_s: 0.050, completion: 0.000, target: [1.761, 0.037]}
-          - {after_s: 0.233, completion: 0.178, target: [-1.670, -2.041]}
-          - {after_s: 0.016, completion: 0.000, target: [0.835, 0.421]}
-          - {after_s: 0.033, completion: 0.000, target: [1.396, -0.084]}
-          - {after_s: 0.283, completion: 0.000, target: [1.906, -0.616]}
-          - {after_s: 0.050, completion: 0.006, target: [2.823, 0.599]}
-          - {after_s: 0.066, completion: 0.009, target: [0.968, 0.405]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.956, -0.568]}
-          - {after_s: 0.050, completion: 0.000, target: [1.054, 0.193]}
-          - {after_s: 0.116, completion: 0.000, target: [-1.086, 0.012]}
-          - {after_s: 0.150, completion: 0.011, target: [1.544, -0.467]}
-          - {after_s: 0.016, completion: 0.000, target: [1.854, -0.326]}
-          - {after_s: 0.116, completion: 0.000, target: [-2.507, -1.829]}
-          - {after_s: 0.016, completion: 0.001, target: [-0.139, 0.302]}
-          - {after_s: 0.050, completion: 0.012, target: [2.552, -0.705]}
-          - {after_s: 0.033, completion: 0.000, target: [1.851, 0.092]}
-          - {after_s: 0.050, completion: 0.000, target: [-3.400, -2.395]}
-          - {after_s: 0.016, completion: 0.001, target: [1.418, -0.157]}
-          - {after_s: 0.033, completion: 0.096, target: [0.450, -0.447]}
-          - {after_s: 0.016, completion: 0.004, target: [0.371, 0.201]}
-          - {after_s: 0.083, completion: 0.023, target: [2.193, 1.804]}
-          - {after_s: 0.083, completion: 0.000, target: [1.779, 0.046]}
-          - {after_s: 0.100, completion: 0.000, target: [-3.729, -2.747]}
-          - {after_s: 0.133, completion: 0.002, target: [3.832, 1.673]}
-          - {after_s: 0.416, completion: 0.008, target: [0.624, 1.129]}
-          - {after_s: 0.100, completion: 0.017, target: [1.210, 0.278]}
-          - {after_s: 0.183, completion: 0.048, target: [1.378, 0.758]}
-          - {after_s: 0.033, completion: 0.045, target: [0.828, -2.104]}
-          - {after_s: 0.050, completion: 0.000, target: [1.364, 0.416]}
-      - start: [1.364, 0.416]
-        target: [1.669, 0.403]
+          - {after_s: 0.033, completion: 0.000, target: [0.377, -0.509]}
+          - {after_s: 1.666, completion: 1.000, target: [0.613, -0.559]}
+          - {after_s: 0.383, completion: 0.612, target: [-0.075, -0.222]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.370, -0.371]}
+          - {after_s: 0.016, completion: 0.000, target: [2.626, 2.473]}
+          - {after_s: 0.116, completion: 0.007, target: [0.726, -0.948]}
+          - {after_s: 0.100, completion: 0.000, target: [0.846, -0.553]}
+          - {after_s: 0.016, completion: 0.047, target: [0.780, -0.481]}
+          - {after_s: 0.066, completion: 0.250, target: [-0.305, 0.116]}
+          - {after_s: 0.066, completion: 0.000, target: [2.074, -1.513]}
+          - {after_s: 0.150, completion: 0.021, target: [-1.509, -1.296]}
+          - {after_s: 0.133, completion: 0.000, target: [-0.386, -1.386]}
+          - {after_s: 0.016, completion: 0.000, target: [3.228, -2.610]}
+          - {after_s: 0.150, completion: 0.018, target: [-0.193, -0.098]}
+          - {after_s: 0.016, completion: 0.000, target: [1.052, 1.813]}
+          - {after_s: 0.016, completion: 0.000, target: [0.119, 0.559]}
+          - {after_s: 0.300, completion: 0.000, target: [0.417, 0.465]}
+          - {after_s: 0.033, completion: 0.002, target: [1.234, -0.560]}
+          - {after_s: 0.033, completion: 0.008, target: [0.133, -0.640]}
+          - {after_s: 0.450, completion: 0.234, target: [1.291, -0.779]}
+          - {after_s: 0.133, completion: 0.000, target: [0.598, -0.963]}
+          - {after_s: 0.166, completion: 0.055, target: [0.395, 0.052]}
+          - {after_s: 0.083, completion: 0.000, target: [-0.515, -1.671]}
+          - {after_s: 0.016, completion: 0.008, target: [-4.014, 2.628]}
+          - {after_s: 0.166, completion: 0.011, target: [1.346, -0.780]}
+          - {after_s: 0.050, completion: 0.000, target: [1.957, -1.315]}
+          - {after_s: 0.233, completion: 0.000, target: [2.984, -1.399]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.729, 0.245]}
+          - {after_s: 0.033, completion: 0.002, target: [0.751, -2.169]}
+          - {after_s: 0.283, completion: 0.048, target: [-0.248, -0.217]}
+          - {after_s: 0.050, completion: 0.000, target: [0.663, -2.055]}
+          - {after_s: 0.066, completion: 0.040, target: [0.360, -1.131]}
+          - {after_s: 0.016, completion: 0.032, target: [-0.279, -1.380]}
+          - {after_s: 0.050, completion: 0.032, target: [-0.485, -2.352]}
+          - {after_s: 0.116, completion: 0.055, target: [0.994, -2.361]}
+          - {after_s: 0.150, completion: 0.098, target: [0.196, -0.978]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.117, -0.454]}
+          - {after_s: 0.116, completion: 0.000, target: [-0.559, -1.273]}
+          - {after_s: 0.016, completion: 0.000, target: [0.270, -1.938]}
+          - {after_s: 0.050, completion: 0.111, target: [0.394, -1.367]}
+          - {after_s: 0.033, completion: 0.000, target: [1.037, -2.499]}
+          - {after_s: 0.050, completion: 0.038, target: [0.906, -1.644]}
+          - {after_s: 0.016, completion: 0.006, target: [0.179, -2.377]}
+          - {after_s: 0.033, completion: 0.048, target: [0.497, -1.737]}
+          - {after_s: 0.016, completion: 0.043, target: [0.507, 0.090]}
+          - {after_s: 0.083, completion: 0.000, target: [0.516, -1.644]}
+          - {after_s: 0.083, completion: 0.000, target: [0.767, -2.223]}
+          - {after_s: 0.100, completion: 0.124, target: [-1.799, -2.162]}
+          - {after_s: 0.133, completion: 0.000, target: [-2.288, 0.038]}
+          - {after_s: 0.416, completion: 0.000, target: [0.246, -2.486]}
+          - {after_s: 0.100, completion: 0.042, target: [-1.512, 2.100]}
+          - {after_s: 0.183, completion: 0.008, target: [-3.094, 0.564]}
+          - {after_s: 0.033, completion: 0.005, target: [-0.549, -2.419]}
+          - {after_s: 0.050, completion: 0.034, target: [-0.040, -2.096]}
+      - start: [-0.040, -2.096]
+        target: [0.209, -2.273]
         timeout_s: 9.2
         changes:
-          - {after_s: 0.066, completion: 0.000, target: [1.379, 0.415]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.028, -2.105]}

@@ -28,3118 +28,3118 @@ measured:
   - robot: blue 0
     tasks:
       - start: [-3.945, -1.726]
-        target: [-3.952, -1.787]
-        timeout_s: 44.3
-        changes:
-          - {after_s: 0.016, completion: 0.000, target: [-3.844, -2.370]}
-          - {after_s: 0.116, completion: 0.008, target: [-2.897, -1.441]}
-          - {after_s: 0.066, completion: 0.000, target: [-3.989, -2.393]}
-          - {after_s: 0.033, completion: 0.020, target: [-3.788, -2.516]}
-          - {after_s: 0.100, completion: 0.052, target: [-3.475, -1.216]}
-          - {after_s: 1.000, completion: 0.819, target: [-4.024, -1.831]}
-          - {after_s: 0.066, completion: 0.000, target: [-3.288, -1.577]}
-          - {after_s: 0.050, completion: 0.000, target: [-3.479, -1.370]}
-          - {after_s: 0.083, completion: 0.000, target: [-2.077, -2.151]}
-          - {after_s: 0.033, completion: 0.000, target: [-2.873, 0.455]}
-          - {after_s: 0.200, completion: 0.033, target: [-0.597, -2.190]}
-          - {after_s: 0.050, completion: 0.001, target: [-3.183, -1.362]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.345, -1.874]}
-          - {after_s: 0.066, completion: 0.004, target: [-2.989, -0.917]}
-          - {after_s: 0.250, completion: 0.499, target: [0.388, 1.126]}
-          - {after_s: 0.050, completion: 0.013, target: [2.353, 0.411]}
-          - {after_s: 0.066, completion: 0.012, target: [2.305, 1.242]}
-          - {after_s: 0.066, completion: 0.013, target: [-2.722, 1.948]}
-          - {after_s: 0.016, completion: 0.003, target: [-2.223, -1.968]}
-          - {after_s: 0.500, completion: 0.213, target: [-2.851, 1.789]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.661, -0.605]}
-          - {after_s: 0.116, completion: 0.049, target: [-2.073, -1.458]}
-          - {after_s: 0.016, completion: 0.039, target: [-2.208, -0.926]}
-          - {after_s: 0.083, completion: 0.000, target: [-2.056, -0.865]}
-          - {after_s: 0.083, completion: 0.000, target: [-1.957, -1.014]}
-          - {after_s: 0.033, completion: 0.000, target: [-2.807, -2.438]}
-          - {after_s: 0.066, completion: 0.000, target: [-0.301, -2.154]}
-          - {after_s: 0.133, completion: 0.042, target: [-2.485, -2.200]}
-          - {after_s: 0.066, completion: 0.000, target: [-2.245, -1.091]}
-          - {after_s: 0.083, completion: 0.000, target: [-2.586, -0.744]}
-          - {after_s: 0.083, completion: 0.000, target: [-1.868, -0.406]}
-          - {after_s: 0.016, completion: 0.000, target: [0.211, 1.586]}
-          - {after_s: 0.016, completion: 0.000, target: [-2.248, -0.366]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.843, -1.639]}
-          - {after_s: 0.016, completion: 0.007, target: [1.341, 0.254]}
-          - {after_s: 0.083, completion: 0.002, target: [-1.208, -1.833]}
-          - {after_s: 0.016, completion: 0.007, target: [-0.146, -0.947]}
-          - {after_s: 0.016, completion: 0.002, target: [-1.961, -1.411]}
-          - {after_s: 0.050, completion: 0.000, target: [-2.433, -2.390]}
-          - {after_s: 0.016, completion: 0.000, target: [-2.001, -1.448]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.545, -0.794]}
-          - {after_s: 0.050, completion: 0.000, target: [-0.038, -1.468]}
-          - {after_s: 0.266, completion: 0.073, target: [-1.638, -1.785]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.113, -1.823]}
-          - {after_s: 0.083, completion: 0.087, target: [-1.423, -2.178]}
-          - {after_s: 0.066, completion: 0.008, target: [-2.377, -1.406]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.176, 2.422]}
-          - {after_s: 0.250, completion: 0.000, target: [-0.577, -1.003]}
-          - {after_s: 0.050, completion: 0.038, target: [1.266, 0.364]}
-          - {after_s: 0.016, completion: 0.003, target: [-2.307, -1.420]}
-          - {after_s: 0.050, completion: 0.000, target: [-0.927, 0.415]}
-          - {after_s: 0.033, completion: 0.008, target: [0.001, -2.268]}
-          - {after_s: 0.083, completion: 0.009, target: [-0.433, -1.907]}
-          - {after_s: 0.016, completion: 0.002, target: [-0.179, -1.014]}
-          - {after_s: 0.083, completion: 0.070, target: [0.638, -1.183]}
-          - {after_s: 0.033, completion: 0.017, target: [-0.512, 0.048]}
-          - {after_s: 0.300, completion: 0.159, target: [-1.089, 1.553]}
-          - {after_s: 0.050, completion: 0.017, target: [-0.835, -1.911]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.530, -1.392]}
-          - {after_s: 0.100, completion: 0.000, target: [-0.918, -1.090]}
-          - {after_s: 0.133, completion: 0.000, target: [-1.281, -0.219]}
-          - {after_s: 0.150, completion: 0.029, target: [0.072, -2.326]}
-          - {after_s: 0.116, completion: 0.000, target: [1.305, -1.973]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.967, -0.003]}
-          - {after_s: 0.016, completion: 0.011, target: [-1.142, -1.234]}
-          - {after_s: 0.350, completion: 0.032, target: [-0.847, -0.713]}
-          - {after_s: 0.066, completion: 0.123, target: [-1.776, -2.075]}
-          - {after_s: 0.050, completion: 0.021, target: [-1.386, 2.329]}
-          - {after_s: 0.100, completion: 0.000, target: [-0.361, -0.694]}
-          - {after_s: 0.033, completion: 0.000, target: [-2.824, 2.682]}
-          - {after_s: 0.033, completion: 0.001, target: [-0.146, 2.247]}
-          - {after_s: 0.283, completion: 0.000, target: [4.228, -1.811]}
-          - {after_s: 0.050, completion: 0.000, target: [-1.022, -1.673]}
-          - {after_s: 0.033, completion: 0.000, target: [-3.858, -1.743]}
-          - {after_s: 0.100, completion: 0.006, target: [-0.345, -0.431]}
-          - {after_s: 0.016, completion: 0.000, target: [2.241, 1.815]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.096, -0.151]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.948, 0.330]}
-          - {after_s: 0.016, completion: 0.002, target: [-1.101, -0.622]}
-          - {after_s: 0.083, completion: 0.000, target: [-1.546, 1.353]}
-          - {after_s: 0.033, completion: 0.005, target: [-1.035, -0.662]}
-          - {after_s: 0.083, completion: 0.000, target: [-2.118, -0.144]}
-          - {after_s: 0.016, completion: 0.004, target: [-1.279, -1.721]}
-          - {after_s: 0.116, completion: 0.000, target: [0.496, 2.339]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.174, -0.440]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.242, -0.641]}
-          - {after_s: 0.033, completion: 0.000, target: [2.806, -0.261]}
-          - {after_s: 0.083, completion: 0.000, target: [0.304, -0.497]}
-          - {after_s: 0.050, completion: 0.004, target: [-0.812, -1.235]}
-          - {after_s: 0.100, completion: 0.038, target: [-0.480, -0.010]}
-          - {after_s: 0.250, completion: 0.067, target: [-0.494, -0.908]}
-          - {after_s: 0.033, completion: 0.036, target: [-1.310, -0.263]}
-          - {after_s: 0.083, completion: 0.000, target: [-2.237, -2.221]}
-          - {after_s: 0.066, completion: 0.000, target: [1.552, -1.049]}
-          - {after_s: 0.150, completion: 0.033, target: [1.501, -1.307]}
-          - {after_s: 0.016, completion: 0.005, target: [-0.744, -1.106]}
-          - {after_s: 0.016, completion: 0.000, target: [-2.134, -2.499]}
-          - {after_s: 0.066, completion: 0.000, target: [-2.788, 1.933]}
-          - {after_s: 0.050, completion: 0.000, target: [-3.011, 0.763]}
-          - {after_s: 0.066, completion: 0.000, target: [-1.039, -0.515]}
-          - {after_s: 0.050, completion: 0.000, target: [4.024, 1.586]}
-          - {after_s: 0.116, completion: 0.009, target: [-2.145, -2.153]}
-          - {after_s: 0.033, completion: 0.000, target: [0.413, -1.720]}
-          - {after_s: 0.150, completion: 0.031, target: [-1.253, -0.149]}
-          - {after_s: 0.083, completion: 0.000, target: [-0.455, -0.683]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.003, -0.145]}
-          - {after_s: 0.016, completion: 0.005, target: [0.005, -0.974]}
-          - {after_s: 0.016, completion: 0.020, target: [-4.095, 2.369]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.028, -0.543]}
-          - {after_s: 0.033, completion: 0.051, target: [-4.188, 1.382]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.477, -0.129]}
-          - {after_s: 0.150, completion: 0.000, target: [0.048, -0.682]}
-          - {after_s: 0.066, completion: 0.051, target: [-0.907, -0.491]}
-          - {after_s: 0.133, completion: 0.000, target: [0.378, -0.490]}
-          - {after_s: 0.033, completion: 0.009, target: [0.592, 0.379]}
-          - {after_s: 0.066, completion: 0.008, target: [0.685, 0.185]}
-          - {after_s: 0.033, completion: 0.005, target: [-0.447, -0.316]}
-          - {after_s: 0.400, completion: 0.374, target: [0.495, -1.720]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.399, -0.952]}
-          - {after_s: 0.150, completion: 0.000, target: [-1.130, -0.239]}
-          - {after_s: 0.283, completion: 0.341, target: [-1.645, -0.360]}
-          - {after_s: 0.050, completion: 0.067, target: [-0.093, 0.945]}
-          - {after_s: 0.033, completion: 0.000, target: [0.163, 0.619]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.014, 1.966]}
-          - {after_s: 0.200, completion: 0.035, target: [-1.004, -0.403]}
-          - {after_s: 0.166, completion: 0.000, target: [-1.493, 0.366]}
-          - {after_s: 0.066, completion: 0.103, target: [-0.492, 0.295]}
-          - {after_s: 0.116, completion: 0.000, target: [-1.263, -1.133]}
-          - {after_s: 0.100, completion: 0.000, target: [-1.571, 0.089]}
-          - {after_s: 0.050, completion: 0.220, target: [-2.531, -0.225]}
-          - {after_s: 0.033, completion: 0.007, target: [-1.555, -0.508]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.154, -0.582]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.513, 1.076]}
-          - {after_s: 0.133, completion: 0.028, target: [-1.646, 0.206]}
-      - start: [-1.646, 0.206]
-        target: [-0.872, -0.141]
-        timeout_s: 34.7
-        changes:
-          - {after_s: 0.033, completion: 0.000, target: [-3.473, 1.413]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.032, -0.783]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.985, -0.768]}
-          - {after_s: 0.250, completion: 0.049, target: [-1.130, -0.759]}
-          - {after_s: 0.083, completion: 0.038, target: [-2.833, -0.131]}
-          - {after_s: 0.033, completion: 0.008, target: [1.428, 2.163]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.271, 0.271]}
-          - {after_s: 0.533, completion: 0.000, target: [-1.351, -0.711]}
-          - {after_s: 0.883, completion: 0.630, target: [-0.405, -1.236]}
-          - {after_s: 0.133, completion: 0.037, target: [-0.762, 0.466]}
-          - {after_s: 0.283, completion: 0.000, target: [-0.988, -0.707]}
-          - {after_s: 0.083, completion: 0.016, target: [-0.163, -1.483]}
-          - {after_s: 0.033, completion: 0.009, target: [-0.194, 2.086]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.574, -1.562]}
-          - {after_s: 0.033, completion: 0.011, target: [-1.925, -2.441]}
-          - {after_s: 0.050, completion: 0.000, target: [-1.345, -1.076]}
-          - {after_s: 0.050, completion: 0.000, target: [0.242, 0.463]}
-          - {after_s: 0.050, completion: 0.005, target: [-0.997, -0.556]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.954, -0.858]}
-          - {after_s: 0.100, completion: 0.000, target: [-1.492, -1.683]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.619, -1.670]}
-          - {after_s: 0.050, completion: 0.000, target: [-0.520, -0.454]}
-          - {after_s: 0.300, completion: 0.057, target: [-2.894, 1.869]}
-          - {after_s: 0.583, completion: 0.106, target: [-0.970, -1.568]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.703, -1.770]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.851, -0.227]}
-          - {after_s: 0.216, completion: 0.000, target: [-1.643, -2.542]}
-          - {after_s: 0.066, completion: 0.000, target: [-1.184, -0.144]}
-          - {after_s: 0.050, completion: 0.000, target: [-1.644, 0.805]}
-          - {after_s: 0.016, completion: 0.014, target: [1.967, -1.604]}
-          - {after_s: 0.116, completion: 0.000, target: [-1.577, -0.128]}
-          - {after_s: 0.066, completion: 0.000, target: [2.242, -2.006]}
-          - {after_s: 0.033, completion: 0.000, target: [3.584, 1.521]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.665, -0.505]}
-          - {after_s: 0.166, completion: 0.000, target: [-3.943, -2.019]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.411, 0.325]}
-          - {after_s: 0.416, completion: 0.113, target: [-2.641, -1.402]}
-          - {after_s: 0.066, completion: 0.003, target: [-0.983, 0.700]}
-          - {after_s: 0.083, completion: 0.000, target: [-2.385, -0.214]}
-          - {after_s: 0.166, completion: 0.066, target: [-0.713, 0.781]}
-          - {after_s: 0.100, completion: 0.000, target: [-1.635, 0.360]}
-      - start: [-1.635, 0.360]
-        target: [-1.635, 0.330]
-        timeout_s: 28.8
-        changes:
-          - {after_s: 0.016, completion: 0.000, target: [2.167, -2.258]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.025, -1.198]}
-          - {after_s: 0.116, completion: 0.005, target: [-1.528, 0.957]}
-          - {after_s: 0.266, completion: 0.000, target: [-1.872, -0.350]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.929, -0.885]}
-          - {after_s: 0.100, completion: 0.000, target: [-1.248, 1.134]}
-          - {after_s: 0.316, completion: 0.194, target: [-2.207, 0.991]}
-          - {after_s: 0.283, completion: 0.067, target: [-1.274, 2.236]}
-          - {after_s: 0.016, completion: 0.011, target: [-1.456, 1.053]}
-      - start: [-1.456, 1.053]
-        target: [-1.892, 0.966]
-        timeout_s: 34.5
-        changes:
-          - {after_s: 0.033, completion: 0.000, target: [0.369, 1.208]}
-          - {after_s: 0.100, completion: 0.000, target: [-1.505, 0.826]}
-          - {after_s: 0.100, completion: 0.000, target: [-4.071, 1.496]}
-          - {after_s: 0.100, completion: 0.000, target: [-0.907, 0.183]}
-          - {after_s: 0.166, completion: 0.026, target: [-0.892, 0.191]}
-          - {after_s: 0.033, completion: 0.012, target: [0.487, 2.518]}
-          - {after_s: 0.050, completion: 0.000, target: [-2.822, 1.152]}
-          - {after_s: 0.016, completion: 0.000, target: [1.754, 1.173]}
-          - {after_s: 0.066, completion: 0.004, target: [-0.725, 1.438]}
-          - {after_s: 0.050, completion: 0.000, target: [-1.521, 1.321]}
-          - {after_s: 0.033, completion: 0.000, target: [-2.000, 1.181]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.404, 0.645]}
-          - {after_s: 0.083, completion: 0.091, target: [-2.128, 2.361]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.519, 0.873]}
-          - {after_s: 0.233, completion: 0.102, target: [-1.276, 1.170]}
-          - {after_s: 0.066, completion: 0.000, target: [-0.867, -0.416]}
-          - {after_s: 0.366, completion: 0.136, target: [-0.176, -0.288]}
-          - {after_s: 0.050, completion: 0.045, target: [-0.969, 0.283]}
-          - {after_s: 0.050, completion: 0.137, target: [-1.025, 0.217]}
-          - {after_s: 0.150, completion: 0.223, target: [1.836, 1.653]}
-          - {after_s: 0.250, completion: 0.000, target: [-1.601, 1.124]}
-          - {after_s: 0.100, completion: 0.000, target: [-0.531, 0.657]}
-          - {after_s: 0.050, completion: 0.000, target: [-0.395, 0.532]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.255, 0.180]}
-          - {after_s: 0.116, completion: 0.111, target: [-0.248, -0.080]}
-          - {after_s: 0.166, completion: 0.282, target: [-3.296, 1.541]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.635, -0.402]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.069, 0.581]}
-          - {after_s: 0.050, completion: 0.016, target: [1.532, -0.015]}
-          - {after_s: 0.583, completion: 0.436, target: [1.572, -0.014]}
-      - start: [1.572, -0.014]
-        target: [-3.250, -1.016]
-        timeout_s: 34.6
-        changes:
-          - {after_s: 0.016, completion: 0.000, target: [1.811, 1.402]}
-          - {after_s: 0.050, completion: 0.000, target: [1.703, 0.148]}
-          - {after_s: 0.083, completion: 0.008, target: [1.759, -0.061]}
-          - {after_s: 0.050, completion: 0.000, target: [0.675, -0.183]}
-          - {after_s: 0.100, completion: 0.000, target: [0.701, -1.279]}
-          - {after_s: 0.133, completion: 0.000, target: [0.364, 1.485]}
-          - {after_s: 0.050, completion: 0.001, target: [2.110, -0.250]}
-          - {after_s: 0.016, completion: 0.000, target: [0.325, -0.073]}
-          - {after_s: 0.033, completion: 0.007, target: [1.943, -0.201]}
-          - {after_s: 0.050, completion: 0.000, target: [1.212, -0.318]}
-          - {after_s: 0.066, completion: 0.043, target: [2.714, -0.606]}
-          - {after_s: 0.016, completion: 0.000, target: [1.668, -0.003]}
-          - {after_s: 0.083, completion: 0.000, target: [2.610, -2.263]}
-          - {after_s: 0.050, completion: 0.003, target: [2.664, -1.424]}
-          - {after_s: 0.050, completion: 0.004, target: [1.611, -0.241]}
-          - {after_s: 0.233, completion: 0.570, target: [1.398, 0.086]}
-          - {after_s: 0.200, completion: 0.000, target: [2.863, -0.484]}
-          - {after_s: 0.016, completion: 0.002, target: [1.937, -0.494]}
-          - {after_s: 0.050, completion: 0.011, target: [0.719, 0.931]}
-          - {after_s: 0.016, completion: 0.000, target: [1.108, -0.288]}
-          - {after_s: 0.016, completion: 0.000, target: [1.754, -0.017]}
-          - {after_s: 0.066, completion: 0.013, target: [1.790, 0.502]}
-          - {after_s: 0.250, completion: 0.112, target: [1.272, 1.819]}
-          - {after_s: 0.033, completion: 0.011, target: [2.444, 0.835]}
-          - {after_s: 0.500, completion: 0.552, target: [1.703, 0.687]}
-          - {after_s: 0.166, completion: 0.000, target: [1.809, -0.144]}
-          - {after_s: 0.033, completion: 0.000, target: [2.462, 0.931]}
-      - start: [2.462, 0.931]
-        target: [2.413, 0.705]
-        timeout_s: 21.7
-        changes:
-          - {after_s: 0.083, completion: 0.000, target: [0.261, -1.724]}
-          - {after_s: 0.066, completion: 0.002, target: [2.437, 0.868]}
-      - start: [2.437, 0.868]
-        target: [2.388, 0.842]
-        timeout_s: 34.4
-        changes:
-          - {after_s: 0.016, completion: 0.000, target: [4.182, 2.747]}
-          - {after_s: 0.016, completion: 0.000, target: [0.391, 0.693]}
-          - {after_s: 0.050, completion: 0.000, target: [2.813, 0.852]}
-          - {after_s: 0.066, completion: 0.000, target: [3.174, 0.307]}
-          - {after_s: 0.050, completion: 0.000, target: [1.043, 1.247]}
-          - {after_s: 0.100, completion: 0.000, target: [2.496, -0.883]}
-          - {after_s: 0.083, completion: 0.002, target: [2.000, 1.212]}
-          - {after_s: 0.083, completion: 0.000, target: [0.921, 2.251]}
-          - {after_s: 0.083, completion: 0.002, target: [2.498, -1.609]}
-          - {after_s: 0.083, completion: 0.000, target: [2.092, 1.350]}
-          - {after_s: 0.216, completion: 0.080, target: [2.196, 1.155]}
-          - {after_s: 0.066, completion: 0.101, target: [3.084, -0.591]}
-          - {after_s: 0.033, completion: 0.000, target: [2.280, 0.308]}
-          - {after_s: 0.050, completion: 0.000, target: [1.852, 2.298]}
-          - {after_s: 0.100, completion: 0.043, target: [-2.713, 0.808]}
-          - {after_s: 0.016, completion: 0.001, target: [1.671, 1.353]}
-          - {after_s: 0.016, completion: 0.017, target: [-0.313, 1.524]}
-          - {after_s: 0.100, completion: 0.022, target: [3.201, -0.858]}
-          - {after_s: 0.266, completion: 0.000, target: [2.708, 2.194]}
-          - {after_s: 0.033, completion: 0.000, target: [1.746, 1.733]}
-          - {after_s: 0.033, completion: 0.015, target: [1.773, 0.579]}
-          - {after_s: 0.033, completion: 0.000, target: [2.316, 2.406]}
-          - {after_s: 0.016, completion: 0.001, target: [2.483, 1.105]}
-          - {after_s: 0.100, completion: 0.000, target: [0.778, 0.774]}
-          - {after_s: 0.133, completion: 0.001, target: [1.679, 0.577]}
-          - {after_s: 0.050, completion: 0.005, target: [1.820, 1.001]}
-          - {after_s: 0.050, completion: 0.028, target: [1.387, 1.481]}
-          - {after_s: 0.066, completion: 0.024, target: [2.157, 0.212]}
-          - {after_s: 0.083, completion: 0.013, target: [0.461, 2.340]}
-          - {after_s: 0.216, completion: 0.015, target: [2.421, 1.385]}
-          - {after_s: 0.150, completion: 0.000, target: [0.453, 2.334]}
-          - {after_s: 0.050, completion: 0.012, target: [0.917, 0.710]}
-          - {after_s: 0.116, completion: 0.024, target: [0.501, -1.152]}
-          - {after_s: 0.050, completion: 0.002, target: [-0.239, 0.067]}
-          - {after_s: 0.033, completion: 0.008, target: [1.381, 1.818]}
-          - {after_s: 0.100, completion: 0.000, target: [0.983, 0.224]}
-          - {after_s: 0.300, completion: 0.120, target: [0.545, 1.442]}
-          - {after_s: 0.200, completion: 0.073, target: [1.716, 0.298]}
-          - {after_s: 0.083, completion: 0.000, target: [-2.500, 1.667]}
-          - {after_s: 0.400, completion: 0.113, target: [1.141, 1.318]}
-          - {after_s: 0.033, completion: 0.000, target: [1.084, -2.220]}
-          - {after_s: 0.383, completion: 0.000, target: [-1.531, 1.248]}
-          - {after_s: 0.166, completion: 0.084, target: [-0.514, 0.333]}
-          - {after_s: 0.300, completion: 0.548, target: [-0.700, 0.342]}
-      - start: [-0.700, 0.342]
-        target: [-0.562, 0.705]
-        timeout_s: 23.2
-        changes:
-          - {after_s: 0.116, completion: 0.006, target: [-1.251, 1.370]}
-          - {after_s: 0.050, completion: 0.006, target: [-3.458, 1.995]}
-          - {after_s: 0.083, completion: 0.003, target: [-1.150, 1.911]}
-          - {after_s: 0.016, completion: 0.005, target: [-0.206, 2.281]}
-          - {after_s: 0.216, completion: 0.071, target: [0.094, 0.216]}
-          - {after_s: 0.033, completion: 0.000, target: [2.302, 1.024]}
-          - {after_s: 0.033, completion: 0.002, target: [-0.529, 0.184]}
-          - {after_s: 0.383, completion: 0.000, target: [-2.404, -0.103]}
-          - {after_s: 0.150, completion: 0.000, target: [-1.353, 1.986]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.491, 1.077]}
-          - {after_s: 0.050, completion: 0.000, target: [-0.043, 1.869]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.793, 0.543]}
-          - {after_s: 0.016, completion: 0.003, target: [-1.544, -0.039]}
-          - {after_s: 0.066, completion: 0.007, target: [-1.393, -0.378]}
-          - {after_s: 0.050, completion: 0.005, target: [-0.318, 0.712]}
-          - {after_s: 0.100, completion: 0.000, target: [-0.596, 0.294]}
-          - {after_s: 0.116, completion: 0.076, target: [-0.998, 0.980]}
-          - {after_s: 0.116, completion: 0.000, target: [0.442, 1.980]}
-          - {after_s: 0.283, completion: 0.000, target: [-0.776, 0.790]}
-          - {after_s: 0.150, completion: 0.000, target: [-2.003, 1.795]}
-          - {after_s: 0.033, completion: 0.003, target: [-1.844, 0.916]}
-          - {after_s: 0.083, completion: 0.011, target: [-1.109, 0.509]}
-          - {after_s: 0.083, completion: 0.016, target: [0.917, -1.938]}
-          - {after_s: 0.133, completion: 0.000, target: [-0.731, 0.330]}
-          - {after_s: 0.100, completion: 0.002, target: [-0.804, 0.743]}
-      - start: [-0.804, 0.743]
-        target: [1.743, 0.002]
-        timeout_s: 28.5
-        changes:
-          - {after_s: 0.016, completion: 0.000, target: [-0.512, 0.419]}
-          - {after_s: 0.116, completion: 0.011, target: [-0.604, 0.438]}
-          - {after_s: 0.033, completion: 0.020, target: [-1.124, 0.704]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.406, -0.791]}
-          - {after_s: 0.033, completion: 0.008, target: [-1.059, 0.183]}
-          - {after_s: 0.016, completion: 0.005, target: [-0.790, 0.278]}
-          - {after_s: 0.033, completion: 0.026, target: [3.663, -2.012]}
-          - {after_s: 0.050, completion: 0.004, target: [0.528, -0.804]}
-          - {after_s: 0.050, completion: 0.014, target: [-1.275, 0.520]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.552, 0.680]}
-          - {after_s: 0.016, completion: 0.012, target: [3.329, 2.633]}
-          - {after_s: 0.050, completion: 0.000, target: [-2.102, 1.113]}
-          - {after_s: 0.016, completion: 0.000, target: [-3.085, -0.191]}
-          - {after_s: 0.116, completion: 0.000, target: [-0.961, -1.291]}
-          - {after_s: 0.050, completion: 0.014, target: [-1.796, 1.982]}
-          - {after_s: 0.166, completion: 0.000, target: [-0.674, 0.323]}
-      - start: [-0.674, 0.323]
-        target: [2.572, 0.848]
-        timeout_s: 25.8
-        changes:
-          - {after_s: 0.066, completion: 0.000, target: [-0.397, 0.330]}
-          - {after_s: 0.216, completion: 0.233, target: [-0.355, 0.135]}
-          - {after_s: 0.083, completion: 0.143, target: [-1.047, -1.916]}
-          - {after_s: 0.466, completion: 0.089, target: [-1.815, 0.017]}
-          - {after_s: 0.083, completion: 0.000, target: [-0.529, 0.708]}
-          - {after_s: 0.033, completion: 0.000, target: [0.344, -0.228]}
-          - {after_s: 0.033, completion: 0.003, target: [-1.569, 0.618]}
-          - {after_s: 0.150, completion: 0.000, target: [-0.633, -0.258]}
-          - {after_s: 0.016, completion: 0.003, target: [0.464, -1.520]}
-          - {after_s: 0.016, completion: 0.007, target: [-2.719, -1.532]}
-          - {after_s: 0.016, completion: 0.004, target: [-2.132, 1.636]}
-          - {after_s: 0.583, completion: 0.067, target: [-0.726, -0.726]}
-          - {after_s: 0.150, completion: 0.000, target: [-4.069, 1.739]}
-          - {after_s: 0.016, completion: 0.005, target: [-1.514, 0.058]}
-          - {after_s: 0.066, completion: 0.095, target: [-1.252, -0.119]}
-      - start: [-1.252, -0.119]
-        target: [-1.428, -0.204]
-        timeout_s: 40.9
-        changes:
-          - {after_s: 0.066, completion: 0.000, target: [-1.937, 0.770]}
-          - {after_s: 0.100, completion: 0.003, target: [-2.031, -0.278]}
-          - {after_s: 0.016, completion: 0.005, target: [-1.456, -0.054]}
-          - {after_s: 0.083, completion: 0.140, target: [-1.015, -0.498]}
-          - {after_s: 0.050, completion: 0.000, target: [-1.208, 0.145]}
-          - {after_s: 0.216, completion: 0.000, target: [1.571, 2.628]}
-          - {after_s: 0.033, completion: 0.001, target: [-0.008, 0.856]}
-          - {after_s: 0.033, completion: 0.004, target: [-1.881, 0.128]}
-          - {after_s: 0.100, completion: 0.000, target: [-0.691, -0.936]}
-          - {after_s: 0.066, completion: 0.000, target: [-0.463, -0.439]}
-          - {after_s: 0.333, completion: 0.039, target: [-2.833, 2.541]}
-          - {after_s: 0.100, completion: 0.000, target: [-1.602, -0.259]}
-          - {after_s: 0.100, completion: 0.000, target: [-1.080, 0.001]}
-          - {after_s: 0.050, completion: 0.173, target: [-2.338, -1.511]}
-          - {after_s: 0.083, completion: 0.000, target: [-0.396, 0.227]}
-          - {after_s: 0.083, completion: 0.016, target: [-1.617, 0.579]}
-          - {after_s: 0.083, completion: 0.000, target: [-1.424, 0.196]}
-          - {after_s: 0.033, completion: 0.000, target: [-3.101, 0.023]}
-          - {after_s: 0.050, completion: 0.000, target: [-1.086, -0.962]}
-          - {after_s: 0.116, completion: 0.020, target: [-0.730, 0.301]}
-          - {after_s: 0.183, completion: 0.000, target: [-1.086, 0.136]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.148, 0.256]}
-          - {after_s: 0.100, completion: 0.000, target: [-1.261, -0.032]}
-          - {after_s: 0.150, completion: 0.015, target: [-1.184, 0.155]}
-          - {after_s: 0.200, completion: 0.361, target: [-0.856, -0.609]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.303, 0.915]}
-          - {after_s: 0.016, completion: 0.003, target: [-0.744, -0.313]}
-          - {after_s: 0.050, completion: 0.000, target: [3.285, 1.944]}
-          - {after_s: 0.083, completion: 0.000, target: [-0.997, -0.690]}
-          - {after_s: 0.016, completion: 0.000, target: [-2.719, -2.391]}
-          - {after_s: 1.316, completion: 0.548, target: [-1.009, -0.890]}
-          - {after_s: 0.116, completion: 0.000, target: [-0.419, 1.432]}
-          - {after_s: 0.050, completion: 0.000, target: [-2.404, -1.480]}
-          - {after_s: 0.100, completion: 0.000, target: [-1.215, -2.431]}
-          - {after_s: 0.216, completion: 0.000, target: [-3.324, -1.159]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.902, -2.617]}
-          - {after_s: 0.033, completion: 0.026, target: [-2.974, 1.142]}
-          - {after_s: 0.050, completion: 0.000, target: [-2.114, -1.498]}
-          - {after_s: 0.850, completion: 0.000, target: [-2.481, -1.859]}
-          - {after_s: 0.016, completion: 0.022, target: [-1.331, -2.034]}
-          - {after_s: 0.050, completion: 0.038, target: [-1.955, -2.551]}
-          - {after_s: 0.750, completion: 0.235, target: [-3.194, -2.371]}
-          - {after_s: 0.183, completion: 0.000, target: [-0.751, -1.619]}
-          - {after_s: 0.083, completion: 0.000, target: [-0.663, 0.683]}
-          - {after_s: 0.050, completion: 0.000, target: [1.489, -1.326]}
-          - {after_s: 0.350, completion: 0.006, target: [-2.665, -0.687]}
-          - {after_s: 0.416, completion: 0.019, target: [-0.949, -1.451]}
-          - {after_s: 0.016, completion: 0.011, target: [-1.781, -2.226]}
-          - {after_s: 0.016, completion: 0.043, target: [-0.653, -2.649]}
-          - {after_s: 0.083, completion: 0.000, target: [-1.971, -2.022]}
-          - {after_s: 0.033, completion: 0.041, target: [-1.529, -2.672]}
-          - {after_s: 0.183, completion: 0.000, target: [-1.511, -2.223]}
-          - {after_s: 0.066, completion: 0.000, target: [-1.578, -2.088]}
-      - start: [-1.578, -2.088]
-        target: [-1.741, -2.012]
-        timeout_s: 20.5
-        changes:
-          - {after_s: 0.050, completion: 0.000, target: [-1.540, -0.786]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.638, -2.366]}
-          - {after_s: 0.033, completion: 0.000, target: [1.105, -0.649]}
-          - {after_s: 0.033, completion: 0.000, target: [-2.589, -1.494]}
-          - {after_s: 0.066, completion: 0.008, target: [-1.612, -2.066]}
-      - start: [-1.612, -2.066]
-        target: [-1.738, -2.127]
-        timeout_s: 35.2
-        changes:
-          - {after_s: 0.100, completion: 0.006, target: [-1.232, -2.526]}
-          - {after_s: 0.183, completion: 0.008, target: [-1.017, -0.575]}
-          - {after_s: 0.050, completion: 0.000, target: [-1.635, -2.444]}
-          - {after_s: 0.016, completion: 0.023, target: [-1.423, -2.308]}
-          - {after_s: 0.083, completion: 0.116, target: [-1.954, -0.965]}
-          - {after_s: 0.016, completion: 0.000, target: [-2.178, -2.687]}
-          - {after_s: 0.100, completion: 0.002, target: [0.330, -0.166]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.515, -1.988]}
-          - {after_s: 0.466, completion: 0.077, target: [2.587, 1.682]}
-          - {after_s: 0.150, completion: 0.017, target: [-2.340, -1.973]}
-          - {after_s: 0.300, completion: 0.000, target: [-1.489, -2.360]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.411, 0.630]}
-          - {after_s: 0.066, completion: 0.013, target: [0.971, -1.970]}
-          - {after_s: 0.100, completion: 0.000, target: [-1.745, 0.281]}
-          - {after_s: 0.116, completion: 0.044, target: [0.971, 0.133]}
-          - {after_s: 0.016, completion: 0.002, target: [-2.363, -1.577]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.017, -2.053]}
-          - {after_s: 0.133, completion: 0.000, target: [-1.536, -1.623]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.158, -2.706]}
-          - {after_s: 0.200, completion: 0.000, target: [-1.369, -1.761]}
-          - {after_s: 0.050, completion: 0.000, target: [-0.373, -1.813]}
-          - {after_s: 0.016, completion: 0.003, target: [-1.415, -0.968]}
-          - {after_s: 0.050, completion: 0.019, target: [-1.470, -1.652]}
-          - {after_s: 0.016, completion: 0.000, target: [-2.027, -1.833]}
-          - {after_s: 0.050, completion: 0.000, target: [-1.943, -0.507]}
-          - {after_s: 0.116, completion: 0.000, target: [-2.491, -1.563]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.792, -0.852]}
-          - {after_s: 0.050, completion: 0.007, target: [-1.354, -0.377]}
-          - {after_s: 0.066, completion: 0.015, target: [-1.505, -1.880]}
-          - {after_s: 0.800, completion: 0.630, target: [-0.978, -1.521]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.236, 1.093]}
-          - {after_s: 0.116, completion: 0.000, target: [-2.618, -1.487]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.738, -1.956]}
-          - {after_s: 0.066, completion: 0.083, target: [-1.835, -2.662]}
-          - {after_s: 0.066, completion: 0.046, target: [-1.665, -1.878]}
-          - {after_s: 0.016, completion: 0.021, target: [-2.660, -1.506]}
-          - {after_s: 0.166, completion: 0.013, target: [-1.685, -2.424]}
-          - {after_s: 0.066, completion: 0.095, target: [-2.580, -1.450]}
-          - {after_s: 0.083, completion: 0.022, target: [-1.258, -2.055]}
-          - {after_s: 0.133, completion: 0.000, target: [-2.688, 1.176]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.915, -2.737]}
-          - {after_s: 0.116, completion: 0.065, target: [-1.103, -2.065]}
-          - {after_s: 0.050, completion: 0.000, target: [-2.459, -2.117]}
-          - {after_s: 0.050, completion: 0.022, target: [-0.395, -1.672]}
-          - {after_s: 0.150, completion: 0.000, target: [-2.571, -1.143]}
-          - {after_s: 0.133, completion: 0.000, target: [0.488, 1.915]}
-          - {after_s: 0.316, completion: 0.020, target: [-0.743, 1.825]}
-          - {after_s: 0.016, completion: 0.003, target: [1.470, 0.179]}
-          - {after_s: 0.016, completion: 0.003, target: [-2.404, -2.436]}
-          - {after_s: 0.016, completion: 0.000, target: [-2.158, -1.478]}
-          - {after_s: 0.066, completion: 0.064, target: [-0.898, -2.517]}
-          - {after_s: 0.033, completion: 0.000, target: [0.246, -2.199]}
-          - {after_s: 0.033, completion: 0.003, target: [-0.615, -1.062]}
-          - {after_s: 0.300, completion: 0.210, target: [-2.427, -1.702]}
-          - {after_s: 0.033, completion: 0.000, target: [-3.076, -0.100]}
-          - {after_s: 0.033, completion: 0.001, target: [-1.271, -1.266]}
-          - {after_s: 1.533, completion: 0.999, target: [-3.241, 0.300]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.101, -0.941]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.157, -1.313]}
-          - {after_s: 0.133, completion: 0.010, target: [-3.145, -0.596]}
-          - {after_s: 0.316, completion: 0.000, target: [0.238, 0.705]}
-          - {after_s: 0.066, completion: 0.000, target: [-0.740, -2.227]}
-          - {after_s: 0.066, completion: 0.000, target: [-1.354, -1.196]}
-      - start: [-1.354, -1.196]
-        target: [-1.360, -1.171]
-        timeout_s: 13.5
-        changes:
-          - {after_s: 0.033, completion: 0.000, target: [-2.368, -0.023]}
-          - {after_s: 0.250, completion: 0.041, target: [-1.501, -1.003]}
-      - start: [-1.501, -1.003]
-        target: [-1.687, -0.701]
-        timeout_s: 26.1
-        changes:
-          - {after_s: 0.033, completion: 0.000, target: [0.000, 1.819]}
-          - {after_s: 0.350, completion: 0.040, target: [-1.731, -0.612]}
-          - {after_s: 0.050, completion: 0.036, target: [-2.133, -0.481]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.393, 0.245]}
-          - {after_s: 0.033, completion: 0.022, target: [-0.978, -1.246]}
-          - {after_s: 0.100, completion: 0.000, target: [-0.818, -1.026]}
-          - {after_s: 0.050, completion: 0.000, target: [-2.606, 1.654]}
-          - {after_s: 0.100, completion: 0.014, target: [-1.243, -0.728]}
-          - {after_s: 0.016, completion: 0.000, target: [-2.914, -0.294]}
-          - {after_s: 0.050, completion: 0.000, target: [-1.762, -0.511]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.851, -2.230]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.158, -0.137]}
-          - {after_s: 0.050, completion: 0.015, target: [-1.373, 0.343]}
-          - {after_s: 0.083, completion: 0.068, target: [0.479, -1.587]}
-          - {after_s: 0.033, completion: 0.000, target: [-2.281, -0.159]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.375, -0.325]}
-          - {after_s: 0.066, completion: 0.000, target: [-0.302, 0.765]}
-          - {after_s: 0.050, completion: 0.023, target: [-1.518, -0.232]}
-          - {after_s: 0.066, completion: 0.000, target: [0.790, 1.251]}
-          - {after_s: 0.016, completion: 0.004, target: [-2.023, 2.092]}
-          - {after_s: 0.050, completion: 0.013, target: [-0.662, 1.512]}
-          - {after_s: 0.033, completion: 0.011, target: [-1.113, -0.368]}
-          - {after_s: 0.216, completion: 0.000, target: [-1.173, 0.244]}
-          - {after_s: 0.066, completion: 0.103, target: [-1.274, -0.346]}
-          - {after_s: 0.050, completion: 0.000, target: [-2.337, -0.397]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.317, 0.075]}
-          - {after_s: 0.050, completion: 0.000, target: [3.012, 0.062]}
-          - {after_s: 0.150, completion: 0.000, target: [-1.379, 2.479]}
-          - {after_s: 0.033, completion: 0.002, target: [-0.802, -0.306]}
-          - {after_s: 0.050, completion: 0.008, target: [0.802, -0.458]}
-          - {after_s: 0.200, completion: 0.043, target: [-3.940, -1.937]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.684, 0.488]}
-          - {after_s: 0.016, completion: 0.019, target: [-2.112, 0.059]}
-          - {after_s: 0.116, completion: 0.000, target: [-0.220, 1.147]}
-          - {after_s: 0.116, completion: 0.025, target: [-0.444, 0.017]}
-          - {after_s: 0.016, completion: 0.021, target: [-1.671, 0.255]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.707, -0.709]}
-          - {after_s: 0.133, completion: 0.000, target: [1.367, 1.253]}
-          - {after_s: 0.016, completion: 0.003, target: [-0.654, 0.115]}
-      - start: [-0.654, 0.115]
-        target: [-0.918, -0.481]
-        timeout_s: 44.5
-        changes:
-          - {after_s: 0.016, completion: 0.000, target: [-0.502, 0.244]}
-          - {after_s: 0.133, completion: 0.010, target: [-0.234, 0.462]}
-          - {after_s: 0.233, completion: 0.206, target: [-0.696, 0.655]}
-          - {after_s: 0.116, completion: 0.075, target: [-1.255, 2.368]}
-          - {after_s: 0.033, completion: 0.007, target: [-1.101, 0.206]}
-          - {after_s: 0.166, completion: 0.000, target: [-0.080, 2.410]}
-          - {after_s: 0.033, completion: 0.012, target: [3.916, -1.862]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.371, 0.268]}
-          - {after_s: 0.066, completion: 0.000, target: [0.087, 0.389]}
-          - {after_s: 0.350, completion: 0.144, target: [0.011, -0.493]}
-          - {after_s: 0.266, completion: 0.131, target: [-0.184, 0.774]}
-          - {after_s: 0.250, completion: 0.000, target: [0.504, 1.787]}
-          - {after_s: 0.150, completion: 0.000, target: [0.229, 0.124]}
-          - {after_s: 0.016, completion: 0.034, target: [0.253, 0.493]}
-          - {after_s: 0.033, completion: 0.007, target: [-1.009, 0.833]}
-          - {after_s: 0.066, completion: 0.000, target: [1.150, 0.099]}
-          - {after_s: 0.116, completion: 0.025, target: [-0.377, 0.618]}
-          - {after_s: 0.133, completion: 0.000, target: [-0.110, 0.707]}
-          - {after_s: 0.033, completion: 0.000, target: [0.008, 0.590]}
-          - {after_s: 0.050, completion: 0.010, target: [0.025, 1.540]}
-          - {after_s: 0.033, completion: 0.007, target: [1.132, 1.266]}
-          - {after_s: 0.016, completion: 0.003, target: [0.477, 0.575]}
-          - {after_s: 0.050, completion: 0.041, target: [0.349, -0.072]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.275, 0.154]}
-          - {after_s: 0.083, completion: 0.000, target: [-0.146, 0.300]}
-          - {after_s: 0.016, completion: 0.000, target: [0.746, 1.190]}
-          - {after_s: 0.016, completion: 0.008, target: [1.526, 1.174]}
-          - {after_s: 0.033, completion: 0.004, target: [1.943, 0.227]}
-          - {after_s: 0.033, completion: 0.000, target: [1.249, 1.211]}
-          - {after_s: 0.266, completion: 0.104, target: [-0.202, 0.111]}
-          - {after_s: 0.116, completion: 0.000, target: [-0.642, -1.041]}
-          - {after_s: 0.066, completion: 0.000, target: [0.514, 0.480]}
-          - {after_s: 0.100, completion: 0.000, target: [0.421, 1.014]}
-          - {after_s: 0.033, completion: 0.020, target: [0.416, 0.003]}
-          - {after_s: 0.016, completion: 0.000, target: [0.238, 1.132]}
-          - {after_s: 0.716, completion: 0.896, target: [0.565, 1.749]}
-          - {after_s: 0.050, completion: 0.009, target: [0.166, 1.068]}
-          - {after_s: 0.100, completion: 0.008, target: [0.252, 1.461]}
-          - {after_s: 0.283, completion: 0.237, target: [0.069, 0.972]}
-          - {after_s: 0.033, completion: 0.000, target: [-3.261, 1.124]}
-          - {after_s: 0.066, completion: 0.000, target: [-1.060, 1.350]}
-          - {after_s: 0.050, completion: 0.000, target: [-0.181, 1.837]}
-          - {after_s: 0.050, completion: 0.045, target: [-1.534, 1.960]}
-          - {after_s: 0.016, completion: 0.003, target: [-0.996, 0.279]}
-          - {after_s: 0.050, completion: 0.000, target: [-1.712, 1.922]}
-          - {after_s: 0.650, completion: 0.436, target: [-1.217, 0.559]}
-          - {after_s: 0.033, completion: 0.012, target: [-0.858, 1.764]}
-          - {after_s: 0.033, completion: 0.388, target: [-0.906, 1.456]}
-          - {after_s: 0.083, completion: 0.001, target: [-0.608, 2.461]}
-          - {after_s: 0.050, completion: 0.000, target: [-1.135, 1.989]}
-          - {after_s: 0.116, completion: 0.000, target: [-0.228, 1.071]}
-          - {after_s: 0.033, completion: 0.000, target: [-2.008, 2.052]}
-          - {after_s: 0.116, completion: 0.251, target: [-1.675, 1.940]}
-          - {after_s: 0.083, completion: 0.777, target: [-2.237, -0.530]}
-          - {after_s: 0.066, completion: 0.000, target: [-3.469, 2.052]}
-          - {after_s: 0.033, completion: 0.025, target: [-1.614, 0.618]}
-          - {after_s: 0.050, completion: 0.000, target: [-2.064, 2.112]}
-          - {after_s: 0.050, completion: 0.227, target: [-1.536, 1.304]}
-          - {after_s: 0.100, completion: 0.000, target: [-1.509, 1.056]}
-          - {after_s: 0.066, completion: 0.000, target: [-2.129, 1.137]}
-          - {after_s: 0.033, completion: 0.001, target: [-2.449, 2.521]}
-          - {after_s: 0.033, completion: 0.019, target: [-1.859, 2.109]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.950, 1.570]}
-          - {after_s: 0.083, completion: 0.000, target: [-2.457, 1.899]}
-          - {after_s: 0.016, completion: 0.042, target: [-0.937, 0.525]}
-          - {after_s: 0.116, completion: 0.000, target: [-2.773, -0.384]}
-          - {after_s: 0.050, completion: 0.009, target: [-1.723, 1.980]}
-          - {after_s: 0.433, completion: 0.052, target: [-1.947, -0.362]}
-          - {after_s: 1.183, completion: 0.730, target: [-2.644, -0.412]}
-          - {after_s: 0.066, completion: 0.088, target: [-1.609, 2.665]}
-          - {after_s: 0.050, completion: 0.000, target: [0.822, 1.526]}
-          - {after_s: 0.016, completion: 0.000, target: [0.983, 1.438]}
-          - {after_s: 0.016, completion: 0.000, target: [3.324, 2.096]}
-          - {after_s: 0.250, completion: 0.000, target: [-0.506, -0.968]}
-          - {after_s: 0.033, completion: 0.008, target: [-2.456, -1.142]}
-          - {after_s: 0.366, completion: 0.355, target: [0.628, 0.975]}
-          - {after_s: 0.033, completion: 0.000, target: [-2.367, -1.011]}
-          - {after_s: 0.100, completion: 0.285, target: [-1.484, -0.273]}
-          - {after_s: 0.033, completion: 0.000, target: [-2.637, -1.061]}
-          - {after_s: 0.183, completion: 0.322, target: [-3.260, -1.528]}
-          - {after_s: 0.050, completion: 0.053, target: [-2.369, -1.535]}
-          - {after_s: 0.033, completion: 0.024, target: [-2.348, -1.404]}
-          - {after_s: 0.083, completion: 0.000, target: [-0.915, -1.961]}
-          - {after_s: 0.016, completion: 0.000, target: [-2.724, -1.068]}
-          - {after_s: 0.033, completion: 0.093, target: [-2.479, -1.181]}
-          - {after_s: 0.050, completion: 0.000, target: [-0.750, -0.498]}
-          - {after_s: 0.050, completion: 0.000, target: [-2.101, -2.145]}
-          - {after_s: 0.066, completion: 0.000, target: [-0.912, -1.415]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.199, -0.267]}
-          - {after_s: 0.033, completion: 0.000, target: [2.536, 2.255]}
-          - {after_s: 0.100, completion: 0.000, target: [-2.156, -1.244]}
-          - {after_s: 0.650, completion: 0.697, target: [-1.669, -2.215]}
-          - {after_s: 0.016, completion: 0.005, target: [-2.357, -1.138]}
-          - {after_s: 0.050, completion: 0.000, target: [-2.052, -1.537]}
-          - {after_s: 0.366, completion: 0.365, target: [-1.982, -1.475]}
-      - start: [-1.982, -1.475]
-        target: [-1.957, -1.678]
-        timeout_s: 9.2
-        changes:
-          - {after_s: 0.050, completion: 0.000, target: [-2.024, -1.405]}
-      - start: [-2.024, -1.405]
-        target: [-2.041, -1.436]
-        timeout_s: 26.2
-        changes:
-          - {after_s: 0.016, completion: 0.000, target: [-2.163, -1.025]}
-          - {after_s: 0.016, completion: 0.000, target: [1.642, -2.647]}
-          - {after_s: 0.016, completion: 0.000, target: [-2.383, -0.338]}
-          - {after_s: 0.033, completion: 0.000, target: [-3.080, 0.339]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.997, -2.609]}
-          - {after_s: 0.100, completion: 0.000, target: [-2.162, -1.474]}
-          - {after_s: 0.083, completion: 0.040, target: [-2.184, -2.614]}
-          - {after_s: 0.033, completion: 0.005, target: [-2.185, -1.543]}
-          - {after_s: 0.266, completion: 0.747, target: [-2.126, -1.316]}
-          - {after_s: 0.033, completion: 0.000, target: [-2.175, -1.347]}
-          - {after_s: 0.016, completion: 0.000, target: [-2.093, -1.801]}
-          - {after_s: 0.016, completion: 0.011, target: [-2.349, 0.993]}
-          - {after_s: 0.033, completion: 0.000, target: [2.170, -1.701]}
-          - {after_s: 0.050, completion: 0.000, target: [-2.203, -1.549]}
-      - start: [-2.203, -1.549]
-        target: [-2.138, -1.666]
-        timeout_s: 8.6
-        changes:
-          - {after_s: 0.016, completion: 0.000, target: [-2.177, -1.523]}
-      - start: [-2.177, -1.523]
-        target: [-2.216, -1.556]
-        timeout_s: 36.1
-        changes:
-          - {after_s: 0.116, completion: 0.049, target: [-1.088, -1.018]}
-          - {after_s: 0.050, completion: 0.000, target: [-1.444, -2.301]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.896, -2.348]}
-          - {after_s: 0.133, completion: 0.001, target: [0.069, -0.068]}
-          - {after_s: 0.100, completion: 0.000, target: [-3.067, -1.436]}
-          - {after_s: 0.133, completion: 0.000, target: [-2.246, -1.376]}
-          - {after_s: 0.083, completion: 0.000, target: [-2.231, -0.137]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.514, -1.644]}
-          - {after_s: 0.016, completion: 0.000, target: [3.851, -1.606]}
-          - {after_s: 0.166, completion: 0.002, target: [-2.263, -1.461]}
-          - {after_s: 0.116, completion: 0.000, target: [-1.194, 0.573]}
-          - {after_s: 0.283, completion: 0.067, target: [-2.516, -2.408]}
-          - {after_s: 0.033, completion: 0.000, target: [-2.051, -1.899]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.086, 2.683]}
-          - {after_s: 0.400, completion: 0.127, target: [-1.305, -1.851]}
-          - {after_s: 0.050, completion: 0.000, target: [-3.364, 1.896]}
-          - {after_s: 0.050, completion: 0.018, target: [0.071, 2.684]}
-          - {after_s: 0.383, completion: 0.244, target: [-0.321, -0.520]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.449, 0.218]}
-          - {after_s: 0.033, completion: 0.000, target: [-2.215, 1.852]}
-          - {after_s: 0.450, completion: 0.199, target: [-0.814, 0.342]}
-          - {after_s: 0.100, completion: 0.000, target: [-3.489, 2.288]}
-          - {after_s: 0.100, completion: 0.013, target: [-1.456, 0.586]}
-          - {after_s: 0.133, completion: 0.000, target: [0.252, 0.105]}
-          - {after_s: 0.116, completion: 0.000, target: [-0.882, 2.482]}
-      - start: [-0.882, 2.482]
-        target: [-0.946, 2.495]
-        timeout_s: 39.5
-        changes:
-          - {after_s: 0.033, completion: 0.000, target: [-0.895, 1.877]}
-          - {after_s: 0.066, completion: 0.000, target: [-0.897, 2.111]}
-          - {after_s: 1.216, completion: 0.999, target: [-3.682, 2.731]}
-          - {after_s: 0.066, completion: 0.000, target: [-0.579, 2.534]}
-          - {after_s: 0.183, completion: 0.015, target: [-0.827, 0.283]}
-          - {after_s: 0.016, completion: 0.000, target: [0.056, 2.661]}
-          - {after_s: 0.016, completion: 0.004, target: [-1.874, 1.919]}
-          - {after_s: 0.100, completion: 0.000, target: [-0.531, 2.038]}
-          - {after_s: 0.066, completion: 0.000, target: [-0.775, 2.057]}
-          - {after_s: 1.016, completion: 0.999, target: [-0.526, 2.275]}
-          - {after_s: 0.516, completion: 0.790, target: [-0.982, 2.462]}
-          - {after_s: 0.016, completion: 0.000, target: [0.300, 1.256]}
-          - {after_s: 0.133, completion: 0.002, target: [-0.245, 1.570]}
-          - {after_s: 0.083, completion: 0.012, target: [-0.879, 2.618]}
-          - {after_s: 0.100, completion: 0.000, target: [0.234, 1.221]}
-          - {after_s: 0.033, completion: 0.011, target: [3.248, -0.894]}
-          - {after_s: 0.166, completion: 0.015, target: [-0.576, 2.075]}
-          - {after_s: 0.100, completion: 0.000, target: [-2.725, 0.788]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.021, 0.901]}
-          - {after_s: 0.033, completion: 0.016, target: [0.831, 2.347]}
-          - {after_s: 0.016, completion: 0.005, target: [-0.059, 1.640]}
-          - {after_s: 3.766, completion: 0.999, target: [-0.645, 1.728]}
-          - {after_s: 0.100, completion: 0.001, target: [-0.584, 2.152]}
-          - {after_s: 0.116, completion: 0.029, target: [1.698, 0.692]}
-          - {after_s: 0.150, completion: 0.000, target: [0.315, -0.553]}
-          - {after_s: 0.066, completion: 0.000, target: [-1.027, 2.190]}
-          - {after_s: 0.416, completion: 0.178, target: [0.477, 1.994]}
-          - {after_s: 0.083, completion: 0.000, target: [-1.301, 2.272]}
-          - {after_s: 0.116, completion: 0.128, target: [-1.312, 2.585]}
-          - {after_s: 0.033, completion: 0.037, target: [1.171, -1.074]}
-          - {after_s: 0.150, completion: 0.000, target: [-0.579, 1.735]}
-          - {after_s: 0.050, completion: 0.000, target: [-1.170, 1.460]}
-          - {after_s: 0.450, completion: 0.232, target: [-1.242, 2.475]}
-          - {after_s: 0.033, completion: 0.000, target: [-2.030, 1.262]}
-          - {after_s: 0.066, completion: 0.057, target: [-0.702, 1.600]}
-          - {after_s: 0.050, completion: 0.000, target: [-1.058, 1.562]}
-          - {after_s: 0.016, completion: 0.023, target: [-1.508, 2.136]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.215, 2.715]}
-          - {after_s: 0.050, completion: 0.000, target: [-1.509, 2.090]}
-          - {after_s: 0.050, completion: 0.000, target: [-1.482, 2.152]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.907, 1.411]}
-          - {after_s: 0.016, completion: 0.003, target: [-1.685, 2.710]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.149, 2.277]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.372, 2.665]}
-          - {after_s: 0.066, completion: 0.000, target: [-2.172, 2.284]}
-          - {after_s: 0.016, completion: 0.000, target: [0.638, 2.073]}
-          - {after_s: 0.600, completion: 0.092, target: [-1.294, 1.780]}
-          - {after_s: 0.083, completion: 0.000, target: [-1.776, 2.000]}
-          - {after_s: 0.016, completion: 0.000, target: [0.137, 2.390]}
-          - {after_s: 0.033, completion: 0.030, target: [-0.530, 1.608]}
-          - {after_s: 0.333, completion: 0.753, target: [-0.311, 1.544]}
-          - {after_s: 0.100, completion: 0.288, target: [2.383, -0.093]}
-          - {after_s: 0.016, completion: 0.005, target: [-0.228, 2.737]}
-          - {after_s: 0.050, completion: 0.000, target: [-0.273, 2.187]}
-          - {after_s: 0.266, completion: 0.000, target: [-0.346, 1.983]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.646, 0.440]}
-          - {after_s: 0.050, completion: 0.000, target: [-1.638, 0.922]}
-          - {after_s: 0.100, completion: 0.000, target: [0.315, 2.427]}
-          - {after_s: 0.066, completion: 0.024, target: [-0.334, 2.054]}
-          - {after_s: 0.150, completion: 0.047, target: [0.141, 1.241]}
-          - {after_s: 0.050, completion: 0.000, target: [0.612, 1.021]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.724, 2.120]}
-          - {after_s: 0.216, completion: 0.085, target: [-0.372, 2.065]}
-          - {after_s: 0.033, completion: 0.059, target: [0.244, 2.733]}
-          - {after_s: 0.083, completion: 0.025, target: [0.849, -0.177]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.248, -0.261]}
-          - {after_s: 0.083, completion: 0.000, target: [1.048, 1.503]}
-          - {after_s: 0.066, completion: 0.000, target: [1.461, 0.448]}
-          - {after_s: 0.083, completion: 0.000, target: [1.169, 0.112]}
-          - {after_s: 0.016, completion: 0.000, target: [1.819, -0.746]}
-          - {after_s: 0.016, completion: 0.000, target: [1.283, 1.703]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.090, 2.332]}
-          - {after_s: 0.033, completion: 0.012, target: [-1.692, 2.027]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.752, 1.980]}
-          - {after_s: 0.083, completion: 0.000, target: [-0.417, 1.803]}
-          - {after_s: 0.050, completion: 0.000, target: [-1.092, 2.157]}
-          - {after_s: 0.033, completion: 0.006, target: [-0.715, -0.799]}
-          - {after_s: 0.033, completion: 0.000, target: [0.212, 0.555]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.240, 2.188]}
-          - {after_s: 0.066, completion: 0.000, target: [-1.230, 1.328]}
-          - {after_s: 0.050, completion: 0.013, target: [1.601, 1.735]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.307, 2.101]}
-      - start: [-0.307, 2.101]
-        target: [-0.136, 2.227]
-        timeout_s: 22.2
-        changes:
-          - {after_s: 0.016, completion: 0.000, target: [0.591, 2.099]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.457, 2.382]}
-          - {after_s: 0.050, completion: 0.000, target: [1.826, -0.673]}
-          - {after_s: 0.100, completion: 0.000, target: [-0.318, 2.099]}
-      - start: [-0.318, 2.099]
-        target: [-0.166, 2.286]
-        timeout_s: 24.0
-        changes:
-          - {after_s: 0.066, completion: 0.000, target: [-0.298, -0.308]}
-          - {after_s: 0.050, completion: 0.000, target: [-1.971, 2.285]}
-          - {after_s: 0.033, completion: 0.000, target: [0.024, 1.599]}
-          - {after_s: 0.133, completion: 0.011, target: [-1.321, 1.712]}
-          - {after_s: 0.066, completion: 0.000, target: [0.770, 2.470]}
-          - {after_s: 0.183, completion: 0.007, target: [2.630, -0.693]}
-          - {after_s: 0.033, completion: 0.003, target: [-0.148, 2.001]}
-      - start: [-0.148, 2.001]
-        target: [-0.078, 1.859]
-        timeout_s: 35.4
-        changes:
-          - {after_s: 0.016, completion: 0.000, target: [-0.369, -1.909]}
-          - {after_s: 0.066, completion: 0.000, target: [0.419, 2.080]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.296, 2.578]}
-          - {after_s: 0.033, completion: 0.000, target: [0.946, 2.684]}
-          - {after_s: 0.066, completion: 0.000, target: [-1.523, 0.303]}
-          - {after_s: 0.016, completion: 0.001, target: [2.544, 0.389]}
-          - {after_s: 0.716, completion: 0.235, target: [0.513, 1.448]}
-          - {after_s: 0.266, completion: 0.000, target: [1.526, 0.337]}
-          - {after_s: 0.233, completion: 0.305, target: [1.497, 2.417]}
-          - {after_s: 0.016, completion: 0.000, target: [-2.912, 1.376]}
-          - {after_s: 0.033, completion: 0.000, target: [0.714, 1.787]}
-          - {after_s: 0.066, completion: 0.000, target: [1.820, 0.610]}
-          - {after_s: 0.133, completion: 0.336, target: [-0.918, -2.504]}
-          - {after_s: 0.116, completion: 0.006, target: [2.672, -1.719]}
-          - {after_s: 0.200, completion: 0.108, target: [2.124, -0.115]}
-          - {after_s: 0.316, completion: 0.825, target: [1.830, 0.999]}
-          - {after_s: 0.083, completion: 0.000, target: [-0.885, 1.435]}
-          - {after_s: 0.033, completion: 0.000, target: [2.032, 0.929]}
-          - {after_s: 0.033, completion: 0.000, target: [2.820, -1.365]}
-          - {after_s: 0.066, completion: 0.035, target: [1.969, -0.583]}
-          - {after_s: 0.150, completion: 0.034, target: [1.412, -0.942]}
-          - {after_s: 0.083, completion: 0.013, target: [2.839, -0.538]}
-          - {after_s: 0.066, completion: 0.034, target: [2.228, -0.589]}
-          - {after_s: 0.083, completion: 0.261, target: [2.382, -0.442]}
-          - {after_s: 0.183, completion: 0.000, target: [-2.277, 1.799]}
-          - {after_s: 0.033, completion: 0.000, target: [2.686, -1.649]}
-          - {after_s: 0.100, completion: 0.022, target: [2.640, -0.594]}
-          - {after_s: 0.116, completion: 0.028, target: [2.363, -0.871]}
-          - {after_s: 0.050, completion: 0.090, target: [2.870, -0.071]}
-          - {after_s: 0.066, completion: 0.001, target: [1.739, 1.270]}
-          - {after_s: 0.283, completion: 0.000, target: [3.597, -2.171]}
-          - {after_s: 0.133, completion: 0.000, target: [1.506, -1.310]}
-          - {after_s: 0.033, completion: 0.000, target: [2.591, -0.677]}
-      - start: [2.591, -0.677]
-        target: [0.298, -1.410]
-        timeout_s: 25.3
-        changes:
-          - {after_s: 0.033, completion: 0.000, target: [1.587, -1.289]}
-          - {after_s: 0.116, completion: 0.007, target: [2.112, -0.281]}
-          - {after_s: 0.033, completion: 0.006, target: [2.846, -1.079]}
-          - {after_s: 0.116, completion: 0.000, target: [2.367, -0.779]}
-          - {after_s: 0.066, completion: 0.130, target: [1.424, -1.702]}
-          - {after_s: 0.016, completion: 0.004, target: [2.775, -0.630]}
-          - {after_s: 0.233, completion: 0.000, target: [4.074, 1.629]}
-          - {after_s: 0.016, completion: 0.000, target: [1.153, -1.104]}
-          - {after_s: 0.133, completion: 0.000, target: [2.702, -1.195]}
-          - {after_s: 0.033, completion: 0.001, target: [1.734, -0.594]}
-          - {after_s: 0.050, completion: 0.006, target: [1.281, -1.127]}
-          - {after_s: 0.016, completion: 0.002, target: [-1.467, 0.557]}
-          - {after_s: 0.050, completion: 0.001, target: [2.410, -1.059]}
-          - {after_s: 0.033, completion: 0.017, target: [-1.352, 1.417]}
-          - {after_s: 0.100, completion: 0.007, target: [-0.813, -0.930]}
-          - {after_s: 0.366, completion: 0.110, target: [1.208, -1.012]}
-          - {after_s: 0.150, completion: 0.286, target: [1.872, -0.616]}
-          - {after_s: 0.050, completion: 0.000, target: [2.523, 1.429]}
-          - {after_s: 0.616, completion: 0.000, target: [3.947, -1.395]}
-          - {after_s: 0.183, completion: 0.000, target: [2.984, 0.820]}
-          - {after_s: 0.033, completion: 0.006, target: [0.876, -0.655]}
-          - {after_s: 0.150, completion: 0.000, target: [3.434, -1.472]}
-          - {after_s: 0.050, completion: 0.000, target: [1.703, -0.176]}
-          - {after_s: 0.016, completion: 0.005, target: [-1.588, 0.718]}
-          - {after_s: 0.016, completion: 0.000, target: [0.950, -0.437]}
-          - {after_s: 0.166, completion: 0.000, target: [1.050, -0.367]}
-      - start: [1.050, -0.367]
-        target: [0.964, -0.361]
-        timeout_s: 18.2
-        changes:
-          - {after_s: 0.033, completion: 0.000, target: [2.635, 0.732]}
-          - {after_s: 0.033, completion: 0.000, target: [0.017, -0.092]}
-          - {after_s: 0.050, completion: 0.002, target: [3.208, -1.984]}
-          - {after_s: 0.366, completion: 0.024, target: [0.442, 1.613]}
-          - {after_s: 0.033, completion: 0.000, target: [1.019, -0.216]}
-          - {after_s: 0.016, completion: 0.000, target: [1.268, -0.529]}
-      - start: [1.268, -0.529]
-        target: [1.388, -0.080]
+        target: [-3.924, -1.784]
         timeout_s: 40.7
         changes:
-          - {after_s: 0.033, completion: 0.000, target: [-1.286, 0.336]}
-          - {after_s: 0.183, completion: 0.007, target: [-0.012, -0.229]}
-          - {after_s: 0.016, completion: 0.004, target: [1.085, -0.420]}
-          - {after_s: 0.233, completion: 0.783, target: [0.867, -0.358]}
-          - {after_s: 0.066, completion: 0.106, target: [0.549, -0.995]}
-          - {after_s: 0.066, completion: 0.009, target: [1.069, -1.764]}
-          - {after_s: 0.066, completion: 0.000, target: [1.060, -0.701]}
-          - {after_s: 0.033, completion: 0.000, target: [0.651, -0.348]}
-          - {after_s: 0.166, completion: 0.214, target: [-0.234, -0.471]}
-          - {after_s: 0.150, completion: 0.109, target: [0.762, -0.820]}
-          - {after_s: 0.300, completion: 0.000, target: [0.496, -0.819]}
-          - {after_s: 0.116, completion: 0.128, target: [0.339, -0.514]}
-          - {after_s: 0.083, completion: 0.000, target: [1.703, 0.600]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.996, 0.601]}
-          - {after_s: 0.050, completion: 0.000, target: [-1.935, -1.349]}
-          - {after_s: 0.033, completion: 0.005, target: [0.717, 0.058]}
-          - {after_s: 0.050, completion: 0.000, target: [0.233, -0.981]}
-          - {after_s: 0.200, completion: 0.243, target: [0.965, -0.238]}
-          - {after_s: 0.116, completion: 0.000, target: [-2.291, 2.436]}
-          - {after_s: 0.950, completion: 0.183, target: [-0.034, 2.124]}
-          - {after_s: 0.233, completion: 0.157, target: [-0.716, -1.307]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.660, -0.805]}
-          - {after_s: 0.100, completion: 0.000, target: [3.472, -2.483]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.449, -0.785]}
-          - {after_s: 0.150, completion: 0.000, target: [-0.300, -1.122]}
-          - {after_s: 0.483, completion: 0.000, target: [-1.062, 1.333]}
-          - {after_s: 0.050, completion: 0.000, target: [-0.962, 1.248]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.270, 1.369]}
-          - {after_s: 0.016, completion: 0.001, target: [-1.615, 0.054]}
-          - {after_s: 0.033, completion: 0.001, target: [2.552, 2.065]}
-          - {after_s: 0.066, completion: 0.000, target: [0.929, 2.118]}
-          - {after_s: 0.016, completion: 0.000, target: [1.421, 1.655]}
-          - {after_s: 0.050, completion: 0.001, target: [-0.903, 0.367]}
-          - {after_s: 0.500, completion: 0.296, target: [-0.387, -0.994]}
-          - {after_s: 0.333, completion: 0.276, target: [0.469, 0.350]}
-          - {after_s: 0.033, completion: 0.019, target: [-0.179, 0.034]}
-          - {after_s: 0.050, completion: 0.106, target: [-0.570, 0.701]}
-          - {after_s: 0.316, completion: 0.000, target: [-0.054, -1.144]}
-          - {after_s: 0.016, completion: 0.028, target: [-0.493, -1.370]}
-          - {after_s: 0.016, completion: 0.022, target: [2.554, 0.511]}
-          - {after_s: 0.033, completion: 0.004, target: [0.521, -0.240]}
-          - {after_s: 0.300, completion: 0.144, target: [-1.612, 0.274]}
-          - {after_s: 0.066, completion: 0.000, target: [-3.026, 0.782]}
-          - {after_s: 0.050, completion: 0.000, target: [3.601, -1.716]}
-          - {after_s: 0.133, completion: 0.036, target: [0.253, -1.160]}
-          - {after_s: 0.183, completion: 0.298, target: [1.458, -0.129]}
-          - {after_s: 0.033, completion: 0.013, target: [0.509, -0.958]}
-          - {after_s: 0.050, completion: 0.243, target: [1.082, -2.146]}
-          - {after_s: 0.166, completion: 0.106, target: [2.196, -2.563]}
-          - {after_s: 0.083, completion: 0.045, target: [2.684, -0.045]}
-          - {after_s: 0.033, completion: 0.007, target: [0.179, 1.195]}
-          - {after_s: 0.183, completion: 0.000, target: [2.911, -1.204]}
-          - {after_s: 0.033, completion: 0.016, target: [-1.502, -1.771]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.383, -0.030]}
-          - {after_s: 0.033, completion: 0.000, target: [1.050, -1.887]}
-          - {after_s: 0.050, completion: 0.057, target: [1.017, -1.782]}
-          - {after_s: 0.016, completion: 0.020, target: [-0.308, -0.469]}
-          - {after_s: 0.533, completion: 0.000, target: [0.952, -1.676]}
-          - {after_s: 0.016, completion: 0.006, target: [1.076, -1.124]}
-          - {after_s: 0.050, completion: 0.050, target: [1.284, -0.921]}
-          - {after_s: 0.316, completion: 0.234, target: [-3.675, 2.616]}
-          - {after_s: 0.033, completion: 0.003, target: [1.220, -0.974]}
-          - {after_s: 0.083, completion: 0.229, target: [1.317, -1.173]}
-          - {after_s: 0.016, completion: 0.011, target: [1.439, -0.940]}
-          - {after_s: 0.066, completion: 0.113, target: [0.985, -0.747]}
-          - {after_s: 0.033, completion: 0.065, target: [-1.225, -1.622]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.338, -1.690]}
-          - {after_s: 0.050, completion: 0.000, target: [1.629, -2.211]}
-          - {after_s: 0.250, completion: 0.000, target: [1.324, -0.804]}
-      - start: [1.324, -0.804]
-        target: [1.327, -0.761]
-        timeout_s: 9.8
+          - {after_s: 0.016, completion: 0.000, target: [-3.273, 0.048]}
+          - {after_s: 0.116, completion: 0.000, target: [-3.729, -1.347]}
+          - {after_s: 0.066, completion: 0.029, target: [-4.225, -1.886]}
+          - {after_s: 0.033, completion: 0.000, target: [-3.332, -1.318]}
+          - {after_s: 0.100, completion: 0.054, target: [-3.681, -1.698]}
+          - {after_s: 1.000, completion: 0.997, target: [-3.941, -2.095]}
+          - {after_s: 0.066, completion: 0.000, target: [-3.383, -1.213]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.993, -1.575]}
+          - {after_s: 0.083, completion: 0.000, target: [-2.000, -0.683]}
+          - {after_s: 0.033, completion: 0.001, target: [-4.162, -2.285]}
+          - {after_s: 0.200, completion: 0.000, target: [-4.176, -1.544]}
+          - {after_s: 0.050, completion: 0.000, target: [-3.863, -2.609]}
+          - {after_s: 0.016, completion: 0.006, target: [0.672, -0.889]}
+          - {after_s: 0.066, completion: 0.000, target: [-4.091, -1.731]}
+          - {after_s: 0.250, completion: 0.141, target: [-2.562, -1.691]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.744, 1.479]}
+          - {after_s: 0.066, completion: 0.000, target: [-4.095, -1.366]}
+          - {after_s: 0.066, completion: 0.045, target: [-2.853, -0.955]}
+          - {after_s: 0.016, completion: 0.000, target: [-3.092, -1.525]}
+          - {after_s: 0.500, completion: 0.092, target: [-3.368, -2.480]}
+          - {after_s: 0.033, completion: 0.001, target: [-3.677, -1.502]}
+          - {after_s: 0.116, completion: 0.658, target: [-4.245, -1.769]}
+          - {after_s: 0.016, completion: 0.000, target: [-3.446, -1.813]}
+          - {after_s: 0.083, completion: 0.036, target: [-1.954, -0.909]}
+          - {after_s: 0.083, completion: 0.030, target: [-0.852, -1.306]}
+          - {after_s: 0.033, completion: 0.009, target: [-3.661, -1.751]}
+          - {after_s: 0.066, completion: 0.000, target: [-3.712, -1.574]}
+          - {after_s: 0.133, completion: 0.000, target: [0.358, 0.624]}
+          - {after_s: 0.066, completion: 0.007, target: [-2.868, -1.243]}
+          - {after_s: 0.083, completion: 0.069, target: [-3.176, -0.788]}
+          - {after_s: 0.083, completion: 0.033, target: [0.821, 0.209]}
+          - {after_s: 0.016, completion: 0.003, target: [-2.989, -0.927]}
+          - {after_s: 0.016, completion: 0.017, target: [-2.105, -1.896]}
+          - {after_s: 0.016, completion: 0.007, target: [-2.163, -0.190]}
+          - {after_s: 0.016, completion: 0.008, target: [-3.901, -2.487]}
+          - {after_s: 0.083, completion: 0.000, target: [1.433, 1.696]}
+          - {after_s: 0.016, completion: 0.003, target: [-0.547, 1.446]}
+          - {after_s: 0.016, completion: 0.004, target: [-2.874, -2.471]}
+          - {after_s: 0.050, completion: 0.000, target: [-3.363, -1.403]}
+          - {after_s: 0.016, completion: 0.000, target: [-3.028, -2.534]}
+          - {after_s: 0.016, completion: 0.000, target: [0.201, -1.656]}
+          - {after_s: 0.050, completion: 0.010, target: [-3.355, -1.173]}
+          - {after_s: 0.266, completion: 0.000, target: [-2.827, -0.327]}
+          - {after_s: 0.016, completion: 0.005, target: [-2.245, -2.079]}
+          - {after_s: 0.083, completion: 0.000, target: [-2.571, -1.123]}
+          - {after_s: 0.066, completion: 0.020, target: [-1.395, -0.255]}
+          - {after_s: 0.033, completion: 0.003, target: [-0.575, -1.438]}
+          - {after_s: 0.250, completion: 0.055, target: [-3.027, 0.054]}
+          - {after_s: 0.050, completion: 0.000, target: [-2.141, -2.368]}
+          - {after_s: 0.016, completion: 0.005, target: [-1.124, -0.141]}
+          - {after_s: 0.050, completion: 0.025, target: [-1.056, -0.552]}
+          - {after_s: 0.033, completion: 0.020, target: [-2.620, -1.327]}
+          - {after_s: 0.083, completion: 0.000, target: [0.271, -0.522]}
+          - {after_s: 0.016, completion: 0.007, target: [-2.358, 0.737]}
+          - {after_s: 0.083, completion: 0.010, target: [-2.300, -1.176]}
+          - {after_s: 0.033, completion: 0.239, target: [-3.354, -1.397]}
+          - {after_s: 0.300, completion: 0.000, target: [-2.614, -2.017]}
+          - {after_s: 0.050, completion: 0.000, target: [-2.260, -1.963]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.955, -0.362]}
+          - {after_s: 0.100, completion: 0.000, target: [-1.711, -0.751]}
+          - {after_s: 0.133, completion: 0.021, target: [-1.927, -0.988]}
+          - {after_s: 0.150, completion: 0.284, target: [-1.695, -0.950]}
+          - {after_s: 0.116, completion: 0.218, target: [-1.959, -1.366]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.062, -0.738]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.661, -2.618]}
+          - {after_s: 0.350, completion: 0.136, target: [-1.746, -0.749]}
+          - {after_s: 0.066, completion: 0.000, target: [-1.308, -1.038]}
+          - {after_s: 0.050, completion: 0.145, target: [-1.644, -0.593]}
+          - {after_s: 0.100, completion: 0.000, target: [-0.755, -1.943]}
+          - {after_s: 0.033, completion: 0.038, target: [-0.936, -1.367]}
+          - {after_s: 0.033, completion: 0.088, target: [0.289, 0.430]}
+          - {after_s: 0.283, completion: 0.056, target: [-1.964, 1.606]}
+          - {after_s: 0.050, completion: 0.000, target: [-2.836, 1.843]}
+          - {after_s: 0.033, completion: 0.000, target: [0.005, -1.926]}
+          - {after_s: 0.100, completion: 0.056, target: [1.821, 0.723]}
+          - {after_s: 0.016, completion: 0.006, target: [-0.917, -1.359]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.822, -2.000]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.909, -2.390]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.873, -2.319]}
+          - {after_s: 0.083, completion: 0.000, target: [-0.549, -0.921]}
+          - {after_s: 0.033, completion: 0.019, target: [-0.020, -2.008]}
+          - {after_s: 0.083, completion: 0.031, target: [-0.548, -0.459]}
+          - {after_s: 0.016, completion: 0.000, target: [2.144, 0.635]}
+          - {after_s: 0.116, completion: 0.022, target: [0.164, 1.503]}
+          - {after_s: 0.033, completion: 0.003, target: [1.497, -1.800]}
+          - {after_s: 0.016, completion: 0.007, target: [-0.209, -1.928]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.683, -0.264]}
+          - {after_s: 0.083, completion: 0.000, target: [-0.364, -0.820]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.376, -1.166]}
+          - {after_s: 0.100, completion: 0.000, target: [0.949, -1.540]}
+          - {after_s: 0.250, completion: 0.092, target: [-0.024, -0.981]}
+          - {after_s: 0.033, completion: 0.000, target: [0.543, -2.488]}
+          - {after_s: 0.083, completion: 0.020, target: [1.686, 0.933]}
+          - {after_s: 0.066, completion: 0.009, target: [-0.219, -0.102]}
+          - {after_s: 0.150, completion: 0.000, target: [0.513, -1.210]}
+          - {after_s: 0.016, completion: 0.055, target: [1.892, -1.438]}
+          - {after_s: 0.016, completion: 0.007, target: [0.226, 1.661]}
+          - {after_s: 0.066, completion: 0.003, target: [1.406, 2.749]}
+          - {after_s: 0.050, completion: 0.004, target: [0.830, -1.064]}
+          - {after_s: 0.066, completion: 0.109, target: [3.709, 1.286]}
+          - {after_s: 0.050, completion: 0.010, target: [1.165, -1.541]}
+          - {after_s: 0.116, completion: 0.058, target: [0.508, -1.841]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.103, -1.837]}
+          - {after_s: 0.150, completion: 0.000, target: [-3.889, -2.407]}
+          - {after_s: 0.083, completion: 0.000, target: [-0.370, -1.326]}
+          - {after_s: 0.016, completion: 0.000, target: [1.042, -1.093]}
+          - {after_s: 0.016, completion: 0.034, target: [-1.220, 0.858]}
+          - {after_s: 0.016, completion: 0.000, target: [3.612, -2.741]}
+          - {after_s: 0.016, completion: 0.002, target: [3.051, -1.678]}
+          - {after_s: 0.033, completion: 0.004, target: [1.610, -1.038]}
+          - {after_s: 0.033, completion: 0.012, target: [1.149, -1.507]}
+          - {after_s: 0.150, completion: 0.113, target: [3.300, 1.504]}
+          - {after_s: 0.066, completion: 0.000, target: [-2.020, 1.783]}
+          - {after_s: 0.133, completion: 0.000, target: [1.854, -1.639]}
+          - {after_s: 0.033, completion: 0.020, target: [1.278, -1.290]}
+          - {after_s: 0.066, completion: 0.124, target: [0.736, -0.743]}
+          - {after_s: 0.033, completion: 0.000, target: [0.375, -1.345]}
+          - {after_s: 0.400, completion: 0.000, target: [0.924, -1.458]}
+          - {after_s: 0.016, completion: 0.031, target: [1.291, -1.223]}
+          - {after_s: 0.150, completion: 0.000, target: [1.706, -0.373]}
+          - {after_s: 0.283, completion: 0.000, target: [0.587, -1.244]}
+          - {after_s: 0.050, completion: 0.000, target: [1.026, -1.038]}
+          - {after_s: 0.033, completion: 0.071, target: [0.625, -1.401]}
+          - {after_s: 0.016, completion: 0.000, target: [0.784, -0.724]}
+          - {after_s: 0.200, completion: 0.205, target: [1.264, -1.288]}
+          - {after_s: 0.166, completion: 0.000, target: [0.951, -0.653]}
+          - {after_s: 0.066, completion: 0.145, target: [0.124, -1.770]}
+          - {after_s: 0.116, completion: 0.000, target: [1.130, 0.110]}
+          - {after_s: 0.100, completion: 0.053, target: [1.694, -1.007]}
+          - {after_s: 0.050, completion: 0.000, target: [0.383, 2.046]}
+          - {after_s: 0.033, completion: 0.009, target: [-1.266, 1.108]}
+          - {after_s: 0.016, completion: 0.003, target: [3.160, 0.407]}
+          - {after_s: 0.016, completion: 0.002, target: [0.210, -0.765]}
+          - {after_s: 0.133, completion: 0.000, target: [0.828, -0.485]}
+      - start: [0.828, -0.485]
+        target: [0.302, 0.180]
+        timeout_s: 41.6
         changes:
-          - {after_s: 0.050, completion: 0.000, target: [1.681, -0.534]}
-      - start: [1.681, -0.534]
-        target: [1.097, -1.594]
-        timeout_s: 35.9
+          - {after_s: 0.033, completion: 0.000, target: [1.079, -1.624]}
+          - {after_s: 0.016, completion: 0.000, target: [0.788, -0.558]}
+          - {after_s: 0.016, completion: 0.000, target: [0.000, -0.788]}
+          - {after_s: 0.250, completion: 0.068, target: [-1.278, 1.645]}
+          - {after_s: 0.083, completion: 0.008, target: [0.943, -2.734]}
+          - {after_s: 0.033, completion: 0.002, target: [0.846, -0.181]}
+          - {after_s: 0.033, completion: 0.000, target: [2.752, -0.483]}
+          - {after_s: 0.533, completion: 0.000, target: [-1.774, -0.124]}
+          - {after_s: 0.883, completion: 0.110, target: [-2.557, 2.257]}
+          - {after_s: 0.133, completion: 0.051, target: [0.075, -0.662]}
+          - {after_s: 0.283, completion: 0.000, target: [-0.606, 0.221]}
+          - {after_s: 0.083, completion: 0.116, target: [-1.679, 0.081]}
+          - {after_s: 0.033, completion: 0.032, target: [-1.243, -1.146]}
+          - {after_s: 0.016, completion: 0.005, target: [-0.892, 0.551]}
+          - {after_s: 0.033, completion: 0.033, target: [-1.149, -1.187]}
+          - {after_s: 0.050, completion: 0.005, target: [-2.451, 2.336]}
+          - {after_s: 0.050, completion: 0.017, target: [-0.569, -0.369]}
+          - {after_s: 0.050, completion: 0.000, target: [0.659, -2.650]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.879, 0.141]}
+          - {after_s: 0.100, completion: 0.099, target: [0.226, -0.117]}
+          - {after_s: 0.016, completion: 0.000, target: [3.109, 2.101]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.966, 0.366]}
+          - {after_s: 0.300, completion: 0.129, target: [-2.916, -0.273]}
+          - {after_s: 0.583, completion: 0.220, target: [-1.389, 0.203]}
+          - {after_s: 0.033, completion: 0.000, target: [-3.800, -1.315]}
+          - {after_s: 0.016, completion: 0.009, target: [-0.585, -1.304]}
+          - {after_s: 0.216, completion: 0.000, target: [-1.436, -1.957]}
+          - {after_s: 0.066, completion: 0.008, target: [-1.734, 0.555]}
+          - {after_s: 0.050, completion: 0.000, target: [-2.838, 0.322]}
+          - {after_s: 0.016, completion: 0.016, target: [-2.491, 0.288]}
+          - {after_s: 0.116, completion: 0.040, target: [-2.659, -0.465]}
+          - {after_s: 0.066, completion: 0.086, target: [-3.097, 0.571]}
+          - {after_s: 0.033, completion: 0.014, target: [-0.021, -2.661]}
+          - {after_s: 0.033, completion: 0.000, target: [1.258, -1.075]}
+          - {after_s: 0.166, completion: 0.000, target: [-2.611, -0.017]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.940, -0.606]}
+          - {after_s: 0.416, completion: 0.598, target: [-1.291, -2.708]}
+          - {after_s: 0.066, completion: 0.007, target: [-2.942, -0.583]}
+          - {after_s: 0.083, completion: 0.498, target: [-4.073, -1.308]}
+          - {after_s: 0.166, completion: 0.106, target: [-2.625, 0.657]}
+          - {after_s: 0.100, completion: 0.000, target: [-3.293, -0.892]}
+      - start: [-3.293, -0.892]
+        target: [2.888, 2.660]
+        timeout_s: 32.8
         changes:
-          - {after_s: 0.250, completion: 0.038, target: [3.984, -2.492]}
-          - {after_s: 0.083, completion: 0.003, target: [2.193, -1.800]}
-          - {after_s: 0.083, completion: 0.035, target: [2.927, -0.940]}
-          - {after_s: 0.166, completion: 0.024, target: [1.330, -0.551]}
-          - {after_s: 0.450, completion: 0.000, target: [2.764, -1.603]}
-          - {after_s: 0.033, completion: 0.000, target: [2.566, -1.297]}
-          - {after_s: 0.183, completion: 0.000, target: [1.724, -1.097]}
-          - {after_s: 0.083, completion: 0.016, target: [2.130, -1.894]}
-          - {after_s: 0.050, completion: 0.010, target: [0.953, -2.407]}
-          - {after_s: 0.066, completion: 0.004, target: [1.506, -0.303]}
-          - {after_s: 0.050, completion: 0.000, target: [1.888, -0.833]}
-          - {after_s: 0.250, completion: 0.000, target: [0.109, 0.443]}
-          - {after_s: 0.033, completion: 0.000, target: [2.490, -0.580]}
-          - {after_s: 0.066, completion: 0.031, target: [2.139, -0.974]}
-          - {after_s: 0.100, completion: 0.119, target: [0.289, 0.616]}
-          - {after_s: 0.066, completion: 0.000, target: [1.901, -0.479]}
-          - {after_s: 0.033, completion: 0.027, target: [3.940, 1.963]}
-          - {after_s: 0.016, completion: 0.003, target: [1.770, 0.900]}
-          - {after_s: 0.050, completion: 0.012, target: [2.074, -0.889]}
-          - {after_s: 0.066, completion: 0.277, target: [2.058, -0.956]}
-          - {after_s: 0.050, completion: 0.000, target: [1.324, -0.896]}
-          - {after_s: 0.083, completion: 0.000, target: [1.678, -0.831]}
-          - {after_s: 0.433, completion: 0.162, target: [-4.088, 1.374]}
-          - {after_s: 0.166, completion: 0.022, target: [1.777, -0.927]}
-          - {after_s: 0.133, completion: 0.000, target: [1.326, -0.609]}
-          - {after_s: 0.216, completion: 0.508, target: [3.183, 0.399]}
-          - {after_s: 0.116, completion: 0.000, target: [1.512, -0.783]}
-          - {after_s: 0.016, completion: 0.000, target: [1.610, -1.239]}
-          - {after_s: 0.066, completion: 0.000, target: [2.409, -1.290]}
-          - {after_s: 0.033, completion: 0.000, target: [1.702, -0.676]}
-          - {after_s: 0.016, completion: 0.000, target: [0.938, -0.627]}
-          - {after_s: 0.016, completion: 0.014, target: [1.464, -1.037]}
-          - {after_s: 0.016, completion: 0.000, target: [1.470, -0.434]}
-          - {after_s: 0.033, completion: 0.007, target: [2.395, -0.122]}
-          - {after_s: 0.133, completion: 0.005, target: [2.071, 0.182]}
-          - {after_s: 0.083, completion: 0.031, target: [1.003, -0.573]}
-          - {after_s: 0.050, completion: 0.000, target: [1.801, -0.254]}
-          - {after_s: 0.050, completion: 0.058, target: [1.667, -0.330]}
-          - {after_s: 0.016, completion: 0.026, target: [1.910, -0.090]}
-          - {after_s: 0.116, completion: 0.119, target: [0.170, -1.441]}
-          - {after_s: 0.066, completion: 0.000, target: [1.860, -1.020]}
-          - {after_s: 0.033, completion: 0.000, target: [1.636, -0.256]}
-      - start: [1.636, -0.256]
-        target: [1.531, -0.648]
-        timeout_s: 24.1
-        changes:
-          - {after_s: 0.016, completion: 0.000, target: [1.671, 1.036]}
-          - {after_s: 0.116, completion: 0.000, target: [-0.633, 2.606]}
-          - {after_s: 0.033, completion: 0.001, target: [1.869, 0.498]}
-          - {after_s: 0.100, completion: 0.037, target: [1.323, -0.469]}
-          - {after_s: 0.033, completion: 0.000, target: [1.322, -1.005]}
-          - {after_s: 0.366, completion: 0.000, target: [1.132, -1.367]}
-          - {after_s: 0.233, completion: 0.120, target: [1.460, -0.590]}
-          - {after_s: 0.016, completion: 0.052, target: [1.389, -0.614]}
-      - start: [1.389, -0.614]
-        target: [1.993, 0.119]
-        timeout_s: 28.8
-        changes:
-          - {after_s: 0.016, completion: 0.000, target: [1.133, -0.161]}
-          - {after_s: 0.050, completion: 0.000, target: [2.074, -2.440]}
-          - {after_s: 0.083, completion: 0.000, target: [1.497, -0.793]}
-          - {after_s: 0.083, completion: 0.000, target: [1.644, -0.823]}
-          - {after_s: 0.066, completion: 0.038, target: [1.614, -0.433]}
-          - {after_s: 0.033, completion: 0.000, target: [0.442, 0.008]}
-          - {after_s: 0.033, completion: 0.000, target: [0.548, -2.310]}
-          - {after_s: 0.066, completion: 0.005, target: [-3.585, -2.677]}
-          - {after_s: 0.066, completion: 0.000, target: [1.333, -0.959]}
-          - {after_s: 0.016, completion: 0.017, target: [1.219, -0.476]}
-          - {after_s: 0.016, completion: 0.000, target: [1.241, -0.601]}
-          - {after_s: 0.066, completion: 0.000, target: [1.685, 0.051]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.410, -0.777]}
-          - {after_s: 0.100, completion: 0.010, target: [0.995, -1.214]}
-          - {after_s: 0.033, completion: 0.018, target: [0.947, 0.702]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.131, 2.735]}
-          - {after_s: 0.016, completion: 0.000, target: [2.157, -0.410]}
-          - {after_s: 0.033, completion: 0.000, target: [1.830, -0.506]}
-          - {after_s: 0.050, completion: 0.000, target: [-0.486, 0.263]}
-          - {after_s: 0.366, completion: 0.105, target: [1.454, -0.364]}
-          - {after_s: 0.183, completion: 0.000, target: [-2.452, -1.234]}
-          - {after_s: 0.700, completion: 0.266, target: [-2.928, -2.452]}
-          - {after_s: 0.066, completion: 0.041, target: [-0.645, -0.245]}
-          - {after_s: 0.216, completion: 0.247, target: [-0.635, -0.592]}
-          - {after_s: 0.016, completion: 0.000, target: [-2.293, -0.882]}
-          - {after_s: 0.016, completion: 0.022, target: [-1.499, 2.345]}
-          - {after_s: 0.066, completion: 0.003, target: [-0.655, -0.893]}
-          - {after_s: 0.083, completion: 0.000, target: [1.177, -2.182]}
-          - {after_s: 0.050, completion: 0.000, target: [-2.089, -0.332]}
-          - {after_s: 0.100, completion: 0.136, target: [-1.528, -0.735]}
-          - {after_s: 0.033, completion: 0.218, target: [-1.280, -0.932]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.510, -0.732]}
-          - {after_s: 0.083, completion: 0.786, target: [-1.451, -1.734]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.577, -0.830]}
-          - {after_s: 0.166, completion: 0.000, target: [-1.912, -0.583]}
-          - {after_s: 0.050, completion: 0.120, target: [-3.220, 1.376]}
-          - {after_s: 0.050, completion: 0.005, target: [-1.645, -0.354]}
-          - {after_s: 0.066, completion: 0.000, target: [-1.963, -0.701]}
-      - start: [-1.963, -0.701]
-        target: [-2.031, -0.668]
-        timeout_s: 40.0
-        changes:
-          - {after_s: 0.016, completion: 0.000, target: [-2.178, -0.777]}
-          - {after_s: 0.100, completion: 0.009, target: [-1.047, -0.854]}
-          - {after_s: 0.100, completion: 0.000, target: [-0.678, 0.999]}
-          - {after_s: 0.066, completion: 0.000, target: [-2.166, -0.687]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.898, -0.249]}
-          - {after_s: 0.050, completion: 0.001, target: [-2.338, -0.833]}
-          - {after_s: 0.050, completion: 0.000, target: [-3.144, -1.480]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.319, 2.398]}
-          - {after_s: 0.066, completion: 0.001, target: [-1.681, -0.790]}
-          - {after_s: 0.033, completion: 0.000, target: [2.146, -1.640]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.362, 1.544]}
-          - {after_s: 0.050, completion: 0.003, target: [-2.055, -0.688]}
-          - {after_s: 0.033, completion: 0.000, target: [-3.863, -2.262]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.009, -0.924]}
-          - {after_s: 0.016, completion: 0.003, target: [-1.455, -0.110]}
-          - {after_s: 0.016, completion: 0.008, target: [-2.283, -0.532]}
-          - {after_s: 0.033, completion: 0.000, target: [-3.300, 1.500]}
-          - {after_s: 0.166, completion: 0.011, target: [-2.271, -1.003]}
-          - {after_s: 0.033, completion: 0.000, target: [-2.648, -2.716]}
-          - {after_s: 0.033, completion: 0.000, target: [-3.691, -1.872]}
-          - {after_s: 0.183, completion: 0.000, target: [-1.899, -0.095]}
-          - {after_s: 0.133, completion: 0.000, target: [0.377, 2.202]}
-          - {after_s: 0.166, completion: 0.001, target: [-1.637, -0.492]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.504, 0.144]}
-          - {after_s: 0.250, completion: 0.061, target: [-1.804, -0.495]}
-          - {after_s: 0.066, completion: 0.010, target: [-1.427, -1.784]}
-          - {after_s: 0.066, completion: 0.000, target: [-1.650, -0.917]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.741, -0.970]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.830, -1.024]}
-          - {after_s: 0.033, completion: 0.011, target: [-2.432, -0.024]}
-          - {after_s: 0.050, completion: 0.000, target: [-1.490, 1.967]}
-          - {after_s: 0.133, completion: 0.013, target: [-0.811, -2.232]}
-          - {after_s: 0.066, completion: 0.000, target: [-1.830, 0.118]}
-          - {after_s: 0.033, completion: 0.003, target: [-1.459, 0.315]}
-          - {after_s: 0.633, completion: 0.977, target: [-1.965, 1.311]}
-          - {after_s: 0.033, completion: 0.009, target: [-1.969, 0.133]}
-          - {after_s: 0.066, completion: 0.000, target: [-1.363, 0.797]}
-          - {after_s: 0.050, completion: 0.023, target: [-0.936, -0.030]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.310, -0.238]}
-          - {after_s: 0.100, completion: 0.000, target: [0.078, 0.520]}
-          - {after_s: 0.016, completion: 0.000, target: [-3.140, 1.259]}
-          - {after_s: 0.050, completion: 0.001, target: [-1.125, 0.175]}
-          - {after_s: 0.116, completion: 0.006, target: [-0.855, 0.804]}
-          - {after_s: 0.083, completion: 0.022, target: [0.114, -2.005]}
-          - {after_s: 0.100, completion: 0.007, target: [-1.975, 0.213]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.194, -0.040]}
-          - {after_s: 0.033, completion: 0.018, target: [0.288, -0.562]}
-          - {after_s: 0.050, completion: 0.015, target: [-3.145, 0.621]}
-          - {after_s: 1.116, completion: 0.445, target: [-2.791, 0.269]}
-          - {after_s: 0.033, completion: 0.113, target: [1.191, 1.239]}
-          - {after_s: 0.100, completion: 0.000, target: [-2.577, 0.639]}
-          - {after_s: 0.183, completion: 0.000, target: [-1.705, 1.603]}
-          - {after_s: 0.050, completion: 0.000, target: [-3.309, -0.533]}
-          - {after_s: 0.166, completion: 0.000, target: [-3.035, 0.943]}
-          - {after_s: 0.516, completion: 0.000, target: [-3.218, 1.536]}
-          - {after_s: 0.016, completion: 0.012, target: [-2.851, 1.276]}
-          - {after_s: 0.266, completion: 0.321, target: [-2.667, 0.251]}
-          - {after_s: 0.250, completion: 0.000, target: [-1.828, 1.818]}
-          - {after_s: 0.083, completion: 0.066, target: [-2.864, 1.205]}
-          - {after_s: 0.066, completion: 0.000, target: [-2.043, 0.775]}
-          - {after_s: 0.033, completion: 0.032, target: [-2.424, 0.645]}
-          - {after_s: 0.033, completion: 0.011, target: [-2.544, 2.234]}
-          - {after_s: 0.050, completion: 0.021, target: [-2.779, 0.784]}
-          - {after_s: 0.050, completion: 0.000, target: [-3.173, 1.388]}
-          - {after_s: 0.016, completion: 0.000, target: [-2.796, 1.877]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.310, 2.395]}
-          - {after_s: 0.233, completion: 0.089, target: [-2.391, 1.353]}
-          - {after_s: 0.116, completion: 0.000, target: [-2.046, 1.756]}
-          - {after_s: 0.033, completion: 0.079, target: [-2.374, 1.152]}
-          - {after_s: 0.433, completion: 0.000, target: [-2.326, 1.905]}
-          - {after_s: 0.033, completion: 0.000, target: [-2.642, 1.664]}
-          - {after_s: 0.300, completion: 0.138, target: [-2.197, 2.203]}
-          - {after_s: 0.033, completion: 0.013, target: [-1.929, 1.693]}
-          - {after_s: 0.033, completion: 0.000, target: [-3.161, 2.229]}
-          - {after_s: 0.133, completion: 0.095, target: [-2.612, 1.889]}
-          - {after_s: 0.116, completion: 0.254, target: [-2.550, 1.738]}
-          - {after_s: 0.066, completion: 0.346, target: [-2.678, 1.865]}
-      - start: [-2.678, 1.865]
-        target: [-2.710, 0.859]
-        timeout_s: 16.5
-        changes:
-          - {after_s: 0.033, completion: 0.000, target: [-1.896, 2.715]}
-          - {after_s: 0.016, completion: 0.000, target: [-2.905, 1.253]}
-          - {after_s: 0.283, completion: 0.119, target: [-0.726, 1.572]}
-          - {after_s: 0.033, completion: 0.000, target: [-3.035, 1.596]}
-          - {after_s: 0.016, completion: 0.025, target: [-2.764, 1.570]}
-      - start: [-2.764, 1.570]
-        target: [-2.699, 1.316]
-        timeout_s: 11.4
-        changes:
-          - {after_s: 0.033, completion: 0.000, target: [-3.574, 1.643]}
-          - {after_s: 0.016, completion: 0.000, target: [-3.234, 1.155]}
-          - {after_s: 0.016, completion: 0.000, target: [-2.290, 1.744]}
-          - {after_s: 0.050, completion: 0.000, target: [-2.762, 1.559]}
-      - start: [-2.762, 1.559]
-        target: [-2.651, 1.495]
-        timeout_s: 14.0
-        changes:
-          - {after_s: 0.166, completion: 0.098, target: [-1.657, 0.455]}
-          - {after_s: 0.033, completion: 0.007, target: [-3.627, 1.816]}
-          - {after_s: 0.016, completion: 0.000, target: [-2.848, 1.419]}
-          - {after_s: 0.150, completion: 0.000, target: [-2.668, 1.450]}
-      - start: [-2.668, 1.450]
-        target: [-1.947, 1.802]
-        timeout_s: 34.7
-        changes:
-          - {after_s: 0.016, completion: 0.000, target: [-1.520, 2.185]}
-          - {after_s: 0.116, completion: 0.004, target: [-3.003, 2.698]}
-          - {after_s: 0.033, completion: 0.002, target: [-2.663, 1.951]}
-          - {after_s: 0.100, completion: 0.047, target: [-3.158, -0.340]}
-          - {after_s: 0.050, completion: 0.000, target: [-2.948, 0.429]}
-          - {after_s: 0.066, completion: 0.000, target: [-1.732, 2.569]}
-          - {after_s: 0.016, completion: 0.005, target: [-2.857, 2.321]}
-          - {after_s: 0.033, completion: 0.013, target: [-1.736, 1.485]}
-          - {after_s: 0.166, completion: 0.025, target: [-1.904, 2.270]}
-          - {after_s: 0.016, completion: 0.008, target: [-2.458, 2.308]}
-          - {after_s: 0.116, completion: 0.054, target: [0.753, 0.446]}
-          - {after_s: 0.033, completion: 0.003, target: [0.583, 0.495]}
-          - {after_s: 0.050, completion: 0.004, target: [-2.648, 2.152]}
-          - {after_s: 0.033, completion: 0.018, target: [-0.675, 0.048]}
-          - {after_s: 0.050, completion: 0.003, target: [-1.063, 0.871]}
-          - {after_s: 0.033, completion: 0.005, target: [-1.988, 1.560]}
-          - {after_s: 0.100, completion: 0.098, target: [-1.219, -1.169]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.546, 0.985]}
-          - {after_s: 0.050, completion: 0.018, target: [-1.892, 1.853]}
-          - {after_s: 0.016, completion: 0.038, target: [3.178, 2.196]}
-          - {after_s: 0.050, completion: 0.008, target: [4.228, -1.428]}
-          - {after_s: 0.083, completion: 0.011, target: [-1.556, 1.242]}
-      - start: [-1.556, 1.242]
-        target: [-0.813, 1.409]
-        timeout_s: 34.4
-        changes:
-          - {after_s: 0.016, completion: 0.000, target: [-1.557, 1.025]}
-          - {after_s: 0.100, completion: 0.002, target: [-2.030, 1.512]}
-          - {after_s: 0.133, completion: 0.000, target: [2.260, -0.438]}
-          - {after_s: 0.033, completion: 0.000, target: [-3.087, 0.684]}
-          - {after_s: 0.066, completion: 0.010, target: [-0.715, 2.748]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.986, 0.831]}
-          - {after_s: 0.033, completion: 0.015, target: [-4.051, 1.970]}
-          - {after_s: 0.666, completion: 0.287, target: [-1.918, 1.685]}
-          - {after_s: 0.100, completion: 0.000, target: [-3.026, 2.421]}
-          - {after_s: 0.200, completion: 0.232, target: [-3.508, 2.002]}
-      - start: [-3.508, 2.002]
-        target: [-3.543, 1.970]
-        timeout_s: 12.0
-        changes:
-          - {after_s: 0.016, completion: 0.000, target: [-2.775, 1.312]}
-          - {after_s: 0.083, completion: 0.000, target: [-3.496, 1.982]}
-      - start: [-3.496, 1.982]
-        target: [-3.548, 2.198]
-        timeout_s: 35.2
-        changes:
-          - {after_s: 0.016, completion: 0.000, target: [-3.607, 2.741]}
-          - {after_s: 0.100, completion: 0.003, target: [-2.563, 0.680]}
-          - {after_s: 0.083, completion: 0.000, target: [-2.970, 2.146]}
-          - {after_s: 0.016, completion: 0.002, target: [-3.298, 0.775]}
-          - {after_s: 0.100, completion: 0.000, target: [-3.467, 1.738]}
-          - {after_s: 0.066, completion: 0.010, target: [3.431, 2.207]}
-          - {after_s: 0.016, completion: 0.000, target: [-3.627, 2.530]}
-          - {after_s: 0.016, completion: 0.000, target: [-3.210, 1.996]}
-          - {after_s: 0.066, completion: 0.042, target: [0.398, -2.222]}
-          - {after_s: 0.016, completion: 0.001, target: [-1.138, 1.002]}
-          - {after_s: 0.083, completion: 0.013, target: [-3.212, 1.921]}
-          - {after_s: 0.166, completion: 0.482, target: [-3.859, 2.409]}
-          - {after_s: 0.050, completion: 0.000, target: [-3.012, 1.641]}
-          - {after_s: 0.050, completion: 0.061, target: [-2.773, 0.561]}
-          - {after_s: 0.100, completion: 0.014, target: [-3.062, 2.184]}
-          - {after_s: 0.033, completion: 0.010, target: [-2.397, 1.168]}
-          - {after_s: 0.016, completion: 0.010, target: [-2.482, -1.010]}
-          - {after_s: 0.083, completion: 0.012, target: [-3.371, 1.830]}
-          - {after_s: 0.233, completion: 0.000, target: [-2.619, -1.777]}
-          - {after_s: 0.216, completion: 0.029, target: [-0.856, 0.759]}
-          - {after_s: 0.050, completion: 0.008, target: [-1.451, 1.325]}
-          - {after_s: 0.033, completion: 0.005, target: [-2.912, 1.353]}
-      - start: [-2.912, 1.353]
-        target: [-2.394, 1.012]
-        timeout_s: 26.4
-        changes:
-          - {after_s: 0.016, completion: 0.000, target: [-2.565, 1.847]}
-          - {after_s: 0.066, completion: 0.000, target: [-1.392, 0.445]}
-          - {after_s: 0.133, completion: 0.007, target: [-1.766, 1.601]}
-          - {after_s: 0.033, completion: 0.010, target: [-2.315, 1.262]}
-          - {after_s: 0.033, completion: 0.024, target: [-2.725, 1.590]}
-          - {after_s: 0.016, completion: 0.010, target: [-2.787, 1.700]}
-          - {after_s: 0.033, completion: 0.003, target: [0.831, -1.186]}
-          - {after_s: 0.033, completion: 0.004, target: [-3.460, 2.679]}
-          - {after_s: 0.200, completion: 0.000, target: [-2.925, 1.566]}
-          - {after_s: 0.033, completion: 0.000, target: [-2.550, 1.468]}
-          - {after_s: 0.033, completion: 0.108, target: [-2.421, 0.097]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.841, -0.787]}
-          - {after_s: 0.016, completion: 0.000, target: [-2.316, 2.490]}
-          - {after_s: 0.150, completion: 0.069, target: [-2.625, -1.114]}
-          - {after_s: 0.300, completion: 0.000, target: [-2.460, 1.626]}
-      - start: [-2.460, 1.626]
-        target: [-2.415, 1.633]
-        timeout_s: 18.0
-        changes:
-          - {after_s: 0.016, completion: 0.000, target: [-1.546, 1.132]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.213, 1.122]}
-          - {after_s: 0.250, completion: 0.028, target: [-0.760, -0.711]}
-          - {after_s: 0.216, completion: 0.055, target: [-2.543, 2.062]}
-          - {after_s: 0.150, completion: 0.000, target: [-1.897, 1.329]}
-      - start: [-1.897, 1.329]
-        target: [-1.991, 1.299]
-        timeout_s: 20.6
-        changes:
-          - {after_s: 0.033, completion: 0.000, target: [0.659, -2.151]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.403, -2.117]}
-          - {after_s: 0.616, completion: 0.123, target: [-1.595, -0.079]}
-          - {after_s: 0.066, completion: 0.116, target: [-2.262, 1.355]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.253, 1.360]}
-          - {after_s: 0.066, completion: 0.000, target: [-1.737, -0.199]}
-          - {after_s: 0.166, completion: 0.311, target: [-1.527, -0.255]}
-      - start: [-1.527, -0.255]
-        target: [-2.363, 0.071]
-        timeout_s: 24.9
-        changes:
-          - {after_s: 0.066, completion: 0.000, target: [-1.072, -1.128]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.738, 1.409]}
-          - {after_s: 0.083, completion: 0.000, target: [2.563, 1.425]}
-          - {after_s: 0.033, completion: 0.000, target: [1.940, -0.817]}
-          - {after_s: 0.033, completion: 0.000, target: [0.482, 1.729]}
-          - {after_s: 0.050, completion: 0.003, target: [-0.254, -0.659]}
-          - {after_s: 0.016, completion: 0.001, target: [0.155, 0.185]}
-          - {after_s: 0.166, completion: 0.040, target: [-0.078, 1.153]}
-          - {after_s: 0.033, completion: 0.012, target: [-1.286, -0.480]}
-          - {after_s: 0.033, completion: 0.002, target: [-1.539, -0.085]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.283, -0.861]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.217, -0.075]}
-      - start: [-1.217, -0.075]
-        target: [-0.919, -0.088]
-        timeout_s: 20.3
-        changes:
-          - {after_s: 0.016, completion: 0.000, target: [-1.093, -0.143]}
-          - {after_s: 0.116, completion: 0.033, target: [-1.248, -0.043]}
-          - {after_s: 0.050, completion: 0.000, target: [-3.866, -1.475]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.102, -0.812]}
-          - {after_s: 0.083, completion: 0.017, target: [-2.500, -0.117]}
-          - {after_s: 0.050, completion: 0.000, target: [-1.335, -1.082]}
-          - {after_s: 0.050, completion: 0.017, target: [-1.163, -0.209]}
-      - start: [-1.163, -0.209]
-        target: [-1.177, -0.152]
-        timeout_s: 8.4
-        changes:
-          - {after_s: 0.183, completion: 0.298, target: [-1.178, -0.146]}
-      - start: [-1.178, -0.146]
-        target: [0.140, -0.562]
-        timeout_s: 13.7
-        changes:
-          - {after_s: 0.016, completion: 0.000, target: [-1.576, -0.318]}
-          - {after_s: 0.083, completion: 0.000, target: [-1.191, -0.156]}
-      - start: [-1.191, -0.156]
-        target: [-1.237, -0.206]
+          - {after_s: 0.016, completion: 0.000, target: [-3.620, -1.770]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.681, -0.284]}
+          - {after_s: 0.116, completion: 0.001, target: [-3.158, -1.255]}
+          - {after_s: 0.266, completion: 0.074, target: [-2.957, -0.795]}
+          - {after_s: 0.016, completion: 0.006, target: [-3.070, -0.156]}
+          - {after_s: 0.100, completion: 0.000, target: [-0.536, 2.053]}
+          - {after_s: 0.316, completion: 0.019, target: [2.260, 1.209]}
+          - {after_s: 0.283, completion: 0.057, target: [-1.109, -0.138]}
+          - {after_s: 0.016, completion: 0.015, target: [-2.092, -0.503]}
+      - start: [-2.092, -0.503]
+        target: [-1.687, -0.320]
         timeout_s: 28.2
         changes:
-          - {after_s: 0.016, completion: 0.000, target: [-0.416, 1.353]}
-          - {after_s: 0.083, completion: 0.000, target: [-2.207, -0.951]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.740, 0.055]}
-          - {after_s: 0.083, completion: 0.000, target: [-1.214, -0.248]}
-          - {after_s: 0.150, completion: 0.000, target: [-0.512, 0.944]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.546, 0.094]}
-          - {after_s: 0.100, completion: 0.000, target: [-0.872, 0.173]}
-          - {after_s: 0.033, completion: 0.000, target: [-2.872, -0.544]}
-          - {after_s: 1.266, completion: 0.953, target: [-2.966, 0.091]}
-          - {after_s: 0.033, completion: 0.000, target: [-2.938, 1.555]}
-          - {after_s: 0.416, completion: 0.069, target: [-3.026, -0.012]}
-          - {after_s: 0.050, completion: 0.138, target: [-2.017, 0.174]}
-          - {after_s: 0.066, completion: 0.015, target: [-2.576, -1.788]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.288, 0.616]}
-          - {after_s: 0.066, completion: 0.017, target: [1.293, -0.844]}
-          - {after_s: 0.033, completion: 0.000, target: [-2.963, 0.113]}
-          - {after_s: 0.200, completion: 0.854, target: [-2.546, 0.149]}
-          - {after_s: 0.016, completion: 0.014, target: [-2.903, 0.182]}
-          - {after_s: 0.233, completion: 0.983, target: [-2.897, 0.187]}
-      - start: [-2.897, 0.187]
-        target: [-2.387, 0.208]
-        timeout_s: 26.4
+          - {after_s: 0.033, completion: 0.000, target: [-0.392, -0.968]}
+          - {after_s: 0.100, completion: 0.002, target: [-1.967, -0.255]}
+          - {after_s: 0.100, completion: 0.039, target: [-2.024, -0.787]}
+          - {after_s: 0.100, completion: 0.000, target: [-1.242, -0.915]}
+          - {after_s: 0.166, completion: 0.064, target: [-2.255, -1.474]}
+          - {after_s: 0.033, completion: 0.001, target: [-1.584, -0.399]}
+          - {after_s: 0.050, completion: 0.075, target: [-1.771, -0.562]}
+          - {after_s: 0.016, completion: 0.090, target: [-0.883, -2.245]}
+          - {after_s: 0.066, completion: 0.021, target: [-1.335, -0.263]}
+          - {after_s: 0.050, completion: 0.041, target: [-1.616, -0.890]}
+          - {after_s: 0.033, completion: 0.061, target: [0.909, -1.691]}
+          - {after_s: 0.016, completion: 0.005, target: [-0.927, -1.312]}
+          - {after_s: 0.083, completion: 0.062, target: [-2.469, -1.212]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.238, -0.889]}
+          - {after_s: 0.233, completion: 0.539, target: [-0.483, -2.551]}
+          - {after_s: 0.066, completion: 0.032, target: [-1.773, -0.647]}
+          - {after_s: 0.366, completion: 0.000, target: [-3.062, 0.998]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.615, -0.964]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.770, -0.677]}
+          - {after_s: 0.150, completion: 0.007, target: [0.738, -1.112]}
+          - {after_s: 0.250, completion: 0.066, target: [-1.243, -0.652]}
+          - {after_s: 0.100, completion: 0.000, target: [-0.598, -1.604]}
+          - {after_s: 0.050, completion: 0.015, target: [-0.975, -0.696]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.983, -1.233]}
+          - {after_s: 0.116, completion: 0.000, target: [0.295, -1.721]}
+          - {after_s: 0.166, completion: 0.067, target: [-1.476, -1.768]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.509, 1.392]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.472, -0.623]}
+          - {after_s: 0.050, completion: 0.000, target: [1.842, 0.239]}
+          - {after_s: 0.583, completion: 0.235, target: [0.938, -0.489]}
+      - start: [0.938, -0.489]
+        target: [-2.958, 2.524]
+        timeout_s: 34.8
         changes:
-          - {after_s: 0.016, completion: 0.000, target: [-2.664, 0.174]}
-          - {after_s: 0.116, completion: 0.021, target: [-0.239, 0.408]}
-          - {after_s: 0.233, completion: 0.046, target: [-1.851, 2.259]}
-          - {after_s: 0.050, completion: 0.009, target: [-2.521, 1.113]}
-          - {after_s: 0.033, completion: 0.009, target: [-2.662, 0.175]}
-          - {after_s: 0.033, completion: 0.213, target: [-2.805, -0.424]}
-          - {after_s: 0.066, completion: 0.000, target: [-2.985, -0.306]}
-          - {after_s: 0.016, completion: 0.000, target: [-2.182, -1.098]}
-          - {after_s: 0.066, completion: 0.003, target: [-2.634, -0.322]}
-          - {after_s: 0.116, completion: 0.000, target: [-0.900, -1.546]}
-          - {after_s: 0.016, completion: 0.004, target: [-1.695, -0.545]}
-          - {after_s: 0.300, completion: 0.268, target: [-2.736, 0.586]}
-          - {after_s: 0.033, completion: 0.000, target: [-2.124, -0.421]}
-          - {after_s: 0.133, completion: 0.306, target: [-1.662, 0.125]}
-          - {after_s: 0.200, completion: 0.000, target: [2.090, -0.001]}
-          - {after_s: 0.116, completion: 0.018, target: [-2.887, -0.035]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.863, -0.698]}
-          - {after_s: 0.116, completion: 0.000, target: [-1.876, 0.346]}
-          - {after_s: 0.033, completion: 0.000, target: [0.213, 1.782]}
-          - {after_s: 0.150, completion: 0.003, target: [-1.459, -0.597]}
-          - {after_s: 0.050, completion: 0.261, target: [2.465, -1.729]}
-          - {after_s: 0.016, completion: 0.003, target: [-1.402, -1.098]}
-          - {after_s: 0.016, completion: 0.004, target: [-2.879, 0.953]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.913, -0.293]}
-          - {after_s: 0.083, completion: 0.000, target: [-1.034, -0.898]}
-          - {after_s: 0.083, completion: 0.065, target: [3.039, -0.065]}
-          - {after_s: 0.216, completion: 0.031, target: [-2.798, 0.947]}
-          - {after_s: 0.050, completion: 0.000, target: [-0.623, -0.458]}
-          - {after_s: 0.066, completion: 0.118, target: [0.994, -1.871]}
-          - {after_s: 0.033, completion: 0.012, target: [-1.029, -0.888]}
-          - {after_s: 0.083, completion: 0.000, target: [-0.989, -0.493]}
-          - {after_s: 0.016, completion: 0.006, target: [-0.708, -0.628]}
-          - {after_s: 0.366, completion: 0.996, target: [-0.879, 0.007]}
-          - {after_s: 0.033, completion: 0.000, target: [1.602, -0.511]}
-          - {after_s: 0.133, completion: 0.002, target: [-2.622, -0.689]}
-          - {after_s: 0.300, completion: 0.000, target: [-0.377, -0.564]}
-          - {after_s: 0.066, completion: 0.000, target: [-0.488, -0.072]}
-          - {after_s: 0.100, completion: 0.000, target: [0.689, 1.265]}
-          - {after_s: 0.066, completion: 0.000, target: [1.790, -0.754]}
-          - {after_s: 0.116, completion: 0.000, target: [-0.565, -1.042]}
-          - {after_s: 0.083, completion: 0.000, target: [0.470, 2.074]}
-          - {after_s: 0.083, completion: 0.010, target: [-1.204, -0.909]}
-          - {after_s: 0.250, completion: 0.000, target: [0.096, -1.196]}
-          - {after_s: 0.066, completion: 0.001, target: [0.489, 0.225]}
-          - {after_s: 0.333, completion: 0.039, target: [-0.394, -0.395]}
-      - start: [-0.394, -0.395]
-        target: [-0.742, 0.081]
-        timeout_s: 15.6
-        changes:
-          - {after_s: 0.016, completion: 0.000, target: [-0.585, 0.211]}
-          - {after_s: 0.250, completion: 0.086, target: [0.845, -1.236]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.633, -1.134]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.532, -1.093]}
-          - {after_s: 0.016, completion: 0.000, target: [0.437, -0.015]}
-          - {after_s: 0.466, completion: 0.194, target: [1.095, 1.211]}
-          - {after_s: 0.016, completion: 0.009, target: [-0.156, 0.139]}
-          - {after_s: 0.050, completion: 0.216, target: [0.609, -0.629]}
-          - {after_s: 0.016, completion: 0.011, target: [0.450, -0.014]}
-          - {after_s: 0.266, completion: 0.473, target: [0.514, 0.008]}
-      - start: [0.514, 0.008]
-        target: [1.441, -1.148]
-        timeout_s: 13.9
-        changes:
-          - {after_s: 0.033, completion: 0.000, target: [0.517, 0.005]}
-      - start: [0.517, 0.005]
-        target: [0.490, 0.114]
-        timeout_s: 32.0
-        changes:
-          - {after_s: 0.033, completion: 0.000, target: [0.528, -1.091]}
-          - {after_s: 0.133, completion: 0.000, target: [1.951, 0.753]}
-          - {after_s: 0.050, completion: 0.000, target: [-0.411, -0.507]}
-          - {after_s: 0.016, completion: 0.002, target: [2.430, -1.463]}
-          - {after_s: 0.016, completion: 0.001, target: [1.069, -0.709]}
-          - {after_s: 0.016, completion: 0.004, target: [0.431, 0.953]}
-          - {after_s: 0.150, completion: 0.000, target: [-0.424, -1.972]}
-          - {after_s: 0.016, completion: 0.000, target: [0.733, -0.995]}
-          - {after_s: 0.133, completion: 0.000, target: [0.637, -0.250]}
-          - {after_s: 0.100, completion: 0.110, target: [2.326, -1.632]}
-          - {after_s: 0.016, completion: 0.003, target: [2.135, 0.077]}
-          - {after_s: 0.033, completion: 0.003, target: [0.729, 0.749]}
-          - {after_s: 0.316, completion: 0.000, target: [1.316, -1.064]}
-          - {after_s: 0.050, completion: 0.000, target: [-0.614, -1.033]}
-          - {after_s: 0.066, completion: 0.000, target: [1.017, 0.470]}
-          - {after_s: 0.266, completion: 0.173, target: [-0.137, 0.350]}
-          - {after_s: 0.183, completion: 0.000, target: [-1.205, -0.172]}
-          - {after_s: 0.033, completion: 0.000, target: [0.928, -0.497]}
-          - {after_s: 0.016, completion: 0.000, target: [0.737, 0.694]}
-          - {after_s: 0.050, completion: 0.074, target: [-3.904, 1.754]}
-          - {after_s: 0.050, completion: 0.004, target: [0.212, -0.324]}
-          - {after_s: 0.083, completion: 0.000, target: [1.015, 0.720]}
-          - {after_s: 0.066, completion: 0.075, target: [-1.409, -2.609]}
-          - {after_s: 0.016, completion: 0.000, target: [1.321, -0.654]}
-          - {after_s: 0.150, completion: 0.000, target: [0.157, 0.209]}
-          - {after_s: 0.016, completion: 0.000, target: [1.103, 0.421]}
-          - {after_s: 0.383, completion: 0.166, target: [1.113, -0.063]}
-          - {after_s: 0.016, completion: 0.011, target: [2.358, 1.277]}
-          - {after_s: 0.033, completion: 0.012, target: [0.886, 0.671]}
-          - {after_s: 0.083, completion: 0.000, target: [0.891, 0.054]}
-          - {after_s: 0.150, completion: 0.000, target: [-0.892, -0.970]}
-          - {after_s: 0.033, completion: 0.000, target: [0.667, 0.474]}
-          - {after_s: 0.016, completion: 0.000, target: [0.322, 2.061]}
-          - {after_s: 0.183, completion: 0.000, target: [1.629, 0.961]}
-          - {after_s: 0.033, completion: 0.001, target: [1.470, 1.732]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.511, -0.827]}
-          - {after_s: 0.033, completion: 0.000, target: [1.150, 0.412]}
-      - start: [1.150, 0.412]
-        target: [0.464, 2.138]
-        timeout_s: 33.2
-        changes:
-          - {after_s: 0.216, completion: 0.016, target: [1.118, 0.116]}
-          - {after_s: 0.133, completion: 0.000, target: [3.214, 0.704]}
-          - {after_s: 0.050, completion: 0.000, target: [-1.581, -0.761]}
-          - {after_s: 0.016, completion: 0.000, target: [1.319, 0.408]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.622, -1.506]}
-          - {after_s: 0.050, completion: 0.000, target: [0.770, -0.577]}
-          - {after_s: 0.033, completion: 0.000, target: [0.849, 0.357]}
-          - {after_s: 0.083, completion: 0.017, target: [-0.903, -0.751]}
-          - {after_s: 0.050, completion: 0.005, target: [0.783, 0.660]}
-          - {after_s: 0.033, completion: 0.019, target: [1.557, 0.319]}
-          - {after_s: 0.016, completion: 0.000, target: [1.921, 0.661]}
-          - {after_s: 0.150, completion: 0.000, target: [-0.493, -2.146]}
-          - {after_s: 0.316, completion: 0.045, target: [1.142, -0.516]}
-          - {after_s: 0.033, completion: 0.026, target: [1.670, -0.049]}
-          - {after_s: 0.116, completion: 0.000, target: [-0.265, 0.832]}
-          - {after_s: 0.033, completion: 0.000, target: [2.392, 2.491]}
-          - {after_s: 1.450, completion: 0.559, target: [0.550, 1.760]}
-          - {after_s: 0.033, completion: 0.000, target: [2.486, 0.585]}
-          - {after_s: 0.016, completion: 0.000, target: [2.887, 1.879]}
-          - {after_s: 0.033, completion: 0.057, target: [2.459, 2.578]}
-      - start: [2.459, 2.578]
-        target: [1.198, 1.005]
-        timeout_s: 31.9
-        changes:
-          - {after_s: 0.033, completion: 0.000, target: [-0.010, 1.117]}
-          - {after_s: 0.033, completion: 0.000, target: [-3.682, 2.428]}
-          - {after_s: 0.016, completion: 0.000, target: [0.296, 2.577]}
-          - {after_s: 0.216, completion: 0.030, target: [1.732, -0.764]}
-          - {after_s: 0.033, completion: 0.002, target: [2.202, -0.197]}
-          - {after_s: 0.066, completion: 0.004, target: [2.223, 1.891]}
-          - {after_s: 0.016, completion: 0.008, target: [2.930, 1.647]}
-          - {after_s: 0.116, completion: 0.000, target: [-0.153, 2.605]}
-          - {after_s: 0.750, completion: 0.405, target: [3.412, 2.714]}
-          - {after_s: 0.200, completion: 0.000, target: [-0.351, 0.006]}
-          - {after_s: 0.016, completion: 0.003, target: [3.073, 2.671]}
-          - {after_s: 0.083, completion: 0.000, target: [-0.214, 2.625]}
-          - {after_s: 0.166, completion: 0.359, target: [-0.156, 2.416]}
-          - {after_s: 0.016, completion: 0.060, target: [2.608, -1.534]}
-          - {after_s: 0.116, completion: 0.000, target: [-0.493, 2.000]}
-          - {after_s: 0.066, completion: 0.063, target: [-0.522, 1.092]}
-          - {after_s: 0.016, completion: 0.003, target: [0.586, 1.957]}
-          - {after_s: 0.116, completion: 0.000, target: [0.538, 0.023]}
-          - {after_s: 0.016, completion: 0.000, target: [0.788, 2.486]}
-          - {after_s: 0.033, completion: 0.000, target: [2.356, 1.933]}
-          - {after_s: 0.183, completion: 0.000, target: [-3.278, 1.809]}
-          - {after_s: 0.150, completion: 0.020, target: [-2.775, 1.412]}
-          - {after_s: 0.100, completion: 0.027, target: [1.810, 2.641]}
-          - {after_s: 0.033, completion: 0.000, target: [0.357, 1.760]}
-          - {after_s: 0.050, completion: 0.000, target: [-2.700, 1.861]}
-          - {after_s: 0.066, completion: 0.028, target: [-1.627, 2.364]}
-          - {after_s: 0.066, completion: 0.050, target: [0.400, 1.058]}
-          - {after_s: 0.033, completion: 0.000, target: [1.598, 2.029]}
-          - {after_s: 0.050, completion: 0.000, target: [-0.706, 2.180]}
-          - {after_s: 0.100, completion: 0.000, target: [-0.685, 1.613]}
-          - {after_s: 0.116, completion: 0.047, target: [-2.371, 2.020]}
-          - {after_s: 0.116, completion: 0.035, target: [-0.757, 0.542]}
-          - {after_s: 0.050, completion: 0.018, target: [0.839, 0.941]}
-          - {after_s: 0.133, completion: 0.000, target: [1.105, -1.111]}
-          - {after_s: 0.316, completion: 0.066, target: [0.199, 2.040]}
-          - {after_s: 0.166, completion: 0.002, target: [0.271, 2.090]}
-          - {after_s: 0.083, completion: 0.008, target: [-0.072, -0.323]}
-          - {after_s: 0.050, completion: 0.033, target: [-1.059, 0.702]}
-          - {after_s: 0.116, completion: 0.068, target: [1.392, 2.101]}
-          - {after_s: 0.050, completion: 0.007, target: [-0.689, 1.064]}
-          - {after_s: 0.083, completion: 0.417, target: [-0.812, 1.147]}
-          - {after_s: 0.300, completion: 0.000, target: [-0.285, 0.538]}
-          - {after_s: 0.033, completion: 0.018, target: [-0.571, 0.665]}
-          - {after_s: 0.033, completion: 0.027, target: [-0.213, 0.686]}
-          - {after_s: 0.100, completion: 0.023, target: [-1.387, 1.088]}
-          - {after_s: 0.350, completion: 0.000, target: [-0.681, -0.001]}
-          - {after_s: 0.183, completion: 0.023, target: [-0.776, 0.679]}
-      - start: [-0.776, 0.679]
-        target: [-0.735, 0.599]
-        timeout_s: 29.6
-        changes:
-          - {after_s: 0.033, completion: 0.000, target: [-1.422, 1.782]}
-          - {after_s: 0.033, completion: 0.000, target: [0.256, 1.380]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.309, 0.836]}
-          - {after_s: 0.133, completion: 0.024, target: [-0.371, 0.130]}
-          - {after_s: 0.083, completion: 0.010, target: [-0.387, -0.819]}
-          - {after_s: 0.083, completion: 0.004, target: [-0.483, 1.367]}
-          - {after_s: 0.033, completion: 0.001, target: [-0.501, 1.002]}
-          - {after_s: 0.383, completion: 0.281, target: [0.000, 0.741]}
-          - {after_s: 0.183, completion: 0.056, target: [-0.981, 0.059]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.999, 0.936]}
-          - {after_s: 0.300, completion: 0.000, target: [0.814, 0.964]}
-          - {after_s: 0.050, completion: 0.000, target: [-0.684, 1.459]}
-          - {after_s: 0.916, completion: 0.998, target: [0.024, 1.545]}
-          - {after_s: 0.050, completion: 0.001, target: [2.574, -0.580]}
-          - {after_s: 0.033, completion: 0.000, target: [1.238, -0.353]}
-          - {after_s: 0.483, completion: 0.121, target: [1.357, 1.993]}
-          - {after_s: 0.050, completion: 0.017, target: [-2.157, 2.507]}
-          - {after_s: 0.033, completion: 0.000, target: [1.635, -0.915]}
-          - {after_s: 0.033, completion: 0.018, target: [0.065, 1.618]}
-          - {after_s: 0.050, completion: 0.000, target: [-0.641, 2.174]}
-          - {after_s: 0.050, completion: 0.000, target: [-2.635, -1.477]}
-          - {after_s: 0.033, completion: 0.000, target: [-3.764, 2.284]}
-          - {after_s: 0.150, completion: 0.000, target: [-0.412, 0.918]}
-          - {after_s: 0.033, completion: 0.000, target: [0.343, 0.706]}
-          - {after_s: 0.133, completion: 0.322, target: [0.121, 0.750]}
-          - {after_s: 0.066, completion: 0.000, target: [-1.071, -0.408]}
-          - {after_s: 0.050, completion: 0.000, target: [0.320, -0.059]}
-          - {after_s: 0.016, completion: 0.011, target: [0.536, 2.416]}
-          - {after_s: 0.133, completion: 0.000, target: [0.410, 0.646]}
-      - start: [0.410, 0.646]
-        target: [0.059, 2.200]
-        timeout_s: 18.1
-        changes:
-          - {after_s: 0.016, completion: 0.000, target: [2.987, 1.549]}
-          - {after_s: 0.066, completion: 0.000, target: [0.499, 0.743]}
-          - {after_s: 0.116, completion: 0.143, target: [2.294, 1.427]}
-          - {after_s: 0.016, completion: 0.003, target: [-0.202, 0.271]}
-          - {after_s: 0.116, completion: 0.000, target: [1.452, 1.555]}
-          - {after_s: 0.033, completion: 0.011, target: [0.950, 1.280]}
-          - {after_s: 0.016, completion: 0.008, target: [0.169, 0.239]}
-          - {after_s: 0.016, completion: 0.000, target: [2.162, -0.084]}
-          - {after_s: 0.183, completion: 0.016, target: [0.913, 0.350]}
-          - {after_s: 0.133, completion: 0.102, target: [0.241, 0.436]}
-          - {after_s: 0.016, completion: 0.000, target: [1.126, -0.028]}
-          - {after_s: 0.050, completion: 0.036, target: [0.852, 0.605]}
-      - start: [0.852, 0.605]
-        target: [0.495, 0.504]
-        timeout_s: 28.9
-        changes:
-          - {after_s: 0.050, completion: 0.000, target: [0.719, 0.406]}
-          - {after_s: 0.150, completion: 0.082, target: [1.599, -0.043]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.377, -1.933]}
-          - {after_s: 0.066, completion: 0.010, target: [-3.773, -2.638]}
-          - {after_s: 0.150, completion: 0.019, target: [0.758, -0.254]}
-          - {after_s: 0.066, completion: 0.066, target: [0.998, 0.734]}
-          - {after_s: 0.133, completion: 0.000, target: [0.995, 1.648]}
-          - {after_s: 0.083, completion: 0.000, target: [-1.375, -0.424]}
-          - {after_s: 0.066, completion: 0.018, target: [0.434, 0.114]}
-      - start: [0.434, 0.114]
-        target: [-1.044, 0.988]
-        timeout_s: 31.6
-        changes:
-          - {after_s: 0.050, completion: 0.000, target: [0.311, -0.435]}
-          - {after_s: 0.083, completion: 0.000, target: [-3.093, 1.472]}
-          - {after_s: 0.100, completion: 0.003, target: [-0.582, -0.030]}
-          - {after_s: 0.333, completion: 0.236, target: [-0.256, 0.112]}
-          - {after_s: 0.100, completion: 0.300, target: [2.701, 2.502]}
-          - {after_s: 0.033, completion: 0.000, target: [4.115, 1.977]}
-          - {after_s: 0.033, completion: 0.000, target: [0.018, -0.091]}
-          - {after_s: 0.133, completion: 0.000, target: [-1.191, 0.156]}
-          - {after_s: 0.200, completion: 0.181, target: [-2.650, -0.205]}
-          - {after_s: 0.016, completion: 0.008, target: [-0.650, -0.735]}
-          - {after_s: 0.150, completion: 0.039, target: [-0.717, -0.159]}
-          - {after_s: 0.266, completion: 0.258, target: [-2.180, 1.034]}
-          - {after_s: 0.033, completion: 0.002, target: [-0.978, -0.140]}
-      - start: [-0.978, -0.140]
-        target: [-1.292, -0.270]
-        timeout_s: 9.4
-        changes:
-          - {after_s: 0.083, completion: 0.000, target: [-0.999, -0.149]}
-      - start: [-0.999, -0.149]
-        target: [-0.984, -0.114]
-        timeout_s: 35.5
-        changes:
-          - {after_s: 0.033, completion: 0.000, target: [-0.917, -1.393]}
-          - {after_s: 0.200, completion: 0.009, target: [1.231, -0.580]}
-          - {after_s: 0.016, completion: 0.001, target: [-0.188, -0.102]}
-          - {after_s: 0.033, completion: 0.001, target: [-3.181, -0.620]}
-          - {after_s: 1.150, completion: 0.661, target: [-1.082, -2.065]}
-          - {after_s: 0.083, completion: 0.000, target: [-1.465, -0.968]}
-          - {after_s: 0.150, completion: 0.000, target: [-2.474, -0.804]}
-          - {after_s: 0.133, completion: 0.000, target: [-2.856, -0.617]}
-          - {after_s: 0.050, completion: 0.000, target: [-1.764, 0.481]}
-          - {after_s: 0.016, completion: 0.000, target: [-2.468, 0.510]}
-          - {after_s: 0.016, completion: 0.000, target: [-3.247, -0.079]}
-          - {after_s: 0.100, completion: 0.000, target: [-2.074, -2.415]}
-          - {after_s: 0.116, completion: 0.000, target: [-2.397, -1.064]}
-          - {after_s: 2.616, completion: 1.000, target: [-3.145, -0.082]}
-          - {after_s: 0.216, completion: 0.027, target: [-1.318, -0.159]}
-          - {after_s: 0.316, completion: 0.052, target: [-2.524, -0.841]}
-          - {after_s: 0.050, completion: 0.000, target: [-2.494, -1.053]}
-          - {after_s: 0.650, completion: 0.000, target: [-2.312, -1.857]}
-          - {after_s: 0.016, completion: 0.013, target: [-2.483, -0.657]}
-          - {after_s: 0.033, completion: 0.000, target: [-2.574, -0.895]}
-          - {after_s: 0.016, completion: 0.061, target: [-2.605, -0.041]}
-          - {after_s: 0.150, completion: 0.000, target: [3.887, -1.606]}
-          - {after_s: 0.066, completion: 0.000, target: [-2.867, 0.111]}
-          - {after_s: 0.250, completion: 0.000, target: [-2.397, -1.318]}
-          - {after_s: 0.133, completion: 0.000, target: [-2.500, -0.851]}
-          - {after_s: 0.016, completion: 0.002, target: [2.307, 1.449]}
-          - {after_s: 0.033, completion: 0.000, target: [0.942, -1.049]}
-          - {after_s: 0.133, completion: 0.002, target: [-0.283, -0.378]}
-          - {after_s: 0.133, completion: 0.024, target: [-2.748, -1.029]}
-          - {after_s: 0.116, completion: 0.000, target: [-2.220, -0.559]}
-          - {after_s: 0.066, completion: 0.052, target: [-2.804, 0.115]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.101, -1.692]}
-          - {after_s: 0.383, completion: 0.106, target: [-1.052, 0.151]}
-          - {after_s: 0.133, completion: 0.075, target: [-1.998, -1.063]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.240, -1.889]}
-          - {after_s: 0.016, completion: 0.011, target: [1.826, 1.626]}
-          - {after_s: 0.116, completion: 0.034, target: [-1.079, -1.154]}
-          - {after_s: 0.100, completion: 0.189, target: [-2.085, 0.150]}
-          - {after_s: 0.033, completion: 0.000, target: [-2.470, -0.055]}
-          - {after_s: 0.066, completion: 0.000, target: [-1.604, -1.726]}
-          - {after_s: 0.066, completion: 0.000, target: [-1.244, -1.287]}
-          - {after_s: 0.033, completion: 0.000, target: [-2.408, -1.826]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.712, 0.086]}
-          - {after_s: 0.100, completion: 0.052, target: [-0.004, -1.669]}
-          - {after_s: 0.250, completion: 0.131, target: [-1.045, -0.885]}
-          - {after_s: 0.066, completion: 0.000, target: [-3.085, -2.472]}
-          - {after_s: 0.016, completion: 0.000, target: [-4.047, 2.020]}
-          - {after_s: 0.250, completion: 0.000, target: [1.148, -2.064]}
-          - {after_s: 0.033, completion: 0.008, target: [-0.391, -0.887]}
-      - start: [-0.391, -0.887]
-        target: [-1.074, -1.120]
-        timeout_s: 28.0
-        changes:
-          - {after_s: 0.683, completion: 0.715, target: [-0.484, 0.654]}
-          - {after_s: 0.050, completion: 0.000, target: [-2.604, 1.109]}
-          - {after_s: 0.133, completion: 0.017, target: [-0.739, -1.368]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.362, 1.754]}
-          - {after_s: 0.050, completion: 0.000, target: [-3.742, 1.700]}
-          - {after_s: 0.266, completion: 0.065, target: [-2.295, -2.623]}
-          - {after_s: 0.316, completion: 0.000, target: [-2.325, -0.336]}
-          - {after_s: 0.083, completion: 0.114, target: [-2.051, -0.551]}
-          - {after_s: 0.033, completion: 0.103, target: [-3.716, 1.887]}
-          - {after_s: 0.016, completion: 0.004, target: [-1.648, 1.256]}
-          - {after_s: 0.050, completion: 0.002, target: [-1.759, -0.400]}
-          - {after_s: 0.150, completion: 0.000, target: [0.898, -2.076]}
-          - {after_s: 0.183, completion: 0.000, target: [-2.412, -0.959]}
-          - {after_s: 0.016, completion: 0.000, target: [-2.875, -0.470]}
-          - {after_s: 1.050, completion: 0.998, target: [-2.965, -0.630]}
-          - {after_s: 0.066, completion: 0.000, target: [-3.017, -1.000]}
-          - {after_s: 0.050, completion: 0.006, target: [-2.724, -0.582]}
-          - {after_s: 0.100, completion: 0.001, target: [-2.786, -0.311]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.174, 2.240]}
-          - {after_s: 0.100, completion: 0.000, target: [-2.969, -0.273]}
-          - {after_s: 0.133, completion: 0.000, target: [-3.024, -0.675]}
-          - {after_s: 0.116, completion: 0.000, target: [-2.712, -0.424]}
-          - {after_s: 0.016, completion: 0.010, target: [-2.138, -0.071]}
-          - {after_s: 0.116, completion: 0.000, target: [-2.827, -0.491]}
-      - start: [-2.827, -0.491]
-        target: [-2.896, -0.509]
-        timeout_s: 30.1
-        changes:
-          - {after_s: 0.033, completion: 0.000, target: [0.343, 1.950]}
-          - {after_s: 0.100, completion: 0.000, target: [3.822, -1.249]}
-          - {after_s: 0.066, completion: 0.000, target: [3.669, -2.505]}
-          - {after_s: 0.033, completion: 0.001, target: [-2.213, -0.606]}
-          - {after_s: 0.083, completion: 0.041, target: [-3.286, 0.206]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.507, -2.732]}
-          - {after_s: 0.733, completion: 0.305, target: [0.956, 1.573]}
-          - {after_s: 0.050, completion: 0.000, target: [-1.167, -1.512]}
-          - {after_s: 0.233, completion: 0.321, target: [-1.892, -0.711]}
-          - {after_s: 0.233, completion: 0.000, target: [-1.234, -2.087]}
-      - start: [-1.234, -2.087]
-        target: [-1.107, -2.015]
-        timeout_s: 38.6
-        changes:
-          - {after_s: 0.016, completion: 0.000, target: [0.495, 0.767]}
-          - {after_s: 0.016, completion: 0.000, target: [0.985, -1.808]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.876, 1.032]}
-          - {after_s: 0.116, completion: 0.003, target: [-2.050, -1.418]}
-          - {after_s: 0.016, completion: 0.001, target: [-1.941, -2.435]}
-          - {after_s: 0.050, completion: 0.000, target: [-1.323, -2.651]}
-          - {after_s: 0.033, completion: 0.000, target: [-3.838, 2.033]}
-          - {after_s: 0.016, completion: 0.001, target: [-3.079, -1.514]}
-          - {after_s: 0.050, completion: 0.003, target: [-1.130, -2.237]}
-          - {after_s: 0.066, completion: 0.000, target: [-0.877, 1.436]}
-          - {after_s: 0.066, completion: 0.005, target: [-0.973, -2.173]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.057, -2.612]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.861, -2.033]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.283, -0.999]}
-          - {after_s: 0.116, completion: 0.031, target: [-0.373, -2.358]}
-          - {after_s: 0.050, completion: 0.000, target: [-1.034, -2.500]}
-          - {after_s: 0.200, completion: 0.000, target: [-0.121, -1.968]}
-          - {after_s: 0.150, completion: 0.038, target: [-1.117, -1.466]}
-          - {after_s: 0.050, completion: 0.000, target: [-0.943, -1.773]}
-          - {after_s: 0.016, completion: 0.035, target: [-0.585, -1.783]}
-          - {after_s: 0.016, completion: 0.019, target: [-2.828, -1.271]}
-          - {after_s: 0.066, completion: 0.000, target: [-4.201, -1.863]}
-          - {after_s: 0.083, completion: 0.000, target: [0.600, -1.111]}
-          - {after_s: 0.033, completion: 0.008, target: [-0.830, -1.975]}
-          - {after_s: 0.116, completion: 0.121, target: [-0.746, -2.005]}
-          - {after_s: 0.150, completion: 0.284, target: [-1.473, -2.152]}
-          - {after_s: 0.066, completion: 0.000, target: [2.340, 0.464]}
-          - {after_s: 0.033, completion: 0.002, target: [0.800, -0.849]}
-          - {after_s: 0.033, completion: 0.003, target: [-1.006, -1.789]}
-          - {after_s: 0.166, completion: 0.000, target: [-1.741, -2.064]}
-          - {after_s: 0.116, completion: 0.000, target: [-0.800, -2.583]}
-          - {after_s: 0.166, completion: 0.053, target: [-3.496, -1.863]}
-          - {after_s: 0.166, completion: 0.011, target: [-0.196, -2.143]}
-          - {after_s: 0.050, completion: 0.000, target: [-0.951, -1.585]}
-          - {after_s: 0.133, completion: 0.000, target: [0.425, -2.290]}
-          - {after_s: 0.050, completion: 0.000, target: [-1.005, -1.718]}
-          - {after_s: 0.550, completion: 0.639, target: [-0.959, -2.087]}
-          - {after_s: 0.050, completion: 0.000, target: [-2.300, -1.927]}
-          - {after_s: 0.200, completion: 0.002, target: [-1.109, -2.384]}
-          - {after_s: 0.266, completion: 0.000, target: [-0.795, 1.216]}
-          - {after_s: 0.066, completion: 0.000, target: [-1.475, -2.187]}
-          - {after_s: 0.316, completion: 0.257, target: [-0.541, -2.251]}
-          - {after_s: 0.350, completion: 0.069, target: [-3.790, 2.382]}
-          - {after_s: 0.200, completion: 0.000, target: [-0.643, -2.506]}
-          - {after_s: 0.050, completion: 0.032, target: [-1.683, -1.889]}
-          - {after_s: 0.083, completion: 0.000, target: [-1.741, -2.682]}
-          - {after_s: 0.050, completion: 0.000, target: [1.479, -2.364]}
-          - {after_s: 0.033, completion: 0.003, target: [-2.461, 0.839]}
-          - {after_s: 0.016, completion: 0.000, target: [-2.018, 1.290]}
-          - {after_s: 0.433, completion: 0.025, target: [-2.347, -1.869]}
-          - {after_s: 0.300, completion: 0.152, target: [-0.601, -2.075]}
-          - {after_s: 0.183, completion: 0.000, target: [-2.520, -0.024]}
-          - {after_s: 0.033, completion: 0.014, target: [-0.631, -2.212]}
-          - {after_s: 0.783, completion: 0.114, target: [-1.870, -0.904]}
-          - {after_s: 0.100, completion: 0.000, target: [-1.396, -1.872]}
-          - {after_s: 0.033, completion: 0.000, target: [0.336, -0.199]}
-          - {after_s: 0.033, completion: 0.005, target: [-0.500, -1.666]}
-          - {after_s: 0.083, completion: 0.104, target: [2.278, -2.000]}
-          - {after_s: 0.033, completion: 0.011, target: [-1.094, -1.175]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.431, -1.719]}
-          - {after_s: 0.016, completion: 0.029, target: [-3.295, 1.980]}
-          - {after_s: 0.016, completion: 0.000, target: [1.485, -0.032]}
-          - {after_s: 0.066, completion: 0.019, target: [-0.848, -1.271]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.291, -2.109]}
-          - {after_s: 0.050, completion: 0.099, target: [0.577, -2.392]}
-          - {after_s: 0.033, completion: 0.026, target: [0.249, -1.758]}
-          - {after_s: 0.116, completion: 0.153, target: [1.396, -1.165]}
-          - {after_s: 0.116, completion: 0.085, target: [-0.025, -0.875]}
-          - {after_s: 0.033, completion: 0.025, target: [4.115, 1.663]}
-          - {after_s: 0.033, completion: 0.010, target: [-0.233, -1.565]}
-          - {after_s: 0.050, completion: 0.059, target: [-2.004, -1.915]}
-          - {after_s: 0.100, completion: 0.000, target: [0.094, -1.564]}
-          - {after_s: 0.033, completion: 0.135, target: [0.912, -0.852]}
-          - {after_s: 0.100, completion: 0.108, target: [-1.650, 0.179]}
-          - {after_s: 0.483, completion: 0.000, target: [2.984, -0.680]}
-          - {after_s: 0.166, completion: 0.023, target: [0.325, -1.567]}
-          - {after_s: 0.416, completion: 0.000, target: [0.622, -0.757]}
-          - {after_s: 0.033, completion: 0.007, target: [0.591, -0.805]}
-          - {after_s: 0.050, completion: 0.022, target: [1.195, -0.416]}
-          - {after_s: 0.050, completion: 0.000, target: [0.023, 0.780]}
-          - {after_s: 0.016, completion: 0.001, target: [-1.093, -2.529]}
-          - {after_s: 0.016, completion: 0.002, target: [0.702, -0.413]}
-          - {after_s: 0.016, completion: 0.000, target: [0.860, -0.084]}
-          - {after_s: 0.016, completion: 0.000, target: [0.687, -0.175]}
-          - {after_s: 0.050, completion: 0.003, target: [0.940, -0.433]}
-          - {after_s: 0.050, completion: 0.000, target: [0.992, -0.347]}
-          - {after_s: 0.100, completion: 0.029, target: [0.479, 1.446]}
-          - {after_s: 0.083, completion: 0.018, target: [0.707, -0.529]}
-      - start: [0.707, -0.529]
-        target: [0.215, -0.740]
-        timeout_s: 34.0
-        changes:
-          - {after_s: 0.033, completion: 0.000, target: [1.652, -0.572]}
-          - {after_s: 0.050, completion: 0.000, target: [0.593, -0.456]}
-          - {after_s: 0.066, completion: 0.008, target: [0.515, -0.033]}
-          - {after_s: 0.033, completion: 0.000, target: [0.623, -1.954]}
-          - {after_s: 0.033, completion: 0.000, target: [1.624, -0.173]}
-          - {after_s: 0.166, completion: 0.000, target: [0.505, 0.450]}
-          - {after_s: 0.016, completion: 0.002, target: [-0.129, -2.170]}
-          - {after_s: 0.050, completion: 0.000, target: [1.713, 1.671]}
-          - {after_s: 0.116, completion: 0.015, target: [0.921, -0.026]}
-          - {after_s: 0.016, completion: 0.012, target: [0.619, -0.891]}
-          - {after_s: 0.050, completion: 0.000, target: [1.072, 0.119]}
-          - {after_s: 0.616, completion: 0.888, target: [0.825, 0.140]}
-          - {after_s: 0.833, completion: 0.956, target: [-3.844, 2.488]}
-          - {after_s: 0.050, completion: 0.000, target: [1.639, -0.721]}
-          - {after_s: 0.016, completion: 0.000, target: [3.582, -2.201]}
-          - {after_s: 0.300, completion: 0.015, target: [1.763, 2.535]}
-          - {after_s: 0.433, completion: 0.020, target: [1.096, -0.011]}
-          - {after_s: 0.050, completion: 0.000, target: [1.159, 0.387]}
-          - {after_s: 0.133, completion: 0.242, target: [0.341, 0.974]}
-          - {after_s: 0.166, completion: 0.043, target: [0.823, 0.199]}
-          - {after_s: 0.066, completion: 0.000, target: [1.371, 0.420]}
-          - {after_s: 0.050, completion: 0.000, target: [1.096, 0.259]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.144, -1.757]}
-          - {after_s: 0.066, completion: 0.000, target: [-0.376, 0.646]}
-          - {after_s: 0.066, completion: 0.015, target: [-0.584, 0.934]}
-          - {after_s: 0.033, completion: 0.008, target: [-1.644, 1.354]}
-          - {after_s: 0.016, completion: 0.003, target: [1.906, 0.807]}
-          - {after_s: 0.166, completion: 0.000, target: [0.810, 0.560]}
-          - {after_s: 0.066, completion: 0.052, target: [1.617, 0.421]}
-          - {after_s: 0.033, completion: 0.000, target: [1.775, 1.909]}
-          - {after_s: 0.033, completion: 0.004, target: [1.788, 0.293]}
-          - {after_s: 0.083, completion: 0.000, target: [0.311, -2.558]}
-          - {after_s: 0.016, completion: 0.000, target: [0.155, 0.314]}
-          - {after_s: 0.083, completion: 0.000, target: [1.953, 1.606]}
-          - {after_s: 0.466, completion: 0.132, target: [1.359, 1.132]}
-      - start: [1.359, 1.132]
-        target: [1.788, 2.351]
-        timeout_s: 33.5
-        changes:
-          - {after_s: 0.016, completion: 0.000, target: [0.233, -1.513]}
-          - {after_s: 0.033, completion: 0.000, target: [1.346, 1.740]}
-          - {after_s: 0.066, completion: 0.001, target: [0.452, 1.711]}
-          - {after_s: 0.100, completion: 0.006, target: [1.485, 1.388]}
-          - {after_s: 0.016, completion: 0.008, target: [0.592, 1.096]}
-          - {after_s: 0.016, completion: 0.003, target: [0.697, 0.660]}
-          - {after_s: 0.183, completion: 0.025, target: [0.949, 2.437]}
-          - {after_s: 0.066, completion: 0.006, target: [0.935, 0.510]}
-          - {after_s: 0.050, completion: 0.021, target: [1.379, -1.124]}
-          - {after_s: 0.100, completion: 0.000, target: [-1.813, 1.542]}
-          - {after_s: 0.016, completion: 0.003, target: [0.365, 0.583]}
-          - {after_s: 0.083, completion: 0.053, target: [1.786, 1.237]}
-          - {after_s: 0.066, completion: 0.000, target: [-0.096, 2.584]}
-          - {after_s: 0.066, completion: 0.002, target: [0.976, 0.743]}
-          - {after_s: 0.066, completion: 0.075, target: [3.883, 1.760]}
-          - {after_s: 0.083, completion: 0.000, target: [0.458, 1.218]}
-          - {after_s: 0.050, completion: 0.027, target: [0.953, 1.444]}
-          - {after_s: 0.016, completion: 0.000, target: [0.053, 1.503]}
-          - {after_s: 0.033, completion: 0.004, target: [0.051, -0.229]}
-          - {after_s: 0.166, completion: 0.051, target: [-2.744, 0.380]}
-          - {after_s: 0.016, completion: 0.003, target: [0.333, 0.230]}
-          - {after_s: 0.100, completion: 0.095, target: [0.802, 0.389]}
-          - {after_s: 0.033, completion: 0.035, target: [1.397, 1.263]}
-          - {after_s: 0.500, completion: 0.000, target: [-2.771, 0.723]}
-          - {after_s: 0.033, completion: 0.000, target: [0.318, 1.982]}
-          - {after_s: 0.033, completion: 0.000, target: [0.556, 0.802]}
-          - {after_s: 0.183, completion: 0.142, target: [0.301, -0.356]}
-          - {after_s: 0.033, completion: 0.000, target: [1.257, 0.352]}
-          - {after_s: 0.033, completion: 0.000, target: [3.875, -2.065]}
-          - {after_s: 0.383, completion: 0.007, target: [0.487, 0.934]}
-          - {after_s: 0.150, completion: 0.000, target: [0.077, 0.985]}
-          - {after_s: 0.133, completion: 0.000, target: [1.517, 0.466]}
-          - {after_s: 0.016, completion: 0.006, target: [0.581, 0.326]}
-          - {after_s: 0.066, completion: 0.000, target: [1.053, 1.230]}
-          - {after_s: 0.050, completion: 0.000, target: [0.838, 1.258]}
-          - {after_s: 0.050, completion: 0.000, target: [1.432, 0.426]}
-          - {after_s: 0.033, completion: 0.000, target: [0.909, 0.138]}
-          - {after_s: 0.100, completion: 0.000, target: [-0.076, 1.154]}
-          - {after_s: 0.033, completion: 0.000, target: [1.458, 0.384]}
-          - {after_s: 0.050, completion: 0.010, target: [1.964, 1.479]}
-          - {after_s: 0.150, completion: 0.000, target: [0.689, -0.287]}
-          - {after_s: 0.050, completion: 0.000, target: [-0.238, -2.192]}
-          - {after_s: 0.033, completion: 0.000, target: [0.342, 1.720]}
-          - {after_s: 0.050, completion: 0.000, target: [0.518, 2.185]}
-          - {after_s: 0.016, completion: 0.000, target: [0.828, 0.381]}
-          - {after_s: 0.016, completion: 0.000, target: [1.511, 1.370]}
-          - {after_s: 0.183, completion: 0.044, target: [0.156, -2.634]}
-          - {after_s: 0.050, completion: 0.000, target: [1.156, 1.083]}
-          - {after_s: 0.033, completion: 0.042, target: [2.024, 0.798]}
-          - {after_s: 0.133, completion: 0.068, target: [0.157, 1.226]}
-          - {after_s: 0.200, completion: 0.000, target: [1.667, 1.340]}
-          - {after_s: 0.016, completion: 0.015, target: [3.971, -1.817]}
-          - {after_s: 0.016, completion: 0.000, target: [1.340, 1.070]}
-          - {after_s: 0.083, completion: 0.177, target: [-2.161, -0.147]}
-          - {after_s: 0.050, completion: 0.000, target: [1.438, 0.160]}
-          - {after_s: 0.200, completion: 0.000, target: [1.658, 0.699]}
-          - {after_s: 0.100, completion: 0.003, target: [1.623, 0.542]}
-          - {after_s: 0.033, completion: 0.008, target: [-3.204, -0.726]}
-          - {after_s: 0.050, completion: 0.000, target: [1.827, 1.468]}
-          - {after_s: 0.016, completion: 0.003, target: [0.970, 1.641]}
-          - {after_s: 0.016, completion: 0.000, target: [1.446, 2.334]}
-          - {after_s: 0.216, completion: 0.000, target: [0.491, 0.244]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.027, 1.994]}
-          - {after_s: 0.200, completion: 0.008, target: [1.788, 0.986]}
-          - {after_s: 0.066, completion: 0.000, target: [2.551, 0.190]}
-          - {after_s: 0.233, completion: 0.000, target: [1.413, 1.186]}
-      - start: [1.413, 1.186]
-        target: [1.459, 1.331]
-        timeout_s: 20.7
-        changes:
-          - {after_s: 0.050, completion: 0.000, target: [-1.673, 0.556]}
-          - {after_s: 0.050, completion: 0.000, target: [1.409, 1.199]}
-      - start: [1.409, 1.199]
-        target: [1.429, 1.177]
-        timeout_s: 28.7
-        changes:
-          - {after_s: 0.016, completion: 0.000, target: [1.515, 2.746]}
-          - {after_s: 0.066, completion: 0.000, target: [0.962, 1.086]}
-          - {after_s: 0.066, completion: 0.000, target: [1.633, 1.217]}
-          - {after_s: 0.050, completion: 0.001, target: [1.460, 1.890]}
-          - {after_s: 0.066, completion: 0.009, target: [1.481, 1.511]}
-          - {after_s: 0.016, completion: 0.005, target: [2.337, -0.954]}
-          - {after_s: 0.033, completion: 0.000, target: [1.223, 1.060]}
-          - {after_s: 0.050, completion: 0.000, target: [0.874, 1.693]}
-          - {after_s: 0.016, completion: 0.003, target: [0.815, 0.280]}
-          - {after_s: 0.033, completion: 0.000, target: [1.741, 1.524]}
-          - {after_s: 0.016, completion: 0.004, target: [2.635, 0.874]}
-          - {after_s: 0.166, completion: 0.000, target: [1.237, 1.643]}
-          - {after_s: 0.100, completion: 0.000, target: [1.958, 1.004]}
-          - {after_s: 0.033, completion: 0.016, target: [1.750, 1.582]}
-          - {after_s: 0.033, completion: 0.020, target: [1.300, 1.494]}
-          - {after_s: 0.033, completion: 0.000, target: [2.434, 1.846]}
-          - {after_s: 0.200, completion: 0.084, target: [2.284, 0.647]}
-          - {after_s: 0.050, completion: 0.008, target: [2.651, 0.951]}
-          - {after_s: 0.016, completion: 0.008, target: [-0.686, 0.671]}
-          - {after_s: 0.066, completion: 0.000, target: [1.560, 1.925]}
-          - {after_s: 0.050, completion: 0.015, target: [3.864, 2.299]}
-          - {after_s: 0.016, completion: 0.006, target: [2.374, 1.238]}
-          - {after_s: 0.066, completion: 0.051, target: [-1.031, 1.277]}
-          - {after_s: 0.266, completion: 0.000, target: [1.508, 1.080]}
-          - {after_s: 0.100, completion: 0.000, target: [2.043, 1.321]}
-          - {after_s: 0.083, completion: 0.000, target: [2.589, 1.705]}
-          - {after_s: 0.033, completion: 0.000, target: [2.342, 2.608]}
-          - {after_s: 0.083, completion: 0.000, target: [-2.343, -2.748]}
-          - {after_s: 0.066, completion: 0.000, target: [-0.782, 0.628]}
-          - {after_s: 0.366, completion: 0.044, target: [-0.280, -0.875]}
-          - {after_s: 0.583, completion: 0.300, target: [0.154, -0.188]}
-      - start: [0.154, -0.188]
-        target: [3.489, -1.820]
-        timeout_s: 22.8
-        changes:
-          - {after_s: 0.016, completion: 0.000, target: [0.329, -1.884]}
-          - {after_s: 0.133, completion: 0.004, target: [0.943, -1.356]}
-          - {after_s: 0.066, completion: 0.013, target: [-0.773, -0.651]}
-          - {after_s: 0.116, completion: 0.009, target: [0.159, -0.392]}
-      - start: [0.159, -0.392]
-        target: [0.175, -0.376]
-        timeout_s: 34.9
-        changes:
-          - {after_s: 0.016, completion: 0.000, target: [1.804, 0.115]}
-          - {after_s: 0.083, completion: 0.000, target: [-0.531, -1.251]}
-          - {after_s: 0.200, completion: 0.000, target: [-0.702, -0.319]}
-          - {after_s: 0.066, completion: 0.002, target: [-0.483, -0.095]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.890, -0.096]}
-          - {after_s: 0.033, completion: 0.005, target: [0.078, -0.177]}
-          - {after_s: 0.566, completion: 0.791, target: [0.803, 0.507]}
-          - {after_s: 0.016, completion: 0.010, target: [-0.145, 1.231]}
-          - {after_s: 0.133, completion: 0.041, target: [-0.108, -0.506]}
-          - {after_s: 0.116, completion: 0.000, target: [-0.270, 2.464]}
-          - {after_s: 0.016, completion: 0.004, target: [0.067, 0.161]}
-          - {after_s: 0.050, completion: 0.129, target: [-0.436, 0.207]}
-          - {after_s: 0.150, completion: 0.074, target: [-0.071, -1.939]}
-          - {after_s: 0.266, completion: 0.000, target: [-0.141, -0.127]}
-          - {after_s: 0.066, completion: 0.040, target: [0.185, 0.031]}
-          - {after_s: 0.016, completion: 0.000, target: [0.795, 0.704]}
-          - {after_s: 0.200, completion: 0.000, target: [-0.214, 0.103]}
-          - {after_s: 0.033, completion: 0.004, target: [-0.190, 0.906]}
-          - {after_s: 0.050, completion: 0.000, target: [3.705, -2.085]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.184, 0.284]}
-          - {after_s: 0.033, completion: 0.000, target: [0.137, -0.141]}
-          - {after_s: 0.050, completion: 0.000, target: [-0.296, 0.698]}
-          - {after_s: 0.050, completion: 0.007, target: [-0.047, -0.028]}
-          - {after_s: 0.033, completion: 0.003, target: [-0.507, 0.331]}
-          - {after_s: 0.183, completion: 0.033, target: [-0.475, 0.564]}
-          - {after_s: 0.050, completion: 0.032, target: [-0.352, 0.059]}
-          - {after_s: 0.016, completion: 0.020, target: [-1.718, 2.108]}
-          - {after_s: 0.283, completion: 0.094, target: [-0.465, -0.011]}
-          - {after_s: 0.050, completion: 0.000, target: [-3.931, -1.632]}
-          - {after_s: 0.450, completion: 0.080, target: [-0.751, -0.355]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.505, -0.558]}
-          - {after_s: 1.933, completion: 0.908, target: [-0.664, -1.495]}
-          - {after_s: 0.450, completion: 0.230, target: [-1.489, -0.725]}
-          - {after_s: 0.033, completion: 0.011, target: [0.077, -0.907]}
-          - {after_s: 0.116, completion: 0.000, target: [-0.353, -1.036]}
-          - {after_s: 0.033, completion: 0.008, target: [0.267, -1.515]}
-          - {after_s: 0.033, completion: 0.013, target: [-0.519, -1.972]}
-          - {after_s: 0.200, completion: 0.237, target: [2.156, -2.290]}
-          - {after_s: 0.250, completion: 0.064, target: [-0.795, -1.739]}
-          - {after_s: 0.150, completion: 0.000, target: [-0.102, -1.893]}
-          - {after_s: 0.050, completion: 0.116, target: [-0.598, -1.640]}
-          - {after_s: 0.066, completion: 0.000, target: [-0.004, -2.580]}
-          - {after_s: 0.083, completion: 0.124, target: [-0.305, -2.166]}
-          - {after_s: 0.050, completion: 0.320, target: [-0.882, -1.533]}
-          - {after_s: 0.066, completion: 0.000, target: [2.257, -2.200]}
-          - {after_s: 0.016, completion: 0.003, target: [1.607, -1.555]}
-          - {after_s: 0.116, completion: 0.005, target: [-2.532, -1.723]}
-          - {after_s: 0.050, completion: 0.000, target: [-1.446, -1.993]}
-          - {after_s: 0.183, completion: 0.000, target: [0.354, -1.219]}
-          - {after_s: 0.133, completion: 0.000, target: [0.081, 0.073]}
-          - {after_s: 0.050, completion: 0.000, target: [-0.050, -2.415]}
-      - start: [-0.050, -2.415]
-        target: [0.626, -2.301]
-        timeout_s: 37.6
-        changes:
-          - {after_s: 0.100, completion: 0.001, target: [0.763, -2.347]}
-          - {after_s: 0.066, completion: 0.014, target: [-0.109, -2.313]}
-          - {after_s: 0.050, completion: 0.000, target: [0.638, -2.093]}
-          - {after_s: 0.066, completion: 0.040, target: [0.457, -2.002]}
-          - {after_s: 0.066, completion: 0.047, target: [0.028, -1.997]}
-          - {after_s: 0.050, completion: 0.028, target: [-0.396, -0.667]}
-          - {after_s: 0.016, completion: 0.002, target: [-0.746, -1.674]}
-          - {after_s: 0.050, completion: 0.000, target: [-0.601, -1.701]}
-          - {after_s: 0.033, completion: 0.000, target: [0.889, 0.920]}
-          - {after_s: 0.016, completion: 0.003, target: [1.807, -2.547]}
-          - {after_s: 0.016, completion: 0.004, target: [3.823, -2.566]}
-          - {after_s: 0.016, completion: 0.002, target: [0.205, -2.610]}
-          - {after_s: 0.033, completion: 0.000, target: [2.311, -0.704]}
-          - {after_s: 0.033, completion: 0.008, target: [0.816, -1.825]}
-          - {after_s: 0.083, completion: 0.071, target: [-0.085, -1.522]}
-          - {after_s: 0.033, completion: 0.016, target: [0.152, -2.402]}
-          - {after_s: 0.066, completion: 0.000, target: [-0.096, -2.293]}
-          - {after_s: 0.116, completion: 0.000, target: [-0.674, -1.107]}
-          - {after_s: 0.100, completion: 0.006, target: [-0.336, -1.222]}
-          - {after_s: 0.533, completion: 0.482, target: [1.464, -1.718]}
-          - {after_s: 0.016, completion: 0.000, target: [-2.297, -2.080]}
-          - {after_s: 0.083, completion: 0.034, target: [-0.796, -1.505]}
-          - {after_s: 0.050, completion: 0.079, target: [0.053, -1.776]}
-          - {after_s: 0.350, completion: 0.000, target: [-0.469, -2.059]}
-          - {after_s: 0.233, completion: 0.000, target: [-0.716, -0.962]}
-          - {after_s: 0.050, completion: 0.000, target: [-0.017, -1.633]}
-          - {after_s: 0.150, completion: 0.000, target: [-0.178, -1.204]}
-          - {after_s: 0.516, completion: 0.418, target: [0.272, -0.176]}
-          - {after_s: 0.066, completion: 0.047, target: [-2.571, -1.287]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.395, -1.582]}
-          - {after_s: 0.100, completion: 0.000, target: [-1.031, 0.576]}
-          - {after_s: 0.533, completion: 0.199, target: [-0.653, -0.711]}
-          - {after_s: 0.033, completion: 0.016, target: [0.273, -0.377]}
-          - {after_s: 0.083, completion: 0.066, target: [-3.579, 2.697]}
-          - {after_s: 0.250, completion: 0.073, target: [0.777, 0.468]}
-          - {after_s: 0.016, completion: 0.001, target: [0.308, -0.934]}
-          - {after_s: 0.033, completion: 0.000, target: [0.388, 0.138]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.596, 0.139]}
-          - {after_s: 0.150, completion: 0.589, target: [-1.529, 0.798]}
-          - {after_s: 0.200, completion: 0.228, target: [-2.281, -0.229]}
-          - {after_s: 0.066, completion: 0.033, target: [-0.630, 0.684]}
-          - {after_s: 0.050, completion: 0.000, target: [-3.354, 2.099]}
-          - {after_s: 0.050, completion: 0.030, target: [-0.461, 0.226]}
-          - {after_s: 0.266, completion: 0.000, target: [-1.342, 1.059]}
-          - {after_s: 0.066, completion: 0.156, target: [0.379, 1.630]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.591, 0.832]}
-          - {after_s: 0.033, completion: 0.113, target: [-1.139, 0.574]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.432, 1.029]}
-          - {after_s: 0.066, completion: 0.232, target: [-3.131, 1.988]}
-          - {after_s: 0.016, completion: 0.006, target: [-1.943, 1.791]}
-          - {after_s: 0.233, completion: 0.204, target: [-1.461, 0.943]}
-          - {after_s: 0.933, completion: 0.000, target: [-0.795, 0.813]}
-          - {after_s: 0.183, completion: 0.216, target: [-1.737, 0.634]}
-          - {after_s: 0.016, completion: 0.017, target: [-1.077, 0.252]}
-          - {after_s: 0.133, completion: 0.211, target: [-1.665, 1.553]}
-          - {after_s: 0.050, completion: 0.000, target: [-0.726, 2.468]}
-          - {after_s: 0.083, completion: 0.000, target: [-0.493, 0.212]}
-          - {after_s: 0.050, completion: 0.078, target: [-1.063, 0.533]}
-          - {after_s: 0.033, completion: 0.236, target: [0.715, -2.441]}
-          - {after_s: 0.050, completion: 0.019, target: [-0.606, 0.071]}
-          - {after_s: 0.016, completion: 0.033, target: [-0.510, 1.901]}
-          - {after_s: 0.050, completion: 0.000, target: [-2.141, 2.021]}
-          - {after_s: 0.033, completion: 0.000, target: [3.735, -2.333]}
-          - {after_s: 0.033, completion: 0.009, target: [-0.159, 0.747]}
-          - {after_s: 2.200, completion: 1.000, target: [1.382, 2.601]}
-          - {after_s: 0.083, completion: 0.000, target: [0.029, 0.872]}
-          - {after_s: 0.066, completion: 0.039, target: [-0.316, 0.612]}
-          - {after_s: 0.133, completion: 0.000, target: [0.917, 1.104]}
-          - {after_s: 0.033, completion: 0.007, target: [0.832, 0.870]}
-          - {after_s: 0.083, completion: 0.009, target: [1.806, 1.281]}
-          - {after_s: 0.016, completion: 0.002, target: [0.043, 0.563]}
-          - {after_s: 0.116, completion: 0.055, target: [1.241, -0.444]}
-          - {after_s: 0.083, completion: 0.020, target: [0.106, 0.694]}
-      - start: [0.106, 0.694]
-        target: [0.057, 0.775]
-        timeout_s: 18.4
-        changes:
-          - {after_s: 0.050, completion: 0.000, target: [-1.140, 1.332]}
-          - {after_s: 0.050, completion: 0.001, target: [0.016, 0.354]}
-          - {after_s: 0.116, completion: 0.000, target: [-2.005, -0.299]}
-          - {after_s: 0.083, completion: 0.008, target: [0.567, -1.695]}
-          - {after_s: 0.016, completion: 0.001, target: [1.858, 2.271]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.188, 0.584]}
-          - {after_s: 0.016, completion: 0.030, target: [0.238, 1.326]}
-          - {after_s: 0.066, completion: 0.000, target: [-0.028, 0.655]}
-      - start: [-0.028, 0.655]
-        target: [0.094, 0.638]
-        timeout_s: 28.9
-        changes:
-          - {after_s: 0.016, completion: 0.000, target: [-0.162, 0.017]}
-          - {after_s: 0.050, completion: 0.000, target: [-0.634, 0.649]}
-          - {after_s: 0.033, completion: 0.000, target: [0.085, 0.660]}
-          - {after_s: 0.100, completion: 0.000, target: [-2.027, -1.365]}
-          - {after_s: 0.033, completion: 0.001, target: [-1.043, 1.320]}
-          - {after_s: 0.083, completion: 0.000, target: [-0.108, 0.614]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.690, 0.464]}
-          - {after_s: 0.033, completion: 0.000, target: [0.163, 0.493]}
-          - {after_s: 0.050, completion: 0.000, target: [1.282, 2.184]}
-          - {after_s: 0.050, completion: 0.000, target: [0.647, 1.924]}
-          - {after_s: 0.016, completion: 0.000, target: [0.327, 0.494]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.187, 1.070]}
-          - {after_s: 0.066, completion: 0.004, target: [-0.008, 0.426]}
-          - {after_s: 0.250, completion: 0.005, target: [2.569, -1.492]}
-          - {after_s: 0.083, completion: 0.008, target: [0.491, 0.734]}
-          - {after_s: 0.066, completion: 0.000, target: [1.820, 1.986]}
-          - {after_s: 0.250, completion: 0.013, target: [0.774, 0.427]}
-          - {after_s: 0.033, completion: 0.038, target: [1.023, -0.203]}
-          - {after_s: 0.050, completion: 0.029, target: [-3.775, -1.799]}
-          - {after_s: 0.083, completion: 0.000, target: [0.149, 0.874]}
-          - {after_s: 0.050, completion: 0.000, target: [3.405, -1.993]}
-          - {after_s: 0.066, completion: 0.012, target: [-1.301, -1.910]}
-          - {after_s: 0.033, completion: 0.000, target: [0.550, 0.390]}
-      - start: [0.550, 0.390]
-        target: [0.326, 0.232]
-        timeout_s: 28.1
-        changes:
-          - {after_s: 0.150, completion: 0.030, target: [-1.535, -0.940]}
-          - {after_s: 0.116, completion: 0.019, target: [0.851, -0.286]}
-          - {after_s: 0.166, completion: 0.019, target: [2.129, 0.849]}
-          - {after_s: 0.033, completion: 0.000, target: [0.460, 0.818]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.021, 2.185]}
-          - {after_s: 0.066, completion: 0.000, target: [-4.089, -1.850]}
-          - {after_s: 0.050, completion: 0.004, target: [1.805, 1.692]}
-          - {after_s: 0.100, completion: 0.000, target: [1.866, 2.450]}
-          - {after_s: 0.116, completion: 0.000, target: [0.253, 0.477]}
-          - {after_s: 0.016, completion: 0.000, target: [1.627, -0.272]}
-          - {after_s: 0.033, completion: 0.000, target: [0.317, 0.097]}
-      - start: [0.317, 0.097]
-        target: [0.353, -0.005]
-        timeout_s: 10.7
-        changes:
-          - {after_s: 0.016, completion: 0.000, target: [0.906, -0.230]}
-          - {after_s: 0.016, completion: 0.000, target: [0.379, 0.081]}
-          - {after_s: 0.033, completion: 0.000, target: [0.328, 0.090]}
-      - start: [0.328, 0.090]
-        target: [-1.050, -1.622]
-        timeout_s: 19.6
-        changes:
-          - {after_s: 0.133, completion: 0.002, target: [0.161, 0.193]}
-          - {after_s: 0.016, completion: 0.002, target: [-0.048, -0.050]}
-          - {after_s: 0.233, completion: 0.284, target: [0.654, 0.258]}
-          - {after_s: 0.050, completion: 0.000, target: [0.129, -1.048]}
-          - {after_s: 0.016, completion: 0.005, target: [-2.905, 0.328]}
-          - {after_s: 0.066, completion: 0.019, target: [0.224, 0.626]}
-          - {after_s: 0.033, completion: 0.000, target: [0.009, 0.426]}
-          - {after_s: 0.050, completion: 0.000, target: [-0.171, -0.049]}
-      - start: [-0.171, -0.049]
-        target: [0.314, -0.002]
-        timeout_s: 33.0
-        changes:
-          - {after_s: 0.016, completion: 0.000, target: [4.137, 2.712]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.176, 0.465]}
-          - {after_s: 0.033, completion: 0.000, target: [0.303, -0.376]}
-          - {after_s: 0.233, completion: 0.066, target: [0.384, 0.011]}
-          - {after_s: 0.100, completion: 0.098, target: [0.037, -0.165]}
-          - {after_s: 0.116, completion: 0.535, target: [-0.386, -0.578]}
-          - {after_s: 0.100, completion: 0.000, target: [-0.381, -0.358]}
-          - {after_s: 0.100, completion: 0.000, target: [0.517, 0.481]}
-          - {after_s: 0.150, completion: 0.000, target: [4.234, -2.728]}
-          - {after_s: 0.200, completion: 0.012, target: [0.598, -0.552]}
-          - {after_s: 0.016, completion: 0.018, target: [-0.067, -0.041]}
-          - {after_s: 0.133, completion: 0.000, target: [-0.545, -2.494]}
-          - {after_s: 0.066, completion: 0.002, target: [0.023, 0.469]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.072, 0.388]}
-          - {after_s: 0.033, completion: 0.000, target: [2.658, -2.509]}
-          - {after_s: 0.066, completion: 0.008, target: [-0.591, -0.435]}
-          - {after_s: 0.050, completion: 0.000, target: [0.284, -0.896]}
-          - {after_s: 0.066, completion: 0.036, target: [0.493, 0.164]}
-          - {after_s: 0.083, completion: 0.000, target: [0.143, -0.403]}
-          - {after_s: 0.033, completion: 0.000, target: [2.093, -0.145]}
-          - {after_s: 0.050, completion: 0.003, target: [0.952, -1.176]}
-          - {after_s: 0.083, completion: 0.023, target: [0.099, -0.701]}
-          - {after_s: 0.183, completion: 0.000, target: [0.347, -1.703]}
-          - {after_s: 0.150, completion: 0.067, target: [0.552, -1.013]}
-          - {after_s: 0.016, completion: 0.025, target: [-0.073, -0.016]}
-          - {after_s: 0.050, completion: 0.000, target: [1.237, -1.153]}
-          - {after_s: 0.050, completion: 0.015, target: [0.842, -0.778]}
-          - {after_s: 0.033, completion: 0.000, target: [1.142, 0.420]}
-          - {after_s: 0.033, completion: 0.000, target: [0.599, -0.801]}
-          - {after_s: 0.183, completion: 0.000, target: [0.588, -0.557]}
-          - {after_s: 0.783, completion: 0.987, target: [0.431, -0.573]}
-          - {after_s: 0.016, completion: 0.000, target: [0.694, -0.773]}
-          - {after_s: 0.166, completion: 0.000, target: [0.938, -0.325]}
-          - {after_s: 0.050, completion: 0.000, target: [0.139, 0.231]}
-          - {after_s: 0.066, completion: 0.000, target: [0.785, -0.774]}
-          - {after_s: 0.016, completion: 0.024, target: [0.180, -0.091]}
-          - {after_s: 0.183, completion: 0.000, target: [1.146, -1.016]}
-          - {after_s: 0.100, completion: 0.000, target: [-0.171, 0.238]}
-          - {after_s: 0.083, completion: 0.009, target: [-0.207, -0.396]}
-          - {after_s: 0.100, completion: 0.015, target: [2.573, 0.755]}
-          - {after_s: 0.233, completion: 0.000, target: [-0.005, -0.613]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.051, 1.071]}
-          - {after_s: 0.083, completion: 0.021, target: [1.174, -0.300]}
-          - {after_s: 0.100, completion: 0.020, target: [-0.965, 0.657]}
-          - {after_s: 0.016, completion: 0.003, target: [1.138, 0.450]}
-          - {after_s: 0.066, completion: 0.044, target: [-0.422, 0.793]}
-          - {after_s: 0.200, completion: 0.053, target: [1.597, -0.547]}
-          - {after_s: 0.083, completion: 0.000, target: [0.812, 0.460]}
-          - {after_s: 0.033, completion: 0.053, target: [-1.223, 2.136]}
-          - {after_s: 0.083, completion: 0.020, target: [-0.839, 0.930]}
-          - {after_s: 0.033, completion: 0.009, target: [-0.016, 1.228]}
-          - {after_s: 0.016, completion: 0.012, target: [0.561, -0.892]}
-          - {after_s: 0.050, completion: 0.000, target: [-1.884, -0.656]}
-          - {after_s: 0.100, completion: 0.000, target: [-0.822, -1.430]}
-          - {after_s: 0.050, completion: 0.000, target: [0.445, 0.452]}
-      - start: [0.445, 0.452]
-        target: [-3.693, 1.389]
-        timeout_s: 23.2
-        changes:
-          - {after_s: 0.016, completion: 0.000, target: [-0.009, 0.667]}
-          - {after_s: 0.016, completion: 0.000, target: [0.570, 0.491]}
-          - {after_s: 0.033, completion: 0.000, target: [0.329, -0.384]}
-          - {after_s: 0.200, completion: 0.018, target: [1.002, 0.183]}
-          - {after_s: 0.016, completion: 0.003, target: [-2.336, -1.744]}
-          - {after_s: 0.416, completion: 0.090, target: [2.228, 1.386]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.035, -0.332]}
-          - {after_s: 0.016, completion: 0.048, target: [-0.120, 1.006]}
-          - {after_s: 0.683, completion: 0.000, target: [-1.026, 0.278]}
-          - {after_s: 0.133, completion: 0.130, target: [0.578, -0.308]}
-          - {after_s: 0.333, completion: 0.000, target: [-0.567, 0.267]}
-      - start: [-0.567, 0.267]
-        target: [-0.175, -2.648]
-        timeout_s: 41.2
-        changes:
-          - {after_s: 0.066, completion: 0.000, target: [-0.803, -1.126]}
-          - {after_s: 0.033, completion: 0.001, target: [-0.128, 0.615]}
-          - {after_s: 0.066, completion: 0.000, target: [-0.024, 1.428]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.562, -1.449]}
-          - {after_s: 0.066, completion: 0.007, target: [-0.959, 0.819]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.189, 0.246]}
-          - {after_s: 0.050, completion: 0.022, target: [-0.614, -0.261]}
-          - {after_s: 0.200, completion: 0.090, target: [-1.353, -0.445]}
-          - {after_s: 0.066, completion: 0.017, target: [-1.009, -0.241]}
-          - {after_s: 0.016, completion: 0.010, target: [-0.725, 0.013]}
-          - {after_s: 0.050, completion: 0.070, target: [-0.307, 0.029]}
-          - {after_s: 0.050, completion: 0.000, target: [-0.386, -0.301]}
-          - {after_s: 0.050, completion: 0.067, target: [3.835, -2.693]}
-          - {after_s: 0.016, completion: 0.000, target: [-2.471, 1.469]}
-          - {after_s: 0.150, completion: 0.000, target: [-0.415, -0.112]}
-          - {after_s: 0.083, completion: 0.000, target: [-1.074, -0.908]}
-          - {after_s: 0.766, completion: 0.849, target: [-1.342, -0.547]}
-          - {after_s: 0.216, completion: 0.000, target: [2.129, -0.004]}
-          - {after_s: 0.083, completion: 0.000, target: [1.833, 0.046]}
-          - {after_s: 0.050, completion: 0.000, target: [1.660, -0.053]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.357, -0.634]}
-          - {after_s: 0.083, completion: 0.053, target: [-0.411, -1.110]}
-          - {after_s: 0.050, completion: 0.000, target: [-1.517, -0.738]}
-          - {after_s: 0.050, completion: 0.051, target: [1.568, -1.714]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.485, -1.027]}
-          - {after_s: 0.100, completion: 0.002, target: [0.349, 1.980]}
-          - {after_s: 0.233, completion: 0.003, target: [-1.104, -0.262]}
-          - {after_s: 0.100, completion: 0.089, target: [-1.408, -0.539]}
-          - {after_s: 0.216, completion: 0.487, target: [-1.042, -0.321]}
-          - {after_s: 0.033, completion: 0.026, target: [-0.651, -0.983]}
-          - {after_s: 0.016, completion: 0.000, target: [-2.479, -1.366]}
-          - {after_s: 0.283, completion: 0.014, target: [-2.258, -0.374]}
-          - {after_s: 0.016, completion: 0.012, target: [-2.756, -1.578]}
-          - {after_s: 0.050, completion: 0.016, target: [-2.800, 0.697]}
-      - start: [-2.800, 0.697]
-        target: [-2.748, 0.710]
-        timeout_s: 21.1
-        changes:
-          - {after_s: 0.016, completion: 0.000, target: [-3.405, 1.360]}
-          - {after_s: 0.200, completion: 0.022, target: [-2.384, 0.743]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.551, 0.979]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.556, 0.040]}
-          - {after_s: 0.016, completion: 0.000, target: [0.277, 1.450]}
-          - {after_s: 0.033, completion: 0.000, target: [-2.859, 0.818]}
-      - start: [-2.859, 0.818]
-        target: [-2.878, 0.934]
-        timeout_s: 31.0
-        changes:
-          - {after_s: 0.083, completion: 0.000, target: [-3.294, 0.133]}
-          - {after_s: 0.133, completion: 0.000, target: [-2.215, 0.825]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.657, 2.218]}
-          - {after_s: 0.200, completion: 0.000, target: [-2.364, -0.046]}
-          - {after_s: 0.016, completion: 0.000, target: [2.847, 2.153]}
-          - {after_s: 0.033, completion: 0.001, target: [-1.061, 1.709]}
-          - {after_s: 0.016, completion: 0.003, target: [3.055, 0.795]}
-          - {after_s: 0.050, completion: 0.003, target: [2.522, 1.571]}
-          - {after_s: 0.033, completion: 0.003, target: [-2.472, 0.356]}
-          - {after_s: 0.100, completion: 0.011, target: [-3.117, 0.489]}
-          - {after_s: 0.316, completion: 0.000, target: [-2.704, 0.304]}
-          - {after_s: 0.016, completion: 0.011, target: [-1.945, -0.281]}
-          - {after_s: 0.333, completion: 0.165, target: [-1.883, 1.054]}
-          - {after_s: 0.050, completion: 0.000, target: [-2.757, 0.401]}
-          - {after_s: 0.083, completion: 0.017, target: [-1.040, 1.363]}
-          - {after_s: 0.366, completion: 0.018, target: [-2.316, -0.299]}
-          - {after_s: 0.183, completion: 0.000, target: [-1.793, -0.202]}
-          - {after_s: 0.050, completion: 0.073, target: [-1.924, 0.039]}
-      - start: [-1.924, 0.039]
-        target: [-2.097, -0.144]
-        timeout_s: 30.8
-        changes:
-          - {after_s: 0.033, completion: 0.000, target: [-1.908, 1.071]}
-          - {after_s: 0.016, completion: 0.000, target: [-2.249, -0.065]}
-          - {after_s: 0.066, completion: 0.006, target: [0.381, 1.042]}
-          - {after_s: 0.183, completion: 0.000, target: [-2.830, 0.381]}
-          - {after_s: 0.100, completion: 0.000, target: [-0.985, 0.147]}
-          - {after_s: 0.316, completion: 0.092, target: [-1.552, -0.297]}
-          - {after_s: 0.016, completion: 0.009, target: [-2.395, 1.985]}
-          - {after_s: 0.050, completion: 0.000, target: [-1.953, 0.232]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.187, 1.277]}
-          - {after_s: 0.350, completion: 0.227, target: [-1.669, -0.380]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.336, 0.343]}
-          - {after_s: 0.033, completion: 0.023, target: [-1.771, 0.141]}
-          - {after_s: 0.116, completion: 0.000, target: [-2.746, 0.075]}
-          - {after_s: 0.033, completion: 0.000, target: [3.473, -1.813]}
-          - {after_s: 0.016, completion: 0.001, target: [-2.191, -0.364]}
-          - {after_s: 0.083, completion: 0.000, target: [0.960, -1.668]}
-          - {after_s: 0.050, completion: 0.000, target: [-1.981, -1.573]}
-          - {after_s: 0.100, completion: 0.000, target: [-1.141, 0.789]}
-      - start: [-1.141, 0.789]
-        target: [-1.068, 1.066]
-        timeout_s: 26.2
-        changes:
-          - {after_s: 0.050, completion: 0.000, target: [-0.680, 0.197]}
-          - {after_s: 0.350, completion: 0.114, target: [-1.967, 1.434]}
-          - {after_s: 0.050, completion: 0.000, target: [-2.122, -0.250]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.820, 0.170]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.201, 0.087]}
-          - {after_s: 0.216, completion: 0.214, target: [-0.613, 0.343]}
-          - {after_s: 0.100, completion: 0.036, target: [-0.615, -0.308]}
-          - {after_s: 0.083, completion: 0.086, target: [0.179, -0.880]}
-          - {after_s: 0.066, completion: 0.031, target: [-3.689, 2.696]}
-          - {after_s: 0.066, completion: 0.000, target: [-3.283, 1.787]}
-          - {after_s: 0.083, completion: 0.000, target: [-1.117, -0.160]}
-          - {after_s: 0.016, completion: 0.030, target: [-0.870, 0.298]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.990, -0.810]}
-          - {after_s: 0.050, completion: 0.048, target: [-0.852, 0.046]}
-          - {after_s: 0.016, completion: 0.000, target: [2.018, -2.685]}
-          - {after_s: 0.050, completion: 0.007, target: [-2.401, 2.095]}
-          - {after_s: 0.100, completion: 0.000, target: [-0.657, -0.090]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.377, -1.970]}
-          - {after_s: 0.050, completion: 0.017, target: [-0.641, 0.113]}
-          - {after_s: 0.166, completion: 0.000, target: [-0.848, -0.330]}
-      - start: [-0.848, -0.330]
-        target: [-1.166, -0.402]
-        timeout_s: 23.7
-        changes:
-          - {after_s: 0.100, completion: 0.003, target: [-0.742, -0.247]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.483, 0.324]}
-          - {after_s: 0.166, completion: 0.037, target: [2.440, 0.477]}
-          - {after_s: 0.066, completion: 0.000, target: [-0.925, -0.733]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.900, 1.399]}
-          - {after_s: 0.066, completion: 0.017, target: [-0.052, 0.985]}
-          - {after_s: 0.033, completion: 0.001, target: [-1.846, 1.724]}
-          - {after_s: 0.016, completion: 0.004, target: [-2.932, 0.964]}
-          - {after_s: 0.216, completion: 0.068, target: [-0.850, -0.145]}
-          - {after_s: 0.100, completion: 0.000, target: [-1.367, 0.090]}
-          - {after_s: 0.016, completion: 0.083, target: [-0.109, -0.380]}
-          - {after_s: 1.766, completion: 0.987, target: [-0.196, -0.878]}
-          - {after_s: 0.283, completion: 0.101, target: [-0.595, -0.512]}
-          - {after_s: 0.233, completion: 0.154, target: [-0.032, -0.792]}
-          - {after_s: 0.100, completion: 0.000, target: [-1.329, -0.500]}
-          - {after_s: 0.066, completion: 0.031, target: [-0.428, -0.727]}
-      - start: [-0.428, -0.727]
-        target: [-0.270, -0.625]
-        timeout_s: 58.8
-        changes:
-          - {after_s: 0.016, completion: 0.000, target: [-0.060, -0.480]}
-          - {after_s: 0.016, completion: 0.000, target: [2.447, -2.154]}
-          - {after_s: 0.133, completion: 0.003, target: [1.927, 1.118]}
-          - {after_s: 0.033, completion: 0.002, target: [0.590, -1.313]}
-          - {after_s: 0.150, completion: 0.064, target: [0.016, 0.354]}
-          - {after_s: 0.150, completion: 0.000, target: [0.217, -0.770]}
-          - {after_s: 0.366, completion: 0.816, target: [0.602, -0.412]}
-          - {after_s: 0.350, completion: 0.416, target: [-3.221, 1.290]}
-          - {after_s: 0.050, completion: 0.000, target: [0.916, 0.191]}
-          - {after_s: 0.516, completion: 0.781, target: [-2.545, -2.405]}
-          - {after_s: 0.050, completion: 0.000, target: [0.978, -0.074]}
-          - {after_s: 0.633, completion: 0.264, target: [0.737, 2.689]}
-          - {after_s: 0.016, completion: 0.000, target: [1.094, -0.229]}
-          - {after_s: 0.083, completion: 0.184, target: [1.143, 0.005]}
-          - {after_s: 0.083, completion: 0.000, target: [1.281, -0.699]}
-          - {after_s: 0.066, completion: 0.061, target: [1.164, -0.133]}
-          - {after_s: 0.016, completion: 0.020, target: [4.234, -2.726]}
-          - {after_s: 0.066, completion: 0.009, target: [-0.721, -0.596]}
-          - {after_s: 0.083, completion: 0.000, target: [-1.795, 2.470]}
-          - {after_s: 0.266, completion: 0.000, target: [0.649, -0.822]}
-          - {after_s: 0.033, completion: 0.017, target: [0.985, -0.707]}
-          - {after_s: 0.033, completion: 0.027, target: [1.814, -0.444]}
-          - {after_s: 0.016, completion: 0.000, target: [0.893, -0.151]}
-          - {after_s: 0.050, completion: 0.000, target: [1.960, 0.001]}
-          - {after_s: 0.083, completion: 0.000, target: [-2.723, 2.313]}
-          - {after_s: 0.150, completion: 0.004, target: [1.115, -0.563]}
-          - {after_s: 0.133, completion: 0.000, target: [1.277, 1.726]}
-          - {after_s: 0.033, completion: 0.001, target: [0.887, 0.353]}
-          - {after_s: 0.016, completion: 0.001, target: [1.459, -0.565]}
-          - {after_s: 0.100, completion: 0.000, target: [1.167, -0.771]}
-          - {after_s: 0.083, completion: 0.000, target: [0.253, -0.463]}
-          - {after_s: 0.333, completion: 0.011, target: [-2.849, 2.082]}
-          - {after_s: 0.066, completion: 0.006, target: [-4.171, -1.774]}
-          - {after_s: 0.100, completion: 0.015, target: [2.019, -0.564]}
-          - {after_s: 0.166, completion: 0.000, target: [0.959, -0.254]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.682, 1.619]}
-          - {after_s: 0.233, completion: 0.038, target: [0.667, 0.017]}
-          - {after_s: 0.050, completion: 0.008, target: [-0.212, 1.073]}
-          - {after_s: 0.150, completion: 0.082, target: [-0.448, -0.836]}
-          - {after_s: 0.233, completion: 0.000, target: [0.942, -0.168]}
-          - {after_s: 0.016, completion: 0.000, target: [0.200, -0.313]}
-          - {after_s: 0.033, completion: 0.000, target: [-3.300, 1.784]}
-          - {after_s: 0.183, completion: 0.048, target: [-0.020, 1.208]}
-          - {after_s: 0.133, completion: 0.053, target: [-0.006, 0.866]}
-          - {after_s: 0.016, completion: 0.008, target: [2.131, -0.378]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.436, -0.191]}
-          - {after_s: 0.066, completion: 0.000, target: [2.788, 1.834]}
-          - {after_s: 0.066, completion: 0.000, target: [-0.791, 1.922]}
-          - {after_s: 0.200, completion: 0.113, target: [-1.019, 0.378]}
-          - {after_s: 0.116, completion: 0.076, target: [-0.231, 1.101]}
-          - {after_s: 0.100, completion: 0.060, target: [0.081, -0.317]}
-          - {after_s: 0.050, completion: 0.000, target: [-0.907, 0.947]}
-          - {after_s: 0.083, completion: 0.280, target: [1.121, 0.151]}
-          - {after_s: 0.050, completion: 0.000, target: [-0.938, 1.153]}
-          - {after_s: 0.216, completion: 0.600, target: [-0.852, 0.932]}
-          - {after_s: 0.450, completion: 0.000, target: [-1.475, 0.948]}
-          - {after_s: 0.333, completion: 0.096, target: [4.109, -2.010]}
-          - {after_s: 0.066, completion: 0.000, target: [-1.185, 0.728]}
-          - {after_s: 0.033, completion: 0.091, target: [-1.739, 0.369]}
-          - {after_s: 0.283, completion: 0.311, target: [-1.366, 1.263]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.016, 0.730]}
-          - {after_s: 0.033, completion: 0.000, target: [-2.262, 1.846]}
-          - {after_s: 0.233, completion: 0.007, target: [0.070, 1.229]}
-          - {after_s: 0.116, completion: 0.000, target: [-2.329, 0.144]}
-          - {after_s: 0.283, completion: 0.402, target: [-2.600, -0.799]}
-          - {after_s: 0.016, completion: 0.013, target: [-2.918, -0.569]}
-          - {after_s: 0.033, completion: 0.032, target: [-1.862, 1.122]}
-          - {after_s: 0.333, completion: 0.000, target: [1.881, -0.459]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.818, -0.178]}
-          - {after_s: 0.133, completion: 0.000, target: [-2.270, 1.102]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.708, 1.508]}
-          - {after_s: 0.066, completion: 0.000, target: [-3.847, 2.253]}
-          - {after_s: 0.033, completion: 0.000, target: [-2.691, -0.631]}
-          - {after_s: 0.033, completion: 0.005, target: [1.837, 1.818]}
-          - {after_s: 0.016, completion: 0.000, target: [-2.845, -0.903]}
-          - {after_s: 0.100, completion: 0.004, target: [-2.568, 0.005]}
-          - {after_s: 0.016, completion: 0.016, target: [-3.110, 0.067]}
-          - {after_s: 0.016, completion: 0.000, target: [0.651, -2.286]}
-          - {after_s: 0.133, completion: 0.005, target: [-2.538, 0.696]}
-          - {after_s: 0.116, completion: 0.000, target: [-2.240, -1.579]}
-          - {after_s: 0.016, completion: 0.004, target: [-1.843, -1.577]}
-          - {after_s: 0.016, completion: 0.004, target: [-3.824, -1.664]}
-          - {after_s: 0.016, completion: 0.001, target: [-1.547, 1.029]}
-          - {after_s: 0.216, completion: 0.000, target: [-2.674, -0.694]}
-          - {after_s: 0.266, completion: 0.000, target: [0.775, -0.140]}
-          - {after_s: 0.550, completion: 0.113, target: [-1.641, -2.403]}
-          - {after_s: 0.433, completion: 0.111, target: [-1.643, 0.139]}
-          - {after_s: 0.066, completion: 0.000, target: [0.212, 0.007]}
-          - {after_s: 0.016, completion: 0.004, target: [-3.309, 2.161]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.803, 0.283]}
-          - {after_s: 0.116, completion: 0.000, target: [-1.830, -0.995]}
-          - {after_s: 0.216, completion: 0.000, target: [0.003, -0.468]}
-          - {after_s: 0.233, completion: 0.021, target: [-1.393, -1.500]}
-          - {after_s: 0.150, completion: 0.000, target: [-0.433, -0.908]}
-          - {after_s: 0.066, completion: 0.053, target: [0.352, -2.419]}
-          - {after_s: 0.183, completion: 0.055, target: [-0.384, -2.115]}
-          - {after_s: 0.033, completion: 0.021, target: [-0.838, -1.063]}
-          - {after_s: 0.600, completion: 0.000, target: [-0.727, -0.897]}
-          - {after_s: 0.683, completion: 0.912, target: [-1.430, 0.177]}
-          - {after_s: 0.050, completion: 0.000, target: [-0.987, -0.736]}
-          - {after_s: 0.083, completion: 0.000, target: [-0.714, -0.359]}
-          - {after_s: 0.033, completion: 0.001, target: [-0.404, 1.704]}
-          - {after_s: 0.400, completion: 0.082, target: [-0.408, -1.470]}
-          - {after_s: 0.066, completion: 0.000, target: [-1.028, -0.323]}
-          - {after_s: 0.033, completion: 0.090, target: [-0.483, -0.909]}
-          - {after_s: 0.150, completion: 0.000, target: [-0.980, -0.111]}
-          - {after_s: 0.033, completion: 0.067, target: [2.031, -0.229]}
-          - {after_s: 0.033, completion: 0.002, target: [-0.733, -0.026]}
-          - {after_s: 0.100, completion: 0.258, target: [0.371, 0.216]}
-          - {after_s: 0.050, completion: 0.018, target: [1.020, -1.174]}
-          - {after_s: 0.033, completion: 0.000, target: [2.402, 0.540]}
-          - {after_s: 0.216, completion: 0.046, target: [-1.073, -0.649]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.011, 0.059]}
-          - {after_s: 0.083, completion: 0.000, target: [-2.012, -0.961]}
-          - {after_s: 0.100, completion: 0.000, target: [-0.638, 0.369]}
-          - {after_s: 0.133, completion: 0.000, target: [0.176, 1.631]}
-          - {after_s: 0.033, completion: 0.012, target: [-0.265, 0.250]}
-          - {after_s: 0.016, completion: 0.033, target: [-1.326, 2.117]}
-          - {after_s: 0.050, completion: 0.008, target: [0.869, -0.019]}
-          - {after_s: 0.016, completion: 0.000, target: [1.072, -1.385]}
-          - {after_s: 0.083, completion: 0.000, target: [1.676, -0.778]}
-          - {after_s: 0.033, completion: 0.000, target: [1.093, 1.596]}
-          - {after_s: 0.033, completion: 0.008, target: [-0.665, -2.150]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.204, 0.795]}
-          - {after_s: 0.416, completion: 0.065, target: [-0.989, -0.014]}
-          - {after_s: 0.416, completion: 0.228, target: [-0.529, 0.442]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.824, 0.728]}
-          - {after_s: 0.100, completion: 0.000, target: [3.828, 2.585]}
-          - {after_s: 0.016, completion: 0.000, target: [0.432, 0.106]}
-          - {after_s: 0.066, completion: 0.000, target: [0.546, -0.627]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.819, 0.583]}
-          - {after_s: 0.116, completion: 0.000, target: [-0.788, 0.027]}
-          - {after_s: 0.050, completion: 0.020, target: [-0.735, -0.113]}
-          - {after_s: 0.216, completion: 0.132, target: [-0.979, -0.071]}
-          - {after_s: 0.183, completion: 0.412, target: [-0.766, 0.277]}
-          - {after_s: 0.066, completion: 0.000, target: [-1.741, -0.673]}
-          - {after_s: 0.516, completion: 0.502, target: [-0.907, -0.477]}
-          - {after_s: 0.266, completion: 0.000, target: [-1.346, 0.610]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.729, -0.419]}
-          - {after_s: 0.100, completion: 0.000, target: [2.399, 1.194]}
-          - {after_s: 0.050, completion: 0.000, target: [-1.973, 0.095]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.340, -0.577]}
-          - {after_s: 0.183, completion: 0.000, target: [-2.201, -0.982]}
-          - {after_s: 0.283, completion: 0.016, target: [-2.697, 2.284]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.582, -0.997]}
-          - {after_s: 0.066, completion: 0.000, target: [-2.159, -0.925]}
-          - {after_s: 0.016, completion: 0.026, target: [-1.492, 1.315]}
-          - {after_s: 0.900, completion: 0.314, target: [-1.662, -1.931]}
-          - {after_s: 0.083, completion: 0.000, target: [-1.410, -1.699]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.273, 0.014]}
-          - {after_s: 0.216, completion: 0.000, target: [-1.829, 1.061]}
-          - {after_s: 0.050, completion: 0.111, target: [-1.451, 0.754]}
-          - {after_s: 0.033, completion: 0.149, target: [-1.822, 0.639]}
-          - {after_s: 0.016, completion: 0.000, target: [-2.070, -1.919]}
-          - {after_s: 0.050, completion: 0.000, target: [-1.382, 2.135]}
-          - {after_s: 0.066, completion: 0.058, target: [0.252, -0.192]}
-          - {after_s: 0.033, completion: 0.000, target: [-3.717, -2.626]}
-          - {after_s: 0.033, completion: 0.000, target: [-2.283, 0.042]}
-          - {after_s: 0.066, completion: 0.000, target: [-0.780, 2.246]}
-          - {after_s: 0.383, completion: 0.352, target: [-0.882, 1.214]}
-          - {after_s: 0.083, completion: 0.000, target: [-3.594, 2.499]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.096, -0.174]}
-          - {after_s: 0.083, completion: 0.000, target: [-0.608, -1.469]}
-          - {after_s: 0.033, completion: 0.000, target: [-2.560, 1.877]}
-          - {after_s: 0.066, completion: 0.000, target: [-2.859, 1.643]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.161, 2.081]}
-          - {after_s: 0.150, completion: 0.000, target: [-0.920, 2.592]}
-          - {after_s: 0.016, completion: 0.031, target: [-0.642, 2.713]}
-          - {after_s: 0.483, completion: 0.851, target: [-0.762, 2.486]}
-          - {after_s: 0.083, completion: 0.000, target: [-0.153, 2.326]}
-          - {after_s: 0.166, completion: 0.000, target: [-0.325, 2.496]}
-          - {after_s: 0.016, completion: 0.007, target: [-1.902, 0.719]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.553, 2.719]}
-      - start: [-0.553, 2.719]
-        target: [-0.081, 2.414]
-        timeout_s: 30.0
-        changes:
-          - {after_s: 0.016, completion: 0.000, target: [-1.224, 2.073]}
-          - {after_s: 0.016, completion: 0.000, target: [0.107, 2.114]}
-          - {after_s: 0.050, completion: 0.000, target: [-0.879, 2.595]}
-          - {after_s: 0.083, completion: 0.000, target: [-0.723, 0.172]}
-          - {after_s: 0.066, completion: 0.005, target: [-1.517, 2.322]}
-          - {after_s: 0.016, completion: 0.003, target: [0.349, 0.194]}
-          - {after_s: 0.083, completion: 0.009, target: [-0.473, 2.552]}
-          - {after_s: 0.200, completion: 0.413, target: [-0.219, 1.982]}
-          - {after_s: 0.083, completion: 0.061, target: [-0.631, 2.568]}
-          - {after_s: 1.083, completion: 0.996, target: [-0.959, 2.142]}
-          - {after_s: 0.100, completion: 0.002, target: [1.847, 1.709]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.245, 1.571]}
-          - {after_s: 0.050, completion: 0.011, target: [-0.811, 2.356]}
-          - {after_s: 0.083, completion: 0.101, target: [0.430, 0.017]}
-          - {after_s: 0.050, completion: 0.006, target: [0.104, 2.164]}
-          - {after_s: 0.150, completion: 0.000, target: [-1.696, 2.468]}
-          - {after_s: 0.166, completion: 0.000, target: [-2.876, 1.999]}
-          - {after_s: 0.133, completion: 0.021, target: [-1.582, 1.504]}
-          - {after_s: 0.033, completion: 0.021, target: [-1.212, 1.011]}
-          - {after_s: 0.066, completion: 0.034, target: [1.272, -0.359]}
-          - {after_s: 0.083, completion: 0.000, target: [-1.282, 2.462]}
-          - {after_s: 0.133, completion: 0.000, target: [-1.015, 1.629]}
-          - {after_s: 0.016, completion: 0.029, target: [-1.644, 0.098]}
-          - {after_s: 0.033, completion: 0.012, target: [-0.961, 2.498]}
-          - {after_s: 0.016, completion: 0.000, target: [0.730, 1.133]}
-          - {after_s: 0.216, completion: 0.000, target: [-2.840, 2.660]}
-          - {after_s: 0.050, completion: 0.000, target: [-0.381, 1.483]}
-          - {after_s: 0.200, completion: 0.068, target: [-0.747, 1.987]}
-          - {after_s: 0.400, completion: 0.135, target: [-1.566, 0.586]}
-          - {after_s: 0.016, completion: 0.000, target: [0.920, -2.622]}
-          - {after_s: 0.100, completion: 0.000, target: [1.045, 2.327]}
-          - {after_s: 0.083, completion: 0.028, target: [0.757, 1.423]}
-          - {after_s: 0.016, completion: 0.006, target: [-1.309, 0.350]}
-          - {after_s: 0.066, completion: 0.000, target: [-0.167, 1.374]}
-          - {after_s: 0.033, completion: 0.029, target: [-0.832, 1.902]}
-          - {after_s: 0.050, completion: 0.000, target: [-0.921, 2.408]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.660, 1.714]}
-          - {after_s: 0.050, completion: 0.000, target: [-0.943, 1.335]}
-          - {after_s: 0.083, completion: 0.000, target: [-0.745, 2.423]}
-          - {after_s: 0.033, completion: 0.000, target: [1.752, 0.838]}
-          - {after_s: 0.500, completion: 0.151, target: [3.277, 2.626]}
-          - {after_s: 0.016, completion: 0.006, target: [-0.085, 0.937]}
-          - {after_s: 0.016, completion: 0.014, target: [-0.196, 2.307]}
-          - {after_s: 0.033, completion: 0.000, target: [3.338, 1.457]}
-          - {after_s: 0.016, completion: 0.008, target: [-0.365, 1.129]}
-          - {after_s: 0.100, completion: 0.000, target: [2.811, -1.958]}
-          - {after_s: 0.033, completion: 0.010, target: [-1.067, 2.477]}
-          - {after_s: 0.033, completion: 0.000, target: [0.414, 1.867]}
-          - {after_s: 0.100, completion: 0.000, target: [0.968, -0.438]}
-          - {after_s: 0.016, completion: 0.007, target: [0.273, 1.043]}
-          - {after_s: 0.033, completion: 0.013, target: [3.061, 0.845]}
-          - {after_s: 0.066, completion: 0.027, target: [1.066, 1.633]}
-          - {after_s: 0.150, completion: 0.195, target: [0.905, 1.105]}
-          - {after_s: 0.033, completion: 0.095, target: [-0.114, -1.021]}
-          - {after_s: 0.016, completion: 0.000, target: [0.082, 1.728]}
-          - {after_s: 0.033, completion: 0.000, target: [2.146, 2.174]}
-          - {after_s: 0.016, completion: 0.010, target: [1.067, 1.310]}
-      - start: [1.067, 1.310]
-        target: [-4.031, -1.536]
-        timeout_s: 33.5
-        changes:
-          - {after_s: 0.016, completion: 0.000, target: [1.249, 1.721]}
-          - {after_s: 0.050, completion: 0.000, target: [1.422, 2.128]}
-          - {after_s: 0.383, completion: 0.199, target: [1.275, 1.808]}
-      - start: [1.275, 1.808]
-        target: [1.229, 1.900]
-        timeout_s: 31.8
-        changes:
-          - {after_s: 0.050, completion: 0.000, target: [-4.011, 1.278]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.568, -0.860]}
-          - {after_s: 0.350, completion: 0.031, target: [1.846, 1.046]}
-          - {after_s: 0.050, completion: 0.000, target: [0.995, 1.782]}
-          - {after_s: 0.066, completion: 0.131, target: [0.771, 2.014]}
-          - {after_s: 0.183, completion: 0.000, target: [4.210, -2.262]}
-          - {after_s: 0.016, completion: 0.000, target: [1.307, 1.750]}
-          - {after_s: 0.033, completion: 0.000, target: [0.680, 1.781]}
-          - {after_s: 0.083, completion: 0.132, target: [1.089, 1.638]}
-          - {after_s: 0.066, completion: 0.000, target: [0.694, 1.779]}
-          - {after_s: 0.166, completion: 0.403, target: [3.287, 0.083]}
-          - {after_s: 0.250, completion: 0.000, target: [-0.273, 1.509]}
-          - {after_s: 0.100, completion: 0.000, target: [0.788, 1.951]}
-          - {after_s: 0.116, completion: 0.127, target: [0.713, 0.980]}
-          - {after_s: 0.050, completion: 0.000, target: [0.459, 1.630]}
-          - {after_s: 0.016, completion: 0.000, target: [3.895, -2.212]}
-          - {after_s: 0.016, completion: 0.000, target: [0.416, 1.774]}
-          - {after_s: 0.116, completion: 0.000, target: [1.351, 2.193]}
-          - {after_s: 0.016, completion: 0.001, target: [-1.789, 1.281]}
-          - {after_s: 0.116, completion: 0.006, target: [2.298, 1.201]}
-          - {after_s: 0.116, completion: 0.000, target: [0.679, 1.882]}
-      - start: [0.679, 1.882]
-        target: [0.757, 1.892]
-        timeout_s: 44.7
-        changes:
-          - {after_s: 0.050, completion: 0.000, target: [0.086, 2.033]}
-          - {after_s: 0.066, completion: 0.000, target: [0.828, 2.063]}
-          - {after_s: 0.066, completion: 0.021, target: [2.197, -0.353]}
-          - {after_s: 0.066, completion: 0.000, target: [1.783, 1.175]}
-          - {after_s: 0.083, completion: 0.003, target: [-0.452, -0.629]}
-          - {after_s: 0.033, completion: 0.000, target: [1.760, 2.356]}
-          - {after_s: 0.016, completion: 0.004, target: [0.699, 0.083]}
-          - {after_s: 0.466, completion: 0.163, target: [0.970, 1.691]}
-          - {after_s: 0.183, completion: 0.000, target: [1.081, 1.107]}
-          - {after_s: 0.033, completion: 0.097, target: [0.424, 2.400]}
-          - {after_s: 0.033, completion: 0.000, target: [0.586, -0.398]}
-          - {after_s: 0.016, completion: 0.009, target: [0.999, 1.547]}
-          - {after_s: 0.216, completion: 0.000, target: [2.244, 1.704]}
-          - {after_s: 0.050, completion: 0.001, target: [2.143, 1.721]}
-          - {after_s: 0.050, completion: 0.003, target: [1.956, 0.790]}
-          - {after_s: 0.183, completion: 0.095, target: [0.505, 1.832]}
-          - {after_s: 0.050, completion: 0.000, target: [-3.643, -2.684]}
-          - {after_s: 0.016, completion: 0.000, target: [1.096, 1.320]}
-          - {after_s: 0.050, completion: 0.000, target: [0.857, 0.782]}
-          - {after_s: 0.133, completion: 0.000, target: [1.478, -0.299]}
-          - {after_s: 0.016, completion: 0.003, target: [1.781, 0.698]}
-          - {after_s: 0.033, completion: 0.027, target: [1.309, 1.274]}
-          - {after_s: 0.083, completion: 0.000, target: [2.168, 0.563]}
-          - {after_s: 0.100, completion: 0.044, target: [1.286, 1.568]}
-          - {after_s: 0.216, completion: 0.000, target: [1.576, 1.058]}
-          - {after_s: 0.166, completion: 0.602, target: [4.185, -2.465]}
-          - {after_s: 0.333, completion: 0.017, target: [0.972, -0.158]}
-          - {after_s: 0.183, completion: 0.016, target: [1.012, -0.148]}
-          - {after_s: 0.166, completion: 0.065, target: [1.825, 0.825]}
-          - {after_s: 0.100, completion: 0.000, target: [2.262, 1.941]}
-          - {after_s: 0.050, completion: 0.000, target: [2.568, 0.615]}
-          - {after_s: 0.066, completion: 0.000, target: [0.863, 2.572]}
-          - {after_s: 0.033, completion: 0.000, target: [0.840, 0.084]}
-          - {after_s: 0.083, completion: 0.014, target: [2.012, 0.640]}
-          - {after_s: 0.033, completion: 0.000, target: [-2.790, -1.144]}
-          - {after_s: 0.066, completion: 0.004, target: [3.168, -0.492]}
-          - {after_s: 0.033, completion: 0.003, target: [3.215, 0.573]}
-          - {after_s: 0.133, completion: 0.000, target: [1.093, 0.097]}
-          - {after_s: 0.016, completion: 0.005, target: [1.011, 1.022]}
-          - {after_s: 0.066, completion: 0.000, target: [1.608, 0.553]}
-          - {after_s: 0.083, completion: 0.000, target: [1.637, 0.810]}
-          - {after_s: 0.050, completion: 0.000, target: [2.092, 0.501]}
-          - {after_s: 0.050, completion: 0.000, target: [1.861, 0.762]}
-          - {after_s: 0.083, completion: 0.015, target: [2.840, 1.769]}
-          - {after_s: 0.200, completion: 0.045, target: [1.271, 0.152]}
-          - {after_s: 0.183, completion: 0.000, target: [-2.357, 1.521]}
-          - {after_s: 0.233, completion: 0.013, target: [-0.324, -0.369]}
-          - {after_s: 0.100, completion: 0.014, target: [1.862, -0.185]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.774, 0.066]}
-          - {after_s: 0.050, completion: 0.015, target: [1.346, -0.139]}
-          - {after_s: 0.033, completion: 0.003, target: [1.672, 0.739]}
-          - {after_s: 0.066, completion: 0.000, target: [1.967, 2.153]}
-          - {after_s: 0.083, completion: 0.000, target: [1.039, 0.287]}
-          - {after_s: 0.016, completion: 0.012, target: [1.657, 1.488]}
-          - {after_s: 0.383, completion: 0.159, target: [1.971, 0.364]}
-          - {after_s: 0.050, completion: 0.000, target: [-0.121, 0.958]}
-          - {after_s: 0.083, completion: 0.000, target: [1.314, 1.528]}
-          - {after_s: 0.100, completion: 0.179, target: [0.883, 1.765]}
-          - {after_s: 0.016, completion: 0.016, target: [2.533, 2.467]}
-          - {after_s: 0.100, completion: 0.041, target: [1.494, 1.718]}
-          - {after_s: 0.066, completion: 0.158, target: [1.647, 0.979]}
-          - {after_s: 0.250, completion: 0.000, target: [0.500, -0.190]}
-          - {after_s: 0.116, completion: 0.000, target: [1.720, 1.511]}
-          - {after_s: 0.033, completion: 0.005, target: [1.647, 1.532]}
-          - {after_s: 0.066, completion: 0.000, target: [2.936, -1.080]}
-          - {after_s: 0.050, completion: 0.001, target: [1.223, -1.829]}
-          - {after_s: 0.016, completion: 0.000, target: [1.615, 1.711]}
-          - {after_s: 0.083, completion: 0.387, target: [1.638, 1.994]}
-          - {after_s: 0.016, completion: 0.000, target: [2.718, 1.192]}
-          - {after_s: 0.166, completion: 0.061, target: [0.544, 0.562]}
-          - {after_s: 0.050, completion: 0.000, target: [0.644, 2.209]}
-          - {after_s: 0.050, completion: 0.000, target: [-2.616, 1.850]}
-          - {after_s: 0.050, completion: 0.000, target: [1.091, -0.081]}
-          - {after_s: 0.016, completion: 0.000, target: [1.531, 1.887]}
-          - {after_s: 0.050, completion: 0.000, target: [1.932, 2.270]}
-          - {after_s: 0.016, completion: 0.000, target: [0.341, 1.410]}
-          - {after_s: 0.033, completion: 0.000, target: [1.527, 1.184]}
-          - {after_s: 0.033, completion: 0.000, target: [1.762, 1.785]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.370, 1.481]}
-          - {after_s: 0.100, completion: 0.000, target: [1.811, 1.968]}
-          - {after_s: 0.016, completion: 0.000, target: [2.040, 0.956]}
-          - {after_s: 0.283, completion: 0.112, target: [1.484, 1.661]}
-          - {after_s: 0.200, completion: 0.000, target: [2.846, 0.144]}
-          - {after_s: 0.100, completion: 0.016, target: [2.225, 1.596]}
-          - {after_s: 0.116, completion: 0.000, target: [-2.584, -2.209]}
-          - {after_s: 0.100, completion: 0.001, target: [1.686, 0.908]}
-          - {after_s: 0.033, completion: 0.025, target: [1.005, 1.580]}
-          - {after_s: 0.116, completion: 0.000, target: [1.929, 1.247]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.023, -1.071]}
-          - {after_s: 0.016, completion: 0.002, target: [-0.877, 2.428]}
-          - {after_s: 0.666, completion: 0.209, target: [-0.352, -1.517]}
-          - {after_s: 0.033, completion: 0.002, target: [1.017, 1.561]}
-          - {after_s: 0.033, completion: 0.158, target: [-0.545, 1.615]}
-          - {after_s: 0.133, completion: 0.163, target: [0.832, 1.243]}
-          - {after_s: 0.166, completion: 0.000, target: [-2.758, -0.187]}
-          - {after_s: 0.050, completion: 0.019, target: [-0.461, 1.983]}
-          - {after_s: 0.316, completion: 0.597, target: [-0.488, 1.651]}
-          - {after_s: 0.033, completion: 0.104, target: [-0.563, 0.337]}
-          - {after_s: 0.116, completion: 0.000, target: [-0.906, 0.699]}
-          - {after_s: 0.016, completion: 0.000, target: [1.179, 2.473]}
-          - {after_s: 0.166, completion: 0.000, target: [3.190, -1.957]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.153, 2.182]}
-          - {after_s: 0.016, completion: 0.024, target: [0.145, 1.565]}
-          - {after_s: 0.066, completion: 0.000, target: [-0.736, 2.059]}
-      - start: [-0.736, 2.059]
-        target: [-0.696, 2.052]
-        timeout_s: 38.6
-        changes:
-          - {after_s: 0.016, completion: 0.000, target: [-1.207, 1.952]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.332, 0.765]}
-          - {after_s: 0.550, completion: 0.255, target: [0.076, 0.044]}
-          - {after_s: 0.033, completion: 0.027, target: [-2.384, 0.800]}
-          - {after_s: 0.050, completion: 0.006, target: [-0.944, 1.442]}
-          - {after_s: 0.033, completion: 0.008, target: [-2.340, -0.880]}
-          - {after_s: 0.050, completion: 0.018, target: [0.193, 1.821]}
-          - {after_s: 0.066, completion: 0.000, target: [0.867, 1.210]}
-          - {after_s: 0.233, completion: 0.063, target: [-0.015, 1.110]}
-          - {after_s: 0.050, completion: 0.047, target: [-1.155, 1.409]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.282, 0.765]}
-          - {after_s: 0.183, completion: 0.844, target: [-0.133, 0.349]}
-          - {after_s: 0.016, completion: 0.031, target: [-0.105, 0.933]}
-          - {after_s: 0.483, completion: 0.000, target: [0.097, 0.519]}
-          - {after_s: 0.050, completion: 0.000, target: [-0.931, 1.849]}
-          - {after_s: 0.050, completion: 0.018, target: [-3.984, -1.455]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.475, 1.161]}
-          - {after_s: 0.116, completion: 0.096, target: [-0.029, 1.300]}
-          - {after_s: 0.466, completion: 0.886, target: [-0.137, 0.654]}
-          - {after_s: 0.133, completion: 0.000, target: [0.755, 1.726]}
-          - {after_s: 0.066, completion: 0.028, target: [-0.332, 1.590]}
-          - {after_s: 0.166, completion: 0.000, target: [-0.107, -0.755]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.118, 1.198]}
-          - {after_s: 0.083, completion: 0.000, target: [-0.387, 1.470]}
-          - {after_s: 0.166, completion: 0.110, target: [-0.377, 1.122]}
-          - {after_s: 0.033, completion: 0.022, target: [0.033, 1.145]}
-          - {after_s: 0.033, completion: 0.000, target: [0.284, 1.445]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.130, 1.416]}
-          - {after_s: 0.016, completion: 0.111, target: [1.388, -0.662]}
-          - {after_s: 0.083, completion: 0.000, target: [-0.058, 0.612]}
-          - {after_s: 0.050, completion: 0.004, target: [2.604, -2.357]}
-          - {after_s: 0.483, completion: 0.054, target: [-0.500, 1.910]}
-          - {after_s: 0.050, completion: 0.000, target: [-2.487, -0.356]}
-          - {after_s: 0.033, completion: 0.001, target: [-2.443, -2.008]}
-          - {after_s: 0.066, completion: 0.010, target: [0.188, 1.198]}
-          - {after_s: 0.050, completion: 0.000, target: [0.738, -1.070]}
-          - {after_s: 0.166, completion: 0.103, target: [-0.709, 1.444]}
-          - {after_s: 0.066, completion: 0.000, target: [0.273, 0.207]}
-          - {after_s: 0.216, completion: 0.714, target: [0.089, 0.263]}
-          - {after_s: 0.066, completion: 0.000, target: [-0.941, 0.106]}
-          - {after_s: 0.116, completion: 0.000, target: [-0.544, 1.627]}
-          - {after_s: 0.283, completion: 0.000, target: [0.165, -0.595]}
-          - {after_s: 0.033, completion: 0.001, target: [0.285, -0.820]}
-          - {after_s: 0.033, completion: 0.000, target: [0.272, 0.452]}
-          - {after_s: 0.733, completion: 0.967, target: [0.345, 0.179]}
-          - {after_s: 0.566, completion: 0.839, target: [-1.588, 1.206]}
-          - {after_s: 0.066, completion: 0.000, target: [-0.320, 0.844]}
-          - {after_s: 0.050, completion: 0.000, target: [0.404, 0.262]}
-          - {after_s: 0.066, completion: 0.000, target: [0.642, -0.444]}
-          - {after_s: 1.383, completion: 1.000, target: [1.082, 1.512]}
-          - {after_s: 0.033, completion: 0.000, target: [0.697, -0.036]}
-          - {after_s: 0.050, completion: 0.000, target: [0.409, -0.340]}
-          - {after_s: 0.333, completion: 0.408, target: [0.490, -0.752]}
-          - {after_s: 0.283, completion: 0.020, target: [-0.052, -0.337]}
-          - {after_s: 0.166, completion: 0.095, target: [1.765, -2.635]}
-          - {after_s: 0.016, completion: 0.000, target: [2.587, 0.042]}
-          - {after_s: 0.216, completion: 0.000, target: [0.455, -0.636]}
-          - {after_s: 0.016, completion: 0.000, target: [0.174, -0.477]}
-          - {after_s: 0.433, completion: 0.939, target: [0.391, -0.254]}
-          - {after_s: 0.150, completion: 0.022, target: [-1.581, -0.468]}
-          - {after_s: 0.033, completion: 0.000, target: [0.620, 0.995]}
-          - {after_s: 0.016, completion: 0.003, target: [-0.690, -0.024]}
-          - {after_s: 0.116, completion: 0.000, target: [-0.075, -0.496]}
-          - {after_s: 0.033, completion: 0.000, target: [0.275, -0.082]}
-          - {after_s: 0.600, completion: 0.970, target: [-0.894, 0.372]}
-          - {after_s: 0.016, completion: 0.000, target: [1.016, 1.204]}
-          - {after_s: 0.100, completion: 0.000, target: [-0.212, 1.566]}
-          - {after_s: 0.083, completion: 0.005, target: [0.611, 0.228]}
-          - {after_s: 0.216, completion: 0.179, target: [0.275, 0.098]}
-          - {after_s: 0.066, completion: 0.086, target: [-1.320, 0.023]}
-          - {after_s: 0.033, completion: 0.000, target: [0.191, 0.185]}
-          - {after_s: 0.033, completion: 0.000, target: [1.664, -1.082]}
-          - {after_s: 0.016, completion: 0.000, target: [-3.625, 2.535]}
-          - {after_s: 0.133, completion: 0.001, target: [0.215, 0.426]}
-          - {after_s: 0.133, completion: 0.211, target: [0.507, 0.158]}
-          - {after_s: 0.033, completion: 0.000, target: [0.127, -0.360]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.866, 0.070]}
-          - {after_s: 0.150, completion: 0.030, target: [1.575, 2.272]}
-          - {after_s: 0.100, completion: 0.000, target: [0.286, -0.227]}
-          - {after_s: 0.033, completion: 0.000, target: [0.677, -0.450]}
-          - {after_s: 0.266, completion: 0.000, target: [-0.004, 0.466]}
-          - {after_s: 0.133, completion: 0.435, target: [-0.260, 0.457]}
-          - {after_s: 0.033, completion: 0.040, target: [-0.016, 0.639]}
-          - {after_s: 0.050, completion: 0.000, target: [0.371, -0.618]}
-          - {after_s: 0.033, completion: 0.001, target: [-0.215, 2.367]}
-          - {after_s: 0.216, completion: 0.010, target: [0.038, 0.423]}
-          - {after_s: 0.083, completion: 0.000, target: [-2.579, -2.263]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.023, 0.515]}
-          - {after_s: 0.233, completion: 0.000, target: [-0.137, 0.381]}
-          - {after_s: 0.133, completion: 0.071, target: [0.059, -2.214]}
-          - {after_s: 0.083, completion: 0.013, target: [-0.330, 0.806]}
-          - {after_s: 0.066, completion: 0.000, target: [-3.883, -1.837]}
-          - {after_s: 0.066, completion: 0.005, target: [1.142, 1.281]}
-          - {after_s: 0.166, completion: 0.000, target: [-0.345, 0.358]}
-          - {after_s: 0.066, completion: 0.000, target: [-0.189, 0.993]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.072, 0.178]}
-          - {after_s: 0.016, completion: 0.032, target: [0.109, 0.254]}
-          - {after_s: 0.033, completion: 0.021, target: [-0.743, -2.050]}
-          - {after_s: 0.150, completion: 0.016, target: [-0.665, -0.642]}
-          - {after_s: 0.033, completion: 0.013, target: [0.140, 1.093]}
-          - {after_s: 0.016, completion: 0.000, target: [0.564, 0.605]}
-          - {after_s: 0.083, completion: 0.000, target: [0.095, 0.442]}
-          - {after_s: 0.100, completion: 0.000, target: [-0.518, 0.066]}
-          - {after_s: 0.166, completion: 0.000, target: [0.652, 0.568]}
-          - {after_s: 0.016, completion: 0.000, target: [1.873, -0.204]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.664, 0.918]}
-          - {after_s: 0.050, completion: 0.002, target: [-0.641, 0.497]}
-          - {after_s: 0.066, completion: 0.012, target: [-1.943, 0.090]}
-          - {after_s: 0.016, completion: 0.003, target: [2.055, 2.616]}
-          - {after_s: 0.050, completion: 0.000, target: [0.123, -0.949]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.989, 1.261]}
-          - {after_s: 0.066, completion: 0.017, target: [-1.794, -0.534]}
-          - {after_s: 0.066, completion: 0.010, target: [-0.458, -0.073]}
-          - {after_s: 0.083, completion: 0.067, target: [0.124, 0.479]}
-          - {after_s: 0.066, completion: 0.000, target: [0.739, 0.377]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.374, 0.139]}
-      - start: [-0.374, 0.139]
-        target: [-0.375, 0.160]
-        timeout_s: 34.3
-        changes:
-          - {after_s: 0.016, completion: 0.000, target: [-0.262, -0.077]}
-          - {after_s: 0.083, completion: 0.000, target: [-0.427, -0.424]}
-          - {after_s: 0.050, completion: 0.003, target: [-0.473, -0.117]}
-          - {after_s: 0.150, completion: 0.143, target: [1.129, -1.137]}
-          - {after_s: 0.033, completion: 0.005, target: [-0.162, 0.000]}
-          - {after_s: 0.016, completion: 0.004, target: [-0.346, -1.289]}
-          - {after_s: 0.033, completion: 0.016, target: [-0.872, -0.239]}
-          - {after_s: 0.133, completion: 0.102, target: [-0.387, -1.359]}
-          - {after_s: 0.400, completion: 0.331, target: [0.381, 2.422]}
-          - {after_s: 0.316, completion: 0.000, target: [-0.651, -1.842]}
-          - {after_s: 0.016, completion: 0.019, target: [-0.446, -0.854]}
-          - {after_s: 0.116, completion: 0.000, target: [0.038, -1.875]}
-          - {after_s: 0.033, completion: 0.025, target: [-0.715, -1.169]}
-          - {after_s: 0.033, completion: 0.000, target: [-2.529, 1.019]}
-          - {after_s: 0.133, completion: 0.000, target: [-0.929, -1.165]}
-          - {after_s: 0.066, completion: 0.000, target: [-0.884, -1.768]}
-          - {after_s: 0.033, completion: 0.014, target: [1.846, -1.112]}
-          - {after_s: 0.016, completion: 0.000, target: [0.405, -0.626]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.161, -2.004]}
-          - {after_s: 0.033, completion: 0.004, target: [-0.770, -0.827]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.386, -1.499]}
-          - {after_s: 0.200, completion: 0.173, target: [-0.238, -0.521]}
-          - {after_s: 0.033, completion: 0.000, target: [0.509, 0.347]}
-          - {after_s: 0.150, completion: 0.000, target: [-0.708, -1.277]}
-          - {after_s: 0.066, completion: 0.000, target: [-3.287, 0.553]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.016, -1.433]}
-          - {after_s: 0.133, completion: 0.000, target: [4.216, 1.644]}
-          - {after_s: 0.166, completion: 0.000, target: [0.127, -0.139]}
-          - {after_s: 0.033, completion: 0.005, target: [0.215, 1.569]}
-          - {after_s: 0.050, completion: 0.005, target: [-0.330, -1.257]}
-          - {after_s: 0.116, completion: 0.388, target: [1.213, -0.319]}
-          - {after_s: 0.033, completion: 0.012, target: [-2.744, -0.989]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.319, -2.375]}
-          - {after_s: 0.033, completion: 0.000, target: [0.040, -0.584]}
-          - {after_s: 0.016, completion: 0.013, target: [-1.033, -0.001]}
-          - {after_s: 0.400, completion: 0.159, target: [2.940, 2.089]}
-          - {after_s: 0.066, completion: 0.008, target: [-0.264, -0.863]}
-          - {after_s: 0.116, completion: 0.000, target: [-3.153, 2.307]}
-          - {after_s: 0.133, completion: 0.031, target: [1.827, 1.686]}
-          - {after_s: 0.050, completion: 0.009, target: [-0.556, -0.778]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.584, -0.409]}
-          - {after_s: 0.116, completion: 0.410, target: [-0.108, 0.721]}
-          - {after_s: 0.033, completion: 0.023, target: [0.218, 1.966]}
-          - {after_s: 0.566, completion: 0.311, target: [0.930, 0.971]}
-          - {after_s: 0.016, completion: 0.014, target: [0.470, 1.315]}
-          - {after_s: 0.150, completion: 0.227, target: [-0.423, 0.842]}
-          - {after_s: 0.150, completion: 0.000, target: [-0.026, 1.590]}
-          - {after_s: 0.066, completion: 0.236, target: [-1.938, 1.414]}
-          - {after_s: 0.083, completion: 0.000, target: [-0.298, 1.579]}
-          - {after_s: 0.833, completion: 0.156, target: [-0.432, 1.556]}
-          - {after_s: 0.133, completion: 0.315, target: [-0.798, 0.811]}
-          - {after_s: 0.016, completion: 0.016, target: [-0.824, 1.145]}
-          - {after_s: 0.066, completion: 0.091, target: [-0.263, 1.677]}
-          - {after_s: 0.266, completion: 0.000, target: [-0.470, 2.117]}
-          - {after_s: 0.983, completion: 0.886, target: [-0.821, 0.743]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.411, 1.335]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.357, 1.462]}
-          - {after_s: 0.033, completion: 0.000, target: [0.667, -0.197]}
-          - {after_s: 0.100, completion: 0.000, target: [-0.151, 2.546]}
-          - {after_s: 0.200, completion: 0.072, target: [-0.326, 2.217]}
-      - start: [-0.326, 2.217]
-        target: [-0.328, 2.185]
-        timeout_s: 24.0
-        changes:
-          - {after_s: 0.016, completion: 0.000, target: [-0.578, 0.730]}
-          - {after_s: 0.150, completion: 0.008, target: [-0.016, 0.777]}
-          - {after_s: 0.066, completion: 0.016, target: [-0.958, -0.092]}
-          - {after_s: 0.133, completion: 0.037, target: [-0.606, 2.030]}
-          - {after_s: 0.016, completion: 0.016, target: [-0.416, 2.609]}
-          - {after_s: 0.050, completion: 0.000, target: [2.647, 1.717]}
-          - {after_s: 0.100, completion: 0.000, target: [2.017, -0.007]}
-          - {after_s: 0.066, completion: 0.011, target: [-0.385, 1.919]}
-          - {after_s: 0.300, completion: 0.000, target: [-0.451, 1.406]}
-          - {after_s: 0.016, completion: 0.009, target: [-0.150, 1.982]}
-          - {after_s: 0.050, completion: 0.000, target: [1.331, -1.142]}
-          - {after_s: 0.033, completion: 0.001, target: [-1.438, 2.394]}
-          - {after_s: 0.050, completion: 0.000, target: [1.231, 1.990]}
-          - {after_s: 0.233, completion: 0.025, target: [-0.143, 2.021]}
-          - {after_s: 0.166, completion: 0.171, target: [0.302, 1.685]}
-          - {after_s: 0.016, completion: 0.018, target: [-0.721, 2.429]}
-          - {after_s: 0.016, completion: 0.001, target: [0.539, 0.479]}
-          - {after_s: 0.016, completion: 0.000, target: [1.158, 1.549]}
-          - {after_s: 0.083, completion: 0.022, target: [1.621, 1.305]}
-          - {after_s: 0.033, completion: 0.007, target: [-1.195, 1.108]}
-          - {after_s: 0.083, completion: 0.000, target: [1.058, 1.867]}
-          - {after_s: 0.050, completion: 0.031, target: [-0.371, 1.406]}
-          - {after_s: 0.083, completion: 0.000, target: [0.087, 0.979]}
-          - {after_s: 0.033, completion: 0.000, target: [0.139, 1.759]}
-          - {after_s: 0.016, completion: 0.010, target: [3.000, -1.998]}
-          - {after_s: 0.016, completion: 0.001, target: [0.600, 0.316]}
-          - {after_s: 0.283, completion: 0.074, target: [-0.068, 1.801]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.229, 2.355]}
-          - {after_s: 0.033, completion: 0.000, target: [0.746, 1.405]}
-          - {after_s: 0.066, completion: 0.106, target: [1.060, 1.026]}
-          - {after_s: 0.283, completion: 0.341, target: [1.121, 0.327]}
-          - {after_s: 0.150, completion: 0.195, target: [1.240, 0.439]}
-      - start: [1.240, 0.439]
-        target: [1.246, 0.415]
-        timeout_s: 30.6
-        changes:
-          - {after_s: 0.016, completion: 0.000, target: [-0.008, 1.402]}
-          - {after_s: 0.083, completion: 0.000, target: [1.277, 0.272]}
-          - {after_s: 0.350, completion: 0.374, target: [1.297, 0.184]}
-          - {after_s: 0.016, completion: 0.057, target: [1.095, 0.488]}
-          - {after_s: 0.033, completion: 0.000, target: [0.978, 0.396]}
-          - {after_s: 0.033, completion: 0.000, target: [1.302, 1.557]}
-          - {after_s: 0.200, completion: 0.000, target: [2.070, 0.438]}
-          - {after_s: 0.016, completion: 0.002, target: [-1.630, 1.288]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.755, -1.592]}
-          - {after_s: 0.016, completion: 0.000, target: [0.468, 0.672]}
-          - {after_s: 0.016, completion: 0.000, target: [1.590, -0.353]}
-          - {after_s: 0.033, completion: 0.000, target: [1.826, 1.349]}
-          - {after_s: 0.016, completion: 0.003, target: [0.551, 2.331]}
-          - {after_s: 0.250, completion: 0.033, target: [1.798, -0.801]}
-          - {after_s: 0.116, completion: 0.000, target: [1.232, -1.476]}
-          - {after_s: 0.066, completion: 0.000, target: [2.154, -0.919]}
-          - {after_s: 0.700, completion: 0.223, target: [1.165, -0.584]}
-          - {after_s: 0.183, completion: 0.172, target: [0.336, -0.015]}
-          - {after_s: 0.550, completion: 0.000, target: [1.347, -0.271]}
-          - {after_s: 0.033, completion: 0.000, target: [0.454, -1.621]}
-          - {after_s: 0.016, completion: 0.011, target: [1.276, -0.328]}
-          - {after_s: 0.050, completion: 0.006, target: [1.948, -0.140]}
-          - {after_s: 0.083, completion: 0.000, target: [2.255, -1.147]}
-          - {after_s: 0.866, completion: 0.461, target: [1.361, -1.146]}
-          - {after_s: 0.183, completion: 0.000, target: [1.251, -1.438]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.213, 0.345]}
-          - {after_s: 0.050, completion: 0.000, target: [2.074, -0.611]}
-          - {after_s: 0.050, completion: 0.000, target: [2.288, -1.168]}
-      - start: [2.288, -1.168]
-        target: [2.492, -0.932]
+          - {after_s: 0.016, completion: 0.000, target: [0.896, -1.152]}
+          - {after_s: 0.050, completion: 0.000, target: [1.239, -0.004]}
+          - {after_s: 0.083, completion: 0.000, target: [-1.658, 2.497]}
+          - {after_s: 0.050, completion: 0.000, target: [0.506, -0.117]}
+          - {after_s: 0.100, completion: 0.014, target: [-1.455, 0.679]}
+          - {after_s: 0.133, completion: 0.019, target: [0.793, -0.362]}
+          - {after_s: 0.050, completion: 0.253, target: [-4.194, 2.655]}
+          - {after_s: 0.016, completion: 0.002, target: [0.779, -0.936]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.229, 0.537]}
+          - {after_s: 0.050, completion: 0.026, target: [1.892, -0.343]}
+          - {after_s: 0.066, completion: 0.000, target: [1.641, 0.783]}
+          - {after_s: 0.016, completion: 0.000, target: [1.918, -2.713]}
+          - {after_s: 0.083, completion: 0.000, target: [1.240, -1.843]}
+          - {after_s: 0.050, completion: 0.000, target: [0.538, 0.428]}
+          - {after_s: 0.050, completion: 0.018, target: [0.598, -2.669]}
+          - {after_s: 0.233, completion: 0.000, target: [0.440, -0.499]}
+          - {after_s: 0.200, completion: 0.436, target: [2.000, -0.922]}
+          - {after_s: 0.016, completion: 0.000, target: [1.343, -2.010]}
+          - {after_s: 0.050, completion: 0.009, target: [1.048, -0.107]}
+          - {after_s: 0.016, completion: 0.000, target: [0.895, -0.798]}
+          - {after_s: 0.016, completion: 0.002, target: [1.286, -0.614]}
+          - {after_s: 0.066, completion: 0.000, target: [0.666, -0.759]}
+          - {after_s: 0.250, completion: 0.387, target: [0.597, -0.865]}
+          - {after_s: 0.033, completion: 0.117, target: [0.665, -0.901]}
+          - {after_s: 0.500, completion: 0.977, target: [1.430, -1.279]}
+          - {after_s: 0.166, completion: 0.007, target: [0.485, -0.756]}
+          - {after_s: 0.033, completion: 0.000, target: [0.742, -0.937]}
+      - start: [0.742, -0.937]
+        target: [0.968, -0.988]
         timeout_s: 14.7
         changes:
-          - {after_s: 0.016, completion: 0.000, target: [2.134, -1.120]}
-          - {after_s: 0.033, completion: 0.000, target: [1.860, -0.544]}
-          - {after_s: 0.183, completion: 0.038, target: [1.774, 0.682]}
-          - {after_s: 0.083, completion: 0.022, target: [2.812, -1.709]}
-          - {after_s: 0.016, completion: 0.000, target: [2.746, -0.578]}
-          - {after_s: 0.116, completion: 0.033, target: [2.178, -0.839]}
-      - start: [2.178, -0.839]
-        target: [1.877, -1.138]
-        timeout_s: 9.7
+          - {after_s: 0.083, completion: 0.000, target: [-0.662, -1.749]}
+          - {after_s: 0.066, completion: 0.000, target: [0.765, -0.951]}
+      - start: [0.765, -0.951]
+        target: [0.796, -0.905]
+        timeout_s: 36.2
         changes:
-          - {after_s: 0.016, completion: 0.000, target: [2.177, -0.840]}
-      - start: [2.177, -0.840]
-        target: [2.176, -0.812]
+          - {after_s: 0.016, completion: 0.000, target: [-3.984, 2.713]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.241, -0.464]}
+          - {after_s: 0.050, completion: 0.000, target: [1.923, -1.636]}
+          - {after_s: 0.066, completion: 0.000, target: [2.392, -1.671]}
+          - {after_s: 0.050, completion: 0.000, target: [0.901, -2.369]}
+          - {after_s: 0.100, completion: 0.004, target: [0.853, -1.948]}
+          - {after_s: 0.083, completion: 0.023, target: [1.019, -1.398]}
+          - {after_s: 0.083, completion: 0.090, target: [0.407, -0.721]}
+          - {after_s: 0.083, completion: 0.000, target: [1.026, 0.123]}
+          - {after_s: 0.083, completion: 0.000, target: [0.937, -0.606]}
+          - {after_s: 0.216, completion: 0.000, target: [-0.350, -1.096]}
+          - {after_s: 0.066, completion: 0.000, target: [-4.147, 2.734]}
+          - {after_s: 0.033, completion: 0.000, target: [0.622, -1.749]}
+          - {after_s: 0.050, completion: 0.000, target: [1.186, -0.346]}
+          - {after_s: 0.100, completion: 0.025, target: [0.808, -0.959]}
+          - {after_s: 0.016, completion: 0.026, target: [0.562, -1.727]}
+          - {after_s: 0.016, completion: 0.000, target: [0.984, -1.140]}
+          - {after_s: 0.100, completion: 0.000, target: [-0.921, 1.362]}
+          - {after_s: 0.266, completion: 0.029, target: [0.116, -1.477]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.628, -0.900]}
+          - {after_s: 0.033, completion: 0.008, target: [-3.824, -1.684]}
+          - {after_s: 0.033, completion: 0.002, target: [0.725, -0.654]}
+          - {after_s: 0.016, completion: 0.052, target: [0.859, -0.782]}
+          - {after_s: 0.100, completion: 0.135, target: [0.257, -1.660]}
+          - {after_s: 0.133, completion: 0.000, target: [-4.219, 1.934]}
+          - {after_s: 0.050, completion: 0.005, target: [0.411, -1.992]}
+          - {after_s: 0.050, completion: 0.000, target: [0.418, -0.630]}
+          - {after_s: 0.066, completion: 0.147, target: [-0.423, 0.129]}
+          - {after_s: 0.083, completion: 0.038, target: [0.403, -0.876]}
+          - {after_s: 0.216, completion: 0.090, target: [0.292, -0.864]}
+          - {after_s: 0.150, completion: 0.210, target: [0.304, -1.938]}
+          - {after_s: 0.050, completion: 0.017, target: [0.306, -0.672]}
+          - {after_s: 0.116, completion: 0.000, target: [0.260, -1.011]}
+          - {after_s: 0.050, completion: 0.101, target: [0.290, -0.752]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.620, -0.665]}
+          - {after_s: 0.100, completion: 0.001, target: [1.240, 1.229]}
+          - {after_s: 0.300, completion: 0.000, target: [-0.209, -0.894]}
+          - {after_s: 0.200, completion: 0.000, target: [1.438, -1.253]}
+          - {after_s: 0.083, completion: 0.000, target: [0.125, -0.862]}
+          - {after_s: 0.400, completion: 0.905, target: [0.539, -0.659]}
+          - {after_s: 0.033, completion: 0.000, target: [0.138, -1.450]}
+          - {after_s: 0.383, completion: 0.240, target: [-0.350, -1.428]}
+          - {after_s: 0.166, completion: 0.164, target: [0.065, -1.166]}
+          - {after_s: 0.300, completion: 0.000, target: [-0.018, -1.451]}
+      - start: [-0.018, -1.451]
+        target: [-0.391, -1.557]
+        timeout_s: 30.6
+        changes:
+          - {after_s: 0.116, completion: 0.006, target: [1.610, 0.021]}
+          - {after_s: 0.050, completion: 0.000, target: [0.620, 0.111]}
+          - {after_s: 0.083, completion: 0.000, target: [-0.199, -1.333]}
+          - {after_s: 0.016, completion: 0.015, target: [0.592, -2.439]}
+          - {after_s: 0.216, completion: 0.000, target: [-0.845, -1.679]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.249, -0.599]}
+          - {after_s: 0.033, completion: 0.000, target: [0.194, -0.942]}
+          - {after_s: 0.383, completion: 0.138, target: [2.235, 0.155]}
+          - {after_s: 0.150, completion: 0.048, target: [0.448, 0.573]}
+          - {after_s: 0.016, completion: 0.010, target: [-0.600, -2.720]}
+          - {after_s: 0.050, completion: 0.000, target: [1.185, -1.223]}
+          - {after_s: 0.016, completion: 0.013, target: [0.203, -0.596]}
+          - {after_s: 0.016, completion: 0.032, target: [0.528, -0.511]}
+          - {after_s: 0.066, completion: 0.110, target: [0.191, -0.964]}
+          - {after_s: 0.050, completion: 0.227, target: [-0.097, -0.601]}
+          - {after_s: 0.100, completion: 0.051, target: [-4.235, 2.696]}
+          - {after_s: 0.116, completion: 0.007, target: [-1.384, 2.608]}
+          - {after_s: 0.116, completion: 0.030, target: [0.545, -0.698]}
+          - {after_s: 0.283, completion: 0.000, target: [-0.206, -1.195]}
+          - {after_s: 0.150, completion: 0.000, target: [-0.343, -0.651]}
+          - {after_s: 0.033, completion: 0.000, target: [0.268, 1.243]}
+          - {after_s: 0.083, completion: 0.013, target: [0.038, 0.555]}
+          - {after_s: 0.083, completion: 0.036, target: [-0.219, -0.003]}
+          - {after_s: 0.133, completion: 0.101, target: [-0.432, -0.424]}
+          - {after_s: 0.100, completion: 0.035, target: [0.040, 0.029]}
+      - start: [0.040, 0.029]
+        target: [-0.052, 2.680]
+        timeout_s: 28.1
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [-1.900, 1.425]}
+          - {after_s: 0.116, completion: 0.002, target: [-0.471, -0.572]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.283, -0.563]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.057, -0.068]}
+          - {after_s: 0.033, completion: 0.000, target: [0.131, 0.554]}
+          - {after_s: 0.016, completion: 0.003, target: [1.804, -0.478]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.290, -0.368]}
+          - {after_s: 0.050, completion: 0.019, target: [4.139, 2.705]}
+          - {after_s: 0.050, completion: 0.000, target: [0.970, -0.202]}
+          - {after_s: 0.033, completion: 0.000, target: [0.700, -0.163]}
+          - {after_s: 0.016, completion: 0.000, target: [0.981, 0.550]}
+          - {after_s: 0.050, completion: 0.000, target: [0.109, -0.228]}
+          - {after_s: 0.016, completion: 0.002, target: [0.064, 0.452]}
+          - {after_s: 0.116, completion: 0.000, target: [0.049, -0.049]}
+          - {after_s: 0.050, completion: 0.013, target: [0.802, -0.418]}
+          - {after_s: 0.166, completion: 0.032, target: [0.124, 0.035]}
+      - start: [0.124, 0.035]
+        target: [3.070, 1.497]
+        timeout_s: 28.8
+        changes:
+          - {after_s: 0.066, completion: 0.000, target: [2.967, -0.651]}
+          - {after_s: 0.216, completion: 0.019, target: [0.273, -0.262]}
+          - {after_s: 0.083, completion: 0.053, target: [0.468, -0.807]}
+          - {after_s: 0.466, completion: 0.441, target: [0.275, 0.874]}
+          - {after_s: 0.083, completion: 0.000, target: [1.063, -0.282]}
+          - {after_s: 0.033, completion: 0.000, target: [1.553, -0.446]}
+          - {after_s: 0.033, completion: 0.000, target: [-3.522, 2.283]}
+          - {after_s: 0.150, completion: 0.000, target: [-0.201, -1.401]}
+          - {after_s: 0.016, completion: 0.010, target: [-0.776, -1.981]}
+          - {after_s: 0.016, completion: 0.006, target: [0.108, -0.973]}
+          - {after_s: 0.016, completion: 0.016, target: [0.228, 0.917]}
+          - {after_s: 0.583, completion: 0.000, target: [0.235, -0.672]}
+          - {after_s: 0.150, completion: 0.574, target: [0.411, -0.385]}
+          - {after_s: 0.016, completion: 0.029, target: [0.271, -1.039]}
+          - {after_s: 0.066, completion: 0.000, target: [0.209, -0.569]}
+      - start: [0.209, -0.569]
+        target: [0.033, -0.484]
+        timeout_s: 47.2
+        changes:
+          - {after_s: 0.066, completion: 0.000, target: [0.280, -1.021]}
+          - {after_s: 0.100, completion: 0.000, target: [0.668, -0.452]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.327, -0.885]}
+          - {after_s: 0.083, completion: 0.022, target: [0.363, 0.071]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.526, -0.003]}
+          - {after_s: 0.216, completion: 0.044, target: [-1.125, -1.050]}
+          - {after_s: 0.033, completion: 0.011, target: [2.105, 2.261]}
+          - {after_s: 0.033, completion: 0.000, target: [3.252, -0.698]}
+          - {after_s: 0.100, completion: 0.000, target: [-0.117, -0.386]}
+          - {after_s: 0.066, completion: 0.169, target: [0.579, -0.209]}
+          - {after_s: 0.333, completion: 0.048, target: [0.036, -0.373]}
+          - {after_s: 0.100, completion: 0.212, target: [-0.033, -0.208]}
+          - {after_s: 0.100, completion: 0.000, target: [-0.091, -0.685]}
+          - {after_s: 0.050, completion: 0.000, target: [0.294, -0.486]}
+          - {after_s: 0.083, completion: 0.000, target: [0.010, -0.482]}
+          - {after_s: 0.083, completion: 0.000, target: [-0.927, -0.494]}
+          - {after_s: 0.083, completion: 0.000, target: [0.318, -0.686]}
+          - {after_s: 0.033, completion: 0.019, target: [-0.473, -0.537]}
+          - {after_s: 0.050, completion: 0.013, target: [0.745, -1.326]}
+          - {after_s: 0.116, completion: 0.025, target: [0.583, -1.530]}
+          - {after_s: 0.183, completion: 0.095, target: [-4.176, 2.688]}
+          - {after_s: 0.016, completion: 0.000, target: [1.870, -0.832]}
+          - {after_s: 0.100, completion: 0.026, target: [0.009, -1.686]}
+          - {after_s: 0.150, completion: 0.132, target: [-2.580, 0.627]}
+          - {after_s: 0.200, completion: 0.000, target: [1.430, -1.202]}
+          - {after_s: 0.016, completion: 0.002, target: [0.044, -1.783]}
+          - {after_s: 0.016, completion: 0.021, target: [0.751, -0.706]}
+          - {after_s: 0.050, completion: 0.000, target: [1.258, -2.253]}
+          - {after_s: 0.083, completion: 0.034, target: [0.706, -1.360]}
+          - {after_s: 0.016, completion: 0.012, target: [1.151, 0.419]}
+          - {after_s: 1.316, completion: 0.629, target: [1.094, -0.444]}
+          - {after_s: 0.116, completion: 0.000, target: [-3.302, -1.893]}
+          - {after_s: 0.050, completion: 0.000, target: [2.107, -0.039]}
+          - {after_s: 0.100, completion: 0.015, target: [2.821, 0.907]}
+          - {after_s: 0.216, completion: 0.114, target: [0.110, 0.451]}
+          - {after_s: 0.016, completion: 0.000, target: [0.136, 0.073]}
+          - {after_s: 0.033, completion: 0.000, target: [-4.232, -2.747]}
+          - {after_s: 0.050, completion: 0.000, target: [1.501, 1.407]}
+          - {after_s: 0.850, completion: 0.890, target: [1.540, 1.253]}
+          - {after_s: 0.016, completion: 0.000, target: [1.172, 1.907]}
+          - {after_s: 0.050, completion: 0.046, target: [2.337, 1.644]}
+          - {after_s: 0.750, completion: 0.492, target: [1.302, 0.127]}
+          - {after_s: 0.183, completion: 0.000, target: [2.512, 1.248]}
+          - {after_s: 0.083, completion: 0.159, target: [1.401, 0.111]}
+          - {after_s: 0.050, completion: 0.000, target: [2.536, 1.808]}
+          - {after_s: 0.350, completion: 0.000, target: [1.825, 1.209]}
+          - {after_s: 0.416, completion: 0.000, target: [3.231, 1.641]}
+          - {after_s: 0.016, completion: 0.000, target: [2.752, 2.704]}
+          - {after_s: 0.016, completion: 0.000, target: [3.114, 1.656]}
+          - {after_s: 0.083, completion: 0.000, target: [2.142, 0.807]}
+          - {after_s: 0.033, completion: 0.017, target: [3.201, 2.601]}
+          - {after_s: 0.183, completion: 0.000, target: [1.765, 0.683]}
+          - {after_s: 0.066, completion: 0.000, target: [2.437, 1.446]}
+      - start: [2.437, 1.446]
+        target: [2.599, 1.525]
+        timeout_s: 15.4
+        changes:
+          - {after_s: 0.050, completion: 0.000, target: [1.680, 2.031]}
+          - {after_s: 0.016, completion: 0.000, target: [1.896, 1.778]}
+          - {after_s: 0.033, completion: 0.000, target: [2.549, 2.082]}
+          - {after_s: 0.033, completion: 0.004, target: [0.720, 2.096]}
+          - {after_s: 0.066, completion: 0.000, target: [2.418, 1.488]}
+      - start: [2.418, 1.488]
+        target: [2.298, 1.416]
+        timeout_s: 36.5
+        changes:
+          - {after_s: 0.100, completion: 0.006, target: [2.652, 2.022]}
+          - {after_s: 0.183, completion: 0.000, target: [1.934, -0.314]}
+          - {after_s: 0.050, completion: 0.000, target: [2.887, 0.854]}
+          - {after_s: 0.016, completion: 0.000, target: [2.516, 1.518]}
+          - {after_s: 0.083, completion: 0.020, target: [2.822, 1.627]}
+          - {after_s: 0.016, completion: 0.004, target: [2.773, 1.663]}
+          - {after_s: 0.100, completion: 0.063, target: [2.018, 1.585]}
+          - {after_s: 0.033, completion: 0.000, target: [2.195, 1.193]}
+          - {after_s: 0.466, completion: 0.005, target: [1.974, 0.669]}
+          - {after_s: 0.150, completion: 0.140, target: [2.516, 1.584]}
+          - {after_s: 0.300, completion: 0.000, target: [2.100, 1.020]}
+          - {after_s: 0.016, completion: 0.069, target: [3.292, 2.599]}
+          - {after_s: 0.066, completion: 0.000, target: [1.782, 0.026]}
+          - {after_s: 0.100, completion: 0.030, target: [2.177, 0.953]}
+          - {after_s: 0.116, completion: 0.331, target: [2.088, 0.883]}
+          - {after_s: 0.016, completion: 0.066, target: [2.314, 0.988]}
+          - {after_s: 0.016, completion: 0.000, target: [1.690, -1.239]}
+          - {after_s: 0.133, completion: 0.027, target: [2.581, 1.470]}
+          - {after_s: 0.016, completion: 0.000, target: [3.435, -2.562]}
+          - {after_s: 0.200, completion: 0.044, target: [2.980, 1.460]}
+          - {after_s: 0.050, completion: 0.000, target: [2.401, 0.244]}
+          - {after_s: 0.016, completion: 0.040, target: [0.956, -2.020]}
+          - {after_s: 0.050, completion: 0.017, target: [2.716, 0.125]}
+          - {after_s: 0.016, completion: 0.023, target: [-0.404, 1.605]}
+          - {after_s: 0.050, completion: 0.000, target: [2.348, 0.653]}
+          - {after_s: 0.116, completion: 0.000, target: [2.103, 1.341]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.627, -2.028]}
+          - {after_s: 0.050, completion: 0.003, target: [0.839, 0.672]}
+          - {after_s: 0.066, completion: 0.000, target: [0.285, -1.174]}
+          - {after_s: 0.800, completion: 0.458, target: [0.357, 1.334]}
+          - {after_s: 0.016, completion: 0.000, target: [1.299, -0.436]}
+          - {after_s: 0.116, completion: 0.000, target: [1.174, -1.136]}
+          - {after_s: 0.016, completion: 0.033, target: [0.734, 0.114]}
+          - {after_s: 0.066, completion: 0.000, target: [1.188, -0.364]}
+          - {after_s: 0.066, completion: 0.000, target: [1.828, -0.280]}
+          - {after_s: 0.016, completion: 0.000, target: [0.853, -1.348]}
+          - {after_s: 0.166, completion: 0.000, target: [1.258, -0.316]}
+          - {after_s: 0.066, completion: 0.000, target: [0.732, -0.725]}
+          - {after_s: 0.083, completion: 0.000, target: [0.013, -1.234]}
+          - {after_s: 0.133, completion: 0.389, target: [0.093, -0.913]}
+          - {after_s: 0.033, completion: 0.008, target: [-0.103, -1.873]}
+          - {after_s: 0.116, completion: 0.086, target: [-0.607, 0.562]}
+          - {after_s: 0.050, completion: 0.000, target: [-2.241, 0.833]}
+          - {after_s: 0.050, completion: 0.004, target: [-0.057, -1.576]}
+          - {after_s: 0.150, completion: 0.152, target: [-2.964, -0.080]}
+          - {after_s: 0.133, completion: 0.016, target: [-0.221, -1.070]}
+          - {after_s: 0.316, completion: 0.000, target: [-0.168, -0.578]}
+          - {after_s: 0.016, completion: 0.003, target: [-0.184, -1.813]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.326, 2.181]}
+          - {after_s: 0.016, completion: 0.002, target: [-1.001, -1.536]}
+          - {after_s: 0.066, completion: 0.008, target: [-0.453, -1.522]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.457, 0.942]}
+          - {after_s: 0.033, completion: 0.005, target: [-0.682, -0.862]}
+          - {after_s: 0.300, completion: 0.399, target: [-0.453, -1.470]}
+          - {after_s: 0.033, completion: 0.000, target: [0.781, 0.189]}
+          - {after_s: 0.033, completion: 0.008, target: [-0.591, -0.018]}
+          - {after_s: 1.533, completion: 1.000, target: [-0.360, 0.014]}
+          - {after_s: 0.016, completion: 0.000, target: [1.140, -1.433]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.549, 0.004]}
+          - {after_s: 0.133, completion: 0.000, target: [0.746, 0.854]}
+          - {after_s: 0.316, completion: 0.007, target: [3.978, -2.678]}
+          - {after_s: 0.066, completion: 0.002, target: [-0.573, -0.264]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.412, 0.081]}
+      - start: [-0.412, 0.081]
+        target: [-0.430, 0.100]
+        timeout_s: 9.6
+        changes:
+          - {after_s: 0.033, completion: 0.000, target: [-0.233, 0.584]}
+          - {after_s: 0.250, completion: 0.102, target: [-0.359, 0.293]}
+      - start: [-0.359, 0.293]
+        target: [-0.499, 0.619]
+        timeout_s: 33.4
+        changes:
+          - {after_s: 0.033, completion: 0.000, target: [0.689, 0.852]}
+          - {after_s: 0.350, completion: 0.097, target: [-0.528, 0.953]}
+          - {after_s: 0.050, completion: 0.007, target: [-0.345, -0.248]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.461, 0.469]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.359, -0.034]}
+          - {after_s: 0.100, completion: 0.000, target: [0.243, 0.823]}
+          - {after_s: 0.050, completion: 0.068, target: [0.573, 1.984]}
+          - {after_s: 0.100, completion: 0.035, target: [-2.280, -0.076]}
+          - {after_s: 0.016, completion: 0.000, target: [0.288, 1.792]}
+          - {after_s: 0.050, completion: 0.030, target: [0.844, 1.302]}
+          - {after_s: 0.016, completion: 0.014, target: [-0.245, 0.538]}
+          - {after_s: 0.016, completion: 0.000, target: [0.958, 1.057]}
+          - {after_s: 0.050, completion: 0.039, target: [0.202, 0.589]}
+          - {after_s: 0.083, completion: 0.000, target: [-4.197, -2.728]}
+          - {after_s: 0.033, completion: 0.000, target: [0.493, 0.260]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.004, 1.586]}
+          - {after_s: 0.066, completion: 0.040, target: [4.172, -1.475]}
+          - {after_s: 0.050, completion: 0.002, target: [-0.471, 0.567]}
+          - {after_s: 0.066, completion: 0.000, target: [0.998, -0.440]}
+          - {after_s: 0.016, completion: 0.000, target: [0.556, 1.211]}
+          - {after_s: 0.050, completion: 0.079, target: [0.317, 1.218]}
+          - {after_s: 0.033, completion: 0.055, target: [0.392, 0.954]}
+          - {after_s: 0.216, completion: 0.360, target: [-0.455, -2.410]}
+          - {after_s: 0.066, completion: 0.000, target: [0.077, 2.093]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.166, 1.431]}
+          - {after_s: 0.033, completion: 0.000, target: [0.629, 0.667]}
+          - {after_s: 0.050, completion: 0.023, target: [-0.721, 2.606]}
+          - {after_s: 0.150, completion: 0.000, target: [0.833, 1.198]}
+          - {after_s: 0.033, completion: 0.002, target: [0.838, 1.007]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.735, -1.671]}
+          - {after_s: 0.200, completion: 0.000, target: [-0.671, 0.562]}
+          - {after_s: 0.033, completion: 0.005, target: [-0.857, 2.170]}
+          - {after_s: 0.016, completion: 0.000, target: [0.869, 1.090]}
+          - {after_s: 0.116, completion: 0.000, target: [-0.563, 1.182]}
+          - {after_s: 0.116, completion: 0.010, target: [-1.884, -2.390]}
+          - {after_s: 0.016, completion: 0.001, target: [0.050, 2.255]}
+          - {after_s: 0.033, completion: 0.000, target: [-4.243, -2.554]}
+          - {after_s: 0.133, completion: 0.009, target: [0.112, 0.661]}
+          - {after_s: 0.016, completion: 0.020, target: [0.186, 0.899]}
+      - start: [0.186, 0.899]
+        target: [-0.239, 0.405]
+        timeout_s: 41.7
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [-0.018, -0.032]}
+          - {after_s: 0.133, completion: 0.008, target: [-0.501, -0.968]}
+          - {after_s: 0.233, completion: 0.067, target: [-0.776, 0.949]}
+          - {after_s: 0.116, completion: 0.011, target: [-4.234, -2.302]}
+          - {after_s: 0.033, completion: 0.006, target: [-0.254, 0.579]}
+          - {after_s: 0.166, completion: 0.286, target: [0.915, 0.677]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.296, 0.786]}
+          - {after_s: 0.033, completion: 0.007, target: [0.966, 1.267]}
+          - {after_s: 0.066, completion: 0.000, target: [4.195, -2.426]}
+          - {after_s: 0.350, completion: 0.000, target: [-0.396, 0.748]}
+          - {after_s: 0.266, completion: 0.000, target: [-1.993, -0.676]}
+          - {after_s: 0.250, completion: 0.011, target: [1.223, 2.233]}
+          - {after_s: 0.150, completion: 0.000, target: [3.418, -2.250]}
+          - {after_s: 0.016, completion: 0.000, target: [2.616, -1.546]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.755, -0.382]}
+          - {after_s: 0.066, completion: 0.011, target: [0.026, 0.267]}
+          - {after_s: 0.116, completion: 0.000, target: [0.493, 1.713]}
+          - {after_s: 0.133, completion: 0.000, target: [0.597, 0.015]}
+          - {after_s: 0.033, completion: 0.004, target: [-0.227, 1.221]}
+          - {after_s: 0.050, completion: 0.014, target: [-0.250, 0.331]}
+          - {after_s: 0.033, completion: 0.085, target: [1.769, 1.078]}
+          - {after_s: 0.016, completion: 0.003, target: [2.470, -0.492]}
+          - {after_s: 0.050, completion: 0.004, target: [-0.453, 0.093]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.176, 1.468]}
+          - {after_s: 0.083, completion: 0.006, target: [4.249, -2.674]}
+          - {after_s: 0.016, completion: 0.000, target: [1.362, 2.456]}
+          - {after_s: 0.016, completion: 0.004, target: [-0.422, 0.246]}
+          - {after_s: 0.033, completion: 0.000, target: [0.102, -0.275]}
+          - {after_s: 0.033, completion: 0.000, target: [0.809, 0.262]}
+          - {after_s: 0.266, completion: 0.114, target: [-0.702, 0.866]}
+          - {after_s: 0.116, completion: 0.000, target: [-1.605, 1.398]}
+          - {after_s: 0.066, completion: 0.000, target: [0.130, 0.171]}
+          - {after_s: 0.100, completion: 0.000, target: [-1.042, 0.856]}
+          - {after_s: 0.033, completion: 0.000, target: [0.758, 0.174]}
+          - {after_s: 0.016, completion: 0.008, target: [0.486, 0.811]}
+          - {after_s: 0.716, completion: 0.986, target: [0.070, 1.213]}
+          - {after_s: 0.050, completion: 0.001, target: [-0.342, 0.384]}
+          - {after_s: 0.100, completion: 0.008, target: [0.435, -0.533]}
+          - {after_s: 0.283, completion: 0.065, target: [1.150, 1.083]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.466, -2.487]}
+          - {after_s: 0.066, completion: 0.016, target: [-0.065, -0.097]}
+          - {after_s: 0.050, completion: 0.052, target: [0.121, 0.600]}
+          - {after_s: 0.050, completion: 0.042, target: [-0.254, 0.546]}
+          - {after_s: 0.016, completion: 0.010, target: [0.030, -1.180]}
+          - {after_s: 0.050, completion: 0.033, target: [0.155, 1.086]}
+          - {after_s: 0.650, completion: 0.000, target: [0.204, 0.211]}
+          - {after_s: 0.033, completion: 0.000, target: [0.812, -0.601]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.875, -0.955]}
+          - {after_s: 0.083, completion: 0.000, target: [-1.822, -1.659]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.287, 1.706]}
+          - {after_s: 0.116, completion: 0.043, target: [0.936, 2.275]}
+          - {after_s: 0.033, completion: 0.005, target: [-0.759, 2.418]}
+          - {after_s: 0.116, completion: 0.046, target: [3.905, -2.714]}
+          - {after_s: 0.083, completion: 0.000, target: [0.171, 0.604]}
+          - {after_s: 0.066, completion: 0.000, target: [0.535, 1.173]}
+          - {after_s: 0.033, completion: 0.014, target: [-0.595, 1.581]}
+          - {after_s: 0.050, completion: 0.040, target: [-0.348, -0.090]}
+          - {after_s: 0.050, completion: 0.000, target: [0.197, 1.337]}
+          - {after_s: 0.100, completion: 0.102, target: [-0.942, -0.061]}
+          - {after_s: 0.066, completion: 0.000, target: [0.455, 1.673]}
+          - {after_s: 0.033, completion: 0.027, target: [0.131, 1.221]}
+          - {after_s: 0.033, completion: 0.054, target: [-1.412, -0.598]}
+          - {after_s: 0.033, completion: 0.000, target: [0.380, 1.839]}
+          - {after_s: 0.083, completion: 0.063, target: [-0.954, 1.405]}
+          - {after_s: 0.016, completion: 0.001, target: [3.174, -0.817]}
+          - {after_s: 0.116, completion: 0.000, target: [3.034, -0.907]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.386, 2.449]}
+          - {after_s: 0.433, completion: 0.231, target: [-0.694, -0.153]}
+          - {after_s: 1.183, completion: 0.165, target: [1.775, 2.583]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.536, 2.037]}
+          - {after_s: 0.050, completion: 0.000, target: [3.921, -2.709]}
+          - {after_s: 0.016, completion: 0.003, target: [-0.921, -1.122]}
+          - {after_s: 0.016, completion: 0.014, target: [-1.468, 1.170]}
+          - {after_s: 0.250, completion: 0.000, target: [-0.251, 1.181]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.568, 0.544]}
+          - {after_s: 0.366, completion: 0.000, target: [3.016, -1.518]}
+          - {after_s: 0.033, completion: 0.001, target: [-0.648, 1.080]}
+          - {after_s: 0.100, completion: 0.000, target: [-0.730, -0.206]}
+          - {after_s: 0.033, completion: 0.020, target: [-0.882, -1.122]}
+          - {after_s: 0.183, completion: 0.033, target: [-0.812, 0.866]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.667, 0.436]}
+          - {after_s: 0.033, completion: 0.000, target: [0.390, -0.188]}
+          - {after_s: 0.083, completion: 0.017, target: [-0.261, -2.083]}
+          - {after_s: 0.016, completion: 0.004, target: [4.240, 2.529]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.630, 0.033]}
+          - {after_s: 0.050, completion: 0.000, target: [2.327, -1.637]}
+          - {after_s: 0.050, completion: 0.008, target: [0.080, 0.101]}
+          - {after_s: 0.066, completion: 0.024, target: [-0.540, 0.146]}
+          - {after_s: 0.016, completion: 0.000, target: [2.678, 1.677]}
+          - {after_s: 0.033, completion: 0.002, target: [-1.997, -0.918]}
+          - {after_s: 0.100, completion: 0.000, target: [1.262, -0.927]}
+          - {after_s: 0.650, completion: 0.412, target: [1.056, 1.369]}
+          - {after_s: 0.016, completion: 0.001, target: [0.156, 1.308]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.375, -0.260]}
+          - {after_s: 0.366, completion: 0.000, target: [1.296, -0.889]}
+      - start: [1.296, -0.889]
+        target: [1.486, -0.964]
+        timeout_s: 9.0
+        changes:
+          - {after_s: 0.050, completion: 0.000, target: [1.258, -0.898]}
+      - start: [1.258, -0.898]
+        target: [1.222, -0.904]
+        timeout_s: 26.6
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [1.264, -0.959]}
+          - {after_s: 0.016, completion: 0.000, target: [1.729, -0.015]}
+          - {after_s: 0.016, completion: 0.000, target: [0.769, 1.165]}
+          - {after_s: 0.033, completion: 0.000, target: [2.495, -1.358]}
+          - {after_s: 0.033, completion: 0.000, target: [2.632, 1.640]}
+          - {after_s: 0.100, completion: 0.002, target: [-2.951, -1.245]}
+          - {after_s: 0.083, completion: 0.000, target: [1.229, -1.769]}
+          - {after_s: 0.033, completion: 0.000, target: [1.416, -0.606]}
+          - {after_s: 0.266, completion: 0.310, target: [1.692, -1.151]}
+          - {after_s: 0.033, completion: 0.000, target: [2.211, -1.795]}
+          - {after_s: 0.016, completion: 0.000, target: [2.036, -0.728]}
+          - {after_s: 0.016, completion: 0.011, target: [0.978, -0.433]}
+          - {after_s: 0.033, completion: 0.003, target: [0.581, -2.035]}
+          - {after_s: 0.050, completion: 0.000, target: [1.452, -0.583]}
+      - start: [1.452, -0.583]
+        target: [1.355, -0.490]
+        timeout_s: 8.5
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [1.451, -0.582]}
+      - start: [1.451, -0.582]
+        target: [1.490, -0.550]
+        timeout_s: 33.2
+        changes:
+          - {after_s: 0.116, completion: 0.050, target: [0.841, -0.379]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.909, 1.837]}
+          - {after_s: 0.016, completion: 0.000, target: [1.313, -0.636]}
+          - {after_s: 0.133, completion: 0.000, target: [-4.248, 2.729]}
+          - {after_s: 0.100, completion: 0.003, target: [2.876, -1.424]}
+          - {after_s: 0.133, completion: 0.000, target: [1.348, -1.490]}
+          - {after_s: 0.083, completion: 0.000, target: [0.729, -0.862]}
+          - {after_s: 0.033, completion: 0.008, target: [1.163, 1.891]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.858, 0.917]}
+          - {after_s: 0.166, completion: 0.007, target: [1.771, -0.981]}
+          - {after_s: 0.116, completion: 0.000, target: [-1.394, 1.103]}
+          - {after_s: 0.283, completion: 0.041, target: [1.739, -0.222]}
+          - {after_s: 0.033, completion: 0.000, target: [0.569, -0.536]}
+          - {after_s: 0.016, completion: 0.030, target: [1.730, -0.943]}
+          - {after_s: 0.400, completion: 0.000, target: [1.907, -0.274]}
+          - {after_s: 0.050, completion: 0.000, target: [0.363, -0.302]}
+          - {after_s: 0.050, completion: 0.000, target: [0.561, -0.221]}
+          - {after_s: 0.383, completion: 0.206, target: [0.389, -1.282]}
+          - {after_s: 0.016, completion: 0.000, target: [0.992, -1.070]}
+          - {after_s: 0.033, completion: 0.000, target: [0.553, 0.166]}
+          - {after_s: 0.450, completion: 0.753, target: [2.140, 2.308]}
+          - {after_s: 0.100, completion: 0.029, target: [0.728, 0.476]}
+          - {after_s: 0.100, completion: 0.247, target: [2.658, 1.144]}
+          - {after_s: 0.133, completion: 0.053, target: [-2.448, 1.236]}
+          - {after_s: 0.116, completion: 0.000, target: [0.919, 0.767]}
+      - start: [0.919, 0.767]
+        target: [0.943, 0.706]
+        timeout_s: 50.4
+        changes:
+          - {after_s: 0.033, completion: 0.000, target: [0.661, -0.375]}
+          - {after_s: 0.066, completion: 0.001, target: [3.695, 2.740]}
+          - {after_s: 1.216, completion: 0.507, target: [2.745, 1.303]}
+          - {after_s: 0.066, completion: 0.000, target: [-2.035, 2.702]}
+          - {after_s: 0.183, completion: 0.000, target: [3.145, -1.374]}
+          - {after_s: 0.016, completion: 0.000, target: [2.762, 2.585]}
+          - {after_s: 0.016, completion: 0.018, target: [3.381, 1.716]}
+          - {after_s: 0.100, completion: 0.000, target: [2.637, 1.421]}
+          - {after_s: 0.066, completion: 0.000, target: [1.724, 2.426]}
+          - {after_s: 1.016, completion: 0.000, target: [2.450, 2.671]}
+          - {after_s: 0.516, completion: 0.753, target: [3.278, 2.426]}
+          - {after_s: 0.016, completion: 0.000, target: [2.818, 2.532]}
+          - {after_s: 0.133, completion: 0.000, target: [2.556, 2.613]}
+          - {after_s: 0.083, completion: 0.107, target: [2.251, 2.445]}
+          - {after_s: 0.100, completion: 0.199, target: [2.035, 2.505]}
+          - {after_s: 0.033, completion: 0.043, target: [1.474, -0.137]}
+          - {after_s: 0.166, completion: 0.047, target: [1.629, 2.664]}
+          - {after_s: 0.100, completion: 0.053, target: [0.098, 1.886]}
+          - {after_s: 0.016, completion: 0.007, target: [2.135, 2.020]}
+          - {after_s: 0.033, completion: 0.099, target: [0.991, 1.811]}
+          - {after_s: 0.016, completion: 0.014, target: [2.769, 2.101]}
+          - {after_s: 3.766, completion: 1.000, target: [2.175, 2.351]}
+          - {after_s: 0.100, completion: 0.002, target: [3.382, 2.163]}
+          - {after_s: 0.116, completion: 0.000, target: [2.243, 2.093]}
+          - {after_s: 0.150, completion: 0.016, target: [2.865, 2.028]}
+          - {after_s: 0.066, completion: 0.000, target: [2.794, 2.040]}
+          - {after_s: 0.416, completion: 0.746, target: [2.412, 1.970]}
+          - {after_s: 0.083, completion: 0.000, target: [2.260, 1.499]}
+          - {after_s: 0.116, completion: 0.014, target: [3.173, 2.347]}
+          - {after_s: 0.033, completion: 0.000, target: [1.453, 2.042]}
+          - {after_s: 0.150, completion: 0.032, target: [2.178, 0.250]}
+          - {after_s: 0.050, completion: 0.011, target: [3.009, 2.156]}
+          - {after_s: 0.450, completion: 0.000, target: [2.654, 2.503]}
+          - {after_s: 0.033, completion: 0.014, target: [-3.570, -1.285]}
+          - {after_s: 0.066, completion: 0.000, target: [2.483, 2.261]}
+          - {after_s: 0.050, completion: 0.022, target: [-0.130, 2.246]}
+          - {after_s: 0.016, completion: 0.000, target: [2.523, 1.395]}
+          - {after_s: 0.033, completion: 0.000, target: [3.719, 2.362]}
+          - {after_s: 0.050, completion: 0.013, target: [3.529, 1.468]}
+          - {after_s: 0.050, completion: 0.000, target: [2.606, 0.718]}
+          - {after_s: 0.016, completion: 0.000, target: [3.878, 2.538]}
+          - {after_s: 0.016, completion: 0.005, target: [1.298, 0.229]}
+          - {after_s: 0.016, completion: 0.000, target: [0.131, 1.198]}
+          - {after_s: 0.016, completion: 0.000, target: [-3.526, -2.529]}
+          - {after_s: 0.066, completion: 0.000, target: [3.786, 2.400]}
+          - {after_s: 0.016, completion: 0.005, target: [2.338, 2.332]}
+          - {after_s: 0.600, completion: 0.657, target: [3.224, -0.971]}
+          - {after_s: 0.083, completion: 0.000, target: [3.038, 2.513]}
+          - {after_s: 0.016, completion: 0.000, target: [1.184, -0.292]}
+          - {after_s: 0.033, completion: 0.000, target: [3.576, 2.288]}
+          - {after_s: 0.333, completion: 0.000, target: [3.078, 1.600]}
+          - {after_s: 0.100, completion: 0.022, target: [2.200, 2.139]}
+          - {after_s: 0.016, completion: 0.000, target: [1.917, 1.918]}
+          - {after_s: 0.050, completion: 0.000, target: [2.183, 2.419]}
+          - {after_s: 0.266, completion: 0.000, target: [1.179, 1.215]}
+          - {after_s: 0.016, completion: 0.001, target: [2.718, 2.472]}
+          - {after_s: 0.050, completion: 0.000, target: [2.742, 2.567]}
+          - {after_s: 0.100, completion: 0.000, target: [0.860, 2.402]}
+          - {after_s: 0.066, completion: 0.001, target: [2.241, 2.445]}
+          - {after_s: 0.150, completion: 0.190, target: [-0.298, -1.671]}
+          - {after_s: 0.050, completion: 0.000, target: [2.723, 2.414]}
+          - {after_s: 0.033, completion: 0.000, target: [2.073, 2.725]}
+          - {after_s: 0.216, completion: 0.326, target: [2.666, 2.201]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.978, 1.484]}
+          - {after_s: 0.083, completion: 0.008, target: [2.599, 2.747]}
+          - {after_s: 0.033, completion: 0.000, target: [1.171, -0.711]}
+          - {after_s: 0.083, completion: 0.000, target: [0.444, 0.970]}
+          - {after_s: 0.066, completion: 0.002, target: [2.472, 1.952]}
+          - {after_s: 0.083, completion: 0.000, target: [0.275, 2.668]}
+          - {after_s: 0.016, completion: 0.007, target: [0.557, -1.966]}
+          - {after_s: 0.016, completion: 0.000, target: [1.700, 2.476]}
+          - {after_s: 0.016, completion: 0.017, target: [2.081, 1.327]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.324, 1.991]}
+          - {after_s: 0.016, completion: 0.004, target: [2.717, 1.896]}
+          - {after_s: 0.083, completion: 0.000, target: [1.940, 2.660]}
+          - {after_s: 0.050, completion: 0.000, target: [4.076, 2.460]}
+          - {after_s: 0.033, completion: 0.000, target: [0.057, 2.196]}
+          - {after_s: 0.033, completion: 0.008, target: [2.118, 2.742]}
+          - {after_s: 0.016, completion: 0.000, target: [1.846, 2.212]}
+          - {after_s: 0.066, completion: 0.038, target: [2.649, 2.497]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.536, -0.986]}
+          - {after_s: 0.016, completion: 0.002, target: [1.793, 2.570]}
+      - start: [1.793, 2.570]
+        target: [2.000, 2.519]
+        timeout_s: 11.3
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [2.419, 2.631]}
+          - {after_s: 0.016, completion: 0.000, target: [1.752, 2.203]}
+          - {after_s: 0.050, completion: 0.000, target: [2.602, 2.345]}
+          - {after_s: 0.100, completion: 0.012, target: [1.849, 2.531]}
+      - start: [1.849, 2.531]
+        target: [2.034, 2.376]
         timeout_s: 34.0
         changes:
-          - {after_s: 0.133, completion: 0.178, target: [1.096, -1.718]}
-          - {after_s: 0.150, completion: 0.000, target: [2.572, -2.122]}
-          - {after_s: 0.016, completion: 0.000, target: [2.520, -1.234]}
-          - {after_s: 0.033, completion: 0.000, target: [1.492, -1.006]}
-          - {after_s: 0.050, completion: 0.024, target: [2.180, -0.610]}
-          - {after_s: 0.016, completion: 0.000, target: [2.074, -1.079]}
-          - {after_s: 0.050, completion: 0.052, target: [2.198, -0.059]}
-          - {after_s: 0.050, completion: 0.000, target: [1.841, -1.584]}
-          - {after_s: 0.050, completion: 0.026, target: [2.621, -1.497]}
-          - {after_s: 0.133, completion: 0.008, target: [0.612, -1.321]}
-          - {after_s: 0.400, completion: 0.138, target: [-2.597, -1.658]}
-          - {after_s: 0.016, completion: 0.004, target: [-3.852, 2.395]}
-          - {after_s: 0.016, completion: 0.001, target: [2.351, -1.975]}
-          - {after_s: 0.116, completion: 0.000, target: [1.967, -0.839]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.324, 1.286]}
-          - {after_s: 0.333, completion: 0.034, target: [2.414, -1.333]}
-          - {after_s: 0.050, completion: 0.000, target: [1.037, -1.225]}
-      - start: [1.037, -1.225]
-        target: [1.070, -1.231]
-        timeout_s: 19.9
+          - {after_s: 0.066, completion: 0.000, target: [1.659, 2.017]}
+          - {after_s: 0.050, completion: 0.002, target: [2.404, 1.377]}
+          - {after_s: 0.033, completion: 0.004, target: [2.633, -0.897]}
+          - {after_s: 0.133, completion: 0.013, target: [0.638, 1.716]}
+          - {after_s: 0.066, completion: 0.007, target: [-3.273, -1.904]}
+          - {after_s: 0.183, completion: 0.015, target: [2.409, 1.446]}
+          - {after_s: 0.033, completion: 0.021, target: [1.759, 1.971]}
+      - start: [1.759, 1.971]
+        target: [1.606, 1.928]
+        timeout_s: 37.4
         changes:
-          - {after_s: 0.083, completion: 0.000, target: [0.215, 0.338]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.059, -0.440]}
-          - {after_s: 0.816, completion: 0.501, target: [-0.032, -0.889]}
-          - {after_s: 0.116, completion: 0.252, target: [0.024, -0.935]}
-          - {after_s: 0.033, completion: 0.047, target: [2.011, 0.696]}
-          - {after_s: 0.050, completion: 0.000, target: [0.132, -0.350]}
-          - {after_s: 0.016, completion: 0.050, target: [1.495, -0.166]}
-          - {after_s: 0.066, completion: 0.000, target: [-2.454, -1.417]}
-          - {after_s: 0.016, completion: 0.006, target: [1.250, -0.486]}
-          - {after_s: 0.066, completion: 0.000, target: [0.671, -1.278]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.196, -0.508]}
-          - {after_s: 0.050, completion: 0.298, target: [-0.397, -0.068]}
-          - {after_s: 0.166, completion: 0.259, target: [-0.417, -0.200]}
-      - start: [-0.417, -0.200]
-        target: [-0.416, -0.373]
+          - {after_s: 0.016, completion: 0.000, target: [1.666, 0.398]}
+          - {after_s: 0.066, completion: 0.000, target: [0.901, 0.680]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.738, -2.026]}
+          - {after_s: 0.033, completion: 0.001, target: [1.783, 2.485]}
+          - {after_s: 0.066, completion: 0.000, target: [2.196, 1.981]}
+          - {after_s: 0.016, completion: 0.000, target: [2.165, 1.582]}
+          - {after_s: 0.716, completion: 0.885, target: [2.205, 1.942]}
+          - {after_s: 0.266, completion: 0.000, target: [2.643, 1.332]}
+          - {after_s: 0.233, completion: 0.007, target: [2.541, 0.312]}
+          - {after_s: 0.016, completion: 0.000, target: [3.103, 1.527]}
+          - {after_s: 0.033, completion: 0.020, target: [1.368, 1.035]}
+          - {after_s: 0.066, completion: 0.000, target: [-4.098, 2.674]}
+          - {after_s: 0.133, completion: 0.000, target: [1.371, 1.487]}
+          - {after_s: 0.116, completion: 0.000, target: [2.553, 1.642]}
+          - {after_s: 0.200, completion: 0.000, target: [1.982, 0.850]}
+          - {after_s: 0.316, completion: 0.048, target: [0.940, 1.386]}
+          - {after_s: 0.083, completion: 0.015, target: [2.181, 1.887]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.859, -0.213]}
+          - {after_s: 0.033, completion: 0.005, target: [0.271, 2.460]}
+          - {after_s: 0.066, completion: 0.006, target: [2.391, 1.749]}
+          - {after_s: 0.150, completion: 0.000, target: [1.577, 1.824]}
+          - {after_s: 0.083, completion: 0.037, target: [2.023, 0.743]}
+          - {after_s: 0.066, completion: 0.018, target: [2.511, 1.515]}
+          - {after_s: 0.083, completion: 0.000, target: [3.015, -0.883]}
+          - {after_s: 0.183, completion: 0.000, target: [1.285, 1.579]}
+          - {after_s: 0.033, completion: 0.004, target: [1.014, 1.374]}
+          - {after_s: 0.100, completion: 0.015, target: [1.598, 0.098]}
+          - {after_s: 0.116, completion: 0.046, target: [2.366, 1.580]}
+          - {after_s: 0.050, completion: 0.000, target: [2.565, 1.751]}
+          - {after_s: 0.066, completion: 0.000, target: [2.928, 1.619]}
+          - {after_s: 0.283, completion: 0.000, target: [2.656, 1.593]}
+          - {after_s: 0.133, completion: 0.046, target: [2.022, 0.798]}
+          - {after_s: 0.033, completion: 0.005, target: [2.070, 1.103]}
+      - start: [2.070, 1.103]
+        target: [-0.329, 1.303]
+        timeout_s: 32.2
+        changes:
+          - {after_s: 0.033, completion: 0.000, target: [1.799, 1.014]}
+          - {after_s: 0.116, completion: 0.028, target: [0.911, 0.959]}
+          - {after_s: 0.033, completion: 0.008, target: [2.249, 1.001]}
+          - {after_s: 0.116, completion: 0.000, target: [1.913, 0.799]}
+          - {after_s: 0.066, completion: 0.053, target: [1.489, 1.769]}
+          - {after_s: 0.016, completion: 0.000, target: [1.319, -0.226]}
+          - {after_s: 0.233, completion: 0.087, target: [1.595, 0.395]}
+          - {after_s: 0.016, completion: 0.023, target: [0.903, 1.757]}
+          - {after_s: 0.133, completion: 0.000, target: [0.516, 0.284]}
+          - {after_s: 0.033, completion: 0.021, target: [-0.700, -2.361]}
+          - {after_s: 0.050, completion: 0.012, target: [-2.059, -0.008]}
+          - {after_s: 0.016, completion: 0.004, target: [-3.121, -0.360]}
+          - {after_s: 0.050, completion: 0.010, target: [2.560, -0.196]}
+          - {after_s: 0.033, completion: 0.000, target: [1.961, 0.709]}
+          - {after_s: 0.100, completion: 0.000, target: [1.858, 0.368]}
+          - {after_s: 0.366, completion: 0.000, target: [1.626, 1.133]}
+          - {after_s: 0.150, completion: 0.000, target: [2.849, -0.130]}
+          - {after_s: 0.050, completion: 0.013, target: [1.694, 0.353]}
+          - {after_s: 0.616, completion: 0.999, target: [2.146, 0.137]}
+          - {after_s: 0.183, completion: 0.039, target: [1.518, -0.242]}
+          - {after_s: 0.033, completion: 0.002, target: [1.902, 0.380]}
+          - {after_s: 0.150, completion: 0.304, target: [1.408, 1.388]}
+          - {after_s: 0.050, completion: 0.000, target: [2.457, 0.123]}
+          - {after_s: 0.016, completion: 0.013, target: [2.134, 0.569]}
+          - {after_s: 0.016, completion: 0.021, target: [3.679, 2.635]}
+          - {after_s: 0.166, completion: 0.033, target: [2.146, 0.529]}
+      - start: [2.146, 0.529]
+        target: [2.186, 0.605]
+        timeout_s: 13.3
+        changes:
+          - {after_s: 0.033, completion: 0.000, target: [2.444, 0.989]}
+          - {after_s: 0.033, completion: 0.000, target: [1.743, 2.180]}
+          - {after_s: 0.050, completion: 0.001, target: [2.571, 1.659]}
+          - {after_s: 0.366, completion: 0.196, target: [2.511, 0.299]}
+          - {after_s: 0.033, completion: 0.000, target: [2.050, 0.953]}
+          - {after_s: 0.016, completion: 0.029, target: [2.376, 1.180]}
+      - start: [2.376, 1.180]
+        target: [2.800, 0.990]
+        timeout_s: 37.6
+        changes:
+          - {after_s: 0.033, completion: 0.000, target: [3.905, 2.086]}
+          - {after_s: 0.183, completion: 0.014, target: [1.588, 2.253]}
+          - {after_s: 0.016, completion: 0.000, target: [2.174, 1.945]}
+          - {after_s: 0.233, completion: 0.063, target: [2.595, 1.351]}
+          - {after_s: 0.066, completion: 0.273, target: [-3.877, -2.388]}
+          - {after_s: 0.066, completion: 0.000, target: [0.771, -0.168]}
+          - {after_s: 0.066, completion: 0.000, target: [1.240, 0.260]}
+          - {after_s: 0.033, completion: 0.000, target: [0.477, 1.502]}
+          - {after_s: 0.166, completion: 0.019, target: [2.420, 1.107]}
+          - {after_s: 0.150, completion: 0.000, target: [2.558, 1.909]}
+          - {after_s: 0.300, completion: 0.000, target: [1.100, 2.213]}
+          - {after_s: 0.116, completion: 0.016, target: [1.952, 1.992]}
+          - {after_s: 0.083, completion: 0.081, target: [0.378, 0.576]}
+          - {after_s: 0.016, completion: 0.000, target: [3.257, 2.147]}
+          - {after_s: 0.050, completion: 0.000, target: [3.527, 2.507]}
+          - {after_s: 0.033, completion: 0.000, target: [3.193, 1.710]}
+          - {after_s: 0.050, completion: 0.000, target: [1.995, 1.880]}
+          - {after_s: 0.200, completion: 0.314, target: [2.355, 1.923]}
+          - {after_s: 0.116, completion: 0.000, target: [0.932, 2.154]}
+          - {after_s: 0.950, completion: 0.897, target: [0.671, 2.194]}
+          - {after_s: 0.233, completion: 0.531, target: [0.151, 0.909]}
+          - {after_s: 0.033, completion: 0.008, target: [1.003, 1.693]}
+          - {after_s: 0.100, completion: 0.000, target: [-1.026, 1.124]}
+          - {after_s: 0.033, completion: 0.011, target: [1.212, 2.030]}
+          - {after_s: 0.150, completion: 0.000, target: [1.962, 1.298]}
+          - {after_s: 0.483, completion: 0.120, target: [1.080, 2.313]}
+          - {after_s: 0.050, completion: 0.006, target: [0.081, 0.827]}
+          - {after_s: 0.016, completion: 0.001, target: [2.281, 0.590]}
+          - {after_s: 0.016, completion: 0.011, target: [1.972, 0.157]}
+          - {after_s: 0.033, completion: 0.019, target: [0.430, 1.454]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.394, 1.485]}
+          - {after_s: 0.016, completion: 0.000, target: [0.423, 1.969]}
+          - {after_s: 0.050, completion: 0.000, target: [0.350, 0.769]}
+          - {after_s: 0.500, completion: 0.228, target: [1.446, 1.520]}
+          - {after_s: 0.333, completion: 0.000, target: [0.639, 0.331]}
+          - {after_s: 0.033, completion: 0.026, target: [2.001, 0.528]}
+          - {after_s: 0.050, completion: 0.003, target: [-0.733, 0.778]}
+          - {after_s: 0.316, completion: 0.053, target: [0.152, 2.073]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.785, 1.956]}
+          - {after_s: 0.016, completion: 0.003, target: [0.516, 1.007]}
+          - {after_s: 0.033, completion: 0.033, target: [0.734, 1.242]}
+          - {after_s: 0.300, completion: 0.000, target: [0.331, -0.092]}
+          - {after_s: 0.066, completion: 0.000, target: [0.486, 0.943]}
+          - {after_s: 0.050, completion: 0.169, target: [0.575, -0.014]}
+          - {after_s: 0.133, completion: 0.000, target: [0.315, 0.931]}
+          - {after_s: 0.183, completion: 0.385, target: [0.252, 0.762]}
+          - {after_s: 0.033, completion: 0.037, target: [2.365, -1.026]}
+          - {after_s: 0.050, completion: 0.000, target: [2.708, -0.935]}
+          - {after_s: 0.166, completion: 0.000, target: [-0.589, 0.525]}
+          - {after_s: 0.083, completion: 0.011, target: [0.088, 0.956]}
+          - {after_s: 0.033, completion: 0.000, target: [0.066, 0.947]}
+          - {after_s: 0.183, completion: 0.207, target: [-1.282, -0.206]}
+          - {after_s: 0.033, completion: 0.008, target: [0.205, 1.026]}
+          - {after_s: 0.033, completion: 0.016, target: [0.911, -0.321]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.254, 1.229]}
+          - {after_s: 0.050, completion: 0.055, target: [0.432, 0.694]}
+          - {after_s: 0.016, completion: 0.000, target: [1.193, 0.108]}
+          - {after_s: 0.533, completion: 0.000, target: [-2.030, 0.112]}
+          - {after_s: 0.016, completion: 0.000, target: [1.645, 1.611]}
+          - {after_s: 0.050, completion: 0.010, target: [-3.541, -2.530]}
+          - {after_s: 0.316, completion: 0.000, target: [-0.814, -0.742]}
+          - {after_s: 0.033, completion: 0.011, target: [-0.147, 1.135]}
+          - {after_s: 0.083, completion: 0.000, target: [1.216, 1.346]}
+          - {after_s: 0.016, completion: 0.000, target: [1.176, -0.329]}
+          - {after_s: 0.066, completion: 0.021, target: [1.270, 2.537]}
+          - {after_s: 0.033, completion: 0.000, target: [1.600, -0.465]}
+          - {after_s: 0.033, completion: 0.007, target: [-4.242, -2.620]}
+          - {after_s: 0.050, completion: 0.003, target: [0.276, 0.133]}
+          - {after_s: 0.250, completion: 0.864, target: [0.276, 0.124]}
+      - start: [0.276, 0.124]
+        target: [0.280, 0.081]
+        timeout_s: 9.2
+        changes:
+          - {after_s: 0.050, completion: 0.000, target: [0.005, 0.102]}
+      - start: [0.005, 0.102]
+        target: [-1.188, -0.103]
+        timeout_s: 36.9
+        changes:
+          - {after_s: 0.250, completion: 0.038, target: [-0.104, -0.218]}
+          - {after_s: 0.083, completion: 0.048, target: [-0.097, -0.173]}
+          - {after_s: 0.083, completion: 0.061, target: [-0.826, 0.086]}
+          - {after_s: 0.166, completion: 0.116, target: [-0.903, -0.818]}
+          - {after_s: 0.450, completion: 0.480, target: [-0.884, -0.315]}
+          - {after_s: 0.033, completion: 0.097, target: [-1.435, -0.568]}
+          - {after_s: 0.183, completion: 0.234, target: [-0.657, -0.617]}
+          - {after_s: 0.083, completion: 0.000, target: [-1.918, -0.944]}
+          - {after_s: 0.050, completion: 0.059, target: [-1.392, 0.499]}
+          - {after_s: 0.066, completion: 0.000, target: [-1.021, -0.948]}
+          - {after_s: 0.050, completion: 0.085, target: [-2.352, -1.592]}
+          - {after_s: 0.250, completion: 0.212, target: [2.135, -1.181]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.496, -0.726]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.293, 0.106]}
+          - {after_s: 0.100, completion: 0.000, target: [-1.496, -1.724]}
+          - {after_s: 0.066, completion: 0.026, target: [-1.545, -0.988]}
+          - {after_s: 0.033, completion: 0.000, target: [-3.416, -1.315]}
+          - {after_s: 0.016, completion: 0.010, target: [1.152, -0.536]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.950, -2.342]}
+          - {after_s: 0.066, completion: 0.040, target: [-0.948, -0.784]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.594, 1.161]}
+          - {after_s: 0.083, completion: 0.000, target: [-1.327, -0.554]}
+          - {after_s: 0.433, completion: 0.000, target: [3.233, -1.523]}
+          - {after_s: 0.166, completion: 0.013, target: [-2.212, -1.282]}
+          - {after_s: 0.133, completion: 0.000, target: [-2.055, -0.797]}
+          - {after_s: 0.216, completion: 0.094, target: [-3.699, -2.508]}
+          - {after_s: 0.116, completion: 0.000, target: [4.159, -2.211]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.124, -1.355]}
+          - {after_s: 0.066, completion: 0.000, target: [-1.763, -1.735]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.899, 0.884]}
+          - {after_s: 0.016, completion: 0.003, target: [-1.821, -0.296]}
+          - {after_s: 0.016, completion: 0.009, target: [-1.075, -1.371]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.603, -0.776]}
+          - {after_s: 0.033, completion: 0.016, target: [-1.939, -0.809]}
+          - {after_s: 0.133, completion: 0.199, target: [-2.584, -1.664]}
+          - {after_s: 0.083, completion: 0.000, target: [1.014, 2.083]}
+          - {after_s: 0.050, completion: 0.001, target: [-0.116, 2.378]}
+          - {after_s: 0.050, completion: 0.002, target: [-1.176, -0.693]}
+          - {after_s: 0.016, completion: 0.000, target: [0.338, -0.943]}
+          - {after_s: 0.116, completion: 0.000, target: [0.466, -0.020]}
+          - {after_s: 0.066, completion: 0.005, target: [-1.944, -0.342]}
+          - {after_s: 0.033, completion: 0.036, target: [-1.844, -0.637]}
+      - start: [-1.844, -0.637]
+        target: [-1.479, -0.815]
+        timeout_s: 22.1
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [-1.206, -0.446]}
+          - {after_s: 0.116, completion: 0.007, target: [-1.768, 0.069]}
+          - {after_s: 0.033, completion: 0.002, target: [-3.278, 1.787]}
+          - {after_s: 0.100, completion: 0.000, target: [-1.252, -0.302]}
+          - {after_s: 0.033, completion: 0.020, target: [-1.179, -1.155]}
+          - {after_s: 0.366, completion: 0.088, target: [-2.697, -2.271]}
+          - {after_s: 0.233, completion: 0.014, target: [-1.154, -0.992]}
+          - {after_s: 0.016, completion: 0.031, target: [-1.411, -0.941]}
+      - start: [-1.411, -0.941]
+        target: [-1.867, -1.774]
+        timeout_s: 29.0
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [-1.126, -0.724]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.534, -0.521]}
+          - {after_s: 0.083, completion: 0.002, target: [-1.514, -0.802]}
+          - {after_s: 0.083, completion: 0.000, target: [2.479, -2.331]}
+          - {after_s: 0.066, completion: 0.002, target: [-1.303, -1.073]}
+          - {after_s: 0.033, completion: 0.000, target: [2.396, -2.257]}
+          - {after_s: 0.033, completion: 0.001, target: [-2.319, 0.042]}
+          - {after_s: 0.066, completion: 0.000, target: [-1.219, -1.171]}
+          - {after_s: 0.066, completion: 0.008, target: [-1.091, -0.853]}
+          - {after_s: 0.016, completion: 0.017, target: [2.398, 0.493]}
+          - {after_s: 0.016, completion: 0.001, target: [-1.589, -0.892]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.476, 1.368]}
+          - {after_s: 0.033, completion: 0.001, target: [-1.448, -2.535]}
+          - {after_s: 0.100, completion: 0.000, target: [0.237, -0.740]}
+          - {after_s: 0.033, completion: 0.003, target: [-1.585, -0.834]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.590, -0.835]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.406, -0.980]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.473, -0.999]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.661, -0.990]}
+          - {after_s: 0.366, completion: 0.162, target: [-2.583, -1.041]}
+          - {after_s: 0.183, completion: 0.000, target: [-1.016, -0.741]}
+          - {after_s: 0.700, completion: 0.979, target: [2.916, -1.136]}
+          - {after_s: 0.066, completion: 0.000, target: [-1.444, -0.934]}
+          - {after_s: 0.216, completion: 0.009, target: [0.114, 0.172]}
+          - {after_s: 0.016, completion: 0.000, target: [0.577, -2.520]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.995, -0.444]}
+          - {after_s: 0.066, completion: 0.000, target: [-2.561, -0.345]}
+          - {after_s: 0.083, completion: 0.015, target: [-1.217, -1.019]}
+          - {after_s: 0.050, completion: 0.030, target: [-1.760, -0.790]}
+          - {after_s: 0.100, completion: 0.079, target: [0.317, 0.258]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.088, -0.546]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.704, 0.145]}
+          - {after_s: 0.083, completion: 0.028, target: [-1.173, -1.604]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.581, -0.043]}
+          - {after_s: 0.166, completion: 0.000, target: [-0.895, -1.556]}
+          - {after_s: 0.050, completion: 0.000, target: [-2.418, 0.279]}
+          - {after_s: 0.050, completion: 0.018, target: [1.141, -1.469]}
+          - {after_s: 0.066, completion: 0.000, target: [-1.505, -0.668]}
+      - start: [-1.505, -0.668]
+        target: [-1.432, -0.650]
+        timeout_s: 40.2
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [-1.016, 0.234]}
+          - {after_s: 0.100, completion: 0.002, target: [-2.306, -1.920]}
+          - {after_s: 0.100, completion: 0.000, target: [-1.940, -0.616]}
+          - {after_s: 0.066, completion: 0.000, target: [-1.659, -1.993]}
+          - {after_s: 0.016, completion: 0.000, target: [0.665, 0.005]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.049, -0.291]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.833, -0.750]}
+          - {after_s: 0.033, completion: 0.005, target: [-1.717, -0.163]}
+          - {after_s: 0.066, completion: 0.007, target: [-1.081, 1.442]}
+          - {after_s: 0.033, completion: 0.001, target: [-1.514, -0.407]}
+          - {after_s: 0.033, completion: 0.029, target: [-1.704, -0.976]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.180, 1.076]}
+          - {after_s: 0.033, completion: 0.008, target: [-1.800, 0.391]}
+          - {after_s: 0.016, completion: 0.007, target: [-1.630, 1.322]}
+          - {after_s: 0.016, completion: 0.003, target: [-1.308, 0.182]}
+          - {after_s: 0.016, completion: 0.006, target: [-1.387, -0.395]}
+          - {after_s: 0.033, completion: 0.039, target: [0.274, 1.982]}
+          - {after_s: 0.166, completion: 0.027, target: [-3.295, -0.788]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.581, 0.428]}
+          - {after_s: 0.033, completion: 0.033, target: [-2.135, -0.681]}
+          - {after_s: 0.183, completion: 0.000, target: [-0.918, -0.879]}
+          - {after_s: 0.133, completion: 0.000, target: [-0.343, -0.210]}
+          - {after_s: 0.166, completion: 0.012, target: [-1.248, -0.364]}
+          - {after_s: 0.016, completion: 0.003, target: [-2.982, 0.875]}
+          - {after_s: 0.250, completion: 0.000, target: [-1.972, -0.324]}
+          - {after_s: 0.066, completion: 0.000, target: [-1.583, 0.560]}
+          - {after_s: 0.066, completion: 0.043, target: [4.027, -2.690]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.682, 0.382]}
+          - {after_s: 0.016, completion: 0.017, target: [1.133, -0.244]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.432, -0.355]}
+          - {after_s: 0.050, completion: 0.000, target: [2.302, 0.921]}
+          - {after_s: 0.133, completion: 0.000, target: [-1.465, -0.014]}
+          - {after_s: 0.066, completion: 0.000, target: [-1.481, -0.558]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.317, 0.843]}
+          - {after_s: 0.633, completion: 0.684, target: [2.560, 1.798]}
+          - {after_s: 0.033, completion: 0.003, target: [0.453, 0.384]}
+          - {after_s: 0.066, completion: 0.000, target: [0.843, 1.897]}
+          - {after_s: 0.050, completion: 0.013, target: [-1.584, 0.035]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.220, 1.290]}
+          - {after_s: 0.100, completion: 0.181, target: [-0.985, 2.425]}
+          - {after_s: 0.016, completion: 0.011, target: [-1.340, 1.618]}
+          - {after_s: 0.050, completion: 0.067, target: [4.119, -2.718]}
+          - {after_s: 0.116, completion: 0.000, target: [-1.289, 2.485]}
+          - {after_s: 0.083, completion: 0.062, target: [-1.696, 1.884]}
+          - {after_s: 0.100, completion: 0.075, target: [-1.240, 1.400]}
+          - {after_s: 0.016, completion: 0.080, target: [0.645, 2.106]}
+          - {after_s: 0.033, completion: 0.011, target: [0.929, 0.857]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.891, 1.347]}
+          - {after_s: 1.116, completion: 0.969, target: [-0.359, 0.149]}
+          - {after_s: 0.033, completion: 0.005, target: [-2.129, 1.200]}
+          - {after_s: 0.100, completion: 0.001, target: [0.831, -0.025]}
+          - {after_s: 0.183, completion: 0.001, target: [-0.969, 1.478]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.451, 0.348]}
+          - {after_s: 0.166, completion: 0.042, target: [-0.307, 1.908]}
+          - {after_s: 0.516, completion: 0.000, target: [-0.444, 1.775]}
+          - {after_s: 0.016, completion: 0.015, target: [-0.794, 2.665]}
+          - {after_s: 0.266, completion: 0.149, target: [-1.885, 1.978]}
+          - {after_s: 0.250, completion: 0.059, target: [-0.770, 1.881]}
+          - {after_s: 0.083, completion: 0.412, target: [-0.560, 2.417]}
+          - {after_s: 0.066, completion: 0.115, target: [-0.144, 1.868]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.321, 2.579]}
+          - {after_s: 0.033, completion: 0.014, target: [1.900, -2.350]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.825, 1.910]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.365, 1.636]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.396, 2.280]}
+          - {after_s: 0.033, completion: 0.015, target: [-2.842, 0.845]}
+          - {after_s: 0.233, completion: 0.000, target: [-0.871, 2.736]}
+          - {after_s: 0.116, completion: 0.076, target: [-0.579, 2.376]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.723, 2.236]}
+          - {after_s: 0.433, completion: 0.000, target: [-1.854, 2.527]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.006, 2.276]}
+          - {after_s: 0.300, completion: 0.248, target: [-0.695, 1.977]}
+          - {after_s: 0.033, completion: 0.024, target: [2.105, 0.999]}
+          - {after_s: 0.033, completion: 0.014, target: [-1.938, 0.823]}
+          - {after_s: 0.133, completion: 0.000, target: [0.645, 1.226]}
+          - {after_s: 0.116, completion: 0.087, target: [-0.948, -0.337]}
+          - {after_s: 0.066, completion: 0.010, target: [0.186, 1.841]}
+      - start: [0.186, 1.841]
+        target: [-0.200, 0.911]
+        timeout_s: 16.5
+        changes:
+          - {after_s: 0.033, completion: 0.000, target: [1.684, 1.974]}
+          - {after_s: 0.016, completion: 0.000, target: [1.684, 0.902]}
+          - {after_s: 0.283, completion: 0.044, target: [0.156, 2.095]}
+          - {after_s: 0.033, completion: 0.000, target: [0.078, -0.342]}
+          - {after_s: 0.016, completion: 0.003, target: [0.425, 1.659]}
+      - start: [0.425, 1.659]
+        target: [0.292, 1.433]
+        timeout_s: 13.9
+        changes:
+          - {after_s: 0.033, completion: 0.000, target: [1.873, 1.742]}
+          - {after_s: 0.016, completion: 0.000, target: [0.537, 1.816]}
+          - {after_s: 0.016, completion: 0.000, target: [0.718, 1.744]}
+          - {after_s: 0.050, completion: 0.000, target: [0.435, 1.655]}
+      - start: [0.435, 1.655]
+        target: [0.402, 1.531]
+        timeout_s: 13.5
+        changes:
+          - {after_s: 0.166, completion: 0.097, target: [1.583, 1.115]}
+          - {after_s: 0.033, completion: 0.001, target: [0.467, 1.780]}
+          - {after_s: 0.016, completion: 0.000, target: [0.126, 1.314]}
+          - {after_s: 0.150, completion: 0.141, target: [0.328, 1.421]}
+      - start: [0.328, 1.421]
+        target: [1.124, 1.530]
+        timeout_s: 33.9
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [-1.472, 1.292]}
+          - {after_s: 0.116, completion: 0.000, target: [-0.945, 2.087]}
+          - {after_s: 0.033, completion: 0.003, target: [0.687, 1.904]}
+          - {after_s: 0.100, completion: 0.000, target: [0.867, -2.711]}
+          - {after_s: 0.050, completion: 0.000, target: [0.355, 1.713]}
+          - {after_s: 0.066, completion: 0.031, target: [-0.742, 0.295]}
+          - {after_s: 0.016, completion: 0.000, target: [0.607, 1.649]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.361, 0.907]}
+          - {after_s: 0.166, completion: 0.000, target: [0.484, 1.533]}
+          - {after_s: 0.016, completion: 0.000, target: [0.297, 1.401]}
+          - {after_s: 0.116, completion: 0.000, target: [0.571, 1.606]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.073, 1.104]}
+          - {after_s: 0.050, completion: 0.019, target: [0.686, 0.540]}
+          - {after_s: 0.033, completion: 0.007, target: [0.454, 1.960]}
+          - {after_s: 0.050, completion: 0.000, target: [-4.150, -2.409]}
+          - {after_s: 0.033, completion: 0.001, target: [0.548, 1.237]}
+          - {after_s: 0.100, completion: 0.054, target: [1.035, 1.936]}
+          - {after_s: 0.016, completion: 0.000, target: [0.201, 0.832]}
+          - {after_s: 0.050, completion: 0.029, target: [3.017, 2.456]}
+          - {after_s: 0.016, completion: 0.001, target: [-0.636, 0.880]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.740, -2.255]}
+          - {after_s: 0.083, completion: 0.005, target: [1.487, 0.116]}
+      - start: [1.487, 0.116]
+        target: [0.887, 0.584]
+        timeout_s: 31.5
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [0.323, 0.536]}
+          - {after_s: 0.100, completion: 0.002, target: [1.712, 0.067]}
+          - {after_s: 0.133, completion: 0.000, target: [1.848, -0.044]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.191, 1.222]}
+          - {after_s: 0.066, completion: 0.000, target: [-1.158, 2.242]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.308, 2.381]}
+          - {after_s: 0.033, completion: 0.000, target: [2.130, -0.369]}
+          - {after_s: 0.666, completion: 0.465, target: [1.799, -1.224]}
+          - {after_s: 0.100, completion: 0.080, target: [1.237, -1.410]}
+          - {after_s: 0.200, completion: 0.068, target: [2.190, -0.832]}
+      - start: [2.190, -0.832]
+        target: [2.144, -0.847]
+        timeout_s: 8.4
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [2.277, -0.859]}
+          - {after_s: 0.083, completion: 0.000, target: [2.204, -0.839]}
+      - start: [2.204, -0.839]
+        target: [2.054, -0.675]
+        timeout_s: 23.1
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [2.097, -1.056]}
+          - {after_s: 0.100, completion: 0.001, target: [1.008, -1.639]}
+          - {after_s: 0.083, completion: 0.010, target: [3.726, 1.350]}
+          - {after_s: 0.016, completion: 0.000, target: [2.014, -0.860]}
+          - {after_s: 0.100, completion: 0.168, target: [0.264, -0.564]}
+          - {after_s: 0.066, completion: 0.015, target: [2.372, 1.936]}
+          - {after_s: 0.016, completion: 0.000, target: [4.027, -2.748]}
+          - {after_s: 0.016, completion: 0.000, target: [2.512, -1.171]}
+          - {after_s: 0.066, completion: 0.000, target: [0.786, -2.152]}
+          - {after_s: 0.016, completion: 0.005, target: [2.129, -1.075]}
+          - {after_s: 0.083, completion: 0.000, target: [-0.510, 0.486]}
+          - {after_s: 0.166, completion: 0.015, target: [3.060, -0.589]}
+          - {after_s: 0.050, completion: 0.000, target: [1.275, -0.178]}
+          - {after_s: 0.050, completion: 0.022, target: [-0.794, -1.919]}
+          - {after_s: 0.100, completion: 0.018, target: [2.068, -1.476]}
+          - {after_s: 0.033, completion: 0.000, target: [1.402, -0.445]}
+          - {after_s: 0.016, completion: 0.015, target: [2.241, -0.743]}
+          - {after_s: 0.083, completion: 0.000, target: [1.032, -2.414]}
+          - {after_s: 0.233, completion: 0.043, target: [3.159, -0.342]}
+          - {after_s: 0.216, completion: 0.000, target: [0.333, 0.618]}
+          - {after_s: 0.050, completion: 0.000, target: [1.010, -1.807]}
+          - {after_s: 0.033, completion: 0.013, target: [1.404, -1.113]}
+      - start: [1.404, -1.113]
+        target: [1.198, -0.528]
+        timeout_s: 27.6
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [3.376, -1.405]}
+          - {after_s: 0.066, completion: 0.000, target: [1.469, -0.548]}
+          - {after_s: 0.133, completion: 0.017, target: [1.662, -0.400]}
+          - {after_s: 0.033, completion: 0.013, target: [1.483, -0.302]}
+          - {after_s: 0.033, completion: 0.015, target: [1.391, -1.427]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.231, 1.735]}
+          - {after_s: 0.033, completion: 0.001, target: [1.365, 0.024]}
+          - {after_s: 0.033, completion: 0.017, target: [1.606, -1.462]}
+          - {after_s: 0.200, completion: 0.000, target: [1.236, -1.179]}
+          - {after_s: 0.033, completion: 0.000, target: [1.020, -2.488]}
+          - {after_s: 0.033, completion: 0.000, target: [1.467, -0.060]}
+          - {after_s: 0.016, completion: 0.002, target: [0.563, -0.879]}
+          - {after_s: 0.016, completion: 0.000, target: [1.234, -0.976]}
+          - {after_s: 0.150, completion: 0.007, target: [2.052, -1.015]}
+          - {after_s: 0.300, completion: 0.000, target: [1.515, -0.976]}
+      - start: [1.515, -0.976]
+        target: [1.472, -0.963]
+        timeout_s: 14.2
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [1.976, -1.157]}
+          - {after_s: 0.016, completion: 0.000, target: [0.972, -0.433]}
+          - {after_s: 0.250, completion: 0.060, target: [2.064, -1.303]}
+          - {after_s: 0.216, completion: 0.000, target: [-0.025, -1.134]}
+          - {after_s: 0.150, completion: 0.007, target: [1.319, -0.823]}
+      - start: [1.319, -0.823]
+        target: [1.365, -0.910]
+        timeout_s: 18.5
+        changes:
+          - {after_s: 0.033, completion: 0.000, target: [1.360, -1.315]}
+          - {after_s: 0.016, completion: 0.000, target: [1.290, -1.052]}
+          - {after_s: 0.616, completion: 0.973, target: [1.342, -1.078]}
+          - {after_s: 0.066, completion: 0.000, target: [1.173, -1.018]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.011, -1.961]}
+          - {after_s: 0.066, completion: 0.000, target: [0.704, -2.303]}
+          - {after_s: 0.166, completion: 0.023, target: [1.228, -1.186]}
+      - start: [1.228, -1.186]
+        target: [2.109, -1.352]
+        timeout_s: 21.0
+        changes:
+          - {after_s: 0.066, completion: 0.000, target: [-0.194, -0.474]}
+          - {after_s: 0.033, completion: 0.000, target: [0.653, -0.523]}
+          - {after_s: 0.083, completion: 0.000, target: [1.252, -0.895]}
+          - {after_s: 0.033, completion: 0.007, target: [0.937, -1.525]}
+          - {after_s: 0.033, completion: 0.000, target: [1.189, -1.967]}
+          - {after_s: 0.050, completion: 0.000, target: [1.076, 1.527]}
+          - {after_s: 0.016, completion: 0.002, target: [-1.194, 1.060]}
+          - {after_s: 0.166, completion: 0.012, target: [2.282, -2.444]}
+          - {after_s: 0.033, completion: 0.000, target: [2.166, -1.144]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.620, -2.586]}
+          - {after_s: 0.033, completion: 0.001, target: [-1.007, -0.596]}
+          - {after_s: 0.033, completion: 0.007, target: [1.078, -1.037]}
+      - start: [1.078, -1.037]
+        target: [1.053, -0.739]
+        timeout_s: 17.2
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [1.137, -1.412]}
+          - {after_s: 0.116, completion: 0.000, target: [0.571, -0.916]}
+          - {after_s: 0.050, completion: 0.000, target: [0.997, -0.747]}
+          - {after_s: 0.033, completion: 0.000, target: [0.440, -1.503]}
+          - {after_s: 0.083, completion: 0.019, target: [1.810, 0.931]}
+          - {after_s: 0.050, completion: 0.000, target: [2.443, -1.820]}
+          - {after_s: 0.050, completion: 0.000, target: [1.030, -1.115]}
+      - start: [1.030, -1.115]
+        target: [1.033, -1.056]
+        timeout_s: 8.4
+        changes:
+          - {after_s: 0.183, completion: 0.296, target: [1.033, -1.050]}
+      - start: [1.033, -1.050]
+        target: [2.396, -0.820]
+        timeout_s: 22.7
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [-1.099, 1.933]}
+          - {after_s: 0.083, completion: 0.000, target: [1.027, -1.031]}
+      - start: [1.027, -1.031]
+        target: [1.020, -0.963]
+        timeout_s: 31.6
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [3.200, 0.017]}
+          - {after_s: 0.083, completion: 0.000, target: [1.583, -1.358]}
+          - {after_s: 0.016, completion: 0.000, target: [0.958, -1.788]}
+          - {after_s: 0.083, completion: 0.000, target: [0.704, -2.015]}
+          - {after_s: 0.150, completion: 0.006, target: [1.021, 1.060]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.471, -1.369]}
+          - {after_s: 0.100, completion: 0.005, target: [1.344, -1.264]}
+          - {after_s: 0.033, completion: 0.012, target: [-2.118, 1.612]}
+          - {after_s: 1.266, completion: 0.450, target: [2.343, 0.069]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.802, 0.288]}
+          - {after_s: 0.416, completion: 0.000, target: [-1.717, 0.441]}
+          - {after_s: 0.050, completion: 0.002, target: [-1.262, 1.204]}
+          - {after_s: 0.066, completion: 0.109, target: [-2.549, -0.412]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.167, 0.590]}
+          - {after_s: 0.066, completion: 0.000, target: [-1.600, 1.184]}
+          - {after_s: 0.033, completion: 0.243, target: [-1.667, 1.133]}
+          - {after_s: 0.200, completion: 0.294, target: [-3.465, 1.680]}
+          - {after_s: 0.016, completion: 0.006, target: [-1.811, 1.301]}
+          - {after_s: 0.233, completion: 0.937, target: [-1.816, 1.308]}
+      - start: [-1.816, 1.308]
+        target: [-1.342, 1.498]
+        timeout_s: 32.2
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [-1.264, 1.612]}
+          - {after_s: 0.116, completion: 0.008, target: [-2.720, 0.923]}
+          - {after_s: 0.233, completion: 0.000, target: [-1.474, 0.241]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.027, 1.064]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.308, 1.623]}
+          - {after_s: 0.033, completion: 0.008, target: [-4.082, -2.263]}
+          - {after_s: 0.066, completion: 0.005, target: [-1.187, 1.869]}
+          - {after_s: 0.016, completion: 0.000, target: [-3.052, 1.479]}
+          - {after_s: 0.066, completion: 0.012, target: [-3.018, -0.500]}
+          - {after_s: 0.116, completion: 0.026, target: [-1.958, 2.064]}
+          - {after_s: 0.016, completion: 0.000, target: [2.957, 2.414]}
+          - {after_s: 0.300, completion: 0.000, target: [-3.022, -0.123]}
+          - {after_s: 0.033, completion: 0.004, target: [-1.238, 1.839]}
+          - {after_s: 0.133, completion: 0.000, target: [-2.135, 1.966]}
+          - {after_s: 0.200, completion: 0.007, target: [-2.316, 1.368]}
+          - {after_s: 0.116, completion: 0.028, target: [1.832, -2.716]}
+          - {after_s: 0.033, completion: 0.000, target: [2.359, 0.748]}
+          - {after_s: 0.116, completion: 0.000, target: [1.591, -2.693]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.726, 0.867]}
+          - {after_s: 0.150, completion: 0.000, target: [-1.742, 1.329]}
+          - {after_s: 0.050, completion: 0.124, target: [2.022, -0.820]}
+          - {after_s: 0.016, completion: 0.001, target: [-2.072, 0.915]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.388, 1.428]}
+          - {after_s: 0.016, completion: 0.012, target: [-1.651, 1.203]}
+          - {after_s: 0.083, completion: 0.160, target: [-1.532, 1.765]}
+          - {after_s: 0.083, completion: 0.015, target: [-2.700, 1.815]}
+          - {after_s: 0.216, completion: 0.000, target: [-1.858, 1.294]}
+          - {after_s: 0.050, completion: 0.000, target: [-2.718, 1.390]}
+          - {after_s: 0.066, completion: 0.002, target: [-1.893, 0.207]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.045, 1.646]}
+          - {after_s: 0.083, completion: 0.000, target: [-1.865, 1.786]}
+          - {after_s: 0.016, completion: 0.007, target: [-0.256, -0.581]}
+          - {after_s: 0.366, completion: 0.022, target: [-1.788, 1.287]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.432, 1.049]}
+          - {after_s: 0.133, completion: 0.381, target: [0.159, 2.553]}
+          - {after_s: 0.300, completion: 0.042, target: [-0.818, 1.339]}
+          - {after_s: 0.066, completion: 0.104, target: [-1.399, 1.215]}
+          - {after_s: 0.100, completion: 0.000, target: [-1.128, 1.074]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.129, -1.435]}
+          - {after_s: 0.116, completion: 0.000, target: [0.345, -0.278]}
+          - {after_s: 0.083, completion: 0.019, target: [-1.623, 1.790]}
+          - {after_s: 0.083, completion: 0.000, target: [2.117, -0.894]}
+          - {after_s: 0.250, completion: 0.056, target: [0.731, 1.927]}
+          - {after_s: 0.066, completion: 0.026, target: [-0.341, 0.724]}
+          - {after_s: 0.333, completion: 0.687, target: [-0.165, 0.665]}
+      - start: [-0.165, 0.665]
+        target: [-0.755, 0.651]
+        timeout_s: 19.8
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [0.171, 0.200]}
+          - {after_s: 0.250, completion: 0.071, target: [0.659, 1.633]}
+          - {after_s: 0.016, completion: 0.000, target: [0.289, 0.757]}
+          - {after_s: 0.016, completion: 0.006, target: [2.101, -0.134]}
+          - {after_s: 0.016, completion: 0.003, target: [-0.276, 0.705]}
+          - {after_s: 0.466, completion: 0.000, target: [-0.260, 0.283]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.814, 1.544]}
+          - {after_s: 0.050, completion: 0.014, target: [-0.059, 0.302]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.191, -1.058]}
+          - {after_s: 0.266, completion: 0.022, target: [-0.479, 0.530]}
+      - start: [-0.479, 0.530]
+        target: [-1.862, -0.001]
+        timeout_s: 13.9
+        changes:
+          - {after_s: 0.033, completion: 0.000, target: [-0.483, 0.529]}
+      - start: [-0.483, 0.529]
+        target: [-0.572, 0.460]
+        timeout_s: 31.9
+        changes:
+          - {after_s: 0.033, completion: 0.000, target: [-0.108, 1.196]}
+          - {after_s: 0.133, completion: 0.000, target: [-0.597, 0.804]}
+          - {after_s: 0.050, completion: 0.021, target: [-1.722, 1.314]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.185, 0.330]}
+          - {after_s: 0.016, completion: 0.000, target: [1.294, -0.768]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.483, 0.970]}
+          - {after_s: 0.150, completion: 0.006, target: [-0.775, 1.773]}
+          - {after_s: 0.016, completion: 0.006, target: [-2.012, -0.070]}
+          - {after_s: 0.133, completion: 0.015, target: [-0.379, 0.738]}
+          - {after_s: 0.100, completion: 0.000, target: [-2.261, -0.675]}
+          - {after_s: 0.016, completion: 0.003, target: [1.268, -1.626]}
+          - {after_s: 0.033, completion: 0.000, target: [4.025, -2.745]}
+          - {after_s: 0.316, completion: 0.000, target: [4.062, -1.951]}
+          - {after_s: 0.050, completion: 0.004, target: [-0.918, -0.326]}
+          - {after_s: 0.066, completion: 0.021, target: [2.636, -0.201]}
+          - {after_s: 0.266, completion: 0.062, target: [-1.383, -0.690]}
+          - {after_s: 0.183, completion: 0.000, target: [-0.960, 1.611]}
+          - {after_s: 0.033, completion: 0.000, target: [-3.483, 2.428]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.143, 0.559]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.614, 0.090]}
+          - {after_s: 0.050, completion: 0.000, target: [1.647, -0.820]}
+          - {after_s: 0.083, completion: 0.031, target: [2.591, 1.671]}
+          - {after_s: 0.066, completion: 0.004, target: [2.103, 0.169]}
+          - {after_s: 0.016, completion: 0.005, target: [-3.006, 0.425]}
+          - {after_s: 0.150, completion: 0.000, target: [-0.217, -0.513]}
+          - {after_s: 0.016, completion: 0.003, target: [-4.203, 2.691]}
+          - {after_s: 0.383, completion: 0.000, target: [2.371, 0.675]}
+          - {after_s: 0.016, completion: 0.000, target: [0.423, 0.673]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.620, 0.869]}
+          - {after_s: 0.083, completion: 0.036, target: [-4.114, -2.610]}
+          - {after_s: 0.150, completion: 0.008, target: [3.302, -0.041]}
+          - {after_s: 0.033, completion: 0.000, target: [1.029, 0.330]}
+          - {after_s: 0.016, completion: 0.000, target: [0.583, 0.799]}
+          - {after_s: 0.183, completion: 0.000, target: [1.395, -1.503]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.406, -0.429]}
+          - {after_s: 0.016, completion: 0.002, target: [0.875, -1.775]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.281, 0.189]}
+      - start: [-0.281, 0.189]
+        target: [1.008, -1.148]
+        timeout_s: 23.8
+        changes:
+          - {after_s: 0.216, completion: 0.016, target: [-0.668, 0.502]}
+          - {after_s: 0.133, completion: 0.000, target: [-0.568, -0.357]}
+          - {after_s: 0.050, completion: 0.006, target: [-1.210, 2.335]}
+          - {after_s: 0.016, completion: 0.000, target: [2.053, 0.610]}
+          - {after_s: 0.033, completion: 0.001, target: [-0.101, -0.334]}
+          - {after_s: 0.050, completion: 0.032, target: [0.442, 0.372]}
+          - {after_s: 0.033, completion: 0.000, target: [0.126, -0.436]}
+          - {after_s: 0.083, completion: 0.051, target: [0.968, 0.028]}
+          - {after_s: 0.050, completion: 0.012, target: [-0.921, -0.422]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.329, 0.608]}
+          - {after_s: 0.016, completion: 0.000, target: [0.754, 1.165]}
+          - {after_s: 0.150, completion: 0.000, target: [-0.581, 0.684]}
+          - {after_s: 0.316, completion: 0.000, target: [-2.137, 0.961]}
+          - {after_s: 0.033, completion: 0.003, target: [0.087, 0.304]}
+          - {after_s: 0.116, completion: 0.200, target: [1.412, 0.237]}
+          - {after_s: 0.033, completion: 0.000, target: [0.703, -0.062]}
+          - {after_s: 1.450, completion: 0.994, target: [1.381, -1.026]}
+          - {after_s: 0.033, completion: 0.000, target: [3.680, -1.361]}
+          - {after_s: 0.016, completion: 0.000, target: [0.513, -0.297]}
+          - {after_s: 0.033, completion: 0.000, target: [0.713, -0.091]}
+      - start: [0.713, -0.091]
+        target: [0.447, -2.089]
+        timeout_s: 30.2
+        changes:
+          - {after_s: 0.033, completion: 0.000, target: [0.503, 0.640]}
+          - {after_s: 0.033, completion: 0.000, target: [0.929, -0.455]}
+          - {after_s: 0.016, completion: 0.000, target: [1.233, -1.872]}
+          - {after_s: 0.216, completion: 0.021, target: [2.107, 0.705]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.753, 1.849]}
+          - {after_s: 0.066, completion: 0.000, target: [0.547, -0.357]}
+          - {after_s: 0.016, completion: 0.013, target: [-1.410, -1.601]}
+          - {after_s: 0.116, completion: 0.007, target: [-0.048, -1.019]}
+          - {after_s: 0.750, completion: 0.821, target: [0.429, -0.709]}
+          - {after_s: 0.200, completion: 0.000, target: [-0.651, -0.929]}
+          - {after_s: 0.016, completion: 0.009, target: [-0.062, -1.526]}
+          - {after_s: 0.083, completion: 0.039, target: [-1.027, -1.450]}
+          - {after_s: 0.166, completion: 0.070, target: [0.316, -1.598]}
+          - {after_s: 0.016, completion: 0.001, target: [-0.076, 1.350]}
+          - {after_s: 0.116, completion: 0.000, target: [0.115, -0.993]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.627, -1.312]}
+          - {after_s: 0.016, completion: 0.025, target: [-4.084, 2.175]}
+          - {after_s: 0.116, completion: 0.006, target: [-0.118, -1.185]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.683, 1.043]}
+          - {after_s: 0.033, completion: 0.004, target: [-0.394, -0.999]}
+          - {after_s: 0.183, completion: 0.236, target: [-0.264, 1.321]}
+          - {after_s: 0.150, completion: 0.034, target: [-0.594, -1.004]}
+          - {after_s: 0.100, completion: 0.249, target: [-0.575, -0.724]}
+          - {after_s: 0.033, completion: 0.113, target: [-0.732, -0.567]}
+          - {after_s: 0.050, completion: 0.088, target: [0.625, -0.079]}
+          - {after_s: 0.066, completion: 0.011, target: [1.611, -0.631]}
+          - {after_s: 0.066, completion: 0.000, target: [-2.067, -1.379]}
+          - {after_s: 0.033, completion: 0.000, target: [1.453, 2.549]}
+          - {after_s: 0.050, completion: 0.010, target: [-3.845, 2.649]}
+          - {after_s: 0.100, completion: 0.014, target: [0.382, -1.593]}
+          - {after_s: 0.116, completion: 0.000, target: [-0.134, -0.012]}
+          - {after_s: 0.116, completion: 0.096, target: [-3.145, 0.245]}
+          - {after_s: 0.050, completion: 0.001, target: [-0.902, -0.374]}
+          - {after_s: 0.133, completion: 0.000, target: [1.935, -0.653]}
+          - {after_s: 0.316, completion: 0.003, target: [0.524, -1.349]}
+          - {after_s: 0.166, completion: 0.029, target: [-0.475, -0.815]}
+          - {after_s: 0.083, completion: 0.001, target: [-0.789, -2.609]}
+          - {after_s: 0.050, completion: 0.003, target: [-0.751, -0.102]}
+          - {after_s: 0.116, completion: 0.000, target: [-0.491, -0.366]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.825, 0.285]}
+          - {after_s: 0.083, completion: 0.000, target: [3.465, 2.244]}
+          - {after_s: 0.300, completion: 0.007, target: [-0.775, -0.014]}
+          - {after_s: 0.033, completion: 0.000, target: [1.976, 1.677]}
+          - {after_s: 0.033, completion: 0.007, target: [0.054, -0.147]}
+          - {after_s: 0.100, completion: 0.481, target: [-0.470, 0.405]}
+          - {after_s: 0.350, completion: 0.141, target: [-4.073, 2.602]}
+          - {after_s: 0.183, completion: 0.037, target: [-0.395, 0.504]}
+      - start: [-0.395, 0.504]
+        target: [-0.324, 0.559]
+        timeout_s: 39.2
+        changes:
+          - {after_s: 0.033, completion: 0.000, target: [0.684, 0.428]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.166, -0.263]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.911, 0.132]}
+          - {after_s: 0.133, completion: 0.000, target: [-0.844, 0.845]}
+          - {after_s: 0.083, completion: 0.001, target: [-0.169, 0.304]}
+          - {after_s: 0.083, completion: 0.000, target: [3.736, 2.581]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.306, 0.322]}
+          - {after_s: 0.383, completion: 0.209, target: [-0.077, -0.502]}
+          - {after_s: 0.183, completion: 0.000, target: [-0.217, -0.314]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.443, -0.950]}
+          - {after_s: 0.300, completion: 0.165, target: [0.797, -0.300]}
+          - {after_s: 0.050, completion: 0.000, target: [-2.464, -1.249]}
+          - {after_s: 0.916, completion: 0.924, target: [-0.670, -1.381]}
+          - {after_s: 0.050, completion: 0.000, target: [-2.466, -1.671]}
+          - {after_s: 0.033, completion: 0.043, target: [-2.160, -1.638]}
+          - {after_s: 0.483, completion: 0.605, target: [-0.799, -1.661]}
+          - {after_s: 0.050, completion: 0.028, target: [-2.131, -1.285]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.136, -0.140]}
+          - {after_s: 0.033, completion: 0.004, target: [-2.035, -1.284]}
+          - {after_s: 0.050, completion: 0.014, target: [-2.945, -1.365]}
+          - {after_s: 0.050, completion: 0.000, target: [-2.708, 0.943]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.494, 1.592]}
+          - {after_s: 0.150, completion: 0.000, target: [-1.868, -1.496]}
+          - {after_s: 0.033, completion: 0.099, target: [-3.161, -1.202]}
+          - {after_s: 0.133, completion: 0.000, target: [-2.002, -2.129]}
+          - {after_s: 0.066, completion: 0.000, target: [-2.964, 0.959]}
+          - {after_s: 0.050, completion: 0.007, target: [-1.231, -2.099]}
+          - {after_s: 0.016, completion: 0.000, target: [-3.141, -0.963]}
+          - {after_s: 0.133, completion: 0.013, target: [-1.955, -1.267]}
+      - start: [-1.955, -1.267]
+        target: [-1.069, 0.057]
+        timeout_s: 25.8
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [-1.730, -1.699]}
+          - {after_s: 0.066, completion: 0.000, target: [-2.100, -1.045]}
+          - {after_s: 0.116, completion: 0.000, target: [-0.959, -0.286]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.217, -0.477]}
+          - {after_s: 0.116, completion: 0.002, target: [-1.497, -2.002]}
+          - {after_s: 0.033, completion: 0.000, target: [1.351, -2.055]}
+          - {after_s: 0.016, completion: 0.001, target: [-1.901, -1.491]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.302, -2.315]}
+          - {after_s: 0.183, completion: 0.000, target: [-1.556, -0.624]}
+          - {after_s: 0.133, completion: 0.000, target: [-1.034, -2.750]}
+          - {after_s: 0.016, completion: 0.002, target: [0.452, 2.544]}
+          - {after_s: 0.050, completion: 0.001, target: [-1.807, -1.052]}
+      - start: [-1.807, -1.052]
+        target: [-2.019, -1.356]
+        timeout_s: 22.5
+        changes:
+          - {after_s: 0.050, completion: 0.000, target: [1.076, 0.409]}
+          - {after_s: 0.150, completion: 0.000, target: [-2.067, -1.227]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.974, -1.089]}
+          - {after_s: 0.066, completion: 0.000, target: [-2.795, -1.067]}
+          - {after_s: 0.150, completion: 0.000, target: [-2.512, -2.435]}
+          - {after_s: 0.066, completion: 0.004, target: [-2.364, -0.899]}
+          - {after_s: 0.133, completion: 0.094, target: [-1.387, -0.982]}
+          - {after_s: 0.083, completion: 0.000, target: [-1.407, -1.546]}
+          - {after_s: 0.066, completion: 0.000, target: [-2.023, -1.065]}
+      - start: [-2.023, -1.065]
+        target: [-2.396, -2.741]
+        timeout_s: 20.4
+        changes:
+          - {after_s: 0.050, completion: 0.000, target: [-2.783, -1.294]}
+          - {after_s: 0.083, completion: 0.003, target: [-1.031, -0.351]}
+          - {after_s: 0.100, completion: 0.000, target: [-2.720, 0.003]}
+          - {after_s: 0.333, completion: 0.077, target: [-3.715, -1.448]}
+          - {after_s: 0.100, completion: 0.016, target: [-1.961, -0.454]}
+          - {after_s: 0.033, completion: 0.028, target: [-2.396, -0.794]}
+          - {after_s: 0.033, completion: 0.131, target: [-2.984, 0.949]}
+          - {after_s: 0.133, completion: 0.061, target: [-1.189, -1.823]}
+          - {after_s: 0.200, completion: 0.000, target: [-0.775, 1.511]}
+          - {after_s: 0.016, completion: 0.002, target: [-2.404, -0.612]}
+          - {after_s: 0.150, completion: 0.000, target: [0.339, -0.898]}
+          - {after_s: 0.266, completion: 0.009, target: [-2.850, -0.379]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.330, -0.438]}
+      - start: [-2.330, -0.438]
+        target: [-2.627, -0.273]
+        timeout_s: 9.3
+        changes:
+          - {after_s: 0.083, completion: 0.000, target: [-2.366, -0.448]}
+      - start: [-2.366, -0.448]
+        target: [-2.364, -0.410]
+        timeout_s: 41.6
+        changes:
+          - {after_s: 0.033, completion: 0.000, target: [-2.131, -2.162]}
+          - {after_s: 0.200, completion: 0.005, target: [2.836, -1.452]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.657, -0.264]}
+          - {after_s: 0.033, completion: 0.000, target: [-3.285, -2.439]}
+          - {after_s: 1.150, completion: 0.809, target: [-3.102, -2.210]}
+          - {after_s: 0.083, completion: 0.748, target: [-2.363, -1.015]}
+          - {after_s: 0.150, completion: 0.000, target: [-2.536, -1.982]}
+          - {after_s: 0.133, completion: 0.000, target: [-1.091, -1.398]}
+          - {after_s: 0.050, completion: 0.000, target: [-2.146, -0.851]}
+          - {after_s: 0.016, completion: 0.000, target: [-4.201, -1.496]}
+          - {after_s: 0.016, completion: 0.000, target: [-3.456, -2.554]}
+          - {after_s: 0.100, completion: 0.015, target: [-3.799, -1.501]}
+          - {after_s: 0.116, completion: 0.000, target: [-3.442, -2.508]}
+          - {after_s: 2.616, completion: 1.000, target: [-3.824, -2.639]}
+          - {after_s: 0.216, completion: 0.082, target: [-3.406, -1.668]}
+          - {after_s: 0.316, completion: 0.000, target: [2.133, -2.382]}
+          - {after_s: 0.050, completion: 0.000, target: [-3.681, -1.657]}
+          - {after_s: 0.650, completion: 0.868, target: [-3.264, -2.009]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.188, -1.576]}
+          - {after_s: 0.033, completion: 0.001, target: [-4.054, -1.264]}
+          - {after_s: 0.016, completion: 0.015, target: [-1.209, -0.656]}
+          - {after_s: 0.150, completion: 0.020, target: [-3.508, -1.591]}
+          - {after_s: 0.066, completion: 0.192, target: [-4.226, -1.925]}
+          - {after_s: 0.250, completion: 0.000, target: [-3.069, 0.087]}
+          - {after_s: 0.133, completion: 0.011, target: [-2.892, -1.548]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.133, -2.199]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.875, -0.934]}
+          - {after_s: 0.133, completion: 0.064, target: [-3.093, -1.537]}
+          - {after_s: 0.133, completion: 0.074, target: [-1.725, 0.389]}
+          - {after_s: 0.116, completion: 0.034, target: [-1.744, -0.647]}
+          - {after_s: 0.066, completion: 0.037, target: [-3.901, -1.884]}
+          - {after_s: 0.033, completion: 0.000, target: [-3.566, -1.250]}
+          - {after_s: 0.383, completion: 0.000, target: [-3.274, -0.534]}
+          - {after_s: 0.133, completion: 0.038, target: [-3.094, -2.230]}
+          - {after_s: 0.016, completion: 0.000, target: [-4.120, -2.053]}
+          - {after_s: 0.016, completion: 0.000, target: [-3.278, 1.358]}
+          - {after_s: 0.116, completion: 0.023, target: [-3.182, -0.768]}
+          - {after_s: 0.100, completion: 0.253, target: [-2.321, -0.760]}
+          - {after_s: 0.033, completion: 0.000, target: [-3.494, -1.245]}
+          - {after_s: 0.066, completion: 0.000, target: [-3.037, -2.375]}
+          - {after_s: 0.066, completion: 0.000, target: [-3.065, -0.713]}
+          - {after_s: 0.033, completion: 0.016, target: [-3.097, -2.329]}
+          - {after_s: 0.033, completion: 0.000, target: [-3.118, -0.179]}
+          - {after_s: 0.100, completion: 0.046, target: [-3.052, -0.213]}
+          - {after_s: 0.250, completion: 0.248, target: [-3.033, -0.744]}
+          - {after_s: 0.066, completion: 0.000, target: [-2.858, 0.589]}
+          - {after_s: 0.016, completion: 0.015, target: [-3.239, -0.283]}
+          - {after_s: 0.250, completion: 0.736, target: [-2.788, 0.014]}
+          - {after_s: 0.033, completion: 0.019, target: [-3.208, -0.179]}
+      - start: [-3.208, -0.179]
+        target: [-3.096, -0.892]
+        timeout_s: 34.4
+        changes:
+          - {after_s: 0.683, completion: 0.715, target: [-2.546, -2.095]}
+          - {after_s: 0.050, completion: 0.034, target: [-3.219, -0.596]}
+          - {after_s: 0.133, completion: 0.000, target: [-3.440, -1.285]}
+          - {after_s: 0.033, completion: 0.033, target: [-0.751, 1.811]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.066, -0.989]}
+          - {after_s: 0.266, completion: 0.023, target: [-2.823, -2.287]}
+          - {after_s: 0.316, completion: 0.184, target: [-3.176, -1.039]}
+          - {after_s: 0.083, completion: 0.000, target: [-2.840, -1.141]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.579, -1.997]}
+          - {after_s: 0.016, completion: 0.035, target: [-2.244, -2.354]}
+          - {after_s: 0.050, completion: 0.054, target: [2.476, -1.314]}
+          - {after_s: 0.150, completion: 0.011, target: [-2.420, -0.821]}
+          - {after_s: 0.183, completion: 0.000, target: [-0.446, -1.331]}
+          - {after_s: 0.016, completion: 0.005, target: [-2.610, 0.086]}
+          - {after_s: 1.050, completion: 0.443, target: [-1.872, -2.049]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.961, 0.557]}
+          - {after_s: 0.050, completion: 0.025, target: [-2.489, -0.802]}
+          - {after_s: 0.100, completion: 0.000, target: [-3.508, -1.460]}
+          - {after_s: 0.016, completion: 0.000, target: [0.070, 1.328]}
+          - {after_s: 0.100, completion: 0.017, target: [-3.209, 1.602]}
+          - {after_s: 0.133, completion: 0.113, target: [-2.872, -0.543]}
+          - {after_s: 0.116, completion: 0.000, target: [-2.619, 0.278]}
+          - {after_s: 0.016, completion: 0.289, target: [-1.694, -0.737]}
+          - {after_s: 0.116, completion: 0.000, target: [-2.745, 0.807]}
+      - start: [-2.745, 0.807]
+        target: [-2.810, 0.837]
+        timeout_s: 17.7
+        changes:
+          - {after_s: 0.033, completion: 0.000, target: [-1.294, 2.167]}
+          - {after_s: 0.100, completion: 0.000, target: [-2.725, 1.792]}
+          - {after_s: 0.066, completion: 0.011, target: [-2.661, 1.479]}
+          - {after_s: 0.033, completion: 0.014, target: [-2.771, 1.644]}
+          - {after_s: 0.083, completion: 0.044, target: [-2.639, 0.673]}
+          - {after_s: 0.033, completion: 0.000, target: [0.924, 0.470]}
+          - {after_s: 0.733, completion: 0.170, target: [-2.809, 1.933]}
+          - {after_s: 0.050, completion: 0.000, target: [-2.137, 1.385]}
+          - {after_s: 0.233, completion: 0.000, target: [-1.252, 0.770]}
+          - {after_s: 0.233, completion: 0.281, target: [-1.019, 0.963]}
+      - start: [-1.019, 0.963]
+        target: [-1.122, 0.860]
+        timeout_s: 38.9
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [-2.405, 2.674]}
+          - {after_s: 0.016, completion: 0.000, target: [3.823, -1.722]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.580, 1.004]}
+          - {after_s: 0.116, completion: 0.003, target: [-0.488, 1.079]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.759, 0.483]}
+          - {after_s: 0.050, completion: 0.007, target: [2.390, 0.895]}
+          - {after_s: 0.033, completion: 0.000, target: [1.972, -2.600]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.466, 1.014]}
+          - {after_s: 0.050, completion: 0.052, target: [-0.408, 0.586]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.683, -0.026]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.922, 1.132]}
+          - {after_s: 0.016, completion: 0.000, target: [-3.469, 2.111]}
+          - {after_s: 0.033, completion: 0.002, target: [-1.566, -2.190]}
+          - {after_s: 0.016, completion: 0.001, target: [-1.133, -0.754]}
+          - {after_s: 0.116, completion: 0.018, target: [-2.104, 1.349]}
+          - {after_s: 0.050, completion: 0.000, target: [2.120, 2.743]}
+          - {after_s: 0.200, completion: 0.000, target: [-2.809, -0.088]}
+          - {after_s: 0.150, completion: 0.001, target: [4.181, -2.466]}
+          - {after_s: 0.050, completion: 0.001, target: [-0.926, 0.851]}
+          - {after_s: 0.016, completion: 0.000, target: [0.315, 0.433]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.755, 1.301]}
+          - {after_s: 0.066, completion: 0.000, target: [2.395, 0.351]}
+          - {after_s: 0.083, completion: 0.000, target: [4.169, -2.704]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.928, 1.442]}
+          - {after_s: 0.116, completion: 0.000, target: [-0.653, 0.407]}
+          - {after_s: 0.150, completion: 0.024, target: [-1.241, 1.151]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.043, 0.779]}
+          - {after_s: 0.033, completion: 0.011, target: [-0.597, 2.234]}
+          - {after_s: 0.033, completion: 0.001, target: [-0.274, 0.513]}
+          - {after_s: 0.166, completion: 0.092, target: [-1.293, 0.300]}
+          - {after_s: 0.116, completion: 0.000, target: [3.533, -2.470]}
+          - {after_s: 0.166, completion: 0.022, target: [0.389, 0.452]}
+          - {after_s: 0.166, completion: 0.145, target: [-0.369, 0.297]}
+          - {after_s: 0.050, completion: 0.172, target: [-0.910, 1.780]}
+          - {after_s: 0.133, completion: 0.000, target: [-0.658, 0.080]}
+          - {after_s: 0.050, completion: 0.000, target: [4.235, -2.573]}
+          - {after_s: 0.550, completion: 0.158, target: [0.870, 0.502]}
+          - {after_s: 0.050, completion: 0.025, target: [0.855, 1.552]}
+          - {after_s: 0.200, completion: 0.000, target: [0.776, -0.380]}
+          - {after_s: 0.266, completion: 0.000, target: [1.221, 0.258]}
+          - {after_s: 0.066, completion: 0.000, target: [1.198, -1.069]}
+          - {after_s: 0.316, completion: 0.014, target: [1.953, -0.297]}
+          - {after_s: 0.350, completion: 0.000, target: [-2.050, 1.545]}
+          - {after_s: 0.200, completion: 0.000, target: [1.949, -0.402]}
+          - {after_s: 0.050, completion: 0.046, target: [-1.850, -2.181]}
+          - {after_s: 0.083, completion: 0.000, target: [2.827, -1.824]}
+          - {after_s: 0.050, completion: 0.000, target: [3.104, -0.497]}
+          - {after_s: 0.033, completion: 0.000, target: [1.584, -0.209]}
+          - {after_s: 0.016, completion: 0.017, target: [1.614, 0.210]}
+          - {after_s: 0.433, completion: 0.415, target: [1.664, -0.158]}
+          - {after_s: 0.300, completion: 0.000, target: [1.565, -0.284]}
+          - {after_s: 0.183, completion: 0.000, target: [-1.741, -0.340]}
+          - {after_s: 0.033, completion: 0.000, target: [0.862, -0.819]}
+          - {after_s: 0.783, completion: 0.595, target: [-3.968, 2.671]}
+          - {after_s: 0.100, completion: 0.000, target: [-0.155, -1.152]}
+          - {after_s: 0.033, completion: 0.033, target: [0.972, -0.576]}
+          - {after_s: 0.033, completion: 0.543, target: [1.046, -1.109]}
+          - {after_s: 0.083, completion: 0.132, target: [1.054, -0.631]}
+          - {after_s: 0.033, completion: 0.000, target: [2.692, -2.442]}
+          - {after_s: 0.033, completion: 0.002, target: [0.754, -0.975]}
+          - {after_s: 0.016, completion: 0.089, target: [0.284, -0.153]}
+          - {after_s: 0.016, completion: 0.000, target: [1.030, -0.633]}
+          - {after_s: 0.066, completion: 0.000, target: [1.015, -0.462]}
+          - {after_s: 0.033, completion: 0.000, target: [1.017, 0.074]}
+          - {after_s: 0.050, completion: 0.000, target: [0.216, -0.517]}
+          - {after_s: 0.033, completion: 0.000, target: [3.507, 2.670]}
+          - {after_s: 0.116, completion: 0.000, target: [0.358, -0.588]}
+          - {after_s: 0.116, completion: 0.000, target: [-3.044, 0.886]}
+          - {after_s: 0.033, completion: 0.001, target: [0.952, -1.634]}
+          - {after_s: 0.033, completion: 0.000, target: [1.164, -0.620]}
+          - {after_s: 0.050, completion: 0.000, target: [0.593, -1.468]}
+          - {after_s: 0.100, completion: 0.000, target: [0.092, -1.515]}
+          - {after_s: 0.033, completion: 0.006, target: [-4.246, 2.722]}
+          - {after_s: 0.100, completion: 0.001, target: [0.590, -0.908]}
+          - {after_s: 0.483, completion: 0.705, target: [0.439, -1.735]}
+          - {after_s: 0.166, completion: 0.000, target: [-3.534, 2.109]}
+          - {after_s: 0.416, completion: 0.010, target: [0.360, -0.242]}
+          - {after_s: 0.033, completion: 0.025, target: [0.762, -0.654]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.567, 1.188]}
+          - {after_s: 0.050, completion: 0.016, target: [-4.016, 2.685]}
+          - {after_s: 0.016, completion: 0.003, target: [-0.159, -0.906]}
+          - {after_s: 0.016, completion: 0.016, target: [-0.171, -0.637]}
+          - {after_s: 0.016, completion: 0.023, target: [0.189, 0.061]}
+          - {after_s: 0.016, completion: 0.015, target: [0.304, -0.761]}
+          - {after_s: 0.050, completion: 0.500, target: [0.373, -0.839]}
+          - {after_s: 0.050, completion: 0.000, target: [0.078, -1.118]}
+          - {after_s: 0.100, completion: 0.000, target: [0.190, -0.246]}
+          - {after_s: 0.083, completion: 0.063, target: [0.080, -0.585]}
+      - start: [0.080, -0.585]
+        target: [0.598, -0.719]
+        timeout_s: 35.1
+        changes:
+          - {after_s: 0.033, completion: 0.000, target: [0.560, -0.827]}
+          - {after_s: 0.050, completion: 0.000, target: [3.274, -0.427]}
+          - {after_s: 0.066, completion: 0.002, target: [-0.231, -0.893]}
+          - {after_s: 0.033, completion: 0.000, target: [1.032, -1.661]}
+          - {after_s: 0.033, completion: 0.007, target: [-1.370, -2.248]}
+          - {after_s: 0.166, completion: 0.000, target: [0.794, -0.037]}
+          - {after_s: 0.016, completion: 0.000, target: [0.822, -0.786]}
+          - {after_s: 0.050, completion: 0.014, target: [0.318, -0.808]}
+          - {after_s: 0.116, completion: 0.237, target: [0.045, -1.911]}
+          - {after_s: 0.016, completion: 0.006, target: [1.730, -1.054]}
+          - {after_s: 0.050, completion: 0.017, target: [0.319, -0.279]}
+          - {after_s: 0.616, completion: 0.146, target: [0.557, -2.514]}
+          - {after_s: 0.833, completion: 0.000, target: [0.250, -2.693]}
+          - {after_s: 0.050, completion: 0.031, target: [-0.707, 0.460]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.779, -2.045]}
+          - {after_s: 0.300, completion: 0.104, target: [0.184, -0.090]}
+          - {after_s: 0.433, completion: 0.000, target: [0.292, -1.398]}
+          - {after_s: 0.050, completion: 0.000, target: [1.837, -2.300]}
+          - {after_s: 0.133, completion: 0.000, target: [-0.649, -1.615]}
+          - {after_s: 0.166, completion: 0.047, target: [-0.333, -0.489]}
+          - {after_s: 0.066, completion: 0.000, target: [0.969, -0.900]}
+          - {after_s: 0.050, completion: 0.000, target: [0.019, -0.275]}
+          - {after_s: 0.016, completion: 0.000, target: [4.189, 2.341]}
+          - {after_s: 0.066, completion: 0.000, target: [0.441, -2.544]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.842, -2.030]}
+          - {after_s: 0.033, completion: 0.000, target: [1.441, -2.282]}
+          - {after_s: 0.016, completion: 0.000, target: [0.879, -0.512]}
+          - {after_s: 0.166, completion: 0.008, target: [-0.568, -1.320]}
+          - {after_s: 0.066, completion: 0.016, target: [4.200, 2.364]}
+          - {after_s: 0.033, completion: 0.003, target: [-0.073, -1.292]}
+          - {after_s: 0.033, completion: 0.048, target: [-1.949, -0.896]}
+          - {after_s: 0.083, completion: 0.002, target: [-0.513, -1.359]}
+          - {after_s: 0.016, completion: 0.006, target: [2.096, -1.970]}
+          - {after_s: 0.083, completion: 0.000, target: [0.161, -1.695]}
+          - {after_s: 0.466, completion: 0.200, target: [0.135, -1.570]}
+      - start: [0.135, -1.570]
+        target: [-0.979, -0.914]
+        timeout_s: 35.4
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [-0.482, -2.257]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.041, 0.548]}
+          - {after_s: 0.066, completion: 0.000, target: [0.409, -1.751]}
+          - {after_s: 0.100, completion: 0.000, target: [-2.479, -1.665]}
+          - {after_s: 0.016, completion: 0.001, target: [4.240, 2.281]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.438, -1.474]}
+          - {after_s: 0.183, completion: 0.021, target: [0.455, -1.228]}
+          - {after_s: 0.066, completion: 0.000, target: [0.542, -1.609]}
+          - {after_s: 0.050, completion: 0.000, target: [0.534, -1.281]}
+          - {after_s: 0.100, completion: 0.000, target: [4.243, 2.620]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.349, -1.554]}
+          - {after_s: 0.083, completion: 0.000, target: [0.297, -2.728]}
+          - {after_s: 0.066, completion: 0.000, target: [4.204, 2.684]}
+          - {after_s: 0.066, completion: 0.000, target: [0.925, -2.295]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.181, -1.341]}
+          - {after_s: 0.083, completion: 0.000, target: [0.682, -2.685]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.659, -2.338]}
+          - {after_s: 0.016, completion: 0.000, target: [0.412, -1.263]}
+          - {after_s: 0.033, completion: 0.005, target: [-0.308, -1.818]}
+          - {after_s: 0.166, completion: 0.003, target: [3.979, 1.254]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.964, 0.047]}
+          - {after_s: 0.100, completion: 0.000, target: [-1.964, -0.661]}
+          - {after_s: 0.033, completion: 0.003, target: [-0.356, 0.732]}
+          - {after_s: 0.500, completion: 0.123, target: [-3.411, -2.571]}
+          - {after_s: 0.033, completion: 0.000, target: [1.733, 0.215]}
+          - {after_s: 0.033, completion: 0.006, target: [1.056, 1.958]}
+          - {after_s: 0.183, completion: 0.066, target: [-0.025, -0.511]}
+          - {after_s: 0.033, completion: 0.086, target: [1.125, -1.776]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.797, -0.013]}
+          - {after_s: 0.383, completion: 0.502, target: [-0.672, -0.868]}
+          - {after_s: 0.150, completion: 0.000, target: [-0.532, 2.119]}
+          - {after_s: 0.133, completion: 0.052, target: [2.400, 0.965]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.558, 0.527]}
+          - {after_s: 0.066, completion: 0.146, target: [-4.240, -2.624]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.774, 0.326]}
+          - {after_s: 0.050, completion: 0.021, target: [1.351, -1.257]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.430, 0.564]}
+          - {after_s: 0.100, completion: 0.102, target: [2.658, -1.448]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.197, -0.337]}
+          - {after_s: 0.050, completion: 0.000, target: [-2.626, 0.175]}
+          - {after_s: 0.150, completion: 0.052, target: [-0.609, -0.780]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.253, 0.826]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.162, 0.718]}
+          - {after_s: 0.050, completion: 0.286, target: [-0.345, -0.185]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.977, 0.086]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.142, 1.398]}
+          - {after_s: 0.183, completion: 0.000, target: [-0.832, -0.469]}
+          - {after_s: 0.050, completion: 0.000, target: [-2.408, -2.140]}
+          - {after_s: 0.033, completion: 0.000, target: [2.387, 1.627]}
+          - {after_s: 0.133, completion: 0.000, target: [-0.394, 1.121]}
+          - {after_s: 0.200, completion: 0.071, target: [2.906, 1.945]}
+          - {after_s: 0.016, completion: 0.003, target: [-0.501, -0.799]}
+          - {after_s: 0.016, completion: 0.000, target: [3.243, -2.514]}
+          - {after_s: 0.083, completion: 0.005, target: [-2.506, -0.174]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.195, 2.420]}
+          - {after_s: 0.200, completion: 0.070, target: [-1.212, 1.331]}
+          - {after_s: 0.100, completion: 0.000, target: [-1.138, 0.964]}
+          - {after_s: 0.033, completion: 0.000, target: [3.317, -1.909]}
+          - {after_s: 0.050, completion: 0.001, target: [-1.150, 0.314]}
+          - {after_s: 0.016, completion: 0.000, target: [0.624, -0.416]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.007, 1.692]}
+          - {after_s: 0.216, completion: 0.000, target: [-0.111, 1.742]}
+          - {after_s: 0.016, completion: 0.012, target: [-2.948, -1.085]}
+          - {after_s: 0.200, completion: 0.000, target: [-4.238, -2.634]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.687, 1.237]}
+          - {after_s: 0.233, completion: 0.142, target: [-0.719, 1.242]}
+      - start: [-0.719, 1.242]
+        target: [-0.649, 1.377]
+        timeout_s: 23.2
+        changes:
+          - {after_s: 0.050, completion: 0.000, target: [0.309, -2.397]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.710, 1.248]}
+      - start: [-0.710, 1.248]
+        target: [-0.683, 1.236]
+        timeout_s: 35.7
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [-2.679, 2.462]}
+          - {after_s: 0.066, completion: 0.000, target: [3.882, -1.491]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.874, 1.559]}
+          - {after_s: 0.050, completion: 0.013, target: [3.968, -2.695]}
+          - {after_s: 0.066, completion: 0.000, target: [-1.130, 1.072]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.537, 1.235]}
+          - {after_s: 0.033, completion: 0.004, target: [0.938, -2.448]}
+          - {after_s: 0.050, completion: 0.001, target: [-1.263, 0.776]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.833, 1.528]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.651, 1.274]}
+          - {after_s: 0.016, completion: 0.043, target: [-0.884, 1.842]}
+          - {after_s: 0.166, completion: 0.000, target: [-0.329, -0.202]}
+          - {after_s: 0.100, completion: 0.000, target: [-1.003, 1.216]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.404, 0.729]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.638, 1.602]}
+          - {after_s: 0.033, completion: 0.008, target: [1.144, 2.635]}
+          - {after_s: 0.200, completion: 0.012, target: [-0.534, 1.129]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.618, 1.446]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.166, 0.429]}
+          - {after_s: 0.066, completion: 0.000, target: [0.092, 0.574]}
+          - {after_s: 0.050, completion: 0.004, target: [-2.223, 1.016]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.303, 1.239]}
+          - {after_s: 0.066, completion: 0.000, target: [-2.139, 1.690]}
+          - {after_s: 0.266, completion: 0.004, target: [-0.632, 1.372]}
+          - {after_s: 0.100, completion: 0.744, target: [-0.607, -0.491]}
+          - {after_s: 0.083, completion: 0.000, target: [-1.355, 2.040]}
+          - {after_s: 0.033, completion: 0.007, target: [-0.107, 1.024]}
+          - {after_s: 0.083, completion: 0.000, target: [-3.994, -1.648]}
+          - {after_s: 0.066, completion: 0.005, target: [-1.120, 0.952]}
+          - {after_s: 0.366, completion: 0.534, target: [-1.019, 1.019]}
+          - {after_s: 0.583, completion: 0.304, target: [-1.012, 1.026]}
+      - start: [-1.012, 1.026]
+        target: [-1.107, -2.685]
+        timeout_s: 23.3
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [-0.359, 1.171]}
+          - {after_s: 0.133, completion: 0.006, target: [-1.376, 0.868]}
+          - {after_s: 0.066, completion: 0.000, target: [-1.155, 1.697]}
+          - {after_s: 0.116, completion: 0.000, target: [-0.947, 1.063]}
+      - start: [-0.947, 1.063]
+        target: [-0.926, 1.070]
+        timeout_s: 37.1
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [-0.909, 1.141]}
+          - {after_s: 0.083, completion: 0.007, target: [1.250, 1.429]}
+          - {after_s: 0.200, completion: 0.024, target: [-1.643, 1.339]}
+          - {after_s: 0.066, completion: 0.000, target: [1.504, 0.319]}
+          - {after_s: 0.033, completion: 0.008, target: [-1.511, 0.759]}
+          - {after_s: 0.033, completion: 0.000, target: [0.062, 0.324]}
+          - {after_s: 0.566, completion: 0.381, target: [-1.103, 1.519]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.737, 0.955]}
+          - {after_s: 0.133, completion: 0.000, target: [0.212, -1.487]}
+          - {after_s: 0.116, completion: 0.065, target: [-1.589, 0.026]}
+          - {after_s: 0.016, completion: 0.000, target: [0.072, 0.290]}
+          - {after_s: 0.050, completion: 0.218, target: [-0.866, 1.787]}
+          - {after_s: 0.150, completion: 0.000, target: [-0.093, 0.205]}
+          - {after_s: 0.266, completion: 0.000, target: [-0.372, -1.739]}
+          - {after_s: 0.066, completion: 0.018, target: [-0.115, 0.513]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.617, 0.606]}
+          - {after_s: 0.200, completion: 0.000, target: [-0.800, -0.032]}
+          - {after_s: 0.033, completion: 0.022, target: [-0.304, 0.359]}
+          - {after_s: 0.050, completion: 0.032, target: [0.047, 0.365]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.686, 1.656]}
+          - {after_s: 0.033, completion: 0.005, target: [-1.694, 2.287]}
+          - {after_s: 0.050, completion: 0.009, target: [3.265, -0.763]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.433, -0.324]}
+          - {after_s: 0.033, completion: 0.014, target: [0.768, -0.860]}
+          - {after_s: 0.183, completion: 0.000, target: [-4.125, -2.720]}
+          - {after_s: 0.050, completion: 0.003, target: [-0.182, -0.291]}
+          - {after_s: 0.016, completion: 0.000, target: [3.861, -1.879]}
+          - {after_s: 0.283, completion: 0.003, target: [0.073, 0.294]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.164, -0.764]}
+          - {after_s: 0.450, completion: 0.496, target: [-1.729, -0.796]}
+          - {after_s: 0.016, completion: 0.003, target: [0.495, -0.322]}
+          - {after_s: 1.933, completion: 1.000, target: [1.232, -0.287]}
+          - {after_s: 0.450, completion: 0.289, target: [0.141, -0.660]}
+          - {after_s: 0.033, completion: 0.000, target: [0.591, -1.375]}
+          - {after_s: 0.116, completion: 0.000, target: [0.628, -0.871]}
+          - {after_s: 0.033, completion: 0.000, target: [0.827, -1.355]}
+          - {after_s: 0.033, completion: 0.002, target: [0.682, -0.073]}
+          - {after_s: 0.200, completion: 0.000, target: [1.948, 2.082]}
+          - {after_s: 0.250, completion: 0.020, target: [0.718, -0.657]}
+          - {after_s: 0.150, completion: 0.000, target: [-0.181, -1.846]}
+          - {after_s: 0.050, completion: 0.000, target: [0.799, 0.287]}
+          - {after_s: 0.066, completion: 0.014, target: [1.266, -0.575]}
+          - {after_s: 0.083, completion: 0.000, target: [-1.437, -1.824]}
+          - {after_s: 0.050, completion: 0.000, target: [0.973, 0.188]}
+          - {after_s: 0.066, completion: 0.026, target: [0.936, -0.765]}
+          - {after_s: 0.016, completion: 0.002, target: [0.087, 0.616]}
+          - {after_s: 0.116, completion: 0.032, target: [-0.184, 0.541]}
+          - {after_s: 0.050, completion: 0.019, target: [-4.216, -2.687]}
+          - {after_s: 0.183, completion: 0.019, target: [0.688, -0.394]}
+          - {after_s: 0.133, completion: 0.204, target: [1.263, -0.995]}
+          - {after_s: 0.050, completion: 0.000, target: [0.600, -0.189]}
+      - start: [0.600, -0.189]
+        target: [0.274, -0.792]
+        timeout_s: 39.7
+        changes:
+          - {after_s: 0.100, completion: 0.001, target: [0.413, -0.229]}
+          - {after_s: 0.066, completion: 0.038, target: [0.862, 1.001]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.255, 0.721]}
+          - {after_s: 0.066, completion: 0.003, target: [0.007, -2.745]}
+          - {after_s: 0.066, completion: 0.002, target: [-1.148, 2.475]}
+          - {after_s: 0.050, completion: 0.004, target: [-2.972, 2.590]}
+          - {after_s: 0.016, completion: 0.001, target: [0.720, 2.334]}
+          - {after_s: 0.050, completion: 0.000, target: [0.583, 0.324]}
+          - {after_s: 0.033, completion: 0.000, target: [0.266, -0.382]}
+          - {after_s: 0.016, completion: 0.022, target: [0.624, -0.159]}
+          - {after_s: 0.016, completion: 0.000, target: [0.327, 0.689]}
+          - {after_s: 0.016, completion: 0.005, target: [-0.710, 1.765]}
+          - {after_s: 0.033, completion: 0.006, target: [0.307, -0.310]}
+          - {after_s: 0.033, completion: 0.035, target: [0.622, -0.260]}
+          - {after_s: 0.083, completion: 0.000, target: [0.566, -1.185]}
+          - {after_s: 0.033, completion: 0.000, target: [0.399, -0.269]}
+          - {after_s: 0.066, completion: 0.000, target: [1.021, -0.151]}
+          - {after_s: 0.116, completion: 0.000, target: [0.092, 0.500]}
+          - {after_s: 0.100, completion: 0.000, target: [0.033, -0.239]}
+          - {after_s: 0.533, completion: 0.624, target: [2.442, -2.110]}
+          - {after_s: 0.016, completion: 0.000, target: [0.707, -0.587]}
+          - {after_s: 0.083, completion: 0.000, target: [1.243, -0.929]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.292, -0.100]}
+          - {after_s: 0.350, completion: 0.284, target: [-0.197, -0.127]}
+          - {after_s: 0.233, completion: 0.714, target: [0.595, -0.729]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.847, 2.247]}
+          - {after_s: 0.150, completion: 0.029, target: [-0.464, 0.192]}
+          - {after_s: 0.516, completion: 0.902, target: [-0.665, 0.194]}
+          - {after_s: 0.066, completion: 0.117, target: [4.243, -2.686]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.092, 0.715]}
+          - {after_s: 0.100, completion: 0.000, target: [-0.729, 0.249]}
+          - {after_s: 0.533, completion: 0.971, target: [-0.728, 1.145]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.817, -0.384]}
+          - {after_s: 0.083, completion: 0.000, target: [-4.249, 1.998]}
+          - {after_s: 0.250, completion: 0.009, target: [-0.056, -1.171]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.289, 1.348]}
+          - {after_s: 0.033, completion: 0.010, target: [-3.178, -1.567]}
+          - {after_s: 0.016, completion: 0.002, target: [-1.086, -0.131]}
+          - {after_s: 0.150, completion: 0.057, target: [-1.003, -0.200]}
+          - {after_s: 0.200, completion: 0.129, target: [1.296, -2.137]}
+          - {after_s: 0.066, completion: 0.002, target: [4.148, -2.684]}
+          - {after_s: 0.050, completion: 0.001, target: [-0.900, 0.020]}
+          - {after_s: 0.050, completion: 0.049, target: [-0.934, -0.091]}
+          - {after_s: 0.266, completion: 0.611, target: [-1.868, -0.792]}
+          - {after_s: 0.066, completion: 0.000, target: [-1.173, -1.391]}
+          - {after_s: 0.033, completion: 0.005, target: [-1.084, -2.273]}
+          - {after_s: 0.033, completion: 0.005, target: [-2.678, -0.289]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.829, -1.523]}
+          - {after_s: 0.066, completion: 0.024, target: [-1.455, -0.085]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.921, -0.692]}
+          - {after_s: 0.233, completion: 0.040, target: [-1.009, -1.457]}
+          - {after_s: 0.933, completion: 0.998, target: [0.615, -0.583]}
+          - {after_s: 0.183, completion: 0.000, target: [3.549, 2.390]}
+          - {after_s: 0.016, completion: 0.001, target: [-0.521, 0.384]}
+          - {after_s: 0.133, completion: 0.015, target: [-0.773, -1.159]}
+          - {after_s: 0.050, completion: 0.078, target: [-2.695, 2.514]}
+          - {after_s: 0.083, completion: 0.006, target: [-1.370, -1.702]}
+          - {after_s: 0.050, completion: 0.000, target: [0.554, -2.537]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.578, 0.212]}
+          - {after_s: 0.050, completion: 0.007, target: [-2.563, -1.540]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.146, -1.690]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.365, -1.226]}
+          - {after_s: 0.033, completion: 0.014, target: [-0.662, -0.848]}
+          - {after_s: 0.033, completion: 0.052, target: [0.248, 1.383]}
+          - {after_s: 2.200, completion: 1.000, target: [2.056, -0.332]}
+          - {after_s: 0.083, completion: 0.000, target: [3.749, -1.460]}
+          - {after_s: 0.066, completion: 0.002, target: [-0.719, 1.481]}
+          - {after_s: 0.133, completion: 0.000, target: [0.115, 1.544]}
+          - {after_s: 0.033, completion: 0.000, target: [0.935, 1.144]}
+          - {after_s: 0.083, completion: 0.002, target: [2.034, 1.149]}
+          - {after_s: 0.016, completion: 0.000, target: [1.597, 1.635]}
+          - {after_s: 0.116, completion: 0.009, target: [2.461, -1.348]}
+          - {after_s: 0.083, completion: 0.008, target: [0.468, 1.252]}
+      - start: [0.468, 1.252]
+        target: [0.558, 1.281]
+        timeout_s: 12.7
+        changes:
+          - {after_s: 0.050, completion: 0.000, target: [1.099, 1.667]}
+          - {after_s: 0.050, completion: 0.001, target: [0.253, 0.606]}
+          - {after_s: 0.116, completion: 0.000, target: [0.179, 0.625]}
+          - {after_s: 0.083, completion: 0.001, target: [0.973, 1.691]}
+          - {after_s: 0.016, completion: 0.000, target: [0.690, 1.241]}
+          - {after_s: 0.033, completion: 0.009, target: [1.056, 1.299]}
+          - {after_s: 0.016, completion: 0.000, target: [0.192, 1.206]}
+          - {after_s: 0.066, completion: 0.000, target: [0.343, 0.911]}
+      - start: [0.343, 0.911]
+        target: [0.300, 1.026]
+        timeout_s: 28.6
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [2.076, 2.230]}
+          - {after_s: 0.050, completion: 0.000, target: [0.293, -0.320]}
+          - {after_s: 0.033, completion: 0.000, target: [1.533, 2.623]}
+          - {after_s: 0.100, completion: 0.006, target: [1.340, 1.969]}
+          - {after_s: 0.033, completion: 0.005, target: [-2.577, -1.758]}
+          - {after_s: 0.083, completion: 0.000, target: [-1.045, 2.551]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.285, 0.948]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.027, 0.176]}
+          - {after_s: 0.050, completion: 0.000, target: [0.282, 1.397]}
+          - {after_s: 0.050, completion: 0.021, target: [2.671, -0.553]}
+          - {after_s: 0.016, completion: 0.000, target: [1.226, 1.607]}
+          - {after_s: 0.033, completion: 0.000, target: [0.313, 1.214]}
+          - {after_s: 0.066, completion: 0.057, target: [-0.117, 0.876]}
+          - {after_s: 0.250, completion: 0.048, target: [1.444, 1.990]}
+          - {after_s: 0.083, completion: 0.000, target: [0.688, 2.410]}
+          - {after_s: 0.066, completion: 0.000, target: [-3.156, -2.612]}
+          - {after_s: 0.250, completion: 0.012, target: [0.235, 1.139]}
+          - {after_s: 0.033, completion: 0.000, target: [0.565, 0.790]}
+          - {after_s: 0.050, completion: 0.000, target: [0.321, 1.319]}
+          - {after_s: 0.083, completion: 0.000, target: [0.031, 0.978]}
+          - {after_s: 0.050, completion: 0.078, target: [1.038, 1.013]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.808, 1.316]}
+          - {after_s: 0.033, completion: 0.003, target: [-0.039, 1.002]}
+      - start: [-0.039, 1.002]
+        target: [-0.257, 1.168]
+        timeout_s: 23.0
+        changes:
+          - {after_s: 0.150, completion: 0.030, target: [0.149, 0.786]}
+          - {after_s: 0.116, completion: 0.000, target: [0.951, 0.404]}
+          - {after_s: 0.166, completion: 0.000, target: [-0.064, -0.065]}
+          - {after_s: 0.033, completion: 0.004, target: [-1.298, 1.703]}
+          - {after_s: 0.016, completion: 0.000, target: [2.615, -2.065]}
+          - {after_s: 0.066, completion: 0.006, target: [1.014, 1.362]}
+          - {after_s: 0.050, completion: 0.008, target: [0.388, 1.664]}
+          - {after_s: 0.100, completion: 0.000, target: [1.249, 1.792]}
+          - {after_s: 0.116, completion: 0.032, target: [0.129, 0.932]}
+          - {after_s: 0.016, completion: 0.181, target: [1.123, 0.272]}
+          - {after_s: 0.033, completion: 0.016, target: [0.571, 0.812]}
+      - start: [0.571, 0.812]
+        target: [0.582, 0.705]
+        timeout_s: 16.8
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [1.998, -0.851]}
+          - {after_s: 0.016, completion: 0.000, target: [1.404, 0.158]}
+          - {after_s: 0.033, completion: 0.000, target: [0.579, 0.801]}
+      - start: [0.579, 0.801]
+        target: [0.967, -1.362]
+        timeout_s: 24.5
+        changes:
+          - {after_s: 0.133, completion: 0.002, target: [0.452, -0.025]}
+          - {after_s: 0.016, completion: 0.004, target: [0.385, 0.465]}
+          - {after_s: 0.233, completion: 0.277, target: [0.612, 0.785]}
+          - {after_s: 0.050, completion: 0.000, target: [0.522, 0.443]}
+          - {after_s: 0.016, completion: 0.070, target: [-0.622, 0.250]}
+          - {after_s: 0.066, completion: 0.038, target: [1.691, 1.053]}
+          - {after_s: 0.033, completion: 0.000, target: [-3.330, -1.274]}
+          - {after_s: 0.050, completion: 0.009, target: [0.304, 0.359]}
+      - start: [0.304, 0.359]
+        target: [0.560, -0.056]
+        timeout_s: 38.1
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [-1.035, 1.484]}
+          - {after_s: 0.016, completion: 0.000, target: [0.846, -0.297]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.395, -1.072]}
+          - {after_s: 0.233, completion: 0.030, target: [1.504, 1.835]}
+          - {after_s: 0.100, completion: 0.000, target: [-0.626, -0.003]}
+          - {after_s: 0.116, completion: 0.036, target: [-4.213, -2.409]}
+          - {after_s: 0.100, completion: 0.011, target: [-2.504, -1.254]}
+          - {after_s: 0.100, completion: 0.028, target: [-0.545, 0.575]}
+          - {after_s: 0.150, completion: 0.057, target: [1.347, 0.238]}
+          - {after_s: 0.200, completion: 0.000, target: [-0.448, 2.080]}
+          - {after_s: 0.016, completion: 0.000, target: [0.814, -0.134]}
+          - {after_s: 0.133, completion: 0.000, target: [-0.200, -0.941]}
+          - {after_s: 0.066, completion: 0.005, target: [4.123, -2.724]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.300, -0.346]}
+          - {after_s: 0.033, completion: 0.022, target: [0.099, 0.058]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.159, -1.588]}
+          - {after_s: 0.050, completion: 0.013, target: [-0.357, -0.159]}
+          - {after_s: 0.066, completion: 0.000, target: [0.618, 1.176]}
+          - {after_s: 0.083, completion: 0.000, target: [-1.532, 0.815]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.096, -0.185]}
+          - {after_s: 0.050, completion: 0.018, target: [-1.181, -0.731]}
+          - {after_s: 0.083, completion: 0.000, target: [-2.515, -1.504]}
+          - {after_s: 0.183, completion: 0.011, target: [-1.023, -0.060]}
+          - {after_s: 0.150, completion: 0.082, target: [0.468, 0.171]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.285, -1.489]}
+          - {after_s: 0.050, completion: 0.004, target: [0.141, -0.118]}
+          - {after_s: 0.050, completion: 0.000, target: [0.145, -1.111]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.796, -0.431]}
+          - {after_s: 0.033, completion: 0.074, target: [-3.840, 2.264]}
+          - {after_s: 0.183, completion: 0.018, target: [3.064, -0.784]}
+          - {after_s: 0.783, completion: 0.000, target: [-0.963, -0.451]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.470, 0.912]}
+          - {after_s: 0.166, completion: 0.000, target: [0.346, 0.825]}
+          - {after_s: 0.050, completion: 0.022, target: [-0.448, -0.411]}
+          - {after_s: 0.066, completion: 0.000, target: [-1.066, 0.480]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.849, 0.226]}
+          - {after_s: 0.183, completion: 0.000, target: [0.521, 0.751]}
+          - {after_s: 0.100, completion: 0.043, target: [-2.675, 0.651]}
+          - {after_s: 0.083, completion: 0.000, target: [0.757, -0.798]}
+          - {after_s: 0.100, completion: 0.000, target: [-0.307, 0.390]}
+          - {after_s: 0.233, completion: 0.203, target: [-1.492, 1.907]}
+          - {after_s: 0.033, completion: 0.010, target: [-1.126, 0.577]}
+          - {after_s: 0.083, completion: 0.042, target: [-4.102, 2.244]}
+          - {after_s: 0.100, completion: 0.019, target: [0.330, -2.475]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.208, -0.166]}
+          - {after_s: 0.066, completion: 0.019, target: [-0.639, 0.949]}
+          - {after_s: 0.200, completion: 0.339, target: [-2.419, -0.537]}
+          - {after_s: 0.083, completion: 0.006, target: [0.669, -0.159]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.676, 0.368]}
+          - {after_s: 0.083, completion: 0.000, target: [0.019, -0.101]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.758, 0.840]}
+          - {after_s: 0.016, completion: 0.013, target: [-1.611, -2.166]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.661, 0.947]}
+          - {after_s: 0.100, completion: 0.247, target: [-0.508, -0.284]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.851, 1.002]}
+      - start: [-0.851, 1.002]
+        target: [3.020, -0.734]
+        timeout_s: 28.8
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [-1.046, 0.813]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.462, -1.072]}
+          - {after_s: 0.033, completion: 0.000, target: [-3.518, 2.645]}
+          - {after_s: 0.200, completion: 0.002, target: [-1.148, 0.592]}
+          - {after_s: 0.016, completion: 0.004, target: [-0.135, 0.451]}
+          - {after_s: 0.416, completion: 0.000, target: [-1.192, 0.606]}
+          - {after_s: 0.033, completion: 0.003, target: [-0.218, 1.090]}
+          - {after_s: 0.016, completion: 0.009, target: [-0.630, 1.438]}
+          - {after_s: 0.683, completion: 0.462, target: [-0.831, 0.511]}
+          - {after_s: 0.133, completion: 0.000, target: [-2.355, 1.326]}
+          - {after_s: 0.333, completion: 0.082, target: [-1.066, 1.658]}
+      - start: [-1.066, 1.658]
+        target: [-4.007, 1.630]
+        timeout_s: 38.9
+        changes:
+          - {after_s: 0.066, completion: 0.000, target: [-2.969, 1.905]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.250, 0.860]}
+          - {after_s: 0.066, completion: 0.003, target: [-0.812, 1.778]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.922, 1.686]}
+          - {after_s: 0.066, completion: 0.000, target: [-3.684, 1.605]}
+          - {after_s: 0.033, completion: 0.003, target: [-1.457, 2.268]}
+          - {after_s: 0.050, completion: 0.000, target: [0.568, -0.252]}
+          - {after_s: 0.200, completion: 0.000, target: [-0.934, 2.107]}
+          - {after_s: 0.066, completion: 0.000, target: [-2.709, 1.412]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.032, 2.734]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.695, 0.809]}
+          - {after_s: 0.050, completion: 0.014, target: [-2.198, 1.768]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.028, 1.481]}
+          - {after_s: 0.016, completion: 0.033, target: [-1.800, 1.943]}
+          - {after_s: 0.150, completion: 0.000, target: [-1.460, 1.523]}
+          - {after_s: 0.083, completion: 0.050, target: [1.702, 1.565]}
+          - {after_s: 0.766, completion: 0.107, target: [1.968, 0.057]}
+          - {after_s: 0.216, completion: 0.109, target: [0.370, 1.128]}
+          - {after_s: 0.083, completion: 0.187, target: [-0.604, -0.327]}
+          - {after_s: 0.050, completion: 0.005, target: [-0.019, 1.190]}
+          - {after_s: 0.016, completion: 0.081, target: [0.010, 1.308]}
+          - {after_s: 0.083, completion: 0.615, target: [-1.267, 0.692]}
+          - {after_s: 0.050, completion: 0.000, target: [0.524, 1.520]}
+          - {after_s: 0.050, completion: 0.100, target: [-0.567, 0.749]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.488, 1.864]}
+          - {after_s: 0.100, completion: 0.000, target: [0.369, 1.437]}
+          - {after_s: 0.233, completion: 0.000, target: [0.027, 2.077]}
+          - {after_s: 0.100, completion: 0.000, target: [-0.055, 1.935]}
+          - {after_s: 0.216, completion: 0.005, target: [0.859, 1.506]}
+          - {after_s: 0.033, completion: 0.034, target: [4.170, 1.937]}
+          - {after_s: 0.016, completion: 0.000, target: [0.648, 0.546]}
+          - {after_s: 0.283, completion: 0.000, target: [0.990, 1.003]}
+          - {after_s: 0.016, completion: 0.000, target: [1.464, 1.542]}
+          - {after_s: 0.050, completion: 0.000, target: [-2.466, 0.120]}
+      - start: [-2.466, 0.120]
+        target: [-2.414, 0.129]
+        timeout_s: 13.5
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [-1.789, -0.127]}
+          - {after_s: 0.200, completion: 0.040, target: [-0.924, 0.286]}
+          - {after_s: 0.016, completion: 0.004, target: [-1.988, 0.150]}
+          - {after_s: 0.033, completion: 0.036, target: [-0.978, -0.074]}
+          - {after_s: 0.016, completion: 0.007, target: [-1.843, -0.338]}
+          - {after_s: 0.033, completion: 0.029, target: [-2.193, 0.045]}
+      - start: [-2.193, 0.045]
+        target: [-2.276, 0.128]
+        timeout_s: 26.8
+        changes:
+          - {after_s: 0.083, completion: 0.000, target: [-0.957, -1.567]}
+          - {after_s: 0.133, completion: 0.000, target: [0.036, -2.135]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.162, 0.048]}
+          - {after_s: 0.200, completion: 0.743, target: [-2.499, -0.512]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.537, -0.469]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.502, 0.386]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.930, -0.582]}
+          - {after_s: 0.050, completion: 0.001, target: [-0.163, -0.458]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.828, 0.151]}
+          - {after_s: 0.100, completion: 0.000, target: [-1.824, -1.600]}
+          - {after_s: 0.316, completion: 0.054, target: [-1.176, 0.058]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.714, 0.361]}
+          - {after_s: 0.333, completion: 0.020, target: [-2.629, -0.252]}
+          - {after_s: 0.050, completion: 0.000, target: [0.414, -1.231]}
+          - {after_s: 0.083, completion: 0.029, target: [-2.390, -0.020]}
+          - {after_s: 0.366, completion: 0.000, target: [2.642, -0.952]}
+          - {after_s: 0.183, completion: 0.006, target: [-0.701, -1.228]}
+          - {after_s: 0.050, completion: 0.010, target: [-1.496, -0.397]}
+      - start: [-1.496, -0.397]
+        target: [-1.513, -0.648]
+        timeout_s: 35.0
+        changes:
+          - {after_s: 0.033, completion: 0.000, target: [-2.646, -2.124]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.395, -0.781]}
+          - {after_s: 0.066, completion: 0.006, target: [-1.347, -0.676]}
+          - {after_s: 0.183, completion: 0.204, target: [-2.292, -0.864]}
+          - {after_s: 0.100, completion: 0.000, target: [-0.403, -0.740]}
+          - {after_s: 0.316, completion: 0.137, target: [-2.006, 2.199]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.656, -0.570]}
+          - {after_s: 0.050, completion: 0.000, target: [0.552, 1.989]}
+          - {after_s: 0.016, completion: 0.001, target: [-0.915, -2.409]}
+          - {after_s: 0.350, completion: 0.157, target: [-1.288, -0.876]}
+          - {after_s: 0.033, completion: 0.000, target: [4.241, 2.391]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.017, -0.445]}
+          - {after_s: 0.116, completion: 0.000, target: [-3.684, -2.662]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.542, -0.721]}
+          - {after_s: 0.016, completion: 0.000, target: [-3.117, -1.409]}
+          - {after_s: 0.083, completion: 0.000, target: [0.008, -1.897]}
+          - {after_s: 0.050, completion: 0.034, target: [-0.583, -1.195]}
+          - {after_s: 0.100, completion: 0.000, target: [-0.702, -1.575]}
+      - start: [-0.702, -1.575]
+        target: [-0.416, -1.571]
+        timeout_s: 25.6
+        changes:
+          - {after_s: 0.050, completion: 0.000, target: [-2.302, -2.551]}
+          - {after_s: 0.350, completion: 0.040, target: [-0.711, -1.411]}
+          - {after_s: 0.050, completion: 0.000, target: [0.420, -1.304]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.126, -1.047]}
+          - {after_s: 0.033, completion: 0.000, target: [0.546, -1.313]}
+          - {after_s: 0.216, completion: 0.000, target: [-2.288, -2.515]}
+          - {after_s: 0.100, completion: 0.002, target: [-2.086, 1.962]}
+          - {after_s: 0.083, completion: 0.000, target: [-0.845, -1.289]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.806, -1.843]}
+          - {after_s: 0.066, completion: 0.000, target: [-1.180, -1.961]}
+          - {after_s: 0.083, completion: 0.000, target: [-0.255, -1.129]}
+          - {after_s: 0.016, completion: 0.001, target: [-1.181, -2.236]}
+          - {after_s: 0.033, completion: 0.001, target: [-0.997, -1.821]}
+          - {after_s: 0.050, completion: 0.076, target: [-0.746, -1.648]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.696, -1.842]}
+          - {after_s: 0.050, completion: 0.000, target: [-2.161, -1.732]}
+          - {after_s: 0.100, completion: 0.006, target: [-0.932, -2.083]}
+          - {after_s: 0.033, completion: 0.024, target: [-1.460, -2.680]}
+          - {after_s: 0.050, completion: 0.015, target: [-3.088, -1.402]}
+          - {after_s: 0.166, completion: 0.021, target: [-1.218, -1.930]}
+      - start: [-1.218, -1.930]
+        target: [-1.510, -1.787]
+        timeout_s: 31.2
+        changes:
+          - {after_s: 0.100, completion: 0.003, target: [-1.042, -0.771]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.284, -1.600]}
+          - {after_s: 0.166, completion: 0.000, target: [-0.726, -0.795]}
+          - {after_s: 0.066, completion: 0.015, target: [-1.510, -2.579]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.005, -1.549]}
+          - {after_s: 0.066, completion: 0.086, target: [-2.577, 1.673]}
+          - {after_s: 0.033, completion: 0.002, target: [-0.820, -2.343]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.776, 1.002]}
+          - {after_s: 0.216, completion: 0.031, target: [1.251, -1.229]}
+          - {after_s: 0.100, completion: 0.005, target: [-1.413, 0.046]}
+          - {after_s: 0.016, completion: 0.010, target: [-0.197, -1.710]}
+          - {after_s: 1.766, completion: 0.998, target: [-2.926, 0.853]}
+          - {after_s: 0.283, completion: 0.013, target: [1.124, -0.927]}
+          - {after_s: 0.233, completion: 0.000, target: [3.061, 2.414]}
+          - {after_s: 0.100, completion: 0.010, target: [-1.763, -2.110]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.264, -1.287]}
+      - start: [-0.264, -1.287]
+        target: [-0.444, -1.340]
+        timeout_s: 56.2
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [-0.147, -0.662]}
+          - {after_s: 0.016, completion: 0.000, target: [1.359, -0.288]}
+          - {after_s: 0.133, completion: 0.002, target: [0.614, -1.468]}
+          - {after_s: 0.033, completion: 0.005, target: [1.546, -0.396]}
+          - {after_s: 0.150, completion: 0.034, target: [-0.378, -1.105]}
+          - {after_s: 0.150, completion: 0.000, target: [-0.912, -0.200]}
+          - {after_s: 0.366, completion: 0.103, target: [-0.219, -0.636]}
+          - {after_s: 0.350, completion: 0.899, target: [0.476, -1.884]}
+          - {after_s: 0.050, completion: 0.000, target: [0.101, -0.672]}
+          - {after_s: 0.516, completion: 0.716, target: [2.751, -1.642]}
+          - {after_s: 0.050, completion: 0.012, target: [-0.974, -0.923]}
+          - {after_s: 0.633, completion: 0.076, target: [1.608, -0.220]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.367, 2.444]}
+          - {after_s: 0.083, completion: 0.004, target: [1.625, -0.909]}
+          - {after_s: 0.083, completion: 0.000, target: [-0.698, -2.524]}
+          - {after_s: 0.066, completion: 0.011, target: [-0.191, -0.777]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.393, -0.657]}
+          - {after_s: 0.066, completion: 0.035, target: [0.460, -1.605]}
+          - {after_s: 0.083, completion: 0.000, target: [-1.146, -1.432]}
+          - {after_s: 0.266, completion: 0.214, target: [-0.474, -0.931]}
+          - {after_s: 0.033, completion: 0.000, target: [4.228, 2.256]}
+          - {after_s: 0.033, completion: 0.000, target: [0.095, 0.497]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.096, -1.480]}
+          - {after_s: 0.050, completion: 0.095, target: [-0.835, -1.505]}
+          - {after_s: 0.083, completion: 0.142, target: [-0.826, 1.299]}
+          - {after_s: 0.150, completion: 0.000, target: [-0.883, -0.498]}
+          - {after_s: 0.133, completion: 0.000, target: [-1.314, -1.074]}
+          - {after_s: 0.033, completion: 0.022, target: [2.456, -2.012]}
+          - {after_s: 0.016, completion: 0.000, target: [3.397, 1.291]}
+          - {after_s: 0.100, completion: 0.000, target: [-1.316, 0.824]}
+          - {after_s: 0.083, completion: 0.004, target: [-3.051, -1.414]}
+          - {after_s: 0.333, completion: 0.081, target: [-1.942, -1.528]}
+          - {after_s: 0.066, completion: 0.079, target: [-1.281, -1.419]}
+          - {after_s: 0.100, completion: 0.000, target: [-1.420, -0.186]}
+          - {after_s: 0.166, completion: 0.000, target: [-1.933, -0.356]}
+          - {after_s: 0.016, completion: 0.007, target: [-1.189, 0.830]}
+          - {after_s: 0.233, completion: 0.028, target: [-0.763, -1.018]}
+          - {after_s: 0.050, completion: 0.000, target: [-2.733, -2.696]}
+          - {after_s: 0.150, completion: 0.000, target: [-1.887, -0.853]}
+          - {after_s: 0.233, completion: 0.794, target: [-0.812, -0.469]}
+          - {after_s: 0.016, completion: 0.002, target: [-1.743, -0.961]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.829, -0.318]}
+          - {after_s: 0.183, completion: 0.063, target: [-1.632, 0.737]}
+          - {after_s: 0.133, completion: 0.050, target: [-3.005, -0.968]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.535, -1.190]}
+          - {after_s: 0.033, completion: 0.000, target: [-4.232, 1.369]}
+          - {after_s: 0.066, completion: 0.009, target: [-2.213, -0.668]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.263, 0.684]}
+          - {after_s: 0.200, completion: 0.061, target: [-1.462, -0.074]}
+          - {after_s: 0.116, completion: 0.260, target: [-1.521, 0.323]}
+          - {after_s: 0.100, completion: 0.179, target: [2.495, 1.054]}
+          - {after_s: 0.050, completion: 0.012, target: [-2.682, -1.189]}
+          - {after_s: 0.083, completion: 0.000, target: [1.105, 2.569]}
+          - {after_s: 0.050, completion: 0.017, target: [-1.673, -0.099]}
+          - {after_s: 0.216, completion: 0.000, target: [-1.007, 0.219]}
+          - {after_s: 0.450, completion: 0.673, target: [-1.213, -0.950]}
+          - {after_s: 0.333, completion: 0.175, target: [-0.792, -0.039]}
+          - {after_s: 0.066, completion: 0.211, target: [-3.692, -1.748]}
+          - {after_s: 0.033, completion: 0.006, target: [-0.780, -0.360]}
+          - {after_s: 0.283, completion: 0.763, target: [-0.620, 0.399]}
+          - {after_s: 0.033, completion: 0.000, target: [3.227, -2.318]}
+          - {after_s: 0.033, completion: 0.005, target: [-0.961, -0.188]}
+          - {after_s: 0.233, completion: 0.000, target: [-1.230, -0.739]}
+          - {after_s: 0.116, completion: 0.000, target: [-0.391, -1.167]}
+          - {after_s: 0.283, completion: 0.079, target: [-1.677, -0.820]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.385, -0.222]}
+          - {after_s: 0.033, completion: 0.000, target: [-3.850, -1.832]}
+          - {after_s: 0.333, completion: 0.028, target: [-0.538, -2.305]}
+          - {after_s: 0.033, completion: 0.015, target: [0.370, -0.964]}
+          - {after_s: 0.133, completion: 0.000, target: [-1.287, -1.042]}
+          - {after_s: 0.016, completion: 0.022, target: [1.519, -0.527]}
+          - {after_s: 0.066, completion: 0.000, target: [-1.635, 0.030]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.341, -1.141]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.634, -2.324]}
+          - {after_s: 0.016, completion: 0.004, target: [-1.109, -0.354]}
+          - {after_s: 0.100, completion: 0.000, target: [-0.386, 0.071]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.019, -0.148]}
+          - {after_s: 0.016, completion: 0.000, target: [1.968, -0.592]}
+          - {after_s: 0.133, completion: 0.000, target: [-0.250, 2.597]}
+          - {after_s: 0.116, completion: 0.000, target: [-0.864, -0.387]}
+          - {after_s: 0.016, completion: 0.002, target: [-1.123, -1.482]}
+          - {after_s: 0.016, completion: 0.000, target: [1.214, 1.380]}
+          - {after_s: 0.016, completion: 0.002, target: [-0.052, -1.541]}
+          - {after_s: 0.216, completion: 0.060, target: [-0.715, -1.373]}
+          - {after_s: 0.266, completion: 0.254, target: [-0.078, -1.946]}
+          - {after_s: 0.550, completion: 0.665, target: [-0.744, -2.620]}
+          - {after_s: 0.433, completion: 0.238, target: [0.004, -2.200]}
+          - {after_s: 0.066, completion: 0.000, target: [3.156, 0.182]}
+          - {after_s: 0.016, completion: 0.000, target: [0.122, -1.952]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.710, -2.677]}
+          - {after_s: 0.116, completion: 0.132, target: [2.283, 1.750]}
+          - {after_s: 0.216, completion: 0.000, target: [-0.173, -2.542]}
+          - {after_s: 0.233, completion: 0.000, target: [-0.444, -1.745]}
+          - {after_s: 0.150, completion: 0.013, target: [0.460, -2.394]}
+          - {after_s: 0.066, completion: 0.027, target: [-0.054, -2.537]}
+          - {after_s: 0.183, completion: 0.336, target: [-0.998, -1.964]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.016, -0.884]}
+          - {after_s: 0.600, completion: 0.072, target: [-1.818, -1.709]}
+          - {after_s: 0.683, completion: 0.694, target: [-3.228, -2.029]}
+          - {after_s: 0.050, completion: 0.047, target: [-2.190, -1.414]}
+          - {after_s: 0.083, completion: 0.161, target: [-0.860, -0.600]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.779, -0.433]}
+          - {after_s: 0.400, completion: 0.123, target: [-2.626, -1.509]}
+          - {after_s: 0.066, completion: 0.128, target: [-2.193, -1.918]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.854, -0.277]}
+          - {after_s: 0.150, completion: 0.148, target: [-3.099, -1.470]}
+          - {after_s: 0.033, completion: 0.022, target: [-2.032, -1.891]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.314, -1.043]}
+          - {after_s: 0.100, completion: 0.000, target: [-2.541, -2.094]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.581, -2.451]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.151, -0.278]}
+          - {after_s: 0.216, completion: 0.081, target: [-2.518, -0.730]}
+          - {after_s: 0.033, completion: 0.013, target: [-3.941, -2.283]}
+          - {after_s: 0.083, completion: 0.000, target: [-3.216, -0.252]}
+          - {after_s: 0.100, completion: 0.064, target: [-3.198, 1.219]}
+          - {after_s: 0.133, completion: 0.055, target: [-2.748, -0.315]}
+          - {after_s: 0.033, completion: 0.155, target: [-2.658, -1.234]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.903, -0.310]}
+          - {after_s: 0.050, completion: 0.255, target: [-2.991, -0.154]}
+          - {after_s: 0.016, completion: 0.052, target: [-3.008, 0.951]}
+          - {after_s: 0.083, completion: 0.061, target: [2.265, 0.527]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.710, -0.337]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.599, -2.112]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.467, -0.383]}
+          - {after_s: 0.416, completion: 0.000, target: [-2.643, -0.785]}
+          - {after_s: 0.416, completion: 0.241, target: [-0.022, -2.565]}
+          - {after_s: 0.016, completion: 0.005, target: [-3.304, 0.900]}
+          - {after_s: 0.100, completion: 0.000, target: [-1.939, -1.387]}
+          - {after_s: 0.016, completion: 0.015, target: [-3.125, -0.366]}
+          - {after_s: 0.066, completion: 0.000, target: [2.032, -1.582]}
+          - {after_s: 0.033, completion: 0.003, target: [-3.281, -0.572]}
+          - {after_s: 0.116, completion: 0.010, target: [-1.865, -0.172]}
+          - {after_s: 0.050, completion: 0.000, target: [-2.467, -0.543]}
+          - {after_s: 0.216, completion: 0.000, target: [-3.116, -1.511]}
+          - {after_s: 0.183, completion: 0.024, target: [2.528, 2.571]}
+          - {after_s: 0.066, completion: 0.000, target: [1.536, 0.427]}
+          - {after_s: 0.516, completion: 0.055, target: [-2.023, -0.602]}
+          - {after_s: 0.266, completion: 0.514, target: [-3.090, -2.514]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.199, -1.544]}
+          - {after_s: 0.100, completion: 0.000, target: [-2.828, -0.931]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.058, -0.270]}
+          - {after_s: 0.016, completion: 0.012, target: [-1.560, -0.524]}
+          - {after_s: 0.183, completion: 0.378, target: [3.071, -0.054]}
+          - {after_s: 0.283, completion: 0.060, target: [-1.254, -0.075]}
+          - {after_s: 0.016, completion: 0.033, target: [-1.405, 0.711]}
+          - {after_s: 0.066, completion: 0.019, target: [-0.988, -0.850]}
+          - {after_s: 0.016, completion: 0.021, target: [1.287, 1.859]}
+          - {after_s: 0.900, completion: 0.607, target: [0.402, 0.471]}
+          - {after_s: 0.083, completion: 0.000, target: [-4.248, -1.485]}
+          - {after_s: 0.016, completion: 0.000, target: [0.216, 1.487]}
+          - {after_s: 0.216, completion: 0.000, target: [1.075, 1.169]}
+          - {after_s: 0.050, completion: 0.000, target: [1.257, 2.561]}
+          - {after_s: 0.033, completion: 0.052, target: [0.424, -2.060]}
+          - {after_s: 0.016, completion: 0.000, target: [1.008, 2.187]}
+          - {after_s: 0.050, completion: 0.109, target: [1.392, 1.225]}
+          - {after_s: 0.066, completion: 0.000, target: [0.948, 1.775]}
+          - {after_s: 0.033, completion: 0.000, target: [3.175, 0.311]}
+          - {after_s: 0.033, completion: 0.000, target: [1.339, 1.778]}
+          - {after_s: 0.066, completion: 0.046, target: [1.377, 2.506]}
+          - {after_s: 0.383, completion: 0.707, target: [-1.519, -1.687]}
+          - {after_s: 0.083, completion: 0.000, target: [0.483, 1.351]}
+          - {after_s: 0.016, completion: 0.000, target: [1.215, 2.650]}
+          - {after_s: 0.083, completion: 0.208, target: [1.734, 2.402]}
+          - {after_s: 0.033, completion: 0.000, target: [1.361, 1.884]}
+          - {after_s: 0.066, completion: 0.000, target: [0.869, 0.926]}
+          - {after_s: 0.016, completion: 0.000, target: [0.138, -2.474]}
+          - {after_s: 0.150, completion: 0.000, target: [2.641, 2.249]}
+          - {after_s: 0.016, completion: 0.000, target: [1.537, 1.105]}
+          - {after_s: 0.483, completion: 0.148, target: [1.674, 2.158]}
+          - {after_s: 0.083, completion: 0.092, target: [1.229, 1.897]}
+          - {after_s: 0.166, completion: 0.544, target: [1.834, 1.792]}
+          - {after_s: 0.016, completion: 0.015, target: [1.597, 2.199]}
+          - {after_s: 0.016, completion: 0.000, target: [1.258, 1.794]}
+      - start: [1.258, 1.794]
+        target: [1.802, 1.934]
+        timeout_s: 37.1
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [2.115, 1.569]}
+          - {after_s: 0.016, completion: 0.000, target: [2.151, 2.398]}
+          - {after_s: 0.050, completion: 0.000, target: [2.664, -2.417]}
+          - {after_s: 0.083, completion: 0.000, target: [1.525, 1.952]}
+          - {after_s: 0.066, completion: 0.043, target: [1.042, 1.751]}
+          - {after_s: 0.016, completion: 0.000, target: [0.181, 0.085]}
+          - {after_s: 0.083, completion: 0.000, target: [1.621, 1.010]}
+          - {after_s: 0.200, completion: 0.085, target: [1.868, 1.104]}
+          - {after_s: 0.083, completion: 0.077, target: [-0.078, 0.885]}
+          - {after_s: 1.083, completion: 0.643, target: [-4.208, -2.271]}
+          - {after_s: 0.100, completion: 0.027, target: [0.264, 0.530]}
+          - {after_s: 0.033, completion: 0.023, target: [0.942, 2.198]}
+          - {after_s: 0.050, completion: 0.000, target: [0.066, 0.555]}
+          - {after_s: 0.083, completion: 0.105, target: [-4.200, -2.746]}
+          - {after_s: 0.050, completion: 0.012, target: [-0.170, 2.248]}
+          - {after_s: 0.150, completion: 0.000, target: [0.583, -0.054]}
+          - {after_s: 0.166, completion: 0.000, target: [-0.313, 0.553]}
+          - {after_s: 0.133, completion: 0.000, target: [-0.637, 0.344]}
+          - {after_s: 0.033, completion: 0.023, target: [-0.533, 0.783]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.454, 1.486]}
+          - {after_s: 0.083, completion: 0.000, target: [0.819, 1.992]}
+          - {after_s: 0.133, completion: 0.000, target: [4.049, -2.715]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.068, 2.325]}
+          - {after_s: 0.033, completion: 0.001, target: [-0.668, 0.137]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.138, -0.256]}
+          - {after_s: 0.216, completion: 0.000, target: [-0.536, 0.180]}
+          - {after_s: 0.050, completion: 0.019, target: [-1.455, 1.576]}
+          - {after_s: 0.200, completion: 0.000, target: [1.032, 0.979]}
+          - {after_s: 0.400, completion: 0.008, target: [2.157, 1.427]}
+          - {after_s: 0.016, completion: 0.004, target: [0.046, -1.721]}
+          - {after_s: 0.100, completion: 0.002, target: [-3.291, -0.400]}
+          - {after_s: 0.083, completion: 0.000, target: [-0.265, 0.386]}
+          - {after_s: 0.016, completion: 0.027, target: [-0.326, 1.053]}
+          - {after_s: 0.066, completion: 0.033, target: [-0.847, 1.006]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.513, 0.202]}
+          - {after_s: 0.050, completion: 0.001, target: [-1.045, 0.939]}
+          - {after_s: 0.033, completion: 0.000, target: [0.651, 0.714]}
+          - {after_s: 0.050, completion: 0.023, target: [0.636, 0.638]}
+          - {after_s: 0.083, completion: 0.036, target: [-2.685, -2.680]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.502, 1.072]}
+          - {after_s: 0.500, completion: 0.000, target: [0.111, 0.146]}
+          - {after_s: 0.016, completion: 0.000, target: [4.236, -2.615]}
+          - {after_s: 0.016, completion: 0.000, target: [-3.481, 1.637]}
+          - {after_s: 0.033, completion: 0.007, target: [-0.359, 0.531]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.100, -1.499]}
+          - {after_s: 0.100, completion: 0.000, target: [-0.570, -0.223]}
+          - {after_s: 0.033, completion: 0.000, target: [1.046, 0.044]}
+          - {after_s: 0.033, completion: 0.000, target: [2.601, 1.036]}
+          - {after_s: 0.100, completion: 0.000, target: [-0.021, 1.478]}
+          - {after_s: 0.016, completion: 0.000, target: [-3.078, 1.044]}
+          - {after_s: 0.033, completion: 0.004, target: [-1.722, 1.165]}
+          - {after_s: 0.066, completion: 0.009, target: [4.239, -2.678]}
+          - {after_s: 0.150, completion: 0.000, target: [-0.632, 1.492]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.708, 0.923]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.519, 0.965]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.962, -1.242]}
+          - {after_s: 0.016, completion: 0.001, target: [-0.599, 0.686]}
+      - start: [-0.599, 0.686]
+        target: [4.143, -2.719]
+        timeout_s: 33.1
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [3.125, 1.614]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.707, 2.637]}
+          - {after_s: 0.383, completion: 0.050, target: [-0.727, 1.053]}
+      - start: [-0.727, 1.053]
+        target: [-0.624, 1.057]
+        timeout_s: 27.9
+        changes:
+          - {after_s: 0.050, completion: 0.000, target: [-0.555, 0.626]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.203, 0.129]}
+          - {after_s: 0.350, completion: 0.154, target: [0.546, 1.496]}
+          - {after_s: 0.050, completion: 0.003, target: [3.810, -2.710]}
+          - {after_s: 0.066, completion: 0.013, target: [-2.680, 2.729]}
+          - {after_s: 0.183, completion: 0.000, target: [-0.957, -1.102]}
+          - {after_s: 0.016, completion: 0.005, target: [-0.333, -0.016]}
+          - {after_s: 0.033, completion: 0.040, target: [-0.336, 0.030]}
+          - {after_s: 0.083, completion: 0.103, target: [-0.756, 0.398]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.653, 0.710]}
+          - {after_s: 0.166, completion: 0.000, target: [-0.029, -0.215]}
+          - {after_s: 0.250, completion: 0.234, target: [-1.092, -0.527]}
+          - {after_s: 0.100, completion: 0.030, target: [0.305, -0.533]}
+          - {after_s: 0.116, completion: 0.125, target: [2.166, 1.626]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.272, -0.437]}
+          - {after_s: 0.016, completion: 0.048, target: [0.693, 0.772]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.773, -0.291]}
+          - {after_s: 0.116, completion: 0.000, target: [-0.706, 0.457]}
+          - {after_s: 0.016, completion: 0.000, target: [0.745, 1.687]}
+          - {after_s: 0.116, completion: 0.000, target: [-0.065, -0.412]}
+          - {after_s: 0.116, completion: 0.812, target: [-0.049, -0.438]}
+      - start: [-0.049, -0.438]
+        target: [0.011, -0.489]
+        timeout_s: 43.2
+        changes:
+          - {after_s: 0.050, completion: 0.000, target: [-1.059, -1.880]}
+          - {after_s: 0.066, completion: 0.000, target: [-1.602, -0.810]}
+          - {after_s: 0.066, completion: 0.000, target: [0.485, -0.540]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.927, 2.104]}
+          - {after_s: 0.083, completion: 0.000, target: [0.236, -1.372]}
+          - {after_s: 0.033, completion: 0.007, target: [0.080, -0.206]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.886, 0.659]}
+          - {after_s: 0.466, completion: 0.145, target: [-0.073, -0.290]}
+          - {after_s: 0.183, completion: 0.000, target: [-1.430, 0.465]}
+          - {after_s: 0.033, completion: 0.022, target: [-3.714, -1.537]}
+          - {after_s: 0.033, completion: 0.001, target: [-1.045, 0.528]}
+          - {after_s: 0.016, completion: 0.014, target: [0.480, -1.725]}
+          - {after_s: 0.216, completion: 0.000, target: [1.173, 2.046]}
+          - {after_s: 0.050, completion: 0.000, target: [4.205, -2.675]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.378, 1.244]}
+          - {after_s: 0.183, completion: 0.046, target: [-0.675, -0.078]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.969, -0.503]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.750, 0.217]}
+          - {after_s: 0.050, completion: 0.017, target: [-1.424, -0.033]}
+          - {after_s: 0.133, completion: 0.001, target: [-1.677, 0.775]}
+          - {after_s: 0.016, completion: 0.006, target: [3.553, 2.572]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.057, -1.308]}
+          - {after_s: 0.083, completion: 0.000, target: [-1.085, 0.547]}
+          - {after_s: 0.100, completion: 0.080, target: [3.796, -2.212]}
+          - {after_s: 0.216, completion: 0.000, target: [-2.050, 1.632]}
+          - {after_s: 0.166, completion: 0.011, target: [3.913, -2.743]}
+          - {after_s: 0.333, completion: 0.000, target: [4.094, 1.197]}
+          - {after_s: 0.183, completion: 0.016, target: [-0.336, 1.987]}
+          - {after_s: 0.166, completion: 0.012, target: [-0.716, 0.139]}
+          - {after_s: 0.100, completion: 0.000, target: [-2.676, 2.342]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.892, 0.438]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.252, 0.365]}
+          - {after_s: 0.033, completion: 0.068, target: [-0.349, 0.399]}
+          - {after_s: 0.083, completion: 0.000, target: [-0.450, 0.582]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.450, 0.276]}
+          - {after_s: 0.066, completion: 0.000, target: [0.131, -0.134]}
+          - {after_s: 0.033, completion: 0.003, target: [4.032, 2.625]}
+          - {after_s: 0.133, completion: 0.000, target: [0.856, -0.180]}
+          - {after_s: 0.016, completion: 0.003, target: [-2.583, 0.340]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.214, 0.305]}
+          - {after_s: 0.083, completion: 0.090, target: [0.351, 0.172]}
+          - {after_s: 0.050, completion: 0.021, target: [0.609, 1.189]}
+          - {after_s: 0.050, completion: 0.000, target: [0.182, 0.487]}
+          - {after_s: 0.083, completion: 0.067, target: [0.203, 0.436]}
+          - {after_s: 0.200, completion: 0.367, target: [0.444, -0.159]}
+          - {after_s: 0.183, completion: 0.125, target: [-0.581, 1.265]}
+          - {after_s: 0.233, completion: 0.000, target: [-3.074, 1.612]}
+          - {after_s: 0.100, completion: 0.000, target: [-3.330, -1.297]}
+          - {after_s: 0.033, completion: 0.000, target: [1.208, 1.498]}
+          - {after_s: 0.050, completion: 0.010, target: [-2.025, -1.014]}
+          - {after_s: 0.033, completion: 0.000, target: [1.317, 0.171]}
+          - {after_s: 0.066, completion: 0.004, target: [0.269, 1.186]}
+          - {after_s: 0.083, completion: 0.015, target: [0.108, 0.504]}
+          - {after_s: 0.016, completion: 0.000, target: [1.351, 0.010]}
+          - {after_s: 0.383, completion: 0.116, target: [0.681, -2.643]}
+          - {after_s: 0.050, completion: 0.004, target: [0.846, 1.237]}
+          - {after_s: 0.083, completion: 0.000, target: [-0.211, 2.317]}
+          - {after_s: 0.100, completion: 0.000, target: [1.684, 0.864]}
+          - {after_s: 0.016, completion: 0.011, target: [-1.237, 1.990]}
+          - {after_s: 0.100, completion: 0.000, target: [0.891, 0.793]}
+          - {after_s: 0.066, completion: 0.008, target: [0.094, -1.689]}
+          - {after_s: 0.250, completion: 0.000, target: [0.665, 0.287]}
+          - {after_s: 0.116, completion: 0.017, target: [0.399, -0.131]}
+          - {after_s: 0.033, completion: 0.014, target: [-1.793, 1.969]}
+          - {after_s: 0.066, completion: 0.002, target: [0.740, 1.230]}
+          - {after_s: 0.050, completion: 0.000, target: [1.676, 0.858]}
+          - {after_s: 0.016, completion: 0.000, target: [2.041, -0.111]}
+          - {after_s: 0.083, completion: 0.000, target: [-1.896, -2.120]}
+          - {after_s: 0.016, completion: 0.002, target: [0.665, 0.270]}
+          - {after_s: 0.166, completion: 0.269, target: [0.909, -0.283]}
+          - {after_s: 0.050, completion: 0.008, target: [-2.447, 1.763]}
+          - {after_s: 0.050, completion: 0.009, target: [0.506, 0.275]}
+          - {after_s: 0.050, completion: 0.131, target: [-1.872, 0.603]}
+          - {after_s: 0.016, completion: 0.005, target: [0.994, 0.256]}
+          - {after_s: 0.050, completion: 0.000, target: [0.321, 1.064]}
+          - {after_s: 0.016, completion: 0.006, target: [0.939, 1.804]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.267, -1.882]}
+          - {after_s: 0.033, completion: 0.005, target: [0.812, 0.572]}
+          - {after_s: 0.016, completion: 0.000, target: [1.508, -1.427]}
+          - {after_s: 0.100, completion: 0.000, target: [0.861, 0.015]}
+          - {after_s: 0.016, completion: 0.000, target: [0.657, 0.335]}
+          - {after_s: 0.283, completion: 0.000, target: [-0.138, -0.975]}
+          - {after_s: 0.200, completion: 0.000, target: [-0.781, 0.414]}
+          - {after_s: 0.100, completion: 0.000, target: [1.086, 0.257]}
+          - {after_s: 0.116, completion: 0.000, target: [-0.607, 0.884]}
+          - {after_s: 0.100, completion: 0.000, target: [0.217, -0.791]}
+          - {after_s: 0.033, completion: 0.005, target: [0.811, 0.339]}
+          - {after_s: 0.116, completion: 0.000, target: [0.728, -0.135]}
+          - {after_s: 0.033, completion: 0.000, target: [1.359, 0.339]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.923, -1.687]}
+          - {after_s: 0.666, completion: 0.198, target: [-0.091, 1.597]}
+          - {after_s: 0.033, completion: 0.000, target: [-3.962, 1.951]}
+          - {after_s: 0.033, completion: 0.001, target: [0.649, 0.209]}
+          - {after_s: 0.133, completion: 0.000, target: [0.810, -0.652]}
+          - {after_s: 0.166, completion: 0.000, target: [1.854, 1.874]}
+          - {after_s: 0.050, completion: 0.000, target: [0.729, -2.679]}
+          - {after_s: 0.316, completion: 0.116, target: [0.038, 0.317]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.114, -0.670]}
+          - {after_s: 0.116, completion: 0.000, target: [-3.113, -2.529]}
+          - {after_s: 0.016, completion: 0.001, target: [-0.072, -2.040]}
+          - {after_s: 0.166, completion: 0.241, target: [-1.228, -2.458]}
+          - {after_s: 0.033, completion: 0.015, target: [-0.265, -1.823]}
+          - {after_s: 0.016, completion: 0.054, target: [0.196, -2.602]}
+          - {after_s: 0.066, completion: 0.086, target: [-0.039, -2.188]}
+      - start: [-0.039, -2.188]
+        target: [-0.027, -2.149]
+        timeout_s: 47.9
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [0.525, 1.256]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.163, 2.681]}
+          - {after_s: 0.550, completion: 0.081, target: [1.067, -2.391]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.141, -1.221]}
+          - {after_s: 0.050, completion: 0.046, target: [-0.293, -1.479]}
+          - {after_s: 0.033, completion: 0.202, target: [-2.474, -2.618]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.491, -1.186]}
+          - {after_s: 0.066, completion: 0.200, target: [-0.876, -1.478]}
+          - {after_s: 0.233, completion: 0.119, target: [4.198, 2.527]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.230, -1.450]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.994, -1.362]}
+          - {after_s: 0.183, completion: 0.119, target: [-1.354, -0.096]}
+          - {after_s: 0.016, completion: 0.011, target: [-1.373, -1.559]}
+          - {after_s: 0.483, completion: 0.524, target: [2.018, 1.811]}
+          - {after_s: 0.050, completion: 0.000, target: [-2.004, -1.559]}
+          - {after_s: 0.050, completion: 0.072, target: [-0.923, -0.780]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.028, -1.644]}
+          - {after_s: 0.116, completion: 0.007, target: [1.569, -1.138]}
+          - {after_s: 0.466, completion: 0.000, target: [-1.726, 1.257]}
+          - {after_s: 0.133, completion: 0.000, target: [-0.985, -2.228]}
+          - {after_s: 0.066, completion: 0.065, target: [4.202, 2.395]}
+          - {after_s: 0.166, completion: 0.012, target: [-0.656, -0.888]}
+          - {after_s: 0.016, completion: 0.007, target: [-0.776, -2.202]}
+          - {after_s: 0.083, completion: 0.086, target: [-2.877, -1.446]}
+          - {after_s: 0.166, completion: 0.000, target: [-0.630, -1.130]}
+          - {after_s: 0.033, completion: 0.012, target: [4.177, 2.641]}
+          - {after_s: 0.033, completion: 0.002, target: [-1.315, -2.669]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.232, -1.001]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.435, -1.087]}
+          - {after_s: 0.083, completion: 0.043, target: [-0.903, -1.297]}
+          - {after_s: 0.050, completion: 0.020, target: [-1.921, -0.777]}
+          - {after_s: 0.483, completion: 0.145, target: [-3.306, 0.918]}
+          - {after_s: 0.050, completion: 0.018, target: [-0.096, -1.329]}
+          - {after_s: 0.033, completion: 0.000, target: [0.369, 0.351]}
+          - {after_s: 0.066, completion: 0.009, target: [0.440, -1.438]}
+          - {after_s: 0.050, completion: 0.000, target: [-3.254, 2.318]}
+          - {after_s: 0.166, completion: 0.055, target: [-1.022, -0.583]}
+          - {after_s: 0.066, completion: 0.178, target: [-0.245, -0.821]}
+          - {after_s: 0.216, completion: 0.000, target: [-3.094, 0.197]}
+          - {after_s: 0.066, completion: 0.024, target: [-0.998, -1.200]}
+          - {after_s: 0.116, completion: 0.000, target: [-0.622, 0.150]}
+          - {after_s: 0.283, completion: 0.134, target: [-1.132, -0.754]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.482, 0.143]}
+          - {after_s: 0.033, completion: 0.046, target: [-0.533, 0.877]}
+          - {after_s: 0.733, completion: 0.851, target: [-0.457, 0.929]}
+          - {after_s: 0.566, completion: 0.996, target: [0.738, -1.705]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.330, 0.840]}
+          - {after_s: 0.050, completion: 0.014, target: [-1.101, -0.994]}
+          - {after_s: 0.066, completion: 0.005, target: [-0.562, 0.778]}
+          - {after_s: 1.383, completion: 0.999, target: [1.162, -0.118]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.740, 0.060]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.275, 2.033]}
+          - {after_s: 0.333, completion: 0.027, target: [-0.643, 1.964]}
+          - {after_s: 0.283, completion: 0.216, target: [-0.581, -0.460]}
+          - {after_s: 0.166, completion: 0.000, target: [-2.609, 2.055]}
+          - {after_s: 0.016, completion: 0.005, target: [0.558, 1.529]}
+          - {after_s: 0.216, completion: 0.009, target: [-3.546, 2.545]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.401, 2.658]}
+          - {after_s: 0.433, completion: 0.270, target: [-1.250, 2.171]}
+          - {after_s: 0.150, completion: 0.252, target: [0.576, 1.745]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.061, 2.115]}
+          - {after_s: 0.016, completion: 0.019, target: [-0.629, 1.549]}
+          - {after_s: 0.116, completion: 0.000, target: [-0.394, -1.592]}
+          - {after_s: 0.033, completion: 0.000, target: [-3.295, 2.279]}
+          - {after_s: 0.600, completion: 0.339, target: [-1.718, 1.095]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.512, 2.443]}
+          - {after_s: 0.100, completion: 0.000, target: [-0.333, 1.503]}
+          - {after_s: 0.083, completion: 0.000, target: [-2.604, 2.428]}
+          - {after_s: 0.216, completion: 0.964, target: [-0.487, -0.082]}
+          - {after_s: 0.066, completion: 0.000, target: [-2.690, 1.686]}
+          - {after_s: 0.033, completion: 0.011, target: [-2.362, 0.976]}
+          - {after_s: 0.033, completion: 0.001, target: [-2.539, 2.147]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.924, 2.445]}
+          - {after_s: 0.133, completion: 0.000, target: [-3.849, 2.396]}
+          - {after_s: 0.133, completion: 0.059, target: [-3.485, 2.153]}
+          - {after_s: 0.033, completion: 0.039, target: [-0.921, -0.491]}
+          - {after_s: 0.033, completion: 0.000, target: [-3.113, -1.350]}
+          - {after_s: 0.150, completion: 0.016, target: [-3.421, 2.506]}
+          - {after_s: 0.100, completion: 0.000, target: [-0.493, -2.381]}
+          - {after_s: 0.033, completion: 0.001, target: [-3.636, 2.591]}
+          - {after_s: 0.266, completion: 0.039, target: [-3.371, 1.900]}
+          - {after_s: 0.133, completion: 0.000, target: [-1.152, 2.544]}
+          - {after_s: 0.033, completion: 0.000, target: [-3.176, 2.344]}
+          - {after_s: 0.050, completion: 0.000, target: [-3.763, 2.183]}
+          - {after_s: 0.033, completion: 0.033, target: [-0.796, 1.055]}
+          - {after_s: 0.216, completion: 0.000, target: [-3.293, 2.164]}
+          - {after_s: 0.083, completion: 0.058, target: [-1.055, 2.518]}
+          - {after_s: 0.033, completion: 0.005, target: [-4.144, 1.771]}
+          - {after_s: 0.233, completion: 0.000, target: [-2.428, -0.203]}
+          - {after_s: 0.133, completion: 0.007, target: [-2.860, 2.343]}
+          - {after_s: 0.083, completion: 0.000, target: [-2.381, 2.402]}
+          - {after_s: 0.066, completion: 0.002, target: [-3.533, 1.710]}
+          - {after_s: 0.066, completion: 0.008, target: [-1.436, 0.620]}
+          - {after_s: 0.166, completion: 0.036, target: [-1.860, 0.877]}
+          - {after_s: 0.066, completion: 0.030, target: [-2.833, -0.226]}
+          - {after_s: 0.016, completion: 0.005, target: [-1.131, -0.482]}
+          - {after_s: 0.016, completion: 0.005, target: [-3.127, 1.885]}
+          - {after_s: 0.033, completion: 0.139, target: [-2.230, 0.826]}
+          - {after_s: 0.150, completion: 0.125, target: [-2.889, 1.030]}
+          - {after_s: 0.033, completion: 0.052, target: [-3.068, 0.846]}
+          - {after_s: 0.016, completion: 0.018, target: [-2.565, 1.447]}
+          - {after_s: 0.083, completion: 0.237, target: [-2.517, 2.257]}
+          - {after_s: 0.100, completion: 0.000, target: [2.654, -0.203]}
+          - {after_s: 0.166, completion: 0.038, target: [-2.617, 1.452]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.164, 1.551]}
+          - {after_s: 0.033, completion: 0.071, target: [-2.602, 1.363]}
+          - {after_s: 0.050, completion: 0.000, target: [-3.308, 1.355]}
+          - {after_s: 0.066, completion: 0.000, target: [-2.938, 0.637]}
+          - {after_s: 0.016, completion: 0.000, target: [-3.018, -0.589]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.812, 2.640]}
+          - {after_s: 0.016, completion: 0.004, target: [-2.292, -0.533]}
+          - {after_s: 0.066, completion: 0.019, target: [-2.701, 1.012]}
+          - {after_s: 0.066, completion: 0.000, target: [-2.395, 2.657]}
+          - {after_s: 0.083, completion: 0.000, target: [3.427, -2.718]}
+          - {after_s: 0.066, completion: 0.009, target: [-2.627, -0.470]}
+          - {after_s: 0.016, completion: 0.002, target: [-1.805, 0.898]}
+      - start: [-1.805, 0.898]
+        target: [-1.790, 0.883]
+        timeout_s: 33.8
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [-0.952, 0.182]}
+          - {after_s: 0.083, completion: 0.001, target: [-0.985, 0.543]}
+          - {after_s: 0.050, completion: 0.008, target: [-1.461, 1.380]}
+          - {after_s: 0.150, completion: 0.007, target: [-1.752, -2.091]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.686, 2.300]}
+          - {after_s: 0.016, completion: 0.003, target: [-0.909, 0.012]}
+          - {after_s: 0.033, completion: 0.006, target: [-2.265, 1.206]}
+          - {after_s: 0.133, completion: 0.000, target: [-1.391, 0.707]}
+          - {after_s: 0.400, completion: 0.523, target: [-0.441, 1.630]}
+          - {after_s: 0.316, completion: 0.047, target: [-0.077, -0.148]}
+          - {after_s: 0.016, completion: 0.007, target: [-0.774, 1.058]}
+          - {after_s: 0.116, completion: 0.162, target: [1.470, 1.185]}
+          - {after_s: 0.033, completion: 0.013, target: [-2.474, 0.936]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.095, 1.433]}
+          - {after_s: 0.133, completion: 0.082, target: [-1.708, 0.863]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.989, 1.173]}
+          - {after_s: 0.033, completion: 0.049, target: [-0.262, 0.780]}
+          - {after_s: 0.016, completion: 0.014, target: [-0.416, 1.436]}
+          - {after_s: 0.016, completion: 0.023, target: [-0.671, 1.234]}
+          - {after_s: 0.033, completion: 0.083, target: [-1.107, 1.034]}
+          - {after_s: 0.033, completion: 0.000, target: [4.154, -1.243]}
+          - {after_s: 0.200, completion: 0.008, target: [-4.130, 1.921]}
+          - {after_s: 0.033, completion: 0.000, target: [2.004, 1.092]}
+          - {after_s: 0.150, completion: 0.049, target: [-0.633, 1.019]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.288, 0.254]}
+          - {after_s: 0.033, completion: 0.000, target: [1.232, 1.739]}
+          - {after_s: 0.133, completion: 0.085, target: [0.399, 1.569]}
+          - {after_s: 0.166, completion: 0.304, target: [0.869, -1.653]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.248, 2.366]}
+          - {after_s: 0.050, completion: 0.013, target: [0.203, 0.555]}
+          - {after_s: 0.116, completion: 0.000, target: [-0.966, 0.839]}
+          - {after_s: 0.033, completion: 0.000, target: [0.004, 1.097]}
+          - {after_s: 0.016, completion: 0.000, target: [0.389, 1.780]}
+          - {after_s: 0.033, completion: 0.070, target: [-0.582, -0.410]}
+          - {after_s: 0.016, completion: 0.000, target: [0.172, 1.836]}
+          - {after_s: 0.400, completion: 0.000, target: [0.167, 0.755]}
+          - {after_s: 0.066, completion: 0.000, target: [1.131, 1.670]}
+          - {after_s: 0.116, completion: 0.000, target: [2.703, 2.309]}
+          - {after_s: 0.133, completion: 0.004, target: [1.253, 2.359]}
+          - {after_s: 0.050, completion: 0.022, target: [0.633, 0.854]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.995, 0.332]}
+          - {after_s: 0.116, completion: 0.000, target: [-0.173, 1.677]}
+          - {after_s: 0.033, completion: 0.000, target: [0.332, 1.252]}
+          - {after_s: 0.566, completion: 0.405, target: [0.766, 1.572]}
+          - {after_s: 0.016, completion: 0.000, target: [0.226, 0.294]}
+          - {after_s: 0.150, completion: 0.153, target: [0.710, 1.748]}
+          - {after_s: 0.150, completion: 0.000, target: [-0.534, 0.297]}
+          - {after_s: 0.066, completion: 0.066, target: [2.460, 0.791]}
+          - {after_s: 0.083, completion: 0.000, target: [0.187, 1.446]}
+          - {after_s: 0.833, completion: 0.000, target: [0.425, 0.453]}
+          - {after_s: 0.133, completion: 0.000, target: [0.484, 1.680]}
+          - {after_s: 0.016, completion: 0.022, target: [1.444, 1.096]}
+          - {after_s: 0.066, completion: 0.012, target: [-0.549, 1.120]}
+          - {after_s: 0.266, completion: 0.000, target: [0.088, 0.812]}
+          - {after_s: 0.983, completion: 0.971, target: [0.418, 2.257]}
+          - {after_s: 0.033, completion: 0.000, target: [0.354, 0.016]}
+          - {after_s: 0.033, completion: 0.009, target: [-0.673, 0.867]}
+          - {after_s: 0.033, completion: 0.000, target: [0.445, -0.541]}
+          - {after_s: 0.100, completion: 0.009, target: [-0.406, 0.979]}
+          - {after_s: 0.200, completion: 0.000, target: [0.021, 0.711]}
+      - start: [0.021, 0.711]
+        target: [0.002, 0.737]
+        timeout_s: 36.1
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [-3.772, -1.351]}
+          - {after_s: 0.150, completion: 0.002, target: [-0.864, -1.045]}
+          - {after_s: 0.066, completion: 0.008, target: [1.537, 1.379]}
+          - {after_s: 0.133, completion: 0.000, target: [-1.336, 1.433]}
+          - {after_s: 0.016, completion: 0.001, target: [-0.996, 0.850]}
+          - {after_s: 0.050, completion: 0.009, target: [3.385, -2.426]}
+          - {after_s: 0.100, completion: 0.000, target: [-0.747, 0.368]}
+          - {after_s: 0.066, completion: 0.023, target: [-0.994, 0.154]}
+          - {after_s: 0.300, completion: 0.184, target: [1.928, 2.185]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.843, 0.069]}
+          - {after_s: 0.050, completion: 0.084, target: [0.235, -0.983]}
+          - {after_s: 0.033, completion: 0.003, target: [0.565, 0.589]}
+          - {after_s: 0.050, completion: 0.000, target: [0.063, -0.300]}
+          - {after_s: 0.233, completion: 0.000, target: [-1.286, -1.116]}
+          - {after_s: 0.166, completion: 0.114, target: [-0.969, -0.119]}
+          - {after_s: 0.016, completion: 0.045, target: [2.778, -0.872]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.049, 1.051]}
+          - {after_s: 0.016, completion: 0.000, target: [1.252, -0.370]}
+          - {after_s: 0.083, completion: 0.000, target: [2.761, -1.076]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.151, -0.529]}
+          - {after_s: 0.083, completion: 0.032, target: [-1.356, -0.250]}
+          - {after_s: 0.050, completion: 0.004, target: [3.973, 2.644]}
+          - {after_s: 0.083, completion: 0.000, target: [1.039, 0.226]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.097, -1.137]}
+          - {after_s: 0.016, completion: 0.011, target: [-0.416, -0.609]}
+          - {after_s: 0.016, completion: 0.016, target: [-0.694, -1.129]}
+          - {after_s: 0.283, completion: 0.433, target: [0.476, -2.236]}
+          - {after_s: 0.033, completion: 0.021, target: [-2.098, -0.178]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.020, -2.287]}
+          - {after_s: 0.066, completion: 0.030, target: [-0.775, 0.218]}
+          - {after_s: 0.283, completion: 0.000, target: [-0.868, -2.075]}
+          - {after_s: 0.150, completion: 0.111, target: [-0.773, -1.563]}
+      - start: [-0.773, -1.563]
+        target: [-0.794, -1.576]
+        timeout_s: 38.0
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [3.091, -1.327]}
+          - {after_s: 0.083, completion: 0.000, target: [-0.815, -1.434]}
+          - {after_s: 0.350, completion: 0.574, target: [4.228, 2.448]}
+          - {after_s: 0.016, completion: 0.000, target: [3.370, 2.125]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.781, -1.024]}
+          - {after_s: 0.033, completion: 0.025, target: [1.849, 0.697]}
+          - {after_s: 0.200, completion: 0.019, target: [-0.585, -1.314]}
+          - {after_s: 0.016, completion: 0.026, target: [-1.664, -0.208]}
+          - {after_s: 0.033, completion: 0.009, target: [0.390, 1.799]}
+          - {after_s: 0.016, completion: 0.004, target: [-0.133, -1.026]}
+          - {after_s: 0.016, completion: 0.017, target: [-0.238, -2.717]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.476, -2.691]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.184, -1.943]}
+          - {after_s: 0.250, completion: 0.000, target: [-0.661, 0.196]}
+          - {after_s: 0.116, completion: 0.001, target: [4.058, 2.393]}
+          - {after_s: 0.066, completion: 0.007, target: [0.212, -2.135]}
+          - {after_s: 0.700, completion: 0.394, target: [0.771, 0.555]}
+          - {after_s: 0.183, completion: 0.000, target: [0.094, -1.782]}
+          - {after_s: 0.550, completion: 0.000, target: [0.990, -2.579]}
+          - {after_s: 0.033, completion: 0.000, target: [0.749, -1.534]}
+          - {after_s: 0.016, completion: 0.000, target: [0.420, -1.864]}
+          - {after_s: 0.050, completion: 0.000, target: [0.737, -2.121]}
+          - {after_s: 0.083, completion: 0.000, target: [-0.166, -2.398]}
+          - {after_s: 0.866, completion: 0.950, target: [0.066, -1.849]}
+          - {after_s: 0.183, completion: 0.000, target: [-1.601, -0.967]}
+          - {after_s: 0.033, completion: 0.002, target: [-0.730, -1.997]}
+          - {after_s: 0.050, completion: 0.009, target: [-0.251, -1.751]}
+          - {after_s: 0.050, completion: 0.028, target: [-0.206, -2.268]}
+      - start: [-0.206, -2.268]
+        target: [0.037, -2.073]
+        timeout_s: 29.8
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [0.313, -2.615]}
+          - {after_s: 0.033, completion: 0.000, target: [-3.712, 2.043]}
+          - {after_s: 0.183, completion: 0.001, target: [-1.328, 0.288]}
+          - {after_s: 0.083, completion: 0.011, target: [0.039, -2.696]}
+          - {after_s: 0.016, completion: 0.000, target: [2.117, -1.201]}
+          - {after_s: 0.116, completion: 0.000, target: [-0.255, -2.038]}
+      - start: [-0.255, -2.038]
+        target: [-0.679, -2.061]
+        timeout_s: 9.7
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [-0.256, -2.038]}
+      - start: [-0.256, -2.038]
+        target: [-0.278, -2.021]
+        timeout_s: 33.2
+        changes:
+          - {after_s: 0.133, completion: 0.180, target: [-1.478, -1.839]}
+          - {after_s: 0.150, completion: 0.030, target: [-2.902, 0.408]}
+          - {after_s: 0.016, completion: 0.002, target: [0.328, -2.632]}
+          - {after_s: 0.033, completion: 0.000, target: [3.622, 2.328]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.581, -2.248]}
+          - {after_s: 0.016, completion: 0.013, target: [3.741, -2.721]}
+          - {after_s: 0.050, completion: 0.000, target: [0.826, -1.935]}
+          - {after_s: 0.050, completion: 0.000, target: [0.811, -0.868]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.231, -0.558]}
+          - {after_s: 0.133, completion: 0.022, target: [-0.490, -1.992]}
+          - {after_s: 0.400, completion: 0.000, target: [-0.261, -2.123]}
+          - {after_s: 0.016, completion: 0.011, target: [-0.296, -0.967]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.282, -1.971]}
+          - {after_s: 0.116, completion: 0.100, target: [-0.618, -1.437]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.263, -2.119]}
+          - {after_s: 0.333, completion: 0.807, target: [1.677, -1.631]}
+          - {after_s: 0.050, completion: 0.010, target: [-0.214, -2.133]}
+      - start: [-0.214, -2.133]
+        target: [-0.227, -2.102]
+        timeout_s: 21.9
+        changes:
+          - {after_s: 0.083, completion: 0.000, target: [-1.187, 0.349]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.234, -1.795]}
+          - {after_s: 0.816, completion: 0.788, target: [0.631, 0.115]}
+          - {after_s: 0.116, completion: 0.000, target: [1.532, -0.407]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.923, -0.316]}
+          - {after_s: 0.050, completion: 0.017, target: [-1.361, -0.852]}
+          - {after_s: 0.016, completion: 0.009, target: [-0.370, 1.478]}
+          - {after_s: 0.066, completion: 0.006, target: [-1.686, -2.181]}
+          - {after_s: 0.016, completion: 0.002, target: [-0.683, -1.614]}
+          - {after_s: 0.066, completion: 0.000, target: [-1.525, -0.966]}
+          - {after_s: 0.033, completion: 0.036, target: [-0.190, -2.652]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.959, -1.537]}
+          - {after_s: 0.166, completion: 0.000, target: [-1.356, -1.446]}
+      - start: [-1.356, -1.446]
+        target: [-1.186, -1.476]
         timeout_s: 8.7
         changes:
-          - {after_s: 0.066, completion: 0.000, target: [-0.417, -0.215]}
-      - start: [-0.417, -0.215]
-        target: [-1.195, 0.518]
-        timeout_s: 12.4
+          - {after_s: 0.066, completion: 0.000, target: [-1.341, -1.449]}
+      - start: [-1.341, -1.449]
+        target: [-0.802, -0.526]
+        timeout_s: 18.6
         changes:
-          - {after_s: 0.016, completion: 0.000, target: [0.255, 0.088]}
-          - {after_s: 0.033, completion: 0.000, target: [0.125, -0.723]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.410, -0.212]}
-      - start: [-0.410, -0.212]
-        target: [-0.308, -0.082]
-        timeout_s: 34.6
+          - {after_s: 0.016, completion: 0.000, target: [-1.926, -2.466]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.745, 1.152]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.343, -1.447]}
+      - start: [-1.343, -1.447]
+        target: [-1.327, -1.282]
+        timeout_s: 17.4
         changes:
-          - {after_s: 0.033, completion: 0.000, target: [2.558, 1.987]}
-          - {after_s: 0.050, completion: 0.000, target: [-0.177, -0.024]}
-          - {after_s: 0.050, completion: 0.016, target: [-2.072, -0.618]}
-          - {after_s: 0.033, completion: 0.000, target: [0.300, -0.170]}
-          - {after_s: 0.100, completion: 0.037, target: [3.788, -1.373]}
-          - {after_s: 0.400, completion: 0.074, target: [0.566, 0.623]}
-          - {after_s: 0.083, completion: 0.052, target: [-1.660, -2.121]}
-          - {after_s: 1.633, completion: 0.592, target: [-0.366, -1.085]}
-          - {after_s: 0.116, completion: 0.000, target: [-0.908, -1.033]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.151, -1.875]}
-          - {after_s: 0.133, completion: 0.261, target: [-1.635, 0.704]}
-          - {after_s: 0.016, completion: 0.000, target: [-2.437, 1.067]}
-          - {after_s: 0.066, completion: 0.000, target: [-0.733, -1.822]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.788, -2.091]}
-      - start: [-1.788, -2.091]
-        target: [-0.850, -2.733]
-        timeout_s: 19.2
+          - {after_s: 0.033, completion: 0.000, target: [-1.309, -1.636]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.172, -0.745]}
+          - {after_s: 0.050, completion: 0.005, target: [-1.369, -1.574]}
+          - {after_s: 0.033, completion: 0.004, target: [-1.032, -2.061]}
+          - {after_s: 0.100, completion: 0.000, target: [-1.451, -2.022]}
+          - {after_s: 0.400, completion: 0.402, target: [-2.307, -1.408]}
+          - {after_s: 0.083, completion: 0.000, target: [-1.339, -2.482]}
+          - {after_s: 1.633, completion: 1.000, target: [-1.987, -1.571]}
+          - {after_s: 0.116, completion: 0.004, target: [-1.454, -2.339]}
+          - {after_s: 0.033, completion: 0.037, target: [-1.693, -2.606]}
+          - {after_s: 0.133, completion: 0.043, target: [-1.674, -2.157]}
+          - {after_s: 0.016, completion: 0.020, target: [-1.301, -1.875]}
+          - {after_s: 0.066, completion: 0.005, target: [-1.630, -1.880]}
+          - {after_s: 0.016, completion: 0.009, target: [-1.519, -2.363]}
+      - start: [-1.519, -2.363]
+        target: [-1.031, -1.337]
+        timeout_s: 11.1
         changes:
-          - {after_s: 0.400, completion: 0.139, target: [-3.811, -1.345]}
-          - {after_s: 0.066, completion: 0.000, target: [1.147, -1.791]}
-          - {after_s: 0.033, completion: 0.010, target: [-1.337, -2.388]}
-      - start: [-1.337, -2.388]
-        target: [-1.272, -2.338]
-        timeout_s: 15.6
+          - {after_s: 0.400, completion: 0.139, target: [-1.372, -2.181]}
+          - {after_s: 0.066, completion: 0.380, target: [-1.087, -2.554]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.283, -1.923]}
+      - start: [-1.283, -1.923]
+        target: [-1.304, -2.003]
+        timeout_s: 34.0
         changes:
-          - {after_s: 0.300, completion: 0.812, target: [0.047, -2.717]}
-          - {after_s: 0.100, completion: 0.009, target: [-0.491, -2.345]}
-          - {after_s: 0.216, completion: 0.134, target: [0.056, -2.237]}
-          - {after_s: 0.016, completion: 0.011, target: [-1.283, -0.619]}
-          - {after_s: 0.133, completion: 0.000, target: [-0.797, -2.261]}
+          - {after_s: 0.300, completion: 0.808, target: [1.940, 1.918]}
+          - {after_s: 0.100, completion: 0.000, target: [-0.857, -1.837]}
+          - {after_s: 0.216, completion: 0.133, target: [0.005, -1.708]}
+          - {after_s: 0.016, completion: 0.008, target: [4.234, 2.024]}
+          - {after_s: 0.133, completion: 0.016, target: [-0.808, -1.761]}

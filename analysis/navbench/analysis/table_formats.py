@@ -80,6 +80,7 @@ def display(name: str, table: pd.DataFrame) -> pd.DataFrame:
                 "thesis mean ± std": [
                     f"{r['thesis_mean']:g} ± {r['thesis_std']:g}" for _, r in table.iterrows()
                 ],
+                "ratio": [_num(r["ratio"], 2) if r["n"] else "n/a" for _, r in table.iterrows()],
             }
         )
     if name == "plan_status":

@@ -191,6 +191,7 @@ def table1(tasks: pd.DataFrame, seed: int = stats.SEED) -> pd.DataFrame:
                 "ci_high": s.ci_high,
                 "thesis_mean": thesis_mean,
                 "thesis_std": thesis_std,
+                "ratio": s.mean / thesis_mean if s.n else float("nan"),
             }
         )
     return pd.DataFrame(rows)

@@ -117,11 +117,12 @@ COMMANDS: List[Command] = [
     ),
     Command(
         "scenarios",
-        "generate scenario files from Table 1; show their statistics",
-        args="generate|stats",
+        "generate scenario files from Table 1; show their statistics and the table's conflicts",
+        args="generate|stats|conflicts",
         module="scenarios",
-        readme="scenarios drawn from the thesis's Table 1, and the statistics a file "
-        "realises (`scenarios/README.md`)",
+        readme="scenarios drawn from the thesis's Table 1, the statistics a file realises "
+        "with their ratio to the thesis, and where the table conflicts with itself "
+        "(`scenarios/README.md`)",
     ),
     Command(
         "bench",

@@ -1,10 +1,12 @@
-"""`navbench scenarios generate|stats`: write scenario files from Table 1 and show the
-statistics a scenario file realises next to the thesis's.
+"""`navbench scenarios generate|stats|conflicts`: write scenario files from Table 1, show
+the statistics a scenario file realises next to the thesis's, and where the table
+conflicts with itself.
 
     navbench scenarios generate --all            # rewrite scenarios/
     navbench scenarios generate --preset demo/marking --out x.yaml
     navbench scenarios generate --kind redirected --scene 2 --tasks 50 --seed 7 --out my.yaml
     navbench scenarios stats scenarios/thesis/redirected_scene1.yaml
+    navbench scenarios conflicts                 # where Table 1 cannot hold at once
 """
 
 from __future__ import annotations
@@ -97,8 +99,15 @@ def cmd_stats(args) -> int:
     return 0
 
 
+def cmd_conflicts(args) -> int:
+    from navbench.scenarios import conflicts, model
+
+    print(conflicts.report(model.Params(kind="redirected")))
+    return 0
+
+
 def configure_scenarios(parser) -> None:
-    """`scenarios generate|stats`."""
+    """`scenarios generate|stats|conflicts`."""
     sub = parser.add_subparsers(dest="scenarios_command", required=True, metavar="ACTION")
     gen = sub.add_parser("generate", help="write scenarios drawn from the thesis's Table 1")
     which = gen.add_mutually_exclusive_group()
@@ -133,6 +142,10 @@ def configure_scenarios(parser) -> None:
     stats = sub.add_parser("stats", help="realised mean/std of each Table 1 parameter")
     stats.add_argument("files", nargs="+")
     stats.set_defaults(func=cmd_stats)
+    clash = sub.add_parser(
+        "conflicts", help="where Table 1's means cannot all hold at once, with numbers"
+    )
+    clash.set_defaults(func=cmd_conflicts)
 
 
 CONFIGURE = {"scenarios": configure_scenarios}

@@ -5,7 +5,8 @@ behind the numbers in scenarios/README.md ("Where Table 1 conflicts with itself"
 1. **Timing.** For a task with N >= 1 changes, T = t_first + (the N - 1 gaps) + t_cf, so
    the pooled means obey E[T] = E[t_first] + (E[N] - 1) E[gap] + E[t_cf] exactly (the
    pooled mean gap is the total gap time over the number of gaps, whatever the
-   correlations). Table 1 gives 2.71 s for 3.95 s.
+   correlations). Table 1 gives 2.71 s for 3.95 s. The generator scales the count and the
+   gap by the factor that leaves them and the total equally far from the table.
 2. **Completion.** During a gap the robot gets at most vmax * gap closer to the target,
    so the completion of a change is at most min(1, vmax * gap / d), d the distance when
    that target was set. With the table's gaps and distances this caps the mean
@@ -23,8 +24,6 @@ import numpy as np
 from navbench.scenarios import draws
 from navbench.scenarios.model import TABLE1, Params
 from navbench.scenarios.robot import RobotModel
-
-TIMING = ("first_change_s", "between_changes_s", "num_changes", "change_to_finish_s")
 
 
 def _mean(table, key: str) -> float:
@@ -130,3 +129,53 @@ def completion_triggered(params: Params) -> CompletionTriggered:
         out.append(float(sum(wi * time_to_cover_s(model, di, fraction) for di, wi in zip(d, w))))
     count, last = params.stat("num_changes")[0], params.stat("change_to_finish_s")[0]
     return CompletionTriggered(out[0], out[1], out[0] + (count - 1.0) * out[1] + last)
+
+
+TOLERANCE = 0.15  # the brief's "within 15 % of the thesis's mean"
+
+
+def _percent(value: float, thesis: float) -> str:
+    return f"{100.0 * (value / thesis - 1.0):+.1f} %"
+
+
+def report(params: Params) -> str:
+    """The conflicts with their numbers (`navbench scenarios conflicts`; the block in
+    scenarios/README.md is this text, and a test keeps it so)."""
+    stat = params.stat
+    g = balanced_timing_scale(params.table1 or TABLE1)
+    total = stat("total_time_s")[0]
+    implied = timing_identity_s(params.table1 or TABLE1, g)
+    bounds = completion_bounds(params, g)
+    waited = completion_triggered(params)
+    first, gap = stat("first_change_s")[0], stat("between_changes_s")[0]
+    done = stat("completion_at_change")[0]
+    off_gaps = ["completion"] if bounds["any_pairing"] < (1.0 - TOLERANCE) * done else []
+    waited_rows = (
+        ("first change", waited.first_change_s, first),
+        ("gap", waited.between_changes_s, gap),
+        ("total", waited.total_s, total),
+    )
+    off_waiting = [
+        name for name, value, thesis in waited_rows if abs(value / thesis - 1.0) > TOLERANCE
+    ]
+    lines = [
+        "1. timing: first change + (count - 1) x gap + last change to Finish = total",
+        f"   table: {first:g} + ({stat('num_changes')[0]:g} - 1) x {gap:g} + "
+        f"{stat('change_to_finish_s')[0]:g} = {timing_identity_s(params.table1 or TABLE1):.2f} s"
+        f" against {total:g} s ({_percent(timing_identity_s(params.table1 or TABLE1), total)})",
+        f"   balanced factor on the count and the gap: {g:.4f}: both {_percent(g, 1.0)}, "
+        f"total {implied:.2f} s ({_percent(implied, total)})",
+        "2. completion at a change: the robot closes at most vmax x gap in a gap",
+        f"   mean closing budget {bounds['budget_m']:.3f} m (3 m/s x the generator's "
+        f"{g * gap:.3f} s) against a mean distance of "
+        f"{stat('change_distance_m')[0]:g} m after a change",
+        f"   mean completion at most {bounds['independent']:.3f} (gap and distance drawn "
+        f"apart), {bounds['any_pairing']:.3f} (best pairing) against {done:g}",
+        f"   waiting for {done:g} instead: first change "
+        f"{waited.first_change_s:.2f} s ({first:g}), gap {waited.between_changes_s:.2f} s "
+        f"({gap:g}), total {waited.total_s:.1f} s ({total:g})",
+        f"   rows within 15 %: {8 - len(off_gaps)} of 8 with the table's gaps (off: "
+        f"{', '.join(off_gaps) or 'none'}); {8 - len(off_waiting)} of 8 waiting for "
+        f"completion (off: {', '.join(off_waiting)})",
+    ]
+    return "\n".join(lines)

@@ -1,27 +1,21 @@
-"""Seeded generator of coach scenarios from the thesis's Table 1 (scenarios/README.md).
-
-Distributions (moments matched to Table 1; the std exceeds the mean, so no normal):
+"""Seeded generator of coach scenarios from the thesis's Table 1 (scenarios/README.md,
+"How the tasks are generated", which says which distribution serves which row and why).
 
 * distances (to the goal at Start, after a Change Target): **truncated log-normal** on the
-  distance bounds (default 0.02 m to 8 m), with parameters solved so that the *truncated*
-  distribution has the table's mean and std (a plain log-normal cut at the bounds would
-  lose a third of the std to the cut tail);
-* times (to the first change, between changes): **log-normal** with the table's mean and
-  std;
-* completion rate toward the goal when the target changes (a fraction in (0, 1)):
-  **beta** with the table's mean and std;
-* number of target changes of a redirected task (at least one): **1 + negative binomial**
-  with mean 23 and the table's std, so the total has mean 24 and std 28.
+  distance bounds, solved so that the *truncated* distribution has the table's mean and
+  std (draws.py);
+* times (to the first change, between changes, last change to Finish): **log-normal** in
+  whole 60 Hz frames, solved so that the frames have the table's mean and std;
+* number of target changes (at least one): **1 + negative binomial**.
 
-The two times until Finish in Table 1 are outcomes of a run, not inputs: the statistics
-report them as measured by the analysis, not here.
+Redirected tasks are played against the generator's robot (robot.py, redirect.py): each
+new target is placed from where that robot is when the change comes, and the last one
+where it Finishes the drawn time later. Their once-per-task draws are stratified over the
+file. The count and the gap are scaled by the factor of conflicts.py (Table 1's timing
+rows do not add up); the completion at a change is an outcome, not a draw.
 
-A change happens `after_s` after the previous target. The generator does not know where
-the robot will be then; it assumes the robot has covered the drawn completion fraction of
-the straight line to the current target, and puts the new target the drawn distance from
-there. Every target is feasible: inside the field with a margin, outside both defense
-areas with a clearance, clear of the obstacle robots' places, and within distance bounds
-(draws outside the bounds or without a feasible direction are drawn again).
+Every target is feasible: inside the field with a margin, outside both defense areas with
+a clearance, clear of the obstacle robots' places, and within distance bounds.
 
 Output is YAML written by hand with fixed formatting (3 decimals, mm), so the same seed
 and parameters give identical bytes. The C++ loader (navbench-coach --check) is the

@@ -122,19 +122,22 @@ class FinishBalance:
 
 @dataclass(frozen=True)
 class TaskQuantiles:
-    """Where in their distributions a task's draws fall: its count, first change and
-    last change to Finish, and one quantile per gap (file_quantiles stratifies them)."""
+    """Where in their distributions a task's draws fall: its distance at Start, count,
+    first change and last change to Finish, and one quantile per gap and per distance
+    on leaving a change (file_quantiles stratifies them)."""
 
     start_distance_m: float
     num_changes: float
     first_change_s: float
     change_to_finish_s: float
     gaps: Tuple[float, ...]
+    distances: Tuple[float, ...]  # on leaving each change (the last one's is unused)
 
 
 def file_quantiles(rng, params: Params) -> List[TaskQuantiles]:
     """Stratified quantiles (draws.stratified_quantiles) for a file's redirected tasks:
-    each once-per-task row over the tasks, the gaps over all the file's gaps."""
+    each once-per-task row over the tasks, the gaps and the distances over all the
+    file's gaps and changes."""
     scale = params.resolved_timing_scale()
     mean, std = params.stat("num_changes")
     start_u, count_u, first_u, last_u = (stratified_quantiles(rng, params.tasks) for _ in range(4))
@@ -142,6 +145,7 @@ def file_quantiles(rng, params: Params) -> List[TaskQuantiles]:
         change_count_at(float(u), scale * mean, scale * std, params.max_changes) for u in count_u
     ]
     gap_u = iter(stratified_quantiles(rng, sum(counts) - len(counts)))
+    distance_u = iter(stratified_quantiles(rng, sum(counts)))
     return [
         TaskQuantiles(
             float(start_u[i]),
@@ -149,6 +153,7 @@ def file_quantiles(rng, params: Params) -> List[TaskQuantiles]:
             float(first_u[i]),
             float(last_u[i]),
             tuple(float(next(gap_u)) for _ in range(counts[i] - 1)),
+            tuple(float(next(distance_u)) for _ in range(counts[i])),
         )
         for i in range(params.tasks)
     ]
@@ -203,7 +208,8 @@ def redirected_task(
             d_mean, d_std = params.stat("change_distance_m")
             heading = _heading(run, params)
             bounds = params.change_distance_bounds_m
-            new, _ = feas.point_at(rng, at, d_mean, d_std, bounds, obstacles, heading)
+            u = quantiles.distances[k]
+            new, _ = feas.point_at(rng, at, d_mean, d_std, bounds, obstacles, heading, u)
         done = completion(set_at, current, at)
         shown = round(min(1.0, max(0.0, done if done is not None else 0.0)), 3)
         task.changes.append(Change(after_s_of(frames, frame_s), shown, new))

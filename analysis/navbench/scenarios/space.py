@@ -98,21 +98,51 @@ class Feasibility:
     ) -> Tuple[Vec, float]:
         """A feasible point a log-normal distance from `origin`, in a random direction:
         uniform, or with `heading` = (angle, spread) normal around that angle (rad) for
-        the first half of the directions tried at each distance, uniform after; the first
-        distance tried at `quantile` of its distribution when given (stratified draws)."""
-        for tries in range(2000):
-            if tries == 0 and quantile is not None:
-                distance = bounded_at(quantile, mean, std, bounds)
-            else:
-                distance = draw_bounded(rng, mean, std, bounds)
-            for attempt in range(32):
-                if heading is not None and attempt < 16:
-                    angle = heading[0] + heading[1] * rng.standard_normal()
-                else:
-                    angle = rng.uniform(-math.pi, math.pi)
-                q = mm_point(
-                    (origin[0] + distance * math.cos(angle), origin[1] + distance * math.sin(angle))
-                )
-                if self.target_ok(q, obstacles):
+        the first half of the directions tried at each distance, uniform after.
+
+        With `quantile` (stratified draws) the distance is that quantile's, looked for in
+        every direction and shortened by 5 % at a time only when no direction fits (a
+        fresh draw instead would lose the long distances the field cannot hold, and with
+        them a sixth of the mean); without, a distance with no fitting direction among
+        32 is drawn again."""
+        if quantile is not None:
+            distance = bounded_at(quantile, mean, std, bounds)
+            while distance >= bounds[0]:
+                q = self._any_direction(rng, origin, distance, obstacles, heading)
+                if q is not None:
                     return q, math.dist(origin, q)
+                distance *= 0.95
+        for _ in range(2000):
+            distance = draw_bounded(rng, mean, std, bounds)
+            q = self._random_direction(rng, origin, distance, obstacles, heading)
+            if q is not None:
+                return q, math.dist(origin, q)
         raise GenerationError(f"no feasible target around {origin} in 2000 distance draws")
+
+    def _random_direction(self, rng, origin: Vec, distance: float, obstacles, heading):
+        for attempt in range(32):
+            if heading is not None and attempt < 16:
+                angle = heading[0] + heading[1] * rng.standard_normal()
+            else:
+                angle = rng.uniform(-math.pi, math.pi)
+            q = mm_point(
+                (origin[0] + distance * math.cos(angle), origin[1] + distance * math.sin(angle))
+            )
+            if self.target_ok(q, obstacles):
+                return q
+        return None
+
+    def _any_direction(self, rng, origin: Vec, distance: float, obstacles, heading):
+        """32 random directions, then every degree from a random start."""
+        q = self._random_direction(rng, origin, distance, obstacles, heading)
+        if q is not None:
+            return q
+        offset = rng.uniform(0.0, 2.0 * math.pi)
+        for i in range(360):
+            angle = offset + math.radians(i)
+            q = mm_point(
+                (origin[0] + distance * math.cos(angle), origin[1] + distance * math.sin(angle))
+            )
+            if self.target_ok(q, obstacles):
+                return q
+        return None
