@@ -46,3 +46,10 @@ def test_generate_cli_writes_a_file(tmp_path):
     doc = yaml.safe_load(out.read_text())
     assert doc["name"] == "mine" and doc["seed"] == 5 and len(doc["robots"]) == 12
     assert main(["scenarios", "generate", "--kind", "simple"]) == 1  # no seed: clear error
+
+
+def test_conflicts_cli_prints_both_conflicts(capsys):
+    assert main(["scenarios", "conflicts"]) == 0
+    out = capsys.readouterr().out
+    assert "= 2.71 s against 3.95 s (-31.4 %)" in out
+    assert "7 of 8 with the table's gaps (off: completion)" in out
