@@ -11,8 +11,8 @@ from navbench.scenarios import conflicts, draws, realised, redirect
 from navbench.scenarios.model import Params
 
 # The default robot: 60 Hz frames, a target acts 5 frames after it is issued
-# (ceil(0.08 s * 60) = ceil(4.8)), 3 m/s^2 (0.05 m/s per frame), Finish heard 3 frames
-# after the rule holds (ceil(0.05 s * 60)).
+# (ceil(0.08 s * 60) = ceil(4.8)), 3 m/s^2 (0.05 m/s per frame), Finish heard 9 frames
+# after the rule holds (0.15 s * 60).
 F = 1.0 / 60.0
 
 
@@ -29,9 +29,9 @@ def _by_key(doc):
 
 def test_a_task_already_at_its_target_finishes_after_response_and_latency():
     # frames 0-4: the target is pending; frame 5's step makes it act; frame 6 the rule
-    # holds (at the target, still): Finish heard at 6 + 3 = 9 frames.
+    # holds (at the target, still): Finish heard at 6 + 9 = 15 frames.
     rows = _by_key(_doc({"start": [1.0, 1.0], "target": [1.0, 1.0]}))
-    assert rows["total_time_s"].mean == pytest.approx(9 * F)
+    assert rows["total_time_s"].mean == pytest.approx(15 * F)
     assert rows["start_distance_m"].mean == 0.0
     assert rows["num_changes"].n == 0 and rows["change_to_finish_s"].mean is None
 
@@ -42,7 +42,7 @@ def test_every_statistic_of_a_hand_played_redirected_task():
     # to 7 it accelerates toward (1, 0): 0.05, 0.1, 0.15 m/s, x = 0.3 / 60 = 0.005 m.
     # Frame 8 acts on (0, 0): wanted -sqrt(6 * 0.005) = -0.173 m/s, braking 0.05 per
     # frame gives 0.1 m/s, x = 0.005 + 0.1 / 60; frame 9: within 3 cm, slower than
-    # 0.2 m/s, Finish heard at frame 12: total 12 frames, last change to Finish 9.
+    # 0.2 m/s, Finish heard at frame 9 + 9: total 18 frames, last change to Finish 15.
     task = {
         "start": [0.0, 0.0],
         "target": [1.0, 0.0],
@@ -54,8 +54,8 @@ def test_every_statistic_of_a_hand_played_redirected_task():
     assert rows["num_changes"].mean == 1.0
     assert rows["completion_at_change"].mean == pytest.approx(0.0)
     assert rows["change_distance_m"].mean == pytest.approx(0.0)
-    assert rows["total_time_s"].mean == pytest.approx(12 * F)
-    assert rows["change_to_finish_s"].mean == pytest.approx(9 * F)
+    assert rows["total_time_s"].mean == pytest.approx(18 * F)
+    assert rows["change_to_finish_s"].mean == pytest.approx(15 * F)
     assert rows["start_distance_m"].mean == 1.0
 
 
@@ -145,3 +145,32 @@ def test_the_readme_shows_what_scenarios_conflicts_prints():
 
     readme = (paths.repo_root() / "scenarios" / "README.md").read_text()
     assert "```\n" + conflicts.report(Params(kind="redirected")) + "\n```" in readme
+
+
+def test_file_quantiles_have_one_per_gap_and_distances_longest_first():
+    params = Params(kind="redirected", tasks=20)
+    for q in redirect.file_quantiles(np.random.default_rng(5), params):
+        count = draws.change_count_at(
+            q.num_changes,
+            *(params.resolved_timing_scale() * v for v in params.stat("num_changes")),
+            params.max_changes,
+        )
+        assert len(q.gaps) == count - 1 and len(q.distances) == count
+        assert list(q.distances) == sorted(q.distances, reverse=True)
+
+
+def test_the_last_target_is_finished_within_the_asked_frames_and_no_sooner_than_needed():
+    from navbench.scenarios.robot import ModelRun
+    from navbench.scenarios.space import Feasibility
+
+    params = Params(kind="redirected")
+    run = ModelRun(params.robot_model(), (0.0, 0.0))
+    run.issue((0.0, 0.0))
+    run.advance_to(10)  # at rest on its target
+    target = redirect._last_target(np.random.default_rng(1), run, 40, Feasibility(params), [])
+    took = run.frames_to_finish(target)
+    assert took <= 40
+    # the farthest along its direction: 2 cm further takes longer than asked
+    reach = math.hypot(*target)
+    ux, uy = target[0] / reach, target[1] / reach
+    assert run.frames_to_finish((ux * (reach + 0.02), uy * (reach + 0.02))) > 40

@@ -20,300 +20,300 @@ measured:
         target: [3.263, -1.304]
         timeout_s: 13.7
         changes:
-          - {after_s: 0.083, completion: 0.000, target: [2.110, -2.119]}
-      - start: [2.110, -2.119]
-        target: [1.979, -2.112]
-        timeout_s: 15.2
+          - {after_s: 0.083, completion: 0.000, target: [2.126, -2.134]}
+      - start: [2.126, -2.134]
+        target: [2.033, -2.042]
+        timeout_s: 16.5
         changes:
-          - {after_s: 0.200, completion: 0.178, target: [2.275, -1.066]}
-          - {after_s: 0.033, completion: 0.000, target: [1.421, -2.007]}
-          - {after_s: 0.050, completion: 0.041, target: [1.488, -0.437]}
-          - {after_s: 0.066, completion: 0.011, target: [1.851, -2.106]}
-          - {after_s: 0.016, completion: 0.076, target: [0.641, -0.550]}
-          - {after_s: 0.150, completion: 0.053, target: [2.953, -0.842]}
-          - {after_s: 0.050, completion: 0.000, target: [1.928, -1.948]}
-          - {after_s: 0.033, completion: 0.000, target: [2.496, -1.982]}
-          - {after_s: 0.066, completion: 0.000, target: [1.627, -1.809]}
-      - start: [1.627, -1.809]
-        target: [1.662, -1.028]
-        timeout_s: 19.8
+          - {after_s: 0.200, completion: 0.178, target: [-0.083, -2.007]}
+          - {after_s: 0.033, completion: 0.005, target: [2.463, -0.079]}
+          - {after_s: 0.050, completion: 0.008, target: [0.337, -1.793]}
+          - {after_s: 0.066, completion: 0.021, target: [1.537, -0.522]}
+          - {after_s: 0.016, completion: 0.007, target: [0.971, -2.038]}
+          - {after_s: 0.150, completion: 0.094, target: [1.391, -2.390]}
+          - {after_s: 0.050, completion: 0.031, target: [1.455, -1.445]}
+          - {after_s: 0.033, completion: 0.050, target: [1.956, -1.814]}
+          - {after_s: 0.066, completion: 0.000, target: [1.552, -1.822]}
+      - start: [1.552, -1.822]
+        target: [2.136, -1.302]
+        timeout_s: 20.3
         changes:
-          - {after_s: 0.033, completion: 0.000, target: [0.952, -2.544]}
-          - {after_s: 0.133, completion: 0.000, target: [-0.601, 0.103]}
-          - {after_s: 0.066, completion: 0.001, target: [1.559, -1.827]}
-      - start: [1.559, -1.827]
-        target: [1.637, -1.859]
-        timeout_s: 46.6
+          - {after_s: 0.033, completion: 0.000, target: [1.693, 1.314]}
+          - {after_s: 0.133, completion: 0.003, target: [-0.667, 0.096]}
+          - {after_s: 0.066, completion: 0.004, target: [1.554, -1.691]}
+      - start: [1.554, -1.691]
+        target: [1.632, -1.723]
+        timeout_s: 40.1
         changes:
-          - {after_s: 0.016, completion: 0.000, target: [2.431, -1.990]}
-          - {after_s: 0.166, completion: 0.020, target: [-0.561, 2.043]}
-          - {after_s: 0.200, completion: 0.000, target: [0.901, -2.092]}
-          - {after_s: 0.300, completion: 0.000, target: [2.483, -1.665]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.029, 0.269]}
-          - {after_s: 0.016, completion: 0.002, target: [0.991, -1.045]}
-          - {after_s: 0.033, completion: 0.012, target: [1.242, -2.620]}
-          - {after_s: 0.266, completion: 0.095, target: [1.208, -1.569]}
-          - {after_s: 0.033, completion: 0.003, target: [2.725, -0.556]}
-          - {after_s: 0.133, completion: 0.000, target: [-0.728, -2.242]}
-          - {after_s: 0.016, completion: 0.004, target: [-0.067, -0.587]}
-          - {after_s: 0.050, completion: 0.000, target: [2.038, -1.624]}
-          - {after_s: 0.316, completion: 0.000, target: [0.570, -1.727]}
-          - {after_s: 0.083, completion: 0.000, target: [1.593, -0.997]}
-          - {after_s: 0.066, completion: 0.018, target: [0.956, -2.052]}
-          - {after_s: 0.133, completion: 0.000, target: [0.086, -0.479]}
-          - {after_s: 0.033, completion: 0.004, target: [2.367, -2.017]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.220, -0.175]}
-          - {after_s: 0.016, completion: 0.002, target: [1.327, -1.360]}
-          - {after_s: 0.066, completion: 0.032, target: [1.489, -2.429]}
-          - {after_s: 0.150, completion: 0.000, target: [1.373, -1.521]}
-          - {after_s: 0.133, completion: 0.070, target: [0.805, 0.719]}
-          - {after_s: 0.050, completion: 0.006, target: [0.159, 0.432]}
-          - {after_s: 0.083, completion: 0.014, target: [1.222, -1.451]}
-          - {after_s: 0.100, completion: 0.247, target: [0.867, -1.841]}
-          - {after_s: 0.133, completion: 0.000, target: [1.140, -1.739]}
-          - {after_s: 0.650, completion: 0.487, target: [-1.303, 0.668]}
-          - {after_s: 0.016, completion: 0.000, target: [0.627, -2.127]}
-          - {after_s: 0.100, completion: 0.031, target: [0.867, -1.324]}
-          - {after_s: 0.033, completion: 0.000, target: [1.061, -1.303]}
-          - {after_s: 0.016, completion: 0.000, target: [2.493, 0.800]}
-          - {after_s: 0.733, completion: 0.100, target: [1.717, -2.363]}
-          - {after_s: 0.050, completion: 0.000, target: [0.260, 2.683]}
-          - {after_s: 0.116, completion: 0.031, target: [0.772, -1.295]}
-          - {after_s: 1.666, completion: 0.970, target: [1.448, -2.012]}
-          - {after_s: 0.100, completion: 0.010, target: [-3.859, 1.670]}
-          - {after_s: 0.100, completion: 0.000, target: [1.525, -2.282]}
-          - {after_s: 0.050, completion: 0.010, target: [-2.805, 0.637]}
-          - {after_s: 0.033, completion: 0.000, target: [0.813, -1.439]}
-          - {after_s: 0.033, completion: 0.053, target: [1.033, -1.587]}
-          - {after_s: 0.016, completion: 0.009, target: [1.632, -0.867]}
-          - {after_s: 0.066, completion: 0.000, target: [0.393, -1.697]}
-          - {after_s: 0.050, completion: 0.004, target: [1.561, -2.345]}
-          - {after_s: 0.016, completion: 0.003, target: [0.812, -1.418]}
-          - {after_s: 0.033, completion: 0.093, target: [0.955, -1.132]}
-          - {after_s: 0.016, completion: 0.000, target: [1.625, 1.828]}
-          - {after_s: 0.150, completion: 0.000, target: [0.968, -1.049]}
-          - {after_s: 0.033, completion: 0.019, target: [1.424, -2.386]}
-          - {after_s: 0.200, completion: 0.000, target: [1.086, -0.157]}
-          - {after_s: 0.050, completion: 0.004, target: [2.106, -0.943]}
-          - {after_s: 0.033, completion: 0.011, target: [-0.293, -2.233]}
-          - {after_s: 0.033, completion: 0.000, target: [0.875, -1.545]}
-          - {after_s: 0.133, completion: 0.000, target: [0.823, -1.657]}
-          - {after_s: 0.016, completion: 0.000, target: [1.935, -1.292]}
-          - {after_s: 0.016, completion: 0.005, target: [1.062, -1.770]}
-          - {after_s: 0.283, completion: 0.350, target: [1.817, 0.799]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.542, -2.091]}
-          - {after_s: 0.083, completion: 0.012, target: [0.878, -1.893]}
-          - {after_s: 0.066, completion: 0.171, target: [0.564, -1.472]}
-          - {after_s: 0.366, completion: 0.006, target: [0.640, -2.134]}
-          - {after_s: 0.033, completion: 0.059, target: [-0.544, 1.394]}
-          - {after_s: 0.016, completion: 0.001, target: [1.084, -1.578]}
-          - {after_s: 0.083, completion: 0.000, target: [-1.631, -1.140]}
-          - {after_s: 0.500, completion: 0.221, target: [0.219, -1.656]}
-          - {after_s: 0.033, completion: 0.062, target: [0.369, -1.299]}
-          - {after_s: 0.333, completion: 0.000, target: [4.184, 2.394]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.476, -1.271]}
-          - {after_s: 0.016, completion: 0.072, target: [2.389, -1.535]}
-          - {after_s: 0.066, completion: 0.000, target: [0.601, -0.670]}
-          - {after_s: 0.050, completion: 0.000, target: [-1.881, -0.857]}
-          - {after_s: 0.050, completion: 0.025, target: [-1.405, -0.542]}
-          - {after_s: 0.016, completion: 0.011, target: [-0.422, -2.017]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.721, -0.754]}
-          - {after_s: 0.100, completion: 0.141, target: [-0.122, -1.075]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.704, -2.725]}
-          - {after_s: 0.133, completion: 0.000, target: [-1.154, -1.280]}
-          - {after_s: 0.083, completion: 0.040, target: [0.078, -1.036]}
-          - {after_s: 0.166, completion: 0.000, target: [-0.007, -0.540]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.980, -0.791]}
-          - {after_s: 0.016, completion: 0.032, target: [-3.295, 0.796]}
-          - {after_s: 0.250, completion: 0.045, target: [-0.428, -1.059]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.146, -0.959]}
-          - {after_s: 0.183, completion: 0.014, target: [-2.852, -0.638]}
-          - {after_s: 0.233, completion: 0.112, target: [0.043, -1.415]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.474, -0.272]}
-          - {after_s: 0.066, completion: 0.090, target: [-0.478, 2.466]}
-          - {after_s: 0.083, completion: 0.000, target: [-1.353, -0.057]}
-          - {after_s: 0.033, completion: 0.004, target: [1.999, 2.251]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.102, 0.359]}
-          - {after_s: 0.083, completion: 0.000, target: [4.222, 2.298]}
-          - {after_s: 0.283, completion: 0.000, target: [-2.157, -0.290]}
-      - start: [-2.157, -0.290]
-        target: [-2.115, -0.260]
-        timeout_s: 34.3
+          - {after_s: 0.016, completion: 0.000, target: [-3.867, 2.700]}
+          - {after_s: 0.166, completion: 0.001, target: [-4.093, 2.222]}
+          - {after_s: 0.200, completion: 0.015, target: [-4.032, -1.892]}
+          - {after_s: 0.300, completion: 0.056, target: [-1.423, 2.286]}
+          - {after_s: 0.033, completion: 0.008, target: [-1.113, 2.380]}
+          - {after_s: 0.016, completion: 0.004, target: [-3.171, -0.702]}
+          - {after_s: 0.033, completion: 0.013, target: [2.631, 2.333]}
+          - {after_s: 0.266, completion: 0.000, target: [2.058, 1.988]}
+          - {after_s: 0.033, completion: 0.002, target: [3.933, -1.284]}
+          - {after_s: 0.133, completion: 0.000, target: [-0.379, 2.081]}
+          - {after_s: 0.016, completion: 0.005, target: [-2.689, -0.098]}
+          - {after_s: 0.050, completion: 0.015, target: [-2.586, -0.375]}
+          - {after_s: 0.316, completion: 0.125, target: [-0.124, 2.074]}
+          - {after_s: 0.083, completion: 0.023, target: [2.486, -1.785]}
+          - {after_s: 0.066, completion: 0.000, target: [1.431, -2.734]}
+          - {after_s: 0.133, completion: 0.000, target: [0.917, 1.608]}
+          - {after_s: 0.033, completion: 0.000, target: [1.404, -2.252]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.611, 0.702]}
+          - {after_s: 0.016, completion: 0.009, target: [1.921, -0.956]}
+          - {after_s: 0.066, completion: 0.000, target: [1.520, 0.535]}
+          - {after_s: 0.150, completion: 0.000, target: [-2.724, 0.134]}
+          - {after_s: 0.133, completion: 0.040, target: [-0.474, 1.605]}
+          - {after_s: 0.050, completion: 0.014, target: [-1.150, -2.141]}
+          - {after_s: 0.083, completion: 0.000, target: [-2.548, -0.938]}
+          - {after_s: 0.100, completion: 0.022, target: [0.778, -0.810]}
+          - {after_s: 0.133, completion: 0.000, target: [0.005, 1.345]}
+          - {after_s: 0.650, completion: 0.196, target: [-0.840, 2.064]}
+          - {after_s: 0.016, completion: 0.013, target: [-2.526, -0.374]}
+          - {after_s: 0.100, completion: 0.000, target: [0.464, -0.143]}
+          - {after_s: 0.033, completion: 0.004, target: [0.575, 0.192]}
+          - {after_s: 0.016, completion: 0.005, target: [-2.213, 1.126]}
+          - {after_s: 0.733, completion: 0.101, target: [-1.151, 2.537]}
+          - {after_s: 0.050, completion: 0.030, target: [-2.192, 0.935]}
+          - {after_s: 0.116, completion: 0.090, target: [-1.924, 0.419]}
+          - {after_s: 1.666, completion: 0.874, target: [-3.052, 0.029]}
+          - {after_s: 0.100, completion: 0.000, target: [-3.063, 0.197]}
+          - {after_s: 0.100, completion: 0.020, target: [-2.690, 1.248]}
+          - {after_s: 0.050, completion: 0.025, target: [-2.859, 0.996]}
+          - {after_s: 0.033, completion: 0.020, target: [-1.577, 1.360]}
+          - {after_s: 0.033, completion: 0.003, target: [-1.187, -0.270]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.771, 1.028]}
+          - {after_s: 0.066, completion: 0.060, target: [-2.630, 1.212]}
+          - {after_s: 0.050, completion: 0.045, target: [-1.628, -0.386]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.812, -0.111]}
+          - {after_s: 0.033, completion: 0.008, target: [-2.404, -0.383]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.729, 1.207]}
+          - {after_s: 0.150, completion: 0.183, target: [-2.952, 1.187]}
+          - {after_s: 0.033, completion: 0.049, target: [-1.453, 0.927]}
+          - {after_s: 0.200, completion: 0.000, target: [-2.197, 0.067]}
+          - {after_s: 0.050, completion: 0.000, target: [-3.301, 0.670]}
+          - {after_s: 0.033, completion: 0.011, target: [-2.554, 0.141]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.958, 0.484]}
+          - {after_s: 0.133, completion: 0.000, target: [-2.947, 0.372]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.405, 0.366]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.997, 0.855]}
+          - {after_s: 0.283, completion: 0.000, target: [-3.086, 0.601]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.237, 0.673]}
+          - {after_s: 0.083, completion: 0.051, target: [-2.022, 1.009]}
+          - {after_s: 0.066, completion: 0.065, target: [-2.026, 0.889]}
+          - {after_s: 0.366, completion: 0.687, target: [-2.400, 1.446]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.039, 1.452]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.626, 1.155]}
+          - {after_s: 0.083, completion: 0.000, target: [-1.631, 0.670]}
+          - {after_s: 0.500, completion: 0.830, target: [-1.738, 1.218]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.514, 1.150]}
+          - {after_s: 0.333, completion: 0.105, target: [-1.081, 0.681]}
+          - {after_s: 0.033, completion: 0.019, target: [-1.388, 0.309]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.893, 1.035]}
+          - {after_s: 0.066, completion: 0.021, target: [-1.953, 0.812]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.334, 1.248]}
+          - {after_s: 0.050, completion: 0.076, target: [-1.421, 0.445]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.176, 0.587]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.327, 0.546]}
+          - {after_s: 0.100, completion: 0.000, target: [-1.261, 0.649]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.140, 0.829]}
+          - {after_s: 0.133, completion: 0.021, target: [-1.745, 1.158]}
+          - {after_s: 0.083, completion: 0.000, target: [-1.577, 1.301]}
+          - {after_s: 0.166, completion: 0.000, target: [-1.363, 1.360]}
+          - {after_s: 0.033, completion: 0.030, target: [-1.504, 0.757]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.472, 0.755]}
+          - {after_s: 0.250, completion: 0.000, target: [-1.294, 1.390]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.190, 0.918]}
+          - {after_s: 0.183, completion: 0.059, target: [-1.313, 1.287]}
+          - {after_s: 0.233, completion: 0.000, target: [-1.195, 0.817]}
+          - {after_s: 0.016, completion: 0.010, target: [-1.168, 0.847]}
+          - {after_s: 0.066, completion: 0.020, target: [-1.549, 1.045]}
+          - {after_s: 0.083, completion: 0.000, target: [-1.434, 1.147]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.290, 0.868]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.244, 0.951]}
+          - {after_s: 0.083, completion: 0.000, target: [-1.211, 1.072]}
+          - {after_s: 0.283, completion: 0.424, target: [-0.809, 0.970]}
+      - start: [-0.809, 0.970]
+        target: [-0.763, 0.993]
+        timeout_s: 34.6
         changes:
-          - {after_s: 0.050, completion: 0.000, target: [-2.068, -0.138]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.944, -0.880]}
-          - {after_s: 0.183, completion: 0.011, target: [-3.274, 0.784]}
-          - {after_s: 0.066, completion: 0.000, target: [1.468, -2.498]}
-          - {after_s: 0.050, completion: 0.005, target: [-2.574, -0.031]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.910, -0.286]}
-          - {after_s: 0.016, completion: 0.005, target: [-0.811, 0.586]}
-          - {after_s: 0.216, completion: 0.022, target: [-2.334, -0.759]}
-          - {after_s: 0.050, completion: 0.000, target: [-2.603, -0.496]}
-          - {after_s: 0.100, completion: 0.000, target: [-1.814, -1.793]}
-          - {after_s: 0.033, completion: 0.000, target: [-2.019, 0.041]}
-          - {after_s: 0.033, completion: 0.000, target: [1.812, -0.784]}
-          - {after_s: 0.033, completion: 0.003, target: [2.729, 0.362]}
-          - {after_s: 0.016, completion: 0.001, target: [1.328, 0.881]}
-          - {after_s: 0.083, completion: 0.007, target: [-1.965, 0.032]}
-          - {after_s: 0.083, completion: 0.000, target: [-2.457, -0.871]}
-          - {after_s: 0.116, completion: 0.000, target: [-1.914, -0.910]}
-          - {after_s: 0.050, completion: 0.000, target: [-3.962, 1.996]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.851, 0.048]}
-          - {after_s: 0.066, completion: 0.000, target: [-1.612, -0.476]}
-          - {after_s: 0.233, completion: 0.011, target: [-1.088, 0.504]}
-          - {after_s: 0.100, completion: 0.000, target: [-0.242, -0.788]}
-          - {after_s: 0.166, completion: 0.056, target: [-2.491, -0.156]}
-          - {after_s: 0.083, completion: 0.000, target: [3.599, 2.617]}
-          - {after_s: 0.083, completion: 0.007, target: [-1.265, -0.735]}
-          - {after_s: 0.416, completion: 0.607, target: [-1.474, -0.258]}
-          - {after_s: 0.250, completion: 0.000, target: [-1.246, -0.768]}
-      - start: [-1.246, -0.768]
-        target: [-1.218, -0.570]
-        timeout_s: 36.8
+          - {after_s: 0.050, completion: 0.000, target: [3.855, -2.736]}
+          - {after_s: 0.016, completion: 0.000, target: [3.546, 2.678]}
+          - {after_s: 0.183, completion: 0.009, target: [-3.287, -2.379]}
+          - {after_s: 0.066, completion: 0.000, target: [3.008, 1.110]}
+          - {after_s: 0.050, completion: 0.009, target: [2.314, 2.679]}
+          - {after_s: 0.016, completion: 0.003, target: [-0.745, -2.187]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.249, 1.221]}
+          - {after_s: 0.216, completion: 0.000, target: [-1.830, 1.944]}
+          - {after_s: 0.050, completion: 0.000, target: [0.856, 0.452]}
+          - {after_s: 0.100, completion: 0.000, target: [-1.820, 0.385]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.557, 1.108]}
+          - {after_s: 0.033, completion: 0.000, target: [0.252, 0.616]}
+          - {after_s: 0.033, completion: 0.005, target: [-0.883, 1.811]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.429, 0.273]}
+          - {after_s: 0.083, completion: 0.000, target: [-0.350, 1.666]}
+          - {after_s: 0.083, completion: 0.000, target: [-0.386, 1.659]}
+          - {after_s: 0.116, completion: 0.000, target: [-1.093, 1.192]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.342, 0.525]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.365, 1.549]}
+          - {after_s: 0.066, completion: 0.049, target: [-0.389, 0.683]}
+          - {after_s: 0.233, completion: 0.000, target: [-0.786, 1.394]}
+          - {after_s: 0.100, completion: 0.000, target: [-0.787, 0.950]}
+          - {after_s: 0.166, completion: 0.064, target: [-0.480, 1.513]}
+          - {after_s: 0.083, completion: 0.000, target: [-0.743, 1.375]}
+          - {after_s: 0.083, completion: 0.045, target: [-0.739, 1.138]}
+          - {after_s: 0.416, completion: 0.974, target: [-0.852, 0.975]}
+          - {after_s: 0.250, completion: 0.178, target: [-0.823, 0.998]}
+      - start: [-0.823, 0.998]
+        target: [-0.669, 1.125]
+        timeout_s: 34.9
         changes:
-          - {after_s: 0.016, completion: 0.000, target: [-0.399, -0.869]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.974, 0.000]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.341, -0.825]}
-          - {after_s: 0.466, completion: 0.982, target: [-0.667, -0.654]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.165, -1.272]}
-          - {after_s: 0.316, completion: 0.173, target: [-2.166, -1.877]}
-          - {after_s: 0.400, completion: 0.201, target: [3.733, 2.392]}
-          - {after_s: 1.083, completion: 0.008, target: [-1.201, -0.769]}
-          - {after_s: 0.066, completion: 0.049, target: [-0.787, -1.404]}
-          - {after_s: 0.116, completion: 0.518, target: [-0.601, -1.361]}
-          - {after_s: 0.050, completion: 0.197, target: [-2.717, -2.572]}
-          - {after_s: 0.166, completion: 0.000, target: [-0.461, 1.129]}
-          - {after_s: 0.050, completion: 0.012, target: [-2.325, 1.888]}
-          - {after_s: 0.266, completion: 0.026, target: [0.261, -1.236]}
-          - {after_s: 0.050, completion: 0.000, target: [-0.467, -0.545]}
-          - {after_s: 0.150, completion: 0.422, target: [0.324, 0.763]}
-          - {after_s: 0.100, completion: 0.047, target: [0.178, -1.899]}
-          - {after_s: 0.083, completion: 0.000, target: [0.751, -0.154]}
-          - {after_s: 0.116, completion: 0.023, target: [-0.954, -0.219]}
-          - {after_s: 0.066, completion: 0.011, target: [0.033, -0.321]}
-          - {after_s: 0.050, completion: 0.037, target: [-0.163, -0.836]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.910, 0.532]}
-          - {after_s: 0.183, completion: 0.018, target: [-2.467, -2.285]}
-          - {after_s: 0.050, completion: 0.000, target: [-0.842, -0.570]}
-          - {after_s: 0.083, completion: 0.000, target: [-0.395, -1.178]}
-          - {after_s: 0.216, completion: 0.000, target: [3.897, 2.661]}
-          - {after_s: 0.033, completion: 0.000, target: [0.014, 0.022]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.070, -0.515]}
-          - {after_s: 0.116, completion: 0.047, target: [2.904, -2.100]}
-          - {after_s: 0.450, completion: 0.035, target: [0.304, -0.284]}
-          - {after_s: 0.016, completion: 0.014, target: [-0.335, -0.179]}
-          - {after_s: 0.866, completion: 0.380, target: [0.597, -2.115]}
-          - {after_s: 0.033, completion: 0.000, target: [0.372, -2.566]}
-          - {after_s: 0.116, completion: 0.000, target: [1.204, 1.424]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.456, -0.088]}
-          - {after_s: 0.233, completion: 0.104, target: [4.248, 2.567]}
-          - {after_s: 0.066, completion: 0.000, target: [-0.700, -0.127]}
-      - start: [-0.700, -0.127]
-        target: [-0.699, -0.156]
+          - {after_s: 0.016, completion: 0.000, target: [4.186, -2.693]}
+          - {after_s: 0.033, completion: 0.000, target: [3.509, -2.737]}
+          - {after_s: 0.016, completion: 0.000, target: [3.557, -1.679]}
+          - {after_s: 0.466, completion: 0.058, target: [3.335, 1.761]}
+          - {after_s: 0.033, completion: 0.008, target: [-3.500, 2.693]}
+          - {after_s: 0.316, completion: 0.000, target: [2.268, 2.370]}
+          - {after_s: 0.400, completion: 0.095, target: [-1.583, -1.566]}
+          - {after_s: 1.083, completion: 0.000, target: [-1.880, -0.096]}
+          - {after_s: 0.066, completion: 0.036, target: [0.603, -2.065]}
+          - {after_s: 0.116, completion: 0.057, target: [-0.318, 2.359]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.399, -2.062]}
+          - {after_s: 0.166, completion: 0.126, target: [2.040, -0.399]}
+          - {after_s: 0.050, completion: 0.000, target: [1.677, 0.015]}
+          - {after_s: 0.266, completion: 0.000, target: [-1.683, -1.446]}
+          - {after_s: 0.050, completion: 0.026, target: [1.079, -0.262]}
+          - {after_s: 0.150, completion: 0.000, target: [-0.603, 0.332]}
+          - {after_s: 0.100, completion: 0.000, target: [-1.221, -1.842]}
+          - {after_s: 0.083, completion: 0.034, target: [-0.550, -2.218]}
+          - {after_s: 0.116, completion: 0.084, target: [-1.054, -0.420]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.631, -0.271]}
+          - {after_s: 0.050, completion: 0.000, target: [0.156, -2.033]}
+          - {after_s: 0.033, completion: 0.021, target: [0.156, -0.728]}
+          - {after_s: 0.183, completion: 0.000, target: [0.325, -1.736]}
+          - {after_s: 0.050, completion: 0.002, target: [-1.138, -1.357]}
+          - {after_s: 0.083, completion: 0.000, target: [-0.946, -1.086]}
+          - {after_s: 0.216, completion: 0.000, target: [-0.848, -2.173]}
+          - {after_s: 0.033, completion: 0.007, target: [-1.094, -1.505]}
+          - {after_s: 0.033, completion: 0.026, target: [-1.015, -1.417]}
+          - {after_s: 0.116, completion: 0.130, target: [-0.274, -2.064]}
+          - {after_s: 0.450, completion: 0.000, target: [-0.313, -1.698]}
+          - {after_s: 0.016, completion: 0.001, target: [-0.341, -1.490]}
+          - {after_s: 0.866, completion: 0.959, target: [-0.549, -1.868]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.467, -1.792]}
+          - {after_s: 0.116, completion: 0.014, target: [-0.523, -1.519]}
+          - {after_s: 0.016, completion: 0.012, target: [-0.504, -1.546]}
+          - {after_s: 0.233, completion: 0.503, target: [-0.368, -1.388]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.532, -1.535]}
+      - start: [-0.532, -1.535]
+        target: [-0.521, -1.508]
+        timeout_s: 32.7
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [3.299, 2.144]}
+          - {after_s: 0.066, completion: 0.000, target: [-3.504, 2.258]}
+          - {after_s: 0.350, completion: 0.026, target: [-0.009, 2.478]}
+          - {after_s: 0.083, completion: 0.017, target: [3.037, -1.755]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.730, 0.934]}
+          - {after_s: 0.050, completion: 0.018, target: [-2.959, -2.634]}
+          - {after_s: 0.066, completion: 0.000, target: [1.846, -0.532]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.081, 0.604]}
+          - {after_s: 0.183, completion: 0.106, target: [-2.496, 0.395]}
+          - {after_s: 0.033, completion: 0.023, target: [-2.767, -1.786]}
+          - {after_s: 0.050, completion: 0.006, target: [-2.491, -2.139]}
+          - {after_s: 0.116, completion: 0.000, target: [-0.203, 1.124]}
+          - {after_s: 0.100, completion: 0.021, target: [-0.710, 1.096]}
+          - {after_s: 0.050, completion: 0.021, target: [0.114, 0.436]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.509, 1.010]}
+          - {after_s: 0.083, completion: 0.073, target: [0.127, 0.014]}
+          - {after_s: 0.116, completion: 0.000, target: [0.035, -0.520]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.539, -0.935]}
+          - {after_s: 0.150, completion: 0.000, target: [-0.862, -1.191]}
+          - {after_s: 0.066, completion: 0.000, target: [-1.425, 1.401]}
+          - {after_s: 0.033, completion: 0.023, target: [-2.147, 1.201]}
+          - {after_s: 0.100, completion: 0.076, target: [-0.474, -0.286]}
+          - {after_s: 0.183, completion: 0.000, target: [-1.900, 1.513]}
+          - {after_s: 0.066, completion: 0.051, target: [-1.182, 1.447]}
+          - {after_s: 0.100, completion: 0.062, target: [-1.221, -0.456]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.659, 0.905]}
+          - {after_s: 0.050, completion: 0.013, target: [-2.568, 0.975]}
+          - {after_s: 0.050, completion: 0.017, target: [-0.775, 0.776]}
+          - {after_s: 0.383, completion: 0.130, target: [-1.169, 0.197]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.230, 1.404]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.046, 0.464]}
+          - {after_s: 0.100, completion: 0.000, target: [-1.958, 0.535]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.361, 0.323]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.653, 1.288]}
+          - {after_s: 0.200, completion: 0.160, target: [-1.575, 1.658]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.501, 1.007]}
+          - {after_s: 0.116, completion: 0.156, target: [-0.912, 1.660]}
+          - {after_s: 0.050, completion: 0.034, target: [-0.617, 0.709]}
+          - {after_s: 0.083, completion: 0.081, target: [-0.619, 0.707]}
+          - {after_s: 0.050, completion: 0.040, target: [-0.721, 1.528]}
+          - {after_s: 0.016, completion: 0.014, target: [-0.697, 1.514]}
+          - {after_s: 0.033, completion: 0.022, target: [-1.160, 1.159]}
+          - {after_s: 0.583, completion: 0.000, target: [-0.914, 0.949]}
+          - {after_s: 0.100, completion: 0.170, target: [-0.467, 1.300]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.460, 1.162]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.964, 0.956]}
+          - {after_s: 0.016, completion: 0.044, target: [-0.751, 0.866]}
+          - {after_s: 0.050, completion: 0.018, target: [-0.787, 0.861]}
+          - {after_s: 0.116, completion: 0.069, target: [-1.144, 1.103]}
+          - {after_s: 0.166, completion: 0.182, target: [-0.944, 0.787]}
+          - {after_s: 0.050, completion: 0.046, target: [-0.972, 0.780]}
+          - {after_s: 0.033, completion: 0.016, target: [-0.926, 1.119]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.044, 1.121]}
+          - {after_s: 0.150, completion: 0.000, target: [-1.097, 0.971]}
+      - start: [-1.097, 0.971]
+        target: [-0.688, 0.727]
         timeout_s: 33.2
         changes:
-          - {after_s: 0.016, completion: 0.000, target: [0.590, 0.241]}
-          - {after_s: 0.066, completion: 0.000, target: [-2.103, -0.382]}
-          - {after_s: 0.350, completion: 0.038, target: [0.023, -2.082]}
-          - {after_s: 0.083, completion: 0.000, target: [0.296, -0.174]}
-          - {after_s: 0.016, completion: 0.000, target: [-3.040, -0.584]}
-          - {after_s: 0.050, completion: 0.018, target: [-0.729, -0.416]}
-          - {after_s: 0.066, completion: 0.000, target: [0.386, 0.015]}
-          - {after_s: 0.016, completion: 0.000, target: [0.150, -0.105]}
-          - {after_s: 0.183, completion: 0.000, target: [-1.358, -0.064]}
-          - {after_s: 0.033, completion: 0.000, target: [0.035, -0.980]}
-          - {after_s: 0.050, completion: 0.004, target: [-0.524, -0.077]}
-          - {after_s: 0.116, completion: 0.000, target: [-1.253, -0.449]}
-          - {after_s: 0.100, completion: 0.000, target: [-1.355, -0.698]}
-          - {after_s: 0.050, completion: 0.000, target: [-0.922, 0.563]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.422, -0.033]}
-          - {after_s: 0.083, completion: 0.000, target: [-1.002, -0.230]}
-          - {after_s: 0.116, completion: 0.000, target: [2.888, -0.951]}
-          - {after_s: 0.033, completion: 0.001, target: [-0.993, -0.594]}
-          - {after_s: 0.150, completion: 0.000, target: [-0.727, -0.188]}
-          - {after_s: 0.066, completion: 0.006, target: [-1.120, -0.564]}
-          - {after_s: 0.033, completion: 0.011, target: [3.596, 1.226]}
-          - {after_s: 0.100, completion: 0.002, target: [-1.086, -0.382]}
-          - {after_s: 0.183, completion: 0.000, target: [-2.138, -1.537]}
-          - {after_s: 0.066, completion: 0.002, target: [-0.622, -0.231]}
-          - {after_s: 0.100, completion: 0.000, target: [0.680, -0.481]}
-          - {after_s: 0.033, completion: 0.000, target: [0.596, -0.596]}
-          - {after_s: 0.050, completion: 0.000, target: [-0.804, -1.837]}
-          - {after_s: 0.050, completion: 0.002, target: [-0.264, 0.099]}
-          - {after_s: 0.383, completion: 0.194, target: [-3.703, -1.226]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.786, -1.046]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.507, -0.424]}
-          - {after_s: 0.100, completion: 0.118, target: [0.137, -0.164]}
-          - {after_s: 0.050, completion: 0.057, target: [-1.277, -0.241]}
-          - {after_s: 0.050, completion: 0.000, target: [-2.698, -0.317]}
-          - {after_s: 0.200, completion: 0.000, target: [-1.168, -0.059]}
-          - {after_s: 0.066, completion: 0.000, target: [-1.755, 2.171]}
-          - {after_s: 0.116, completion: 0.008, target: [-0.417, -0.256]}
-          - {after_s: 0.050, completion: 0.000, target: [0.535, -0.704]}
-          - {after_s: 0.083, completion: 0.000, target: [-0.284, -2.038]}
-          - {after_s: 0.050, completion: 0.000, target: [2.082, -0.783]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.462, -1.009]}
-          - {after_s: 0.033, completion: 0.000, target: [0.136, -0.243]}
-          - {after_s: 0.583, completion: 0.687, target: [0.021, -0.600]}
-          - {after_s: 0.100, completion: 0.075, target: [-3.474, -1.201]}
-          - {after_s: 0.016, completion: 0.000, target: [0.268, -0.393]}
-          - {after_s: 0.016, completion: 0.050, target: [-0.213, -0.011]}
-          - {after_s: 0.016, completion: 0.000, target: [-4.065, 2.630]}
-          - {after_s: 0.050, completion: 0.000, target: [-0.185, -0.368]}
-          - {after_s: 0.116, completion: 0.000, target: [-0.698, -0.215]}
-          - {after_s: 0.166, completion: 0.000, target: [1.238, 0.159]}
-          - {after_s: 0.050, completion: 0.000, target: [1.699, 1.116]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.492, -0.723]}
-          - {after_s: 0.033, completion: 0.017, target: [-0.310, 0.906]}
-          - {after_s: 0.150, completion: 0.003, target: [0.056, -0.363]}
-      - start: [0.056, -0.363]
-        target: [0.142, 0.105]
-        timeout_s: 29.4
+          - {after_s: 0.016, completion: 0.000, target: [4.138, -2.397]}
+          - {after_s: 0.083, completion: 0.000, target: [4.046, -2.485]}
+          - {after_s: 0.116, completion: 0.005, target: [3.789, 1.988]}
+          - {after_s: 0.016, completion: 0.001, target: [-1.102, 2.623]}
+          - {after_s: 0.266, completion: 0.000, target: [-1.426, 2.474]}
+          - {after_s: 0.066, completion: 0.007, target: [0.219, -0.137]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.677, -0.370]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.949, 0.298]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.682, 0.369]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.468, 1.163]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.328, 0.715]}
+          - {after_s: 0.083, completion: 0.003, target: [-0.414, 0.777]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.101, 0.994]}
+          - {after_s: 0.200, completion: 0.000, target: [-0.796, 1.070]}
+      - start: [-0.796, 1.070]
+        target: [0.377, -2.217]
+        timeout_s: 22.3
         changes:
-          - {after_s: 0.016, completion: 0.000, target: [4.158, 2.617]}
-          - {after_s: 0.083, completion: 0.000, target: [0.090, -0.268]}
-          - {after_s: 0.116, completion: 0.245, target: [1.612, -0.142]}
-          - {after_s: 0.016, completion: 0.003, target: [-0.574, -0.401]}
-          - {after_s: 0.266, completion: 0.000, target: [1.458, -1.085]}
-          - {after_s: 0.066, completion: 0.000, target: [-0.362, 0.070]}
-          - {after_s: 0.066, completion: 0.067, target: [-1.671, -0.288]}
-          - {after_s: 0.016, completion: 0.004, target: [-0.248, 0.383]}
-          - {after_s: 0.033, completion: 0.015, target: [-0.154, -0.469]}
-          - {after_s: 0.016, completion: 0.003, target: [1.294, -0.475]}
-          - {after_s: 0.066, completion: 0.000, target: [4.218, -2.692]}
-          - {after_s: 0.083, completion: 0.000, target: [-4.238, 2.742]}
-          - {after_s: 0.016, completion: 0.001, target: [0.761, 0.768]}
-          - {after_s: 0.200, completion: 0.006, target: [-0.107, -0.039]}
-      - start: [-0.107, -0.039]
-        target: [2.009, 2.736]
-        timeout_s: 21.8
+          - {after_s: 0.066, completion: 0.000, target: [-3.067, 2.620]}
+          - {after_s: 0.050, completion: 0.000, target: [0.128, -1.434]}
+          - {after_s: 0.066, completion: 0.004, target: [-3.091, 1.522]}
+          - {after_s: 0.033, completion: 0.000, target: [1.191, 1.000]}
+          - {after_s: 0.050, completion: 0.000, target: [1.040, 1.597]}
+          - {after_s: 0.033, completion: 0.000, target: [0.134, 2.658]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.351, 0.064]}
+          - {after_s: 0.016, completion: 0.001, target: [-1.978, 1.796]}
+          - {after_s: 0.050, completion: 0.000, target: [0.376, 0.975]}
+          - {after_s: 0.033, completion: 0.005, target: [-1.733, 0.563]}
+          - {after_s: 0.133, completion: 0.000, target: [-1.010, 1.951]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.457, 1.902]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.546, 0.565]}
+          - {after_s: 0.150, completion: 0.056, target: [-1.446, 1.551]}
+          - {after_s: 0.016, completion: 0.003, target: [-1.669, 1.056]}
+          - {after_s: 0.033, completion: 0.018, target: [-0.617, 0.309]}
+          - {after_s: 0.016, completion: 0.002, target: [-1.036, 0.387]}
+          - {after_s: 0.050, completion: 0.039, target: [-0.934, 0.542]}
+          - {after_s: 0.033, completion: 0.027, target: [-1.045, 0.818]}
+      - start: [-1.045, 0.818]
+        target: [-1.274, 0.616]
+        timeout_s: 25.5
         changes:
-          - {after_s: 0.066, completion: 0.000, target: [0.366, 0.807]}
-          - {after_s: 0.050, completion: 0.003, target: [-0.753, 0.505]}
-          - {after_s: 0.066, completion: 0.001, target: [-0.116, -0.894]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.013, -0.352]}
-          - {after_s: 0.050, completion: 0.000, target: [-0.100, -1.044]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.688, -0.770]}
-          - {after_s: 0.016, completion: 0.000, target: [0.423, 0.294]}
-          - {after_s: 0.016, completion: 0.003, target: [0.236, 0.614]}
-          - {after_s: 0.050, completion: 0.007, target: [-2.276, -0.809]}
-          - {after_s: 0.033, completion: 0.000, target: [1.297, 1.355]}
-          - {after_s: 0.133, completion: 0.011, target: [-1.148, 1.525]}
-          - {after_s: 0.016, completion: 0.001, target: [-0.089, 0.435]}
-          - {after_s: 0.033, completion: 0.025, target: [-1.869, -0.432]}
-          - {after_s: 0.150, completion: 0.000, target: [-1.248, 2.591]}
-          - {after_s: 0.016, completion: 0.002, target: [-0.794, 1.320]}
-          - {after_s: 0.033, completion: 0.008, target: [1.064, 0.547]}
-          - {after_s: 0.016, completion: 0.000, target: [1.918, 1.969]}
-          - {after_s: 0.050, completion: 0.002, target: [-0.883, -0.019]}
-          - {after_s: 0.033, completion: 0.004, target: [-0.074, 0.271]}
-      - start: [-0.074, 0.271]
-        target: [-0.310, 0.465]
-        timeout_s: 15.6
-        changes:
-          - {after_s: 0.033, completion: 0.000, target: [-0.727, 1.474]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.099, 0.523]}
-          - {after_s: 0.033, completion: 0.002, target: [0.412, 0.509]}
-          - {after_s: 0.216, completion: 0.046, target: [-1.043, -1.434]}
-          - {after_s: 0.550, completion: 0.007, target: [0.036, -0.884]}
-          - {after_s: 0.033, completion: 0.024, target: [-0.106, -0.046]}
+          - {after_s: 0.033, completion: 0.000, target: [-3.213, -2.331]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.563, -0.501]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.509, -0.442]}
+          - {after_s: 0.216, completion: 0.037, target: [0.043, 1.018]}
+          - {after_s: 0.550, completion: 0.199, target: [-1.192, 0.837]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.332, 0.650]}

@@ -18,305 +18,305 @@ measured:
     tasks:
       - start: [2.488, -2.630]
         target: [2.484, -2.325]
-        timeout_s: 18.7
+        timeout_s: 18.9
         changes:
-          - {after_s: 0.050, completion: 0.000, target: [2.360, -2.683]}
-          - {after_s: 0.016, completion: 0.000, target: [1.951, 0.203]}
-          - {after_s: 0.066, completion: 0.002, target: [2.857, -1.656]}
-          - {after_s: 0.050, completion: 0.007, target: [1.428, -0.254]}
-          - {after_s: 0.150, completion: 0.025, target: [0.402, -2.324]}
-          - {after_s: 0.033, completion: 0.003, target: [2.022, -2.544]}
-          - {after_s: 0.166, completion: 0.067, target: [2.139, -2.707]}
-          - {after_s: 0.050, completion: 0.000, target: [3.035, -2.132]}
-          - {after_s: 0.066, completion: 0.000, target: [2.255, -2.285]}
-      - start: [2.255, -2.285]
-        target: [2.637, -1.603]
-        timeout_s: 38.3
+          - {after_s: 0.050, completion: 0.000, target: [1.951, 0.203]}
+          - {after_s: 0.016, completion: 0.000, target: [1.431, -0.267]}
+          - {after_s: 0.066, completion: 0.002, target: [0.414, -2.400]}
+          - {after_s: 0.050, completion: 0.001, target: [1.450, -2.656]}
+          - {after_s: 0.150, completion: 0.032, target: [3.124, -2.313]}
+          - {after_s: 0.033, completion: 0.000, target: [2.769, -1.948]}
+          - {after_s: 0.166, completion: 0.000, target: [2.751, -2.311]}
+          - {after_s: 0.050, completion: 0.000, target: [1.944, -2.310]}
+          - {after_s: 0.066, completion: 0.055, target: [2.283, -2.339]}
+      - start: [2.283, -2.339]
+        target: [2.974, -2.704]
+        timeout_s: 39.3
         changes:
-          - {after_s: 0.016, completion: 0.000, target: [-1.705, -0.587]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.221, -1.402]}
-          - {after_s: 0.033, completion: 0.000, target: [0.645, -1.203]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.412, -2.290]}
-          - {after_s: 0.050, completion: 0.000, target: [0.069, -1.347]}
-          - {after_s: 0.116, completion: 0.014, target: [2.309, -2.290]}
-          - {after_s: 0.016, completion: 0.000, target: [1.884, -2.120]}
-          - {after_s: 0.100, completion: 0.171, target: [1.977, -1.636]}
-          - {after_s: 0.016, completion: 0.012, target: [1.980, -1.802]}
-          - {after_s: 0.066, completion: 0.080, target: [1.979, -1.985]}
-          - {after_s: 0.116, completion: 0.344, target: [3.350, -2.750]}
-          - {after_s: 0.016, completion: 0.000, target: [1.857, -2.502]}
-          - {after_s: 0.083, completion: 0.000, target: [1.157, -1.581]}
-          - {after_s: 0.033, completion: 0.024, target: [1.641, -1.485]}
-          - {after_s: 0.116, completion: 0.123, target: [2.434, 0.101]}
-          - {after_s: 0.583, completion: 0.330, target: [-0.971, -1.542]}
-          - {after_s: 0.016, completion: 0.000, target: [-3.102, 0.322]}
-          - {after_s: 0.016, completion: 0.000, target: [1.036, -0.179]}
-          - {after_s: 0.066, completion: 0.062, target: [2.828, -2.500]}
-          - {after_s: 0.133, completion: 0.000, target: [-0.247, 0.414]}
-          - {after_s: 0.100, completion: 0.016, target: [1.440, -0.717]}
-          - {after_s: 0.033, completion: 0.000, target: [0.131, -0.111]}
-          - {after_s: 0.050, completion: 0.003, target: [1.793, -1.498]}
-          - {after_s: 0.083, completion: 0.000, target: [1.383, 0.669]}
-          - {after_s: 0.050, completion: 0.053, target: [1.720, 0.131]}
-          - {after_s: 0.200, completion: 0.491, target: [1.057, 0.388]}
-          - {after_s: 0.033, completion: 0.033, target: [1.866, -0.056]}
-          - {after_s: 0.050, completion: 0.000, target: [1.452, 1.031]}
-          - {after_s: 0.216, completion: 0.242, target: [2.217, 0.219]}
-          - {after_s: 0.016, completion: 0.000, target: [0.850, -0.631]}
-          - {after_s: 0.016, completion: 0.000, target: [1.839, 0.185]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.641, 0.371]}
-          - {after_s: 0.033, completion: 0.010, target: [0.084, 1.321]}
-          - {after_s: 0.050, completion: 0.034, target: [1.433, 0.405]}
-          - {after_s: 0.016, completion: 0.006, target: [1.572, 1.715]}
-          - {after_s: 0.033, completion: 0.034, target: [-0.332, -0.816]}
-          - {after_s: 0.033, completion: 0.000, target: [1.448, 0.480]}
-          - {after_s: 0.033, completion: 0.000, target: [0.680, 1.400]}
-          - {after_s: 0.200, completion: 0.260, target: [0.888, 1.025]}
-          - {after_s: 0.033, completion: 0.110, target: [0.553, 0.683]}
-          - {after_s: 0.016, completion: 0.018, target: [1.288, 0.656]}
-          - {after_s: 0.050, completion: 0.000, target: [1.787, 0.598]}
-          - {after_s: 0.033, completion: 0.000, target: [0.815, 0.462]}
-          - {after_s: 0.066, completion: 0.000, target: [1.089, 1.287]}
-          - {after_s: 0.050, completion: 0.129, target: [2.826, -2.218]}
-          - {after_s: 0.116, completion: 0.000, target: [0.230, -0.271]}
-          - {after_s: 0.016, completion: 0.000, target: [0.528, 0.656]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.643, -1.008]}
-          - {after_s: 0.016, completion: 0.000, target: [-4.012, -2.648]}
-          - {after_s: 0.050, completion: 0.003, target: [0.726, 0.766]}
-          - {after_s: 0.066, completion: 0.000, target: [0.094, 1.348]}
-          - {after_s: 0.066, completion: 0.094, target: [0.712, 1.981]}
-          - {after_s: 0.033, completion: 0.000, target: [0.794, 1.035]}
-          - {after_s: 0.500, completion: 0.000, target: [0.946, 1.544]}
-          - {after_s: 0.050, completion: 0.001, target: [0.305, 0.858]}
-          - {after_s: 0.066, completion: 0.049, target: [-0.423, 1.626]}
-          - {after_s: 0.033, completion: 0.000, target: [2.503, 1.683]}
-          - {after_s: 0.050, completion: 0.006, target: [-0.132, 1.282]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.031, 0.842]}
-          - {after_s: 0.033, completion: 0.000, target: [0.316, 0.090]}
-          - {after_s: 0.033, completion: 0.009, target: [-4.213, -2.117]}
-          - {after_s: 0.050, completion: 0.000, target: [0.678, 1.022]}
-          - {after_s: 0.016, completion: 0.031, target: [-0.718, 0.909]}
-          - {after_s: 0.250, completion: 0.029, target: [-0.380, 2.404]}
-          - {after_s: 0.266, completion: 0.020, target: [1.610, 1.023]}
-          - {after_s: 0.016, completion: 0.000, target: [0.164, 1.409]}
-          - {after_s: 0.033, completion: 0.029, target: [-3.879, 1.570]}
-          - {after_s: 0.100, completion: 0.020, target: [-3.830, -1.416]}
-          - {after_s: 0.016, completion: 0.002, target: [-0.105, 1.072]}
-          - {after_s: 0.133, completion: 0.480, target: [0.375, 0.893]}
-          - {after_s: 0.050, completion: 0.000, target: [0.644, 1.346]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.332, 1.423]}
-          - {after_s: 0.033, completion: 0.043, target: [-0.565, 1.265]}
-          - {after_s: 0.033, completion: 0.039, target: [-0.799, 0.862]}
-          - {after_s: 0.416, completion: 0.499, target: [-2.099, 2.027]}
-          - {after_s: 0.050, completion: 0.021, target: [1.713, 1.424]}
-          - {after_s: 0.066, completion: 0.000, target: [-0.147, 1.542]}
-          - {after_s: 0.100, completion: 0.000, target: [-0.851, -1.809]}
-          - {after_s: 0.050, completion: 0.008, target: [-0.650, 1.115]}
-          - {after_s: 0.116, completion: 0.000, target: [3.670, 2.482]}
-          - {after_s: 0.116, completion: 0.000, target: [-0.907, 0.910]}
-          - {after_s: 0.066, completion: 0.000, target: [-1.061, 2.580]}
-          - {after_s: 0.150, completion: 0.006, target: [-1.376, 0.480]}
-          - {after_s: 0.450, completion: 0.123, target: [-0.178, -2.745]}
-          - {after_s: 0.100, completion: 0.012, target: [-0.064, -1.324]}
-          - {after_s: 0.133, completion: 0.032, target: [-1.881, 1.809]}
-          - {after_s: 0.350, completion: 0.000, target: [-0.293, -0.538]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.455, -0.017]}
-          - {after_s: 0.083, completion: 0.000, target: [-2.812, -0.256]}
-          - {after_s: 0.083, completion: 0.017, target: [-1.280, 2.179]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.438, 0.248]}
-      - start: [-1.438, 0.248]
-        target: [0.833, -2.401]
-        timeout_s: 23.1
+          - {after_s: 0.016, completion: 0.000, target: [-3.743, 1.711]}
+          - {after_s: 0.016, completion: 0.000, target: [-3.437, -2.350]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.436, -0.319]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.129, -0.404]}
+          - {after_s: 0.050, completion: 0.000, target: [0.944, 2.143]}
+          - {after_s: 0.116, completion: 0.003, target: [0.721, 1.696]}
+          - {after_s: 0.016, completion: 0.001, target: [0.378, 1.433]}
+          - {after_s: 0.100, completion: 0.012, target: [-1.022, -0.255]}
+          - {after_s: 0.016, completion: 0.003, target: [0.477, 1.038]}
+          - {after_s: 0.066, completion: 0.015, target: [3.084, 1.240]}
+          - {after_s: 0.116, completion: 0.024, target: [-0.658, -2.462]}
+          - {after_s: 0.016, completion: 0.002, target: [-0.525, -1.307]}
+          - {after_s: 0.083, completion: 0.023, target: [0.359, 0.091]}
+          - {after_s: 0.033, completion: 0.015, target: [-0.304, -0.720]}
+          - {after_s: 0.116, completion: 0.052, target: [-0.368, -2.551]}
+          - {after_s: 0.583, completion: 0.237, target: [-1.231, -0.930]}
+          - {after_s: 0.016, completion: 0.012, target: [-0.144, 0.591]}
+          - {after_s: 0.016, completion: 0.006, target: [-0.266, 0.491]}
+          - {after_s: 0.066, completion: 0.023, target: [-1.184, -0.535]}
+          - {after_s: 0.133, completion: 0.099, target: [-0.238, 0.623]}
+          - {after_s: 0.100, completion: 0.043, target: [2.614, -1.798]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.704, -1.423]}
+          - {after_s: 0.050, completion: 0.047, target: [-1.369, -0.426]}
+          - {after_s: 0.083, completion: 0.083, target: [-1.603, -2.076]}
+          - {after_s: 0.050, completion: 0.043, target: [-0.003, 0.547]}
+          - {after_s: 0.200, completion: 0.054, target: [-1.873, -2.260]}
+          - {after_s: 0.033, completion: 0.017, target: [-1.687, -2.454]}
+          - {after_s: 0.050, completion: 0.013, target: [-1.828, 0.099]}
+          - {after_s: 0.216, completion: 0.227, target: [-2.536, -0.321]}
+          - {after_s: 0.016, completion: 0.020, target: [-2.526, -1.379]}
+          - {after_s: 0.016, completion: 0.014, target: [-0.849, -2.511]}
+          - {after_s: 0.016, completion: 0.000, target: [0.316, -1.731]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.844, -2.142]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.967, 0.713]}
+          - {after_s: 0.016, completion: 0.011, target: [-1.643, 0.587]}
+          - {after_s: 0.033, completion: 0.040, target: [-2.022, 0.343]}
+          - {after_s: 0.033, completion: 0.049, target: [-0.675, -1.786]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.851, -1.788]}
+          - {after_s: 0.200, completion: 0.000, target: [-2.281, -1.487]}
+          - {after_s: 0.033, completion: 0.001, target: [-2.392, -1.409]}
+          - {after_s: 0.016, completion: 0.003, target: [-1.543, -1.562]}
+          - {after_s: 0.050, completion: 0.000, target: [-2.145, -1.426]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.966, -0.527]}
+          - {after_s: 0.066, completion: 0.073, target: [-1.964, -1.384]}
+          - {after_s: 0.050, completion: 0.000, target: [-3.018, -0.601]}
+          - {after_s: 0.116, completion: 0.147, target: [-1.484, -1.028]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.627, -1.163]}
+          - {after_s: 0.016, completion: 0.013, target: [-2.783, -1.066]}
+          - {after_s: 0.016, completion: 0.018, target: [-3.052, -0.782]}
+          - {after_s: 0.050, completion: 0.079, target: [-1.788, 0.455]}
+          - {after_s: 0.066, completion: 0.000, target: [-2.979, -0.874]}
+          - {after_s: 0.066, completion: 0.120, target: [-2.917, -1.023]}
+          - {after_s: 0.033, completion: 0.046, target: [-2.009, 0.071]}
+          - {after_s: 0.500, completion: 0.000, target: [-2.582, -1.136]}
+          - {after_s: 0.050, completion: 0.000, target: [-2.954, -1.274]}
+          - {after_s: 0.066, completion: 0.000, target: [-2.827, 0.074]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.414, -0.307]}
+          - {after_s: 0.050, completion: 0.000, target: [-2.606, -0.070]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.846, 0.036]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.432, -0.329]}
+          - {after_s: 0.033, completion: 0.010, target: [-2.491, -0.227]}
+          - {after_s: 0.050, completion: 0.021, target: [-2.700, -1.141]}
+          - {after_s: 0.016, completion: 0.001, target: [-2.760, -0.017]}
+          - {after_s: 0.250, completion: 0.213, target: [-2.667, 0.070]}
+          - {after_s: 0.266, completion: 0.537, target: [-2.353, 0.215]}
+          - {after_s: 0.016, completion: 0.034, target: [-3.227, 0.069]}
+          - {after_s: 0.033, completion: 0.009, target: [-2.205, -0.240]}
+          - {after_s: 0.100, completion: 0.000, target: [-3.114, 0.286]}
+          - {after_s: 0.016, completion: 0.009, target: [-2.673, -0.531]}
+          - {after_s: 0.133, completion: 0.000, target: [-3.063, 0.361]}
+          - {after_s: 0.050, completion: 0.000, target: [-3.098, 0.236]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.995, 0.405]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.614, -0.333]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.202, 0.335]}
+          - {after_s: 0.416, completion: 0.519, target: [-2.574, 0.652]}
+          - {after_s: 0.050, completion: 0.000, target: [-2.180, -0.023]}
+          - {after_s: 0.066, completion: 0.039, target: [-2.394, -0.027]}
+          - {after_s: 0.100, completion: 0.000, target: [-2.575, 0.382]}
+          - {after_s: 0.050, completion: 0.000, target: [-2.457, 0.157]}
+          - {after_s: 0.116, completion: 0.000, target: [-2.302, 0.559]}
+          - {after_s: 0.116, completion: 0.000, target: [-2.287, 0.063]}
+          - {after_s: 0.066, completion: 0.020, target: [-2.391, 0.285]}
+          - {after_s: 0.150, completion: 0.143, target: [-2.147, 0.504]}
+          - {after_s: 0.450, completion: 0.202, target: [-2.436, 0.563]}
+          - {after_s: 0.100, completion: 0.034, target: [-2.086, 0.346]}
+          - {after_s: 0.133, completion: 0.000, target: [-2.101, 0.366]}
+          - {after_s: 0.350, completion: 0.440, target: [-2.259, 0.577]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.227, 0.543]}
+          - {after_s: 0.083, completion: 0.000, target: [-1.988, 0.408]}
+          - {after_s: 0.083, completion: 0.000, target: [-2.019, 0.385]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.087, 0.335]}
+      - start: [-2.087, 0.335]
+        target: [0.819, -1.597]
+        timeout_s: 32.8
         changes:
-          - {after_s: 0.200, completion: 0.007, target: [-1.532, -0.074]}
-          - {after_s: 0.066, completion: 0.045, target: [-1.348, -0.164]}
-          - {after_s: 0.033, completion: 0.046, target: [-1.416, 0.537]}
-      - start: [-1.416, 0.537]
-        target: [-1.360, 0.474]
+          - {after_s: 0.200, completion: 0.007, target: [3.646, -2.142]}
+          - {after_s: 0.066, completion: 0.005, target: [-1.843, -0.013]}
+          - {after_s: 0.033, completion: 0.050, target: [-2.088, 0.032]}
+      - start: [-2.088, 0.032]
+        target: [-2.021, -0.020]
         timeout_s: 8.3
         changes:
-          - {after_s: 0.016, completion: 0.000, target: [-1.415, 0.536]}
-      - start: [-1.415, 0.536]
-        target: [-1.581, 0.648]
-        timeout_s: 38.2
+          - {after_s: 0.016, completion: 0.000, target: [-2.087, 0.031]}
+      - start: [-2.087, 0.031]
+        target: [-1.974, -0.134]
+        timeout_s: 30.3
         changes:
-          - {after_s: 0.033, completion: 0.000, target: [-3.170, 1.468]}
-          - {after_s: 0.150, completion: 0.009, target: [-0.573, 0.636]}
-          - {after_s: 0.050, completion: 0.000, target: [-1.093, -0.509]}
-          - {after_s: 0.083, completion: 0.000, target: [-1.770, 0.807]}
-          - {after_s: 0.033, completion: 0.032, target: [3.098, -1.322]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.421, 0.651]}
-          - {after_s: 0.033, completion: 0.000, target: [4.239, -2.720]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.203, 0.603]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.172, -0.843]}
-          - {after_s: 0.116, completion: 0.000, target: [-0.384, 1.895]}
-          - {after_s: 0.233, completion: 0.021, target: [4.197, -1.237]}
-          - {after_s: 0.050, completion: 0.003, target: [0.125, -1.352]}
-          - {after_s: 0.016, completion: 0.000, target: [-2.603, 1.223]}
-          - {after_s: 0.100, completion: 0.000, target: [-1.868, 0.112]}
-          - {after_s: 0.050, completion: 0.000, target: [3.206, 0.618]}
-          - {after_s: 0.033, completion: 0.003, target: [-2.918, -0.089]}
-          - {after_s: 0.050, completion: 0.000, target: [1.516, -0.266]}
-          - {after_s: 0.100, completion: 0.009, target: [-0.254, -0.414]}
-          - {after_s: 0.016, completion: 0.002, target: [-4.128, 2.000]}
-          - {after_s: 0.083, completion: 0.000, target: [0.383, 1.602]}
-          - {after_s: 0.016, completion: 0.004, target: [-0.911, 0.905]}
-          - {after_s: 0.150, completion: 0.193, target: [-1.179, 1.238]}
-          - {after_s: 0.066, completion: 0.035, target: [-1.138, 0.888]}
-          - {after_s: 0.016, completion: 0.021, target: [-0.345, 2.538]}
-          - {after_s: 0.033, completion: 0.012, target: [2.206, 2.432]}
-          - {after_s: 0.316, completion: 0.092, target: [0.141, 0.732]}
-          - {after_s: 0.066, completion: 0.066, target: [-0.281, 0.460]}
-          - {after_s: 0.166, completion: 0.000, target: [-0.804, 0.722]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.520, 1.544]}
-          - {after_s: 0.016, completion: 0.000, target: [0.138, 0.075]}
-          - {after_s: 0.033, completion: 0.007, target: [-0.310, 1.444]}
-          - {after_s: 0.083, completion: 0.041, target: [-0.392, 0.956]}
-          - {after_s: 0.066, completion: 0.000, target: [-0.814, 2.549]}
-          - {after_s: 0.650, completion: 0.167, target: [0.787, 2.540]}
-          - {after_s: 0.066, completion: 0.028, target: [-0.382, 1.258]}
-          - {after_s: 0.216, completion: 0.000, target: [-0.172, 1.592]}
-          - {after_s: 0.183, completion: 0.000, target: [-0.302, 2.173]}
-      - start: [-0.302, 2.173]
-        target: [-0.319, 2.149]
+          - {after_s: 0.033, completion: 0.000, target: [4.218, -2.010]}
+          - {after_s: 0.150, completion: 0.002, target: [3.721, -1.360]}
+          - {after_s: 0.050, completion: 0.003, target: [2.628, 1.670]}
+          - {after_s: 0.083, completion: 0.007, target: [2.156, -1.822]}
+          - {after_s: 0.033, completion: 0.005, target: [0.655, -2.546]}
+          - {after_s: 0.016, completion: 0.003, target: [0.067, -2.399]}
+          - {after_s: 0.033, completion: 0.007, target: [0.035, -2.245]}
+          - {after_s: 0.016, completion: 0.004, target: [-4.019, 1.382]}
+          - {after_s: 0.016, completion: 0.000, target: [0.058, 0.184]}
+          - {after_s: 0.116, completion: 0.057, target: [-1.180, -1.921]}
+          - {after_s: 0.233, completion: 0.080, target: [-3.006, 1.053]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.233, 1.185]}
+          - {after_s: 0.016, completion: 0.001, target: [-0.630, 1.381]}
+          - {after_s: 0.100, completion: 0.000, target: [-0.559, 1.276]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.419, -1.559]}
+          - {after_s: 0.033, completion: 0.021, target: [-2.674, -0.204]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.751, 0.905]}
+          - {after_s: 0.100, completion: 0.000, target: [-2.299, -0.726]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.023, 0.280]}
+          - {after_s: 0.083, completion: 0.000, target: [-0.294, 0.488]}
+          - {after_s: 0.016, completion: 0.007, target: [-0.072, -0.765]}
+          - {after_s: 0.150, completion: 0.097, target: [-0.229, 0.182]}
+          - {after_s: 0.066, completion: 0.046, target: [-0.098, -0.160]}
+          - {after_s: 0.016, completion: 0.020, target: [-0.105, -0.164]}
+          - {after_s: 0.033, completion: 0.042, target: [-0.157, -0.290]}
+          - {after_s: 0.316, completion: 0.654, target: [-0.076, 0.173]}
+          - {after_s: 0.066, completion: 0.077, target: [-0.286, -0.819]}
+          - {after_s: 0.166, completion: 0.000, target: [0.156, -0.575]}
+          - {after_s: 0.033, completion: 0.032, target: [-0.499, -0.270]}
+          - {after_s: 0.016, completion: 0.000, target: [0.013, -0.594]}
+          - {after_s: 0.033, completion: 0.022, target: [-0.440, -0.321]}
+          - {after_s: 0.083, completion: 0.000, target: [-0.367, -0.205]}
+          - {after_s: 0.066, completion: 0.000, target: [0.263, -0.171]}
+          - {after_s: 0.650, completion: 0.988, target: [0.228, 0.057]}
+          - {after_s: 0.066, completion: 0.006, target: [0.483, -0.140]}
+          - {after_s: 0.216, completion: 0.067, target: [0.390, -0.215]}
+          - {after_s: 0.183, completion: 0.440, target: [0.426, -0.198]}
+      - start: [0.426, -0.198]
+        target: [0.429, -0.169]
+        timeout_s: 30.1
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [-4.237, 2.730]}
+          - {after_s: 0.083, completion: 0.000, target: [1.314, 0.844]}
+          - {after_s: 0.033, completion: 0.001, target: [1.160, 0.726]}
+          - {after_s: 0.083, completion: 0.003, target: [-0.112, 0.538]}
+          - {after_s: 0.016, completion: 0.005, target: [0.749, -0.833]}
+          - {after_s: 0.066, completion: 0.000, target: [0.416, -0.106]}
+      - start: [0.416, -0.106]
+        target: [0.432, -0.155]
+        timeout_s: 24.9
+        changes:
+          - {after_s: 0.083, completion: 0.000, target: [-2.805, 0.678]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.714, 2.124]}
+          - {after_s: 0.050, completion: 0.000, target: [0.147, 2.711]}
+          - {after_s: 0.083, completion: 0.000, target: [2.220, 1.783]}
+          - {after_s: 0.016, completion: 0.000, target: [1.277, -0.636]}
+          - {after_s: 0.333, completion: 0.058, target: [0.306, -0.987]}
+          - {after_s: 0.133, completion: 0.029, target: [1.376, -0.011]}
+          - {after_s: 0.050, completion: 0.028, target: [0.757, -0.756]}
+          - {after_s: 0.083, completion: 0.113, target: [0.306, -0.670]}
+          - {after_s: 0.016, completion: 0.002, target: [0.524, 0.142]}
+          - {after_s: 0.183, completion: 0.000, target: [0.929, -0.697]}
+          - {after_s: 0.033, completion: 0.060, target: [0.817, -0.707]}
+          - {after_s: 0.233, completion: 0.489, target: [0.788, -0.325]}
+          - {after_s: 0.050, completion: 0.000, target: [0.815, -0.726]}
+      - start: [0.815, -0.726]
+        target: [1.825, -1.739]
+        timeout_s: 28.8
+        changes:
+          - {after_s: 0.066, completion: 0.000, target: [-3.217, 1.095]}
+          - {after_s: 0.083, completion: 0.000, target: [-3.085, -0.553]}
+          - {after_s: 0.250, completion: 0.015, target: [1.475, 2.205]}
+          - {after_s: 0.100, completion: 0.000, target: [-0.916, -2.723]}
+          - {after_s: 0.083, completion: 0.010, target: [-1.176, -2.077]}
+          - {after_s: 0.150, completion: 0.040, target: [-1.213, 0.373]}
+          - {after_s: 0.066, completion: 0.023, target: [-1.068, -1.266]}
+          - {after_s: 0.066, completion: 0.047, target: [1.267, -1.989]}
+          - {after_s: 0.300, completion: 0.000, target: [-1.376, -0.774]}
+          - {after_s: 1.083, completion: 0.971, target: [-0.552, -1.894]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.304, 0.004]}
+          - {after_s: 0.033, completion: 0.018, target: [-0.204, -1.000]}
+          - {after_s: 0.266, completion: 0.000, target: [-2.284, -0.006]}
+          - {after_s: 0.050, completion: 0.000, target: [-2.297, -0.845]}
+          - {after_s: 0.116, completion: 0.000, target: [-0.631, -0.639]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.138, -1.321]}
+          - {after_s: 0.050, completion: 0.000, target: [-2.140, -0.795]}
+          - {after_s: 0.033, completion: 0.010, target: [-1.371, -0.096]}
+          - {after_s: 0.083, completion: 0.000, target: [-0.915, -0.886]}
+          - {after_s: 0.100, completion: 0.000, target: [-1.782, -1.197]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.862, -1.129]}
+          - {after_s: 0.083, completion: 0.000, target: [-0.938, -0.708]}
+          - {after_s: 0.016, completion: 0.001, target: [-1.750, -0.630]}
+          - {after_s: 0.133, completion: 0.017, target: [-1.688, -0.549]}
+          - {after_s: 0.183, completion: 0.209, target: [-1.564, -0.912]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.756, -0.709]}
+          - {after_s: 0.100, completion: 0.239, target: [-1.739, -0.629]}
+      - start: [-1.739, -0.629]
+        target: [-1.668, -0.739]
         timeout_s: 30.5
         changes:
-          - {after_s: 0.016, completion: 0.000, target: [-1.453, 2.424]}
-          - {after_s: 0.083, completion: 0.000, target: [0.431, 2.279]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.634, 2.503]}
-          - {after_s: 0.083, completion: 0.013, target: [-0.667, 1.355]}
-          - {after_s: 0.016, completion: 0.001, target: [2.982, -2.227]}
-          - {after_s: 0.066, completion: 0.000, target: [-0.395, 2.170]}
-      - start: [-0.395, 2.170]
-        target: [-0.364, 2.128]
-        timeout_s: 21.3
+          - {after_s: 0.033, completion: 0.000, target: [4.007, 2.455]}
+          - {after_s: 0.366, completion: 0.020, target: [2.166, -1.911]}
+          - {after_s: 0.133, completion: 0.026, target: [1.923, -0.007]}
+          - {after_s: 0.016, completion: 0.006, target: [1.196, 1.556]}
+          - {after_s: 0.050, completion: 0.017, target: [-2.444, -2.234]}
+          - {after_s: 0.016, completion: 0.000, target: [0.237, 0.045]}
+          - {after_s: 0.033, completion: 0.027, target: [0.343, -0.729]}
+          - {after_s: 0.033, completion: 0.027, target: [0.279, -0.907]}
+          - {after_s: 0.033, completion: 0.026, target: [-0.222, -1.697]}
+          - {after_s: 0.183, completion: 0.091, target: [-2.414, -0.145]}
+          - {after_s: 0.150, completion: 0.000, target: [0.473, 0.121]}
+          - {after_s: 0.316, completion: 0.272, target: [-0.787, 0.287]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.065, -1.301]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.900, -0.143]}
+          - {after_s: 0.866, completion: 0.000, target: [0.039, -0.854]}
+          - {after_s: 0.050, completion: 0.000, target: [0.001, 0.357]}
+          - {after_s: 0.233, completion: 0.012, target: [-0.378, 0.194]}
+          - {after_s: 0.116, completion: 0.320, target: [-0.043, 0.096]}
+          - {after_s: 0.166, completion: 0.000, target: [-0.367, 0.236]}
+      - start: [-0.367, 0.236]
+        target: [-0.110, 0.637]
+        timeout_s: 36.4
         changes:
-          - {after_s: 0.083, completion: 0.000, target: [-0.263, 1.746]}
-          - {after_s: 0.016, completion: 0.002, target: [-0.561, 2.459]}
-          - {after_s: 0.050, completion: 0.000, target: [-1.195, 1.574]}
-          - {after_s: 0.083, completion: 0.001, target: [-0.331, 2.160]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.352, 1.906]}
-          - {after_s: 0.333, completion: 0.665, target: [-0.830, 2.664]}
-          - {after_s: 0.133, completion: 0.000, target: [-0.735, -0.896]}
-          - {after_s: 0.050, completion: 0.005, target: [-2.405, -0.703]}
-          - {after_s: 0.083, completion: 0.005, target: [-2.921, 1.293]}
-          - {after_s: 0.016, completion: 0.001, target: [0.035, 1.533]}
-          - {after_s: 0.183, completion: 0.050, target: [-3.423, 1.200]}
-          - {after_s: 0.033, completion: 0.001, target: [-0.949, 1.690]}
-          - {after_s: 0.233, completion: 0.010, target: [0.327, 1.158]}
-          - {after_s: 0.050, completion: 0.000, target: [-0.462, 1.527]}
-      - start: [-0.462, 1.527]
-        target: [-1.883, 1.362]
-        timeout_s: 27.4
-        changes:
-          - {after_s: 0.066, completion: 0.000, target: [3.193, -0.966]}
-          - {after_s: 0.083, completion: 0.000, target: [-0.304, 0.849]}
-          - {after_s: 0.250, completion: 0.112, target: [-0.094, 2.198]}
-          - {after_s: 0.100, completion: 0.000, target: [-0.251, 1.212]}
-          - {after_s: 0.083, completion: 0.203, target: [1.822, -0.728]}
-          - {after_s: 0.150, completion: 0.038, target: [1.968, 2.301]}
-          - {after_s: 0.066, completion: 0.010, target: [-0.164, 1.017]}
-          - {after_s: 0.066, completion: 0.380, target: [2.417, -1.753]}
-          - {after_s: 0.300, completion: 0.099, target: [-0.442, 2.383]}
-          - {after_s: 1.083, completion: 0.000, target: [0.782, 1.190]}
-          - {after_s: 0.033, completion: 0.060, target: [0.322, 1.999]}
-          - {after_s: 0.033, completion: 0.032, target: [0.511, -0.093]}
-          - {after_s: 0.266, completion: 0.000, target: [0.289, 2.088]}
-          - {after_s: 0.050, completion: 0.037, target: [0.500, 0.388]}
-          - {after_s: 0.116, completion: 0.000, target: [-1.584, 1.210]}
-          - {after_s: 0.016, completion: 0.003, target: [1.048, 1.221]}
-          - {after_s: 0.050, completion: 0.000, target: [-0.096, 0.933]}
-          - {after_s: 0.033, completion: 0.008, target: [0.359, 0.937]}
-          - {after_s: 0.083, completion: 0.000, target: [0.028, 2.370]}
-          - {after_s: 0.100, completion: 0.018, target: [0.032, -0.132]}
-          - {after_s: 0.050, completion: 0.000, target: [-0.121, 0.922]}
-          - {after_s: 0.083, completion: 0.014, target: [0.478, 1.227]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.605, 0.099]}
-          - {after_s: 0.133, completion: 0.024, target: [-0.030, 0.746]}
-          - {after_s: 0.183, completion: 0.176, target: [-1.224, 1.956]}
-          - {after_s: 0.033, completion: 0.007, target: [-1.114, 1.008]}
-          - {after_s: 0.100, completion: 0.065, target: [-0.257, 0.940]}
-      - start: [-0.257, 0.940]
-        target: [-0.128, 0.961]
-        timeout_s: 30.2
-        changes:
-          - {after_s: 0.033, completion: 0.000, target: [0.123, 0.176]}
-          - {after_s: 0.366, completion: 0.159, target: [-3.423, -1.513]}
-          - {after_s: 0.133, completion: 0.006, target: [-1.466, 1.528]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.021, 0.958]}
-          - {after_s: 0.050, completion: 0.000, target: [0.092, 0.543]}
-          - {after_s: 0.016, completion: 0.042, target: [4.062, -2.692]}
-          - {after_s: 0.033, completion: 0.004, target: [0.964, 2.288]}
-          - {after_s: 0.033, completion: 0.000, target: [1.245, -0.142]}
-          - {after_s: 0.033, completion: 0.012, target: [-0.447, 1.244]}
-          - {after_s: 0.183, completion: 0.000, target: [1.245, 0.745]}
-          - {after_s: 0.150, completion: 0.010, target: [-2.733, -1.773]}
-          - {after_s: 0.316, completion: 0.000, target: [0.074, 0.061]}
-          - {after_s: 0.050, completion: 0.150, target: [-1.562, 0.627]}
-          - {after_s: 0.066, completion: 0.004, target: [1.804, -2.724]}
-          - {after_s: 0.866, completion: 0.345, target: [0.602, -0.135]}
-          - {after_s: 0.050, completion: 0.000, target: [0.659, -1.990]}
-          - {after_s: 0.233, completion: 0.492, target: [0.752, -1.184]}
-          - {after_s: 0.116, completion: 0.000, target: [0.523, -0.153]}
-          - {after_s: 0.166, completion: 0.000, target: [1.293, -2.432]}
-      - start: [1.293, -2.432]
-        target: [1.306, -1.956]
-        timeout_s: 47.3
-        changes:
-          - {after_s: 0.016, completion: 0.000, target: [1.710, -2.375]}
-          - {after_s: 0.166, completion: 0.032, target: [0.424, -2.666]}
-          - {after_s: 0.116, completion: 0.000, target: [1.538, -0.200]}
-          - {after_s: 0.066, completion: 0.002, target: [1.160, -1.663]}
-          - {after_s: 0.466, completion: 0.370, target: [-0.026, -1.733]}
-          - {after_s: 0.550, completion: 0.428, target: [0.651, -1.058]}
-          - {after_s: 0.016, completion: 0.029, target: [-0.042, -1.638]}
-          - {after_s: 0.050, completion: 0.101, target: [-0.457, -1.459]}
-          - {after_s: 0.033, completion: 0.051, target: [0.428, -1.502]}
-          - {after_s: 0.133, completion: 0.582, target: [-0.423, 2.556]}
-          - {after_s: 0.033, completion: 0.003, target: [1.154, -1.127]}
-          - {after_s: 0.033, completion: 0.000, target: [0.647, -1.567]}
-          - {after_s: 0.733, completion: 0.000, target: [0.659, -2.239]}
-          - {after_s: 0.283, completion: 0.234, target: [-0.548, -1.115]}
-          - {after_s: 0.050, completion: 0.000, target: [-2.594, -0.171]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.753, -1.246]}
-          - {after_s: 0.283, completion: 0.000, target: [1.049, -0.574]}
-          - {after_s: 0.033, completion: 0.000, target: [0.161, -1.860]}
-          - {after_s: 0.033, completion: 0.000, target: [0.399, -1.765]}
-          - {after_s: 0.066, completion: 0.000, target: [-0.244, 1.262]}
-          - {after_s: 0.033, completion: 0.000, target: [-2.367, -2.397]}
-          - {after_s: 0.016, completion: 0.000, target: [1.468, -1.191]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.952, -0.486]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.389, -2.247]}
-          - {after_s: 0.033, completion: 0.003, target: [0.747, -2.386]}
-          - {after_s: 0.100, completion: 0.000, target: [0.438, -1.665]}
-          - {after_s: 0.183, completion: 0.000, target: [-0.351, -2.352]}
-          - {after_s: 0.066, completion: 0.000, target: [-3.006, -1.893]}
-          - {after_s: 0.200, completion: 0.020, target: [0.036, -2.128]}
-          - {after_s: 0.033, completion: 0.039, target: [0.622, -2.282]}
-          - {after_s: 0.166, completion: 0.000, target: [-3.849, 2.713]}
-          - {after_s: 0.083, completion: 0.003, target: [-0.583, -1.264]}
-          - {after_s: 0.100, completion: 0.036, target: [-0.629, -1.085]}
-          - {after_s: 0.016, completion: 0.007, target: [-0.545, -1.381]}
-          - {after_s: 0.033, completion: 0.024, target: [-1.976, -1.341]}
-          - {after_s: 0.050, completion: 0.019, target: [0.362, -1.780]}
-          - {after_s: 0.400, completion: 0.000, target: [0.445, -1.308]}
-          - {after_s: 0.116, completion: 0.041, target: [0.133, -1.913]}
-          - {after_s: 0.100, completion: 0.021, target: [0.701, -1.548]}
-          - {after_s: 0.383, completion: 0.450, target: [4.017, 2.143]}
-          - {after_s: 1.666, completion: 0.787, target: [1.329, 2.146]}
-          - {after_s: 0.216, completion: 0.000, target: [2.143, 1.973]}
-          - {after_s: 0.033, completion: 0.000, target: [3.778, 1.371]}
-          - {after_s: 0.083, completion: 0.000, target: [2.583, 1.154]}
-          - {after_s: 0.066, completion: 0.000, target: [3.508, 2.460]}
-          - {after_s: 0.016, completion: 0.025, target: [3.230, 1.648]}
-          - {after_s: 0.266, completion: 0.000, target: [3.515, 1.349]}
-          - {after_s: 0.050, completion: 0.000, target: [3.827, 2.571]}
-          - {after_s: 0.200, completion: 0.440, target: [3.757, 2.000]}
-          - {after_s: 0.016, completion: 0.000, target: [3.127, 1.236]}
-          - {after_s: 0.133, completion: 0.000, target: [4.064, 2.137]}
-          - {after_s: 0.016, completion: 0.000, target: [2.243, 2.104]}
-          - {after_s: 0.150, completion: 0.047, target: [2.776, 2.308]}
-          - {after_s: 0.083, completion: 0.068, target: [3.354, 2.534]}
+          - {after_s: 0.016, completion: 0.000, target: [4.138, -2.575]}
+          - {after_s: 0.166, completion: 0.002, target: [4.059, -2.723]}
+          - {after_s: 0.116, completion: 0.010, target: [-3.152, -2.740]}
+          - {after_s: 0.066, completion: 0.000, target: [-3.103, -1.886]}
+          - {after_s: 0.466, completion: 0.039, target: [2.968, -0.831]}
+          - {after_s: 0.550, completion: 0.000, target: [1.984, 1.617]}
+          - {after_s: 0.016, completion: 0.000, target: [-3.030, 0.370]}
+          - {after_s: 0.050, completion: 0.000, target: [1.175, 1.038]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.067, -2.720]}
+          - {after_s: 0.133, completion: 0.012, target: [-1.332, 0.982]}
+          - {after_s: 0.033, completion: 0.000, target: [1.758, 0.115]}
+          - {after_s: 0.033, completion: 0.003, target: [1.385, -1.604]}
+          - {after_s: 0.733, completion: 0.674, target: [0.152, -2.699]}
+          - {after_s: 0.283, completion: 0.000, target: [0.441, -0.401]}
+          - {after_s: 0.050, completion: 0.000, target: [2.682, -2.005]}
+          - {after_s: 0.016, completion: 0.011, target: [-0.066, -1.562]}
+          - {after_s: 0.283, completion: 0.000, target: [0.899, -0.657]}
+          - {after_s: 0.033, completion: 0.000, target: [1.002, -0.799]}
+          - {after_s: 0.033, completion: 0.000, target: [0.613, -1.104]}
+          - {after_s: 0.066, completion: 0.000, target: [0.759, -1.071]}
+          - {after_s: 0.033, completion: 0.000, target: [1.349, -0.863]}
+          - {after_s: 0.016, completion: 0.000, target: [0.428, -2.340]}
+          - {after_s: 0.033, completion: 0.010, target: [0.688, -2.720]}
+          - {after_s: 0.016, completion: 0.005, target: [2.370, -1.598]}
+          - {after_s: 0.033, completion: 0.000, target: [2.077, -1.226]}
+          - {after_s: 0.100, completion: 0.000, target: [2.330, -2.046]}
+          - {after_s: 0.183, completion: 0.000, target: [1.724, -1.093]}
+          - {after_s: 0.066, completion: 0.013, target: [0.734, -2.618]}
+          - {after_s: 0.200, completion: 0.000, target: [2.285, -1.611]}
+          - {after_s: 0.033, completion: 0.004, target: [0.560, -2.073]}
+          - {after_s: 0.166, completion: 0.003, target: [0.746, -2.487]}
+          - {after_s: 0.083, completion: 0.031, target: [1.626, -2.742]}
+          - {after_s: 0.100, completion: 0.012, target: [0.572, -1.989]}
+          - {after_s: 0.016, completion: 0.011, target: [2.146, -1.993]}
+          - {after_s: 0.033, completion: 0.000, target: [1.909, -2.549]}
+          - {after_s: 0.050, completion: 0.002, target: [1.848, -2.572]}
+          - {after_s: 0.400, completion: 0.282, target: [1.875, -2.738]}
+          - {after_s: 0.116, completion: 0.216, target: [1.588, -1.875]}
+          - {after_s: 0.100, completion: 0.000, target: [2.103, -2.552]}
+          - {after_s: 0.383, completion: 0.756, target: [1.560, -2.573]}
+          - {after_s: 1.666, completion: 1.000, target: [1.533, -2.094]}
+          - {after_s: 0.216, completion: 0.062, target: [2.001, -2.418]}
+          - {after_s: 0.033, completion: 0.006, target: [1.119, -2.662]}
+          - {after_s: 0.083, completion: 0.000, target: [1.131, -2.416]}
+          - {after_s: 0.066, completion: 0.016, target: [1.789, -2.094]}
+          - {after_s: 0.016, completion: 0.012, target: [1.665, -2.053]}
+          - {after_s: 0.266, completion: 0.311, target: [1.483, -1.890]}
+          - {after_s: 0.050, completion: 0.101, target: [1.714, -2.522]}
+          - {after_s: 0.200, completion: 0.000, target: [1.285, -1.987]}
+          - {after_s: 0.016, completion: 0.000, target: [1.345, -1.903]}
+          - {after_s: 0.133, completion: 0.000, target: [1.527, -2.276]}
+          - {after_s: 0.016, completion: 0.000, target: [1.424, -1.852]}
+          - {after_s: 0.150, completion: 0.205, target: [1.451, -2.039]}
+          - {after_s: 0.083, completion: 0.050, target: [1.452, -1.875]}
 referee:
   - {at_s: 6.0, command: HALT}
   - {at_s: 7.0, command: START}

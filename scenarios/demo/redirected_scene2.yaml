@@ -29,302 +29,302 @@ measured:
     tasks:
       - start: [1.868, 1.453]
         target: [1.570, 1.082]
-        timeout_s: 34.8
+        timeout_s: 31.8
         changes:
-          - {after_s: 0.050, completion: 0.000, target: [1.766, 2.445]}
-          - {after_s: 0.033, completion: 0.000, target: [1.474, 0.449]}
-          - {after_s: 0.083, completion: 0.007, target: [-0.009, 2.371]}
-          - {after_s: 0.050, completion: 0.002, target: [2.212, 1.426]}
-          - {after_s: 0.033, completion: 0.000, target: [2.585, 1.201]}
-          - {after_s: 0.066, completion: 0.000, target: [2.709, -1.013]}
-          - {after_s: 0.050, completion: 0.002, target: [1.576, 1.838]}
-          - {after_s: 0.033, completion: 0.000, target: [-2.819, -2.736]}
-          - {after_s: 0.033, completion: 0.001, target: [2.172, 1.515]}
-          - {after_s: 0.250, completion: 0.008, target: [1.571, 1.501]}
-          - {after_s: 0.050, completion: 0.000, target: [0.491, 0.400]}
-          - {after_s: 0.033, completion: 0.000, target: [2.493, -0.288]}
-          - {after_s: 0.050, completion: 0.000, target: [-0.031, 1.888]}
-          - {after_s: 0.266, completion: 0.000, target: [3.083, 1.249]}
-          - {after_s: 0.033, completion: 0.000, target: [2.210, 1.159]}
-          - {after_s: 0.183, completion: 0.000, target: [1.896, 1.808]}
-          - {after_s: 0.016, completion: 0.000, target: [2.218, 1.715]}
-          - {after_s: 0.166, completion: 0.022, target: [1.501, 1.125]}
-          - {after_s: 0.066, completion: 0.000, target: [1.980, 1.386]}
-      - start: [1.980, 1.386]
-        target: [1.784, -2.098]
-        timeout_s: 22.9
+          - {after_s: 0.050, completion: 0.000, target: [-2.774, -2.690]}
+          - {after_s: 0.033, completion: 0.000, target: [-3.041, -1.921]}
+          - {after_s: 0.083, completion: 0.002, target: [2.758, -0.984]}
+          - {after_s: 0.050, completion: 0.003, target: [-0.165, 1.981]}
+          - {after_s: 0.033, completion: 0.004, target: [3.835, 1.213]}
+          - {after_s: 0.066, completion: 0.000, target: [3.194, 0.322]}
+          - {after_s: 0.050, completion: 0.000, target: [2.985, 2.549]}
+          - {after_s: 0.033, completion: 0.000, target: [0.814, 0.762]}
+          - {after_s: 0.033, completion: 0.010, target: [1.991, 0.288]}
+          - {after_s: 0.250, completion: 0.135, target: [1.724, 0.200]}
+          - {after_s: 0.050, completion: 0.050, target: [2.497, 1.444]}
+          - {after_s: 0.033, completion: 0.000, target: [1.317, 1.248]}
+          - {after_s: 0.050, completion: 0.000, target: [1.364, 1.260]}
+          - {after_s: 0.266, completion: 0.000, target: [2.052, 1.182]}
+          - {after_s: 0.033, completion: 0.000, target: [1.891, 1.183]}
+          - {after_s: 0.183, completion: 0.000, target: [1.908, 0.405]}
+          - {after_s: 0.016, completion: 0.000, target: [1.506, 0.450]}
+          - {after_s: 0.166, completion: 0.002, target: [1.824, 0.413]}
+          - {after_s: 0.066, completion: 0.017, target: [1.666, 0.665]}
+      - start: [1.666, 0.665]
+        target: [-1.823, 0.652]
+        timeout_s: 31.9
         changes:
-          - {after_s: 0.200, completion: 0.007, target: [3.856, 2.148]}
-          - {after_s: 0.166, completion: 0.000, target: [1.045, 1.553]}
-          - {after_s: 0.066, completion: 0.000, target: [1.703, 1.400]}
-          - {after_s: 0.033, completion: 0.000, target: [2.283, 1.632]}
-          - {after_s: 0.016, completion: 0.000, target: [2.998, 0.667]}
-          - {after_s: 0.033, completion: 0.009, target: [2.180, 1.781]}
-          - {after_s: 0.033, completion: 0.000, target: [1.613, 0.700]}
-          - {after_s: 0.866, completion: 0.932, target: [2.750, -2.534]}
-          - {after_s: 0.166, completion: 0.011, target: [1.734, 0.896]}
-          - {after_s: 0.033, completion: 0.000, target: [1.681, 1.557]}
-          - {after_s: 0.083, completion: 0.000, target: [-0.958, 0.594]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.545, -2.194]}
-          - {after_s: 0.250, completion: 0.035, target: [1.364, -0.230]}
-          - {after_s: 0.066, completion: 0.082, target: [1.374, 0.114]}
-      - start: [1.374, 0.114]
-        target: [1.243, 0.885]
-        timeout_s: 30.0
+          - {after_s: 0.200, completion: 0.007, target: [-3.517, 1.925]}
+          - {after_s: 0.166, completion: 0.019, target: [-1.842, 1.628]}
+          - {after_s: 0.066, completion: 0.018, target: [-1.463, -1.123]}
+          - {after_s: 0.033, completion: 0.008, target: [0.867, -1.805]}
+          - {after_s: 0.016, completion: 0.001, target: [2.536, -1.018]}
+          - {after_s: 0.033, completion: 0.000, target: [1.011, -0.381]}
+          - {after_s: 0.033, completion: 0.007, target: [2.242, 0.333]}
+          - {after_s: 0.866, completion: 0.000, target: [0.567, -0.140]}
+          - {after_s: 0.166, completion: 0.000, target: [1.668, 1.111]}
+          - {after_s: 0.033, completion: 0.000, target: [0.814, 0.229]}
+          - {after_s: 0.083, completion: 0.000, target: [1.346, -0.169]}
+          - {after_s: 0.016, completion: 0.003, target: [1.310, 0.777]}
+          - {after_s: 0.250, completion: 0.000, target: [1.797, 0.603]}
+          - {after_s: 0.066, completion: 0.020, target: [1.704, 0.333]}
+      - start: [1.704, 0.333]
+        target: [1.602, 1.108]
+        timeout_s: 31.1
         changes:
-          - {after_s: 0.016, completion: 0.000, target: [-2.070, -0.886]}
-          - {after_s: 0.583, completion: 0.107, target: [0.685, 2.519]}
-          - {after_s: 0.033, completion: 0.000, target: [2.400, 0.129]}
-          - {after_s: 0.016, completion: 0.000, target: [2.234, -0.207]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.086, 0.872]}
-          - {after_s: 0.233, completion: 0.147, target: [0.184, 0.194]}
-          - {after_s: 0.116, completion: 0.371, target: [0.950, 0.236]}
-          - {after_s: 0.050, completion: 0.000, target: [0.856, 1.119]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.073, 0.321]}
-          - {after_s: 0.066, completion: 0.179, target: [0.503, -0.042]}
-          - {after_s: 0.050, completion: 0.000, target: [-0.372, 0.131]}
-          - {after_s: 0.050, completion: 0.173, target: [4.128, -2.730]}
-          - {after_s: 0.100, completion: 0.000, target: [0.725, -0.328]}
-          - {after_s: 0.083, completion: 0.000, target: [1.113, 0.729]}
-          - {after_s: 0.100, completion: 0.000, target: [-0.650, 0.361]}
-          - {after_s: 0.033, completion: 0.046, target: [2.502, -0.317]}
-          - {after_s: 0.016, completion: 0.000, target: [0.129, 0.674]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.815, 0.440]}
-          - {after_s: 0.066, completion: 0.059, target: [-1.011, -0.220]}
-          - {after_s: 0.050, completion: 0.005, target: [0.200, 0.132]}
-          - {after_s: 0.016, completion: 0.000, target: [-3.566, -1.929]}
-          - {after_s: 0.150, completion: 0.012, target: [-1.658, -0.678]}
-          - {after_s: 0.200, completion: 0.097, target: [-2.212, 2.086]}
-          - {after_s: 0.016, completion: 0.003, target: [4.234, -2.489]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.182, -0.009]}
-          - {after_s: 0.066, completion: 0.000, target: [-2.536, 0.600]}
-          - {after_s: 0.033, completion: 0.017, target: [0.624, 0.507]}
-          - {after_s: 0.316, completion: 0.000, target: [1.018, 0.068]}
-          - {after_s: 0.650, completion: 0.203, target: [-1.534, -0.397]}
-          - {after_s: 0.050, completion: 0.000, target: [-2.334, 1.089]}
-          - {after_s: 0.050, completion: 0.000, target: [-0.007, -0.801]}
-          - {after_s: 0.100, completion: 0.075, target: [-0.380, 0.036]}
-          - {after_s: 0.083, completion: 0.000, target: [-0.226, 0.273]}
-          - {after_s: 0.083, completion: 0.000, target: [0.192, -0.822]}
-          - {after_s: 0.016, completion: 0.010, target: [0.924, 0.012]}
-          - {after_s: 0.066, completion: 0.072, target: [0.386, -0.412]}
-          - {after_s: 0.033, completion: 0.050, target: [0.387, -0.094]}
-      - start: [0.387, -0.094]
-        target: [-0.838, -0.833]
+          - {after_s: 0.016, completion: 0.000, target: [-4.128, -2.654]}
+          - {after_s: 0.583, completion: 0.058, target: [-4.142, -2.674]}
+          - {after_s: 0.033, completion: 0.008, target: [-2.121, -1.528]}
+          - {after_s: 0.016, completion: 0.007, target: [-2.143, 1.186]}
+          - {after_s: 0.016, completion: 0.006, target: [3.277, -1.936]}
+          - {after_s: 0.233, completion: 0.000, target: [2.987, -1.481]}
+          - {after_s: 0.116, completion: 0.000, target: [0.828, -2.593]}
+          - {after_s: 0.050, completion: 0.021, target: [2.388, -1.639]}
+          - {after_s: 0.033, completion: 0.002, target: [2.666, 0.540]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.475, -2.057]}
+          - {after_s: 0.050, completion: 0.030, target: [1.786, 1.002]}
+          - {after_s: 0.050, completion: 0.000, target: [1.264, 0.903]}
+          - {after_s: 0.100, completion: 0.000, target: [-0.823, -0.094]}
+          - {after_s: 0.083, completion: 0.000, target: [-0.858, -1.035]}
+          - {after_s: 0.100, completion: 0.039, target: [-0.847, -1.216]}
+          - {after_s: 0.033, completion: 0.018, target: [1.159, 0.421]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.750, -1.186]}
+          - {after_s: 0.033, completion: 0.023, target: [-0.412, -0.262]}
+          - {after_s: 0.066, completion: 0.026, target: [1.393, -0.803]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.514, -0.431]}
+          - {after_s: 0.016, completion: 0.012, target: [-0.504, -0.541]}
+          - {after_s: 0.150, completion: 0.125, target: [0.496, -1.648]}
+          - {after_s: 0.200, completion: 0.000, target: [-0.480, -1.517]}
+          - {after_s: 0.016, completion: 0.016, target: [-0.649, -1.277]}
+          - {after_s: 0.016, completion: 0.020, target: [-0.690, -0.683]}
+          - {after_s: 0.066, completion: 0.052, target: [-0.665, -0.747]}
+          - {after_s: 0.033, completion: 0.031, target: [0.219, -0.513]}
+          - {after_s: 0.316, completion: 0.000, target: [0.128, -1.223]}
+          - {after_s: 0.650, completion: 0.574, target: [0.406, -0.897]}
+          - {after_s: 0.050, completion: 0.052, target: [0.436, -1.201]}
+          - {after_s: 0.050, completion: 0.096, target: [0.319, -0.853]}
+          - {after_s: 0.100, completion: 0.055, target: [-0.213, -1.417]}
+          - {after_s: 0.083, completion: 0.000, target: [0.576, -1.260]}
+          - {after_s: 0.083, completion: 0.170, target: [0.133, -0.863]}
+          - {after_s: 0.016, completion: 0.000, target: [0.076, -0.977]}
+          - {after_s: 0.066, completion: 0.000, target: [0.038, -1.229]}
+          - {after_s: 0.033, completion: 0.000, target: [0.482, -1.234]}
+      - start: [0.482, -1.234]
+        target: [-0.929, -0.998]
         timeout_s: 13.8
         changes:
-          - {after_s: 0.016, completion: 0.000, target: [-0.273, 0.406]}
-          - {after_s: 0.016, completion: 0.000, target: [0.208, 0.109]}
-          - {after_s: 0.050, completion: 0.000, target: [0.372, -0.086]}
-      - start: [0.372, -0.086]
-        target: [0.528, 0.038]
-        timeout_s: 12.6
+          - {after_s: 0.016, completion: 0.000, target: [0.883, -1.958]}
+          - {after_s: 0.016, completion: 0.000, target: [0.212, -1.249]}
+          - {after_s: 0.050, completion: 0.000, target: [0.469, -1.237]}
+      - start: [0.469, -1.237]
+        target: [0.559, -1.416]
+        timeout_s: 14.0
         changes:
-          - {after_s: 0.033, completion: 0.000, target: [0.282, 0.392]}
-          - {after_s: 0.016, completion: 0.000, target: [0.144, -0.063]}
-          - {after_s: 0.050, completion: 0.000, target: [1.005, -0.794]}
-          - {after_s: 0.066, completion: 0.000, target: [0.546, -0.696]}
-          - {after_s: 0.050, completion: 0.000, target: [1.208, 0.521]}
-          - {after_s: 0.016, completion: 0.000, target: [0.613, 0.181]}
-          - {after_s: 0.133, completion: 0.000, target: [0.202, 0.099]}
-          - {after_s: 0.200, completion: 0.000, target: [0.861, -0.196]}
-          - {after_s: 0.050, completion: 0.000, target: [0.406, 0.016]}
-      - start: [0.406, 0.016]
-        target: [0.490, 0.027]
-        timeout_s: 44.2
+          - {after_s: 0.033, completion: 0.000, target: [-0.393, -1.796]}
+          - {after_s: 0.016, completion: 0.000, target: [1.188, -0.616]}
+          - {after_s: 0.050, completion: 0.000, target: [1.014, -0.901]}
+          - {after_s: 0.066, completion: 0.000, target: [0.432, -0.658]}
+          - {after_s: 0.050, completion: 0.000, target: [0.951, -1.361]}
+          - {after_s: 0.016, completion: 0.007, target: [0.887, -1.029]}
+          - {after_s: 0.133, completion: 0.108, target: [0.799, -1.432]}
+          - {after_s: 0.200, completion: 0.125, target: [0.884, -1.286]}
+          - {after_s: 0.050, completion: 0.119, target: [0.843, -1.234]}
+      - start: [0.843, -1.234]
+        target: [0.759, -1.245]
+        timeout_s: 40.1
         changes:
-          - {after_s: 0.016, completion: 0.000, target: [-0.768, -0.087]}
-          - {after_s: 0.066, completion: 0.000, target: [-0.027, -0.050]}
-          - {after_s: 0.033, completion: 0.000, target: [0.000, 0.325]}
-          - {after_s: 0.066, completion: 0.012, target: [-0.533, -0.686]}
-          - {after_s: 0.033, completion: 0.006, target: [-0.477, 0.089]}
-          - {after_s: 0.233, completion: 0.160, target: [-1.004, 0.166]}
-          - {after_s: 0.033, completion: 0.026, target: [-2.397, -2.641]}
-          - {after_s: 0.100, completion: 0.020, target: [1.024, -0.474]}
-          - {after_s: 0.066, completion: 0.000, target: [3.010, 0.499]}
-          - {after_s: 0.083, completion: 0.000, target: [-0.859, 0.840]}
-          - {after_s: 0.050, completion: 0.025, target: [-2.782, -0.378]}
-          - {after_s: 0.733, completion: 0.504, target: [-1.547, -0.316]}
-          - {after_s: 0.550, completion: 0.000, target: [-1.683, 2.571]}
-          - {after_s: 0.183, completion: 0.000, target: [-2.214, 0.066]}
-          - {after_s: 0.216, completion: 0.000, target: [-3.275, -0.181]}
-          - {after_s: 0.033, completion: 0.026, target: [-1.708, 0.036]}
-          - {after_s: 0.016, completion: 0.000, target: [1.678, 1.647]}
-          - {after_s: 0.100, completion: 0.002, target: [-2.440, -0.242]}
-          - {after_s: 0.050, completion: 0.012, target: [-1.365, 0.125]}
-          - {after_s: 0.033, completion: 0.006, target: [0.442, -0.416]}
-          - {after_s: 0.316, completion: 0.061, target: [-2.865, -0.225]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.848, -2.725]}
-          - {after_s: 0.133, completion: 0.007, target: [-0.921, 1.671]}
-          - {after_s: 0.083, completion: 0.025, target: [-1.805, -0.429]}
-          - {after_s: 0.033, completion: 0.057, target: [-2.384, -0.908]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.712, 0.876]}
-          - {after_s: 0.116, completion: 0.063, target: [-3.591, -1.396]}
-          - {after_s: 0.466, completion: 0.000, target: [0.225, 2.476]}
-          - {after_s: 0.100, completion: 0.000, target: [-1.722, -0.192]}
-          - {after_s: 0.066, completion: 0.000, target: [-2.590, -1.029]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.735, -0.762]}
-          - {after_s: 0.183, completion: 0.077, target: [-1.680, -0.327]}
-          - {after_s: 0.033, completion: 0.215, target: [-3.320, -1.349]}
-          - {after_s: 0.150, completion: 0.037, target: [-2.235, 0.115]}
-          - {after_s: 0.016, completion: 0.000, target: [-2.083, -0.524]}
-          - {after_s: 0.116, completion: 0.194, target: [-2.271, -1.058]}
-          - {after_s: 0.400, completion: 0.640, target: [-1.680, -2.054]}
-          - {after_s: 0.033, completion: 0.019, target: [-1.821, -0.059]}
-          - {after_s: 0.016, completion: 0.000, target: [-3.017, -1.568]}
-          - {after_s: 0.266, completion: 0.292, target: [0.563, 2.688]}
-          - {after_s: 0.083, completion: 0.000, target: [-3.063, -2.466]}
-          - {after_s: 0.033, completion: 0.036, target: [-1.698, -0.777]}
-          - {after_s: 0.033, completion: 0.000, target: [-2.969, -0.990]}
-          - {after_s: 0.100, completion: 0.029, target: [-2.862, -1.438]}
-          - {after_s: 1.083, completion: 0.995, target: [0.444, 0.819]}
-          - {after_s: 0.083, completion: 0.000, target: [-3.127, -1.009]}
-          - {after_s: 0.116, completion: 0.003, target: [-4.232, -2.386]}
-          - {after_s: 0.266, completion: 0.000, target: [-2.961, -1.258]}
-          - {after_s: 0.050, completion: 0.096, target: [-3.282, -1.988]}
-          - {after_s: 0.050, completion: 0.026, target: [-2.953, -0.266]}
-          - {after_s: 0.183, completion: 0.000, target: [-0.239, -1.486]}
-          - {after_s: 0.050, completion: 0.000, target: [-1.348, -1.474]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.650, -1.397]}
-          - {after_s: 0.016, completion: 0.000, target: [-2.809, -1.152]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.919, -1.328]}
-          - {after_s: 0.033, completion: 0.000, target: [-3.021, -1.265]}
-          - {after_s: 0.100, completion: 0.108, target: [-4.122, -1.435]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.815, -1.447]}
-          - {after_s: 0.016, completion: 0.001, target: [-2.664, -1.569]}
-          - {after_s: 0.016, completion: 0.000, target: [-3.578, -1.613]}
-          - {after_s: 0.016, completion: 0.000, target: [-2.951, -1.350]}
-          - {after_s: 0.050, completion: 0.006, target: [-2.857, -1.589]}
-          - {after_s: 0.050, completion: 0.000, target: [-1.578, -1.852]}
-          - {after_s: 0.216, completion: 0.062, target: [-0.967, 0.191]}
-          - {after_s: 0.016, completion: 0.003, target: [-3.383, -1.609]}
-          - {after_s: 0.333, completion: 0.000, target: [-3.272, 0.782]}
-          - {after_s: 0.066, completion: 0.000, target: [-2.761, -1.098]}
-          - {after_s: 0.200, completion: 0.000, target: [4.214, 1.881]}
-          - {after_s: 0.050, completion: 0.000, target: [-3.128, -2.594]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.811, 2.514]}
-          - {after_s: 0.033, completion: 0.002, target: [-2.793, -0.896]}
-          - {after_s: 0.016, completion: 0.011, target: [-2.958, -1.495]}
-          - {after_s: 0.016, completion: 0.000, target: [2.962, -1.220]}
-          - {after_s: 0.150, completion: 0.004, target: [-0.570, -2.189]}
-          - {after_s: 0.066, completion: 0.006, target: [-2.255, 0.426]}
-          - {after_s: 0.016, completion: 0.005, target: [-2.470, -1.167]}
-          - {after_s: 0.016, completion: 0.038, target: [-2.975, -0.502]}
-          - {after_s: 0.216, completion: 0.044, target: [-1.147, -1.373]}
-          - {after_s: 0.366, completion: 0.106, target: [-2.448, -0.944]}
-          - {after_s: 0.100, completion: 0.000, target: [-2.832, -1.500]}
-          - {after_s: 0.066, completion: 0.000, target: [-1.807, -0.937]}
-          - {after_s: 0.116, completion: 0.234, target: [-3.042, -2.437]}
-          - {after_s: 0.116, completion: 0.000, target: [-3.912, -1.340]}
-          - {after_s: 0.016, completion: 0.000, target: [-2.124, -0.931]}
-          - {after_s: 0.100, completion: 0.000, target: [-1.583, -0.718]}
-          - {after_s: 0.033, completion: 0.031, target: [0.299, -0.509]}
-          - {after_s: 0.016, completion: 0.004, target: [-2.229, -1.431]}
-          - {after_s: 0.133, completion: 0.000, target: [-1.515, -1.119]}
-          - {after_s: 0.150, completion: 0.176, target: [0.999, -0.365]}
-          - {after_s: 0.033, completion: 0.004, target: [2.221, -2.399]}
-          - {after_s: 0.050, completion: 0.008, target: [-1.006, -1.843]}
-      - start: [-1.006, -1.843]
-        target: [-0.969, -1.880]
-        timeout_s: 33.5
+          - {after_s: 0.016, completion: 0.000, target: [-4.072, 2.701]}
+          - {after_s: 0.066, completion: 0.000, target: [-4.139, 1.576]}
+          - {after_s: 0.033, completion: 0.000, target: [-3.388, 1.377]}
+          - {after_s: 0.066, completion: 0.003, target: [-3.358, 1.158]}
+          - {after_s: 0.033, completion: 0.003, target: [-2.709, 1.449]}
+          - {after_s: 0.233, completion: 0.040, target: [-2.114, 2.021]}
+          - {after_s: 0.033, completion: 0.009, target: [3.769, 1.386]}
+          - {after_s: 0.100, completion: 0.000, target: [-0.167, 2.650]}
+          - {after_s: 0.066, completion: 0.019, target: [-2.836, -0.635]}
+          - {after_s: 0.083, completion: 0.023, target: [3.042, 1.010]}
+          - {after_s: 0.050, completion: 0.000, target: [2.454, 1.427]}
+          - {after_s: 0.733, completion: 0.184, target: [-1.821, 2.265]}
+          - {after_s: 0.550, completion: 0.076, target: [3.468, 1.310]}
+          - {after_s: 0.183, completion: 0.000, target: [-2.177, 0.980]}
+          - {after_s: 0.216, completion: 0.000, target: [-2.080, 1.092]}
+          - {after_s: 0.033, completion: 0.002, target: [-1.543, -0.070]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.889, 1.762]}
+          - {after_s: 0.100, completion: 0.023, target: [-1.801, 1.899]}
+          - {after_s: 0.050, completion: 0.017, target: [-1.122, 0.035]}
+          - {after_s: 0.033, completion: 0.000, target: [2.460, 0.601]}
+          - {after_s: 0.316, completion: 0.000, target: [2.452, 2.230]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.986, 1.573]}
+          - {after_s: 0.133, completion: 0.010, target: [-0.619, 0.107]}
+          - {after_s: 0.083, completion: 0.002, target: [-1.806, 1.822]}
+          - {after_s: 0.033, completion: 0.009, target: [1.968, 2.572]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.995, 0.453]}
+          - {after_s: 0.116, completion: 0.030, target: [1.213, 0.501]}
+          - {after_s: 0.466, completion: 0.071, target: [1.632, 2.036]}
+          - {after_s: 0.100, completion: 0.007, target: [-1.740, 1.336]}
+          - {after_s: 0.066, completion: 0.000, target: [1.636, 0.981]}
+          - {after_s: 0.033, completion: 0.018, target: [-0.242, -0.179]}
+          - {after_s: 0.183, completion: 0.091, target: [1.472, 0.410]}
+          - {after_s: 0.033, completion: 0.021, target: [0.815, 2.448]}
+          - {after_s: 0.150, completion: 0.000, target: [-1.152, 0.629]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.475, -0.197]}
+          - {after_s: 0.116, completion: 0.045, target: [-1.028, 0.808]}
+          - {after_s: 0.400, completion: 0.030, target: [0.698, 1.681]}
+          - {after_s: 0.033, completion: 0.000, target: [0.060, -0.732]}
+          - {after_s: 0.016, completion: 0.009, target: [0.391, -0.713]}
+          - {after_s: 0.266, completion: 0.090, target: [-1.050, -0.285]}
+          - {after_s: 0.083, completion: 0.057, target: [-0.882, 1.079]}
+          - {after_s: 0.033, completion: 0.000, target: [0.886, -0.467]}
+          - {after_s: 0.033, completion: 0.006, target: [0.971, 0.632]}
+          - {after_s: 0.100, completion: 0.000, target: [0.968, 0.251]}
+          - {after_s: 1.083, completion: 0.728, target: [1.791, 0.368]}
+          - {after_s: 0.083, completion: 0.092, target: [0.803, -0.963]}
+          - {after_s: 0.116, completion: 0.000, target: [2.000, 0.169]}
+          - {after_s: 0.266, completion: 0.313, target: [0.327, -0.108]}
+          - {after_s: 0.050, completion: 0.000, target: [1.634, -0.610]}
+          - {after_s: 0.050, completion: 0.027, target: [0.599, 0.503]}
+          - {after_s: 0.183, completion: 0.000, target: [2.466, -0.184]}
+          - {after_s: 0.050, completion: 0.060, target: [1.692, -0.617]}
+          - {after_s: 0.016, completion: 0.001, target: [2.456, 0.665]}
+          - {after_s: 0.016, completion: 0.015, target: [1.207, -0.282]}
+          - {after_s: 0.016, completion: 0.000, target: [2.143, -0.475]}
+          - {after_s: 0.033, completion: 0.027, target: [1.104, 0.261]}
+          - {after_s: 0.100, completion: 0.000, target: [1.398, -0.289]}
+          - {after_s: 0.033, completion: 0.000, target: [1.866, -0.528]}
+          - {after_s: 0.016, completion: 0.005, target: [1.671, -0.370]}
+          - {after_s: 0.016, completion: 0.000, target: [1.461, -0.083]}
+          - {after_s: 0.016, completion: 0.000, target: [1.424, 0.207]}
+          - {after_s: 0.050, completion: 0.000, target: [1.578, -0.151]}
+          - {after_s: 0.050, completion: 0.000, target: [1.657, 0.487]}
+          - {after_s: 0.216, completion: 0.000, target: [1.581, -0.112]}
+          - {after_s: 0.016, completion: 0.004, target: [1.734, -0.341]}
+          - {after_s: 0.333, completion: 0.275, target: [1.455, 0.117]}
+          - {after_s: 0.066, completion: 0.051, target: [2.076, -0.552]}
+          - {after_s: 0.200, completion: 0.128, target: [1.961, -0.693]}
+          - {after_s: 0.050, completion: 0.061, target: [1.925, 0.165]}
+          - {after_s: 0.016, completion: 0.000, target: [1.404, -0.555]}
+          - {after_s: 0.033, completion: 0.051, target: [2.155, -0.152]}
+          - {after_s: 0.016, completion: 0.000, target: [1.318, -0.306]}
+          - {after_s: 0.016, completion: 0.001, target: [1.983, -0.023]}
+          - {after_s: 0.150, completion: 0.000, target: [1.549, -0.807]}
+          - {after_s: 0.066, completion: 0.080, target: [2.048, -0.286]}
+          - {after_s: 0.016, completion: 0.000, target: [1.446, -0.296]}
+          - {after_s: 0.016, completion: 0.000, target: [1.397, -0.562]}
+          - {after_s: 0.216, completion: 0.160, target: [1.540, -0.303]}
+          - {after_s: 0.366, completion: 0.217, target: [1.354, -0.266]}
+          - {after_s: 0.100, completion: 0.231, target: [1.201, -0.612]}
+          - {after_s: 0.066, completion: 0.000, target: [1.241, -0.322]}
+          - {after_s: 0.116, completion: 0.324, target: [1.334, -0.544]}
+          - {after_s: 0.116, completion: 0.000, target: [1.266, -0.484]}
+          - {after_s: 0.016, completion: 0.000, target: [1.453, -0.182]}
+          - {after_s: 0.100, completion: 0.000, target: [1.281, -0.420]}
+          - {after_s: 0.033, completion: 0.000, target: [1.176, -0.139]}
+          - {after_s: 0.016, completion: 0.025, target: [1.142, -0.336]}
+          - {after_s: 0.133, completion: 0.122, target: [1.159, -0.180]}
+          - {after_s: 0.150, completion: 0.000, target: [1.128, -0.357]}
+          - {after_s: 0.033, completion: 0.056, target: [1.161, -0.209]}
+          - {after_s: 0.050, completion: 0.066, target: [0.529, -0.120]}
+      - start: [0.529, -0.120]
+        target: [0.517, -0.170]
+        timeout_s: 35.8
         changes:
-          - {after_s: 0.083, completion: 0.000, target: [-1.250, -2.496]}
-          - {after_s: 0.033, completion: 0.001, target: [2.177, -1.540]}
-          - {after_s: 0.016, completion: 0.000, target: [-2.012, -1.568]}
-          - {after_s: 0.083, completion: 0.000, target: [-0.745, -1.164]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.165, -2.021]}
-          - {after_s: 0.083, completion: 0.039, target: [4.146, -1.867]}
-          - {after_s: 0.050, completion: 0.000, target: [-1.192, -2.713]}
-          - {after_s: 0.083, completion: 0.028, target: [-0.743, -1.396]}
-          - {after_s: 0.116, completion: 0.000, target: [-1.155, -2.209]}
-          - {after_s: 0.133, completion: 0.118, target: [4.186, 2.467]}
-          - {after_s: 0.066, completion: 0.000, target: [-2.776, -0.048]}
-          - {after_s: 0.083, completion: 0.000, target: [-0.996, -1.816]}
-          - {after_s: 0.066, completion: 0.000, target: [-1.772, -0.917]}
-          - {after_s: 0.133, completion: 0.010, target: [3.239, -0.687]}
-          - {after_s: 0.500, completion: 0.035, target: [-2.206, 2.065]}
-          - {after_s: 0.033, completion: 0.002, target: [-2.655, -0.938]}
-          - {after_s: 0.200, completion: 0.000, target: [-1.768, -2.123]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.144, -2.329]}
-          - {after_s: 0.033, completion: 0.000, target: [-2.688, 0.592]}
-          - {after_s: 0.083, completion: 0.006, target: [-2.079, -0.909]}
-          - {after_s: 0.050, completion: 0.000, target: [-0.601, -0.713]}
-          - {after_s: 0.083, completion: 0.072, target: [0.034, -1.974]}
-          - {after_s: 0.116, completion: 0.000, target: [-2.967, 1.750]}
-          - {after_s: 0.050, completion: 0.007, target: [-0.448, -0.728]}
-          - {after_s: 0.066, completion: 0.079, target: [-0.006, -2.499]}
-          - {after_s: 0.283, completion: 0.000, target: [0.124, -0.936]}
-          - {after_s: 0.066, completion: 0.045, target: [-0.477, -0.858]}
-      - start: [-0.477, -0.858]
-        target: [-0.589, -0.926]
-        timeout_s: 17.4
+          - {after_s: 0.083, completion: 0.000, target: [-4.172, 2.351]}
+          - {after_s: 0.033, completion: 0.000, target: [-4.201, -2.119]}
+          - {after_s: 0.016, completion: 0.000, target: [-3.550, 1.887]}
+          - {after_s: 0.083, completion: 0.000, target: [3.627, 2.529]}
+          - {after_s: 0.016, completion: 0.000, target: [4.122, 1.365]}
+          - {after_s: 0.083, completion: 0.000, target: [-1.850, -2.334]}
+          - {after_s: 0.050, completion: 0.003, target: [3.047, 1.349]}
+          - {after_s: 0.083, completion: 0.000, target: [-2.167, -0.250]}
+          - {after_s: 0.116, completion: 0.004, target: [0.978, -1.993]}
+          - {after_s: 0.133, completion: 0.000, target: [0.797, -1.652]}
+          - {after_s: 0.066, completion: 0.006, target: [-0.946, -0.383]}
+          - {after_s: 0.083, completion: 0.014, target: [-0.800, 0.443]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.556, -0.823]}
+          - {after_s: 0.133, completion: 0.081, target: [0.520, -1.313]}
+          - {after_s: 0.500, completion: 0.308, target: [0.550, -1.532]}
+          - {after_s: 0.033, completion: 0.044, target: [0.947, -0.961]}
+          - {after_s: 0.200, completion: 0.132, target: [0.964, -1.389]}
+          - {after_s: 0.033, completion: 0.045, target: [-0.514, -0.648]}
+          - {after_s: 0.033, completion: 0.000, target: [0.222, -0.284]}
+          - {after_s: 0.083, completion: 0.000, target: [0.697, -1.835]}
+          - {after_s: 0.050, completion: 0.077, target: [0.448, -1.930]}
+          - {after_s: 0.083, completion: 0.095, target: [0.346, -0.622]}
+          - {after_s: 0.116, completion: 0.000, target: [1.119, -1.660]}
+          - {after_s: 0.050, completion: 0.067, target: [0.686, -0.886]}
+          - {after_s: 0.066, completion: 0.000, target: [0.336, -1.366]}
+          - {after_s: 0.283, completion: 0.000, target: [0.929, -1.462]}
+          - {after_s: 0.066, completion: 0.001, target: [0.735, -1.600]}
+      - start: [0.735, -1.600]
+        target: [0.721, -1.730]
+        timeout_s: 19.5
         changes:
-          - {after_s: 0.016, completion: 0.000, target: [-0.657, 1.006]}
-          - {after_s: 0.033, completion: 0.000, target: [0.517, 0.755]}
-          - {after_s: 0.050, completion: 0.000, target: [-1.058, -1.056]}
-          - {after_s: 0.033, completion: 0.002, target: [-1.650, 1.631]}
-          - {after_s: 0.350, completion: 0.062, target: [-0.490, -0.510]}
-          - {after_s: 0.016, completion: 0.063, target: [-0.684, -0.383]}
-      - start: [-0.684, -0.383]
-        target: [-0.694, -0.356]
-        timeout_s: 39.6
+          - {after_s: 0.016, completion: 0.000, target: [3.479, -1.782]}
+          - {after_s: 0.033, completion: 0.000, target: [1.977, -0.170]}
+          - {after_s: 0.050, completion: 0.000, target: [0.058, 0.145]}
+          - {after_s: 0.033, completion: 0.000, target: [0.550, -2.553]}
+          - {after_s: 0.350, completion: 0.059, target: [1.044, -2.210]}
+          - {after_s: 0.016, completion: 0.015, target: [0.737, -1.876]}
+      - start: [0.737, -1.876]
+        target: [0.710, -1.867]
+        timeout_s: 30.1
         changes:
-          - {after_s: 0.033, completion: 0.000, target: [0.377, -0.509]}
-          - {after_s: 1.666, completion: 1.000, target: [0.613, -0.559]}
-          - {after_s: 0.383, completion: 0.612, target: [-0.075, -0.222]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.370, -0.371]}
-          - {after_s: 0.016, completion: 0.000, target: [2.626, 2.473]}
-          - {after_s: 0.116, completion: 0.007, target: [0.726, -0.948]}
-          - {after_s: 0.100, completion: 0.000, target: [0.846, -0.553]}
-          - {after_s: 0.016, completion: 0.047, target: [0.780, -0.481]}
-          - {after_s: 0.066, completion: 0.250, target: [-0.305, 0.116]}
-          - {after_s: 0.066, completion: 0.000, target: [2.074, -1.513]}
-          - {after_s: 0.150, completion: 0.021, target: [-1.509, -1.296]}
-          - {after_s: 0.133, completion: 0.000, target: [-0.386, -1.386]}
-          - {after_s: 0.016, completion: 0.000, target: [3.228, -2.610]}
-          - {after_s: 0.150, completion: 0.018, target: [-0.193, -0.098]}
-          - {after_s: 0.016, completion: 0.000, target: [1.052, 1.813]}
-          - {after_s: 0.016, completion: 0.000, target: [0.119, 0.559]}
-          - {after_s: 0.300, completion: 0.000, target: [0.417, 0.465]}
-          - {after_s: 0.033, completion: 0.002, target: [1.234, -0.560]}
-          - {after_s: 0.033, completion: 0.008, target: [0.133, -0.640]}
-          - {after_s: 0.450, completion: 0.234, target: [1.291, -0.779]}
-          - {after_s: 0.133, completion: 0.000, target: [0.598, -0.963]}
-          - {after_s: 0.166, completion: 0.055, target: [0.395, 0.052]}
-          - {after_s: 0.083, completion: 0.000, target: [-0.515, -1.671]}
-          - {after_s: 0.016, completion: 0.008, target: [-4.014, 2.628]}
-          - {after_s: 0.166, completion: 0.011, target: [1.346, -0.780]}
-          - {after_s: 0.050, completion: 0.000, target: [1.957, -1.315]}
-          - {after_s: 0.233, completion: 0.000, target: [2.984, -1.399]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.729, 0.245]}
-          - {after_s: 0.033, completion: 0.002, target: [0.751, -2.169]}
-          - {after_s: 0.283, completion: 0.048, target: [-0.248, -0.217]}
-          - {after_s: 0.050, completion: 0.000, target: [0.663, -2.055]}
-          - {after_s: 0.066, completion: 0.040, target: [0.360, -1.131]}
-          - {after_s: 0.016, completion: 0.032, target: [-0.279, -1.380]}
-          - {after_s: 0.050, completion: 0.032, target: [-0.485, -2.352]}
-          - {after_s: 0.116, completion: 0.055, target: [0.994, -2.361]}
-          - {after_s: 0.150, completion: 0.098, target: [0.196, -0.978]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.117, -0.454]}
-          - {after_s: 0.116, completion: 0.000, target: [-0.559, -1.273]}
-          - {after_s: 0.016, completion: 0.000, target: [0.270, -1.938]}
-          - {after_s: 0.050, completion: 0.111, target: [0.394, -1.367]}
-          - {after_s: 0.033, completion: 0.000, target: [1.037, -2.499]}
-          - {after_s: 0.050, completion: 0.038, target: [0.906, -1.644]}
-          - {after_s: 0.016, completion: 0.006, target: [0.179, -2.377]}
-          - {after_s: 0.033, completion: 0.048, target: [0.497, -1.737]}
-          - {after_s: 0.016, completion: 0.043, target: [0.507, 0.090]}
-          - {after_s: 0.083, completion: 0.000, target: [0.516, -1.644]}
-          - {after_s: 0.083, completion: 0.000, target: [0.767, -2.223]}
-          - {after_s: 0.100, completion: 0.124, target: [-1.799, -2.162]}
-          - {after_s: 0.133, completion: 0.000, target: [-2.288, 0.038]}
-          - {after_s: 0.416, completion: 0.000, target: [0.246, -2.486]}
-          - {after_s: 0.100, completion: 0.042, target: [-1.512, 2.100]}
-          - {after_s: 0.183, completion: 0.008, target: [-3.094, 0.564]}
-          - {after_s: 0.033, completion: 0.005, target: [-0.549, -2.419]}
-          - {after_s: 0.050, completion: 0.034, target: [-0.040, -2.096]}
-      - start: [-0.040, -2.096]
-        target: [0.209, -2.273]
+          - {after_s: 0.033, completion: 0.000, target: [4.062, 2.512]}
+          - {after_s: 1.666, completion: 0.589, target: [-0.702, -2.514]}
+          - {after_s: 0.383, completion: 0.000, target: [2.230, -2.654]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.274, 2.251]}
+          - {after_s: 0.016, completion: 0.000, target: [3.173, -1.770]}
+          - {after_s: 0.116, completion: 0.000, target: [3.290, -1.362]}
+          - {after_s: 0.100, completion: 0.000, target: [3.028, -0.998]}
+          - {after_s: 0.016, completion: 0.000, target: [1.486, 0.625]}
+          - {after_s: 0.066, completion: 0.000, target: [1.375, 1.195]}
+          - {after_s: 0.066, completion: 0.000, target: [2.757, 0.011]}
+          - {after_s: 0.150, completion: 0.000, target: [1.850, 1.088]}
+          - {after_s: 0.133, completion: 0.000, target: [2.019, 2.438]}
+          - {after_s: 0.016, completion: 0.000, target: [2.177, 1.450]}
+          - {after_s: 0.150, completion: 0.015, target: [3.058, 0.596]}
+          - {after_s: 0.016, completion: 0.003, target: [2.196, 1.568]}
+          - {after_s: 0.016, completion: 0.005, target: [2.404, 1.176]}
+          - {after_s: 0.300, completion: 0.169, target: [2.458, 0.766]}
+          - {after_s: 0.033, completion: 0.028, target: [2.030, 1.368]}
+          - {after_s: 0.033, completion: 0.032, target: [2.004, 2.486]}
+          - {after_s: 0.450, completion: 0.307, target: [4.014, 2.256]}
+          - {after_s: 0.133, completion: 0.000, target: [1.069, 1.718]}
+          - {after_s: 0.166, completion: 0.168, target: [2.029, 0.421]}
+          - {after_s: 0.083, completion: 0.000, target: [1.227, 0.854]}
+          - {after_s: 0.016, completion: 0.013, target: [0.904, 1.276]}
+          - {after_s: 0.166, completion: 0.200, target: [0.607, 1.367]}
+          - {after_s: 0.050, completion: 0.072, target: [2.903, 1.823]}
+          - {after_s: 0.233, completion: 0.000, target: [2.391, 2.112]}
+          - {after_s: 0.016, completion: 0.000, target: [0.237, 1.324]}
+          - {after_s: 0.033, completion: 0.046, target: [2.192, 1.897]}
+          - {after_s: 0.283, completion: 0.000, target: [1.744, 1.094]}
+          - {after_s: 0.050, completion: 0.000, target: [0.138, 2.029]}
+          - {after_s: 0.066, completion: 0.017, target: [1.659, 1.372]}
+          - {after_s: 0.016, completion: 0.000, target: [1.586, 1.173]}
+          - {after_s: 0.050, completion: 0.000, target: [1.558, 1.266]}
+          - {after_s: 0.116, completion: 0.000, target: [0.289, 1.949]}
+          - {after_s: 0.150, completion: 0.000, target: [1.361, 1.085]}
+          - {after_s: 0.016, completion: 0.000, target: [1.023, 0.811]}
+          - {after_s: 0.116, completion: 0.000, target: [0.368, 1.952]}
+          - {after_s: 0.016, completion: 0.001, target: [0.987, 0.851]}
+          - {after_s: 0.050, completion: 0.006, target: [1.083, 0.904]}
+          - {after_s: 0.033, completion: 0.007, target: [0.392, 0.989]}
+          - {after_s: 0.050, completion: 0.017, target: [0.531, 0.927]}
+          - {after_s: 0.016, completion: 0.009, target: [0.964, 1.029]}
+          - {after_s: 0.033, completion: 0.028, target: [0.728, 0.983]}
+          - {after_s: 0.016, completion: 0.017, target: [0.726, 1.746]}
+          - {after_s: 0.083, completion: 0.000, target: [0.486, 1.485]}
+          - {after_s: 0.083, completion: 0.000, target: [0.473, 1.330]}
+          - {after_s: 0.100, completion: 0.034, target: [0.747, 1.024]}
+          - {after_s: 0.133, completion: 0.032, target: [0.768, 1.035]}
+          - {after_s: 0.416, completion: 0.837, target: [0.916, 1.147]}
+          - {after_s: 0.100, completion: 0.097, target: [0.890, 0.880]}
+          - {after_s: 0.183, completion: 0.242, target: [1.035, 0.991]}
+          - {after_s: 0.033, completion: 0.081, target: [0.852, 0.849]}
+          - {after_s: 0.050, completion: 0.107, target: [0.939, 0.913]}
+      - start: [0.939, 0.913]
+        target: [1.204, 0.762]
         timeout_s: 9.2
         changes:
-          - {after_s: 0.066, completion: 0.000, target: [-0.028, -2.105]}
+          - {after_s: 0.066, completion: 0.000, target: [0.952, 0.906]}

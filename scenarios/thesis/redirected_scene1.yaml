@@ -18,3117 +18,3117 @@ measured:
     tasks:
       - start: [-0.496, -1.812]
         target: [-0.602, -1.939]
-        timeout_s: 27.8
+        timeout_s: 29.4
         changes:
-          - {after_s: 0.033, completion: 0.000, target: [0.924, -1.077]}
-          - {after_s: 0.516, completion: 0.156, target: [-0.419, -1.321]}
-          - {after_s: 0.266, completion: 0.000, target: [1.536, -2.035]}
-          - {after_s: 0.016, completion: 0.004, target: [0.358, -1.687]}
-          - {after_s: 0.050, completion: 0.018, target: [-0.036, -1.653]}
-          - {after_s: 0.050, completion: 0.000, target: [-0.270, -1.199]}
-          - {after_s: 0.133, completion: 0.000, target: [3.839, -2.530]}
-          - {after_s: 0.283, completion: 0.015, target: [0.375, -0.215]}
-          - {after_s: 0.033, completion: 0.007, target: [0.167, -0.477]}
-          - {after_s: 0.150, completion: 0.004, target: [-0.320, 0.262]}
-          - {after_s: 0.183, completion: 0.029, target: [-1.281, 1.381]}
-          - {after_s: 0.250, completion: 0.064, target: [0.157, -1.605]}
-          - {after_s: 0.033, completion: 0.000, target: [1.958, -2.574]}
-          - {after_s: 0.083, completion: 0.000, target: [2.862, 0.840]}
-          - {after_s: 0.016, completion: 0.002, target: [-3.573, 1.570]}
-          - {after_s: 0.033, completion: 0.006, target: [0.318, -0.673]}
-          - {after_s: 0.233, completion: 0.000, target: [1.650, -0.472]}
-          - {after_s: 0.100, completion: 0.000, target: [1.326, 1.816]}
-          - {after_s: 0.083, completion: 0.009, target: [0.390, -0.159]}
-      - start: [0.390, -0.159]
-        target: [1.174, 0.567]
-        timeout_s: 31.9
+          - {after_s: 0.033, completion: 0.000, target: [-2.174, 2.494]}
+          - {after_s: 0.516, completion: 0.058, target: [3.064, -2.724]}
+          - {after_s: 0.266, completion: 0.000, target: [-0.290, 2.384]}
+          - {after_s: 0.016, completion: 0.005, target: [-1.127, 1.826]}
+          - {after_s: 0.050, completion: 0.016, target: [-1.958, 1.429]}
+          - {after_s: 0.050, completion: 0.015, target: [-2.132, 0.879]}
+          - {after_s: 0.133, completion: 0.054, target: [0.739, -2.698]}
+          - {after_s: 0.283, completion: 0.000, target: [-1.226, -2.225]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.730, -2.189]}
+          - {after_s: 0.150, completion: 0.000, target: [0.535, 0.376]}
+          - {after_s: 0.183, completion: 0.026, target: [-2.082, -0.384]}
+          - {after_s: 0.250, completion: 0.000, target: [-1.266, 0.558]}
+          - {after_s: 0.033, completion: 0.011, target: [-1.406, 0.054]}
+          - {after_s: 0.083, completion: 0.039, target: [-1.526, -0.298]}
+          - {after_s: 0.016, completion: 0.007, target: [-0.305, -0.307]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.578, 0.091]}
+          - {after_s: 0.233, completion: 0.141, target: [-0.651, 0.165]}
+          - {after_s: 0.100, completion: 0.176, target: [-0.675, 0.046]}
+          - {after_s: 0.083, completion: 0.319, target: [-0.674, 0.134]}
+      - start: [-0.674, 0.134]
+        target: [-1.071, -0.858]
+        timeout_s: 25.7
         changes:
-          - {after_s: 0.033, completion: 0.000, target: [0.144, -0.775]}
-          - {after_s: 0.033, completion: 0.000, target: [0.385, 0.509]}
-          - {after_s: 0.050, completion: 0.003, target: [-0.291, -0.695]}
-          - {after_s: 0.066, completion: 0.000, target: [0.878, 0.031]}
-          - {after_s: 0.033, completion: 0.003, target: [-1.324, 1.943]}
-          - {after_s: 0.050, completion: 0.001, target: [0.292, 0.842]}
-          - {after_s: 0.100, completion: 0.010, target: [1.342, -0.446]}
-          - {after_s: 0.233, completion: 0.000, target: [0.543, -0.342]}
-          - {after_s: 0.600, completion: 0.935, target: [0.565, -1.196]}
-          - {after_s: 0.033, completion: 0.018, target: [3.317, -2.175]}
-          - {after_s: 0.050, completion: 0.002, target: [0.227, 0.508]}
-          - {after_s: 0.033, completion: 0.000, target: [2.947, -0.749]}
-          - {after_s: 0.066, completion: 0.003, target: [1.417, 1.600]}
-          - {after_s: 0.283, completion: 0.000, target: [1.400, -0.181]}
-          - {after_s: 0.050, completion: 0.030, target: [1.227, -2.331]}
-          - {after_s: 0.066, completion: 0.000, target: [1.623, -0.849]}
-          - {after_s: 0.166, completion: 0.075, target: [-4.125, -2.182]}
-          - {after_s: 0.166, completion: 0.000, target: [1.021, -0.398]}
-      - start: [1.021, -0.398]
-        target: [0.997, -0.448]
-        timeout_s: 32.6
+          - {after_s: 0.033, completion: 0.000, target: [4.215, 2.021]}
+          - {after_s: 0.033, completion: 0.000, target: [3.294, -1.125]}
+          - {after_s: 0.050, completion: 0.000, target: [1.065, -2.702]}
+          - {after_s: 0.066, completion: 0.002, target: [1.589, -1.370]}
+          - {after_s: 0.033, completion: 0.003, target: [-1.497, 2.414]}
+          - {after_s: 0.050, completion: 0.000, target: [1.504, -0.230]}
+          - {after_s: 0.100, completion: 0.018, target: [0.188, 1.913]}
+          - {after_s: 0.233, completion: 0.020, target: [0.529, 0.403]}
+          - {after_s: 0.600, completion: 0.753, target: [0.572, -0.619]}
+          - {after_s: 0.033, completion: 0.002, target: [1.216, -0.077]}
+          - {after_s: 0.050, completion: 0.043, target: [0.699, -0.492]}
+          - {after_s: 0.033, completion: 0.007, target: [1.255, 0.173]}
+          - {after_s: 0.066, completion: 0.079, target: [0.697, -0.466]}
+          - {after_s: 0.283, completion: 0.139, target: [0.572, 1.070]}
+          - {after_s: 0.050, completion: 0.000, target: [0.212, 0.005]}
+          - {after_s: 0.066, completion: 0.000, target: [0.599, -0.411]}
+          - {after_s: 0.166, completion: 0.092, target: [0.848, 0.565]}
+          - {after_s: 0.166, completion: 0.000, target: [0.985, -0.146]}
+      - start: [0.985, -0.146]
+        target: [0.931, -0.160]
+        timeout_s: 38.0
         changes:
-          - {after_s: 0.033, completion: 0.000, target: [0.721, 0.828]}
-          - {after_s: 0.066, completion: 0.000, target: [0.112, -0.631]}
-          - {after_s: 0.016, completion: 0.001, target: [0.524, -2.115]}
-          - {after_s: 0.066, completion: 0.000, target: [1.921, -1.208]}
-          - {after_s: 0.066, completion: 0.000, target: [-1.802, 2.125]}
-          - {after_s: 0.050, completion: 0.000, target: [1.032, -0.557]}
-          - {after_s: 0.116, completion: 0.114, target: [0.246, -0.567]}
-          - {after_s: 0.050, completion: 0.005, target: [0.861, 0.526]}
-          - {after_s: 0.050, completion: 0.000, target: [-0.666, 0.935]}
-          - {after_s: 0.066, completion: 0.000, target: [0.812, -0.114]}
-          - {after_s: 0.016, completion: 0.000, target: [0.911, -0.780]}
-          - {after_s: 0.400, completion: 0.652, target: [3.281, 1.939]}
-          - {after_s: 0.050, completion: 0.000, target: [-0.319, -0.897]}
-          - {after_s: 0.033, completion: 0.002, target: [-0.604, 1.587]}
-          - {after_s: 0.033, completion: 0.000, target: [1.589, -0.834]}
-          - {after_s: 0.016, completion: 0.004, target: [0.593, -0.345]}
-          - {after_s: 0.066, completion: 0.000, target: [0.389, -1.284]}
-          - {after_s: 0.083, completion: 0.026, target: [0.769, 0.647]}
-          - {after_s: 0.033, completion: 0.000, target: [0.001, 0.925]}
-          - {after_s: 0.750, completion: 0.298, target: [1.711, -0.965]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.376, 0.040]}
-          - {after_s: 0.033, completion: 0.053, target: [0.013, -0.539]}
-          - {after_s: 0.116, completion: 0.000, target: [0.603, -0.352]}
-          - {after_s: 0.133, completion: 0.000, target: [-2.575, -1.191]}
-          - {after_s: 0.016, completion: 0.001, target: [1.870, 1.026]}
-          - {after_s: 0.016, completion: 0.000, target: [0.650, -1.005]}
-          - {after_s: 0.016, completion: 0.000, target: [0.038, -0.300]}
-          - {after_s: 0.033, completion: 0.000, target: [0.825, 0.897]}
-          - {after_s: 0.016, completion: 0.004, target: [-0.421, -0.561]}
-          - {after_s: 0.083, completion: 0.000, target: [-3.085, 2.260]}
-          - {after_s: 0.033, completion: 0.009, target: [-3.984, 2.541]}
-          - {after_s: 0.066, completion: 0.013, target: [0.628, -1.680]}
-          - {after_s: 0.650, completion: 0.000, target: [-0.031, 0.532]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.328, 2.051]}
-          - {after_s: 0.066, completion: 0.000, target: [-0.497, 0.430]}
-          - {after_s: 0.016, completion: 0.000, target: [2.978, -0.956]}
-          - {after_s: 0.066, completion: 0.007, target: [0.024, 0.109]}
-          - {after_s: 0.133, completion: 0.170, target: [-0.110, -0.305]}
-          - {after_s: 0.016, completion: 0.020, target: [-0.327, 0.462]}
-          - {after_s: 0.050, completion: 0.000, target: [3.731, 1.669]}
-          - {after_s: 0.050, completion: 0.004, target: [-1.116, -0.569]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.486, 1.747]}
-          - {after_s: 0.433, completion: 0.000, target: [-4.207, -2.601]}
-          - {after_s: 0.033, completion: 0.000, target: [0.016, 0.242]}
-      - start: [0.016, 0.242]
-        target: [0.810, 0.540]
-        timeout_s: 43.0
+          - {after_s: 0.033, completion: 0.000, target: [-4.129, 2.713]}
+          - {after_s: 0.066, completion: 0.000, target: [-3.474, -1.311]}
+          - {after_s: 0.016, completion: 0.000, target: [-3.220, -0.564]}
+          - {after_s: 0.066, completion: 0.003, target: [3.926, 2.201]}
+          - {after_s: 0.066, completion: 0.000, target: [-2.254, -2.042]}
+          - {after_s: 0.050, completion: 0.005, target: [-1.564, 2.421]}
+          - {after_s: 0.116, completion: 0.012, target: [-2.607, -0.749]}
+          - {after_s: 0.050, completion: 0.008, target: [2.684, -2.602]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.813, -1.006]}
+          - {after_s: 0.066, completion: 0.016, target: [1.267, -2.199]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.155, -2.050]}
+          - {after_s: 0.400, completion: 0.119, target: [-0.759, -1.817]}
+          - {after_s: 0.050, completion: 0.035, target: [-1.422, 0.351]}
+          - {after_s: 0.033, completion: 0.008, target: [0.804, 1.405]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.010, -1.915]}
+          - {after_s: 0.016, completion: 0.015, target: [-1.249, 0.039]}
+          - {after_s: 0.066, completion: 0.026, target: [0.038, -1.912]}
+          - {after_s: 0.083, completion: 0.067, target: [-0.441, 0.697]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.455, -1.728]}
+          - {after_s: 0.750, completion: 0.940, target: [0.331, -2.661]}
+          - {after_s: 0.016, completion: 0.007, target: [-1.109, -2.712]}
+          - {after_s: 0.033, completion: 0.020, target: [-1.636, -1.935]}
+          - {after_s: 0.116, completion: 0.032, target: [0.433, -2.551]}
+          - {after_s: 0.133, completion: 0.007, target: [-1.451, -2.249]}
+          - {after_s: 0.016, completion: 0.011, target: [-1.352, -2.416]}
+          - {after_s: 0.016, completion: 0.012, target: [0.384, -1.757]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.564, -0.968]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.982, -1.103]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.338, -2.668]}
+          - {after_s: 0.083, completion: 0.067, target: [0.084, -2.285]}
+          - {after_s: 0.033, completion: 0.004, target: [-0.939, -1.443]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.003, -2.235]}
+          - {after_s: 0.650, completion: 0.672, target: [-0.179, -1.781]}
+          - {after_s: 0.033, completion: 0.020, target: [-0.651, -2.151]}
+          - {after_s: 0.066, completion: 0.000, target: [0.180, -1.844]}
+          - {after_s: 0.016, completion: 0.026, target: [-0.046, -1.846]}
+          - {after_s: 0.066, completion: 0.067, target: [-0.103, -1.826]}
+          - {after_s: 0.133, completion: 0.129, target: [-0.068, -2.551]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.321, -2.041]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.230, -2.059]}
+          - {after_s: 0.050, completion: 0.000, target: [0.249, -1.839]}
+          - {after_s: 0.033, completion: 0.070, target: [0.239, -2.158]}
+          - {after_s: 0.433, completion: 0.000, target: [-0.021, -1.995]}
+          - {after_s: 0.033, completion: 0.000, target: [0.216, -2.050]}
+      - start: [0.216, -2.050]
+        target: [0.388, -1.220]
+        timeout_s: 34.8
         changes:
-          - {after_s: 0.016, completion: 0.000, target: [-0.281, 0.289]}
-          - {after_s: 0.050, completion: 0.000, target: [-1.177, 0.695]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.014, 0.348]}
-          - {after_s: 0.016, completion: 0.004, target: [-0.766, -0.189]}
-          - {after_s: 0.050, completion: 0.004, target: [0.437, 0.299]}
-          - {after_s: 0.083, completion: 0.000, target: [0.161, 0.769]}
-          - {after_s: 0.133, completion: 0.010, target: [0.018, 0.317]}
-          - {after_s: 0.133, completion: 0.563, target: [0.103, 0.531]}
-          - {after_s: 0.016, completion: 0.026, target: [-1.739, 2.499]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.469, 0.671]}
-          - {after_s: 0.116, completion: 0.000, target: [0.222, 0.663]}
-          - {after_s: 0.016, completion: 0.013, target: [-0.940, 0.759]}
-          - {after_s: 0.166, completion: 0.042, target: [0.160, 0.521]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.174, 0.011]}
-          - {after_s: 0.150, completion: 0.000, target: [-2.397, 1.487]}
-          - {after_s: 0.033, completion: 0.007, target: [1.689, -2.052]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.601, -0.195]}
-          - {after_s: 0.066, completion: 0.017, target: [-0.763, 0.595]}
-          - {after_s: 0.116, completion: 0.093, target: [0.400, 0.449]}
-          - {after_s: 0.016, completion: 0.000, target: [4.188, -2.700]}
-          - {after_s: 0.100, completion: 0.000, target: [-3.531, 1.730]}
-          - {after_s: 0.533, completion: 0.158, target: [1.964, 0.933]}
-          - {after_s: 0.266, completion: 0.000, target: [1.527, 1.417]}
-          - {after_s: 0.133, completion: 0.000, target: [-1.764, 1.348]}
-          - {after_s: 0.116, completion: 0.165, target: [-1.405, 0.543]}
-          - {after_s: 0.016, completion: 0.000, target: [1.044, 1.053]}
-          - {after_s: 0.066, completion: 0.000, target: [-1.263, 0.818]}
-          - {after_s: 0.066, completion: 0.000, target: [-3.094, 1.799]}
-          - {after_s: 0.100, completion: 0.043, target: [-2.502, 0.903]}
-          - {after_s: 0.066, completion: 0.024, target: [-2.131, 1.651]}
-          - {after_s: 0.016, completion: 0.025, target: [-2.303, 1.870]}
-          - {after_s: 0.166, completion: 0.195, target: [-1.477, 1.651]}
-          - {after_s: 0.066, completion: 0.000, target: [-3.354, 1.364]}
-          - {after_s: 0.133, completion: 0.079, target: [-2.392, 1.780]}
-      - start: [-2.392, 1.780]
-        target: [-2.418, 1.885]
-        timeout_s: 13.2
+          - {after_s: 0.016, completion: 0.000, target: [-4.241, 2.708]}
+          - {after_s: 0.050, completion: 0.000, target: [3.558, 2.241]}
+          - {after_s: 0.033, completion: 0.000, target: [1.806, 1.035]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.550, 0.974]}
+          - {after_s: 0.050, completion: 0.003, target: [-1.596, 0.241]}
+          - {after_s: 0.083, completion: 0.008, target: [-2.076, -0.322]}
+          - {after_s: 0.133, completion: 0.024, target: [1.631, 0.445]}
+          - {after_s: 0.133, completion: 0.019, target: [-2.281, -0.825]}
+          - {after_s: 0.016, completion: 0.005, target: [2.195, -0.395]}
+          - {after_s: 0.033, completion: 0.003, target: [-0.101, -0.138]}
+          - {after_s: 0.116, completion: 0.076, target: [-1.251, -1.101]}
+          - {after_s: 0.016, completion: 0.008, target: [0.795, -2.691]}
+          - {after_s: 0.166, completion: 0.000, target: [-0.576, -2.290]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.900, -1.273]}
+          - {after_s: 0.150, completion: 0.032, target: [0.893, -1.340]}
+          - {after_s: 0.033, completion: 0.000, target: [0.839, -1.382]}
+          - {after_s: 0.033, completion: 0.000, target: [0.142, -0.389]}
+          - {after_s: 0.066, completion: 0.042, target: [0.077, -0.512]}
+          - {after_s: 0.116, completion: 0.113, target: [-0.226, -1.700]}
+          - {after_s: 0.016, completion: 0.000, target: [0.505, -0.853]}
+          - {after_s: 0.100, completion: 0.035, target: [-0.459, -1.446]}
+          - {after_s: 0.533, completion: 0.000, target: [0.282, -1.211]}
+          - {after_s: 0.266, completion: 0.099, target: [0.285, -1.237]}
+          - {after_s: 0.133, completion: 0.161, target: [-0.397, -1.490]}
+          - {after_s: 0.116, completion: 0.045, target: [-0.286, -0.728]}
+          - {after_s: 0.016, completion: 0.000, target: [0.194, -0.765]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.368, -1.120]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.329, -1.296]}
+          - {after_s: 0.100, completion: 0.000, target: [-0.080, -1.608]}
+          - {after_s: 0.066, completion: 0.072, target: [-0.222, -1.193]}
+          - {after_s: 0.016, completion: 0.000, target: [0.047, -1.067]}
+          - {after_s: 0.166, completion: 0.000, target: [-0.066, -1.234]}
+          - {after_s: 0.066, completion: 0.000, target: [0.048, -1.507]}
+          - {after_s: 0.133, completion: 0.000, target: [-0.005, -1.409]}
+      - start: [-0.005, -1.409]
+        target: [0.022, -1.304]
+        timeout_s: 26.5
         changes:
-          - {after_s: 0.016, completion: 0.000, target: [-2.560, 0.493]}
-          - {after_s: 0.100, completion: 0.000, target: [-2.398, 1.758]}
-      - start: [-2.398, 1.758]
-        target: [-2.286, 1.556]
-        timeout_s: 23.9
+          - {after_s: 0.016, completion: 0.000, target: [-3.646, 1.457]}
+          - {after_s: 0.100, completion: 0.000, target: [-0.030, -1.380]}
+      - start: [-0.030, -1.380]
+        target: [0.182, -1.473]
+        timeout_s: 23.5
         changes:
-          - {after_s: 0.016, completion: 0.000, target: [-3.541, 1.821]}
-          - {after_s: 0.066, completion: 0.000, target: [-2.986, 1.726]}
-          - {after_s: 0.033, completion: 0.000, target: [-2.239, 2.550]}
-          - {after_s: 0.033, completion: 0.000, target: [-3.069, -0.968]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.796, -1.577]}
-          - {after_s: 0.016, completion: 0.000, target: [0.883, -0.285]}
-          - {after_s: 0.050, completion: 0.000, target: [-2.468, 1.744]}
-      - start: [-2.468, 1.744]
-        target: [-2.379, 1.787]
-        timeout_s: 36.6
+          - {after_s: 0.016, completion: 0.000, target: [-3.753, -2.443]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.293, 1.997]}
+          - {after_s: 0.033, completion: 0.000, target: [1.391, 1.037]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.004, -0.779]}
+          - {after_s: 0.016, completion: 0.001, target: [-0.776, -1.707]}
+          - {after_s: 0.016, completion: 0.003, target: [-0.624, -1.433]}
+          - {after_s: 0.050, completion: 0.010, target: [-0.081, -1.367]}
+      - start: [-0.081, -1.367]
+        target: [-0.159, -1.427]
+        timeout_s: 30.9
         changes:
-          - {after_s: 0.016, completion: 0.000, target: [-2.519, 1.588]}
-          - {after_s: 0.100, completion: 0.000, target: [-1.890, 1.634]}
-          - {after_s: 0.050, completion: 0.001, target: [-2.315, 1.734]}
-          - {after_s: 0.116, completion: 0.022, target: [-2.551, 1.999]}
-          - {after_s: 0.166, completion: 0.000, target: [-0.130, 2.459]}
-          - {after_s: 0.100, completion: 0.010, target: [-1.153, -1.051]}
-          - {after_s: 0.083, completion: 0.000, target: [-0.639, 0.547]}
-          - {after_s: 0.300, completion: 0.073, target: [-2.141, 2.002]}
-          - {after_s: 0.016, completion: 0.000, target: [-2.217, 1.135]}
-          - {after_s: 0.100, completion: 0.045, target: [-2.401, 1.677]}
-          - {after_s: 0.150, completion: 0.000, target: [-1.314, 1.465]}
-          - {after_s: 0.066, completion: 0.064, target: [-1.875, 1.419]}
-          - {after_s: 0.133, completion: 0.397, target: [-1.927, 2.523]}
-          - {after_s: 0.016, completion: 0.000, target: [0.202, 0.412]}
-          - {after_s: 0.100, completion: 0.021, target: [-1.742, 1.610]}
-          - {after_s: 0.016, completion: 0.000, target: [3.447, -1.525]}
-          - {after_s: 0.116, completion: 0.013, target: [-2.198, 1.800]}
-          - {after_s: 0.083, completion: 0.000, target: [-2.773, 0.517]}
-          - {after_s: 0.266, completion: 0.000, target: [-2.003, -2.437]}
-          - {after_s: 0.016, completion: 0.003, target: [-0.821, 1.088]}
-          - {after_s: 0.016, completion: 0.001, target: [-1.135, 2.242]}
-          - {after_s: 0.066, completion: 0.000, target: [-1.633, 1.305]}
-          - {after_s: 0.016, completion: 0.000, target: [-3.186, 0.622]}
-          - {after_s: 0.016, completion: 0.003, target: [-1.657, 1.060]}
-          - {after_s: 0.200, completion: 0.000, target: [-1.313, 1.540]}
-          - {after_s: 0.050, completion: 0.000, target: [-2.431, 1.754]}
-          - {after_s: 0.316, completion: 0.142, target: [-0.091, 0.925]}
-          - {after_s: 0.100, completion: 0.000, target: [-2.314, 0.870]}
-          - {after_s: 0.183, completion: 0.028, target: [-1.427, 2.296]}
-          - {after_s: 0.066, completion: 0.000, target: [-2.166, 1.274]}
-          - {after_s: 0.316, completion: 0.724, target: [-2.210, 1.277]}
-      - start: [-2.210, 1.277]
-        target: [-2.711, 0.860]
-        timeout_s: 12.0
+          - {after_s: 0.016, completion: 0.000, target: [-4.226, 2.578]}
+          - {after_s: 0.100, completion: 0.000, target: [4.199, -1.713]}
+          - {after_s: 0.050, completion: 0.000, target: [1.237, 2.007]}
+          - {after_s: 0.116, completion: 0.004, target: [-0.854, 1.605]}
+          - {after_s: 0.166, completion: 0.027, target: [-2.421, -1.911]}
+          - {after_s: 0.100, completion: 0.000, target: [-2.421, -1.259]}
+          - {after_s: 0.083, completion: 0.008, target: [0.838, 0.767]}
+          - {after_s: 0.300, completion: 0.078, target: [-1.453, 0.319]}
+          - {after_s: 0.016, completion: 0.008, target: [1.393, -0.976]}
+          - {after_s: 0.100, completion: 0.000, target: [-1.420, -1.369]}
+          - {after_s: 0.150, completion: 0.000, target: [0.312, 0.531]}
+          - {after_s: 0.066, completion: 0.046, target: [-1.337, -0.635]}
+          - {after_s: 0.133, completion: 0.000, target: [-1.071, -1.078]}
+          - {after_s: 0.016, completion: 0.000, target: [0.729, 0.073]}
+          - {after_s: 0.100, completion: 0.011, target: [-0.694, 0.319]}
+          - {after_s: 0.016, completion: 0.014, target: [-0.836, -0.058]}
+          - {after_s: 0.116, completion: 0.038, target: [0.210, 0.291]}
+          - {after_s: 0.083, completion: 0.040, target: [-0.612, -0.622]}
+          - {after_s: 0.266, completion: 0.000, target: [-0.603, 0.558]}
+          - {after_s: 0.016, completion: 0.008, target: [-0.432, 0.603]}
+          - {after_s: 0.016, completion: 0.005, target: [-0.543, -0.493]}
+          - {after_s: 0.066, completion: 0.013, target: [-0.236, 0.358]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.615, -0.094]}
+          - {after_s: 0.016, completion: 0.018, target: [-0.093, -0.009]}
+          - {after_s: 0.200, completion: 0.000, target: [-0.601, -0.088]}
+          - {after_s: 0.050, completion: 0.002, target: [-0.570, -0.068]}
+          - {after_s: 0.316, completion: 0.417, target: [-0.291, 0.000]}
+          - {after_s: 0.100, completion: 0.000, target: [-0.385, -0.142]}
+          - {after_s: 0.183, completion: 0.000, target: [-0.427, -0.040]}
+          - {after_s: 0.066, completion: 0.026, target: [-0.418, -0.078]}
+          - {after_s: 0.316, completion: 0.944, target: [-0.412, -0.077]}
+      - start: [-0.412, -0.077]
+        target: [-0.444, 0.574]
+        timeout_s: 11.8
         changes:
-          - {after_s: 0.016, completion: 0.000, target: [-1.593, 1.551]}
-          - {after_s: 0.200, completion: 0.025, target: [-2.536, 1.708]}
-          - {after_s: 0.066, completion: 0.000, target: [-2.390, 1.365]}
-          - {after_s: 0.050, completion: 0.000, target: [-2.006, 1.458]}
-      - start: [-2.006, 1.458]
-        target: [-2.159, 1.244]
-        timeout_s: 27.6
+          - {after_s: 0.016, completion: 0.000, target: [-1.417, -0.067]}
+          - {after_s: 0.200, completion: 0.024, target: [0.111, -0.468]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.127, -0.495]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.545, -0.082]}
+      - start: [-0.545, -0.082]
+        target: [-0.728, 0.107]
+        timeout_s: 41.1
         changes:
-          - {after_s: 0.016, completion: 0.000, target: [-2.435, 2.213]}
-          - {after_s: 0.133, completion: 0.004, target: [-2.185, 2.255]}
-          - {after_s: 0.016, completion: 0.003, target: [-2.235, 0.959]}
-          - {after_s: 0.050, completion: 0.000, target: [-1.885, 1.925]}
-          - {after_s: 0.233, completion: 0.146, target: [-2.690, 1.268]}
-          - {after_s: 0.016, completion: 0.000, target: [1.336, 0.981]}
-          - {after_s: 0.050, completion: 0.000, target: [-2.222, 1.519]}
-          - {after_s: 0.033, completion: 0.000, target: [-2.288, 1.525]}
-          - {after_s: 0.066, completion: 0.000, target: [-1.766, 1.752]}
-          - {after_s: 0.033, completion: 0.038, target: [-1.512, 1.404]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.767, 1.990]}
-          - {after_s: 0.050, completion: 0.007, target: [1.865, 1.871]}
-          - {after_s: 0.100, completion: 0.007, target: [1.873, -1.040]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.711, 1.429]}
-          - {after_s: 0.166, completion: 0.036, target: [-1.983, 1.926]}
-          - {after_s: 0.166, completion: 0.000, target: [-0.642, 2.010]}
-          - {after_s: 0.366, completion: 0.184, target: [0.117, 2.133]}
-          - {after_s: 0.083, completion: 0.059, target: [-1.297, 1.177]}
-          - {after_s: 0.066, completion: 0.000, target: [-1.920, 0.851]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.059, 2.201]}
-          - {after_s: 0.033, completion: 0.086, target: [0.347, -0.038]}
-          - {after_s: 0.083, completion: 0.026, target: [-0.340, 1.139]}
-          - {after_s: 0.033, completion: 0.027, target: [-0.124, 2.625]}
-          - {after_s: 0.166, completion: 0.142, target: [-1.565, 2.368]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.483, 2.234]}
-          - {after_s: 0.050, completion: 0.118, target: [-0.058, 1.909]}
-          - {after_s: 0.083, completion: 0.161, target: [1.355, -0.598]}
-          - {after_s: 0.250, completion: 0.064, target: [2.063, 0.792]}
-          - {after_s: 0.183, completion: 0.119, target: [0.519, 1.372]}
-          - {after_s: 0.100, completion: 0.266, target: [0.436, 1.813]}
-          - {after_s: 0.200, completion: 0.038, target: [1.124, 1.691]}
-          - {after_s: 0.066, completion: 0.142, target: [1.074, 1.756]}
-          - {after_s: 0.016, completion: 0.033, target: [0.183, 1.222]}
-          - {after_s: 0.450, completion: 0.000, target: [0.728, 1.906]}
-          - {after_s: 0.116, completion: 0.000, target: [-0.532, 1.113]}
-          - {after_s: 0.150, completion: 0.018, target: [1.374, 1.398]}
-          - {after_s: 0.116, completion: 0.000, target: [-1.192, 2.675]}
-          - {after_s: 0.016, completion: 0.002, target: [0.141, -0.830]}
-          - {after_s: 0.166, completion: 0.016, target: [-1.664, 1.026]}
-          - {after_s: 0.033, completion: 0.005, target: [3.289, -1.370]}
-          - {after_s: 0.066, completion: 0.001, target: [3.490, -2.206]}
-          - {after_s: 0.033, completion: 0.001, target: [0.800, 0.981]}
-          - {after_s: 0.133, completion: 0.395, target: [0.409, 0.873]}
-          - {after_s: 0.016, completion: 0.021, target: [1.297, 0.416]}
-          - {after_s: 0.083, completion: 0.056, target: [0.789, 1.359]}
-          - {after_s: 0.033, completion: 0.000, target: [1.079, 0.179]}
-          - {after_s: 0.183, completion: 0.179, target: [0.920, 0.494]}
-      - start: [0.920, 0.494]
-        target: [1.106, 0.410]
-        timeout_s: 9.4
+          - {after_s: 0.016, completion: 0.000, target: [3.344, 2.696]}
+          - {after_s: 0.133, completion: 0.001, target: [-4.043, 2.451]}
+          - {after_s: 0.016, completion: 0.000, target: [2.397, 2.473]}
+          - {after_s: 0.050, completion: 0.004, target: [3.021, -0.032]}
+          - {after_s: 0.233, completion: 0.033, target: [1.747, -2.668]}
+          - {after_s: 0.016, completion: 0.001, target: [2.515, -1.418]}
+          - {after_s: 0.050, completion: 0.011, target: [1.551, -1.785]}
+          - {after_s: 0.033, completion: 0.007, target: [2.260, 0.358]}
+          - {after_s: 0.066, completion: 0.030, target: [2.310, 0.410]}
+          - {after_s: 0.033, completion: 0.016, target: [2.129, 1.057]}
+          - {after_s: 0.016, completion: 0.008, target: [-2.038, -1.263]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.009, 1.512]}
+          - {after_s: 0.100, completion: 0.000, target: [-1.553, -0.155]}
+          - {after_s: 0.016, completion: 0.000, target: [1.312, 0.393]}
+          - {after_s: 0.166, completion: 0.162, target: [-0.784, 0.777]}
+          - {after_s: 0.166, completion: 0.000, target: [0.092, -0.906]}
+          - {after_s: 0.366, completion: 0.000, target: [-0.307, 0.140]}
+          - {after_s: 0.083, completion: 0.000, target: [0.183, 1.122]}
+          - {after_s: 0.066, completion: 0.000, target: [1.996, 0.228]}
+          - {after_s: 0.016, completion: 0.002, target: [1.495, -0.456]}
+          - {after_s: 0.033, completion: 0.010, target: [0.885, -0.677]}
+          - {after_s: 0.083, completion: 0.018, target: [1.752, 0.254]}
+          - {after_s: 0.033, completion: 0.004, target: [1.216, 0.924]}
+          - {after_s: 0.166, completion: 0.000, target: [0.339, 0.648]}
+          - {after_s: 0.016, completion: 0.000, target: [1.692, 0.158]}
+          - {after_s: 0.050, completion: 0.018, target: [1.407, 0.653]}
+          - {after_s: 0.083, completion: 0.030, target: [1.685, 0.002]}
+          - {after_s: 0.250, completion: 0.219, target: [1.838, 0.008]}
+          - {after_s: 0.183, completion: 0.314, target: [0.885, 0.509]}
+          - {after_s: 0.100, completion: 0.000, target: [1.882, -0.376]}
+          - {after_s: 0.200, completion: 0.308, target: [1.609, -0.555]}
+          - {after_s: 0.066, completion: 0.040, target: [1.331, -0.335]}
+          - {after_s: 0.016, completion: 0.000, target: [2.151, -0.496]}
+          - {after_s: 0.450, completion: 0.902, target: [2.092, 0.072]}
+          - {after_s: 0.116, completion: 0.000, target: [2.301, -0.953]}
+          - {after_s: 0.150, completion: 0.047, target: [2.615, -0.707]}
+          - {after_s: 0.116, completion: 0.089, target: [2.389, -0.989]}
+          - {after_s: 0.016, completion: 0.020, target: [1.782, -0.664]}
+          - {after_s: 0.166, completion: 0.000, target: [2.157, -1.056]}
+          - {after_s: 0.033, completion: 0.027, target: [2.071, -0.920]}
+          - {after_s: 0.066, completion: 0.047, target: [2.605, -0.587]}
+          - {after_s: 0.033, completion: 0.000, target: [2.104, -0.515]}
+          - {after_s: 0.133, completion: 0.000, target: [2.103, -0.953]}
+          - {after_s: 0.016, completion: 0.022, target: [2.109, -0.616]}
+          - {after_s: 0.083, completion: 0.004, target: [2.131, -0.987]}
+          - {after_s: 0.033, completion: 0.038, target: [2.377, -0.950]}
+          - {after_s: 0.183, completion: 0.000, target: [2.244, -0.906]}
+      - start: [2.244, -0.906]
+        target: [2.273, -0.704]
+        timeout_s: 9.1
         changes:
-          - {after_s: 0.133, completion: 0.024, target: [1.073, 0.231]}
-      - start: [1.073, 0.231]
-        target: [0.678, 0.137]
-        timeout_s: 16.8
+          - {after_s: 0.133, completion: 0.025, target: [2.076, -0.738]}
+      - start: [2.076, -0.738]
+        target: [2.316, -0.411]
+        timeout_s: 19.0
         changes:
-          - {after_s: 0.016, completion: 0.000, target: [1.021, 0.071]}
-          - {after_s: 0.050, completion: 0.000, target: [0.303, -0.656]}
-          - {after_s: 0.050, completion: 0.002, target: [2.003, 0.543]}
-          - {after_s: 0.050, completion: 0.000, target: [-1.068, 2.208]}
-          - {after_s: 0.566, completion: 0.104, target: [0.475, 0.071]}
-          - {after_s: 0.050, completion: 0.003, target: [0.095, 0.980]}
-          - {after_s: 0.100, completion: 0.180, target: [0.240, 0.002]}
-          - {after_s: 0.033, completion: 0.000, target: [0.728, 0.343]}
-          - {after_s: 0.050, completion: 0.000, target: [1.183, -0.476]}
-          - {after_s: 0.050, completion: 0.000, target: [0.089, 0.924]}
-      - start: [0.089, 0.924]
-        target: [0.107, 1.051]
-        timeout_s: 25.3
+          - {after_s: 0.016, completion: 0.000, target: [0.082, 1.388]}
+          - {after_s: 0.050, completion: 0.000, target: [3.166, -1.395]}
+          - {after_s: 0.050, completion: 0.000, target: [2.006, -1.908]}
+          - {after_s: 0.050, completion: 0.000, target: [2.431, 0.381]}
+          - {after_s: 0.566, completion: 0.284, target: [3.073, 0.022]}
+          - {after_s: 0.050, completion: 0.051, target: [2.453, 0.468]}
+          - {after_s: 0.100, completion: 0.190, target: [2.259, 0.436]}
+          - {after_s: 0.033, completion: 0.084, target: [2.316, 0.286]}
+          - {after_s: 0.050, completion: 0.202, target: [2.071, -0.119]}
+          - {after_s: 0.050, completion: 0.000, target: [2.421, 0.549]}
+      - start: [2.421, 0.549]
+        target: [2.521, 0.468]
+        timeout_s: 25.9
         changes:
-          - {after_s: 0.016, completion: 0.000, target: [-0.122, 1.059]}
-          - {after_s: 0.216, completion: 0.132, target: [1.102, 2.359]}
-          - {after_s: 0.016, completion: 0.000, target: [3.184, -1.591]}
-          - {after_s: 0.066, completion: 0.000, target: [0.164, 0.222]}
-          - {after_s: 0.100, completion: 0.000, target: [-0.955, 1.972]}
-          - {after_s: 0.033, completion: 0.008, target: [0.395, 1.817]}
-          - {after_s: 0.050, completion: 0.000, target: [2.348, -1.758]}
-          - {after_s: 0.100, completion: 0.000, target: [-0.079, 1.025]}
-      - start: [-0.079, 1.025]
-        target: [-0.052, 0.955]
-        timeout_s: 30.3
-        changes:
-          - {after_s: 0.016, completion: 0.000, target: [3.401, -2.539]}
-          - {after_s: 0.016, completion: 0.000, target: [0.092, -0.033]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.086, 1.477]}
-          - {after_s: 0.016, completion: 0.000, target: [0.322, 0.902]}
-          - {after_s: 0.233, completion: 0.140, target: [-0.587, 1.138]}
-          - {after_s: 0.033, completion: 0.000, target: [0.472, 1.442]}
-          - {after_s: 0.083, completion: 0.039, target: [-0.032, 0.456]}
-          - {after_s: 0.116, completion: 0.000, target: [-1.073, 0.342]}
-          - {after_s: 0.050, completion: 0.000, target: [-0.347, 0.721]}
-          - {after_s: 0.150, completion: 0.000, target: [-0.494, -0.176]}
-          - {after_s: 0.050, completion: 0.009, target: [0.856, 0.992]}
-          - {after_s: 0.100, completion: 0.000, target: [-0.200, 2.151]}
-          - {after_s: 0.200, completion: 0.000, target: [2.802, -1.161]}
-          - {after_s: 0.016, completion: 0.000, target: [-4.150, -2.604]}
-          - {after_s: 0.050, completion: 0.000, target: [-1.931, -0.967]}
-          - {after_s: 0.133, completion: 0.002, target: [0.208, 0.318]}
-          - {after_s: 0.016, completion: 0.001, target: [0.239, 0.235]}
-          - {after_s: 0.150, completion: 0.048, target: [0.076, 1.178]}
-          - {after_s: 0.050, completion: 0.000, target: [-0.657, 0.942]}
-          - {after_s: 0.100, completion: 0.009, target: [-0.327, 0.619]}
-          - {after_s: 0.316, completion: 0.530, target: [-0.119, 0.490]}
-          - {after_s: 0.033, completion: 0.000, target: [1.408, 2.724]}
-          - {after_s: 0.233, completion: 0.000, target: [0.779, 0.955]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.388, 0.718]}
-      - start: [-0.388, 0.718]
-        target: [-0.363, 0.801]
-        timeout_s: 31.2
-        changes:
-          - {after_s: 0.016, completion: 0.000, target: [-3.030, 2.599]}
-          - {after_s: 0.066, completion: 0.000, target: [0.993, 0.832]}
-          - {after_s: 0.150, completion: 0.000, target: [-0.500, 0.829]}
-          - {after_s: 0.216, completion: 0.000, target: [4.074, -2.692]}
-          - {after_s: 0.666, completion: 0.044, target: [2.961, 0.882]}
-          - {after_s: 0.050, completion: 0.017, target: [0.777, 0.424]}
-          - {after_s: 2.200, completion: 1.000, target: [1.670, -0.143]}
-          - {after_s: 0.316, completion: 0.079, target: [1.192, 2.386]}
-          - {after_s: 0.016, completion: 0.000, target: [2.434, 1.272]}
-          - {after_s: 0.083, completion: 0.018, target: [0.793, 0.361]}
-          - {after_s: 0.033, completion: 0.000, target: [0.772, 0.770]}
-          - {after_s: 0.033, completion: 0.000, target: [0.659, -0.127]}
-          - {after_s: 0.033, completion: 0.000, target: [0.372, 0.055]}
-          - {after_s: 0.150, completion: 0.000, target: [1.148, 0.226]}
-      - start: [1.148, 0.226]
-        target: [0.536, 1.025]
-        timeout_s: 20.9
-        changes:
-          - {after_s: 0.033, completion: 0.000, target: [1.230, 0.464]}
-          - {after_s: 0.250, completion: 0.222, target: [1.445, 0.761]}
-          - {after_s: 0.083, completion: 0.102, target: [0.694, 0.264]}
-          - {after_s: 0.066, completion: 0.000, target: [-1.727, 0.258]}
-          - {after_s: 0.033, completion: 0.000, target: [1.079, 2.661]}
-          - {after_s: 0.016, completion: 0.006, target: [2.387, 0.075]}
-          - {after_s: 0.033, completion: 0.001, target: [0.792, 1.671]}
-          - {after_s: 0.166, completion: 0.092, target: [1.256, 0.920]}
-      - start: [1.256, 0.920]
-        target: [1.188, 0.918]
-        timeout_s: 31.1
-        changes:
-          - {after_s: 0.016, completion: 0.000, target: [1.024, 0.787]}
-          - {after_s: 0.500, completion: 0.873, target: [1.305, 0.533]}
-          - {after_s: 0.016, completion: 0.000, target: [0.876, 2.397]}
-          - {after_s: 0.133, completion: 0.000, target: [2.016, 0.140]}
-          - {after_s: 0.150, completion: 0.000, target: [-4.245, -2.244]}
-          - {after_s: 0.116, completion: 0.000, target: [0.233, 0.615]}
-          - {after_s: 0.050, completion: 0.002, target: [2.069, 0.191]}
-          - {after_s: 0.350, completion: 0.053, target: [1.005, -0.100]}
-          - {after_s: 0.033, completion: 0.021, target: [1.046, 0.728]}
-          - {after_s: 0.033, completion: 0.000, target: [0.619, 0.387]}
-          - {after_s: 0.033, completion: 0.000, target: [0.854, 1.319]}
-          - {after_s: 0.200, completion: 0.000, target: [2.235, -2.728]}
-          - {after_s: 0.100, completion: 0.006, target: [-1.918, 2.105]}
-          - {after_s: 0.166, completion: 0.000, target: [0.639, 0.316]}
-          - {after_s: 0.033, completion: 0.002, target: [-3.224, 2.150]}
-          - {after_s: 0.166, completion: 0.007, target: [1.415, -0.052]}
-          - {after_s: 0.033, completion: 0.000, target: [1.869, 1.726]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.879, -0.115]}
-          - {after_s: 0.016, completion: 0.004, target: [1.187, -2.022]}
-          - {after_s: 0.016, completion: 0.000, target: [4.086, -1.830]}
-          - {after_s: 0.016, completion: 0.000, target: [2.341, -0.756]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.315, 0.322]}
-          - {after_s: 0.050, completion: 0.020, target: [0.944, 0.158]}
-          - {after_s: 0.166, completion: 0.131, target: [-0.815, -0.476]}
-          - {after_s: 0.050, completion: 0.016, target: [-4.222, -2.140]}
-          - {after_s: 0.116, completion: 0.015, target: [1.287, -2.255]}
-          - {after_s: 0.016, completion: 0.003, target: [0.715, 0.808]}
-          - {after_s: 0.066, completion: 0.000, target: [0.717, -1.209]}
-          - {after_s: 0.050, completion: 0.024, target: [2.586, 1.194]}
-          - {after_s: 0.016, completion: 0.000, target: [0.628, -0.373]}
-          - {after_s: 0.133, completion: 0.157, target: [0.162, 1.375]}
-          - {after_s: 0.016, completion: 0.000, target: [-4.007, 1.977]}
-          - {after_s: 0.050, completion: 0.002, target: [2.218, -1.059]}
-          - {after_s: 0.016, completion: 0.001, target: [-4.214, -2.207]}
-          - {after_s: 0.100, completion: 0.018, target: [0.675, 0.637]}
-          - {after_s: 0.250, completion: 0.000, target: [1.295, -0.391]}
-          - {after_s: 0.116, completion: 0.000, target: [0.184, -0.156]}
-          - {after_s: 0.150, completion: 0.057, target: [0.204, -0.234]}
-      - start: [0.204, -0.234]
-        target: [0.301, -0.177]
-        timeout_s: 21.9
-        changes:
-          - {after_s: 0.016, completion: 0.000, target: [-0.184, 0.271]}
-          - {after_s: 0.100, completion: 0.001, target: [-0.291, -0.281]}
-          - {after_s: 0.083, completion: 0.010, target: [0.607, -0.479]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.748, 0.034]}
-          - {after_s: 0.116, completion: 0.045, target: [0.196, 0.046]}
-          - {after_s: 0.050, completion: 0.010, target: [0.200, 0.103]}
-          - {after_s: 0.283, completion: 0.175, target: [-0.050, 0.005]}
-          - {after_s: 0.066, completion: 0.146, target: [-0.307, 0.280]}
-          - {after_s: 0.150, completion: 0.098, target: [0.625, 0.756]}
-          - {after_s: 0.050, completion: 0.017, target: [-0.383, 0.047]}
-          - {after_s: 0.033, completion: 0.021, target: [0.473, 0.274]}
-          - {after_s: 0.150, completion: 0.000, target: [-0.033, 0.382]}
-          - {after_s: 0.016, completion: 0.056, target: [-0.947, -0.609]}
-          - {after_s: 0.050, completion: 0.000, target: [-1.482, -0.758]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.183, -0.457]}
-          - {after_s: 0.050, completion: 0.000, target: [-0.170, 0.596]}
-          - {after_s: 0.033, completion: 0.038, target: [0.248, 0.356]}
-          - {after_s: 0.050, completion: 0.000, target: [-0.425, 0.129]}
-          - {after_s: 0.066, completion: 0.000, target: [-0.166, -0.151]}
-          - {after_s: 0.066, completion: 0.000, target: [-0.242, 1.672]}
-          - {after_s: 0.050, completion: 0.006, target: [-0.075, 0.609]}
-          - {after_s: 0.600, completion: 0.973, target: [-0.077, 1.429]}
-          - {after_s: 0.333, completion: 0.080, target: [0.349, 0.899]}
-          - {after_s: 0.016, completion: 0.010, target: [1.820, 1.272]}
-          - {after_s: 0.033, completion: 0.004, target: [-0.581, 0.164]}
-          - {after_s: 0.250, completion: 0.000, target: [-0.459, 1.076]}
-          - {after_s: 0.150, completion: 0.117, target: [-2.103, 0.697]}
-          - {after_s: 0.116, completion: 0.032, target: [0.590, 1.159]}
-          - {after_s: 0.066, completion: 0.000, target: [-0.230, 1.294]}
-          - {after_s: 0.083, completion: 0.028, target: [1.681, 2.739]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.917, 1.833]}
-          - {after_s: 0.016, completion: 0.011, target: [-0.268, 1.325]}
-          - {after_s: 0.066, completion: 0.044, target: [0.282, 0.649]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.472, 1.488]}
-          - {after_s: 0.033, completion: 0.046, target: [-1.024, 1.382]}
-          - {after_s: 0.066, completion: 0.053, target: [-0.307, 2.726]}
-          - {after_s: 0.066, completion: 0.026, target: [-0.261, 1.373]}
-          - {after_s: 0.033, completion: 0.017, target: [-0.152, 1.352]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.095, 1.070]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.028, 1.673]}
-          - {after_s: 0.033, completion: 0.015, target: [-0.538, 1.418]}
-      - start: [-0.538, 1.418]
-        target: [-0.568, 1.421]
-        timeout_s: 20.9
-        changes:
-          - {after_s: 0.050, completion: 0.000, target: [-1.019, 0.628]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.028, 1.622]}
-          - {after_s: 0.083, completion: 0.018, target: [-0.954, 0.879]}
-          - {after_s: 0.016, completion: 0.005, target: [-0.636, 1.749]}
-          - {after_s: 0.033, completion: 0.005, target: [-0.583, 1.612]}
-          - {after_s: 0.066, completion: 0.015, target: [-1.577, -1.411]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.509, 1.685]}
-          - {after_s: 0.083, completion: 0.020, target: [0.089, 0.463]}
-          - {after_s: 0.050, completion: 0.000, target: [0.297, 0.919]}
-          - {after_s: 0.333, completion: 0.031, target: [-0.434, 1.405]}
-      - start: [-0.434, 1.405]
-        target: [-0.852, 1.609]
-        timeout_s: 24.9
-        changes:
-          - {after_s: 0.083, completion: 0.000, target: [1.228, -2.545]}
-          - {after_s: 0.016, completion: 0.000, target: [1.266, 0.226]}
-          - {after_s: 0.116, completion: 0.000, target: [-1.505, 1.666]}
-          - {after_s: 0.016, completion: 0.001, target: [-0.507, 0.722]}
-          - {after_s: 0.066, completion: 0.008, target: [-1.003, 1.397]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.942, 2.108]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.495, 0.486]}
-          - {after_s: 0.166, completion: 0.063, target: [0.044, 1.311]}
-          - {after_s: 0.050, completion: 0.000, target: [0.403, 0.942]}
-          - {after_s: 0.016, completion: 0.003, target: [-0.095, 1.818]}
-          - {after_s: 0.083, completion: 0.000, target: [0.016, 1.572]}
-          - {after_s: 0.166, completion: 0.000, target: [-0.434, 1.259]}
-          - {after_s: 0.016, completion: 0.000, target: [0.814, -0.331]}
-          - {after_s: 0.066, completion: 0.012, target: [-0.691, 1.628]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.304, 1.133]}
-      - start: [-0.304, 1.133]
-        target: [-0.110, 1.220]
-        timeout_s: 19.4
-        changes:
-          - {after_s: 0.400, completion: 0.703, target: [2.458, 2.216]}
-          - {after_s: 0.050, completion: 0.010, target: [1.658, -0.653]}
-          - {after_s: 0.083, completion: 0.005, target: [-0.120, 1.357]}
-      - start: [-0.120, 1.357]
-        target: [-0.078, 1.350]
-        timeout_s: 33.8
-        changes:
-          - {after_s: 0.033, completion: 0.000, target: [0.190, 1.757]}
-          - {after_s: 0.050, completion: 0.000, target: [-0.405, 1.891]}
-          - {after_s: 0.066, completion: 0.000, target: [-0.119, 1.678]}
-          - {after_s: 0.366, completion: 0.655, target: [1.244, 0.131]}
-          - {after_s: 0.033, completion: 0.000, target: [2.567, -2.006]}
-          - {after_s: 0.766, completion: 0.082, target: [-1.957, -1.378]}
-          - {after_s: 0.033, completion: 0.003, target: [-0.968, -1.122]}
-          - {after_s: 0.016, completion: 0.004, target: [2.851, 0.795]}
-          - {after_s: 0.016, completion: 0.009, target: [1.011, 1.101]}
-          - {after_s: 0.066, completion: 0.126, target: [-0.054, 1.404]}
-          - {after_s: 0.116, completion: 0.000, target: [1.518, 2.674]}
-          - {after_s: 0.116, completion: 0.000, target: [-0.420, 0.803]}
-          - {after_s: 0.116, completion: 0.000, target: [0.395, 1.063]}
-          - {after_s: 0.866, completion: 0.414, target: [0.532, 1.562]}
-          - {after_s: 0.066, completion: 0.080, target: [0.699, 1.354]}
-          - {after_s: 0.300, completion: 0.268, target: [1.130, 1.231]}
-          - {after_s: 0.100, completion: 0.026, target: [-3.796, -2.164]}
-          - {after_s: 0.083, completion: 0.000, target: [0.537, 1.452]}
-      - start: [0.537, 1.452]
-        target: [1.094, 1.524]
+          - {after_s: 0.016, completion: 0.000, target: [-2.093, 1.753]}
+          - {after_s: 0.216, completion: 0.005, target: [-1.195, -1.273]}
+          - {after_s: 0.016, completion: 0.001, target: [-0.954, -0.929]}
+          - {after_s: 0.066, completion: 0.008, target: [1.392, -0.901]}
+          - {after_s: 0.100, completion: 0.020, target: [1.878, 1.850]}
+          - {after_s: 0.033, completion: 0.003, target: [2.983, 0.011]}
+          - {after_s: 0.050, completion: 0.000, target: [2.599, -0.109]}
+          - {after_s: 0.100, completion: 0.000, target: [2.033, 0.453]}
+      - start: [2.033, 0.453]
+        target: [2.070, 0.518]
         timeout_s: 31.5
         changes:
-          - {after_s: 0.016, completion: 0.000, target: [-4.230, -2.519]}
-          - {after_s: 0.050, completion: 0.000, target: [-0.350, 0.556]}
-          - {after_s: 0.066, completion: 0.000, target: [-3.751, -2.274]}
-          - {after_s: 0.016, completion: 0.000, target: [-2.789, 2.155]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.622, 1.879]}
-          - {after_s: 0.083, completion: 0.006, target: [-1.019, 1.440]}
-          - {after_s: 0.183, completion: 0.069, target: [-4.224, -2.607]}
-          - {after_s: 0.116, completion: 0.016, target: [-0.577, 0.581]}
-          - {after_s: 0.066, completion: 0.061, target: [4.110, -1.355]}
-          - {after_s: 0.100, completion: 0.000, target: [-0.252, 0.896]}
-          - {after_s: 0.583, completion: 0.893, target: [0.120, 0.139]}
-          - {after_s: 0.133, completion: 0.036, target: [-0.379, 1.475]}
-          - {after_s: 0.016, completion: 0.000, target: [-2.732, -1.845]}
-          - {after_s: 0.033, completion: 0.002, target: [-1.166, 0.750]}
-          - {after_s: 0.033, completion: 0.000, target: [0.078, 2.213]}
-          - {after_s: 0.100, completion: 0.000, target: [-0.883, 0.695]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.098, 0.006]}
-          - {after_s: 0.166, completion: 0.027, target: [2.001, -0.501]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.430, -0.950]}
-          - {after_s: 0.033, completion: 0.008, target: [0.081, 0.807]}
-          - {after_s: 0.016, completion: 0.000, target: [0.223, -0.537]}
-          - {after_s: 0.066, completion: 0.017, target: [-0.731, 0.809]}
-          - {after_s: 0.016, completion: 0.004, target: [4.028, -2.716]}
-          - {after_s: 0.033, completion: 0.001, target: [-0.138, 0.774]}
-          - {after_s: 0.133, completion: 0.000, target: [-0.292, 0.619]}
-          - {after_s: 0.183, completion: 0.000, target: [3.946, -2.689]}
-          - {after_s: 0.183, completion: 0.003, target: [0.523, -0.016]}
-          - {after_s: 0.133, completion: 0.071, target: [4.189, -2.687]}
-          - {after_s: 0.033, completion: 0.005, target: [0.061, 0.361]}
-      - start: [0.061, 0.361]
-        target: [0.039, 0.389]
-        timeout_s: 22.6
-        changes:
-          - {after_s: 0.016, completion: 0.000, target: [-0.309, -0.787]}
-          - {after_s: 0.066, completion: 0.000, target: [1.548, -0.641]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.418, -0.712]}
-          - {after_s: 0.033, completion: 0.002, target: [-0.198, 0.510]}
-          - {after_s: 0.016, completion: 0.000, target: [-2.530, 2.467]}
-          - {after_s: 0.050, completion: 0.000, target: [-0.828, -0.457]}
-          - {after_s: 0.050, completion: 0.010, target: [1.076, -0.205]}
-          - {after_s: 0.166, completion: 0.000, target: [0.663, 0.085]}
-          - {after_s: 0.033, completion: 0.003, target: [-2.305, 0.639]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.461, 0.183]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.443, 0.649]}
-          - {after_s: 0.066, completion: 0.000, target: [-0.377, 0.106]}
-          - {after_s: 0.050, completion: 0.006, target: [-0.130, -2.057]}
-          - {after_s: 0.016, completion: 0.002, target: [-1.207, -0.102]}
-          - {after_s: 0.016, completion: 0.001, target: [-0.126, 0.737]}
-          - {after_s: 0.050, completion: 0.000, target: [0.172, 0.239]}
-          - {after_s: 0.016, completion: 0.000, target: [0.165, -0.121]}
-          - {after_s: 0.016, completion: 0.008, target: [0.208, 0.108]}
-          - {after_s: 0.116, completion: 0.000, target: [-0.224, 1.014]}
-          - {after_s: 0.116, completion: 0.000, target: [-0.224, 0.521]}
-          - {after_s: 0.033, completion: 0.000, target: [0.085, 0.937]}
-          - {after_s: 0.083, completion: 0.013, target: [0.011, 0.226]}
-      - start: [0.011, 0.226]
-        target: [-0.282, 0.083]
-        timeout_s: 39.7
-        changes:
-          - {after_s: 0.033, completion: 0.000, target: [-0.783, 0.542]}
-          - {after_s: 0.200, completion: 0.038, target: [1.877, -1.352]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.471, 0.422]}
-          - {after_s: 0.033, completion: 0.042, target: [-0.165, -1.993]}
-          - {after_s: 0.050, completion: 0.000, target: [1.027, 0.787]}
-          - {after_s: 0.033, completion: 0.000, target: [0.393, -0.791]}
-          - {after_s: 0.033, completion: 0.000, target: [4.222, -2.722]}
-          - {after_s: 0.016, completion: 0.000, target: [2.121, 1.316]}
-          - {after_s: 0.100, completion: 0.000, target: [-1.379, 1.011]}
-          - {after_s: 0.950, completion: 0.804, target: [-2.730, 0.801]}
-          - {after_s: 0.316, completion: 0.229, target: [-1.310, 1.244]}
-          - {after_s: 0.066, completion: 0.000, target: [-2.181, 1.086]}
-      - start: [-2.181, 1.086]
-        target: [-2.205, 1.115]
-        timeout_s: 25.0
-        changes:
-          - {after_s: 0.050, completion: 0.000, target: [-1.749, 1.076]}
-          - {after_s: 0.066, completion: 0.000, target: [-1.656, 0.921]}
-          - {after_s: 0.016, completion: 0.000, target: [0.243, 0.604]}
-          - {after_s: 0.250, completion: 0.028, target: [-3.575, -2.674]}
-          - {after_s: 0.200, completion: 0.000, target: [-1.598, 0.602]}
-          - {after_s: 0.016, completion: 0.021, target: [-1.901, 2.194]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.899, 0.978]}
-          - {after_s: 0.066, completion: 0.644, target: [-2.423, 1.372]}
-          - {after_s: 0.316, completion: 0.000, target: [-1.895, 0.940]}
-      - start: [-1.895, 0.940]
-        target: [-1.908, 0.883]
-        timeout_s: 43.5
-        changes:
-          - {after_s: 0.083, completion: 0.000, target: [-1.031, -1.671]}
-          - {after_s: 0.100, completion: 0.005, target: [-1.628, 0.435]}
-          - {after_s: 0.216, completion: 0.222, target: [-2.335, -0.415]}
-          - {after_s: 0.100, completion: 0.053, target: [-1.697, 0.264]}
-          - {after_s: 0.033, completion: 0.083, target: [-3.349, -1.876]}
-          - {after_s: 0.066, completion: 0.018, target: [-3.791, 1.425]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.983, 0.254]}
-          - {after_s: 0.150, completion: 0.334, target: [-1.572, 1.714]}
-          - {after_s: 0.083, completion: 0.000, target: [-1.199, -0.526]}
-          - {after_s: 0.050, completion: 0.033, target: [-0.017, 0.648]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.988, 0.275]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.319, 0.473]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.923, 0.385]}
-          - {after_s: 0.016, completion: 0.000, target: [-2.186, 0.149]}
-          - {after_s: 0.016, completion: 0.001, target: [-2.921, -0.650]}
-          - {after_s: 0.300, completion: 0.153, target: [-1.973, -0.017]}
-          - {after_s: 0.016, completion: 0.000, target: [1.688, -1.552]}
-          - {after_s: 0.016, completion: 0.000, target: [-2.072, -0.372]}
-          - {after_s: 0.116, completion: 0.493, target: [-1.641, -0.544]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.587, 0.739]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.573, -0.950]}
-          - {after_s: 0.433, completion: 0.072, target: [4.221, 2.049]}
-          - {after_s: 0.016, completion: 0.001, target: [-2.413, -0.361]}
-          - {after_s: 0.616, completion: 0.000, target: [-2.442, -0.860]}
-          - {after_s: 0.016, completion: 0.009, target: [-0.552, -1.677]}
-          - {after_s: 0.233, completion: 0.000, target: [-2.699, -0.332]}
-          - {after_s: 0.016, completion: 0.004, target: [-1.828, -0.640]}
-          - {after_s: 0.033, completion: 0.000, target: [-2.280, -0.562]}
-          - {after_s: 0.050, completion: 0.003, target: [-1.123, -0.844]}
-          - {after_s: 0.066, completion: 0.000, target: [-4.207, -2.243]}
-          - {after_s: 0.100, completion: 0.000, target: [-4.082, 2.011]}
-          - {after_s: 0.050, completion: 0.001, target: [-1.249, -1.395]}
-          - {after_s: 0.083, completion: 0.000, target: [0.362, -1.671]}
-          - {after_s: 0.016, completion: 0.000, target: [-2.264, 0.341]}
-          - {after_s: 0.016, completion: 0.001, target: [-1.690, 0.127]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.640, -0.482]}
-          - {after_s: 0.066, completion: 0.000, target: [-0.947, -1.476]}
-          - {after_s: 0.233, completion: 0.040, target: [-1.885, -0.874]}
-          - {after_s: 0.033, completion: 0.060, target: [-3.242, 0.645]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.961, -1.220]}
-          - {after_s: 0.066, completion: 0.028, target: [-2.520, -0.085]}
-          - {after_s: 0.050, completion: 0.000, target: [-1.380, -0.599]}
-          - {after_s: 0.183, completion: 0.069, target: [-1.256, -0.314]}
-          - {after_s: 0.050, completion: 0.021, target: [-1.780, -1.053]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.733, 0.589]}
-          - {after_s: 0.016, completion: 0.000, target: [-2.034, -0.476]}
-          - {after_s: 0.066, completion: 0.000, target: [-1.118, -0.168]}
-          - {after_s: 0.050, completion: 0.031, target: [-1.294, -1.308]}
-          - {after_s: 1.266, completion: 0.998, target: [-0.963, -1.260]}
-          - {after_s: 0.050, completion: 0.003, target: [-1.702, -1.453]}
-          - {after_s: 0.100, completion: 0.000, target: [-3.311, -2.287]}
-          - {after_s: 0.133, completion: 0.010, target: [-1.595, -1.652]}
-          - {after_s: 0.283, completion: 0.480, target: [-0.995, -0.620]}
-          - {after_s: 0.183, completion: 0.000, target: [-1.903, -1.233]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.678, -1.379]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.787, -1.874]}
-          - {after_s: 0.350, completion: 0.684, target: [-0.905, -2.088]}
-          - {after_s: 0.233, completion: 0.000, target: [-2.060, -1.411]}
-          - {after_s: 0.100, completion: 0.000, target: [1.155, -0.737]}
-          - {after_s: 0.133, completion: 0.005, target: [-1.645, -1.992]}
-      - start: [-1.645, -1.992]
-        target: [-1.780, -1.816]
-        timeout_s: 16.8
-        changes:
-          - {after_s: 0.016, completion: 0.000, target: [-1.348, -1.558]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.174, -2.263]}
-          - {after_s: 0.116, completion: 0.000, target: [-3.746, -1.743]}
-          - {after_s: 0.066, completion: 0.000, target: [-1.613, -2.001]}
-      - start: [-1.613, -2.001]
-        target: [-2.015, 2.223]
-        timeout_s: 36.9
-        changes:
-          - {after_s: 0.016, completion: 0.000, target: [-2.505, -0.234]}
-          - {after_s: 0.116, completion: 0.002, target: [-1.980, -2.166]}
-          - {after_s: 0.083, completion: 0.000, target: [0.630, 0.133]}
-          - {after_s: 0.166, completion: 0.000, target: [-1.760, -1.857]}
-          - {after_s: 0.100, completion: 0.177, target: [-2.194, -1.962]}
-          - {after_s: 0.083, completion: 0.008, target: [-2.592, -1.007]}
-          - {after_s: 0.366, completion: 0.242, target: [-1.756, -1.486]}
-          - {after_s: 0.283, completion: 0.000, target: [-0.140, -1.484]}
-          - {after_s: 0.016, completion: 0.000, target: [-2.428, -1.377]}
-          - {after_s: 0.300, completion: 0.288, target: [-2.231, -2.073]}
-          - {after_s: 0.016, completion: 0.000, target: [-2.207, -1.033]}
-          - {after_s: 0.033, completion: 0.000, target: [-2.373, -0.816]}
-          - {after_s: 0.033, completion: 0.000, target: [-2.138, -2.089]}
-          - {after_s: 0.133, completion: 0.000, target: [-2.506, 0.862]}
-          - {after_s: 0.050, completion: 0.000, target: [-2.587, -1.508]}
-          - {after_s: 0.050, completion: 0.075, target: [-3.184, -2.143]}
-          - {after_s: 0.066, completion: 0.021, target: [1.222, 0.985]}
-          - {after_s: 0.116, completion: 0.000, target: [-2.367, -1.074]}
-          - {after_s: 0.200, completion: 0.000, target: [-2.223, -1.797]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.607, -2.589]}
-          - {after_s: 0.150, completion: 0.003, target: [-2.426, -1.932]}
-          - {after_s: 0.066, completion: 0.022, target: [-3.159, -2.119]}
-          - {after_s: 0.016, completion: 0.000, target: [-2.901, -0.874]}
-          - {after_s: 0.033, completion: 0.000, target: [-2.163, -1.249]}
-          - {after_s: 0.050, completion: 0.015, target: [-2.634, -1.957]}
-          - {after_s: 0.050, completion: 0.022, target: [-1.713, -0.909]}
-          - {after_s: 0.150, completion: 0.011, target: [-1.088, -2.533]}
-          - {after_s: 0.083, completion: 0.022, target: [-2.344, -1.182]}
-          - {after_s: 0.050, completion: 0.000, target: [0.179, -1.153]}
-          - {after_s: 0.083, completion: 0.021, target: [-2.113, -1.774]}
-          - {after_s: 0.016, completion: 0.021, target: [-2.293, -2.381]}
-          - {after_s: 0.050, completion: 0.000, target: [-1.973, -1.394]}
-          - {after_s: 0.016, completion: 0.048, target: [-0.567, -0.664]}
-          - {after_s: 0.066, completion: 0.024, target: [-2.784, -1.827]}
-          - {after_s: 0.083, completion: 0.000, target: [-2.527, -0.831]}
-          - {after_s: 0.083, completion: 0.000, target: [-1.499, -1.322]}
-          - {after_s: 0.033, completion: 0.035, target: [-0.442, -0.418]}
-          - {after_s: 0.733, completion: 0.548, target: [-2.667, -0.711]}
-          - {after_s: 0.083, completion: 0.000, target: [-1.847, 0.356]}
-          - {after_s: 0.050, completion: 0.005, target: [-1.568, -2.020]}
-          - {after_s: 0.016, completion: 0.000, target: [-3.996, 2.021]}
-          - {after_s: 0.016, completion: 0.000, target: [-3.010, -1.810]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.841, -1.250]}
-          - {after_s: 0.216, completion: 0.000, target: [-1.099, 0.121]}
-          - {after_s: 0.050, completion: 0.001, target: [-0.564, -0.088]}
-          - {after_s: 0.016, completion: 0.031, target: [-1.227, -0.151]}
-          - {after_s: 0.050, completion: 0.000, target: [-2.655, 0.527]}
-          - {after_s: 0.033, completion: 0.000, target: [2.207, -1.274]}
-          - {after_s: 0.166, completion: 0.008, target: [0.643, 0.613]}
-          - {after_s: 0.033, completion: 0.019, target: [-0.086, -0.186]}
-          - {after_s: 0.033, completion: 0.074, target: [-1.471, -1.346]}
-          - {after_s: 0.116, completion: 0.000, target: [-1.586, 0.496]}
-          - {after_s: 0.216, completion: 0.000, target: [0.019, -0.660]}
-          - {after_s: 0.083, completion: 0.000, target: [-0.305, 0.309]}
-          - {after_s: 0.066, completion: 0.043, target: [0.201, -0.436]}
-          - {after_s: 0.016, completion: 0.000, target: [4.044, -2.682]}
-          - {after_s: 0.116, completion: 0.000, target: [4.064, 2.476]}
-          - {after_s: 0.033, completion: 0.001, target: [-3.128, 2.570]}
-          - {after_s: 0.033, completion: 0.000, target: [-2.015, -1.417]}
-          - {after_s: 0.083, completion: 0.000, target: [-0.581, 0.189]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.498, -0.220]}
-          - {after_s: 0.050, completion: 0.000, target: [1.046, 1.040]}
-          - {after_s: 0.033, completion: 0.001, target: [0.805, -0.476]}
-          - {after_s: 0.100, completion: 0.000, target: [-0.609, 0.188]}
-          - {after_s: 0.083, completion: 0.000, target: [-0.907, 1.279]}
-          - {after_s: 0.066, completion: 0.000, target: [0.319, -1.866]}
-          - {after_s: 0.200, completion: 0.000, target: [-0.083, -0.590]}
-          - {after_s: 0.016, completion: 0.006, target: [-0.804, -0.398]}
-          - {after_s: 0.133, completion: 0.035, target: [0.988, 0.208]}
-          - {after_s: 0.066, completion: 0.000, target: [-1.599, -1.773]}
-          - {after_s: 0.050, completion: 0.014, target: [-1.181, -0.126]}
-          - {after_s: 0.216, completion: 0.075, target: [-0.526, -2.245]}
-          - {after_s: 0.083, completion: 0.020, target: [1.766, 2.317]}
-          - {after_s: 0.033, completion: 0.000, target: [-4.043, 1.331]}
-          - {after_s: 0.033, completion: 0.005, target: [-0.422, -0.227]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.551, -0.580]}
-          - {after_s: 0.050, completion: 0.131, target: [-1.129, -1.173]}
-          - {after_s: 0.033, completion: 0.025, target: [-0.802, 0.507]}
-          - {after_s: 0.100, completion: 0.000, target: [0.044, 0.092]}
-          - {after_s: 0.216, completion: 0.000, target: [-0.913, -1.447]}
-          - {after_s: 0.033, completion: 0.004, target: [-0.105, -0.502]}
-          - {after_s: 0.150, completion: 0.000, target: [-1.337, -0.614]}
-          - {after_s: 0.016, completion: 0.000, target: [1.482, -0.405]}
-          - {after_s: 0.100, completion: 0.008, target: [0.431, -1.201]}
-          - {after_s: 0.033, completion: 0.007, target: [-1.543, -1.991]}
-          - {after_s: 0.016, completion: 0.000, target: [0.047, -0.418]}
-          - {after_s: 0.116, completion: 0.086, target: [-0.330, -0.242]}
-          - {after_s: 0.033, completion: 0.040, target: [3.344, 2.263]}
-          - {after_s: 0.033, completion: 0.004, target: [-1.764, -0.860]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.938, -0.677]}
-          - {after_s: 0.100, completion: 0.000, target: [0.867, 2.719]}
-          - {after_s: 0.200, completion: 0.022, target: [-0.620, -0.505]}
-          - {after_s: 0.150, completion: 0.000, target: [-0.789, -0.380]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.589, -0.690]}
-          - {after_s: 0.083, completion: 0.000, target: [-0.104, -0.537]}
-      - start: [-0.104, -0.537]
-        target: [-0.098, -0.557]
-        timeout_s: 8.1
-        changes:
-          - {after_s: 0.033, completion: 0.000, target: [-0.103, -0.541]}
-      - start: [-0.103, -0.541]
-        target: [-0.143, -0.549]
-        timeout_s: 16.1
-        changes:
-          - {after_s: 0.100, completion: 0.020, target: [0.230, -0.444]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.427, -0.366]}
-          - {after_s: 0.083, completion: 0.042, target: [-0.737, -2.320]}
-          - {after_s: 0.033, completion: 0.001, target: [1.570, -0.370]}
-          - {after_s: 0.083, completion: 0.000, target: [-0.507, -0.090]}
-          - {after_s: 0.066, completion: 0.023, target: [-0.068, -0.356]}
-          - {after_s: 0.050, completion: 0.000, target: [-0.143, -0.567]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.220, -0.497]}
-      - start: [-0.220, -0.497]
-        target: [1.739, 2.144]
-        timeout_s: 31.8
-        changes:
-          - {after_s: 0.016, completion: 0.000, target: [0.049, -1.469]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.125, 0.946]}
-          - {after_s: 0.083, completion: 0.000, target: [2.735, -0.056]}
-          - {after_s: 0.066, completion: 0.001, target: [0.701, -0.963]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.191, -0.052]}
-          - {after_s: 0.066, completion: 0.039, target: [0.628, 0.787]}
-          - {after_s: 0.033, completion: 0.008, target: [0.254, 0.050]}
-          - {after_s: 0.400, completion: 0.558, target: [0.985, 1.084]}
-          - {after_s: 0.066, completion: 0.054, target: [0.375, -0.295]}
-          - {after_s: 0.050, completion: 0.011, target: [0.590, -0.089]}
-          - {after_s: 0.033, completion: 0.059, target: [0.817, -2.138]}
-          - {after_s: 0.033, completion: 0.000, target: [0.145, 0.214]}
-          - {after_s: 0.133, completion: 0.035, target: [4.119, 2.175]}
-          - {after_s: 0.066, completion: 0.014, target: [0.024, 0.626]}
-          - {after_s: 0.100, completion: 0.020, target: [0.844, 0.644]}
-          - {after_s: 0.016, completion: 0.027, target: [0.360, 0.158]}
-          - {after_s: 0.450, completion: 0.000, target: [0.330, 0.883]}
-          - {after_s: 1.450, completion: 0.999, target: [0.460, 1.142]}
-          - {after_s: 0.083, completion: 0.002, target: [-1.123, 0.034]}
-          - {after_s: 0.050, completion: 0.000, target: [0.958, 1.150]}
-          - {after_s: 0.033, completion: 0.009, target: [-0.739, -1.187]}
-          - {after_s: 0.716, completion: 0.194, target: [1.749, 0.546]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.222, -0.202]}
-      - start: [-0.222, -0.202]
-        target: [-0.583, 0.424]
-        timeout_s: 18.7
-        changes:
-          - {after_s: 0.016, completion: 0.000, target: [0.668, -1.173]}
-          - {after_s: 0.050, completion: 0.000, target: [-0.504, -0.056]}
-          - {after_s: 0.033, completion: 0.002, target: [0.671, 0.055]}
-          - {after_s: 0.250, completion: 0.048, target: [2.856, -1.307]}
-          - {after_s: 0.200, completion: 0.042, target: [0.257, -0.748]}
-          - {after_s: 0.016, completion: 0.012, target: [1.837, 1.024]}
-          - {after_s: 0.016, completion: 0.007, target: [0.537, -0.265]}
-          - {after_s: 0.050, completion: 0.110, target: [1.752, -1.010]}
-          - {after_s: 0.300, completion: 0.241, target: [0.205, -0.420]}
-          - {after_s: 0.116, completion: 0.000, target: [0.578, -0.694]}
-          - {after_s: 0.300, completion: 0.000, target: [1.261, -0.574]}
-          - {after_s: 0.033, completion: 0.105, target: [2.367, -2.525]}
-          - {after_s: 0.016, completion: 0.008, target: [1.387, -0.814]}
-      - start: [1.387, -0.814]
-        target: [0.771, -0.880]
-        timeout_s: 26.8
-        changes:
-          - {after_s: 0.050, completion: 0.000, target: [0.707, -1.143]}
-          - {after_s: 0.116, completion: 0.016, target: [-2.909, 1.964]}
-          - {after_s: 0.150, completion: 0.009, target: [1.285, -0.929]}
-          - {after_s: 0.016, completion: 0.021, target: [-3.248, -2.400]}
-          - {after_s: 0.250, completion: 0.045, target: [0.618, -0.915]}
-      - start: [0.618, -0.915]
-        target: [1.353, 1.156]
-        timeout_s: 16.8
-        changes:
-          - {after_s: 0.033, completion: 0.000, target: [0.619, -0.911]}
-      - start: [0.619, -0.911]
-        target: [0.494, -0.825]
-        timeout_s: 8.9
-        changes:
-          - {after_s: 0.300, completion: 0.500, target: [0.486, -0.820]}
-      - start: [0.486, -0.820]
-        target: [0.480, -2.031]
-        timeout_s: 37.9
-        changes:
-          - {after_s: 0.683, completion: 0.458, target: [0.823, -1.602]}
-          - {after_s: 0.033, completion: 0.075, target: [-1.467, -0.568]}
-          - {after_s: 0.033, completion: 0.000, target: [1.817, 0.161]}
-          - {after_s: 0.050, completion: 0.000, target: [0.817, -2.008]}
-          - {after_s: 0.150, completion: 0.305, target: [0.362, -2.173]}
-          - {after_s: 0.066, completion: 0.187, target: [0.474, -2.110]}
-          - {after_s: 0.066, completion: 0.335, target: [2.385, -1.733]}
-          - {after_s: 0.083, completion: 0.000, target: [0.898, -2.070]}
-          - {after_s: 0.100, completion: 0.009, target: [2.037, -1.545]}
-          - {after_s: 0.033, completion: 0.000, target: [-4.103, 2.685]}
-          - {after_s: 0.033, completion: 0.000, target: [1.418, -2.563]}
-          - {after_s: 0.050, completion: 0.040, target: [0.721, -2.537]}
-          - {after_s: 0.050, completion: 0.127, target: [0.482, -2.399]}
-          - {after_s: 0.066, completion: 0.000, target: [0.770, -2.476]}
-      - start: [0.770, -2.476]
-        target: [0.782, -1.579]
-        timeout_s: 17.7
-        changes:
-          - {after_s: 0.033, completion: 0.000, target: [-0.517, -0.458]}
-          - {after_s: 0.050, completion: 0.000, target: [-0.917, -2.119]}
-          - {after_s: 0.016, completion: 0.000, target: [0.781, -2.479]}
-      - start: [0.781, -2.479]
-        target: [0.853, -2.448]
-        timeout_s: 19.1
-        changes:
-          - {after_s: 0.083, completion: 0.000, target: [-0.500, -1.835]}
-          - {after_s: 0.033, completion: 0.000, target: [0.306, -1.482]}
-          - {after_s: 0.116, completion: 0.005, target: [-1.469, -0.839]}
-          - {after_s: 0.050, completion: 0.003, target: [1.377, -2.215]}
-          - {after_s: 0.033, completion: 0.007, target: [-0.479, -2.418]}
-          - {after_s: 0.033, completion: 0.003, target: [1.374, -1.999]}
-          - {after_s: 0.033, completion: 0.008, target: [0.777, -2.313]}
-      - start: [0.777, -2.313]
-        target: [0.615, -1.829]
-        timeout_s: 10.1
-        changes:
-          - {after_s: 0.050, completion: 0.000, target: [0.347, -2.404]}
-          - {after_s: 0.033, completion: 0.000, target: [0.767, -2.301]}
-      - start: [0.767, -2.301]
-        target: [0.972, -2.030]
-        timeout_s: 14.1
-        changes:
-          - {after_s: 0.116, completion: 0.007, target: [2.204, -1.558]}
-          - {after_s: 0.066, completion: 0.008, target: [0.625, -2.153]}
-          - {after_s: 0.033, completion: 0.001, target: [1.148, -2.453]}
-          - {after_s: 0.033, completion: 0.012, target: [0.869, -1.697]}
-          - {after_s: 0.100, completion: 0.066, target: [0.892, -2.125]}
-      - start: [0.892, -2.125]
-        target: [0.799, -2.080]
-        timeout_s: 31.6
-        changes:
-          - {after_s: 0.016, completion: 0.000, target: [3.905, -1.618]}
-          - {after_s: 0.016, completion: 0.000, target: [1.185, -2.560]}
-          - {after_s: 0.066, completion: 0.000, target: [-0.081, -1.947]}
-          - {after_s: 1.533, completion: 1.000, target: [0.071, -1.398]}
-          - {after_s: 0.066, completion: 0.000, target: [-0.717, -0.706]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.870, -1.874]}
-          - {after_s: 0.116, completion: 0.007, target: [-3.635, 1.859]}
-          - {after_s: 0.066, completion: 0.004, target: [-0.651, -1.669]}
-          - {after_s: 0.483, completion: 0.774, target: [-0.231, -1.444]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.599, -1.529]}
-          - {after_s: 0.216, completion: 0.352, target: [-4.160, 1.294]}
-          - {after_s: 0.016, completion: 0.002, target: [-0.997, -1.405]}
-          - {after_s: 0.033, completion: 0.033, target: [-0.438, -0.073]}
-          - {after_s: 0.066, completion: 0.023, target: [0.268, -2.266]}
-          - {after_s: 0.200, completion: 0.000, target: [-1.240, -1.092]}
-          - {after_s: 0.050, completion: 0.004, target: [-3.027, 2.425]}
-          - {after_s: 0.033, completion: 0.001, target: [-1.346, -1.595]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.544, -0.802]}
-          - {after_s: 0.100, completion: 0.066, target: [-0.808, -0.166]}
-          - {after_s: 0.050, completion: 0.021, target: [2.160, -1.040]}
-          - {after_s: 0.016, completion: 0.001, target: [-0.202, -0.780]}
-          - {after_s: 0.066, completion: 0.057, target: [-0.324, -1.499]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.854, -1.786]}
-          - {after_s: 0.083, completion: 0.000, target: [-0.970, -1.175]}
-          - {after_s: 0.550, completion: 0.334, target: [-0.990, -1.173]}
-      - start: [-0.990, -1.173]
-        target: [-1.579, -1.207]
-        timeout_s: 20.5
-        changes:
-          - {after_s: 0.083, completion: 0.000, target: [-0.911, -1.052]}
-          - {after_s: 0.016, completion: 0.000, target: [0.887, 0.260]}
-          - {after_s: 0.066, completion: 0.000, target: [0.019, -1.516]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.260, 0.200]}
-          - {after_s: 0.216, completion: 0.036, target: [-1.010, -0.678]}
-          - {after_s: 0.733, completion: 1.000, target: [0.653, -0.374]}
-          - {after_s: 0.100, completion: 0.001, target: [-0.799, -0.582]}
-          - {after_s: 0.050, completion: 0.034, target: [0.508, 1.830]}
-          - {after_s: 0.016, completion: 0.001, target: [-0.377, -0.739]}
-          - {after_s: 0.033, completion: 0.016, target: [-1.175, 0.476]}
-          - {after_s: 0.033, completion: 0.002, target: [-0.624, -0.388]}
-          - {after_s: 0.283, completion: 0.483, target: [-0.262, -0.254]}
-          - {after_s: 0.016, completion: 0.031, target: [-1.929, -0.496]}
-          - {after_s: 0.266, completion: 0.000, target: [-1.573, -1.291]}
-          - {after_s: 0.183, completion: 0.000, target: [-0.821, -0.297]}
-          - {after_s: 0.266, completion: 0.708, target: [-0.830, -0.299]}
-      - start: [-0.830, -0.299]
-        target: [-1.038, 1.168]
-        timeout_s: 16.0
-        changes:
-          - {after_s: 0.033, completion: 0.000, target: [-2.011, -0.620]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.628, -0.101]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.558, -0.077]}
-          - {after_s: 0.016, completion: 0.001, target: [-1.240, 0.718]}
-          - {after_s: 0.083, completion: 0.011, target: [-0.255, 1.005]}
-          - {after_s: 0.033, completion: 0.001, target: [-0.751, -0.428]}
-          - {after_s: 0.083, completion: 0.000, target: [-1.535, -1.953]}
-          - {after_s: 0.150, completion: 0.000, target: [0.852, -0.606]}
-          - {after_s: 0.200, completion: 0.000, target: [-2.279, -0.638]}
-          - {after_s: 0.133, completion: 0.000, target: [-0.921, -0.345]}
-      - start: [-0.921, -0.345]
-        target: [4.224, 2.414]
-        timeout_s: 31.4
-        changes:
-          - {after_s: 0.016, completion: 0.000, target: [-0.920, -0.344]}
-      - start: [-0.920, -0.344]
-        target: [-0.751, -0.801]
-        timeout_s: 36.3
-        changes:
-          - {after_s: 0.016, completion: 0.000, target: [4.205, 2.433]}
-          - {after_s: 0.016, completion: 0.000, target: [-2.707, -0.434]}
-          - {after_s: 0.050, completion: 0.000, target: [-1.992, 1.364]}
-          - {after_s: 0.316, completion: 0.045, target: [-3.107, -1.752]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.628, -1.292]}
-          - {after_s: 0.250, completion: 0.000, target: [-1.040, -0.135]}
-          - {after_s: 0.333, completion: 0.000, target: [4.096, -2.670]}
-          - {after_s: 0.050, completion: 0.001, target: [-0.762, -1.111]}
-          - {after_s: 0.933, completion: 0.906, target: [-1.452, -1.918]}
-          - {after_s: 0.150, completion: 0.056, target: [-0.226, -2.423]}
-          - {after_s: 0.016, completion: 0.008, target: [-0.880, -0.650]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.989, -1.646]}
-          - {after_s: 0.066, completion: 0.098, target: [0.664, -0.112]}
-          - {after_s: 0.083, completion: 0.000, target: [1.177, -1.879]}
-          - {after_s: 0.183, completion: 0.017, target: [-0.005, -2.581]}
-          - {after_s: 0.016, completion: 0.009, target: [0.644, -1.246]}
-          - {after_s: 0.050, completion: 0.008, target: [-0.852, -0.917]}
-          - {after_s: 0.100, completion: 0.000, target: [-0.472, -2.226]}
-          - {after_s: 0.066, completion: 0.068, target: [-0.825, -1.169]}
-          - {after_s: 0.016, completion: 0.000, target: [0.884, -1.164]}
-          - {after_s: 0.050, completion: 0.010, target: [0.597, -0.320]}
-          - {after_s: 0.033, completion: 0.000, target: [0.453, -1.881]}
-          - {after_s: 0.283, completion: 0.239, target: [-0.892, -0.578]}
-          - {after_s: 0.083, completion: 0.000, target: [-1.081, -0.569]}
-          - {after_s: 0.083, completion: 0.000, target: [0.949, -2.607]}
-          - {after_s: 0.033, completion: 0.028, target: [-1.393, -1.894]}
-          - {after_s: 0.100, completion: 0.000, target: [-0.173, -1.628]}
-          - {after_s: 0.083, completion: 0.000, target: [0.205, -1.383]}
-          - {after_s: 0.016, completion: 0.004, target: [-1.605, -1.143]}
-          - {after_s: 0.150, completion: 0.000, target: [0.738, -2.375]}
-          - {after_s: 0.083, completion: 0.013, target: [-0.168, -1.172]}
-          - {after_s: 0.116, completion: 0.000, target: [-0.283, -0.797]}
-          - {after_s: 0.066, completion: 0.001, target: [0.330, -1.957]}
-          - {after_s: 0.033, completion: 0.000, target: [1.522, -2.441]}
-          - {after_s: 0.016, completion: 0.000, target: [0.677, -1.551]}
-          - {after_s: 0.100, completion: 0.049, target: [-4.055, 2.469]}
-          - {after_s: 0.016, completion: 0.000, target: [0.333, -1.688]}
-      - start: [0.333, -1.688]
-        target: [0.479, -1.819]
-        timeout_s: 32.6
-        changes:
-          - {after_s: 0.016, completion: 0.000, target: [0.279, -1.625]}
-          - {after_s: 0.033, completion: 0.000, target: [0.556, -1.980]}
-          - {after_s: 0.050, completion: 0.002, target: [-1.313, -1.636]}
-          - {after_s: 0.266, completion: 0.025, target: [1.867, -1.656]}
-          - {after_s: 0.116, completion: 0.000, target: [0.722, -2.384]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.096, -1.967]}
-          - {after_s: 0.066, completion: 0.054, target: [1.189, -2.272]}
-          - {after_s: 0.066, completion: 0.000, target: [1.305, -2.140]}
-          - {after_s: 0.066, completion: 0.000, target: [1.371, 2.354]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.180, -1.496]}
-          - {after_s: 0.016, completion: 0.000, target: [0.314, -1.943]}
-          - {after_s: 0.066, completion: 0.039, target: [1.835, -0.231]}
-          - {after_s: 0.033, completion: 0.000, target: [0.118, -2.029]}
-          - {after_s: 0.033, completion: 0.042, target: [-2.822, -0.774]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.237, -1.762]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.592, -0.400]}
-          - {after_s: 0.083, completion: 0.000, target: [-0.384, -1.591]}
-          - {after_s: 0.166, completion: 0.021, target: [0.511, -1.858]}
-          - {after_s: 0.116, completion: 0.000, target: [-1.999, -2.324]}
-          - {after_s: 0.050, completion: 0.006, target: [1.105, 0.144]}
-          - {after_s: 0.066, completion: 0.000, target: [0.196, -1.530]}
-          - {after_s: 0.016, completion: 0.000, target: [0.045, -2.315]}
-          - {after_s: 0.100, completion: 0.000, target: [-3.841, 2.139]}
-          - {after_s: 0.033, completion: 0.001, target: [-0.351, -0.087]}
-          - {after_s: 0.016, completion: 0.001, target: [0.317, -1.610]}
-          - {after_s: 0.016, completion: 0.000, target: [1.151, -1.316]}
-          - {after_s: 0.033, completion: 0.000, target: [0.215, -1.581]}
-          - {after_s: 0.200, completion: 0.096, target: [0.583, -0.240]}
-          - {after_s: 0.033, completion: 0.010, target: [-0.837, -1.488]}
-          - {after_s: 0.050, completion: 0.000, target: [-0.874, -1.273]}
-          - {after_s: 0.050, completion: 0.000, target: [0.092, -1.446]}
-          - {after_s: 0.116, completion: 0.293, target: [3.613, -1.317]}
-          - {after_s: 0.050, completion: 0.003, target: [-2.085, -0.946]}
-          - {after_s: 0.033, completion: 0.003, target: [-4.197, 2.240]}
-          - {after_s: 0.066, completion: 0.005, target: [2.068, 0.020]}
-          - {after_s: 0.033, completion: 0.007, target: [-0.352, -2.267]}
-          - {after_s: 0.183, completion: 0.000, target: [-0.319, -1.765]}
-          - {after_s: 0.300, completion: 0.004, target: [-0.074, 0.600]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.110, -1.380]}
-      - start: [-0.110, -1.380]
-        target: [-0.102, -1.286]
-        timeout_s: 8.6
-        changes:
-          - {after_s: 0.050, completion: 0.000, target: [-0.046, -1.422]}
-      - start: [-0.046, -1.422]
-        target: [0.923, -2.686]
-        timeout_s: 49.0
-        changes:
-          - {after_s: 0.016, completion: 0.000, target: [2.599, -1.541]}
-          - {after_s: 0.050, completion: 0.000, target: [-0.080, -1.127]}
-          - {after_s: 0.050, completion: 0.000, target: [-0.481, -1.686]}
-          - {after_s: 0.216, completion: 0.000, target: [2.150, 1.024]}
-          - {after_s: 0.066, completion: 0.000, target: [-2.611, -0.055]}
-          - {after_s: 0.216, completion: 0.026, target: [0.549, 0.315]}
-          - {after_s: 0.033, completion: 0.000, target: [-3.107, 1.137]}
-          - {after_s: 0.100, completion: 0.020, target: [0.307, -0.879]}
-          - {after_s: 0.066, completion: 0.000, target: [-3.169, -0.798]}
-          - {after_s: 0.016, completion: 0.006, target: [-0.902, -1.430]}
-          - {after_s: 0.333, completion: 0.460, target: [-1.546, -1.508]}
-          - {after_s: 0.033, completion: 0.039, target: [-0.917, -2.242]}
-          - {after_s: 0.050, completion: 0.023, target: [-0.764, -1.381]}
-          - {after_s: 0.100, completion: 0.019, target: [0.720, 0.852]}
-          - {after_s: 0.216, completion: 0.000, target: [2.485, -1.494]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.086, -1.914]}
-          - {after_s: 0.116, completion: 0.000, target: [0.000, 0.083]}
-          - {after_s: 0.416, completion: 0.075, target: [-1.251, -1.470]}
-          - {after_s: 0.616, completion: 0.000, target: [-1.220, -0.382]}
-          - {after_s: 0.400, completion: 0.099, target: [-0.739, 0.888]}
-          - {after_s: 0.033, completion: 0.008, target: [2.013, -2.170]}
-          - {after_s: 0.050, completion: 0.000, target: [-2.353, 1.140]}
-          - {after_s: 0.033, completion: 0.013, target: [-1.215, -1.207]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.411, -1.254]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.497, -0.897]}
-          - {after_s: 0.366, completion: 0.510, target: [0.308, -1.712]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.135, -0.579]}
-          - {after_s: 0.100, completion: 0.000, target: [-1.304, -0.755]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.739, -0.411]}
-          - {after_s: 0.050, completion: 0.017, target: [-1.456, -0.509]}
-          - {after_s: 0.366, completion: 0.291, target: [-2.940, -0.760]}
-          - {after_s: 0.283, completion: 0.000, target: [-0.997, -0.079]}
-          - {after_s: 0.050, completion: 0.007, target: [-1.576, -0.840]}
-          - {after_s: 0.033, completion: 0.000, target: [-2.663, 2.719]}
-          - {after_s: 0.050, completion: 0.008, target: [-0.851, 1.118]}
-          - {after_s: 0.083, completion: 0.015, target: [-0.812, 0.866]}
-          - {after_s: 0.033, completion: 0.009, target: [-2.781, -2.626]}
-          - {after_s: 0.050, completion: 0.000, target: [3.107, -0.794]}
-          - {after_s: 0.283, completion: 0.002, target: [-2.069, 0.094]}
-          - {after_s: 0.233, completion: 0.000, target: [-1.730, -0.124]}
-          - {after_s: 0.033, completion: 0.000, target: [-2.501, 0.935]}
-          - {after_s: 0.033, completion: 0.006, target: [-1.189, -0.121]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.715, -0.192]}
-          - {after_s: 0.100, completion: 0.000, target: [-1.239, -0.620]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.660, 0.714]}
-          - {after_s: 0.033, completion: 0.013, target: [-1.119, 2.345]}
-          - {after_s: 0.016, completion: 0.002, target: [-1.392, 0.194]}
-          - {after_s: 0.083, completion: 0.156, target: [4.244, 2.384]}
-          - {after_s: 0.033, completion: 0.002, target: [-1.813, -1.483]}
-          - {after_s: 0.033, completion: 0.000, target: [0.994, 2.100]}
-          - {after_s: 0.333, completion: 0.092, target: [-1.113, 0.673]}
-          - {after_s: 0.066, completion: 0.222, target: [-0.718, 2.219]}
-          - {after_s: 0.016, completion: 0.011, target: [-0.497, -0.267]}
-          - {after_s: 0.333, completion: 0.000, target: [-4.171, -2.171]}
-          - {after_s: 1.933, completion: 0.688, target: [-2.954, 0.022]}
-          - {after_s: 0.083, completion: 0.000, target: [-3.444, -1.638]}
-          - {after_s: 0.033, completion: 0.361, target: [-2.479, 0.623]}
-          - {after_s: 0.050, completion: 0.000, target: [-4.093, -1.961]}
-          - {after_s: 0.016, completion: 0.052, target: [-3.699, -1.199]}
-          - {after_s: 0.066, completion: 0.000, target: [-4.071, -1.683]}
-          - {after_s: 0.016, completion: 0.057, target: [-2.407, -1.838]}
-          - {after_s: 0.050, completion: 0.000, target: [-1.915, -2.521]}
-          - {after_s: 0.083, completion: 0.000, target: [-1.912, -2.571]}
-          - {after_s: 0.033, completion: 0.000, target: [-4.012, -2.576]}
-          - {after_s: 0.066, completion: 0.100, target: [0.477, 1.769]}
-          - {after_s: 0.150, completion: 0.000, target: [-3.229, -1.695]}
-          - {after_s: 0.050, completion: 0.000, target: [-2.581, -0.884]}
-          - {after_s: 0.050, completion: 0.000, target: [-3.243, -0.778]}
-          - {after_s: 0.183, completion: 0.000, target: [-2.345, -2.615]}
-          - {after_s: 0.166, completion: 0.000, target: [-3.417, -2.257]}
-          - {after_s: 0.100, completion: 0.028, target: [-3.295, -1.645]}
-          - {after_s: 0.033, completion: 0.009, target: [-2.783, -1.066]}
-          - {after_s: 0.216, completion: 0.067, target: [-1.011, -1.620]}
-          - {after_s: 0.066, completion: 0.023, target: [1.645, 1.720]}
-          - {after_s: 0.033, completion: 0.006, target: [-2.091, -0.565]}
-          - {after_s: 0.350, completion: 0.228, target: [-2.135, 1.467]}
-          - {after_s: 0.033, completion: 0.017, target: [-2.570, -1.153]}
-      - start: [-2.570, -1.153]
-        target: [-2.664, -1.050]
-        timeout_s: 47.2
-        changes:
-          - {after_s: 0.116, completion: 0.018, target: [-1.825, -1.369]}
-          - {after_s: 0.050, completion: 0.000, target: [-2.015, -0.239]}
-          - {after_s: 0.033, completion: 0.003, target: [1.354, -2.629]}
-          - {after_s: 0.116, completion: 0.000, target: [-2.271, -1.043]}
-          - {after_s: 0.433, completion: 0.818, target: [-1.597, -0.981]}
-          - {after_s: 0.100, completion: 0.069, target: [-2.343, 0.211]}
-          - {after_s: 0.016, completion: 0.000, target: [-2.031, -0.335]}
-          - {after_s: 0.050, completion: 0.016, target: [-1.718, -0.763]}
-          - {after_s: 0.016, completion: 0.019, target: [-2.005, 0.172]}
-          - {after_s: 0.033, completion: 0.007, target: [-0.426, -0.028]}
-          - {after_s: 0.166, completion: 0.070, target: [-2.078, -0.805]}
-          - {after_s: 0.033, completion: 0.091, target: [-1.978, -1.811]}
-          - {after_s: 0.133, completion: 0.000, target: [-1.683, -0.147]}
-          - {after_s: 0.383, completion: 0.360, target: [2.010, 1.573]}
-          - {after_s: 0.033, completion: 0.007, target: [-3.286, -0.033]}
-          - {after_s: 0.250, completion: 0.016, target: [3.182, 1.414]}
-          - {after_s: 0.050, completion: 0.002, target: [1.940, 0.577]}
-          - {after_s: 0.033, completion: 0.000, target: [1.945, -1.076]}
-          - {after_s: 0.016, completion: 0.000, target: [-2.560, -1.239]}
-          - {after_s: 1.016, completion: 0.339, target: [-0.122, -0.513]}
-          - {after_s: 0.183, completion: 0.000, target: [-1.976, -1.707]}
-          - {after_s: 0.116, completion: 0.142, target: [-2.302, -0.942]}
-          - {after_s: 0.166, completion: 0.000, target: [-2.912, 1.197]}
-          - {after_s: 0.050, completion: 0.000, target: [-2.342, -1.573]}
-          - {after_s: 0.033, completion: 0.111, target: [0.194, -1.303]}
-          - {after_s: 0.033, completion: 0.000, target: [-2.432, -1.483]}
-          - {after_s: 0.033, completion: 0.191, target: [-2.452, 0.115]}
-          - {after_s: 0.233, completion: 0.000, target: [-2.614, -1.745]}
-          - {after_s: 0.833, completion: 0.996, target: [-2.882, -2.664]}
-          - {after_s: 0.333, completion: 0.107, target: [-1.424, -0.031]}
-          - {after_s: 0.033, completion: 0.000, target: [0.413, 2.237]}
-          - {after_s: 0.116, completion: 0.000, target: [-1.599, -2.008]}
-          - {after_s: 0.033, completion: 0.000, target: [-2.331, -1.926]}
-          - {after_s: 0.033, completion: 0.000, target: [1.952, -2.264]}
-          - {after_s: 0.016, completion: 0.000, target: [-2.211, -1.737]}
-          - {after_s: 0.033, completion: 0.000, target: [2.232, -1.646]}
-          - {after_s: 0.333, completion: 0.032, target: [-4.109, 2.402]}
-          - {after_s: 0.016, completion: 0.000, target: [-2.878, -1.908]}
-          - {after_s: 0.033, completion: 0.000, target: [-2.509, -1.149]}
-          - {after_s: 0.066, completion: 0.000, target: [-3.338, -1.250]}
-          - {after_s: 0.016, completion: 0.000, target: [-3.133, 1.682]}
-          - {after_s: 0.150, completion: 0.000, target: [-2.992, -1.151]}
-          - {after_s: 0.133, completion: 0.000, target: [-1.756, -1.777]}
-          - {after_s: 0.033, completion: 0.054, target: [-1.095, -2.484]}
-          - {after_s: 0.050, completion: 0.005, target: [0.309, -2.166]}
-          - {after_s: 0.083, completion: 0.016, target: [-2.128, -2.282]}
-          - {after_s: 0.016, completion: 0.000, target: [-2.009, -0.995]}
-          - {after_s: 0.100, completion: 0.056, target: [2.643, -0.291]}
-          - {after_s: 0.150, completion: 0.028, target: [-1.926, -1.917]}
-          - {after_s: 0.150, completion: 0.000, target: [-1.066, -1.245]}
-          - {after_s: 0.050, completion: 0.067, target: [-2.783, -1.204]}
-          - {after_s: 0.366, completion: 0.000, target: [-1.862, -1.757]}
-          - {after_s: 0.083, completion: 0.000, target: [-2.865, 2.097]}
-          - {after_s: 0.050, completion: 0.008, target: [-2.046, -2.050]}
-          - {after_s: 0.083, completion: 0.000, target: [-1.403, -1.563]}
-          - {after_s: 0.116, completion: 0.000, target: [-2.895, 1.501]}
-          - {after_s: 0.133, completion: 0.010, target: [-1.385, -0.980]}
-          - {after_s: 0.116, completion: 0.006, target: [-3.183, 0.376]}
-          - {after_s: 0.050, completion: 0.011, target: [-1.676, -0.972]}
-          - {after_s: 0.050, completion: 0.114, target: [-2.239, -2.181]}
-          - {after_s: 0.083, completion: 0.000, target: [-2.129, -2.092]}
-          - {after_s: 0.050, completion: 0.000, target: [-0.841, -1.280]}
-          - {after_s: 0.016, completion: 0.000, target: [0.352, -1.752]}
-          - {after_s: 0.033, completion: 0.000, target: [-2.122, -1.553]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.035, -1.492]}
-          - {after_s: 0.316, completion: 0.016, target: [1.028, 2.308]}
-          - {after_s: 0.033, completion: 0.003, target: [-1.995, -1.464]}
-          - {after_s: 0.083, completion: 0.000, target: [-0.928, -0.382]}
-          - {after_s: 0.066, completion: 0.036, target: [-0.616, -1.841]}
-          - {after_s: 0.383, completion: 0.248, target: [1.381, -1.091]}
-          - {after_s: 0.016, completion: 0.007, target: [-2.811, -0.812]}
-          - {after_s: 0.200, completion: 0.000, target: [-1.891, 0.634]}
-          - {after_s: 0.033, completion: 0.000, target: [-3.877, 1.948]}
-          - {after_s: 1.150, completion: 0.161, target: [1.447, 0.319]}
-          - {after_s: 0.100, completion: 0.000, target: [-1.498, -1.480]}
-          - {after_s: 0.050, completion: 0.000, target: [-2.569, -0.952]}
-          - {after_s: 0.116, completion: 0.028, target: [-0.787, 0.405]}
-          - {after_s: 0.150, completion: 0.000, target: [-1.773, 0.039]}
-          - {after_s: 0.083, completion: 0.000, target: [-1.856, 0.649]}
-          - {after_s: 0.133, completion: 0.144, target: [-0.822, -1.496]}
-          - {after_s: 0.100, completion: 0.000, target: [-3.303, 0.117]}
-          - {after_s: 0.550, completion: 0.194, target: [-2.492, 0.602]}
-          - {after_s: 0.066, completion: 0.000, target: [-2.817, 0.604]}
-          - {after_s: 0.050, completion: 0.439, target: [-0.665, 1.716]}
-          - {after_s: 0.300, completion: 0.000, target: [-3.155, 0.501]}
-          - {after_s: 0.050, completion: 0.035, target: [-2.735, 0.613]}
-          - {after_s: 0.016, completion: 0.000, target: [-2.046, 0.831]}
-          - {after_s: 0.066, completion: 0.000, target: [-3.112, 0.507]}
-          - {after_s: 0.200, completion: 0.047, target: [-2.267, 0.723]}
-          - {after_s: 0.033, completion: 0.000, target: [-2.586, 0.336]}
-          - {after_s: 0.366, completion: 0.143, target: [-3.177, 0.542]}
-          - {after_s: 0.133, completion: 0.000, target: [-0.328, 1.363]}
-          - {after_s: 0.016, completion: 0.003, target: [-2.249, 0.702]}
-          - {after_s: 0.016, completion: 0.009, target: [-2.323, 0.922]}
-          - {after_s: 0.083, completion: 0.016, target: [-2.800, 1.209]}
-          - {after_s: 0.083, completion: 0.000, target: [-2.661, 1.026]}
-          - {after_s: 0.033, completion: 0.009, target: [-2.922, 0.753]}
-          - {after_s: 0.416, completion: 0.317, target: [-1.589, -0.117]}
-          - {after_s: 0.133, completion: 0.000, target: [-0.614, -2.564]}
-          - {after_s: 0.050, completion: 0.000, target: [0.489, 2.492]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.326, 1.185]}
-          - {after_s: 0.016, completion: 0.000, target: [-2.935, 0.802]}
-          - {after_s: 0.033, completion: 0.087, target: [-3.059, 0.765]}
-          - {after_s: 0.350, completion: 0.634, target: [-3.080, 0.757]}
-      - start: [-3.080, 0.757]
-        target: [-2.800, 1.026]
-        timeout_s: 19.7
-        changes:
-          - {after_s: 0.016, completion: 0.000, target: [-3.088, 0.139]}
-          - {after_s: 0.233, completion: 0.051, target: [-0.734, -1.066]}
-          - {after_s: 0.016, completion: 0.002, target: [-3.067, 0.588]}
-      - start: [-3.067, 0.588]
-        target: [-3.116, 0.601]
-        timeout_s: 17.0
-        changes:
-          - {after_s: 0.050, completion: 0.000, target: [-3.469, 1.867]}
-          - {after_s: 0.066, completion: 0.001, target: [-2.971, -1.542]}
-          - {after_s: 0.116, completion: 0.000, target: [-3.831, 1.778]}
-          - {after_s: 0.083, completion: 0.004, target: [-2.930, 0.896]}
-          - {after_s: 0.016, completion: 0.000, target: [-2.935, -0.032]}
-          - {after_s: 0.066, completion: 0.000, target: [-3.144, 0.608]}
-      - start: [-3.144, 0.608]
-        target: [1.553, -0.874]
-        timeout_s: 29.1
-        changes:
-          - {after_s: 0.050, completion: 0.000, target: [-3.308, 0.439]}
-          - {after_s: 0.033, completion: 0.000, target: [0.004, 1.261]}
-          - {after_s: 0.033, completion: 0.001, target: [-2.477, 0.348]}
-          - {after_s: 0.266, completion: 0.140, target: [-2.747, 1.309]}
-          - {after_s: 0.166, completion: 0.000, target: [-2.808, 1.059]}
-          - {after_s: 0.650, completion: 0.702, target: [-2.478, 0.054]}
-          - {after_s: 0.083, completion: 0.000, target: [-2.513, -0.816]}
-          - {after_s: 0.183, completion: 0.000, target: [-3.006, 0.412]}
-          - {after_s: 0.100, completion: 0.007, target: [-3.295, 1.391]}
-          - {after_s: 0.050, completion: 0.017, target: [-3.091, -0.803]}
-          - {after_s: 0.050, completion: 0.009, target: [-2.253, 1.241]}
-          - {after_s: 0.150, completion: 0.000, target: [1.335, 2.523]}
-          - {after_s: 0.200, completion: 0.000, target: [-1.872, -0.274]}
-          - {after_s: 0.033, completion: 0.005, target: [-3.267, 1.423]}
-          - {after_s: 0.100, completion: 0.000, target: [-2.339, 2.259]}
-          - {after_s: 0.016, completion: 0.003, target: [-0.336, -2.629]}
-          - {after_s: 0.016, completion: 0.001, target: [-2.807, 0.974]}
-      - start: [-2.807, 0.974]
-        target: [-2.783, 1.013]
-        timeout_s: 42.3
-        changes:
-          - {after_s: 0.100, completion: 0.018, target: [-3.355, 1.633]}
-          - {after_s: 0.033, completion: 0.002, target: [-2.819, 0.848]}
-          - {after_s: 0.250, completion: 0.000, target: [-2.461, 1.371]}
-          - {after_s: 0.050, completion: 0.000, target: [-2.723, 0.132]}
-          - {after_s: 0.083, completion: 0.034, target: [-1.229, -0.711]}
-          - {after_s: 0.033, completion: 0.004, target: [-2.302, 1.289]}
-          - {after_s: 0.150, completion: 0.000, target: [-2.915, 0.684]}
-          - {after_s: 0.116, completion: 0.004, target: [4.170, -2.031]}
-          - {after_s: 0.050, completion: 0.002, target: [-3.550, 1.732]}
-          - {after_s: 0.166, completion: 0.000, target: [-2.106, 1.307]}
-          - {after_s: 0.050, completion: 0.000, target: [-2.788, 0.695]}
-          - {after_s: 0.033, completion: 0.032, target: [1.594, -1.528]}
-          - {after_s: 0.050, completion: 0.000, target: [-1.454, -2.031]}
-          - {after_s: 1.633, completion: 0.911, target: [-0.891, -2.020]}
-          - {after_s: 0.066, completion: 0.075, target: [-1.534, -1.762]}
-          - {after_s: 0.016, completion: 0.000, target: [4.176, 2.697]}
-          - {after_s: 0.133, completion: 0.000, target: [-1.264, -2.101]}
-          - {after_s: 0.316, completion: 0.889, target: [-2.748, -1.345]}
-          - {after_s: 0.333, completion: 0.040, target: [-0.905, -1.473]}
-          - {after_s: 0.133, completion: 0.000, target: [-1.677, -2.353]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.983, -0.636]}
-          - {after_s: 0.100, completion: 0.049, target: [-4.057, -2.542]}
-          - {after_s: 0.100, completion: 0.013, target: [-0.097, -1.139]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.109, -1.796]}
-          - {after_s: 0.066, completion: 0.000, target: [-2.006, -0.384]}
-          - {after_s: 0.200, completion: 0.119, target: [-0.306, -1.410]}
-          - {after_s: 0.200, completion: 0.000, target: [0.783, -0.500]}
-          - {after_s: 0.033, completion: 0.003, target: [1.542, -2.393]}
-          - {after_s: 0.266, completion: 0.000, target: [-0.943, -0.797]}
-          - {after_s: 0.033, completion: 0.032, target: [-1.431, 1.583]}
-          - {after_s: 1.316, completion: 0.872, target: [-1.711, 1.307]}
-          - {after_s: 0.533, completion: 0.000, target: [-1.320, 1.595]}
-          - {after_s: 0.066, completion: 0.000, target: [-1.682, 1.614]}
-      - start: [-1.682, 1.614]
-        target: [-1.717, 1.502]
-        timeout_s: 19.9
-        changes:
-          - {after_s: 0.016, completion: 0.000, target: [-1.274, 2.504]}
-          - {after_s: 0.050, completion: 0.000, target: [-2.248, 2.389]}
-          - {after_s: 0.416, completion: 0.197, target: [-2.382, -0.844]}
-          - {after_s: 0.166, completion: 0.000, target: [-2.220, 1.910]}
-          - {after_s: 0.116, completion: 0.211, target: [-1.845, 0.676]}
-          - {after_s: 0.066, completion: 0.000, target: [-1.889, 0.534]}
-          - {after_s: 0.083, completion: 0.000, target: [0.131, 0.626]}
-          - {after_s: 0.083, completion: 0.000, target: [-1.706, 2.417]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.360, 0.970]}
-          - {after_s: 0.116, completion: 0.000, target: [-1.888, 2.099]}
-          - {after_s: 0.033, completion: 0.000, target: [-2.313, 0.865]}
-          - {after_s: 0.100, completion: 0.039, target: [-2.295, 2.010]}
-          - {after_s: 0.033, completion: 0.000, target: [-2.251, 1.805]}
-      - start: [-2.251, 1.805]
-        target: [-2.385, 1.747]
-        timeout_s: 24.1
-        changes:
-          - {after_s: 0.066, completion: 0.000, target: [-2.020, 1.777]}
-          - {after_s: 0.083, completion: 0.000, target: [-3.501, -2.100]}
-          - {after_s: 0.233, completion: 0.013, target: [-1.653, 2.501]}
-          - {after_s: 0.116, completion: 0.000, target: [-2.322, 1.735]}
-          - {after_s: 0.050, completion: 0.000, target: [-0.158, 1.753]}
-          - {after_s: 0.050, completion: 0.000, target: [-2.273, 1.580]}
-      - start: [-2.273, 1.580]
-        target: [-2.270, 1.670]
-        timeout_s: 19.3
-        changes:
-          - {after_s: 0.066, completion: 0.000, target: [-1.226, 0.834]}
-          - {after_s: 0.050, completion: 0.000, target: [-1.133, -0.773]}
-          - {after_s: 0.066, completion: 0.000, target: [-3.023, 2.418]}
-          - {after_s: 0.016, completion: 0.000, target: [-2.166, 1.810]}
-      - start: [-2.166, 1.810]
-        target: [-2.737, 2.190]
-        timeout_s: 48.6
-        changes:
-          - {after_s: 0.016, completion: 0.000, target: [-2.384, 2.170]}
-          - {after_s: 0.083, completion: 0.002, target: [-2.968, 2.427]}
-          - {after_s: 0.266, completion: 0.121, target: [-1.789, 1.892]}
-          - {after_s: 0.116, completion: 0.000, target: [-2.222, 2.018]}
-          - {after_s: 0.383, completion: 0.000, target: [3.820, 2.650]}
-          - {after_s: 0.016, completion: 0.001, target: [0.291, 1.999]}
-          - {after_s: 0.050, completion: 0.007, target: [-2.126, 2.002]}
-          - {after_s: 0.050, completion: 0.080, target: [4.119, 2.203]}
-          - {after_s: 0.033, completion: 0.003, target: [-1.808, 1.488]}
-          - {after_s: 0.016, completion: 0.010, target: [-2.095, 2.406]}
-          - {after_s: 0.033, completion: 0.028, target: [-2.044, 2.153]}
-          - {after_s: 0.050, completion: 0.142, target: [-1.998, 2.192]}
-          - {after_s: 0.016, completion: 0.043, target: [-1.677, 1.056]}
-          - {after_s: 0.100, completion: 0.036, target: [-2.488, 0.394]}
-          - {after_s: 0.116, completion: 0.000, target: [-2.022, 2.167]}
-          - {after_s: 0.050, completion: 0.000, target: [-1.866, 1.447]}
-          - {after_s: 0.066, completion: 0.068, target: [-1.149, 2.188]}
-          - {after_s: 0.050, completion: 0.032, target: [-2.073, 1.777]}
-          - {after_s: 0.566, completion: 0.279, target: [-2.647, 1.382]}
-          - {after_s: 0.183, completion: 0.169, target: [-1.888, 1.473]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.882, 1.883]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.978, 1.762]}
-          - {after_s: 0.133, completion: 0.000, target: [-2.265, 2.504]}
-          - {after_s: 0.033, completion: 0.000, target: [-3.020, 1.506]}
-          - {after_s: 0.016, completion: 0.017, target: [-2.143, 1.619]}
-          - {after_s: 0.033, completion: 0.000, target: [-2.003, 0.166]}
-          - {after_s: 0.016, completion: 0.001, target: [-2.158, 1.522]}
-          - {after_s: 0.050, completion: 0.000, target: [-1.702, 2.160]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.101, 0.955]}
-          - {after_s: 0.016, completion: 0.000, target: [-2.313, 1.169]}
-          - {after_s: 0.033, completion: 0.011, target: [-2.164, 1.769]}
-          - {after_s: 0.050, completion: 0.000, target: [-2.452, 1.369]}
-          - {after_s: 0.133, completion: 0.138, target: [-1.376, 2.397]}
-          - {after_s: 0.433, completion: 0.000, target: [-2.401, 1.328]}
-          - {after_s: 0.016, completion: 0.000, target: [-3.232, 2.430]}
-          - {after_s: 0.550, completion: 0.123, target: [-3.269, 1.052]}
-          - {after_s: 0.050, completion: 0.000, target: [-1.281, -0.803]}
-          - {after_s: 0.016, completion: 0.000, target: [-2.403, 2.710]}
-          - {after_s: 0.033, completion: 0.042, target: [-2.140, 1.949]}
-          - {after_s: 0.033, completion: 0.000, target: [-3.690, 1.529]}
-          - {after_s: 0.033, completion: 0.013, target: [-2.626, 2.069]}
-          - {after_s: 0.166, completion: 0.559, target: [-0.956, -0.245]}
-          - {after_s: 0.166, completion: 0.000, target: [-2.737, 2.006]}
-          - {after_s: 0.066, completion: 0.091, target: [-3.263, 0.043]}
-          - {after_s: 0.066, completion: 0.008, target: [-2.249, 2.099]}
-          - {after_s: 0.083, completion: 0.000, target: [-1.657, 0.802]}
-          - {after_s: 0.033, completion: 0.003, target: [-3.820, 2.712]}
-          - {after_s: 0.083, completion: 0.000, target: [-1.972, 1.374]}
-          - {after_s: 0.016, completion: 0.003, target: [-2.952, 1.142]}
-          - {after_s: 0.250, completion: 0.156, target: [-1.264, 2.374]}
-          - {after_s: 0.050, completion: 0.000, target: [-2.835, 1.997]}
-          - {after_s: 0.066, completion: 0.000, target: [-2.371, 1.024]}
-          - {after_s: 0.050, completion: 0.039, target: [-3.278, 1.935]}
-          - {after_s: 0.050, completion: 0.000, target: [-3.517, 1.421]}
-          - {after_s: 0.116, completion: 0.061, target: [-1.232, -0.315]}
-          - {after_s: 0.050, completion: 0.007, target: [-2.940, 1.743]}
-          - {after_s: 0.083, completion: 0.000, target: [-1.018, 0.176]}
-          - {after_s: 0.016, completion: 0.001, target: [-4.169, 2.676]}
-          - {after_s: 0.033, completion: 0.000, target: [-3.135, 1.430]}
-          - {after_s: 1.000, completion: 0.999, target: [-2.359, 2.032]}
-          - {after_s: 0.050, completion: 0.000, target: [-2.615, -0.256]}
-          - {after_s: 0.016, completion: 0.000, target: [-3.019, 0.641]}
-          - {after_s: 0.033, completion: 0.000, target: [-3.422, 1.376]}
-          - {after_s: 0.016, completion: 0.000, target: [-3.431, 1.281]}
-          - {after_s: 0.016, completion: 0.000, target: [1.110, 0.121]}
-          - {after_s: 0.016, completion: 0.000, target: [-2.869, 2.120]}
-          - {after_s: 0.066, completion: 0.000, target: [-2.737, 2.184]}
-          - {after_s: 0.050, completion: 0.001, target: [-2.958, 1.499]}
-          - {after_s: 0.100, completion: 0.133, target: [-3.483, 1.473]}
-          - {after_s: 0.133, completion: 0.000, target: [3.941, 2.236]}
-          - {after_s: 0.033, completion: 0.001, target: [-2.301, 2.010]}
-          - {after_s: 0.083, completion: 0.024, target: [-2.998, 1.299]}
-          - {after_s: 0.066, completion: 0.000, target: [-2.789, -2.701]}
-          - {after_s: 0.033, completion: 0.000, target: [-3.036, 0.339]}
-          - {after_s: 0.316, completion: 0.045, target: [-4.157, 2.022]}
-          - {after_s: 0.150, completion: 0.000, target: [-1.112, 0.561]}
-          - {after_s: 0.066, completion: 0.005, target: [-3.491, 1.786]}
-          - {after_s: 0.150, completion: 0.000, target: [-2.631, 2.210]}
-          - {after_s: 0.216, completion: 0.000, target: [-3.348, 1.275]}
-          - {after_s: 0.066, completion: 0.023, target: [-3.008, 0.788]}
-          - {after_s: 0.500, completion: 0.250, target: [-3.302, 1.395]}
-          - {after_s: 0.016, completion: 0.000, target: [-2.930, 0.311]}
-          - {after_s: 0.050, completion: 0.066, target: [-2.887, -0.917]}
-          - {after_s: 0.050, completion: 0.028, target: [-3.077, 0.788]}
-          - {after_s: 0.100, completion: 0.584, target: [-2.940, 1.996]}
-          - {after_s: 0.033, completion: 0.000, target: [-3.305, 0.317]}
-          - {after_s: 0.133, completion: 0.220, target: [-2.362, 1.165]}
-          - {after_s: 0.116, completion: 0.000, target: [-2.587, 1.488]}
-          - {after_s: 0.200, completion: 0.000, target: [-3.186, -0.013]}
-          - {after_s: 0.083, completion: 0.072, target: [-2.733, 0.221]}
-          - {after_s: 0.050, completion: 0.016, target: [-2.561, 0.755]}
-          - {after_s: 0.066, completion: 0.000, target: [-2.868, 0.063]}
-          - {after_s: 0.100, completion: 0.124, target: [0.386, 1.510]}
-          - {after_s: 0.066, completion: 0.004, target: [-3.769, -2.512]}
-          - {after_s: 0.050, completion: 0.006, target: [-1.703, 1.038]}
-          - {after_s: 0.100, completion: 0.016, target: [-3.192, -0.246]}
-          - {after_s: 0.033, completion: 0.005, target: [-3.007, -0.308]}
-          - {after_s: 0.083, completion: 0.038, target: [0.388, 0.344]}
-          - {after_s: 0.050, completion: 0.009, target: [-3.633, 1.279]}
-          - {after_s: 0.633, completion: 0.000, target: [-2.690, -0.461]}
-          - {after_s: 0.133, completion: 0.000, target: [1.416, 0.986]}
-          - {after_s: 0.016, completion: 0.000, target: [-2.789, 0.484]}
-          - {after_s: 0.050, completion: 0.117, target: [-2.334, 0.202]}
-          - {after_s: 0.116, completion: 0.000, target: [-2.014, 0.283]}
-          - {after_s: 0.016, completion: 0.000, target: [-2.285, 0.056]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.993, 0.975]}
-          - {after_s: 0.100, completion: 0.026, target: [-2.236, -0.844]}
-          - {after_s: 0.100, completion: 0.000, target: [-2.653, 1.853]}
-          - {after_s: 0.033, completion: 0.011, target: [-3.056, 0.290]}
-          - {after_s: 0.166, completion: 0.000, target: [-2.101, 0.580]}
-          - {after_s: 0.016, completion: 0.006, target: [-3.399, 1.905]}
-          - {after_s: 0.016, completion: 0.000, target: [-2.415, -1.016]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.219, -2.328]}
-          - {after_s: 0.033, completion: 0.001, target: [-2.264, -2.288]}
-          - {after_s: 0.050, completion: 0.001, target: [-2.837, 0.736]}
-          - {after_s: 0.016, completion: 0.000, target: [0.780, 1.103]}
-          - {after_s: 0.050, completion: 0.002, target: [-2.287, -0.962]}
-          - {after_s: 0.033, completion: 0.007, target: [-2.804, 0.769]}
-          - {after_s: 0.066, completion: 0.000, target: [-2.801, 0.833]}
-          - {after_s: 0.033, completion: 0.000, target: [-3.381, 1.194]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.928, 1.667]}
-          - {after_s: 0.050, completion: 0.002, target: [-2.661, 0.053]}
-          - {after_s: 0.050, completion: 0.000, target: [-1.332, -0.570]}
-          - {after_s: 0.066, completion: 0.004, target: [-3.575, 2.554]}
-          - {after_s: 0.366, completion: 0.017, target: [-2.772, 0.316]}
-          - {after_s: 0.016, completion: 0.000, target: [-2.003, 1.017]}
-          - {after_s: 0.033, completion: 0.013, target: [1.994, 2.310]}
-          - {after_s: 0.083, completion: 0.002, target: [-2.295, 1.437]}
-          - {after_s: 0.050, completion: 0.044, target: [-3.604, 1.361]}
-          - {after_s: 0.016, completion: 0.005, target: [-3.586, 1.948]}
-          - {after_s: 0.050, completion: 0.018, target: [-3.273, -0.859]}
-          - {after_s: 0.016, completion: 0.000, target: [-4.069, 2.375]}
-          - {after_s: 0.200, completion: 0.071, target: [-2.426, 1.008]}
-          - {after_s: 0.400, completion: 0.000, target: [-2.695, 1.403]}
-      - start: [-2.695, 1.403]
-        target: [-2.066, 1.902]
-        timeout_s: 41.3
-        changes:
-          - {after_s: 0.050, completion: 0.000, target: [-1.765, 0.600]}
-          - {after_s: 0.033, completion: 0.000, target: [3.542, 2.185]}
-          - {after_s: 0.066, completion: 0.001, target: [-1.137, -0.991]}
-          - {after_s: 0.100, completion: 0.005, target: [-3.782, 1.231]}
-          - {after_s: 0.016, completion: 0.000, target: [-2.714, 1.816]}
-          - {after_s: 0.100, completion: 0.000, target: [-3.126, 2.037]}
-          - {after_s: 0.033, completion: 0.000, target: [1.826, -1.466]}
-          - {after_s: 0.150, completion: 0.007, target: [-0.878, 2.562]}
-          - {after_s: 0.116, completion: 0.023, target: [-2.068, 0.655]}
-          - {after_s: 0.016, completion: 0.008, target: [-2.030, 1.680]}
-          - {after_s: 0.050, completion: 0.061, target: [-2.695, 1.034]}
-          - {after_s: 0.066, completion: 0.000, target: [-3.400, 1.371]}
-          - {after_s: 0.050, completion: 0.000, target: [-2.016, 1.751]}
-          - {after_s: 0.016, completion: 0.020, target: [-1.565, 2.036]}
-          - {after_s: 0.016, completion: 0.010, target: [-0.603, -2.239]}
-          - {after_s: 0.050, completion: 0.003, target: [-2.054, 1.655]}
-          - {after_s: 0.033, completion: 0.049, target: [1.192, 2.158]}
-          - {after_s: 0.116, completion: 0.023, target: [-3.485, 2.619]}
-          - {after_s: 0.116, completion: 0.000, target: [2.991, -2.688]}
-          - {after_s: 0.216, completion: 0.016, target: [-2.767, 1.569]}
-          - {after_s: 0.083, completion: 0.000, target: [-1.505, 1.574]}
-          - {after_s: 0.066, completion: 0.173, target: [-2.126, 1.301]}
-          - {after_s: 0.583, completion: 0.000, target: [-0.238, -0.068]}
-          - {after_s: 0.500, completion: 0.017, target: [-2.315, 1.427]}
-          - {after_s: 0.066, completion: 0.000, target: [0.715, -1.612]}
-          - {after_s: 0.233, completion: 0.064, target: [-2.408, 1.530]}
-          - {after_s: 1.216, completion: 0.138, target: [3.604, -2.450]}
-          - {after_s: 0.083, completion: 0.000, target: [-1.195, 0.580]}
-          - {after_s: 0.016, completion: 0.000, target: [-2.405, -0.330]}
-          - {after_s: 0.033, completion: 0.000, target: [-2.432, 1.568]}
-      - start: [-2.432, 1.568]
-        target: [-2.585, 1.326]
+          - {after_s: 0.016, completion: 0.000, target: [-3.350, 1.749]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.865, -0.455]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.604, 2.331]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.065, 2.282]}
+          - {after_s: 0.233, completion: 0.025, target: [3.371, 2.719]}
+          - {after_s: 0.033, completion: 0.001, target: [1.188, -0.631]}
+          - {after_s: 0.083, completion: 0.000, target: [0.940, 1.524]}
+          - {after_s: 0.116, completion: 0.067, target: [2.662, -0.460]}
+          - {after_s: 0.050, completion: 0.000, target: [1.587, 1.906]}
+          - {after_s: 0.150, completion: 0.081, target: [1.441, -0.413]}
+          - {after_s: 0.050, completion: 0.000, target: [0.763, 0.136]}
+          - {after_s: 0.100, completion: 0.000, target: [1.341, 0.075]}
+          - {after_s: 0.200, completion: 0.000, target: [2.060, 0.757]}
+          - {after_s: 0.016, completion: 0.000, target: [1.756, 0.404]}
+          - {after_s: 0.050, completion: 0.000, target: [1.468, 0.374]}
+          - {after_s: 0.133, completion: 0.006, target: [0.728, 0.870]}
+          - {after_s: 0.016, completion: 0.012, target: [1.837, 1.059]}
+          - {after_s: 0.150, completion: 0.000, target: [0.943, 1.262]}
+          - {after_s: 0.050, completion: 0.000, target: [1.381, 0.360]}
+          - {after_s: 0.100, completion: 0.044, target: [1.634, 0.570]}
+          - {after_s: 0.316, completion: 0.361, target: [1.498, 0.256]}
+          - {after_s: 0.033, completion: 0.056, target: [1.777, 0.821]}
+          - {after_s: 0.233, completion: 0.296, target: [1.625, 0.979]}
+          - {after_s: 0.033, completion: 0.000, target: [1.836, 0.621]}
+      - start: [1.836, 0.621]
+        target: [1.769, 0.675]
         timeout_s: 32.5
         changes:
-          - {after_s: 0.016, completion: 0.000, target: [-2.865, 2.158]}
-          - {after_s: 0.050, completion: 0.000, target: [-3.347, 2.233]}
-          - {after_s: 0.016, completion: 0.000, target: [-3.970, 1.641]}
-          - {after_s: 0.133, completion: 0.013, target: [-3.385, 1.825]}
-          - {after_s: 0.016, completion: 0.006, target: [-1.524, 0.599]}
-          - {after_s: 0.050, completion: 0.000, target: [-0.383, 1.262]}
-          - {after_s: 0.033, completion: 0.000, target: [-2.496, 1.226]}
-          - {after_s: 0.033, completion: 0.000, target: [-3.306, 0.652]}
-          - {after_s: 0.033, completion: 0.007, target: [-2.448, 0.211]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.982, 1.127]}
-          - {after_s: 0.200, completion: 0.000, target: [-0.133, 0.336]}
-          - {after_s: 0.016, completion: 0.001, target: [-2.273, 1.293]}
-          - {after_s: 0.150, completion: 0.145, target: [-2.458, -1.773]}
-          - {after_s: 0.100, completion: 0.016, target: [-2.409, 1.644]}
-          - {after_s: 0.033, completion: 0.000, target: [-2.706, 1.142]}
-          - {after_s: 0.100, completion: 0.036, target: [-2.385, 1.523]}
-          - {after_s: 0.083, completion: 0.000, target: [0.141, 0.820]}
-          - {after_s: 0.183, completion: 0.029, target: [-2.505, 0.500]}
-          - {after_s: 0.033, completion: 0.015, target: [-0.621, 1.305]}
-          - {after_s: 0.033, completion: 0.013, target: [-3.021, 0.568]}
-          - {after_s: 0.433, completion: 0.000, target: [-3.180, -1.164]}
-          - {after_s: 0.016, completion: 0.006, target: [-2.299, -0.015]}
-          - {after_s: 0.083, completion: 0.072, target: [-3.020, 0.069]}
-          - {after_s: 0.083, completion: 0.071, target: [-1.053, 0.566]}
-          - {after_s: 0.033, completion: 0.000, target: [-2.465, 0.992]}
-          - {after_s: 0.266, completion: 0.000, target: [-2.335, 0.033]}
-          - {after_s: 0.016, completion: 0.014, target: [-3.008, 0.944]}
-          - {after_s: 0.066, completion: 0.016, target: [-2.392, 0.063]}
-          - {after_s: 0.033, completion: 0.018, target: [-1.696, 2.738]}
-          - {after_s: 0.100, completion: 0.000, target: [-1.476, -0.332]}
-          - {after_s: 0.316, completion: 0.000, target: [-2.376, -0.194]}
-          - {after_s: 0.100, completion: 0.080, target: [-2.997, 0.505]}
-          - {after_s: 0.033, completion: 0.000, target: [1.052, -0.859]}
-          - {after_s: 0.083, completion: 0.013, target: [-1.542, 0.978]}
-          - {after_s: 0.033, completion: 0.000, target: [-3.211, 0.440]}
-          - {after_s: 0.283, completion: 0.000, target: [0.691, -1.753]}
-          - {after_s: 0.050, completion: 0.003, target: [-2.144, -1.087]}
-          - {after_s: 0.133, completion: 0.034, target: [-1.500, -1.026]}
-          - {after_s: 0.033, completion: 0.011, target: [0.277, 1.486]}
-          - {after_s: 0.016, completion: 0.000, target: [-2.230, 0.190]}
-          - {after_s: 0.033, completion: 0.000, target: [-2.889, 0.481]}
-          - {after_s: 0.700, completion: 0.207, target: [-2.079, 2.165]}
-          - {after_s: 0.016, completion: 0.006, target: [-1.959, -0.104]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.921, -0.803]}
-          - {after_s: 0.033, completion: 0.000, target: [-2.046, -0.605]}
-          - {after_s: 0.083, completion: 0.000, target: [-0.401, 1.004]}
-          - {after_s: 0.100, completion: 0.000, target: [-2.025, -0.124]}
-          - {after_s: 0.066, completion: 0.000, target: [-2.022, -0.190]}
-          - {after_s: 0.050, completion: 0.000, target: [-1.051, -2.296]}
-          - {after_s: 0.083, completion: 0.000, target: [-3.181, 1.884]}
-          - {after_s: 0.016, completion: 0.006, target: [-3.060, 0.570]}
-          - {after_s: 0.116, completion: 0.077, target: [-2.606, 1.932]}
-          - {after_s: 0.516, completion: 0.320, target: [-2.269, -1.385]}
-          - {after_s: 0.633, completion: 0.000, target: [-3.295, 0.567]}
-          - {after_s: 0.083, completion: 0.000, target: [-2.690, 1.053]}
-          - {after_s: 0.083, completion: 0.023, target: [-2.590, 1.327]}
-          - {after_s: 0.400, completion: 0.892, target: [-2.591, 1.317]}
-      - start: [-2.591, 1.317]
-        target: [-2.624, 1.502]
-        timeout_s: 38.9
+          - {after_s: 0.016, completion: 0.000, target: [-3.653, 1.907]}
+          - {after_s: 0.066, completion: 0.000, target: [0.968, -2.504]}
+          - {after_s: 0.150, completion: 0.002, target: [-0.679, -1.301]}
+          - {after_s: 0.216, completion: 0.040, target: [0.420, -1.555]}
+          - {after_s: 0.666, completion: 0.495, target: [-0.578, 0.846]}
+          - {after_s: 0.050, completion: 0.000, target: [1.311, 1.206]}
+          - {after_s: 2.200, completion: 0.652, target: [-0.012, -0.259]}
+          - {after_s: 0.316, completion: 0.000, target: [2.288, 1.076]}
+          - {after_s: 0.016, completion: 0.004, target: [2.138, 1.167]}
+          - {after_s: 0.083, completion: 0.021, target: [1.917, 1.049]}
+          - {after_s: 0.033, completion: 0.005, target: [1.711, 0.908]}
+          - {after_s: 0.033, completion: 0.000, target: [1.354, 1.697]}
+          - {after_s: 0.033, completion: 0.053, target: [1.407, 1.312]}
+          - {after_s: 0.150, completion: 0.672, target: [1.448, 1.378]}
+      - start: [1.448, 1.378]
+        target: [0.472, 1.623]
+        timeout_s: 20.9
         changes:
-          - {after_s: 0.016, completion: 0.000, target: [-1.352, 1.000]}
-          - {after_s: 0.050, completion: 0.000, target: [-2.878, 1.788]}
-          - {after_s: 0.050, completion: 0.002, target: [-0.050, 2.202]}
-          - {after_s: 0.016, completion: 0.001, target: [-1.175, 2.117]}
-          - {after_s: 0.050, completion: 0.004, target: [-2.333, 1.934]}
-          - {after_s: 0.033, completion: 0.008, target: [-2.475, -0.709]}
-          - {after_s: 0.133, completion: 0.000, target: [-2.088, 0.780]}
-          - {after_s: 0.050, completion: 0.007, target: [0.714, 2.412]}
-          - {after_s: 1.383, completion: 0.752, target: [-0.339, 2.139]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.121, 1.980]}
-          - {after_s: 0.050, completion: 0.000, target: [-2.052, 2.630]}
-          - {after_s: 0.016, completion: 0.000, target: [0.334, 2.170]}
-          - {after_s: 0.083, completion: 0.544, target: [-3.872, 1.900]}
-          - {after_s: 0.033, completion: 0.000, target: [0.973, 2.515]}
-          - {after_s: 0.033, completion: 0.076, target: [1.849, 2.238]}
-          - {after_s: 0.033, completion: 0.032, target: [0.258, 2.133]}
-          - {after_s: 0.016, completion: 0.000, target: [1.256, 1.213]}
-          - {after_s: 0.033, completion: 0.010, target: [0.899, 1.965]}
-          - {after_s: 0.016, completion: 0.024, target: [3.927, 1.777]}
-          - {after_s: 0.300, completion: 0.142, target: [3.176, 1.696]}
-          - {after_s: 0.183, completion: 0.179, target: [2.083, 0.943]}
-          - {after_s: 0.300, completion: 0.244, target: [2.030, 1.778]}
-          - {after_s: 0.016, completion: 0.013, target: [-1.242, -1.746]}
-          - {after_s: 0.016, completion: 0.000, target: [2.143, 2.332]}
-          - {after_s: 0.016, completion: 0.000, target: [2.939, 1.670]}
-          - {after_s: 0.350, completion: 0.810, target: [3.000, 1.753]}
-          - {after_s: 0.016, completion: 0.090, target: [3.119, 1.989]}
-          - {after_s: 0.050, completion: 0.049, target: [2.846, 0.622]}
-          - {after_s: 0.033, completion: 0.012, target: [2.700, 1.366]}
-          - {after_s: 0.133, completion: 0.000, target: [3.027, 1.671]}
-          - {after_s: 0.083, completion: 0.000, target: [2.693, 1.473]}
-          - {after_s: 0.183, completion: 0.000, target: [-2.811, -1.622]}
-          - {after_s: 0.233, completion: 0.014, target: [1.042, 2.050]}
-          - {after_s: 0.033, completion: 0.008, target: [-1.504, 1.193]}
-          - {after_s: 0.016, completion: 0.003, target: [2.813, 1.301]}
-      - start: [2.813, 1.301]
-        target: [2.879, 1.650]
-        timeout_s: 24.3
+          - {after_s: 0.033, completion: 0.000, target: [-0.649, -1.514]}
+          - {after_s: 0.250, completion: 0.015, target: [-1.331, 0.296]}
+          - {after_s: 0.083, completion: 0.017, target: [-0.849, 0.961]}
+          - {after_s: 0.066, completion: 0.021, target: [0.042, 1.201]}
+          - {after_s: 0.033, completion: 0.021, target: [1.223, 2.459]}
+          - {after_s: 0.016, completion: 0.000, target: [1.816, 1.062]}
+          - {after_s: 0.033, completion: 0.000, target: [1.085, 1.664]}
+          - {after_s: 0.166, completion: 0.000, target: [0.930, 1.107]}
+      - start: [0.930, 1.107]
+        target: [0.862, 1.105]
+        timeout_s: 32.5
         changes:
-          - {after_s: 0.016, completion: 0.000, target: [3.952, 1.567]}
-          - {after_s: 0.200, completion: 0.022, target: [3.018, 0.434]}
-          - {after_s: 0.083, completion: 0.000, target: [3.398, 1.865]}
-          - {after_s: 0.033, completion: 0.021, target: [3.798, 1.705]}
-          - {after_s: 0.150, completion: 0.092, target: [2.688, 1.716]}
-          - {after_s: 0.066, completion: 0.000, target: [1.576, 0.748]}
-          - {after_s: 0.066, completion: 0.000, target: [3.132, -2.017]}
-          - {after_s: 0.050, completion: 0.000, target: [2.280, 1.519]}
-          - {after_s: 0.066, completion: 0.000, target: [3.542, -1.784]}
-          - {after_s: 0.183, completion: 0.001, target: [3.409, 1.613]}
-          - {after_s: 0.066, completion: 0.000, target: [1.502, 1.142]}
-          - {after_s: 0.133, completion: 0.000, target: [3.407, 1.579]}
-          - {after_s: 0.066, completion: 0.000, target: [3.282, -0.643]}
-          - {after_s: 0.016, completion: 0.002, target: [2.498, 1.619]}
-          - {after_s: 0.033, completion: 0.000, target: [3.145, 1.521]}
-          - {after_s: 0.400, completion: 0.549, target: [4.193, 2.532]}
-          - {after_s: 0.033, completion: 0.003, target: [3.157, 0.658]}
-          - {after_s: 0.166, completion: 0.000, target: [1.262, 2.708]}
-          - {after_s: 0.050, completion: 0.009, target: [4.174, -1.515]}
-          - {after_s: 0.033, completion: 0.000, target: [2.450, 1.303]}
-          - {after_s: 0.016, completion: 0.006, target: [1.513, 0.671]}
-          - {after_s: 0.050, completion: 0.007, target: [3.011, 1.551]}
-      - start: [3.011, 1.551]
-        target: [3.371, 1.460]
-        timeout_s: 33.4
+          - {after_s: 0.016, completion: 0.000, target: [-4.193, -2.742]}
+          - {after_s: 0.500, completion: 0.045, target: [-4.192, -2.640]}
+          - {after_s: 0.016, completion: 0.004, target: [-4.209, -2.429]}
+          - {after_s: 0.133, completion: 0.035, target: [-4.147, 2.622]}
+          - {after_s: 0.150, completion: 0.032, target: [4.037, -2.273]}
+          - {after_s: 0.116, completion: 0.000, target: [-3.439, 1.867]}
+          - {after_s: 0.050, completion: 0.016, target: [3.239, 1.782]}
+          - {after_s: 0.350, completion: 0.000, target: [2.891, -0.471]}
+          - {after_s: 0.033, completion: 0.000, target: [1.934, -1.647]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.860, -2.003]}
+          - {after_s: 0.033, completion: 0.007, target: [0.099, 2.681]}
+          - {after_s: 0.200, completion: 0.000, target: [-1.559, 1.989]}
+          - {after_s: 0.100, completion: 0.008, target: [-0.644, -1.813]}
+          - {after_s: 0.166, completion: 0.000, target: [0.129, -1.559]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.428, -1.450]}
+          - {after_s: 0.166, completion: 0.017, target: [-1.224, 1.749]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.880, -1.315]}
+          - {after_s: 0.033, completion: 0.013, target: [0.163, 1.305]}
+          - {after_s: 0.016, completion: 0.000, target: [0.202, -0.899]}
+          - {after_s: 0.016, completion: 0.005, target: [-1.725, 1.006]}
+          - {after_s: 0.016, completion: 0.000, target: [0.254, -0.562]}
+          - {after_s: 0.033, completion: 0.007, target: [0.302, -0.427]}
+          - {after_s: 0.050, completion: 0.009, target: [-0.070, -0.586]}
+          - {after_s: 0.166, completion: 0.103, target: [-0.173, 0.547]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.043, 0.648]}
+          - {after_s: 0.116, completion: 0.000, target: [-1.175, 0.328]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.310, -0.761]}
+          - {after_s: 0.066, completion: 0.069, target: [-0.120, 0.254]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.276, -0.788]}
+          - {after_s: 0.016, completion: 0.019, target: [-0.695, -0.841]}
+          - {after_s: 0.133, completion: 0.088, target: [-0.402, 0.243]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.128, -0.678]}
+          - {after_s: 0.050, completion: 0.074, target: [-0.694, -0.783]}
+          - {after_s: 0.016, completion: 0.021, target: [-0.443, -0.742]}
+          - {after_s: 0.100, completion: 0.218, target: [-0.249, -0.741]}
+          - {after_s: 0.250, completion: 0.660, target: [-0.604, -0.784]}
+          - {after_s: 0.116, completion: 0.000, target: [-0.392, -0.808]}
+          - {after_s: 0.150, completion: 0.000, target: [-0.255, -0.869]}
+      - start: [-0.255, -0.869]
+        target: [-0.143, -0.854]
+        timeout_s: 21.6
         changes:
-          - {after_s: 0.016, completion: 0.000, target: [2.773, 1.522]}
-          - {after_s: 0.016, completion: 0.000, target: [1.227, 2.343]}
-          - {after_s: 0.033, completion: 0.000, target: [2.658, 1.210]}
-          - {after_s: 0.116, completion: 0.011, target: [2.429, 1.978]}
-          - {after_s: 0.066, completion: 0.010, target: [-0.918, 1.788]}
-          - {after_s: 0.066, completion: 0.006, target: [3.317, 2.684]}
-          - {after_s: 0.316, completion: 0.000, target: [3.158, 1.374]}
-          - {after_s: 0.033, completion: 0.000, target: [2.752, 0.188]}
-          - {after_s: 0.016, completion: 0.000, target: [2.170, 0.802]}
-          - {after_s: 0.033, completion: 0.000, target: [2.752, 1.713]}
-          - {after_s: 0.216, completion: 0.757, target: [2.403, 1.089]}
-          - {after_s: 0.016, completion: 0.000, target: [2.841, 1.629]}
-          - {after_s: 0.133, completion: 0.000, target: [0.235, 1.278]}
-          - {after_s: 0.050, completion: 0.000, target: [1.547, 1.463]}
-          - {after_s: 0.100, completion: 0.000, target: [3.008, 0.565]}
-          - {after_s: 0.133, completion: 0.035, target: [2.432, 1.659]}
-          - {after_s: 0.066, completion: 0.017, target: [1.680, 0.325]}
-          - {after_s: 0.066, completion: 0.025, target: [3.381, -1.542]}
-          - {after_s: 0.033, completion: 0.005, target: [3.362, 1.819]}
-          - {after_s: 0.183, completion: 0.000, target: [3.142, 2.139]}
-          - {after_s: 0.016, completion: 0.000, target: [2.283, -0.414]}
-          - {after_s: 0.050, completion: 0.013, target: [2.614, 0.973]}
-          - {after_s: 0.033, completion: 0.034, target: [1.325, 2.287]}
-          - {after_s: 0.016, completion: 0.000, target: [2.592, 0.682]}
-          - {after_s: 0.283, completion: 0.347, target: [-0.201, 0.596]}
-          - {after_s: 0.050, completion: 0.006, target: [0.832, -2.056]}
-          - {after_s: 0.050, completion: 0.018, target: [2.405, 1.075]}
-          - {after_s: 0.350, completion: 0.000, target: [2.370, 2.218]}
-          - {after_s: 0.650, completion: 0.119, target: [1.307, 1.923]}
-          - {after_s: 0.150, completion: 0.119, target: [2.282, 1.423]}
-          - {after_s: 0.083, completion: 0.284, target: [-2.377, 1.324]}
-          - {after_s: 0.216, completion: 0.023, target: [-0.357, 1.646]}
-          - {after_s: 0.033, completion: 0.011, target: [-4.098, -2.648]}
-          - {after_s: 0.066, completion: 0.000, target: [1.751, 0.820]}
-          - {after_s: 0.100, completion: 0.000, target: [2.750, -1.689]}
-          - {after_s: 0.050, completion: 0.000, target: [0.652, 1.156]}
-          - {after_s: 0.083, completion: 0.038, target: [2.475, -0.055]}
-          - {after_s: 0.083, completion: 0.000, target: [3.480, 2.388]}
-          - {after_s: 0.133, completion: 0.000, target: [1.074, 1.280]}
-          - {after_s: 0.050, completion: 0.023, target: [1.136, 0.983]}
-          - {after_s: 0.066, completion: 0.006, target: [1.362, 2.008]}
-          - {after_s: 0.016, completion: 0.030, target: [-4.184, -2.577]}
-          - {after_s: 0.416, completion: 0.055, target: [0.638, 1.264]}
-          - {after_s: 0.050, completion: 0.130, target: [0.651, 2.005]}
-          - {after_s: 0.083, completion: 0.014, target: [-2.825, -2.453]}
-          - {after_s: 0.066, completion: 0.019, target: [-3.417, -2.548]}
-          - {after_s: 0.100, completion: 0.028, target: [0.162, 0.791]}
-          - {after_s: 0.033, completion: 0.074, target: [-0.073, 1.614]}
-          - {after_s: 0.033, completion: 0.042, target: [-1.377, -0.144]}
-          - {after_s: 0.083, completion: 0.066, target: [0.466, 0.870]}
-          - {after_s: 0.033, completion: 0.110, target: [-0.277, 0.606]}
-      - start: [-0.277, 0.606]
-        target: [0.299, 0.108]
-        timeout_s: 31.4
+          - {after_s: 0.016, completion: 0.000, target: [2.183, -1.870]}
+          - {after_s: 0.100, completion: 0.001, target: [-0.631, 1.104]}
+          - {after_s: 0.083, completion: 0.000, target: [-1.878, -1.984]}
+          - {after_s: 0.033, completion: 0.000, target: [1.429, -1.531]}
+          - {after_s: 0.116, completion: 0.013, target: [-1.058, 0.496]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.004, -2.190]}
+          - {after_s: 0.283, completion: 0.051, target: [-0.383, 0.277]}
+          - {after_s: 0.066, completion: 0.000, target: [0.851, -0.523]}
+          - {after_s: 0.150, completion: 0.000, target: [0.535, -1.878]}
+          - {after_s: 0.050, completion: 0.030, target: [-0.866, -1.226]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.765, -1.145]}
+          - {after_s: 0.150, completion: 0.000, target: [0.240, -1.937]}
+          - {after_s: 0.016, completion: 0.009, target: [-0.139, -0.432]}
+          - {after_s: 0.050, completion: 0.000, target: [0.084, -1.927]}
+          - {after_s: 0.033, completion: 0.016, target: [0.800, -0.858]}
+          - {after_s: 0.050, completion: 0.000, target: [0.000, -1.882]}
+          - {after_s: 0.033, completion: 0.015, target: [-0.108, -0.619]}
+          - {after_s: 0.050, completion: 0.000, target: [0.044, -0.605]}
+          - {after_s: 0.066, completion: 0.000, target: [0.609, -1.488]}
+          - {after_s: 0.066, completion: 0.014, target: [0.036, -1.747]}
+          - {after_s: 0.050, completion: 0.003, target: [-0.232, -0.980]}
+          - {after_s: 0.600, completion: 0.525, target: [0.278, -1.474]}
+          - {after_s: 0.333, completion: 0.000, target: [-0.007, -1.401]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.667, -0.813]}
+          - {after_s: 0.033, completion: 0.008, target: [0.120, -1.245]}
+          - {after_s: 0.250, completion: 0.089, target: [-0.627, -1.165]}
+          - {after_s: 0.150, completion: 0.000, target: [-0.512, -1.302]}
+          - {after_s: 0.116, completion: 0.016, target: [-0.013, -0.723]}
+          - {after_s: 0.066, completion: 0.000, target: [0.219, -1.339]}
+          - {after_s: 0.083, completion: 0.000, target: [-0.503, -1.096]}
+          - {after_s: 0.033, completion: 0.001, target: [0.100, -0.963]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.308, -1.469]}
+          - {after_s: 0.066, completion: 0.052, target: [-0.307, -1.481]}
+          - {after_s: 0.016, completion: 0.010, target: [-0.414, -1.084]}
+          - {after_s: 0.033, completion: 0.000, target: [0.115, -1.326]}
+          - {after_s: 0.066, completion: 0.000, target: [0.092, -1.134]}
+          - {after_s: 0.066, completion: 0.000, target: [0.003, -1.082]}
+          - {after_s: 0.033, completion: 0.000, target: [0.056, -1.390]}
+          - {after_s: 0.016, completion: 0.012, target: [-0.025, -1.488]}
+          - {after_s: 0.016, completion: 0.017, target: [-0.036, -1.415]}
+          - {after_s: 0.033, completion: 0.045, target: [-0.118, -1.337]}
+      - start: [-0.118, -1.337]
+        target: [-0.106, -1.310]
+        timeout_s: 20.8
         changes:
-          - {after_s: 0.066, completion: 0.000, target: [-0.302, 0.920]}
-          - {after_s: 0.200, completion: 0.000, target: [-0.481, 0.674]}
-          - {after_s: 0.016, completion: 0.000, target: [1.081, 2.097]}
-          - {after_s: 0.066, completion: 0.010, target: [-0.421, 1.077]}
-          - {after_s: 0.083, completion: 0.080, target: [0.084, 0.896]}
-          - {after_s: 0.050, completion: 0.048, target: [0.396, 2.157]}
-          - {after_s: 0.066, completion: 0.029, target: [0.801, 0.761]}
-          - {after_s: 0.100, completion: 0.013, target: [-0.943, 1.138]}
-          - {after_s: 0.200, completion: 0.000, target: [-0.944, 0.306]}
-          - {after_s: 0.150, completion: 0.000, target: [-2.388, 1.200]}
-          - {after_s: 0.033, completion: 0.004, target: [-3.141, 0.842]}
-          - {after_s: 0.033, completion: 0.003, target: [4.082, -2.731]}
-          - {after_s: 0.016, completion: 0.000, target: [1.786, 1.639]}
-          - {after_s: 0.016, completion: 0.000, target: [0.157, 1.420]}
-          - {after_s: 0.100, completion: 0.000, target: [0.005, 1.424]}
-          - {after_s: 0.183, completion: 0.055, target: [0.944, 2.027]}
-          - {after_s: 0.066, completion: 0.020, target: [0.033, 0.935]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.133, 1.546]}
-          - {after_s: 0.033, completion: 0.079, target: [4.188, -2.733]}
-          - {after_s: 0.466, completion: 0.035, target: [-1.397, 1.170]}
-          - {after_s: 0.083, completion: 0.000, target: [0.342, 0.913]}
-          - {after_s: 0.133, completion: 0.230, target: [0.349, 1.710]}
-          - {after_s: 0.183, completion: 0.000, target: [0.912, 1.003]}
-          - {after_s: 0.016, completion: 0.024, target: [-0.945, 1.101]}
-          - {after_s: 0.100, completion: 0.000, target: [1.258, 2.638]}
-          - {after_s: 0.050, completion: 0.000, target: [0.588, 1.037]}
-      - start: [0.588, 1.037]
-        target: [0.018, 0.054]
-        timeout_s: 12.6
-        changes:
-          - {after_s: 0.033, completion: 0.000, target: [0.586, 1.033]}
-      - start: [0.586, 1.033]
-        target: [0.767, 1.193]
-        timeout_s: 17.8
-        changes:
-          - {after_s: 0.066, completion: 0.000, target: [-0.995, 0.294]}
-          - {after_s: 0.083, completion: 0.000, target: [1.217, 1.190]}
-          - {after_s: 0.033, completion: 0.005, target: [2.547, -0.282]}
-          - {after_s: 0.200, completion: 0.008, target: [0.462, 0.243]}
-          - {after_s: 0.016, completion: 0.002, target: [0.766, 1.517]}
-          - {after_s: 0.016, completion: 0.000, target: [0.422, 1.100]}
-          - {after_s: 0.050, completion: 0.000, target: [0.934, 1.180]}
-          - {after_s: 0.150, completion: 0.101, target: [-1.456, 1.039]}
-          - {after_s: 0.083, completion: 0.000, target: [0.812, 1.012]}
-      - start: [0.812, 1.012]
-        target: [0.806, 0.889]
-        timeout_s: 22.0
-        changes:
-          - {after_s: 0.016, completion: 0.000, target: [0.363, 0.924]}
-          - {after_s: 0.016, completion: 0.000, target: [1.021, 1.720]}
-          - {after_s: 0.016, completion: 0.000, target: [0.959, 0.827]}
-          - {after_s: 0.050, completion: 0.003, target: [1.124, -0.646]}
-          - {after_s: 0.183, completion: 0.021, target: [2.410, -1.693]}
-          - {after_s: 0.050, completion: 0.008, target: [-2.068, -0.999]}
-          - {after_s: 0.050, completion: 0.003, target: [0.865, 0.735]}
-      - start: [0.865, 0.735]
-        target: [0.877, 0.714]
-        timeout_s: 12.0
-        changes:
-          - {after_s: 0.150, completion: 0.345, target: [0.417, 0.650]}
-          - {after_s: 0.250, completion: 0.070, target: [1.091, 0.521]}
-          - {after_s: 0.183, completion: 0.000, target: [0.104, 1.276]}
-          - {after_s: 0.066, completion: 0.003, target: [-0.349, 0.645]}
-          - {after_s: 0.216, completion: 0.079, target: [0.425, 0.613]}
-      - start: [0.425, 0.613]
-        target: [0.760, 0.352]
-        timeout_s: 34.4
-        changes:
-          - {after_s: 0.033, completion: 0.000, target: [0.581, 0.579]}
-          - {after_s: 0.016, completion: 0.000, target: [0.946, -0.175]}
-          - {after_s: 0.316, completion: 0.129, target: [-0.397, -0.525]}
-          - {after_s: 0.016, completion: 0.002, target: [0.441, 1.001]}
-          - {after_s: 0.016, completion: 0.000, target: [0.905, 0.762]}
-          - {after_s: 0.016, completion: 0.000, target: [1.290, 1.404]}
-          - {after_s: 0.033, completion: 0.000, target: [1.093, -0.106]}
-          - {after_s: 0.033, completion: 0.044, target: [0.428, 0.969]}
-          - {after_s: 0.033, completion: 0.000, target: [0.802, 0.693]}
-          - {after_s: 0.083, completion: 0.000, target: [-1.328, 2.691]}
-          - {after_s: 0.200, completion: 0.000, target: [-4.226, -2.711]}
-          - {after_s: 0.033, completion: 0.000, target: [0.427, 0.074]}
-          - {after_s: 0.050, completion: 0.000, target: [0.094, 0.439]}
-          - {after_s: 0.033, completion: 0.000, target: [1.508, 0.814]}
-          - {after_s: 0.050, completion: 0.000, target: [0.479, -0.347]}
-          - {after_s: 0.083, completion: 0.008, target: [1.262, 0.518]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.974, -1.709]}
-          - {after_s: 0.016, completion: 0.001, target: [-1.550, 0.726]}
-          - {after_s: 0.166, completion: 0.007, target: [-3.019, 1.737]}
-          - {after_s: 0.083, completion: 0.008, target: [0.879, 0.003]}
-          - {after_s: 0.216, completion: 0.000, target: [2.692, -0.207]}
-          - {after_s: 0.366, completion: 0.031, target: [-3.993, -2.412]}
-          - {after_s: 0.033, completion: 0.000, target: [1.536, 0.178]}
-          - {after_s: 0.016, completion: 0.015, target: [1.241, -0.200]}
-          - {after_s: 0.250, completion: 0.420, target: [-2.262, 2.693]}
-          - {after_s: 0.050, completion: 0.000, target: [-0.045, 0.150]}
-          - {after_s: 0.033, completion: 0.000, target: [-4.174, 2.340]}
-          - {after_s: 0.016, completion: 0.000, target: [1.258, -0.213]}
-      - start: [1.258, -0.213]
-        target: [1.228, -0.201]
-        timeout_s: 21.9
-        changes:
-          - {after_s: 0.033, completion: 0.000, target: [1.160, -1.444]}
-          - {after_s: 0.050, completion: 0.000, target: [1.684, -0.224]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.977, 2.743]}
-          - {after_s: 0.166, completion: 0.001, target: [1.039, -0.249]}
-          - {after_s: 0.016, completion: 0.012, target: [0.764, -0.169]}
-      - start: [0.764, -0.169]
-        target: [0.450, -1.423]
-        timeout_s: 23.7
-        changes:
-          - {after_s: 0.166, completion: 0.010, target: [0.404, 0.074]}
-          - {after_s: 0.200, completion: 0.000, target: [0.785, -0.065]}
-          - {after_s: 0.216, completion: 0.000, target: [0.446, -0.584]}
-          - {after_s: 0.133, completion: 0.000, target: [-2.266, 2.081]}
-          - {after_s: 0.100, completion: 0.004, target: [0.142, -0.272]}
-          - {after_s: 0.066, completion: 0.025, target: [0.491, 1.616]}
-          - {after_s: 0.266, completion: 0.058, target: [0.618, 0.530]}
-          - {after_s: 0.033, completion: 0.037, target: [-0.593, -2.302]}
-          - {after_s: 0.033, completion: 0.000, target: [0.485, -0.363]}
-          - {after_s: 0.133, completion: 0.000, target: [3.553, 1.973]}
-          - {after_s: 0.066, completion: 0.001, target: [1.862, 0.987]}
-          - {after_s: 0.050, completion: 0.002, target: [0.413, 0.297]}
-      - start: [0.413, 0.297]
-        target: [0.704, 0.229]
-        timeout_s: 18.2
-        changes:
-          - {after_s: 0.066, completion: 0.000, target: [-0.294, -2.121]}
-          - {after_s: 0.033, completion: 0.000, target: [0.432, 0.286]}
-      - start: [0.432, 0.286]
-        target: [0.397, 0.596]
-        timeout_s: 10.7
-        changes:
-          - {after_s: 0.066, completion: 0.000, target: [0.159, 0.445]}
-          - {after_s: 0.033, completion: 0.002, target: [1.062, 0.275]}
-          - {after_s: 0.066, completion: 0.000, target: [0.431, 0.324]}
-      - start: [0.431, 0.324]
-        target: [0.202, 0.429]
-        timeout_s: 14.1
-        changes:
-          - {after_s: 0.250, completion: 0.182, target: [0.609, 0.380]}
-          - {after_s: 0.100, completion: 0.000, target: [1.646, 0.736]}
-          - {after_s: 0.183, completion: 0.000, target: [0.857, 0.774]}
-          - {after_s: 0.016, completion: 0.003, target: [0.291, 0.480]}
-      - start: [0.291, 0.480]
-        target: [0.216, 0.316]
-        timeout_s: 14.9
-        changes:
-          - {after_s: 0.016, completion: 0.000, target: [-0.385, 0.937]}
-          - {after_s: 0.033, completion: 0.000, target: [0.339, 0.411]}
-          - {after_s: 0.033, completion: 0.000, target: [1.118, -0.949]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.503, 0.199]}
-          - {after_s: 0.166, completion: 0.025, target: [0.381, 0.302]}
-          - {after_s: 0.116, completion: 0.000, target: [0.196, 0.386]}
-      - start: [0.196, 0.386]
-        target: [0.174, 0.387]
-        timeout_s: 15.9
-        changes:
-          - {after_s: 0.016, completion: 0.000, target: [0.585, 0.405]}
-          - {after_s: 0.033, completion: 0.000, target: [2.134, 0.418]}
-      - start: [2.134, 0.418]
-        target: [2.169, 0.451]
-        timeout_s: 37.3
-        changes:
-          - {after_s: 0.016, completion: 0.000, target: [1.505, 0.775]}
-          - {after_s: 0.050, completion: 0.000, target: [2.301, 0.162]}
-          - {after_s: 0.066, completion: 0.000, target: [0.287, -1.146]}
-          - {after_s: 0.033, completion: 0.000, target: [2.168, -1.034]}
-          - {after_s: 0.216, completion: 0.035, target: [2.209, -0.591]}
-          - {after_s: 0.033, completion: 0.020, target: [0.589, -0.705]}
-          - {after_s: 0.066, completion: 0.016, target: [2.151, -0.027]}
-          - {after_s: 0.016, completion: 0.044, target: [2.138, 0.138]}
-          - {after_s: 0.066, completion: 0.380, target: [1.839, 0.099]}
-          - {after_s: 0.016, completion: 0.030, target: [3.231, 0.330]}
-          - {after_s: 0.116, completion: 0.000, target: [2.221, -0.691]}
-          - {after_s: 0.350, completion: 0.429, target: [3.492, -2.437]}
-          - {after_s: 0.016, completion: 0.009, target: [2.005, -0.400]}
-          - {after_s: 0.033, completion: 0.104, target: [2.476, -0.233]}
-          - {after_s: 0.016, completion: 0.000, target: [2.147, 0.449]}
-          - {after_s: 0.416, completion: 0.000, target: [1.825, -0.024]}
-          - {after_s: 0.066, completion: 0.000, target: [2.316, -0.579]}
-          - {after_s: 0.083, completion: 0.000, target: [1.678, -0.803]}
-          - {after_s: 0.016, completion: 0.001, target: [2.773, -1.589]}
-          - {after_s: 0.150, completion: 0.000, target: [2.957, -1.863]}
-          - {after_s: 0.050, completion: 0.004, target: [2.644, -0.206]}
-          - {after_s: 0.150, completion: 0.006, target: [0.497, -0.280]}
-          - {after_s: 0.050, completion: 0.000, target: [-3.933, -1.879]}
-          - {after_s: 0.266, completion: 0.000, target: [1.033, -0.608]}
-          - {after_s: 0.016, completion: 0.003, target: [2.057, -2.135]}
-          - {after_s: 0.033, completion: 0.001, target: [1.226, -1.602]}
-          - {after_s: 0.600, completion: 0.476, target: [-3.229, 0.415]}
-          - {after_s: 0.383, completion: 0.083, target: [2.087, -1.289]}
-          - {after_s: 0.016, completion: 0.000, target: [0.085, -0.049]}
-          - {after_s: 0.066, completion: 0.027, target: [1.247, -1.059]}
-          - {after_s: 0.016, completion: 0.000, target: [0.960, -0.993]}
-          - {after_s: 0.083, completion: 0.000, target: [2.302, -1.324]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.099, -1.033]}
-          - {after_s: 0.033, completion: 0.048, target: [0.592, -1.298]}
-          - {after_s: 0.133, completion: 0.126, target: [1.198, -2.265]}
-          - {after_s: 0.033, completion: 0.000, target: [-3.056, 2.507]}
-          - {after_s: 0.066, completion: 0.013, target: [-3.019, 0.526]}
-          - {after_s: 0.250, completion: 0.090, target: [-0.603, -2.115]}
-          - {after_s: 0.016, completion: 0.007, target: [0.951, 0.096]}
-          - {after_s: 0.050, completion: 0.000, target: [0.434, -1.677]}
-          - {after_s: 0.116, completion: 0.000, target: [4.203, 2.423]}
-          - {after_s: 0.150, completion: 0.000, target: [-0.964, -0.633]}
-          - {after_s: 0.233, completion: 0.491, target: [-0.568, -1.400]}
-          - {after_s: 0.050, completion: 0.000, target: [-0.919, -0.718]}
-          - {after_s: 0.333, completion: 0.489, target: [-1.015, -0.652]}
-      - start: [-1.015, -0.652]
-        target: [-0.998, -0.674]
-        timeout_s: 35.2
-        changes:
-          - {after_s: 0.033, completion: 0.000, target: [-2.480, 0.838]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.993, -0.512]}
-          - {after_s: 0.133, completion: 0.014, target: [-2.304, -0.381]}
-          - {after_s: 0.216, completion: 0.025, target: [-0.405, -2.078]}
-          - {after_s: 0.033, completion: 0.000, target: [0.149, -0.663]}
-          - {after_s: 0.133, completion: 0.000, target: [-1.386, -0.859]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.231, 0.360]}
-          - {after_s: 0.250, completion: 0.106, target: [-1.120, -0.695]}
-          - {after_s: 0.116, completion: 0.000, target: [-1.684, -0.895]}
-          - {after_s: 0.233, completion: 0.000, target: [-1.628, -0.136]}
-          - {after_s: 0.083, completion: 0.077, target: [-1.405, -0.853]}
-          - {after_s: 0.033, completion: 0.007, target: [4.227, 2.656]}
-          - {after_s: 0.066, completion: 0.000, target: [-1.158, -0.085]}
-          - {after_s: 0.033, completion: 0.000, target: [0.922, 2.011]}
-          - {after_s: 0.150, completion: 0.000, target: [-3.266, 1.379]}
-          - {after_s: 0.033, completion: 0.003, target: [-1.818, 0.445]}
-          - {after_s: 0.116, completion: 0.051, target: [-2.776, -1.582]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.312, -0.350]}
-          - {after_s: 0.183, completion: 0.000, target: [2.468, -1.489]}
-          - {after_s: 0.050, completion: 0.000, target: [-1.241, -0.579]}
-          - {after_s: 0.116, completion: 0.000, target: [0.734, -1.973]}
-          - {after_s: 0.066, completion: 0.005, target: [4.250, 2.619]}
-          - {after_s: 0.150, completion: 0.004, target: [-1.250, -1.126]}
-          - {after_s: 0.050, completion: 0.016, target: [-1.551, -1.044]}
-          - {after_s: 0.016, completion: 0.001, target: [-3.478, 2.024]}
-          - {after_s: 0.066, completion: 0.000, target: [-1.519, -0.329]}
-          - {after_s: 0.100, completion: 0.000, target: [-1.234, -0.199]}
-      - start: [-1.234, -0.199]
-        target: [-1.403, -1.571]
-        timeout_s: 13.5
-        changes:
-          - {after_s: 0.016, completion: 0.000, target: [-1.234, -0.200]}
-      - start: [-1.234, -0.200]
-        target: [-1.564, 2.432]
-        timeout_s: 31.4
-        changes:
-          - {after_s: 0.016, completion: 0.000, target: [-1.084, -0.214]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.621, -0.844]}
-          - {after_s: 0.116, completion: 0.002, target: [-1.243, 0.750]}
-          - {after_s: 0.016, completion: 0.000, target: [-2.202, -0.080]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.959, 2.056]}
-          - {after_s: 0.066, completion: 0.000, target: [0.444, 0.762]}
-          - {after_s: 0.066, completion: 0.004, target: [-1.099, 0.021]}
-          - {after_s: 0.133, completion: 0.124, target: [-1.552, 0.491]}
-          - {after_s: 0.133, completion: 0.046, target: [-1.101, 0.003]}
-          - {after_s: 0.016, completion: 0.085, target: [-0.304, 0.108]}
-          - {after_s: 0.083, completion: 0.022, target: [-0.246, 0.236]}
-          - {after_s: 0.066, completion: 0.026, target: [-2.385, 1.917]}
-          - {after_s: 0.183, completion: 0.033, target: [0.427, -0.680]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.685, 0.281]}
-          - {after_s: 0.083, completion: 0.075, target: [2.400, 1.768]}
-          - {after_s: 0.066, completion: 0.009, target: [-1.740, 2.486]}
-          - {after_s: 0.033, completion: 0.010, target: [-1.626, -0.281]}
-          - {after_s: 0.050, completion: 0.000, target: [-3.338, 1.998]}
-          - {after_s: 0.066, completion: 0.005, target: [-1.917, -0.014]}
-          - {after_s: 0.250, completion: 0.000, target: [-0.047, -1.289]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.662, 0.698]}
-          - {after_s: 0.066, completion: 0.000, target: [-3.302, -0.944]}
-          - {after_s: 0.016, completion: 0.001, target: [-1.726, -1.150]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.967, 1.256]}
-          - {after_s: 0.233, completion: 0.134, target: [-0.803, 0.319]}
-          - {after_s: 0.066, completion: 0.000, target: [-1.107, 0.912]}
-          - {after_s: 0.066, completion: 0.335, target: [-0.377, 1.056]}
-          - {after_s: 0.033, completion: 0.010, target: [-0.857, 1.802]}
-          - {after_s: 0.100, completion: 0.059, target: [-1.021, 0.376]}
-          - {after_s: 0.166, completion: 0.000, target: [-0.166, -0.117]}
-          - {after_s: 0.083, completion: 0.000, target: [-2.544, -1.886]}
-          - {after_s: 0.033, completion: 0.000, target: [0.965, 2.013]}
-      - start: [0.965, 2.013]
-        target: [1.008, 1.968]
-        timeout_s: 29.1
-        changes:
-          - {after_s: 0.216, completion: 0.482, target: [0.365, 0.431]}
-          - {after_s: 0.050, completion: 0.005, target: [1.000, 0.421]}
-          - {after_s: 0.050, completion: 0.006, target: [-0.177, 2.537]}
-          - {after_s: 0.150, completion: 0.000, target: [-0.034, -1.649]}
-          - {after_s: 0.050, completion: 0.004, target: [-2.587, -2.474]}
-          - {after_s: 0.133, completion: 0.011, target: [0.891, 0.463]}
-          - {after_s: 0.116, completion: 0.054, target: [-0.806, 2.204]}
-          - {after_s: 0.016, completion: 0.003, target: [0.835, 2.011]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.317, -0.370]}
-          - {after_s: 0.050, completion: 0.017, target: [1.374, 0.984]}
-          - {after_s: 0.050, completion: 0.025, target: [0.696, 1.371]}
-      - start: [0.696, 1.371]
-        target: [0.824, 1.128]
-        timeout_s: 40.4
-        changes:
-          - {after_s: 0.016, completion: 0.000, target: [-0.436, 0.830]}
-          - {after_s: 0.033, completion: 0.000, target: [1.021, 1.146]}
-          - {after_s: 0.066, completion: 0.003, target: [2.169, 0.006]}
-          - {after_s: 0.033, completion: 0.001, target: [-0.054, 1.735]}
-          - {after_s: 0.150, completion: 0.000, target: [0.896, 0.923]}
-          - {after_s: 0.066, completion: 0.005, target: [1.034, 1.436]}
-          - {after_s: 0.016, completion: 0.000, target: [1.184, 1.112]}
-          - {after_s: 0.033, completion: 0.000, target: [0.216, 1.487]}
-          - {after_s: 0.016, completion: 0.002, target: [0.184, 2.081]}
-          - {after_s: 0.066, completion: 0.000, target: [-0.213, 0.682]}
-          - {after_s: 0.050, completion: 0.004, target: [1.176, 1.105]}
-          - {after_s: 0.750, completion: 0.848, target: [1.955, 0.803]}
-          - {after_s: 0.016, completion: 0.013, target: [1.923, 0.335]}
-          - {after_s: 0.883, completion: 0.915, target: [2.098, -0.546]}
-          - {after_s: 0.016, completion: 0.012, target: [2.398, -2.250]}
-          - {after_s: 0.016, completion: 0.004, target: [-1.351, 1.152]}
-          - {after_s: 0.050, completion: 0.000, target: [1.727, 0.688]}
-          - {after_s: 0.050, completion: 0.000, target: [-1.260, -2.125]}
-          - {after_s: 0.066, completion: 0.002, target: [1.900, -0.302]}
-          - {after_s: 0.166, completion: 0.143, target: [1.595, -0.617]}
-          - {after_s: 0.033, completion: 0.028, target: [-0.426, 2.112]}
-          - {after_s: 0.066, completion: 0.000, target: [3.026, -1.203]}
-          - {after_s: 0.033, completion: 0.014, target: [0.643, -1.210]}
-          - {after_s: 0.283, completion: 0.151, target: [2.941, -0.938]}
-          - {after_s: 0.200, completion: 0.000, target: [1.338, 1.244]}
-          - {after_s: 0.016, completion: 0.000, target: [0.803, -0.783]}
-          - {after_s: 0.016, completion: 0.015, target: [-0.311, -2.536]}
-          - {after_s: 0.100, completion: 0.040, target: [-1.363, 0.695]}
-          - {after_s: 0.050, completion: 0.000, target: [0.837, -0.943]}
-          - {after_s: 0.033, completion: 0.040, target: [-0.067, -0.759]}
-          - {after_s: 0.016, completion: 0.007, target: [2.228, -0.938]}
-          - {after_s: 0.050, completion: 0.000, target: [0.516, -0.767]}
-          - {after_s: 0.066, completion: 0.046, target: [1.432, -0.421]}
-          - {after_s: 0.233, completion: 0.000, target: [1.433, -0.920]}
-          - {after_s: 0.100, completion: 0.000, target: [0.748, -1.072]}
-          - {after_s: 0.083, completion: 0.069, target: [0.859, 0.130]}
-          - {after_s: 0.033, completion: 0.000, target: [1.110, -0.083]}
-          - {after_s: 0.033, completion: 0.000, target: [0.818, -0.389]}
-          - {after_s: 0.050, completion: 0.015, target: [0.683, -1.248]}
-          - {after_s: 0.016, completion: 0.020, target: [1.338, -0.777]}
-          - {after_s: 0.516, completion: 0.312, target: [1.001, -2.121]}
-          - {after_s: 0.283, completion: 0.000, target: [-3.595, -2.041]}
-          - {after_s: 0.800, completion: 0.084, target: [0.696, -1.845]}
-          - {after_s: 0.200, completion: 0.167, target: [-2.372, -0.414]}
-          - {after_s: 0.033, completion: 0.014, target: [-2.880, 1.737]}
-          - {after_s: 0.133, completion: 0.016, target: [1.197, 0.957]}
-          - {after_s: 0.016, completion: 0.000, target: [0.389, -2.340]}
-          - {after_s: 0.116, completion: 0.017, target: [0.123, -1.130]}
-          - {after_s: 0.050, completion: 0.000, target: [-0.667, -2.268]}
-          - {after_s: 0.016, completion: 0.018, target: [-0.202, -1.130]}
-          - {after_s: 0.050, completion: 0.030, target: [0.618, -1.353]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.013, -2.500]}
-          - {after_s: 0.066, completion: 0.020, target: [-1.589, -0.663]}
-          - {after_s: 0.033, completion: 0.013, target: [-0.425, -2.430]}
-          - {after_s: 0.083, completion: 0.058, target: [-2.413, -0.649]}
-          - {after_s: 0.083, completion: 0.021, target: [-2.918, -0.292]}
-          - {after_s: 0.016, completion: 0.003, target: [-0.871, -1.555]}
-          - {after_s: 0.183, completion: 0.341, target: [0.016, -2.170]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.271, -1.443]}
-          - {after_s: 0.483, completion: 0.000, target: [0.628, 1.156]}
-          - {after_s: 0.283, completion: 0.055, target: [-0.050, -1.054]}
-          - {after_s: 0.050, completion: 0.057, target: [-1.570, -0.561]}
-          - {after_s: 0.016, completion: 0.004, target: [-0.679, 1.154]}
-          - {after_s: 0.116, completion: 0.049, target: [-0.751, -0.887]}
-          - {after_s: 0.033, completion: 0.082, target: [-0.435, -1.296]}
-          - {after_s: 0.050, completion: 0.004, target: [-0.582, -1.486]}
-          - {after_s: 0.016, completion: 0.000, target: [0.159, 1.484]}
-          - {after_s: 0.266, completion: 0.146, target: [-0.755, -0.659]}
-          - {after_s: 0.033, completion: 0.000, target: [-3.038, 1.301]}
-          - {after_s: 0.083, completion: 0.016, target: [-1.871, 1.072]}
-          - {after_s: 0.216, completion: 0.109, target: [-0.314, -0.272]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.769, 0.214]}
-          - {after_s: 0.133, completion: 0.050, target: [2.306, 0.286]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.426, 0.248]}
-          - {after_s: 0.050, completion: 0.718, target: [-1.363, 0.667]}
-          - {after_s: 0.066, completion: 0.070, target: [-0.550, 0.025]}
-          - {after_s: 0.033, completion: 0.000, target: [0.505, -0.749]}
-          - {after_s: 0.183, completion: 0.000, target: [4.099, -2.454]}
-          - {after_s: 0.100, completion: 0.000, target: [-3.089, 1.951]}
-          - {after_s: 0.050, completion: 0.010, target: [-1.180, 1.089]}
-          - {after_s: 0.016, completion: 0.013, target: [0.500, 0.669]}
-          - {after_s: 0.200, completion: 0.000, target: [0.287, -1.688]}
-          - {after_s: 0.183, completion: 0.000, target: [-0.489, 0.823]}
-          - {after_s: 0.016, completion: 0.016, target: [-1.042, -0.174]}
-          - {after_s: 0.200, completion: 0.014, target: [1.271, 1.048]}
-          - {after_s: 0.016, completion: 0.001, target: [-0.767, 0.058]}
-          - {after_s: 0.016, completion: 0.009, target: [-1.144, 0.150]}
-          - {after_s: 0.016, completion: 0.007, target: [-0.569, 0.730]}
-      - start: [-0.569, 0.730]
-        target: [4.114, -2.703]
-        timeout_s: 27.8
-        changes:
-          - {after_s: 0.100, completion: 0.000, target: [-0.321, -0.413]}
-          - {after_s: 0.033, completion: 0.003, target: [-1.024, 0.839]}
-          - {after_s: 0.200, completion: 0.000, target: [-0.523, 0.466]}
-          - {after_s: 0.183, completion: 0.094, target: [3.067, -2.242]}
-          - {after_s: 0.066, completion: 0.003, target: [-0.617, -0.587]}
-          - {after_s: 0.100, completion: 0.048, target: [0.361, -1.067]}
-          - {after_s: 0.250, completion: 0.132, target: [-0.318, 0.012]}
-          - {after_s: 0.033, completion: 0.127, target: [0.045, 0.836]}
-          - {after_s: 0.050, completion: 0.000, target: [0.066, 0.226]}
-          - {after_s: 0.033, completion: 0.032, target: [1.295, 0.136]}
-          - {after_s: 0.100, completion: 0.038, target: [0.795, -0.151]}
-          - {after_s: 0.033, completion: 0.027, target: [0.105, -0.461]}
-          - {after_s: 0.050, completion: 0.106, target: [-1.978, -0.020]}
-          - {after_s: 0.016, completion: 0.000, target: [0.243, 0.559]}
-          - {after_s: 0.083, completion: 0.000, target: [0.174, -0.359]}
-          - {after_s: 0.333, completion: 0.917, target: [0.233, -0.380]}
-      - start: [0.233, -0.380]
-        target: [0.800, 0.382]
-        timeout_s: 26.1
-        changes:
-          - {after_s: 0.016, completion: 0.000, target: [0.664, -0.342]}
-          - {after_s: 0.016, completion: 0.000, target: [0.200, -0.148]}
-          - {after_s: 0.066, completion: 0.003, target: [0.401, 0.230]}
-          - {after_s: 0.033, completion: 0.004, target: [1.611, 0.676]}
-          - {after_s: 0.033, completion: 0.003, target: [0.882, -0.004]}
-          - {after_s: 0.083, completion: 0.025, target: [-0.908, -0.064]}
-          - {after_s: 0.200, completion: 0.000, target: [0.143, 0.106]}
-          - {after_s: 0.016, completion: 0.019, target: [0.918, -0.542]}
-          - {after_s: 0.033, completion: 0.000, target: [3.092, -1.881]}
-          - {after_s: 0.016, completion: 0.000, target: [1.111, -1.233]}
-          - {after_s: 0.033, completion: 0.000, target: [0.455, 0.131]}
-          - {after_s: 0.166, completion: 0.152, target: [0.546, -0.503]}
-          - {after_s: 0.183, completion: 0.000, target: [-2.903, -2.399]}
-          - {after_s: 0.100, completion: 0.000, target: [3.494, 2.126]}
-          - {after_s: 0.116, completion: 0.007, target: [3.187, 1.973]}
-          - {after_s: 0.033, completion: 0.003, target: [-0.488, -1.142]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.600, -0.492]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.723, 0.992]}
-          - {after_s: 0.083, completion: 0.000, target: [2.668, -2.498]}
-          - {after_s: 0.016, completion: 0.000, target: [0.503, 0.053]}
-      - start: [0.503, 0.053]
-        target: [2.740, 1.963]
-        timeout_s: 30.3
-        changes:
-          - {after_s: 0.016, completion: 0.000, target: [-0.546, 0.095]}
-          - {after_s: 0.050, completion: 0.000, target: [-4.249, -2.317]}
-          - {after_s: 0.083, completion: 0.000, target: [1.413, 1.070]}
-          - {after_s: 0.166, completion: 0.000, target: [0.557, 0.688]}
-          - {after_s: 0.016, completion: 0.003, target: [2.126, -0.492]}
-          - {after_s: 0.050, completion: 0.000, target: [0.495, 0.089]}
-          - {after_s: 0.133, completion: 0.542, target: [0.410, -0.048]}
-          - {after_s: 0.050, completion: 0.000, target: [2.060, -0.986]}
-          - {after_s: 0.033, completion: 0.004, target: [-0.245, -1.078]}
-          - {after_s: 0.016, completion: 0.000, target: [-4.066, 2.010]}
-          - {after_s: 0.066, completion: 0.000, target: [0.015, -0.234]}
-          - {after_s: 0.100, completion: 0.018, target: [0.445, 0.379]}
-          - {after_s: 0.083, completion: 0.000, target: [0.042, -0.204]}
-          - {after_s: 0.083, completion: 0.058, target: [0.013, -1.768]}
-          - {after_s: 0.050, completion: 0.006, target: [0.309, 0.188]}
-          - {after_s: 0.016, completion: 0.010, target: [-0.727, 0.552]}
-          - {after_s: 0.066, completion: 0.017, target: [0.060, 0.897]}
-          - {after_s: 0.016, completion: 0.000, target: [1.015, 0.521]}
-          - {after_s: 0.016, completion: 0.000, target: [0.406, -2.403]}
-          - {after_s: 0.033, completion: 0.003, target: [0.446, 0.071]}
-          - {after_s: 0.566, completion: 0.121, target: [3.121, 0.354]}
-          - {after_s: 0.066, completion: 0.017, target: [0.736, -0.487]}
-          - {after_s: 0.083, completion: 0.014, target: [-0.821, 0.401]}
-          - {after_s: 0.083, completion: 0.000, target: [0.733, 0.117]}
-          - {after_s: 0.016, completion: 0.052, target: [1.716, -0.357]}
-          - {after_s: 0.033, completion: 0.016, target: [-4.231, -2.688]}
-          - {after_s: 0.183, completion: 0.000, target: [1.752, -0.028]}
-          - {after_s: 0.033, completion: 0.010, target: [-0.081, 0.315]}
-          - {after_s: 0.250, completion: 0.000, target: [0.619, -0.978]}
-          - {after_s: 0.100, completion: 0.000, target: [0.876, -0.069]}
-          - {after_s: 0.033, completion: 0.000, target: [0.465, -0.793]}
-          - {after_s: 0.016, completion: 0.004, target: [-4.195, 2.701]}
-          - {after_s: 0.050, completion: 0.002, target: [-0.254, 0.347]}
-          - {after_s: 0.116, completion: 0.035, target: [0.938, 1.105]}
-          - {after_s: 0.050, completion: 0.000, target: [-0.658, 0.362]}
-          - {after_s: 0.016, completion: 0.008, target: [-3.213, 0.919]}
-          - {after_s: 0.016, completion: 0.003, target: [1.314, 0.903]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.075, 0.314]}
-          - {after_s: 0.083, completion: 0.083, target: [-0.140, 0.804]}
-          - {after_s: 0.016, completion: 0.010, target: [0.789, -1.445]}
-          - {after_s: 0.283, completion: 0.000, target: [0.221, 0.282]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.454, -1.222]}
-          - {after_s: 0.083, completion: 0.021, target: [0.247, 0.013]}
-          - {after_s: 0.066, completion: 0.000, target: [0.228, 1.583]}
-          - {after_s: 0.083, completion: 0.000, target: [-1.194, 1.699]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.245, 0.714]}
-          - {after_s: 0.083, completion: 0.004, target: [-0.754, -1.026]}
-          - {after_s: 0.016, completion: 0.003, target: [-0.177, 2.099]}
-          - {after_s: 0.050, completion: 0.004, target: [-0.169, -0.047]}
-          - {after_s: 0.016, completion: 0.039, target: [-2.009, 0.021]}
-          - {after_s: 0.016, completion: 0.004, target: [3.459, -1.537]}
-          - {after_s: 0.083, completion: 0.000, target: [-0.231, -0.295]}
-          - {after_s: 0.083, completion: 0.000, target: [-0.895, 0.170]}
-          - {after_s: 0.166, completion: 0.082, target: [-1.839, -0.847]}
-          - {after_s: 0.133, completion: 0.049, target: [-0.562, -0.019]}
-      - start: [-0.562, -0.019]
-        target: [-0.623, 0.002]
-        timeout_s: 39.7
-        changes:
-          - {after_s: 0.016, completion: 0.000, target: [-0.276, -0.171]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.826, 0.248]}
-          - {after_s: 0.550, completion: 0.263, target: [-1.358, -0.356]}
-          - {after_s: 0.016, completion: 0.023, target: [-1.308, -2.144]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.152, -0.119]}
-          - {after_s: 0.066, completion: 0.180, target: [-1.682, 0.576]}
-          - {after_s: 0.150, completion: 0.228, target: [-1.655, 0.017]}
-          - {after_s: 0.100, completion: 0.288, target: [4.113, -2.683]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.227, 0.365]}
-          - {after_s: 0.083, completion: 0.000, target: [-2.299, -0.363]}
-          - {after_s: 0.500, completion: 0.491, target: [-0.220, 1.334]}
-          - {after_s: 0.116, completion: 0.000, target: [4.212, 2.707]}
-          - {after_s: 0.050, completion: 0.000, target: [-2.662, -0.522]}
-          - {after_s: 0.066, completion: 0.119, target: [-2.490, -0.064]}
-          - {after_s: 0.050, completion: 0.000, target: [-3.053, 1.672]}
-          - {after_s: 0.033, completion: 0.000, target: [-2.109, -0.104]}
-          - {after_s: 0.316, completion: 0.000, target: [-1.468, -0.705]}
-          - {after_s: 0.150, completion: 0.011, target: [-2.986, 0.598]}
-          - {after_s: 0.266, completion: 0.000, target: [1.756, 2.140]}
-          - {after_s: 0.016, completion: 0.001, target: [-2.524, -0.221]}
-          - {after_s: 0.066, completion: 0.086, target: [-1.857, -0.119]}
-          - {after_s: 0.100, completion: 0.028, target: [-3.765, -1.634]}
-          - {after_s: 0.083, completion: 0.000, target: [-2.306, -0.315]}
-          - {after_s: 0.066, completion: 0.000, target: [-1.335, -0.159]}
-          - {after_s: 0.050, completion: 0.002, target: [-2.353, -0.199]}
-      - start: [-2.353, -0.199]
-        target: [-2.502, -0.286]
-        timeout_s: 40.9
-        changes:
-          - {after_s: 0.016, completion: 0.000, target: [-2.287, -0.393]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.738, -1.353]}
-          - {after_s: 0.050, completion: 0.000, target: [-1.926, -0.573]}
-          - {after_s: 0.050, completion: 0.006, target: [-2.474, 0.439]}
-          - {after_s: 0.100, completion: 0.000, target: [-3.901, -1.374]}
-          - {after_s: 0.083, completion: 0.000, target: [-2.505, -0.202]}
-          - {after_s: 0.016, completion: 0.000, target: [-2.809, -0.219]}
-          - {after_s: 0.016, completion: 0.000, target: [-2.906, 0.017]}
-          - {after_s: 0.033, completion: 0.000, target: [-2.623, -0.410]}
-          - {after_s: 0.133, completion: 0.114, target: [-4.022, -2.213]}
-          - {after_s: 0.050, completion: 0.009, target: [-2.262, -0.171]}
-          - {after_s: 0.033, completion: 0.000, target: [0.220, 0.823]}
-          - {after_s: 0.050, completion: 0.000, target: [-2.206, -0.877]}
-          - {after_s: 0.050, completion: 0.007, target: [-0.686, -0.870]}
-          - {after_s: 0.116, completion: 0.000, target: [-0.012, -1.962]}
-          - {after_s: 0.016, completion: 0.000, target: [-2.285, 0.923]}
-          - {after_s: 0.150, completion: 0.000, target: [4.244, 2.202]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.443, 0.402]}
-          - {after_s: 0.016, completion: 0.000, target: [-2.833, -0.377]}
-          - {after_s: 0.050, completion: 0.000, target: [-1.791, -2.435]}
-          - {after_s: 0.150, completion: 0.003, target: [1.637, 2.016]}
-          - {after_s: 0.033, completion: 0.000, target: [-2.289, 1.107]}
-          - {after_s: 0.050, completion: 0.000, target: [-2.283, 0.467]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.148, 0.236]}
-          - {after_s: 0.066, completion: 0.005, target: [-2.070, 2.369]}
-          - {after_s: 0.133, completion: 0.003, target: [-2.317, -0.634]}
-          - {after_s: 0.150, completion: 0.000, target: [-0.991, -0.822]}
-          - {after_s: 0.916, completion: 0.825, target: [-1.152, -1.119]}
-          - {after_s: 0.183, completion: 0.162, target: [-1.682, -1.842]}
-          - {after_s: 0.150, completion: 0.025, target: [-1.162, -1.116]}
-          - {after_s: 0.083, completion: 0.093, target: [-0.730, -0.432]}
-          - {after_s: 0.016, completion: 0.000, target: [0.032, -1.586]}
-          - {after_s: 0.216, completion: 0.088, target: [-3.758, -1.917]}
-          - {after_s: 0.050, completion: 0.000, target: [-0.571, -1.649]}
-          - {after_s: 0.083, completion: 0.150, target: [-2.745, -1.229]}
-          - {after_s: 0.466, completion: 0.000, target: [-0.231, -1.370]}
-          - {after_s: 0.166, completion: 0.000, target: [-0.982, -0.653]}
-          - {after_s: 0.066, completion: 0.000, target: [-1.193, -1.334]}
-          - {after_s: 0.066, completion: 0.004, target: [-1.506, -2.603]}
-          - {after_s: 0.133, completion: 0.011, target: [2.108, -0.760]}
-          - {after_s: 0.050, completion: 0.000, target: [-3.492, -1.656]}
-          - {after_s: 0.083, completion: 0.014, target: [-2.115, -1.167]}
-          - {after_s: 0.050, completion: 0.013, target: [-1.282, -1.969]}
-          - {after_s: 0.033, completion: 0.050, target: [0.709, -0.989]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.097, -1.493]}
-          - {after_s: 0.383, completion: 0.179, target: [-1.769, -1.963]}
-          - {after_s: 0.033, completion: 0.000, target: [0.171, -1.629]}
-          - {after_s: 0.016, completion: 0.001, target: [-1.971, -1.612]}
-          - {after_s: 0.033, completion: 0.000, target: [0.884, -2.067]}
-          - {after_s: 0.016, completion: 0.000, target: [1.717, -2.177]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.037, -1.326]}
-          - {after_s: 0.016, completion: 0.031, target: [-3.926, -2.525]}
-          - {after_s: 0.133, completion: 0.000, target: [1.036, -0.181]}
-          - {after_s: 0.016, completion: 0.002, target: [-2.625, -1.005]}
-          - {after_s: 0.100, completion: 0.015, target: [-1.454, -1.743]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.672, -2.705]}
-          - {after_s: 0.116, completion: 0.000, target: [-3.171, 2.088]}
-          - {after_s: 0.033, completion: 0.003, target: [-2.005, -1.557]}
-          - {after_s: 0.016, completion: 0.006, target: [1.258, 2.232]}
-          - {after_s: 0.050, completion: 0.000, target: [-0.986, -1.562]}
-          - {after_s: 0.016, completion: 0.000, target: [-2.040, -1.157]}
-          - {after_s: 0.500, completion: 0.512, target: [-2.484, -2.091]}
-          - {after_s: 0.016, completion: 0.011, target: [-1.659, -1.534]}
-          - {after_s: 0.033, completion: 0.000, target: [-2.037, -0.234]}
-          - {after_s: 0.183, completion: 0.094, target: [-1.067, -1.091]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.886, 1.304]}
-          - {after_s: 0.283, completion: 0.039, target: [-1.854, -0.692]}
-          - {after_s: 0.050, completion: 0.028, target: [-1.394, -0.400]}
-          - {after_s: 0.150, completion: 0.058, target: [-1.793, -0.301]}
-          - {after_s: 0.066, completion: 0.094, target: [-2.659, -1.231]}
-          - {after_s: 0.083, completion: 0.000, target: [-2.968, -0.367]}
-          - {after_s: 0.133, completion: 0.000, target: [2.026, 0.421]}
-          - {after_s: 1.050, completion: 0.349, target: [-1.317, -0.167]}
-          - {after_s: 0.050, completion: 0.000, target: [-0.351, 0.079]}
-          - {after_s: 0.033, completion: 0.292, target: [0.248, 0.041]}
-          - {after_s: 0.133, completion: 0.454, target: [-0.236, 0.112]}
-          - {after_s: 0.100, completion: 0.000, target: [0.241, 0.059]}
-          - {after_s: 0.016, completion: 0.089, target: [2.945, -1.570]}
-          - {after_s: 0.183, completion: 0.102, target: [-3.823, -2.319]}
-          - {after_s: 0.016, completion: 0.000, target: [1.459, 2.463]}
-          - {after_s: 0.033, completion: 0.004, target: [0.574, -0.476]}
-          - {after_s: 0.016, completion: 0.005, target: [1.607, -0.077]}
-      - start: [1.607, -0.077]
-        target: [2.048, -0.021]
+          - {after_s: 0.050, completion: 0.000, target: [0.968, 1.455]}
+          - {after_s: 0.033, completion: 0.000, target: [0.223, -0.172]}
+          - {after_s: 0.083, completion: 0.010, target: [0.962, -1.455]}
+          - {after_s: 0.016, completion: 0.001, target: [-0.161, -2.245]}
+          - {after_s: 0.033, completion: 0.000, target: [0.484, -1.631]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.623, -1.230]}
+          - {after_s: 0.033, completion: 0.000, target: [0.244, -1.179]}
+          - {after_s: 0.083, completion: 0.082, target: [-0.238, -1.468]}
+          - {after_s: 0.050, completion: 0.000, target: [0.079, -1.391]}
+          - {after_s: 0.333, completion: 0.486, target: [0.087, -1.409]}
+      - start: [0.087, -1.409]
+        target: [-0.197, -1.040]
         timeout_s: 25.1
         changes:
-          - {after_s: 0.033, completion: 0.000, target: [1.486, -0.157]}
-          - {after_s: 0.066, completion: 0.000, target: [1.038, 0.242]}
-          - {after_s: 0.016, completion: 0.000, target: [1.664, 1.859]}
-          - {after_s: 0.050, completion: 0.000, target: [-1.201, 1.025]}
-          - {after_s: 0.033, completion: 0.001, target: [1.550, -0.094]}
-          - {after_s: 0.266, completion: 0.986, target: [0.730, -0.313]}
-          - {after_s: 0.033, completion: 0.004, target: [1.381, 0.247]}
-          - {after_s: 0.450, completion: 0.575, target: [1.889, 0.385]}
-          - {after_s: 0.783, completion: 0.870, target: [2.145, 0.466]}
-          - {after_s: 0.333, completion: 0.709, target: [-1.493, 1.250]}
-          - {after_s: 0.033, completion: 0.000, target: [2.180, 0.494]}
-      - start: [2.180, 0.494]
-        target: [0.105, -2.585]
-        timeout_s: 34.9
+          - {after_s: 0.083, completion: 0.000, target: [2.723, 1.970]}
+          - {after_s: 0.016, completion: 0.000, target: [2.436, -1.682]}
+          - {after_s: 0.116, completion: 0.000, target: [-0.294, 0.648]}
+          - {after_s: 0.016, completion: 0.002, target: [0.867, 0.391]}
+          - {after_s: 0.066, completion: 0.008, target: [-0.017, -2.449]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.348, -0.529]}
+          - {after_s: 0.016, completion: 0.003, target: [0.041, -0.448]}
+          - {after_s: 0.166, completion: 0.073, target: [-0.713, -1.419]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.434, -1.636]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.397, -0.905]}
+          - {after_s: 0.083, completion: 0.046, target: [-0.439, -1.197]}
+          - {after_s: 0.166, completion: 0.062, target: [0.643, -1.159]}
+          - {after_s: 0.016, completion: 0.000, target: [0.636, -1.093]}
+          - {after_s: 0.066, completion: 0.000, target: [0.021, -1.531]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.051, -0.963]}
+      - start: [-0.051, -0.963]
+        target: [-0.002, -0.756]
+        timeout_s: 20.1
         changes:
-          - {after_s: 0.050, completion: 0.000, target: [2.195, 0.362]}
-          - {after_s: 0.016, completion: 0.000, target: [3.632, 2.014]}
-          - {after_s: 0.083, completion: 0.000, target: [1.575, -0.071]}
-          - {after_s: 0.116, completion: 0.002, target: [2.682, 2.293]}
-          - {after_s: 0.050, completion: 0.000, target: [1.481, -2.469]}
-          - {after_s: 0.050, completion: 0.004, target: [1.964, 0.548]}
-          - {after_s: 0.033, completion: 0.012, target: [2.793, -0.404]}
-          - {after_s: 0.400, completion: 0.144, target: [2.129, 0.326]}
-          - {after_s: 0.066, completion: 0.000, target: [2.456, -1.605]}
-          - {after_s: 0.033, completion: 0.019, target: [1.460, 1.538]}
-          - {after_s: 0.100, completion: 0.000, target: [2.043, 0.403]}
-          - {after_s: 0.066, completion: 0.000, target: [1.580, 0.129]}
-          - {after_s: 0.033, completion: 0.000, target: [2.374, -0.630]}
-          - {after_s: 0.383, completion: 0.488, target: [1.261, -1.302]}
-          - {after_s: 0.016, completion: 0.010, target: [0.142, -0.082]}
-          - {after_s: 0.150, completion: 0.000, target: [1.579, 0.000]}
-          - {after_s: 0.033, completion: 0.000, target: [2.968, -0.141]}
-          - {after_s: 0.033, completion: 0.000, target: [1.887, -1.077]}
-          - {after_s: 0.133, completion: 0.198, target: [1.526, -0.297]}
-          - {after_s: 0.133, completion: 0.019, target: [0.967, 0.124]}
-          - {after_s: 0.116, completion: 0.020, target: [1.296, -0.499]}
-          - {after_s: 0.016, completion: 0.013, target: [1.161, -0.395]}
-          - {after_s: 0.483, completion: 0.508, target: [1.588, -0.524]}
-          - {after_s: 0.083, completion: 0.011, target: [2.179, 0.826]}
-          - {after_s: 0.016, completion: 0.004, target: [2.380, -1.169]}
-          - {after_s: 0.316, completion: 0.000, target: [1.986, -0.012]}
-          - {after_s: 0.016, completion: 0.001, target: [2.359, -0.257]}
-          - {after_s: 0.050, completion: 0.000, target: [0.681, -1.107]}
-          - {after_s: 0.300, completion: 0.000, target: [1.303, 1.855]}
-          - {after_s: 0.200, completion: 0.000, target: [0.504, -0.808]}
-          - {after_s: 0.250, completion: 0.049, target: [-1.657, -0.459]}
-          - {after_s: 0.033, completion: 0.007, target: [0.160, -0.263]}
-          - {after_s: 0.050, completion: 0.034, target: [1.235, -0.309]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.261, 2.673]}
-          - {after_s: 0.016, completion: 0.001, target: [1.519, -0.743]}
-          - {after_s: 0.166, completion: 0.000, target: [-4.030, 2.725]}
-          - {after_s: 0.033, completion: 0.002, target: [-1.721, -1.561]}
-          - {after_s: 0.016, completion: 0.003, target: [1.423, -0.578]}
-          - {after_s: 0.033, completion: 0.000, target: [0.344, -0.057]}
-          - {after_s: 0.033, completion: 0.007, target: [-0.087, 0.178]}
-          - {after_s: 0.066, completion: 0.011, target: [1.095, -0.459]}
-          - {after_s: 0.050, completion: 0.000, target: [0.637, -0.460]}
-      - start: [0.637, -0.460]
-        target: [0.629, -0.407]
-        timeout_s: 45.6
+          - {after_s: 0.400, completion: 0.703, target: [-2.459, -2.222]}
+          - {after_s: 0.050, completion: 0.000, target: [2.461, -1.556]}
+          - {after_s: 0.083, completion: 0.000, target: [0.014, -0.724]}
+      - start: [0.014, -0.724]
+        target: [0.037, -0.760]
+        timeout_s: 32.5
         changes:
-          - {after_s: 0.016, completion: 0.000, target: [2.061, 0.112]}
-          - {after_s: 0.150, completion: 0.006, target: [0.903, -0.201]}
-          - {after_s: 0.016, completion: 0.012, target: [-2.788, 1.166]}
-          - {after_s: 0.133, completion: 0.000, target: [-4.063, 2.731]}
-          - {after_s: 0.250, completion: 0.013, target: [2.077, 1.228]}
-          - {after_s: 0.183, completion: 0.015, target: [0.690, -0.313]}
-          - {after_s: 0.050, completion: 0.000, target: [-3.994, -1.228]}
-          - {after_s: 0.216, completion: 0.000, target: [-4.166, 1.781]}
-          - {after_s: 0.033, completion: 0.004, target: [-2.171, 2.332]}
-          - {after_s: 0.183, completion: 0.049, target: [-0.102, -0.164]}
-          - {after_s: 0.050, completion: 0.031, target: [3.496, 2.544]}
-          - {after_s: 0.016, completion: 0.000, target: [0.397, 0.336]}
-          - {after_s: 0.050, completion: 0.000, target: [0.002, 0.565]}
-          - {after_s: 0.116, completion: 0.343, target: [-1.147, 0.869]}
-          - {after_s: 0.016, completion: 0.013, target: [-0.051, 0.504]}
-          - {after_s: 0.016, completion: 0.087, target: [-0.220, 0.262]}
-          - {after_s: 0.050, completion: 0.049, target: [-0.551, 0.477]}
-          - {after_s: 0.016, completion: 0.022, target: [0.488, -0.461]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.579, 1.890]}
-          - {after_s: 0.033, completion: 0.021, target: [-0.989, 0.022]}
-          - {after_s: 0.066, completion: 0.024, target: [-0.797, 0.934]}
-          - {after_s: 0.100, completion: 0.120, target: [-0.825, 0.601]}
-          - {after_s: 0.150, completion: 0.239, target: [-1.986, 0.037]}
-          - {after_s: 0.066, completion: 0.041, target: [-0.451, 0.378]}
-          - {after_s: 0.083, completion: 0.000, target: [-3.300, -1.629]}
-          - {after_s: 0.050, completion: 0.014, target: [-0.441, 0.669]}
-          - {after_s: 0.066, completion: 0.000, target: [-1.595, -0.337]}
-          - {after_s: 0.200, completion: 0.139, target: [-0.880, 0.848]}
-          - {after_s: 0.200, completion: 0.000, target: [-1.607, 0.626]}
-          - {after_s: 0.016, completion: 0.032, target: [-1.832, -0.364]}
-          - {after_s: 0.050, completion: 0.039, target: [0.543, 2.744]}
-          - {after_s: 0.250, completion: 0.000, target: [2.930, 1.027]}
-          - {after_s: 0.016, completion: 0.000, target: [1.864, -1.583]}
-          - {after_s: 0.050, completion: 0.000, target: [-1.622, 2.260]}
-          - {after_s: 0.016, completion: 0.001, target: [-1.532, 0.296]}
-          - {after_s: 0.133, completion: 0.083, target: [2.268, -0.366]}
-          - {after_s: 0.066, completion: 0.000, target: [-0.045, -1.187]}
-          - {after_s: 0.016, completion: 0.001, target: [-1.467, -2.104]}
-          - {after_s: 0.183, completion: 0.035, target: [-0.917, -1.511]}
-          - {after_s: 0.066, completion: 0.027, target: [-1.865, 0.710]}
-          - {after_s: 0.066, completion: 0.000, target: [-2.490, -2.533]}
-          - {after_s: 0.083, completion: 0.027, target: [4.069, -2.734]}
-          - {after_s: 0.033, completion: 0.002, target: [0.207, -2.700]}
-          - {after_s: 0.066, completion: 0.019, target: [-1.772, -0.020]}
-          - {after_s: 0.016, completion: 0.004, target: [1.934, -0.108]}
-          - {after_s: 0.016, completion: 0.000, target: [-2.050, 0.956]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.008, -1.839]}
-          - {after_s: 0.066, completion: 0.030, target: [-1.837, 2.049]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.089, 0.260]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.643, -0.259]}
-          - {after_s: 0.150, completion: 0.000, target: [-2.160, 1.238]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.822, 0.867]}
-          - {after_s: 0.016, completion: 0.000, target: [-2.504, -1.177]}
-          - {after_s: 0.216, completion: 0.080, target: [-1.898, -1.744]}
-          - {after_s: 0.133, completion: 0.108, target: [-1.628, -0.752]}
-          - {after_s: 0.483, completion: 0.000, target: [-1.443, -0.333]}
-          - {after_s: 0.083, completion: 0.000, target: [-2.069, -0.342]}
-          - {after_s: 0.016, completion: 0.003, target: [-1.436, -1.391]}
-          - {after_s: 0.083, completion: 0.000, target: [-1.366, -1.393]}
-          - {after_s: 0.033, completion: 0.000, target: [2.058, -2.516]}
-          - {after_s: 0.033, completion: 0.000, target: [-2.519, -0.150]}
-          - {after_s: 0.100, completion: 0.000, target: [-1.572, -1.676]}
-          - {after_s: 0.116, completion: 0.000, target: [-1.401, -0.792]}
-          - {after_s: 0.050, completion: 0.016, target: [-1.344, -0.365]}
-          - {after_s: 0.083, completion: 0.004, target: [-1.313, -1.607]}
-          - {after_s: 0.083, completion: 0.008, target: [-1.869, -0.861]}
-          - {after_s: 0.066, completion: 0.000, target: [-2.474, -1.822]}
-          - {after_s: 0.033, completion: 0.000, target: [2.257, -2.207]}
-          - {after_s: 0.033, completion: 0.002, target: [-1.267, -0.355]}
-          - {after_s: 0.100, completion: 0.015, target: [-1.727, -1.429]}
-          - {after_s: 0.466, completion: 0.159, target: [-3.709, 2.405]}
-          - {after_s: 0.266, completion: 0.000, target: [-1.955, -0.722]}
-          - {after_s: 0.050, completion: 0.000, target: [-1.048, -0.887]}
-          - {after_s: 0.016, completion: 0.000, target: [-3.936, -2.037]}
-          - {after_s: 0.033, completion: 0.009, target: [1.429, -0.686]}
-          - {after_s: 0.033, completion: 0.000, target: [-2.053, -1.382]}
-          - {after_s: 0.033, completion: 0.061, target: [0.348, 0.630]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.263, -1.235]}
-          - {after_s: 0.100, completion: 0.000, target: [-2.746, -1.775]}
-          - {after_s: 0.066, completion: 0.027, target: [0.914, 1.817]}
-          - {after_s: 0.050, completion: 0.000, target: [-1.091, -0.802]}
-          - {after_s: 0.083, completion: 0.000, target: [2.836, 1.242]}
-          - {after_s: 0.016, completion: 0.000, target: [0.795, -2.616]}
-          - {after_s: 0.266, completion: 0.002, target: [-2.181, 0.305]}
-          - {after_s: 0.116, completion: 0.000, target: [-3.033, -1.717]}
-          - {after_s: 0.033, completion: 0.000, target: [0.637, -1.081]}
-          - {after_s: 0.250, completion: 0.059, target: [-0.806, -1.652]}
-          - {after_s: 0.100, completion: 0.097, target: [0.144, -1.720]}
-          - {after_s: 0.083, completion: 0.057, target: [-0.840, -2.185]}
-          - {after_s: 0.400, completion: 0.394, target: [-0.425, -1.948]}
-          - {after_s: 0.116, completion: 0.278, target: [0.249, -1.493]}
-          - {after_s: 0.133, completion: 0.115, target: [-2.111, 0.583]}
-          - {after_s: 0.200, completion: 0.000, target: [-0.709, -2.249]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.106, -1.727]}
-          - {after_s: 0.300, completion: 0.400, target: [-0.143, -0.600]}
-          - {after_s: 0.516, completion: 0.387, target: [3.553, -1.542]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.987, -2.277]}
-          - {after_s: 0.033, completion: 0.000, target: [1.166, -0.746]}
-          - {after_s: 0.033, completion: 0.014, target: [0.552, -2.275]}
-          - {after_s: 0.066, completion: 0.000, target: [0.396, -0.690]}
-          - {after_s: 0.016, completion: 0.032, target: [0.676, -0.503]}
-          - {after_s: 0.100, completion: 0.095, target: [0.793, -1.695]}
-          - {after_s: 0.033, completion: 0.000, target: [0.269, -0.487]}
-          - {after_s: 0.083, completion: 0.215, target: [-1.155, -1.735]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.104, -0.918]}
-          - {after_s: 3.766, completion: 0.999, target: [-0.246, -0.849]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.537, -1.776]}
-          - {after_s: 0.433, completion: 0.125, target: [-0.478, -0.849]}
-          - {after_s: 0.266, completion: 0.000, target: [-0.220, -1.399]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.413, -2.027]}
-          - {after_s: 0.050, completion: 0.000, target: [2.769, -1.356]}
-          - {after_s: 0.283, completion: 0.000, target: [-1.015, -1.198]}
-          - {after_s: 0.133, completion: 0.000, target: [1.857, 2.433]}
-          - {after_s: 0.033, completion: 0.000, target: [0.472, -0.788]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.951, -1.189]}
-          - {after_s: 0.016, completion: 0.001, target: [-0.701, -1.237]}
-      - start: [-0.701, -1.237]
-        target: [-0.712, -1.261]
+          - {after_s: 0.033, completion: 0.000, target: [-4.228, 2.711]}
+          - {after_s: 0.050, completion: 0.000, target: [-4.187, -2.299]}
+          - {after_s: 0.066, completion: 0.000, target: [-2.506, 1.754]}
+          - {after_s: 0.366, completion: 0.049, target: [2.224, -2.069]}
+          - {after_s: 0.033, completion: 0.000, target: [2.117, 0.610]}
+          - {after_s: 0.766, completion: 0.103, target: [0.160, -1.949]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.511, -1.841]}
+          - {after_s: 0.016, completion: 0.000, target: [1.567, -0.635]}
+          - {after_s: 0.016, completion: 0.009, target: [0.153, 1.084]}
+          - {after_s: 0.066, completion: 0.063, target: [0.745, -0.053]}
+          - {after_s: 0.116, completion: 0.164, target: [-0.441, 0.549]}
+          - {after_s: 0.116, completion: 0.000, target: [0.922, 0.602]}
+          - {after_s: 0.116, completion: 0.210, target: [0.105, 0.803]}
+          - {after_s: 0.866, completion: 0.097, target: [0.138, 0.859]}
+          - {after_s: 0.066, completion: 0.137, target: [0.977, 0.662]}
+          - {after_s: 0.300, completion: 0.000, target: [-0.172, 1.017]}
+          - {after_s: 0.100, completion: 0.093, target: [0.291, 1.286]}
+          - {after_s: 0.083, completion: 0.000, target: [0.076, 0.896]}
+      - start: [0.076, 0.896]
+        target: [0.218, 1.440]
+        timeout_s: 41.1
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [-4.211, -2.706]}
+          - {after_s: 0.050, completion: 0.000, target: [-4.097, -2.729]}
+          - {after_s: 0.066, completion: 0.000, target: [4.187, -2.693]}
+          - {after_s: 0.016, completion: 0.000, target: [-4.236, -2.659]}
+          - {after_s: 0.016, completion: 0.000, target: [-4.234, -2.359]}
+          - {after_s: 0.083, completion: 0.004, target: [-4.243, -2.426]}
+          - {after_s: 0.183, completion: 0.022, target: [-3.325, -2.628]}
+          - {after_s: 0.116, completion: 0.027, target: [-2.864, -1.651]}
+          - {after_s: 0.066, completion: 0.025, target: [-0.324, -2.735]}
+          - {after_s: 0.100, completion: 0.032, target: [-2.806, -0.010]}
+          - {after_s: 0.583, completion: 0.410, target: [-0.902, 2.115]}
+          - {after_s: 0.133, completion: 0.000, target: [-2.811, -1.717]}
+          - {after_s: 0.016, completion: 0.013, target: [-3.049, 0.573]}
+          - {after_s: 0.033, completion: 0.043, target: [-1.508, -1.567]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.882, -0.843]}
+          - {after_s: 0.100, completion: 0.140, target: [-1.980, 1.135]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.955, -0.500]}
+          - {after_s: 0.166, completion: 0.000, target: [-1.981, 0.836]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.313, -1.218]}
+          - {after_s: 0.033, completion: 0.004, target: [-3.292, -0.732]}
+          - {after_s: 0.016, completion: 0.027, target: [-3.167, 0.413]}
+          - {after_s: 0.066, completion: 0.054, target: [-2.580, 0.565]}
+          - {after_s: 0.016, completion: 0.000, target: [-3.243, 0.064]}
+          - {after_s: 0.033, completion: 0.054, target: [-2.535, -0.875]}
+          - {after_s: 0.133, completion: 0.000, target: [-2.955, -0.819]}
+          - {after_s: 0.183, completion: 0.115, target: [-3.015, -0.836]}
+          - {after_s: 0.183, completion: 0.197, target: [-2.870, -0.689]}
+          - {after_s: 0.133, completion: 0.046, target: [-3.066, -0.421]}
+          - {after_s: 0.033, completion: 0.000, target: [-3.183, -0.793]}
+      - start: [-3.183, -0.793]
+        target: [-3.153, -0.774]
+        timeout_s: 23.1
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [-2.078, 2.356]}
+          - {after_s: 0.066, completion: 0.000, target: [-1.417, -2.329]}
+          - {after_s: 0.033, completion: 0.000, target: [-4.102, 1.305]}
+          - {after_s: 0.033, completion: 0.001, target: [-1.365, -1.010]}
+          - {after_s: 0.016, completion: 0.001, target: [-1.814, 0.382]}
+          - {after_s: 0.050, completion: 0.006, target: [-3.831, -1.867]}
+          - {after_s: 0.050, completion: 0.000, target: [-3.264, -1.964]}
+          - {after_s: 0.166, completion: 0.000, target: [-2.385, -1.675]}
+          - {after_s: 0.033, completion: 0.006, target: [-3.151, -1.902]}
+          - {after_s: 0.016, completion: 0.003, target: [-3.759, -1.322]}
+          - {after_s: 0.033, completion: 0.003, target: [-2.835, -1.491]}
+          - {after_s: 0.066, completion: 0.037, target: [-2.478, -0.489]}
+          - {after_s: 0.050, completion: 0.000, target: [-3.545, -1.193]}
+          - {after_s: 0.016, completion: 0.008, target: [-2.555, -0.856]}
+          - {after_s: 0.016, completion: 0.007, target: [-2.732, -0.507]}
+          - {after_s: 0.050, completion: 0.000, target: [-2.712, -1.080]}
+          - {after_s: 0.016, completion: 0.019, target: [-3.222, -1.265]}
+          - {after_s: 0.016, completion: 0.016, target: [-3.261, -0.574]}
+          - {after_s: 0.116, completion: 0.000, target: [-2.860, -1.169]}
+          - {after_s: 0.116, completion: 0.125, target: [-3.250, -0.913]}
+          - {after_s: 0.033, completion: 0.000, target: [-3.081, -0.766]}
+          - {after_s: 0.083, completion: 0.000, target: [-2.952, -1.032]}
+      - start: [-2.952, -1.032]
+        target: [-2.706, -0.818]
+        timeout_s: 39.6
+        changes:
+          - {after_s: 0.033, completion: 0.000, target: [3.823, 2.245]}
+          - {after_s: 0.200, completion: 0.005, target: [3.113, 0.185]}
+          - {after_s: 0.033, completion: 0.003, target: [-0.737, 0.232]}
+          - {after_s: 0.033, completion: 0.008, target: [-0.720, -2.185]}
+          - {after_s: 0.050, completion: 0.009, target: [-0.807, -1.878]}
+          - {after_s: 0.033, completion: 0.008, target: [-1.242, -0.929]}
+          - {after_s: 0.033, completion: 0.018, target: [-1.533, -1.571]}
+          - {after_s: 0.016, completion: 0.008, target: [-3.144, 0.235]}
+          - {after_s: 0.100, completion: 0.000, target: [-3.228, 0.091]}
+          - {after_s: 0.950, completion: 0.613, target: [-3.117, -0.901]}
+          - {after_s: 0.316, completion: 0.000, target: [-2.761, 0.092]}
+          - {after_s: 0.066, completion: 0.000, target: [-3.275, 0.014]}
+      - start: [-3.275, 0.014]
+        target: [-3.255, 0.046]
         timeout_s: 22.9
         changes:
-          - {after_s: 0.033, completion: 0.000, target: [0.561, -0.937]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.743, -1.510]}
-          - {after_s: 0.100, completion: 0.021, target: [0.230, -2.018]}
-          - {after_s: 0.133, completion: 0.023, target: [0.164, 0.465]}
-          - {after_s: 0.100, completion: 0.000, target: [-0.393, -0.958]}
-          - {after_s: 0.216, completion: 0.021, target: [-0.757, -1.142]}
-          - {after_s: 0.083, completion: 0.000, target: [-0.557, -1.009]}
-          - {after_s: 0.233, completion: 0.351, target: [-0.298, -1.813]}
-          - {after_s: 0.466, completion: 0.000, target: [-1.958, -0.506]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.550, -1.488]}
-          - {after_s: 0.583, completion: 0.940, target: [-0.605, -1.546]}
-          - {after_s: 0.033, completion: 0.121, target: [-1.380, -0.753]}
-          - {after_s: 0.050, completion: 0.000, target: [-1.033, -0.046]}
-          - {after_s: 0.183, completion: 0.000, target: [0.816, -1.818]}
-          - {after_s: 0.133, completion: 0.000, target: [-0.604, -2.546]}
-          - {after_s: 0.100, completion: 0.000, target: [-3.757, -1.482]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.900, -2.565]}
-          - {after_s: 0.066, completion: 0.000, target: [-1.840, -0.104]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.081, 0.122]}
-          - {after_s: 0.100, completion: 0.000, target: [-0.419, 0.546]}
-          - {after_s: 0.050, completion: 0.000, target: [-0.716, -1.417]}
-      - start: [-0.716, -1.417]
-        target: [-0.700, -1.447]
+          - {after_s: 0.050, completion: 0.000, target: [0.385, 1.743]}
+          - {after_s: 0.066, completion: 0.001, target: [-0.855, -0.507]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.413, -0.731]}
+          - {after_s: 0.250, completion: 0.056, target: [-2.856, 0.595]}
+          - {after_s: 0.200, completion: 0.015, target: [-3.151, -0.591]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.873, 0.513]}
+          - {after_s: 0.033, completion: 0.014, target: [-2.828, 0.382]}
+          - {after_s: 0.066, completion: 0.060, target: [-2.684, 0.096]}
+          - {after_s: 0.316, completion: 0.874, target: [-2.669, 0.100]}
+      - start: [-2.669, 0.100]
+        target: [-2.631, 0.145]
+        timeout_s: 44.2
+        changes:
+          - {after_s: 0.083, completion: 0.000, target: [4.014, -2.568]}
+          - {after_s: 0.100, completion: 0.001, target: [0.386, -2.294]}
+          - {after_s: 0.216, completion: 0.022, target: [0.636, -1.284]}
+          - {after_s: 0.100, completion: 0.026, target: [0.687, 0.047]}
+          - {after_s: 0.033, completion: 0.011, target: [0.480, 0.638]}
+          - {after_s: 0.066, completion: 0.023, target: [-3.788, -2.327]}
+          - {after_s: 0.016, completion: 0.000, target: [0.076, 1.280]}
+          - {after_s: 0.150, completion: 0.057, target: [-0.514, -1.949]}
+          - {after_s: 0.083, completion: 0.036, target: [-3.355, 1.739]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.436, 2.058]}
+          - {after_s: 0.016, completion: 0.001, target: [-2.271, 1.842]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.929, -1.890]}
+          - {after_s: 0.016, completion: 0.001, target: [-0.868, 1.270]}
+          - {after_s: 0.016, completion: 0.007, target: [-3.240, 0.435]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.388, 1.225]}
+          - {after_s: 0.300, completion: 0.000, target: [-2.756, -0.248]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.830, 1.196]}
+          - {after_s: 0.016, completion: 0.009, target: [-0.976, 1.202]}
+          - {after_s: 0.116, completion: 0.064, target: [-2.559, 0.007]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.191, -1.047]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.601, 0.973]}
+          - {after_s: 0.433, completion: 0.543, target: [-0.830, 1.558]}
+          - {after_s: 0.016, completion: 0.025, target: [-0.958, 1.565]}
+          - {after_s: 0.616, completion: 0.747, target: [-0.419, 0.559]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.043, 0.830]}
+          - {after_s: 0.233, completion: 0.000, target: [-0.616, 2.590]}
+          - {after_s: 0.016, completion: 0.009, target: [-0.215, 2.314]}
+          - {after_s: 0.033, completion: 0.006, target: [-0.210, 1.161]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.203, 2.560]}
+          - {after_s: 0.066, completion: 0.038, target: [-1.615, 1.338]}
+          - {after_s: 0.100, completion: 0.000, target: [-0.088, 1.692]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.604, 1.726]}
+          - {after_s: 0.083, completion: 0.015, target: [-0.974, 1.284]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.444, 2.213]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.391, 2.078]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.653, 1.420]}
+          - {after_s: 0.066, completion: 0.000, target: [-1.377, 2.284]}
+          - {after_s: 0.233, completion: 0.137, target: [-0.551, 1.730]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.047, 1.473]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.491, 2.209]}
+          - {after_s: 0.066, completion: 0.102, target: [-0.635, 1.839]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.108, 1.575]}
+          - {after_s: 0.183, completion: 0.000, target: [-1.340, 1.652]}
+          - {after_s: 0.050, completion: 0.006, target: [-1.387, 1.667]}
+          - {after_s: 0.016, completion: 0.006, target: [-0.929, 1.811]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.680, 1.987]}
+          - {after_s: 0.066, completion: 0.063, target: [-1.063, 2.414]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.631, 2.284]}
+          - {after_s: 1.266, completion: 0.999, target: [-1.469, 2.631]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.413, 2.587]}
+          - {after_s: 0.100, completion: 0.020, target: [-1.439, 2.567]}
+          - {after_s: 0.133, completion: 0.163, target: [-1.566, 2.012]}
+          - {after_s: 0.283, completion: 0.000, target: [-1.638, 2.224]}
+          - {after_s: 0.183, completion: 0.009, target: [-1.411, 2.171]}
+          - {after_s: 0.016, completion: 0.021, target: [-1.616, 2.240]}
+          - {after_s: 0.033, completion: 0.049, target: [-1.269, 2.511]}
+          - {after_s: 0.350, completion: 0.000, target: [-1.319, 2.447]}
+          - {after_s: 0.233, completion: 0.646, target: [-1.515, 2.373]}
+          - {after_s: 0.100, completion: 0.000, target: [-1.268, 2.304]}
+          - {after_s: 0.133, completion: 0.000, target: [-1.304, 2.446]}
+      - start: [-1.304, 2.446]
+        target: [-1.099, 2.532]
+        timeout_s: 16.9
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [-0.079, 0.719]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.907, 2.406]}
+          - {after_s: 0.116, completion: 0.000, target: [-1.834, 2.555]}
+          - {after_s: 0.066, completion: 0.017, target: [-1.380, 2.445]}
+      - start: [-1.380, 2.445]
+        target: [2.024, -0.088]
         timeout_s: 39.3
         changes:
-          - {after_s: 0.033, completion: 0.000, target: [-0.617, -1.106]}
-          - {after_s: 0.100, completion: 0.000, target: [-1.389, -1.623]}
-          - {after_s: 0.233, completion: 0.001, target: [3.977, -2.589]}
-          - {after_s: 0.233, completion: 0.000, target: [-1.065, -1.727]}
-          - {after_s: 0.083, completion: 0.019, target: [1.384, 0.194]}
-          - {after_s: 0.133, completion: 0.000, target: [-1.230, -0.930]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.073, -2.109]}
-          - {after_s: 0.050, completion: 0.004, target: [-0.638, -0.159]}
-          - {after_s: 0.033, completion: 0.000, target: [3.811, -1.835]}
-          - {after_s: 0.083, completion: 0.003, target: [2.733, 2.328]}
-          - {after_s: 0.833, completion: 0.197, target: [-4.237, -1.527]}
-          - {after_s: 0.166, completion: 0.000, target: [-3.018, 1.308]}
-          - {after_s: 0.083, completion: 0.000, target: [2.304, 0.021]}
-          - {after_s: 0.033, completion: 0.028, target: [1.016, -0.587]}
-          - {after_s: 0.616, completion: 0.000, target: [1.680, 0.745]}
-          - {after_s: 0.033, completion: 0.030, target: [-4.232, -2.444]}
-          - {after_s: 0.083, completion: 0.000, target: [-2.796, 2.732]}
-          - {after_s: 0.050, completion: 0.000, target: [0.907, -0.051]}
-          - {after_s: 0.066, completion: 0.000, target: [1.549, 0.209]}
-          - {after_s: 0.116, completion: 0.141, target: [2.957, -1.869]}
-          - {after_s: 0.216, completion: 0.049, target: [1.663, 0.126]}
-          - {after_s: 0.166, completion: 0.682, target: [2.688, 1.028]}
-          - {after_s: 0.150, completion: 0.039, target: [0.390, -1.028]}
-          - {after_s: 0.050, completion: 0.000, target: [0.227, 2.151]}
-          - {after_s: 0.100, completion: 0.000, target: [2.050, -0.378]}
-          - {after_s: 0.033, completion: 0.014, target: [0.607, -1.014]}
-          - {after_s: 0.666, completion: 0.099, target: [2.056, 0.032]}
-          - {after_s: 0.433, completion: 0.000, target: [1.370, -0.717]}
-          - {after_s: 0.033, completion: 0.033, target: [2.132, 0.233]}
-          - {after_s: 0.116, completion: 0.000, target: [2.094, 1.237]}
-          - {after_s: 0.066, completion: 0.000, target: [1.554, 0.225]}
-          - {after_s: 0.050, completion: 0.008, target: [1.278, -0.398]}
-          - {after_s: 0.016, completion: 0.000, target: [1.622, -0.251]}
-          - {after_s: 0.116, completion: 0.181, target: [1.495, -1.954]}
-          - {after_s: 0.083, completion: 0.000, target: [1.939, -0.322]}
-          - {after_s: 0.050, completion: 0.048, target: [1.554, -0.186]}
-          - {after_s: 0.016, completion: 0.045, target: [2.598, -0.194]}
-          - {after_s: 0.050, completion: 0.020, target: [2.967, -1.583]}
-          - {after_s: 0.100, completion: 0.008, target: [2.358, -0.286]}
-          - {after_s: 0.683, completion: 0.960, target: [2.359, -0.981]}
-          - {after_s: 0.016, completion: 0.001, target: [1.690, 1.135]}
-          - {after_s: 0.066, completion: 0.000, target: [2.348, -0.076]}
-          - {after_s: 0.066, completion: 0.000, target: [1.483, -0.029]}
-          - {after_s: 0.050, completion: 0.000, target: [2.411, 0.138]}
-          - {after_s: 0.383, completion: 0.613, target: [1.828, 0.300]}
-          - {after_s: 0.016, completion: 0.010, target: [2.047, -1.405]}
-          - {after_s: 0.016, completion: 0.000, target: [1.479, -0.767]}
-          - {after_s: 0.233, completion: 0.000, target: [1.601, 1.414]}
-          - {after_s: 0.083, completion: 0.022, target: [-3.202, 0.222]}
-          - {after_s: 0.066, completion: 0.005, target: [0.146, -0.364]}
-          - {after_s: 0.116, completion: 0.028, target: [1.068, -1.494]}
-          - {after_s: 0.016, completion: 0.002, target: [1.712, 0.167]}
-          - {after_s: 0.083, completion: 0.143, target: [1.967, -0.596]}
-          - {after_s: 0.050, completion: 0.007, target: [-3.374, 2.660]}
-          - {after_s: 0.083, completion: 0.014, target: [2.403, 0.082]}
-          - {after_s: 0.033, completion: 0.000, target: [1.952, 0.140]}
-          - {after_s: 0.016, completion: 0.012, target: [-0.896, 2.112]}
-          - {after_s: 0.100, completion: 0.030, target: [-2.525, 0.643]}
-          - {after_s: 0.033, completion: 0.010, target: [1.838, 1.379]}
-          - {after_s: 0.033, completion: 0.001, target: [-4.213, 2.727]}
-          - {after_s: 0.066, completion: 0.014, target: [1.062, -0.186]}
-          - {after_s: 0.050, completion: 0.060, target: [2.434, 1.143]}
-          - {after_s: 0.100, completion: 0.000, target: [1.840, 0.495]}
-          - {after_s: 0.150, completion: 0.000, target: [-2.437, 2.114]}
-          - {after_s: 0.033, completion: 0.009, target: [0.783, 0.418]}
-          - {after_s: 0.016, completion: 0.038, target: [1.983, 0.374]}
-          - {after_s: 0.133, completion: 0.000, target: [1.079, 0.535]}
-          - {after_s: 0.033, completion: 0.040, target: [0.896, 0.902]}
-          - {after_s: 0.016, completion: 0.017, target: [-0.548, 1.459]}
-          - {after_s: 0.016, completion: 0.006, target: [1.038, -0.364]}
-          - {after_s: 0.050, completion: 0.000, target: [1.983, 0.749]}
-          - {after_s: 0.016, completion: 0.000, target: [0.559, -0.263]}
-          - {after_s: 0.350, completion: 0.098, target: [0.677, 0.287]}
-      - start: [0.677, 0.287]
-        target: [0.624, 0.410]
+          - {after_s: 0.016, completion: 0.000, target: [2.917, -2.337]}
+          - {after_s: 0.116, completion: 0.001, target: [3.016, 0.223]}
+          - {after_s: 0.083, completion: 0.005, target: [3.370, 1.647]}
+          - {after_s: 0.166, completion: 0.020, target: [1.964, -0.548]}
+          - {after_s: 0.100, completion: 0.022, target: [1.784, -0.660]}
+          - {after_s: 0.083, completion: 0.024, target: [2.930, 1.835]}
+          - {after_s: 0.366, completion: 0.152, target: [3.406, 1.547]}
+          - {after_s: 0.283, completion: 0.185, target: [-2.723, 0.077]}
+          - {after_s: 0.016, completion: 0.000, target: [1.909, -0.998]}
+          - {after_s: 0.300, completion: 0.144, target: [2.936, -0.766]}
+          - {after_s: 0.016, completion: 0.012, target: [-1.677, 1.776]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.157, -0.402]}
+          - {after_s: 0.033, completion: 0.000, target: [0.106, -0.448]}
+          - {after_s: 0.133, completion: 0.000, target: [0.120, -0.309]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.573, 1.880]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.425, 1.406]}
+          - {after_s: 0.066, completion: 0.000, target: [3.676, 2.578]}
+          - {after_s: 0.116, completion: 0.020, target: [4.108, 1.733]}
+          - {after_s: 0.200, completion: 0.108, target: [2.353, -1.026]}
+          - {after_s: 0.033, completion: 0.007, target: [0.438, 0.523]}
+          - {after_s: 0.150, completion: 0.000, target: [0.845, 0.163]}
+          - {after_s: 0.066, completion: 0.000, target: [1.261, 2.127]}
+          - {after_s: 0.016, completion: 0.000, target: [0.880, 0.809]}
+          - {after_s: 0.033, completion: 0.000, target: [1.207, 1.771]}
+          - {after_s: 0.050, completion: 0.000, target: [4.110, 2.172]}
+          - {after_s: 0.050, completion: 0.009, target: [1.366, 1.678]}
+          - {after_s: 0.150, completion: 0.000, target: [1.654, -0.088]}
+          - {after_s: 0.083, completion: 0.000, target: [2.083, 2.078]}
+          - {after_s: 0.050, completion: 0.000, target: [1.578, 0.330]}
+          - {after_s: 0.083, completion: 0.000, target: [2.662, 2.313]}
+          - {after_s: 0.016, completion: 0.000, target: [3.556, 2.252]}
+          - {after_s: 0.050, completion: 0.000, target: [3.246, -0.691]}
+          - {after_s: 0.016, completion: 0.001, target: [2.055, 1.867]}
+          - {after_s: 0.066, completion: 0.005, target: [2.819, -0.628]}
+          - {after_s: 0.083, completion: 0.000, target: [2.080, 1.804]}
+          - {after_s: 0.083, completion: 0.012, target: [3.949, 1.841]}
+          - {after_s: 0.033, completion: 0.000, target: [2.536, -0.410]}
+          - {after_s: 0.733, completion: 0.436, target: [2.658, 1.590]}
+          - {after_s: 0.083, completion: 0.000, target: [1.807, 1.081]}
+          - {after_s: 0.050, completion: 0.000, target: [3.269, -0.883]}
+          - {after_s: 0.016, completion: 0.017, target: [1.578, -0.329]}
+          - {after_s: 0.016, completion: 0.014, target: [1.647, -0.447]}
+          - {after_s: 0.033, completion: 0.032, target: [1.906, -0.817]}
+          - {after_s: 0.216, completion: 0.305, target: [2.970, 0.538]}
+          - {after_s: 0.050, completion: 0.000, target: [1.735, 0.324]}
+          - {after_s: 0.016, completion: 0.000, target: [1.768, -1.208]}
+          - {after_s: 0.050, completion: 0.088, target: [3.221, -0.825]}
+          - {after_s: 0.033, completion: 0.000, target: [1.872, 0.222]}
+          - {after_s: 0.166, completion: 0.000, target: [2.946, -0.420]}
+          - {after_s: 0.033, completion: 0.000, target: [1.574, -0.112]}
+          - {after_s: 0.033, completion: 0.000, target: [2.545, -0.120]}
+          - {after_s: 0.116, completion: 0.000, target: [2.687, -1.326]}
+          - {after_s: 0.216, completion: 0.000, target: [1.108, -1.309]}
+          - {after_s: 0.083, completion: 0.034, target: [1.112, -0.713]}
+          - {after_s: 0.066, completion: 0.000, target: [1.375, -1.712]}
+          - {after_s: 0.016, completion: 0.013, target: [1.133, -1.428]}
+          - {after_s: 0.116, completion: 0.092, target: [1.034, -1.061]}
+          - {after_s: 0.033, completion: 0.026, target: [1.018, -1.062]}
+          - {after_s: 0.033, completion: 0.030, target: [2.159, -1.682]}
+          - {after_s: 0.083, completion: 0.000, target: [1.569, -0.568]}
+          - {after_s: 0.016, completion: 0.000, target: [1.346, -0.690]}
+          - {after_s: 0.050, completion: 0.000, target: [1.035, -1.498]}
+          - {after_s: 0.033, completion: 0.047, target: [1.205, -1.721]}
+          - {after_s: 0.100, completion: 0.122, target: [0.911, -1.282]}
+          - {after_s: 0.083, completion: 0.113, target: [1.819, -0.957]}
+          - {after_s: 0.066, completion: 0.000, target: [0.914, -1.041]}
+          - {after_s: 0.200, completion: 0.156, target: [0.637, -1.501]}
+          - {after_s: 0.016, completion: 0.026, target: [0.765, -1.057]}
+          - {after_s: 0.133, completion: 0.198, target: [1.397, -0.987]}
+          - {after_s: 0.066, completion: 0.000, target: [1.510, -1.380]}
+          - {after_s: 0.050, completion: 0.000, target: [0.428, -1.315]}
+          - {after_s: 0.216, completion: 0.285, target: [0.835, -1.705]}
+          - {after_s: 0.083, completion: 0.000, target: [0.975, -0.779]}
+          - {after_s: 0.033, completion: 0.000, target: [0.651, -0.716]}
+          - {after_s: 0.033, completion: 0.000, target: [0.753, -1.612]}
+          - {after_s: 0.033, completion: 0.000, target: [0.591, -0.771]}
+          - {after_s: 0.050, completion: 0.003, target: [0.359, -1.555]}
+          - {after_s: 0.033, completion: 0.024, target: [0.287, -1.498]}
+          - {after_s: 0.100, completion: 0.075, target: [0.274, -1.520]}
+          - {after_s: 0.216, completion: 0.324, target: [0.007, -1.161]}
+          - {after_s: 0.033, completion: 0.026, target: [0.332, -1.624]}
+          - {after_s: 0.150, completion: 0.351, target: [0.558, -1.238]}
+          - {after_s: 0.016, completion: 0.000, target: [0.416, -1.143]}
+          - {after_s: 0.100, completion: 0.000, target: [0.455, -1.771]}
+          - {after_s: 0.033, completion: 0.059, target: [0.444, -1.787]}
+          - {after_s: 0.016, completion: 0.029, target: [0.298, -1.859]}
+          - {after_s: 0.116, completion: 0.250, target: [0.059, -1.853]}
+          - {after_s: 0.033, completion: 0.050, target: [0.093, -1.438]}
+          - {after_s: 0.033, completion: 0.000, target: [0.520, -1.557]}
+          - {after_s: 0.016, completion: 0.000, target: [0.190, -1.947]}
+          - {after_s: 0.100, completion: 0.310, target: [0.476, -1.647]}
+          - {after_s: 0.200, completion: 0.000, target: [0.437, -2.088]}
+          - {after_s: 0.150, completion: 0.158, target: [0.251, -1.752]}
+          - {after_s: 0.033, completion: 0.000, target: [0.328, -2.105]}
+          - {after_s: 0.083, completion: 0.355, target: [0.355, -2.103]}
+      - start: [0.355, -2.103]
+        target: [0.376, -2.100]
+        timeout_s: 8.1
+        changes:
+          - {after_s: 0.033, completion: 0.000, target: [0.359, -2.102]}
+      - start: [0.359, -2.102]
+        target: [0.378, -2.138]
+        timeout_s: 15.5
+        changes:
+          - {after_s: 0.100, completion: 0.020, target: [1.974, -1.147]}
+          - {after_s: 0.033, completion: 0.000, target: [1.875, -1.299]}
+          - {after_s: 0.083, completion: 0.001, target: [-0.392, -2.465]}
+          - {after_s: 0.033, completion: 0.000, target: [0.071, -1.661]}
+          - {after_s: 0.083, completion: 0.000, target: [0.746, -1.987]}
+          - {after_s: 0.066, completion: 0.041, target: [0.630, -2.423]}
+          - {after_s: 0.050, completion: 0.003, target: [0.615, -2.004]}
+          - {after_s: 0.033, completion: 0.055, target: [0.517, -2.111]}
+      - start: [0.517, -2.111]
+        target: [-2.724, -1.556]
+        timeout_s: 28.8
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [-2.045, 1.378]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.713, -0.125]}
+          - {after_s: 0.083, completion: 0.001, target: [-1.262, -0.117]}
+          - {after_s: 0.066, completion: 0.005, target: [0.329, 0.239]}
+          - {after_s: 0.016, completion: 0.002, target: [-1.568, -1.330]}
+          - {after_s: 0.066, completion: 0.013, target: [-1.077, -1.428]}
+          - {after_s: 0.033, completion: 0.011, target: [2.008, -2.594]}
+          - {after_s: 0.400, completion: 0.000, target: [1.557, -0.946]}
+          - {after_s: 0.066, completion: 0.011, target: [1.858, -1.754]}
+          - {after_s: 0.050, completion: 0.015, target: [-0.909, -1.282]}
+          - {after_s: 0.033, completion: 0.000, target: [0.067, -0.945]}
+          - {after_s: 0.033, completion: 0.000, target: [1.130, -2.637]}
+          - {after_s: 0.133, completion: 0.035, target: [-0.002, -1.441]}
+          - {after_s: 0.066, completion: 0.000, target: [1.020, -2.378]}
+          - {after_s: 0.100, completion: 0.066, target: [0.310, -2.415]}
+          - {after_s: 0.016, completion: 0.000, target: [0.112, -2.201]}
+          - {after_s: 0.450, completion: 0.000, target: [0.526, -1.574]}
+          - {after_s: 1.450, completion: 1.000, target: [0.107, -1.422]}
+          - {after_s: 0.083, completion: 0.000, target: [0.692, -1.974]}
+          - {after_s: 0.050, completion: 0.000, target: [0.433, -1.251]}
+          - {after_s: 0.033, completion: 0.015, target: [0.760, -1.724]}
+          - {after_s: 0.716, completion: 0.994, target: [0.951, -1.839]}
+          - {after_s: 0.033, completion: 0.022, target: [0.769, -1.729]}
+      - start: [0.769, -1.729]
+        target: [0.127, -1.398]
+        timeout_s: 21.3
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [-0.987, 0.985]}
+          - {after_s: 0.050, completion: 0.000, target: [2.107, 0.041]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.182, -0.718]}
+          - {after_s: 0.250, completion: 0.038, target: [-1.263, -1.917]}
+          - {after_s: 0.200, completion: 0.074, target: [2.179, -2.497]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.527, -0.774]}
+          - {after_s: 0.016, completion: 0.014, target: [-0.257, -1.030]}
+          - {after_s: 0.050, completion: 0.063, target: [-0.189, -1.648]}
+          - {after_s: 0.300, completion: 0.580, target: [0.331, -1.945]}
+          - {after_s: 0.116, completion: 0.000, target: [-0.005, -1.198]}
+          - {after_s: 0.300, completion: 0.000, target: [-0.050, -1.841]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.192, -1.347]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.363, -1.613]}
+      - start: [-0.363, -1.613]
+        target: [0.017, -2.103]
+        timeout_s: 28.8
+        changes:
+          - {after_s: 0.050, completion: 0.000, target: [2.293, 2.749]}
+          - {after_s: 0.116, completion: 0.000, target: [-3.127, 2.309]}
+          - {after_s: 0.150, completion: 0.001, target: [0.427, -1.651]}
+          - {after_s: 0.016, completion: 0.001, target: [-0.846, -1.918]}
+          - {after_s: 0.250, completion: 0.000, target: [-0.429, -1.498]}
+      - start: [-0.429, -1.498]
+        target: [-0.205, 0.688]
+        timeout_s: 16.8
+        changes:
+          - {after_s: 0.033, completion: 0.000, target: [-0.429, -1.494]}
+      - start: [-0.429, -1.494]
+        target: [-0.369, -1.354]
+        timeout_s: 8.9
+        changes:
+          - {after_s: 0.300, completion: 0.498, target: [-0.365, -1.345]}
+      - start: [-0.365, -1.345]
+        target: [-1.371, -2.019]
+        timeout_s: 39.0
+        changes:
+          - {after_s: 0.683, completion: 0.458, target: [3.918, 2.712]}
+          - {after_s: 0.033, completion: 0.000, target: [1.229, -2.038]}
+          - {after_s: 0.033, completion: 0.000, target: [1.090, -2.400]}
+          - {after_s: 0.050, completion: 0.000, target: [0.761, -1.181]}
+          - {after_s: 0.150, completion: 0.000, target: [-2.768, -1.877]}
+          - {after_s: 0.066, completion: 0.035, target: [-0.443, -1.588]}
+          - {after_s: 0.066, completion: 0.000, target: [-1.200, -1.473]}
+          - {after_s: 0.083, completion: 0.000, target: [-1.050, -1.785]}
+          - {after_s: 0.100, completion: 0.000, target: [-1.368, -2.466]}
+          - {after_s: 0.033, completion: 0.013, target: [-1.782, -2.160]}
+          - {after_s: 0.033, completion: 0.047, target: [-1.551, -2.425]}
+          - {after_s: 0.050, completion: 0.042, target: [-1.730, -1.997]}
+          - {after_s: 0.050, completion: 0.047, target: [-1.677, -2.014]}
+          - {after_s: 0.066, completion: 0.045, target: [-1.618, -2.166]}
+      - start: [-1.618, -2.166]
+        target: [-1.982, -1.346]
+        timeout_s: 18.7
+        changes:
+          - {after_s: 0.033, completion: 0.000, target: [-1.220, 0.482]}
+          - {after_s: 0.050, completion: 0.000, target: [0.460, -0.979]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.618, -2.138]}
+      - start: [-1.618, -2.138]
+        target: [-1.668, -2.077]
+        timeout_s: 19.4
+        changes:
+          - {after_s: 0.083, completion: 0.000, target: [0.436, -0.247]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.865, -1.427]}
+          - {after_s: 0.116, completion: 0.017, target: [-0.378, -2.363]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.624, -1.678]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.231, -1.156]}
+          - {after_s: 0.033, completion: 0.015, target: [-1.007, -1.810]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.701, -1.982]}
+      - start: [-1.701, -1.982]
+        target: [-2.134, -1.712]
+        timeout_s: 11.8
+        changes:
+          - {after_s: 0.050, completion: 0.000, target: [-1.187, -1.202]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.710, -1.970]}
+      - start: [-1.710, -1.970]
+        target: [-1.714, -1.630]
+        timeout_s: 14.2
+        changes:
+          - {after_s: 0.116, completion: 0.007, target: [-2.423, -0.518]}
+          - {after_s: 0.066, completion: 0.008, target: [-2.133, -1.137]}
+          - {after_s: 0.033, completion: 0.012, target: [-2.246, -1.733]}
+          - {after_s: 0.033, completion: 0.013, target: [-1.516, -2.276]}
+          - {after_s: 0.100, completion: 0.000, target: [-1.753, -1.812]}
+      - start: [-1.753, -1.812]
+        target: [-1.803, -1.902]
+        timeout_s: 30.0
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [-4.228, 2.749]}
+          - {after_s: 0.016, completion: 0.000, target: [0.250, 2.283]}
+          - {after_s: 0.066, completion: 0.000, target: [-2.716, 2.594]}
+          - {after_s: 1.533, completion: 0.674, target: [0.665, 1.057]}
+          - {after_s: 0.066, completion: 0.000, target: [-3.154, -1.378]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.580, -0.146]}
+          - {after_s: 0.116, completion: 0.000, target: [-1.374, 2.515]}
+          - {after_s: 0.066, completion: 0.042, target: [-2.628, 0.646]}
+          - {after_s: 0.483, completion: 0.000, target: [-3.824, 2.632]}
+          - {after_s: 0.033, completion: 0.006, target: [-1.648, 2.321]}
+          - {after_s: 0.216, completion: 0.000, target: [-3.218, 1.938]}
+          - {after_s: 0.016, completion: 0.000, target: [-3.426, 2.492]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.174, 2.296]}
+          - {after_s: 0.066, completion: 0.000, target: [-2.955, 2.171]}
+          - {after_s: 0.200, completion: 0.000, target: [-2.123, 2.380]}
+          - {after_s: 0.050, completion: 0.018, target: [-2.944, 2.270]}
+          - {after_s: 0.033, completion: 0.022, target: [-3.019, 2.317]}
+          - {after_s: 0.033, completion: 0.020, target: [-2.096, 2.522]}
+          - {after_s: 0.100, completion: 0.037, target: [-3.058, 2.324]}
+          - {after_s: 0.050, completion: 0.030, target: [-2.251, 2.297]}
+          - {after_s: 0.016, completion: 0.018, target: [-2.240, 2.545]}
+          - {after_s: 0.066, completion: 0.049, target: [-2.994, 2.714]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.995, 2.555]}
+          - {after_s: 0.083, completion: 0.000, target: [-2.234, 2.568]}
+          - {after_s: 0.550, completion: 0.660, target: [-2.215, 2.582]}
+      - start: [-2.215, 2.582]
+        target: [-2.797, 2.679]
+        timeout_s: 19.0
+        changes:
+          - {after_s: 0.083, completion: 0.000, target: [-1.861, -0.321]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.263, 0.221]}
+          - {after_s: 0.066, completion: 0.000, target: [-4.186, 1.341]}
+          - {after_s: 0.033, completion: 0.003, target: [-0.736, 1.803]}
+          - {after_s: 0.216, completion: 0.000, target: [-1.949, 1.164]}
+          - {after_s: 0.733, completion: 0.691, target: [-1.905, 0.270]}
+          - {after_s: 0.100, completion: 0.113, target: [-2.991, 0.845]}
+          - {after_s: 0.050, completion: 0.024, target: [-0.859, 1.626]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.682, 0.521]}
+          - {after_s: 0.033, completion: 0.035, target: [-2.597, 1.275]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.053, 0.626]}
+          - {after_s: 0.283, completion: 0.690, target: [-1.735, 1.158]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.848, 1.201]}
+          - {after_s: 0.266, completion: 0.000, target: [-1.958, 0.818]}
+          - {after_s: 0.183, completion: 0.000, target: [-2.205, 0.671]}
+          - {after_s: 0.266, completion: 0.079, target: [-2.119, 0.718]}
+      - start: [-2.119, 0.718]
+        target: [-3.035, 1.883]
+        timeout_s: 16.2
+        changes:
+          - {after_s: 0.033, completion: 0.000, target: [-3.053, -0.845]}
+          - {after_s: 0.033, completion: 0.000, target: [-3.272, -0.660]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.670, 2.100]}
+          - {after_s: 0.016, completion: 0.001, target: [-1.044, 1.649]}
+          - {after_s: 0.083, completion: 0.000, target: [-2.471, -0.643]}
+          - {after_s: 0.033, completion: 0.001, target: [-0.916, 0.634]}
+          - {after_s: 0.083, completion: 0.000, target: [-3.203, 0.471]}
+          - {after_s: 0.150, completion: 0.000, target: [-1.298, 0.745]}
+          - {after_s: 0.200, completion: 0.000, target: [-1.493, 0.290]}
+          - {after_s: 0.133, completion: 0.060, target: [-1.943, 0.637]}
+      - start: [-1.943, 0.637]
+        target: [3.773, 1.827]
+        timeout_s: 31.4
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [-1.942, 0.637]}
+      - start: [-1.942, 0.637]
+        target: [-2.417, 0.530]
+        timeout_s: 35.1
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [3.932, -2.400]}
+          - {after_s: 0.016, completion: 0.000, target: [4.145, -1.523]}
+          - {after_s: 0.050, completion: 0.000, target: [3.896, 2.312]}
+          - {after_s: 0.316, completion: 0.019, target: [0.603, -0.248]}
+          - {after_s: 0.033, completion: 0.010, target: [-0.891, -1.207]}
+          - {after_s: 0.250, completion: 0.052, target: [0.171, 1.740]}
+          - {after_s: 0.333, completion: 0.131, target: [0.712, 0.218]}
+          - {after_s: 0.050, completion: 0.038, target: [0.584, -0.250]}
+          - {after_s: 0.933, completion: 0.917, target: [-1.150, -0.815]}
+          - {after_s: 0.150, completion: 0.000, target: [-0.223, -1.853]}
+          - {after_s: 0.016, completion: 0.006, target: [2.188, 0.403]}
+          - {after_s: 0.016, completion: 0.000, target: [1.488, -1.685]}
+          - {after_s: 0.066, completion: 0.041, target: [-0.824, -0.532]}
+          - {after_s: 0.083, completion: 0.000, target: [-0.627, -1.096]}
+          - {after_s: 0.183, completion: 0.039, target: [-0.719, -0.656]}
+          - {after_s: 0.016, completion: 0.002, target: [-0.026, -1.883]}
+          - {after_s: 0.050, completion: 0.037, target: [1.282, 0.522]}
+          - {after_s: 0.100, completion: 0.000, target: [-0.241, 0.183]}
+          - {after_s: 0.066, completion: 0.000, target: [0.248, 0.350]}
+          - {after_s: 0.016, completion: 0.000, target: [1.792, -0.449]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.440, -0.298]}
+          - {after_s: 0.033, completion: 0.001, target: [0.291, -2.118]}
+          - {after_s: 0.283, completion: 0.193, target: [0.237, -0.085]}
+          - {after_s: 0.083, completion: 0.000, target: [0.043, -0.231]}
+          - {after_s: 0.083, completion: 0.000, target: [-0.320, -2.256]}
+          - {after_s: 0.033, completion: 0.031, target: [1.131, -1.335]}
+          - {after_s: 0.100, completion: 0.000, target: [1.003, -1.805]}
+          - {after_s: 0.083, completion: 0.000, target: [0.808, -1.079]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.212, -1.855]}
+          - {after_s: 0.150, completion: 0.090, target: [-0.246, -1.874]}
+          - {after_s: 0.083, completion: 0.073, target: [0.414, -1.289]}
+          - {after_s: 0.116, completion: 0.000, target: [-0.217, -1.543]}
+          - {after_s: 0.066, completion: 0.025, target: [0.146, -2.318]}
+          - {after_s: 0.033, completion: 0.019, target: [0.503, -2.103]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.134, -1.744]}
+          - {after_s: 0.100, completion: 0.132, target: [0.006, -2.004]}
+          - {after_s: 0.016, completion: 0.042, target: [-0.043, -1.882]}
+      - start: [-0.043, -1.882]
+        target: [-0.070, -2.076]
+        timeout_s: 32.3
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [3.542, 2.579]}
+          - {after_s: 0.033, completion: 0.000, target: [-3.552, 2.349]}
+          - {after_s: 0.050, completion: 0.000, target: [-3.144, 1.060]}
+          - {after_s: 0.266, completion: 0.019, target: [-1.375, 1.489]}
+          - {after_s: 0.116, completion: 0.027, target: [0.956, 1.155]}
+          - {after_s: 0.033, completion: 0.006, target: [-2.561, -0.991]}
+          - {after_s: 0.066, completion: 0.025, target: [-0.903, 0.566]}
+          - {after_s: 0.066, completion: 0.036, target: [-2.490, -1.104]}
+          - {after_s: 0.066, completion: 0.030, target: [0.417, 0.613]}
+          - {after_s: 0.016, completion: 0.007, target: [1.024, 0.133]}
+          - {after_s: 0.016, completion: 0.003, target: [1.307, -2.276]}
+          - {after_s: 0.066, completion: 0.000, target: [1.236, -1.883]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.640, 0.353]}
+          - {after_s: 0.033, completion: 0.024, target: [1.096, -1.771]}
+          - {after_s: 0.033, completion: 0.000, target: [1.106, -1.376]}
+          - {after_s: 0.016, completion: 0.000, target: [0.334, 0.085]}
+          - {after_s: 0.083, completion: 0.031, target: [-2.063, -1.634]}
+          - {after_s: 0.166, completion: 0.000, target: [0.244, -1.848]}
+          - {after_s: 0.116, completion: 0.000, target: [-0.683, 0.380]}
+          - {after_s: 0.050, completion: 0.028, target: [-1.012, 0.312]}
+          - {after_s: 0.066, completion: 0.041, target: [0.123, -1.245]}
+          - {after_s: 0.016, completion: 0.000, target: [0.069, -1.143]}
+          - {after_s: 0.100, completion: 0.000, target: [-1.606, -0.329]}
+          - {after_s: 0.033, completion: 0.021, target: [-0.155, -0.117]}
+          - {after_s: 0.016, completion: 0.006, target: [-1.361, -0.905]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.263, -0.711]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.051, -0.155]}
+          - {after_s: 0.200, completion: 0.305, target: [-0.542, -0.212]}
+          - {after_s: 0.033, completion: 0.014, target: [-0.938, -0.810]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.542, -0.260]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.293, -0.412]}
+          - {after_s: 0.116, completion: 0.012, target: [-1.204, 0.067]}
+          - {after_s: 0.050, completion: 0.103, target: [-0.688, -0.356]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.789, -0.419]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.984, 0.163]}
+          - {after_s: 0.033, completion: 0.046, target: [-0.811, -0.234]}
+          - {after_s: 0.183, completion: 0.000, target: [-1.089, -0.293]}
+          - {after_s: 0.300, completion: 0.118, target: [-0.915, 0.110]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.071, -0.219]}
+      - start: [-1.071, -0.219]
+        target: [-1.067, -0.313]
+        timeout_s: 8.4
+        changes:
+          - {after_s: 0.050, completion: 0.000, target: [-1.071, -0.228]}
+      - start: [-1.071, -0.228]
+        target: [0.124, -1.281]
+        timeout_s: 39.9
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [4.137, 2.673]}
+          - {after_s: 0.050, completion: 0.000, target: [4.218, 2.249]}
+          - {after_s: 0.050, completion: 0.000, target: [4.192, -2.696]}
+          - {after_s: 0.216, completion: 0.013, target: [2.766, 2.671]}
+          - {after_s: 0.066, completion: 0.007, target: [3.246, 1.119]}
+          - {after_s: 0.216, completion: 0.050, target: [1.932, 2.646]}
+          - {after_s: 0.033, completion: 0.009, target: [3.018, 0.026]}
+          - {after_s: 0.100, completion: 0.042, target: [3.000, -0.365]}
+          - {after_s: 0.066, completion: 0.033, target: [-2.331, 2.550]}
+          - {after_s: 0.016, completion: 0.000, target: [2.848, -0.962]}
+          - {after_s: 0.333, completion: 0.212, target: [2.845, 2.000]}
+          - {after_s: 0.033, completion: 0.016, target: [-1.226, 2.518]}
+          - {after_s: 0.050, completion: 0.000, target: [-2.422, 0.715]}
+          - {after_s: 0.100, completion: 0.000, target: [-1.995, -0.941]}
+          - {after_s: 0.216, completion: 0.000, target: [3.575, -2.098]}
+          - {after_s: 0.033, completion: 0.018, target: [3.490, 1.260]}
+          - {after_s: 0.116, completion: 0.044, target: [-0.421, -2.157]}
+          - {after_s: 0.416, completion: 0.000, target: [0.246, -2.284]}
+          - {after_s: 0.616, completion: 0.159, target: [0.008, 0.598]}
+          - {after_s: 0.400, completion: 0.031, target: [3.267, 0.334]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.899, -1.378]}
+          - {after_s: 0.050, completion: 0.030, target: [1.708, 0.897]}
+          - {after_s: 0.033, completion: 0.000, target: [2.642, 0.154]}
+          - {after_s: 0.016, completion: 0.000, target: [3.321, -1.629]}
+          - {after_s: 0.016, completion: 0.000, target: [2.638, 0.040]}
+          - {after_s: 0.366, completion: 0.000, target: [1.189, 0.608]}
+          - {after_s: 0.016, completion: 0.003, target: [2.094, 0.183]}
+          - {after_s: 0.100, completion: 0.008, target: [2.763, -1.439]}
+          - {after_s: 0.016, completion: 0.000, target: [0.844, 0.652]}
+          - {after_s: 0.050, completion: 0.018, target: [-0.891, -0.438]}
+          - {after_s: 0.366, completion: 0.134, target: [0.844, 0.972]}
+          - {after_s: 0.283, completion: 0.136, target: [2.211, -0.789]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.805, -1.761]}
+          - {after_s: 0.033, completion: 0.000, target: [1.177, -1.961]}
+          - {after_s: 0.050, completion: 0.000, target: [0.549, 1.192]}
+          - {after_s: 0.083, completion: 0.064, target: [1.452, 0.615]}
+          - {after_s: 0.033, completion: 0.011, target: [-1.107, 0.102]}
+          - {after_s: 0.050, completion: 0.022, target: [-0.950, -0.880]}
+          - {after_s: 0.283, completion: 0.000, target: [-0.425, -1.085]}
+          - {after_s: 0.233, completion: 0.000, target: [-1.151, -0.160]}
+          - {after_s: 0.033, completion: 0.018, target: [0.659, -0.663]}
+          - {after_s: 0.033, completion: 0.000, target: [0.969, 0.560]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.187, 1.311]}
+          - {after_s: 0.100, completion: 0.000, target: [-0.590, 1.197]}
+          - {after_s: 0.016, completion: 0.004, target: [0.728, 0.111]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.289, 1.219]}
+          - {after_s: 0.016, completion: 0.003, target: [0.316, -0.441]}
+          - {after_s: 0.083, completion: 0.000, target: [-1.043, 0.214]}
+          - {after_s: 0.033, completion: 0.018, target: [0.192, -0.291]}
+          - {after_s: 0.033, completion: 0.000, target: [0.063, -0.360]}
+          - {after_s: 0.333, completion: 0.054, target: [-0.798, -0.381]}
+          - {after_s: 0.066, completion: 0.036, target: [-0.070, -0.468]}
+          - {after_s: 0.016, completion: 0.020, target: [-0.492, 0.842]}
+          - {after_s: 0.333, completion: 0.000, target: [-0.571, -0.653]}
+          - {after_s: 1.933, completion: 1.000, target: [-0.035, -0.250]}
+          - {after_s: 0.083, completion: 0.000, target: [-0.015, -0.824]}
+          - {after_s: 0.033, completion: 0.003, target: [-0.258, -1.103]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.523, -1.156]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.051, -0.574]}
+          - {after_s: 0.066, completion: 0.043, target: [-0.600, -0.146]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.366, -1.074]}
+          - {after_s: 0.050, completion: 0.020, target: [-0.630, -0.261]}
+          - {after_s: 0.083, completion: 0.000, target: [-0.558, -1.010]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.088, -0.546]}
+          - {after_s: 0.066, completion: 0.066, target: [-0.503, -0.991]}
+          - {after_s: 0.150, completion: 0.000, target: [-0.129, -0.401]}
+          - {after_s: 0.050, completion: 0.012, target: [-0.034, -0.720]}
+          - {after_s: 0.050, completion: 0.045, target: [-0.448, -0.393]}
+          - {after_s: 0.183, completion: 0.000, target: [-0.432, -0.439]}
+          - {after_s: 0.166, completion: 0.101, target: [-0.445, -0.859]}
+          - {after_s: 0.100, completion: 0.000, target: [-0.343, -0.858]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.097, -0.716]}
+          - {after_s: 0.216, completion: 0.000, target: [-0.589, -0.557]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.447, -0.428]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.299, -0.403]}
+          - {after_s: 0.350, completion: 0.506, target: [-0.339, -0.599]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.296, -0.394]}
+      - start: [-0.296, -0.394]
+        target: [-0.264, -0.530]
         timeout_s: 46.2
         changes:
-          - {after_s: 0.133, completion: 0.037, target: [0.895, 0.253]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.908, 0.269]}
-          - {after_s: 0.016, completion: 0.001, target: [0.358, 0.151]}
-          - {after_s: 0.066, completion: 0.000, target: [0.406, -0.571]}
-          - {after_s: 0.033, completion: 0.000, target: [2.507, 1.292]}
-          - {after_s: 0.016, completion: 0.000, target: [0.627, -0.209]}
-          - {after_s: 0.200, completion: 0.000, target: [0.412, 0.045]}
-          - {after_s: 0.716, completion: 0.996, target: [-1.718, -0.269]}
-          - {after_s: 0.050, completion: 0.001, target: [0.743, 1.065]}
-          - {after_s: 0.083, completion: 0.000, target: [0.482, 1.487]}
-          - {after_s: 0.300, completion: 0.095, target: [2.612, 1.921]}
-          - {after_s: 0.016, completion: 0.003, target: [0.403, 0.127]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.583, -0.062]}
-          - {after_s: 1.083, completion: 0.686, target: [-1.507, -0.060]}
-          - {after_s: 0.100, completion: 0.088, target: [-0.673, 1.021]}
-          - {after_s: 0.683, completion: 0.000, target: [-1.524, -0.400]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.979, -0.430]}
-          - {after_s: 0.050, completion: 0.000, target: [3.179, 2.709]}
-          - {after_s: 0.116, completion: 0.006, target: [-2.096, -0.098]}
-          - {after_s: 0.533, completion: 0.081, target: [1.874, -0.649]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.180, -0.110]}
-          - {after_s: 0.116, completion: 0.000, target: [-0.896, 2.382]}
-          - {after_s: 0.066, completion: 0.000, target: [-2.807, -1.487]}
-          - {after_s: 0.366, completion: 0.147, target: [-0.888, -1.445]}
-          - {after_s: 0.050, completion: 0.012, target: [-0.214, -0.381]}
-          - {after_s: 0.166, completion: 0.000, target: [-1.585, -0.364]}
-          - {after_s: 0.083, completion: 0.014, target: [-1.183, -0.930]}
-          - {after_s: 0.166, completion: 0.079, target: [-1.250, 2.267]}
-          - {after_s: 0.116, completion: 0.000, target: [1.707, 0.382]}
-          - {after_s: 0.016, completion: 0.000, target: [-2.417, -0.649]}
-          - {after_s: 0.150, completion: 0.000, target: [-0.570, -0.971]}
-          - {after_s: 0.416, completion: 0.129, target: [-2.399, 1.532]}
-          - {after_s: 0.033, completion: 0.000, target: [-2.219, -0.705]}
-          - {after_s: 0.066, completion: 0.000, target: [-1.575, -0.230]}
-          - {after_s: 0.116, completion: 0.000, target: [-0.264, 0.445]}
-          - {after_s: 0.050, completion: 0.013, target: [-0.098, 0.109]}
-          - {after_s: 0.033, completion: 0.012, target: [-0.529, 0.574]}
-          - {after_s: 0.016, completion: 0.005, target: [-2.176, -1.910]}
-          - {after_s: 0.466, completion: 0.000, target: [4.058, 1.334]}
-          - {after_s: 0.133, completion: 0.000, target: [-0.286, -1.309]}
-          - {after_s: 0.016, completion: 0.002, target: [-0.940, -1.231]}
-          - {after_s: 2.616, completion: 1.000, target: [-3.114, -0.532]}
-          - {after_s: 0.050, completion: 0.000, target: [-1.579, -0.413]}
-          - {after_s: 0.100, completion: 0.006, target: [-0.499, -1.236]}
-          - {after_s: 0.050, completion: 0.000, target: [-0.564, -2.076]}
-          - {after_s: 0.133, completion: 0.000, target: [-0.987, -1.217]}
-          - {after_s: 0.300, completion: 0.983, target: [-0.353, -2.132]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.418, -1.405]}
-          - {after_s: 0.083, completion: 0.000, target: [2.138, -1.082]}
-          - {after_s: 0.100, completion: 0.000, target: [-0.798, 0.992]}
-          - {after_s: 0.050, completion: 0.000, target: [-1.831, -1.383]}
-          - {after_s: 0.050, completion: 0.000, target: [-3.905, -2.421]}
-          - {after_s: 0.183, completion: 0.006, target: [-1.939, -1.393]}
-          - {after_s: 0.100, completion: 0.054, target: [-1.200, -2.119]}
-          - {after_s: 0.183, completion: 0.078, target: [-2.445, -1.836]}
-          - {after_s: 0.150, completion: 0.103, target: [0.374, -1.581]}
-          - {after_s: 0.050, completion: 0.000, target: [-0.358, -1.912]}
-          - {after_s: 0.133, completion: 0.000, target: [-0.651, -1.236]}
-          - {after_s: 0.016, completion: 0.000, target: [-3.514, 2.306]}
-          - {after_s: 0.016, completion: 0.000, target: [-2.710, -0.614]}
-          - {after_s: 0.116, completion: 0.000, target: [3.754, -1.690]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.135, -1.235]}
-          - {after_s: 0.100, completion: 0.000, target: [0.376, -2.003]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.700, -1.902]}
-          - {after_s: 0.016, completion: 0.033, target: [-1.533, -1.773]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.720, -1.770]}
-      - start: [-1.720, -1.770]
-        target: [0.210, -2.351]
-        timeout_s: 44.3
+          - {after_s: 0.116, completion: 0.018, target: [3.988, 2.414]}
+          - {after_s: 0.050, completion: 0.000, target: [4.199, 1.885]}
+          - {after_s: 0.033, completion: 0.000, target: [-4.146, 2.666]}
+          - {after_s: 0.116, completion: 0.000, target: [4.023, 1.908]}
+          - {after_s: 0.433, completion: 0.041, target: [3.741, 2.607]}
+          - {after_s: 0.100, completion: 0.025, target: [-3.962, -2.679]}
+          - {after_s: 0.016, completion: 0.000, target: [-3.835, 1.825]}
+          - {after_s: 0.050, completion: 0.000, target: [-3.406, 2.189]}
+          - {after_s: 0.016, completion: 0.000, target: [-3.063, 2.581]}
+          - {after_s: 0.033, completion: 0.000, target: [3.217, 2.718]}
+          - {after_s: 0.166, completion: 0.058, target: [-2.592, -2.648]}
+          - {after_s: 0.033, completion: 0.000, target: [3.800, -1.901]}
+          - {after_s: 0.133, completion: 0.019, target: [-2.619, -1.805]}
+          - {after_s: 0.383, completion: 0.000, target: [-1.544, -2.310]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.566, 0.955]}
+          - {after_s: 0.250, completion: 0.000, target: [4.239, -1.296]}
+          - {after_s: 0.050, completion: 0.000, target: [3.538, 2.330]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.977, 0.312]}
+          - {after_s: 0.016, completion: 0.002, target: [3.225, 2.158]}
+          - {after_s: 1.016, completion: 0.468, target: [1.776, -1.253]}
+          - {after_s: 0.183, completion: 0.000, target: [0.295, 0.177]}
+          - {after_s: 0.116, completion: 0.000, target: [1.552, -0.384]}
+          - {after_s: 0.166, completion: 0.000, target: [0.627, 1.277]}
+          - {after_s: 0.050, completion: 0.000, target: [1.200, 0.432]}
+          - {after_s: 0.033, completion: 0.000, target: [1.314, 0.593]}
+          - {after_s: 0.033, completion: 0.000, target: [1.595, 0.385]}
+          - {after_s: 0.033, completion: 0.000, target: [1.353, 0.758]}
+          - {after_s: 0.233, completion: 0.000, target: [2.368, 0.108]}
+          - {after_s: 0.833, completion: 0.338, target: [1.080, 1.930]}
+          - {after_s: 0.333, completion: 0.060, target: [0.863, -0.200]}
+          - {after_s: 0.033, completion: 0.030, target: [0.715, 0.006]}
+          - {after_s: 0.116, completion: 0.105, target: [0.451, 0.281]}
+          - {after_s: 0.033, completion: 0.031, target: [2.462, -1.237]}
+          - {after_s: 0.033, completion: 0.018, target: [0.702, 1.017]}
+          - {after_s: 0.016, completion: 0.015, target: [1.098, 1.611]}
+          - {after_s: 0.033, completion: 0.015, target: [2.038, -1.074]}
+          - {after_s: 0.333, completion: 0.213, target: [0.322, -0.476]}
+          - {after_s: 0.016, completion: 0.021, target: [0.274, -0.374]}
+          - {after_s: 0.033, completion: 0.038, target: [2.880, 0.355]}
+          - {after_s: 0.066, completion: 0.000, target: [2.821, 0.034]}
+          - {after_s: 0.016, completion: 0.000, target: [0.801, 0.951]}
+          - {after_s: 0.150, completion: 0.000, target: [0.119, -0.675]}
+          - {after_s: 0.133, completion: 0.141, target: [0.249, -1.258]}
+          - {after_s: 0.033, completion: 0.041, target: [0.166, 0.340]}
+          - {after_s: 0.050, completion: 0.023, target: [1.712, -1.526]}
+          - {after_s: 0.083, completion: 0.000, target: [1.902, 0.157]}
+          - {after_s: 0.016, completion: 0.000, target: [1.306, -1.635]}
+          - {after_s: 0.100, completion: 0.013, target: [1.772, -0.204]}
+          - {after_s: 0.150, completion: 0.000, target: [1.670, -0.533]}
+          - {after_s: 0.150, completion: 0.000, target: [1.275, -1.649]}
+          - {after_s: 0.050, completion: 0.007, target: [0.146, 0.114]}
+          - {after_s: 0.366, completion: 0.000, target: [1.465, -0.689]}
+          - {after_s: 0.083, completion: 0.000, target: [1.307, -1.527]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.444, -0.347]}
+          - {after_s: 0.083, completion: 0.022, target: [-0.488, -0.384]}
+          - {after_s: 0.116, completion: 0.039, target: [0.999, -1.604]}
+          - {after_s: 0.133, completion: 0.000, target: [0.598, -1.676]}
+          - {after_s: 0.116, completion: 0.000, target: [0.148, -1.655]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.533, -0.352]}
+          - {after_s: 0.050, completion: 0.006, target: [0.858, -0.052]}
+          - {after_s: 0.083, completion: 0.000, target: [0.954, -1.271]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.082, -1.532]}
+          - {after_s: 0.016, completion: 0.000, target: [1.047, -0.390]}
+          - {after_s: 0.033, completion: 0.000, target: [0.059, 0.077]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.315, -0.177]}
+          - {after_s: 0.316, completion: 0.093, target: [0.546, -1.365]}
+          - {after_s: 0.033, completion: 0.000, target: [0.922, -0.843]}
+          - {after_s: 0.083, completion: 0.000, target: [-0.159, 0.096]}
+          - {after_s: 0.066, completion: 0.058, target: [0.801, -0.282]}
+          - {after_s: 0.383, completion: 0.055, target: [0.718, 0.063]}
+          - {after_s: 0.016, completion: 0.017, target: [0.029, 0.407]}
+          - {after_s: 0.200, completion: 0.121, target: [0.867, 0.093]}
+          - {after_s: 0.033, completion: 0.037, target: [0.254, -0.856]}
+          - {after_s: 1.150, completion: 0.735, target: [0.718, -1.200]}
+          - {after_s: 0.100, completion: 0.075, target: [0.533, -1.361]}
+          - {after_s: 0.050, completion: 0.058, target: [0.070, -0.261]}
+          - {after_s: 0.116, completion: 0.000, target: [0.867, -0.975]}
+          - {after_s: 0.150, completion: 0.035, target: [0.263, -1.586]}
+          - {after_s: 0.083, completion: 0.070, target: [0.364, -1.570]}
+          - {after_s: 0.133, completion: 0.177, target: [-0.032, -1.424]}
+          - {after_s: 0.100, completion: 0.052, target: [0.049, -0.919]}
+          - {after_s: 0.550, completion: 0.000, target: [-0.190, -1.622]}
+          - {after_s: 0.066, completion: 0.036, target: [-0.187, -1.307]}
+          - {after_s: 0.050, completion: 0.083, target: [-0.199, -1.338]}
+          - {after_s: 0.300, completion: 0.693, target: [-0.260, -0.994]}
+          - {after_s: 0.050, completion: 0.036, target: [0.037, -1.637]}
+          - {after_s: 0.016, completion: 0.000, target: [0.186, -1.317]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.411, -1.544]}
+          - {after_s: 0.200, completion: 0.292, target: [-0.595, -1.405]}
+          - {after_s: 0.033, completion: 0.067, target: [-0.546, -1.228]}
+          - {after_s: 0.366, completion: 0.177, target: [-0.312, -1.607]}
+          - {after_s: 0.133, completion: 0.000, target: [-0.438, -1.186]}
+          - {after_s: 0.016, completion: 0.010, target: [-0.542, -1.158]}
+          - {after_s: 0.016, completion: 0.019, target: [-0.600, -1.155]}
+          - {after_s: 0.083, completion: 0.095, target: [-0.423, -1.495]}
+          - {after_s: 0.083, completion: 0.000, target: [-0.506, -1.147]}
+          - {after_s: 0.033, completion: 0.072, target: [-0.703, -1.463]}
+          - {after_s: 0.416, completion: 0.000, target: [-0.485, -1.190]}
+          - {after_s: 0.133, completion: 0.000, target: [-0.525, -1.282]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.568, -1.286]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.766, -1.308]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.620, -1.526]}
+          - {after_s: 0.033, completion: 0.066, target: [-0.596, -1.508]}
+          - {after_s: 0.350, completion: 0.986, target: [-0.590, -1.510]}
+      - start: [-0.590, -1.510]
+        target: [-0.932, -1.693]
+        timeout_s: 19.4
         changes:
-          - {after_s: 0.016, completion: 0.000, target: [-1.517, -1.857]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.872, -1.200]}
-          - {after_s: 0.233, completion: 0.035, target: [-1.689, -1.676]}
-          - {after_s: 0.033, completion: 0.193, target: [-1.336, -1.262]}
-          - {after_s: 0.033, completion: 0.020, target: [-2.088, -1.373]}
-          - {after_s: 0.300, completion: 0.315, target: [-1.857, -1.411]}
-          - {after_s: 0.033, completion: 0.227, target: [1.676, 1.440]}
-          - {after_s: 0.066, completion: 0.000, target: [-1.791, -0.712]}
-          - {after_s: 0.050, completion: 0.038, target: [-4.146, -1.447]}
-          - {after_s: 0.183, completion: 0.043, target: [-1.981, -1.730]}
-          - {after_s: 0.050, completion: 0.000, target: [-1.768, -0.388]}
-          - {after_s: 0.050, completion: 0.015, target: [4.192, 2.405]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.772, -0.742]}
-          - {after_s: 0.983, completion: 0.977, target: [-2.064, -0.244]}
-          - {after_s: 0.233, completion: 0.000, target: [-1.190, -2.662]}
-          - {after_s: 0.233, completion: 0.000, target: [-2.629, -2.555]}
-          - {after_s: 0.066, completion: 0.004, target: [0.122, 0.028]}
-          - {after_s: 0.066, completion: 0.000, target: [-1.797, -0.633]}
-          - {after_s: 0.050, completion: 0.000, target: [-1.922, -1.730]}
-          - {after_s: 0.216, completion: 0.081, target: [-2.021, -1.231]}
-          - {after_s: 0.050, completion: 0.058, target: [-1.918, -0.720]}
-          - {after_s: 0.100, completion: 0.000, target: [-1.968, -0.350]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.572, -1.576]}
-          - {after_s: 0.216, completion: 0.182, target: [-1.435, -1.249]}
-          - {after_s: 0.183, completion: 0.127, target: [-0.853, -1.598]}
-          - {after_s: 0.066, completion: 0.044, target: [-2.225, -1.333]}
-          - {after_s: 0.066, completion: 0.000, target: [2.334, 2.664]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.416, -1.649]}
-          - {after_s: 0.050, completion: 0.113, target: [-3.365, -1.631]}
-          - {after_s: 0.083, completion: 0.000, target: [-2.566, -1.059]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.375, -0.815]}
-          - {after_s: 0.016, completion: 0.000, target: [1.384, -1.693]}
-          - {after_s: 0.016, completion: 0.003, target: [-2.708, -0.244]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.213, -0.776]}
-          - {after_s: 0.100, completion: 0.000, target: [2.997, 0.747]}
-          - {after_s: 0.050, completion: 0.002, target: [-1.544, -0.904]}
-          - {after_s: 0.533, completion: 0.311, target: [-0.134, -0.804]}
-          - {after_s: 0.016, completion: 0.003, target: [-3.919, -2.271]}
-          - {after_s: 0.083, completion: 0.000, target: [3.438, 2.341]}
-          - {after_s: 0.116, completion: 0.006, target: [-1.392, 0.041]}
-          - {after_s: 0.100, completion: 0.099, target: [-1.411, -0.803]}
-          - {after_s: 0.100, completion: 0.604, target: [-2.245, -0.862]}
-          - {after_s: 0.083, completion: 0.000, target: [2.710, 2.661]}
-          - {after_s: 0.050, completion: 0.006, target: [3.993, -2.721]}
-          - {after_s: 0.066, completion: 0.000, target: [4.203, 2.203]}
-          - {after_s: 0.016, completion: 0.001, target: [-2.428, -0.678]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.403, -0.060]}
-          - {after_s: 0.166, completion: 0.329, target: [-2.165, -2.409]}
-          - {after_s: 0.016, completion: 0.000, target: [-2.705, -0.178]}
-          - {after_s: 0.100, completion: 0.000, target: [-1.786, -0.735]}
-          - {after_s: 0.083, completion: 0.000, target: [-2.036, 0.245]}
-          - {after_s: 0.050, completion: 0.045, target: [-0.776, 0.466]}
-          - {after_s: 0.033, completion: 0.015, target: [-2.707, -1.712]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.989, -0.390]}
-          - {after_s: 0.050, completion: 0.000, target: [-1.663, 0.622]}
-          - {after_s: 0.050, completion: 0.064, target: [2.986, -1.397]}
-          - {after_s: 0.083, completion: 0.000, target: [-2.068, -0.868]}
-          - {after_s: 0.033, completion: 0.000, target: [0.518, 1.521]}
-          - {after_s: 0.050, completion: 0.005, target: [-2.370, 0.775]}
-          - {after_s: 0.150, completion: 0.073, target: [-1.967, -0.149]}
-          - {after_s: 0.483, completion: 0.022, target: [-2.244, 0.365]}
-          - {after_s: 0.100, completion: 0.143, target: [-2.375, -0.092]}
-          - {after_s: 0.066, completion: 0.089, target: [-2.002, 0.432]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.837, -1.125]}
-          - {after_s: 0.016, completion: 0.005, target: [-2.745, -1.670]}
-          - {after_s: 0.233, completion: 0.105, target: [-2.356, -0.237]}
-          - {after_s: 0.100, completion: 0.351, target: [-3.231, -0.714]}
-          - {after_s: 0.033, completion: 0.036, target: [-0.249, -2.533]}
-          - {after_s: 0.033, completion: 0.005, target: [-2.489, -0.437]}
-      - start: [-2.489, -0.437]
-        target: [-0.876, 0.484]
-        timeout_s: 20.4
+          - {after_s: 0.016, completion: 0.000, target: [1.686, 0.363]}
+          - {after_s: 0.233, completion: 0.010, target: [0.212, 0.569]}
+          - {after_s: 0.016, completion: 0.003, target: [-0.466, -1.399]}
+      - start: [-0.466, -1.399]
+        target: [-0.454, -1.350]
+        timeout_s: 16.4
         changes:
-          - {after_s: 0.050, completion: 0.000, target: [-2.654, -1.701]}
-          - {after_s: 0.066, completion: 0.000, target: [-0.197, -0.597]}
-          - {after_s: 0.016, completion: 0.001, target: [-2.461, -0.741]}
-          - {after_s: 0.283, completion: 0.311, target: [-2.145, -0.294]}
-          - {after_s: 0.133, completion: 0.000, target: [-0.613, -1.643]}
-          - {after_s: 0.150, completion: 0.033, target: [-2.947, -0.261]}
-          - {after_s: 0.050, completion: 0.000, target: [-1.851, -1.390]}
-          - {after_s: 0.033, completion: 0.036, target: [-1.093, 0.060]}
-          - {after_s: 0.033, completion: 0.001, target: [-1.886, 1.726]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.767, 1.181]}
-          - {after_s: 0.050, completion: 0.000, target: [-2.304, -1.513]}
-          - {after_s: 0.033, completion: 0.030, target: [-1.648, -0.082]}
-          - {after_s: 0.033, completion: 0.001, target: [-0.177, 0.169]}
-          - {after_s: 0.150, completion: 0.027, target: [-0.738, -1.311]}
-          - {after_s: 0.016, completion: 0.010, target: [-1.405, -0.170]}
-          - {after_s: 0.116, completion: 0.060, target: [-1.344, -1.313]}
-          - {after_s: 0.116, completion: 0.132, target: [-2.193, -0.844]}
-          - {after_s: 0.083, completion: 0.000, target: [-1.745, -1.763]}
-          - {after_s: 0.033, completion: 0.007, target: [-1.733, -0.816]}
-          - {after_s: 0.116, completion: 0.000, target: [-1.538, -0.955]}
-      - start: [-1.538, -0.955]
-        target: [-1.443, -1.082]
-        timeout_s: 41.3
+          - {after_s: 0.050, completion: 0.000, target: [1.661, -1.560]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.631, -0.019]}
+          - {after_s: 0.116, completion: 0.011, target: [0.734, -0.744]}
+          - {after_s: 0.083, completion: 0.020, target: [-0.747, -0.772]}
+          - {after_s: 0.016, completion: 0.008, target: [-0.090, -1.309]}
+          - {after_s: 0.066, completion: 0.067, target: [-0.312, -1.211]}
+      - start: [-0.312, -1.211]
+        target: [3.464, 1.951]
+        timeout_s: 37.9
         changes:
-          - {after_s: 0.033, completion: 0.000, target: [-2.085, -1.058]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.870, -1.164]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.795, -0.353]}
-          - {after_s: 0.083, completion: 0.000, target: [-1.882, -0.254]}
-          - {after_s: 0.066, completion: 0.000, target: [-2.117, -0.634]}
-          - {after_s: 0.450, completion: 0.384, target: [-1.630, -1.912]}
-          - {after_s: 0.050, completion: 0.000, target: [-0.593, 0.543]}
-          - {after_s: 0.050, completion: 0.000, target: [-0.631, 0.943]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.353, -2.077]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.804, -0.403]}
-          - {after_s: 0.033, completion: 0.002, target: [-1.039, -1.175]}
-          - {after_s: 0.066, completion: 0.000, target: [-2.164, -0.888]}
-          - {after_s: 0.083, completion: 0.000, target: [-1.839, 0.275]}
-          - {after_s: 0.116, completion: 0.012, target: [-0.816, -0.123]}
-          - {after_s: 0.016, completion: 0.000, target: [-3.063, -0.649]}
-          - {after_s: 0.116, completion: 0.050, target: [-0.215, -1.879]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.913, -2.503]}
-          - {after_s: 0.066, completion: 0.000, target: [-1.993, -0.343]}
-          - {after_s: 0.033, completion: 0.000, target: [-3.046, -0.367]}
-          - {after_s: 0.100, completion: 0.067, target: [-2.765, 0.434]}
-          - {after_s: 0.016, completion: 0.007, target: [1.772, -0.670]}
-          - {after_s: 0.066, completion: 0.000, target: [-2.542, -0.068]}
-          - {after_s: 0.033, completion: 0.039, target: [-2.535, -0.501]}
-          - {after_s: 0.050, completion: 0.137, target: [-2.732, -0.823]}
-          - {after_s: 0.050, completion: 0.004, target: [-2.355, -0.817]}
-          - {after_s: 0.066, completion: 0.000, target: [-3.015, -0.448]}
-          - {after_s: 0.316, completion: 0.438, target: [-1.375, -1.074]}
-          - {after_s: 0.150, completion: 0.000, target: [-2.491, -0.238]}
-          - {after_s: 0.016, completion: 0.000, target: [-3.007, 0.225]}
-          - {after_s: 0.050, completion: 0.000, target: [-2.201, -0.492]}
-          - {after_s: 0.216, completion: 0.000, target: [-3.212, -0.410]}
-          - {after_s: 0.066, completion: 0.029, target: [-3.119, -1.469]}
-          - {after_s: 0.100, completion: 0.000, target: [-2.715, -1.212]}
-          - {after_s: 0.166, completion: 0.039, target: [-3.043, -0.006]}
-          - {after_s: 0.033, completion: 0.000, target: [-2.056, -0.137]}
-          - {after_s: 0.216, completion: 0.003, target: [-2.581, -0.909]}
-          - {after_s: 0.016, completion: 0.018, target: [-3.112, -0.376]}
-          - {after_s: 0.050, completion: 0.000, target: [-1.214, -1.581]}
-          - {after_s: 0.350, completion: 0.155, target: [-2.638, -0.789]}
-          - {after_s: 0.383, completion: 0.000, target: [-0.336, -0.371]}
-          - {after_s: 0.033, completion: 0.007, target: [-3.126, -1.824]}
-          - {after_s: 0.083, completion: 0.000, target: [-2.350, -0.595]}
-          - {after_s: 0.016, completion: 0.000, target: [0.988, -2.636]}
-          - {after_s: 0.016, completion: 0.002, target: [-2.457, -0.609]}
-          - {after_s: 0.016, completion: 0.000, target: [-2.082, -2.464]}
-          - {after_s: 0.233, completion: 0.068, target: [-1.798, -1.285]}
-          - {after_s: 0.050, completion: 0.076, target: [-1.856, -0.952]}
-          - {after_s: 0.250, completion: 0.000, target: [-1.966, -2.129]}
-          - {after_s: 0.216, completion: 0.086, target: [-1.875, -1.279]}
-          - {after_s: 0.050, completion: 0.000, target: [0.577, -0.836]}
-          - {after_s: 0.066, completion: 0.003, target: [-2.059, -1.663]}
-          - {after_s: 0.166, completion: 0.049, target: [-0.417, -2.468]}
-          - {after_s: 0.016, completion: 0.004, target: [1.069, 0.178]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.926, -1.230]}
-          - {after_s: 0.033, completion: 0.000, target: [-3.254, -0.837]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.818, -1.742]}
-          - {after_s: 0.033, completion: 0.122, target: [-1.040, -1.673]}
-          - {after_s: 0.133, completion: 0.014, target: [-1.367, -1.771]}
-          - {after_s: 1.183, completion: 0.999, target: [4.203, 2.333]}
-          - {after_s: 0.283, completion: 0.010, target: [-3.057, -0.062]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.592, -2.451]}
-          - {after_s: 0.016, completion: 0.002, target: [-0.652, -0.518]}
-          - {after_s: 0.033, completion: 0.018, target: [-1.111, -1.560]}
-      - start: [-1.111, -1.560]
-        target: [-1.187, -1.592]
+          - {after_s: 0.050, completion: 0.000, target: [-3.901, 1.560]}
+          - {after_s: 0.033, completion: 0.000, target: [3.165, 1.513]}
+          - {after_s: 0.033, completion: 0.001, target: [-2.548, 1.099]}
+          - {after_s: 0.266, completion: 0.022, target: [-2.130, -1.732]}
+          - {after_s: 0.166, completion: 0.022, target: [-1.660, -2.366]}
+          - {after_s: 0.650, completion: 0.307, target: [-2.190, 0.042]}
+          - {after_s: 0.083, completion: 0.000, target: [-0.708, -0.056]}
+          - {after_s: 0.183, completion: 0.000, target: [-1.860, -0.740]}
+          - {after_s: 0.100, completion: 0.000, target: [-1.069, -0.975]}
+          - {after_s: 0.050, completion: 0.000, target: [-2.116, -2.130]}
+          - {after_s: 0.050, completion: 0.071, target: [-1.893, -2.342]}
+          - {after_s: 0.150, completion: 0.161, target: [-1.271, -2.261]}
+          - {after_s: 0.200, completion: 0.003, target: [-1.291, -2.236]}
+          - {after_s: 0.033, completion: 0.005, target: [-2.243, -2.397]}
+          - {after_s: 0.100, completion: 0.143, target: [-2.411, -1.854]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.391, -2.177]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.993, -2.324]}
+      - start: [-1.993, -2.324]
+        target: [-1.948, -2.323]
+        timeout_s: 31.5
+        changes:
+          - {after_s: 0.100, completion: 0.019, target: [3.782, 2.431]}
+          - {after_s: 0.033, completion: 0.000, target: [4.000, 1.864]}
+          - {after_s: 0.250, completion: 0.017, target: [-2.543, 2.550]}
+          - {after_s: 0.050, completion: 0.003, target: [-2.636, 1.129]}
+          - {after_s: 0.083, completion: 0.008, target: [-1.561, 0.850]}
+          - {after_s: 0.033, completion: 0.008, target: [0.336, -0.387]}
+          - {after_s: 0.150, completion: 0.066, target: [-0.602, 0.479]}
+          - {after_s: 0.116, completion: 0.063, target: [-3.275, 0.066]}
+          - {after_s: 0.050, completion: 0.005, target: [0.772, -2.475]}
+          - {after_s: 0.166, completion: 0.032, target: [-0.368, -0.150]}
+          - {after_s: 0.050, completion: 0.050, target: [-2.593, -2.308]}
+          - {after_s: 0.033, completion: 0.000, target: [0.227, -2.007]}
+          - {after_s: 0.050, completion: 0.022, target: [0.347, -1.126]}
+          - {after_s: 1.633, completion: 0.973, target: [1.792, -1.011]}
+          - {after_s: 0.066, completion: 0.000, target: [0.297, 0.093]}
+          - {after_s: 0.016, completion: 0.002, target: [0.632, -0.310]}
+          - {after_s: 0.133, completion: 0.021, target: [1.097, -0.703]}
+          - {after_s: 0.316, completion: 0.199, target: [0.602, -0.088]}
+          - {after_s: 0.333, completion: 0.343, target: [1.023, -1.385]}
+          - {after_s: 0.133, completion: 0.000, target: [1.399, -0.115]}
+          - {after_s: 0.016, completion: 0.019, target: [0.782, 0.262]}
+          - {after_s: 0.100, completion: 0.134, target: [0.861, -0.947]}
+          - {after_s: 0.100, completion: 0.000, target: [1.008, 0.289]}
+          - {after_s: 0.033, completion: 0.064, target: [0.728, -0.684]}
+          - {after_s: 0.066, completion: 0.000, target: [0.868, -0.585]}
+          - {after_s: 0.200, completion: 0.000, target: [0.492, -0.109]}
+          - {after_s: 0.200, completion: 0.000, target: [1.195, 0.192]}
+          - {after_s: 0.033, completion: 0.000, target: [0.645, 0.113]}
+          - {after_s: 0.266, completion: 0.494, target: [0.864, -0.166]}
+          - {after_s: 0.033, completion: 0.000, target: [0.614, -0.097]}
+          - {after_s: 1.316, completion: 0.999, target: [0.738, -0.052]}
+          - {after_s: 0.533, completion: 0.969, target: [0.673, -0.126]}
+          - {after_s: 0.066, completion: 0.044, target: [0.731, -0.062]}
+      - start: [0.731, -0.062]
+        target: [0.763, -0.175]
+        timeout_s: 26.4
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [-4.002, -1.937]}
+          - {after_s: 0.050, completion: 0.000, target: [0.520, -2.747]}
+          - {after_s: 0.416, completion: 0.080, target: [0.616, 2.367]}
+          - {after_s: 0.166, completion: 0.000, target: [-0.442, -1.508]}
+          - {after_s: 0.116, completion: 0.058, target: [0.258, -1.873]}
+          - {after_s: 0.066, completion: 0.050, target: [-0.647, -1.102]}
+          - {after_s: 0.083, completion: 0.050, target: [1.195, 0.184]}
+          - {after_s: 0.083, completion: 0.000, target: [-0.357, -0.403]}
+          - {after_s: 0.033, completion: 0.004, target: [0.291, -1.815]}
+          - {after_s: 0.116, completion: 0.126, target: [-0.175, -0.937]}
+          - {after_s: 0.033, completion: 0.028, target: [0.679, -1.242]}
+          - {after_s: 0.100, completion: 0.003, target: [0.535, -0.872]}
+          - {after_s: 0.033, completion: 0.000, target: [0.246, -1.398]}
+      - start: [0.246, -1.398]
+        target: [0.392, -1.403]
+        timeout_s: 23.4
+        changes:
+          - {after_s: 0.066, completion: 0.000, target: [-2.785, 1.355]}
+          - {after_s: 0.083, completion: 0.000, target: [-1.382, -0.039]}
+          - {after_s: 0.233, completion: 0.024, target: [0.229, -0.375]}
+          - {after_s: 0.116, completion: 0.064, target: [0.040, -1.790]}
+          - {after_s: 0.050, completion: 0.000, target: [0.059, -1.030]}
+          - {after_s: 0.050, completion: 0.206, target: [0.053, -1.016]}
+      - start: [0.053, -1.016]
+        target: [0.073, -1.104]
+        timeout_s: 18.7
+        changes:
+          - {after_s: 0.066, completion: 0.000, target: [-2.345, 0.033]}
+          - {after_s: 0.050, completion: 0.000, target: [1.335, -0.915]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.313, 0.024]}
+          - {after_s: 0.016, completion: 0.000, target: [0.058, -1.041]}
+      - start: [0.058, -1.041]
+        target: [-0.507, -0.653]
+        timeout_s: 47.1
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [4.083, 2.616]}
+          - {after_s: 0.083, completion: 0.000, target: [-4.247, 2.483]}
+          - {after_s: 0.266, completion: 0.010, target: [-4.221, 2.739]}
+          - {after_s: 0.116, completion: 0.016, target: [4.000, 1.935]}
+          - {after_s: 0.383, completion: 0.012, target: [-4.021, 1.672]}
+          - {after_s: 0.016, completion: 0.002, target: [3.758, -2.291]}
+          - {after_s: 0.050, completion: 0.000, target: [-3.491, 2.141]}
+          - {after_s: 0.050, completion: 0.005, target: [-2.704, 2.457]}
+          - {after_s: 0.033, completion: 0.004, target: [2.832, 1.823]}
+          - {after_s: 0.016, completion: 0.004, target: [-3.141, -2.284]}
+          - {after_s: 0.033, completion: 0.000, target: [2.968, -1.477]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.605, -2.735]}
+          - {after_s: 0.016, completion: 0.000, target: [2.187, 1.477]}
+          - {after_s: 0.100, completion: 0.025, target: [1.893, -2.200]}
+          - {after_s: 0.116, completion: 0.000, target: [2.632, 0.903]}
+          - {after_s: 0.050, completion: 0.015, target: [-1.054, 2.483]}
+          - {after_s: 0.066, completion: 0.009, target: [-0.364, 2.542]}
+          - {after_s: 0.050, completion: 0.012, target: [-2.180, 0.704]}
+          - {after_s: 0.566, completion: 0.046, target: [-0.523, -1.693]}
+          - {after_s: 0.183, completion: 0.000, target: [1.775, 1.853]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.184, -1.255]}
+          - {after_s: 0.016, completion: 0.002, target: [-0.429, -1.456]}
+          - {after_s: 0.133, completion: 0.000, target: [1.645, 0.831]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.398, 2.320]}
+          - {after_s: 0.016, completion: 0.003, target: [-0.153, -1.060]}
+          - {after_s: 0.033, completion: 0.003, target: [-0.770, 2.399]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.790, 1.707]}
+          - {after_s: 0.050, completion: 0.012, target: [-1.803, -0.364]}
+          - {after_s: 0.033, completion: 0.014, target: [-0.933, -0.979]}
+          - {after_s: 0.016, completion: 0.004, target: [-2.068, 0.092]}
+          - {after_s: 0.033, completion: 0.015, target: [-0.989, 2.207]}
+          - {after_s: 0.050, completion: 0.001, target: [0.282, 2.024]}
+          - {after_s: 0.133, completion: 0.000, target: [0.070, 2.008]}
+          - {after_s: 0.433, completion: 0.052, target: [0.733, 1.070]}
+          - {after_s: 0.016, completion: 0.003, target: [-0.440, 2.333]}
+          - {after_s: 0.550, completion: 0.585, target: [0.880, 1.389]}
+          - {after_s: 0.050, completion: 0.000, target: [0.917, 1.626]}
+          - {after_s: 0.016, completion: 0.002, target: [0.713, 1.130]}
+          - {after_s: 0.033, completion: 0.000, target: [0.647, 2.633]}
+          - {after_s: 0.033, completion: 0.030, target: [0.110, 0.695]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.470, 0.977]}
+          - {after_s: 0.166, completion: 0.000, target: [-1.769, 2.046]}
+          - {after_s: 0.166, completion: 0.000, target: [1.032, 2.449]}
+          - {after_s: 0.066, completion: 0.005, target: [-0.041, 1.147]}
+          - {after_s: 0.066, completion: 0.000, target: [-1.388, 1.719]}
+          - {after_s: 0.083, completion: 0.000, target: [0.541, 1.563]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.094, 1.290]}
+          - {after_s: 0.083, completion: 0.000, target: [-0.291, 1.345]}
+          - {after_s: 0.016, completion: 0.000, target: [0.037, 1.434]}
+          - {after_s: 0.250, completion: 0.046, target: [-1.320, 1.943]}
+          - {after_s: 0.050, completion: 0.004, target: [-0.204, 1.331]}
+          - {after_s: 0.066, completion: 0.044, target: [-1.376, 2.219]}
+          - {after_s: 0.050, completion: 0.001, target: [0.596, 1.742]}
+          - {after_s: 0.050, completion: 0.032, target: [-1.095, 1.726]}
+          - {after_s: 0.116, completion: 0.056, target: [-0.808, 1.369]}
+          - {after_s: 0.050, completion: 0.042, target: [-1.197, 2.543]}
+          - {after_s: 0.083, completion: 0.000, target: [-1.271, 2.144]}
+          - {after_s: 0.016, completion: 0.005, target: [0.462, 2.748]}
+          - {after_s: 0.033, completion: 0.000, target: [0.160, 1.200]}
+          - {after_s: 1.000, completion: 0.957, target: [0.575, 0.336]}
+          - {after_s: 0.050, completion: 0.018, target: [-0.055, 2.043]}
+          - {after_s: 0.016, completion: 0.000, target: [0.493, 0.308]}
+          - {after_s: 0.033, completion: 0.008, target: [0.581, 1.989]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.311, 1.796]}
+          - {after_s: 0.016, completion: 0.000, target: [0.030, 0.344]}
+          - {after_s: 0.016, completion: 0.001, target: [0.748, 1.840]}
+          - {after_s: 0.066, completion: 0.003, target: [1.072, 1.429]}
+          - {after_s: 0.050, completion: 0.017, target: [0.636, 1.894]}
+          - {after_s: 0.100, completion: 0.020, target: [-0.339, 1.585]}
+          - {after_s: 0.133, completion: 0.000, target: [-0.086, 1.813]}
+          - {after_s: 0.033, completion: 0.003, target: [0.131, 0.410]}
+          - {after_s: 0.083, completion: 0.000, target: [-0.095, 1.814]}
+          - {after_s: 0.066, completion: 0.018, target: [1.257, 1.303]}
+          - {after_s: 0.033, completion: 0.001, target: [1.078, 1.734]}
+          - {after_s: 0.316, completion: 0.184, target: [-0.085, 0.931]}
+          - {after_s: 0.150, completion: 0.000, target: [1.226, 1.001]}
+          - {after_s: 0.066, completion: 0.007, target: [1.420, 1.629]}
+          - {after_s: 0.150, completion: 0.132, target: [1.177, 0.969]}
+          - {after_s: 0.216, completion: 0.098, target: [0.297, 1.492]}
+          - {after_s: 0.066, completion: 0.000, target: [0.948, 2.275]}
+          - {after_s: 0.500, completion: 0.000, target: [0.853, 2.148]}
+          - {after_s: 0.016, completion: 0.013, target: [1.475, 0.973]}
+          - {after_s: 0.050, completion: 0.000, target: [1.772, 2.058]}
+          - {after_s: 0.050, completion: 0.031, target: [1.334, 1.094]}
+          - {after_s: 0.100, completion: 0.000, target: [1.042, 2.301]}
+          - {after_s: 0.033, completion: 0.032, target: [0.991, 1.338]}
+          - {after_s: 0.133, completion: 0.000, target: [0.806, 1.823]}
+          - {after_s: 0.116, completion: 0.033, target: [0.956, 1.533]}
+          - {after_s: 0.200, completion: 0.136, target: [0.891, 2.263]}
+          - {after_s: 0.083, completion: 0.000, target: [1.482, 2.108]}
+          - {after_s: 0.050, completion: 0.000, target: [1.375, 2.163]}
+          - {after_s: 0.066, completion: 0.000, target: [0.584, 1.779]}
+          - {after_s: 0.100, completion: 0.093, target: [1.337, 2.069]}
+          - {after_s: 0.066, completion: 0.000, target: [0.790, 2.178]}
+          - {after_s: 0.050, completion: 0.021, target: [1.190, 2.115]}
+          - {after_s: 0.100, completion: 0.000, target: [0.477, 1.718]}
+          - {after_s: 0.033, completion: 0.024, target: [1.201, 2.039]}
+          - {after_s: 0.083, completion: 0.000, target: [0.958, 1.445]}
+          - {after_s: 0.050, completion: 0.000, target: [1.163, 2.064]}
+          - {after_s: 0.633, completion: 0.948, target: [1.318, 2.399]}
+          - {after_s: 0.133, completion: 0.079, target: [1.492, 1.871]}
+          - {after_s: 0.016, completion: 0.002, target: [1.461, 2.276]}
+          - {after_s: 0.050, completion: 0.062, target: [1.357, 1.805]}
+          - {after_s: 0.116, completion: 0.000, target: [1.511, 2.334]}
+          - {after_s: 0.016, completion: 0.029, target: [1.058, 1.909]}
+          - {after_s: 0.016, completion: 0.000, target: [0.959, 2.152]}
+          - {after_s: 0.100, completion: 0.000, target: [1.494, 2.395]}
+          - {after_s: 0.100, completion: 0.080, target: [1.548, 2.372]}
+          - {after_s: 0.033, completion: 0.034, target: [1.429, 2.463]}
+          - {after_s: 0.166, completion: 0.294, target: [1.109, 2.306]}
+          - {after_s: 0.016, completion: 0.000, target: [1.128, 2.276]}
+          - {after_s: 0.016, completion: 0.000, target: [1.293, 2.522]}
+          - {after_s: 0.033, completion: 0.074, target: [1.224, 2.488]}
+          - {after_s: 0.033, completion: 0.049, target: [1.509, 2.581]}
+          - {after_s: 0.050, completion: 0.151, target: [1.530, 2.152]}
+          - {after_s: 0.016, completion: 0.000, target: [1.582, 2.582]}
+          - {after_s: 0.050, completion: 0.117, target: [1.216, 2.559]}
+          - {after_s: 0.033, completion: 0.040, target: [1.252, 2.341]}
+          - {after_s: 0.066, completion: 0.000, target: [1.301, 2.354]}
+          - {after_s: 0.033, completion: 0.000, target: [1.642, 2.574]}
+          - {after_s: 0.033, completion: 0.030, target: [1.303, 2.683]}
+          - {after_s: 0.050, completion: 0.077, target: [1.282, 2.477]}
+          - {after_s: 0.050, completion: 0.000, target: [1.595, 2.468]}
+          - {after_s: 0.066, completion: 0.000, target: [1.263, 2.568]}
+          - {after_s: 0.366, completion: 0.585, target: [1.514, 2.623]}
+          - {after_s: 0.016, completion: 0.000, target: [1.320, 2.426]}
+          - {after_s: 0.033, completion: 0.056, target: [1.475, 2.572]}
+          - {after_s: 0.083, completion: 0.000, target: [1.201, 2.412]}
+          - {after_s: 0.050, completion: 0.102, target: [1.240, 2.719]}
+          - {after_s: 0.016, completion: 0.000, target: [1.131, 2.518]}
+          - {after_s: 0.050, completion: 0.053, target: [1.347, 2.443]}
+          - {after_s: 0.016, completion: 0.022, target: [1.352, 2.613]}
+          - {after_s: 0.200, completion: 0.000, target: [1.322, 2.406]}
+          - {after_s: 0.400, completion: 0.925, target: [1.325, 2.399]}
+      - start: [1.325, 2.399]
+        target: [2.063, 2.717]
+        timeout_s: 32.1
+        changes:
+          - {after_s: 0.050, completion: 0.000, target: [-3.019, -2.461]}
+          - {after_s: 0.033, completion: 0.000, target: [-3.644, -1.633]}
+          - {after_s: 0.066, completion: 0.000, target: [-2.712, -2.411]}
+          - {after_s: 0.100, completion: 0.001, target: [-0.987, -2.328]}
+          - {after_s: 0.016, completion: 0.001, target: [-2.608, 1.608]}
+          - {after_s: 0.100, completion: 0.008, target: [1.412, -1.318]}
+          - {after_s: 0.033, completion: 0.004, target: [-0.906, -0.411]}
+          - {after_s: 0.150, completion: 0.034, target: [-0.109, -0.281]}
+          - {after_s: 0.116, completion: 0.046, target: [3.100, 1.796]}
+          - {after_s: 0.016, completion: 0.000, target: [0.611, 0.187]}
+          - {after_s: 0.050, completion: 0.033, target: [2.824, 2.229]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.115, 1.118]}
+          - {after_s: 0.050, completion: 0.052, target: [0.388, 0.839]}
+          - {after_s: 0.016, completion: 0.020, target: [0.740, 0.792]}
+          - {after_s: 0.016, completion: 0.020, target: [0.098, 1.158]}
+          - {after_s: 0.050, completion: 0.065, target: [1.905, 1.675]}
+          - {after_s: 0.033, completion: 0.000, target: [0.243, 2.563]}
+          - {after_s: 0.116, completion: 0.000, target: [0.900, 0.651]}
+          - {after_s: 0.116, completion: 0.107, target: [-0.046, 2.045]}
+          - {after_s: 0.216, completion: 0.000, target: [0.628, 0.378]}
+          - {after_s: 0.083, completion: 0.052, target: [-0.335, 1.507]}
+          - {after_s: 0.066, completion: 0.028, target: [0.653, 1.937]}
+          - {after_s: 0.583, completion: 0.000, target: [0.651, 0.764]}
+          - {after_s: 0.500, completion: 0.042, target: [0.570, 0.767]}
+          - {after_s: 0.066, completion: 0.082, target: [0.003, 1.393]}
+          - {after_s: 0.233, completion: 0.000, target: [0.170, 1.287]}
+          - {after_s: 1.216, completion: 0.999, target: [0.334, 1.676]}
+          - {after_s: 0.083, completion: 0.000, target: [-0.130, 1.569]}
+          - {after_s: 0.016, completion: 0.000, target: [0.484, 1.184]}
+          - {after_s: 0.033, completion: 0.002, target: [0.187, 1.316]}
+      - start: [0.187, 1.316]
+        target: [0.415, 1.488]
+        timeout_s: 39.5
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [-3.449, 2.298]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.791, -1.642]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.595, -0.406]}
+          - {after_s: 0.133, completion: 0.004, target: [2.888, -0.329]}
+          - {after_s: 0.016, completion: 0.000, target: [0.688, -1.643]}
+          - {after_s: 0.050, completion: 0.001, target: [1.862, -0.836]}
+          - {after_s: 0.033, completion: 0.000, target: [2.386, 2.561]}
+          - {after_s: 0.033, completion: 0.000, target: [2.487, 0.736]}
+          - {after_s: 0.033, completion: 0.000, target: [1.566, -0.662]}
+          - {after_s: 0.016, completion: 0.001, target: [-2.296, 1.054]}
+          - {after_s: 0.200, completion: 0.021, target: [1.484, -0.608]}
+          - {after_s: 0.016, completion: 0.000, target: [2.111, 1.940]}
+          - {after_s: 0.150, completion: 0.000, target: [1.821, 0.102]}
+          - {after_s: 0.100, completion: 0.000, target: [1.336, 0.136]}
+          - {after_s: 0.033, completion: 0.001, target: [0.819, -0.265]}
+          - {after_s: 0.100, completion: 0.021, target: [-0.452, 2.551]}
+          - {after_s: 0.083, completion: 0.000, target: [-1.379, 1.708]}
+          - {after_s: 0.183, completion: 0.000, target: [-0.783, -0.286]}
+          - {after_s: 0.033, completion: 0.005, target: [0.176, 2.312]}
+          - {after_s: 0.033, completion: 0.000, target: [0.322, -0.384]}
+          - {after_s: 0.433, completion: 0.147, target: [-0.739, -0.445]}
+          - {after_s: 0.016, completion: 0.010, target: [-0.193, -0.577]}
+          - {after_s: 0.083, completion: 0.077, target: [0.007, -0.661]}
+          - {after_s: 0.083, completion: 0.096, target: [-0.226, 1.684]}
+          - {after_s: 0.033, completion: 0.000, target: [1.143, 0.129]}
+          - {after_s: 0.266, completion: 0.083, target: [-0.554, 1.012]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.851, -0.761]}
+          - {after_s: 0.066, completion: 0.012, target: [-0.710, -0.878]}
+          - {after_s: 0.033, completion: 0.008, target: [1.198, 0.224]}
+          - {after_s: 0.100, completion: 0.000, target: [1.117, 0.263]}
+          - {after_s: 0.316, completion: 0.028, target: [0.784, 0.421]}
+          - {after_s: 0.100, completion: 0.016, target: [0.555, -1.477]}
+          - {after_s: 0.033, completion: 0.000, target: [1.121, -1.240]}
+          - {after_s: 0.083, completion: 0.040, target: [1.475, -0.222]}
+          - {after_s: 0.033, completion: 0.032, target: [-0.251, -0.388]}
+          - {after_s: 0.283, completion: 0.000, target: [0.340, -1.224]}
+          - {after_s: 0.050, completion: 0.000, target: [0.278, 0.026]}
+          - {after_s: 0.133, completion: 0.000, target: [0.147, -0.362]}
+          - {after_s: 0.033, completion: 0.004, target: [1.651, -0.567]}
+          - {after_s: 0.016, completion: 0.000, target: [1.107, 0.184]}
+          - {after_s: 0.033, completion: 0.004, target: [1.407, -0.004]}
+          - {after_s: 0.700, completion: 0.711, target: [0.521, -0.169]}
+          - {after_s: 0.016, completion: 0.000, target: [1.805, 0.119]}
+          - {after_s: 0.016, completion: 0.030, target: [1.860, -0.108]}
+          - {after_s: 0.033, completion: 0.047, target: [0.862, -0.499]}
+          - {after_s: 0.083, completion: 0.000, target: [1.647, -0.428]}
+          - {after_s: 0.100, completion: 0.030, target: [1.770, -0.299]}
+          - {after_s: 0.066, completion: 0.067, target: [1.883, -0.066]}
+          - {after_s: 0.050, completion: 0.087, target: [1.880, -0.123]}
+          - {after_s: 0.083, completion: 0.181, target: [1.732, -0.353]}
+          - {after_s: 0.016, completion: 0.028, target: [1.480, -0.370]}
+          - {after_s: 0.116, completion: 0.000, target: [1.723, 0.290]}
+          - {after_s: 0.516, completion: 0.000, target: [2.126, -0.341]}
+          - {after_s: 0.633, completion: 0.071, target: [2.317, -0.031]}
+          - {after_s: 0.083, completion: 0.027, target: [1.874, -0.040]}
+          - {after_s: 0.083, completion: 0.000, target: [2.135, -0.445]}
+          - {after_s: 0.400, completion: 0.887, target: [2.128, -0.471]}
+      - start: [2.128, -0.471]
+        target: [2.314, -0.493]
+        timeout_s: 39.9
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [-3.807, 2.730]}
+          - {after_s: 0.050, completion: 0.000, target: [-2.637, -2.396]}
+          - {after_s: 0.050, completion: 0.000, target: [-2.385, 0.251]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.988, -1.017]}
+          - {after_s: 0.050, completion: 0.001, target: [-1.142, 0.673]}
+          - {after_s: 0.033, completion: 0.002, target: [-0.296, 1.957]}
+          - {after_s: 0.133, completion: 0.014, target: [4.105, -2.198]}
+          - {after_s: 0.050, completion: 0.000, target: [3.500, 1.257]}
+          - {after_s: 1.383, completion: 0.806, target: [3.000, -1.189]}
+          - {after_s: 0.033, completion: 0.000, target: [1.390, 2.158]}
+          - {after_s: 0.050, completion: 0.000, target: [1.330, 0.390]}
+          - {after_s: 0.016, completion: 0.000, target: [1.843, 0.311]}
+          - {after_s: 0.083, completion: 0.000, target: [1.821, 0.967]}
+          - {after_s: 0.033, completion: 0.000, target: [2.034, 1.776]}
+          - {after_s: 0.033, completion: 0.000, target: [2.434, 0.253]}
+          - {after_s: 0.033, completion: 0.000, target: [2.408, 1.982]}
+          - {after_s: 0.016, completion: 0.000, target: [2.194, 1.309]}
+          - {after_s: 0.033, completion: 0.000, target: [3.777, 2.274]}
+          - {after_s: 0.016, completion: 0.011, target: [2.985, 0.632]}
+          - {after_s: 0.300, completion: 0.000, target: [3.160, 2.014]}
+          - {after_s: 0.183, completion: 0.021, target: [3.154, 0.758]}
+          - {after_s: 0.300, completion: 0.035, target: [4.008, 1.558]}
+          - {after_s: 0.016, completion: 0.000, target: [2.815, 1.298]}
+          - {after_s: 0.016, completion: 0.017, target: [2.820, 1.278]}
+          - {after_s: 0.016, completion: 0.018, target: [2.928, 1.416]}
+          - {after_s: 0.350, completion: 0.539, target: [2.828, 0.989]}
+          - {after_s: 0.016, completion: 0.015, target: [3.278, 0.997]}
+          - {after_s: 0.050, completion: 0.000, target: [3.036, 1.674]}
+          - {after_s: 0.033, completion: 0.031, target: [3.052, 1.075]}
+          - {after_s: 0.133, completion: 0.000, target: [3.150, 1.479]}
+          - {after_s: 0.083, completion: 0.000, target: [2.997, 1.572]}
+          - {after_s: 0.183, completion: 0.025, target: [3.041, 1.324]}
+          - {after_s: 0.233, completion: 0.106, target: [2.883, 1.274]}
+          - {after_s: 0.033, completion: 0.000, target: [2.925, 1.281]}
+          - {after_s: 0.016, completion: 0.007, target: [3.016, 1.420]}
+      - start: [3.016, 1.420]
+        target: [2.949, 1.769]
+        timeout_s: 35.6
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [-3.824, 1.720]}
+          - {after_s: 0.200, completion: 0.004, target: [-0.377, 1.714]}
+          - {after_s: 0.083, completion: 0.013, target: [0.474, -0.637]}
+          - {after_s: 0.033, completion: 0.005, target: [1.345, -1.345]}
+          - {after_s: 0.150, completion: 0.021, target: [0.633, 1.962]}
+          - {after_s: 0.066, completion: 0.026, target: [2.533, -0.550]}
+          - {after_s: 0.066, completion: 0.016, target: [2.099, -0.353]}
+          - {after_s: 0.050, completion: 0.019, target: [2.062, -0.364]}
+          - {after_s: 0.066, completion: 0.030, target: [3.576, 2.530]}
+          - {after_s: 0.183, completion: 0.000, target: [2.566, -0.265]}
+          - {after_s: 0.066, completion: 0.020, target: [2.172, 2.317]}
+          - {after_s: 0.133, completion: 0.000, target: [3.019, 1.640]}
+          - {after_s: 0.066, completion: 0.000, target: [2.526, 0.219]}
+          - {after_s: 0.016, completion: 0.001, target: [2.047, 1.937]}
+          - {after_s: 0.033, completion: 0.000, target: [3.026, 0.845]}
+          - {after_s: 0.400, completion: 0.049, target: [2.982, 0.968]}
+          - {after_s: 0.033, completion: 0.030, target: [1.780, 0.368]}
+          - {after_s: 0.166, completion: 0.000, target: [2.249, 1.635]}
+          - {after_s: 0.050, completion: 0.000, target: [2.890, 0.910]}
+          - {after_s: 0.033, completion: 0.038, target: [2.323, 1.172]}
+          - {after_s: 0.016, completion: 0.000, target: [2.194, 0.792]}
+          - {after_s: 0.050, completion: 0.000, target: [2.522, 0.839]}
+      - start: [2.522, 0.839]
+        target: [2.725, 1.150]
+        timeout_s: 38.9
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [-4.223, -2.263]}
+          - {after_s: 0.016, completion: 0.000, target: [-3.866, -2.446]}
+          - {after_s: 0.033, completion: 0.000, target: [-3.094, 2.501]}
+          - {after_s: 0.116, completion: 0.001, target: [-2.818, -0.418]}
+          - {after_s: 0.066, completion: 0.004, target: [-0.834, -2.311]}
+          - {after_s: 0.066, completion: 0.005, target: [-0.148, -2.074]}
+          - {after_s: 0.316, completion: 0.068, target: [-1.198, 1.950]}
+          - {after_s: 0.033, completion: 0.007, target: [-0.630, -1.346]}
+          - {after_s: 0.016, completion: 0.007, target: [2.079, -2.481]}
+          - {after_s: 0.033, completion: 0.010, target: [-0.685, 1.470]}
+          - {after_s: 0.216, completion: 0.074, target: [3.496, 2.356]}
+          - {after_s: 0.016, completion: 0.000, target: [3.842, 1.792]}
+          - {after_s: 0.133, completion: 0.000, target: [2.561, 2.635]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.313, 1.116]}
+          - {after_s: 0.100, completion: 0.052, target: [-0.066, -0.939]}
+          - {after_s: 0.133, completion: 0.068, target: [-0.684, 0.432]}
+          - {after_s: 0.066, completion: 0.051, target: [-0.739, 0.161]}
+          - {after_s: 0.066, completion: 0.057, target: [2.092, 1.534]}
+          - {after_s: 0.033, completion: 0.000, target: [1.662, 1.771]}
+          - {after_s: 0.183, completion: 0.000, target: [1.369, -1.160]}
+          - {after_s: 0.016, completion: 0.000, target: [2.027, 0.712]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.383, 1.358]}
+          - {after_s: 0.033, completion: 0.022, target: [1.775, 0.573]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.467, 1.066]}
+          - {after_s: 0.283, completion: 0.272, target: [0.700, 1.445]}
+          - {after_s: 0.050, completion: 0.002, target: [-1.089, 0.228]}
+          - {after_s: 0.050, completion: 0.048, target: [-0.780, 1.184]}
+          - {after_s: 0.350, completion: 0.599, target: [-1.340, 1.257]}
+          - {after_s: 0.650, completion: 0.969, target: [-1.789, 0.511]}
+          - {after_s: 0.150, completion: 0.059, target: [-1.871, 1.917]}
+          - {after_s: 0.083, completion: 0.011, target: [-1.089, 0.546]}
+          - {after_s: 0.216, completion: 0.000, target: [-0.840, 1.184]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.263, 0.510]}
+          - {after_s: 0.066, completion: 0.030, target: [-1.834, 0.418]}
+          - {after_s: 0.100, completion: 0.081, target: [-2.117, 0.512]}
+          - {after_s: 0.050, completion: 0.042, target: [-1.438, 1.707]}
+          - {after_s: 0.083, completion: 0.000, target: [-2.281, 1.178]}
+          - {after_s: 0.083, completion: 0.000, target: [-1.159, 1.226]}
+          - {after_s: 0.133, completion: 0.000, target: [-2.196, 0.556]}
+          - {after_s: 0.050, completion: 0.030, target: [-2.050, 1.138]}
+          - {after_s: 0.066, completion: 0.000, target: [-2.039, 1.104]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.081, 0.500]}
+          - {after_s: 0.416, completion: 0.680, target: [-2.321, 0.379]}
+          - {after_s: 0.050, completion: 0.106, target: [-2.039, 0.960]}
+          - {after_s: 0.083, completion: 0.000, target: [-2.293, 0.769]}
+          - {after_s: 0.066, completion: 0.022, target: [-2.384, 0.569]}
+          - {after_s: 0.100, completion: 0.186, target: [-1.967, 0.345]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.950, 0.463]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.438, 0.505]}
+          - {after_s: 0.083, completion: 0.263, target: [-2.162, 0.415]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.451, 0.503]}
+      - start: [-2.451, 0.503]
+        target: [-1.713, 0.690]
+        timeout_s: 33.3
+        changes:
+          - {after_s: 0.066, completion: 0.000, target: [3.483, 2.660]}
+          - {after_s: 0.200, completion: 0.009, target: [2.697, -2.181]}
+          - {after_s: 0.016, completion: 0.001, target: [-0.057, 2.349]}
+          - {after_s: 0.066, completion: 0.015, target: [-1.885, 2.697]}
+          - {after_s: 0.083, completion: 0.017, target: [-2.571, 2.598]}
+          - {after_s: 0.050, completion: 0.008, target: [-1.908, 2.558]}
+          - {after_s: 0.066, completion: 0.025, target: [-0.575, 1.276]}
+          - {after_s: 0.100, completion: 0.061, target: [-1.057, 1.913]}
+          - {after_s: 0.200, completion: 0.190, target: [-0.564, 1.712]}
+          - {after_s: 0.150, completion: 0.188, target: [-0.877, -0.105]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.549, 0.110]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.571, 1.613]}
+          - {after_s: 0.016, completion: 0.035, target: [-2.548, 1.089]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.339, 1.435]}
+          - {after_s: 0.100, completion: 0.000, target: [-1.315, 2.164]}
+          - {after_s: 0.183, completion: 0.198, target: [-0.840, 2.014]}
+          - {after_s: 0.066, completion: 0.220, target: [-0.859, 2.128]}
+          - {after_s: 0.033, completion: 0.103, target: [-1.392, 1.886]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.837, 2.207]}
+          - {after_s: 0.466, completion: 0.939, target: [-0.565, 2.599]}
+          - {after_s: 0.083, completion: 0.044, target: [-1.255, 2.118]}
+          - {after_s: 0.133, completion: 0.000, target: [-0.426, 2.327]}
+          - {after_s: 0.183, completion: 0.000, target: [-1.017, 2.014]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.109, 2.198]}
+          - {after_s: 0.100, completion: 0.000, target: [-0.502, 2.362]}
+          - {after_s: 0.050, completion: 0.035, target: [-0.767, 2.344]}
+      - start: [-0.767, 2.344]
+        target: [0.241, 1.819]
+        timeout_s: 12.6
+        changes:
+          - {after_s: 0.033, completion: 0.000, target: [-0.763, 2.342]}
+      - start: [-0.763, 2.342]
+        target: [-0.659, 2.124]
+        timeout_s: 16.0
+        changes:
+          - {after_s: 0.066, completion: 0.000, target: [1.589, 2.526]}
+          - {after_s: 0.083, completion: 0.001, target: [1.275, 1.572]}
+          - {after_s: 0.033, completion: 0.003, target: [0.988, 2.423]}
+          - {after_s: 0.200, completion: 0.056, target: [-1.006, 0.742]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.339, 1.546]}
+          - {after_s: 0.016, completion: 0.009, target: [-0.544, 1.657]}
+          - {after_s: 0.050, completion: 0.014, target: [-0.300, 2.712]}
+          - {after_s: 0.150, completion: 0.063, target: [-0.403, 2.584]}
+          - {after_s: 0.083, completion: 0.009, target: [-0.231, 2.321]}
+      - start: [-0.231, 2.321]
+        target: [-0.237, 2.444]
+        timeout_s: 21.7
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [-2.470, -0.357]}
+          - {after_s: 0.016, completion: 0.000, target: [2.438, 0.731]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.808, 1.724]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.962, 2.220]}
+          - {after_s: 0.183, completion: 0.049, target: [-0.097, 1.759]}
+          - {after_s: 0.050, completion: 0.000, target: [0.149, 2.184]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.405, 2.259]}
+      - start: [-0.405, 2.259]
+        target: [-0.429, 2.259]
         timeout_s: 13.1
         changes:
-          - {after_s: 0.033, completion: 0.000, target: [0.053, -1.058]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.114, -1.561]}
-      - start: [-1.114, -1.561]
-        target: [-1.074, -1.502]
-        timeout_s: 40.9
+          - {after_s: 0.150, completion: 0.347, target: [-0.950, 1.333]}
+          - {after_s: 0.250, completion: 0.059, target: [-1.268, 1.845]}
+          - {after_s: 0.183, completion: 0.151, target: [0.131, 2.269]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.243, 1.796]}
+          - {after_s: 0.216, completion: 0.000, target: [-0.814, 1.812]}
+      - start: [-0.814, 1.812]
+        target: [-0.895, 1.395]
+        timeout_s: 29.9
         changes:
-          - {after_s: 0.016, completion: 0.000, target: [0.800, -0.151]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.003, -1.159]}
-          - {after_s: 0.100, completion: 0.017, target: [-1.216, -2.553]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.309, -0.064]}
-          - {after_s: 0.100, completion: 0.021, target: [-0.966, -0.795]}
-          - {after_s: 0.033, completion: 0.020, target: [-1.490, -2.060]}
-          - {after_s: 0.350, completion: 0.000, target: [-1.843, -2.215]}
-          - {after_s: 0.233, completion: 0.114, target: [-1.209, -1.615]}
-          - {after_s: 0.066, completion: 0.257, target: [-0.127, -1.326]}
-          - {after_s: 0.383, completion: 0.000, target: [-1.642, -1.455]}
-          - {after_s: 0.116, completion: 0.000, target: [-1.838, -1.773]}
-          - {after_s: 0.100, completion: 0.000, target: [0.198, -2.740]}
-          - {after_s: 0.016, completion: 0.001, target: [-3.670, -1.659]}
-          - {after_s: 0.033, completion: 0.000, target: [-2.187, -2.050]}
-          - {after_s: 0.033, completion: 0.003, target: [-3.621, -2.673]}
-          - {after_s: 0.016, completion: 0.001, target: [-1.865, -1.860]}
-          - {after_s: 0.066, completion: 0.022, target: [-1.004, -1.909]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.499, -2.106]}
-          - {after_s: 0.016, completion: 0.013, target: [-1.366, -1.901]}
-          - {after_s: 0.033, completion: 0.086, target: [-3.971, 1.291]}
-          - {after_s: 0.033, completion: 0.002, target: [-1.361, -1.832]}
-          - {after_s: 0.016, completion: 0.212, target: [-1.436, -1.619]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.479, -1.544]}
-          - {after_s: 0.050, completion: 0.000, target: [4.186, 2.399]}
-          - {after_s: 1.766, completion: 0.460, target: [1.271, 0.831]}
-          - {after_s: 0.016, completion: 0.056, target: [0.387, 1.844]}
-          - {after_s: 0.166, completion: 0.017, target: [1.071, -0.167]}
-          - {after_s: 0.100, completion: 0.000, target: [1.384, -1.121]}
-          - {after_s: 0.233, completion: 0.000, target: [0.650, -1.003]}
-          - {after_s: 0.033, completion: 0.000, target: [2.513, 0.947]}
-          - {after_s: 0.050, completion: 0.099, target: [2.887, -1.465]}
-          - {after_s: 0.050, completion: 0.000, target: [2.071, 0.976]}
-          - {after_s: 0.133, completion: 0.000, target: [2.304, 1.339]}
-          - {after_s: 0.283, completion: 0.000, target: [-2.936, 1.494]}
-          - {after_s: 0.166, completion: 0.000, target: [2.698, 1.227]}
-          - {after_s: 0.066, completion: 0.000, target: [2.632, 2.095]}
-          - {after_s: 0.033, completion: 0.009, target: [3.233, 1.245]}
-          - {after_s: 0.150, completion: 0.000, target: [2.557, 2.060]}
-          - {after_s: 0.033, completion: 0.003, target: [2.091, 1.279]}
-          - {after_s: 0.016, completion: 0.000, target: [2.715, 2.064]}
-          - {after_s: 0.083, completion: 0.008, target: [2.152, 2.325]}
-          - {after_s: 0.033, completion: 0.004, target: [2.404, 0.829]}
-          - {after_s: 0.133, completion: 0.000, target: [-1.114, 0.089]}
-          - {after_s: 0.116, completion: 0.001, target: [2.142, -0.058]}
-          - {after_s: 0.033, completion: 0.002, target: [3.259, 1.846]}
-          - {after_s: 0.133, completion: 0.000, target: [0.176, 1.870]}
-          - {after_s: 0.066, completion: 0.004, target: [-4.241, -2.229]}
-          - {after_s: 0.350, completion: 0.023, target: [-0.116, 1.494]}
-          - {after_s: 0.216, completion: 0.106, target: [1.439, 1.205]}
-      - start: [1.439, 1.205]
-        target: [1.919, -0.444]
-        timeout_s: 37.6
+          - {after_s: 0.033, completion: 0.000, target: [4.094, -2.715]}
+          - {after_s: 0.016, completion: 0.000, target: [4.097, -1.936]}
+          - {after_s: 0.316, completion: 0.018, target: [4.071, -2.025]}
+          - {after_s: 0.016, completion: 0.002, target: [3.437, -1.521]}
+          - {after_s: 0.016, completion: 0.003, target: [2.553, -0.885]}
+          - {after_s: 0.016, completion: 0.004, target: [-2.550, -1.928]}
+          - {after_s: 0.033, completion: 0.002, target: [-3.975, 2.368]}
+          - {after_s: 0.033, completion: 0.000, target: [1.115, -0.862]}
+          - {after_s: 0.033, completion: 0.013, target: [-2.822, 2.515]}
+          - {after_s: 0.083, completion: 0.000, target: [0.811, -0.106]}
+          - {after_s: 0.200, completion: 0.103, target: [0.936, 1.118]}
+          - {after_s: 0.033, completion: 0.025, target: [-0.544, 0.161]}
+          - {after_s: 0.050, completion: 0.043, target: [-0.408, 0.243]}
+          - {after_s: 0.033, completion: 0.035, target: [0.448, 1.813]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.962, 0.588]}
+          - {after_s: 0.083, completion: 0.003, target: [-1.037, 0.861]}
+          - {after_s: 0.033, completion: 0.000, target: [0.583, 0.802]}
+          - {after_s: 0.016, completion: 0.023, target: [0.341, 0.510]}
+          - {after_s: 0.166, completion: 0.305, target: [-0.482, 0.342]}
+          - {after_s: 0.083, completion: 0.001, target: [0.257, 0.124]}
+          - {after_s: 0.216, completion: 0.443, target: [-0.267, 0.769]}
+          - {after_s: 0.366, completion: 0.000, target: [0.815, -0.020]}
+          - {after_s: 0.033, completion: 0.000, target: [0.572, 0.466]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.109, -0.223]}
+          - {after_s: 0.250, completion: 0.279, target: [-0.142, 0.163]}
+          - {after_s: 0.050, completion: 0.027, target: [-0.210, 0.026]}
+          - {after_s: 0.033, completion: 0.053, target: [0.273, 0.115]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.097, -0.188]}
+      - start: [-0.097, -0.188]
+        target: [-0.116, -0.162]
+        timeout_s: 23.3
         changes:
-          - {after_s: 0.183, completion: 0.010, target: [1.483, 1.151]}
-          - {after_s: 0.033, completion: 0.192, target: [2.339, 1.646]}
-          - {after_s: 0.083, completion: 0.000, target: [2.668, -0.125]}
-          - {after_s: 0.300, completion: 0.122, target: [0.879, -0.777]}
-          - {after_s: 0.050, completion: 0.011, target: [3.181, 1.661]}
-          - {after_s: 0.050, completion: 0.013, target: [1.611, 0.746]}
-          - {after_s: 0.016, completion: 0.027, target: [2.002, 0.257]}
-          - {after_s: 0.083, completion: 0.148, target: [1.993, 2.474]}
-          - {after_s: 0.116, completion: 0.000, target: [0.978, 0.343]}
-          - {after_s: 0.083, completion: 0.000, target: [1.671, 1.017]}
-          - {after_s: 0.333, completion: 0.000, target: [0.369, 0.369]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.108, 0.667]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.645, -0.366]}
-          - {after_s: 0.850, completion: 0.280, target: [2.234, -0.303]}
-          - {after_s: 0.066, completion: 0.000, target: [3.170, -1.325]}
-          - {after_s: 0.700, completion: 0.000, target: [-0.251, -0.426]}
-          - {after_s: 0.166, completion: 0.191, target: [-0.401, -0.458]}
-          - {after_s: 0.300, completion: 0.000, target: [-0.056, -0.228]}
-          - {after_s: 0.116, completion: 0.027, target: [-0.835, -1.831]}
-          - {after_s: 0.100, completion: 0.000, target: [-0.383, -0.725]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.452, -0.604]}
-          - {after_s: 0.100, completion: 0.000, target: [-0.372, -0.027]}
-          - {after_s: 0.100, completion: 0.000, target: [0.355, -0.439]}
-          - {after_s: 0.066, completion: 0.000, target: [-0.303, -0.229]}
-          - {after_s: 0.250, completion: 0.458, target: [0.894, 0.479]}
-          - {after_s: 0.050, completion: 0.018, target: [-0.440, -1.287]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.698, 0.022]}
-          - {after_s: 0.100, completion: 0.041, target: [-0.078, -0.970]}
-          - {after_s: 0.133, completion: 0.000, target: [-0.533, 0.534]}
-          - {after_s: 0.016, completion: 0.010, target: [1.532, 1.512]}
-          - {after_s: 0.816, completion: 0.400, target: [-0.214, -0.414]}
-          - {after_s: 0.016, completion: 0.000, target: [0.211, 1.043]}
-          - {after_s: 0.033, completion: 0.031, target: [0.553, 0.682]}
-          - {after_s: 0.083, completion: 0.000, target: [0.806, 0.714]}
-          - {after_s: 0.100, completion: 0.000, target: [1.204, 2.261]}
-          - {after_s: 0.033, completion: 0.042, target: [0.984, 0.925]}
-          - {after_s: 0.466, completion: 0.000, target: [2.273, -0.368]}
-          - {after_s: 0.016, completion: 0.000, target: [0.846, 2.311]}
-          - {after_s: 0.016, completion: 0.000, target: [2.812, 0.624]}
-          - {after_s: 0.083, completion: 0.017, target: [2.947, 0.015]}
-          - {after_s: 0.033, completion: 0.004, target: [-1.372, 0.786]}
-          - {after_s: 0.016, completion: 0.000, target: [1.998, 2.027]}
-          - {after_s: 0.033, completion: 0.023, target: [2.431, 1.144]}
-          - {after_s: 0.016, completion: 0.012, target: [1.369, -0.271]}
-          - {after_s: 0.100, completion: 0.000, target: [3.030, 2.187]}
-          - {after_s: 0.583, completion: 0.405, target: [2.165, 1.696]}
-          - {after_s: 0.066, completion: 0.000, target: [1.615, 2.244]}
-          - {after_s: 0.033, completion: 0.000, target: [2.533, 1.719]}
-          - {after_s: 0.066, completion: 0.059, target: [2.683, 1.097]}
-          - {after_s: 0.083, completion: 0.000, target: [3.267, 1.581]}
-          - {after_s: 0.050, completion: 0.052, target: [2.619, 1.896]}
-          - {after_s: 0.016, completion: 0.000, target: [3.814, 1.689]}
-          - {after_s: 0.016, completion: 0.015, target: [3.125, 2.088]}
-      - start: [3.125, 2.088]
-        target: [3.217, 2.616]
-        timeout_s: 51.0
+          - {after_s: 0.033, completion: 0.000, target: [2.307, 2.630]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.332, -0.161]}
+          - {after_s: 0.033, completion: 0.001, target: [-0.472, -0.390]}
+          - {after_s: 0.166, completion: 0.005, target: [0.150, -0.144]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.179, -0.180]}
+      - start: [-0.179, -0.180]
+        target: [0.958, -0.793]
+        timeout_s: 23.8
         changes:
-          - {after_s: 0.033, completion: 0.000, target: [3.172, 2.097]}
-          - {after_s: 0.033, completion: 0.000, target: [2.144, 0.652]}
-          - {after_s: 0.033, completion: 0.000, target: [1.050, 1.995]}
-          - {after_s: 0.100, completion: 0.000, target: [2.378, 2.537]}
-          - {after_s: 0.033, completion: 0.002, target: [2.957, 1.747]}
-          - {after_s: 0.450, completion: 0.582, target: [-3.922, -1.973]}
-          - {after_s: 0.016, completion: 0.001, target: [4.185, 2.706]}
-          - {after_s: 0.266, completion: 0.000, target: [3.735, 2.136]}
-          - {after_s: 0.066, completion: 0.008, target: [-1.450, 0.088]}
-          - {after_s: 0.016, completion: 0.000, target: [2.531, 1.465]}
-          - {after_s: 0.033, completion: 0.000, target: [2.799, 1.120]}
-          - {after_s: 0.183, completion: 0.007, target: [1.817, 1.737]}
-          - {after_s: 0.033, completion: 0.000, target: [2.722, 2.068]}
-          - {after_s: 0.050, completion: 0.000, target: [2.024, 2.259]}
-          - {after_s: 0.233, completion: 0.004, target: [3.046, -0.570]}
-          - {after_s: 0.116, completion: 0.000, target: [3.436, 1.578]}
-          - {after_s: 0.383, completion: 0.000, target: [2.586, 1.562]}
-          - {after_s: 0.200, completion: 0.000, target: [2.625, 0.006]}
-          - {after_s: 0.016, completion: 0.000, target: [2.614, 0.987]}
-          - {after_s: 0.116, completion: 0.000, target: [0.826, -0.762]}
-          - {after_s: 0.066, completion: 0.005, target: [1.504, 0.306]}
-          - {after_s: 0.150, completion: 0.043, target: [3.298, -2.701]}
-          - {after_s: 0.050, completion: 0.006, target: [2.647, 0.824]}
-          - {after_s: 0.016, completion: 0.023, target: [3.835, 2.598]}
-          - {after_s: 0.033, completion: 0.000, target: [2.311, 1.018]}
-          - {after_s: 0.450, completion: 0.813, target: [-2.622, 2.672]}
-          - {after_s: 0.066, completion: 0.008, target: [-2.950, 1.749]}
-          - {after_s: 0.016, completion: 0.002, target: [-1.898, 2.568]}
-          - {after_s: 0.016, completion: 0.002, target: [2.955, 0.549]}
-          - {after_s: 0.050, completion: 0.000, target: [2.676, 0.777]}
-          - {after_s: 0.050, completion: 0.000, target: [3.046, 0.854]}
-          - {after_s: 0.216, completion: 0.000, target: [1.582, 0.441]}
-          - {after_s: 0.033, completion: 0.013, target: [1.731, 0.336]}
-          - {after_s: 0.016, completion: 0.006, target: [-2.837, -0.410]}
-          - {after_s: 0.150, completion: 0.006, target: [2.242, 1.788]}
-          - {after_s: 0.016, completion: 0.000, target: [2.816, 1.649]}
-          - {after_s: 0.050, completion: 0.000, target: [1.956, 1.208]}
-          - {after_s: 0.200, completion: 0.000, target: [0.933, -0.647]}
-          - {after_s: 0.150, completion: 0.002, target: [2.512, 1.686]}
-          - {after_s: 0.416, completion: 0.017, target: [1.507, 0.829]}
-          - {after_s: 0.083, completion: 0.000, target: [2.738, 1.359]}
-          - {after_s: 0.900, completion: 0.977, target: [2.703, 1.262]}
-          - {after_s: 0.066, completion: 0.000, target: [3.721, -1.859]}
-          - {after_s: 0.066, completion: 0.002, target: [1.048, 0.943]}
-          - {after_s: 0.033, completion: 0.000, target: [3.520, 1.600]}
-          - {after_s: 0.033, completion: 0.006, target: [3.009, 1.200]}
-          - {after_s: 0.166, completion: 0.258, target: [2.470, 1.399]}
-          - {after_s: 0.033, completion: 0.000, target: [-2.231, -1.111]}
-          - {after_s: 0.016, completion: 0.000, target: [1.730, 2.155]}
-          - {after_s: 0.033, completion: 0.000, target: [3.017, 1.419]}
-          - {after_s: 0.166, completion: 0.000, target: [2.572, -0.362]}
-          - {after_s: 0.050, completion: 0.000, target: [3.472, -2.100]}
-          - {after_s: 0.050, completion: 0.000, target: [2.969, 1.193]}
-          - {after_s: 0.016, completion: 0.000, target: [1.516, 0.971]}
-          - {after_s: 0.016, completion: 0.000, target: [3.225, 2.514]}
-          - {after_s: 0.066, completion: 0.000, target: [3.109, 1.061]}
-          - {after_s: 0.066, completion: 0.054, target: [1.289, -0.125]}
-          - {after_s: 0.050, completion: 0.000, target: [1.731, 1.071]}
-          - {after_s: 0.133, completion: 0.000, target: [1.795, 1.064]}
-          - {after_s: 0.066, completion: 0.009, target: [3.622, 1.264]}
-          - {after_s: 0.033, completion: 0.000, target: [3.103, 1.928]}
-          - {after_s: 0.050, completion: 0.000, target: [2.842, 1.746]}
-          - {after_s: 0.050, completion: 0.000, target: [3.172, 0.519]}
-          - {after_s: 0.050, completion: 0.000, target: [1.452, -0.731]}
-          - {after_s: 0.016, completion: 0.001, target: [2.694, -0.032]}
-          - {after_s: 0.050, completion: 0.001, target: [0.383, 1.414]}
-          - {after_s: 0.116, completion: 0.015, target: [3.025, 1.012]}
-          - {after_s: 0.016, completion: 0.000, target: [2.717, -0.692]}
-          - {after_s: 0.083, completion: 0.011, target: [2.286, 0.773]}
-          - {after_s: 0.033, completion: 0.032, target: [3.998, 2.731]}
-          - {after_s: 0.116, completion: 0.000, target: [3.123, 0.598]}
-          - {after_s: 1.116, completion: 0.971, target: [3.315, 1.429]}
-          - {after_s: 0.116, completion: 0.010, target: [-2.059, 2.670]}
-          - {after_s: 0.033, completion: 0.001, target: [1.598, -2.445]}
-          - {after_s: 0.016, completion: 0.000, target: [3.074, 0.432]}
-          - {after_s: 0.416, completion: 0.109, target: [3.222, 0.412]}
-          - {after_s: 0.400, completion: 0.764, target: [3.135, 0.101]}
-          - {after_s: 0.050, completion: 0.000, target: [2.808, 0.300]}
-          - {after_s: 0.033, completion: 0.000, target: [0.194, -0.529]}
-          - {after_s: 0.050, completion: 0.000, target: [2.417, -1.460]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.329, 0.291]}
-          - {after_s: 0.033, completion: 0.000, target: [3.280, 0.126]}
-          - {after_s: 0.066, completion: 0.048, target: [3.315, -2.600]}
-          - {after_s: 0.016, completion: 0.001, target: [-0.530, -0.883]}
-          - {after_s: 0.016, completion: 0.001, target: [2.491, 0.532]}
-          - {after_s: 0.016, completion: 0.000, target: [2.344, 0.615]}
-          - {after_s: 0.033, completion: 0.000, target: [2.747, 0.592]}
-          - {after_s: 0.083, completion: 0.000, target: [3.180, 0.467]}
-          - {after_s: 0.266, completion: 0.034, target: [0.936, 0.631]}
-          - {after_s: 0.266, completion: 0.048, target: [3.471, -1.471]}
-          - {after_s: 0.166, completion: 0.000, target: [3.048, 0.196]}
-          - {after_s: 0.066, completion: 0.000, target: [3.222, 0.313]}
-          - {after_s: 0.516, completion: 0.098, target: [2.901, -1.520]}
-          - {after_s: 0.133, completion: 0.023, target: [2.457, 1.073]}
-          - {after_s: 0.066, completion: 0.000, target: [3.378, 1.193]}
-          - {after_s: 0.016, completion: 0.000, target: [2.346, -0.510]}
-          - {after_s: 0.116, completion: 0.000, target: [1.662, -0.286]}
-          - {after_s: 0.116, completion: 0.000, target: [0.239, 0.774]}
-          - {after_s: 0.083, completion: 0.000, target: [1.038, 2.158]}
-          - {after_s: 0.066, completion: 0.000, target: [3.181, 1.619]}
-          - {after_s: 0.016, completion: 0.000, target: [2.704, -0.312]}
-          - {after_s: 0.050, completion: 0.039, target: [-2.982, -0.770]}
-          - {after_s: 0.083, completion: 0.006, target: [2.335, 0.214]}
-          - {after_s: 0.016, completion: 0.007, target: [-1.973, -0.982]}
-          - {after_s: 0.133, completion: 0.020, target: [3.203, 0.045]}
-          - {after_s: 0.033, completion: 0.000, target: [3.135, -0.532]}
-          - {after_s: 0.050, completion: 0.009, target: [3.089, 0.384]}
-          - {after_s: 0.083, completion: 0.000, target: [1.893, -0.114]}
-          - {after_s: 0.166, completion: 0.143, target: [2.491, -0.439]}
-          - {after_s: 0.050, completion: 0.112, target: [0.234, -1.910]}
-          - {after_s: 0.166, completion: 0.064, target: [3.775, -1.831]}
-          - {after_s: 0.050, completion: 0.000, target: [3.579, -1.818]}
-          - {after_s: 0.083, completion: 0.000, target: [1.143, 0.755]}
-          - {after_s: 0.133, completion: 0.025, target: [-0.281, -0.664]}
-          - {after_s: 0.016, completion: 0.008, target: [0.393, 1.242]}
-          - {after_s: 0.016, completion: 0.003, target: [2.913, -1.038]}
-          - {after_s: 0.066, completion: 0.000, target: [0.628, 0.022]}
-          - {after_s: 0.033, completion: 0.024, target: [3.102, -0.819]}
-          - {after_s: 0.100, completion: 0.000, target: [1.551, -0.332]}
-          - {after_s: 0.150, completion: 0.216, target: [2.885, -0.753]}
-          - {after_s: 0.100, completion: 0.000, target: [1.965, -1.069]}
-          - {after_s: 0.050, completion: 0.000, target: [0.527, 0.565]}
-          - {after_s: 0.033, completion: 0.009, target: [2.597, -2.600]}
-          - {after_s: 0.116, completion: 0.000, target: [2.129, -0.431]}
-          - {after_s: 0.050, completion: 0.000, target: [1.531, -2.429]}
-          - {after_s: 0.133, completion: 0.020, target: [1.220, -0.411]}
-          - {after_s: 0.050, completion: 0.000, target: [-3.476, 2.669]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.036, 2.646]}
-          - {after_s: 0.100, completion: 0.000, target: [1.699, 0.113]}
-          - {after_s: 0.050, completion: 0.000, target: [-4.167, 2.713]}
-          - {after_s: 0.083, completion: 0.003, target: [1.454, -0.801]}
-          - {after_s: 0.050, completion: 0.000, target: [1.140, -1.184]}
-          - {after_s: 0.016, completion: 0.006, target: [-0.652, -2.357]}
-          - {after_s: 0.016, completion: 0.002, target: [1.685, -0.691]}
-          - {after_s: 0.016, completion: 0.000, target: [-3.074, -0.562]}
-          - {after_s: 0.066, completion: 0.006, target: [1.436, -1.288]}
-          - {after_s: 0.066, completion: 0.000, target: [-3.908, 1.665]}
-          - {after_s: 0.033, completion: 0.003, target: [2.528, -1.641]}
-          - {after_s: 0.116, completion: 0.000, target: [-2.339, -2.479]}
-          - {after_s: 0.266, completion: 0.040, target: [0.770, -0.848]}
-          - {after_s: 0.016, completion: 0.038, target: [1.752, -1.811]}
-          - {after_s: 0.016, completion: 0.000, target: [0.261, -1.982]}
-          - {after_s: 0.016, completion: 0.012, target: [1.296, -1.034]}
-          - {after_s: 0.033, completion: 0.000, target: [1.691, 0.396]}
-          - {after_s: 0.150, completion: 0.000, target: [-0.731, 2.582]}
-          - {after_s: 0.050, completion: 0.000, target: [1.014, -0.936]}
-          - {after_s: 0.083, completion: 0.000, target: [0.527, -1.475]}
-          - {after_s: 0.033, completion: 0.025, target: [0.627, -1.523]}
-          - {after_s: 0.016, completion: 0.008, target: [0.786, 0.162]}
-          - {after_s: 0.050, completion: 0.000, target: [0.211, -1.320]}
-          - {after_s: 0.016, completion: 0.012, target: [1.283, -0.184]}
-          - {after_s: 0.016, completion: 0.000, target: [1.262, -0.795]}
-          - {after_s: 0.100, completion: 0.000, target: [0.505, -0.554]}
-          - {after_s: 0.066, completion: 0.016, target: [0.140, -1.432]}
-          - {after_s: 0.050, completion: 0.004, target: [-1.572, -2.624]}
-          - {after_s: 0.783, completion: 0.310, target: [-0.332, -1.072]}
-          - {after_s: 0.066, completion: 0.000, target: [-0.256, -0.915]}
-          - {after_s: 0.050, completion: 0.000, target: [2.405, -0.040]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.062, -1.016]}
-          - {after_s: 0.050, completion: 0.000, target: [0.017, -1.519]}
-          - {after_s: 0.033, completion: 0.000, target: [0.948, -1.705]}
-          - {after_s: 0.350, completion: 0.000, target: [-1.440, -2.183]}
-          - {after_s: 0.050, completion: 0.079, target: [-2.992, -2.617]}
-          - {after_s: 0.016, completion: 0.006, target: [1.616, -1.655]}
-          - {after_s: 0.483, completion: 0.000, target: [0.990, -1.392]}
-          - {after_s: 0.166, completion: 0.042, target: [-0.428, -1.248]}
-          - {after_s: 0.250, completion: 0.139, target: [1.022, -1.659]}
-          - {after_s: 0.183, completion: 0.128, target: [-0.476, -1.959]}
-          - {after_s: 0.050, completion: 0.320, target: [0.042, -2.196]}
-          - {after_s: 0.050, completion: 0.108, target: [-1.273, -2.660]}
-          - {after_s: 0.183, completion: 0.000, target: [-0.822, -0.567]}
-          - {after_s: 0.033, completion: 0.000, target: [0.649, -1.099]}
-          - {after_s: 0.050, completion: 0.045, target: [0.182, -1.695]}
-      - start: [0.182, -1.695]
-        target: [-0.812, 0.498]
+          - {after_s: 0.166, completion: 0.010, target: [-2.990, 2.201]}
+          - {after_s: 0.200, completion: 0.000, target: [-2.662, 2.361]}
+          - {after_s: 0.216, completion: 0.013, target: [-0.611, -2.636]}
+          - {after_s: 0.133, completion: 0.000, target: [0.038, 1.666]}
+          - {after_s: 0.100, completion: 0.011, target: [1.348, 0.435]}
+          - {after_s: 0.066, completion: 0.000, target: [0.058, -0.561]}
+          - {after_s: 0.266, completion: 0.000, target: [0.008, -0.381]}
+          - {after_s: 0.033, completion: 0.007, target: [0.070, 0.285]}
+          - {after_s: 0.033, completion: 0.004, target: [0.056, 0.289]}
+          - {after_s: 0.133, completion: 0.030, target: [-0.310, 0.399]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.148, -0.350]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.136, 0.034]}
+      - start: [-0.136, 0.034]
+        target: [0.160, 0.074]
         timeout_s: 18.2
         changes:
-          - {after_s: 0.016, completion: 0.000, target: [0.190, -0.286]}
-          - {after_s: 0.066, completion: 0.000, target: [-0.173, -1.837]}
-          - {after_s: 0.033, completion: 0.000, target: [0.161, -2.457]}
-          - {after_s: 0.016, completion: 0.000, target: [0.107, -1.329]}
-          - {after_s: 0.083, completion: 0.047, target: [0.572, -0.782]}
-          - {after_s: 0.033, completion: 0.005, target: [-0.459, -1.609]}
-          - {after_s: 0.033, completion: 0.008, target: [-1.132, -2.111]}
-          - {after_s: 0.166, completion: 0.007, target: [0.258, -1.094]}
-          - {after_s: 0.166, completion: 0.027, target: [-1.236, -0.059]}
-          - {after_s: 0.366, completion: 0.173, target: [-0.164, -1.482]}
-          - {after_s: 0.016, completion: 0.000, target: [0.929, -2.271]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.795, -0.715]}
-          - {after_s: 0.016, completion: 0.032, target: [0.466, -0.404]}
-          - {after_s: 0.116, completion: 0.020, target: [-0.619, -1.239]}
-          - {after_s: 0.150, completion: 0.000, target: [-0.605, -0.652]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.607, 2.509]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.116, 0.043]}
+      - start: [-0.116, 0.043]
+        target: [-0.028, 0.342]
+        timeout_s: 13.3
+        changes:
+          - {after_s: 0.066, completion: 0.000, target: [0.237, -1.199]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.046, -0.583]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.103, 0.051]}
+      - start: [-0.103, 0.051]
+        target: [-0.258, -0.147]
+        timeout_s: 16.7
+        changes:
+          - {after_s: 0.250, completion: 0.182, target: [-2.515, -0.012]}
+          - {after_s: 0.100, completion: 0.018, target: [-0.650, 1.242]}
+          - {after_s: 0.183, completion: 0.000, target: [-0.361, 0.566]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.469, -0.111]}
+      - start: [-0.469, -0.111]
+        target: [-0.509, 0.064]
+        timeout_s: 14.3
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [0.638, -1.337]}
+          - {after_s: 0.033, completion: 0.000, target: [0.100, 0.778]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.519, -0.951]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.167, -0.868]}
+          - {after_s: 0.166, completion: 0.019, target: [-0.450, -0.314]}
+          - {after_s: 0.116, completion: 0.238, target: [-0.418, -0.300]}
+      - start: [-0.418, -0.300]
+        target: [-0.398, -0.289]
+        timeout_s: 14.2
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [-1.815, 0.771]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.759, -0.360]}
+      - start: [-0.759, -0.360]
+        target: [-0.751, -0.313]
+        timeout_s: 38.5
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [4.180, 2.590]}
+          - {after_s: 0.050, completion: 0.000, target: [4.203, 2.493]}
+          - {after_s: 0.066, completion: 0.001, target: [4.136, -2.512]}
+          - {after_s: 0.033, completion: 0.001, target: [4.044, -2.379]}
+          - {after_s: 0.216, completion: 0.017, target: [-3.847, 1.999]}
+          - {after_s: 0.033, completion: 0.000, target: [0.199, 2.105]}
+          - {after_s: 0.066, completion: 0.004, target: [-2.644, -1.570]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.239, 0.428]}
+          - {after_s: 0.066, completion: 0.000, target: [-1.870, -1.572]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.930, 0.670]}
+          - {after_s: 0.116, completion: 0.000, target: [1.313, -0.131]}
+          - {after_s: 0.350, completion: 0.131, target: [-1.564, 0.356]}
+          - {after_s: 0.016, completion: 0.000, target: [1.047, 0.585]}
+          - {after_s: 0.033, completion: 0.026, target: [-1.144, -1.235]}
+          - {after_s: 0.016, completion: 0.000, target: [1.126, -0.926]}
+          - {after_s: 0.416, completion: 0.354, target: [1.429, 0.728]}
+          - {after_s: 0.066, completion: 0.023, target: [-0.703, -0.241]}
+          - {after_s: 0.083, completion: 0.000, target: [1.189, 0.670]}
+          - {after_s: 0.016, completion: 0.000, target: [1.557, 0.259]}
+          - {after_s: 0.150, completion: 0.085, target: [1.618, 0.316]}
+          - {after_s: 0.050, completion: 0.030, target: [1.527, 0.394]}
+          - {after_s: 0.150, completion: 0.083, target: [2.135, -0.038]}
+          - {after_s: 0.050, completion: 0.064, target: [1.419, 0.503]}
+          - {after_s: 0.266, completion: 0.167, target: [2.575, -0.295]}
+          - {after_s: 0.016, completion: 0.016, target: [2.077, 0.429]}
+          - {after_s: 0.033, completion: 0.054, target: [1.978, 0.525]}
+          - {after_s: 0.600, completion: 0.965, target: [2.321, 1.194]}
+          - {after_s: 0.383, completion: 0.405, target: [1.375, 0.701]}
+          - {after_s: 0.016, completion: 0.000, target: [1.831, 1.425]}
+          - {after_s: 0.066, completion: 0.081, target: [1.800, 1.455]}
+          - {after_s: 0.016, completion: 0.017, target: [2.769, 0.776]}
+          - {after_s: 0.083, completion: 0.015, target: [2.500, 1.521]}
+          - {after_s: 0.016, completion: 0.038, target: [2.420, 0.529]}
+          - {after_s: 0.033, completion: 0.000, target: [2.497, 0.599]}
+          - {after_s: 0.133, completion: 0.000, target: [2.620, 1.649]}
+          - {after_s: 0.033, completion: 0.063, target: [2.536, 1.726]}
+          - {after_s: 0.066, completion: 0.107, target: [2.219, 0.997]}
+          - {after_s: 0.250, completion: 0.000, target: [2.761, 1.630]}
+          - {after_s: 0.016, completion: 0.027, target: [2.288, 1.684]}
+          - {after_s: 0.050, completion: 0.006, target: [2.630, 1.767]}
+          - {after_s: 0.116, completion: 0.147, target: [2.680, 1.298]}
+          - {after_s: 0.150, completion: 0.000, target: [2.507, 1.393]}
+          - {after_s: 0.233, completion: 0.000, target: [2.783, 1.531]}
+          - {after_s: 0.050, completion: 0.040, target: [2.461, 1.712]}
+          - {after_s: 0.333, completion: 0.003, target: [2.495, 1.647]}
+      - start: [2.495, 1.647]
+        target: [2.479, 1.670]
+        timeout_s: 29.4
+        changes:
+          - {after_s: 0.033, completion: 0.000, target: [-2.562, -2.663]}
+          - {after_s: 0.033, completion: 0.000, target: [-3.327, -1.354]}
+          - {after_s: 0.133, completion: 0.002, target: [2.559, -2.543]}
+          - {after_s: 0.216, completion: 0.015, target: [1.737, -1.536]}
+          - {after_s: 0.033, completion: 0.007, target: [2.554, -1.432]}
+          - {after_s: 0.133, completion: 0.038, target: [3.086, -1.395]}
+          - {after_s: 0.033, completion: 0.011, target: [2.111, -1.036]}
+          - {after_s: 0.250, completion: 0.158, target: [0.184, 0.840]}
+          - {after_s: 0.116, completion: 0.016, target: [0.887, -0.639]}
+          - {after_s: 0.233, completion: 0.210, target: [1.218, 1.874]}
+          - {after_s: 0.083, completion: 0.000, target: [2.577, -1.356]}
+          - {after_s: 0.033, completion: 0.026, target: [1.477, -1.114]}
+          - {after_s: 0.066, completion: 0.101, target: [3.084, 0.116]}
+          - {after_s: 0.033, completion: 0.000, target: [1.509, 0.918]}
+          - {after_s: 0.150, completion: 0.000, target: [2.644, -0.440]}
+          - {after_s: 0.033, completion: 0.000, target: [1.752, 0.490]}
+          - {after_s: 0.116, completion: 0.000, target: [1.007, -0.021]}
+          - {after_s: 0.033, completion: 0.000, target: [1.749, -1.301]}
+          - {after_s: 0.183, completion: 0.170, target: [0.893, -0.414]}
+          - {after_s: 0.050, completion: 0.000, target: [1.785, -1.274]}
+          - {after_s: 0.116, completion: 0.120, target: [1.085, -0.629]}
+          - {after_s: 0.066, completion: 0.000, target: [1.448, -0.620]}
+          - {after_s: 0.150, completion: 0.000, target: [1.111, -1.077]}
+          - {after_s: 0.050, completion: 0.000, target: [1.494, -1.414]}
+          - {after_s: 0.016, completion: 0.025, target: [1.617, -1.189]}
+          - {after_s: 0.066, completion: 0.000, target: [1.250, -1.366]}
+          - {after_s: 0.100, completion: 0.099, target: [1.372, -1.287]}
+      - start: [1.372, -1.287]
+        target: [1.207, 0.085]
+        timeout_s: 13.5
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [1.372, -1.286]}
+      - start: [1.372, -1.286]
+        target: [-1.219, -0.718]
+        timeout_s: 26.6
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [1.517, 2.469]}
+          - {after_s: 0.016, completion: 0.000, target: [0.779, 1.992]}
+          - {after_s: 0.116, completion: 0.002, target: [-1.489, -1.062]}
+          - {after_s: 0.016, completion: 0.001, target: [4.024, -2.190]}
+          - {after_s: 0.033, completion: 0.000, target: [1.325, 1.049]}
+          - {after_s: 0.066, completion: 0.011, target: [1.689, 1.048]}
+          - {after_s: 0.066, completion: 0.012, target: [3.061, 0.290]}
+          - {after_s: 0.133, completion: 0.027, target: [-0.373, -2.327]}
+          - {after_s: 0.133, completion: 0.000, target: [0.252, -2.587]}
+          - {after_s: 0.016, completion: 0.000, target: [2.387, -2.625]}
+          - {after_s: 0.083, completion: 0.000, target: [0.733, 0.604]}
+          - {after_s: 0.066, completion: 0.017, target: [2.942, -1.503]}
+          - {after_s: 0.183, completion: 0.000, target: [0.324, -1.771]}
+          - {after_s: 0.016, completion: 0.000, target: [2.352, -1.322]}
+          - {after_s: 0.083, completion: 0.019, target: [0.492, -0.855]}
+          - {after_s: 0.066, completion: 0.000, target: [1.113, -1.641]}
+          - {after_s: 0.033, completion: 0.000, target: [1.784, -1.689]}
+          - {after_s: 0.050, completion: 0.005, target: [2.435, -0.548]}
+          - {after_s: 0.066, completion: 0.026, target: [1.978, -1.573]}
+          - {after_s: 0.250, completion: 0.145, target: [1.376, -0.068]}
+          - {after_s: 0.033, completion: 0.000, target: [1.653, -1.714]}
+          - {after_s: 0.066, completion: 0.057, target: [2.581, -0.887]}
+          - {after_s: 0.016, completion: 0.011, target: [2.473, -1.133]}
+          - {after_s: 0.016, completion: 0.018, target: [1.214, -1.022]}
+          - {after_s: 0.233, completion: 0.000, target: [1.343, -1.123]}
+          - {after_s: 0.066, completion: 0.000, target: [1.448, -0.998]}
+          - {after_s: 0.066, completion: 0.000, target: [1.525, -1.319]}
+          - {after_s: 0.033, completion: 0.032, target: [1.773, -0.957]}
+          - {after_s: 0.100, completion: 0.000, target: [1.925, -1.039]}
+          - {after_s: 0.166, completion: 0.000, target: [1.894, -1.199]}
+          - {after_s: 0.083, completion: 0.000, target: [1.630, -1.308]}
+          - {after_s: 0.033, completion: 0.000, target: [1.060, -1.562]}
+      - start: [1.060, -1.562]
+        target: [1.111, -1.598]
+        timeout_s: 32.5
+        changes:
+          - {after_s: 0.216, completion: 0.481, target: [-3.214, 2.102]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.872, 1.554]}
+          - {after_s: 0.050, completion: 0.000, target: [1.669, 1.411]}
+          - {after_s: 0.150, completion: 0.005, target: [2.773, -2.186]}
+          - {after_s: 0.050, completion: 0.000, target: [2.431, -2.710]}
+          - {after_s: 0.133, completion: 0.000, target: [2.305, -2.720]}
+          - {after_s: 0.116, completion: 0.011, target: [1.146, 0.070]}
+          - {after_s: 0.016, completion: 0.000, target: [1.612, -0.154]}
+          - {after_s: 0.016, completion: 0.002, target: [2.528, -1.500]}
+          - {after_s: 0.050, completion: 0.024, target: [1.055, -2.355]}
+          - {after_s: 0.050, completion: 0.000, target: [1.425, -1.527]}
+      - start: [1.425, -1.527]
+        target: [1.205, -1.363]
+        timeout_s: 37.8
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [-3.329, 1.972]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.980, 0.895]}
+          - {after_s: 0.066, completion: 0.000, target: [-3.073, -1.664]}
+          - {after_s: 0.033, completion: 0.001, target: [-2.602, -1.551]}
+          - {after_s: 0.150, completion: 0.015, target: [-0.100, 1.485]}
+          - {after_s: 0.066, completion: 0.009, target: [0.008, 1.546]}
+          - {after_s: 0.016, completion: 0.002, target: [-1.945, -1.079]}
+          - {after_s: 0.033, completion: 0.009, target: [-1.645, -2.702]}
+          - {after_s: 0.016, completion: 0.004, target: [4.052, -2.673]}
+          - {after_s: 0.066, completion: 0.000, target: [2.211, 1.410]}
+          - {after_s: 0.050, completion: 0.000, target: [4.002, -1.901]}
+          - {after_s: 0.750, completion: 0.026, target: [1.023, 1.509]}
+          - {after_s: 0.016, completion: 0.000, target: [1.068, 1.432]}
+          - {after_s: 0.883, completion: 0.182, target: [0.226, 1.493]}
+          - {after_s: 0.016, completion: 0.009, target: [-0.219, 1.065]}
+          - {after_s: 0.016, completion: 0.007, target: [-0.100, 1.186]}
+          - {after_s: 0.050, completion: 0.025, target: [-0.367, 0.893]}
+          - {after_s: 0.050, completion: 0.023, target: [-0.408, 0.688]}
+          - {after_s: 0.066, completion: 0.032, target: [2.274, -2.676]}
+          - {after_s: 0.166, completion: 0.000, target: [1.350, -2.276]}
+          - {after_s: 0.033, completion: 0.000, target: [2.234, -2.079]}
+          - {after_s: 0.066, completion: 0.000, target: [0.277, 1.598]}
+          - {after_s: 0.033, completion: 0.022, target: [0.371, -1.142]}
+          - {after_s: 0.283, completion: 0.000, target: [1.223, -1.363]}
+          - {after_s: 0.200, completion: 0.000, target: [1.050, 2.220]}
+          - {after_s: 0.016, completion: 0.000, target: [2.967, 0.339]}
+          - {after_s: 0.016, completion: 0.000, target: [2.386, -0.714]}
+          - {after_s: 0.100, completion: 0.000, target: [1.139, 2.110]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.371, 0.634]}
+          - {after_s: 0.033, completion: 0.010, target: [1.284, 1.898]}
+          - {after_s: 0.016, completion: 0.000, target: [2.258, 1.114]}
+          - {after_s: 0.050, completion: 0.000, target: [1.565, 1.664]}
+          - {after_s: 0.066, completion: 0.000, target: [0.391, 1.545]}
+          - {after_s: 0.233, completion: 0.061, target: [1.086, 1.695]}
+          - {after_s: 0.100, completion: 0.045, target: [2.085, 0.845]}
+          - {after_s: 0.083, completion: 0.000, target: [1.985, 0.968]}
+          - {after_s: 0.033, completion: 0.000, target: [0.198, 1.598]}
+          - {after_s: 0.033, completion: 0.026, target: [1.851, 0.092]}
+          - {after_s: 0.050, completion: 0.000, target: [1.892, 1.107]}
+          - {after_s: 0.016, completion: 0.003, target: [0.604, 1.810]}
+          - {after_s: 0.516, completion: 0.634, target: [0.130, 2.347]}
+          - {after_s: 0.283, completion: 0.393, target: [1.522, 2.264]}
+          - {after_s: 0.800, completion: 0.000, target: [-0.363, 1.988]}
+          - {after_s: 0.200, completion: 0.000, target: [-0.387, 2.344]}
+          - {after_s: 0.033, completion: 0.000, target: [1.015, 1.860]}
+          - {after_s: 0.133, completion: 0.029, target: [-0.196, 2.195]}
+          - {after_s: 0.016, completion: 0.000, target: [0.277, 1.855]}
+          - {after_s: 0.116, completion: 0.023, target: [1.169, 1.882]}
+          - {after_s: 0.050, completion: 0.034, target: [0.765, 1.773]}
+          - {after_s: 0.016, completion: 0.012, target: [1.265, 1.949]}
+          - {after_s: 0.050, completion: 0.040, target: [-0.114, 2.282]}
+          - {after_s: 0.033, completion: 0.002, target: [0.325, 1.804]}
+          - {after_s: 0.066, completion: 0.048, target: [1.380, 1.897]}
+          - {after_s: 0.033, completion: 0.033, target: [0.454, 1.731]}
+          - {after_s: 0.083, completion: 0.087, target: [0.784, 1.584]}
+          - {after_s: 0.083, completion: 0.115, target: [0.040, 2.697]}
+          - {after_s: 0.016, completion: 0.000, target: [0.557, 1.513]}
+          - {after_s: 0.183, completion: 0.313, target: [1.322, 1.456]}
+          - {after_s: 0.033, completion: 0.037, target: [1.539, 2.186]}
+          - {after_s: 0.483, completion: 0.000, target: [0.462, 0.715]}
+          - {after_s: 0.283, completion: 0.162, target: [0.126, 1.347]}
+          - {after_s: 0.050, completion: 0.000, target: [1.432, 1.365]}
+          - {after_s: 0.016, completion: 0.000, target: [0.168, 1.270]}
+          - {after_s: 0.116, completion: 0.010, target: [0.409, 1.567]}
+          - {after_s: 0.033, completion: 0.000, target: [1.098, 1.460]}
+          - {after_s: 0.050, completion: 0.000, target: [0.814, 1.543]}
+          - {after_s: 0.016, completion: 0.000, target: [0.196, 0.963]}
+          - {after_s: 0.266, completion: 0.315, target: [0.877, 1.312]}
+          - {after_s: 0.033, completion: 0.000, target: [0.468, 0.435]}
+          - {after_s: 0.083, completion: 0.007, target: [0.131, 0.553]}
+          - {after_s: 0.216, completion: 0.313, target: [0.046, 1.284]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.068, 1.197]}
+          - {after_s: 0.133, completion: 0.000, target: [0.100, 0.328]}
+          - {after_s: 0.016, completion: 0.020, target: [-0.281, 0.841]}
+          - {after_s: 0.050, completion: 0.067, target: [-0.018, 1.109]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.249, 0.435]}
+          - {after_s: 0.033, completion: 0.054, target: [0.221, 0.402]}
+          - {after_s: 0.183, completion: 0.000, target: [0.070, 0.353]}
+          - {after_s: 0.100, completion: 0.039, target: [-0.447, 0.492]}
+          - {after_s: 0.050, completion: 0.036, target: [0.155, 0.423]}
+          - {after_s: 0.016, completion: 0.014, target: [0.111, 0.388]}
+          - {after_s: 0.200, completion: 0.224, target: [-0.399, 0.641]}
+          - {after_s: 0.183, completion: 0.000, target: [0.060, 0.183]}
+          - {after_s: 0.016, completion: 0.027, target: [0.168, 0.471]}
+          - {after_s: 0.200, completion: 0.110, target: [0.197, 0.282]}
+          - {after_s: 0.016, completion: 0.029, target: [-0.178, 0.432]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.050, 0.472]}
+          - {after_s: 0.016, completion: 0.000, target: [0.104, 0.395]}
+      - start: [0.104, 0.395]
+        target: [-4.247, -2.526]
+        timeout_s: 31.7
+        changes:
+          - {after_s: 0.100, completion: 0.000, target: [-4.153, -1.500]}
+          - {after_s: 0.033, completion: 0.001, target: [1.856, -0.304]}
+          - {after_s: 0.200, completion: 0.000, target: [1.715, -0.203]}
+          - {after_s: 0.183, completion: 0.041, target: [1.530, -0.612]}
+          - {after_s: 0.066, completion: 0.031, target: [0.531, 1.413]}
+          - {after_s: 0.100, completion: 0.000, target: [0.159, -0.986]}
+          - {after_s: 0.250, completion: 0.067, target: [-0.409, -0.708]}
+          - {after_s: 0.033, completion: 0.002, target: [1.268, -0.139]}
+          - {after_s: 0.050, completion: 0.043, target: [1.278, 0.072]}
+          - {after_s: 0.033, completion: 0.014, target: [-0.108, 0.174]}
+          - {after_s: 0.100, completion: 0.000, target: [0.039, 0.002]}
+          - {after_s: 0.033, completion: 0.000, target: [0.258, 0.220]}
+          - {after_s: 0.050, completion: 0.000, target: [0.976, 0.043]}
+          - {after_s: 0.016, completion: 0.000, target: [0.377, -0.451]}
+          - {after_s: 0.083, completion: 0.052, target: [0.843, -0.164]}
+          - {after_s: 0.333, completion: 0.058, target: [0.790, -0.265]}
+      - start: [0.790, -0.265]
+        target: [1.441, -0.956]
+        timeout_s: 24.5
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [4.148, 1.912]}
+          - {after_s: 0.016, completion: 0.000, target: [3.787, 2.055]}
+          - {after_s: 0.066, completion: 0.000, target: [2.485, 2.711]}
+          - {after_s: 0.033, completion: 0.001, target: [2.295, 2.722]}
+          - {after_s: 0.033, completion: 0.001, target: [-1.764, -2.268]}
+          - {after_s: 0.083, completion: 0.000, target: [-0.107, 1.216]}
+          - {after_s: 0.200, completion: 0.020, target: [-0.270, 0.844]}
+          - {after_s: 0.016, completion: 0.004, target: [-0.020, 0.977]}
+          - {after_s: 0.033, completion: 0.012, target: [0.838, 1.144]}
+          - {after_s: 0.016, completion: 0.007, target: [1.296, 1.060]}
+          - {after_s: 0.033, completion: 0.013, target: [1.301, -1.221]}
+          - {after_s: 0.166, completion: 0.000, target: [1.319, 0.975]}
+          - {after_s: 0.183, completion: 0.067, target: [0.794, -0.663]}
+          - {after_s: 0.100, completion: 0.000, target: [0.820, 0.847]}
+          - {after_s: 0.116, completion: 0.104, target: [1.435, 0.336]}
+          - {after_s: 0.033, completion: 0.017, target: [0.401, 0.057]}
+          - {after_s: 0.033, completion: 0.000, target: [0.604, 0.644]}
+          - {after_s: 0.033, completion: 0.047, target: [1.043, -0.026]}
+          - {after_s: 0.083, completion: 0.000, target: [0.511, 0.190]}
+          - {after_s: 0.016, completion: 0.000, target: [0.874, 0.474]}
+      - start: [0.874, 0.474]
+        target: [1.496, -2.401]
+        timeout_s: 37.2
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [-4.211, -2.288]}
+          - {after_s: 0.050, completion: 0.000, target: [-4.183, 2.678]}
+          - {after_s: 0.083, completion: 0.000, target: [-3.534, -2.499]}
+          - {after_s: 0.166, completion: 0.011, target: [-3.892, 2.005]}
+          - {after_s: 0.016, completion: 0.002, target: [-3.031, 0.686]}
+          - {after_s: 0.050, completion: 0.008, target: [2.864, -2.707]}
+          - {after_s: 0.133, completion: 0.000, target: [-1.456, -1.432]}
+          - {after_s: 0.050, completion: 0.015, target: [-0.421, 2.521]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.713, 2.063]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.988, -1.095]}
+          - {after_s: 0.066, completion: 0.029, target: [1.970, -1.202]}
+          - {after_s: 0.100, completion: 0.000, target: [0.374, -1.749]}
+          - {after_s: 0.083, completion: 0.030, target: [-1.354, 0.964]}
+          - {after_s: 0.083, completion: 0.007, target: [2.246, 0.237]}
+          - {after_s: 0.050, completion: 0.000, target: [0.123, 1.915]}
+          - {after_s: 0.016, completion: 0.000, target: [1.892, 0.817]}
+          - {after_s: 0.066, completion: 0.000, target: [-1.145, 0.727]}
+          - {after_s: 0.016, completion: 0.002, target: [1.549, 0.773]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.038, -0.541]}
+          - {after_s: 0.033, completion: 0.016, target: [1.393, 0.683]}
+          - {after_s: 0.566, completion: 0.000, target: [-0.829, 0.628]}
+          - {after_s: 0.066, completion: 0.000, target: [1.056, 0.939]}
+          - {after_s: 0.083, completion: 0.055, target: [0.140, -1.310]}
+          - {after_s: 0.083, completion: 0.000, target: [-0.585, 0.772]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.512, 0.810]}
+          - {after_s: 0.033, completion: 0.000, target: [1.145, 1.027]}
+          - {after_s: 0.183, completion: 0.134, target: [1.730, 0.053]}
+          - {after_s: 0.033, completion: 0.018, target: [0.831, 1.268]}
+          - {after_s: 0.250, completion: 0.283, target: [-0.246, 0.314]}
+          - {after_s: 0.100, completion: 0.000, target: [1.642, 1.265]}
+          - {after_s: 0.033, completion: 0.041, target: [0.229, -0.069]}
+          - {after_s: 0.016, completion: 0.000, target: [0.443, 1.577]}
+          - {after_s: 0.050, completion: 0.059, target: [-0.012, 0.616]}
+          - {after_s: 0.116, completion: 0.000, target: [0.587, 1.724]}
+          - {after_s: 0.050, completion: 0.069, target: [1.097, 1.811]}
+          - {after_s: 0.016, completion: 0.024, target: [1.448, 0.402]}
+          - {after_s: 0.016, completion: 0.000, target: [0.217, 1.461]}
+          - {after_s: 0.016, completion: 0.014, target: [0.346, 0.487]}
+          - {after_s: 0.083, completion: 0.000, target: [1.427, 0.607]}
+          - {after_s: 0.016, completion: 0.000, target: [0.770, 0.556]}
+          - {after_s: 0.283, completion: 0.000, target: [0.791, 0.774]}
+          - {after_s: 0.033, completion: 0.000, target: [1.001, 0.816]}
+          - {after_s: 0.083, completion: 0.000, target: [0.225, 1.522]}
+          - {after_s: 0.066, completion: 0.017, target: [0.862, 1.935]}
+          - {after_s: 0.083, completion: 0.000, target: [1.081, 1.251]}
+          - {after_s: 0.033, completion: 0.000, target: [0.586, 1.694]}
+          - {after_s: 0.083, completion: 0.042, target: [0.994, 1.322]}
+          - {after_s: 0.016, completion: 0.000, target: [0.891, 1.248]}
+          - {after_s: 0.050, completion: 0.000, target: [0.644, 1.226]}
+          - {after_s: 0.016, completion: 0.000, target: [0.939, 1.375]}
+          - {after_s: 0.016, completion: 0.000, target: [0.884, 1.528]}
+          - {after_s: 0.083, completion: 0.000, target: [0.863, 1.389]}
+          - {after_s: 0.083, completion: 0.005, target: [0.821, 1.383]}
+          - {after_s: 0.166, completion: 0.341, target: [0.846, 1.394]}
+          - {after_s: 0.133, completion: 0.736, target: [0.864, 1.379]}
+      - start: [0.864, 1.379]
+        target: [0.843, 1.317]
+        timeout_s: 30.0
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [-4.239, -2.330]}
+          - {after_s: 0.016, completion: 0.000, target: [-4.212, -2.741]}
+          - {after_s: 0.550, completion: 0.059, target: [-2.910, -2.265]}
+          - {after_s: 0.016, completion: 0.005, target: [-1.460, 2.164]}
+          - {after_s: 0.016, completion: 0.005, target: [2.414, 2.298]}
+          - {after_s: 0.066, completion: 0.000, target: [2.386, 0.441]}
+          - {after_s: 0.150, completion: 0.000, target: [-0.602, 2.571]}
+          - {after_s: 0.100, completion: 0.000, target: [1.112, -0.109]}
+          - {after_s: 0.033, completion: 0.000, target: [1.113, 1.347]}
+          - {after_s: 0.083, completion: 0.000, target: [-0.599, 1.575]}
+          - {after_s: 0.500, completion: 0.141, target: [0.693, 1.149]}
+          - {after_s: 0.116, completion: 0.000, target: [-1.388, 0.733]}
+          - {after_s: 0.050, completion: 0.025, target: [-1.043, 0.195]}
+          - {after_s: 0.066, completion: 0.000, target: [0.302, 0.510]}
+          - {after_s: 0.050, completion: 0.000, target: [0.179, 0.981]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.960, 0.657]}
+          - {after_s: 0.316, completion: 0.126, target: [-0.448, 0.501]}
+          - {after_s: 0.150, completion: 0.000, target: [-0.557, 0.657]}
+          - {after_s: 0.266, completion: 0.217, target: [-0.567, 0.622]}
+          - {after_s: 0.016, completion: 0.031, target: [-0.863, 1.118]}
+          - {after_s: 0.066, completion: 0.000, target: [-1.010, 0.612]}
+          - {after_s: 0.100, completion: 0.000, target: [-1.007, 0.775]}
+          - {after_s: 0.083, completion: 0.000, target: [-0.975, 0.682]}
+          - {after_s: 0.066, completion: 0.001, target: [-0.955, 0.736]}
+          - {after_s: 0.050, completion: 0.005, target: [-0.811, 0.599]}
+      - start: [-0.811, 0.599]
+        target: [-0.963, 0.517]
+        timeout_s: 44.9
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [4.113, -2.682]}
+          - {after_s: 0.033, completion: 0.000, target: [3.833, -1.407]}
+          - {after_s: 0.050, completion: 0.000, target: [3.524, 2.706]}
+          - {after_s: 0.050, completion: 0.000, target: [-4.231, -2.217]}
+          - {after_s: 0.100, completion: 0.000, target: [2.333, -2.307]}
+          - {after_s: 0.083, completion: 0.004, target: [-3.228, -2.580]}
+          - {after_s: 0.016, completion: 0.001, target: [1.979, -1.268]}
+          - {after_s: 0.016, completion: 0.001, target: [-3.910, 1.198]}
+          - {after_s: 0.033, completion: 0.000, target: [0.993, -1.858]}
+          - {after_s: 0.133, completion: 0.022, target: [-1.322, -2.418]}
+          - {after_s: 0.050, completion: 0.009, target: [-1.351, -2.406]}
+          - {after_s: 0.033, completion: 0.007, target: [2.135, -0.113]}
+          - {after_s: 0.050, completion: 0.009, target: [-3.025, -1.277]}
+          - {after_s: 0.050, completion: 0.005, target: [-2.896, 2.131]}
+          - {after_s: 0.116, completion: 0.000, target: [1.180, -1.763]}
+          - {after_s: 0.016, completion: 0.005, target: [-1.806, -2.090]}
+          - {after_s: 0.150, completion: 0.038, target: [-2.040, -2.013]}
+          - {after_s: 0.016, completion: 0.005, target: [-0.381, 2.610]}
+          - {after_s: 0.016, completion: 0.000, target: [1.235, -1.495]}
+          - {after_s: 0.050, completion: 0.012, target: [-1.733, 1.855]}
+          - {after_s: 0.150, completion: 0.000, target: [1.440, 0.245]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.320, 0.801]}
+          - {after_s: 0.050, completion: 0.000, target: [-2.475, -0.781]}
+          - {after_s: 0.016, completion: 0.003, target: [0.814, -1.398]}
+          - {after_s: 0.066, completion: 0.008, target: [0.303, 1.339]}
+          - {after_s: 0.133, completion: 0.000, target: [0.250, 0.942]}
+          - {after_s: 0.150, completion: 0.000, target: [-1.525, 0.894]}
+          - {after_s: 0.916, completion: 0.612, target: [-0.676, 1.905]}
+          - {after_s: 0.183, completion: 0.099, target: [-1.579, 2.096]}
+          - {after_s: 0.150, completion: 0.172, target: [-0.078, 0.599]}
+          - {after_s: 0.083, completion: 0.000, target: [-2.196, -0.081]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.838, -0.193]}
+          - {after_s: 0.216, completion: 0.000, target: [-0.786, 2.540]}
+          - {after_s: 0.050, completion: 0.029, target: [-0.308, 1.833]}
+          - {after_s: 0.083, completion: 0.000, target: [-1.427, 0.372]}
+          - {after_s: 0.466, completion: 0.000, target: [-0.431, 2.223]}
+          - {after_s: 0.166, completion: 0.016, target: [-2.652, 2.285]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.577, 1.165]}
+          - {after_s: 0.066, completion: 0.026, target: [-2.623, 1.699]}
+          - {after_s: 0.133, completion: 0.000, target: [-0.356, 1.918]}
+          - {after_s: 0.050, completion: 0.012, target: [-2.398, 1.457]}
+          - {after_s: 0.083, completion: 0.000, target: [-0.361, 1.850]}
+          - {after_s: 0.050, completion: 0.009, target: [-2.096, 2.447]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.779, 1.052]}
+          - {after_s: 0.033, completion: 0.008, target: [-0.944, 2.557]}
+          - {after_s: 0.383, completion: 0.118, target: [-1.906, 1.368]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.939, 1.134]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.515, 2.578]}
+          - {after_s: 0.033, completion: 0.026, target: [-1.364, 2.641]}
+          - {after_s: 0.016, completion: 0.016, target: [-1.330, 2.659]}
+          - {after_s: 0.016, completion: 0.016, target: [-1.825, 1.519]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.529, 2.540]}
+          - {after_s: 0.133, completion: 0.109, target: [-0.874, 2.658]}
+          - {after_s: 0.016, completion: 0.023, target: [-1.296, 1.436]}
+          - {after_s: 0.100, completion: 0.000, target: [-1.787, 2.133]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.968, 1.619]}
+          - {after_s: 0.116, completion: 0.000, target: [-0.572, 2.455]}
+          - {after_s: 0.033, completion: 0.002, target: [-0.584, 2.495]}
+          - {after_s: 0.016, completion: 0.002, target: [-0.835, 1.819]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.729, 2.527]}
+          - {after_s: 0.016, completion: 0.002, target: [-1.096, 1.778]}
+          - {after_s: 0.500, completion: 0.270, target: [-1.198, 1.654]}
+          - {after_s: 0.016, completion: 0.032, target: [-1.314, 1.708]}
+          - {after_s: 0.033, completion: 0.065, target: [-0.653, 2.305]}
+          - {after_s: 0.183, completion: 0.000, target: [-1.184, 1.504]}
+          - {after_s: 0.016, completion: 0.038, target: [-1.067, 1.522]}
+          - {after_s: 0.283, completion: 0.728, target: [-1.184, 1.978]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.275, 1.320]}
+          - {after_s: 0.150, completion: 0.191, target: [-1.369, 1.341]}
+          - {after_s: 0.066, completion: 0.108, target: [-0.975, 1.158]}
+          - {after_s: 0.083, completion: 0.077, target: [-0.991, 1.126]}
+          - {after_s: 0.133, completion: 0.120, target: [-1.495, 1.441]}
+          - {after_s: 1.050, completion: 0.951, target: [-1.796, 1.476]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.415, 1.179]}
+          - {after_s: 0.033, completion: 0.020, target: [-1.663, 1.657]}
+          - {after_s: 0.133, completion: 0.000, target: [-1.767, 1.454]}
+          - {after_s: 0.100, completion: 0.083, target: [-1.321, 1.429]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.327, 1.424]}
+          - {after_s: 0.183, completion: 0.000, target: [-1.683, 1.297]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.647, 1.289]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.596, 1.291]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.605, 1.454]}
+      - start: [-1.605, 1.454]
+        target: [-1.900, 1.122]
+        timeout_s: 23.9
+        changes:
+          - {after_s: 0.033, completion: 0.000, target: [-3.094, -1.897]}
+          - {after_s: 0.066, completion: 0.000, target: [-1.969, -1.545]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.661, -0.238]}
+          - {after_s: 0.050, completion: 0.002, target: [-2.409, 1.154]}
+          - {after_s: 0.033, completion: 0.009, target: [-1.845, 2.047]}
+          - {after_s: 0.266, completion: 0.000, target: [-1.140, 1.438]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.292, 1.407]}
+          - {after_s: 0.450, completion: 0.273, target: [-1.668, 1.172]}
+          - {after_s: 0.783, completion: 0.413, target: [-1.441, 1.415]}
+          - {after_s: 0.333, completion: 0.000, target: [-1.629, 1.092]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.715, 1.279]}
+      - start: [-1.715, 1.279]
+        target: [-3.291, -2.082]
+        timeout_s: 31.5
+        changes:
+          - {after_s: 0.050, completion: 0.000, target: [3.804, -1.903]}
+          - {after_s: 0.016, completion: 0.000, target: [1.979, 0.732]}
+          - {after_s: 0.083, completion: 0.000, target: [1.303, 1.437]}
+          - {after_s: 0.116, completion: 0.007, target: [0.916, 0.355]}
+          - {after_s: 0.050, completion: 0.008, target: [-4.190, 2.106]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.033, -0.343]}
+          - {after_s: 0.033, completion: 0.009, target: [-1.736, -0.941]}
+          - {after_s: 0.400, completion: 0.097, target: [-2.705, -0.668]}
+          - {after_s: 0.066, completion: 0.025, target: [-2.692, 2.286]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.436, -0.974]}
+          - {after_s: 0.100, completion: 0.075, target: [-2.707, 1.917]}
+          - {after_s: 0.066, completion: 0.000, target: [-2.384, 1.838]}
+          - {after_s: 0.033, completion: 0.000, target: [0.029, 0.027]}
+          - {after_s: 0.383, completion: 0.118, target: [-2.570, -0.772]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.207, -0.800]}
+          - {after_s: 0.150, completion: 0.003, target: [-0.140, -0.567]}
+          - {after_s: 0.033, completion: 0.028, target: [-2.198, -0.574]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.472, -1.181]}
+          - {after_s: 0.133, completion: 0.110, target: [-0.532, 0.562]}
+          - {after_s: 0.133, completion: 0.000, target: [-2.029, -0.826]}
+          - {after_s: 0.116, completion: 0.013, target: [-0.191, -0.165]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.033, 0.330]}
+          - {after_s: 0.483, completion: 0.000, target: [-0.211, -0.695]}
+          - {after_s: 0.083, completion: 0.001, target: [-0.350, -0.285]}
+          - {after_s: 0.016, completion: 0.007, target: [-0.468, -0.136]}
+          - {after_s: 0.316, completion: 0.314, target: [-0.523, -1.211]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.034, 0.335]}
+          - {after_s: 0.050, completion: 0.045, target: [-1.587, -0.256]}
+          - {after_s: 0.300, completion: 0.000, target: [0.105, -0.210]}
+          - {after_s: 0.200, completion: 0.040, target: [-0.234, -0.659]}
+          - {after_s: 0.250, completion: 0.005, target: [-1.081, 0.289]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.148, -0.600]}
+          - {after_s: 0.050, completion: 0.038, target: [0.294, 0.140]}
+          - {after_s: 0.016, completion: 0.012, target: [-0.974, -0.221]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.125, -0.501]}
+          - {after_s: 0.166, completion: 0.202, target: [-0.617, 0.078]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.350, -0.457]}
+          - {after_s: 0.016, completion: 0.029, target: [-0.438, -0.368]}
+          - {after_s: 0.033, completion: 0.035, target: [-0.499, -0.147]}
+          - {after_s: 0.033, completion: 0.000, target: [0.022, -0.207]}
+          - {after_s: 0.066, completion: 0.087, target: [-0.046, -0.224]}
+          - {after_s: 0.050, completion: 0.004, target: [-0.103, -0.384]}
+      - start: [-0.103, -0.384]
+        target: [-0.117, -0.333]
+        timeout_s: 45.1
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [4.106, 2.587]}
+          - {after_s: 0.150, completion: 0.002, target: [4.248, 2.280]}
+          - {after_s: 0.016, completion: 0.001, target: [4.167, 2.488]}
+          - {after_s: 0.133, completion: 0.013, target: [4.215, 2.312]}
+          - {after_s: 0.250, completion: 0.053, target: [-4.193, 1.555]}
+          - {after_s: 0.183, completion: 0.000, target: [-3.614, -1.954]}
+          - {after_s: 0.050, completion: 0.000, target: [4.192, 2.323]}
+          - {after_s: 0.216, completion: 0.060, target: [-3.324, 1.554]}
+          - {after_s: 0.033, completion: 0.000, target: [-3.115, 1.846]}
+          - {after_s: 0.183, completion: 0.000, target: [-2.006, -2.448]}
+          - {after_s: 0.050, completion: 0.000, target: [3.803, -2.399]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.687, -2.415]}
+          - {after_s: 0.050, completion: 0.000, target: [3.846, -1.998]}
+          - {after_s: 0.116, completion: 0.000, target: [3.504, -2.261]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.027, -1.537]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.200, -0.929]}
+          - {after_s: 0.050, completion: 0.000, target: [-2.429, 0.743]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.432, -2.428]}
+          - {after_s: 0.033, completion: 0.000, target: [0.426, -2.625]}
+          - {after_s: 0.033, completion: 0.000, target: [3.499, -1.710]}
+          - {after_s: 0.066, completion: 0.002, target: [3.772, 2.741]}
+          - {after_s: 0.100, completion: 0.012, target: [-1.395, 2.633]}
+          - {after_s: 0.150, completion: 0.000, target: [-1.661, 1.282]}
+          - {after_s: 0.066, completion: 0.000, target: [-1.526, 0.370]}
+          - {after_s: 0.083, completion: 0.000, target: [-1.498, 0.778]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.606, -1.185]}
+          - {after_s: 0.066, completion: 0.000, target: [0.160, -1.639]}
+          - {after_s: 0.200, completion: 0.008, target: [3.113, 2.620]}
+          - {after_s: 0.200, completion: 0.000, target: [0.569, -1.573]}
+          - {after_s: 0.016, completion: 0.002, target: [-0.525, -0.795]}
+          - {after_s: 0.050, completion: 0.004, target: [2.737, 2.545]}
+          - {after_s: 0.250, completion: 0.000, target: [2.014, -1.218]}
+          - {after_s: 0.016, completion: 0.000, target: [2.010, -1.159]}
+          - {after_s: 0.050, completion: 0.000, target: [3.152, 1.432]}
+          - {after_s: 0.016, completion: 0.003, target: [-0.483, 1.842]}
+          - {after_s: 0.133, completion: 0.000, target: [-0.129, -0.390]}
+          - {after_s: 0.066, completion: 0.000, target: [2.943, 0.383]}
+          - {after_s: 0.016, completion: 0.000, target: [2.977, 1.159]}
+          - {after_s: 0.183, completion: 0.006, target: [2.288, -0.475]}
+          - {after_s: 0.066, completion: 0.002, target: [2.805, 0.346]}
+          - {after_s: 0.066, completion: 0.017, target: [2.522, 2.023]}
+          - {after_s: 0.083, completion: 0.024, target: [0.121, -0.030]}
+          - {after_s: 0.033, completion: 0.000, target: [0.455, 2.191]}
+          - {after_s: 0.066, completion: 0.000, target: [2.056, -0.418]}
+          - {after_s: 0.016, completion: 0.003, target: [0.311, 0.015]}
+          - {after_s: 0.016, completion: 0.000, target: [2.533, 1.843]}
+          - {after_s: 0.016, completion: 0.008, target: [0.867, -0.289]}
+          - {after_s: 0.066, completion: 0.000, target: [2.447, 1.980]}
+          - {after_s: 0.033, completion: 0.013, target: [1.974, 2.232]}
+          - {after_s: 0.016, completion: 0.004, target: [1.675, 2.296]}
+          - {after_s: 0.150, completion: 0.023, target: [0.359, 1.378]}
+          - {after_s: 0.033, completion: 0.000, target: [2.334, 2.063]}
+          - {after_s: 0.016, completion: 0.009, target: [1.637, -0.221]}
+          - {after_s: 0.216, completion: 0.000, target: [2.972, 1.267]}
+          - {after_s: 0.133, completion: 0.041, target: [1.861, 2.375]}
+          - {after_s: 0.483, completion: 0.194, target: [3.213, 1.552]}
+          - {after_s: 0.083, completion: 0.023, target: [2.925, 0.724]}
+          - {after_s: 0.016, completion: 0.000, target: [3.212, 1.523]}
+          - {after_s: 0.083, completion: 0.019, target: [2.145, 0.499]}
+          - {after_s: 0.033, completion: 0.000, target: [1.651, 2.678]}
+          - {after_s: 0.033, completion: 0.023, target: [1.076, 2.009]}
+          - {after_s: 0.100, completion: 0.000, target: [1.233, 2.346]}
+          - {after_s: 0.116, completion: 0.022, target: [1.948, 0.864]}
+          - {after_s: 0.050, completion: 0.000, target: [1.400, 1.282]}
+          - {after_s: 0.083, completion: 0.000, target: [3.105, 2.520]}
+          - {after_s: 0.083, completion: 0.006, target: [1.787, 1.195]}
+          - {after_s: 0.066, completion: 0.000, target: [1.495, 1.474]}
+          - {after_s: 0.033, completion: 0.000, target: [1.223, 2.168]}
+          - {after_s: 0.033, completion: 0.003, target: [1.298, 1.955]}
+          - {after_s: 0.100, completion: 0.010, target: [1.642, 1.479]}
+          - {after_s: 0.466, completion: 0.277, target: [1.008, 1.962]}
+          - {after_s: 0.266, completion: 0.251, target: [1.464, 1.044]}
+          - {after_s: 0.050, completion: 0.057, target: [1.601, 1.010]}
+          - {after_s: 0.016, completion: 0.012, target: [0.804, 1.679]}
+          - {after_s: 0.033, completion: 0.054, target: [2.249, 1.754]}
+          - {after_s: 0.033, completion: 0.000, target: [0.757, 1.811]}
+          - {after_s: 0.033, completion: 0.045, target: [1.047, 2.307]}
+          - {after_s: 0.016, completion: 0.001, target: [1.995, 2.089]}
+          - {after_s: 0.100, completion: 0.000, target: [2.007, 1.642]}
+          - {after_s: 0.066, completion: 0.000, target: [1.201, 2.251]}
+          - {after_s: 0.050, completion: 0.000, target: [1.554, 2.112]}
+          - {after_s: 0.083, completion: 0.000, target: [1.099, 2.181]}
+          - {after_s: 0.016, completion: 0.000, target: [0.716, 1.179]}
+          - {after_s: 0.266, completion: 0.234, target: [0.588, 1.119]}
+          - {after_s: 0.116, completion: 0.203, target: [0.388, 1.670]}
+          - {after_s: 0.033, completion: 0.027, target: [1.403, 1.183]}
+          - {after_s: 0.250, completion: 0.000, target: [0.618, 0.658]}
+          - {after_s: 0.100, completion: 0.138, target: [0.209, 1.412]}
+          - {after_s: 0.083, completion: 0.000, target: [0.671, 0.575]}
+          - {after_s: 0.400, completion: 0.771, target: [0.137, 0.714]}
+          - {after_s: 0.116, completion: 0.000, target: [0.683, 1.056]}
+          - {after_s: 0.133, completion: 0.000, target: [0.772, 0.071]}
+          - {after_s: 0.200, completion: 0.108, target: [0.251, 0.597]}
+          - {after_s: 0.016, completion: 0.000, target: [0.297, 0.295]}
+          - {after_s: 0.300, completion: 0.170, target: [1.050, 0.260]}
+          - {after_s: 0.516, completion: 0.000, target: [0.488, 0.543]}
+          - {after_s: 0.016, completion: 0.000, target: [0.228, 0.108]}
+          - {after_s: 0.033, completion: 0.000, target: [0.944, 0.149]}
+          - {after_s: 0.033, completion: 0.075, target: [0.411, 0.410]}
+          - {after_s: 0.066, completion: 0.000, target: [0.533, 0.459]}
+          - {after_s: 0.016, completion: 0.000, target: [0.678, 0.493]}
+          - {after_s: 0.100, completion: 0.010, target: [0.545, -0.021]}
+          - {after_s: 0.033, completion: 0.000, target: [0.734, 0.460]}
+          - {after_s: 0.083, completion: 0.084, target: [0.540, 0.171]}
+          - {after_s: 0.016, completion: 0.000, target: [0.935, 0.011]}
+          - {after_s: 3.766, completion: 0.999, target: [0.811, -0.180]}
+          - {after_s: 0.016, completion: 0.000, target: [0.933, 0.237]}
+          - {after_s: 0.433, completion: 0.751, target: [1.096, 0.051]}
+          - {after_s: 0.266, completion: 0.000, target: [0.779, 0.205]}
+          - {after_s: 0.033, completion: 0.000, target: [0.978, 0.410]}
+          - {after_s: 0.050, completion: 0.000, target: [1.118, 0.115]}
+          - {after_s: 0.283, completion: 0.805, target: [1.102, -0.023]}
+          - {after_s: 0.133, completion: 0.196, target: [0.991, 0.017]}
+          - {after_s: 0.033, completion: 0.023, target: [0.974, 0.131]}
+          - {after_s: 0.016, completion: 0.000, target: [1.002, 0.171]}
+          - {after_s: 0.016, completion: 0.000, target: [1.110, 0.006]}
+      - start: [1.110, 0.006]
+        target: [1.125, -0.015]
+        timeout_s: 20.3
+        changes:
+          - {after_s: 0.033, completion: 0.000, target: [-1.869, -0.930]}
+          - {after_s: 0.016, completion: 0.000, target: [1.115, -2.015]}
+          - {after_s: 0.100, completion: 0.003, target: [1.781, -1.836]}
+          - {after_s: 0.133, completion: 0.024, target: [-0.664, 0.256]}
+          - {after_s: 0.100, completion: 0.000, target: [1.667, -1.721]}
+          - {after_s: 0.216, completion: 0.094, target: [1.284, -1.910]}
+          - {after_s: 0.083, completion: 0.058, target: [-0.385, -0.530]}
+          - {after_s: 0.233, completion: 0.000, target: [-0.252, -1.281]}
+          - {after_s: 0.466, completion: 0.342, target: [0.745, -2.628]}
+          - {after_s: 0.033, completion: 0.018, target: [1.813, -1.869]}
+          - {after_s: 0.583, completion: 0.000, target: [0.862, -0.703]}
+          - {after_s: 0.033, completion: 0.000, target: [0.756, -0.724]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.710, -2.443]}
+          - {after_s: 0.183, completion: 0.044, target: [-0.018, -0.767]}
+          - {after_s: 0.133, completion: 0.000, target: [0.505, -1.438]}
+          - {after_s: 0.100, completion: 0.000, target: [-0.333, -2.183]}
+          - {after_s: 0.033, completion: 0.020, target: [0.204, -2.403]}
+          - {after_s: 0.066, completion: 0.010, target: [0.368, -1.782]}
+          - {after_s: 0.033, completion: 0.000, target: [0.273, -1.769]}
+          - {after_s: 0.100, completion: 0.000, target: [0.037, -2.272]}
+          - {after_s: 0.050, completion: 0.021, target: [0.075, -2.013]}
+      - start: [0.075, -2.013]
+        target: [0.056, -1.985]
+        timeout_s: 44.4
+        changes:
+          - {after_s: 0.033, completion: 0.000, target: [-4.211, 2.707]}
+          - {after_s: 0.100, completion: 0.001, target: [4.242, 2.466]}
+          - {after_s: 0.233, completion: 0.008, target: [-3.977, 2.496]}
+          - {after_s: 0.233, completion: 0.020, target: [3.943, 2.256]}
+          - {after_s: 0.083, completion: 0.009, target: [3.313, 2.373]}
+          - {after_s: 0.133, completion: 0.022, target: [3.278, 2.126]}
+          - {after_s: 0.016, completion: 0.004, target: [3.151, 2.077]}
+          - {after_s: 0.050, completion: 0.012, target: [2.684, 2.371]}
+          - {after_s: 0.033, completion: 0.010, target: [3.324, 1.545]}
+          - {after_s: 0.083, completion: 0.025, target: [3.143, 1.866]}
+          - {after_s: 0.833, completion: 0.476, target: [-2.589, 0.189]}
+          - {after_s: 0.166, completion: 0.000, target: [-1.983, 0.418]}
+          - {after_s: 0.083, completion: 0.000, target: [-1.373, 0.275]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.590, 1.588]}
+          - {after_s: 0.616, completion: 0.000, target: [-0.131, 2.274]}
+          - {after_s: 0.033, completion: 0.004, target: [1.137, -0.401]}
+          - {after_s: 0.083, completion: 0.000, target: [0.595, 0.573]}
+          - {after_s: 0.050, completion: 0.000, target: [0.228, 2.247]}
+          - {after_s: 0.066, completion: 0.017, target: [2.645, -0.084]}
+          - {after_s: 0.116, completion: 0.000, target: [4.205, 2.469]}
+          - {after_s: 0.216, completion: 0.000, target: [3.141, 0.496]}
+          - {after_s: 0.166, completion: 0.000, target: [0.394, 2.530]}
+          - {after_s: 0.150, completion: 0.000, target: [1.563, 0.515]}
+          - {after_s: 0.050, completion: 0.002, target: [0.657, 1.556]}
+          - {after_s: 0.100, completion: 0.015, target: [1.434, 0.714]}
+          - {after_s: 0.033, completion: 0.007, target: [2.457, 0.623]}
+          - {after_s: 0.666, completion: 0.406, target: [1.600, 0.012]}
+          - {after_s: 0.433, completion: 0.467, target: [1.251, 1.775]}
+          - {after_s: 0.033, completion: 0.000, target: [2.709, 1.871]}
+          - {after_s: 0.116, completion: 0.000, target: [3.101, 1.328]}
+          - {after_s: 0.066, completion: 0.000, target: [0.857, 0.824]}
+          - {after_s: 0.050, completion: 0.000, target: [2.680, 1.167]}
+          - {after_s: 0.016, completion: 0.000, target: [1.812, -1.060]}
+          - {after_s: 0.116, completion: 0.125, target: [3.053, 0.224]}
+          - {after_s: 0.083, completion: 0.000, target: [2.803, 0.440]}
+          - {after_s: 0.050, completion: 0.000, target: [2.306, -1.147]}
+          - {after_s: 0.016, completion: 0.019, target: [2.381, -1.021]}
+          - {after_s: 0.050, completion: 0.053, target: [2.159, 0.593]}
+          - {after_s: 0.100, completion: 0.000, target: [1.780, 0.453]}
+          - {after_s: 0.683, completion: 0.000, target: [1.772, -1.415]}
+          - {after_s: 0.016, completion: 0.000, target: [2.361, 0.120]}
+          - {after_s: 0.066, completion: 0.057, target: [1.076, -0.585]}
+          - {after_s: 0.066, completion: 0.000, target: [1.141, -0.313]}
+          - {after_s: 0.050, completion: 0.006, target: [1.733, 0.355]}
+          - {after_s: 0.383, completion: 0.636, target: [1.349, -0.464]}
+          - {after_s: 0.016, completion: 0.000, target: [1.135, 0.396]}
+          - {after_s: 0.016, completion: 0.016, target: [2.244, 0.650]}
+          - {after_s: 0.233, completion: 0.196, target: [2.451, 0.397]}
+          - {after_s: 0.083, completion: 0.037, target: [2.261, -0.045]}
+          - {after_s: 0.066, completion: 0.000, target: [1.152, 0.708]}
+          - {after_s: 0.116, completion: 0.000, target: [2.218, 0.034]}
+          - {after_s: 0.016, completion: 0.000, target: [1.351, 0.837]}
+          - {after_s: 0.083, completion: 0.000, target: [2.206, 1.111]}
+          - {after_s: 0.050, completion: 0.055, target: [2.278, 0.321]}
+          - {after_s: 0.083, completion: 0.000, target: [2.226, 0.340]}
+          - {after_s: 0.033, completion: 0.000, target: [2.268, 0.388]}
+          - {after_s: 0.016, completion: 0.000, target: [1.520, 0.862]}
+          - {after_s: 0.100, completion: 0.000, target: [2.433, 0.838]}
+          - {after_s: 0.033, completion: 0.017, target: [2.416, 0.737]}
+          - {after_s: 0.033, completion: 0.005, target: [1.658, 1.037]}
+          - {after_s: 0.066, completion: 0.006, target: [2.402, 0.687]}
+          - {after_s: 0.050, completion: 0.010, target: [2.432, 0.881]}
+          - {after_s: 0.100, completion: 0.031, target: [2.359, 0.833]}
+          - {after_s: 0.150, completion: 0.197, target: [1.796, 0.834]}
+          - {after_s: 0.033, completion: 0.000, target: [2.261, 1.147]}
+          - {after_s: 0.016, completion: 0.019, target: [2.354, 0.739]}
+          - {after_s: 0.133, completion: 0.319, target: [2.214, 1.120]}
+          - {after_s: 0.033, completion: 0.000, target: [2.253, 0.653]}
+          - {after_s: 0.016, completion: 0.020, target: [2.483, 0.804]}
+          - {after_s: 0.016, completion: 0.059, target: [2.449, 0.992]}
+          - {after_s: 0.050, completion: 0.044, target: [2.179, 0.772]}
+          - {after_s: 0.016, completion: 0.000, target: [2.394, 0.928]}
+          - {after_s: 0.350, completion: 0.139, target: [2.429, 0.923]}
+      - start: [2.429, 0.923]
+        target: [2.505, 1.033]
+        timeout_s: 51.3
+        changes:
+          - {after_s: 0.133, completion: 0.037, target: [-2.507, -2.092]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.842, 1.678]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.373, -2.253]}
+          - {after_s: 0.066, completion: 0.000, target: [-1.502, -0.919]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.368, 0.903]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.785, 1.471]}
+          - {after_s: 0.200, completion: 0.015, target: [3.670, -1.879]}
+          - {after_s: 0.716, completion: 0.081, target: [1.121, -2.290]}
+          - {after_s: 0.050, completion: 0.018, target: [-0.238, 1.831]}
+          - {after_s: 0.083, completion: 0.000, target: [1.319, -2.162]}
+          - {after_s: 0.300, completion: 0.156, target: [3.676, 2.069]}
+          - {after_s: 0.016, completion: 0.000, target: [4.122, 1.365]}
+          - {after_s: 0.033, completion: 0.000, target: [0.272, -1.150]}
+          - {after_s: 1.083, completion: 0.770, target: [0.224, 0.791]}
+          - {after_s: 0.100, completion: 0.028, target: [-1.601, -1.379]}
+          - {after_s: 0.683, completion: 0.701, target: [0.378, 0.308]}
+          - {after_s: 0.016, completion: 0.000, target: [1.023, -0.926]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.821, 0.615]}
+          - {after_s: 0.116, completion: 0.018, target: [0.615, -1.715]}
+          - {after_s: 0.533, completion: 0.000, target: [-2.875, 0.192]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.679, 0.273]}
+          - {after_s: 0.116, completion: 0.000, target: [-0.005, -1.225]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.558, -0.184]}
+          - {after_s: 0.366, completion: 0.114, target: [-0.328, -2.012]}
+          - {after_s: 0.050, completion: 0.006, target: [-2.836, -0.011]}
+          - {after_s: 0.166, completion: 0.000, target: [-0.338, -1.929]}
+          - {after_s: 0.083, completion: 0.000, target: [-2.128, 0.414]}
+          - {after_s: 0.166, completion: 0.049, target: [-1.994, 0.546]}
+          - {after_s: 0.116, completion: 0.062, target: [-2.309, 0.320]}
+          - {after_s: 0.016, completion: 0.009, target: [-1.648, 0.496]}
+          - {after_s: 0.150, completion: 0.164, target: [-1.269, 0.722]}
+          - {after_s: 0.416, completion: 0.649, target: [-2.223, 1.036]}
+          - {after_s: 0.033, completion: 0.021, target: [-2.250, 1.015]}
+          - {after_s: 0.066, completion: 0.031, target: [-1.264, 1.571]}
+          - {after_s: 0.116, completion: 0.154, target: [-0.602, -0.167]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.848, -0.199]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.165, 1.376]}
+          - {after_s: 0.016, completion: 0.014, target: [-2.020, 0.076]}
+          - {after_s: 0.466, completion: 0.000, target: [-0.722, 2.055]}
+          - {after_s: 0.133, completion: 0.000, target: [-0.533, 1.675]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.275, 1.776]}
+          - {after_s: 2.616, completion: 1.000, target: [-1.919, 2.641]}
+          - {after_s: 0.050, completion: 0.000, target: [-2.984, 1.178]}
+          - {after_s: 0.100, completion: 0.000, target: [-2.778, 2.523]}
+          - {after_s: 0.050, completion: 0.003, target: [-3.127, 1.633]}
+          - {after_s: 0.133, completion: 0.033, target: [-2.898, 1.190]}
+          - {after_s: 0.300, completion: 0.229, target: [-2.751, 2.403]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.061, 2.166]}
+          - {after_s: 0.083, completion: 0.000, target: [-3.075, 2.071]}
+          - {after_s: 0.100, completion: 0.006, target: [-2.324, 1.155]}
+          - {after_s: 0.050, completion: 0.000, target: [-3.172, 1.275]}
+          - {after_s: 0.050, completion: 0.082, target: [-2.347, 1.252]}
+          - {after_s: 0.183, completion: 0.000, target: [-3.202, 1.090]}
+          - {after_s: 0.100, completion: 0.127, target: [-3.361, 1.345]}
+          - {after_s: 0.183, completion: 0.204, target: [-2.950, 1.712]}
+          - {after_s: 0.150, completion: 0.000, target: [-3.277, 0.828]}
+          - {after_s: 0.050, completion: 0.030, target: [-3.589, 1.296]}
+          - {after_s: 0.133, completion: 0.189, target: [-3.541, 1.423]}
+          - {after_s: 0.016, completion: 0.029, target: [-2.998, 1.456]}
+          - {after_s: 0.016, completion: 0.000, target: [-3.375, 1.560]}
+          - {after_s: 0.116, completion: 0.085, target: [-3.055, 1.140]}
+          - {after_s: 0.033, completion: 0.000, target: [-3.221, 1.380]}
+          - {after_s: 0.100, completion: 0.000, target: [-3.608, 1.397]}
+          - {after_s: 0.016, completion: 0.058, target: [-3.582, 1.197]}
+          - {after_s: 0.016, completion: 0.003, target: [-3.556, 1.300]}
+          - {after_s: 0.033, completion: 0.130, target: [-3.546, 1.362]}
+      - start: [-3.546, 1.362]
+        target: [-2.273, -0.201]
+        timeout_s: 41.0
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [3.148, -2.277]}
+          - {after_s: 0.033, completion: 0.000, target: [3.134, -1.803]}
+          - {after_s: 0.233, completion: 0.009, target: [1.862, -1.379]}
+          - {after_s: 0.033, completion: 0.004, target: [1.377, -1.926]}
+          - {after_s: 0.033, completion: 0.004, target: [2.247, 1.031]}
+          - {after_s: 0.300, completion: 0.061, target: [1.764, -1.121]}
+          - {after_s: 0.033, completion: 0.010, target: [2.020, 0.913]}
+          - {after_s: 0.066, completion: 0.024, target: [1.058, -1.313]}
+          - {after_s: 0.050, completion: 0.020, target: [1.193, -0.983]}
+          - {after_s: 0.183, completion: 0.087, target: [0.071, -0.988]}
+          - {after_s: 0.050, completion: 0.036, target: [0.529, 1.835]}
+          - {after_s: 0.050, completion: 0.033, target: [-0.877, -1.437]}
+          - {after_s: 0.033, completion: 0.026, target: [0.216, -0.314]}
+          - {after_s: 0.983, completion: 0.906, target: [-1.407, 1.849]}
+          - {after_s: 0.233, completion: 0.000, target: [0.370, -2.549]}
+          - {after_s: 0.233, completion: 0.020, target: [2.135, -1.432]}
+          - {after_s: 0.066, completion: 0.019, target: [2.092, 0.775]}
+          - {after_s: 0.066, completion: 0.000, target: [0.504, -2.490]}
+          - {after_s: 0.050, completion: 0.018, target: [1.354, 1.371]}
+          - {after_s: 0.216, completion: 0.000, target: [2.085, -1.821]}
+          - {after_s: 0.050, completion: 0.018, target: [2.490, -0.144]}
+          - {after_s: 0.100, completion: 0.038, target: [-0.448, -1.930]}
+          - {after_s: 0.033, completion: 0.000, target: [2.092, -1.523]}
+          - {after_s: 0.216, completion: 0.138, target: [1.906, -1.688]}
+          - {after_s: 0.183, completion: 0.190, target: [1.275, -2.124]}
+          - {after_s: 0.066, completion: 0.054, target: [2.389, -0.199]}
+          - {after_s: 0.066, completion: 0.028, target: [1.043, 0.222]}
+          - {after_s: 0.016, completion: 0.000, target: [0.423, -0.433]}
+          - {after_s: 0.050, completion: 0.000, target: [1.516, -2.116]}
+          - {after_s: 0.083, completion: 0.077, target: [2.646, -1.179]}
+          - {after_s: 0.016, completion: 0.020, target: [2.637, -1.339]}
+          - {after_s: 0.016, completion: 0.022, target: [0.794, -0.586]}
+          - {after_s: 0.016, completion: 0.000, target: [2.520, -0.726]}
+          - {after_s: 0.033, completion: 0.014, target: [1.019, -0.522]}
+          - {after_s: 0.100, completion: 0.000, target: [1.669, -0.411]}
+          - {after_s: 0.050, completion: 0.000, target: [2.698, -1.085]}
+          - {after_s: 0.533, completion: 0.532, target: [1.653, -1.558]}
+          - {after_s: 0.016, completion: 0.000, target: [2.627, -2.160]}
+          - {after_s: 0.083, completion: 0.000, target: [3.291, -1.487]}
+          - {after_s: 0.116, completion: 0.125, target: [2.708, -0.543]}
+          - {after_s: 0.100, completion: 0.043, target: [2.604, -1.893]}
+          - {after_s: 0.100, completion: 0.000, target: [2.218, -1.271]}
+          - {after_s: 0.083, completion: 0.000, target: [2.300, -1.056]}
+          - {after_s: 0.050, completion: 0.000, target: [3.428, -1.641]}
+          - {after_s: 0.066, completion: 0.017, target: [2.925, -1.775]}
+          - {after_s: 0.016, completion: 0.000, target: [2.513, -1.476]}
+          - {after_s: 0.033, completion: 0.000, target: [3.135, -1.743]}
+          - {after_s: 0.166, completion: 0.038, target: [2.953, -0.567]}
+          - {after_s: 0.016, completion: 0.000, target: [3.290, -0.578]}
+          - {after_s: 0.100, completion: 0.000, target: [2.593, -0.997]}
+          - {after_s: 0.083, completion: 0.000, target: [2.630, -1.031]}
+          - {after_s: 0.050, completion: 0.000, target: [3.424, -1.750]}
+          - {after_s: 0.033, completion: 0.008, target: [2.865, -0.765]}
+          - {after_s: 0.016, completion: 0.000, target: [2.667, -1.229]}
+          - {after_s: 0.050, completion: 0.006, target: [2.672, -1.232]}
+          - {after_s: 0.050, completion: 0.007, target: [2.680, -1.164]}
+          - {after_s: 0.083, completion: 0.040, target: [2.811, -0.906]}
+          - {after_s: 0.033, completion: 0.018, target: [3.566, -1.383]}
+          - {after_s: 0.050, completion: 0.000, target: [3.532, -1.195]}
+          - {after_s: 0.150, completion: 0.000, target: [2.646, -1.169]}
+          - {after_s: 0.483, completion: 0.678, target: [2.394, -1.171]}
+          - {after_s: 0.100, completion: 0.204, target: [2.936, -0.880]}
+          - {after_s: 0.066, completion: 0.000, target: [2.898, -1.189]}
+          - {after_s: 0.033, completion: 0.000, target: [2.479, -0.991]}
+          - {after_s: 0.016, completion: 0.044, target: [2.492, -1.309]}
+          - {after_s: 0.233, completion: 0.133, target: [2.338, -1.264]}
+          - {after_s: 0.100, completion: 0.307, target: [2.529, -1.121]}
+          - {after_s: 0.033, completion: 0.000, target: [2.520, -1.260]}
+          - {after_s: 0.033, completion: 0.000, target: [2.332, -1.274]}
+      - start: [2.332, -1.274]
+        target: [1.071, 0.090]
+        timeout_s: 22.5
+        changes:
+          - {after_s: 0.050, completion: 0.000, target: [-0.353, 2.306]}
+          - {after_s: 0.066, completion: 0.001, target: [0.035, -2.474]}
+          - {after_s: 0.016, completion: 0.000, target: [2.233, 1.294]}
+          - {after_s: 0.283, completion: 0.052, target: [0.168, -2.241]}
+          - {after_s: 0.133, completion: 0.000, target: [0.398, 0.372]}
+          - {after_s: 0.150, completion: 0.058, target: [2.160, 1.215]}
+          - {after_s: 0.050, completion: 0.022, target: [3.497, -1.556]}
+          - {after_s: 0.033, completion: 0.000, target: [1.112, 0.326]}
+          - {after_s: 0.033, completion: 0.030, target: [0.810, -0.563]}
+          - {after_s: 0.016, completion: 0.013, target: [3.150, -0.890]}
+          - {after_s: 0.050, completion: 0.000, target: [1.750, -1.696]}
+          - {after_s: 0.033, completion: 0.000, target: [2.251, -1.439]}
+          - {after_s: 0.033, completion: 0.000, target: [2.426, 0.051]}
+          - {after_s: 0.150, completion: 0.055, target: [1.793, 0.313]}
+          - {after_s: 0.016, completion: 0.020, target: [1.787, -1.170]}
+          - {after_s: 0.116, completion: 0.000, target: [2.219, 0.172]}
+          - {after_s: 0.116, completion: 0.082, target: [2.029, 0.056]}
+          - {after_s: 0.083, completion: 0.135, target: [1.734, -0.497]}
+          - {after_s: 0.033, completion: 0.000, target: [2.088, -0.247]}
+          - {after_s: 0.116, completion: 0.000, target: [1.941, 0.015]}
+      - start: [1.941, 0.015]
+        target: [2.096, -0.019]
+        timeout_s: 38.5
+        changes:
+          - {after_s: 0.033, completion: 0.000, target: [-4.113, 2.576]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.849, 1.640]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.820, -2.295]}
+          - {after_s: 0.083, completion: 0.000, target: [-1.141, 1.388]}
+          - {after_s: 0.066, completion: 0.003, target: [4.129, -1.273]}
+          - {after_s: 0.450, completion: 0.018, target: [3.935, 1.255]}
+          - {after_s: 0.050, completion: 0.005, target: [0.287, 1.627]}
+          - {after_s: 0.050, completion: 0.000, target: [0.358, 1.573]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.069, -0.112]}
+          - {after_s: 0.016, completion: 0.000, target: [2.431, -2.145]}
+          - {after_s: 0.033, completion: 0.009, target: [2.046, 1.828]}
+          - {after_s: 0.066, completion: 0.000, target: [2.041, 1.592]}
+          - {after_s: 0.083, completion: 0.000, target: [0.569, -0.782]}
+          - {after_s: 0.116, completion: 0.000, target: [2.573, 1.354]}
+          - {after_s: 0.016, completion: 0.001, target: [1.561, 1.112]}
+          - {after_s: 0.116, completion: 0.000, target: [1.839, -1.650]}
+          - {after_s: 0.016, completion: 0.000, target: [1.030, 0.565]}
+          - {after_s: 0.066, completion: 0.004, target: [0.923, -0.715]}
+          - {after_s: 0.033, completion: 0.000, target: [1.404, 0.849]}
+          - {after_s: 0.100, completion: 0.028, target: [2.925, -1.185]}
+          - {after_s: 0.016, completion: 0.000, target: [3.195, -0.709]}
+          - {after_s: 0.066, completion: 0.000, target: [1.904, -1.182]}
+          - {after_s: 0.033, completion: 0.000, target: [3.114, 0.345]}
+          - {after_s: 0.050, completion: 0.000, target: [1.172, 0.068]}
+          - {after_s: 0.050, completion: 0.015, target: [1.399, 0.578]}
+          - {after_s: 0.066, completion: 0.022, target: [2.510, 0.876]}
+          - {after_s: 0.316, completion: 0.149, target: [2.951, -0.243]}
+          - {after_s: 0.150, completion: 0.000, target: [2.529, 1.139]}
+          - {after_s: 0.016, completion: 0.018, target: [2.430, 1.152]}
+          - {after_s: 0.050, completion: 0.052, target: [1.309, 0.388]}
+          - {after_s: 0.216, completion: 0.000, target: [3.039, 0.407]}
+          - {after_s: 0.066, completion: 0.000, target: [2.919, 0.972]}
+          - {after_s: 0.100, completion: 0.043, target: [2.856, 0.179]}
+          - {after_s: 0.166, completion: 0.000, target: [1.877, 1.385]}
+          - {after_s: 0.033, completion: 0.000, target: [1.628, 0.489]}
+          - {after_s: 0.216, completion: 0.000, target: [3.102, 0.814]}
+          - {after_s: 0.016, completion: 0.004, target: [1.762, 0.860]}
+          - {after_s: 0.050, completion: 0.000, target: [1.873, 0.853]}
+          - {after_s: 0.350, completion: 0.278, target: [1.773, 1.024]}
+          - {after_s: 0.383, completion: 0.824, target: [2.122, 1.412]}
+          - {after_s: 0.033, completion: 0.002, target: [1.617, 0.510]}
+          - {after_s: 0.083, completion: 0.000, target: [2.277, 1.077]}
+          - {after_s: 0.016, completion: 0.000, target: [2.043, 1.431]}
+          - {after_s: 0.016, completion: 0.001, target: [1.329, 1.176]}
+          - {after_s: 0.016, completion: 0.021, target: [1.806, 0.593]}
+          - {after_s: 0.233, completion: 0.000, target: [1.428, 0.683]}
+          - {after_s: 0.050, completion: 0.035, target: [1.587, 0.645]}
+          - {after_s: 0.250, completion: 0.397, target: [1.998, 0.779]}
+          - {after_s: 0.216, completion: 0.042, target: [1.807, 0.333]}
+          - {after_s: 0.050, completion: 0.101, target: [1.835, 0.984]}
+          - {after_s: 0.066, completion: 0.000, target: [1.291, 0.480]}
+          - {after_s: 0.166, completion: 0.000, target: [1.777, 0.148]}
+          - {after_s: 0.016, completion: 0.024, target: [1.422, 0.355]}
+          - {after_s: 0.033, completion: 0.006, target: [1.566, 0.746]}
+          - {after_s: 0.033, completion: 0.000, target: [1.467, 0.619]}
+          - {after_s: 0.016, completion: 0.000, target: [1.636, 0.714]}
+          - {after_s: 0.033, completion: 0.000, target: [1.968, 0.291]}
+          - {after_s: 0.133, completion: 0.033, target: [1.636, 0.635]}
+          - {after_s: 1.183, completion: 0.999, target: [1.464, 0.640]}
+          - {after_s: 0.283, completion: 0.393, target: [1.608, 0.505]}
+          - {after_s: 0.033, completion: 0.000, target: [1.643, 0.547]}
+          - {after_s: 0.016, completion: 0.000, target: [1.628, 0.690]}
+          - {after_s: 0.033, completion: 0.000, target: [1.451, 0.633]}
+      - start: [1.451, 0.633]
+        target: [1.508, 0.573]
+        timeout_s: 19.8
+        changes:
+          - {after_s: 0.033, completion: 0.000, target: [0.313, -2.091]}
+          - {after_s: 0.033, completion: 0.000, target: [1.455, 0.622]}
+      - start: [1.455, 0.622]
+        target: [1.520, 0.652]
+        timeout_s: 32.8
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [-4.231, -2.053]}
+          - {after_s: 0.033, completion: 0.000, target: [-4.204, -2.149]}
+          - {after_s: 0.100, completion: 0.000, target: [-3.981, 1.960]}
+          - {after_s: 0.033, completion: 0.001, target: [-1.952, -1.629]}
+          - {after_s: 0.100, completion: 0.009, target: [-2.493, -0.077]}
+          - {after_s: 0.033, completion: 0.005, target: [-1.176, 1.327]}
+          - {after_s: 0.350, completion: 0.120, target: [3.156, -0.838]}
+          - {after_s: 0.233, completion: 0.000, target: [2.417, -1.236]}
+          - {after_s: 0.066, completion: 0.000, target: [3.045, 0.093]}
+          - {after_s: 0.383, completion: 0.000, target: [-1.017, 2.422]}
+          - {after_s: 0.116, completion: 0.000, target: [-0.415, -1.725]}
+          - {after_s: 0.100, completion: 0.000, target: [-1.734, -0.376]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.739, 1.883]}
+          - {after_s: 0.033, completion: 0.000, target: [2.116, 1.235]}
+          - {after_s: 0.033, completion: 0.000, target: [1.691, -0.801]}
+          - {after_s: 0.016, completion: 0.001, target: [-0.097, -1.123]}
+          - {after_s: 0.066, completion: 0.008, target: [1.823, 1.370]}
+          - {after_s: 0.016, completion: 0.000, target: [1.598, 1.443]}
+          - {after_s: 0.016, completion: 0.000, target: [1.457, 1.014]}
+          - {after_s: 0.033, completion: 0.000, target: [0.570, -0.681]}
+          - {after_s: 0.033, completion: 0.010, target: [-0.519, 0.607]}
+          - {after_s: 0.016, completion: 0.000, target: [1.429, 0.275]}
+          - {after_s: 0.016, completion: 0.001, target: [-0.476, 0.445]}
+          - {after_s: 0.050, completion: 0.000, target: [0.601, 1.233]}
+          - {after_s: 1.766, completion: 1.000, target: [-0.134, 1.039]}
+          - {after_s: 0.016, completion: 0.000, target: [0.066, 1.729]}
+          - {after_s: 0.166, completion: 0.023, target: [0.218, 0.658]}
+          - {after_s: 0.100, completion: 0.000, target: [-0.065, 1.022]}
+          - {after_s: 0.233, completion: 0.191, target: [0.874, 0.806]}
+          - {after_s: 0.033, completion: 0.000, target: [0.540, 1.897]}
+          - {after_s: 0.050, completion: 0.000, target: [0.870, 1.592]}
+          - {after_s: 0.050, completion: 0.000, target: [0.044, 1.808]}
+          - {after_s: 0.133, completion: 0.008, target: [-0.298, 0.825]}
+          - {after_s: 0.283, completion: 0.265, target: [-0.590, 1.356]}
+          - {after_s: 0.166, completion: 0.173, target: [-0.473, 0.651]}
+          - {after_s: 0.066, completion: 0.095, target: [0.261, 0.979]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.673, 1.210]}
+          - {after_s: 0.150, completion: 0.259, target: [-0.477, 1.439]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.245, 1.328]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.112, 1.032]}
+          - {after_s: 0.083, completion: 0.000, target: [-0.232, 1.038]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.332, 0.848]}
+          - {after_s: 0.133, completion: 0.000, target: [-0.715, 0.771]}
+          - {after_s: 0.116, completion: 0.028, target: [-0.628, 0.849]}
+          - {after_s: 0.033, completion: 0.028, target: [-0.529, 0.927]}
+          - {after_s: 0.133, completion: 0.098, target: [-0.523, 1.071]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.682, 0.802]}
+          - {after_s: 0.350, completion: 0.744, target: [-0.652, 0.938]}
+          - {after_s: 0.216, completion: 0.000, target: [-0.712, 0.845]}
+      - start: [-0.712, 0.845]
+        target: [1.004, 0.778]
+        timeout_s: 37.2
+        changes:
+          - {after_s: 0.183, completion: 0.010, target: [0.893, -2.614]}
+          - {after_s: 0.033, completion: 0.001, target: [0.711, -2.029]}
+          - {after_s: 0.083, completion: 0.007, target: [-3.346, 2.029]}
+          - {after_s: 0.300, completion: 0.000, target: [-3.273, 0.408]}
+          - {after_s: 0.050, completion: 0.001, target: [-2.006, -1.193]}
+          - {after_s: 0.050, completion: 0.002, target: [0.549, -1.211]}
+          - {after_s: 0.016, completion: 0.000, target: [0.699, 2.408]}
+          - {after_s: 0.083, completion: 0.000, target: [-0.007, -1.139]}
+          - {after_s: 0.116, completion: 0.000, target: [1.320, 0.602]}
+          - {after_s: 0.083, completion: 0.000, target: [0.913, 1.610]}
+          - {after_s: 0.333, completion: 0.050, target: [-0.346, 2.442]}
+          - {after_s: 0.016, completion: 0.002, target: [-0.634, -0.996]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.255, 2.176]}
+          - {after_s: 0.850, completion: 0.346, target: [-1.605, 0.305]}
+          - {after_s: 0.066, completion: 0.000, target: [-1.520, 0.367]}
+          - {after_s: 0.700, completion: 0.030, target: [-0.535, 0.582]}
+          - {after_s: 0.166, completion: 0.002, target: [-2.009, 0.385]}
+          - {after_s: 0.300, completion: 0.279, target: [-3.160, 1.298]}
+          - {after_s: 0.116, completion: 0.053, target: [-2.934, 0.405]}
+          - {after_s: 0.100, completion: 0.119, target: [-3.234, 1.074]}
+          - {after_s: 0.016, completion: 0.011, target: [-1.508, 2.087]}
+          - {after_s: 0.100, completion: 0.000, target: [-2.469, 1.842]}
+          - {after_s: 0.100, completion: 0.000, target: [-2.597, 1.665]}
+          - {after_s: 0.066, completion: 0.000, target: [-2.379, 1.628]}
+          - {after_s: 0.250, completion: 0.000, target: [-2.054, -0.438]}
+          - {after_s: 0.050, completion: 0.000, target: [-2.964, -0.391]}
+          - {after_s: 0.016, completion: 0.008, target: [-3.252, -0.137]}
+          - {after_s: 0.100, completion: 0.068, target: [-1.629, 0.526]}
+          - {after_s: 0.133, completion: 0.000, target: [-2.592, -0.374]}
+          - {after_s: 0.016, completion: 0.007, target: [-2.360, 1.050]}
+          - {after_s: 0.816, completion: 0.460, target: [-3.232, 0.392]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.546, 1.464]}
+          - {after_s: 0.033, completion: 0.057, target: [-2.539, 1.493]}
+          - {after_s: 0.083, completion: 0.127, target: [-2.549, 1.564]}
+          - {after_s: 0.100, completion: 0.168, target: [-2.027, 1.531]}
+          - {after_s: 0.033, completion: 0.065, target: [-2.694, 0.633]}
+          - {after_s: 0.466, completion: 0.000, target: [-2.245, 1.971]}
+          - {after_s: 0.016, completion: 0.009, target: [-2.324, 1.023]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.628, 1.148]}
+          - {after_s: 0.083, completion: 0.000, target: [-2.761, 1.523]}
+          - {after_s: 0.033, completion: 0.014, target: [-2.336, 1.230]}
+          - {after_s: 0.016, completion: 0.001, target: [-2.376, 1.313]}
+          - {after_s: 0.033, completion: 0.016, target: [-2.562, 1.585]}
+          - {after_s: 0.016, completion: 0.019, target: [-2.245, 1.393]}
+          - {after_s: 0.100, completion: 0.000, target: [-2.467, 1.664]}
+          - {after_s: 0.583, completion: 0.922, target: [-2.406, 1.786]}
+          - {after_s: 0.066, completion: 0.097, target: [-2.337, 1.612]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.555, 1.570]}
+          - {after_s: 0.066, completion: 0.000, target: [-2.562, 1.640]}
+          - {after_s: 0.083, completion: 0.000, target: [-2.535, 1.702]}
+          - {after_s: 0.050, completion: 0.026, target: [-2.411, 1.636]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.490, 1.657]}
+          - {after_s: 0.016, completion: 0.048, target: [-2.494, 1.689]}
+      - start: [-2.494, 1.689]
+        target: [-2.050, 1.390]
+        timeout_s: 57.1
+        changes:
+          - {after_s: 0.033, completion: 0.000, target: [4.075, -2.734]}
+          - {after_s: 0.033, completion: 0.000, target: [2.865, -2.685]}
+          - {after_s: 0.033, completion: 0.000, target: [3.064, -1.128]}
+          - {after_s: 0.100, completion: 0.004, target: [3.425, 2.454]}
+          - {after_s: 0.033, completion: 0.002, target: [1.478, -2.512]}
+          - {after_s: 0.450, completion: 0.084, target: [2.598, -1.750]}
+          - {after_s: 0.016, completion: 0.005, target: [2.266, -2.179]}
+          - {after_s: 0.266, completion: 0.104, target: [3.485, 2.612]}
+          - {after_s: 0.066, completion: 0.017, target: [2.423, -2.723]}
+          - {after_s: 0.016, completion: 0.009, target: [3.704, 1.681]}
+          - {after_s: 0.033, completion: 0.012, target: [2.481, -2.660]}
+          - {after_s: 0.183, completion: 0.098, target: [3.393, 2.273]}
+          - {after_s: 0.033, completion: 0.009, target: [3.134, 2.447]}
+          - {after_s: 0.050, completion: 0.011, target: [3.079, -1.919]}
+          - {after_s: 0.233, completion: 0.152, target: [-3.876, 1.864]}
+          - {after_s: 0.116, completion: 0.000, target: [-3.517, -2.314]}
+          - {after_s: 0.383, completion: 0.000, target: [-2.772, -2.464]}
+          - {after_s: 0.200, completion: 0.000, target: [-1.443, 2.086]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.105, 2.248]}
+          - {after_s: 0.116, completion: 0.000, target: [-2.252, 0.018]}
+          - {after_s: 0.066, completion: 0.000, target: [-2.223, -1.674]}
+          - {after_s: 0.150, completion: 0.000, target: [-2.061, -0.494]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.812, 0.107]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.569, 0.165]}
+          - {after_s: 0.033, completion: 0.000, target: [0.429, 1.618]}
+          - {after_s: 0.450, completion: 0.005, target: [4.056, -1.676]}
+          - {after_s: 0.066, completion: 0.000, target: [1.372, 1.586]}
+          - {after_s: 0.016, completion: 0.004, target: [-0.174, 1.413]}
+          - {after_s: 0.016, completion: 0.005, target: [0.694, 1.601]}
+          - {after_s: 0.050, completion: 0.013, target: [3.164, 0.517]}
+          - {after_s: 0.050, completion: 0.005, target: [-1.369, 0.315]}
+          - {after_s: 0.216, completion: 0.069, target: [2.847, 0.610]}
+          - {after_s: 0.033, completion: 0.003, target: [-1.816, -0.602]}
+          - {after_s: 0.016, completion: 0.006, target: [-0.878, 1.036]}
+          - {after_s: 0.150, completion: 0.084, target: [2.938, 0.024]}
+          - {after_s: 0.016, completion: 0.000, target: [0.396, 1.625]}
+          - {after_s: 0.050, completion: 0.031, target: [2.394, 0.828]}
+          - {after_s: 0.200, completion: 0.022, target: [-0.554, 1.671]}
+          - {after_s: 0.150, completion: 0.112, target: [-1.789, 0.656]}
+          - {after_s: 0.416, completion: 0.247, target: [-2.272, 1.078]}
+          - {after_s: 0.083, completion: 0.068, target: [-2.406, 1.059]}
+          - {after_s: 0.900, completion: 0.901, target: [-0.084, 0.961]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.233, 1.419]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.813, -0.317]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.676, -0.084]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.530, 1.692]}
+          - {after_s: 0.166, completion: 0.000, target: [-0.647, 1.616]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.935, -0.813]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.011, -0.107]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.664, 0.848]}
+          - {after_s: 0.166, completion: 0.001, target: [-3.168, -0.735]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.171, -0.229]}
+          - {after_s: 0.050, completion: 0.011, target: [-0.700, 0.809]}
+          - {after_s: 0.016, completion: 0.004, target: [-3.978, 2.136]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.352, -0.399]}
+          - {after_s: 0.066, completion: 0.020, target: [-3.973, 1.950]}
+          - {after_s: 0.066, completion: 0.000, target: [-2.797, -0.729]}
+          - {after_s: 0.050, completion: 0.009, target: [-0.788, 1.013]}
+          - {after_s: 0.133, completion: 0.036, target: [-3.236, -0.422]}
+          - {after_s: 0.066, completion: 0.000, target: [-1.496, 2.201]}
+          - {after_s: 0.033, completion: 0.001, target: [-1.500, -0.493]}
+          - {after_s: 0.050, completion: 0.024, target: [-1.703, 2.277]}
+          - {after_s: 0.050, completion: 0.000, target: [-3.675, 1.330]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.813, -0.710]}
+          - {after_s: 0.016, completion: 0.007, target: [-1.398, -0.548]}
+          - {after_s: 0.050, completion: 0.022, target: [-2.995, 2.001]}
+          - {after_s: 0.116, completion: 0.000, target: [-0.672, 1.199]}
+          - {after_s: 0.016, completion: 0.004, target: [-3.295, 1.499]}
+          - {after_s: 0.083, completion: 0.000, target: [-1.201, -0.553]}
+          - {after_s: 0.033, completion: 0.009, target: [-2.748, 1.914]}
+          - {after_s: 0.116, completion: 0.000, target: [-1.854, 2.091]}
+          - {after_s: 1.116, completion: 0.903, target: [-2.840, 0.902]}
+          - {after_s: 0.116, completion: 0.000, target: [-2.322, 0.742]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.532, 2.350]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.445, 0.900]}
+          - {after_s: 0.416, completion: 0.043, target: [-2.126, 0.767]}
+          - {after_s: 0.400, completion: 0.372, target: [-3.397, 1.793]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.136, 0.770]}
+          - {after_s: 0.033, completion: 0.026, target: [-3.120, 0.680]}
+          - {after_s: 0.050, completion: 0.050, target: [-1.820, 0.170]}
+          - {after_s: 0.033, completion: 0.046, target: [-1.008, 0.994]}
+          - {after_s: 0.033, completion: 0.006, target: [-1.087, 0.767]}
+          - {after_s: 0.066, completion: 0.025, target: [-2.065, -0.069]}
+          - {after_s: 0.016, completion: 0.025, target: [-1.803, 2.155]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.406, 1.827]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.919, 2.071]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.148, 2.035]}
+          - {after_s: 0.083, completion: 0.000, target: [-2.745, -0.031]}
+          - {after_s: 0.266, completion: 0.274, target: [-1.193, 0.212]}
+          - {after_s: 0.266, completion: 0.000, target: [-2.424, 1.109]}
+          - {after_s: 0.166, completion: 0.000, target: [-1.617, -0.795]}
+          - {after_s: 0.066, completion: 0.035, target: [-2.470, -1.064]}
+          - {after_s: 0.516, completion: 0.581, target: [-2.867, -1.467]}
+          - {after_s: 0.133, completion: 0.199, target: [-2.456, 0.078]}
+          - {after_s: 0.066, completion: 0.000, target: [-1.817, -1.627]}
+          - {after_s: 0.016, completion: 0.008, target: [-1.557, -0.867]}
+          - {after_s: 0.116, completion: 0.000, target: [-2.710, -0.253]}
+          - {after_s: 0.116, completion: 0.000, target: [-1.848, -0.833]}
+          - {after_s: 0.083, completion: 0.000, target: [-2.566, -0.461]}
+          - {after_s: 0.066, completion: 0.000, target: [-3.492, -1.615]}
+          - {after_s: 0.016, completion: 0.008, target: [-1.937, -1.815]}
+          - {after_s: 0.050, completion: 0.003, target: [-2.914, -2.206]}
+          - {after_s: 0.083, completion: 0.043, target: [-2.069, -0.944]}
+          - {after_s: 0.016, completion: 0.000, target: [-3.022, -0.719]}
+          - {after_s: 0.133, completion: 0.000, target: [-3.264, -0.955]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.194, -0.971]}
+          - {after_s: 0.050, completion: 0.000, target: [-2.023, -1.277]}
+          - {after_s: 0.083, completion: 0.000, target: [-2.174, -2.041]}
+          - {after_s: 0.166, completion: 0.015, target: [-2.126, -1.163]}
+          - {after_s: 0.050, completion: 0.011, target: [-2.279, -2.103]}
+          - {after_s: 0.166, completion: 0.130, target: [-2.625, -2.315]}
+          - {after_s: 0.050, completion: 0.036, target: [-2.115, -1.188]}
+          - {after_s: 0.083, completion: 0.001, target: [-3.176, -1.871]}
+          - {after_s: 0.133, completion: 0.000, target: [-2.873, -2.257]}
+          - {after_s: 0.016, completion: 0.001, target: [-1.958, -2.165]}
+          - {after_s: 0.016, completion: 0.018, target: [-2.310, -2.403]}
+          - {after_s: 0.066, completion: 0.058, target: [-2.520, -2.443]}
+          - {after_s: 0.033, completion: 0.026, target: [-2.899, -2.224]}
+          - {after_s: 0.100, completion: 0.029, target: [-1.899, -1.545]}
+          - {after_s: 0.150, completion: 0.000, target: [-2.264, -2.632]}
+          - {after_s: 0.100, completion: 0.089, target: [-2.447, -2.688]}
+          - {after_s: 0.050, completion: 0.045, target: [-2.291, -1.509]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.758, -1.998]}
+          - {after_s: 0.116, completion: 0.000, target: [-1.758, -2.100]}
+          - {after_s: 0.050, completion: 0.011, target: [-2.259, -1.686]}
+          - {after_s: 0.133, completion: 0.000, target: [-2.313, -1.755]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.874, -1.883]}
+          - {after_s: 0.016, completion: 0.006, target: [-2.699, -2.038]}
+          - {after_s: 0.100, completion: 0.000, target: [-2.717, -2.293]}
+          - {after_s: 0.050, completion: 0.000, target: [-2.637, -2.568]}
+          - {after_s: 0.083, completion: 0.000, target: [-2.075, -1.768]}
+          - {after_s: 0.050, completion: 0.014, target: [-2.024, -1.774]}
+          - {after_s: 0.016, completion: 0.002, target: [-2.391, -1.815]}
+          - {after_s: 0.016, completion: 0.005, target: [-1.873, -2.708]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.658, -2.091]}
+          - {after_s: 0.066, completion: 0.034, target: [-2.260, -1.759]}
+          - {after_s: 0.066, completion: 0.041, target: [-1.946, -2.677]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.695, -2.289]}
+          - {after_s: 0.116, completion: 0.059, target: [-2.459, -1.753]}
+          - {after_s: 0.266, completion: 0.338, target: [-1.945, -1.925]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.764, -1.791]}
+          - {after_s: 0.016, completion: 0.033, target: [-2.828, -1.939]}
+          - {after_s: 0.016, completion: 0.024, target: [-2.242, -2.395]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.079, -2.152]}
+          - {after_s: 0.150, completion: 0.000, target: [-2.227, -1.569]}
+          - {after_s: 0.050, completion: 0.044, target: [-2.433, -2.203]}
+          - {after_s: 0.083, completion: 0.000, target: [-2.131, -1.674]}
+          - {after_s: 0.033, completion: 0.019, target: [-2.165, -1.585]}
+          - {after_s: 0.016, completion: 0.012, target: [-2.412, -2.108]}
+          - {after_s: 0.050, completion: 0.000, target: [-2.353, -2.072]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.523, -1.396]}
+          - {after_s: 0.016, completion: 0.014, target: [-2.437, -1.391]}
+          - {after_s: 0.100, completion: 0.064, target: [-2.755, -1.590]}
+          - {after_s: 0.066, completion: 0.000, target: [-2.131, -1.766]}
+          - {after_s: 0.050, completion: 0.000, target: [-2.628, -1.909]}
+          - {after_s: 0.783, completion: 0.964, target: [-2.710, -2.189]}
+          - {after_s: 0.066, completion: 0.053, target: [-2.382, -2.018]}
+          - {after_s: 0.050, completion: 0.000, target: [-2.902, -1.931]}
+          - {after_s: 0.033, completion: 0.013, target: [-2.584, -1.669]}
+          - {after_s: 0.050, completion: 0.000, target: [-2.751, -1.732]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.418, -1.896]}
+          - {after_s: 0.350, completion: 0.382, target: [-2.377, -1.831]}
+          - {after_s: 0.050, completion: 0.189, target: [-2.553, -2.120]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.410, -2.089]}
+          - {after_s: 0.483, completion: 0.191, target: [-2.186, -1.857]}
+          - {after_s: 0.166, completion: 0.000, target: [-2.495, -2.152]}
+          - {after_s: 0.250, completion: 0.498, target: [-2.383, -1.966]}
+          - {after_s: 0.183, completion: 0.000, target: [-2.647, -2.132]}
+          - {after_s: 0.050, completion: 0.075, target: [-2.405, -2.231]}
+          - {after_s: 0.050, completion: 0.000, target: [-2.528, -2.223]}
+          - {after_s: 0.183, completion: 0.000, target: [-2.456, -2.152]}
+          - {after_s: 0.033, completion: 0.013, target: [-2.596, -2.152]}
+          - {after_s: 0.050, completion: 0.061, target: [-2.539, -2.195]}
+      - start: [-2.539, -2.195]
+        target: [-1.667, 0.049]
+        timeout_s: 17.7
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [-0.638, -1.713]}
+          - {after_s: 0.066, completion: 0.000, target: [-1.085, -1.830]}
+          - {after_s: 0.033, completion: 0.001, target: [-3.694, -1.387]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.454, -1.339]}
+          - {after_s: 0.083, completion: 0.016, target: [-1.569, -1.775]}
+          - {after_s: 0.033, completion: 0.012, target: [-3.398, -1.785]}
+          - {after_s: 0.033, completion: 0.000, target: [-3.247, -1.905]}
+          - {after_s: 0.166, completion: 0.000, target: [-1.894, -1.560]}
+          - {after_s: 0.166, completion: 0.076, target: [-2.556, -1.420]}
+          - {after_s: 0.366, completion: 0.456, target: [-2.258, -2.214]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.873, -1.825]}
+          - {after_s: 0.016, completion: 0.002, target: [-2.356, -2.056]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.648, -1.388]}
+          - {after_s: 0.116, completion: 0.350, target: [-2.628, -1.855]}
+          - {after_s: 0.150, completion: 0.000, target: [-2.709, -1.347]}

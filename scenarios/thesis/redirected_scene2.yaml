@@ -29,3117 +29,3117 @@ measured:
     tasks:
       - start: [-3.945, -1.726]
         target: [-3.924, -1.784]
-        timeout_s: 40.7
+        timeout_s: 42.3
         changes:
-          - {after_s: 0.016, completion: 0.000, target: [-3.273, 0.048]}
-          - {after_s: 0.116, completion: 0.000, target: [-3.729, -1.347]}
-          - {after_s: 0.066, completion: 0.029, target: [-4.225, -1.886]}
-          - {after_s: 0.033, completion: 0.000, target: [-3.332, -1.318]}
-          - {after_s: 0.100, completion: 0.054, target: [-3.681, -1.698]}
-          - {after_s: 1.000, completion: 0.997, target: [-3.941, -2.095]}
-          - {after_s: 0.066, completion: 0.000, target: [-3.383, -1.213]}
-          - {after_s: 0.050, completion: 0.000, target: [-1.993, -1.575]}
-          - {after_s: 0.083, completion: 0.000, target: [-2.000, -0.683]}
-          - {after_s: 0.033, completion: 0.001, target: [-4.162, -2.285]}
-          - {after_s: 0.200, completion: 0.000, target: [-4.176, -1.544]}
-          - {after_s: 0.050, completion: 0.000, target: [-3.863, -2.609]}
-          - {after_s: 0.016, completion: 0.006, target: [0.672, -0.889]}
-          - {after_s: 0.066, completion: 0.000, target: [-4.091, -1.731]}
-          - {after_s: 0.250, completion: 0.141, target: [-2.562, -1.691]}
-          - {after_s: 0.050, completion: 0.000, target: [-1.744, 1.479]}
-          - {after_s: 0.066, completion: 0.000, target: [-4.095, -1.366]}
-          - {after_s: 0.066, completion: 0.045, target: [-2.853, -0.955]}
-          - {after_s: 0.016, completion: 0.000, target: [-3.092, -1.525]}
-          - {after_s: 0.500, completion: 0.092, target: [-3.368, -2.480]}
-          - {after_s: 0.033, completion: 0.001, target: [-3.677, -1.502]}
-          - {after_s: 0.116, completion: 0.658, target: [-4.245, -1.769]}
-          - {after_s: 0.016, completion: 0.000, target: [-3.446, -1.813]}
-          - {after_s: 0.083, completion: 0.036, target: [-1.954, -0.909]}
-          - {after_s: 0.083, completion: 0.030, target: [-0.852, -1.306]}
-          - {after_s: 0.033, completion: 0.009, target: [-3.661, -1.751]}
-          - {after_s: 0.066, completion: 0.000, target: [-3.712, -1.574]}
-          - {after_s: 0.133, completion: 0.000, target: [0.358, 0.624]}
-          - {after_s: 0.066, completion: 0.007, target: [-2.868, -1.243]}
-          - {after_s: 0.083, completion: 0.069, target: [-3.176, -0.788]}
-          - {after_s: 0.083, completion: 0.033, target: [0.821, 0.209]}
-          - {after_s: 0.016, completion: 0.003, target: [-2.989, -0.927]}
-          - {after_s: 0.016, completion: 0.017, target: [-2.105, -1.896]}
-          - {after_s: 0.016, completion: 0.007, target: [-2.163, -0.190]}
-          - {after_s: 0.016, completion: 0.008, target: [-3.901, -2.487]}
-          - {after_s: 0.083, completion: 0.000, target: [1.433, 1.696]}
-          - {after_s: 0.016, completion: 0.003, target: [-0.547, 1.446]}
-          - {after_s: 0.016, completion: 0.004, target: [-2.874, -2.471]}
-          - {after_s: 0.050, completion: 0.000, target: [-3.363, -1.403]}
-          - {after_s: 0.016, completion: 0.000, target: [-3.028, -2.534]}
-          - {after_s: 0.016, completion: 0.000, target: [0.201, -1.656]}
-          - {after_s: 0.050, completion: 0.010, target: [-3.355, -1.173]}
-          - {after_s: 0.266, completion: 0.000, target: [-2.827, -0.327]}
-          - {after_s: 0.016, completion: 0.005, target: [-2.245, -2.079]}
-          - {after_s: 0.083, completion: 0.000, target: [-2.571, -1.123]}
-          - {after_s: 0.066, completion: 0.020, target: [-1.395, -0.255]}
-          - {after_s: 0.033, completion: 0.003, target: [-0.575, -1.438]}
-          - {after_s: 0.250, completion: 0.055, target: [-3.027, 0.054]}
-          - {after_s: 0.050, completion: 0.000, target: [-2.141, -2.368]}
-          - {after_s: 0.016, completion: 0.005, target: [-1.124, -0.141]}
-          - {after_s: 0.050, completion: 0.025, target: [-1.056, -0.552]}
-          - {after_s: 0.033, completion: 0.020, target: [-2.620, -1.327]}
-          - {after_s: 0.083, completion: 0.000, target: [0.271, -0.522]}
-          - {after_s: 0.016, completion: 0.007, target: [-2.358, 0.737]}
-          - {after_s: 0.083, completion: 0.010, target: [-2.300, -1.176]}
-          - {after_s: 0.033, completion: 0.239, target: [-3.354, -1.397]}
-          - {after_s: 0.300, completion: 0.000, target: [-2.614, -2.017]}
-          - {after_s: 0.050, completion: 0.000, target: [-2.260, -1.963]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.955, -0.362]}
-          - {after_s: 0.100, completion: 0.000, target: [-1.711, -0.751]}
-          - {after_s: 0.133, completion: 0.021, target: [-1.927, -0.988]}
-          - {after_s: 0.150, completion: 0.284, target: [-1.695, -0.950]}
-          - {after_s: 0.116, completion: 0.218, target: [-1.959, -1.366]}
-          - {after_s: 0.016, completion: 0.000, target: [-2.062, -0.738]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.661, -2.618]}
-          - {after_s: 0.350, completion: 0.136, target: [-1.746, -0.749]}
-          - {after_s: 0.066, completion: 0.000, target: [-1.308, -1.038]}
-          - {after_s: 0.050, completion: 0.145, target: [-1.644, -0.593]}
-          - {after_s: 0.100, completion: 0.000, target: [-0.755, -1.943]}
-          - {after_s: 0.033, completion: 0.038, target: [-0.936, -1.367]}
-          - {after_s: 0.033, completion: 0.088, target: [0.289, 0.430]}
-          - {after_s: 0.283, completion: 0.056, target: [-1.964, 1.606]}
-          - {after_s: 0.050, completion: 0.000, target: [-2.836, 1.843]}
-          - {after_s: 0.033, completion: 0.000, target: [0.005, -1.926]}
-          - {after_s: 0.100, completion: 0.056, target: [1.821, 0.723]}
-          - {after_s: 0.016, completion: 0.006, target: [-0.917, -1.359]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.822, -2.000]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.909, -2.390]}
-          - {after_s: 0.016, completion: 0.000, target: [-2.873, -2.319]}
-          - {after_s: 0.083, completion: 0.000, target: [-0.549, -0.921]}
-          - {after_s: 0.033, completion: 0.019, target: [-0.020, -2.008]}
-          - {after_s: 0.083, completion: 0.031, target: [-0.548, -0.459]}
-          - {after_s: 0.016, completion: 0.000, target: [2.144, 0.635]}
-          - {after_s: 0.116, completion: 0.022, target: [0.164, 1.503]}
-          - {after_s: 0.033, completion: 0.003, target: [1.497, -1.800]}
-          - {after_s: 0.016, completion: 0.007, target: [-0.209, -1.928]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.683, -0.264]}
-          - {after_s: 0.083, completion: 0.000, target: [-0.364, -0.820]}
-          - {after_s: 0.050, completion: 0.000, target: [-0.376, -1.166]}
-          - {after_s: 0.100, completion: 0.000, target: [0.949, -1.540]}
-          - {after_s: 0.250, completion: 0.092, target: [-0.024, -0.981]}
-          - {after_s: 0.033, completion: 0.000, target: [0.543, -2.488]}
-          - {after_s: 0.083, completion: 0.020, target: [1.686, 0.933]}
-          - {after_s: 0.066, completion: 0.009, target: [-0.219, -0.102]}
-          - {after_s: 0.150, completion: 0.000, target: [0.513, -1.210]}
-          - {after_s: 0.016, completion: 0.055, target: [1.892, -1.438]}
-          - {after_s: 0.016, completion: 0.007, target: [0.226, 1.661]}
-          - {after_s: 0.066, completion: 0.003, target: [1.406, 2.749]}
-          - {after_s: 0.050, completion: 0.004, target: [0.830, -1.064]}
-          - {after_s: 0.066, completion: 0.109, target: [3.709, 1.286]}
-          - {after_s: 0.050, completion: 0.010, target: [1.165, -1.541]}
-          - {after_s: 0.116, completion: 0.058, target: [0.508, -1.841]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.103, -1.837]}
-          - {after_s: 0.150, completion: 0.000, target: [-3.889, -2.407]}
-          - {after_s: 0.083, completion: 0.000, target: [-0.370, -1.326]}
-          - {after_s: 0.016, completion: 0.000, target: [1.042, -1.093]}
-          - {after_s: 0.016, completion: 0.034, target: [-1.220, 0.858]}
-          - {after_s: 0.016, completion: 0.000, target: [3.612, -2.741]}
-          - {after_s: 0.016, completion: 0.002, target: [3.051, -1.678]}
-          - {after_s: 0.033, completion: 0.004, target: [1.610, -1.038]}
-          - {after_s: 0.033, completion: 0.012, target: [1.149, -1.507]}
-          - {after_s: 0.150, completion: 0.113, target: [3.300, 1.504]}
-          - {after_s: 0.066, completion: 0.000, target: [-2.020, 1.783]}
-          - {after_s: 0.133, completion: 0.000, target: [1.854, -1.639]}
-          - {after_s: 0.033, completion: 0.020, target: [1.278, -1.290]}
-          - {after_s: 0.066, completion: 0.124, target: [0.736, -0.743]}
-          - {after_s: 0.033, completion: 0.000, target: [0.375, -1.345]}
-          - {after_s: 0.400, completion: 0.000, target: [0.924, -1.458]}
-          - {after_s: 0.016, completion: 0.031, target: [1.291, -1.223]}
-          - {after_s: 0.150, completion: 0.000, target: [1.706, -0.373]}
-          - {after_s: 0.283, completion: 0.000, target: [0.587, -1.244]}
-          - {after_s: 0.050, completion: 0.000, target: [1.026, -1.038]}
-          - {after_s: 0.033, completion: 0.071, target: [0.625, -1.401]}
-          - {after_s: 0.016, completion: 0.000, target: [0.784, -0.724]}
-          - {after_s: 0.200, completion: 0.205, target: [1.264, -1.288]}
-          - {after_s: 0.166, completion: 0.000, target: [0.951, -0.653]}
-          - {after_s: 0.066, completion: 0.145, target: [0.124, -1.770]}
-          - {after_s: 0.116, completion: 0.000, target: [1.130, 0.110]}
-          - {after_s: 0.100, completion: 0.053, target: [1.694, -1.007]}
-          - {after_s: 0.050, completion: 0.000, target: [0.383, 2.046]}
-          - {after_s: 0.033, completion: 0.009, target: [-1.266, 1.108]}
-          - {after_s: 0.016, completion: 0.003, target: [3.160, 0.407]}
-          - {after_s: 0.016, completion: 0.002, target: [0.210, -0.765]}
-          - {after_s: 0.133, completion: 0.000, target: [0.828, -0.485]}
-      - start: [0.828, -0.485]
-        target: [0.302, 0.180]
-        timeout_s: 41.6
+          - {after_s: 0.016, completion: 0.000, target: [0.691, 1.265]}
+          - {after_s: 0.116, completion: 0.000, target: [0.883, -2.438]}
+          - {after_s: 0.066, completion: 0.003, target: [-1.622, 2.032]}
+          - {after_s: 0.033, completion: 0.002, target: [0.465, -1.394]}
+          - {after_s: 0.100, completion: 0.012, target: [-0.203, 0.521]}
+          - {after_s: 1.000, completion: 0.473, target: [1.981, 0.086]}
+          - {after_s: 0.066, completion: 0.044, target: [2.064, -0.193]}
+          - {after_s: 0.050, completion: 0.033, target: [1.232, 2.075]}
+          - {after_s: 0.083, completion: 0.060, target: [2.044, 0.922]}
+          - {after_s: 0.033, completion: 0.025, target: [1.616, 1.873]}
+          - {after_s: 0.200, completion: 0.154, target: [2.479, 1.236]}
+          - {after_s: 0.050, completion: 0.039, target: [2.593, 0.299]}
+          - {after_s: 0.016, completion: 0.012, target: [-3.133, -2.257]}
+          - {after_s: 0.066, completion: 0.000, target: [-3.263, -1.802]}
+          - {after_s: 0.250, completion: 0.000, target: [-0.956, -2.618]}
+          - {after_s: 0.050, completion: 0.000, target: [-3.208, 0.244]}
+          - {after_s: 0.066, completion: 0.000, target: [2.792, 2.183]}
+          - {after_s: 0.066, completion: 0.039, target: [-0.948, -1.900]}
+          - {after_s: 0.016, completion: 0.000, target: [2.761, 2.029]}
+          - {after_s: 0.500, completion: 0.416, target: [-1.566, 1.227]}
+          - {after_s: 0.033, completion: 0.000, target: [3.935, 2.395]}
+          - {after_s: 0.116, completion: 0.123, target: [0.112, -0.820]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.788, 0.296]}
+          - {after_s: 0.083, completion: 0.000, target: [-0.717, 1.043]}
+          - {after_s: 0.083, completion: 0.000, target: [2.698, -0.806]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.253, 1.340]}
+          - {after_s: 0.066, completion: 0.000, target: [2.475, -0.671]}
+          - {after_s: 0.133, completion: 0.000, target: [0.553, 0.958]}
+          - {after_s: 0.066, completion: 0.000, target: [2.665, -0.383]}
+          - {after_s: 0.083, completion: 0.000, target: [2.661, -0.330]}
+          - {after_s: 0.083, completion: 0.000, target: [2.703, -0.105]}
+          - {after_s: 0.016, completion: 0.000, target: [3.128, -0.008]}
+          - {after_s: 0.016, completion: 0.000, target: [2.710, 0.071]}
+          - {after_s: 0.016, completion: 0.000, target: [1.280, 1.461]}
+          - {after_s: 0.016, completion: 0.000, target: [2.356, 0.253]}
+          - {after_s: 0.083, completion: 0.000, target: [3.045, 0.082]}
+          - {after_s: 0.016, completion: 0.001, target: [1.444, 2.182]}
+          - {after_s: 0.016, completion: 0.000, target: [2.455, 0.399]}
+          - {after_s: 0.050, completion: 0.000, target: [1.625, 2.193]}
+          - {after_s: 0.016, completion: 0.000, target: [1.921, 1.081]}
+          - {after_s: 0.016, completion: 0.000, target: [1.756, 1.571]}
+          - {after_s: 0.050, completion: 0.000, target: [3.245, 0.241]}
+          - {after_s: 0.266, completion: 0.090, target: [2.409, 0.599]}
+          - {after_s: 0.016, completion: 0.005, target: [2.182, 1.005]}
+          - {after_s: 0.083, completion: 0.012, target: [2.142, 1.691]}
+          - {after_s: 0.066, completion: 0.000, target: [2.990, 2.669]}
+          - {after_s: 0.033, completion: 0.000, target: [3.130, 2.695]}
+          - {after_s: 0.250, completion: 0.000, target: [3.504, 2.546]}
+          - {after_s: 0.050, completion: 0.000, target: [2.295, 1.439]}
+          - {after_s: 0.016, completion: 0.004, target: [2.494, 0.567]}
+          - {after_s: 0.050, completion: 0.017, target: [2.987, 0.163]}
+          - {after_s: 0.033, completion: 0.007, target: [3.806, 2.379]}
+          - {after_s: 0.083, completion: 0.000, target: [2.282, 1.223]}
+          - {after_s: 0.016, completion: 0.008, target: [2.393, 0.703]}
+          - {after_s: 0.083, completion: 0.035, target: [3.380, 2.363]}
+          - {after_s: 0.033, completion: 0.000, target: [2.300, 1.476]}
+          - {after_s: 0.300, completion: 0.233, target: [2.438, 2.082]}
+          - {after_s: 0.050, completion: 0.045, target: [2.428, 0.327]}
+          - {after_s: 0.033, completion: 0.017, target: [2.929, 2.295]}
+          - {after_s: 0.100, completion: 0.039, target: [1.990, 0.634]}
+          - {after_s: 0.133, completion: 0.081, target: [1.689, 1.033]}
+          - {after_s: 0.150, completion: 0.173, target: [1.484, 1.097]}
+          - {after_s: 0.116, completion: 0.173, target: [1.949, 0.403]}
+          - {after_s: 0.016, completion: 0.013, target: [1.533, 2.015]}
+          - {after_s: 0.016, completion: 0.018, target: [3.067, 0.827]}
+          - {after_s: 0.350, completion: 0.000, target: [2.636, 0.914]}
+          - {after_s: 0.066, completion: 0.000, target: [2.615, 1.124]}
+          - {after_s: 0.050, completion: 0.000, target: [2.089, 0.318]}
+          - {after_s: 0.100, completion: 0.021, target: [2.221, 1.767]}
+          - {after_s: 0.033, completion: 0.000, target: [0.876, 0.470]}
+          - {after_s: 0.033, completion: 0.021, target: [1.656, 0.141]}
+          - {after_s: 0.283, completion: 0.263, target: [2.298, 1.150]}
+          - {after_s: 0.050, completion: 0.000, target: [0.953, 1.298]}
+          - {after_s: 0.033, completion: 0.000, target: [2.112, 0.100]}
+          - {after_s: 0.100, completion: 0.124, target: [2.243, 0.141]}
+          - {after_s: 0.016, completion: 0.018, target: [2.211, 0.132]}
+          - {after_s: 0.016, completion: 0.020, target: [1.086, 1.096]}
+          - {after_s: 0.033, completion: 0.000, target: [0.853, 0.318]}
+          - {after_s: 0.016, completion: 0.000, target: [0.960, 0.055]}
+          - {after_s: 0.083, completion: 0.012, target: [2.256, 0.765]}
+          - {after_s: 0.033, completion: 0.000, target: [2.045, 0.928]}
+          - {after_s: 0.083, completion: 0.000, target: [0.965, 0.361]}
+          - {after_s: 0.016, completion: 0.000, target: [1.674, 0.922]}
+          - {after_s: 0.116, completion: 0.000, target: [1.033, -0.068]}
+          - {after_s: 0.033, completion: 0.000, target: [2.298, -0.270]}
+          - {after_s: 0.016, completion: 0.011, target: [1.671, 0.705]}
+          - {after_s: 0.033, completion: 0.000, target: [1.300, -0.331]}
+          - {after_s: 0.083, completion: 0.018, target: [1.847, 0.649]}
+          - {after_s: 0.050, completion: 0.000, target: [2.304, -0.112]}
+          - {after_s: 0.100, completion: 0.009, target: [2.307, -0.002]}
+          - {after_s: 0.250, completion: 0.175, target: [2.140, -0.532]}
+          - {after_s: 0.033, completion: 0.031, target: [1.762, 0.497]}
+          - {after_s: 0.083, completion: 0.000, target: [2.501, -0.061]}
+          - {after_s: 0.066, completion: 0.106, target: [2.207, -0.557]}
+          - {after_s: 0.150, completion: 0.075, target: [1.740, 0.270]}
+          - {after_s: 0.016, completion: 0.000, target: [2.628, 0.161]}
+          - {after_s: 0.016, completion: 0.021, target: [1.701, -0.115]}
+          - {after_s: 0.066, completion: 0.000, target: [1.957, 0.241]}
+          - {after_s: 0.050, completion: 0.000, target: [2.428, 0.287]}
+          - {after_s: 0.066, completion: 0.000, target: [2.397, -0.553]}
+          - {after_s: 0.050, completion: 0.026, target: [2.122, -0.512]}
+          - {after_s: 0.116, completion: 0.000, target: [2.002, -0.291]}
+          - {after_s: 0.033, completion: 0.000, target: [2.321, -0.548]}
+          - {after_s: 0.150, completion: 0.141, target: [2.292, -0.595]}
+          - {after_s: 0.083, completion: 0.143, target: [2.131, 0.005]}
+          - {after_s: 0.016, completion: 0.000, target: [2.438, -0.673]}
+          - {after_s: 0.016, completion: 0.036, target: [2.549, 0.028]}
+          - {after_s: 0.016, completion: 0.000, target: [2.740, -0.312]}
+          - {after_s: 0.016, completion: 0.000, target: [2.525, -0.653]}
+          - {after_s: 0.033, completion: 0.073, target: [2.051, -0.306]}
+          - {after_s: 0.033, completion: 0.000, target: [2.043, -0.404]}
+          - {after_s: 0.150, completion: 0.011, target: [2.173, -0.243]}
+          - {after_s: 0.066, completion: 0.000, target: [2.212, -0.846]}
+          - {after_s: 0.133, completion: 0.217, target: [2.397, -0.354]}
+          - {after_s: 0.033, completion: 0.000, target: [2.272, -0.915]}
+          - {after_s: 0.066, completion: 0.135, target: [2.455, -0.836]}
+          - {after_s: 0.033, completion: 0.012, target: [2.224, -0.413]}
+          - {after_s: 0.400, completion: 0.000, target: [1.940, -0.794]}
+          - {after_s: 0.016, completion: 0.001, target: [2.319, -1.026]}
+          - {after_s: 0.150, completion: 0.000, target: [2.066, -0.544]}
+          - {after_s: 0.283, completion: 0.259, target: [2.012, -0.517]}
+          - {after_s: 0.050, completion: 0.135, target: [2.160, -0.887]}
+          - {after_s: 0.033, completion: 0.000, target: [2.056, -0.431]}
+          - {after_s: 0.016, completion: 0.060, target: [1.929, -0.571]}
+          - {after_s: 0.200, completion: 0.585, target: [1.887, -0.694]}
+          - {after_s: 0.166, completion: 0.214, target: [1.821, -0.349]}
+          - {after_s: 0.066, completion: 0.000, target: [1.778, -0.728]}
+          - {after_s: 0.116, completion: 0.269, target: [1.646, -0.532]}
+          - {after_s: 0.100, completion: 0.040, target: [1.702, -0.514]}
+          - {after_s: 0.050, completion: 0.000, target: [1.851, -0.802]}
+          - {after_s: 0.033, completion: 0.012, target: [1.616, -0.645]}
+          - {after_s: 0.016, completion: 0.039, target: [1.653, -0.630]}
+          - {after_s: 0.016, completion: 0.041, target: [1.747, -0.793]}
+          - {after_s: 0.133, completion: 0.108, target: [1.690, -0.749]}
+      - start: [1.690, -0.749]
+        target: [0.846, -0.663]
+        timeout_s: 39.0
         changes:
-          - {after_s: 0.033, completion: 0.000, target: [1.079, -1.624]}
-          - {after_s: 0.016, completion: 0.000, target: [0.788, -0.558]}
-          - {after_s: 0.016, completion: 0.000, target: [0.000, -0.788]}
-          - {after_s: 0.250, completion: 0.068, target: [-1.278, 1.645]}
-          - {after_s: 0.083, completion: 0.008, target: [0.943, -2.734]}
-          - {after_s: 0.033, completion: 0.002, target: [0.846, -0.181]}
-          - {after_s: 0.033, completion: 0.000, target: [2.752, -0.483]}
-          - {after_s: 0.533, completion: 0.000, target: [-1.774, -0.124]}
-          - {after_s: 0.883, completion: 0.110, target: [-2.557, 2.257]}
-          - {after_s: 0.133, completion: 0.051, target: [0.075, -0.662]}
-          - {after_s: 0.283, completion: 0.000, target: [-0.606, 0.221]}
-          - {after_s: 0.083, completion: 0.116, target: [-1.679, 0.081]}
-          - {after_s: 0.033, completion: 0.032, target: [-1.243, -1.146]}
-          - {after_s: 0.016, completion: 0.005, target: [-0.892, 0.551]}
-          - {after_s: 0.033, completion: 0.033, target: [-1.149, -1.187]}
-          - {after_s: 0.050, completion: 0.005, target: [-2.451, 2.336]}
-          - {after_s: 0.050, completion: 0.017, target: [-0.569, -0.369]}
-          - {after_s: 0.050, completion: 0.000, target: [0.659, -2.650]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.879, 0.141]}
-          - {after_s: 0.100, completion: 0.099, target: [0.226, -0.117]}
-          - {after_s: 0.016, completion: 0.000, target: [3.109, 2.101]}
-          - {after_s: 0.050, completion: 0.000, target: [-0.966, 0.366]}
-          - {after_s: 0.300, completion: 0.129, target: [-2.916, -0.273]}
-          - {after_s: 0.583, completion: 0.220, target: [-1.389, 0.203]}
-          - {after_s: 0.033, completion: 0.000, target: [-3.800, -1.315]}
-          - {after_s: 0.016, completion: 0.009, target: [-0.585, -1.304]}
-          - {after_s: 0.216, completion: 0.000, target: [-1.436, -1.957]}
-          - {after_s: 0.066, completion: 0.008, target: [-1.734, 0.555]}
-          - {after_s: 0.050, completion: 0.000, target: [-2.838, 0.322]}
-          - {after_s: 0.016, completion: 0.016, target: [-2.491, 0.288]}
-          - {after_s: 0.116, completion: 0.040, target: [-2.659, -0.465]}
-          - {after_s: 0.066, completion: 0.086, target: [-3.097, 0.571]}
-          - {after_s: 0.033, completion: 0.014, target: [-0.021, -2.661]}
-          - {after_s: 0.033, completion: 0.000, target: [1.258, -1.075]}
-          - {after_s: 0.166, completion: 0.000, target: [-2.611, -0.017]}
-          - {after_s: 0.016, completion: 0.000, target: [-2.940, -0.606]}
-          - {after_s: 0.416, completion: 0.598, target: [-1.291, -2.708]}
-          - {after_s: 0.066, completion: 0.007, target: [-2.942, -0.583]}
-          - {after_s: 0.083, completion: 0.498, target: [-4.073, -1.308]}
-          - {after_s: 0.166, completion: 0.106, target: [-2.625, 0.657]}
-          - {after_s: 0.100, completion: 0.000, target: [-3.293, -0.892]}
-      - start: [-3.293, -0.892]
-        target: [2.888, 2.660]
-        timeout_s: 32.8
-        changes:
-          - {after_s: 0.016, completion: 0.000, target: [-3.620, -1.770]}
-          - {after_s: 0.033, completion: 0.000, target: [-2.681, -0.284]}
-          - {after_s: 0.116, completion: 0.001, target: [-3.158, -1.255]}
-          - {after_s: 0.266, completion: 0.074, target: [-2.957, -0.795]}
-          - {after_s: 0.016, completion: 0.006, target: [-3.070, -0.156]}
-          - {after_s: 0.100, completion: 0.000, target: [-0.536, 2.053]}
-          - {after_s: 0.316, completion: 0.019, target: [2.260, 1.209]}
-          - {after_s: 0.283, completion: 0.057, target: [-1.109, -0.138]}
-          - {after_s: 0.016, completion: 0.015, target: [-2.092, -0.503]}
-      - start: [-2.092, -0.503]
-        target: [-1.687, -0.320]
-        timeout_s: 28.2
-        changes:
-          - {after_s: 0.033, completion: 0.000, target: [-0.392, -0.968]}
-          - {after_s: 0.100, completion: 0.002, target: [-1.967, -0.255]}
-          - {after_s: 0.100, completion: 0.039, target: [-2.024, -0.787]}
-          - {after_s: 0.100, completion: 0.000, target: [-1.242, -0.915]}
-          - {after_s: 0.166, completion: 0.064, target: [-2.255, -1.474]}
-          - {after_s: 0.033, completion: 0.001, target: [-1.584, -0.399]}
-          - {after_s: 0.050, completion: 0.075, target: [-1.771, -0.562]}
-          - {after_s: 0.016, completion: 0.090, target: [-0.883, -2.245]}
-          - {after_s: 0.066, completion: 0.021, target: [-1.335, -0.263]}
-          - {after_s: 0.050, completion: 0.041, target: [-1.616, -0.890]}
-          - {after_s: 0.033, completion: 0.061, target: [0.909, -1.691]}
-          - {after_s: 0.016, completion: 0.005, target: [-0.927, -1.312]}
-          - {after_s: 0.083, completion: 0.062, target: [-2.469, -1.212]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.238, -0.889]}
-          - {after_s: 0.233, completion: 0.539, target: [-0.483, -2.551]}
-          - {after_s: 0.066, completion: 0.032, target: [-1.773, -0.647]}
-          - {after_s: 0.366, completion: 0.000, target: [-3.062, 0.998]}
-          - {after_s: 0.050, completion: 0.000, target: [-0.615, -0.964]}
-          - {after_s: 0.050, completion: 0.000, target: [-0.770, -0.677]}
-          - {after_s: 0.150, completion: 0.007, target: [0.738, -1.112]}
-          - {after_s: 0.250, completion: 0.066, target: [-1.243, -0.652]}
-          - {after_s: 0.100, completion: 0.000, target: [-0.598, -1.604]}
-          - {after_s: 0.050, completion: 0.015, target: [-0.975, -0.696]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.983, -1.233]}
-          - {after_s: 0.116, completion: 0.000, target: [0.295, -1.721]}
-          - {after_s: 0.166, completion: 0.067, target: [-1.476, -1.768]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.509, 1.392]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.472, -0.623]}
-          - {after_s: 0.050, completion: 0.000, target: [1.842, 0.239]}
-          - {after_s: 0.583, completion: 0.235, target: [0.938, -0.489]}
-      - start: [0.938, -0.489]
-        target: [-2.958, 2.524]
-        timeout_s: 34.8
-        changes:
-          - {after_s: 0.016, completion: 0.000, target: [0.896, -1.152]}
-          - {after_s: 0.050, completion: 0.000, target: [1.239, -0.004]}
-          - {after_s: 0.083, completion: 0.000, target: [-1.658, 2.497]}
-          - {after_s: 0.050, completion: 0.000, target: [0.506, -0.117]}
-          - {after_s: 0.100, completion: 0.014, target: [-1.455, 0.679]}
-          - {after_s: 0.133, completion: 0.019, target: [0.793, -0.362]}
-          - {after_s: 0.050, completion: 0.253, target: [-4.194, 2.655]}
-          - {after_s: 0.016, completion: 0.002, target: [0.779, -0.936]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.229, 0.537]}
-          - {after_s: 0.050, completion: 0.026, target: [1.892, -0.343]}
-          - {after_s: 0.066, completion: 0.000, target: [1.641, 0.783]}
-          - {after_s: 0.016, completion: 0.000, target: [1.918, -2.713]}
-          - {after_s: 0.083, completion: 0.000, target: [1.240, -1.843]}
-          - {after_s: 0.050, completion: 0.000, target: [0.538, 0.428]}
-          - {after_s: 0.050, completion: 0.018, target: [0.598, -2.669]}
-          - {after_s: 0.233, completion: 0.000, target: [0.440, -0.499]}
-          - {after_s: 0.200, completion: 0.436, target: [2.000, -0.922]}
-          - {after_s: 0.016, completion: 0.000, target: [1.343, -2.010]}
-          - {after_s: 0.050, completion: 0.009, target: [1.048, -0.107]}
-          - {after_s: 0.016, completion: 0.000, target: [0.895, -0.798]}
-          - {after_s: 0.016, completion: 0.002, target: [1.286, -0.614]}
-          - {after_s: 0.066, completion: 0.000, target: [0.666, -0.759]}
-          - {after_s: 0.250, completion: 0.387, target: [0.597, -0.865]}
-          - {after_s: 0.033, completion: 0.117, target: [0.665, -0.901]}
-          - {after_s: 0.500, completion: 0.977, target: [1.430, -1.279]}
-          - {after_s: 0.166, completion: 0.007, target: [0.485, -0.756]}
-          - {after_s: 0.033, completion: 0.000, target: [0.742, -0.937]}
-      - start: [0.742, -0.937]
-        target: [0.968, -0.988]
-        timeout_s: 14.7
-        changes:
-          - {after_s: 0.083, completion: 0.000, target: [-0.662, -1.749]}
-          - {after_s: 0.066, completion: 0.000, target: [0.765, -0.951]}
-      - start: [0.765, -0.951]
-        target: [0.796, -0.905]
-        timeout_s: 36.2
-        changes:
-          - {after_s: 0.016, completion: 0.000, target: [-3.984, 2.713]}
-          - {after_s: 0.016, completion: 0.000, target: [-2.241, -0.464]}
-          - {after_s: 0.050, completion: 0.000, target: [1.923, -1.636]}
-          - {after_s: 0.066, completion: 0.000, target: [2.392, -1.671]}
-          - {after_s: 0.050, completion: 0.000, target: [0.901, -2.369]}
-          - {after_s: 0.100, completion: 0.004, target: [0.853, -1.948]}
-          - {after_s: 0.083, completion: 0.023, target: [1.019, -1.398]}
-          - {after_s: 0.083, completion: 0.090, target: [0.407, -0.721]}
-          - {after_s: 0.083, completion: 0.000, target: [1.026, 0.123]}
-          - {after_s: 0.083, completion: 0.000, target: [0.937, -0.606]}
-          - {after_s: 0.216, completion: 0.000, target: [-0.350, -1.096]}
-          - {after_s: 0.066, completion: 0.000, target: [-4.147, 2.734]}
-          - {after_s: 0.033, completion: 0.000, target: [0.622, -1.749]}
-          - {after_s: 0.050, completion: 0.000, target: [1.186, -0.346]}
-          - {after_s: 0.100, completion: 0.025, target: [0.808, -0.959]}
-          - {after_s: 0.016, completion: 0.026, target: [0.562, -1.727]}
-          - {after_s: 0.016, completion: 0.000, target: [0.984, -1.140]}
-          - {after_s: 0.100, completion: 0.000, target: [-0.921, 1.362]}
-          - {after_s: 0.266, completion: 0.029, target: [0.116, -1.477]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.628, -0.900]}
-          - {after_s: 0.033, completion: 0.008, target: [-3.824, -1.684]}
-          - {after_s: 0.033, completion: 0.002, target: [0.725, -0.654]}
-          - {after_s: 0.016, completion: 0.052, target: [0.859, -0.782]}
-          - {after_s: 0.100, completion: 0.135, target: [0.257, -1.660]}
-          - {after_s: 0.133, completion: 0.000, target: [-4.219, 1.934]}
-          - {after_s: 0.050, completion: 0.005, target: [0.411, -1.992]}
-          - {after_s: 0.050, completion: 0.000, target: [0.418, -0.630]}
-          - {after_s: 0.066, completion: 0.147, target: [-0.423, 0.129]}
-          - {after_s: 0.083, completion: 0.038, target: [0.403, -0.876]}
-          - {after_s: 0.216, completion: 0.090, target: [0.292, -0.864]}
-          - {after_s: 0.150, completion: 0.210, target: [0.304, -1.938]}
-          - {after_s: 0.050, completion: 0.017, target: [0.306, -0.672]}
-          - {after_s: 0.116, completion: 0.000, target: [0.260, -1.011]}
-          - {after_s: 0.050, completion: 0.101, target: [0.290, -0.752]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.620, -0.665]}
-          - {after_s: 0.100, completion: 0.001, target: [1.240, 1.229]}
-          - {after_s: 0.300, completion: 0.000, target: [-0.209, -0.894]}
-          - {after_s: 0.200, completion: 0.000, target: [1.438, -1.253]}
-          - {after_s: 0.083, completion: 0.000, target: [0.125, -0.862]}
-          - {after_s: 0.400, completion: 0.905, target: [0.539, -0.659]}
-          - {after_s: 0.033, completion: 0.000, target: [0.138, -1.450]}
-          - {after_s: 0.383, completion: 0.240, target: [-0.350, -1.428]}
-          - {after_s: 0.166, completion: 0.164, target: [0.065, -1.166]}
-          - {after_s: 0.300, completion: 0.000, target: [-0.018, -1.451]}
-      - start: [-0.018, -1.451]
-        target: [-0.391, -1.557]
-        timeout_s: 30.6
-        changes:
-          - {after_s: 0.116, completion: 0.006, target: [1.610, 0.021]}
-          - {after_s: 0.050, completion: 0.000, target: [0.620, 0.111]}
-          - {after_s: 0.083, completion: 0.000, target: [-0.199, -1.333]}
-          - {after_s: 0.016, completion: 0.015, target: [0.592, -2.439]}
-          - {after_s: 0.216, completion: 0.000, target: [-0.845, -1.679]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.249, -0.599]}
-          - {after_s: 0.033, completion: 0.000, target: [0.194, -0.942]}
-          - {after_s: 0.383, completion: 0.138, target: [2.235, 0.155]}
-          - {after_s: 0.150, completion: 0.048, target: [0.448, 0.573]}
-          - {after_s: 0.016, completion: 0.010, target: [-0.600, -2.720]}
-          - {after_s: 0.050, completion: 0.000, target: [1.185, -1.223]}
-          - {after_s: 0.016, completion: 0.013, target: [0.203, -0.596]}
-          - {after_s: 0.016, completion: 0.032, target: [0.528, -0.511]}
-          - {after_s: 0.066, completion: 0.110, target: [0.191, -0.964]}
-          - {after_s: 0.050, completion: 0.227, target: [-0.097, -0.601]}
-          - {after_s: 0.100, completion: 0.051, target: [-4.235, 2.696]}
-          - {after_s: 0.116, completion: 0.007, target: [-1.384, 2.608]}
-          - {after_s: 0.116, completion: 0.030, target: [0.545, -0.698]}
-          - {after_s: 0.283, completion: 0.000, target: [-0.206, -1.195]}
-          - {after_s: 0.150, completion: 0.000, target: [-0.343, -0.651]}
-          - {after_s: 0.033, completion: 0.000, target: [0.268, 1.243]}
-          - {after_s: 0.083, completion: 0.013, target: [0.038, 0.555]}
-          - {after_s: 0.083, completion: 0.036, target: [-0.219, -0.003]}
-          - {after_s: 0.133, completion: 0.101, target: [-0.432, -0.424]}
-          - {after_s: 0.100, completion: 0.035, target: [0.040, 0.029]}
-      - start: [0.040, 0.029]
-        target: [-0.052, 2.680]
-        timeout_s: 28.1
-        changes:
-          - {after_s: 0.016, completion: 0.000, target: [-1.900, 1.425]}
-          - {after_s: 0.116, completion: 0.002, target: [-0.471, -0.572]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.283, -0.563]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.057, -0.068]}
-          - {after_s: 0.033, completion: 0.000, target: [0.131, 0.554]}
-          - {after_s: 0.016, completion: 0.003, target: [1.804, -0.478]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.290, -0.368]}
-          - {after_s: 0.050, completion: 0.019, target: [4.139, 2.705]}
-          - {after_s: 0.050, completion: 0.000, target: [0.970, -0.202]}
-          - {after_s: 0.033, completion: 0.000, target: [0.700, -0.163]}
-          - {after_s: 0.016, completion: 0.000, target: [0.981, 0.550]}
-          - {after_s: 0.050, completion: 0.000, target: [0.109, -0.228]}
-          - {after_s: 0.016, completion: 0.002, target: [0.064, 0.452]}
-          - {after_s: 0.116, completion: 0.000, target: [0.049, -0.049]}
-          - {after_s: 0.050, completion: 0.013, target: [0.802, -0.418]}
-          - {after_s: 0.166, completion: 0.032, target: [0.124, 0.035]}
-      - start: [0.124, 0.035]
-        target: [3.070, 1.497]
-        timeout_s: 28.8
-        changes:
-          - {after_s: 0.066, completion: 0.000, target: [2.967, -0.651]}
-          - {after_s: 0.216, completion: 0.019, target: [0.273, -0.262]}
-          - {after_s: 0.083, completion: 0.053, target: [0.468, -0.807]}
-          - {after_s: 0.466, completion: 0.441, target: [0.275, 0.874]}
-          - {after_s: 0.083, completion: 0.000, target: [1.063, -0.282]}
-          - {after_s: 0.033, completion: 0.000, target: [1.553, -0.446]}
-          - {after_s: 0.033, completion: 0.000, target: [-3.522, 2.283]}
-          - {after_s: 0.150, completion: 0.000, target: [-0.201, -1.401]}
-          - {after_s: 0.016, completion: 0.010, target: [-0.776, -1.981]}
-          - {after_s: 0.016, completion: 0.006, target: [0.108, -0.973]}
-          - {after_s: 0.016, completion: 0.016, target: [0.228, 0.917]}
-          - {after_s: 0.583, completion: 0.000, target: [0.235, -0.672]}
-          - {after_s: 0.150, completion: 0.574, target: [0.411, -0.385]}
-          - {after_s: 0.016, completion: 0.029, target: [0.271, -1.039]}
-          - {after_s: 0.066, completion: 0.000, target: [0.209, -0.569]}
-      - start: [0.209, -0.569]
-        target: [0.033, -0.484]
-        timeout_s: 47.2
-        changes:
-          - {after_s: 0.066, completion: 0.000, target: [0.280, -1.021]}
-          - {after_s: 0.100, completion: 0.000, target: [0.668, -0.452]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.327, -0.885]}
-          - {after_s: 0.083, completion: 0.022, target: [0.363, 0.071]}
-          - {after_s: 0.050, completion: 0.000, target: [-0.526, -0.003]}
-          - {after_s: 0.216, completion: 0.044, target: [-1.125, -1.050]}
-          - {after_s: 0.033, completion: 0.011, target: [2.105, 2.261]}
-          - {after_s: 0.033, completion: 0.000, target: [3.252, -0.698]}
-          - {after_s: 0.100, completion: 0.000, target: [-0.117, -0.386]}
-          - {after_s: 0.066, completion: 0.169, target: [0.579, -0.209]}
-          - {after_s: 0.333, completion: 0.048, target: [0.036, -0.373]}
-          - {after_s: 0.100, completion: 0.212, target: [-0.033, -0.208]}
-          - {after_s: 0.100, completion: 0.000, target: [-0.091, -0.685]}
-          - {after_s: 0.050, completion: 0.000, target: [0.294, -0.486]}
-          - {after_s: 0.083, completion: 0.000, target: [0.010, -0.482]}
-          - {after_s: 0.083, completion: 0.000, target: [-0.927, -0.494]}
-          - {after_s: 0.083, completion: 0.000, target: [0.318, -0.686]}
-          - {after_s: 0.033, completion: 0.019, target: [-0.473, -0.537]}
-          - {after_s: 0.050, completion: 0.013, target: [0.745, -1.326]}
-          - {after_s: 0.116, completion: 0.025, target: [0.583, -1.530]}
-          - {after_s: 0.183, completion: 0.095, target: [-4.176, 2.688]}
-          - {after_s: 0.016, completion: 0.000, target: [1.870, -0.832]}
-          - {after_s: 0.100, completion: 0.026, target: [0.009, -1.686]}
-          - {after_s: 0.150, completion: 0.132, target: [-2.580, 0.627]}
-          - {after_s: 0.200, completion: 0.000, target: [1.430, -1.202]}
-          - {after_s: 0.016, completion: 0.002, target: [0.044, -1.783]}
-          - {after_s: 0.016, completion: 0.021, target: [0.751, -0.706]}
-          - {after_s: 0.050, completion: 0.000, target: [1.258, -2.253]}
-          - {after_s: 0.083, completion: 0.034, target: [0.706, -1.360]}
-          - {after_s: 0.016, completion: 0.012, target: [1.151, 0.419]}
-          - {after_s: 1.316, completion: 0.629, target: [1.094, -0.444]}
-          - {after_s: 0.116, completion: 0.000, target: [-3.302, -1.893]}
-          - {after_s: 0.050, completion: 0.000, target: [2.107, -0.039]}
-          - {after_s: 0.100, completion: 0.015, target: [2.821, 0.907]}
-          - {after_s: 0.216, completion: 0.114, target: [0.110, 0.451]}
-          - {after_s: 0.016, completion: 0.000, target: [0.136, 0.073]}
-          - {after_s: 0.033, completion: 0.000, target: [-4.232, -2.747]}
-          - {after_s: 0.050, completion: 0.000, target: [1.501, 1.407]}
-          - {after_s: 0.850, completion: 0.890, target: [1.540, 1.253]}
-          - {after_s: 0.016, completion: 0.000, target: [1.172, 1.907]}
-          - {after_s: 0.050, completion: 0.046, target: [2.337, 1.644]}
-          - {after_s: 0.750, completion: 0.492, target: [1.302, 0.127]}
-          - {after_s: 0.183, completion: 0.000, target: [2.512, 1.248]}
-          - {after_s: 0.083, completion: 0.159, target: [1.401, 0.111]}
-          - {after_s: 0.050, completion: 0.000, target: [2.536, 1.808]}
-          - {after_s: 0.350, completion: 0.000, target: [1.825, 1.209]}
-          - {after_s: 0.416, completion: 0.000, target: [3.231, 1.641]}
-          - {after_s: 0.016, completion: 0.000, target: [2.752, 2.704]}
-          - {after_s: 0.016, completion: 0.000, target: [3.114, 1.656]}
-          - {after_s: 0.083, completion: 0.000, target: [2.142, 0.807]}
-          - {after_s: 0.033, completion: 0.017, target: [3.201, 2.601]}
-          - {after_s: 0.183, completion: 0.000, target: [1.765, 0.683]}
-          - {after_s: 0.066, completion: 0.000, target: [2.437, 1.446]}
-      - start: [2.437, 1.446]
-        target: [2.599, 1.525]
-        timeout_s: 15.4
-        changes:
-          - {after_s: 0.050, completion: 0.000, target: [1.680, 2.031]}
-          - {after_s: 0.016, completion: 0.000, target: [1.896, 1.778]}
-          - {after_s: 0.033, completion: 0.000, target: [2.549, 2.082]}
-          - {after_s: 0.033, completion: 0.004, target: [0.720, 2.096]}
-          - {after_s: 0.066, completion: 0.000, target: [2.418, 1.488]}
-      - start: [2.418, 1.488]
-        target: [2.298, 1.416]
-        timeout_s: 36.5
-        changes:
-          - {after_s: 0.100, completion: 0.006, target: [2.652, 2.022]}
-          - {after_s: 0.183, completion: 0.000, target: [1.934, -0.314]}
-          - {after_s: 0.050, completion: 0.000, target: [2.887, 0.854]}
-          - {after_s: 0.016, completion: 0.000, target: [2.516, 1.518]}
-          - {after_s: 0.083, completion: 0.020, target: [2.822, 1.627]}
-          - {after_s: 0.016, completion: 0.004, target: [2.773, 1.663]}
-          - {after_s: 0.100, completion: 0.063, target: [2.018, 1.585]}
-          - {after_s: 0.033, completion: 0.000, target: [2.195, 1.193]}
-          - {after_s: 0.466, completion: 0.005, target: [1.974, 0.669]}
-          - {after_s: 0.150, completion: 0.140, target: [2.516, 1.584]}
-          - {after_s: 0.300, completion: 0.000, target: [2.100, 1.020]}
-          - {after_s: 0.016, completion: 0.069, target: [3.292, 2.599]}
-          - {after_s: 0.066, completion: 0.000, target: [1.782, 0.026]}
-          - {after_s: 0.100, completion: 0.030, target: [2.177, 0.953]}
-          - {after_s: 0.116, completion: 0.331, target: [2.088, 0.883]}
-          - {after_s: 0.016, completion: 0.066, target: [2.314, 0.988]}
-          - {after_s: 0.016, completion: 0.000, target: [1.690, -1.239]}
-          - {after_s: 0.133, completion: 0.027, target: [2.581, 1.470]}
-          - {after_s: 0.016, completion: 0.000, target: [3.435, -2.562]}
-          - {after_s: 0.200, completion: 0.044, target: [2.980, 1.460]}
-          - {after_s: 0.050, completion: 0.000, target: [2.401, 0.244]}
-          - {after_s: 0.016, completion: 0.040, target: [0.956, -2.020]}
-          - {after_s: 0.050, completion: 0.017, target: [2.716, 0.125]}
-          - {after_s: 0.016, completion: 0.023, target: [-0.404, 1.605]}
-          - {after_s: 0.050, completion: 0.000, target: [2.348, 0.653]}
-          - {after_s: 0.116, completion: 0.000, target: [2.103, 1.341]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.627, -2.028]}
-          - {after_s: 0.050, completion: 0.003, target: [0.839, 0.672]}
-          - {after_s: 0.066, completion: 0.000, target: [0.285, -1.174]}
-          - {after_s: 0.800, completion: 0.458, target: [0.357, 1.334]}
-          - {after_s: 0.016, completion: 0.000, target: [1.299, -0.436]}
-          - {after_s: 0.116, completion: 0.000, target: [1.174, -1.136]}
-          - {after_s: 0.016, completion: 0.033, target: [0.734, 0.114]}
-          - {after_s: 0.066, completion: 0.000, target: [1.188, -0.364]}
-          - {after_s: 0.066, completion: 0.000, target: [1.828, -0.280]}
-          - {after_s: 0.016, completion: 0.000, target: [0.853, -1.348]}
-          - {after_s: 0.166, completion: 0.000, target: [1.258, -0.316]}
-          - {after_s: 0.066, completion: 0.000, target: [0.732, -0.725]}
-          - {after_s: 0.083, completion: 0.000, target: [0.013, -1.234]}
-          - {after_s: 0.133, completion: 0.389, target: [0.093, -0.913]}
-          - {after_s: 0.033, completion: 0.008, target: [-0.103, -1.873]}
-          - {after_s: 0.116, completion: 0.086, target: [-0.607, 0.562]}
-          - {after_s: 0.050, completion: 0.000, target: [-2.241, 0.833]}
-          - {after_s: 0.050, completion: 0.004, target: [-0.057, -1.576]}
-          - {after_s: 0.150, completion: 0.152, target: [-2.964, -0.080]}
-          - {after_s: 0.133, completion: 0.016, target: [-0.221, -1.070]}
-          - {after_s: 0.316, completion: 0.000, target: [-0.168, -0.578]}
-          - {after_s: 0.016, completion: 0.003, target: [-0.184, -1.813]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.326, 2.181]}
-          - {after_s: 0.016, completion: 0.002, target: [-1.001, -1.536]}
-          - {after_s: 0.066, completion: 0.008, target: [-0.453, -1.522]}
-          - {after_s: 0.033, completion: 0.000, target: [-2.457, 0.942]}
-          - {after_s: 0.033, completion: 0.005, target: [-0.682, -0.862]}
-          - {after_s: 0.300, completion: 0.399, target: [-0.453, -1.470]}
-          - {after_s: 0.033, completion: 0.000, target: [0.781, 0.189]}
-          - {after_s: 0.033, completion: 0.008, target: [-0.591, -0.018]}
-          - {after_s: 1.533, completion: 1.000, target: [-0.360, 0.014]}
-          - {after_s: 0.016, completion: 0.000, target: [1.140, -1.433]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.549, 0.004]}
-          - {after_s: 0.133, completion: 0.000, target: [0.746, 0.854]}
-          - {after_s: 0.316, completion: 0.007, target: [3.978, -2.678]}
-          - {after_s: 0.066, completion: 0.002, target: [-0.573, -0.264]}
-          - {after_s: 0.066, completion: 0.000, target: [-0.412, 0.081]}
-      - start: [-0.412, 0.081]
-        target: [-0.430, 0.100]
-        timeout_s: 9.6
-        changes:
-          - {after_s: 0.033, completion: 0.000, target: [-0.233, 0.584]}
-          - {after_s: 0.250, completion: 0.102, target: [-0.359, 0.293]}
-      - start: [-0.359, 0.293]
-        target: [-0.499, 0.619]
-        timeout_s: 33.4
-        changes:
-          - {after_s: 0.033, completion: 0.000, target: [0.689, 0.852]}
-          - {after_s: 0.350, completion: 0.097, target: [-0.528, 0.953]}
-          - {after_s: 0.050, completion: 0.007, target: [-0.345, -0.248]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.461, 0.469]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.359, -0.034]}
-          - {after_s: 0.100, completion: 0.000, target: [0.243, 0.823]}
-          - {after_s: 0.050, completion: 0.068, target: [0.573, 1.984]}
-          - {after_s: 0.100, completion: 0.035, target: [-2.280, -0.076]}
-          - {after_s: 0.016, completion: 0.000, target: [0.288, 1.792]}
-          - {after_s: 0.050, completion: 0.030, target: [0.844, 1.302]}
-          - {after_s: 0.016, completion: 0.014, target: [-0.245, 0.538]}
-          - {after_s: 0.016, completion: 0.000, target: [0.958, 1.057]}
-          - {after_s: 0.050, completion: 0.039, target: [0.202, 0.589]}
-          - {after_s: 0.083, completion: 0.000, target: [-4.197, -2.728]}
-          - {after_s: 0.033, completion: 0.000, target: [0.493, 0.260]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.004, 1.586]}
-          - {after_s: 0.066, completion: 0.040, target: [4.172, -1.475]}
-          - {after_s: 0.050, completion: 0.002, target: [-0.471, 0.567]}
-          - {after_s: 0.066, completion: 0.000, target: [0.998, -0.440]}
-          - {after_s: 0.016, completion: 0.000, target: [0.556, 1.211]}
-          - {after_s: 0.050, completion: 0.079, target: [0.317, 1.218]}
-          - {after_s: 0.033, completion: 0.055, target: [0.392, 0.954]}
-          - {after_s: 0.216, completion: 0.360, target: [-0.455, -2.410]}
-          - {after_s: 0.066, completion: 0.000, target: [0.077, 2.093]}
-          - {after_s: 0.050, completion: 0.000, target: [-1.166, 1.431]}
-          - {after_s: 0.033, completion: 0.000, target: [0.629, 0.667]}
-          - {after_s: 0.050, completion: 0.023, target: [-0.721, 2.606]}
-          - {after_s: 0.150, completion: 0.000, target: [0.833, 1.198]}
-          - {after_s: 0.033, completion: 0.002, target: [0.838, 1.007]}
-          - {after_s: 0.050, completion: 0.000, target: [-1.735, -1.671]}
-          - {after_s: 0.200, completion: 0.000, target: [-0.671, 0.562]}
-          - {after_s: 0.033, completion: 0.005, target: [-0.857, 2.170]}
-          - {after_s: 0.016, completion: 0.000, target: [0.869, 1.090]}
-          - {after_s: 0.116, completion: 0.000, target: [-0.563, 1.182]}
-          - {after_s: 0.116, completion: 0.010, target: [-1.884, -2.390]}
-          - {after_s: 0.016, completion: 0.001, target: [0.050, 2.255]}
-          - {after_s: 0.033, completion: 0.000, target: [-4.243, -2.554]}
-          - {after_s: 0.133, completion: 0.009, target: [0.112, 0.661]}
-          - {after_s: 0.016, completion: 0.020, target: [0.186, 0.899]}
-      - start: [0.186, 0.899]
-        target: [-0.239, 0.405]
-        timeout_s: 41.7
-        changes:
-          - {after_s: 0.016, completion: 0.000, target: [-0.018, -0.032]}
-          - {after_s: 0.133, completion: 0.008, target: [-0.501, -0.968]}
-          - {after_s: 0.233, completion: 0.067, target: [-0.776, 0.949]}
-          - {after_s: 0.116, completion: 0.011, target: [-4.234, -2.302]}
-          - {after_s: 0.033, completion: 0.006, target: [-0.254, 0.579]}
-          - {after_s: 0.166, completion: 0.286, target: [0.915, 0.677]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.296, 0.786]}
-          - {after_s: 0.033, completion: 0.007, target: [0.966, 1.267]}
-          - {after_s: 0.066, completion: 0.000, target: [4.195, -2.426]}
-          - {after_s: 0.350, completion: 0.000, target: [-0.396, 0.748]}
-          - {after_s: 0.266, completion: 0.000, target: [-1.993, -0.676]}
-          - {after_s: 0.250, completion: 0.011, target: [1.223, 2.233]}
-          - {after_s: 0.150, completion: 0.000, target: [3.418, -2.250]}
-          - {after_s: 0.016, completion: 0.000, target: [2.616, -1.546]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.755, -0.382]}
-          - {after_s: 0.066, completion: 0.011, target: [0.026, 0.267]}
-          - {after_s: 0.116, completion: 0.000, target: [0.493, 1.713]}
-          - {after_s: 0.133, completion: 0.000, target: [0.597, 0.015]}
-          - {after_s: 0.033, completion: 0.004, target: [-0.227, 1.221]}
-          - {after_s: 0.050, completion: 0.014, target: [-0.250, 0.331]}
-          - {after_s: 0.033, completion: 0.085, target: [1.769, 1.078]}
-          - {after_s: 0.016, completion: 0.003, target: [2.470, -0.492]}
-          - {after_s: 0.050, completion: 0.004, target: [-0.453, 0.093]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.176, 1.468]}
-          - {after_s: 0.083, completion: 0.006, target: [4.249, -2.674]}
-          - {after_s: 0.016, completion: 0.000, target: [1.362, 2.456]}
-          - {after_s: 0.016, completion: 0.004, target: [-0.422, 0.246]}
-          - {after_s: 0.033, completion: 0.000, target: [0.102, -0.275]}
-          - {after_s: 0.033, completion: 0.000, target: [0.809, 0.262]}
-          - {after_s: 0.266, completion: 0.114, target: [-0.702, 0.866]}
-          - {after_s: 0.116, completion: 0.000, target: [-1.605, 1.398]}
-          - {after_s: 0.066, completion: 0.000, target: [0.130, 0.171]}
-          - {after_s: 0.100, completion: 0.000, target: [-1.042, 0.856]}
-          - {after_s: 0.033, completion: 0.000, target: [0.758, 0.174]}
-          - {after_s: 0.016, completion: 0.008, target: [0.486, 0.811]}
-          - {after_s: 0.716, completion: 0.986, target: [0.070, 1.213]}
-          - {after_s: 0.050, completion: 0.001, target: [-0.342, 0.384]}
-          - {after_s: 0.100, completion: 0.008, target: [0.435, -0.533]}
-          - {after_s: 0.283, completion: 0.065, target: [1.150, 1.083]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.466, -2.487]}
-          - {after_s: 0.066, completion: 0.016, target: [-0.065, -0.097]}
-          - {after_s: 0.050, completion: 0.052, target: [0.121, 0.600]}
-          - {after_s: 0.050, completion: 0.042, target: [-0.254, 0.546]}
-          - {after_s: 0.016, completion: 0.010, target: [0.030, -1.180]}
-          - {after_s: 0.050, completion: 0.033, target: [0.155, 1.086]}
-          - {after_s: 0.650, completion: 0.000, target: [0.204, 0.211]}
-          - {after_s: 0.033, completion: 0.000, target: [0.812, -0.601]}
-          - {after_s: 0.033, completion: 0.000, target: [-2.875, -0.955]}
-          - {after_s: 0.083, completion: 0.000, target: [-1.822, -1.659]}
-          - {after_s: 0.050, completion: 0.000, target: [-0.287, 1.706]}
-          - {after_s: 0.116, completion: 0.043, target: [0.936, 2.275]}
-          - {after_s: 0.033, completion: 0.005, target: [-0.759, 2.418]}
-          - {after_s: 0.116, completion: 0.046, target: [3.905, -2.714]}
-          - {after_s: 0.083, completion: 0.000, target: [0.171, 0.604]}
-          - {after_s: 0.066, completion: 0.000, target: [0.535, 1.173]}
-          - {after_s: 0.033, completion: 0.014, target: [-0.595, 1.581]}
-          - {after_s: 0.050, completion: 0.040, target: [-0.348, -0.090]}
-          - {after_s: 0.050, completion: 0.000, target: [0.197, 1.337]}
-          - {after_s: 0.100, completion: 0.102, target: [-0.942, -0.061]}
-          - {after_s: 0.066, completion: 0.000, target: [0.455, 1.673]}
-          - {after_s: 0.033, completion: 0.027, target: [0.131, 1.221]}
-          - {after_s: 0.033, completion: 0.054, target: [-1.412, -0.598]}
-          - {after_s: 0.033, completion: 0.000, target: [0.380, 1.839]}
-          - {after_s: 0.083, completion: 0.063, target: [-0.954, 1.405]}
-          - {after_s: 0.016, completion: 0.001, target: [3.174, -0.817]}
-          - {after_s: 0.116, completion: 0.000, target: [3.034, -0.907]}
-          - {after_s: 0.050, completion: 0.000, target: [-0.386, 2.449]}
-          - {after_s: 0.433, completion: 0.231, target: [-0.694, -0.153]}
-          - {after_s: 1.183, completion: 0.165, target: [1.775, 2.583]}
-          - {after_s: 0.066, completion: 0.000, target: [-0.536, 2.037]}
-          - {after_s: 0.050, completion: 0.000, target: [3.921, -2.709]}
-          - {after_s: 0.016, completion: 0.003, target: [-0.921, -1.122]}
-          - {after_s: 0.016, completion: 0.014, target: [-1.468, 1.170]}
-          - {after_s: 0.250, completion: 0.000, target: [-0.251, 1.181]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.568, 0.544]}
-          - {after_s: 0.366, completion: 0.000, target: [3.016, -1.518]}
-          - {after_s: 0.033, completion: 0.001, target: [-0.648, 1.080]}
-          - {after_s: 0.100, completion: 0.000, target: [-0.730, -0.206]}
-          - {after_s: 0.033, completion: 0.020, target: [-0.882, -1.122]}
-          - {after_s: 0.183, completion: 0.033, target: [-0.812, 0.866]}
-          - {after_s: 0.050, completion: 0.000, target: [-0.667, 0.436]}
-          - {after_s: 0.033, completion: 0.000, target: [0.390, -0.188]}
-          - {after_s: 0.083, completion: 0.017, target: [-0.261, -2.083]}
-          - {after_s: 0.016, completion: 0.004, target: [4.240, 2.529]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.630, 0.033]}
-          - {after_s: 0.050, completion: 0.000, target: [2.327, -1.637]}
-          - {after_s: 0.050, completion: 0.008, target: [0.080, 0.101]}
-          - {after_s: 0.066, completion: 0.024, target: [-0.540, 0.146]}
-          - {after_s: 0.016, completion: 0.000, target: [2.678, 1.677]}
-          - {after_s: 0.033, completion: 0.002, target: [-1.997, -0.918]}
-          - {after_s: 0.100, completion: 0.000, target: [1.262, -0.927]}
-          - {after_s: 0.650, completion: 0.412, target: [1.056, 1.369]}
-          - {after_s: 0.016, completion: 0.001, target: [0.156, 1.308]}
-          - {after_s: 0.050, completion: 0.000, target: [-0.375, -0.260]}
-          - {after_s: 0.366, completion: 0.000, target: [1.296, -0.889]}
-      - start: [1.296, -0.889]
-        target: [1.486, -0.964]
-        timeout_s: 9.0
-        changes:
-          - {after_s: 0.050, completion: 0.000, target: [1.258, -0.898]}
-      - start: [1.258, -0.898]
-        target: [1.222, -0.904]
-        timeout_s: 26.6
-        changes:
-          - {after_s: 0.016, completion: 0.000, target: [1.264, -0.959]}
-          - {after_s: 0.016, completion: 0.000, target: [1.729, -0.015]}
-          - {after_s: 0.016, completion: 0.000, target: [0.769, 1.165]}
-          - {after_s: 0.033, completion: 0.000, target: [2.495, -1.358]}
-          - {after_s: 0.033, completion: 0.000, target: [2.632, 1.640]}
-          - {after_s: 0.100, completion: 0.002, target: [-2.951, -1.245]}
-          - {after_s: 0.083, completion: 0.000, target: [1.229, -1.769]}
-          - {after_s: 0.033, completion: 0.000, target: [1.416, -0.606]}
-          - {after_s: 0.266, completion: 0.310, target: [1.692, -1.151]}
-          - {after_s: 0.033, completion: 0.000, target: [2.211, -1.795]}
-          - {after_s: 0.016, completion: 0.000, target: [2.036, -0.728]}
-          - {after_s: 0.016, completion: 0.011, target: [0.978, -0.433]}
-          - {after_s: 0.033, completion: 0.003, target: [0.581, -2.035]}
-          - {after_s: 0.050, completion: 0.000, target: [1.452, -0.583]}
-      - start: [1.452, -0.583]
-        target: [1.355, -0.490]
-        timeout_s: 8.5
-        changes:
-          - {after_s: 0.016, completion: 0.000, target: [1.451, -0.582]}
-      - start: [1.451, -0.582]
-        target: [1.490, -0.550]
-        timeout_s: 33.2
-        changes:
-          - {after_s: 0.116, completion: 0.050, target: [0.841, -0.379]}
-          - {after_s: 0.050, completion: 0.000, target: [-1.909, 1.837]}
-          - {after_s: 0.016, completion: 0.000, target: [1.313, -0.636]}
-          - {after_s: 0.133, completion: 0.000, target: [-4.248, 2.729]}
-          - {after_s: 0.100, completion: 0.003, target: [2.876, -1.424]}
-          - {after_s: 0.133, completion: 0.000, target: [1.348, -1.490]}
-          - {after_s: 0.083, completion: 0.000, target: [0.729, -0.862]}
-          - {after_s: 0.033, completion: 0.008, target: [1.163, 1.891]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.858, 0.917]}
-          - {after_s: 0.166, completion: 0.007, target: [1.771, -0.981]}
-          - {after_s: 0.116, completion: 0.000, target: [-1.394, 1.103]}
-          - {after_s: 0.283, completion: 0.041, target: [1.739, -0.222]}
-          - {after_s: 0.033, completion: 0.000, target: [0.569, -0.536]}
-          - {after_s: 0.016, completion: 0.030, target: [1.730, -0.943]}
-          - {after_s: 0.400, completion: 0.000, target: [1.907, -0.274]}
-          - {after_s: 0.050, completion: 0.000, target: [0.363, -0.302]}
-          - {after_s: 0.050, completion: 0.000, target: [0.561, -0.221]}
-          - {after_s: 0.383, completion: 0.206, target: [0.389, -1.282]}
-          - {after_s: 0.016, completion: 0.000, target: [0.992, -1.070]}
-          - {after_s: 0.033, completion: 0.000, target: [0.553, 0.166]}
-          - {after_s: 0.450, completion: 0.753, target: [2.140, 2.308]}
-          - {after_s: 0.100, completion: 0.029, target: [0.728, 0.476]}
-          - {after_s: 0.100, completion: 0.247, target: [2.658, 1.144]}
-          - {after_s: 0.133, completion: 0.053, target: [-2.448, 1.236]}
-          - {after_s: 0.116, completion: 0.000, target: [0.919, 0.767]}
-      - start: [0.919, 0.767]
-        target: [0.943, 0.706]
-        timeout_s: 50.4
-        changes:
-          - {after_s: 0.033, completion: 0.000, target: [0.661, -0.375]}
-          - {after_s: 0.066, completion: 0.001, target: [3.695, 2.740]}
-          - {after_s: 1.216, completion: 0.507, target: [2.745, 1.303]}
-          - {after_s: 0.066, completion: 0.000, target: [-2.035, 2.702]}
-          - {after_s: 0.183, completion: 0.000, target: [3.145, -1.374]}
-          - {after_s: 0.016, completion: 0.000, target: [2.762, 2.585]}
-          - {after_s: 0.016, completion: 0.018, target: [3.381, 1.716]}
-          - {after_s: 0.100, completion: 0.000, target: [2.637, 1.421]}
-          - {after_s: 0.066, completion: 0.000, target: [1.724, 2.426]}
-          - {after_s: 1.016, completion: 0.000, target: [2.450, 2.671]}
-          - {after_s: 0.516, completion: 0.753, target: [3.278, 2.426]}
-          - {after_s: 0.016, completion: 0.000, target: [2.818, 2.532]}
-          - {after_s: 0.133, completion: 0.000, target: [2.556, 2.613]}
-          - {after_s: 0.083, completion: 0.107, target: [2.251, 2.445]}
-          - {after_s: 0.100, completion: 0.199, target: [2.035, 2.505]}
-          - {after_s: 0.033, completion: 0.043, target: [1.474, -0.137]}
-          - {after_s: 0.166, completion: 0.047, target: [1.629, 2.664]}
-          - {after_s: 0.100, completion: 0.053, target: [0.098, 1.886]}
-          - {after_s: 0.016, completion: 0.007, target: [2.135, 2.020]}
-          - {after_s: 0.033, completion: 0.099, target: [0.991, 1.811]}
-          - {after_s: 0.016, completion: 0.014, target: [2.769, 2.101]}
-          - {after_s: 3.766, completion: 1.000, target: [2.175, 2.351]}
-          - {after_s: 0.100, completion: 0.002, target: [3.382, 2.163]}
-          - {after_s: 0.116, completion: 0.000, target: [2.243, 2.093]}
-          - {after_s: 0.150, completion: 0.016, target: [2.865, 2.028]}
-          - {after_s: 0.066, completion: 0.000, target: [2.794, 2.040]}
-          - {after_s: 0.416, completion: 0.746, target: [2.412, 1.970]}
-          - {after_s: 0.083, completion: 0.000, target: [2.260, 1.499]}
-          - {after_s: 0.116, completion: 0.014, target: [3.173, 2.347]}
-          - {after_s: 0.033, completion: 0.000, target: [1.453, 2.042]}
-          - {after_s: 0.150, completion: 0.032, target: [2.178, 0.250]}
-          - {after_s: 0.050, completion: 0.011, target: [3.009, 2.156]}
-          - {after_s: 0.450, completion: 0.000, target: [2.654, 2.503]}
-          - {after_s: 0.033, completion: 0.014, target: [-3.570, -1.285]}
-          - {after_s: 0.066, completion: 0.000, target: [2.483, 2.261]}
-          - {after_s: 0.050, completion: 0.022, target: [-0.130, 2.246]}
-          - {after_s: 0.016, completion: 0.000, target: [2.523, 1.395]}
-          - {after_s: 0.033, completion: 0.000, target: [3.719, 2.362]}
-          - {after_s: 0.050, completion: 0.013, target: [3.529, 1.468]}
-          - {after_s: 0.050, completion: 0.000, target: [2.606, 0.718]}
-          - {after_s: 0.016, completion: 0.000, target: [3.878, 2.538]}
-          - {after_s: 0.016, completion: 0.005, target: [1.298, 0.229]}
-          - {after_s: 0.016, completion: 0.000, target: [0.131, 1.198]}
-          - {after_s: 0.016, completion: 0.000, target: [-3.526, -2.529]}
-          - {after_s: 0.066, completion: 0.000, target: [3.786, 2.400]}
-          - {after_s: 0.016, completion: 0.005, target: [2.338, 2.332]}
-          - {after_s: 0.600, completion: 0.657, target: [3.224, -0.971]}
-          - {after_s: 0.083, completion: 0.000, target: [3.038, 2.513]}
-          - {after_s: 0.016, completion: 0.000, target: [1.184, -0.292]}
-          - {after_s: 0.033, completion: 0.000, target: [3.576, 2.288]}
-          - {after_s: 0.333, completion: 0.000, target: [3.078, 1.600]}
-          - {after_s: 0.100, completion: 0.022, target: [2.200, 2.139]}
-          - {after_s: 0.016, completion: 0.000, target: [1.917, 1.918]}
-          - {after_s: 0.050, completion: 0.000, target: [2.183, 2.419]}
-          - {after_s: 0.266, completion: 0.000, target: [1.179, 1.215]}
-          - {after_s: 0.016, completion: 0.001, target: [2.718, 2.472]}
-          - {after_s: 0.050, completion: 0.000, target: [2.742, 2.567]}
-          - {after_s: 0.100, completion: 0.000, target: [0.860, 2.402]}
-          - {after_s: 0.066, completion: 0.001, target: [2.241, 2.445]}
-          - {after_s: 0.150, completion: 0.190, target: [-0.298, -1.671]}
-          - {after_s: 0.050, completion: 0.000, target: [2.723, 2.414]}
-          - {after_s: 0.033, completion: 0.000, target: [2.073, 2.725]}
-          - {after_s: 0.216, completion: 0.326, target: [2.666, 2.201]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.978, 1.484]}
-          - {after_s: 0.083, completion: 0.008, target: [2.599, 2.747]}
-          - {after_s: 0.033, completion: 0.000, target: [1.171, -0.711]}
-          - {after_s: 0.083, completion: 0.000, target: [0.444, 0.970]}
-          - {after_s: 0.066, completion: 0.002, target: [2.472, 1.952]}
-          - {after_s: 0.083, completion: 0.000, target: [0.275, 2.668]}
-          - {after_s: 0.016, completion: 0.007, target: [0.557, -1.966]}
-          - {after_s: 0.016, completion: 0.000, target: [1.700, 2.476]}
-          - {after_s: 0.016, completion: 0.017, target: [2.081, 1.327]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.324, 1.991]}
-          - {after_s: 0.016, completion: 0.004, target: [2.717, 1.896]}
-          - {after_s: 0.083, completion: 0.000, target: [1.940, 2.660]}
-          - {after_s: 0.050, completion: 0.000, target: [4.076, 2.460]}
-          - {after_s: 0.033, completion: 0.000, target: [0.057, 2.196]}
-          - {after_s: 0.033, completion: 0.008, target: [2.118, 2.742]}
-          - {after_s: 0.016, completion: 0.000, target: [1.846, 2.212]}
-          - {after_s: 0.066, completion: 0.038, target: [2.649, 2.497]}
-          - {after_s: 0.050, completion: 0.000, target: [-0.536, -0.986]}
-          - {after_s: 0.016, completion: 0.002, target: [1.793, 2.570]}
-      - start: [1.793, 2.570]
-        target: [2.000, 2.519]
-        timeout_s: 11.3
-        changes:
-          - {after_s: 0.016, completion: 0.000, target: [2.419, 2.631]}
-          - {after_s: 0.016, completion: 0.000, target: [1.752, 2.203]}
-          - {after_s: 0.050, completion: 0.000, target: [2.602, 2.345]}
-          - {after_s: 0.100, completion: 0.012, target: [1.849, 2.531]}
-      - start: [1.849, 2.531]
-        target: [2.034, 2.376]
-        timeout_s: 34.0
-        changes:
-          - {after_s: 0.066, completion: 0.000, target: [1.659, 2.017]}
-          - {after_s: 0.050, completion: 0.002, target: [2.404, 1.377]}
-          - {after_s: 0.033, completion: 0.004, target: [2.633, -0.897]}
-          - {after_s: 0.133, completion: 0.013, target: [0.638, 1.716]}
-          - {after_s: 0.066, completion: 0.007, target: [-3.273, -1.904]}
-          - {after_s: 0.183, completion: 0.015, target: [2.409, 1.446]}
-          - {after_s: 0.033, completion: 0.021, target: [1.759, 1.971]}
-      - start: [1.759, 1.971]
-        target: [1.606, 1.928]
+          - {after_s: 0.033, completion: 0.000, target: [-2.748, 0.239]}
+          - {after_s: 0.016, completion: 0.000, target: [4.055, 2.402]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.031, -1.622]}
+          - {after_s: 0.250, completion: 0.018, target: [-1.825, 0.171]}
+          - {after_s: 0.083, completion: 0.016, target: [-0.850, -2.681]}
+          - {after_s: 0.033, completion: 0.008, target: [3.758, 1.193]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.300, 0.019]}
+          - {after_s: 0.533, completion: 0.287, target: [-1.704, 0.708]}
+          - {after_s: 0.883, completion: 0.825, target: [-3.407, 2.020]}
+          - {after_s: 0.133, completion: 0.082, target: [0.089, -1.213]}
+          - {after_s: 0.283, completion: 0.000, target: [-1.046, -1.294]}
+          - {after_s: 0.083, completion: 0.000, target: [0.179, 0.254]}
+          - {after_s: 0.033, completion: 0.000, target: [-3.579, 2.250]}
+          - {after_s: 0.016, completion: 0.007, target: [-3.263, -0.670]}
+          - {after_s: 0.033, completion: 0.004, target: [-3.550, 1.752]}
+          - {after_s: 0.050, completion: 0.022, target: [-1.293, -0.278]}
+          - {after_s: 0.050, completion: 0.000, target: [-3.128, 0.038]}
+          - {after_s: 0.050, completion: 0.016, target: [-1.221, 0.157]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.116, 0.399]}
+          - {after_s: 0.100, completion: 0.000, target: [-3.225, 0.338]}
+          - {after_s: 0.016, completion: 0.009, target: [-1.958, 2.082]}
+          - {after_s: 0.050, completion: 0.000, target: [-3.273, 0.403]}
+          - {after_s: 0.300, completion: 0.180, target: [-1.423, 1.164]}
+          - {after_s: 0.583, completion: 0.000, target: [-2.623, -0.178]}
+          - {after_s: 0.033, completion: 0.004, target: [-3.484, 1.279]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.990, 0.873]}
+          - {after_s: 0.216, completion: 0.148, target: [-2.389, 0.025]}
+          - {after_s: 0.066, completion: 0.020, target: [-2.938, 0.159]}
+          - {after_s: 0.050, completion: 0.000, target: [-3.201, 0.827]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.639, 1.343]}
+          - {after_s: 0.116, completion: 0.000, target: [-2.843, 1.116]}
+          - {after_s: 0.066, completion: 0.000, target: [-1.968, 0.997]}
+          - {after_s: 0.033, completion: 0.039, target: [-2.036, 0.953]}
+          - {after_s: 0.033, completion: 0.044, target: [-2.737, 0.734]}
+          - {after_s: 0.166, completion: 0.000, target: [-2.562, 0.957]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.293, 1.103]}
+          - {after_s: 0.416, completion: 0.787, target: [-2.021, 1.117]}
+          - {after_s: 0.066, completion: 0.003, target: [-2.555, 1.075]}
+          - {after_s: 0.083, completion: 0.000, target: [-2.266, 1.276]}
+          - {after_s: 0.166, completion: 0.356, target: [-2.394, 1.226]}
+          - {after_s: 0.100, completion: 0.022, target: [-2.258, 1.309]}
+      - start: [-2.258, 1.309]
+        target: [4.215, -1.677]
         timeout_s: 37.4
         changes:
-          - {after_s: 0.016, completion: 0.000, target: [1.666, 0.398]}
-          - {after_s: 0.066, completion: 0.000, target: [0.901, 0.680]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.738, -2.026]}
-          - {after_s: 0.033, completion: 0.001, target: [1.783, 2.485]}
-          - {after_s: 0.066, completion: 0.000, target: [2.196, 1.981]}
-          - {after_s: 0.016, completion: 0.000, target: [2.165, 1.582]}
-          - {after_s: 0.716, completion: 0.885, target: [2.205, 1.942]}
-          - {after_s: 0.266, completion: 0.000, target: [2.643, 1.332]}
-          - {after_s: 0.233, completion: 0.007, target: [2.541, 0.312]}
-          - {after_s: 0.016, completion: 0.000, target: [3.103, 1.527]}
-          - {after_s: 0.033, completion: 0.020, target: [1.368, 1.035]}
-          - {after_s: 0.066, completion: 0.000, target: [-4.098, 2.674]}
-          - {after_s: 0.133, completion: 0.000, target: [1.371, 1.487]}
-          - {after_s: 0.116, completion: 0.000, target: [2.553, 1.642]}
-          - {after_s: 0.200, completion: 0.000, target: [1.982, 0.850]}
-          - {after_s: 0.316, completion: 0.048, target: [0.940, 1.386]}
-          - {after_s: 0.083, completion: 0.015, target: [2.181, 1.887]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.859, -0.213]}
-          - {after_s: 0.033, completion: 0.005, target: [0.271, 2.460]}
-          - {after_s: 0.066, completion: 0.006, target: [2.391, 1.749]}
-          - {after_s: 0.150, completion: 0.000, target: [1.577, 1.824]}
-          - {after_s: 0.083, completion: 0.037, target: [2.023, 0.743]}
-          - {after_s: 0.066, completion: 0.018, target: [2.511, 1.515]}
-          - {after_s: 0.083, completion: 0.000, target: [3.015, -0.883]}
-          - {after_s: 0.183, completion: 0.000, target: [1.285, 1.579]}
-          - {after_s: 0.033, completion: 0.004, target: [1.014, 1.374]}
-          - {after_s: 0.100, completion: 0.015, target: [1.598, 0.098]}
-          - {after_s: 0.116, completion: 0.046, target: [2.366, 1.580]}
-          - {after_s: 0.050, completion: 0.000, target: [2.565, 1.751]}
-          - {after_s: 0.066, completion: 0.000, target: [2.928, 1.619]}
-          - {after_s: 0.283, completion: 0.000, target: [2.656, 1.593]}
-          - {after_s: 0.133, completion: 0.046, target: [2.022, 0.798]}
-          - {after_s: 0.033, completion: 0.005, target: [2.070, 1.103]}
-      - start: [2.070, 1.103]
-        target: [-0.329, 1.303]
-        timeout_s: 32.2
+          - {after_s: 0.016, completion: 0.000, target: [3.477, 1.639]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.529, -2.320]}
+          - {after_s: 0.116, completion: 0.002, target: [-2.872, -0.371]}
+          - {after_s: 0.266, completion: 0.058, target: [-2.712, 1.963]}
+          - {after_s: 0.016, completion: 0.000, target: [-3.055, 1.023]}
+          - {after_s: 0.100, completion: 0.025, target: [-2.415, 1.809]}
+          - {after_s: 0.316, completion: 0.000, target: [-2.066, 1.149]}
+          - {after_s: 0.283, completion: 0.000, target: [-2.122, 1.038]}
+          - {after_s: 0.016, completion: 0.019, target: [-2.311, 1.021]}
+      - start: [-2.311, 1.021]
+        target: [-2.406, 1.455]
+        timeout_s: 23.7
         changes:
-          - {after_s: 0.033, completion: 0.000, target: [1.799, 1.014]}
-          - {after_s: 0.116, completion: 0.028, target: [0.911, 0.959]}
-          - {after_s: 0.033, completion: 0.008, target: [2.249, 1.001]}
-          - {after_s: 0.116, completion: 0.000, target: [1.913, 0.799]}
-          - {after_s: 0.066, completion: 0.053, target: [1.489, 1.769]}
-          - {after_s: 0.016, completion: 0.000, target: [1.319, -0.226]}
-          - {after_s: 0.233, completion: 0.087, target: [1.595, 0.395]}
-          - {after_s: 0.016, completion: 0.023, target: [0.903, 1.757]}
-          - {after_s: 0.133, completion: 0.000, target: [0.516, 0.284]}
-          - {after_s: 0.033, completion: 0.021, target: [-0.700, -2.361]}
-          - {after_s: 0.050, completion: 0.012, target: [-2.059, -0.008]}
-          - {after_s: 0.016, completion: 0.004, target: [-3.121, -0.360]}
-          - {after_s: 0.050, completion: 0.010, target: [2.560, -0.196]}
-          - {after_s: 0.033, completion: 0.000, target: [1.961, 0.709]}
-          - {after_s: 0.100, completion: 0.000, target: [1.858, 0.368]}
-          - {after_s: 0.366, completion: 0.000, target: [1.626, 1.133]}
-          - {after_s: 0.150, completion: 0.000, target: [2.849, -0.130]}
-          - {after_s: 0.050, completion: 0.013, target: [1.694, 0.353]}
-          - {after_s: 0.616, completion: 0.999, target: [2.146, 0.137]}
-          - {after_s: 0.183, completion: 0.039, target: [1.518, -0.242]}
-          - {after_s: 0.033, completion: 0.002, target: [1.902, 0.380]}
-          - {after_s: 0.150, completion: 0.304, target: [1.408, 1.388]}
-          - {after_s: 0.050, completion: 0.000, target: [2.457, 0.123]}
-          - {after_s: 0.016, completion: 0.013, target: [2.134, 0.569]}
-          - {after_s: 0.016, completion: 0.021, target: [3.679, 2.635]}
-          - {after_s: 0.166, completion: 0.033, target: [2.146, 0.529]}
-      - start: [2.146, 0.529]
-        target: [2.186, 0.605]
-        timeout_s: 13.3
+          - {after_s: 0.033, completion: 0.000, target: [-0.974, -1.585]}
+          - {after_s: 0.100, completion: 0.000, target: [-1.502, -1.781]}
+          - {after_s: 0.100, completion: 0.004, target: [0.241, 2.067]}
+          - {after_s: 0.100, completion: 0.001, target: [0.228, 2.019]}
+          - {after_s: 0.166, completion: 0.019, target: [0.059, 1.954]}
+          - {after_s: 0.033, completion: 0.008, target: [-0.224, 0.389]}
+          - {after_s: 0.050, completion: 0.020, target: [-1.268, 2.721]}
+          - {after_s: 0.016, completion: 0.003, target: [-1.909, -0.958]}
+          - {after_s: 0.066, completion: 0.003, target: [-0.519, 0.072]}
+          - {after_s: 0.050, completion: 0.027, target: [-2.398, -0.360]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.859, 1.230]}
+          - {after_s: 0.016, completion: 0.014, target: [-0.905, 0.522]}
+          - {after_s: 0.083, completion: 0.084, target: [-2.852, 0.604]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.353, 0.041]}
+          - {after_s: 0.233, completion: 0.242, target: [-0.777, 1.177]}
+          - {after_s: 0.066, completion: 0.032, target: [-1.112, 0.048]}
+          - {after_s: 0.366, completion: 0.696, target: [-1.710, 0.077]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.446, -0.240]}
+          - {after_s: 0.050, completion: 0.066, target: [-0.633, -0.055]}
+          - {after_s: 0.150, completion: 0.109, target: [-1.214, 0.492]}
+          - {after_s: 0.250, completion: 0.000, target: [-0.705, -0.461]}
+          - {after_s: 0.100, completion: 0.074, target: [-1.305, -0.450]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.886, -0.579]}
+          - {after_s: 0.016, completion: 0.018, target: [-0.668, -0.417]}
+          - {after_s: 0.116, completion: 0.152, target: [-1.295, -0.171]}
+          - {after_s: 0.166, completion: 0.000, target: [-0.706, -0.639]}
+          - {after_s: 0.033, completion: 0.046, target: [-1.118, -0.255]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.037, -0.166]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.585, -0.359]}
+          - {after_s: 0.583, completion: 0.995, target: [-0.551, -0.331]}
+      - start: [-0.551, -0.331]
+        target: [3.622, 2.285]
+        timeout_s: 30.8
         changes:
-          - {after_s: 0.033, completion: 0.000, target: [2.444, 0.989]}
-          - {after_s: 0.033, completion: 0.000, target: [1.743, 2.180]}
-          - {after_s: 0.050, completion: 0.001, target: [2.571, 1.659]}
-          - {after_s: 0.366, completion: 0.196, target: [2.511, 0.299]}
-          - {after_s: 0.033, completion: 0.000, target: [2.050, 0.953]}
-          - {after_s: 0.016, completion: 0.029, target: [2.376, 1.180]}
-      - start: [2.376, 1.180]
-        target: [2.800, 0.990]
-        timeout_s: 37.6
-        changes:
-          - {after_s: 0.033, completion: 0.000, target: [3.905, 2.086]}
-          - {after_s: 0.183, completion: 0.014, target: [1.588, 2.253]}
-          - {after_s: 0.016, completion: 0.000, target: [2.174, 1.945]}
-          - {after_s: 0.233, completion: 0.063, target: [2.595, 1.351]}
-          - {after_s: 0.066, completion: 0.273, target: [-3.877, -2.388]}
-          - {after_s: 0.066, completion: 0.000, target: [0.771, -0.168]}
-          - {after_s: 0.066, completion: 0.000, target: [1.240, 0.260]}
-          - {after_s: 0.033, completion: 0.000, target: [0.477, 1.502]}
-          - {after_s: 0.166, completion: 0.019, target: [2.420, 1.107]}
-          - {after_s: 0.150, completion: 0.000, target: [2.558, 1.909]}
-          - {after_s: 0.300, completion: 0.000, target: [1.100, 2.213]}
-          - {after_s: 0.116, completion: 0.016, target: [1.952, 1.992]}
-          - {after_s: 0.083, completion: 0.081, target: [0.378, 0.576]}
-          - {after_s: 0.016, completion: 0.000, target: [3.257, 2.147]}
-          - {after_s: 0.050, completion: 0.000, target: [3.527, 2.507]}
-          - {after_s: 0.033, completion: 0.000, target: [3.193, 1.710]}
-          - {after_s: 0.050, completion: 0.000, target: [1.995, 1.880]}
-          - {after_s: 0.200, completion: 0.314, target: [2.355, 1.923]}
-          - {after_s: 0.116, completion: 0.000, target: [0.932, 2.154]}
-          - {after_s: 0.950, completion: 0.897, target: [0.671, 2.194]}
-          - {after_s: 0.233, completion: 0.531, target: [0.151, 0.909]}
-          - {after_s: 0.033, completion: 0.008, target: [1.003, 1.693]}
-          - {after_s: 0.100, completion: 0.000, target: [-1.026, 1.124]}
-          - {after_s: 0.033, completion: 0.011, target: [1.212, 2.030]}
-          - {after_s: 0.150, completion: 0.000, target: [1.962, 1.298]}
-          - {after_s: 0.483, completion: 0.120, target: [1.080, 2.313]}
-          - {after_s: 0.050, completion: 0.006, target: [0.081, 0.827]}
-          - {after_s: 0.016, completion: 0.001, target: [2.281, 0.590]}
-          - {after_s: 0.016, completion: 0.011, target: [1.972, 0.157]}
-          - {after_s: 0.033, completion: 0.019, target: [0.430, 1.454]}
-          - {after_s: 0.066, completion: 0.000, target: [-0.394, 1.485]}
-          - {after_s: 0.016, completion: 0.000, target: [0.423, 1.969]}
-          - {after_s: 0.050, completion: 0.000, target: [0.350, 0.769]}
-          - {after_s: 0.500, completion: 0.228, target: [1.446, 1.520]}
-          - {after_s: 0.333, completion: 0.000, target: [0.639, 0.331]}
-          - {after_s: 0.033, completion: 0.026, target: [2.001, 0.528]}
-          - {after_s: 0.050, completion: 0.003, target: [-0.733, 0.778]}
-          - {after_s: 0.316, completion: 0.053, target: [0.152, 2.073]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.785, 1.956]}
-          - {after_s: 0.016, completion: 0.003, target: [0.516, 1.007]}
-          - {after_s: 0.033, completion: 0.033, target: [0.734, 1.242]}
-          - {after_s: 0.300, completion: 0.000, target: [0.331, -0.092]}
-          - {after_s: 0.066, completion: 0.000, target: [0.486, 0.943]}
-          - {after_s: 0.050, completion: 0.169, target: [0.575, -0.014]}
-          - {after_s: 0.133, completion: 0.000, target: [0.315, 0.931]}
-          - {after_s: 0.183, completion: 0.385, target: [0.252, 0.762]}
-          - {after_s: 0.033, completion: 0.037, target: [2.365, -1.026]}
-          - {after_s: 0.050, completion: 0.000, target: [2.708, -0.935]}
-          - {after_s: 0.166, completion: 0.000, target: [-0.589, 0.525]}
-          - {after_s: 0.083, completion: 0.011, target: [0.088, 0.956]}
-          - {after_s: 0.033, completion: 0.000, target: [0.066, 0.947]}
-          - {after_s: 0.183, completion: 0.207, target: [-1.282, -0.206]}
-          - {after_s: 0.033, completion: 0.008, target: [0.205, 1.026]}
-          - {after_s: 0.033, completion: 0.016, target: [0.911, -0.321]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.254, 1.229]}
-          - {after_s: 0.050, completion: 0.055, target: [0.432, 0.694]}
-          - {after_s: 0.016, completion: 0.000, target: [1.193, 0.108]}
-          - {after_s: 0.533, completion: 0.000, target: [-2.030, 0.112]}
-          - {after_s: 0.016, completion: 0.000, target: [1.645, 1.611]}
-          - {after_s: 0.050, completion: 0.010, target: [-3.541, -2.530]}
-          - {after_s: 0.316, completion: 0.000, target: [-0.814, -0.742]}
-          - {after_s: 0.033, completion: 0.011, target: [-0.147, 1.135]}
-          - {after_s: 0.083, completion: 0.000, target: [1.216, 1.346]}
-          - {after_s: 0.016, completion: 0.000, target: [1.176, -0.329]}
-          - {after_s: 0.066, completion: 0.021, target: [1.270, 2.537]}
-          - {after_s: 0.033, completion: 0.000, target: [1.600, -0.465]}
-          - {after_s: 0.033, completion: 0.007, target: [-4.242, -2.620]}
-          - {after_s: 0.050, completion: 0.003, target: [0.276, 0.133]}
-          - {after_s: 0.250, completion: 0.864, target: [0.276, 0.124]}
-      - start: [0.276, 0.124]
-        target: [0.280, 0.081]
-        timeout_s: 9.2
-        changes:
-          - {after_s: 0.050, completion: 0.000, target: [0.005, 0.102]}
-      - start: [0.005, 0.102]
-        target: [-1.188, -0.103]
-        timeout_s: 36.9
-        changes:
-          - {after_s: 0.250, completion: 0.038, target: [-0.104, -0.218]}
-          - {after_s: 0.083, completion: 0.048, target: [-0.097, -0.173]}
-          - {after_s: 0.083, completion: 0.061, target: [-0.826, 0.086]}
-          - {after_s: 0.166, completion: 0.116, target: [-0.903, -0.818]}
-          - {after_s: 0.450, completion: 0.480, target: [-0.884, -0.315]}
-          - {after_s: 0.033, completion: 0.097, target: [-1.435, -0.568]}
-          - {after_s: 0.183, completion: 0.234, target: [-0.657, -0.617]}
-          - {after_s: 0.083, completion: 0.000, target: [-1.918, -0.944]}
-          - {after_s: 0.050, completion: 0.059, target: [-1.392, 0.499]}
-          - {after_s: 0.066, completion: 0.000, target: [-1.021, -0.948]}
-          - {after_s: 0.050, completion: 0.085, target: [-2.352, -1.592]}
-          - {after_s: 0.250, completion: 0.212, target: [2.135, -1.181]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.496, -0.726]}
-          - {after_s: 0.066, completion: 0.000, target: [-0.293, 0.106]}
-          - {after_s: 0.100, completion: 0.000, target: [-1.496, -1.724]}
-          - {after_s: 0.066, completion: 0.026, target: [-1.545, -0.988]}
-          - {after_s: 0.033, completion: 0.000, target: [-3.416, -1.315]}
-          - {after_s: 0.016, completion: 0.010, target: [1.152, -0.536]}
-          - {after_s: 0.050, completion: 0.000, target: [-1.950, -2.342]}
-          - {after_s: 0.066, completion: 0.040, target: [-0.948, -0.784]}
-          - {after_s: 0.050, completion: 0.000, target: [-1.594, 1.161]}
-          - {after_s: 0.083, completion: 0.000, target: [-1.327, -0.554]}
-          - {after_s: 0.433, completion: 0.000, target: [3.233, -1.523]}
-          - {after_s: 0.166, completion: 0.013, target: [-2.212, -1.282]}
-          - {after_s: 0.133, completion: 0.000, target: [-2.055, -0.797]}
-          - {after_s: 0.216, completion: 0.094, target: [-3.699, -2.508]}
-          - {after_s: 0.116, completion: 0.000, target: [4.159, -2.211]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.124, -1.355]}
-          - {after_s: 0.066, completion: 0.000, target: [-1.763, -1.735]}
-          - {after_s: 0.033, completion: 0.000, target: [-2.899, 0.884]}
-          - {after_s: 0.016, completion: 0.003, target: [-1.821, -0.296]}
-          - {after_s: 0.016, completion: 0.009, target: [-1.075, -1.371]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.603, -0.776]}
-          - {after_s: 0.033, completion: 0.016, target: [-1.939, -0.809]}
-          - {after_s: 0.133, completion: 0.199, target: [-2.584, -1.664]}
-          - {after_s: 0.083, completion: 0.000, target: [1.014, 2.083]}
-          - {after_s: 0.050, completion: 0.001, target: [-0.116, 2.378]}
-          - {after_s: 0.050, completion: 0.002, target: [-1.176, -0.693]}
-          - {after_s: 0.016, completion: 0.000, target: [0.338, -0.943]}
-          - {after_s: 0.116, completion: 0.000, target: [0.466, -0.020]}
-          - {after_s: 0.066, completion: 0.005, target: [-1.944, -0.342]}
-          - {after_s: 0.033, completion: 0.036, target: [-1.844, -0.637]}
-      - start: [-1.844, -0.637]
-        target: [-1.479, -0.815]
-        timeout_s: 22.1
-        changes:
-          - {after_s: 0.016, completion: 0.000, target: [-1.206, -0.446]}
-          - {after_s: 0.116, completion: 0.007, target: [-1.768, 0.069]}
-          - {after_s: 0.033, completion: 0.002, target: [-3.278, 1.787]}
-          - {after_s: 0.100, completion: 0.000, target: [-1.252, -0.302]}
-          - {after_s: 0.033, completion: 0.020, target: [-1.179, -1.155]}
-          - {after_s: 0.366, completion: 0.088, target: [-2.697, -2.271]}
-          - {after_s: 0.233, completion: 0.014, target: [-1.154, -0.992]}
-          - {after_s: 0.016, completion: 0.031, target: [-1.411, -0.941]}
-      - start: [-1.411, -0.941]
-        target: [-1.867, -1.774]
-        timeout_s: 29.0
-        changes:
-          - {after_s: 0.016, completion: 0.000, target: [-1.126, -0.724]}
-          - {after_s: 0.050, completion: 0.000, target: [-0.534, -0.521]}
-          - {after_s: 0.083, completion: 0.002, target: [-1.514, -0.802]}
-          - {after_s: 0.083, completion: 0.000, target: [2.479, -2.331]}
-          - {after_s: 0.066, completion: 0.002, target: [-1.303, -1.073]}
-          - {after_s: 0.033, completion: 0.000, target: [2.396, -2.257]}
-          - {after_s: 0.033, completion: 0.001, target: [-2.319, 0.042]}
-          - {after_s: 0.066, completion: 0.000, target: [-1.219, -1.171]}
-          - {after_s: 0.066, completion: 0.008, target: [-1.091, -0.853]}
-          - {after_s: 0.016, completion: 0.017, target: [2.398, 0.493]}
-          - {after_s: 0.016, completion: 0.001, target: [-1.589, -0.892]}
-          - {after_s: 0.066, completion: 0.000, target: [-0.476, 1.368]}
-          - {after_s: 0.033, completion: 0.001, target: [-1.448, -2.535]}
-          - {after_s: 0.100, completion: 0.000, target: [0.237, -0.740]}
-          - {after_s: 0.033, completion: 0.003, target: [-1.585, -0.834]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.590, -0.835]}
-          - {after_s: 0.016, completion: 0.000, target: [-2.406, -0.980]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.473, -0.999]}
-          - {after_s: 0.050, completion: 0.000, target: [-0.661, -0.990]}
-          - {after_s: 0.366, completion: 0.162, target: [-2.583, -1.041]}
-          - {after_s: 0.183, completion: 0.000, target: [-1.016, -0.741]}
-          - {after_s: 0.700, completion: 0.979, target: [2.916, -1.136]}
-          - {after_s: 0.066, completion: 0.000, target: [-1.444, -0.934]}
-          - {after_s: 0.216, completion: 0.009, target: [0.114, 0.172]}
-          - {after_s: 0.016, completion: 0.000, target: [0.577, -2.520]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.995, -0.444]}
-          - {after_s: 0.066, completion: 0.000, target: [-2.561, -0.345]}
-          - {after_s: 0.083, completion: 0.015, target: [-1.217, -1.019]}
-          - {after_s: 0.050, completion: 0.030, target: [-1.760, -0.790]}
-          - {after_s: 0.100, completion: 0.079, target: [0.317, 0.258]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.088, -0.546]}
-          - {after_s: 0.016, completion: 0.000, target: [-2.704, 0.145]}
-          - {after_s: 0.083, completion: 0.028, target: [-1.173, -1.604]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.581, -0.043]}
-          - {after_s: 0.166, completion: 0.000, target: [-0.895, -1.556]}
-          - {after_s: 0.050, completion: 0.000, target: [-2.418, 0.279]}
-          - {after_s: 0.050, completion: 0.018, target: [1.141, -1.469]}
-          - {after_s: 0.066, completion: 0.000, target: [-1.505, -0.668]}
-      - start: [-1.505, -0.668]
-        target: [-1.432, -0.650]
-        timeout_s: 40.2
-        changes:
-          - {after_s: 0.016, completion: 0.000, target: [-1.016, 0.234]}
-          - {after_s: 0.100, completion: 0.002, target: [-2.306, -1.920]}
-          - {after_s: 0.100, completion: 0.000, target: [-1.940, -0.616]}
-          - {after_s: 0.066, completion: 0.000, target: [-1.659, -1.993]}
-          - {after_s: 0.016, completion: 0.000, target: [0.665, 0.005]}
-          - {after_s: 0.050, completion: 0.000, target: [-1.049, -0.291]}
-          - {after_s: 0.050, completion: 0.000, target: [-1.833, -0.750]}
-          - {after_s: 0.033, completion: 0.005, target: [-1.717, -0.163]}
-          - {after_s: 0.066, completion: 0.007, target: [-1.081, 1.442]}
-          - {after_s: 0.033, completion: 0.001, target: [-1.514, -0.407]}
-          - {after_s: 0.033, completion: 0.029, target: [-1.704, -0.976]}
-          - {after_s: 0.050, completion: 0.000, target: [-1.180, 1.076]}
-          - {after_s: 0.033, completion: 0.008, target: [-1.800, 0.391]}
-          - {after_s: 0.016, completion: 0.007, target: [-1.630, 1.322]}
-          - {after_s: 0.016, completion: 0.003, target: [-1.308, 0.182]}
-          - {after_s: 0.016, completion: 0.006, target: [-1.387, -0.395]}
-          - {after_s: 0.033, completion: 0.039, target: [0.274, 1.982]}
-          - {after_s: 0.166, completion: 0.027, target: [-3.295, -0.788]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.581, 0.428]}
-          - {after_s: 0.033, completion: 0.033, target: [-2.135, -0.681]}
-          - {after_s: 0.183, completion: 0.000, target: [-0.918, -0.879]}
-          - {after_s: 0.133, completion: 0.000, target: [-0.343, -0.210]}
-          - {after_s: 0.166, completion: 0.012, target: [-1.248, -0.364]}
-          - {after_s: 0.016, completion: 0.003, target: [-2.982, 0.875]}
-          - {after_s: 0.250, completion: 0.000, target: [-1.972, -0.324]}
-          - {after_s: 0.066, completion: 0.000, target: [-1.583, 0.560]}
-          - {after_s: 0.066, completion: 0.043, target: [4.027, -2.690]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.682, 0.382]}
-          - {after_s: 0.016, completion: 0.017, target: [1.133, -0.244]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.432, -0.355]}
-          - {after_s: 0.050, completion: 0.000, target: [2.302, 0.921]}
-          - {after_s: 0.133, completion: 0.000, target: [-1.465, -0.014]}
-          - {after_s: 0.066, completion: 0.000, target: [-1.481, -0.558]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.317, 0.843]}
-          - {after_s: 0.633, completion: 0.684, target: [2.560, 1.798]}
-          - {after_s: 0.033, completion: 0.003, target: [0.453, 0.384]}
-          - {after_s: 0.066, completion: 0.000, target: [0.843, 1.897]}
-          - {after_s: 0.050, completion: 0.013, target: [-1.584, 0.035]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.220, 1.290]}
-          - {after_s: 0.100, completion: 0.181, target: [-0.985, 2.425]}
-          - {after_s: 0.016, completion: 0.011, target: [-1.340, 1.618]}
-          - {after_s: 0.050, completion: 0.067, target: [4.119, -2.718]}
-          - {after_s: 0.116, completion: 0.000, target: [-1.289, 2.485]}
-          - {after_s: 0.083, completion: 0.062, target: [-1.696, 1.884]}
-          - {after_s: 0.100, completion: 0.075, target: [-1.240, 1.400]}
-          - {after_s: 0.016, completion: 0.080, target: [0.645, 2.106]}
-          - {after_s: 0.033, completion: 0.011, target: [0.929, 0.857]}
-          - {after_s: 0.050, completion: 0.000, target: [-0.891, 1.347]}
-          - {after_s: 1.116, completion: 0.969, target: [-0.359, 0.149]}
-          - {after_s: 0.033, completion: 0.005, target: [-2.129, 1.200]}
-          - {after_s: 0.100, completion: 0.001, target: [0.831, -0.025]}
-          - {after_s: 0.183, completion: 0.001, target: [-0.969, 1.478]}
-          - {after_s: 0.050, completion: 0.000, target: [-1.451, 0.348]}
-          - {after_s: 0.166, completion: 0.042, target: [-0.307, 1.908]}
-          - {after_s: 0.516, completion: 0.000, target: [-0.444, 1.775]}
-          - {after_s: 0.016, completion: 0.015, target: [-0.794, 2.665]}
-          - {after_s: 0.266, completion: 0.149, target: [-1.885, 1.978]}
-          - {after_s: 0.250, completion: 0.059, target: [-0.770, 1.881]}
-          - {after_s: 0.083, completion: 0.412, target: [-0.560, 2.417]}
-          - {after_s: 0.066, completion: 0.115, target: [-0.144, 1.868]}
-          - {after_s: 0.033, completion: 0.000, target: [-2.321, 2.579]}
-          - {after_s: 0.033, completion: 0.014, target: [1.900, -2.350]}
-          - {after_s: 0.050, completion: 0.000, target: [-0.825, 1.910]}
-          - {after_s: 0.050, completion: 0.000, target: [-1.365, 1.636]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.396, 2.280]}
-          - {after_s: 0.033, completion: 0.015, target: [-2.842, 0.845]}
-          - {after_s: 0.233, completion: 0.000, target: [-0.871, 2.736]}
-          - {after_s: 0.116, completion: 0.076, target: [-0.579, 2.376]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.723, 2.236]}
-          - {after_s: 0.433, completion: 0.000, target: [-1.854, 2.527]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.006, 2.276]}
-          - {after_s: 0.300, completion: 0.248, target: [-0.695, 1.977]}
-          - {after_s: 0.033, completion: 0.024, target: [2.105, 0.999]}
-          - {after_s: 0.033, completion: 0.014, target: [-1.938, 0.823]}
-          - {after_s: 0.133, completion: 0.000, target: [0.645, 1.226]}
-          - {after_s: 0.116, completion: 0.087, target: [-0.948, -0.337]}
-          - {after_s: 0.066, completion: 0.010, target: [0.186, 1.841]}
-      - start: [0.186, 1.841]
-        target: [-0.200, 0.911]
+          - {after_s: 0.016, completion: 0.000, target: [4.239, 2.629]}
+          - {after_s: 0.050, completion: 0.000, target: [-3.613, 2.176]}
+          - {after_s: 0.083, completion: 0.000, target: [-2.609, -2.001]}
+          - {after_s: 0.050, completion: 0.000, target: [2.043, 0.243]}
+          - {after_s: 0.100, completion: 0.000, target: [1.811, -0.710]}
+          - {after_s: 0.133, completion: 0.005, target: [0.710, 1.047]}
+          - {after_s: 0.050, completion: 0.010, target: [0.801, 0.695]}
+          - {after_s: 0.016, completion: 0.005, target: [0.685, -1.275]}
+          - {after_s: 0.033, completion: 0.007, target: [0.937, -0.267]}
+          - {after_s: 0.050, completion: 0.022, target: [0.653, 0.635]}
+          - {after_s: 0.066, completion: 0.032, target: [-0.908, 0.706]}
+          - {after_s: 0.016, completion: 0.000, target: [0.451, -0.367]}
+          - {after_s: 0.083, completion: 0.087, target: [-0.358, 0.597]}
+          - {after_s: 0.050, completion: 0.011, target: [-0.288, 0.527]}
+          - {after_s: 0.050, completion: 0.008, target: [0.205, -0.719]}
+          - {after_s: 0.233, completion: 0.084, target: [-0.585, -0.275]}
+          - {after_s: 0.200, completion: 0.000, target: [0.540, 0.260]}
+          - {after_s: 0.016, completion: 0.002, target: [0.336, -0.738]}
+          - {after_s: 0.050, completion: 0.031, target: [0.488, 0.264]}
+          - {after_s: 0.016, completion: 0.000, target: [0.226, 0.336]}
+          - {after_s: 0.016, completion: 0.000, target: [0.099, 0.318]}
+          - {after_s: 0.066, completion: 0.000, target: [0.237, -0.568]}
+          - {after_s: 0.250, completion: 0.206, target: [0.543, -0.411]}
+          - {after_s: 0.033, completion: 0.032, target: [0.011, -0.294]}
+          - {after_s: 0.500, completion: 0.147, target: [0.053, -0.262]}
+          - {after_s: 0.166, completion: 0.462, target: [0.186, -0.587]}
+          - {after_s: 0.033, completion: 0.000, target: [0.016, -0.234]}
+      - start: [0.016, -0.234]
+        target: [0.040, -0.464]
         timeout_s: 16.5
         changes:
-          - {after_s: 0.033, completion: 0.000, target: [1.684, 1.974]}
-          - {after_s: 0.016, completion: 0.000, target: [1.684, 0.902]}
-          - {after_s: 0.283, completion: 0.044, target: [0.156, 2.095]}
-          - {after_s: 0.033, completion: 0.000, target: [0.078, -0.342]}
-          - {after_s: 0.016, completion: 0.003, target: [0.425, 1.659]}
-      - start: [0.425, 1.659]
-        target: [0.292, 1.433]
-        timeout_s: 13.9
+          - {after_s: 0.083, completion: 0.000, target: [1.203, 1.462]}
+          - {after_s: 0.066, completion: 0.000, target: [0.027, -0.258]}
+      - start: [0.027, -0.258]
+        target: [0.062, -0.214]
+        timeout_s: 36.6
         changes:
-          - {after_s: 0.033, completion: 0.000, target: [1.873, 1.742]}
-          - {after_s: 0.016, completion: 0.000, target: [0.537, 1.816]}
-          - {after_s: 0.016, completion: 0.000, target: [0.718, 1.744]}
-          - {after_s: 0.050, completion: 0.000, target: [0.435, 1.655]}
-      - start: [0.435, 1.655]
-        target: [0.402, 1.531]
-        timeout_s: 13.5
-        changes:
-          - {after_s: 0.166, completion: 0.097, target: [1.583, 1.115]}
-          - {after_s: 0.033, completion: 0.001, target: [0.467, 1.780]}
-          - {after_s: 0.016, completion: 0.000, target: [0.126, 1.314]}
-          - {after_s: 0.150, completion: 0.141, target: [0.328, 1.421]}
-      - start: [0.328, 1.421]
-        target: [1.124, 1.530]
-        timeout_s: 33.9
-        changes:
-          - {after_s: 0.016, completion: 0.000, target: [-1.472, 1.292]}
-          - {after_s: 0.116, completion: 0.000, target: [-0.945, 2.087]}
-          - {after_s: 0.033, completion: 0.003, target: [0.687, 1.904]}
-          - {after_s: 0.100, completion: 0.000, target: [0.867, -2.711]}
-          - {after_s: 0.050, completion: 0.000, target: [0.355, 1.713]}
-          - {after_s: 0.066, completion: 0.031, target: [-0.742, 0.295]}
-          - {after_s: 0.016, completion: 0.000, target: [0.607, 1.649]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.361, 0.907]}
-          - {after_s: 0.166, completion: 0.000, target: [0.484, 1.533]}
-          - {after_s: 0.016, completion: 0.000, target: [0.297, 1.401]}
-          - {after_s: 0.116, completion: 0.000, target: [0.571, 1.606]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.073, 1.104]}
-          - {after_s: 0.050, completion: 0.019, target: [0.686, 0.540]}
-          - {after_s: 0.033, completion: 0.007, target: [0.454, 1.960]}
-          - {after_s: 0.050, completion: 0.000, target: [-4.150, -2.409]}
-          - {after_s: 0.033, completion: 0.001, target: [0.548, 1.237]}
-          - {after_s: 0.100, completion: 0.054, target: [1.035, 1.936]}
-          - {after_s: 0.016, completion: 0.000, target: [0.201, 0.832]}
-          - {after_s: 0.050, completion: 0.029, target: [3.017, 2.456]}
-          - {after_s: 0.016, completion: 0.001, target: [-0.636, 0.880]}
-          - {after_s: 0.050, completion: 0.000, target: [-1.740, -2.255]}
-          - {after_s: 0.083, completion: 0.005, target: [1.487, 0.116]}
-      - start: [1.487, 0.116]
-        target: [0.887, 0.584]
-        timeout_s: 31.5
-        changes:
-          - {after_s: 0.016, completion: 0.000, target: [0.323, 0.536]}
-          - {after_s: 0.100, completion: 0.002, target: [1.712, 0.067]}
-          - {after_s: 0.133, completion: 0.000, target: [1.848, -0.044]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.191, 1.222]}
-          - {after_s: 0.066, completion: 0.000, target: [-1.158, 2.242]}
-          - {after_s: 0.016, completion: 0.000, target: [-2.308, 2.381]}
-          - {after_s: 0.033, completion: 0.000, target: [2.130, -0.369]}
-          - {after_s: 0.666, completion: 0.465, target: [1.799, -1.224]}
-          - {after_s: 0.100, completion: 0.080, target: [1.237, -1.410]}
-          - {after_s: 0.200, completion: 0.068, target: [2.190, -0.832]}
-      - start: [2.190, -0.832]
-        target: [2.144, -0.847]
-        timeout_s: 8.4
-        changes:
-          - {after_s: 0.016, completion: 0.000, target: [2.277, -0.859]}
-          - {after_s: 0.083, completion: 0.000, target: [2.204, -0.839]}
-      - start: [2.204, -0.839]
-        target: [2.054, -0.675]
-        timeout_s: 23.1
-        changes:
-          - {after_s: 0.016, completion: 0.000, target: [2.097, -1.056]}
-          - {after_s: 0.100, completion: 0.001, target: [1.008, -1.639]}
-          - {after_s: 0.083, completion: 0.010, target: [3.726, 1.350]}
-          - {after_s: 0.016, completion: 0.000, target: [2.014, -0.860]}
-          - {after_s: 0.100, completion: 0.168, target: [0.264, -0.564]}
-          - {after_s: 0.066, completion: 0.015, target: [2.372, 1.936]}
-          - {after_s: 0.016, completion: 0.000, target: [4.027, -2.748]}
-          - {after_s: 0.016, completion: 0.000, target: [2.512, -1.171]}
-          - {after_s: 0.066, completion: 0.000, target: [0.786, -2.152]}
-          - {after_s: 0.016, completion: 0.005, target: [2.129, -1.075]}
-          - {after_s: 0.083, completion: 0.000, target: [-0.510, 0.486]}
-          - {after_s: 0.166, completion: 0.015, target: [3.060, -0.589]}
-          - {after_s: 0.050, completion: 0.000, target: [1.275, -0.178]}
-          - {after_s: 0.050, completion: 0.022, target: [-0.794, -1.919]}
-          - {after_s: 0.100, completion: 0.018, target: [2.068, -1.476]}
-          - {after_s: 0.033, completion: 0.000, target: [1.402, -0.445]}
-          - {after_s: 0.016, completion: 0.015, target: [2.241, -0.743]}
-          - {after_s: 0.083, completion: 0.000, target: [1.032, -2.414]}
-          - {after_s: 0.233, completion: 0.043, target: [3.159, -0.342]}
-          - {after_s: 0.216, completion: 0.000, target: [0.333, 0.618]}
-          - {after_s: 0.050, completion: 0.000, target: [1.010, -1.807]}
-          - {after_s: 0.033, completion: 0.013, target: [1.404, -1.113]}
-      - start: [1.404, -1.113]
-        target: [1.198, -0.528]
-        timeout_s: 27.6
-        changes:
-          - {after_s: 0.016, completion: 0.000, target: [3.376, -1.405]}
-          - {after_s: 0.066, completion: 0.000, target: [1.469, -0.548]}
-          - {after_s: 0.133, completion: 0.017, target: [1.662, -0.400]}
-          - {after_s: 0.033, completion: 0.013, target: [1.483, -0.302]}
-          - {after_s: 0.033, completion: 0.015, target: [1.391, -1.427]}
-          - {after_s: 0.016, completion: 0.000, target: [-2.231, 1.735]}
-          - {after_s: 0.033, completion: 0.001, target: [1.365, 0.024]}
-          - {after_s: 0.033, completion: 0.017, target: [1.606, -1.462]}
-          - {after_s: 0.200, completion: 0.000, target: [1.236, -1.179]}
-          - {after_s: 0.033, completion: 0.000, target: [1.020, -2.488]}
-          - {after_s: 0.033, completion: 0.000, target: [1.467, -0.060]}
-          - {after_s: 0.016, completion: 0.002, target: [0.563, -0.879]}
-          - {after_s: 0.016, completion: 0.000, target: [1.234, -0.976]}
-          - {after_s: 0.150, completion: 0.007, target: [2.052, -1.015]}
-          - {after_s: 0.300, completion: 0.000, target: [1.515, -0.976]}
-      - start: [1.515, -0.976]
-        target: [1.472, -0.963]
-        timeout_s: 14.2
-        changes:
-          - {after_s: 0.016, completion: 0.000, target: [1.976, -1.157]}
-          - {after_s: 0.016, completion: 0.000, target: [0.972, -0.433]}
-          - {after_s: 0.250, completion: 0.060, target: [2.064, -1.303]}
-          - {after_s: 0.216, completion: 0.000, target: [-0.025, -1.134]}
-          - {after_s: 0.150, completion: 0.007, target: [1.319, -0.823]}
-      - start: [1.319, -0.823]
-        target: [1.365, -0.910]
-        timeout_s: 18.5
-        changes:
-          - {after_s: 0.033, completion: 0.000, target: [1.360, -1.315]}
-          - {after_s: 0.016, completion: 0.000, target: [1.290, -1.052]}
-          - {after_s: 0.616, completion: 0.973, target: [1.342, -1.078]}
-          - {after_s: 0.066, completion: 0.000, target: [1.173, -1.018]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.011, -1.961]}
-          - {after_s: 0.066, completion: 0.000, target: [0.704, -2.303]}
-          - {after_s: 0.166, completion: 0.023, target: [1.228, -1.186]}
-      - start: [1.228, -1.186]
-        target: [2.109, -1.352]
-        timeout_s: 21.0
-        changes:
-          - {after_s: 0.066, completion: 0.000, target: [-0.194, -0.474]}
-          - {after_s: 0.033, completion: 0.000, target: [0.653, -0.523]}
-          - {after_s: 0.083, completion: 0.000, target: [1.252, -0.895]}
-          - {after_s: 0.033, completion: 0.007, target: [0.937, -1.525]}
-          - {after_s: 0.033, completion: 0.000, target: [1.189, -1.967]}
-          - {after_s: 0.050, completion: 0.000, target: [1.076, 1.527]}
-          - {after_s: 0.016, completion: 0.002, target: [-1.194, 1.060]}
-          - {after_s: 0.166, completion: 0.012, target: [2.282, -2.444]}
-          - {after_s: 0.033, completion: 0.000, target: [2.166, -1.144]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.620, -2.586]}
-          - {after_s: 0.033, completion: 0.001, target: [-1.007, -0.596]}
-          - {after_s: 0.033, completion: 0.007, target: [1.078, -1.037]}
-      - start: [1.078, -1.037]
-        target: [1.053, -0.739]
-        timeout_s: 17.2
-        changes:
-          - {after_s: 0.016, completion: 0.000, target: [1.137, -1.412]}
-          - {after_s: 0.116, completion: 0.000, target: [0.571, -0.916]}
-          - {after_s: 0.050, completion: 0.000, target: [0.997, -0.747]}
-          - {after_s: 0.033, completion: 0.000, target: [0.440, -1.503]}
-          - {after_s: 0.083, completion: 0.019, target: [1.810, 0.931]}
-          - {after_s: 0.050, completion: 0.000, target: [2.443, -1.820]}
-          - {after_s: 0.050, completion: 0.000, target: [1.030, -1.115]}
-      - start: [1.030, -1.115]
-        target: [1.033, -1.056]
-        timeout_s: 8.4
-        changes:
-          - {after_s: 0.183, completion: 0.296, target: [1.033, -1.050]}
-      - start: [1.033, -1.050]
-        target: [2.396, -0.820]
-        timeout_s: 22.7
-        changes:
-          - {after_s: 0.016, completion: 0.000, target: [-1.099, 1.933]}
-          - {after_s: 0.083, completion: 0.000, target: [1.027, -1.031]}
-      - start: [1.027, -1.031]
-        target: [1.020, -0.963]
-        timeout_s: 31.6
-        changes:
-          - {after_s: 0.016, completion: 0.000, target: [3.200, 0.017]}
-          - {after_s: 0.083, completion: 0.000, target: [1.583, -1.358]}
-          - {after_s: 0.016, completion: 0.000, target: [0.958, -1.788]}
-          - {after_s: 0.083, completion: 0.000, target: [0.704, -2.015]}
-          - {after_s: 0.150, completion: 0.006, target: [1.021, 1.060]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.471, -1.369]}
-          - {after_s: 0.100, completion: 0.005, target: [1.344, -1.264]}
-          - {after_s: 0.033, completion: 0.012, target: [-2.118, 1.612]}
-          - {after_s: 1.266, completion: 0.450, target: [2.343, 0.069]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.802, 0.288]}
-          - {after_s: 0.416, completion: 0.000, target: [-1.717, 0.441]}
-          - {after_s: 0.050, completion: 0.002, target: [-1.262, 1.204]}
-          - {after_s: 0.066, completion: 0.109, target: [-2.549, -0.412]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.167, 0.590]}
-          - {after_s: 0.066, completion: 0.000, target: [-1.600, 1.184]}
-          - {after_s: 0.033, completion: 0.243, target: [-1.667, 1.133]}
-          - {after_s: 0.200, completion: 0.294, target: [-3.465, 1.680]}
-          - {after_s: 0.016, completion: 0.006, target: [-1.811, 1.301]}
-          - {after_s: 0.233, completion: 0.937, target: [-1.816, 1.308]}
-      - start: [-1.816, 1.308]
-        target: [-1.342, 1.498]
-        timeout_s: 32.2
-        changes:
-          - {after_s: 0.016, completion: 0.000, target: [-1.264, 1.612]}
-          - {after_s: 0.116, completion: 0.008, target: [-2.720, 0.923]}
-          - {after_s: 0.233, completion: 0.000, target: [-1.474, 0.241]}
-          - {after_s: 0.050, completion: 0.000, target: [-1.027, 1.064]}
-          - {after_s: 0.033, completion: 0.000, target: [-2.308, 1.623]}
-          - {after_s: 0.033, completion: 0.008, target: [-4.082, -2.263]}
-          - {after_s: 0.066, completion: 0.005, target: [-1.187, 1.869]}
-          - {after_s: 0.016, completion: 0.000, target: [-3.052, 1.479]}
-          - {after_s: 0.066, completion: 0.012, target: [-3.018, -0.500]}
-          - {after_s: 0.116, completion: 0.026, target: [-1.958, 2.064]}
-          - {after_s: 0.016, completion: 0.000, target: [2.957, 2.414]}
-          - {after_s: 0.300, completion: 0.000, target: [-3.022, -0.123]}
-          - {after_s: 0.033, completion: 0.004, target: [-1.238, 1.839]}
-          - {after_s: 0.133, completion: 0.000, target: [-2.135, 1.966]}
-          - {after_s: 0.200, completion: 0.007, target: [-2.316, 1.368]}
-          - {after_s: 0.116, completion: 0.028, target: [1.832, -2.716]}
-          - {after_s: 0.033, completion: 0.000, target: [2.359, 0.748]}
-          - {after_s: 0.116, completion: 0.000, target: [1.591, -2.693]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.726, 0.867]}
-          - {after_s: 0.150, completion: 0.000, target: [-1.742, 1.329]}
-          - {after_s: 0.050, completion: 0.124, target: [2.022, -0.820]}
-          - {after_s: 0.016, completion: 0.001, target: [-2.072, 0.915]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.388, 1.428]}
-          - {after_s: 0.016, completion: 0.012, target: [-1.651, 1.203]}
-          - {after_s: 0.083, completion: 0.160, target: [-1.532, 1.765]}
-          - {after_s: 0.083, completion: 0.015, target: [-2.700, 1.815]}
-          - {after_s: 0.216, completion: 0.000, target: [-1.858, 1.294]}
-          - {after_s: 0.050, completion: 0.000, target: [-2.718, 1.390]}
-          - {after_s: 0.066, completion: 0.002, target: [-1.893, 0.207]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.045, 1.646]}
-          - {after_s: 0.083, completion: 0.000, target: [-1.865, 1.786]}
-          - {after_s: 0.016, completion: 0.007, target: [-0.256, -0.581]}
-          - {after_s: 0.366, completion: 0.022, target: [-1.788, 1.287]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.432, 1.049]}
-          - {after_s: 0.133, completion: 0.381, target: [0.159, 2.553]}
-          - {after_s: 0.300, completion: 0.042, target: [-0.818, 1.339]}
-          - {after_s: 0.066, completion: 0.104, target: [-1.399, 1.215]}
-          - {after_s: 0.100, completion: 0.000, target: [-1.128, 1.074]}
-          - {after_s: 0.066, completion: 0.000, target: [-0.129, -1.435]}
-          - {after_s: 0.116, completion: 0.000, target: [0.345, -0.278]}
-          - {after_s: 0.083, completion: 0.019, target: [-1.623, 1.790]}
-          - {after_s: 0.083, completion: 0.000, target: [2.117, -0.894]}
-          - {after_s: 0.250, completion: 0.056, target: [0.731, 1.927]}
-          - {after_s: 0.066, completion: 0.026, target: [-0.341, 0.724]}
-          - {after_s: 0.333, completion: 0.687, target: [-0.165, 0.665]}
-      - start: [-0.165, 0.665]
-        target: [-0.755, 0.651]
-        timeout_s: 19.8
-        changes:
-          - {after_s: 0.016, completion: 0.000, target: [0.171, 0.200]}
-          - {after_s: 0.250, completion: 0.071, target: [0.659, 1.633]}
-          - {after_s: 0.016, completion: 0.000, target: [0.289, 0.757]}
-          - {after_s: 0.016, completion: 0.006, target: [2.101, -0.134]}
-          - {after_s: 0.016, completion: 0.003, target: [-0.276, 0.705]}
-          - {after_s: 0.466, completion: 0.000, target: [-0.260, 0.283]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.814, 1.544]}
-          - {after_s: 0.050, completion: 0.014, target: [-0.059, 0.302]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.191, -1.058]}
-          - {after_s: 0.266, completion: 0.022, target: [-0.479, 0.530]}
-      - start: [-0.479, 0.530]
-        target: [-1.862, -0.001]
-        timeout_s: 13.9
-        changes:
-          - {after_s: 0.033, completion: 0.000, target: [-0.483, 0.529]}
-      - start: [-0.483, 0.529]
-        target: [-0.572, 0.460]
+          - {after_s: 0.016, completion: 0.000, target: [-4.236, 2.707]}
+          - {after_s: 0.016, completion: 0.000, target: [-4.183, 2.695]}
+          - {after_s: 0.050, completion: 0.000, target: [4.242, 2.559]}
+          - {after_s: 0.066, completion: 0.000, target: [-3.969, 2.296]}
+          - {after_s: 0.050, completion: 0.002, target: [-2.313, -2.200]}
+          - {after_s: 0.100, completion: 0.000, target: [2.627, -1.755]}
+          - {after_s: 0.083, completion: 0.000, target: [1.285, -2.127]}
+          - {after_s: 0.083, completion: 0.000, target: [-0.477, -1.922]}
+          - {after_s: 0.083, completion: 0.006, target: [1.130, -1.166]}
+          - {after_s: 0.083, completion: 0.014, target: [0.023, 1.192]}
+          - {after_s: 0.216, completion: 0.000, target: [0.338, 0.980]}
+          - {after_s: 0.066, completion: 0.000, target: [0.605, 0.885]}
+          - {after_s: 0.033, completion: 0.004, target: [-1.224, -0.811]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.275, -0.067]}
+          - {after_s: 0.100, completion: 0.000, target: [-1.164, -0.723]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.447, 0.877]}
+          - {after_s: 0.016, completion: 0.004, target: [0.670, 0.781]}
+          - {after_s: 0.100, completion: 0.014, target: [1.258, -0.307]}
+          - {after_s: 0.266, completion: 0.015, target: [0.447, 0.806]}
+          - {after_s: 0.033, completion: 0.018, target: [0.210, -1.095]}
+          - {after_s: 0.033, completion: 0.000, target: [0.804, -0.697]}
+          - {after_s: 0.033, completion: 0.011, target: [0.289, 0.753]}
+          - {after_s: 0.016, completion: 0.010, target: [0.308, -0.926]}
+          - {after_s: 0.100, completion: 0.000, target: [-0.207, 0.476]}
+          - {after_s: 0.133, completion: 0.000, target: [0.955, 0.035]}
+          - {after_s: 0.050, completion: 0.035, target: [0.516, 0.565]}
+          - {after_s: 0.050, completion: 0.023, target: [0.134, -0.587]}
+          - {after_s: 0.066, completion: 0.000, target: [0.734, -0.419]}
+          - {after_s: 0.083, completion: 0.010, target: [0.839, -0.238]}
+          - {after_s: 0.216, completion: 0.234, target: [0.212, 0.340]}
+          - {after_s: 0.150, completion: 0.000, target: [0.431, -0.490]}
+          - {after_s: 0.050, completion: 0.000, target: [0.963, 0.148]}
+          - {after_s: 0.116, completion: 0.042, target: [0.486, -0.207]}
+          - {after_s: 0.050, completion: 0.000, target: [1.007, -0.277]}
+          - {after_s: 0.033, completion: 0.056, target: [1.039, -0.055]}
+          - {after_s: 0.100, completion: 0.149, target: [1.052, -0.018]}
+          - {after_s: 0.300, completion: 0.815, target: [1.048, 0.197]}
+          - {after_s: 0.200, completion: 0.354, target: [1.240, 0.115]}
+          - {after_s: 0.083, completion: 0.095, target: [1.146, 0.018]}
+          - {after_s: 0.400, completion: 0.000, target: [1.074, 0.110]}
+          - {after_s: 0.033, completion: 0.068, target: [1.176, 0.251]}
+          - {after_s: 0.383, completion: 0.000, target: [1.114, 0.065]}
+          - {after_s: 0.166, completion: 0.000, target: [1.236, 0.231]}
+          - {after_s: 0.300, completion: 0.766, target: [1.210, 0.254]}
+      - start: [1.210, 0.254]
+        target: [0.879, 0.457]
         timeout_s: 31.9
         changes:
-          - {after_s: 0.033, completion: 0.000, target: [-0.108, 1.196]}
-          - {after_s: 0.133, completion: 0.000, target: [-0.597, 0.804]}
-          - {after_s: 0.050, completion: 0.021, target: [-1.722, 1.314]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.185, 0.330]}
-          - {after_s: 0.016, completion: 0.000, target: [1.294, -0.768]}
-          - {after_s: 0.016, completion: 0.000, target: [-2.483, 0.970]}
-          - {after_s: 0.150, completion: 0.006, target: [-0.775, 1.773]}
-          - {after_s: 0.016, completion: 0.006, target: [-2.012, -0.070]}
-          - {after_s: 0.133, completion: 0.015, target: [-0.379, 0.738]}
-          - {after_s: 0.100, completion: 0.000, target: [-2.261, -0.675]}
-          - {after_s: 0.016, completion: 0.003, target: [1.268, -1.626]}
-          - {after_s: 0.033, completion: 0.000, target: [4.025, -2.745]}
-          - {after_s: 0.316, completion: 0.000, target: [4.062, -1.951]}
-          - {after_s: 0.050, completion: 0.004, target: [-0.918, -0.326]}
-          - {after_s: 0.066, completion: 0.021, target: [2.636, -0.201]}
-          - {after_s: 0.266, completion: 0.062, target: [-1.383, -0.690]}
-          - {after_s: 0.183, completion: 0.000, target: [-0.960, 1.611]}
-          - {after_s: 0.033, completion: 0.000, target: [-3.483, 2.428]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.143, 0.559]}
-          - {after_s: 0.050, completion: 0.000, target: [-0.614, 0.090]}
-          - {after_s: 0.050, completion: 0.000, target: [1.647, -0.820]}
-          - {after_s: 0.083, completion: 0.031, target: [2.591, 1.671]}
-          - {after_s: 0.066, completion: 0.004, target: [2.103, 0.169]}
-          - {after_s: 0.016, completion: 0.005, target: [-3.006, 0.425]}
-          - {after_s: 0.150, completion: 0.000, target: [-0.217, -0.513]}
-          - {after_s: 0.016, completion: 0.003, target: [-4.203, 2.691]}
-          - {after_s: 0.383, completion: 0.000, target: [2.371, 0.675]}
-          - {after_s: 0.016, completion: 0.000, target: [0.423, 0.673]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.620, 0.869]}
-          - {after_s: 0.083, completion: 0.036, target: [-4.114, -2.610]}
-          - {after_s: 0.150, completion: 0.008, target: [3.302, -0.041]}
-          - {after_s: 0.033, completion: 0.000, target: [1.029, 0.330]}
-          - {after_s: 0.016, completion: 0.000, target: [0.583, 0.799]}
-          - {after_s: 0.183, completion: 0.000, target: [1.395, -1.503]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.406, -0.429]}
-          - {after_s: 0.016, completion: 0.002, target: [0.875, -1.775]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.281, 0.189]}
-      - start: [-0.281, 0.189]
-        target: [1.008, -1.148]
-        timeout_s: 23.8
+          - {after_s: 0.116, completion: 0.006, target: [-3.798, -2.740]}
+          - {after_s: 0.050, completion: 0.001, target: [-2.602, 0.847]}
+          - {after_s: 0.083, completion: 0.008, target: [-0.344, -1.970]}
+          - {after_s: 0.016, completion: 0.001, target: [-0.016, -1.579]}
+          - {after_s: 0.216, completion: 0.039, target: [1.884, 1.929]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.336, -0.810]}
+          - {after_s: 0.033, completion: 0.019, target: [1.909, 1.552]}
+          - {after_s: 0.383, completion: 0.000, target: [0.188, -1.239]}
+          - {after_s: 0.150, completion: 0.000, target: [0.871, -0.994]}
+          - {after_s: 0.016, completion: 0.000, target: [0.330, -0.812]}
+          - {after_s: 0.050, completion: 0.005, target: [1.710, 0.124]}
+          - {after_s: 0.016, completion: 0.000, target: [0.518, -0.678]}
+          - {after_s: 0.016, completion: 0.004, target: [1.400, -0.246]}
+          - {after_s: 0.066, completion: 0.000, target: [0.267, 0.849]}
+          - {after_s: 0.050, completion: 0.000, target: [0.944, -0.636]}
+          - {after_s: 0.100, completion: 0.040, target: [1.053, -0.595]}
+          - {after_s: 0.116, completion: 0.069, target: [0.356, -0.659]}
+          - {after_s: 0.116, completion: 0.092, target: [1.141, -0.449]}
+          - {after_s: 0.283, completion: 0.341, target: [0.227, -0.125]}
+          - {after_s: 0.150, completion: 0.000, target: [1.310, -0.085]}
+          - {after_s: 0.033, completion: 0.001, target: [0.825, 0.089]}
+          - {after_s: 0.083, completion: 0.000, target: [0.590, -0.291]}
+          - {after_s: 0.083, completion: 0.000, target: [1.122, -0.429]}
+          - {after_s: 0.133, completion: 0.106, target: [0.922, -0.691]}
+          - {after_s: 0.100, completion: 0.000, target: [1.061, -0.516]}
+      - start: [1.061, -0.516]
+        target: [1.572, 2.087]
+        timeout_s: 28.1
         changes:
-          - {after_s: 0.216, completion: 0.016, target: [-0.668, 0.502]}
-          - {after_s: 0.133, completion: 0.000, target: [-0.568, -0.357]}
-          - {after_s: 0.050, completion: 0.006, target: [-1.210, 2.335]}
-          - {after_s: 0.016, completion: 0.000, target: [2.053, 0.610]}
-          - {after_s: 0.033, completion: 0.001, target: [-0.101, -0.334]}
-          - {after_s: 0.050, completion: 0.032, target: [0.442, 0.372]}
-          - {after_s: 0.033, completion: 0.000, target: [0.126, -0.436]}
-          - {after_s: 0.083, completion: 0.051, target: [0.968, 0.028]}
-          - {after_s: 0.050, completion: 0.012, target: [-0.921, -0.422]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.329, 0.608]}
-          - {after_s: 0.016, completion: 0.000, target: [0.754, 1.165]}
-          - {after_s: 0.150, completion: 0.000, target: [-0.581, 0.684]}
-          - {after_s: 0.316, completion: 0.000, target: [-2.137, 0.961]}
-          - {after_s: 0.033, completion: 0.003, target: [0.087, 0.304]}
-          - {after_s: 0.116, completion: 0.200, target: [1.412, 0.237]}
-          - {after_s: 0.033, completion: 0.000, target: [0.703, -0.062]}
-          - {after_s: 1.450, completion: 0.994, target: [1.381, -1.026]}
-          - {after_s: 0.033, completion: 0.000, target: [3.680, -1.361]}
-          - {after_s: 0.016, completion: 0.000, target: [0.513, -0.297]}
-          - {after_s: 0.033, completion: 0.000, target: [0.713, -0.091]}
-      - start: [0.713, -0.091]
-        target: [0.447, -2.089]
-        timeout_s: 30.2
+          - {after_s: 0.016, completion: 0.000, target: [-3.754, -2.451]}
+          - {after_s: 0.116, completion: 0.000, target: [-0.035, 1.610]}
+          - {after_s: 0.033, completion: 0.001, target: [0.194, -2.563]}
+          - {after_s: 0.033, completion: 0.002, target: [0.367, 1.228]}
+          - {after_s: 0.033, completion: 0.001, target: [0.188, 0.247]}
+          - {after_s: 0.016, completion: 0.004, target: [0.847, -1.538]}
+          - {after_s: 0.033, completion: 0.004, target: [0.136, -0.141]}
+          - {after_s: 0.050, completion: 0.019, target: [0.951, 0.269]}
+          - {after_s: 0.050, completion: 0.000, target: [1.194, 0.220]}
+          - {after_s: 0.033, completion: 0.000, target: [1.286, -1.116]}
+          - {after_s: 0.016, completion: 0.000, target: [0.722, -0.983]}
+          - {after_s: 0.050, completion: 0.006, target: [0.783, -1.007]}
+          - {after_s: 0.016, completion: 0.000, target: [0.950, -0.932]}
+          - {after_s: 0.116, completion: 0.000, target: [0.786, -0.191]}
+          - {after_s: 0.050, completion: 0.000, target: [0.711, -0.545]}
+          - {after_s: 0.166, completion: 0.459, target: [0.699, -0.585]}
+      - start: [0.699, -0.585]
+        target: [-1.476, 1.882]
+        timeout_s: 29.0
         changes:
-          - {after_s: 0.033, completion: 0.000, target: [0.503, 0.640]}
-          - {after_s: 0.033, completion: 0.000, target: [0.929, -0.455]}
-          - {after_s: 0.016, completion: 0.000, target: [1.233, -1.872]}
-          - {after_s: 0.216, completion: 0.021, target: [2.107, 0.705]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.753, 1.849]}
-          - {after_s: 0.066, completion: 0.000, target: [0.547, -0.357]}
-          - {after_s: 0.016, completion: 0.013, target: [-1.410, -1.601]}
-          - {after_s: 0.116, completion: 0.007, target: [-0.048, -1.019]}
-          - {after_s: 0.750, completion: 0.821, target: [0.429, -0.709]}
-          - {after_s: 0.200, completion: 0.000, target: [-0.651, -0.929]}
-          - {after_s: 0.016, completion: 0.009, target: [-0.062, -1.526]}
-          - {after_s: 0.083, completion: 0.039, target: [-1.027, -1.450]}
-          - {after_s: 0.166, completion: 0.070, target: [0.316, -1.598]}
-          - {after_s: 0.016, completion: 0.001, target: [-0.076, 1.350]}
-          - {after_s: 0.116, completion: 0.000, target: [0.115, -0.993]}
-          - {after_s: 0.066, completion: 0.000, target: [-0.627, -1.312]}
-          - {after_s: 0.016, completion: 0.025, target: [-4.084, 2.175]}
-          - {after_s: 0.116, completion: 0.006, target: [-0.118, -1.185]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.683, 1.043]}
-          - {after_s: 0.033, completion: 0.004, target: [-0.394, -0.999]}
-          - {after_s: 0.183, completion: 0.236, target: [-0.264, 1.321]}
-          - {after_s: 0.150, completion: 0.034, target: [-0.594, -1.004]}
-          - {after_s: 0.100, completion: 0.249, target: [-0.575, -0.724]}
-          - {after_s: 0.033, completion: 0.113, target: [-0.732, -0.567]}
-          - {after_s: 0.050, completion: 0.088, target: [0.625, -0.079]}
-          - {after_s: 0.066, completion: 0.011, target: [1.611, -0.631]}
-          - {after_s: 0.066, completion: 0.000, target: [-2.067, -1.379]}
-          - {after_s: 0.033, completion: 0.000, target: [1.453, 2.549]}
-          - {after_s: 0.050, completion: 0.010, target: [-3.845, 2.649]}
-          - {after_s: 0.100, completion: 0.014, target: [0.382, -1.593]}
-          - {after_s: 0.116, completion: 0.000, target: [-0.134, -0.012]}
-          - {after_s: 0.116, completion: 0.096, target: [-3.145, 0.245]}
-          - {after_s: 0.050, completion: 0.001, target: [-0.902, -0.374]}
-          - {after_s: 0.133, completion: 0.000, target: [1.935, -0.653]}
-          - {after_s: 0.316, completion: 0.003, target: [0.524, -1.349]}
-          - {after_s: 0.166, completion: 0.029, target: [-0.475, -0.815]}
-          - {after_s: 0.083, completion: 0.001, target: [-0.789, -2.609]}
-          - {after_s: 0.050, completion: 0.003, target: [-0.751, -0.102]}
-          - {after_s: 0.116, completion: 0.000, target: [-0.491, -0.366]}
-          - {after_s: 0.050, completion: 0.000, target: [-0.825, 0.285]}
-          - {after_s: 0.083, completion: 0.000, target: [3.465, 2.244]}
-          - {after_s: 0.300, completion: 0.007, target: [-0.775, -0.014]}
-          - {after_s: 0.033, completion: 0.000, target: [1.976, 1.677]}
-          - {after_s: 0.033, completion: 0.007, target: [0.054, -0.147]}
-          - {after_s: 0.100, completion: 0.481, target: [-0.470, 0.405]}
-          - {after_s: 0.350, completion: 0.141, target: [-4.073, 2.602]}
-          - {after_s: 0.183, completion: 0.037, target: [-0.395, 0.504]}
-      - start: [-0.395, 0.504]
-        target: [-0.324, 0.559]
-        timeout_s: 39.2
+          - {after_s: 0.066, completion: 0.000, target: [-3.912, -2.306]}
+          - {after_s: 0.216, completion: 0.009, target: [-1.398, -2.661]}
+          - {after_s: 0.083, completion: 0.014, target: [-0.192, 1.857]}
+          - {after_s: 0.466, completion: 0.068, target: [2.021, -0.672]}
+          - {after_s: 0.083, completion: 0.000, target: [-0.534, 1.126]}
+          - {after_s: 0.033, completion: 0.024, target: [-0.016, 0.828]}
+          - {after_s: 0.033, completion: 0.029, target: [1.036, 0.115]}
+          - {after_s: 0.150, completion: 0.000, target: [-0.798, 0.406]}
+          - {after_s: 0.016, completion: 0.014, target: [0.762, 0.309]}
+          - {after_s: 0.016, completion: 0.008, target: [-0.414, -0.515]}
+          - {after_s: 0.016, completion: 0.000, target: [0.044, 0.363]}
+          - {after_s: 0.583, completion: 0.977, target: [-0.264, 0.551]}
+          - {after_s: 0.150, completion: 0.017, target: [-0.107, 0.082]}
+          - {after_s: 0.016, completion: 0.003, target: [0.237, 0.617]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.024, 0.405]}
+      - start: [-0.024, 0.405]
+        target: [-0.216, 0.442]
+        timeout_s: 45.7
         changes:
-          - {after_s: 0.033, completion: 0.000, target: [0.684, 0.428]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.166, -0.263]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.911, 0.132]}
-          - {after_s: 0.133, completion: 0.000, target: [-0.844, 0.845]}
-          - {after_s: 0.083, completion: 0.001, target: [-0.169, 0.304]}
-          - {after_s: 0.083, completion: 0.000, target: [3.736, 2.581]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.306, 0.322]}
-          - {after_s: 0.383, completion: 0.209, target: [-0.077, -0.502]}
-          - {after_s: 0.183, completion: 0.000, target: [-0.217, -0.314]}
-          - {after_s: 0.016, completion: 0.000, target: [-2.443, -0.950]}
-          - {after_s: 0.300, completion: 0.165, target: [0.797, -0.300]}
-          - {after_s: 0.050, completion: 0.000, target: [-2.464, -1.249]}
-          - {after_s: 0.916, completion: 0.924, target: [-0.670, -1.381]}
-          - {after_s: 0.050, completion: 0.000, target: [-2.466, -1.671]}
-          - {after_s: 0.033, completion: 0.043, target: [-2.160, -1.638]}
-          - {after_s: 0.483, completion: 0.605, target: [-0.799, -1.661]}
-          - {after_s: 0.050, completion: 0.028, target: [-2.131, -1.285]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.136, -0.140]}
-          - {after_s: 0.033, completion: 0.004, target: [-2.035, -1.284]}
-          - {after_s: 0.050, completion: 0.014, target: [-2.945, -1.365]}
-          - {after_s: 0.050, completion: 0.000, target: [-2.708, 0.943]}
-          - {after_s: 0.033, completion: 0.000, target: [-2.494, 1.592]}
-          - {after_s: 0.150, completion: 0.000, target: [-1.868, -1.496]}
-          - {after_s: 0.033, completion: 0.099, target: [-3.161, -1.202]}
-          - {after_s: 0.133, completion: 0.000, target: [-2.002, -2.129]}
-          - {after_s: 0.066, completion: 0.000, target: [-2.964, 0.959]}
-          - {after_s: 0.050, completion: 0.007, target: [-1.231, -2.099]}
-          - {after_s: 0.016, completion: 0.000, target: [-3.141, -0.963]}
-          - {after_s: 0.133, completion: 0.013, target: [-1.955, -1.267]}
-      - start: [-1.955, -1.267]
-        target: [-1.069, 0.057]
-        timeout_s: 25.8
+          - {after_s: 0.066, completion: 0.000, target: [-4.225, -2.680]}
+          - {after_s: 0.100, completion: 0.002, target: [3.952, -2.693]}
+          - {after_s: 0.016, completion: 0.000, target: [4.181, 2.529]}
+          - {after_s: 0.083, completion: 0.000, target: [-3.077, 2.184]}
+          - {after_s: 0.050, completion: 0.003, target: [2.513, 2.224]}
+          - {after_s: 0.216, completion: 0.000, target: [-2.082, -2.009]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.886, -0.340]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.520, 1.642]}
+          - {after_s: 0.100, completion: 0.003, target: [1.720, 0.694]}
+          - {after_s: 0.066, completion: 0.001, target: [-1.853, 0.795]}
+          - {after_s: 0.333, completion: 0.058, target: [-1.143, -0.814]}
+          - {after_s: 0.100, completion: 0.008, target: [-0.706, 2.255]}
+          - {after_s: 0.100, completion: 0.025, target: [-1.157, 1.994]}
+          - {after_s: 0.050, completion: 0.023, target: [0.260, 1.874]}
+          - {after_s: 0.083, completion: 0.000, target: [-1.791, 0.561]}
+          - {after_s: 0.083, completion: 0.048, target: [-0.450, 2.061]}
+          - {after_s: 0.083, completion: 0.032, target: [-1.714, 1.524]}
+          - {after_s: 0.033, completion: 0.029, target: [-0.154, 1.947]}
+          - {after_s: 0.050, completion: 0.011, target: [-1.634, 1.622]}
+          - {after_s: 0.116, completion: 0.120, target: [-1.982, 1.126]}
+          - {after_s: 0.183, completion: 0.187, target: [-2.004, 1.705]}
+          - {after_s: 0.016, completion: 0.024, target: [-1.082, 0.052]}
+          - {after_s: 0.100, completion: 0.000, target: [-1.331, 2.294]}
+          - {after_s: 0.150, completion: 0.084, target: [-0.697, 2.100]}
+          - {after_s: 0.200, completion: 0.000, target: [-1.511, 2.490]}
+          - {after_s: 0.016, completion: 0.013, target: [-0.948, 2.117]}
+          - {after_s: 0.016, completion: 0.001, target: [-1.942, 2.342]}
+          - {after_s: 0.050, completion: 0.061, target: [-2.309, 2.162]}
+          - {after_s: 0.083, completion: 0.101, target: [-2.409, 1.249]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.759, 2.443]}
+          - {after_s: 1.316, completion: 0.991, target: [-2.483, 2.481]}
+          - {after_s: 0.116, completion: 0.013, target: [-1.083, 2.363]}
+          - {after_s: 0.050, completion: 0.000, target: [-2.373, 2.130]}
+          - {after_s: 0.100, completion: 0.041, target: [-1.643, 1.801]}
+          - {after_s: 0.216, completion: 0.046, target: [-1.805, 1.738]}
+          - {after_s: 0.016, completion: 0.013, target: [-2.501, 2.422]}
+          - {after_s: 0.033, completion: 0.006, target: [-2.335, 1.959]}
+          - {after_s: 0.050, completion: 0.045, target: [-2.449, 2.419]}
+          - {after_s: 0.850, completion: 0.959, target: [-1.944, 2.582]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.016, 2.152]}
+          - {after_s: 0.050, completion: 0.000, target: [-2.037, 2.165]}
+          - {after_s: 0.750, completion: 0.827, target: [-1.814, 2.622]}
+          - {after_s: 0.183, completion: 0.000, target: [-2.492, 2.190]}
+          - {after_s: 0.083, completion: 0.000, target: [-1.918, 2.623]}
+          - {after_s: 0.050, completion: 0.020, target: [-1.661, 1.874]}
+          - {after_s: 0.350, completion: 0.199, target: [-2.064, 1.920]}
+          - {after_s: 0.416, completion: 0.116, target: [-2.073, 1.997]}
+          - {after_s: 0.016, completion: 0.014, target: [-1.525, 1.864]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.952, 1.706]}
+          - {after_s: 0.083, completion: 0.211, target: [-1.622, 1.964]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.018, 1.979]}
+          - {after_s: 0.183, completion: 0.000, target: [-1.854, 1.833]}
+          - {after_s: 0.066, completion: 0.000, target: [-2.028, 1.862]}
+      - start: [-2.028, 1.862]
+        target: [-2.075, 2.036]
+        timeout_s: 15.7
         changes:
-          - {after_s: 0.016, completion: 0.000, target: [-1.730, -1.699]}
-          - {after_s: 0.066, completion: 0.000, target: [-2.100, -1.045]}
-          - {after_s: 0.116, completion: 0.000, target: [-0.959, -0.286]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.217, -0.477]}
-          - {after_s: 0.116, completion: 0.002, target: [-1.497, -2.002]}
-          - {after_s: 0.033, completion: 0.000, target: [1.351, -2.055]}
-          - {after_s: 0.016, completion: 0.001, target: [-1.901, -1.491]}
-          - {after_s: 0.016, completion: 0.000, target: [-2.302, -2.315]}
-          - {after_s: 0.183, completion: 0.000, target: [-1.556, -0.624]}
-          - {after_s: 0.133, completion: 0.000, target: [-1.034, -2.750]}
-          - {after_s: 0.016, completion: 0.002, target: [0.452, 2.544]}
-          - {after_s: 0.050, completion: 0.001, target: [-1.807, -1.052]}
-      - start: [-1.807, -1.052]
-        target: [-2.019, -1.356]
-        timeout_s: 22.5
+          - {after_s: 0.050, completion: 0.000, target: [-2.542, 0.096]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.072, 1.902]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.261, 1.113]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.381, 1.326]}
+          - {after_s: 0.066, completion: 0.000, target: [-2.026, 1.892]}
+      - start: [-2.026, 1.892]
+        target: [-2.017, 2.031]
+        timeout_s: 31.3
         changes:
-          - {after_s: 0.050, completion: 0.000, target: [1.076, 0.409]}
-          - {after_s: 0.150, completion: 0.000, target: [-2.067, -1.227]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.974, -1.089]}
-          - {after_s: 0.066, completion: 0.000, target: [-2.795, -1.067]}
-          - {after_s: 0.150, completion: 0.000, target: [-2.512, -2.435]}
-          - {after_s: 0.066, completion: 0.004, target: [-2.364, -0.899]}
-          - {after_s: 0.133, completion: 0.094, target: [-1.387, -0.982]}
-          - {after_s: 0.083, completion: 0.000, target: [-1.407, -1.546]}
-          - {after_s: 0.066, completion: 0.000, target: [-2.023, -1.065]}
-      - start: [-2.023, -1.065]
-        target: [-2.396, -2.741]
-        timeout_s: 20.4
+          - {after_s: 0.100, completion: 0.006, target: [3.115, -1.532]}
+          - {after_s: 0.183, completion: 0.000, target: [2.496, 1.539]}
+          - {after_s: 0.050, completion: 0.004, target: [-1.899, -1.779]}
+          - {after_s: 0.016, completion: 0.000, target: [0.578, -0.711]}
+          - {after_s: 0.083, completion: 0.009, target: [0.963, 0.851]}
+          - {after_s: 0.016, completion: 0.003, target: [0.943, 0.827]}
+          - {after_s: 0.100, completion: 0.025, target: [0.354, -0.190]}
+          - {after_s: 0.033, completion: 0.010, target: [0.640, 0.296]}
+          - {after_s: 0.466, completion: 0.269, target: [1.497, 2.369]}
+          - {after_s: 0.150, completion: 0.082, target: [1.415, 0.238]}
+          - {after_s: 0.300, completion: 0.330, target: [1.379, -0.986]}
+          - {after_s: 0.016, completion: 0.018, target: [0.606, -1.244]}
+          - {after_s: 0.066, completion: 0.056, target: [0.927, -1.248]}
+          - {after_s: 0.100, completion: 0.094, target: [-0.042, -1.431]}
+          - {after_s: 0.116, completion: 0.049, target: [-0.412, 2.087]}
+          - {after_s: 0.016, completion: 0.000, target: [2.431, -0.297]}
+          - {after_s: 0.016, completion: 0.023, target: [0.830, 2.312]}
+          - {after_s: 0.133, completion: 0.000, target: [-0.283, 1.575]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.571, 0.277]}
+          - {after_s: 0.200, completion: 0.000, target: [0.159, 0.780]}
+          - {after_s: 0.050, completion: 0.000, target: [1.524, -1.241]}
+          - {after_s: 0.016, completion: 0.017, target: [2.212, 0.700]}
+          - {after_s: 0.050, completion: 0.000, target: [1.751, 0.910]}
+          - {after_s: 0.016, completion: 0.000, target: [0.869, -1.037]}
+          - {after_s: 0.050, completion: 0.006, target: [0.907, -0.987]}
+          - {after_s: 0.116, completion: 0.000, target: [1.455, -1.284]}
+          - {after_s: 0.033, completion: 0.025, target: [1.356, -1.266]}
+          - {after_s: 0.050, completion: 0.035, target: [0.781, -0.227]}
+          - {after_s: 0.066, completion: 0.000, target: [0.928, -0.935]}
+          - {after_s: 0.800, completion: 0.695, target: [1.080, -0.190]}
+          - {after_s: 0.016, completion: 0.006, target: [1.597, -0.345]}
+          - {after_s: 0.116, completion: 0.000, target: [0.304, -0.791]}
+          - {after_s: 0.016, completion: 0.025, target: [1.709, -0.798]}
+          - {after_s: 0.066, completion: 0.000, target: [0.559, -1.558]}
+          - {after_s: 0.066, completion: 0.003, target: [0.501, -1.386]}
+          - {after_s: 0.016, completion: 0.003, target: [0.785, -0.350]}
+          - {after_s: 0.166, completion: 0.108, target: [0.618, -1.367]}
+          - {after_s: 0.066, completion: 0.000, target: [0.536, -0.358]}
+          - {after_s: 0.083, completion: 0.115, target: [0.778, -0.302]}
+          - {after_s: 0.133, completion: 0.135, target: [0.567, -0.218]}
+          - {after_s: 0.033, completion: 0.060, target: [0.397, -1.092]}
+          - {after_s: 0.116, completion: 0.000, target: [0.744, -0.981]}
+          - {after_s: 0.050, completion: 0.000, target: [0.883, -0.813]}
+          - {after_s: 0.050, completion: 0.000, target: [0.255, -0.761]}
+          - {after_s: 0.150, completion: 0.000, target: [0.462, -0.015]}
+          - {after_s: 0.133, completion: 0.053, target: [0.917, -0.373]}
+          - {after_s: 0.316, completion: 0.000, target: [0.616, 0.081]}
+          - {after_s: 0.016, completion: 0.013, target: [0.267, -0.039]}
+          - {after_s: 0.016, completion: 0.000, target: [0.867, -0.330]}
+          - {after_s: 0.016, completion: 0.026, target: [0.759, -0.530]}
+          - {after_s: 0.066, completion: 0.056, target: [0.749, -0.031]}
+          - {after_s: 0.033, completion: 0.049, target: [0.516, -0.556]}
+          - {after_s: 0.033, completion: 0.000, target: [0.630, 0.008]}
+          - {after_s: 0.300, completion: 0.108, target: [0.525, -0.115]}
+          - {after_s: 0.033, completion: 0.017, target: [0.521, -0.151]}
+          - {after_s: 0.033, completion: 0.012, target: [0.723, -0.389]}
+          - {after_s: 1.533, completion: 0.999, target: [0.564, -0.295]}
+          - {after_s: 0.016, completion: 0.000, target: [0.696, -0.570]}
+          - {after_s: 0.033, completion: 0.000, target: [0.867, -0.301]}
+          - {after_s: 0.133, completion: 0.000, target: [0.824, -0.498]}
+          - {after_s: 0.316, completion: 0.538, target: [0.933, -0.491]}
+          - {after_s: 0.066, completion: 0.158, target: [0.858, -0.590]}
+          - {after_s: 0.066, completion: 0.238, target: [0.863, -0.590]}
+      - start: [0.863, -0.590]
+        target: [0.888, -0.584]
+        timeout_s: 20.8
         changes:
-          - {after_s: 0.050, completion: 0.000, target: [-2.783, -1.294]}
-          - {after_s: 0.083, completion: 0.003, target: [-1.031, -0.351]}
-          - {after_s: 0.100, completion: 0.000, target: [-2.720, 0.003]}
-          - {after_s: 0.333, completion: 0.077, target: [-3.715, -1.448]}
-          - {after_s: 0.100, completion: 0.016, target: [-1.961, -0.454]}
-          - {after_s: 0.033, completion: 0.028, target: [-2.396, -0.794]}
-          - {after_s: 0.033, completion: 0.131, target: [-2.984, 0.949]}
-          - {after_s: 0.133, completion: 0.061, target: [-1.189, -1.823]}
-          - {after_s: 0.200, completion: 0.000, target: [-0.775, 1.511]}
-          - {after_s: 0.016, completion: 0.002, target: [-2.404, -0.612]}
-          - {after_s: 0.150, completion: 0.000, target: [0.339, -0.898]}
-          - {after_s: 0.266, completion: 0.009, target: [-2.850, -0.379]}
-          - {after_s: 0.033, completion: 0.000, target: [-2.330, -0.438]}
-      - start: [-2.330, -0.438]
-        target: [-2.627, -0.273]
-        timeout_s: 9.3
-        changes:
-          - {after_s: 0.083, completion: 0.000, target: [-2.366, -0.448]}
-      - start: [-2.366, -0.448]
-        target: [-2.364, -0.410]
-        timeout_s: 41.6
-        changes:
-          - {after_s: 0.033, completion: 0.000, target: [-2.131, -2.162]}
-          - {after_s: 0.200, completion: 0.005, target: [2.836, -1.452]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.657, -0.264]}
-          - {after_s: 0.033, completion: 0.000, target: [-3.285, -2.439]}
-          - {after_s: 1.150, completion: 0.809, target: [-3.102, -2.210]}
-          - {after_s: 0.083, completion: 0.748, target: [-2.363, -1.015]}
-          - {after_s: 0.150, completion: 0.000, target: [-2.536, -1.982]}
-          - {after_s: 0.133, completion: 0.000, target: [-1.091, -1.398]}
-          - {after_s: 0.050, completion: 0.000, target: [-2.146, -0.851]}
-          - {after_s: 0.016, completion: 0.000, target: [-4.201, -1.496]}
-          - {after_s: 0.016, completion: 0.000, target: [-3.456, -2.554]}
-          - {after_s: 0.100, completion: 0.015, target: [-3.799, -1.501]}
-          - {after_s: 0.116, completion: 0.000, target: [-3.442, -2.508]}
-          - {after_s: 2.616, completion: 1.000, target: [-3.824, -2.639]}
-          - {after_s: 0.216, completion: 0.082, target: [-3.406, -1.668]}
-          - {after_s: 0.316, completion: 0.000, target: [2.133, -2.382]}
-          - {after_s: 0.050, completion: 0.000, target: [-3.681, -1.657]}
-          - {after_s: 0.650, completion: 0.868, target: [-3.264, -2.009]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.188, -1.576]}
-          - {after_s: 0.033, completion: 0.001, target: [-4.054, -1.264]}
-          - {after_s: 0.016, completion: 0.015, target: [-1.209, -0.656]}
-          - {after_s: 0.150, completion: 0.020, target: [-3.508, -1.591]}
-          - {after_s: 0.066, completion: 0.192, target: [-4.226, -1.925]}
-          - {after_s: 0.250, completion: 0.000, target: [-3.069, 0.087]}
-          - {after_s: 0.133, completion: 0.011, target: [-2.892, -1.548]}
-          - {after_s: 0.016, completion: 0.000, target: [-2.133, -2.199]}
-          - {after_s: 0.033, completion: 0.000, target: [-2.875, -0.934]}
-          - {after_s: 0.133, completion: 0.064, target: [-3.093, -1.537]}
-          - {after_s: 0.133, completion: 0.074, target: [-1.725, 0.389]}
-          - {after_s: 0.116, completion: 0.034, target: [-1.744, -0.647]}
-          - {after_s: 0.066, completion: 0.037, target: [-3.901, -1.884]}
-          - {after_s: 0.033, completion: 0.000, target: [-3.566, -1.250]}
-          - {after_s: 0.383, completion: 0.000, target: [-3.274, -0.534]}
-          - {after_s: 0.133, completion: 0.038, target: [-3.094, -2.230]}
-          - {after_s: 0.016, completion: 0.000, target: [-4.120, -2.053]}
-          - {after_s: 0.016, completion: 0.000, target: [-3.278, 1.358]}
-          - {after_s: 0.116, completion: 0.023, target: [-3.182, -0.768]}
-          - {after_s: 0.100, completion: 0.253, target: [-2.321, -0.760]}
-          - {after_s: 0.033, completion: 0.000, target: [-3.494, -1.245]}
-          - {after_s: 0.066, completion: 0.000, target: [-3.037, -2.375]}
-          - {after_s: 0.066, completion: 0.000, target: [-3.065, -0.713]}
-          - {after_s: 0.033, completion: 0.016, target: [-3.097, -2.329]}
-          - {after_s: 0.033, completion: 0.000, target: [-3.118, -0.179]}
-          - {after_s: 0.100, completion: 0.046, target: [-3.052, -0.213]}
-          - {after_s: 0.250, completion: 0.248, target: [-3.033, -0.744]}
-          - {after_s: 0.066, completion: 0.000, target: [-2.858, 0.589]}
-          - {after_s: 0.016, completion: 0.015, target: [-3.239, -0.283]}
-          - {after_s: 0.250, completion: 0.736, target: [-2.788, 0.014]}
-          - {after_s: 0.033, completion: 0.019, target: [-3.208, -0.179]}
-      - start: [-3.208, -0.179]
-        target: [-3.096, -0.892]
-        timeout_s: 34.4
-        changes:
-          - {after_s: 0.683, completion: 0.715, target: [-2.546, -2.095]}
-          - {after_s: 0.050, completion: 0.034, target: [-3.219, -0.596]}
-          - {after_s: 0.133, completion: 0.000, target: [-3.440, -1.285]}
-          - {after_s: 0.033, completion: 0.033, target: [-0.751, 1.811]}
-          - {after_s: 0.050, completion: 0.000, target: [-0.066, -0.989]}
-          - {after_s: 0.266, completion: 0.023, target: [-2.823, -2.287]}
-          - {after_s: 0.316, completion: 0.184, target: [-3.176, -1.039]}
-          - {after_s: 0.083, completion: 0.000, target: [-2.840, -1.141]}
-          - {after_s: 0.033, completion: 0.000, target: [-2.579, -1.997]}
-          - {after_s: 0.016, completion: 0.035, target: [-2.244, -2.354]}
-          - {after_s: 0.050, completion: 0.054, target: [2.476, -1.314]}
-          - {after_s: 0.150, completion: 0.011, target: [-2.420, -0.821]}
-          - {after_s: 0.183, completion: 0.000, target: [-0.446, -1.331]}
-          - {after_s: 0.016, completion: 0.005, target: [-2.610, 0.086]}
-          - {after_s: 1.050, completion: 0.443, target: [-1.872, -2.049]}
-          - {after_s: 0.066, completion: 0.000, target: [-0.961, 0.557]}
-          - {after_s: 0.050, completion: 0.025, target: [-2.489, -0.802]}
-          - {after_s: 0.100, completion: 0.000, target: [-3.508, -1.460]}
-          - {after_s: 0.016, completion: 0.000, target: [0.070, 1.328]}
-          - {after_s: 0.100, completion: 0.017, target: [-3.209, 1.602]}
-          - {after_s: 0.133, completion: 0.113, target: [-2.872, -0.543]}
-          - {after_s: 0.116, completion: 0.000, target: [-2.619, 0.278]}
-          - {after_s: 0.016, completion: 0.289, target: [-1.694, -0.737]}
-          - {after_s: 0.116, completion: 0.000, target: [-2.745, 0.807]}
-      - start: [-2.745, 0.807]
-        target: [-2.810, 0.837]
-        timeout_s: 17.7
-        changes:
-          - {after_s: 0.033, completion: 0.000, target: [-1.294, 2.167]}
-          - {after_s: 0.100, completion: 0.000, target: [-2.725, 1.792]}
-          - {after_s: 0.066, completion: 0.011, target: [-2.661, 1.479]}
-          - {after_s: 0.033, completion: 0.014, target: [-2.771, 1.644]}
-          - {after_s: 0.083, completion: 0.044, target: [-2.639, 0.673]}
-          - {after_s: 0.033, completion: 0.000, target: [0.924, 0.470]}
-          - {after_s: 0.733, completion: 0.170, target: [-2.809, 1.933]}
-          - {after_s: 0.050, completion: 0.000, target: [-2.137, 1.385]}
-          - {after_s: 0.233, completion: 0.000, target: [-1.252, 0.770]}
-          - {after_s: 0.233, completion: 0.281, target: [-1.019, 0.963]}
-      - start: [-1.019, 0.963]
-        target: [-1.122, 0.860]
-        timeout_s: 38.9
-        changes:
-          - {after_s: 0.016, completion: 0.000, target: [-2.405, 2.674]}
-          - {after_s: 0.016, completion: 0.000, target: [3.823, -1.722]}
-          - {after_s: 0.016, completion: 0.000, target: [-2.580, 1.004]}
-          - {after_s: 0.116, completion: 0.003, target: [-0.488, 1.079]}
-          - {after_s: 0.016, completion: 0.000, target: [-2.759, 0.483]}
-          - {after_s: 0.050, completion: 0.007, target: [2.390, 0.895]}
-          - {after_s: 0.033, completion: 0.000, target: [1.972, -2.600]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.466, 1.014]}
-          - {after_s: 0.050, completion: 0.052, target: [-0.408, 0.586]}
-          - {after_s: 0.066, completion: 0.000, target: [-0.683, -0.026]}
-          - {after_s: 0.066, completion: 0.000, target: [-0.922, 1.132]}
-          - {after_s: 0.016, completion: 0.000, target: [-3.469, 2.111]}
-          - {after_s: 0.033, completion: 0.002, target: [-1.566, -2.190]}
-          - {after_s: 0.016, completion: 0.001, target: [-1.133, -0.754]}
-          - {after_s: 0.116, completion: 0.018, target: [-2.104, 1.349]}
-          - {after_s: 0.050, completion: 0.000, target: [2.120, 2.743]}
-          - {after_s: 0.200, completion: 0.000, target: [-2.809, -0.088]}
-          - {after_s: 0.150, completion: 0.001, target: [4.181, -2.466]}
-          - {after_s: 0.050, completion: 0.001, target: [-0.926, 0.851]}
-          - {after_s: 0.016, completion: 0.000, target: [0.315, 0.433]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.755, 1.301]}
-          - {after_s: 0.066, completion: 0.000, target: [2.395, 0.351]}
-          - {after_s: 0.083, completion: 0.000, target: [4.169, -2.704]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.928, 1.442]}
-          - {after_s: 0.116, completion: 0.000, target: [-0.653, 0.407]}
-          - {after_s: 0.150, completion: 0.024, target: [-1.241, 1.151]}
-          - {after_s: 0.066, completion: 0.000, target: [-0.043, 0.779]}
-          - {after_s: 0.033, completion: 0.011, target: [-0.597, 2.234]}
-          - {after_s: 0.033, completion: 0.001, target: [-0.274, 0.513]}
-          - {after_s: 0.166, completion: 0.092, target: [-1.293, 0.300]}
-          - {after_s: 0.116, completion: 0.000, target: [3.533, -2.470]}
-          - {after_s: 0.166, completion: 0.022, target: [0.389, 0.452]}
-          - {after_s: 0.166, completion: 0.145, target: [-0.369, 0.297]}
-          - {after_s: 0.050, completion: 0.172, target: [-0.910, 1.780]}
-          - {after_s: 0.133, completion: 0.000, target: [-0.658, 0.080]}
-          - {after_s: 0.050, completion: 0.000, target: [4.235, -2.573]}
-          - {after_s: 0.550, completion: 0.158, target: [0.870, 0.502]}
-          - {after_s: 0.050, completion: 0.025, target: [0.855, 1.552]}
-          - {after_s: 0.200, completion: 0.000, target: [0.776, -0.380]}
-          - {after_s: 0.266, completion: 0.000, target: [1.221, 0.258]}
-          - {after_s: 0.066, completion: 0.000, target: [1.198, -1.069]}
-          - {after_s: 0.316, completion: 0.014, target: [1.953, -0.297]}
-          - {after_s: 0.350, completion: 0.000, target: [-2.050, 1.545]}
-          - {after_s: 0.200, completion: 0.000, target: [1.949, -0.402]}
-          - {after_s: 0.050, completion: 0.046, target: [-1.850, -2.181]}
-          - {after_s: 0.083, completion: 0.000, target: [2.827, -1.824]}
-          - {after_s: 0.050, completion: 0.000, target: [3.104, -0.497]}
-          - {after_s: 0.033, completion: 0.000, target: [1.584, -0.209]}
-          - {after_s: 0.016, completion: 0.017, target: [1.614, 0.210]}
-          - {after_s: 0.433, completion: 0.415, target: [1.664, -0.158]}
-          - {after_s: 0.300, completion: 0.000, target: [1.565, -0.284]}
-          - {after_s: 0.183, completion: 0.000, target: [-1.741, -0.340]}
-          - {after_s: 0.033, completion: 0.000, target: [0.862, -0.819]}
-          - {after_s: 0.783, completion: 0.595, target: [-3.968, 2.671]}
-          - {after_s: 0.100, completion: 0.000, target: [-0.155, -1.152]}
-          - {after_s: 0.033, completion: 0.033, target: [0.972, -0.576]}
-          - {after_s: 0.033, completion: 0.543, target: [1.046, -1.109]}
-          - {after_s: 0.083, completion: 0.132, target: [1.054, -0.631]}
-          - {after_s: 0.033, completion: 0.000, target: [2.692, -2.442]}
-          - {after_s: 0.033, completion: 0.002, target: [0.754, -0.975]}
-          - {after_s: 0.016, completion: 0.089, target: [0.284, -0.153]}
-          - {after_s: 0.016, completion: 0.000, target: [1.030, -0.633]}
-          - {after_s: 0.066, completion: 0.000, target: [1.015, -0.462]}
-          - {after_s: 0.033, completion: 0.000, target: [1.017, 0.074]}
-          - {after_s: 0.050, completion: 0.000, target: [0.216, -0.517]}
-          - {after_s: 0.033, completion: 0.000, target: [3.507, 2.670]}
-          - {after_s: 0.116, completion: 0.000, target: [0.358, -0.588]}
-          - {after_s: 0.116, completion: 0.000, target: [-3.044, 0.886]}
-          - {after_s: 0.033, completion: 0.001, target: [0.952, -1.634]}
-          - {after_s: 0.033, completion: 0.000, target: [1.164, -0.620]}
-          - {after_s: 0.050, completion: 0.000, target: [0.593, -1.468]}
-          - {after_s: 0.100, completion: 0.000, target: [0.092, -1.515]}
-          - {after_s: 0.033, completion: 0.006, target: [-4.246, 2.722]}
-          - {after_s: 0.100, completion: 0.001, target: [0.590, -0.908]}
-          - {after_s: 0.483, completion: 0.705, target: [0.439, -1.735]}
-          - {after_s: 0.166, completion: 0.000, target: [-3.534, 2.109]}
-          - {after_s: 0.416, completion: 0.010, target: [0.360, -0.242]}
-          - {after_s: 0.033, completion: 0.025, target: [0.762, -0.654]}
-          - {after_s: 0.050, completion: 0.000, target: [-1.567, 1.188]}
-          - {after_s: 0.050, completion: 0.016, target: [-4.016, 2.685]}
-          - {after_s: 0.016, completion: 0.003, target: [-0.159, -0.906]}
-          - {after_s: 0.016, completion: 0.016, target: [-0.171, -0.637]}
-          - {after_s: 0.016, completion: 0.023, target: [0.189, 0.061]}
-          - {after_s: 0.016, completion: 0.015, target: [0.304, -0.761]}
-          - {after_s: 0.050, completion: 0.500, target: [0.373, -0.839]}
-          - {after_s: 0.050, completion: 0.000, target: [0.078, -1.118]}
-          - {after_s: 0.100, completion: 0.000, target: [0.190, -0.246]}
-          - {after_s: 0.083, completion: 0.063, target: [0.080, -0.585]}
-      - start: [0.080, -0.585]
-        target: [0.598, -0.719]
-        timeout_s: 35.1
-        changes:
-          - {after_s: 0.033, completion: 0.000, target: [0.560, -0.827]}
-          - {after_s: 0.050, completion: 0.000, target: [3.274, -0.427]}
-          - {after_s: 0.066, completion: 0.002, target: [-0.231, -0.893]}
-          - {after_s: 0.033, completion: 0.000, target: [1.032, -1.661]}
-          - {after_s: 0.033, completion: 0.007, target: [-1.370, -2.248]}
-          - {after_s: 0.166, completion: 0.000, target: [0.794, -0.037]}
-          - {after_s: 0.016, completion: 0.000, target: [0.822, -0.786]}
-          - {after_s: 0.050, completion: 0.014, target: [0.318, -0.808]}
-          - {after_s: 0.116, completion: 0.237, target: [0.045, -1.911]}
-          - {after_s: 0.016, completion: 0.006, target: [1.730, -1.054]}
-          - {after_s: 0.050, completion: 0.017, target: [0.319, -0.279]}
-          - {after_s: 0.616, completion: 0.146, target: [0.557, -2.514]}
-          - {after_s: 0.833, completion: 0.000, target: [0.250, -2.693]}
-          - {after_s: 0.050, completion: 0.031, target: [-0.707, 0.460]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.779, -2.045]}
-          - {after_s: 0.300, completion: 0.104, target: [0.184, -0.090]}
-          - {after_s: 0.433, completion: 0.000, target: [0.292, -1.398]}
-          - {after_s: 0.050, completion: 0.000, target: [1.837, -2.300]}
-          - {after_s: 0.133, completion: 0.000, target: [-0.649, -1.615]}
-          - {after_s: 0.166, completion: 0.047, target: [-0.333, -0.489]}
-          - {after_s: 0.066, completion: 0.000, target: [0.969, -0.900]}
-          - {after_s: 0.050, completion: 0.000, target: [0.019, -0.275]}
-          - {after_s: 0.016, completion: 0.000, target: [4.189, 2.341]}
-          - {after_s: 0.066, completion: 0.000, target: [0.441, -2.544]}
-          - {after_s: 0.066, completion: 0.000, target: [-0.842, -2.030]}
-          - {after_s: 0.033, completion: 0.000, target: [1.441, -2.282]}
-          - {after_s: 0.016, completion: 0.000, target: [0.879, -0.512]}
-          - {after_s: 0.166, completion: 0.008, target: [-0.568, -1.320]}
-          - {after_s: 0.066, completion: 0.016, target: [4.200, 2.364]}
-          - {after_s: 0.033, completion: 0.003, target: [-0.073, -1.292]}
-          - {after_s: 0.033, completion: 0.048, target: [-1.949, -0.896]}
-          - {after_s: 0.083, completion: 0.002, target: [-0.513, -1.359]}
-          - {after_s: 0.016, completion: 0.006, target: [2.096, -1.970]}
-          - {after_s: 0.083, completion: 0.000, target: [0.161, -1.695]}
-          - {after_s: 0.466, completion: 0.200, target: [0.135, -1.570]}
-      - start: [0.135, -1.570]
-        target: [-0.979, -0.914]
-        timeout_s: 35.4
-        changes:
-          - {after_s: 0.016, completion: 0.000, target: [-0.482, -2.257]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.041, 0.548]}
-          - {after_s: 0.066, completion: 0.000, target: [0.409, -1.751]}
-          - {after_s: 0.100, completion: 0.000, target: [-2.479, -1.665]}
-          - {after_s: 0.016, completion: 0.001, target: [4.240, 2.281]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.438, -1.474]}
-          - {after_s: 0.183, completion: 0.021, target: [0.455, -1.228]}
-          - {after_s: 0.066, completion: 0.000, target: [0.542, -1.609]}
-          - {after_s: 0.050, completion: 0.000, target: [0.534, -1.281]}
-          - {after_s: 0.100, completion: 0.000, target: [4.243, 2.620]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.349, -1.554]}
-          - {after_s: 0.083, completion: 0.000, target: [0.297, -2.728]}
-          - {after_s: 0.066, completion: 0.000, target: [4.204, 2.684]}
-          - {after_s: 0.066, completion: 0.000, target: [0.925, -2.295]}
-          - {after_s: 0.066, completion: 0.000, target: [-0.181, -1.341]}
-          - {after_s: 0.083, completion: 0.000, target: [0.682, -2.685]}
-          - {after_s: 0.050, completion: 0.000, target: [-1.659, -2.338]}
-          - {after_s: 0.016, completion: 0.000, target: [0.412, -1.263]}
-          - {after_s: 0.033, completion: 0.005, target: [-0.308, -1.818]}
-          - {after_s: 0.166, completion: 0.003, target: [3.979, 1.254]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.964, 0.047]}
-          - {after_s: 0.100, completion: 0.000, target: [-1.964, -0.661]}
-          - {after_s: 0.033, completion: 0.003, target: [-0.356, 0.732]}
-          - {after_s: 0.500, completion: 0.123, target: [-3.411, -2.571]}
-          - {after_s: 0.033, completion: 0.000, target: [1.733, 0.215]}
-          - {after_s: 0.033, completion: 0.006, target: [1.056, 1.958]}
-          - {after_s: 0.183, completion: 0.066, target: [-0.025, -0.511]}
-          - {after_s: 0.033, completion: 0.086, target: [1.125, -1.776]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.797, -0.013]}
-          - {after_s: 0.383, completion: 0.502, target: [-0.672, -0.868]}
-          - {after_s: 0.150, completion: 0.000, target: [-0.532, 2.119]}
-          - {after_s: 0.133, completion: 0.052, target: [2.400, 0.965]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.558, 0.527]}
-          - {after_s: 0.066, completion: 0.146, target: [-4.240, -2.624]}
-          - {after_s: 0.050, completion: 0.000, target: [-1.774, 0.326]}
-          - {after_s: 0.050, completion: 0.021, target: [1.351, -1.257]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.430, 0.564]}
-          - {after_s: 0.100, completion: 0.102, target: [2.658, -1.448]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.197, -0.337]}
-          - {after_s: 0.050, completion: 0.000, target: [-2.626, 0.175]}
-          - {after_s: 0.150, completion: 0.052, target: [-0.609, -0.780]}
-          - {after_s: 0.050, completion: 0.000, target: [-0.253, 0.826]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.162, 0.718]}
-          - {after_s: 0.050, completion: 0.286, target: [-0.345, -0.185]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.977, 0.086]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.142, 1.398]}
-          - {after_s: 0.183, completion: 0.000, target: [-0.832, -0.469]}
-          - {after_s: 0.050, completion: 0.000, target: [-2.408, -2.140]}
-          - {after_s: 0.033, completion: 0.000, target: [2.387, 1.627]}
-          - {after_s: 0.133, completion: 0.000, target: [-0.394, 1.121]}
-          - {after_s: 0.200, completion: 0.071, target: [2.906, 1.945]}
-          - {after_s: 0.016, completion: 0.003, target: [-0.501, -0.799]}
-          - {after_s: 0.016, completion: 0.000, target: [3.243, -2.514]}
-          - {after_s: 0.083, completion: 0.005, target: [-2.506, -0.174]}
-          - {after_s: 0.050, completion: 0.000, target: [-0.195, 2.420]}
-          - {after_s: 0.200, completion: 0.070, target: [-1.212, 1.331]}
-          - {after_s: 0.100, completion: 0.000, target: [-1.138, 0.964]}
-          - {after_s: 0.033, completion: 0.000, target: [3.317, -1.909]}
-          - {after_s: 0.050, completion: 0.001, target: [-1.150, 0.314]}
-          - {after_s: 0.016, completion: 0.000, target: [0.624, -0.416]}
-          - {after_s: 0.016, completion: 0.000, target: [-2.007, 1.692]}
-          - {after_s: 0.216, completion: 0.000, target: [-0.111, 1.742]}
-          - {after_s: 0.016, completion: 0.012, target: [-2.948, -1.085]}
-          - {after_s: 0.200, completion: 0.000, target: [-4.238, -2.634]}
-          - {after_s: 0.066, completion: 0.000, target: [-0.687, 1.237]}
-          - {after_s: 0.233, completion: 0.142, target: [-0.719, 1.242]}
-      - start: [-0.719, 1.242]
-        target: [-0.649, 1.377]
-        timeout_s: 23.2
-        changes:
-          - {after_s: 0.050, completion: 0.000, target: [0.309, -2.397]}
-          - {after_s: 0.050, completion: 0.000, target: [-0.710, 1.248]}
-      - start: [-0.710, 1.248]
-        target: [-0.683, 1.236]
-        timeout_s: 35.7
-        changes:
-          - {after_s: 0.016, completion: 0.000, target: [-2.679, 2.462]}
-          - {after_s: 0.066, completion: 0.000, target: [3.882, -1.491]}
-          - {after_s: 0.066, completion: 0.000, target: [-0.874, 1.559]}
-          - {after_s: 0.050, completion: 0.013, target: [3.968, -2.695]}
-          - {after_s: 0.066, completion: 0.000, target: [-1.130, 1.072]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.537, 1.235]}
-          - {after_s: 0.033, completion: 0.004, target: [0.938, -2.448]}
-          - {after_s: 0.050, completion: 0.001, target: [-1.263, 0.776]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.833, 1.528]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.651, 1.274]}
-          - {after_s: 0.016, completion: 0.043, target: [-0.884, 1.842]}
-          - {after_s: 0.166, completion: 0.000, target: [-0.329, -0.202]}
-          - {after_s: 0.100, completion: 0.000, target: [-1.003, 1.216]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.404, 0.729]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.638, 1.602]}
-          - {after_s: 0.033, completion: 0.008, target: [1.144, 2.635]}
-          - {after_s: 0.200, completion: 0.012, target: [-0.534, 1.129]}
-          - {after_s: 0.050, completion: 0.000, target: [-1.618, 1.446]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.166, 0.429]}
-          - {after_s: 0.066, completion: 0.000, target: [0.092, 0.574]}
-          - {after_s: 0.050, completion: 0.004, target: [-2.223, 1.016]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.303, 1.239]}
-          - {after_s: 0.066, completion: 0.000, target: [-2.139, 1.690]}
-          - {after_s: 0.266, completion: 0.004, target: [-0.632, 1.372]}
-          - {after_s: 0.100, completion: 0.744, target: [-0.607, -0.491]}
-          - {after_s: 0.083, completion: 0.000, target: [-1.355, 2.040]}
-          - {after_s: 0.033, completion: 0.007, target: [-0.107, 1.024]}
-          - {after_s: 0.083, completion: 0.000, target: [-3.994, -1.648]}
-          - {after_s: 0.066, completion: 0.005, target: [-1.120, 0.952]}
-          - {after_s: 0.366, completion: 0.534, target: [-1.019, 1.019]}
-          - {after_s: 0.583, completion: 0.304, target: [-1.012, 1.026]}
-      - start: [-1.012, 1.026]
-        target: [-1.107, -2.685]
-        timeout_s: 23.3
-        changes:
-          - {after_s: 0.016, completion: 0.000, target: [-0.359, 1.171]}
-          - {after_s: 0.133, completion: 0.006, target: [-1.376, 0.868]}
-          - {after_s: 0.066, completion: 0.000, target: [-1.155, 1.697]}
-          - {after_s: 0.116, completion: 0.000, target: [-0.947, 1.063]}
-      - start: [-0.947, 1.063]
-        target: [-0.926, 1.070]
-        timeout_s: 37.1
-        changes:
-          - {after_s: 0.016, completion: 0.000, target: [-0.909, 1.141]}
-          - {after_s: 0.083, completion: 0.007, target: [1.250, 1.429]}
-          - {after_s: 0.200, completion: 0.024, target: [-1.643, 1.339]}
-          - {after_s: 0.066, completion: 0.000, target: [1.504, 0.319]}
-          - {after_s: 0.033, completion: 0.008, target: [-1.511, 0.759]}
-          - {after_s: 0.033, completion: 0.000, target: [0.062, 0.324]}
-          - {after_s: 0.566, completion: 0.381, target: [-1.103, 1.519]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.737, 0.955]}
-          - {after_s: 0.133, completion: 0.000, target: [0.212, -1.487]}
-          - {after_s: 0.116, completion: 0.065, target: [-1.589, 0.026]}
-          - {after_s: 0.016, completion: 0.000, target: [0.072, 0.290]}
-          - {after_s: 0.050, completion: 0.218, target: [-0.866, 1.787]}
-          - {after_s: 0.150, completion: 0.000, target: [-0.093, 0.205]}
-          - {after_s: 0.266, completion: 0.000, target: [-0.372, -1.739]}
-          - {after_s: 0.066, completion: 0.018, target: [-0.115, 0.513]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.617, 0.606]}
-          - {after_s: 0.200, completion: 0.000, target: [-0.800, -0.032]}
-          - {after_s: 0.033, completion: 0.022, target: [-0.304, 0.359]}
-          - {after_s: 0.050, completion: 0.032, target: [0.047, 0.365]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.686, 1.656]}
-          - {after_s: 0.033, completion: 0.005, target: [-1.694, 2.287]}
-          - {after_s: 0.050, completion: 0.009, target: [3.265, -0.763]}
-          - {after_s: 0.050, completion: 0.000, target: [-0.433, -0.324]}
-          - {after_s: 0.033, completion: 0.014, target: [0.768, -0.860]}
-          - {after_s: 0.183, completion: 0.000, target: [-4.125, -2.720]}
-          - {after_s: 0.050, completion: 0.003, target: [-0.182, -0.291]}
-          - {after_s: 0.016, completion: 0.000, target: [3.861, -1.879]}
-          - {after_s: 0.283, completion: 0.003, target: [0.073, 0.294]}
-          - {after_s: 0.050, completion: 0.000, target: [-0.164, -0.764]}
-          - {after_s: 0.450, completion: 0.496, target: [-1.729, -0.796]}
-          - {after_s: 0.016, completion: 0.003, target: [0.495, -0.322]}
-          - {after_s: 1.933, completion: 1.000, target: [1.232, -0.287]}
-          - {after_s: 0.450, completion: 0.289, target: [0.141, -0.660]}
-          - {after_s: 0.033, completion: 0.000, target: [0.591, -1.375]}
-          - {after_s: 0.116, completion: 0.000, target: [0.628, -0.871]}
-          - {after_s: 0.033, completion: 0.000, target: [0.827, -1.355]}
-          - {after_s: 0.033, completion: 0.002, target: [0.682, -0.073]}
-          - {after_s: 0.200, completion: 0.000, target: [1.948, 2.082]}
-          - {after_s: 0.250, completion: 0.020, target: [0.718, -0.657]}
-          - {after_s: 0.150, completion: 0.000, target: [-0.181, -1.846]}
-          - {after_s: 0.050, completion: 0.000, target: [0.799, 0.287]}
-          - {after_s: 0.066, completion: 0.014, target: [1.266, -0.575]}
-          - {after_s: 0.083, completion: 0.000, target: [-1.437, -1.824]}
-          - {after_s: 0.050, completion: 0.000, target: [0.973, 0.188]}
-          - {after_s: 0.066, completion: 0.026, target: [0.936, -0.765]}
-          - {after_s: 0.016, completion: 0.002, target: [0.087, 0.616]}
-          - {after_s: 0.116, completion: 0.032, target: [-0.184, 0.541]}
-          - {after_s: 0.050, completion: 0.019, target: [-4.216, -2.687]}
-          - {after_s: 0.183, completion: 0.019, target: [0.688, -0.394]}
-          - {after_s: 0.133, completion: 0.204, target: [1.263, -0.995]}
-          - {after_s: 0.050, completion: 0.000, target: [0.600, -0.189]}
-      - start: [0.600, -0.189]
-        target: [0.274, -0.792]
-        timeout_s: 39.7
-        changes:
-          - {after_s: 0.100, completion: 0.001, target: [0.413, -0.229]}
-          - {after_s: 0.066, completion: 0.038, target: [0.862, 1.001]}
-          - {after_s: 0.050, completion: 0.000, target: [-0.255, 0.721]}
-          - {after_s: 0.066, completion: 0.003, target: [0.007, -2.745]}
-          - {after_s: 0.066, completion: 0.002, target: [-1.148, 2.475]}
-          - {after_s: 0.050, completion: 0.004, target: [-2.972, 2.590]}
-          - {after_s: 0.016, completion: 0.001, target: [0.720, 2.334]}
-          - {after_s: 0.050, completion: 0.000, target: [0.583, 0.324]}
-          - {after_s: 0.033, completion: 0.000, target: [0.266, -0.382]}
-          - {after_s: 0.016, completion: 0.022, target: [0.624, -0.159]}
-          - {after_s: 0.016, completion: 0.000, target: [0.327, 0.689]}
-          - {after_s: 0.016, completion: 0.005, target: [-0.710, 1.765]}
-          - {after_s: 0.033, completion: 0.006, target: [0.307, -0.310]}
-          - {after_s: 0.033, completion: 0.035, target: [0.622, -0.260]}
-          - {after_s: 0.083, completion: 0.000, target: [0.566, -1.185]}
-          - {after_s: 0.033, completion: 0.000, target: [0.399, -0.269]}
-          - {after_s: 0.066, completion: 0.000, target: [1.021, -0.151]}
-          - {after_s: 0.116, completion: 0.000, target: [0.092, 0.500]}
-          - {after_s: 0.100, completion: 0.000, target: [0.033, -0.239]}
-          - {after_s: 0.533, completion: 0.624, target: [2.442, -2.110]}
-          - {after_s: 0.016, completion: 0.000, target: [0.707, -0.587]}
-          - {after_s: 0.083, completion: 0.000, target: [1.243, -0.929]}
-          - {after_s: 0.050, completion: 0.000, target: [-0.292, -0.100]}
-          - {after_s: 0.350, completion: 0.284, target: [-0.197, -0.127]}
-          - {after_s: 0.233, completion: 0.714, target: [0.595, -0.729]}
-          - {after_s: 0.050, completion: 0.000, target: [-0.847, 2.247]}
-          - {after_s: 0.150, completion: 0.029, target: [-0.464, 0.192]}
-          - {after_s: 0.516, completion: 0.902, target: [-0.665, 0.194]}
-          - {after_s: 0.066, completion: 0.117, target: [4.243, -2.686]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.092, 0.715]}
-          - {after_s: 0.100, completion: 0.000, target: [-0.729, 0.249]}
-          - {after_s: 0.533, completion: 0.971, target: [-0.728, 1.145]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.817, -0.384]}
-          - {after_s: 0.083, completion: 0.000, target: [-4.249, 1.998]}
-          - {after_s: 0.250, completion: 0.009, target: [-0.056, -1.171]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.289, 1.348]}
-          - {after_s: 0.033, completion: 0.010, target: [-3.178, -1.567]}
-          - {after_s: 0.016, completion: 0.002, target: [-1.086, -0.131]}
-          - {after_s: 0.150, completion: 0.057, target: [-1.003, -0.200]}
-          - {after_s: 0.200, completion: 0.129, target: [1.296, -2.137]}
-          - {after_s: 0.066, completion: 0.002, target: [4.148, -2.684]}
-          - {after_s: 0.050, completion: 0.001, target: [-0.900, 0.020]}
-          - {after_s: 0.050, completion: 0.049, target: [-0.934, -0.091]}
-          - {after_s: 0.266, completion: 0.611, target: [-1.868, -0.792]}
-          - {after_s: 0.066, completion: 0.000, target: [-1.173, -1.391]}
-          - {after_s: 0.033, completion: 0.005, target: [-1.084, -2.273]}
-          - {after_s: 0.033, completion: 0.005, target: [-2.678, -0.289]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.829, -1.523]}
-          - {after_s: 0.066, completion: 0.024, target: [-1.455, -0.085]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.921, -0.692]}
-          - {after_s: 0.233, completion: 0.040, target: [-1.009, -1.457]}
-          - {after_s: 0.933, completion: 0.998, target: [0.615, -0.583]}
-          - {after_s: 0.183, completion: 0.000, target: [3.549, 2.390]}
-          - {after_s: 0.016, completion: 0.001, target: [-0.521, 0.384]}
-          - {after_s: 0.133, completion: 0.015, target: [-0.773, -1.159]}
-          - {after_s: 0.050, completion: 0.078, target: [-2.695, 2.514]}
-          - {after_s: 0.083, completion: 0.006, target: [-1.370, -1.702]}
-          - {after_s: 0.050, completion: 0.000, target: [0.554, -2.537]}
-          - {after_s: 0.033, completion: 0.000, target: [-2.578, 0.212]}
-          - {after_s: 0.050, completion: 0.007, target: [-2.563, -1.540]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.146, -1.690]}
-          - {after_s: 0.050, completion: 0.000, target: [-0.365, -1.226]}
-          - {after_s: 0.033, completion: 0.014, target: [-0.662, -0.848]}
-          - {after_s: 0.033, completion: 0.052, target: [0.248, 1.383]}
-          - {after_s: 2.200, completion: 1.000, target: [2.056, -0.332]}
-          - {after_s: 0.083, completion: 0.000, target: [3.749, -1.460]}
-          - {after_s: 0.066, completion: 0.002, target: [-0.719, 1.481]}
-          - {after_s: 0.133, completion: 0.000, target: [0.115, 1.544]}
-          - {after_s: 0.033, completion: 0.000, target: [0.935, 1.144]}
-          - {after_s: 0.083, completion: 0.002, target: [2.034, 1.149]}
-          - {after_s: 0.016, completion: 0.000, target: [1.597, 1.635]}
-          - {after_s: 0.116, completion: 0.009, target: [2.461, -1.348]}
-          - {after_s: 0.083, completion: 0.008, target: [0.468, 1.252]}
-      - start: [0.468, 1.252]
-        target: [0.558, 1.281]
-        timeout_s: 12.7
-        changes:
-          - {after_s: 0.050, completion: 0.000, target: [1.099, 1.667]}
-          - {after_s: 0.050, completion: 0.001, target: [0.253, 0.606]}
-          - {after_s: 0.116, completion: 0.000, target: [0.179, 0.625]}
-          - {after_s: 0.083, completion: 0.001, target: [0.973, 1.691]}
-          - {after_s: 0.016, completion: 0.000, target: [0.690, 1.241]}
-          - {after_s: 0.033, completion: 0.009, target: [1.056, 1.299]}
-          - {after_s: 0.016, completion: 0.000, target: [0.192, 1.206]}
-          - {after_s: 0.066, completion: 0.000, target: [0.343, 0.911]}
-      - start: [0.343, 0.911]
-        target: [0.300, 1.026]
-        timeout_s: 28.6
-        changes:
-          - {after_s: 0.016, completion: 0.000, target: [2.076, 2.230]}
-          - {after_s: 0.050, completion: 0.000, target: [0.293, -0.320]}
-          - {after_s: 0.033, completion: 0.000, target: [1.533, 2.623]}
-          - {after_s: 0.100, completion: 0.006, target: [1.340, 1.969]}
-          - {after_s: 0.033, completion: 0.005, target: [-2.577, -1.758]}
-          - {after_s: 0.083, completion: 0.000, target: [-1.045, 2.551]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.285, 0.948]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.027, 0.176]}
-          - {after_s: 0.050, completion: 0.000, target: [0.282, 1.397]}
-          - {after_s: 0.050, completion: 0.021, target: [2.671, -0.553]}
-          - {after_s: 0.016, completion: 0.000, target: [1.226, 1.607]}
-          - {after_s: 0.033, completion: 0.000, target: [0.313, 1.214]}
-          - {after_s: 0.066, completion: 0.057, target: [-0.117, 0.876]}
-          - {after_s: 0.250, completion: 0.048, target: [1.444, 1.990]}
-          - {after_s: 0.083, completion: 0.000, target: [0.688, 2.410]}
-          - {after_s: 0.066, completion: 0.000, target: [-3.156, -2.612]}
-          - {after_s: 0.250, completion: 0.012, target: [0.235, 1.139]}
-          - {after_s: 0.033, completion: 0.000, target: [0.565, 0.790]}
-          - {after_s: 0.050, completion: 0.000, target: [0.321, 1.319]}
-          - {after_s: 0.083, completion: 0.000, target: [0.031, 0.978]}
-          - {after_s: 0.050, completion: 0.078, target: [1.038, 1.013]}
-          - {after_s: 0.066, completion: 0.000, target: [-0.808, 1.316]}
-          - {after_s: 0.033, completion: 0.003, target: [-0.039, 1.002]}
-      - start: [-0.039, 1.002]
-        target: [-0.257, 1.168]
-        timeout_s: 23.0
-        changes:
-          - {after_s: 0.150, completion: 0.030, target: [0.149, 0.786]}
-          - {after_s: 0.116, completion: 0.000, target: [0.951, 0.404]}
-          - {after_s: 0.166, completion: 0.000, target: [-0.064, -0.065]}
-          - {after_s: 0.033, completion: 0.004, target: [-1.298, 1.703]}
-          - {after_s: 0.016, completion: 0.000, target: [2.615, -2.065]}
-          - {after_s: 0.066, completion: 0.006, target: [1.014, 1.362]}
-          - {after_s: 0.050, completion: 0.008, target: [0.388, 1.664]}
-          - {after_s: 0.100, completion: 0.000, target: [1.249, 1.792]}
-          - {after_s: 0.116, completion: 0.032, target: [0.129, 0.932]}
-          - {after_s: 0.016, completion: 0.181, target: [1.123, 0.272]}
-          - {after_s: 0.033, completion: 0.016, target: [0.571, 0.812]}
-      - start: [0.571, 0.812]
-        target: [0.582, 0.705]
-        timeout_s: 16.8
-        changes:
-          - {after_s: 0.016, completion: 0.000, target: [1.998, -0.851]}
-          - {after_s: 0.016, completion: 0.000, target: [1.404, 0.158]}
-          - {after_s: 0.033, completion: 0.000, target: [0.579, 0.801]}
-      - start: [0.579, 0.801]
-        target: [0.967, -1.362]
-        timeout_s: 24.5
-        changes:
-          - {after_s: 0.133, completion: 0.002, target: [0.452, -0.025]}
-          - {after_s: 0.016, completion: 0.004, target: [0.385, 0.465]}
-          - {after_s: 0.233, completion: 0.277, target: [0.612, 0.785]}
-          - {after_s: 0.050, completion: 0.000, target: [0.522, 0.443]}
-          - {after_s: 0.016, completion: 0.070, target: [-0.622, 0.250]}
-          - {after_s: 0.066, completion: 0.038, target: [1.691, 1.053]}
-          - {after_s: 0.033, completion: 0.000, target: [-3.330, -1.274]}
-          - {after_s: 0.050, completion: 0.009, target: [0.304, 0.359]}
-      - start: [0.304, 0.359]
-        target: [0.560, -0.056]
-        timeout_s: 38.1
-        changes:
-          - {after_s: 0.016, completion: 0.000, target: [-1.035, 1.484]}
-          - {after_s: 0.016, completion: 0.000, target: [0.846, -0.297]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.395, -1.072]}
-          - {after_s: 0.233, completion: 0.030, target: [1.504, 1.835]}
-          - {after_s: 0.100, completion: 0.000, target: [-0.626, -0.003]}
-          - {after_s: 0.116, completion: 0.036, target: [-4.213, -2.409]}
-          - {after_s: 0.100, completion: 0.011, target: [-2.504, -1.254]}
-          - {after_s: 0.100, completion: 0.028, target: [-0.545, 0.575]}
-          - {after_s: 0.150, completion: 0.057, target: [1.347, 0.238]}
-          - {after_s: 0.200, completion: 0.000, target: [-0.448, 2.080]}
-          - {after_s: 0.016, completion: 0.000, target: [0.814, -0.134]}
-          - {after_s: 0.133, completion: 0.000, target: [-0.200, -0.941]}
-          - {after_s: 0.066, completion: 0.005, target: [4.123, -2.724]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.300, -0.346]}
-          - {after_s: 0.033, completion: 0.022, target: [0.099, 0.058]}
-          - {after_s: 0.066, completion: 0.000, target: [-0.159, -1.588]}
-          - {after_s: 0.050, completion: 0.013, target: [-0.357, -0.159]}
-          - {after_s: 0.066, completion: 0.000, target: [0.618, 1.176]}
-          - {after_s: 0.083, completion: 0.000, target: [-1.532, 0.815]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.096, -0.185]}
-          - {after_s: 0.050, completion: 0.018, target: [-1.181, -0.731]}
-          - {after_s: 0.083, completion: 0.000, target: [-2.515, -1.504]}
-          - {after_s: 0.183, completion: 0.011, target: [-1.023, -0.060]}
-          - {after_s: 0.150, completion: 0.082, target: [0.468, 0.171]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.285, -1.489]}
-          - {after_s: 0.050, completion: 0.004, target: [0.141, -0.118]}
-          - {after_s: 0.050, completion: 0.000, target: [0.145, -1.111]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.796, -0.431]}
-          - {after_s: 0.033, completion: 0.074, target: [-3.840, 2.264]}
-          - {after_s: 0.183, completion: 0.018, target: [3.064, -0.784]}
-          - {after_s: 0.783, completion: 0.000, target: [-0.963, -0.451]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.470, 0.912]}
-          - {after_s: 0.166, completion: 0.000, target: [0.346, 0.825]}
-          - {after_s: 0.050, completion: 0.022, target: [-0.448, -0.411]}
-          - {after_s: 0.066, completion: 0.000, target: [-1.066, 0.480]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.849, 0.226]}
-          - {after_s: 0.183, completion: 0.000, target: [0.521, 0.751]}
-          - {after_s: 0.100, completion: 0.043, target: [-2.675, 0.651]}
-          - {after_s: 0.083, completion: 0.000, target: [0.757, -0.798]}
-          - {after_s: 0.100, completion: 0.000, target: [-0.307, 0.390]}
-          - {after_s: 0.233, completion: 0.203, target: [-1.492, 1.907]}
-          - {after_s: 0.033, completion: 0.010, target: [-1.126, 0.577]}
-          - {after_s: 0.083, completion: 0.042, target: [-4.102, 2.244]}
-          - {after_s: 0.100, completion: 0.019, target: [0.330, -2.475]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.208, -0.166]}
-          - {after_s: 0.066, completion: 0.019, target: [-0.639, 0.949]}
-          - {after_s: 0.200, completion: 0.339, target: [-2.419, -0.537]}
-          - {after_s: 0.083, completion: 0.006, target: [0.669, -0.159]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.676, 0.368]}
-          - {after_s: 0.083, completion: 0.000, target: [0.019, -0.101]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.758, 0.840]}
-          - {after_s: 0.016, completion: 0.013, target: [-1.611, -2.166]}
-          - {after_s: 0.050, completion: 0.000, target: [-0.661, 0.947]}
-          - {after_s: 0.100, completion: 0.247, target: [-0.508, -0.284]}
-          - {after_s: 0.050, completion: 0.000, target: [-0.851, 1.002]}
-      - start: [-0.851, 1.002]
-        target: [3.020, -0.734]
-        timeout_s: 28.8
-        changes:
-          - {after_s: 0.016, completion: 0.000, target: [-1.046, 0.813]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.462, -1.072]}
-          - {after_s: 0.033, completion: 0.000, target: [-3.518, 2.645]}
-          - {after_s: 0.200, completion: 0.002, target: [-1.148, 0.592]}
-          - {after_s: 0.016, completion: 0.004, target: [-0.135, 0.451]}
-          - {after_s: 0.416, completion: 0.000, target: [-1.192, 0.606]}
-          - {after_s: 0.033, completion: 0.003, target: [-0.218, 1.090]}
-          - {after_s: 0.016, completion: 0.009, target: [-0.630, 1.438]}
-          - {after_s: 0.683, completion: 0.462, target: [-0.831, 0.511]}
-          - {after_s: 0.133, completion: 0.000, target: [-2.355, 1.326]}
-          - {after_s: 0.333, completion: 0.082, target: [-1.066, 1.658]}
-      - start: [-1.066, 1.658]
-        target: [-4.007, 1.630]
-        timeout_s: 38.9
-        changes:
-          - {after_s: 0.066, completion: 0.000, target: [-2.969, 1.905]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.250, 0.860]}
-          - {after_s: 0.066, completion: 0.003, target: [-0.812, 1.778]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.922, 1.686]}
-          - {after_s: 0.066, completion: 0.000, target: [-3.684, 1.605]}
-          - {after_s: 0.033, completion: 0.003, target: [-1.457, 2.268]}
-          - {after_s: 0.050, completion: 0.000, target: [0.568, -0.252]}
-          - {after_s: 0.200, completion: 0.000, target: [-0.934, 2.107]}
-          - {after_s: 0.066, completion: 0.000, target: [-2.709, 1.412]}
-          - {after_s: 0.016, completion: 0.000, target: [-2.032, 2.734]}
-          - {after_s: 0.050, completion: 0.000, target: [-0.695, 0.809]}
-          - {after_s: 0.050, completion: 0.014, target: [-2.198, 1.768]}
-          - {after_s: 0.050, completion: 0.000, target: [-1.028, 1.481]}
-          - {after_s: 0.016, completion: 0.033, target: [-1.800, 1.943]}
-          - {after_s: 0.150, completion: 0.000, target: [-1.460, 1.523]}
-          - {after_s: 0.083, completion: 0.050, target: [1.702, 1.565]}
-          - {after_s: 0.766, completion: 0.107, target: [1.968, 0.057]}
-          - {after_s: 0.216, completion: 0.109, target: [0.370, 1.128]}
-          - {after_s: 0.083, completion: 0.187, target: [-0.604, -0.327]}
-          - {after_s: 0.050, completion: 0.005, target: [-0.019, 1.190]}
-          - {after_s: 0.016, completion: 0.081, target: [0.010, 1.308]}
-          - {after_s: 0.083, completion: 0.615, target: [-1.267, 0.692]}
-          - {after_s: 0.050, completion: 0.000, target: [0.524, 1.520]}
-          - {after_s: 0.050, completion: 0.100, target: [-0.567, 0.749]}
-          - {after_s: 0.016, completion: 0.000, target: [-2.488, 1.864]}
-          - {after_s: 0.100, completion: 0.000, target: [0.369, 1.437]}
-          - {after_s: 0.233, completion: 0.000, target: [0.027, 2.077]}
-          - {after_s: 0.100, completion: 0.000, target: [-0.055, 1.935]}
-          - {after_s: 0.216, completion: 0.005, target: [0.859, 1.506]}
-          - {after_s: 0.033, completion: 0.034, target: [4.170, 1.937]}
-          - {after_s: 0.016, completion: 0.000, target: [0.648, 0.546]}
-          - {after_s: 0.283, completion: 0.000, target: [0.990, 1.003]}
-          - {after_s: 0.016, completion: 0.000, target: [1.464, 1.542]}
-          - {after_s: 0.050, completion: 0.000, target: [-2.466, 0.120]}
-      - start: [-2.466, 0.120]
-        target: [-2.414, 0.129]
-        timeout_s: 13.5
-        changes:
-          - {after_s: 0.016, completion: 0.000, target: [-1.789, -0.127]}
-          - {after_s: 0.200, completion: 0.040, target: [-0.924, 0.286]}
-          - {after_s: 0.016, completion: 0.004, target: [-1.988, 0.150]}
-          - {after_s: 0.033, completion: 0.036, target: [-0.978, -0.074]}
-          - {after_s: 0.016, completion: 0.007, target: [-1.843, -0.338]}
-          - {after_s: 0.033, completion: 0.029, target: [-2.193, 0.045]}
-      - start: [-2.193, 0.045]
-        target: [-2.276, 0.128]
-        timeout_s: 26.8
-        changes:
-          - {after_s: 0.083, completion: 0.000, target: [-0.957, -1.567]}
-          - {after_s: 0.133, completion: 0.000, target: [0.036, -2.135]}
-          - {after_s: 0.033, completion: 0.000, target: [-2.162, 0.048]}
-          - {after_s: 0.200, completion: 0.743, target: [-2.499, -0.512]}
-          - {after_s: 0.016, completion: 0.000, target: [-2.537, -0.469]}
-          - {after_s: 0.033, completion: 0.000, target: [-2.502, 0.386]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.930, -0.582]}
-          - {after_s: 0.050, completion: 0.001, target: [-0.163, -0.458]}
-          - {after_s: 0.033, completion: 0.000, target: [-2.828, 0.151]}
-          - {after_s: 0.100, completion: 0.000, target: [-1.824, -1.600]}
-          - {after_s: 0.316, completion: 0.054, target: [-1.176, 0.058]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.714, 0.361]}
-          - {after_s: 0.333, completion: 0.020, target: [-2.629, -0.252]}
-          - {after_s: 0.050, completion: 0.000, target: [0.414, -1.231]}
-          - {after_s: 0.083, completion: 0.029, target: [-2.390, -0.020]}
-          - {after_s: 0.366, completion: 0.000, target: [2.642, -0.952]}
-          - {after_s: 0.183, completion: 0.006, target: [-0.701, -1.228]}
-          - {after_s: 0.050, completion: 0.010, target: [-1.496, -0.397]}
-      - start: [-1.496, -0.397]
-        target: [-1.513, -0.648]
-        timeout_s: 35.0
-        changes:
-          - {after_s: 0.033, completion: 0.000, target: [-2.646, -2.124]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.395, -0.781]}
-          - {after_s: 0.066, completion: 0.006, target: [-1.347, -0.676]}
-          - {after_s: 0.183, completion: 0.204, target: [-2.292, -0.864]}
-          - {after_s: 0.100, completion: 0.000, target: [-0.403, -0.740]}
-          - {after_s: 0.316, completion: 0.137, target: [-2.006, 2.199]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.656, -0.570]}
-          - {after_s: 0.050, completion: 0.000, target: [0.552, 1.989]}
-          - {after_s: 0.016, completion: 0.001, target: [-0.915, -2.409]}
-          - {after_s: 0.350, completion: 0.157, target: [-1.288, -0.876]}
-          - {after_s: 0.033, completion: 0.000, target: [4.241, 2.391]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.017, -0.445]}
-          - {after_s: 0.116, completion: 0.000, target: [-3.684, -2.662]}
-          - {after_s: 0.033, completion: 0.000, target: [-2.542, -0.721]}
-          - {after_s: 0.016, completion: 0.000, target: [-3.117, -1.409]}
-          - {after_s: 0.083, completion: 0.000, target: [0.008, -1.897]}
-          - {after_s: 0.050, completion: 0.034, target: [-0.583, -1.195]}
-          - {after_s: 0.100, completion: 0.000, target: [-0.702, -1.575]}
-      - start: [-0.702, -1.575]
-        target: [-0.416, -1.571]
-        timeout_s: 25.6
-        changes:
-          - {after_s: 0.050, completion: 0.000, target: [-2.302, -2.551]}
-          - {after_s: 0.350, completion: 0.040, target: [-0.711, -1.411]}
-          - {after_s: 0.050, completion: 0.000, target: [0.420, -1.304]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.126, -1.047]}
-          - {after_s: 0.033, completion: 0.000, target: [0.546, -1.313]}
-          - {after_s: 0.216, completion: 0.000, target: [-2.288, -2.515]}
-          - {after_s: 0.100, completion: 0.002, target: [-2.086, 1.962]}
-          - {after_s: 0.083, completion: 0.000, target: [-0.845, -1.289]}
-          - {after_s: 0.066, completion: 0.000, target: [-0.806, -1.843]}
-          - {after_s: 0.066, completion: 0.000, target: [-1.180, -1.961]}
-          - {after_s: 0.083, completion: 0.000, target: [-0.255, -1.129]}
-          - {after_s: 0.016, completion: 0.001, target: [-1.181, -2.236]}
-          - {after_s: 0.033, completion: 0.001, target: [-0.997, -1.821]}
-          - {after_s: 0.050, completion: 0.076, target: [-0.746, -1.648]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.696, -1.842]}
-          - {after_s: 0.050, completion: 0.000, target: [-2.161, -1.732]}
-          - {after_s: 0.100, completion: 0.006, target: [-0.932, -2.083]}
-          - {after_s: 0.033, completion: 0.024, target: [-1.460, -2.680]}
-          - {after_s: 0.050, completion: 0.015, target: [-3.088, -1.402]}
-          - {after_s: 0.166, completion: 0.021, target: [-1.218, -1.930]}
-      - start: [-1.218, -1.930]
-        target: [-1.510, -1.787]
-        timeout_s: 31.2
-        changes:
-          - {after_s: 0.100, completion: 0.003, target: [-1.042, -0.771]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.284, -1.600]}
-          - {after_s: 0.166, completion: 0.000, target: [-0.726, -0.795]}
-          - {after_s: 0.066, completion: 0.015, target: [-1.510, -2.579]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.005, -1.549]}
-          - {after_s: 0.066, completion: 0.086, target: [-2.577, 1.673]}
-          - {after_s: 0.033, completion: 0.002, target: [-0.820, -2.343]}
-          - {after_s: 0.016, completion: 0.000, target: [-2.776, 1.002]}
-          - {after_s: 0.216, completion: 0.031, target: [1.251, -1.229]}
-          - {after_s: 0.100, completion: 0.005, target: [-1.413, 0.046]}
-          - {after_s: 0.016, completion: 0.010, target: [-0.197, -1.710]}
-          - {after_s: 1.766, completion: 0.998, target: [-2.926, 0.853]}
-          - {after_s: 0.283, completion: 0.013, target: [1.124, -0.927]}
-          - {after_s: 0.233, completion: 0.000, target: [3.061, 2.414]}
-          - {after_s: 0.100, completion: 0.010, target: [-1.763, -2.110]}
-          - {after_s: 0.066, completion: 0.000, target: [-0.264, -1.287]}
-      - start: [-0.264, -1.287]
-        target: [-0.444, -1.340]
-        timeout_s: 56.2
-        changes:
-          - {after_s: 0.016, completion: 0.000, target: [-0.147, -0.662]}
-          - {after_s: 0.016, completion: 0.000, target: [1.359, -0.288]}
-          - {after_s: 0.133, completion: 0.002, target: [0.614, -1.468]}
-          - {after_s: 0.033, completion: 0.005, target: [1.546, -0.396]}
-          - {after_s: 0.150, completion: 0.034, target: [-0.378, -1.105]}
-          - {after_s: 0.150, completion: 0.000, target: [-0.912, -0.200]}
-          - {after_s: 0.366, completion: 0.103, target: [-0.219, -0.636]}
-          - {after_s: 0.350, completion: 0.899, target: [0.476, -1.884]}
-          - {after_s: 0.050, completion: 0.000, target: [0.101, -0.672]}
-          - {after_s: 0.516, completion: 0.716, target: [2.751, -1.642]}
-          - {after_s: 0.050, completion: 0.012, target: [-0.974, -0.923]}
-          - {after_s: 0.633, completion: 0.076, target: [1.608, -0.220]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.367, 2.444]}
-          - {after_s: 0.083, completion: 0.004, target: [1.625, -0.909]}
-          - {after_s: 0.083, completion: 0.000, target: [-0.698, -2.524]}
-          - {after_s: 0.066, completion: 0.011, target: [-0.191, -0.777]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.393, -0.657]}
-          - {after_s: 0.066, completion: 0.035, target: [0.460, -1.605]}
-          - {after_s: 0.083, completion: 0.000, target: [-1.146, -1.432]}
-          - {after_s: 0.266, completion: 0.214, target: [-0.474, -0.931]}
-          - {after_s: 0.033, completion: 0.000, target: [4.228, 2.256]}
-          - {after_s: 0.033, completion: 0.000, target: [0.095, 0.497]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.096, -1.480]}
-          - {after_s: 0.050, completion: 0.095, target: [-0.835, -1.505]}
-          - {after_s: 0.083, completion: 0.142, target: [-0.826, 1.299]}
-          - {after_s: 0.150, completion: 0.000, target: [-0.883, -0.498]}
-          - {after_s: 0.133, completion: 0.000, target: [-1.314, -1.074]}
-          - {after_s: 0.033, completion: 0.022, target: [2.456, -2.012]}
-          - {after_s: 0.016, completion: 0.000, target: [3.397, 1.291]}
-          - {after_s: 0.100, completion: 0.000, target: [-1.316, 0.824]}
-          - {after_s: 0.083, completion: 0.004, target: [-3.051, -1.414]}
-          - {after_s: 0.333, completion: 0.081, target: [-1.942, -1.528]}
-          - {after_s: 0.066, completion: 0.079, target: [-1.281, -1.419]}
-          - {after_s: 0.100, completion: 0.000, target: [-1.420, -0.186]}
-          - {after_s: 0.166, completion: 0.000, target: [-1.933, -0.356]}
-          - {after_s: 0.016, completion: 0.007, target: [-1.189, 0.830]}
-          - {after_s: 0.233, completion: 0.028, target: [-0.763, -1.018]}
-          - {after_s: 0.050, completion: 0.000, target: [-2.733, -2.696]}
-          - {after_s: 0.150, completion: 0.000, target: [-1.887, -0.853]}
-          - {after_s: 0.233, completion: 0.794, target: [-0.812, -0.469]}
-          - {after_s: 0.016, completion: 0.002, target: [-1.743, -0.961]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.829, -0.318]}
-          - {after_s: 0.183, completion: 0.063, target: [-1.632, 0.737]}
-          - {after_s: 0.133, completion: 0.050, target: [-3.005, -0.968]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.535, -1.190]}
-          - {after_s: 0.033, completion: 0.000, target: [-4.232, 1.369]}
-          - {after_s: 0.066, completion: 0.009, target: [-2.213, -0.668]}
-          - {after_s: 0.066, completion: 0.000, target: [-0.263, 0.684]}
-          - {after_s: 0.200, completion: 0.061, target: [-1.462, -0.074]}
-          - {after_s: 0.116, completion: 0.260, target: [-1.521, 0.323]}
-          - {after_s: 0.100, completion: 0.179, target: [2.495, 1.054]}
-          - {after_s: 0.050, completion: 0.012, target: [-2.682, -1.189]}
-          - {after_s: 0.083, completion: 0.000, target: [1.105, 2.569]}
-          - {after_s: 0.050, completion: 0.017, target: [-1.673, -0.099]}
-          - {after_s: 0.216, completion: 0.000, target: [-1.007, 0.219]}
-          - {after_s: 0.450, completion: 0.673, target: [-1.213, -0.950]}
-          - {after_s: 0.333, completion: 0.175, target: [-0.792, -0.039]}
-          - {after_s: 0.066, completion: 0.211, target: [-3.692, -1.748]}
-          - {after_s: 0.033, completion: 0.006, target: [-0.780, -0.360]}
-          - {after_s: 0.283, completion: 0.763, target: [-0.620, 0.399]}
-          - {after_s: 0.033, completion: 0.000, target: [3.227, -2.318]}
-          - {after_s: 0.033, completion: 0.005, target: [-0.961, -0.188]}
-          - {after_s: 0.233, completion: 0.000, target: [-1.230, -0.739]}
-          - {after_s: 0.116, completion: 0.000, target: [-0.391, -1.167]}
-          - {after_s: 0.283, completion: 0.079, target: [-1.677, -0.820]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.385, -0.222]}
-          - {after_s: 0.033, completion: 0.000, target: [-3.850, -1.832]}
-          - {after_s: 0.333, completion: 0.028, target: [-0.538, -2.305]}
-          - {after_s: 0.033, completion: 0.015, target: [0.370, -0.964]}
-          - {after_s: 0.133, completion: 0.000, target: [-1.287, -1.042]}
-          - {after_s: 0.016, completion: 0.022, target: [1.519, -0.527]}
-          - {after_s: 0.066, completion: 0.000, target: [-1.635, 0.030]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.341, -1.141]}
-          - {after_s: 0.033, completion: 0.000, target: [-2.634, -2.324]}
-          - {after_s: 0.016, completion: 0.004, target: [-1.109, -0.354]}
-          - {after_s: 0.100, completion: 0.000, target: [-0.386, 0.071]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.019, -0.148]}
-          - {after_s: 0.016, completion: 0.000, target: [1.968, -0.592]}
-          - {after_s: 0.133, completion: 0.000, target: [-0.250, 2.597]}
-          - {after_s: 0.116, completion: 0.000, target: [-0.864, -0.387]}
-          - {after_s: 0.016, completion: 0.002, target: [-1.123, -1.482]}
-          - {after_s: 0.016, completion: 0.000, target: [1.214, 1.380]}
-          - {after_s: 0.016, completion: 0.002, target: [-0.052, -1.541]}
-          - {after_s: 0.216, completion: 0.060, target: [-0.715, -1.373]}
-          - {after_s: 0.266, completion: 0.254, target: [-0.078, -1.946]}
-          - {after_s: 0.550, completion: 0.665, target: [-0.744, -2.620]}
-          - {after_s: 0.433, completion: 0.238, target: [0.004, -2.200]}
-          - {after_s: 0.066, completion: 0.000, target: [3.156, 0.182]}
-          - {after_s: 0.016, completion: 0.000, target: [0.122, -1.952]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.710, -2.677]}
-          - {after_s: 0.116, completion: 0.132, target: [2.283, 1.750]}
-          - {after_s: 0.216, completion: 0.000, target: [-0.173, -2.542]}
-          - {after_s: 0.233, completion: 0.000, target: [-0.444, -1.745]}
-          - {after_s: 0.150, completion: 0.013, target: [0.460, -2.394]}
-          - {after_s: 0.066, completion: 0.027, target: [-0.054, -2.537]}
-          - {after_s: 0.183, completion: 0.336, target: [-0.998, -1.964]}
-          - {after_s: 0.033, completion: 0.000, target: [-2.016, -0.884]}
-          - {after_s: 0.600, completion: 0.072, target: [-1.818, -1.709]}
-          - {after_s: 0.683, completion: 0.694, target: [-3.228, -2.029]}
-          - {after_s: 0.050, completion: 0.047, target: [-2.190, -1.414]}
-          - {after_s: 0.083, completion: 0.161, target: [-0.860, -0.600]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.779, -0.433]}
-          - {after_s: 0.400, completion: 0.123, target: [-2.626, -1.509]}
-          - {after_s: 0.066, completion: 0.128, target: [-2.193, -1.918]}
-          - {after_s: 0.033, completion: 0.000, target: [-2.854, -0.277]}
-          - {after_s: 0.150, completion: 0.148, target: [-3.099, -1.470]}
-          - {after_s: 0.033, completion: 0.022, target: [-2.032, -1.891]}
-          - {after_s: 0.033, completion: 0.000, target: [-2.314, -1.043]}
-          - {after_s: 0.100, completion: 0.000, target: [-2.541, -2.094]}
-          - {after_s: 0.050, completion: 0.000, target: [-1.581, -2.451]}
-          - {after_s: 0.033, completion: 0.000, target: [-2.151, -0.278]}
-          - {after_s: 0.216, completion: 0.081, target: [-2.518, -0.730]}
-          - {after_s: 0.033, completion: 0.013, target: [-3.941, -2.283]}
-          - {after_s: 0.083, completion: 0.000, target: [-3.216, -0.252]}
-          - {after_s: 0.100, completion: 0.064, target: [-3.198, 1.219]}
-          - {after_s: 0.133, completion: 0.055, target: [-2.748, -0.315]}
-          - {after_s: 0.033, completion: 0.155, target: [-2.658, -1.234]}
-          - {after_s: 0.016, completion: 0.000, target: [-2.903, -0.310]}
-          - {after_s: 0.050, completion: 0.255, target: [-2.991, -0.154]}
-          - {after_s: 0.016, completion: 0.052, target: [-3.008, 0.951]}
-          - {after_s: 0.083, completion: 0.061, target: [2.265, 0.527]}
-          - {after_s: 0.033, completion: 0.000, target: [-2.710, -0.337]}
-          - {after_s: 0.033, completion: 0.000, target: [-2.599, -2.112]}
-          - {after_s: 0.016, completion: 0.000, target: [-2.467, -0.383]}
-          - {after_s: 0.416, completion: 0.000, target: [-2.643, -0.785]}
-          - {after_s: 0.416, completion: 0.241, target: [-0.022, -2.565]}
-          - {after_s: 0.016, completion: 0.005, target: [-3.304, 0.900]}
-          - {after_s: 0.100, completion: 0.000, target: [-1.939, -1.387]}
-          - {after_s: 0.016, completion: 0.015, target: [-3.125, -0.366]}
-          - {after_s: 0.066, completion: 0.000, target: [2.032, -1.582]}
-          - {after_s: 0.033, completion: 0.003, target: [-3.281, -0.572]}
-          - {after_s: 0.116, completion: 0.010, target: [-1.865, -0.172]}
-          - {after_s: 0.050, completion: 0.000, target: [-2.467, -0.543]}
-          - {after_s: 0.216, completion: 0.000, target: [-3.116, -1.511]}
-          - {after_s: 0.183, completion: 0.024, target: [2.528, 2.571]}
-          - {after_s: 0.066, completion: 0.000, target: [1.536, 0.427]}
-          - {after_s: 0.516, completion: 0.055, target: [-2.023, -0.602]}
-          - {after_s: 0.266, completion: 0.514, target: [-3.090, -2.514]}
-          - {after_s: 0.033, completion: 0.000, target: [-2.199, -1.544]}
-          - {after_s: 0.100, completion: 0.000, target: [-2.828, -0.931]}
-          - {after_s: 0.050, completion: 0.000, target: [-1.058, -0.270]}
-          - {after_s: 0.016, completion: 0.012, target: [-1.560, -0.524]}
-          - {after_s: 0.183, completion: 0.378, target: [3.071, -0.054]}
-          - {after_s: 0.283, completion: 0.060, target: [-1.254, -0.075]}
-          - {after_s: 0.016, completion: 0.033, target: [-1.405, 0.711]}
-          - {after_s: 0.066, completion: 0.019, target: [-0.988, -0.850]}
-          - {after_s: 0.016, completion: 0.021, target: [1.287, 1.859]}
-          - {after_s: 0.900, completion: 0.607, target: [0.402, 0.471]}
-          - {after_s: 0.083, completion: 0.000, target: [-4.248, -1.485]}
-          - {after_s: 0.016, completion: 0.000, target: [0.216, 1.487]}
-          - {after_s: 0.216, completion: 0.000, target: [1.075, 1.169]}
-          - {after_s: 0.050, completion: 0.000, target: [1.257, 2.561]}
-          - {after_s: 0.033, completion: 0.052, target: [0.424, -2.060]}
-          - {after_s: 0.016, completion: 0.000, target: [1.008, 2.187]}
-          - {after_s: 0.050, completion: 0.109, target: [1.392, 1.225]}
-          - {after_s: 0.066, completion: 0.000, target: [0.948, 1.775]}
-          - {after_s: 0.033, completion: 0.000, target: [3.175, 0.311]}
-          - {after_s: 0.033, completion: 0.000, target: [1.339, 1.778]}
-          - {after_s: 0.066, completion: 0.046, target: [1.377, 2.506]}
-          - {after_s: 0.383, completion: 0.707, target: [-1.519, -1.687]}
-          - {after_s: 0.083, completion: 0.000, target: [0.483, 1.351]}
-          - {after_s: 0.016, completion: 0.000, target: [1.215, 2.650]}
-          - {after_s: 0.083, completion: 0.208, target: [1.734, 2.402]}
-          - {after_s: 0.033, completion: 0.000, target: [1.361, 1.884]}
-          - {after_s: 0.066, completion: 0.000, target: [0.869, 0.926]}
-          - {after_s: 0.016, completion: 0.000, target: [0.138, -2.474]}
-          - {after_s: 0.150, completion: 0.000, target: [2.641, 2.249]}
-          - {after_s: 0.016, completion: 0.000, target: [1.537, 1.105]}
-          - {after_s: 0.483, completion: 0.148, target: [1.674, 2.158]}
-          - {after_s: 0.083, completion: 0.092, target: [1.229, 1.897]}
-          - {after_s: 0.166, completion: 0.544, target: [1.834, 1.792]}
-          - {after_s: 0.016, completion: 0.015, target: [1.597, 2.199]}
-          - {after_s: 0.016, completion: 0.000, target: [1.258, 1.794]}
-      - start: [1.258, 1.794]
-        target: [1.802, 1.934]
-        timeout_s: 37.1
-        changes:
-          - {after_s: 0.016, completion: 0.000, target: [2.115, 1.569]}
-          - {after_s: 0.016, completion: 0.000, target: [2.151, 2.398]}
-          - {after_s: 0.050, completion: 0.000, target: [2.664, -2.417]}
-          - {after_s: 0.083, completion: 0.000, target: [1.525, 1.952]}
-          - {after_s: 0.066, completion: 0.043, target: [1.042, 1.751]}
-          - {after_s: 0.016, completion: 0.000, target: [0.181, 0.085]}
-          - {after_s: 0.083, completion: 0.000, target: [1.621, 1.010]}
-          - {after_s: 0.200, completion: 0.085, target: [1.868, 1.104]}
-          - {after_s: 0.083, completion: 0.077, target: [-0.078, 0.885]}
-          - {after_s: 1.083, completion: 0.643, target: [-4.208, -2.271]}
-          - {after_s: 0.100, completion: 0.027, target: [0.264, 0.530]}
-          - {after_s: 0.033, completion: 0.023, target: [0.942, 2.198]}
-          - {after_s: 0.050, completion: 0.000, target: [0.066, 0.555]}
-          - {after_s: 0.083, completion: 0.105, target: [-4.200, -2.746]}
-          - {after_s: 0.050, completion: 0.012, target: [-0.170, 2.248]}
-          - {after_s: 0.150, completion: 0.000, target: [0.583, -0.054]}
-          - {after_s: 0.166, completion: 0.000, target: [-0.313, 0.553]}
-          - {after_s: 0.133, completion: 0.000, target: [-0.637, 0.344]}
-          - {after_s: 0.033, completion: 0.023, target: [-0.533, 0.783]}
-          - {after_s: 0.066, completion: 0.000, target: [-0.454, 1.486]}
-          - {after_s: 0.083, completion: 0.000, target: [0.819, 1.992]}
-          - {after_s: 0.133, completion: 0.000, target: [4.049, -2.715]}
-          - {after_s: 0.016, completion: 0.000, target: [-2.068, 2.325]}
-          - {after_s: 0.033, completion: 0.001, target: [-0.668, 0.137]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.138, -0.256]}
-          - {after_s: 0.216, completion: 0.000, target: [-0.536, 0.180]}
-          - {after_s: 0.050, completion: 0.019, target: [-1.455, 1.576]}
-          - {after_s: 0.200, completion: 0.000, target: [1.032, 0.979]}
-          - {after_s: 0.400, completion: 0.008, target: [2.157, 1.427]}
-          - {after_s: 0.016, completion: 0.004, target: [0.046, -1.721]}
-          - {after_s: 0.100, completion: 0.002, target: [-3.291, -0.400]}
-          - {after_s: 0.083, completion: 0.000, target: [-0.265, 0.386]}
-          - {after_s: 0.016, completion: 0.027, target: [-0.326, 1.053]}
-          - {after_s: 0.066, completion: 0.033, target: [-0.847, 1.006]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.513, 0.202]}
-          - {after_s: 0.050, completion: 0.001, target: [-1.045, 0.939]}
-          - {after_s: 0.033, completion: 0.000, target: [0.651, 0.714]}
-          - {after_s: 0.050, completion: 0.023, target: [0.636, 0.638]}
-          - {after_s: 0.083, completion: 0.036, target: [-2.685, -2.680]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.502, 1.072]}
-          - {after_s: 0.500, completion: 0.000, target: [0.111, 0.146]}
-          - {after_s: 0.016, completion: 0.000, target: [4.236, -2.615]}
-          - {after_s: 0.016, completion: 0.000, target: [-3.481, 1.637]}
-          - {after_s: 0.033, completion: 0.007, target: [-0.359, 0.531]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.100, -1.499]}
-          - {after_s: 0.100, completion: 0.000, target: [-0.570, -0.223]}
-          - {after_s: 0.033, completion: 0.000, target: [1.046, 0.044]}
-          - {after_s: 0.033, completion: 0.000, target: [2.601, 1.036]}
-          - {after_s: 0.100, completion: 0.000, target: [-0.021, 1.478]}
-          - {after_s: 0.016, completion: 0.000, target: [-3.078, 1.044]}
-          - {after_s: 0.033, completion: 0.004, target: [-1.722, 1.165]}
-          - {after_s: 0.066, completion: 0.009, target: [4.239, -2.678]}
-          - {after_s: 0.150, completion: 0.000, target: [-0.632, 1.492]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.708, 0.923]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.519, 0.965]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.962, -1.242]}
-          - {after_s: 0.016, completion: 0.001, target: [-0.599, 0.686]}
-      - start: [-0.599, 0.686]
-        target: [4.143, -2.719]
-        timeout_s: 33.1
-        changes:
-          - {after_s: 0.016, completion: 0.000, target: [3.125, 1.614]}
-          - {after_s: 0.050, completion: 0.000, target: [-1.707, 2.637]}
-          - {after_s: 0.383, completion: 0.050, target: [-0.727, 1.053]}
-      - start: [-0.727, 1.053]
-        target: [-0.624, 1.057]
-        timeout_s: 27.9
-        changes:
-          - {after_s: 0.050, completion: 0.000, target: [-0.555, 0.626]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.203, 0.129]}
-          - {after_s: 0.350, completion: 0.154, target: [0.546, 1.496]}
-          - {after_s: 0.050, completion: 0.003, target: [3.810, -2.710]}
-          - {after_s: 0.066, completion: 0.013, target: [-2.680, 2.729]}
-          - {after_s: 0.183, completion: 0.000, target: [-0.957, -1.102]}
-          - {after_s: 0.016, completion: 0.005, target: [-0.333, -0.016]}
-          - {after_s: 0.033, completion: 0.040, target: [-0.336, 0.030]}
-          - {after_s: 0.083, completion: 0.103, target: [-0.756, 0.398]}
-          - {after_s: 0.066, completion: 0.000, target: [-0.653, 0.710]}
-          - {after_s: 0.166, completion: 0.000, target: [-0.029, -0.215]}
-          - {after_s: 0.250, completion: 0.234, target: [-1.092, -0.527]}
-          - {after_s: 0.100, completion: 0.030, target: [0.305, -0.533]}
-          - {after_s: 0.116, completion: 0.125, target: [2.166, 1.626]}
-          - {after_s: 0.050, completion: 0.000, target: [-0.272, -0.437]}
-          - {after_s: 0.016, completion: 0.048, target: [0.693, 0.772]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.773, -0.291]}
-          - {after_s: 0.116, completion: 0.000, target: [-0.706, 0.457]}
-          - {after_s: 0.016, completion: 0.000, target: [0.745, 1.687]}
-          - {after_s: 0.116, completion: 0.000, target: [-0.065, -0.412]}
-          - {after_s: 0.116, completion: 0.812, target: [-0.049, -0.438]}
-      - start: [-0.049, -0.438]
-        target: [0.011, -0.489]
-        timeout_s: 43.2
-        changes:
-          - {after_s: 0.050, completion: 0.000, target: [-1.059, -1.880]}
-          - {after_s: 0.066, completion: 0.000, target: [-1.602, -0.810]}
-          - {after_s: 0.066, completion: 0.000, target: [0.485, -0.540]}
-          - {after_s: 0.066, completion: 0.000, target: [-0.927, 2.104]}
-          - {after_s: 0.083, completion: 0.000, target: [0.236, -1.372]}
-          - {after_s: 0.033, completion: 0.007, target: [0.080, -0.206]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.886, 0.659]}
-          - {after_s: 0.466, completion: 0.145, target: [-0.073, -0.290]}
-          - {after_s: 0.183, completion: 0.000, target: [-1.430, 0.465]}
-          - {after_s: 0.033, completion: 0.022, target: [-3.714, -1.537]}
-          - {after_s: 0.033, completion: 0.001, target: [-1.045, 0.528]}
-          - {after_s: 0.016, completion: 0.014, target: [0.480, -1.725]}
-          - {after_s: 0.216, completion: 0.000, target: [1.173, 2.046]}
-          - {after_s: 0.050, completion: 0.000, target: [4.205, -2.675]}
-          - {after_s: 0.050, completion: 0.000, target: [-0.378, 1.244]}
-          - {after_s: 0.183, completion: 0.046, target: [-0.675, -0.078]}
-          - {after_s: 0.050, completion: 0.000, target: [-0.969, -0.503]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.750, 0.217]}
-          - {after_s: 0.050, completion: 0.017, target: [-1.424, -0.033]}
-          - {after_s: 0.133, completion: 0.001, target: [-1.677, 0.775]}
-          - {after_s: 0.016, completion: 0.006, target: [3.553, 2.572]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.057, -1.308]}
-          - {after_s: 0.083, completion: 0.000, target: [-1.085, 0.547]}
-          - {after_s: 0.100, completion: 0.080, target: [3.796, -2.212]}
-          - {after_s: 0.216, completion: 0.000, target: [-2.050, 1.632]}
-          - {after_s: 0.166, completion: 0.011, target: [3.913, -2.743]}
-          - {after_s: 0.333, completion: 0.000, target: [4.094, 1.197]}
-          - {after_s: 0.183, completion: 0.016, target: [-0.336, 1.987]}
-          - {after_s: 0.166, completion: 0.012, target: [-0.716, 0.139]}
-          - {after_s: 0.100, completion: 0.000, target: [-2.676, 2.342]}
-          - {after_s: 0.050, completion: 0.000, target: [-0.892, 0.438]}
-          - {after_s: 0.066, completion: 0.000, target: [-0.252, 0.365]}
-          - {after_s: 0.033, completion: 0.068, target: [-0.349, 0.399]}
-          - {after_s: 0.083, completion: 0.000, target: [-0.450, 0.582]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.450, 0.276]}
-          - {after_s: 0.066, completion: 0.000, target: [0.131, -0.134]}
-          - {after_s: 0.033, completion: 0.003, target: [4.032, 2.625]}
-          - {after_s: 0.133, completion: 0.000, target: [0.856, -0.180]}
-          - {after_s: 0.016, completion: 0.003, target: [-2.583, 0.340]}
-          - {after_s: 0.066, completion: 0.000, target: [-0.214, 0.305]}
-          - {after_s: 0.083, completion: 0.090, target: [0.351, 0.172]}
-          - {after_s: 0.050, completion: 0.021, target: [0.609, 1.189]}
-          - {after_s: 0.050, completion: 0.000, target: [0.182, 0.487]}
-          - {after_s: 0.083, completion: 0.067, target: [0.203, 0.436]}
-          - {after_s: 0.200, completion: 0.367, target: [0.444, -0.159]}
-          - {after_s: 0.183, completion: 0.125, target: [-0.581, 1.265]}
-          - {after_s: 0.233, completion: 0.000, target: [-3.074, 1.612]}
-          - {after_s: 0.100, completion: 0.000, target: [-3.330, -1.297]}
-          - {after_s: 0.033, completion: 0.000, target: [1.208, 1.498]}
-          - {after_s: 0.050, completion: 0.010, target: [-2.025, -1.014]}
-          - {after_s: 0.033, completion: 0.000, target: [1.317, 0.171]}
-          - {after_s: 0.066, completion: 0.004, target: [0.269, 1.186]}
-          - {after_s: 0.083, completion: 0.015, target: [0.108, 0.504]}
-          - {after_s: 0.016, completion: 0.000, target: [1.351, 0.010]}
-          - {after_s: 0.383, completion: 0.116, target: [0.681, -2.643]}
-          - {after_s: 0.050, completion: 0.004, target: [0.846, 1.237]}
-          - {after_s: 0.083, completion: 0.000, target: [-0.211, 2.317]}
-          - {after_s: 0.100, completion: 0.000, target: [1.684, 0.864]}
-          - {after_s: 0.016, completion: 0.011, target: [-1.237, 1.990]}
-          - {after_s: 0.100, completion: 0.000, target: [0.891, 0.793]}
-          - {after_s: 0.066, completion: 0.008, target: [0.094, -1.689]}
-          - {after_s: 0.250, completion: 0.000, target: [0.665, 0.287]}
-          - {after_s: 0.116, completion: 0.017, target: [0.399, -0.131]}
-          - {after_s: 0.033, completion: 0.014, target: [-1.793, 1.969]}
-          - {after_s: 0.066, completion: 0.002, target: [0.740, 1.230]}
-          - {after_s: 0.050, completion: 0.000, target: [1.676, 0.858]}
-          - {after_s: 0.016, completion: 0.000, target: [2.041, -0.111]}
-          - {after_s: 0.083, completion: 0.000, target: [-1.896, -2.120]}
-          - {after_s: 0.016, completion: 0.002, target: [0.665, 0.270]}
-          - {after_s: 0.166, completion: 0.269, target: [0.909, -0.283]}
-          - {after_s: 0.050, completion: 0.008, target: [-2.447, 1.763]}
-          - {after_s: 0.050, completion: 0.009, target: [0.506, 0.275]}
-          - {after_s: 0.050, completion: 0.131, target: [-1.872, 0.603]}
-          - {after_s: 0.016, completion: 0.005, target: [0.994, 0.256]}
-          - {after_s: 0.050, completion: 0.000, target: [0.321, 1.064]}
-          - {after_s: 0.016, completion: 0.006, target: [0.939, 1.804]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.267, -1.882]}
-          - {after_s: 0.033, completion: 0.005, target: [0.812, 0.572]}
-          - {after_s: 0.016, completion: 0.000, target: [1.508, -1.427]}
-          - {after_s: 0.100, completion: 0.000, target: [0.861, 0.015]}
-          - {after_s: 0.016, completion: 0.000, target: [0.657, 0.335]}
-          - {after_s: 0.283, completion: 0.000, target: [-0.138, -0.975]}
-          - {after_s: 0.200, completion: 0.000, target: [-0.781, 0.414]}
-          - {after_s: 0.100, completion: 0.000, target: [1.086, 0.257]}
-          - {after_s: 0.116, completion: 0.000, target: [-0.607, 0.884]}
-          - {after_s: 0.100, completion: 0.000, target: [0.217, -0.791]}
-          - {after_s: 0.033, completion: 0.005, target: [0.811, 0.339]}
-          - {after_s: 0.116, completion: 0.000, target: [0.728, -0.135]}
-          - {after_s: 0.033, completion: 0.000, target: [1.359, 0.339]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.923, -1.687]}
-          - {after_s: 0.666, completion: 0.198, target: [-0.091, 1.597]}
-          - {after_s: 0.033, completion: 0.000, target: [-3.962, 1.951]}
-          - {after_s: 0.033, completion: 0.001, target: [0.649, 0.209]}
-          - {after_s: 0.133, completion: 0.000, target: [0.810, -0.652]}
-          - {after_s: 0.166, completion: 0.000, target: [1.854, 1.874]}
-          - {after_s: 0.050, completion: 0.000, target: [0.729, -2.679]}
-          - {after_s: 0.316, completion: 0.116, target: [0.038, 0.317]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.114, -0.670]}
-          - {after_s: 0.116, completion: 0.000, target: [-3.113, -2.529]}
-          - {after_s: 0.016, completion: 0.001, target: [-0.072, -2.040]}
-          - {after_s: 0.166, completion: 0.241, target: [-1.228, -2.458]}
-          - {after_s: 0.033, completion: 0.015, target: [-0.265, -1.823]}
-          - {after_s: 0.016, completion: 0.054, target: [0.196, -2.602]}
-          - {after_s: 0.066, completion: 0.086, target: [-0.039, -2.188]}
-      - start: [-0.039, -2.188]
-        target: [-0.027, -2.149]
-        timeout_s: 47.9
-        changes:
-          - {after_s: 0.016, completion: 0.000, target: [0.525, 1.256]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.163, 2.681]}
-          - {after_s: 0.550, completion: 0.081, target: [1.067, -2.391]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.141, -1.221]}
-          - {after_s: 0.050, completion: 0.046, target: [-0.293, -1.479]}
-          - {after_s: 0.033, completion: 0.202, target: [-2.474, -2.618]}
-          - {after_s: 0.050, completion: 0.000, target: [-0.491, -1.186]}
-          - {after_s: 0.066, completion: 0.200, target: [-0.876, -1.478]}
-          - {after_s: 0.233, completion: 0.119, target: [4.198, 2.527]}
-          - {after_s: 0.050, completion: 0.000, target: [-0.230, -1.450]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.994, -1.362]}
-          - {after_s: 0.183, completion: 0.119, target: [-1.354, -0.096]}
-          - {after_s: 0.016, completion: 0.011, target: [-1.373, -1.559]}
-          - {after_s: 0.483, completion: 0.524, target: [2.018, 1.811]}
-          - {after_s: 0.050, completion: 0.000, target: [-2.004, -1.559]}
-          - {after_s: 0.050, completion: 0.072, target: [-0.923, -0.780]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.028, -1.644]}
-          - {after_s: 0.116, completion: 0.007, target: [1.569, -1.138]}
-          - {after_s: 0.466, completion: 0.000, target: [-1.726, 1.257]}
-          - {after_s: 0.133, completion: 0.000, target: [-0.985, -2.228]}
-          - {after_s: 0.066, completion: 0.065, target: [4.202, 2.395]}
-          - {after_s: 0.166, completion: 0.012, target: [-0.656, -0.888]}
-          - {after_s: 0.016, completion: 0.007, target: [-0.776, -2.202]}
-          - {after_s: 0.083, completion: 0.086, target: [-2.877, -1.446]}
-          - {after_s: 0.166, completion: 0.000, target: [-0.630, -1.130]}
-          - {after_s: 0.033, completion: 0.012, target: [4.177, 2.641]}
-          - {after_s: 0.033, completion: 0.002, target: [-1.315, -2.669]}
-          - {after_s: 0.016, completion: 0.000, target: [-2.232, -1.001]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.435, -1.087]}
-          - {after_s: 0.083, completion: 0.043, target: [-0.903, -1.297]}
-          - {after_s: 0.050, completion: 0.020, target: [-1.921, -0.777]}
-          - {after_s: 0.483, completion: 0.145, target: [-3.306, 0.918]}
-          - {after_s: 0.050, completion: 0.018, target: [-0.096, -1.329]}
-          - {after_s: 0.033, completion: 0.000, target: [0.369, 0.351]}
-          - {after_s: 0.066, completion: 0.009, target: [0.440, -1.438]}
-          - {after_s: 0.050, completion: 0.000, target: [-3.254, 2.318]}
-          - {after_s: 0.166, completion: 0.055, target: [-1.022, -0.583]}
-          - {after_s: 0.066, completion: 0.178, target: [-0.245, -0.821]}
-          - {after_s: 0.216, completion: 0.000, target: [-3.094, 0.197]}
-          - {after_s: 0.066, completion: 0.024, target: [-0.998, -1.200]}
-          - {after_s: 0.116, completion: 0.000, target: [-0.622, 0.150]}
-          - {after_s: 0.283, completion: 0.134, target: [-1.132, -0.754]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.482, 0.143]}
-          - {after_s: 0.033, completion: 0.046, target: [-0.533, 0.877]}
-          - {after_s: 0.733, completion: 0.851, target: [-0.457, 0.929]}
-          - {after_s: 0.566, completion: 0.996, target: [0.738, -1.705]}
-          - {after_s: 0.066, completion: 0.000, target: [-0.330, 0.840]}
-          - {after_s: 0.050, completion: 0.014, target: [-1.101, -0.994]}
-          - {after_s: 0.066, completion: 0.005, target: [-0.562, 0.778]}
-          - {after_s: 1.383, completion: 0.999, target: [1.162, -0.118]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.740, 0.060]}
-          - {after_s: 0.050, completion: 0.000, target: [-1.275, 2.033]}
-          - {after_s: 0.333, completion: 0.027, target: [-0.643, 1.964]}
-          - {after_s: 0.283, completion: 0.216, target: [-0.581, -0.460]}
-          - {after_s: 0.166, completion: 0.000, target: [-2.609, 2.055]}
-          - {after_s: 0.016, completion: 0.005, target: [0.558, 1.529]}
-          - {after_s: 0.216, completion: 0.009, target: [-3.546, 2.545]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.401, 2.658]}
-          - {after_s: 0.433, completion: 0.270, target: [-1.250, 2.171]}
-          - {after_s: 0.150, completion: 0.252, target: [0.576, 1.745]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.061, 2.115]}
-          - {after_s: 0.016, completion: 0.019, target: [-0.629, 1.549]}
-          - {after_s: 0.116, completion: 0.000, target: [-0.394, -1.592]}
-          - {after_s: 0.033, completion: 0.000, target: [-3.295, 2.279]}
-          - {after_s: 0.600, completion: 0.339, target: [-1.718, 1.095]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.512, 2.443]}
-          - {after_s: 0.100, completion: 0.000, target: [-0.333, 1.503]}
-          - {after_s: 0.083, completion: 0.000, target: [-2.604, 2.428]}
-          - {after_s: 0.216, completion: 0.964, target: [-0.487, -0.082]}
-          - {after_s: 0.066, completion: 0.000, target: [-2.690, 1.686]}
-          - {after_s: 0.033, completion: 0.011, target: [-2.362, 0.976]}
-          - {after_s: 0.033, completion: 0.001, target: [-2.539, 2.147]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.924, 2.445]}
-          - {after_s: 0.133, completion: 0.000, target: [-3.849, 2.396]}
-          - {after_s: 0.133, completion: 0.059, target: [-3.485, 2.153]}
-          - {after_s: 0.033, completion: 0.039, target: [-0.921, -0.491]}
-          - {after_s: 0.033, completion: 0.000, target: [-3.113, -1.350]}
-          - {after_s: 0.150, completion: 0.016, target: [-3.421, 2.506]}
-          - {after_s: 0.100, completion: 0.000, target: [-0.493, -2.381]}
-          - {after_s: 0.033, completion: 0.001, target: [-3.636, 2.591]}
-          - {after_s: 0.266, completion: 0.039, target: [-3.371, 1.900]}
-          - {after_s: 0.133, completion: 0.000, target: [-1.152, 2.544]}
-          - {after_s: 0.033, completion: 0.000, target: [-3.176, 2.344]}
-          - {after_s: 0.050, completion: 0.000, target: [-3.763, 2.183]}
-          - {after_s: 0.033, completion: 0.033, target: [-0.796, 1.055]}
-          - {after_s: 0.216, completion: 0.000, target: [-3.293, 2.164]}
-          - {after_s: 0.083, completion: 0.058, target: [-1.055, 2.518]}
-          - {after_s: 0.033, completion: 0.005, target: [-4.144, 1.771]}
-          - {after_s: 0.233, completion: 0.000, target: [-2.428, -0.203]}
-          - {after_s: 0.133, completion: 0.007, target: [-2.860, 2.343]}
-          - {after_s: 0.083, completion: 0.000, target: [-2.381, 2.402]}
-          - {after_s: 0.066, completion: 0.002, target: [-3.533, 1.710]}
-          - {after_s: 0.066, completion: 0.008, target: [-1.436, 0.620]}
-          - {after_s: 0.166, completion: 0.036, target: [-1.860, 0.877]}
-          - {after_s: 0.066, completion: 0.030, target: [-2.833, -0.226]}
-          - {after_s: 0.016, completion: 0.005, target: [-1.131, -0.482]}
-          - {after_s: 0.016, completion: 0.005, target: [-3.127, 1.885]}
-          - {after_s: 0.033, completion: 0.139, target: [-2.230, 0.826]}
-          - {after_s: 0.150, completion: 0.125, target: [-2.889, 1.030]}
-          - {after_s: 0.033, completion: 0.052, target: [-3.068, 0.846]}
-          - {after_s: 0.016, completion: 0.018, target: [-2.565, 1.447]}
-          - {after_s: 0.083, completion: 0.237, target: [-2.517, 2.257]}
-          - {after_s: 0.100, completion: 0.000, target: [2.654, -0.203]}
-          - {after_s: 0.166, completion: 0.038, target: [-2.617, 1.452]}
-          - {after_s: 0.016, completion: 0.000, target: [-2.164, 1.551]}
-          - {after_s: 0.033, completion: 0.071, target: [-2.602, 1.363]}
-          - {after_s: 0.050, completion: 0.000, target: [-3.308, 1.355]}
-          - {after_s: 0.066, completion: 0.000, target: [-2.938, 0.637]}
-          - {after_s: 0.016, completion: 0.000, target: [-3.018, -0.589]}
-          - {after_s: 0.050, completion: 0.000, target: [-0.812, 2.640]}
-          - {after_s: 0.016, completion: 0.004, target: [-2.292, -0.533]}
-          - {after_s: 0.066, completion: 0.019, target: [-2.701, 1.012]}
-          - {after_s: 0.066, completion: 0.000, target: [-2.395, 2.657]}
-          - {after_s: 0.083, completion: 0.000, target: [3.427, -2.718]}
-          - {after_s: 0.066, completion: 0.009, target: [-2.627, -0.470]}
-          - {after_s: 0.016, completion: 0.002, target: [-1.805, 0.898]}
-      - start: [-1.805, 0.898]
-        target: [-1.790, 0.883]
-        timeout_s: 33.8
-        changes:
-          - {after_s: 0.016, completion: 0.000, target: [-0.952, 0.182]}
-          - {after_s: 0.083, completion: 0.001, target: [-0.985, 0.543]}
-          - {after_s: 0.050, completion: 0.008, target: [-1.461, 1.380]}
-          - {after_s: 0.150, completion: 0.007, target: [-1.752, -2.091]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.686, 2.300]}
-          - {after_s: 0.016, completion: 0.003, target: [-0.909, 0.012]}
-          - {after_s: 0.033, completion: 0.006, target: [-2.265, 1.206]}
-          - {after_s: 0.133, completion: 0.000, target: [-1.391, 0.707]}
-          - {after_s: 0.400, completion: 0.523, target: [-0.441, 1.630]}
-          - {after_s: 0.316, completion: 0.047, target: [-0.077, -0.148]}
-          - {after_s: 0.016, completion: 0.007, target: [-0.774, 1.058]}
-          - {after_s: 0.116, completion: 0.162, target: [1.470, 1.185]}
-          - {after_s: 0.033, completion: 0.013, target: [-2.474, 0.936]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.095, 1.433]}
-          - {after_s: 0.133, completion: 0.082, target: [-1.708, 0.863]}
-          - {after_s: 0.066, completion: 0.000, target: [-0.989, 1.173]}
-          - {after_s: 0.033, completion: 0.049, target: [-0.262, 0.780]}
-          - {after_s: 0.016, completion: 0.014, target: [-0.416, 1.436]}
-          - {after_s: 0.016, completion: 0.023, target: [-0.671, 1.234]}
-          - {after_s: 0.033, completion: 0.083, target: [-1.107, 1.034]}
-          - {after_s: 0.033, completion: 0.000, target: [4.154, -1.243]}
-          - {after_s: 0.200, completion: 0.008, target: [-4.130, 1.921]}
-          - {after_s: 0.033, completion: 0.000, target: [2.004, 1.092]}
-          - {after_s: 0.150, completion: 0.049, target: [-0.633, 1.019]}
-          - {after_s: 0.066, completion: 0.000, target: [-0.288, 0.254]}
-          - {after_s: 0.033, completion: 0.000, target: [1.232, 1.739]}
-          - {after_s: 0.133, completion: 0.085, target: [0.399, 1.569]}
-          - {after_s: 0.166, completion: 0.304, target: [0.869, -1.653]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.248, 2.366]}
-          - {after_s: 0.050, completion: 0.013, target: [0.203, 0.555]}
-          - {after_s: 0.116, completion: 0.000, target: [-0.966, 0.839]}
-          - {after_s: 0.033, completion: 0.000, target: [0.004, 1.097]}
-          - {after_s: 0.016, completion: 0.000, target: [0.389, 1.780]}
-          - {after_s: 0.033, completion: 0.070, target: [-0.582, -0.410]}
-          - {after_s: 0.016, completion: 0.000, target: [0.172, 1.836]}
-          - {after_s: 0.400, completion: 0.000, target: [0.167, 0.755]}
-          - {after_s: 0.066, completion: 0.000, target: [1.131, 1.670]}
-          - {after_s: 0.116, completion: 0.000, target: [2.703, 2.309]}
-          - {after_s: 0.133, completion: 0.004, target: [1.253, 2.359]}
-          - {after_s: 0.050, completion: 0.022, target: [0.633, 0.854]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.995, 0.332]}
-          - {after_s: 0.116, completion: 0.000, target: [-0.173, 1.677]}
-          - {after_s: 0.033, completion: 0.000, target: [0.332, 1.252]}
-          - {after_s: 0.566, completion: 0.405, target: [0.766, 1.572]}
-          - {after_s: 0.016, completion: 0.000, target: [0.226, 0.294]}
-          - {after_s: 0.150, completion: 0.153, target: [0.710, 1.748]}
-          - {after_s: 0.150, completion: 0.000, target: [-0.534, 0.297]}
-          - {after_s: 0.066, completion: 0.066, target: [2.460, 0.791]}
-          - {after_s: 0.083, completion: 0.000, target: [0.187, 1.446]}
-          - {after_s: 0.833, completion: 0.000, target: [0.425, 0.453]}
-          - {after_s: 0.133, completion: 0.000, target: [0.484, 1.680]}
-          - {after_s: 0.016, completion: 0.022, target: [1.444, 1.096]}
-          - {after_s: 0.066, completion: 0.012, target: [-0.549, 1.120]}
-          - {after_s: 0.266, completion: 0.000, target: [0.088, 0.812]}
-          - {after_s: 0.983, completion: 0.971, target: [0.418, 2.257]}
-          - {after_s: 0.033, completion: 0.000, target: [0.354, 0.016]}
-          - {after_s: 0.033, completion: 0.009, target: [-0.673, 0.867]}
-          - {after_s: 0.033, completion: 0.000, target: [0.445, -0.541]}
-          - {after_s: 0.100, completion: 0.009, target: [-0.406, 0.979]}
-          - {after_s: 0.200, completion: 0.000, target: [0.021, 0.711]}
-      - start: [0.021, 0.711]
-        target: [0.002, 0.737]
-        timeout_s: 36.1
-        changes:
-          - {after_s: 0.016, completion: 0.000, target: [-3.772, -1.351]}
-          - {after_s: 0.150, completion: 0.002, target: [-0.864, -1.045]}
-          - {after_s: 0.066, completion: 0.008, target: [1.537, 1.379]}
-          - {after_s: 0.133, completion: 0.000, target: [-1.336, 1.433]}
-          - {after_s: 0.016, completion: 0.001, target: [-0.996, 0.850]}
-          - {after_s: 0.050, completion: 0.009, target: [3.385, -2.426]}
-          - {after_s: 0.100, completion: 0.000, target: [-0.747, 0.368]}
-          - {after_s: 0.066, completion: 0.023, target: [-0.994, 0.154]}
-          - {after_s: 0.300, completion: 0.184, target: [1.928, 2.185]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.843, 0.069]}
-          - {after_s: 0.050, completion: 0.084, target: [0.235, -0.983]}
-          - {after_s: 0.033, completion: 0.003, target: [0.565, 0.589]}
-          - {after_s: 0.050, completion: 0.000, target: [0.063, -0.300]}
-          - {after_s: 0.233, completion: 0.000, target: [-1.286, -1.116]}
-          - {after_s: 0.166, completion: 0.114, target: [-0.969, -0.119]}
-          - {after_s: 0.016, completion: 0.045, target: [2.778, -0.872]}
-          - {after_s: 0.016, completion: 0.000, target: [-2.049, 1.051]}
-          - {after_s: 0.016, completion: 0.000, target: [1.252, -0.370]}
-          - {after_s: 0.083, completion: 0.000, target: [2.761, -1.076]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.151, -0.529]}
-          - {after_s: 0.083, completion: 0.032, target: [-1.356, -0.250]}
-          - {after_s: 0.050, completion: 0.004, target: [3.973, 2.644]}
-          - {after_s: 0.083, completion: 0.000, target: [1.039, 0.226]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.097, -1.137]}
-          - {after_s: 0.016, completion: 0.011, target: [-0.416, -0.609]}
-          - {after_s: 0.016, completion: 0.016, target: [-0.694, -1.129]}
-          - {after_s: 0.283, completion: 0.433, target: [0.476, -2.236]}
-          - {after_s: 0.033, completion: 0.021, target: [-2.098, -0.178]}
-          - {after_s: 0.033, completion: 0.000, target: [-2.020, -2.287]}
-          - {after_s: 0.066, completion: 0.030, target: [-0.775, 0.218]}
-          - {after_s: 0.283, completion: 0.000, target: [-0.868, -2.075]}
-          - {after_s: 0.150, completion: 0.111, target: [-0.773, -1.563]}
-      - start: [-0.773, -1.563]
-        target: [-0.794, -1.576]
-        timeout_s: 38.0
-        changes:
-          - {after_s: 0.016, completion: 0.000, target: [3.091, -1.327]}
-          - {after_s: 0.083, completion: 0.000, target: [-0.815, -1.434]}
-          - {after_s: 0.350, completion: 0.574, target: [4.228, 2.448]}
-          - {after_s: 0.016, completion: 0.000, target: [3.370, 2.125]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.781, -1.024]}
-          - {after_s: 0.033, completion: 0.025, target: [1.849, 0.697]}
-          - {after_s: 0.200, completion: 0.019, target: [-0.585, -1.314]}
-          - {after_s: 0.016, completion: 0.026, target: [-1.664, -0.208]}
-          - {after_s: 0.033, completion: 0.009, target: [0.390, 1.799]}
-          - {after_s: 0.016, completion: 0.004, target: [-0.133, -1.026]}
-          - {after_s: 0.016, completion: 0.017, target: [-0.238, -2.717]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.476, -2.691]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.184, -1.943]}
-          - {after_s: 0.250, completion: 0.000, target: [-0.661, 0.196]}
-          - {after_s: 0.116, completion: 0.001, target: [4.058, 2.393]}
-          - {after_s: 0.066, completion: 0.007, target: [0.212, -2.135]}
-          - {after_s: 0.700, completion: 0.394, target: [0.771, 0.555]}
-          - {after_s: 0.183, completion: 0.000, target: [0.094, -1.782]}
-          - {after_s: 0.550, completion: 0.000, target: [0.990, -2.579]}
-          - {after_s: 0.033, completion: 0.000, target: [0.749, -1.534]}
-          - {after_s: 0.016, completion: 0.000, target: [0.420, -1.864]}
-          - {after_s: 0.050, completion: 0.000, target: [0.737, -2.121]}
-          - {after_s: 0.083, completion: 0.000, target: [-0.166, -2.398]}
-          - {after_s: 0.866, completion: 0.950, target: [0.066, -1.849]}
-          - {after_s: 0.183, completion: 0.000, target: [-1.601, -0.967]}
-          - {after_s: 0.033, completion: 0.002, target: [-0.730, -1.997]}
-          - {after_s: 0.050, completion: 0.009, target: [-0.251, -1.751]}
-          - {after_s: 0.050, completion: 0.028, target: [-0.206, -2.268]}
-      - start: [-0.206, -2.268]
-        target: [0.037, -2.073]
-        timeout_s: 29.8
-        changes:
-          - {after_s: 0.016, completion: 0.000, target: [0.313, -2.615]}
-          - {after_s: 0.033, completion: 0.000, target: [-3.712, 2.043]}
-          - {after_s: 0.183, completion: 0.001, target: [-1.328, 0.288]}
-          - {after_s: 0.083, completion: 0.011, target: [0.039, -2.696]}
-          - {after_s: 0.016, completion: 0.000, target: [2.117, -1.201]}
-          - {after_s: 0.116, completion: 0.000, target: [-0.255, -2.038]}
-      - start: [-0.255, -2.038]
-        target: [-0.679, -2.061]
-        timeout_s: 9.7
-        changes:
-          - {after_s: 0.016, completion: 0.000, target: [-0.256, -2.038]}
-      - start: [-0.256, -2.038]
-        target: [-0.278, -2.021]
+          - {after_s: 0.033, completion: 0.000, target: [-0.852, 2.231]}
+          - {after_s: 0.250, completion: 0.012, target: [0.797, -0.422]}
+      - start: [0.797, -0.422]
+        target: [0.488, -0.247]
         timeout_s: 33.2
         changes:
-          - {after_s: 0.133, completion: 0.180, target: [-1.478, -1.839]}
-          - {after_s: 0.150, completion: 0.030, target: [-2.902, 0.408]}
-          - {after_s: 0.016, completion: 0.002, target: [0.328, -2.632]}
-          - {after_s: 0.033, completion: 0.000, target: [3.622, 2.328]}
-          - {after_s: 0.050, completion: 0.000, target: [-0.581, -2.248]}
-          - {after_s: 0.016, completion: 0.013, target: [3.741, -2.721]}
-          - {after_s: 0.050, completion: 0.000, target: [0.826, -1.935]}
-          - {after_s: 0.050, completion: 0.000, target: [0.811, -0.868]}
-          - {after_s: 0.050, completion: 0.000, target: [-1.231, -0.558]}
-          - {after_s: 0.133, completion: 0.022, target: [-0.490, -1.992]}
-          - {after_s: 0.400, completion: 0.000, target: [-0.261, -2.123]}
-          - {after_s: 0.016, completion: 0.011, target: [-0.296, -0.967]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.282, -1.971]}
-          - {after_s: 0.116, completion: 0.100, target: [-0.618, -1.437]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.263, -2.119]}
-          - {after_s: 0.333, completion: 0.807, target: [1.677, -1.631]}
-          - {after_s: 0.050, completion: 0.010, target: [-0.214, -2.133]}
-      - start: [-0.214, -2.133]
-        target: [-0.227, -2.102]
-        timeout_s: 21.9
+          - {after_s: 0.033, completion: 0.000, target: [-4.128, 2.695]}
+          - {after_s: 0.350, completion: 0.024, target: [-4.233, 2.746]}
+          - {after_s: 0.050, completion: 0.009, target: [-3.335, 2.022]}
+          - {after_s: 0.033, completion: 0.008, target: [3.522, 2.543]}
+          - {after_s: 0.033, completion: 0.000, target: [3.928, -1.385]}
+          - {after_s: 0.100, completion: 0.000, target: [2.970, 2.188]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.922, -0.068]}
+          - {after_s: 0.100, completion: 0.034, target: [2.043, -1.065]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.062, 1.603]}
+          - {after_s: 0.050, completion: 0.024, target: [-1.155, -0.855]}
+          - {after_s: 0.016, completion: 0.005, target: [0.305, -1.662]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.492, 1.304]}
+          - {after_s: 0.050, completion: 0.034, target: [1.037, -1.022]}
+          - {after_s: 0.083, completion: 0.000, target: [-0.350, -1.126]}
+          - {after_s: 0.033, completion: 0.000, target: [0.816, 1.134]}
+          - {after_s: 0.016, completion: 0.001, target: [-1.146, 0.235]}
+          - {after_s: 0.066, completion: 0.045, target: [-0.296, 1.282]}
+          - {after_s: 0.050, completion: 0.031, target: [-1.112, 0.333]}
+          - {after_s: 0.066, completion: 0.059, target: [1.000, -0.040]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.553, 1.142]}
+          - {after_s: 0.050, completion: 0.048, target: [-0.601, -0.643]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.995, 0.393]}
+          - {after_s: 0.216, completion: 0.314, target: [-0.885, -0.165]}
+          - {after_s: 0.066, completion: 0.052, target: [0.131, 0.122]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.224, 0.245]}
+          - {after_s: 0.033, completion: 0.071, target: [-1.040, -0.077]}
+          - {after_s: 0.050, completion: 0.059, target: [-0.220, 0.805]}
+          - {after_s: 0.150, completion: 0.000, target: [-1.379, 0.530]}
+          - {after_s: 0.033, completion: 0.069, target: [-1.096, 0.831]}
+          - {after_s: 0.050, completion: 0.024, target: [-0.597, 0.264]}
+          - {after_s: 0.200, completion: 0.000, target: [-1.570, 0.447]}
+          - {after_s: 0.033, completion: 0.040, target: [-1.579, 0.461]}
+          - {after_s: 0.016, completion: 0.017, target: [-1.530, 0.283]}
+          - {after_s: 0.116, completion: 0.121, target: [-1.367, 0.074]}
+          - {after_s: 0.116, completion: 0.108, target: [-1.548, 0.217]}
+          - {after_s: 0.016, completion: 0.041, target: [-1.111, 0.570]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.458, 0.150]}
+          - {after_s: 0.133, completion: 0.352, target: [-1.316, 0.453]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.491, 0.150]}
+      - start: [-1.491, 0.150]
+        target: [-2.115, -0.037]
+        timeout_s: 46.1
         changes:
-          - {after_s: 0.083, completion: 0.000, target: [-1.187, 0.349]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.234, -1.795]}
-          - {after_s: 0.816, completion: 0.788, target: [0.631, 0.115]}
-          - {after_s: 0.116, completion: 0.000, target: [1.532, -0.407]}
-          - {after_s: 0.033, completion: 0.000, target: [-2.923, -0.316]}
-          - {after_s: 0.050, completion: 0.017, target: [-1.361, -0.852]}
-          - {after_s: 0.016, completion: 0.009, target: [-0.370, 1.478]}
-          - {after_s: 0.066, completion: 0.006, target: [-1.686, -2.181]}
-          - {after_s: 0.016, completion: 0.002, target: [-0.683, -1.614]}
-          - {after_s: 0.066, completion: 0.000, target: [-1.525, -0.966]}
-          - {after_s: 0.033, completion: 0.036, target: [-0.190, -2.652]}
-          - {after_s: 0.050, completion: 0.000, target: [-0.959, -1.537]}
-          - {after_s: 0.166, completion: 0.000, target: [-1.356, -1.446]}
-      - start: [-1.356, -1.446]
-        target: [-1.186, -1.476]
+          - {after_s: 0.016, completion: 0.000, target: [3.953, -2.706]}
+          - {after_s: 0.133, completion: 0.000, target: [4.135, -2.659]}
+          - {after_s: 0.233, completion: 0.018, target: [4.204, -2.653]}
+          - {after_s: 0.116, completion: 0.019, target: [4.103, -2.139]}
+          - {after_s: 0.033, completion: 0.007, target: [3.792, -2.075]}
+          - {after_s: 0.166, completion: 0.047, target: [3.853, -2.429]}
+          - {after_s: 0.033, completion: 0.011, target: [3.283, -1.377]}
+          - {after_s: 0.033, completion: 0.014, target: [3.209, 0.881]}
+          - {after_s: 0.066, completion: 0.025, target: [2.868, -1.292]}
+          - {after_s: 0.350, completion: 0.233, target: [-2.463, 2.300]}
+          - {after_s: 0.266, completion: 0.000, target: [-2.393, 1.315]}
+          - {after_s: 0.250, completion: 0.000, target: [-0.486, 2.458]}
+          - {after_s: 0.150, completion: 0.000, target: [-0.180, 2.247]}
+          - {after_s: 0.016, completion: 0.000, target: [2.342, 2.493]}
+          - {after_s: 0.033, completion: 0.003, target: [-0.648, 1.468]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.609, -2.541]}
+          - {after_s: 0.116, completion: 0.000, target: [4.140, -2.138]}
+          - {after_s: 0.133, completion: 0.025, target: [-0.268, -2.361]}
+          - {after_s: 0.033, completion: 0.000, target: [2.145, 1.785]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.510, -0.396]}
+          - {after_s: 0.033, completion: 0.000, target: [1.013, 1.397]}
+          - {after_s: 0.016, completion: 0.000, target: [1.391, 1.461]}
+          - {after_s: 0.050, completion: 0.000, target: [0.346, -2.206]}
+          - {after_s: 0.016, completion: 0.000, target: [0.281, 0.411]}
+          - {after_s: 0.083, completion: 0.000, target: [1.484, 1.261]}
+          - {after_s: 0.016, completion: 0.000, target: [2.520, 1.308]}
+          - {after_s: 0.016, completion: 0.002, target: [0.057, -0.519]}
+          - {after_s: 0.033, completion: 0.000, target: [0.334, 0.303]}
+          - {after_s: 0.033, completion: 0.000, target: [0.184, -1.254]}
+          - {after_s: 0.266, completion: 0.000, target: [1.698, 1.326]}
+          - {after_s: 0.116, completion: 0.013, target: [3.695, -1.610]}
+          - {after_s: 0.066, completion: 0.000, target: [0.143, -0.398]}
+          - {after_s: 0.100, completion: 0.029, target: [0.232, -0.026]}
+          - {after_s: 0.033, completion: 0.011, target: [0.696, -1.748]}
+          - {after_s: 0.016, completion: 0.002, target: [0.209, -0.745]}
+          - {after_s: 0.716, completion: 0.641, target: [2.284, 0.071]}
+          - {after_s: 0.050, completion: 0.000, target: [0.867, 0.893]}
+          - {after_s: 0.100, completion: 0.000, target: [-0.044, 0.584]}
+          - {after_s: 0.283, completion: 0.098, target: [0.761, -1.857]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.441, 0.601]}
+          - {after_s: 0.066, completion: 0.052, target: [0.993, 0.367]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.231, -0.813]}
+          - {after_s: 0.050, completion: 0.034, target: [1.187, -0.368]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.297, -0.641]}
+          - {after_s: 0.050, completion: 0.035, target: [0.680, 0.432]}
+          - {after_s: 0.650, completion: 0.075, target: [0.365, 0.988]}
+          - {after_s: 0.033, completion: 0.031, target: [-0.469, -0.925]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.286, 1.170]}
+          - {after_s: 0.083, completion: 0.075, target: [-1.119, 0.659]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.085, -0.154]}
+          - {after_s: 0.116, completion: 0.000, target: [-0.775, 1.116]}
+          - {after_s: 0.033, completion: 0.016, target: [-1.079, 0.558]}
+          - {after_s: 0.116, completion: 0.000, target: [-1.041, 0.699]}
+          - {after_s: 0.083, completion: 0.017, target: [-1.058, 0.561]}
+          - {after_s: 0.066, completion: 0.017, target: [0.365, -0.152]}
+          - {after_s: 0.033, completion: 0.000, target: [0.780, 0.767]}
+          - {after_s: 0.050, completion: 0.000, target: [0.569, 0.151]}
+          - {after_s: 0.050, completion: 0.000, target: [0.136, 1.559]}
+          - {after_s: 0.100, completion: 0.035, target: [-0.563, 1.610]}
+          - {after_s: 0.066, completion: 0.043, target: [0.301, 1.520]}
+          - {after_s: 0.033, completion: 0.018, target: [-0.942, 0.331]}
+          - {after_s: 0.033, completion: 0.000, target: [0.585, 0.802]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.058, 0.920]}
+          - {after_s: 0.083, completion: 0.010, target: [0.019, 0.218]}
+          - {after_s: 0.016, completion: 0.000, target: [0.082, 1.671]}
+          - {after_s: 0.116, completion: 0.072, target: [0.026, 1.723]}
+          - {after_s: 0.050, completion: 0.041, target: [-0.997, 0.873]}
+          - {after_s: 0.433, completion: 0.000, target: [-0.943, 0.873]}
+          - {after_s: 1.183, completion: 0.996, target: [-0.222, 0.912]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.464, 0.379]}
+          - {after_s: 0.050, completion: 0.002, target: [-0.265, 0.942]}
+          - {after_s: 0.016, completion: 0.004, target: [-0.364, 1.208]}
+          - {after_s: 0.016, completion: 0.004, target: [-1.304, 1.378]}
+          - {after_s: 0.250, completion: 0.000, target: [-1.493, 0.937]}
+          - {after_s: 0.033, completion: 0.003, target: [-1.383, 1.241]}
+          - {after_s: 0.366, completion: 0.461, target: [-1.266, 1.658]}
+          - {after_s: 0.033, completion: 0.052, target: [-0.565, 1.265]}
+          - {after_s: 0.100, completion: 0.000, target: [-0.764, 0.840]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.547, 0.819]}
+          - {after_s: 0.183, completion: 0.000, target: [-1.512, 0.831]}
+          - {after_s: 0.050, completion: 0.004, target: [-1.177, 1.651]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.503, 0.882]}
+          - {after_s: 0.083, completion: 0.038, target: [-1.476, 0.915]}
+          - {after_s: 0.016, completion: 0.006, target: [-1.173, 1.380]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.804, 1.445]}
+          - {after_s: 0.050, completion: 0.021, target: [-1.313, 1.444]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.618, 0.952]}
+          - {after_s: 0.066, completion: 0.063, target: [-1.427, 1.417]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.424, 1.374]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.424, 1.077]}
+          - {after_s: 0.100, completion: 0.000, target: [-1.465, 1.318]}
+          - {after_s: 0.650, completion: 0.969, target: [-1.333, 1.188]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.438, 1.483]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.308, 1.321]}
+          - {after_s: 0.366, completion: 0.769, target: [-1.300, 1.321]}
+      - start: [-1.300, 1.321]
+        target: [-1.172, 1.162]
+        timeout_s: 9.0
+        changes:
+          - {after_s: 0.050, completion: 0.000, target: [-1.304, 1.349]}
+      - start: [-1.304, 1.349]
+        target: [-1.277, 1.326]
+        timeout_s: 24.5
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [-2.819, -2.593]}
+          - {after_s: 0.016, completion: 0.000, target: [1.308, 2.705]}
+          - {after_s: 0.016, completion: 0.000, target: [1.580, 1.492]}
+          - {after_s: 0.033, completion: 0.000, target: [-3.164, 0.331]}
+          - {after_s: 0.033, completion: 0.000, target: [0.089, 0.705]}
+          - {after_s: 0.100, completion: 0.008, target: [-0.195, 0.505]}
+          - {after_s: 0.083, completion: 0.019, target: [-0.243, 0.498]}
+          - {after_s: 0.033, completion: 0.012, target: [-0.635, 0.533]}
+          - {after_s: 0.266, completion: 0.237, target: [-1.131, 2.051]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.105, 1.842]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.535, 0.868]}
+          - {after_s: 0.016, completion: 0.040, target: [-1.213, 0.682]}
+          - {after_s: 0.033, completion: 0.038, target: [-1.196, 1.254]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.722, 0.751]}
+      - start: [-0.722, 0.751]
+        target: [-0.694, 0.620]
+        timeout_s: 8.5
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [-0.722, 0.750]}
+      - start: [-0.722, 0.750]
+        target: [-0.676, 0.730]
+        timeout_s: 33.7
+        changes:
+          - {after_s: 0.116, completion: 0.050, target: [4.206, -2.591]}
+          - {after_s: 0.050, completion: 0.002, target: [2.961, -1.175]}
+          - {after_s: 0.016, completion: 0.001, target: [2.143, -1.366]}
+          - {after_s: 0.133, completion: 0.019, target: [-3.479, 2.216]}
+          - {after_s: 0.100, completion: 0.000, target: [2.084, -1.016]}
+          - {after_s: 0.133, completion: 0.032, target: [2.275, 0.217]}
+          - {after_s: 0.083, completion: 0.025, target: [0.913, 2.586]}
+          - {after_s: 0.033, completion: 0.001, target: [0.997, 2.368]}
+          - {after_s: 0.016, completion: 0.001, target: [-1.988, 0.978]}
+          - {after_s: 0.166, completion: 0.000, target: [0.895, 0.540]}
+          - {after_s: 0.116, completion: 0.078, target: [0.440, -0.366]}
+          - {after_s: 0.283, completion: 0.235, target: [0.201, -0.618]}
+          - {after_s: 0.033, completion: 0.030, target: [-0.116, -0.394]}
+          - {after_s: 0.016, completion: 0.009, target: [0.924, 0.533]}
+          - {after_s: 0.400, completion: 0.173, target: [1.252, -0.297]}
+          - {after_s: 0.050, completion: 0.067, target: [1.345, -0.176]}
+          - {after_s: 0.050, completion: 0.069, target: [0.873, -0.661]}
+          - {after_s: 0.383, completion: 0.202, target: [0.911, 0.467]}
+          - {after_s: 0.016, completion: 0.000, target: [0.715, -0.640]}
+          - {after_s: 0.033, completion: 0.018, target: [1.375, -0.733]}
+          - {after_s: 0.450, completion: 0.841, target: [0.884, -0.913]}
+          - {after_s: 0.100, completion: 0.000, target: [0.955, -1.006]}
+          - {after_s: 0.100, completion: 0.049, target: [1.043, -1.005]}
+          - {after_s: 0.133, completion: 0.187, target: [1.696, -0.721]}
+          - {after_s: 0.116, completion: 0.000, target: [1.171, -0.997]}
+      - start: [1.171, -0.997]
+        target: [1.143, -1.056]
+        timeout_s: 46.1
+        changes:
+          - {after_s: 0.033, completion: 0.000, target: [-3.884, 2.736]}
+          - {after_s: 0.066, completion: 0.000, target: [-3.938, 2.647]}
+          - {after_s: 1.216, completion: 0.336, target: [3.387, -2.688]}
+          - {after_s: 0.066, completion: 0.000, target: [3.657, 2.355]}
+          - {after_s: 0.183, completion: 0.000, target: [2.095, -2.725]}
+          - {after_s: 0.016, completion: 0.000, target: [2.252, -1.979]}
+          - {after_s: 0.016, completion: 0.000, target: [2.302, 0.288]}
+          - {after_s: 0.100, completion: 0.000, target: [2.027, 1.429]}
+          - {after_s: 0.066, completion: 0.000, target: [-1.168, -2.469]}
+          - {after_s: 1.016, completion: 0.000, target: [1.118, 0.434]}
+          - {after_s: 0.516, completion: 0.107, target: [0.856, 2.313]}
+          - {after_s: 0.016, completion: 0.003, target: [-0.031, 2.681]}
+          - {after_s: 0.133, completion: 0.011, target: [-3.190, -2.093]}
+          - {after_s: 0.083, completion: 0.000, target: [0.963, 1.562]}
+          - {after_s: 0.100, completion: 0.036, target: [1.227, -0.406]}
+          - {after_s: 0.033, completion: 0.018, target: [-2.194, 2.434]}
+          - {after_s: 0.166, completion: 0.000, target: [1.097, 1.013]}
+          - {after_s: 0.100, completion: 0.051, target: [-2.154, 2.122]}
+          - {after_s: 0.016, completion: 0.000, target: [1.292, 0.408]}
+          - {after_s: 0.033, completion: 0.020, target: [-1.148, -2.000]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.524, 1.654]}
+          - {after_s: 3.766, completion: 1.000, target: [-0.756, 1.164]}
+          - {after_s: 0.100, completion: 0.001, target: [-1.136, 0.489]}
+          - {after_s: 0.116, completion: 0.016, target: [-3.845, 2.684]}
+          - {after_s: 0.150, completion: 0.000, target: [-0.920, 2.267]}
+          - {after_s: 0.066, completion: 0.009, target: [-2.935, 0.144]}
+          - {after_s: 0.416, completion: 0.071, target: [-1.664, 0.058]}
+          - {after_s: 0.083, completion: 0.042, target: [-1.280, 0.463]}
+          - {after_s: 0.116, completion: 0.055, target: [-1.142, 1.781]}
+          - {after_s: 0.033, completion: 0.000, target: [-3.006, 2.349]}
+          - {after_s: 0.150, completion: 0.000, target: [-1.291, 1.821]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.732, -0.194]}
+          - {after_s: 0.450, completion: 0.415, target: [-0.895, 0.412]}
+          - {after_s: 0.033, completion: 0.025, target: [-0.951, 0.805]}
+          - {after_s: 0.066, completion: 0.011, target: [-1.306, -0.619]}
+          - {after_s: 0.050, completion: 0.081, target: [-1.187, 1.049]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.680, -0.894]}
+          - {after_s: 0.033, completion: 0.050, target: [-0.883, 0.564]}
+          - {after_s: 0.050, completion: 0.018, target: [-1.225, 0.954]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.769, 0.307]}
+          - {after_s: 0.016, completion: 0.010, target: [-2.609, -0.557]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.614, -0.118]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.077, 0.481]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.218, 0.483]}
+          - {after_s: 0.066, completion: 0.000, target: [-1.392, -0.861]}
+          - {after_s: 0.016, completion: 0.034, target: [-1.986, -0.777]}
+          - {after_s: 0.600, completion: 0.131, target: [-2.003, -1.044]}
+          - {after_s: 0.083, completion: 0.100, target: [-0.860, -1.136]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.136, -0.336]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.065, -1.346]}
+          - {after_s: 0.333, completion: 0.000, target: [-1.095, -1.346]}
+          - {after_s: 0.100, completion: 0.057, target: [-2.101, -1.549]}
+          - {after_s: 0.016, completion: 0.006, target: [-2.074, -0.785]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.309, -1.699]}
+          - {after_s: 0.266, completion: 0.404, target: [-2.022, -1.555]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.513, -1.938]}
+          - {after_s: 0.050, completion: 0.101, target: [-1.725, -1.895]}
+          - {after_s: 0.100, completion: 0.093, target: [-1.403, -1.089]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.997, -1.972]}
+          - {after_s: 0.150, completion: 0.219, target: [-0.924, -1.569]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.626, -2.201]}
+          - {after_s: 0.033, completion: 0.014, target: [-1.272, -1.406]}
+          - {after_s: 0.216, completion: 0.000, target: [-0.742, -1.964]}
+          - {after_s: 0.033, completion: 0.030, target: [-0.840, -2.284]}
+          - {after_s: 0.083, completion: 0.067, target: [-1.015, -1.596]}
+          - {after_s: 0.033, completion: 0.002, target: [-0.802, -2.205]}
+          - {after_s: 0.083, completion: 0.131, target: [-1.001, -2.385]}
+          - {after_s: 0.066, completion: 0.061, target: [-0.672, -2.113]}
+          - {after_s: 0.083, completion: 0.169, target: [-0.620, -1.995]}
+          - {after_s: 0.016, completion: 0.024, target: [-0.641, -2.244]}
+          - {after_s: 0.016, completion: 0.039, target: [-1.236, -2.296]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.113, -2.403]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.901, -2.438]}
+          - {after_s: 0.016, completion: 0.017, target: [-1.079, -1.868]}
+          - {after_s: 0.083, completion: 0.000, target: [-0.632, -1.950]}
+          - {after_s: 0.050, completion: 0.023, target: [-0.987, -2.046]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.719, -1.977]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.605, -2.059]}
+          - {after_s: 0.016, completion: 0.027, target: [-0.907, -2.242]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.826, -2.131]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.613, -2.221]}
+          - {after_s: 0.016, completion: 0.044, target: [-0.683, -2.183]}
+      - start: [-0.683, -2.183]
+        target: [-0.730, -2.391]
+        timeout_s: 11.6
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [-1.491, -2.530]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.221, -1.481]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.270, -1.957]}
+          - {after_s: 0.100, completion: 0.002, target: [-0.711, -2.165]}
+      - start: [-0.711, -2.165]
+        target: [-0.948, -2.119]
+        timeout_s: 33.7
+        changes:
+          - {after_s: 0.066, completion: 0.000, target: [4.230, 2.424]}
+          - {after_s: 0.050, completion: 0.000, target: [-4.212, -1.874]}
+          - {after_s: 0.033, completion: 0.002, target: [0.350, -1.181]}
+          - {after_s: 0.133, completion: 0.001, target: [0.214, -1.287]}
+          - {after_s: 0.066, completion: 0.012, target: [0.170, -1.702]}
+          - {after_s: 0.183, completion: 0.096, target: [-0.216, -1.723]}
+          - {after_s: 0.033, completion: 0.053, target: [-0.402, -1.839]}
+      - start: [-0.402, -1.839]
+        target: [-0.339, -1.985]
+        timeout_s: 41.9
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [4.241, 2.259]}
+          - {after_s: 0.066, completion: 0.000, target: [-3.474, 2.493]}
+          - {after_s: 0.016, completion: 0.000, target: [1.741, 2.226]}
+          - {after_s: 0.033, completion: 0.000, target: [0.494, 0.364]}
+          - {after_s: 0.066, completion: 0.004, target: [-2.446, -0.665]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.411, -0.632]}
+          - {after_s: 0.716, completion: 0.453, target: [-2.099, -1.932]}
+          - {after_s: 0.266, completion: 0.097, target: [0.169, -0.182]}
+          - {after_s: 0.233, completion: 0.000, target: [-0.373, 0.029]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.344, -0.720]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.587, -0.120]}
+          - {after_s: 0.066, completion: 0.068, target: [-0.580, -0.345]}
+          - {after_s: 0.133, completion: 0.000, target: [-2.836, -0.375]}
+          - {after_s: 0.116, completion: 0.093, target: [-2.897, -0.370]}
+          - {after_s: 0.200, completion: 0.217, target: [-2.976, 0.011]}
+          - {after_s: 0.316, completion: 0.553, target: [-2.702, 0.671]}
+          - {after_s: 0.083, completion: 0.079, target: [-2.985, 0.671]}
+          - {after_s: 0.033, completion: 0.043, target: [-3.206, 0.603]}
+          - {after_s: 0.033, completion: 0.052, target: [-3.197, -0.807]}
+          - {after_s: 0.066, completion: 0.000, target: [-2.574, -0.768]}
+          - {after_s: 0.150, completion: 0.000, target: [-2.331, -0.085]}
+          - {after_s: 0.083, completion: 0.000, target: [-2.573, -0.157]}
+          - {after_s: 0.066, completion: 0.000, target: [-2.741, 0.592]}
+          - {after_s: 0.083, completion: 0.000, target: [-3.083, 0.772]}
+          - {after_s: 0.183, completion: 0.146, target: [-2.800, -0.023]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.904, -0.081]}
+          - {after_s: 0.100, completion: 0.000, target: [-3.173, -0.048]}
+          - {after_s: 0.116, completion: 0.000, target: [-2.798, 0.746]}
+          - {after_s: 0.050, completion: 0.039, target: [-2.788, 0.367]}
+          - {after_s: 0.066, completion: 0.018, target: [-3.305, 0.834]}
+          - {after_s: 0.283, completion: 0.069, target: [-3.105, 0.940]}
+          - {after_s: 0.133, completion: 0.239, target: [-3.165, 0.416]}
+          - {after_s: 0.033, completion: 0.000, target: [-3.130, 0.904]}
+      - start: [-3.130, 0.904]
+        target: [-2.895, -1.492]
+        timeout_s: 24.6
+        changes:
+          - {after_s: 0.033, completion: 0.000, target: [0.467, -2.586]}
+          - {after_s: 0.116, completion: 0.001, target: [0.050, -1.596]}
+          - {after_s: 0.033, completion: 0.002, target: [0.743, 0.277]}
+          - {after_s: 0.116, completion: 0.011, target: [-1.543, -1.680]}
+          - {after_s: 0.066, completion: 0.014, target: [-4.159, 1.765]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.818, 0.058]}
+          - {after_s: 0.233, completion: 0.174, target: [-1.677, -0.166]}
+          - {after_s: 0.016, completion: 0.017, target: [-1.666, 1.237]}
+          - {after_s: 0.133, completion: 0.074, target: [-2.353, 1.752]}
+          - {after_s: 0.033, completion: 0.000, target: [-3.291, 1.440]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.670, 1.273]}
+          - {after_s: 0.016, completion: 0.011, target: [-1.724, -0.203]}
+          - {after_s: 0.050, completion: 0.065, target: [-2.053, 1.231]}
+          - {after_s: 0.033, completion: 0.010, target: [-1.714, 0.028]}
+          - {after_s: 0.100, completion: 0.173, target: [-2.073, 1.049]}
+          - {after_s: 0.366, completion: 0.000, target: [-2.434, 0.327]}
+          - {after_s: 0.150, completion: 0.000, target: [-2.094, 0.775]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.278, 0.675]}
+          - {after_s: 0.616, completion: 0.940, target: [-0.956, 0.458]}
+          - {after_s: 0.183, completion: 0.083, target: [-1.425, 0.363]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.030, 0.450]}
+          - {after_s: 0.150, completion: 0.281, target: [-1.136, 0.916]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.373, 0.503]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.293, 0.717]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.025, 0.396]}
+          - {after_s: 0.166, completion: 0.604, target: [-1.020, 0.374]}
+      - start: [-1.020, 0.374]
+        target: [-1.085, 0.431]
+        timeout_s: 14.1
+        changes:
+          - {after_s: 0.033, completion: 0.000, target: [-0.780, 2.056]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.878, -0.472]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.371, 0.872]}
+          - {after_s: 0.366, completion: 0.291, target: [-1.671, 0.376]}
+          - {after_s: 0.033, completion: 0.022, target: [-1.096, 1.078]}
+          - {after_s: 0.016, completion: 0.026, target: [-1.364, 0.821]}
+      - start: [-1.364, 0.821]
+        target: [-1.811, 0.949]
+        timeout_s: 34.7
+        changes:
+          - {after_s: 0.033, completion: 0.000, target: [3.926, -2.669]}
+          - {after_s: 0.183, completion: 0.001, target: [3.932, -2.624]}
+          - {after_s: 0.016, completion: 0.001, target: [3.221, -1.031]}
+          - {after_s: 0.233, completion: 0.029, target: [1.160, -1.057]}
+          - {after_s: 0.066, completion: 0.023, target: [0.286, -1.644]}
+          - {after_s: 0.066, completion: 0.026, target: [-3.383, 1.162]}
+          - {after_s: 0.066, completion: 0.000, target: [-2.928, -0.721]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.867, -0.564]}
+          - {after_s: 0.166, completion: 0.000, target: [-2.886, -0.247]}
+          - {after_s: 0.150, completion: 0.000, target: [-1.193, 2.350]}
+          - {after_s: 0.300, completion: 0.000, target: [-0.998, 2.170]}
+          - {after_s: 0.116, completion: 0.000, target: [-0.051, -1.794]}
+          - {after_s: 0.083, completion: 0.000, target: [-2.679, 0.754]}
+          - {after_s: 0.016, completion: 0.002, target: [-0.997, 2.131]}
+          - {after_s: 0.050, completion: 0.006, target: [1.034, -0.174]}
+          - {after_s: 0.033, completion: 0.000, target: [0.855, -0.512]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.689, -1.567]}
+          - {after_s: 0.200, completion: 0.000, target: [-1.634, 1.712]}
+          - {after_s: 0.116, completion: 0.000, target: [-0.781, 1.899]}
+          - {after_s: 0.950, completion: 0.600, target: [0.704, 0.488]}
+          - {after_s: 0.233, completion: 0.000, target: [-2.137, 0.805]}
+          - {after_s: 0.033, completion: 0.000, target: [0.789, 2.027]}
+          - {after_s: 0.100, completion: 0.038, target: [-2.222, 1.853]}
+          - {after_s: 0.033, completion: 0.000, target: [0.765, 1.767]}
+          - {after_s: 0.150, completion: 0.050, target: [0.760, 2.429]}
+          - {after_s: 0.483, completion: 0.512, target: [1.317, 1.731]}
+          - {after_s: 0.050, completion: 0.058, target: [1.189, 1.450]}
+          - {after_s: 0.016, completion: 0.015, target: [-0.517, 1.226]}
+          - {after_s: 0.016, completion: 0.000, target: [1.218, 1.486]}
+          - {after_s: 0.033, completion: 0.032, target: [-0.346, 1.211]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.228, 1.291]}
+          - {after_s: 0.016, completion: 0.000, target: [1.635, 1.947]}
+          - {after_s: 0.050, completion: 0.069, target: [1.053, 1.270]}
+          - {after_s: 0.500, completion: 0.374, target: [1.017, 0.831]}
+          - {after_s: 0.333, completion: 0.334, target: [2.527, 1.116]}
+          - {after_s: 0.033, completion: 0.015, target: [0.619, 2.260]}
+          - {after_s: 0.050, completion: 0.000, target: [1.888, 0.369]}
+          - {after_s: 0.316, completion: 0.412, target: [2.425, 0.999]}
+          - {after_s: 0.016, completion: 0.005, target: [1.278, 1.756]}
+          - {after_s: 0.016, completion: 0.000, target: [2.310, 1.110]}
+          - {after_s: 0.033, completion: 0.001, target: [0.683, 0.726]}
+          - {after_s: 0.300, completion: 0.000, target: [0.956, 0.677]}
+          - {after_s: 0.066, completion: 0.000, target: [1.564, -0.407]}
+          - {after_s: 0.050, completion: 0.057, target: [1.484, -0.394]}
+          - {after_s: 0.133, completion: 0.168, target: [1.873, 0.667]}
+          - {after_s: 0.183, completion: 0.000, target: [1.578, -0.599]}
+          - {after_s: 0.033, completion: 0.054, target: [2.155, -0.035]}
+          - {after_s: 0.050, completion: 0.000, target: [1.088, -0.045]}
+          - {after_s: 0.166, completion: 0.000, target: [1.068, -0.163]}
+          - {after_s: 0.083, completion: 0.041, target: [1.037, -0.322]}
+          - {after_s: 0.033, completion: 0.032, target: [1.085, -0.520]}
+          - {after_s: 0.183, completion: 0.294, target: [1.891, -0.422]}
+          - {after_s: 0.033, completion: 0.000, target: [0.932, -0.386]}
+          - {after_s: 0.033, completion: 0.084, target: [1.318, 0.037]}
+          - {after_s: 0.033, completion: 0.000, target: [0.913, -0.336]}
+          - {after_s: 0.050, completion: 0.117, target: [1.631, -0.468]}
+          - {after_s: 0.016, completion: 0.000, target: [0.881, -0.601]}
+          - {after_s: 0.533, completion: 0.944, target: [1.143, -0.389]}
+          - {after_s: 0.016, completion: 0.000, target: [1.045, -0.815]}
+          - {after_s: 0.050, completion: 0.002, target: [0.895, -0.388]}
+          - {after_s: 0.316, completion: 0.386, target: [0.722, -0.470]}
+          - {after_s: 0.033, completion: 0.026, target: [0.828, -0.681]}
+          - {after_s: 0.083, completion: 0.000, target: [0.712, -0.448]}
+          - {after_s: 0.016, completion: 0.017, target: [1.050, -0.328]}
+          - {after_s: 0.066, completion: 0.006, target: [0.946, -0.250]}
+          - {after_s: 0.033, completion: 0.048, target: [0.742, -0.304]}
+          - {after_s: 0.033, completion: 0.068, target: [0.886, -0.527]}
+          - {after_s: 0.050, completion: 0.000, target: [0.948, -0.270]}
+          - {after_s: 0.250, completion: 0.524, target: [0.959, -0.268]}
+      - start: [0.959, -0.268]
+        target: [0.982, -0.304]
+        timeout_s: 8.2
+        changes:
+          - {after_s: 0.050, completion: 0.000, target: [0.964, -0.275]}
+      - start: [0.964, -0.275]
+        target: [0.119, 0.592]
+        timeout_s: 35.6
+        changes:
+          - {after_s: 0.250, completion: 0.038, target: [-4.198, 2.347]}
+          - {after_s: 0.083, completion: 0.009, target: [-4.197, -1.585]}
+          - {after_s: 0.083, completion: 0.008, target: [-3.274, 0.253]}
+          - {after_s: 0.166, completion: 0.042, target: [-2.814, 1.157]}
+          - {after_s: 0.450, completion: 0.240, target: [3.233, -0.629]}
+          - {after_s: 0.033, completion: 0.000, target: [-3.219, -0.263]}
+          - {after_s: 0.183, completion: 0.147, target: [1.595, -0.553]}
+          - {after_s: 0.083, completion: 0.000, target: [1.205, -0.820]}
+          - {after_s: 0.050, completion: 0.000, target: [0.048, 2.488]}
+          - {after_s: 0.066, completion: 0.000, target: [0.506, -0.899]}
+          - {after_s: 0.050, completion: 0.000, target: [0.591, -0.514]}
+          - {after_s: 0.250, completion: 0.000, target: [-1.422, 2.201]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.246, -1.068]}
+          - {after_s: 0.066, completion: 0.006, target: [-1.922, -0.901]}
+          - {after_s: 0.100, completion: 0.000, target: [-3.293, 0.048]}
+          - {after_s: 0.066, completion: 0.055, target: [-2.282, 1.628]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.437, 1.281]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.868, 1.528]}
+          - {after_s: 0.050, completion: 0.000, target: [-2.537, -0.498]}
+          - {after_s: 0.066, completion: 0.031, target: [-2.759, -0.458]}
+          - {after_s: 0.050, completion: 0.028, target: [-2.423, 1.503]}
+          - {after_s: 0.083, completion: 0.000, target: [-1.664, 0.372]}
+          - {after_s: 0.433, completion: 0.000, target: [-2.317, 1.031]}
+          - {after_s: 0.166, completion: 0.017, target: [-2.150, -0.239]}
+          - {after_s: 0.133, completion: 0.021, target: [-2.498, 1.083]}
+          - {after_s: 0.216, completion: 0.028, target: [-2.442, -0.333]}
+          - {after_s: 0.116, completion: 0.000, target: [-1.895, 0.951]}
+          - {after_s: 0.016, completion: 0.013, target: [-2.771, -0.093]}
+          - {after_s: 0.066, completion: 0.000, target: [-2.372, -0.111]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.898, 0.746]}
+          - {after_s: 0.016, completion: 0.010, target: [-2.106, 0.848]}
+          - {after_s: 0.016, completion: 0.009, target: [-2.642, 0.743]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.606, 0.348]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.574, 0.648]}
+          - {after_s: 0.133, completion: 0.000, target: [-2.591, 0.405]}
+          - {after_s: 0.083, completion: 0.026, target: [-2.221, 0.774]}
+          - {after_s: 0.050, completion: 0.009, target: [-2.393, 0.266]}
+          - {after_s: 0.050, completion: 0.000, target: [-2.575, 0.435]}
+          - {after_s: 0.016, completion: 0.021, target: [-2.478, 0.333]}
+          - {after_s: 0.116, completion: 0.067, target: [-2.614, 0.544]}
+          - {after_s: 0.066, completion: 0.109, target: [-2.545, 0.373]}
+          - {after_s: 0.033, completion: 0.090, target: [-2.529, 0.451]}
+      - start: [-2.529, 0.451]
+        target: [-2.871, 0.669]
+        timeout_s: 19.8
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [-2.337, -2.364]}
+          - {after_s: 0.116, completion: 0.000, target: [-0.830, 1.529]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.414, 1.572]}
+          - {after_s: 0.100, completion: 0.000, target: [-3.177, -0.076]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.621, -0.290]}
+          - {after_s: 0.366, completion: 0.203, target: [-2.876, -0.284]}
+          - {after_s: 0.233, completion: 0.371, target: [-1.936, 0.071]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.818, -0.347]}
+      - start: [-2.818, -0.347]
+        target: [-1.975, -0.784]
+        timeout_s: 28.0
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [1.951, -0.824]}
+          - {after_s: 0.050, completion: 0.000, target: [0.034, 2.618]}
+          - {after_s: 0.083, completion: 0.001, target: [-0.256, 2.732]}
+          - {after_s: 0.083, completion: 0.005, target: [1.009, 0.812]}
+          - {after_s: 0.066, completion: 0.008, target: [1.147, -0.914]}
+          - {after_s: 0.033, completion: 0.004, target: [-0.379, 0.968]}
+          - {after_s: 0.033, completion: 0.009, target: [-3.550, -2.552]}
+          - {after_s: 0.066, completion: 0.000, target: [-2.257, 2.086]}
+          - {after_s: 0.066, completion: 0.013, target: [-2.292, 1.518]}
+          - {after_s: 0.016, completion: 0.003, target: [-2.793, 1.511]}
+          - {after_s: 0.016, completion: 0.002, target: [-0.931, -0.367]}
+          - {after_s: 0.066, completion: 0.029, target: [-2.798, 1.316]}
+          - {after_s: 0.033, completion: 0.008, target: [-2.589, 1.316]}
+          - {after_s: 0.100, completion: 0.029, target: [-2.864, -1.535]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.978, -0.265]}
+          - {after_s: 0.016, completion: 0.008, target: [-1.098, -0.719]}
+          - {after_s: 0.016, completion: 0.004, target: [-1.033, -0.116]}
+          - {after_s: 0.033, completion: 0.017, target: [-2.961, -1.043]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.545, -0.685]}
+          - {after_s: 0.366, completion: 0.156, target: [-1.302, 0.716]}
+          - {after_s: 0.183, completion: 0.064, target: [-2.515, 0.580]}
+          - {after_s: 0.700, completion: 0.000, target: [-1.724, -0.645]}
+          - {after_s: 0.066, completion: 0.000, target: [-1.879, -0.393]}
+          - {after_s: 0.216, completion: 0.000, target: [-1.263, 0.102]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.861, 0.769]}
+          - {after_s: 0.016, completion: 0.001, target: [-1.612, 0.571]}
+          - {after_s: 0.066, completion: 0.000, target: [-2.132, 0.069]}
+          - {after_s: 0.083, completion: 0.102, target: [-2.206, 0.114]}
+          - {after_s: 0.050, completion: 0.070, target: [-2.099, 0.015]}
+          - {after_s: 0.100, completion: 0.158, target: [-1.727, 0.310]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.299, 0.123]}
+          - {after_s: 0.016, completion: 0.043, target: [-2.318, 0.186]}
+          - {after_s: 0.083, completion: 0.167, target: [-1.835, 0.194]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.990, -0.040]}
+          - {after_s: 0.166, completion: 0.000, target: [-1.970, 0.208]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.973, 0.032]}
+          - {after_s: 0.050, completion: 0.000, target: [-2.040, 0.017]}
+          - {after_s: 0.066, completion: 0.034, target: [-2.166, -0.006]}
+      - start: [-2.166, -0.006]
+        target: [-2.135, -0.075]
+        timeout_s: 35.4
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [4.244, 1.861]}
+          - {after_s: 0.100, completion: 0.000, target: [3.733, -2.713]}
+          - {after_s: 0.100, completion: 0.003, target: [2.433, -2.130]}
+          - {after_s: 0.066, completion: 0.006, target: [1.367, 2.100]}
+          - {after_s: 0.016, completion: 0.002, target: [1.618, 0.834]}
+          - {after_s: 0.050, completion: 0.008, target: [-0.486, -2.691]}
+          - {after_s: 0.050, completion: 0.009, target: [0.834, 1.070]}
+          - {after_s: 0.033, completion: 0.009, target: [-0.806, -2.350]}
+          - {after_s: 0.066, completion: 0.016, target: [-0.882, 2.257]}
+          - {after_s: 0.033, completion: 0.003, target: [0.467, -0.738]}
+          - {after_s: 0.033, completion: 0.015, target: [-0.470, 1.947]}
+          - {after_s: 0.050, completion: 0.006, target: [0.306, 0.653]}
+          - {after_s: 0.033, completion: 0.014, target: [-1.561, 2.089]}
+          - {after_s: 0.016, completion: 0.000, target: [-3.214, -1.628]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.818, -2.207]}
+          - {after_s: 0.016, completion: 0.001, target: [-1.414, 1.850]}
+          - {after_s: 0.033, completion: 0.001, target: [-0.218, 1.195]}
+          - {after_s: 0.166, completion: 0.074, target: [-1.655, -2.004]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.978, -1.833]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.613, -1.425]}
+          - {after_s: 0.183, completion: 0.000, target: [0.547, 0.498]}
+          - {after_s: 0.133, completion: 0.061, target: [-2.624, -0.810]}
+          - {after_s: 0.166, completion: 0.000, target: [-2.215, -1.106]}
+          - {after_s: 0.016, completion: 0.000, target: [0.630, -0.519]}
+          - {after_s: 0.250, completion: 0.131, target: [-0.148, -1.517]}
+          - {after_s: 0.066, completion: 0.029, target: [-0.639, -1.582]}
+          - {after_s: 0.066, completion: 0.016, target: [-0.872, -1.551]}
+          - {after_s: 0.033, completion: 0.005, target: [0.570, 0.836]}
+          - {after_s: 0.016, completion: 0.005, target: [0.007, 1.152]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.175, -1.510]}
+          - {after_s: 0.050, completion: 0.034, target: [0.945, 0.026]}
+          - {after_s: 0.133, completion: 0.092, target: [0.957, 0.169]}
+          - {after_s: 0.066, completion: 0.048, target: [0.932, -0.764]}
+          - {after_s: 0.033, completion: 0.042, target: [0.697, -1.094]}
+          - {after_s: 0.633, completion: 0.874, target: [1.656, -1.322]}
+          - {after_s: 0.033, completion: 0.027, target: [1.023, -0.022]}
+          - {after_s: 0.066, completion: 0.000, target: [1.565, -0.639]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.123, -1.381]}
+          - {after_s: 0.016, completion: 0.000, target: [0.638, -0.234]}
+          - {after_s: 0.100, completion: 0.000, target: [0.981, -2.081]}
+          - {after_s: 0.016, completion: 0.013, target: [0.616, -2.064]}
+          - {after_s: 0.050, completion: 0.024, target: [0.821, -2.088]}
+          - {after_s: 0.116, completion: 0.077, target: [1.198, -2.038]}
+          - {after_s: 0.083, completion: 0.093, target: [1.470, -1.925]}
+          - {after_s: 0.100, completion: 0.121, target: [0.457, -0.898]}
+          - {after_s: 0.016, completion: 0.000, target: [1.318, -2.177]}
+          - {after_s: 0.033, completion: 0.056, target: [0.629, -0.897]}
+          - {after_s: 0.050, completion: 0.000, target: [1.705, -1.503]}
+          - {after_s: 1.116, completion: 0.919, target: [1.125, -1.178]}
+          - {after_s: 0.033, completion: 0.019, target: [1.213, -1.056]}
+          - {after_s: 0.100, completion: 0.069, target: [1.171, -1.044]}
+          - {after_s: 0.183, completion: 0.229, target: [2.234, -1.164]}
+          - {after_s: 0.050, completion: 0.000, target: [0.996, -1.491]}
+          - {after_s: 0.166, completion: 0.151, target: [1.180, -1.676]}
+          - {after_s: 0.516, completion: 0.225, target: [1.378, -0.903]}
+          - {after_s: 0.016, completion: 0.000, target: [1.508, -1.254]}
+          - {after_s: 0.266, completion: 0.000, target: [0.725, -1.069]}
+          - {after_s: 0.250, completion: 0.000, target: [0.847, -1.974]}
+          - {after_s: 0.083, completion: 0.000, target: [1.128, -1.078]}
+          - {after_s: 0.066, completion: 0.015, target: [0.965, -1.097]}
+          - {after_s: 0.033, completion: 0.004, target: [0.744, -1.818]}
+          - {after_s: 0.033, completion: 0.000, target: [1.396, -1.251]}
+          - {after_s: 0.050, completion: 0.012, target: [1.362, -1.227]}
+          - {after_s: 0.050, completion: 0.009, target: [1.256, -1.171]}
+          - {after_s: 0.016, completion: 0.009, target: [0.753, -1.371]}
+          - {after_s: 0.033, completion: 0.012, target: [1.280, -1.768]}
+          - {after_s: 0.233, completion: 0.000, target: [0.980, -1.741]}
+          - {after_s: 0.116, completion: 0.022, target: [1.449, -1.537]}
+          - {after_s: 0.033, completion: 0.024, target: [0.940, -1.612]}
+          - {after_s: 0.433, completion: 0.707, target: [1.235, -1.602]}
+          - {after_s: 0.033, completion: 0.000, target: [1.159, -1.765]}
+          - {after_s: 0.300, completion: 0.000, target: [0.983, -1.424]}
+          - {after_s: 0.033, completion: 0.000, target: [1.129, -1.706]}
+          - {after_s: 0.033, completion: 0.058, target: [0.742, -1.685]}
+          - {after_s: 0.133, completion: 0.000, target: [1.091, -1.785]}
+          - {after_s: 0.116, completion: 0.186, target: [1.091, -1.576]}
+          - {after_s: 0.066, completion: 0.000, target: [1.071, -1.752]}
+      - start: [1.071, -1.752]
+        target: [1.140, -0.748]
+        timeout_s: 23.9
+        changes:
+          - {after_s: 0.033, completion: 0.000, target: [2.314, 1.836]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.986, -2.273]}
+          - {after_s: 0.283, completion: 0.024, target: [2.459, -0.718]}
+          - {after_s: 0.033, completion: 0.000, target: [2.494, -1.633]}
+          - {after_s: 0.016, completion: 0.000, target: [0.851, -1.752]}
+      - start: [0.851, -1.752]
+        target: [1.015, -1.546]
+        timeout_s: 13.8
+        changes:
+          - {after_s: 0.033, completion: 0.000, target: [0.955, -0.305]}
+          - {after_s: 0.016, completion: 0.000, target: [0.859, -1.303]}
+          - {after_s: 0.016, completion: 0.000, target: [0.927, -1.456]}
+          - {after_s: 0.050, completion: 0.007, target: [0.864, -1.713]}
+      - start: [0.864, -1.713]
+        target: [0.753, -1.778]
+        timeout_s: 13.4
+        changes:
+          - {after_s: 0.166, completion: 0.097, target: [1.986, -2.284]}
+          - {after_s: 0.033, completion: 0.000, target: [1.015, -2.123]}
+          - {after_s: 0.016, completion: 0.002, target: [1.104, -1.828]}
+          - {after_s: 0.150, completion: 0.000, target: [0.808, -1.814]}
+      - start: [0.808, -1.814]
+        target: [0.206, -2.346]
+        timeout_s: 31.7
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [-4.228, 2.740]}
+          - {after_s: 0.116, completion: 0.000, target: [-1.025, 1.936]}
+          - {after_s: 0.033, completion: 0.001, target: [-1.604, 1.540]}
+          - {after_s: 0.100, completion: 0.009, target: [-1.577, 0.044]}
+          - {after_s: 0.050, completion: 0.010, target: [-0.949, -1.154]}
+          - {after_s: 0.066, completion: 0.025, target: [2.206, -2.060]}
+          - {after_s: 0.016, completion: 0.000, target: [2.016, -2.302]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.176, -1.128]}
+          - {after_s: 0.166, completion: 0.164, target: [-0.396, -1.945]}
+          - {after_s: 0.016, completion: 0.010, target: [0.636, -0.613]}
+          - {after_s: 0.116, completion: 0.071, target: [-0.235, -0.965]}
+          - {after_s: 0.033, completion: 0.055, target: [-0.301, -1.051]}
+          - {after_s: 0.050, completion: 0.082, target: [0.811, -1.768]}
+          - {after_s: 0.033, completion: 0.000, target: [0.305, -1.935]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.023, -1.812]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.235, -1.429]}
+          - {after_s: 0.100, completion: 0.123, target: [0.488, -1.329]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.163, -0.922]}
+          - {after_s: 0.050, completion: 0.139, target: [-0.124, -1.510]}
+          - {after_s: 0.016, completion: 0.002, target: [-0.221, -1.331]}
+          - {after_s: 0.050, completion: 0.080, target: [0.205, -1.080]}
+          - {after_s: 0.083, completion: 0.000, target: [-0.298, -1.257]}
+      - start: [-0.298, -1.257]
+        target: [0.401, -1.558]
+        timeout_s: 25.0
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [2.207, 2.340]}
+          - {after_s: 0.100, completion: 0.000, target: [-3.651, -1.346]}
+          - {after_s: 0.133, completion: 0.000, target: [-2.219, -0.903]}
+          - {after_s: 0.033, completion: 0.001, target: [-0.158, 0.161]}
+          - {after_s: 0.066, completion: 0.009, target: [0.602, -2.074]}
+          - {after_s: 0.016, completion: 0.000, target: [0.656, -1.834]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.551, -0.400]}
+          - {after_s: 0.666, completion: 0.784, target: [-0.974, -1.035]}
+          - {after_s: 0.100, completion: 0.000, target: [-0.344, -0.874]}
+          - {after_s: 0.200, completion: 0.000, target: [-0.594, -0.380]}
+      - start: [-0.594, -0.380]
+        target: [-0.565, -0.418]
+        timeout_s: 10.9
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [-1.219, -0.031]}
+          - {after_s: 0.083, completion: 0.000, target: [-0.608, -0.375]}
+      - start: [-0.608, -0.375]
+        target: [-0.397, -0.307]
+        timeout_s: 22.4
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [-2.431, 1.853]}
+          - {after_s: 0.100, completion: 0.000, target: [2.010, 0.749]}
+          - {after_s: 0.083, completion: 0.000, target: [-3.282, -1.329]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.294, 1.736]}
+          - {after_s: 0.100, completion: 0.008, target: [1.851, 0.664]}
+          - {after_s: 0.066, completion: 0.002, target: [-1.449, -2.121]}
+          - {after_s: 0.016, completion: 0.000, target: [1.178, 0.387]}
+          - {after_s: 0.016, completion: 0.001, target: [-1.200, -2.076]}
+          - {after_s: 0.066, completion: 0.000, target: [0.437, 1.187]}
+          - {after_s: 0.016, completion: 0.004, target: [0.003, -1.821]}
+          - {after_s: 0.083, completion: 0.000, target: [0.217, -1.609]}
+          - {after_s: 0.166, completion: 0.000, target: [0.083, -1.454]}
+          - {after_s: 0.050, completion: 0.010, target: [-1.236, 0.784]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.061, -1.080]}
+          - {after_s: 0.100, completion: 0.016, target: [-0.811, 0.550]}
+          - {after_s: 0.033, completion: 0.000, target: [0.096, -0.358]}
+          - {after_s: 0.016, completion: 0.007, target: [-0.449, 0.317]}
+          - {after_s: 0.083, completion: 0.000, target: [-0.347, 0.154]}
+          - {after_s: 0.233, completion: 0.000, target: [-0.436, 0.147]}
+          - {after_s: 0.216, completion: 0.265, target: [-0.454, -0.449]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.580, -0.249]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.415, 0.080]}
+      - start: [-0.415, 0.080]
+        target: [-0.907, 0.457]
+        timeout_s: 28.3
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [3.887, -1.607]}
+          - {after_s: 0.066, completion: 0.000, target: [-1.824, 1.489]}
+          - {after_s: 0.133, completion: 0.000, target: [0.981, -0.776]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.476, -0.127]}
+          - {after_s: 0.033, completion: 0.002, target: [0.021, -0.725]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.342, -0.759]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.515, -0.690]}
+          - {after_s: 0.033, completion: 0.000, target: [0.277, -0.158]}
+          - {after_s: 0.200, completion: 0.005, target: [-0.976, 0.243]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.942, -0.128]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.593, -0.331]}
+          - {after_s: 0.016, completion: 0.001, target: [-0.055, 0.005]}
+          - {after_s: 0.016, completion: 0.021, target: [-0.691, 0.218]}
+          - {after_s: 0.150, completion: 0.000, target: [-0.522, 0.227]}
+          - {after_s: 0.300, completion: 0.300, target: [-0.530, 0.239]}
+      - start: [-0.530, 0.239]
+        target: [-0.528, 0.284]
+        timeout_s: 14.1
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [-1.500, -0.837]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.148, -0.455]}
+          - {after_s: 0.250, completion: 0.051, target: [-0.037, -0.400]}
+          - {after_s: 0.216, completion: 0.228, target: [-0.468, -0.632]}
+          - {after_s: 0.150, completion: 0.203, target: [-0.176, -0.493]}
+      - start: [-0.176, -0.493]
+        target: [-0.182, -0.394]
+        timeout_s: 23.1
+        changes:
+          - {after_s: 0.033, completion: 0.000, target: [-2.002, 1.178]}
+          - {after_s: 0.016, completion: 0.000, target: [0.702, -1.562]}
+          - {after_s: 0.616, completion: 0.265, target: [0.433, -1.099]}
+          - {after_s: 0.066, completion: 0.213, target: [0.504, -0.853]}
+          - {after_s: 0.033, completion: 0.093, target: [0.391, -0.813]}
+          - {after_s: 0.066, completion: 0.081, target: [0.367, -0.949]}
+          - {after_s: 0.166, completion: 0.000, target: [0.591, -1.211]}
+      - start: [0.591, -1.211]
+        target: [1.441, -0.925]
+        timeout_s: 32.6
+        changes:
+          - {after_s: 0.066, completion: 0.000, target: [-4.031, 2.695]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.644, -0.585]}
+          - {after_s: 0.083, completion: 0.000, target: [1.219, 1.426]}
+          - {after_s: 0.033, completion: 0.002, target: [1.178, 1.056]}
+          - {after_s: 0.033, completion: 0.002, target: [2.805, -0.830]}
+          - {after_s: 0.050, completion: 0.000, target: [2.272, -1.403]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.615, -2.212]}
+          - {after_s: 0.166, completion: 0.000, target: [1.563, -1.196]}
+          - {after_s: 0.033, completion: 0.000, target: [0.941, -1.934]}
+          - {after_s: 0.033, completion: 0.000, target: [0.735, -1.900]}
+          - {after_s: 0.033, completion: 0.000, target: [0.456, -1.565]}
+          - {after_s: 0.033, completion: 0.005, target: [0.565, -1.160]}
+      - start: [0.565, -1.160]
+        target: [0.516, -1.455]
+        timeout_s: 16.5
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [2.283, 0.104]}
+          - {after_s: 0.116, completion: 0.000, target: [-0.622, -0.146]}
+          - {after_s: 0.050, completion: 0.000, target: [1.842, -0.293]}
+          - {after_s: 0.033, completion: 0.006, target: [0.655, -1.932]}
+          - {after_s: 0.083, completion: 0.000, target: [0.399, -0.651]}
+          - {after_s: 0.050, completion: 0.009, target: [0.918, -0.899]}
+          - {after_s: 0.050, completion: 0.029, target: [0.654, -1.086]}
+      - start: [0.654, -1.086]
+        target: [0.635, -1.142]
+        timeout_s: 8.4
+        changes:
+          - {after_s: 0.183, completion: 0.296, target: [0.633, -1.148]}
+      - start: [0.633, -1.148]
+        target: [-0.283, -0.113]
+        timeout_s: 22.7
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [-2.781, -2.484]}
+          - {after_s: 0.083, completion: 0.000, target: [0.606, -1.152]}
+      - start: [0.606, -1.152]
+        target: [0.542, -1.128]
+        timeout_s: 29.8
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [-2.403, 1.768]}
+          - {after_s: 0.083, completion: 0.000, target: [-1.224, 1.002]}
+          - {after_s: 0.016, completion: 0.001, target: [3.004, -1.392]}
+          - {after_s: 0.083, completion: 0.000, target: [-1.411, -1.771]}
+          - {after_s: 0.150, completion: 0.004, target: [-1.202, -1.501]}
+          - {after_s: 0.033, completion: 0.004, target: [-1.187, -1.190]}
+          - {after_s: 0.100, completion: 0.026, target: [1.563, -2.286]}
+          - {after_s: 0.033, completion: 0.000, target: [0.918, -2.070]}
+          - {after_s: 1.266, completion: 0.990, target: [0.738, -1.321]}
+          - {after_s: 0.033, completion: 0.000, target: [0.817, -1.437]}
+          - {after_s: 0.416, completion: 0.155, target: [0.407, -1.929]}
+          - {after_s: 0.050, completion: 0.015, target: [1.381, -2.151]}
+          - {after_s: 0.066, completion: 0.000, target: [0.761, -2.156]}
+          - {after_s: 0.033, completion: 0.000, target: [1.257, -1.728]}
+          - {after_s: 0.066, completion: 0.000, target: [1.192, -1.919]}
+          - {after_s: 0.033, completion: 0.000, target: [1.017, -1.549]}
+          - {after_s: 0.200, completion: 0.508, target: [0.793, -1.538]}
+          - {after_s: 0.016, completion: 0.000, target: [0.813, -1.601]}
+          - {after_s: 0.233, completion: 0.000, target: [1.007, -1.507]}
+      - start: [1.007, -1.507]
+        target: [0.498, -1.462]
+        timeout_s: 32.3
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [-2.520, 2.536]}
+          - {after_s: 0.116, completion: 0.001, target: [-2.841, 2.082]}
+          - {after_s: 0.233, completion: 0.023, target: [-4.064, -1.541]}
+          - {after_s: 0.050, completion: 0.007, target: [-2.757, 1.113]}
+          - {after_s: 0.033, completion: 0.008, target: [-2.818, 0.797]}
+          - {after_s: 0.033, completion: 0.009, target: [2.911, 2.367]}
+          - {after_s: 0.066, completion: 0.002, target: [-0.595, 2.066]}
+          - {after_s: 0.016, completion: 0.005, target: [-1.568, 0.172]}
+          - {after_s: 0.066, completion: 0.032, target: [2.620, -2.598]}
+          - {after_s: 0.116, completion: 0.000, target: [2.327, -2.420]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.562, -0.652]}
+          - {after_s: 0.300, completion: 0.167, target: [-0.269, 1.043]}
+          - {after_s: 0.033, completion: 0.017, target: [-1.345, -1.515]}
+          - {after_s: 0.133, completion: 0.096, target: [1.410, -0.051]}
+          - {after_s: 0.200, completion: 0.000, target: [-1.638, -1.696]}
+          - {after_s: 0.116, completion: 0.050, target: [-1.798, -0.591]}
+          - {after_s: 0.033, completion: 0.034, target: [0.125, -1.503]}
+          - {after_s: 0.116, completion: 0.000, target: [0.024, -1.439]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.545, 0.172]}
+          - {after_s: 0.150, completion: 0.093, target: [-1.143, 0.449]}
+          - {after_s: 0.050, completion: 0.015, target: [-0.966, 0.443]}
+          - {after_s: 0.016, completion: 0.003, target: [-1.078, 0.379]}
+          - {after_s: 0.016, completion: 0.006, target: [-1.823, -0.097]}
+          - {after_s: 0.016, completion: 0.020, target: [-1.712, 0.043]}
+          - {after_s: 0.083, completion: 0.099, target: [-1.554, 0.177]}
+          - {after_s: 0.083, completion: 0.112, target: [-2.002, -0.805]}
+          - {after_s: 0.216, completion: 0.127, target: [-0.941, -0.893]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.993, 0.159]}
+          - {after_s: 0.066, completion: 0.115, target: [-1.097, -0.541]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.295, -0.709]}
+          - {after_s: 0.083, completion: 0.000, target: [-1.979, -0.685]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.266, -0.174]}
+          - {after_s: 0.366, completion: 0.000, target: [-1.697, -0.553]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.769, 0.328]}
+          - {after_s: 0.133, completion: 0.050, target: [-1.518, -0.369]}
+          - {after_s: 0.300, completion: 0.143, target: [-1.670, 0.381]}
+          - {after_s: 0.066, completion: 0.000, target: [-1.461, -0.423]}
+          - {after_s: 0.100, completion: 0.144, target: [-1.845, 0.248]}
+          - {after_s: 0.066, completion: 0.000, target: [-1.411, 0.094]}
+          - {after_s: 0.116, completion: 0.000, target: [-1.426, -0.365]}
+          - {after_s: 0.083, completion: 0.134, target: [-1.569, 0.001]}
+          - {after_s: 0.083, completion: 0.000, target: [-1.320, -0.356]}
+          - {after_s: 0.250, completion: 0.556, target: [-1.287, -0.158]}
+          - {after_s: 0.066, completion: 0.000, target: [-1.293, -0.203]}
+          - {after_s: 0.333, completion: 0.065, target: [-1.286, -0.201]}
+      - start: [-1.286, -0.201]
+        target: [-0.748, 0.042]
+        timeout_s: 19.5
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [-2.704, 1.684]}
+          - {after_s: 0.250, completion: 0.019, target: [0.369, 0.966]}
+          - {after_s: 0.016, completion: 0.000, target: [-3.067, -0.969]}
+          - {after_s: 0.016, completion: 0.001, target: [-2.007, 0.941]}
+          - {after_s: 0.016, completion: 0.008, target: [-1.294, 0.899]}
+          - {after_s: 0.466, completion: 0.470, target: [-1.307, -0.196]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.743, 0.076]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.121, 0.387]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.563, 0.325]}
+          - {after_s: 0.266, completion: 0.000, target: [-1.325, 0.952]}
+      - start: [-1.325, 0.952]
+        target: [0.145, 1.142]
+        timeout_s: 13.9
+        changes:
+          - {after_s: 0.033, completion: 0.000, target: [-1.321, 0.953]}
+      - start: [-1.321, 0.953]
+        target: [-1.403, 1.031]
+        timeout_s: 38.8
+        changes:
+          - {after_s: 0.033, completion: 0.000, target: [3.920, -2.741]}
+          - {after_s: 0.133, completion: 0.000, target: [3.434, -2.701]}
+          - {after_s: 0.050, completion: 0.001, target: [3.826, -1.901]}
+          - {after_s: 0.016, completion: 0.001, target: [3.386, -1.754]}
+          - {after_s: 0.016, completion: 0.001, target: [2.579, 1.038]}
+          - {after_s: 0.016, completion: 0.001, target: [-1.482, -2.426]}
+          - {after_s: 0.150, completion: 0.014, target: [0.398, -2.031]}
+          - {after_s: 0.016, completion: 0.003, target: [1.842, 1.180]}
+          - {after_s: 0.133, completion: 0.016, target: [-3.967, 1.821]}
+          - {after_s: 0.100, completion: 0.000, target: [-1.929, -2.127]}
+          - {after_s: 0.016, completion: 0.002, target: [0.996, 1.875]}
+          - {after_s: 0.033, completion: 0.004, target: [-2.623, -0.938]}
+          - {after_s: 0.316, completion: 0.027, target: [-2.560, 2.039]}
+          - {after_s: 0.050, completion: 0.000, target: [-2.721, 1.774]}
+          - {after_s: 0.066, completion: 0.000, target: [-2.920, -0.590]}
+          - {after_s: 0.266, completion: 0.110, target: [0.575, 1.472]}
+          - {after_s: 0.183, completion: 0.000, target: [0.368, 1.189]}
+          - {after_s: 0.033, completion: 0.000, target: [-3.140, -1.034]}
+          - {after_s: 0.016, completion: 0.009, target: [-0.093, 1.346]}
+          - {after_s: 0.050, completion: 0.000, target: [0.076, 0.687]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.509, 1.467]}
+          - {after_s: 0.083, completion: 0.000, target: [-0.140, 0.373]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.373, -0.885]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.657, 0.663]}
+          - {after_s: 0.150, completion: 0.028, target: [-0.435, 0.082]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.526, 1.102]}
+          - {after_s: 0.383, completion: 0.159, target: [-0.901, -0.571]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.602, 0.777]}
+          - {after_s: 0.033, completion: 0.024, target: [-2.443, -0.557]}
+          - {after_s: 0.083, completion: 0.000, target: [-2.468, 0.744]}
+          - {after_s: 0.150, completion: 0.125, target: [-2.508, 0.133]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.516, 1.017]}
+          - {after_s: 0.016, completion: 0.014, target: [-1.601, 0.912]}
+          - {after_s: 0.183, completion: 0.110, target: [-1.686, 0.936]}
+          - {after_s: 0.033, completion: 0.038, target: [-1.701, 0.547]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.166, 0.902]}
+          - {after_s: 0.033, completion: 0.075, target: [-1.965, 0.927]}
+      - start: [-1.965, 0.927]
+        target: [-2.142, -0.922]
+        timeout_s: 22.8
+        changes:
+          - {after_s: 0.216, completion: 0.016, target: [0.810, -0.787]}
+          - {after_s: 0.133, completion: 0.012, target: [0.339, 1.650]}
+          - {after_s: 0.050, completion: 0.000, target: [0.022, -0.546]}
+          - {after_s: 0.016, completion: 0.004, target: [-3.641, 2.342]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.460, -0.636]}
+          - {after_s: 0.050, completion: 0.017, target: [-0.887, -0.246]}
+          - {after_s: 0.033, completion: 0.018, target: [-2.288, 1.799]}
+          - {after_s: 0.083, completion: 0.000, target: [-0.950, -0.032]}
+          - {after_s: 0.050, completion: 0.031, target: [-2.296, 1.432]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.953, 0.425]}
+          - {after_s: 0.016, completion: 0.008, target: [-1.195, -0.037]}
+          - {after_s: 0.150, completion: 0.129, target: [-1.250, -0.006]}
+          - {after_s: 0.316, completion: 0.592, target: [-2.160, 0.133]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.632, -0.444]}
+          - {after_s: 0.116, completion: 0.069, target: [-1.412, -0.520]}
+          - {after_s: 0.033, completion: 0.040, target: [-1.901, -0.076]}
+          - {after_s: 1.450, completion: 0.965, target: [-1.799, 0.455]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.578, 0.209]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.225, -0.029]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.892, -0.077]}
+      - start: [-1.892, -0.077]
+        target: [0.092, 0.278]
+        timeout_s: 36.3
+        changes:
+          - {after_s: 0.033, completion: 0.000, target: [3.306, -2.419]}
+          - {after_s: 0.033, completion: 0.000, target: [3.176, 0.554]}
+          - {after_s: 0.016, completion: 0.000, target: [2.023, 2.520]}
+          - {after_s: 0.216, completion: 0.014, target: [2.409, 1.031]}
+          - {after_s: 0.033, completion: 0.005, target: [2.009, 0.664]}
+          - {after_s: 0.066, completion: 0.014, target: [-3.257, -2.402]}
+          - {after_s: 0.016, completion: 0.000, target: [-3.939, 1.429]}
+          - {after_s: 0.116, completion: 0.000, target: [-0.083, 2.150]}
+          - {after_s: 0.750, completion: 0.481, target: [-0.129, -1.505]}
+          - {after_s: 0.200, completion: 0.000, target: [1.840, 0.429]}
+          - {after_s: 0.016, completion: 0.003, target: [0.099, -1.007]}
+          - {after_s: 0.083, completion: 0.000, target: [-2.650, 2.638]}
+          - {after_s: 0.166, completion: 0.000, target: [-2.632, 2.282]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.590, 2.274]}
+          - {after_s: 0.116, completion: 0.000, target: [-1.519, 0.399]}
+          - {after_s: 0.066, completion: 0.000, target: [-1.881, 2.384]}
+          - {after_s: 0.016, completion: 0.000, target: [0.776, 0.690]}
+          - {after_s: 0.116, completion: 0.000, target: [-1.581, 1.854]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.006, 0.991]}
+          - {after_s: 0.033, completion: 0.000, target: [1.352, 2.725]}
+          - {after_s: 0.183, completion: 0.067, target: [-0.008, 1.049]}
+          - {after_s: 0.150, completion: 0.000, target: [1.171, 1.614]}
+          - {after_s: 0.100, completion: 0.024, target: [-0.821, 2.213]}
+          - {after_s: 0.033, completion: 0.000, target: [1.161, 1.941]}
+          - {after_s: 0.050, completion: 0.031, target: [0.525, 1.766]}
+          - {after_s: 0.066, completion: 0.024, target: [-0.420, 2.555]}
+          - {after_s: 0.066, completion: 0.000, target: [0.421, 1.726]}
+          - {after_s: 0.033, completion: 0.016, target: [0.547, 1.729]}
+          - {after_s: 0.050, completion: 0.028, target: [-0.254, 2.548]}
+          - {after_s: 0.100, completion: 0.000, target: [0.165, 1.837]}
+          - {after_s: 0.116, completion: 0.049, target: [-0.103, 2.241]}
+          - {after_s: 0.116, completion: 0.017, target: [0.000, 2.605]}
+          - {after_s: 0.050, completion: 0.000, target: [1.033, 2.379]}
+          - {after_s: 0.133, completion: 0.000, target: [0.253, 2.582]}
+          - {after_s: 0.316, completion: 0.046, target: [0.094, 1.854]}
+          - {after_s: 0.166, completion: 0.000, target: [0.319, 1.835]}
+          - {after_s: 0.083, completion: 0.000, target: [0.417, 2.677]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.044, 2.103]}
+          - {after_s: 0.116, completion: 0.106, target: [-0.108, 2.167]}
+          - {after_s: 0.050, completion: 0.066, target: [-0.111, 2.401]}
+          - {after_s: 0.083, completion: 0.116, target: [-0.038, 2.018]}
+          - {after_s: 0.300, completion: 0.491, target: [-0.192, 2.404]}
+          - {after_s: 0.033, completion: 0.000, target: [0.143, 2.294]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.232, 2.288]}
+          - {after_s: 0.100, completion: 0.000, target: [-0.055, 2.252]}
+          - {after_s: 0.350, completion: 0.000, target: [-0.284, 2.083]}
+          - {after_s: 0.183, completion: 0.000, target: [-0.110, 2.236]}
+      - start: [-0.110, 2.236]
+        target: [-0.087, 2.323]
+        timeout_s: 29.5
+        changes:
+          - {after_s: 0.033, completion: 0.000, target: [2.506, -1.619]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.958, 0.612]}
+          - {after_s: 0.033, completion: 0.000, target: [2.055, 0.567]}
+          - {after_s: 0.133, completion: 0.003, target: [-0.469, -0.403]}
+          - {after_s: 0.083, completion: 0.006, target: [0.361, 0.182]}
+          - {after_s: 0.083, completion: 0.019, target: [1.721, 1.373]}
+          - {after_s: 0.033, completion: 0.008, target: [-0.369, 0.312]}
+          - {after_s: 0.383, completion: 0.212, target: [-1.439, 0.588]}
+          - {after_s: 0.183, completion: 0.116, target: [1.427, 2.343]}
+          - {after_s: 0.016, completion: 0.000, target: [0.478, -0.082]}
+          - {after_s: 0.300, completion: 0.278, target: [-0.903, -0.323]}
+          - {after_s: 0.050, completion: 0.057, target: [-0.160, 2.017]}
+          - {after_s: 0.916, completion: 0.000, target: [-0.504, 1.039]}
+          - {after_s: 0.050, completion: 0.028, target: [-0.763, -0.827]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.043, 0.624]}
+          - {after_s: 0.483, completion: 0.414, target: [-0.444, 1.400]}
+          - {after_s: 0.050, completion: 0.036, target: [0.367, 0.268]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.505, 1.426]}
+          - {after_s: 0.033, completion: 0.020, target: [-0.592, 1.423]}
+          - {after_s: 0.050, completion: 0.035, target: [-0.563, -0.198]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.889, 1.248]}
+          - {after_s: 0.033, completion: 0.054, target: [-0.864, 0.092]}
+          - {after_s: 0.150, completion: 0.000, target: [-1.399, 0.498]}
+          - {after_s: 0.033, completion: 0.030, target: [-0.546, 1.099]}
+          - {after_s: 0.133, completion: 0.000, target: [-0.895, 0.352]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.922, 1.212]}
+          - {after_s: 0.050, completion: 0.011, target: [-1.453, 0.965]}
+          - {after_s: 0.016, completion: 0.020, target: [-1.118, 0.575]}
+          - {after_s: 0.133, completion: 0.000, target: [-1.182, 0.893]}
+      - start: [-1.182, 0.893]
+        target: [0.382, 1.193]
+        timeout_s: 26.2
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [3.237, 0.357]}
+          - {after_s: 0.066, completion: 0.000, target: [-4.088, 2.645]}
+          - {after_s: 0.116, completion: 0.000, target: [1.943, 0.044]}
+          - {after_s: 0.016, completion: 0.001, target: [-0.486, -0.886]}
+          - {after_s: 0.116, completion: 0.000, target: [0.377, 1.650]}
+          - {after_s: 0.033, completion: 0.001, target: [-1.904, -0.276]}
+          - {after_s: 0.016, completion: 0.001, target: [-0.076, 0.566]}
+          - {after_s: 0.016, completion: 0.002, target: [-1.653, 0.187]}
+          - {after_s: 0.183, completion: 0.027, target: [-0.742, 0.296]}
+          - {after_s: 0.133, completion: 0.075, target: [-1.251, 0.305]}
+          - {after_s: 0.016, completion: 0.023, target: [-1.258, 1.010]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.123, 0.589]}
+      - start: [-1.123, 0.589]
+        target: [-0.758, 0.523]
+        timeout_s: 20.3
+        changes:
+          - {after_s: 0.050, completion: 0.000, target: [1.625, -1.113]}
+          - {after_s: 0.150, completion: 0.007, target: [-1.921, 1.916]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.896, 1.187]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.322, 1.220]}
+          - {after_s: 0.150, completion: 0.034, target: [-0.307, 0.458]}
+          - {after_s: 0.066, completion: 0.048, target: [-1.363, 0.122]}
+          - {after_s: 0.133, completion: 0.000, target: [-1.130, 0.175]}
+          - {after_s: 0.083, completion: 0.000, target: [-0.682, 0.309]}
+          - {after_s: 0.066, completion: 0.064, target: [-0.754, 0.505]}
+      - start: [-0.754, 0.505]
+        target: [-2.154, 1.500]
+        timeout_s: 19.8
+        changes:
+          - {after_s: 0.050, completion: 0.000, target: [2.075, 0.019]}
+          - {after_s: 0.083, completion: 0.000, target: [1.852, 1.235]}
+          - {after_s: 0.100, completion: 0.002, target: [1.145, 1.128]}
+          - {after_s: 0.333, completion: 0.118, target: [-2.031, 1.293]}
+          - {after_s: 0.100, completion: 0.000, target: [1.041, 1.086]}
+          - {after_s: 0.033, completion: 0.029, target: [0.904, 0.414]}
+          - {after_s: 0.033, completion: 0.027, target: [-1.570, 0.635]}
+          - {after_s: 0.133, completion: 0.000, target: [-1.158, 1.438]}
+          - {after_s: 0.200, completion: 0.000, target: [0.747, 1.031]}
+          - {after_s: 0.016, completion: 0.012, target: [-0.527, 0.859]}
+          - {after_s: 0.150, completion: 0.000, target: [-0.176, 1.214]}
+          - {after_s: 0.266, completion: 0.411, target: [0.213, 1.092]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.183, 1.233]}
+      - start: [-0.183, 1.233]
+        target: [0.145, 1.145]
+        timeout_s: 9.4
+        changes:
+          - {after_s: 0.083, completion: 0.000, target: [-0.161, 1.227]}
+      - start: [-0.161, 1.227]
+        target: [-0.178, 1.261]
+        timeout_s: 39.8
+        changes:
+          - {after_s: 0.033, completion: 0.000, target: [4.079, -2.681]}
+          - {after_s: 0.200, completion: 0.002, target: [3.758, -2.346]}
+          - {after_s: 0.016, completion: 0.001, target: [1.750, -0.687]}
+          - {after_s: 0.033, completion: 0.005, target: [-2.497, 2.032]}
+          - {after_s: 1.150, completion: 0.411, target: [-2.445, -0.596]}
+          - {after_s: 0.083, completion: 0.012, target: [0.974, 2.196]}
+          - {after_s: 0.150, completion: 0.000, target: [0.685, 1.630]}
+          - {after_s: 0.133, completion: 0.000, target: [0.107, 2.348]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.691, 0.454]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.232, 0.350]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.938, 0.611]}
+          - {after_s: 0.100, completion: 0.000, target: [-3.269, 0.628]}
+          - {after_s: 0.116, completion: 0.019, target: [-0.887, 2.339]}
+          - {after_s: 2.616, completion: 1.000, target: [-0.574, 0.835]}
+          - {after_s: 0.216, completion: 0.020, target: [-0.079, 1.016]}
+          - {after_s: 0.316, completion: 0.183, target: [0.729, 2.032]}
+          - {after_s: 0.050, completion: 0.022, target: [-2.006, 1.251]}
+          - {after_s: 0.650, completion: 0.079, target: [-1.064, 2.561]}
+          - {after_s: 0.016, completion: 0.000, target: [0.143, 2.265]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.350, 2.144]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.777, 1.644]}
+          - {after_s: 0.150, completion: 0.070, target: [-0.676, 2.172]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.067, 1.151]}
+          - {after_s: 0.250, completion: 0.000, target: [-0.317, 0.843]}
+          - {after_s: 0.133, completion: 0.000, target: [-0.721, 0.338]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.445, 0.684]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.678, 0.408]}
+          - {after_s: 0.133, completion: 0.005, target: [-0.962, 0.269]}
+          - {after_s: 0.133, completion: 0.068, target: [-1.279, 0.211]}
+          - {after_s: 0.116, completion: 0.115, target: [-1.366, 1.510]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.848, 0.233]}
+          - {after_s: 0.033, completion: 0.047, target: [-1.001, 0.150]}
+          - {after_s: 0.383, completion: 0.704, target: [-0.560, 0.629]}
+          - {after_s: 0.133, completion: 0.000, target: [-1.376, 0.686]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.428, -0.175]}
+          - {after_s: 0.016, completion: 0.001, target: [-1.461, -0.109]}
+          - {after_s: 0.116, completion: 0.000, target: [-1.310, -0.208]}
+          - {after_s: 0.100, completion: 0.034, target: [-0.519, 0.337]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.364, 0.119]}
+          - {after_s: 0.066, completion: 0.005, target: [-0.968, -0.371]}
+          - {after_s: 0.066, completion: 0.079, target: [-1.235, -0.122]}
+          - {after_s: 0.033, completion: 0.044, target: [-0.782, -0.229]}
+          - {after_s: 0.033, completion: 0.028, target: [-1.151, -0.223]}
+          - {after_s: 0.100, completion: 0.226, target: [-0.835, -0.239]}
+          - {after_s: 0.250, completion: 0.000, target: [-1.068, -0.029]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.923, -0.187]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.212, -0.321]}
+          - {after_s: 0.250, completion: 0.035, target: [-0.933, -0.332]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.147, -0.334]}
+      - start: [-1.147, -0.334]
+        target: [-0.485, -0.046]
+        timeout_s: 30.7
+        changes:
+          - {after_s: 0.683, completion: 0.715, target: [3.793, -2.737]}
+          - {after_s: 0.050, completion: 0.006, target: [2.344, 1.893]}
+          - {after_s: 0.133, completion: 0.036, target: [1.713, 2.014]}
+          - {after_s: 0.033, completion: 0.012, target: [1.810, 1.939]}
+          - {after_s: 0.050, completion: 0.020, target: [-1.710, 1.624]}
+          - {after_s: 0.266, completion: 0.000, target: [-0.306, -1.805]}
+          - {after_s: 0.316, completion: 0.000, target: [0.794, 2.211]}
+          - {after_s: 0.083, completion: 0.014, target: [1.698, 1.467]}
+          - {after_s: 0.033, completion: 0.007, target: [1.285, 1.440]}
+          - {after_s: 0.016, completion: 0.005, target: [-1.070, 1.325]}
+          - {after_s: 0.050, completion: 0.000, target: [0.296, -0.828]}
+          - {after_s: 0.150, completion: 0.000, target: [0.789, 1.614]}
+          - {after_s: 0.183, completion: 0.050, target: [0.057, 1.720]}
+          - {after_s: 0.016, completion: 0.004, target: [0.066, -0.422]}
+          - {after_s: 1.050, completion: 0.605, target: [-0.416, 0.515]}
+          - {after_s: 0.066, completion: 0.000, target: [0.827, -0.157]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.227, 0.224]}
+          - {after_s: 0.100, completion: 0.000, target: [-0.317, -0.639]}
+          - {after_s: 0.016, completion: 0.029, target: [-0.288, 0.002]}
+          - {after_s: 0.100, completion: 0.000, target: [-0.404, -0.542]}
+          - {after_s: 0.133, completion: 0.225, target: [-0.259, -0.627]}
+          - {after_s: 0.116, completion: 0.414, target: [-0.285, -0.329]}
+          - {after_s: 0.016, completion: 0.011, target: [-0.356, -0.511]}
+          - {after_s: 0.116, completion: 0.446, target: [-0.416, -0.607]}
+      - start: [-0.416, -0.607]
+        target: [-0.382, -0.544]
+        timeout_s: 26.7
+        changes:
+          - {after_s: 0.033, completion: 0.000, target: [1.424, 2.573]}
+          - {after_s: 0.100, completion: 0.001, target: [-2.273, 0.103]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.747, 0.456]}
+          - {after_s: 0.033, completion: 0.009, target: [-1.354, -0.343]}
+          - {after_s: 0.083, completion: 0.006, target: [0.005, 0.231]}
+          - {after_s: 0.033, completion: 0.014, target: [-0.386, -1.341]}
+          - {after_s: 0.733, completion: 0.290, target: [-0.311, -0.121]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.188, -0.509]}
+          - {after_s: 0.233, completion: 0.000, target: [-0.472, -0.843]}
+          - {after_s: 0.233, completion: 0.000, target: [-0.329, -1.315]}
+      - start: [-0.329, -1.315]
+        target: [-0.341, -1.170]
+        timeout_s: 42.5
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [4.228, 2.721]}
+          - {after_s: 0.016, completion: 0.000, target: [4.231, 2.307]}
+          - {after_s: 0.016, completion: 0.000, target: [4.218, 2.578]}
+          - {after_s: 0.116, completion: 0.002, target: [4.206, 2.718]}
+          - {after_s: 0.016, completion: 0.001, target: [4.231, 2.502]}
+          - {after_s: 0.050, completion: 0.003, target: [4.110, 2.725]}
+          - {after_s: 0.033, completion: 0.003, target: [4.125, 2.058]}
+          - {after_s: 0.016, completion: 0.002, target: [4.238, 1.816]}
+          - {after_s: 0.050, completion: 0.006, target: [-3.619, 2.624]}
+          - {after_s: 0.066, completion: 0.000, target: [3.073, 2.106]}
+          - {after_s: 0.066, completion: 0.014, target: [3.704, 1.254]}
+          - {after_s: 0.016, completion: 0.003, target: [2.603, 2.364]}
+          - {after_s: 0.033, completion: 0.007, target: [3.038, 1.588]}
+          - {after_s: 0.016, completion: 0.004, target: [3.465, -2.671]}
+          - {after_s: 0.116, completion: 0.011, target: [2.214, 2.046]}
+          - {after_s: 0.050, completion: 0.017, target: [2.495, 1.697]}
+          - {after_s: 0.200, completion: 0.082, target: [-3.084, -1.587]}
+          - {after_s: 0.150, completion: 0.000, target: [-1.218, 2.377]}
+          - {after_s: 0.050, completion: 0.007, target: [-2.075, 1.289]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.902, 1.083]}
+          - {after_s: 0.016, completion: 0.000, target: [3.016, -1.331]}
+          - {after_s: 0.066, completion: 0.012, target: [3.055, 0.191]}
+          - {after_s: 0.083, completion: 0.037, target: [0.723, -2.504]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.092, -0.196]}
+          - {after_s: 0.116, completion: 0.000, target: [-0.544, 0.971]}
+          - {after_s: 0.150, completion: 0.000, target: [0.448, -1.632]}
+          - {after_s: 0.066, completion: 0.000, target: [0.758, -1.632]}
+          - {after_s: 0.033, completion: 0.000, target: [2.146, 1.181]}
+          - {after_s: 0.033, completion: 0.018, target: [0.802, -1.444]}
+          - {after_s: 0.166, completion: 0.000, target: [-0.341, 0.809]}
+          - {after_s: 0.116, completion: 0.000, target: [1.135, 1.780]}
+          - {after_s: 0.166, completion: 0.042, target: [2.430, 0.662]}
+          - {after_s: 0.166, completion: 0.022, target: [0.548, 1.647]}
+          - {after_s: 0.050, completion: 0.022, target: [2.148, -0.354]}
+          - {after_s: 0.133, completion: 0.000, target: [1.588, 1.797]}
+          - {after_s: 0.050, completion: 0.030, target: [-0.022, 0.433]}
+          - {after_s: 0.550, completion: 0.000, target: [2.349, 0.854]}
+          - {after_s: 0.050, completion: 0.000, target: [2.178, 1.184]}
+          - {after_s: 0.200, completion: 0.000, target: [0.570, 1.790]}
+          - {after_s: 0.266, completion: 0.107, target: [1.957, 1.045]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.003, 0.577]}
+          - {after_s: 0.316, completion: 0.029, target: [-0.157, 1.278]}
+          - {after_s: 0.350, completion: 0.448, target: [1.024, 1.802]}
+          - {after_s: 0.200, completion: 0.000, target: [0.731, 1.808]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.782, 1.009]}
+          - {after_s: 0.083, completion: 0.073, target: [-0.285, 2.095]}
+          - {after_s: 0.050, completion: 0.030, target: [0.516, 0.883]}
+          - {after_s: 0.033, completion: 0.000, target: [0.327, 1.929]}
+          - {after_s: 0.016, completion: 0.000, target: [0.529, 1.411]}
+          - {after_s: 0.433, completion: 0.000, target: [-0.470, 2.132]}
+          - {after_s: 0.300, completion: 0.113, target: [-0.885, 1.321]}
+          - {after_s: 0.183, completion: 0.000, target: [-0.254, 2.380]}
+          - {after_s: 0.033, completion: 0.031, target: [-0.755, 2.165]}
+          - {after_s: 0.783, completion: 0.988, target: [-1.365, 2.444]}
+          - {after_s: 0.100, completion: 0.001, target: [-1.161, 2.685]}
+          - {after_s: 0.033, completion: 0.001, target: [-0.161, 2.302]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.359, 2.339]}
+          - {after_s: 0.083, completion: 0.032, target: [-0.299, 2.545]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.380, 2.190]}
+          - {after_s: 0.033, completion: 0.019, target: [-0.295, 1.991]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.342, 2.477]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.987, 2.693]}
+          - {after_s: 0.066, completion: 0.043, target: [-0.761, 2.715]}
+          - {after_s: 0.033, completion: 0.013, target: [-0.448, 1.968]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.598, 2.621]}
+          - {after_s: 0.033, completion: 0.016, target: [-0.732, 2.681]}
+          - {after_s: 0.116, completion: 0.103, target: [-1.299, 2.144]}
+          - {after_s: 0.116, completion: 0.000, target: [-1.323, 2.444]}
+          - {after_s: 0.033, completion: 0.003, target: [-1.305, 2.518]}
+          - {after_s: 0.033, completion: 0.014, target: [-1.269, 2.256]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.257, 2.265]}
+          - {after_s: 0.100, completion: 0.024, target: [-1.292, 2.305]}
+          - {after_s: 0.033, completion: 0.025, target: [-0.897, 2.120]}
+          - {after_s: 0.100, completion: 0.000, target: [-0.637, 2.633]}
+          - {after_s: 0.483, completion: 0.007, target: [-1.365, 2.396]}
+          - {after_s: 0.166, completion: 0.000, target: [-0.609, 2.295]}
+          - {after_s: 0.416, completion: 0.557, target: [-0.783, 2.119]}
+          - {after_s: 0.033, completion: 0.058, target: [-0.841, 2.642]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.405, 2.540]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.486, 2.562]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.559, 2.554]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.803, 2.459]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.736, 2.188]}
+          - {after_s: 0.016, completion: 0.032, target: [-0.473, 2.326]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.580, 2.401]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.612, 2.347]}
+          - {after_s: 0.100, completion: 0.000, target: [-0.538, 2.180]}
+          - {after_s: 0.083, completion: 0.043, target: [-0.564, 2.226]}
+      - start: [-0.564, 2.226]
+        target: [-1.045, 2.462]
+        timeout_s: 37.9
+        changes:
+          - {after_s: 0.033, completion: 0.000, target: [3.980, -2.534]}
+          - {after_s: 0.050, completion: 0.000, target: [3.556, -2.484]}
+          - {after_s: 0.066, completion: 0.000, target: [-3.645, 1.355]}
+          - {after_s: 0.033, completion: 0.000, target: [1.825, 1.161]}
+          - {after_s: 0.033, completion: 0.002, target: [0.756, 0.043]}
+          - {after_s: 0.166, completion: 0.023, target: [-0.439, -0.194]}
+          - {after_s: 0.016, completion: 0.004, target: [-0.581, -0.060]}
+          - {after_s: 0.050, completion: 0.013, target: [-2.571, 2.209]}
+          - {after_s: 0.116, completion: 0.000, target: [-1.186, 0.175]}
+          - {after_s: 0.016, completion: 0.006, target: [-2.250, 1.512]}
+          - {after_s: 0.050, completion: 0.002, target: [-1.520, 0.478]}
+          - {after_s: 0.616, completion: 0.474, target: [0.087, 2.721]}
+          - {after_s: 0.833, completion: 0.000, target: [-3.165, 0.248]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.036, 0.861]}
+          - {after_s: 0.016, completion: 0.001, target: [-2.438, -0.803]}
+          - {after_s: 0.300, completion: 0.004, target: [-1.855, -0.868]}
+          - {after_s: 0.433, completion: 0.297, target: [-2.379, 1.426]}
+          - {after_s: 0.050, completion: 0.000, target: [-3.160, 0.308]}
+          - {after_s: 0.133, completion: 0.000, target: [-2.325, 0.938]}
+          - {after_s: 0.166, completion: 0.000, target: [-0.772, -0.583]}
+          - {after_s: 0.066, completion: 0.000, target: [-2.996, -0.018]}
+          - {after_s: 0.050, completion: 0.006, target: [-1.452, 0.437]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.162, -0.531]}
+          - {after_s: 0.066, completion: 0.000, target: [-1.441, -0.928]}
+          - {after_s: 0.066, completion: 0.000, target: [-1.445, -0.819]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.646, -0.651]}
+          - {after_s: 0.016, completion: 0.006, target: [-1.571, -0.761]}
+          - {after_s: 0.166, completion: 0.039, target: [-2.138, -0.256]}
+          - {after_s: 0.066, completion: 0.000, target: [-2.343, -1.124]}
+          - {after_s: 0.033, completion: 0.004, target: [-1.925, -1.206]}
+          - {after_s: 0.033, completion: 0.033, target: [-1.632, -0.922]}
+          - {after_s: 0.083, completion: 0.082, target: [-2.343, -0.686]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.163, -1.114]}
+          - {after_s: 0.083, completion: 0.015, target: [-2.246, -0.713]}
+          - {after_s: 0.466, completion: 0.000, target: [-2.146, -0.825]}
+      - start: [-2.146, -0.825]
+        target: [-1.068, -0.113]
+        timeout_s: 37.0
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [4.238, 2.643]}
+          - {after_s: 0.033, completion: 0.000, target: [3.556, 1.340]}
+          - {after_s: 0.066, completion: 0.000, target: [2.840, 2.340]}
+          - {after_s: 0.100, completion: 0.005, target: [3.306, 0.724]}
+          - {after_s: 0.016, completion: 0.001, target: [3.386, -1.736]}
+          - {after_s: 0.016, completion: 0.001, target: [3.163, -1.602]}
+          - {after_s: 0.183, completion: 0.023, target: [2.602, 1.399]}
+          - {after_s: 0.066, completion: 0.014, target: [2.851, -1.229]}
+          - {after_s: 0.050, completion: 0.013, target: [2.637, 0.109]}
+          - {after_s: 0.100, completion: 0.031, target: [2.383, -2.049]}
+          - {after_s: 0.016, completion: 0.006, target: [0.808, 2.304]}
+          - {after_s: 0.083, completion: 0.027, target: [-3.818, 2.302]}
+          - {after_s: 0.066, completion: 0.000, target: [0.433, 2.251]}
+          - {after_s: 0.066, completion: 0.026, target: [-1.473, 2.750]}
+          - {after_s: 0.066, completion: 0.010, target: [0.785, 1.987]}
+          - {after_s: 0.083, completion: 0.041, target: [1.134, 1.699]}
+          - {after_s: 0.050, completion: 0.029, target: [1.637, 1.135]}
+          - {after_s: 0.016, completion: 0.010, target: [-1.124, 2.144]}
+          - {after_s: 0.033, completion: 0.014, target: [-2.782, -2.169]}
+          - {after_s: 0.166, completion: 0.000, target: [1.859, -0.495]}
+          - {after_s: 0.016, completion: 0.008, target: [1.580, -1.196]}
+          - {after_s: 0.100, completion: 0.027, target: [-2.607, -1.267]}
+          - {after_s: 0.033, completion: 0.000, target: [0.143, -2.231]}
+          - {after_s: 0.500, completion: 0.000, target: [-1.465, 1.511]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.502, 2.054]}
+          - {after_s: 0.033, completion: 0.000, target: [0.405, 2.025]}
+          - {after_s: 0.183, completion: 0.000, target: [0.063, -1.985]}
+          - {after_s: 0.033, completion: 0.002, target: [0.156, -1.912]}
+          - {after_s: 0.033, completion: 0.001, target: [0.280, 1.690]}
+          - {after_s: 0.383, completion: 0.020, target: [2.149, 0.767]}
+          - {after_s: 0.150, completion: 0.054, target: [0.044, -1.533]}
+          - {after_s: 0.133, completion: 0.000, target: [-0.682, 1.200]}
+          - {after_s: 0.016, completion: 0.000, target: [0.350, 1.568]}
+          - {after_s: 0.066, completion: 0.022, target: [1.723, 1.241]}
+          - {after_s: 0.050, completion: 0.027, target: [0.652, -1.083]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.092, 1.207]}
+          - {after_s: 0.033, completion: 0.007, target: [1.079, 1.551]}
+          - {after_s: 0.100, completion: 0.066, target: [0.183, 1.461]}
+          - {after_s: 0.033, completion: 0.014, target: [-0.350, 0.331]}
+          - {after_s: 0.050, completion: 0.000, target: [1.898, 0.106]}
+          - {after_s: 0.150, completion: 0.000, target: [-0.081, 0.177]}
+          - {after_s: 0.050, completion: 0.000, target: [1.467, 1.494]}
+          - {after_s: 0.033, completion: 0.029, target: [0.305, 1.379]}
+          - {after_s: 0.050, completion: 0.009, target: [1.797, 0.365]}
+          - {after_s: 0.016, completion: 0.001, target: [0.370, 1.412]}
+          - {after_s: 0.016, completion: 0.004, target: [1.115, 1.577]}
+          - {after_s: 0.183, completion: 0.189, target: [1.668, 1.351]}
+          - {after_s: 0.050, completion: 0.054, target: [1.258, 0.232]}
+          - {after_s: 0.033, completion: 0.000, target: [1.417, 0.356]}
+          - {after_s: 0.133, completion: 0.000, target: [1.126, 0.426]}
+          - {after_s: 0.200, completion: 0.000, target: [1.704, 1.081]}
+          - {after_s: 0.016, completion: 0.006, target: [1.423, 1.818]}
+          - {after_s: 0.016, completion: 0.013, target: [0.724, 1.040]}
+          - {after_s: 0.083, completion: 0.000, target: [0.749, 1.466]}
+          - {after_s: 0.050, completion: 0.000, target: [1.644, 1.622]}
+          - {after_s: 0.200, completion: 0.086, target: [1.578, 0.981]}
+          - {after_s: 0.100, completion: 0.000, target: [1.778, 1.248]}
+          - {after_s: 0.033, completion: 0.029, target: [0.921, 1.612]}
+          - {after_s: 0.050, completion: 0.000, target: [1.646, 1.104]}
+          - {after_s: 0.016, completion: 0.013, target: [1.011, 1.234]}
+          - {after_s: 0.016, completion: 0.000, target: [1.767, 1.393]}
+          - {after_s: 0.216, completion: 0.359, target: [1.658, 1.119]}
+          - {after_s: 0.016, completion: 0.020, target: [1.262, 1.522]}
+          - {after_s: 0.200, completion: 0.000, target: [1.852, 1.609]}
+          - {after_s: 0.066, completion: 0.052, target: [1.709, 1.553]}
+          - {after_s: 0.233, completion: 0.073, target: [1.791, 1.521]}
+      - start: [1.791, 1.521]
+        target: [1.872, 1.650]
+        timeout_s: 23.3
+        changes:
+          - {after_s: 0.050, completion: 0.000, target: [1.318, -2.231]}
+          - {after_s: 0.050, completion: 0.000, target: [1.798, 1.526]}
+      - start: [1.798, 1.526]
+        target: [1.786, 1.553]
+        timeout_s: 32.7
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [-4.245, 2.526]}
+          - {after_s: 0.066, completion: 0.000, target: [-2.459, -1.709]}
+          - {after_s: 0.066, completion: 0.001, target: [4.090, -2.296]}
+          - {after_s: 0.050, completion: 0.000, target: [4.057, -1.825]}
+          - {after_s: 0.066, completion: 0.000, target: [1.894, -1.121]}
+          - {after_s: 0.016, completion: 0.001, target: [1.845, -0.788]}
+          - {after_s: 0.033, completion: 0.003, target: [-0.437, 2.112]}
+          - {after_s: 0.050, completion: 0.001, target: [1.270, -0.311]}
+          - {after_s: 0.016, completion: 0.004, target: [3.018, 2.578]}
+          - {after_s: 0.033, completion: 0.000, target: [2.675, 0.163]}
+          - {after_s: 0.016, completion: 0.002, target: [2.660, 2.625]}
+          - {after_s: 0.166, completion: 0.000, target: [1.278, 2.374]}
+          - {after_s: 0.100, completion: 0.000, target: [2.658, 0.963]}
+          - {after_s: 0.033, completion: 0.001, target: [0.863, 0.900]}
+          - {after_s: 0.033, completion: 0.000, target: [2.604, 1.772]}
+          - {after_s: 0.033, completion: 0.004, target: [1.053, 1.758]}
+          - {after_s: 0.200, completion: 0.033, target: [1.968, 2.144]}
+          - {after_s: 0.050, completion: 0.012, target: [2.136, 1.962]}
+          - {after_s: 0.016, completion: 0.000, target: [1.226, 1.062]}
+          - {after_s: 0.066, completion: 0.000, target: [1.882, 0.940]}
+          - {after_s: 0.050, completion: 0.000, target: [2.199, 1.551]}
+          - {after_s: 0.016, completion: 0.000, target: [2.083, 1.530]}
+          - {after_s: 0.066, completion: 0.000, target: [1.365, 1.812]}
+          - {after_s: 0.266, completion: 0.313, target: [1.861, 1.582]}
+          - {after_s: 0.100, completion: 0.000, target: [1.636, 1.433]}
+          - {after_s: 0.083, completion: 0.000, target: [1.505, 2.045]}
+          - {after_s: 0.033, completion: 0.042, target: [1.199, 1.739]}
+          - {after_s: 0.083, completion: 0.065, target: [1.416, 1.982]}
+          - {after_s: 0.066, completion: 0.104, target: [1.270, 1.924]}
+          - {after_s: 0.366, completion: 0.963, target: [1.194, 1.920]}
+          - {after_s: 0.583, completion: 0.998, target: [1.194, 1.920]}
+      - start: [1.194, 1.920]
+        target: [-2.474, 1.343]
+        timeout_s: 23.3
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [0.354, -2.040]}
+          - {after_s: 0.133, completion: 0.002, target: [0.786, 1.352]}
+          - {after_s: 0.066, completion: 0.027, target: [1.180, 1.227]}
+          - {after_s: 0.116, completion: 0.090, target: [1.116, 1.635]}
+      - start: [1.116, 1.635]
+        target: [1.096, 1.625]
+        timeout_s: 39.4
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [-4.193, -2.743]}
+          - {after_s: 0.083, completion: 0.000, target: [-4.203, -1.194]}
+          - {after_s: 0.200, completion: 0.012, target: [3.628, -2.401]}
+          - {after_s: 0.066, completion: 0.000, target: [-1.864, -2.004]}
+          - {after_s: 0.033, completion: 0.006, target: [-0.312, -1.654]}
+          - {after_s: 0.033, completion: 0.007, target: [-1.184, -0.861]}
+          - {after_s: 0.566, completion: 0.292, target: [-2.061, -0.643]}
+          - {after_s: 0.016, completion: 0.014, target: [0.311, -1.778]}
+          - {after_s: 0.133, completion: 0.099, target: [0.415, -1.933]}
+          - {after_s: 0.116, completion: 0.085, target: [0.784, 2.381]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.538, -1.940]}
+          - {after_s: 0.050, completion: 0.055, target: [-2.348, -0.203]}
+          - {after_s: 0.150, completion: 0.089, target: [-2.267, 0.047]}
+          - {after_s: 0.266, completion: 0.115, target: [0.982, -1.163]}
+          - {after_s: 0.066, completion: 0.000, target: [0.803, -0.537]}
+          - {after_s: 0.016, completion: 0.000, target: [0.558, -1.535]}
+          - {after_s: 0.200, completion: 0.000, target: [-1.762, 0.431]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.856, 0.370]}
+          - {after_s: 0.050, completion: 0.000, target: [-2.660, -1.358]}
+          - {after_s: 0.016, completion: 0.011, target: [-0.699, -2.337]}
+          - {after_s: 0.033, completion: 0.015, target: [-2.121, -0.368]}
+          - {after_s: 0.050, completion: 0.000, target: [-2.266, -0.770]}
+          - {after_s: 0.050, completion: 0.010, target: [-0.352, -1.674]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.120, -2.281]}
+          - {after_s: 0.183, completion: 0.093, target: [-1.527, -2.420]}
+          - {after_s: 0.050, completion: 0.051, target: [-1.247, -2.343]}
+          - {after_s: 0.016, completion: 0.016, target: [-1.615, -0.733]}
+          - {after_s: 0.283, completion: 0.000, target: [-2.254, -1.392]}
+          - {after_s: 0.050, completion: 0.000, target: [-2.142, -2.397]}
+          - {after_s: 0.450, completion: 0.512, target: [-2.098, -1.405]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.635, -2.217]}
+          - {after_s: 1.933, completion: 1.000, target: [-2.509, -1.491]}
+          - {after_s: 0.450, completion: 0.279, target: [-2.199, -1.431]}
+          - {after_s: 0.033, completion: 0.050, target: [-2.518, -2.641]}
+          - {after_s: 0.116, completion: 0.000, target: [-3.000, -2.273]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.254, -2.324]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.096, -1.333]}
+          - {after_s: 0.200, completion: 0.277, target: [-2.051, -1.277]}
+          - {after_s: 0.250, completion: 0.603, target: [-2.731, -1.436]}
+          - {after_s: 0.150, completion: 0.000, target: [-2.571, -1.150]}
+          - {after_s: 0.050, completion: 0.000, target: [-2.189, -0.830]}
+          - {after_s: 0.066, completion: 0.035, target: [-2.459, -1.032]}
+          - {after_s: 0.083, completion: 0.008, target: [-1.902, -1.645]}
+          - {after_s: 0.050, completion: 0.000, target: [-2.256, -1.553]}
+          - {after_s: 0.066, completion: 0.000, target: [-2.090, -0.785]}
+          - {after_s: 0.016, completion: 0.017, target: [-2.314, -1.427]}
+          - {after_s: 0.116, completion: 0.000, target: [-2.333, -1.387]}
+          - {after_s: 0.050, completion: 0.017, target: [-2.321, -1.400]}
+          - {after_s: 0.183, completion: 0.223, target: [-1.905, -0.933]}
+          - {after_s: 0.133, completion: 0.000, target: [-2.051, -1.292]}
+          - {after_s: 0.050, completion: 0.000, target: [-2.287, -1.333]}
+      - start: [-2.287, -1.333]
+        target: [-1.805, -1.821]
+        timeout_s: 48.6
+        changes:
+          - {after_s: 0.100, completion: 0.001, target: [4.203, 2.573]}
+          - {after_s: 0.066, completion: 0.000, target: [3.626, -2.257]}
+          - {after_s: 0.050, completion: 0.002, target: [2.765, 1.828]}
+          - {after_s: 0.066, completion: 0.003, target: [0.552, 2.185]}
+          - {after_s: 0.066, completion: 0.004, target: [1.058, 1.721]}
+          - {after_s: 0.050, completion: 0.006, target: [1.980, -0.006]}
+          - {after_s: 0.016, completion: 0.003, target: [-0.017, 1.943]}
+          - {after_s: 0.050, completion: 0.008, target: [0.956, 0.158]}
+          - {after_s: 0.033, completion: 0.009, target: [0.671, 0.515]}
+          - {after_s: 0.016, completion: 0.005, target: [-2.815, 1.771]}
+          - {after_s: 0.016, completion: 0.001, target: [0.909, -1.758]}
+          - {after_s: 0.016, completion: 0.005, target: [-3.168, 1.452]}
+          - {after_s: 0.033, completion: 0.001, target: [0.467, 0.009]}
+          - {after_s: 0.033, completion: 0.014, target: [-2.758, 1.180]}
+          - {after_s: 0.083, completion: 0.008, target: [-0.219, 0.733]}
+          - {after_s: 0.033, completion: 0.016, target: [0.609, -0.779]}
+          - {after_s: 0.066, completion: 0.029, target: [-3.205, 0.860]}
+          - {after_s: 0.116, completion: 0.003, target: [-2.443, 1.175]}
+          - {after_s: 0.100, completion: 0.026, target: [-3.719, -1.748]}
+          - {after_s: 0.533, completion: 0.000, target: [-0.188, -2.204]}
+          - {after_s: 0.016, completion: 0.000, target: [-3.123, -1.504]}
+          - {after_s: 0.083, completion: 0.015, target: [0.188, -1.111]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.287, 0.831]}
+          - {after_s: 0.350, completion: 0.000, target: [-3.006, 0.813]}
+          - {after_s: 0.233, completion: 0.049, target: [0.013, 0.182]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.823, 1.524]}
+          - {after_s: 0.150, completion: 0.083, target: [-1.013, -1.462]}
+          - {after_s: 0.516, completion: 0.000, target: [-0.628, -0.452]}
+          - {after_s: 0.066, completion: 0.010, target: [-1.870, -1.004]}
+          - {after_s: 0.016, completion: 0.001, target: [-1.858, -0.991]}
+          - {after_s: 0.100, completion: 0.015, target: [-2.174, -0.874]}
+          - {after_s: 0.533, completion: 0.380, target: [-2.259, -1.349]}
+          - {after_s: 0.033, completion: 0.045, target: [-0.798, -1.046]}
+          - {after_s: 0.083, completion: 0.018, target: [-0.604, -0.405]}
+          - {after_s: 0.250, completion: 0.000, target: [-0.894, -1.169]}
+          - {after_s: 0.016, completion: 0.004, target: [-1.513, -1.835]}
+          - {after_s: 0.033, completion: 0.035, target: [-1.935, -1.950]}
+          - {after_s: 0.016, completion: 0.019, target: [-2.935, -1.169]}
+          - {after_s: 0.150, completion: 0.033, target: [-2.825, -1.567]}
+          - {after_s: 0.200, completion: 0.166, target: [-2.864, -0.791]}
+          - {after_s: 0.066, completion: 0.003, target: [-2.077, -2.301]}
+          - {after_s: 0.050, completion: 0.051, target: [-1.285, -1.727]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.966, -0.792]}
+          - {after_s: 0.266, completion: 0.000, target: [-2.802, -2.188]}
+          - {after_s: 0.066, completion: 0.050, target: [-2.494, -2.352]}
+          - {after_s: 0.033, completion: 0.015, target: [-2.168, -1.075]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.844, -2.192]}
+          - {after_s: 0.016, completion: 0.015, target: [-2.060, -2.251]}
+          - {after_s: 0.066, completion: 0.012, target: [-1.998, -1.351]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.029, -2.130]}
+          - {after_s: 0.233, completion: 0.098, target: [-2.840, -1.495]}
+          - {after_s: 0.933, completion: 0.631, target: [-2.552, -2.145]}
+          - {after_s: 0.183, completion: 0.000, target: [-3.304, -1.482]}
+          - {after_s: 0.016, completion: 0.015, target: [-2.357, -1.428]}
+          - {after_s: 0.133, completion: 0.000, target: [-2.480, -1.678]}
+          - {after_s: 0.050, completion: 0.000, target: [-2.461, -1.456]}
+          - {after_s: 0.083, completion: 0.020, target: [-2.558, -1.244]}
+          - {after_s: 0.050, completion: 0.039, target: [-2.644, -1.170]}
+          - {after_s: 0.033, completion: 0.030, target: [-2.500, -1.362]}
+          - {after_s: 0.050, completion: 0.075, target: [-3.004, -1.168]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.931, -1.135]}
+          - {after_s: 0.050, completion: 0.004, target: [-2.673, -1.670]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.949, -1.252]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.649, -1.164]}
+          - {after_s: 2.200, completion: 1.000, target: [-2.446, -1.254]}
+          - {after_s: 0.083, completion: 0.001, target: [-2.543, -0.988]}
+          - {after_s: 0.066, completion: 0.000, target: [-2.596, -0.983]}
+          - {after_s: 0.133, completion: 0.062, target: [-2.768, -1.064]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.593, -0.966]}
+          - {after_s: 0.083, completion: 0.192, target: [-2.751, -1.051]}
+          - {after_s: 0.016, completion: 0.011, target: [-2.725, -1.010]}
+          - {after_s: 0.116, completion: 0.185, target: [-2.437, -0.974]}
+          - {after_s: 0.083, completion: 0.000, target: [-2.632, -0.930]}
+      - start: [-2.632, -0.930]
+        target: [-2.726, -0.929]
+        timeout_s: 13.3
+        changes:
+          - {after_s: 0.050, completion: 0.000, target: [-3.424, -1.847]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.887, -1.054]}
+          - {after_s: 0.116, completion: 0.000, target: [-2.518, -0.243]}
+          - {after_s: 0.083, completion: 0.000, target: [-2.218, -1.474]}
+          - {after_s: 0.016, completion: 0.004, target: [-2.267, -0.438]}
+          - {after_s: 0.033, completion: 0.003, target: [-2.675, -1.502]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.830, -0.693]}
+          - {after_s: 0.066, completion: 0.000, target: [-2.619, -0.922]}
+      - start: [-2.619, -0.922]
+        target: [-2.739, -0.894]
+        timeout_s: 28.3
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [2.307, -1.928]}
+          - {after_s: 0.050, completion: 0.000, target: [1.298, -1.600]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.349, 1.508]}
+          - {after_s: 0.100, completion: 0.002, target: [-0.795, 0.283]}
+          - {after_s: 0.033, completion: 0.004, target: [-1.741, 1.043]}
+          - {after_s: 0.083, completion: 0.013, target: [-1.198, -2.468]}
+          - {after_s: 0.016, completion: 0.000, target: [-3.071, -2.246]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.740, 0.298]}
+          - {after_s: 0.050, completion: 0.024, target: [-1.145, -0.999]}
+          - {after_s: 0.050, completion: 0.015, target: [-2.066, -1.987]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.614, -0.270]}
+          - {after_s: 0.033, completion: 0.024, target: [-2.044, -1.750]}
+          - {after_s: 0.066, completion: 0.000, target: [-3.271, -1.082]}
+          - {after_s: 0.250, completion: 0.000, target: [-2.837, -1.341]}
+          - {after_s: 0.083, completion: 0.000, target: [-1.630, -0.530]}
+          - {after_s: 0.066, completion: 0.000, target: [-2.002, -0.238]}
+          - {after_s: 0.250, completion: 0.049, target: [-2.749, -0.851]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.456, -0.270]}
+          - {after_s: 0.050, completion: 0.030, target: [-2.648, -0.594]}
+          - {after_s: 0.083, completion: 0.000, target: [-1.947, -0.383]}
+          - {after_s: 0.050, completion: 0.066, target: [-1.950, -0.614]}
+          - {after_s: 0.066, completion: 0.000, target: [-2.098, -0.497]}
+          - {after_s: 0.033, completion: 0.101, target: [-2.145, -0.465]}
+      - start: [-2.145, -0.465]
+        target: [-1.950, -0.272]
+        timeout_s: 24.5
+        changes:
+          - {after_s: 0.150, completion: 0.030, target: [1.847, 0.518]}
+          - {after_s: 0.116, completion: 0.010, target: [-2.838, 0.887]}
+          - {after_s: 0.166, completion: 0.007, target: [-1.420, 0.893]}
+          - {after_s: 0.033, completion: 0.017, target: [-2.020, -1.579]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.109, -1.529]}
+          - {after_s: 0.066, completion: 0.000, target: [-3.100, -0.337]}
+          - {after_s: 0.050, completion: 0.000, target: [-3.031, -0.019]}
+          - {after_s: 0.100, completion: 0.000, target: [-2.699, 0.028]}
+          - {after_s: 0.116, completion: 0.031, target: [-1.709, -0.315]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.833, 0.083]}
+          - {after_s: 0.033, completion: 0.032, target: [-2.032, -0.022]}
+      - start: [-2.032, -0.022]
+        target: [-2.137, 0.003]
+        timeout_s: 27.1
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [2.679, -0.742]}
+          - {after_s: 0.016, completion: 0.000, target: [-3.801, 1.271]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.036, -0.019]}
+      - start: [-2.036, -0.019]
+        target: [-0.343, -1.420]
+        timeout_s: 23.7
+        changes:
+          - {after_s: 0.133, completion: 0.002, target: [1.949, 1.416]}
+          - {after_s: 0.016, completion: 0.000, target: [0.736, 0.638]}
+          - {after_s: 0.233, completion: 0.034, target: [-0.952, 0.775]}
+          - {after_s: 0.050, completion: 0.024, target: [-2.691, 0.839]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.619, 0.273]}
+          - {after_s: 0.066, completion: 0.000, target: [-1.569, -0.371]}
+          - {after_s: 0.033, completion: 0.034, target: [-1.693, 0.131]}
+          - {after_s: 0.050, completion: 0.103, target: [-1.561, -0.001]}
+      - start: [-1.561, -0.001]
+        target: [-2.005, -0.202]
+        timeout_s: 38.7
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [4.146, -2.690]}
+          - {after_s: 0.016, completion: 0.000, target: [4.189, -2.676]}
+          - {after_s: 0.033, completion: 0.000, target: [2.387, 2.228]}
+          - {after_s: 0.233, completion: 0.009, target: [2.302, 1.789]}
+          - {after_s: 0.100, completion: 0.016, target: [1.609, 2.154]}
+          - {after_s: 0.116, completion: 0.030, target: [-3.842, 1.960]}
+          - {after_s: 0.100, completion: 0.000, target: [-4.046, 1.323]}
+          - {after_s: 0.100, completion: 0.000, target: [-0.474, -2.465]}
+          - {after_s: 0.150, completion: 0.000, target: [-0.248, -2.244]}
+          - {after_s: 0.200, completion: 0.000, target: [1.195, 1.878]}
+          - {after_s: 0.016, completion: 0.003, target: [0.015, 2.526]}
+          - {after_s: 0.133, completion: 0.003, target: [0.539, 2.177]}
+          - {after_s: 0.066, completion: 0.013, target: [1.056, -0.848]}
+          - {after_s: 0.016, completion: 0.004, target: [-1.780, 1.977]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.749, 2.087]}
+          - {after_s: 0.066, completion: 0.011, target: [-0.507, 1.964]}
+          - {after_s: 0.050, completion: 0.014, target: [0.913, 0.823]}
+          - {after_s: 0.066, completion: 0.034, target: [-0.391, 1.998]}
+          - {after_s: 0.083, completion: 0.040, target: [0.984, 0.476]}
+          - {after_s: 0.033, completion: 0.018, target: [-1.617, -0.456]}
+          - {after_s: 0.050, completion: 0.000, target: [0.219, -0.700]}
+          - {after_s: 0.083, completion: 0.000, target: [0.914, 1.064]}
+          - {after_s: 0.183, completion: 0.137, target: [0.075, 2.061]}
+          - {after_s: 0.150, completion: 0.092, target: [-0.208, -0.410]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.334, 2.000]}
+          - {after_s: 0.050, completion: 0.022, target: [0.339, -0.283]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.040, 1.208]}
+          - {after_s: 0.033, completion: 0.000, target: [0.519, 2.067]}
+          - {after_s: 0.033, completion: 0.035, target: [1.009, 1.775]}
+          - {after_s: 0.183, completion: 0.222, target: [-0.755, 1.295]}
+          - {after_s: 0.783, completion: 0.000, target: [0.281, 0.879]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.334, 2.166]}
+          - {after_s: 0.166, completion: 0.135, target: [0.226, 0.939]}
+          - {after_s: 0.050, completion: 0.002, target: [0.823, 0.976]}
+          - {after_s: 0.066, completion: 0.000, target: [0.069, 1.003]}
+          - {after_s: 0.016, completion: 0.004, target: [-0.371, 1.371]}
+          - {after_s: 0.183, completion: 0.169, target: [-0.756, 2.015]}
+          - {after_s: 0.100, completion: 0.123, target: [0.740, 1.377]}
+          - {after_s: 0.083, completion: 0.000, target: [-0.869, 2.124]}
+          - {after_s: 0.100, completion: 0.124, target: [0.646, 1.996]}
+          - {after_s: 0.233, completion: 0.000, target: [-0.304, 1.029]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.284, 2.535]}
+          - {after_s: 0.083, completion: 0.000, target: [0.198, 1.974]}
+          - {after_s: 0.100, completion: 0.000, target: [-1.153, 1.640]}
+          - {after_s: 0.016, completion: 0.009, target: [-0.362, 1.304]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.307, 1.367]}
+          - {after_s: 0.200, completion: 0.021, target: [-1.002, 1.616]}
+          - {after_s: 0.083, completion: 0.000, target: [-0.296, 1.581]}
+          - {after_s: 0.033, completion: 0.041, target: [-0.739, 1.435]}
+          - {after_s: 0.083, completion: 0.098, target: [-0.902, 1.630]}
+          - {after_s: 0.033, completion: 0.001, target: [-0.517, 1.420]}
+          - {after_s: 0.016, completion: 0.037, target: [-0.399, 1.713]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.669, 1.695]}
+          - {after_s: 0.100, completion: 0.000, target: [-0.530, 1.506]}
+          - {after_s: 0.050, completion: 0.107, target: [-0.598, 1.524]}
+      - start: [-0.598, 1.524]
+        target: [0.329, -2.616]
+        timeout_s: 28.4
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [0.446, -1.430]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.707, 1.591]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.890, 2.711]}
+          - {after_s: 0.200, completion: 0.011, target: [-1.200, 0.094]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.522, 1.726]}
+          - {after_s: 0.416, completion: 0.434, target: [-1.702, 1.553]}
+          - {after_s: 0.033, completion: 0.072, target: [-1.037, 2.334]}
+          - {after_s: 0.016, completion: 0.003, target: [-1.650, 1.590]}
+          - {after_s: 0.683, completion: 0.791, target: [-1.285, 1.663]}
+          - {after_s: 0.133, completion: 0.030, target: [-1.330, 1.712]}
+          - {after_s: 0.333, completion: 0.587, target: [-1.315, 1.719]}
+      - start: [-1.315, 1.719]
+        target: [-4.084, 2.711]
+        timeout_s: 32.7
+        changes:
+          - {after_s: 0.066, completion: 0.000, target: [4.054, -2.305]}
+          - {after_s: 0.033, completion: 0.000, target: [1.988, 0.304]}
+          - {after_s: 0.066, completion: 0.000, target: [1.673, 0.760]}
+          - {after_s: 0.033, completion: 0.000, target: [1.465, 1.470]}
+          - {after_s: 0.066, completion: 0.001, target: [-2.869, -0.567]}
+          - {after_s: 0.033, completion: 0.000, target: [-3.780, 2.476]}
+          - {after_s: 0.050, completion: 0.000, target: [-2.382, -0.582]}
+          - {after_s: 0.200, completion: 0.012, target: [0.294, 0.553]}
+          - {after_s: 0.066, completion: 0.009, target: [-2.114, -0.027]}
+          - {after_s: 0.016, completion: 0.006, target: [-0.186, 0.455]}
+          - {after_s: 0.050, completion: 0.015, target: [-2.597, 2.233]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.266, 2.582]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.316, 2.614]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.193, 1.720]}
+          - {after_s: 0.150, completion: 0.000, target: [-0.938, 0.373]}
+          - {after_s: 0.083, completion: 0.039, target: [-0.722, 0.576]}
+          - {after_s: 0.766, completion: 0.951, target: [-0.180, -0.066]}
+          - {after_s: 0.216, completion: 0.133, target: [-0.188, 1.246]}
+          - {after_s: 0.083, completion: 0.000, target: [-1.456, 0.210]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.856, -0.359]}
+          - {after_s: 0.016, completion: 0.007, target: [-0.447, 1.199]}
+          - {after_s: 0.083, completion: 0.000, target: [-0.643, -0.343]}
+          - {after_s: 0.050, completion: 0.029, target: [-0.668, -0.271]}
+          - {after_s: 0.050, completion: 0.019, target: [-0.716, -0.155]}
+          - {after_s: 0.016, completion: 0.007, target: [-0.447, 0.762]}
+          - {after_s: 0.100, completion: 0.000, target: [-0.639, -0.155]}
+          - {after_s: 0.233, completion: 0.186, target: [-0.569, -0.239]}
+          - {after_s: 0.100, completion: 0.190, target: [-0.083, 0.125]}
+          - {after_s: 0.216, completion: 0.000, target: [-0.325, -0.361]}
+          - {after_s: 0.033, completion: 0.058, target: [-0.518, -0.447]}
+          - {after_s: 0.016, completion: 0.039, target: [-0.409, -0.368]}
+          - {after_s: 0.283, completion: 0.856, target: [-0.419, -0.155]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.580, -0.282]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.962, -0.550]}
+      - start: [-0.962, -0.550]
+        target: [-0.971, -0.602]
+        timeout_s: 27.2
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [3.864, -1.434]}
+          - {after_s: 0.200, completion: 0.005, target: [-1.377, -2.020]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.268, 0.723]}
+          - {after_s: 0.033, completion: 0.002, target: [-1.634, -0.652]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.383, -0.087]}
+          - {after_s: 0.033, completion: 0.014, target: [-0.787, -0.582]}
+      - start: [-0.787, -0.582]
+        target: [-0.842, -0.478]
+        timeout_s: 27.0
+        changes:
+          - {after_s: 0.083, completion: 0.000, target: [-3.677, 2.655]}
+          - {after_s: 0.133, completion: 0.007, target: [-2.733, 1.918]}
+          - {after_s: 0.033, completion: 0.005, target: [0.533, 1.638]}
+          - {after_s: 0.200, completion: 0.027, target: [-2.630, 0.664]}
+          - {after_s: 0.016, completion: 0.005, target: [-0.910, 1.629]}
+          - {after_s: 0.033, completion: 0.015, target: [-0.026, -1.812]}
+          - {after_s: 0.016, completion: 0.000, target: [0.211, 0.666]}
+          - {after_s: 0.050, completion: 0.022, target: [-0.113, 0.838]}
+          - {after_s: 0.033, completion: 0.021, target: [0.222, 0.314]}
+          - {after_s: 0.100, completion: 0.048, target: [-0.424, -1.029]}
+          - {after_s: 0.316, completion: 0.000, target: [-0.067, -0.068]}
+          - {after_s: 0.016, completion: 0.010, target: [-1.114, 0.624]}
+          - {after_s: 0.333, completion: 0.000, target: [-1.229, 0.225]}
+          - {after_s: 0.050, completion: 0.010, target: [0.003, 0.260]}
+          - {after_s: 0.083, completion: 0.000, target: [-0.065, 0.206]}
+          - {after_s: 0.366, completion: 0.005, target: [-0.182, 0.184]}
+          - {after_s: 0.183, completion: 0.273, target: [-0.569, 0.626]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.191, 0.259]}
+      - start: [-0.191, 0.259]
+        target: [-0.398, 0.403]
+        timeout_s: 23.4
+        changes:
+          - {after_s: 0.033, completion: 0.000, target: [3.999, -2.592]}
+          - {after_s: 0.016, completion: 0.000, target: [3.048, -0.437]}
+          - {after_s: 0.066, completion: 0.000, target: [2.213, -1.805]}
+          - {after_s: 0.183, completion: 0.011, target: [-2.539, -1.621]}
+          - {after_s: 0.100, completion: 0.000, target: [0.890, -1.851]}
+          - {after_s: 0.316, completion: 0.120, target: [2.074, 0.296]}
+          - {after_s: 0.016, completion: 0.003, target: [1.454, 1.053]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.506, -0.618]}
+          - {after_s: 0.016, completion: 0.000, target: [0.127, -1.783]}
+          - {after_s: 0.350, completion: 0.313, target: [1.310, -0.944]}
+          - {after_s: 0.033, completion: 0.023, target: [0.161, 0.230]}
+          - {after_s: 0.033, completion: 0.000, target: [0.737, -1.578]}
+          - {after_s: 0.116, completion: 0.227, target: [0.982, -1.025]}
+          - {after_s: 0.033, completion: 0.015, target: [0.373, -1.474]}
+          - {after_s: 0.016, completion: 0.078, target: [0.487, -1.476]}
+          - {after_s: 0.083, completion: 0.383, target: [0.741, -1.225]}
+          - {after_s: 0.050, completion: 0.030, target: [0.674, -1.509]}
+          - {after_s: 0.100, completion: 0.332, target: [0.658, -1.760]}
+      - start: [0.658, -1.760]
+        target: [0.845, -1.976]
+        timeout_s: 19.1
+        changes:
+          - {after_s: 0.050, completion: 0.000, target: [-3.211, -1.296]}
+          - {after_s: 0.350, completion: 0.020, target: [-1.489, -2.292]}
+          - {after_s: 0.050, completion: 0.018, target: [-1.227, -2.411]}
+          - {after_s: 0.033, completion: 0.015, target: [0.385, -0.211]}
+          - {after_s: 0.033, completion: 0.002, target: [-0.891, -1.339]}
+          - {after_s: 0.216, completion: 0.183, target: [1.437, -1.521]}
+          - {after_s: 0.100, completion: 0.000, target: [0.692, -2.712]}
+          - {after_s: 0.083, completion: 0.000, target: [0.309, -0.773]}
+          - {after_s: 0.066, completion: 0.000, target: [-1.079, -1.437]}
+          - {after_s: 0.066, completion: 0.082, target: [-0.765, -2.410]}
+          - {after_s: 0.083, completion: 0.024, target: [0.038, -1.993]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.224, -2.082]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.383, -1.929]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.739, -1.517]}
+          - {after_s: 0.016, completion: 0.062, target: [-0.762, -1.607]}
+          - {after_s: 0.050, completion: 0.179, target: [-0.805, -1.621]}
+          - {after_s: 0.100, completion: 0.358, target: [-0.867, -1.646]}
+          - {after_s: 0.033, completion: 0.137, target: [-0.525, -1.423]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.754, -1.747]}
+          - {after_s: 0.166, completion: 0.100, target: [-0.889, -1.687]}
+      - start: [-0.889, -1.687]
+        target: [-0.605, -1.528]
+        timeout_s: 27.7
+        changes:
+          - {after_s: 0.100, completion: 0.003, target: [2.464, 2.319]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.555, 1.699]}
+          - {after_s: 0.166, completion: 0.004, target: [-1.858, 1.955]}
+          - {after_s: 0.066, completion: 0.008, target: [0.673, 1.243]}
+          - {after_s: 0.033, completion: 0.006, target: [-2.419, 0.263]}
+          - {after_s: 0.066, completion: 0.016, target: [0.800, -1.514]}
+          - {after_s: 0.033, completion: 0.000, target: [0.124, -0.289]}
+          - {after_s: 0.016, completion: 0.007, target: [-2.394, -1.674]}
+          - {after_s: 0.216, completion: 0.001, target: [-0.326, -2.391]}
+          - {after_s: 0.100, completion: 0.000, target: [-2.038, -0.831]}
+          - {after_s: 0.016, completion: 0.010, target: [-0.067, -0.762]}
+          - {after_s: 1.766, completion: 1.000, target: [-1.019, -0.898]}
+          - {after_s: 0.283, completion: 0.072, target: [0.070, -0.055]}
+          - {after_s: 0.233, completion: 0.000, target: [0.156, -0.262]}
+          - {after_s: 0.100, completion: 0.000, target: [-0.173, -1.348]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.380, -0.646]}
+      - start: [-0.380, -0.646]
+        target: [-0.543, -0.740]
+        timeout_s: 53.3
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [4.114, 2.624]}
+          - {after_s: 0.016, completion: 0.000, target: [4.199, 2.367]}
+          - {after_s: 0.133, completion: 0.001, target: [3.907, 2.616]}
+          - {after_s: 0.033, completion: 0.001, target: [3.791, 2.489]}
+          - {after_s: 0.150, completion: 0.014, target: [3.655, 2.700]}
+          - {after_s: 0.150, completion: 0.028, target: [4.157, 2.222]}
+          - {after_s: 0.366, completion: 0.122, target: [-4.025, 2.261]}
+          - {after_s: 0.350, completion: 0.000, target: [-3.445, -1.773]}
+          - {after_s: 0.050, completion: 0.000, target: [-3.529, 2.068]}
+          - {after_s: 0.516, completion: 0.000, target: [-2.193, -2.431]}
+          - {after_s: 0.050, completion: 0.000, target: [-2.932, -0.830]}
+          - {after_s: 0.633, completion: 0.120, target: [-3.117, -1.217]}
+          - {after_s: 0.016, completion: 0.006, target: [-3.874, 1.407]}
+          - {after_s: 0.083, completion: 0.035, target: [3.486, -1.291]}
+          - {after_s: 0.083, completion: 0.000, target: [-2.408, -1.777]}
+          - {after_s: 0.066, completion: 0.029, target: [-0.028, -2.586]}
+          - {after_s: 0.016, completion: 0.002, target: [-1.422, -2.281]}
+          - {after_s: 0.066, completion: 0.023, target: [3.301, 1.900]}
+          - {after_s: 0.083, completion: 0.000, target: [-3.154, -1.178]}
+          - {after_s: 0.266, completion: 0.147, target: [-1.965, -2.610]}
+          - {after_s: 0.033, completion: 0.018, target: [-3.796, 2.511]}
+          - {after_s: 0.033, completion: 0.008, target: [1.776, 2.640]}
+          - {after_s: 0.016, completion: 0.000, target: [-3.733, -1.252]}
+          - {after_s: 0.050, completion: 0.037, target: [-3.951, 2.012]}
+          - {after_s: 0.083, completion: 0.026, target: [-2.909, -2.276]}
+          - {after_s: 0.150, completion: 0.106, target: [-3.471, 2.408]}
+          - {after_s: 0.133, completion: 0.000, target: [-0.471, -2.604]}
+          - {after_s: 0.033, completion: 0.004, target: [-0.986, 2.310]}
+          - {after_s: 0.016, completion: 0.000, target: [-3.637, -1.784]}
+          - {after_s: 0.100, completion: 0.090, target: [0.329, -0.422]}
+          - {after_s: 0.083, completion: 0.000, target: [-0.941, -2.365]}
+          - {after_s: 0.333, completion: 0.039, target: [-3.418, 1.185]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.600, -1.111]}
+          - {after_s: 0.100, completion: 0.000, target: [-0.852, -1.891]}
+          - {after_s: 0.166, completion: 0.008, target: [-1.504, 0.254]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.140, -2.382]}
+          - {after_s: 0.233, completion: 0.094, target: [-0.960, -2.365]}
+          - {after_s: 0.050, completion: 0.027, target: [-0.857, -1.236]}
+          - {after_s: 0.150, completion: 0.045, target: [-1.231, -0.496]}
+          - {after_s: 0.233, completion: 0.032, target: [-2.241, -0.100]}
+          - {after_s: 0.016, completion: 0.000, target: [-4.174, -1.714]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.457, -1.456]}
+          - {after_s: 0.183, completion: 0.123, target: [-0.838, -0.582]}
+          - {after_s: 0.133, completion: 0.081, target: [-3.520, -1.384]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.953, -0.704]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.431, -0.811]}
+          - {after_s: 0.066, completion: 0.062, target: [0.127, -2.253]}
+          - {after_s: 0.066, completion: 0.054, target: [-1.341, -0.204]}
+          - {after_s: 0.200, completion: 0.093, target: [-2.839, -1.401]}
+          - {after_s: 0.116, completion: 0.000, target: [-0.995, 0.090]}
+          - {after_s: 0.100, completion: 0.063, target: [0.086, -0.141]}
+          - {after_s: 0.050, completion: 0.045, target: [0.659, -1.903]}
+          - {after_s: 0.083, completion: 0.020, target: [-0.601, 0.208]}
+          - {after_s: 0.050, completion: 0.047, target: [0.715, -1.719]}
+          - {after_s: 0.216, completion: 0.070, target: [-1.024, -2.377]}
+          - {after_s: 0.450, completion: 0.000, target: [-0.804, 0.383]}
+          - {after_s: 0.333, completion: 0.000, target: [-1.295, -1.165]}
+          - {after_s: 0.066, completion: 0.000, target: [1.371, -1.212]}
+          - {after_s: 0.033, completion: 0.000, target: [1.149, 0.089]}
+          - {after_s: 0.283, completion: 0.047, target: [0.868, 0.466]}
+          - {after_s: 0.033, completion: 0.018, target: [0.247, 0.754]}
+          - {after_s: 0.033, completion: 0.019, target: [1.168, -1.284]}
+          - {after_s: 0.233, completion: 0.010, target: [-0.043, 0.911]}
+          - {after_s: 0.116, completion: 0.015, target: [1.371, 0.432]}
+          - {after_s: 0.283, completion: 0.245, target: [-0.275, 0.851]}
+          - {after_s: 0.016, completion: 0.000, target: [1.356, -1.168]}
+          - {after_s: 0.033, completion: 0.000, target: [0.893, 1.156]}
+          - {after_s: 0.333, completion: 0.328, target: [-0.240, 0.253]}
+          - {after_s: 0.033, completion: 0.000, target: [2.279, 0.243]}
+          - {after_s: 0.133, completion: 0.037, target: [1.667, -0.538]}
+          - {after_s: 0.016, completion: 0.000, target: [0.537, -0.448]}
+          - {after_s: 0.066, completion: 0.000, target: [1.433, 1.843]}
+          - {after_s: 0.033, completion: 0.037, target: [1.903, -0.221]}
+          - {after_s: 0.033, completion: 0.000, target: [0.229, 0.273]}
+          - {after_s: 0.016, completion: 0.000, target: [2.039, -0.015]}
+          - {after_s: 0.100, completion: 0.000, target: [0.309, 1.296]}
+          - {after_s: 0.016, completion: 0.000, target: [0.632, 1.676]}
+          - {after_s: 0.016, completion: 0.003, target: [0.378, 1.290]}
+          - {after_s: 0.133, completion: 0.000, target: [0.875, 0.133]}
+          - {after_s: 0.116, completion: 0.000, target: [2.091, 0.272]}
+          - {after_s: 0.016, completion: 0.000, target: [2.487, 1.204]}
+          - {after_s: 0.016, completion: 0.004, target: [1.357, 2.115]}
+          - {after_s: 0.016, completion: 0.008, target: [0.503, 1.339]}
+          - {after_s: 0.216, completion: 0.016, target: [1.775, 2.151]}
+          - {after_s: 0.266, completion: 0.110, target: [1.027, 0.460]}
+          - {after_s: 0.550, completion: 0.000, target: [0.873, 0.733]}
+          - {after_s: 0.433, completion: 0.500, target: [0.986, 2.083]}
+          - {after_s: 0.066, completion: 0.000, target: [0.341, 1.656]}
+          - {after_s: 0.016, completion: 0.000, target: [0.205, 0.661]}
+          - {after_s: 0.033, completion: 0.041, target: [0.106, 1.053]}
+          - {after_s: 0.116, completion: 0.075, target: [0.027, 0.772]}
+          - {after_s: 0.216, completion: 0.265, target: [1.502, 1.087]}
+          - {after_s: 0.233, completion: 0.000, target: [-0.396, 0.262]}
+          - {after_s: 0.150, completion: 0.153, target: [-0.571, 0.338]}
+          - {after_s: 0.066, completion: 0.085, target: [1.005, 0.827]}
+          - {after_s: 0.183, completion: 0.000, target: [-0.535, 1.196]}
+          - {after_s: 0.033, completion: 0.011, target: [-0.498, 1.215]}
+          - {after_s: 0.600, completion: 0.470, target: [-0.375, -0.036]}
+          - {after_s: 0.683, completion: 0.000, target: [-0.487, 0.346]}
+          - {after_s: 0.050, completion: 0.032, target: [-1.111, 0.531]}
+          - {after_s: 0.083, completion: 0.044, target: [-1.357, 0.998]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.235, 0.641]}
+          - {after_s: 0.400, completion: 0.414, target: [-1.468, 0.358]}
+          - {after_s: 0.066, completion: 0.114, target: [-1.480, 1.113]}
+          - {after_s: 0.033, completion: 0.033, target: [-0.169, 0.791]}
+          - {after_s: 0.150, completion: 0.000, target: [-1.191, 1.311]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.408, 0.514]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.118, -0.154]}
+          - {after_s: 0.100, completion: 0.027, target: [-0.928, -0.088]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.647, 0.431]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.885, 0.814]}
+          - {after_s: 0.216, completion: 0.047, target: [-0.853, 0.119]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.457, 1.018]}
+          - {after_s: 0.083, completion: 0.000, target: [-1.985, 0.809]}
+          - {after_s: 0.100, completion: 0.077, target: [-1.882, 0.931]}
+          - {after_s: 0.133, completion: 0.145, target: [-1.135, 0.116]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.358, -0.051]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.102, 0.539]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.508, 0.000]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.238, 0.783]}
+          - {after_s: 0.083, completion: 0.112, target: [-1.247, 0.523]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.401, 0.262]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.872, 1.153]}
+          - {after_s: 0.016, completion: 0.022, target: [-1.747, 0.131]}
+          - {after_s: 0.416, completion: 0.000, target: [-2.466, 0.837]}
+          - {after_s: 0.416, completion: 0.145, target: [-2.572, 0.432]}
+          - {after_s: 0.016, completion: 0.022, target: [-2.004, 1.098]}
+          - {after_s: 0.100, completion: 0.000, target: [-1.772, 0.385]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.226, 1.102]}
+          - {after_s: 0.066, completion: 0.053, target: [-1.804, 0.741]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.604, 0.995]}
+          - {after_s: 0.116, completion: 0.189, target: [-1.891, 0.771]}
+          - {after_s: 0.050, completion: 0.000, target: [-2.307, 1.199]}
+          - {after_s: 0.216, completion: 0.293, target: [-2.800, 0.689]}
+          - {after_s: 0.183, completion: 0.000, target: [-2.885, 1.020]}
+          - {after_s: 0.066, completion: 0.006, target: [-2.095, 1.237]}
+          - {after_s: 0.516, completion: 0.284, target: [-2.577, 1.620]}
+          - {after_s: 0.266, completion: 0.000, target: [-2.219, 0.895]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.317, 0.957]}
+          - {after_s: 0.100, completion: 0.000, target: [-2.361, 1.047]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.801, 1.570]}
+          - {after_s: 0.016, completion: 0.007, target: [-2.441, 1.240]}
+          - {after_s: 0.183, completion: 0.015, target: [-1.750, 1.474]}
+          - {after_s: 0.283, completion: 0.000, target: [-2.474, 1.432]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.201, 0.942]}
+          - {after_s: 0.066, completion: 0.000, target: [-1.794, 1.301]}
+          - {after_s: 0.016, completion: 0.013, target: [-1.830, 1.165]}
+          - {after_s: 0.900, completion: 1.000, target: [-2.064, 1.384]}
+          - {after_s: 0.083, completion: 0.001, target: [-2.072, 1.366]}
+          - {after_s: 0.016, completion: 0.004, target: [-1.557, 1.268]}
+          - {after_s: 0.216, completion: 0.000, target: [-1.844, 1.496]}
+          - {after_s: 0.050, completion: 0.042, target: [-1.768, 0.964]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.937, 1.017]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.743, 1.011]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.889, 1.460]}
+          - {after_s: 0.066, completion: 0.014, target: [-1.646, 1.450]}
+          - {after_s: 0.033, completion: 0.035, target: [-1.901, 1.442]}
+          - {after_s: 0.033, completion: 0.002, target: [-1.653, 1.462]}
+          - {after_s: 0.066, completion: 0.100, target: [-1.626, 1.119]}
+          - {after_s: 0.383, completion: 0.000, target: [-1.583, 1.530]}
+          - {after_s: 0.083, completion: 0.000, target: [-1.819, 1.220]}
+          - {after_s: 0.016, completion: 0.001, target: [-1.821, 1.235]}
+          - {after_s: 0.083, completion: 0.000, target: [-1.635, 1.054]}
+          - {after_s: 0.033, completion: 0.058, target: [-1.757, 1.359]}
+          - {after_s: 0.066, completion: 0.000, target: [-1.449, 1.162]}
+          - {after_s: 0.016, completion: 0.003, target: [-1.739, 1.114]}
+          - {after_s: 0.150, completion: 0.298, target: [-1.559, 1.049]}
+          - {after_s: 0.016, completion: 0.002, target: [-1.696, 1.291]}
+          - {after_s: 0.483, completion: 0.276, target: [-1.851, 1.117]}
+          - {after_s: 0.083, completion: 0.000, target: [-1.598, 1.278]}
+          - {after_s: 0.166, completion: 0.416, target: [-1.797, 1.316]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.786, 1.274]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.589, 1.285]}
+      - start: [-1.589, 1.285]
+        target: [-1.054, 1.114]
+        timeout_s: 39.1
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [4.041, -2.588]}
+          - {after_s: 0.016, completion: 0.000, target: [4.027, -2.659]}
+          - {after_s: 0.050, completion: 0.000, target: [4.017, -2.540]}
+          - {after_s: 0.083, completion: 0.002, target: [4.034, -1.239]}
+          - {after_s: 0.066, completion: 0.004, target: [2.997, -2.093]}
+          - {after_s: 0.016, completion: 0.001, target: [2.793, 2.183]}
+          - {after_s: 0.083, completion: 0.009, target: [-2.954, -2.526]}
+          - {after_s: 0.200, completion: 0.003, target: [-2.231, -2.057]}
+          - {after_s: 0.083, completion: 0.012, target: [-1.988, -1.872]}
+          - {after_s: 1.083, completion: 0.712, target: [1.052, 0.195]}
+          - {after_s: 0.100, completion: 0.000, target: [1.023, -0.782]}
+          - {after_s: 0.033, completion: 0.000, target: [-3.038, 0.971]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.855, 0.882]}
+          - {after_s: 0.083, completion: 0.000, target: [-4.204, -1.829]}
+          - {after_s: 0.050, completion: 0.012, target: [-3.254, 0.113]}
+          - {after_s: 0.150, completion: 0.000, target: [-4.033, -1.436]}
+          - {after_s: 0.166, completion: 0.038, target: [-4.084, -2.057]}
+          - {after_s: 0.133, completion: 0.068, target: [-0.466, -0.973]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.466, -2.526]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.646, -2.055]}
+          - {after_s: 0.083, completion: 0.000, target: [-0.951, -1.446]}
+          - {after_s: 0.133, completion: 0.000, target: [-4.026, -1.836]}
+          - {after_s: 0.016, completion: 0.007, target: [-2.355, -0.734]}
+          - {after_s: 0.033, completion: 0.000, target: [-3.191, -1.028]}
+          - {after_s: 0.016, completion: 0.001, target: [-3.336, -1.223]}
+          - {after_s: 0.216, completion: 0.066, target: [-2.143, -1.121]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.748, -2.709]}
+          - {after_s: 0.200, completion: 0.000, target: [-3.659, -1.252]}
+          - {after_s: 0.400, completion: 0.267, target: [-2.420, -0.953]}
+          - {after_s: 0.016, completion: 0.003, target: [-2.125, -2.274]}
+          - {after_s: 0.100, completion: 0.000, target: [-2.191, -1.475]}
+          - {after_s: 0.083, completion: 0.000, target: [-3.274, -2.582]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.588, -2.167]}
+          - {after_s: 0.066, completion: 0.000, target: [-2.462, -1.279]}
+          - {after_s: 0.033, completion: 0.000, target: [-3.123, -0.703]}
+          - {after_s: 0.050, completion: 0.035, target: [-4.111, -1.756]}
+          - {after_s: 0.033, completion: 0.002, target: [-2.570, -1.315]}
+          - {after_s: 0.050, completion: 0.000, target: [-2.628, -1.686]}
+          - {after_s: 0.083, completion: 0.000, target: [-3.896, -1.830]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.740, -1.260]}
+          - {after_s: 0.500, completion: 0.398, target: [-2.880, -0.583]}
+          - {after_s: 0.016, completion: 0.011, target: [-2.560, -1.129]}
+          - {after_s: 0.016, completion: 0.037, target: [-2.548, -1.245]}
+          - {after_s: 0.033, completion: 0.079, target: [-2.865, -0.736]}
+          - {after_s: 0.016, completion: 0.009, target: [-2.646, -1.479]}
+          - {after_s: 0.100, completion: 0.226, target: [-3.194, -0.892]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.585, -1.542]}
+          - {after_s: 0.033, completion: 0.079, target: [-3.189, -1.209]}
+          - {after_s: 0.100, completion: 0.000, target: [-2.808, -1.551]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.549, -0.984]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.422, -1.483]}
+          - {after_s: 0.066, completion: 0.179, target: [-2.310, -1.358]}
+          - {after_s: 0.150, completion: 0.432, target: [-2.609, -1.591]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.589, -1.569]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.601, -1.192]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.242, -1.449]}
+          - {after_s: 0.016, completion: 0.073, target: [-2.258, -1.399]}
+      - start: [-2.258, -1.399]
+        target: [3.535, -2.128]
+        timeout_s: 32.1
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [1.508, -2.142]}
+          - {after_s: 0.050, completion: 0.000, target: [-2.764, 0.787]}
+          - {after_s: 0.383, completion: 0.051, target: [-2.269, -1.005]}
+      - start: [-2.269, -1.005]
+        target: [-2.360, -0.956]
+        timeout_s: 25.9
+        changes:
+          - {after_s: 0.050, completion: 0.000, target: [3.394, -1.447]}
+          - {after_s: 0.033, completion: 0.000, target: [0.612, -1.448]}
+          - {after_s: 0.350, completion: 0.033, target: [-2.248, 1.861]}
+          - {after_s: 0.050, completion: 0.000, target: [-2.009, 1.123]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.386, -0.287]}
+          - {after_s: 0.183, completion: 0.099, target: [-0.828, -1.731]}
+          - {after_s: 0.016, completion: 0.010, target: [-0.916, -1.798]}
+          - {after_s: 0.033, completion: 0.017, target: [-1.911, 0.110]}
+          - {after_s: 0.083, completion: 0.017, target: [-0.646, -0.933]}
+          - {after_s: 0.066, completion: 0.082, target: [-1.706, 0.005]}
+          - {after_s: 0.166, completion: 0.034, target: [-0.573, -0.733]}
+          - {after_s: 0.250, completion: 0.353, target: [-1.754, -0.707]}
+          - {after_s: 0.100, completion: 0.000, target: [-1.495, -0.327]}
+          - {after_s: 0.116, completion: 0.000, target: [-0.283, -0.342]}
+          - {after_s: 0.050, completion: 0.079, target: [-1.350, -0.470]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.151, -1.026]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.200, -0.617]}
+          - {after_s: 0.116, completion: 0.000, target: [-0.602, -1.013]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.992, -0.388]}
+          - {after_s: 0.116, completion: 0.000, target: [-0.240, -0.412]}
+          - {after_s: 0.116, completion: 0.103, target: [-0.457, -0.461]}
+      - start: [-0.457, -0.461]
+        target: [-0.382, -0.438]
+        timeout_s: 45.7
+        changes:
+          - {after_s: 0.050, completion: 0.000, target: [4.205, 2.309]}
+          - {after_s: 0.066, completion: 0.000, target: [4.231, 2.604]}
+          - {after_s: 0.066, completion: 0.003, target: [3.657, 2.566]}
+          - {after_s: 0.066, completion: 0.005, target: [3.661, 2.367]}
+          - {after_s: 0.083, completion: 0.011, target: [4.050, -2.445]}
+          - {after_s: 0.033, completion: 0.003, target: [4.013, -2.189]}
+          - {after_s: 0.016, completion: 0.002, target: [4.198, -1.584]}
+          - {after_s: 0.466, completion: 0.124, target: [-3.656, -1.357]}
+          - {after_s: 0.183, completion: 0.000, target: [-2.956, -1.331]}
+          - {after_s: 0.033, completion: 0.000, target: [3.776, 1.595]}
+          - {after_s: 0.033, completion: 0.010, target: [-2.198, -2.525]}
+          - {after_s: 0.016, completion: 0.000, target: [3.324, 2.128]}
+          - {after_s: 0.216, completion: 0.051, target: [-1.726, 1.189]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.946, -1.201]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.171, 2.412]}
+          - {after_s: 0.183, completion: 0.000, target: [1.812, 2.739]}
+          - {after_s: 0.050, completion: 0.010, target: [-1.292, 0.451]}
+          - {after_s: 0.016, completion: 0.000, target: [3.606, -2.269]}
+          - {after_s: 0.050, completion: 0.002, target: [-0.968, -1.169]}
+          - {after_s: 0.133, completion: 0.000, target: [2.778, 2.211]}
+          - {after_s: 0.016, completion: 0.005, target: [1.746, 2.421]}
+          - {after_s: 0.033, completion: 0.007, target: [3.416, -2.154]}
+          - {after_s: 0.083, completion: 0.000, target: [1.642, -2.443]}
+          - {after_s: 0.100, completion: 0.000, target: [3.529, 1.443]}
+          - {after_s: 0.216, completion: 0.058, target: [2.267, -2.258]}
+          - {after_s: 0.166, completion: 0.000, target: [2.791, -2.081]}
+          - {after_s: 0.333, completion: 0.054, target: [4.007, -1.348]}
+          - {after_s: 0.183, completion: 0.106, target: [2.581, 1.948]}
+          - {after_s: 0.166, completion: 0.000, target: [1.004, -1.147]}
+          - {after_s: 0.100, completion: 0.000, target: [2.707, -2.308]}
+          - {after_s: 0.050, completion: 0.017, target: [1.250, 0.389]}
+          - {after_s: 0.066, completion: 0.000, target: [3.523, 1.233]}
+          - {after_s: 0.033, completion: 0.000, target: [3.158, -2.282]}
+          - {after_s: 0.083, completion: 0.038, target: [2.947, -2.259]}
+          - {after_s: 0.033, completion: 0.014, target: [1.477, -0.037]}
+          - {after_s: 0.066, completion: 0.000, target: [1.462, -0.725]}
+          - {after_s: 0.033, completion: 0.000, target: [1.531, -0.417]}
+          - {after_s: 0.133, completion: 0.000, target: [1.655, -0.532]}
+          - {after_s: 0.016, completion: 0.000, target: [1.716, -1.133]}
+          - {after_s: 0.066, completion: 0.010, target: [1.904, -0.140]}
+          - {after_s: 0.083, completion: 0.000, target: [1.754, -1.305]}
+          - {after_s: 0.050, completion: 0.021, target: [3.169, -2.289]}
+          - {after_s: 0.050, completion: 0.015, target: [3.892, -1.988]}
+          - {after_s: 0.083, completion: 0.000, target: [3.982, -1.812]}
+          - {after_s: 0.200, completion: 0.021, target: [1.642, -1.119]}
+          - {after_s: 0.183, completion: 0.000, target: [2.144, -0.328]}
+          - {after_s: 0.233, completion: 0.000, target: [3.590, -2.446]}
+          - {after_s: 0.100, completion: 0.000, target: [3.128, -0.319]}
+          - {after_s: 0.033, completion: 0.000, target: [1.899, -0.679]}
+          - {after_s: 0.050, completion: 0.008, target: [2.571, -2.595]}
+          - {after_s: 0.033, completion: 0.005, target: [2.771, -0.345]}
+          - {after_s: 0.066, completion: 0.000, target: [3.417, -2.326]}
+          - {after_s: 0.083, completion: 0.000, target: [1.703, -1.245]}
+          - {after_s: 0.016, completion: 0.006, target: [1.818, -0.978]}
+          - {after_s: 0.383, completion: 0.216, target: [3.283, -0.872]}
+          - {after_s: 0.050, completion: 0.000, target: [3.183, -1.932]}
+          - {after_s: 0.083, completion: 0.000, target: [3.238, -1.563]}
+          - {after_s: 0.100, completion: 0.000, target: [2.487, -0.359]}
+          - {after_s: 0.016, completion: 0.005, target: [1.609, -0.555]}
+          - {after_s: 0.100, completion: 0.077, target: [3.048, -1.473]}
+          - {after_s: 0.066, completion: 0.000, target: [2.099, -2.070]}
+          - {after_s: 0.250, completion: 0.000, target: [2.692, -0.493]}
+          - {after_s: 0.116, completion: 0.000, target: [1.705, -0.238]}
+          - {after_s: 0.033, completion: 0.001, target: [2.756, -1.299]}
+          - {after_s: 0.066, completion: 0.000, target: [2.690, -1.428]}
+          - {after_s: 0.050, completion: 0.000, target: [2.673, -1.396]}
+          - {after_s: 0.016, completion: 0.000, target: [2.689, -0.741]}
+          - {after_s: 0.083, completion: 0.022, target: [2.741, -0.845]}
+          - {after_s: 0.016, completion: 0.007, target: [2.729, -1.240]}
+          - {after_s: 0.166, completion: 0.115, target: [2.700, -0.606]}
+          - {after_s: 0.050, completion: 0.046, target: [2.841, -0.864]}
+          - {after_s: 0.050, completion: 0.063, target: [2.397, -1.727]}
+          - {after_s: 0.050, completion: 0.019, target: [2.781, -0.696]}
+          - {after_s: 0.016, completion: 0.026, target: [1.618, -1.146]}
+          - {after_s: 0.050, completion: 0.000, target: [2.569, -0.521]}
+          - {after_s: 0.016, completion: 0.014, target: [2.009, -1.503]}
+          - {after_s: 0.033, completion: 0.000, target: [2.546, -1.530]}
+          - {after_s: 0.033, completion: 0.021, target: [2.673, -1.394]}
+          - {after_s: 0.016, completion: 0.020, target: [2.000, -1.246]}
+          - {after_s: 0.100, completion: 0.000, target: [2.923, -1.104]}
+          - {after_s: 0.016, completion: 0.030, target: [2.202, -1.331]}
+          - {after_s: 0.283, completion: 0.000, target: [2.712, -0.718]}
+          - {after_s: 0.200, completion: 0.000, target: [2.884, -0.890]}
+          - {after_s: 0.100, completion: 0.002, target: [2.951, -1.360]}
+          - {after_s: 0.116, completion: 0.003, target: [2.218, -1.086]}
+          - {after_s: 0.100, completion: 0.000, target: [2.974, -1.344]}
+          - {after_s: 0.033, completion: 0.019, target: [2.452, -1.451]}
+          - {after_s: 0.116, completion: 0.000, target: [2.313, -1.127]}
+          - {after_s: 0.033, completion: 0.000, target: [2.509, -0.837]}
+          - {after_s: 0.016, completion: 0.000, target: [2.752, -1.475]}
+          - {after_s: 0.666, completion: 0.984, target: [3.053, -1.360]}
+          - {after_s: 0.033, completion: 0.000, target: [2.975, -1.648]}
+          - {after_s: 0.033, completion: 0.000, target: [2.797, -1.749]}
+          - {after_s: 0.133, completion: 0.000, target: [2.907, -1.696]}
+          - {after_s: 0.166, completion: 0.251, target: [2.720, -1.287]}
+          - {after_s: 0.050, completion: 0.000, target: [3.037, -1.695]}
+          - {after_s: 0.316, completion: 0.862, target: [3.219, -1.838]}
+          - {after_s: 0.033, completion: 0.066, target: [3.090, -1.503]}
+          - {after_s: 0.116, completion: 0.057, target: [2.916, -1.744]}
+          - {after_s: 0.016, completion: 0.000, target: [3.245, -1.739]}
+          - {after_s: 0.166, completion: 0.278, target: [3.297, -1.664]}
+          - {after_s: 0.033, completion: 0.105, target: [3.229, -1.541]}
+          - {after_s: 0.016, completion: 0.015, target: [3.042, -1.621]}
+          - {after_s: 0.066, completion: 0.000, target: [3.267, -1.686]}
+      - start: [3.267, -1.686]
+        target: [3.237, -1.658]
+        timeout_s: 44.9
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [-2.995, 2.738]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.757, 2.749]}
+          - {after_s: 0.550, completion: 0.055, target: [-3.134, 1.729]}
+          - {after_s: 0.033, completion: 0.008, target: [-3.785, -1.347]}
+          - {after_s: 0.050, completion: 0.011, target: [-2.216, 1.360]}
+          - {after_s: 0.033, completion: 0.011, target: [-2.451, -0.873]}
+          - {after_s: 0.050, completion: 0.016, target: [-1.287, 1.758]}
+          - {after_s: 0.066, completion: 0.027, target: [-0.088, 2.243]}
+          - {after_s: 0.233, completion: 0.116, target: [-1.673, -2.719]}
+          - {after_s: 0.050, completion: 0.011, target: [-1.086, 1.666]}
+          - {after_s: 0.033, completion: 0.021, target: [-0.433, 1.934]}
+          - {after_s: 0.183, completion: 0.134, target: [-1.825, -1.068]}
+          - {after_s: 0.016, completion: 0.007, target: [0.092, 2.704]}
+          - {after_s: 0.483, completion: 0.408, target: [-0.779, -2.219]}
+          - {after_s: 0.050, completion: 0.000, target: [-2.460, 0.335]}
+          - {after_s: 0.050, completion: 0.007, target: [-1.307, -1.333]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.309, 1.824]}
+          - {after_s: 0.116, completion: 0.060, target: [-1.870, -0.317]}
+          - {after_s: 0.466, completion: 0.000, target: [-0.903, -0.605]}
+          - {after_s: 0.133, completion: 0.000, target: [-3.233, 2.235]}
+          - {after_s: 0.066, completion: 0.034, target: [-1.419, -0.328]}
+          - {after_s: 0.166, completion: 0.013, target: [1.832, 2.259]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.760, 0.960]}
+          - {after_s: 0.083, completion: 0.043, target: [0.273, 0.229]}
+          - {after_s: 0.166, completion: 0.000, target: [-0.142, 0.201]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.287, 0.152]}
+          - {after_s: 0.033, completion: 0.002, target: [0.724, 1.049]}
+          - {after_s: 0.016, completion: 0.000, target: [-3.333, 2.058]}
+          - {after_s: 0.016, completion: 0.009, target: [-0.999, 0.214]}
+          - {after_s: 0.083, completion: 0.026, target: [0.256, 0.912]}
+          - {after_s: 0.050, completion: 0.000, target: [0.612, 2.707]}
+          - {after_s: 0.483, completion: 0.000, target: [0.474, 1.315]}
+          - {after_s: 0.050, completion: 0.012, target: [0.054, 0.480]}
+          - {after_s: 0.033, completion: 0.010, target: [-2.046, -0.116]}
+          - {after_s: 0.066, completion: 0.003, target: [0.197, 0.630]}
+          - {after_s: 0.050, completion: 0.021, target: [-0.532, -0.015]}
+          - {after_s: 0.166, completion: 0.079, target: [0.588, 1.331]}
+          - {after_s: 0.066, completion: 0.035, target: [0.447, 0.918]}
+          - {after_s: 0.216, completion: 0.175, target: [-2.251, 2.511]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.079, 2.717]}
+          - {after_s: 0.116, completion: 0.000, target: [-0.157, 2.684]}
+          - {after_s: 0.283, completion: 0.000, target: [-1.509, 0.193]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.736, 1.003]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.721, -0.334]}
+          - {after_s: 0.733, completion: 0.068, target: [1.314, -0.147]}
+          - {after_s: 0.566, completion: 0.251, target: [0.147, -1.415]}
+          - {after_s: 0.066, completion: 0.046, target: [0.495, -1.451]}
+          - {after_s: 0.050, completion: 0.042, target: [1.621, 0.600]}
+          - {after_s: 0.066, completion: 0.011, target: [-0.294, -1.363]}
+          - {after_s: 1.383, completion: 0.937, target: [-0.661, -0.118]}
+          - {after_s: 0.033, completion: 0.012, target: [-1.232, -0.459]}
+          - {after_s: 0.050, completion: 0.029, target: [0.911, -1.624]}
+          - {after_s: 0.333, completion: 0.000, target: [-1.554, -0.441]}
+          - {after_s: 0.283, completion: 0.069, target: [0.522, -1.719]}
+          - {after_s: 0.166, completion: 0.000, target: [0.445, -1.375]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.776, -2.216]}
+          - {after_s: 0.216, completion: 0.000, target: [-1.647, -0.328]}
+          - {after_s: 0.016, completion: 0.001, target: [-0.834, 0.082]}
+          - {after_s: 0.433, completion: 0.098, target: [-1.556, -1.678]}
+          - {after_s: 0.150, completion: 0.000, target: [-0.451, -1.662]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.490, -0.032]}
+          - {after_s: 0.016, completion: 0.013, target: [-0.963, 0.215]}
+          - {after_s: 0.116, completion: 0.086, target: [-0.426, -1.421]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.850, 0.289]}
+          - {after_s: 0.600, completion: 0.834, target: [-0.744, 1.012]}
+          - {after_s: 0.016, completion: 0.019, target: [-0.630, 0.995]}
+          - {after_s: 0.100, completion: 0.099, target: [-1.345, 0.936]}
+          - {after_s: 0.083, completion: 0.066, target: [-0.067, -0.010]}
+          - {after_s: 0.216, completion: 0.000, target: [0.025, 0.418]}
+          - {after_s: 0.066, completion: 0.015, target: [-1.626, 0.606]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.835, 1.465]}
+          - {after_s: 0.033, completion: 0.021, target: [-0.181, 0.108]}
+          - {after_s: 0.016, completion: 0.001, target: [-0.236, 0.103]}
+          - {after_s: 0.133, completion: 0.000, target: [-0.708, -0.011]}
+          - {after_s: 0.133, completion: 0.000, target: [0.048, 1.096]}
+          - {after_s: 0.033, completion: 0.019, target: [-0.385, 1.460]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.017, 1.228]}
+          - {after_s: 0.150, completion: 0.075, target: [0.168, 1.057]}
+          - {after_s: 0.100, completion: 0.105, target: [0.276, 0.904]}
+          - {after_s: 0.033, completion: 0.043, target: [-0.326, 1.482]}
+          - {after_s: 0.266, completion: 0.196, target: [-0.784, 1.170]}
+          - {after_s: 0.133, completion: 0.000, target: [0.193, 0.470]}
+          - {after_s: 0.033, completion: 0.000, target: [0.561, 1.004]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.427, 1.649]}
+          - {after_s: 0.033, completion: 0.029, target: [-0.632, 1.023]}
+          - {after_s: 0.216, completion: 0.000, target: [-0.568, 1.037]}
+          - {after_s: 0.083, completion: 0.006, target: [0.323, 1.763]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.417, 1.799]}
+          - {after_s: 0.233, completion: 0.231, target: [-0.576, 1.800]}
+          - {after_s: 0.133, completion: 0.259, target: [0.219, 1.396]}
+          - {after_s: 0.083, completion: 0.000, target: [-0.559, 1.142]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.284, 2.152]}
+          - {after_s: 0.066, completion: 0.052, target: [-0.842, 1.378]}
+          - {after_s: 0.166, completion: 0.000, target: [-1.040, 1.689]}
+          - {after_s: 0.066, completion: 0.077, target: [-0.978, 2.127]}
+          - {after_s: 0.016, completion: 0.023, target: [-0.300, 1.537]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.431, 1.462]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.098, 1.877]}
+          - {after_s: 0.150, completion: 0.283, target: [-1.065, 1.554]}
+          - {after_s: 0.033, completion: 0.050, target: [-0.948, 1.475]}
+          - {after_s: 0.016, completion: 0.010, target: [-1.017, 1.522]}
+          - {after_s: 0.083, completion: 0.078, target: [-0.601, 1.802]}
+          - {after_s: 0.100, completion: 0.000, target: [-1.277, 1.608]}
+          - {after_s: 0.166, completion: 0.345, target: [-0.857, 1.880]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.888, 1.647]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.005, 2.003]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.263, 1.454]}
+          - {after_s: 0.066, completion: 0.163, target: [-1.458, 1.521]}
+          - {after_s: 0.016, completion: 0.039, target: [-1.476, 1.741]}
+          - {after_s: 0.050, completion: 0.017, target: [-1.151, 1.841]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.360, 1.788]}
+          - {after_s: 0.066, completion: 0.000, target: [-1.170, 1.502]}
+          - {after_s: 0.066, completion: 0.000, target: [-1.357, 1.673]}
+          - {after_s: 0.083, completion: 0.000, target: [-1.301, 1.438]}
+          - {after_s: 0.066, completion: 0.069, target: [-1.370, 1.444]}
+          - {after_s: 0.016, completion: 0.018, target: [-1.354, 1.497]}
+      - start: [-1.354, 1.497]
+        target: [-1.348, 1.477]
+        timeout_s: 41.3
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [4.084, 1.365]}
+          - {after_s: 0.083, completion: 0.000, target: [-0.839, -1.990]}
+          - {after_s: 0.050, completion: 0.001, target: [1.064, -0.440]}
+          - {after_s: 0.150, completion: 0.017, target: [-2.128, -1.374]}
+          - {after_s: 0.033, completion: 0.002, target: [1.067, 2.733]}
+          - {after_s: 0.016, completion: 0.002, target: [-3.943, 1.646]}
+          - {after_s: 0.033, completion: 0.000, target: [0.892, 2.095]}
+          - {after_s: 0.133, completion: 0.023, target: [-3.349, 1.315]}
+          - {after_s: 0.400, completion: 0.000, target: [-3.155, 1.075]}
+          - {after_s: 0.316, completion: 0.091, target: [-3.037, 2.196]}
+          - {after_s: 0.016, completion: 0.007, target: [-2.558, 0.024]}
+          - {after_s: 0.116, completion: 0.071, target: [-0.192, 2.444]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.143, 2.674]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.776, -0.302]}
+          - {after_s: 0.133, completion: 0.056, target: [-0.965, 2.392]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.595, 1.858]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.638, -0.012]}
+          - {after_s: 0.016, completion: 0.015, target: [-1.455, -0.278]}
+          - {after_s: 0.016, completion: 0.004, target: [-1.731, 2.340]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.007, -0.328]}
+          - {after_s: 0.033, completion: 0.016, target: [-0.597, 1.305]}
+          - {after_s: 0.200, completion: 0.000, target: [-1.389, -0.192]}
+          - {after_s: 0.033, completion: 0.003, target: [-0.905, 0.533]}
+          - {after_s: 0.150, completion: 0.000, target: [-3.038, 1.363]}
+          - {after_s: 0.066, completion: 0.000, target: [-2.998, 0.208]}
+          - {after_s: 0.033, completion: 0.002, target: [-3.054, 0.939]}
+          - {after_s: 0.133, completion: 0.000, target: [-3.049, 0.759]}
+          - {after_s: 0.166, completion: 0.075, target: [-2.008, 1.629]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.772, -0.162]}
+          - {after_s: 0.050, completion: 0.000, target: [-2.020, -0.215]}
+          - {after_s: 0.116, completion: 0.000, target: [-1.549, 0.288]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.683, 1.115]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.543, 0.560]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.438, -0.163]}
+          - {after_s: 0.016, completion: 0.010, target: [-3.087, 0.876]}
+          - {after_s: 0.400, completion: 0.249, target: [-2.038, 0.064]}
+          - {after_s: 0.066, completion: 0.000, target: [-2.160, 0.036]}
+          - {after_s: 0.116, completion: 0.000, target: [-3.093, -0.007]}
+          - {after_s: 0.133, completion: 0.022, target: [-2.721, -0.031]}
+          - {after_s: 0.050, completion: 0.000, target: [-3.089, 1.293]}
+          - {after_s: 0.033, completion: 0.000, target: [-3.086, 1.283]}
+          - {after_s: 0.116, completion: 0.000, target: [-2.422, 0.319]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.501, 0.922]}
+          - {after_s: 0.566, completion: 0.277, target: [-2.451, 1.145]}
+          - {after_s: 0.016, completion: 0.031, target: [-3.080, 1.322]}
+          - {after_s: 0.150, completion: 0.005, target: [-3.270, 0.643]}
+          - {after_s: 0.150, completion: 0.000, target: [-3.007, 0.608]}
+          - {after_s: 0.066, completion: 0.000, target: [-2.889, 0.602]}
+          - {after_s: 0.083, completion: 0.000, target: [-2.548, 0.558]}
+          - {after_s: 0.833, completion: 0.959, target: [-2.546, 1.046]}
+          - {after_s: 0.133, completion: 0.000, target: [-2.286, 0.186]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.899, 0.820]}
+          - {after_s: 0.066, completion: 0.014, target: [-2.245, 0.807]}
+          - {after_s: 0.266, completion: 0.157, target: [-2.219, 0.816]}
+          - {after_s: 0.983, completion: 0.999, target: [-2.441, 0.563]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.494, 0.971]}
+          - {after_s: 0.033, completion: 0.001, target: [-2.522, 0.749]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.034, 1.036]}
+          - {after_s: 0.100, completion: 0.000, target: [-2.401, 0.973]}
+          - {after_s: 0.200, completion: 0.205, target: [-2.357, 0.948]}
+      - start: [-2.357, 0.948]
+        target: [-2.334, 0.927]
+        timeout_s: 30.0
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [3.894, -2.700]}
+          - {after_s: 0.150, completion: 0.002, target: [2.188, 1.891]}
+          - {after_s: 0.066, completion: 0.004, target: [1.837, 2.073]}
+          - {after_s: 0.133, completion: 0.016, target: [-1.096, -2.541]}
+          - {after_s: 0.016, completion: 0.002, target: [0.533, -1.361]}
+          - {after_s: 0.050, completion: 0.010, target: [-2.203, -1.870]}
+          - {after_s: 0.100, completion: 0.004, target: [0.527, 1.062]}
+          - {after_s: 0.066, completion: 0.025, target: [-0.042, 0.860]}
+          - {after_s: 0.300, completion: 0.203, target: [0.345, 0.732]}
+          - {after_s: 0.016, completion: 0.015, target: [-2.693, -0.852]}
+          - {after_s: 0.050, completion: 0.000, target: [-3.290, 1.439]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.312, -0.819]}
+          - {after_s: 0.050, completion: 0.033, target: [-2.230, -0.728]}
+          - {after_s: 0.233, completion: 0.000, target: [-2.625, 0.567]}
+          - {after_s: 0.166, completion: 0.000, target: [0.463, 1.488]}
+          - {after_s: 0.016, completion: 0.003, target: [-1.896, -0.437]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.027, -0.801]}
+          - {after_s: 0.016, completion: 0.010, target: [0.182, 1.698]}
+          - {after_s: 0.083, completion: 0.000, target: [-1.798, 0.506]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.314, -0.496]}
+          - {after_s: 0.083, completion: 0.047, target: [0.396, 0.641]}
+          - {after_s: 0.050, completion: 0.026, target: [-0.617, -0.547]}
+          - {after_s: 0.083, completion: 0.040, target: [0.361, 0.774]}
+          - {after_s: 0.033, completion: 0.013, target: [0.347, 0.606]}
+          - {after_s: 0.016, completion: 0.008, target: [-0.899, -0.387]}
+          - {after_s: 0.016, completion: 0.004, target: [-0.772, 0.931]}
+          - {after_s: 0.283, completion: 0.000, target: [-0.279, -0.515]}
+          - {after_s: 0.033, completion: 0.003, target: [-0.004, -0.454]}
+          - {after_s: 0.033, completion: 0.003, target: [0.280, -0.213]}
+          - {after_s: 0.066, completion: 0.012, target: [-0.269, -0.390]}
+          - {after_s: 0.283, completion: 0.204, target: [-0.496, -0.203]}
+          - {after_s: 0.150, completion: 0.192, target: [-0.283, -0.291]}
+      - start: [-0.283, -0.291]
+        target: [-0.289, -0.315]
+        timeout_s: 30.9
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [4.037, 2.576]}
+          - {after_s: 0.083, completion: 0.000, target: [4.214, 2.367]}
+          - {after_s: 0.350, completion: 0.034, target: [4.230, 2.677]}
+          - {after_s: 0.016, completion: 0.003, target: [3.091, 1.982]}
+          - {after_s: 0.033, completion: 0.010, target: [-2.867, 1.785]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.337, -2.563]}
+          - {after_s: 0.200, completion: 0.000, target: [-0.873, 1.765]}
+          - {after_s: 0.016, completion: 0.000, target: [0.737, -1.962]}
+          - {after_s: 0.033, completion: 0.000, target: [1.714, 0.268]}
+          - {after_s: 0.016, completion: 0.008, target: [1.677, -0.063]}
+          - {after_s: 0.016, completion: 0.007, target: [-1.101, 0.498]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.238, -1.267]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.046, 0.027]}
+          - {after_s: 0.250, completion: 0.000, target: [1.567, -0.344]}
+          - {after_s: 0.116, completion: 0.000, target: [0.207, -0.779]}
+          - {after_s: 0.066, completion: 0.000, target: [0.550, 0.992]}
+          - {after_s: 0.700, completion: 0.555, target: [1.109, 0.223]}
+          - {after_s: 0.183, completion: 0.000, target: [0.027, 0.389]}
+          - {after_s: 0.550, completion: 0.000, target: [-0.135, 1.088]}
+          - {after_s: 0.033, completion: 0.023, target: [0.862, 0.485]}
+          - {after_s: 0.016, completion: 0.002, target: [0.875, 0.575]}
+          - {after_s: 0.050, completion: 0.000, target: [0.445, 0.426]}
+          - {after_s: 0.083, completion: 0.074, target: [0.120, 1.334]}
+          - {after_s: 0.866, completion: 0.725, target: [0.385, 0.859]}
+          - {after_s: 0.183, completion: 0.000, target: [-0.024, 1.492]}
+          - {after_s: 0.033, completion: 0.026, target: [0.340, 1.393]}
+          - {after_s: 0.050, completion: 0.063, target: [0.001, 1.377]}
+          - {after_s: 0.050, completion: 0.000, target: [0.175, 1.402]}
+      - start: [0.175, 1.402]
+        target: [0.349, 1.144]
+        timeout_s: 30.3
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [-3.574, -2.699]}
+          - {after_s: 0.033, completion: 0.000, target: [2.424, -0.238]}
+          - {after_s: 0.183, completion: 0.008, target: [-2.364, 1.273]}
+          - {after_s: 0.083, completion: 0.000, target: [1.819, 0.856]}
+          - {after_s: 0.016, completion: 0.005, target: [-0.373, 1.143]}
+          - {after_s: 0.116, completion: 0.000, target: [0.232, 1.230]}
+      - start: [0.232, 1.230]
+        target: [0.553, 1.508]
+        timeout_s: 9.7
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [0.233, 1.231]}
+      - start: [0.233, 1.231]
+        target: [0.218, 1.208]
+        timeout_s: 31.4
+        changes:
+          - {after_s: 0.133, completion: 0.182, target: [-4.235, -2.563]}
+          - {after_s: 0.150, completion: 0.007, target: [3.073, -1.824]}
+          - {after_s: 0.016, completion: 0.000, target: [0.059, -2.424]}
+          - {after_s: 0.033, completion: 0.004, target: [-1.217, -2.093]}
+          - {after_s: 0.050, completion: 0.008, target: [-0.658, -0.713]}
+          - {after_s: 0.016, completion: 0.005, target: [-0.905, 2.397]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.175, -0.482]}
+          - {after_s: 0.050, completion: 0.025, target: [1.186, 1.691]}
+          - {after_s: 0.050, completion: 0.000, target: [0.966, 1.878]}
+          - {after_s: 0.133, completion: 0.000, target: [-0.478, 1.727]}
+          - {after_s: 0.400, completion: 0.051, target: [-0.610, 0.220]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.197, 0.441]}
+          - {after_s: 0.016, completion: 0.000, target: [0.006, 1.298]}
+          - {after_s: 0.116, completion: 0.118, target: [0.138, 0.885]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.130, 0.755]}
+          - {after_s: 0.333, completion: 0.000, target: [-0.298, 0.944]}
+          - {after_s: 0.050, completion: 0.023, target: [-0.232, 1.127]}
+      - start: [-0.232, 1.127]
+        target: [-0.211, 1.101]
+        timeout_s: 27.5
+        changes:
+          - {after_s: 0.083, completion: 0.000, target: [0.216, -2.205]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.209, -1.884]}
+          - {after_s: 0.816, completion: 0.337, target: [0.540, 2.684]}
+          - {after_s: 0.116, completion: 0.000, target: [-2.282, 1.236]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.099, -2.585]}
+          - {after_s: 0.050, completion: 0.052, target: [-1.066, 0.794]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.876, -1.237]}
+          - {after_s: 0.066, completion: 0.104, target: [-0.939, -0.036]}
+          - {after_s: 0.016, completion: 0.000, target: [0.534, -0.324]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.795, -0.777]}
+          - {after_s: 0.033, completion: 0.004, target: [0.047, -1.391]}
+          - {after_s: 0.050, completion: 0.155, target: [-0.323, -1.325]}
+          - {after_s: 0.166, completion: 0.677, target: [-0.296, -1.737]}
+      - start: [-0.296, -1.737]
+        target: [-0.427, -1.849]
         timeout_s: 8.7
         changes:
-          - {after_s: 0.066, completion: 0.000, target: [-1.341, -1.449]}
-      - start: [-1.341, -1.449]
-        target: [-0.802, -0.526]
-        timeout_s: 18.6
+          - {after_s: 0.066, completion: 0.000, target: [-0.307, -1.747]}
+      - start: [-0.307, -1.747]
+        target: [0.483, -1.027]
+        timeout_s: 18.9
         changes:
-          - {after_s: 0.016, completion: 0.000, target: [-1.926, -2.466]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.745, 1.152]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.343, -1.447]}
-      - start: [-1.343, -1.447]
-        target: [-1.327, -1.282]
-        timeout_s: 17.4
+          - {after_s: 0.016, completion: 0.000, target: [1.649, 0.169]}
+          - {after_s: 0.033, completion: 0.000, target: [0.567, 0.736]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.293, -1.730]}
+      - start: [-0.293, -1.730]
+        target: [-0.186, -1.857]
+        timeout_s: 16.0
         changes:
-          - {after_s: 0.033, completion: 0.000, target: [-1.309, -1.636]}
-          - {after_s: 0.050, completion: 0.000, target: [-1.172, -0.745]}
-          - {after_s: 0.050, completion: 0.005, target: [-1.369, -1.574]}
-          - {after_s: 0.033, completion: 0.004, target: [-1.032, -2.061]}
-          - {after_s: 0.100, completion: 0.000, target: [-1.451, -2.022]}
-          - {after_s: 0.400, completion: 0.402, target: [-2.307, -1.408]}
-          - {after_s: 0.083, completion: 0.000, target: [-1.339, -2.482]}
-          - {after_s: 1.633, completion: 1.000, target: [-1.987, -1.571]}
-          - {after_s: 0.116, completion: 0.004, target: [-1.454, -2.339]}
-          - {after_s: 0.033, completion: 0.037, target: [-1.693, -2.606]}
-          - {after_s: 0.133, completion: 0.043, target: [-1.674, -2.157]}
-          - {after_s: 0.016, completion: 0.020, target: [-1.301, -1.875]}
-          - {after_s: 0.066, completion: 0.005, target: [-1.630, -1.880]}
-          - {after_s: 0.016, completion: 0.009, target: [-1.519, -2.363]}
-      - start: [-1.519, -2.363]
-        target: [-1.031, -1.337]
-        timeout_s: 11.1
+          - {after_s: 0.033, completion: 0.000, target: [-1.124, -0.982]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.079, -2.363]}
+          - {after_s: 0.050, completion: 0.000, target: [0.138, -2.314]}
+          - {after_s: 0.033, completion: 0.000, target: [0.371, -1.523]}
+          - {after_s: 0.100, completion: 0.000, target: [-0.685, -2.314]}
+          - {after_s: 0.400, completion: 0.194, target: [-0.880, -1.638]}
+          - {after_s: 0.083, completion: 0.012, target: [-0.041, -1.487]}
+          - {after_s: 1.633, completion: 0.999, target: [0.343, -1.895]}
+          - {after_s: 0.116, completion: 0.004, target: [0.423, -1.543]}
+          - {after_s: 0.033, completion: 0.011, target: [-0.271, -1.814]}
+          - {after_s: 0.133, completion: 0.000, target: [0.370, -1.587]}
+          - {after_s: 0.016, completion: 0.011, target: [-0.185, -1.533]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.023, -1.729]}
+          - {after_s: 0.016, completion: 0.037, target: [0.003, -1.616]}
+      - start: [0.003, -1.616]
+        target: [0.752, -0.761]
+        timeout_s: 11.0
         changes:
-          - {after_s: 0.400, completion: 0.139, target: [-1.372, -2.181]}
-          - {after_s: 0.066, completion: 0.380, target: [-1.087, -2.554]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.283, -1.923]}
-      - start: [-1.283, -1.923]
-        target: [-1.304, -2.003]
-        timeout_s: 34.0
+          - {after_s: 0.400, completion: 0.139, target: [-0.244, -1.114]}
+          - {after_s: 0.066, completion: 0.006, target: [0.047, -1.710]}
+          - {after_s: 0.033, completion: 0.000, target: [0.320, -1.204]}
+      - start: [0.320, -1.204]
+        target: [0.396, -1.172]
+        timeout_s: 30.3
         changes:
-          - {after_s: 0.300, completion: 0.808, target: [1.940, 1.918]}
-          - {after_s: 0.100, completion: 0.000, target: [-0.857, -1.837]}
-          - {after_s: 0.216, completion: 0.133, target: [0.005, -1.708]}
-          - {after_s: 0.016, completion: 0.008, target: [4.234, 2.024]}
-          - {after_s: 0.133, completion: 0.016, target: [-0.808, -1.761]}
+          - {after_s: 0.300, completion: 0.810, target: [-3.914, 2.735]}
+          - {after_s: 0.100, completion: 0.000, target: [-2.839, 2.737]}
+          - {after_s: 0.216, completion: 0.015, target: [1.616, 0.853]}
+          - {after_s: 0.016, completion: 0.002, target: [-0.877, -1.448]}
+          - {after_s: 0.133, completion: 0.029, target: [0.093, -0.873]}

@@ -29,3240 +29,3240 @@ measured:
     tasks:
       - start: [0.318, -1.029]
         target: [-0.031, 0.215]
-        timeout_s: 26.2
+        timeout_s: 25.5
         changes:
-          - {after_s: 0.066, completion: 0.000, target: [-0.091, -1.525]}
-          - {after_s: 0.150, completion: 0.000, target: [-1.108, -1.485]}
-          - {after_s: 0.083, completion: 0.015, target: [-1.095, -0.324]}
-          - {after_s: 0.066, completion: 0.012, target: [-0.183, -1.295]}
-          - {after_s: 0.033, completion: 0.039, target: [-0.237, -1.222]}
-          - {after_s: 0.083, completion: 0.116, target: [-3.265, 2.171]}
-          - {after_s: 0.033, completion: 0.003, target: [-0.377, -0.921]}
-          - {after_s: 0.016, completion: 0.024, target: [-0.461, -0.875]}
-          - {after_s: 0.066, completion: 0.088, target: [0.180, -0.148]}
-          - {after_s: 0.066, completion: 0.000, target: [0.068, -0.895]}
-          - {after_s: 0.016, completion: 0.000, target: [-2.670, 2.685]}
-          - {after_s: 0.050, completion: 0.007, target: [-0.348, -1.023]}
-      - start: [-0.348, -1.023]
-        target: [-0.379, -0.893]
+          - {after_s: 0.066, completion: 0.000, target: [-4.166, -2.518]}
+          - {after_s: 0.150, completion: 0.002, target: [-4.029, -2.616]}
+          - {after_s: 0.083, completion: 0.006, target: [-0.611, -2.717]}
+          - {after_s: 0.066, completion: 0.010, target: [0.570, 0.503]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.878, 0.008]}
+          - {after_s: 0.083, completion: 0.020, target: [0.242, -1.975]}
+          - {after_s: 0.033, completion: 0.001, target: [-0.494, -0.863]}
+          - {after_s: 0.016, completion: 0.019, target: [-0.487, -0.838]}
+          - {after_s: 0.066, completion: 0.079, target: [-0.109, -1.561]}
+          - {after_s: 0.066, completion: 0.026, target: [0.510, -0.991]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.307, -0.618]}
+          - {after_s: 0.050, completion: 0.050, target: [-0.252, -1.029]}
+      - start: [-0.252, -1.029]
+        target: [-0.283, -0.899]
         timeout_s: 8.5
         changes:
-          - {after_s: 0.016, completion: 0.000, target: [-0.348, -1.022]}
-      - start: [-0.348, -1.022]
-        target: [-0.322, -1.040]
-        timeout_s: 22.6
-        changes:
-          - {after_s: 0.016, completion: 0.000, target: [-0.036, -0.962]}
-          - {after_s: 0.083, completion: 0.002, target: [-0.478, -0.496]}
-          - {after_s: 0.050, completion: 0.000, target: [0.374, 1.046]}
-          - {after_s: 0.133, completion: 0.013, target: [-3.619, -2.062]}
-          - {after_s: 0.066, completion: 0.000, target: [-0.446, -1.123]}
-          - {after_s: 0.050, completion: 0.000, target: [-0.022, -0.201]}
-          - {after_s: 0.016, completion: 0.011, target: [-0.277, -0.852]}
-      - start: [-0.277, -0.852]
-        target: [-0.258, -0.822]
-        timeout_s: 29.6
-        changes:
-          - {after_s: 0.066, completion: 0.000, target: [0.009, -1.022]}
-          - {after_s: 0.033, completion: 0.000, target: [4.217, 2.408]}
-          - {after_s: 0.050, completion: 0.001, target: [0.907, -1.397]}
-          - {after_s: 0.233, completion: 0.059, target: [-0.067, -0.751]}
-          - {after_s: 0.183, completion: 0.258, target: [0.052, -0.822]}
-      - start: [0.052, -0.822]
-        target: [0.348, -0.783]
-        timeout_s: 13.0
-        changes:
-          - {after_s: 0.016, completion: 0.000, target: [0.420, 0.261]}
-          - {after_s: 0.050, completion: 0.000, target: [-0.414, -0.908]}
-          - {after_s: 0.233, completion: 0.028, target: [-0.027, -0.837]}
-      - start: [-0.027, -0.837]
-        target: [-0.033, -0.857]
-        timeout_s: 40.8
-        changes:
-          - {after_s: 0.100, completion: 0.040, target: [-0.373, -1.334]}
-          - {after_s: 0.033, completion: 0.007, target: [0.394, -0.824]}
-          - {after_s: 0.416, completion: 0.253, target: [-0.819, -0.541]}
-          - {after_s: 0.050, completion: 0.000, target: [0.827, -0.895]}
-          - {after_s: 0.033, completion: 0.048, target: [0.498, -0.151]}
-          - {after_s: 0.283, completion: 0.229, target: [1.297, -1.265]}
-          - {after_s: 0.033, completion: 0.008, target: [1.248, -0.130]}
-          - {after_s: 0.133, completion: 0.153, target: [-1.304, 0.593]}
-          - {after_s: 0.050, completion: 0.000, target: [0.288, -2.026]}
-          - {after_s: 0.016, completion: 0.000, target: [3.241, 2.623]}
-          - {after_s: 0.016, completion: 0.006, target: [-3.055, 2.505]}
-          - {after_s: 0.050, completion: 0.000, target: [-1.049, -0.471]}
-          - {after_s: 0.050, completion: 0.000, target: [1.097, -2.585]}
-          - {after_s: 0.116, completion: 0.000, target: [1.541, -0.226]}
-          - {after_s: 0.050, completion: 0.050, target: [1.261, 0.015]}
-          - {after_s: 0.100, completion: 0.192, target: [2.237, 0.362]}
-          - {after_s: 0.433, completion: 0.500, target: [1.915, -0.720]}
-          - {after_s: 0.083, completion: 0.000, target: [1.841, 0.023]}
-          - {after_s: 0.016, completion: 0.043, target: [1.999, -0.248]}
-          - {after_s: 0.100, completion: 0.037, target: [3.261, 1.692]}
-          - {after_s: 0.100, completion: 0.057, target: [0.921, 0.082]}
-          - {after_s: 0.083, completion: 0.000, target: [2.995, 1.876]}
-          - {after_s: 0.183, completion: 0.097, target: [2.533, 0.346]}
-          - {after_s: 0.116, completion: 0.000, target: [3.206, -0.514]}
-          - {after_s: 1.083, completion: 0.745, target: [-2.990, 2.730]}
-          - {after_s: 0.400, completion: 0.005, target: [2.939, -1.885]}
-          - {after_s: 0.133, completion: 0.052, target: [1.000, -0.629]}
-          - {after_s: 0.166, completion: 0.086, target: [-1.131, 2.045]}
-          - {after_s: 0.083, completion: 0.012, target: [2.237, -1.377]}
-          - {after_s: 0.200, completion: 0.300, target: [-0.130, 2.714]}
-          - {after_s: 0.016, completion: 0.001, target: [-0.703, -1.629]}
-          - {after_s: 0.066, completion: 0.028, target: [1.126, 1.508]}
-          - {after_s: 0.016, completion: 0.000, target: [1.908, -0.950]}
-          - {after_s: 0.033, completion: 0.109, target: [1.851, -1.793]}
-          - {after_s: 0.266, completion: 0.317, target: [1.652, -0.509]}
-          - {after_s: 0.016, completion: 0.000, target: [2.685, -1.563]}
-          - {after_s: 0.033, completion: 0.000, target: [-2.698, 0.600]}
-          - {after_s: 0.033, completion: 0.002, target: [1.821, -1.261]}
-          - {after_s: 0.100, completion: 0.000, target: [1.568, -1.457]}
-          - {after_s: 0.200, completion: 0.421, target: [-3.508, 2.364]}
-          - {after_s: 0.333, completion: 0.029, target: [2.323, -1.957]}
-          - {after_s: 0.066, completion: 0.000, target: [1.376, -1.354]}
-          - {after_s: 0.016, completion: 0.000, target: [2.068, -1.095]}
-          - {after_s: 0.066, completion: 0.000, target: [3.233, -1.094]}
-          - {after_s: 0.016, completion: 0.000, target: [2.510, -2.558]}
-          - {after_s: 0.016, completion: 0.000, target: [-2.951, 1.587]}
-          - {after_s: 0.083, completion: 0.014, target: [1.309, -1.952]}
-          - {after_s: 0.033, completion: 0.000, target: [3.083, -1.654]}
-          - {after_s: 0.433, completion: 0.000, target: [1.414, -0.970]}
-          - {after_s: 1.316, completion: 0.999, target: [2.453, -2.028]}
-          - {after_s: 0.266, completion: 0.038, target: [1.575, -1.125]}
-      - start: [1.575, -1.125]
-        target: [1.645, -1.090]
-        timeout_s: 46.5
-        changes:
-          - {after_s: 0.183, completion: 0.224, target: [2.723, -0.886]}
-          - {after_s: 0.066, completion: 0.024, target: [1.163, -0.866]}
-          - {after_s: 0.066, completion: 0.000, target: [2.613, -1.302]}
-          - {after_s: 0.033, completion: 0.017, target: [1.158, 0.236]}
-          - {after_s: 0.050, completion: 0.003, target: [1.638, -0.623]}
-          - {after_s: 0.033, completion: 0.013, target: [1.269, -2.108]}
-          - {after_s: 0.066, completion: 0.000, target: [-0.589, 0.224]}
-          - {after_s: 0.750, completion: 0.221, target: [0.554, 0.014]}
-          - {after_s: 0.050, completion: 0.099, target: [1.983, -0.208]}
-          - {after_s: 0.066, completion: 0.000, target: [1.130, -1.377]}
-          - {after_s: 0.250, completion: 0.000, target: [1.060, 0.360]}
-          - {after_s: 0.033, completion: 0.000, target: [0.669, -0.213]}
-          - {after_s: 0.083, completion: 0.000, target: [0.129, -1.904]}
-          - {after_s: 0.116, completion: 0.000, target: [0.878, -0.455]}
-          - {after_s: 0.016, completion: 0.000, target: [3.901, -2.223]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.984, -1.570]}
-          - {after_s: 0.016, completion: 0.004, target: [-2.427, 0.270]}
-          - {after_s: 0.150, completion: 0.040, target: [0.380, 0.198]}
-          - {after_s: 0.050, completion: 0.000, target: [0.223, -0.022]}
-          - {after_s: 0.083, completion: 0.000, target: [2.008, -2.603]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.447, 1.199]}
-          - {after_s: 0.166, completion: 0.064, target: [-0.347, 0.220]}
-          - {after_s: 0.016, completion: 0.035, target: [0.409, 0.270]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.010, 0.075]}
-          - {after_s: 0.050, completion: 0.000, target: [-1.862, -2.515]}
-          - {after_s: 0.150, completion: 0.001, target: [-0.276, -0.385]}
-          - {after_s: 0.066, completion: 0.000, target: [-0.285, 0.450]}
-          - {after_s: 0.050, completion: 0.008, target: [-0.384, 0.262]}
-          - {after_s: 0.016, completion: 0.018, target: [0.242, 0.372]}
-          - {after_s: 0.083, completion: 0.000, target: [0.506, 0.036]}
-          - {after_s: 0.133, completion: 0.000, target: [0.421, 0.431]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.987, 0.902]}
-          - {after_s: 0.033, completion: 0.009, target: [-1.114, -0.521]}
-          - {after_s: 0.033, completion: 0.000, target: [0.042, -1.585]}
-          - {after_s: 0.583, completion: 0.147, target: [2.824, 2.703]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.574, -0.489]}
-          - {after_s: 0.350, completion: 0.344, target: [0.009, -0.185]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.856, 1.372]}
-          - {after_s: 0.083, completion: 0.000, target: [-0.039, -1.917]}
-          - {after_s: 0.016, completion: 0.007, target: [-0.873, -1.412]}
-          - {after_s: 0.083, completion: 0.054, target: [-0.044, -0.658]}
-          - {after_s: 0.033, completion: 0.000, target: [-2.585, -0.731]}
-          - {after_s: 0.016, completion: 0.003, target: [-0.325, -0.319]}
-          - {after_s: 0.333, completion: 0.000, target: [-0.390, -0.773]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.939, -2.379]}
-          - {after_s: 0.200, completion: 0.000, target: [-0.674, -0.544]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.356, -1.723]}
-          - {after_s: 0.300, completion: 0.119, target: [-0.016, -1.672]}
-          - {after_s: 0.033, completion: 0.005, target: [-0.482, 0.197]}
-          - {after_s: 0.050, completion: 0.000, target: [4.027, 2.532]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.938, -2.609]}
-          - {after_s: 0.083, completion: 0.040, target: [-0.825, -0.314]}
-          - {after_s: 0.050, completion: 0.000, target: [-0.273, -1.251]}
-          - {after_s: 1.933, completion: 0.999, target: [-2.522, 1.094]}
-          - {after_s: 0.516, completion: 0.091, target: [0.192, -0.984]}
-          - {after_s: 0.066, completion: 0.000, target: [-0.628, -1.012]}
-          - {after_s: 0.016, completion: 0.054, target: [1.116, -2.644]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.508, 1.762]}
-          - {after_s: 0.033, completion: 0.013, target: [-1.443, 0.113]}
-          - {after_s: 0.033, completion: 0.034, target: [-1.217, -0.947]}
-          - {after_s: 0.216, completion: 0.178, target: [-0.301, 0.824]}
-          - {after_s: 0.083, completion: 0.010, target: [-0.647, -0.468]}
-          - {after_s: 0.050, completion: 0.000, target: [-0.852, -0.081]}
-          - {after_s: 0.033, completion: 0.026, target: [-1.897, -0.032]}
-          - {after_s: 0.100, completion: 0.091, target: [-1.532, -0.899]}
-          - {after_s: 0.250, completion: 0.011, target: [-1.075, 0.568]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.930, -0.405]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.444, 0.570]}
-          - {after_s: 0.083, completion: 0.000, target: [-1.019, -0.632]}
-          - {after_s: 0.033, completion: 0.000, target: [2.725, -1.434]}
-          - {after_s: 0.083, completion: 0.000, target: [-1.907, -2.127]}
-          - {after_s: 0.050, completion: 0.000, target: [-2.290, -0.687]}
-          - {after_s: 0.016, completion: 0.004, target: [0.211, 1.104]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.328, -1.307]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.407, -0.769]}
-          - {after_s: 0.133, completion: 0.002, target: [2.219, 0.193]}
-          - {after_s: 0.116, completion: 0.000, target: [-1.321, -0.270]}
-          - {after_s: 0.033, completion: 0.002, target: [-1.665, -0.722]}
-          - {after_s: 0.866, completion: 0.959, target: [-0.487, 0.500]}
-          - {after_s: 0.083, completion: 0.010, target: [-1.054, -2.055]}
-          - {after_s: 0.083, completion: 0.000, target: [-1.125, 0.236]}
-          - {after_s: 0.050, completion: 0.014, target: [-1.152, -0.910]}
-          - {after_s: 0.050, completion: 0.027, target: [-1.543, -0.688]}
-          - {after_s: 0.033, completion: 0.175, target: [4.249, 2.099]}
-          - {after_s: 0.633, completion: 0.113, target: [-0.773, -0.500]}
-          - {after_s: 0.116, completion: 0.000, target: [2.311, -1.304]}
-          - {after_s: 0.433, completion: 0.237, target: [1.072, -0.600]}
-          - {after_s: 0.016, completion: 0.037, target: [1.198, -1.475]}
-          - {after_s: 0.016, completion: 0.016, target: [-0.202, -0.462]}
-          - {after_s: 0.033, completion: 0.000, target: [0.240, 0.194]}
-          - {after_s: 0.300, completion: 0.000, target: [0.421, -0.071]}
-          - {after_s: 0.033, completion: 0.000, target: [-2.735, 0.055]}
-          - {after_s: 0.016, completion: 0.000, target: [1.472, -2.197]}
-          - {after_s: 0.316, completion: 0.085, target: [0.091, 1.312]}
-          - {after_s: 0.016, completion: 0.000, target: [1.022, -0.979]}
-          - {after_s: 0.050, completion: 0.007, target: [1.160, -1.790]}
-          - {after_s: 0.100, completion: 0.055, target: [1.935, 0.184]}
-          - {after_s: 0.050, completion: 0.000, target: [1.318, -1.181]}
-          - {after_s: 0.033, completion: 0.045, target: [1.547, 0.499]}
-          - {after_s: 0.383, completion: 0.000, target: [1.837, -1.126]}
-          - {after_s: 0.416, completion: 0.804, target: [-0.446, 2.097]}
-          - {after_s: 0.033, completion: 0.000, target: [2.850, 1.297]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.714, -1.760]}
-          - {after_s: 0.050, completion: 0.000, target: [-0.448, -0.513]}
-          - {after_s: 0.016, completion: 0.000, target: [3.483, -2.630]}
-          - {after_s: 0.066, completion: 0.002, target: [2.266, -0.845]}
-          - {after_s: 0.100, completion: 0.000, target: [2.938, 1.551]}
-          - {after_s: 0.133, completion: 0.001, target: [1.928, -0.831]}
-          - {after_s: 0.066, completion: 0.051, target: [-4.060, -1.647]}
-          - {after_s: 0.016, completion: 0.000, target: [1.840, -0.939]}
-          - {after_s: 0.150, completion: 0.297, target: [1.863, -0.621]}
-          - {after_s: 0.216, completion: 0.387, target: [1.446, -1.089]}
-          - {after_s: 0.133, completion: 0.000, target: [1.671, -0.338]}
-          - {after_s: 0.183, completion: 0.367, target: [1.400, -2.591]}
-          - {after_s: 0.050, completion: 0.000, target: [1.624, -0.295]}
-          - {after_s: 0.266, completion: 0.840, target: [1.641, -0.273]}
-      - start: [1.641, -0.273]
-        target: [1.895, -0.342]
-        timeout_s: 37.1
-        changes:
-          - {after_s: 0.016, completion: 0.000, target: [2.364, -1.100]}
-          - {after_s: 0.033, completion: 0.000, target: [0.916, -0.758]}
-          - {after_s: 0.150, completion: 0.004, target: [-0.357, -0.238]}
-          - {after_s: 0.016, completion: 0.001, target: [2.596, -0.859]}
-          - {after_s: 0.100, completion: 0.000, target: [1.050, 0.112]}
-          - {after_s: 0.016, completion: 0.000, target: [1.954, -1.265]}
-          - {after_s: 0.083, completion: 0.026, target: [2.396, 0.173]}
-          - {after_s: 0.033, completion: 0.000, target: [1.185, 0.031]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.533, -2.241]}
-          - {after_s: 0.016, completion: 0.002, target: [2.137, -0.373]}
-          - {after_s: 0.083, completion: 0.003, target: [2.146, -1.942]}
-          - {after_s: 0.066, completion: 0.018, target: [0.257, -0.118]}
-          - {after_s: 0.050, completion: 0.000, target: [3.902, -2.211]}
-          - {after_s: 0.283, completion: 0.067, target: [1.662, -0.605]}
-          - {after_s: 0.033, completion: 0.000, target: [2.301, -1.123]}
-          - {after_s: 0.033, completion: 0.058, target: [1.926, -0.645]}
-          - {after_s: 0.033, completion: 0.039, target: [-0.030, -0.609]}
-          - {after_s: 0.600, completion: 0.000, target: [2.003, -2.359]}
-          - {after_s: 0.033, completion: 0.006, target: [-2.884, 1.163]}
-          - {after_s: 0.100, completion: 0.011, target: [-0.086, -2.337]}
-          - {after_s: 0.083, completion: 0.031, target: [-0.634, 1.252]}
-          - {after_s: 0.183, completion: 0.039, target: [1.568, -1.039]}
-          - {after_s: 0.050, completion: 0.000, target: [-0.246, 0.731]}
-          - {after_s: 0.033, completion: 0.014, target: [1.587, -0.172]}
-          - {after_s: 0.050, completion: 0.004, target: [1.941, -1.988]}
-          - {after_s: 0.066, completion: 0.000, target: [1.134, -0.945]}
-          - {after_s: 0.016, completion: 0.080, target: [1.525, -1.656]}
-          - {after_s: 0.100, completion: 0.000, target: [1.626, -1.142]}
-          - {after_s: 0.066, completion: 0.000, target: [-2.929, 2.713]}
-          - {after_s: 0.033, completion: 0.004, target: [1.196, -2.024]}
-          - {after_s: 0.100, completion: 0.000, target: [0.724, -2.615]}
-          - {after_s: 0.116, completion: 0.010, target: [1.095, -1.119]}
-          - {after_s: 0.066, completion: 0.000, target: [2.596, 0.230]}
-          - {after_s: 0.016, completion: 0.000, target: [4.030, -2.648]}
-          - {after_s: 0.083, completion: 0.000, target: [1.939, -0.157]}
-          - {after_s: 0.016, completion: 0.000, target: [2.066, -1.475]}
-          - {after_s: 0.033, completion: 0.000, target: [0.458, -2.639]}
-          - {after_s: 0.016, completion: 0.005, target: [1.201, -0.476]}
-          - {after_s: 0.166, completion: 0.000, target: [0.339, -1.210]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.775, -1.321]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.396, 0.122]}
-          - {after_s: 0.016, completion: 0.000, target: [1.122, -1.345]}
-          - {after_s: 0.066, completion: 0.039, target: [2.344, -2.127]}
-          - {after_s: 0.033, completion: 0.001, target: [0.985, -1.689]}
-          - {after_s: 0.050, completion: 0.009, target: [2.578, 0.062]}
-          - {after_s: 0.050, completion: 0.003, target: [-1.417, -1.474]}
-          - {after_s: 0.116, completion: 0.000, target: [0.251, 0.193]}
-          - {after_s: 0.033, completion: 0.000, target: [1.056, -0.705]}
-          - {after_s: 0.650, completion: 0.707, target: [1.671, -0.180]}
-          - {after_s: 0.033, completion: 0.027, target: [1.395, -2.212]}
-          - {after_s: 0.033, completion: 0.000, target: [1.210, -1.336]}
-          - {after_s: 0.066, completion: 0.000, target: [0.692, -1.050]}
-          - {after_s: 0.133, completion: 0.000, target: [0.662, -0.563]}
-          - {after_s: 0.016, completion: 0.002, target: [1.787, 0.096]}
-          - {after_s: 0.033, completion: 0.007, target: [1.853, -0.817]}
-          - {after_s: 0.050, completion: 0.000, target: [2.283, -1.507]}
-          - {after_s: 0.066, completion: 0.000, target: [1.114, -0.080]}
-          - {after_s: 0.083, completion: 0.027, target: [0.568, -1.219]}
-          - {after_s: 0.050, completion: 0.000, target: [-3.867, 2.737]}
-          - {after_s: 0.033, completion: 0.000, target: [2.082, 0.087]}
-          - {after_s: 0.016, completion: 0.005, target: [1.481, -1.860]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.165, 1.176]}
-          - {after_s: 0.033, completion: 0.002, target: [1.485, -1.040]}
-          - {after_s: 0.016, completion: 0.000, target: [1.802, 2.491]}
-          - {after_s: 0.133, completion: 0.014, target: [2.425, -0.528]}
-          - {after_s: 0.016, completion: 0.001, target: [-0.071, -1.888]}
-          - {after_s: 0.133, completion: 0.000, target: [2.497, -0.884]}
-          - {after_s: 0.033, completion: 0.000, target: [1.086, -0.632]}
-          - {after_s: 0.083, completion: 0.000, target: [1.216, -0.411]}
-      - start: [1.216, -0.411]
-        target: [2.535, -0.823]
-        timeout_s: 21.6
-        changes:
-          - {after_s: 0.033, completion: 0.000, target: [-1.906, 0.142]}
-          - {after_s: 0.100, completion: 0.000, target: [1.289, 0.202]}
-          - {after_s: 0.700, completion: 0.803, target: [1.293, 0.218]}
-      - start: [1.293, 0.218]
-        target: [1.293, 0.170]
-        timeout_s: 43.4
-        changes:
-          - {after_s: 0.016, completion: 0.000, target: [1.505, 0.647]}
-          - {after_s: 0.050, completion: 0.000, target: [1.525, 0.125]}
-          - {after_s: 0.083, completion: 0.006, target: [-4.226, -2.555]}
-          - {after_s: 0.033, completion: 0.000, target: [1.500, -1.025]}
-          - {after_s: 0.150, completion: 0.016, target: [1.639, -0.398]}
-          - {after_s: 0.100, completion: 0.074, target: [-0.803, -2.507]}
-          - {after_s: 0.133, completion: 0.015, target: [-3.651, 2.288]}
-          - {after_s: 0.083, completion: 0.000, target: [1.778, -0.026]}
-          - {after_s: 0.033, completion: 0.000, target: [2.039, -0.288]}
-          - {after_s: 0.016, completion: 0.006, target: [1.444, -1.453]}
-          - {after_s: 0.100, completion: 0.059, target: [2.448, -0.232]}
-          - {after_s: 0.016, completion: 0.001, target: [2.649, -0.742]}
-          - {after_s: 0.250, completion: 0.099, target: [1.773, -0.394]}
-          - {after_s: 0.033, completion: 0.047, target: [1.183, -0.584]}
-          - {after_s: 0.033, completion: 0.000, target: [1.388, -0.971]}
-          - {after_s: 0.133, completion: 0.164, target: [2.642, 2.169]}
-          - {after_s: 0.083, completion: 0.000, target: [1.805, -1.288]}
-          - {after_s: 0.166, completion: 0.246, target: [1.230, -0.747]}
-          - {after_s: 0.133, completion: 0.000, target: [0.413, -2.355]}
-          - {after_s: 0.050, completion: 0.016, target: [2.180, -2.617]}
-          - {after_s: 0.066, completion: 0.039, target: [2.665, -0.372]}
-          - {after_s: 0.066, completion: 0.000, target: [-4.175, 2.748]}
-          - {after_s: 0.133, completion: 0.000, target: [0.883, -1.919]}
-          - {after_s: 0.033, completion: 0.015, target: [0.560, -2.627]}
-          - {after_s: 0.083, completion: 0.030, target: [1.905, -1.358]}
-          - {after_s: 0.183, completion: 0.000, target: [1.296, -0.224]}
-          - {after_s: 0.116, completion: 0.000, target: [0.873, 2.015]}
-          - {after_s: 0.066, completion: 0.000, target: [4.098, -2.264]}
-          - {after_s: 0.033, completion: 0.000, target: [2.100, -0.531]}
-          - {after_s: 0.033, completion: 0.000, target: [0.969, -2.209]}
-          - {after_s: 0.533, completion: 0.324, target: [1.286, -1.905]}
-          - {after_s: 0.083, completion: 0.698, target: [-1.640, -2.424]}
-          - {after_s: 0.116, completion: 0.045, target: [1.644, -1.017]}
-          - {after_s: 0.033, completion: 0.000, target: [0.280, -0.767]}
-          - {after_s: 0.033, completion: 0.001, target: [-0.325, -0.652]}
-          - {after_s: 0.133, completion: 0.028, target: [1.450, -1.878]}
-          - {after_s: 0.050, completion: 0.000, target: [1.548, -2.377]}
-          - {after_s: 1.266, completion: 0.729, target: [1.511, -2.374]}
-      - start: [1.511, -2.374]
-        target: [-1.534, 0.581]
-        timeout_s: 42.4
-        changes:
-          - {after_s: 0.083, completion: 0.000, target: [2.291, -1.533]}
-          - {after_s: 0.100, completion: 0.001, target: [1.620, -2.397]}
-          - {after_s: 0.383, completion: 0.499, target: [3.796, -1.453]}
-          - {after_s: 0.100, completion: 0.004, target: [3.452, -2.561]}
-          - {after_s: 0.033, completion: 0.006, target: [0.819, -2.349]}
-          - {after_s: 0.033, completion: 0.000, target: [1.076, -1.097]}
-          - {after_s: 0.033, completion: 0.000, target: [3.157, -1.677]}
-          - {after_s: 0.016, completion: 0.004, target: [0.634, -2.096]}
-          - {after_s: 0.050, completion: 0.000, target: [1.943, -2.487]}
-          - {after_s: 0.066, completion: 0.107, target: [2.225, 0.853]}
-          - {after_s: 0.133, completion: 0.000, target: [1.736, -1.958]}
-          - {after_s: 0.100, completion: 0.031, target: [0.727, -2.341]}
-          - {after_s: 0.216, completion: 0.000, target: [-1.582, 0.370]}
-          - {after_s: 0.016, completion: 0.001, target: [1.963, -1.397]}
-          - {after_s: 0.016, completion: 0.008, target: [3.083, 0.556]}
-          - {after_s: 0.233, completion: 0.035, target: [1.647, -1.057]}
-          - {after_s: 0.050, completion: 0.042, target: [1.512, -2.668]}
-          - {after_s: 0.016, completion: 0.000, target: [2.212, -2.082]}
-          - {after_s: 0.016, completion: 0.003, target: [2.133, -1.245]}
-          - {after_s: 0.100, completion: 0.122, target: [-0.488, -1.081]}
-          - {after_s: 0.083, completion: 0.008, target: [2.430, -1.646]}
-          - {after_s: 0.100, completion: 0.064, target: [1.401, 1.844]}
-          - {after_s: 0.150, completion: 0.049, target: [3.317, -1.144]}
-          - {after_s: 0.233, completion: 0.078, target: [3.903, -2.295]}
-          - {after_s: 0.016, completion: 0.000, target: [1.946, -2.342]}
-          - {after_s: 0.066, completion: 0.000, target: [2.093, 1.234]}
-          - {after_s: 0.100, completion: 0.048, target: [2.206, -0.847]}
-          - {after_s: 0.016, completion: 0.110, target: [2.032, -0.123]}
-          - {after_s: 0.033, completion: 0.045, target: [2.106, -1.484]}
-          - {after_s: 0.083, completion: 0.000, target: [1.349, -0.079]}
-          - {after_s: 0.016, completion: 0.007, target: [2.681, -1.328]}
-          - {after_s: 0.033, completion: 0.000, target: [2.808, -0.609]}
-          - {after_s: 0.516, completion: 0.610, target: [-0.207, 0.077]}
-          - {after_s: 0.033, completion: 0.000, target: [2.141, 1.826]}
-          - {after_s: 0.133, completion: 0.000, target: [3.941, -1.387]}
-          - {after_s: 0.016, completion: 0.008, target: [-0.059, 1.380]}
-          - {after_s: 0.050, completion: 0.000, target: [2.541, -0.486]}
-          - {after_s: 0.033, completion: 0.000, target: [2.438, 0.592]}
-          - {after_s: 0.200, completion: 0.000, target: [3.666, 1.331]}
-          - {after_s: 0.033, completion: 0.009, target: [-4.130, 2.730]}
-          - {after_s: 0.133, completion: 0.002, target: [2.118, 0.392]}
-          - {after_s: 0.016, completion: 0.007, target: [2.909, -0.184]}
-      - start: [2.909, -0.184]
-        target: [3.022, -0.054]
-        timeout_s: 33.0
-        changes:
-          - {after_s: 0.016, completion: 0.000, target: [2.997, 1.449]}
-          - {after_s: 0.033, completion: 0.000, target: [3.119, -1.277]}
-          - {after_s: 0.216, completion: 0.008, target: [2.476, -1.612]}
-          - {after_s: 0.050, completion: 0.010, target: [2.629, -0.289]}
-          - {after_s: 0.300, completion: 0.139, target: [1.722, 0.456]}
-          - {after_s: 0.050, completion: 0.011, target: [3.521, 1.761]}
-          - {after_s: 0.016, completion: 0.000, target: [3.018, -0.876]}
-          - {after_s: 0.133, completion: 0.000, target: [3.987, -1.796]}
-          - {after_s: 0.016, completion: 0.000, target: [2.826, -0.583]}
-          - {after_s: 0.050, completion: 0.000, target: [-0.089, -1.628]}
-          - {after_s: 0.016, completion: 0.003, target: [-2.673, -1.302]}
-          - {after_s: 0.066, completion: 0.005, target: [2.785, -0.732]}
-          - {after_s: 1.000, completion: 0.981, target: [-2.609, 0.578]}
-          - {after_s: 0.066, completion: 0.002, target: [2.823, -0.468]}
-          - {after_s: 0.016, completion: 0.000, target: [1.899, 0.525]}
-          - {after_s: 0.016, completion: 0.000, target: [2.177, -0.663]}
-          - {after_s: 0.016, completion: 0.003, target: [2.712, -0.463]}
-          - {after_s: 0.083, completion: 0.040, target: [2.755, -0.389]}
-          - {after_s: 0.066, completion: 0.052, target: [2.440, -2.370]}
-          - {after_s: 0.133, completion: 0.000, target: [2.547, -0.387]}
-          - {after_s: 0.033, completion: 0.044, target: [3.180, -1.374]}
-          - {after_s: 0.083, completion: 0.000, target: [2.609, 1.371]}
-          - {after_s: 0.050, completion: 0.005, target: [3.068, -0.681]}
-          - {after_s: 0.183, completion: 0.000, target: [3.246, -1.345]}
-          - {after_s: 0.050, completion: 0.005, target: [3.571, -2.224]}
-          - {after_s: 0.016, completion: 0.001, target: [3.156, -1.509]}
-          - {after_s: 0.033, completion: 0.006, target: [2.161, -2.163]}
-          - {after_s: 0.033, completion: 0.000, target: [2.807, -0.630]}
-      - start: [2.807, -0.630]
-        target: [2.597, 0.023]
-        timeout_s: 15.8
-        changes:
-          - {after_s: 0.016, completion: 0.000, target: [2.690, -0.451]}
-          - {after_s: 0.050, completion: 0.000, target: [2.498, -0.614]}
-          - {after_s: 0.066, completion: 0.008, target: [2.086, -0.939]}
-          - {after_s: 0.033, completion: 0.002, target: [3.285, 0.286]}
-          - {after_s: 0.150, completion: 0.000, target: [3.182, -0.265]}
-          - {after_s: 0.033, completion: 0.001, target: [1.677, -0.552]}
-          - {after_s: 0.016, completion: 0.003, target: [3.893, -1.922]}
-          - {after_s: 0.133, completion: 0.000, target: [3.128, -0.486]}
-          - {after_s: 0.083, completion: 0.029, target: [2.810, -0.485]}
-      - start: [2.810, -0.485]
-        target: [2.865, -0.451]
-        timeout_s: 8.8
-        changes:
-          - {after_s: 0.016, completion: 0.000, target: [2.746, -0.605]}
-      - start: [2.746, -0.605]
-        target: [2.551, -0.228]
-        timeout_s: 30.9
-        changes:
-          - {after_s: 0.100, completion: 0.002, target: [3.028, 0.090]}
-          - {after_s: 0.233, completion: 0.101, target: [2.850, -0.733]}
-          - {after_s: 0.083, completion: 0.000, target: [3.005, -0.379]}
-          - {after_s: 0.250, completion: 0.376, target: [4.045, -2.604]}
-          - {after_s: 0.050, completion: 0.003, target: [2.686, 0.397]}
-          - {after_s: 0.016, completion: 0.000, target: [2.525, 0.639]}
-          - {after_s: 0.750, completion: 0.350, target: [3.315, 1.504]}
-          - {after_s: 0.516, completion: 0.422, target: [2.404, -0.162]}
-          - {after_s: 0.066, completion: 0.000, target: [2.704, 1.531]}
-          - {after_s: 0.333, completion: 0.803, target: [2.157, 1.203]}
-          - {after_s: 0.050, completion: 0.000, target: [3.230, 1.736]}
-          - {after_s: 0.100, completion: 0.000, target: [2.535, 1.709]}
-          - {after_s: 0.183, completion: 0.178, target: [1.068, 2.491]}
-          - {after_s: 0.100, completion: 0.030, target: [2.026, 2.067]}
-          - {after_s: 0.133, completion: 0.155, target: [2.456, 2.280]}
-          - {after_s: 0.083, completion: 0.121, target: [2.620, 1.948]}
-          - {after_s: 0.033, completion: 0.000, target: [1.721, 0.880]}
-          - {after_s: 0.116, completion: 0.000, target: [2.807, 1.547]}
-          - {after_s: 0.083, completion: 0.000, target: [2.628, 2.616]}
-          - {after_s: 0.100, completion: 0.000, target: [1.515, 1.288]}
-          - {after_s: 0.083, completion: 0.011, target: [3.541, 2.225]}
-      - start: [3.541, 2.225]
-        target: [3.424, 2.403]
-        timeout_s: 19.2
-        changes:
-          - {after_s: 0.016, completion: 0.000, target: [3.963, 1.894]}
-          - {after_s: 0.033, completion: 0.000, target: [2.776, 0.496]}
-          - {after_s: 0.016, completion: 0.000, target: [2.997, 1.783]}
-          - {after_s: 0.016, completion: 0.000, target: [3.133, -0.537]}
-          - {after_s: 0.083, completion: 0.001, target: [3.536, 2.183]}
-      - start: [3.536, 2.183]
-        target: [1.570, 1.201]
-        timeout_s: 19.6
-        changes:
-          - {after_s: 0.116, completion: 0.001, target: [3.961, 2.437]}
-          - {after_s: 0.683, completion: 0.627, target: [3.976, 2.446]}
-      - start: [3.976, 2.446]
-        target: [3.922, 2.469]
-        timeout_s: 21.3
-        changes:
-          - {after_s: 0.016, completion: 0.000, target: [4.022, 2.077]}
-          - {after_s: 0.016, completion: 0.000, target: [3.971, 1.498]}
-          - {after_s: 0.016, completion: 0.000, target: [2.680, 2.471]}
-          - {after_s: 0.050, completion: 0.001, target: [2.742, 2.129]}
-          - {after_s: 0.066, completion: 0.005, target: [0.348, 2.218]}
-          - {after_s: 0.083, completion: 0.007, target: [3.888, 1.598]}
-          - {after_s: 0.033, completion: 0.006, target: [2.951, -0.021]}
-          - {after_s: 0.050, completion: 0.006, target: [3.131, 1.308]}
-          - {after_s: 0.183, completion: 0.096, target: [3.817, 2.222]}
-          - {after_s: 0.033, completion: 0.087, target: [3.645, 2.513]}
-          - {after_s: 0.050, completion: 0.000, target: [3.534, 2.101]}
-      - start: [3.534, 2.101]
-        target: [3.492, 2.200]
-        timeout_s: 8.8
-        changes:
-          - {after_s: 0.133, completion: 0.046, target: [3.604, 2.225]}
-          - {after_s: 0.166, completion: 0.258, target: [3.569, 2.233]}
-      - start: [3.569, 2.233]
-        target: [1.607, 2.696]
-        timeout_s: 19.8
-        changes:
-          - {after_s: 0.016, completion: 0.000, target: [4.087, 1.954]}
-          - {after_s: 0.083, completion: 0.000, target: [4.089, 1.764]}
-          - {after_s: 0.166, completion: 0.053, target: [3.744, 1.861]}
-          - {after_s: 0.300, completion: 0.600, target: [1.405, -0.785]}
-          - {after_s: 0.033, completion: 0.006, target: [3.119, 2.563]}
-          - {after_s: 0.100, completion: 0.000, target: [2.814, 1.251]}
-          - {after_s: 0.033, completion: 0.015, target: [2.020, 2.538]}
-          - {after_s: 0.183, completion: 0.004, target: [2.765, 1.415]}
-          - {after_s: 0.150, completion: 0.120, target: [3.124, 1.801]}
-          - {after_s: 0.033, completion: 0.060, target: [1.323, 2.664]}
-          - {after_s: 0.066, completion: 0.023, target: [0.952, 2.030]}
-          - {after_s: 0.100, completion: 0.046, target: [0.516, 0.168]}
-          - {after_s: 0.083, completion: 0.036, target: [2.843, 2.036]}
-          - {after_s: 0.016, completion: 0.029, target: [3.299, 1.425]}
-          - {after_s: 0.016, completion: 0.000, target: [2.575, 1.533]}
-      - start: [2.575, 1.533]
-        target: [2.283, 1.358]
-        timeout_s: 25.3
-        changes:
-          - {after_s: 0.033, completion: 0.000, target: [2.939, 2.424]}
-          - {after_s: 0.033, completion: 0.000, target: [2.143, 0.359]}
-          - {after_s: 0.216, completion: 0.023, target: [3.969, 1.218]}
-          - {after_s: 0.050, completion: 0.000, target: [3.575, 1.815]}
-          - {after_s: 0.116, completion: 0.000, target: [1.386, 2.525]}
-          - {after_s: 0.033, completion: 0.000, target: [3.673, 2.501]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.171, -0.025]}
-          - {after_s: 0.033, completion: 0.000, target: [2.938, 1.276]}
-          - {after_s: 0.033, completion: 0.017, target: [1.315, 0.686]}
-          - {after_s: 0.100, completion: 0.000, target: [2.735, 0.265]}
-          - {after_s: 0.083, completion: 0.026, target: [2.740, 1.283]}
-      - start: [2.740, 1.283]
-        target: [3.125, 0.353]
-        timeout_s: 32.8
-        changes:
-          - {after_s: 0.016, completion: 0.000, target: [3.290, -0.674]}
-          - {after_s: 0.333, completion: 0.056, target: [2.052, 0.310]}
-          - {after_s: 0.116, completion: 0.056, target: [-3.305, -0.851]}
-          - {after_s: 0.200, completion: 0.013, target: [3.064, 1.169]}
-          - {after_s: 0.083, completion: 0.000, target: [1.919, 0.878]}
-          - {after_s: 0.050, completion: 0.024, target: [2.334, 0.607]}
-          - {after_s: 0.033, completion: 0.060, target: [3.076, 2.293]}
-          - {after_s: 0.016, completion: 0.000, target: [2.619, 2.354]}
-          - {after_s: 0.100, completion: 0.000, target: [2.491, 0.513]}
-      - start: [2.491, 0.513]
-        target: [2.104, 0.484]
-        timeout_s: 21.8
-        changes:
-          - {after_s: 0.016, completion: 0.000, target: [1.824, 0.384]}
-          - {after_s: 0.016, completion: 0.000, target: [3.026, 0.894]}
-          - {after_s: 0.033, completion: 0.000, target: [2.189, 0.170]}
-          - {after_s: 0.366, completion: 0.269, target: [1.429, -0.871]}
-          - {after_s: 0.033, completion: 0.018, target: [2.803, 1.834]}
-          - {after_s: 0.016, completion: 0.000, target: [2.010, 0.570]}
-          - {after_s: 0.033, completion: 0.018, target: [1.473, 0.641]}
-          - {after_s: 0.016, completion: 0.008, target: [2.387, -0.727]}
-          - {after_s: 0.033, completion: 0.026, target: [2.752, 0.230]}
-          - {after_s: 0.033, completion: 0.000, target: [2.698, 0.273]}
-          - {after_s: 0.016, completion: 0.000, target: [1.599, -1.493]}
-          - {after_s: 0.083, completion: 0.042, target: [1.238, -0.027]}
-          - {after_s: 0.016, completion: 0.013, target: [3.306, -0.366]}
-          - {after_s: 0.083, completion: 0.000, target: [2.093, 0.892]}
-          - {after_s: 0.200, completion: 0.000, target: [2.354, -0.059]}
-          - {after_s: 0.200, completion: 0.000, target: [2.334, 0.349]}
-          - {after_s: 0.716, completion: 0.819, target: [2.688, 0.163]}
-          - {after_s: 0.066, completion: 0.011, target: [2.781, 0.635]}
-          - {after_s: 0.050, completion: 0.045, target: [2.560, -0.615]}
-          - {after_s: 0.266, completion: 0.000, target: [1.462, -1.356]}
-          - {after_s: 0.033, completion: 0.000, target: [3.546, -1.222]}
-          - {after_s: 0.116, completion: 0.032, target: [3.268, 0.351]}
-          - {after_s: 0.083, completion: 0.055, target: [2.652, 0.685]}
-          - {after_s: 0.083, completion: 0.000, target: [3.315, -1.596]}
-          - {after_s: 0.333, completion: 0.141, target: [1.899, 2.058]}
-          - {after_s: 0.050, completion: 0.000, target: [3.018, 1.115]}
-          - {after_s: 0.066, completion: 0.000, target: [3.079, -0.281]}
-          - {after_s: 0.150, completion: 0.802, target: [2.867, 0.303]}
-          - {after_s: 0.033, completion: 0.000, target: [3.188, -0.094]}
-          - {after_s: 0.666, completion: 0.772, target: [2.643, 0.015]}
-          - {after_s: 0.033, completion: 0.020, target: [3.258, 0.075]}
-          - {after_s: 0.016, completion: 0.031, target: [3.163, -0.051]}
-      - start: [3.163, -0.051]
-        target: [3.059, 0.203]
-        timeout_s: 26.5
-        changes:
-          - {after_s: 0.016, completion: 0.000, target: [2.971, -0.188]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.399, 0.104]}
-          - {after_s: 0.333, completion: 0.036, target: [2.234, -0.021]}
-          - {after_s: 0.083, completion: 0.104, target: [3.303, -0.184]}
-          - {after_s: 0.133, completion: 0.000, target: [2.898, -0.114]}
-          - {after_s: 0.016, completion: 0.000, target: [0.830, 1.847]}
-          - {after_s: 0.083, completion: 0.022, target: [-3.041, 1.078]}
-          - {after_s: 0.333, completion: 0.076, target: [2.491, 0.039]}
-          - {after_s: 0.016, completion: 0.000, target: [1.079, 1.226]}
-          - {after_s: 0.033, completion: 0.031, target: [3.273, -1.712]}
-          - {after_s: 0.050, completion: 0.000, target: [2.563, -1.498]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.425, -0.604]}
-          - {after_s: 0.100, completion: 0.050, target: [1.499, -0.752]}
-          - {after_s: 0.016, completion: 0.007, target: [2.277, 0.069]}
-          - {after_s: 0.616, completion: 0.000, target: [1.361, 0.708]}
-          - {after_s: 0.066, completion: 0.000, target: [0.993, 0.172]}
-      - start: [0.993, 0.172]
-        target: [1.568, 0.478]
-        timeout_s: 19.8
-        changes:
-          - {after_s: 0.016, completion: 0.000, target: [1.822, 1.405]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.797, 1.078]}
-          - {after_s: 0.016, completion: 0.000, target: [0.447, 0.323]}
-          - {after_s: 0.050, completion: 0.000, target: [0.992, 0.189]}
-      - start: [0.992, 0.189]
-        target: [1.013, 0.221]
-        timeout_s: 8.2
-        changes:
-          - {after_s: 0.050, completion: 0.000, target: [0.997, 0.196]}
-      - start: [0.997, 0.196]
-        target: [-3.003, -2.677]
-        timeout_s: 27.8
-        changes:
-          - {after_s: 0.016, completion: 0.000, target: [-2.401, -1.220]}
-          - {after_s: 0.200, completion: 0.008, target: [0.811, -0.380]}
-          - {after_s: 0.016, completion: 0.008, target: [1.098, 0.408]}
-          - {after_s: 0.316, completion: 0.000, target: [0.856, 0.188]}
-      - start: [0.856, 0.188]
-        target: [0.872, 0.137]
-        timeout_s: 38.7
-        changes:
-          - {after_s: 0.033, completion: 0.000, target: [-1.415, -0.974]}
-          - {after_s: 0.050, completion: 0.000, target: [0.509, 0.314]}
-          - {after_s: 0.066, completion: 0.000, target: [-0.790, 0.549]}
-          - {after_s: 0.116, completion: 0.015, target: [0.391, -0.973]}
-          - {after_s: 0.116, completion: 0.018, target: [0.714, 0.093]}
-          - {after_s: 0.183, completion: 0.386, target: [0.885, -0.055]}
-          - {after_s: 0.683, completion: 0.959, target: [0.212, 0.234]}
-          - {after_s: 0.116, completion: 0.020, target: [1.279, -0.202]}
-          - {after_s: 0.050, completion: 0.000, target: [1.499, -0.276]}
-          - {after_s: 0.183, completion: 0.000, target: [0.516, -0.213]}
-          - {after_s: 0.033, completion: 0.000, target: [1.099, 1.888]}
-          - {after_s: 0.016, completion: 0.000, target: [1.435, -0.038]}
-          - {after_s: 0.050, completion: 0.011, target: [0.810, 0.086]}
-          - {after_s: 0.033, completion: 0.000, target: [1.671, 1.136]}
-          - {after_s: 0.500, completion: 0.234, target: [-0.251, -1.704]}
-          - {after_s: 0.150, completion: 0.000, target: [1.251, -0.635]}
-          - {after_s: 0.266, completion: 0.000, target: [1.791, 0.916]}
-          - {after_s: 0.116, completion: 0.135, target: [2.498, -0.144]}
-          - {after_s: 0.083, completion: 0.020, target: [2.008, 0.343]}
-          - {after_s: 0.100, completion: 0.083, target: [1.027, 0.106]}
-          - {after_s: 0.116, completion: 0.000, target: [1.376, 2.044]}
-          - {after_s: 0.183, completion: 0.000, target: [0.968, 1.253]}
-          - {after_s: 0.050, completion: 0.000, target: [1.873, 0.739]}
-          - {after_s: 0.300, completion: 0.877, target: [3.294, 0.179]}
-          - {after_s: 0.016, completion: 0.000, target: [3.066, 2.615]}
-          - {after_s: 0.050, completion: 0.000, target: [1.735, 2.366]}
-          - {after_s: 0.016, completion: 0.000, target: [1.438, 0.833]}
-          - {after_s: 0.066, completion: 0.000, target: [1.939, 2.281]}
-          - {after_s: 0.050, completion: 0.004, target: [1.626, 1.331]}
-          - {after_s: 0.033, completion: 0.008, target: [-2.090, 1.492]}
-          - {after_s: 0.033, completion: 0.001, target: [1.806, 0.479]}
-          - {after_s: 0.083, completion: 0.000, target: [2.012, -2.013]}
-          - {after_s: 0.050, completion: 0.000, target: [0.908, -0.603]}
-          - {after_s: 0.116, completion: 0.005, target: [1.700, 0.745]}
-          - {after_s: 0.183, completion: 0.632, target: [0.984, 1.434]}
-          - {after_s: 0.033, completion: 0.009, target: [1.977, 1.345]}
-          - {after_s: 0.016, completion: 0.000, target: [2.733, 0.145]}
-          - {after_s: 0.033, completion: 0.000, target: [2.208, 1.412]}
-          - {after_s: 0.016, completion: 0.000, target: [1.695, 0.674]}
-          - {after_s: 0.016, completion: 0.020, target: [-4.239, -2.543]}
-          - {after_s: 0.050, completion: 0.002, target: [1.165, 0.244]}
-          - {after_s: 0.183, completion: 0.102, target: [1.620, 0.183]}
-          - {after_s: 0.050, completion: 0.039, target: [2.614, 0.311]}
-          - {after_s: 0.016, completion: 0.000, target: [2.970, 1.898]}
-          - {after_s: 0.050, completion: 0.000, target: [1.760, 0.908]}
-          - {after_s: 0.100, completion: 0.000, target: [-0.061, 0.487]}
-          - {after_s: 0.066, completion: 0.015, target: [0.654, -2.115]}
-          - {after_s: 0.083, completion: 0.013, target: [0.718, -0.019]}
-          - {after_s: 0.300, completion: 0.319, target: [0.900, 1.145]}
-          - {after_s: 0.050, completion: 0.000, target: [2.492, 0.363]}
-          - {after_s: 0.333, completion: 0.000, target: [2.990, 0.355]}
-          - {after_s: 0.150, completion: 0.000, target: [1.499, 0.126]}
-          - {after_s: 0.100, completion: 0.000, target: [-1.136, 1.060]}
-          - {after_s: 0.350, completion: 0.000, target: [1.039, -0.672]}
-          - {after_s: 0.133, completion: 0.000, target: [-0.110, -0.511]}
-          - {after_s: 0.133, completion: 0.045, target: [0.426, -0.050]}
-          - {after_s: 0.050, completion: 0.084, target: [2.652, 2.343]}
-          - {after_s: 0.216, completion: 0.000, target: [-1.198, 0.789]}
-          - {after_s: 0.033, completion: 0.008, target: [0.725, 0.409]}
-          - {after_s: 0.183, completion: 0.081, target: [0.710, -0.252]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.485, -0.026]}
-          - {after_s: 0.050, completion: 0.000, target: [0.669, 0.490]}
-          - {after_s: 0.050, completion: 0.062, target: [0.655, 1.041]}
-          - {after_s: 0.083, completion: 0.052, target: [-0.573, 0.194]}
-          - {after_s: 0.516, completion: 0.171, target: [-3.990, -2.298]}
-          - {after_s: 0.133, completion: 0.024, target: [-0.040, 0.455]}
-          - {after_s: 0.050, completion: 0.452, target: [1.170, 0.478]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.338, 0.891]}
-          - {after_s: 0.033, completion: 0.041, target: [-4.230, -2.718]}
-          - {after_s: 0.066, completion: 0.014, target: [-0.087, 0.481]}
-          - {after_s: 0.050, completion: 0.000, target: [4.181, -2.687]}
-          - {after_s: 0.033, completion: 0.000, target: [0.741, 1.335]}
-          - {after_s: 0.066, completion: 0.000, target: [-0.534, 0.382]}
-      - start: [-0.534, 0.382]
-        target: [-0.733, 0.177]
-        timeout_s: 18.3
-        changes:
-          - {after_s: 0.016, completion: 0.000, target: [-0.379, 0.512]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.098, 0.710]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.374, -0.940]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.480, 1.582]}
-          - {after_s: 0.083, completion: 0.000, target: [-3.028, -0.104]}
-          - {after_s: 0.016, completion: 0.001, target: [-0.315, 0.846]}
-          - {after_s: 0.016, completion: 0.002, target: [-0.555, 0.418]}
-      - start: [-0.555, 0.418]
-        target: [-0.718, 0.309]
-        timeout_s: 40.6
-        changes:
-          - {after_s: 0.033, completion: 0.000, target: [-0.795, 0.631]}
-          - {after_s: 0.533, completion: 0.843, target: [-0.540, 0.976]}
-          - {after_s: 0.033, completion: 0.011, target: [-0.496, 1.082]}
-          - {after_s: 0.133, completion: 0.044, target: [4.169, -2.529]}
-          - {after_s: 0.016, completion: 0.000, target: [0.387, 2.563]}
-          - {after_s: 0.216, completion: 0.066, target: [-1.978, 0.435]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.703, 2.086]}
-          - {after_s: 0.016, completion: 0.014, target: [4.031, -2.713]}
-          - {after_s: 0.050, completion: 0.000, target: [-1.276, 0.692]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.705, 1.442]}
-          - {after_s: 0.033, completion: 0.068, target: [-0.035, -1.830]}
-          - {after_s: 0.016, completion: 0.000, target: [-3.187, 0.147]}
-          - {after_s: 0.050, completion: 0.000, target: [-0.156, 1.825]}
-          - {after_s: 0.016, completion: 0.019, target: [-2.813, 2.274]}
-          - {after_s: 0.016, completion: 0.001, target: [-0.167, 1.668]}
-          - {after_s: 0.550, completion: 0.849, target: [4.003, -2.670]}
-          - {after_s: 0.050, completion: 0.000, target: [-0.129, 1.529]}
-          - {after_s: 0.133, completion: 0.000, target: [0.296, 1.459]}
-          - {after_s: 0.066, completion: 0.056, target: [2.927, 1.579]}
-          - {after_s: 0.250, completion: 0.063, target: [-0.466, 1.925]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.878, -0.865]}
-          - {after_s: 0.450, completion: 0.000, target: [-0.118, 1.756]}
-          - {after_s: 0.066, completion: 0.000, target: [0.531, -0.217]}
-          - {after_s: 0.050, completion: 0.023, target: [-0.126, 1.239]}
-          - {after_s: 0.116, completion: 0.031, target: [0.432, 1.215]}
-          - {after_s: 0.050, completion: 0.259, target: [-2.175, 2.247]}
-          - {after_s: 0.033, completion: 0.001, target: [-4.190, -2.572]}
-          - {after_s: 0.116, completion: 0.014, target: [3.777, -1.822]}
-          - {after_s: 0.016, completion: 0.000, target: [3.271, -0.770]}
-          - {after_s: 0.083, completion: 0.000, target: [-3.426, 2.093]}
-          - {after_s: 0.150, completion: 0.014, target: [-1.275, 0.729]}
-          - {after_s: 0.050, completion: 0.026, target: [0.046, 0.974]}
-          - {after_s: 0.216, completion: 0.517, target: [0.179, 0.878]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.637, 1.702]}
-          - {after_s: 0.033, completion: 0.012, target: [-0.062, 0.383]}
-          - {after_s: 0.033, completion: 0.007, target: [-0.304, 0.302]}
-          - {after_s: 0.066, completion: 0.025, target: [0.190, 2.532]}
-          - {after_s: 0.066, completion: 0.000, target: [-0.257, 0.400]}
-          - {after_s: 0.083, completion: 0.047, target: [1.206, 1.450]}
-          - {after_s: 0.100, completion: 0.000, target: [-1.547, 0.437]}
-          - {after_s: 0.083, completion: 0.022, target: [1.475, 0.170]}
-          - {after_s: 0.066, completion: 0.000, target: [-0.307, 1.183]}
-          - {after_s: 0.316, completion: 0.020, target: [-1.118, -0.582]}
-          - {after_s: 0.066, completion: 0.000, target: [-2.287, 1.849]}
-          - {after_s: 0.100, completion: 0.017, target: [-1.629, 2.110]}
-          - {after_s: 0.300, completion: 0.162, target: [-0.675, 0.959]}
-          - {after_s: 0.283, completion: 0.000, target: [-0.409, 1.164]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.629, 1.681]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.587, 0.684]}
-          - {after_s: 0.066, completion: 0.012, target: [-1.084, -1.240]}
-          - {after_s: 0.066, completion: 0.000, target: [-1.941, 1.565]}
-          - {after_s: 0.166, completion: 0.127, target: [-0.859, 2.308]}
-          - {after_s: 0.083, completion: 0.000, target: [-1.282, 1.396]}
-      - start: [-1.282, 1.396]
-        target: [-1.372, -2.316]
-        timeout_s: 36.4
-        changes:
-          - {after_s: 0.016, completion: 0.000, target: [0.305, 0.341]}
-          - {after_s: 0.100, completion: 0.001, target: [-2.961, 1.753]}
-          - {after_s: 0.133, completion: 0.000, target: [-1.101, 1.444]}
-          - {after_s: 0.066, completion: 0.000, target: [-2.541, 2.451]}
-          - {after_s: 0.016, completion: 0.000, target: [-2.143, 1.237]}
-          - {after_s: 0.066, completion: 0.002, target: [-1.386, 1.002]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.789, 1.093]}
-          - {after_s: 0.066, completion: 0.012, target: [2.887, -0.912]}
-          - {after_s: 0.100, completion: 0.000, target: [-1.087, 1.287]}
-          - {after_s: 0.050, completion: 0.000, target: [-1.513, 1.240]}
-          - {after_s: 0.233, completion: 0.243, target: [-1.646, 1.234]}
-          - {after_s: 1.050, completion: 0.999, target: [-1.193, 2.271]}
-          - {after_s: 0.033, completion: 0.000, target: [0.609, 2.135]}
-          - {after_s: 0.150, completion: 0.007, target: [-1.576, 0.768]}
-          - {after_s: 0.016, completion: 0.000, target: [3.718, 1.874]}
-          - {after_s: 0.216, completion: 0.024, target: [1.606, -2.354]}
-          - {after_s: 0.166, completion: 0.020, target: [-1.391, 1.062]}
-          - {after_s: 0.366, completion: 0.000, target: [1.236, -1.121]}
-          - {after_s: 0.050, completion: 0.008, target: [-0.766, 0.043]}
-          - {after_s: 0.283, completion: 0.191, target: [0.067, 1.641]}
-          - {after_s: 0.083, completion: 0.000, target: [0.095, 2.186]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.051, 1.731]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.491, 0.709]}
-          - {after_s: 0.050, completion: 0.085, target: [3.052, -2.635]}
-          - {after_s: 0.016, completion: 0.003, target: [-1.029, -0.624]}
-          - {after_s: 0.050, completion: 0.033, target: [-1.506, 0.974]}
-          - {after_s: 0.083, completion: 0.000, target: [0.671, 1.096]}
-          - {after_s: 0.100, completion: 0.000, target: [3.944, -2.641]}
-          - {after_s: 0.150, completion: 0.023, target: [1.146, 2.404]}
-          - {after_s: 0.033, completion: 0.000, target: [0.244, 0.652]}
-          - {after_s: 0.116, completion: 0.068, target: [-0.398, 0.838]}
-          - {after_s: 0.250, completion: 0.000, target: [-3.869, 2.429]}
-          - {after_s: 0.316, completion: 0.000, target: [1.941, -0.473]}
-          - {after_s: 0.016, completion: 0.000, target: [1.845, 0.314]}
-          - {after_s: 0.016, completion: 0.000, target: [0.070, 0.294]}
-          - {after_s: 0.083, completion: 0.000, target: [0.192, 0.056]}
-          - {after_s: 0.166, completion: 0.000, target: [4.011, -2.690]}
-          - {after_s: 0.183, completion: 0.015, target: [0.335, 0.419]}
-          - {after_s: 0.033, completion: 0.058, target: [-0.419, 0.718]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.045, 0.977]}
-          - {after_s: 1.183, completion: 0.988, target: [-0.454, 1.005]}
-          - {after_s: 0.016, completion: 0.013, target: [0.343, 0.932]}
-          - {after_s: 0.150, completion: 0.000, target: [0.142, 2.105]}
-          - {after_s: 0.066, completion: 0.007, target: [0.778, 1.326]}
-          - {after_s: 0.016, completion: 0.004, target: [-0.019, 1.048]}
-      - start: [-0.019, 1.048]
-        target: [-4.237, -2.553]
-        timeout_s: 34.4
-        changes:
-          - {after_s: 0.016, completion: 0.000, target: [-1.711, 1.475]}
-          - {after_s: 0.066, completion: 0.000, target: [-0.068, 1.911]}
-          - {after_s: 0.883, completion: 0.889, target: [-1.322, 2.316]}
-          - {after_s: 0.066, completion: 0.010, target: [-0.007, 2.501]}
-          - {after_s: 0.066, completion: 0.061, target: [-0.169, -2.382]}
-          - {after_s: 0.300, completion: 0.000, target: [-0.121, 1.726]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.405, 2.727]}
-          - {after_s: 0.216, completion: 0.020, target: [-0.182, 2.136]}
-      - start: [-0.182, 2.136]
-        target: [-0.042, 2.138]
-        timeout_s: 8.6
-        changes:
-          - {after_s: 0.033, completion: 0.000, target: [-0.178, 2.136]}
-      - start: [-0.178, 2.136]
-        target: [-0.076, 1.959]
-        timeout_s: 28.7
-        changes:
-          - {after_s: 0.116, completion: 0.012, target: [-0.899, 1.527]}
-          - {after_s: 0.066, completion: 0.003, target: [-1.504, 2.665]}
-          - {after_s: 0.100, completion: 0.000, target: [-0.429, 2.333]}
-          - {after_s: 0.050, completion: 0.000, target: [-0.389, 2.196]}
-          - {after_s: 0.983, completion: 0.999, target: [-2.041, -2.440]}
-          - {after_s: 0.200, completion: 0.004, target: [-0.434, 2.085]}
-      - start: [-0.434, 2.085]
-        target: [-0.353, 1.847]
-        timeout_s: 9.0
-        changes:
-          - {after_s: 0.050, completion: 0.000, target: [-0.431, 2.077]}
-      - start: [-0.431, 2.077]
-        target: [0.043, 2.476]
-        timeout_s: 34.7
-        changes:
-          - {after_s: 0.033, completion: 0.000, target: [0.624, 2.507]}
-          - {after_s: 0.150, completion: 0.015, target: [-1.380, 1.332]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.012, 2.177]}
-          - {after_s: 0.316, completion: 0.000, target: [-0.636, 2.040]}
-          - {after_s: 0.016, completion: 0.011, target: [0.844, 1.814]}
-          - {after_s: 0.050, completion: 0.000, target: [-0.747, 2.146]}
-          - {after_s: 0.033, completion: 0.046, target: [-0.473, 2.079]}
-          - {after_s: 0.083, completion: 0.110, target: [-1.125, 1.864]}
-          - {after_s: 0.016, completion: 0.009, target: [-0.534, 2.742]}
-          - {after_s: 0.183, completion: 0.000, target: [-1.573, 0.785]}
-          - {after_s: 0.050, completion: 0.002, target: [0.012, 2.106]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.533, -2.291]}
-          - {after_s: 0.050, completion: 0.000, target: [-0.338, 2.239]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.630, 2.262]}
-          - {after_s: 0.216, completion: 0.802, target: [-0.799, 2.068]}
-          - {after_s: 0.066, completion: 0.000, target: [-0.718, -0.015]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.401, 2.252]}
-          - {after_s: 0.066, completion: 0.000, target: [-1.139, 0.635]}
-          - {after_s: 0.050, completion: 0.002, target: [1.458, 1.815]}
-          - {after_s: 0.083, completion: 0.004, target: [-2.344, 1.588]}
-          - {after_s: 0.100, completion: 0.000, target: [-0.553, 2.539]}
-          - {after_s: 0.016, completion: 0.000, target: [3.800, -2.735]}
-          - {after_s: 0.050, completion: 0.002, target: [0.614, -0.852]}
-          - {after_s: 0.183, completion: 0.025, target: [-1.792, 1.293]}
-          - {after_s: 0.033, completion: 0.004, target: [-0.823, 1.455]}
-          - {after_s: 0.050, completion: 0.046, target: [3.398, 2.691]}
-          - {after_s: 0.016, completion: 0.001, target: [0.010, 2.427]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.270, 1.919]}
-          - {after_s: 0.050, completion: 0.078, target: [-0.936, 2.191]}
-          - {after_s: 0.083, completion: 0.000, target: [0.394, 2.429]}
-          - {after_s: 0.066, completion: 0.000, target: [-1.390, 2.406]}
-          - {after_s: 0.083, completion: 0.000, target: [0.030, 2.050]}
-          - {after_s: 0.216, completion: 0.020, target: [-0.419, 0.080]}
-          - {after_s: 0.066, completion: 0.001, target: [-0.643, 2.013]}
-          - {after_s: 0.100, completion: 0.000, target: [4.031, -2.743]}
-          - {after_s: 0.133, completion: 0.006, target: [-0.938, 2.683]}
-          - {after_s: 0.066, completion: 0.000, target: [2.579, 0.679]}
-          - {after_s: 0.050, completion: 0.009, target: [-0.396, 1.111]}
-          - {after_s: 0.383, completion: 0.194, target: [-0.648, 1.720]}
-          - {after_s: 0.033, completion: 0.000, target: [1.848, -1.563]}
-          - {after_s: 0.016, completion: 0.003, target: [-0.212, 1.274]}
-      - start: [-0.212, 1.274]
-        target: [-0.277, 1.304]
-        timeout_s: 25.7
-        changes:
-          - {after_s: 0.050, completion: 0.000, target: [0.094, 0.736]}
-          - {after_s: 0.050, completion: 0.000, target: [-1.949, 1.019]}
-          - {after_s: 0.033, completion: 0.002, target: [0.384, 0.095]}
-          - {after_s: 0.016, completion: 0.000, target: [-2.573, -2.585]}
-          - {after_s: 0.033, completion: 0.001, target: [2.890, -0.352]}
-          - {after_s: 0.150, completion: 0.000, target: [0.968, 1.296]}
-          - {after_s: 0.083, completion: 0.009, target: [-1.492, -0.987]}
-          - {after_s: 0.250, completion: 0.022, target: [-0.146, 0.914]}
-      - start: [-0.146, 0.914]
-        target: [-0.175, 0.931]
-        timeout_s: 32.1
-        changes:
-          - {after_s: 0.216, completion: 0.804, target: [0.275, 0.913]}
-          - {after_s: 0.033, completion: 0.000, target: [0.229, 1.395]}
-          - {after_s: 0.116, completion: 0.009, target: [-1.046, -1.771]}
-          - {after_s: 0.133, completion: 0.000, target: [0.238, -1.024]}
-          - {after_s: 0.016, completion: 0.000, target: [-2.110, -2.197]}
-          - {after_s: 0.100, completion: 0.000, target: [-0.695, 1.507]}
-          - {after_s: 0.166, completion: 0.000, target: [0.028, 0.944]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.531, 0.999]}
-          - {after_s: 0.166, completion: 0.133, target: [0.080, -0.167]}
-          - {after_s: 0.116, completion: 0.000, target: [4.043, -2.732]}
-          - {after_s: 0.033, completion: 0.000, target: [1.226, -0.039]}
-          - {after_s: 0.033, completion: 0.000, target: [0.054, 1.009]}
-          - {after_s: 0.150, completion: 0.000, target: [-0.163, 0.514]}
-          - {after_s: 0.016, completion: 0.002, target: [-0.362, 0.876]}
-      - start: [-0.362, 0.876]
-        target: [-0.073, 0.669]
-        timeout_s: 36.0
-        changes:
-          - {after_s: 0.150, completion: 0.023, target: [-0.253, 0.856]}
-          - {after_s: 0.016, completion: 0.036, target: [0.082, 1.116]}
-          - {after_s: 0.100, completion: 0.036, target: [-0.683, 1.583]}
-          - {after_s: 0.050, completion: 0.000, target: [-2.266, 0.959]}
-          - {after_s: 0.066, completion: 0.000, target: [0.545, 0.887]}
-          - {after_s: 0.100, completion: 0.049, target: [-1.497, 1.023]}
-          - {after_s: 0.066, completion: 0.000, target: [-0.935, 0.091]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.258, 1.801]}
-          - {after_s: 0.083, completion: 0.006, target: [1.463, 0.189]}
-          - {after_s: 0.016, completion: 0.002, target: [-4.230, -2.362]}
-          - {after_s: 0.066, completion: 0.000, target: [-0.321, -1.840]}
-          - {after_s: 0.016, completion: 0.000, target: [2.570, 0.730]}
-          - {after_s: 0.183, completion: 0.018, target: [-0.177, 1.075]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.005, 0.700]}
-          - {after_s: 0.116, completion: 0.000, target: [-2.729, -1.403]}
-          - {after_s: 0.100, completion: 0.000, target: [-0.828, 0.788]}
-          - {after_s: 0.033, completion: 0.000, target: [-4.157, -2.549]}
-          - {after_s: 0.016, completion: 0.000, target: [2.106, 1.189]}
-          - {after_s: 0.183, completion: 0.013, target: [0.326, 0.600]}
-          - {after_s: 0.016, completion: 0.025, target: [-0.524, 0.539]}
-          - {after_s: 0.033, completion: 0.000, target: [0.057, 0.605]}
-          - {after_s: 0.016, completion: 0.000, target: [-3.347, 1.532]}
-          - {after_s: 0.016, completion: 0.000, target: [-2.446, -1.306]}
-          - {after_s: 0.050, completion: 0.000, target: [1.979, 1.282]}
-          - {after_s: 0.116, completion: 0.016, target: [-0.324, 0.864]}
-          - {after_s: 3.766, completion: 1.000, target: [2.337, 1.680]}
-          - {after_s: 0.383, completion: 0.054, target: [0.124, 0.996]}
-      - start: [0.124, 0.996]
-        target: [-0.184, 1.374]
-        timeout_s: 11.9
-        changes:
-          - {after_s: 0.250, completion: 0.094, target: [-0.922, 0.631]}
-          - {after_s: 0.216, completion: 0.060, target: [0.069, 0.753]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.244, 1.160]}
-      - start: [-0.244, 1.160]
-        target: [-0.352, 1.192]
-        timeout_s: 26.2
-        changes:
-          - {after_s: 0.300, completion: 0.655, target: [-1.736, 1.485]}
-          - {after_s: 0.033, completion: 0.011, target: [0.118, 1.082]}
-          - {after_s: 0.050, completion: 0.000, target: [-0.519, 1.291]}
-          - {after_s: 0.066, completion: 0.108, target: [2.853, -0.771]}
-          - {after_s: 0.066, completion: 0.000, target: [-0.509, 1.386]}
-          - {after_s: 0.233, completion: 0.393, target: [-0.357, 0.605]}
-          - {after_s: 0.266, completion: 0.000, target: [-0.732, 2.219]}
-          - {after_s: 0.066, completion: 0.003, target: [0.042, 1.291]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.055, 1.332]}
-          - {after_s: 0.116, completion: 0.017, target: [-0.888, 0.624]}
-          - {after_s: 0.033, completion: 0.002, target: [-0.885, 1.824]}
-          - {after_s: 0.033, completion: 0.012, target: [-0.228, 1.186]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.605, 1.335]}
-          - {after_s: 0.150, completion: 0.356, target: [0.562, 1.226]}
-          - {after_s: 0.050, completion: 0.000, target: [-1.236, 2.030]}
-          - {after_s: 0.183, completion: 0.000, target: [1.346, 0.061]}
-          - {after_s: 0.100, completion: 0.000, target: [-0.868, 0.207]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.651, 1.334]}
-      - start: [-0.651, 1.334]
-        target: [-0.711, 1.348]
-        timeout_s: 21.8
-        changes:
-          - {after_s: 0.033, completion: 0.000, target: [-0.774, 1.883]}
-          - {after_s: 0.016, completion: 0.000, target: [-2.126, -0.452]}
-          - {after_s: 0.066, completion: 0.000, target: [-3.265, -0.675]}
-          - {after_s: 0.033, completion: 0.001, target: [-0.684, 0.951]}
-          - {after_s: 0.183, completion: 0.102, target: [-1.708, -1.541]}
-          - {after_s: 0.083, completion: 0.017, target: [-0.129, 1.728]}
-          - {after_s: 0.066, completion: 0.000, target: [-0.359, 0.721]}
-          - {after_s: 0.416, completion: 0.528, target: [-0.861, -0.106]}
-          - {after_s: 0.083, completion: 0.033, target: [-1.598, 0.014]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.317, 0.573]}
-      - start: [-0.317, 0.573]
-        target: [-0.404, 0.619]
-        timeout_s: 8.4
-        changes:
-          - {after_s: 0.033, completion: 0.000, target: [-0.321, 0.575]}
-      - start: [-0.321, 0.575]
-        target: [-0.477, 0.137]
-        timeout_s: 22.5
-        changes:
-          - {after_s: 0.016, completion: 0.000, target: [-0.494, 1.414]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.689, 0.506]}
-          - {after_s: 0.066, completion: 0.001, target: [0.243, -0.076]}
-          - {after_s: 0.033, completion: 0.000, target: [1.803, -2.503]}
-          - {after_s: 0.150, completion: 0.000, target: [-0.392, 0.281]}
-      - start: [-0.392, 0.281]
-        target: [-0.596, 0.367]
-        timeout_s: 42.9
-        changes:
-          - {after_s: 0.050, completion: 0.000, target: [1.022, -0.346]}
-          - {after_s: 0.066, completion: 0.000, target: [-0.105, 0.613]}
-          - {after_s: 0.216, completion: 0.069, target: [-0.081, 0.183]}
-          - {after_s: 0.066, completion: 0.037, target: [-2.640, 2.182]}
-          - {after_s: 0.066, completion: 0.000, target: [-0.173, 0.178]}
-          - {after_s: 0.033, completion: 0.008, target: [-0.279, 0.122]}
-          - {after_s: 0.050, completion: 0.000, target: [0.557, -0.142]}
-          - {after_s: 0.033, completion: 0.005, target: [0.788, 1.787]}
-          - {after_s: 0.316, completion: 0.108, target: [0.663, 0.391]}
-          - {after_s: 0.050, completion: 0.042, target: [-0.134, -0.366]}
-          - {after_s: 0.083, completion: 0.000, target: [0.814, 0.395]}
-          - {after_s: 0.033, completion: 0.028, target: [-0.666, 0.375]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.677, 0.867]}
-          - {after_s: 0.033, completion: 0.000, target: [0.076, 0.905]}
-          - {after_s: 0.033, completion: 0.038, target: [-0.385, 0.045]}
-          - {after_s: 0.016, completion: 0.000, target: [0.375, 0.775]}
-          - {after_s: 0.033, completion: 0.124, target: [-4.130, -2.692]}
-          - {after_s: 0.033, completion: 0.000, target: [1.330, -0.574]}
-          - {after_s: 0.050, completion: 0.003, target: [0.404, 1.320]}
-          - {after_s: 0.466, completion: 0.553, target: [0.536, 1.094]}
-          - {after_s: 0.083, completion: 0.000, target: [-0.745, 0.111]}
-          - {after_s: 0.033, completion: 0.000, target: [2.210, -1.031]}
-          - {after_s: 0.100, completion: 0.000, target: [0.415, 0.883]}
-          - {after_s: 0.016, completion: 0.000, target: [-3.228, 0.485]}
-          - {after_s: 0.016, completion: 0.000, target: [-2.346, 0.605]}
-          - {after_s: 0.016, completion: 0.000, target: [0.507, 2.110]}
-          - {after_s: 0.116, completion: 0.075, target: [0.729, 1.562]}
-          - {after_s: 0.183, completion: 0.197, target: [0.787, 1.601]}
-          - {after_s: 0.066, completion: 0.105, target: [0.701, 1.443]}
-          - {after_s: 0.066, completion: 0.050, target: [0.805, 1.851]}
-          - {after_s: 0.400, completion: 0.883, target: [0.603, 1.217]}
-          - {after_s: 0.050, completion: 0.000, target: [-1.928, 2.524]}
-          - {after_s: 0.016, completion: 0.000, target: [-2.104, 0.051]}
-          - {after_s: 0.100, completion: 0.000, target: [1.293, 2.197]}
-          - {after_s: 0.066, completion: 0.005, target: [1.243, 1.895]}
-          - {after_s: 0.050, completion: 0.000, target: [-0.637, -0.938]}
-          - {after_s: 0.116, completion: 0.000, target: [0.928, 1.480]}
-          - {after_s: 0.016, completion: 0.001, target: [1.517, 2.718]}
-          - {after_s: 0.183, completion: 0.000, target: [0.952, 1.975]}
-          - {after_s: 0.050, completion: 0.088, target: [-4.167, 1.925]}
-          - {after_s: 0.200, completion: 0.000, target: [1.419, 0.566]}
-          - {after_s: 0.016, completion: 0.000, target: [1.110, 2.018]}
-          - {after_s: 0.350, completion: 0.347, target: [1.410, 2.369]}
-          - {after_s: 0.133, completion: 0.136, target: [1.383, 2.282]}
-          - {after_s: 0.083, completion: 0.159, target: [-3.874, -2.461]}
-          - {after_s: 0.033, completion: 0.000, target: [1.406, 1.771]}
-          - {after_s: 0.050, completion: 0.012, target: [0.990, 1.833]}
-          - {after_s: 0.016, completion: 0.000, target: [1.041, 2.095]}
-          - {after_s: 0.050, completion: 0.000, target: [2.028, 0.938]}
-          - {after_s: 0.100, completion: 0.007, target: [2.059, 1.338]}
-          - {after_s: 0.016, completion: 0.004, target: [1.630, -1.196]}
-          - {after_s: 0.016, completion: 0.000, target: [0.416, 2.218]}
-          - {after_s: 0.116, completion: 0.000, target: [-3.866, -1.540]}
-          - {after_s: 0.083, completion: 0.000, target: [1.882, 2.593]}
-          - {after_s: 0.016, completion: 0.004, target: [0.635, 1.261]}
-          - {after_s: 0.016, completion: 0.000, target: [2.480, 2.003]}
-          - {after_s: 0.166, completion: 0.039, target: [1.630, 2.068]}
-      - start: [1.630, 2.068]
-        target: [1.708, 1.850]
-        timeout_s: 11.7
-        changes:
-          - {after_s: 0.016, completion: 0.000, target: [2.456, 1.670]}
-          - {after_s: 0.066, completion: 0.000, target: [1.647, 2.055]}
-      - start: [1.647, 2.055]
-        target: [1.613, 1.816]
-        timeout_s: 22.2
-        changes:
-          - {after_s: 0.016, completion: 0.000, target: [1.380, 2.471]}
-          - {after_s: 0.066, completion: 0.000, target: [1.870, 1.661]}
-          - {after_s: 0.150, completion: 0.000, target: [-1.487, 2.479]}
-          - {after_s: 0.033, completion: 0.000, target: [1.885, 2.117]}
-          - {after_s: 0.016, completion: 0.002, target: [1.292, 1.765]}
-          - {after_s: 0.050, completion: 0.009, target: [1.293, 1.676]}
-          - {after_s: 0.016, completion: 0.005, target: [-0.549, 2.093]}
-          - {after_s: 0.100, completion: 0.001, target: [1.032, 1.884]}
-          - {after_s: 0.066, completion: 0.035, target: [1.931, 2.334]}
-          - {after_s: 0.016, completion: 0.000, target: [1.262, -0.442]}
-          - {after_s: 0.016, completion: 0.002, target: [-1.874, 2.280]}
-          - {after_s: 0.016, completion: 0.002, target: [1.864, 1.633]}
-          - {after_s: 0.083, completion: 0.000, target: [0.077, 2.075]}
-          - {after_s: 0.050, completion: 0.016, target: [1.285, 1.861]}
-          - {after_s: 0.100, completion: 0.214, target: [0.558, 1.089]}
-          - {after_s: 0.033, completion: 0.019, target: [0.282, 1.291]}
-          - {after_s: 0.050, completion: 0.030, target: [1.922, 2.067]}
-          - {after_s: 0.116, completion: 0.000, target: [1.302, 2.110]}
-          - {after_s: 0.083, completion: 0.000, target: [-1.771, 1.143]}
-          - {after_s: 0.100, completion: 0.019, target: [1.732, 2.449]}
-          - {after_s: 0.150, completion: 0.000, target: [-1.713, 0.024]}
-          - {after_s: 0.033, completion: 0.005, target: [0.559, 1.450]}
-          - {after_s: 0.050, completion: 0.029, target: [1.030, 2.100]}
-          - {after_s: 0.033, completion: 0.011, target: [1.538, 1.185]}
-          - {after_s: 0.033, completion: 0.000, target: [0.915, 1.796]}
-      - start: [0.915, 1.796]
-        target: [0.891, 1.779]
-        timeout_s: 28.7
-        changes:
-          - {after_s: 0.016, completion: 0.000, target: [-1.277, 0.951]}
-          - {after_s: 0.066, completion: 0.000, target: [-0.617, -2.323]}
-          - {after_s: 0.066, completion: 0.001, target: [1.289, 0.855]}
-          - {after_s: 0.066, completion: 0.004, target: [2.167, 1.368]}
-          - {after_s: 0.066, completion: 0.000, target: [1.601, 2.083]}
-          - {after_s: 0.233, completion: 0.000, target: [2.119, -0.032]}
-          - {after_s: 0.150, completion: 0.029, target: [1.275, 2.605]}
-          - {after_s: 0.083, completion: 0.000, target: [1.697, 2.056]}
-          - {after_s: 0.833, completion: 0.999, target: [1.476, 1.356]}
-          - {after_s: 0.050, completion: 0.000, target: [1.348, -0.062]}
-          - {after_s: 0.066, completion: 0.000, target: [-2.921, 1.453]}
-          - {after_s: 0.016, completion: 0.000, target: [2.172, -2.743]}
-          - {after_s: 0.066, completion: 0.000, target: [1.239, 1.114]}
-          - {after_s: 0.050, completion: 0.003, target: [-1.641, 0.311]}
-          - {after_s: 0.133, completion: 0.007, target: [0.946, 1.168]}
-          - {after_s: 0.033, completion: 0.014, target: [1.064, 2.283]}
-          - {after_s: 0.066, completion: 0.016, target: [0.109, 2.718]}
-          - {after_s: 0.116, completion: 0.022, target: [1.797, -1.362]}
-          - {after_s: 0.150, completion: 0.010, target: [1.328, 1.769]}
-      - start: [1.328, 1.769]
-        target: [1.674, 1.326]
-        timeout_s: 36.2
-        changes:
-          - {after_s: 0.050, completion: 0.000, target: [-0.433, 2.746]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.344, 1.251]}
-          - {after_s: 0.033, completion: 0.000, target: [2.106, 2.102]}
-          - {after_s: 0.033, completion: 0.001, target: [1.442, 1.772]}
-          - {after_s: 0.033, completion: 0.005, target: [0.173, 1.541]}
-          - {after_s: 0.283, completion: 0.031, target: [3.247, 1.763]}
-          - {after_s: 0.050, completion: 0.000, target: [1.113, 2.192]}
-          - {after_s: 0.133, completion: 0.005, target: [2.895, 1.600]}
-          - {after_s: 0.233, completion: 0.000, target: [1.695, 1.179]}
-          - {after_s: 0.066, completion: 0.000, target: [0.818, 2.308]}
-          - {after_s: 0.033, completion: 0.000, target: [-4.215, -2.188]}
-          - {after_s: 0.350, completion: 0.004, target: [2.229, 2.381]}
-          - {after_s: 0.016, completion: 0.000, target: [0.492, 1.298]}
-          - {after_s: 0.116, completion: 0.117, target: [1.237, 1.959]}
-          - {after_s: 0.083, completion: 0.000, target: [0.102, -2.118]}
-          - {after_s: 0.100, completion: 0.018, target: [0.821, 2.398]}
-          - {after_s: 0.066, completion: 0.000, target: [-3.601, -1.238]}
-          - {after_s: 0.050, completion: 0.009, target: [1.266, -1.503]}
-          - {after_s: 0.050, completion: 0.008, target: [0.194, 2.512]}
-          - {after_s: 0.583, completion: 0.069, target: [-0.376, 1.492]}
-          - {after_s: 0.066, completion: 0.071, target: [0.428, 2.603]}
-          - {after_s: 0.050, completion: 0.036, target: [0.730, 1.548]}
-          - {after_s: 0.100, completion: 0.000, target: [0.416, 1.214]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.524, 1.540]}
-          - {after_s: 0.233, completion: 0.130, target: [-4.204, -2.394]}
-          - {after_s: 0.416, completion: 0.057, target: [-0.170, 2.038]}
-          - {after_s: 0.050, completion: 0.000, target: [-0.790, 1.610]}
-          - {after_s: 0.150, completion: 0.620, target: [-0.815, 1.540]}
-          - {after_s: 0.133, completion: 0.876, target: [-0.768, 1.589]}
-          - {after_s: 0.116, completion: 0.000, target: [-0.487, 1.242]}
-          - {after_s: 0.083, completion: 0.000, target: [-0.537, 1.079]}
-          - {after_s: 0.183, completion: 0.000, target: [2.550, -0.107]}
-          - {after_s: 0.016, completion: 0.001, target: [-0.945, 1.367]}
-          - {after_s: 0.083, completion: 0.388, target: [0.093, 2.249]}
-          - {after_s: 0.050, completion: 0.000, target: [-0.088, -0.107]}
-          - {after_s: 0.033, completion: 0.008, target: [-0.513, 1.631]}
-          - {after_s: 0.100, completion: 0.017, target: [-0.677, 1.851]}
-          - {after_s: 0.700, completion: 0.859, target: [-0.783, 2.068]}
-          - {after_s: 0.050, completion: 0.109, target: [-0.394, 2.331]}
-          - {after_s: 0.016, completion: 0.015, target: [-0.550, 0.102]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.745, 0.596]}
-          - {after_s: 0.150, completion: 0.000, target: [-3.045, 1.631]}
-          - {after_s: 0.150, completion: 0.006, target: [0.071, 1.285]}
-          - {after_s: 0.050, completion: 0.000, target: [-0.303, 2.295]}
-          - {after_s: 0.283, completion: 0.000, target: [-1.845, 1.969]}
-          - {after_s: 0.116, completion: 0.000, target: [-2.063, 1.984]}
-          - {after_s: 0.183, completion: 0.000, target: [-0.607, 1.365]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.668, 1.398]}
-          - {after_s: 0.050, completion: 0.000, target: [-1.142, 2.195]}
-          - {after_s: 0.166, completion: 0.234, target: [-1.656, 2.120]}
-          - {after_s: 0.016, completion: 0.015, target: [-0.320, 2.141]}
-          - {after_s: 0.166, completion: 0.000, target: [1.652, 1.446]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.208, 0.008]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.427, 2.266]}
-          - {after_s: 0.033, completion: 0.043, target: [-0.861, 2.442]}
-          - {after_s: 0.116, completion: 0.000, target: [-2.001, -0.987]}
-          - {after_s: 0.250, completion: 0.000, target: [-2.627, 2.057]}
-          - {after_s: 0.083, completion: 0.018, target: [-0.929, 2.644]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.978, 2.383]}
-          - {after_s: 0.083, completion: 0.036, target: [-1.510, 2.200]}
-          - {after_s: 0.116, completion: 0.208, target: [1.568, 0.683]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.323, 2.125]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.488, 2.104]}
-      - start: [-1.488, 2.104]
-        target: [-2.235, 0.404]
-        timeout_s: 31.2
-        changes:
-          - {after_s: 0.016, completion: 0.000, target: [-2.295, 1.306]}
-          - {after_s: 0.066, completion: 0.000, target: [-2.455, -0.627]}
-          - {after_s: 0.033, completion: 0.001, target: [-1.891, 2.231]}
-          - {after_s: 0.066, completion: 0.012, target: [-0.458, 2.166]}
-          - {after_s: 0.050, completion: 0.000, target: [0.168, 2.372]}
-          - {after_s: 0.066, completion: 0.000, target: [1.739, -0.147]}
-          - {after_s: 0.066, completion: 0.000, target: [-0.252, 2.038]}
-          - {after_s: 0.083, completion: 0.005, target: [-1.883, 2.582]}
-          - {after_s: 0.033, completion: 0.000, target: [-2.993, 2.211]}
-          - {after_s: 0.150, completion: 0.000, target: [-1.801, 2.126]}
-          - {after_s: 0.050, completion: 0.000, target: [-1.022, 1.827]}
-          - {after_s: 0.033, completion: 0.000, target: [-2.550, 1.969]}
-          - {after_s: 0.066, completion: 0.012, target: [-0.442, 2.019]}
-          - {after_s: 0.300, completion: 0.000, target: [2.227, -1.915]}
-          - {after_s: 0.033, completion: 0.002, target: [-1.816, 2.226]}
-          - {after_s: 0.050, completion: 0.000, target: [-1.256, 1.939]}
-          - {after_s: 0.050, completion: 0.125, target: [-1.710, 1.878]}
-          - {after_s: 0.083, completion: 0.000, target: [-1.870, 1.101]}
-          - {after_s: 0.266, completion: 0.036, target: [-1.526, 2.092]}
-          - {after_s: 0.200, completion: 0.000, target: [-3.241, 2.693]}
-          - {after_s: 0.100, completion: 0.008, target: [-0.887, 0.576]}
-          - {after_s: 0.016, completion: 0.000, target: [0.150, 1.327]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.140, 2.004]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.379, 2.006]}
-          - {after_s: 0.083, completion: 0.000, target: [-1.033, 2.264]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.878, 2.168]}
-          - {after_s: 0.250, completion: 0.012, target: [-3.566, 1.616]}
-          - {after_s: 0.100, completion: 0.000, target: [-1.738, 1.887]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.067, 0.476]}
-          - {after_s: 0.250, completion: 0.000, target: [-1.207, 1.902]}
-      - start: [-1.207, 1.902]
-        target: [-1.245, 1.998]
-        timeout_s: 34.9
-        changes:
-          - {after_s: 0.016, completion: 0.000, target: [-1.334, 2.036]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.984, 1.300]}
-          - {after_s: 0.250, completion: 0.045, target: [3.848, 2.750]}
-          - {after_s: 0.233, completion: 0.000, target: [-3.428, 2.701]}
-          - {after_s: 0.066, completion: 0.000, target: [-0.823, 1.491]}
-          - {after_s: 0.066, completion: 0.009, target: [-1.822, 1.327]}
-          - {after_s: 0.033, completion: 0.009, target: [-1.309, 1.147]}
-          - {after_s: 0.100, completion: 0.038, target: [-2.847, 0.741]}
-          - {after_s: 0.083, completion: 0.012, target: [-0.186, 1.712]}
-          - {after_s: 0.100, completion: 0.000, target: [-1.482, 2.074]}
-          - {after_s: 0.066, completion: 0.000, target: [-3.158, 0.375]}
-          - {after_s: 0.133, completion: 0.015, target: [-0.855, 1.987]}
-          - {after_s: 0.016, completion: 0.000, target: [1.684, 1.112]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.048, 1.269]}
-          - {after_s: 0.050, completion: 0.007, target: [-1.645, 1.142]}
-          - {after_s: 0.133, completion: 0.163, target: [-2.961, 0.483]}
-          - {after_s: 0.033, completion: 0.010, target: [-1.212, 0.987]}
-          - {after_s: 0.050, completion: 0.051, target: [-1.623, 1.376]}
-          - {after_s: 0.783, completion: 0.945, target: [-1.019, 1.453]}
-          - {after_s: 0.050, completion: 0.017, target: [-1.313, -1.224]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.518, 2.522]}
-          - {after_s: 0.066, completion: 0.010, target: [-0.902, 2.543]}
-          - {after_s: 0.033, completion: 0.006, target: [-1.975, -0.065]}
-          - {after_s: 0.050, completion: 0.000, target: [-1.521, 0.936]}
-          - {after_s: 0.116, completion: 0.000, target: [-0.353, 2.718]}
-          - {after_s: 0.083, completion: 0.008, target: [-1.717, 1.594]}
-          - {after_s: 0.416, completion: 0.237, target: [2.397, -2.434]}
-          - {after_s: 0.016, completion: 0.000, target: [-3.314, 2.516]}
-          - {after_s: 0.116, completion: 0.048, target: [-1.744, 1.339]}
-          - {after_s: 0.016, completion: 0.000, target: [1.060, 2.109]}
-          - {after_s: 0.033, completion: 0.000, target: [-3.788, -1.882]}
-          - {after_s: 0.066, completion: 0.003, target: [-3.358, 1.306]}
-          - {after_s: 0.066, completion: 0.035, target: [-2.319, 2.240]}
-          - {after_s: 0.200, completion: 0.212, target: [-1.542, 0.550]}
-      - start: [-1.542, 0.550]
-        target: [-1.521, 0.562]
-        timeout_s: 33.3
-        changes:
-          - {after_s: 0.016, completion: 0.000, target: [3.928, -1.542]}
-          - {after_s: 0.083, completion: 0.000, target: [-1.104, 0.233]}
-          - {after_s: 0.183, completion: 0.106, target: [-1.736, -1.349]}
-          - {after_s: 0.066, completion: 0.009, target: [-1.619, 1.131]}
-          - {after_s: 0.383, completion: 0.000, target: [-0.448, 0.653]}
-          - {after_s: 0.016, completion: 0.004, target: [0.305, 0.882]}
-          - {after_s: 0.016, completion: 0.002, target: [3.891, -2.741]}
-          - {after_s: 0.050, completion: 0.000, target: [-0.932, 0.404]}
-          - {after_s: 0.050, completion: 0.014, target: [-1.293, 0.002]}
-          - {after_s: 0.050, completion: 0.000, target: [-1.247, 0.823]}
-          - {after_s: 0.033, completion: 0.023, target: [-2.080, 0.200]}
-          - {after_s: 0.216, completion: 0.000, target: [-0.692, 0.628]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.821, 0.459]}
-          - {after_s: 0.083, completion: 0.000, target: [-1.529, 0.771]}
-          - {after_s: 0.016, completion: 0.005, target: [-0.024, 0.907]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.612, 1.193]}
-          - {after_s: 0.050, completion: 0.000, target: [-0.992, -1.647]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.268, 0.330]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.912, 0.537]}
-          - {after_s: 0.183, completion: 0.131, target: [-1.065, 0.516]}
-      - start: [-1.065, 0.516]
-        target: [-1.164, 0.949]
-        timeout_s: 22.4
-        changes:
-          - {after_s: 0.050, completion: 0.000, target: [-0.496, 0.955]}
-          - {after_s: 0.366, completion: 0.203, target: [-1.117, -0.409]}
-          - {after_s: 0.083, completion: 0.000, target: [-1.015, -0.347]}
-          - {after_s: 0.166, completion: 0.000, target: [0.257, 1.137]}
-          - {after_s: 0.033, completion: 0.021, target: [0.277, 0.680]}
-          - {after_s: 0.083, completion: 0.052, target: [-0.226, 1.454]}
-          - {after_s: 0.366, completion: 0.320, target: [-0.384, 1.173]}
-          - {after_s: 0.266, completion: 0.368, target: [0.342, 1.445]}
-          - {after_s: 0.566, completion: 0.657, target: [-1.341, 0.926]}
-          - {after_s: 0.183, completion: 0.000, target: [1.135, 1.092]}
-          - {after_s: 0.083, completion: 0.059, target: [1.451, 1.762]}
-          - {after_s: 0.250, completion: 0.157, target: [0.316, 1.365]}
-          - {after_s: 0.083, completion: 0.000, target: [1.398, 2.661]}
-          - {after_s: 0.050, completion: 0.023, target: [2.923, 1.031]}
-          - {after_s: 0.050, completion: 0.023, target: [0.584, 1.183]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.254, 1.555]}
-          - {after_s: 0.033, completion: 0.000, target: [1.122, 1.459]}
-      - start: [1.122, 1.459]
-        target: [1.186, 1.604]
-        timeout_s: 40.6
-        changes:
-          - {after_s: 0.016, completion: 0.000, target: [0.436, 0.850]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.358, 1.059]}
-          - {after_s: 0.033, completion: 0.000, target: [1.602, 1.326]}
-          - {after_s: 0.066, completion: 0.000, target: [1.226, 1.922]}
-          - {after_s: 0.183, completion: 0.007, target: [-4.234, -2.714]}
-          - {after_s: 0.033, completion: 0.000, target: [0.823, 2.229]}
-          - {after_s: 0.050, completion: 0.020, target: [0.937, 1.231]}
-          - {after_s: 0.116, completion: 0.000, target: [2.693, -0.335]}
-          - {after_s: 0.116, completion: 0.000, target: [1.155, 1.704]}
-          - {after_s: 0.016, completion: 0.008, target: [-1.647, 2.060]}
-          - {after_s: 0.483, completion: 0.075, target: [0.595, 1.308]}
-          - {after_s: 0.166, completion: 0.222, target: [1.487, 2.655]}
-          - {after_s: 0.033, completion: 0.000, target: [0.091, 2.039]}
-          - {after_s: 0.016, completion: 0.020, target: [-1.817, 1.474]}
-          - {after_s: 0.033, completion: 0.015, target: [0.017, 1.263]}
-          - {after_s: 0.083, completion: 0.117, target: [1.139, 1.317]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.081, 1.406]}
-          - {after_s: 0.166, completion: 0.351, target: [-0.403, 0.574]}
-          - {after_s: 0.083, completion: 0.082, target: [-0.791, 1.663]}
-          - {after_s: 0.100, completion: 0.112, target: [0.084, 1.723]}
-          - {after_s: 0.233, completion: 0.000, target: [4.204, -2.715]}
-          - {after_s: 0.216, completion: 0.000, target: [2.653, 0.173]}
-          - {after_s: 0.083, completion: 0.000, target: [0.743, 1.457]}
-          - {after_s: 0.133, completion: 0.000, target: [0.119, 1.305]}
-          - {after_s: 0.100, completion: 0.032, target: [-0.359, 1.379]}
-          - {after_s: 0.050, completion: 0.000, target: [-0.349, 0.996]}
-          - {after_s: 0.016, completion: 0.032, target: [-2.569, 0.830]}
-          - {after_s: 0.050, completion: 0.000, target: [-0.424, 0.814]}
-          - {after_s: 0.116, completion: 0.006, target: [-0.227, 0.425]}
-          - {after_s: 0.116, completion: 0.061, target: [1.050, -1.062]}
-          - {after_s: 0.316, completion: 0.122, target: [0.301, 2.597]}
-          - {after_s: 0.116, completion: 0.000, target: [0.050, -0.707]}
-          - {after_s: 0.316, completion: 0.331, target: [-0.159, 0.438]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.079, -0.633]}
-          - {after_s: 0.016, completion: 0.008, target: [-1.324, -1.159]}
-          - {after_s: 0.216, completion: 0.117, target: [-0.621, 1.058]}
-          - {after_s: 0.050, completion: 0.000, target: [-4.065, 2.711]}
-          - {after_s: 0.100, completion: 0.000, target: [-0.061, -0.553]}
-          - {after_s: 0.033, completion: 0.130, target: [0.435, 0.036]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.354, -1.006]}
-          - {after_s: 0.016, completion: 0.043, target: [-0.628, -2.083]}
-          - {after_s: 0.016, completion: 0.016, target: [-0.003, -1.892]}
-          - {after_s: 0.033, completion: 0.034, target: [0.071, -1.044]}
-          - {after_s: 0.083, completion: 0.218, target: [-0.326, -0.461]}
-          - {after_s: 0.016, completion: 0.000, target: [0.691, -0.868]}
-          - {after_s: 0.016, completion: 0.000, target: [-2.727, 0.615]}
-          - {after_s: 0.016, completion: 0.000, target: [0.036, -1.092]}
-          - {after_s: 0.050, completion: 0.151, target: [-1.177, -2.672]}
-          - {after_s: 0.016, completion: 0.010, target: [-0.138, -1.472]}
-          - {after_s: 0.066, completion: 0.142, target: [0.004, -0.128]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.200, -1.239]}
-          - {after_s: 0.033, completion: 0.192, target: [1.624, 0.371]}
-          - {after_s: 0.066, completion: 0.000, target: [-2.527, 1.949]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.222, -1.276]}
-          - {after_s: 0.033, completion: 0.283, target: [-0.428, -1.317]}
-          - {after_s: 0.650, completion: 0.802, target: [-1.814, -1.433]}
-          - {after_s: 0.033, completion: 0.004, target: [-0.807, -0.235]}
-          - {after_s: 0.133, completion: 0.057, target: [-1.858, 1.162]}
-          - {after_s: 0.016, completion: 0.004, target: [-0.639, -1.136]}
-          - {after_s: 0.016, completion: 0.043, target: [-0.454, -1.665]}
-          - {after_s: 0.050, completion: 0.000, target: [-0.235, -1.168]}
-          - {after_s: 0.150, completion: 0.000, target: [0.840, -0.151]}
-          - {after_s: 0.066, completion: 0.012, target: [-3.089, 1.082]}
-          - {after_s: 0.283, completion: 0.031, target: [-1.839, 1.468]}
-          - {after_s: 0.066, completion: 0.023, target: [-0.043, -1.276]}
-          - {after_s: 0.050, completion: 0.000, target: [-1.397, -0.877]}
-          - {after_s: 0.300, completion: 0.154, target: [-0.798, -0.391]}
-          - {after_s: 0.083, completion: 0.169, target: [-0.805, -0.265]}
-          - {after_s: 0.016, completion: 0.008, target: [0.231, -1.926]}
-          - {after_s: 0.216, completion: 0.000, target: [-3.156, 0.958]}
-          - {after_s: 0.050, completion: 0.007, target: [-1.343, -0.015]}
-          - {after_s: 0.200, completion: 0.118, target: [-1.711, -0.913]}
-          - {after_s: 0.033, completion: 0.006, target: [3.330, -2.625]}
-          - {after_s: 0.083, completion: 0.000, target: [-1.204, 0.188]}
-          - {after_s: 0.166, completion: 0.137, target: [-2.646, -0.233]}
-          - {after_s: 0.050, completion: 0.010, target: [-2.590, 0.691]}
-          - {after_s: 0.016, completion: 0.007, target: [-2.607, 2.338]}
-          - {after_s: 0.050, completion: 0.015, target: [3.180, 2.639]}
-          - {after_s: 0.083, completion: 0.002, target: [-1.168, -0.018]}
-          - {after_s: 0.033, completion: 0.035, target: [-0.501, 0.389]}
-          - {after_s: 0.133, completion: 0.043, target: [-1.759, -0.050]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.828, -0.516]}
-          - {after_s: 0.033, completion: 0.000, target: [1.717, -2.637]}
-          - {after_s: 0.100, completion: 0.000, target: [-0.501, 1.232]}
-          - {after_s: 0.166, completion: 0.094, target: [3.845, -2.667]}
-          - {after_s: 0.133, completion: 0.004, target: [-2.228, 1.089]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.364, 0.635]}
-          - {after_s: 0.066, completion: 0.000, target: [-0.901, 0.602]}
-      - start: [-0.901, 0.602]
-        target: [-1.525, 0.965]
-        timeout_s: 37.0
-        changes:
-          - {after_s: 0.016, completion: 0.000, target: [-0.013, -0.322]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.694, 0.596]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.466, -0.954]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.043, 1.298]}
-          - {after_s: 0.050, completion: 0.000, target: [-2.901, 1.553]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.522, 0.962]}
-          - {after_s: 0.050, completion: 0.006, target: [-0.976, 0.927]}
-          - {after_s: 0.083, completion: 0.019, target: [-1.048, 0.529]}
-          - {after_s: 0.033, completion: 0.000, target: [-2.362, 0.975]}
-          - {after_s: 0.133, completion: 0.008, target: [-1.188, -0.330]}
-          - {after_s: 0.116, completion: 0.000, target: [-0.287, 1.724]}
-          - {after_s: 0.166, completion: 0.000, target: [-0.687, 0.728]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.686, 1.275]}
-          - {after_s: 0.100, completion: 0.033, target: [-0.756, 1.131]}
-          - {after_s: 0.050, completion: 0.030, target: [4.131, -1.573]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.929, 0.766]}
-          - {after_s: 0.033, completion: 0.000, target: [-3.088, 0.422]}
-          - {after_s: 0.083, completion: 0.000, target: [-2.430, 1.255]}
-          - {after_s: 0.066, completion: 0.010, target: [3.889, -2.743]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.342, 0.758]}
-          - {after_s: 0.016, completion: 0.005, target: [-1.137, 0.277]}
-          - {after_s: 0.100, completion: 0.000, target: [-1.068, 1.247]}
-          - {after_s: 0.033, completion: 0.015, target: [-0.097, 2.195]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.290, 0.704]}
-          - {after_s: 0.016, completion: 0.012, target: [-1.773, 1.261]}
-          - {after_s: 0.066, completion: 0.031, target: [0.333, 1.187]}
-          - {after_s: 0.300, completion: 0.000, target: [3.037, 1.951]}
-          - {after_s: 0.033, completion: 0.002, target: [-1.330, 0.894]}
-          - {after_s: 0.233, completion: 0.000, target: [-1.052, -0.475]}
-          - {after_s: 0.100, completion: 0.006, target: [-1.051, 0.894]}
-          - {after_s: 0.033, completion: 0.045, target: [-0.546, 0.964]}
-          - {after_s: 0.100, completion: 0.009, target: [-0.861, 0.810]}
-          - {after_s: 0.400, completion: 0.890, target: [4.167, -2.035]}
-          - {after_s: 0.033, completion: 0.003, target: [3.598, -2.712]}
-          - {after_s: 0.033, completion: 0.002, target: [-0.755, 1.461]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.774, 0.601]}
-          - {after_s: 0.016, completion: 0.019, target: [-0.786, 1.365]}
-          - {after_s: 0.066, completion: 0.000, target: [-0.610, 1.321]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.657, 0.573]}
-          - {after_s: 0.100, completion: 0.093, target: [-0.869, 0.793]}
-          - {after_s: 0.150, completion: 0.000, target: [0.016, 1.079]}
-          - {after_s: 0.083, completion: 0.004, target: [2.984, 0.476]}
-          - {after_s: 0.083, completion: 0.003, target: [-0.678, 1.457]}
-          - {after_s: 0.050, completion: 0.001, target: [-1.005, 0.639]}
-          - {after_s: 0.116, completion: 0.000, target: [-0.285, 0.992]}
-          - {after_s: 0.016, completion: 0.012, target: [-1.466, 0.090]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.043, -0.532]}
-          - {after_s: 0.233, completion: 0.014, target: [-1.582, 1.223]}
-          - {after_s: 0.050, completion: 0.000, target: [-0.507, 1.093]}
-          - {after_s: 0.050, completion: 0.000, target: [-0.688, 0.559]}
-          - {after_s: 0.050, completion: 0.209, target: [-0.274, 0.915]}
-          - {after_s: 0.033, completion: 0.000, target: [2.836, 0.031]}
-          - {after_s: 0.066, completion: 0.000, target: [0.028, -1.437]}
-          - {after_s: 0.233, completion: 0.060, target: [0.642, -0.216]}
-          - {after_s: 0.033, completion: 0.013, target: [-1.248, 0.528]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.210, 0.237]}
-          - {after_s: 0.133, completion: 0.171, target: [2.012, -2.449]}
-          - {after_s: 0.116, completion: 0.032, target: [-0.589, 1.343]}
-          - {after_s: 0.200, completion: 0.000, target: [-1.218, 0.066]}
-          - {after_s: 0.083, completion: 0.000, target: [0.041, 0.698]}
-          - {after_s: 0.033, completion: 0.000, target: [1.893, 1.204]}
-          - {after_s: 0.050, completion: 0.004, target: [-0.111, 0.471]}
-          - {after_s: 0.050, completion: 0.000, target: [-0.191, -2.598]}
-          - {after_s: 0.050, completion: 0.004, target: [-0.733, -0.155]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.034, -0.252]}
-          - {after_s: 0.033, completion: 0.074, target: [1.133, 0.263]}
-          - {after_s: 0.066, completion: 0.021, target: [-0.508, -0.336]}
-          - {after_s: 0.316, completion: 0.000, target: [0.310, 0.084]}
-          - {after_s: 0.050, completion: 0.000, target: [-1.977, 0.346]}
-          - {after_s: 0.016, completion: 0.001, target: [-1.992, 2.606]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.674, 0.083]}
-          - {after_s: 0.133, completion: 0.028, target: [-2.195, 0.708]}
-          - {after_s: 0.033, completion: 0.006, target: [-2.546, -1.357]}
-          - {after_s: 0.100, completion: 0.018, target: [0.972, -0.673]}
-          - {after_s: 0.133, completion: 0.000, target: [-1.194, 0.777]}
-          - {after_s: 0.016, completion: 0.005, target: [1.754, 1.490]}
-          - {after_s: 0.050, completion: 0.000, target: [1.919, -2.363]}
-          - {after_s: 0.316, completion: 0.000, target: [-0.795, -0.133]}
-          - {after_s: 0.033, completion: 0.000, target: [0.210, 0.213]}
-          - {after_s: 0.050, completion: 0.000, target: [2.713, 0.749]}
-          - {after_s: 0.050, completion: 0.001, target: [0.027, 1.390]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.248, 0.858]}
-          - {after_s: 0.016, completion: 0.000, target: [0.461, 0.483]}
-          - {after_s: 0.100, completion: 0.007, target: [-0.697, 0.087]}
-          - {after_s: 0.483, completion: 0.091, target: [-0.481, -0.371]}
-          - {after_s: 0.050, completion: 0.030, target: [2.484, 1.669]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.573, 0.523]}
-          - {after_s: 0.100, completion: 0.108, target: [-0.357, 0.336]}
-          - {after_s: 0.050, completion: 0.084, target: [2.522, -2.162]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.848, -0.577]}
-          - {after_s: 0.083, completion: 0.000, target: [-0.732, -0.038]}
-          - {after_s: 0.033, completion: 0.027, target: [-0.351, 0.074]}
-          - {after_s: 0.116, completion: 0.000, target: [1.236, 1.029]}
-          - {after_s: 0.066, completion: 0.000, target: [-0.646, 1.223]}
-          - {after_s: 0.033, completion: 0.014, target: [-0.553, 0.269]}
-      - start: [-0.553, 0.269]
-        target: [-0.720, -0.214]
-        timeout_s: 33.6
-        changes:
-          - {after_s: 0.016, completion: 0.000, target: [-1.017, -0.098]}
-          - {after_s: 0.116, completion: 0.008, target: [0.496, -0.708]}
-          - {after_s: 0.033, completion: 0.000, target: [4.124, -2.499]}
-          - {after_s: 0.166, completion: 0.001, target: [-0.684, 0.979]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.904, 1.400]}
-          - {after_s: 0.016, completion: 0.000, target: [1.588, 1.321]}
-          - {after_s: 0.083, completion: 0.000, target: [-2.469, 0.141]}
-          - {after_s: 0.050, completion: 0.000, target: [-0.848, 0.838]}
-          - {after_s: 0.133, completion: 0.000, target: [-0.681, 0.184]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.957, 0.609]}
-          - {after_s: 0.816, completion: 0.930, target: [-3.104, -0.019]}
-          - {after_s: 0.016, completion: 0.002, target: [-0.819, 0.439]}
-          - {after_s: 0.150, completion: 0.000, target: [-1.788, 0.436]}
-          - {after_s: 0.016, completion: 0.002, target: [4.014, 1.924]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.979, 0.612]}
-      - start: [-0.979, 0.612]
-        target: [-1.073, 0.617]
-        timeout_s: 28.9
-        changes:
-          - {after_s: 0.033, completion: 0.000, target: [-1.387, 0.425]}
-          - {after_s: 0.050, completion: 0.000, target: [-2.701, 0.521]}
-          - {after_s: 0.066, completion: 0.005, target: [0.590, -2.724]}
-          - {after_s: 0.066, completion: 0.000, target: [-1.300, -0.143]}
-          - {after_s: 0.066, completion: 0.022, target: [-1.952, 0.196]}
-          - {after_s: 0.100, completion: 0.046, target: [-0.918, 0.351]}
-          - {after_s: 0.316, completion: 0.000, target: [-1.869, 0.627]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.542, -1.780]}
-          - {after_s: 0.066, completion: 0.014, target: [1.461, 0.762]}
-          - {after_s: 0.033, completion: 0.002, target: [-2.583, -1.031]}
-          - {after_s: 0.116, completion: 0.011, target: [-1.216, 1.214]}
-          - {after_s: 0.666, completion: 0.056, target: [-1.166, 0.480]}
-          - {after_s: 0.033, completion: 0.239, target: [-0.437, -0.191]}
-          - {after_s: 0.200, completion: 0.000, target: [-2.123, -2.206]}
-          - {after_s: 0.233, completion: 0.000, target: [0.490, 1.448]}
-          - {after_s: 0.200, completion: 0.013, target: [-0.049, 0.197]}
-          - {after_s: 0.016, completion: 0.003, target: [3.042, 0.533]}
-          - {after_s: 0.083, completion: 0.009, target: [-1.153, 2.166]}
-          - {after_s: 0.083, completion: 0.008, target: [-0.574, 0.902]}
-          - {after_s: 0.066, completion: 0.119, target: [-2.220, -0.618]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.193, 0.371]}
-          - {after_s: 0.166, completion: 0.000, target: [-0.523, 1.465]}
-          - {after_s: 0.283, completion: 0.170, target: [-0.311, 0.604]}
-          - {after_s: 0.050, completion: 0.000, target: [-2.452, 1.187]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.170, 2.102]}
-          - {after_s: 0.066, completion: 0.049, target: [-1.830, 1.875]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.449, 0.189]}
-          - {after_s: 0.083, completion: 0.000, target: [-0.949, 1.641]}
-          - {after_s: 0.016, completion: 0.011, target: [-0.535, 1.031]}
-          - {after_s: 0.050, completion: 0.000, target: [-0.366, 1.342]}
-          - {after_s: 0.083, completion: 0.230, target: [-0.492, 1.708]}
-          - {after_s: 0.033, completion: 0.042, target: [-1.230, -0.129]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.352, 0.864]}
-          - {after_s: 0.366, completion: 0.000, target: [-0.106, 1.431]}
-          - {after_s: 0.050, completion: 0.023, target: [-0.644, 1.522]}
-          - {after_s: 0.083, completion: 0.000, target: [0.951, 2.531]}
-          - {after_s: 0.150, completion: 0.000, target: [0.580, 2.733]}
-          - {after_s: 0.133, completion: 0.021, target: [-0.481, 1.088]}
-          - {after_s: 0.050, completion: 0.000, target: [-0.129, 1.367]}
-      - start: [-0.129, 1.367]
-        target: [-0.140, 1.957]
-        timeout_s: 50.9
-        changes:
-          - {after_s: 0.100, completion: 0.001, target: [-1.454, -0.008]}
-          - {after_s: 0.166, completion: 0.000, target: [-0.216, 1.222]}
-          - {after_s: 0.016, completion: 0.001, target: [0.472, 0.450]}
-          - {after_s: 0.550, completion: 0.253, target: [-2.004, 0.905]}
-          - {after_s: 0.016, completion: 0.000, target: [0.740, 1.689]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.486, 1.130]}
-          - {after_s: 0.066, completion: 0.000, target: [-0.515, 0.919]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.841, 0.738]}
-          - {after_s: 0.033, completion: 0.000, target: [0.979, 0.530]}
-          - {after_s: 0.033, completion: 0.034, target: [-3.946, 1.462]}
-          - {after_s: 0.316, completion: 0.000, target: [-0.177, 1.177]}
-          - {after_s: 0.033, completion: 0.000, target: [0.288, 0.416]}
-          - {after_s: 0.066, completion: 0.100, target: [0.311, 0.109]}
-          - {after_s: 0.050, completion: 0.044, target: [1.487, 0.863]}
-          - {after_s: 0.050, completion: 0.000, target: [-1.300, 0.374]}
-          - {after_s: 0.016, completion: 0.001, target: [1.737, -1.282]}
-          - {after_s: 0.116, completion: 0.024, target: [-0.225, 0.088]}
-          - {after_s: 0.150, completion: 0.049, target: [-0.523, 0.450]}
-          - {after_s: 0.066, completion: 0.000, target: [-0.361, -0.741]}
-          - {after_s: 0.016, completion: 0.010, target: [2.608, -0.523]}
-          - {after_s: 0.116, completion: 0.000, target: [0.800, 0.473]}
-          - {after_s: 0.150, completion: 0.000, target: [1.089, 0.100]}
-          - {after_s: 0.033, completion: 0.008, target: [0.065, 0.153]}
-          - {after_s: 0.150, completion: 0.000, target: [1.379, -2.534]}
-          - {after_s: 0.016, completion: 0.001, target: [-0.552, -1.083]}
-          - {after_s: 0.200, completion: 0.011, target: [4.217, 2.440]}
-          - {after_s: 0.100, completion: 0.000, target: [-1.830, 2.291]}
-          - {after_s: 0.016, completion: 0.000, target: [1.207, 0.304]}
-          - {after_s: 0.283, completion: 0.013, target: [-0.209, 0.904]}
-          - {after_s: 0.216, completion: 0.000, target: [0.772, 0.192]}
-          - {after_s: 0.100, completion: 0.122, target: [0.720, -0.201]}
-          - {after_s: 0.033, completion: 0.000, target: [1.369, -1.669]}
-          - {after_s: 0.050, completion: 0.000, target: [1.026, 0.520]}
-          - {after_s: 0.016, completion: 0.018, target: [-0.019, -0.363]}
-          - {after_s: 0.016, completion: 0.000, target: [0.747, 0.340]}
-          - {after_s: 0.066, completion: 0.124, target: [-0.497, 1.073]}
-          - {after_s: 0.116, completion: 0.000, target: [-0.865, 1.113]}
-          - {after_s: 0.150, completion: 0.011, target: [-1.808, 1.031]}
-          - {after_s: 0.083, completion: 0.008, target: [1.755, -0.506]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.502, 2.440]}
-          - {after_s: 0.166, completion: 0.067, target: [0.657, 1.314]}
-          - {after_s: 0.116, completion: 0.159, target: [0.355, 0.797]}
-          - {after_s: 0.066, completion: 0.323, target: [0.327, 0.861]}
-          - {after_s: 0.016, completion: 0.084, target: [-0.645, 1.150]}
-          - {after_s: 0.166, completion: 0.106, target: [1.210, 2.523]}
-          - {after_s: 0.716, completion: 0.422, target: [1.380, 1.206]}
-          - {after_s: 0.050, completion: 0.000, target: [-4.170, -2.728]}
-          - {after_s: 0.016, completion: 0.000, target: [0.504, 1.190]}
-          - {after_s: 0.033, completion: 0.000, target: [2.674, 2.685]}
-          - {after_s: 0.050, completion: 0.032, target: [0.798, 2.322]}
-          - {after_s: 0.033, completion: 0.173, target: [1.543, 1.809]}
-          - {after_s: 0.100, completion: 0.053, target: [0.370, 2.178]}
-          - {after_s: 0.166, completion: 0.000, target: [0.933, 1.356]}
-          - {after_s: 0.016, completion: 0.000, target: [2.756, 1.792]}
-          - {after_s: 0.283, completion: 0.118, target: [1.662, 2.436]}
-          - {after_s: 0.033, completion: 0.089, target: [3.152, -0.028]}
-          - {after_s: 0.483, completion: 0.203, target: [2.403, 1.923]}
-          - {after_s: 0.083, completion: 0.317, target: [2.300, -0.456]}
-          - {after_s: 0.083, completion: 0.050, target: [1.218, 2.101]}
-          - {after_s: 0.166, completion: 0.000, target: [2.178, 1.915]}
-          - {after_s: 0.116, completion: 0.000, target: [3.136, 1.240]}
-          - {after_s: 0.066, completion: 0.102, target: [2.535, 2.639]}
-          - {after_s: 0.116, completion: 0.000, target: [2.696, 0.260]}
-          - {after_s: 0.016, completion: 0.013, target: [1.099, 1.559]}
-          - {after_s: 0.050, completion: 0.000, target: [2.949, 1.034]}
-          - {after_s: 0.066, completion: 0.147, target: [1.284, -0.128]}
-          - {after_s: 0.016, completion: 0.001, target: [2.233, 1.240]}
-          - {after_s: 0.016, completion: 0.000, target: [0.769, 2.722]}
-          - {after_s: 0.033, completion: 0.000, target: [0.194, -2.230]}
-          - {after_s: 0.016, completion: 0.001, target: [2.112, -1.057]}
-          - {after_s: 0.033, completion: 0.009, target: [2.333, -0.979]}
-          - {after_s: 0.016, completion: 0.005, target: [2.180, 1.450]}
-          - {after_s: 0.050, completion: 0.000, target: [2.237, 1.440]}
-          - {after_s: 0.016, completion: 0.000, target: [1.872, 2.281]}
-          - {after_s: 0.033, completion: 0.000, target: [2.672, 0.295]}
-          - {after_s: 0.033, completion: 0.030, target: [3.614, 1.266]}
-          - {after_s: 0.116, completion: 0.000, target: [2.933, 1.351]}
-          - {after_s: 0.033, completion: 0.000, target: [1.994, -0.024]}
-          - {after_s: 0.033, completion: 0.006, target: [2.608, 0.264]}
-          - {after_s: 0.050, completion: 0.022, target: [3.199, 0.755]}
-          - {after_s: 0.016, completion: 0.026, target: [3.236, -0.073]}
-          - {after_s: 0.033, completion: 0.019, target: [0.186, 1.382]}
-          - {after_s: 0.050, completion: 0.000, target: [0.376, 1.110]}
-          - {after_s: 0.050, completion: 0.000, target: [3.263, 2.266]}
-          - {after_s: 0.033, completion: 0.000, target: [1.855, -0.096]}
-          - {after_s: 0.033, completion: 0.009, target: [2.808, 0.805]}
-          - {after_s: 0.033, completion: 0.000, target: [2.038, 0.809]}
-          - {after_s: 0.316, completion: 0.115, target: [2.213, -0.512]}
-          - {after_s: 0.033, completion: 0.015, target: [3.200, 0.365]}
-          - {after_s: 0.083, completion: 0.000, target: [-1.941, -2.621]}
-          - {after_s: 0.033, completion: 0.005, target: [2.110, 2.454]}
-          - {after_s: 0.933, completion: 0.444, target: [1.960, -1.096]}
-          - {after_s: 0.350, completion: 0.000, target: [3.079, 1.557]}
-          - {after_s: 0.333, completion: 0.000, target: [2.751, 2.262]}
-          - {after_s: 0.033, completion: 0.016, target: [1.496, 1.012]}
-          - {after_s: 0.050, completion: 0.000, target: [1.767, 2.276]}
-          - {after_s: 0.266, completion: 0.000, target: [0.204, 2.664]}
-          - {after_s: 0.066, completion: 0.002, target: [2.454, 2.192]}
-          - {after_s: 0.033, completion: 0.000, target: [3.225, 1.239]}
-          - {after_s: 0.116, completion: 0.000, target: [0.601, 2.422]}
-          - {after_s: 0.033, completion: 0.003, target: [1.122, 0.273]}
-          - {after_s: 0.016, completion: 0.002, target: [-3.427, -1.270]}
-          - {after_s: 0.033, completion: 0.001, target: [2.855, 1.698]}
-          - {after_s: 0.066, completion: 0.012, target: [2.131, 2.316]}
-      - start: [2.131, 2.316]
-        target: [2.045, 2.308]
-        timeout_s: 36.9
-        changes:
-          - {after_s: 0.016, completion: 0.000, target: [2.263, 1.471]}
-          - {after_s: 0.033, completion: 0.000, target: [2.381, 1.603]}
-          - {after_s: 0.033, completion: 0.000, target: [2.326, 1.584]}
-          - {after_s: 0.016, completion: 0.000, target: [-2.087, 1.248]}
-          - {after_s: 0.083, completion: 0.001, target: [2.538, 1.472]}
-          - {after_s: 0.016, completion: 0.004, target: [1.310, 2.277]}
-          - {after_s: 0.033, completion: 0.004, target: [2.468, 2.151]}
-          - {after_s: 0.250, completion: 0.000, target: [2.568, 0.727]}
-          - {after_s: 0.200, completion: 0.067, target: [1.588, 2.263]}
-          - {after_s: 0.016, completion: 0.000, target: [3.308, 1.613]}
-          - {after_s: 0.100, completion: 0.066, target: [1.652, 1.990]}
-          - {after_s: 0.133, completion: 0.000, target: [1.287, 1.196]}
-          - {after_s: 0.216, completion: 0.021, target: [3.366, 1.450]}
-          - {after_s: 0.050, completion: 0.008, target: [2.859, -1.342]}
-          - {after_s: 0.050, completion: 0.013, target: [3.218, -0.596]}
-          - {after_s: 0.050, completion: 0.016, target: [2.437, 1.738]}
-          - {after_s: 0.050, completion: 0.000, target: [-1.590, 1.232]}
-          - {after_s: 0.050, completion: 0.001, target: [1.630, 1.849]}
-          - {after_s: 0.133, completion: 0.000, target: [2.983, -0.161]}
-          - {after_s: 0.166, completion: 0.055, target: [1.941, 1.420]}
-          - {after_s: 0.100, completion: 0.000, target: [1.693, -1.347]}
-          - {after_s: 0.066, completion: 0.023, target: [2.272, -2.112]}
-          - {after_s: 0.066, completion: 0.017, target: [3.047, 1.675]}
-          - {after_s: 0.066, completion: 0.000, target: [-4.238, -2.042]}
-          - {after_s: 0.433, completion: 0.058, target: [1.923, 0.168]}
-          - {after_s: 0.033, completion: 0.112, target: [1.973, 0.810]}
-          - {after_s: 0.150, completion: 0.000, target: [1.939, 0.666]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.158, -0.728]}
-          - {after_s: 0.083, completion: 0.050, target: [1.525, 0.287]}
-          - {after_s: 0.016, completion: 0.109, target: [-4.155, -2.686]}
-          - {after_s: 0.016, completion: 0.003, target: [2.138, -0.962]}
-          - {after_s: 0.050, completion: 0.009, target: [1.070, 0.245]}
-          - {after_s: 0.616, completion: 0.608, target: [1.005, -0.062]}
-          - {after_s: 0.033, completion: 0.000, target: [1.517, 2.408]}
-          - {after_s: 0.083, completion: 0.013, target: [1.480, 0.322]}
-          - {after_s: 0.066, completion: 0.000, target: [1.369, 0.374]}
-          - {after_s: 0.050, completion: 0.014, target: [-4.239, -2.641]}
-          - {after_s: 0.066, completion: 0.000, target: [-2.592, 0.879]}
-          - {after_s: 0.016, completion: 0.000, target: [0.332, 1.056]}
-          - {after_s: 2.616, completion: 1.000, target: [0.429, 0.562]}
-          - {after_s: 0.183, completion: 0.040, target: [0.450, 0.922]}
-          - {after_s: 0.100, completion: 0.243, target: [0.466, 0.588]}
-          - {after_s: 0.050, completion: 0.070, target: [0.725, 1.439]}
-          - {after_s: 0.066, completion: 0.000, target: [-0.339, 0.521]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.398, -1.324]}
-          - {after_s: 0.283, completion: 0.061, target: [-2.453, -2.647]}
-          - {after_s: 0.050, completion: 0.009, target: [1.977, -1.198]}
-          - {after_s: 0.033, completion: 0.011, target: [-0.590, -0.024]}
-          - {after_s: 0.050, completion: 0.032, target: [-1.505, 0.586]}
-          - {after_s: 0.033, completion: 0.003, target: [-3.293, 2.246]}
-          - {after_s: 0.066, completion: 0.000, target: [1.363, -2.098]}
-          - {after_s: 0.100, completion: 0.033, target: [1.277, -1.157]}
-          - {after_s: 0.133, completion: 0.068, target: [2.532, 1.500]}
-          - {after_s: 0.050, completion: 0.000, target: [1.891, -0.522]}
-          - {after_s: 0.050, completion: 0.016, target: [-1.022, -1.284]}
-          - {after_s: 0.083, completion: 0.035, target: [0.896, -0.926]}
-          - {after_s: 0.050, completion: 0.062, target: [3.775, -2.126]}
-          - {after_s: 0.016, completion: 0.003, target: [1.879, 0.217]}
-          - {after_s: 0.200, completion: 0.000, target: [1.274, -2.419]}
-          - {after_s: 0.083, completion: 0.047, target: [0.690, -0.935]}
-      - start: [0.690, -0.935]
-        target: [-0.071, -0.941]
-        timeout_s: 26.1
-        changes:
-          - {after_s: 0.083, completion: 0.000, target: [2.782, 0.482]}
-          - {after_s: 0.083, completion: 0.000, target: [1.229, -1.437]}
-          - {after_s: 0.066, completion: 0.000, target: [0.872, -0.944]}
-          - {after_s: 0.150, completion: 0.088, target: [1.423, -1.351]}
-          - {after_s: 0.133, completion: 0.076, target: [0.883, -2.011]}
-          - {after_s: 0.050, completion: 0.013, target: [-2.821, 1.178]}
-          - {after_s: 0.200, completion: 0.000, target: [-2.728, 1.858]}
-          - {after_s: 0.183, completion: 0.000, target: [4.141, -1.673]}
-          - {after_s: 0.033, completion: 0.000, target: [0.965, -1.889]}
-          - {after_s: 0.166, completion: 0.000, target: [0.261, -1.032]}
-          - {after_s: 0.016, completion: 0.001, target: [0.601, -0.804]}
-          - {after_s: 0.116, completion: 0.000, target: [1.675, -1.056]}
-          - {after_s: 0.300, completion: 0.000, target: [3.567, -1.329]}
-          - {after_s: 0.016, completion: 0.002, target: [1.452, -1.479]}
-          - {after_s: 0.033, completion: 0.019, target: [0.719, 0.002]}
-          - {after_s: 0.850, completion: 0.519, target: [1.739, -0.031]}
-          - {after_s: 0.050, completion: 0.000, target: [1.211, -0.492]}
-          - {after_s: 0.100, completion: 0.000, target: [0.720, 0.084]}
-      - start: [0.720, 0.084]
-        target: [0.951, 0.313]
-        timeout_s: 29.5
-        changes:
-          - {after_s: 0.016, completion: 0.000, target: [0.094, 0.310]}
-          - {after_s: 0.033, completion: 0.000, target: [0.812, 0.355]}
-          - {after_s: 0.266, completion: 0.227, target: [0.776, 0.231]}
-          - {after_s: 0.116, completion: 0.832, target: [1.960, 1.768]}
-          - {after_s: 0.016, completion: 0.006, target: [0.636, 0.441]}
-          - {after_s: 0.116, completion: 0.106, target: [0.651, 0.364]}
-          - {after_s: 0.050, completion: 0.026, target: [1.281, 0.733]}
-          - {after_s: 0.066, completion: 0.028, target: [1.935, 0.005]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.888, -1.776]}
-          - {after_s: 0.083, completion: 0.000, target: [0.971, 0.357]}
-          - {after_s: 0.066, completion: 0.000, target: [0.461, 1.292]}
-          - {after_s: 0.016, completion: 0.005, target: [0.217, 1.145]}
-          - {after_s: 0.050, completion: 0.008, target: [-3.525, 1.969]}
-          - {after_s: 0.083, completion: 0.001, target: [-0.428, 2.485]}
-          - {after_s: 0.166, completion: 0.035, target: [-1.400, -0.603]}
-          - {after_s: 0.033, completion: 0.001, target: [-1.584, 0.844]}
-          - {after_s: 0.033, completion: 0.008, target: [1.599, -0.013]}
-          - {after_s: 0.050, completion: 0.000, target: [2.545, 0.038]}
-          - {after_s: 0.133, completion: 0.000, target: [-0.670, 0.028]}
-          - {after_s: 0.050, completion: 0.002, target: [1.026, -0.077]}
-          - {after_s: 0.016, completion: 0.000, target: [0.349, 1.486]}
-          - {after_s: 0.016, completion: 0.010, target: [1.481, 1.554]}
-          - {after_s: 0.066, completion: 0.001, target: [1.688, 0.866]}
-          - {after_s: 0.016, completion: 0.000, target: [1.245, 1.139]}
-          - {after_s: 0.233, completion: 0.068, target: [2.304, 0.151]}
-          - {after_s: 0.050, completion: 0.005, target: [0.008, 0.669]}
-          - {after_s: 0.083, completion: 0.000, target: [0.699, 1.092]}
-          - {after_s: 0.033, completion: 0.140, target: [-0.511, 0.148]}
-          - {after_s: 0.083, completion: 0.000, target: [-0.294, 1.093]}
-          - {after_s: 0.050, completion: 0.000, target: [-0.563, 1.310]}
-          - {after_s: 0.066, completion: 0.000, target: [0.566, 0.548]}
-          - {after_s: 0.116, completion: 0.000, target: [1.147, 1.714]}
-          - {after_s: 0.066, completion: 0.000, target: [0.615, 0.020]}
-          - {after_s: 0.783, completion: 0.645, target: [-2.107, -0.114]}
-          - {after_s: 0.033, completion: 0.004, target: [0.589, -0.037]}
-      - start: [0.589, -0.037]
-        target: [0.955, -1.473]
-        timeout_s: 30.9
-        changes:
-          - {after_s: 0.016, completion: 0.000, target: [0.477, 0.187]}
-          - {after_s: 0.166, completion: 0.030, target: [-0.138, -1.242]}
-          - {after_s: 0.033, completion: 0.000, target: [1.070, -0.391]}
-          - {after_s: 0.016, completion: 0.000, target: [0.472, 0.741]}
-          - {after_s: 0.200, completion: 0.115, target: [-2.450, -0.604]}
-          - {after_s: 0.583, completion: 0.111, target: [-0.760, 0.215]}
-          - {after_s: 0.050, completion: 0.087, target: [0.639, 0.230]}
-          - {after_s: 0.083, completion: 0.000, target: [-0.472, 0.757]}
-          - {after_s: 0.016, completion: 0.028, target: [4.188, -2.750]}
-          - {after_s: 0.116, completion: 0.000, target: [0.535, 1.378]}
-          - {after_s: 0.033, completion: 0.000, target: [0.651, -0.521]}
-          - {after_s: 0.566, completion: 0.000, target: [-0.583, -0.100]}
-          - {after_s: 0.033, completion: 0.156, target: [-0.996, -0.254]}
-          - {after_s: 0.066, completion: 0.000, target: [-0.998, 0.725]}
-          - {after_s: 0.216, completion: 0.000, target: [-1.113, 0.321]}
-          - {after_s: 0.050, completion: 0.000, target: [0.420, 1.012]}
-          - {after_s: 0.066, completion: 0.000, target: [-0.598, -0.076]}
-          - {after_s: 0.016, completion: 0.004, target: [-0.344, -0.032]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.278, -0.923]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.014, 0.013]}
-          - {after_s: 0.016, completion: 0.001, target: [-0.321, 0.165]}
-          - {after_s: 0.016, completion: 0.007, target: [-0.796, 0.305]}
-          - {after_s: 0.066, completion: 0.011, target: [-0.534, -0.137]}
-          - {after_s: 0.033, completion: 0.269, target: [-0.380, -1.142]}
-          - {after_s: 0.216, completion: 0.000, target: [0.036, -1.369]}
-          - {after_s: 0.150, completion: 0.049, target: [-0.282, -0.069]}
-          - {after_s: 0.116, completion: 0.000, target: [-0.357, 2.244]}
-          - {after_s: 0.033, completion: 0.000, target: [3.855, 2.182]}
-          - {after_s: 0.333, completion: 0.030, target: [-0.455, -0.430]}
-          - {after_s: 0.083, completion: 0.000, target: [-1.065, -0.459]}
-          - {after_s: 0.050, completion: 0.000, target: [-0.007, -0.320]}
-      - start: [-0.007, -0.320]
-        target: [-0.177, 0.511]
-        timeout_s: 11.0
-        changes:
-          - {after_s: 0.083, completion: 0.000, target: [0.624, -0.010]}
-          - {after_s: 0.116, completion: 0.011, target: [0.700, -0.297]}
-          - {after_s: 0.016, completion: 0.002, target: [0.142, -0.016]}
-          - {after_s: 0.133, completion: 0.193, target: [0.124, -0.091]}
-      - start: [0.124, -0.091]
-        target: [0.125, -0.113]
-        timeout_s: 26.1
-        changes:
-          - {after_s: 0.066, completion: 0.000, target: [4.119, -2.287]}
-          - {after_s: 0.116, completion: 0.002, target: [0.172, -0.160]}
-      - start: [0.172, -0.160]
-        target: [-3.065, -0.739]
-        timeout_s: 21.2
-        changes:
-          - {after_s: 0.066, completion: 0.000, target: [0.157, -0.163]}
-      - start: [0.157, -0.163]
-        target: [-1.317, -1.044]
-        timeout_s: 20.2
-        changes:
-          - {after_s: 0.033, completion: 0.000, target: [3.121, 0.466]}
-          - {after_s: 0.016, completion: 0.000, target: [0.374, 0.019]}
-          - {after_s: 0.016, completion: 0.000, target: [0.460, 1.042]}
-          - {after_s: 0.100, completion: 0.000, target: [0.162, -0.135]}
-      - start: [0.162, -0.135]
-        target: [0.094, -1.270]
-        timeout_s: 54.1
-        changes:
-          - {after_s: 0.050, completion: 0.000, target: [0.349, 0.183]}
-          - {after_s: 0.116, completion: 0.000, target: [-0.920, -0.348]}
-          - {after_s: 0.133, completion: 0.000, target: [-0.289, 0.086]}
-          - {after_s: 0.016, completion: 0.003, target: [0.092, 0.051]}
-          - {after_s: 0.033, completion: 0.023, target: [-3.830, 2.365]}
-          - {after_s: 0.066, completion: 0.004, target: [0.995, 1.198]}
-          - {after_s: 0.050, completion: 0.000, target: [0.481, 1.351]}
-          - {after_s: 0.033, completion: 0.004, target: [1.674, -1.268]}
-          - {after_s: 0.016, completion: 0.000, target: [0.790, 0.214]}
-          - {after_s: 0.033, completion: 0.000, target: [0.595, 0.371]}
-          - {after_s: 0.050, completion: 0.006, target: [-3.995, 1.660]}
-          - {after_s: 0.050, completion: 0.004, target: [-0.057, 1.813]}
-          - {after_s: 0.150, completion: 0.050, target: [2.658, -0.823]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.567, 0.360]}
-          - {after_s: 0.016, completion: 0.013, target: [3.529, 2.454]}
-          - {after_s: 0.050, completion: 0.005, target: [2.267, 2.137]}
-          - {after_s: 0.066, completion: 0.012, target: [-0.092, 0.537]}
-          - {after_s: 0.100, completion: 0.256, target: [-0.171, 0.280]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.121, 0.346]}
-          - {after_s: 0.016, completion: 0.000, target: [-2.657, -1.343]}
-          - {after_s: 0.050, completion: 0.000, target: [1.219, 1.023]}
-          - {after_s: 0.166, completion: 0.027, target: [0.624, 0.447]}
-          - {after_s: 0.066, completion: 0.000, target: [-4.024, -2.573]}
-          - {after_s: 0.033, completion: 0.000, target: [0.750, -1.236]}
-          - {after_s: 0.066, completion: 0.000, target: [1.665, 1.219]}
-          - {after_s: 0.066, completion: 0.019, target: [-0.118, 1.505]}
-          - {after_s: 0.033, completion: 0.015, target: [0.246, 0.314]}
-          - {after_s: 0.050, completion: 0.000, target: [-0.582, 0.574]}
-          - {after_s: 0.033, completion: 0.000, target: [1.610, 2.194]}
-          - {after_s: 0.066, completion: 0.021, target: [-2.093, 1.083]}
-          - {after_s: 0.016, completion: 0.000, target: [0.102, 1.378]}
-          - {after_s: 0.733, completion: 0.973, target: [0.316, 1.483]}
-          - {after_s: 0.066, completion: 0.000, target: [0.615, 0.281]}
-          - {after_s: 0.066, completion: 0.000, target: [-1.304, 2.420]}
-          - {after_s: 0.050, completion: 0.002, target: [0.067, 1.644]}
-          - {after_s: 0.016, completion: 0.004, target: [1.931, 2.411]}
-          - {after_s: 0.266, completion: 0.032, target: [-0.055, -1.173]}
-          - {after_s: 0.066, completion: 0.000, target: [-1.729, 1.233]}
-          - {after_s: 0.100, completion: 0.000, target: [-0.533, 0.217]}
-          - {after_s: 0.050, completion: 0.000, target: [0.570, 1.166]}
-          - {after_s: 0.033, completion: 0.004, target: [1.335, -1.133]}
-          - {after_s: 0.116, completion: 0.003, target: [1.423, 1.484]}
-          - {after_s: 0.166, completion: 0.071, target: [0.400, 2.672]}
-          - {after_s: 0.016, completion: 0.000, target: [0.029, 1.722]}
-          - {after_s: 0.416, completion: 0.000, target: [-0.909, 1.258]}
-          - {after_s: 0.066, completion: 0.006, target: [0.723, 1.436]}
-          - {after_s: 0.083, completion: 0.000, target: [2.116, 2.052]}
-          - {after_s: 0.466, completion: 0.075, target: [0.634, 1.333]}
-          - {after_s: 0.050, completion: 0.000, target: [1.427, 1.468]}
-          - {after_s: 0.116, completion: 0.145, target: [1.422, 1.185]}
-          - {after_s: 0.066, completion: 0.067, target: [0.223, 2.643]}
-          - {after_s: 0.066, completion: 0.000, target: [0.987, 1.589]}
-          - {after_s: 0.016, completion: 0.022, target: [1.078, 1.362]}
-          - {after_s: 0.033, completion: 0.034, target: [2.832, -0.582]}
-          - {after_s: 0.100, completion: 0.025, target: [-0.935, 2.033]}
-          - {after_s: 0.033, completion: 0.000, target: [-4.203, -2.297]}
-          - {after_s: 0.200, completion: 0.000, target: [-2.345, -1.946]}
-          - {after_s: 0.066, completion: 0.000, target: [1.345, 1.676]}
-          - {after_s: 0.050, completion: 0.000, target: [2.070, 2.604]}
-          - {after_s: 0.133, completion: 0.000, target: [1.391, 1.030]}
-          - {after_s: 0.200, completion: 0.128, target: [2.071, 0.600]}
-          - {after_s: 0.216, completion: 0.150, target: [0.837, 1.419]}
-          - {after_s: 0.016, completion: 0.000, target: [0.917, 1.889]}
-          - {after_s: 0.016, completion: 0.000, target: [-4.016, -1.215]}
-          - {after_s: 0.350, completion: 0.012, target: [-0.881, 0.327]}
-          - {after_s: 0.016, completion: 0.004, target: [2.161, 0.802]}
-          - {after_s: 0.250, completion: 0.000, target: [1.363, 0.841]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.193, -2.696]}
-          - {after_s: 0.050, completion: 0.008, target: [0.012, -1.181]}
-          - {after_s: 0.216, completion: 0.061, target: [-0.372, 1.611]}
-          - {after_s: 0.150, completion: 0.000, target: [0.230, 0.719]}
-          - {after_s: 0.050, completion: 0.014, target: [1.667, 0.761]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.349, -1.192]}
-          - {after_s: 0.050, completion: 0.017, target: [1.163, -0.962]}
-          - {after_s: 0.050, completion: 0.026, target: [1.385, 0.950]}
-          - {after_s: 0.050, completion: 0.000, target: [1.095, -0.130]}
-          - {after_s: 0.116, completion: 0.358, target: [0.246, -0.067]}
-          - {after_s: 0.116, completion: 0.094, target: [0.911, -0.382]}
-          - {after_s: 0.050, completion: 0.108, target: [1.451, -0.743]}
-          - {after_s: 0.200, completion: 0.003, target: [0.696, 0.327]}
-          - {after_s: 0.050, completion: 0.000, target: [0.895, -0.195]}
-          - {after_s: 0.600, completion: 0.062, target: [1.570, 1.115]}
-          - {after_s: 0.416, completion: 0.266, target: [2.584, 0.540]}
-          - {after_s: 0.066, completion: 0.046, target: [-2.778, 2.411]}
-          - {after_s: 0.016, completion: 0.000, target: [1.764, -0.325]}
-          - {after_s: 0.016, completion: 0.000, target: [1.617, -0.417]}
-          - {after_s: 0.050, completion: 0.000, target: [2.055, 1.928]}
-          - {after_s: 0.016, completion: 0.016, target: [3.209, -0.446]}
-          - {after_s: 0.033, completion: 0.005, target: [0.393, 1.220]}
-          - {after_s: 0.050, completion: 0.010, target: [1.006, 1.114]}
-          - {after_s: 0.033, completion: 0.039, target: [1.295, 0.760]}
-          - {after_s: 0.033, completion: 0.169, target: [0.189, 0.957]}
-          - {after_s: 0.016, completion: 0.000, target: [0.295, -2.231]}
-          - {after_s: 0.016, completion: 0.000, target: [1.431, 0.675]}
-          - {after_s: 0.150, completion: 0.042, target: [1.099, -0.650]}
-          - {after_s: 0.166, completion: 0.000, target: [1.740, 0.719]}
-          - {after_s: 0.183, completion: 0.009, target: [1.193, 0.878]}
-          - {after_s: 0.766, completion: 0.782, target: [-0.528, 1.898]}
-          - {after_s: 0.066, completion: 0.019, target: [0.966, -0.176]}
-          - {after_s: 0.033, completion: 0.003, target: [0.972, -1.239]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.212, 2.018]}
-          - {after_s: 0.016, completion: 0.004, target: [1.142, 0.273]}
-          - {after_s: 0.033, completion: 0.000, target: [1.294, 0.656]}
-          - {after_s: 0.016, completion: 0.000, target: [2.364, 1.857]}
-          - {after_s: 0.066, completion: 0.000, target: [-1.988, 2.259]}
-          - {after_s: 1.216, completion: 0.688, target: [-3.652, -1.368]}
-          - {after_s: 1.766, completion: 0.745, target: [-3.297, -0.358]}
-          - {after_s: 0.116, completion: 0.000, target: [-4.066, -1.424]}
-          - {after_s: 0.050, completion: 0.097, target: [-1.583, 0.454]}
-          - {after_s: 0.033, completion: 0.000, target: [-2.867, -0.782]}
-          - {after_s: 0.150, completion: 0.000, target: [-3.115, -1.399]}
-          - {after_s: 0.050, completion: 0.066, target: [-0.165, -2.207]}
-          - {after_s: 0.200, completion: 0.032, target: [-3.490, -1.985]}
-          - {after_s: 0.083, completion: 0.200, target: [-3.594, -2.051]}
-          - {after_s: 0.016, completion: 0.037, target: [-2.961, -0.842]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.925, -1.630]}
-          - {after_s: 0.033, completion: 0.007, target: [-2.974, -1.286]}
-          - {after_s: 0.050, completion: 0.000, target: [-4.248, -2.586]}
-          - {after_s: 0.033, completion: 0.015, target: [-3.974, -1.230]}
-          - {after_s: 0.033, completion: 0.000, target: [-3.516, -1.720]}
-          - {after_s: 0.016, completion: 0.000, target: [0.803, 0.415]}
-          - {after_s: 0.066, completion: 0.000, target: [-2.808, -1.462]}
-          - {after_s: 0.233, completion: 0.000, target: [-3.352, 1.473]}
-          - {after_s: 0.116, completion: 0.000, target: [-1.780, 0.907]}
-          - {after_s: 0.066, completion: 0.006, target: [-3.531, -1.930]}
-          - {after_s: 0.033, completion: 0.000, target: [-2.605, -1.361]}
-          - {after_s: 0.016, completion: 0.011, target: [-3.185, -2.088]}
-          - {after_s: 0.050, completion: 0.000, target: [-3.965, -2.539]}
-          - {after_s: 0.066, completion: 0.000, target: [-0.947, -1.658]}
-          - {after_s: 0.183, completion: 0.040, target: [-3.628, -1.536]}
-          - {after_s: 0.250, completion: 0.000, target: [-1.351, -2.221]}
-          - {after_s: 0.133, completion: 0.008, target: [0.742, 1.535]}
-          - {after_s: 0.016, completion: 0.002, target: [-2.573, -1.702]}
-          - {after_s: 0.033, completion: 0.077, target: [-2.490, -1.411]}
-          - {after_s: 0.016, completion: 0.017, target: [-2.395, -1.848]}
-          - {after_s: 0.083, completion: 0.118, target: [-2.241, -1.619]}
-          - {after_s: 0.100, completion: 0.163, target: [-3.627, -1.489]}
-          - {after_s: 0.483, completion: 0.000, target: [-2.101, 1.246]}
-          - {after_s: 0.250, completion: 0.041, target: [-2.558, -1.115]}
-          - {after_s: 0.033, completion: 0.088, target: [-1.036, -1.333]}
-          - {after_s: 0.183, completion: 0.000, target: [-0.360, -2.551]}
-          - {after_s: 0.133, completion: 0.000, target: [0.511, -2.196]}
-          - {after_s: 0.016, completion: 0.000, target: [-2.957, -1.084]}
-          - {after_s: 0.050, completion: 0.000, target: [0.089, 0.004]}
-          - {after_s: 0.033, completion: 0.008, target: [1.282, -2.549]}
-          - {after_s: 0.116, completion: 0.007, target: [-2.650, -0.947]}
-          - {after_s: 0.033, completion: 0.000, target: [-2.687, -0.054]}
-          - {after_s: 0.016, completion: 0.003, target: [-1.851, 0.209]}
-          - {after_s: 0.116, completion: 0.056, target: [-3.759, -2.676]}
-          - {after_s: 0.050, completion: 0.000, target: [-1.555, 0.266]}
-          - {after_s: 0.033, completion: 0.023, target: [-1.753, -0.795]}
-          - {after_s: 0.066, completion: 0.095, target: [-2.229, -0.870]}
-          - {after_s: 0.033, completion: 0.000, target: [-2.430, -2.031]}
-          - {after_s: 0.016, completion: 0.000, target: [-2.461, -1.980]}
-          - {after_s: 0.116, completion: 0.000, target: [-1.107, 0.003]}
-          - {after_s: 0.183, completion: 0.097, target: [-0.510, 2.458]}
-          - {after_s: 0.066, completion: 0.014, target: [-2.479, -0.715]}
-          - {after_s: 0.050, completion: 0.000, target: [-1.568, 0.298]}
-          - {after_s: 0.900, completion: 0.948, target: [4.228, -2.741]}
-          - {after_s: 0.050, completion: 0.000, target: [-0.423, -0.509]}
-          - {after_s: 0.033, completion: 0.000, target: [1.479, -1.982]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.544, 0.100]}
-          - {after_s: 0.166, completion: 0.041, target: [-0.306, 0.467]}
-          - {after_s: 0.033, completion: 0.004, target: [-3.342, -1.396]}
-          - {after_s: 0.033, completion: 0.003, target: [-2.954, 0.392]}
-          - {after_s: 0.266, completion: 0.001, target: [-2.625, -0.389]}
-          - {after_s: 0.050, completion: 0.024, target: [1.056, 0.201]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.796, -0.075]}
-          - {after_s: 0.033, completion: 0.064, target: [1.246, 0.968]}
-          - {after_s: 0.033, completion: 0.000, target: [2.022, -2.323]}
-          - {after_s: 0.050, completion: 0.000, target: [1.801, -0.386]}
-          - {after_s: 0.066, completion: 0.000, target: [-0.941, -0.291]}
-          - {after_s: 0.066, completion: 0.000, target: [-1.749, -0.012]}
-      - start: [-1.749, -0.012]
-        target: [-1.874, 0.015]
-        timeout_s: 40.0
-        changes:
-          - {after_s: 0.133, completion: 0.039, target: [-2.804, 1.402]}
-          - {after_s: 0.166, completion: 0.032, target: [0.949, -0.993]}
-          - {after_s: 0.183, completion: 0.000, target: [-0.473, 2.611]}
-          - {after_s: 0.016, completion: 0.001, target: [-1.747, 0.036]}
-          - {after_s: 0.016, completion: 0.000, target: [-3.342, 1.218]}
-          - {after_s: 0.016, completion: 0.004, target: [-1.633, -0.696]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.416, -1.219]}
-          - {after_s: 0.033, completion: 0.000, target: [-2.304, 0.528]}
-          - {after_s: 0.066, completion: 0.030, target: [-2.213, -0.021]}
-          - {after_s: 0.033, completion: 0.000, target: [-2.956, 2.551]}
-          - {after_s: 0.033, completion: 0.003, target: [-1.792, 0.440]}
-          - {after_s: 0.283, completion: 0.243, target: [-3.284, -2.714]}
-          - {after_s: 0.166, completion: 0.000, target: [2.190, 1.522]}
-          - {after_s: 0.033, completion: 0.003, target: [-1.815, 0.652]}
-          - {after_s: 0.300, completion: 0.543, target: [-1.760, 0.482]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.962, -0.211]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.388, 0.361]}
-          - {after_s: 0.033, completion: 0.000, target: [-2.116, 0.481]}
-          - {after_s: 0.033, completion: 0.000, target: [-2.230, 1.302]}
-          - {after_s: 0.033, completion: 0.019, target: [-1.769, 0.883]}
-          - {after_s: 0.016, completion: 0.032, target: [-1.189, 0.712]}
-          - {after_s: 0.200, completion: 0.026, target: [-0.760, -0.752]}
-          - {after_s: 0.083, completion: 0.000, target: [-1.972, 1.454]}
-          - {after_s: 0.033, completion: 0.006, target: [-2.358, -0.380]}
-          - {after_s: 0.233, completion: 0.000, target: [-1.867, 1.320]}
-          - {after_s: 0.016, completion: 0.000, target: [2.902, -1.516]}
-          - {after_s: 0.133, completion: 0.008, target: [0.906, -2.728]}
-          - {after_s: 0.150, completion: 0.023, target: [-2.611, 0.710]}
-          - {after_s: 0.100, completion: 0.000, target: [-3.411, 1.207]}
-          - {after_s: 0.050, completion: 0.000, target: [-1.616, 0.226]}
-          - {after_s: 0.033, completion: 0.039, target: [1.052, 1.060]}
-          - {after_s: 0.016, completion: 0.002, target: [-1.159, 0.544]}
-          - {after_s: 0.183, completion: 0.093, target: [3.934, -2.730]}
-          - {after_s: 0.266, completion: 0.034, target: [3.593, 1.991]}
-          - {after_s: 0.033, completion: 0.005, target: [-0.226, 0.337]}
-          - {after_s: 0.050, completion: 0.062, target: [-1.802, -0.974]}
-          - {after_s: 0.433, completion: 0.000, target: [-0.911, -0.124]}
-          - {after_s: 0.066, completion: 0.000, target: [-0.702, 0.643]}
-          - {after_s: 0.016, completion: 0.000, target: [2.262, 0.377]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.238, 1.973]}
-          - {after_s: 0.033, completion: 0.000, target: [1.089, 1.327]}
-          - {after_s: 0.083, completion: 0.000, target: [-1.053, -0.242]}
-          - {after_s: 0.383, completion: 0.032, target: [-0.545, -2.206]}
-          - {after_s: 0.050, completion: 0.001, target: [-0.778, -1.703]}
-          - {after_s: 0.066, completion: 0.003, target: [-0.724, -0.837]}
-          - {after_s: 0.050, completion: 0.013, target: [-3.087, -0.575]}
-          - {after_s: 0.033, completion: 0.010, target: [3.906, 2.706]}
-          - {after_s: 0.266, completion: 0.000, target: [-0.948, -0.142]}
-          - {after_s: 0.150, completion: 0.018, target: [-0.834, -0.298]}
-          - {after_s: 0.100, completion: 0.160, target: [-2.810, 2.611]}
-          - {after_s: 0.100, completion: 0.011, target: [-0.985, -0.112]}
-          - {after_s: 0.383, completion: 0.993, target: [-1.586, 0.344]}
-          - {after_s: 0.050, completion: 0.023, target: [0.122, 0.642]}
-          - {after_s: 0.016, completion: 0.000, target: [3.566, 1.278]}
-          - {after_s: 0.283, completion: 0.006, target: [-2.884, 1.591]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.670, 2.194]}
-          - {after_s: 0.100, completion: 0.010, target: [1.774, 1.272]}
-          - {after_s: 0.250, completion: 0.068, target: [-0.722, -0.461]}
-          - {after_s: 0.050, completion: 0.000, target: [-0.561, 0.504]}
-          - {after_s: 0.016, completion: 0.074, target: [-0.419, 0.177]}
-          - {after_s: 0.033, completion: 0.073, target: [-2.811, 0.558]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.183, 1.338]}
-          - {after_s: 0.333, completion: 0.353, target: [-0.054, -0.852]}
-          - {after_s: 0.150, completion: 0.000, target: [-0.594, 1.877]}
-          - {after_s: 0.033, completion: 0.031, target: [-1.731, -2.389]}
-          - {after_s: 0.350, completion: 0.000, target: [-0.682, 0.831]}
-          - {after_s: 0.033, completion: 0.000, target: [0.313, -1.179]}
-          - {after_s: 0.050, completion: 0.000, target: [-0.584, 2.414]}
-          - {after_s: 0.016, completion: 0.002, target: [-0.719, 0.881]}
-          - {after_s: 0.066, completion: 0.000, target: [0.436, 1.166]}
-          - {after_s: 0.066, completion: 0.000, target: [-2.126, -0.826]}
-          - {after_s: 0.033, completion: 0.001, target: [-0.986, 1.503]}
-          - {after_s: 0.100, completion: 0.000, target: [-0.278, 1.356]}
-          - {after_s: 0.283, completion: 0.498, target: [0.714, 1.583]}
-          - {after_s: 0.100, completion: 0.000, target: [-0.250, 1.846]}
-          - {after_s: 0.050, completion: 0.045, target: [2.025, -2.218]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.528, -2.520]}
-          - {after_s: 0.016, completion: 0.000, target: [3.157, 2.676]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.018, 1.219]}
-          - {after_s: 0.050, completion: 0.000, target: [1.386, -1.669]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.350, 1.472]}
-          - {after_s: 0.016, completion: 0.059, target: [-0.275, 1.477]}
-      - start: [-0.275, 1.477]
-        target: [-0.423, 1.374]
-        timeout_s: 42.0
-        changes:
-          - {after_s: 0.016, completion: 0.000, target: [-1.006, 2.661]}
-          - {after_s: 0.150, completion: 0.006, target: [0.004, 1.483]}
-          - {after_s: 0.033, completion: 0.000, target: [0.674, 2.303]}
-          - {after_s: 0.050, completion: 0.001, target: [1.413, 1.578]}
-          - {after_s: 0.083, completion: 0.000, target: [-0.246, 0.980]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.099, 1.338]}
-          - {after_s: 0.016, completion: 0.000, target: [0.026, 1.149]}
-          - {after_s: 0.083, completion: 0.000, target: [-0.330, 1.377]}
-          - {after_s: 0.383, completion: 0.324, target: [0.267, 1.039]}
-          - {after_s: 0.016, completion: 0.005, target: [-0.410, 1.434]}
-          - {after_s: 0.116, completion: 0.322, target: [-0.893, -0.266]}
-          - {after_s: 0.033, completion: 0.011, target: [-0.577, 1.399]}
-          - {after_s: 0.066, completion: 0.125, target: [0.168, 0.878]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.090, 1.357]}
-          - {after_s: 0.483, completion: 0.000, target: [-0.487, 0.883]}
-          - {after_s: 0.100, completion: 0.000, target: [0.084, 0.755]}
-          - {after_s: 0.283, completion: 0.261, target: [-0.162, 1.760]}
-          - {after_s: 0.166, completion: 0.000, target: [2.028, 1.652]}
-          - {after_s: 0.033, completion: 0.006, target: [-0.121, 1.034]}
-          - {after_s: 0.083, completion: 0.000, target: [0.429, 1.355]}
-          - {after_s: 0.066, completion: 0.013, target: [-1.519, 1.292]}
-          - {after_s: 0.083, completion: 0.000, target: [-2.253, 1.985]}
-          - {after_s: 0.083, completion: 0.000, target: [1.033, -0.829]}
-          - {after_s: 1.150, completion: 0.773, target: [0.728, -0.270]}
-          - {after_s: 0.033, completion: 0.000, target: [1.142, 0.638]}
-          - {after_s: 0.350, completion: 0.000, target: [1.103, -0.986]}
-          - {after_s: 0.033, completion: 0.073, target: [3.036, 0.348]}
-          - {after_s: 0.016, completion: 0.002, target: [-0.347, 1.188]}
-          - {after_s: 0.066, completion: 0.000, target: [1.406, -0.783]}
-          - {after_s: 0.366, completion: 0.789, target: [0.372, 0.018]}
-          - {after_s: 0.116, completion: 0.000, target: [3.067, 0.427]}
-          - {after_s: 0.166, completion: 0.028, target: [1.756, -1.219]}
-          - {after_s: 0.066, completion: 0.000, target: [1.349, -1.079]}
-          - {after_s: 0.050, completion: 0.000, target: [1.013, -0.522]}
-          - {after_s: 0.033, completion: 0.000, target: [1.327, -0.632]}
-          - {after_s: 0.016, completion: 0.000, target: [2.950, -2.238]}
-          - {after_s: 0.033, completion: 0.002, target: [0.750, 0.457]}
-          - {after_s: 0.116, completion: 0.000, target: [2.709, -1.726]}
-          - {after_s: 0.033, completion: 0.000, target: [-2.893, -0.028]}
-          - {after_s: 0.050, completion: 0.000, target: [-0.976, 2.715]}
-          - {after_s: 0.066, completion: 0.003, target: [-0.260, -0.375]}
-          - {after_s: 0.050, completion: 0.001, target: [1.598, -1.169]}
-          - {after_s: 0.066, completion: 0.000, target: [1.206, -0.573]}
-          - {after_s: 0.166, completion: 0.098, target: [-0.054, -0.236]}
-          - {after_s: 0.016, completion: 0.005, target: [2.714, -0.894]}
-          - {after_s: 0.016, completion: 0.000, target: [1.647, -0.593]}
-          - {after_s: 0.083, completion: 0.000, target: [0.858, -0.337]}
-          - {after_s: 0.050, completion: 0.043, target: [0.750, 0.165]}
-          - {after_s: 0.266, completion: 0.155, target: [1.574, 0.153]}
-          - {after_s: 0.050, completion: 0.002, target: [2.446, 2.068]}
-          - {after_s: 0.133, completion: 0.012, target: [-3.195, 1.131]}
-          - {after_s: 0.016, completion: 0.003, target: [-4.117, 2.439]}
-          - {after_s: 0.033, completion: 0.005, target: [0.552, 0.940]}
-          - {after_s: 0.033, completion: 0.028, target: [1.216, -1.423]}
-          - {after_s: 1.383, completion: 0.644, target: [1.227, -1.450]}
-      - start: [1.227, -1.450]
-        target: [1.252, -1.457]
-        timeout_s: 46.0
-        changes:
-          - {after_s: 0.033, completion: 0.000, target: [1.531, -1.628]}
-          - {after_s: 0.100, completion: 0.014, target: [-1.292, -1.225]}
-          - {after_s: 0.016, completion: 0.000, target: [2.139, -1.732]}
-          - {after_s: 0.100, completion: 0.035, target: [1.241, 0.899]}
-          - {after_s: 0.133, completion: 0.000, target: [1.407, -1.855]}
-          - {after_s: 0.283, completion: 0.091, target: [0.929, -1.975]}
-          - {after_s: 0.033, completion: 0.005, target: [1.206, -1.357]}
-          - {after_s: 0.050, completion: 0.000, target: [1.373, -1.601]}
-          - {after_s: 0.050, completion: 0.000, target: [-0.619, -1.349]}
-          - {after_s: 0.166, completion: 0.007, target: [4.210, 2.048]}
-          - {after_s: 0.033, completion: 0.000, target: [1.014, -2.237]}
-          - {after_s: 0.100, completion: 0.079, target: [-1.179, 0.426]}
-          - {after_s: 0.033, completion: 0.002, target: [0.339, -2.277]}
-          - {after_s: 0.050, completion: 0.033, target: [1.752, -1.531]}
-          - {after_s: 0.033, completion: 0.000, target: [3.764, -2.620]}
-          - {after_s: 0.016, completion: 0.000, target: [1.120, 0.036]}
-          - {after_s: 0.133, completion: 0.000, target: [0.588, -1.108]}
-          - {after_s: 0.050, completion: 0.015, target: [1.058, -2.714]}
-          - {after_s: 0.183, completion: 0.015, target: [3.444, -1.723]}
-          - {after_s: 0.066, completion: 0.000, target: [1.170, -2.302]}
-          - {after_s: 0.083, completion: 0.037, target: [2.163, -1.651]}
-          - {after_s: 0.033, completion: 0.000, target: [1.155, -1.862]}
-          - {after_s: 0.050, completion: 0.000, target: [3.215, -2.232]}
-          - {after_s: 0.066, completion: 0.000, target: [0.449, -1.233]}
-          - {after_s: 0.133, completion: 0.000, target: [1.915, -1.782]}
-          - {after_s: 0.050, completion: 0.003, target: [1.124, -1.914]}
-          - {after_s: 0.050, completion: 0.000, target: [-0.161, -1.296]}
-          - {after_s: 0.050, completion: 0.000, target: [1.148, -1.050]}
-          - {after_s: 1.116, completion: 0.992, target: [1.193, -0.996]}
-          - {after_s: 0.116, completion: 0.090, target: [-0.500, -0.361]}
-          - {after_s: 0.466, completion: 0.092, target: [-1.299, 1.227]}
-          - {after_s: 0.016, completion: 0.005, target: [2.474, -0.009]}
-          - {after_s: 0.016, completion: 0.000, target: [1.225, -2.022]}
-          - {after_s: 0.100, completion: 0.000, target: [0.698, -0.051]}
-          - {after_s: 0.083, completion: 0.068, target: [-0.608, -0.289]}
-          - {after_s: 0.100, completion: 0.067, target: [0.842, -0.170]}
-          - {after_s: 0.066, completion: 0.035, target: [0.830, -0.956]}
-          - {after_s: 0.133, completion: 0.000, target: [0.654, -0.495]}
-          - {after_s: 0.133, completion: 0.000, target: [0.545, -0.612]}
-          - {after_s: 0.050, completion: 0.000, target: [0.378, -0.029]}
-          - {after_s: 0.083, completion: 0.060, target: [0.382, 1.099]}
-          - {after_s: 0.166, completion: 0.057, target: [-0.654, 0.161]}
-          - {after_s: 0.133, completion: 0.064, target: [0.030, 1.580]}
-          - {after_s: 0.150, completion: 0.090, target: [0.021, 0.197]}
-          - {after_s: 0.016, completion: 0.055, target: [-1.265, -0.067]}
-          - {after_s: 0.116, completion: 0.035, target: [-0.166, -0.318]}
-          - {after_s: 0.050, completion: 0.000, target: [0.890, -0.303]}
-          - {after_s: 0.066, completion: 0.000, target: [0.077, -0.703]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.316, -0.464]}
-          - {after_s: 0.216, completion: 0.000, target: [0.023, 0.440]}
-          - {after_s: 0.050, completion: 0.000, target: [2.611, -0.604]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.025, 0.265]}
-          - {after_s: 0.033, completion: 0.000, target: [0.199, 1.522]}
-          - {after_s: 0.200, completion: 0.012, target: [-0.496, 1.245]}
-          - {after_s: 0.200, completion: 0.160, target: [0.315, 0.018]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.363, 1.984]}
-          - {after_s: 0.016, completion: 0.012, target: [0.167, -1.334]}
-          - {after_s: 0.050, completion: 0.000, target: [4.184, -2.750]}
-          - {after_s: 0.050, completion: 0.000, target: [-0.127, 0.898]}
-          - {after_s: 0.033, completion: 0.072, target: [-2.624, 0.112]}
-          - {after_s: 0.133, completion: 0.000, target: [-0.198, 0.536]}
-          - {after_s: 0.083, completion: 0.000, target: [-0.297, -1.084]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.197, 1.059]}
-          - {after_s: 0.083, completion: 0.000, target: [0.679, 2.664]}
-          - {after_s: 0.016, completion: 0.001, target: [0.657, 1.205]}
-          - {after_s: 0.100, completion: 0.000, target: [-0.509, 1.373]}
-          - {after_s: 0.633, completion: 0.981, target: [-0.410, 1.092]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.752, 2.456]}
-          - {after_s: 0.050, completion: 0.004, target: [-0.692, -0.315]}
-          - {after_s: 0.083, completion: 0.000, target: [-2.839, 0.168]}
-          - {after_s: 0.083, completion: 0.002, target: [-0.278, 2.584]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.440, 1.809]}
-          - {after_s: 0.083, completion: 0.000, target: [-2.702, 0.808]}
-          - {after_s: 0.050, completion: 0.006, target: [0.003, 1.020]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.588, 1.314]}
-          - {after_s: 0.033, completion: 0.006, target: [-0.825, -0.424]}
-          - {after_s: 0.216, completion: 0.027, target: [-0.548, 1.239]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.802, 1.470]}
-          - {after_s: 0.333, completion: 0.000, target: [-1.501, 2.223]}
-          - {after_s: 0.100, completion: 0.029, target: [-0.351, -0.355]}
-          - {after_s: 0.083, completion: 0.000, target: [-2.281, -2.707]}
-          - {after_s: 0.050, completion: 0.000, target: [-0.272, 1.060]}
-          - {after_s: 0.066, completion: 0.000, target: [-1.220, 2.216]}
-          - {after_s: 0.300, completion: 0.135, target: [1.313, 1.758]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.961, 1.572]}
-          - {after_s: 0.366, completion: 0.093, target: [-0.860, 1.234]}
-          - {after_s: 0.216, completion: 0.056, target: [-1.102, 1.667]}
-          - {after_s: 0.583, completion: 0.452, target: [0.112, 2.558]}
-          - {after_s: 0.233, completion: 0.028, target: [1.037, 2.287]}
-          - {after_s: 0.016, completion: 0.003, target: [-0.970, 1.406]}
-          - {after_s: 0.283, completion: 0.000, target: [-0.746, 1.958]}
-          - {after_s: 0.166, completion: 0.206, target: [-0.286, 2.624]}
-          - {after_s: 0.016, completion: 0.006, target: [-1.137, 1.888]}
-          - {after_s: 0.066, completion: 0.000, target: [-1.251, 0.487]}
-          - {after_s: 0.083, completion: 0.000, target: [-0.951, 2.007]}
-          - {after_s: 0.166, completion: 0.000, target: [-0.043, 1.615]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.804, 2.296]}
-          - {after_s: 0.033, completion: 0.016, target: [-0.712, 1.336]}
-          - {after_s: 0.050, completion: 0.000, target: [-0.499, 2.365]}
-          - {after_s: 0.050, completion: 0.018, target: [-0.511, 1.716]}
-          - {after_s: 0.200, completion: 0.008, target: [0.878, 0.471]}
-          - {after_s: 0.050, completion: 0.008, target: [-1.291, 2.403]}
-          - {after_s: 0.100, completion: 0.000, target: [0.199, 1.339]}
-          - {after_s: 0.266, completion: 0.146, target: [-0.311, -1.565]}
-          - {after_s: 0.033, completion: 0.006, target: [-0.216, 0.489]}
-          - {after_s: 0.233, completion: 0.166, target: [0.050, 1.723]}
-          - {after_s: 0.033, completion: 0.033, target: [0.110, 2.057]}
-          - {after_s: 0.266, completion: 0.000, target: [-1.382, 0.745]}
-          - {after_s: 0.016, completion: 0.000, target: [0.007, 1.589]}
-          - {after_s: 0.150, completion: 0.000, target: [-3.663, -2.736]}
-          - {after_s: 0.083, completion: 0.000, target: [3.578, 2.468]}
-          - {after_s: 0.066, completion: 0.006, target: [-0.059, 1.717]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.155, 1.323]}
-          - {after_s: 0.033, completion: 0.000, target: [-4.208, -2.666]}
-          - {after_s: 0.916, completion: 0.141, target: [-2.672, 1.557]}
-          - {after_s: 0.100, completion: 0.036, target: [1.081, 1.083]}
-          - {after_s: 0.050, completion: 0.000, target: [-0.898, 0.678]}
-          - {after_s: 0.166, completion: 0.000, target: [-0.624, -0.445]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.962, 0.477]}
-          - {after_s: 0.050, completion: 0.051, target: [-1.457, 0.895]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.066, -1.866]}
-          - {after_s: 0.216, completion: 0.074, target: [3.685, 1.310]}
-          - {after_s: 0.016, completion: 0.000, target: [0.243, 1.110]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.726, -0.516]}
-          - {after_s: 0.150, completion: 0.000, target: [-1.859, 0.970]}
-          - {after_s: 0.050, completion: 0.000, target: [-2.263, -0.266]}
-          - {after_s: 0.016, completion: 0.008, target: [1.127, -1.187]}
-          - {after_s: 0.800, completion: 0.156, target: [-1.232, -1.137]}
-          - {after_s: 0.016, completion: 0.123, target: [-2.523, 0.083]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.723, -0.894]}
-          - {after_s: 0.050, completion: 0.000, target: [-0.466, -1.173]}
-          - {after_s: 0.133, completion: 0.328, target: [-0.971, 0.258]}
-          - {after_s: 0.200, completion: 0.000, target: [-1.073, -1.540]}
-          - {after_s: 0.100, completion: 0.000, target: [-0.316, -1.078]}
-      - start: [-0.316, -1.078]
-        target: [-0.427, -0.974]
-        timeout_s: 16.3
-        changes:
-          - {after_s: 0.016, completion: 0.000, target: [0.571, 0.599]}
-          - {after_s: 0.600, completion: 0.221, target: [0.794, 1.801]}
-          - {after_s: 0.016, completion: 0.010, target: [-0.158, -0.643]}
-          - {after_s: 0.083, completion: 0.000, target: [-0.276, 1.291]}
-          - {after_s: 0.016, completion: 0.013, target: [0.209, 0.010]}
-      - start: [0.209, 0.010]
-        target: [0.207, -0.033]
-        timeout_s: 28.6
-        changes:
-          - {after_s: 0.066, completion: 0.000, target: [-4.245, -2.688]}
-          - {after_s: 0.083, completion: 0.001, target: [0.162, 0.404]}
-          - {after_s: 0.066, completion: 0.000, target: [-0.616, -0.840]}
-          - {after_s: 0.150, completion: 0.043, target: [-0.096, -1.374]}
-          - {after_s: 0.150, completion: 0.060, target: [0.794, -0.181]}
-          - {after_s: 0.050, completion: 0.000, target: [0.348, 0.288]}
-          - {after_s: 0.033, completion: 0.000, target: [0.264, 0.052]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.380, 0.014]}
-          - {after_s: 0.533, completion: 0.276, target: [-0.134, -0.307]}
-          - {after_s: 0.066, completion: 0.000, target: [0.628, -0.511]}
-          - {after_s: 0.133, completion: 0.000, target: [-0.677, 0.313]}
-          - {after_s: 0.533, completion: 0.834, target: [-0.564, -0.727]}
-          - {after_s: 0.050, completion: 0.000, target: [-0.696, 0.321]}
-      - start: [-0.696, 0.321]
-        target: [-0.735, 0.160]
-        timeout_s: 17.2
-        changes:
-          - {after_s: 0.033, completion: 0.000, target: [-0.050, 0.497]}
-          - {after_s: 0.200, completion: 0.024, target: [-2.679, 0.930]}
-          - {after_s: 0.250, completion: 0.000, target: [-0.409, 1.274]}
-          - {after_s: 0.050, completion: 0.011, target: [-0.617, 0.710]}
-          - {after_s: 0.016, completion: 0.012, target: [0.294, 0.979]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.940, 0.050]}
-          - {after_s: 0.100, completion: 0.000, target: [-1.349, -0.661]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.926, 0.296]}
-          - {after_s: 0.050, completion: 0.011, target: [-0.729, 1.296]}
-          - {after_s: 0.050, completion: 0.011, target: [-0.560, 0.273]}
-          - {after_s: 0.183, completion: 0.000, target: [-1.435, 0.127]}
-          - {after_s: 0.100, completion: 0.013, target: [0.813, 1.174]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.249, 1.128]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.736, 0.401]}
-      - start: [-0.736, 0.401]
-        target: [-0.633, 0.468]
-        timeout_s: 12.0
-        changes:
-          - {after_s: 0.050, completion: 0.000, target: [-0.651, 0.246]}
-          - {after_s: 0.133, completion: 0.020, target: [-0.573, 0.026]}
-          - {after_s: 0.066, completion: 0.040, target: [0.310, 0.715]}
-          - {after_s: 0.216, completion: 0.047, target: [-0.364, 1.097]}
-          - {after_s: 0.050, completion: 0.000, target: [-0.777, -0.471]}
-          - {after_s: 0.100, completion: 0.000, target: [-0.391, 0.260]}
-      - start: [-0.391, 0.260]
-        target: [-0.421, 0.199]
-        timeout_s: 31.1
-        changes:
-          - {after_s: 0.016, completion: 0.000, target: [-0.694, 0.370]}
-          - {after_s: 0.016, completion: 0.000, target: [-3.752, -1.945]}
-          - {after_s: 0.100, completion: 0.001, target: [-1.268, 0.508]}
-          - {after_s: 0.100, completion: 0.023, target: [-0.376, 0.983]}
-          - {after_s: 0.366, completion: 0.082, target: [-0.431, 1.171]}
-          - {after_s: 0.050, completion: 0.044, target: [-0.141, 0.676]}
-          - {after_s: 0.100, completion: 0.083, target: [4.028, -2.482]}
-          - {after_s: 0.100, completion: 0.000, target: [-0.529, -1.823]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.848, -0.519]}
-          - {after_s: 0.316, completion: 0.000, target: [-0.429, 0.708]}
-      - start: [-0.429, 0.708]
-        target: [-0.478, 0.845]
-        timeout_s: 11.8
-        changes:
-          - {after_s: 0.400, completion: 0.880, target: [-1.131, 1.416]}
-          - {after_s: 0.066, completion: 0.018, target: [-0.500, 0.877]}
-      - start: [-0.500, 0.877]
-        target: [-1.252, 1.157]
-        timeout_s: 37.7
-        changes:
-          - {after_s: 0.016, completion: 0.000, target: [-2.322, 0.816]}
-          - {after_s: 0.166, completion: 0.009, target: [0.387, 0.837]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.244, -2.431]}
-          - {after_s: 0.033, completion: 0.001, target: [-0.965, 0.821]}
-          - {after_s: 0.066, completion: 0.078, target: [-0.381, 1.170]}
-          - {after_s: 0.083, completion: 0.000, target: [-0.862, 0.930]}
-          - {after_s: 0.233, completion: 0.608, target: [-2.434, 0.282]}
-          - {after_s: 0.083, completion: 0.023, target: [0.028, 1.229]}
-          - {after_s: 0.133, completion: 0.000, target: [-3.809, -1.374]}
-          - {after_s: 0.016, completion: 0.002, target: [-1.347, 1.158]}
-          - {after_s: 0.016, completion: 0.017, target: [-2.103, 2.672]}
-          - {after_s: 0.033, completion: 0.006, target: [1.477, 1.453]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.067, 0.828]}
-          - {after_s: 0.050, completion: 0.037, target: [-0.920, 0.609]}
-          - {after_s: 0.066, completion: 0.000, target: [-2.483, 0.145]}
-          - {after_s: 0.216, completion: 0.054, target: [4.139, -2.696]}
-          - {after_s: 0.400, completion: 0.000, target: [-1.460, 0.947]}
-          - {after_s: 0.300, completion: 0.000, target: [-1.379, 0.210]}
-          - {after_s: 0.066, completion: 0.026, target: [-1.985, 1.095]}
-          - {after_s: 0.350, completion: 0.130, target: [-1.315, 0.732]}
-          - {after_s: 0.066, completion: 0.000, target: [-1.445, 0.869]}
-          - {after_s: 0.100, completion: 0.173, target: [-0.485, -2.675]}
-          - {after_s: 0.433, completion: 0.000, target: [-1.629, 0.685]}
-      - start: [-1.629, 0.685]
-        target: [-0.036, 0.656]
-        timeout_s: 28.6
-        changes:
-          - {after_s: 0.016, completion: 0.000, target: [-2.170, 0.188]}
-          - {after_s: 0.050, completion: 0.000, target: [2.644, -1.577]}
-          - {after_s: 0.150, completion: 0.002, target: [-1.407, 0.118]}
-          - {after_s: 0.250, completion: 0.231, target: [-0.564, -1.091]}
-          - {after_s: 0.050, completion: 0.026, target: [-0.919, 1.355]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.288, 1.349]}
-          - {after_s: 0.050, completion: 0.000, target: [-2.797, 0.957]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.667, 0.848]}
-          - {after_s: 0.050, completion: 0.000, target: [3.342, 1.456]}
-          - {after_s: 0.033, completion: 0.002, target: [-1.283, 0.797]}
-          - {after_s: 0.833, completion: 0.465, target: [-1.001, 0.207]}
-          - {after_s: 0.100, completion: 0.000, target: [0.186, -0.013]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.330, -2.039]}
-          - {after_s: 0.133, completion: 0.000, target: [-1.054, 0.691]}
-          - {after_s: 0.050, completion: 0.000, target: [-1.235, -0.240]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.296, 0.829]}
-      - start: [-1.296, 0.829]
-        target: [-0.450, 0.397]
-        timeout_s: 33.9
-        changes:
-          - {after_s: 0.033, completion: 0.000, target: [-1.407, 0.918]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.580, 0.560]}
-          - {after_s: 0.266, completion: 0.125, target: [-1.157, 1.143]}
-          - {after_s: 0.116, completion: 0.000, target: [-1.356, -0.083]}
-          - {after_s: 0.116, completion: 0.043, target: [-1.532, 0.747]}
-          - {after_s: 0.066, completion: 0.000, target: [-0.979, -0.633]}
-          - {after_s: 0.083, completion: 0.021, target: [-1.514, -0.932]}
-          - {after_s: 0.116, completion: 0.042, target: [4.249, -2.291]}
-          - {after_s: 0.033, completion: 0.001, target: [-1.586, 0.039]}
-          - {after_s: 0.016, completion: 0.029, target: [-1.643, 0.185]}
-          - {after_s: 0.033, completion: 0.083, target: [-1.851, 0.412]}
-          - {after_s: 0.083, completion: 0.047, target: [1.761, -0.425]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.391, -0.179]}
-          - {after_s: 0.050, completion: 0.069, target: [0.723, 0.412]}
-          - {after_s: 0.100, completion: 0.000, target: [-1.537, -0.027]}
-          - {after_s: 0.016, completion: 0.057, target: [-1.431, 0.237]}
-          - {after_s: 0.100, completion: 0.000, target: [-1.885, -0.662]}
-          - {after_s: 0.033, completion: 0.025, target: [-3.863, 2.021]}
-          - {after_s: 0.016, completion: 0.000, target: [-2.182, -0.062]}
-          - {after_s: 0.016, completion: 0.000, target: [2.219, -0.212]}
-          - {after_s: 0.016, completion: 0.001, target: [-1.467, -0.120]}
-          - {after_s: 0.033, completion: 0.111, target: [-1.068, 1.593]}
-          - {after_s: 0.100, completion: 0.000, target: [-1.485, 0.315]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.071, -0.233]}
-          - {after_s: 0.066, completion: 0.055, target: [-1.421, -0.121]}
-      - start: [-1.421, -0.121]
-        target: [0.093, -1.993]
-        timeout_s: 25.7
-        changes:
-          - {after_s: 0.033, completion: 0.000, target: [-1.841, -0.664]}
-          - {after_s: 0.016, completion: 0.000, target: [-2.519, -0.892]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.676, 0.181]}
-          - {after_s: 0.450, completion: 0.415, target: [-2.118, 0.392]}
-          - {after_s: 0.350, completion: 0.581, target: [-1.608, 0.402]}
-          - {after_s: 0.033, completion: 0.000, target: [-2.010, 0.156]}
-          - {after_s: 0.150, completion: 0.000, target: [-1.631, 0.654]}
-          - {after_s: 0.050, completion: 0.000, target: [-1.080, 0.283]}
-          - {after_s: 0.100, completion: 0.000, target: [-3.082, 0.126]}
-          - {after_s: 0.133, completion: 0.046, target: [-2.619, 0.798]}
-          - {after_s: 0.033, completion: 0.021, target: [-2.825, 0.088]}
-          - {after_s: 0.033, completion: 0.025, target: [-0.263, -0.382]}
-          - {after_s: 0.150, completion: 0.000, target: [0.011, 0.647]}
-          - {after_s: 0.033, completion: 0.000, target: [-2.490, 0.378]}
-          - {after_s: 0.100, completion: 0.234, target: [-2.337, -1.388]}
-          - {after_s: 0.033, completion: 0.002, target: [-2.392, 0.695]}
-          - {after_s: 0.033, completion: 0.000, target: [-2.322, 0.639]}
-          - {after_s: 0.083, completion: 0.000, target: [1.221, -0.889]}
-          - {after_s: 0.166, completion: 0.000, target: [-2.832, -0.466]}
-          - {after_s: 0.050, completion: 0.000, target: [-2.474, 0.368]}
-      - start: [-2.474, 0.368]
-        target: [-2.530, 0.439]
-        timeout_s: 28.2
-        changes:
-          - {after_s: 0.016, completion: 0.000, target: [-2.561, 0.429]}
-          - {after_s: 0.066, completion: 0.000, target: [-3.091, -0.367]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.501, -2.604]}
-          - {after_s: 0.050, completion: 0.000, target: [-3.123, -0.591]}
-          - {after_s: 0.016, completion: 0.000, target: [-2.026, 0.077]}
-          - {after_s: 0.383, completion: 0.162, target: [0.768, 0.250]}
-          - {after_s: 0.333, completion: 0.116, target: [-1.613, 1.182]}
-          - {after_s: 0.016, completion: 0.005, target: [-1.706, 1.045]}
-          - {after_s: 0.016, completion: 0.004, target: [-2.261, -0.114]}
-          - {after_s: 0.033, completion: 0.000, target: [-2.720, -0.170]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.992, -2.615]}
-          - {after_s: 0.133, completion: 0.032, target: [-1.919, 0.003]}
-          - {after_s: 0.166, completion: 0.000, target: [-1.449, 0.059]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.126, -0.385]}
-          - {after_s: 0.066, completion: 0.142, target: [3.316, -1.984]}
-          - {after_s: 0.150, completion: 0.033, target: [-2.321, -0.222]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.586, -0.552]}
-          - {after_s: 0.150, completion: 0.312, target: [0.501, 2.543]}
-          - {after_s: 0.050, completion: 0.000, target: [-1.060, -0.142]}
-          - {after_s: 0.016, completion: 0.000, target: [-2.213, 0.078]}
-          - {after_s: 0.050, completion: 0.000, target: [-0.917, 0.028]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.879, -0.431]}
-          - {after_s: 0.483, completion: 0.000, target: [-0.655, -0.761]}
-          - {after_s: 0.016, completion: 0.010, target: [0.239, -1.057]}
-          - {after_s: 0.016, completion: 0.000, target: [0.568, -0.084]}
-          - {after_s: 0.450, completion: 0.073, target: [3.083, 1.796]}
-          - {after_s: 0.066, completion: 0.015, target: [4.038, -1.617]}
-          - {after_s: 0.033, completion: 0.006, target: [-0.084, -2.415]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.317, -0.667]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.288, -0.284]}
-          - {after_s: 0.033, completion: 0.137, target: [-0.571, -1.280]}
-          - {after_s: 0.100, completion: 0.000, target: [0.637, -2.670]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.058, -0.347]}
-      - start: [-0.058, -0.347]
-        target: [-0.975, -0.895]
-        timeout_s: 30.0
-        changes:
-          - {after_s: 0.016, completion: 0.000, target: [-0.052, -0.721]}
-          - {after_s: 0.050, completion: 0.000, target: [-0.020, -0.907]}
-          - {after_s: 0.033, completion: 0.001, target: [-1.033, -1.219]}
-          - {after_s: 0.033, completion: 0.002, target: [0.092, -0.119]}
-          - {after_s: 0.016, completion: 0.000, target: [0.022, -0.946]}
-          - {after_s: 0.033, completion: 0.014, target: [-3.526, 1.910]}
-          - {after_s: 0.016, completion: 0.000, target: [-3.333, 1.240]}
-          - {after_s: 0.083, completion: 0.000, target: [2.475, -1.025]}
-          - {after_s: 0.133, completion: 0.000, target: [-0.437, -0.681]}
-          - {after_s: 0.033, completion: 0.017, target: [-1.999, -0.720]}
-          - {after_s: 0.066, completion: 0.000, target: [4.235, 2.612]}
-          - {after_s: 0.150, completion: 0.000, target: [-0.103, -0.509]}
-      - start: [-0.103, -0.509]
-        target: [-0.109, -0.138]
-        timeout_s: 10.1
-        changes:
-          - {after_s: 0.016, completion: 0.000, target: [-0.249, -0.784]}
-          - {after_s: 0.150, completion: 0.015, target: [-0.131, -0.079]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.137, -0.557]}
-      - start: [-0.137, -0.557]
-        target: [-0.170, -0.518]
-        timeout_s: 29.7
-        changes:
-          - {after_s: 0.016, completion: 0.000, target: [-0.556, 0.052]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.606, 1.196]}
-          - {after_s: 0.400, completion: 0.105, target: [-0.406, -0.488]}
-          - {after_s: 0.066, completion: 0.000, target: [-1.130, -1.694]}
-          - {after_s: 0.050, completion: 0.000, target: [-2.326, 0.750]}
-          - {after_s: 0.066, completion: 0.023, target: [-1.695, 0.663]}
-          - {after_s: 0.033, completion: 0.017, target: [1.293, -0.273]}
-          - {after_s: 0.466, completion: 0.000, target: [-0.403, 0.515]}
-          - {after_s: 0.033, completion: 0.048, target: [-2.793, 0.036]}
-          - {after_s: 0.016, completion: 0.000, target: [0.405, 0.230]}
-          - {after_s: 0.083, completion: 0.052, target: [0.139, 0.460]}
-          - {after_s: 0.083, completion: 0.111, target: [-3.434, -2.747]}
-          - {after_s: 0.216, completion: 0.000, target: [4.177, -2.690]}
-          - {after_s: 0.066, completion: 0.005, target: [0.525, 1.200]}
-          - {after_s: 0.033, completion: 0.008, target: [1.348, -2.521]}
-          - {after_s: 0.266, completion: 0.040, target: [-0.096, 0.580]}
-          - {after_s: 0.033, completion: 0.000, target: [0.146, 0.585]}
-          - {after_s: 0.250, completion: 0.000, target: [0.492, -1.024]}
-          - {after_s: 0.033, completion: 0.008, target: [-0.179, -0.227]}
-          - {after_s: 0.216, completion: 0.000, target: [0.395, 0.289]}
-          - {after_s: 0.233, completion: 0.000, target: [0.323, 0.479]}
-          - {after_s: 0.033, completion: 0.006, target: [0.321, 0.080]}
-      - start: [0.321, 0.080]
-        target: [-0.425, 1.033]
-        timeout_s: 29.1
-        changes:
-          - {after_s: 0.016, completion: 0.000, target: [-1.296, 1.249]}
-          - {after_s: 0.200, completion: 0.015, target: [0.905, -0.320]}
-          - {after_s: 0.050, completion: 0.000, target: [3.966, -2.420]}
-          - {after_s: 0.066, completion: 0.000, target: [-0.094, 1.156]}
-          - {after_s: 0.366, completion: 0.209, target: [-2.202, -2.354]}
-          - {after_s: 0.050, completion: 0.000, target: [-0.034, 0.724]}
-      - start: [-0.034, 0.724]
-        target: [-0.293, 0.412]
-        timeout_s: 40.2
-        changes:
-          - {after_s: 0.033, completion: 0.000, target: [-0.235, 0.536]}
-          - {after_s: 0.016, completion: 0.000, target: [1.311, 1.505]}
-          - {after_s: 0.016, completion: 0.000, target: [2.899, -0.018]}
-          - {after_s: 0.050, completion: 0.000, target: [-0.372, 0.404]}
-          - {after_s: 1.633, completion: 1.000, target: [-0.872, 0.439]}
-          - {after_s: 0.116, completion: 0.003, target: [-2.770, -1.597]}
-          - {after_s: 0.183, completion: 0.017, target: [-0.562, 0.409]}
-          - {after_s: 0.250, completion: 0.508, target: [-2.110, -0.276]}
-          - {after_s: 0.016, completion: 0.004, target: [-1.419, 0.879]}
-          - {after_s: 0.066, completion: 0.022, target: [-1.048, 0.259]}
-          - {after_s: 0.050, completion: 0.030, target: [-0.756, -0.002]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.619, -0.314]}
-          - {after_s: 0.050, completion: 0.000, target: [-0.407, -0.998]}
-          - {after_s: 0.100, completion: 0.000, target: [1.904, 1.983]}
-          - {after_s: 1.450, completion: 0.652, target: [-3.593, 1.777]}
-          - {after_s: 0.066, completion: 0.000, target: [1.868, 1.497]}
-          - {after_s: 0.033, completion: 0.087, target: [1.499, 1.578]}
-          - {after_s: 0.100, completion: 0.536, target: [1.177, 2.524]}
-          - {after_s: 0.033, completion: 0.019, target: [1.355, 2.108]}
-          - {after_s: 0.050, completion: 0.042, target: [1.659, 1.166]}
-          - {after_s: 0.183, completion: 0.000, target: [-3.909, -1.243]}
-          - {after_s: 0.116, completion: 0.000, target: [3.494, -1.215]}
-          - {after_s: 0.050, completion: 0.001, target: [1.924, 1.626]}
-          - {after_s: 0.033, completion: 0.000, target: [2.139, 1.995]}
-      - start: [2.139, 1.995]
-        target: [-0.035, 0.014]
+          - {after_s: 0.016, completion: 0.000, target: [-0.252, -1.028]}
+      - start: [-0.252, -1.028]
+        target: [-0.226, -1.046]
+        timeout_s: 21.9
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [3.162, -0.370]}
+          - {after_s: 0.083, completion: 0.000, target: [-0.779, 1.095]}
+          - {after_s: 0.050, completion: 0.000, target: [0.013, -0.284]}
+          - {after_s: 0.133, completion: 0.037, target: [-0.727, -1.175]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.549, -1.318]}
+          - {after_s: 0.050, completion: 0.000, target: [0.118, -0.836]}
+          - {after_s: 0.016, completion: 0.018, target: [-0.160, -0.895]}
+      - start: [-0.160, -0.895]
+        target: [-0.136, -0.922]
+        timeout_s: 29.8
+        changes:
+          - {after_s: 0.066, completion: 0.000, target: [4.213, 2.524]}
+          - {after_s: 0.033, completion: 0.000, target: [0.270, 0.447]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.082, 0.399]}
+          - {after_s: 0.233, completion: 0.036, target: [0.118, -1.106]}
+          - {after_s: 0.183, completion: 0.000, target: [-0.015, -0.700]}
+      - start: [-0.015, -0.700]
+        target: [-0.292, -0.588]
+        timeout_s: 12.4
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [1.168, -1.254]}
+          - {after_s: 0.050, completion: 0.000, target: [0.936, -0.064]}
+          - {after_s: 0.233, completion: 0.040, target: [0.237, -0.798]}
+      - start: [0.237, -0.798]
+        target: [0.221, -0.811]
         timeout_s: 37.2
         changes:
-          - {after_s: 0.683, completion: 0.189, target: [2.306, 1.572]}
-          - {after_s: 0.050, completion: 0.000, target: [1.999, 1.946]}
-          - {after_s: 0.116, completion: 0.000, target: [1.164, 1.489]}
-          - {after_s: 0.050, completion: 0.106, target: [2.376, 1.890]}
-          - {after_s: 0.066, completion: 0.000, target: [-2.062, 2.683]}
-          - {after_s: 0.033, completion: 0.006, target: [0.520, 0.888]}
-          - {after_s: 0.016, completion: 0.025, target: [-4.094, -1.223]}
-          - {after_s: 0.616, completion: 0.206, target: [-0.948, 0.881]}
-          - {after_s: 0.066, completion: 0.131, target: [-0.306, 0.408]}
-          - {after_s: 0.016, completion: 0.130, target: [1.099, -0.947]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.614, -0.333]}
-          - {after_s: 0.016, completion: 0.038, target: [-0.135, 0.139]}
-          - {after_s: 0.016, completion: 0.036, target: [-0.369, 0.967]}
-          - {after_s: 0.050, completion: 0.000, target: [0.783, -0.235]}
-          - {after_s: 0.083, completion: 0.000, target: [-0.436, 0.889]}
-          - {after_s: 0.166, completion: 0.000, target: [-0.842, -0.682]}
-          - {after_s: 0.216, completion: 0.067, target: [-0.807, 1.058]}
-          - {after_s: 0.016, completion: 0.000, target: [0.069, -2.307]}
-          - {after_s: 0.016, completion: 0.001, target: [-1.156, 0.771]}
-          - {after_s: 0.033, completion: 0.000, target: [3.941, -2.742]}
-          - {after_s: 0.016, completion: 0.000, target: [-2.130, -0.184]}
-          - {after_s: 0.100, completion: 0.144, target: [-1.279, 0.272]}
-          - {after_s: 0.100, completion: 0.000, target: [-2.226, 0.116]}
-          - {after_s: 0.050, completion: 0.053, target: [-0.653, -1.911]}
-          - {after_s: 0.033, completion: 0.000, target: [0.740, -0.336]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.244, -0.402]}
-          - {after_s: 0.083, completion: 0.000, target: [-1.985, 0.043]}
-          - {after_s: 0.200, completion: 0.031, target: [-2.052, -0.568]}
-          - {after_s: 0.150, completion: 0.056, target: [-1.789, 0.063]}
-          - {after_s: 0.016, completion: 0.000, target: [-2.405, -0.141]}
-          - {after_s: 0.016, completion: 0.018, target: [-1.463, -1.339]}
-          - {after_s: 0.183, completion: 0.000, target: [-0.878, -1.765]}
-          - {after_s: 0.050, completion: 0.005, target: [-2.651, -0.035]}
-          - {after_s: 0.016, completion: 0.000, target: [-2.048, -0.353]}
-          - {after_s: 0.016, completion: 0.000, target: [-2.838, -0.876]}
-          - {after_s: 0.033, completion: 0.014, target: [0.732, 0.322]}
-          - {after_s: 0.083, completion: 0.000, target: [-2.094, -0.538]}
-      - start: [-2.094, -0.538]
-        target: [4.245, 1.844]
-        timeout_s: 35.1
+          - {after_s: 0.100, completion: 0.040, target: [-4.221, 2.695]}
+          - {after_s: 0.033, completion: 0.000, target: [-4.034, 2.688]}
+          - {after_s: 0.416, completion: 0.041, target: [-4.054, 2.407]}
+          - {after_s: 0.050, completion: 0.012, target: [3.760, 2.398]}
+          - {after_s: 0.033, completion: 0.000, target: [3.669, 2.355]}
+          - {after_s: 0.283, completion: 0.000, target: [-4.168, 2.493]}
+          - {after_s: 0.033, completion: 0.007, target: [3.850, -1.624]}
+          - {after_s: 0.133, completion: 0.000, target: [3.027, 2.072]}
+          - {after_s: 0.050, completion: 0.004, target: [-2.586, -2.388]}
+          - {after_s: 0.016, completion: 0.000, target: [2.267, 0.323]}
+          - {after_s: 0.016, completion: 0.000, target: [1.673, -0.807]}
+          - {after_s: 0.050, completion: 0.000, target: [1.107, 1.481]}
+          - {after_s: 0.050, completion: 0.016, target: [-0.014, 1.996]}
+          - {after_s: 0.116, completion: 0.052, target: [-1.707, 1.601]}
+          - {after_s: 0.050, completion: 0.015, target: [1.575, 0.515]}
+          - {after_s: 0.100, completion: 0.025, target: [0.165, 2.108]}
+          - {after_s: 0.433, completion: 0.392, target: [-0.762, -0.693]}
+          - {after_s: 0.083, completion: 0.000, target: [-1.589, 0.371]}
+          - {after_s: 0.016, completion: 0.000, target: [0.803, -0.283]}
+          - {after_s: 0.100, completion: 0.000, target: [1.090, 2.444]}
+          - {after_s: 0.100, completion: 0.109, target: [-0.292, 0.176]}
+          - {after_s: 0.083, completion: 0.000, target: [1.425, 2.346]}
+          - {after_s: 0.183, completion: 0.165, target: [1.492, 1.783]}
+          - {after_s: 0.116, completion: 0.068, target: [-0.751, 2.052]}
+          - {after_s: 1.083, completion: 0.000, target: [-0.475, 2.071]}
+          - {after_s: 0.400, completion: 0.606, target: [-1.153, 2.281]}
+          - {after_s: 0.133, completion: 0.164, target: [0.719, 2.079]}
+          - {after_s: 0.166, completion: 0.000, target: [-0.495, 1.111]}
+          - {after_s: 0.083, completion: 0.041, target: [-0.769, 1.104]}
+          - {after_s: 0.200, completion: 0.183, target: [-0.721, 0.986]}
+          - {after_s: 0.016, completion: 0.019, target: [-1.507, 1.370]}
+          - {after_s: 0.066, completion: 0.087, target: [-0.097, 2.334]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.027, 1.492]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.741, 0.931]}
+          - {after_s: 0.266, completion: 0.382, target: [-1.067, 2.116]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.260, 1.137]}
+          - {after_s: 0.033, completion: 0.020, target: [-0.333, 1.010]}
+          - {after_s: 0.033, completion: 0.034, target: [-0.557, 0.730]}
+          - {after_s: 0.100, completion: 0.181, target: [-1.450, 0.829]}
+          - {after_s: 0.200, completion: 0.000, target: [-0.994, 1.433]}
+          - {after_s: 0.333, completion: 0.000, target: [-1.304, 0.848]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.667, 0.129]}
+          - {after_s: 0.016, completion: 0.001, target: [-1.328, 0.659]}
+          - {after_s: 0.066, completion: 0.028, target: [-0.732, 0.158]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.444, 0.743]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.046, 0.871]}
+          - {after_s: 0.083, completion: 0.057, target: [-1.002, 0.445]}
+          - {after_s: 0.033, completion: 0.029, target: [-0.936, 0.438]}
+          - {after_s: 0.433, completion: 0.509, target: [-0.912, 0.652]}
+          - {after_s: 1.316, completion: 0.999, target: [-0.958, 0.553]}
+          - {after_s: 0.266, completion: 0.471, target: [-0.961, 0.546]}
+      - start: [-0.961, 0.546]
+        target: [-0.964, 0.625]
+        timeout_s: 43.5
         changes:
-          - {after_s: 0.016, completion: 0.000, target: [-2.093, -0.538]}
-      - start: [-2.093, -0.538]
-        target: [-1.978, -0.562]
-        timeout_s: 30.1
+          - {after_s: 0.183, completion: 0.221, target: [4.234, -2.744]}
+          - {after_s: 0.066, completion: 0.000, target: [4.198, -2.691]}
+          - {after_s: 0.066, completion: 0.000, target: [4.190, -2.247]}
+          - {after_s: 0.033, completion: 0.000, target: [4.158, -2.415]}
+          - {after_s: 0.050, completion: 0.001, target: [3.099, -0.879]}
+          - {after_s: 0.033, completion: 0.002, target: [3.079, 2.218]}
+          - {after_s: 0.066, completion: 0.007, target: [1.558, -2.544]}
+          - {after_s: 0.750, completion: 0.231, target: [2.949, 2.530]}
+          - {after_s: 0.050, completion: 0.000, target: [3.087, 2.154]}
+          - {after_s: 0.066, completion: 0.000, target: [3.635, -1.325]}
+          - {after_s: 0.250, completion: 0.138, target: [3.791, -2.027]}
+          - {after_s: 0.033, completion: 0.022, target: [3.663, -1.574]}
+          - {after_s: 0.083, completion: 0.063, target: [-1.701, 1.248]}
+          - {after_s: 0.116, completion: 0.000, target: [-2.024, -0.307]}
+          - {after_s: 0.016, completion: 0.000, target: [1.403, 2.152]}
+          - {after_s: 0.033, completion: 0.000, target: [2.433, 1.729]}
+          - {after_s: 0.016, completion: 0.001, target: [3.825, -1.982]}
+          - {after_s: 0.150, completion: 0.120, target: [0.507, 1.476]}
+          - {after_s: 0.050, completion: 0.000, target: [3.879, -2.437]}
+          - {after_s: 0.083, completion: 0.080, target: [2.127, 1.423]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.537, -0.454]}
+          - {after_s: 0.166, completion: 0.000, target: [1.682, 0.969]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.010, -1.991]}
+          - {after_s: 0.033, completion: 0.000, target: [0.116, -1.527]}
+          - {after_s: 0.050, completion: 0.000, target: [3.120, 0.661]}
+          - {after_s: 0.150, completion: 0.000, target: [0.725, -0.618]}
+          - {after_s: 0.066, completion: 0.000, target: [0.878, -2.591]}
+          - {after_s: 0.050, completion: 0.000, target: [0.885, -1.032]}
+          - {after_s: 0.016, completion: 0.000, target: [0.928, -1.057]}
+          - {after_s: 0.083, completion: 0.000, target: [2.832, 0.349]}
+          - {after_s: 0.133, completion: 0.000, target: [1.219, -2.271]}
+          - {after_s: 0.016, completion: 0.000, target: [3.186, 0.250]}
+          - {after_s: 0.033, completion: 0.000, target: [2.728, 0.148]}
+          - {after_s: 0.033, completion: 0.000, target: [2.732, 0.057]}
+          - {after_s: 0.583, completion: 0.219, target: [1.692, -0.620]}
+          - {after_s: 0.016, completion: 0.007, target: [1.876, -2.062]}
+          - {after_s: 0.350, completion: 0.000, target: [1.818, -1.620]}
+          - {after_s: 0.033, completion: 0.004, target: [3.097, 0.911]}
+          - {after_s: 0.083, completion: 0.036, target: [2.234, -1.951]}
+          - {after_s: 0.016, completion: 0.000, target: [2.755, 0.844]}
+          - {after_s: 0.083, completion: 0.051, target: [3.248, 0.847]}
+          - {after_s: 0.033, completion: 0.015, target: [2.333, 0.690]}
+          - {after_s: 0.016, completion: 0.015, target: [1.598, -0.563]}
+          - {after_s: 0.333, completion: 0.191, target: [1.948, -1.289]}
+          - {after_s: 0.016, completion: 0.002, target: [1.654, 0.717]}
+          - {after_s: 0.200, completion: 0.209, target: [1.427, 0.789]}
+          - {after_s: 0.016, completion: 0.022, target: [2.675, -1.162]}
+          - {after_s: 0.300, completion: 0.000, target: [0.717, 0.464]}
+          - {after_s: 0.033, completion: 0.031, target: [2.037, 1.333]}
+          - {after_s: 0.050, completion: 0.007, target: [2.267, -0.812]}
+          - {after_s: 0.033, completion: 0.000, target: [1.076, 1.061]}
+          - {after_s: 0.083, completion: 0.067, target: [2.193, -0.644]}
+          - {after_s: 0.050, completion: 0.000, target: [2.315, -0.500]}
+          - {after_s: 1.933, completion: 1.000, target: [2.701, 0.410]}
+          - {after_s: 0.516, completion: 0.299, target: [1.953, 0.619]}
+          - {after_s: 0.066, completion: 0.057, target: [1.679, -0.704]}
+          - {after_s: 0.016, completion: 0.000, target: [2.583, -1.064]}
+          - {after_s: 0.016, completion: 0.000, target: [2.631, -1.019]}
+          - {after_s: 0.033, completion: 0.000, target: [2.922, -0.876]}
+          - {after_s: 0.033, completion: 0.000, target: [1.924, -0.719]}
+          - {after_s: 0.216, completion: 0.000, target: [1.804, -0.257]}
+          - {after_s: 0.083, completion: 0.000, target: [3.226, 0.934]}
+          - {after_s: 0.050, completion: 0.021, target: [1.727, 0.157]}
+          - {after_s: 0.033, completion: 0.000, target: [3.229, 0.952]}
+          - {after_s: 0.100, completion: 0.035, target: [2.686, -0.470]}
+          - {after_s: 0.250, completion: 0.000, target: [1.837, 0.849]}
+          - {after_s: 0.033, completion: 0.000, target: [2.661, -0.352]}
+          - {after_s: 0.016, completion: 0.001, target: [1.914, 0.168]}
+          - {after_s: 0.083, completion: 0.000, target: [2.505, -0.215]}
+          - {after_s: 0.033, completion: 0.007, target: [2.894, 1.120]}
+          - {after_s: 0.083, completion: 0.000, target: [2.840, -0.172]}
+          - {after_s: 0.050, completion: 0.014, target: [1.993, 0.572]}
+          - {after_s: 0.016, completion: 0.001, target: [2.759, -0.151]}
+          - {after_s: 0.033, completion: 0.005, target: [2.529, -0.134]}
+          - {after_s: 0.016, completion: 0.005, target: [2.233, 0.028]}
+          - {after_s: 0.133, completion: 0.064, target: [2.109, 0.653]}
+          - {after_s: 0.116, completion: 0.003, target: [2.736, -0.198]}
+          - {after_s: 0.033, completion: 0.018, target: [3.004, 0.669]}
+          - {after_s: 0.866, completion: 0.654, target: [2.836, 1.102]}
+          - {after_s: 0.083, completion: 0.079, target: [2.397, 0.517]}
+          - {after_s: 0.083, completion: 0.000, target: [2.450, 0.574]}
+          - {after_s: 0.050, completion: 0.000, target: [2.863, 0.185]}
+          - {after_s: 0.050, completion: 0.000, target: [3.198, 1.197]}
+          - {after_s: 0.033, completion: 0.037, target: [3.192, 1.219]}
+          - {after_s: 0.633, completion: 0.982, target: [2.924, 0.773]}
+          - {after_s: 0.116, completion: 0.000, target: [2.849, 1.588]}
+          - {after_s: 0.433, completion: 0.333, target: [3.273, 0.877]}
+          - {after_s: 0.016, completion: 0.000, target: [2.652, 1.627]}
+          - {after_s: 0.016, completion: 0.036, target: [3.475, 1.391]}
+          - {after_s: 0.033, completion: 0.000, target: [3.427, 1.522]}
+          - {after_s: 0.300, completion: 0.000, target: [3.328, 1.603]}
+          - {after_s: 0.033, completion: 0.001, target: [3.205, 1.326]}
+          - {after_s: 0.016, completion: 0.000, target: [3.321, 1.581]}
+          - {after_s: 0.316, completion: 0.281, target: [2.769, 1.389]}
+          - {after_s: 0.016, completion: 0.000, target: [3.458, 1.729]}
+          - {after_s: 0.050, completion: 0.110, target: [2.729, 1.889]}
+          - {after_s: 0.100, completion: 0.000, target: [3.269, 1.314]}
+          - {after_s: 0.050, completion: 0.034, target: [2.928, 1.457]}
+          - {after_s: 0.033, completion: 0.000, target: [3.012, 1.403]}
+          - {after_s: 0.383, completion: 0.037, target: [3.042, 1.342]}
+          - {after_s: 0.416, completion: 0.920, target: [2.774, 1.552]}
+          - {after_s: 0.033, completion: 0.018, target: [2.819, 1.098]}
+          - {after_s: 0.033, completion: 0.030, target: [3.355, 1.443]}
+          - {after_s: 0.050, completion: 0.000, target: [3.139, 1.044]}
+          - {after_s: 0.016, completion: 0.000, target: [2.943, 1.618]}
+          - {after_s: 0.066, completion: 0.000, target: [2.957, 1.567]}
+          - {after_s: 0.100, completion: 0.012, target: [3.196, 1.277]}
+          - {after_s: 0.133, completion: 0.000, target: [3.045, 1.558]}
+          - {after_s: 0.066, completion: 0.076, target: [2.827, 1.261]}
+          - {after_s: 0.016, completion: 0.000, target: [2.852, 1.272]}
+          - {after_s: 0.150, completion: 0.000, target: [2.905, 1.309]}
+          - {after_s: 0.216, completion: 0.285, target: [3.014, 1.531]}
+          - {after_s: 0.133, completion: 0.000, target: [2.815, 1.275]}
+          - {after_s: 0.183, completion: 0.512, target: [2.787, 1.276]}
+          - {after_s: 0.050, completion: 0.302, target: [2.877, 1.351]}
+          - {after_s: 0.266, completion: 0.000, target: [2.819, 1.335]}
+      - start: [2.819, 1.335]
+        target: [2.666, 1.549]
+        timeout_s: 35.4
         changes:
-          - {after_s: 0.166, completion: 0.106, target: [-2.716, -0.318]}
-          - {after_s: 0.016, completion: 0.000, target: [-2.930, -1.391]}
-          - {after_s: 0.050, completion: 0.000, target: [-0.709, 0.153]}
-          - {after_s: 0.033, completion: 0.008, target: [-2.673, 0.215]}
-          - {after_s: 0.033, completion: 0.000, target: [-2.355, -0.297]}
-          - {after_s: 0.050, completion: 0.000, target: [-1.591, -0.914]}
-          - {after_s: 0.016, completion: 0.010, target: [-2.563, -0.016]}
-          - {after_s: 0.016, completion: 0.000, target: [1.935, -1.517]}
-          - {after_s: 0.116, completion: 0.007, target: [-1.878, -0.805]}
-          - {after_s: 0.016, completion: 0.008, target: [-0.930, -2.602]}
-          - {after_s: 0.016, completion: 0.001, target: [-0.943, 1.423]}
-          - {after_s: 0.033, completion: 0.003, target: [-1.000, 1.001]}
-          - {after_s: 0.100, completion: 0.011, target: [-3.086, -0.296]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.382, 0.115]}
-          - {after_s: 0.083, completion: 0.050, target: [-2.182, -1.510]}
-          - {after_s: 0.116, completion: 0.000, target: [-1.967, -0.562]}
-          - {after_s: 0.083, completion: 0.000, target: [-2.085, -0.195]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.042, -0.667]}
-          - {after_s: 0.066, completion: 0.021, target: [-2.191, 0.714]}
-          - {after_s: 0.016, completion: 0.001, target: [2.161, 0.413]}
-          - {after_s: 0.133, completion: 0.011, target: [3.309, -2.064]}
-          - {after_s: 0.233, completion: 0.032, target: [-1.454, -0.580]}
-          - {after_s: 0.050, completion: 0.000, target: [3.093, 0.012]}
-          - {after_s: 0.050, completion: 0.014, target: [-1.084, -1.038]}
-          - {after_s: 0.100, completion: 0.080, target: [-0.753, 0.293]}
-          - {after_s: 0.650, completion: 0.354, target: [0.675, -0.696]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.989, -0.665]}
-          - {after_s: 0.100, completion: 0.000, target: [-0.505, 0.683]}
-          - {after_s: 0.116, completion: 0.146, target: [-0.690, 0.403]}
-          - {after_s: 0.016, completion: 0.037, target: [-0.304, 0.354]}
-          - {after_s: 0.016, completion: 0.040, target: [-0.327, -0.708]}
-          - {after_s: 0.066, completion: 0.000, target: [-0.070, -0.504]}
-          - {after_s: 0.100, completion: 0.000, target: [-0.949, 1.557]}
-          - {after_s: 0.016, completion: 0.010, target: [-0.420, 0.684]}
-          - {after_s: 0.083, completion: 0.159, target: [-1.474, -0.755]}
-          - {after_s: 0.033, completion: 0.000, target: [1.138, 1.145]}
-          - {after_s: 0.016, completion: 0.006, target: [2.948, -0.112]}
-          - {after_s: 0.100, completion: 0.002, target: [-0.196, 0.413]}
-          - {after_s: 0.016, completion: 0.007, target: [0.953, 1.209]}
-          - {after_s: 0.316, completion: 0.210, target: [1.739, 1.692]}
-          - {after_s: 0.033, completion: 0.024, target: [-0.179, 1.192]}
-          - {after_s: 0.116, completion: 0.140, target: [-1.524, -1.871]}
-          - {after_s: 0.033, completion: 0.000, target: [0.928, 0.017]}
-          - {after_s: 0.066, completion: 0.006, target: [1.652, 1.796]}
-          - {after_s: 0.083, completion: 0.067, target: [-0.946, 2.438]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.238, 0.639]}
-          - {after_s: 0.116, completion: 0.000, target: [0.720, 1.346]}
-      - start: [0.720, 1.346]
-        target: [0.680, 1.351]
-        timeout_s: 18.8
+          - {after_s: 0.016, completion: 0.000, target: [-4.044, -1.292]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.963, -1.534]}
+          - {after_s: 0.150, completion: 0.003, target: [-1.049, -2.648]}
+          - {after_s: 0.016, completion: 0.001, target: [-2.444, 2.305]}
+          - {after_s: 0.100, completion: 0.008, target: [3.694, -2.031]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.663, 1.284]}
+          - {after_s: 0.083, completion: 0.019, target: [1.397, -1.581]}
+          - {after_s: 0.033, completion: 0.006, target: [2.993, -1.551]}
+          - {after_s: 0.033, completion: 0.001, target: [1.044, -1.084]}
+          - {after_s: 0.016, completion: 0.004, target: [1.179, -0.879]}
+          - {after_s: 0.083, completion: 0.027, target: [0.847, -0.489]}
+          - {after_s: 0.066, completion: 0.031, target: [1.297, -0.783]}
+          - {after_s: 0.050, completion: 0.025, target: [2.975, -0.924]}
+          - {after_s: 0.283, completion: 0.087, target: [0.829, -0.787]}
+          - {after_s: 0.033, completion: 0.024, target: [0.683, -0.697]}
+          - {after_s: 0.033, completion: 0.024, target: [0.622, -0.634]}
+          - {after_s: 0.033, completion: 0.024, target: [1.405, -1.035]}
+          - {after_s: 0.600, completion: 0.694, target: [0.055, 0.561]}
+          - {after_s: 0.033, completion: 0.000, target: [1.255, -2.344]}
+          - {after_s: 0.100, completion: 0.090, target: [0.984, -2.328]}
+          - {after_s: 0.083, completion: 0.087, target: [1.532, 0.838]}
+          - {after_s: 0.183, completion: 0.000, target: [2.974, -1.031]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.241, -1.643]}
+          - {after_s: 0.033, completion: 0.017, target: [0.077, -2.342]}
+          - {after_s: 0.050, completion: 0.039, target: [2.763, -0.791]}
+          - {after_s: 0.066, completion: 0.000, target: [2.236, -2.602]}
+          - {after_s: 0.016, completion: 0.007, target: [1.109, -0.093]}
+          - {after_s: 0.100, completion: 0.000, target: [2.600, -1.439]}
+          - {after_s: 0.066, completion: 0.000, target: [0.838, -0.350]}
+          - {after_s: 0.033, completion: 0.000, target: [2.437, -2.253]}
+          - {after_s: 0.100, completion: 0.004, target: [0.523, -0.658]}
+          - {after_s: 0.116, completion: 0.000, target: [1.750, -0.791]}
+          - {after_s: 0.066, completion: 0.000, target: [0.157, -1.149]}
+          - {after_s: 0.016, completion: 0.000, target: [1.915, -1.060]}
+          - {after_s: 0.083, completion: 0.000, target: [1.181, -0.816]}
+          - {after_s: 0.016, completion: 0.000, target: [0.046, -2.298]}
+          - {after_s: 0.033, completion: 0.000, target: [1.446, -0.965]}
+          - {after_s: 0.016, completion: 0.000, target: [2.147, -2.199]}
+          - {after_s: 0.166, completion: 0.023, target: [0.145, -2.185]}
+          - {after_s: 0.016, completion: 0.000, target: [0.946, -1.039]}
+          - {after_s: 0.016, completion: 0.000, target: [1.671, -1.173]}
+          - {after_s: 0.016, completion: 0.003, target: [0.207, -1.788]}
+          - {after_s: 0.066, completion: 0.000, target: [1.342, -1.086]}
+          - {after_s: 0.033, completion: 0.003, target: [1.603, -1.185]}
+          - {after_s: 0.050, completion: 0.009, target: [0.727, -1.309]}
+          - {after_s: 0.050, completion: 0.000, target: [0.452, -1.924]}
+          - {after_s: 0.116, completion: 0.000, target: [1.079, -1.208]}
+          - {after_s: 0.033, completion: 0.015, target: [1.257, -1.250]}
+          - {after_s: 0.650, completion: 0.870, target: [1.675, -0.779]}
+          - {after_s: 0.033, completion: 0.029, target: [1.128, -1.998]}
+          - {after_s: 0.033, completion: 0.000, target: [0.918, -0.797]}
+          - {after_s: 0.066, completion: 0.049, target: [1.575, -1.758]}
+          - {after_s: 0.133, completion: 0.000, target: [1.234, -0.599]}
+          - {after_s: 0.016, completion: 0.013, target: [1.828, -1.289]}
+          - {after_s: 0.033, completion: 0.000, target: [1.593, -1.608]}
+          - {after_s: 0.050, completion: 0.000, target: [1.523, -1.629]}
+          - {after_s: 0.066, completion: 0.000, target: [1.512, -1.606]}
+          - {after_s: 0.083, completion: 0.010, target: [1.125, -1.625]}
+          - {after_s: 0.050, completion: 0.002, target: [1.161, -0.651]}
+          - {after_s: 0.033, completion: 0.000, target: [1.066, -0.742]}
+          - {after_s: 0.016, completion: 0.000, target: [0.893, -1.120]}
+          - {after_s: 0.016, completion: 0.000, target: [0.942, -1.320]}
+          - {after_s: 0.033, completion: 0.000, target: [1.462, -0.942]}
+          - {after_s: 0.016, completion: 0.000, target: [1.540, -1.017]}
+          - {after_s: 0.133, completion: 0.000, target: [1.146, -1.188]}
+          - {after_s: 0.016, completion: 0.000, target: [1.467, -1.314]}
+          - {after_s: 0.133, completion: 0.104, target: [1.541, -1.179]}
+          - {after_s: 0.033, completion: 0.067, target: [1.514, -1.131]}
+          - {after_s: 0.083, completion: 0.066, target: [1.499, -1.220]}
+      - start: [1.499, -1.220]
+        target: [0.846, -2.438]
+        timeout_s: 19.3
         changes:
-          - {after_s: 0.050, completion: 0.000, target: [0.966, 2.303]}
-          - {after_s: 0.116, completion: 0.001, target: [1.580, -0.398]}
-          - {after_s: 0.033, completion: 0.000, target: [0.290, 2.331]}
-          - {after_s: 0.016, completion: 0.004, target: [2.994, 0.151]}
-          - {after_s: 0.033, completion: 0.000, target: [1.147, 1.308]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.177, 0.133]}
-          - {after_s: 0.100, completion: 0.000, target: [0.709, 1.407]}
-      - start: [0.709, 1.407]
-        target: [0.889, 1.460]
-        timeout_s: 34.9
+          - {after_s: 0.033, completion: 0.000, target: [0.043, 1.597]}
+          - {after_s: 0.100, completion: 0.000, target: [1.893, -0.248]}
+          - {after_s: 0.700, completion: 0.598, target: [1.906, -0.225]}
+      - start: [1.906, -0.225]
+        target: [1.928, -0.267]
+        timeout_s: 29.7
         changes:
-          - {after_s: 0.033, completion: 0.000, target: [-0.531, 1.513]}
-          - {after_s: 0.066, completion: 0.000, target: [1.285, 0.553]}
-          - {after_s: 0.733, completion: 0.565, target: [2.691, 0.807]}
-          - {after_s: 0.083, completion: 0.047, target: [1.094, 0.434]}
-          - {after_s: 0.050, completion: 0.138, target: [1.084, 1.306]}
-          - {after_s: 0.050, completion: 0.000, target: [1.904, 1.556]}
-          - {after_s: 0.016, completion: 0.000, target: [0.267, 0.582]}
-          - {after_s: 0.066, completion: 0.000, target: [1.598, 0.546]}
-          - {after_s: 0.066, completion: 0.178, target: [0.647, -1.021]}
-          - {after_s: 0.033, completion: 0.009, target: [1.798, 0.638]}
-          - {after_s: 0.500, completion: 0.539, target: [1.075, 0.533]}
-          - {after_s: 0.350, completion: 0.000, target: [3.310, 1.262]}
-          - {after_s: 0.050, completion: 0.000, target: [1.619, -0.126]}
-          - {after_s: 0.083, completion: 0.000, target: [2.059, 0.382]}
-          - {after_s: 0.100, completion: 0.000, target: [1.751, 2.501]}
-          - {after_s: 0.050, completion: 0.001, target: [1.331, 0.832]}
-          - {after_s: 0.016, completion: 0.004, target: [-0.044, 1.379]}
-          - {after_s: 0.016, completion: 0.001, target: [1.664, 1.475]}
-          - {after_s: 0.050, completion: 0.003, target: [2.151, -0.746]}
-          - {after_s: 0.050, completion: 0.000, target: [0.530, -1.853]}
-          - {after_s: 0.250, completion: 0.010, target: [1.752, 0.694]}
-          - {after_s: 0.016, completion: 0.000, target: [1.737, 0.897]}
-          - {after_s: 0.233, completion: 0.000, target: [1.132, 0.228]}
-          - {after_s: 0.033, completion: 0.009, target: [1.392, 0.027]}
-          - {after_s: 0.150, completion: 0.018, target: [1.176, -0.540]}
-          - {after_s: 0.050, completion: 0.014, target: [0.186, -0.929]}
-          - {after_s: 0.266, completion: 0.103, target: [1.869, 2.076]}
-          - {after_s: 0.200, completion: 0.000, target: [-2.489, 0.802]}
-          - {after_s: 0.200, completion: 0.035, target: [1.507, -0.832]}
-          - {after_s: 0.016, completion: 0.000, target: [-3.139, 2.722]}
-          - {after_s: 0.033, completion: 0.005, target: [4.059, -2.356]}
-          - {after_s: 0.033, completion: 0.000, target: [0.635, 1.158]}
-          - {after_s: 0.016, completion: 0.001, target: [2.430, -0.658]}
-          - {after_s: 0.033, completion: 0.000, target: [0.907, -0.034]}
-          - {after_s: 0.066, completion: 0.435, target: [1.857, 1.721]}
-          - {after_s: 0.033, completion: 0.000, target: [0.648, 0.031]}
-          - {after_s: 0.033, completion: 0.123, target: [1.431, -1.551]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.479, -0.195]}
-          - {after_s: 0.166, completion: 0.108, target: [0.814, -0.143]}
-          - {after_s: 0.150, completion: 0.000, target: [0.976, -0.400]}
-          - {after_s: 0.116, completion: 0.000, target: [0.562, -0.102]}
-          - {after_s: 0.033, completion: 0.000, target: [1.920, 0.240]}
-          - {after_s: 0.050, completion: 0.000, target: [0.496, 0.442]}
-          - {after_s: 0.066, completion: 0.000, target: [-0.295, -0.345]}
-          - {after_s: 0.033, completion: 0.014, target: [0.180, 1.263]}
-          - {after_s: 0.066, completion: 0.000, target: [0.433, -0.185]}
-          - {after_s: 0.550, completion: 0.994, target: [-0.372, 0.184]}
-          - {after_s: 0.516, completion: 0.352, target: [-0.476, -0.456]}
-          - {after_s: 0.166, completion: 0.150, target: [-0.534, 0.103]}
-      - start: [-0.534, 0.103]
-        target: [-0.478, 0.100]
-        timeout_s: 37.7
+          - {after_s: 0.016, completion: 0.000, target: [-4.193, 2.666]}
+          - {after_s: 0.050, completion: 0.000, target: [-4.155, 2.134]}
+          - {after_s: 0.083, completion: 0.000, target: [-3.259, -2.173]}
+          - {after_s: 0.033, completion: 0.001, target: [-2.702, 0.737]}
+          - {after_s: 0.150, completion: 0.014, target: [-1.577, 1.278]}
+          - {after_s: 0.100, completion: 0.021, target: [-1.644, 0.297]}
+          - {after_s: 0.133, completion: 0.045, target: [-1.084, 1.213]}
+          - {after_s: 0.083, completion: 0.039, target: [2.776, 2.546]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.791, -1.269]}
+          - {after_s: 0.016, completion: 0.008, target: [0.032, 1.348]}
+          - {after_s: 0.100, completion: 0.075, target: [2.073, -1.766]}
+          - {after_s: 0.016, completion: 0.000, target: [1.531, -1.778]}
+          - {after_s: 0.250, completion: 0.000, target: [-0.592, -0.736]}
+          - {after_s: 0.033, completion: 0.020, target: [1.347, 1.526]}
+          - {after_s: 0.033, completion: 0.000, target: [0.249, -1.178]}
+          - {after_s: 0.133, completion: 0.024, target: [1.926, -0.140]}
+          - {after_s: 0.083, completion: 0.000, target: [1.788, 0.549]}
+          - {after_s: 0.166, completion: 0.000, target: [1.557, -0.188]}
+          - {after_s: 0.133, completion: 0.000, target: [-0.582, 0.897]}
+          - {after_s: 0.050, completion: 0.001, target: [-0.738, 0.676]}
+          - {after_s: 0.066, completion: 0.000, target: [0.092, 1.117]}
+          - {after_s: 0.066, completion: 0.001, target: [-0.740, -0.318]}
+          - {after_s: 0.133, completion: 0.028, target: [-0.204, -0.887]}
+          - {after_s: 0.033, completion: 0.001, target: [1.064, -0.140]}
+          - {after_s: 0.083, completion: 0.000, target: [-0.470, -0.248]}
+          - {after_s: 0.183, completion: 0.133, target: [-0.585, -0.176]}
+          - {after_s: 0.116, completion: 0.151, target: [-0.298, 0.650]}
+          - {after_s: 0.066, completion: 0.000, target: [0.507, -0.096]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.645, -0.265]}
+          - {after_s: 0.033, completion: 0.072, target: [-0.157, 0.455]}
+          - {after_s: 0.533, completion: 0.000, target: [-0.085, -0.101]}
+          - {after_s: 0.083, completion: 0.000, target: [-0.779, 0.454]}
+          - {after_s: 0.116, completion: 0.093, target: [-0.567, -0.249]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.849, 0.109]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.830, 0.160]}
+          - {after_s: 0.133, completion: 0.009, target: [-0.781, 0.212]}
+          - {after_s: 0.050, completion: 0.049, target: [-0.717, 0.224]}
+          - {after_s: 1.266, completion: 0.999, target: [-0.717, 0.224]}
+      - start: [-0.717, 0.224]
+        target: [3.344, 1.454]
+        timeout_s: 34.2
         changes:
-          - {after_s: 0.016, completion: 0.000, target: [1.452, -1.374]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.964, 2.127]}
-          - {after_s: 0.300, completion: 0.031, target: [-1.517, -1.725]}
-          - {after_s: 0.033, completion: 0.000, target: [3.929, -2.744]}
-          - {after_s: 0.166, completion: 0.000, target: [-1.024, 0.047]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.736, -2.093]}
-          - {after_s: 0.050, completion: 0.000, target: [0.075, 0.553]}
-          - {after_s: 0.033, completion: 0.016, target: [-0.447, 1.369]}
-          - {after_s: 0.016, completion: 0.006, target: [-0.594, 0.042]}
-          - {after_s: 0.066, completion: 0.000, target: [-0.191, 0.067]}
-          - {after_s: 0.016, completion: 0.000, target: [0.804, 1.359]}
-          - {after_s: 0.066, completion: 0.010, target: [-0.287, 0.256]}
-          - {after_s: 0.016, completion: 0.007, target: [2.566, -0.077]}
-          - {after_s: 0.150, completion: 0.017, target: [1.534, 0.405]}
-          - {after_s: 0.066, completion: 0.023, target: [-0.945, -0.130]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.614, 1.761]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.817, 0.596]}
-          - {after_s: 0.033, completion: 0.000, target: [4.091, -2.324]}
-          - {after_s: 0.083, completion: 0.011, target: [-0.439, 0.397]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.008, 0.227]}
-          - {after_s: 0.066, completion: 0.137, target: [3.239, 1.725]}
-          - {after_s: 0.200, completion: 0.047, target: [1.072, 2.232]}
-          - {after_s: 0.016, completion: 0.005, target: [-0.871, 0.060]}
-          - {after_s: 0.033, completion: 0.000, target: [0.712, -1.081]}
-          - {after_s: 0.050, completion: 0.012, target: [-3.585, -1.429]}
-          - {after_s: 0.166, completion: 0.000, target: [-2.262, 2.034]}
-          - {after_s: 0.066, completion: 0.000, target: [-4.208, -2.119]}
-          - {after_s: 0.133, completion: 0.000, target: [0.242, 0.002]}
-          - {after_s: 0.083, completion: 0.000, target: [-3.866, -1.778]}
-          - {after_s: 0.066, completion: 0.000, target: [-0.378, 1.155]}
-          - {after_s: 0.083, completion: 0.000, target: [1.305, -0.077]}
-          - {after_s: 0.200, completion: 0.000, target: [-4.220, -2.432]}
-          - {after_s: 0.033, completion: 0.001, target: [1.199, 0.623]}
-          - {after_s: 0.150, completion: 0.002, target: [0.944, 0.485]}
-          - {after_s: 0.050, completion: 0.017, target: [-1.002, -0.318]}
-          - {after_s: 0.450, completion: 0.000, target: [0.832, 0.088]}
-          - {after_s: 0.033, completion: 0.000, target: [1.312, -0.730]}
-          - {after_s: 0.016, completion: 0.000, target: [1.353, 0.817]}
-          - {after_s: 0.016, completion: 0.000, target: [0.842, -0.382]}
-          - {after_s: 0.083, completion: 0.000, target: [0.637, -0.544]}
-          - {after_s: 0.033, completion: 0.011, target: [1.692, 1.013]}
-          - {after_s: 0.100, completion: 0.000, target: [-4.231, -2.750]}
-          - {after_s: 0.033, completion: 0.002, target: [0.462, -0.795]}
-          - {after_s: 0.116, completion: 0.052, target: [0.200, -0.104]}
-          - {after_s: 0.316, completion: 0.333, target: [3.480, 1.940]}
-          - {after_s: 0.016, completion: 0.000, target: [0.074, -0.907]}
-          - {after_s: 0.183, completion: 0.046, target: [0.473, -0.944]}
-          - {after_s: 0.016, completion: 0.001, target: [-0.470, -0.540]}
-          - {after_s: 0.033, completion: 0.028, target: [0.469, 0.074]}
-          - {after_s: 0.150, completion: 0.000, target: [1.505, 0.163]}
-          - {after_s: 0.150, completion: 0.000, target: [0.524, 2.625]}
-          - {after_s: 0.266, completion: 0.015, target: [-0.045, -0.252]}
-          - {after_s: 0.066, completion: 0.000, target: [-0.830, 0.134]}
-          - {after_s: 0.466, completion: 0.248, target: [-3.846, 1.207]}
-          - {after_s: 0.100, completion: 0.033, target: [0.224, 0.497]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.732, 0.275]}
-          - {after_s: 0.100, completion: 0.105, target: [0.542, -0.707]}
-          - {after_s: 0.083, completion: 0.000, target: [0.588, -2.034]}
-          - {after_s: 0.950, completion: 0.000, target: [-0.202, 1.335]}
-          - {after_s: 0.150, completion: 0.000, target: [3.610, -2.022]}
-          - {after_s: 0.033, completion: 0.007, target: [-0.420, -1.974]}
-          - {after_s: 0.033, completion: 0.024, target: [-0.593, -1.794]}
-          - {after_s: 0.450, completion: 0.510, target: [-1.722, 0.455]}
-          - {after_s: 0.033, completion: 0.000, target: [-1.115, 1.104]}
-          - {after_s: 0.116, completion: 0.000, target: [-1.950, -2.110]}
-          - {after_s: 0.033, completion: 0.013, target: [-0.604, -1.920]}
-      - start: [-0.604, -1.920]
-        target: [-0.580, -1.999]
-        timeout_s: 33.9
+          - {after_s: 0.083, completion: 0.000, target: [4.202, -2.672]}
+          - {after_s: 0.100, completion: 0.002, target: [3.533, 1.322]}
+          - {after_s: 0.383, completion: 0.070, target: [-3.674, 1.697]}
+          - {after_s: 0.100, completion: 0.000, target: [2.807, -1.253]}
+          - {after_s: 0.033, completion: 0.011, target: [-2.509, -2.102]}
+          - {after_s: 0.033, completion: 0.000, target: [2.567, -1.211]}
+          - {after_s: 0.033, completion: 0.010, target: [2.152, -1.471]}
+          - {after_s: 0.016, completion: 0.005, target: [-2.456, -0.360]}
+          - {after_s: 0.050, completion: 0.000, target: [-2.141, -0.754]}
+          - {after_s: 0.066, completion: 0.000, target: [-1.519, 2.037]}
+          - {after_s: 0.133, completion: 0.000, target: [-0.575, 2.522]}
+          - {after_s: 0.100, completion: 0.000, target: [-1.676, -0.763]}
+          - {after_s: 0.216, completion: 0.000, target: [1.714, 1.785]}
+          - {after_s: 0.016, completion: 0.002, target: [-1.284, 1.254]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.053, 1.315]}
+          - {after_s: 0.233, completion: 0.040, target: [-0.292, -0.869]}
+          - {after_s: 0.050, completion: 0.000, target: [0.648, -0.918]}
+          - {after_s: 0.016, completion: 0.000, target: [1.712, 0.544]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.766, 0.006]}
+          - {after_s: 0.100, completion: 0.036, target: [1.353, 0.430]}
+          - {after_s: 0.083, completion: 0.000, target: [-0.379, -0.441]}
+          - {after_s: 0.100, completion: 0.020, target: [1.029, -0.039]}
+          - {after_s: 0.150, completion: 0.000, target: [0.594, 1.489]}
+          - {after_s: 0.233, completion: 0.000, target: [-0.752, 1.357]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.749, -0.345]}
+          - {after_s: 0.066, completion: 0.000, target: [-1.013, 0.025]}
+          - {after_s: 0.100, completion: 0.000, target: [-0.969, -0.016]}
+          - {after_s: 0.016, completion: 0.001, target: [0.747, 0.055]}
+          - {after_s: 0.033, completion: 0.000, target: [0.316, 1.338]}
+          - {after_s: 0.083, completion: 0.000, target: [0.411, -0.175]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.445, 1.230]}
+          - {after_s: 0.033, completion: 0.002, target: [-0.684, 0.090]}
+          - {after_s: 0.516, completion: 0.397, target: [0.219, 0.063]}
+          - {after_s: 0.033, completion: 0.000, target: [0.067, -0.098]}
+          - {after_s: 0.133, completion: 0.000, target: [0.093, 0.059]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.529, -0.350]}
+          - {after_s: 0.050, completion: 0.083, target: [-1.038, 0.251]}
+          - {after_s: 0.033, completion: 0.025, target: [-0.934, 0.318]}
+          - {after_s: 0.200, completion: 0.000, target: [-0.616, -0.320]}
+          - {after_s: 0.033, completion: 0.041, target: [-0.569, -0.281]}
+          - {after_s: 0.133, completion: 0.000, target: [-0.748, -0.304]}
+          - {after_s: 0.016, completion: 0.036, target: [-0.809, -0.216]}
+      - start: [-0.809, -0.216]
+        target: [-0.887, -0.370]
+        timeout_s: 29.4
         changes:
-          - {after_s: 0.033, completion: 0.000, target: [0.214, 2.444]}
-          - {after_s: 0.016, completion: 0.000, target: [-2.027, 1.133]}
-          - {after_s: 0.050, completion: 0.000, target: [0.699, -1.968]}
-          - {after_s: 0.500, completion: 0.199, target: [-0.209, -1.325]}
-          - {after_s: 0.033, completion: 0.013, target: [-0.298, 0.845]}
-          - {after_s: 0.016, completion: 0.000, target: [0.499, -2.357]}
-          - {after_s: 0.066, completion: 0.091, target: [-0.457, -1.812]}
-          - {after_s: 0.016, completion: 0.000, target: [-0.055, -1.653]}
-          - {after_s: 0.100, completion: 0.047, target: [0.314, -2.031]}
-          - {after_s: 0.066, completion: 0.217, target: [0.012, -1.958]}
-          - {after_s: 0.416, completion: 0.000, target: [2.527, -2.230]}
-          - {after_s: 2.200, completion: 1.000, target: [2.472, -2.137]}
-          - {after_s: 0.216, completion: 0.295, target: [2.468, -2.129]}
-      - start: [2.468, -2.129]
-        target: [2.570, 0.521]
-        timeout_s: 37.5
+          - {after_s: 0.016, completion: 0.000, target: [3.930, 2.685]}
+          - {after_s: 0.033, completion: 0.000, target: [4.082, 2.208]}
+          - {after_s: 0.216, completion: 0.007, target: [-3.190, -2.088]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.557, -2.274]}
+          - {after_s: 0.300, completion: 0.000, target: [-0.019, 1.701]}
+          - {after_s: 0.050, completion: 0.000, target: [-2.360, 0.477]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.378, -1.928]}
+          - {after_s: 0.133, completion: 0.029, target: [-2.199, -0.855]}
+          - {after_s: 0.016, completion: 0.002, target: [-1.037, 1.336]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.269, 1.275]}
+          - {after_s: 0.016, completion: 0.000, target: [0.829, 0.189]}
+          - {after_s: 0.066, completion: 0.000, target: [0.757, -0.927]}
+          - {after_s: 1.000, completion: 0.795, target: [0.335, 0.553]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.723, -1.534]}
+          - {after_s: 0.016, completion: 0.000, target: [1.313, -0.071]}
+          - {after_s: 0.016, completion: 0.010, target: [1.621, -0.987]}
+          - {after_s: 0.016, completion: 0.018, target: [-0.087, -1.562]}
+          - {after_s: 0.083, completion: 0.000, target: [0.700, -1.778]}
+          - {after_s: 0.066, completion: 0.003, target: [1.323, -1.114]}
+          - {after_s: 0.133, completion: 0.191, target: [1.262, -0.591]}
+          - {after_s: 0.033, completion: 0.029, target: [1.154, -0.655]}
+          - {after_s: 0.083, completion: 0.062, target: [0.728, -0.774]}
+          - {after_s: 0.050, completion: 0.000, target: [0.722, -1.018]}
+          - {after_s: 0.183, completion: 0.000, target: [1.508, -0.975]}
+          - {after_s: 0.050, completion: 0.082, target: [1.138, -1.305]}
+          - {after_s: 0.016, completion: 0.000, target: [1.015, -1.181]}
+          - {after_s: 0.033, completion: 0.000, target: [1.148, -0.765]}
+          - {after_s: 0.033, completion: 0.000, target: [1.313, -1.019]}
+      - start: [1.313, -1.019]
+        target: [1.997, -0.979]
+        timeout_s: 15.6
         changes:
-          - {after_s: 0.016, completion: 0.000, target: [2.646, -1.621]}
-          - {after_s: 0.150, completion: 0.023, target: [3.495, -1.393]}
-          - {after_s: 0.016, completion: 0.003, target: [0.563, -0.569]}
-          - {after_s: 0.050, completion: 0.003, target: [2.162, -2.670]}
-          - {after_s: 0.033, completion: 0.000, target: [2.291, -2.223]}
-          - {after_s: 0.400, completion: 0.007, target: [-3.229, 1.788]}
-          - {after_s: 0.066, completion: 0.001, target: [2.663, -1.510]}
-          - {after_s: 0.016, completion: 0.000, target: [3.198, -1.567]}
-          - {after_s: 0.166, completion: 0.000, target: [2.570, -1.667]}
-          - {after_s: 0.050, completion: 0.000, target: [-0.334, -1.329]}
-          - {after_s: 0.016, completion: 0.001, target: [1.786, -1.089]}
-          - {after_s: 0.033, completion: 0.000, target: [2.100, -1.579]}
-          - {after_s: 0.116, completion: 0.018, target: [-2.257, -2.582]}
-          - {after_s: 0.183, completion: 0.011, target: [1.528, -2.303]}
-          - {after_s: 0.283, completion: 0.299, target: [1.331, -2.251]}
-          - {after_s: 0.200, completion: 0.417, target: [1.213, -2.235]}
-          - {after_s: 0.183, completion: 0.512, target: [1.766, -1.912]}
-          - {after_s: 0.016, completion: 0.000, target: [1.293, -2.193]}
-          - {after_s: 0.033, completion: 0.275, target: [0.905, -2.185]}
-          - {after_s: 0.050, completion: 0.103, target: [-0.195, 0.030]}
-          - {after_s: 0.016, completion: 0.003, target: [1.684, -2.237]}
-          - {after_s: 0.266, completion: 0.000, target: [0.995, -2.379]}
-          - {after_s: 0.033, completion: 0.040, target: [0.443, -1.018]}
-          - {after_s: 0.100, completion: 0.007, target: [1.445, -1.899]}
-          - {after_s: 0.366, completion: 0.093, target: [-1.556, -1.366]}
-          - {after_s: 0.033, completion: 0.000, target: [0.582, -2.139]}
-          - {after_s: 0.016, completion: 0.000, target: [1.202, 0.267]}
-          - {after_s: 0.083, completion: 0.020, target: [-1.479, -1.823]}
-          - {after_s: 0.033, completion: 0.000, target: [1.417, -0.273]}
-          - {after_s: 0.016, completion: 0.007, target: [1.110, -2.657]}
-          - {after_s: 0.033, completion: 0.000, target: [2.434, -0.374]}
-          - {after_s: 0.016, completion: 0.007, target: [1.157, -2.069]}
-          - {after_s: 0.016, completion: 0.000, target: [0.406, -2.524]}
-          - {after_s: 0.100, completion: 0.000, target: [1.791, -1.633]}
-          - {after_s: 0.050, completion: 0.037, target: [1.867, -2.363]}
-          - {after_s: 0.066, completion: 0.000, target: [2.767, -1.969]}
-          - {after_s: 0.250, completion: 0.085, target: [2.506, -2.186]}
-          - {after_s: 0.066, completion: 0.048, target: [1.448, -1.936]}
-          - {after_s: 0.016, completion: 0.000, target: [4.081, -2.725]}
-          - {after_s: 0.066, completion: 0.027, target: [0.216, -1.930]}
-          - {after_s: 0.433, completion: 0.000, target: [2.363, 1.622]}
-          - {after_s: 0.116, completion: 0.000, target: [3.124, 0.165]}
-          - {after_s: 0.150, completion: 0.013, target: [2.144, -0.580]}
-          - {after_s: 0.183, completion: 0.094, target: [2.132, -1.395]}
-      - start: [2.132, -1.395]
-        target: [2.157, -1.406]
-        timeout_s: 28.4
+          - {after_s: 0.016, completion: 0.000, target: [3.060, -0.760]}
+          - {after_s: 0.050, completion: 0.000, target: [2.380, -0.768]}
+          - {after_s: 0.066, completion: 0.005, target: [1.692, -2.024]}
+          - {after_s: 0.033, completion: 0.001, target: [0.302, -0.928]}
+          - {after_s: 0.150, completion: 0.000, target: [1.867, -0.405]}
+          - {after_s: 0.033, completion: 0.003, target: [0.842, -1.052]}
+          - {after_s: 0.016, completion: 0.000, target: [1.034, -0.840]}
+          - {after_s: 0.133, completion: 0.026, target: [1.478, -0.714]}
+          - {after_s: 0.083, completion: 0.019, target: [1.310, -0.929]}
+      - start: [1.310, -0.929]
+        target: [1.273, -0.982]
+        timeout_s: 8.3
         changes:
-          - {after_s: 0.033, completion: 0.000, target: [2.098, -1.588]}
-          - {after_s: 0.400, completion: 0.759, target: [2.575, -1.295]}
-          - {after_s: 0.100, completion: 0.000, target: [2.786, -2.142]}
-          - {after_s: 0.050, completion: 0.009, target: [-2.192, -0.830]}
-          - {after_s: 0.550, completion: 0.042, target: [2.793, -2.032]}
-          - {after_s: 0.116, completion: 0.000, target: [2.020, -1.527]}
-          - {after_s: 0.400, completion: 0.000, target: [0.548, 0.436]}
-          - {after_s: 0.016, completion: 0.001, target: [-3.109, -1.056]}
-          - {after_s: 0.050, completion: 0.000, target: [2.374, 2.310]}
-          - {after_s: 0.016, completion: 0.001, target: [1.523, -1.542]}
-      - start: [1.523, -1.542]
-        target: [1.462, -1.236]
-        timeout_s: 37.1
+          - {after_s: 0.016, completion: 0.000, target: [1.309, -0.930]}
+      - start: [1.309, -0.930]
+        target: [1.601, -1.238]
+        timeout_s: 29.8
         changes:
-          - {after_s: 0.083, completion: 0.000, target: [2.741, -1.906]}
-          - {after_s: 0.133, completion: 0.000, target: [-0.357, -0.145]}
-          - {after_s: 0.066, completion: 0.000, target: [0.162, -1.791]}
-          - {after_s: 0.016, completion: 0.000, target: [1.766, -1.478]}
-          - {after_s: 0.033, completion: 0.040, target: [3.643, -1.239]}
-          - {after_s: 0.066, completion: 0.005, target: [2.097, -1.017]}
-          - {after_s: 0.100, completion: 0.051, target: [1.527, -1.373]}
-          - {after_s: 0.033, completion: 0.000, target: [2.209, -2.172]}
-          - {after_s: 0.016, completion: 0.002, target: [0.794, 0.117]}
-          - {after_s: 0.033, completion: 0.001, target: [-3.281, -0.565]}
-          - {after_s: 0.033, completion: 0.000, target: [1.555, -0.792]}
-          - {after_s: 0.050, completion: 0.024, target: [2.609, 0.497]}
-          - {after_s: 0.033, completion: 0.009, target: [1.333, -0.828]}
-          - {after_s: 0.033, completion: 0.012, target: [2.169, -0.388]}
-          - {after_s: 0.083, completion: 0.054, target: [1.565, -1.652]}
-          - {after_s: 0.116, completion: 0.000, target: [2.279, -2.637]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.269, 0.209]}
-          - {after_s: 0.016, completion: 0.001, target: [1.283, -1.619]}
-          - {after_s: 0.050, completion: 0.000, target: [-2.983, 0.159]}
-          - {after_s: 0.050, completion: 0.000, target: [2.492, -0.269]}
-          - {after_s: 0.033, completion: 0.012, target: [-4.209, 2.658]}
-          - {after_s: 0.016, completion: 0.000, target: [0.145, 0.957]}
-          - {after_s: 0.050, completion: 0.007, target: [1.873, -1.369]}
-          - {after_s: 0.116, completion: 0.000, target: [1.652, -1.447]}
-          - {after_s: 0.100, completion: 0.000, target: [1.534, -0.988]}
-          - {after_s: 0.283, completion: 0.385, target: [2.679, -0.719]}
-          - {after_s: 0.133, completion: 0.000, target: [1.415, -1.002]}
-          - {after_s: 0.400, completion: 0.973, target: [1.688, -0.765]}
-          - {after_s: 0.016, completion: 0.000, target: [1.421, -0.999]}
-      - start: [1.421, -0.999]
-        target: [1.452, -0.966]
+          - {after_s: 0.100, completion: 0.002, target: [-1.266, -0.994]}
+          - {after_s: 0.233, completion: 0.000, target: [1.978, 0.701]}
+          - {after_s: 0.083, completion: 0.000, target: [1.517, 0.404]}
+          - {after_s: 0.250, completion: 0.021, target: [-0.056, -0.852]}
+          - {after_s: 0.050, completion: 0.008, target: [1.228, 0.238]}
+          - {after_s: 0.016, completion: 0.010, target: [2.115, -0.473]}
+          - {after_s: 0.750, completion: 0.561, target: [1.727, 0.572]}
+          - {after_s: 0.516, completion: 0.034, target: [1.682, -0.719]}
+          - {after_s: 0.066, completion: 0.000, target: [2.847, 0.302]}
+          - {after_s: 0.333, completion: 0.436, target: [3.047, 0.537]}
+          - {after_s: 0.050, completion: 0.096, target: [1.831, 0.107]}
+          - {after_s: 0.100, completion: 0.000, target: [2.782, 0.920]}
+          - {after_s: 0.183, completion: 0.234, target: [2.864, 1.016]}
+          - {after_s: 0.100, completion: 0.171, target: [2.853, 0.018]}
+          - {after_s: 0.133, completion: 0.000, target: [3.019, 0.187]}
+          - {after_s: 0.083, completion: 0.000, target: [2.885, 0.300]}
+          - {after_s: 0.033, completion: 0.000, target: [3.208, 0.513]}
+          - {after_s: 0.116, completion: 0.000, target: [3.138, 0.611]}
+          - {after_s: 0.083, completion: 0.000, target: [3.157, 0.657]}
+          - {after_s: 0.100, completion: 0.041, target: [3.252, 0.741]}
+          - {after_s: 0.083, completion: 0.154, target: [3.108, 0.344]}
+      - start: [3.108, 0.344]
+        target: [3.141, 0.134]
+        timeout_s: 19.3
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [1.595, 2.690]}
+          - {after_s: 0.033, completion: 0.000, target: [1.275, 0.807]}
+          - {after_s: 0.016, completion: 0.000, target: [1.475, 0.111]}
+          - {after_s: 0.016, completion: 0.000, target: [2.520, -0.038]}
+          - {after_s: 0.083, completion: 0.005, target: [3.060, 0.334]}
+      - start: [3.060, 0.334]
+        target: [0.918, -0.156]
+        timeout_s: 20.2
+        changes:
+          - {after_s: 0.116, completion: 0.001, target: [3.386, 1.207]}
+          - {after_s: 0.683, completion: 0.438, target: [3.400, 1.230]}
+      - start: [3.400, 1.230]
+        target: [3.459, 1.230]
+        timeout_s: 23.9
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [1.436, -1.823]}
+          - {after_s: 0.016, completion: 0.000, target: [0.865, 0.493]}
+          - {after_s: 0.016, completion: 0.000, target: [3.922, 2.482]}
+          - {after_s: 0.050, completion: 0.000, target: [2.243, 0.648]}
+          - {after_s: 0.066, completion: 0.000, target: [3.920, 2.392]}
+          - {after_s: 0.083, completion: 0.001, target: [3.952, 2.000]}
+          - {after_s: 0.033, completion: 0.000, target: [2.873, 1.910]}
+          - {after_s: 0.050, completion: 0.010, target: [4.175, 1.538]}
+          - {after_s: 0.183, completion: 0.036, target: [3.084, 1.113]}
+          - {after_s: 0.033, completion: 0.000, target: [3.197, 1.376]}
+          - {after_s: 0.050, completion: 0.000, target: [3.477, 1.407]}
+      - start: [3.477, 1.407]
+        target: [3.440, 1.306]
+        timeout_s: 15.9
+        changes:
+          - {after_s: 0.133, completion: 0.046, target: [1.420, 1.317]}
+          - {after_s: 0.166, completion: 0.017, target: [3.323, 1.283]}
+      - start: [3.323, 1.283]
+        target: [3.286, -0.733]
+        timeout_s: 20.5
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [0.563, -1.086]}
+          - {after_s: 0.083, completion: 0.000, target: [3.168, -1.907]}
+          - {after_s: 0.166, completion: 0.014, target: [0.722, 1.525]}
+          - {after_s: 0.300, completion: 0.038, target: [0.737, 0.319]}
+          - {after_s: 0.033, completion: 0.012, target: [1.104, -0.261]}
+          - {after_s: 0.100, completion: 0.044, target: [2.704, -0.799]}
+          - {after_s: 0.033, completion: 0.012, target: [3.420, 2.045]}
+          - {after_s: 0.183, completion: 0.000, target: [2.156, 0.137]}
+          - {after_s: 0.150, completion: 0.132, target: [2.070, 1.480]}
+          - {after_s: 0.033, completion: 0.010, target: [1.931, 1.042]}
+          - {after_s: 0.066, completion: 0.069, target: [2.400, 1.357]}
+          - {after_s: 0.100, completion: 0.000, target: [2.982, 0.772]}
+          - {after_s: 0.083, completion: 0.000, target: [2.798, 0.675]}
+          - {after_s: 0.016, completion: 0.000, target: [2.062, 0.991]}
+          - {after_s: 0.016, completion: 0.022, target: [2.166, 0.696]}
+      - start: [2.166, 0.696]
+        target: [2.004, 0.995]
+        timeout_s: 22.1
+        changes:
+          - {after_s: 0.033, completion: 0.000, target: [-0.708, -2.037]}
+          - {after_s: 0.033, completion: 0.000, target: [1.278, -0.619]}
+          - {after_s: 0.216, completion: 0.023, target: [2.877, -0.719]}
+          - {after_s: 0.050, completion: 0.006, target: [1.393, -0.596]}
+          - {after_s: 0.116, completion: 0.059, target: [1.905, -0.813]}
+          - {after_s: 0.033, completion: 0.020, target: [2.796, 1.561]}
+          - {after_s: 0.033, completion: 0.000, target: [1.070, 0.013]}
+          - {after_s: 0.033, completion: 0.028, target: [1.576, -0.492]}
+          - {after_s: 0.033, completion: 0.035, target: [1.893, 1.418]}
+          - {after_s: 0.100, completion: 0.000, target: [2.354, 0.319]}
+          - {after_s: 0.083, completion: 0.000, target: [1.824, 0.148]}
+      - start: [1.824, 0.148]
+        target: [1.280, -0.699]
+        timeout_s: 32.0
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [-4.054, 2.677]}
+          - {after_s: 0.333, completion: 0.016, target: [-4.063, -1.301]}
+          - {after_s: 0.116, completion: 0.015, target: [3.277, -0.965]}
+          - {after_s: 0.200, completion: 0.000, target: [3.009, 0.783]}
+          - {after_s: 0.083, completion: 0.000, target: [1.314, 1.910]}
+          - {after_s: 0.050, completion: 0.000, target: [1.229, 1.366]}
+          - {after_s: 0.033, completion: 0.001, target: [0.506, -0.008]}
+          - {after_s: 0.016, completion: 0.008, target: [1.401, -0.172]}
+          - {after_s: 0.100, completion: 0.000, target: [1.192, 0.264]}
+      - start: [1.192, 0.264]
+        target: [0.833, 0.412]
+        timeout_s: 27.0
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [-0.529, 1.694]}
+          - {after_s: 0.016, completion: 0.000, target: [1.879, 2.155]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.711, -0.264]}
+          - {after_s: 0.366, completion: 0.066, target: [2.984, 0.471]}
+          - {after_s: 0.033, completion: 0.000, target: [1.311, 2.141]}
+          - {after_s: 0.016, completion: 0.000, target: [0.231, -1.165]}
+          - {after_s: 0.033, completion: 0.014, target: [-0.423, 0.780]}
+          - {after_s: 0.016, completion: 0.010, target: [1.366, 1.472]}
+          - {after_s: 0.033, completion: 0.000, target: [1.851, 1.060]}
+          - {after_s: 0.033, completion: 0.000, target: [0.450, -0.819]}
+          - {after_s: 0.016, completion: 0.009, target: [1.681, -0.483]}
+          - {after_s: 0.083, completion: 0.000, target: [1.392, 1.034]}
+          - {after_s: 0.016, completion: 0.000, target: [1.679, 0.580]}
+          - {after_s: 0.083, completion: 0.000, target: [1.643, 0.168]}
+          - {after_s: 0.200, completion: 0.000, target: [0.850, -0.575]}
+          - {after_s: 0.200, completion: 0.068, target: [1.449, 0.049]}
+          - {after_s: 0.716, completion: 0.829, target: [0.820, -0.455]}
+          - {after_s: 0.066, completion: 0.000, target: [1.667, 0.612]}
+          - {after_s: 0.050, completion: 0.048, target: [1.972, -0.190]}
+          - {after_s: 0.266, completion: 0.220, target: [1.601, -0.485]}
+          - {after_s: 0.033, completion: 0.002, target: [2.208, 0.237]}
+          - {after_s: 0.116, completion: 0.163, target: [1.412, -0.396]}
+          - {after_s: 0.083, completion: 0.000, target: [2.137, 0.404]}
+          - {after_s: 0.083, completion: 0.083, target: [2.356, -0.072]}
+          - {after_s: 0.333, completion: 0.714, target: [2.652, -0.006]}
+          - {after_s: 0.050, completion: 0.095, target: [2.047, -0.362]}
+          - {after_s: 0.066, completion: 0.000, target: [2.261, -0.452]}
+          - {after_s: 0.150, completion: 0.057, target: [2.706, -0.378]}
+          - {after_s: 0.033, completion: 0.054, target: [2.621, -0.348]}
+          - {after_s: 0.666, completion: 0.998, target: [2.838, -0.391]}
+          - {after_s: 0.033, completion: 0.004, target: [2.767, -0.185]}
+          - {after_s: 0.016, completion: 0.000, target: [2.631, -0.350]}
+      - start: [2.631, -0.350]
+        target: [2.886, -0.452]
+        timeout_s: 30.0
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [-2.764, -2.571]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.418, 1.408]}
+          - {after_s: 0.333, completion: 0.020, target: [-0.809, -1.591]}
+          - {after_s: 0.083, completion: 0.017, target: [-0.943, 0.612]}
+          - {after_s: 0.133, completion: 0.045, target: [0.780, 1.958]}
+          - {after_s: 0.016, completion: 0.006, target: [0.404, 0.649]}
+          - {after_s: 0.083, completion: 0.058, target: [2.274, 1.387]}
+          - {after_s: 0.333, completion: 0.064, target: [1.427, -1.654]}
+          - {after_s: 0.016, completion: 0.000, target: [2.414, -0.514]}
+          - {after_s: 0.033, completion: 0.000, target: [1.699, -0.765]}
+          - {after_s: 0.050, completion: 0.000, target: [1.807, 0.673]}
+          - {after_s: 0.016, completion: 0.015, target: [1.177, -0.209]}
+          - {after_s: 0.100, completion: 0.000, target: [1.277, 0.536]}
+          - {after_s: 0.016, completion: 0.048, target: [1.276, 0.396]}
+          - {after_s: 0.616, completion: 0.962, target: [1.415, 0.216]}
+          - {after_s: 0.066, completion: 0.047, target: [1.290, 0.376]}
+      - start: [1.290, 0.376]
+        target: [1.180, 1.018]
+        timeout_s: 23.7
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [-2.593, 0.046]}
+          - {after_s: 0.033, completion: 0.000, target: [3.968, 1.574]}
+          - {after_s: 0.016, completion: 0.000, target: [1.829, 1.760]}
+          - {after_s: 0.050, completion: 0.001, target: [1.285, 0.393]}
+      - start: [1.285, 0.393]
+        target: [1.297, 0.357]
+        timeout_s: 8.2
+        changes:
+          - {after_s: 0.050, completion: 0.000, target: [1.288, 0.385]}
+      - start: [1.288, 0.385]
+        target: [-3.359, 2.017]
+        timeout_s: 27.9
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [-2.264, -0.583]}
+          - {after_s: 0.200, completion: 0.008, target: [1.295, -1.209]}
+          - {after_s: 0.016, completion: 0.001, target: [1.822, 0.510]}
+          - {after_s: 0.316, completion: 0.000, target: [1.181, 0.348]}
+      - start: [1.181, 0.348]
+        target: [1.227, 0.320]
+        timeout_s: 35.8
+        changes:
+          - {after_s: 0.033, completion: 0.000, target: [-4.247, -2.497]}
+          - {after_s: 0.050, completion: 0.000, target: [-4.230, -2.521]}
+          - {after_s: 0.066, completion: 0.000, target: [-4.248, -2.136]}
+          - {after_s: 0.116, completion: 0.005, target: [-3.725, 1.687]}
+          - {after_s: 0.116, completion: 0.009, target: [-2.891, 0.883]}
+          - {after_s: 0.183, completion: 0.040, target: [-0.995, -2.192]}
+          - {after_s: 0.683, completion: 0.325, target: [-2.740, -1.108]}
+          - {after_s: 0.116, completion: 0.079, target: [1.376, 1.756]}
+          - {after_s: 0.050, completion: 0.000, target: [2.245, -0.827]}
+          - {after_s: 0.183, completion: 0.000, target: [1.466, 0.159]}
+          - {after_s: 0.033, completion: 0.000, target: [1.090, 0.461]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.362, 0.369]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.064, 1.040]}
+          - {after_s: 0.033, completion: 0.000, target: [1.233, -1.371]}
+          - {after_s: 0.500, completion: 0.000, target: [-0.350, 0.184]}
+          - {after_s: 0.150, completion: 0.000, target: [-2.750, -1.620]}
+          - {after_s: 0.266, completion: 0.000, target: [-0.464, -0.155]}
+          - {after_s: 0.116, completion: 0.000, target: [-2.400, -2.503]}
+          - {after_s: 0.083, completion: 0.008, target: [0.628, -2.446]}
+          - {after_s: 0.100, completion: 0.000, target: [-2.203, -2.657]}
+          - {after_s: 0.116, completion: 0.014, target: [-2.340, -1.151]}
+          - {after_s: 0.183, completion: 0.043, target: [-1.005, -0.292]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.001, -0.376]}
+          - {after_s: 0.300, completion: 0.073, target: [-2.658, -1.707]}
+          - {after_s: 0.016, completion: 0.006, target: [-2.613, -1.583]}
+          - {after_s: 0.050, completion: 0.019, target: [-2.608, -1.901]}
+          - {after_s: 0.016, completion: 0.002, target: [-1.989, -0.476]}
+          - {after_s: 0.066, completion: 0.056, target: [-0.784, -2.627]}
+          - {after_s: 0.050, completion: 0.000, target: [-2.010, -2.491]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.277, -1.524]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.527, -1.532]}
+          - {after_s: 0.083, completion: 0.039, target: [-2.263, -2.075]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.740, -0.627]}
+          - {after_s: 0.116, completion: 0.000, target: [-2.551, -1.626]}
+          - {after_s: 0.183, completion: 0.051, target: [-1.272, -2.048]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.940, -0.543]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.234, -0.285]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.378, -0.335]}
+          - {after_s: 0.016, completion: 0.011, target: [-0.998, -0.680]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.935, -1.088]}
+          - {after_s: 0.050, completion: 0.000, target: [-2.381, -1.752]}
+          - {after_s: 0.183, completion: 0.036, target: [-1.524, -1.765]}
+          - {after_s: 0.050, completion: 0.000, target: [-2.791, -1.093]}
+          - {after_s: 0.016, completion: 0.013, target: [-1.342, -1.427]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.298, -1.086]}
+          - {after_s: 0.100, completion: 0.000, target: [-2.500, -1.692]}
+          - {after_s: 0.066, completion: 0.039, target: [-2.600, -1.573]}
+          - {after_s: 0.083, completion: 0.050, target: [-2.574, -0.733]}
+          - {after_s: 0.300, completion: 0.033, target: [-2.426, -0.652]}
+          - {after_s: 0.050, completion: 0.022, target: [-1.929, -0.762]}
+          - {after_s: 0.333, completion: 0.035, target: [-2.583, -1.680]}
+          - {after_s: 0.150, completion: 0.000, target: [-2.876, -0.620]}
+          - {after_s: 0.100, completion: 0.015, target: [-2.219, -0.447]}
+          - {after_s: 0.350, completion: 0.431, target: [-2.386, -0.187]}
+          - {after_s: 0.133, completion: 0.251, target: [-2.034, -1.032]}
+          - {after_s: 0.133, completion: 0.000, target: [-2.135, -0.923]}
+          - {after_s: 0.050, completion: 0.000, target: [-2.736, -0.428]}
+          - {after_s: 0.216, completion: 0.000, target: [-2.227, -0.686]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.647, -0.206]}
+          - {after_s: 0.183, completion: 0.160, target: [-2.595, -0.398]}
+          - {after_s: 0.033, completion: 0.041, target: [-2.626, -0.029]}
+          - {after_s: 0.050, completion: 0.104, target: [-2.676, -0.079]}
+          - {after_s: 0.050, completion: 0.118, target: [-2.135, 0.004]}
+          - {after_s: 0.083, completion: 0.000, target: [-2.657, 0.065]}
+          - {after_s: 0.516, completion: 0.867, target: [-2.502, -0.131]}
+          - {after_s: 0.133, completion: 0.000, target: [-2.401, -0.003]}
+          - {after_s: 0.050, completion: 0.047, target: [-2.744, -0.004]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.643, -0.048]}
+          - {after_s: 0.033, completion: 0.063, target: [-2.645, 0.202]}
+          - {after_s: 0.066, completion: 0.000, target: [-2.568, 0.150]}
+          - {after_s: 0.050, completion: 0.000, target: [-2.537, 0.101]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.608, 0.098]}
+          - {after_s: 0.066, completion: 0.000, target: [-2.561, 0.045]}
+      - start: [-2.561, 0.045]
+        target: [-2.435, -0.212]
+        timeout_s: 18.5
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [-4.012, 2.126]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.146, 0.717]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.014, -1.025]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.209, -0.504]}
+          - {after_s: 0.083, completion: 0.003, target: [-3.041, -0.129]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.951, 0.083]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.531, 0.017]}
+      - start: [-2.531, 0.017]
+        target: [-2.727, 0.024]
+        timeout_s: 38.0
+        changes:
+          - {after_s: 0.033, completion: 0.000, target: [3.981, -2.693]}
+          - {after_s: 0.533, completion: 0.038, target: [4.243, -2.683]}
+          - {after_s: 0.033, completion: 0.006, target: [4.206, -2.677]}
+          - {after_s: 0.133, completion: 0.030, target: [4.207, 2.663]}
+          - {after_s: 0.016, completion: 0.003, target: [2.413, 0.460]}
+          - {after_s: 0.216, completion: 0.087, target: [2.297, 0.065]}
+          - {after_s: 0.033, completion: 0.018, target: [-4.048, 1.985]}
+          - {after_s: 0.016, completion: 0.000, target: [1.459, 0.880]}
+          - {after_s: 0.050, completion: 0.031, target: [-1.025, 2.647]}
+          - {after_s: 0.016, completion: 0.001, target: [0.968, 1.324]}
+          - {after_s: 0.033, completion: 0.021, target: [-3.287, 1.637]}
+          - {after_s: 0.016, completion: 0.000, target: [0.937, -1.961]}
+          - {after_s: 0.050, completion: 0.034, target: [-2.489, -2.633]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.131, 2.121]}
+          - {after_s: 0.016, completion: 0.001, target: [1.034, -1.244]}
+          - {after_s: 0.550, completion: 0.571, target: [-1.486, -1.984]}
+          - {after_s: 0.050, completion: 0.000, target: [0.532, 1.077]}
+          - {after_s: 0.133, completion: 0.000, target: [-0.312, 0.566]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.107, 0.467]}
+          - {after_s: 0.250, completion: 0.000, target: [0.584, 0.407]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.113, -2.185]}
+          - {after_s: 0.450, completion: 0.000, target: [1.611, 0.200]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.117, -1.251]}
+          - {after_s: 0.050, completion: 0.007, target: [-0.057, -1.303]}
+          - {after_s: 0.116, completion: 0.026, target: [2.558, -1.283]}
+          - {after_s: 0.050, completion: 0.000, target: [1.918, -2.576]}
+          - {after_s: 0.033, completion: 0.000, target: [0.444, -2.224]}
+          - {after_s: 0.116, completion: 0.074, target: [0.205, -1.243]}
+          - {after_s: 0.016, completion: 0.007, target: [0.949, -2.542]}
+          - {after_s: 0.083, completion: 0.058, target: [0.461, -2.305]}
+          - {after_s: 0.150, completion: 0.180, target: [1.384, -0.968]}
+          - {after_s: 0.050, completion: 0.000, target: [1.476, -1.242]}
+          - {after_s: 0.216, completion: 0.000, target: [1.023, -1.371]}
+          - {after_s: 0.016, completion: 0.000, target: [1.397, -1.887]}
+          - {after_s: 0.033, completion: 0.000, target: [0.104, -1.796]}
+          - {after_s: 0.033, completion: 0.014, target: [0.077, -1.906]}
+          - {after_s: 0.066, completion: 0.032, target: [0.083, -2.252]}
+          - {after_s: 0.066, completion: 0.066, target: [1.119, -2.474]}
+          - {after_s: 0.083, completion: 0.000, target: [1.068, -1.889]}
+          - {after_s: 0.100, completion: 0.000, target: [0.023, -2.335]}
+          - {after_s: 0.083, completion: 0.077, target: [0.852, -2.505]}
+          - {after_s: 0.066, completion: 0.000, target: [0.146, -1.812]}
+          - {after_s: 0.316, completion: 0.101, target: [0.463, -2.688]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.200, -2.088]}
+          - {after_s: 0.100, completion: 0.112, target: [0.623, -2.329]}
+          - {after_s: 0.300, completion: 0.000, target: [0.080, -1.697]}
+          - {after_s: 0.283, completion: 0.150, target: [0.449, -1.916]}
+          - {after_s: 0.016, completion: 0.009, target: [0.211, -2.309]}
+          - {after_s: 0.016, completion: 0.000, target: [0.085, -2.205]}
+          - {after_s: 0.066, completion: 0.000, target: [0.284, -2.033]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.022, -1.943]}
+          - {after_s: 0.166, completion: 0.000, target: [0.169, -1.724]}
+          - {after_s: 0.083, completion: 0.008, target: [0.094, -1.818]}
+      - start: [0.094, -1.818]
+        target: [-2.844, 0.451]
+        timeout_s: 48.3
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [-4.131, 1.884]}
+          - {after_s: 0.100, completion: 0.000, target: [-3.826, 1.875]}
+          - {after_s: 0.133, completion: 0.008, target: [3.863, 1.996]}
+          - {after_s: 0.066, completion: 0.000, target: [-3.622, 1.857]}
+          - {after_s: 0.016, completion: 0.002, target: [-3.760, 1.196]}
+          - {after_s: 0.066, completion: 0.010, target: [-2.791, 2.122]}
+          - {after_s: 0.016, completion: 0.003, target: [1.492, 2.285]}
+          - {after_s: 0.066, completion: 0.007, target: [3.110, -2.236]}
+          - {after_s: 0.100, completion: 0.000, target: [0.622, 1.024]}
+          - {after_s: 0.050, completion: 0.014, target: [-2.475, -0.919]}
+          - {after_s: 0.233, completion: 0.049, target: [-2.326, -1.685]}
+          - {after_s: 1.050, completion: 0.776, target: [-3.855, -1.359]}
+          - {after_s: 0.033, completion: 0.026, target: [-0.064, -1.452]}
+          - {after_s: 0.150, completion: 0.000, target: [-3.262, -0.250]}
+          - {after_s: 0.016, completion: 0.002, target: [-1.955, 0.063]}
+          - {after_s: 0.216, completion: 0.000, target: [-0.934, -1.071]}
+          - {after_s: 0.166, completion: 0.000, target: [-3.994, -2.175]}
+          - {after_s: 0.366, completion: 0.157, target: [-1.515, -2.257]}
+          - {after_s: 0.050, completion: 0.000, target: [-3.014, -0.631]}
+          - {after_s: 0.283, completion: 0.000, target: [-4.196, -1.295]}
+          - {after_s: 0.083, completion: 0.067, target: [-3.970, -2.663]}
+          - {after_s: 0.016, completion: 0.003, target: [-3.942, -2.675]}
+          - {after_s: 0.033, completion: 0.006, target: [-2.362, -2.254]}
+          - {after_s: 0.050, completion: 0.000, target: [-2.783, -1.029]}
+          - {after_s: 0.016, completion: 0.000, target: [-3.997, -2.380]}
+          - {after_s: 0.050, completion: 0.025, target: [-2.771, -1.092]}
+          - {after_s: 0.083, completion: 0.000, target: [-3.257, -0.842]}
+          - {after_s: 0.100, completion: 0.004, target: [-3.851, -2.392]}
+          - {after_s: 0.150, completion: 0.000, target: [-4.184, -1.235]}
+          - {after_s: 0.033, completion: 0.029, target: [-4.176, -1.898]}
+          - {after_s: 0.116, completion: 0.081, target: [-3.204, -1.313]}
+          - {after_s: 0.250, completion: 0.000, target: [-3.807, -2.178]}
+          - {after_s: 0.316, completion: 0.080, target: [-3.493, -1.912]}
+          - {after_s: 0.016, completion: 0.013, target: [-4.038, -1.266]}
+          - {after_s: 0.016, completion: 0.000, target: [-3.813, -2.050]}
+          - {after_s: 0.083, completion: 0.166, target: [-3.622, -1.451]}
+          - {after_s: 0.166, completion: 0.000, target: [-3.851, -2.254]}
+          - {after_s: 0.183, completion: 0.300, target: [-3.439, -1.956]}
+          - {after_s: 0.033, completion: 0.000, target: [-3.713, -1.700]}
+          - {after_s: 0.016, completion: 0.000, target: [-3.526, -1.907]}
+          - {after_s: 1.183, completion: 0.999, target: [-3.527, -1.639]}
+          - {after_s: 0.016, completion: 0.000, target: [-3.739, -1.978]}
+          - {after_s: 0.150, completion: 0.021, target: [-3.745, -1.842]}
+          - {after_s: 0.066, completion: 0.080, target: [-3.713, -1.976]}
+          - {after_s: 0.016, completion: 0.039, target: [-3.659, -1.912]}
+      - start: [-3.659, -1.912]
+        target: [2.177, -2.087]
+        timeout_s: 24.8
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [0.161, 0.031]}
+          - {after_s: 0.066, completion: 0.000, target: [-2.072, -2.734]}
+          - {after_s: 0.883, completion: 0.609, target: [-2.849, -0.636]}
+          - {after_s: 0.066, completion: 0.000, target: [-1.764, -1.356]}
+          - {after_s: 0.066, completion: 0.006, target: [-1.625, -2.744]}
+          - {after_s: 0.300, completion: 0.583, target: [-2.705, -2.604]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.313, -2.134]}
+          - {after_s: 0.216, completion: 0.000, target: [-1.575, -2.704]}
+      - start: [-1.575, -2.704]
+        target: [-1.714, -2.688]
+        timeout_s: 8.6
+        changes:
+          - {after_s: 0.033, completion: 0.000, target: [-1.579, -2.704]}
+      - start: [-1.579, -2.704]
+        target: [-1.713, -2.550]
+        timeout_s: 25.2
+        changes:
+          - {after_s: 0.116, completion: 0.012, target: [2.018, 0.655]}
+          - {after_s: 0.066, completion: 0.000, target: [0.615, 0.481]}
+          - {after_s: 0.100, completion: 0.005, target: [-0.898, -1.399]}
+          - {after_s: 0.050, completion: 0.015, target: [-0.819, -2.105]}
+          - {after_s: 0.983, completion: 0.966, target: [-0.513, -2.333]}
+          - {after_s: 0.200, completion: 0.084, target: [-0.679, -2.177]}
+      - start: [-0.679, -2.177]
+        target: [-0.685, -2.429]
+        timeout_s: 9.0
+        changes:
+          - {after_s: 0.050, completion: 0.000, target: [-0.679, -2.186]}
+      - start: [-0.679, -2.186]
+        target: [-0.163, -2.529]
+        timeout_s: 30.7
+        changes:
+          - {after_s: 0.033, completion: 0.000, target: [4.205, 2.276]}
+          - {after_s: 0.150, completion: 0.002, target: [4.231, 2.301]}
+          - {after_s: 0.016, completion: 0.001, target: [1.895, 1.621]}
+          - {after_s: 0.316, completion: 0.051, target: [3.516, -2.109]}
+          - {after_s: 0.016, completion: 0.003, target: [-1.887, 1.387]}
+          - {after_s: 0.050, completion: 0.008, target: [-2.870, 0.272]}
+          - {after_s: 0.033, completion: 0.001, target: [-2.596, 0.201]}
+          - {after_s: 0.083, completion: 0.006, target: [-0.136, 0.457]}
+          - {after_s: 0.016, completion: 0.009, target: [1.822, -1.729]}
+          - {after_s: 0.183, completion: 0.047, target: [1.065, -0.243]}
+          - {after_s: 0.050, completion: 0.037, target: [-1.855, -1.085]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.239, 0.235]}
+          - {after_s: 0.050, completion: 0.030, target: [0.583, 0.119]}
+          - {after_s: 0.016, completion: 0.014, target: [-1.517, -1.724]}
+          - {after_s: 0.216, completion: 0.000, target: [-1.071, -0.675]}
+          - {after_s: 0.066, completion: 0.000, target: [0.242, 0.144]}
+          - {after_s: 0.016, completion: 0.013, target: [0.099, -2.196]}
+          - {after_s: 0.066, completion: 0.000, target: [0.078, -2.116]}
+          - {after_s: 0.050, completion: 0.000, target: [0.300, 0.089]}
+          - {after_s: 0.083, completion: 0.060, target: [-0.271, 0.058]}
+          - {after_s: 0.100, completion: 0.067, target: [1.121, -0.788]}
+          - {after_s: 0.016, completion: 0.001, target: [0.760, -1.252]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.377, -1.189]}
+          - {after_s: 0.183, completion: 0.000, target: [-0.462, -0.315]}
+          - {after_s: 0.033, completion: 0.018, target: [-0.310, -0.116]}
+          - {after_s: 0.050, completion: 0.040, target: [-0.382, -0.217]}
+          - {after_s: 0.016, completion: 0.013, target: [-0.156, -1.006]}
+          - {after_s: 0.016, completion: 0.000, target: [0.695, -0.589]}
+          - {after_s: 0.050, completion: 0.000, target: [0.649, -0.339]}
+          - {after_s: 0.083, completion: 0.000, target: [0.609, -0.439]}
+          - {after_s: 0.066, completion: 0.000, target: [0.441, -0.181]}
+          - {after_s: 0.083, completion: 0.033, target: [-0.142, -0.675]}
+          - {after_s: 0.216, completion: 0.000, target: [-0.243, -0.288]}
+          - {after_s: 0.066, completion: 0.000, target: [0.180, -0.002]}
+          - {after_s: 0.100, completion: 0.000, target: [-0.202, -0.401]}
+          - {after_s: 0.133, completion: 0.054, target: [-0.037, -0.576]}
+          - {after_s: 0.066, completion: 0.013, target: [0.229, -0.131]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.013, -0.061]}
+          - {after_s: 0.383, completion: 0.318, target: [0.156, -0.128]}
+          - {after_s: 0.033, completion: 0.048, target: [-0.097, -0.083]}
+          - {after_s: 0.016, completion: 0.095, target: [0.005, -0.029]}
+      - start: [0.005, -0.029]
+        target: [-0.051, -0.073]
+        timeout_s: 26.9
+        changes:
+          - {after_s: 0.050, completion: 0.000, target: [-4.201, -1.691]}
+          - {after_s: 0.050, completion: 0.000, target: [-2.259, -2.713]}
+          - {after_s: 0.033, completion: 0.001, target: [-3.043, -1.402]}
+          - {after_s: 0.016, completion: 0.001, target: [-0.405, 2.478]}
+          - {after_s: 0.033, completion: 0.000, target: [1.537, 0.790]}
+          - {after_s: 0.150, completion: 0.000, target: [-0.860, -1.114]}
+          - {after_s: 0.083, completion: 0.001, target: [1.137, -0.209]}
+          - {after_s: 0.250, completion: 0.020, target: [0.074, -0.123]}
+      - start: [0.074, -0.123]
+        target: [0.060, -0.092]
+        timeout_s: 29.5
+        changes:
+          - {after_s: 0.216, completion: 0.798, target: [-4.199, 2.689]}
+          - {after_s: 0.033, completion: 0.001, target: [2.908, -2.496]}
+          - {after_s: 0.116, completion: 0.000, target: [-2.753, -0.533]}
+          - {after_s: 0.133, completion: 0.000, target: [1.275, 1.515]}
+          - {after_s: 0.016, completion: 0.000, target: [1.491, -1.184]}
+          - {after_s: 0.100, completion: 0.000, target: [-0.345, 0.906]}
+          - {after_s: 0.166, completion: 0.000, target: [-0.131, 0.688]}
+          - {after_s: 0.016, completion: 0.000, target: [0.539, -0.797]}
+          - {after_s: 0.166, completion: 0.000, target: [-0.572, -0.114]}
+          - {after_s: 0.116, completion: 0.000, target: [0.142, 0.276]}
+          - {after_s: 0.033, completion: 0.000, target: [0.481, -0.147]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.314, 0.030]}
+          - {after_s: 0.150, completion: 0.034, target: [-0.024, -0.535]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.028, -0.148]}
+      - start: [-0.028, -0.148]
+        target: [-0.368, -0.046]
+        timeout_s: 31.9
+        changes:
+          - {after_s: 0.150, completion: 0.023, target: [-4.179, 2.553]}
+          - {after_s: 0.016, completion: 0.001, target: [-4.160, 2.621]}
+          - {after_s: 0.100, completion: 0.008, target: [3.140, 1.512]}
+          - {after_s: 0.050, completion: 0.000, target: [2.680, 2.123]}
+          - {after_s: 0.066, completion: 0.000, target: [2.392, -2.311]}
+          - {after_s: 0.100, completion: 0.000, target: [1.686, 1.993]}
+          - {after_s: 0.066, completion: 0.002, target: [1.148, -2.408]}
+          - {after_s: 0.016, completion: 0.000, target: [1.042, -2.392]}
+          - {after_s: 0.083, completion: 0.000, target: [-2.500, 0.933]}
+          - {after_s: 0.016, completion: 0.001, target: [1.786, 0.298]}
+          - {after_s: 0.066, completion: 0.004, target: [1.031, -1.510]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.868, -0.791]}
+          - {after_s: 0.183, completion: 0.000, target: [0.093, -1.679]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.931, 1.094]}
+          - {after_s: 0.116, completion: 0.001, target: [-0.721, -0.919]}
+          - {after_s: 0.100, completion: 0.010, target: [-0.589, 0.905]}
+          - {after_s: 0.033, completion: 0.006, target: [-0.616, 0.873]}
+          - {after_s: 0.016, completion: 0.002, target: [-0.542, 0.804]}
+          - {after_s: 0.183, completion: 0.043, target: [-0.293, -0.757]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.085, 0.723]}
+          - {after_s: 0.033, completion: 0.009, target: [-0.699, 0.532]}
+          - {after_s: 0.016, completion: 0.020, target: [0.039, 0.344]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.680, 0.187]}
+          - {after_s: 0.050, completion: 0.095, target: [-0.571, -0.079]}
+          - {after_s: 0.116, completion: 0.000, target: [-0.510, -0.057]}
+          - {after_s: 3.766, completion: 0.999, target: [-0.627, -0.208]}
+          - {after_s: 0.383, completion: 0.697, target: [-0.633, -0.216]}
+      - start: [-0.633, -0.216]
+        target: [-0.621, 0.271]
+        timeout_s: 13.2
+        changes:
+          - {after_s: 0.250, completion: 0.094, target: [0.098, -0.984]}
+          - {after_s: 0.216, completion: 0.000, target: [-1.113, -0.407]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.567, -0.008]}
+      - start: [-0.567, -0.008]
+        target: [-0.528, -0.114]
         timeout_s: 21.1
         changes:
-          - {after_s: 0.066, completion: 0.000, target: [-0.674, 1.259]}
-          - {after_s: 0.016, completion: 0.000, target: [1.379, -1.368]}
-          - {after_s: 0.033, completion: 0.000, target: [1.449, -0.155]}
-          - {after_s: 0.050, completion: 0.009, target: [1.114, -1.394]}
-          - {after_s: 0.066, completion: 0.000, target: [-0.034, -0.918]}
-          - {after_s: 0.166, completion: 0.010, target: [1.464, -1.110]}
-          - {after_s: 0.250, completion: 0.000, target: [1.199, -1.082]}
-          - {after_s: 0.100, completion: 0.108, target: [2.027, -1.336]}
-          - {after_s: 0.016, completion: 0.003, target: [0.064, -0.721]}
-          - {after_s: 0.050, completion: 0.001, target: [-0.964, -0.480]}
-          - {after_s: 0.500, completion: 0.156, target: [0.903, -1.880]}
-          - {after_s: 0.066, completion: 0.000, target: [0.446, -1.229]}
-          - {after_s: 0.016, completion: 0.057, target: [0.778, -1.244]}
-          - {after_s: 0.033, completion: 0.000, target: [2.385, 0.334]}
-          - {after_s: 1.016, completion: 0.049, target: [0.727, -0.689]}
-          - {after_s: 0.016, completion: 0.017, target: [0.904, -0.415]}
-          - {after_s: 0.150, completion: 0.578, target: [0.359, -1.097]}
-          - {after_s: 0.216, completion: 0.000, target: [2.366, 0.396]}
-          - {after_s: 0.016, completion: 0.010, target: [0.662, -0.425]}
-          - {after_s: 0.016, completion: 0.000, target: [1.258, 0.330]}
-          - {after_s: 0.116, completion: 0.068, target: [1.375, 0.028]}
-          - {after_s: 0.200, completion: 0.477, target: [1.198, 0.036]}
-          - {after_s: 0.066, completion: 0.125, target: [2.222, -0.370]}
-          - {after_s: 0.033, completion: 0.006, target: [0.605, -0.398]}
-          - {after_s: 0.100, completion: 0.000, target: [-0.518, 0.032]}
-          - {after_s: 0.083, completion: 0.000, target: [1.360, 0.136]}
-      - start: [1.360, 0.136]
-        target: [1.294, 0.101]
-        timeout_s: 18.1
+          - {after_s: 0.300, completion: 0.654, target: [3.212, 0.313]}
+          - {after_s: 0.033, completion: 0.001, target: [1.340, -1.496]}
+          - {after_s: 0.050, completion: 0.006, target: [0.099, 1.202]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.230, 1.025]}
+          - {after_s: 0.066, completion: 0.000, target: [0.656, -0.118]}
+          - {after_s: 0.233, completion: 0.111, target: [-1.233, -0.382]}
+          - {after_s: 0.266, completion: 0.000, target: [0.459, 0.486]}
+          - {after_s: 0.066, completion: 0.019, target: [0.730, -0.209]}
+          - {after_s: 0.033, completion: 0.013, target: [-0.342, -0.761]}
+          - {after_s: 0.116, completion: 0.000, target: [0.015, -0.709]}
+          - {after_s: 0.033, completion: 0.007, target: [0.516, -0.200]}
+          - {after_s: 0.033, completion: 0.022, target: [0.513, -0.008]}
+          - {after_s: 0.016, completion: 0.007, target: [0.508, -0.225]}
+          - {after_s: 0.150, completion: 0.133, target: [0.450, 0.038]}
+          - {after_s: 0.050, completion: 0.054, target: [-0.085, 0.142]}
+          - {after_s: 0.183, completion: 0.000, target: [0.019, -0.200]}
+          - {after_s: 0.100, completion: 0.000, target: [0.492, -0.183]}
+          - {after_s: 0.016, completion: 0.031, target: [0.418, -0.129]}
+      - start: [0.418, -0.129]
+        target: [0.357, -0.138]
+        timeout_s: 19.5
         changes:
-          - {after_s: 0.033, completion: 0.000, target: [0.794, 1.673]}
-          - {after_s: 0.050, completion: 0.000, target: [1.289, 0.279]}
-          - {after_s: 0.016, completion: 0.000, target: [1.782, 0.212]}
-          - {after_s: 0.033, completion: 0.000, target: [1.759, -0.693]}
-          - {after_s: 0.016, completion: 0.000, target: [1.656, 0.320]}
-          - {after_s: 0.016, completion: 0.000, target: [0.383, 1.459]}
-          - {after_s: 0.033, completion: 0.004, target: [1.561, 1.360]}
-          - {after_s: 0.050, completion: 0.005, target: [1.833, -1.001]}
-          - {after_s: 0.083, completion: 0.000, target: [2.584, -0.474]}
-          - {after_s: 0.033, completion: 0.000, target: [2.047, -0.418]}
-          - {after_s: 0.116, completion: 0.004, target: [1.522, 1.034]}
-          - {after_s: 0.066, completion: 0.000, target: [1.320, 1.158]}
-          - {after_s: 0.250, completion: 0.031, target: [1.691, -0.085]}
-          - {after_s: 0.116, completion: 0.000, target: [1.371, -0.329]}
-          - {after_s: 0.016, completion: 0.000, target: [2.273, -1.392]}
-          - {after_s: 0.100, completion: 0.000, target: [-0.545, 0.079]}
-          - {after_s: 0.083, completion: 0.000, target: [1.471, -0.761]}
-          - {after_s: 0.133, completion: 0.000, target: [1.298, 0.153]}
-          - {after_s: 0.016, completion: 0.003, target: [2.251, -0.050]}
-          - {after_s: 0.016, completion: 0.003, target: [1.639, 0.191]}
-          - {after_s: 0.033, completion: 0.054, target: [2.603, 2.209]}
-          - {after_s: 0.033, completion: 0.000, target: [1.585, 0.270]}
-      - start: [1.585, 0.270]
-        target: [1.689, 0.795]
-        timeout_s: 17.8
+          - {after_s: 0.033, completion: 0.000, target: [-2.563, -1.533]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.995, -1.928]}
+          - {after_s: 0.066, completion: 0.001, target: [0.210, 2.178]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.736, 0.505]}
+          - {after_s: 0.183, completion: 0.043, target: [0.488, 0.833]}
+          - {after_s: 0.083, completion: 0.007, target: [0.951, 0.249]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.331, -0.285]}
+          - {after_s: 0.416, completion: 0.362, target: [0.514, -0.058]}
+          - {after_s: 0.083, completion: 0.000, target: [-0.309, 0.279]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.316, -0.185]}
+      - start: [-0.316, -0.185]
+        target: [-0.393, -0.123]
+        timeout_s: 8.4
         changes:
-          - {after_s: 0.033, completion: 0.000, target: [1.453, -0.513]}
-          - {after_s: 0.366, completion: 0.122, target: [-0.085, -2.144]}
-          - {after_s: 0.166, completion: 0.054, target: [2.109, -1.489]}
-          - {after_s: 0.016, completion: 0.010, target: [1.311, 0.373]}
-          - {after_s: 0.066, completion: 0.000, target: [0.255, 1.256]}
-          - {after_s: 0.033, completion: 0.000, target: [1.475, -0.820]}
-          - {after_s: 0.116, completion: 0.190, target: [1.935, -0.894]}
-          - {after_s: 0.033, completion: 0.025, target: [1.340, -0.698]}
-      - start: [1.340, -0.698]
-        target: [2.164, -0.344]
-        timeout_s: 41.8
+          - {after_s: 0.033, completion: 0.000, target: [-0.319, -0.182]}
+      - start: [-0.319, -0.182]
+        target: [-0.060, -0.569]
+        timeout_s: 23.5
         changes:
-          - {after_s: 0.050, completion: 0.000, target: [0.826, -0.763]}
-          - {after_s: 0.050, completion: 0.000, target: [4.020, -1.846]}
-          - {after_s: 1.533, completion: 0.865, target: [2.647, -1.881]}
-          - {after_s: 0.050, completion: 0.000, target: [4.156, -2.355]}
-          - {after_s: 0.016, completion: 0.026, target: [1.845, -1.164]}
-          - {after_s: 0.050, completion: 0.000, target: [0.627, -2.436]}
-          - {after_s: 0.050, completion: 0.000, target: [1.656, -0.095]}
-          - {after_s: 0.233, completion: 0.000, target: [3.995, -2.201]}
-          - {after_s: 0.133, completion: 0.061, target: [4.021, -2.118]}
-          - {after_s: 0.116, completion: 0.220, target: [4.099, -2.618]}
-          - {after_s: 0.050, completion: 0.048, target: [3.386, -2.032]}
-          - {after_s: 0.016, completion: 0.004, target: [3.315, -1.567]}
-          - {after_s: 0.083, completion: 0.000, target: [3.318, -1.364]}
-          - {after_s: 0.066, completion: 0.000, target: [3.498, -1.737]}
-          - {after_s: 0.016, completion: 0.000, target: [3.402, -1.764]}
-          - {after_s: 0.066, completion: 0.006, target: [1.860, -1.328]}
-          - {after_s: 0.233, completion: 0.057, target: [3.714, -2.615]}
-          - {after_s: 0.016, completion: 0.011, target: [2.858, -1.312]}
-          - {after_s: 0.116, completion: 0.077, target: [3.400, -2.140]}
-          - {after_s: 0.050, completion: 0.208, target: [2.724, -0.568]}
-          - {after_s: 0.016, completion: 0.008, target: [4.077, -2.438]}
-          - {after_s: 0.016, completion: 0.000, target: [3.155, -0.986]}
-          - {after_s: 0.133, completion: 0.074, target: [3.034, -2.333]}
-          - {after_s: 0.300, completion: 0.209, target: [3.713, -1.636]}
-          - {after_s: 0.016, completion: 0.000, target: [2.007, -2.462]}
-          - {after_s: 0.033, completion: 0.023, target: [1.496, 0.349]}
-          - {after_s: 0.133, completion: 0.018, target: [2.370, 2.040]}
-          - {after_s: 0.016, completion: 0.001, target: [-1.102, -1.206]}
-          - {after_s: 0.233, completion: 0.066, target: [3.435, -2.300]}
-          - {after_s: 0.050, completion: 0.000, target: [2.696, -2.212]}
-          - {after_s: 0.466, completion: 0.000, target: [1.328, 0.106]}
-          - {after_s: 0.166, completion: 0.000, target: [1.139, -1.034]}
-          - {after_s: 0.183, completion: 0.071, target: [2.350, -1.298]}
-          - {after_s: 0.033, completion: 0.002, target: [1.249, -0.824]}
-          - {after_s: 0.083, completion: 0.062, target: [2.526, -1.650]}
-          - {after_s: 0.050, completion: 0.000, target: [-0.917, 0.273]}
-          - {after_s: 0.233, completion: 0.081, target: [0.118, -2.131]}
-          - {after_s: 0.350, completion: 0.159, target: [1.682, -0.027]}
-          - {after_s: 0.083, completion: 0.000, target: [0.934, -1.932]}
-          - {after_s: 0.033, completion: 0.000, target: [3.543, -2.713]}
-          - {after_s: 0.133, completion: 0.000, target: [2.424, -1.850]}
-          - {after_s: 0.450, completion: 0.000, target: [-3.680, 2.711]}
-          - {after_s: 0.066, completion: 0.000, target: [-0.170, -1.136]}
-          - {after_s: 0.066, completion: 0.000, target: [-0.417, -0.698]}
-          - {after_s: 0.066, completion: 0.000, target: [0.699, -0.952]}
-          - {after_s: 0.033, completion: 0.000, target: [1.663, -2.192]}
-          - {after_s: 0.283, completion: 0.012, target: [1.102, -1.187]}
-          - {after_s: 0.033, completion: 0.018, target: [0.764, -2.360]}
-          - {after_s: 0.200, completion: 0.109, target: [0.824, -1.317]}
-          - {after_s: 0.500, completion: 0.000, target: [1.744, -1.254]}
-          - {after_s: 0.033, completion: 0.010, target: [0.105, -1.957]}
-          - {after_s: 0.133, completion: 0.000, target: [-1.678, 1.360]}
-          - {after_s: 0.100, completion: 0.006, target: [3.840, 2.306]}
-          - {after_s: 0.200, completion: 0.011, target: [0.724, -1.668]}
-          - {after_s: 0.050, completion: 0.000, target: [-0.134, -0.396]}
-          - {after_s: 0.166, completion: 0.060, target: [0.499, -2.156]}
-          - {after_s: 0.033, completion: 0.000, target: [0.780, -2.271]}
-          - {after_s: 0.050, completion: 0.000, target: [0.309, 0.838]}
-          - {after_s: 0.566, completion: 0.379, target: [-4.125, 2.676]}
-          - {after_s: 0.066, completion: 0.020, target: [0.875, -0.262]}
-          - {after_s: 0.250, completion: 0.000, target: [3.126, -1.643]}
-          - {after_s: 0.133, completion: 0.000, target: [-0.061, 0.533]}
-          - {after_s: 0.233, completion: 0.000, target: [3.644, 2.656]}
-          - {after_s: 0.016, completion: 0.000, target: [-1.332, -0.467]}
-          - {after_s: 0.116, completion: 0.000, target: [0.342, 0.829]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.042, 1.425]}
-          - {after_s: 0.133, completion: 0.151, target: [-1.018, -0.022]}
-          - {after_s: 0.133, completion: 0.000, target: [2.046, -1.259]}
-          - {after_s: 0.066, completion: 0.000, target: [-1.106, 1.551]}
-          - {after_s: 0.050, completion: 0.033, target: [0.205, 2.179]}
-          - {after_s: 0.116, completion: 0.020, target: [-0.008, 1.376]}
-          - {after_s: 0.033, completion: 0.027, target: [0.711, 1.107]}
-          - {after_s: 0.033, completion: 0.000, target: [-0.622, 1.816]}
-          - {after_s: 0.033, completion: 0.035, target: [0.138, 1.306]}
-          - {after_s: 0.383, completion: 0.000, target: [2.667, 0.553]}
-          - {after_s: 0.050, completion: 0.006, target: [0.085, 1.859]}
-          - {after_s: 0.033, completion: 0.027, target: [0.002, 1.466]}
+          - {after_s: 0.016, completion: 0.000, target: [2.885, 1.752]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.658, 0.105]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.347, -1.044]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.206, -1.033]}
+          - {after_s: 0.150, completion: 0.010, target: [-0.325, -0.266]}
+      - start: [-0.325, -0.266]
+        target: [-0.300, -0.045]
+        timeout_s: 35.4
+        changes:
+          - {after_s: 0.050, completion: 0.000, target: [4.082, 2.528]}
+          - {after_s: 0.066, completion: 0.000, target: [4.209, 2.404]}
+          - {after_s: 0.216, completion: 0.016, target: [4.212, 2.490]}
+          - {after_s: 0.066, completion: 0.010, target: [4.164, 2.293]}
+          - {after_s: 0.066, completion: 0.013, target: [2.672, -2.592]}
+          - {after_s: 0.033, completion: 0.003, target: [2.573, 1.973]}
+          - {after_s: 0.050, completion: 0.019, target: [3.248, -0.508]}
+          - {after_s: 0.033, completion: 0.010, target: [-3.203, -0.180]}
+          - {after_s: 0.316, completion: 0.000, target: [-2.650, -0.007]}
+          - {after_s: 0.050, completion: 0.000, target: [0.884, -2.639]}
+          - {after_s: 0.083, completion: 0.000, target: [0.737, -2.589]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.404, 0.724]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.564, -1.229]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.347, 0.202]}
+          - {after_s: 0.033, completion: 0.000, target: [1.981, 0.251]}
+          - {after_s: 0.016, completion: 0.002, target: [1.887, -0.146]}
+          - {after_s: 0.033, completion: 0.003, target: [0.919, -1.110]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.956, 0.612]}
+          - {after_s: 0.050, completion: 0.000, target: [1.119, 1.245]}
+          - {after_s: 0.466, completion: 0.190, target: [-0.438, 0.823]}
+          - {after_s: 0.083, completion: 0.000, target: [-0.445, 0.526]}
+          - {after_s: 0.033, completion: 0.000, target: [1.638, 0.326]}
+          - {after_s: 0.100, completion: 0.023, target: [-0.269, 0.565]}
+          - {after_s: 0.016, completion: 0.000, target: [1.171, 1.507]}
+          - {after_s: 0.016, completion: 0.020, target: [-0.144, 0.953]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.055, 0.960]}
+          - {after_s: 0.116, completion: 0.000, target: [1.461, 1.313]}
+          - {after_s: 0.183, completion: 0.177, target: [0.233, 1.421]}
+          - {after_s: 0.066, completion: 0.000, target: [1.636, 0.672]}
+          - {after_s: 0.066, completion: 0.017, target: [1.321, 1.762]}
+          - {after_s: 0.400, completion: 0.655, target: [1.867, 1.942]}
+          - {after_s: 0.050, completion: 0.064, target: [1.096, 2.173]}
+          - {after_s: 0.016, completion: 0.025, target: [1.150, 2.188]}
+          - {after_s: 0.100, completion: 0.148, target: [1.108, 1.138]}
+          - {after_s: 0.066, completion: 0.000, target: [0.774, 1.946]}
+          - {after_s: 0.050, completion: 0.010, target: [1.382, 2.378]}
+          - {after_s: 0.116, completion: 0.210, target: [1.782, 1.973]}
+          - {after_s: 0.016, completion: 0.004, target: [1.766, 2.033]}
+          - {after_s: 0.183, completion: 0.030, target: [1.005, 1.971]}
+          - {after_s: 0.050, completion: 0.000, target: [1.727, 1.995]}
+          - {after_s: 0.200, completion: 0.000, target: [1.564, 2.735]}
+          - {after_s: 0.016, completion: 0.018, target: [1.505, 2.739]}
+          - {after_s: 0.350, completion: 0.366, target: [1.976, 2.509]}
+          - {after_s: 0.133, completion: 0.000, target: [1.247, 2.669]}
+          - {after_s: 0.083, completion: 0.000, target: [1.736, 2.379]}
+          - {after_s: 0.033, completion: 0.000, target: [1.812, 2.452]}
+          - {after_s: 0.050, completion: 0.000, target: [1.881, 2.616]}
+          - {after_s: 0.016, completion: 0.000, target: [1.335, 2.734]}
+          - {after_s: 0.050, completion: 0.006, target: [1.753, 2.585]}
+          - {after_s: 0.100, completion: 0.000, target: [1.726, 2.597]}
+          - {after_s: 0.016, completion: 0.000, target: [1.794, 2.708]}
+          - {after_s: 0.016, completion: 0.000, target: [1.620, 2.567]}
+          - {after_s: 0.116, completion: 0.036, target: [1.807, 2.721]}
+          - {after_s: 0.083, completion: 0.082, target: [1.414, 2.669]}
+          - {after_s: 0.016, completion: 0.000, target: [1.519, 2.584]}
+          - {after_s: 0.016, completion: 0.021, target: [1.678, 2.613]}
+          - {after_s: 0.166, completion: 0.588, target: [1.681, 2.605]}
+      - start: [1.681, 2.605]
+        target: [1.912, 2.612]
+        timeout_s: 11.7
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [2.046, 1.765]}
+          - {after_s: 0.066, completion: 0.000, target: [1.693, 2.591]}
+      - start: [1.693, 2.591]
+        target: [1.926, 2.526]
+        timeout_s: 22.6
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [-1.786, 2.235]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.111, -0.181]}
+          - {after_s: 0.150, completion: 0.006, target: [-1.465, 2.272]}
+          - {after_s: 0.033, completion: 0.003, target: [-0.058, -0.002]}
+          - {after_s: 0.016, completion: 0.002, target: [-0.622, 1.253]}
+          - {after_s: 0.050, completion: 0.010, target: [0.327, 0.474]}
+          - {after_s: 0.016, completion: 0.004, target: [3.823, 2.382]}
+          - {after_s: 0.100, completion: 0.000, target: [0.909, 1.162]}
+          - {after_s: 0.066, completion: 0.032, target: [1.600, 1.132]}
+          - {after_s: 0.016, completion: 0.006, target: [2.758, 2.345]}
+          - {after_s: 0.016, completion: 0.000, target: [0.747, 2.109]}
+          - {after_s: 0.016, completion: 0.012, target: [2.319, 2.439]}
+          - {after_s: 0.083, completion: 0.000, target: [1.188, 1.813]}
+          - {after_s: 0.050, completion: 0.063, target: [2.031, 2.091]}
+          - {after_s: 0.100, completion: 0.001, target: [1.224, 1.764]}
+          - {after_s: 0.033, completion: 0.048, target: [1.503, 2.730]}
+          - {after_s: 0.050, completion: 0.000, target: [1.915, 2.063]}
+          - {after_s: 0.116, completion: 0.023, target: [1.602, 2.536]}
+          - {after_s: 0.083, completion: 0.000, target: [1.020, 1.917]}
+          - {after_s: 0.100, completion: 0.000, target: [1.450, 2.471]}
+          - {after_s: 0.150, completion: 0.000, target: [1.438, 2.409]}
+          - {after_s: 0.033, completion: 0.000, target: [1.715, 1.774]}
+          - {after_s: 0.050, completion: 0.000, target: [1.214, 1.964]}
+          - {after_s: 0.033, completion: 0.001, target: [1.735, 1.942]}
+          - {after_s: 0.033, completion: 0.000, target: [1.490, 2.008]}
+      - start: [1.490, 2.008]
+        target: [1.489, 2.038]
+        timeout_s: 25.4
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [-3.343, 1.470]}
+          - {after_s: 0.066, completion: 0.000, target: [-1.381, -1.695]}
+          - {after_s: 0.066, completion: 0.000, target: [-2.415, -0.014]}
+          - {after_s: 0.066, completion: 0.004, target: [-0.352, -1.343]}
+          - {after_s: 0.066, completion: 0.006, target: [-0.354, -0.794]}
+          - {after_s: 0.233, completion: 0.055, target: [0.155, -0.180]}
+          - {after_s: 0.150, completion: 0.085, target: [-0.857, 2.488]}
+          - {after_s: 0.083, completion: 0.014, target: [-0.914, 2.205]}
+          - {after_s: 0.833, completion: 0.459, target: [1.033, 0.116]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.627, 1.101]}
+          - {after_s: 0.066, completion: 0.073, target: [0.482, 2.176]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.385, 2.542]}
+          - {after_s: 0.066, completion: 0.040, target: [0.312, 1.000]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.205, 0.649]}
+          - {after_s: 0.133, completion: 0.000, target: [-0.064, 1.825]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.387, 2.277]}
+          - {after_s: 0.066, completion: 0.098, target: [-1.016, 0.982]}
+          - {after_s: 0.116, completion: 0.000, target: [-1.332, 2.435]}
+          - {after_s: 0.150, completion: 0.165, target: [-1.421, 2.084]}
+      - start: [-1.421, 2.084]
+        target: [-1.806, 1.675]
+        timeout_s: 35.3
+        changes:
+          - {after_s: 0.050, completion: 0.000, target: [3.364, -2.573]}
+          - {after_s: 0.016, completion: 0.000, target: [3.166, -2.723]}
+          - {after_s: 0.033, completion: 0.000, target: [2.648, -2.670]}
+          - {after_s: 0.033, completion: 0.000, target: [3.806, 2.397]}
+          - {after_s: 0.033, completion: 0.000, target: [1.531, -0.424]}
+          - {after_s: 0.283, completion: 0.038, target: [-2.819, -1.561]}
+          - {after_s: 0.050, completion: 0.005, target: [-0.909, -1.342]}
+          - {after_s: 0.133, completion: 0.039, target: [-1.182, -1.402]}
+          - {after_s: 0.233, completion: 0.101, target: [1.303, -0.373]}
+          - {after_s: 0.066, completion: 0.032, target: [1.701, 1.818]}
+          - {after_s: 0.033, completion: 0.001, target: [1.358, 1.225]}
+          - {after_s: 0.350, completion: 0.101, target: [1.315, -0.364]}
+          - {after_s: 0.016, completion: 0.012, target: [-0.968, -1.288]}
+          - {after_s: 0.116, completion: 0.051, target: [-1.293, 2.371]}
+          - {after_s: 0.083, completion: 0.000, target: [1.244, 0.957]}
+          - {after_s: 0.100, completion: 0.037, target: [-2.059, 0.176]}
+          - {after_s: 0.066, completion: 0.000, target: [1.144, 1.293]}
+          - {after_s: 0.050, completion: 0.012, target: [-1.826, 0.755]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.231, 1.196]}
+          - {after_s: 0.583, completion: 0.000, target: [0.318, 1.403]}
+          - {after_s: 0.066, completion: 0.016, target: [-0.120, -1.199]}
+          - {after_s: 0.050, completion: 0.000, target: [0.335, -1.135]}
+          - {after_s: 0.100, completion: 0.000, target: [-0.496, -0.941]}
+          - {after_s: 0.033, completion: 0.000, target: [1.142, -0.319]}
+          - {after_s: 0.233, completion: 0.000, target: [0.171, -0.957]}
+          - {after_s: 0.416, completion: 0.219, target: [-0.705, -0.879]}
+          - {after_s: 0.050, completion: 0.029, target: [0.183, -1.159]}
+          - {after_s: 0.150, completion: 0.210, target: [0.747, -1.168]}
+          - {after_s: 0.133, completion: 0.193, target: [-0.248, -1.313]}
+          - {after_s: 0.116, completion: 0.173, target: [-0.629, -0.778]}
+          - {after_s: 0.083, completion: 0.000, target: [1.046, -1.015]}
+          - {after_s: 0.183, completion: 0.000, target: [-0.433, -1.654]}
+          - {after_s: 0.016, completion: 0.011, target: [0.753, -1.829]}
+          - {after_s: 0.083, completion: 0.120, target: [-0.216, -0.749]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.305, -0.940]}
+          - {after_s: 0.033, completion: 0.000, target: [0.536, -0.725]}
+          - {after_s: 0.100, completion: 0.000, target: [1.019, -1.232]}
+          - {after_s: 0.700, completion: 0.538, target: [0.602, -2.189]}
+          - {after_s: 0.050, completion: 0.000, target: [1.533, -1.386]}
+          - {after_s: 0.016, completion: 0.023, target: [0.849, -2.056]}
+          - {after_s: 0.016, completion: 0.000, target: [1.468, -1.191]}
+          - {after_s: 0.150, completion: 0.240, target: [0.630, -0.917]}
+          - {after_s: 0.150, completion: 0.000, target: [1.724, -1.152]}
+          - {after_s: 0.050, completion: 0.066, target: [1.575, -1.563]}
+          - {after_s: 0.283, completion: 0.000, target: [1.918, -0.922]}
+          - {after_s: 0.116, completion: 0.142, target: [1.973, -1.161]}
+          - {after_s: 0.183, completion: 0.357, target: [1.200, -0.884]}
+          - {after_s: 0.033, completion: 0.000, target: [1.862, -0.614]}
+          - {after_s: 0.050, completion: 0.000, target: [1.496, -0.723]}
+          - {after_s: 0.166, completion: 0.000, target: [1.878, -0.714]}
+          - {after_s: 0.016, completion: 0.000, target: [1.623, -0.880]}
+          - {after_s: 0.166, completion: 0.000, target: [2.003, -0.717]}
+          - {after_s: 0.016, completion: 0.009, target: [2.303, -1.333]}
+          - {after_s: 0.016, completion: 0.001, target: [2.134, -1.442]}
+          - {after_s: 0.033, completion: 0.000, target: [1.793, -0.858]}
+          - {after_s: 0.116, completion: 0.037, target: [2.187, -0.761]}
+          - {after_s: 0.250, completion: 0.293, target: [2.176, -1.228]}
+          - {after_s: 0.083, completion: 0.000, target: [2.171, -1.147]}
+          - {after_s: 0.033, completion: 0.000, target: [1.946, -0.810]}
+          - {after_s: 0.083, completion: 0.000, target: [2.014, -0.850]}
+          - {after_s: 0.116, completion: 0.000, target: [2.056, -0.814]}
+          - {after_s: 0.033, completion: 0.000, target: [2.158, -0.690]}
+          - {after_s: 0.016, completion: 0.035, target: [2.135, -0.760]}
+      - start: [2.135, -0.760]
+        target: [3.271, 0.709]
+        timeout_s: 30.1
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [-2.980, -2.555]}
+          - {after_s: 0.066, completion: 0.000, target: [-1.555, -2.166]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.094, -1.324]}
+          - {after_s: 0.066, completion: 0.003, target: [-0.768, -0.639]}
+          - {after_s: 0.050, completion: 0.005, target: [1.531, 1.228]}
+          - {after_s: 0.066, completion: 0.001, target: [0.475, 0.540]}
+          - {after_s: 0.066, completion: 0.015, target: [3.228, 0.804]}
+          - {after_s: 0.083, completion: 0.000, target: [0.345, -1.225]}
+          - {after_s: 0.033, completion: 0.011, target: [1.827, 0.870]}
+          - {after_s: 0.150, completion: 0.043, target: [2.049, -2.146]}
+          - {after_s: 0.050, completion: 0.000, target: [1.001, 0.341]}
+          - {after_s: 0.033, completion: 0.024, target: [2.634, 0.381]}
+          - {after_s: 0.066, completion: 0.011, target: [0.739, -0.142]}
+          - {after_s: 0.300, completion: 0.233, target: [1.111, 0.623]}
+          - {after_s: 0.033, completion: 0.036, target: [2.019, -1.253]}
+          - {after_s: 0.050, completion: 0.000, target: [2.042, 0.613]}
+          - {after_s: 0.050, completion: 0.000, target: [2.422, -0.073]}
+          - {after_s: 0.083, completion: 0.000, target: [1.349, -0.898]}
+          - {after_s: 0.266, completion: 0.000, target: [1.808, -0.017]}
+          - {after_s: 0.200, completion: 0.000, target: [0.600, 0.408]}
+          - {after_s: 0.100, completion: 0.000, target: [0.579, -0.089]}
+          - {after_s: 0.016, completion: 0.000, target: [0.701, -0.231]}
+          - {after_s: 0.016, completion: 0.000, target: [1.324, -0.318]}
+          - {after_s: 0.016, completion: 0.000, target: [1.440, -0.040]}
+          - {after_s: 0.083, completion: 0.000, target: [0.761, -0.165]}
+          - {after_s: 0.016, completion: 0.002, target: [0.904, 0.228]}
+          - {after_s: 0.250, completion: 0.175, target: [1.304, -0.040]}
+          - {after_s: 0.100, completion: 0.000, target: [1.122, -0.142]}
+          - {after_s: 0.016, completion: 0.000, target: [1.231, -0.002]}
+          - {after_s: 0.250, completion: 0.000, target: [1.044, 0.166]}
+      - start: [1.044, 0.166]
+        target: [0.961, 0.105]
+        timeout_s: 31.5
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [-4.235, -1.694]}
+          - {after_s: 0.016, completion: 0.000, target: [-3.591, -2.129]}
+          - {after_s: 0.250, completion: 0.013, target: [-2.796, 1.605]}
+          - {after_s: 0.233, completion: 0.040, target: [2.455, -2.142]}
+          - {after_s: 0.066, completion: 0.000, target: [2.164, -2.109]}
+          - {after_s: 0.066, completion: 0.000, target: [2.783, -0.580]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.566, 0.321]}
+          - {after_s: 0.100, completion: 0.044, target: [2.492, 0.089]}
+          - {after_s: 0.083, completion: 0.000, target: [0.037, 1.808]}
+          - {after_s: 0.100, completion: 0.004, target: [1.104, 1.629]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.849, -1.343]}
+          - {after_s: 0.133, completion: 0.021, target: [1.311, -1.045]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.298, 0.615]}
+          - {after_s: 0.033, completion: 0.018, target: [1.428, -0.008]}
+          - {after_s: 0.050, completion: 0.000, target: [0.284, -1.083]}
+          - {after_s: 0.133, completion: 0.000, target: [-0.987, 0.730]}
+          - {after_s: 0.033, completion: 0.011, target: [0.823, -0.322]}
+          - {after_s: 0.050, completion: 0.000, target: [0.469, 0.539]}
+          - {after_s: 0.783, completion: 0.398, target: [0.785, 0.193]}
+          - {after_s: 0.050, completion: 0.081, target: [-0.039, -0.318]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.260, 0.782]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.292, 0.084]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.292, 0.242]}
+          - {after_s: 0.050, completion: 0.000, target: [0.767, -0.021]}
+          - {after_s: 0.116, completion: 0.000, target: [0.659, 0.075]}
+          - {after_s: 0.083, completion: 0.000, target: [0.755, 0.150]}
+          - {after_s: 0.416, completion: 0.435, target: [0.474, 0.093]}
+          - {after_s: 0.016, completion: 0.014, target: [0.388, 0.251]}
+          - {after_s: 0.116, completion: 0.014, target: [0.786, -0.134]}
+          - {after_s: 0.016, completion: 0.036, target: [0.783, 0.014]}
+          - {after_s: 0.033, completion: 0.113, target: [1.007, 0.353]}
+          - {after_s: 0.066, completion: 0.000, target: [0.789, 0.369]}
+          - {after_s: 0.066, completion: 0.000, target: [0.965, 0.102]}
+          - {after_s: 0.200, completion: 0.000, target: [0.253, 0.473]}
+      - start: [0.253, 0.473]
+        target: [0.261, 0.450]
+        timeout_s: 27.2
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [-4.233, -2.642]}
+          - {after_s: 0.083, completion: 0.000, target: [-4.249, -2.296]}
+          - {after_s: 0.183, completion: 0.011, target: [0.344, 2.583]}
+          - {after_s: 0.066, completion: 0.000, target: [0.923, -1.333]}
+          - {after_s: 0.383, completion: 0.069, target: [-0.322, 1.801]}
+          - {after_s: 0.016, completion: 0.000, target: [0.616, 1.292]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.441, -0.654]}
+          - {after_s: 0.050, completion: 0.047, target: [0.154, 0.970]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.041, -0.822]}
+          - {after_s: 0.050, completion: 0.062, target: [-0.517, 0.320]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.442, -0.285]}
+          - {after_s: 0.216, completion: 0.172, target: [-0.446, -0.524]}
+          - {after_s: 0.016, completion: 0.026, target: [-0.439, -0.362]}
+          - {after_s: 0.083, completion: 0.129, target: [-0.012, 0.076]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.395, -0.155]}
+          - {after_s: 0.033, completion: 0.027, target: [-0.450, -0.330]}
+          - {after_s: 0.050, completion: 0.104, target: [0.033, -0.694]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.082, -0.090]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.033, -0.683]}
+          - {after_s: 0.183, completion: 0.000, target: [-0.368, -0.532]}
+      - start: [-0.368, -0.532]
+        target: [-0.753, -0.311]
+        timeout_s: 18.2
+        changes:
+          - {after_s: 0.050, completion: 0.000, target: [0.121, 1.635]}
+          - {after_s: 0.366, completion: 0.063, target: [1.197, -0.248]}
+          - {after_s: 0.083, completion: 0.011, target: [-0.234, 1.158]}
+          - {after_s: 0.166, completion: 0.132, target: [0.206, -1.127]}
+          - {after_s: 0.033, completion: 0.000, target: [0.500, 0.684]}
+          - {after_s: 0.083, completion: 0.095, target: [-0.317, 1.140]}
+          - {after_s: 0.366, completion: 0.528, target: [-0.600, -0.294]}
+          - {after_s: 0.266, completion: 0.000, target: [0.165, 0.093]}
+          - {after_s: 0.566, completion: 0.000, target: [0.271, 0.393]}
+          - {after_s: 0.183, completion: 0.136, target: [-0.117, 1.977]}
+          - {after_s: 0.083, completion: 0.000, target: [0.520, 1.352]}
+          - {after_s: 0.250, completion: 0.068, target: [-0.738, 0.644]}
+          - {after_s: 0.083, completion: 0.000, target: [-0.486, 1.153]}
+          - {after_s: 0.050, completion: 0.000, target: [0.379, 0.508]}
+          - {after_s: 0.050, completion: 0.071, target: [0.376, 0.665]}
+          - {after_s: 0.033, completion: 0.064, target: [-0.029, 1.005]}
+          - {after_s: 0.033, completion: 0.000, target: [0.271, 0.740]}
+      - start: [0.271, 0.740]
+        target: [0.237, 0.585]
+        timeout_s: 45.0
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [-4.200, -2.518]}
+          - {after_s: 0.033, completion: 0.000, target: [-4.239, -2.349]}
+          - {after_s: 0.033, completion: 0.000, target: [-4.032, -2.584]}
+          - {after_s: 0.066, completion: 0.001, target: [-4.220, -2.594]}
+          - {after_s: 0.183, completion: 0.016, target: [-4.250, -2.192]}
+          - {after_s: 0.033, completion: 0.005, target: [-4.174, -1.766]}
+          - {after_s: 0.050, completion: 0.009, target: [-3.715, 2.013]}
+          - {after_s: 0.116, completion: 0.019, target: [3.761, 1.699]}
+          - {after_s: 0.116, completion: 0.000, target: [0.808, -2.741]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.874, 2.265]}
+          - {after_s: 0.483, completion: 0.146, target: [2.258, -0.074]}
+          - {after_s: 0.166, completion: 0.000, target: [1.367, 2.354]}
+          - {after_s: 0.033, completion: 0.000, target: [1.010, 2.602]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.052, -1.967]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.816, -1.941]}
+          - {after_s: 0.083, completion: 0.000, target: [-1.672, -1.784]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.704, -1.317]}
+          - {after_s: 0.166, completion: 0.023, target: [0.973, 0.009]}
+          - {after_s: 0.083, completion: 0.000, target: [0.851, 1.574]}
+          - {after_s: 0.100, completion: 0.000, target: [-0.497, -1.267]}
+          - {after_s: 0.233, completion: 0.000, target: [0.388, -0.046]}
+          - {after_s: 0.216, completion: 0.018, target: [-0.942, -1.348]}
+          - {after_s: 0.083, completion: 0.033, target: [-2.336, -1.299]}
+          - {after_s: 0.133, completion: 0.044, target: [-2.791, -1.009]}
+          - {after_s: 0.100, completion: 0.034, target: [-2.648, -1.132]}
+          - {after_s: 0.050, completion: 0.025, target: [-0.954, 1.765]}
+          - {after_s: 0.016, completion: 0.000, target: [0.092, 0.051]}
+          - {after_s: 0.050, completion: 0.001, target: [-2.898, -0.716]}
+          - {after_s: 0.116, completion: 0.051, target: [-0.056, -0.427]}
+          - {after_s: 0.116, completion: 0.002, target: [-2.423, -1.467]}
+          - {after_s: 0.316, completion: 0.252, target: [-1.343, -2.016]}
+          - {after_s: 0.116, completion: 0.109, target: [-0.520, -0.131]}
+          - {after_s: 0.316, completion: 0.000, target: [-2.625, -2.434]}
+          - {after_s: 0.033, completion: 0.024, target: [-0.594, -0.829]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.728, -2.058]}
+          - {after_s: 0.216, completion: 0.101, target: [-0.689, -2.184]}
+          - {after_s: 0.050, completion: 0.036, target: [-0.835, -0.798]}
+          - {after_s: 0.100, completion: 0.000, target: [-2.868, -1.238]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.927, -0.592]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.969, -0.625]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.596, -2.531]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.224, -2.694]}
+          - {after_s: 0.033, completion: 0.035, target: [-1.723, -0.881]}
+          - {after_s: 0.083, completion: 0.000, target: [-1.486, -0.985]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.968, -2.714]}
+          - {after_s: 0.016, completion: 0.005, target: [-1.886, -2.696]}
+          - {after_s: 0.016, completion: 0.006, target: [-1.013, -1.304]}
+          - {after_s: 0.050, completion: 0.000, target: [-2.279, -1.932]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.216, -1.694]}
+          - {after_s: 0.066, completion: 0.000, target: [-1.130, -2.688]}
+          - {after_s: 0.016, completion: 0.013, target: [-0.807, -1.587]}
+          - {after_s: 0.033, completion: 0.009, target: [-1.130, -2.688]}
+          - {after_s: 0.066, completion: 0.041, target: [-0.960, -1.454]}
+          - {after_s: 0.016, completion: 0.001, target: [-1.388, -1.335]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.770, -2.617]}
+          - {after_s: 0.650, completion: 0.563, target: [-2.042, -2.045]}
+          - {after_s: 0.033, completion: 0.019, target: [-1.085, -2.036]}
+          - {after_s: 0.133, completion: 0.000, target: [-1.715, -1.953]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.165, -2.225]}
+          - {after_s: 0.016, completion: 0.014, target: [-1.206, -2.323]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.238, -2.362]}
+          - {after_s: 0.150, completion: 0.000, target: [-2.371, -2.684]}
+          - {after_s: 0.066, completion: 0.035, target: [-1.576, -2.153]}
+          - {after_s: 0.283, completion: 0.023, target: [-2.216, -2.158]}
+          - {after_s: 0.066, completion: 0.039, target: [-1.423, -2.546]}
+          - {after_s: 0.050, completion: 0.016, target: [-2.267, -2.275]}
+          - {after_s: 0.300, completion: 0.169, target: [-1.704, -2.687]}
+          - {after_s: 0.083, completion: 0.000, target: [-1.996, -2.690]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.176, -2.611]}
+          - {after_s: 0.216, completion: 0.084, target: [-2.095, -2.615]}
+          - {after_s: 0.050, completion: 0.047, target: [-2.048, -1.921]}
+          - {after_s: 0.200, completion: 0.000, target: [-2.275, -2.707]}
+          - {after_s: 0.033, completion: 0.025, target: [-2.009, -2.097]}
+          - {after_s: 0.083, completion: 0.000, target: [-1.948, -2.176]}
+          - {after_s: 0.166, completion: 0.019, target: [-2.418, -2.553]}
+          - {after_s: 0.050, completion: 0.000, target: [-2.356, -2.137]}
+          - {after_s: 0.016, completion: 0.002, target: [-2.314, -2.580]}
+          - {after_s: 0.050, completion: 0.000, target: [-2.405, -2.434]}
+          - {after_s: 0.083, completion: 0.000, target: [-2.402, -2.332]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.213, -2.105]}
+          - {after_s: 0.133, completion: 0.062, target: [-2.311, -2.456]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.271, -2.122]}
+          - {after_s: 0.033, completion: 0.066, target: [-2.326, -2.166]}
+          - {after_s: 0.100, completion: 0.229, target: [-2.195, -2.438]}
+          - {after_s: 0.166, completion: 0.000, target: [-2.123, -2.148]}
+          - {after_s: 0.133, completion: 0.000, target: [-2.341, -2.315]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.224, -2.102]}
+          - {after_s: 0.066, completion: 0.028, target: [-2.307, -2.171]}
+      - start: [-2.307, -2.171]
+        target: [-1.799, -2.684]
+        timeout_s: 39.1
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [2.858, 1.122]}
+          - {after_s: 0.033, completion: 0.000, target: [2.279, 1.398]}
+          - {after_s: 0.033, completion: 0.000, target: [2.596, 0.738]}
+          - {after_s: 0.016, completion: 0.000, target: [1.140, 2.317]}
+          - {after_s: 0.050, completion: 0.001, target: [2.009, -2.675]}
+          - {after_s: 0.016, completion: 0.001, target: [-2.758, 1.584]}
+          - {after_s: 0.050, completion: 0.002, target: [-0.896, 1.281]}
+          - {after_s: 0.083, completion: 0.009, target: [-0.341, 0.853]}
+          - {after_s: 0.033, completion: 0.005, target: [1.119, -1.046]}
+          - {after_s: 0.133, completion: 0.024, target: [-1.007, 1.213]}
+          - {after_s: 0.116, completion: 0.032, target: [1.072, -0.958]}
+          - {after_s: 0.166, completion: 0.060, target: [-2.726, 1.353]}
+          - {after_s: 0.033, completion: 0.007, target: [0.705, -0.138]}
+          - {after_s: 0.100, completion: 0.055, target: [-0.226, 0.573]}
+          - {after_s: 0.050, completion: 0.032, target: [-2.314, 0.992]}
+          - {after_s: 0.033, completion: 0.009, target: [-2.367, 0.854]}
+          - {after_s: 0.033, completion: 0.009, target: [0.917, -1.588]}
+          - {after_s: 0.083, completion: 0.047, target: [-1.921, 0.897]}
+          - {after_s: 0.066, completion: 0.028, target: [0.239, 0.230]}
+          - {after_s: 0.016, completion: 0.015, target: [-1.864, 0.802]}
+          - {after_s: 0.016, completion: 0.006, target: [-3.202, -2.164]}
+          - {after_s: 0.100, completion: 0.000, target: [-3.142, -0.649]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.169, 0.571]}
+          - {after_s: 0.033, completion: 0.007, target: [-2.105, 0.422]}
+          - {after_s: 0.016, completion: 0.003, target: [-1.536, -2.564]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.141, 0.427]}
+          - {after_s: 0.300, completion: 0.309, target: [0.840, -0.499]}
+          - {after_s: 0.033, completion: 0.025, target: [-1.873, 0.479]}
+          - {after_s: 0.233, completion: 0.000, target: [0.444, 1.218]}
+          - {after_s: 0.100, completion: 0.118, target: [0.662, -0.967]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.186, 1.385]}
+          - {after_s: 0.100, completion: 0.061, target: [1.176, 0.635]}
+          - {after_s: 0.400, completion: 0.218, target: [-1.064, 0.209]}
+          - {after_s: 0.033, completion: 0.000, target: [0.729, -0.211]}
+          - {after_s: 0.033, completion: 0.000, target: [1.519, 0.843]}
+          - {after_s: 0.016, completion: 0.015, target: [-0.838, 1.809]}
+          - {after_s: 0.016, completion: 0.000, target: [0.613, -0.060]}
+          - {after_s: 0.066, completion: 0.000, target: [0.008, 2.280]}
+          - {after_s: 0.033, completion: 0.009, target: [1.159, 1.991]}
+          - {after_s: 0.100, completion: 0.107, target: [1.523, 0.732]}
+          - {after_s: 0.150, completion: 0.090, target: [1.660, 0.911]}
+          - {after_s: 0.083, completion: 0.076, target: [-0.281, 1.173]}
+          - {after_s: 0.083, completion: 0.000, target: [-0.134, 1.690]}
+          - {after_s: 0.050, completion: 0.000, target: [1.083, 0.384]}
+          - {after_s: 0.116, completion: 0.000, target: [0.460, 0.756]}
+          - {after_s: 0.016, completion: 0.000, target: [0.569, 2.126]}
+          - {after_s: 0.016, completion: 0.000, target: [1.086, 0.580]}
+          - {after_s: 0.233, completion: 0.030, target: [1.581, 2.155]}
+          - {after_s: 0.050, completion: 0.000, target: [2.128, 1.560]}
+          - {after_s: 0.050, completion: 0.017, target: [0.592, 1.375]}
+          - {after_s: 0.050, completion: 0.000, target: [2.152, 1.429]}
+          - {after_s: 0.033, completion: 0.020, target: [1.430, 0.551]}
+          - {after_s: 0.066, completion: 0.038, target: [1.389, 0.528]}
+          - {after_s: 0.233, completion: 0.187, target: [2.193, 1.379]}
+          - {after_s: 0.033, completion: 0.000, target: [1.745, 1.742]}
+          - {after_s: 0.016, completion: 0.000, target: [0.947, 1.393]}
+          - {after_s: 0.133, completion: 0.000, target: [2.024, 1.373]}
+          - {after_s: 0.116, completion: 0.000, target: [2.181, 0.674]}
+          - {after_s: 0.200, completion: 0.073, target: [1.162, 1.220]}
+          - {after_s: 0.083, completion: 0.000, target: [1.509, 0.125]}
+          - {after_s: 0.033, completion: 0.008, target: [1.084, 0.617]}
+          - {after_s: 0.050, completion: 0.000, target: [1.592, 1.264]}
+          - {after_s: 0.050, completion: 0.000, target: [1.145, 0.569]}
+          - {after_s: 0.050, completion: 0.000, target: [2.226, 0.899]}
+          - {after_s: 0.016, completion: 0.005, target: [1.233, 0.454]}
+          - {after_s: 0.033, completion: 0.000, target: [2.202, 0.875]}
+          - {after_s: 0.066, completion: 0.007, target: [1.719, 0.188]}
+          - {after_s: 0.316, completion: 0.203, target: [1.335, 0.391]}
+          - {after_s: 0.050, completion: 0.026, target: [2.174, 0.757]}
+          - {after_s: 0.016, completion: 0.000, target: [1.958, 0.913]}
+          - {after_s: 0.033, completion: 0.000, target: [2.211, 0.431]}
+          - {after_s: 0.133, completion: 0.000, target: [1.322, 0.446]}
+          - {after_s: 0.033, completion: 0.000, target: [2.160, 0.493]}
+          - {after_s: 0.100, completion: 0.000, target: [2.189, 0.213]}
+          - {after_s: 0.133, completion: 0.125, target: [2.192, 0.089]}
+          - {after_s: 0.016, completion: 0.025, target: [1.524, 0.100]}
+          - {after_s: 0.050, completion: 0.000, target: [1.819, -0.098]}
+          - {after_s: 0.316, completion: 0.194, target: [2.028, 0.422]}
+          - {after_s: 0.033, completion: 0.000, target: [2.199, 0.316]}
+          - {after_s: 0.050, completion: 0.000, target: [1.816, -0.213]}
+          - {after_s: 0.050, completion: 0.093, target: [1.793, 0.249]}
+          - {after_s: 0.016, completion: 0.000, target: [1.716, 0.133]}
+          - {after_s: 0.016, completion: 0.000, target: [2.277, 0.040]}
+          - {after_s: 0.100, completion: 0.000, target: [1.996, 0.238]}
+          - {after_s: 0.483, completion: 0.326, target: [1.984, -0.229]}
+          - {after_s: 0.050, completion: 0.000, target: [1.792, -0.040]}
+          - {after_s: 0.033, completion: 0.000, target: [2.192, 0.165]}
+          - {after_s: 0.100, completion: 0.047, target: [1.841, 0.050]}
+          - {after_s: 0.050, completion: 0.000, target: [2.177, 0.286]}
+          - {after_s: 0.033, completion: 0.067, target: [2.013, 0.055]}
+          - {after_s: 0.083, completion: 0.000, target: [2.077, 0.106]}
+          - {after_s: 0.033, completion: 0.000, target: [2.166, 0.256]}
+          - {after_s: 0.116, completion: 0.188, target: [2.137, 0.219]}
+          - {after_s: 0.066, completion: 0.242, target: [2.053, 0.185]}
+          - {after_s: 0.033, completion: 0.000, target: [2.164, 0.226]}
+      - start: [2.164, 0.226]
+        target: [2.666, 0.319]
+        timeout_s: 29.7
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [-3.360, -1.268]}
+          - {after_s: 0.116, completion: 0.000, target: [-2.341, -2.282]}
+          - {after_s: 0.033, completion: 0.001, target: [-0.286, 0.330]}
+          - {after_s: 0.166, completion: 0.027, target: [-0.098, 0.768]}
+          - {after_s: 0.016, completion: 0.005, target: [0.469, 1.214]}
+          - {after_s: 0.016, completion: 0.005, target: [1.816, 1.615]}
+          - {after_s: 0.083, completion: 0.004, target: [1.577, -0.969]}
+          - {after_s: 0.050, completion: 0.009, target: [1.179, -0.120]}
+          - {after_s: 0.133, completion: 0.127, target: [2.348, 0.792]}
+          - {after_s: 0.016, completion: 0.000, target: [1.237, 0.715]}
+          - {after_s: 0.816, completion: 0.912, target: [1.139, 1.405]}
+          - {after_s: 0.016, completion: 0.019, target: [0.565, 0.423]}
+          - {after_s: 0.150, completion: 0.000, target: [1.770, 0.924]}
+          - {after_s: 0.016, completion: 0.002, target: [1.134, 0.646]}
+          - {after_s: 0.016, completion: 0.000, target: [1.169, 0.886]}
+      - start: [1.169, 0.886]
+        target: [1.142, 0.977]
+        timeout_s: 33.4
+        changes:
+          - {after_s: 0.033, completion: 0.000, target: [-1.567, -2.238]}
+          - {after_s: 0.050, completion: 0.000, target: [3.076, -2.271]}
+          - {after_s: 0.066, completion: 0.000, target: [-1.201, -0.876]}
+          - {after_s: 0.066, completion: 0.003, target: [2.198, -1.559]}
+          - {after_s: 0.066, completion: 0.005, target: [2.522, -0.924]}
+          - {after_s: 0.100, completion: 0.011, target: [-0.823, 1.056]}
+          - {after_s: 0.316, completion: 0.008, target: [2.831, 1.402]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.209, -0.665]}
+          - {after_s: 0.066, completion: 0.027, target: [1.357, 2.363]}
+          - {after_s: 0.033, completion: 0.000, target: [2.776, 0.475]}
+          - {after_s: 0.116, completion: 0.000, target: [0.993, 2.283]}
+          - {after_s: 0.666, completion: 0.160, target: [-0.856, 0.317]}
+          - {after_s: 0.033, completion: 0.000, target: [2.062, 1.777]}
+          - {after_s: 0.200, completion: 0.112, target: [-0.379, 0.273]}
+          - {after_s: 0.233, completion: 0.000, target: [0.468, 0.176]}
+          - {after_s: 0.200, completion: 0.000, target: [-0.156, 2.248]}
+          - {after_s: 0.016, completion: 0.003, target: [0.355, 0.629]}
+          - {after_s: 0.083, completion: 0.000, target: [1.896, 2.438]}
+          - {after_s: 0.083, completion: 0.003, target: [0.022, 1.324]}
+          - {after_s: 0.066, completion: 0.000, target: [1.853, 1.606]}
+          - {after_s: 0.033, completion: 0.000, target: [1.214, 0.923]}
+          - {after_s: 0.166, completion: 0.000, target: [1.699, 1.379]}
+          - {after_s: 0.283, completion: 0.160, target: [1.768, 1.359]}
+          - {after_s: 0.050, completion: 0.060, target: [1.569, 1.126]}
+          - {after_s: 0.016, completion: 0.024, target: [1.050, 2.313]}
+          - {after_s: 0.066, completion: 0.000, target: [1.646, 1.155]}
+          - {after_s: 0.033, completion: 0.063, target: [1.401, 2.033]}
+          - {after_s: 0.083, completion: 0.000, target: [1.691, 1.773]}
+          - {after_s: 0.016, completion: 0.021, target: [1.415, 1.980]}
+          - {after_s: 0.050, completion: 0.000, target: [1.353, 1.047]}
+          - {after_s: 0.083, completion: 0.034, target: [0.978, 1.443]}
+          - {after_s: 0.033, completion: 0.000, target: [1.776, 1.194]}
+          - {after_s: 0.033, completion: 0.063, target: [1.819, 1.560]}
+          - {after_s: 0.366, completion: 0.609, target: [1.499, 1.284]}
+          - {after_s: 0.050, completion: 0.000, target: [1.991, 1.635]}
+          - {after_s: 0.083, completion: 0.221, target: [1.588, 1.572]}
+          - {after_s: 0.150, completion: 0.000, target: [1.788, 1.764]}
+          - {after_s: 0.133, completion: 0.119, target: [1.807, 1.714]}
+          - {after_s: 0.050, completion: 0.078, target: [1.893, 1.749]}
+      - start: [1.893, 1.749]
+        target: [1.356, 1.994]
+        timeout_s: 45.6
+        changes:
+          - {after_s: 0.100, completion: 0.001, target: [-4.106, -1.258]}
+          - {after_s: 0.166, completion: 0.006, target: [-3.090, -2.643]}
+          - {after_s: 0.016, completion: 0.001, target: [-3.820, 2.295]}
+          - {after_s: 0.550, completion: 0.127, target: [-3.478, 2.630]}
+          - {after_s: 0.016, completion: 0.008, target: [2.395, -2.380]}
+          - {after_s: 0.016, completion: 0.000, target: [2.930, -1.855]}
+          - {after_s: 0.066, completion: 0.000, target: [2.682, -0.928]}
+          - {after_s: 0.033, completion: 0.000, target: [1.545, -1.310]}
+          - {after_s: 0.033, completion: 0.000, target: [3.397, 2.518]}
+          - {after_s: 0.033, completion: 0.000, target: [0.165, -0.951]}
+          - {after_s: 0.316, completion: 0.048, target: [2.183, 0.146]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.262, -0.576]}
+          - {after_s: 0.066, completion: 0.036, target: [0.270, -0.940]}
+          - {after_s: 0.050, completion: 0.014, target: [1.852, -0.011]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.331, -0.707]}
+          - {after_s: 0.016, completion: 0.011, target: [-1.302, -0.695]}
+          - {after_s: 0.116, completion: 0.076, target: [0.764, -0.803]}
+          - {after_s: 0.150, completion: 0.049, target: [-2.660, 2.170]}
+          - {after_s: 0.066, completion: 0.000, target: [-2.953, 0.980]}
+          - {after_s: 0.016, completion: 0.005, target: [1.785, 0.939]}
+          - {after_s: 0.116, completion: 0.000, target: [-2.777, 1.621]}
+          - {after_s: 0.150, completion: 0.000, target: [1.182, -0.559]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.027, 2.554]}
+          - {after_s: 0.150, completion: 0.000, target: [-1.400, 2.352]}
+          - {after_s: 0.016, completion: 0.000, target: [0.896, 1.309]}
+          - {after_s: 0.200, completion: 0.000, target: [-2.968, 0.263]}
+          - {after_s: 0.100, completion: 0.010, target: [-1.774, 2.029]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.774, 1.044]}
+          - {after_s: 0.283, completion: 0.078, target: [-2.471, 1.660]}
+          - {after_s: 0.216, completion: 0.121, target: [-3.266, -0.169]}
+          - {after_s: 0.100, completion: 0.054, target: [-0.505, -0.983]}
+          - {after_s: 0.033, completion: 0.000, target: [0.070, 0.885]}
+          - {after_s: 0.050, completion: 0.000, target: [-3.304, 0.566]}
+          - {after_s: 0.016, completion: 0.016, target: [-3.157, -0.165]}
+          - {after_s: 0.016, completion: 0.011, target: [-3.304, 0.417]}
+          - {after_s: 0.066, completion: 0.056, target: [-1.200, -0.826]}
+          - {after_s: 0.116, completion: 0.000, target: [-2.554, -0.777]}
+          - {after_s: 0.150, completion: 0.020, target: [-1.372, -0.555]}
+          - {after_s: 0.083, completion: 0.000, target: [-1.913, -0.772]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.783, 1.985]}
+          - {after_s: 0.166, completion: 0.000, target: [-1.098, 0.786]}
+          - {after_s: 0.116, completion: 0.000, target: [-2.747, 1.952]}
+          - {after_s: 0.066, completion: 0.008, target: [-2.875, 1.940]}
+          - {after_s: 0.016, completion: 0.003, target: [-3.107, -0.683]}
+          - {after_s: 0.166, completion: 0.000, target: [-1.547, 1.174]}
+          - {after_s: 0.716, completion: 0.162, target: [-1.410, 0.177]}
+          - {after_s: 0.050, completion: 0.034, target: [-2.192, 2.015]}
+          - {after_s: 0.016, completion: 0.012, target: [-2.332, -0.394]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.280, 0.769]}
+          - {after_s: 0.050, completion: 0.063, target: [-2.443, 2.017]}
+          - {after_s: 0.033, completion: 0.010, target: [-1.228, 1.208]}
+          - {after_s: 0.100, completion: 0.138, target: [-2.926, 0.065]}
+          - {after_s: 0.166, completion: 0.000, target: [-2.471, 0.026]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.402, 2.011]}
+          - {after_s: 0.283, completion: 0.205, target: [-0.680, 0.374]}
+          - {after_s: 0.033, completion: 0.005, target: [-2.519, 1.289]}
+          - {after_s: 0.483, completion: 0.000, target: [-0.828, 2.513]}
+          - {after_s: 0.083, completion: 0.028, target: [-2.110, 2.170]}
+          - {after_s: 0.083, completion: 0.044, target: [-1.956, 2.374]}
+          - {after_s: 0.166, completion: 0.144, target: [-2.067, 1.041]}
+          - {after_s: 0.116, completion: 0.000, target: [-2.056, 2.651]}
+          - {after_s: 0.066, completion: 0.080, target: [-1.526, 0.926]}
+          - {after_s: 0.116, completion: 0.000, target: [-1.003, 2.694]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.058, 1.223]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.407, 1.209]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.889, 2.344]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.460, 2.543]}
+          - {after_s: 0.016, completion: 0.017, target: [-1.155, 2.688]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.400, 1.630]}
+          - {after_s: 0.016, completion: 0.008, target: [-2.319, 1.576]}
+          - {after_s: 0.033, completion: 0.012, target: [-2.119, 1.442]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.561, 2.066]}
+          - {after_s: 0.050, completion: 0.041, target: [-1.281, 2.593]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.570, 2.283]}
+          - {after_s: 0.033, completion: 0.033, target: [-2.588, 2.092]}
+          - {after_s: 0.033, completion: 0.037, target: [-2.598, 2.013]}
+          - {after_s: 0.116, completion: 0.144, target: [-2.537, 1.757]}
+          - {after_s: 0.033, completion: 0.042, target: [-2.696, 2.271]}
+          - {after_s: 0.033, completion: 0.060, target: [-2.424, 2.710]}
+          - {after_s: 0.050, completion: 0.036, target: [-1.827, 1.735]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.009, 1.677]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.752, 2.293]}
+          - {after_s: 0.050, completion: 0.000, target: [-2.778, 2.128]}
+          - {after_s: 0.050, completion: 0.116, target: [-2.020, 1.797]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.756, 1.859]}
+          - {after_s: 0.033, completion: 0.060, target: [-2.874, 2.261]}
+          - {after_s: 0.033, completion: 0.075, target: [-2.672, 1.770]}
+          - {after_s: 0.316, completion: 0.362, target: [-2.335, 1.911]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.519, 2.354]}
+          - {after_s: 0.083, completion: 0.000, target: [-2.443, 2.146]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.440, 1.955]}
+          - {after_s: 0.933, completion: 0.962, target: [-2.689, 2.228]}
+          - {after_s: 0.350, completion: 0.326, target: [-2.391, 1.698]}
+          - {after_s: 0.333, completion: 0.000, target: [-2.903, 1.930]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.765, 1.871]}
+          - {after_s: 0.050, completion: 0.000, target: [-2.716, 1.891]}
+          - {after_s: 0.266, completion: 0.345, target: [-2.863, 1.830]}
+          - {after_s: 0.066, completion: 0.173, target: [-2.522, 1.860]}
+          - {after_s: 0.033, completion: 0.078, target: [-2.914, 2.170]}
+          - {after_s: 0.116, completion: 0.000, target: [-2.790, 2.123]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.545, 1.851]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.726, 1.693]}
+          - {after_s: 0.033, completion: 0.110, target: [-2.768, 2.022]}
+          - {after_s: 0.066, completion: 0.000, target: [-2.754, 1.761]}
+      - start: [-2.754, 1.761]
+        target: [-2.793, 1.838]
+        timeout_s: 36.5
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [3.959, -1.742]}
+          - {after_s: 0.033, completion: 0.000, target: [3.052, -2.537]}
+          - {after_s: 0.033, completion: 0.000, target: [2.209, -1.917]}
+          - {after_s: 0.016, completion: 0.000, target: [1.707, 1.886]}
+          - {after_s: 0.083, completion: 0.002, target: [1.604, 1.760]}
+          - {after_s: 0.016, completion: 0.001, target: [1.367, 1.973]}
+          - {after_s: 0.033, completion: 0.002, target: [1.229, 1.249]}
+          - {after_s: 0.250, completion: 0.046, target: [-4.074, -1.901]}
+          - {after_s: 0.200, completion: 0.000, target: [0.691, -0.634]}
+          - {after_s: 0.016, completion: 0.005, target: [-2.005, -1.857]}
+          - {after_s: 0.100, completion: 0.018, target: [0.943, 2.437]}
+          - {after_s: 0.133, completion: 0.026, target: [0.762, 0.304]}
+          - {after_s: 0.216, completion: 0.099, target: [-1.728, -1.353]}
+          - {after_s: 0.050, completion: 0.015, target: [0.717, 0.396]}
+          - {after_s: 0.050, completion: 0.037, target: [0.774, 0.414]}
+          - {after_s: 0.050, completion: 0.037, target: [-0.149, -0.723]}
+          - {after_s: 0.050, completion: 0.038, target: [-1.277, -1.214]}
+          - {after_s: 0.050, completion: 0.023, target: [-3.737, 1.352]}
+          - {after_s: 0.133, completion: 0.000, target: [-3.081, 2.323]}
+          - {after_s: 0.166, completion: 0.000, target: [1.026, -0.285]}
+          - {after_s: 0.100, completion: 0.063, target: [-0.649, -1.419]}
+          - {after_s: 0.066, completion: 0.028, target: [-2.643, 0.877]}
+          - {after_s: 0.066, completion: 0.000, target: [0.618, -0.828]}
+          - {after_s: 0.066, completion: 0.054, target: [-1.402, 2.039]}
+          - {after_s: 0.433, completion: 0.000, target: [0.731, 1.606]}
+          - {after_s: 0.033, completion: 0.000, target: [1.344, -0.585]}
+          - {after_s: 0.150, completion: 0.040, target: [-1.189, -0.950]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.616, -0.019]}
+          - {after_s: 0.083, completion: 0.000, target: [-1.070, 0.914]}
+          - {after_s: 0.016, completion: 0.000, target: [0.820, 1.114]}
+          - {after_s: 0.016, completion: 0.002, target: [-0.723, -0.874]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.294, -1.061]}
+          - {after_s: 0.616, completion: 0.433, target: [0.573, 0.397]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.961, -0.260]}
+          - {after_s: 0.083, completion: 0.019, target: [-1.023, -0.804]}
+          - {after_s: 0.066, completion: 0.069, target: [-0.107, 0.227]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.348, -1.707]}
+          - {after_s: 0.066, completion: 0.096, target: [-1.024, -0.562]}
+          - {after_s: 0.016, completion: 0.010, target: [-0.999, -0.539]}
+          - {after_s: 2.616, completion: 1.000, target: [-0.475, -1.177]}
+          - {after_s: 0.183, completion: 0.022, target: [-1.517, 0.072]}
+          - {after_s: 0.100, completion: 0.000, target: [-1.107, -1.335]}
+          - {after_s: 0.050, completion: 0.018, target: [-0.211, -0.444]}
+          - {after_s: 0.066, completion: 0.007, target: [-0.816, -0.023]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.329, -1.089]}
+          - {after_s: 0.283, completion: 0.078, target: [-1.129, -1.285]}
+          - {after_s: 0.050, completion: 0.052, target: [-0.419, -1.071]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.780, -1.263]}
+          - {after_s: 0.050, completion: 0.051, target: [-1.464, -0.725]}
+          - {after_s: 0.033, completion: 0.015, target: [-1.476, -0.792]}
+          - {after_s: 0.066, completion: 0.020, target: [-0.588, -0.783]}
+          - {after_s: 0.100, completion: 0.000, target: [-0.938, -0.557]}
+          - {after_s: 0.133, completion: 0.000, target: [-0.730, -1.243]}
+          - {after_s: 0.050, completion: 0.003, target: [-1.352, -1.278]}
+          - {after_s: 0.050, completion: 0.018, target: [-1.417, -1.039]}
+          - {after_s: 0.083, completion: 0.000, target: [-1.368, -1.053]}
+          - {after_s: 0.050, completion: 0.027, target: [-1.157, -1.216]}
+          - {after_s: 0.016, completion: 0.030, target: [-0.954, -1.168]}
+          - {after_s: 0.200, completion: 0.000, target: [-1.124, -0.964]}
+          - {after_s: 0.083, completion: 0.000, target: [-1.129, -1.140]}
+      - start: [-1.129, -1.140]
+        target: [-1.072, -1.899]
+        timeout_s: 29.0
+        changes:
+          - {after_s: 0.083, completion: 0.000, target: [3.299, -2.588]}
+          - {after_s: 0.083, completion: 0.001, target: [2.877, -2.391]}
+          - {after_s: 0.066, completion: 0.003, target: [1.731, 0.330]}
+          - {after_s: 0.150, completion: 0.012, target: [-3.214, -2.724]}
+          - {after_s: 0.133, completion: 0.000, target: [-1.713, 1.178]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.046, -1.927]}
+          - {after_s: 0.200, completion: 0.091, target: [-0.870, -2.364]}
+          - {after_s: 0.183, completion: 0.082, target: [0.075, -1.749]}
+          - {after_s: 0.033, completion: 0.036, target: [-0.284, -0.658]}
+          - {after_s: 0.166, completion: 0.000, target: [-1.203, -1.008]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.855, -2.261]}
+          - {after_s: 0.116, completion: 0.029, target: [-1.175, -1.933]}
+          - {after_s: 0.300, completion: 0.036, target: [-1.145, -2.038]}
+          - {after_s: 0.016, completion: 0.013, target: [-0.727, -1.165]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.114, -1.727]}
+          - {after_s: 0.850, completion: 0.923, target: [-1.456, -1.994]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.316, -1.899]}
+          - {after_s: 0.100, completion: 0.018, target: [-1.200, -1.725]}
+      - start: [-1.200, -1.725]
+        target: [-0.884, -1.648]
+        timeout_s: 32.1
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [1.892, 1.642]}
+          - {after_s: 0.033, completion: 0.000, target: [-3.975, -1.464]}
+          - {after_s: 0.266, completion: 0.011, target: [-2.182, 0.855]}
+          - {after_s: 0.116, completion: 0.015, target: [-0.101, 0.440]}
+          - {after_s: 0.016, completion: 0.000, target: [-3.659, -1.733]}
+          - {after_s: 0.116, completion: 0.035, target: [-2.028, 0.621]}
+          - {after_s: 0.050, completion: 0.014, target: [-3.303, -1.028]}
+          - {after_s: 0.066, completion: 0.037, target: [-1.604, 0.367]}
+          - {after_s: 0.033, completion: 0.010, target: [0.308, -1.892]}
+          - {after_s: 0.083, completion: 0.000, target: [-2.708, -0.511]}
+          - {after_s: 0.066, completion: 0.055, target: [-0.362, -0.927]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.982, -1.033]}
+          - {after_s: 0.050, completion: 0.043, target: [-0.624, -1.751]}
+          - {after_s: 0.083, completion: 0.000, target: [-2.514, -2.351]}
+          - {after_s: 0.166, completion: 0.000, target: [-1.457, -2.216]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.070, -0.820]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.250, -2.274]}
+          - {after_s: 0.050, completion: 0.000, target: [-2.545, -0.298]}
+          - {after_s: 0.133, completion: 0.045, target: [-3.052, -0.789]}
+          - {after_s: 0.050, completion: 0.042, target: [-3.102, -0.844]}
+          - {after_s: 0.016, completion: 0.015, target: [-1.697, -1.882]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.568, -1.918]}
+          - {after_s: 0.066, completion: 0.000, target: [-1.669, -1.508]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.817, -0.541]}
+          - {after_s: 0.233, completion: 0.240, target: [-1.995, -1.407]}
+          - {after_s: 0.050, completion: 0.000, target: [-2.203, -0.524]}
+          - {after_s: 0.083, completion: 0.012, target: [-2.298, -1.458]}
+          - {after_s: 0.033, completion: 0.000, target: [-3.080, -0.546]}
+          - {after_s: 0.083, completion: 0.141, target: [-2.906, -1.351]}
+          - {after_s: 0.050, completion: 0.000, target: [-2.496, -0.700]}
+          - {after_s: 0.066, completion: 0.000, target: [-2.894, -0.978]}
+          - {after_s: 0.116, completion: 0.000, target: [-3.050, -0.706]}
+          - {after_s: 0.066, completion: 0.108, target: [-2.870, -0.499]}
+          - {after_s: 0.783, completion: 0.985, target: [-2.886, -0.364]}
+          - {after_s: 0.033, completion: 0.005, target: [-2.869, -0.495]}
+      - start: [-2.869, -0.495]
+        target: [-2.744, 0.982]
+        timeout_s: 30.2
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [2.600, -2.718]}
+          - {after_s: 0.166, completion: 0.002, target: [1.666, -2.545]}
+          - {after_s: 0.033, completion: 0.002, target: [-1.848, 2.395]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.444, -1.253]}
+          - {after_s: 0.200, completion: 0.053, target: [-2.121, -1.942]}
+          - {after_s: 0.583, completion: 0.447, target: [-1.934, -2.495]}
+          - {after_s: 0.050, completion: 0.065, target: [-1.644, -2.478]}
+          - {after_s: 0.083, completion: 0.118, target: [-3.439, -1.466]}
+          - {after_s: 0.016, completion: 0.000, target: [-3.280, -0.863]}
+          - {after_s: 0.116, completion: 0.000, target: [-1.615, -0.690]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.655, -2.559]}
+          - {after_s: 0.566, completion: 0.943, target: [-2.495, -2.227]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.355, -1.753]}
+          - {after_s: 0.066, completion: 0.000, target: [-2.258, -2.042]}
+          - {after_s: 0.216, completion: 0.000, target: [-1.028, -2.143]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.899, -1.941]}
+          - {after_s: 0.066, completion: 0.022, target: [-2.231, -2.355]}
+          - {after_s: 0.016, completion: 0.005, target: [-2.249, -2.732]}
+          - {after_s: 0.033, completion: 0.004, target: [-1.966, -2.105]}
+          - {after_s: 0.033, completion: 0.025, target: [-1.130, -2.682]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.612, -2.056]}
+          - {after_s: 0.016, completion: 0.012, target: [-1.213, -2.582]}
+          - {after_s: 0.066, completion: 0.000, target: [-1.369, -2.288]}
+          - {after_s: 0.033, completion: 0.005, target: [-1.446, -2.517]}
+          - {after_s: 0.216, completion: 0.002, target: [-1.603, -2.673]}
+          - {after_s: 0.150, completion: 0.014, target: [-1.488, -2.215]}
+          - {after_s: 0.116, completion: 0.000, target: [-1.661, -2.669]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.587, -2.295]}
+          - {after_s: 0.333, completion: 0.253, target: [-1.424, -2.356]}
+          - {after_s: 0.083, completion: 0.000, target: [-1.525, -2.274]}
+          - {after_s: 0.050, completion: 0.229, target: [-1.573, -2.260]}
+      - start: [-1.573, -2.260]
+        target: [-0.998, -1.636]
+        timeout_s: 11.9
+        changes:
+          - {after_s: 0.083, completion: 0.000, target: [-1.072, -1.706]}
+          - {after_s: 0.116, completion: 0.031, target: [-2.204, -1.952]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.910, -1.952]}
+          - {after_s: 0.133, completion: 0.099, target: [-1.333, -2.061]}
+      - start: [-1.333, -2.061]
+        target: [-1.311, -2.067]
+        timeout_s: 26.3
+        changes:
+          - {after_s: 0.066, completion: 0.000, target: [-1.400, 2.497]}
+          - {after_s: 0.116, completion: 0.000, target: [-1.295, -2.029]}
+      - start: [-1.295, -2.029]
+        target: [1.406, -0.154]
+        timeout_s: 21.2
+        changes:
+          - {after_s: 0.066, completion: 0.000, target: [-1.283, -2.020]}
+      - start: [-1.283, -2.020]
+        target: [0.417, -2.264]
+        timeout_s: 20.3
+        changes:
+          - {after_s: 0.033, completion: 0.000, target: [-2.344, 0.818]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.044, -1.934]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.550, -2.114]}
+          - {after_s: 0.100, completion: 0.000, target: [-1.285, -2.023]}
+      - start: [-1.285, -2.023]
+        target: [-2.254, -2.618]
+        timeout_s: 55.8
+        changes:
+          - {after_s: 0.050, completion: 0.000, target: [4.244, 2.315]}
+          - {after_s: 0.116, completion: 0.000, target: [4.209, 2.167]}
+          - {after_s: 0.133, completion: 0.003, target: [3.449, 1.767]}
+          - {after_s: 0.016, completion: 0.001, target: [3.335, 1.840]}
+          - {after_s: 0.033, completion: 0.003, target: [1.891, 2.025]}
+          - {after_s: 0.066, completion: 0.008, target: [0.454, 2.579]}
+          - {after_s: 0.050, completion: 0.007, target: [0.237, 2.587]}
+          - {after_s: 0.033, completion: 0.006, target: [-0.010, 2.642]}
+          - {after_s: 0.016, completion: 0.003, target: [-3.130, 2.079]}
+          - {after_s: 0.033, completion: 0.003, target: [3.090, -0.564]}
+          - {after_s: 0.050, completion: 0.011, target: [2.982, -0.155]}
+          - {after_s: 0.050, completion: 0.011, target: [1.515, 1.524]}
+          - {after_s: 0.150, completion: 0.050, target: [2.821, 0.034]}
+          - {after_s: 0.033, completion: 0.012, target: [-2.679, 1.995]}
+          - {after_s: 0.016, completion: 0.003, target: [-0.562, 2.268]}
+          - {after_s: 0.050, completion: 0.019, target: [2.748, -2.350]}
+          - {after_s: 0.066, completion: 0.015, target: [-2.329, 1.814]}
+          - {after_s: 0.100, completion: 0.019, target: [-1.173, 2.208]}
+          - {after_s: 0.016, completion: 0.006, target: [-1.558, 2.120]}
+          - {after_s: 0.016, completion: 0.005, target: [2.694, -2.345]}
+          - {after_s: 0.050, completion: 0.007, target: [-1.609, 2.062]}
+          - {after_s: 0.166, completion: 0.052, target: [-3.140, -2.654]}
+          - {after_s: 0.066, completion: 0.000, target: [2.872, -0.770]}
+          - {after_s: 0.033, completion: 0.006, target: [0.403, 2.363]}
+          - {after_s: 0.066, completion: 0.034, target: [2.124, -2.447]}
+          - {after_s: 0.066, completion: 0.000, target: [-2.614, -2.337]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.181, 2.345]}
+          - {after_s: 0.050, completion: 0.021, target: [-3.116, -0.734]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.037, 1.863]}
+          - {after_s: 0.066, completion: 0.018, target: [1.889, 1.801]}
+          - {after_s: 0.016, completion: 0.008, target: [1.790, 1.869]}
+          - {after_s: 0.733, completion: 0.510, target: [3.358, 1.675]}
+          - {after_s: 0.066, completion: 0.061, target: [-1.876, 1.633]}
+          - {after_s: 0.066, completion: 0.000, target: [-1.030, -0.516]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.399, 2.283]}
+          - {after_s: 0.016, completion: 0.000, target: [2.373, -0.961]}
+          - {after_s: 0.266, completion: 0.000, target: [0.729, -0.736]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.777, 1.831]}
+          - {after_s: 0.100, completion: 0.000, target: [-0.595, 1.526]}
+          - {after_s: 0.050, completion: 0.000, target: [0.291, -0.083]}
+          - {after_s: 0.033, completion: 0.000, target: [0.257, 0.299]}
+          - {after_s: 0.116, completion: 0.000, target: [2.284, -0.466]}
+          - {after_s: 0.166, completion: 0.000, target: [1.244, -0.182]}
+          - {after_s: 0.016, completion: 0.000, target: [0.519, 0.456]}
+          - {after_s: 0.416, completion: 0.020, target: [0.493, 2.667]}
+          - {after_s: 0.066, completion: 0.000, target: [0.212, 1.287]}
+          - {after_s: 0.083, completion: 0.026, target: [2.332, -0.657]}
+          - {after_s: 0.466, completion: 0.225, target: [-0.061, 1.338]}
+          - {after_s: 0.050, completion: 0.000, target: [0.781, 2.587]}
+          - {after_s: 0.116, completion: 0.000, target: [2.373, -1.380]}
+          - {after_s: 0.066, completion: 0.045, target: [2.530, -1.427]}
+          - {after_s: 0.066, completion: 0.042, target: [3.164, 2.099]}
+          - {after_s: 0.016, completion: 0.000, target: [1.240, -1.444]}
+          - {after_s: 0.033, completion: 0.027, target: [0.635, -1.080]}
+          - {after_s: 0.100, completion: 0.071, target: [3.086, -1.268]}
+          - {after_s: 0.033, completion: 0.020, target: [0.310, -0.825]}
+          - {after_s: 0.200, completion: 0.140, target: [-0.061, -0.190]}
+          - {after_s: 0.066, completion: 0.029, target: [0.170, 0.394]}
+          - {after_s: 0.050, completion: 0.005, target: [2.251, -1.990]}
+          - {after_s: 0.133, completion: 0.070, target: [2.369, -2.013]}
+          - {after_s: 0.200, completion: 0.101, target: [2.747, -0.069]}
+          - {after_s: 0.216, completion: 0.000, target: [2.788, -1.833]}
+          - {after_s: 0.016, completion: 0.005, target: [0.201, -2.359]}
+          - {after_s: 0.016, completion: 0.009, target: [2.173, -2.591]}
+          - {after_s: 0.350, completion: 0.306, target: [2.962, -1.425]}
+          - {after_s: 0.016, completion: 0.005, target: [2.801, -2.563]}
+          - {after_s: 0.250, completion: 0.296, target: [3.246, -1.820]}
+          - {after_s: 0.033, completion: 0.026, target: [0.378, -2.260]}
+          - {after_s: 0.050, completion: 0.000, target: [3.143, -1.496]}
+          - {after_s: 0.216, completion: 0.082, target: [1.367, -1.433]}
+          - {after_s: 0.150, completion: 0.000, target: [3.981, -2.705]}
+          - {after_s: 0.050, completion: 0.050, target: [1.393, -1.912]}
+          - {after_s: 0.016, completion: 0.000, target: [3.322, -1.488]}
+          - {after_s: 0.050, completion: 0.017, target: [3.072, -1.366]}
+          - {after_s: 0.050, completion: 0.006, target: [2.310, -1.464]}
+          - {after_s: 0.050, completion: 0.000, target: [3.236, -1.454]}
+          - {after_s: 0.116, completion: 0.043, target: [4.076, -1.981]}
+          - {after_s: 0.116, completion: 0.115, target: [2.153, -1.818]}
+          - {after_s: 0.050, completion: 0.000, target: [2.123, -1.931]}
+          - {after_s: 0.200, completion: 0.000, target: [2.565, -1.520]}
+          - {after_s: 0.050, completion: 0.000, target: [2.242, -2.374]}
+          - {after_s: 0.600, completion: 0.007, target: [2.355, -1.363]}
+          - {after_s: 0.416, completion: 0.450, target: [4.063, -1.804]}
+          - {after_s: 0.066, completion: 0.000, target: [3.955, -1.849]}
+          - {after_s: 0.016, completion: 0.000, target: [1.906, -2.571]}
+          - {after_s: 0.016, completion: 0.002, target: [3.643, -2.421]}
+          - {after_s: 0.050, completion: 0.000, target: [2.399, -0.516]}
+          - {after_s: 0.016, completion: 0.019, target: [3.657, -2.132]}
+          - {after_s: 0.033, completion: 0.000, target: [1.529, -1.207]}
+          - {after_s: 0.050, completion: 0.060, target: [2.894, -0.486]}
+          - {after_s: 0.033, completion: 0.017, target: [3.043, -0.549]}
+          - {after_s: 0.033, completion: 0.008, target: [3.136, -0.622]}
+          - {after_s: 0.016, completion: 0.000, target: [1.876, -0.581]}
+          - {after_s: 0.016, completion: 0.022, target: [1.472, -1.030]}
+          - {after_s: 0.150, completion: 0.186, target: [3.029, -0.663]}
+          - {after_s: 0.166, completion: 0.000, target: [2.998, -1.421]}
+          - {after_s: 0.183, completion: 0.000, target: [2.839, -1.272]}
+          - {after_s: 0.766, completion: 0.223, target: [2.692, -0.023]}
+          - {after_s: 0.066, completion: 0.000, target: [1.735, -1.636]}
+          - {after_s: 0.033, completion: 0.000, target: [3.196, -1.218]}
+          - {after_s: 0.016, completion: 0.028, target: [2.065, -0.130]}
+          - {after_s: 0.016, completion: 0.000, target: [1.853, -0.281]}
+          - {after_s: 0.033, completion: 0.000, target: [2.424, -0.110]}
+          - {after_s: 0.016, completion: 0.000, target: [2.300, -1.803]}
+          - {after_s: 0.066, completion: 0.019, target: [3.370, -1.179]}
+          - {after_s: 1.216, completion: 1.000, target: [4.137, -1.490]}
+          - {after_s: 1.766, completion: 1.000, target: [3.358, -1.218]}
+          - {after_s: 0.116, completion: 0.001, target: [3.412, -1.878]}
+          - {after_s: 0.050, completion: 0.007, target: [3.327, -1.393]}
+          - {after_s: 0.033, completion: 0.012, target: [3.436, -1.849]}
+          - {after_s: 0.150, completion: 0.087, target: [3.344, -1.781]}
+          - {after_s: 0.050, completion: 0.050, target: [3.925, -2.238]}
+          - {after_s: 0.200, completion: 0.107, target: [3.215, -2.001]}
+          - {after_s: 0.083, completion: 0.112, target: [3.043, -1.577]}
+          - {after_s: 0.016, completion: 0.014, target: [3.054, -1.498]}
+          - {after_s: 0.033, completion: 0.025, target: [3.489, -2.335]}
+          - {after_s: 0.033, completion: 0.053, target: [3.627, -2.396]}
+          - {after_s: 0.050, completion: 0.062, target: [2.976, -1.875]}
+          - {after_s: 0.033, completion: 0.051, target: [3.789, -2.431]}
+          - {after_s: 0.033, completion: 0.031, target: [3.294, -1.209]}
+          - {after_s: 0.016, completion: 0.000, target: [3.238, -2.395]}
+          - {after_s: 0.066, completion: 0.122, target: [4.018, -2.256]}
+          - {after_s: 0.233, completion: 0.000, target: [3.286, -1.519]}
+          - {after_s: 0.116, completion: 0.000, target: [3.402, -1.631]}
+          - {after_s: 0.066, completion: 0.000, target: [2.757, -2.411]}
+          - {after_s: 0.033, completion: 0.014, target: [3.793, -1.930]}
+          - {after_s: 0.016, completion: 0.000, target: [2.770, -2.403]}
+          - {after_s: 0.050, completion: 0.017, target: [3.881, -2.442]}
+          - {after_s: 0.066, completion: 0.000, target: [2.946, -1.922]}
+          - {after_s: 0.183, completion: 0.000, target: [2.968, -1.931]}
+          - {after_s: 0.250, completion: 0.213, target: [3.266, -1.803]}
+          - {after_s: 0.133, completion: 0.165, target: [3.604, -2.245]}
+          - {after_s: 0.016, completion: 0.000, target: [2.582, -2.239]}
+          - {after_s: 0.033, completion: 0.014, target: [3.315, -1.737]}
+          - {after_s: 0.016, completion: 0.026, target: [2.697, -2.426]}
+          - {after_s: 0.083, completion: 0.000, target: [3.099, -2.523]}
+          - {after_s: 0.100, completion: 0.000, target: [2.633, -1.735]}
+          - {after_s: 0.483, completion: 0.821, target: [2.751, -2.213]}
+          - {after_s: 0.250, completion: 0.000, target: [2.729, -1.329]}
+          - {after_s: 0.033, completion: 0.000, target: [2.686, -1.370]}
+          - {after_s: 0.183, completion: 0.000, target: [2.210, -2.017]}
+          - {after_s: 0.133, completion: 0.000, target: [2.784, -2.153]}
+          - {after_s: 0.016, completion: 0.000, target: [2.685, -2.167]}
+          - {after_s: 0.050, completion: 0.000, target: [2.239, -1.623]}
+          - {after_s: 0.033, completion: 0.018, target: [2.775, -2.082]}
+          - {after_s: 0.116, completion: 0.000, target: [2.798, -1.639]}
+          - {after_s: 0.033, completion: 0.000, target: [2.854, -1.864]}
+          - {after_s: 0.016, completion: 0.000, target: [2.434, -2.183]}
+          - {after_s: 0.116, completion: 0.093, target: [2.769, -1.673]}
+          - {after_s: 0.050, completion: 0.000, target: [2.785, -1.720]}
+          - {after_s: 0.033, completion: 0.000, target: [2.281, -1.780]}
+          - {after_s: 0.066, completion: 0.000, target: [2.805, -2.053]}
+          - {after_s: 0.033, completion: 0.023, target: [2.439, -1.713]}
+          - {after_s: 0.016, completion: 0.000, target: [2.528, -1.704]}
+          - {after_s: 0.116, completion: 0.000, target: [2.365, -1.790]}
+          - {after_s: 0.183, completion: 0.115, target: [2.402, -1.739]}
+          - {after_s: 0.066, completion: 0.138, target: [2.328, -2.096]}
+          - {after_s: 0.050, completion: 0.000, target: [2.560, -1.674]}
+          - {after_s: 0.900, completion: 0.986, target: [2.702, -1.865]}
+          - {after_s: 0.050, completion: 0.000, target: [2.760, -1.594]}
+          - {after_s: 0.033, completion: 0.002, target: [2.764, -1.734]}
+          - {after_s: 0.016, completion: 0.005, target: [2.767, -1.700]}
+          - {after_s: 0.166, completion: 0.225, target: [2.637, -1.493]}
+          - {after_s: 0.033, completion: 0.000, target: [2.558, -1.877]}
+          - {after_s: 0.033, completion: 0.000, target: [2.502, -1.772]}
+          - {after_s: 0.266, completion: 0.000, target: [2.665, -1.587]}
+          - {after_s: 0.050, completion: 0.000, target: [2.624, -1.649]}
+          - {after_s: 0.016, completion: 0.005, target: [2.866, -1.657]}
+          - {after_s: 0.033, completion: 0.000, target: [2.634, -1.726]}
+          - {after_s: 0.033, completion: 0.067, target: [2.851, -1.733]}
+          - {after_s: 0.050, completion: 0.000, target: [2.832, -1.732]}
+          - {after_s: 0.066, completion: 0.000, target: [2.798, -1.750]}
+          - {after_s: 0.066, completion: 0.000, target: [2.735, -1.727]}
+      - start: [2.735, -1.727]
+        target: [2.691, -1.848]
+        timeout_s: 35.5
+        changes:
+          - {after_s: 0.133, completion: 0.039, target: [-3.981, 2.568]}
+          - {after_s: 0.166, completion: 0.000, target: [-2.148, 1.094]}
+          - {after_s: 0.183, completion: 0.015, target: [-0.687, 2.103]}
+          - {after_s: 0.016, completion: 0.002, target: [-2.405, -2.593]}
+          - {after_s: 0.016, completion: 0.003, target: [-1.434, 0.800]}
+          - {after_s: 0.016, completion: 0.003, target: [3.238, 2.469]}
+          - {after_s: 0.033, completion: 0.001, target: [3.580, 2.358]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.586, 1.149]}
+          - {after_s: 0.066, completion: 0.016, target: [1.630, 2.271]}
+          - {after_s: 0.033, completion: 0.006, target: [-0.897, -0.096]}
+          - {after_s: 0.033, completion: 0.011, target: [-1.082, -0.565]}
+          - {after_s: 0.283, completion: 0.119, target: [-1.529, -2.211]}
+          - {after_s: 0.166, completion: 0.081, target: [-1.043, 0.885]}
+          - {after_s: 0.033, completion: 0.019, target: [3.638, 1.216]}
+          - {after_s: 0.300, completion: 0.000, target: [-0.405, 1.471]}
+          - {after_s: 0.033, completion: 0.015, target: [-1.326, 0.771]}
+          - {after_s: 0.016, completion: 0.009, target: [-0.248, 1.593]}
+          - {after_s: 0.033, completion: 0.014, target: [-0.445, 1.530]}
+          - {after_s: 0.033, completion: 0.016, target: [3.555, -1.994]}
+          - {after_s: 0.033, completion: 0.000, target: [3.089, 0.141]}
+          - {after_s: 0.016, completion: 0.000, target: [0.849, 1.532]}
+          - {after_s: 0.200, completion: 0.083, target: [1.148, 1.620]}
+          - {after_s: 0.083, completion: 0.038, target: [2.529, 0.561]}
+          - {after_s: 0.033, completion: 0.001, target: [-1.810, -1.321]}
+          - {after_s: 0.233, completion: 0.003, target: [-2.045, -0.533]}
+          - {after_s: 0.016, completion: 0.005, target: [2.050, -1.565]}
+          - {after_s: 0.133, completion: 0.000, target: [1.830, -1.341]}
+          - {after_s: 0.150, completion: 0.000, target: [2.129, -0.038]}
+          - {after_s: 0.100, completion: 0.000, target: [1.842, -0.620]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.316, 1.940]}
+          - {after_s: 0.033, completion: 0.008, target: [1.744, 0.324]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.383, -1.073]}
+          - {after_s: 0.183, completion: 0.000, target: [0.810, 1.755]}
+          - {after_s: 0.266, completion: 0.024, target: [-1.281, 1.232]}
+          - {after_s: 0.033, completion: 0.006, target: [1.019, 1.254]}
+          - {after_s: 0.050, completion: 0.020, target: [0.508, -0.974]}
+          - {after_s: 0.433, completion: 0.000, target: [-1.366, 0.492]}
+          - {after_s: 0.066, completion: 0.000, target: [0.827, 1.605]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.496, 1.645]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.914, -0.343]}
+          - {after_s: 0.033, completion: 0.000, target: [1.108, 1.286]}
+          - {after_s: 0.083, completion: 0.000, target: [-0.952, 0.413]}
+          - {after_s: 0.383, completion: 0.008, target: [-0.077, 1.401]}
+          - {after_s: 0.050, completion: 0.001, target: [-0.948, 0.474]}
+          - {after_s: 0.066, completion: 0.047, target: [-0.398, 1.185]}
+          - {after_s: 0.050, completion: 0.023, target: [-0.693, 0.977]}
+          - {after_s: 0.033, completion: 0.027, target: [0.906, 0.271]}
+          - {after_s: 0.266, completion: 0.000, target: [-1.062, 0.610]}
+          - {after_s: 0.150, completion: 0.064, target: [-0.352, -0.348]}
+          - {after_s: 0.100, completion: 0.000, target: [-0.417, 1.253]}
+          - {after_s: 0.100, completion: 0.012, target: [0.355, 0.380]}
+          - {after_s: 0.383, completion: 0.000, target: [-1.037, 1.001]}
+          - {after_s: 0.050, completion: 0.000, target: [0.275, 0.312]}
+          - {after_s: 0.016, completion: 0.012, target: [-0.029, -0.061]}
+          - {after_s: 0.283, completion: 0.176, target: [-0.226, -0.227]}
+          - {after_s: 0.033, completion: 0.031, target: [-0.906, 0.300]}
+          - {after_s: 0.100, completion: 0.000, target: [0.347, 0.036]}
+          - {after_s: 0.250, completion: 0.332, target: [-0.028, -0.394]}
+          - {after_s: 0.050, completion: 0.064, target: [0.431, -0.184]}
+          - {after_s: 0.016, completion: 0.037, target: [-0.179, -0.358]}
+          - {after_s: 0.033, completion: 0.014, target: [-0.068, 0.598]}
+          - {after_s: 0.033, completion: 0.000, target: [0.473, -0.170]}
+          - {after_s: 0.333, completion: 0.794, target: [-0.064, -0.147]}
+          - {after_s: 0.150, completion: 0.000, target: [0.583, 0.244]}
+          - {after_s: 0.033, completion: 0.000, target: [0.337, 0.175]}
+          - {after_s: 0.350, completion: 0.151, target: [0.533, 0.221]}
+          - {after_s: 0.033, completion: 0.059, target: [0.759, -0.220]}
+          - {after_s: 0.050, completion: 0.000, target: [0.757, 0.007]}
+          - {after_s: 0.016, completion: 0.000, target: [0.755, -0.088]}
+          - {after_s: 0.066, completion: 0.000, target: [0.665, 0.214]}
+          - {after_s: 0.066, completion: 0.078, target: [0.147, 0.165]}
+          - {after_s: 0.033, completion: 0.017, target: [0.654, 0.258]}
+          - {after_s: 0.100, completion: 0.165, target: [0.380, 0.416]}
+          - {after_s: 0.283, completion: 0.476, target: [0.612, 0.579]}
+          - {after_s: 0.100, completion: 0.151, target: [0.526, 0.654]}
+          - {after_s: 0.050, completion: 0.108, target: [0.191, 0.417]}
+          - {after_s: 0.016, completion: 0.005, target: [0.294, 0.635]}
+          - {after_s: 0.016, completion: 0.037, target: [0.461, 0.684]}
+          - {after_s: 0.016, completion: 0.050, target: [0.327, 0.296]}
+          - {after_s: 0.050, completion: 0.000, target: [0.437, 0.313]}
+          - {after_s: 0.033, completion: 0.000, target: [0.532, 0.476]}
+          - {after_s: 0.016, completion: 0.000, target: [0.444, 0.625]}
+      - start: [0.444, 0.625]
+        target: [0.268, 0.587]
+        timeout_s: 46.5
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [-4.197, -2.510]}
+          - {after_s: 0.150, completion: 0.002, target: [3.772, -2.467]}
+          - {after_s: 0.033, completion: 0.000, target: [-3.217, -2.048]}
+          - {after_s: 0.050, completion: 0.005, target: [4.021, -1.500]}
+          - {after_s: 0.083, completion: 0.000, target: [2.793, 1.895]}
+          - {after_s: 0.016, completion: 0.000, target: [2.922, 0.195]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.265, -1.291]}
+          - {after_s: 0.083, completion: 0.017, target: [1.753, 2.296]}
+          - {after_s: 0.383, completion: 0.000, target: [-1.020, 2.077]}
+          - {after_s: 0.016, completion: 0.000, target: [0.268, 2.529]}
+          - {after_s: 0.116, completion: 0.016, target: [0.773, 2.453]}
+          - {after_s: 0.033, completion: 0.009, target: [1.561, 2.042]}
+          - {after_s: 0.066, completion: 0.023, target: [-0.385, -1.304]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.289, 1.350]}
+          - {after_s: 0.483, completion: 0.112, target: [-0.994, -0.248]}
+          - {after_s: 0.100, completion: 0.006, target: [1.155, 2.471]}
+          - {after_s: 0.283, completion: 0.000, target: [-1.682, 1.271]}
+          - {after_s: 0.166, completion: 0.051, target: [-0.225, -0.226]}
+          - {after_s: 0.033, completion: 0.000, target: [1.268, 0.718]}
+          - {after_s: 0.083, completion: 0.000, target: [0.579, 2.605]}
+          - {after_s: 0.066, completion: 0.002, target: [0.556, 0.455]}
+          - {after_s: 0.083, completion: 0.000, target: [0.569, 2.531]}
+          - {after_s: 0.083, completion: 0.008, target: [0.673, 2.359]}
+          - {after_s: 1.150, completion: 0.986, target: [-0.289, 1.519]}
+          - {after_s: 0.033, completion: 0.000, target: [1.093, 1.176]}
+          - {after_s: 0.350, completion: 0.093, target: [0.337, 1.163]}
+          - {after_s: 0.033, completion: 0.016, target: [-0.187, 1.671]}
+          - {after_s: 0.016, completion: 0.001, target: [1.346, 1.462]}
+          - {after_s: 0.066, completion: 0.074, target: [1.542, 2.315]}
+          - {after_s: 0.366, completion: 0.088, target: [1.734, 1.654]}
+          - {after_s: 0.116, completion: 0.165, target: [1.495, 1.223]}
+          - {after_s: 0.166, completion: 0.184, target: [1.183, 2.394]}
+          - {after_s: 0.066, completion: 0.000, target: [1.264, 2.319]}
+          - {after_s: 0.050, completion: 0.000, target: [1.902, 1.212]}
+          - {after_s: 0.033, completion: 0.056, target: [1.439, 1.087]}
+          - {after_s: 0.016, completion: 0.011, target: [2.051, 1.894]}
+          - {after_s: 0.033, completion: 0.031, target: [1.099, 1.930]}
+          - {after_s: 0.116, completion: 0.000, target: [2.128, 1.824]}
+          - {after_s: 0.033, completion: 0.025, target: [1.766, 2.074]}
+          - {after_s: 0.050, completion: 0.000, target: [1.428, 1.954]}
+          - {after_s: 0.066, completion: 0.000, target: [1.459, 1.256]}
+          - {after_s: 0.050, completion: 0.000, target: [1.649, 1.911]}
+          - {after_s: 0.066, completion: 0.000, target: [2.005, 1.868]}
+          - {after_s: 0.166, completion: 0.107, target: [1.804, 1.269]}
+          - {after_s: 0.016, completion: 0.000, target: [2.021, 1.339]}
+          - {after_s: 0.016, completion: 0.000, target: [1.581, 1.660]}
+          - {after_s: 0.083, completion: 0.000, target: [1.696, 1.832]}
+          - {after_s: 0.050, completion: 0.028, target: [2.145, 1.584]}
+          - {after_s: 0.266, completion: 0.001, target: [2.115, 1.631]}
+          - {after_s: 0.050, completion: 0.086, target: [2.154, 1.761]}
+          - {after_s: 0.133, completion: 0.351, target: [2.206, 1.787]}
+          - {after_s: 0.016, completion: 0.053, target: [1.944, 1.566]}
+          - {after_s: 0.033, completion: 0.000, target: [2.201, 1.829]}
+          - {after_s: 0.033, completion: 0.109, target: [2.247, 1.753]}
+          - {after_s: 1.383, completion: 0.999, target: [2.247, 1.753]}
+      - start: [2.247, 1.753]
+        target: [2.257, 1.729]
+        timeout_s: 45.8
+        changes:
+          - {after_s: 0.033, completion: 0.000, target: [-4.237, 2.675]}
+          - {after_s: 0.100, completion: 0.000, target: [-2.898, -0.902]}
+          - {after_s: 0.016, completion: 0.000, target: [-3.126, 1.188]}
+          - {after_s: 0.100, completion: 0.004, target: [-2.971, 0.640]}
+          - {after_s: 0.133, completion: 0.015, target: [-1.813, -0.677]}
+          - {after_s: 0.283, completion: 0.069, target: [1.447, -2.559]}
+          - {after_s: 0.033, completion: 0.006, target: [3.524, -1.686]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.579, -1.174]}
+          - {after_s: 0.050, completion: 0.023, target: [-0.362, -1.248]}
+          - {after_s: 0.166, completion: 0.084, target: [-1.938, 0.899]}
+          - {after_s: 0.033, completion: 0.017, target: [-0.388, -1.327]}
+          - {after_s: 0.100, completion: 0.067, target: [3.655, 2.633]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.224, -1.454]}
+          - {after_s: 0.050, completion: 0.039, target: [1.363, -1.577]}
+          - {after_s: 0.033, completion: 0.019, target: [-1.057, 2.567]}
+          - {after_s: 0.016, completion: 0.000, target: [2.867, -0.732]}
+          - {after_s: 0.133, completion: 0.001, target: [2.780, 2.147]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.946, -1.211]}
+          - {after_s: 0.183, completion: 0.151, target: [1.629, -1.865]}
+          - {after_s: 0.066, completion: 0.028, target: [2.792, 0.327]}
+          - {after_s: 0.083, completion: 0.000, target: [-1.630, 1.203]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.949, 0.378]}
+          - {after_s: 0.050, completion: 0.014, target: [2.192, 0.858]}
+          - {after_s: 0.066, completion: 0.000, target: [1.449, -2.084]}
+          - {after_s: 0.133, completion: 0.033, target: [1.783, 0.826]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.837, 0.507]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.453, -2.729]}
+          - {after_s: 0.050, completion: 0.036, target: [-2.002, -1.381]}
+          - {after_s: 1.116, completion: 0.902, target: [-1.897, 0.541]}
+          - {after_s: 0.116, completion: 0.026, target: [-2.622, 0.440]}
+          - {after_s: 0.466, completion: 0.337, target: [-4.052, -1.893]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.710, 0.868]}
+          - {after_s: 0.016, completion: 0.013, target: [-3.844, -2.017]}
+          - {after_s: 0.100, completion: 0.000, target: [-0.960, -1.410]}
+          - {after_s: 0.083, completion: 0.000, target: [-1.623, 1.048]}
+          - {after_s: 0.100, completion: 0.052, target: [-0.923, -0.074]}
+          - {after_s: 0.066, completion: 0.000, target: [-3.779, -1.512]}
+          - {after_s: 0.133, completion: 0.000, target: [-1.277, 0.877]}
+          - {after_s: 0.133, completion: 0.031, target: [-1.128, 0.427]}
+          - {after_s: 0.050, completion: 0.004, target: [-3.101, -1.325]}
+          - {after_s: 0.083, completion: 0.000, target: [-1.434, 1.223]}
+          - {after_s: 0.166, completion: 0.082, target: [-2.961, -0.981]}
+          - {after_s: 0.133, completion: 0.000, target: [-3.243, -0.719]}
+          - {after_s: 0.150, completion: 0.000, target: [-1.049, 1.008]}
+          - {after_s: 0.016, completion: 0.006, target: [-3.729, 1.509]}
+          - {after_s: 0.116, completion: 0.000, target: [-1.106, 0.470]}
+          - {after_s: 0.050, completion: 0.006, target: [-3.228, -0.334]}
+          - {after_s: 0.066, completion: 0.000, target: [-1.167, 0.365]}
+          - {after_s: 0.033, completion: 0.003, target: [-2.540, -0.519]}
+          - {after_s: 0.216, completion: 0.000, target: [-1.714, 2.008]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.049, 0.668]}
+          - {after_s: 0.033, completion: 0.004, target: [-1.200, 1.245]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.326, -0.440]}
+          - {after_s: 0.200, completion: 0.077, target: [-2.974, -0.333]}
+          - {after_s: 0.200, completion: 0.111, target: [-3.109, 1.357]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.747, -0.591]}
+          - {after_s: 0.016, completion: 0.016, target: [-1.270, -0.059]}
+          - {after_s: 0.050, completion: 0.014, target: [-1.973, -0.668]}
+          - {after_s: 0.050, completion: 0.047, target: [-3.301, -0.150]}
+          - {after_s: 0.033, completion: 0.021, target: [-3.295, -0.133]}
+          - {after_s: 0.133, completion: 0.074, target: [-3.177, -0.510]}
+          - {after_s: 0.083, completion: 0.085, target: [-1.929, -0.896]}
+          - {after_s: 0.016, completion: 0.013, target: [-1.992, -0.933]}
+          - {after_s: 0.083, completion: 0.062, target: [-3.171, -0.786]}
+          - {after_s: 0.016, completion: 0.023, target: [-2.369, 0.885]}
+          - {after_s: 0.100, completion: 0.000, target: [-2.788, 0.711]}
+          - {after_s: 0.633, completion: 0.000, target: [-2.192, -1.180]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.250, -1.164]}
+          - {after_s: 0.050, completion: 0.000, target: [-2.030, -0.862]}
+          - {after_s: 0.083, completion: 0.000, target: [-1.971, -0.626]}
+          - {after_s: 0.083, completion: 0.000, target: [-1.996, 0.100]}
+          - {after_s: 0.016, completion: 0.004, target: [-3.127, 0.597]}
+          - {after_s: 0.083, completion: 0.028, target: [-2.991, -1.095]}
+          - {after_s: 0.050, completion: 0.000, target: [-2.038, -0.520]}
+          - {after_s: 0.016, completion: 0.000, target: [-3.108, 0.591]}
+          - {after_s: 0.033, completion: 0.018, target: [-2.499, 0.579]}
+          - {after_s: 0.216, completion: 0.161, target: [-3.306, -0.668]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.367, 0.659]}
+          - {after_s: 0.333, completion: 0.547, target: [-1.795, 0.470]}
+          - {after_s: 0.100, completion: 0.109, target: [-3.063, -0.063]}
+          - {after_s: 0.083, completion: 0.000, target: [-2.580, -0.149]}
+          - {after_s: 0.050, completion: 0.000, target: [-2.561, -0.094]}
+          - {after_s: 0.066, completion: 0.000, target: [-1.776, 1.055]}
+          - {after_s: 0.300, completion: 0.425, target: [-1.790, 0.174]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.700, 0.777]}
+          - {after_s: 0.366, completion: 0.000, target: [-2.431, 1.000]}
+          - {after_s: 0.216, completion: 0.009, target: [-1.449, 0.616]}
+          - {after_s: 0.583, completion: 0.179, target: [-2.280, 0.520]}
+          - {after_s: 0.233, completion: 0.000, target: [-2.119, 1.191]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.424, 1.269]}
+          - {after_s: 0.283, completion: 0.000, target: [-2.033, 0.137]}
+          - {after_s: 0.166, completion: 0.000, target: [-2.148, 0.655]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.137, 0.623]}
+          - {after_s: 0.066, completion: 0.003, target: [-1.260, 0.103]}
+          - {after_s: 0.083, completion: 0.002, target: [-1.152, 0.724]}
+          - {after_s: 0.166, completion: 0.000, target: [-1.763, -0.016]}
+          - {after_s: 0.033, completion: 0.009, target: [-1.469, 0.904]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.635, 0.926]}
+          - {after_s: 0.050, completion: 0.000, target: [-2.090, 0.400]}
+          - {after_s: 0.050, completion: 0.000, target: [-2.012, 0.683]}
+          - {after_s: 0.200, completion: 0.028, target: [-1.193, 0.595]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.265, 0.241]}
+          - {after_s: 0.100, completion: 0.000, target: [-1.904, 0.204]}
+          - {after_s: 0.266, completion: 0.088, target: [-2.111, 0.517]}
+          - {after_s: 0.033, completion: 0.030, target: [-1.360, 0.557]}
+          - {after_s: 0.233, completion: 0.000, target: [-1.859, 0.764]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.929, 0.732]}
+          - {after_s: 0.266, completion: 0.043, target: [-1.709, 0.748]}
+          - {after_s: 0.016, completion: 0.019, target: [-1.558, 0.650]}
+          - {after_s: 0.150, completion: 0.124, target: [-1.550, 0.711]}
+          - {after_s: 0.083, completion: 0.127, target: [-2.156, 0.611]}
+          - {after_s: 0.066, completion: 0.000, target: [-1.650, 0.906]}
+          - {after_s: 0.033, completion: 0.079, target: [-1.547, 0.858]}
+          - {after_s: 0.033, completion: 0.075, target: [-1.440, 0.659]}
+          - {after_s: 0.916, completion: 0.920, target: [-1.706, 0.492]}
+          - {after_s: 0.100, completion: 0.000, target: [-1.217, 0.475]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.376, 0.913]}
+          - {after_s: 0.166, completion: 0.020, target: [-1.616, 0.846]}
+          - {after_s: 0.016, completion: 0.012, target: [-1.629, 0.532]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.617, 0.819]}
+          - {after_s: 0.016, completion: 0.014, target: [-1.300, 0.585]}
+          - {after_s: 0.216, completion: 0.000, target: [-1.607, 0.640]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.588, 0.875]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.581, 0.655]}
+          - {after_s: 0.150, completion: 0.000, target: [-1.460, 0.887]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.577, 0.750]}
+          - {after_s: 0.016, completion: 0.015, target: [-1.355, 0.567]}
+          - {after_s: 0.800, completion: 1.000, target: [-1.404, 0.429]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.264, 0.455]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.340, 0.442]}
+          - {after_s: 0.050, completion: 0.002, target: [-1.468, 0.518]}
+          - {after_s: 0.133, completion: 0.056, target: [-1.314, 0.440]}
+          - {after_s: 0.200, completion: 0.136, target: [-1.334, 0.437]}
+          - {after_s: 0.100, completion: 0.392, target: [-1.325, 0.432]}
+      - start: [-1.325, 0.432]
+        target: [-1.315, 0.280]
+        timeout_s: 20.2
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [2.866, -0.086]}
+          - {after_s: 0.600, completion: 0.099, target: [1.742, 0.613]}
+          - {after_s: 0.016, completion: 0.010, target: [0.764, 1.297]}
+          - {after_s: 0.083, completion: 0.061, target: [-2.189, 1.489]}
+          - {after_s: 0.016, completion: 0.000, target: [0.034, 0.348]}
+      - start: [0.034, 0.348]
+        target: [0.049, 0.308]
+        timeout_s: 28.7
+        changes:
+          - {after_s: 0.066, completion: 0.000, target: [-4.208, -2.673]}
+          - {after_s: 0.083, completion: 0.000, target: [-0.527, 1.568]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.510, -0.701]}
+          - {after_s: 0.150, completion: 0.039, target: [-0.886, 0.684]}
+          - {after_s: 0.150, completion: 0.026, target: [-0.213, 1.151]}
+          - {after_s: 0.050, completion: 0.000, target: [0.590, 0.534]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.533, -0.373]}
+          - {after_s: 0.033, completion: 0.025, target: [-0.663, -0.030]}
+          - {after_s: 0.533, completion: 0.876, target: [-1.095, 0.181]}
+          - {after_s: 0.066, completion: 0.050, target: [-0.573, -0.483]}
+          - {after_s: 0.133, completion: 0.016, target: [-0.442, 0.272]}
+          - {after_s: 0.533, completion: 0.071, target: [-0.899, 0.226]}
+          - {after_s: 0.050, completion: 0.009, target: [-0.517, 0.214]}
+      - start: [-0.517, 0.214]
+        target: [-0.680, 0.242]
+        timeout_s: 17.1
+        changes:
+          - {after_s: 0.033, completion: 0.000, target: [1.557, 0.505]}
+          - {after_s: 0.200, completion: 0.005, target: [-1.088, -1.362]}
+          - {after_s: 0.250, completion: 0.000, target: [0.839, 1.173]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.693, 0.296]}
+          - {after_s: 0.016, completion: 0.000, target: [0.555, 0.683]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.421, -0.784]}
+          - {after_s: 0.100, completion: 0.047, target: [0.496, 0.099]}
+          - {after_s: 0.016, completion: 0.004, target: [0.074, 0.804]}
+          - {after_s: 0.050, completion: 0.000, target: [0.437, 0.118]}
+          - {after_s: 0.050, completion: 0.009, target: [-0.972, 0.316]}
+          - {after_s: 0.183, completion: 0.000, target: [-0.670, 0.252]}
+          - {after_s: 0.100, completion: 0.000, target: [-0.662, -0.017]}
+          - {after_s: 0.016, completion: 0.006, target: [-0.233, -0.380]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.354, -0.062]}
+      - start: [-0.354, -0.062]
+        target: [-0.437, -0.153]
+        timeout_s: 29.2
+        changes:
+          - {after_s: 0.050, completion: 0.000, target: [4.229, 2.326]}
+          - {after_s: 0.133, completion: 0.000, target: [0.618, -0.510]}
+          - {after_s: 0.066, completion: 0.007, target: [-0.525, -0.880]}
+          - {after_s: 0.216, completion: 0.009, target: [-0.593, 0.630]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.034, -0.450]}
+          - {after_s: 0.100, completion: 0.121, target: [-0.199, -0.295]}
+      - start: [-0.199, -0.295]
+        target: [-0.209, -0.227]
+        timeout_s: 31.4
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [4.191, 2.499]}
+          - {after_s: 0.016, completion: 0.000, target: [2.841, 2.335]}
+          - {after_s: 0.100, completion: 0.001, target: [-2.586, -0.370]}
+          - {after_s: 0.100, completion: 0.000, target: [-0.062, -2.103]}
+          - {after_s: 0.366, completion: 0.022, target: [-0.248, -1.446]}
+          - {after_s: 0.050, completion: 0.031, target: [-0.139, -1.255]}
+          - {after_s: 0.100, completion: 0.103, target: [-1.017, -0.506]}
+          - {after_s: 0.100, completion: 0.000, target: [-0.901, -0.463]}
+          - {after_s: 0.016, completion: 0.000, target: [0.134, -0.139]}
+          - {after_s: 0.316, completion: 0.000, target: [-0.196, -0.896]}
+      - start: [-0.196, -0.896]
+        target: [-0.050, -0.888]
+        timeout_s: 18.9
+        changes:
+          - {after_s: 0.400, completion: 0.878, target: [2.559, -0.409]}
+          - {after_s: 0.066, completion: 0.007, target: [-0.009, -0.883]}
+      - start: [-0.009, -0.883]
+        target: [0.788, -0.788]
+        timeout_s: 29.9
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [-4.199, 2.630]}
+          - {after_s: 0.166, completion: 0.002, target: [-3.701, -1.225]}
+          - {after_s: 0.016, completion: 0.001, target: [-2.547, 1.524]}
+          - {after_s: 0.033, completion: 0.003, target: [2.930, -2.518]}
+          - {after_s: 0.066, completion: 0.000, target: [2.030, 0.496]}
+          - {after_s: 0.083, completion: 0.000, target: [1.643, 0.380]}
+          - {after_s: 0.233, completion: 0.032, target: [-1.495, 0.421]}
+          - {after_s: 0.083, completion: 0.000, target: [-1.769, -0.973]}
+          - {after_s: 0.133, completion: 0.000, target: [0.495, -2.191]}
+          - {after_s: 0.016, completion: 0.000, target: [1.310, -0.116]}
+          - {after_s: 0.016, completion: 0.004, target: [-0.670, -1.146]}
+          - {after_s: 0.033, completion: 0.000, target: [0.686, -1.141]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.844, -0.246]}
+          - {after_s: 0.050, completion: 0.008, target: [-0.119, -0.010]}
+          - {after_s: 0.066, completion: 0.055, target: [-0.357, -0.242]}
+          - {after_s: 0.216, completion: 0.248, target: [0.099, 0.026]}
+          - {after_s: 0.400, completion: 0.126, target: [-0.556, -0.025]}
+          - {after_s: 0.300, completion: 0.000, target: [-0.148, -0.284]}
+          - {after_s: 0.066, completion: 0.000, target: [0.050, 0.198]}
+          - {after_s: 0.350, completion: 0.000, target: [0.027, 0.216]}
+          - {after_s: 0.066, completion: 0.140, target: [0.034, 0.237]}
+          - {after_s: 0.100, completion: 0.328, target: [-0.249, 0.289]}
+          - {after_s: 0.433, completion: 0.000, target: [-0.075, 0.333]}
+      - start: [-0.075, 0.333]
+        target: [1.518, 0.340]
+        timeout_s: 32.5
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [4.049, -2.326]}
+          - {after_s: 0.050, completion: 0.000, target: [-3.913, -2.607]}
+          - {after_s: 0.150, completion: 0.000, target: [1.973, 2.133]}
+          - {after_s: 0.250, completion: 0.000, target: [-0.089, 2.188]}
+          - {after_s: 0.050, completion: 0.002, target: [0.859, -0.983]}
+          - {after_s: 0.033, completion: 0.001, target: [0.980, 1.263]}
+          - {after_s: 0.050, completion: 0.015, target: [-0.645, 1.140]}
+          - {after_s: 0.033, completion: 0.000, target: [0.163, 1.324]}
+          - {after_s: 0.050, completion: 0.019, target: [0.841, -0.050]}
+          - {after_s: 0.033, completion: 0.008, target: [0.904, 0.224]}
+          - {after_s: 0.833, completion: 0.923, target: [0.109, 0.267]}
+          - {after_s: 0.100, completion: 0.000, target: [1.491, 0.487]}
+          - {after_s: 0.033, completion: 0.013, target: [1.253, -0.276]}
+          - {after_s: 0.133, completion: 0.085, target: [0.618, -0.194]}
+          - {after_s: 0.050, completion: 0.000, target: [1.220, 0.459]}
+          - {after_s: 0.033, completion: 0.000, target: [1.064, 0.047]}
+      - start: [1.064, 0.047]
+        target: [0.123, 0.171]
+        timeout_s: 31.0
+        changes:
+          - {after_s: 0.033, completion: 0.000, target: [-4.092, -2.584]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.417, 1.484]}
+          - {after_s: 0.266, completion: 0.022, target: [-1.466, 2.398]}
+          - {after_s: 0.116, completion: 0.028, target: [2.788, 2.430]}
+          - {after_s: 0.116, completion: 0.000, target: [2.370, -1.433]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.228, -1.087]}
+          - {after_s: 0.083, completion: 0.000, target: [2.163, 0.650]}
+          - {after_s: 0.116, completion: 0.000, target: [1.663, 1.173]}
+          - {after_s: 0.033, completion: 0.000, target: [1.097, 1.016]}
+          - {after_s: 0.016, completion: 0.001, target: [-0.246, 0.158]}
+          - {after_s: 0.033, completion: 0.011, target: [0.561, -0.305]}
+          - {after_s: 0.083, completion: 0.000, target: [1.031, 0.153]}
+          - {after_s: 0.033, completion: 0.000, target: [0.434, 0.903]}
+          - {after_s: 0.050, completion: 0.026, target: [0.347, -0.049]}
+          - {after_s: 0.100, completion: 0.000, target: [0.387, -0.032]}
+          - {after_s: 0.016, completion: 0.000, target: [0.485, 0.048]}
+          - {after_s: 0.100, completion: 0.000, target: [0.173, 0.165]}
+          - {after_s: 0.033, completion: 0.022, target: [0.512, 0.078]}
+          - {after_s: 0.016, completion: 0.010, target: [0.227, 0.153]}
+          - {after_s: 0.016, completion: 0.016, target: [0.346, 0.112]}
+          - {after_s: 0.016, completion: 0.019, target: [0.581, 0.195]}
+          - {after_s: 0.033, completion: 0.028, target: [0.553, 0.575]}
+          - {after_s: 0.100, completion: 0.000, target: [0.472, 0.224]}
+          - {after_s: 0.033, completion: 0.087, target: [0.490, 0.240]}
+          - {after_s: 0.066, completion: 0.126, target: [0.443, 0.251]}
+      - start: [0.443, 0.251]
+        target: [-1.942, 0.581]
+        timeout_s: 27.2
+        changes:
+          - {after_s: 0.033, completion: 0.000, target: [3.867, -1.574]}
+          - {after_s: 0.016, completion: 0.000, target: [0.025, -2.071]}
+          - {after_s: 0.033, completion: 0.000, target: [1.061, -1.777]}
+          - {after_s: 0.450, completion: 0.114, target: [-1.282, 0.138]}
+          - {after_s: 0.350, completion: 0.000, target: [1.609, -1.185]}
+          - {after_s: 0.033, completion: 0.006, target: [-0.045, 0.406]}
+          - {after_s: 0.150, completion: 0.000, target: [-0.531, -0.606]}
+          - {after_s: 0.050, completion: 0.025, target: [-0.429, -0.927]}
+          - {after_s: 0.100, completion: 0.076, target: [0.461, 0.067]}
+          - {after_s: 0.133, completion: 0.000, target: [0.786, -0.259]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.096, -0.073]}
+          - {after_s: 0.033, completion: 0.009, target: [-0.311, -0.989]}
+          - {after_s: 0.150, completion: 0.157, target: [0.432, -1.065]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.379, -0.674]}
+          - {after_s: 0.100, completion: 0.184, target: [0.321, -0.923]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.306, -0.547]}
+          - {after_s: 0.033, completion: 0.061, target: [-0.286, -0.954]}
+          - {after_s: 0.083, completion: 0.200, target: [0.056, -0.921]}
+          - {after_s: 0.166, completion: 0.000, target: [-0.474, -0.804]}
+          - {after_s: 0.050, completion: 0.112, target: [-0.370, -0.865]}
+      - start: [-0.370, -0.865]
+        target: [-0.440, -0.922]
+        timeout_s: 29.2
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [4.218, 1.227]}
+          - {after_s: 0.066, completion: 0.000, target: [-3.754, 2.245]}
+          - {after_s: 0.016, completion: 0.000, target: [-3.014, 2.455]}
+          - {after_s: 0.050, completion: 0.000, target: [2.966, -0.538]}
+          - {after_s: 0.016, completion: 0.001, target: [1.766, 1.520]}
+          - {after_s: 0.383, completion: 0.066, target: [-0.947, 2.409]}
+          - {after_s: 0.333, completion: 0.106, target: [2.972, 0.587]}
+          - {after_s: 0.016, completion: 0.004, target: [-2.060, -2.298]}
+          - {after_s: 0.016, completion: 0.000, target: [0.283, 2.178]}
+          - {after_s: 0.033, completion: 0.024, target: [-1.977, -0.267]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.274, 1.211]}
+          - {after_s: 0.133, completion: 0.164, target: [-1.195, 0.300]}
+          - {after_s: 0.166, completion: 0.030, target: [-1.035, 0.979]}
+          - {after_s: 0.033, completion: 0.034, target: [-0.132, -0.644]}
+          - {after_s: 0.066, completion: 0.000, target: [0.972, 0.156]}
+          - {after_s: 0.150, completion: 0.000, target: [-1.081, 0.585]}
+          - {after_s: 0.016, completion: 0.001, target: [-0.091, -0.120]}
+          - {after_s: 0.150, completion: 0.000, target: [-0.824, 0.338]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.036, 1.921]}
+          - {after_s: 0.016, completion: 0.012, target: [-1.039, 1.006]}
+          - {after_s: 0.050, completion: 0.012, target: [-0.226, 0.365]}
+          - {after_s: 0.033, completion: 0.000, target: [0.090, 0.661]}
+          - {after_s: 0.483, completion: 0.000, target: [-0.729, 1.150]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.649, 1.206]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.561, 1.272]}
+          - {after_s: 0.450, completion: 0.000, target: [-0.135, 0.704]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.205, 0.735]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.175, 0.760]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.050, 0.954]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.333, 1.126]}
+          - {after_s: 0.033, completion: 0.038, target: [-0.183, 0.928]}
+          - {after_s: 0.100, completion: 0.000, target: [-0.363, 0.905]}
+          - {after_s: 0.016, completion: 0.011, target: [-0.307, 0.973]}
+      - start: [-0.307, 0.973]
+        target: [-0.216, 2.038]
+        timeout_s: 32.1
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [3.866, -2.745]}
+          - {after_s: 0.050, completion: 0.000, target: [-3.550, -1.605]}
+          - {after_s: 0.033, completion: 0.000, target: [3.333, 1.158]}
+          - {after_s: 0.033, completion: 0.001, target: [-2.553, -0.373]}
+          - {after_s: 0.016, completion: 0.000, target: [1.600, 0.726]}
+          - {after_s: 0.033, completion: 0.001, target: [-1.452, 0.349]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.035, 1.196]}
+          - {after_s: 0.083, completion: 0.000, target: [-0.614, 1.459]}
+          - {after_s: 0.133, completion: 0.000, target: [0.094, 0.545]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.520, 1.314]}
+          - {after_s: 0.066, completion: 0.054, target: [-0.661, 1.121]}
+          - {after_s: 0.150, completion: 0.175, target: [-0.529, 1.113]}
+      - start: [-0.529, 1.113]
+        target: [-0.381, 0.773]
+        timeout_s: 12.7
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [-1.476, 0.349]}
+          - {after_s: 0.150, completion: 0.008, target: [-0.647, 1.523]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.589, 1.059]}
+      - start: [-0.589, 1.059]
+        target: [-0.540, 1.073]
+        timeout_s: 28.9
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [3.787, -1.887]}
+          - {after_s: 0.016, completion: 0.000, target: [3.195, -1.153]}
+          - {after_s: 0.400, completion: 0.043, target: [2.710, 1.742]}
+          - {after_s: 0.066, completion: 0.017, target: [-2.323, -0.472]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.428, -1.114]}
+          - {after_s: 0.066, completion: 0.000, target: [-1.978, 1.304]}
+          - {after_s: 0.033, completion: 0.000, target: [1.040, -0.284]}
+          - {after_s: 0.466, completion: 0.440, target: [1.472, 1.634]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.017, 0.929]}
+          - {after_s: 0.016, completion: 0.000, target: [1.034, -0.742]}
+          - {after_s: 0.083, completion: 0.142, target: [0.193, -0.770]}
+          - {after_s: 0.083, completion: 0.059, target: [0.716, -0.940]}
+          - {after_s: 0.216, completion: 0.337, target: [1.076, -1.085]}
+          - {after_s: 0.066, completion: 0.158, target: [1.685, -0.266]}
+          - {after_s: 0.033, completion: 0.000, target: [1.517, -0.766]}
+          - {after_s: 0.266, completion: 0.275, target: [0.784, -0.522]}
+          - {after_s: 0.033, completion: 0.000, target: [1.349, -1.340]}
+          - {after_s: 0.250, completion: 0.679, target: [1.156, -1.516]}
+          - {after_s: 0.033, completion: 0.058, target: [1.533, -1.046]}
+          - {after_s: 0.216, completion: 0.000, target: [1.662, -1.409]}
+          - {after_s: 0.233, completion: 0.433, target: [1.256, -1.387]}
+          - {after_s: 0.033, completion: 0.000, target: [1.675, -1.410]}
+      - start: [1.675, -1.410]
+        target: [0.481, -1.210]
+        timeout_s: 25.5
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [-2.576, -0.013]}
+          - {after_s: 0.200, completion: 0.007, target: [2.075, 2.131]}
+          - {after_s: 0.050, completion: 0.001, target: [0.595, 0.316]}
+          - {after_s: 0.066, completion: 0.017, target: [2.220, -0.148]}
+          - {after_s: 0.366, completion: 0.108, target: [2.503, -1.313]}
+          - {after_s: 0.050, completion: 0.000, target: [1.541, -0.757]}
+      - start: [1.541, -0.757]
+        target: [1.437, -0.365]
+        timeout_s: 28.4
+        changes:
+          - {after_s: 0.033, completion: 0.000, target: [-4.147, 2.365]}
+          - {after_s: 0.016, completion: 0.000, target: [-3.042, -0.280]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.940, -0.126]}
+          - {after_s: 0.050, completion: 0.000, target: [0.608, 2.225]}
+          - {after_s: 1.633, completion: 0.923, target: [2.877, -0.148]}
+          - {after_s: 0.116, completion: 0.000, target: [-1.163, -0.314]}
+          - {after_s: 0.183, completion: 0.000, target: [-0.798, 1.397]}
+          - {after_s: 0.250, completion: 0.044, target: [2.052, 2.109]}
+          - {after_s: 0.016, completion: 0.000, target: [0.212, 0.887]}
+          - {after_s: 0.066, completion: 0.017, target: [1.395, 2.087]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.116, 1.513]}
+          - {after_s: 0.033, completion: 0.030, target: [0.080, 1.561]}
+          - {after_s: 0.050, completion: 0.047, target: [0.071, 1.564]}
+          - {after_s: 0.100, completion: 0.117, target: [-0.373, 1.981]}
+          - {after_s: 1.450, completion: 0.999, target: [-0.709, 2.457]}
+          - {after_s: 0.066, completion: 0.001, target: [-0.110, 1.555]}
+          - {after_s: 0.033, completion: 0.000, target: [0.028, 1.751]}
+          - {after_s: 0.100, completion: 0.000, target: [0.051, 2.092]}
+          - {after_s: 0.033, completion: 0.004, target: [-0.049, 2.266]}
+          - {after_s: 0.050, completion: 0.010, target: [-0.534, 1.628]}
+          - {after_s: 0.183, completion: 0.000, target: [-0.230, 1.649]}
+          - {after_s: 0.116, completion: 0.114, target: [-0.354, 1.648]}
+          - {after_s: 0.050, completion: 0.087, target: [-0.097, 1.727]}
+          - {after_s: 0.033, completion: 0.065, target: [-0.270, 1.726]}
+      - start: [-0.270, 1.726]
+        target: [-3.051, 0.766]
+        timeout_s: 35.8
+        changes:
+          - {after_s: 0.683, completion: 0.189, target: [3.771, -2.695]}
+          - {after_s: 0.050, completion: 0.000, target: [3.284, -2.699]}
+          - {after_s: 0.116, completion: 0.000, target: [0.566, -1.868]}
+          - {after_s: 0.050, completion: 0.000, target: [0.034, -1.634]}
+          - {after_s: 0.066, completion: 0.004, target: [1.513, 2.223]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.950, -1.304]}
+          - {after_s: 0.016, completion: 0.008, target: [-2.389, -0.853]}
+          - {after_s: 0.616, completion: 0.521, target: [-1.895, 2.177]}
+          - {after_s: 0.066, completion: 0.000, target: [-1.750, 1.904]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.547, 1.080]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.387, 1.207]}
+          - {after_s: 0.016, completion: 0.000, target: [-3.289, -0.328]}
+          - {after_s: 0.016, completion: 0.016, target: [-3.181, -0.648]}
+          - {after_s: 0.050, completion: 0.064, target: [-1.701, -1.208]}
+          - {after_s: 0.083, completion: 0.096, target: [-1.350, 0.266]}
+          - {after_s: 0.166, completion: 0.000, target: [-1.354, -0.495]}
+          - {after_s: 0.216, completion: 0.000, target: [-3.259, -0.820]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.784, -1.633]}
+          - {after_s: 0.016, completion: 0.016, target: [-1.644, -1.471]}
+          - {after_s: 0.033, completion: 0.025, target: [-2.364, -1.850]}
+          - {after_s: 0.016, completion: 0.020, target: [-2.566, -1.787]}
+          - {after_s: 0.100, completion: 0.117, target: [-2.597, -0.457]}
+          - {after_s: 0.100, completion: 0.000, target: [-2.824, -0.837]}
+          - {after_s: 0.050, completion: 0.000, target: [-2.884, -1.119]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.887, -1.371]}
+          - {after_s: 0.033, completion: 0.004, target: [-1.825, -1.405]}
+          - {after_s: 0.083, completion: 0.000, target: [-2.059, -1.020]}
+          - {after_s: 0.200, completion: 0.000, target: [-1.992, -1.251]}
+          - {after_s: 0.150, completion: 0.051, target: [-2.416, -1.972]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.727, -1.599]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.086, -1.194]}
+          - {after_s: 0.183, completion: 0.242, target: [-2.594, -1.380]}
+          - {after_s: 0.050, completion: 0.000, target: [-2.550, -1.574]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.849, -1.307]}
+          - {after_s: 0.016, completion: 0.035, target: [-2.444, -1.631]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.423, -1.257]}
+          - {after_s: 0.083, completion: 0.000, target: [-2.113, -1.233]}
+      - start: [-2.113, -1.233]
+        target: [3.818, 2.721]
+        timeout_s: 36.5
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [-2.112, -1.232]}
+      - start: [-2.112, -1.232]
+        target: [-2.215, -1.289]
+        timeout_s: 29.4
+        changes:
+          - {after_s: 0.166, completion: 0.106, target: [2.304, 1.469]}
+          - {after_s: 0.016, completion: 0.000, target: [1.029, 1.964]}
+          - {after_s: 0.050, completion: 0.000, target: [1.690, -2.547]}
+          - {after_s: 0.033, completion: 0.000, target: [-4.023, 2.203]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.453, 1.745]}
+          - {after_s: 0.050, completion: 0.000, target: [0.956, -1.540]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.505, 1.047]}
+          - {after_s: 0.016, completion: 0.000, target: [-4.199, -2.363]}
+          - {after_s: 0.116, completion: 0.005, target: [-0.735, 0.412]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.054, -1.489]}
+          - {after_s: 0.016, completion: 0.000, target: [-3.966, -1.780]}
+          - {after_s: 0.033, completion: 0.006, target: [-0.939, -2.555]}
+          - {after_s: 0.100, completion: 0.000, target: [-2.964, 0.394]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.543, -1.343]}
+          - {after_s: 0.083, completion: 0.000, target: [-0.804, -0.727]}
+          - {after_s: 0.116, completion: 0.000, target: [-0.882, -0.724]}
+          - {after_s: 0.083, completion: 0.014, target: [-3.651, -1.740]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.906, -0.949]}
+          - {after_s: 0.066, completion: 0.027, target: [-3.392, -1.948]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.265, -0.396]}
+          - {after_s: 0.133, completion: 0.059, target: [-1.381, -0.258]}
+          - {after_s: 0.233, completion: 0.181, target: [-2.681, -0.199]}
+          - {after_s: 0.050, completion: 0.003, target: [-1.560, 0.072]}
+          - {after_s: 0.050, completion: 0.055, target: [-2.183, -0.096]}
+          - {after_s: 0.100, completion: 0.072, target: [-0.769, -0.603]}
+          - {after_s: 0.650, completion: 0.646, target: [-0.175, -0.133]}
+          - {after_s: 0.033, completion: 0.048, target: [-0.400, 0.251]}
+          - {after_s: 0.100, completion: 0.085, target: [-0.174, -0.781]}
+          - {after_s: 0.116, completion: 0.151, target: [-0.923, 0.389]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.271, -1.031]}
+          - {after_s: 0.016, completion: 0.015, target: [-1.108, 0.273]}
+          - {after_s: 0.066, completion: 0.000, target: [-1.115, -0.757]}
+          - {after_s: 0.100, completion: 0.000, target: [-0.739, 0.221]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.016, -0.696]}
+          - {after_s: 0.083, completion: 0.000, target: [-0.465, -1.022]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.742, 0.041]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.435, 0.133]}
+          - {after_s: 0.100, completion: 0.000, target: [-0.346, -0.903]}
+          - {after_s: 0.016, completion: 0.003, target: [-0.603, -0.157]}
+          - {after_s: 0.316, completion: 0.000, target: [0.029, -0.067]}
+          - {after_s: 0.033, completion: 0.003, target: [-0.211, 0.035]}
+          - {after_s: 0.116, completion: 0.108, target: [-0.133, -0.704]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.684, -0.430]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.406, -0.003]}
+          - {after_s: 0.083, completion: 0.189, target: [-0.550, -0.055]}
+          - {after_s: 0.033, completion: 0.074, target: [-0.529, -0.339]}
+          - {after_s: 0.116, completion: 0.000, target: [-0.468, -0.041]}
+      - start: [-0.468, -0.041]
+        target: [-0.494, -0.072]
+        timeout_s: 18.0
+        changes:
+          - {after_s: 0.050, completion: 0.000, target: [0.415, -2.473]}
+          - {after_s: 0.116, completion: 0.003, target: [-1.679, -1.586]}
+          - {after_s: 0.033, completion: 0.004, target: [1.044, -0.182]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.421, 0.412]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.289, 0.478]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.615, -0.511]}
+          - {after_s: 0.100, completion: 0.102, target: [-0.518, -0.265]}
+      - start: [-0.518, -0.265]
+        target: [-0.693, -0.198]
+        timeout_s: 38.4
+        changes:
+          - {after_s: 0.033, completion: 0.000, target: [4.184, 1.470]}
+          - {after_s: 0.066, completion: 0.000, target: [-3.938, -2.657]}
+          - {after_s: 0.733, completion: 0.134, target: [2.845, -0.316]}
+          - {after_s: 0.083, completion: 0.000, target: [1.023, 2.509]}
+          - {after_s: 0.050, completion: 0.000, target: [-3.746, -1.937]}
+          - {after_s: 0.050, completion: 0.032, target: [-0.310, 1.024]}
+          - {after_s: 0.016, completion: 0.000, target: [-3.178, -0.354]}
+          - {after_s: 0.066, completion: 0.039, target: [-2.053, -2.668]}
+          - {after_s: 0.066, completion: 0.047, target: [-3.285, -1.168]}
+          - {after_s: 0.033, completion: 0.031, target: [-0.706, 0.566]}
+          - {after_s: 0.500, completion: 0.000, target: [-3.284, 0.058]}
+          - {after_s: 0.350, completion: 0.149, target: [-3.050, -2.660]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.847, 0.477]}
+          - {after_s: 0.083, completion: 0.022, target: [-2.603, 0.607]}
+          - {after_s: 0.100, completion: 0.061, target: [-1.968, 0.525]}
+          - {after_s: 0.050, completion: 0.021, target: [-2.220, -2.325]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.198, -0.847]}
+          - {after_s: 0.016, completion: 0.000, target: [-3.746, -1.757]}
+          - {after_s: 0.050, completion: 0.000, target: [-3.518, -1.812]}
+          - {after_s: 0.050, completion: 0.000, target: [-2.109, 0.392]}
+          - {after_s: 0.250, completion: 0.122, target: [-2.049, 0.478]}
+          - {after_s: 0.016, completion: 0.011, target: [-1.841, -0.917]}
+          - {after_s: 0.233, completion: 0.000, target: [-2.424, -1.132]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.293, -0.959]}
+          - {after_s: 0.150, completion: 0.000, target: [-2.916, -0.959]}
+          - {after_s: 0.050, completion: 0.000, target: [-2.478, 0.956]}
+          - {after_s: 0.266, completion: 0.099, target: [-2.050, 0.825]}
+          - {after_s: 0.200, completion: 0.230, target: [-2.265, 1.047]}
+          - {after_s: 0.200, completion: 0.359, target: [-3.037, 0.838]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.653, 0.939]}
+          - {after_s: 0.033, completion: 0.053, target: [-1.612, 0.773]}
+          - {after_s: 0.033, completion: 0.034, target: [-2.618, 0.087]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.097, 1.274]}
+          - {after_s: 0.033, completion: 0.086, target: [-1.964, 0.217]}
+          - {after_s: 0.066, completion: 0.000, target: [-1.700, 0.596]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.219, 0.322]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.671, 0.727]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.156, 0.490]}
+          - {after_s: 0.166, completion: 0.000, target: [-1.698, 0.921]}
+          - {after_s: 0.150, completion: 0.017, target: [-2.334, 1.451]}
+          - {after_s: 0.116, completion: 0.000, target: [-2.240, 0.973]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.807, 1.543]}
+          - {after_s: 0.050, completion: 0.053, target: [-1.994, 1.481]}
+          - {after_s: 0.066, completion: 0.047, target: [-1.914, 1.048]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.062, 1.354]}
+          - {after_s: 0.066, completion: 0.017, target: [-1.858, 1.180]}
+          - {after_s: 0.550, completion: 0.803, target: [-1.869, 1.090]}
+          - {after_s: 0.516, completion: 0.994, target: [-1.903, 1.189]}
+          - {after_s: 0.166, completion: 0.103, target: [-1.896, 1.165]}
+      - start: [-1.896, 1.165]
+        target: [-1.853, 1.129]
+        timeout_s: 39.9
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [4.099, -2.255]}
+          - {after_s: 0.016, completion: 0.000, target: [3.540, -2.045]}
+          - {after_s: 0.300, completion: 0.016, target: [4.188, 1.656]}
+          - {after_s: 0.033, completion: 0.004, target: [2.910, -1.262]}
+          - {after_s: 0.166, completion: 0.035, target: [3.369, 2.485]}
+          - {after_s: 0.016, completion: 0.003, target: [2.518, -1.712]}
+          - {after_s: 0.050, completion: 0.015, target: [2.830, -1.199]}
+          - {after_s: 0.033, completion: 0.011, target: [0.542, -2.685]}
+          - {after_s: 0.016, completion: 0.005, target: [2.368, -0.038]}
+          - {after_s: 0.066, completion: 0.029, target: [-2.842, -2.623]}
+          - {after_s: 0.016, completion: 0.001, target: [2.304, 0.579]}
+          - {after_s: 0.066, completion: 0.033, target: [-0.255, -2.140]}
+          - {after_s: 0.016, completion: 0.007, target: [1.590, -0.506]}
+          - {after_s: 0.150, completion: 0.104, target: [0.979, -1.644]}
+          - {after_s: 0.066, completion: 0.048, target: [-2.395, -1.519]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.761, -0.848]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.231, 2.444]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.457, 1.867]}
+          - {after_s: 0.083, completion: 0.000, target: [1.514, 1.392]}
+          - {after_s: 0.016, completion: 0.009, target: [-1.724, -1.206]}
+          - {after_s: 0.066, completion: 0.000, target: [1.456, 1.525]}
+          - {after_s: 0.200, completion: 0.066, target: [2.086, -0.038]}
+          - {after_s: 0.016, completion: 0.015, target: [-1.231, 1.429]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.405, -0.713]}
+          - {after_s: 0.050, completion: 0.000, target: [1.829, -0.531]}
+          - {after_s: 0.166, completion: 0.170, target: [2.192, 0.180]}
+          - {after_s: 0.066, completion: 0.072, target: [-0.927, -0.205]}
+          - {after_s: 0.133, completion: 0.000, target: [0.993, -1.730]}
+          - {after_s: 0.083, completion: 0.024, target: [1.112, 1.385]}
+          - {after_s: 0.066, completion: 0.000, target: [1.683, 1.241]}
+          - {after_s: 0.083, completion: 0.000, target: [2.194, 0.990]}
+          - {after_s: 0.200, completion: 0.069, target: [1.322, 1.191]}
+          - {after_s: 0.033, completion: 0.000, target: [3.040, -0.756]}
+          - {after_s: 0.150, completion: 0.118, target: [1.337, -1.529]}
+          - {after_s: 0.050, completion: 0.000, target: [1.061, -1.262]}
+          - {after_s: 0.450, completion: 0.000, target: [1.263, 0.224]}
+          - {after_s: 0.033, completion: 0.000, target: [1.216, -0.293]}
+          - {after_s: 0.016, completion: 0.000, target: [2.101, 0.694]}
+          - {after_s: 0.016, completion: 0.000, target: [1.755, 0.446]}
+          - {after_s: 0.083, completion: 0.000, target: [2.766, -1.403]}
+          - {after_s: 0.033, completion: 0.014, target: [1.884, -1.286]}
+          - {after_s: 0.100, completion: 0.030, target: [3.260, -1.009]}
+          - {after_s: 0.033, completion: 0.007, target: [1.863, -1.155]}
+          - {after_s: 0.116, completion: 0.075, target: [3.236, -0.576]}
+          - {after_s: 0.316, completion: 0.000, target: [2.699, -0.058]}
+          - {after_s: 0.016, completion: 0.000, target: [2.655, -0.060]}
+          - {after_s: 0.183, completion: 0.000, target: [1.910, -1.387]}
+          - {after_s: 0.016, completion: 0.000, target: [1.777, -1.119]}
+          - {after_s: 0.033, completion: 0.000, target: [2.737, -1.564]}
+          - {after_s: 0.150, completion: 0.007, target: [1.946, -1.066]}
+          - {after_s: 0.150, completion: 0.000, target: [2.609, -0.255]}
+          - {after_s: 0.266, completion: 0.000, target: [2.941, -1.378]}
+          - {after_s: 0.066, completion: 0.000, target: [2.612, -1.461]}
+          - {after_s: 0.466, completion: 0.187, target: [2.702, -0.471]}
+          - {after_s: 0.100, completion: 0.000, target: [2.718, -0.603]}
+          - {after_s: 0.033, completion: 0.000, target: [2.212, -1.417]}
+          - {after_s: 0.100, completion: 0.076, target: [2.401, -0.831]}
+          - {after_s: 0.083, completion: 0.000, target: [3.028, -1.466]}
+          - {after_s: 0.950, completion: 0.953, target: [2.645, -1.493]}
+          - {after_s: 0.150, completion: 0.043, target: [3.301, -1.648]}
+          - {after_s: 0.033, completion: 0.000, target: [3.165, -1.189]}
+          - {after_s: 0.033, completion: 0.000, target: [2.835, -1.266]}
+          - {after_s: 0.450, completion: 0.874, target: [2.610, -1.228]}
+          - {after_s: 0.033, completion: 0.027, target: [2.790, -1.050]}
+          - {after_s: 0.116, completion: 0.182, target: [2.655, -1.321]}
+          - {after_s: 0.033, completion: 0.000, target: [2.786, -1.117]}
+      - start: [2.786, -1.117]
+        target: [2.741, -1.186]
+        timeout_s: 27.1
+        changes:
+          - {after_s: 0.033, completion: 0.000, target: [0.529, 2.707]}
+          - {after_s: 0.016, completion: 0.000, target: [0.860, 1.646]}
+          - {after_s: 0.050, completion: 0.000, target: [1.418, 1.268]}
+          - {after_s: 0.500, completion: 0.123, target: [3.770, -2.685]}
+          - {after_s: 0.033, completion: 0.000, target: [2.775, -2.191]}
+          - {after_s: 0.016, completion: 0.000, target: [2.740, -2.066]}
+          - {after_s: 0.066, completion: 0.000, target: [2.712, 0.186]}
+          - {after_s: 0.016, completion: 0.019, target: [2.292, -1.229]}
+          - {after_s: 0.100, completion: 0.000, target: [2.526, -0.883]}
+          - {after_s: 0.066, completion: 0.000, target: [2.238, -0.748]}
+          - {after_s: 0.416, completion: 0.000, target: [2.187, -0.650]}
+          - {after_s: 2.200, completion: 0.999, target: [2.184, -0.757]}
+          - {after_s: 0.216, completion: 0.249, target: [2.184, -0.766]}
+      - start: [2.184, -0.766]
+        target: [3.850, 1.297]
+        timeout_s: 32.8
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [-3.654, 2.743]}
+          - {after_s: 0.150, completion: 0.001, target: [-1.289, 2.162]}
+          - {after_s: 0.016, completion: 0.001, target: [0.299, 2.132]}
+          - {after_s: 0.050, completion: 0.005, target: [4.226, -2.639]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.569, -0.420]}
+          - {after_s: 0.400, completion: 0.121, target: [1.366, 2.083]}
+          - {after_s: 0.066, completion: 0.013, target: [3.624, -2.514]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.896, -0.758]}
+          - {after_s: 0.166, completion: 0.097, target: [-0.582, 0.884]}
+          - {after_s: 0.050, completion: 0.033, target: [2.111, 1.753]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.556, 0.834]}
+          - {after_s: 0.033, completion: 0.025, target: [2.122, 1.448]}
+          - {after_s: 0.116, completion: 0.000, target: [-0.978, -0.020]}
+          - {after_s: 0.183, completion: 0.167, target: [2.341, -1.000]}
+          - {after_s: 0.283, completion: 0.000, target: [-1.002, -1.162]}
+          - {after_s: 0.200, completion: 0.112, target: [0.886, -1.018]}
+          - {after_s: 0.183, completion: 0.000, target: [-1.092, -1.302]}
+          - {after_s: 0.016, completion: 0.012, target: [0.405, -1.113]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.536, 0.390]}
+          - {after_s: 0.050, completion: 0.027, target: [-1.687, 0.040]}
+          - {after_s: 0.016, completion: 0.011, target: [0.050, 0.812]}
+          - {after_s: 0.266, completion: 0.000, target: [-0.441, 0.629]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.582, -0.763]}
+          - {after_s: 0.100, completion: 0.031, target: [-0.799, -1.075]}
+          - {after_s: 0.366, completion: 0.086, target: [-0.938, -1.056]}
+          - {after_s: 0.033, completion: 0.036, target: [-1.484, -0.815]}
+          - {after_s: 0.016, completion: 0.018, target: [-0.345, -0.425]}
+          - {after_s: 0.083, completion: 0.000, target: [-0.591, -0.964]}
+          - {after_s: 0.033, completion: 0.036, target: [-0.664, 0.025]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.928, -1.121]}
+          - {after_s: 0.033, completion: 0.050, target: [-1.372, -1.023]}
+          - {after_s: 0.016, completion: 0.019, target: [-0.634, -0.954]}
+          - {after_s: 0.016, completion: 0.024, target: [-0.484, -0.712]}
+          - {after_s: 0.100, completion: 0.060, target: [-1.391, -0.977]}
+          - {after_s: 0.050, completion: 0.026, target: [-1.457, -0.797]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.698, -1.200]}
+          - {after_s: 0.250, completion: 0.446, target: [-0.480, -0.718]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.956, -0.653]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.540, -0.842]}
+          - {after_s: 0.066, completion: 0.004, target: [-0.535, -1.186]}
+          - {after_s: 0.433, completion: 0.875, target: [-0.575, -0.990]}
+          - {after_s: 0.116, completion: 0.026, target: [-0.343, -1.082]}
+          - {after_s: 0.150, completion: 0.002, target: [-0.393, -1.130]}
+          - {after_s: 0.183, completion: 0.312, target: [-0.390, -1.104]}
+      - start: [-0.390, -1.104]
+        target: [-0.370, -1.085]
+        timeout_s: 36.1
+        changes:
+          - {after_s: 0.033, completion: 0.000, target: [4.008, 2.668]}
+          - {after_s: 0.400, completion: 0.033, target: [-4.230, 1.411]}
+          - {after_s: 0.100, completion: 0.000, target: [-2.902, 2.488]}
+          - {after_s: 0.050, completion: 0.002, target: [3.789, -1.620]}
+          - {after_s: 0.550, completion: 0.122, target: [2.464, -1.538]}
+          - {after_s: 0.116, completion: 0.084, target: [1.245, -1.319]}
+          - {after_s: 0.400, completion: 0.431, target: [2.201, -1.118]}
+          - {after_s: 0.016, completion: 0.029, target: [1.715, -1.224]}
+          - {after_s: 0.050, completion: 0.147, target: [1.187, -0.880]}
+          - {after_s: 0.016, completion: 0.000, target: [1.803, -1.237]}
+      - start: [1.803, -1.237]
+        target: [1.688, -1.527]
+        timeout_s: 35.3
+        changes:
+          - {after_s: 0.083, completion: 0.000, target: [-4.093, 2.718]}
+          - {after_s: 0.133, completion: 0.000, target: [-2.725, 0.884]}
+          - {after_s: 0.066, completion: 0.003, target: [-3.180, -1.400]}
+          - {after_s: 0.016, completion: 0.001, target: [-1.929, 0.894]}
+          - {after_s: 0.033, completion: 0.003, target: [1.678, 1.391]}
+          - {after_s: 0.066, completion: 0.003, target: [-0.767, -1.449]}
+          - {after_s: 0.100, completion: 0.027, target: [3.966, -1.237]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.495, -1.471]}
+          - {after_s: 0.016, completion: 0.006, target: [2.993, 0.375]}
+          - {after_s: 0.033, completion: 0.000, target: [0.695, -2.747]}
+          - {after_s: 0.033, completion: 0.003, target: [1.668, -2.685]}
+          - {after_s: 0.050, completion: 0.000, target: [1.149, -2.534]}
+          - {after_s: 0.033, completion: 0.000, target: [0.218, -0.930]}
+          - {after_s: 0.033, completion: 0.021, target: [0.853, -0.224]}
+          - {after_s: 0.083, completion: 0.031, target: [2.156, -1.927]}
+          - {after_s: 0.116, completion: 0.000, target: [0.536, -1.854]}
+          - {after_s: 0.033, completion: 0.014, target: [2.162, -0.980]}
+          - {after_s: 0.016, completion: 0.000, target: [1.911, -0.898]}
+          - {after_s: 0.050, completion: 0.000, target: [0.540, -1.241]}
+          - {after_s: 0.050, completion: 0.045, target: [1.415, -0.524]}
+          - {after_s: 0.033, completion: 0.000, target: [0.561, -0.880]}
+          - {after_s: 0.016, completion: 0.012, target: [0.956, -0.730]}
+          - {after_s: 0.050, completion: 0.025, target: [0.776, -1.007]}
+          - {after_s: 0.116, completion: 0.198, target: [1.207, -1.443]}
+          - {after_s: 0.100, completion: 0.000, target: [0.691, -1.176]}
+          - {after_s: 0.283, completion: 0.648, target: [0.675, -1.334]}
+          - {after_s: 0.133, completion: 0.324, target: [0.852, -1.013]}
+          - {after_s: 0.400, completion: 0.000, target: [0.794, -1.202]}
+          - {after_s: 0.016, completion: 0.026, target: [0.735, -1.275]}
+      - start: [0.735, -1.275]
+        target: [0.707, -1.240]
+        timeout_s: 24.8
+        changes:
+          - {after_s: 0.066, completion: 0.000, target: [3.724, -2.020]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.580, -0.853]}
+          - {after_s: 0.033, completion: 0.001, target: [-1.384, -0.892]}
+          - {after_s: 0.050, completion: 0.003, target: [2.348, -0.315]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.179, -0.047]}
+          - {after_s: 0.166, completion: 0.042, target: [1.758, -2.201]}
+          - {after_s: 0.250, completion: 0.000, target: [1.788, -1.612]}
+          - {after_s: 0.100, completion: 0.000, target: [1.477, -0.681]}
+          - {after_s: 0.016, completion: 0.003, target: [-0.209, -0.854]}
+          - {after_s: 0.050, completion: 0.000, target: [0.795, -0.248]}
+          - {after_s: 0.500, completion: 0.359, target: [0.268, -0.139]}
+          - {after_s: 0.066, completion: 0.079, target: [1.413, -1.149]}
+          - {after_s: 0.016, completion: 0.000, target: [1.143, -1.337]}
+          - {after_s: 0.033, completion: 0.000, target: [1.142, -0.113]}
+          - {after_s: 1.016, completion: 0.821, target: [1.207, 0.450]}
+          - {after_s: 0.016, completion: 0.000, target: [1.418, -0.436]}
+          - {after_s: 0.150, completion: 0.050, target: [0.956, 0.209]}
+          - {after_s: 0.216, completion: 0.000, target: [1.198, 0.162]}
+          - {after_s: 0.016, completion: 0.000, target: [1.227, -0.572]}
+          - {after_s: 0.016, completion: 0.002, target: [0.875, -0.427]}
+          - {after_s: 0.116, completion: 0.055, target: [1.188, 0.071]}
+          - {after_s: 0.200, completion: 0.000, target: [1.158, -0.468]}
+          - {after_s: 0.066, completion: 0.000, target: [0.933, -0.356]}
+          - {after_s: 0.033, completion: 0.000, target: [1.043, -0.019]}
+          - {after_s: 0.100, completion: 0.056, target: [0.932, -0.056]}
+          - {after_s: 0.083, completion: 0.100, target: [0.996, -0.100]}
+      - start: [0.996, -0.100]
+        target: [0.935, -0.056]
+        timeout_s: 18.9
+        changes:
+          - {after_s: 0.033, completion: 0.000, target: [2.750, -1.313]}
+          - {after_s: 0.050, completion: 0.000, target: [1.119, 1.978]}
+          - {after_s: 0.016, completion: 0.000, target: [1.153, 1.764]}
+          - {after_s: 0.033, completion: 0.001, target: [2.074, -1.330]}
+          - {after_s: 0.016, completion: 0.000, target: [0.511, 1.467]}
+          - {after_s: 0.016, completion: 0.000, target: [0.074, -1.150]}
+          - {after_s: 0.033, completion: 0.000, target: [0.792, -1.328]}
+          - {after_s: 0.050, completion: 0.000, target: [0.488, -1.217]}
+          - {after_s: 0.083, completion: 0.000, target: [0.477, 0.925]}
+          - {after_s: 0.033, completion: 0.000, target: [0.203, -0.896]}
+          - {after_s: 0.116, completion: 0.031, target: [0.009, -0.236]}
+          - {after_s: 0.066, completion: 0.025, target: [1.366, 0.673]}
+          - {after_s: 0.250, completion: 0.000, target: [0.245, -0.931]}
+          - {after_s: 0.116, completion: 0.009, target: [0.489, -1.011]}
+          - {after_s: 0.016, completion: 0.001, target: [1.465, -0.666]}
+          - {after_s: 0.100, completion: 0.000, target: [0.570, 0.383]}
+          - {after_s: 0.083, completion: 0.000, target: [0.442, 0.048]}
+          - {after_s: 0.133, completion: 0.018, target: [1.064, -0.064]}
+          - {after_s: 0.016, completion: 0.000, target: [1.073, -0.340]}
+          - {after_s: 0.016, completion: 0.000, target: [0.441, -0.070]}
+          - {after_s: 0.033, completion: 0.040, target: [0.538, -0.288]}
+          - {after_s: 0.033, completion: 0.053, target: [0.632, -0.195]}
+      - start: [0.632, -0.195]
+        target: [0.468, -0.705]
+        timeout_s: 17.5
+        changes:
+          - {after_s: 0.033, completion: 0.000, target: [3.068, 1.280]}
+          - {after_s: 0.366, completion: 0.037, target: [0.494, -1.973]}
+          - {after_s: 0.166, completion: 0.000, target: [-0.590, 0.585]}
+          - {after_s: 0.016, completion: 0.000, target: [1.563, 0.351]}
+          - {after_s: 0.066, completion: 0.055, target: [1.156, -0.839]}
+          - {after_s: 0.033, completion: 0.005, target: [1.557, 0.239]}
+          - {after_s: 0.116, completion: 0.130, target: [1.043, -0.498]}
+          - {after_s: 0.033, completion: 0.000, target: [1.314, 0.020]}
+      - start: [1.314, 0.020]
+        target: [2.108, 0.438]
+        timeout_s: 37.3
+        changes:
+          - {after_s: 0.050, completion: 0.000, target: [-4.115, 2.411]}
+          - {after_s: 0.050, completion: 0.000, target: [-4.220, 1.561]}
+          - {after_s: 1.533, completion: 0.506, target: [3.024, -0.889]}
+          - {after_s: 0.050, completion: 0.000, target: [0.787, -2.485]}
+          - {after_s: 0.016, completion: 0.000, target: [2.013, 2.650]}
+          - {after_s: 0.050, completion: 0.000, target: [-3.832, -2.512]}
+          - {after_s: 0.050, completion: 0.009, target: [-0.148, -2.487]}
+          - {after_s: 0.233, completion: 0.000, target: [-0.024, -1.860]}
+          - {after_s: 0.133, completion: 0.000, target: [0.407, 2.369]}
+          - {after_s: 0.116, completion: 0.000, target: [-0.025, -0.469]}
+          - {after_s: 0.050, completion: 0.000, target: [0.117, 1.901]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.913, -1.065]}
+          - {after_s: 0.083, completion: 0.000, target: [-0.643, 2.689]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.360, 0.306]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.397, 1.749]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.679, 2.173]}
+          - {after_s: 0.233, completion: 0.000, target: [-1.042, -0.440]}
+          - {after_s: 0.016, completion: 0.000, target: [-3.534, -1.205]}
+          - {after_s: 0.116, completion: 0.000, target: [-1.353, 0.358]}
+          - {after_s: 0.050, completion: 0.005, target: [-1.251, 0.952]}
+          - {after_s: 0.016, completion: 0.002, target: [-1.371, 0.505]}
+          - {after_s: 0.016, completion: 0.002, target: [-1.386, 0.662]}
+          - {after_s: 0.133, completion: 0.030, target: [-1.567, 0.328]}
+          - {after_s: 0.300, completion: 0.179, target: [-2.756, -0.790]}
+          - {after_s: 0.016, completion: 0.007, target: [-2.454, 2.529]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.188, -0.427]}
+          - {after_s: 0.133, completion: 0.113, target: [-2.860, -0.613]}
+          - {after_s: 0.016, completion: 0.007, target: [-3.709, 1.724]}
+          - {after_s: 0.233, completion: 0.000, target: [-1.106, 0.113]}
+          - {after_s: 0.050, completion: 0.045, target: [-2.413, 1.865]}
+          - {after_s: 0.466, completion: 0.000, target: [-1.721, -0.779]}
+          - {after_s: 0.166, completion: 0.000, target: [-0.592, 0.554]}
+          - {after_s: 0.183, completion: 0.066, target: [-2.786, -0.107]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.647, 0.041]}
+          - {after_s: 0.083, completion: 0.050, target: [-2.860, 0.777]}
+          - {after_s: 0.050, completion: 0.000, target: [-2.735, 0.498]}
+          - {after_s: 0.233, completion: 0.000, target: [-2.299, 1.260]}
+          - {after_s: 0.350, completion: 0.034, target: [-0.821, 1.445]}
+          - {after_s: 0.083, completion: 0.001, target: [-2.123, 1.482]}
+          - {after_s: 0.033, completion: 0.026, target: [-2.037, -0.271]}
+          - {after_s: 0.133, completion: 0.000, target: [-2.207, 1.556]}
+          - {after_s: 0.450, completion: 0.474, target: [-1.087, 0.620]}
+          - {after_s: 0.066, completion: 0.000, target: [-1.311, 0.559]}
+          - {after_s: 0.066, completion: 0.000, target: [-1.205, 1.053]}
+          - {after_s: 0.066, completion: 0.000, target: [-1.255, 1.126]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.585, 0.742]}
+          - {after_s: 0.283, completion: 0.000, target: [-1.729, 2.312]}
+          - {after_s: 0.033, completion: 0.013, target: [-1.778, 2.311]}
+          - {after_s: 0.200, completion: 0.107, target: [-2.025, 0.921]}
+          - {after_s: 0.500, completion: 0.000, target: [-1.738, 1.104]}
+          - {after_s: 0.033, completion: 0.024, target: [-2.113, 1.096]}
+          - {after_s: 0.133, completion: 0.118, target: [-1.660, 1.011]}
+          - {after_s: 0.100, completion: 0.131, target: [-2.057, 0.933]}
+          - {after_s: 0.200, completion: 0.357, target: [-1.530, 0.761]}
+          - {after_s: 0.050, completion: 0.077, target: [-1.859, 1.945]}
+          - {after_s: 0.166, completion: 0.000, target: [-2.572, 1.254]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.571, 1.232]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.464, 0.534]}
+          - {after_s: 0.566, completion: 0.499, target: [-1.818, 1.145]}
+          - {after_s: 0.066, completion: 0.000, target: [-1.182, 0.516]}
+          - {after_s: 0.250, completion: 0.559, target: [-1.505, -0.016]}
+          - {after_s: 0.133, completion: 0.000, target: [-0.774, 0.403]}
+          - {after_s: 0.233, completion: 0.416, target: [-0.674, 0.741]}
+          - {after_s: 0.016, completion: 0.028, target: [-1.481, 0.601]}
+          - {after_s: 0.116, completion: 0.000, target: [-1.215, 0.134]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.524, 0.614]}
+          - {after_s: 0.133, completion: 0.206, target: [-0.994, 0.676]}
+          - {after_s: 0.133, completion: 0.000, target: [-0.926, 0.644]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.404, 0.274]}
+          - {after_s: 0.050, completion: 0.006, target: [-0.833, 0.701]}
+          - {after_s: 0.116, completion: 0.000, target: [-0.293, 0.459]}
+          - {after_s: 0.033, completion: 0.007, target: [-0.281, 0.565]}
+          - {after_s: 0.033, completion: 0.009, target: [-0.476, 0.286]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.339, 0.547]}
+          - {after_s: 0.383, completion: 0.722, target: [-0.569, 0.699]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.304, 0.426]}
+          - {after_s: 0.033, completion: 0.076, target: [-0.318, 0.533]}
 swaps:
   repeat: true
   schedule:
-    - {after_s: 0.596, swap: [yellow 5, yellow 1]}
-    - {after_s: 0.741, swap: [yellow 0, blue 4]}
-    - {after_s: 1.011, swap: [yellow 2, blue 4]}
-    - {after_s: 2.208, swap: [yellow 2, yellow 3]}
-    - {after_s: 0.703, swap: [blue 4, yellow 0]}
-    - {after_s: 1.344, swap: [blue 4, blue 1]}
-    - {after_s: 0.712, swap: [yellow 2, blue 5]}
-    - {after_s: 1.402, swap: [blue 3, yellow 0]}
-    - {after_s: 0.306, swap: [blue 4, blue 1]}
-    - {after_s: 0.900, swap: [yellow 0, yellow 5]}
-    - {after_s: 1.331, swap: [blue 3, yellow 4]}
-    - {after_s: 1.784, swap: [blue 5, blue 4]}
-    - {after_s: 3.132, swap: [blue 4, yellow 4]}
-    - {after_s: 0.736, swap: [yellow 0, blue 5]}
-    - {after_s: 0.974, swap: [blue 3, yellow 4]}
-    - {after_s: 3.011, swap: [blue 3, blue 1]}
-    - {after_s: 0.773, swap: [blue 3, blue 5]}
-    - {after_s: 0.804, swap: [yellow 1, blue 1]}
-    - {after_s: 2.379, swap: [blue 4, blue 2]}
-    - {after_s: 1.208, swap: [yellow 1, blue 2]}
-    - {after_s: 2.236, swap: [yellow 0, blue 3]}
-    - {after_s: 1.805, swap: [yellow 1, yellow 4]}
-    - {after_s: 2.230, swap: [yellow 4, yellow 0]}
-    - {after_s: 1.431, swap: [yellow 3, yellow 1]}
-    - {after_s: 1.330, swap: [blue 4, yellow 1]}
-    - {after_s: 1.066, swap: [yellow 5, blue 3]}
-    - {after_s: 0.336, swap: [yellow 3, blue 2]}
-    - {after_s: 0.967, swap: [blue 3, blue 5]}
-    - {after_s: 1.922, swap: [yellow 0, yellow 1]}
-    - {after_s: 1.518, swap: [yellow 3, blue 5]}
-    - {after_s: 0.626, swap: [blue 2, yellow 5]}
-    - {after_s: 1.589, swap: [blue 3, yellow 3]}
-    - {after_s: 2.537, swap: [yellow 4, yellow 1]}
-    - {after_s: 2.411, swap: [blue 2, yellow 5]}
-    - {after_s: 1.166, swap: [yellow 5, yellow 1]}
-    - {after_s: 1.721, swap: [yellow 3, blue 5]}
-    - {after_s: 3.639, swap: [yellow 5, yellow 1]}
-    - {after_s: 1.046, swap: [blue 3, blue 2]}
-    - {after_s: 0.765, swap: [blue 3, yellow 0]}
-    - {after_s: 0.710, swap: [yellow 0, yellow 4]}
-    - {after_s: 0.698, swap: [blue 3, blue 5]}
-    - {after_s: 1.239, swap: [blue 1, blue 2]}
-    - {after_s: 0.612, swap: [blue 1, yellow 0]}
-    - {after_s: 0.774, swap: [yellow 5, yellow 2]}
-    - {after_s: 0.832, swap: [blue 3, yellow 0]}
-    - {after_s: 0.902, swap: [blue 1, blue 3]}
-    - {after_s: 0.810, swap: [yellow 3, yellow 4]}
-    - {after_s: 0.724, swap: [yellow 4, blue 1]}
-    - {after_s: 0.962, swap: [yellow 1, yellow 2]}
-    - {after_s: 1.861, swap: [blue 4, yellow 4]}
-    - {after_s: 1.795, swap: [blue 1, blue 2]}
-    - {after_s: 1.083, swap: [blue 4, yellow 1]}
-    - {after_s: 1.481, swap: [blue 2, yellow 5]}
-    - {after_s: 0.995, swap: [yellow 5, yellow 0]}
-    - {after_s: 0.910, swap: [yellow 2, yellow 0]}
-    - {after_s: 1.647, swap: [yellow 3, blue 5]}
-    - {after_s: 1.013, swap: [yellow 0, blue 1]}
-    - {after_s: 0.580, swap: [blue 5, blue 3]}
-    - {after_s: 0.919, swap: [blue 2, yellow 4]}
-    - {after_s: 0.547, swap: [blue 3, yellow 3]}
-    - {after_s: 1.164, swap: [yellow 2, blue 1]}
-    - {after_s: 3.305, swap: [blue 2, blue 1]}
-    - {after_s: 0.738, swap: [yellow 5, blue 4]}
-    - {after_s: 1.227, swap: [blue 1, blue 3]}
-    - {after_s: 1.394, swap: [blue 3, blue 1]}
-    - {after_s: 1.886, swap: [yellow 3, blue 5]}
-    - {after_s: 0.269, swap: [blue 5, blue 4]}
-    - {after_s: 1.307, swap: [yellow 0, blue 5]}
-    - {after_s: 1.930, swap: [blue 5, blue 3]}
-    - {after_s: 1.144, swap: [blue 1, blue 3]}
-    - {after_s: 1.717, swap: [yellow 5, blue 3]}
-    - {after_s: 2.317, swap: [yellow 0, yellow 1]}
-    - {after_s: 1.610, swap: [yellow 4, blue 4]}
-    - {after_s: 0.302, swap: [yellow 5, yellow 2]}
-    - {after_s: 2.892, swap: [yellow 4, blue 2]}
-    - {after_s: 0.881, swap: [blue 3, blue 1]}
-    - {after_s: 0.730, swap: [blue 1, yellow 0]}
-    - {after_s: 1.629, swap: [blue 5, yellow 2]}
-    - {after_s: 2.129, swap: [yellow 4, yellow 0]}
-    - {after_s: 0.829, swap: [yellow 5, yellow 3]}
-    - {after_s: 0.820, swap: [blue 4, yellow 5]}
-    - {after_s: 2.089, swap: [yellow 2, yellow 1]}
-    - {after_s: 0.768, swap: [blue 2, blue 1]}
-    - {after_s: 3.150, swap: [blue 2, blue 1]}
-    - {after_s: 0.392, swap: [yellow 4, yellow 5]}
-    - {after_s: 1.460, swap: [yellow 0, blue 5]}
-    - {after_s: 1.064, swap: [yellow 2, blue 4]}
-    - {after_s: 0.523, swap: [yellow 4, yellow 2]}
-    - {after_s: 0.575, swap: [yellow 5, blue 4]}
-    - {after_s: 0.407, swap: [blue 5, blue 2]}
-    - {after_s: 2.873, swap: [yellow 1, yellow 2]}
-    - {after_s: 0.512, swap: [yellow 5, yellow 4]}
-    - {after_s: 1.451, swap: [blue 3, yellow 5]}
-    - {after_s: 1.006, swap: [yellow 3, blue 2]}
-    - {after_s: 1.058, swap: [yellow 4, yellow 1]}
-    - {after_s: 0.470, swap: [yellow 1, blue 1]}
-    - {after_s: 1.828, swap: [blue 2, yellow 2]}
-    - {after_s: 1.356, swap: [yellow 1, yellow 0]}
-    - {after_s: 0.930, swap: [blue 2, yellow 1]}
-    - {after_s: 1.200, swap: [blue 1, yellow 2]}
-    - {after_s: 1.932, swap: [blue 4, blue 1]}
-    - {after_s: 0.437, swap: [yellow 5, yellow 4]}
-    - {after_s: 1.815, swap: [yellow 0, yellow 2]}
-    - {after_s: 0.924, swap: [blue 2, blue 4]}
-    - {after_s: 0.828, swap: [blue 4, yellow 5]}
-    - {after_s: 1.202, swap: [blue 1, yellow 4]}
-    - {after_s: 1.905, swap: [yellow 2, blue 1]}
-    - {after_s: 1.040, swap: [blue 4, yellow 5]}
-    - {after_s: 0.758, swap: [yellow 0, blue 5]}
-    - {after_s: 2.887, swap: [blue 4, yellow 2]}
-    - {after_s: 2.066, swap: [blue 2, blue 3]}
-    - {after_s: 1.935, swap: [blue 5, yellow 3]}
-    - {after_s: 0.773, swap: [yellow 4, blue 2]}
-    - {after_s: 2.023, swap: [yellow 2, yellow 0]}
-    - {after_s: 0.464, swap: [yellow 2, blue 2]}
-    - {after_s: 1.487, swap: [blue 4, yellow 5]}
-    - {after_s: 1.074, swap: [blue 5, yellow 5]}
-    - {after_s: 2.038, swap: [blue 5, yellow 5]}
-    - {after_s: 4.855, swap: [yellow 1, blue 5]}
-    - {after_s: 0.679, swap: [blue 2, yellow 2]}
+    - {after_s: 2.081, swap: [yellow 5, yellow 1]}
+    - {after_s: 1.234, swap: [yellow 2, yellow 0]}
+    - {after_s: 1.502, swap: [blue 1, yellow 4]}
+    - {after_s: 1.438, swap: [blue 5, yellow 4]}
+    - {after_s: 2.341, swap: [yellow 2, blue 5]}
+    - {after_s: 2.743, swap: [blue 2, yellow 3]}
+    - {after_s: 0.731, swap: [blue 1, blue 2]}
+    - {after_s: 0.936, swap: [blue 2, blue 3]}
+    - {after_s: 0.764, swap: [yellow 3, yellow 0]}
+    - {after_s: 1.232, swap: [blue 3, blue 5]}
+    - {after_s: 1.238, swap: [blue 3, blue 5]}
+    - {after_s: 2.897, swap: [yellow 0, blue 3]}
+    - {after_s: 3.533, swap: [yellow 3, yellow 2]}
+    - {after_s: 0.843, swap: [blue 3, blue 5]}
+    - {after_s: 1.696, swap: [yellow 2, blue 1]}
+    - {after_s: 2.692, swap: [yellow 3, yellow 4]}
+    - {after_s: 0.343, swap: [blue 4, yellow 1]}
+    - {after_s: 1.330, swap: [blue 2, blue 4]}
+    - {after_s: 0.924, swap: [blue 1, yellow 1]}
+    - {after_s: 0.575, swap: [yellow 3, yellow 2]}
+    - {after_s: 1.582, swap: [yellow 3, yellow 1]}
+    - {after_s: 0.617, swap: [blue 1, yellow 2]}
+    - {after_s: 0.928, swap: [yellow 1, blue 2]}
+    - {after_s: 0.475, swap: [yellow 0, yellow 1]}
+    - {after_s: 0.853, swap: [yellow 0, yellow 5]}
+    - {after_s: 1.565, swap: [yellow 5, blue 5]}
+    - {after_s: 2.293, swap: [blue 3, blue 5]}
+    - {after_s: 1.266, swap: [yellow 2, blue 2]}
+    - {after_s: 0.676, swap: [yellow 4, yellow 2]}
+    - {after_s: 1.617, swap: [yellow 3, blue 5]}
+    - {after_s: 0.640, swap: [blue 4, yellow 3]}
+    - {after_s: 0.841, swap: [yellow 0, blue 1]}
+    - {after_s: 0.809, swap: [blue 2, yellow 0]}
+    - {after_s: 0.494, swap: [blue 3, yellow 0]}
+    - {after_s: 1.592, swap: [blue 3, yellow 5]}
+    - {after_s: 1.091, swap: [yellow 2, yellow 0]}
+    - {after_s: 0.820, swap: [blue 2, blue 1]}
+    - {after_s: 0.864, swap: [blue 3, yellow 2]}
+    - {after_s: 0.442, swap: [blue 4, yellow 2]}
+    - {after_s: 3.766, swap: [yellow 5, blue 4]}
+    - {after_s: 1.366, swap: [yellow 5, blue 1]}
+    - {after_s: 1.603, swap: [blue 3, yellow 0]}
+    - {after_s: 2.408, swap: [yellow 1, yellow 2]}
+    - {after_s: 0.782, swap: [yellow 3, blue 2]}
+    - {after_s: 1.964, swap: [yellow 4, yellow 2]}
+    - {after_s: 3.165, swap: [yellow 2, yellow 3]}
+    - {after_s: 1.248, swap: [yellow 1, blue 2]}
+    - {after_s: 1.213, swap: [blue 2, yellow 1]}
+    - {after_s: 1.720, swap: [yellow 5, blue 2]}
+    - {after_s: 2.057, swap: [yellow 1, blue 3]}
+    - {after_s: 1.061, swap: [blue 2, yellow 5]}
+    - {after_s: 1.954, swap: [blue 1, yellow 3]}
+    - {after_s: 1.037, swap: [blue 2, blue 3]}
+    - {after_s: 1.772, swap: [blue 5, blue 2]}
+    - {after_s: 1.568, swap: [blue 2, yellow 1]}
+    - {after_s: 2.188, swap: [yellow 2, blue 1]}
+    - {after_s: 1.479, swap: [blue 1, blue 4]}
+    - {after_s: 0.880, swap: [yellow 0, yellow 2]}
+    - {after_s: 1.408, swap: [yellow 2, blue 1]}
+    - {after_s: 1.653, swap: [blue 2, yellow 5]}
+    - {after_s: 0.612, swap: [yellow 1, blue 1]}
+    - {after_s: 1.044, swap: [yellow 5, blue 2]}
+    - {after_s: 0.453, swap: [yellow 1, blue 4]}
+    - {after_s: 0.540, swap: [yellow 0, blue 4]}
+    - {after_s: 1.081, swap: [yellow 4, yellow 3]}
+    - {after_s: 0.519, swap: [yellow 4, yellow 1]}
+    - {after_s: 0.965, swap: [yellow 4, blue 3]}
+    - {after_s: 4.082, swap: [blue 4, yellow 1]}
+    - {after_s: 0.774, swap: [yellow 0, blue 5]}
+    - {after_s: 0.427, swap: [yellow 1, yellow 4]}
+    - {after_s: 0.618, swap: [yellow 5, blue 2]}
+    - {after_s: 3.069, swap: [blue 3, yellow 3]}
+    - {after_s: 0.803, swap: [yellow 2, blue 4]}
+    - {after_s: 0.440, swap: [yellow 2, yellow 5]}
+    - {after_s: 0.662, swap: [blue 2, blue 4]}
+    - {after_s: 1.719, swap: [yellow 0, yellow 4]}
+    - {after_s: 1.087, swap: [blue 3, yellow 2]}
+    - {after_s: 1.071, swap: [blue 1, yellow 3]}
+    - {after_s: 0.661, swap: [blue 4, blue 5]}
+    - {after_s: 1.906, swap: [blue 5, blue 1]}
+    - {after_s: 2.774, swap: [blue 5, blue 3]}
+    - {after_s: 0.379, swap: [yellow 4, blue 2]}
+    - {after_s: 2.696, swap: [yellow 2, blue 3]}
+    - {after_s: 0.301, swap: [yellow 1, blue 5]}
+    - {after_s: 0.515, swap: [blue 2, yellow 2]}
+    - {after_s: 0.556, swap: [yellow 0, blue 1]}
+    - {after_s: 0.816, swap: [blue 2, blue 3]}
+    - {after_s: 0.879, swap: [yellow 4, yellow 1]}
+    - {after_s: 1.693, swap: [yellow 4, blue 1]}
+    - {after_s: 1.382, swap: [blue 4, blue 2]}
+    - {after_s: 1.391, swap: [yellow 4, blue 2]}
+    - {after_s: 1.533, swap: [yellow 1, blue 4]}
+    - {after_s: 0.824, swap: [yellow 2, yellow 0]}
+    - {after_s: 1.090, swap: [yellow 3, yellow 4]}
+    - {after_s: 0.765, swap: [blue 2, blue 4]}
+    - {after_s: 1.118, swap: [yellow 1, yellow 5]}
+    - {after_s: 1.110, swap: [yellow 3, blue 5]}
+    - {after_s: 3.453, swap: [yellow 2, blue 5]}
+    - {after_s: 1.542, swap: [yellow 4, blue 4]}
+    - {after_s: 0.491, swap: [blue 5, yellow 3]}
+    - {after_s: 0.741, swap: [yellow 0, yellow 3]}
+    - {after_s: 2.013, swap: [yellow 3, yellow 1]}
+    - {after_s: 1.115, swap: [yellow 0, blue 1]}
+    - {after_s: 0.485, swap: [blue 1, yellow 0]}
+    - {after_s: 1.209, swap: [yellow 2, yellow 1]}
+    - {after_s: 0.989, swap: [yellow 0, blue 1]}
+    - {after_s: 1.359, swap: [yellow 5, blue 4]}
+    - {after_s: 8.139, swap: [yellow 4, yellow 2]}
+    - {after_s: 0.837, swap: [yellow 5, yellow 4]}
+    - {after_s: 1.966, swap: [blue 1, blue 4]}
+    - {after_s: 0.593, swap: [yellow 1, yellow 2]}
+    - {after_s: 1.673, swap: [blue 1, yellow 2]}
+    - {after_s: 1.218, swap: [blue 3, blue 1]}
+    - {after_s: 1.865, swap: [blue 3, yellow 0]}
+    - {after_s: 1.537, swap: [blue 1, blue 5]}
+    - {after_s: 1.399, swap: [yellow 3, yellow 0]}
+    - {after_s: 0.529, swap: [blue 4, yellow 2]}
+    - {after_s: 1.379, swap: [yellow 4, yellow 3]}
+    - {after_s: 0.700, swap: [yellow 4, blue 1]}
+    - {after_s: 1.722, swap: [yellow 2, yellow 4]}

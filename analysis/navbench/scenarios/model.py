@@ -52,8 +52,11 @@ class Params:
     frame_s: float = 1.0 / 60.0  # the coach plays changes on the simulator's frames
     # the loop's latency: actuation 0.030 + vision 0.035 + one planning frame, s
     response_s: float = 0.08
-    # Finish is seen on vision (0.035 s old) and heard by the coach a frame later, s
-    finish_latency_s: float = 0.05
+    # from the generator's robot meeting the Finish rule to the coach ending the task, s:
+    # vision (0.035 s) and the coach's frame (0.017 s), plus the 0.10 s by which VG and
+    # TBBES (medians 0.117 s and 0.083 s) Finished later than this robot with 0.05 s on
+    # thesis/redirected_scene1 (scenarios/README.md, "What a run realises")
+    finish_latency_s: float = 0.15
     # the factor on two timing rows of Table 1 (the count of changes and the gap between
     # them); None: the balanced factor of conflicts.py, which leaves them and the total
     # time equally far from the table (scenarios/README.md); 1.0: the table's means

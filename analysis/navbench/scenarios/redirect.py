@@ -137,7 +137,7 @@ class TaskQuantiles:
 def file_quantiles(rng, params: Params) -> List[TaskQuantiles]:
     """Stratified quantiles (draws.stratified_quantiles) for a file's redirected tasks:
     each once-per-task row over the tasks, the gaps and the distances over all the
-    file's gaps and changes."""
+    file's gaps and changes (a task's distances in decreasing order)."""
     scale = params.resolved_timing_scale()
     mean, std = params.stat("num_changes")
     start_u, count_u, first_u, last_u = (stratified_quantiles(rng, params.tasks) for _ in range(4))
@@ -153,7 +153,9 @@ def file_quantiles(rng, params: Params) -> List[TaskQuantiles]:
             float(first_u[i]),
             float(last_u[i]),
             tuple(float(next(gap_u)) for _ in range(counts[i] - 1)),
-            tuple(float(next(distance_u)) for _ in range(counts[i])),
+            # longest first: the robot closes in over the task (as on a moving ball) and
+            # is slow enough at the last change to Finish soon after it
+            tuple(sorted((float(next(distance_u)) for _ in range(counts[i])), reverse=True)),
         )
         for i in range(params.tasks)
     ]
