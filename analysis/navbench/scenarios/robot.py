@@ -28,12 +28,13 @@ class RobotModel:
     brake_mps2: float = 3.0
     # the coach's frame (the simulator's 60 Hz): changes and Finish happen on frames
     frame_s: float = 1.0 / 60.0
-    # from the coach issuing a target to the robot acting on it, s
-    response_s: float = 0.07
+    # from the coach issuing a target to the robot acting on it, s (the generator's value,
+    # and why, is model.Params.response_s)
+    response_s: float = 0.08
     finish_tolerance_m: float = 0.03
     finish_speed_mps: float = 0.2
-    # from the rule holding to the coach ending the task, s
-    finish_latency_s: float = 0.0
+    # from the rule holding to the coach ending the task, s (model.Params.finish_latency_s)
+    finish_latency_s: float = 0.15
 
 
 def _frames(seconds: float, model: RobotModel) -> int:
