@@ -17,231 +17,306 @@ measured:
   - robot: blue 0
     tasks:
       - start: [2.488, -2.630]
-        target: [2.587, -2.582]
-        timeout_s: 39.5
+        target: [2.484, -2.325]
+        timeout_s: 18.9
         changes:
-          - {after_s: 0.013, completion: 0.874, target: [3.460, -2.622]}
-          - {after_s: 0.008, completion: 0.988, target: [1.964, -1.002]}
-          - {after_s: 0.074, completion: 0.997, target: [1.171, -1.371]}
-          - {after_s: 0.144, completion: 0.973, target: [3.925, -1.691]}
-          - {after_s: 0.004, completion: 0.806, target: [3.072, -1.562]}
-          - {after_s: 0.514, completion: 0.996, target: [1.646, -0.475]}
-          - {after_s: 0.047, completion: 0.863, target: [1.719, -0.411]}
-          - {after_s: 0.042, completion: 0.980, target: [2.286, -1.304]}
-          - {after_s: 0.010, completion: 0.991, target: [2.390, -1.498]}
-          - {after_s: 0.064, completion: 0.872, target: [2.646, -2.145]}
-          - {after_s: 0.142, completion: 0.993, target: [1.446, -2.140]}
-          - {after_s: 0.036, completion: 0.996, target: [2.202, -1.935]}
-          - {after_s: 0.074, completion: 0.868, target: [2.550, -1.863]}
-          - {after_s: 0.054, completion: 0.994, target: [2.719, -2.401]}
-          - {after_s: 0.046, completion: 0.793, target: [2.251, -1.925]}
-          - {after_s: 0.006, completion: 0.594, target: [1.627, -0.830]}
-          - {after_s: 0.019, completion: 0.993, target: [-1.637, -2.280]}
-          - {after_s: 0.022, completion: 0.749, target: [-0.481, -1.866]}
-          - {after_s: 0.006, completion: 0.994, target: [1.092, 1.259]}
-          - {after_s: 0.012, completion: 0.938, target: [3.248, 0.901]}
-          - {after_s: 0.326, completion: 0.916, target: [1.610, 0.905]}
-          - {after_s: 0.025, completion: 0.900, target: [0.941, 1.709]}
-          - {after_s: 0.158, completion: 0.876, target: [3.835, 2.033]}
-          - {after_s: 0.022, completion: 0.957, target: [3.611, 1.970]}
-          - {after_s: 0.112, completion: 1.000, target: [1.629, -0.105]}
-          - {after_s: 0.031, completion: 1.000, target: [0.970, -0.918]}
-          - {after_s: 0.086, completion: 0.888, target: [-0.567, 1.500]}
-          - {after_s: 0.004, completion: 0.876, target: [-0.579, 1.229]}
-          - {after_s: 0.075, completion: 0.939, target: [-0.298, 0.167]}
-          - {after_s: 0.158, completion: 0.955, target: [-0.856, 0.686]}
-          - {after_s: 0.133, completion: 0.847, target: [-0.880, 0.887]}
-          - {after_s: 0.018, completion: 0.991, target: [-1.040, 0.758]}
-          - {after_s: 0.017, completion: 0.987, target: [-0.757, 0.636]}
-          - {after_s: 0.013, completion: 0.970, target: [-1.826, 1.589]}
-          - {after_s: 0.034, completion: 0.969, target: [-1.897, 2.634]}
-          - {after_s: 0.080, completion: 0.946, target: [-1.725, 1.943]}
-          - {after_s: 0.007, completion: 0.998, target: [-2.636, 2.341]}
-          - {after_s: 0.051, completion: 0.999, target: [-2.458, 2.682]}
-          - {after_s: 0.026, completion: 0.429, target: [-0.226, 1.303]}
-          - {after_s: 0.228, completion: 0.957, target: [0.199, 1.924]}
-          - {after_s: 0.023, completion: 0.900, target: [-0.455, 1.904]}
-          - {after_s: 0.147, completion: 0.509, target: [-0.877, 2.278]}
-          - {after_s: 0.008, completion: 0.969, target: [-0.949, 1.926]}
-          - {after_s: 0.038, completion: 0.987, target: [-0.934, 2.301]}
-          - {after_s: 0.028, completion: 0.918, target: [-0.914, 2.390]}
-          - {after_s: 0.012, completion: 0.800, target: [-1.007, 2.244]}
-          - {after_s: 0.054, completion: 0.925, target: [-1.868, 2.721]}
-          - {after_s: 0.106, completion: 0.589, target: [-2.206, 2.622]}
-          - {after_s: 0.114, completion: 0.783, target: [-1.793, 1.980]}
-          - {after_s: 0.225, completion: 0.953, target: [-2.891, -1.533]}
-          - {after_s: 0.149, completion: 0.663, target: [0.090, -0.143]}
-          - {after_s: 0.023, completion: 0.997, target: [-0.850, 0.256]}
-          - {after_s: 0.152, completion: 0.731, target: [-1.256, -1.560]}
-          - {after_s: 0.042, completion: 1.000, target: [-1.399, -1.384]}
-          - {after_s: 0.016, completion: 0.815, target: [-1.489, -1.889]}
-          - {after_s: 0.338, completion: 0.661, target: [-2.215, -1.025]}
-      - start: [-2.215, -1.025]
-        target: [-2.260, -1.039]
-        timeout_s: 27.6
+          - {after_s: 0.050, completion: 0.000, target: [1.951, 0.203]}
+          - {after_s: 0.016, completion: 0.000, target: [1.431, -0.267]}
+          - {after_s: 0.066, completion: 0.002, target: [0.414, -2.400]}
+          - {after_s: 0.050, completion: 0.001, target: [1.450, -2.656]}
+          - {after_s: 0.150, completion: 0.032, target: [3.124, -2.313]}
+          - {after_s: 0.033, completion: 0.000, target: [2.769, -1.948]}
+          - {after_s: 0.166, completion: 0.000, target: [2.751, -2.311]}
+          - {after_s: 0.050, completion: 0.000, target: [1.944, -2.310]}
+          - {after_s: 0.066, completion: 0.055, target: [2.283, -2.339]}
+      - start: [2.283, -2.339]
+        target: [2.974, -2.704]
+        timeout_s: 39.3
         changes:
-          - {after_s: 0.021, completion: 0.986, target: [-2.547, -1.129]}
-          - {after_s: 2.000, completion: 0.996, target: [-1.436, 2.412]}
-          - {after_s: 0.066, completion: 0.691, target: [3.205, -1.643]}
-          - {after_s: 0.006, completion: 0.912, target: [2.704, -2.213]}
-          - {after_s: 0.105, completion: 0.907, target: [2.709, -1.957]}
-          - {after_s: 0.069, completion: 0.671, target: [1.432, 0.604]}
-      - start: [1.432, 0.604]
-        target: [1.427, 0.581]
-        timeout_s: 39.9
+          - {after_s: 0.016, completion: 0.000, target: [-3.743, 1.711]}
+          - {after_s: 0.016, completion: 0.000, target: [-3.437, -2.350]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.436, -0.319]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.129, -0.404]}
+          - {after_s: 0.050, completion: 0.000, target: [0.944, 2.143]}
+          - {after_s: 0.116, completion: 0.003, target: [0.721, 1.696]}
+          - {after_s: 0.016, completion: 0.001, target: [0.378, 1.433]}
+          - {after_s: 0.100, completion: 0.012, target: [-1.022, -0.255]}
+          - {after_s: 0.016, completion: 0.003, target: [0.477, 1.038]}
+          - {after_s: 0.066, completion: 0.015, target: [3.084, 1.240]}
+          - {after_s: 0.116, completion: 0.024, target: [-0.658, -2.462]}
+          - {after_s: 0.016, completion: 0.002, target: [-0.525, -1.307]}
+          - {after_s: 0.083, completion: 0.023, target: [0.359, 0.091]}
+          - {after_s: 0.033, completion: 0.015, target: [-0.304, -0.720]}
+          - {after_s: 0.116, completion: 0.052, target: [-0.368, -2.551]}
+          - {after_s: 0.583, completion: 0.237, target: [-1.231, -0.930]}
+          - {after_s: 0.016, completion: 0.012, target: [-0.144, 0.591]}
+          - {after_s: 0.016, completion: 0.006, target: [-0.266, 0.491]}
+          - {after_s: 0.066, completion: 0.023, target: [-1.184, -0.535]}
+          - {after_s: 0.133, completion: 0.099, target: [-0.238, 0.623]}
+          - {after_s: 0.100, completion: 0.043, target: [2.614, -1.798]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.704, -1.423]}
+          - {after_s: 0.050, completion: 0.047, target: [-1.369, -0.426]}
+          - {after_s: 0.083, completion: 0.083, target: [-1.603, -2.076]}
+          - {after_s: 0.050, completion: 0.043, target: [-0.003, 0.547]}
+          - {after_s: 0.200, completion: 0.054, target: [-1.873, -2.260]}
+          - {after_s: 0.033, completion: 0.017, target: [-1.687, -2.454]}
+          - {after_s: 0.050, completion: 0.013, target: [-1.828, 0.099]}
+          - {after_s: 0.216, completion: 0.227, target: [-2.536, -0.321]}
+          - {after_s: 0.016, completion: 0.020, target: [-2.526, -1.379]}
+          - {after_s: 0.016, completion: 0.014, target: [-0.849, -2.511]}
+          - {after_s: 0.016, completion: 0.000, target: [0.316, -1.731]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.844, -2.142]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.967, 0.713]}
+          - {after_s: 0.016, completion: 0.011, target: [-1.643, 0.587]}
+          - {after_s: 0.033, completion: 0.040, target: [-2.022, 0.343]}
+          - {after_s: 0.033, completion: 0.049, target: [-0.675, -1.786]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.851, -1.788]}
+          - {after_s: 0.200, completion: 0.000, target: [-2.281, -1.487]}
+          - {after_s: 0.033, completion: 0.001, target: [-2.392, -1.409]}
+          - {after_s: 0.016, completion: 0.003, target: [-1.543, -1.562]}
+          - {after_s: 0.050, completion: 0.000, target: [-2.145, -1.426]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.966, -0.527]}
+          - {after_s: 0.066, completion: 0.073, target: [-1.964, -1.384]}
+          - {after_s: 0.050, completion: 0.000, target: [-3.018, -0.601]}
+          - {after_s: 0.116, completion: 0.147, target: [-1.484, -1.028]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.627, -1.163]}
+          - {after_s: 0.016, completion: 0.013, target: [-2.783, -1.066]}
+          - {after_s: 0.016, completion: 0.018, target: [-3.052, -0.782]}
+          - {after_s: 0.050, completion: 0.079, target: [-1.788, 0.455]}
+          - {after_s: 0.066, completion: 0.000, target: [-2.979, -0.874]}
+          - {after_s: 0.066, completion: 0.120, target: [-2.917, -1.023]}
+          - {after_s: 0.033, completion: 0.046, target: [-2.009, 0.071]}
+          - {after_s: 0.500, completion: 0.000, target: [-2.582, -1.136]}
+          - {after_s: 0.050, completion: 0.000, target: [-2.954, -1.274]}
+          - {after_s: 0.066, completion: 0.000, target: [-2.827, 0.074]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.414, -0.307]}
+          - {after_s: 0.050, completion: 0.000, target: [-2.606, -0.070]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.846, 0.036]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.432, -0.329]}
+          - {after_s: 0.033, completion: 0.010, target: [-2.491, -0.227]}
+          - {after_s: 0.050, completion: 0.021, target: [-2.700, -1.141]}
+          - {after_s: 0.016, completion: 0.001, target: [-2.760, -0.017]}
+          - {after_s: 0.250, completion: 0.213, target: [-2.667, 0.070]}
+          - {after_s: 0.266, completion: 0.537, target: [-2.353, 0.215]}
+          - {after_s: 0.016, completion: 0.034, target: [-3.227, 0.069]}
+          - {after_s: 0.033, completion: 0.009, target: [-2.205, -0.240]}
+          - {after_s: 0.100, completion: 0.000, target: [-3.114, 0.286]}
+          - {after_s: 0.016, completion: 0.009, target: [-2.673, -0.531]}
+          - {after_s: 0.133, completion: 0.000, target: [-3.063, 0.361]}
+          - {after_s: 0.050, completion: 0.000, target: [-3.098, 0.236]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.995, 0.405]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.614, -0.333]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.202, 0.335]}
+          - {after_s: 0.416, completion: 0.519, target: [-2.574, 0.652]}
+          - {after_s: 0.050, completion: 0.000, target: [-2.180, -0.023]}
+          - {after_s: 0.066, completion: 0.039, target: [-2.394, -0.027]}
+          - {after_s: 0.100, completion: 0.000, target: [-2.575, 0.382]}
+          - {after_s: 0.050, completion: 0.000, target: [-2.457, 0.157]}
+          - {after_s: 0.116, completion: 0.000, target: [-2.302, 0.559]}
+          - {after_s: 0.116, completion: 0.000, target: [-2.287, 0.063]}
+          - {after_s: 0.066, completion: 0.020, target: [-2.391, 0.285]}
+          - {after_s: 0.150, completion: 0.143, target: [-2.147, 0.504]}
+          - {after_s: 0.450, completion: 0.202, target: [-2.436, 0.563]}
+          - {after_s: 0.100, completion: 0.034, target: [-2.086, 0.346]}
+          - {after_s: 0.133, completion: 0.000, target: [-2.101, 0.366]}
+          - {after_s: 0.350, completion: 0.440, target: [-2.259, 0.577]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.227, 0.543]}
+          - {after_s: 0.083, completion: 0.000, target: [-1.988, 0.408]}
+          - {after_s: 0.083, completion: 0.000, target: [-2.019, 0.385]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.087, 0.335]}
+      - start: [-2.087, 0.335]
+        target: [0.819, -1.597]
+        timeout_s: 32.8
         changes:
-          - {after_s: 0.077, completion: 0.999, target: [2.652, 2.438]}
-          - {after_s: 0.032, completion: 0.982, target: [2.070, 2.417]}
-          - {after_s: 0.115, completion: 0.942, target: [2.756, 2.195]}
-          - {after_s: 0.308, completion: 0.973, target: [2.601, 2.210]}
-          - {after_s: 0.110, completion: 0.992, target: [-1.882, -0.469]}
-          - {after_s: 0.091, completion: 0.888, target: [-0.971, -0.064]}
-          - {after_s: 0.061, completion: 0.999, target: [-1.760, 1.157]}
-          - {after_s: 0.015, completion: 0.791, target: [0.861, -0.355]}
-          - {after_s: 0.039, completion: 0.977, target: [1.219, -1.209]}
-          - {after_s: 0.030, completion: 0.930, target: [0.543, -0.093]}
-          - {after_s: 0.046, completion: 0.998, target: [-0.077, -0.463]}
-          - {after_s: 0.030, completion: 0.780, target: [-0.318, -0.157]}
-          - {after_s: 0.045, completion: 0.891, target: [-3.773, -1.896]}
-          - {after_s: 0.008, completion: 0.963, target: [-2.816, -2.555]}
-          - {after_s: 0.085, completion: 0.976, target: [-3.057, -1.066]}
-          - {after_s: 0.476, completion: 0.941, target: [-2.151, -0.151]}
-          - {after_s: 0.110, completion: 1.000, target: [-0.969, -0.642]}
-          - {after_s: 0.072, completion: 0.925, target: [-2.100, -0.606]}
-          - {after_s: 0.017, completion: 0.929, target: [-1.389, -1.024]}
-          - {after_s: 0.022, completion: 0.729, target: [-1.304, -1.504]}
-          - {after_s: 0.160, completion: 0.790, target: [-0.047, 0.158]}
-          - {after_s: 0.082, completion: 0.953, target: [3.675, -1.236]}
-      - start: [3.675, -1.236]
-        target: [2.931, -2.462]
-        timeout_s: 36.2
+          - {after_s: 0.200, completion: 0.007, target: [3.646, -2.142]}
+          - {after_s: 0.066, completion: 0.005, target: [-1.843, -0.013]}
+          - {after_s: 0.033, completion: 0.050, target: [-2.088, 0.032]}
+      - start: [-2.088, 0.032]
+        target: [-2.021, -0.020]
+        timeout_s: 8.3
         changes:
-          - {after_s: 0.010, completion: 0.988, target: [2.349, -1.893]}
-          - {after_s: 0.084, completion: 0.779, target: [1.335, 1.030]}
-          - {after_s: 0.138, completion: 0.998, target: [3.087, 0.430]}
-          - {after_s: 0.126, completion: 0.733, target: [2.767, 0.662]}
-          - {after_s: 0.141, completion: 0.655, target: [1.243, -2.224]}
-          - {after_s: 0.008, completion: 0.984, target: [3.795, -1.811]}
-          - {after_s: 0.013, completion: 0.843, target: [2.421, -0.162]}
-          - {after_s: 0.456, completion: 0.957, target: [-2.651, -1.421]}
-          - {after_s: 0.063, completion: 0.999, target: [-2.012, -2.037]}
-          - {after_s: 0.061, completion: 0.885, target: [-2.607, -1.218]}
-          - {after_s: 0.339, completion: 0.944, target: [-2.573, -1.958]}
-          - {after_s: 0.638, completion: 0.985, target: [-2.914, -2.185]}
-          - {after_s: 0.133, completion: 0.916, target: [-3.616, -2.692]}
-          - {after_s: 0.116, completion: 0.721, target: [-3.023, -2.633]}
-          - {after_s: 0.023, completion: 0.728, target: [3.155, -2.472]}
-          - {after_s: 0.139, completion: 0.856, target: [2.434, -1.646]}
-          - {after_s: 0.035, completion: 0.893, target: [2.687, -1.525]}
-      - start: [2.687, -1.525]
-        target: [2.844, -1.369]
-        timeout_s: 39.1
+          - {after_s: 0.016, completion: 0.000, target: [-2.087, 0.031]}
+      - start: [-2.087, 0.031]
+        target: [-1.974, -0.134]
+        timeout_s: 30.3
         changes:
-          - {after_s: 0.060, completion: 0.979, target: [1.882, -2.623]}
-          - {after_s: 0.069, completion: 0.943, target: [0.677, -1.913]}
-          - {after_s: 0.065, completion: 0.997, target: [0.118, -2.061]}
-          - {after_s: 1.270, completion: 0.759, target: [0.278, 2.534]}
-          - {after_s: 0.019, completion: 0.958, target: [-0.858, 1.819]}
-          - {after_s: 0.030, completion: 0.899, target: [-1.351, 1.745]}
-          - {after_s: 0.243, completion: 0.868, target: [-1.590, 1.007]}
-          - {after_s: 0.020, completion: 0.984, target: [-1.919, 1.044]}
-          - {after_s: 0.010, completion: 0.757, target: [-2.703, 0.713]}
-          - {after_s: 0.053, completion: 0.922, target: [-0.833, 1.429]}
-          - {after_s: 0.075, completion: 0.966, target: [-0.651, 1.407]}
-          - {after_s: 0.049, completion: 0.909, target: [-3.791, 1.967]}
-          - {after_s: 0.058, completion: 0.992, target: [-2.814, 0.547]}
-          - {after_s: 0.189, completion: 0.999, target: [-2.462, 1.301]}
-          - {after_s: 0.190, completion: 0.994, target: [-3.533, 1.903]}
-      - start: [-3.533, 1.903]
-        target: [-3.340, 2.553]
-        timeout_s: 26.8
+          - {after_s: 0.033, completion: 0.000, target: [4.218, -2.010]}
+          - {after_s: 0.150, completion: 0.002, target: [3.721, -1.360]}
+          - {after_s: 0.050, completion: 0.003, target: [2.628, 1.670]}
+          - {after_s: 0.083, completion: 0.007, target: [2.156, -1.822]}
+          - {after_s: 0.033, completion: 0.005, target: [0.655, -2.546]}
+          - {after_s: 0.016, completion: 0.003, target: [0.067, -2.399]}
+          - {after_s: 0.033, completion: 0.007, target: [0.035, -2.245]}
+          - {after_s: 0.016, completion: 0.004, target: [-4.019, 1.382]}
+          - {after_s: 0.016, completion: 0.000, target: [0.058, 0.184]}
+          - {after_s: 0.116, completion: 0.057, target: [-1.180, -1.921]}
+          - {after_s: 0.233, completion: 0.080, target: [-3.006, 1.053]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.233, 1.185]}
+          - {after_s: 0.016, completion: 0.001, target: [-0.630, 1.381]}
+          - {after_s: 0.100, completion: 0.000, target: [-0.559, 1.276]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.419, -1.559]}
+          - {after_s: 0.033, completion: 0.021, target: [-2.674, -0.204]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.751, 0.905]}
+          - {after_s: 0.100, completion: 0.000, target: [-2.299, -0.726]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.023, 0.280]}
+          - {after_s: 0.083, completion: 0.000, target: [-0.294, 0.488]}
+          - {after_s: 0.016, completion: 0.007, target: [-0.072, -0.765]}
+          - {after_s: 0.150, completion: 0.097, target: [-0.229, 0.182]}
+          - {after_s: 0.066, completion: 0.046, target: [-0.098, -0.160]}
+          - {after_s: 0.016, completion: 0.020, target: [-0.105, -0.164]}
+          - {after_s: 0.033, completion: 0.042, target: [-0.157, -0.290]}
+          - {after_s: 0.316, completion: 0.654, target: [-0.076, 0.173]}
+          - {after_s: 0.066, completion: 0.077, target: [-0.286, -0.819]}
+          - {after_s: 0.166, completion: 0.000, target: [0.156, -0.575]}
+          - {after_s: 0.033, completion: 0.032, target: [-0.499, -0.270]}
+          - {after_s: 0.016, completion: 0.000, target: [0.013, -0.594]}
+          - {after_s: 0.033, completion: 0.022, target: [-0.440, -0.321]}
+          - {after_s: 0.083, completion: 0.000, target: [-0.367, -0.205]}
+          - {after_s: 0.066, completion: 0.000, target: [0.263, -0.171]}
+          - {after_s: 0.650, completion: 0.988, target: [0.228, 0.057]}
+          - {after_s: 0.066, completion: 0.006, target: [0.483, -0.140]}
+          - {after_s: 0.216, completion: 0.067, target: [0.390, -0.215]}
+          - {after_s: 0.183, completion: 0.440, target: [0.426, -0.198]}
+      - start: [0.426, -0.198]
+        target: [0.429, -0.169]
+        timeout_s: 30.1
         changes:
-          - {after_s: 0.125, completion: 0.983, target: [-2.816, 2.614]}
-          - {after_s: 0.059, completion: 0.755, target: [-3.666, 2.489]}
-          - {after_s: 1.254, completion: 0.951, target: [-1.975, 2.026]}
-          - {after_s: 0.008, completion: 1.000, target: [-2.817, 1.885]}
-          - {after_s: 0.446, completion: 0.971, target: [-3.158, 1.722]}
-          - {after_s: 0.262, completion: 0.983, target: [-2.236, 0.852]}
-          - {after_s: 0.016, completion: 0.850, target: [-2.490, 0.326]}
-          - {after_s: 0.015, completion: 0.999, target: [-2.295, -1.118]}
-          - {after_s: 0.105, completion: 0.975, target: [-2.444, -0.914]}
-          - {after_s: 0.026, completion: 1.000, target: [-2.354, -1.065]}
-          - {after_s: 0.010, completion: 0.996, target: [-0.635, -0.299]}
-      - start: [-0.635, -0.299]
-        target: [1.860, -0.972]
-        timeout_s: 22.6
+          - {after_s: 0.016, completion: 0.000, target: [-4.237, 2.730]}
+          - {after_s: 0.083, completion: 0.000, target: [1.314, 0.844]}
+          - {after_s: 0.033, completion: 0.001, target: [1.160, 0.726]}
+          - {after_s: 0.083, completion: 0.003, target: [-0.112, 0.538]}
+          - {after_s: 0.016, completion: 0.005, target: [0.749, -0.833]}
+          - {after_s: 0.066, completion: 0.000, target: [0.416, -0.106]}
+      - start: [0.416, -0.106]
+        target: [0.432, -0.155]
+        timeout_s: 24.9
         changes:
-          - {after_s: 0.012, completion: 0.985, target: [0.167, -0.041]}
-          - {after_s: 0.014, completion: 0.808, target: [-0.750, -0.335]}
-          - {after_s: 1.338, completion: 0.973, target: [-0.783, 1.034]}
-      - start: [-0.783, 1.034]
-        target: [0.266, -1.631]
-        timeout_s: 38.4
+          - {after_s: 0.083, completion: 0.000, target: [-2.805, 0.678]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.714, 2.124]}
+          - {after_s: 0.050, completion: 0.000, target: [0.147, 2.711]}
+          - {after_s: 0.083, completion: 0.000, target: [2.220, 1.783]}
+          - {after_s: 0.016, completion: 0.000, target: [1.277, -0.636]}
+          - {after_s: 0.333, completion: 0.058, target: [0.306, -0.987]}
+          - {after_s: 0.133, completion: 0.029, target: [1.376, -0.011]}
+          - {after_s: 0.050, completion: 0.028, target: [0.757, -0.756]}
+          - {after_s: 0.083, completion: 0.113, target: [0.306, -0.670]}
+          - {after_s: 0.016, completion: 0.002, target: [0.524, 0.142]}
+          - {after_s: 0.183, completion: 0.000, target: [0.929, -0.697]}
+          - {after_s: 0.033, completion: 0.060, target: [0.817, -0.707]}
+          - {after_s: 0.233, completion: 0.489, target: [0.788, -0.325]}
+          - {after_s: 0.050, completion: 0.000, target: [0.815, -0.726]}
+      - start: [0.815, -0.726]
+        target: [1.825, -1.739]
+        timeout_s: 28.8
         changes:
-          - {after_s: 0.019, completion: 0.960, target: [0.780, -0.998]}
-          - {after_s: 0.108, completion: 1.000, target: [-3.785, -2.532]}
-          - {after_s: 0.088, completion: 1.000, target: [3.127, 1.007]}
-          - {after_s: 0.359, completion: 0.964, target: [0.989, -0.100]}
-          - {after_s: 0.746, completion: 0.912, target: [1.168, 0.274]}
-          - {after_s: 0.003, completion: 0.998, target: [1.683, 0.536]}
-          - {after_s: 0.015, completion: 0.634, target: [0.222, -1.575]}
-          - {after_s: 0.105, completion: 1.000, target: [0.562, -1.789]}
-          - {after_s: 0.036, completion: 0.882, target: [0.711, -2.441]}
-          - {after_s: 0.084, completion: 0.934, target: [-2.250, 0.234]}
-          - {after_s: 0.125, completion: 0.919, target: [-1.316, -0.964]}
-          - {after_s: 0.041, completion: 0.630, target: [3.298, -0.711]}
-          - {after_s: 0.028, completion: 0.977, target: [2.836, -0.599]}
-          - {after_s: 0.173, completion: 0.965, target: [2.297, 0.015]}
-          - {after_s: 0.067, completion: 0.917, target: [0.448, 1.683]}
-          - {after_s: 0.060, completion: 0.980, target: [-1.321, 1.325]}
-          - {after_s: 0.013, completion: 0.780, target: [0.511, 1.948]}
-          - {after_s: 0.136, completion: 0.976, target: [0.204, 1.790]}
-          - {after_s: 0.003, completion: 0.837, target: [1.430, 0.169]}
-          - {after_s: 0.021, completion: 0.943, target: [1.454, 0.655]}
-          - {after_s: 0.012, completion: 0.976, target: [1.774, -0.285]}
-          - {after_s: 0.067, completion: 0.911, target: [2.690, -1.527]}
-          - {after_s: 0.054, completion: 1.000, target: [2.588, -1.674]}
-          - {after_s: 0.006, completion: 0.984, target: [1.758, -0.337]}
-          - {after_s: 0.006, completion: 0.759, target: [1.841, -0.029]}
-          - {after_s: 0.024, completion: 0.984, target: [2.612, -0.335]}
-          - {after_s: 0.121, completion: 0.992, target: [2.927, -0.583]}
-          - {after_s: 0.017, completion: 0.941, target: [2.399, -0.377]}
-          - {after_s: 0.051, completion: 0.525, target: [0.685, 2.156]}
-          - {after_s: 0.024, completion: 0.990, target: [3.789, -2.582]}
-          - {after_s: 0.063, completion: 0.984, target: [3.132, -0.582]}
-          - {after_s: 0.145, completion: 0.939, target: [2.902, -0.436]}
-          - {after_s: 0.049, completion: 0.998, target: [2.474, -0.933]}
-          - {after_s: 0.048, completion: 0.581, target: [1.967, -1.649]}
-          - {after_s: 0.044, completion: 0.998, target: [1.908, -1.641]}
-          - {after_s: 0.058, completion: 0.994, target: [-1.046, -2.046]}
-          - {after_s: 0.126, completion: 0.747, target: [-0.230, -2.350]}
-          - {after_s: 0.167, completion: 0.927, target: [-0.793, -1.794]}
-          - {after_s: 0.175, completion: 0.999, target: [-2.138, -1.550]}
-          - {after_s: 0.290, completion: 0.994, target: [-1.269, -2.235]}
-          - {after_s: 0.066, completion: 0.947, target: [-0.957, -0.960]}
-          - {after_s: 0.017, completion: 0.426, target: [-0.553, -0.958]}
-          - {after_s: 0.015, completion: 0.953, target: [-0.620, -0.493]}
-          - {after_s: 0.050, completion: 0.939, target: [-0.312, -0.417]}
-          - {after_s: 0.038, completion: 0.983, target: [-0.035, -0.752]}
-          - {after_s: 0.276, completion: 0.871, target: [0.323, -0.969]}
-          - {after_s: 0.148, completion: 0.735, target: [0.550, -1.524]}
-          - {after_s: 0.100, completion: 0.925, target: [-1.927, -1.627]}
-          - {after_s: 0.114, completion: 0.961, target: [-2.644, -0.024]}
-          - {after_s: 0.048, completion: 0.957, target: [-1.510, 0.943]}
-          - {after_s: 0.138, completion: 0.728, target: [-1.800, 0.560]}
-      - start: [-1.800, 0.560]
-        target: [-1.988, 0.765]
-        timeout_s: 15.9
+          - {after_s: 0.066, completion: 0.000, target: [-3.217, 1.095]}
+          - {after_s: 0.083, completion: 0.000, target: [-3.085, -0.553]}
+          - {after_s: 0.250, completion: 0.015, target: [1.475, 2.205]}
+          - {after_s: 0.100, completion: 0.000, target: [-0.916, -2.723]}
+          - {after_s: 0.083, completion: 0.010, target: [-1.176, -2.077]}
+          - {after_s: 0.150, completion: 0.040, target: [-1.213, 0.373]}
+          - {after_s: 0.066, completion: 0.023, target: [-1.068, -1.266]}
+          - {after_s: 0.066, completion: 0.047, target: [1.267, -1.989]}
+          - {after_s: 0.300, completion: 0.000, target: [-1.376, -0.774]}
+          - {after_s: 1.083, completion: 0.971, target: [-0.552, -1.894]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.304, 0.004]}
+          - {after_s: 0.033, completion: 0.018, target: [-0.204, -1.000]}
+          - {after_s: 0.266, completion: 0.000, target: [-2.284, -0.006]}
+          - {after_s: 0.050, completion: 0.000, target: [-2.297, -0.845]}
+          - {after_s: 0.116, completion: 0.000, target: [-0.631, -0.639]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.138, -1.321]}
+          - {after_s: 0.050, completion: 0.000, target: [-2.140, -0.795]}
+          - {after_s: 0.033, completion: 0.010, target: [-1.371, -0.096]}
+          - {after_s: 0.083, completion: 0.000, target: [-0.915, -0.886]}
+          - {after_s: 0.100, completion: 0.000, target: [-1.782, -1.197]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.862, -1.129]}
+          - {after_s: 0.083, completion: 0.000, target: [-0.938, -0.708]}
+          - {after_s: 0.016, completion: 0.001, target: [-1.750, -0.630]}
+          - {after_s: 0.133, completion: 0.017, target: [-1.688, -0.549]}
+          - {after_s: 0.183, completion: 0.209, target: [-1.564, -0.912]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.756, -0.709]}
+          - {after_s: 0.100, completion: 0.239, target: [-1.739, -0.629]}
+      - start: [-1.739, -0.629]
+        target: [-1.668, -0.739]
+        timeout_s: 30.5
         changes:
-          - {after_s: 0.541, completion: 0.980, target: [-2.207, 1.567]}
-          - {after_s: 0.130, completion: 0.997, target: [-3.039, -0.034]}
-      - start: [-3.039, -0.034]
-        target: [-3.192, 0.281]
-        timeout_s: 17.4
+          - {after_s: 0.033, completion: 0.000, target: [4.007, 2.455]}
+          - {after_s: 0.366, completion: 0.020, target: [2.166, -1.911]}
+          - {after_s: 0.133, completion: 0.026, target: [1.923, -0.007]}
+          - {after_s: 0.016, completion: 0.006, target: [1.196, 1.556]}
+          - {after_s: 0.050, completion: 0.017, target: [-2.444, -2.234]}
+          - {after_s: 0.016, completion: 0.000, target: [0.237, 0.045]}
+          - {after_s: 0.033, completion: 0.027, target: [0.343, -0.729]}
+          - {after_s: 0.033, completion: 0.027, target: [0.279, -0.907]}
+          - {after_s: 0.033, completion: 0.026, target: [-0.222, -1.697]}
+          - {after_s: 0.183, completion: 0.091, target: [-2.414, -0.145]}
+          - {after_s: 0.150, completion: 0.000, target: [0.473, 0.121]}
+          - {after_s: 0.316, completion: 0.272, target: [-0.787, 0.287]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.065, -1.301]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.900, -0.143]}
+          - {after_s: 0.866, completion: 0.000, target: [0.039, -0.854]}
+          - {after_s: 0.050, completion: 0.000, target: [0.001, 0.357]}
+          - {after_s: 0.233, completion: 0.012, target: [-0.378, 0.194]}
+          - {after_s: 0.116, completion: 0.320, target: [-0.043, 0.096]}
+          - {after_s: 0.166, completion: 0.000, target: [-0.367, 0.236]}
+      - start: [-0.367, 0.236]
+        target: [-0.110, 0.637]
+        timeout_s: 36.4
         changes:
-          - {after_s: 0.023, completion: 0.863, target: [-2.575, 0.651]}
-          - {after_s: 0.142, completion: 0.991, target: [-1.171, -0.018]}
-          - {after_s: 0.017, completion: 0.922, target: [-0.895, 0.217]}
+          - {after_s: 0.016, completion: 0.000, target: [4.138, -2.575]}
+          - {after_s: 0.166, completion: 0.002, target: [4.059, -2.723]}
+          - {after_s: 0.116, completion: 0.010, target: [-3.152, -2.740]}
+          - {after_s: 0.066, completion: 0.000, target: [-3.103, -1.886]}
+          - {after_s: 0.466, completion: 0.039, target: [2.968, -0.831]}
+          - {after_s: 0.550, completion: 0.000, target: [1.984, 1.617]}
+          - {after_s: 0.016, completion: 0.000, target: [-3.030, 0.370]}
+          - {after_s: 0.050, completion: 0.000, target: [1.175, 1.038]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.067, -2.720]}
+          - {after_s: 0.133, completion: 0.012, target: [-1.332, 0.982]}
+          - {after_s: 0.033, completion: 0.000, target: [1.758, 0.115]}
+          - {after_s: 0.033, completion: 0.003, target: [1.385, -1.604]}
+          - {after_s: 0.733, completion: 0.674, target: [0.152, -2.699]}
+          - {after_s: 0.283, completion: 0.000, target: [0.441, -0.401]}
+          - {after_s: 0.050, completion: 0.000, target: [2.682, -2.005]}
+          - {after_s: 0.016, completion: 0.011, target: [-0.066, -1.562]}
+          - {after_s: 0.283, completion: 0.000, target: [0.899, -0.657]}
+          - {after_s: 0.033, completion: 0.000, target: [1.002, -0.799]}
+          - {after_s: 0.033, completion: 0.000, target: [0.613, -1.104]}
+          - {after_s: 0.066, completion: 0.000, target: [0.759, -1.071]}
+          - {after_s: 0.033, completion: 0.000, target: [1.349, -0.863]}
+          - {after_s: 0.016, completion: 0.000, target: [0.428, -2.340]}
+          - {after_s: 0.033, completion: 0.010, target: [0.688, -2.720]}
+          - {after_s: 0.016, completion: 0.005, target: [2.370, -1.598]}
+          - {after_s: 0.033, completion: 0.000, target: [2.077, -1.226]}
+          - {after_s: 0.100, completion: 0.000, target: [2.330, -2.046]}
+          - {after_s: 0.183, completion: 0.000, target: [1.724, -1.093]}
+          - {after_s: 0.066, completion: 0.013, target: [0.734, -2.618]}
+          - {after_s: 0.200, completion: 0.000, target: [2.285, -1.611]}
+          - {after_s: 0.033, completion: 0.004, target: [0.560, -2.073]}
+          - {after_s: 0.166, completion: 0.003, target: [0.746, -2.487]}
+          - {after_s: 0.083, completion: 0.031, target: [1.626, -2.742]}
+          - {after_s: 0.100, completion: 0.012, target: [0.572, -1.989]}
+          - {after_s: 0.016, completion: 0.011, target: [2.146, -1.993]}
+          - {after_s: 0.033, completion: 0.000, target: [1.909, -2.549]}
+          - {after_s: 0.050, completion: 0.002, target: [1.848, -2.572]}
+          - {after_s: 0.400, completion: 0.282, target: [1.875, -2.738]}
+          - {after_s: 0.116, completion: 0.216, target: [1.588, -1.875]}
+          - {after_s: 0.100, completion: 0.000, target: [2.103, -2.552]}
+          - {after_s: 0.383, completion: 0.756, target: [1.560, -2.573]}
+          - {after_s: 1.666, completion: 1.000, target: [1.533, -2.094]}
+          - {after_s: 0.216, completion: 0.062, target: [2.001, -2.418]}
+          - {after_s: 0.033, completion: 0.006, target: [1.119, -2.662]}
+          - {after_s: 0.083, completion: 0.000, target: [1.131, -2.416]}
+          - {after_s: 0.066, completion: 0.016, target: [1.789, -2.094]}
+          - {after_s: 0.016, completion: 0.012, target: [1.665, -2.053]}
+          - {after_s: 0.266, completion: 0.311, target: [1.483, -1.890]}
+          - {after_s: 0.050, completion: 0.101, target: [1.714, -2.522]}
+          - {after_s: 0.200, completion: 0.000, target: [1.285, -1.987]}
+          - {after_s: 0.016, completion: 0.000, target: [1.345, -1.903]}
+          - {after_s: 0.133, completion: 0.000, target: [1.527, -2.276]}
+          - {after_s: 0.016, completion: 0.000, target: [1.424, -1.852]}
+          - {after_s: 0.150, completion: 0.205, target: [1.451, -2.039]}
+          - {after_s: 0.083, completion: 0.050, target: [1.452, -1.875]}
 referee:
   - {at_s: 6.0, command: HALT}
   - {at_s: 7.0, command: START}

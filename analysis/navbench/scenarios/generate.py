@@ -1,27 +1,21 @@
-"""Seeded generator of coach scenarios from the thesis's Table 1 (scenarios/README.md).
-
-Distributions (moments matched to Table 1; the std exceeds the mean, so no normal):
+"""Seeded generator of coach scenarios from the thesis's Table 1 (scenarios/README.md,
+"How the tasks are generated", which says which distribution serves which row and why).
 
 * distances (to the goal at Start, after a Change Target): **truncated log-normal** on the
-  distance bounds (default 0.02 m to 8 m), with parameters solved so that the *truncated*
-  distribution has the table's mean and std (a plain log-normal cut at the bounds would
-  lose a third of the std to the cut tail);
-* times (to the first change, between changes): **log-normal** with the table's mean and
-  std;
-* completion rate toward the goal when the target changes (a fraction in (0, 1)):
-  **beta** with the table's mean and std;
-* number of target changes of a redirected task (at least one): **1 + negative binomial**
-  with mean 23 and the table's std, so the total has mean 24 and std 28.
+  distance bounds, solved so that the *truncated* distribution has the table's mean and
+  std (draws.py);
+* times (to the first change, between changes, last change to Finish): **log-normal** in
+  whole 60 Hz frames, solved so that the frames have the table's mean and std;
+* number of target changes (at least one): **1 + negative binomial**.
 
-The two times until Finish in Table 1 are outcomes of a run, not inputs: the statistics
-report them as measured by the analysis, not here.
+Redirected tasks are played against the generator's robot (robot.py, redirect.py): each
+new target is placed from where that robot is when the change comes, and the last one
+where it Finishes the drawn time later. Their once-per-task draws are stratified over the
+file. The count and the gap are scaled by the factor of conflicts.py (Table 1's timing
+rows do not add up); the completion at a change is an outcome, not a draw.
 
-A change happens `after_s` after the previous target. The generator does not know where
-the robot will be then; it assumes the robot has covered the drawn completion fraction of
-the straight line to the current target, and puts the new target the drawn distance from
-there. Every target is feasible: inside the field with a margin, outside both defense
-areas with a clearance, clear of the obstacle robots' places, and within distance bounds
-(draws outside the bounds or without a feasible direction are drawn again).
+Every target is feasible: inside the field with a margin, outside both defense areas with
+a clearance, clear of the obstacle robots' places, and within distance bounds.
 
 Output is YAML written by hand with fixed formatting (3 decimals, mm), so the same seed
 and parameters give identical bytes. The C++ loader (navbench-coach --check) is the
@@ -35,8 +29,9 @@ from typing import List, Sequence, Tuple
 
 import numpy as np
 
-from navbench.scenarios.draws import beta_params, draw_change_count, draw_lognormal
-from navbench.scenarios.model import Change, Generated, Params, TaskSpec, Vec
+from navbench.scenarios.draws import draw_lognormal
+from navbench.scenarios.model import Generated, Params, TaskSpec, Vec
+from navbench.scenarios.redirect import FinishBalance, file_quantiles, redirected_task
 from navbench.scenarios.space import Feasibility
 
 OBSTACLES = [f"blue {i}" for i in range(1, 6)] + [f"yellow {i}" for i in range(6)]
@@ -73,29 +68,18 @@ def _navigation(rng, params: Params, name: str, description: str, seed: int) -> 
         obstacles = [q for _, q in placed]
     gen = Generated(name, description, seed, params, robots, measured="blue 0")
     here = start
-    for _ in range(params.tasks):
+    balance = FinishBalance()
+    quantiles = file_quantiles(rng, params) if params.kind == "redirected" else []
+    for i in range(params.tasks):
         mean, std = params.stat("start_distance_m")
-        target, _ = feas.point_at(rng, here, mean, std, params.start_distance_bounds_m, obstacles)
+        bounds = params.start_distance_bounds_m
+        quantile = quantiles[i].start_distance_m if quantiles else None
+        target, _ = feas.point_at(rng, here, mean, std, bounds, obstacles, quantile=quantile)
         task = TaskSpec(here, target, 0.0)
         if params.kind == "redirected":
-            count_mean, count_std = params.stat("num_changes")
-            count = draw_change_count(rng, count_mean, count_std, params.max_changes)
-            previous, current = here, target
-            for k in range(count):
-                t_mean, t_std = params.stat("first_change_s" if k == 0 else "between_changes_s")
-                after_s = round(draw_lognormal(rng, t_mean, t_std), 3)
-                c_mean, c_std = params.stat("completion_at_change")
-                completion = round(float(rng.beta(*beta_params(c_mean, c_std))), 3)
-                robot_at = (
-                    previous[0] + completion * (current[0] - previous[0]),
-                    previous[1] + completion * (current[1] - previous[1]),
-                )
-                d_mean, d_std = params.stat("change_distance_m")
-                new, _ = feas.point_at(
-                    rng, robot_at, d_mean, d_std, params.change_distance_bounds_m, obstacles
-                )
-                task.changes.append(Change(after_s, completion, new))
-                previous, current = robot_at, new
+            task = redirected_task(
+                rng, params, feas, here, target, obstacles, balance, quantiles[i]
+            )
         # Enough for the change schedule, then for the longest way to the final target
         # from anywhere the task led the robot.
         final = task.changes[-1].target if task.changes else task.target
