@@ -34,12 +34,21 @@ def test_stats_of_a_hand_made_scenario():
             }
         ]
     }
-    rows = {label: (n, mean, std) for label, n, mean, std, _, _ in realised.stats_rows(doc)}
+    stats = realised.stats_rows(doc)
+    rows = {r.label: (r.n, r.mean, r.std) for r in stats}
+    # What the file states, read from it.
     assert rows["distance to goal at Start (m)"] == (2, 3.0, pytest.approx(math.sqrt(8)))
-    n, mean, std = rows["distance to goal on leaving Change Target (m)"]
-    assert (n, mean, std) == (2, 3.0, 0.0)
     assert rows["time to first Change Target (s)"][:2] == (1, 0.2)
     assert rows["time between Change Targets (s)"][:2] == (1, 0.4)
     assert rows["number of Change Targets"][:2] == (1, 2.0)
-    assert rows["completion rate toward the goal at Change Target"][1] == pytest.approx(0.75)
-    assert rows["total execution time until Finish (s)"] == (0, None, None)
+    # What only a robot can realise comes from the generator's robot model (robot.py, its
+    # hand-computed cases in test_scenario_table1.py), and says so.
+    source = {r.label: r.source for r in stats}
+    for label in (
+        "total execution time until Finish (s)",
+        "time from Change Target to Finish (s)",
+        "completion rate toward the goal at Change Target",
+        "distance to goal on leaving Change Target (m)",
+    ):
+        assert source[label] == "model", label
+    assert source["distance to goal at Start (m)"] == "file"
