@@ -100,6 +100,27 @@ COMMANDS: List[Command] = [
         "dispersion heat-map, planning-time histograms; needs no build",
     ),
     Command(
+        "view",
+        "the field viewer of a run (or --live, of a bus) in the browser",
+        args="RUN_DIR|LOG [--port P] [--no-browser] [--host H]",
+        module="viewer",
+        readme="a local web app of a run on the field: robots, ball, every cycle's plan, "
+        "the obstacles planned around, referee calls, the task timeline, play/scrub "
+        "0.25×–8×, trails, the dispersion overlay; `--live`: the bus it runs on "
+        "(`run ... --view` opens one on a run); binds 127.0.0.1 (`docs/viewer.md`); "
+        "needs no build",
+    ),
+    Command(
+        "export",
+        "a run as MCAP for Foxglove (scene, task states, referee events)",
+        args="RUN --mcap OUT.mcap",
+        module="viewer",
+        readme="writes a run as MCAP with Foxglove's published schemas: field, robots, "
+        "ball and every cycle's plan as scene entities, the task states over time, the "
+        "referee events; a Foxglove layout ships with it (`docs/viewer.md`); needs no "
+        "build",
+    ),
+    Command(
         "replay",
         "replay a log with the real lcm-logplayer",
         args="LOG",
