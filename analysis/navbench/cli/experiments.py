@@ -9,6 +9,7 @@ import sys
 import time
 from pathlib import Path
 
+from navbench.cli import viewer
 from navbench.cli.common import add_bus_options, enter_bus, out_dir
 from navbench.experiments.matrix import THESIS_SCENARIOS
 
@@ -69,8 +70,12 @@ def cmd_run(args) -> int:
     )
     # Checked on the host side too, so that bad input fails before the re-exec.
     prepare.preflight(spec, args.force)
+    # --view: the viewer's socket is made on the host's loopback before the re-exec into
+    # the private namespace and inherited through it (cli/viewer.py)
+    view_socket = viewer.run_view_socket(args)
     enter_bus(args)
-    result = runner.run_one(spec, force=args.force)
+    with viewer.run_view(view_socket, spec):
+        result = runner.run_one(spec, force=args.force)
     if not result.ok:
         print(f"navbench run: FAILED: {result.reason}", file=sys.stderr)
         print(f"navbench run: manifest, log and stderr logs in {spec.out_dir}", file=sys.stderr)
@@ -199,6 +204,8 @@ def configure_run(p) -> None:
     p.add_argument("--deadline-ms", type=int, default=5000, help="lockstep deadline per frame")
     p.add_argument("--timeout-s", type=float, default=3600.0, help="wall-clock limit")
     p.add_argument("--force", action="store_true", help="rerun a finished run directory")
+    p.add_argument("--view", action="store_true", help="watch the run live in the viewer")
+    viewer.add_view_options(p)
     add_bus_options(p)
     p.set_defaults(func=cmd_run)
 
