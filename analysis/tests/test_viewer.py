@@ -93,8 +93,16 @@ def test_safe_file_refuses_parent_absolute_and_symlinks_out(tmp_path):
     os.symlink(tmp_path, root / "up")
     assert server.safe_file(root, "ok.txt") == (root / "ok.txt").resolve()
     assert server.safe_file(root, "in.txt") == (root / "ok.txt").resolve()
-    for bad in ("../secret.txt", str(tmp_path / "secret.txt"), "out.txt", "up/secret.txt",
-                "missing.txt", "", "a/../../secret.txt", "ok.txt\0"):
+    for bad in (
+        "../secret.txt",
+        str(tmp_path / "secret.txt"),
+        "out.txt",
+        "up/secret.txt",
+        "missing.txt",
+        "",
+        "a/../../secret.txt",
+        "ok.txt\0",
+    ):
         assert server.safe_file(root, bad) is None, bad
 
 
@@ -114,9 +122,16 @@ def test_server_never_serves_outside_the_run(index, run_dir, tmp_path):
         os.symlink(run_dir.parent / "secret.txt", link)
     viewer = server.Viewer(index=index)
     with serving(viewer) as (base, _):
-        for path in ("/files/../secret.txt", "/files/%2e%2e/secret.txt", "/files/leak.txt",
-                     f"/files/{run_dir.parent / 'secret.txt'}", "/files//etc/passwd",
-                     "/static/../../index.py", "/static/%2e%2e/index.py", "/files/nothing"):
+        for path in (
+            "/files/../secret.txt",
+            "/files/%2e%2e/secret.txt",
+            "/files/leak.txt",
+            f"/files/{run_dir.parent / 'secret.txt'}",
+            "/files//etc/passwd",
+            "/static/../../index.py",
+            "/static/%2e%2e/index.py",
+            "/files/nothing",
+        ):
             status, body = _raw_get(base, path)
             assert status == 404 and b"secret" not in body and b"root:" not in body, path
         status, body = _raw_get(base, "/files/view-index/meta.json")
@@ -177,3 +192,16 @@ def test_view_url_is_loopback(run_dir):
         assert run["mode"] == "log" and len(run["tasks"]) == 4
         with pytest.raises(urllib.error.HTTPError):
             urllib.request.urlopen(base + "api/dispersion?task=77", timeout=10)
+
+
+def test_tables_carry_a_view_command_per_task(run_dir, tmp_path):
+    import pandas as pd
+    from navbench.analysis import report
+
+    report.build([run_dir], tmp_path / "tables", progress=False, figures=False)
+    tasks = pd.read_csv(tmp_path / "tables" / "tasks.csv")
+    assert tasks["view"].tolist() == [
+        f"./navbench view {run_dir} --task {t}" for t in tasks["task_id"]
+    ]
+    markdown = (tmp_path / "tables" / "tasks.md").read_text()
+    assert f"`./navbench view {run_dir} --task 3`" in markdown

@@ -110,7 +110,8 @@ def test_scrubbing_to_a_task_start_shows_its_first_plan(page, frames):
     run = page.evaluate("() => window.navbenchView.run()")
     task = run["tasks"][2]
     drawn = page.evaluate(
-        "async (id) => { await window.navbenchView.selectTask(id); return window.navbenchView.drawn(); }",
+        "async (id) => { await window.navbenchView.selectTask(id); "
+        "return window.navbenchView.drawn(); }",
         task["task_id"],
     )
     tel = frames.telemetry
@@ -143,11 +144,17 @@ def test_a_crash_shows_a_marker_at_its_time(page):
 def test_step_play_follow_and_dispersion(page):
     run = page.evaluate("() => window.navbenchView.run()")
     first = drawn_at(page, run["first_utime"] + 1_000_000)
-    stepped = page.evaluate("async () => { await window.navbenchView.step(1); return window.navbenchView.drawn(); }")
+    stepped = page.evaluate(
+        "async () => { await window.navbenchView.step(1); return window.navbenchView.drawn(); }"
+    )
     assert stepped["frame"] == first["frame"] + 1
-    back = page.evaluate("async () => { await window.navbenchView.step(-1); return window.navbenchView.drawn(); }")
+    back = page.evaluate(
+        "async () => { await window.navbenchView.step(-1); return window.navbenchView.drawn(); }"
+    )
     assert back["frame"] == first["frame"]
-    page.evaluate("async (id) => { await window.navbenchView.selectTask(id); }", run["tasks"][0]["task_id"])
+    page.evaluate(
+        "async (id) => { await window.navbenchView.selectTask(id); }", run["tasks"][0]["task_id"]
+    )
     drawn = page.evaluate("async () => window.navbenchView.setDispersion(true)")
     assert drawn["dispersion"]["task_id"] == run["tasks"][0]["task_id"]
     assert drawn["dispersion"]["cells"] > 0

@@ -41,8 +41,14 @@ def build(
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     files = table_formats.write(built, out_dir)
-    (out_dir / "tasks.csv").write_text(table_formats.task_csv(analysis.tasks))
-    files.append(out_dir / "tasks.csv")
+    # every task with the command that opens it in the viewer (navbench view)
+    runs = {
+        r.name: r.log_path.parent if r.log_path.name == "run.lcmlog" else r.log_path for r in found
+    }
+    tasks = table_formats.with_view(analysis.tasks, runs)
+    (out_dir / "tasks.csv").write_text(table_formats.task_csv(tasks))
+    (out_dir / "tasks.md").write_text(table_formats.task_markdown(tasks))
+    files += [out_dir / "tasks.csv", out_dir / "tasks.md"]
     accounting = {
         "runs": analysis.runs,
         "tasks": int(len(analysis.tasks)),

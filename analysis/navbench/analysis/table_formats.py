@@ -178,6 +178,37 @@ def write(tables: Dict[str, pd.DataFrame], out_dir: Path) -> List[Path]:
     return written
 
 
+def with_view(tasks: pd.DataFrame, run_paths: Dict[str, Path]) -> pd.DataFrame:
+    """`tasks` with a ``view`` column: the command that opens each task in the viewer
+    (``navbench view RUN --task ID``); `run_paths` maps a run's name to its directory or
+    log."""
+    from navbench.viewer import view_command
+
+    out = tasks.copy()
+    out["view"] = [
+        view_command(run_paths[r], int(t)) if r in run_paths else ""
+        for r, t in zip(out["run"], out["task_id"])
+    ]
+    return out
+
+
+def task_markdown(tasks: pd.DataFrame) -> str:
+    """tasks.md: every task with its outcome and the command that opens it in the viewer."""
+    lines = [
+        "## Tasks\n",
+        "| run | task | robot | outcome | time s | view |",
+        "|---|---|---|---|---|---|",
+    ]
+    for t in tasks.itertuples(index=False):
+        robot = f"{'B' if int(t.team) == 0 else 'Y'}{int(t.robot_id)}"
+        seconds = _num(getattr(t, "total_time_s", float("nan")), 2)
+        lines.append(
+            f"| {t.run} | {int(t.task_id)} | {robot} | {t.outcome} | {seconds} | "
+            f"`{getattr(t, 'view', '')}` |"
+        )
+    return "\n".join(lines) + "\n"
+
+
 def task_csv(tasks: pd.DataFrame) -> str:
     """Per-task rows (list columns as JSON) for notebooks and spreadsheets."""
     out = tasks.drop(columns=["telemetry_rows"], errors="ignore").copy()

@@ -64,11 +64,11 @@ COMMANDS: List[Command] = [
     Command(
         "run",
         "one experiment on an isolated bus: log + manifest in --out",
-        args="--scenario F --strategy S [--seed N] [--out DIR]",
+        args="--scenario F --strategy S [--seed N] [--out DIR] [--view]",
         module="experiments",
         needs_build=True,
         readme="one experiment: `DIR/run.lcmlog`, `manifest.json`, one stderr log per "
-        "process (`docs/experiments.md`)",
+        "process (`docs/experiments.md`); `--view` watches it live in the viewer",
     ),
     Command(
         "matrix",
@@ -88,8 +88,8 @@ COMMANDS: List[Command] = [
         module="analysis",
         readme="Tables 1–4 (mean ± std, 95 % bootstrap CI, Mann-Whitney p against VG), "
         "planning time and plan status per strategy, as CSV, Markdown, LaTeX "
-        "(`--json`: one JSON object); `tasks.csv` (`docs/metrics.md`); needs no "
-        "build",
+        "(`--json`: one JSON object); `tasks.csv` and `tasks.md`, each task with its "
+        "`view` command (`docs/metrics.md`); needs no build",
     ),
     Command(
         "plot",
@@ -102,7 +102,7 @@ COMMANDS: List[Command] = [
     Command(
         "view",
         "the field viewer of a run (or --live, of a bus) in the browser",
-        args="RUN_DIR|LOG [--port P] [--no-browser] [--host H]",
+        args="RUN_DIR|LOG|--live [--port P] [--no-browser] [--host H]",
         module="viewer",
         readme="a local web app of a run on the field: robots, ball, every cycle's plan, "
         "the obstacles planned around, referee calls, the task timeline, play/scrub "

@@ -5,24 +5,17 @@ from __future__ import annotations
 
 import contextlib
 import os
-import shlex
 import socket
 import sys
 from pathlib import Path
 from typing import Iterator, Optional
 
+from navbench.viewer import view_command
+
 # How `navbench run --view` hands the viewer's listening socket, made on the host's
 # loopback, to itself inside the run's namespace (a socket keeps the namespace it was
 # made in).
 ENV_VIEW_FD = "NAVBENCH_VIEW_FD"
-
-
-def view_command(run: Path, task_id: Optional[int] = None) -> str:
-    """The command that opens `run` in the viewer (at a task's start)."""
-    words = ["./navbench", "view", str(run)]
-    if task_id is not None:
-        words += ["--task", str(task_id)]
-    return " ".join(shlex.quote(w) for w in words)
 
 
 def _open_browser(url: str) -> None:

@@ -12,3 +12,18 @@ draws a recorded run or a live bus on the field.
 
 The page is plain ES modules and canvas (``static/``); docs/viewer.md.
 """
+
+from __future__ import annotations
+
+import shlex
+from pathlib import Path
+from typing import Optional
+
+
+def view_command(run: Path, task_id: Optional[int] = None) -> str:
+    """The command that opens `run` in the viewer (at a task's start): tables' tasks.csv
+    and tasks.md carry one per task."""
+    words = ["./navbench", "view", str(run)]
+    if task_id is not None:
+        words += ["--task", str(task_id)]
+    return " ".join(shlex.quote(w) for w in words)

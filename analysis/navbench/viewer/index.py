@@ -93,7 +93,11 @@ def run_paths(argument: Path) -> Tuple[Path, Path]:
 
 
 def _cache_candidates(log: Path) -> List[Path]:
-    beside = log.parent / INDEX_DIR if log.name == LOG_NAME else log.with_name(log.name + "." + INDEX_DIR)
+    beside = (
+        log.parent / INDEX_DIR
+        if log.name == LOG_NAME
+        else log.with_name(log.name + "." + INDEX_DIR)
+    )
     from navbench import paths
 
     digest = hashlib.sha256(str(log.resolve()).encode()).hexdigest()[:16]
@@ -195,7 +199,9 @@ def _balls(log: Path) -> Dict[int, Tuple[float, float]]:
 def _truth_arrays(truth, balls) -> Dict[str, np.ndarray]:
     truth = truth.sort_values("utime", kind="stable")
     utime = truth["utime"].to_numpy(np.int64)
-    starts = np.flatnonzero(np.r_[True, utime[1:] != utime[:-1]]) if len(utime) else np.zeros(0, int)
+    starts = (
+        np.flatnonzero(np.r_[True, utime[1:] != utime[:-1]]) if len(utime) else np.zeros(0, int)
+    )
     frame_utime = utime[starts]
     no_ball = (np.nan, np.nan)
     ball = np.array([balls.get(int(u), no_ball) for u in frame_utime], dtype=np.float64)

@@ -62,9 +62,7 @@ def robots_of(index: RunIndex, frame: int) -> List[List]:
     rows = index.robot_rows(frame)
     team, rid = index["robot_team"][rows], index["robot_id"][rows]
     pose = index["robot_pose"][rows]
-    return [
-        [int(t), int(i), *(_r(v) for v in p)] for t, i, p in zip(team, rid, pose)
-    ]
+    return [[int(t), int(i), *(_r(v) for v in p)] for t, i, p in zip(team, rid, pose)]
 
 
 def _obstacles(index: RunIndex, row: int) -> List[Dict]:
@@ -167,9 +165,7 @@ def state_at(
         "robots": robots_of(index, frame),
         "ball": [_r(ball[0]), _r(ball[1])] if np.isfinite(ball).all() else None,
         "referee": _referee_at(index, frame_utime),
-        "events": [
-            e for e in index.meta["game_events"] if shown_from <= e["utime"] <= frame_utime
-        ],
+        "events": [e for e in index.meta["game_events"] if shown_from <= e["utime"] <= frame_utime],
         "trails": _trails(index, frame, trail_s),
         "telemetry": None,
         "task_id": None,
