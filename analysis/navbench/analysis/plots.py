@@ -13,34 +13,20 @@ import matplotlib.patches as patches  # noqa: E402
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
+from matplotlib.lines import Line2D  # noqa: E402
 
 from navbench.analysis import dispersion as dispersion_mod  # noqa: E402
+from navbench.analysis import field as field_sizes  # noqa: E402
 from navbench.analysis import tables  # noqa: E402
 
-# SSL field sizes (common/src/field.cpp), m
-FIELDS = {
-    "B": {
-        "length": 9.0,
-        "width": 6.0,
-        "defense_width": 2.0,
-        "defense_depth": 1.0,
-        "goal_width": 1.0,
-        "goal_depth": 0.18,
-        "boundary": 0.3,
-        "circle": 0.5,
-    },
-    "A": {
-        "length": 12.0,
-        "width": 9.0,
-        "defense_width": 3.6,
-        "defense_depth": 1.8,
-        "goal_width": 1.8,
-        "goal_depth": 0.18,
-        "boundary": 0.3,
-        "circle": 0.5,
-    },
-}
-ROBOT_RADIUS_M = 0.09
+# SSL field sizes per division, m (shared with the viewer)
+FIELDS = field_sizes.FIELDS
+ROBOT_RADIUS_M = field_sizes.ROBOT_RADIUS_M
+MEAN_STYLE = {"marker": "^", "markerfacecolor": "#2e7d32", "markeredgecolor": "#2e7d32"}
+MEDIAN_STYLE = {"color": "#ef6c00", "linewidth": 1.5}
+# The planned trajectories of the trajectory figure: wide and strong, under the executed
+# path (thin, dashed), so that both stay visible where they coincide
+PLAN_STYLE = {"color": "#ff6d00", "linewidth": 2.2, "alpha": 0.8}
 METRIC_LABELS = {
     "total_time_s": "total time (s)",
     "avg_speed_mps": "average speed (m/s)",
@@ -102,11 +88,28 @@ def distribution(ax, tasks: pd.DataFrame, metric: str) -> None:
     counted = tasks[tasks["counted"]]
     names = tables.strategy_order(counted["strategy"].unique())
     data = [counted.loc[counted["strategy"] == n, metric].dropna().to_numpy() for n in names]
-    ax.boxplot(data, showmeans=True)
+    ax.boxplot(data, showmeans=True, meanprops=MEAN_STYLE, medianprops=MEDIAN_STYLE)
     ax.set_xticks(range(1, len(names) + 1), names)
     ax.set_ylabel(METRIC_LABELS.get(metric, metric))
     ax.set_title(f"{METRIC_LABELS.get(metric, metric)} per strategy")
     ax.grid(axis="y", alpha=0.3)
+    # what each mark of the box means, in the figure itself
+    handles = [
+        Line2D([], [], linestyle="none", **MEAN_STYLE, label="mean"),
+        Line2D([], [], **MEDIAN_STYLE, label="median"),
+        patches.Patch(facecolor="none", edgecolor="black", label="box: 25th-75th percentile"),
+        Line2D([], [], color="black", label="whiskers: last point within 1.5 IQR"),
+        Line2D(
+            [],
+            [],
+            marker="o",
+            linestyle="none",
+            markerfacecolor="none",
+            markeredgecolor="black",
+            label="outliers",
+        ),
+    ]
+    ax.legend(handles=handles, fontsize=7, loc="best", framealpha=0.85)
 
 
 def trajectory(
@@ -126,18 +129,18 @@ def trajectory(
     for k, r in enumerate(rows[::every]):
         start, count = telemetry["sample_start"].iat[r], telemetry["num_samples"].iat[r]
         plan = samples[start : start + count]
-        ax.plot(
-            plan[:, 1],
-            plan[:, 2],
-            color="#ffcc80",
-            linewidth=0.6,
-            alpha=0.7,
-            zorder=2,
-            label="planned" if k == 0 else None,
-        )
+        ax.plot(plan[:, 1], plan[:, 2], **PLAN_STYLE, zorder=3, label="planned" if k == 0 else None)
     window = truth[(truth["utime"] >= t0) & (truth["utime"] <= t1)]
     me = window[(window["team"] == task["team"]) & (window["id"] == task["robot_id"])]
-    ax.plot(me["x"], me["y"], color="black", linewidth=1.5, zorder=3, label="executed")
+    ax.plot(
+        me["x"],
+        me["y"],
+        color="black",
+        linewidth=1.0,
+        linestyle=(0, (4, 2)),
+        zorder=4,
+        label="executed",
+    )
     first = window[window["utime"] == window["utime"].min()] if len(window) else window
     for r in first.itertuples():
         if (r.team, r.id) != (task["team"], task["robot_id"]):
@@ -146,16 +149,33 @@ def trajectory(
                     (r.x, r.y), ROBOT_RADIUS_M, color="#e53935" if r.team else "#1e88e5", zorder=2
                 )
             )
-    ax.plot(task["targets_x"], task["targets_y"], "x", color="red", zorder=4, label="targets")
-    ax.plot([task["start_x"]], [task["start_y"]], "o", color="white", zorder=4, label="start")
+    ax.plot(task["targets_x"], task["targets_y"], "x", color="red", zorder=5, label="targets")
+    ax.plot([task["start_x"]], [task["start_y"]], "o", color="white", zorder=5, label="start")
     ax.legend(loc="upper right", fontsize=7)
     ax.set_title(f"{task['scenario']} / {task['strategy']}: task {task['task_id']}")
 
 
+# The heat-map's cells on screen: Algorithm 1's 1 mm cells, pooled (largest value) into
+# squares of this many cells, so a path stays visible at field scale.
+HEATMAP_POOL_CELLS = 10
+HEATMAP_PAD_M = 0.4
+
+
+def _pooled(image: np.ndarray, factor: int) -> np.ndarray:
+    """The largest value in each factor x factor block (the image is padded with zeros)."""
+    h, w = image.shape
+    padded = np.zeros((-(-h // factor) * factor, -(-w // factor) * factor))
+    padded[:h, :w] = image
+    return padded.reshape(padded.shape[0] // factor, factor, -1, factor).max(axis=(1, 3))
+
+
 def dispersion_heatmap(
-    ax, task: pd.Series, telemetry: pd.DataFrame, samples: np.ndarray
+    ax, task: pd.Series, telemetry: pd.DataFrame, samples: np.ndarray, division: str = "B"
 ) -> Optional[float]:
-    """The final Algorithm 1 grid of one task in grey scale (thesis fig. 24)."""
+    """The final Algorithm 1 grid of one task on the field, coloured, with a colour bar
+    and a scale bar (thesis fig. 24)."""
+    from mpl_toolkits.axes_grid1.anchored_artists import AnchoredSizeBar
+
     from navbench.analysis import messages
 
     rows = np.asarray(task["telemetry_rows"], dtype=np.int64)
@@ -164,24 +184,53 @@ def dispersion_heatmap(
     starts = telemetry["sample_start"].to_numpy()[rows]
     counts = telemetry["num_samples"].to_numpy()[rows]
     keep = counts > 0
+    draw_field(ax, division)
     if not keep.any():
         ax.set_title("no Path Execution cycle")
         return None
     picks = np.concatenate([np.arange(s, s + c) for s, c in zip(starts[keep], counts[keep])])
     offsets = np.cumsum(counts[keep]) - counts[keep]
     grid = dispersion_mod.raster(samples[picks, 1:3], offsets)
-    image, extent = dispersion_mod.heatmap(grid)
-    ax.imshow(
-        image, origin="lower", extent=extent, cmap="gray_r", vmin=0, vmax=1, interpolation="nearest"
+    image, extent = dispersion_mod.heatmap(grid, pad_cells=0)
+    pooled = _pooled(image, HEATMAP_POOL_CELLS)
+    cell_m = HEATMAP_POOL_CELLS * dispersion_mod.CELL_MM / 1000
+    extent = (
+        extent[0],
+        extent[0] + pooled.shape[1] * cell_m,
+        extent[2],
+        extent[2] + pooled.shape[0] * cell_m,
     )
-    # a square window around the cells, so a straight path does not become a sliver
+    shown = np.ma.masked_less_equal(pooled, 0.0)  # empty cells show the field
+    drawn = ax.imshow(
+        shown,
+        origin="lower",
+        extent=extent,
+        cmap="inferno",
+        vmin=0,
+        vmax=1,
+        interpolation="nearest",
+        zorder=2,
+    )
+    bar = ax.figure.colorbar(drawn, ax=ax, fraction=0.046, pad=0.03)
+    bar.set_label(f"cell value α (Algorithm 1; largest in each {cell_m * 100:.0f} cm cell)")
+    # a window around the cells, square, so a straight path does not become a sliver
     cx, cy = (extent[0] + extent[1]) / 2, (extent[2] + extent[3]) / 2
-    half = max(extent[1] - extent[0], extent[3] - extent[2]) / 2
+    half = max(extent[1] - extent[0], extent[3] - extent[2]) / 2 + HEATMAP_PAD_M
     ax.set_xlim(cx - half, cx + half)
     ax.set_ylim(cy - half, cy + half)
-    ax.set_aspect("equal")
-    ax.set_xlabel("x (m)")
-    ax.set_ylabel("y (m)")
+    metres = next((m for m in (0.1, 0.2, 0.5, 1.0, 2.0) if m >= half / 4), 2.0)
+    ax.add_artist(
+        AnchoredSizeBar(
+            ax.transData,
+            metres,
+            f"{metres:g} m",
+            "lower left",
+            pad=0.4,
+            color="white",
+            frameon=False,
+            size_vertical=half / 150,
+        )
+    )
     ax.set_title(
         f"dispersion grid, task {task['task_id']} "
         f"(score {task.get('dispersion', float('nan')):.2f})"
@@ -190,12 +239,20 @@ def dispersion_heatmap(
 
 
 def planning_histogram(ax, planning_us: Dict[str, np.ndarray], bins: int = 50) -> None:
-    """Planning time per cycle, one histogram per strategy, ms."""
-    for name in tables.strategy_order(planning_us):
-        values = np.asarray(planning_us[name], dtype=float) * 1e-3
+    """Planning time per cycle, one histogram per strategy, ms, on a log axis (the
+    strategies differ by orders of magnitude): the same log-spaced bins for all."""
+    shown = {
+        name: values[values > 0]
+        for name in tables.strategy_order(planning_us)
+        for values in [np.asarray(planning_us[name], dtype=float) * 1e-3]
+    }
+    every = np.concatenate([v for v in shown.values() if len(v)] or [np.ones(1)])
+    edges = np.geomspace(every.min(), max(every.max(), every.min() * 1.01), bins + 1)
+    for name, values in shown.items():
         if len(values):
-            ax.hist(values, bins=bins, alpha=0.5, label=name, density=True)
-    ax.set_xlabel("planning time per cycle (ms)")
+            ax.hist(values, bins=edges, alpha=0.5, label=name, density=True)
+    ax.set_xscale("log")
+    ax.set_xlabel("planning time per cycle (ms, log scale)")
     ax.set_ylabel("density")
     ax.legend()
     ax.set_title("planning time per strategy")
@@ -253,6 +310,6 @@ def write_all(analysis, runs: Sequence, out: Path, task: Optional[int] = None) -
     trajectory(ax, row, frames.truth, frames.telemetry, frames.samples, division=division)
     written += _save(fig, out, f"trajectory_{stem}")
     fig, ax = plt.subplots(figsize=(7, 5))
-    dispersion_heatmap(ax, row, frames.telemetry, frames.samples)
+    dispersion_heatmap(ax, row, frames.telemetry, frames.samples, division=division)
     written += _save(fig, out, f"heatmap_{stem}")
     return written
