@@ -35,8 +35,11 @@ def test_index_is_cached_beside_the_run_and_rebuilt_when_the_log_changes(tmp_pat
     log = crash_run(folder, tasks=2)
     first = run_index.open_index(folder)
     assert first.cache_dir == folder / run_index.INDEX_DIR
-    again = run_index.open_index(log)
-    assert isinstance(again["frame_utime"], np.memmap)  # mapped from the cache, not read
+    monkey = pytest.MonkeyPatch()
+    monkey.setattr(run_index, "build", lambda log: pytest.fail("read again, not cached"))
+    again = run_index.open_index(log)  # from the cache, not read
+    monkey.undo()
+    assert again.cache_dir == first.cache_dir and again.frames == first.frames
     with open(log, "ab") as f:
         f.write(b"\0")  # a changed log (size) is read again
     rebuilt = run_index.open_index(folder)

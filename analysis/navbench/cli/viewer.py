@@ -148,6 +148,15 @@ def run_view_socket(args) -> Optional[socket.socket]:
     return sock
 
 
+def _wait_clients_told(viewer, timeout_s: float = 2.0) -> None:
+    """Gives the open pages a moment to hear that the run ended (and where to see it)."""
+    import time
+
+    deadline = time.monotonic() + timeout_s
+    while viewer.live_clients and time.monotonic() < deadline:
+        time.sleep(0.05)
+
+
 def _division(scenario: Path) -> str:
     import yaml
 
@@ -167,6 +176,9 @@ def run_view(sock: Optional[socket.socket], spec) -> Iterator[None]:
         return
     from navbench.viewer import live, server
 
+    # inherited once, through the re-exec; the run's own processes get neither
+    os.environ.pop(ENV_VIEW_FD, None)
+    os.set_inheritable(sock.fileno(), False)
     state = live.LiveState()
     listener = live.Listener(state).start()
     viewer = server.Viewer(live=state, division=_division(spec.scenario))
@@ -177,6 +189,7 @@ def run_view(sock: Optional[socket.socket], spec) -> Iterator[None]:
         yield
     finally:
         listener.stop()
+        _wait_clients_told(viewer)
         background.stop()
         print(f"navbench run --view: the run again: {viewer.view_command}", file=sys.stderr)
 

@@ -114,8 +114,9 @@ def _load(folder: Path, key: Dict) -> Optional[Tuple[Dict, Dict[str, np.ndarray]
         meta = json.loads((folder / "meta.json").read_text())
         if meta.get("key") != key:
             return None
+        # mapped from disk; plain ndarray views (a memmap's indexing is slow per call)
         arrays = {
-            name: np.load(folder / f"{name}.npy", mmap_mode="r", allow_pickle=False)
+            name: np.asarray(np.load(folder / f"{name}.npy", mmap_mode="r", allow_pickle=False))
             for name in meta["arrays"]
         }
     except (OSError, ValueError, KeyError):

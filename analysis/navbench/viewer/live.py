@@ -176,12 +176,14 @@ class Listener:
         return self
 
     def _loop(self) -> None:
+        bus = self._lcm
         while not self._stop.is_set():
-            self._lcm.handle_timeout(100)
+            bus.handle_timeout(100)
 
     def stop(self) -> None:
         self._stop.set()
         self._thread.join(timeout=2.0)
+        self._lcm = None  # lcm.LCM has no close: its socket goes with the last reference
         self.state.end()
 
 

@@ -35,6 +35,13 @@ def _r(value: float, digits: int = 6) -> Optional[float]:
     return round(value, digits) if math.isfinite(value) else None
 
 
+def _rounded(values: np.ndarray, digits: int = 6) -> List:
+    """`values` as nested lists, rounded, None where not finite (JSON has no NaN)."""
+    out = np.round(np.asarray(values, dtype=np.float64), digits).astype(object)
+    out[~np.isfinite(np.asarray(values, dtype=np.float64))] = None
+    return out.tolist()
+
+
 def run_info(index: RunIndex, view_command: str = "") -> Dict:
     """The run as the page first needs it: field, span, tasks, events, problems."""
     meta = index.meta
@@ -103,7 +110,7 @@ def telemetry_dict(index: RunIndex, row: int) -> Dict:
         "elapsed_time": _r(values["elapsed_time"]),
         "position_error": _r(values["position_error"]),
         "planning_time_us": int(values["planning_time_us"]),
-        "plan": [[_r(v) for v in s] for s in plan],
+        "plan": _rounded(plan),
         "obstacles": _obstacles(index, row),
     }
 

@@ -84,6 +84,7 @@ class Viewer:
         self.live = live
         self.division = division
         self.view_command = ""
+        self.live_clients = 0  # open live WebSockets (run --view lets them hear the end)
         self.run_dir = Path(index.log_path).parent if index is not None else None
 
     def app(self) -> web.Application:
@@ -167,6 +168,13 @@ class Viewer:
             return _error(404, "this viewer shows a recorded run")
         ws = web.WebSocketResponse(heartbeat=10.0)
         await ws.prepare(request)
+        self.live_clients += 1
+        try:
+            return await self._stream(ws)
+        finally:
+            self.live_clients -= 1
+
+    async def _stream(self, ws: web.WebSocketResponse) -> web.WebSocketResponse:
         loop = asyncio.get_running_loop()
         sent_version, game_from, task_from = 0, 0, 0
         async for message in ws:
