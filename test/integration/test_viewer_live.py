@@ -57,6 +57,30 @@ def test_live_page_shows_frames_arriving_from_a_lockstep_run(private_bus, browse
     assert state.version >= later["frame"] - first["frame"]
     assert state.received["SIM_TRUTH"] == state.version
 
+    _shoot_the_recorded_run(browser, spec.out_dir)
+
+
+def _shoot_the_recorded_run(browser, run_dir: Path) -> None:  # noqa: F811
+    """The recorded run in log mode at task 1's first plan: the screenshot of
+    docs/viewer.md (build/test-artifacts/viewer/recorded-run.png)."""
+    from navbench.viewer import index as run_index
+
+    viewer = server.Viewer(index=run_index.open_index(run_dir))
+    with serving(viewer) as (base, _):
+        page = browser.new_page(viewport={"width": 1400, "height": 850})
+        page.goto(base)
+        page.wait_for_function("window.navbenchView && window.navbenchView.ready")
+        run = page.evaluate("() => window.navbenchView.run()")
+        task = run["tasks"][min(1, len(run["tasks"]) - 1)]
+        drawn = page.evaluate(
+            "async (id) => { await window.navbenchView.selectTask(id); "
+            "await window.navbenchView.setDispersion(true); return window.navbenchView.drawn(); }",
+            task["task_id"],
+        )
+        assert drawn["plan"]["task_id"] == task["task_id"] and drawn["plan"]["samples"] > 1
+        page.screenshot(path=str(ARTIFACTS / "recorded-run.png"))
+        page.close()
+
 
 async def _watch(url: str, frames_wanted: int):
     import aiohttp
