@@ -299,7 +299,7 @@ def build(log: Path) -> Tuple[Dict, Dict[str, np.ndarray]]:
         "robot_radius_m": field.ROBOT_RADIUS_M,
         "first_utime": int(arrays["frame_utime"][0]),
         "last_utime": int(arrays["frame_utime"][-1]),
-        "obstacles_recorded": hasattr(frames, "obstacles"),
+        "obstacles_recorded": getattr(frames, "obstacles", None) is not None,
         "tasks": tasks,
         "task_events": run_events.task_events(frames.task_events),
         "game_events": run_events.game_events(frames.game_events),
