@@ -124,6 +124,11 @@ def test_scrubbing_to_a_task_start_shows_its_first_plan(page, frames):
     last = frames.samples[start + count - 1][1:3]
     assert drawn["plan"]["last"] == pytest.approx(list(last), abs=1e-5)
     assert drawn["selected"] == f"{task['team']}:{task['robot_id']}"
+    # the obstacles that cycle planned around (logs after issue 17; older logs have none)
+    obstacles = getattr(frames, "obstacles", None)
+    row = int(np.flatnonzero(tel["task_id"].to_numpy() == task["task_id"])[0])
+    expected = 0 if obstacles is None else int((obstacles["telemetry_row"] == row).sum())
+    assert drawn["obstacles"] == expected
     # the timeline marks the task's start where the seek went
     starts = [m for m in drawn["timeline"] if m["kind"] == "start"]
     assert task["start_utime"] in [m["utime"] for m in starts]
