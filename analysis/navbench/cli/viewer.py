@@ -34,12 +34,13 @@ def _listen(args) -> socket.socket:
 
     host = args.host or "127.0.0.1"
     port = server.DEFAULT_PORT if args.port is None else args.port
+    allow_remote = args.host is not None
     try:
-        return server.bind(host, port, allow_remote=args.host is not None)
+        return server.bind(host, port, allow_remote=allow_remote)
     except server.ViewerError:
-        if args.port is not None:
+        if args.port is not None or not server.is_loopback(host) and not allow_remote:
             raise
-        return server.bind(host, 0)  # the default port is taken: any free one
+        return server.bind(host, 0, allow_remote=allow_remote)  # the default port is taken
 
 
 def _fragment(args, index) -> str:
