@@ -4,6 +4,7 @@ checked against the log. Screenshots go to build/test-artifacts/viewer/."""
 
 from __future__ import annotations
 
+import contextlib
 import shutil
 from pathlib import Path
 
@@ -27,8 +28,10 @@ def chromium_path() -> str:
     return ""
 
 
-@pytest.fixture(scope="module")
-def browser():
+@contextlib.contextmanager
+def launched_chromium():
+    """Debian's chromium, headless, through Playwright; skips (saying why) only when
+    Playwright is missing or chromium is missing or cannot start."""
     sync_api = pytest.importorskip("playwright.sync_api", reason="playwright is not installed")
     executable = chromium_path()
     if not executable:
@@ -40,8 +43,16 @@ def browser():
             )
         except Exception as error:  # noqa: BLE001 - the one reason to skip, said once
             pytest.skip(f"chromium ({executable}) cannot start here: {error}")
+        try:
+            yield chromium
+        finally:
+            chromium.close()
+
+
+@pytest.fixture(scope="module")
+def browser():
+    with launched_chromium() as chromium:
         yield chromium
-        chromium.close()
 
 
 @pytest.fixture(scope="module")

@@ -9,8 +9,10 @@ import json
 import subprocess
 import sys
 import threading
+import time
 from pathlib import Path
 
+import pytest
 from navbench import paths
 from navbench.experiments import runner
 from navbench.experiments.spec import RunSpec
@@ -20,24 +22,75 @@ ROOT = paths.repo_root()
 TINY = ROOT / "scenarios" / "e2e" / "three_tasks.yaml"
 ARTIFACTS = paths.build_dir() / "test-artifacts" / "viewer"
 sys.path.insert(0, str(ROOT / "analysis" / "tests"))
-from test_viewer_browser import browser  # noqa: E402,F401 - the chromium fixture
+from test_viewer_browser import launched_chromium  # noqa: E402
 from viewer_runs import serving  # noqa: E402
 
 
-def test_live_page_shows_frames_arriving_from_a_lockstep_run(private_bus, browser, tmp_path):  # noqa: F811
+@pytest.fixture
+def browser(quiet_namespace):
+    """Chromium for one test: started after the namespace was found quiet and closed
+    before it is checked again (its processes hold no LCM socket, but they are residents)."""
+    with launched_chromium() as chromium:
+        yield chromium
+
+
+PACER = "viewer-pacer"
+FRAME_S = 1 / 60
+
+
+def _pace_real_time(stop: threading.Event, paced: dict) -> None:
+    """A lockstep participant that holds each frame until its sim time has passed on the
+    wall clock: the run goes at 60 frames/s of sim in real time, as on a real field."""
+    import lcm
+    from navbench.analysis import messages, wire
+
+    nb = messages.nbmsg
+    lc = lcm.LCM()
+    frames: list = []
+    lc.subscribe("SIM_TRUTH", lambda _c, data: frames.append(wire.decode_truth(data)[:2]))
+    origin, last_ready = None, 0.0
+    while not stop.is_set():
+        if origin is None and not frames and time.monotonic() - last_ready > 0.1:
+            ready = nb.process_status_t()
+            ready.participant, ready.state, ready.detail = PACER, ready.STATE_READY, "pacer"
+            lc.publish("PROCESS_STATUS", ready.encode())
+            last_ready = time.monotonic()
+        lc.handle_timeout(5)
+        while frames:
+            utime, frame = frames.pop(0)
+            if origin is None:
+                origin = time.monotonic() - utime / 1e6
+            time.sleep(max(0.0, origin + utime / 1e6 - time.monotonic()))
+            sync = nb.sync_t()
+            sync.utime, sync.frame_number, sync.participant = utime, frame, PACER
+            lc.publish("SYNC", sync.encode())
+            paced["frames"] = paced.get("frames", 0) + 1
+            paced["wall_s"] = time.monotonic() - origin  # first to last frame
+
+
+def test_live_page_shows_frames_arriving_from_a_lockstep_run(private_bus, browser, tmp_path):
     state = live.LiveState()
     listener = live.Listener(state).start()
+    stop, paced = threading.Event(), {}
+    pacer = threading.Thread(target=_pace_real_time, args=(stop, paced))
     try:
         viewer = server.Viewer(live=state, division="B")
         with serving(viewer) as (base, _):
             page = browser.new_page(viewport={"width": 1400, "height": 850})
             page.goto(base)
             page.wait_for_function("window.navbenchView && window.navbenchView.mode === 'live'")
-            spec = RunSpec(scenario=TINY, strategy="vg", seed=1, out_dir=tmp_path / "run")
+            spec = RunSpec(
+                scenario=TINY,
+                strategy="vg",
+                seed=1,
+                out_dir=tmp_path / "run",
+                extra_participants=(PACER,),
+            )
             done = {}
             thread = threading.Thread(
                 target=lambda: done.update(result=runner.run_one(spec, quiet=True))
             )
+            pacer.start()
             thread.start()
             page.wait_for_function("window.navbenchView.clock().framesDrawn >= 30", timeout=120_000)
             first = page.evaluate("() => window.navbenchView.drawn()")
@@ -48,19 +101,29 @@ def test_live_page_shows_frames_arriving_from_a_lockstep_run(private_bus, browse
             ARTIFACTS.mkdir(parents=True, exist_ok=True)
             page.screenshot(path=str(ARTIFACTS / "live.png"))
             thread.join(timeout=300)
+            clock = page.evaluate("() => window.navbenchView.clock()")
+            lag = state.version - 1 - page.evaluate("() => window.navbenchView.drawn().frame")
             page.close()
         assert done["result"].ok, done["result"].reason
     finally:
+        stop.set()
+        if pacer.is_alive():
+            pacer.join(timeout=10)
         listener.stop()
     assert first["robots"] and later["utime"] > first["utime"]
-    # a slow page is sent the newest frame, not every one: it never asks for more than it drew
-    assert state.version >= later["frame"] - first["frame"]
+    assert later["frame"] > first["frame"]
+    # one state per frame the page drew, always the newest: never more than the bus sent
+    assert 0 < clock["received"] <= state.version
     assert state.received["SIM_TRUTH"] == state.version
-
+    # what the page drew of what the bus sent (pytest -s shows it; docs/viewer.md quotes it)
+    print(
+        f"live: {state.version} SIM_TRUTH frames in {paced.get('wall_s', 0):.1f} s of wall "
+        f"time, {clock['framesDrawn']} drawn by the page, the last drawn {lag} frames behind"
+    )
     _shoot_the_recorded_run(browser, spec.out_dir)
 
 
-def _shoot_the_recorded_run(browser, run_dir: Path) -> None:  # noqa: F811
+def _shoot_the_recorded_run(browser, run_dir: Path) -> None:
     """The recorded run in log mode at task 1's first plan: the screenshot of
     docs/viewer.md (build/test-artifacts/viewer/recorded-run.png)."""
     from navbench.viewer import index as run_index
@@ -132,7 +195,7 @@ def test_run_view_serves_the_run_live_from_its_namespace(private_bus, tmp_path):
         if process.poll() is None:
             process.kill()
             process.wait()
-    assert len(seen) >= 10 and all(s["robots"] for s in seen)
+    assert sum(1 for s in seen if s["robots"]) >= 10  # frame 0 may come before the robots
     utimes = [s["utime"] for s in seen]
     assert utimes == sorted(utimes) and utimes[-1] > utimes[0]
     assert ended and ended["view_command"] == f"./navbench view {out}"

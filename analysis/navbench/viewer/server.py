@@ -10,6 +10,7 @@ answered 404, as is anything missing. It binds 127.0.0.1 unless told otherwise
 from __future__ import annotations
 
 import asyncio
+import contextlib
 import ipaddress
 import json
 import socket
@@ -185,7 +186,8 @@ class Viewer:
             while not ws.closed:
                 version = await loop.run_in_executor(None, self.live.wait_newer, sent_version, 0.5)
                 if self.live.ended:
-                    await ws.send_json({"type": "ended", "view_command": self.view_command})
+                    with contextlib.suppress(ConnectionResetError):
+                        await ws.send_json({"type": "ended", "view_command": self.view_command})
                     await ws.close()
                     return ws
                 if version > sent_version:
@@ -196,7 +198,10 @@ class Viewer:
             sent_version = state["version"]
             game_from += len(state["new_game_events"])
             task_from += len(state["new_task_events"])
-            await ws.send_json({"type": "state", **state})
+            try:
+                await ws.send_json({"type": "state", **state})
+            except ConnectionResetError:  # the page went away mid-send
+                break
         return ws
 
 

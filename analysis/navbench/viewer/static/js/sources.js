@@ -49,6 +49,8 @@ export class LiveSource {
     this.app = app;
     this.sequence = 0;
     this.received = 0;
+    this.latest = null; // a state received, not drawn yet
+    this.owed = false; // a "ready" held back until it is drawn
     const scheme = location.protocol === "https:" ? "wss" : "ws";
     this.socket = new WebSocket(`${scheme}://${location.host}/api/live`);
     this.socket.addEventListener("open", () => this.ready());
@@ -67,9 +69,21 @@ export class LiveSource {
       return;
     }
     this.received += 1;
+    // At most one state waits to be drawn and one is on its way: the next is asked for at
+    // once unless a state is still waiting, else once that one is on screen. A slow page
+    // gets fewer frames (the server always sends the newest), never older ones.
+    const waiting = this.latest !== null;
+    this.latest = message;
+    if (waiting) { this.owed = true; return; }
+    requestAnimationFrame(() => this.draw());
+    this.ready();
+  }
+
+  draw() {
+    const message = this.latest;
+    this.latest = null;
     this.app.showLive(message, ++this.sequence);
-    // the next state only once this one is on screen: a slow page gets fewer frames
-    requestAnimationFrame(() => this.ready());
+    if (this.owed) { this.owed = false; this.ready(); }
   }
 
   request() { return this.sequence; }
