@@ -4,6 +4,8 @@
 #include "nbmsg/ball_state_t.hpp"
 #include "nbmsg/game_event_t.hpp"
 #include "nbmsg/nav_task_t.hpp"
+#include "nbmsg/nav_obstacle_t.hpp"
+#include "nbmsg/nav_telemetry_batch_t.hpp"
 #include "nbmsg/nav_telemetry_t.hpp"
 #include "nbmsg/process_status_t.hpp"
 #include "nbmsg/referee_command_t.hpp"
@@ -189,6 +191,19 @@ nbmsg::trajectory_sample_t trajectorySample(Fill& f) {
   return m;
 }
 
+nbmsg::nav_obstacle_t navObstacle(Fill& f) {
+  nbmsg::nav_obstacle_t m;
+  m.kind = f.i8();
+  m.x = f.f64();
+  m.y = f.f64();
+  m.max_x = f.f64();
+  m.max_y = f.f64();
+  m.vx = f.f64();
+  m.vy = f.f64();
+  m.radius = f.f64();
+  return m;
+}
+
 nbmsg::nav_telemetry_t navTelemetry(Fill& f) {
   nbmsg::nav_telemetry_t m;
   m.utime = f.i64();
@@ -233,6 +248,18 @@ nbmsg::nav_telemetry_t navTelemetry(Fill& f) {
   m.planning_time_us = f.i64();
   m.num_samples = kArrayLength;
   for (int i = 0; i < kArrayLength; ++i) m.samples.push_back(trajectorySample(f));
+  m.num_obstacles = kArrayLength;
+  for (int i = 0; i < kArrayLength; ++i) m.obstacles.push_back(navObstacle(f));
+  return m;
+}
+
+nbmsg::nav_telemetry_batch_t navTelemetryBatch(Fill& f) {
+  nbmsg::nav_telemetry_batch_t m;
+  m.utime = f.i64();
+  m.vision_frame = f.i64();
+  m.team = f.i8();
+  m.num_robots = kArrayLength;
+  for (int i = 0; i < kArrayLength; ++i) m.robots.push_back(navTelemetry(f));
   return m;
 }
 
@@ -350,7 +377,15 @@ std::vector<EncodedSample> allSamples() {
   }
   {
     Fill f;
+    out.push_back(encode(navObstacle(f)));
+  }
+  {
+    Fill f;
     out.push_back(encode(navTask(f)));
+  }
+  {
+    Fill f;
+    out.push_back(encode(navTelemetryBatch(f)));
   }
   {
     Fill f;

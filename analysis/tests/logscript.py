@@ -32,11 +32,13 @@ class Script:
         return self.add(utime, "SIM_TRUTH", synthetic.truth_msg(utime, robots))
 
     def telemetry(self, utime, task_id, state, samples, strategy="tbb", **kw):
-        return self.add(
-            utime,
-            "NAV_TELEMETRY",
-            synthetic.telemetry_msg(utime, task_id, state, strategy, samples, **kw),
-        )
+        """One robot's cycle, as a planner sends it: a batch of that one robot."""
+        robot = synthetic.telemetry_msg(utime, task_id, state, strategy, samples, **kw)
+        return self.add(utime, "NAV_TELEMETRY", synthetic.batch_msg([robot]))
+
+    def batch(self, utime, robots, **kw):
+        """A batch of several robots (synthetic.telemetry_msg messages)."""
+        return self.add(utime, "NAV_TELEMETRY", synthetic.batch_msg(robots, **kw))
 
     def game(self, utime, kind, violator, **kw):
         return self.add(utime, "GAME_EVENT", synthetic.game_event_msg(utime, kind, violator, **kw))

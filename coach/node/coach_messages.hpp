@@ -10,6 +10,7 @@
 
 #include "navbench/coach/coach.hpp"
 #include "nbmsg/nav_task_t.hpp"
+#include "nbmsg/nav_telemetry_batch_t.hpp"
 #include "nbmsg/nav_telemetry_t.hpp"
 #include "nbmsg/referee_command_t.hpp"
 #include "nbmsg/sim_control_t.hpp"
@@ -20,7 +21,7 @@ namespace navbench::coachnode {
 
 /// The robots of a SIM_TRUTH frame; robots of an unknown team are left out.
 std::vector<coach::RobotObservation> observationsFrom(const nbmsg::sim_truth_t& truth);
-/// What the coach needs of a (checked) NAV_TELEMETRY message.
+/// What the coach needs of one (checked) robot of a NAV_TELEMETRY batch.
 coach::PlannerReport reportFrom(const nbmsg::nav_telemetry_t& msg);
 /// REFEREE's game state; nullopt for an unknown one (the caller reports it).
 std::optional<coach::GameState> gameStateFrom(std::int8_t game_state);

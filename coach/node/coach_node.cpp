@@ -41,8 +41,9 @@ class CoachNode {
   CoachNode(node::Bus& bus, coach::Scenario scenario, const coach::CoachConfig& config,
             bool stop_sim, bool quiet)
       : bus_(bus), coach_(std::move(scenario), config), stop_sim_(stop_sim), quiet_(quiet) {
-    bus_.subscribe<nbmsg::nav_telemetry_t>(
-        node::kChannelNavTelemetry, [this](const nbmsg::nav_telemetry_t& msg, const std::string&) {
+    bus_.subscribe<nbmsg::nav_telemetry_batch_t>(
+        node::kChannelNavTelemetry,
+        [this](const nbmsg::nav_telemetry_batch_t& msg, const std::string&) {
           pending_.push(msg.utime, msg);
         });
     bus_.subscribe<nbmsg::referee_state_t>(
@@ -96,15 +97,17 @@ class CoachNode {
   // before or after it handles frame k; deferring it to frame k+1 removes that race, so the
   // same scenario and seed give the same run (and the same log). One queue for both kinds
   // keeps their arrival order.
-  using Input = std::variant<nbmsg::nav_telemetry_t, nbmsg::referee_state_t>;
+  using Input = std::variant<nbmsg::nav_telemetry_batch_t, nbmsg::referee_state_t>;
 
   void applyPending(std::int64_t frame_utime) {
     for (const Input& input : pending_.takeDue(frame_utime)) {
-      if (const auto* telemetry = std::get_if<nbmsg::nav_telemetry_t>(&input)) {
-        if (auto problem = node::checkTelemetry(*telemetry)) {
+      if (const auto* batch = std::get_if<nbmsg::nav_telemetry_batch_t>(&input)) {
+        if (auto problem = node::checkTelemetry(*batch)) {
           bus_.report().reject(problem->kind, problem->detail);
         } else {
-          coach_.onPlannerReport(coachnode::reportFrom(*telemetry));
+          for (const auto& robot : batch->robots) {
+            coach_.onPlannerReport(coachnode::reportFrom(robot));
+          }
         }
       } else {
         const auto& referee = std::get<nbmsg::referee_state_t>(input);

@@ -1,8 +1,8 @@
 // navbench-planner: one team's planner service. It tracks the world from VISION, takes
 // navigation tasks from NAV_TASK and the game state from REFEREE, plans every robot of its
 // team with a task through the chosen strategy, and publishes the team's commands, one
-// NAV_TELEMETRY per planned robot, then its lockstep SYNC. All logic is in TeamPlanner; this
-// file only converts messages and runs the loop.
+// NAV_TELEMETRY batch per cycle (planner_messages.cpp), then its lockstep SYNC. All logic is
+// in TeamPlanner; this file only converts messages and runs the loop.
 
 #include <algorithm>
 #include <chrono>
@@ -26,12 +26,12 @@
 #include "navbench/planner/team_planner.hpp"
 #include "navbench/planner/world_model.hpp"
 #include "nbmsg/nav_task_t.hpp"
-#include "nbmsg/nav_telemetry_t.hpp"
 #include "nbmsg/referee_state_t.hpp"
 #include "nbmsg/team_commands_t.hpp"
 #include "nbmsg/team_t.hpp"
 #include "nbmsg/vision_frame_t.hpp"
 #include "planner_config.hpp"
+#include "planner_messages.hpp"
 
 namespace nb = navbench;
 namespace node = navbench::node;
@@ -44,22 +44,6 @@ constexpr const char* kVersion = "0.2.0";
 
 using node::teamFromWire;
 using node::wireTeam;
-
-int8_t wirePlanStatus(planner::PlanStatus status) {
-  switch (status) {
-    case planner::PlanStatus::kOk:
-      return nbmsg::nav_telemetry_t::PLAN_OK;
-    case planner::PlanStatus::kNoPath:
-      return nbmsg::nav_telemetry_t::PLAN_NO_PATH;
-    case planner::PlanStatus::kStartBlocked:
-      return nbmsg::nav_telemetry_t::PLAN_START_BLOCKED;
-    case planner::PlanStatus::kGoalMoved:
-      return nbmsg::nav_telemetry_t::PLAN_GOAL_MOVED;
-    case planner::PlanStatus::kTimedOut:
-      return nbmsg::nav_telemetry_t::PLAN_TIMED_OUT;
-  }
-  return nbmsg::nav_telemetry_t::PLAN_NO_PATH;
-}
 
 // The node's one wall clock: the planning time in NAV_TELEMETRY and OMPL's safety cap.
 double steadySeconds() {
@@ -214,71 +198,11 @@ class PlannerNode {
     bus_.publish(planner_.team() == nb::Team::kBlue ? node::kChannelCommandsBlue
                                                     : node::kChannelCommandsYellow,
                  commands);
-    for (const planner::RobotCycle& c : cycles) {
-      if (c.has_telemetry) bus_.publish(node::kChannelNavTelemetry, telemetry(c));
-    }
-  }
-
-  nbmsg::nav_telemetry_t telemetry(const planner::RobotCycle& c) const {
-    nbmsg::nav_telemetry_t t{};
-    t.utime = last_vision_.utime;
-    t.vision_frame = last_vision_.frame_number;
-    t.team = wireTeam(planner_.team());
-    t.robot_id = static_cast<int16_t>(c.robot_id);
-    t.task_id = c.task_id;
-    t.state = static_cast<int8_t>(c.state);
-    t.strategy = planner_.params().strategy;
-    t.plan_status = wirePlanStatus(c.plan_status);
-    t.goal_x = c.goal_m.x();
-    t.goal_y = c.goal_m.y();
-    t.distance_to_goal = c.distance_to_goal_m;
-    t.estimated_time_to_goal = c.estimated_time_to_goal_s;
-    t.elapsed_time = c.elapsed_time_s;
-    t.vision_x = c.vision.position_m.x();
-    t.vision_y = c.vision.position_m.y();
-    t.vision_vx = c.vision.velocity_mps.x();
-    t.vision_vy = c.vision.velocity_mps.y();
-    t.filtered_x = c.filtered.position_m.x();
-    t.filtered_y = c.filtered.position_m.y();
-    t.filtered_vx = c.filtered.velocity_mps.x();
-    t.filtered_vy = c.filtered.velocity_mps.y();
-    t.predicted_x = c.predicted.position_m.x();
-    t.predicted_y = c.predicted.position_m.y();
-    t.predicted_vx = c.predicted.velocity_mps.x();
-    t.predicted_vy = c.predicted.velocity_mps.y();
-    t.reference_x = c.reference_position_m.x();
-    t.reference_y = c.reference_position_m.y();
-    t.reference_vx = c.reference_velocity_mps.x();
-    t.reference_vy = c.reference_velocity_mps.y();
-    t.expected_x = c.expected_position_m.x();
-    t.expected_y = c.expected_position_m.y();
-    t.position_error = c.position_error_m;
-    t.accumulated_position_error = c.accumulated_position_error_m;
-    t.time_error = c.time_error_s;
-    t.old_goal_distance = c.old_goal_distance_m;
-    t.new_goal_distance = c.new_goal_distance_m;
-    t.command_vx = c.command_velocity_mps.x();
-    t.command_vy = c.command_velocity_mps.y();
-    t.command_omega = c.command_omega_radps;
-    t.planning_time_us = c.planning_time_us;
-    // A plan longer than the message can hold keeps its start and end, thinned evenly.
-    const std::size_t n = c.samples.size();
-    const std::size_t max_samples = 400;
-    const std::size_t step = n > max_samples ? (n + max_samples - 1) / max_samples : 1;
-    for (std::size_t i = 0; i < n; i += step) t.samples.push_back(sample(c.samples[i]));
-    if (n > 0 && (n - 1) % step != 0) t.samples.push_back(sample(c.samples.back()));
-    t.num_samples = static_cast<int16_t>(t.samples.size());
-    return t;
-  }
-
-  static nbmsg::trajectory_sample_t sample(const planner::TrajectoryPoint& p) {
-    nbmsg::trajectory_sample_t s{};
-    s.t = p.t_s;
-    s.x = p.position_m.x();
-    s.y = p.position_m.y();
-    s.vx = p.velocity_mps.x();
-    s.vy = p.velocity_mps.y();
-    return s;
+    // One batch per cycle with every robot that has a task (none: nothing to say).
+    const navbench::planner_node::CycleStamp stamp{last_vision_.utime, last_vision_.frame_number,
+                                                   planner_.team(), planner_.params().strategy};
+    const nbmsg::nav_telemetry_batch_t batch = navbench::planner_node::telemetryBatch(cycles, stamp);
+    if (!batch.robots.empty()) bus_.publish(node::kChannelNavTelemetry, batch);
   }
 
   // One queue for both kinds keeps their arrival order.

@@ -257,6 +257,8 @@ PlanningOutput TeamPlanner::timedPlan(Robot& r, PlanningInput& input, const Worl
   PlanningOutput plan = r.strategy->plan(input);
   if (clock_) c.planning_time_us = static_cast<std::int64_t>((clock_() - started_s) * 1e6);
   c.plan_status = plan.status;
+  // The telemetry reports what the strategy saw; the input is done with its obstacles.
+  c.obstacles = std::move(input.obstacles);
   return plan;
 }
 

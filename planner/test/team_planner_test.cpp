@@ -208,5 +208,24 @@ TEST(TeamPlanner, TheStrategysPlanStatusReachesTheCycle) {
   EXPECT_EQ(b.of(b.step(), 0).plan_status, PlanStatus::kGoalMoved);
 }
 
+TEST(TeamPlanner, TheCycleCarriesTheObstaclesTheStrategyPlannedWith) {
+  Bench b("vg");
+  ASSERT_FALSE(b.planner->submit(b.task(1, 0, Vec2(0.0, 1.0))));
+  const RobotCycle c = b.of(b.step(), 0);
+  const ObstacleSet expected =
+      buildObstacles(b.world, RobotKey{Team::kBlue, 0}, b.planner->params().field,
+                     b.planner->params().obstacles, {}, 0.0);
+  // Robot 1 has no task, so no plan: a moving circle at its place, inflated twice by the
+  // robot radius (its body plus the planning robot's).
+  ASSERT_EQ(c.obstacles.movingCircles().size(), 1u);
+  EXPECT_LT((c.obstacles.movingCircles()[0].center_m - Vec2(2.0, 2.0)).norm(), 1e-6);
+  EXPECT_DOUBLE_EQ(c.obstacles.movingCircles()[0].radius_m,
+                   2.0 * b.planner->params().field.robot_radius_m);
+  EXPECT_EQ(c.obstacles.rectangles().size(), expected.rectangles().size());
+  EXPECT_EQ(c.obstacles.size(), expected.size());
+  // Idle robots plan nothing and carry no obstacles.
+  EXPECT_TRUE(b.of(b.step(), 1).obstacles.empty());
+}
+
 }  // namespace
 }  // namespace navbench::planner

@@ -50,7 +50,7 @@ inline const std::vector<FuzzChannel>& refereeChannels() {
 inline const std::vector<FuzzChannel>& coachChannels() {
   static const std::vector<FuzzChannel> channels = {{"SIM_TRUTH", "sim_truth_t"},
                                                     {"PROCESS_STATUS", "process_status_t"},
-                                                    {"NAV_TELEMETRY", "nav_telemetry_t"},
+                                                    {"NAV_TELEMETRY", "nav_telemetry_batch_t"},
                                                     {"REFEREE", "referee_state_t"}};
   return channels;
 }

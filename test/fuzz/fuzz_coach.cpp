@@ -1,6 +1,6 @@
 // navbench-fuzz-coach: navbench-coach's input path: Bus's decode guards on its four
 // channels, the LockstepParticipant's SIM_TRUTH (checkTruth) and PROCESS_STATUS handling,
-// and the NAV_TELEMETRY check the coach applies before its task bookkeeping
+// and the NAV_TELEMETRY batch check the coach applies before its task bookkeeping
 // (checkTelemetry). The Coach library itself is not built here.
 
 #include <cstddef>
@@ -10,7 +10,7 @@
 #include "fuzz_bus.hpp"
 #include "navbench/node/lockstep.hpp"
 #include "navbench/node/validate.hpp"
-#include "nbmsg/nav_telemetry_t.hpp"
+#include "nbmsg/nav_telemetry_batch_t.hpp"
 #include "nbmsg/referee_state_t.hpp"
 
 namespace node = navbench::node;
@@ -23,13 +23,16 @@ struct CoachInputs {
   std::size_t touched = 0;
 
   CoachInputs() {
-    bus.subscribe<nbmsg::nav_telemetry_t>(
-        node::kChannelNavTelemetry, [this](const nbmsg::nav_telemetry_t& msg, const std::string&) {
+    bus.subscribe<nbmsg::nav_telemetry_batch_t>(
+        node::kChannelNavTelemetry,
+        [this](const nbmsg::nav_telemetry_batch_t& msg, const std::string&) {
           if (auto problem = node::checkTelemetry(msg)) {
             bus.report().reject(problem->kind, problem->detail);
             return;
           }
-          touched += msg.samples.size() + msg.strategy.size();
+          for (const auto& robot : msg.robots) {
+            touched += robot.samples.size() + robot.obstacles.size() + robot.strategy.size();
+          }
         });
     bus.subscribe<nbmsg::referee_state_t>(
         node::kChannelReferee, [this](const nbmsg::referee_state_t& state, const std::string&) {

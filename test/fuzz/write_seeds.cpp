@@ -13,7 +13,7 @@
 
 #include "fuzz_bus.hpp"
 #include "lcm_samples.hpp"
-#include "nbmsg/nav_telemetry_t.hpp"
+#include "nbmsg/nav_telemetry_batch_t.hpp"
 #include "nbmsg/referee_command_t.hpp"
 #include "nbmsg/referee_state_t.hpp"
 #include "nbmsg/sim_truth_t.hpp"
@@ -36,7 +36,7 @@ std::vector<std::uint8_t> encode(const Msg& msg) {
 
 // A message a real run sends, per type, so the first mutations start past the checks that
 // the counter-rule samples fail (their team values are no team): two robots about to
-// collide, the game running, a planner's telemetry.
+// collide, the game running, a planner's telemetry batch.
 std::map<std::string, std::vector<std::uint8_t>> plausibleSamples() {
   std::map<std::string, std::vector<std::uint8_t>> out;
   nbmsg::sim_truth_t truth{};
@@ -92,7 +92,20 @@ std::map<std::string, std::vector<std::uint8_t>> plausibleSamples() {
   telemetry.state = nbmsg::nav_telemetry_t::STATE_PATH_EXECUTION;
   telemetry.strategy = "tbbes";
   telemetry.goal_x = 1.0;
+  telemetry.samples.resize(2);
+  telemetry.num_samples = 2;
+  telemetry.obstacles.resize(1);
+  telemetry.obstacles[0].kind = nbmsg::nav_obstacle_t::KIND_MOVING;
+  telemetry.obstacles[0].radius = 0.18;
+  telemetry.num_obstacles = 1;
   out["nav_telemetry_t"] = encode(telemetry);
+  nbmsg::nav_telemetry_batch_t batch{};
+  batch.utime = telemetry.utime;
+  batch.team = telemetry.team;
+  batch.robots = {telemetry, telemetry};
+  batch.robots[1].robot_id = 1;
+  batch.num_robots = 2;
+  out["nav_telemetry_batch_t"] = encode(batch);
   return out;
 }
 

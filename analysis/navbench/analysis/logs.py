@@ -193,9 +193,13 @@ def _fields(cls) -> List[str]:
 class Frames:
     """A log as tidy tables, one per channel the analysis uses; utime is sim time, us.
 
-    - ``telemetry``: one row per NAV_TELEMETRY message (wire.TELEMETRY_COLUMNS), plus
+    - ``telemetry``: one row per robot per planner cycle (each robot of a NAV_TELEMETRY
+      batch, or each message of an older log; wire.TELEMETRY_COLUMNS), plus
       ``sample_start`` and ``num_samples`` indexing ``samples``;
     - ``samples``: (n, 5) array of every planned trajectory, columns wire.SAMPLE_COLUMNS;
+    - ``obstacles``: one row per obstacle a robot was planned around (``telemetry_row``,
+      the index into ``telemetry``, then wire.OBSTACLE_COLUMNS); empty for older logs,
+      None when read with ``obstacles=False``;
     - ``truth``: one row per robot per SIM_TRUTH frame (wire.TRUTH_COLUMNS);
     - ``task_events``, ``game_events``: one row per message, every field;
     - ``referee``: one row per change of the referee state (it is sent every frame).
@@ -212,6 +216,7 @@ class Frames:
     problems: List[str] = field(default_factory=list)
     events: int = 0
     bytes_read: int = 0
+    obstacles: Optional[pd.DataFrame] = None
 
 
 ANALYSIS_CHANNELS = ("NAV_TELEMETRY", "SIM_TRUTH", "TASK_EVENT", "GAME_EVENT", "REFEREE")
@@ -220,7 +225,7 @@ ANALYSIS_CHANNELS = ("NAV_TELEMETRY", "SIM_TRUTH", "TASK_EVENT", "GAME_EVENT", "
 class _FrameBuilder:
     """The rows of read_frames, collected event by event."""
 
-    def __init__(self):
+    def __init__(self, obstacles: bool = True):
         nb = messages.nbmsg
         self.generic = {
             "TASK_EVENT": nb.task_event_t,
@@ -228,12 +233,19 @@ class _FrameBuilder:
             "REFEREE": nb.referee_state_t,
         }
         self.prints = {name: cls._get_packed_fingerprint() for name, cls in self.generic.items()}
-        self.tel_print = nb.nav_telemetry_t._get_packed_fingerprint()
+        self.tel_layouts = {
+            nb.nav_telemetry_batch_t._get_packed_fingerprint(): wire.CURRENT,
+            wire.PLAN_STATUS_TELEMETRY_FINGERPRINT: wire.PLAN_STATUS,
+            wire.LEGACY_TELEMETRY_FINGERPRINT: wire.LEGACY,
+        }
         self.truth_print = nb.sim_truth_t._get_packed_fingerprint()
         self.rows: Dict[str, list] = {name: [] for name in self.generic}
         self.tel_rows: list = []
         self.tel_counts: list = []
         self.tel_samples: list = []
+        self.obstacles = obstacles
+        self.obstacle_counts: list = []
+        self.obstacle_raw: list = []
         self.truth_head: list = []
         self.truth_robots: list = []
         self.last_referee = None
@@ -242,19 +254,9 @@ class _FrameBuilder:
     def add(self, channel: str, data: bytes) -> None:
         """One event; raises struct.error or ValueError for a malformed one."""
         fingerprint = data[:8]
-        if channel == "NAV_TELEMETRY" and fingerprint in (
-            self.tel_print,
-            wire.LEGACY_TELEMETRY_FINGERPRINT,
-        ):
-            decode = (
-                wire.decode_telemetry
-                if fingerprint == self.tel_print
-                else wire.decode_legacy_telemetry
-            )
-            row, count, raw = decode(data)
-            self.tel_rows.append(row)
-            self.tel_counts.append(count)
-            self.tel_samples.append(raw)
+        layout = self.tel_layouts.get(fingerprint) if channel == "NAV_TELEMETRY" else None
+        if layout is not None:
+            self._add_telemetry(data, layout)
         elif channel == "SIM_TRUTH" and fingerprint == self.truth_print:
             utime, frame, count, raw = wire.decode_truth(data)
             self.truth_head.append((utime, frame, count))
@@ -272,6 +274,18 @@ class _FrameBuilder:
             self.skipped[f"wrong type:{channel}"] += 1
         else:
             self.skipped[f"unused:{channel}"] += 1
+
+    def _add_telemetry(self, data: bytes, layout: str) -> None:
+        robots = (
+            wire.decode_batch(data) if layout == wire.CURRENT else wire.decode_single(data, layout)
+        )
+        for row, count, raw, obstacles, obstacle_raw in robots:
+            self.tel_rows.append(row)
+            self.tel_counts.append(count)
+            self.tel_samples.append(raw)
+            if self.obstacles:
+                self.obstacle_counts.append(obstacles)
+                self.obstacle_raw.append(obstacle_raw)
 
     def _add_referee(self, data: bytes) -> None:
         # the state is sent every frame but changes rarely: keep the changes
@@ -299,13 +313,18 @@ class _FrameBuilder:
         self.rows["REFEREE"].append(tuple(getattr(msg, f) for f in _fields(cls)))
 
     def tables(self, path: Path):
-        """(telemetry, samples, truth, {channel: table}); warns about what the plausibility
-        masks dropped."""
-        telemetry, samples = wire.telemetry_table(
-            self.tel_rows, self.tel_counts, self.tel_samples, self.skipped
+        """(telemetry, samples, obstacles, truth, {channel: table}); warns about what the
+        plausibility masks dropped."""
+        telemetry, samples, obstacles = wire.telemetry_table(
+            self.tel_rows,
+            self.tel_counts,
+            self.tel_samples,
+            self.skipped,
+            self.obstacle_counts if self.obstacles else None,
+            self.obstacle_raw,
         )
         truth = wire.truth_table(self.truth_head, self.truth_robots, self.skipped)
-        for channel in ("NAV_TELEMETRY", "SIM_TRUTH", "REFEREE"):
+        for channel in ("NAV_TELEMETRY", "NAV_TELEMETRY obstacle", "SIM_TRUTH", "REFEREE"):
             if self.skipped[f"implausible:{channel}"]:
                 warnings.warn(
                     f"{path}: {self.skipped[f'implausible:{channel}']} {channel} "
@@ -317,17 +336,19 @@ class _FrameBuilder:
             channel: pd.DataFrame(self.rows[channel], columns=_fields(cls))
             for channel, cls in self.generic.items()
         }
-        return telemetry, samples, truth, generic
+        return telemetry, samples, obstacles, truth, generic
 
 
-def read_frames(path: Path) -> Frames:
-    """Streams `path` once into Frames. Other channels are counted and not decoded.
+def read_frames(path: Path, obstacles: bool = True) -> Frames:
+    """Streams `path` once into Frames. Other channels are counted and not decoded;
+    `obstacles=False` leaves the obstacles out (Frames.obstacles is None), which the
+    tables do not need.
 
     A truncated or corrupt tail gives the tables of the events before it, a warning and an
     entry in ``problems``; an event whose bytes are not the channel's type is skipped and
     counted in ``skipped``.
     """
-    builder = _FrameBuilder()
+    builder = _FrameBuilder(obstacles)
     skipped = builder.skipped
     events = size = 0
     with warnings.catch_warnings(record=True) as caught:
@@ -343,7 +364,7 @@ def read_frames(path: Path) -> Frames:
                     warnings.warn(
                         f"{path}: malformed {channel} event skipped ({error})", stacklevel=2
                     )
-        telemetry, samples, truth, tables = builder.tables(path)
+        telemetry, samples, obstacle_table, truth, tables = builder.tables(path)
     problems = [str(w.message) for w in caught]
     for problem in problems:
         warnings.warn(problem, stacklevel=2)
@@ -359,4 +380,5 @@ def read_frames(path: Path) -> Frames:
         problems,
         events,
         size,
+        obstacle_table,
     )

@@ -67,7 +67,7 @@ def measure_run(run: Run) -> RunMeasurement:
     no_tasks: Optional[Exception] = None
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
-        frames = logs.read_frames(run.log_path)
+        frames = logs.read_frames(run.log_path, obstacles=False)
         try:
             table = tasks.segment(frames.task_events, frames.telemetry, run.manifest, run.name)
         except tasks.NoTasksError as error:

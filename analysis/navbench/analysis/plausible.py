@@ -31,6 +31,8 @@ TELEMETRY_STATES = range(0, 6)
 # nav_telemetry_t.PLAN_OK .. PLAN_TIMED_OUT, and -1: the reader's value for a log from
 # before the field (wire.PLAN_STATUS_UNRECORDED)
 PLAN_STATUSES = range(-1, 5)
+# nav_obstacle_t.KIND_CIRCLE .. KIND_RECTANGLE
+OBSTACLE_KINDS = range(0, 4)
 # referee_state_t.GAME_HALT .. GAME_RUNNING
 GAME_STATES = range(0, 3)
 
@@ -93,6 +95,25 @@ def telemetry_mask(telemetry: pd.DataFrame, samples: np.ndarray) -> np.ndarray:
         has_bad = np.zeros(n, dtype=bool)
         has_bad[counts > 0] = bad_per_row > 0
         ok &= ~has_bad
+    return ok
+
+
+def obstacle_mask(obstacles: pd.DataFrame) -> np.ndarray:
+    """True for each obstacle (a row of Frames.obstacles) a planner could have planned
+    around: a known kind, finite numbers, corners and centres near the field, a radius
+    that is no negative or field-sized number, a robot's speed, a box not inside out."""
+    if not len(obstacles):
+        return np.zeros(0, dtype=bool)
+    numbers = obstacles[["x", "y", "max_x", "max_y", "vx", "vy", "radius"]].to_numpy()
+    ok = np.isin(obstacles["kind"].to_numpy(), OBSTACLE_KINDS)
+    ok &= np.isfinite(numbers).all(axis=1)
+    ok &= _near_field(*(obstacles[name].to_numpy() for name in ("x", "y", "max_x", "max_y")))
+    radius = obstacles["radius"].to_numpy()
+    ok &= (radius >= 0.0) & (radius <= POSITION_LIMIT_M)
+    ok &= np.hypot(obstacles["vx"].to_numpy(), obstacles["vy"].to_numpy()) <= SPEED_LIMIT_MPS
+    ok &= (obstacles["max_x"].to_numpy() >= obstacles["x"].to_numpy()) & (
+        obstacles["max_y"].to_numpy() >= obstacles["y"].to_numpy()
+    )
     return ok
 
 

@@ -1,9 +1,10 @@
 """Synthetic logs, for the tests and ``navbench bench analysis``.
 
 The synthetic run is written with the real nbmsg types through lcm.EventLog, exactly as
-a recorder would store them: SIM_TRUTH and REFEREE every 1/60 s frame, one NAV_TELEMETRY per
-frame while a task runs (with a sampled trajectory), TASK_EVENT from the "coach" and a few
-GAME_EVENT fouls. The robot moves on a straight line with a trapezoidal speed profile; the
+a recorder would store them: SIM_TRUTH and REFEREE every 1/60 s frame, one NAV_TELEMETRY
+batch per frame while a task runs (its robot with a sampled trajectory and the obstacles a
+planner would report: the other robots and the field's twelve boxes), TASK_EVENT from the
+"coach" and a few GAME_EVENT fouls. The robot moves on a straight line with a trapezoidal speed profile; the
 planned path wobbles a little each cycle so the dispersion is realistic (> 1).
 """
 
@@ -11,7 +12,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Dict, Iterable, Sequence, Tuple
+from typing import Dict, Iterable, Optional, Sequence, Tuple
 
 import numpy as np
 
@@ -34,7 +35,9 @@ def telemetry_msg(
     planning_time_us: int = 1000,
     position: Tuple[float, float] = (0.0, 0.0),
     plan_status: int = 0,
+    obstacles: Iterable[Sequence[float]] = (),
 ):
+    """One robot's nav_telemetry_t; `obstacles`: (kind, x, y, max_x, max_y, vx, vy, radius)."""
     m = nb.nav_telemetry_t()
     m.utime, m.vision_frame, m.team, m.robot_id = utime, utime // FRAME_US, team, robot_id
     m.task_id, m.state, m.strategy, m.plan_status = task_id, state, strategy, plan_status
@@ -49,7 +52,48 @@ def telemetry_msg(
         s.t, s.x, s.y, s.vx, s.vy = t, x, y, vx, vy
         out.append(s)
     m.samples, m.num_samples = out, len(out)
+    m.obstacles = []
+    for kind, x, y, max_x, max_y, vx, vy, radius in obstacles:
+        o = nb.nav_obstacle_t()
+        o.kind, o.x, o.y, o.max_x, o.max_y = kind, x, y, max_x, max_y
+        o.vx, o.vy, o.radius = vx, vy, radius
+        m.obstacles.append(o)
+    m.num_obstacles = len(m.obstacles)
     return m
+
+
+def batch_msg(robots: Sequence, utime: Optional[int] = None, team: Optional[int] = None):
+    """A NAV_TELEMETRY batch of `robots` (nav_telemetry_t); its time, frame and team are the
+    first robot's unless given."""
+    m = nb.nav_telemetry_batch_t()
+    first = robots[0] if robots else None
+    m.utime = utime if utime is not None else (first.utime if first else 0)
+    m.vision_frame = first.vision_frame if first else m.utime // FRAME_US
+    m.team = team if team is not None else (first.team if first else 0)
+    m.robots, m.num_robots = list(robots), len(robots)
+    return m
+
+
+# The field's boxes as a planner reports them (nav_obstacle_t.KIND_RECTANGLE: min and max
+# corners, the corner radius = a 0.09 m robot radius): two defense areas, four boundary
+# walls, and the side and back walls of both goals.
+FIELD_BOXES = [
+    (3, x0, y0, x1, y1, 0.0, 0.0, 0.09)
+    for x0, y0, x1, y1 in (
+        (-5.2, -1.0, -4.0, 1.0),
+        (4.0, -1.0, 5.2, 1.0),
+        (5.2, -3.7, 5.4, 3.7),
+        (-5.4, -3.7, -5.2, 3.7),
+        (-5.4, 3.5, 5.4, 3.7),
+        (-5.4, -3.7, 5.4, -3.5),
+        (4.68, -0.52, 5.2, 0.52),
+        (4.5, 0.5, 4.68, 0.52),
+        (4.5, -0.52, 4.68, -0.5),
+        (-5.2, -0.52, -4.68, 0.52),
+        (-4.68, 0.5, -4.5, 0.52),
+        (-4.68, -0.52, -4.5, -0.5),
+    )
+]
 
 
 def truth_msg(utime: int, robots: Iterable[Tuple[int, int, float, float, float, float]]):
@@ -195,21 +239,20 @@ def _write_frame(
     state = (
         S.STATE_START if k == 0 else (S.STATE_FINISH if k == frames - 1 else S.STATE_PATH_EXECUTION)
     )
-    log.write(
+    obstacles = [(1, x, y, x, y, 0.0, 0.0, 0.18) for _team, _rid, x, y in others] + FIELD_BOXES
+    telemetry = telemetry_msg(
         utime,
-        "NAV_TELEMETRY",
-        telemetry_msg(
-            utime,
-            task,
-            state,
-            strategy,
-            samples,
-            estimated_time_s=plan.duration - t,
-            goal=tuple(plan.target),
-            planning_time_us=int(rng.gamma(4.0, 400.0)),
-            position=tuple(here),
-        ),
+        task,
+        state,
+        strategy,
+        samples,
+        estimated_time_s=plan.duration - t,
+        goal=tuple(plan.target),
+        planning_time_us=int(rng.gamma(4.0, 400.0)),
+        position=tuple(here),
+        obstacles=obstacles,
     )
+    log.write(utime, "NAV_TELEMETRY", batch_msg([telemetry]))
 
 
 @dataclass

@@ -6,13 +6,17 @@ as it is read (logs.read_frames), so memory grows with the rows kept, not with P
 objects. The two hot channels are unpacked from the LCM wire format with struct/numpy
 directly; each fast decoder checks itself against the lcm-gen decoder at import and is
 switched off (the lcm-gen one is used instead) if the layout ever differs.
+
+NAV_TELEMETRY carries one nav_telemetry_batch_t per planner per cycle (issue 17); logs
+from before hold one nav_telemetry_t per message, in the layout with plan_status (and no
+obstacles) or the one before plan_status. All three read into the same rows.
 """
 
 from __future__ import annotations
 
 import struct
 from collections import Counter
-from typing import Tuple
+from typing import Optional, Tuple
 
 import numpy as np
 import pandas as pd
@@ -56,10 +60,15 @@ TELEMETRY_BODY = [
     "planning_time_us",
 ]
 TELEMETRY_COLUMNS = TELEMETRY_HEAD + ["strategy", "plan_status"] + TELEMETRY_BODY
-# The nav_telemetry_t before plan_status (logs of 2026-12-17 and earlier): read with the
-# same columns, plan_status -1 ("not recorded").
+# One nav_telemetry_t per message (logs from before issue 17): with plan_status and no
+# obstacles, and the layout before plan_status (logs of 2026-12-17 and earlier), which reads
+# with plan_status -1 ("not recorded").
+PLAN_STATUS_TELEMETRY_FINGERPRINT = struct.pack(">q", 3736587591076582773)
 LEGACY_TELEMETRY_FINGERPRINT = struct.pack(">q", -317397069333888977)
 PLAN_STATUS_UNRECORDED = -1
+# the layouts a NAV_TELEMETRY robot can have on the wire
+CURRENT, PLAN_STATUS, LEGACY = "current", "plan_status", "legacy"
+OBSTACLE_COLUMNS = ["kind", "x", "y", "max_x", "max_y", "vx", "vy", "radius"]
 SAMPLE_COLUMNS = ["t", "x", "y", "vx", "vy"]
 TRUTH_COLUMNS = ["utime", "frame", "team", "id", "x", "y", "theta", "vx", "vy"]
 
@@ -67,6 +76,10 @@ _TELEM_HEAD = struct.Struct(">qqbhqb")
 _TELEM_LEN = struct.Struct(">I")
 _TELEM_STATUS = struct.Struct(">b")
 _TELEM_BODY = struct.Struct(">" + "d" * (len(TELEMETRY_BODY) - 1) + "qh")
+_COUNT16 = struct.Struct(">h")
+_BATCH_HEAD = struct.Struct(">qqbh")
+_SAMPLE_BYTES = 5 * 8
+OBSTACLE_DTYPE = np.dtype([("kind", "i1")] + [(name, ">f8") for name in OBSTACLE_COLUMNS[1:]])
 _TRUTH_HEAD = struct.Struct(">qqh")
 ROBOT_DTYPE = np.dtype(
     [
@@ -84,41 +97,83 @@ ROBOT_DTYPE = np.dtype(
 _BALL_BYTES = 6 * 8  # ball_state_t: x, y, z, vx, vy, vz
 
 
-def _fast_telemetry(data: bytes, legacy: bool = False):
-    """(row tuple in TELEMETRY_COLUMNS order, sample count, samples' raw big-endian bytes).
-    `legacy`: the layout before plan_status."""
-    off = 8
+def _robot(data: bytes, off: int, layout: str):
+    """One nav_telemetry_t from `off` (behind its fingerprint, or inside a batch):
+    (row in TELEMETRY_COLUMNS order, sample count, samples' raw bytes, obstacle count,
+    obstacles' raw bytes, the offset after it). Raises ValueError or struct.error for bytes
+    no planner could have sent: the counts must fit the message exactly."""
     head = _TELEM_HEAD.unpack_from(data, off)
     off += _TELEM_HEAD.size
     (length,) = _TELEM_LEN.unpack_from(data, off)
     off += 4
+    if length < 1 or off + length > len(data):
+        raise ValueError(f"NAV_TELEMETRY strategy length {length} in {len(data)} bytes")
     strategy = data[off : off + length - 1].decode("utf-8", "replace")
     off += length
     status = PLAN_STATUS_UNRECORDED
-    if not legacy:
+    if layout != LEGACY:
         (status,) = _TELEM_STATUS.unpack_from(data, off)
         off += 1
     body = _TELEM_BODY.unpack_from(data, off)
     off += _TELEM_BODY.size
     count = body[-1]
-    raw = data[off : off + 40 * count]
-    # A negative or too large count (a malformed event) must not shift every later row;
-    # nor may a message cut short or padded: a planner's has exactly its declared length.
-    if count < 0 or len(data) != off + 40 * count or length < 1:
+    end = off + _SAMPLE_BYTES * count
+    # A negative or too large count (a malformed event) must not shift every later row.
+    if count < 0 or end > len(data):
         raise ValueError(
             f"NAV_TELEMETRY claims {count} samples in {len(data)} bytes, "
-            f"which hold {(len(data) - off) / 40:g}"
+            f"which hold {(len(data) - off) / _SAMPLE_BYTES:g}"
         )
-    return head + (strategy, status) + body[:-1], count, raw
+    raw = data[off:end]
+    obstacles, obstacle_raw = 0, b""
+    if layout == CURRENT:
+        (obstacles,) = _COUNT16.unpack_from(data, end)
+        off = end + 2
+        end = off + OBSTACLE_DTYPE.itemsize * obstacles
+        if obstacles < 0 or end > len(data):
+            raise ValueError(f"NAV_TELEMETRY claims {obstacles} obstacles in {len(data)} bytes")
+        obstacle_raw = data[off:end]
+    return head + (strategy, status) + body[:-1], count, raw, obstacles, obstacle_raw, end
 
 
-def _slow_telemetry(data: bytes):
-    msg = messages.nbmsg.nav_telemetry_t.decode(data)
+def _fast_batch(data: bytes) -> list:
+    """Every robot of a nav_telemetry_batch_t: a list of _robot's tuples (without the
+    offset); nor may a batch be cut short or padded."""
+    _utime, _frame, _team, count = _BATCH_HEAD.unpack_from(data, 8)
+    if count < 0:
+        raise ValueError(f"NAV_TELEMETRY batch claims {count} robots")
+    off = 8 + _BATCH_HEAD.size
+    robots = []
+    for _ in range(count):
+        *robot, off = _robot(data, off, CURRENT)
+        robots.append(tuple(robot))
+    if off != len(data):
+        raise ValueError(f"NAV_TELEMETRY batch of {count} robots has {len(data) - off} bytes extra")
+    return robots
+
+
+def decode_single(data: bytes, layout: str) -> list:
+    """The one robot of a NAV_TELEMETRY of an older log (one nav_telemetry_t per message,
+    `layout` PLAN_STATUS or LEGACY), as a one-item list like decode_batch's. Always the fast
+    decoder: lcm-gen has no type for the old layouts."""
+    *robot, off = _robot(data, 8, layout)
+    if off != len(data):
+        raise ValueError(f"NAV_TELEMETRY of {len(data)} bytes ends after {off}")
+    return [tuple(robot)]
+
+
+def _slow_robot(msg) -> tuple:
     row = tuple(getattr(msg, name) for name in TELEMETRY_COLUMNS)
-    samples = np.array([[s.t, s.x, s.y, s.vx, s.vy] for s in msg.samples], dtype=">f8").reshape(
-        -1, 5
+    samples = np.array([[s.t, s.x, s.y, s.vx, s.vy] for s in msg.samples], dtype=">f8")
+    obstacles = np.array(
+        [tuple(getattr(o, name) for name in OBSTACLE_COLUMNS) for o in msg.obstacles],
+        dtype=OBSTACLE_DTYPE,
     )
-    return row, len(samples), samples.tobytes()
+    return row, len(msg.samples), samples.tobytes(), len(obstacles), obstacles.tobytes()
+
+
+def _slow_batch(data: bytes) -> list:
+    return [_slow_robot(r) for r in messages.nbmsg.nav_telemetry_batch_t.decode(data).robots]
 
 
 def _fast_truth(data: bytes):
@@ -145,25 +200,36 @@ def _slow_truth(data: bytes):
     return msg.utime, msg.frame_number, len(robots), robots.tobytes()
 
 
+def _check_batch(nb) -> bytes:
+    """A batch of two robots with distinct fields, samples and obstacles, encoded."""
+    robots = []
+    for r in range(2):
+        tel = nb.nav_telemetry_t()
+        for k, name in enumerate(TELEMETRY_COLUMNS):
+            if name not in ("strategy", "plan_status"):
+                integer = name in TELEMETRY_HEAD or name == "planning_time_us"
+                setattr(tel, name, k + 1 + r if integer else 0.5 + k + r)
+        tel.strategy, tel.plan_status = f"check{r}", 3 - r
+        sample = nb.trajectory_sample_t()
+        sample.t, sample.x, sample.y, sample.vx, sample.vy = 0.1, 0.2, 0.3, 0.4, 0.5 + r
+        tel.samples, tel.num_samples = [sample] * (2 + r), 2 + r
+        obstacle = nb.nav_obstacle_t()
+        for k, name in enumerate(OBSTACLE_COLUMNS):
+            setattr(obstacle, name, 2 + r if name == "kind" else 1.25 * k - r)
+        tel.obstacles, tel.num_obstacles = [obstacle] * (1 + r), 1 + r
+        robots.append(tel)
+    batch = nb.nav_telemetry_batch_t()
+    batch.utime, batch.vision_frame, batch.team = 5, 6, 1
+    batch.robots, batch.num_robots = robots, len(robots)
+    return batch.encode()
+
+
 def _self_check() -> Tuple[bool, bool]:
     """True for each fast decoder that agrees with lcm-gen on a message with distinct fields."""
     nb = messages.nbmsg
-    tel = nb.nav_telemetry_t()
-    for k, name in enumerate(TELEMETRY_COLUMNS):
-        if name not in ("strategy", "plan_status"):
-            setattr(
-                tel,
-                name,
-                k + 1 if name in TELEMETRY_HEAD or name == "planning_time_us" else 0.5 + k,
-            )
-    tel.strategy = "check"
-    tel.plan_status = 3
-    sample = nb.trajectory_sample_t()
-    sample.t, sample.x, sample.y, sample.vx, sample.vy = 0.1, 0.2, 0.3, 0.4, 0.5
-    tel.samples = [sample, sample]
-    tel.num_samples = 2
     try:
-        fast_ok = _fast_telemetry(tel.encode()) == _slow_telemetry(tel.encode())
+        data = _check_batch(nb)
+        fast_ok = _fast_batch(data) == _slow_batch(data)
     except (struct.error, ValueError):
         fast_ok = False
     truth = nb.sim_truth_t()
@@ -180,14 +246,8 @@ def _self_check() -> Tuple[bool, bool]:
 
 
 FAST_TELEMETRY, FAST_TRUTH = _self_check()
-decode_telemetry = _fast_telemetry if FAST_TELEMETRY else _slow_telemetry
+decode_batch = _fast_batch if FAST_TELEMETRY else _slow_batch
 decode_truth = _fast_truth if FAST_TRUTH else _slow_truth
-
-
-def decode_legacy_telemetry(data: bytes):
-    """decode_telemetry for a NAV_TELEMETRY of the layout before plan_status (always the
-    fast decoder: lcm-gen has no type for the old layout)."""
-    return _fast_telemetry(data, legacy=True)
 
 
 # ---- the decoded rows as tables (logs.read_frames) ----------------------------------
@@ -203,17 +263,50 @@ def with_sample_index(telemetry: pd.DataFrame, counts: np.ndarray) -> pd.DataFra
     return telemetry
 
 
+def obstacle_table(
+    counts: np.ndarray, raw: list, keep_rows: np.ndarray, skipped: Counter
+) -> pd.DataFrame:
+    """Frames.obstacles: one row per obstacle of the kept telemetry rows (`keep_rows`, a
+    mask over every row read; `counts` obstacles each), its ``telemetry_row`` the index into
+    the kept telemetry table. An obstacle no planner could have sent is dropped alone."""
+    obstacles = np.frombuffer(b"".join(raw), dtype=OBSTACLE_DTYPE)
+    new_index = np.cumsum(keep_rows) - 1
+    row_of = np.repeat(np.arange(len(counts)), counts)
+    table = pd.DataFrame(
+        {
+            "telemetry_row": new_index[row_of].astype(np.int64),
+            "kind": obstacles["kind"].astype(np.int8),
+            **{name: obstacles[name].astype(np.float64) for name in OBSTACLE_COLUMNS[1:]},
+        }
+    )
+    good = plausible.obstacle_mask(table)
+    if not good.all():
+        skipped["implausible:NAV_TELEMETRY obstacle"] += int((~good).sum())
+    return table[keep_rows[row_of] & good].reset_index(drop=True)
+
+
 def telemetry_table(
-    rows: list, counts: list, raw: list, skipped: Counter
-) -> Tuple[pd.DataFrame, np.ndarray]:
-    """The telemetry table and its samples, without the rows no planner could have sent."""
+    rows: list,
+    counts: list,
+    raw: list,
+    skipped: Counter,
+    obstacle_counts: Optional[list] = None,
+    obstacle_raw: Optional[list] = None,
+) -> Tuple[pd.DataFrame, np.ndarray, Optional[pd.DataFrame]]:
+    """The telemetry table, its samples and its obstacles (None without `obstacle_counts`),
+    without the rows no planner could have sent."""
     telemetry = with_sample_index(
         pd.DataFrame(rows, columns=TELEMETRY_COLUMNS), np.array(counts, dtype=np.int64)
     )
     samples = np.frombuffer(b"".join(raw), dtype=">f8").astype(np.float64).reshape(-1, 5)
     keep = plausible.telemetry_mask(telemetry, samples)
+    obstacles = None
+    if obstacle_counts is not None:
+        obstacles = obstacle_table(
+            np.array(obstacle_counts, dtype=np.int64), obstacle_raw or [], keep, skipped
+        )
     if keep.all():
-        return telemetry, samples
+        return telemetry, samples, obstacles
     skipped["implausible:NAV_TELEMETRY"] += int((~keep).sum())
     kept = telemetry[keep]
     sample_rows = np.concatenate(
@@ -224,7 +317,7 @@ def telemetry_table(
         or [np.zeros(0, dtype=np.int64)]
     )
     telemetry = with_sample_index(kept.reset_index(drop=True), kept["num_samples"].to_numpy())
-    return telemetry, samples[sample_rows]
+    return telemetry, samples[sample_rows], obstacles
 
 
 def truth_table(head_rows: list, raw: list, skipped: Counter) -> pd.DataFrame:

@@ -152,7 +152,22 @@ TEST(StringLengths, GuardsEveryStringOfEveryTypeThatHasOne) {
   telemetry.strategy = "tbbes#";
   telemetry.samples.resize(2);
   telemetry.num_samples = 2;
+  telemetry.obstacles.resize(3);
+  telemetry.num_obstacles = 3;
   expectEveryStringLengthGuarded(telemetry, {"tbbes#"});
+
+  // A batch: each robot's strategy string sits behind the previous robot's samples and
+  // obstacles, so the walk must step over both.
+  nbmsg::nav_telemetry_batch_t batch{};
+  batch.robots = {telemetry, telemetry, telemetry};
+  batch.robots[1].strategy = "vg#";
+  batch.robots[1].obstacles.resize(1);
+  batch.robots[1].num_obstacles = 1;
+  batch.robots[2].strategy = "ompl#";
+  batch.robots[2].samples.clear();
+  batch.robots[2].num_samples = 0;
+  batch.num_robots = 3;
+  expectEveryStringLengthGuarded(batch, {"tbbes#", "vg#", "ompl#"});
 
   nbmsg::sim_control_t control{};
   control.realism = "realistic#";
@@ -172,6 +187,8 @@ TEST(StringLengths, LayoutsArePinnedToTheFingerprintsTheyWereWrittenFor) {
   EXPECT_EQ(nbmsg::sync_t::getHash(), StringLengths<nbmsg::sync_t>::kHash);
   EXPECT_EQ(nbmsg::process_status_t::getHash(), StringLengths<nbmsg::process_status_t>::kHash);
   EXPECT_EQ(nbmsg::nav_telemetry_t::getHash(), StringLengths<nbmsg::nav_telemetry_t>::kHash);
+  EXPECT_EQ(nbmsg::nav_telemetry_batch_t::getHash(),
+            StringLengths<nbmsg::nav_telemetry_batch_t>::kHash);
   EXPECT_EQ(nbmsg::sim_control_t::getHash(), StringLengths<nbmsg::sim_control_t>::kHash);
   EXPECT_EQ(nbmsg::task_event_t::getHash(), StringLengths<nbmsg::task_event_t>::kHash);
   // and the types without strings really have none (the default specialisation)
@@ -267,6 +284,32 @@ TEST(CheckVision, RejectsTheWholeFrameForOneBadDetection) {
   frame.robots[1].confidence = 1.0F;
   frame.capture_utime = -1;
   EXPECT_EQ(checkVision(frame)->kind, "negative_time");
+}
+
+TEST(CheckTelemetry, TakesABatchWholeOrNotAtAll) {
+  nbmsg::nav_telemetry_batch_t batch{};
+  batch.utime = 50'000;
+  batch.team = nbmsg::team_t::YELLOW;
+  nbmsg::nav_telemetry_t robot{};
+  robot.utime = 50'000;
+  robot.team = nbmsg::team_t::YELLOW;
+  robot.robot_id = 2;
+  robot.goal_x = 1.0;
+  batch.robots = {robot, robot};
+  batch.robots[1].robot_id = 5;
+  batch.num_robots = 2;
+  EXPECT_FALSE(checkTelemetry(batch));
+  auto kind = [&batch](auto change) {
+    nbmsg::nav_telemetry_batch_t copy = batch;
+    change(copy);
+    const auto problem = checkTelemetry(copy);
+    return problem ? problem->kind : std::string("accepted");
+  };
+  EXPECT_EQ(kind([](auto& b) { b.team = 4; }), "unknown_team");
+  EXPECT_EQ(kind([](auto& b) { b.robots[1].robot_id = 16; }), "unknown_robot");
+  EXPECT_EQ(kind([](auto& b) { b.robots[1].goal_y = std::nan(""); }), "bad_goal");
+  EXPECT_EQ(kind([](auto& b) { b.robots[0].team = nbmsg::team_t::BLUE; }), "inconsistent_batch");
+  EXPECT_EQ(kind([](auto& b) { b.robots[1].utime = 1; }), "inconsistent_batch");
 }
 
 }  // namespace

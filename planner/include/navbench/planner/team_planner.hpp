@@ -99,6 +99,9 @@ struct RobotCycle {
   /// Wall-clock time of obstacle building + planning, us (0 without a clock).
   std::int64_t planning_time_us = 0;
   std::vector<TrajectoryPoint> samples;
+  /// The obstacles this cycle's strategy planned with (inflated by the robot's radius;
+  /// t = 0 is now); empty for HALT cycles, which do not plan.
+  ObstacleSet obstacles;
 };
 
 class TeamPlanner {

@@ -17,6 +17,7 @@
 #include <cstddef>
 #include <cstdint>
 
+#include "nbmsg/nav_telemetry_batch_t.hpp"
 #include "nbmsg/nav_telemetry_t.hpp"
 #include "nbmsg/process_status_t.hpp"
 #include "nbmsg/sim_control_t.hpp"
@@ -69,7 +70,19 @@ class StringLengthWalker {
     return static_cast<std::int16_t>(value);
   }
 
+  // An int16 count of fixed-size elements, and the elements. A negative count ends the walk
+  // (the generated decoder rejects it, so nothing after it is read).
+  StringLengthWalker& fixedArray16(std::size_t element_bytes) {
+    const std::int16_t count = count16();
+    if (count < 0) {
+      done_ = true;
+      return *this;
+    }
+    return skip(static_cast<std::size_t>(count) * element_bytes);
+  }
+
   bool bad() const { return bad_; }
+  bool done() const { return done_; }
 
  private:
   bool int32(std::int32_t& out) {
@@ -129,15 +142,40 @@ struct StringLengths<nbmsg::process_status_t> {
   }
 };
 
+namespace detail {
+
+// One nav_telemetry_t as it is encoded on its own after the fingerprint, or inside a batch
+// (nested structs carry no fingerprint).
+inline void walkTelemetry(StringLengthWalker& w) {
+  w.skip(8 + 8 + 1 + 2 + 8 + 1).string();  // utime .. state, then strategy
+  w.skip(1 + 31 * 8 + 8);                  // plan_status, 31 doubles, planning_time_us
+  w.fixedArray16(5 * 8);                   // samples: t, x, y, vx, vy
+  w.fixedArray16(1 + 7 * 8);               // obstacles: kind, then seven doubles
+}
+
+}  // namespace detail
+
 template <>
 struct StringLengths<nbmsg::nav_telemetry_t> {
   static constexpr bool kHasStrings = true;
-  static constexpr std::int64_t kHash = 3736587591076582773LL;
+  static constexpr std::int64_t kHash = 2119396068473153794LL;
   static bool bad(const void* data, std::size_t size) {
     detail::StringLengthWalker w(data, size);
-    // utime, vision_frame, team, robot_id, task_id, state, then strategy (plan_status and
-    // the rest hold no string)
-    w.skip(detail::kFingerprintBytes).skip(8 + 8 + 1 + 2 + 8 + 1).string();
+    w.skip(detail::kFingerprintBytes);
+    detail::walkTelemetry(w);
+    return w.bad();
+  }
+};
+
+template <>
+struct StringLengths<nbmsg::nav_telemetry_batch_t> {
+  static constexpr bool kHasStrings = true;
+  static constexpr std::int64_t kHash = -5737081302242462701LL;
+  static bool bad(const void* data, std::size_t size) {
+    detail::StringLengthWalker w(data, size);
+    w.skip(detail::kFingerprintBytes).skip(8 + 8 + 1);  // utime, vision_frame, team
+    const std::int16_t num_robots = w.count16();
+    for (int i = 0; i < num_robots && !w.bad() && !w.done(); ++i) detail::walkTelemetry(w);
     return w.bad();
   }
 };

@@ -8,6 +8,7 @@
 #include <optional>
 #include <string>
 
+#include "nbmsg/nav_telemetry_batch_t.hpp"
 #include "nbmsg/nav_telemetry_t.hpp"
 #include "nbmsg/sim_truth_t.hpp"
 #include "nbmsg/team_t.hpp"
@@ -120,6 +121,26 @@ inline std::optional<FrameProblem> checkTelemetry(const nbmsg::nav_telemetry_t& 
     return FrameProblem{"bad_goal", "NAV_TELEMETRY robot " + std::to_string(msg.robot_id) +
                                         " goal (" + std::to_string(msg.goal_x) + ", " +
                                         std::to_string(msg.goal_y) + ") m"};
+  }
+  return std::nullopt;
+}
+
+// A NAV_TELEMETRY batch is taken whole or not at all, like a frame: a known team, and every
+// robot checked as above and of the batch's team and time.
+inline std::optional<FrameProblem> checkTelemetry(const nbmsg::nav_telemetry_batch_t& batch) {
+  if (batch.team != nbmsg::team_t::BLUE && batch.team != nbmsg::team_t::YELLOW) {
+    return FrameProblem{"unknown_team", "NAV_TELEMETRY batch team " + std::to_string(batch.team)};
+  }
+  for (const auto& robot : batch.robots) {
+    if (auto problem = checkTelemetry(robot)) return problem;
+    if (robot.team != batch.team || robot.utime != batch.utime) {
+      return FrameProblem{"inconsistent_batch",
+                          "NAV_TELEMETRY batch of team " + std::to_string(batch.team) + " at " +
+                              std::to_string(batch.utime) + " us holds robot " +
+                              std::to_string(robot.robot_id) + " of team " +
+                              std::to_string(robot.team) + " at " + std::to_string(robot.utime) +
+                              " us"};
+    }
   }
   return std::nullopt;
 }
