@@ -212,3 +212,20 @@ def test_implausible_obstacles_go_alone_and_follow_their_rows(tmp_path):
     assert frames.obstacles["kind"].tolist() == [3, 1]
     assert frames.skipped["implausible:NAV_TELEMETRY"] == 1
     assert frames.skipped["implausible:NAV_TELEMETRY obstacle"] == 2
+
+
+@pytest.mark.parametrize("field", ["utime", "team"])
+def test_a_batch_whose_robots_disagree_with_it_is_dropped_whole(tmp_path, field):
+    """A planner's batch holds robots of its own time and team only; a batch that does not
+    (a forged or corrupt one) is implausible as a whole, like the coach's check."""
+    good = [robot(1, robot_id=1), robot(2, robot_id=2)]
+    bad = synthetic.batch_msg([robot(3, robot_id=3), robot(4, robot_id=4)])
+    setattr(bad, field, 60000 if field == "utime" else 1)
+    path = tmp_path / "inconsistent.lcmlog"
+    events = [synthetic.batch_msg(good).encode(), bad.encode()]
+    write_log(path, [("NAV_TELEMETRY", data) for data in events])
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        frames = logs.read_frames(path)
+    assert list(frames.telemetry["task_id"]) == [1, 2]
+    assert frames.skipped["implausible:NAV_TELEMETRY"] == 2

@@ -251,7 +251,9 @@ def test_fast_decoders_match_lcm_gen(script, tmp_path):
     straight_task(script, cycles=3, y_offsets=(0.25,))
     frames = logs.read_frames(script.write(tmp_path / "a.lcmlog"))
     slow = logs.read_log(tmp_path / "a.lcmlog")
-    for row, msg in zip(frames.telemetry.itertuples(), slow.channel("NAV_TELEMETRY")):
+    robots = [robot for batch in slow.channel("NAV_TELEMETRY") for robot in batch.robots]
+    assert len(robots) == len(frames.telemetry) > 0
+    for row, msg in zip(frames.telemetry.itertuples(), robots):
         assert [getattr(row, c) for c in wire.TELEMETRY_COLUMNS] == [
             getattr(msg, c) for c in wire.TELEMETRY_COLUMNS
         ]

@@ -124,11 +124,11 @@ def test_a_referee_state_no_referee_sends_is_dropped(script, tmp_path):
 
 def test_messages_cut_short_or_padded_are_malformed(tmp_path):
     """The fast decoders accept exactly the declared length: a SIM_TRUTH cut inside its
-    ball, or a telemetry with bytes after its samples, is not a message a process sent."""
+    ball, or a telemetry batch with bytes after its last robot, is not a message a process sent."""
     from navbench.analysis import synthetic
 
     truth = synthetic.truth_msg(0, [(0, 0, 1.0, 2.0, 0.0, 0.0)]).encode()
-    telemetry = synthetic.telemetry_msg(0, 1, 2, "tbb", PATH).encode()
+    telemetry = synthetic.batch_msg([synthetic.telemetry_msg(0, 1, 2, "tbb", PATH)]).encode()
     with synthetic.LogWriter(tmp_path / "a.lcmlog") as log:
         log._log.write_event(0, "SIM_TRUTH", truth)
         log._log.write_event(1, "SIM_TRUTH", truth[:-8])  # robots whole, ball cut

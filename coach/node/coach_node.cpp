@@ -42,10 +42,8 @@ class CoachNode {
             bool stop_sim, bool quiet)
       : bus_(bus), coach_(std::move(scenario), config), stop_sim_(stop_sim), quiet_(quiet) {
     bus_.subscribe<nbmsg::nav_telemetry_batch_t>(
-        node::kChannelNavTelemetry,
-        [this](const nbmsg::nav_telemetry_batch_t& msg, const std::string&) {
-          pending_.push(msg.utime, msg);
-        });
+        node::kChannelNavTelemetry, [this](const nbmsg::nav_telemetry_batch_t& msg,
+                                           const std::string&) { pending_.push(msg.utime, msg); });
     bus_.subscribe<nbmsg::referee_state_t>(
         node::kChannelReferee, [this](const nbmsg::referee_state_t& msg, const std::string&) {
           pending_.push(msg.utime, msg);

@@ -21,7 +21,7 @@ import lcm
 from navbench.analysis import messages  # noqa: F401  (puts the generated types on the path)
 from nbmsg import (
     nav_task_t,
-    nav_telemetry_t,
+    nav_telemetry_batch_t,
     process_status_t,
     robot_placement_t,
     sim_control_t,
@@ -88,9 +88,9 @@ def main(argv=None) -> int:
     }
 
     def on_telemetry(_channel, data):
-        t = nav_telemetry_t.decode(data)
-        if t.team == team and t.robot_id == args.robot and t.state == nav_telemetry_t.STATE_FINISH:
-            state["finished"].add(t.task_id)
+        for t in nav_telemetry_batch_t.decode(data).robots:
+            if t.team == team and t.robot_id == args.robot and t.state == t.STATE_FINISH:
+                state["finished"].add(t.task_id)
 
     def on_status(_channel, data):
         s = process_status_t.decode(data)

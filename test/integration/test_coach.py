@@ -176,6 +176,8 @@ def stand_in_planner(name: str, team: str) -> int:
         out = nb.team_commands_t()
         out.utime = truth.utime
         out.team = wire_team
+        batch = nb.nav_telemetry_batch_t()
+        batch.utime, batch.vision_frame, batch.team = truth.utime, truth.frame_number, wire_team
         for robot in truth.robots:
             if robot.team != wire_team or robot.id not in tasks:
                 continue
@@ -203,8 +205,12 @@ def stand_in_planner(name: str, team: str) -> int:
                 if dist < 0.03 and slow
                 else nb.nav_telemetry_t.STATE_PATH_EXECUTION
             )
-            lc.publish("NAV_TELEMETRY", telemetry.encode())
+            batch.robots.append(telemetry)
         out.num_commands = len(out.commands)
+        # one NAV_TELEMETRY batch per cycle, as a planner sends it
+        batch.num_robots = len(batch.robots)
+        if batch.robots:
+            lc.publish("NAV_TELEMETRY", batch.encode())
         lc.publish(f"COMMANDS_{team.upper()}", out.encode())
         sync = nb.sync_t()
         sync.utime = truth.utime

@@ -116,7 +116,7 @@ def test_strategy_drives_twenty_targets_without_touching_an_area(private_bus, tm
     # margin"): no entry at all.
     print(f"{strategy}: {entries} defense-area entries, deepest e = {worst:.3f} m")
     assert entries == 0, f"{strategy}: robot entered an area {entries} times, e = {worst:.3f} m"
-    telemetry = log.channel("NAV_TELEMETRY")
+    telemetry = [t for batch in log.channel("NAV_TELEMETRY") for t in batch.robots]
     assert {t.strategy for t in telemetry} == {strategy}
     finished = {t.task_id for t in telemetry if t.state == 4}
     assert finished == set(range(20))

@@ -279,6 +279,10 @@ class _FrameBuilder:
         robots = (
             wire.decode_batch(data) if layout == wire.CURRENT else wire.decode_single(data, layout)
         )
+        if layout == wire.CURRENT and not wire.batch_consistent(data, robots):
+            # no planner sends robots of another time or team in its batch: none is kept
+            self.skipped["implausible:NAV_TELEMETRY"] += len(robots)
+            return
         for row, count, raw, obstacles, obstacle_raw in robots:
             self.tel_rows.append(row)
             self.tel_counts.append(count)

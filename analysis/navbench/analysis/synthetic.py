@@ -4,8 +4,9 @@ The synthetic run is written with the real nbmsg types through lcm.EventLog, exa
 a recorder would store them: SIM_TRUTH and REFEREE every 1/60 s frame, one NAV_TELEMETRY
 batch per frame while a task runs (its robot with a sampled trajectory and the obstacles a
 planner would report: the other robots and the field's twelve boxes), TASK_EVENT from the
-"coach" and a few GAME_EVENT fouls. The robot moves on a straight line with a trapezoidal speed profile; the
-planned path wobbles a little each cycle so the dispersion is realistic (> 1).
+"coach" and a few GAME_EVENT fouls. The robot moves on a straight line with a trapezoidal
+speed profile; the planned path wobbles a little each cycle so the dispersion is realistic
+(> 1).
 """
 
 from __future__ import annotations

@@ -152,6 +152,14 @@ def _fast_batch(data: bytes) -> list:
     return robots
 
 
+def batch_consistent(data: bytes, robots: list) -> bool:
+    """Whether every robot of a decoded batch (decode_batch's list) has the batch's time,
+    frame and team, as a planner sends it (the coach takes a batch whole or not at all for
+    the same reason: common/node/.../validate.hpp)."""
+    utime, frame, team, _count = _BATCH_HEAD.unpack_from(data, 8)
+    return all(row[0] == utime and row[1] == frame and row[2] == team for row, *_ in robots)
+
+
 def decode_single(data: bytes, layout: str) -> list:
     """The one robot of a NAV_TELEMETRY of an older log (one nav_telemetry_t per message,
     `layout` PLAN_STATUS or LEGACY), as a one-item list like decode_batch's. Always the fast

@@ -45,7 +45,7 @@ CHANNEL_TYPES: Dict[str, str] = {
     "COMMANDS_YELLOW": "team_commands_t",
     "SIM_CONTROL": "sim_control_t",
     "NAV_TASK": "nav_task_t",
-    "NAV_TELEMETRY": "nav_telemetry_t",
+    "NAV_TELEMETRY": "nav_telemetry_batch_t",
     "REFEREE": "referee_state_t",
     "REFEREE_COMMAND": "referee_command_t",
 }
@@ -218,6 +218,16 @@ class Generator:
         for _ in range(count):
             msg.samples.append(self.types["trajectory_sample_t"]())
         msg.num_samples = len(msg.samples)
+
+    def _fill_nav_telemetry_batch_t(self, msg, t: int, count: int) -> None:
+        # `count` robots of team blue at the batch's time, each with two samples
+        msg.utime, msg.vision_frame, msg.team = t, 1, 0
+        for i in range(count):
+            robot = self.types["nav_telemetry_t"]()
+            self._fill_nav_telemetry_t(robot, t, 2)
+            robot.robot_id = i
+            msg.robots.append(robot)
+        msg.num_robots = len(msg.robots)
 
     def _fill_referee_state_t(self, msg, t: int, count: int) -> None:
         msg.utime, msg.game_state, msg.state_since_utime = t, 2, 0

@@ -7,6 +7,8 @@
 
 #include <vector>
 
+#include "nbmsg/team_t.hpp"
+
 namespace navbench::planner_node {
 namespace {
 
