@@ -169,13 +169,8 @@ def _pooled(image: np.ndarray, factor: int) -> np.ndarray:
     return padded.reshape(padded.shape[0] // factor, factor, -1, factor).max(axis=(1, 3))
 
 
-def dispersion_heatmap(
-    ax, task: pd.Series, telemetry: pd.DataFrame, samples: np.ndarray, division: str = "B"
-) -> Optional[float]:
-    """The final Algorithm 1 grid of one task on the field, coloured, with a colour bar
-    and a scale bar (thesis fig. 24)."""
-    from mpl_toolkits.axes_grid1.anchored_artists import AnchoredSizeBar
-
+def _task_grid(task: pd.Series, telemetry: pd.DataFrame, samples: np.ndarray):
+    """The Algorithm 1 raster of a task's Path Execution plans, or None without one."""
     from navbench.analysis import messages
 
     rows = np.asarray(task["telemetry_rows"], dtype=np.int64)
@@ -184,33 +179,44 @@ def dispersion_heatmap(
     starts = telemetry["sample_start"].to_numpy()[rows]
     counts = telemetry["num_samples"].to_numpy()[rows]
     keep = counts > 0
-    draw_field(ax, division)
     if not keep.any():
-        ax.set_title("no Path Execution cycle")
         return None
     picks = np.concatenate([np.arange(s, s + c) for s, c in zip(starts[keep], counts[keep])])
     offsets = np.cumsum(counts[keep]) - counts[keep]
-    grid = dispersion_mod.raster(samples[picks, 1:3], offsets)
+    return dispersion_mod.raster(samples[picks, 1:3], offsets)
+
+
+def _scale_bar(ax, half_m: float) -> None:
+    from mpl_toolkits.axes_grid1.anchored_artists import AnchoredSizeBar
+
+    metres = next((m for m in (0.1, 0.2, 0.5, 1.0, 2.0) if m >= half_m / 4), 2.0)
+    bar = AnchoredSizeBar(
+        ax.transData, metres, f"{metres:g} m", "lower left", pad=0.4, color="white",
+        frameon=False, size_vertical=half_m / 150,
+    )  # fmt: skip
+    ax.add_artist(bar)
+
+
+def dispersion_heatmap(
+    ax, task: pd.Series, telemetry: pd.DataFrame, samples: np.ndarray, division: str = "B"
+) -> Optional[float]:
+    """The final Algorithm 1 grid of one task on the field, coloured, with a colour bar
+    and a scale bar (thesis fig. 24)."""
+    draw_field(ax, division)
+    grid = _task_grid(task, telemetry, samples)
+    if grid is None:
+        ax.set_title("no Path Execution cycle")
+        return None
     image, extent = dispersion_mod.heatmap(grid, pad_cells=0)
     pooled = _pooled(image, HEATMAP_POOL_CELLS)
     cell_m = HEATMAP_POOL_CELLS * dispersion_mod.CELL_MM / 1000
-    extent = (
-        extent[0],
-        extent[0] + pooled.shape[1] * cell_m,
-        extent[2],
-        extent[2] + pooled.shape[0] * cell_m,
-    )
+    x0, y0 = extent[0], extent[2]
+    extent = (x0, x0 + pooled.shape[1] * cell_m, y0, y0 + pooled.shape[0] * cell_m)
     shown = np.ma.masked_less_equal(pooled, 0.0)  # empty cells show the field
     drawn = ax.imshow(
-        shown,
-        origin="lower",
-        extent=extent,
-        cmap="inferno",
-        vmin=0,
-        vmax=1,
-        interpolation="nearest",
-        zorder=2,
-    )
+        shown, origin="lower", extent=extent, cmap="inferno", vmin=0, vmax=1,
+        interpolation="nearest", zorder=2,
+    )  # fmt: skip
     bar = ax.figure.colorbar(drawn, ax=ax, fraction=0.046, pad=0.03)
     bar.set_label(f"cell value α (Algorithm 1; largest in each {cell_m * 100:.0f} cm cell)")
     # a window around the cells, square, so a straight path does not become a sliver
@@ -218,19 +224,7 @@ def dispersion_heatmap(
     half = max(extent[1] - extent[0], extent[3] - extent[2]) / 2 + HEATMAP_PAD_M
     ax.set_xlim(cx - half, cx + half)
     ax.set_ylim(cy - half, cy + half)
-    metres = next((m for m in (0.1, 0.2, 0.5, 1.0, 2.0) if m >= half / 4), 2.0)
-    ax.add_artist(
-        AnchoredSizeBar(
-            ax.transData,
-            metres,
-            f"{metres:g} m",
-            "lower left",
-            pad=0.4,
-            color="white",
-            frameon=False,
-            size_vertical=half / 150,
-        )
-    )
+    _scale_bar(ax, half)
     ax.set_title(
         f"dispersion grid, task {task['task_id']} "
         f"(score {task.get('dispersion', float('nan')):.2f})"
