@@ -70,6 +70,10 @@ def test_every_cycle_plan_is_a_line_strip_of_its_samples(exported):
         got = [(p.x, p.y) for p in line.points]
         want = frames.samples[start : start + count, 1:3]
         np.testing.assert_allclose(np.array(got), want, atol=1e-6)  # the page's 6 digits
+        # then the goal's cross, then one outline per obstacle planned around (issue 17)
+        obstacles = getattr(frames, "obstacles", None)
+        n = 0 if obstacles is None else int((obstacles["telemetry_row"] == order[k]).sum())
+        assert len(plans[k][1].entities[0].lines) == 2 + n
 
 
 def test_task_states_are_an_enum_over_time(exported):
