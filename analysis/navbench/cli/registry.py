@@ -64,11 +64,11 @@ COMMANDS: List[Command] = [
     Command(
         "run",
         "one experiment on an isolated bus: log + manifest in --out",
-        args="--scenario F --strategy S [--seed N] [--out DIR]",
+        args="--scenario F --strategy S [--seed N] [--out DIR] [--view]",
         module="experiments",
         needs_build=True,
         readme="one experiment: `DIR/run.lcmlog`, `manifest.json`, one stderr log per "
-        "process (`docs/experiments.md`)",
+        "process (`docs/experiments.md`); `--view` watches it live in the viewer",
     ),
     Command(
         "matrix",
@@ -100,9 +100,10 @@ COMMANDS: List[Command] = [
         module="analysis",
         readme="Tables 1–4 (mean ± std, 95 % bootstrap CI, Mann-Whitney p against VG), "
         "planning time and plan status per strategy, as CSV, Markdown, LaTeX "
-        "(`--json`: one JSON object); `tasks.csv` (`docs/metrics.md`); into "
-        "`runs/tables-TIMESTAMP/` inside the repository unless `--out DIR`; progress on "
-        "stderr at a terminal (`--quiet`: none); needs no build",
+        "(`--json`: one JSON object); `tasks.csv` and `tasks.md`, each task with its "
+        "`view` command (`docs/metrics.md`); into `runs/tables-TIMESTAMP/` inside the "
+        "repository unless `--out DIR`; progress on stderr at a terminal (`--quiet`: none); "
+        "needs no build",
     ),
     Command(
         "plot",
@@ -123,6 +124,27 @@ COMMANDS: List[Command] = [
         "a verdict (reproduced / not reproduced / reversed) on each thesis claim from "
         "navbench's CIs and tests; Markdown (`--json`: one object per claim), CSVs and a "
         "forest plot in `--out` (`docs/metrics.md`); needs no build",
+    ),
+    Command(
+        "view",
+        "the field viewer of a run (or --live, of a bus) in the browser",
+        args="RUN_DIR|LOG|--live [--port P] [--no-browser] [--host H]",
+        module="viewer",
+        readme="a local web app of a run on the field: robots, ball, every cycle's plan, "
+        "the obstacles planned around, referee calls, the task timeline, play/scrub "
+        "0.25×–8×, trails, the dispersion overlay; `--live`: the bus it runs on "
+        "(`run ... --view` opens one on a run); binds 127.0.0.1 (`docs/viewer.md`); "
+        "needs no build",
+    ),
+    Command(
+        "export",
+        "a run as MCAP for Foxglove (scene, task states, referee events)",
+        args="RUN --mcap OUT.mcap",
+        module="viewer",
+        readme="writes a run as MCAP with Foxglove's published schemas: field, robots, "
+        "ball and every cycle's plan as scene entities, the task states over time, the "
+        "referee events; a Foxglove layout ships with it (`docs/viewer.md`); needs no "
+        "build",
     ),
     Command(
         "replay",
