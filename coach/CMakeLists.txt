@@ -35,7 +35,8 @@ if(NAVBENCH_BUILD_TESTS)
   # The node's pieces, without a bus.
   add_executable(navbench_coach_node_tests
     test/node/coach_messages_test.cpp
-    test/node/coach_cli_test.cpp)
+    test/node/coach_cli_test.cpp
+    test/node/vision_observations_test.cpp)
   target_link_libraries(navbench_coach_node_tests PRIVATE navbench_coach_node GTest::gtest_main)
   target_compile_definitions(navbench_coach_node_tests PRIVATE
     NAVBENCH_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios")

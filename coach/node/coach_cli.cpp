@@ -3,6 +3,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "navbench/node/lockstep.hpp"
 #include "navbench/node/param_options.hpp"
 
 namespace navbench::coachnode {
@@ -21,7 +22,11 @@ void declareCoachOptions(node::Args& args) {
   // The coach draws nothing at random (the scenario holds every target); the run's seed
   // is accepted so that every node takes the same options, and recorded in the summary.
   args.option("seed", "", "the run's seed (recorded in --summary-json)");
+  args.flag("finish-on-arrival",
+            "a task also ends with Finish when its robot stands at the last target (within "
+            "5 cm, below 0.1 m/s): for a team AI that sends no NAV_TELEMETRY (serve-ssl)");
   node::declareParamOptions(args, "scenario");
+  node::declareTickOptions(args);
 }
 
 coach::Scenario scenarioFrom(const node::Args& args) {

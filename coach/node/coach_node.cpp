@@ -2,7 +2,9 @@
 // SIM_TRUTH, NAV_TELEMETRY and REFEREE into navbench::coach inputs, runs one Coach step per
 // frame, and publishes what it returns: SIM_CONTROL (setup, and stop at the end),
 // NAV_TASK, REFEREE_COMMAND and TASK_EVENT. `--check FILE...` only validates scenarios.
-// The conversions are in coach_messages.cpp, the command line in coach_cli.cpp.
+// On an external simulator (--tick vision) the frames and the robots come from VISION
+// (vision_observations.hpp). The conversions are in coach_messages.cpp, the command line
+// in coach_cli.cpp.
 
 #include <fstream>
 #include <iostream>
@@ -22,6 +24,7 @@
 #include "navbench/node/param_options.hpp"
 #include "navbench/node/validate.hpp"
 #include "nbmsg/referee_state_t.hpp"
+#include "vision_observations.hpp"
 
 namespace nb = navbench;
 namespace coach = navbench::coach;
@@ -39,8 +42,18 @@ constexpr int kSetupFailed = 5;
 class CoachNode {
  public:
   CoachNode(node::Bus& bus, coach::Scenario scenario, const coach::CoachConfig& config,
-            bool stop_sim, bool quiet)
+            bool stop_sim, bool quiet, node::TickKind tick)
       : bus_(bus), coach_(std::move(scenario), config), stop_sim_(stop_sim), quiet_(quiet) {
+    if (tick == node::TickKind::kVision) {
+      bus_.subscribe<nbmsg::vision_frame_t>(
+          node::kChannelVision, [this](const nbmsg::vision_frame_t& msg, const std::string&) {
+            if (auto problem = node::checkVision(msg)) {
+              bus_.report().reject("vision_" + problem->kind, problem->detail);
+              return;
+            }
+            vision_.add(msg);
+          });
+    }
     bus_.subscribe<nbmsg::nav_telemetry_t>(
         node::kChannelNavTelemetry, [this](const nbmsg::nav_telemetry_t& msg, const std::string&) {
           pending_.push(msg.utime, msg);
@@ -51,19 +64,22 @@ class CoachNode {
         });
   }
 
-  void onFrameEnd(const nbmsg::sim_truth_t& truth) {
-    applyPending(truth.utime);
+  // SIM_TRUTH(k) closes frame k with the true robots; a VISION tick with the robots seen.
+  void onFrameEnd(const node::FrameTick& tick) {
+    applyPending(tick.utime);
     if (failed_ || coach_.done()) return;
     coach::CoachOutput out;
     try {
-      out = coach_.step(nb::utimeToSeconds(truth.utime), coachnode::observationsFrom(truth));
+      out = coach_.step(nb::utimeToSeconds(tick.utime),
+                        tick.truth != nullptr ? coachnode::observationsFrom(*tick.truth)
+                                              : vision_.at(tick.utime));
     } catch (const coach::CoachFailure& error) {
       std::cerr << kProgram << ": error: " << error.what() << std::endl;
       failed_ = true;
-      bus_.publish(node::kChannelSimControl, coachnode::stopMessage(truth.utime, ++control_seq_));
+      bus_.publish(node::kChannelSimControl, coachnode::stopMessage(tick.utime, ++control_seq_));
       return;
     }
-    publish(out, truth.utime);
+    publish(out, tick.utime);
   }
 
   int finish(int run_code) const {
@@ -158,6 +174,7 @@ class CoachNode {
   node::Bus& bus_;
   coach::Coach coach_;
   node::NextFrameQueue<Input> pending_;
+  coachnode::VisionObservations vision_;
   bool stop_sim_;
   bool quiet_;
   bool failed_ = false;
@@ -169,11 +186,14 @@ int run(const node::Args& args, coach::Scenario scenario) {
   node::Bus bus(kProgram, args.str("lcm-url"));
   coach::CoachConfig config;
   config.settle_timeout_s = args.num("settle-timeout-s");
+  config.finish_on_arrival = args.on("finish-on-arrival");
   const std::string config_hash = scenario.config_hash;
-  CoachNode coach_node(bus, std::move(scenario), config, !args.on("keep-sim"), args.on("quiet"));
+  const node::TickSource tick_source = node::tickSource(args);
+  CoachNode coach_node(bus, std::move(scenario), config, !args.on("keep-sim"), args.on("quiet"),
+                       tick_source.kind);
   node::LockstepParticipant participant(
-      bus, args.str("name"), kVersion, config_hash,
-      [&coach_node](const nbmsg::sim_truth_t& truth) { coach_node.onFrameEnd(truth); });
+      bus, args.str("name"), kVersion, config_hash, tick_source,
+      [&coach_node](const node::FrameTick& tick) { coach_node.onFrameEnd(tick); });
   const int code = coach_node.finish(participant.run());
   coach_node.writeSummary(args.str("summary-json"), args.str("seed"));
   return code;

@@ -16,7 +16,7 @@ constexpr double kObstacleTimeoutS = 15.0;
 void Coach::stepSwaps(double run_s, double now_s, CoachOutput& out) {
   for (auto it = obstacle_tasks_.begin(); it != obstacle_tasks_.end();) {
     ActiveTask& task = it->second;
-    if (task.finish_reported) {
+    if (reached(task)) {
       endTask(task, TaskEventKind::kFinish, now_s, "", out);
       it = obstacle_tasks_.erase(it);
     } else if (timedOut(task, now_s)) {
@@ -140,7 +140,7 @@ bool Coach::stepDefender(std::size_t i, const Pose& target, bool new_wave, bool 
   }
   if (!slot) return false;
   ActiveTask& task = *slot;
-  if (task.finish_reported && arrived) {
+  if (arrived && reached(task)) {
     endTask(task, TaskEventKind::kFinish, now_s, "", out);
     slot.reset();
     return false;

@@ -11,13 +11,22 @@ bool Coach::timedOut(const ActiveTask& task, double now_s) const {
   return now_s - task.started_s > task.timeout_s + 1e-9;
 }
 
+bool Coach::reached(const ActiveTask& task) const {
+  if (task.finish_reported) return true;
+  if (!config_.finish_on_arrival) return false;
+  const RobotObservation* seen = observed(task.robot);
+  return seen != nullptr &&
+         (seen->position_m - task.target.position_m).norm() <= config_.arrived_distance_m &&
+         seen->velocity_mps.norm() <= config_.arrived_speed_mps;
+}
+
 void Coach::stepSequences(double now_s, CoachOutput& out) {
   for (auto& sequence : sequences_) {
     if (sequence.active) {
       ActiveTask& task = *sequence.active;
       const std::size_t applied = static_cast<std::size_t>(task.target_index);
       const bool last_target = applied >= task.task->changes.size();
-      if (task.finish_reported && last_target) {
+      if (last_target && reached(task)) {
         endTask(task, TaskEventKind::kFinish, now_s, "", out);
         sequence.active.reset();
       } else if (timedOut(task, now_s)) {

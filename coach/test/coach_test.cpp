@@ -180,5 +180,37 @@ TEST(Coach, RefereeStartingInHaltDoesNotCut) {
   EXPECT_EQ(h.coach.summary().halt_cut, 0);
 }
 
+// serve-ssl: a team AI sends no NAV_TELEMETRY; the coach ends a task when the robot has
+// arrived at the task's last target (within arrived_distance_m = 0.05 m, at rest).
+TEST(Coach, FinishOnArrivalEndsATaskAtItsLastTargetOnly) {
+  CoachConfig config;
+  config.finish_on_arrival = true;
+  Harness h(kTwoTasks, config);
+  h.startRun();
+  h.at[blue(0)] = Vec2(1.0, 0.0);  // at the first target, but changes are pending
+  std::vector<TaskEvent> events = eventsOf(h.runUntil(0.6));
+  ASSERT_EQ(events.size(), 2u);
+  EXPECT_EQ(events[1].kind, TaskEventKind::kTargetChange);
+  h.at[blue(0)] = Vec2(0.06, 1.0);  // 6 cm short of the last target (0, 1): not there
+  EXPECT_TRUE(h.tick().events.empty());
+  h.at[blue(0)] = Vec2(0.04, 1.0);  // 4 cm: arrived
+  const CoachOutput out = h.tick();
+  ASSERT_EQ(out.events.size(), 2u);
+  EXPECT_EQ(out.events[0].kind, TaskEventKind::kFinish);
+  EXPECT_EQ(out.events[0].task_id, 1);
+  EXPECT_DOUBLE_EQ(out.events[0].robot_m.x(), 0.04);
+  EXPECT_EQ(out.events[1].kind, TaskEventKind::kStart);
+  EXPECT_EQ(h.coach.summary().finished, 1);
+}
+
+TEST(Coach, ArrivalAloneDoesNotFinishWithoutTheOption) {
+  Harness h(kTwoTasks);
+  h.startRun();
+  h.runUntil(0.6);
+  h.at[blue(0)] = Vec2(0.0, 1.0);  // at the last target: only the planner's Finish counts
+  for (int i = 0; i < 10; ++i) EXPECT_TRUE(h.tick().events.empty());
+  EXPECT_EQ(h.coach.summary().finished, 0);
+}
+
 }  // namespace
 }  // namespace navbench::coach

@@ -4,6 +4,7 @@
 #include <utility>
 #include <vector>
 
+#include "navbench/node/lockstep.hpp"
 #include "navbench/node/param_options.hpp"
 #include "navbench/planner/strategy_file.hpp"
 #include "navbench/planner/strategy_registry.hpp"
@@ -24,6 +25,7 @@ void declareOptions(node::Args& args) {
   args.option("finish-tolerance-m", "0.03", "Finish: distance to the target below this, m");
   args.option("finish-speed-mps", "0.2", "Finish: speed below this, m/s");
   args.flag("list-strategies", "print the registered strategies and exit");
+  node::declareTickOptions(args);
 }
 
 PlannerNodeConfig nodeConfig(const node::Args& args) {

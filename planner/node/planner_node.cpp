@@ -82,9 +82,10 @@ class PlannerNode {
         [this](const nbmsg::referee_state_t& state, const std::string&) { onReferee(state); });
   }
 
-  // The lockstep frame tick (SIM_TRUTH(k) is the simulator's last message of frame k).
-  void onFrameEnd(const nbmsg::sim_truth_t& truth) {
-    applyPending(truth.utime);
+  // The frame tick: SIM_TRUTH(k), the simulator's last message of frame k, in lockstep;
+  // each VISION frame, after onVision, on an external simulator (--tick vision).
+  void onFrameEnd(const node::FrameTick& tick) {
+    applyPending(tick.utime);
     if (!have_vision_ || planned_frame_ == last_vision_.frame_number) return;
     planned_frame_ = last_vision_.frame_number;
     const double now_s = nb::utimeToSeconds(last_vision_.utime);
@@ -312,7 +313,8 @@ int serve(const node::Args& args, const navbench::planner_node::PlannerNodeConfi
       args.str("name").empty() ? std::string("planner-") + nb::teamName(team) : args.str("name");
   node::LockstepParticipant participant(
       bus, name, kVersion, navbench::planner_node::configHash(config, strategy_params),
-      [&planner_node](const nbmsg::sim_truth_t& truth) { planner_node.onFrameEnd(truth); });
+      node::tickSource(args),
+      [&planner_node](const node::FrameTick& tick) { planner_node.onFrameEnd(tick); });
   const int code = participant.run();
   std::cerr << kProgram << " (" << name << ", " << config.strategy
             << "): " << participant.framesHandled() << " frames, " << bus.report().total()

@@ -29,6 +29,10 @@ constexpr const char* kVersion = "0.1.0";
 constexpr std::int64_t kHeartbeatFrames = 600;
 
 int runLive(const node::Args& args, rn::Input input, const nb::referee::RefereeSettings& settings) {
+  const node::TickSource tick_source = node::tickSource(args);
+  if (tick_source.kind == node::TickKind::kVision && input != rn::Input::kVision) {
+    throw std::invalid_argument("--tick vision has no SIM_TRUTH to judge: add --input vision");
+  }
   node::installStopSignals();
   node::Bus bus(kProgram, args.str("lcm-url"));
   rn::Judge judge(input, settings, bus.report());
@@ -43,11 +47,12 @@ int runLive(const node::Args& args, rn::Input input, const nb::referee::RefereeS
   const std::string name = args.str("participant-name");
   node::LockstepParticipant* self = nullptr;
   node::LockstepParticipant participant(
-      bus, name, kVersion, nb::params::configHash(settings), [&](const nbmsg::sim_truth_t& truth) {
-        // SIM_TRUTH closes the frame: judge (truth mode), publish, then the participant
-        // sends SYNC.
-        publish(judge.onTruth(truth));
-        bus.publish(node::kChannelReferee, judge.state(truth.utime));
+      bus, name, kVersion, nb::params::configHash(settings), tick_source,
+      [&](const node::FrameTick& tick) {
+        // The tick closes the frame: judge (truth mode; vision frames were judged as they
+        // came), publish the state, then the participant sends SYNC (truth tick only).
+        if (tick.truth != nullptr) publish(judge.onTruth(*tick.truth));
+        bus.publish(node::kChannelReferee, judge.state(tick.utime));
         if (self != nullptr && (self->framesHandled() + 1) % kHeartbeatFrames == 0) {
           self->publishStatus(nbmsg::process_status_t::STATE_HEARTBEAT, "running");
         }
@@ -73,6 +78,10 @@ int replayLog(const node::Args& args, rn::Input input,
   options.log_path = args.str("replay");
   options.json_lines = args.on("json-lines");
   options.out_path = args.str("out");
+  options.vision_tick = node::tickSource(args).kind == node::TickKind::kVision;
+  if (options.vision_tick && input != rn::Input::kVision) {
+    throw std::invalid_argument("--tick vision has no SIM_TRUTH to judge: add --input vision");
+  }
   return rn::runReplay(options, judge, report, std::cout, std::cerr);
 }
 
@@ -85,6 +94,7 @@ void declareOptions(node::Args& args) {
   args.option("replay", "", "judge this LCM log offline instead of joining a bus");
   args.flag("json-lines", "--replay: one JSON object per event on stdout");
   args.option("out", "", "--replay: write a copy of the log with GAME_EVENT and REFEREE added");
+  node::declareTickOptions(args);
 }
 
 }  // namespace

@@ -79,6 +79,7 @@ struct Tally {
   std::int64_t skipped_bytes = 0;   // garbage LCM skipped over
   std::int64_t replaced = 0;        // GAME_EVENT/REFEREE of the log, left out
   std::int64_t frames = 0;          // SIM_TRUTH frames decoded
+  std::int64_t vision_frames = 0;   // VISION frames judged
   std::map<std::string, std::int64_t> by_type;
 };
 
@@ -119,11 +120,17 @@ class ReplayLoop {
       ++tally_.frames;
       emit(judge_.onTruth(truth), event.timestamp);
       // REFEREE follows every frame, as the live node publishes it before its SYNC
-      writer_.insert(node::kChannelReferee, judge_.state(truth.utime), event.timestamp);
+      if (!options_.vision_tick) {
+        writer_.insert(node::kChannelReferee, judge_.state(truth.utime), event.timestamp);
+      }
     } else if (channel == node::kChannelVision && judge_.input() == Input::kVision) {
       nbmsg::vision_frame_t vision;
       if (!decode(event, vision, report_, tally_.events)) return;
+      ++tally_.vision_frames;
       emit(judge_.onVision(vision), event.timestamp);
+      if (options_.vision_tick) {
+        writer_.insert(node::kChannelReferee, judge_.state(vision.utime), event.timestamp);
+      }
     } else if (channel == node::kChannelRefereeCommand) {
       nbmsg::referee_command_t command;
       if (!decode(event, command, report_, tally_.events)) return;
@@ -165,8 +172,9 @@ std::int64_t logSize(const std::string& path, std::ostream& err) {
   return info.st_size;
 }
 
-void warnAboutDamage(const std::string& path, std::int64_t size, const Tally& tally,
-                     std::ostream& err) {
+void warnAboutDamage(const ReplayOptions& options, const Judge& judge, std::int64_t size,
+                     const Tally& tally, std::ostream& err) {
+  const std::string& path = options.log_path;
   if (tally.skipped_bytes > 0) {
     err << kProgram << ": warning: " << path << ": skipped " << tally.skipped_bytes
         << " bytes that are not LCM events (corrupt log?); judged the events around them"
@@ -178,15 +186,23 @@ void warnAboutDamage(const std::string& path, std::int64_t size, const Tally& ta
         << " trailing bytes after event " << tally.events << " of " << size
         << " bytes (truncated log?); the events up to the cut were judged" << std::endl;
   }
-  if (tally.frames == 0) {
-    err << kProgram << ": warning: " << path << ": no SIM_TRUTH frame in the log" << std::endl;
+  if (tally.frames == 0 && judge.input() == Input::kTruth) {
+    err << kProgram << ": warning: " << path
+        << ": no SIM_TRUTH in the log (a converted SSL log or a run on an external simulator?): "
+           "nothing to judge from truth; --input vision --tick vision judges its VISION"
+        << std::endl;
+  } else if (tally.frames == 0 && !options.vision_tick && !options.out_path.empty()) {
+    err << kProgram << ": warning: " << path
+        << ": no SIM_TRUTH in the log: its VISION was judged, but REFEREE states follow SIM_TRUTH "
+           "frames, so --out has none; --tick vision writes one after every VISION frame"
+        << std::endl;
   }
 }
 
 void summarise(const Tally& tally, const Judge& judge, const node::BadInputReport& report,
                std::ostream& err) {
   err << kProgram << ": replayed " << tally.events << " log events, " << tally.frames
-      << " SIM_TRUTH frames, " << judge.framesJudged() << " frames judged from "
+      << " SIM_TRUTH frames, " << tally.vision_frames << " VISION frames, " << judge.framesJudged() << " frames judged from "
       << inputName(judge.input()) << ", " << judge.eventsFound() << " events";
   for (const auto& [type, count] : tally.by_type) err << ", " << type << " " << count;
   if (tally.replaced > 0) {
@@ -216,7 +232,7 @@ int runReplay(const ReplayOptions& options, Judge& judge, node::BadInputReport& 
         << std::endl;
     return 1;
   }
-  warnAboutDamage(path, size, tally, err);
+  warnAboutDamage(options, judge, size, tally, err);
   summarise(tally, judge, report, err);
   return 0;
 }

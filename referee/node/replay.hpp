@@ -15,6 +15,10 @@ struct ReplayOptions {
   bool json_lines = false;
   // when set, a copy of the log with GAME_EVENT and REFEREE inserted after each judged frame
   std::string out_path;
+  // REFEREE follows every VISION frame instead of every SIM_TRUTH frame (--tick vision, as
+  // the live node on an external simulator): for logs without SIM_TRUTH (converted SSL
+  // logs, runs on an external simulator)
+  bool vision_tick = false;
 };
 
 // Returns the exit code: 0 when the log was read (a truncated or corrupt tail is a warning

@@ -2,7 +2,8 @@
 //   SSL vision (multicast)      -> VISION (LCM), cameras merged, receive-clock time base
 //   game controller Referee     -> REFEREE_COMMAND (LCM) when the mapped state changes
 //   COMMANDS_BLUE / _YELLOW     -> RobotControl to the simulator's 10301 / 10302
-//   SIM_CONTROL                 -> SimulatorCommand to the simulator's 10300
+//   SIM_CONTROL                 -> SimulatorCommand to the simulator's 10300; its stop (the
+//                                  coach is done) halts every robot seen and ends the run
 //   the simulator's answers     -> counted by error code
 // The translation is the ssl library's; this file moves bytes between sockets and the bus.
 
@@ -70,6 +71,13 @@ class ClientMode : public GatewayNode {
   int waitMs() const override { return merger_.pending() ? 5 : 100; }
 
   void tick(Clock::time_point now) override {
+    if (!vision_seen_ && config_.vision_timeout_s > 0.0 &&
+        now - started_at_ > std::chrono::duration<double>(config_.vision_timeout_s)) {
+      fail("no SSL vision on " + config_.vision_address + ":" + std::to_string(config_.vision_port) +
+           " within " + std::to_string(static_cast<int>(config_.vision_timeout_s)) +
+           " s: is the simulator running and sending there?");
+      return;
+    }
     if (!merger_.pending()) return;  // the first packet, not a tick, sets the time origin
     if (auto frame = merger_.flush(time_.utimeAt(receiveMicros(now)))) publish(*frame);
   }
@@ -91,6 +99,7 @@ class ClientMode : public GatewayNode {
         continue;
       }
       count("vision_packets_in");
+      vision_seen_ = true;
       if (packet.has_geometry()) count("geometry_packets_in");
       if (!packet.has_detection()) {
         if (!packet.has_geometry()) {
@@ -153,12 +162,38 @@ class ClientMode : public GatewayNode {
     std::vector<Problem> problems;
     const SimControl control = lcm_convert::simControl(msg, problems);
     reject(problems);
+    if (msg.stop) {
+      haltRobots();
+      requestStop("SIM_CONTROL stop: the run is over");
+      return;
+    }
     if (!control.reset && control.robots.empty() && !control.ball) return;
     if (!simulator_.sendTo(simulator_to_,
                            simulatorCommandFor(control, scene_).SerializeAsString())) {
       reject({{"simulator_command:send_failed", "cannot reach " + simulator_to_.str()}});
     }
     count("simulator_commands_out");
+  }
+
+  // The external simulator keeps a robot's last command (grSim for a while, a real robot
+  // until its radio times out): at the end of the run every robot seen is told to stand.
+  void haltRobots() {
+    TeamCommands blue{Team::kBlue, {}};
+    TeamCommands yellow{Team::kYellow, {}};
+    for (const auto& [key, sighting] : scene_.robots()) {
+      VelocityCommand stand;
+      stand.id = key.id;
+      (key.team == Team::kBlue ? blue : yellow).commands.push_back(stand);
+    }
+    if (!blue.commands.empty()) {
+      blue_.sendTo(blue_to_, robotControlFor(blue, config_.dribbler_speed_rpm).SerializeAsString());
+    }
+    if (!yellow.commands.empty()) {
+      yellow_.sendTo(yellow_to_,
+                     robotControlFor(yellow, config_.dribbler_speed_rpm).SerializeAsString());
+    }
+    count("robots_halted_at_stop", static_cast<std::int64_t>(blue.commands.size() +
+                                                             yellow.commands.size()));
   }
 
   void drainAnswers(const UdpSocket& socket,
@@ -183,6 +218,8 @@ class ClientMode : public GatewayNode {
   UdpAddress yellow_to_;
   UdpAddress simulator_to_;
   Clock::time_point woke_ = Clock::now();
+  Clock::time_point started_at_ = Clock::now();
+  bool vision_seen_ = false;
 };
 
 }  // namespace

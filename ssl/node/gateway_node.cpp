@@ -10,6 +10,7 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 
+#include "navbench/common/types.hpp"
 #include "navbench/node/lockstep.hpp"
 #include "nbmsg/process_status_t.hpp"
 
@@ -47,7 +48,7 @@ int GatewayNode::run() {
   auto last_status = start - std::chrono::hours(1);
   std::vector<pollfd> polls;
   for (int fd : fds_) polls.push_back({fd, POLLIN, 0});
-  while (!node::stopRequested()) {
+  while (!node::stopRequested() && stop_reason_.empty()) {
     const auto now = Clock::now();
     if (options_.duration_s > 0.0 &&
         now - start >= std::chrono::duration<double>(options_.duration_s)) {
@@ -72,13 +73,16 @@ int GatewayNode::run() {
     }
     tick(Clock::now());
   }
-  publishStatus(nbmsg::process_status_t::STATE_STOPPING,
-                node::stopRequested() ? "stop signal" : "duration reached");
+  if (stop_reason_.empty()) stop_reason_ = node::stopRequested() ? "stop signal" : "duration reached";
+  if (failed_) std::cerr << "navbench-ssl-gateway: error: " << stop_reason_ << std::endl;
+  publishStatus(
+      failed_ ? nbmsg::process_status_t::STATE_FAILED : nbmsg::process_status_t::STATE_STOPPING,
+      stop_reason_);
   std::cerr << "navbench-ssl-gateway: " << mode_ << " done; " << timingText();
   const std::string rejected = bus_.report().summary();
   if (!rejected.empty()) std::cerr << rejected;
   writeSummary();
-  return 0;
+  return failed_ ? 3 : 0;
 }
 
 void GatewayNode::publishStatus(std::int8_t state, const std::string& detail) {
@@ -107,6 +111,9 @@ void GatewayNode::writeSummary() {
   if (options_.summary_json.empty()) return;
   nlohmann::json out;
   out["mode"] = mode_;
+  out["stopped"] = stop_reason_;
+  // the last sim time seen or published (VISION utime), s: a run's length on this clock
+  out["sim_time_s"] = utimeToSeconds(last_utime_);
   out["counters"] = counters_;
   out["rejected"] = bus_.report().counts();
   for (const auto& [what, t] : timings_) {

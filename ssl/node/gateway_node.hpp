@@ -64,6 +64,14 @@ class GatewayNode {
     started_ = true;
     last_utime_ = utime;
   }
+  /// Ends run() after the current wake-up, with STOPPING saying `why` (--client: the run's
+  /// coach asked its simulator to stop, and the gateway is that simulator's end).
+  void requestStop(const std::string& why) { stop_reason_ = why; }
+  /// Ends run() with FAILED and exit status 3, after one error line saying `why`.
+  void fail(const std::string& why) {
+    stop_reason_ = why;
+    failed_ = true;
+  }
   Timings& timings(const std::string& what) { return timings_[what]; }
 
   node::Bus& bus() { return bus_; }
@@ -83,6 +91,8 @@ class GatewayNode {
   std::map<std::string, Timings> timings_;
   bool started_ = false;
   std::int64_t last_utime_ = 0;
+  std::string stop_reason_;
+  bool failed_ = false;
 };
 
 }  // namespace navbench::ssl::gateway

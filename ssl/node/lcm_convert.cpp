@@ -3,6 +3,7 @@
 #include <cmath>
 #include <string>
 
+#include "navbench/node/validate.hpp"
 #include "navbench/node/wire.hpp"
 #include "nbmsg/team_t.hpp"
 
@@ -143,10 +144,6 @@ SimControl simControl(const nbmsg::sim_control_t& msg, std::vector<Problem>& pro
                         "realism preset '" + msg.realism +
                             "' is navbench-sim's; an external simulator keeps its own"});
   }
-  if (msg.stop) {
-    problems.push_back(
-        {"sim_control:stop_unsupported", "stop: an external simulator is not navbench's to stop"});
-  }
   for (const auto& p : msg.placements) {
     const auto team = node::teamFromWire(p.team);
     if (!team || !std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.theta) ||
@@ -184,6 +181,35 @@ nbmsg::referee_command_t refereeCommandMessage(GameCommand command, std::int64_t
       break;
   }
   return msg;
+}
+
+std::optional<TaskOrder> taskOrder(const nbmsg::nav_task_t& msg, std::vector<Problem>& problems) {
+  const std::string where = "NAV_TASK task " + std::to_string(msg.task_id);
+  const auto team = node::teamFromWire(msg.team);
+  if (!team || msg.robot_id < 0 || msg.robot_id > node::kMaxRobotId) {
+    problems.push_back({"nav_task:unknown_robot", where + ": team " + std::to_string(msg.team) +
+                                                      " robot " + std::to_string(msg.robot_id)});
+    return std::nullopt;
+  }
+  if (msg.action != nbmsg::nav_task_t::ACTION_GO && msg.action != nbmsg::nav_task_t::ACTION_CANCEL) {
+    problems.push_back({"nav_task:unknown_action", where + ": action " + std::to_string(msg.action)});
+    return std::nullopt;
+  }
+  if (!std::isfinite(msg.target_x) || !std::isfinite(msg.target_y) ||
+      !std::isfinite(msg.target_theta) || !std::isfinite(msg.max_speed)) {
+    problems.push_back({"nav_task:not_finite", where + ": a target or speed is not finite"});
+    return std::nullopt;
+  }
+  TaskOrder order;
+  order.task_id = msg.task_id;
+  order.robot = RobotKey{*team, msg.robot_id};
+  order.cancel = msg.action == nbmsg::nav_task_t::ACTION_CANCEL;
+  order.target_m = Vec2(msg.target_x, msg.target_y);
+  order.target_theta_rad = msg.target_theta;
+  order.avoid_defense_areas = msg.avoid_defense_areas;
+  order.max_speed_mps = msg.max_speed;
+  order.utime = msg.utime;
+  return order;
 }
 
 std::optional<RefereeSnapshot> refereeSnapshot(const nbmsg::referee_state_t& msg) {

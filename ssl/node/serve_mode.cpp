@@ -3,6 +3,8 @@
 //   every geometry_period_s   -> SSL_WrapperPacket geometry, multicast
 //   RobotControl (UDP 10301/2)-> COMMANDS_BLUE / COMMANDS_YELLOW (LCM); RobotControlResponse
 //   SimulatorCommand (10300)  -> SIM_CONTROL (LCM); SimulatorResponse
+//   NAV_TASK + TASK_EVENT     -> NavbenchTaskList (10050): the coach's running tasks, for a
+//                                team AI playing a scenario (on a change and every period_s)
 // The translation is the ssl library's; this file moves bytes between sockets and the bus.
 
 #include <chrono>
@@ -11,9 +13,12 @@
 #include "modes.hpp"
 #include "navbench/node/lockstep.hpp"
 #include "navbench/node/validate.hpp"
+#include "nbmsg/nav_task_t.hpp"
+#include "nbmsg/task_event_t.hpp"
 #include "navbench/ssl/robot_control.hpp"
 #include "navbench/ssl/scene.hpp"
 #include "navbench/ssl/sim_control.hpp"
+#include "navbench/ssl/task_out.hpp"
 #include "navbench/ssl/udp.hpp"
 #include "navbench/ssl/vision_out.hpp"
 
@@ -36,6 +41,7 @@ class ServeMode : public GatewayNode {
         robot_control_(config_, field_),
         simulator_command_(config_, field_),
         vision_to_(udpAddress(config_.vision_address, config_.vision_port)),
+        tasks_to_(udpAddress(config_.tasks.address, config_.tasks.port)),
         sender_(UdpSocket::multicastSender(config_.multicast_ttl, config_.multicast_interface)),
         blue_(UdpSocket::bound(config_.control_address, config_.blue_port)),
         yellow_(UdpSocket::bound(config_.control_address, config_.yellow_port)),
@@ -44,6 +50,12 @@ class ServeMode : public GatewayNode {
     bus().subscribe<nbmsg::vision_frame_t>(
         node::kChannelVision,
         [this](const nbmsg::vision_frame_t& msg, const std::string&) { onVision(msg); });
+    bus().subscribe<nbmsg::nav_task_t>(
+        node::kChannelNavTask,
+        [this](const nbmsg::nav_task_t& msg, const std::string&) { onTask(msg); });
+    bus().subscribe<nbmsg::task_event_t>(
+        node::kChannelTaskEvent,
+        [this](const nbmsg::task_event_t& msg, const std::string&) { onTaskEvent(msg); });
     watch(bus().lcm().getFileno(), [this] {
       woke_ = Clock::now();
       bus().handleFor(0);
@@ -59,6 +71,19 @@ class ServeMode : public GatewayNode {
       last_geometry_ = now;
       send(geometry_bytes_, "geometry_packets_out");
     }
+    // Nothing to say before the coach's first order: a run without a scenario sends none.
+    if (tasks_seen_ &&
+        (tasks_changed_ || now - last_tasks_ >= std::chrono::duration<double>(config_.tasks.period_s))) {
+      last_tasks_ = now;
+      tasks_changed_ = false;
+      const std::string bytes =
+          board_.packet(latest_utime_, encoder_.clockOffsetSeconds()).SerializeAsString();
+      if (sender_.sendTo(tasks_to_, bytes)) {
+        count("task_lists_out");
+      } else {
+        reject({{"tasks:send_failed", "cannot send to " + tasks_to_.str()}});
+      }
+    }
   }
 
   void send(const std::string& bytes, const std::string& counter) {
@@ -66,6 +91,33 @@ class ServeMode : public GatewayNode {
       count(counter);
     } else {
       reject({{"vision:send_failed", "cannot send to " + vision_to_.str()}});
+    }
+  }
+
+  void onTask(const nbmsg::nav_task_t& msg) {
+    std::vector<Problem> problems;
+    const auto order = lcm_convert::taskOrder(msg, problems);
+    reject(problems);
+    if (!order) return;
+    tasks_seen_ = true;
+    if (board_.order(*order)) tasks_changed_ = true;
+  }
+
+  void onTaskEvent(const nbmsg::task_event_t& msg) {
+    switch (msg.event) {
+      case nbmsg::task_event_t::EVENT_FINISH:
+      case nbmsg::task_event_t::EVENT_TIMEOUT:
+      case nbmsg::task_event_t::EVENT_HALT_CUT:
+      case nbmsg::task_event_t::EVENT_CANCEL:
+        if (board_.ended(msg.task_id)) tasks_changed_ = true;
+        break;
+      case nbmsg::task_event_t::EVENT_SCENARIO_DONE:
+        board_.done();
+        tasks_seen_ = true;
+        tasks_changed_ = true;
+        break;
+      default:
+        break;  // START and TARGET_CHANGE come with their NAV_TASK
     }
   }
 
@@ -122,11 +174,16 @@ class ServeMode : public GatewayNode {
   RobotControlTranslator robot_control_;
   SimulatorCommandTranslator simulator_command_;
   UdpAddress vision_to_;
+  UdpAddress tasks_to_;
   UdpSocket sender_;
   UdpSocket blue_;
   UdpSocket yellow_;
   UdpSocket simulator_;
   std::string geometry_bytes_;
+  TaskBoard board_;
+  bool tasks_seen_ = false;
+  bool tasks_changed_ = false;
+  Clock::time_point last_tasks_ = Clock::now() - std::chrono::hours(1);
   Clock::time_point last_geometry_ = Clock::now() - std::chrono::hours(1);
   Clock::time_point woke_ = Clock::now();
   std::int64_t latest_utime_ = 0;

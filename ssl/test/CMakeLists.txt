@@ -3,7 +3,7 @@
 # namespace cannot be made).
 add_executable(navbench_ssl_tests proto_test.cpp proto_control_test.cpp decode_test.cpp
   vision_out_test.cpp vision_in_test.cpp wheels_test.cpp robot_control_test.cpp
-  sim_control_test.cpp referee_test.cpp log_file_test.cpp)
+  sim_control_test.cpp referee_test.cpp log_file_test.cpp task_out_test.cpp)
 target_link_libraries(navbench_ssl_tests PRIVATE navbench_ssl ZLIB::ZLIB GTest::gtest_main)
 # Only the header with navbench-sim's wheel defaults, to keep the two equal.
 target_include_directories(navbench_ssl_tests PRIVATE ${PROJECT_SOURCE_DIR}/simulator/include)

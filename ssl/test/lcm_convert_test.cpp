@@ -75,9 +75,8 @@ TEST(LcmConvert, SimControlBothWays) {
   ASSERT_EQ(back.robots.size(), 1U);
   EXPECT_FALSE(back.robots[0].present);
   ASSERT_TRUE(back.ball);
-  ASSERT_EQ(problems.size(), 2U);
+  ASSERT_EQ(problems.size(), 1U);  // stop ends --client's run; it is no problem
   EXPECT_EQ(problems[0].kind, "sim_control:realism_unsupported");
-  EXPECT_EQ(problems[1].kind, "sim_control:stop_unsupported");
 }
 
 TEST(LcmConvert, RefereeAndFouls) {

@@ -18,7 +18,7 @@ from typing import Dict, Iterable, Iterator, List, Optional, Tuple
 import numpy as np
 import pandas as pd
 
-from navbench.analysis import messages, plausible, wire
+from navbench.analysis import messages, plausible, vision_truth, wire
 
 # Channels written by LCM itself or by our tooling, not part of a run's science.
 IGNORED_CHANNELS = frozenset({"LCM_SELF_TEST", "NAVBENCH_PROBE"})
@@ -39,6 +39,8 @@ class Log:
     problems: List[str] = field(default_factory=list)
     events: int = 0
     bytes_read: int = 0
+    # where ``truth`` comes from: "SIM_TRUTH", or "VISION" in a log without it
+    truth_source: str = "SIM_TRUTH"
 
     def channel(self, name: str) -> List[object]:
         return self.messages.get(name, [])
@@ -238,6 +240,9 @@ class _FrameBuilder:
         self.truth_robots: list = []
         self.last_referee = None
         self.skipped: Counter = Counter()
+        # VISION, decoded only when the log has no SIM_TRUTH (vision_truth.py)
+        self.vision: list = []
+        self.truth_from_vision = False
 
     def add(self, channel: str, data: bytes) -> None:
         """One event; raises struct.error or ValueError for a malformed one."""
@@ -261,6 +266,8 @@ class _FrameBuilder:
             self.truth_robots.append(raw)
         elif channel == "REFEREE" and fingerprint == self.prints[channel]:
             self._add_referee(data)
+        elif channel == "VISION":
+            self.vision.append(data)
         elif channel in self.generic and fingerprint == self.prints[channel]:
             msg = self.generic[channel].decode(data)
             self.rows[channel].append(
@@ -305,6 +312,14 @@ class _FrameBuilder:
             self.tel_rows, self.tel_counts, self.tel_samples, self.skipped
         )
         truth = wire.truth_table(self.truth_head, self.truth_robots, self.skipped)
+        if truth.empty and self.vision:
+            truth = vision_truth.truth_from_vision(
+                vision_truth.vision_rows(self.vision, self.skipped)
+            )
+            self.truth_from_vision = True
+            warnings.warn(f"{path}: {vision_truth.NO_TRUTH_NOTE}", stacklevel=2)
+        elif self.vision:
+            self.skipped["unused:VISION"] += len(self.vision)
         for channel in ("NAV_TELEMETRY", "SIM_TRUTH", "REFEREE"):
             if self.skipped[f"implausible:{channel}"]:
                 warnings.warn(
@@ -359,4 +374,5 @@ def read_frames(path: Path) -> Frames:
         problems,
         events,
         size,
+        "VISION" if builder.truth_from_vision else "SIM_TRUTH",
     )

@@ -7,18 +7,26 @@ from navbench.cli.common import default_jobs, out_dir
 
 
 def cmd_tables(args) -> int:
-    from navbench.analysis import report, table_formats
+    from navbench.analysis import report, table_formats, tasks, vision_truth
 
     out = out_dir(args, "tables")
-    built = report.build(
-        args.runs,
-        out,
-        baseline=args.baseline,
-        seed=args.seed,
-        jobs=args.jobs,
-        progress=not args.json,
-        figures=False,
-    )
+    try:
+        built = report.build(
+            args.runs,
+            out,
+            baseline=args.baseline,
+            seed=args.seed,
+            jobs=args.jobs,
+            progress=not args.json,
+            figures=False,
+        )
+    except tasks.NoTasksError as error:
+        # a converted SSL log: no tasks and no SIM_TRUTH, but its robots' time and speed
+        try:
+            print(vision_truth.report(args.runs), end="")
+        except ValueError:
+            raise error from None
+        return 0
     if args.json:
         print(table_formats.to_json(built.tables, {"accounting": built.accounting}))
         return 0

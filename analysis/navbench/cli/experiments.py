@@ -54,9 +54,16 @@ def cmd_demo(args) -> int:
 
 
 def cmd_run(args) -> int:
-    from navbench.experiments import prepare, runner, session
+    from navbench.experiments import prepare, runner, session, ssl_run
     from navbench.experiments.spec import RunSpec
 
+    ssl = (
+        ssl_run.endpoints(args.ssl_vision, args.ssl_control, args.ssl_referee).as_dict()
+        if args.simulator == "ssl"
+        else None
+    )
+    if ssl is None and (args.ssl_vision or args.ssl_control or args.ssl_referee):
+        raise ValueError("--ssl-vision, --ssl-control and --ssl-referee need --simulator ssl")
     spec = RunSpec(
         scenario=Path(args.scenario),
         strategy=args.strategy,
@@ -66,11 +73,16 @@ def cmd_run(args) -> int:
         realism=args.realism,
         deadline_ms=args.deadline_ms,
         timeout_s=args.timeout_s,
+        simulator=args.simulator,
+        ssl=ssl,
     )
     # Checked on the host side too, so that bad input fails before the re-exec.
     prepare.preflight(spec, args.force)
-    enter_bus(args)
-    result = runner.run_one(spec, force=args.force)
+    if ssl is None:
+        enter_bus(args)
+        result = runner.run_one(spec, force=args.force)
+    else:
+        result = runner.run_one(spec, force=args.force, lcm_url=ssl_run.host_network_bus(args))
     if not result.ok:
         print(f"navbench run: FAILED: {result.reason}", file=sys.stderr)
         print(f"navbench run: manifest, log and stderr logs in {spec.out_dir}", file=sys.stderr)
@@ -199,6 +211,31 @@ def configure_run(p) -> None:
     p.add_argument("--deadline-ms", type=int, default=5000, help="lockstep deadline per frame")
     p.add_argument("--timeout-s", type=float, default=3600.0, help="wall-clock limit")
     p.add_argument("--force", action="store_true", help="rerun a finished run directory")
+    p.add_argument(
+        "--simulator",
+        choices=["navbench", "ssl"],
+        default="navbench",
+        help="navbench: navbench-sim in lockstep (default); ssl: an external SSL simulator "
+        "(grSim, ER-Force) in real time through navbench-ssl-gateway --client",
+    )
+    p.add_argument(
+        "--ssl-vision",
+        metavar="ADDR:PORT",
+        help="--simulator ssl: its vision (default 224.5.23.2:10020, grSim's; ssl-vision: "
+        "224.5.23.2:10006)",
+    )
+    p.add_argument(
+        "--ssl-control",
+        metavar="HOST[:PORTS]",
+        help="--simulator ssl: its simulation and robot control, HOST (ports 10300, 10301 "
+        "blue, 10302 yellow), HOST:P (P, P+1, P+2) or HOST:SIM,BLUE,YELLOW (default "
+        "127.0.0.1)",
+    )
+    p.add_argument(
+        "--ssl-referee",
+        metavar="ADDR:PORT",
+        help="--simulator ssl: the game controller (default 224.5.23.1:10003)",
+    )
     add_bus_options(p)
     p.set_defaults(func=cmd_run)
 

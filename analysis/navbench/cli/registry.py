@@ -68,7 +68,29 @@ COMMANDS: List[Command] = [
         module="experiments",
         needs_build=True,
         readme="one experiment: `DIR/run.lcmlog`, `manifest.json`, one stderr log per "
-        "process (`docs/experiments.md`)",
+        "process (`docs/experiments.md`); `--simulator ssl --ssl-vision ADDR:PORT "
+        "--ssl-control HOST[:PORTS]`: on an external SSL simulator in real time",
+    ),
+    Command(
+        "serve-ssl",
+        "navbench-sim as an SSL simulator for a team AI, measured by navbench",
+        args="[--scenario F] [--realtime]",
+        module="league",
+        needs_build=True,
+        readme="navbench-sim, referee, recorder and `navbench-ssl-gateway --serve` in real "
+        "time: a team AI written for grSim plays through the SSL protocols; with "
+        "`--scenario` the coach publishes its tasks (`docs/ssl_protocols.md`); then "
+        "`navbench tables OUT`",
+    ),
+    Command(
+        "convert",
+        "a run log to an SSL log file (--to ssl), or an SSL log to an LCM log (--to lcm)",
+        args="IN --to ssl|lcm OUT",
+        module="league",
+        needs_build=True,
+        readme="`RUN/run.lcmlog --to ssl OUT.log.gz` (vision and referee, for the league's "
+        "tools); `GAME.log[.gz] --to lcm OUT.lcmlog` (VISION and REFEREE_COMMAND, no "
+        "SIM_TRUTH); streaming, a damaged file gives what was read and one warning",
     ),
     Command(
         "matrix",

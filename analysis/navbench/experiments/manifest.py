@@ -100,8 +100,11 @@ def strategy_defaults(strategy: str) -> Optional[str]:
 
 def initial(prepared: "Prepared") -> Dict:
     """What the run is and where it comes from, with status "running"."""
+    from navbench.experiments import ssl_run
+
     spec, header, options = prepared.spec, prepared.header, prepared.sim_options
     return {
+        **ssl_run.manifest_entries(spec),
         "status": "running",
         "reason": "",
         "scenario": str(header.get("name", Path(spec.scenario).stem)),

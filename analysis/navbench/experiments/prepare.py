@@ -10,7 +10,7 @@ from pathlib import Path
 from typing import Dict, List, Optional
 
 from navbench import paths
-from navbench.experiments import session
+from navbench.experiments import session, ssl_run
 from navbench.experiments.faults import FAULT_PARTICIPANT, Fault, parse_fault
 from navbench.experiments.spec import (
     MANIFEST,
@@ -68,6 +68,7 @@ def preflight(spec: RunSpec, force: bool, strategies: Optional[List[str]] = None
             f"({spec.timeout_s} s) must be positive"
         )
     parse_fault(spec.fault)
+    ssl_run.check(spec)
     coach = subprocess.run(
         [str(paths.binary("navbench-coach")), "--check", str(scenario)],
         capture_output=True,
@@ -178,6 +179,8 @@ class Prepared:
     sim_options: Dict[str, str]
     # process name -> argv, in start order: recorder, participants, sim
     argv: Dict[str, List[str]]
+    # the bus of the run's processes (ProcessGroup's default: the private namespace's)
+    lcm_url: Optional[str] = None
 
     @property
     def log_path(self) -> Path:
@@ -208,6 +211,18 @@ def prepare(spec: RunSpec, force: bool) -> Prepared:
     ):
         stale.unlink(missing_ok=True)
     sim_options = scenario_sim_options(Path(spec.scenario))
+    if spec.simulator == "ssl":
+        # An external simulator in real time: the gateway is the run's "sim" (ssl_run.py).
+        argv = {
+            session.RECORDER: session.recorder_argv(
+                out / session.LOG_NAME, out / session.RECORDING_NAME, lockstep=False
+            ),
+            **ssl_run.participants_argv(participant_argv(spec, sim_options)),
+            "sim": ssl_run.gateway_argv(
+                spec, sim_options.get("division", "B"), out / SIM_SUMMARY_NAME
+            ),
+        }
+        return Prepared(spec, fault, out, header, sim_options, argv)
     sim_argv = [
         str(paths.binary("navbench-sim")),
         "--participants",

@@ -20,6 +20,7 @@ import subprocess
 import sys
 import time
 from pathlib import Path
+from typing import Optional
 
 from navbench.experiments import blame, bus, launch, manifest, prepare, processes, supervise
 from navbench.experiments.faults import FaultTrigger
@@ -32,7 +33,11 @@ CHILD_COMMAND = "run-child"
 def _play(prepared: prepare.Prepared) -> manifest.Outcome:
     """Starts the run's processes, watches them until the end, and stops them all, whatever
     happened; the outcome says how it ended."""
-    group = processes.ProcessGroup(prepared.out)
+    group = (
+        processes.ProcessGroup(prepared.out, lcm_url=prepared.lcm_url)
+        if prepared.lcm_url
+        else processes.ProcessGroup(prepared.out)
+    )
     outcome = manifest.Outcome(
         group, started=time.monotonic(), cpu_before=resource.getrusage(resource.RUSAGE_CHILDREN)
     )
@@ -60,17 +65,24 @@ def _play(prepared: prepare.Prepared) -> manifest.Outcome:
     return outcome
 
 
-def run_one(spec: RunSpec, force: bool = False, quiet: bool = False) -> RunResult:
-    """Runs one experiment on the current (private) bus; never raises for a failed run.
+def run_one(
+    spec: RunSpec, force: bool = False, quiet: bool = False, lcm_url: Optional[str] = None
+) -> RunResult:
+    """Runs one experiment on the current (private) bus, or on `lcm_url` on the host's
+    network (--simulator ssl only: it must reach the simulator); never raises for a failed
+    run.
 
     Bad input raises SpecError before any process starts. Once processes run, every way out
     (success, a process failing or missing its deadline, the wall-clock timeout, SIGINT or
     SIGTERM) stops them all (SIGINT, grace, SIGKILL), checks none is left and writes the
     manifest.
     """
-    if not bus.in_private_namespace():
+    if lcm_url is None and not bus.in_private_namespace():
         raise bus.IsolationError("navbench run must run in a private network namespace")
+    if lcm_url is not None and spec.simulator != "ssl":
+        raise bus.IsolationError("only --simulator ssl runs on the host's network")
     prepared = prepare.prepare(spec, force)
+    prepared.lcm_url = lcm_url
     record = manifest.initial(prepared)
     # Written before anything starts: a runner that is itself killed leaves "running".
     manifest.write(prepared.out, record)

@@ -57,6 +57,11 @@ class RunSpec:
     # Test hook: more lockstep participants the simulator waits for, started by the caller
     # (the fuzz test's pacer, navbench fuzz --lockstep NAME). Empty in every real experiment.
     extra_participants: Tuple[str, ...] = ()
+    # "navbench" (navbench-sim, lockstep) or "ssl": an external SSL simulator in real time
+    # through navbench-ssl-gateway --client, at the endpoints in `ssl`
+    # (ssl_run.SslEndpoints fields; docs/ssl_protocols.md)
+    simulator: str = "navbench"
+    ssl: Optional[Dict] = None
 
     def key(self) -> str:
         return f"{Path(self.scenario).stem}/{self.strategy}/seed{self.seed}"

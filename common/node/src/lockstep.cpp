@@ -5,6 +5,7 @@
 #include <atomic>
 #include <csignal>
 #include <iostream>
+#include <stdexcept>
 
 #include "navbench/node/validate.hpp"
 #include "nbmsg/sync_t.hpp"
@@ -41,41 +42,106 @@ void installStopSignals() {
 
 bool stopRequested() { return g_stop.load(); }
 
+void declareTickOptions(Args& args) {
+  args.option("tick", "truth",
+              "what closes a frame: truth (SIM_TRUTH, lockstep with navbench-sim) or vision "
+              "(every VISION frame: real time on an external simulator, no SYNC)");
+  args.option("tick-owner", kSimulatorName,
+              "the participant whose STOPPING or FAILED ends the run (--tick vision: the "
+              "process that publishes VISION, e.g. ssl-gateway)");
+}
+
+TickSource tickSource(const Args& args) {
+  TickSource source;
+  const std::string kind = args.str("tick");
+  if (kind == "vision") {
+    source.kind = TickKind::kVision;
+  } else if (kind != "truth") {
+    throw std::invalid_argument("--tick must be truth or vision, not '" + kind + "'");
+  }
+  source.owner = args.str("tick-owner");
+  if (source.owner.empty()) throw std::invalid_argument("--tick-owner needs a participant name");
+  return source;
+}
+
 LockstepParticipant::LockstepParticipant(
     Bus& bus, std::string name, std::string version, std::string config_hash,
     std::function<void(const nbmsg::sim_truth_t&)> on_frame_end)
+    : LockstepParticipant(bus, std::move(name), std::move(version), std::move(config_hash),
+                          TickSource{}, [on_frame_end](const FrameTick& tick) {
+                            if (on_frame_end && tick.truth != nullptr) on_frame_end(*tick.truth);
+                          }) {}
+
+LockstepParticipant::LockstepParticipant(Bus& bus, std::string name, std::string version,
+                                         std::string config_hash, TickSource source,
+                                         std::function<void(const FrameTick&)> on_frame_end)
     : bus_(bus),
       name_(std::move(name)),
       version_(std::move(version)),
       config_hash_(std::move(config_hash)),
+      source_(std::move(source)),
       on_frame_end_(std::move(on_frame_end)) {
-  bus_.subscribe<nbmsg::sim_truth_t>(
-      kChannelTruth, [this](const nbmsg::sim_truth_t& truth, const std::string&) {
-        // A corrupt frame tick is dropped whole: acting on it would publish a SYNC for a
-        // frame the simulator never sent and break the lockstep.
-        if (auto problem = checkTruth(truth)) {
-          bus_.report().reject("truth_" + problem->kind, problem->detail);
-          return;
-        }
-        started_ = true;
-        last_utime_ = truth.utime;
-        if (on_frame_end_) on_frame_end_(truth);
-        nbmsg::sync_t sync;
-        sync.utime = truth.utime;
-        sync.frame_number = truth.frame_number;
-        sync.participant = name_;
-        bus_.publish(kChannelSync, sync);
-        ++frames_handled_;
-      });
+  if (source_.kind == TickKind::kTruth) {
+    bus_.subscribe<nbmsg::sim_truth_t>(
+        kChannelTruth,
+        [this](const nbmsg::sim_truth_t& truth, const std::string&) { onTruth(truth); });
+  } else {
+    bus_.subscribe<nbmsg::vision_frame_t>(
+        kChannelVision,
+        [this](const nbmsg::vision_frame_t& vision, const std::string&) { onVision(vision); });
+  }
   bus_.subscribe<nbmsg::process_status_t>(
       kChannelStatus, [this](const nbmsg::process_status_t& status, const std::string&) {
-        if (status.participant != kSimulatorName) return;
+        if (status.participant != source_.owner) return;
         if (status.state == nbmsg::process_status_t::STATE_STOPPING) sim_gone_ = true;
         if (status.state == nbmsg::process_status_t::STATE_FAILED) {
           sim_gone_ = true;
           sim_failed_ = true;
         }
       });
+}
+
+void LockstepParticipant::onTruth(const nbmsg::sim_truth_t& truth) {
+  // A corrupt frame tick is dropped whole: acting on it would publish a SYNC for a frame
+  // the simulator never sent and break the lockstep.
+  if (auto problem = checkTruth(truth)) {
+    bus_.report().reject("truth_" + problem->kind, problem->detail);
+    return;
+  }
+  started_ = true;
+  last_utime_ = truth.utime;
+  FrameTick tick;
+  tick.utime = truth.utime;
+  tick.frame_number = truth.frame_number;
+  tick.truth = &truth;
+  if (on_frame_end_) on_frame_end_(tick);
+  nbmsg::sync_t sync;
+  sync.utime = truth.utime;
+  sync.frame_number = truth.frame_number;
+  sync.participant = name_;
+  bus_.publish(kChannelSync, sync);
+  ++frames_handled_;
+}
+
+void LockstepParticipant::onVision(const nbmsg::vision_frame_t& vision) {
+  if (checkVision(vision)) return;  // the node's own VISION handler reports it
+  // Inputs are applied by the stamp of the frame they were sent in (NextFrameQueue): a
+  // tick that does not move time forward would apply nothing, or apply out of order.
+  if (started_ && vision.utime <= last_utime_) {
+    bus_.report().reject("tick_vision_out_of_order",
+                         "VISION frame " + std::to_string(vision.frame_number) + " at utime " +
+                             std::to_string(vision.utime) + " is not after the last tick (" +
+                             std::to_string(last_utime_) + ")");
+    return;
+  }
+  started_ = true;
+  last_utime_ = vision.utime;
+  FrameTick tick;
+  tick.utime = vision.utime;
+  tick.frame_number = vision.frame_number;
+  tick.vision = &vision;
+  if (on_frame_end_) on_frame_end_(tick);
+  ++frames_handled_;
 }
 
 nbmsg::process_status_t makeStatus(const std::string& participant, std::int8_t state,

@@ -83,6 +83,11 @@ struct CoachConfig {
   // an attacker counts as arrived when this close to its point and this slow
   double arrived_distance_m = 0.05;
   double arrived_speed_mps = 0.1;
+  // A task also ends with Finish when its robot has arrived (as an attacker does: within
+  // arrived_distance_m of the target, slower than arrived_speed_mps), not only when its
+  // planner reports Finish: for robots driven by a team AI that sends no NAV_TELEMETRY
+  // (`navbench serve-ssl`, docs/ssl_protocols.md).
+  bool finish_on_arrival = false;
 };
 
 struct CoachSummary {
@@ -173,6 +178,9 @@ class Coach {
   void endTask(ActiveTask& task, TaskEventKind kind, double now_s, const std::string& detail,
                CoachOutput& out);
   bool timedOut(const ActiveTask& task, double now_s) const;
+  // The planner reported Finish for the task's current target, or (finish_on_arrival) its
+  // robot stands there.
+  bool reached(const ActiveTask& task) const;
   void emit(const ActiveTask& task, TaskEventKind kind, double now_s, const std::string& detail,
             CoachOutput& out) const;
   Vec2 positionOf(const RobotKey& robot) const;

@@ -102,6 +102,21 @@ struct DetectionEncoding {
 
 enum class LocalFrame { kRobot, kField };
 
+/// --serve with a scenario: where the coach's running tasks go for a team AI
+/// (navbench_tasks.proto). Not a league port: the league has no such message.
+struct TaskChannel {
+  std::string address = "224.5.23.2";
+  int port = 10050;
+  double period_s = 0.1;
+  template <class V>
+  void declare(V& v) {
+    v.text("address", address, "multicast group (or host) the task list goes to");
+    v.integer("port", port, "", params::between(1, 65535), "its port");
+    v.number("period_s", period_s, "s", params::above(0.0),
+             "wall time between task lists when nothing changes (a change is sent at once)");
+  }
+};
+
 /// --serve: navbench-sim speaks as an SSL simulator.
 struct ServeConfig {
   std::string vision_address = "224.5.23.2";
@@ -119,6 +134,7 @@ struct ServeConfig {
   CommandLimits limits;
   WheelConfig wheels;
   DribblerContactConfig dribbler;
+  TaskChannel tasks;
   template <class V>
   void declare(V& v) {
     v.text("vision_address", vision_address, "multicast group the detections go to");
@@ -145,6 +161,7 @@ struct ServeConfig {
     v.section("limits", limits, "values rejected as corrupt");
     v.section("wheels", wheels, "wheel geometry for MoveWheelVelocity");
     v.section("dribbler", dribbler, "when RobotFeedback reports dribbler contact");
+    v.section("tasks", tasks, "the coach's navigation tasks for a team AI (NavbenchTaskList)");
   }
 };
 
@@ -197,6 +214,7 @@ struct ClientConfig {
   int yellow_port = 10302;
   int simulator_port = 10300;
   double dribbler_speed_rpm = 1000.0;
+  double vision_timeout_s = 0.0;
   TimeBaseConfig time;
   CameraMergeConfig merge;
   template <class V>
@@ -216,6 +234,8 @@ struct ClientConfig {
               "its SimulatorCommand port");
     v.number("dribbler_speed_rpm", dribbler_speed_rpm, "rpm", params::above(0.0),
              "dribbler_speed sent for a command with the dribbler on");
+    v.number("vision_timeout_s", vision_timeout_s, "s", params::atLeast(0.0),
+             "fail (exit 3) when no SSL vision has arrived this long after the start; 0: wait");
     v.section("time", time, "time base of the VISION frames");
     v.section("merge", merge, "merging the cameras");
   }

@@ -5,15 +5,20 @@
 //   2. per frame: handle the frame's messages, publish outputs, then SYNC(frame);
 //      SIM_TRUTH is the last message the simulator sends for a frame;
 //   3. leave when the simulator announces STOPPING or FAILED.
+// A participant of a real-time run on an external simulator, which sends no SIM_TRUTH,
+// closes its frames on VISION instead (TickKind::kVision, docs/lockstep.md "Frame ticks"):
+// no SYNC, and the run ends when the process that publishes VISION says so.
 
 #include <chrono>
 #include <cstdint>
 #include <functional>
 #include <string>
 
+#include "navbench/node/args.hpp"
 #include "navbench/node/bus.hpp"
 #include "nbmsg/process_status_t.hpp"
 #include "nbmsg/sim_truth_t.hpp"
+#include "nbmsg/vision_frame_t.hpp"
 
 namespace navbench::node {
 
@@ -43,11 +48,45 @@ nbmsg::process_status_t makeStatus(const std::string& participant, std::int8_t s
                                    const std::string& detail, std::int64_t utime,
                                    const BadInputReport& report);
 
+// What closes a participant's frame.
+enum class TickKind {
+  kTruth,   // SIM_TRUTH(k), the simulator's last message of frame k; SYNC(k) follows
+  kVision,  // every VISION frame (real time on an external simulator: no SIM_TRUTH, no SYNC)
+};
+
+struct TickSource {
+  TickKind kind = TickKind::kTruth;
+  // The participant whose PROCESS_STATUS STOPPING or FAILED ends the run: the simulator,
+  // or in a vision-ticked run the process that publishes VISION.
+  std::string owner = kSimulatorName;
+};
+
+// One closed frame. Exactly one of `truth` and `vision` is set (valid during the call).
+struct FrameTick {
+  std::int64_t utime = 0;  // sim time of the closing message, us
+  std::int64_t frame_number = 0;
+  const nbmsg::sim_truth_t* truth = nullptr;
+  const nbmsg::vision_frame_t* vision = nullptr;
+};
+
+// --tick truth|vision and --tick-owner NAME, the same in every node.
+void declareTickOptions(Args& args);
+// Throws std::invalid_argument naming a bad --tick value.
+TickSource tickSource(const Args& args);
+
 class LockstepParticipant {
  public:
   // `on_frame_end(truth)` runs when SIM_TRUTH(k) arrives, before SYNC(k) is sent.
   LockstepParticipant(Bus& bus, std::string name, std::string version, std::string config_hash,
                       std::function<void(const nbmsg::sim_truth_t&)> on_frame_end);
+  // `on_frame_end(tick)` runs for every frame `source` closes: after SIM_TRUTH(k) and before
+  // SYNC(k), or after every VISION frame. Construct it after the node's own VISION
+  // subscription: LCM calls a channel's handlers in subscription order, so the node has
+  // taken the frame in when its tick runs. A VISION frame that node::checkVision rejects,
+  // or one not later than the previous tick, closes no frame (the node's own handler
+  // reports the first; the second is counted as tick_vision_out_of_order).
+  LockstepParticipant(Bus& bus, std::string name, std::string version, std::string config_hash,
+                      TickSource source, std::function<void(const FrameTick&)> on_frame_end);
 
   // Runs the loop until the simulator stops, a stop signal arrives, or `idle_timeout`
   // passes without any frame after the start (the simulator died). Returns an exit code:
@@ -59,13 +98,18 @@ class LockstepParticipant {
 
   std::int64_t framesHandled() const { return frames_handled_; }
   std::int64_t lastUtime() const { return last_utime_; }
+  const TickSource& tickSource() const { return source_; }
 
  private:
+  void onTruth(const nbmsg::sim_truth_t& truth);
+  void onVision(const nbmsg::vision_frame_t& vision);
+
   Bus& bus_;
   std::string name_;
   std::string version_;
   std::string config_hash_;
-  std::function<void(const nbmsg::sim_truth_t&)> on_frame_end_;
+  TickSource source_;
+  std::function<void(const FrameTick&)> on_frame_end_;
   bool started_ = false;
   bool sim_gone_ = false;
   bool sim_failed_ = false;
