@@ -264,11 +264,7 @@ def test_robot_control_is_pinned():
                 field(1, u(1)),
                 field(
                     2,
-                    msg(
-                        field(
-                            2, msg(field(1, f32(1.0)), field(2, f32(-0.5)), field(3, f32(2.0)))
-                        )
-                    ),
+                    msg(field(2, msg(field(1, f32(1.0)), field(2, f32(-0.5)), field(3, f32(2.0))))),
                 ),
                 field(3, f32(3.0)),
                 field(4, f32(0.0)),
@@ -282,9 +278,7 @@ def test_robot_control_is_pinned():
                 field(
                     2,
                     msg(
-                        field(
-                            3, msg(field(1, f32(0.25)), field(2, f32(0.5)), field(3, f32(-1.0)))
-                        )
+                        field(3, msg(field(1, f32(0.25)), field(2, f32(0.5)), field(3, f32(-1.0))))
                     ),
                 ),
             ),
@@ -348,9 +342,7 @@ def test_simulator_control_is_pinned():
         field(9, u(0)),
     )
     expected = body(
-        field(
-            1, msg(field(1, msg(ball_bytes)), field(2, msg(robot_bytes_)), field(3, f32(1.0)))
-        ),
+        field(1, msg(field(1, msg(ball_bytes)), field(2, msg(robot_bytes_)), field(3, f32(1.0)))),
         field(2, msg(field(4, u(10020)))),
     )
     pinned(command, expected)

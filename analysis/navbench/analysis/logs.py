@@ -39,8 +39,6 @@ class Log:
     problems: List[str] = field(default_factory=list)
     events: int = 0
     bytes_read: int = 0
-    # where ``truth`` comes from: "SIM_TRUTH", or "VISION" in a log without it
-    truth_source: str = "SIM_TRUTH"
 
     def channel(self, name: str) -> List[object]:
         return self.messages.get(name, [])
@@ -214,6 +212,8 @@ class Frames:
     problems: List[str] = field(default_factory=list)
     events: int = 0
     bytes_read: int = 0
+    # where ``truth`` comes from: "SIM_TRUTH", or "VISION" in a log without it
+    truth_source: str = "SIM_TRUTH"
 
 
 ANALYSIS_CHANNELS = ("NAV_TELEMETRY", "SIM_TRUTH", "TASK_EVENT", "GAME_EVENT", "REFEREE")

@@ -60,8 +60,11 @@ def cmd_convert(args) -> int:
 
 
 def configure_serve_ssl(p) -> None:
-    p.add_argument("--scenario", help="scenario YAML: the coach places the robots and "
-                   "issues its tasks (NavbenchTaskList on 224.5.23.2:10050)")
+    p.add_argument(
+        "--scenario",
+        help="scenario YAML: the coach places the robots and "
+        "issues its tasks (NavbenchTaskList on 224.5.23.2:10050)",
+    )
     p.add_argument(
         "--realtime",
         action="store_true",
@@ -88,8 +91,9 @@ def configure_serve_ssl(p) -> None:
 
 
 def configure_convert(p) -> None:
-    p.add_argument("input", help="RUN/run.lcmlog (or RUN) with --to ssl; GAME.log[.gz] with "
-                   "--to lcm")
+    p.add_argument(
+        "input", help="RUN/run.lcmlog (or RUN) with --to ssl; GAME.log[.gz] with " "--to lcm"
+    )
     p.add_argument("--to", required=True, choices=["ssl", "lcm"])
     p.add_argument("output", help="OUT.log[.gz] (--to ssl) or OUT.lcmlog (--to lcm)")
     p.add_argument("--index", action="store_true", help="--to ssl: end with the index")

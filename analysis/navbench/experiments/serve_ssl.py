@@ -97,7 +97,12 @@ def argv(options: ServeOptions) -> Dict[str, List[str]]:
             "--summary-json",
             str(out / COACH_SUMMARY),
         ]
-    sim = [str(paths.binary("navbench-sim")), "--realtime", "--summary-json", str(out / SIM_SUMMARY)]
+    sim = [
+        str(paths.binary("navbench-sim")),
+        "--realtime",
+        "--summary-json",
+        str(out / SIM_SUMMARY),
+    ]
     for key, value in {**sim_options, "seed": str(options.seed)}.items():
         sim += [f"--{key}", value]
     commands["sim"] = sim + ["--duration-s", str(options.duration_s)]
@@ -172,9 +177,7 @@ def serve(options: ServeOptions, announce=print) -> int:
 
 def _ready_text(options: ServeOptions) -> str:
     tasks = (
-        "; the coach's tasks go to 224.5.23.2:10050 (NavbenchTaskList)"
-        if options.scenario
-        else ""
+        "; the coach's tasks go to 224.5.23.2:10050 (NavbenchTaskList)" if options.scenario else ""
     )
     return (
         "navbench serve-ssl: vision on 224.5.23.2:10020, RobotControl to UDP 10301 (blue) / "

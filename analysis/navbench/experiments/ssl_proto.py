@@ -109,7 +109,5 @@ def load() -> types.SimpleNamespace:
         folder = build_modules_dir() or generated_modules_dir()
         if str(folder) not in sys.path:
             sys.path.insert(0, str(folder))
-        _LOADED = types.SimpleNamespace(
-            **{name: importlib.import_module(name) for name in MODULES}
-        )
+        _LOADED = types.SimpleNamespace(**{name: importlib.import_module(name) for name in MODULES})
     return _LOADED

@@ -111,9 +111,7 @@ def endpoints(
         values["vision_address"], values["vision_port"] = parse_group(vision, "--ssl-vision")
     if control:
         host, sim, blue, yellow = parse_control(control)
-        values.update(
-            control_host=host, simulator_port=sim, blue_port=blue, yellow_port=yellow
-        )
+        values.update(control_host=host, simulator_port=sim, blue_port=blue, yellow_port=yellow)
     if referee:
         values["referee_address"], values["referee_port"] = parse_group(referee, "--ssl-referee")
     return SslEndpoints(**values)
@@ -132,7 +130,9 @@ def check(spec: RunSpec) -> None:
             raise SpecError("--ssl-vision/--ssl-control need --simulator ssl")
         return
     if spec.fault is not None:
-        raise SpecError("fault injection needs navbench-sim's SIM_TRUTH frames, not --simulator ssl")
+        raise SpecError(
+            "fault injection needs navbench-sim's SIM_TRUTH frames, not --simulator ssl"
+        )
     if spec.extra_participants:
         raise SpecError("extra lockstep participants need navbench-sim, not --simulator ssl")
     spec_endpoints(spec)  # a bad entry raises TypeError here, not mid-run
