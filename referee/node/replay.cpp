@@ -202,8 +202,9 @@ void warnAboutDamage(const ReplayOptions& options, const Judge& judge, std::int6
 void summarise(const Tally& tally, const Judge& judge, const node::BadInputReport& report,
                std::ostream& err) {
   err << kProgram << ": replayed " << tally.events << " log events, " << tally.frames
-      << " SIM_TRUTH frames, " << tally.vision_frames << " VISION frames, " << judge.framesJudged() << " frames judged from "
-      << inputName(judge.input()) << ", " << judge.eventsFound() << " events";
+      << " SIM_TRUTH frames, " << tally.vision_frames << " VISION frames, " << judge.framesJudged()
+      << " frames judged from " << inputName(judge.input()) << ", " << judge.eventsFound()
+      << " events";
   for (const auto& [type, count] : tally.by_type) err << ", " << type << " " << count;
   if (tally.replaced > 0) {
     err << "; replaced " << tally.replaced << " GAME_EVENT/REFEREE events of the log";

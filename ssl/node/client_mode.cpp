@@ -73,8 +73,9 @@ class ClientMode : public GatewayNode {
   void tick(Clock::time_point now) override {
     if (!vision_seen_ && config_.vision_timeout_s > 0.0 &&
         now - started_at_ > std::chrono::duration<double>(config_.vision_timeout_s)) {
-      fail("no SSL vision on " + config_.vision_address + ":" + std::to_string(config_.vision_port) +
-           " within " + std::to_string(static_cast<int>(config_.vision_timeout_s)) +
+      fail("no SSL vision on " + config_.vision_address + ":" +
+           std::to_string(config_.vision_port) + " within " +
+           std::to_string(static_cast<int>(config_.vision_timeout_s)) +
            " s: is the simulator running and sending there?");
       return;
     }
@@ -192,8 +193,8 @@ class ClientMode : public GatewayNode {
       yellow_.sendTo(yellow_to_,
                      robotControlFor(yellow, config_.dribbler_speed_rpm).SerializeAsString());
     }
-    count("robots_halted_at_stop", static_cast<std::int64_t>(blue.commands.size() +
-                                                             yellow.commands.size()));
+    count("robots_halted_at_stop",
+          static_cast<std::int64_t>(blue.commands.size() + yellow.commands.size()));
   }
 
   void drainAnswers(const UdpSocket& socket,

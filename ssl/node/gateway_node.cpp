@@ -73,7 +73,8 @@ int GatewayNode::run() {
     }
     tick(Clock::now());
   }
-  if (stop_reason_.empty()) stop_reason_ = node::stopRequested() ? "stop signal" : "duration reached";
+  if (stop_reason_.empty())
+    stop_reason_ = node::stopRequested() ? "stop signal" : "duration reached";
   if (failed_) std::cerr << "navbench-ssl-gateway: error: " << stop_reason_ << std::endl;
   publishStatus(
       failed_ ? nbmsg::process_status_t::STATE_FAILED : nbmsg::process_status_t::STATE_STOPPING,

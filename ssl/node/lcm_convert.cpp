@@ -191,8 +191,10 @@ std::optional<TaskOrder> taskOrder(const nbmsg::nav_task_t& msg, std::vector<Pro
                                                       " robot " + std::to_string(msg.robot_id)});
     return std::nullopt;
   }
-  if (msg.action != nbmsg::nav_task_t::ACTION_GO && msg.action != nbmsg::nav_task_t::ACTION_CANCEL) {
-    problems.push_back({"nav_task:unknown_action", where + ": action " + std::to_string(msg.action)});
+  if (msg.action != nbmsg::nav_task_t::ACTION_GO &&
+      msg.action != nbmsg::nav_task_t::ACTION_CANCEL) {
+    problems.push_back(
+        {"nav_task:unknown_action", where + ": action " + std::to_string(msg.action)});
     return std::nullopt;
   }
   if (!std::isfinite(msg.target_x) || !std::isfinite(msg.target_y) ||

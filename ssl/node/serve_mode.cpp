@@ -13,14 +13,14 @@
 #include "modes.hpp"
 #include "navbench/node/lockstep.hpp"
 #include "navbench/node/validate.hpp"
-#include "nbmsg/nav_task_t.hpp"
-#include "nbmsg/task_event_t.hpp"
 #include "navbench/ssl/robot_control.hpp"
 #include "navbench/ssl/scene.hpp"
 #include "navbench/ssl/sim_control.hpp"
 #include "navbench/ssl/task_out.hpp"
 #include "navbench/ssl/udp.hpp"
 #include "navbench/ssl/vision_out.hpp"
+#include "nbmsg/nav_task_t.hpp"
+#include "nbmsg/task_event_t.hpp"
 
 namespace navbench::ssl::gateway {
 
@@ -72,8 +72,8 @@ class ServeMode : public GatewayNode {
       send(geometry_bytes_, "geometry_packets_out");
     }
     // Nothing to say before the coach's first order: a run without a scenario sends none.
-    if (tasks_seen_ &&
-        (tasks_changed_ || now - last_tasks_ >= std::chrono::duration<double>(config_.tasks.period_s))) {
+    if (tasks_seen_ && (tasks_changed_ || now - last_tasks_ >= std::chrono::duration<double>(
+                                                                   config_.tasks.period_s))) {
       last_tasks_ = now;
       tasks_changed_ = false;
       const std::string bytes =

@@ -1,12 +1,13 @@
 // The participant side of the lockstep, on LCM's in-process bus (memq://): which messages
 // close a frame, when SYNC goes out, and who ends the run, for both tick sources.
 
+#include "navbench/node/lockstep.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <vector>
 
-#include "navbench/node/lockstep.hpp"
 #include "nbmsg/sync_t.hpp"
 #include "nbmsg/team_t.hpp"
 
@@ -92,8 +93,7 @@ TEST(Lockstep, VisionTickClosesEveryVisionFrameWithoutSync) {
         bus.publish(kChannelStatus,
                     status(kSimulatorName, nbmsg::process_status_t::STATE_STOPPING));
         bus.publish(kChannelVision, vision(3, 80000));
-        bus.publish(kChannelStatus,
-                    status("ssl-gateway", nbmsg::process_status_t::STATE_STOPPING));
+        bus.publish(kChannelStatus, status("ssl-gateway", nbmsg::process_status_t::STATE_STOPPING));
       },
       &code);
   EXPECT_EQ(code, 0);
