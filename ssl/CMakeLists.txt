@@ -39,15 +39,17 @@ set_target_properties(navbench_ssl_proto PROPERTIES POSITION_INDEPENDENT_CODE ON
 # BUILD/python-ssl/*_pb2.py, imported by their bare names as protoc writes them.
 set(_python_out ${CMAKE_BINARY_DIR}/python-ssl)
 set(_python_modules)
+set(_proto_names)
 foreach(_proto ${NAVBENCH_SSL_PROTOS})
   get_filename_component(_name ${_proto} NAME_WE)
   list(APPEND _python_modules ${_python_out}/${_name}_pb2.py)
+  list(APPEND _proto_names ${_name}.proto)
 endforeach()
+# protoc wants the files named relative to its -I: run it in proto/ with bare names
 add_custom_command(OUTPUT ${_python_modules}
   COMMAND ${CMAKE_COMMAND} -E make_directory ${_python_out}
-  COMMAND protobuf::protoc -I ${CMAKE_CURRENT_SOURCE_DIR}/proto --python_out=${_python_out}
-          ${NAVBENCH_SSL_PROTOS}
-  WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}
+  COMMAND protobuf::protoc -I . --python_out=${_python_out} ${_proto_names}
+  WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/proto
   DEPENDS ${NAVBENCH_SSL_PROTOS}
   COMMENT "protoc --python_out python-ssl")
 add_custom_target(navbench_ssl_python ALL DEPENDS ${_python_modules})

@@ -85,10 +85,10 @@ def test_hostile_packets_on_every_port_are_counted_once_per_kind(private_bus, se
     assert ai["hostile_sent"] == 13
     gateway = json.loads((out / "gateway_summary.json").read_text())
     rejected = gateway["rejected"]
-    for port in ("robot_control", "simulator_command"):
-        assert rejected.get(f"{port}:undecodable", 0) >= 2 or port == "simulator_command"
     for kind in (
         "robot_control:undecodable",
+        "simulator_command:undecodable",
+        "robot_control:wrong_type",
         "robot_control:unknown_robot",
         "robot_control:not_finite",
         "robot_control:too_fast",
