@@ -232,7 +232,13 @@ def _recorded(prepared: "Prepared", outcome: Outcome, summary: Dict):
     recording = session.account(
         session.read_recording(prepared.recording_path) or {},
         {proc.popen.pid: name for name, proc in procs.items()},
-        ended_cleanly=[name for name, code in outcome.codes.items() if code == 0],
+        ended_cleanly=[
+            name
+            for name, code in outcome.codes.items()
+            # an ssl run's recorder is no lockstep participant, and only those announce
+            # themselves (PROCESS_STATUS) in the recording
+            if code == 0 and not (name == session.RECORDER and prepared.spec.simulator == "ssl")
+        ],
     )
     return seen, missing, recording
 
