@@ -2,7 +2,9 @@
 --serve` as the external simulator (the two modes back to back, on two LCM buses of one
 private namespace): the coach, both planners, the referee and the recorder play
 scenarios/e2e/three_tasks.yaml over the SSL protocols in real time, and reach the same
-targets as a native lockstep run of the same scenario.
+targets as a native lockstep run of the same scenario. Meanwhile hostile packets arrive
+on --client's vision and game controller ports: each kind is counted and printed once,
+and the run goes on.
 
 Tolerance: every task finishes in both runs, and the robot's position at each Finish
 (TASK_EVENT robot_x/y: the native coach's from SIM_TRUTH, the SSL run's coach's from
@@ -15,13 +17,15 @@ from __future__ import annotations
 
 import json
 import math
+import socket
 import subprocess
 import sys
+import threading
 
 import pytest
 from navbench import paths
 from navbench.analysis import logs
-from navbench.experiments import processes
+from navbench.experiments import processes, ssl_proto
 
 SCENARIO = paths.repo_root() / "scenarios" / "e2e" / "three_tasks.yaml"
 NAVBENCH = [sys.executable, "-m", "navbench"]
@@ -71,6 +75,61 @@ def sim_args():
     return printed.stdout.split()
 
 
+def hostile_vision_and_referee():
+    """(group, port, kind, bytes): hostile packets for --client's two multicast inputs. None
+    parses as a usable frame or Referee: the run must go on as if they were not there."""
+    pb = ssl_proto.load()
+
+    def frame(robot_x_mm=0.0, t_sent=1.0):
+        packet = pb.ssl_vision_wrapper_pb2.SSL_WrapperPacket()
+        det = packet.detection
+        det.frame_number, det.t_capture, det.t_sent, det.camera_id = 1, 1.0, t_sent, 0
+        det.robots_blue.add(
+            confidence=1.0,
+            robot_id=0,
+            x=robot_x_mm,
+            y=0.0,
+            orientation=0.0,
+            pixel_x=0.0,
+            pixel_y=0.0,
+        )
+        return packet.SerializeToString()
+
+    noise = bytes((i * 97 + 13) % 256 for i in range(80))
+    control = pb.ssl_simulation_robot_control_pb2.RobotControl()
+    control.robot_commands.add(id=1)
+    vision, referee = ("224.5.23.2", 10020), ("224.5.23.1", 10003)
+    return [
+        (*vision, "random_bytes", noise),
+        (*vision, "truncated", frame()[:-5]),
+        (*vision, "nan_position", frame(robot_x_mm=float("nan"))),
+        (*vision, "huge_position", frame(robot_x_mm=1e9)),
+        (*vision, "bad_timestamps", frame(t_sent=0.0)),
+        (*referee, "random_bytes", noise),
+        (*referee, "wrong_type", control.SerializeToString()),
+    ]
+
+
+def send_hostile_until(stop: threading.Event) -> threading.Thread:
+    """Every hostile packet every 0.5 s until `stop` (at most 120 rounds): the run's gateway
+    starts some seconds after the run, and each kind must be printed once however often it
+    comes."""
+
+    def send():
+        sock = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+        sock.setsockopt(socket.IPPROTO_IP, socket.IP_MULTICAST_TTL, 1)
+        for _ in range(120):
+            if stop.wait(0.5):
+                break
+            for group, port, _kind, data in hostile_vision_and_referee():
+                sock.sendto(data, (group, port))
+        sock.close()
+
+    thread = threading.Thread(target=send, daemon=True)
+    thread.start()
+    return thread
+
+
 def test_client_through_serve_reaches_the_native_runs_targets(private_bus, tmp_path):
     native = run(tmp_path / "native")
     assert native["simulator"] == "navbench-sim"
@@ -88,15 +147,21 @@ def test_client_through_serve_reaches_the_native_runs_targets(private_bus, tmp_p
                 str(tmp_path / "served" / "gateway.json"),
             ],
         )
-        manifest = run(
-            tmp_path / "ssl",
-            "--simulator",
-            "ssl",
-            "--ssl-vision",
-            "224.5.23.2:10020",
-            "--ssl-control",
-            "127.0.0.1",
-        )
+        stop = threading.Event()
+        hostile = send_hostile_until(stop)
+        try:
+            manifest = run(
+                tmp_path / "ssl",
+                "--simulator",
+                "ssl",
+                "--ssl-vision",
+                "224.5.23.2:10020",
+                "--ssl-control",
+                "127.0.0.1",
+            )
+        finally:
+            stop.set()
+            hostile.join()
         assert not group.failed(), [p.tail() for p in group.failed()]
     assert manifest["status"] == "ok", manifest["reason"]
     assert manifest["simulator"] == "ssl"
@@ -117,3 +182,16 @@ def test_client_through_serve_reaches_the_native_runs_targets(private_bus, tmp_p
     )
     assert tables.returncode == 0, tables.stderr[-3000:]
     assert "no SIM_TRUTH" in tables.stderr
+    # the hostile packets: each kind counted, printed once, and the run went on (above)
+    rejected = json.loads((tmp_path / "ssl" / "sim_summary.json").read_text())["rejected"]
+    for kind in (
+        "vision:undecodable",
+        "vision:not_finite",
+        "vision:out_of_field",
+        "vision:bad_timestamps",
+    ):
+        assert rejected.get(kind, 0) >= 1, (kind, rejected)
+    assert any(k.startswith("referee") for k in rejected), rejected
+    stderr = (tmp_path / "ssl" / "sim.stderr").read_text()
+    for kind in rejected:
+        assert stderr.count(f"[{kind}]") == 1, (kind, stderr[-2000:])
