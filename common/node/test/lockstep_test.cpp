@@ -63,6 +63,10 @@ Recorded play(const TickSource& source, const std::function<void(Bus&)>& before_
   });
   before_run(bus);
   const int code = participant.run(std::chrono::milliseconds(2000));
+  // The SYNCs it published while handling are queued behind the STOPPING that ended
+  // run(): hand them to the recorder above.
+  for (int i = 0; i < 100 && bus.handleFor(0) > 0; ++i) {
+  }
   if (exit_code != nullptr) *exit_code = code;
   if (report_out != nullptr) *report_out = bus.report();
   return seen;
