@@ -68,8 +68,9 @@ LockstepParticipant::LockstepParticipant(
     Bus& bus, std::string name, std::string version, std::string config_hash,
     std::function<void(const nbmsg::sim_truth_t&)> on_frame_end)
     : LockstepParticipant(bus, std::move(name), std::move(version), std::move(config_hash),
-                          TickSource{}, [on_frame_end](const FrameTick& tick) {
-                            if (on_frame_end && tick.truth != nullptr) on_frame_end(*tick.truth);
+                          TickSource{},
+                          [on_truth = std::move(on_frame_end)](const FrameTick& tick) {
+                            if (on_truth && tick.truth != nullptr) on_truth(*tick.truth);
                           }) {}
 
 LockstepParticipant::LockstepParticipant(Bus& bus, std::string name, std::string version,
