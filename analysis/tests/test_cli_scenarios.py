@@ -14,7 +14,11 @@ def test_stats_cli_prints_realised_next_to_thesis(capsys):
     assert main(["scenarios", "stats", str(path)]) == 0
     out = capsys.readouterr().out
     line = next(x for x in out.splitlines() if x.startswith("time between Change Targets"))
-    assert line.split()[-2:] == ["0.10", "0.17"]
+    thesis_mean, thesis_std, ratio = line.split()[-3:]
+    assert (thesis_mean, thesis_std) == ("0.10", "0.17")
+    mean = float(line.split()[-5])
+    assert ratio == f"{mean / 0.10:.2f}"
+    assert "file" in line.split()
     assert "redirected_scene1 (seed 1201)" in out
 
 
@@ -42,3 +46,10 @@ def test_generate_cli_writes_a_file(tmp_path):
     doc = yaml.safe_load(out.read_text())
     assert doc["name"] == "mine" and doc["seed"] == 5 and len(doc["robots"]) == 12
     assert main(["scenarios", "generate", "--kind", "simple"]) == 1  # no seed: clear error
+
+
+def test_conflicts_cli_prints_both_conflicts(capsys):
+    assert main(["scenarios", "conflicts"]) == 0
+    out = capsys.readouterr().out
+    assert "= 2.71 s against 3.95 s (-31.4 %)" in out
+    assert "7 of 8 with the table's gaps (off: completion)" in out

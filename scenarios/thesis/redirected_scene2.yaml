@@ -28,2496 +28,3118 @@ measured:
   - robot: blue 0
     tasks:
       - start: [-3.945, -1.726]
-        target: [-3.750, -1.659]
-        timeout_s: 39.7
-        changes:
-          - {after_s: 0.153, completion: 0.938, target: [-1.404, 2.503]}
-          - {after_s: 0.008, completion: 0.691, target: [-3.211, 2.353]}
-          - {after_s: 0.027, completion: 0.994, target: [-3.850, 1.961]}
-          - {after_s: 0.012, completion: 0.786, target: [-3.533, 1.925]}
-          - {after_s: 0.045, completion: 0.953, target: [-1.458, 2.060]}
-          - {after_s: 0.049, completion: 0.996, target: [-1.990, 2.276]}
-          - {after_s: 0.102, completion: 0.962, target: [0.965, -0.117]}
-          - {after_s: 0.040, completion: 0.583, target: [3.727, -2.297]}
-          - {after_s: 0.012, completion: 0.957, target: [2.784, -2.148]}
-      - start: [2.784, -2.148]
-        target: [2.677, -2.219]
-        timeout_s: 25.6
-        changes:
-          - {after_s: 0.077, completion: 0.931, target: [1.439, 0.328]}
-          - {after_s: 0.026, completion: 0.792, target: [2.477, -0.049]}
-          - {after_s: 0.027, completion: 0.944, target: [2.086, -0.186]}
-          - {after_s: 0.023, completion: 0.705, target: [2.724, -1.086]}
-          - {after_s: 0.084, completion: 0.992, target: [1.769, 0.184]}
-          - {after_s: 0.191, completion: 0.877, target: [2.296, 2.202]}
-          - {after_s: 0.051, completion: 0.842, target: [-0.221, 1.521]}
-          - {after_s: 0.087, completion: 0.825, target: [0.993, 0.145]}
-          - {after_s: 0.010, completion: 0.999, target: [-0.763, -1.885]}
-          - {after_s: 0.022, completion: 0.866, target: [-1.437, -1.041]}
-          - {after_s: 0.046, completion: 0.962, target: [-0.537, -0.950]}
-          - {after_s: 0.009, completion: 0.941, target: [-2.263, -1.011]}
-          - {after_s: 0.098, completion: 0.989, target: [-1.901, -1.090]}
-          - {after_s: 0.171, completion: 0.999, target: [-2.043, -1.756]}
-          - {after_s: 0.020, completion: 1.000, target: [-1.976, -1.865]}
-          - {after_s: 0.012, completion: 0.802, target: [-0.756, -1.158]}
-          - {after_s: 0.105, completion: 0.920, target: [0.302, -1.192]}
-          - {after_s: 0.074, completion: 0.869, target: [0.316, -2.315]}
-          - {after_s: 0.049, completion: 0.952, target: [1.486, -1.698]}
-          - {after_s: 0.029, completion: 0.982, target: [2.509, 0.151]}
-          - {after_s: 0.057, completion: 0.955, target: [2.216, 0.173]}
-          - {after_s: 0.019, completion: 0.894, target: [1.475, -0.181]}
-          - {after_s: 0.076, completion: 0.949, target: [2.645, -0.814]}
-          - {after_s: 0.022, completion: 0.859, target: [3.087, -1.866]}
-          - {after_s: 0.042, completion: 0.884, target: [2.794, -1.921]}
-          - {after_s: 0.021, completion: 0.969, target: [2.689, -1.924]}
-          - {after_s: 0.253, completion: 0.739, target: [1.059, -1.726]}
-          - {after_s: 0.075, completion: 0.901, target: [-0.048, -0.993]}
-      - start: [-0.048, -0.993]
-        target: [-0.666, -0.106]
-        timeout_s: 30.3
-        changes:
-          - {after_s: 0.078, completion: 0.822, target: [-1.390, 0.752]}
-          - {after_s: 0.568, completion: 0.849, target: [0.091, 0.813]}
-          - {after_s: 0.019, completion: 0.862, target: [0.603, 1.111]}
-          - {after_s: 0.119, completion: 0.521, target: [-2.454, 0.685]}
-          - {after_s: 0.020, completion: 0.973, target: [-2.955, 0.270]}
-          - {after_s: 0.005, completion: 0.831, target: [-1.216, 0.090]}
-          - {after_s: 0.074, completion: 0.994, target: [1.376, -0.653]}
-          - {after_s: 0.057, completion: 0.817, target: [0.983, -0.352]}
-          - {after_s: 0.019, completion: 0.983, target: [0.910, -0.970]}
-          - {after_s: 0.087, completion: 0.924, target: [1.346, -1.166]}
-          - {after_s: 0.150, completion: 0.906, target: [-1.705, -2.492]}
-          - {after_s: 0.130, completion: 0.980, target: [1.505, -0.090]}
-          - {after_s: 0.168, completion: 0.965, target: [1.804, 2.003]}
-          - {after_s: 0.480, completion: 0.983, target: [1.690, 2.302]}
-          - {after_s: 0.010, completion: 0.985, target: [-1.490, 1.197]}
-          - {after_s: 0.080, completion: 0.998, target: [-1.602, 0.668]}
-          - {after_s: 0.006, completion: 0.994, target: [3.478, -2.702]}
-          - {after_s: 0.021, completion: 0.983, target: [2.342, -0.314]}
-          - {after_s: 0.005, completion: 0.996, target: [-1.773, 0.393]}
-          - {after_s: 0.199, completion: 0.985, target: [-1.433, 0.836]}
-          - {after_s: 0.047, completion: 0.796, target: [4.150, -1.647]}
-          - {after_s: 0.131, completion: 0.898, target: [3.315, 1.634]}
-          - {after_s: 0.033, completion: 0.936, target: [1.622, 2.583]}
-          - {after_s: 0.135, completion: 0.997, target: [2.205, 2.669]}
-          - {after_s: 0.058, completion: 0.837, target: [2.342, -1.815]}
-          - {after_s: 0.059, completion: 0.734, target: [1.534, -0.226]}
-          - {after_s: 0.173, completion: 0.711, target: [2.539, -0.935]}
-          - {after_s: 0.028, completion: 0.999, target: [2.522, -0.716]}
-          - {after_s: 0.037, completion: 0.642, target: [3.003, -0.857]}
-          - {after_s: 0.115, completion: 0.994, target: [1.541, -0.686]}
-          - {after_s: 0.323, completion: 0.886, target: [2.095, -1.314]}
-          - {after_s: 0.053, completion: 0.997, target: [1.950, -1.268]}
-          - {after_s: 0.070, completion: 0.801, target: [0.605, -1.748]}
-      - start: [0.605, -1.748]
-        target: [0.540, -2.042]
-        timeout_s: 24.2
-        changes:
-          - {after_s: 0.087, completion: 0.972, target: [-1.171, -2.176]}
-          - {after_s: 0.076, completion: 0.947, target: [-2.329, -1.952]}
-          - {after_s: 0.511, completion: 0.794, target: [-1.313, 0.591]}
-          - {after_s: 0.009, completion: 0.992, target: [-3.956, -2.354]}
-          - {after_s: 0.053, completion: 0.640, target: [-2.774, -0.471]}
-          - {after_s: 0.042, completion: 0.833, target: [-3.085, -0.760]}
-      - start: [-3.085, -0.760]
-        target: [-3.001, -0.791]
-        timeout_s: 29.1
-        changes:
-          - {after_s: 0.004, completion: 0.979, target: [-3.026, 0.553]}
-          - {after_s: 0.024, completion: 0.999, target: [-1.966, -0.874]}
-          - {after_s: 0.067, completion: 0.968, target: [-2.214, -0.848]}
-          - {after_s: 0.090, completion: 0.989, target: [-2.395, -1.164]}
-          - {after_s: 0.051, completion: 0.914, target: [-2.459, -1.498]}
-          - {after_s: 0.017, completion: 0.992, target: [-0.162, 2.548]}
-          - {after_s: 0.094, completion: 0.854, target: [0.952, 1.001]}
-          - {after_s: 0.520, completion: 1.000, target: [1.737, 0.346]}
-          - {after_s: 0.179, completion: 0.989, target: [2.190, -0.237]}
-          - {after_s: 0.174, completion: 0.875, target: [2.604, -0.463]}
-          - {after_s: 0.138, completion: 0.973, target: [2.850, -0.731]}
-          - {after_s: 0.031, completion: 0.871, target: [1.955, 0.000]}
-          - {after_s: 0.030, completion: 0.866, target: [1.980, 0.282]}
-          - {after_s: 0.246, completion: 0.992, target: [1.182, -1.763]}
-          - {after_s: 0.009, completion: 0.996, target: [-0.268, -2.361]}
-          - {after_s: 0.013, completion: 0.915, target: [-0.213, -2.285]}
-          - {after_s: 0.037, completion: 0.922, target: [-0.730, -2.292]}
-          - {after_s: 0.102, completion: 0.966, target: [-0.959, -1.750]}
-          - {after_s: 0.013, completion: 0.993, target: [-0.321, -0.800]}
-          - {after_s: 0.079, completion: 0.996, target: [-2.078, -2.196]}
-          - {after_s: 0.020, completion: 0.997, target: [-1.427, -1.878]}
-          - {after_s: 0.013, completion: 0.992, target: [-1.651, -1.902]}
-          - {after_s: 0.055, completion: 0.824, target: [-1.853, -1.096]}
-          - {after_s: 0.021, completion: 0.940, target: [-1.921, -1.079]}
-          - {after_s: 0.050, completion: 0.775, target: [-2.520, -1.481]}
-          - {after_s: 0.114, completion: 0.692, target: [-2.264, -2.691]}
-          - {after_s: 0.050, completion: 0.781, target: [-1.719, -2.089]}
-          - {after_s: 0.021, completion: 0.986, target: [-1.966, -0.782]}
-          - {after_s: 0.016, completion: 0.998, target: [-1.760, 0.332]}
-          - {after_s: 0.078, completion: 0.912, target: [-1.931, -0.406]}
-          - {after_s: 0.016, completion: 0.900, target: [-0.847, 0.445]}
-          - {after_s: 0.075, completion: 0.956, target: [-0.580, -0.193]}
-          - {after_s: 0.062, completion: 0.791, target: [-0.958, -0.112]}
-          - {after_s: 0.028, completion: 1.000, target: [1.598, 1.736]}
-          - {after_s: 0.040, completion: 0.993, target: [1.568, 1.880]}
-          - {after_s: 0.019, completion: 0.995, target: [-3.176, -1.221]}
-          - {after_s: 0.032, completion: 0.973, target: [1.640, 0.610]}
-          - {after_s: 0.082, completion: 0.887, target: [-0.330, -0.097]}
-          - {after_s: 0.245, completion: 0.950, target: [0.301, -1.201]}
-          - {after_s: 0.022, completion: 0.684, target: [-0.717, -1.416]}
-          - {after_s: 0.020, completion: 0.866, target: [-0.748, -0.435]}
-          - {after_s: 0.431, completion: 0.907, target: [-0.087, -1.004]}
-          - {after_s: 0.072, completion: 0.999, target: [-0.187, -1.770]}
-          - {after_s: 0.043, completion: 0.853, target: [-0.291, -1.064]}
-          - {after_s: 0.097, completion: 0.990, target: [0.309, -1.290]}
-          - {after_s: 0.050, completion: 0.967, target: [-0.569, -1.790]}
-      - start: [-0.569, -1.790]
-        target: [-0.937, -1.664]
-        timeout_s: 49.1
-        changes:
-          - {after_s: 0.005, completion: 0.932, target: [0.218, 0.929]}
-          - {after_s: 0.340, completion: 0.801, target: [-1.692, 0.179]}
-          - {after_s: 0.008, completion: 0.995, target: [-1.777, 0.779]}
-          - {after_s: 0.023, completion: 0.351, target: [-1.242, 0.231]}
-          - {after_s: 0.056, completion: 0.997, target: [-1.217, 1.147]}
-          - {after_s: 0.027, completion: 0.978, target: [1.857, -1.007]}
-          - {after_s: 0.266, completion: 0.993, target: [1.004, -1.108]}
-          - {after_s: 0.943, completion: 0.872, target: [0.967, -0.809]}
-          - {after_s: 0.041, completion: 0.952, target: [0.404, 0.467]}
-          - {after_s: 0.151, completion: 0.999, target: [1.139, -0.580]}
-          - {after_s: 0.098, completion: 0.939, target: [3.907, -2.583]}
-          - {after_s: 0.049, completion: 0.701, target: [3.000, -0.545]}
-          - {after_s: 0.148, completion: 0.975, target: [2.668, -0.553]}
-          - {after_s: 0.092, completion: 0.939, target: [3.242, 0.348]}
-          - {after_s: 0.025, completion: 0.908, target: [2.229, 0.695]}
-          - {after_s: 0.014, completion: 0.948, target: [2.446, 0.869]}
-          - {after_s: 0.281, completion: 0.929, target: [4.102, 2.641]}
-          - {after_s: 0.014, completion: 0.897, target: [3.895, 1.371]}
-          - {after_s: 0.090, completion: 0.953, target: [2.622, 1.177]}
-          - {after_s: 0.043, completion: 0.667, target: [1.935, 1.675]}
-          - {after_s: 0.209, completion: 0.985, target: [3.090, 2.091]}
-          - {after_s: 0.183, completion: 0.966, target: [2.212, 2.420]}
-          - {after_s: 0.052, completion: 0.986, target: [2.731, 1.961]}
-          - {after_s: 0.077, completion: 0.732, target: [2.005, 2.660]}
-          - {after_s: 0.007, completion: 0.435, target: [3.345, 2.559]}
-          - {after_s: 0.025, completion: 0.709, target: [3.122, 2.509]}
-          - {after_s: 0.182, completion: 0.967, target: [3.233, 2.408]}
-          - {after_s: 0.064, completion: 0.999, target: [1.865, 2.084]}
-          - {after_s: 0.028, completion: 0.535, target: [0.208, -0.676]}
-          - {after_s: 0.087, completion: 0.751, target: [0.475, -0.148]}
-          - {after_s: 0.410, completion: 0.997, target: [0.368, 0.225]}
-          - {after_s: 0.022, completion: 0.608, target: [-2.731, -1.484]}
-          - {after_s: 0.138, completion: 0.844, target: [-2.677, -1.506]}
-          - {after_s: 0.007, completion: 0.927, target: [-1.197, -0.898]}
-          - {after_s: 0.061, completion: 0.763, target: [0.438, 0.835]}
-          - {after_s: 0.167, completion: 0.933, target: [-1.968, 2.544]}
-          - {after_s: 0.069, completion: 0.947, target: [-1.648, 1.671]}
-          - {after_s: 0.102, completion: 0.975, target: [-3.653, 1.740]}
-          - {after_s: 0.180, completion: 0.892, target: [-3.128, 2.008]}
-          - {after_s: 0.082, completion: 0.974, target: [-3.946, 2.480]}
-          - {after_s: 0.081, completion: 0.778, target: [-3.814, 1.206]}
-          - {after_s: 0.184, completion: 0.993, target: [-3.859, 1.878]}
-          - {after_s: 0.247, completion: 0.972, target: [-3.272, 2.728]}
-      - start: [-3.272, 2.728]
-        target: [-1.614, 1.610]
-        timeout_s: 37.4
-        changes:
-          - {after_s: 0.060, completion: 0.905, target: [-1.805, 1.829]}
-          - {after_s: 0.033, completion: 0.960, target: [-2.851, 2.392]}
-          - {after_s: 0.127, completion: 0.928, target: [-1.154, 1.688]}
-          - {after_s: 0.025, completion: 0.659, target: [-0.138, 1.255]}
-          - {after_s: 0.194, completion: 1.000, target: [-1.509, -0.097]}
-          - {after_s: 0.020, completion: 0.998, target: [3.102, 0.177]}
-          - {after_s: 0.026, completion: 0.657, target: [1.685, 1.649]}
-          - {after_s: 0.155, completion: 0.818, target: [1.621, 0.795]}
-          - {after_s: 0.089, completion: 0.986, target: [1.626, 0.588]}
-          - {after_s: 0.106, completion: 0.836, target: [1.782, 1.300]}
-          - {after_s: 0.022, completion: 0.796, target: [-3.613, 2.408]}
-          - {after_s: 0.066, completion: 0.870, target: [-1.991, -1.818]}
-          - {after_s: 0.163, completion: 0.948, target: [-2.950, -0.880]}
-          - {after_s: 0.030, completion: 0.975, target: [1.487, -0.571]}
-          - {after_s: 0.049, completion: 0.953, target: [0.925, -0.571]}
-          - {after_s: 0.020, completion: 0.989, target: [0.091, -1.666]}
-          - {after_s: 0.007, completion: 0.911, target: [-0.036, -1.475]}
-          - {after_s: 0.065, completion: 0.991, target: [0.824, -0.587]}
-          - {after_s: 0.020, completion: 0.745, target: [0.202, -0.583]}
-          - {after_s: 0.586, completion: 0.780, target: [-0.003, -0.334]}
-          - {after_s: 0.228, completion: 0.534, target: [0.132, -0.848]}
-          - {after_s: 0.117, completion: 0.976, target: [1.075, -0.691]}
-          - {after_s: 0.004, completion: 0.994, target: [-3.814, -2.149]}
-          - {after_s: 0.119, completion: 0.958, target: [-3.071, -2.350]}
-          - {after_s: 0.033, completion: 0.964, target: [-3.031, -1.143]}
-          - {after_s: 0.077, completion: 0.998, target: [-2.245, -1.201]}
-          - {after_s: 0.036, completion: 0.952, target: [1.809, 1.356]}
-          - {after_s: 0.627, completion: 0.732, target: [0.478, 0.911]}
-          - {after_s: 0.021, completion: 0.922, target: [-1.811, 2.693]}
-          - {after_s: 0.140, completion: 0.516, target: [-0.982, 1.924]}
-          - {after_s: 0.498, completion: 0.905, target: [-0.081, 1.014]}
-          - {after_s: 0.175, completion: 0.950, target: [3.690, -2.434]}
-          - {after_s: 0.121, completion: 0.867, target: [2.629, -0.679]}
-          - {after_s: 0.030, completion: 0.944, target: [-1.450, -0.169]}
-          - {after_s: 0.076, completion: 0.796, target: [-0.658, -0.648]}
-          - {after_s: 0.033, completion: 0.790, target: [-0.998, -2.128]}
-          - {after_s: 0.041, completion: 0.601, target: [-2.510, 0.247]}
-          - {after_s: 0.198, completion: 0.981, target: [-1.918, 0.920]}
-          - {after_s: 0.072, completion: 0.970, target: [-2.991, 1.340]}
-          - {after_s: 0.096, completion: 0.729, target: [-3.010, 1.078]}
-          - {after_s: 0.227, completion: 1.000, target: [-2.176, 1.121]}
-          - {after_s: 0.110, completion: 0.992, target: [-1.729, 0.395]}
-      - start: [-1.729, 0.395]
-        target: [-1.740, 0.369]
-        timeout_s: 31.3
-        changes:
-          - {after_s: 0.089, completion: 0.985, target: [-1.397, -0.166]}
-          - {after_s: 0.150, completion: 0.998, target: [-2.884, -0.504]}
-          - {after_s: 0.167, completion: 0.993, target: [-3.203, -1.495]}
-          - {after_s: 0.093, completion: 0.909, target: [-3.029, -1.205]}
-          - {after_s: 0.028, completion: 0.948, target: [-2.642, -1.568]}
-          - {after_s: 0.013, completion: 0.956, target: [-1.958, 1.159]}
-          - {after_s: 0.115, completion: 0.856, target: [-2.612, -0.235]}
-          - {after_s: 0.039, completion: 0.978, target: [-2.619, 0.187]}
-          - {after_s: 0.011, completion: 0.999, target: [-2.769, 0.512]}
-          - {after_s: 0.067, completion: 0.993, target: [-3.070, 0.533]}
-          - {after_s: 0.071, completion: 0.940, target: [-2.798, 0.654]}
-          - {after_s: 0.002, completion: 0.999, target: [-2.707, 0.224]}
-          - {after_s: 0.054, completion: 0.625, target: [-2.772, 1.149]}
-          - {after_s: 0.022, completion: 0.864, target: [-2.800, 0.570]}
-          - {after_s: 0.071, completion: 0.657, target: [0.194, 2.086]}
-          - {after_s: 0.130, completion: 0.879, target: [3.033, 2.383]}
-          - {after_s: 0.102, completion: 0.762, target: [2.666, 2.294]}
-          - {after_s: 0.198, completion: 0.967, target: [2.558, 2.535]}
-          - {after_s: 0.034, completion: 0.909, target: [3.278, 2.264]}
-          - {after_s: 0.134, completion: 0.964, target: [3.651, 2.647]}
-          - {after_s: 0.051, completion: 0.848, target: [2.483, 1.751]}
-          - {after_s: 0.040, completion: 0.964, target: [1.349, 1.711]}
-          - {after_s: 0.026, completion: 0.878, target: [2.726, 1.788]}
-          - {after_s: 0.220, completion: 0.711, target: [2.057, 1.667]}
-          - {after_s: 0.152, completion: 0.914, target: [1.957, 1.883]}
-          - {after_s: 0.017, completion: 0.770, target: [1.915, 2.548]}
-          - {after_s: 0.189, completion: 0.988, target: [-2.086, -1.122]}
-          - {after_s: 0.014, completion: 0.833, target: [0.052, -0.661]}
-          - {after_s: 0.025, completion: 0.978, target: [0.240, -0.092]}
-          - {after_s: 0.006, completion: 0.750, target: [0.170, 0.695]}
-          - {after_s: 0.073, completion: 0.997, target: [0.575, 0.666]}
-          - {after_s: 0.060, completion: 0.968, target: [0.912, 0.970]}
-          - {after_s: 0.028, completion: 0.996, target: [1.105, 1.395]}
-          - {after_s: 0.044, completion: 0.906, target: [0.461, 1.049]}
-          - {after_s: 0.004, completion: 0.837, target: [0.640, 1.063]}
-          - {after_s: 0.011, completion: 0.826, target: [0.291, 0.936]}
-          - {after_s: 0.100, completion: 0.921, target: [0.759, 2.247]}
-          - {after_s: 0.095, completion: 0.991, target: [0.877, 1.127]}
-          - {after_s: 0.173, completion: 0.846, target: [0.700, -0.431]}
-          - {after_s: 0.060, completion: 0.845, target: [1.967, 0.026]}
-          - {after_s: 0.224, completion: 0.985, target: [1.742, 0.179]}
-          - {after_s: 0.045, completion: 0.995, target: [-0.910, -1.125]}
-          - {after_s: 0.045, completion: 0.967, target: [-0.522, -0.960]}
-          - {after_s: 0.164, completion: 0.742, target: [-1.123, 1.743]}
-          - {after_s: 0.035, completion: 0.953, target: [-1.107, 1.198]}
-          - {after_s: 0.094, completion: 0.812, target: [-1.844, 1.158]}
-          - {after_s: 0.039, completion: 0.965, target: [-0.837, 1.896]}
-          - {after_s: 0.044, completion: 0.799, target: [1.654, -2.207]}
-          - {after_s: 0.005, completion: 0.990, target: [-0.217, -1.872]}
-          - {after_s: 0.259, completion: 0.706, target: [1.538, -0.792]}
-          - {after_s: 0.013, completion: 0.974, target: [1.953, -1.278]}
-          - {after_s: 0.083, completion: 1.000, target: [1.346, -1.769]}
-          - {after_s: 0.029, completion: 0.776, target: [1.326, -2.049]}
-          - {after_s: 0.026, completion: 0.956, target: [1.235, -2.111]}
-          - {after_s: 0.034, completion: 0.732, target: [-0.256, -1.648]}
-          - {after_s: 0.117, completion: 0.901, target: [-1.384, -2.063]}
-          - {after_s: 0.056, completion: 0.623, target: [-0.533, -0.517]}
-          - {after_s: 0.157, completion: 0.871, target: [-0.852, -1.493]}
-          - {after_s: 0.014, completion: 0.684, target: [0.367, -2.599]}
-          - {after_s: 0.039, completion: 0.701, target: [-0.314, -2.386]}
-          - {after_s: 0.107, completion: 0.786, target: [-0.237, -2.115]}
-          - {after_s: 0.018, completion: 0.906, target: [-0.206, -2.223]}
-          - {after_s: 0.105, completion: 0.843, target: [-0.080, -1.737]}
-          - {after_s: 0.072, completion: 0.791, target: [-0.643, -2.709]}
-          - {after_s: 0.149, completion: 0.967, target: [2.660, -0.280]}
-          - {after_s: 0.053, completion: 0.986, target: [2.591, -0.366]}
-          - {after_s: 0.106, completion: 0.649, target: [-0.354, 2.355]}
-          - {after_s: 0.022, completion: 0.913, target: [-1.653, 0.365]}
-          - {after_s: 0.010, completion: 0.940, target: [0.430, -0.115]}
-          - {after_s: 0.017, completion: 0.594, target: [0.417, 1.992]}
-          - {after_s: 0.012, completion: 0.961, target: [0.261, 1.927]}
-          - {after_s: 0.042, completion: 0.966, target: [0.282, 1.405]}
-      - start: [0.282, 1.405]
-        target: [-0.298, 0.604]
-        timeout_s: 41.1
-        changes:
-          - {after_s: 0.048, completion: 0.809, target: [-3.411, -1.565]}
-          - {after_s: 0.297, completion: 0.717, target: [-3.997, -1.633]}
-          - {after_s: 0.027, completion: 0.957, target: [-3.203, -2.268]}
-          - {after_s: 0.122, completion: 0.712, target: [-3.285, -1.926]}
-          - {after_s: 0.160, completion: 0.997, target: [-3.999, -2.230]}
-          - {after_s: 0.202, completion: 0.876, target: [-3.245, -1.255]}
-          - {after_s: 0.538, completion: 0.630, target: [1.100, -0.179]}
-          - {after_s: 0.032, completion: 0.985, target: [0.182, 0.233]}
-          - {after_s: 0.005, completion: 0.951, target: [-0.195, -0.130]}
-          - {after_s: 0.020, completion: 0.941, target: [0.403, 0.462]}
-          - {after_s: 0.074, completion: 0.662, target: [-0.563, 0.031]}
-          - {after_s: 0.005, completion: 0.704, target: [-0.018, -1.159]}
-          - {after_s: 0.117, completion: 0.993, target: [1.958, -0.374]}
-          - {after_s: 0.093, completion: 0.913, target: [0.500, -0.217]}
-          - {after_s: 0.025, completion: 0.908, target: [-1.838, 1.780]}
-          - {after_s: 0.080, completion: 0.993, target: [-1.966, 1.910]}
-          - {after_s: 0.047, completion: 0.902, target: [3.693, -1.999]}
-          - {after_s: 0.053, completion: 0.967, target: [0.229, 0.385]}
-          - {after_s: 0.024, completion: 0.947, target: [0.352, 0.405]}
-          - {after_s: 0.061, completion: 0.755, target: [0.498, 0.090]}
-          - {after_s: 0.142, completion: 0.823, target: [1.152, 1.307]}
-          - {after_s: 0.034, completion: 0.872, target: [1.892, 1.551]}
-          - {after_s: 0.057, completion: 0.651, target: [1.377, -0.629]}
-          - {after_s: 0.036, completion: 0.744, target: [-0.730, -0.434]}
-          - {after_s: 0.042, completion: 0.995, target: [-1.892, -0.660]}
-          - {after_s: 0.220, completion: 0.839, target: [-1.946, -0.401]}
-          - {after_s: 0.056, completion: 0.664, target: [-0.748, -1.075]}
-          - {after_s: 0.183, completion: 0.974, target: [-1.714, 0.564]}
-          - {after_s: 0.031, completion: 0.912, target: [-1.025, -0.089]}
-          - {after_s: 0.016, completion: 0.995, target: [-1.791, -2.301]}
-          - {after_s: 0.015, completion: 0.851, target: [-2.525, -2.356]}
-          - {after_s: 0.031, completion: 0.999, target: [0.459, -2.543]}
-          - {after_s: 0.041, completion: 0.978, target: [0.936, -2.463]}
-          - {after_s: 0.103, completion: 1.000, target: [1.417, -2.063]}
-          - {after_s: 0.196, completion: 0.991, target: [0.505, -1.701]}
-          - {after_s: 0.030, completion: 0.979, target: [0.066, -1.680]}
-          - {after_s: 0.148, completion: 0.999, target: [-0.033, -1.411]}
-          - {after_s: 0.017, completion: 0.808, target: [-0.177, -2.449]}
-          - {after_s: 0.040, completion: 0.918, target: [0.311, -1.869]}
-          - {after_s: 0.059, completion: 0.888, target: [-0.045, -1.612]}
-          - {after_s: 0.073, completion: 0.982, target: [-0.247, -1.350]}
-          - {after_s: 0.037, completion: 0.731, target: [-1.244, -1.898]}
-          - {after_s: 0.043, completion: 0.886, target: [-0.605, 1.328]}
-          - {after_s: 0.139, completion: 0.565, target: [-0.434, -0.538]}
-          - {after_s: 0.080, completion: 0.865, target: [4.167, 1.736]}
-          - {after_s: 0.068, completion: 0.996, target: [4.108, 1.549]}
-          - {after_s: 0.822, completion: 0.716, target: [4.118, 1.219]}
-          - {after_s: 0.279, completion: 0.991, target: [2.930, 2.745]}
-          - {after_s: 0.022, completion: 0.993, target: [2.916, 2.142]}
-          - {after_s: 0.532, completion: 0.960, target: [2.862, 2.536]}
-          - {after_s: 0.061, completion: 0.840, target: [3.495, 2.488]}
-          - {after_s: 0.002, completion: 0.959, target: [4.028, 2.346]}
-          - {after_s: 0.138, completion: 0.983, target: [4.169, 1.621]}
-          - {after_s: 0.012, completion: 0.925, target: [2.729, 1.390]}
-          - {after_s: 0.099, completion: 0.986, target: [-0.474, -0.707]}
-          - {after_s: 0.169, completion: 0.953, target: [-1.793, 2.248]}
-          - {after_s: 0.011, completion: 0.905, target: [-2.895, 2.649]}
-          - {after_s: 0.009, completion: 0.886, target: [-2.411, 1.413]}
-          - {after_s: 0.061, completion: 0.993, target: [-0.444, 2.385]}
-          - {after_s: 0.068, completion: 0.930, target: [1.803, 1.380]}
-          - {after_s: 0.389, completion: 0.980, target: [0.189, 0.792]}
-          - {after_s: 0.204, completion: 0.988, target: [-0.016, 0.542]}
-          - {after_s: 0.156, completion: 0.984, target: [2.505, -2.092]}
-          - {after_s: 0.041, completion: 0.828, target: [1.548, -1.268]}
-          - {after_s: 0.093, completion: 0.899, target: [1.409, -1.765]}
-          - {after_s: 0.030, completion: 0.923, target: [1.413, -1.487]}
-          - {after_s: 0.185, completion: 1.000, target: [1.002, -1.343]}
-          - {after_s: 0.036, completion: 0.850, target: [1.886, -0.126]}
-          - {after_s: 0.079, completion: 0.793, target: [3.277, -0.259]}
-          - {after_s: 0.057, completion: 0.887, target: [3.682, -1.465]}
-          - {after_s: 0.098, completion: 0.974, target: [3.954, -1.490]}
-          - {after_s: 0.018, completion: 0.920, target: [3.998, -1.293]}
-          - {after_s: 0.056, completion: 0.782, target: [2.302, -0.204]}
-          - {after_s: 0.045, completion: 0.998, target: [1.223, -0.299]}
-          - {after_s: 0.017, completion: 0.982, target: [1.364, -0.081]}
-          - {after_s: 0.075, completion: 0.693, target: [0.838, -1.128]}
-          - {after_s: 0.043, completion: 0.724, target: [-0.511, -1.075]}
-          - {after_s: 0.010, completion: 0.973, target: [2.625, 2.726]}
-          - {after_s: 0.114, completion: 0.984, target: [2.348, 1.768]}
-          - {after_s: 0.078, completion: 0.632, target: [1.707, -0.751]}
-          - {after_s: 0.064, completion: 0.954, target: [1.676, -0.884]}
-          - {after_s: 0.025, completion: 0.955, target: [-0.647, 1.054]}
-          - {after_s: 0.036, completion: 0.993, target: [-1.321, 0.586]}
-          - {after_s: 0.145, completion: 0.996, target: [-1.399, 0.319]}
-          - {after_s: 0.008, completion: 0.990, target: [-1.766, 0.997]}
-          - {after_s: 0.008, completion: 0.519, target: [-1.506, 0.953]}
-          - {after_s: 0.212, completion: 0.549, target: [-1.770, 0.624]}
-          - {after_s: 0.056, completion: 0.985, target: [-1.405, 0.651]}
-          - {after_s: 0.030, completion: 0.991, target: [-1.088, -1.130]}
-          - {after_s: 0.427, completion: 0.988, target: [-1.169, -0.974]}
-          - {after_s: 0.100, completion: 0.992, target: [-0.987, -0.496]}
-          - {after_s: 0.060, completion: 0.754, target: [0.763, 0.011]}
-          - {after_s: 0.022, completion: 0.977, target: [1.022, 0.996]}
-      - start: [1.022, 0.996]
-        target: [1.147, 1.396]
-        timeout_s: 13.9
-        changes:
-          - {after_s: 0.193, completion: 0.964, target: [0.329, 1.390]}
-          - {after_s: 0.281, completion: 0.979, target: [0.915, 0.170]}
-      - start: [0.915, 0.170]
-        target: [1.823, 0.055]
-        timeout_s: 41.1
-        changes:
-          - {after_s: 0.010, completion: 0.749, target: [1.300, 0.257]}
-          - {after_s: 0.070, completion: 0.939, target: [3.198, -0.209]}
-          - {after_s: 0.024, completion: 0.993, target: [2.251, -2.122]}
-          - {after_s: 0.045, completion: 0.984, target: [2.147, -1.943]}
-          - {after_s: 0.096, completion: 0.477, target: [2.091, -1.717]}
-          - {after_s: 0.021, completion: 0.921, target: [2.160, -1.815]}
-          - {after_s: 0.008, completion: 0.914, target: [2.137, -2.242]}
-          - {after_s: 0.318, completion: 0.796, target: [1.609, -2.283]}
-          - {after_s: 0.008, completion: 0.539, target: [1.662, -2.462]}
-          - {after_s: 0.152, completion: 0.862, target: [1.385, -0.922]}
-          - {after_s: 0.029, completion: 0.971, target: [-0.310, -0.706]}
-          - {after_s: 0.058, completion: 0.787, target: [0.982, -1.344]}
-          - {after_s: 0.068, completion: 0.747, target: [1.245, -1.223]}
-          - {after_s: 0.012, completion: 0.792, target: [-1.241, -1.979]}
-          - {after_s: 0.098, completion: 0.997, target: [1.772, -1.491]}
-          - {after_s: 0.012, completion: 0.986, target: [2.361, -0.681]}
-          - {after_s: 0.026, completion: 0.999, target: [2.036, -0.614]}
-          - {after_s: 0.074, completion: 0.998, target: [2.043, -0.881]}
-          - {after_s: 0.225, completion: 0.607, target: [1.356, 0.113]}
-          - {after_s: 0.038, completion: 0.652, target: [1.864, 0.057]}
-          - {after_s: 0.150, completion: 0.944, target: [1.789, -0.264]}
-          - {after_s: 0.021, completion: 1.000, target: [0.268, 2.158]}
-          - {after_s: 0.024, completion: 0.979, target: [-0.145, 1.472]}
-          - {after_s: 0.031, completion: 0.966, target: [-2.172, 1.544]}
-          - {after_s: 0.046, completion: 0.913, target: [-0.072, 2.349]}
-          - {after_s: 0.106, completion: 0.830, target: [-0.175, 1.609]}
-          - {after_s: 0.062, completion: 0.960, target: [0.688, 1.324]}
-          - {after_s: 0.081, completion: 0.948, target: [2.265, 0.337]}
-          - {after_s: 0.536, completion: 0.862, target: [-4.125, -2.501]}
-      - start: [-4.125, -2.501]
-        target: [-3.572, -1.714]
-        timeout_s: 27.5
-        changes:
-          - {after_s: 0.011, completion: 0.987, target: [-3.356, -2.571]}
-          - {after_s: 0.157, completion: 0.997, target: [-3.424, -1.905]}
-          - {after_s: 0.020, completion: 0.995, target: [-3.124, 0.040]}
-          - {after_s: 0.028, completion: 0.982, target: [-2.955, -2.253]}
-          - {after_s: 0.043, completion: 0.962, target: [-2.365, -0.653]}
-          - {after_s: 0.210, completion: 0.758, target: [-0.089, -0.200]}
-          - {after_s: 0.113, completion: 0.955, target: [-0.348, -0.060]}
-          - {after_s: 0.051, completion: 0.769, target: [0.113, -0.597]}
-          - {after_s: 0.048, completion: 0.998, target: [0.152, -0.517]}
-      - start: [0.152, -0.517]
-        target: [-3.135, -2.538]
-        timeout_s: 26.5
-        changes:
-          - {after_s: 0.019, completion: 0.629, target: [-1.291, -0.265]}
-          - {after_s: 0.014, completion: 0.960, target: [-0.274, 1.096]}
-      - start: [-0.274, 1.096]
-        target: [0.671, 0.117]
-        timeout_s: 16.2
-        changes:
-          - {after_s: 0.012, completion: 0.950, target: [1.046, -1.453]}
-          - {after_s: 0.137, completion: 0.998, target: [0.206, -0.335]}
-          - {after_s: 0.020, completion: 0.999, target: [-0.639, -0.232]}
-          - {after_s: 0.027, completion: 0.691, target: [1.056, -0.411]}
-      - start: [1.056, -0.411]
-        target: [0.977, 0.263]
-        timeout_s: 42.4
-        changes:
-          - {after_s: 0.021, completion: 0.945, target: [-4.005, -1.236]}
-          - {after_s: 0.034, completion: 0.918, target: [-3.315, -1.119]}
-          - {after_s: 0.039, completion: 0.853, target: [-1.681, 0.680]}
-          - {after_s: 0.110, completion: 0.637, target: [-2.412, -0.397]}
-          - {after_s: 0.408, completion: 0.939, target: [-1.489, 1.412]}
-          - {after_s: 0.007, completion: 0.912, target: [-2.766, 0.552]}
-          - {after_s: 0.042, completion: 0.999, target: [-2.745, 0.352]}
-          - {after_s: 0.124, completion: 0.868, target: [-2.934, 2.438]}
-          - {after_s: 0.190, completion: 0.998, target: [-3.056, 2.507]}
-          - {after_s: 0.018, completion: 0.991, target: [-3.054, -0.108]}
-          - {after_s: 0.010, completion: 0.661, target: [-1.595, 1.325]}
-          - {after_s: 0.069, completion: 0.836, target: [-1.847, 0.801]}
-          - {after_s: 0.034, completion: 0.992, target: [-1.811, 0.931]}
-          - {after_s: 0.245, completion: 0.927, target: [-2.090, 1.601]}
-          - {after_s: 0.053, completion: 0.974, target: [-0.865, 2.549]}
-          - {after_s: 0.038, completion: 0.899, target: [-1.420, 2.236]}
-          - {after_s: 0.125, completion: 0.891, target: [-2.437, 0.574]}
-          - {after_s: 0.030, completion: 0.963, target: [-3.669, 1.440]}
-          - {after_s: 0.056, completion: 0.742, target: [0.723, 2.538]}
-          - {after_s: 0.063, completion: 0.915, target: [-0.863, 0.584]}
-          - {after_s: 0.123, completion: 0.988, target: [1.118, -0.074]}
-          - {after_s: 0.061, completion: 0.819, target: [1.808, 0.925]}
-          - {after_s: 0.065, completion: 0.532, target: [-2.932, 0.997]}
-          - {after_s: 0.141, completion: 0.637, target: [-0.942, 0.262]}
-          - {after_s: 0.013, completion: 0.973, target: [-2.069, -0.164]}
-          - {after_s: 0.004, completion: 0.988, target: [-1.134, -0.162]}
-          - {after_s: 0.133, completion: 0.949, target: [1.671, 2.470]}
-          - {after_s: 0.054, completion: 0.891, target: [1.789, 2.082]}
-          - {after_s: 0.040, completion: 0.940, target: [0.422, -0.945]}
-          - {after_s: 0.008, completion: 0.925, target: [-0.839, -1.257]}
-          - {after_s: 0.149, completion: 0.583, target: [-3.683, 2.459]}
-          - {after_s: 0.203, completion: 0.966, target: [-3.710, 1.866]}
-          - {after_s: 0.019, completion: 0.924, target: [-3.559, 2.422]}
-          - {after_s: 0.135, completion: 0.549, target: [-2.932, 2.238]}
-          - {after_s: 0.047, completion: 0.932, target: [-2.068, 1.901]}
-          - {after_s: 0.015, completion: 0.916, target: [-0.799, 2.724]}
-          - {after_s: 0.050, completion: 0.923, target: [0.087, 2.537]}
-          - {after_s: 0.033, completion: 0.800, target: [0.021, 1.991]}
-          - {after_s: 0.026, completion: 1.000, target: [-2.775, 1.358]}
-          - {after_s: 0.257, completion: 0.967, target: [-3.199, 0.930]}
-          - {after_s: 0.108, completion: 0.972, target: [-3.267, 1.677]}
-          - {after_s: 0.014, completion: 0.999, target: [-3.356, 1.627]}
-          - {after_s: 0.014, completion: 0.972, target: [-2.439, 1.858]}
-          - {after_s: 0.017, completion: 0.978, target: [2.272, -1.678]}
-          - {after_s: 0.033, completion: 0.666, target: [4.234, 1.787]}
-          - {after_s: 0.008, completion: 0.986, target: [2.019, 1.394]}
-          - {after_s: 0.064, completion: 0.971, target: [2.572, 1.702]}
-          - {after_s: 0.419, completion: 0.643, target: [2.602, 2.104]}
-          - {after_s: 0.022, completion: 0.997, target: [2.444, 2.154]}
-          - {after_s: 0.142, completion: 0.967, target: [4.176, 2.329]}
-          - {after_s: 0.148, completion: 0.793, target: [3.782, 1.423]}
-          - {after_s: 0.029, completion: 0.941, target: [3.987, 1.619]}
-          - {after_s: 0.029, completion: 0.973, target: [2.810, -0.679]}
-          - {after_s: 0.090, completion: 0.988, target: [0.592, 1.848]}
-          - {after_s: 0.080, completion: 1.000, target: [-2.629, 1.777]}
-          - {after_s: 0.079, completion: 0.886, target: [-2.602, 1.620]}
-          - {after_s: 0.046, completion: 1.000, target: [-4.175, 2.300]}
-          - {after_s: 0.217, completion: 0.971, target: [-4.115, 2.529]}
-          - {after_s: 0.046, completion: 0.986, target: [-2.360, 2.364]}
-          - {after_s: 0.096, completion: 0.895, target: [-2.632, 1.975]}
-          - {after_s: 0.019, completion: 0.806, target: [-2.845, 0.199]}
-      - start: [-2.845, 0.199]
-        target: [-1.932, 0.814]
-        timeout_s: 29.7
-        changes:
-          - {after_s: 0.003, completion: 0.955, target: [-1.379, 1.002]}
-          - {after_s: 0.023, completion: 0.940, target: [-2.471, 2.733]}
-          - {after_s: 0.062, completion: 0.985, target: [-2.530, 2.670]}
-          - {after_s: 0.011, completion: 0.784, target: [3.483, -1.696]}
-          - {after_s: 0.011, completion: 0.473, target: [0.204, 2.284]}
-          - {after_s: 0.261, completion: 0.762, target: [0.804, 1.710]}
-          - {after_s: 0.216, completion: 0.991, target: [0.414, 2.079]}
-          - {after_s: 0.005, completion: 0.998, target: [-0.466, 2.238]}
-          - {after_s: 0.012, completion: 0.845, target: [2.256, -1.938]}
-          - {after_s: 0.085, completion: 0.708, target: [1.003, -0.097]}
-          - {after_s: 0.014, completion: 0.999, target: [-3.243, 1.339]}
-          - {after_s: 0.012, completion: 0.466, target: [-0.990, 0.201]}
-          - {after_s: 0.163, completion: 0.939, target: [-1.599, -0.533]}
-      - start: [-1.599, -0.533]
-        target: [-1.782, -0.576]
-        timeout_s: 42.1
-        changes:
-          - {after_s: 0.007, completion: 0.487, target: [-1.687, 0.051]}
-          - {after_s: 0.110, completion: 0.933, target: [-2.428, -0.909]}
-          - {after_s: 0.110, completion: 0.940, target: [-2.283, -0.473]}
-          - {after_s: 0.013, completion: 0.727, target: [-2.110, -1.069]}
-          - {after_s: 0.028, completion: 0.796, target: [-1.510, -0.555]}
-          - {after_s: 0.076, completion: 0.692, target: [-1.462, 1.279]}
-          - {after_s: 0.027, completion: 0.913, target: [0.140, 1.202]}
-          - {after_s: 0.042, completion: 0.976, target: [-0.401, 1.118]}
-          - {after_s: 0.110, completion: 0.835, target: [0.015, 0.482]}
-          - {after_s: 0.005, completion: 0.997, target: [0.446, 0.679]}
-          - {after_s: 0.121, completion: 0.940, target: [2.296, -0.031]}
-          - {after_s: 0.042, completion: 0.989, target: [2.848, -0.523]}
-          - {after_s: 0.387, completion: 0.541, target: [1.780, 0.819]}
-          - {after_s: 0.021, completion: 0.839, target: [2.240, 0.982]}
-          - {after_s: 0.056, completion: 0.984, target: [1.866, 1.402]}
-          - {after_s: 0.039, completion: 0.942, target: [1.644, 1.512]}
-          - {after_s: 0.085, completion: 0.973, target: [1.883, 2.429]}
-          - {after_s: 0.028, completion: 0.871, target: [3.849, 1.555]}
-          - {after_s: 0.100, completion: 0.975, target: [4.144, 1.930]}
-          - {after_s: 0.051, completion: 0.983, target: [3.386, 2.511]}
-          - {after_s: 0.111, completion: 0.867, target: [2.515, 2.407]}
-          - {after_s: 0.022, completion: 0.992, target: [2.501, 2.455]}
-          - {after_s: 0.011, completion: 0.986, target: [1.577, 1.705]}
-          - {after_s: 0.106, completion: 0.883, target: [-3.748, 2.397]}
-          - {after_s: 0.029, completion: 0.920, target: [-1.124, 0.282]}
-          - {after_s: 0.065, completion: 0.855, target: [-0.096, -2.613]}
-          - {after_s: 0.036, completion: 0.783, target: [0.968, -0.223]}
-          - {after_s: 0.037, completion: 0.969, target: [1.484, -1.263]}
-          - {after_s: 0.071, completion: 0.856, target: [0.805, -0.342]}
-          - {after_s: 0.025, completion: 0.891, target: [0.169, -1.668]}
-          - {after_s: 0.008, completion: 0.941, target: [-1.196, -1.274]}
-          - {after_s: 0.133, completion: 0.891, target: [-1.264, -1.695]}
-          - {after_s: 0.055, completion: 0.949, target: [-1.991, -2.218]}
-          - {after_s: 0.033, completion: 0.994, target: [-0.967, -1.718]}
-          - {after_s: 0.330, completion: 0.599, target: [-0.844, -1.319]}
-          - {after_s: 0.113, completion: 0.716, target: [-1.964, -2.155]}
-          - {after_s: 0.041, completion: 0.984, target: [-1.677, -2.540]}
-          - {after_s: 0.007, completion: 0.997, target: [0.343, 0.483]}
-          - {after_s: 0.070, completion: 0.976, target: [0.562, 0.524]}
-          - {after_s: 0.081, completion: 0.999, target: [-2.255, 1.493]}
-          - {after_s: 0.011, completion: 0.964, target: [0.953, 0.582]}
-          - {after_s: 0.039, completion: 0.901, target: [2.733, 0.214]}
-          - {after_s: 0.138, completion: 0.998, target: [2.425, 0.890]}
-          - {after_s: 0.281, completion: 0.544, target: [2.294, 0.654]}
-          - {after_s: 0.153, completion: 0.922, target: [-1.108, 0.092]}
-          - {after_s: 0.028, completion: 0.648, target: [-0.420, 0.691]}
-          - {after_s: 0.054, completion: 0.924, target: [0.520, 0.346]}
-          - {after_s: 0.379, completion: 0.993, target: [1.824, 1.532]}
-          - {after_s: 0.099, completion: 0.999, target: [1.594, 1.033]}
-          - {after_s: 0.021, completion: 0.844, target: [1.646, 1.297]}
-          - {after_s: 0.025, completion: 0.999, target: [1.599, -0.151]}
-          - {after_s: 0.073, completion: 0.956, target: [3.016, -0.019]}
-          - {after_s: 0.009, completion: 0.994, target: [3.283, 0.843]}
-          - {after_s: 0.041, completion: 0.930, target: [1.032, 2.491]}
-          - {after_s: 0.019, completion: 0.981, target: [0.951, 2.269]}
-          - {after_s: 0.021, completion: 0.830, target: [0.487, 1.379]}
-          - {after_s: 0.064, completion: 0.991, target: [0.620, 1.338]}
-          - {after_s: 0.042, completion: 0.990, target: [0.088, 2.346]}
-          - {after_s: 0.094, completion: 0.499, target: [4.136, 2.741]}
-          - {after_s: 0.132, completion: 0.979, target: [1.705, 2.219]}
-          - {after_s: 0.022, completion: 1.000, target: [1.731, 1.217]}
-          - {after_s: 0.185, completion: 0.913, target: [2.473, 1.294]}
-          - {after_s: 0.732, completion: 0.984, target: [2.369, 1.430]}
-          - {after_s: 0.154, completion: 0.953, target: [3.102, 0.209]}
-          - {after_s: 0.127, completion: 0.974, target: [3.111, -1.141]}
-          - {after_s: 0.032, completion: 0.672, target: [2.432, -0.450]}
-          - {after_s: 0.062, completion: 0.996, target: [2.370, -0.092]}
-          - {after_s: 0.027, completion: 0.396, target: [1.143, -1.084]}
-          - {after_s: 0.009, completion: 0.893, target: [0.716, 1.722]}
-          - {after_s: 0.018, completion: 0.983, target: [3.299, -2.476]}
-          - {after_s: 0.069, completion: 0.741, target: [2.514, 0.157]}
-          - {after_s: 0.006, completion: 0.915, target: [1.349, 0.012]}
-          - {after_s: 0.403, completion: 0.931, target: [3.468, -2.375]}
-          - {after_s: 0.328, completion: 0.989, target: [3.096, -0.272]}
-          - {after_s: 0.026, completion: 0.666, target: [1.977, -1.045]}
-          - {after_s: 0.019, completion: 0.958, target: [2.383, -0.879]}
-          - {after_s: 0.034, completion: 0.998, target: [1.916, -2.627]}
-          - {after_s: 0.067, completion: 0.676, target: [2.193, -1.840]}
-          - {after_s: 0.156, completion: 0.974, target: [2.423, -1.096]}
-          - {after_s: 0.406, completion: 0.429, target: [2.165, -1.557]}
-          - {after_s: 0.024, completion: 0.873, target: [2.072, -1.711]}
-          - {after_s: 0.035, completion: 0.699, target: [1.923, -1.595]}
-          - {after_s: 0.017, completion: 0.985, target: [3.092, -1.148]}
-          - {after_s: 0.268, completion: 0.876, target: [2.480, -2.454]}
-          - {after_s: 0.015, completion: 0.912, target: [0.710, -1.621]}
-          - {after_s: 0.015, completion: 0.913, target: [-2.433, 2.602]}
-          - {after_s: 0.066, completion: 0.931, target: [-4.008, 1.582]}
-          - {after_s: 0.013, completion: 0.599, target: [-3.302, 2.156]}
-          - {after_s: 0.212, completion: 0.995, target: [-2.764, 0.810]}
-          - {after_s: 0.006, completion: 0.821, target: [-2.935, 0.943]}
-          - {after_s: 0.068, completion: 0.998, target: [-2.746, 1.212]}
-          - {after_s: 0.135, completion: 0.917, target: [-3.171, 1.221]}
-          - {after_s: 0.101, completion: 0.995, target: [-1.919, 1.098]}
-      - start: [-1.919, 1.098]
-        target: [-1.982, 1.642]
-        timeout_s: 28.9
-        changes:
-          - {after_s: 0.067, completion: 0.862, target: [-3.095, 1.370]}
-          - {after_s: 0.204, completion: 0.557, target: [-2.539, 1.504]}
-          - {after_s: 0.084, completion: 0.824, target: [-2.867, 2.352]}
-          - {after_s: 0.011, completion: 1.000, target: [-2.006, 1.131]}
-          - {after_s: 0.084, completion: 0.762, target: [-2.406, 1.553]}
-          - {after_s: 0.144, completion: 0.773, target: [-2.577, 1.447]}
-          - {after_s: 0.046, completion: 0.670, target: [-2.673, 1.499]}
-          - {after_s: 0.061, completion: 0.999, target: [-1.694, -2.326]}
-          - {after_s: 0.017, completion: 0.852, target: [-1.327, -1.770]}
-          - {after_s: 0.364, completion: 0.829, target: [-1.427, -2.190]}
-          - {after_s: 0.048, completion: 0.557, target: [2.215, -2.506]}
-          - {after_s: 0.033, completion: 0.983, target: [-0.541, 0.244]}
-          - {after_s: 0.035, completion: 0.724, target: [1.827, 1.735]}
-          - {after_s: 0.003, completion: 0.993, target: [2.620, -0.395]}
-          - {after_s: 0.042, completion: 0.998, target: [2.288, -0.766]}
-          - {after_s: 0.123, completion: 0.998, target: [2.391, -0.342]}
-          - {after_s: 0.215, completion: 0.932, target: [-0.776, 0.892]}
-          - {after_s: 0.106, completion: 0.860, target: [-0.722, 1.395]}
-          - {after_s: 0.032, completion: 0.977, target: [-0.886, 0.473]}
-          - {after_s: 0.300, completion: 0.892, target: [-1.102, 0.860]}
-      - start: [-1.102, 0.860]
-        target: [-0.646, 1.738]
-        timeout_s: 37.2
-        changes:
-          - {after_s: 0.010, completion: 0.933, target: [-0.361, 2.558]}
-          - {after_s: 0.011, completion: 0.986, target: [-0.622, 2.319]}
-          - {after_s: 0.021, completion: 0.963, target: [1.054, 1.348]}
-          - {after_s: 0.098, completion: 0.924, target: [1.425, 1.895]}
-          - {after_s: 0.854, completion: 0.973, target: [0.969, 0.783]}
-          - {after_s: 0.013, completion: 0.890, target: [0.979, 1.139]}
-          - {after_s: 0.025, completion: 0.999, target: [1.154, 2.146]}
-          - {after_s: 0.022, completion: 0.724, target: [1.543, 1.862]}
-          - {after_s: 0.078, completion: 0.815, target: [1.029, 2.237]}
-          - {after_s: 0.037, completion: 0.855, target: [0.465, 2.108]}
-          - {after_s: 0.002, completion: 0.765, target: [0.585, 1.274]}
-          - {after_s: 0.059, completion: 0.991, target: [-0.861, 2.637]}
-          - {after_s: 0.006, completion: 0.942, target: [-0.272, 0.594]}
-          - {after_s: 0.040, completion: 0.997, target: [1.041, -0.165]}
-          - {after_s: 0.082, completion: 0.869, target: [-0.017, 0.204]}
-          - {after_s: 0.007, completion: 0.688, target: [-0.079, 1.366]}
-          - {after_s: 0.023, completion: 0.988, target: [-0.219, 1.130]}
-          - {after_s: 0.167, completion: 0.987, target: [0.641, 1.059]}
-          - {after_s: 0.047, completion: 0.598, target: [0.549, 2.207]}
-          - {after_s: 0.064, completion: 0.814, target: [0.861, 1.862]}
-          - {after_s: 0.023, completion: 0.844, target: [-0.119, 2.508]}
-          - {after_s: 0.037, completion: 0.949, target: [-0.183, 1.940]}
-          - {after_s: 0.341, completion: 0.904, target: [0.020, 0.010]}
-          - {after_s: 0.056, completion: 0.997, target: [-0.366, 0.093]}
-          - {after_s: 0.096, completion: 0.993, target: [-0.597, -0.761]}
-          - {after_s: 0.110, completion: 0.962, target: [-1.314, -1.386]}
-          - {after_s: 0.066, completion: 0.702, target: [-1.002, 1.262]}
-          - {after_s: 0.106, completion: 0.799, target: [-0.687, 0.415]}
-          - {after_s: 0.073, completion: 0.975, target: [-1.171, 0.694]}
-          - {after_s: 0.248, completion: 0.920, target: [-0.001, 0.182]}
-          - {after_s: 0.086, completion: 0.808, target: [-0.627, -0.096]}
-          - {after_s: 0.146, completion: 1.000, target: [-1.268, 0.040]}
-          - {after_s: 0.105, completion: 0.877, target: [-0.626, -0.507]}
-          - {after_s: 0.040, completion: 0.999, target: [-0.753, -0.355]}
-          - {after_s: 0.011, completion: 0.973, target: [-0.724, -0.649]}
-          - {after_s: 0.439, completion: 0.909, target: [-0.671, -0.924]}
-          - {after_s: 0.055, completion: 0.880, target: [3.836, 2.631]}
-          - {after_s: 0.173, completion: 0.974, target: [3.025, 1.557]}
-          - {after_s: 0.054, completion: 0.746, target: [3.335, 2.074]}
-          - {after_s: 0.054, completion: 0.866, target: [3.058, 1.988]}
-          - {after_s: 0.209, completion: 0.728, target: [1.953, 0.005]}
-          - {after_s: 0.032, completion: 0.964, target: [-2.575, -1.633]}
-          - {after_s: 0.031, completion: 0.846, target: [-0.745, -1.130]}
-          - {after_s: 0.027, completion: 0.926, target: [-0.427, -1.250]}
-          - {after_s: 0.124, completion: 0.749, target: [-0.391, -1.726]}
-          - {after_s: 0.058, completion: 0.893, target: [0.465, 1.043]}
-          - {after_s: 0.146, completion: 0.919, target: [0.722, 0.646]}
-          - {after_s: 0.128, completion: 0.864, target: [0.598, 0.406]}
-          - {after_s: 0.114, completion: 0.785, target: [0.394, 0.908]}
-          - {after_s: 0.090, completion: 0.778, target: [-1.075, 0.494]}
-          - {after_s: 0.141, completion: 0.975, target: [-1.596, 0.549]}
-          - {after_s: 0.122, completion: 0.681, target: [-0.419, -0.216]}
-          - {after_s: 0.018, completion: 0.880, target: [1.063, -0.559]}
-          - {after_s: 0.055, completion: 0.939, target: [1.038, -1.026]}
-          - {after_s: 0.051, completion: 1.000, target: [1.967, -0.941]}
-          - {after_s: 0.017, completion: 0.981, target: [3.192, -1.145]}
-          - {after_s: 0.161, completion: 0.994, target: [1.440, -1.068]}
-          - {after_s: 0.118, completion: 0.984, target: [1.589, -0.976]}
-          - {after_s: 0.144, completion: 0.841, target: [1.532, -0.915]}
-          - {after_s: 0.079, completion: 0.995, target: [1.374, -0.472]}
-          - {after_s: 0.009, completion: 0.999, target: [1.441, -0.418]}
-          - {after_s: 0.031, completion: 0.972, target: [0.228, 0.279]}
-          - {after_s: 0.102, completion: 0.781, target: [-0.186, 0.442]}
-          - {after_s: 0.060, completion: 0.994, target: [-1.584, 0.694]}
-          - {after_s: 0.018, completion: 0.846, target: [1.782, 0.321]}
-          - {after_s: 0.017, completion: 0.974, target: [1.674, 0.228]}
-          - {after_s: 0.066, completion: 0.662, target: [1.831, -0.674]}
-          - {after_s: 0.026, completion: 0.999, target: [0.722, -0.186]}
-          - {after_s: 0.120, completion: 0.981, target: [-0.011, -0.370]}
-          - {after_s: 0.026, completion: 0.925, target: [1.380, -0.540]}
-          - {after_s: 0.206, completion: 0.901, target: [1.828, 0.002]}
-          - {after_s: 0.042, completion: 0.842, target: [3.379, -1.199]}
-          - {after_s: 0.025, completion: 0.938, target: [3.730, -2.163]}
-          - {after_s: 0.019, completion: 0.538, target: [2.061, -0.408]}
-          - {after_s: 0.029, completion: 0.723, target: [1.650, 0.075]}
-          - {after_s: 0.073, completion: 0.942, target: [3.185, 0.151]}
-          - {after_s: 0.126, completion: 0.682, target: [2.736, 0.096]}
-      - start: [2.736, 0.096]
-        target: [2.716, 0.017]
-        timeout_s: 37.9
-        changes:
-          - {after_s: 0.013, completion: 0.717, target: [3.131, 0.039]}
-          - {after_s: 0.047, completion: 0.980, target: [3.151, -0.385]}
-          - {after_s: 0.020, completion: 0.569, target: [3.058, -0.471]}
-          - {after_s: 0.042, completion: 0.989, target: [3.451, 1.378]}
-          - {after_s: 0.035, completion: 0.937, target: [3.050, 1.676]}
-          - {after_s: 0.022, completion: 0.968, target: [2.472, 2.731]}
-          - {after_s: 0.390, completion: 0.997, target: [0.750, 1.390]}
-          - {after_s: 0.037, completion: 0.886, target: [1.218, 1.519]}
-          - {after_s: 0.031, completion: 0.953, target: [1.022, 1.639]}
-          - {after_s: 0.031, completion: 0.918, target: [0.746, 1.545]}
-          - {after_s: 0.078, completion: 1.000, target: [-3.986, -2.572]}
-          - {after_s: 0.054, completion: 0.686, target: [-2.691, -0.673]}
-          - {after_s: 0.082, completion: 0.986, target: [-2.674, -0.959]}
-          - {after_s: 0.088, completion: 0.990, target: [-1.838, -1.577]}
-          - {after_s: 0.031, completion: 0.630, target: [-2.498, -2.261]}
-          - {after_s: 0.140, completion: 0.960, target: [-2.568, -1.257]}
-          - {after_s: 0.118, completion: 0.964, target: [-0.450, -0.725]}
-          - {after_s: 0.056, completion: 0.999, target: [-0.512, -0.320]}
-          - {after_s: 0.100, completion: 0.996, target: [-1.280, -2.643]}
-          - {after_s: 0.013, completion: 0.999, target: [-0.308, -1.835]}
-          - {after_s: 0.038, completion: 0.694, target: [-2.218, -2.161]}
-          - {after_s: 0.197, completion: 0.979, target: [-2.018, -1.323]}
-          - {after_s: 0.056, completion: 0.998, target: [-2.029, -0.500]}
-          - {after_s: 0.100, completion: 1.000, target: [-2.159, 0.048]}
-          - {after_s: 0.306, completion: 1.000, target: [-1.500, -0.110]}
-          - {after_s: 0.046, completion: 0.970, target: [-2.043, -1.022]}
-          - {after_s: 0.053, completion: 0.966, target: [-1.842, -0.572]}
-          - {after_s: 0.218, completion: 0.993, target: [2.658, -1.230]}
-          - {after_s: 0.031, completion: 0.946, target: [-0.711, 0.067]}
-          - {after_s: 0.025, completion: 0.912, target: [-1.281, -1.540]}
-          - {after_s: 0.045, completion: 0.957, target: [0.468, -2.561]}
-          - {after_s: 0.276, completion: 0.973, target: [3.173, -1.572]}
-          - {after_s: 0.014, completion: 0.715, target: [0.536, 0.345]}
-          - {after_s: 0.052, completion: 0.673, target: [-0.662, 1.630]}
-          - {after_s: 0.041, completion: 0.948, target: [0.175, 1.264]}
-          - {after_s: 0.026, completion: 0.971, target: [0.060, 0.619]}
-          - {after_s: 0.055, completion: 0.953, target: [-0.708, 0.946]}
-          - {after_s: 0.049, completion: 0.733, target: [1.121, 1.586]}
-          - {after_s: 0.090, completion: 0.748, target: [0.702, 1.505]}
-          - {after_s: 0.008, completion: 0.902, target: [2.364, 2.693]}
-          - {after_s: 0.003, completion: 0.136, target: [1.244, 2.388]}
-          - {after_s: 0.060, completion: 0.974, target: [-0.532, 2.370]}
-          - {after_s: 0.066, completion: 1.000, target: [4.063, 1.626]}
-          - {after_s: 0.039, completion: 0.999, target: [3.473, 2.253]}
-          - {after_s: 0.044, completion: 0.951, target: [2.249, 2.593]}
-          - {after_s: 0.167, completion: 1.000, target: [2.449, 2.513]}
-          - {after_s: 0.023, completion: 0.960, target: [1.459, 1.515]}
-          - {after_s: 0.105, completion: 0.953, target: [1.538, 1.881]}
-          - {after_s: 0.032, completion: 0.981, target: [1.796, 0.465]}
-          - {after_s: 0.060, completion: 0.692, target: [-1.783, -0.480]}
-          - {after_s: 0.026, completion: 0.940, target: [-0.776, 0.890]}
-          - {after_s: 0.429, completion: 0.979, target: [0.621, 0.498]}
-          - {after_s: 0.047, completion: 0.589, target: [-0.013, 0.433]}
-          - {after_s: 0.016, completion: 0.931, target: [0.154, 1.013]}
-          - {after_s: 0.012, completion: 0.964, target: [0.670, 0.761]}
-          - {after_s: 0.056, completion: 0.991, target: [0.317, 0.800]}
-          - {after_s: 0.231, completion: 0.984, target: [0.181, 0.758]}
-          - {after_s: 0.001, completion: 0.326, target: [-0.588, 1.023]}
-          - {after_s: 0.038, completion: 0.665, target: [-1.428, -0.388]}
-          - {after_s: 0.011, completion: 0.608, target: [-0.638, -1.379]}
-          - {after_s: 0.034, completion: 0.910, target: [2.750, 1.861]}
-          - {after_s: 0.027, completion: 0.859, target: [2.154, 1.253]}
-          - {after_s: 0.045, completion: 0.863, target: [-0.348, 0.475]}
-          - {after_s: 0.152, completion: 0.804, target: [0.493, 1.091]}
-          - {after_s: 0.058, completion: 0.661, target: [0.906, 0.035]}
-          - {after_s: 0.234, completion: 0.555, target: [0.644, 0.351]}
-          - {after_s: 0.094, completion: 0.954, target: [2.280, -1.833]}
-          - {after_s: 0.054, completion: 0.915, target: [0.783, -1.744]}
-          - {after_s: 0.027, completion: 0.970, target: [2.499, -2.548]}
-          - {after_s: 0.026, completion: 0.986, target: [2.388, 1.781]}
-          - {after_s: 0.043, completion: 0.901, target: [2.706, 2.433]}
-          - {after_s: 0.025, completion: 0.948, target: [2.417, 1.916]}
-          - {after_s: 0.052, completion: 0.575, target: [0.598, 1.446]}
-      - start: [0.598, 1.446]
-        target: [1.178, 1.242]
-        timeout_s: 32.4
-        changes:
-          - {after_s: 0.295, completion: 0.975, target: [0.016, 1.949]}
-          - {after_s: 0.096, completion: 0.712, target: [-0.746, 1.056]}
-          - {after_s: 0.038, completion: 0.937, target: [-3.160, 0.127]}
-          - {after_s: 0.059, completion: 0.764, target: [-2.144, -0.042]}
-          - {after_s: 0.069, completion: 0.983, target: [1.966, 1.885]}
-          - {after_s: 0.007, completion: 1.000, target: [0.805, -0.403]}
-          - {after_s: 0.090, completion: 0.877, target: [1.392, -1.185]}
-          - {after_s: 1.302, completion: 0.999, target: [2.262, -1.988]}
-          - {after_s: 0.030, completion: 0.966, target: [1.809, -0.787]}
-          - {after_s: 0.013, completion: 0.959, target: [2.282, 0.378]}
-          - {after_s: 0.072, completion: 0.909, target: [2.422, 1.665]}
-          - {after_s: 0.291, completion: 1.000, target: [2.324, 1.806]}
-          - {after_s: 0.008, completion: 0.859, target: [3.762, 1.647]}
-          - {after_s: 0.661, completion: 0.998, target: [3.981, 1.541]}
-          - {after_s: 0.134, completion: 0.951, target: [-0.892, -1.158]}
-          - {after_s: 0.139, completion: 0.777, target: [-0.006, -0.529]}
-          - {after_s: 0.025, completion: 0.839, target: [0.259, -1.135]}
-          - {after_s: 0.026, completion: 0.942, target: [1.656, -2.304]}
-          - {after_s: 0.123, completion: 0.746, target: [2.159, -1.401]}
-          - {after_s: 0.032, completion: 0.813, target: [1.910, -0.633]}
-          - {after_s: 0.014, completion: 0.943, target: [3.005, -1.539]}
-          - {after_s: 0.010, completion: 0.496, target: [-0.874, 1.722]}
-          - {after_s: 0.110, completion: 0.918, target: [-2.357, -0.624]}
-          - {after_s: 0.006, completion: 0.814, target: [0.537, 2.152]}
-          - {after_s: 0.103, completion: 0.870, target: [0.698, 0.703]}
-          - {after_s: 0.041, completion: 0.840, target: [0.326, 0.970]}
-          - {after_s: 0.072, completion: 0.971, target: [-0.326, 1.045]}
-          - {after_s: 0.007, completion: 0.985, target: [-1.050, 1.190]}
-          - {after_s: 0.027, completion: 0.869, target: [-1.127, 1.044]}
-      - start: [-1.127, 1.044]
-        target: [-1.122, 0.987]
-        timeout_s: 21.4
-        changes:
-          - {after_s: 0.144, completion: 1.000, target: [-1.421, -2.248]}
-      - start: [-1.421, -2.248]
-        target: [-1.439, -2.375]
-        timeout_s: 26.1
-        changes:
-          - {after_s: 0.045, completion: 0.849, target: [-1.358, -2.055]}
-          - {after_s: 0.015, completion: 0.958, target: [3.851, 2.304]}
-          - {after_s: 0.052, completion: 0.906, target: [0.073, 1.325]}
-          - {after_s: 0.022, completion: 0.938, target: [-0.547, 2.022]}
-      - start: [-0.547, 2.022]
-        target: [-0.613, 1.915]
-        timeout_s: 13.8
-        changes:
-          - {after_s: 0.182, completion: 0.742, target: [-1.894, 2.393]}
-      - start: [-1.894, 2.393]
-        target: [0.032, 1.835]
-        timeout_s: 22.1
-        changes:
-          - {after_s: 0.065, completion: 1.000, target: [0.096, 2.232]}
-          - {after_s: 0.010, completion: 0.942, target: [-0.482, -1.325]}
-          - {after_s: 0.098, completion: 0.904, target: [-0.651, -0.712]}
-          - {after_s: 0.018, completion: 0.860, target: [-0.259, -0.829]}
-          - {after_s: 0.041, completion: 1.000, target: [-0.266, -1.303]}
-          - {after_s: 0.160, completion: 0.999, target: [-0.458, -0.715]}
-      - start: [-0.458, -0.715]
-        target: [-0.712, -0.869]
-        timeout_s: 30.2
-        changes:
-          - {after_s: 0.014, completion: 0.934, target: [-0.340, 1.986]}
-          - {after_s: 0.030, completion: 0.936, target: [-1.044, 0.965]}
-          - {after_s: 0.036, completion: 0.999, target: [-1.534, 0.582]}
-          - {after_s: 0.154, completion: 0.849, target: [3.226, -1.319]}
-          - {after_s: 0.044, completion: 0.805, target: [-0.176, -2.403]}
-          - {after_s: 0.123, completion: 0.923, target: [1.268, -1.916]}
-          - {after_s: 0.272, completion: 0.976, target: [2.157, -1.225]}
-          - {after_s: 0.030, completion: 0.872, target: [2.339, -1.422]}
-          - {after_s: 0.050, completion: 0.628, target: [1.235, -0.966]}
-          - {after_s: 0.026, completion: 0.988, target: [0.903, -0.920]}
-          - {after_s: 0.065, completion: 1.000, target: [2.694, -1.098]}
-          - {after_s: 0.022, completion: 0.689, target: [2.917, -0.500]}
-          - {after_s: 0.084, completion: 0.906, target: [2.934, -0.577]}
-          - {after_s: 0.026, completion: 0.979, target: [2.763, -0.618]}
-          - {after_s: 0.026, completion: 0.863, target: [3.289, 1.919]}
-          - {after_s: 0.041, completion: 0.774, target: [3.401, 1.682]}
-          - {after_s: 0.023, completion: 0.796, target: [2.559, 2.124]}
-      - start: [2.559, 2.124]
-        target: [2.538, 2.178]
-        timeout_s: 40.1
-        changes:
-          - {after_s: 0.026, completion: 0.986, target: [2.325, 1.496]}
-          - {after_s: 0.014, completion: 0.990, target: [2.111, 1.591]}
-          - {after_s: 0.320, completion: 0.876, target: [3.029, 2.362]}
-          - {after_s: 0.035, completion: 0.994, target: [2.973, 2.272]}
-          - {after_s: 0.012, completion: 0.730, target: [2.309, 2.111]}
-          - {after_s: 0.004, completion: 0.991, target: [3.474, 2.365]}
-          - {after_s: 0.005, completion: 0.598, target: [3.715, 2.529]}
-          - {after_s: 0.013, completion: 0.891, target: [2.315, 1.931]}
-          - {after_s: 0.067, completion: 0.992, target: [-4.150, 2.483]}
-          - {after_s: 0.019, completion: 0.977, target: [-4.042, 1.806]}
-          - {after_s: 0.187, completion: 0.671, target: [-3.804, 2.041]}
-          - {after_s: 0.101, completion: 0.955, target: [-4.028, 1.292]}
-          - {after_s: 0.048, completion: 1.000, target: [-3.323, 1.098]}
-          - {after_s: 0.055, completion: 0.821, target: [-3.766, 2.291]}
-          - {after_s: 0.036, completion: 0.985, target: [-0.938, 2.600]}
-          - {after_s: 0.100, completion: 0.990, target: [-1.698, 0.444]}
-          - {after_s: 0.018, completion: 0.847, target: [-2.414, -0.463]}
-          - {after_s: 0.211, completion: 0.900, target: [-2.251, -0.856]}
-          - {after_s: 0.039, completion: 0.994, target: [-1.830, -1.690]}
-          - {after_s: 0.044, completion: 0.865, target: [-3.602, -1.761]}
-          - {after_s: 0.059, completion: 0.923, target: [-3.075, 0.729]}
-          - {after_s: 0.004, completion: 0.909, target: [-2.717, 0.717]}
-          - {after_s: 0.145, completion: 0.898, target: [-3.099, 0.737]}
-          - {after_s: 0.023, completion: 0.656, target: [0.232, -2.292]}
-          - {after_s: 0.385, completion: 0.958, target: [-0.349, -0.602]}
-          - {after_s: 0.012, completion: 0.907, target: [2.544, -2.056]}
-          - {after_s: 0.005, completion: 1.000, target: [2.963, -1.523]}
-          - {after_s: 0.008, completion: 0.970, target: [2.202, -2.187]}
-          - {after_s: 0.072, completion: 0.996, target: [1.700, -2.223]}
-      - start: [1.700, -2.223]
-        target: [2.527, -1.032]
-        timeout_s: 26.5
-        changes:
-          - {after_s: 0.100, completion: 0.996, target: [0.995, -1.787]}
-          - {after_s: 0.083, completion: 0.983, target: [2.242, 1.805]}
-          - {after_s: 0.075, completion: 0.935, target: [2.242, 1.820]}
-          - {after_s: 0.210, completion: 0.974, target: [2.783, 1.301]}
-          - {after_s: 0.026, completion: 0.856, target: [0.109, 0.380]}
-          - {after_s: 0.031, completion: 0.996, target: [-0.825, -0.359]}
-          - {after_s: 0.151, completion: 0.626, target: [0.066, -0.220]}
-          - {after_s: 0.076, completion: 0.877, target: [0.274, -0.497]}
-          - {after_s: 0.082, completion: 0.955, target: [0.310, 0.197]}
-          - {after_s: 0.013, completion: 0.960, target: [0.125, 0.008]}
-          - {after_s: 0.034, completion: 0.999, target: [-0.364, -1.222]}
-          - {after_s: 0.011, completion: 0.888, target: [-0.496, -1.629]}
-      - start: [-0.496, -1.629]
-        target: [-0.560, -1.617]
-        timeout_s: 28.6
-        changes:
-          - {after_s: 0.024, completion: 0.759, target: [2.020, -1.130]}
-          - {after_s: 0.084, completion: 0.804, target: [-1.109, 2.076]}
-          - {after_s: 0.029, completion: 0.994, target: [-1.384, 1.552]}
-          - {after_s: 0.020, completion: 0.955, target: [3.561, -1.841]}
-          - {after_s: 0.219, completion: 0.898, target: [1.349, -1.358]}
-          - {after_s: 0.036, completion: 0.527, target: [0.056, 0.562]}
-          - {after_s: 0.146, completion: 0.885, target: [2.354, 1.854]}
-          - {after_s: 0.088, completion: 0.988, target: [2.217, 1.532]}
-          - {after_s: 0.012, completion: 0.935, target: [1.385, 1.290]}
-          - {after_s: 0.038, completion: 1.000, target: [1.269, 1.190]}
-          - {after_s: 0.007, completion: 0.963, target: [1.156, 1.222]}
-          - {after_s: 0.037, completion: 0.949, target: [1.312, 1.733]}
-          - {after_s: 0.019, completion: 0.670, target: [2.226, 0.695]}
-          - {after_s: 0.016, completion: 0.288, target: [-1.502, 0.167]}
-          - {after_s: 0.010, completion: 0.951, target: [-2.032, 0.007]}
-          - {after_s: 0.200, completion: 0.986, target: [-1.358, 0.964]}
-          - {after_s: 0.055, completion: 0.950, target: [-2.643, -0.304]}
-          - {after_s: 0.072, completion: 0.888, target: [-2.721, -0.247]}
-          - {after_s: 0.142, completion: 0.983, target: [-1.031, 2.031]}
-          - {after_s: 0.111, completion: 0.872, target: [-1.052, 1.711]}
-          - {after_s: 0.002, completion: 0.952, target: [-0.900, 0.767]}
-          - {after_s: 0.063, completion: 0.986, target: [3.104, -0.791]}
-          - {after_s: 0.051, completion: 0.976, target: [0.174, 0.038]}
-          - {after_s: 0.157, completion: 0.488, target: [1.961, -0.977]}
-      - start: [1.961, -0.977]
-        target: [1.863, -0.887]
-        timeout_s: 33.2
-        changes:
-          - {after_s: 0.071, completion: 0.952, target: [2.691, -1.039]}
-          - {after_s: 0.012, completion: 0.903, target: [2.902, -0.763]}
-          - {after_s: 0.018, completion: 0.812, target: [2.751, -0.730]}
-          - {after_s: 0.048, completion: 0.866, target: [-1.791, 2.323]}
-          - {after_s: 0.023, completion: 0.803, target: [-0.371, -0.205]}
-          - {after_s: 0.183, completion: 0.906, target: [-0.577, 1.541]}
-          - {after_s: 0.018, completion: 1.000, target: [0.372, 1.770]}
-          - {after_s: 0.041, completion: 0.304, target: [-0.894, -0.483]}
-          - {after_s: 0.033, completion: 0.843, target: [2.884, -0.402]}
-          - {after_s: 0.013, completion: 0.981, target: [2.887, -1.177]}
-          - {after_s: 0.103, completion: 0.544, target: [3.236, -2.164]}
-          - {after_s: 0.053, completion: 0.991, target: [1.914, -2.570]}
-      - start: [1.914, -2.570]
-        target: [1.869, -2.580]
-        timeout_s: 19.2
-        changes:
-          - {after_s: 0.018, completion: 0.948, target: [2.327, -2.215]}
-          - {after_s: 0.287, completion: 0.999, target: [2.203, -2.100]}
-          - {after_s: 0.062, completion: 1.000, target: [2.893, -1.882]}
-          - {after_s: 0.015, completion: 0.655, target: [2.201, -2.132]}
-          - {after_s: 0.011, completion: 0.623, target: [2.156, -1.210]}
-          - {after_s: 0.103, completion: 0.956, target: [2.191, -0.612]}
-          - {after_s: 0.047, completion: 0.764, target: [0.505, 0.896]}
-          - {after_s: 0.113, completion: 0.907, target: [0.347, 1.378]}
-          - {after_s: 0.092, completion: 0.923, target: [1.805, -1.063]}
-          - {after_s: 0.035, completion: 0.914, target: [1.719, -0.832]}
-      - start: [1.719, -0.832]
-        target: [1.254, -0.101]
-        timeout_s: 33.5
-        changes:
-          - {after_s: 0.024, completion: 0.989, target: [0.131, 0.081]}
-          - {after_s: 0.045, completion: 1.000, target: [0.639, -0.223]}
-          - {after_s: 0.042, completion: 0.880, target: [0.876, 0.172]}
-          - {after_s: 0.009, completion: 0.997, target: [2.648, 0.248]}
-          - {after_s: 0.045, completion: 0.998, target: [2.550, -1.775]}
-          - {after_s: 0.007, completion: 0.992, target: [-0.377, -1.789]}
-          - {after_s: 0.004, completion: 0.995, target: [-1.848, -2.071]}
-          - {after_s: 0.034, completion: 0.948, target: [-0.415, -1.733]}
-          - {after_s: 0.105, completion: 0.981, target: [1.570, 0.289]}
-          - {after_s: 0.043, completion: 0.590, target: [0.704, -0.363]}
-          - {after_s: 0.010, completion: 0.869, target: [-2.812, -2.388]}
-          - {after_s: 0.020, completion: 0.959, target: [-3.902, -2.007]}
-          - {after_s: 0.063, completion: 0.756, target: [-3.255, -2.724]}
-          - {after_s: 0.098, completion: 0.783, target: [-1.160, -0.578]}
-          - {after_s: 0.227, completion: 0.821, target: [0.380, -1.475]}
-          - {after_s: 0.019, completion: 0.984, target: [-0.035, -0.767]}
-          - {after_s: 0.078, completion: 0.927, target: [-0.063, -1.867]}
-          - {after_s: 0.178, completion: 0.927, target: [0.510, -1.736]}
-          - {after_s: 0.313, completion: 0.994, target: [-0.282, -1.145]}
-          - {after_s: 0.014, completion: 0.997, target: [-0.285, -0.633]}
-          - {after_s: 0.027, completion: 0.948, target: [-1.202, 0.015]}
-          - {after_s: 0.043, completion: 0.843, target: [3.463, 1.539]}
-          - {after_s: 0.028, completion: 0.932, target: [2.780, 2.154]}
-          - {after_s: 0.184, completion: 1.000, target: [2.669, 2.131]}
-          - {after_s: 0.078, completion: 0.998, target: [3.226, 1.421]}
-          - {after_s: 0.017, completion: 0.988, target: [1.753, -0.189]}
-      - start: [1.753, -0.189]
-        target: [0.926, -0.712]
-        timeout_s: 33.4
-        changes:
-          - {after_s: 0.006, completion: 0.994, target: [1.038, -0.935]}
-          - {after_s: 0.019, completion: 0.599, target: [1.352, -1.005]}
-          - {after_s: 0.703, completion: 0.916, target: [0.500, -0.820]}
-          - {after_s: 0.132, completion: 0.999, target: [0.863, -0.727]}
-          - {after_s: 0.079, completion: 1.000, target: [-0.138, 0.364]}
-          - {after_s: 0.053, completion: 0.846, target: [-1.640, 0.497]}
-          - {after_s: 0.338, completion: 0.997, target: [-1.412, 1.005]}
-          - {after_s: 0.023, completion: 0.935, target: [-2.541, 0.656]}
-          - {after_s: 0.091, completion: 0.893, target: [-3.441, 2.209]}
-          - {after_s: 0.067, completion: 0.999, target: [-0.362, -2.328]}
-          - {after_s: 0.022, completion: 0.997, target: [0.398, -2.663]}
-          - {after_s: 0.206, completion: 0.858, target: [0.285, -1.986]}
-          - {after_s: 0.078, completion: 0.819, target: [0.287, -1.943]}
-          - {after_s: 0.056, completion: 0.998, target: [0.829, -0.770]}
-          - {after_s: 0.091, completion: 0.759, target: [1.742, -0.544]}
-      - start: [1.742, -0.544]
-        target: [1.573, -0.667]
-        timeout_s: 21.7
-        changes:
-          - {after_s: 0.006, completion: 0.697, target: [-2.469, 2.477]}
-          - {after_s: 0.006, completion: 0.997, target: [-0.960, 2.211]}
-          - {after_s: 0.031, completion: 1.000, target: [-1.633, 2.275]}
-          - {after_s: 0.015, completion: 0.763, target: [-0.581, -0.511]}
-          - {after_s: 0.028, completion: 0.635, target: [-0.704, 1.028]}
-          - {after_s: 0.009, completion: 0.924, target: [-0.065, 0.546]}
-          - {after_s: 0.075, completion: 0.994, target: [-0.039, -0.004]}
-          - {after_s: 0.007, completion: 0.759, target: [0.674, 1.253]}
-      - start: [0.674, 1.253]
-        target: [0.597, 1.107]
-        timeout_s: 25.8
-        changes:
-          - {after_s: 0.013, completion: 0.881, target: [2.420, 1.983]}
-          - {after_s: 0.369, completion: 0.602, target: [1.354, 1.799]}
-          - {after_s: 0.103, completion: 0.970, target: [1.802, 0.346]}
-          - {after_s: 0.004, completion: 0.978, target: [1.603, 0.207]}
-          - {after_s: 0.093, completion: 0.999, target: [2.318, -0.455]}
-          - {after_s: 0.004, completion: 0.897, target: [1.363, -0.038]}
-          - {after_s: 0.048, completion: 0.815, target: [-0.160, 0.890]}
-          - {after_s: 0.142, completion: 0.947, target: [2.013, -1.271]}
-          - {after_s: 0.060, completion: 0.882, target: [-0.016, -1.120]}
-          - {after_s: 0.008, completion: 0.808, target: [0.397, 0.119]}
-          - {after_s: 0.007, completion: 0.936, target: [0.347, -0.386]}
-          - {after_s: 0.018, completion: 0.510, target: [0.259, 0.340]}
-          - {after_s: 0.177, completion: 0.746, target: [-1.112, -0.254]}
-      - start: [-1.112, -0.254]
-        target: [3.158, 1.687]
-        timeout_s: 24.9
-        changes:
-          - {after_s: 0.077, completion: 0.530, target: [0.250, 1.471]}
-          - {after_s: 0.076, completion: 0.998, target: [0.642, 1.424]}
-          - {after_s: 0.013, completion: 0.920, target: [2.661, -1.608]}
-          - {after_s: 0.022, completion: 0.919, target: [2.711, -0.232]}
-          - {after_s: 0.057, completion: 0.987, target: [2.758, -0.200]}
-          - {after_s: 0.235, completion: 0.857, target: [2.984, -0.160]}
-      - start: [2.984, -0.160]
-        target: [2.818, -0.771]
-        timeout_s: 41.3
-        changes:
-          - {after_s: 0.012, completion: 0.983, target: [3.883, 2.519]}
-          - {after_s: 0.030, completion: 0.933, target: [3.625, 2.438]}
-          - {after_s: 0.058, completion: 0.962, target: [3.175, 2.352]}
-          - {after_s: 0.012, completion: 0.965, target: [3.152, 2.068]}
-          - {after_s: 0.019, completion: 0.903, target: [1.730, 2.632]}
-          - {after_s: 0.070, completion: 0.997, target: [1.496, 1.370]}
-          - {after_s: 0.017, completion: 0.607, target: [-2.132, 0.885]}
-          - {after_s: 0.054, completion: 0.611, target: [2.191, -0.160]}
-          - {after_s: 0.171, completion: 0.937, target: [1.517, -1.021]}
-          - {after_s: 0.322, completion: 0.858, target: [1.116, -0.482]}
-          - {after_s: 0.081, completion: 0.983, target: [1.209, -0.764]}
-          - {after_s: 0.006, completion: 0.967, target: [1.156, -1.218]}
-          - {after_s: 0.021, completion: 0.838, target: [0.492, -0.694]}
-          - {after_s: 0.110, completion: 0.824, target: [1.047, -0.120]}
-          - {after_s: 0.004, completion: 0.824, target: [-2.771, 2.521]}
-          - {after_s: 0.007, completion: 0.860, target: [-1.257, 1.870]}
-          - {after_s: 0.020, completion: 1.000, target: [-2.449, 0.875]}
-          - {after_s: 0.090, completion: 0.937, target: [-3.036, -0.817]}
-          - {after_s: 0.016, completion: 0.902, target: [-3.378, -1.701]}
-          - {after_s: 0.029, completion: 0.904, target: [-3.240, -1.231]}
-      - start: [-3.240, -1.231]
-        target: [-3.212, -1.231]
-        timeout_s: 30.6
-        changes:
-          - {after_s: 0.054, completion: 0.726, target: [-2.896, -1.005]}
-          - {after_s: 0.376, completion: 0.951, target: [-1.265, -2.329]}
-          - {after_s: 0.521, completion: 0.955, target: [-1.929, -1.873]}
-          - {after_s: 0.028, completion: 0.831, target: [-0.618, -1.326]}
-          - {after_s: 0.105, completion: 1.000, target: [-0.227, -1.259]}
-          - {after_s: 0.056, completion: 0.818, target: [-0.099, -0.790]}
-          - {after_s: 0.088, completion: 0.996, target: [-0.139, -0.818]}
-          - {after_s: 0.015, completion: 0.775, target: [-0.103, -1.012]}
-          - {after_s: 0.014, completion: 0.992, target: [0.218, -0.858]}
-          - {after_s: 0.076, completion: 0.967, target: [0.976, -1.840]}
-          - {after_s: 0.013, completion: 0.959, target: [0.334, -1.776]}
-          - {after_s: 0.096, completion: 0.463, target: [0.623, -0.835]}
-          - {after_s: 0.020, completion: 0.708, target: [0.512, -0.591]}
-          - {after_s: 0.011, completion: 0.756, target: [0.742, -0.677]}
-          - {after_s: 0.101, completion: 0.840, target: [0.928, 0.056]}
-          - {after_s: 0.259, completion: 0.928, target: [-1.709, 1.002]}
-          - {after_s: 0.010, completion: 0.833, target: [-1.635, -1.611]}
-          - {after_s: 0.477, completion: 0.989, target: [-2.250, -1.597]}
-          - {after_s: 0.233, completion: 0.623, target: [-2.298, -1.814]}
-          - {after_s: 0.054, completion: 0.647, target: [-2.162, -1.611]}
-          - {after_s: 0.065, completion: 0.887, target: [-3.109, -0.248]}
-          - {after_s: 0.043, completion: 0.981, target: [0.016, -0.332]}
-          - {after_s: 0.120, completion: 0.777, target: [0.836, 0.257]}
-          - {after_s: 0.199, completion: 0.858, target: [1.073, 1.087]}
-      - start: [1.073, 1.087]
-        target: [0.977, 1.051]
-        timeout_s: 23.7
-        changes:
-          - {after_s: 0.009, completion: 0.959, target: [1.329, 1.401]}
-          - {after_s: 0.018, completion: 0.754, target: [0.537, 2.353]}
-          - {after_s: 0.013, completion: 0.797, target: [2.484, 1.937]}
-          - {after_s: 0.558, completion: 0.993, target: [2.286, 2.176]}
-          - {after_s: 0.161, completion: 0.859, target: [2.199, 2.547]}
-          - {after_s: 0.087, completion: 1.000, target: [1.805, 2.552]}
-          - {after_s: 0.099, completion: 0.573, target: [2.833, -0.161]}
-          - {after_s: 0.011, completion: 0.981, target: [2.478, -2.631]}
-          - {after_s: 0.049, completion: 0.997, target: [2.342, -2.442]}
-          - {after_s: 0.311, completion: 0.917, target: [1.573, -0.836]}
-          - {after_s: 0.034, completion: 0.492, target: [2.146, -1.528]}
-          - {after_s: 0.431, completion: 0.896, target: [-2.039, -0.622]}
-          - {after_s: 0.043, completion: 1.000, target: [-2.885, -0.214]}
-          - {after_s: 0.016, completion: 0.921, target: [-0.944, -2.195]}
-          - {after_s: 0.061, completion: 0.937, target: [0.725, -0.328]}
-          - {after_s: 0.133, completion: 0.619, target: [0.282, 0.250]}
-          - {after_s: 0.045, completion: 0.981, target: [0.501, 0.071]}
-      - start: [0.501, 0.071]
-        target: [0.465, 0.041]
+        target: [-3.924, -1.784]
         timeout_s: 42.3
         changes:
-          - {after_s: 0.014, completion: 1.000, target: [1.669, 0.601]}
-          - {after_s: 0.042, completion: 0.936, target: [1.641, 0.895]}
-          - {after_s: 0.018, completion: 0.397, target: [1.817, -1.125]}
-          - {after_s: 0.098, completion: 0.936, target: [2.666, -2.025]}
-          - {after_s: 0.200, completion: 0.985, target: [0.575, -2.189]}
-          - {after_s: 0.056, completion: 0.989, target: [1.133, -1.253]}
-          - {after_s: 0.021, completion: 0.547, target: [0.638, -0.549]}
-          - {after_s: 0.017, completion: 0.849, target: [0.246, -1.332]}
-          - {after_s: 0.490, completion: 1.000, target: [-3.333, 1.793]}
-          - {after_s: 0.392, completion: 0.899, target: [-2.952, 1.996]}
-          - {after_s: 0.053, completion: 0.980, target: [-4.058, 1.555]}
-          - {after_s: 0.150, completion: 0.783, target: [-3.804, 2.421]}
-          - {after_s: 0.281, completion: 0.935, target: [-4.132, 1.944]}
-          - {after_s: 0.148, completion: 0.994, target: [-2.962, 2.002]}
-          - {after_s: 0.263, completion: 0.974, target: [-3.709, 2.039]}
-          - {after_s: 0.122, completion: 0.996, target: [-2.797, 2.458]}
-          - {after_s: 0.115, completion: 0.938, target: [-1.058, 1.434]}
-          - {after_s: 0.007, completion: 0.851, target: [-0.608, 1.216]}
-          - {after_s: 0.020, completion: 0.902, target: [3.111, -1.389]}
-          - {after_s: 0.010, completion: 0.796, target: [3.804, 1.486]}
-      - start: [3.804, 1.486]
-        target: [3.675, 2.486]
-        timeout_s: 12.1
+          - {after_s: 0.016, completion: 0.000, target: [0.691, 1.265]}
+          - {after_s: 0.116, completion: 0.000, target: [0.883, -2.438]}
+          - {after_s: 0.066, completion: 0.003, target: [-1.622, 2.032]}
+          - {after_s: 0.033, completion: 0.002, target: [0.465, -1.394]}
+          - {after_s: 0.100, completion: 0.012, target: [-0.203, 0.521]}
+          - {after_s: 1.000, completion: 0.473, target: [1.981, 0.086]}
+          - {after_s: 0.066, completion: 0.044, target: [2.064, -0.193]}
+          - {after_s: 0.050, completion: 0.033, target: [1.232, 2.075]}
+          - {after_s: 0.083, completion: 0.060, target: [2.044, 0.922]}
+          - {after_s: 0.033, completion: 0.025, target: [1.616, 1.873]}
+          - {after_s: 0.200, completion: 0.154, target: [2.479, 1.236]}
+          - {after_s: 0.050, completion: 0.039, target: [2.593, 0.299]}
+          - {after_s: 0.016, completion: 0.012, target: [-3.133, -2.257]}
+          - {after_s: 0.066, completion: 0.000, target: [-3.263, -1.802]}
+          - {after_s: 0.250, completion: 0.000, target: [-0.956, -2.618]}
+          - {after_s: 0.050, completion: 0.000, target: [-3.208, 0.244]}
+          - {after_s: 0.066, completion: 0.000, target: [2.792, 2.183]}
+          - {after_s: 0.066, completion: 0.039, target: [-0.948, -1.900]}
+          - {after_s: 0.016, completion: 0.000, target: [2.761, 2.029]}
+          - {after_s: 0.500, completion: 0.416, target: [-1.566, 1.227]}
+          - {after_s: 0.033, completion: 0.000, target: [3.935, 2.395]}
+          - {after_s: 0.116, completion: 0.123, target: [0.112, -0.820]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.788, 0.296]}
+          - {after_s: 0.083, completion: 0.000, target: [-0.717, 1.043]}
+          - {after_s: 0.083, completion: 0.000, target: [2.698, -0.806]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.253, 1.340]}
+          - {after_s: 0.066, completion: 0.000, target: [2.475, -0.671]}
+          - {after_s: 0.133, completion: 0.000, target: [0.553, 0.958]}
+          - {after_s: 0.066, completion: 0.000, target: [2.665, -0.383]}
+          - {after_s: 0.083, completion: 0.000, target: [2.661, -0.330]}
+          - {after_s: 0.083, completion: 0.000, target: [2.703, -0.105]}
+          - {after_s: 0.016, completion: 0.000, target: [3.128, -0.008]}
+          - {after_s: 0.016, completion: 0.000, target: [2.710, 0.071]}
+          - {after_s: 0.016, completion: 0.000, target: [1.280, 1.461]}
+          - {after_s: 0.016, completion: 0.000, target: [2.356, 0.253]}
+          - {after_s: 0.083, completion: 0.000, target: [3.045, 0.082]}
+          - {after_s: 0.016, completion: 0.001, target: [1.444, 2.182]}
+          - {after_s: 0.016, completion: 0.000, target: [2.455, 0.399]}
+          - {after_s: 0.050, completion: 0.000, target: [1.625, 2.193]}
+          - {after_s: 0.016, completion: 0.000, target: [1.921, 1.081]}
+          - {after_s: 0.016, completion: 0.000, target: [1.756, 1.571]}
+          - {after_s: 0.050, completion: 0.000, target: [3.245, 0.241]}
+          - {after_s: 0.266, completion: 0.090, target: [2.409, 0.599]}
+          - {after_s: 0.016, completion: 0.005, target: [2.182, 1.005]}
+          - {after_s: 0.083, completion: 0.012, target: [2.142, 1.691]}
+          - {after_s: 0.066, completion: 0.000, target: [2.990, 2.669]}
+          - {after_s: 0.033, completion: 0.000, target: [3.130, 2.695]}
+          - {after_s: 0.250, completion: 0.000, target: [3.504, 2.546]}
+          - {after_s: 0.050, completion: 0.000, target: [2.295, 1.439]}
+          - {after_s: 0.016, completion: 0.004, target: [2.494, 0.567]}
+          - {after_s: 0.050, completion: 0.017, target: [2.987, 0.163]}
+          - {after_s: 0.033, completion: 0.007, target: [3.806, 2.379]}
+          - {after_s: 0.083, completion: 0.000, target: [2.282, 1.223]}
+          - {after_s: 0.016, completion: 0.008, target: [2.393, 0.703]}
+          - {after_s: 0.083, completion: 0.035, target: [3.380, 2.363]}
+          - {after_s: 0.033, completion: 0.000, target: [2.300, 1.476]}
+          - {after_s: 0.300, completion: 0.233, target: [2.438, 2.082]}
+          - {after_s: 0.050, completion: 0.045, target: [2.428, 0.327]}
+          - {after_s: 0.033, completion: 0.017, target: [2.929, 2.295]}
+          - {after_s: 0.100, completion: 0.039, target: [1.990, 0.634]}
+          - {after_s: 0.133, completion: 0.081, target: [1.689, 1.033]}
+          - {after_s: 0.150, completion: 0.173, target: [1.484, 1.097]}
+          - {after_s: 0.116, completion: 0.173, target: [1.949, 0.403]}
+          - {after_s: 0.016, completion: 0.013, target: [1.533, 2.015]}
+          - {after_s: 0.016, completion: 0.018, target: [3.067, 0.827]}
+          - {after_s: 0.350, completion: 0.000, target: [2.636, 0.914]}
+          - {after_s: 0.066, completion: 0.000, target: [2.615, 1.124]}
+          - {after_s: 0.050, completion: 0.000, target: [2.089, 0.318]}
+          - {after_s: 0.100, completion: 0.021, target: [2.221, 1.767]}
+          - {after_s: 0.033, completion: 0.000, target: [0.876, 0.470]}
+          - {after_s: 0.033, completion: 0.021, target: [1.656, 0.141]}
+          - {after_s: 0.283, completion: 0.263, target: [2.298, 1.150]}
+          - {after_s: 0.050, completion: 0.000, target: [0.953, 1.298]}
+          - {after_s: 0.033, completion: 0.000, target: [2.112, 0.100]}
+          - {after_s: 0.100, completion: 0.124, target: [2.243, 0.141]}
+          - {after_s: 0.016, completion: 0.018, target: [2.211, 0.132]}
+          - {after_s: 0.016, completion: 0.020, target: [1.086, 1.096]}
+          - {after_s: 0.033, completion: 0.000, target: [0.853, 0.318]}
+          - {after_s: 0.016, completion: 0.000, target: [0.960, 0.055]}
+          - {after_s: 0.083, completion: 0.012, target: [2.256, 0.765]}
+          - {after_s: 0.033, completion: 0.000, target: [2.045, 0.928]}
+          - {after_s: 0.083, completion: 0.000, target: [0.965, 0.361]}
+          - {after_s: 0.016, completion: 0.000, target: [1.674, 0.922]}
+          - {after_s: 0.116, completion: 0.000, target: [1.033, -0.068]}
+          - {after_s: 0.033, completion: 0.000, target: [2.298, -0.270]}
+          - {after_s: 0.016, completion: 0.011, target: [1.671, 0.705]}
+          - {after_s: 0.033, completion: 0.000, target: [1.300, -0.331]}
+          - {after_s: 0.083, completion: 0.018, target: [1.847, 0.649]}
+          - {after_s: 0.050, completion: 0.000, target: [2.304, -0.112]}
+          - {after_s: 0.100, completion: 0.009, target: [2.307, -0.002]}
+          - {after_s: 0.250, completion: 0.175, target: [2.140, -0.532]}
+          - {after_s: 0.033, completion: 0.031, target: [1.762, 0.497]}
+          - {after_s: 0.083, completion: 0.000, target: [2.501, -0.061]}
+          - {after_s: 0.066, completion: 0.106, target: [2.207, -0.557]}
+          - {after_s: 0.150, completion: 0.075, target: [1.740, 0.270]}
+          - {after_s: 0.016, completion: 0.000, target: [2.628, 0.161]}
+          - {after_s: 0.016, completion: 0.021, target: [1.701, -0.115]}
+          - {after_s: 0.066, completion: 0.000, target: [1.957, 0.241]}
+          - {after_s: 0.050, completion: 0.000, target: [2.428, 0.287]}
+          - {after_s: 0.066, completion: 0.000, target: [2.397, -0.553]}
+          - {after_s: 0.050, completion: 0.026, target: [2.122, -0.512]}
+          - {after_s: 0.116, completion: 0.000, target: [2.002, -0.291]}
+          - {after_s: 0.033, completion: 0.000, target: [2.321, -0.548]}
+          - {after_s: 0.150, completion: 0.141, target: [2.292, -0.595]}
+          - {after_s: 0.083, completion: 0.143, target: [2.131, 0.005]}
+          - {after_s: 0.016, completion: 0.000, target: [2.438, -0.673]}
+          - {after_s: 0.016, completion: 0.036, target: [2.549, 0.028]}
+          - {after_s: 0.016, completion: 0.000, target: [2.740, -0.312]}
+          - {after_s: 0.016, completion: 0.000, target: [2.525, -0.653]}
+          - {after_s: 0.033, completion: 0.073, target: [2.051, -0.306]}
+          - {after_s: 0.033, completion: 0.000, target: [2.043, -0.404]}
+          - {after_s: 0.150, completion: 0.011, target: [2.173, -0.243]}
+          - {after_s: 0.066, completion: 0.000, target: [2.212, -0.846]}
+          - {after_s: 0.133, completion: 0.217, target: [2.397, -0.354]}
+          - {after_s: 0.033, completion: 0.000, target: [2.272, -0.915]}
+          - {after_s: 0.066, completion: 0.135, target: [2.455, -0.836]}
+          - {after_s: 0.033, completion: 0.012, target: [2.224, -0.413]}
+          - {after_s: 0.400, completion: 0.000, target: [1.940, -0.794]}
+          - {after_s: 0.016, completion: 0.001, target: [2.319, -1.026]}
+          - {after_s: 0.150, completion: 0.000, target: [2.066, -0.544]}
+          - {after_s: 0.283, completion: 0.259, target: [2.012, -0.517]}
+          - {after_s: 0.050, completion: 0.135, target: [2.160, -0.887]}
+          - {after_s: 0.033, completion: 0.000, target: [2.056, -0.431]}
+          - {after_s: 0.016, completion: 0.060, target: [1.929, -0.571]}
+          - {after_s: 0.200, completion: 0.585, target: [1.887, -0.694]}
+          - {after_s: 0.166, completion: 0.214, target: [1.821, -0.349]}
+          - {after_s: 0.066, completion: 0.000, target: [1.778, -0.728]}
+          - {after_s: 0.116, completion: 0.269, target: [1.646, -0.532]}
+          - {after_s: 0.100, completion: 0.040, target: [1.702, -0.514]}
+          - {after_s: 0.050, completion: 0.000, target: [1.851, -0.802]}
+          - {after_s: 0.033, completion: 0.012, target: [1.616, -0.645]}
+          - {after_s: 0.016, completion: 0.039, target: [1.653, -0.630]}
+          - {after_s: 0.016, completion: 0.041, target: [1.747, -0.793]}
+          - {after_s: 0.133, completion: 0.108, target: [1.690, -0.749]}
+      - start: [1.690, -0.749]
+        target: [0.846, -0.663]
+        timeout_s: 39.0
         changes:
-          - {after_s: 0.018, completion: 0.830, target: [3.627, 2.675]}
-          - {after_s: 0.099, completion: 0.986, target: [3.750, 2.299]}
-          - {after_s: 0.019, completion: 0.999, target: [4.214, 1.868]}
-      - start: [4.214, 1.868]
-        target: [3.285, 2.447]
-        timeout_s: 41.6
+          - {after_s: 0.033, completion: 0.000, target: [-2.748, 0.239]}
+          - {after_s: 0.016, completion: 0.000, target: [4.055, 2.402]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.031, -1.622]}
+          - {after_s: 0.250, completion: 0.018, target: [-1.825, 0.171]}
+          - {after_s: 0.083, completion: 0.016, target: [-0.850, -2.681]}
+          - {after_s: 0.033, completion: 0.008, target: [3.758, 1.193]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.300, 0.019]}
+          - {after_s: 0.533, completion: 0.287, target: [-1.704, 0.708]}
+          - {after_s: 0.883, completion: 0.825, target: [-3.407, 2.020]}
+          - {after_s: 0.133, completion: 0.082, target: [0.089, -1.213]}
+          - {after_s: 0.283, completion: 0.000, target: [-1.046, -1.294]}
+          - {after_s: 0.083, completion: 0.000, target: [0.179, 0.254]}
+          - {after_s: 0.033, completion: 0.000, target: [-3.579, 2.250]}
+          - {after_s: 0.016, completion: 0.007, target: [-3.263, -0.670]}
+          - {after_s: 0.033, completion: 0.004, target: [-3.550, 1.752]}
+          - {after_s: 0.050, completion: 0.022, target: [-1.293, -0.278]}
+          - {after_s: 0.050, completion: 0.000, target: [-3.128, 0.038]}
+          - {after_s: 0.050, completion: 0.016, target: [-1.221, 0.157]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.116, 0.399]}
+          - {after_s: 0.100, completion: 0.000, target: [-3.225, 0.338]}
+          - {after_s: 0.016, completion: 0.009, target: [-1.958, 2.082]}
+          - {after_s: 0.050, completion: 0.000, target: [-3.273, 0.403]}
+          - {after_s: 0.300, completion: 0.180, target: [-1.423, 1.164]}
+          - {after_s: 0.583, completion: 0.000, target: [-2.623, -0.178]}
+          - {after_s: 0.033, completion: 0.004, target: [-3.484, 1.279]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.990, 0.873]}
+          - {after_s: 0.216, completion: 0.148, target: [-2.389, 0.025]}
+          - {after_s: 0.066, completion: 0.020, target: [-2.938, 0.159]}
+          - {after_s: 0.050, completion: 0.000, target: [-3.201, 0.827]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.639, 1.343]}
+          - {after_s: 0.116, completion: 0.000, target: [-2.843, 1.116]}
+          - {after_s: 0.066, completion: 0.000, target: [-1.968, 0.997]}
+          - {after_s: 0.033, completion: 0.039, target: [-2.036, 0.953]}
+          - {after_s: 0.033, completion: 0.044, target: [-2.737, 0.734]}
+          - {after_s: 0.166, completion: 0.000, target: [-2.562, 0.957]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.293, 1.103]}
+          - {after_s: 0.416, completion: 0.787, target: [-2.021, 1.117]}
+          - {after_s: 0.066, completion: 0.003, target: [-2.555, 1.075]}
+          - {after_s: 0.083, completion: 0.000, target: [-2.266, 1.276]}
+          - {after_s: 0.166, completion: 0.356, target: [-2.394, 1.226]}
+          - {after_s: 0.100, completion: 0.022, target: [-2.258, 1.309]}
+      - start: [-2.258, 1.309]
+        target: [4.215, -1.677]
+        timeout_s: 37.4
         changes:
-          - {after_s: 0.636, completion: 0.998, target: [0.852, 2.276]}
-          - {after_s: 0.025, completion: 0.650, target: [3.347, 2.736]}
-          - {after_s: 0.048, completion: 0.946, target: [2.678, 2.656]}
-          - {after_s: 0.231, completion: 0.993, target: [1.980, 0.635]}
-          - {after_s: 0.030, completion: 0.896, target: [1.940, 1.012]}
-          - {after_s: 0.172, completion: 0.999, target: [1.802, 1.361]}
-          - {after_s: 0.259, completion: 0.964, target: [2.429, 0.777]}
-          - {after_s: 0.098, completion: 0.964, target: [-0.012, 0.213]}
-          - {after_s: 0.031, completion: 0.999, target: [2.507, -0.922]}
-          - {after_s: 0.034, completion: 0.865, target: [2.580, -1.380]}
-          - {after_s: 0.068, completion: 0.887, target: [1.847, 1.384]}
-          - {after_s: 0.015, completion: 0.684, target: [-2.592, -1.311]}
-          - {after_s: 0.261, completion: 0.831, target: [-0.291, 2.699]}
-          - {after_s: 0.077, completion: 0.961, target: [-0.329, 2.141]}
-          - {after_s: 0.184, completion: 0.898, target: [-0.901, 1.203]}
-          - {after_s: 0.064, completion: 0.901, target: [-1.161, 0.286]}
-          - {after_s: 0.114, completion: 0.775, target: [-1.099, 1.197]}
-          - {after_s: 0.343, completion: 0.995, target: [-4.106, 1.340]}
-          - {after_s: 0.067, completion: 0.963, target: [-3.990, 1.201]}
-          - {after_s: 0.083, completion: 0.467, target: [-1.341, -2.206]}
-          - {after_s: 0.072, completion: 0.995, target: [-0.740, -2.467]}
-          - {after_s: 0.058, completion: 1.000, target: [-0.831, 1.607]}
-          - {after_s: 0.048, completion: 0.603, target: [0.675, -0.518]}
-          - {after_s: 0.029, completion: 0.705, target: [0.446, -0.165]}
-          - {after_s: 0.010, completion: 0.945, target: [0.852, 1.101]}
-          - {after_s: 0.035, completion: 0.784, target: [4.016, 1.925]}
-          - {after_s: 0.094, completion: 0.730, target: [1.990, 2.542]}
-          - {after_s: 0.240, completion: 0.808, target: [0.754, 2.344]}
-          - {after_s: 0.021, completion: 0.746, target: [2.949, -1.699]}
-          - {after_s: 0.008, completion: 0.997, target: [3.101, -1.852]}
-          - {after_s: 0.181, completion: 0.989, target: [3.240, -2.012]}
-          - {after_s: 0.010, completion: 0.972, target: [2.193, -1.486]}
-          - {after_s: 0.261, completion: 0.882, target: [3.008, -0.444]}
-          - {after_s: 0.035, completion: 0.980, target: [1.767, 2.498]}
-          - {after_s: 0.002, completion: 0.914, target: [3.374, 1.740]}
-          - {after_s: 0.057, completion: 0.989, target: [3.018, 1.883]}
-          - {after_s: 0.085, completion: 0.789, target: [2.995, 1.841]}
-          - {after_s: 0.080, completion: 0.946, target: [2.156, 2.201]}
-          - {after_s: 0.005, completion: 0.951, target: [2.343, 2.181]}
-          - {after_s: 0.036, completion: 0.904, target: [0.789, -0.601]}
-          - {after_s: 0.013, completion: 0.465, target: [1.418, -0.416]}
-          - {after_s: 0.058, completion: 0.998, target: [1.999, 1.596]}
-          - {after_s: 0.017, completion: 0.979, target: [2.409, 1.822]}
-          - {after_s: 0.033, completion: 0.624, target: [3.614, 1.281]}
-          - {after_s: 0.019, completion: 0.956, target: [3.217, 1.646]}
-          - {after_s: 0.097, completion: 0.999, target: [1.689, 0.924]}
-          - {after_s: 0.033, completion: 1.000, target: [1.200, 1.216]}
-          - {after_s: 0.008, completion: 0.980, target: [0.459, 0.656]}
-          - {after_s: 0.051, completion: 0.856, target: [1.652, 2.153]}
-          - {after_s: 0.270, completion: 1.000, target: [2.029, 2.108]}
-          - {after_s: 0.105, completion: 0.471, target: [1.316, -1.480]}
-          - {after_s: 0.020, completion: 0.988, target: [2.822, 0.073]}
-          - {after_s: 0.008, completion: 0.877, target: [0.756, -1.010]}
-          - {after_s: 0.032, completion: 0.836, target: [-2.911, 0.280]}
-          - {after_s: 0.027, completion: 0.999, target: [-2.553, 0.846]}
-          - {after_s: 0.067, completion: 0.742, target: [-1.468, 1.397]}
-          - {after_s: 0.088, completion: 0.924, target: [-1.256, 1.348]}
-          - {after_s: 0.004, completion: 0.973, target: [-0.377, 1.047]}
-          - {after_s: 0.056, completion: 0.669, target: [-0.414, 1.464]}
-          - {after_s: 0.007, completion: 0.947, target: [-0.093, 2.319]}
-          - {after_s: 0.058, completion: 0.952, target: [0.049, 2.250]}
-          - {after_s: 0.112, completion: 0.557, target: [-0.816, 2.137]}
-          - {after_s: 0.023, completion: 0.991, target: [-0.819, 2.570]}
-          - {after_s: 0.012, completion: 0.567, target: [-1.791, 2.191]}
-          - {after_s: 0.249, completion: 0.887, target: [-1.914, 2.317]}
-          - {after_s: 0.018, completion: 0.560, target: [-1.567, 2.206]}
-          - {after_s: 0.025, completion: 0.719, target: [-1.418, 2.444]}
-          - {after_s: 0.095, completion: 0.999, target: [-1.031, -1.366]}
-          - {after_s: 0.022, completion: 0.899, target: [-1.684, -0.737]}
-          - {after_s: 0.008, completion: 0.930, target: [-0.350, -1.944]}
-          - {after_s: 0.283, completion: 0.615, target: [-2.616, 1.057]}
-      - start: [-2.616, 1.057]
-        target: [-4.105, 2.422]
-        timeout_s: 41.8
+          - {after_s: 0.016, completion: 0.000, target: [3.477, 1.639]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.529, -2.320]}
+          - {after_s: 0.116, completion: 0.002, target: [-2.872, -0.371]}
+          - {after_s: 0.266, completion: 0.058, target: [-2.712, 1.963]}
+          - {after_s: 0.016, completion: 0.000, target: [-3.055, 1.023]}
+          - {after_s: 0.100, completion: 0.025, target: [-2.415, 1.809]}
+          - {after_s: 0.316, completion: 0.000, target: [-2.066, 1.149]}
+          - {after_s: 0.283, completion: 0.000, target: [-2.122, 1.038]}
+          - {after_s: 0.016, completion: 0.019, target: [-2.311, 1.021]}
+      - start: [-2.311, 1.021]
+        target: [-2.406, 1.455]
+        timeout_s: 23.7
         changes:
-          - {after_s: 0.075, completion: 0.986, target: [2.093, -0.732]}
-          - {after_s: 0.016, completion: 0.983, target: [3.488, -1.250]}
-      - start: [3.488, -1.250]
-        target: [3.463, -1.955]
-        timeout_s: 24.4
+          - {after_s: 0.033, completion: 0.000, target: [-0.974, -1.585]}
+          - {after_s: 0.100, completion: 0.000, target: [-1.502, -1.781]}
+          - {after_s: 0.100, completion: 0.004, target: [0.241, 2.067]}
+          - {after_s: 0.100, completion: 0.001, target: [0.228, 2.019]}
+          - {after_s: 0.166, completion: 0.019, target: [0.059, 1.954]}
+          - {after_s: 0.033, completion: 0.008, target: [-0.224, 0.389]}
+          - {after_s: 0.050, completion: 0.020, target: [-1.268, 2.721]}
+          - {after_s: 0.016, completion: 0.003, target: [-1.909, -0.958]}
+          - {after_s: 0.066, completion: 0.003, target: [-0.519, 0.072]}
+          - {after_s: 0.050, completion: 0.027, target: [-2.398, -0.360]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.859, 1.230]}
+          - {after_s: 0.016, completion: 0.014, target: [-0.905, 0.522]}
+          - {after_s: 0.083, completion: 0.084, target: [-2.852, 0.604]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.353, 0.041]}
+          - {after_s: 0.233, completion: 0.242, target: [-0.777, 1.177]}
+          - {after_s: 0.066, completion: 0.032, target: [-1.112, 0.048]}
+          - {after_s: 0.366, completion: 0.696, target: [-1.710, 0.077]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.446, -0.240]}
+          - {after_s: 0.050, completion: 0.066, target: [-0.633, -0.055]}
+          - {after_s: 0.150, completion: 0.109, target: [-1.214, 0.492]}
+          - {after_s: 0.250, completion: 0.000, target: [-0.705, -0.461]}
+          - {after_s: 0.100, completion: 0.074, target: [-1.305, -0.450]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.886, -0.579]}
+          - {after_s: 0.016, completion: 0.018, target: [-0.668, -0.417]}
+          - {after_s: 0.116, completion: 0.152, target: [-1.295, -0.171]}
+          - {after_s: 0.166, completion: 0.000, target: [-0.706, -0.639]}
+          - {after_s: 0.033, completion: 0.046, target: [-1.118, -0.255]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.037, -0.166]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.585, -0.359]}
+          - {after_s: 0.583, completion: 0.995, target: [-0.551, -0.331]}
+      - start: [-0.551, -0.331]
+        target: [3.622, 2.285]
+        timeout_s: 30.8
         changes:
-          - {after_s: 0.073, completion: 0.968, target: [-1.389, -2.463]}
-          - {after_s: 0.007, completion: 0.971, target: [-0.112, -2.742]}
-          - {after_s: 0.125, completion: 0.998, target: [0.404, -0.383]}
-          - {after_s: 0.058, completion: 0.957, target: [1.580, 0.357]}
-          - {after_s: 0.012, completion: 0.876, target: [1.654, 0.179]}
-      - start: [1.654, 0.179]
-        target: [-2.337, 2.499]
-        timeout_s: 29.2
+          - {after_s: 0.016, completion: 0.000, target: [4.239, 2.629]}
+          - {after_s: 0.050, completion: 0.000, target: [-3.613, 2.176]}
+          - {after_s: 0.083, completion: 0.000, target: [-2.609, -2.001]}
+          - {after_s: 0.050, completion: 0.000, target: [2.043, 0.243]}
+          - {after_s: 0.100, completion: 0.000, target: [1.811, -0.710]}
+          - {after_s: 0.133, completion: 0.005, target: [0.710, 1.047]}
+          - {after_s: 0.050, completion: 0.010, target: [0.801, 0.695]}
+          - {after_s: 0.016, completion: 0.005, target: [0.685, -1.275]}
+          - {after_s: 0.033, completion: 0.007, target: [0.937, -0.267]}
+          - {after_s: 0.050, completion: 0.022, target: [0.653, 0.635]}
+          - {after_s: 0.066, completion: 0.032, target: [-0.908, 0.706]}
+          - {after_s: 0.016, completion: 0.000, target: [0.451, -0.367]}
+          - {after_s: 0.083, completion: 0.087, target: [-0.358, 0.597]}
+          - {after_s: 0.050, completion: 0.011, target: [-0.288, 0.527]}
+          - {after_s: 0.050, completion: 0.008, target: [0.205, -0.719]}
+          - {after_s: 0.233, completion: 0.084, target: [-0.585, -0.275]}
+          - {after_s: 0.200, completion: 0.000, target: [0.540, 0.260]}
+          - {after_s: 0.016, completion: 0.002, target: [0.336, -0.738]}
+          - {after_s: 0.050, completion: 0.031, target: [0.488, 0.264]}
+          - {after_s: 0.016, completion: 0.000, target: [0.226, 0.336]}
+          - {after_s: 0.016, completion: 0.000, target: [0.099, 0.318]}
+          - {after_s: 0.066, completion: 0.000, target: [0.237, -0.568]}
+          - {after_s: 0.250, completion: 0.206, target: [0.543, -0.411]}
+          - {after_s: 0.033, completion: 0.032, target: [0.011, -0.294]}
+          - {after_s: 0.500, completion: 0.147, target: [0.053, -0.262]}
+          - {after_s: 0.166, completion: 0.462, target: [0.186, -0.587]}
+          - {after_s: 0.033, completion: 0.000, target: [0.016, -0.234]}
+      - start: [0.016, -0.234]
+        target: [0.040, -0.464]
+        timeout_s: 16.5
         changes:
-          - {after_s: 0.053, completion: 0.881, target: [-2.496, 1.372]}
-          - {after_s: 0.144, completion: 0.520, target: [-0.955, 0.674]}
-          - {after_s: 0.116, completion: 1.000, target: [-1.635, -1.680]}
-          - {after_s: 0.355, completion: 0.925, target: [-1.752, -1.657]}
-          - {after_s: 0.093, completion: 0.941, target: [0.201, -1.934]}
-      - start: [0.201, -1.934]
-        target: [0.086, -1.769]
-        timeout_s: 35.7
+          - {after_s: 0.083, completion: 0.000, target: [1.203, 1.462]}
+          - {after_s: 0.066, completion: 0.000, target: [0.027, -0.258]}
+      - start: [0.027, -0.258]
+        target: [0.062, -0.214]
+        timeout_s: 36.6
         changes:
-          - {after_s: 0.142, completion: 0.978, target: [-0.057, -1.362]}
-          - {after_s: 0.024, completion: 0.908, target: [0.977, -1.148]}
-          - {after_s: 0.057, completion: 0.965, target: [2.434, -2.385]}
-          - {after_s: 0.009, completion: 0.998, target: [3.365, -2.716]}
-          - {after_s: 0.151, completion: 0.997, target: [4.058, -2.093]}
-          - {after_s: 0.033, completion: 0.815, target: [1.430, 1.368]}
-          - {after_s: 0.010, completion: 0.749, target: [2.508, 2.344]}
-          - {after_s: 0.079, completion: 0.721, target: [2.434, 2.085]}
-          - {after_s: 0.298, completion: 0.731, target: [2.674, 1.217]}
-          - {after_s: 0.037, completion: 0.939, target: [2.112, 2.251]}
-          - {after_s: 0.138, completion: 0.990, target: [2.690, 1.633]}
-          - {after_s: 0.010, completion: 0.918, target: [2.754, 1.450]}
-          - {after_s: 0.073, completion: 0.828, target: [2.669, 1.315]}
-          - {after_s: 0.002, completion: 0.845, target: [2.264, 1.399]}
-          - {after_s: 0.075, completion: 0.764, target: [2.437, 1.428]}
-          - {after_s: 0.246, completion: 0.487, target: [-2.651, 1.153]}
-          - {after_s: 0.311, completion: 0.927, target: [-0.763, 0.082]}
-          - {after_s: 0.390, completion: 0.996, target: [-0.896, -0.140]}
-          - {after_s: 0.007, completion: 0.888, target: [-0.592, -0.045]}
-          - {after_s: 0.165, completion: 0.998, target: [-0.822, 0.202]}
-          - {after_s: 0.017, completion: 0.992, target: [0.264, 0.117]}
-          - {after_s: 0.031, completion: 0.995, target: [0.328, -0.599]}
-          - {after_s: 0.030, completion: 0.893, target: [0.634, -0.103]}
-          - {after_s: 0.022, completion: 0.994, target: [0.006, -2.378]}
-          - {after_s: 0.012, completion: 0.754, target: [0.551, -1.665]}
-          - {after_s: 0.064, completion: 0.866, target: [-0.427, 1.439]}
-          - {after_s: 0.032, completion: 0.940, target: [0.328, -0.005]}
-          - {after_s: 0.235, completion: 0.926, target: [1.579, -0.116]}
-          - {after_s: 0.097, completion: 0.678, target: [1.113, 0.283]}
-          - {after_s: 0.196, completion: 0.890, target: [1.601, 0.251]}
-          - {after_s: 1.343, completion: 0.998, target: [0.266, 0.424]}
-          - {after_s: 0.028, completion: 0.964, target: [-0.918, 0.200]}
-          - {after_s: 0.077, completion: 0.896, target: [-2.421, -2.468]}
-          - {after_s: 0.020, completion: 0.994, target: [-0.578, -1.722]}
-          - {after_s: 0.074, completion: 0.890, target: [-1.152, -2.271]}
-          - {after_s: 0.046, completion: 0.971, target: [-2.235, -1.479]}
-          - {after_s: 0.012, completion: 0.982, target: [-1.746, -1.852]}
-          - {after_s: 0.051, completion: 0.907, target: [-1.648, -2.247]}
-          - {after_s: 0.154, completion: 0.933, target: [-1.879, -0.899]}
-          - {after_s: 0.182, completion: 0.925, target: [-0.547, -1.853]}
-          - {after_s: 0.012, completion: 0.748, target: [2.428, -1.635]}
-          - {after_s: 0.054, completion: 0.969, target: [1.847, 0.072]}
-          - {after_s: 0.089, completion: 0.962, target: [0.922, -2.351]}
-          - {after_s: 0.012, completion: 0.844, target: [0.703, -2.270]}
-          - {after_s: 0.010, completion: 0.913, target: [3.668, -1.496]}
-          - {after_s: 0.028, completion: 0.999, target: [2.172, -1.762]}
-      - start: [2.172, -1.762]
-        target: [2.249, -1.739]
-        timeout_s: 45.1
+          - {after_s: 0.016, completion: 0.000, target: [-4.236, 2.707]}
+          - {after_s: 0.016, completion: 0.000, target: [-4.183, 2.695]}
+          - {after_s: 0.050, completion: 0.000, target: [4.242, 2.559]}
+          - {after_s: 0.066, completion: 0.000, target: [-3.969, 2.296]}
+          - {after_s: 0.050, completion: 0.002, target: [-2.313, -2.200]}
+          - {after_s: 0.100, completion: 0.000, target: [2.627, -1.755]}
+          - {after_s: 0.083, completion: 0.000, target: [1.285, -2.127]}
+          - {after_s: 0.083, completion: 0.000, target: [-0.477, -1.922]}
+          - {after_s: 0.083, completion: 0.006, target: [1.130, -1.166]}
+          - {after_s: 0.083, completion: 0.014, target: [0.023, 1.192]}
+          - {after_s: 0.216, completion: 0.000, target: [0.338, 0.980]}
+          - {after_s: 0.066, completion: 0.000, target: [0.605, 0.885]}
+          - {after_s: 0.033, completion: 0.004, target: [-1.224, -0.811]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.275, -0.067]}
+          - {after_s: 0.100, completion: 0.000, target: [-1.164, -0.723]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.447, 0.877]}
+          - {after_s: 0.016, completion: 0.004, target: [0.670, 0.781]}
+          - {after_s: 0.100, completion: 0.014, target: [1.258, -0.307]}
+          - {after_s: 0.266, completion: 0.015, target: [0.447, 0.806]}
+          - {after_s: 0.033, completion: 0.018, target: [0.210, -1.095]}
+          - {after_s: 0.033, completion: 0.000, target: [0.804, -0.697]}
+          - {after_s: 0.033, completion: 0.011, target: [0.289, 0.753]}
+          - {after_s: 0.016, completion: 0.010, target: [0.308, -0.926]}
+          - {after_s: 0.100, completion: 0.000, target: [-0.207, 0.476]}
+          - {after_s: 0.133, completion: 0.000, target: [0.955, 0.035]}
+          - {after_s: 0.050, completion: 0.035, target: [0.516, 0.565]}
+          - {after_s: 0.050, completion: 0.023, target: [0.134, -0.587]}
+          - {after_s: 0.066, completion: 0.000, target: [0.734, -0.419]}
+          - {after_s: 0.083, completion: 0.010, target: [0.839, -0.238]}
+          - {after_s: 0.216, completion: 0.234, target: [0.212, 0.340]}
+          - {after_s: 0.150, completion: 0.000, target: [0.431, -0.490]}
+          - {after_s: 0.050, completion: 0.000, target: [0.963, 0.148]}
+          - {after_s: 0.116, completion: 0.042, target: [0.486, -0.207]}
+          - {after_s: 0.050, completion: 0.000, target: [1.007, -0.277]}
+          - {after_s: 0.033, completion: 0.056, target: [1.039, -0.055]}
+          - {after_s: 0.100, completion: 0.149, target: [1.052, -0.018]}
+          - {after_s: 0.300, completion: 0.815, target: [1.048, 0.197]}
+          - {after_s: 0.200, completion: 0.354, target: [1.240, 0.115]}
+          - {after_s: 0.083, completion: 0.095, target: [1.146, 0.018]}
+          - {after_s: 0.400, completion: 0.000, target: [1.074, 0.110]}
+          - {after_s: 0.033, completion: 0.068, target: [1.176, 0.251]}
+          - {after_s: 0.383, completion: 0.000, target: [1.114, 0.065]}
+          - {after_s: 0.166, completion: 0.000, target: [1.236, 0.231]}
+          - {after_s: 0.300, completion: 0.766, target: [1.210, 0.254]}
+      - start: [1.210, 0.254]
+        target: [0.879, 0.457]
+        timeout_s: 31.9
         changes:
-          - {after_s: 0.060, completion: 0.973, target: [2.294, -0.500]}
-          - {after_s: 0.040, completion: 0.848, target: [2.898, 1.833]}
-          - {after_s: 0.025, completion: 0.812, target: [3.309, 2.456]}
-          - {after_s: 0.122, completion: 0.980, target: [3.269, 2.544]}
-          - {after_s: 0.003, completion: 0.923, target: [2.851, 2.213]}
-          - {after_s: 0.024, completion: 0.966, target: [2.750, 2.690]}
-          - {after_s: 0.017, completion: 0.995, target: [2.256, 1.638]}
-          - {after_s: 0.079, completion: 0.959, target: [1.573, 0.983]}
-          - {after_s: 0.056, completion: 0.994, target: [1.931, 0.560]}
-          - {after_s: 0.033, completion: 0.874, target: [1.827, 0.485]}
-          - {after_s: 0.005, completion: 0.922, target: [0.392, 0.071]}
-          - {after_s: 0.272, completion: 0.939, target: [0.201, -0.153]}
-          - {after_s: 0.044, completion: 0.820, target: [0.882, -2.340]}
-          - {after_s: 0.122, completion: 0.750, target: [3.997, 1.265]}
-          - {after_s: 0.076, completion: 0.961, target: [3.047, 2.709]}
-          - {after_s: 0.070, completion: 0.852, target: [1.893, 1.914]}
-          - {after_s: 0.083, completion: 0.940, target: [-4.033, 2.170]}
-          - {after_s: 0.020, completion: 0.984, target: [-3.534, 2.334]}
-          - {after_s: 0.082, completion: 0.964, target: [-3.389, 2.090]}
-          - {after_s: 0.008, completion: 1.000, target: [-3.537, 2.093]}
-          - {after_s: 0.024, completion: 0.624, target: [-2.045, 2.410]}
-          - {after_s: 0.030, completion: 0.886, target: [-2.572, 2.336]}
-          - {after_s: 0.008, completion: 0.574, target: [-3.794, 1.805]}
-          - {after_s: 0.019, completion: 0.975, target: [-4.177, 2.339]}
-          - {after_s: 0.012, completion: 0.958, target: [-3.849, 1.276]}
-          - {after_s: 0.236, completion: 0.959, target: [-3.160, 1.352]}
-          - {after_s: 0.331, completion: 0.992, target: [-0.952, 2.188]}
-          - {after_s: 0.023, completion: 0.962, target: [0.090, -0.982]}
-          - {after_s: 0.081, completion: 0.718, target: [3.936, -1.290]}
-          - {after_s: 0.050, completion: 0.994, target: [3.291, -0.783]}
-          - {after_s: 0.011, completion: 0.788, target: [2.271, 2.087]}
-          - {after_s: 0.032, completion: 0.966, target: [0.512, 1.776]}
-          - {after_s: 0.087, completion: 0.991, target: [0.799, 1.820]}
-          - {after_s: 0.315, completion: 0.953, target: [1.071, 1.815]}
-          - {after_s: 0.063, completion: 0.920, target: [1.855, 0.574]}
-          - {after_s: 0.008, completion: 0.999, target: [2.504, 0.078]}
-          - {after_s: 0.005, completion: 0.921, target: [2.340, -0.047]}
-          - {after_s: 0.044, completion: 1.000, target: [1.838, -1.397]}
-          - {after_s: 0.105, completion: 0.993, target: [2.448, -1.868]}
-          - {after_s: 0.056, completion: 0.999, target: [2.274, -1.246]}
-          - {after_s: 0.118, completion: 0.981, target: [1.674, -0.546]}
-          - {after_s: 0.011, completion: 1.000, target: [2.726, 0.007]}
-          - {after_s: 0.038, completion: 0.985, target: [2.513, 1.236]}
-          - {after_s: 0.046, completion: 0.991, target: [4.131, 1.235]}
-          - {after_s: 0.071, completion: 0.925, target: [2.204, 2.180]}
-          - {after_s: 0.013, completion: 0.994, target: [2.200, 1.923]}
-          - {after_s: 0.023, completion: 0.675, target: [2.099, 1.773]}
-          - {after_s: 0.242, completion: 0.912, target: [0.223, 1.462]}
-          - {after_s: 0.133, completion: 0.787, target: [-1.929, 1.367]}
-          - {after_s: 0.017, completion: 0.605, target: [-0.972, 1.735]}
-          - {after_s: 0.036, completion: 0.788, target: [-2.499, -0.354]}
-          - {after_s: 0.003, completion: 0.955, target: [0.004, -1.480]}
-          - {after_s: 0.028, completion: 0.856, target: [0.470, -1.601]}
-          - {after_s: 0.008, completion: 0.878, target: [2.347, 2.523]}
-          - {after_s: 0.039, completion: 0.987, target: [2.744, 1.976]}
-          - {after_s: 0.160, completion: 0.834, target: [2.908, 2.054]}
-          - {after_s: 0.043, completion: 0.980, target: [2.948, 1.921]}
-          - {after_s: 0.039, completion: 0.775, target: [1.273, 2.318]}
-          - {after_s: 0.007, completion: 0.950, target: [-0.837, -0.742]}
-          - {after_s: 0.406, completion: 0.918, target: [-1.116, 0.095]}
-          - {after_s: 0.031, completion: 0.984, target: [-4.106, -2.061]}
-          - {after_s: 0.050, completion: 0.959, target: [-3.199, -2.404]}
-      - start: [-3.199, -2.404]
-        target: [-3.125, -2.495]
-        timeout_s: 9.1
+          - {after_s: 0.116, completion: 0.006, target: [-3.798, -2.740]}
+          - {after_s: 0.050, completion: 0.001, target: [-2.602, 0.847]}
+          - {after_s: 0.083, completion: 0.008, target: [-0.344, -1.970]}
+          - {after_s: 0.016, completion: 0.001, target: [-0.016, -1.579]}
+          - {after_s: 0.216, completion: 0.039, target: [1.884, 1.929]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.336, -0.810]}
+          - {after_s: 0.033, completion: 0.019, target: [1.909, 1.552]}
+          - {after_s: 0.383, completion: 0.000, target: [0.188, -1.239]}
+          - {after_s: 0.150, completion: 0.000, target: [0.871, -0.994]}
+          - {after_s: 0.016, completion: 0.000, target: [0.330, -0.812]}
+          - {after_s: 0.050, completion: 0.005, target: [1.710, 0.124]}
+          - {after_s: 0.016, completion: 0.000, target: [0.518, -0.678]}
+          - {after_s: 0.016, completion: 0.004, target: [1.400, -0.246]}
+          - {after_s: 0.066, completion: 0.000, target: [0.267, 0.849]}
+          - {after_s: 0.050, completion: 0.000, target: [0.944, -0.636]}
+          - {after_s: 0.100, completion: 0.040, target: [1.053, -0.595]}
+          - {after_s: 0.116, completion: 0.069, target: [0.356, -0.659]}
+          - {after_s: 0.116, completion: 0.092, target: [1.141, -0.449]}
+          - {after_s: 0.283, completion: 0.341, target: [0.227, -0.125]}
+          - {after_s: 0.150, completion: 0.000, target: [1.310, -0.085]}
+          - {after_s: 0.033, completion: 0.001, target: [0.825, 0.089]}
+          - {after_s: 0.083, completion: 0.000, target: [0.590, -0.291]}
+          - {after_s: 0.083, completion: 0.000, target: [1.122, -0.429]}
+          - {after_s: 0.133, completion: 0.106, target: [0.922, -0.691]}
+          - {after_s: 0.100, completion: 0.000, target: [1.061, -0.516]}
+      - start: [1.061, -0.516]
+        target: [1.572, 2.087]
+        timeout_s: 28.1
         changes:
-          - {after_s: 0.033, completion: 0.998, target: [-3.238, -2.669]}
-      - start: [-3.238, -2.669]
-        target: [-3.256, -2.634]
-        timeout_s: 15.3
+          - {after_s: 0.016, completion: 0.000, target: [-3.754, -2.451]}
+          - {after_s: 0.116, completion: 0.000, target: [-0.035, 1.610]}
+          - {after_s: 0.033, completion: 0.001, target: [0.194, -2.563]}
+          - {after_s: 0.033, completion: 0.002, target: [0.367, 1.228]}
+          - {after_s: 0.033, completion: 0.001, target: [0.188, 0.247]}
+          - {after_s: 0.016, completion: 0.004, target: [0.847, -1.538]}
+          - {after_s: 0.033, completion: 0.004, target: [0.136, -0.141]}
+          - {after_s: 0.050, completion: 0.019, target: [0.951, 0.269]}
+          - {after_s: 0.050, completion: 0.000, target: [1.194, 0.220]}
+          - {after_s: 0.033, completion: 0.000, target: [1.286, -1.116]}
+          - {after_s: 0.016, completion: 0.000, target: [0.722, -0.983]}
+          - {after_s: 0.050, completion: 0.006, target: [0.783, -1.007]}
+          - {after_s: 0.016, completion: 0.000, target: [0.950, -0.932]}
+          - {after_s: 0.116, completion: 0.000, target: [0.786, -0.191]}
+          - {after_s: 0.050, completion: 0.000, target: [0.711, -0.545]}
+          - {after_s: 0.166, completion: 0.459, target: [0.699, -0.585]}
+      - start: [0.699, -0.585]
+        target: [-1.476, 1.882]
+        timeout_s: 29.0
         changes:
-          - {after_s: 0.058, completion: 0.964, target: [-4.175, -2.730]}
-          - {after_s: 0.053, completion: 0.878, target: [-1.989, -0.945]}
-          - {after_s: 0.057, completion: 0.709, target: [-2.624, -2.614]}
-      - start: [-2.624, -2.614]
-        target: [-2.880, -2.648]
-        timeout_s: 12.6
+          - {after_s: 0.066, completion: 0.000, target: [-3.912, -2.306]}
+          - {after_s: 0.216, completion: 0.009, target: [-1.398, -2.661]}
+          - {after_s: 0.083, completion: 0.014, target: [-0.192, 1.857]}
+          - {after_s: 0.466, completion: 0.068, target: [2.021, -0.672]}
+          - {after_s: 0.083, completion: 0.000, target: [-0.534, 1.126]}
+          - {after_s: 0.033, completion: 0.024, target: [-0.016, 0.828]}
+          - {after_s: 0.033, completion: 0.029, target: [1.036, 0.115]}
+          - {after_s: 0.150, completion: 0.000, target: [-0.798, 0.406]}
+          - {after_s: 0.016, completion: 0.014, target: [0.762, 0.309]}
+          - {after_s: 0.016, completion: 0.008, target: [-0.414, -0.515]}
+          - {after_s: 0.016, completion: 0.000, target: [0.044, 0.363]}
+          - {after_s: 0.583, completion: 0.977, target: [-0.264, 0.551]}
+          - {after_s: 0.150, completion: 0.017, target: [-0.107, 0.082]}
+          - {after_s: 0.016, completion: 0.003, target: [0.237, 0.617]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.024, 0.405]}
+      - start: [-0.024, 0.405]
+        target: [-0.216, 0.442]
+        timeout_s: 45.7
         changes:
-          - {after_s: 0.005, completion: 0.847, target: [-2.477, -2.523]}
-          - {after_s: 0.250, completion: 0.819, target: [-3.295, -2.610]}
-          - {after_s: 0.069, completion: 0.976, target: [-3.491, -1.697]}
-          - {after_s: 0.218, completion: 0.988, target: [-2.664, -2.265]}
-      - start: [-2.664, -2.265]
-        target: [-2.124, -1.816]
-        timeout_s: 39.6
+          - {after_s: 0.066, completion: 0.000, target: [-4.225, -2.680]}
+          - {after_s: 0.100, completion: 0.002, target: [3.952, -2.693]}
+          - {after_s: 0.016, completion: 0.000, target: [4.181, 2.529]}
+          - {after_s: 0.083, completion: 0.000, target: [-3.077, 2.184]}
+          - {after_s: 0.050, completion: 0.003, target: [2.513, 2.224]}
+          - {after_s: 0.216, completion: 0.000, target: [-2.082, -2.009]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.886, -0.340]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.520, 1.642]}
+          - {after_s: 0.100, completion: 0.003, target: [1.720, 0.694]}
+          - {after_s: 0.066, completion: 0.001, target: [-1.853, 0.795]}
+          - {after_s: 0.333, completion: 0.058, target: [-1.143, -0.814]}
+          - {after_s: 0.100, completion: 0.008, target: [-0.706, 2.255]}
+          - {after_s: 0.100, completion: 0.025, target: [-1.157, 1.994]}
+          - {after_s: 0.050, completion: 0.023, target: [0.260, 1.874]}
+          - {after_s: 0.083, completion: 0.000, target: [-1.791, 0.561]}
+          - {after_s: 0.083, completion: 0.048, target: [-0.450, 2.061]}
+          - {after_s: 0.083, completion: 0.032, target: [-1.714, 1.524]}
+          - {after_s: 0.033, completion: 0.029, target: [-0.154, 1.947]}
+          - {after_s: 0.050, completion: 0.011, target: [-1.634, 1.622]}
+          - {after_s: 0.116, completion: 0.120, target: [-1.982, 1.126]}
+          - {after_s: 0.183, completion: 0.187, target: [-2.004, 1.705]}
+          - {after_s: 0.016, completion: 0.024, target: [-1.082, 0.052]}
+          - {after_s: 0.100, completion: 0.000, target: [-1.331, 2.294]}
+          - {after_s: 0.150, completion: 0.084, target: [-0.697, 2.100]}
+          - {after_s: 0.200, completion: 0.000, target: [-1.511, 2.490]}
+          - {after_s: 0.016, completion: 0.013, target: [-0.948, 2.117]}
+          - {after_s: 0.016, completion: 0.001, target: [-1.942, 2.342]}
+          - {after_s: 0.050, completion: 0.061, target: [-2.309, 2.162]}
+          - {after_s: 0.083, completion: 0.101, target: [-2.409, 1.249]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.759, 2.443]}
+          - {after_s: 1.316, completion: 0.991, target: [-2.483, 2.481]}
+          - {after_s: 0.116, completion: 0.013, target: [-1.083, 2.363]}
+          - {after_s: 0.050, completion: 0.000, target: [-2.373, 2.130]}
+          - {after_s: 0.100, completion: 0.041, target: [-1.643, 1.801]}
+          - {after_s: 0.216, completion: 0.046, target: [-1.805, 1.738]}
+          - {after_s: 0.016, completion: 0.013, target: [-2.501, 2.422]}
+          - {after_s: 0.033, completion: 0.006, target: [-2.335, 1.959]}
+          - {after_s: 0.050, completion: 0.045, target: [-2.449, 2.419]}
+          - {after_s: 0.850, completion: 0.959, target: [-1.944, 2.582]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.016, 2.152]}
+          - {after_s: 0.050, completion: 0.000, target: [-2.037, 2.165]}
+          - {after_s: 0.750, completion: 0.827, target: [-1.814, 2.622]}
+          - {after_s: 0.183, completion: 0.000, target: [-2.492, 2.190]}
+          - {after_s: 0.083, completion: 0.000, target: [-1.918, 2.623]}
+          - {after_s: 0.050, completion: 0.020, target: [-1.661, 1.874]}
+          - {after_s: 0.350, completion: 0.199, target: [-2.064, 1.920]}
+          - {after_s: 0.416, completion: 0.116, target: [-2.073, 1.997]}
+          - {after_s: 0.016, completion: 0.014, target: [-1.525, 1.864]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.952, 1.706]}
+          - {after_s: 0.083, completion: 0.211, target: [-1.622, 1.964]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.018, 1.979]}
+          - {after_s: 0.183, completion: 0.000, target: [-1.854, 1.833]}
+          - {after_s: 0.066, completion: 0.000, target: [-2.028, 1.862]}
+      - start: [-2.028, 1.862]
+        target: [-2.075, 2.036]
+        timeout_s: 15.7
         changes:
-          - {after_s: 0.017, completion: 0.705, target: [1.263, -0.933]}
-          - {after_s: 0.069, completion: 0.893, target: [1.417, -1.646]}
-          - {after_s: 0.084, completion: 0.965, target: [1.936, -1.265]}
-          - {after_s: 0.150, completion: 0.973, target: [2.846, -1.377]}
-          - {after_s: 0.041, completion: 0.999, target: [2.511, -2.571]}
-          - {after_s: 0.134, completion: 0.802, target: [2.778, -2.366]}
-          - {after_s: 0.084, completion: 1.000, target: [3.022, -1.946]}
-          - {after_s: 0.064, completion: 0.710, target: [2.762, -2.345]}
-          - {after_s: 0.021, completion: 0.953, target: [1.967, -1.625]}
-          - {after_s: 0.044, completion: 0.934, target: [2.290, -1.881]}
-          - {after_s: 0.014, completion: 0.576, target: [-0.026, 0.467]}
-          - {after_s: 0.039, completion: 0.926, target: [-0.051, 0.154]}
-          - {after_s: 0.051, completion: 0.762, target: [0.021, -0.036]}
-          - {after_s: 0.084, completion: 0.924, target: [-0.320, 0.017]}
-          - {after_s: 0.035, completion: 0.753, target: [-0.776, -0.517]}
-          - {after_s: 0.424, completion: 0.992, target: [-0.117, -0.779]}
-          - {after_s: 0.460, completion: 0.965, target: [2.195, -1.704]}
-          - {after_s: 0.024, completion: 0.960, target: [2.915, -1.396]}
-          - {after_s: 0.075, completion: 0.995, target: [3.072, -1.424]}
-          - {after_s: 0.200, completion: 0.845, target: [3.298, 0.850]}
-          - {after_s: 0.161, completion: 0.850, target: [3.194, 0.854]}
-          - {after_s: 0.159, completion: 0.969, target: [3.508, 2.363]}
-          - {after_s: 0.963, completion: 0.582, target: [2.458, 0.302]}
-          - {after_s: 0.335, completion: 0.991, target: [1.945, 0.754]}
-          - {after_s: 0.117, completion: 0.998, target: [0.765, 2.392]}
-          - {after_s: 0.141, completion: 0.998, target: [2.058, 2.625]}
-          - {after_s: 0.046, completion: 0.911, target: [2.563, 2.335]}
-          - {after_s: 0.024, completion: 0.956, target: [3.439, 1.569]}
-          - {after_s: 0.067, completion: 0.999, target: [1.541, 0.123]}
-          - {after_s: 0.057, completion: 0.983, target: [1.818, 0.370]}
-          - {after_s: 0.043, completion: 0.990, target: [0.134, 1.939]}
-          - {after_s: 0.041, completion: 0.985, target: [-0.131, 2.579]}
-          - {after_s: 0.065, completion: 0.973, target: [-2.511, 1.937]}
-      - start: [-2.511, 1.937]
-        target: [-1.033, 1.457]
-        timeout_s: 22.3
+          - {after_s: 0.050, completion: 0.000, target: [-2.542, 0.096]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.072, 1.902]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.261, 1.113]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.381, 1.326]}
+          - {after_s: 0.066, completion: 0.000, target: [-2.026, 1.892]}
+      - start: [-2.026, 1.892]
+        target: [-2.017, 2.031]
+        timeout_s: 31.3
         changes:
-          - {after_s: 0.019, completion: 0.975, target: [1.886, 2.628]}
-          - {after_s: 0.475, completion: 0.771, target: [0.680, 0.593]}
-      - start: [0.680, 0.593]
-        target: [1.014, 0.301]
-        timeout_s: 21.8
+          - {after_s: 0.100, completion: 0.006, target: [3.115, -1.532]}
+          - {after_s: 0.183, completion: 0.000, target: [2.496, 1.539]}
+          - {after_s: 0.050, completion: 0.004, target: [-1.899, -1.779]}
+          - {after_s: 0.016, completion: 0.000, target: [0.578, -0.711]}
+          - {after_s: 0.083, completion: 0.009, target: [0.963, 0.851]}
+          - {after_s: 0.016, completion: 0.003, target: [0.943, 0.827]}
+          - {after_s: 0.100, completion: 0.025, target: [0.354, -0.190]}
+          - {after_s: 0.033, completion: 0.010, target: [0.640, 0.296]}
+          - {after_s: 0.466, completion: 0.269, target: [1.497, 2.369]}
+          - {after_s: 0.150, completion: 0.082, target: [1.415, 0.238]}
+          - {after_s: 0.300, completion: 0.330, target: [1.379, -0.986]}
+          - {after_s: 0.016, completion: 0.018, target: [0.606, -1.244]}
+          - {after_s: 0.066, completion: 0.056, target: [0.927, -1.248]}
+          - {after_s: 0.100, completion: 0.094, target: [-0.042, -1.431]}
+          - {after_s: 0.116, completion: 0.049, target: [-0.412, 2.087]}
+          - {after_s: 0.016, completion: 0.000, target: [2.431, -0.297]}
+          - {after_s: 0.016, completion: 0.023, target: [0.830, 2.312]}
+          - {after_s: 0.133, completion: 0.000, target: [-0.283, 1.575]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.571, 0.277]}
+          - {after_s: 0.200, completion: 0.000, target: [0.159, 0.780]}
+          - {after_s: 0.050, completion: 0.000, target: [1.524, -1.241]}
+          - {after_s: 0.016, completion: 0.017, target: [2.212, 0.700]}
+          - {after_s: 0.050, completion: 0.000, target: [1.751, 0.910]}
+          - {after_s: 0.016, completion: 0.000, target: [0.869, -1.037]}
+          - {after_s: 0.050, completion: 0.006, target: [0.907, -0.987]}
+          - {after_s: 0.116, completion: 0.000, target: [1.455, -1.284]}
+          - {after_s: 0.033, completion: 0.025, target: [1.356, -1.266]}
+          - {after_s: 0.050, completion: 0.035, target: [0.781, -0.227]}
+          - {after_s: 0.066, completion: 0.000, target: [0.928, -0.935]}
+          - {after_s: 0.800, completion: 0.695, target: [1.080, -0.190]}
+          - {after_s: 0.016, completion: 0.006, target: [1.597, -0.345]}
+          - {after_s: 0.116, completion: 0.000, target: [0.304, -0.791]}
+          - {after_s: 0.016, completion: 0.025, target: [1.709, -0.798]}
+          - {after_s: 0.066, completion: 0.000, target: [0.559, -1.558]}
+          - {after_s: 0.066, completion: 0.003, target: [0.501, -1.386]}
+          - {after_s: 0.016, completion: 0.003, target: [0.785, -0.350]}
+          - {after_s: 0.166, completion: 0.108, target: [0.618, -1.367]}
+          - {after_s: 0.066, completion: 0.000, target: [0.536, -0.358]}
+          - {after_s: 0.083, completion: 0.115, target: [0.778, -0.302]}
+          - {after_s: 0.133, completion: 0.135, target: [0.567, -0.218]}
+          - {after_s: 0.033, completion: 0.060, target: [0.397, -1.092]}
+          - {after_s: 0.116, completion: 0.000, target: [0.744, -0.981]}
+          - {after_s: 0.050, completion: 0.000, target: [0.883, -0.813]}
+          - {after_s: 0.050, completion: 0.000, target: [0.255, -0.761]}
+          - {after_s: 0.150, completion: 0.000, target: [0.462, -0.015]}
+          - {after_s: 0.133, completion: 0.053, target: [0.917, -0.373]}
+          - {after_s: 0.316, completion: 0.000, target: [0.616, 0.081]}
+          - {after_s: 0.016, completion: 0.013, target: [0.267, -0.039]}
+          - {after_s: 0.016, completion: 0.000, target: [0.867, -0.330]}
+          - {after_s: 0.016, completion: 0.026, target: [0.759, -0.530]}
+          - {after_s: 0.066, completion: 0.056, target: [0.749, -0.031]}
+          - {after_s: 0.033, completion: 0.049, target: [0.516, -0.556]}
+          - {after_s: 0.033, completion: 0.000, target: [0.630, 0.008]}
+          - {after_s: 0.300, completion: 0.108, target: [0.525, -0.115]}
+          - {after_s: 0.033, completion: 0.017, target: [0.521, -0.151]}
+          - {after_s: 0.033, completion: 0.012, target: [0.723, -0.389]}
+          - {after_s: 1.533, completion: 0.999, target: [0.564, -0.295]}
+          - {after_s: 0.016, completion: 0.000, target: [0.696, -0.570]}
+          - {after_s: 0.033, completion: 0.000, target: [0.867, -0.301]}
+          - {after_s: 0.133, completion: 0.000, target: [0.824, -0.498]}
+          - {after_s: 0.316, completion: 0.538, target: [0.933, -0.491]}
+          - {after_s: 0.066, completion: 0.158, target: [0.858, -0.590]}
+          - {after_s: 0.066, completion: 0.238, target: [0.863, -0.590]}
+      - start: [0.863, -0.590]
+        target: [0.888, -0.584]
+        timeout_s: 20.8
         changes:
-          - {after_s: 0.062, completion: 0.927, target: [1.304, 1.240]}
-          - {after_s: 0.053, completion: 0.981, target: [1.013, 1.526]}
-          - {after_s: 0.156, completion: 0.977, target: [1.682, 0.606]}
-          - {after_s: 0.025, completion: 0.993, target: [2.019, 0.633]}
-          - {after_s: 0.042, completion: 0.710, target: [-3.263, -1.439]}
-          - {after_s: 0.051, completion: 0.716, target: [-1.501, -0.678]}
-          - {after_s: 0.024, completion: 0.957, target: [-0.183, -2.061]}
-          - {after_s: 0.036, completion: 0.949, target: [-0.756, 0.517]}
-          - {after_s: 0.055, completion: 0.983, target: [-1.117, 0.319]}
-          - {after_s: 0.004, completion: 1.000, target: [-3.048, -0.008]}
-          - {after_s: 0.036, completion: 0.995, target: [-2.194, -0.511]}
-          - {after_s: 0.011, completion: 0.998, target: [-1.111, -0.438]}
-      - start: [-1.111, -0.438]
-        target: [-1.198, -0.417]
-        timeout_s: 30.1
+          - {after_s: 0.033, completion: 0.000, target: [-0.852, 2.231]}
+          - {after_s: 0.250, completion: 0.012, target: [0.797, -0.422]}
+      - start: [0.797, -0.422]
+        target: [0.488, -0.247]
+        timeout_s: 33.2
         changes:
-          - {after_s: 0.048, completion: 0.995, target: [-2.330, -1.486]}
-          - {after_s: 0.006, completion: 0.708, target: [-2.157, -0.803]}
-          - {after_s: 0.049, completion: 0.998, target: [-0.444, -1.973]}
-          - {after_s: 0.084, completion: 0.985, target: [0.435, -2.444]}
-          - {after_s: 0.018, completion: 0.426, target: [-0.214, -1.999]}
-          - {after_s: 0.092, completion: 0.868, target: [0.480, -2.587]}
-          - {after_s: 0.024, completion: 0.998, target: [0.195, -2.408]}
-          - {after_s: 0.054, completion: 0.934, target: [1.244, -0.012]}
-          - {after_s: 0.052, completion: 0.995, target: [2.847, -0.435]}
-          - {after_s: 0.442, completion: 0.936, target: [1.365, -0.855]}
-          - {after_s: 0.028, completion: 0.902, target: [1.623, -0.921]}
-          - {after_s: 0.002, completion: 0.933, target: [3.038, -1.812]}
-          - {after_s: 0.025, completion: 0.954, target: [2.124, -1.729]}
-          - {after_s: 0.035, completion: 0.841, target: [2.510, -1.915]}
-          - {after_s: 0.053, completion: 0.834, target: [1.379, -1.250]}
-          - {after_s: 0.024, completion: 1.000, target: [2.001, -1.006]}
-          - {after_s: 0.124, completion: 0.685, target: [2.299, 0.837]}
-          - {after_s: 0.076, completion: 0.768, target: [2.282, 0.597]}
-          - {after_s: 0.013, completion: 0.945, target: [2.237, 0.858]}
-          - {after_s: 0.181, completion: 0.994, target: [1.914, 1.477]}
-      - start: [1.914, 1.477]
-        target: [1.938, 1.471]
-        timeout_s: 22.2
+          - {after_s: 0.033, completion: 0.000, target: [-4.128, 2.695]}
+          - {after_s: 0.350, completion: 0.024, target: [-4.233, 2.746]}
+          - {after_s: 0.050, completion: 0.009, target: [-3.335, 2.022]}
+          - {after_s: 0.033, completion: 0.008, target: [3.522, 2.543]}
+          - {after_s: 0.033, completion: 0.000, target: [3.928, -1.385]}
+          - {after_s: 0.100, completion: 0.000, target: [2.970, 2.188]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.922, -0.068]}
+          - {after_s: 0.100, completion: 0.034, target: [2.043, -1.065]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.062, 1.603]}
+          - {after_s: 0.050, completion: 0.024, target: [-1.155, -0.855]}
+          - {after_s: 0.016, completion: 0.005, target: [0.305, -1.662]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.492, 1.304]}
+          - {after_s: 0.050, completion: 0.034, target: [1.037, -1.022]}
+          - {after_s: 0.083, completion: 0.000, target: [-0.350, -1.126]}
+          - {after_s: 0.033, completion: 0.000, target: [0.816, 1.134]}
+          - {after_s: 0.016, completion: 0.001, target: [-1.146, 0.235]}
+          - {after_s: 0.066, completion: 0.045, target: [-0.296, 1.282]}
+          - {after_s: 0.050, completion: 0.031, target: [-1.112, 0.333]}
+          - {after_s: 0.066, completion: 0.059, target: [1.000, -0.040]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.553, 1.142]}
+          - {after_s: 0.050, completion: 0.048, target: [-0.601, -0.643]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.995, 0.393]}
+          - {after_s: 0.216, completion: 0.314, target: [-0.885, -0.165]}
+          - {after_s: 0.066, completion: 0.052, target: [0.131, 0.122]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.224, 0.245]}
+          - {after_s: 0.033, completion: 0.071, target: [-1.040, -0.077]}
+          - {after_s: 0.050, completion: 0.059, target: [-0.220, 0.805]}
+          - {after_s: 0.150, completion: 0.000, target: [-1.379, 0.530]}
+          - {after_s: 0.033, completion: 0.069, target: [-1.096, 0.831]}
+          - {after_s: 0.050, completion: 0.024, target: [-0.597, 0.264]}
+          - {after_s: 0.200, completion: 0.000, target: [-1.570, 0.447]}
+          - {after_s: 0.033, completion: 0.040, target: [-1.579, 0.461]}
+          - {after_s: 0.016, completion: 0.017, target: [-1.530, 0.283]}
+          - {after_s: 0.116, completion: 0.121, target: [-1.367, 0.074]}
+          - {after_s: 0.116, completion: 0.108, target: [-1.548, 0.217]}
+          - {after_s: 0.016, completion: 0.041, target: [-1.111, 0.570]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.458, 0.150]}
+          - {after_s: 0.133, completion: 0.352, target: [-1.316, 0.453]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.491, 0.150]}
+      - start: [-1.491, 0.150]
+        target: [-2.115, -0.037]
+        timeout_s: 46.1
         changes:
-          - {after_s: 0.019, completion: 0.997, target: [2.404, 1.894]}
-          - {after_s: 0.086, completion: 0.997, target: [-2.263, -1.952]}
-          - {after_s: 0.004, completion: 0.903, target: [-1.784, -1.724]}
-          - {after_s: 0.051, completion: 0.558, target: [-0.617, 0.843]}
-          - {after_s: 0.125, completion: 0.973, target: [-0.665, 0.818]}
-          - {after_s: 0.157, completion: 0.859, target: [-1.802, 1.882]}
-          - {after_s: 0.014, completion: 0.913, target: [-1.619, 2.011]}
-          - {after_s: 0.177, completion: 0.674, target: [-0.791, 0.745]}
-      - start: [-0.791, 0.745]
-        target: [-2.857, 0.140]
-        timeout_s: 33.5
+          - {after_s: 0.016, completion: 0.000, target: [3.953, -2.706]}
+          - {after_s: 0.133, completion: 0.000, target: [4.135, -2.659]}
+          - {after_s: 0.233, completion: 0.018, target: [4.204, -2.653]}
+          - {after_s: 0.116, completion: 0.019, target: [4.103, -2.139]}
+          - {after_s: 0.033, completion: 0.007, target: [3.792, -2.075]}
+          - {after_s: 0.166, completion: 0.047, target: [3.853, -2.429]}
+          - {after_s: 0.033, completion: 0.011, target: [3.283, -1.377]}
+          - {after_s: 0.033, completion: 0.014, target: [3.209, 0.881]}
+          - {after_s: 0.066, completion: 0.025, target: [2.868, -1.292]}
+          - {after_s: 0.350, completion: 0.233, target: [-2.463, 2.300]}
+          - {after_s: 0.266, completion: 0.000, target: [-2.393, 1.315]}
+          - {after_s: 0.250, completion: 0.000, target: [-0.486, 2.458]}
+          - {after_s: 0.150, completion: 0.000, target: [-0.180, 2.247]}
+          - {after_s: 0.016, completion: 0.000, target: [2.342, 2.493]}
+          - {after_s: 0.033, completion: 0.003, target: [-0.648, 1.468]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.609, -2.541]}
+          - {after_s: 0.116, completion: 0.000, target: [4.140, -2.138]}
+          - {after_s: 0.133, completion: 0.025, target: [-0.268, -2.361]}
+          - {after_s: 0.033, completion: 0.000, target: [2.145, 1.785]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.510, -0.396]}
+          - {after_s: 0.033, completion: 0.000, target: [1.013, 1.397]}
+          - {after_s: 0.016, completion: 0.000, target: [1.391, 1.461]}
+          - {after_s: 0.050, completion: 0.000, target: [0.346, -2.206]}
+          - {after_s: 0.016, completion: 0.000, target: [0.281, 0.411]}
+          - {after_s: 0.083, completion: 0.000, target: [1.484, 1.261]}
+          - {after_s: 0.016, completion: 0.000, target: [2.520, 1.308]}
+          - {after_s: 0.016, completion: 0.002, target: [0.057, -0.519]}
+          - {after_s: 0.033, completion: 0.000, target: [0.334, 0.303]}
+          - {after_s: 0.033, completion: 0.000, target: [0.184, -1.254]}
+          - {after_s: 0.266, completion: 0.000, target: [1.698, 1.326]}
+          - {after_s: 0.116, completion: 0.013, target: [3.695, -1.610]}
+          - {after_s: 0.066, completion: 0.000, target: [0.143, -0.398]}
+          - {after_s: 0.100, completion: 0.029, target: [0.232, -0.026]}
+          - {after_s: 0.033, completion: 0.011, target: [0.696, -1.748]}
+          - {after_s: 0.016, completion: 0.002, target: [0.209, -0.745]}
+          - {after_s: 0.716, completion: 0.641, target: [2.284, 0.071]}
+          - {after_s: 0.050, completion: 0.000, target: [0.867, 0.893]}
+          - {after_s: 0.100, completion: 0.000, target: [-0.044, 0.584]}
+          - {after_s: 0.283, completion: 0.098, target: [0.761, -1.857]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.441, 0.601]}
+          - {after_s: 0.066, completion: 0.052, target: [0.993, 0.367]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.231, -0.813]}
+          - {after_s: 0.050, completion: 0.034, target: [1.187, -0.368]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.297, -0.641]}
+          - {after_s: 0.050, completion: 0.035, target: [0.680, 0.432]}
+          - {after_s: 0.650, completion: 0.075, target: [0.365, 0.988]}
+          - {after_s: 0.033, completion: 0.031, target: [-0.469, -0.925]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.286, 1.170]}
+          - {after_s: 0.083, completion: 0.075, target: [-1.119, 0.659]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.085, -0.154]}
+          - {after_s: 0.116, completion: 0.000, target: [-0.775, 1.116]}
+          - {after_s: 0.033, completion: 0.016, target: [-1.079, 0.558]}
+          - {after_s: 0.116, completion: 0.000, target: [-1.041, 0.699]}
+          - {after_s: 0.083, completion: 0.017, target: [-1.058, 0.561]}
+          - {after_s: 0.066, completion: 0.017, target: [0.365, -0.152]}
+          - {after_s: 0.033, completion: 0.000, target: [0.780, 0.767]}
+          - {after_s: 0.050, completion: 0.000, target: [0.569, 0.151]}
+          - {after_s: 0.050, completion: 0.000, target: [0.136, 1.559]}
+          - {after_s: 0.100, completion: 0.035, target: [-0.563, 1.610]}
+          - {after_s: 0.066, completion: 0.043, target: [0.301, 1.520]}
+          - {after_s: 0.033, completion: 0.018, target: [-0.942, 0.331]}
+          - {after_s: 0.033, completion: 0.000, target: [0.585, 0.802]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.058, 0.920]}
+          - {after_s: 0.083, completion: 0.010, target: [0.019, 0.218]}
+          - {after_s: 0.016, completion: 0.000, target: [0.082, 1.671]}
+          - {after_s: 0.116, completion: 0.072, target: [0.026, 1.723]}
+          - {after_s: 0.050, completion: 0.041, target: [-0.997, 0.873]}
+          - {after_s: 0.433, completion: 0.000, target: [-0.943, 0.873]}
+          - {after_s: 1.183, completion: 0.996, target: [-0.222, 0.912]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.464, 0.379]}
+          - {after_s: 0.050, completion: 0.002, target: [-0.265, 0.942]}
+          - {after_s: 0.016, completion: 0.004, target: [-0.364, 1.208]}
+          - {after_s: 0.016, completion: 0.004, target: [-1.304, 1.378]}
+          - {after_s: 0.250, completion: 0.000, target: [-1.493, 0.937]}
+          - {after_s: 0.033, completion: 0.003, target: [-1.383, 1.241]}
+          - {after_s: 0.366, completion: 0.461, target: [-1.266, 1.658]}
+          - {after_s: 0.033, completion: 0.052, target: [-0.565, 1.265]}
+          - {after_s: 0.100, completion: 0.000, target: [-0.764, 0.840]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.547, 0.819]}
+          - {after_s: 0.183, completion: 0.000, target: [-1.512, 0.831]}
+          - {after_s: 0.050, completion: 0.004, target: [-1.177, 1.651]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.503, 0.882]}
+          - {after_s: 0.083, completion: 0.038, target: [-1.476, 0.915]}
+          - {after_s: 0.016, completion: 0.006, target: [-1.173, 1.380]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.804, 1.445]}
+          - {after_s: 0.050, completion: 0.021, target: [-1.313, 1.444]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.618, 0.952]}
+          - {after_s: 0.066, completion: 0.063, target: [-1.427, 1.417]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.424, 1.374]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.424, 1.077]}
+          - {after_s: 0.100, completion: 0.000, target: [-1.465, 1.318]}
+          - {after_s: 0.650, completion: 0.969, target: [-1.333, 1.188]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.438, 1.483]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.308, 1.321]}
+          - {after_s: 0.366, completion: 0.769, target: [-1.300, 1.321]}
+      - start: [-1.300, 1.321]
+        target: [-1.172, 1.162]
+        timeout_s: 9.0
         changes:
-          - {after_s: 0.034, completion: 0.763, target: [-1.550, -1.734]}
-          - {after_s: 0.019, completion: 0.732, target: [-0.509, -0.169]}
-          - {after_s: 0.162, completion: 0.927, target: [-0.696, -0.433]}
-          - {after_s: 0.112, completion: 0.989, target: [-0.826, 0.275]}
-          - {after_s: 0.050, completion: 0.940, target: [-1.513, 0.664]}
-          - {after_s: 0.084, completion: 0.996, target: [0.835, 0.161]}
-          - {after_s: 0.060, completion: 0.990, target: [2.966, -0.006]}
-          - {after_s: 0.298, completion: 0.974, target: [2.610, -0.969]}
-          - {after_s: 0.026, completion: 0.880, target: [2.787, -1.083]}
-          - {after_s: 0.109, completion: 0.765, target: [2.722, -0.294]}
-          - {after_s: 0.027, completion: 0.778, target: [-0.260, -2.517]}
-          - {after_s: 0.005, completion: 0.976, target: [-0.190, -1.091]}
-          - {after_s: 0.343, completion: 0.914, target: [2.758, -2.147]}
-          - {after_s: 0.079, completion: 0.827, target: [2.116, -0.880]}
-          - {after_s: 0.019, completion: 0.936, target: [0.972, -2.124]}
-          - {after_s: 0.044, completion: 0.984, target: [3.057, -0.620]}
-          - {after_s: 0.017, completion: 0.747, target: [2.362, -1.128]}
-          - {after_s: 0.021, completion: 0.868, target: [0.659, -1.043]}
-          - {after_s: 0.043, completion: 0.872, target: [3.490, -2.357]}
-          - {after_s: 0.008, completion: 0.860, target: [3.114, 1.455]}
-          - {after_s: 0.006, completion: 0.888, target: [2.938, 2.667]}
-          - {after_s: 0.020, completion: 0.977, target: [2.969, 2.017]}
-          - {after_s: 0.008, completion: 0.832, target: [2.091, 1.942]}
-          - {after_s: 0.012, completion: 0.909, target: [0.728, 2.442]}
-          - {after_s: 0.037, completion: 0.996, target: [0.853, 2.440]}
-          - {after_s: 0.012, completion: 0.811, target: [1.026, 1.949]}
-          - {after_s: 0.004, completion: 0.993, target: [-0.207, 1.808]}
-          - {after_s: 0.031, completion: 0.939, target: [0.043, 1.443]}
-          - {after_s: 0.031, completion: 0.999, target: [-1.526, 1.214]}
-          - {after_s: 0.098, completion: 0.997, target: [-0.250, 2.661]}
-          - {after_s: 0.056, completion: 0.988, target: [0.118, 2.488]}
-      - start: [0.118, 2.488]
-        target: [0.567, 1.899]
-        timeout_s: 16.2
+          - {after_s: 0.050, completion: 0.000, target: [-1.304, 1.349]}
+      - start: [-1.304, 1.349]
+        target: [-1.277, 1.326]
+        timeout_s: 24.5
         changes:
-          - {after_s: 0.082, completion: 0.807, target: [1.108, 2.177]}
-          - {after_s: 0.035, completion: 0.962, target: [1.041, -0.039]}
-          - {after_s: 0.039, completion: 0.956, target: [0.957, 0.665]}
-      - start: [0.957, 0.665]
-        target: [0.989, 0.444]
-        timeout_s: 43.0
+          - {after_s: 0.016, completion: 0.000, target: [-2.819, -2.593]}
+          - {after_s: 0.016, completion: 0.000, target: [1.308, 2.705]}
+          - {after_s: 0.016, completion: 0.000, target: [1.580, 1.492]}
+          - {after_s: 0.033, completion: 0.000, target: [-3.164, 0.331]}
+          - {after_s: 0.033, completion: 0.000, target: [0.089, 0.705]}
+          - {after_s: 0.100, completion: 0.008, target: [-0.195, 0.505]}
+          - {after_s: 0.083, completion: 0.019, target: [-0.243, 0.498]}
+          - {after_s: 0.033, completion: 0.012, target: [-0.635, 0.533]}
+          - {after_s: 0.266, completion: 0.237, target: [-1.131, 2.051]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.105, 1.842]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.535, 0.868]}
+          - {after_s: 0.016, completion: 0.040, target: [-1.213, 0.682]}
+          - {after_s: 0.033, completion: 0.038, target: [-1.196, 1.254]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.722, 0.751]}
+      - start: [-0.722, 0.751]
+        target: [-0.694, 0.620]
+        timeout_s: 8.5
         changes:
-          - {after_s: 0.028, completion: 0.903, target: [-0.107, 0.970]}
-          - {after_s: 0.065, completion: 0.718, target: [0.114, 1.379]}
-          - {after_s: 0.034, completion: 0.914, target: [0.244, 0.829]}
-          - {after_s: 0.018, completion: 1.000, target: [-0.538, 0.501]}
-          - {after_s: 0.045, completion: 0.999, target: [1.225, 0.038]}
-          - {after_s: 0.108, completion: 0.994, target: [0.753, -0.081]}
-          - {after_s: 0.020, completion: 0.996, target: [0.930, -0.030]}
-          - {after_s: 0.051, completion: 0.483, target: [1.518, -1.136]}
-          - {after_s: 0.472, completion: 0.888, target: [-1.379, -0.230]}
-          - {after_s: 0.047, completion: 0.808, target: [-0.841, -0.441]}
-          - {after_s: 0.002, completion: 0.966, target: [0.431, -0.588]}
-          - {after_s: 0.026, completion: 0.969, target: [0.459, -0.264]}
-          - {after_s: 0.170, completion: 0.873, target: [-0.437, -0.136]}
-          - {after_s: 0.038, completion: 0.955, target: [-2.048, -0.598]}
-          - {after_s: 0.015, completion: 0.966, target: [-3.475, 1.341]}
-          - {after_s: 0.323, completion: 0.979, target: [-0.526, -0.800]}
-          - {after_s: 0.094, completion: 0.987, target: [-0.571, -1.012]}
-          - {after_s: 0.242, completion: 0.877, target: [-0.078, -1.231]}
-          - {after_s: 0.044, completion: 0.946, target: [1.566, -0.830]}
-          - {after_s: 0.148, completion: 0.816, target: [1.393, -1.071]}
-          - {after_s: 0.329, completion: 0.661, target: [0.866, -0.933]}
-          - {after_s: 0.033, completion: 0.714, target: [2.199, -1.856]}
-          - {after_s: 0.035, completion: 0.968, target: [-0.153, -2.449]}
-          - {after_s: 0.371, completion: 0.621, target: [0.683, -2.149]}
-          - {after_s: 0.079, completion: 0.978, target: [2.439, 1.370]}
-          - {after_s: 0.017, completion: 0.990, target: [2.879, -0.179]}
-          - {after_s: 0.135, completion: 0.738, target: [2.563, 0.253]}
-          - {after_s: 0.024, completion: 0.961, target: [2.376, -2.545]}
-          - {after_s: 0.198, completion: 0.897, target: [1.145, -0.184]}
-          - {after_s: 0.036, completion: 0.969, target: [-0.328, -0.800]}
-          - {after_s: 0.068, completion: 0.807, target: [2.521, -2.631]}
-          - {after_s: 0.212, completion: 0.517, target: [0.457, -2.635]}
-          - {after_s: 0.084, completion: 0.891, target: [0.134, -2.048]}
-          - {after_s: 0.051, completion: 0.981, target: [0.351, -1.535]}
-          - {after_s: 0.134, completion: 0.975, target: [-1.948, -0.311]}
-          - {after_s: 0.016, completion: 0.797, target: [-3.213, -1.533]}
-          - {after_s: 0.075, completion: 0.988, target: [-2.645, 0.493]}
-          - {after_s: 0.020, completion: 0.985, target: [-2.928, 0.672]}
-          - {after_s: 0.026, completion: 0.842, target: [-2.922, -0.299]}
-          - {after_s: 0.091, completion: 0.837, target: [-2.210, 0.083]}
-          - {after_s: 0.015, completion: 0.944, target: [1.939, -0.207]}
-          - {after_s: 0.139, completion: 0.998, target: [2.112, -0.612]}
-          - {after_s: 0.291, completion: 0.959, target: [3.309, -0.896]}
-          - {after_s: 0.066, completion: 0.862, target: [3.526, -1.650]}
-      - start: [3.526, -1.650]
-        target: [4.056, -1.734]
-        timeout_s: 28.7
+          - {after_s: 0.016, completion: 0.000, target: [-0.722, 0.750]}
+      - start: [-0.722, 0.750]
+        target: [-0.676, 0.730]
+        timeout_s: 33.7
         changes:
-          - {after_s: 0.026, completion: 0.986, target: [3.048, -0.623]}
-          - {after_s: 0.161, completion: 0.894, target: [-0.773, 2.119]}
-          - {after_s: 0.046, completion: 0.733, target: [-0.581, 2.575]}
-          - {after_s: 0.018, completion: 0.847, target: [-0.638, 1.247]}
-          - {after_s: 0.037, completion: 0.794, target: [-0.375, 0.922]}
-          - {after_s: 0.289, completion: 0.605, target: [-0.592, 1.110]}
-          - {after_s: 0.030, completion: 0.951, target: [-0.715, 0.907]}
-          - {after_s: 0.004, completion: 0.963, target: [-0.140, 0.458]}
-          - {after_s: 0.099, completion: 0.902, target: [-0.499, 0.792]}
-          - {after_s: 0.032, completion: 1.000, target: [-0.432, 0.865]}
-          - {after_s: 0.022, completion: 0.956, target: [-0.347, 2.509]}
-          - {after_s: 0.394, completion: 0.959, target: [-1.129, 2.592]}
-          - {after_s: 0.079, completion: 0.972, target: [-1.296, 0.625]}
-          - {after_s: 0.041, completion: 0.999, target: [-0.795, -1.337]}
-      - start: [-0.795, -1.337]
-        target: [-2.338, -0.298]
-        timeout_s: 14.2
+          - {after_s: 0.116, completion: 0.050, target: [4.206, -2.591]}
+          - {after_s: 0.050, completion: 0.002, target: [2.961, -1.175]}
+          - {after_s: 0.016, completion: 0.001, target: [2.143, -1.366]}
+          - {after_s: 0.133, completion: 0.019, target: [-3.479, 2.216]}
+          - {after_s: 0.100, completion: 0.000, target: [2.084, -1.016]}
+          - {after_s: 0.133, completion: 0.032, target: [2.275, 0.217]}
+          - {after_s: 0.083, completion: 0.025, target: [0.913, 2.586]}
+          - {after_s: 0.033, completion: 0.001, target: [0.997, 2.368]}
+          - {after_s: 0.016, completion: 0.001, target: [-1.988, 0.978]}
+          - {after_s: 0.166, completion: 0.000, target: [0.895, 0.540]}
+          - {after_s: 0.116, completion: 0.078, target: [0.440, -0.366]}
+          - {after_s: 0.283, completion: 0.235, target: [0.201, -0.618]}
+          - {after_s: 0.033, completion: 0.030, target: [-0.116, -0.394]}
+          - {after_s: 0.016, completion: 0.009, target: [0.924, 0.533]}
+          - {after_s: 0.400, completion: 0.173, target: [1.252, -0.297]}
+          - {after_s: 0.050, completion: 0.067, target: [1.345, -0.176]}
+          - {after_s: 0.050, completion: 0.069, target: [0.873, -0.661]}
+          - {after_s: 0.383, completion: 0.202, target: [0.911, 0.467]}
+          - {after_s: 0.016, completion: 0.000, target: [0.715, -0.640]}
+          - {after_s: 0.033, completion: 0.018, target: [1.375, -0.733]}
+          - {after_s: 0.450, completion: 0.841, target: [0.884, -0.913]}
+          - {after_s: 0.100, completion: 0.000, target: [0.955, -1.006]}
+          - {after_s: 0.100, completion: 0.049, target: [1.043, -1.005]}
+          - {after_s: 0.133, completion: 0.187, target: [1.696, -0.721]}
+          - {after_s: 0.116, completion: 0.000, target: [1.171, -0.997]}
+      - start: [1.171, -0.997]
+        target: [1.143, -1.056]
+        timeout_s: 46.1
         changes:
-          - {after_s: 0.148, completion: 0.998, target: [-2.651, -0.690]}
-          - {after_s: 0.118, completion: 0.699, target: [-2.820, -0.874]}
-          - {after_s: 0.087, completion: 0.999, target: [-2.069, -1.561]}
-          - {after_s: 0.008, completion: 0.922, target: [-2.155, -0.791]}
-      - start: [-2.155, -0.791]
-        target: [-1.261, -0.089]
-        timeout_s: 18.5
+          - {after_s: 0.033, completion: 0.000, target: [-3.884, 2.736]}
+          - {after_s: 0.066, completion: 0.000, target: [-3.938, 2.647]}
+          - {after_s: 1.216, completion: 0.336, target: [3.387, -2.688]}
+          - {after_s: 0.066, completion: 0.000, target: [3.657, 2.355]}
+          - {after_s: 0.183, completion: 0.000, target: [2.095, -2.725]}
+          - {after_s: 0.016, completion: 0.000, target: [2.252, -1.979]}
+          - {after_s: 0.016, completion: 0.000, target: [2.302, 0.288]}
+          - {after_s: 0.100, completion: 0.000, target: [2.027, 1.429]}
+          - {after_s: 0.066, completion: 0.000, target: [-1.168, -2.469]}
+          - {after_s: 1.016, completion: 0.000, target: [1.118, 0.434]}
+          - {after_s: 0.516, completion: 0.107, target: [0.856, 2.313]}
+          - {after_s: 0.016, completion: 0.003, target: [-0.031, 2.681]}
+          - {after_s: 0.133, completion: 0.011, target: [-3.190, -2.093]}
+          - {after_s: 0.083, completion: 0.000, target: [0.963, 1.562]}
+          - {after_s: 0.100, completion: 0.036, target: [1.227, -0.406]}
+          - {after_s: 0.033, completion: 0.018, target: [-2.194, 2.434]}
+          - {after_s: 0.166, completion: 0.000, target: [1.097, 1.013]}
+          - {after_s: 0.100, completion: 0.051, target: [-2.154, 2.122]}
+          - {after_s: 0.016, completion: 0.000, target: [1.292, 0.408]}
+          - {after_s: 0.033, completion: 0.020, target: [-1.148, -2.000]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.524, 1.654]}
+          - {after_s: 3.766, completion: 1.000, target: [-0.756, 1.164]}
+          - {after_s: 0.100, completion: 0.001, target: [-1.136, 0.489]}
+          - {after_s: 0.116, completion: 0.016, target: [-3.845, 2.684]}
+          - {after_s: 0.150, completion: 0.000, target: [-0.920, 2.267]}
+          - {after_s: 0.066, completion: 0.009, target: [-2.935, 0.144]}
+          - {after_s: 0.416, completion: 0.071, target: [-1.664, 0.058]}
+          - {after_s: 0.083, completion: 0.042, target: [-1.280, 0.463]}
+          - {after_s: 0.116, completion: 0.055, target: [-1.142, 1.781]}
+          - {after_s: 0.033, completion: 0.000, target: [-3.006, 2.349]}
+          - {after_s: 0.150, completion: 0.000, target: [-1.291, 1.821]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.732, -0.194]}
+          - {after_s: 0.450, completion: 0.415, target: [-0.895, 0.412]}
+          - {after_s: 0.033, completion: 0.025, target: [-0.951, 0.805]}
+          - {after_s: 0.066, completion: 0.011, target: [-1.306, -0.619]}
+          - {after_s: 0.050, completion: 0.081, target: [-1.187, 1.049]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.680, -0.894]}
+          - {after_s: 0.033, completion: 0.050, target: [-0.883, 0.564]}
+          - {after_s: 0.050, completion: 0.018, target: [-1.225, 0.954]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.769, 0.307]}
+          - {after_s: 0.016, completion: 0.010, target: [-2.609, -0.557]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.614, -0.118]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.077, 0.481]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.218, 0.483]}
+          - {after_s: 0.066, completion: 0.000, target: [-1.392, -0.861]}
+          - {after_s: 0.016, completion: 0.034, target: [-1.986, -0.777]}
+          - {after_s: 0.600, completion: 0.131, target: [-2.003, -1.044]}
+          - {after_s: 0.083, completion: 0.100, target: [-0.860, -1.136]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.136, -0.336]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.065, -1.346]}
+          - {after_s: 0.333, completion: 0.000, target: [-1.095, -1.346]}
+          - {after_s: 0.100, completion: 0.057, target: [-2.101, -1.549]}
+          - {after_s: 0.016, completion: 0.006, target: [-2.074, -0.785]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.309, -1.699]}
+          - {after_s: 0.266, completion: 0.404, target: [-2.022, -1.555]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.513, -1.938]}
+          - {after_s: 0.050, completion: 0.101, target: [-1.725, -1.895]}
+          - {after_s: 0.100, completion: 0.093, target: [-1.403, -1.089]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.997, -1.972]}
+          - {after_s: 0.150, completion: 0.219, target: [-0.924, -1.569]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.626, -2.201]}
+          - {after_s: 0.033, completion: 0.014, target: [-1.272, -1.406]}
+          - {after_s: 0.216, completion: 0.000, target: [-0.742, -1.964]}
+          - {after_s: 0.033, completion: 0.030, target: [-0.840, -2.284]}
+          - {after_s: 0.083, completion: 0.067, target: [-1.015, -1.596]}
+          - {after_s: 0.033, completion: 0.002, target: [-0.802, -2.205]}
+          - {after_s: 0.083, completion: 0.131, target: [-1.001, -2.385]}
+          - {after_s: 0.066, completion: 0.061, target: [-0.672, -2.113]}
+          - {after_s: 0.083, completion: 0.169, target: [-0.620, -1.995]}
+          - {after_s: 0.016, completion: 0.024, target: [-0.641, -2.244]}
+          - {after_s: 0.016, completion: 0.039, target: [-1.236, -2.296]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.113, -2.403]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.901, -2.438]}
+          - {after_s: 0.016, completion: 0.017, target: [-1.079, -1.868]}
+          - {after_s: 0.083, completion: 0.000, target: [-0.632, -1.950]}
+          - {after_s: 0.050, completion: 0.023, target: [-0.987, -2.046]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.719, -1.977]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.605, -2.059]}
+          - {after_s: 0.016, completion: 0.027, target: [-0.907, -2.242]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.826, -2.131]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.613, -2.221]}
+          - {after_s: 0.016, completion: 0.044, target: [-0.683, -2.183]}
+      - start: [-0.683, -2.183]
+        target: [-0.730, -2.391]
+        timeout_s: 11.6
         changes:
-          - {after_s: 0.015, completion: 0.889, target: [-1.417, -0.055]}
-          - {after_s: 0.152, completion: 0.921, target: [-0.706, 2.285]}
-          - {after_s: 0.073, completion: 0.907, target: [-1.979, 2.120]}
-          - {after_s: 0.012, completion: 0.986, target: [-1.561, 0.829]}
-          - {after_s: 0.082, completion: 0.920, target: [-1.572, 0.977]}
-          - {after_s: 0.027, completion: 0.822, target: [-2.040, 0.140]}
-      - start: [-2.040, 0.140]
-        target: [1.683, 0.920]
-        timeout_s: 26.1
+          - {after_s: 0.016, completion: 0.000, target: [-1.491, -2.530]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.221, -1.481]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.270, -1.957]}
+          - {after_s: 0.100, completion: 0.002, target: [-0.711, -2.165]}
+      - start: [-0.711, -2.165]
+        target: [-0.948, -2.119]
+        timeout_s: 33.7
         changes:
-          - {after_s: 0.017, completion: 0.732, target: [1.692, 0.700]}
-          - {after_s: 0.003, completion: 1.000, target: [3.479, -2.707]}
-          - {after_s: 0.024, completion: 0.818, target: [3.680, -1.905]}
-          - {after_s: 0.039, completion: 0.981, target: [3.543, -2.017]}
-          - {after_s: 0.124, completion: 0.898, target: [3.264, -1.070]}
-          - {after_s: 0.069, completion: 0.954, target: [3.519, -2.412]}
-          - {after_s: 0.059, completion: 0.890, target: [1.299, -0.721]}
-          - {after_s: 0.159, completion: 0.803, target: [2.289, -1.279]}
-          - {after_s: 0.071, completion: 0.945, target: [2.230, -0.865]}
-      - start: [2.230, -0.865]
-        target: [2.785, -0.782]
-        timeout_s: 18.2
+          - {after_s: 0.066, completion: 0.000, target: [4.230, 2.424]}
+          - {after_s: 0.050, completion: 0.000, target: [-4.212, -1.874]}
+          - {after_s: 0.033, completion: 0.002, target: [0.350, -1.181]}
+          - {after_s: 0.133, completion: 0.001, target: [0.214, -1.287]}
+          - {after_s: 0.066, completion: 0.012, target: [0.170, -1.702]}
+          - {after_s: 0.183, completion: 0.096, target: [-0.216, -1.723]}
+          - {after_s: 0.033, completion: 0.053, target: [-0.402, -1.839]}
+      - start: [-0.402, -1.839]
+        target: [-0.339, -1.985]
+        timeout_s: 41.9
         changes:
-          - {after_s: 0.246, completion: 0.978, target: [1.046, -1.243]}
-          - {after_s: 0.003, completion: 0.999, target: [1.164, -1.397]}
-          - {after_s: 0.093, completion: 0.980, target: [1.173, -1.442]}
-          - {after_s: 0.031, completion: 0.942, target: [1.131, -2.187]}
-          - {after_s: 0.106, completion: 0.962, target: [3.401, -1.875]}
-      - start: [3.401, -1.875]
-        target: [1.807, -2.437]
-        timeout_s: 28.7
+          - {after_s: 0.016, completion: 0.000, target: [4.241, 2.259]}
+          - {after_s: 0.066, completion: 0.000, target: [-3.474, 2.493]}
+          - {after_s: 0.016, completion: 0.000, target: [1.741, 2.226]}
+          - {after_s: 0.033, completion: 0.000, target: [0.494, 0.364]}
+          - {after_s: 0.066, completion: 0.004, target: [-2.446, -0.665]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.411, -0.632]}
+          - {after_s: 0.716, completion: 0.453, target: [-2.099, -1.932]}
+          - {after_s: 0.266, completion: 0.097, target: [0.169, -0.182]}
+          - {after_s: 0.233, completion: 0.000, target: [-0.373, 0.029]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.344, -0.720]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.587, -0.120]}
+          - {after_s: 0.066, completion: 0.068, target: [-0.580, -0.345]}
+          - {after_s: 0.133, completion: 0.000, target: [-2.836, -0.375]}
+          - {after_s: 0.116, completion: 0.093, target: [-2.897, -0.370]}
+          - {after_s: 0.200, completion: 0.217, target: [-2.976, 0.011]}
+          - {after_s: 0.316, completion: 0.553, target: [-2.702, 0.671]}
+          - {after_s: 0.083, completion: 0.079, target: [-2.985, 0.671]}
+          - {after_s: 0.033, completion: 0.043, target: [-3.206, 0.603]}
+          - {after_s: 0.033, completion: 0.052, target: [-3.197, -0.807]}
+          - {after_s: 0.066, completion: 0.000, target: [-2.574, -0.768]}
+          - {after_s: 0.150, completion: 0.000, target: [-2.331, -0.085]}
+          - {after_s: 0.083, completion: 0.000, target: [-2.573, -0.157]}
+          - {after_s: 0.066, completion: 0.000, target: [-2.741, 0.592]}
+          - {after_s: 0.083, completion: 0.000, target: [-3.083, 0.772]}
+          - {after_s: 0.183, completion: 0.146, target: [-2.800, -0.023]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.904, -0.081]}
+          - {after_s: 0.100, completion: 0.000, target: [-3.173, -0.048]}
+          - {after_s: 0.116, completion: 0.000, target: [-2.798, 0.746]}
+          - {after_s: 0.050, completion: 0.039, target: [-2.788, 0.367]}
+          - {after_s: 0.066, completion: 0.018, target: [-3.305, 0.834]}
+          - {after_s: 0.283, completion: 0.069, target: [-3.105, 0.940]}
+          - {after_s: 0.133, completion: 0.239, target: [-3.165, 0.416]}
+          - {after_s: 0.033, completion: 0.000, target: [-3.130, 0.904]}
+      - start: [-3.130, 0.904]
+        target: [-2.895, -1.492]
+        timeout_s: 24.6
         changes:
-          - {after_s: 0.076, completion: 0.999, target: [2.213, -1.978]}
-          - {after_s: 0.010, completion: 0.927, target: [2.546, -2.487]}
-          - {after_s: 0.041, completion: 0.988, target: [2.318, -1.627]}
-          - {after_s: 0.143, completion: 0.731, target: [1.955, -1.566]}
-          - {after_s: 0.056, completion: 0.891, target: [-1.276, -0.886]}
-          - {after_s: 0.062, completion: 0.734, target: [-0.985, -1.152]}
-          - {after_s: 0.004, completion: 0.840, target: [-0.869, -1.383]}
-          - {after_s: 0.063, completion: 0.999, target: [1.586, 1.817]}
-          - {after_s: 0.028, completion: 0.972, target: [2.507, 1.491]}
-          - {after_s: 0.044, completion: 0.715, target: [1.889, 1.661]}
-          - {after_s: 0.020, completion: 0.799, target: [1.531, 2.348]}
-          - {after_s: 0.657, completion: 0.982, target: [1.387, 2.347]}
-          - {after_s: 0.260, completion: 0.815, target: [2.148, 1.543]}
-          - {after_s: 0.122, completion: 0.781, target: [2.158, 1.083]}
-          - {after_s: 0.167, completion: 0.960, target: [2.493, -1.262]}
-          - {after_s: 0.179, completion: 0.728, target: [2.206, -0.890]}
-          - {after_s: 0.453, completion: 0.777, target: [3.079, 1.891]}
-          - {after_s: 0.029, completion: 0.836, target: [3.083, 1.488]}
-          - {after_s: 0.023, completion: 0.678, target: [2.637, 1.486]}
-      - start: [2.637, 1.486]
-        target: [2.844, 1.694]
-        timeout_s: 29.4
-        changes:
-          - {after_s: 0.031, completion: 0.867, target: [2.003, 2.339]}
-          - {after_s: 0.470, completion: 0.954, target: [1.175, 2.674]}
-          - {after_s: 0.042, completion: 0.931, target: [1.119, 2.192]}
-          - {after_s: 0.096, completion: 0.860, target: [0.076, 2.481]}
-          - {after_s: 0.025, completion: 0.914, target: [0.142, 2.557]}
-          - {after_s: 0.042, completion: 0.990, target: [0.366, 2.080]}
-          - {after_s: 0.022, completion: 0.992, target: [1.684, 0.967]}
-          - {after_s: 0.041, completion: 0.972, target: [1.871, 0.324]}
-          - {after_s: 0.081, completion: 0.999, target: [2.183, 0.708]}
-          - {after_s: 0.094, completion: 0.909, target: [2.020, 0.643]}
-          - {after_s: 0.031, completion: 0.931, target: [-0.367, -2.156]}
-          - {after_s: 0.024, completion: 0.541, target: [1.439, 1.849]}
-          - {after_s: 0.019, completion: 0.996, target: [1.716, 2.168]}
-          - {after_s: 0.080, completion: 0.689, target: [-2.507, -2.645]}
-          - {after_s: 0.028, completion: 1.000, target: [-1.502, -1.649]}
-          - {after_s: 0.012, completion: 0.840, target: [-0.421, -2.103]}
-      - start: [-0.421, -2.103]
-        target: [1.046, -0.465]
-        timeout_s: 34.0
-        changes:
-          - {after_s: 0.065, completion: 0.981, target: [1.214, 0.329]}
-          - {after_s: 0.040, completion: 0.861, target: [-4.205, 2.194]}
-          - {after_s: 0.071, completion: 0.967, target: [-3.833, 1.820]}
-          - {after_s: 0.142, completion: 0.924, target: [-3.582, 1.449]}
-          - {after_s: 0.153, completion: 0.943, target: [-1.507, 2.374]}
-          - {after_s: 0.030, completion: 0.684, target: [-1.244, 1.807]}
-          - {after_s: 0.043, completion: 0.972, target: [-0.985, 1.747]}
-          - {after_s: 0.018, completion: 0.891, target: [3.526, -2.391]}
-          - {after_s: 0.088, completion: 1.000, target: [2.981, -1.173]}
-          - {after_s: 0.051, completion: 0.728, target: [2.907, -1.508]}
-          - {after_s: 0.160, completion: 0.334, target: [3.345, -1.503]}
-          - {after_s: 0.052, completion: 0.978, target: [2.195, -0.158]}
-          - {after_s: 0.103, completion: 0.854, target: [2.664, -2.147]}
-          - {after_s: 0.191, completion: 0.850, target: [2.294, -1.659]}
-          - {after_s: 0.048, completion: 0.762, target: [2.414, -1.811]}
-          - {after_s: 0.289, completion: 0.943, target: [2.531, -1.865]}
-          - {after_s: 0.145, completion: 0.964, target: [1.170, -0.643]}
-      - start: [1.170, -0.643]
-        target: [0.984, -0.921]
-        timeout_s: 36.1
-        changes:
-          - {after_s: 0.041, completion: 0.971, target: [1.244, 1.668]}
-          - {after_s: 0.040, completion: 1.000, target: [2.423, -2.221]}
-          - {after_s: 0.073, completion: 0.839, target: [1.922, -1.297]}
-          - {after_s: 0.055, completion: 0.988, target: [2.178, -1.480]}
-          - {after_s: 0.008, completion: 0.991, target: [-1.858, 1.311]}
-          - {after_s: 0.037, completion: 0.987, target: [-0.967, 1.434]}
-          - {after_s: 0.047, completion: 0.997, target: [-0.369, 2.372]}
-          - {after_s: 0.057, completion: 1.000, target: [-1.037, 1.368]}
-          - {after_s: 0.056, completion: 0.992, target: [-1.374, -1.561]}
-          - {after_s: 0.019, completion: 0.940, target: [-1.399, 1.691]}
-          - {after_s: 0.028, completion: 0.907, target: [-1.309, 1.426]}
-          - {after_s: 0.037, completion: 0.816, target: [-2.723, 2.160]}
-          - {after_s: 0.278, completion: 0.992, target: [-2.324, 0.754]}
-          - {after_s: 0.126, completion: 0.661, target: [-2.292, 1.273]}
-          - {after_s: 0.008, completion: 0.799, target: [1.712, -0.123]}
-          - {after_s: 0.028, completion: 0.776, target: [-0.625, 0.309]}
-          - {after_s: 0.032, completion: 0.957, target: [0.576, -1.171]}
-          - {after_s: 0.015, completion: 0.889, target: [2.361, -2.019]}
-          - {after_s: 0.054, completion: 0.855, target: [2.578, -2.420]}
-          - {after_s: 0.011, completion: 0.927, target: [2.143, -2.608]}
-          - {after_s: 0.020, completion: 0.940, target: [-2.881, 1.289]}
-          - {after_s: 0.059, completion: 0.999, target: [-1.507, 2.289]}
-          - {after_s: 0.017, completion: 0.999, target: [-3.316, 2.282]}
-          - {after_s: 0.125, completion: 0.181, target: [-2.497, 0.867]}
-          - {after_s: 0.005, completion: 0.988, target: [-1.810, 1.034]}
-          - {after_s: 0.029, completion: 0.983, target: [-2.146, 1.210]}
-          - {after_s: 0.057, completion: 0.938, target: [-2.067, 1.452]}
-          - {after_s: 0.078, completion: 0.993, target: [-1.880, 2.057]}
-          - {after_s: 0.181, completion: 0.979, target: [-1.936, -1.324]}
-          - {after_s: 0.007, completion: 0.960, target: [-2.073, -1.051]}
-          - {after_s: 0.020, completion: 0.963, target: [-2.589, -1.143]}
-          - {after_s: 0.004, completion: 0.959, target: [-1.626, -0.924]}
-          - {after_s: 0.060, completion: 0.978, target: [-1.373, -0.990]}
-          - {after_s: 0.071, completion: 0.942, target: [-1.040, -0.484]}
-          - {after_s: 0.032, completion: 0.991, target: [-2.233, -0.469]}
-          - {after_s: 0.507, completion: 0.986, target: [-2.039, -0.806]}
-          - {after_s: 0.065, completion: 0.730, target: [-2.239, 2.708]}
-          - {after_s: 0.020, completion: 0.996, target: [-1.894, 2.699]}
-          - {after_s: 0.135, completion: 0.966, target: [-2.174, 2.735]}
-          - {after_s: 0.468, completion: 0.994, target: [-0.425, 1.382]}
-          - {after_s: 0.068, completion: 0.840, target: [-0.858, 2.250]}
-          - {after_s: 0.046, completion: 1.000, target: [-2.360, 1.294]}
-          - {after_s: 0.011, completion: 0.982, target: [0.001, -2.055]}
-          - {after_s: 0.129, completion: 0.998, target: [0.572, -2.258]}
-          - {after_s: 0.048, completion: 0.998, target: [-0.091, -2.490]}
-          - {after_s: 0.002, completion: 0.561, target: [0.549, -1.945]}
-          - {after_s: 0.115, completion: 0.992, target: [0.649, -1.783]}
-          - {after_s: 0.062, completion: 0.979, target: [0.553, -2.161]}
-          - {after_s: 0.116, completion: 0.984, target: [0.896, -2.591]}
-          - {after_s: 0.020, completion: 0.976, target: [0.603, -2.747]}
-          - {after_s: 0.173, completion: 0.947, target: [-0.532, -1.548]}
-          - {after_s: 0.035, completion: 0.955, target: [0.247, -1.195]}
-          - {after_s: 0.084, completion: 0.913, target: [-1.059, 1.343]}
-          - {after_s: 0.249, completion: 1.000, target: [-3.431, -1.317]}
-          - {after_s: 0.022, completion: 0.923, target: [0.879, -2.626]}
-          - {after_s: 0.009, completion: 0.792, target: [0.289, -0.924]}
-          - {after_s: 0.076, completion: 0.862, target: [0.039, -1.219]}
-          - {after_s: 0.007, completion: 0.996, target: [1.868, -1.544]}
-          - {after_s: 0.022, completion: 0.965, target: [3.604, -1.692]}
-          - {after_s: 0.043, completion: 0.996, target: [2.647, -0.693]}
-          - {after_s: 0.007, completion: 0.937, target: [-2.939, 0.468]}
-          - {after_s: 0.166, completion: 0.751, target: [-2.382, 0.012]}
-          - {after_s: 0.066, completion: 0.962, target: [-2.610, -0.141]}
-          - {after_s: 0.127, completion: 0.473, target: [-1.042, -1.500]}
-          - {after_s: 0.028, completion: 0.998, target: [1.793, -0.609]}
-          - {after_s: 0.383, completion: 0.943, target: [0.993, -1.238]}
-          - {after_s: 0.183, completion: 0.979, target: [3.268, 0.646]}
-          - {after_s: 0.159, completion: 0.999, target: [1.892, -0.415]}
-          - {after_s: 0.004, completion: 0.994, target: [2.503, -0.773]}
-          - {after_s: 0.036, completion: 0.994, target: [0.898, -0.487]}
-          - {after_s: 0.071, completion: 0.641, target: [1.336, -0.515]}
-          - {after_s: 0.008, completion: 0.607, target: [1.069, -1.165]}
-          - {after_s: 0.055, completion: 0.892, target: [-1.251, 0.706]}
-          - {after_s: 0.040, completion: 0.900, target: [-0.477, 0.943]}
-          - {after_s: 0.130, completion: 0.954, target: [-0.279, 0.768]}
-          - {after_s: 0.117, completion: 0.706, target: [-1.644, 1.341]}
-          - {after_s: 0.030, completion: 0.704, target: [-1.208, 1.041]}
-          - {after_s: 0.069, completion: 0.775, target: [-0.719, 0.780]}
-          - {after_s: 0.118, completion: 0.998, target: [-1.352, 0.999]}
-          - {after_s: 0.168, completion: 0.939, target: [-0.996, 0.764]}
-          - {after_s: 0.040, completion: 0.952, target: [-1.695, 1.014]}
-          - {after_s: 0.027, completion: 0.944, target: [-0.711, -2.686]}
-          - {after_s: 0.020, completion: 0.996, target: [-1.520, 0.057]}
-      - start: [-1.520, 0.057]
-        target: [-1.516, 0.134]
-        timeout_s: 31.7
-        changes:
-          - {after_s: 0.003, completion: 0.875, target: [-1.589, 0.535]}
-          - {after_s: 0.009, completion: 0.992, target: [-1.185, 0.509]}
-          - {after_s: 0.024, completion: 0.943, target: [0.676, -1.254]}
-          - {after_s: 0.014, completion: 0.913, target: [-1.245, -0.783]}
-          - {after_s: 0.137, completion: 0.732, target: [-0.347, -0.720]}
-          - {after_s: 0.030, completion: 0.925, target: [-0.055, -0.263]}
-          - {after_s: 0.016, completion: 0.916, target: [1.660, -1.528]}
-          - {after_s: 0.138, completion: 0.892, target: [-0.034, -1.173]}
-          - {after_s: 0.033, completion: 0.817, target: [0.353, -1.505]}
-          - {after_s: 0.032, completion: 1.000, target: [-3.413, 2.310]}
-          - {after_s: 0.291, completion: 0.982, target: [-2.819, 2.493]}
-          - {after_s: 0.031, completion: 0.999, target: [-2.982, 2.156]}
-          - {after_s: 0.104, completion: 0.763, target: [-2.911, 1.913]}
-      - start: [-2.911, 1.913]
-        target: [-2.931, 1.870]
-        timeout_s: 27.7
-        changes:
-          - {after_s: 0.034, completion: 0.960, target: [-1.473, -2.500]}
-          - {after_s: 0.002, completion: 0.702, target: [-1.985, -1.354]}
-          - {after_s: 0.087, completion: 0.958, target: [-2.399, -0.474]}
-          - {after_s: 0.114, completion: 0.868, target: [3.893, 2.257]}
-          - {after_s: 0.106, completion: 0.821, target: [3.267, 2.692]}
-          - {after_s: 0.010, completion: 0.906, target: [-1.885, 1.451]}
-          - {after_s: 0.017, completion: 0.984, target: [-3.079, -1.116]}
-          - {after_s: 0.056, completion: 0.671, target: [-1.566, -0.271]}
-          - {after_s: 0.179, completion: 0.978, target: [-1.762, -0.305]}
-          - {after_s: 0.063, completion: 0.865, target: [-2.191, -0.299]}
-          - {after_s: 0.038, completion: 0.997, target: [-0.875, -0.861]}
-          - {after_s: 0.461, completion: 0.879, target: [-3.572, 1.768]}
-          - {after_s: 0.045, completion: 0.992, target: [-2.462, 1.165]}
-          - {after_s: 0.062, completion: 0.994, target: [0.741, -0.465]}
-          - {after_s: 0.007, completion: 0.696, target: [0.266, -0.097]}
-          - {after_s: 0.043, completion: 0.689, target: [0.351, -0.654]}
-          - {after_s: 0.034, completion: 0.976, target: [-0.087, -0.027]}
-      - start: [-0.087, -0.027]
-        target: [0.117, -0.471]
-        timeout_s: 37.5
-        changes:
-          - {after_s: 0.049, completion: 0.938, target: [-0.299, -0.361]}
-          - {after_s: 0.018, completion: 0.986, target: [-0.199, 0.032]}
-          - {after_s: 0.054, completion: 0.859, target: [0.026, 0.210]}
-          - {after_s: 0.111, completion: 0.975, target: [1.330, -0.504]}
-          - {after_s: 0.089, completion: 0.979, target: [2.173, -0.398]}
-          - {after_s: 0.010, completion: 0.971, target: [0.760, -0.957]}
-          - {after_s: 0.318, completion: 0.360, target: [2.177, 2.282]}
-          - {after_s: 0.057, completion: 0.878, target: [2.044, 2.301]}
-          - {after_s: 0.059, completion: 0.892, target: [-1.129, -1.840]}
-          - {after_s: 0.075, completion: 0.998, target: [-2.430, -1.678]}
-          - {after_s: 0.005, completion: 0.993, target: [-3.585, -1.737]}
-          - {after_s: 0.472, completion: 0.975, target: [-3.715, -2.624]}
-          - {after_s: 0.125, completion: 0.973, target: [-2.010, -2.316]}
-          - {after_s: 0.125, completion: 0.990, target: [-2.302, -2.488]}
-          - {after_s: 0.008, completion: 0.819, target: [-3.619, -1.591]}
-      - start: [-3.619, -1.591]
-        target: [-3.138, -1.505]
-        timeout_s: 25.4
-        changes:
-          - {after_s: 0.059, completion: 0.934, target: [-3.465, -1.259]}
-          - {after_s: 0.011, completion: 0.925, target: [-3.109, -1.219]}
-          - {after_s: 0.107, completion: 0.999, target: [-3.279, 0.333]}
-          - {after_s: 0.107, completion: 0.929, target: [-3.001, -0.315]}
-          - {after_s: 0.028, completion: 0.715, target: [-3.271, -0.562]}
-          - {after_s: 0.190, completion: 0.963, target: [-2.661, -1.640]}
-          - {after_s: 0.223, completion: 0.979, target: [-1.999, -0.896]}
-          - {after_s: 0.037, completion: 0.999, target: [-1.538, -0.549]}
-          - {after_s: 0.025, completion: 0.849, target: [-2.146, -1.133]}
-          - {after_s: 0.008, completion: 0.932, target: [-2.070, -0.762]}
-          - {after_s: 0.091, completion: 0.996, target: [-2.636, -0.774]}
-          - {after_s: 0.244, completion: 0.648, target: [-2.663, -0.711]}
-          - {after_s: 0.056, completion: 0.998, target: [-2.352, -0.879]}
-          - {after_s: 0.422, completion: 0.832, target: [-2.871, -1.085]}
-          - {after_s: 0.128, completion: 0.187, target: [-2.072, -1.560]}
-          - {after_s: 0.071, completion: 0.606, target: [-2.466, -1.395]}
-          - {after_s: 0.023, completion: 0.999, target: [-0.118, -1.935]}
-      - start: [-0.118, -1.935]
-        target: [-0.145, -2.329]
-        timeout_s: 24.1
-        changes:
-          - {after_s: 0.074, completion: 0.963, target: [-0.660, -2.567]}
-          - {after_s: 0.030, completion: 0.907, target: [-1.360, -2.532]}
-          - {after_s: 0.040, completion: 0.766, target: [0.115, -2.538]}
-          - {after_s: 0.032, completion: 0.592, target: [-0.796, -2.681]}
-          - {after_s: 0.020, completion: 0.994, target: [-0.121, -1.977]}
-          - {after_s: 0.030, completion: 0.591, target: [-0.202, -2.394]}
-          - {after_s: 0.216, completion: 0.937, target: [-0.294, 2.570]}
-          - {after_s: 0.019, completion: 0.413, target: [0.609, 0.602]}
-          - {after_s: 0.047, completion: 0.916, target: [-0.358, -0.429]}
-          - {after_s: 0.005, completion: 0.865, target: [-0.800, 1.009]}
-          - {after_s: 0.033, completion: 0.984, target: [-2.102, 2.093]}
-          - {after_s: 0.073, completion: 0.993, target: [-1.028, 1.156]}
-      - start: [-1.028, 1.156]
-        target: [-0.990, 1.149]
-        timeout_s: 22.7
-        changes:
-          - {after_s: 0.002, completion: 0.995, target: [-0.849, 0.867]}
-          - {after_s: 0.037, completion: 0.349, target: [-1.654, 2.053]}
-          - {after_s: 0.509, completion: 0.386, target: [-0.914, 0.653]}
-          - {after_s: 0.137, completion: 0.991, target: [-0.350, 0.782]}
-          - {after_s: 0.037, completion: 0.850, target: [-0.877, 0.601]}
-          - {after_s: 0.146, completion: 0.844, target: [-0.847, 0.998]}
-          - {after_s: 0.052, completion: 0.999, target: [-0.955, 1.681]}
-          - {after_s: 0.018, completion: 0.986, target: [-2.502, 1.631]}
-          - {after_s: 0.034, completion: 0.988, target: [-3.053, 2.667]}
-          - {after_s: 0.096, completion: 0.944, target: [-3.435, 1.535]}
-          - {after_s: 0.066, completion: 0.900, target: [-3.869, 2.175]}
-          - {after_s: 0.019, completion: 0.958, target: [-3.687, 2.463]}
-          - {after_s: 0.116, completion: 0.998, target: [-3.643, 2.320]}
-          - {after_s: 0.018, completion: 0.998, target: [-4.166, 1.328]}
-          - {after_s: 0.173, completion: 0.998, target: [-2.666, 0.822]}
-          - {after_s: 0.111, completion: 0.997, target: [-1.730, -0.402]}
-          - {after_s: 0.058, completion: 0.827, target: [-2.311, -0.038]}
-          - {after_s: 0.074, completion: 0.961, target: [-1.526, -0.247]}
-          - {after_s: 0.202, completion: 0.989, target: [-1.715, 0.477]}
-          - {after_s: 0.009, completion: 0.999, target: [-1.037, 0.735]}
-      - start: [-1.037, 0.735]
-        target: [-0.982, 0.500]
-        timeout_s: 19.1
-        changes:
-          - {after_s: 0.034, completion: 0.974, target: [-2.427, -0.607]}
-          - {after_s: 0.039, completion: 0.925, target: [-0.949, -0.514]}
-          - {after_s: 0.073, completion: 0.889, target: [-1.722, 0.054]}
-          - {after_s: 0.045, completion: 0.993, target: [0.676, -1.454]}
-          - {after_s: 0.353, completion: 0.997, target: [0.772, -1.693]}
-          - {after_s: 0.073, completion: 0.831, target: [-0.203, -1.687]}
-          - {after_s: 0.077, completion: 0.557, target: [-0.275, -2.732]}
-          - {after_s: 0.160, completion: 0.959, target: [-0.371, -2.156]}
-          - {after_s: 0.049, completion: 0.701, target: [-1.608, -2.117]}
-          - {after_s: 0.017, completion: 0.888, target: [-1.493, -1.921]}
-          - {after_s: 0.026, completion: 0.974, target: [-1.383, -1.585]}
-          - {after_s: 0.117, completion: 0.981, target: [-1.052, -1.772]}
-      - start: [-1.052, -1.772]
-        target: [-1.582, -1.730]
-        timeout_s: 17.5
-        changes:
-          - {after_s: 0.020, completion: 1.000, target: [-1.628, -1.786]}
-          - {after_s: 0.249, completion: 0.870, target: [-2.865, 1.827]}
-          - {after_s: 0.063, completion: 1.000, target: [-2.226, -0.375]}
-      - start: [-2.226, -0.375]
-        target: [-2.194, -0.361]
-        timeout_s: 32.5
-        changes:
-          - {after_s: 0.010, completion: 0.745, target: [-1.210, -0.741]}
-          - {after_s: 0.112, completion: 0.911, target: [4.024, -2.480]}
-          - {after_s: 0.016, completion: 0.938, target: [-0.910, 1.365]}
-          - {after_s: 0.173, completion: 0.976, target: [-1.035, 1.919]}
-          - {after_s: 0.162, completion: 0.963, target: [-2.092, 2.593]}
-          - {after_s: 0.016, completion: 0.985, target: [-1.604, 2.428]}
-          - {after_s: 0.077, completion: 0.891, target: [-4.141, 1.369]}
-          - {after_s: 0.018, completion: 0.778, target: [-3.807, 2.272]}
-          - {after_s: 0.158, completion: 0.987, target: [-2.703, 2.689]}
-          - {after_s: 0.028, completion: 0.927, target: [-1.252, 0.241]}
-      - start: [-1.252, 0.241]
-        target: [-1.424, 0.260]
-        timeout_s: 35.8
-        changes:
-          - {after_s: 0.037, completion: 0.979, target: [-0.982, 1.293]}
-          - {after_s: 0.057, completion: 0.994, target: [-0.138, 0.926]}
-          - {after_s: 0.038, completion: 0.989, target: [-0.196, 0.842]}
-          - {after_s: 0.005, completion: 0.974, target: [-1.060, 1.775]}
-          - {after_s: 0.018, completion: 0.779, target: [-1.936, 1.843]}
-          - {after_s: 0.396, completion: 0.892, target: [-2.708, -0.597]}
-          - {after_s: 0.013, completion: 0.953, target: [-1.748, -0.117]}
-          - {after_s: 0.025, completion: 0.967, target: [-0.004, -0.114]}
-          - {after_s: 0.047, completion: 0.960, target: [-0.354, 0.852]}
-          - {after_s: 0.139, completion: 0.979, target: [-1.224, 0.358]}
-          - {after_s: 0.072, completion: 0.940, target: [2.407, 2.186]}
-          - {after_s: 0.036, completion: 0.988, target: [0.378, 2.151]}
-          - {after_s: 0.364, completion: 0.995, target: [0.536, 1.978]}
-          - {after_s: 0.019, completion: 0.998, target: [2.588, 2.497]}
-          - {after_s: 0.030, completion: 0.953, target: [3.353, 2.225]}
-          - {after_s: 0.020, completion: 0.968, target: [2.985, 2.268]}
-          - {after_s: 0.074, completion: 0.867, target: [4.203, 1.551]}
-          - {after_s: 0.051, completion: 0.732, target: [3.439, 2.445]}
-          - {after_s: 0.105, completion: 0.994, target: [0.728, 0.461]}
-          - {after_s: 0.038, completion: 0.828, target: [-3.265, 2.248]}
-          - {after_s: 0.178, completion: 0.996, target: [-2.623, 2.709]}
-          - {after_s: 0.137, completion: 0.984, target: [0.816, 0.486]}
-          - {after_s: 0.275, completion: 0.889, target: [0.374, 0.633]}
-          - {after_s: 0.035, completion: 0.906, target: [0.291, 0.769]}
-          - {after_s: 0.151, completion: 0.979, target: [2.104, -2.029]}
-          - {after_s: 0.099, completion: 0.942, target: [3.240, 0.565]}
-          - {after_s: 0.025, completion: 0.999, target: [-0.876, -2.469]}
-          - {after_s: 0.029, completion: 0.906, target: [0.967, 0.335]}
-          - {after_s: 0.482, completion: 0.985, target: [1.998, -1.039]}
-      - start: [1.998, -1.039]
-        target: [2.063, -1.146]
-        timeout_s: 12.7
-        changes:
-          - {after_s: 0.081, completion: 0.739, target: [3.217, -2.411]}
-          - {after_s: 0.026, completion: 0.964, target: [3.558, -2.542]}
-          - {after_s: 0.022, completion: 0.994, target: [2.315, -2.118]}
-          - {after_s: 0.146, completion: 0.945, target: [2.851, -1.749]}
-      - start: [2.851, -1.749]
-        target: [2.695, -1.302]
-        timeout_s: 25.0
-        changes:
-          - {after_s: 0.065, completion: 0.989, target: [1.476, 0.211]}
-          - {after_s: 0.049, completion: 0.878, target: [1.442, 0.185]}
-          - {after_s: 0.478, completion: 0.703, target: [1.101, 0.236]}
-          - {after_s: 0.071, completion: 0.970, target: [0.375, -0.353]}
-          - {after_s: 0.138, completion: 0.973, target: [-0.488, 0.812]}
-          - {after_s: 0.104, completion: 0.963, target: [-0.443, 0.879]}
-          - {after_s: 0.037, completion: 0.975, target: [0.371, 1.123]}
-          - {after_s: 0.004, completion: 0.875, target: [0.375, 1.323]}
-          - {after_s: 0.033, completion: 0.796, target: [0.983, 0.287]}
-          - {after_s: 0.107, completion: 0.992, target: [2.018, -1.644]}
-          - {after_s: 0.171, completion: 1.000, target: [2.518, -0.511]}
-          - {after_s: 0.006, completion: 0.900, target: [2.394, -1.223]}
-          - {after_s: 0.013, completion: 0.879, target: [1.866, -1.271]}
-          - {after_s: 0.089, completion: 0.996, target: [2.007, -1.631]}
-          - {after_s: 0.101, completion: 0.996, target: [2.486, -1.798]}
-          - {after_s: 0.010, completion: 0.985, target: [1.656, -2.358]}
-          - {after_s: 0.105, completion: 0.999, target: [1.195, -2.271]}
-          - {after_s: 0.129, completion: 0.440, target: [-2.813, 1.361]}
-          - {after_s: 0.085, completion: 0.615, target: [2.637, 0.882]}
-          - {after_s: 0.008, completion: 0.888, target: [2.353, 0.790]}
-          - {after_s: 0.328, completion: 0.831, target: [0.936, 1.615]}
-          - {after_s: 0.121, completion: 0.962, target: [1.537, 1.394]}
-          - {after_s: 0.089, completion: 0.943, target: [1.741, 1.919]}
-          - {after_s: 0.019, completion: 0.947, target: [2.105, 2.059]}
-          - {after_s: 0.049, completion: 0.998, target: [1.271, -0.965]}
-          - {after_s: 0.010, completion: 0.999, target: [2.770, -0.195]}
-          - {after_s: 0.095, completion: 0.927, target: [2.661, -0.324]}
-          - {after_s: 0.124, completion: 0.999, target: [2.221, 0.087]}
-          - {after_s: 0.020, completion: 0.718, target: [2.380, 0.425]}
-          - {after_s: 0.003, completion: 0.853, target: [1.938, 0.652]}
-          - {after_s: 0.402, completion: 0.870, target: [-2.158, -1.313]}
-          - {after_s: 0.478, completion: 0.655, target: [-0.005, -2.411]}
-          - {after_s: 0.031, completion: 0.909, target: [0.799, -2.506]}
-          - {after_s: 0.090, completion: 0.791, target: [0.656, -0.294]}
-          - {after_s: 0.027, completion: 0.961, target: [0.951, -0.614]}
-          - {after_s: 0.049, completion: 0.991, target: [-0.774, 1.274]}
-          - {after_s: 0.013, completion: 0.950, target: [-1.699, 1.402]}
-          - {after_s: 0.013, completion: 0.828, target: [-0.130, -0.309]}
-      - start: [-0.130, -0.309]
-        target: [-0.199, -0.325]
-        timeout_s: 29.1
-        changes:
-          - {after_s: 0.092, completion: 0.912, target: [-2.253, -0.371]}
-          - {after_s: 0.193, completion: 0.909, target: [-2.572, -0.792]}
-          - {after_s: 0.023, completion: 0.997, target: [-2.271, -1.183]}
-          - {after_s: 0.088, completion: 0.936, target: [-1.715, -0.122]}
-          - {after_s: 0.074, completion: 0.985, target: [-1.403, 1.691]}
-          - {after_s: 0.060, completion: 0.851, target: [-2.349, 1.692]}
-          - {after_s: 0.065, completion: 0.866, target: [-2.351, 1.922]}
-          - {after_s: 0.045, completion: 0.896, target: [0.742, 0.426]}
-          - {after_s: 0.018, completion: 0.995, target: [0.875, 1.267]}
-          - {after_s: 0.039, completion: 0.862, target: [1.921, 1.775]}
-          - {after_s: 0.446, completion: 0.996, target: [2.123, 1.651]}
-          - {after_s: 0.073, completion: 0.980, target: [2.264, 1.682]}
-          - {after_s: 0.147, completion: 0.957, target: [2.731, 1.198]}
-          - {after_s: 0.040, completion: 0.938, target: [2.646, 1.054]}
-          - {after_s: 0.037, completion: 0.941, target: [2.993, 1.470]}
-          - {after_s: 0.026, completion: 0.998, target: [2.905, 1.650]}
-          - {after_s: 0.050, completion: 0.994, target: [2.422, -2.666]}
-          - {after_s: 0.026, completion: 0.493, target: [2.826, -0.016]}
-          - {after_s: 0.220, completion: 0.951, target: [2.898, -0.769]}
-          - {after_s: 0.015, completion: 0.976, target: [1.100, -0.071]}
-          - {after_s: 0.153, completion: 0.739, target: [1.785, 1.134]}
-          - {after_s: 0.116, completion: 0.658, target: [0.658, -1.019]}
-          - {after_s: 0.024, completion: 0.975, target: [1.461, -0.910]}
-      - start: [1.461, -0.910]
-        target: [1.468, -0.676]
-        timeout_s: 19.7
-        changes:
-          - {after_s: 0.018, completion: 0.879, target: [1.342, -0.198]}
-          - {after_s: 0.318, completion: 0.935, target: [-0.313, -1.530]}
-          - {after_s: 0.079, completion: 0.995, target: [-0.802, -1.334]}
-          - {after_s: 0.059, completion: 0.704, target: [-0.894, -1.881]}
-      - start: [-0.894, -1.881]
-        target: [-0.777, -1.641]
-        timeout_s: 34.9
-        changes:
-          - {after_s: 0.105, completion: 0.987, target: [-0.976, -1.987]}
-          - {after_s: 0.066, completion: 0.888, target: [-2.170, -1.569]}
-          - {after_s: 0.054, completion: 0.996, target: [-2.370, -2.386]}
-          - {after_s: 0.092, completion: 0.994, target: [0.565, -1.046]}
-          - {after_s: 0.091, completion: 0.999, target: [-0.244, 2.338]}
-          - {after_s: 0.199, completion: 0.797, target: [0.565, -0.645]}
-          - {after_s: 0.033, completion: 0.922, target: [-0.133, -0.443]}
-          - {after_s: 0.046, completion: 0.899, target: [0.440, -0.292]}
-          - {after_s: 0.003, completion: 0.996, target: [0.916, -2.569]}
-          - {after_s: 0.814, completion: 0.925, target: [0.320, -2.658]}
-          - {after_s: 0.030, completion: 0.925, target: [0.487, -2.496]}
-          - {after_s: 0.014, completion: 0.978, target: [-3.197, -1.279]}
-          - {after_s: 0.027, completion: 1.000, target: [-4.169, -1.403]}
-          - {after_s: 0.105, completion: 0.990, target: [-2.603, -1.719]}
-          - {after_s: 0.077, completion: 0.995, target: [-3.189, -1.154]}
-          - {after_s: 0.049, completion: 0.896, target: [-3.223, -1.318]}
-          - {after_s: 0.165, completion: 0.836, target: [-1.363, -1.586]}
-          - {after_s: 0.047, completion: 0.864, target: [-0.443, 1.760]}
-          - {after_s: 0.036, completion: 0.991, target: [-1.107, 2.538]}
-          - {after_s: 0.103, completion: 0.910, target: [-0.397, 2.278]}
-          - {after_s: 0.257, completion: 0.913, target: [-0.371, 2.350]}
-          - {after_s: 0.301, completion: 0.986, target: [-1.572, 2.525]}
-          - {after_s: 0.006, completion: 0.958, target: [-0.359, 0.072]}
-          - {after_s: 0.042, completion: 0.808, target: [-1.295, 0.684]}
-          - {after_s: 0.012, completion: 0.978, target: [1.774, 2.461]}
-          - {after_s: 0.084, completion: 0.750, target: [1.512, 1.649]}
-          - {after_s: 0.029, completion: 0.885, target: [1.193, 1.483]}
-          - {after_s: 0.153, completion: 0.774, target: [0.034, 1.713]}
-          - {after_s: 0.609, completion: 0.996, target: [0.377, 2.314]}
-          - {after_s: 0.035, completion: 0.891, target: [0.148, 2.289]}
-          - {after_s: 0.046, completion: 0.912, target: [0.103, 1.839]}
-          - {after_s: 0.024, completion: 0.818, target: [-2.284, 1.583]}
-          - {after_s: 0.046, completion: 0.963, target: [-2.278, -1.772]}
-          - {after_s: 0.104, completion: 0.735, target: [-2.220, -0.781]}
-          - {after_s: 1.181, completion: 0.936, target: [-2.136, -0.652]}
-          - {after_s: 0.035, completion: 0.995, target: [-1.742, -0.065]}
-          - {after_s: 0.431, completion: 1.000, target: [-1.653, 0.019]}
-          - {after_s: 0.247, completion: 0.995, target: [-1.200, 1.273]}
-          - {after_s: 0.035, completion: 0.994, target: [0.010, 2.395]}
-          - {after_s: 0.253, completion: 0.999, target: [2.973, 1.780]}
-          - {after_s: 0.082, completion: 0.991, target: [3.196, 2.244]}
-          - {after_s: 0.062, completion: 0.878, target: [-0.587, 1.493]}
-          - {after_s: 0.138, completion: 0.916, target: [-0.019, 1.371]}
-          - {after_s: 0.064, completion: 0.912, target: [-1.664, 0.641]}
-      - start: [-1.664, 0.641]
-        target: [-1.564, 0.479]
-        timeout_s: 31.6
-        changes:
-          - {after_s: 0.003, completion: 0.839, target: [-1.494, 1.639]}
-          - {after_s: 0.025, completion: 0.782, target: [2.421, -0.003]}
-          - {after_s: 0.227, completion: 1.000, target: [2.586, 0.359]}
-          - {after_s: 0.209, completion: 0.883, target: [2.400, 0.218]}
-          - {after_s: 0.009, completion: 0.964, target: [2.493, 0.204]}
-          - {after_s: 0.011, completion: 0.974, target: [2.047, 0.355]}
-          - {after_s: 0.290, completion: 0.829, target: [0.559, -0.228]}
-          - {after_s: 0.018, completion: 0.962, target: [0.607, -0.665]}
-          - {after_s: 0.077, completion: 0.937, target: [2.113, -2.174]}
-          - {after_s: 0.012, completion: 0.625, target: [1.550, -1.332]}
-          - {after_s: 0.063, completion: 0.987, target: [-0.682, -2.544]}
-          - {after_s: 0.099, completion: 0.999, target: [-0.390, -2.183]}
-          - {after_s: 0.010, completion: 0.629, target: [-0.465, -2.233]}
-          - {after_s: 0.030, completion: 0.934, target: [-1.949, -2.682]}
-          - {after_s: 0.212, completion: 0.890, target: [1.364, -2.354]}
-          - {after_s: 0.061, completion: 0.908, target: [1.933, -2.525]}
-          - {after_s: 0.022, completion: 0.869, target: [2.794, -1.903]}
-      - start: [2.794, -1.903]
-        target: [2.694, -2.442]
-        timeout_s: 18.7
-        changes:
-          - {after_s: 0.068, completion: 0.986, target: [2.287, -1.303]}
-          - {after_s: 0.140, completion: 0.964, target: [1.359, -1.226]}
-          - {after_s: 0.051, completion: 0.996, target: [0.864, -0.577]}
-      - start: [0.864, -0.577]
-        target: [1.031, -0.429]
-        timeout_s: 29.3
-        changes:
-          - {after_s: 0.258, completion: 0.960, target: [-2.941, -0.319]}
-          - {after_s: 0.033, completion: 0.980, target: [-4.083, -1.622]}
-      - start: [-4.083, -1.622]
-        target: [-4.015, -1.525]
-        timeout_s: 40.9
-        changes:
-          - {after_s: 0.078, completion: 0.764, target: [-4.223, -2.063]}
-          - {after_s: 0.034, completion: 0.974, target: [-2.855, -2.298]}
-          - {after_s: 0.063, completion: 0.999, target: [-1.654, -0.406]}
-          - {after_s: 0.009, completion: 0.751, target: [-3.327, 1.178]}
-          - {after_s: 0.037, completion: 0.985, target: [-3.631, 2.687]}
-          - {after_s: 0.034, completion: 0.979, target: [-0.539, -2.501]}
-          - {after_s: 0.022, completion: 0.836, target: [-2.468, -0.852]}
-          - {after_s: 0.147, completion: 0.973, target: [-2.251, -1.088]}
-          - {after_s: 0.023, completion: 0.999, target: [-2.437, -1.086]}
-          - {after_s: 0.057, completion: 0.931, target: [-2.738, -1.281]}
-          - {after_s: 0.073, completion: 0.958, target: [-3.636, -1.904]}
-          - {after_s: 0.007, completion: 0.981, target: [-3.306, -1.451]}
-          - {after_s: 0.069, completion: 0.903, target: [-2.608, -1.148]}
-          - {after_s: 0.006, completion: 0.971, target: [-2.136, -0.805]}
-          - {after_s: 0.020, completion: 0.991, target: [3.912, 2.715]}
-          - {after_s: 0.190, completion: 0.981, target: [3.935, 2.481]}
-          - {after_s: 1.026, completion: 0.984, target: [3.964, 2.331]}
-          - {after_s: 0.159, completion: 0.960, target: [3.196, -1.351]}
-          - {after_s: 0.058, completion: 0.998, target: [3.436, -1.405]}
-          - {after_s: 0.115, completion: 0.789, target: [3.065, -1.679]}
-          - {after_s: 0.138, completion: 0.993, target: [2.085, -0.402]}
-          - {after_s: 0.003, completion: 0.572, target: [2.668, -0.770]}
-          - {after_s: 0.012, completion: 0.737, target: [1.997, -1.640]}
-          - {after_s: 0.016, completion: 0.799, target: [-1.403, -1.703]}
-          - {after_s: 0.013, completion: 0.904, target: [-0.145, -0.655]}
-          - {after_s: 0.013, completion: 1.000, target: [-1.690, -0.607]}
-          - {after_s: 0.007, completion: 1.000, target: [-0.628, -1.464]}
-          - {after_s: 0.046, completion: 0.519, target: [-1.219, -1.258]}
-          - {after_s: 0.063, completion: 0.969, target: [-1.263, -1.516]}
-          - {after_s: 0.440, completion: 0.710, target: [-1.784, -0.182]}
-          - {after_s: 0.074, completion: 1.000, target: [-2.978, -0.704]}
-          - {after_s: 0.245, completion: 0.581, target: [-1.654, -0.544]}
-          - {after_s: 0.030, completion: 0.948, target: [-3.179, 0.090]}
-          - {after_s: 0.071, completion: 1.000, target: [-3.198, 0.722]}
-      - start: [-3.198, 0.722]
-        target: [-1.058, -1.112]
-        timeout_s: 27.8
-        changes:
-          - {after_s: 0.212, completion: 0.990, target: [-2.876, -1.004]}
-          - {after_s: 0.009, completion: 0.977, target: [-0.665, -1.873]}
-          - {after_s: 0.145, completion: 0.999, target: [1.100, -2.106]}
-          - {after_s: 0.128, completion: 0.845, target: [1.648, -1.281]}
-          - {after_s: 0.011, completion: 0.931, target: [1.395, -1.656]}
-          - {after_s: 0.042, completion: 0.955, target: [0.873, -0.739]}
-          - {after_s: 0.018, completion: 0.905, target: [0.491, -2.106]}
-          - {after_s: 0.062, completion: 0.975, target: [0.774, -1.971]}
-      - start: [0.774, -1.971]
-        target: [0.942, -1.635]
-        timeout_s: 26.2
-        changes:
-          - {after_s: 0.018, completion: 0.875, target: [1.897, -0.759]}
-          - {after_s: 0.045, completion: 0.938, target: [2.175, 0.445]}
-          - {after_s: 0.296, completion: 0.796, target: [3.996, 1.403]}
-          - {after_s: 0.012, completion: 0.970, target: [2.186, 2.249]}
-      - start: [2.186, 2.249]
-        target: [2.346, 2.647]
-        timeout_s: 11.4
-        changes:
-          - {after_s: 0.014, completion: 0.958, target: [2.795, 2.256]}
-          - {after_s: 0.071, completion: 0.940, target: [2.985, 2.506]}
-      - start: [2.985, 2.506]
-        target: [2.747, 2.552]
-        timeout_s: 13.9
-        changes:
-          - {after_s: 0.001, completion: 0.950, target: [2.300, 2.676]}
-          - {after_s: 0.004, completion: 0.999, target: [3.707, 1.346]}
-          - {after_s: 0.051, completion: 0.957, target: [3.350, 1.346]}
-          - {after_s: 0.045, completion: 0.657, target: [3.393, 1.554]}
-          - {after_s: 0.077, completion: 0.928, target: [2.277, 1.509]}
-          - {after_s: 0.027, completion: 0.914, target: [2.284, 1.496]}
-      - start: [2.284, 1.496]
-        target: [2.019, 1.312]
-        timeout_s: 35.9
-        changes:
-          - {after_s: 0.085, completion: 0.996, target: [1.805, 2.378]}
-          - {after_s: 0.033, completion: 1.000, target: [0.472, 1.195]}
-          - {after_s: 0.652, completion: 0.747, target: [1.293, 1.402]}
-          - {after_s: 0.186, completion: 0.605, target: [-0.142, 0.449]}
-          - {after_s: 0.032, completion: 0.992, target: [0.459, 0.943]}
-          - {after_s: 0.030, completion: 1.000, target: [-0.272, -0.085]}
-          - {after_s: 0.060, completion: 0.970, target: [-2.809, -1.529]}
-          - {after_s: 0.128, completion: 0.999, target: [-2.838, 1.191]}
-          - {after_s: 0.159, completion: 0.998, target: [-2.781, 1.196]}
-          - {after_s: 0.180, completion: 0.986, target: [-2.875, 1.773]}
-          - {after_s: 0.072, completion: 0.858, target: [-1.485, 2.571]}
-          - {after_s: 0.022, completion: 0.855, target: [-1.502, 2.359]}
-          - {after_s: 0.143, completion: 0.800, target: [-1.182, 1.431]}
-          - {after_s: 0.084, completion: 0.974, target: [3.984, 2.319]}
-          - {after_s: 0.070, completion: 0.841, target: [2.505, 1.150]}
-          - {after_s: 0.034, completion: 0.965, target: [2.860, 0.873]}
-          - {after_s: 0.005, completion: 0.737, target: [3.084, -1.049]}
-          - {after_s: 0.069, completion: 0.701, target: [2.295, 0.555]}
-          - {after_s: 0.057, completion: 0.559, target: [0.915, -1.309]}
-          - {after_s: 0.298, completion: 0.814, target: [1.648, -2.580]}
-          - {after_s: 0.042, completion: 0.730, target: [0.587, -1.721]}
-          - {after_s: 0.086, completion: 0.639, target: [0.880, -2.155]}
-          - {after_s: 0.047, completion: 0.985, target: [-1.534, 0.499]}
-          - {after_s: 0.048, completion: 0.999, target: [-1.679, 0.831]}
-          - {after_s: 0.118, completion: 0.960, target: [-3.060, 1.430]}
-          - {after_s: 0.046, completion: 0.990, target: [-0.641, -2.082]}
-          - {after_s: 0.061, completion: 0.938, target: [-0.397, -1.660]}
-          - {after_s: 0.040, completion: 0.976, target: [-0.461, -1.710]}
-          - {after_s: 0.150, completion: 0.999, target: [-1.354, -0.873]}
-      - start: [-1.354, -0.873]
-        target: [-1.680, 1.478]
-        timeout_s: 48.5
-        changes:
-          - {after_s: 0.003, completion: 0.942, target: [-2.180, 2.018]}
-          - {after_s: 0.008, completion: 0.917, target: [-2.380, 0.891]}
-          - {after_s: 0.003, completion: 0.814, target: [0.275, -0.944]}
-          - {after_s: 0.056, completion: 0.938, target: [-1.373, -1.522]}
-          - {after_s: 0.017, completion: 0.737, target: [-2.279, -0.745]}
-          - {after_s: 0.185, completion: 0.899, target: [-2.461, 0.594]}
-          - {after_s: 0.027, completion: 0.834, target: [-2.402, 0.918]}
-          - {after_s: 0.031, completion: 0.966, target: [-3.437, -1.799]}
-          - {after_s: 0.101, completion: 0.925, target: [-2.307, -0.645]}
-          - {after_s: 0.018, completion: 0.986, target: [-2.324, -0.284]}
-          - {after_s: 0.039, completion: 0.905, target: [1.364, -2.266]}
-          - {after_s: 0.061, completion: 0.974, target: [-1.480, 2.268]}
-          - {after_s: 0.040, completion: 0.971, target: [-1.797, 1.777]}
-          - {after_s: 0.044, completion: 0.906, target: [-2.821, 2.657]}
-          - {after_s: 0.030, completion: 0.992, target: [-2.772, 2.323]}
-          - {after_s: 0.251, completion: 0.967, target: [-2.433, -0.085]}
-          - {after_s: 0.004, completion: 0.971, target: [-2.108, -0.286]}
-          - {after_s: 0.012, completion: 1.000, target: [-0.860, 0.341]}
-          - {after_s: 0.253, completion: 0.674, target: [-1.292, 0.794]}
-          - {after_s: 0.195, completion: 0.861, target: [-1.432, 0.411]}
-          - {after_s: 0.018, completion: 0.972, target: [0.580, 1.592]}
-          - {after_s: 0.022, completion: 0.947, target: [3.195, 1.995]}
-          - {after_s: 0.023, completion: 0.882, target: [3.171, 2.304]}
-          - {after_s: 0.026, completion: 0.572, target: [0.114, 0.063]}
-          - {after_s: 0.208, completion: 0.879, target: [0.195, 0.928]}
-          - {after_s: 0.015, completion: 0.599, target: [-0.672, 0.310]}
-          - {after_s: 0.045, completion: 0.939, target: [-0.665, 0.341]}
-          - {after_s: 0.032, completion: 0.658, target: [0.274, 2.010]}
-          - {after_s: 0.162, completion: 0.980, target: [0.552, 2.379]}
-          - {after_s: 0.043, completion: 0.986, target: [-0.723, 2.562]}
-          - {after_s: 0.603, completion: 0.992, target: [-0.891, 2.478]}
-          - {after_s: 0.170, completion: 1.000, target: [-2.868, 2.414]}
-          - {after_s: 0.270, completion: 0.913, target: [-2.899, 2.454]}
-          - {after_s: 0.072, completion: 0.959, target: [-3.231, -0.528]}
-          - {after_s: 0.072, completion: 0.911, target: [-4.099, -1.652]}
-          - {after_s: 0.028, completion: 0.826, target: [-3.468, -1.602]}
-          - {after_s: 0.100, completion: 0.999, target: [-3.405, -1.916]}
-          - {after_s: 0.257, completion: 0.877, target: [0.215, -1.649]}
-          - {after_s: 0.022, completion: 0.885, target: [0.608, -1.684]}
-          - {after_s: 0.027, completion: 0.996, target: [-0.286, -1.571]}
-          - {after_s: 0.055, completion: 0.711, target: [-2.445, 2.055]}
-          - {after_s: 0.297, completion: 0.948, target: [-2.801, -1.453]}
-          - {after_s: 0.019, completion: 0.997, target: [0.023, -0.635]}
-          - {after_s: 0.334, completion: 0.530, target: [-2.363, -0.304]}
-          - {after_s: 0.013, completion: 0.710, target: [-2.286, -1.042]}
-          - {after_s: 0.380, completion: 0.900, target: [-2.457, -0.898]}
-          - {after_s: 0.122, completion: 0.779, target: [-2.564, -1.587]}
-          - {after_s: 0.009, completion: 0.915, target: [-0.902, -0.475]}
-          - {after_s: 0.028, completion: 0.986, target: [-0.370, 0.544]}
-          - {after_s: 0.063, completion: 0.928, target: [-0.401, 0.808]}
-          - {after_s: 0.026, completion: 0.901, target: [-0.202, 1.152]}
-          - {after_s: 0.391, completion: 0.772, target: [1.745, 1.398]}
-          - {after_s: 0.033, completion: 1.000, target: [-0.931, 1.103]}
-          - {after_s: 0.290, completion: 0.716, target: [-1.112, 2.067]}
-          - {after_s: 0.050, completion: 0.883, target: [-1.661, 1.820]}
-          - {after_s: 0.090, completion: 0.787, target: [-1.927, 1.016]}
-          - {after_s: 0.140, completion: 0.814, target: [-0.807, -0.591]}
-          - {after_s: 0.258, completion: 0.904, target: [-1.193, 1.441]}
-          - {after_s: 0.403, completion: 0.768, target: [-1.636, 2.099]}
-          - {after_s: 0.072, completion: 0.973, target: [0.240, 1.915]}
-          - {after_s: 0.050, completion: 0.848, target: [3.626, 1.366]}
-          - {after_s: 0.013, completion: 0.944, target: [3.383, 1.254]}
-          - {after_s: 0.073, completion: 0.999, target: [3.207, 1.554]}
-          - {after_s: 0.058, completion: 0.544, target: [3.049, 1.671]}
-          - {after_s: 0.010, completion: 0.999, target: [2.697, 1.523]}
-          - {after_s: 0.007, completion: 0.972, target: [1.377, 1.902]}
-          - {after_s: 0.016, completion: 0.812, target: [3.740, 1.404]}
-      - start: [3.740, 1.404]
-        target: [3.076, 0.845]
-        timeout_s: 23.4
-        changes:
-          - {after_s: 0.006, completion: 0.999, target: [-0.069, -0.366]}
-          - {after_s: 0.006, completion: 0.993, target: [1.609, -0.176]}
-          - {after_s: 0.040, completion: 0.900, target: [1.343, 1.264]}
-          - {after_s: 0.148, completion: 0.779, target: [2.025, 1.237]}
-          - {after_s: 0.009, completion: 0.886, target: [1.534, -1.741]}
-          - {after_s: 0.641, completion: 0.971, target: [1.846, -1.481]}
-          - {after_s: 0.056, completion: 0.976, target: [2.192, -1.865]}
-      - start: [2.192, -1.865]
-        target: [2.335, -1.993]
+          - {after_s: 0.033, completion: 0.000, target: [0.467, -2.586]}
+          - {after_s: 0.116, completion: 0.001, target: [0.050, -1.596]}
+          - {after_s: 0.033, completion: 0.002, target: [0.743, 0.277]}
+          - {after_s: 0.116, completion: 0.011, target: [-1.543, -1.680]}
+          - {after_s: 0.066, completion: 0.014, target: [-4.159, 1.765]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.818, 0.058]}
+          - {after_s: 0.233, completion: 0.174, target: [-1.677, -0.166]}
+          - {after_s: 0.016, completion: 0.017, target: [-1.666, 1.237]}
+          - {after_s: 0.133, completion: 0.074, target: [-2.353, 1.752]}
+          - {after_s: 0.033, completion: 0.000, target: [-3.291, 1.440]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.670, 1.273]}
+          - {after_s: 0.016, completion: 0.011, target: [-1.724, -0.203]}
+          - {after_s: 0.050, completion: 0.065, target: [-2.053, 1.231]}
+          - {after_s: 0.033, completion: 0.010, target: [-1.714, 0.028]}
+          - {after_s: 0.100, completion: 0.173, target: [-2.073, 1.049]}
+          - {after_s: 0.366, completion: 0.000, target: [-2.434, 0.327]}
+          - {after_s: 0.150, completion: 0.000, target: [-2.094, 0.775]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.278, 0.675]}
+          - {after_s: 0.616, completion: 0.940, target: [-0.956, 0.458]}
+          - {after_s: 0.183, completion: 0.083, target: [-1.425, 0.363]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.030, 0.450]}
+          - {after_s: 0.150, completion: 0.281, target: [-1.136, 0.916]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.373, 0.503]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.293, 0.717]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.025, 0.396]}
+          - {after_s: 0.166, completion: 0.604, target: [-1.020, 0.374]}
+      - start: [-1.020, 0.374]
+        target: [-1.085, 0.431]
         timeout_s: 14.1
         changes:
-          - {after_s: 0.051, completion: 0.799, target: [0.694, -0.586]}
-          - {after_s: 0.113, completion: 0.553, target: [0.683, -2.725]}
-          - {after_s: 0.128, completion: 0.435, target: [1.272, -2.201]}
-          - {after_s: 0.474, completion: 0.934, target: [0.172, -1.771]}
-          - {after_s: 0.148, completion: 0.990, target: [1.038, -1.842]}
-      - start: [1.038, -1.842]
-        target: [0.867, -1.603]
-        timeout_s: 28.6
+          - {after_s: 0.033, completion: 0.000, target: [-0.780, 2.056]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.878, -0.472]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.371, 0.872]}
+          - {after_s: 0.366, completion: 0.291, target: [-1.671, 0.376]}
+          - {after_s: 0.033, completion: 0.022, target: [-1.096, 1.078]}
+          - {after_s: 0.016, completion: 0.026, target: [-1.364, 0.821]}
+      - start: [-1.364, 0.821]
+        target: [-1.811, 0.949]
+        timeout_s: 34.7
         changes:
-          - {after_s: 0.031, completion: 0.997, target: [-0.399, -0.493]}
-          - {after_s: 0.308, completion: 0.987, target: [0.373, -0.560]}
-          - {after_s: 0.068, completion: 0.989, target: [0.526, 0.349]}
-          - {after_s: 0.210, completion: 0.944, target: [3.054, -0.072]}
-          - {after_s: 0.337, completion: 1.000, target: [-3.930, 1.278]}
-          - {after_s: 0.007, completion: 0.912, target: [-2.640, 1.947]}
-          - {after_s: 0.018, completion: 0.663, target: [-2.466, 1.365]}
-          - {after_s: 0.229, completion: 0.975, target: [-1.730, 0.765]}
-      - start: [-1.730, 0.765]
-        target: [-2.095, 0.812]
-        timeout_s: 33.3
+          - {after_s: 0.033, completion: 0.000, target: [3.926, -2.669]}
+          - {after_s: 0.183, completion: 0.001, target: [3.932, -2.624]}
+          - {after_s: 0.016, completion: 0.001, target: [3.221, -1.031]}
+          - {after_s: 0.233, completion: 0.029, target: [1.160, -1.057]}
+          - {after_s: 0.066, completion: 0.023, target: [0.286, -1.644]}
+          - {after_s: 0.066, completion: 0.026, target: [-3.383, 1.162]}
+          - {after_s: 0.066, completion: 0.000, target: [-2.928, -0.721]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.867, -0.564]}
+          - {after_s: 0.166, completion: 0.000, target: [-2.886, -0.247]}
+          - {after_s: 0.150, completion: 0.000, target: [-1.193, 2.350]}
+          - {after_s: 0.300, completion: 0.000, target: [-0.998, 2.170]}
+          - {after_s: 0.116, completion: 0.000, target: [-0.051, -1.794]}
+          - {after_s: 0.083, completion: 0.000, target: [-2.679, 0.754]}
+          - {after_s: 0.016, completion: 0.002, target: [-0.997, 2.131]}
+          - {after_s: 0.050, completion: 0.006, target: [1.034, -0.174]}
+          - {after_s: 0.033, completion: 0.000, target: [0.855, -0.512]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.689, -1.567]}
+          - {after_s: 0.200, completion: 0.000, target: [-1.634, 1.712]}
+          - {after_s: 0.116, completion: 0.000, target: [-0.781, 1.899]}
+          - {after_s: 0.950, completion: 0.600, target: [0.704, 0.488]}
+          - {after_s: 0.233, completion: 0.000, target: [-2.137, 0.805]}
+          - {after_s: 0.033, completion: 0.000, target: [0.789, 2.027]}
+          - {after_s: 0.100, completion: 0.038, target: [-2.222, 1.853]}
+          - {after_s: 0.033, completion: 0.000, target: [0.765, 1.767]}
+          - {after_s: 0.150, completion: 0.050, target: [0.760, 2.429]}
+          - {after_s: 0.483, completion: 0.512, target: [1.317, 1.731]}
+          - {after_s: 0.050, completion: 0.058, target: [1.189, 1.450]}
+          - {after_s: 0.016, completion: 0.015, target: [-0.517, 1.226]}
+          - {after_s: 0.016, completion: 0.000, target: [1.218, 1.486]}
+          - {after_s: 0.033, completion: 0.032, target: [-0.346, 1.211]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.228, 1.291]}
+          - {after_s: 0.016, completion: 0.000, target: [1.635, 1.947]}
+          - {after_s: 0.050, completion: 0.069, target: [1.053, 1.270]}
+          - {after_s: 0.500, completion: 0.374, target: [1.017, 0.831]}
+          - {after_s: 0.333, completion: 0.334, target: [2.527, 1.116]}
+          - {after_s: 0.033, completion: 0.015, target: [0.619, 2.260]}
+          - {after_s: 0.050, completion: 0.000, target: [1.888, 0.369]}
+          - {after_s: 0.316, completion: 0.412, target: [2.425, 0.999]}
+          - {after_s: 0.016, completion: 0.005, target: [1.278, 1.756]}
+          - {after_s: 0.016, completion: 0.000, target: [2.310, 1.110]}
+          - {after_s: 0.033, completion: 0.001, target: [0.683, 0.726]}
+          - {after_s: 0.300, completion: 0.000, target: [0.956, 0.677]}
+          - {after_s: 0.066, completion: 0.000, target: [1.564, -0.407]}
+          - {after_s: 0.050, completion: 0.057, target: [1.484, -0.394]}
+          - {after_s: 0.133, completion: 0.168, target: [1.873, 0.667]}
+          - {after_s: 0.183, completion: 0.000, target: [1.578, -0.599]}
+          - {after_s: 0.033, completion: 0.054, target: [2.155, -0.035]}
+          - {after_s: 0.050, completion: 0.000, target: [1.088, -0.045]}
+          - {after_s: 0.166, completion: 0.000, target: [1.068, -0.163]}
+          - {after_s: 0.083, completion: 0.041, target: [1.037, -0.322]}
+          - {after_s: 0.033, completion: 0.032, target: [1.085, -0.520]}
+          - {after_s: 0.183, completion: 0.294, target: [1.891, -0.422]}
+          - {after_s: 0.033, completion: 0.000, target: [0.932, -0.386]}
+          - {after_s: 0.033, completion: 0.084, target: [1.318, 0.037]}
+          - {after_s: 0.033, completion: 0.000, target: [0.913, -0.336]}
+          - {after_s: 0.050, completion: 0.117, target: [1.631, -0.468]}
+          - {after_s: 0.016, completion: 0.000, target: [0.881, -0.601]}
+          - {after_s: 0.533, completion: 0.944, target: [1.143, -0.389]}
+          - {after_s: 0.016, completion: 0.000, target: [1.045, -0.815]}
+          - {after_s: 0.050, completion: 0.002, target: [0.895, -0.388]}
+          - {after_s: 0.316, completion: 0.386, target: [0.722, -0.470]}
+          - {after_s: 0.033, completion: 0.026, target: [0.828, -0.681]}
+          - {after_s: 0.083, completion: 0.000, target: [0.712, -0.448]}
+          - {after_s: 0.016, completion: 0.017, target: [1.050, -0.328]}
+          - {after_s: 0.066, completion: 0.006, target: [0.946, -0.250]}
+          - {after_s: 0.033, completion: 0.048, target: [0.742, -0.304]}
+          - {after_s: 0.033, completion: 0.068, target: [0.886, -0.527]}
+          - {after_s: 0.050, completion: 0.000, target: [0.948, -0.270]}
+          - {after_s: 0.250, completion: 0.524, target: [0.959, -0.268]}
+      - start: [0.959, -0.268]
+        target: [0.982, -0.304]
+        timeout_s: 8.2
         changes:
-          - {after_s: 0.033, completion: 0.849, target: [-1.753, 0.367]}
-          - {after_s: 0.012, completion: 0.932, target: [-1.265, 1.184]}
-          - {after_s: 0.141, completion: 0.880, target: [-0.829, 1.516]}
-          - {after_s: 0.218, completion: 0.995, target: [0.597, 0.045]}
-          - {after_s: 0.030, completion: 0.834, target: [0.145, -2.106]}
-          - {after_s: 0.047, completion: 0.920, target: [1.371, 2.626]}
-          - {after_s: 0.161, completion: 0.999, target: [0.748, -0.193]}
-          - {after_s: 0.006, completion: 0.744, target: [0.371, 2.088]}
-          - {after_s: 0.033, completion: 0.940, target: [1.244, 1.536]}
-          - {after_s: 0.011, completion: 0.637, target: [0.645, 1.409]}
-          - {after_s: 0.106, completion: 0.987, target: [0.751, 1.283]}
-          - {after_s: 0.051, completion: 0.987, target: [0.775, 2.428]}
-          - {after_s: 0.037, completion: 0.861, target: [1.150, 2.254]}
-          - {after_s: 0.062, completion: 0.972, target: [3.386, 2.172]}
-          - {after_s: 0.008, completion: 0.833, target: [-1.374, -1.620]}
-      - start: [-1.374, -1.620]
-        target: [1.740, 2.576]
-        timeout_s: 24.0
+          - {after_s: 0.050, completion: 0.000, target: [0.964, -0.275]}
+      - start: [0.964, -0.275]
+        target: [0.119, 0.592]
+        timeout_s: 35.6
         changes:
-          - {after_s: 0.026, completion: 0.964, target: [1.763, 2.311]}
-          - {after_s: 0.032, completion: 0.459, target: [1.712, 1.579]}
-          - {after_s: 0.011, completion: 0.984, target: [1.744, 1.514]}
-          - {after_s: 0.056, completion: 0.566, target: [1.150, 0.099]}
-          - {after_s: 0.075, completion: 0.447, target: [1.069, 0.967]}
-          - {after_s: 0.058, completion: 0.845, target: [2.225, -0.885]}
-          - {after_s: 0.129, completion: 0.719, target: [3.106, 0.072]}
-          - {after_s: 0.083, completion: 0.852, target: [1.428, -0.277]}
-          - {after_s: 0.030, completion: 0.773, target: [2.540, 1.539]}
-          - {after_s: 0.024, completion: 1.000, target: [0.865, 0.177]}
-          - {after_s: 0.015, completion: 0.920, target: [-0.367, 1.568]}
-          - {after_s: 0.071, completion: 0.923, target: [0.387, 1.791]}
-      - start: [0.387, 1.791]
-        target: [0.313, 1.856]
+          - {after_s: 0.250, completion: 0.038, target: [-4.198, 2.347]}
+          - {after_s: 0.083, completion: 0.009, target: [-4.197, -1.585]}
+          - {after_s: 0.083, completion: 0.008, target: [-3.274, 0.253]}
+          - {after_s: 0.166, completion: 0.042, target: [-2.814, 1.157]}
+          - {after_s: 0.450, completion: 0.240, target: [3.233, -0.629]}
+          - {after_s: 0.033, completion: 0.000, target: [-3.219, -0.263]}
+          - {after_s: 0.183, completion: 0.147, target: [1.595, -0.553]}
+          - {after_s: 0.083, completion: 0.000, target: [1.205, -0.820]}
+          - {after_s: 0.050, completion: 0.000, target: [0.048, 2.488]}
+          - {after_s: 0.066, completion: 0.000, target: [0.506, -0.899]}
+          - {after_s: 0.050, completion: 0.000, target: [0.591, -0.514]}
+          - {after_s: 0.250, completion: 0.000, target: [-1.422, 2.201]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.246, -1.068]}
+          - {after_s: 0.066, completion: 0.006, target: [-1.922, -0.901]}
+          - {after_s: 0.100, completion: 0.000, target: [-3.293, 0.048]}
+          - {after_s: 0.066, completion: 0.055, target: [-2.282, 1.628]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.437, 1.281]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.868, 1.528]}
+          - {after_s: 0.050, completion: 0.000, target: [-2.537, -0.498]}
+          - {after_s: 0.066, completion: 0.031, target: [-2.759, -0.458]}
+          - {after_s: 0.050, completion: 0.028, target: [-2.423, 1.503]}
+          - {after_s: 0.083, completion: 0.000, target: [-1.664, 0.372]}
+          - {after_s: 0.433, completion: 0.000, target: [-2.317, 1.031]}
+          - {after_s: 0.166, completion: 0.017, target: [-2.150, -0.239]}
+          - {after_s: 0.133, completion: 0.021, target: [-2.498, 1.083]}
+          - {after_s: 0.216, completion: 0.028, target: [-2.442, -0.333]}
+          - {after_s: 0.116, completion: 0.000, target: [-1.895, 0.951]}
+          - {after_s: 0.016, completion: 0.013, target: [-2.771, -0.093]}
+          - {after_s: 0.066, completion: 0.000, target: [-2.372, -0.111]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.898, 0.746]}
+          - {after_s: 0.016, completion: 0.010, target: [-2.106, 0.848]}
+          - {after_s: 0.016, completion: 0.009, target: [-2.642, 0.743]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.606, 0.348]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.574, 0.648]}
+          - {after_s: 0.133, completion: 0.000, target: [-2.591, 0.405]}
+          - {after_s: 0.083, completion: 0.026, target: [-2.221, 0.774]}
+          - {after_s: 0.050, completion: 0.009, target: [-2.393, 0.266]}
+          - {after_s: 0.050, completion: 0.000, target: [-2.575, 0.435]}
+          - {after_s: 0.016, completion: 0.021, target: [-2.478, 0.333]}
+          - {after_s: 0.116, completion: 0.067, target: [-2.614, 0.544]}
+          - {after_s: 0.066, completion: 0.109, target: [-2.545, 0.373]}
+          - {after_s: 0.033, completion: 0.090, target: [-2.529, 0.451]}
+      - start: [-2.529, 0.451]
+        target: [-2.871, 0.669]
+        timeout_s: 19.8
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [-2.337, -2.364]}
+          - {after_s: 0.116, completion: 0.000, target: [-0.830, 1.529]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.414, 1.572]}
+          - {after_s: 0.100, completion: 0.000, target: [-3.177, -0.076]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.621, -0.290]}
+          - {after_s: 0.366, completion: 0.203, target: [-2.876, -0.284]}
+          - {after_s: 0.233, completion: 0.371, target: [-1.936, 0.071]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.818, -0.347]}
+      - start: [-2.818, -0.347]
+        target: [-1.975, -0.784]
+        timeout_s: 28.0
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [1.951, -0.824]}
+          - {after_s: 0.050, completion: 0.000, target: [0.034, 2.618]}
+          - {after_s: 0.083, completion: 0.001, target: [-0.256, 2.732]}
+          - {after_s: 0.083, completion: 0.005, target: [1.009, 0.812]}
+          - {after_s: 0.066, completion: 0.008, target: [1.147, -0.914]}
+          - {after_s: 0.033, completion: 0.004, target: [-0.379, 0.968]}
+          - {after_s: 0.033, completion: 0.009, target: [-3.550, -2.552]}
+          - {after_s: 0.066, completion: 0.000, target: [-2.257, 2.086]}
+          - {after_s: 0.066, completion: 0.013, target: [-2.292, 1.518]}
+          - {after_s: 0.016, completion: 0.003, target: [-2.793, 1.511]}
+          - {after_s: 0.016, completion: 0.002, target: [-0.931, -0.367]}
+          - {after_s: 0.066, completion: 0.029, target: [-2.798, 1.316]}
+          - {after_s: 0.033, completion: 0.008, target: [-2.589, 1.316]}
+          - {after_s: 0.100, completion: 0.029, target: [-2.864, -1.535]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.978, -0.265]}
+          - {after_s: 0.016, completion: 0.008, target: [-1.098, -0.719]}
+          - {after_s: 0.016, completion: 0.004, target: [-1.033, -0.116]}
+          - {after_s: 0.033, completion: 0.017, target: [-2.961, -1.043]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.545, -0.685]}
+          - {after_s: 0.366, completion: 0.156, target: [-1.302, 0.716]}
+          - {after_s: 0.183, completion: 0.064, target: [-2.515, 0.580]}
+          - {after_s: 0.700, completion: 0.000, target: [-1.724, -0.645]}
+          - {after_s: 0.066, completion: 0.000, target: [-1.879, -0.393]}
+          - {after_s: 0.216, completion: 0.000, target: [-1.263, 0.102]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.861, 0.769]}
+          - {after_s: 0.016, completion: 0.001, target: [-1.612, 0.571]}
+          - {after_s: 0.066, completion: 0.000, target: [-2.132, 0.069]}
+          - {after_s: 0.083, completion: 0.102, target: [-2.206, 0.114]}
+          - {after_s: 0.050, completion: 0.070, target: [-2.099, 0.015]}
+          - {after_s: 0.100, completion: 0.158, target: [-1.727, 0.310]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.299, 0.123]}
+          - {after_s: 0.016, completion: 0.043, target: [-2.318, 0.186]}
+          - {after_s: 0.083, completion: 0.167, target: [-1.835, 0.194]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.990, -0.040]}
+          - {after_s: 0.166, completion: 0.000, target: [-1.970, 0.208]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.973, 0.032]}
+          - {after_s: 0.050, completion: 0.000, target: [-2.040, 0.017]}
+          - {after_s: 0.066, completion: 0.034, target: [-2.166, -0.006]}
+      - start: [-2.166, -0.006]
+        target: [-2.135, -0.075]
+        timeout_s: 35.4
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [4.244, 1.861]}
+          - {after_s: 0.100, completion: 0.000, target: [3.733, -2.713]}
+          - {after_s: 0.100, completion: 0.003, target: [2.433, -2.130]}
+          - {after_s: 0.066, completion: 0.006, target: [1.367, 2.100]}
+          - {after_s: 0.016, completion: 0.002, target: [1.618, 0.834]}
+          - {after_s: 0.050, completion: 0.008, target: [-0.486, -2.691]}
+          - {after_s: 0.050, completion: 0.009, target: [0.834, 1.070]}
+          - {after_s: 0.033, completion: 0.009, target: [-0.806, -2.350]}
+          - {after_s: 0.066, completion: 0.016, target: [-0.882, 2.257]}
+          - {after_s: 0.033, completion: 0.003, target: [0.467, -0.738]}
+          - {after_s: 0.033, completion: 0.015, target: [-0.470, 1.947]}
+          - {after_s: 0.050, completion: 0.006, target: [0.306, 0.653]}
+          - {after_s: 0.033, completion: 0.014, target: [-1.561, 2.089]}
+          - {after_s: 0.016, completion: 0.000, target: [-3.214, -1.628]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.818, -2.207]}
+          - {after_s: 0.016, completion: 0.001, target: [-1.414, 1.850]}
+          - {after_s: 0.033, completion: 0.001, target: [-0.218, 1.195]}
+          - {after_s: 0.166, completion: 0.074, target: [-1.655, -2.004]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.978, -1.833]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.613, -1.425]}
+          - {after_s: 0.183, completion: 0.000, target: [0.547, 0.498]}
+          - {after_s: 0.133, completion: 0.061, target: [-2.624, -0.810]}
+          - {after_s: 0.166, completion: 0.000, target: [-2.215, -1.106]}
+          - {after_s: 0.016, completion: 0.000, target: [0.630, -0.519]}
+          - {after_s: 0.250, completion: 0.131, target: [-0.148, -1.517]}
+          - {after_s: 0.066, completion: 0.029, target: [-0.639, -1.582]}
+          - {after_s: 0.066, completion: 0.016, target: [-0.872, -1.551]}
+          - {after_s: 0.033, completion: 0.005, target: [0.570, 0.836]}
+          - {after_s: 0.016, completion: 0.005, target: [0.007, 1.152]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.175, -1.510]}
+          - {after_s: 0.050, completion: 0.034, target: [0.945, 0.026]}
+          - {after_s: 0.133, completion: 0.092, target: [0.957, 0.169]}
+          - {after_s: 0.066, completion: 0.048, target: [0.932, -0.764]}
+          - {after_s: 0.033, completion: 0.042, target: [0.697, -1.094]}
+          - {after_s: 0.633, completion: 0.874, target: [1.656, -1.322]}
+          - {after_s: 0.033, completion: 0.027, target: [1.023, -0.022]}
+          - {after_s: 0.066, completion: 0.000, target: [1.565, -0.639]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.123, -1.381]}
+          - {after_s: 0.016, completion: 0.000, target: [0.638, -0.234]}
+          - {after_s: 0.100, completion: 0.000, target: [0.981, -2.081]}
+          - {after_s: 0.016, completion: 0.013, target: [0.616, -2.064]}
+          - {after_s: 0.050, completion: 0.024, target: [0.821, -2.088]}
+          - {after_s: 0.116, completion: 0.077, target: [1.198, -2.038]}
+          - {after_s: 0.083, completion: 0.093, target: [1.470, -1.925]}
+          - {after_s: 0.100, completion: 0.121, target: [0.457, -0.898]}
+          - {after_s: 0.016, completion: 0.000, target: [1.318, -2.177]}
+          - {after_s: 0.033, completion: 0.056, target: [0.629, -0.897]}
+          - {after_s: 0.050, completion: 0.000, target: [1.705, -1.503]}
+          - {after_s: 1.116, completion: 0.919, target: [1.125, -1.178]}
+          - {after_s: 0.033, completion: 0.019, target: [1.213, -1.056]}
+          - {after_s: 0.100, completion: 0.069, target: [1.171, -1.044]}
+          - {after_s: 0.183, completion: 0.229, target: [2.234, -1.164]}
+          - {after_s: 0.050, completion: 0.000, target: [0.996, -1.491]}
+          - {after_s: 0.166, completion: 0.151, target: [1.180, -1.676]}
+          - {after_s: 0.516, completion: 0.225, target: [1.378, -0.903]}
+          - {after_s: 0.016, completion: 0.000, target: [1.508, -1.254]}
+          - {after_s: 0.266, completion: 0.000, target: [0.725, -1.069]}
+          - {after_s: 0.250, completion: 0.000, target: [0.847, -1.974]}
+          - {after_s: 0.083, completion: 0.000, target: [1.128, -1.078]}
+          - {after_s: 0.066, completion: 0.015, target: [0.965, -1.097]}
+          - {after_s: 0.033, completion: 0.004, target: [0.744, -1.818]}
+          - {after_s: 0.033, completion: 0.000, target: [1.396, -1.251]}
+          - {after_s: 0.050, completion: 0.012, target: [1.362, -1.227]}
+          - {after_s: 0.050, completion: 0.009, target: [1.256, -1.171]}
+          - {after_s: 0.016, completion: 0.009, target: [0.753, -1.371]}
+          - {after_s: 0.033, completion: 0.012, target: [1.280, -1.768]}
+          - {after_s: 0.233, completion: 0.000, target: [0.980, -1.741]}
+          - {after_s: 0.116, completion: 0.022, target: [1.449, -1.537]}
+          - {after_s: 0.033, completion: 0.024, target: [0.940, -1.612]}
+          - {after_s: 0.433, completion: 0.707, target: [1.235, -1.602]}
+          - {after_s: 0.033, completion: 0.000, target: [1.159, -1.765]}
+          - {after_s: 0.300, completion: 0.000, target: [0.983, -1.424]}
+          - {after_s: 0.033, completion: 0.000, target: [1.129, -1.706]}
+          - {after_s: 0.033, completion: 0.058, target: [0.742, -1.685]}
+          - {after_s: 0.133, completion: 0.000, target: [1.091, -1.785]}
+          - {after_s: 0.116, completion: 0.186, target: [1.091, -1.576]}
+          - {after_s: 0.066, completion: 0.000, target: [1.071, -1.752]}
+      - start: [1.071, -1.752]
+        target: [1.140, -0.748]
+        timeout_s: 23.9
+        changes:
+          - {after_s: 0.033, completion: 0.000, target: [2.314, 1.836]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.986, -2.273]}
+          - {after_s: 0.283, completion: 0.024, target: [2.459, -0.718]}
+          - {after_s: 0.033, completion: 0.000, target: [2.494, -1.633]}
+          - {after_s: 0.016, completion: 0.000, target: [0.851, -1.752]}
+      - start: [0.851, -1.752]
+        target: [1.015, -1.546]
+        timeout_s: 13.8
+        changes:
+          - {after_s: 0.033, completion: 0.000, target: [0.955, -0.305]}
+          - {after_s: 0.016, completion: 0.000, target: [0.859, -1.303]}
+          - {after_s: 0.016, completion: 0.000, target: [0.927, -1.456]}
+          - {after_s: 0.050, completion: 0.007, target: [0.864, -1.713]}
+      - start: [0.864, -1.713]
+        target: [0.753, -1.778]
+        timeout_s: 13.4
+        changes:
+          - {after_s: 0.166, completion: 0.097, target: [1.986, -2.284]}
+          - {after_s: 0.033, completion: 0.000, target: [1.015, -2.123]}
+          - {after_s: 0.016, completion: 0.002, target: [1.104, -1.828]}
+          - {after_s: 0.150, completion: 0.000, target: [0.808, -1.814]}
+      - start: [0.808, -1.814]
+        target: [0.206, -2.346]
+        timeout_s: 31.7
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [-4.228, 2.740]}
+          - {after_s: 0.116, completion: 0.000, target: [-1.025, 1.936]}
+          - {after_s: 0.033, completion: 0.001, target: [-1.604, 1.540]}
+          - {after_s: 0.100, completion: 0.009, target: [-1.577, 0.044]}
+          - {after_s: 0.050, completion: 0.010, target: [-0.949, -1.154]}
+          - {after_s: 0.066, completion: 0.025, target: [2.206, -2.060]}
+          - {after_s: 0.016, completion: 0.000, target: [2.016, -2.302]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.176, -1.128]}
+          - {after_s: 0.166, completion: 0.164, target: [-0.396, -1.945]}
+          - {after_s: 0.016, completion: 0.010, target: [0.636, -0.613]}
+          - {after_s: 0.116, completion: 0.071, target: [-0.235, -0.965]}
+          - {after_s: 0.033, completion: 0.055, target: [-0.301, -1.051]}
+          - {after_s: 0.050, completion: 0.082, target: [0.811, -1.768]}
+          - {after_s: 0.033, completion: 0.000, target: [0.305, -1.935]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.023, -1.812]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.235, -1.429]}
+          - {after_s: 0.100, completion: 0.123, target: [0.488, -1.329]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.163, -0.922]}
+          - {after_s: 0.050, completion: 0.139, target: [-0.124, -1.510]}
+          - {after_s: 0.016, completion: 0.002, target: [-0.221, -1.331]}
+          - {after_s: 0.050, completion: 0.080, target: [0.205, -1.080]}
+          - {after_s: 0.083, completion: 0.000, target: [-0.298, -1.257]}
+      - start: [-0.298, -1.257]
+        target: [0.401, -1.558]
+        timeout_s: 25.0
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [2.207, 2.340]}
+          - {after_s: 0.100, completion: 0.000, target: [-3.651, -1.346]}
+          - {after_s: 0.133, completion: 0.000, target: [-2.219, -0.903]}
+          - {after_s: 0.033, completion: 0.001, target: [-0.158, 0.161]}
+          - {after_s: 0.066, completion: 0.009, target: [0.602, -2.074]}
+          - {after_s: 0.016, completion: 0.000, target: [0.656, -1.834]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.551, -0.400]}
+          - {after_s: 0.666, completion: 0.784, target: [-0.974, -1.035]}
+          - {after_s: 0.100, completion: 0.000, target: [-0.344, -0.874]}
+          - {after_s: 0.200, completion: 0.000, target: [-0.594, -0.380]}
+      - start: [-0.594, -0.380]
+        target: [-0.565, -0.418]
+        timeout_s: 10.9
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [-1.219, -0.031]}
+          - {after_s: 0.083, completion: 0.000, target: [-0.608, -0.375]}
+      - start: [-0.608, -0.375]
+        target: [-0.397, -0.307]
+        timeout_s: 22.4
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [-2.431, 1.853]}
+          - {after_s: 0.100, completion: 0.000, target: [2.010, 0.749]}
+          - {after_s: 0.083, completion: 0.000, target: [-3.282, -1.329]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.294, 1.736]}
+          - {after_s: 0.100, completion: 0.008, target: [1.851, 0.664]}
+          - {after_s: 0.066, completion: 0.002, target: [-1.449, -2.121]}
+          - {after_s: 0.016, completion: 0.000, target: [1.178, 0.387]}
+          - {after_s: 0.016, completion: 0.001, target: [-1.200, -2.076]}
+          - {after_s: 0.066, completion: 0.000, target: [0.437, 1.187]}
+          - {after_s: 0.016, completion: 0.004, target: [0.003, -1.821]}
+          - {after_s: 0.083, completion: 0.000, target: [0.217, -1.609]}
+          - {after_s: 0.166, completion: 0.000, target: [0.083, -1.454]}
+          - {after_s: 0.050, completion: 0.010, target: [-1.236, 0.784]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.061, -1.080]}
+          - {after_s: 0.100, completion: 0.016, target: [-0.811, 0.550]}
+          - {after_s: 0.033, completion: 0.000, target: [0.096, -0.358]}
+          - {after_s: 0.016, completion: 0.007, target: [-0.449, 0.317]}
+          - {after_s: 0.083, completion: 0.000, target: [-0.347, 0.154]}
+          - {after_s: 0.233, completion: 0.000, target: [-0.436, 0.147]}
+          - {after_s: 0.216, completion: 0.265, target: [-0.454, -0.449]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.580, -0.249]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.415, 0.080]}
+      - start: [-0.415, 0.080]
+        target: [-0.907, 0.457]
+        timeout_s: 28.3
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [3.887, -1.607]}
+          - {after_s: 0.066, completion: 0.000, target: [-1.824, 1.489]}
+          - {after_s: 0.133, completion: 0.000, target: [0.981, -0.776]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.476, -0.127]}
+          - {after_s: 0.033, completion: 0.002, target: [0.021, -0.725]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.342, -0.759]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.515, -0.690]}
+          - {after_s: 0.033, completion: 0.000, target: [0.277, -0.158]}
+          - {after_s: 0.200, completion: 0.005, target: [-0.976, 0.243]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.942, -0.128]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.593, -0.331]}
+          - {after_s: 0.016, completion: 0.001, target: [-0.055, 0.005]}
+          - {after_s: 0.016, completion: 0.021, target: [-0.691, 0.218]}
+          - {after_s: 0.150, completion: 0.000, target: [-0.522, 0.227]}
+          - {after_s: 0.300, completion: 0.300, target: [-0.530, 0.239]}
+      - start: [-0.530, 0.239]
+        target: [-0.528, 0.284]
+        timeout_s: 14.1
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [-1.500, -0.837]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.148, -0.455]}
+          - {after_s: 0.250, completion: 0.051, target: [-0.037, -0.400]}
+          - {after_s: 0.216, completion: 0.228, target: [-0.468, -0.632]}
+          - {after_s: 0.150, completion: 0.203, target: [-0.176, -0.493]}
+      - start: [-0.176, -0.493]
+        target: [-0.182, -0.394]
+        timeout_s: 23.1
+        changes:
+          - {after_s: 0.033, completion: 0.000, target: [-2.002, 1.178]}
+          - {after_s: 0.016, completion: 0.000, target: [0.702, -1.562]}
+          - {after_s: 0.616, completion: 0.265, target: [0.433, -1.099]}
+          - {after_s: 0.066, completion: 0.213, target: [0.504, -0.853]}
+          - {after_s: 0.033, completion: 0.093, target: [0.391, -0.813]}
+          - {after_s: 0.066, completion: 0.081, target: [0.367, -0.949]}
+          - {after_s: 0.166, completion: 0.000, target: [0.591, -1.211]}
+      - start: [0.591, -1.211]
+        target: [1.441, -0.925]
+        timeout_s: 32.6
+        changes:
+          - {after_s: 0.066, completion: 0.000, target: [-4.031, 2.695]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.644, -0.585]}
+          - {after_s: 0.083, completion: 0.000, target: [1.219, 1.426]}
+          - {after_s: 0.033, completion: 0.002, target: [1.178, 1.056]}
+          - {after_s: 0.033, completion: 0.002, target: [2.805, -0.830]}
+          - {after_s: 0.050, completion: 0.000, target: [2.272, -1.403]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.615, -2.212]}
+          - {after_s: 0.166, completion: 0.000, target: [1.563, -1.196]}
+          - {after_s: 0.033, completion: 0.000, target: [0.941, -1.934]}
+          - {after_s: 0.033, completion: 0.000, target: [0.735, -1.900]}
+          - {after_s: 0.033, completion: 0.000, target: [0.456, -1.565]}
+          - {after_s: 0.033, completion: 0.005, target: [0.565, -1.160]}
+      - start: [0.565, -1.160]
+        target: [0.516, -1.455]
+        timeout_s: 16.5
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [2.283, 0.104]}
+          - {after_s: 0.116, completion: 0.000, target: [-0.622, -0.146]}
+          - {after_s: 0.050, completion: 0.000, target: [1.842, -0.293]}
+          - {after_s: 0.033, completion: 0.006, target: [0.655, -1.932]}
+          - {after_s: 0.083, completion: 0.000, target: [0.399, -0.651]}
+          - {after_s: 0.050, completion: 0.009, target: [0.918, -0.899]}
+          - {after_s: 0.050, completion: 0.029, target: [0.654, -1.086]}
+      - start: [0.654, -1.086]
+        target: [0.635, -1.142]
+        timeout_s: 8.4
+        changes:
+          - {after_s: 0.183, completion: 0.296, target: [0.633, -1.148]}
+      - start: [0.633, -1.148]
+        target: [-0.283, -0.113]
+        timeout_s: 22.7
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [-2.781, -2.484]}
+          - {after_s: 0.083, completion: 0.000, target: [0.606, -1.152]}
+      - start: [0.606, -1.152]
+        target: [0.542, -1.128]
+        timeout_s: 29.8
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [-2.403, 1.768]}
+          - {after_s: 0.083, completion: 0.000, target: [-1.224, 1.002]}
+          - {after_s: 0.016, completion: 0.001, target: [3.004, -1.392]}
+          - {after_s: 0.083, completion: 0.000, target: [-1.411, -1.771]}
+          - {after_s: 0.150, completion: 0.004, target: [-1.202, -1.501]}
+          - {after_s: 0.033, completion: 0.004, target: [-1.187, -1.190]}
+          - {after_s: 0.100, completion: 0.026, target: [1.563, -2.286]}
+          - {after_s: 0.033, completion: 0.000, target: [0.918, -2.070]}
+          - {after_s: 1.266, completion: 0.990, target: [0.738, -1.321]}
+          - {after_s: 0.033, completion: 0.000, target: [0.817, -1.437]}
+          - {after_s: 0.416, completion: 0.155, target: [0.407, -1.929]}
+          - {after_s: 0.050, completion: 0.015, target: [1.381, -2.151]}
+          - {after_s: 0.066, completion: 0.000, target: [0.761, -2.156]}
+          - {after_s: 0.033, completion: 0.000, target: [1.257, -1.728]}
+          - {after_s: 0.066, completion: 0.000, target: [1.192, -1.919]}
+          - {after_s: 0.033, completion: 0.000, target: [1.017, -1.549]}
+          - {after_s: 0.200, completion: 0.508, target: [0.793, -1.538]}
+          - {after_s: 0.016, completion: 0.000, target: [0.813, -1.601]}
+          - {after_s: 0.233, completion: 0.000, target: [1.007, -1.507]}
+      - start: [1.007, -1.507]
+        target: [0.498, -1.462]
+        timeout_s: 32.3
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [-2.520, 2.536]}
+          - {after_s: 0.116, completion: 0.001, target: [-2.841, 2.082]}
+          - {after_s: 0.233, completion: 0.023, target: [-4.064, -1.541]}
+          - {after_s: 0.050, completion: 0.007, target: [-2.757, 1.113]}
+          - {after_s: 0.033, completion: 0.008, target: [-2.818, 0.797]}
+          - {after_s: 0.033, completion: 0.009, target: [2.911, 2.367]}
+          - {after_s: 0.066, completion: 0.002, target: [-0.595, 2.066]}
+          - {after_s: 0.016, completion: 0.005, target: [-1.568, 0.172]}
+          - {after_s: 0.066, completion: 0.032, target: [2.620, -2.598]}
+          - {after_s: 0.116, completion: 0.000, target: [2.327, -2.420]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.562, -0.652]}
+          - {after_s: 0.300, completion: 0.167, target: [-0.269, 1.043]}
+          - {after_s: 0.033, completion: 0.017, target: [-1.345, -1.515]}
+          - {after_s: 0.133, completion: 0.096, target: [1.410, -0.051]}
+          - {after_s: 0.200, completion: 0.000, target: [-1.638, -1.696]}
+          - {after_s: 0.116, completion: 0.050, target: [-1.798, -0.591]}
+          - {after_s: 0.033, completion: 0.034, target: [0.125, -1.503]}
+          - {after_s: 0.116, completion: 0.000, target: [0.024, -1.439]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.545, 0.172]}
+          - {after_s: 0.150, completion: 0.093, target: [-1.143, 0.449]}
+          - {after_s: 0.050, completion: 0.015, target: [-0.966, 0.443]}
+          - {after_s: 0.016, completion: 0.003, target: [-1.078, 0.379]}
+          - {after_s: 0.016, completion: 0.006, target: [-1.823, -0.097]}
+          - {after_s: 0.016, completion: 0.020, target: [-1.712, 0.043]}
+          - {after_s: 0.083, completion: 0.099, target: [-1.554, 0.177]}
+          - {after_s: 0.083, completion: 0.112, target: [-2.002, -0.805]}
+          - {after_s: 0.216, completion: 0.127, target: [-0.941, -0.893]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.993, 0.159]}
+          - {after_s: 0.066, completion: 0.115, target: [-1.097, -0.541]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.295, -0.709]}
+          - {after_s: 0.083, completion: 0.000, target: [-1.979, -0.685]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.266, -0.174]}
+          - {after_s: 0.366, completion: 0.000, target: [-1.697, -0.553]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.769, 0.328]}
+          - {after_s: 0.133, completion: 0.050, target: [-1.518, -0.369]}
+          - {after_s: 0.300, completion: 0.143, target: [-1.670, 0.381]}
+          - {after_s: 0.066, completion: 0.000, target: [-1.461, -0.423]}
+          - {after_s: 0.100, completion: 0.144, target: [-1.845, 0.248]}
+          - {after_s: 0.066, completion: 0.000, target: [-1.411, 0.094]}
+          - {after_s: 0.116, completion: 0.000, target: [-1.426, -0.365]}
+          - {after_s: 0.083, completion: 0.134, target: [-1.569, 0.001]}
+          - {after_s: 0.083, completion: 0.000, target: [-1.320, -0.356]}
+          - {after_s: 0.250, completion: 0.556, target: [-1.287, -0.158]}
+          - {after_s: 0.066, completion: 0.000, target: [-1.293, -0.203]}
+          - {after_s: 0.333, completion: 0.065, target: [-1.286, -0.201]}
+      - start: [-1.286, -0.201]
+        target: [-0.748, 0.042]
+        timeout_s: 19.5
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [-2.704, 1.684]}
+          - {after_s: 0.250, completion: 0.019, target: [0.369, 0.966]}
+          - {after_s: 0.016, completion: 0.000, target: [-3.067, -0.969]}
+          - {after_s: 0.016, completion: 0.001, target: [-2.007, 0.941]}
+          - {after_s: 0.016, completion: 0.008, target: [-1.294, 0.899]}
+          - {after_s: 0.466, completion: 0.470, target: [-1.307, -0.196]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.743, 0.076]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.121, 0.387]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.563, 0.325]}
+          - {after_s: 0.266, completion: 0.000, target: [-1.325, 0.952]}
+      - start: [-1.325, 0.952]
+        target: [0.145, 1.142]
+        timeout_s: 13.9
+        changes:
+          - {after_s: 0.033, completion: 0.000, target: [-1.321, 0.953]}
+      - start: [-1.321, 0.953]
+        target: [-1.403, 1.031]
+        timeout_s: 38.8
+        changes:
+          - {after_s: 0.033, completion: 0.000, target: [3.920, -2.741]}
+          - {after_s: 0.133, completion: 0.000, target: [3.434, -2.701]}
+          - {after_s: 0.050, completion: 0.001, target: [3.826, -1.901]}
+          - {after_s: 0.016, completion: 0.001, target: [3.386, -1.754]}
+          - {after_s: 0.016, completion: 0.001, target: [2.579, 1.038]}
+          - {after_s: 0.016, completion: 0.001, target: [-1.482, -2.426]}
+          - {after_s: 0.150, completion: 0.014, target: [0.398, -2.031]}
+          - {after_s: 0.016, completion: 0.003, target: [1.842, 1.180]}
+          - {after_s: 0.133, completion: 0.016, target: [-3.967, 1.821]}
+          - {after_s: 0.100, completion: 0.000, target: [-1.929, -2.127]}
+          - {after_s: 0.016, completion: 0.002, target: [0.996, 1.875]}
+          - {after_s: 0.033, completion: 0.004, target: [-2.623, -0.938]}
+          - {after_s: 0.316, completion: 0.027, target: [-2.560, 2.039]}
+          - {after_s: 0.050, completion: 0.000, target: [-2.721, 1.774]}
+          - {after_s: 0.066, completion: 0.000, target: [-2.920, -0.590]}
+          - {after_s: 0.266, completion: 0.110, target: [0.575, 1.472]}
+          - {after_s: 0.183, completion: 0.000, target: [0.368, 1.189]}
+          - {after_s: 0.033, completion: 0.000, target: [-3.140, -1.034]}
+          - {after_s: 0.016, completion: 0.009, target: [-0.093, 1.346]}
+          - {after_s: 0.050, completion: 0.000, target: [0.076, 0.687]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.509, 1.467]}
+          - {after_s: 0.083, completion: 0.000, target: [-0.140, 0.373]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.373, -0.885]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.657, 0.663]}
+          - {after_s: 0.150, completion: 0.028, target: [-0.435, 0.082]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.526, 1.102]}
+          - {after_s: 0.383, completion: 0.159, target: [-0.901, -0.571]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.602, 0.777]}
+          - {after_s: 0.033, completion: 0.024, target: [-2.443, -0.557]}
+          - {after_s: 0.083, completion: 0.000, target: [-2.468, 0.744]}
+          - {after_s: 0.150, completion: 0.125, target: [-2.508, 0.133]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.516, 1.017]}
+          - {after_s: 0.016, completion: 0.014, target: [-1.601, 0.912]}
+          - {after_s: 0.183, completion: 0.110, target: [-1.686, 0.936]}
+          - {after_s: 0.033, completion: 0.038, target: [-1.701, 0.547]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.166, 0.902]}
+          - {after_s: 0.033, completion: 0.075, target: [-1.965, 0.927]}
+      - start: [-1.965, 0.927]
+        target: [-2.142, -0.922]
+        timeout_s: 22.8
+        changes:
+          - {after_s: 0.216, completion: 0.016, target: [0.810, -0.787]}
+          - {after_s: 0.133, completion: 0.012, target: [0.339, 1.650]}
+          - {after_s: 0.050, completion: 0.000, target: [0.022, -0.546]}
+          - {after_s: 0.016, completion: 0.004, target: [-3.641, 2.342]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.460, -0.636]}
+          - {after_s: 0.050, completion: 0.017, target: [-0.887, -0.246]}
+          - {after_s: 0.033, completion: 0.018, target: [-2.288, 1.799]}
+          - {after_s: 0.083, completion: 0.000, target: [-0.950, -0.032]}
+          - {after_s: 0.050, completion: 0.031, target: [-2.296, 1.432]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.953, 0.425]}
+          - {after_s: 0.016, completion: 0.008, target: [-1.195, -0.037]}
+          - {after_s: 0.150, completion: 0.129, target: [-1.250, -0.006]}
+          - {after_s: 0.316, completion: 0.592, target: [-2.160, 0.133]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.632, -0.444]}
+          - {after_s: 0.116, completion: 0.069, target: [-1.412, -0.520]}
+          - {after_s: 0.033, completion: 0.040, target: [-1.901, -0.076]}
+          - {after_s: 1.450, completion: 0.965, target: [-1.799, 0.455]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.578, 0.209]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.225, -0.029]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.892, -0.077]}
+      - start: [-1.892, -0.077]
+        target: [0.092, 0.278]
+        timeout_s: 36.3
+        changes:
+          - {after_s: 0.033, completion: 0.000, target: [3.306, -2.419]}
+          - {after_s: 0.033, completion: 0.000, target: [3.176, 0.554]}
+          - {after_s: 0.016, completion: 0.000, target: [2.023, 2.520]}
+          - {after_s: 0.216, completion: 0.014, target: [2.409, 1.031]}
+          - {after_s: 0.033, completion: 0.005, target: [2.009, 0.664]}
+          - {after_s: 0.066, completion: 0.014, target: [-3.257, -2.402]}
+          - {after_s: 0.016, completion: 0.000, target: [-3.939, 1.429]}
+          - {after_s: 0.116, completion: 0.000, target: [-0.083, 2.150]}
+          - {after_s: 0.750, completion: 0.481, target: [-0.129, -1.505]}
+          - {after_s: 0.200, completion: 0.000, target: [1.840, 0.429]}
+          - {after_s: 0.016, completion: 0.003, target: [0.099, -1.007]}
+          - {after_s: 0.083, completion: 0.000, target: [-2.650, 2.638]}
+          - {after_s: 0.166, completion: 0.000, target: [-2.632, 2.282]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.590, 2.274]}
+          - {after_s: 0.116, completion: 0.000, target: [-1.519, 0.399]}
+          - {after_s: 0.066, completion: 0.000, target: [-1.881, 2.384]}
+          - {after_s: 0.016, completion: 0.000, target: [0.776, 0.690]}
+          - {after_s: 0.116, completion: 0.000, target: [-1.581, 1.854]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.006, 0.991]}
+          - {after_s: 0.033, completion: 0.000, target: [1.352, 2.725]}
+          - {after_s: 0.183, completion: 0.067, target: [-0.008, 1.049]}
+          - {after_s: 0.150, completion: 0.000, target: [1.171, 1.614]}
+          - {after_s: 0.100, completion: 0.024, target: [-0.821, 2.213]}
+          - {after_s: 0.033, completion: 0.000, target: [1.161, 1.941]}
+          - {after_s: 0.050, completion: 0.031, target: [0.525, 1.766]}
+          - {after_s: 0.066, completion: 0.024, target: [-0.420, 2.555]}
+          - {after_s: 0.066, completion: 0.000, target: [0.421, 1.726]}
+          - {after_s: 0.033, completion: 0.016, target: [0.547, 1.729]}
+          - {after_s: 0.050, completion: 0.028, target: [-0.254, 2.548]}
+          - {after_s: 0.100, completion: 0.000, target: [0.165, 1.837]}
+          - {after_s: 0.116, completion: 0.049, target: [-0.103, 2.241]}
+          - {after_s: 0.116, completion: 0.017, target: [0.000, 2.605]}
+          - {after_s: 0.050, completion: 0.000, target: [1.033, 2.379]}
+          - {after_s: 0.133, completion: 0.000, target: [0.253, 2.582]}
+          - {after_s: 0.316, completion: 0.046, target: [0.094, 1.854]}
+          - {after_s: 0.166, completion: 0.000, target: [0.319, 1.835]}
+          - {after_s: 0.083, completion: 0.000, target: [0.417, 2.677]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.044, 2.103]}
+          - {after_s: 0.116, completion: 0.106, target: [-0.108, 2.167]}
+          - {after_s: 0.050, completion: 0.066, target: [-0.111, 2.401]}
+          - {after_s: 0.083, completion: 0.116, target: [-0.038, 2.018]}
+          - {after_s: 0.300, completion: 0.491, target: [-0.192, 2.404]}
+          - {after_s: 0.033, completion: 0.000, target: [0.143, 2.294]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.232, 2.288]}
+          - {after_s: 0.100, completion: 0.000, target: [-0.055, 2.252]}
+          - {after_s: 0.350, completion: 0.000, target: [-0.284, 2.083]}
+          - {after_s: 0.183, completion: 0.000, target: [-0.110, 2.236]}
+      - start: [-0.110, 2.236]
+        target: [-0.087, 2.323]
+        timeout_s: 29.5
+        changes:
+          - {after_s: 0.033, completion: 0.000, target: [2.506, -1.619]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.958, 0.612]}
+          - {after_s: 0.033, completion: 0.000, target: [2.055, 0.567]}
+          - {after_s: 0.133, completion: 0.003, target: [-0.469, -0.403]}
+          - {after_s: 0.083, completion: 0.006, target: [0.361, 0.182]}
+          - {after_s: 0.083, completion: 0.019, target: [1.721, 1.373]}
+          - {after_s: 0.033, completion: 0.008, target: [-0.369, 0.312]}
+          - {after_s: 0.383, completion: 0.212, target: [-1.439, 0.588]}
+          - {after_s: 0.183, completion: 0.116, target: [1.427, 2.343]}
+          - {after_s: 0.016, completion: 0.000, target: [0.478, -0.082]}
+          - {after_s: 0.300, completion: 0.278, target: [-0.903, -0.323]}
+          - {after_s: 0.050, completion: 0.057, target: [-0.160, 2.017]}
+          - {after_s: 0.916, completion: 0.000, target: [-0.504, 1.039]}
+          - {after_s: 0.050, completion: 0.028, target: [-0.763, -0.827]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.043, 0.624]}
+          - {after_s: 0.483, completion: 0.414, target: [-0.444, 1.400]}
+          - {after_s: 0.050, completion: 0.036, target: [0.367, 0.268]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.505, 1.426]}
+          - {after_s: 0.033, completion: 0.020, target: [-0.592, 1.423]}
+          - {after_s: 0.050, completion: 0.035, target: [-0.563, -0.198]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.889, 1.248]}
+          - {after_s: 0.033, completion: 0.054, target: [-0.864, 0.092]}
+          - {after_s: 0.150, completion: 0.000, target: [-1.399, 0.498]}
+          - {after_s: 0.033, completion: 0.030, target: [-0.546, 1.099]}
+          - {after_s: 0.133, completion: 0.000, target: [-0.895, 0.352]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.922, 1.212]}
+          - {after_s: 0.050, completion: 0.011, target: [-1.453, 0.965]}
+          - {after_s: 0.016, completion: 0.020, target: [-1.118, 0.575]}
+          - {after_s: 0.133, completion: 0.000, target: [-1.182, 0.893]}
+      - start: [-1.182, 0.893]
+        target: [0.382, 1.193]
+        timeout_s: 26.2
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [3.237, 0.357]}
+          - {after_s: 0.066, completion: 0.000, target: [-4.088, 2.645]}
+          - {after_s: 0.116, completion: 0.000, target: [1.943, 0.044]}
+          - {after_s: 0.016, completion: 0.001, target: [-0.486, -0.886]}
+          - {after_s: 0.116, completion: 0.000, target: [0.377, 1.650]}
+          - {after_s: 0.033, completion: 0.001, target: [-1.904, -0.276]}
+          - {after_s: 0.016, completion: 0.001, target: [-0.076, 0.566]}
+          - {after_s: 0.016, completion: 0.002, target: [-1.653, 0.187]}
+          - {after_s: 0.183, completion: 0.027, target: [-0.742, 0.296]}
+          - {after_s: 0.133, completion: 0.075, target: [-1.251, 0.305]}
+          - {after_s: 0.016, completion: 0.023, target: [-1.258, 1.010]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.123, 0.589]}
+      - start: [-1.123, 0.589]
+        target: [-0.758, 0.523]
+        timeout_s: 20.3
+        changes:
+          - {after_s: 0.050, completion: 0.000, target: [1.625, -1.113]}
+          - {after_s: 0.150, completion: 0.007, target: [-1.921, 1.916]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.896, 1.187]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.322, 1.220]}
+          - {after_s: 0.150, completion: 0.034, target: [-0.307, 0.458]}
+          - {after_s: 0.066, completion: 0.048, target: [-1.363, 0.122]}
+          - {after_s: 0.133, completion: 0.000, target: [-1.130, 0.175]}
+          - {after_s: 0.083, completion: 0.000, target: [-0.682, 0.309]}
+          - {after_s: 0.066, completion: 0.064, target: [-0.754, 0.505]}
+      - start: [-0.754, 0.505]
+        target: [-2.154, 1.500]
+        timeout_s: 19.8
+        changes:
+          - {after_s: 0.050, completion: 0.000, target: [2.075, 0.019]}
+          - {after_s: 0.083, completion: 0.000, target: [1.852, 1.235]}
+          - {after_s: 0.100, completion: 0.002, target: [1.145, 1.128]}
+          - {after_s: 0.333, completion: 0.118, target: [-2.031, 1.293]}
+          - {after_s: 0.100, completion: 0.000, target: [1.041, 1.086]}
+          - {after_s: 0.033, completion: 0.029, target: [0.904, 0.414]}
+          - {after_s: 0.033, completion: 0.027, target: [-1.570, 0.635]}
+          - {after_s: 0.133, completion: 0.000, target: [-1.158, 1.438]}
+          - {after_s: 0.200, completion: 0.000, target: [0.747, 1.031]}
+          - {after_s: 0.016, completion: 0.012, target: [-0.527, 0.859]}
+          - {after_s: 0.150, completion: 0.000, target: [-0.176, 1.214]}
+          - {after_s: 0.266, completion: 0.411, target: [0.213, 1.092]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.183, 1.233]}
+      - start: [-0.183, 1.233]
+        target: [0.145, 1.145]
         timeout_s: 9.4
         changes:
-          - {after_s: 0.016, completion: 0.773, target: [0.345, 1.565]}
-          - {after_s: 0.130, completion: 0.818, target: [0.569, 1.685]}
-      - start: [0.569, 1.685]
-        target: [-2.932, 1.435]
-        timeout_s: 34.5
+          - {after_s: 0.083, completion: 0.000, target: [-0.161, 1.227]}
+      - start: [-0.161, 1.227]
+        target: [-0.178, 1.261]
+        timeout_s: 39.8
         changes:
-          - {after_s: 0.086, completion: 0.850, target: [-2.432, 1.262]}
-          - {after_s: 0.025, completion: 0.947, target: [-2.455, -0.655]}
-          - {after_s: 0.054, completion: 0.819, target: [-1.819, 0.620]}
-          - {after_s: 0.305, completion: 0.643, target: [-3.030, 0.435]}
-          - {after_s: 0.045, completion: 0.924, target: [-2.403, 0.880]}
-          - {after_s: 0.090, completion: 0.984, target: [-1.250, 0.963]}
-          - {after_s: 0.031, completion: 0.997, target: [-1.775, 0.723]}
-          - {after_s: 0.186, completion: 0.989, target: [-1.968, -1.762]}
-          - {after_s: 0.334, completion: 0.911, target: [-0.396, -0.287]}
-          - {after_s: 0.111, completion: 0.955, target: [2.760, 2.139]}
-          - {after_s: 0.020, completion: 0.693, target: [2.516, 1.304]}
-          - {after_s: 0.017, completion: 0.980, target: [3.272, 0.769]}
-      - start: [3.272, 0.769]
-        target: [2.898, 0.174]
-        timeout_s: 40.9
+          - {after_s: 0.033, completion: 0.000, target: [4.079, -2.681]}
+          - {after_s: 0.200, completion: 0.002, target: [3.758, -2.346]}
+          - {after_s: 0.016, completion: 0.001, target: [1.750, -0.687]}
+          - {after_s: 0.033, completion: 0.005, target: [-2.497, 2.032]}
+          - {after_s: 1.150, completion: 0.411, target: [-2.445, -0.596]}
+          - {after_s: 0.083, completion: 0.012, target: [0.974, 2.196]}
+          - {after_s: 0.150, completion: 0.000, target: [0.685, 1.630]}
+          - {after_s: 0.133, completion: 0.000, target: [0.107, 2.348]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.691, 0.454]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.232, 0.350]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.938, 0.611]}
+          - {after_s: 0.100, completion: 0.000, target: [-3.269, 0.628]}
+          - {after_s: 0.116, completion: 0.019, target: [-0.887, 2.339]}
+          - {after_s: 2.616, completion: 1.000, target: [-0.574, 0.835]}
+          - {after_s: 0.216, completion: 0.020, target: [-0.079, 1.016]}
+          - {after_s: 0.316, completion: 0.183, target: [0.729, 2.032]}
+          - {after_s: 0.050, completion: 0.022, target: [-2.006, 1.251]}
+          - {after_s: 0.650, completion: 0.079, target: [-1.064, 2.561]}
+          - {after_s: 0.016, completion: 0.000, target: [0.143, 2.265]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.350, 2.144]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.777, 1.644]}
+          - {after_s: 0.150, completion: 0.070, target: [-0.676, 2.172]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.067, 1.151]}
+          - {after_s: 0.250, completion: 0.000, target: [-0.317, 0.843]}
+          - {after_s: 0.133, completion: 0.000, target: [-0.721, 0.338]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.445, 0.684]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.678, 0.408]}
+          - {after_s: 0.133, completion: 0.005, target: [-0.962, 0.269]}
+          - {after_s: 0.133, completion: 0.068, target: [-1.279, 0.211]}
+          - {after_s: 0.116, completion: 0.115, target: [-1.366, 1.510]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.848, 0.233]}
+          - {after_s: 0.033, completion: 0.047, target: [-1.001, 0.150]}
+          - {after_s: 0.383, completion: 0.704, target: [-0.560, 0.629]}
+          - {after_s: 0.133, completion: 0.000, target: [-1.376, 0.686]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.428, -0.175]}
+          - {after_s: 0.016, completion: 0.001, target: [-1.461, -0.109]}
+          - {after_s: 0.116, completion: 0.000, target: [-1.310, -0.208]}
+          - {after_s: 0.100, completion: 0.034, target: [-0.519, 0.337]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.364, 0.119]}
+          - {after_s: 0.066, completion: 0.005, target: [-0.968, -0.371]}
+          - {after_s: 0.066, completion: 0.079, target: [-1.235, -0.122]}
+          - {after_s: 0.033, completion: 0.044, target: [-0.782, -0.229]}
+          - {after_s: 0.033, completion: 0.028, target: [-1.151, -0.223]}
+          - {after_s: 0.100, completion: 0.226, target: [-0.835, -0.239]}
+          - {after_s: 0.250, completion: 0.000, target: [-1.068, -0.029]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.923, -0.187]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.212, -0.321]}
+          - {after_s: 0.250, completion: 0.035, target: [-0.933, -0.332]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.147, -0.334]}
+      - start: [-1.147, -0.334]
+        target: [-0.485, -0.046]
+        timeout_s: 30.7
         changes:
-          - {after_s: 0.020, completion: 0.937, target: [-0.090, 0.192]}
-          - {after_s: 0.002, completion: 0.804, target: [0.264, -0.043]}
-          - {after_s: 0.045, completion: 0.995, target: [1.520, -0.558]}
-          - {after_s: 0.052, completion: 0.911, target: [0.771, -1.724]}
-          - {after_s: 0.036, completion: 0.948, target: [-0.751, 1.927]}
-          - {after_s: 0.018, completion: 0.992, target: [-0.937, 0.672]}
-          - {after_s: 0.373, completion: 0.943, target: [-1.015, 0.889]}
-          - {after_s: 0.052, completion: 0.984, target: [-0.982, 0.615]}
-          - {after_s: 0.231, completion: 0.799, target: [-0.906, -0.650]}
-          - {after_s: 0.028, completion: 0.996, target: [-1.042, 0.277]}
-          - {after_s: 0.082, completion: 0.782, target: [-1.671, -0.180]}
-          - {after_s: 0.023, completion: 0.795, target: [-0.827, -0.466]}
-          - {after_s: 0.010, completion: 0.704, target: [-1.178, -1.497]}
-          - {after_s: 0.069, completion: 0.996, target: [-1.841, -1.733]}
-          - {after_s: 0.014, completion: 0.955, target: [2.064, 1.703]}
-          - {after_s: 0.220, completion: 0.944, target: [0.248, -0.793]}
-          - {after_s: 0.062, completion: 0.994, target: [-0.208, -0.350]}
-          - {after_s: 0.097, completion: 0.936, target: [-2.488, 2.374]}
-          - {after_s: 0.060, completion: 0.718, target: [-2.206, 1.545]}
-          - {after_s: 0.039, completion: 0.999, target: [-2.190, 0.877]}
-          - {after_s: 0.059, completion: 0.999, target: [-3.439, 1.223]}
-          - {after_s: 0.099, completion: 0.987, target: [-3.269, 1.492]}
-          - {after_s: 0.038, completion: 0.535, target: [3.276, -2.709]}
+          - {after_s: 0.683, completion: 0.715, target: [3.793, -2.737]}
+          - {after_s: 0.050, completion: 0.006, target: [2.344, 1.893]}
+          - {after_s: 0.133, completion: 0.036, target: [1.713, 2.014]}
+          - {after_s: 0.033, completion: 0.012, target: [1.810, 1.939]}
+          - {after_s: 0.050, completion: 0.020, target: [-1.710, 1.624]}
+          - {after_s: 0.266, completion: 0.000, target: [-0.306, -1.805]}
+          - {after_s: 0.316, completion: 0.000, target: [0.794, 2.211]}
+          - {after_s: 0.083, completion: 0.014, target: [1.698, 1.467]}
+          - {after_s: 0.033, completion: 0.007, target: [1.285, 1.440]}
+          - {after_s: 0.016, completion: 0.005, target: [-1.070, 1.325]}
+          - {after_s: 0.050, completion: 0.000, target: [0.296, -0.828]}
+          - {after_s: 0.150, completion: 0.000, target: [0.789, 1.614]}
+          - {after_s: 0.183, completion: 0.050, target: [0.057, 1.720]}
+          - {after_s: 0.016, completion: 0.004, target: [0.066, -0.422]}
+          - {after_s: 1.050, completion: 0.605, target: [-0.416, 0.515]}
+          - {after_s: 0.066, completion: 0.000, target: [0.827, -0.157]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.227, 0.224]}
+          - {after_s: 0.100, completion: 0.000, target: [-0.317, -0.639]}
+          - {after_s: 0.016, completion: 0.029, target: [-0.288, 0.002]}
+          - {after_s: 0.100, completion: 0.000, target: [-0.404, -0.542]}
+          - {after_s: 0.133, completion: 0.225, target: [-0.259, -0.627]}
+          - {after_s: 0.116, completion: 0.414, target: [-0.285, -0.329]}
+          - {after_s: 0.016, completion: 0.011, target: [-0.356, -0.511]}
+          - {after_s: 0.116, completion: 0.446, target: [-0.416, -0.607]}
+      - start: [-0.416, -0.607]
+        target: [-0.382, -0.544]
+        timeout_s: 26.7
+        changes:
+          - {after_s: 0.033, completion: 0.000, target: [1.424, 2.573]}
+          - {after_s: 0.100, completion: 0.001, target: [-2.273, 0.103]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.747, 0.456]}
+          - {after_s: 0.033, completion: 0.009, target: [-1.354, -0.343]}
+          - {after_s: 0.083, completion: 0.006, target: [0.005, 0.231]}
+          - {after_s: 0.033, completion: 0.014, target: [-0.386, -1.341]}
+          - {after_s: 0.733, completion: 0.290, target: [-0.311, -0.121]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.188, -0.509]}
+          - {after_s: 0.233, completion: 0.000, target: [-0.472, -0.843]}
+          - {after_s: 0.233, completion: 0.000, target: [-0.329, -1.315]}
+      - start: [-0.329, -1.315]
+        target: [-0.341, -1.170]
+        timeout_s: 42.5
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [4.228, 2.721]}
+          - {after_s: 0.016, completion: 0.000, target: [4.231, 2.307]}
+          - {after_s: 0.016, completion: 0.000, target: [4.218, 2.578]}
+          - {after_s: 0.116, completion: 0.002, target: [4.206, 2.718]}
+          - {after_s: 0.016, completion: 0.001, target: [4.231, 2.502]}
+          - {after_s: 0.050, completion: 0.003, target: [4.110, 2.725]}
+          - {after_s: 0.033, completion: 0.003, target: [4.125, 2.058]}
+          - {after_s: 0.016, completion: 0.002, target: [4.238, 1.816]}
+          - {after_s: 0.050, completion: 0.006, target: [-3.619, 2.624]}
+          - {after_s: 0.066, completion: 0.000, target: [3.073, 2.106]}
+          - {after_s: 0.066, completion: 0.014, target: [3.704, 1.254]}
+          - {after_s: 0.016, completion: 0.003, target: [2.603, 2.364]}
+          - {after_s: 0.033, completion: 0.007, target: [3.038, 1.588]}
+          - {after_s: 0.016, completion: 0.004, target: [3.465, -2.671]}
+          - {after_s: 0.116, completion: 0.011, target: [2.214, 2.046]}
+          - {after_s: 0.050, completion: 0.017, target: [2.495, 1.697]}
+          - {after_s: 0.200, completion: 0.082, target: [-3.084, -1.587]}
+          - {after_s: 0.150, completion: 0.000, target: [-1.218, 2.377]}
+          - {after_s: 0.050, completion: 0.007, target: [-2.075, 1.289]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.902, 1.083]}
+          - {after_s: 0.016, completion: 0.000, target: [3.016, -1.331]}
+          - {after_s: 0.066, completion: 0.012, target: [3.055, 0.191]}
+          - {after_s: 0.083, completion: 0.037, target: [0.723, -2.504]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.092, -0.196]}
+          - {after_s: 0.116, completion: 0.000, target: [-0.544, 0.971]}
+          - {after_s: 0.150, completion: 0.000, target: [0.448, -1.632]}
+          - {after_s: 0.066, completion: 0.000, target: [0.758, -1.632]}
+          - {after_s: 0.033, completion: 0.000, target: [2.146, 1.181]}
+          - {after_s: 0.033, completion: 0.018, target: [0.802, -1.444]}
+          - {after_s: 0.166, completion: 0.000, target: [-0.341, 0.809]}
+          - {after_s: 0.116, completion: 0.000, target: [1.135, 1.780]}
+          - {after_s: 0.166, completion: 0.042, target: [2.430, 0.662]}
+          - {after_s: 0.166, completion: 0.022, target: [0.548, 1.647]}
+          - {after_s: 0.050, completion: 0.022, target: [2.148, -0.354]}
+          - {after_s: 0.133, completion: 0.000, target: [1.588, 1.797]}
+          - {after_s: 0.050, completion: 0.030, target: [-0.022, 0.433]}
+          - {after_s: 0.550, completion: 0.000, target: [2.349, 0.854]}
+          - {after_s: 0.050, completion: 0.000, target: [2.178, 1.184]}
+          - {after_s: 0.200, completion: 0.000, target: [0.570, 1.790]}
+          - {after_s: 0.266, completion: 0.107, target: [1.957, 1.045]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.003, 0.577]}
+          - {after_s: 0.316, completion: 0.029, target: [-0.157, 1.278]}
+          - {after_s: 0.350, completion: 0.448, target: [1.024, 1.802]}
+          - {after_s: 0.200, completion: 0.000, target: [0.731, 1.808]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.782, 1.009]}
+          - {after_s: 0.083, completion: 0.073, target: [-0.285, 2.095]}
+          - {after_s: 0.050, completion: 0.030, target: [0.516, 0.883]}
+          - {after_s: 0.033, completion: 0.000, target: [0.327, 1.929]}
+          - {after_s: 0.016, completion: 0.000, target: [0.529, 1.411]}
+          - {after_s: 0.433, completion: 0.000, target: [-0.470, 2.132]}
+          - {after_s: 0.300, completion: 0.113, target: [-0.885, 1.321]}
+          - {after_s: 0.183, completion: 0.000, target: [-0.254, 2.380]}
+          - {after_s: 0.033, completion: 0.031, target: [-0.755, 2.165]}
+          - {after_s: 0.783, completion: 0.988, target: [-1.365, 2.444]}
+          - {after_s: 0.100, completion: 0.001, target: [-1.161, 2.685]}
+          - {after_s: 0.033, completion: 0.001, target: [-0.161, 2.302]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.359, 2.339]}
+          - {after_s: 0.083, completion: 0.032, target: [-0.299, 2.545]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.380, 2.190]}
+          - {after_s: 0.033, completion: 0.019, target: [-0.295, 1.991]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.342, 2.477]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.987, 2.693]}
+          - {after_s: 0.066, completion: 0.043, target: [-0.761, 2.715]}
+          - {after_s: 0.033, completion: 0.013, target: [-0.448, 1.968]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.598, 2.621]}
+          - {after_s: 0.033, completion: 0.016, target: [-0.732, 2.681]}
+          - {after_s: 0.116, completion: 0.103, target: [-1.299, 2.144]}
+          - {after_s: 0.116, completion: 0.000, target: [-1.323, 2.444]}
+          - {after_s: 0.033, completion: 0.003, target: [-1.305, 2.518]}
+          - {after_s: 0.033, completion: 0.014, target: [-1.269, 2.256]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.257, 2.265]}
+          - {after_s: 0.100, completion: 0.024, target: [-1.292, 2.305]}
+          - {after_s: 0.033, completion: 0.025, target: [-0.897, 2.120]}
+          - {after_s: 0.100, completion: 0.000, target: [-0.637, 2.633]}
+          - {after_s: 0.483, completion: 0.007, target: [-1.365, 2.396]}
+          - {after_s: 0.166, completion: 0.000, target: [-0.609, 2.295]}
+          - {after_s: 0.416, completion: 0.557, target: [-0.783, 2.119]}
+          - {after_s: 0.033, completion: 0.058, target: [-0.841, 2.642]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.405, 2.540]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.486, 2.562]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.559, 2.554]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.803, 2.459]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.736, 2.188]}
+          - {after_s: 0.016, completion: 0.032, target: [-0.473, 2.326]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.580, 2.401]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.612, 2.347]}
+          - {after_s: 0.100, completion: 0.000, target: [-0.538, 2.180]}
+          - {after_s: 0.083, completion: 0.043, target: [-0.564, 2.226]}
+      - start: [-0.564, 2.226]
+        target: [-1.045, 2.462]
+        timeout_s: 37.9
+        changes:
+          - {after_s: 0.033, completion: 0.000, target: [3.980, -2.534]}
+          - {after_s: 0.050, completion: 0.000, target: [3.556, -2.484]}
+          - {after_s: 0.066, completion: 0.000, target: [-3.645, 1.355]}
+          - {after_s: 0.033, completion: 0.000, target: [1.825, 1.161]}
+          - {after_s: 0.033, completion: 0.002, target: [0.756, 0.043]}
+          - {after_s: 0.166, completion: 0.023, target: [-0.439, -0.194]}
+          - {after_s: 0.016, completion: 0.004, target: [-0.581, -0.060]}
+          - {after_s: 0.050, completion: 0.013, target: [-2.571, 2.209]}
+          - {after_s: 0.116, completion: 0.000, target: [-1.186, 0.175]}
+          - {after_s: 0.016, completion: 0.006, target: [-2.250, 1.512]}
+          - {after_s: 0.050, completion: 0.002, target: [-1.520, 0.478]}
+          - {after_s: 0.616, completion: 0.474, target: [0.087, 2.721]}
+          - {after_s: 0.833, completion: 0.000, target: [-3.165, 0.248]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.036, 0.861]}
+          - {after_s: 0.016, completion: 0.001, target: [-2.438, -0.803]}
+          - {after_s: 0.300, completion: 0.004, target: [-1.855, -0.868]}
+          - {after_s: 0.433, completion: 0.297, target: [-2.379, 1.426]}
+          - {after_s: 0.050, completion: 0.000, target: [-3.160, 0.308]}
+          - {after_s: 0.133, completion: 0.000, target: [-2.325, 0.938]}
+          - {after_s: 0.166, completion: 0.000, target: [-0.772, -0.583]}
+          - {after_s: 0.066, completion: 0.000, target: [-2.996, -0.018]}
+          - {after_s: 0.050, completion: 0.006, target: [-1.452, 0.437]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.162, -0.531]}
+          - {after_s: 0.066, completion: 0.000, target: [-1.441, -0.928]}
+          - {after_s: 0.066, completion: 0.000, target: [-1.445, -0.819]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.646, -0.651]}
+          - {after_s: 0.016, completion: 0.006, target: [-1.571, -0.761]}
+          - {after_s: 0.166, completion: 0.039, target: [-2.138, -0.256]}
+          - {after_s: 0.066, completion: 0.000, target: [-2.343, -1.124]}
+          - {after_s: 0.033, completion: 0.004, target: [-1.925, -1.206]}
+          - {after_s: 0.033, completion: 0.033, target: [-1.632, -0.922]}
+          - {after_s: 0.083, completion: 0.082, target: [-2.343, -0.686]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.163, -1.114]}
+          - {after_s: 0.083, completion: 0.015, target: [-2.246, -0.713]}
+          - {after_s: 0.466, completion: 0.000, target: [-2.146, -0.825]}
+      - start: [-2.146, -0.825]
+        target: [-1.068, -0.113]
+        timeout_s: 37.0
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [4.238, 2.643]}
+          - {after_s: 0.033, completion: 0.000, target: [3.556, 1.340]}
+          - {after_s: 0.066, completion: 0.000, target: [2.840, 2.340]}
+          - {after_s: 0.100, completion: 0.005, target: [3.306, 0.724]}
+          - {after_s: 0.016, completion: 0.001, target: [3.386, -1.736]}
+          - {after_s: 0.016, completion: 0.001, target: [3.163, -1.602]}
+          - {after_s: 0.183, completion: 0.023, target: [2.602, 1.399]}
+          - {after_s: 0.066, completion: 0.014, target: [2.851, -1.229]}
+          - {after_s: 0.050, completion: 0.013, target: [2.637, 0.109]}
+          - {after_s: 0.100, completion: 0.031, target: [2.383, -2.049]}
+          - {after_s: 0.016, completion: 0.006, target: [0.808, 2.304]}
+          - {after_s: 0.083, completion: 0.027, target: [-3.818, 2.302]}
+          - {after_s: 0.066, completion: 0.000, target: [0.433, 2.251]}
+          - {after_s: 0.066, completion: 0.026, target: [-1.473, 2.750]}
+          - {after_s: 0.066, completion: 0.010, target: [0.785, 1.987]}
+          - {after_s: 0.083, completion: 0.041, target: [1.134, 1.699]}
+          - {after_s: 0.050, completion: 0.029, target: [1.637, 1.135]}
+          - {after_s: 0.016, completion: 0.010, target: [-1.124, 2.144]}
+          - {after_s: 0.033, completion: 0.014, target: [-2.782, -2.169]}
+          - {after_s: 0.166, completion: 0.000, target: [1.859, -0.495]}
+          - {after_s: 0.016, completion: 0.008, target: [1.580, -1.196]}
+          - {after_s: 0.100, completion: 0.027, target: [-2.607, -1.267]}
+          - {after_s: 0.033, completion: 0.000, target: [0.143, -2.231]}
+          - {after_s: 0.500, completion: 0.000, target: [-1.465, 1.511]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.502, 2.054]}
+          - {after_s: 0.033, completion: 0.000, target: [0.405, 2.025]}
+          - {after_s: 0.183, completion: 0.000, target: [0.063, -1.985]}
+          - {after_s: 0.033, completion: 0.002, target: [0.156, -1.912]}
+          - {after_s: 0.033, completion: 0.001, target: [0.280, 1.690]}
+          - {after_s: 0.383, completion: 0.020, target: [2.149, 0.767]}
+          - {after_s: 0.150, completion: 0.054, target: [0.044, -1.533]}
+          - {after_s: 0.133, completion: 0.000, target: [-0.682, 1.200]}
+          - {after_s: 0.016, completion: 0.000, target: [0.350, 1.568]}
+          - {after_s: 0.066, completion: 0.022, target: [1.723, 1.241]}
+          - {after_s: 0.050, completion: 0.027, target: [0.652, -1.083]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.092, 1.207]}
+          - {after_s: 0.033, completion: 0.007, target: [1.079, 1.551]}
+          - {after_s: 0.100, completion: 0.066, target: [0.183, 1.461]}
+          - {after_s: 0.033, completion: 0.014, target: [-0.350, 0.331]}
+          - {after_s: 0.050, completion: 0.000, target: [1.898, 0.106]}
+          - {after_s: 0.150, completion: 0.000, target: [-0.081, 0.177]}
+          - {after_s: 0.050, completion: 0.000, target: [1.467, 1.494]}
+          - {after_s: 0.033, completion: 0.029, target: [0.305, 1.379]}
+          - {after_s: 0.050, completion: 0.009, target: [1.797, 0.365]}
+          - {after_s: 0.016, completion: 0.001, target: [0.370, 1.412]}
+          - {after_s: 0.016, completion: 0.004, target: [1.115, 1.577]}
+          - {after_s: 0.183, completion: 0.189, target: [1.668, 1.351]}
+          - {after_s: 0.050, completion: 0.054, target: [1.258, 0.232]}
+          - {after_s: 0.033, completion: 0.000, target: [1.417, 0.356]}
+          - {after_s: 0.133, completion: 0.000, target: [1.126, 0.426]}
+          - {after_s: 0.200, completion: 0.000, target: [1.704, 1.081]}
+          - {after_s: 0.016, completion: 0.006, target: [1.423, 1.818]}
+          - {after_s: 0.016, completion: 0.013, target: [0.724, 1.040]}
+          - {after_s: 0.083, completion: 0.000, target: [0.749, 1.466]}
+          - {after_s: 0.050, completion: 0.000, target: [1.644, 1.622]}
+          - {after_s: 0.200, completion: 0.086, target: [1.578, 0.981]}
+          - {after_s: 0.100, completion: 0.000, target: [1.778, 1.248]}
+          - {after_s: 0.033, completion: 0.029, target: [0.921, 1.612]}
+          - {after_s: 0.050, completion: 0.000, target: [1.646, 1.104]}
+          - {after_s: 0.016, completion: 0.013, target: [1.011, 1.234]}
+          - {after_s: 0.016, completion: 0.000, target: [1.767, 1.393]}
+          - {after_s: 0.216, completion: 0.359, target: [1.658, 1.119]}
+          - {after_s: 0.016, completion: 0.020, target: [1.262, 1.522]}
+          - {after_s: 0.200, completion: 0.000, target: [1.852, 1.609]}
+          - {after_s: 0.066, completion: 0.052, target: [1.709, 1.553]}
+          - {after_s: 0.233, completion: 0.073, target: [1.791, 1.521]}
+      - start: [1.791, 1.521]
+        target: [1.872, 1.650]
+        timeout_s: 23.3
+        changes:
+          - {after_s: 0.050, completion: 0.000, target: [1.318, -2.231]}
+          - {after_s: 0.050, completion: 0.000, target: [1.798, 1.526]}
+      - start: [1.798, 1.526]
+        target: [1.786, 1.553]
+        timeout_s: 32.7
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [-4.245, 2.526]}
+          - {after_s: 0.066, completion: 0.000, target: [-2.459, -1.709]}
+          - {after_s: 0.066, completion: 0.001, target: [4.090, -2.296]}
+          - {after_s: 0.050, completion: 0.000, target: [4.057, -1.825]}
+          - {after_s: 0.066, completion: 0.000, target: [1.894, -1.121]}
+          - {after_s: 0.016, completion: 0.001, target: [1.845, -0.788]}
+          - {after_s: 0.033, completion: 0.003, target: [-0.437, 2.112]}
+          - {after_s: 0.050, completion: 0.001, target: [1.270, -0.311]}
+          - {after_s: 0.016, completion: 0.004, target: [3.018, 2.578]}
+          - {after_s: 0.033, completion: 0.000, target: [2.675, 0.163]}
+          - {after_s: 0.016, completion: 0.002, target: [2.660, 2.625]}
+          - {after_s: 0.166, completion: 0.000, target: [1.278, 2.374]}
+          - {after_s: 0.100, completion: 0.000, target: [2.658, 0.963]}
+          - {after_s: 0.033, completion: 0.001, target: [0.863, 0.900]}
+          - {after_s: 0.033, completion: 0.000, target: [2.604, 1.772]}
+          - {after_s: 0.033, completion: 0.004, target: [1.053, 1.758]}
+          - {after_s: 0.200, completion: 0.033, target: [1.968, 2.144]}
+          - {after_s: 0.050, completion: 0.012, target: [2.136, 1.962]}
+          - {after_s: 0.016, completion: 0.000, target: [1.226, 1.062]}
+          - {after_s: 0.066, completion: 0.000, target: [1.882, 0.940]}
+          - {after_s: 0.050, completion: 0.000, target: [2.199, 1.551]}
+          - {after_s: 0.016, completion: 0.000, target: [2.083, 1.530]}
+          - {after_s: 0.066, completion: 0.000, target: [1.365, 1.812]}
+          - {after_s: 0.266, completion: 0.313, target: [1.861, 1.582]}
+          - {after_s: 0.100, completion: 0.000, target: [1.636, 1.433]}
+          - {after_s: 0.083, completion: 0.000, target: [1.505, 2.045]}
+          - {after_s: 0.033, completion: 0.042, target: [1.199, 1.739]}
+          - {after_s: 0.083, completion: 0.065, target: [1.416, 1.982]}
+          - {after_s: 0.066, completion: 0.104, target: [1.270, 1.924]}
+          - {after_s: 0.366, completion: 0.963, target: [1.194, 1.920]}
+          - {after_s: 0.583, completion: 0.998, target: [1.194, 1.920]}
+      - start: [1.194, 1.920]
+        target: [-2.474, 1.343]
+        timeout_s: 23.3
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [0.354, -2.040]}
+          - {after_s: 0.133, completion: 0.002, target: [0.786, 1.352]}
+          - {after_s: 0.066, completion: 0.027, target: [1.180, 1.227]}
+          - {after_s: 0.116, completion: 0.090, target: [1.116, 1.635]}
+      - start: [1.116, 1.635]
+        target: [1.096, 1.625]
+        timeout_s: 39.4
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [-4.193, -2.743]}
+          - {after_s: 0.083, completion: 0.000, target: [-4.203, -1.194]}
+          - {after_s: 0.200, completion: 0.012, target: [3.628, -2.401]}
+          - {after_s: 0.066, completion: 0.000, target: [-1.864, -2.004]}
+          - {after_s: 0.033, completion: 0.006, target: [-0.312, -1.654]}
+          - {after_s: 0.033, completion: 0.007, target: [-1.184, -0.861]}
+          - {after_s: 0.566, completion: 0.292, target: [-2.061, -0.643]}
+          - {after_s: 0.016, completion: 0.014, target: [0.311, -1.778]}
+          - {after_s: 0.133, completion: 0.099, target: [0.415, -1.933]}
+          - {after_s: 0.116, completion: 0.085, target: [0.784, 2.381]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.538, -1.940]}
+          - {after_s: 0.050, completion: 0.055, target: [-2.348, -0.203]}
+          - {after_s: 0.150, completion: 0.089, target: [-2.267, 0.047]}
+          - {after_s: 0.266, completion: 0.115, target: [0.982, -1.163]}
+          - {after_s: 0.066, completion: 0.000, target: [0.803, -0.537]}
+          - {after_s: 0.016, completion: 0.000, target: [0.558, -1.535]}
+          - {after_s: 0.200, completion: 0.000, target: [-1.762, 0.431]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.856, 0.370]}
+          - {after_s: 0.050, completion: 0.000, target: [-2.660, -1.358]}
+          - {after_s: 0.016, completion: 0.011, target: [-0.699, -2.337]}
+          - {after_s: 0.033, completion: 0.015, target: [-2.121, -0.368]}
+          - {after_s: 0.050, completion: 0.000, target: [-2.266, -0.770]}
+          - {after_s: 0.050, completion: 0.010, target: [-0.352, -1.674]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.120, -2.281]}
+          - {after_s: 0.183, completion: 0.093, target: [-1.527, -2.420]}
+          - {after_s: 0.050, completion: 0.051, target: [-1.247, -2.343]}
+          - {after_s: 0.016, completion: 0.016, target: [-1.615, -0.733]}
+          - {after_s: 0.283, completion: 0.000, target: [-2.254, -1.392]}
+          - {after_s: 0.050, completion: 0.000, target: [-2.142, -2.397]}
+          - {after_s: 0.450, completion: 0.512, target: [-2.098, -1.405]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.635, -2.217]}
+          - {after_s: 1.933, completion: 1.000, target: [-2.509, -1.491]}
+          - {after_s: 0.450, completion: 0.279, target: [-2.199, -1.431]}
+          - {after_s: 0.033, completion: 0.050, target: [-2.518, -2.641]}
+          - {after_s: 0.116, completion: 0.000, target: [-3.000, -2.273]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.254, -2.324]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.096, -1.333]}
+          - {after_s: 0.200, completion: 0.277, target: [-2.051, -1.277]}
+          - {after_s: 0.250, completion: 0.603, target: [-2.731, -1.436]}
+          - {after_s: 0.150, completion: 0.000, target: [-2.571, -1.150]}
+          - {after_s: 0.050, completion: 0.000, target: [-2.189, -0.830]}
+          - {after_s: 0.066, completion: 0.035, target: [-2.459, -1.032]}
+          - {after_s: 0.083, completion: 0.008, target: [-1.902, -1.645]}
+          - {after_s: 0.050, completion: 0.000, target: [-2.256, -1.553]}
+          - {after_s: 0.066, completion: 0.000, target: [-2.090, -0.785]}
+          - {after_s: 0.016, completion: 0.017, target: [-2.314, -1.427]}
+          - {after_s: 0.116, completion: 0.000, target: [-2.333, -1.387]}
+          - {after_s: 0.050, completion: 0.017, target: [-2.321, -1.400]}
+          - {after_s: 0.183, completion: 0.223, target: [-1.905, -0.933]}
+          - {after_s: 0.133, completion: 0.000, target: [-2.051, -1.292]}
+          - {after_s: 0.050, completion: 0.000, target: [-2.287, -1.333]}
+      - start: [-2.287, -1.333]
+        target: [-1.805, -1.821]
+        timeout_s: 48.6
+        changes:
+          - {after_s: 0.100, completion: 0.001, target: [4.203, 2.573]}
+          - {after_s: 0.066, completion: 0.000, target: [3.626, -2.257]}
+          - {after_s: 0.050, completion: 0.002, target: [2.765, 1.828]}
+          - {after_s: 0.066, completion: 0.003, target: [0.552, 2.185]}
+          - {after_s: 0.066, completion: 0.004, target: [1.058, 1.721]}
+          - {after_s: 0.050, completion: 0.006, target: [1.980, -0.006]}
+          - {after_s: 0.016, completion: 0.003, target: [-0.017, 1.943]}
+          - {after_s: 0.050, completion: 0.008, target: [0.956, 0.158]}
+          - {after_s: 0.033, completion: 0.009, target: [0.671, 0.515]}
+          - {after_s: 0.016, completion: 0.005, target: [-2.815, 1.771]}
+          - {after_s: 0.016, completion: 0.001, target: [0.909, -1.758]}
+          - {after_s: 0.016, completion: 0.005, target: [-3.168, 1.452]}
+          - {after_s: 0.033, completion: 0.001, target: [0.467, 0.009]}
+          - {after_s: 0.033, completion: 0.014, target: [-2.758, 1.180]}
+          - {after_s: 0.083, completion: 0.008, target: [-0.219, 0.733]}
+          - {after_s: 0.033, completion: 0.016, target: [0.609, -0.779]}
+          - {after_s: 0.066, completion: 0.029, target: [-3.205, 0.860]}
+          - {after_s: 0.116, completion: 0.003, target: [-2.443, 1.175]}
+          - {after_s: 0.100, completion: 0.026, target: [-3.719, -1.748]}
+          - {after_s: 0.533, completion: 0.000, target: [-0.188, -2.204]}
+          - {after_s: 0.016, completion: 0.000, target: [-3.123, -1.504]}
+          - {after_s: 0.083, completion: 0.015, target: [0.188, -1.111]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.287, 0.831]}
+          - {after_s: 0.350, completion: 0.000, target: [-3.006, 0.813]}
+          - {after_s: 0.233, completion: 0.049, target: [0.013, 0.182]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.823, 1.524]}
+          - {after_s: 0.150, completion: 0.083, target: [-1.013, -1.462]}
+          - {after_s: 0.516, completion: 0.000, target: [-0.628, -0.452]}
+          - {after_s: 0.066, completion: 0.010, target: [-1.870, -1.004]}
+          - {after_s: 0.016, completion: 0.001, target: [-1.858, -0.991]}
+          - {after_s: 0.100, completion: 0.015, target: [-2.174, -0.874]}
+          - {after_s: 0.533, completion: 0.380, target: [-2.259, -1.349]}
+          - {after_s: 0.033, completion: 0.045, target: [-0.798, -1.046]}
+          - {after_s: 0.083, completion: 0.018, target: [-0.604, -0.405]}
+          - {after_s: 0.250, completion: 0.000, target: [-0.894, -1.169]}
+          - {after_s: 0.016, completion: 0.004, target: [-1.513, -1.835]}
+          - {after_s: 0.033, completion: 0.035, target: [-1.935, -1.950]}
+          - {after_s: 0.016, completion: 0.019, target: [-2.935, -1.169]}
+          - {after_s: 0.150, completion: 0.033, target: [-2.825, -1.567]}
+          - {after_s: 0.200, completion: 0.166, target: [-2.864, -0.791]}
+          - {after_s: 0.066, completion: 0.003, target: [-2.077, -2.301]}
+          - {after_s: 0.050, completion: 0.051, target: [-1.285, -1.727]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.966, -0.792]}
+          - {after_s: 0.266, completion: 0.000, target: [-2.802, -2.188]}
+          - {after_s: 0.066, completion: 0.050, target: [-2.494, -2.352]}
+          - {after_s: 0.033, completion: 0.015, target: [-2.168, -1.075]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.844, -2.192]}
+          - {after_s: 0.016, completion: 0.015, target: [-2.060, -2.251]}
+          - {after_s: 0.066, completion: 0.012, target: [-1.998, -1.351]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.029, -2.130]}
+          - {after_s: 0.233, completion: 0.098, target: [-2.840, -1.495]}
+          - {after_s: 0.933, completion: 0.631, target: [-2.552, -2.145]}
+          - {after_s: 0.183, completion: 0.000, target: [-3.304, -1.482]}
+          - {after_s: 0.016, completion: 0.015, target: [-2.357, -1.428]}
+          - {after_s: 0.133, completion: 0.000, target: [-2.480, -1.678]}
+          - {after_s: 0.050, completion: 0.000, target: [-2.461, -1.456]}
+          - {after_s: 0.083, completion: 0.020, target: [-2.558, -1.244]}
+          - {after_s: 0.050, completion: 0.039, target: [-2.644, -1.170]}
+          - {after_s: 0.033, completion: 0.030, target: [-2.500, -1.362]}
+          - {after_s: 0.050, completion: 0.075, target: [-3.004, -1.168]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.931, -1.135]}
+          - {after_s: 0.050, completion: 0.004, target: [-2.673, -1.670]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.949, -1.252]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.649, -1.164]}
+          - {after_s: 2.200, completion: 1.000, target: [-2.446, -1.254]}
+          - {after_s: 0.083, completion: 0.001, target: [-2.543, -0.988]}
+          - {after_s: 0.066, completion: 0.000, target: [-2.596, -0.983]}
+          - {after_s: 0.133, completion: 0.062, target: [-2.768, -1.064]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.593, -0.966]}
+          - {after_s: 0.083, completion: 0.192, target: [-2.751, -1.051]}
+          - {after_s: 0.016, completion: 0.011, target: [-2.725, -1.010]}
+          - {after_s: 0.116, completion: 0.185, target: [-2.437, -0.974]}
+          - {after_s: 0.083, completion: 0.000, target: [-2.632, -0.930]}
+      - start: [-2.632, -0.930]
+        target: [-2.726, -0.929]
+        timeout_s: 13.3
+        changes:
+          - {after_s: 0.050, completion: 0.000, target: [-3.424, -1.847]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.887, -1.054]}
+          - {after_s: 0.116, completion: 0.000, target: [-2.518, -0.243]}
+          - {after_s: 0.083, completion: 0.000, target: [-2.218, -1.474]}
+          - {after_s: 0.016, completion: 0.004, target: [-2.267, -0.438]}
+          - {after_s: 0.033, completion: 0.003, target: [-2.675, -1.502]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.830, -0.693]}
+          - {after_s: 0.066, completion: 0.000, target: [-2.619, -0.922]}
+      - start: [-2.619, -0.922]
+        target: [-2.739, -0.894]
+        timeout_s: 28.3
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [2.307, -1.928]}
+          - {after_s: 0.050, completion: 0.000, target: [1.298, -1.600]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.349, 1.508]}
+          - {after_s: 0.100, completion: 0.002, target: [-0.795, 0.283]}
+          - {after_s: 0.033, completion: 0.004, target: [-1.741, 1.043]}
+          - {after_s: 0.083, completion: 0.013, target: [-1.198, -2.468]}
+          - {after_s: 0.016, completion: 0.000, target: [-3.071, -2.246]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.740, 0.298]}
+          - {after_s: 0.050, completion: 0.024, target: [-1.145, -0.999]}
+          - {after_s: 0.050, completion: 0.015, target: [-2.066, -1.987]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.614, -0.270]}
+          - {after_s: 0.033, completion: 0.024, target: [-2.044, -1.750]}
+          - {after_s: 0.066, completion: 0.000, target: [-3.271, -1.082]}
+          - {after_s: 0.250, completion: 0.000, target: [-2.837, -1.341]}
+          - {after_s: 0.083, completion: 0.000, target: [-1.630, -0.530]}
+          - {after_s: 0.066, completion: 0.000, target: [-2.002, -0.238]}
+          - {after_s: 0.250, completion: 0.049, target: [-2.749, -0.851]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.456, -0.270]}
+          - {after_s: 0.050, completion: 0.030, target: [-2.648, -0.594]}
+          - {after_s: 0.083, completion: 0.000, target: [-1.947, -0.383]}
+          - {after_s: 0.050, completion: 0.066, target: [-1.950, -0.614]}
+          - {after_s: 0.066, completion: 0.000, target: [-2.098, -0.497]}
+          - {after_s: 0.033, completion: 0.101, target: [-2.145, -0.465]}
+      - start: [-2.145, -0.465]
+        target: [-1.950, -0.272]
+        timeout_s: 24.5
+        changes:
+          - {after_s: 0.150, completion: 0.030, target: [1.847, 0.518]}
+          - {after_s: 0.116, completion: 0.010, target: [-2.838, 0.887]}
+          - {after_s: 0.166, completion: 0.007, target: [-1.420, 0.893]}
+          - {after_s: 0.033, completion: 0.017, target: [-2.020, -1.579]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.109, -1.529]}
+          - {after_s: 0.066, completion: 0.000, target: [-3.100, -0.337]}
+          - {after_s: 0.050, completion: 0.000, target: [-3.031, -0.019]}
+          - {after_s: 0.100, completion: 0.000, target: [-2.699, 0.028]}
+          - {after_s: 0.116, completion: 0.031, target: [-1.709, -0.315]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.833, 0.083]}
+          - {after_s: 0.033, completion: 0.032, target: [-2.032, -0.022]}
+      - start: [-2.032, -0.022]
+        target: [-2.137, 0.003]
+        timeout_s: 27.1
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [2.679, -0.742]}
+          - {after_s: 0.016, completion: 0.000, target: [-3.801, 1.271]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.036, -0.019]}
+      - start: [-2.036, -0.019]
+        target: [-0.343, -1.420]
+        timeout_s: 23.7
+        changes:
+          - {after_s: 0.133, completion: 0.002, target: [1.949, 1.416]}
+          - {after_s: 0.016, completion: 0.000, target: [0.736, 0.638]}
+          - {after_s: 0.233, completion: 0.034, target: [-0.952, 0.775]}
+          - {after_s: 0.050, completion: 0.024, target: [-2.691, 0.839]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.619, 0.273]}
+          - {after_s: 0.066, completion: 0.000, target: [-1.569, -0.371]}
+          - {after_s: 0.033, completion: 0.034, target: [-1.693, 0.131]}
+          - {after_s: 0.050, completion: 0.103, target: [-1.561, -0.001]}
+      - start: [-1.561, -0.001]
+        target: [-2.005, -0.202]
+        timeout_s: 38.7
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [4.146, -2.690]}
+          - {after_s: 0.016, completion: 0.000, target: [4.189, -2.676]}
+          - {after_s: 0.033, completion: 0.000, target: [2.387, 2.228]}
+          - {after_s: 0.233, completion: 0.009, target: [2.302, 1.789]}
+          - {after_s: 0.100, completion: 0.016, target: [1.609, 2.154]}
+          - {after_s: 0.116, completion: 0.030, target: [-3.842, 1.960]}
+          - {after_s: 0.100, completion: 0.000, target: [-4.046, 1.323]}
+          - {after_s: 0.100, completion: 0.000, target: [-0.474, -2.465]}
+          - {after_s: 0.150, completion: 0.000, target: [-0.248, -2.244]}
+          - {after_s: 0.200, completion: 0.000, target: [1.195, 1.878]}
+          - {after_s: 0.016, completion: 0.003, target: [0.015, 2.526]}
+          - {after_s: 0.133, completion: 0.003, target: [0.539, 2.177]}
+          - {after_s: 0.066, completion: 0.013, target: [1.056, -0.848]}
+          - {after_s: 0.016, completion: 0.004, target: [-1.780, 1.977]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.749, 2.087]}
+          - {after_s: 0.066, completion: 0.011, target: [-0.507, 1.964]}
+          - {after_s: 0.050, completion: 0.014, target: [0.913, 0.823]}
+          - {after_s: 0.066, completion: 0.034, target: [-0.391, 1.998]}
+          - {after_s: 0.083, completion: 0.040, target: [0.984, 0.476]}
+          - {after_s: 0.033, completion: 0.018, target: [-1.617, -0.456]}
+          - {after_s: 0.050, completion: 0.000, target: [0.219, -0.700]}
+          - {after_s: 0.083, completion: 0.000, target: [0.914, 1.064]}
+          - {after_s: 0.183, completion: 0.137, target: [0.075, 2.061]}
+          - {after_s: 0.150, completion: 0.092, target: [-0.208, -0.410]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.334, 2.000]}
+          - {after_s: 0.050, completion: 0.022, target: [0.339, -0.283]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.040, 1.208]}
+          - {after_s: 0.033, completion: 0.000, target: [0.519, 2.067]}
+          - {after_s: 0.033, completion: 0.035, target: [1.009, 1.775]}
+          - {after_s: 0.183, completion: 0.222, target: [-0.755, 1.295]}
+          - {after_s: 0.783, completion: 0.000, target: [0.281, 0.879]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.334, 2.166]}
+          - {after_s: 0.166, completion: 0.135, target: [0.226, 0.939]}
+          - {after_s: 0.050, completion: 0.002, target: [0.823, 0.976]}
+          - {after_s: 0.066, completion: 0.000, target: [0.069, 1.003]}
+          - {after_s: 0.016, completion: 0.004, target: [-0.371, 1.371]}
+          - {after_s: 0.183, completion: 0.169, target: [-0.756, 2.015]}
+          - {after_s: 0.100, completion: 0.123, target: [0.740, 1.377]}
+          - {after_s: 0.083, completion: 0.000, target: [-0.869, 2.124]}
+          - {after_s: 0.100, completion: 0.124, target: [0.646, 1.996]}
+          - {after_s: 0.233, completion: 0.000, target: [-0.304, 1.029]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.284, 2.535]}
+          - {after_s: 0.083, completion: 0.000, target: [0.198, 1.974]}
+          - {after_s: 0.100, completion: 0.000, target: [-1.153, 1.640]}
+          - {after_s: 0.016, completion: 0.009, target: [-0.362, 1.304]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.307, 1.367]}
+          - {after_s: 0.200, completion: 0.021, target: [-1.002, 1.616]}
+          - {after_s: 0.083, completion: 0.000, target: [-0.296, 1.581]}
+          - {after_s: 0.033, completion: 0.041, target: [-0.739, 1.435]}
+          - {after_s: 0.083, completion: 0.098, target: [-0.902, 1.630]}
+          - {after_s: 0.033, completion: 0.001, target: [-0.517, 1.420]}
+          - {after_s: 0.016, completion: 0.037, target: [-0.399, 1.713]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.669, 1.695]}
+          - {after_s: 0.100, completion: 0.000, target: [-0.530, 1.506]}
+          - {after_s: 0.050, completion: 0.107, target: [-0.598, 1.524]}
+      - start: [-0.598, 1.524]
+        target: [0.329, -2.616]
+        timeout_s: 28.4
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [0.446, -1.430]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.707, 1.591]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.890, 2.711]}
+          - {after_s: 0.200, completion: 0.011, target: [-1.200, 0.094]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.522, 1.726]}
+          - {after_s: 0.416, completion: 0.434, target: [-1.702, 1.553]}
+          - {after_s: 0.033, completion: 0.072, target: [-1.037, 2.334]}
+          - {after_s: 0.016, completion: 0.003, target: [-1.650, 1.590]}
+          - {after_s: 0.683, completion: 0.791, target: [-1.285, 1.663]}
+          - {after_s: 0.133, completion: 0.030, target: [-1.330, 1.712]}
+          - {after_s: 0.333, completion: 0.587, target: [-1.315, 1.719]}
+      - start: [-1.315, 1.719]
+        target: [-4.084, 2.711]
+        timeout_s: 32.7
+        changes:
+          - {after_s: 0.066, completion: 0.000, target: [4.054, -2.305]}
+          - {after_s: 0.033, completion: 0.000, target: [1.988, 0.304]}
+          - {after_s: 0.066, completion: 0.000, target: [1.673, 0.760]}
+          - {after_s: 0.033, completion: 0.000, target: [1.465, 1.470]}
+          - {after_s: 0.066, completion: 0.001, target: [-2.869, -0.567]}
+          - {after_s: 0.033, completion: 0.000, target: [-3.780, 2.476]}
+          - {after_s: 0.050, completion: 0.000, target: [-2.382, -0.582]}
+          - {after_s: 0.200, completion: 0.012, target: [0.294, 0.553]}
+          - {after_s: 0.066, completion: 0.009, target: [-2.114, -0.027]}
+          - {after_s: 0.016, completion: 0.006, target: [-0.186, 0.455]}
+          - {after_s: 0.050, completion: 0.015, target: [-2.597, 2.233]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.266, 2.582]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.316, 2.614]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.193, 1.720]}
+          - {after_s: 0.150, completion: 0.000, target: [-0.938, 0.373]}
+          - {after_s: 0.083, completion: 0.039, target: [-0.722, 0.576]}
+          - {after_s: 0.766, completion: 0.951, target: [-0.180, -0.066]}
+          - {after_s: 0.216, completion: 0.133, target: [-0.188, 1.246]}
+          - {after_s: 0.083, completion: 0.000, target: [-1.456, 0.210]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.856, -0.359]}
+          - {after_s: 0.016, completion: 0.007, target: [-0.447, 1.199]}
+          - {after_s: 0.083, completion: 0.000, target: [-0.643, -0.343]}
+          - {after_s: 0.050, completion: 0.029, target: [-0.668, -0.271]}
+          - {after_s: 0.050, completion: 0.019, target: [-0.716, -0.155]}
+          - {after_s: 0.016, completion: 0.007, target: [-0.447, 0.762]}
+          - {after_s: 0.100, completion: 0.000, target: [-0.639, -0.155]}
+          - {after_s: 0.233, completion: 0.186, target: [-0.569, -0.239]}
+          - {after_s: 0.100, completion: 0.190, target: [-0.083, 0.125]}
+          - {after_s: 0.216, completion: 0.000, target: [-0.325, -0.361]}
+          - {after_s: 0.033, completion: 0.058, target: [-0.518, -0.447]}
+          - {after_s: 0.016, completion: 0.039, target: [-0.409, -0.368]}
+          - {after_s: 0.283, completion: 0.856, target: [-0.419, -0.155]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.580, -0.282]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.962, -0.550]}
+      - start: [-0.962, -0.550]
+        target: [-0.971, -0.602]
+        timeout_s: 27.2
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [3.864, -1.434]}
+          - {after_s: 0.200, completion: 0.005, target: [-1.377, -2.020]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.268, 0.723]}
+          - {after_s: 0.033, completion: 0.002, target: [-1.634, -0.652]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.383, -0.087]}
+          - {after_s: 0.033, completion: 0.014, target: [-0.787, -0.582]}
+      - start: [-0.787, -0.582]
+        target: [-0.842, -0.478]
+        timeout_s: 27.0
+        changes:
+          - {after_s: 0.083, completion: 0.000, target: [-3.677, 2.655]}
+          - {after_s: 0.133, completion: 0.007, target: [-2.733, 1.918]}
+          - {after_s: 0.033, completion: 0.005, target: [0.533, 1.638]}
+          - {after_s: 0.200, completion: 0.027, target: [-2.630, 0.664]}
+          - {after_s: 0.016, completion: 0.005, target: [-0.910, 1.629]}
+          - {after_s: 0.033, completion: 0.015, target: [-0.026, -1.812]}
+          - {after_s: 0.016, completion: 0.000, target: [0.211, 0.666]}
+          - {after_s: 0.050, completion: 0.022, target: [-0.113, 0.838]}
+          - {after_s: 0.033, completion: 0.021, target: [0.222, 0.314]}
+          - {after_s: 0.100, completion: 0.048, target: [-0.424, -1.029]}
+          - {after_s: 0.316, completion: 0.000, target: [-0.067, -0.068]}
+          - {after_s: 0.016, completion: 0.010, target: [-1.114, 0.624]}
+          - {after_s: 0.333, completion: 0.000, target: [-1.229, 0.225]}
+          - {after_s: 0.050, completion: 0.010, target: [0.003, 0.260]}
+          - {after_s: 0.083, completion: 0.000, target: [-0.065, 0.206]}
+          - {after_s: 0.366, completion: 0.005, target: [-0.182, 0.184]}
+          - {after_s: 0.183, completion: 0.273, target: [-0.569, 0.626]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.191, 0.259]}
+      - start: [-0.191, 0.259]
+        target: [-0.398, 0.403]
+        timeout_s: 23.4
+        changes:
+          - {after_s: 0.033, completion: 0.000, target: [3.999, -2.592]}
+          - {after_s: 0.016, completion: 0.000, target: [3.048, -0.437]}
+          - {after_s: 0.066, completion: 0.000, target: [2.213, -1.805]}
+          - {after_s: 0.183, completion: 0.011, target: [-2.539, -1.621]}
+          - {after_s: 0.100, completion: 0.000, target: [0.890, -1.851]}
+          - {after_s: 0.316, completion: 0.120, target: [2.074, 0.296]}
+          - {after_s: 0.016, completion: 0.003, target: [1.454, 1.053]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.506, -0.618]}
+          - {after_s: 0.016, completion: 0.000, target: [0.127, -1.783]}
+          - {after_s: 0.350, completion: 0.313, target: [1.310, -0.944]}
+          - {after_s: 0.033, completion: 0.023, target: [0.161, 0.230]}
+          - {after_s: 0.033, completion: 0.000, target: [0.737, -1.578]}
+          - {after_s: 0.116, completion: 0.227, target: [0.982, -1.025]}
+          - {after_s: 0.033, completion: 0.015, target: [0.373, -1.474]}
+          - {after_s: 0.016, completion: 0.078, target: [0.487, -1.476]}
+          - {after_s: 0.083, completion: 0.383, target: [0.741, -1.225]}
+          - {after_s: 0.050, completion: 0.030, target: [0.674, -1.509]}
+          - {after_s: 0.100, completion: 0.332, target: [0.658, -1.760]}
+      - start: [0.658, -1.760]
+        target: [0.845, -1.976]
+        timeout_s: 19.1
+        changes:
+          - {after_s: 0.050, completion: 0.000, target: [-3.211, -1.296]}
+          - {after_s: 0.350, completion: 0.020, target: [-1.489, -2.292]}
+          - {after_s: 0.050, completion: 0.018, target: [-1.227, -2.411]}
+          - {after_s: 0.033, completion: 0.015, target: [0.385, -0.211]}
+          - {after_s: 0.033, completion: 0.002, target: [-0.891, -1.339]}
+          - {after_s: 0.216, completion: 0.183, target: [1.437, -1.521]}
+          - {after_s: 0.100, completion: 0.000, target: [0.692, -2.712]}
+          - {after_s: 0.083, completion: 0.000, target: [0.309, -0.773]}
+          - {after_s: 0.066, completion: 0.000, target: [-1.079, -1.437]}
+          - {after_s: 0.066, completion: 0.082, target: [-0.765, -2.410]}
+          - {after_s: 0.083, completion: 0.024, target: [0.038, -1.993]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.224, -2.082]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.383, -1.929]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.739, -1.517]}
+          - {after_s: 0.016, completion: 0.062, target: [-0.762, -1.607]}
+          - {after_s: 0.050, completion: 0.179, target: [-0.805, -1.621]}
+          - {after_s: 0.100, completion: 0.358, target: [-0.867, -1.646]}
+          - {after_s: 0.033, completion: 0.137, target: [-0.525, -1.423]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.754, -1.747]}
+          - {after_s: 0.166, completion: 0.100, target: [-0.889, -1.687]}
+      - start: [-0.889, -1.687]
+        target: [-0.605, -1.528]
+        timeout_s: 27.7
+        changes:
+          - {after_s: 0.100, completion: 0.003, target: [2.464, 2.319]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.555, 1.699]}
+          - {after_s: 0.166, completion: 0.004, target: [-1.858, 1.955]}
+          - {after_s: 0.066, completion: 0.008, target: [0.673, 1.243]}
+          - {after_s: 0.033, completion: 0.006, target: [-2.419, 0.263]}
+          - {after_s: 0.066, completion: 0.016, target: [0.800, -1.514]}
+          - {after_s: 0.033, completion: 0.000, target: [0.124, -0.289]}
+          - {after_s: 0.016, completion: 0.007, target: [-2.394, -1.674]}
+          - {after_s: 0.216, completion: 0.001, target: [-0.326, -2.391]}
+          - {after_s: 0.100, completion: 0.000, target: [-2.038, -0.831]}
+          - {after_s: 0.016, completion: 0.010, target: [-0.067, -0.762]}
+          - {after_s: 1.766, completion: 1.000, target: [-1.019, -0.898]}
+          - {after_s: 0.283, completion: 0.072, target: [0.070, -0.055]}
+          - {after_s: 0.233, completion: 0.000, target: [0.156, -0.262]}
+          - {after_s: 0.100, completion: 0.000, target: [-0.173, -1.348]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.380, -0.646]}
+      - start: [-0.380, -0.646]
+        target: [-0.543, -0.740]
+        timeout_s: 53.3
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [4.114, 2.624]}
+          - {after_s: 0.016, completion: 0.000, target: [4.199, 2.367]}
+          - {after_s: 0.133, completion: 0.001, target: [3.907, 2.616]}
+          - {after_s: 0.033, completion: 0.001, target: [3.791, 2.489]}
+          - {after_s: 0.150, completion: 0.014, target: [3.655, 2.700]}
+          - {after_s: 0.150, completion: 0.028, target: [4.157, 2.222]}
+          - {after_s: 0.366, completion: 0.122, target: [-4.025, 2.261]}
+          - {after_s: 0.350, completion: 0.000, target: [-3.445, -1.773]}
+          - {after_s: 0.050, completion: 0.000, target: [-3.529, 2.068]}
+          - {after_s: 0.516, completion: 0.000, target: [-2.193, -2.431]}
+          - {after_s: 0.050, completion: 0.000, target: [-2.932, -0.830]}
+          - {after_s: 0.633, completion: 0.120, target: [-3.117, -1.217]}
+          - {after_s: 0.016, completion: 0.006, target: [-3.874, 1.407]}
+          - {after_s: 0.083, completion: 0.035, target: [3.486, -1.291]}
+          - {after_s: 0.083, completion: 0.000, target: [-2.408, -1.777]}
+          - {after_s: 0.066, completion: 0.029, target: [-0.028, -2.586]}
+          - {after_s: 0.016, completion: 0.002, target: [-1.422, -2.281]}
+          - {after_s: 0.066, completion: 0.023, target: [3.301, 1.900]}
+          - {after_s: 0.083, completion: 0.000, target: [-3.154, -1.178]}
+          - {after_s: 0.266, completion: 0.147, target: [-1.965, -2.610]}
+          - {after_s: 0.033, completion: 0.018, target: [-3.796, 2.511]}
+          - {after_s: 0.033, completion: 0.008, target: [1.776, 2.640]}
+          - {after_s: 0.016, completion: 0.000, target: [-3.733, -1.252]}
+          - {after_s: 0.050, completion: 0.037, target: [-3.951, 2.012]}
+          - {after_s: 0.083, completion: 0.026, target: [-2.909, -2.276]}
+          - {after_s: 0.150, completion: 0.106, target: [-3.471, 2.408]}
+          - {after_s: 0.133, completion: 0.000, target: [-0.471, -2.604]}
+          - {after_s: 0.033, completion: 0.004, target: [-0.986, 2.310]}
+          - {after_s: 0.016, completion: 0.000, target: [-3.637, -1.784]}
+          - {after_s: 0.100, completion: 0.090, target: [0.329, -0.422]}
+          - {after_s: 0.083, completion: 0.000, target: [-0.941, -2.365]}
+          - {after_s: 0.333, completion: 0.039, target: [-3.418, 1.185]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.600, -1.111]}
+          - {after_s: 0.100, completion: 0.000, target: [-0.852, -1.891]}
+          - {after_s: 0.166, completion: 0.008, target: [-1.504, 0.254]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.140, -2.382]}
+          - {after_s: 0.233, completion: 0.094, target: [-0.960, -2.365]}
+          - {after_s: 0.050, completion: 0.027, target: [-0.857, -1.236]}
+          - {after_s: 0.150, completion: 0.045, target: [-1.231, -0.496]}
+          - {after_s: 0.233, completion: 0.032, target: [-2.241, -0.100]}
+          - {after_s: 0.016, completion: 0.000, target: [-4.174, -1.714]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.457, -1.456]}
+          - {after_s: 0.183, completion: 0.123, target: [-0.838, -0.582]}
+          - {after_s: 0.133, completion: 0.081, target: [-3.520, -1.384]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.953, -0.704]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.431, -0.811]}
+          - {after_s: 0.066, completion: 0.062, target: [0.127, -2.253]}
+          - {after_s: 0.066, completion: 0.054, target: [-1.341, -0.204]}
+          - {after_s: 0.200, completion: 0.093, target: [-2.839, -1.401]}
+          - {after_s: 0.116, completion: 0.000, target: [-0.995, 0.090]}
+          - {after_s: 0.100, completion: 0.063, target: [0.086, -0.141]}
+          - {after_s: 0.050, completion: 0.045, target: [0.659, -1.903]}
+          - {after_s: 0.083, completion: 0.020, target: [-0.601, 0.208]}
+          - {after_s: 0.050, completion: 0.047, target: [0.715, -1.719]}
+          - {after_s: 0.216, completion: 0.070, target: [-1.024, -2.377]}
+          - {after_s: 0.450, completion: 0.000, target: [-0.804, 0.383]}
+          - {after_s: 0.333, completion: 0.000, target: [-1.295, -1.165]}
+          - {after_s: 0.066, completion: 0.000, target: [1.371, -1.212]}
+          - {after_s: 0.033, completion: 0.000, target: [1.149, 0.089]}
+          - {after_s: 0.283, completion: 0.047, target: [0.868, 0.466]}
+          - {after_s: 0.033, completion: 0.018, target: [0.247, 0.754]}
+          - {after_s: 0.033, completion: 0.019, target: [1.168, -1.284]}
+          - {after_s: 0.233, completion: 0.010, target: [-0.043, 0.911]}
+          - {after_s: 0.116, completion: 0.015, target: [1.371, 0.432]}
+          - {after_s: 0.283, completion: 0.245, target: [-0.275, 0.851]}
+          - {after_s: 0.016, completion: 0.000, target: [1.356, -1.168]}
+          - {after_s: 0.033, completion: 0.000, target: [0.893, 1.156]}
+          - {after_s: 0.333, completion: 0.328, target: [-0.240, 0.253]}
+          - {after_s: 0.033, completion: 0.000, target: [2.279, 0.243]}
+          - {after_s: 0.133, completion: 0.037, target: [1.667, -0.538]}
+          - {after_s: 0.016, completion: 0.000, target: [0.537, -0.448]}
+          - {after_s: 0.066, completion: 0.000, target: [1.433, 1.843]}
+          - {after_s: 0.033, completion: 0.037, target: [1.903, -0.221]}
+          - {after_s: 0.033, completion: 0.000, target: [0.229, 0.273]}
+          - {after_s: 0.016, completion: 0.000, target: [2.039, -0.015]}
+          - {after_s: 0.100, completion: 0.000, target: [0.309, 1.296]}
+          - {after_s: 0.016, completion: 0.000, target: [0.632, 1.676]}
+          - {after_s: 0.016, completion: 0.003, target: [0.378, 1.290]}
+          - {after_s: 0.133, completion: 0.000, target: [0.875, 0.133]}
+          - {after_s: 0.116, completion: 0.000, target: [2.091, 0.272]}
+          - {after_s: 0.016, completion: 0.000, target: [2.487, 1.204]}
+          - {after_s: 0.016, completion: 0.004, target: [1.357, 2.115]}
+          - {after_s: 0.016, completion: 0.008, target: [0.503, 1.339]}
+          - {after_s: 0.216, completion: 0.016, target: [1.775, 2.151]}
+          - {after_s: 0.266, completion: 0.110, target: [1.027, 0.460]}
+          - {after_s: 0.550, completion: 0.000, target: [0.873, 0.733]}
+          - {after_s: 0.433, completion: 0.500, target: [0.986, 2.083]}
+          - {after_s: 0.066, completion: 0.000, target: [0.341, 1.656]}
+          - {after_s: 0.016, completion: 0.000, target: [0.205, 0.661]}
+          - {after_s: 0.033, completion: 0.041, target: [0.106, 1.053]}
+          - {after_s: 0.116, completion: 0.075, target: [0.027, 0.772]}
+          - {after_s: 0.216, completion: 0.265, target: [1.502, 1.087]}
+          - {after_s: 0.233, completion: 0.000, target: [-0.396, 0.262]}
+          - {after_s: 0.150, completion: 0.153, target: [-0.571, 0.338]}
+          - {after_s: 0.066, completion: 0.085, target: [1.005, 0.827]}
+          - {after_s: 0.183, completion: 0.000, target: [-0.535, 1.196]}
+          - {after_s: 0.033, completion: 0.011, target: [-0.498, 1.215]}
+          - {after_s: 0.600, completion: 0.470, target: [-0.375, -0.036]}
+          - {after_s: 0.683, completion: 0.000, target: [-0.487, 0.346]}
+          - {after_s: 0.050, completion: 0.032, target: [-1.111, 0.531]}
+          - {after_s: 0.083, completion: 0.044, target: [-1.357, 0.998]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.235, 0.641]}
+          - {after_s: 0.400, completion: 0.414, target: [-1.468, 0.358]}
+          - {after_s: 0.066, completion: 0.114, target: [-1.480, 1.113]}
+          - {after_s: 0.033, completion: 0.033, target: [-0.169, 0.791]}
+          - {after_s: 0.150, completion: 0.000, target: [-1.191, 1.311]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.408, 0.514]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.118, -0.154]}
+          - {after_s: 0.100, completion: 0.027, target: [-0.928, -0.088]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.647, 0.431]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.885, 0.814]}
+          - {after_s: 0.216, completion: 0.047, target: [-0.853, 0.119]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.457, 1.018]}
+          - {after_s: 0.083, completion: 0.000, target: [-1.985, 0.809]}
+          - {after_s: 0.100, completion: 0.077, target: [-1.882, 0.931]}
+          - {after_s: 0.133, completion: 0.145, target: [-1.135, 0.116]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.358, -0.051]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.102, 0.539]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.508, 0.000]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.238, 0.783]}
+          - {after_s: 0.083, completion: 0.112, target: [-1.247, 0.523]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.401, 0.262]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.872, 1.153]}
+          - {after_s: 0.016, completion: 0.022, target: [-1.747, 0.131]}
+          - {after_s: 0.416, completion: 0.000, target: [-2.466, 0.837]}
+          - {after_s: 0.416, completion: 0.145, target: [-2.572, 0.432]}
+          - {after_s: 0.016, completion: 0.022, target: [-2.004, 1.098]}
+          - {after_s: 0.100, completion: 0.000, target: [-1.772, 0.385]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.226, 1.102]}
+          - {after_s: 0.066, completion: 0.053, target: [-1.804, 0.741]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.604, 0.995]}
+          - {after_s: 0.116, completion: 0.189, target: [-1.891, 0.771]}
+          - {after_s: 0.050, completion: 0.000, target: [-2.307, 1.199]}
+          - {after_s: 0.216, completion: 0.293, target: [-2.800, 0.689]}
+          - {after_s: 0.183, completion: 0.000, target: [-2.885, 1.020]}
+          - {after_s: 0.066, completion: 0.006, target: [-2.095, 1.237]}
+          - {after_s: 0.516, completion: 0.284, target: [-2.577, 1.620]}
+          - {after_s: 0.266, completion: 0.000, target: [-2.219, 0.895]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.317, 0.957]}
+          - {after_s: 0.100, completion: 0.000, target: [-2.361, 1.047]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.801, 1.570]}
+          - {after_s: 0.016, completion: 0.007, target: [-2.441, 1.240]}
+          - {after_s: 0.183, completion: 0.015, target: [-1.750, 1.474]}
+          - {after_s: 0.283, completion: 0.000, target: [-2.474, 1.432]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.201, 0.942]}
+          - {after_s: 0.066, completion: 0.000, target: [-1.794, 1.301]}
+          - {after_s: 0.016, completion: 0.013, target: [-1.830, 1.165]}
+          - {after_s: 0.900, completion: 1.000, target: [-2.064, 1.384]}
+          - {after_s: 0.083, completion: 0.001, target: [-2.072, 1.366]}
+          - {after_s: 0.016, completion: 0.004, target: [-1.557, 1.268]}
+          - {after_s: 0.216, completion: 0.000, target: [-1.844, 1.496]}
+          - {after_s: 0.050, completion: 0.042, target: [-1.768, 0.964]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.937, 1.017]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.743, 1.011]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.889, 1.460]}
+          - {after_s: 0.066, completion: 0.014, target: [-1.646, 1.450]}
+          - {after_s: 0.033, completion: 0.035, target: [-1.901, 1.442]}
+          - {after_s: 0.033, completion: 0.002, target: [-1.653, 1.462]}
+          - {after_s: 0.066, completion: 0.100, target: [-1.626, 1.119]}
+          - {after_s: 0.383, completion: 0.000, target: [-1.583, 1.530]}
+          - {after_s: 0.083, completion: 0.000, target: [-1.819, 1.220]}
+          - {after_s: 0.016, completion: 0.001, target: [-1.821, 1.235]}
+          - {after_s: 0.083, completion: 0.000, target: [-1.635, 1.054]}
+          - {after_s: 0.033, completion: 0.058, target: [-1.757, 1.359]}
+          - {after_s: 0.066, completion: 0.000, target: [-1.449, 1.162]}
+          - {after_s: 0.016, completion: 0.003, target: [-1.739, 1.114]}
+          - {after_s: 0.150, completion: 0.298, target: [-1.559, 1.049]}
+          - {after_s: 0.016, completion: 0.002, target: [-1.696, 1.291]}
+          - {after_s: 0.483, completion: 0.276, target: [-1.851, 1.117]}
+          - {after_s: 0.083, completion: 0.000, target: [-1.598, 1.278]}
+          - {after_s: 0.166, completion: 0.416, target: [-1.797, 1.316]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.786, 1.274]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.589, 1.285]}
+      - start: [-1.589, 1.285]
+        target: [-1.054, 1.114]
+        timeout_s: 39.1
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [4.041, -2.588]}
+          - {after_s: 0.016, completion: 0.000, target: [4.027, -2.659]}
+          - {after_s: 0.050, completion: 0.000, target: [4.017, -2.540]}
+          - {after_s: 0.083, completion: 0.002, target: [4.034, -1.239]}
+          - {after_s: 0.066, completion: 0.004, target: [2.997, -2.093]}
+          - {after_s: 0.016, completion: 0.001, target: [2.793, 2.183]}
+          - {after_s: 0.083, completion: 0.009, target: [-2.954, -2.526]}
+          - {after_s: 0.200, completion: 0.003, target: [-2.231, -2.057]}
+          - {after_s: 0.083, completion: 0.012, target: [-1.988, -1.872]}
+          - {after_s: 1.083, completion: 0.712, target: [1.052, 0.195]}
+          - {after_s: 0.100, completion: 0.000, target: [1.023, -0.782]}
+          - {after_s: 0.033, completion: 0.000, target: [-3.038, 0.971]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.855, 0.882]}
+          - {after_s: 0.083, completion: 0.000, target: [-4.204, -1.829]}
+          - {after_s: 0.050, completion: 0.012, target: [-3.254, 0.113]}
+          - {after_s: 0.150, completion: 0.000, target: [-4.033, -1.436]}
+          - {after_s: 0.166, completion: 0.038, target: [-4.084, -2.057]}
+          - {after_s: 0.133, completion: 0.068, target: [-0.466, -0.973]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.466, -2.526]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.646, -2.055]}
+          - {after_s: 0.083, completion: 0.000, target: [-0.951, -1.446]}
+          - {after_s: 0.133, completion: 0.000, target: [-4.026, -1.836]}
+          - {after_s: 0.016, completion: 0.007, target: [-2.355, -0.734]}
+          - {after_s: 0.033, completion: 0.000, target: [-3.191, -1.028]}
+          - {after_s: 0.016, completion: 0.001, target: [-3.336, -1.223]}
+          - {after_s: 0.216, completion: 0.066, target: [-2.143, -1.121]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.748, -2.709]}
+          - {after_s: 0.200, completion: 0.000, target: [-3.659, -1.252]}
+          - {after_s: 0.400, completion: 0.267, target: [-2.420, -0.953]}
+          - {after_s: 0.016, completion: 0.003, target: [-2.125, -2.274]}
+          - {after_s: 0.100, completion: 0.000, target: [-2.191, -1.475]}
+          - {after_s: 0.083, completion: 0.000, target: [-3.274, -2.582]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.588, -2.167]}
+          - {after_s: 0.066, completion: 0.000, target: [-2.462, -1.279]}
+          - {after_s: 0.033, completion: 0.000, target: [-3.123, -0.703]}
+          - {after_s: 0.050, completion: 0.035, target: [-4.111, -1.756]}
+          - {after_s: 0.033, completion: 0.002, target: [-2.570, -1.315]}
+          - {after_s: 0.050, completion: 0.000, target: [-2.628, -1.686]}
+          - {after_s: 0.083, completion: 0.000, target: [-3.896, -1.830]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.740, -1.260]}
+          - {after_s: 0.500, completion: 0.398, target: [-2.880, -0.583]}
+          - {after_s: 0.016, completion: 0.011, target: [-2.560, -1.129]}
+          - {after_s: 0.016, completion: 0.037, target: [-2.548, -1.245]}
+          - {after_s: 0.033, completion: 0.079, target: [-2.865, -0.736]}
+          - {after_s: 0.016, completion: 0.009, target: [-2.646, -1.479]}
+          - {after_s: 0.100, completion: 0.226, target: [-3.194, -0.892]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.585, -1.542]}
+          - {after_s: 0.033, completion: 0.079, target: [-3.189, -1.209]}
+          - {after_s: 0.100, completion: 0.000, target: [-2.808, -1.551]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.549, -0.984]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.422, -1.483]}
+          - {after_s: 0.066, completion: 0.179, target: [-2.310, -1.358]}
+          - {after_s: 0.150, completion: 0.432, target: [-2.609, -1.591]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.589, -1.569]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.601, -1.192]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.242, -1.449]}
+          - {after_s: 0.016, completion: 0.073, target: [-2.258, -1.399]}
+      - start: [-2.258, -1.399]
+        target: [3.535, -2.128]
+        timeout_s: 32.1
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [1.508, -2.142]}
+          - {after_s: 0.050, completion: 0.000, target: [-2.764, 0.787]}
+          - {after_s: 0.383, completion: 0.051, target: [-2.269, -1.005]}
+      - start: [-2.269, -1.005]
+        target: [-2.360, -0.956]
+        timeout_s: 25.9
+        changes:
+          - {after_s: 0.050, completion: 0.000, target: [3.394, -1.447]}
+          - {after_s: 0.033, completion: 0.000, target: [0.612, -1.448]}
+          - {after_s: 0.350, completion: 0.033, target: [-2.248, 1.861]}
+          - {after_s: 0.050, completion: 0.000, target: [-2.009, 1.123]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.386, -0.287]}
+          - {after_s: 0.183, completion: 0.099, target: [-0.828, -1.731]}
+          - {after_s: 0.016, completion: 0.010, target: [-0.916, -1.798]}
+          - {after_s: 0.033, completion: 0.017, target: [-1.911, 0.110]}
+          - {after_s: 0.083, completion: 0.017, target: [-0.646, -0.933]}
+          - {after_s: 0.066, completion: 0.082, target: [-1.706, 0.005]}
+          - {after_s: 0.166, completion: 0.034, target: [-0.573, -0.733]}
+          - {after_s: 0.250, completion: 0.353, target: [-1.754, -0.707]}
+          - {after_s: 0.100, completion: 0.000, target: [-1.495, -0.327]}
+          - {after_s: 0.116, completion: 0.000, target: [-0.283, -0.342]}
+          - {after_s: 0.050, completion: 0.079, target: [-1.350, -0.470]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.151, -1.026]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.200, -0.617]}
+          - {after_s: 0.116, completion: 0.000, target: [-0.602, -1.013]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.992, -0.388]}
+          - {after_s: 0.116, completion: 0.000, target: [-0.240, -0.412]}
+          - {after_s: 0.116, completion: 0.103, target: [-0.457, -0.461]}
+      - start: [-0.457, -0.461]
+        target: [-0.382, -0.438]
+        timeout_s: 45.7
+        changes:
+          - {after_s: 0.050, completion: 0.000, target: [4.205, 2.309]}
+          - {after_s: 0.066, completion: 0.000, target: [4.231, 2.604]}
+          - {after_s: 0.066, completion: 0.003, target: [3.657, 2.566]}
+          - {after_s: 0.066, completion: 0.005, target: [3.661, 2.367]}
+          - {after_s: 0.083, completion: 0.011, target: [4.050, -2.445]}
+          - {after_s: 0.033, completion: 0.003, target: [4.013, -2.189]}
+          - {after_s: 0.016, completion: 0.002, target: [4.198, -1.584]}
+          - {after_s: 0.466, completion: 0.124, target: [-3.656, -1.357]}
+          - {after_s: 0.183, completion: 0.000, target: [-2.956, -1.331]}
+          - {after_s: 0.033, completion: 0.000, target: [3.776, 1.595]}
+          - {after_s: 0.033, completion: 0.010, target: [-2.198, -2.525]}
+          - {after_s: 0.016, completion: 0.000, target: [3.324, 2.128]}
+          - {after_s: 0.216, completion: 0.051, target: [-1.726, 1.189]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.946, -1.201]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.171, 2.412]}
+          - {after_s: 0.183, completion: 0.000, target: [1.812, 2.739]}
+          - {after_s: 0.050, completion: 0.010, target: [-1.292, 0.451]}
+          - {after_s: 0.016, completion: 0.000, target: [3.606, -2.269]}
+          - {after_s: 0.050, completion: 0.002, target: [-0.968, -1.169]}
+          - {after_s: 0.133, completion: 0.000, target: [2.778, 2.211]}
+          - {after_s: 0.016, completion: 0.005, target: [1.746, 2.421]}
+          - {after_s: 0.033, completion: 0.007, target: [3.416, -2.154]}
+          - {after_s: 0.083, completion: 0.000, target: [1.642, -2.443]}
+          - {after_s: 0.100, completion: 0.000, target: [3.529, 1.443]}
+          - {after_s: 0.216, completion: 0.058, target: [2.267, -2.258]}
+          - {after_s: 0.166, completion: 0.000, target: [2.791, -2.081]}
+          - {after_s: 0.333, completion: 0.054, target: [4.007, -1.348]}
+          - {after_s: 0.183, completion: 0.106, target: [2.581, 1.948]}
+          - {after_s: 0.166, completion: 0.000, target: [1.004, -1.147]}
+          - {after_s: 0.100, completion: 0.000, target: [2.707, -2.308]}
+          - {after_s: 0.050, completion: 0.017, target: [1.250, 0.389]}
+          - {after_s: 0.066, completion: 0.000, target: [3.523, 1.233]}
+          - {after_s: 0.033, completion: 0.000, target: [3.158, -2.282]}
+          - {after_s: 0.083, completion: 0.038, target: [2.947, -2.259]}
+          - {after_s: 0.033, completion: 0.014, target: [1.477, -0.037]}
+          - {after_s: 0.066, completion: 0.000, target: [1.462, -0.725]}
+          - {after_s: 0.033, completion: 0.000, target: [1.531, -0.417]}
+          - {after_s: 0.133, completion: 0.000, target: [1.655, -0.532]}
+          - {after_s: 0.016, completion: 0.000, target: [1.716, -1.133]}
+          - {after_s: 0.066, completion: 0.010, target: [1.904, -0.140]}
+          - {after_s: 0.083, completion: 0.000, target: [1.754, -1.305]}
+          - {after_s: 0.050, completion: 0.021, target: [3.169, -2.289]}
+          - {after_s: 0.050, completion: 0.015, target: [3.892, -1.988]}
+          - {after_s: 0.083, completion: 0.000, target: [3.982, -1.812]}
+          - {after_s: 0.200, completion: 0.021, target: [1.642, -1.119]}
+          - {after_s: 0.183, completion: 0.000, target: [2.144, -0.328]}
+          - {after_s: 0.233, completion: 0.000, target: [3.590, -2.446]}
+          - {after_s: 0.100, completion: 0.000, target: [3.128, -0.319]}
+          - {after_s: 0.033, completion: 0.000, target: [1.899, -0.679]}
+          - {after_s: 0.050, completion: 0.008, target: [2.571, -2.595]}
+          - {after_s: 0.033, completion: 0.005, target: [2.771, -0.345]}
+          - {after_s: 0.066, completion: 0.000, target: [3.417, -2.326]}
+          - {after_s: 0.083, completion: 0.000, target: [1.703, -1.245]}
+          - {after_s: 0.016, completion: 0.006, target: [1.818, -0.978]}
+          - {after_s: 0.383, completion: 0.216, target: [3.283, -0.872]}
+          - {after_s: 0.050, completion: 0.000, target: [3.183, -1.932]}
+          - {after_s: 0.083, completion: 0.000, target: [3.238, -1.563]}
+          - {after_s: 0.100, completion: 0.000, target: [2.487, -0.359]}
+          - {after_s: 0.016, completion: 0.005, target: [1.609, -0.555]}
+          - {after_s: 0.100, completion: 0.077, target: [3.048, -1.473]}
+          - {after_s: 0.066, completion: 0.000, target: [2.099, -2.070]}
+          - {after_s: 0.250, completion: 0.000, target: [2.692, -0.493]}
+          - {after_s: 0.116, completion: 0.000, target: [1.705, -0.238]}
+          - {after_s: 0.033, completion: 0.001, target: [2.756, -1.299]}
+          - {after_s: 0.066, completion: 0.000, target: [2.690, -1.428]}
+          - {after_s: 0.050, completion: 0.000, target: [2.673, -1.396]}
+          - {after_s: 0.016, completion: 0.000, target: [2.689, -0.741]}
+          - {after_s: 0.083, completion: 0.022, target: [2.741, -0.845]}
+          - {after_s: 0.016, completion: 0.007, target: [2.729, -1.240]}
+          - {after_s: 0.166, completion: 0.115, target: [2.700, -0.606]}
+          - {after_s: 0.050, completion: 0.046, target: [2.841, -0.864]}
+          - {after_s: 0.050, completion: 0.063, target: [2.397, -1.727]}
+          - {after_s: 0.050, completion: 0.019, target: [2.781, -0.696]}
+          - {after_s: 0.016, completion: 0.026, target: [1.618, -1.146]}
+          - {after_s: 0.050, completion: 0.000, target: [2.569, -0.521]}
+          - {after_s: 0.016, completion: 0.014, target: [2.009, -1.503]}
+          - {after_s: 0.033, completion: 0.000, target: [2.546, -1.530]}
+          - {after_s: 0.033, completion: 0.021, target: [2.673, -1.394]}
+          - {after_s: 0.016, completion: 0.020, target: [2.000, -1.246]}
+          - {after_s: 0.100, completion: 0.000, target: [2.923, -1.104]}
+          - {after_s: 0.016, completion: 0.030, target: [2.202, -1.331]}
+          - {after_s: 0.283, completion: 0.000, target: [2.712, -0.718]}
+          - {after_s: 0.200, completion: 0.000, target: [2.884, -0.890]}
+          - {after_s: 0.100, completion: 0.002, target: [2.951, -1.360]}
+          - {after_s: 0.116, completion: 0.003, target: [2.218, -1.086]}
+          - {after_s: 0.100, completion: 0.000, target: [2.974, -1.344]}
+          - {after_s: 0.033, completion: 0.019, target: [2.452, -1.451]}
+          - {after_s: 0.116, completion: 0.000, target: [2.313, -1.127]}
+          - {after_s: 0.033, completion: 0.000, target: [2.509, -0.837]}
+          - {after_s: 0.016, completion: 0.000, target: [2.752, -1.475]}
+          - {after_s: 0.666, completion: 0.984, target: [3.053, -1.360]}
+          - {after_s: 0.033, completion: 0.000, target: [2.975, -1.648]}
+          - {after_s: 0.033, completion: 0.000, target: [2.797, -1.749]}
+          - {after_s: 0.133, completion: 0.000, target: [2.907, -1.696]}
+          - {after_s: 0.166, completion: 0.251, target: [2.720, -1.287]}
+          - {after_s: 0.050, completion: 0.000, target: [3.037, -1.695]}
+          - {after_s: 0.316, completion: 0.862, target: [3.219, -1.838]}
+          - {after_s: 0.033, completion: 0.066, target: [3.090, -1.503]}
+          - {after_s: 0.116, completion: 0.057, target: [2.916, -1.744]}
+          - {after_s: 0.016, completion: 0.000, target: [3.245, -1.739]}
+          - {after_s: 0.166, completion: 0.278, target: [3.297, -1.664]}
+          - {after_s: 0.033, completion: 0.105, target: [3.229, -1.541]}
+          - {after_s: 0.016, completion: 0.015, target: [3.042, -1.621]}
+          - {after_s: 0.066, completion: 0.000, target: [3.267, -1.686]}
+      - start: [3.267, -1.686]
+        target: [3.237, -1.658]
+        timeout_s: 44.9
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [-2.995, 2.738]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.757, 2.749]}
+          - {after_s: 0.550, completion: 0.055, target: [-3.134, 1.729]}
+          - {after_s: 0.033, completion: 0.008, target: [-3.785, -1.347]}
+          - {after_s: 0.050, completion: 0.011, target: [-2.216, 1.360]}
+          - {after_s: 0.033, completion: 0.011, target: [-2.451, -0.873]}
+          - {after_s: 0.050, completion: 0.016, target: [-1.287, 1.758]}
+          - {after_s: 0.066, completion: 0.027, target: [-0.088, 2.243]}
+          - {after_s: 0.233, completion: 0.116, target: [-1.673, -2.719]}
+          - {after_s: 0.050, completion: 0.011, target: [-1.086, 1.666]}
+          - {after_s: 0.033, completion: 0.021, target: [-0.433, 1.934]}
+          - {after_s: 0.183, completion: 0.134, target: [-1.825, -1.068]}
+          - {after_s: 0.016, completion: 0.007, target: [0.092, 2.704]}
+          - {after_s: 0.483, completion: 0.408, target: [-0.779, -2.219]}
+          - {after_s: 0.050, completion: 0.000, target: [-2.460, 0.335]}
+          - {after_s: 0.050, completion: 0.007, target: [-1.307, -1.333]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.309, 1.824]}
+          - {after_s: 0.116, completion: 0.060, target: [-1.870, -0.317]}
+          - {after_s: 0.466, completion: 0.000, target: [-0.903, -0.605]}
+          - {after_s: 0.133, completion: 0.000, target: [-3.233, 2.235]}
+          - {after_s: 0.066, completion: 0.034, target: [-1.419, -0.328]}
+          - {after_s: 0.166, completion: 0.013, target: [1.832, 2.259]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.760, 0.960]}
+          - {after_s: 0.083, completion: 0.043, target: [0.273, 0.229]}
+          - {after_s: 0.166, completion: 0.000, target: [-0.142, 0.201]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.287, 0.152]}
+          - {after_s: 0.033, completion: 0.002, target: [0.724, 1.049]}
+          - {after_s: 0.016, completion: 0.000, target: [-3.333, 2.058]}
+          - {after_s: 0.016, completion: 0.009, target: [-0.999, 0.214]}
+          - {after_s: 0.083, completion: 0.026, target: [0.256, 0.912]}
+          - {after_s: 0.050, completion: 0.000, target: [0.612, 2.707]}
+          - {after_s: 0.483, completion: 0.000, target: [0.474, 1.315]}
+          - {after_s: 0.050, completion: 0.012, target: [0.054, 0.480]}
+          - {after_s: 0.033, completion: 0.010, target: [-2.046, -0.116]}
+          - {after_s: 0.066, completion: 0.003, target: [0.197, 0.630]}
+          - {after_s: 0.050, completion: 0.021, target: [-0.532, -0.015]}
+          - {after_s: 0.166, completion: 0.079, target: [0.588, 1.331]}
+          - {after_s: 0.066, completion: 0.035, target: [0.447, 0.918]}
+          - {after_s: 0.216, completion: 0.175, target: [-2.251, 2.511]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.079, 2.717]}
+          - {after_s: 0.116, completion: 0.000, target: [-0.157, 2.684]}
+          - {after_s: 0.283, completion: 0.000, target: [-1.509, 0.193]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.736, 1.003]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.721, -0.334]}
+          - {after_s: 0.733, completion: 0.068, target: [1.314, -0.147]}
+          - {after_s: 0.566, completion: 0.251, target: [0.147, -1.415]}
+          - {after_s: 0.066, completion: 0.046, target: [0.495, -1.451]}
+          - {after_s: 0.050, completion: 0.042, target: [1.621, 0.600]}
+          - {after_s: 0.066, completion: 0.011, target: [-0.294, -1.363]}
+          - {after_s: 1.383, completion: 0.937, target: [-0.661, -0.118]}
+          - {after_s: 0.033, completion: 0.012, target: [-1.232, -0.459]}
+          - {after_s: 0.050, completion: 0.029, target: [0.911, -1.624]}
+          - {after_s: 0.333, completion: 0.000, target: [-1.554, -0.441]}
+          - {after_s: 0.283, completion: 0.069, target: [0.522, -1.719]}
+          - {after_s: 0.166, completion: 0.000, target: [0.445, -1.375]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.776, -2.216]}
+          - {after_s: 0.216, completion: 0.000, target: [-1.647, -0.328]}
+          - {after_s: 0.016, completion: 0.001, target: [-0.834, 0.082]}
+          - {after_s: 0.433, completion: 0.098, target: [-1.556, -1.678]}
+          - {after_s: 0.150, completion: 0.000, target: [-0.451, -1.662]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.490, -0.032]}
+          - {after_s: 0.016, completion: 0.013, target: [-0.963, 0.215]}
+          - {after_s: 0.116, completion: 0.086, target: [-0.426, -1.421]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.850, 0.289]}
+          - {after_s: 0.600, completion: 0.834, target: [-0.744, 1.012]}
+          - {after_s: 0.016, completion: 0.019, target: [-0.630, 0.995]}
+          - {after_s: 0.100, completion: 0.099, target: [-1.345, 0.936]}
+          - {after_s: 0.083, completion: 0.066, target: [-0.067, -0.010]}
+          - {after_s: 0.216, completion: 0.000, target: [0.025, 0.418]}
+          - {after_s: 0.066, completion: 0.015, target: [-1.626, 0.606]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.835, 1.465]}
+          - {after_s: 0.033, completion: 0.021, target: [-0.181, 0.108]}
+          - {after_s: 0.016, completion: 0.001, target: [-0.236, 0.103]}
+          - {after_s: 0.133, completion: 0.000, target: [-0.708, -0.011]}
+          - {after_s: 0.133, completion: 0.000, target: [0.048, 1.096]}
+          - {after_s: 0.033, completion: 0.019, target: [-0.385, 1.460]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.017, 1.228]}
+          - {after_s: 0.150, completion: 0.075, target: [0.168, 1.057]}
+          - {after_s: 0.100, completion: 0.105, target: [0.276, 0.904]}
+          - {after_s: 0.033, completion: 0.043, target: [-0.326, 1.482]}
+          - {after_s: 0.266, completion: 0.196, target: [-0.784, 1.170]}
+          - {after_s: 0.133, completion: 0.000, target: [0.193, 0.470]}
+          - {after_s: 0.033, completion: 0.000, target: [0.561, 1.004]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.427, 1.649]}
+          - {after_s: 0.033, completion: 0.029, target: [-0.632, 1.023]}
+          - {after_s: 0.216, completion: 0.000, target: [-0.568, 1.037]}
+          - {after_s: 0.083, completion: 0.006, target: [0.323, 1.763]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.417, 1.799]}
+          - {after_s: 0.233, completion: 0.231, target: [-0.576, 1.800]}
+          - {after_s: 0.133, completion: 0.259, target: [0.219, 1.396]}
+          - {after_s: 0.083, completion: 0.000, target: [-0.559, 1.142]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.284, 2.152]}
+          - {after_s: 0.066, completion: 0.052, target: [-0.842, 1.378]}
+          - {after_s: 0.166, completion: 0.000, target: [-1.040, 1.689]}
+          - {after_s: 0.066, completion: 0.077, target: [-0.978, 2.127]}
+          - {after_s: 0.016, completion: 0.023, target: [-0.300, 1.537]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.431, 1.462]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.098, 1.877]}
+          - {after_s: 0.150, completion: 0.283, target: [-1.065, 1.554]}
+          - {after_s: 0.033, completion: 0.050, target: [-0.948, 1.475]}
+          - {after_s: 0.016, completion: 0.010, target: [-1.017, 1.522]}
+          - {after_s: 0.083, completion: 0.078, target: [-0.601, 1.802]}
+          - {after_s: 0.100, completion: 0.000, target: [-1.277, 1.608]}
+          - {after_s: 0.166, completion: 0.345, target: [-0.857, 1.880]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.888, 1.647]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.005, 2.003]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.263, 1.454]}
+          - {after_s: 0.066, completion: 0.163, target: [-1.458, 1.521]}
+          - {after_s: 0.016, completion: 0.039, target: [-1.476, 1.741]}
+          - {after_s: 0.050, completion: 0.017, target: [-1.151, 1.841]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.360, 1.788]}
+          - {after_s: 0.066, completion: 0.000, target: [-1.170, 1.502]}
+          - {after_s: 0.066, completion: 0.000, target: [-1.357, 1.673]}
+          - {after_s: 0.083, completion: 0.000, target: [-1.301, 1.438]}
+          - {after_s: 0.066, completion: 0.069, target: [-1.370, 1.444]}
+          - {after_s: 0.016, completion: 0.018, target: [-1.354, 1.497]}
+      - start: [-1.354, 1.497]
+        target: [-1.348, 1.477]
+        timeout_s: 41.3
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [4.084, 1.365]}
+          - {after_s: 0.083, completion: 0.000, target: [-0.839, -1.990]}
+          - {after_s: 0.050, completion: 0.001, target: [1.064, -0.440]}
+          - {after_s: 0.150, completion: 0.017, target: [-2.128, -1.374]}
+          - {after_s: 0.033, completion: 0.002, target: [1.067, 2.733]}
+          - {after_s: 0.016, completion: 0.002, target: [-3.943, 1.646]}
+          - {after_s: 0.033, completion: 0.000, target: [0.892, 2.095]}
+          - {after_s: 0.133, completion: 0.023, target: [-3.349, 1.315]}
+          - {after_s: 0.400, completion: 0.000, target: [-3.155, 1.075]}
+          - {after_s: 0.316, completion: 0.091, target: [-3.037, 2.196]}
+          - {after_s: 0.016, completion: 0.007, target: [-2.558, 0.024]}
+          - {after_s: 0.116, completion: 0.071, target: [-0.192, 2.444]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.143, 2.674]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.776, -0.302]}
+          - {after_s: 0.133, completion: 0.056, target: [-0.965, 2.392]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.595, 1.858]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.638, -0.012]}
+          - {after_s: 0.016, completion: 0.015, target: [-1.455, -0.278]}
+          - {after_s: 0.016, completion: 0.004, target: [-1.731, 2.340]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.007, -0.328]}
+          - {after_s: 0.033, completion: 0.016, target: [-0.597, 1.305]}
+          - {after_s: 0.200, completion: 0.000, target: [-1.389, -0.192]}
+          - {after_s: 0.033, completion: 0.003, target: [-0.905, 0.533]}
+          - {after_s: 0.150, completion: 0.000, target: [-3.038, 1.363]}
+          - {after_s: 0.066, completion: 0.000, target: [-2.998, 0.208]}
+          - {after_s: 0.033, completion: 0.002, target: [-3.054, 0.939]}
+          - {after_s: 0.133, completion: 0.000, target: [-3.049, 0.759]}
+          - {after_s: 0.166, completion: 0.075, target: [-2.008, 1.629]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.772, -0.162]}
+          - {after_s: 0.050, completion: 0.000, target: [-2.020, -0.215]}
+          - {after_s: 0.116, completion: 0.000, target: [-1.549, 0.288]}
+          - {after_s: 0.033, completion: 0.000, target: [-1.683, 1.115]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.543, 0.560]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.438, -0.163]}
+          - {after_s: 0.016, completion: 0.010, target: [-3.087, 0.876]}
+          - {after_s: 0.400, completion: 0.249, target: [-2.038, 0.064]}
+          - {after_s: 0.066, completion: 0.000, target: [-2.160, 0.036]}
+          - {after_s: 0.116, completion: 0.000, target: [-3.093, -0.007]}
+          - {after_s: 0.133, completion: 0.022, target: [-2.721, -0.031]}
+          - {after_s: 0.050, completion: 0.000, target: [-3.089, 1.293]}
+          - {after_s: 0.033, completion: 0.000, target: [-3.086, 1.283]}
+          - {after_s: 0.116, completion: 0.000, target: [-2.422, 0.319]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.501, 0.922]}
+          - {after_s: 0.566, completion: 0.277, target: [-2.451, 1.145]}
+          - {after_s: 0.016, completion: 0.031, target: [-3.080, 1.322]}
+          - {after_s: 0.150, completion: 0.005, target: [-3.270, 0.643]}
+          - {after_s: 0.150, completion: 0.000, target: [-3.007, 0.608]}
+          - {after_s: 0.066, completion: 0.000, target: [-2.889, 0.602]}
+          - {after_s: 0.083, completion: 0.000, target: [-2.548, 0.558]}
+          - {after_s: 0.833, completion: 0.959, target: [-2.546, 1.046]}
+          - {after_s: 0.133, completion: 0.000, target: [-2.286, 0.186]}
+          - {after_s: 0.016, completion: 0.000, target: [-2.899, 0.820]}
+          - {after_s: 0.066, completion: 0.014, target: [-2.245, 0.807]}
+          - {after_s: 0.266, completion: 0.157, target: [-2.219, 0.816]}
+          - {after_s: 0.983, completion: 0.999, target: [-2.441, 0.563]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.494, 0.971]}
+          - {after_s: 0.033, completion: 0.001, target: [-2.522, 0.749]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.034, 1.036]}
+          - {after_s: 0.100, completion: 0.000, target: [-2.401, 0.973]}
+          - {after_s: 0.200, completion: 0.205, target: [-2.357, 0.948]}
+      - start: [-2.357, 0.948]
+        target: [-2.334, 0.927]
+        timeout_s: 30.0
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [3.894, -2.700]}
+          - {after_s: 0.150, completion: 0.002, target: [2.188, 1.891]}
+          - {after_s: 0.066, completion: 0.004, target: [1.837, 2.073]}
+          - {after_s: 0.133, completion: 0.016, target: [-1.096, -2.541]}
+          - {after_s: 0.016, completion: 0.002, target: [0.533, -1.361]}
+          - {after_s: 0.050, completion: 0.010, target: [-2.203, -1.870]}
+          - {after_s: 0.100, completion: 0.004, target: [0.527, 1.062]}
+          - {after_s: 0.066, completion: 0.025, target: [-0.042, 0.860]}
+          - {after_s: 0.300, completion: 0.203, target: [0.345, 0.732]}
+          - {after_s: 0.016, completion: 0.015, target: [-2.693, -0.852]}
+          - {after_s: 0.050, completion: 0.000, target: [-3.290, 1.439]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.312, -0.819]}
+          - {after_s: 0.050, completion: 0.033, target: [-2.230, -0.728]}
+          - {after_s: 0.233, completion: 0.000, target: [-2.625, 0.567]}
+          - {after_s: 0.166, completion: 0.000, target: [0.463, 1.488]}
+          - {after_s: 0.016, completion: 0.003, target: [-1.896, -0.437]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.027, -0.801]}
+          - {after_s: 0.016, completion: 0.010, target: [0.182, 1.698]}
+          - {after_s: 0.083, completion: 0.000, target: [-1.798, 0.506]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.314, -0.496]}
+          - {after_s: 0.083, completion: 0.047, target: [0.396, 0.641]}
+          - {after_s: 0.050, completion: 0.026, target: [-0.617, -0.547]}
+          - {after_s: 0.083, completion: 0.040, target: [0.361, 0.774]}
+          - {after_s: 0.033, completion: 0.013, target: [0.347, 0.606]}
+          - {after_s: 0.016, completion: 0.008, target: [-0.899, -0.387]}
+          - {after_s: 0.016, completion: 0.004, target: [-0.772, 0.931]}
+          - {after_s: 0.283, completion: 0.000, target: [-0.279, -0.515]}
+          - {after_s: 0.033, completion: 0.003, target: [-0.004, -0.454]}
+          - {after_s: 0.033, completion: 0.003, target: [0.280, -0.213]}
+          - {after_s: 0.066, completion: 0.012, target: [-0.269, -0.390]}
+          - {after_s: 0.283, completion: 0.204, target: [-0.496, -0.203]}
+          - {after_s: 0.150, completion: 0.192, target: [-0.283, -0.291]}
+      - start: [-0.283, -0.291]
+        target: [-0.289, -0.315]
+        timeout_s: 30.9
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [4.037, 2.576]}
+          - {after_s: 0.083, completion: 0.000, target: [4.214, 2.367]}
+          - {after_s: 0.350, completion: 0.034, target: [4.230, 2.677]}
+          - {after_s: 0.016, completion: 0.003, target: [3.091, 1.982]}
+          - {after_s: 0.033, completion: 0.010, target: [-2.867, 1.785]}
+          - {after_s: 0.033, completion: 0.000, target: [-2.337, -2.563]}
+          - {after_s: 0.200, completion: 0.000, target: [-0.873, 1.765]}
+          - {after_s: 0.016, completion: 0.000, target: [0.737, -1.962]}
+          - {after_s: 0.033, completion: 0.000, target: [1.714, 0.268]}
+          - {after_s: 0.016, completion: 0.008, target: [1.677, -0.063]}
+          - {after_s: 0.016, completion: 0.007, target: [-1.101, 0.498]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.238, -1.267]}
+          - {after_s: 0.016, completion: 0.000, target: [-1.046, 0.027]}
+          - {after_s: 0.250, completion: 0.000, target: [1.567, -0.344]}
+          - {after_s: 0.116, completion: 0.000, target: [0.207, -0.779]}
+          - {after_s: 0.066, completion: 0.000, target: [0.550, 0.992]}
+          - {after_s: 0.700, completion: 0.555, target: [1.109, 0.223]}
+          - {after_s: 0.183, completion: 0.000, target: [0.027, 0.389]}
+          - {after_s: 0.550, completion: 0.000, target: [-0.135, 1.088]}
+          - {after_s: 0.033, completion: 0.023, target: [0.862, 0.485]}
+          - {after_s: 0.016, completion: 0.002, target: [0.875, 0.575]}
+          - {after_s: 0.050, completion: 0.000, target: [0.445, 0.426]}
+          - {after_s: 0.083, completion: 0.074, target: [0.120, 1.334]}
+          - {after_s: 0.866, completion: 0.725, target: [0.385, 0.859]}
+          - {after_s: 0.183, completion: 0.000, target: [-0.024, 1.492]}
+          - {after_s: 0.033, completion: 0.026, target: [0.340, 1.393]}
+          - {after_s: 0.050, completion: 0.063, target: [0.001, 1.377]}
+          - {after_s: 0.050, completion: 0.000, target: [0.175, 1.402]}
+      - start: [0.175, 1.402]
+        target: [0.349, 1.144]
+        timeout_s: 30.3
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [-3.574, -2.699]}
+          - {after_s: 0.033, completion: 0.000, target: [2.424, -0.238]}
+          - {after_s: 0.183, completion: 0.008, target: [-2.364, 1.273]}
+          - {after_s: 0.083, completion: 0.000, target: [1.819, 0.856]}
+          - {after_s: 0.016, completion: 0.005, target: [-0.373, 1.143]}
+          - {after_s: 0.116, completion: 0.000, target: [0.232, 1.230]}
+      - start: [0.232, 1.230]
+        target: [0.553, 1.508]
+        timeout_s: 9.7
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [0.233, 1.231]}
+      - start: [0.233, 1.231]
+        target: [0.218, 1.208]
+        timeout_s: 31.4
+        changes:
+          - {after_s: 0.133, completion: 0.182, target: [-4.235, -2.563]}
+          - {after_s: 0.150, completion: 0.007, target: [3.073, -1.824]}
+          - {after_s: 0.016, completion: 0.000, target: [0.059, -2.424]}
+          - {after_s: 0.033, completion: 0.004, target: [-1.217, -2.093]}
+          - {after_s: 0.050, completion: 0.008, target: [-0.658, -0.713]}
+          - {after_s: 0.016, completion: 0.005, target: [-0.905, 2.397]}
+          - {after_s: 0.050, completion: 0.000, target: [-0.175, -0.482]}
+          - {after_s: 0.050, completion: 0.025, target: [1.186, 1.691]}
+          - {after_s: 0.050, completion: 0.000, target: [0.966, 1.878]}
+          - {after_s: 0.133, completion: 0.000, target: [-0.478, 1.727]}
+          - {after_s: 0.400, completion: 0.051, target: [-0.610, 0.220]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.197, 0.441]}
+          - {after_s: 0.016, completion: 0.000, target: [0.006, 1.298]}
+          - {after_s: 0.116, completion: 0.118, target: [0.138, 0.885]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.130, 0.755]}
+          - {after_s: 0.333, completion: 0.000, target: [-0.298, 0.944]}
+          - {after_s: 0.050, completion: 0.023, target: [-0.232, 1.127]}
+      - start: [-0.232, 1.127]
+        target: [-0.211, 1.101]
+        timeout_s: 27.5
+        changes:
+          - {after_s: 0.083, completion: 0.000, target: [0.216, -2.205]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.209, -1.884]}
+          - {after_s: 0.816, completion: 0.337, target: [0.540, 2.684]}
+          - {after_s: 0.116, completion: 0.000, target: [-2.282, 1.236]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.099, -2.585]}
+          - {after_s: 0.050, completion: 0.052, target: [-1.066, 0.794]}
+          - {after_s: 0.016, completion: 0.000, target: [-0.876, -1.237]}
+          - {after_s: 0.066, completion: 0.104, target: [-0.939, -0.036]}
+          - {after_s: 0.016, completion: 0.000, target: [0.534, -0.324]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.795, -0.777]}
+          - {after_s: 0.033, completion: 0.004, target: [0.047, -1.391]}
+          - {after_s: 0.050, completion: 0.155, target: [-0.323, -1.325]}
+          - {after_s: 0.166, completion: 0.677, target: [-0.296, -1.737]}
+      - start: [-0.296, -1.737]
+        target: [-0.427, -1.849]
+        timeout_s: 8.7
+        changes:
+          - {after_s: 0.066, completion: 0.000, target: [-0.307, -1.747]}
+      - start: [-0.307, -1.747]
+        target: [0.483, -1.027]
+        timeout_s: 18.9
+        changes:
+          - {after_s: 0.016, completion: 0.000, target: [1.649, 0.169]}
+          - {after_s: 0.033, completion: 0.000, target: [0.567, 0.736]}
+          - {after_s: 0.033, completion: 0.000, target: [-0.293, -1.730]}
+      - start: [-0.293, -1.730]
+        target: [-0.186, -1.857]
+        timeout_s: 16.0
+        changes:
+          - {after_s: 0.033, completion: 0.000, target: [-1.124, -0.982]}
+          - {after_s: 0.050, completion: 0.000, target: [-1.079, -2.363]}
+          - {after_s: 0.050, completion: 0.000, target: [0.138, -2.314]}
+          - {after_s: 0.033, completion: 0.000, target: [0.371, -1.523]}
+          - {after_s: 0.100, completion: 0.000, target: [-0.685, -2.314]}
+          - {after_s: 0.400, completion: 0.194, target: [-0.880, -1.638]}
+          - {after_s: 0.083, completion: 0.012, target: [-0.041, -1.487]}
+          - {after_s: 1.633, completion: 0.999, target: [0.343, -1.895]}
+          - {after_s: 0.116, completion: 0.004, target: [0.423, -1.543]}
+          - {after_s: 0.033, completion: 0.011, target: [-0.271, -1.814]}
+          - {after_s: 0.133, completion: 0.000, target: [0.370, -1.587]}
+          - {after_s: 0.016, completion: 0.011, target: [-0.185, -1.533]}
+          - {after_s: 0.066, completion: 0.000, target: [-0.023, -1.729]}
+          - {after_s: 0.016, completion: 0.037, target: [0.003, -1.616]}
+      - start: [0.003, -1.616]
+        target: [0.752, -0.761]
+        timeout_s: 11.0
+        changes:
+          - {after_s: 0.400, completion: 0.139, target: [-0.244, -1.114]}
+          - {after_s: 0.066, completion: 0.006, target: [0.047, -1.710]}
+          - {after_s: 0.033, completion: 0.000, target: [0.320, -1.204]}
+      - start: [0.320, -1.204]
+        target: [0.396, -1.172]
+        timeout_s: 30.3
+        changes:
+          - {after_s: 0.300, completion: 0.810, target: [-3.914, 2.735]}
+          - {after_s: 0.100, completion: 0.000, target: [-2.839, 2.737]}
+          - {after_s: 0.216, completion: 0.015, target: [1.616, 0.853]}
+          - {after_s: 0.016, completion: 0.002, target: [-0.877, -1.448]}
+          - {after_s: 0.133, completion: 0.029, target: [0.093, -0.873]}

@@ -24,6 +24,10 @@ from navbench.analysis import messages, plausible, vision_truth, wire
 IGNORED_CHANNELS = frozenset({"LCM_SELF_TEST", "NAVBENCH_PROBE"})
 
 
+# the first four bytes of every LCM log event (big-endian 0xEDA1DA01)
+LCM_SYNC_WORD = bytes.fromhex("eda1da01")
+
+
 class LogError(RuntimeError):
     """A log that cannot be read at all (missing, empty, not an LCM log)."""
 
@@ -53,6 +57,10 @@ def iter_events(path: Path) -> Iterator[Tuple[str, int, bytes]]:
         raise LogError(f"{path}: no such log")
     if path.stat().st_size == 0:
         raise LogError(f"{path}: the log is empty")
+    with open(path, "rb") as head:
+        if head.read(4) != LCM_SYNC_WORD:
+            # lcm's reader would skip garbage looking for an event, which hides the cause
+            raise LogError(f"not an LCM log: {path}")
     try:
         log = lcm.EventLog(str(path), "r")
     except (IOError, OSError, ValueError) as error:
@@ -65,6 +73,8 @@ def iter_events(path: Path) -> Iterator[Tuple[str, int, bytes]]:
             try:
                 event = log.read_next_event()
             except (IOError, OSError, ValueError) as error:
+                if count == 0:  # the sync word, then garbage: no event at all
+                    raise LogError(f"not an LCM log: {path} ({error})") from error
                 warnings.warn(
                     f"{path}: stopped at a corrupt event after {count} events "
                     f"({error}); using what came before",
@@ -77,6 +87,8 @@ def iter_events(path: Path) -> Iterator[Tuple[str, int, bytes]]:
             # sync word, event number, timestamp, channel length, data length, then both
             position += 28 + len(event.channel.encode()) + len(event.data)
             yield event.channel, event.timestamp, event.data
+        if count == 0:  # the sync word, then garbage: lcm's reader finds no event
+            raise LogError(f"not an LCM log: {path} (no complete event in its {size} bytes)")
         if position < size:
             warnings.warn(
                 f"{path}: {size - position} trailing bytes after event {count} "
@@ -305,12 +317,21 @@ class _FrameBuilder:
         self.last_referee = data[16:]
         self.rows["REFEREE"].append(tuple(getattr(msg, f) for f in _fields(cls)))
 
-    def tables(self, path: Path):
+    def tables(self, path: Path, own_planners=None):
         """(telemetry, samples, truth, {channel: table}); warns about what the plausibility
-        masks dropped."""
+        masks dropped, and about the planner faults they kept."""
+        from navbench.analysis import faults
+
         telemetry, samples = wire.telemetry_table(
-            self.tel_rows, self.tel_counts, self.tel_samples, self.skipped
+            self.tel_rows, self.tel_counts, self.tel_samples, self.skipped, own_planners
         )
+        if self.skipped["planner_fault:NAV_TELEMETRY"]:
+            warnings.warn(
+                f"{path}: {self.skipped['planner_fault:NAV_TELEMETRY']} NAV_TELEMETRY "
+                "cycle(s) of the run's own planners break a physical bound (planner "
+                f"fault, kept and counted): {faults.describe_first(telemetry, samples)}",
+                stacklevel=2,
+            )
         truth = wire.truth_table(self.truth_head, self.truth_robots, self.skipped)
         if truth.empty and self.vision:
             truth = vision_truth.truth_from_vision(
@@ -335,8 +356,10 @@ class _FrameBuilder:
         return telemetry, samples, truth, generic
 
 
-def read_frames(path: Path) -> Frames:
+def read_frames(path: Path, own_planners=None) -> Frames:
     """Streams `path` once into Frames. Other channels are counted and not decoded.
+    `own_planners`: the run's (team, strategy) pairs (faults.own_planners), whose
+    out-of-bounds cycles are planner faults rather than hostile input (plausible.py).
 
     A truncated or corrupt tail gives the tables of the events before it, a warning and an
     entry in ``problems``; an event whose bytes are not the channel's type is skipped and
@@ -358,7 +381,7 @@ def read_frames(path: Path) -> Frames:
                     warnings.warn(
                         f"{path}: malformed {channel} event skipped ({error})", stacklevel=2
                     )
-        telemetry, samples, truth, tables = builder.tables(path)
+        telemetry, samples, truth, tables = builder.tables(path, own_planners)
     problems = [str(w.message) for w in caught]
     for problem in problems:
         warnings.warn(problem, stacklevel=2)

@@ -18,6 +18,8 @@ import numpy as np
 import pandas as pd
 
 from navbench.analysis.discover import Run, discover
+from navbench.analysis.progress import Progress
+from navbench.analysis.progress import of as progress_of
 
 
 @dataclass
@@ -34,6 +36,10 @@ class Analysis:
     # strategy -> plan_status of every telemetry cycle (nav_telemetry_t.PLAN_*; -1 in logs
     # from before the field)
     plan_status: Dict[str, np.ndarray] = field(default_factory=dict)
+    # strategy -> planner_fault of every telemetry cycle (faults.py)
+    planner_fault: Dict[str, np.ndarray] = field(default_factory=dict)
+    # "implausible:CHANNEL" -> messages the plausibility masks dropped (hostile input)
+    hostile_dropped: Dict[str, int] = field(default_factory=dict)
 
 
 @dataclass
@@ -47,6 +53,8 @@ class RunMeasurement:
     events: int
     bytes_read: int
     problems: List[str]
+    planner_fault: Dict[str, np.ndarray] = field(default_factory=dict)
+    hostile_dropped: Dict[str, int] = field(default_factory=dict)
 
 
 def _by_strategy(run: Run, telemetry: pd.DataFrame, column: str) -> Dict[str, np.ndarray]:
@@ -61,13 +69,13 @@ def _by_strategy(run: Run, telemetry: pd.DataFrame, column: str) -> Dict[str, np
 
 def measure_run(run: Run) -> RunMeasurement:
     """Reads, segments and measures one run (everything but the lower bound)."""
-    from navbench.analysis import logs, metrics, plan_status, tasks
+    from navbench.analysis import faults, logs, metrics, plan_status, settle, tasks
 
     table: Optional[pd.DataFrame] = None
     no_tasks: Optional[Exception] = None
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
-        frames = logs.read_frames(run.log_path)
+        frames = logs.read_frames(run.log_path, faults.own_planners(run.manifest))
         try:
             table = tasks.segment(frames.task_events, frames.telemetry, run.manifest, run.name)
         except tasks.NoTasksError as error:
@@ -76,6 +84,8 @@ def measure_run(run: Run) -> RunMeasurement:
             table = metrics.task_metrics(
                 table, frames.telemetry, frames.samples, frames.truth, frames.game_events
             )
+            table = settle.with_columns(table, frames.truth, frames.telemetry)
+            table["planner_faults"] = faults.task_counts(table, frames.telemetry)
             table = plan_status.with_task_counts(table, frames.telemetry)
     problems = list(dict.fromkeys(str(w.message) for w in caught))
     return RunMeasurement(
@@ -86,11 +96,13 @@ def measure_run(run: Run) -> RunMeasurement:
         frames.events,
         frames.bytes_read,
         problems,
+        _by_strategy(run, frames.telemetry, "planner_fault"),
+        {k: v for k, v in frames.skipped.items() if k.startswith("implausible:")},
     )
 
 
 @contextlib.contextmanager
-def _measured(runs: Sequence[Run], jobs: int, progress: bool) -> Iterator:
+def _measured(runs: Sequence[Run], jobs: int, progress: Progress) -> Iterator:
     """measure_run over `runs` in order, in `jobs` worker processes when that helps."""
     pool = None
     if jobs > 1 and len(runs) > 1:
@@ -100,10 +112,7 @@ def _measured(runs: Sequence[Run], jobs: int, progress: bool) -> Iterator:
         results = pool.map(measure_run, runs)
     else:
         results = map(measure_run, runs)
-    if progress:
-        from tqdm import tqdm
-
-        results = tqdm(results, total=len(runs), desc="runs", unit="run", disable=None)
+    results = progress.bar(results, total=len(runs), unit="run")
     try:
         yield results
     finally:
@@ -136,23 +145,32 @@ def _with_lower_bounds(
 
 
 def measure(
-    runs: Sequence[Run], tool: Optional[Path] = None, progress: bool = False, jobs: int = 1
+    runs: Sequence[Run], tool: Optional[Path] = None, progress=False, jobs: int = 1
 ) -> Analysis:
     """Reads every run (in `jobs` worker processes), segments and measures its tasks, then
     asks navbench-traj (`tool`) once for every task's lower bound. A run that cannot be
     read fails the whole call with its name; a run without tasks is skipped with a warning,
-    unless no run has any (NoTasksError)."""
+    unless no run has any (NoTasksError). `progress`: a Progress, or True / False (shown
+    on a terminal / never)."""
     from navbench.analysis import plan_status
 
     tables, problems, empty = [], [], []
     planning: Dict[str, list] = {}
     statuses: Dict[str, list] = {}
+    fault_flags: Dict[str, list] = {}
+    hostile: Dict[str, int] = {}
     events = size = 0
+    progress = progress_of(progress)
+    progress.stage(f"reading {len(runs)} run(s), {jobs} at a time")
     with _measured(runs, jobs, progress) as results:
         for run, measured in zip(runs, results):
             problems.extend(p if run.name in p else f"{run.name}: {p}" for p in measured.problems)
             events += measured.events
             size += measured.bytes_read
+            for name, n in measured.hostile_dropped.items():
+                hostile[name] = hostile.get(name, 0) + n
+            for name, values in measured.planner_fault.items():
+                fault_flags.setdefault(name, []).append(values)
             if measured.tasks is None:
                 empty.append(measured.no_tasks)
                 continue
@@ -165,6 +183,7 @@ def measure(
     if not tables:
         raise empty[0]
     problems.extend(f"{error} (run skipped)" for error in empty)
+    progress.stage(f"lower bounds of {sum(len(t) for t in tables)} tasks (navbench-traj)")
     tasks = _with_lower_bounds(pd.concat(tables, ignore_index=True), tool, problems)
     # the plan status counts last, after every column the tables had before them
     tasks = tasks[
@@ -181,6 +200,8 @@ def measure(
         size,
         len(runs),
         {k: np.concatenate(v) for k, v in statuses.items()},
+        {k: np.concatenate(v) for k, v in fault_flags.items()},
+        hostile,
     )
 
 
@@ -194,9 +215,7 @@ def lower_bound_tool() -> Optional[Path]:
         return None
 
 
-def analyse(
-    arguments: Sequence, jobs: int = 2, progress: bool = True
-) -> Tuple[List[Run], Analysis]:
+def analyse(arguments: Sequence, jobs: int = 2, progress=True) -> Tuple[List[Run], Analysis]:
     """The runs named by `arguments` (run dirs, .lcmlog files or folders of them), found,
     read, segmented and measured."""
     found = discover([str(a) for a in arguments])

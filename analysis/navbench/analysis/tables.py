@@ -9,27 +9,28 @@ from typing import Dict, List, Optional, Sequence
 import numpy as np
 import pandas as pd
 
-from navbench.analysis import metrics, stats
+from navbench.analysis import metrics, stats, thesis
 from navbench.analysis import plan_status as plan_status_mod
 
-# thesis Table 1 (mission.md): parameter -> (label, thesis mean, thesis std)
-TABLE1 = OrderedDict(
+_THESIS_TABLE1 = thesis.data()["table1"]
+
+# thesis Table 1: parameter -> (label, thesis mean, thesis std); the numbers come from the
+# thesis's data file (thesis.py), the labels are navbench's
+_TABLE1_LABELS = OrderedDict(
     [
-        ("total_time_s", ("total execution time until Finish (s)", 3.95, 4.05)),
-        ("change_to_finish_s", ("time from Change Target to Finish (s)", 0.35, 0.43)),
-        (
-            "completion_at_change",
-            ("completion rate toward the goal when entering Change Target", 0.89, 0.13),
-        ),
-        ("distance_at_start_m", ("distance to goal at Start (m)", 0.75, 1.25)),
-        (
-            "distance_leaving_change_m",
-            ("distance to goal on leaving Change Target (m)", 1.47, 1.43),
-        ),
-        ("time_to_first_change_s", ("time to first Change Target (s)", 0.06, 0.12)),
-        ("time_between_changes_s", ("time between Change Targets (s)", 0.10, 0.17)),
-        ("number_of_changes", ("number of Change Targets", 24, 28)),
+        ("total_time_s", "total execution time until Finish (s)"),
+        ("change_to_finish_s", "time from Change Target to Finish (s)"),
+        ("completion_at_change", "completion rate toward the goal when entering Change Target"),
+        ("distance_at_start_m", "distance to goal at Start (m)"),
+        ("distance_leaving_change_m", "distance to goal on leaving Change Target (m)"),
+        ("time_to_first_change_s", "time to first Change Target (s)"),
+        ("time_between_changes_s", "time between Change Targets (s)"),
+        ("number_of_changes", "number of Change Targets"),
     ]
+)
+TABLE1 = OrderedDict(
+    (key, (label, _THESIS_TABLE1[key]["mean"], _THESIS_TABLE1[key]["std"]))
+    for key, label in _TABLE1_LABELS.items()
 )
 TABLE2 = [
     ("dispersion", "dispersion"),
@@ -40,6 +41,8 @@ TABLE2 = [
 TABLE3 = [
     ("rmse_position_m", "RMSE position in time (m)"),
     ("rmse_time_s", "RMSE time estimate (s)"),
+    # the per-cycle drift of the estimate: the reading on the thesis's scale (docs/metrics.md)
+    ("rmse_time_drift_s", "RMSE time-estimate drift per cycle (s)"),
 ]
 PRECISION = {
     "dispersion": 2,
@@ -48,6 +51,7 @@ PRECISION = {
     "time_over_bound": 2,
     "rmse_position_m": 3,
     "rmse_time_s": 3,
+    "rmse_time_drift_s": 3,
     "collisions_per_task": 3,
     "crash_speed_mps": 3,
     "invasions_per_task": 3,
@@ -119,8 +123,8 @@ def table2(tasks: pd.DataFrame, baseline: str = "vg", seed: int = stats.SEED) ->
 
 
 def table3(tasks: pd.DataFrame, baseline: str = "vg", seed: int = stats.SEED) -> pd.DataFrame:
-    """Precision per scenario × strategy: per-task RMSE of position in time and of the time
-    estimate."""
+    """Precision per scenario × strategy: per-task RMSE of position in time, of the time
+    estimate, and of its per-cycle drift."""
     return _grouped(tasks, TABLE3, baseline, seed)
 
 
@@ -191,6 +195,7 @@ def table1(tasks: pd.DataFrame, seed: int = stats.SEED) -> pd.DataFrame:
                 "ci_high": s.ci_high,
                 "thesis_mean": thesis_mean,
                 "thesis_std": thesis_std,
+                "ratio": s.mean / thesis_mean if s.n else float("nan"),
             }
         )
     return pd.DataFrame(rows)
@@ -219,8 +224,10 @@ def build_all(
     baseline: str = "vg",
     seed: int = stats.SEED,
     plan_status: Optional[Dict[str, np.ndarray]] = None,
+    planner_fault: Optional[Dict[str, np.ndarray]] = None,
 ) -> "OrderedDict[str, pd.DataFrame]":
-    """Every table; the plan status table when `plan_status` is given."""
+    """Every table; the plan status table when `plan_status` is given, the planner faults
+    per strategy when `planner_fault` is (faults.py)."""
     built = OrderedDict(
         [
             ("table1", table1(tasks, seed)),
@@ -232,4 +239,8 @@ def build_all(
     )
     if plan_status is not None:
         built["plan_status"] = plan_status_table(plan_status)
+    if planner_fault is not None:
+        from navbench.analysis import faults
+
+        built["planner_faults"] = faults.table(planner_fault, strategy_order(planner_fault))
     return built

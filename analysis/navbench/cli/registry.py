@@ -7,7 +7,7 @@ command table is generated from it (and a test checks that they agree). It impor
 the standard library (and navbench/__init__.py and cli/__init__.py import nothing), so the
 script runs ``main`` with any python3, before setup too; by hand:
 
-    ./navbench py commands usage | readme-table | dispatch COMMAND
+    ./navbench py commands usage | readme-table | dispatch COMMAND | dispatch-table
 """
 
 from __future__ import annotations
@@ -104,14 +104,27 @@ COMMANDS: List[Command] = [
         "plain TBB (no delay margin)",
     ),
     Command(
+        "sweep",
+        "one or two parameters swept over the matrix; CSV and figures",
+        args="--set KEY=V1,V2,... [--set ...] [--tasks N]",
+        module="sweep",
+        needs_build=True,
+        readme="sweeps a simulator parameter (`sim.actuation_delay_s`) or a strategy's "
+        "(`tbbes.delay_s`) over the demo scenarios on the matrix engine (dask, progress "
+        "bar, skip-finished); `sweep.csv` (a row per task with the swept values), "
+        "`sweep_summary.csv` and figures of each strategy's time and its ratio to VG with "
+        "95 % CIs (`docs/experiments.md`)",
+    ),
+    Command(
         "tables",
         "the thesis's Tables 1-4, planning time and plan status",
         args="RUNS...",
         module="analysis",
         readme="Tables 1–4 (mean ± std, 95 % bootstrap CI, Mann-Whitney p against VG), "
         "planning time and plan status per strategy, as CSV, Markdown, LaTeX "
-        "(`--json`: one JSON object); `tasks.csv` (`docs/metrics.md`); needs no "
-        "build",
+        "(`--json`: one JSON object); `tasks.csv` (`docs/metrics.md`); into "
+        "`runs/tables-TIMESTAMP/` inside the repository unless `--out DIR`; progress on "
+        "stderr at a terminal (`--quiet`: none); needs no build",
     ),
     Command(
         "plot",
@@ -119,16 +132,30 @@ COMMANDS: List[Command] = [
         args="RUNS...",
         module="analysis",
         readme="the thesis's figures: distributions, trajectories on the field, the "
-        "dispersion heat-map, planning-time histograms; needs no build",
+        "dispersion heat-map, planning-time histograms; into `runs/plots-TIMESTAMP/` "
+        "inside the repository unless `--out DIR`; progress on stderr at a terminal "
+        "(`--quiet`: none); needs no build",
+    ),
+    Command(
+        "compare-thesis",
+        "Tables 2-4 beside the thesis's, a verdict on each of its claims",
+        args="RUNS... [--json] [--out DIR]",
+        module="analysis",
+        readme="every cell of Tables 2–4 for navbench and the thesis with the ratio, and "
+        "a verdict (reproduced / not reproduced / reversed) on each thesis claim from "
+        "navbench's CIs and tests; Markdown (`--json`: one object per claim), CSVs and a "
+        "forest plot in `--out` (`docs/metrics.md`); needs no build",
     ),
     Command(
         "replay",
-        "replay a log with the real lcm-logplayer",
-        args="LOG",
+        "replay a log or a run directory with the real lcm-logplayer",
+        args="LOG|RUN_DIR",
         module="experiments",
         needs_build=True,
-        readme="replays a log with the real `lcm-logplayer` (`--speed S`; `--record OUT`: "
-        "re-recorded by `navbench-record`; `--host-bus`)",
+        readme="replays a log (or a run directory's `run.lcmlog`) with the real "
+        "`lcm-logplayer` on a private bus, where nothing listens unless you add "
+        "`--record OUT` (re-recorded by `navbench-record`) or `--host-bus`; to watch it, "
+        "`spy --replay LOG`; `--speed S`",
     ),
     Command(
         "spy",
@@ -139,11 +166,12 @@ COMMANDS: List[Command] = [
     ),
     Command(
         "scenarios",
-        "generate scenario files from Table 1; show their statistics",
-        args="generate|stats",
+        "generate scenario files from Table 1; show their statistics and the table's conflicts",
+        args="generate|stats|conflicts",
         module="scenarios",
-        readme="scenarios drawn from the thesis's Table 1, and the statistics a file "
-        "realises (`scenarios/README.md`)",
+        readme="scenarios drawn from the thesis's Table 1, the statistics a file realises "
+        "with their ratio to the thesis, and where the table conflicts with itself "
+        "(`scenarios/README.md`)",
     ),
     Command(
         "bench",
@@ -293,5 +321,13 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     if len(args) == 2 and args[0] == "dispatch":
         print(dispatch(args[1]))
         return 0
-    print("usage: commands usage | readme-table | dispatch COMMAND", file=sys.stderr)
+    if args == ["dispatch-table"]:
+        # every command's dispatch, one "NAME HOW" a line: ./navbench caches it
+        for command in COMMANDS:
+            print(command.name, dispatch(command.name))
+        return 0
+    print(
+        "usage: commands usage | readme-table | dispatch COMMAND | dispatch-table",
+        file=sys.stderr,
+    )
     return 2

@@ -10,7 +10,7 @@ from typing import Optional, Sequence, Tuple
 
 import numpy as np
 
-from navbench.scenarios.draws import draw_bounded
+from navbench.scenarios.draws import bounded_at, draw_bounded
 from navbench.scenarios.model import GenerationError, Params, Vec
 
 
@@ -93,15 +93,56 @@ class Feasibility:
         std: float,
         bounds: Tuple[float, float],
         obstacles: Sequence[Vec],
+        heading: Optional[Tuple[float, float]] = None,
+        quantile: Optional[float] = None,
     ) -> Tuple[Vec, float]:
-        """A feasible point a log-normal distance from `origin`, in a random direction."""
+        """A feasible point a log-normal distance from `origin`, in a random direction:
+        uniform, or with `heading` = (angle, spread) normal around that angle (rad) for
+        the first half of the directions tried at each distance, uniform after.
+
+        With `quantile` (stratified draws) the distance is that quantile's, looked for in
+        every direction and shortened by 5 % at a time only when no direction fits (a
+        fresh draw instead would lose the long distances the field cannot hold, and with
+        them a sixth of the mean); without, a distance with no fitting direction among
+        32 is drawn again."""
+        if quantile is not None:
+            distance = bounded_at(quantile, mean, std, bounds)
+            while distance >= bounds[0]:
+                q = self._any_direction(rng, origin, distance, obstacles, heading)
+                if q is not None:
+                    return q, math.dist(origin, q)
+                distance *= 0.95
         for _ in range(2000):
             distance = draw_bounded(rng, mean, std, bounds)
-            for _ in range(32):
-                angle = rng.uniform(-math.pi, math.pi)
-                q = mm_point(
-                    (origin[0] + distance * math.cos(angle), origin[1] + distance * math.sin(angle))
-                )
-                if self.target_ok(q, obstacles):
-                    return q, math.dist(origin, q)
+            q = self._random_direction(rng, origin, distance, obstacles, heading)
+            if q is not None:
+                return q, math.dist(origin, q)
         raise GenerationError(f"no feasible target around {origin} in 2000 distance draws")
+
+    def _random_direction(self, rng, origin: Vec, distance: float, obstacles, heading):
+        for attempt in range(32):
+            if heading is not None and attempt < 16:
+                angle = heading[0] + heading[1] * rng.standard_normal()
+            else:
+                angle = rng.uniform(-math.pi, math.pi)
+            q = mm_point(
+                (origin[0] + distance * math.cos(angle), origin[1] + distance * math.sin(angle))
+            )
+            if self.target_ok(q, obstacles):
+                return q
+        return None
+
+    def _any_direction(self, rng, origin: Vec, distance: float, obstacles, heading):
+        """32 random directions, then every degree from a random start."""
+        q = self._random_direction(rng, origin, distance, obstacles, heading)
+        if q is not None:
+            return q
+        offset = rng.uniform(0.0, 2.0 * math.pi)
+        for i in range(360):
+            angle = offset + math.radians(i)
+            q = mm_point(
+                (origin[0] + distance * math.cos(angle), origin[1] + distance * math.sin(angle))
+            )
+            if self.target_ok(q, obstacles):
+                return q
+        return None
