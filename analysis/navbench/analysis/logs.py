@@ -334,9 +334,8 @@ class _FrameBuilder:
             )
         truth = wire.truth_table(self.truth_head, self.truth_robots, self.skipped)
         if truth.empty and self.vision:
-            truth = vision_truth.truth_from_vision(
-                vision_truth.vision_rows(self.vision, self.skipped)
-            )
+            rows = vision_truth.vision_rows(self.vision, self.skipped)
+            truth = vision_truth.truth_from_vision(rows)
             self.truth_from_vision = True
             warnings.warn(f"{path}: {vision_truth.NO_TRUTH_NOTE}", stacklevel=2)
         elif self.vision:
