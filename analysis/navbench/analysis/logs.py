@@ -18,7 +18,7 @@ from typing import Dict, Iterable, Iterator, List, Optional, Tuple
 import numpy as np
 import pandas as pd
 
-from navbench.analysis import messages, plausible, wire
+from navbench.analysis import messages, plausible, vision_truth, wire
 
 # Channels written by LCM itself or by our tooling, not part of a run's science.
 IGNORED_CHANNELS = frozenset({"LCM_SELF_TEST", "NAVBENCH_PROBE"})
@@ -229,6 +229,8 @@ class Frames:
     events: int = 0
     bytes_read: int = 0
     obstacles: Optional[pd.DataFrame] = None
+    # where ``truth`` comes from: "SIM_TRUTH", or "VISION" in a log without it
+    truth_source: str = "SIM_TRUTH"
 
 
 ANALYSIS_CHANNELS = ("NAV_TELEMETRY", "SIM_TRUTH", "TASK_EVENT", "GAME_EVENT", "REFEREE")
@@ -262,6 +264,9 @@ class _FrameBuilder:
         self.truth_robots: list = []
         self.last_referee = None
         self.skipped: Counter = Counter()
+        # VISION, decoded only when the log has no SIM_TRUTH (vision_truth.py)
+        self.vision: list = []
+        self.truth_from_vision = False
 
     def add(self, channel: str, data: bytes) -> None:
         """One event; raises struct.error or ValueError for a malformed one."""
@@ -275,6 +280,8 @@ class _FrameBuilder:
             self.truth_robots.append(raw)
         elif channel == "REFEREE" and fingerprint == self.prints[channel]:
             self._add_referee(data)
+        elif channel == "VISION":
+            self.vision.append(data)
         elif channel in self.generic and fingerprint == self.prints[channel]:
             msg = self.generic[channel].decode(data)
             self.rows[channel].append(
@@ -350,6 +357,13 @@ class _FrameBuilder:
                 stacklevel=2,
             )
         truth = wire.truth_table(self.truth_head, self.truth_robots, self.skipped)
+        if truth.empty and self.vision:
+            rows = vision_truth.vision_rows(self.vision, self.skipped)
+            truth = vision_truth.truth_from_vision(rows)
+            self.truth_from_vision = True
+            warnings.warn(f"{path}: {vision_truth.NO_TRUTH_NOTE}", stacklevel=2)
+        elif self.vision:
+            self.skipped["unused:VISION"] += len(self.vision)
         for channel in ("NAV_TELEMETRY", "NAV_TELEMETRY obstacle", "SIM_TRUTH", "REFEREE"):
             if self.skipped[f"implausible:{channel}"]:
                 warnings.warn(
@@ -409,4 +423,5 @@ def read_frames(path: Path, own_planners=None, obstacles: bool = True) -> Frames
         events,
         size,
         obstacle_table,
+        "VISION" if builder.truth_from_vision else "SIM_TRUTH",
     )

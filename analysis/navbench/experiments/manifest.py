@@ -100,8 +100,11 @@ def strategy_defaults(strategy: str) -> Optional[str]:
 
 def initial(prepared: "Prepared") -> Dict:
     """What the run is and where it comes from, with status "running"."""
+    from navbench.experiments import ssl_run
+
     spec, header, options = prepared.spec, prepared.header, prepared.sim_options
     return {
+        **ssl_run.manifest_entries(spec),
         "status": "running",
         "reason": "",
         "scenario": str(header.get("name", Path(spec.scenario).stem)),
@@ -231,7 +234,13 @@ def _recorded(prepared: "Prepared", outcome: Outcome, summary: Dict):
     recording = session.account(
         session.read_recording(prepared.recording_path) or {},
         {proc.popen.pid: name for name, proc in procs.items()},
-        ended_cleanly=[name for name, code in outcome.codes.items() if code == 0],
+        ended_cleanly=[
+            name
+            for name, code in outcome.codes.items()
+            # an ssl run's recorder is no lockstep participant, and only those announce
+            # themselves (PROCESS_STATUS) in the recording
+            if code == 0 and not (name == session.RECORDER and prepared.spec.simulator == "ssl")
+        ],
     )
     return seen, missing, recording
 

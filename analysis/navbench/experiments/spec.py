@@ -63,6 +63,11 @@ class RunSpec:
     sim_set: Tuple[str, ...] = ()
     planner_set: Tuple[str, ...] = ()
     variant: str = ""
+    # "navbench" (navbench-sim, lockstep) or "ssl": an external SSL simulator in real time
+    # through navbench-ssl-gateway --client, at the endpoints in `ssl`
+    # (ssl_run.SslEndpoints fields; docs/ssl_protocols.md)
+    simulator: str = "navbench"
+    ssl: Optional[Dict] = None
 
     def key(self) -> str:
         strategy = f"{self.strategy}@{self.variant}" if self.variant else self.strategy
