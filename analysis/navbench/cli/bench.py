@@ -42,6 +42,18 @@ def _print_analysis(result: dict) -> None:
     )
 
 
+def _print_e2e(result: dict) -> None:
+    print(
+        f"one lockstep run ({result['scenario']} x {result['strategy']}, seed {result['seed']}, "
+        f"{result['sim_time_s']} s of sim), median of {result['repetitions']}: "
+        f"{result['run_factor']}x real time (the simulator's loop alone "
+        f"{result['loop_factor']}x), {result['log_mb_per_sim_s']} MB of log per sim second"
+    )
+    print("CPU per simulated second, ms:")
+    for name, ms in sorted(result["cpu_ms_per_sim_s"].items(), key=lambda item: -item[1]):
+        print(f"  {name:16s} {ms:8.1f}")
+
+
 def cmd_bench(args) -> int:
     from navbench.experiments import bench
 
@@ -56,11 +68,16 @@ def cmd_bench(args) -> int:
         show = _print_analysis
     elif args.what == "planner":
         result, show = bench.bench_planner(), _print_planner
+    elif args.what == "e2e":
+        enter_bus(args)
+        result, show = bench.bench_e2e(args.repetitions or 3), _print_e2e
     elif args.what == "sim":
         enter_bus(args)
         result, show = bench.bench_sim(args.repetitions or 5, args.sim_seconds), _print_sim
     else:
-        raise ValueError(f"unknown benchmark '{args.what}' (available: sim, planner, analysis)")
+        raise ValueError(
+            f"unknown benchmark '{args.what}' (available: sim, planner, analysis, e2e)"
+        )
     if args.json:
         print(json.dumps(result))
     else:
@@ -105,14 +122,15 @@ def configure_bench(p) -> None:
         "what",
         nargs="?",
         default="sim",
-        help="what to benchmark: sim (default), planner or analysis",
+        help="what to benchmark: sim (default), planner, analysis, or e2e (one whole lockstep "
+        "run: its real-time factor and each process's CPU per simulated second)",
     )
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.add_argument(
         "--repetitions",
         type=int,
         default=None,
-        help="repetitions (median; default 5 for sim, 3 for analysis)",
+        help="repetitions (median; default 5 for sim, 3 for analysis and e2e)",
     )
     p.add_argument(
         "--tasks", type=int, default=None, help="analysis: synthetic tasks in total (default 600)"

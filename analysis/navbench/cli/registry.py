@@ -125,12 +125,12 @@ COMMANDS: List[Command] = [
     ),
     Command(
         "bench",
-        "benchmarks (sim, planner, analysis)",
+        "benchmarks (sim, planner, analysis, e2e: one whole lockstep run)",
         args="[WHAT]",
         module="bench",
         needs_build=True,
         readme="benchmarks with medians and same-run baselines (`sim`, `planner`, "
-        "`analysis`; `--json`; `docs/performance.md`)",
+        "`analysis`, `e2e`: one whole lockstep run; `--json`; `docs/performance.md`)",
     ),
     Command(
         "calibrate-delay",

@@ -200,3 +200,64 @@ def bench_analysis(
         "jobs": jobs,
         "lower_bound_tool": tool is not None,
     }
+
+
+E2E_SCENARIO = "scenarios/thesis/simple_scene2.yaml"
+
+
+def _e2e_row(manifest: Dict, out: Path) -> Dict:
+    """One run's factors and per-process CPU per simulated second, from its manifest."""
+    sim_s = manifest["sim_time_s"]
+    loop_s = json.loads((out / "sim_summary.json").read_text()).get("wall_time_s")
+    return {
+        "run_factor": manifest["real_time_factor"],
+        "loop_factor": round(sim_s / loop_s, 2) if loop_s else None,
+        "sim_time_s": sim_s,
+        "wall_time_s": manifest["wall_time_s"],
+        "cpu_s": manifest["cpu_s"],
+        "log_mb_per_sim_s": round(manifest["log_bytes"] / 1e6 / sim_s, 3),
+        "cpu_ms_per_sim_s": {
+            name: round(1000 * proc["cpu_s"] / sim_s, 1)
+            for name, proc in manifest["processes"].items()
+            if proc.get("cpu_s") is not None
+        },
+    }
+
+
+def bench_e2e(
+    repetitions: int = 3,
+    scenario: str = E2E_SCENARIO,
+    strategy: str = "tbbes",
+    seed: int = 1,
+    workdir: Optional[Path] = None,
+) -> Dict:
+    """Median real-time factor of one whole lockstep run (every process and the recorder;
+    the manifest's wall time, start-up and shutdown included) over `repetitions`, with the
+    CPU each process spent per second of sim time. Must run on a private bus."""
+    from navbench.experiments import runner
+    from navbench.experiments.spec import RunSpec
+
+    rows = []
+    with tempfile.TemporaryDirectory(prefix="navbench-bench-e2e-", dir=workdir) as tmp:
+        for k in range(repetitions):
+            out = Path(tmp) / f"run{k}"
+            spec = RunSpec(paths.repo_root() / scenario, strategy, seed, out)
+            result = runner.run_one(spec, force=True, quiet=True)
+            if not result.ok:
+                raise RuntimeError(f"bench e2e: run {k} failed: {result.reason}")
+            rows.append(_e2e_row(result.manifest, out))
+    median = statistics.median
+    names = rows[0]["cpu_ms_per_sim_s"].keys()
+    return {
+        "run_factor": median(r["run_factor"] for r in rows),
+        "loop_factor": median(r["loop_factor"] or 0.0 for r in rows),
+        "cpu_ms_per_sim_s": {n: median(r["cpu_ms_per_sim_s"][n] for r in rows) for n in names},
+        "log_mb_per_sim_s": median(r["log_mb_per_sim_s"] for r in rows),
+        "sim_time_s": rows[0]["sim_time_s"],
+        "runs": rows,
+        "scenario": scenario,
+        "strategy": strategy,
+        "seed": seed,
+        "repetitions": repetitions,
+        "statistic": "median",
+    }

@@ -180,6 +180,8 @@ class Outcome:
     # time.monotonic() and the runner's children's rusage when the first process started
     started: float = 0.0
     cpu_before: Optional[resource.struct_rusage] = None
+    # time.monotonic() when the last process had stopped (0: not yet)
+    stopped: float = 0.0
 
     def wall_and_cpu_s(self):
         """Wall time since the start, and the CPU of every process of the run (the
@@ -187,7 +189,12 @@ class Outcome:
         after = resource.getrusage(resource.RUSAGE_CHILDREN)
         before = self.cpu_before or after
         cpu_s = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
-        return time.monotonic() - self.started, cpu_s
+        # the run ends with its last process, not with the inspection of its log
+        return (self.stopped or time.monotonic()) - self.started, cpu_s
+
+
+def _rounded(seconds: Optional[float]) -> Optional[float]:
+    return None if seconds is None else round(seconds, 3)
 
 
 def _disk_full_reason(reason: str, out: Path) -> str:
@@ -281,6 +288,8 @@ def how_it_went(prepared: "Prepared", outcome: Outcome) -> Dict:
                 "pid": proc.popen.pid,
                 "exit_code": outcome.codes.get(name),
                 "stderr": proc.stderr_path.name,
+                # the process's own CPU time, user + system (processes.MeteredPopen)
+                "cpu_s": _rounded(getattr(proc.popen, "cpu_s", None)),
             }
             for name, proc in outcome.group.procs.items()
         },

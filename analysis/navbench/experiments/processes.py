@@ -20,6 +20,30 @@ class ProcessFailure(RuntimeError):
     """A supervised process failed; the message names it and quotes its stderr."""
 
 
+class MeteredPopen(subprocess.Popen):
+    """A Popen that reaps its child with wait4 and keeps the child's own CPU time (user +
+    system, s) in `cpu_s`: the per-process profile of a run (docs/performance.md). The
+    child is the node itself (setpriv execs it, keeping the pid)."""
+
+    cpu_s: Optional[float] = None
+
+    def _wait4(self, pid: int, flags: int):
+        reaped, status, usage = os.wait4(pid, flags)
+        if reaped == self.pid:
+            self.cpu_s = usage.ru_utime + usage.ru_stime
+        return reaped, status
+
+    # Popen reaps in these two places (poll and wait); both go through wait4 here.
+    def _internal_poll(self, _deadstate=None, **_unused):
+        return super()._internal_poll(_deadstate=_deadstate, _waitpid=self._wait4)
+
+    def _try_wait(self, wait_flags):
+        try:
+            return self._wait4(self.pid, wait_flags)
+        except ChildProcessError:
+            return self.pid, 0
+
+
 @dataclass
 class Supervised:
     name: str
@@ -86,7 +110,7 @@ class ProcessGroup:
             raise ValueError(f"process name '{name}' already used in this group")
         stderr_path = self.log_dir / f"{name}.stderr"
         with open(stderr_path, "wb") as stderr:
-            popen = subprocess.Popen(
+            popen = MeteredPopen(
                 [*_PARENT_DEATH_PREFIX, *argv],
                 stdin=subprocess.DEVNULL,
                 stdout=stdout if stdout is not None else stderr,

@@ -56,6 +56,7 @@ def _play(prepared: prepare.Prepared) -> manifest.Outcome:
         finally:
             # The signal flag above keeps a second Ctrl-C from cutting this short.
             outcome.codes, outcome.leftovers = launch.shutdown(group, trigger)
+            outcome.stopped = time.monotonic()
             outcome.fault_applied_at = trigger.applied_at if trigger is not None else None
     return outcome
 
