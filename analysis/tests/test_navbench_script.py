@@ -62,8 +62,45 @@ def test_a_command_that_needs_the_binaries_says_nothing_when_all_is_up_to_date()
     assert done.returncode == 1
     # only the command's own error: no word about setup, the .venv or the build
     assert done.stderr.strip().splitlines() == [
-        "navbench: error: unknown benchmark 'nothing' (available: sim, planner, analysis)"
+        "navbench: error: unknown benchmark 'nothing' (available: sim, planner, analysis, e2e)"
     ]
+
+
+def _cmake_calls(tmp_path, *args):
+    """The `cmake --build` arguments ./navbench ARGS passes, with cmake replaced by a shim
+    that only notes them (the command itself then fails on its bad arguments)."""
+    build = paths.build_dir()
+    if not (build / "build.ninja").exists():
+        pytest.skip(f"{build} is not configured")
+    shim = tmp_path / "bin"
+    shim.mkdir()
+    (shim / "cmake").write_text(f'#!/bin/sh\necho "$*" >> {tmp_path / "calls"}\n')
+    (shim / "cmake").chmod(0o755)
+    env = dict(os.environ, PATH=f"{shim}:{os.environ['PATH']}", NAVBENCH_BUILD_DIR=str(build))
+    subprocess.run([str(SCRIPT), *args], env=env, capture_output=True, timeout=300, check=False)
+    return [line.split() for line in (tmp_path / "calls").read_text().splitlines()]
+
+
+@pytest.mark.parametrize("command", ["demo", "run", "matrix"])
+def test_commands_that_run_experiments_build_only_the_run_targets(tmp_path, command):
+    (call,) = _cmake_calls(tmp_path, command, "--seed", "not-a-number")
+    assert call[:2] == ["--build", str(paths.build_dir())]
+    targets = call[call.index("--target") + 1 :]
+    assert {"navbench-sim", "navbench-planner", "navbench-record"} <= set(targets)
+    assert "navbench_lcmtypes_py" in targets
+    assert not [t for t in targets if t.endswith(("_tests", "_bench"))]
+
+
+@pytest.mark.parametrize("what", [(), ("sim",), ("planner", "--json")])
+def test_the_google_benchmarks_build_everything(tmp_path, what):
+    (call,) = _cmake_calls(tmp_path, "bench", *what, "--repetitions", "x")
+    assert "--target" not in call
+
+
+@pytest.mark.parametrize("what", ["e2e", "analysis"])
+def test_the_other_benchmarks_build_only_the_run_targets(tmp_path, what):
+    (call,) = _cmake_calls(tmp_path, "bench", what, "--repetitions", "x")
+    assert "navbench-sim" in call[call.index("--target") + 1 :]
 
 
 def test_an_unknown_command_is_refused_with_the_usage(tmp_path):
