@@ -201,7 +201,8 @@ class PlannerNode {
     // One batch per cycle with every robot that has a task (none: nothing to say).
     const navbench::planner_node::CycleStamp stamp{last_vision_.utime, last_vision_.frame_number,
                                                    planner_.team(), planner_.params().strategy};
-    const nbmsg::nav_telemetry_batch_t batch = navbench::planner_node::telemetryBatch(cycles, stamp);
+    const nbmsg::nav_telemetry_batch_t batch =
+        navbench::planner_node::telemetryBatch(cycles, stamp);
     if (!batch.robots.empty()) bus_.publish(node::kChannelNavTelemetry, batch);
   }
 
