@@ -27,9 +27,10 @@ planner::RobotCycle cycleWithTelemetry(int robot_id) {
 }
 
 TEST(PlannerMessages, TheBatchHoldsTheRobotsWithATaskInCycleOrder) {
-  std::vector<planner::RobotCycle> cycles = {cycleWithTelemetry(3), planner::RobotCycle{},
-                                             cycleWithTelemetry(1)};
-  cycles[1].robot_id = 2;  // idle: a command only
+  planner::RobotCycle idle;
+  idle.robot_id = 2;  // no task: a command only
+  const std::vector<planner::RobotCycle> cycles = {cycleWithTelemetry(3), idle,
+                                                   cycleWithTelemetry(1)};
   const CycleStamp stamp{5'000'000, 300, Team::kYellow, "tbbes"};
   const nbmsg::nav_telemetry_batch_t batch = telemetryBatch(cycles, stamp);
   EXPECT_EQ(batch.utime, 5'000'000);

@@ -149,8 +149,8 @@ namespace detail {
 inline void walkTelemetry(StringLengthWalker& w) {
   w.skip(8 + 8 + 1 + 2 + 8 + 1).string();  // utime .. state, then strategy
   w.skip(1 + 31 * 8 + 8);                  // plan_status, 31 doubles, planning_time_us
-  w.fixedArray16(5 * 8);                   // samples: t, x, y, vx, vy
-  w.fixedArray16(1 + 7 * 8);               // obstacles: kind, then seven doubles
+  w.fixedArray16(5 * sizeof(double));      // samples: t, x, y, vx, vy
+  w.fixedArray16(1 + 7 * sizeof(double));  // obstacles: kind, then seven doubles
 }
 
 }  // namespace detail
