@@ -358,97 +358,24 @@ EncodedSample encode(const Msg& msg) {
   return sample;
 }
 
+// Each sample starts its own counter so the Python side can re-derive it alone.
+template <class Make>
+EncodedSample fresh(Make make) {
+  Fill f;
+  return encode(make(f));
+}
+
 }  // namespace
 
 std::vector<EncodedSample> allSamples() {
-  std::vector<EncodedSample> out;
-  // Each sample starts its own counter so the Python side can re-derive it alone.
-  {
-    Fill f;
-    out.push_back(encode(ballDetection(f)));
-  }
-  {
-    Fill f;
-    out.push_back(encode(ballState(f)));
-  }
-  {
-    Fill f;
-    out.push_back(encode(gameEvent(f)));
-  }
-  {
-    Fill f;
-    out.push_back(encode(navObstacle(f)));
-  }
-  {
-    Fill f;
-    out.push_back(encode(navTask(f)));
-  }
-  {
-    Fill f;
-    out.push_back(encode(navTelemetryBatch(f)));
-  }
-  {
-    Fill f;
-    out.push_back(encode(navTelemetry(f)));
-  }
-  {
-    Fill f;
-    out.push_back(encode(processStatus(f)));
-  }
-  {
-    Fill f;
-    out.push_back(encode(refereeCommand(f)));
-  }
-  {
-    Fill f;
-    out.push_back(encode(refereeState(f)));
-  }
-  {
-    Fill f;
-    out.push_back(encode(robotCommand(f)));
-  }
-  {
-    Fill f;
-    out.push_back(encode(robotDetection(f)));
-  }
-  {
-    Fill f;
-    out.push_back(encode(robotPlacement(f)));
-  }
-  {
-    Fill f;
-    out.push_back(encode(robotState(f)));
-  }
-  {
-    Fill f;
-    out.push_back(encode(simControl(f)));
-  }
-  {
-    Fill f;
-    out.push_back(encode(simTruth(f)));
-  }
-  {
-    Fill f;
-    out.push_back(encode(syncMessage(f)));
-  }
-  {
-    Fill f;
-    out.push_back(encode(taskEvent(f)));
-  }
-  {
-    Fill f;
-    out.push_back(encode(teamCommands(f)));
-  }
-  out.push_back(encode(nbmsg::team_t{}));
-  {
-    Fill f;
-    out.push_back(encode(trajectorySample(f)));
-  }
-  {
-    Fill f;
-    out.push_back(encode(visionFrame(f)));
-  }
-  return out;
+  return {fresh(ballDetection),  fresh(ballState),        fresh(gameEvent),
+          fresh(navObstacle),    fresh(navTask),          fresh(navTelemetryBatch),
+          fresh(navTelemetry),   fresh(processStatus),    fresh(refereeCommand),
+          fresh(refereeState),   fresh(robotCommand),     fresh(robotDetection),
+          fresh(robotPlacement), fresh(robotState),       fresh(simControl),
+          fresh(simTruth),       fresh(syncMessage),      fresh(taskEvent),
+          fresh(teamCommands),   encode(nbmsg::team_t{}), fresh(trajectorySample),
+          fresh(visionFrame)};
 }
 
 }  // namespace navbench::test
