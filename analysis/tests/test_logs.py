@@ -7,7 +7,7 @@ from pathlib import Path
 
 import lcm
 import pytest
-from navbench.analysis import logs, messages, synthetic, wire
+from navbench.analysis import log_tables, logs, messages, synthetic, wire
 
 
 def write_log(path, events):
@@ -42,7 +42,7 @@ def test_decodes_by_fingerprint_and_skips_self_test_and_garbage(tmp_path):
     log = logs.read_log(path)
     assert [m.frame_number for m in log.channel("SIM_TRUTH")] == [0, 1]
     assert log.skipped == {"ignored:LCM_SELF_TEST": 1, "undecodable:JUNK": 1}
-    frame = logs.truth_robots(log)
+    frame = log_tables.truth_robots(log)
     assert list(frame["x"]) == pytest.approx([0.0, 0.1])
     assert list(frame["t_s"]) == pytest.approx([0.0, 0.016667])
 

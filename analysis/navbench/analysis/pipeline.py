@@ -75,9 +75,7 @@ def measure_run(run: Run) -> RunMeasurement:
     no_tasks: Optional[Exception] = None
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
-        frames = logs.read_frames(
-            run.log_path, faults.own_planners(run.manifest), obstacles=False
-        )
+        frames = logs.read_frames(run.log_path, faults.own_planners(run.manifest), obstacles=False)
         try:
             table = tasks.segment(frames.task_events, frames.telemetry, run.manifest, run.name)
         except tasks.NoTasksError as error:

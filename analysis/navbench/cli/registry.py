@@ -68,8 +68,9 @@ COMMANDS: List[Command] = [
         module="experiments",
         needs_build=True,
         readme="one experiment: `DIR/run.lcmlog`, `manifest.json`, one stderr log per "
-        "process (`docs/experiments.md`); `--view` watches it live in the viewer; `--simulator ssl --ssl-vision ADDR:PORT "
-        "--ssl-control HOST[:PORTS]`: on an external SSL simulator in real time",
+        "process (`docs/experiments.md`); `--view` watches it live in the viewer; "
+        "`--simulator ssl --ssl-vision ADDR:PORT --ssl-control HOST[:PORTS]`: on an "
+        "external SSL simulator in real time",
     ),
     Command(
         "serve-ssl",

@@ -29,7 +29,7 @@ def calibrate_delay(
     repetitions: int,
 ) -> DelayCalibration:
     """Runs the square-wave session on the current (private) bus and measures its log."""
-    from navbench.analysis import logs, loop_delay
+    from navbench.analysis import log_tables, logs, loop_delay
     from navbench.experiments import session
 
     scripted = [
@@ -52,8 +52,8 @@ def calibrate_delay(
         timeout_s=300,
     )
     log = logs.read_log(result.log_path, ["VISION", "COMMANDS_BLUE"])
-    cmd = logs.commands(log)
-    vis = logs.vision_robots(log)
+    cmd = log_tables.commands(log)
+    vis = log_tables.vision_robots(log)
     delays = loop_delay.square_wave_delays(
         cmd[cmd["id"] == 0], vis[(vis["team"] == 0) & (vis["id"] == 0)], half_period_s
     )
