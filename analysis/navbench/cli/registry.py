@@ -123,7 +123,7 @@ COMMANDS: List[Command] = [
         module="analysis",
         readme="Tables 1–4 (mean ± std, 95 % bootstrap CI, Mann-Whitney p against VG), "
         "planning time and plan status per strategy, as CSV, Markdown, LaTeX "
-        "(`--json`: one JSON object); `tasks.csv` and `tasks.md`, each task with its "
+        "(`--json`: one JSON object); `tasks.csv` and its Markdown copy, each task with its "
         "`view` command (`docs/metrics.md`); into `runs/tables-TIMESTAMP/` inside the "
         "repository unless `--out DIR`; progress on stderr at a terminal (`--quiet`: none); "
         "needs no build",
