@@ -197,7 +197,9 @@ def _client(scheduler: Optional[str], workers: int):
             threads_per_worker=1,
             processes=True,
             host="127.0.0.1",
-            dashboard_address=None,
+            # not None: distributed then serves its HTTP routes on every interface at
+            # :8787; a random loopback port keeps the matrix off the real network
+            dashboard_address="127.0.0.1:0",
             silence_logs=40,
         )
         client = Client(cluster)
