@@ -1,7 +1,13 @@
 // The planner node's NAV_TELEMETRY batch: which robots it holds, the samples (thinned past
 // kMaxSamples, start and end kept) and every obstacle kind as the wire has it.
 
+// lcm-gen's decode of the batch, inlined into a test below, reads its hash through a length
+// check GCC 12 cannot follow: -Wmaybe-uninitialized on generated code, which CI's -Werror
+// refuses (an -isystem include does not silence a warning raised after inlining).
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 #include "planner_messages.hpp"
+#pragma GCC diagnostic pop
 
 #include <gtest/gtest.h>
 
