@@ -9,8 +9,9 @@ lcm_wrap_types(
   DESTINATION ${CMAKE_BINARY_DIR}/lcmgen/cpp
   ${NAVBENCH_LCM_FILES})
 lcm_add_library(navbench_lcmtypes CPP ${navbench_lcm_cpp_headers})
-# SYSTEM: lcm-gen's code is not ours to warn about (GCC 12 finds a maybe-uninitialized
-# hash in an inlined decode of nav_telemetry_batch_t, which -Werror in CI would refuse).
+# SYSTEM: lcm-gen's code is not ours to warn about. (A warning GCC raises only after
+# inlining a generated decode into our code is not silenced by it: see
+# planner/test/node/planner_messages_test.cpp.)
 target_include_directories(navbench_lcmtypes SYSTEM INTERFACE
   $<BUILD_INTERFACE:${CMAKE_BINARY_DIR}/lcmgen/cpp>)
 target_link_libraries(navbench_lcmtypes INTERFACE lcm)
