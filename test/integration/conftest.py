@@ -26,7 +26,9 @@ SETTLE_S = 3.0
 # Python's multiprocessing starts one resource tracker per process that uses it (dask's
 # local cluster does) and keeps it until that process ends: it is pytest's own helper, holds
 # no socket and publishes nothing.
-BENIGN = ("multiprocessing.resource_tracker",)
+# The viewer's browser tests keep one headless Chromium (and Playwright's driver, which
+# started it) for their module: a browser on the page's loopback HTTP server, no LCM.
+BENIGN = ("multiprocessing.resource_tracker", "playwright/driver/", "/usr/lib/chromium/")
 
 
 def _noise() -> list:

@@ -27,12 +27,12 @@ from navbench.experiments import hostile, runner, session
 from navbench.experiments.spec import PROCESSES, RunSpec
 
 ROOT = Path(__file__).resolve().parents[2]
-# A long demo run (3,297 frames), so that 10,000 hostile messages are 4 per frame on top of
-# the run's own 18 or so.
+# A long demo run (1,985 frames since the scenarios realise Table 1), so that 10,000 hostile
+# messages are 6 per frame on top of the run's own 18 or so.
 SCENARIO = ROOT / "scenarios" / "demo" / "redirected_scene1.yaml"
 SEED = 3
 COUNT = 10_000
-PER_FRAME = 4
+PER_FRAME = 6
 # The fuzzer takes part in the lockstep under this name, so that every frame gets exactly
 # PER_FRAME hostile messages however fast the run or the fuzzer is (navbench fuzz --lockstep).
 PACER = "fuzz-pacer"
