@@ -6,7 +6,8 @@
 // an LCM subscription: its own socket has a large buffer and no queue that drops, and the
 // datagrams tell who sent them and with which sequence number. With --lockstep NAME it is
 // a lockstep participant (docs/lockstep.md): it sends SYNC(k) once SIM_TRUTH(k) is
-// written, so the simulator never runs more than a frame ahead of the record.
+// written, so the simulator never runs more than a frame ahead of the record. On a split
+// bus (--uplink-url, docs/lockstep.md "The uplink") it reads both URLs into one log.
 
 #include <arpa/inet.h>
 #include <netinet/in.h>
@@ -29,6 +30,7 @@
 #include "navbench/node/args.hpp"
 #include "navbench/node/bus.hpp"
 #include "navbench/node/lockstep.hpp"
+#include "navbench/node/multicast_socket.hpp"
 #include "navbench/node/param_options.hpp"
 #include "navbench/node/validate.hpp"
 #include "navbench/recorder/lcm_wire.hpp"
@@ -44,8 +46,6 @@ namespace {
 
 constexpr const char* kProgram = "navbench-record";
 constexpr const char* kVersion = "0.1.0";
-constexpr std::size_t kBatch = 64;
-constexpr std::size_t kDatagramBytes = 65536;
 
 std::int64_t wallMicros() {
   return std::chrono::duration_cast<std::chrono::microseconds>(
@@ -53,56 +53,18 @@ std::int64_t wallMicros() {
       .count();
 }
 
-// The bus's multicast group joined on a socket of our own, with a kernel drop counter.
-class BusSocket {
- public:
-  BusSocket(const rec::UdpmAddress& address, long long recv_buf_bytes) {
-    fd_ = socket(AF_INET, SOCK_DGRAM, 0);
-    if (fd_ < 0) fail("socket");
-    const int on = 1;
-    // LCM's own receivers bind the same group and port with SO_REUSEADDR.
-    if (setsockopt(fd_, SOL_SOCKET, SO_REUSEADDR, &on, sizeof on) < 0) fail("SO_REUSEADDR");
-    setsockopt(fd_, SOL_SOCKET, SO_RXQ_OVFL, &on, sizeof on);
-    setsockopt(fd_, SOL_SOCKET, SO_TIMESTAMP, &on, sizeof on);
-    const int want = static_cast<int>(recv_buf_bytes);
-    // Root (also in a user namespace of its own) may exceed net.core.rmem_max.
-    if (setsockopt(fd_, SOL_SOCKET, SO_RCVBUFFORCE, &want, sizeof want) < 0) {
-      setsockopt(fd_, SOL_SOCKET, SO_RCVBUF, &want, sizeof want);
-    }
-    socklen_t size = sizeof buffer_bytes_;
-    getsockopt(fd_, SOL_SOCKET, SO_RCVBUF, &buffer_bytes_, &size);
-    sockaddr_in bind_to{};
-    bind_to.sin_family = AF_INET;
-    bind_to.sin_port = htons(static_cast<std::uint16_t>(address.port));
-    if (inet_pton(AF_INET, address.group.c_str(), &bind_to.sin_addr) != 1) {
-      throw std::invalid_argument("'" + address.group + "' is no IPv4 multicast address");
-    }
-    if (bind(fd_, reinterpret_cast<sockaddr*>(&bind_to), sizeof bind_to) < 0) fail("bind");
-    ip_mreq join{};
-    join.imr_multiaddr = bind_to.sin_addr;
-    join.imr_interface.s_addr = htonl(INADDR_ANY);
-    if (setsockopt(fd_, IPPROTO_IP, IP_ADD_MEMBERSHIP, &join, sizeof join) < 0) {
-      fail("joining " + address.group);
-    }
-  }
-  ~BusSocket() { close(fd_); }
-  BusSocket(const BusSocket&) = delete;
-  BusSocket& operator=(const BusSocket&) = delete;
-
-  int fd() const { return fd_; }
-  int bufferBytes() const { return buffer_bytes_; }
-
- private:
-  [[noreturn]] static void fail(const std::string& what) {
-    throw std::runtime_error(what + ": " + std::strerror(errno));
-  }
-  int fd_ = -1;
-  int buffer_bytes_ = 0;
+// One socket the recorder reads: the bus, or its uplink.
+struct Source {
+  Source(const rec::UdpmAddress& address, long long recv_buf_bytes, bool is_uplink)
+      : socket(address, recv_buf_bytes), uplink(is_uplink) {}
+  node::MulticastSocket socket;
+  bool uplink;
 };
 
 struct Options {
   std::string out;
-  std::string lockstep;  // participant name; empty: a plain recorder
+  std::string uplink_url;  // empty: the bus is not split
+  std::string lockstep;    // participant name; empty: a plain recorder
   std::string simulator = node::kSimulatorName;
   rec::RecorderConfig config;
   std::string summary_json;
@@ -111,13 +73,20 @@ struct Options {
 
 class Recorder {
  public:
+  // Both sockets are joined before the log exists: the runner starts the other processes
+  // once it sees the log, and a message sent before a socket joined would be lost.
   Recorder(const Options& options, const std::string& url)
       : options_(options),
-        socket_(rec::parseUdpmUrl(url), bufferBytes(url, options.config)),
+        bus_source_(rec::parseUdpmUrl(url), bufferBytes(url, options.config), false),
+        uplink_source_(
+            options.uplink_url.empty()
+                ? nullptr
+                : std::make_unique<Source>(rec::parseUdpmUrl(options.uplink_url),
+                                           bufferBytes(options.uplink_url, options.config), true)),
         log_(openLog(options.out)),
-        bus_(options.lockstep.empty() ? nullptr : std::make_unique<node::Bus>(kProgram, url)),
-        buffers_(kBatch * kDatagramBytes),
-        controls_(kBatch * kControlBytes) {}
+        bus_(options.lockstep.empty()
+                 ? nullptr
+                 : std::make_unique<node::Bus>(kProgram, url, options.uplink_url)) {}
 
   int run() {
     auto last_ready = Clock::now() - std::chrono::seconds(1);
@@ -126,31 +95,29 @@ class Recorder {
         publishStatus(nbmsg::process_status_t::STATE_READY, "recording");
         last_ready = Clock::now();
       }
-      pollfd wait{socket_.fd(), POLLIN, 0};
-      const int ready = poll(&wait, 1, 20);
+      const int ready = waitForData(20);
       if (ready < 0 && errno != EINTR) return finish(1, std::string("poll: ") + strerror(errno));
-      if (ready > 0 && !receiveAll()) return finish(1, write_error_);
+      if (ready > 0 && !receiveEverything()) return finish(1, write_error_);
       if (Clock::now() - last_flush_ >= flush_every_ && !flush()) {
         return finish(1, write_error_);
       }
     }
     // Every process of the run ended before the runner stopped us: what they sent is in
     // the socket already. Take it, then say goodbye and record that too.
-    if (!receiveAll()) return finish(1, write_error_);
+    if (!receiveEverything()) return finish(1, write_error_);
     if (bus_) {
       publishStatus(nbmsg::process_status_t::STATE_STOPPING, "stopped");
       const auto until = Clock::now() + std::chrono::milliseconds(500);
       while (!own_final_seen_ && Clock::now() < until) {
-        pollfd wait{socket_.fd(), POLLIN, 0};
-        if (poll(&wait, 1, 10) > 0 && !receiveAll()) return finish(1, write_error_);
+        if (waitForData(10) > 0 && !receiveEverything()) return finish(1, write_error_);
       }
+      // Our status's uplink copy went out before the bus's copy we have just seen.
+      if (uplink_source_ && !receiveAll(*uplink_source_)) return finish(1, write_error_);
     }
     return finish(flush() ? 0 : 1, write_error_);
   }
 
  private:
-  static constexpr std::size_t kControlBytes = 128;
-
   static long long bufferBytes(const std::string& url, const rec::RecorderConfig& config) {
     const long long from_url = rec::parseUdpmUrl(url).recv_buf_bytes;
     return std::max<long long>(from_url,
@@ -165,54 +132,49 @@ class Recorder {
     return log;
   }
 
-  // Reads every datagram the socket holds. False on a write error.
-  bool receiveAll() {
-    while (true) {
-      std::vector<mmsghdr> headers(kBatch);
-      std::vector<iovec> vectors(kBatch);
-      std::vector<sockaddr_in> from(kBatch);
-      for (std::size_t i = 0; i < kBatch; ++i) {
-        vectors[i] = {buffers_.data() + i * kDatagramBytes, kDatagramBytes};
-        headers[i].msg_hdr.msg_name = &from[i];
-        headers[i].msg_hdr.msg_namelen = sizeof(sockaddr_in);
-        headers[i].msg_hdr.msg_iov = &vectors[i];
-        headers[i].msg_hdr.msg_iovlen = 1;
-        headers[i].msg_hdr.msg_control = controls_.data() + i * kControlBytes;
-        headers[i].msg_hdr.msg_controllen = kControlBytes;
-      }
-      const int count = recvmmsg(socket_.fd(), headers.data(), kBatch, MSG_DONTWAIT, nullptr);
-      if (count <= 0) return true;  // EAGAIN: the socket is empty (or EINTR)
-      for (int i = 0; i < count; ++i) {
-        const rec::SenderAddress sender{ntohl(from[i].sin_addr.s_addr), ntohs(from[i].sin_port)};
-        const std::int64_t utime = readControl(headers[i].msg_hdr);
-        auto message =
-            assembler_.feed(sender, buffers_.data() + static_cast<std::size_t>(i) * kDatagramBytes,
-                            headers[i].msg_len);
-        if (message && !record(*message, utime)) return false;
-      }
-      if (count < static_cast<int>(kBatch)) return true;
-    }
+  // Waits up to timeout_ms for a datagram on the bus or the uplink: poll()'s result.
+  int waitForData(int timeout_ms) {
+    pollfd wait[2] = {{bus_source_.socket.fd(), POLLIN, 0}, {-1, POLLIN, 0}};
+    if (uplink_source_) wait[1].fd = uplink_source_->socket.fd();
+    return poll(wait, uplink_source_ ? 2 : 1, timeout_ms);
   }
 
-  // The kernel's receive time and its running count of datagrams this socket dropped.
-  std::int64_t readControl(msghdr& header) {
-    std::int64_t utime = 0;
-    for (cmsghdr* c = CMSG_FIRSTHDR(&header); c != nullptr; c = CMSG_NXTHDR(&header, c)) {
-      if (c->cmsg_level != SOL_SOCKET) continue;
-      if (c->cmsg_type == SO_RXQ_OVFL) {
-        std::uint32_t drops = 0;
-        std::memcpy(&drops, CMSG_DATA(c), sizeof drops);
-        kernel_drops_ = std::max<std::int64_t>(kernel_drops_, drops);
-      } else if (c->cmsg_type == SCM_TIMESTAMP) {
-        timeval stamp{};
-        std::memcpy(&stamp, CMSG_DATA(c), sizeof stamp);
-        utime = std::int64_t{stamp.tv_sec} * 1000000 + stamp.tv_usec;
-      }
-    }
-    return utime != 0 ? utime : wallMicros();
+  // The uplink first: what a participant sent there for a frame is older than the
+  // simulator's next frame on the bus.
+  bool receiveEverything() {
+    return (!uplink_source_ || receiveAll(*uplink_source_)) && receiveAll(bus_source_);
   }
 
-  bool record(const rec::WireMessage& message, std::int64_t utime) {
+  // Reads every datagram the source's socket holds. False on a write error.
+  bool receiveAll(Source& source) {
+    return source.socket.readAll([&](const node::Datagram& datagram) {
+      auto message = assembler_.feed(datagram.sender, datagram.data, datagram.size);
+      const std::int64_t utime = datagram.kernel_utime != 0 ? datagram.kernel_utime : wallMicros();
+      return !message || record(*message, utime, source.uplink);
+    });
+  }
+
+  std::int64_t kernelDrops() const {
+    return bus_source_.socket.kernelDrops() +
+           (uplink_source_ ? uplink_source_->socket.kernelDrops() : 0);
+  }
+
+  bool record(const rec::WireMessage& message, std::int64_t utime, bool from_uplink) {
+    if (from_uplink && message.channel == node::kChannelStatus) {
+      // The uplink's copy of a status (node::Bus sends one there): it says whose the
+      // uplink sender is and when it ended. The log keeps the bus's copy only.
+      onStatus(ledger_.delivered(message), message);
+      ++status_copies_;
+      return true;
+    }
+    const bool frame_tick = !from_uplink && message.channel == node::kChannelTruth;
+    // Frame k-1's uplink messages (commands, SYNCs) were in the uplink socket before the
+    // simulator sent SIM_TRUTH(k): they go into the log first, as on a single bus.
+    if (frame_tick && uplink_source_ && !receiveAll(*uplink_source_)) return false;
+    // Two sockets' receive times interleave: the log's stay in order (lcm-logplayer
+    // waits on their differences).
+    utime = std::max(utime, last_timestamp_);
+    last_timestamp_ = utime;
     lcm::LogEvent event{};
     event.timestamp = utime;
     event.channel = message.channel;
@@ -224,7 +186,7 @@ class Recorder {
     }
     rec::SenderRecord& sender = ledger_.delivered(message);
     if (message.channel == node::kChannelStatus) onStatus(sender, message);
-    if (bus_ && message.channel == node::kChannelTruth) onTruth(sender, message);
+    if (bus_ && frame_tick) onTruth(sender, message);
     return true;
   }
 
@@ -262,9 +224,9 @@ class Recorder {
     auto status = node::makeStatus(options_.lockstep, state, kVersion, "", detail, last_utime_,
                                    bus_->report());
     const std::pair<const char*, std::int64_t> counters[] = {
-        {"recorded", ledger_.messages()},
+        {"recorded", ledger_.messages() - status_copies_},
         {"lost", ledger_.lost()},
-        {"kernel_drops", kernel_drops_},
+        {"kernel_drops", kernelDrops()},
         {"malformed_datagrams", assembler_.malformed()}};
     for (const auto& [name, value] : counters) {
       status.counter_names.emplace_back(name);
@@ -299,12 +261,13 @@ class Recorder {
                          {"channels", s.channels}});
     }
     return {{"log", options_.out},
-            {"messages", ledger_.messages()},
+            {"messages", ledger_.messages() - status_copies_},
+            {"uplink_status_copies", status_copies_},
             {"lost", ledger_.lost()},
-            {"kernel_drops", kernel_drops_},
+            {"kernel_drops", kernelDrops()},
             {"malformed_datagrams", assembler_.malformed()},
             {"abandoned_long_messages", assembler_.abandoned()},
-            {"socket_buffer_bytes", socket_.bufferBytes()},
+            {"socket_buffer_bytes", bus_source_.socket.bufferBytes()},
             {"senders", senders}};
   }
 
@@ -314,24 +277,24 @@ class Recorder {
     if (!options_.summary_json.empty()) {
       std::ofstream(options_.summary_json) << summary().dump(2) << "\n";
     }
-    if (!options_.quiet || ledger_.lost() > 0 || kernel_drops_ > 0) {
-      std::cerr << kProgram << ": " << ledger_.messages() << " messages from "
+    if (!options_.quiet || ledger_.lost() > 0 || kernelDrops() > 0) {
+      std::cerr << kProgram << ": " << ledger_.messages() - status_copies_ << " messages from "
                 << ledger_.senders().size() << " senders into " << options_.out << "; lost "
-                << ledger_.lost() << ", kernel drops " << kernel_drops_ << ", malformed datagrams "
+                << ledger_.lost() << ", kernel drops " << kernelDrops() << ", malformed datagrams "
                 << assembler_.malformed() << std::endl;
     }
     return code;
   }
 
   Options options_;
-  BusSocket socket_;
+  Source bus_source_;
+  std::unique_ptr<Source> uplink_source_;  // null: the bus is not split
   std::unique_ptr<lcm::LogFile> log_;
   std::unique_ptr<node::Bus> bus_;
-  std::vector<std::uint8_t> buffers_;
-  std::vector<std::uint8_t> controls_;
   rec::Reassembler assembler_;
   rec::SenderLedger ledger_;
-  std::int64_t kernel_drops_ = 0;
+  std::int64_t status_copies_ = 0;
+  std::int64_t last_timestamp_ = 0;
   bool started_ = false;
   bool own_final_seen_ = false;
   std::int64_t last_utime_ = 0;
@@ -349,6 +312,9 @@ int main(int argc, char** argv) {
   args.option("out", "", "the LCM log file to write (required)");
   args.flag("force", "overwrite --out if it exists");
   args.option("lcm-url", "", "LCM URL (default: LCM_DEFAULT_URL or LCM's default)");
+  args.option("uplink-url", "",
+              std::string("the uplink's LCM URL on a split bus (default: ") +
+                  node::kUplinkUrlVariable + ", unset: one bus)");
   args.option("lockstep", "",
               "take part in the simulator's lockstep under this participant name: SYNC(k) "
               "once SIM_TRUTH(k) is written");
@@ -373,6 +339,8 @@ int main(int argc, char** argv) {
     options.simulator = args.str("simulator");
     options.summary_json = args.str("summary-json");
     options.quiet = args.on("quiet");
+    options.uplink_url = args.str("uplink-url");
+    if (options.uplink_url.empty()) options.uplink_url = node::uplinkUrlFromEnvironment();
     std::string url = args.str("lcm-url");
     if (url.empty() && std::getenv("LCM_DEFAULT_URL") != nullptr) {
       url = std::getenv("LCM_DEFAULT_URL");

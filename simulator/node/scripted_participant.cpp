@@ -122,14 +122,14 @@ class Scripted {
   // tests check its counters). Sent before SYNC, so it lands in this frame.
   void injectBadInput(const nbmsg::sim_truth_t& truth) {
     const std::vector<std::uint8_t> garbage = {0xde, 0xad, 0xbe, 0xef, 0x01, 0x02, 0x03};
-    bus_.lcm().publish(node::kChannelCommandsBlue, garbage.data(),
-                       static_cast<unsigned>(garbage.size()));
+    bus_.publishBytes(node::kChannelCommandsBlue, garbage.data(),
+                      static_cast<unsigned>(garbage.size()));
     nbmsg::sim_control_t control{};
     control.num_placements = 0;
     std::vector<std::uint8_t> encoded(static_cast<std::size_t>(control.getEncodedSize()));
     control.encode(encoded.data(), 0, static_cast<int>(encoded.size()));
-    bus_.lcm().publish(node::kChannelSimControl, encoded.data(),
-                       static_cast<unsigned>(encoded.size() / 2));  // truncated
+    bus_.publishBytes(node::kChannelSimControl, encoded.data(),
+                      static_cast<unsigned>(encoded.size() / 2));  // truncated
     auto command_with = [&](int16_t id, double vx) {
       nbmsg::team_commands_t out{};
       out.utime = truth.utime;

@@ -55,6 +55,14 @@ std::string lcmUrl(const std::string& option) {
   return env != nullptr ? env : "";
 }
 
+// The UDP ports the run's bus uses: its own, and its uplink's when it is split.
+std::vector<int> busPorts(const std::string& lcm_url) {
+  std::vector<int> ports = {node::lcmPortFromUrl(lcmUrl(lcm_url))};
+  const std::string uplink = node::uplinkUrlFromEnvironment();
+  if (!uplink.empty()) ports.push_back(node::lcmPortFromUrl(uplink));
+  return ports;
+}
+
 class SimNode {
  public:
   SimNode(simnode::RunSettings run, const sim::SimConfig& config, params::Node overrides)
@@ -65,7 +73,7 @@ class SimNode {
         world_(config.world),
         vision_(config.vision, config.world.seed ^ kVisionSeedMix),
         barrier_(run_.participants),
-        drops_(node::lcmPortFromUrl(lcmUrl(run_.lcm_url))) {
+        drops_(busPorts(run_.lcm_url)) {
     subscribe();
   }
 
@@ -100,11 +108,12 @@ class SimNode {
             }
           });
     }
-    bus_.subscribe<process_status_t>(node::kChannelStatus,
-                                     [this](const process_status_t& msg, const std::string&) {
-                                       if (msg.state == process_status_t::STATE_READY)
-                                         barrier_.onReady(msg.participant);
-                                     });
+    // The uplink's copies on a split bus: the simulator then reads nothing of the bus, so
+    // its own frames and the others' outputs never wake it (docs/lockstep.md).
+    bus_.subscribeStatusOnUplink<process_status_t>(
+        [this](const process_status_t& msg, const std::string&) {
+          if (msg.state == process_status_t::STATE_READY) barrier_.onReady(msg.participant);
+        });
     bus_.subscribe<nbmsg::team_commands_t>(
         "COMMANDS_(BLUE|YELLOW)",
         [this](const nbmsg::team_commands_t& msg, const std::string& channel) {

@@ -31,8 +31,9 @@ void Checks::expect(bool ok, const std::string& what) {
   std::cerr << "navbench-ssl-probe: CHECK FAILED: " << what << std::endl;
 }
 
-Loop::Loop(const std::string& lcm_url) : bus_("navbench-ssl-probe", lcm_url) {
-  watch(bus_.lcm().getFileno(), [this] { bus_.handleFor(0); });
+// One bus whatever the environment says: the probe stands in for both sides of it.
+Loop::Loop(const std::string& lcm_url) : bus_("navbench-ssl-probe", lcm_url, "") {
+  for (const int fd : bus_.fileDescriptors()) watch(fd, [this] { bus_.handleFor(0); });
 }
 
 void Loop::watch(int fd, std::function<void()> on_readable) {

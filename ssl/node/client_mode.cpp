@@ -55,10 +55,12 @@ class ClientMode : public GatewayNode {
     bus().subscribe<nbmsg::sim_control_t>(
         node::kChannelSimControl,
         [this](const nbmsg::sim_control_t& msg, const std::string&) { onSimControl(msg); });
-    watch(bus().lcm().getFileno(), [this] {
-      woke_ = Clock::now();
-      bus().handleFor(0);
-    });
+    for (const int fd : bus().fileDescriptors()) {
+      watch(fd, [this] {
+        woke_ = Clock::now();
+        bus().handleFor(0);
+      });
+    }
     watch(vision_.fd(), [this] { drainVision(); });
     watch(referee_.fd(), [this] { drainReferee(); });
     watch(blue_.fd(), [this] { drainAnswers(blue_, &readRobotControlResponse); });

@@ -56,10 +56,12 @@ class ServeMode : public GatewayNode {
     bus().subscribe<nbmsg::task_event_t>(
         node::kChannelTaskEvent,
         [this](const nbmsg::task_event_t& msg, const std::string&) { onTaskEvent(msg); });
-    watch(bus().lcm().getFileno(), [this] {
-      woke_ = Clock::now();
-      bus().handleFor(0);
-    });
+    for (const int fd : bus().fileDescriptors()) {
+      watch(fd, [this] {
+        woke_ = Clock::now();
+        bus().handleFor(0);
+      });
+    }
     watch(blue_.fd(), [this] { drainControl(Team::kBlue, blue_); });
     watch(yellow_.fd(), [this] { drainControl(Team::kYellow, yellow_); });
     watch(simulator_.fd(), [this] { drainSimulator(); });

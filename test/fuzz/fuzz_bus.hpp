@@ -61,7 +61,7 @@ inline void feed(node::Bus& bus, const std::vector<FuzzChannel>& channels, const
                  std::size_t size) {
   if (size == 0) return;
   const FuzzChannel& pick = channels[data[0] % channels.size()];
-  bus.lcm().publish(pick.channel, data + 1, static_cast<unsigned int>(size - 1));
+  bus.publishBytes(pick.channel, data + 1, static_cast<unsigned int>(size - 1));
   while (bus.handleFor(0) > 0) {
   }
 }

@@ -14,7 +14,7 @@ from pathlib import Path
 
 import pytest
 from navbench import paths
-from navbench.experiments import runner
+from navbench.experiments import bus, runner
 from navbench.experiments.spec import RunSpec
 from navbench.viewer import live, server
 
@@ -46,6 +46,7 @@ def _pace_real_time(stop: threading.Event, paced: dict) -> None:
 
     nb = messages.nbmsg
     lc = lcm.LCM()
+    out = bus.Publisher(lc, bus.RUN_UPLINK_URL)  # the runner splits the run's bus
     frames: list = []
     lc.subscribe("SIM_TRUTH", lambda _c, data: frames.append(wire.decode_truth(data)[:2]))
     origin, last_ready = None, 0.0
@@ -53,7 +54,7 @@ def _pace_real_time(stop: threading.Event, paced: dict) -> None:
         if origin is None and not frames and time.monotonic() - last_ready > 0.1:
             ready = nb.process_status_t()
             ready.participant, ready.state, ready.detail = PACER, ready.STATE_READY, "pacer"
-            lc.publish("PROCESS_STATUS", ready.encode())
+            out.publish("PROCESS_STATUS", ready.encode())
             last_ready = time.monotonic()
         lc.handle_timeout(5)
         while frames:
@@ -63,7 +64,7 @@ def _pace_real_time(stop: threading.Event, paced: dict) -> None:
             time.sleep(max(0.0, origin + utime / 1e6 - time.monotonic()))
             sync = nb.sync_t()
             sync.utime, sync.frame_number, sync.participant = utime, frame, PACER
-            lc.publish("SYNC", sync.encode())
+            out.publish("SYNC", sync.encode())
             paced["frames"] = paced.get("frames", 0) + 1
             paced["wall_s"] = time.monotonic() - origin  # first to last frame
 

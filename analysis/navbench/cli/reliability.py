@@ -30,6 +30,7 @@ def cmd_fuzz(args) -> int:
         per_frame=args.per_frame,
         on_ready=lambda: print("ready", flush=True),
         lockstep=args.lockstep or "",
+        uplink_url=_uplink(args),
     )
     out = json.dumps(result.to_json(), sort_keys=True)
     if args.json:
@@ -70,6 +71,17 @@ def cmd_soak(args) -> int:
     return 1 if summary["problems"] or summary["runs"] == 0 else 0
 
 
+def _uplink(args) -> str:
+    """--uplink-url, or the uplink a run's bus has beside it (docs/lockstep.md)."""
+    from navbench.experiments import bus
+
+    if args.uplink_url == "none":
+        return ""
+    if args.uplink_url:
+        return args.uplink_url
+    return bus.uplink_url(args.lcm_url) if args.lcm_url else bus.RUN_UPLINK_URL
+
+
 def configure_fuzz(p) -> None:
     p.add_argument(
         "--count", type=values.count, default=10_000, help="messages to send (default 10000)"
@@ -102,6 +114,12 @@ def configure_fuzz(p) -> None:
         "must list NAME among its participants)",
     )
     p.add_argument("--lcm-url", help="LCM URL (default: LCM_DEFAULT_URL or LCM's default)")
+    p.add_argument(
+        "--uplink-url",
+        default="",
+        help="where the channels only the simulator reads go (SYNC, COMMANDS_*, SIM_CONTROL): "
+        "default the uplink beside the bus, as navbench run splits it; 'none': one bus",
+    )
     p.add_argument("--json", help="also write the counts to this file")
     # The fuzzer always runs on a private bus: there is deliberately no --host-bus.
     p.set_defaults(func=cmd_fuzz)

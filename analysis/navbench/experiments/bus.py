@@ -26,6 +26,45 @@ DEFAULT_LCM_URL = "udpm://239.255.76.67:7667?ttl=0"
 # datagram and failed at the deadline; with 4 MB 6 of 6 completed (docs/reliability.md).
 RUN_LCM_URL = DEFAULT_LCM_URL + "&recv_buf_size=4194304"
 ENV_ISOLATED = "NAVBENCH_ISOLATED"
+# A run's bus is split in two (docs/lockstep.md, "The uplink"): the channels only the
+# simulator reads travel on a second URL, named by this variable, so the participants'
+# sockets never wake for each other's SYNCs and commands. common/node's Bus routes them.
+ENV_UPLINK = "NAVBENCH_UPLINK_URL"
+UPLINK_CHANNELS = frozenset(("SYNC", "COMMANDS_BLUE", "COMMANDS_YELLOW", "SIM_CONTROL"))
+
+
+def uplink_url(url: str) -> str:
+    """The uplink beside a bus: the same group and options, the next UDP port. Only for a
+    private namespace's bus, where nothing else holds that port."""
+    head, sep, query = url.partition("?")
+    host, colon, port = head.rpartition(":")
+    if not colon or not port.isdigit():
+        raise ValueError(f"'{url}' names no UDP port")
+    return f"{host}:{int(port) + 1}{sep}{query}"
+
+
+# The uplink of every run on a namespace's own bus (runner: RUN_LCM_URL split in two).
+RUN_UPLINK_URL = uplink_url(RUN_LCM_URL)
+
+
+class Publisher:
+    """Publishes raw LCM messages on a bus, and on its uplink (`uplink`, an LCM URL; empty:
+    the bus is not split) the channels that travel there: what node::Bus does for the C++
+    processes."""
+
+    def __init__(self, lc, uplink: str = ""):
+        import lcm
+
+        self.lc = lc
+        self.uplink = lcm.LCM(uplink) if uplink else None
+
+    def publish(self, channel: str, data: bytes) -> None:
+        if self.uplink is not None and channel == "PROCESS_STATUS":
+            # node::Bus does the same: the simulator reads statuses from the uplink, and the
+            # recorder learns whose the uplink sender is from them.
+            self.uplink.publish(channel, data)
+        on_uplink = self.uplink is not None and channel in UPLINK_CHANNELS
+        (self.uplink if on_uplink else self.lc).publish(channel, data)
 
 
 class IsolationError(RuntimeError):

@@ -13,7 +13,7 @@ import time
 from dataclasses import dataclass
 from typing import Optional
 
-from navbench.experiments import processes
+from navbench.experiments import bus, processes
 from navbench.experiments.spec import PROCESSES, SpecError
 
 FAULT_SIGNALS = {"kill": signal.SIGKILL, "stop": signal.SIGSTOP}
@@ -69,6 +69,7 @@ class FaultTrigger:
         self.last_ready = 0.0
         self.nb = messages.nbmsg
         self.lc = lcm.LCM(group.env["LCM_DEFAULT_URL"])
+        self.out = bus.Publisher(self.lc, group.env.get(bus.ENV_UPLINK, ""))
         self.subscription = self.lc.subscribe("SIM_TRUTH", self._on_truth)
         self.subscription.set_queue_capacity(0)
 
@@ -88,7 +89,7 @@ class FaultTrigger:
                 pass
         sync = self.nb.sync_t()
         sync.utime, sync.frame_number, sync.participant = utime, frame, FAULT_PARTICIPANT
-        self.lc.publish("SYNC", sync.encode())
+        self.out.publish("SYNC", sync.encode())
 
     def wait(self, timeout_s: float) -> None:
         """Handles every frame queued (announcing READY until the first one)."""
@@ -96,7 +97,7 @@ class FaultTrigger:
             ready = self.nb.process_status_t()
             ready.participant, ready.state = FAULT_PARTICIPANT, ready.STATE_READY
             ready.version, ready.config_hash, ready.detail = "", "", "fault trigger"
-            self.lc.publish("PROCESS_STATUS", ready.encode())
+            self.out.publish("PROCESS_STATUS", ready.encode())
             self.last_ready = time.monotonic()
         if self.lc.handle_timeout(max(1, int(timeout_s * 1000))) > 0:
             while self.lc.handle_timeout(0) > 0:
@@ -108,4 +109,4 @@ class FaultTrigger:
         # bound method) makes a cycle that only the garbage collector would break.
         self.lc.unsubscribe(self.subscription)
         self.subscription = None
-        self.lc = None
+        self.lc = self.out = None  # the publisher holds the instance too

@@ -9,6 +9,7 @@ from dataclasses import dataclass, field
 from typing import Callable, Dict, List, Optional, Sequence, Tuple
 
 from navbench.analysis import plausible
+from navbench.experiments import bus
 from navbench.experiments.hostile import CHANNEL_TYPES, FUZZ_PARTICIPANT, KINDS, Generator, Message
 
 
@@ -38,8 +39,8 @@ class _Listener:
     """The fuzzer's view of the run it floods: whether a navbench process has announced
     itself, whether the simulator has stopped, and the simulator's frames."""
 
-    def __init__(self, lc, nbmsg):
-        self.lc, self.nb = lc, nbmsg
+    def __init__(self, lc, nbmsg, out: bus.Publisher):
+        self.lc, self.nb, self.out = lc, nbmsg, out
         self.announced = False
         self.sim_gone = False
         self.frames = 0  # simulator frames seen (handled, with the lockstep pacer)
@@ -89,8 +90,8 @@ class _Listener:
                 pass
 
 
-def _publish(lc, msg: Message, result: FuzzResult) -> None:
-    lc.publish(msg.channel, msg.data)
+def _publish(out: bus.Publisher, msg: Message, result: FuzzResult) -> None:
+    out.publish(msg.channel, msg.data)
     result.sent += 1
     result.by_kind[msg.kind] += 1
     result.by_channel[msg.channel] += 1
@@ -124,6 +125,7 @@ def fuzz(
     stop: Optional[Callable[[], bool]] = None,
     on_ready: Optional[Callable[[], None]] = None,
     lockstep: str = "",
+    uplink_url: str = "",
 ) -> FuzzResult:
     """Publishes up to `count` hostile messages at most `rate_hz`, for at most `duration_s`.
 
@@ -135,7 +137,8 @@ def fuzz(
     per_frame): take part in the run's lockstep under that name (the simulator must list
     it): exactly per_frame messages go out during each frame, before this fuzzer's SYNC, so
     the flood per frame does not depend on how fast the run or this process is. Must run on
-    a private bus (navbench bus run -- ...).
+    a private bus (navbench bus run -- ...). uplink_url: the uplink of a split bus (a
+    run's: bus.uplink_url of its bus), where the channels the simulator reads go.
     """
     import lcm
 
@@ -146,7 +149,7 @@ def fuzz(
     # run lasts only a few seconds of wall time.
     batch = [gen.next() for _ in range(count)]
     lc = lcm.LCM(url) if url else lcm.LCM()
-    listener = _Listener(lc, gen.nbmsg)
+    listener = _Listener(lc, gen.nbmsg, bus.Publisher(lc, uplink_url))
     result = FuzzResult()
     if on_ready:
         on_ready()  # the messages are made: a run started now is covered from its start
@@ -197,7 +200,7 @@ def _paced_by_rate(
             if listener.sim_gone:
                 break
             continue
-        _publish(lc, batch[result.sent], result)
+        _publish(listener.out, batch[result.sent], result)
         next_at += period
         if result.sent % 10 == 0:
             # Reading the bus here keeps our own socket from filling, and notices the end.
@@ -229,7 +232,7 @@ def _paced_by_lockstep(
 
     def send(n: int) -> None:
         for _ in range(min(n, len(batch) - result.sent)):
-            _publish(lc, batch[result.sent], result)
+            _publish(listener.out, batch[result.sent], result)
 
     lc.subscribe("SIM_TRUTH", listener.queue_truth).set_queue_capacity(0)
     start = last_ready = time.monotonic()
@@ -240,7 +243,7 @@ def _paced_by_lockstep(
         if not listener.queued and listener.frames == 0 and time.monotonic() - last_ready > 0.1:
             ready = nb.process_status_t()
             ready.participant, ready.state, ready.detail = name, ready.STATE_READY, "fuzzer"
-            lc.publish("PROCESS_STATUS", ready.encode())
+            listener.out.publish("PROCESS_STATUS", ready.encode())
             last_ready = time.monotonic()
         listener.pump(0.005)
         while listener.queued:
@@ -249,7 +252,7 @@ def _paced_by_lockstep(
             send(per_frame)
             sync = nb.sync_t()
             sync.utime, sync.frame_number, sync.participant = utime, frame, name
-            lc.publish("SYNC", sync.encode())
+            listener.out.publish("SYNC", sync.encode())
     result.sim_stopped_before_done = listener.sim_gone and result.sent < len(batch)
     result.frames_seen = listener.frames
     result.wall_s = time.monotonic() - start

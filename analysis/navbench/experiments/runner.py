@@ -69,11 +69,12 @@ def exclusive(out: Path, wait_s: float = LOCK_WAIT_S):
 def _play(prepared: prepare.Prepared) -> manifest.Outcome:
     """Starts the run's processes, watches them until the end, and stops them all, whatever
     happened; the outcome says how it ended."""
-    group = (
-        processes.ProcessGroup(prepared.out, lcm_url=prepared.lcm_url)
-        if prepared.lcm_url
-        else processes.ProcessGroup(prepared.out)
-    )
+    if prepared.lcm_url:
+        group = processes.ProcessGroup(prepared.out, lcm_url=prepared.lcm_url)
+    else:
+        group = processes.ProcessGroup(prepared.out)
+        # On the namespace's own bus the uplink's port is free: split it (bus.ENV_UPLINK).
+        group.env[bus.ENV_UPLINK] = bus.uplink_url(group.env["LCM_DEFAULT_URL"])
     outcome = manifest.Outcome(
         group, started=time.monotonic(), cpu_before=resource.getrusage(resource.RUSAGE_CHILDREN)
     )

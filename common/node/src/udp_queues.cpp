@@ -1,7 +1,9 @@
 #include "navbench/node/udp_queues.hpp"
 
+#include <algorithm>
 #include <fstream>
 #include <sstream>
+#include <utility>
 
 namespace navbench::node {
 
@@ -51,7 +53,9 @@ int lcmPortFromUrl(const std::string& url) {
   }
 }
 
-UdpDrops::UdpDrops(int port) : port_(port), baseline_(0) { baseline_ = total(); }
+UdpDrops::UdpDrops(std::vector<int> ports) : ports_(std::move(ports)), baseline_(0) {
+  baseline_ = total();
+}
 
 std::int64_t UdpDrops::total() const {
   std::ifstream file("/proc/self/net/udp");
@@ -59,7 +63,9 @@ std::int64_t UdpDrops::total() const {
   text << file.rdbuf();
   std::int64_t sum = 0;
   for (const auto& socket : parseProcNetUdp(text.str())) {
-    if (socket.local_port == port_) sum += socket.drops;
+    if (std::find(ports_.begin(), ports_.end(), socket.local_port) != ports_.end()) {
+      sum += socket.drops;
+    }
   }
   return sum;
 }

@@ -23,15 +23,15 @@ std::vector<UdpSocketQueue> parseProcNetUdp(const std::string& text);
 int lcmPortFromUrl(const std::string& url);
 
 // Datagrams the kernel dropped on the bus's sockets (all of this namespace's sockets
-// on the LCM port), counted from construction.
+// on the LCM ports: the bus's, and its uplink's on a split bus), counted from construction.
 class UdpDrops {
  public:
-  explicit UdpDrops(int port);
+  explicit UdpDrops(std::vector<int> ports);
   std::int64_t sinceStart() const;
 
  private:
   std::int64_t total() const;
-  int port_;
+  std::vector<int> ports_;
   std::int64_t baseline_;
 };
 
