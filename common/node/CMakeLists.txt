@@ -7,7 +7,7 @@ target_link_libraries(navbench_node PUBLIC navbench_common navbench_recorder nav
 navbench_target_defaults(navbench_node)
 
 if(NAVBENCH_BUILD_TESTS)
-  add_executable(navbench_node_tests test/udp_queues_test.cpp test/args_test.cpp
+  add_executable(navbench_node_tests test/udp_queues_test.cpp test/args_test.cpp test/bus_test.cpp
     test/decode_test.cpp test/next_frame_queue_test.cpp test/lockstep_test.cpp)
   target_link_libraries(navbench_node_tests PRIVATE navbench_node GTest::gtest_main)
   navbench_target_defaults(navbench_node_tests)

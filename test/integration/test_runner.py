@@ -125,6 +125,15 @@ def test_tiny_run_leaves_a_complete_log_manifest_and_stderr_logs(private_bus, ti
     assert recording["foreign"] == {"senders": 0, "messages": 0, "lost": 0}
     assert recording["messages"] == sum(manifest["channels"].values())
     assert (out / "recording.json").is_file()
+    # The run's bus is split (docs/lockstep.md, "The uplink"): what only the simulator reads
+    # came from the processes' uplink senders, nothing else did, and the log has all of it.
+    uplink = {"SYNC", "COMMANDS_BLUE", "COMMANDS_YELLOW", "SIM_CONTROL"}
+    senders = json.loads((out / "recording.json").read_text())["senders"]
+    for sender in senders:
+        channels = set(sender["channels"]) - {"PROCESS_STATUS", "LCM_SELF_TEST"}
+        assert channels <= uplink or not channels & uplink, sender
+    on_uplink = {s["participant"] for s in senders if set(s["channels"]) & uplink}
+    assert on_uplink == {*PARTICIPANTS, session.RECORDER}, on_uplink
     for name in PROCESSES:
         assert (out / f"{name}.stderr").is_file(), name
         assert manifest["processes"][name]["stderr"] == f"{name}.stderr"

@@ -72,15 +72,18 @@ Bus::Bus(const std::string& program, const std::string& url, const std::string& 
     throw std::runtime_error("cannot open the LCM bus" +
                              (url.empty() ? std::string(" (default URL)") : " at " + url));
   }
-  if (!uplink_url.empty()) uplink_ = openLcm(uplink_url, "uplink");
   // udpm:// (LCM's UDP multicast, every bus of a run) is read from sockets of our own;
   // anything else (memq:// in the unit tests) through LCM.
   const std::string resolved = url.empty() && std::getenv("LCM_DEFAULT_URL") != nullptr
                                    ? std::string(std::getenv("LCM_DEFAULT_URL"))
                                    : url;
   own_sockets_ = resolved.empty() || resolved.rfind("udpm://", 0) == 0;
-  if (!own_sockets_ && uplink_) {
-    throw std::invalid_argument("a split bus needs udpm:// URLs, not " + resolved);
+  if (!uplink_url.empty()) {
+    if (!own_sockets_ || uplink_url.rfind("udpm://", 0) != 0) {
+      throw std::invalid_argument("a split bus needs udpm:// URLs, not " + resolved + " and " +
+                                  uplink_url);
+    }
+    uplink_ = openLcm(uplink_url, "uplink");
   }
 }
 
