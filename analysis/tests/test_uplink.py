@@ -44,7 +44,12 @@ def test_the_publisher_sends_what_the_simulator_reads_on_the_uplink_and_copies_s
     out = _publisher(split=True)
     for channel in ("SYNC", "COMMANDS_BLUE", "VISION", "PROCESS_STATUS", "SIM_CONTROL"):
         out.publish(channel, channel.encode())
-    assert [c for c, _ in out.uplink.sent] == ["SYNC", "COMMANDS_BLUE", "PROCESS_STATUS", "SIM_CONTROL"]
+    assert [c for c, _ in out.uplink.sent] == [
+        "SYNC",
+        "COMMANDS_BLUE",
+        "PROCESS_STATUS",
+        "SIM_CONTROL",
+    ]
     assert [c for c, _ in out.lc.sent] == ["VISION", "PROCESS_STATUS"]
 
 
