@@ -269,7 +269,10 @@ int main(int argc, char** argv) {
                                   ")");
     }
     if (node::printDefaultsRequested(args)) {
-      std::cout << planner::strategyDefaultsYaml(strategy) << std::endl;
+      // With --params and --set applied (and checked): what a run would use.
+      std::cout << planner::strategyDefaultsYaml(
+                       strategy, navbench::planner_node::strategyParams(args, strategy))
+                << std::endl;
       return 0;
     }
     const auto config = navbench::planner_node::nodeConfig(args);

@@ -19,7 +19,7 @@ using Made = std::unique_ptr<NavigationStrategy>;
 struct Entry {
   std::string name;
   std::function<Made(const params::Node&, std::uint64_t, const MonotonicClock&)> make;
-  std::function<std::string()> defaults_yaml;
+  std::function<std::string(const params::Node&)> defaults_yaml;
   std::function<std::vector<params::FieldInfo>(const params::Node&)> parameters;
 };
 
@@ -40,7 +40,7 @@ Entry entry(std::string name, Config defaults, Build build) {
           [read, build](const params::Node& tree, std::uint64_t seed, const MonotonicClock& clock) {
             return build(read(tree), seed, clock);
           },
-          [defaults] { return params::defaultsYaml(defaults); },
+          [read](const params::Node& tree) { return params::defaultsYaml(read(tree)); },
           [read](const params::Node& tree) { return params::describe(read(tree)); }};
 }
 
@@ -108,7 +108,9 @@ std::unique_ptr<NavigationStrategy> makeStrategy(const std::string& name,
   return find(name).make(params, seed, clock);
 }
 
-std::string strategyDefaultsYaml(const std::string& name) { return find(name).defaults_yaml(); }
+std::string strategyDefaultsYaml(const std::string& name, const params::Node& params) {
+  return find(name).defaults_yaml(params);
+}
 
 std::vector<params::FieldInfo> strategyParameters(const std::string& name,
                                                   const params::Node& params) {

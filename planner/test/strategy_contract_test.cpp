@@ -172,6 +172,20 @@ TEST_P(StrategyContract, DefaultsYamlRoundTrips) {
             strategyParameters(GetParam(), params::parseYaml(yaml, "defaults")).size());
 }
 
+// --print-defaults with --set shows what a run would use, and refuses what it would refuse
+// (navbench sweep range-checks planner values with it before any run).
+TEST(StrategyDefaults, ShowTheGivenValuesAndRefuseValuesOutOfRange) {
+  params::Node tree;
+  params::applyOverride(tree, "command_lookahead_cycles=7.5");
+  EXPECT_NE(strategyDefaultsYaml("tbb", tree).find("command_lookahead_cycles: 7.5  #"),
+            std::string::npos);
+  EXPECT_NE(strategyDefaultsYaml("tbb").find("command_lookahead_cycles: 6.0  #"),
+            std::string::npos);
+  params::Node negative;
+  params::applyOverride(negative, "command_lookahead_cycles=-1");
+  EXPECT_THROW(strategyDefaultsYaml("tbb", negative), params::Error);
+}
+
 TEST_P(StrategyContract, RejectsUnknownAndIllTypedParameters) {
   try {
     makeStrategy(GetParam(), yaml("no_such_key: 1"), 1);

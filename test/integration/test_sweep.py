@@ -101,6 +101,8 @@ def test_a_two_axis_sweep_runs_each_setting_once_and_writes_its_csv_and_figures(
         (["ompl.foo=1"], [], "'ompl' is not in --strategies"),
         (["planner.foo=1"], [], "'planner' is unknown"),
         (["sim.actuation_delay_s=-0.1"], [], "must be >= 0"),
+        (["tbb.command_lookahead_cycles=-1"], [], "must be >= 0"),
+        (["tbbes.delay_s=0,2"], [], "must be in"),
         (["tbb.command_lookahead_cycles=many"], [], "'many' is not a number"),
         (["sim.actuation_delay_s=0,0.1"], ["tbbes.delay_s=0.05"], "one value per value"),
         (["sim.a=1", "sim.b=2", "sim.c=3"], [], "one or two --set"),

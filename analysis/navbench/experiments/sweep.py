@@ -3,8 +3,8 @@
 A swept key is ``sim.KEY`` (a simulator parameter: ``sim.world.actuation_delay_s``, or
 ``sim.actuation_delay_s`` when the leaf name is unique) or ``STRATEGY.KEY`` (a planner
 parameter of that strategy: ``tbbes.delay_s``). Every key is checked against the node's
-``--print-defaults`` before any process starts, and every simulator value against the
-simulator's own ranges (its ``--print-defaults`` applies ``--set``).
+``--print-defaults`` before any process starts, and every value against the node's own
+ranges (``--print-defaults`` applies ``--set``, in the simulator and in the planner).
 
 A strategy runs once per setting of the parameters that reach it: sweeping
 ``tbbes.delay_s`` runs VG and TBB once (their variant is the defaults) and TBBES once per
@@ -111,14 +111,18 @@ def _check_value(axis: Axis, default: object) -> None:
                 raise SpecError(f"--set {axis.key}: '{value}' is not a number") from None
 
 
-def _check_sim_values(axes: Sequence[Axis]) -> None:
-    """The simulator checks each value against its ranges (its --print-defaults applies
-    --set), so a negative delay fails here and not in every run."""
-    for axis in (a for a in axes if a.target == SIM):
+def _check_values(axes: Sequence[Axis]) -> None:
+    """Each node checks each value against its ranges (its --print-defaults applies --set),
+    so a negative delay fails here and not in every run."""
+    for axis in axes:
+        if axis.target == SIM:
+            node = [str(paths.binary("navbench-sim"))]
+        else:
+            node = [str(paths.binary("navbench-planner")), "--strategy", axis.target]
         for value in axis.values:
             item = f"{axis.node_key}={value}"
             done = subprocess.run(
-                [str(paths.binary("navbench-sim")), "--set", item, "--print-defaults"],
+                [*node, "--set", item, "--print-defaults"],
                 capture_output=True,
                 text=True,
                 check=False,
@@ -178,7 +182,7 @@ def resolve(
                 f"--tie {tied.key}: {len(tied.values)} values, but {first.key} has "
                 f"{len(first.values)}; a tied parameter takes one value per value of the first"
             )
-    _check_sim_values([*resolved[0], *resolved[1]])
+    _check_values([*resolved[0], *resolved[1]])
     return Sweep(resolved[0], resolved[1])
 
 

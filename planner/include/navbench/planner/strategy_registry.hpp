@@ -29,9 +29,10 @@ std::unique_ptr<NavigationStrategy> makeStrategy(const std::string& name,
                                                  const params::Node& params, std::uint64_t seed,
                                                  const MonotonicClock& clock = {});
 
-/// The documented defaults of strategy `name` (params::defaultsYaml: one
-/// `key: value  # doc [unit] (range)` line per parameter). Throws like makeStrategy.
-std::string strategyDefaultsYaml(const std::string& name);
+/// The documented parameters of strategy `name` with the values `params` gives them over
+/// the defaults (params::defaultsYaml: one `key: value  # doc [unit] (range)` line per
+/// parameter). Throws like makeStrategy, so a value out of range fails here.
+std::string strategyDefaultsYaml(const std::string& name, const params::Node& params = {});
 
 /// Every parameter of strategy `name` with the value `params` gives it, in declaration order
 /// (params::describe): for the config hash and for docs. Throws like makeStrategy.
