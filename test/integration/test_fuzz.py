@@ -28,13 +28,13 @@ from navbench.experiments.spec import PROCESSES, RunSpec
 
 ROOT = Path(__file__).resolve().parents[2]
 # A long demo run (1,985 frames since the scenarios realise Table 1), so that 10,000 hostile
-# messages are 6 per frame on top of the run's own 18 or so.
+# messages are a few per frame on top of the run's own 18 or so.
 SCENARIO = ROOT / "scenarios" / "demo" / "redirected_scene1.yaml"
 SEED = 3
 COUNT = 10_000
-PER_FRAME = 6
 # The fuzzer takes part in the lockstep under this name, so that every frame gets exactly
-# PER_FRAME hostile messages however fast the run or the fuzzer is (navbench fuzz --lockstep).
+# per_frame() hostile messages however fast the run or the fuzzer is (navbench fuzz
+# --lockstep).
 PACER = "fuzz-pacer"
 # Processes -> the channels they subscribe to (docs/lcm_channels.md); each must count
 # undecodable input on them and only on them.
@@ -60,7 +60,13 @@ def _final_statuses(log_path: Path):
     return final
 
 
-def _fuzzed_run(tmp_path: Path, name: str, channels):
+def per_frame(clean_frames: int) -> int:
+    """Hostile messages per frame that make COUNT within the frames of the clean run (the
+    fuzzed run has the same frames), with a frame to spare for the READY handshake."""
+    return -(-COUNT // (clean_frames - 1)) + 1
+
+
+def _fuzzed_run(tmp_path: Path, name: str, channels, clean_frames: int):
     fuzz_json = tmp_path / f"{name}-fuzz.json"
     fuzzer = subprocess.Popen(
         [
@@ -73,7 +79,7 @@ def _fuzzed_run(tmp_path: Path, name: str, channels):
             "--rate",
             "20000",
             "--per-frame",
-            str(PER_FRAME),
+            str(per_frame(clean_frames)),
             "--duration-s",
             "300",
             "--seed",
@@ -114,7 +120,7 @@ def test_fuzzed_run_completes_and_every_process_reports_its_rejections(private_b
     channels = [c for c in hostile.CHANNEL_TYPES if c != "PROCESS_STATUS"]
     clean = runner.run_one(RunSpec(SCENARIO, "tbbes", SEED, tmp_path / "clean"), quiet=True)
     assert clean.ok, clean.reason
-    fuzzed, sent, err = _fuzzed_run(tmp_path, "fuzzed", channels)
+    fuzzed, sent, err = _fuzzed_run(tmp_path, "fuzzed", channels, clean.manifest["frames"])
     assert fuzzed.ok, fuzzed.reason
 
     # Every hostile message went out while the run's processes were up (READY handshake
@@ -177,7 +183,9 @@ def test_tables_of_a_fuzzed_run_equal_those_of_a_clean_run(private_bus, tmp_path
     lockstep and loses nothing of the run's own processes, and says so by sender."""
     clean = runner.run_one(RunSpec(SCENARIO, "tbbes", SEED, tmp_path / "clean"), quiet=True)
     assert clean.ok, clean.reason
-    fuzzed, sent, _err = _fuzzed_run(tmp_path, "fuzzed", list(hostile.CHANNEL_TYPES))
+    fuzzed, sent, _err = _fuzzed_run(
+        tmp_path, "fuzzed", list(hostile.CHANNEL_TYPES), clean.manifest["frames"]
+    )
     assert fuzzed.ok, fuzzed.reason
     assert sent["sent"] >= COUNT
     for result in (clean, fuzzed):

@@ -268,6 +268,17 @@ def configure_run(p) -> None:
     p.set_defaults(func=cmd_run)
 
 
+def add_matrix_engine_options(p) -> None:
+    """What every command on the matrix engine takes (matrix, sweep): the seeds and how the
+    runs are run, each checked before any process starts."""
+    p.add_argument("--seeds", type=values.seeds, default=[1], help="comma-separated seeds")
+    p.add_argument("--jobs", type=values.count, default=2, help="local workers (default 2)")
+    p.add_argument("--scheduler", help="address of an existing dask scheduler")
+    p.add_argument("--deadline-ms", type=values.count, default=5000)
+    p.add_argument("--force", action="store_true", help="rerun finished runs")
+    p.add_argument("--quiet", action="store_true", help="no progress bar")
+
+
 def configure_matrix(p) -> None:
     p.add_argument(
         "--scenarios",
@@ -277,13 +288,8 @@ def configure_matrix(p) -> None:
     )
     p.add_argument("--demo", action="store_true", help="use each scenario's demo version")
     p.add_argument("--strategies", default="", help="comma-separated (default: all)")
-    p.add_argument("--seeds", type=values.seeds, default=[1], help="comma-separated seeds")
-    p.add_argument("--jobs", type=values.count, default=2, help="local workers (default 2)")
-    p.add_argument("--scheduler", help="address of an existing dask scheduler")
     p.add_argument("--out", help="root directory (default runs/matrix)")
-    p.add_argument("--deadline-ms", type=values.count, default=5000)
-    p.add_argument("--force", action="store_true", help="rerun finished runs")
-    p.add_argument("--quiet", action="store_true", help="no progress bar")
+    add_matrix_engine_options(p)
     p.add_argument("--no-tables", action="store_true", help="skip the analysis at the end")
     p.add_argument(
         "--params",

@@ -7,6 +7,9 @@ from __future__ import annotations
 import sys
 from pathlib import Path
 
+from navbench.cli import values
+from navbench.cli.experiments import add_matrix_engine_options
+
 
 def cmd_sweep(args) -> int:
     from navbench import paths
@@ -23,7 +26,7 @@ def cmd_sweep(args) -> int:
     plan = sweep.resolve(args.set, args.tie or [], strategies, known)
     files = matrix.scenario_paths(args.scenarios.split(","), demo=not args.thesis)
     files = sweep.cut_scenarios(files, args.tasks, out)
-    seeds = [int(s) for s in args.seeds.split(",")]
+    seeds = args.seeds
     planned = sweep.plan(plan, files, strategies, seeds, runs_root, deadline_ms=args.deadline_ms)
     points = plan.points()
     print(
@@ -76,15 +79,10 @@ def configure_sweep(p) -> None:
         help="a parameter moving with the first --set, one value per value of it (e.g. "
         "tbbes.delay_s following the loop delay)",
     )
-    p.add_argument("--seeds", default="1", help="comma-separated seeds (default 1)")
-    p.add_argument("--tasks", type=int, help="only the first N tasks of each scenario")
-    p.add_argument("--jobs", type=int, default=2, help="local workers (default 2)")
-    p.add_argument("--scheduler", help="address of an existing dask scheduler")
+    p.add_argument("--tasks", type=values.count, help="only the first N tasks of each scenario")
     p.add_argument("--out", help="output directory (default runs/sweep)")
     p.add_argument("--runs", help="where the runs live (default OUT/runs); sweeps may share")
-    p.add_argument("--deadline-ms", type=int, default=5000)
-    p.add_argument("--force", action="store_true", help="rerun finished runs")
-    p.add_argument("--quiet", action="store_true", help="no progress bar")
+    add_matrix_engine_options(p)
     p.set_defaults(func=cmd_sweep)
 
 
