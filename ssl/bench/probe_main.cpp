@@ -31,10 +31,9 @@ void Checks::expect(bool ok, const std::string& what) {
   std::cerr << "navbench-ssl-probe: CHECK FAILED: " << what << std::endl;
 }
 
-// One bus whatever the environment says: the probe stands in for both sides of it.
-Loop::Loop(const std::string& lcm_url) : bus_("navbench-ssl-probe", lcm_url, "") {
-  for (const int fd : bus_.fileDescriptors()) watch(fd, [this] { bus_.handleFor(0); });
-}
+// One bus whatever the environment says: the probe stands in for both sides of it. The
+// bus's socket exists once something subscribed, so until() asks for it each time.
+Loop::Loop(const std::string& lcm_url) : bus_("navbench-ssl-probe", lcm_url, "") {}
 
 void Loop::watch(int fd, std::function<void()> on_readable) {
   fds_.push_back(fd);
@@ -54,6 +53,8 @@ bool Loop::until(const std::function<bool()>& done, std::chrono::milliseconds ti
   const auto end = Clock::now() + timeout;
   std::vector<pollfd> polls;
   for (int fd : fds_) polls.push_back({fd, POLLIN, 0});
+  const std::vector<int> bus_fds = bus_.fileDescriptors();
+  for (int fd : bus_fds) polls.push_back({fd, POLLIN, 0});
   while (!done()) {
     const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(end - Clock::now());
     if (left.count() <= 0) return false;
@@ -62,9 +63,16 @@ bool Loop::until(const std::function<bool()>& done, std::chrono::milliseconds ti
         errno != EINTR) {
       return false;
     }
+    bool bus_ready = false;
     for (std::size_t i = 0; i < polls.size(); ++i) {
-      if ((polls[i].revents & POLLIN) != 0) handlers_[i]();
+      if ((polls[i].revents & POLLIN) == 0) continue;
+      if (i < handlers_.size()) {
+        handlers_[i]();
+      } else {
+        bus_ready = true;
+      }
     }
+    if (bus_ready) bus_.handleFor(0);
   }
   return true;
 }
