@@ -1,13 +1,13 @@
 #include "navbench/node/bus.hpp"
 
 #include <poll.h>
+#include <regex.h>
 
 #include <array>
 #include <cerrno>
 #include <cstdlib>
 #include <cstring>
 #include <map>
-#include <regex>
 
 #include "navbench/node/multicast_socket.hpp"
 
@@ -34,6 +34,28 @@ std::unique_ptr<lcm::LCM> openLcm(const std::string& url, const char* what) {
   }
   return lcm;
 }
+
+// A subscription pattern as LCM reads it: a POSIX extended regular expression that must
+// match the whole channel name. (POSIX regex rather than std::regex: GCC 12 warns about
+// std::regex's own internals under -fsanitize=address -Werror.)
+class ChannelPattern {
+ public:
+  explicit ChannelPattern(const std::string& pattern) {
+    const std::string whole = "^(" + pattern + ")$";
+    if (regcomp(&compiled_, whole.c_str(), REG_EXTENDED | REG_NOSUB) != 0) {
+      throw std::invalid_argument("'" + pattern + "' is no valid channel pattern");
+    }
+  }
+  ~ChannelPattern() { regfree(&compiled_); }
+  ChannelPattern(const ChannelPattern&) = delete;
+  ChannelPattern& operator=(const ChannelPattern&) = delete;
+  bool matches(const std::string& channel) const {
+    return regexec(&compiled_, channel.c_str(), 0, nullptr, 0) == 0;
+  }
+
+ private:
+  regex_t compiled_{};
+};
 
 }  // namespace
 
@@ -91,11 +113,11 @@ Bus::~Bus() = default;
 
 Bus::Side Bus::sideOf(const std::string& pattern) const {
   if (!uplink_) return Side::kBus;
-  const std::regex matcher(pattern);
+  const ChannelPattern matcher(pattern);
   bool up = false;
   bool down = false;
-  for (const char* name : kUplinkChannels) up = up || std::regex_match(name, matcher);
-  for (const char* name : kDownlinkChannels) down = down || std::regex_match(name, matcher);
+  for (const char* name : kUplinkChannels) up = up || matcher.matches(name);
+  for (const char* name : kDownlinkChannels) down = down || matcher.matches(name);
   if (up && down) {
     throw std::invalid_argument("the subscription '" + pattern +
                                 "' matches channels of both the bus and its uplink");
@@ -113,6 +135,7 @@ void Bus::addSubscription(const std::string& pattern, Side side, RawHandler hand
     lcm_subscriptions_.push_back(std::move(holder));
     return;
   }
+  ChannelPattern{pattern};  // a bad pattern is refused here, not at the first message
   std::unique_ptr<Receiver>& receiver = side == Side::kUplink ? uplink_receiver_ : bus_receiver_;
   if (!receiver)
     receiver = std::make_unique<Receiver>(side == Side::kUplink ? uplink_url_ : url_, side);
@@ -139,8 +162,7 @@ int Bus::drain(Receiver& receiver) {
       for (std::size_t i = 0; i < subscriptions_.size(); ++i) {
         const Subscription& sub = subscriptions_[i];
         // LCM matches a subscription's pattern against the whole channel name.
-        if (sub.side == receiver.side &&
-            std::regex_match(message->channel, std::regex(sub.pattern))) {
+        if (sub.side == receiver.side && ChannelPattern(sub.pattern).matches(message->channel)) {
           matching.push_back(i);
         }
       }

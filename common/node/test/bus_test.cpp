@@ -29,6 +29,21 @@ TEST(BusUplink, ASplitBusNeedsMulticastUrls) {
                std::invalid_argument);
 }
 
+// Checked before any socket opens (and a udpm:// Bus opens none until a subscription is
+// taken): nothing here reaches a network.
+TEST(BusUplink, ABadPatternIsRefusedWhenSubscribing) {
+  Bus bus("bus_test", "udpm://239.255.76.67:7667?ttl=0", "");
+  EXPECT_THROW(
+      bus.subscribe<nbmsg::sync_t>("SYNC(", [](const nbmsg::sync_t&, const std::string&) {}),
+      std::invalid_argument);
+  EXPECT_TRUE(bus.fileDescriptors().empty());
+  Bus split("bus_test", "udpm://239.255.76.67:7667?ttl=0", "udpm://239.255.76.67:7668?ttl=0");
+  EXPECT_THROW(
+      split.subscribe<nbmsg::sync_t>(".*", [](const nbmsg::sync_t&, const std::string&) {}),
+      std::invalid_argument);  // both sides' channels: say which
+  EXPECT_TRUE(split.fileDescriptors().empty());
+}
+
 TEST(BusUplink, OneBusTakesEveryChannelItself) {
   Bus bus("bus_test", "memq://", "");
   EXPECT_FALSE(bus.split());
