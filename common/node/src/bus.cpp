@@ -135,7 +135,7 @@ void Bus::addSubscription(const std::string& pattern, Side side, RawHandler hand
     lcm_subscriptions_.push_back(std::move(holder));
     return;
   }
-  ChannelPattern{pattern};  // a bad pattern is refused here, not at the first message
+  const ChannelPattern valid(pattern);  // a bad pattern is refused here, not at a message
   std::unique_ptr<Receiver>& receiver = side == Side::kUplink ? uplink_receiver_ : bus_receiver_;
   if (!receiver)
     receiver = std::make_unique<Receiver>(side == Side::kUplink ? uplink_url_ : url_, side);
