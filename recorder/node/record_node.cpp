@@ -341,10 +341,7 @@ int main(int argc, char** argv) {
     options.quiet = args.on("quiet");
     options.uplink_url = args.str("uplink-url");
     if (options.uplink_url.empty()) options.uplink_url = node::uplinkUrlFromEnvironment();
-    std::string url = args.str("lcm-url");
-    if (url.empty() && std::getenv("LCM_DEFAULT_URL") != nullptr) {
-      url = std::getenv("LCM_DEFAULT_URL");
-    }
+    const std::string url = node::resolvedBusUrl(args.str("lcm-url"));
     node::installStopSignals();
     Recorder recorder(options, url);
     return recorder.run();

@@ -17,6 +17,7 @@
 #include "navbench/node/args.hpp"
 #include "navbench/node/bus.hpp"
 #include "navbench/node/lockstep.hpp"
+#include "navbench/node/multicast_socket.hpp"
 #include "navbench/node/param_options.hpp"
 #include "navbench/node/udp_queues.hpp"
 #include "navbench/sim/config.hpp"
@@ -49,15 +50,9 @@ constexpr std::int64_t kHeartbeatFrames = 600;
 
 enum ExitCode { kOk = 0, kUsage = 1, kDeadlineMissed = 3, kNotReady = 4 };
 
-std::string lcmUrl(const std::string& option) {
-  if (!option.empty()) return option;
-  const char* env = std::getenv("LCM_DEFAULT_URL");
-  return env != nullptr ? env : "";
-}
-
 // The UDP ports the run's bus uses: its own, and its uplink's when it is split.
 std::vector<int> busPorts(const std::string& lcm_url) {
-  std::vector<int> ports = {node::lcmPortFromUrl(lcmUrl(lcm_url))};
+  std::vector<int> ports = {node::lcmPortFromUrl(node::resolvedBusUrl(lcm_url))};
   const std::string uplink = node::uplinkUrlFromEnvironment();
   if (!uplink.empty()) ports.push_back(node::lcmPortFromUrl(uplink));
   return ports;

@@ -76,13 +76,20 @@ def cmd_view(args) -> int:
         "(Ctrl-C stops)",
         flush=True,
     )
+    _serve(args, viewer, sock, url)
+    return 0
+
+
+def _serve(args, viewer, sock, url: str) -> None:
+    """Opens the page (unless --no-browser) and serves it until Ctrl-C."""
+    from navbench.viewer import server
+
     if not args.no_browser:
         _open_browser(url)
     try:
         server.serve_forever(viewer, sock)
     except KeyboardInterrupt:
         pass
-    return 0
 
 
 def _view_live(args) -> int:
@@ -101,12 +108,8 @@ def _view_live(args) -> int:
     sock = _listen(args)
     url = server.url_of(sock)
     print(f"navbench view --live: the bus at {url}  (Ctrl-C stops)", flush=True)
-    if not args.no_browser:
-        _open_browser(url)
     try:
-        server.serve_forever(viewer, sock)
-    except KeyboardInterrupt:
-        pass
+        _serve(args, viewer, sock, url)
     finally:
         listener.stop()
     return 0

@@ -96,9 +96,7 @@ Bus::Bus(const std::string& program, const std::string& url, const std::string& 
   }
   // udpm:// (LCM's UDP multicast, every bus of a run) is read from sockets of our own;
   // anything else (memq:// in the unit tests) through LCM.
-  const std::string resolved = url.empty() && std::getenv("LCM_DEFAULT_URL") != nullptr
-                                   ? std::string(std::getenv("LCM_DEFAULT_URL"))
-                                   : url;
+  const std::string resolved = resolvedBusUrl(url);
   own_sockets_ = resolved.empty() || resolved.rfind("udpm://", 0) == 0;
   if (!uplink_url.empty()) {
     if (!own_sockets_ || uplink_url.rfind("udpm://", 0) != 0) {

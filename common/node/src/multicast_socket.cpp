@@ -23,14 +23,29 @@ constexpr std::size_t kControlBytes = 128;
 
 }  // namespace
 
-recorder::UdpmAddress busAddress(const std::string& url) {
-  if (!url.empty()) return recorder::parseUdpmUrl(url);
+std::string resolvedBusUrl(const std::string& url) {
+  if (!url.empty()) return url;
   const char* env = std::getenv("LCM_DEFAULT_URL");
-  return recorder::parseUdpmUrl(env != nullptr ? env : "");
+  return env != nullptr ? std::string(env) : std::string();
+}
+
+recorder::UdpmAddress busAddress(const std::string& url) {
+  return recorder::parseUdpmUrl(resolvedBusUrl(url));
 }
 
 MulticastSocket::MulticastSocket(const recorder::UdpmAddress& address, long long recv_buf_bytes)
-    : buffers_(kBatch * kDatagramBytes), controls_(kBatch * kControlBytes) {
+    : buffers_(kBatch * kDatagramBytes),
+      controls_(kBatch * kControlBytes),
+      headers_(kBatch),
+      vectors_(kBatch),
+      from_(kBatch) {
+  for (std::size_t i = 0; i < kBatch; ++i) {
+    vectors_[i] = {buffers_.data() + i * kDatagramBytes, kDatagramBytes};
+    headers_[i].msg_hdr.msg_name = &from_[i];
+    headers_[i].msg_hdr.msg_iov = &vectors_[i];
+    headers_[i].msg_hdr.msg_iovlen = 1;
+    headers_[i].msg_hdr.msg_control = controls_.data() + i * kControlBytes;
+  }
   fd_ = socket(AF_INET, SOCK_DGRAM | SOCK_CLOEXEC, 0);
   if (fd_ < 0) fail("socket");
   try {
@@ -70,26 +85,18 @@ MulticastSocket::~MulticastSocket() { close(fd_); }
 
 bool MulticastSocket::readAll(const std::function<bool(const Datagram&)>& on_datagram) {
   while (true) {
-    std::vector<mmsghdr> headers(kBatch);
-    std::vector<iovec> vectors(kBatch);
-    std::vector<sockaddr_in> from(kBatch);
-    for (std::size_t i = 0; i < kBatch; ++i) {
-      vectors[i] = {buffers_.data() + i * kDatagramBytes, kDatagramBytes};
-      headers[i].msg_hdr.msg_name = &from[i];
-      headers[i].msg_hdr.msg_namelen = sizeof(sockaddr_in);
-      headers[i].msg_hdr.msg_iov = &vectors[i];
-      headers[i].msg_hdr.msg_iovlen = 1;
-      headers[i].msg_hdr.msg_control = controls_.data() + i * kControlBytes;
-      headers[i].msg_hdr.msg_controllen = kControlBytes;
+    for (mmsghdr& header : headers_) {  // recvmmsg shrinks these to what it filled in
+      header.msg_hdr.msg_namelen = sizeof(sockaddr_in);
+      header.msg_hdr.msg_controllen = kControlBytes;
     }
-    const int count = recvmmsg(fd_, headers.data(), kBatch, MSG_DONTWAIT, nullptr);
+    const int count = recvmmsg(fd_, headers_.data(), kBatch, MSG_DONTWAIT, nullptr);
     if (count <= 0) return true;  // EAGAIN: the socket is empty (or EINTR)
     for (int i = 0; i < count; ++i) {
       Datagram datagram;
-      datagram.sender = {ntohl(from[i].sin_addr.s_addr), ntohs(from[i].sin_port)};
+      datagram.sender = {ntohl(from_[i].sin_addr.s_addr), ntohs(from_[i].sin_port)};
       datagram.data = buffers_.data() + static_cast<std::size_t>(i) * kDatagramBytes;
-      datagram.size = headers[i].msg_len;
-      msghdr& header = headers[i].msg_hdr;
+      datagram.size = headers_[i].msg_len;
+      msghdr& header = headers_[i].msg_hdr;
       for (cmsghdr* c = CMSG_FIRSTHDR(&header); c != nullptr; c = CMSG_NXTHDR(&header, c)) {
         if (c->cmsg_level != SOL_SOCKET) continue;
         if (c->cmsg_type == SO_RXQ_OVFL) {

@@ -4,6 +4,9 @@
 // own and then wakes the handling thread through a pipe, two wake-ups per message; reading
 // the socket from the thread that handles the message takes one (docs/performance.md).
 
+#include <netinet/in.h>
+#include <sys/socket.h>
+
 #include <cstddef>
 #include <cstdint>
 #include <functional>
@@ -52,7 +55,16 @@ class MulticastSocket {
   std::int64_t kernel_drops_ = 0;
   std::vector<std::uint8_t> buffers_;
   std::vector<std::uint8_t> controls_;
+  // recvmmsg's headers, pointing into the buffers above: set up once, not per read (the
+  // socket is read several times a frame).
+  std::vector<mmsghdr> headers_;
+  std::vector<iovec> vectors_;
+  std::vector<sockaddr_in> from_;
 };
+
+// The URL a node's bus option names: itself, or LCM_DEFAULT_URL when empty ("" when that
+// is unset too: LCM's default).
+std::string resolvedBusUrl(const std::string& url);
 
 // The udpm address an LCM URL names; an empty URL is LCM_DEFAULT_URL, or LCM's default.
 recorder::UdpmAddress busAddress(const std::string& url);
